@@ -1,0 +1,140 @@
+import { z } from 'zod';
+import { ClaimName, LabelledNumber, Sha256, Slug, Verdict } from './labelled.js';
+import { Feature, GateComparison } from './manifest.js';
+
+/** Normative companion files of a bundle. Every number is a LabelledNumber except schemaVersion. */
+
+const L = LabelledNumber;
+const header = { schemaVersion: z.literal(2), bundleId: z.string().min(1) };
+
+export const Interval = z.strictObject({ low: L, high: L, confidence: L });
+export type Interval = z.infer<typeof Interval>;
+
+/** A metric a run produced: a labelled value, with a confidence interval when it was sampled. */
+export const MetricValue = z.strictObject({ ...LabelledNumber.shape, ci: Interval.optional() });
+export type MetricValue = z.infer<typeof MetricValue>;
+
+export const AdapterClass = z.enum(['hardware', 'software', 'unknown']);
+export type AdapterClass = z.infer<typeof AdapterClass>;
+
+export const RendererInfo = z.strictObject({
+  ...header,
+  browser: z.strictObject({ version: z.string(), userAgent: z.string(), flags: z.array(z.string()) }),
+  adapter: z.strictObject({ vendor: z.string(), architecture: z.string(), device: z.string(), description: z.string(), isFallbackAdapter: z.boolean() }),
+  adapterClass: AdapterClass,
+  features: z.array(z.string()),
+  limits: z.record(z.string(), L),
+  isWebGPUBackend: z.literal(true),
+  timestampQuerySupported: z.boolean(),
+  reversedDepthBuffer: z.boolean(),
+  threeRevision: z.string(),
+});
+export type RendererInfo = z.infer<typeof RendererInfo>;
+
+export const Attachment = z.strictObject({
+  name: z.string().min(1),
+  format: z.string().min(1),
+  type: z.string().min(1),
+  width: L,
+  height: L,
+  bytes: L,
+  neededBy: z.array(Feature.or(z.literal('output'))),
+});
+export type Attachment = z.infer<typeof Attachment>;
+
+export const PassRecord = z.strictObject({ name: z.string().min(1), kind: z.string().min(1), attachments: z.array(Attachment) });
+export const ArmGraph = z.strictObject({
+  name: Slug,
+  features: z.array(Feature),
+  passes: z.array(PassRecord),
+  nodeCounts: z.record(z.string(), L),
+  attachmentBytes: L,
+});
+export type ArmGraph = z.infer<typeof ArmGraph>;
+export const PipelineGraph = z.strictObject({ ...header, graphKind: z.string(), arms: z.array(ArmGraph).min(1) });
+export type PipelineGraph = z.infer<typeof PipelineGraph>;
+
+export const StopReason = z.enum(['precision-reached', 'frame-cap', 'time-cap']);
+export const ArmTiming = z.strictObject({ name: Slug, samples: L, mean: L, p50: L, p95: L, min: L, max: L, cv: L, medianCi: Interval.optional() });
+export const PerformanceEnvelope = z.strictObject({
+  ...header,
+  adapterClass: AdapterClass,
+  timestampQuerySupported: z.boolean(),
+  compileMs: L,
+  warmupFrames: L,
+  arms: z.array(ArmTiming).min(1),
+  comparison: z
+    .strictObject({ metric: Slug, baseline: Slug, candidate: Slug, pairs: L, deltaMedian: MetricValue, relativeHalfWidth: L.optional() })
+    .optional(),
+  stop: z.strictObject({ reason: StopReason, samples: L, seconds: L, achievedRelativeHalfWidth: L.optional(), achievedHalfWidthMs: L.optional(), targetRelativeHalfWidth: L, targetAbsoluteHalfWidthMs: L.optional() }),
+  harness: z.strictObject({ gpuMsSum: L, wallMsSampling: L, efficiency: L, missingTimestamps: L }),
+});
+export type PerformanceEnvelope = z.infer<typeof PerformanceEnvelope>;
+
+export const FrameSample = z.strictObject({ index: L, round: L, arm: Slug, gpuMs: L, wallMs: L, passes: z.array(z.strictObject({ uid: z.string(), ms: L })) });
+export type FrameSample = z.infer<typeof FrameSample>;
+export const FrameTrace = z.strictObject({ ...header, samples: z.array(FrameSample) });
+
+export const TargetScan = z.strictObject({ pixels: L, nan: L, posInf: L, negInf: L, halfOverflow: L, outOfRange: L });
+export const RenderTargetRecord = z.strictObject({
+  name: Slug,
+  arm: Slug,
+  role: z.string().min(1),
+  width: L,
+  height: L,
+  channels: L,
+  texelType: z.enum(['float16', 'float32', 'uint8']),
+  bytesPerRow: L,
+  byteLength: L,
+  readbackPath: z.string().min(1),
+  previewPath: z.string().min(1),
+  scan: TargetScan,
+  perChannel: z.array(z.strictObject({ min: L.optional(), max: L.optional(), mean: L.optional() })),
+});
+export type RenderTargetRecord = z.infer<typeof RenderTargetRecord>;
+export const RenderTargets = z.strictObject({ ...header, targets: z.array(RenderTargetRecord) });
+
+export const VisualErrors = z.strictObject({
+  ...header,
+  comparisons: z.array(z.strictObject({ id: Slug, reference: Slug, candidate: Slug, metric: z.string(), value: L })),
+});
+
+export const MechanismMetrics = z.strictObject({
+  ...header,
+  metrics: z.record(z.string(), MetricValue),
+  unavailable: z.array(z.strictObject({ metric: z.string(), reason: z.string().min(1) })),
+});
+export type MechanismMetrics = z.infer<typeof MechanismMetrics>;
+
+export const GateResult = z.strictObject({
+  id: Slug,
+  claim: ClaimName,
+  metric: z.string(),
+  value: MetricValue.nullable(),
+  comparison: GateComparison,
+  threshold: L,
+  tolerance: L.optional(),
+  verdict: Verdict.exclude(['NOT_CLAIMED']),
+  reason: z.string().min(1),
+});
+export type GateResult = z.infer<typeof GateResult>;
+export const GatesFile = z.strictObject({ ...header, gates: z.array(GateResult).min(1) });
+export type GatesFile = z.infer<typeof GatesFile>;
+
+export const CaptureSessionDocument = z.strictObject({
+  ...header,
+  sessionId: z.string().min(1),
+  profile: z.enum(['correctness', 'physical-route', 'performance']),
+  startedAt: z.string(),
+  finishedAt: z.string(),
+  automationSurface: z.string(),
+  identities: z.record(z.string(), z.strictObject({ digest: Sha256, document: z.record(z.string(), z.string()) })),
+  events: z.array(z.strictObject({ at: z.string(), event: z.string().min(1), detail: z.string() })),
+  workloadManifestSha256: Sha256,
+});
+
+export const WriteLedger = z.strictObject({
+  ...header,
+  writes: z.array(z.strictObject({ seq: L, path: z.string().min(1), sha256: Sha256, byteLength: L, writtenAt: z.string() })),
+});
+export type WriteLedger = z.infer<typeof WriteLedger>;

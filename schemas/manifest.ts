@@ -1,0 +1,162 @@
+import { z } from 'zod';
+import { ClaimName, LabelledNumber, Slug } from './labelled.js';
+
+/** Limits that hold on any adapter; the adapter's own maxTextureDimension2D is checked at run time. */
+export const MANIFEST_LIMITS = {
+  maxDimension: 8192,
+  maxDevicePixels: 8_388_608,
+  maxSamples: 5000,
+  maxWarmupFrames: 240,
+  maxSeconds: 900,
+  maxGates: 64,
+} as const;
+
+export const Skill = z.enum(['threejs-procedural-materials', 'threejs-ambient-contact-shading', 'threejs-procedural-vfx']);
+export type Skill = z.infer<typeof Skill>;
+
+/** Passes a scene may declare; the page builds a pass only when a declared feature needs it. */
+export const Feature = z.enum(['ao', 'normal-mrt', 'denoise', 'bloom', 'emissive-mrt']);
+export type Feature = z.infer<typeof Feature>;
+
+const int = (min: number, max: number) => z.number().int().min(min).max(max);
+const real = (min: number, max: number) => z.number().min(min).max(max);
+
+export const MaterialIdentity = z.enum(['antique-gold', 'walnut']);
+
+export const MaterialPlateGraph = z.strictObject({
+  kind: z.literal('material-plate'),
+  identities: z.array(MaterialIdentity).min(1).max(2),
+  projection: z.enum(['uv', 'object', 'world']),
+  metersPerWorldUnit: real(1e-3, 1e3),
+  textureScaleMeters: real(1e-3, 100),
+  heightScaleMeters: real(0, 0.1),
+  f0ProbeIor: real(1, 3),
+});
+
+export const GtaoGraph = z.strictObject({
+  kind: z.literal('gtao'),
+  scene: z.enum(['wall-receiver']),
+  samples: int(1, 64),
+  resolutionScale: real(0.1, 1),
+  radius: real(0.01, 10),
+  thickness: real(0.01, 10),
+});
+
+export const AuroraGraph = z.strictObject({
+  kind: z.literal('aurora-slab'),
+  steps: int(1, 1000),
+  referenceSteps: z.array(int(1, 1000)).min(1).max(4),
+  intensity: real(0, 10),
+  timeSeconds: real(0, 1e4),
+  fovDeg: real(10, 120),
+  pitchDeg: real(-10, 89),
+});
+
+export const Graph = z.discriminatedUnion('kind', [MaterialPlateGraph, GtaoGraph, AuroraGraph]);
+export type Graph = z.infer<typeof Graph>;
+export type GraphKind = Graph['kind'];
+
+const uniqueFeatures = z
+  .array(Feature)
+  .max(Feature.options.length)
+  .refine((xs) => new Set(xs).size === xs.length, 'features must be unique');
+
+export const Arm = z.strictObject({ name: Slug, features: uniqueFeatures });
+export type Arm = z.infer<typeof Arm>;
+
+export const FramePolicy = z
+  .strictObject({
+    warmupFrames: int(0, MANIFEST_LIMITS.maxWarmupFrames),
+    minSamples: int(2, MANIFEST_LIMITS.maxSamples),
+    maxSamples: int(2, MANIFEST_LIMITS.maxSamples),
+    maxSeconds: real(0.5, MANIFEST_LIMITS.maxSeconds),
+    /** Stop when the CI half-width is within this fraction of the estimate ... */
+    targetRelativeHalfWidth: real(0.001, 1),
+    /** ... or within this many milliseconds (a delta near zero has no useful relative width). */
+    targetAbsoluteHalfWidthMs: real(0, 1000).optional(),
+    confidence: real(0.5, 0.999),
+  })
+  .refine((p) => p.minSamples <= p.maxSamples, { message: 'minSamples must not exceed maxSamples', path: ['minSamples'] });
+export type FramePolicy = z.infer<typeof FramePolicy>;
+
+export const Comparison = z
+  .strictObject({ metric: Slug, baseline: Arm, candidate: Arm })
+  .refine((c) => c.baseline.name !== c.candidate.name, { message: 'arms need distinct names', path: ['candidate', 'name'] });
+export type Comparison = z.infer<typeof Comparison>;
+
+export const GateComparison = z.enum(['<=', '>=', '<', '>', '==']);
+export type GateComparison = z.infer<typeof GateComparison>;
+
+export const GateSpec = z.strictObject({
+  id: Slug,
+  claim: ClaimName,
+  /** Key into the metrics a run produces, e.g. `derived.gtao-taps-per-pixel`. */
+  metric: z.string().regex(/^[a-z][a-z0-9-]*(\.[a-z0-9][a-z0-9-]*)+$/, 'dotted lower-case metric key'),
+  comparison: GateComparison,
+  threshold: LabelledNumber,
+  /** Allowed |value - threshold| for `==`. */
+  tolerance: z.number().min(0).max(1e6).optional(),
+});
+export type GateSpec = z.infer<typeof GateSpec>;
+
+const RouteIds = z.strictObject({
+  scenario: Slug.nullable(),
+  mechanism: Slug.nullable(),
+  mode: Slug.nullable(),
+  tier: Slug.nullable(),
+  camera: Slug.nullable(),
+});
+
+export const WorkloadManifest = z
+  .strictObject({
+    manifestVersion: z.literal(1),
+    id: Slug.max(80),
+    skill: Skill,
+    title: z.string().min(1).max(200),
+    route: RouteIds,
+    seed: z.number().int().min(0).max(0xffffffff),
+    resolution: z.strictObject({
+      width: int(16, MANIFEST_LIMITS.maxDimension),
+      height: int(16, MANIFEST_LIMITS.maxDimension),
+      dpr: real(0.5, 4),
+    }),
+    graph: Graph,
+    features: uniqueFeatures,
+    framePolicy: FramePolicy,
+    comparison: Comparison.optional(),
+    gates: z.array(GateSpec).min(1).max(MANIFEST_LIMITS.maxGates),
+  })
+  .superRefine((m, ctx) => {
+    const { width, height, dpr } = m.resolution;
+    const device = Math.round(width * dpr) * Math.round(height * dpr);
+    if (device > MANIFEST_LIMITS.maxDevicePixels) {
+      ctx.addIssue({ code: 'custom', path: ['resolution'], message: `device pixels ${device} exceed the budget ${MANIFEST_LIMITS.maxDevicePixels}` });
+    }
+    if (Math.max(Math.round(width * dpr), Math.round(height * dpr)) > MANIFEST_LIMITS.maxDimension) {
+      ctx.addIssue({ code: 'custom', path: ['resolution', 'dpr'], message: `width or height times dpr exceeds ${MANIFEST_LIMITS.maxDimension}` });
+    }
+    const ids = new Set<string>();
+    m.gates.forEach((g, i) => {
+      if (ids.has(g.id)) ctx.addIssue({ code: 'custom', path: ['gates', i, 'id'], message: `duplicate gate id ${g.id}` });
+      ids.add(g.id);
+      if (g.comparison === '==' && g.tolerance === undefined) {
+        ctx.addIssue({ code: 'custom', path: ['gates', i, 'tolerance'], message: "a '==' gate needs a tolerance" });
+      }
+    });
+    const expectedSkill = SKILL_OF_GRAPH[m.graph.kind];
+    if (m.skill !== expectedSkill) {
+      ctx.addIssue({ code: 'custom', path: ['skill'], message: `graph ${m.graph.kind} belongs to ${expectedSkill}` });
+    }
+  });
+export type WorkloadManifest = z.infer<typeof WorkloadManifest>;
+
+export const SKILL_OF_GRAPH: Record<GraphKind, Skill> = {
+  'material-plate': 'threejs-procedural-materials',
+  gtao: 'threejs-ambient-contact-shading',
+  'aurora-slab': 'threejs-procedural-vfx',
+};
+
+/** Device-pixel size of the render targets a manifest asks for. */
+export function devicePixelSize(m: WorkloadManifest): { width: number; height: number } {
+  return { width: Math.round(m.resolution.width * m.resolution.dpr), height: Math.round(m.resolution.height * m.resolution.dpr) };
+}

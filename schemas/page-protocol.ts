@@ -1,0 +1,81 @@
+import { z } from 'zod';
+
+/**
+ * What the renderer page reports back to the driver. The page is code we run in a browser we do
+ * not trust blindly: the driver validates each reply with these schemas before using it.
+ */
+
+export const TexelType = z.enum(['float16', 'float32', 'uint8']);
+export type TexelType = z.infer<typeof TexelType>;
+
+export const PageRendererInfo = z.strictObject({
+  adapter: z.strictObject({ vendor: z.string(), architecture: z.string(), device: z.string(), description: z.string(), isFallbackAdapter: z.boolean() }),
+  features: z.array(z.string()),
+  limits: z.record(z.string(), z.number()),
+  isWebGPUBackend: z.boolean(),
+  timestampQuerySupported: z.boolean(),
+  reversedDepthBuffer: z.boolean(),
+  threeRevision: z.string(),
+  userAgent: z.string(),
+});
+export type PageRendererInfo = z.infer<typeof PageRendererInfo>;
+
+export const PageAttachment = z.strictObject({
+  name: z.string(),
+  format: z.string(),
+  type: z.string(),
+  width: z.number().int().min(0),
+  height: z.number().int().min(0),
+  neededBy: z.array(z.string()),
+});
+export type PageAttachment = z.infer<typeof PageAttachment>;
+
+export const PageArm = z.strictObject({
+  name: z.string(),
+  features: z.array(z.string()),
+  passes: z.array(z.strictObject({ name: z.string(), kind: z.string(), attachments: z.array(PageAttachment) })),
+  nodeCounts: z.record(z.string(), z.number().int().min(0)),
+});
+export type PageArm = z.infer<typeof PageArm>;
+
+export const PageView = z.strictObject({
+  name: z.string(),
+  arm: z.string(),
+  role: z.string(),
+  width: z.number().int().min(1),
+  height: z.number().int().min(1),
+  channels: z.number().int().min(1).max(4),
+  texelType: TexelType,
+});
+export type PageView = z.infer<typeof PageView>;
+
+export const PageBuildResult = z.strictObject({
+  arms: z.array(PageArm).min(1),
+  views: z.array(PageView).min(1),
+  /** Values read from the objects actually built (uniforms, material slots), keyed like metrics. */
+  facts: z.record(z.string(), z.number()),
+  compileMs: z.number().min(0),
+});
+export type PageBuildResult = z.infer<typeof PageBuildResult>;
+
+export const PageSample = z.strictObject({
+  arm: z.string(),
+  /** null when the frame produced no fresh timestamp query: never a repeat of the previous value. */
+  gpuMs: z.number().nullable(),
+  passes: z.array(z.strictObject({ uid: z.string(), ms: z.number() })),
+  wallMs: z.number(),
+});
+export type PageSample = z.infer<typeof PageSample>;
+
+export const PageReadback = z.strictObject({
+  name: z.string(),
+  arm: z.string(),
+  role: z.string(),
+  width: z.number().int().min(1),
+  height: z.number().int().min(1),
+  channels: z.number().int().min(1).max(4),
+  texelType: TexelType,
+  bytesPerRow: z.number().int().min(1),
+  byteLength: z.number().int().min(1),
+});
+export type PageReadback = z.infer<typeof PageReadback>;
