@@ -55,7 +55,12 @@ export const PipelineGraph = z.strictObject({ ...header, graphKind: z.string(), 
 export type PipelineGraph = z.infer<typeof PipelineGraph>;
 
 export const StopReason = z.enum(['precision-reached', 'frame-cap', 'time-cap']);
-export const ArmTiming = z.strictObject({ name: Slug, samples: L, mean: L, p50: L, p95: L, min: L, max: L, cv: L, medianCi: Interval.optional() });
+/** stats is absent when no frame of the arm produced a timestamp: no zeros stand in for a measurement. */
+export const ArmTiming = z.strictObject({
+  name: Slug,
+  samples: L,
+  stats: z.strictObject({ mean: L, p50: L, p95: L, min: L, max: L, cv: L.optional(), medianCi: Interval.optional() }).optional(),
+});
 export const PerformanceEnvelope = z.strictObject({
   ...header,
   adapterClass: AdapterClass,
@@ -67,11 +72,12 @@ export const PerformanceEnvelope = z.strictObject({
     .strictObject({ metric: Slug, baseline: Slug, candidate: Slug, pairs: L, deltaMedian: MetricValue, relativeHalfWidth: L.optional() })
     .optional(),
   stop: z.strictObject({ reason: StopReason, samples: L, seconds: L, achievedRelativeHalfWidth: L.optional(), achievedHalfWidthMs: L.optional(), targetRelativeHalfWidth: L, targetAbsoluteHalfWidthMs: L.optional() }),
-  harness: z.strictObject({ gpuMsSum: L, wallMsSampling: L, efficiency: L, missingTimestamps: L }),
+  harness: z.strictObject({ gpuMsSum: L, wallMsSampling: L, efficiency: L.optional(), missingTimestamps: L }),
 });
 export type PerformanceEnvelope = z.infer<typeof PerformanceEnvelope>;
 
-export const FrameSample = z.strictObject({ index: L, round: L, arm: Slug, gpuMs: L, wallMs: L, passes: z.array(z.strictObject({ uid: z.string(), ms: L })) });
+/** gpuMs is absent for a frame whose timestamp did not resolve. */
+export const FrameSample = z.strictObject({ index: L, round: L, arm: Slug, gpuMs: L.optional(), wallMs: L, passes: z.array(z.strictObject({ uid: z.string(), ms: L })) });
 export type FrameSample = z.infer<typeof FrameSample>;
 export const FrameTrace = z.strictObject({ ...header, samples: z.array(FrameSample) });
 

@@ -23,6 +23,9 @@ function active(): { renderer: THREE.WebGPURenderer; graph: BuiltGraph } {
 
 async function init(): Promise<PageRendererInfo> {
   if (!navigator.gpu) throw new Error('no WebGPU: navigator.gpu is missing (secure context and --enable-unsafe-webgpu needed)');
+  // Ask for the adapter ourselves: three would otherwise fall back to WebGL without a word.
+  const adapter = await navigator.gpu.requestAdapter();
+  if (!adapter) throw new Error('no WebGPU adapter: navigator.gpu.requestAdapter() returned null');
   const r = new THREE.WebGPURenderer({ trackTimestamp: true, antialias: false });
   r.onDeviceLost = (info: { message?: string; reason?: string | null }) => {
     deviceLost = `${info.reason ?? 'unknown'}: ${info.message ?? ''}`;
@@ -41,6 +44,9 @@ async function build(manifest: WorkloadManifest, width: number, height: number):
   const arms: Arm[] = manifest.comparison
     ? [manifest.comparison.baseline, manifest.comparison.candidate]
     : [{ name: 'main', features: manifest.features }];
+  // Passes size themselves from the drawing buffer: make it the device-pixel size we measure at.
+  renderer.setPixelRatio(1);
+  renderer.setSize(width, height, false);
   graph = buildGraph({ renderer, manifest, width, height }, manifest.graph, arms);
   const started = performance.now();
   for (const arm of graph.arms) arm.draw();

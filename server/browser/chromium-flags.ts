@@ -13,8 +13,8 @@ const COMMON = [
   '--no-default-browser-check',
 ];
 
-/** SwiftShader's Vulkan through ANGLE, which also keeps canvas rendering alive headless. */
-export const SOFTWARE_GPU_FLAGS = [...COMMON, '--use-webgpu-adapter=swiftshader', '--use-angle=vulkan', '--use-vulkan=swiftshader'];
+/** SwiftShader's Vulkan; we render into render targets only, so no swap chain is needed. */
+export const SOFTWARE_GPU_FLAGS = [...COMMON, '--use-webgpu-adapter=swiftshader'];
 
 /** A real GPU through the system Vulkan loader. */
 export const HARDWARE_GPU_FLAGS = [...COMMON, '--use-angle=vulkan', '--disable-vulkan-surface', '--ignore-gpu-blocklist'];

@@ -49,6 +49,9 @@ function buildArm(renderer: THREE.WebGPURenderer, scene: THREE.Scene, camera: TH
   const litPass = pass(scene, camera);
   let aoNode: GTAONode | null = null;
   let prepass: ReturnType<typeof pass> | null = null;
+  // What the output graph depends on: the lit pass and, with AO, the visibility handed to the
+  // material context (a closure three cannot traverse, so we keep the reference ourselves).
+  const roots: THREE.Node[] = [litPass];
   if (has('ao')) {
     prepass = pass(scene, camera);
     if (has('normal-mrt')) prepass.setMRT(mrt({ output, normal: normalView }));
@@ -63,7 +66,9 @@ function buildArm(renderer: THREE.WebGPURenderer, scene: THREE.Scene, camera: TH
     // Reconstruction is materialised once with rtt(); inline it would repeat its 17 taps per shaded fragment.
     const visibility = has('denoise') ? rtt(denoise(aoNode.getTextureNode(), depth, normal, camera)) : aoNode.getTextureNode();
     // Sample with screenUV: a bare texture node would resolve each mesh's own uv().
-    litPass.contextNode = builtinAOContext(visibility.sample(screenUV).r);
+    const visibilityAtPixel = visibility.sample(screenUV).r;
+    litPass.contextNode = builtinAOContext(visibilityAtPixel);
+    roots.push(visibilityAtPixel);
   }
   pipeline.outputNode = litPass;
 
@@ -95,8 +100,7 @@ function buildArm(renderer: THREE.WebGPURenderer, scene: THREE.Scene, camera: TH
         if (child !== node) visit(child);
       });
     };
-    visit(litPass);
-    if (litPass.contextNode) visit(litPass.contextNode);
+    roots.forEach(visit);
     return counts;
   };
 

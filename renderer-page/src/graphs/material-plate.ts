@@ -7,13 +7,12 @@ import { describeTarget, hdrTarget } from './targets.js';
  * A flat plate carrying the antique-gold / walnut cause graph:
  * stable coordinates -> structural fields -> identity weights -> causal modifiers
  * -> derivative normals and specular AA -> NodeMaterial slots.
- * Plus three probe plates under a uniform environment that measure dielectric F0.
+ * Plus three probe plates under uniform radiance that measure dielectric F0.
  */
 export const buildMaterialPlate: GraphBuilder<'material-plate'> = (ctx, graph, arms) => {
   const { renderer, width, height } = ctx;
   const camera = new THREE.OrthographicCamera(-1, 1, 1, -1, 0.1, 10);
   camera.position.set(0, 0, 2);
-  const environment = uniformEnvironment();
 
   // Stable coordinates, in metres, from the declared projection.
   const coordinates = {
@@ -26,7 +25,7 @@ export const buildMaterialPlate: GraphBuilder<'material-plate'> = (ctx, graph, a
   // Structural fields shared by every channel.
   const grain = mx_noise_float(p.mul(vec2(1, 12)));
   const rings = smoothstep(0.35, 0.65, grain.mul(0.5).add(0.5));
-  const tarnishField = mx_noise_float(p.mul(3).add(7.1));
+  const tarnishField = mx_noise_float(p.mul(0.6).add(7.1));
 
   // Identity weights, filtered only across their projected footprint.
   const split = uv().x.sub(0.5);
@@ -56,10 +55,10 @@ export const buildMaterialPlate: GraphBuilder<'material-plate'> = (ctx, graph, a
   material.metalnessNode = goldMetal;
   material.roughnessNode = roughness;
   material.normalNode = normal;
+  material.envNode = UNIFORM_RADIANCE;
 
   const plate = new THREE.Mesh(new THREE.PlaneGeometry(2, 2), material);
   const scene = new THREE.Scene();
-  scene.environment = environment;
   scene.add(plate);
   scene.add(new THREE.DirectionalLight(0xffffff, 2).translateX(0.5).translateZ(1));
 
@@ -75,7 +74,7 @@ export const buildMaterialPlate: GraphBuilder<'material-plate'> = (ctx, graph, a
     renderer.render(s, camera);
   };
 
-  const probes = f0Probes(graph.f0ProbeIor, environment, plate.geometry);
+  const probes = f0Probes(graph.f0ProbeIor, plate.geometry);
   const probeTargets = probes.map((probe) => ({ ...probe, target: hdrTarget(width, height, `f0-${probe.name}`) }));
 
   const views: ReadbackView[] = [
@@ -100,7 +99,6 @@ export const buildMaterialPlate: GraphBuilder<'material-plate'> = (ctx, graph, a
     },
     dispose() {
       for (const v of views) v.target.dispose();
-      environment.dispose();
       material.dispose();
       metalnessView.dispose();
       for (const p of probes) p.material.dispose();
@@ -109,21 +107,15 @@ export const buildMaterialPlate: GraphBuilder<'material-plate'> = (ctx, graph, a
   };
 };
 
-/** A constant-radiance equirect map: every direction sees radiance 1. */
-function uniformEnvironment(): THREE.DataTexture {
-  const data = new Float32Array(8 * 4 * 4).fill(1);
-  const tex = new THREE.DataTexture(data, 8, 4, THREE.RGBAFormat, THREE.FloatType);
-  tex.mapping = THREE.EquirectangularReflectionMapping;
-  tex.needsUpdate = true;
-  return tex;
-}
+/** Radiance 1 from every direction: a non-texture envNode is used as the radiance itself, no PMREM. */
+const UNIFORM_RADIANCE = color(1, 1, 1);
 
 /**
  * Mirror plates at normal incidence: a black dielectric of the probe ior and black / white
  * conductors. Reflected radiance is F0*A + B for the same A, B at equal roughness and N.V, so
  * F0 = (L_dielectric - L_black) / (L_white - L_black) is measured without knowing A or B.
  */
-function f0Probes(ior: number, environment: THREE.Texture, geometry: THREE.BufferGeometry) {
+function f0Probes(ior: number, geometry: THREE.BufferGeometry) {
   const specs = [
     { name: 'dielectric', colour: 0, metalness: 0 },
     { name: 'conductor-black', colour: 0, metalness: 1 },
@@ -131,8 +123,8 @@ function f0Probes(ior: number, environment: THREE.Texture, geometry: THREE.Buffe
   ];
   return specs.map((s) => {
     const material = new THREE.MeshPhysicalNodeMaterial({ color: new THREE.Color(s.colour, s.colour, s.colour), metalness: s.metalness, roughness: 0, ior });
+    material.envNode = UNIFORM_RADIANCE;
     const scene = new THREE.Scene();
-    scene.environment = environment;
     scene.add(new THREE.Mesh(geometry, material));
     return { name: s.name, material, scene };
   });

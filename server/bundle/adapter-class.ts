@@ -1,0 +1,19 @@
+import type { AdapterClass } from '../../schemas/bundle-files.js';
+import type { PageRendererInfo } from '../../schemas/page-protocol.js';
+
+const SOFTWARE = /swiftshader|llvmpipe|lavapipe|software|warp|basic render/i;
+const HARDWARE = /nvidia|amd|ati|intel|apple|qualcomm|adreno|arm|mali|imagination|powervr|samsung/i;
+
+/** SwiftShader, lavapipe and friends are software: their "GPU" time is CPU time. */
+export function classifyAdapter(info: PageRendererInfo): AdapterClass {
+  const a = info.adapter;
+  const text = `${a.vendor} ${a.architecture} ${a.device} ${a.description}`;
+  if (a.isFallbackAdapter || SOFTWARE.test(text)) return 'software';
+  if (a.vendor === 'google' && a.architecture === '') return 'unknown';
+  return HARDWARE.test(text) ? 'hardware' : 'unknown';
+}
+
+export function adapterLabel(info: PageRendererInfo): string {
+  const a = info.adapter;
+  return `${[a.vendor, a.architecture, a.device].filter(Boolean).join(' ') || 'unnamed adapter'}`;
+}

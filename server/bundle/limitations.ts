@@ -1,0 +1,32 @@
+import type { Limitation } from '../../schemas/evidence-manifest.js';
+import type { AdapterClass } from '../../schemas/bundle-files.js';
+import type { Measurement } from '../run/measure.js';
+import type { TimingAnalysis } from '../run/timing-analysis.js';
+
+/** What this run could not establish, stated in the bundle rather than hidden. */
+export function limitationsOf(m: Measurement, adapterClass: AdapterClass, timing: TimingAnalysis): Limitation[] {
+  const out: Limitation[] = [
+    {
+      id: 'software-adapter-timings',
+      status: adapterClass === 'hardware' ? 'NOT_APPLICABLE' : 'ACTIVE',
+      statement:
+        adapterClass === 'hardware'
+          ? 'Timings come from a hardware adapter.'
+          : `The adapter is ${adapterClass} (${m.info.adapter.architecture || m.info.adapter.vendor}): GPU timestamps measure CPU emulation. Timings are Measured and shown; performance is not claimed.`,
+      affectedClaims: ['performanceCompliance'],
+    },
+    {
+      id: 'timestamp-query',
+      status: m.info.timestampQuerySupported ? 'NOT_APPLICABLE' : 'ACTIVE',
+      statement: m.info.timestampQuerySupported ? 'timestamp-query is supported.' : 'The device has no timestamp-query feature: no GPU time was measured.',
+      affectedClaims: ['gpuAttribution', 'performanceCompliance'],
+    },
+  ];
+  if (timing.missingTimestamps > 0) {
+    out.push({ id: 'missing-timestamps', status: 'ACTIVE', statement: `${timing.missingTimestamps} sampled frames produced no fresh timestamp and were left out, not filled in.`, affectedClaims: ['gpuAttribution', 'performanceCompliance'] });
+  }
+  if (m.stop.reason !== 'precision-reached') {
+    out.push({ id: 'target-precision-not-reached', status: 'ACTIVE', statement: `Sampling stopped at the ${m.stop.reason} before the target CI half-width was reached.`, affectedClaims: ['gpuAttribution', 'performanceCompliance'] });
+  }
+  return out;
+}

@@ -1,0 +1,27 @@
+import { readFile } from 'node:fs/promises';
+import path from 'node:path';
+import { PROJECT_ROOT, RENDERER_PAGE_DIR, THREE_DIR } from '../config.js';
+import { digestOf, sha256, type Sha256 } from './digest.js';
+
+/** The renderer sources a run executes: our page bundle and the three.js modules it imports. */
+const CLOSURE = [
+  path.join(RENDERER_PAGE_DIR, 'index.html'),
+  path.join(RENDERER_PAGE_DIR, 'dist', 'harness.js'),
+  path.join(THREE_DIR, 'build', 'three.core.js'),
+  path.join(THREE_DIR, 'build', 'three.webgpu.js'),
+  path.join(THREE_DIR, 'build', 'three.tsl.js'),
+  path.join(THREE_DIR, 'examples', 'jsm', 'tsl', 'display', 'GTAONode.js'),
+  path.join(THREE_DIR, 'examples', 'jsm', 'tsl', 'display', 'DenoiseNode.js'),
+];
+
+let cached: Promise<{ sourceClosureHash: Sha256; buildRevision: Sha256; threeVersion: string }> | undefined;
+
+export function buildIdentity() {
+  cached ??= (async () => {
+    const entries = await Promise.all(CLOSURE.map(async (f) => ({ path: path.relative(PROJECT_ROOT, f), sha256: sha256(await readFile(f)) })));
+    const lock = await readFile(path.join(PROJECT_ROOT, 'package-lock.json'));
+    const threeVersion = (JSON.parse(await readFile(path.join(THREE_DIR, 'package.json'), 'utf8')) as { version: string }).version;
+    return { sourceClosureHash: digestOf(entries), buildRevision: sha256(lock), threeVersion };
+  })();
+  return cached;
+}

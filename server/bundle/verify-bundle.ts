@@ -1,0 +1,60 @@
+import { readFile } from 'node:fs/promises';
+import path from 'node:path';
+import type { z } from 'zod';
+import * as Files from '../../schemas/bundle-files.js';
+import { EvidenceManifest } from '../../schemas/evidence-manifest.js';
+import { sha256 } from './digest.js';
+
+const NORMATIVE: Record<string, z.ZodType> = {
+  'renderer-info.json': Files.RendererInfo,
+  'pipeline-graph.json': Files.PipelineGraph,
+  'performance-envelope.json': Files.PerformanceEnvelope,
+  'frame-trace.json': Files.FrameTrace,
+  'render-targets.json': Files.RenderTargets,
+  'visual-errors.json': Files.VisualErrors,
+  'mechanism-metrics.json': Files.MechanismMetrics,
+  'gates.json': Files.GatesFile,
+  'capture-session.json': Files.CaptureSessionDocument,
+  'write-ledger.json': Files.WriteLedger,
+};
+
+export interface Verification {
+  ok: boolean;
+  problems: string[];
+  envelope?: EvidenceManifest;
+}
+
+/** Re-read every listed file, re-hash it, and validate the envelope and normative files. */
+export async function verifyBundle(dir: string): Promise<Verification> {
+  const problems: string[] = [];
+  let envelope: EvidenceManifest;
+  try {
+    const parsed = EvidenceManifest.safeParse(JSON.parse(await readFile(path.join(dir, 'evidence-manifest.json'), 'utf8')));
+    if (!parsed.success) return { ok: false, problems: parsed.error.issues.map((i) => `evidence-manifest.json ${i.path.join('.')}: ${i.message}`) };
+    envelope = parsed.data;
+  } catch (err) {
+    return { ok: false, problems: [`evidence-manifest.json unreadable: ${(err as Error).message}`] };
+  }
+  for (const f of envelope.files) {
+    if (f.status !== 'captured') continue;
+    let body: Buffer;
+    try {
+      body = await readFile(path.join(dir, f.path));
+    } catch {
+      problems.push(`${f.path}: missing`);
+      continue;
+    }
+    if (body.byteLength !== f.byteLength) problems.push(`${f.path}: ${body.byteLength} bytes, envelope says ${f.byteLength}`);
+    if (sha256(body) !== f.sha256) problems.push(`${f.path}: sha256 differs from the envelope`);
+    const schema = NORMATIVE[f.path];
+    if (schema) {
+      try {
+        const r = schema.safeParse(JSON.parse(body.toString('utf8')));
+        if (!r.success) problems.push(`${f.path}: ${r.error.issues[0]?.path.join('.')}: ${r.error.issues[0]?.message}`);
+      } catch {
+        problems.push(`${f.path}: not JSON`);
+      }
+    }
+  }
+  return { ok: problems.length === 0, problems, envelope };
+}

@@ -1,0 +1,60 @@
+import type { GateResult, MetricValue } from '../../schemas/bundle-files.js';
+import type { GateSpec } from '../../schemas/manifest.js';
+import type { Verdict } from '../../schemas/labelled.js';
+
+export interface GateContext {
+  adapterClass: 'hardware' | 'software' | 'unknown';
+  unavailable: { metric: string; reason: string }[];
+}
+
+type Decided = Exclude<Verdict, 'NOT_CLAIMED'>;
+
+/** Compare an interval [low, high] with a threshold: decided only when the whole interval agrees. */
+function compareInterval(low: number, high: number, spec: GateSpec): Decided {
+  const t = spec.threshold.value;
+  switch (spec.comparison) {
+    case '<=':
+      return high <= t ? 'PASS' : low > t ? 'FAIL' : 'INSUFFICIENT_EVIDENCE';
+    case '<':
+      return high < t ? 'PASS' : low >= t ? 'FAIL' : 'INSUFFICIENT_EVIDENCE';
+    case '>=':
+      return low >= t ? 'PASS' : high < t ? 'FAIL' : 'INSUFFICIENT_EVIDENCE';
+    case '>':
+      return low > t ? 'PASS' : high <= t ? 'FAIL' : 'INSUFFICIENT_EVIDENCE';
+    case '==': {
+      const tol = spec.tolerance ?? 0;
+      if (low >= t - tol && high <= t + tol) return 'PASS';
+      return high < t - tol || low > t + tol ? 'FAIL' : 'INSUFFICIENT_EVIDENCE';
+    }
+  }
+}
+
+function describe(spec: GateSpec): string {
+  const tol = spec.comparison === '==' ? ` ± ${spec.tolerance ?? 0}` : '';
+  return `${spec.comparison} ${spec.threshold.value}${tol} ${spec.threshold.unit}`;
+}
+
+/** One gate from one metric. A missing metric or a non-transferable timing is never a PASS. */
+export function evaluateGate(spec: GateSpec, metric: MetricValue | undefined, ctx: GateContext): GateResult {
+  const base = {
+    id: spec.id,
+    claim: spec.claim,
+    metric: spec.metric,
+    comparison: spec.comparison,
+    threshold: spec.threshold,
+    ...(spec.tolerance !== undefined ? { tolerance: { value: spec.tolerance, unit: spec.threshold.unit, label: spec.threshold.label, source: spec.threshold.source } } : {}),
+  };
+  if (!metric) {
+    const why = ctx.unavailable.find((u) => u.metric === spec.metric)?.reason ?? 'this run produced no such metric';
+    return { ...base, value: null, verdict: 'INSUFFICIENT_EVIDENCE', reason: `metric ${spec.metric} unavailable: ${why}` };
+  }
+  const low = metric.ci ? metric.ci.low.value : metric.value;
+  const high = metric.ci ? metric.ci.high.value : metric.value;
+  const verdict = compareInterval(low, high, spec);
+  const shown = metric.ci ? `${metric.value} [${low}, ${high}] (${metric.ci.confidence.value * 100}% CI)` : `${metric.value}`;
+  if (spec.claim === 'performanceCompliance' && ctx.adapterClass !== 'hardware') {
+    return { ...base, value: metric, verdict: 'INSUFFICIENT_EVIDENCE', reason: `${ctx.adapterClass} adapter: ${shown} ${metric.unit} is Measured here but does not transfer to a GPU (would be ${verdict} against ${describe(spec)})` };
+  }
+  const outcome = verdict === 'INSUFFICIENT_EVIDENCE' ? 'the interval straddles the threshold' : verdict === 'PASS' ? 'holds' : 'violated';
+  return { ...base, value: metric, verdict, reason: `${shown} ${metric.unit} ${describe(spec)}: ${outcome}` };
+}

@@ -1,0 +1,58 @@
+import type { WorkloadManifest } from '../../schemas/manifest.js';
+import type { EvidenceManifest } from '../../schemas/evidence-manifest.js';
+import type { GateResult } from '../../schemas/bundle-files.js';
+import { adapterLabel, classifyAdapter } from '../bundle/adapter-class.js';
+import { buildBundle } from '../bundle/build-bundle.js';
+import { limitationsOf } from '../bundle/limitations.js';
+import { writeBundle } from '../bundle/write-bundle.js';
+import { claimVerdicts } from '../gates/claim-verdicts.js';
+import { evaluateGate } from '../gates/evaluate-gates.js';
+import { computeMetrics } from '../mechanisms/compute-metrics.js';
+import { measure, type Progress } from './measure.js';
+import type { RenderRuntime } from './render-runtime.js';
+import { analyseTiming } from './timing-analysis.js';
+
+export interface RunResult {
+  bundleId: string;
+  dir: string;
+  envelope: EvidenceManifest;
+  gates: GateResult[];
+}
+
+/** The one path from a validated manifest to a written, verified bundle (CLI and service alike). */
+export async function runWorkload(runtime: RenderRuntime, manifest: WorkloadManifest, outDir: string, progress: Progress = () => undefined): Promise<RunResult> {
+  const startedAt = new Date().toISOString();
+  const { harness, driver } = await runtime.acquire();
+  const session = await driver.openSession(harness);
+  try {
+    const measurement = await measure(session, harness, manifest, progress);
+    progress(0.9, 'evaluating gates');
+    const adapterClass = classifyAdapter(measurement.info);
+    const adapter = adapterLabel(measurement.info);
+    const timing = analyseTiming(measurement, manifest);
+    const computed = computeMetrics(measurement, manifest, timing, adapter);
+    const ctx = { adapterClass, unavailable: computed.set.unavailable };
+    const gates = manifest.gates.map((g) => evaluateGate(g, computed.set.metrics[g.metric], ctx));
+    const verdicts = claimVerdicts(gates, { adapterClass, timestampQuerySupported: measurement.info.timestampQuerySupported });
+    if (session.blockedRequests.length > 0) measurement.events.push({ at: new Date().toISOString(), event: 'requests-blocked', detail: session.blockedRequests.join(' ') });
+    const bundle = await buildBundle({
+      manifest,
+      measurement,
+      timing,
+      computed,
+      gates,
+      verdicts,
+      limitations: limitationsOf(measurement, adapterClass, timing),
+      adapterClass,
+      browser: { version: driver.version, flags: driver.flags, automationSurface: `puppeteer-core + ${driver.version} headless` },
+      startedAt,
+      finishedAt: new Date().toISOString(),
+    });
+    progress(0.95, 'writing bundle');
+    const dir = await writeBundle(bundle, outDir);
+    progress(1, 'done');
+    return { bundleId: bundle.bundleId, dir, envelope: bundle.envelope, gates };
+  } finally {
+    await session.close();
+  }
+}
