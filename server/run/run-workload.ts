@@ -17,6 +17,7 @@ export interface RunResult {
   dir: string;
   envelope: EvidenceManifest;
   gates: GateResult[];
+  adapter: string;
 }
 
 /** The one path from a validated manifest to a written, verified bundle (CLI and service alike). */
@@ -51,7 +52,7 @@ export async function runWorkload(runtime: RenderRuntime, manifest: WorkloadMani
     progress(0.95, 'writing bundle');
     const dir = await writeBundle(bundle, outDir);
     progress(1, 'done');
-    return { bundleId: bundle.bundleId, dir, envelope: bundle.envelope, gates };
+    return { bundleId: bundle.bundleId, dir, envelope: bundle.envelope, gates, adapter };
   } finally {
     await session.close();
   }

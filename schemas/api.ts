@@ -1,0 +1,60 @@
+import { z } from 'zod';
+import { ClaimVerdicts } from './evidence-manifest.js';
+
+/** Bodies the HTTP API returns; OpenAPI is generated from these. */
+
+export const JobState = z.enum(['queued', 'running', 'succeeded', 'failed']);
+export type JobState = z.infer<typeof JobState>;
+
+export const JobStatus = z.strictObject({
+  id: z.string(),
+  workloadId: z.string(),
+  state: JobState,
+  progress: z.number().min(0).max(1),
+  message: z.string().nullable(),
+  error: z.string().nullable(),
+  errorKind: z.string().nullable(),
+  bundleId: z.string().nullable(),
+  attempts: z.number().int(),
+  createdAt: z.string(),
+  startedAt: z.string().nullable(),
+  finishedAt: z.string().nullable(),
+});
+export type JobStatus = z.infer<typeof JobStatus>;
+
+export const Accepted = z.strictObject({ jobId: z.string(), state: JobState, location: z.string() });
+
+export const GateCounts = z.strictObject({ passed: z.number().int(), failed: z.number().int(), insufficient: z.number().int() });
+
+export const BundleSummary = z.strictObject({
+  id: z.string(),
+  workloadId: z.string(),
+  skill: z.string(),
+  title: z.string(),
+  createdAt: z.string(),
+  adapterClass: z.string(),
+  adapter: z.string(),
+  claimVerdicts: ClaimVerdicts,
+  gates: GateCounts,
+  jobId: z.string().nullable(),
+});
+export type BundleSummary = z.infer<typeof BundleSummary>;
+
+export const BundleDetail = z.strictObject({
+  summary: BundleSummary,
+  integrity: z.strictObject({ ok: z.boolean(), problems: z.array(z.string()) }),
+  files: z.array(z.string()),
+});
+
+export const ApiError = z.strictObject({
+  error: z.string(),
+  issues: z.array(z.strictObject({ path: z.string(), message: z.string() })).optional(),
+});
+export type ApiError = z.infer<typeof ApiError>;
+
+export const Health = z.strictObject({
+  status: z.enum(['ok', 'degraded']),
+  browser: z.strictObject({ launched: z.boolean(), connected: z.boolean(), version: z.string().optional(), sandboxed: z.boolean().optional(), flags: z.array(z.string()).optional() }),
+  adapter: z.strictObject({ seen: z.boolean(), adapterClass: z.string().optional(), description: z.string().optional() }),
+  queue: z.strictObject({ queued: z.number().int(), running: z.number().int() }),
+});

@@ -1,0 +1,67 @@
+import { parseArgs } from 'node:util';
+import path from 'node:path';
+import { configFromEnv } from '../config.js';
+import { verifyBundle } from '../bundle/verify-bundle.js';
+import { runCommand } from './run-command.js';
+import { serveCommand } from './serve-command.js';
+
+const USAGE = `usage:
+  render-evidence serve [--port 8080] [--host 127.0.0.1] [--data ./data]
+  render-evidence run <manifest-or-folder>... --out <dir> [--strict] [--hardware-gpu]
+  render-evidence verify <bundle-dir>...
+exit codes (run): 0 no gate failed, 1 a gate failed, 2 something could not be measured`;
+
+async function main(argv: string[]): Promise<number> {
+  const [command, ...rest] = argv;
+  const { values, positionals } = parseArgs({
+    args: rest,
+    allowPositionals: true,
+    options: {
+      port: { type: 'string' },
+      host: { type: 'string' },
+      data: { type: 'string' },
+      out: { type: 'string' },
+      strict: { type: 'boolean', default: false },
+      'hardware-gpu': { type: 'boolean', default: false },
+    },
+  });
+  const config = configFromEnv({
+    ...(values.port ? { port: Number(values.port) } : {}),
+    ...(values.host ? { host: values.host } : {}),
+    ...(values.data ? { dataDir: path.resolve(values.data) } : {}),
+    ...(values['hardware-gpu'] ? { hardwareGpu: true } : {}),
+  });
+  switch (command) {
+    case 'serve':
+      if (!Number.isInteger(config.port) || config.port < 0 || config.port > 65535) throw new UsageError(`--port must be an integer 0-65535, got ${values.port}`);
+      await serveCommand(config);
+      return 0;
+    case 'run':
+      if (!values.out) throw new UsageError('run needs --out <dir>');
+      if (positionals.length === 0) throw new UsageError('run needs at least one manifest file or folder');
+      return runCommand(positionals, { out: path.resolve(values.out), strict: values.strict ?? false, config });
+    case 'verify': {
+      let bad = 0;
+      for (const dir of positionals) {
+        const r = await verifyBundle(dir);
+        process.stdout.write(r.ok ? `${dir}: verified\n` : `${dir}: CORRUPT\n${r.problems.map((p) => `  ${p}`).join('\n')}\n`);
+        if (!r.ok) bad++;
+      }
+      return positionals.length === 0 ? 2 : bad > 0 ? 1 : 0;
+    }
+    default:
+      throw new UsageError(command ? `unknown command ${command}` : 'no command given');
+  }
+}
+
+class UsageError extends Error {}
+
+main(process.argv.slice(2)).then(
+  (code) => {
+    process.exitCode = code;
+  },
+  (err: unknown) => {
+    process.stderr.write(`render-evidence: ${(err as Error).message}\n${err instanceof UsageError ? `${USAGE}\n` : ''}`);
+    process.exitCode = 2;
+  },
+);

@@ -1,0 +1,47 @@
+import type { GateResult } from '../../schemas/bundle-files.js';
+import type { ClaimVerdicts } from '../../schemas/evidence-manifest.js';
+
+export type WorkloadOutcome =
+  | { kind: 'bundle'; file: string; workloadId: string; bundleId: string; seconds: number; gates: GateResult[]; verdicts: ClaimVerdicts }
+  | { kind: 'error'; file: string; workloadId: string; seconds: number; reason: string };
+
+const xml = (s: string) => s.replace(/[<>&"']/g, (c) => ({ '<': '&lt;', '>': '&gt;', '&': '&amp;', '"': '&quot;', "'": '&apos;' })[c]!);
+
+/** One test case per workload x gate; a workload that could not be measured is one errored case. */
+export function junitXml(outcomes: WorkloadOutcome[], strict: boolean): string {
+  const suites = outcomes.map((o) => {
+    if (o.kind === 'error') {
+      return `  <testsuite name="${xml(o.workloadId)}" tests="1" failures="0" errors="1" skipped="0" time="${o.seconds.toFixed(3)}">\n    <testcase classname="${xml(o.workloadId)}" name="measure" time="${o.seconds.toFixed(3)}"><error message="${xml(o.reason)}"/></testcase>\n  </testsuite>`;
+    }
+    const cases = o.gates.map((g) => {
+      const body =
+        g.verdict === 'FAIL' || (strict && g.verdict === 'INSUFFICIENT_EVIDENCE')
+          ? `<failure message="${xml(`${g.verdict}: ${g.reason}`)}"/>`
+          : g.verdict === 'INSUFFICIENT_EVIDENCE'
+            ? `<skipped message="${xml(`INSUFFICIENT_EVIDENCE: ${g.reason}`)}"/>`
+            : '';
+      return `    <testcase classname="${xml(o.workloadId)}" name="${xml(g.id)}">${body}</testcase>`;
+    });
+    const failures = o.gates.filter((g) => g.verdict === 'FAIL' || (strict && g.verdict === 'INSUFFICIENT_EVIDENCE')).length;
+    const skipped = strict ? 0 : o.gates.filter((g) => g.verdict === 'INSUFFICIENT_EVIDENCE').length;
+    return `  <testsuite name="${xml(o.workloadId)}" tests="${o.gates.length}" failures="${failures}" errors="0" skipped="${skipped}" time="${o.seconds.toFixed(3)}">\n${cases.join('\n')}\n  </testsuite>`;
+  });
+  return `<?xml version="1.0" encoding="UTF-8"?>\n<testsuites name="render-evidence">\n${suites.join('\n')}\n</testsuites>\n`;
+}
+
+export function summaryMarkdown(outcomes: WorkloadOutcome[], exitCode: number): string {
+  const lines = ['# render-evidence run', '', `Exit code ${exitCode}.`, '', '| workload | bundle | gates | verdicts | seconds |', '|---|---|---|---|---|'];
+  for (const o of outcomes) {
+    if (o.kind === 'error') lines.push(`| ${o.workloadId} | not measured: ${o.reason.replace(/\|/g, '\\|')} | | | ${o.seconds.toFixed(1)} |`);
+    else {
+      const c = (v: string) => o.gates.filter((g) => g.verdict === v).length;
+      const verdicts = Object.entries(o.verdicts).map(([k, v]) => `${k} ${v}`).join(', ');
+      lines.push(`| ${o.workloadId} | \`${o.bundleId}\` | ${c('PASS')} pass, ${c('FAIL')} fail, ${c('INSUFFICIENT_EVIDENCE')} insufficient | ${verdicts} | ${o.seconds.toFixed(1)} |`);
+    }
+  }
+  const failed = outcomes.flatMap((o) => (o.kind === 'bundle' ? o.gates.filter((g) => g.verdict === 'FAIL').map((g) => `- ${o.workloadId} / ${g.id}: ${g.reason}`) : []));
+  const insufficient = outcomes.flatMap((o) => (o.kind === 'bundle' ? o.gates.filter((g) => g.verdict === 'INSUFFICIENT_EVIDENCE').map((g) => `- ${o.workloadId} / ${g.id}: ${g.reason}`) : []));
+  if (failed.length) lines.push('', '## Failed gates', '', ...failed);
+  if (insufficient.length) lines.push('', '## Insufficient evidence (fails the job only with --strict)', '', ...insufficient);
+  return `${lines.join('\n')}\n`;
+}

@@ -1,0 +1,59 @@
+import { mkdir, writeFile } from 'node:fs/promises';
+import path from 'node:path';
+import { failureOf } from '../run/failure.js';
+import { RenderRuntime } from '../run/render-runtime.js';
+import { runWorkload } from '../run/run-workload.js';
+import type { ServiceConfig } from '../config.js';
+import { collectManifestFiles, loadManifest } from './manifest-files.js';
+import { junitXml, summaryMarkdown, type WorkloadOutcome } from './reports.js';
+
+export const EXIT = { ok: 0, gateFailed: 1, notMeasured: 2 } as const;
+
+/** `render-evidence run`: the CI evidence job. Same code path as the service, no server. */
+export async function runCommand(inputs: string[], opts: { out: string; strict: boolean; config: ServiceConfig }): Promise<number> {
+  const files = await collectManifestFiles(inputs);
+  if (files.length === 0) {
+    process.stderr.write('render-evidence run: no manifest files found\n');
+    return EXIT.notMeasured;
+  }
+  await mkdir(opts.out, { recursive: true });
+  const runtime = new RenderRuntime({ chromePath: opts.config.chromePath, hardwareGpu: opts.config.hardwareGpu, extraFlags: opts.config.extraChromeFlags, pageCallTimeoutMs: opts.config.pageCallTimeoutMs });
+  const tty = process.stderr.isTTY === true;
+  const outcomes: WorkloadOutcome[] = [];
+  try {
+    for (const [i, file] of files.entries()) {
+      const started = performance.now();
+      const seconds = () => (performance.now() - started) / 1000;
+      const loaded = await loadManifest(file);
+      const label = `[${i + 1}/${files.length}] ${file}`;
+      if ('error' in loaded) {
+        outcomes.push({ kind: 'error', file, workloadId: path.basename(file, '.json'), seconds: seconds(), reason: `invalid manifest: ${loaded.error}` });
+        process.stderr.write(`${label}: invalid manifest: ${loaded.error}\n`);
+        continue;
+      }
+      const { manifest } = loaded;
+      try {
+        const run = await runWorkload(runtime, manifest, opts.out, (fraction, message) => {
+          if (tty) process.stderr.write(`\r\x1b[2K${label} ${Math.round(fraction * 100)}% ${message}`);
+        });
+        outcomes.push({ kind: 'bundle', file, workloadId: manifest.id, bundleId: run.bundleId, seconds: seconds(), gates: run.gates, verdicts: run.envelope.claimVerdicts });
+        const failed = run.gates.filter((g) => g.verdict === 'FAIL').length;
+        process.stderr.write(`${tty ? '\r\x1b[2K' : ''}${label}: ${run.bundleId} (${run.gates.length - failed}/${run.gates.length} gates not failed, ${seconds().toFixed(1)} s)\n`);
+      } catch (err) {
+        const { kind, reason } = failureOf(err);
+        if (kind === 'browser-gone' || kind === 'device-lost') await runtime.restartBrowser();
+        outcomes.push({ kind: 'error', file, workloadId: manifest.id, seconds: seconds(), reason: `${kind}: ${reason}` });
+        process.stderr.write(`${tty ? '\r\x1b[2K' : ''}${label}: not measured (${kind}): ${reason}\n`);
+      }
+    }
+  } finally {
+    await runtime.close();
+  }
+  const notMeasured = outcomes.some((o) => o.kind === 'error');
+  const gateFailed = outcomes.some((o) => o.kind === 'bundle' && o.gates.some((g) => g.verdict === 'FAIL' || (opts.strict && g.verdict === 'INSUFFICIENT_EVIDENCE')));
+  const code = notMeasured ? EXIT.notMeasured : gateFailed ? EXIT.gateFailed : EXIT.ok;
+  await writeFile(path.join(opts.out, 'junit.xml'), junitXml(outcomes, opts.strict));
+  await writeFile(path.join(opts.out, 'summary.md'), summaryMarkdown(outcomes, code));
+  for (const o of outcomes) if (o.kind === 'error') process.stderr.write(`not measured: ${o.file}: ${o.reason}\n`);
+  return code;
+}
