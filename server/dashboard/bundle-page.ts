@@ -26,7 +26,7 @@ export function bundlePage(v: BundleView): string {
       <td>${verdictBadge(g.verdict)}<br><small>${g.reason}</small></td>
     </tr>`,
   );
-  const images = v.envelope.images.map((img) => html`<figure><img src="/v1/bundles/${id}/files/${img.path}" alt="${img.role} readback preview"><figcaption>${img.role}</figcaption></figure>`);
+  const images = v.envelope.images.map((img) => html`<figure><img src="/v1/bundles/${id}/files/${img.path}" alt="${img.role} readback preview"><figcaption>${img.path.replace(/^images\/|\.png$/g, '')} <small>(${img.role})</small></figcaption></figure>`);
   const p = v.performance;
   const timingRows = p.arms.map((a) => html`<tr><td>${a.name}</td><td>${a.samples.value}</td><td>${fmt(a.stats?.p50)}</td><td>${fmt(a.stats?.p95)}</td><td>${a.stats?.cv ? a.stats.cv.value.toFixed(3) : '—'}</td></tr>`);
   const body = html`<p><a href="/">← all bundles</a></p>
@@ -34,12 +34,12 @@ export function bundlePage(v: BundleView): string {
   <p>Bundle <code>${v.summary.id}</code>, ${v.summary.adapterClass} adapter (${v.summary.adapter}).
      Integrity: ${v.integrity.ok ? 'verified' : html`<strong>CORRUPT</strong> ${v.integrity.problems.join('; ')}`}</p>
   <h2>Claims</h2><ul>${Object.entries(v.envelope.claimVerdicts).map(([k, val]) => html`<li>${k}: ${verdictBadge(val)}</li>`)}</ul>
-  <h2>Gates</h2><div class="table-wrap"><table>
+  <h2 id="gates">Gates</h2><div class="table-wrap"><table aria-labelledby="gates">
     <thead><tr><th scope="col">Gate</th><th scope="col">Metric</th><th scope="col">Value</th><th scope="col">Label</th><th scope="col">Threshold</th><th scope="col">Verdict</th></tr></thead>
     <tbody>${gateRows}</tbody></table></div>
   <h2>Timing</h2><p>Stopped: ${p.stop.reason} after ${p.stop.samples.value} frames in ${p.stop.seconds.value.toFixed(2)} s;
     compile ${p.compileMs.value.toFixed(0)} ms${p.comparison ? html`; paired ${p.comparison.candidate} − ${p.comparison.baseline}: ${fmt(p.comparison.deltaMedian)}${p.comparison.deltaMedian.ci ? html` [${fmt(p.comparison.deltaMedian.ci.low)}, ${fmt(p.comparison.deltaMedian.ci.high)}]` : ''}` : ''}.</p>
-  <div class="table-wrap"><table><thead><tr><th scope="col">Arm</th><th scope="col">Frames</th><th scope="col">p50</th><th scope="col">p95</th><th scope="col">CV</th></tr></thead><tbody>${timingRows}</tbody></table></div>
+  <div class="table-wrap"><table aria-label="Timing per arm"><thead><tr><th scope="col">Arm</th><th scope="col">Frames</th><th scope="col">p50</th><th scope="col">p95</th><th scope="col">CV</th></tr></thead><tbody>${timingRows}</tbody></table></div>
   <h2>Images</h2><div class="images">${images}</div>
   <h2>Limitations</h2><ul>${v.envelope.limitations.filter((l) => l.status === 'ACTIVE').map((l) => html`<li><strong>${l.id}</strong>: ${l.statement}</li>`)}</ul>`;
   return page(`render-evidence: ${v.summary.workloadId}`, body);

@@ -15,8 +15,7 @@ export function overviewPage(bundles: BundleSummary[]): string {
     </tr>`,
   );
   const body = html`<header><h1>render-evidence</h1><p>${bundles.length} bundle(s). Verdicts are computed from gates measured in each run.</p></header>
-  <main><div class="table-wrap"><table>
-    <caption class="sr-only">Evidence bundles</caption>
+  <main><div class="table-wrap"><table aria-label="Evidence bundles">
     <thead><tr><th scope="col">Workload</th><th scope="col">When</th><th scope="col">Adapter</th><th scope="col">Claims</th><th scope="col">Gates</th></tr></thead>
     <tbody>${rows.length ? rows : html`<tr><td colspan="5">No bundles yet: POST a manifest to /v1/workloads.</td></tr>`}</tbody>
   </table></div></main>`;

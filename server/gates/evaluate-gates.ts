@@ -29,6 +29,9 @@ function compareInterval(low: number, high: number, spec: GateSpec): Decided {
   }
 }
 
+/** Six significant digits are plenty for a sentence; the exact value stays in the labelled number. */
+const round = (x: number) => Number(x.toPrecision(6));
+
 function describe(spec: GateSpec): string {
   const tol = spec.comparison === '==' ? ` ± ${spec.tolerance ?? 0}` : '';
   return `${spec.comparison} ${spec.threshold.value}${tol} ${spec.threshold.unit}`;
@@ -51,7 +54,7 @@ export function evaluateGate(spec: GateSpec, metric: MetricValue | undefined, ct
   const low = metric.ci ? metric.ci.low.value : metric.value;
   const high = metric.ci ? metric.ci.high.value : metric.value;
   const verdict = compareInterval(low, high, spec);
-  const shown = metric.ci ? `${metric.value} [${low}, ${high}] (${metric.ci.confidence.value * 100}% CI)` : `${metric.value}`;
+  const shown = metric.ci ? `${round(metric.value)} [${round(low)}, ${round(high)}] (${round(metric.ci.confidence.value * 100)}% CI)` : `${round(metric.value)}`;
   if (spec.claim === 'performanceCompliance' && ctx.adapterClass !== 'hardware') {
     return { ...base, value: metric, verdict: 'INSUFFICIENT_EVIDENCE', reason: `${ctx.adapterClass} adapter: ${shown} ${metric.unit} is Measured here but does not transfer to a GPU (would be ${verdict} against ${describe(spec)})` };
   }

@@ -30,10 +30,7 @@ export async function buildApp(deps: AppDeps): Promise<FastifyInstance> {
   // Every 400 names the field (zod issue path) and the rule it broke.
   app.setErrorHandler((err, req, reply) => {
     if (hasZodFastifySchemaValidationErrors(err)) {
-      const issues = err.validation.map((v) => {
-        const issue = v.params.issue as { path: PropertyKey[]; message: string };
-        return { path: issue.path.map(String).join('.') || '(root)', message: issue.message };
-      });
+      const issues = err.validation.map((v) => ({ path: v.instancePath.split('/').filter(Boolean).join('.') || '(root)', message: v.message ?? v.keyword }));
       return reply.code(400).send({ error: `invalid ${err.validationContext ?? 'request'}: ${issues.map((i) => `${i.path}: ${i.message}`).join('; ')}`, issues });
     }
     const status = (err as { statusCode?: number }).statusCode ?? 500;

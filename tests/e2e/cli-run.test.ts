@@ -1,0 +1,120 @@
+import { mkdtemp, readFile, readdir, writeFile, mkdir } from 'node:fs/promises';
+import os from 'node:os';
+import path from 'node:path';
+import { beforeAll, describe, expect, it } from 'vitest';
+import { runCli, type CliResult } from '../helpers/cli.js';
+import { unlabelledNumbers, validateWithExportedSchema } from '../helpers/bundle-checks.js';
+
+const tmp = (name: string) => mkdtemp(path.join(os.tmpdir(), `re-${name}-`));
+const readJson = async (file: string) => JSON.parse(await readFile(file, 'utf8')) as Record<string, unknown>;
+
+describe('render-evidence run workloads (real Chromium, SwiftShader)', () => {
+  let out: string;
+  let result: CliResult;
+  let bundles: string[];
+
+  beforeAll(async () => {
+    out = await tmp('run');
+    result = await runCli(['run', 'workloads', '--out', out]);
+    bundles = (await readdir(out, { withFileTypes: true })).filter((d) => d.isDirectory()).map((d) => path.join(out, d.name));
+  }, 300_000);
+
+  it('exits 0 with one bundle per workload, junit.xml and summary.md', async () => {
+    expect(result.stderr).not.toMatch(/not measured/);
+    expect(result.code).toBe(0);
+    expect(bundles.map((b) => path.basename(b).split('.')[0]).sort()).toEqual(['aurora-slab', 'gold-walnut-plate', 'gtao-wall-receiver']);
+    const junit = await readFile(path.join(out, 'junit.xml'), 'utf8');
+    expect(junit.match(/<testcase /g)).toHaveLength(12);
+    const summary = await readFile(path.join(out, 'summary.md'), 'utf8');
+    expect(summary).toContain('Insufficient evidence');
+    expect(summary).toContain('delta-ao-budget');
+  });
+
+  it('writes envelopes that validate against the exported JSON Schema and verify', async () => {
+    for (const b of bundles) {
+      const envelope = await readJson(path.join(b, 'evidence-manifest.json'));
+      expect(await validateWithExportedSchema(envelope), b).toEqual([]);
+      const verify = await runCli(['verify', b]);
+      expect(verify.stdout).toContain('verified');
+      expect(verify.code).toBe(0);
+    }
+  });
+
+  it('leaves no unlabelled number in any normative JSON file', async () => {
+    for (const b of bundles) {
+      const envelope = (await readJson(path.join(b, 'evidence-manifest.json'))) as { files: { path: string; kind: string }[] };
+      const normative = envelope.files.filter((f) => ['normative-json', 'capture-session-document', 'capture-session-write-ledger'].includes(f.kind));
+      expect(normative.length).toBeGreaterThanOrEqual(10);
+      for (const f of normative) expect(unlabelledNumbers(await readJson(path.join(b, f.path))), `${b}/${f.path}`).toEqual([]);
+    }
+  });
+
+  it('computes verdicts from gates: performance is never PASS on the software adapter', async () => {
+    for (const b of bundles) {
+      const envelope = (await readJson(path.join(b, 'evidence-manifest.json'))) as { claimVerdicts: Record<string, string>; captureSessions: { adapterClass: string }[] };
+      expect(envelope.captureSessions[0]!.adapterClass).toBe('software');
+      expect(envelope.claimVerdicts.performanceCompliance).not.toBe('PASS');
+      const gates = (await readJson(path.join(b, 'gates.json'))) as { gates: { verdict: string; value: unknown }[] };
+      for (const g of gates.gates) if (g.verdict === 'PASS') expect(g.value).not.toBeNull();
+    }
+  });
+
+  it('measures what the seeds say: taps 36, F0 0.04 from readback, an AO-free baseline graph', async () => {
+    const metricsOf = async (prefix: string) => {
+      const dir = bundles.find((b) => path.basename(b).startsWith(prefix))!;
+      return ((await readJson(path.join(dir, 'mechanism-metrics.json'))) as { metrics: Record<string, { value: number; label: string }> }).metrics;
+    };
+    const ao = await metricsOf('gtao-wall-receiver');
+    expect(ao['derived.gtao-taps-per-pixel']).toMatchObject({ value: 36, label: 'Derived' });
+    expect(ao['graph.no-ao.gtao-nodes']!.value).toBe(0);
+    expect(ao['graph.ao.gtao-nodes']!.value).toBe(1);
+    expect(ao['timing.delta-ao']!.label).toBe('Measured');
+    const mat = await metricsOf('gold-walnut-plate');
+    expect(mat['materials.measured-f0']!.value).toBeCloseTo(0.04, 2);
+    expect(mat['materials.measured-f0']!.label).toBe('Measured');
+  });
+
+  it('--strict turns insufficient evidence into a failing job (exit 1)', async () => {
+    const r = await runCli(['run', 'workloads/ao', '--out', await tmp('strict'), '--strict']);
+    expect(r.code).toBe(1);
+  }, 120_000);
+});
+
+describe('render-evidence run exit codes', () => {
+  it('exits 1 when a gate fails, naming it in the summary', async () => {
+    const dir = await tmp('fail');
+    const m = await readJson('workloads/ao/gtao-wall-receiver.json');
+    const gates = m.gates as { id: string; threshold: { value: number } }[];
+    gates.find((g) => g.id === 'taps-per-pixel')!.threshold.value = 35;
+    await writeFile(path.join(dir, 'wrong-taps.json'), JSON.stringify(m));
+    const out = path.join(dir, 'out');
+    const r = await runCli(['run', path.join(dir, 'wrong-taps.json'), '--out', out]);
+    expect(r.code).toBe(1);
+    expect(await readFile(path.join(out, 'summary.md'), 'utf8')).toMatch(/taps-per-pixel: 36 depth taps/);
+  }, 120_000);
+
+  it('exits 2 with a one-line reason naming the field of an invalid manifest, and writes no bundle', async () => {
+    const dir = await tmp('invalid');
+    const m = await readJson('workloads/vfx/aurora-slab.json');
+    (m.graph as Record<string, unknown>).steps = 5000;
+    await mkdir(path.join(dir, 'in'));
+    await writeFile(path.join(dir, 'in', 'bad.json'), JSON.stringify(m));
+    const out = path.join(dir, 'out');
+    const r = await runCli(['run', path.join(dir, 'in'), '--out', out]);
+    expect(r.code).toBe(2);
+    expect(r.stderr).toMatch(/bad\.json: invalid manifest: graph\.steps: Too big/);
+    expect((await readdir(out)).sort()).toEqual(['junit.xml', 'summary.md']);
+  });
+
+  it('exits 2 on a page call timeout, with the reason', async () => {
+    const r = await runCli(['run', 'workloads/vfx', '--out', await tmp('timeout')], { RENDER_EVIDENCE_PAGE_TIMEOUT_MS: '1' });
+    expect(r.code).toBe(2);
+    expect(r.stderr).toMatch(/timeout/);
+  }, 120_000);
+
+  it('exits 2 when no browser can be started', async () => {
+    const r = await runCli(['run', 'workloads/vfx', '--out', await tmp('nobrowser')], { CHROME_PATH: '/nonexistent/chromium' });
+    expect(r.code).toBe(2);
+    expect(r.stderr).toMatch(/not measured/);
+  });
+});
