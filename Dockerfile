@@ -1,0 +1,22 @@
+# render-evidence service: Debian, Debian's chromium (SwiftShader WebGPU built in), non-root.
+FROM node:20-bookworm-slim
+
+RUN apt-get update \
+ && DEBIAN_FRONTEND=noninteractive apt-get install -y --no-install-recommends chromium ca-certificates \
+ && rm -rf /var/lib/apt/lists/*
+
+WORKDIR /app
+COPY package.json package-lock.json ./
+RUN npm ci --no-audit --no-fund
+COPY . .
+RUN npm run build && npm prune --omit=dev
+
+# Chromium keeps its sandbox because the service does not run as root.
+RUN useradd --create-home --uid 10001 render && mkdir -p /data && chown render /data
+USER render
+ENV HOST=0.0.0.0 PORT=8080 RENDER_EVIDENCE_DATA=/data CHROME_PATH=/usr/bin/chromium
+VOLUME /data
+EXPOSE 8080
+HEALTHCHECK --interval=30s --timeout=5s --start-period=20s \
+  CMD node -e "fetch('http://127.0.0.1:8080/healthz').then(r => process.exit(r.ok ? 0 : 1), () => process.exit(1))"
+CMD ["node", "bin/render-evidence.js", "serve"]

@@ -1,0 +1,79 @@
+import { describe, it, expect } from 'vitest';
+import { junitXml, summaryMarkdown, type WorkloadOutcome } from '../../server/cli/reports.js';
+import type { GateResult } from '../../schemas/bundle-files.js';
+import type { ClaimVerdicts } from '../../schemas/evidence-manifest.js';
+
+function g(id: string, verdict: GateResult['verdict'], reason = `${id} reason`): GateResult {
+  return { id, claim: 'mechanismCorrectness', metric: 'test.metric', value: null, comparison: '<=', threshold: { value: 1, unit: 'ms', label: 'Gated', source: 'test' }, verdict, reason };
+}
+const verdicts: ClaimVerdicts = {
+  visualCorrectness: 'PASS',
+  mechanismCorrectness: 'FAIL',
+  performanceCompliance: 'NOT_CLAIMED',
+  gpuAttribution: 'NOT_CLAIMED',
+  lifecycleStability: 'NOT_CLAIMED',
+};
+const bundle = (workloadId: string, gates: GateResult[]): WorkloadOutcome => ({ kind: 'bundle', file: `${workloadId}.json`, workloadId, bundleId: `${workloadId}-b1`, seconds: 1.5, gates, verdicts });
+const error: WorkloadOutcome = { kind: 'error', file: 'aurora-slab.json', workloadId: 'aurora-slab', seconds: 0.5, reason: 'no WebGPU adapter | fallback refused' };
+
+const outcomes = [bundle('gtao', [g('taps', 'PASS'), g('budget', 'FAIL'), g('attributed', 'INSUFFICIENT_EVIDENCE')]), bundle('plate', [g('f0', 'PASS')]), error];
+const count = (s: string, re: RegExp) => s.match(re)?.length ?? 0;
+
+describe('junitXml', () => {
+  it('has one testcase per workload x gate, plus one per errored workload', () => {
+    const x = junitXml(outcomes, false);
+    // 3 + 1 gates + 1 error case = 5
+    expect(count(x, /<testcase /g)).toBe(5);
+    expect(count(x, /<testsuite /g)).toBe(3);
+    expect(x).toContain('<testcase classname="gtao" name="taps"></testcase>');
+    expect(x.startsWith('<?xml version="1.0" encoding="UTF-8"?>\n<testsuites name="render-evidence">\n')).toBe(true);
+  });
+
+  it('FAIL -> <failure>; INSUFFICIENT_EVIDENCE -> <skipped> unless strict, then <failure>', () => {
+    const x = junitXml(outcomes, false);
+    expect(x).toContain('<testcase classname="gtao" name="budget"><failure message="FAIL: budget reason"/></testcase>');
+    expect(x).toContain('<testcase classname="gtao" name="attributed"><skipped message="INSUFFICIENT_EVIDENCE: attributed reason"/></testcase>');
+    expect(x).toContain('<testsuite name="gtao" tests="3" failures="1" errors="0" skipped="1" time="1.500">');
+
+    const s = junitXml(outcomes, true);
+    expect(s).toContain('<testcase classname="gtao" name="attributed"><failure message="INSUFFICIENT_EVIDENCE: attributed reason"/></testcase>');
+    expect(count(s, /<skipped /g)).toBe(0);
+    expect(s).toContain('<testsuite name="gtao" tests="3" failures="2" errors="0" skipped="0" time="1.500">');
+  });
+
+  it('an errored workload is one <error> case', () => {
+    const x = junitXml([error], true);
+    expect(count(x, /<error /g)).toBe(1);
+    expect(count(x, /<testcase /g)).toBe(1);
+    expect(x).toContain('<testsuite name="aurora-slab" tests="1" failures="0" errors="1" skipped="0" time="0.500">');
+    expect(x).toContain('<testcase classname="aurora-slab" name="measure" time="0.500"><error message="no WebGPU adapter | fallback refused"/></testcase>');
+  });
+
+  it('escapes XML special characters in names and messages', () => {
+    const x = junitXml([bundle('w', [g('g', 'FAIL', `2.5 ms > 2 ms & "budget" isn't <met>`)])], false);
+    expect(x).toContain('<failure message="FAIL: 2.5 ms &gt; 2 ms &amp; &quot;budget&quot; isn&apos;t &lt;met&gt;"/>');
+    const e = junitXml([{ ...error, workloadId: 'a<b>&"c"', reason: '&lt; already escaped' }], false);
+    expect(e).toContain('<testsuite name="a&lt;b&gt;&amp;&quot;c&quot;"');
+    // escaping is one pass: an existing entity's & is escaped once, not twice
+    expect(e).toContain('message="&amp;lt; already escaped"');
+  });
+});
+
+describe('summaryMarkdown', () => {
+  it('tabulates each workload and lists failed and insufficient gates', () => {
+    const md = summaryMarkdown(outcomes, 1);
+    expect(md).toContain('Exit code 1.');
+    expect(md).toContain('| gtao | `gtao-b1` | 1 pass, 1 fail, 1 insufficient | visualCorrectness PASS, mechanismCorrectness FAIL, performanceCompliance NOT_CLAIMED, gpuAttribution NOT_CLAIMED, lifecycleStability NOT_CLAIMED | 1.5 |');
+    // pipes in an error reason are escaped so the table keeps its columns
+    expect(md).toContain('| aurora-slab | not measured: no WebGPU adapter \\| fallback refused | | | 0.5 |');
+    expect(md).toContain('## Failed gates\n\n- gtao / budget: budget reason');
+    expect(md).toContain('## Insufficient evidence (fails the job only with --strict)\n\n- gtao / attributed: attributed reason');
+    expect(md.endsWith('\n')).toBe(true);
+  });
+
+  it('has no gate sections when everything passed', () => {
+    const md = summaryMarkdown([bundle('plate', [g('f0', 'PASS')])], 0);
+    expect(md).not.toContain('## Failed gates');
+    expect(md).not.toContain('## Insufficient evidence');
+  });
+});
