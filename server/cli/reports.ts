@@ -5,7 +5,12 @@ export type WorkloadOutcome =
   | { kind: 'bundle'; file: string; workloadId: string; bundleId: string; seconds: number; gates: GateResult[]; verdicts: ClaimVerdicts }
   | { kind: 'error'; file: string; workloadId: string; seconds: number; reason: string };
 
-const xml = (s: string) => s.replace(/[<>&"']/g, (c) => ({ '<': '&lt;', '>': '&gt;', '&': '&amp;', '"': '&quot;', "'": '&apos;' })[c]!);
+// Control characters (ANSI colours from a browser error, say) are not allowed in XML 1.0.
+// eslint-disable-next-line no-control-regex
+const CONTROL = /[\u0000-\u0008\u000b\u000c\u000e-\u001f\u007f]/g;
+const xml = (s: string) => s.replace(CONTROL, '').replace(/[<>&"']/g, (c) => ({ '<': '&lt;', '>': '&gt;', '&': '&amp;', '"': '&quot;', "'": '&apos;' })[c]!);
+/** One table cell or list line of markdown: no pipes, no line breaks. */
+const md = (s: string) => s.replace(CONTROL, '').replace(/\s*\n\s*/g, ' ').replace(/\|/g, '\\|');
 
 /** One test case per workload x gate; a workload that could not be measured is one errored case. */
 export function junitXml(outcomes: WorkloadOutcome[], strict: boolean): string {
@@ -32,15 +37,15 @@ export function junitXml(outcomes: WorkloadOutcome[], strict: boolean): string {
 export function summaryMarkdown(outcomes: WorkloadOutcome[], exitCode: number): string {
   const lines = ['# render-evidence run', '', `Exit code ${exitCode}.`, '', '| workload | bundle | gates | verdicts | seconds |', '|---|---|---|---|---|'];
   for (const o of outcomes) {
-    if (o.kind === 'error') lines.push(`| ${o.workloadId} | not measured: ${o.reason.replace(/\|/g, '\\|')} | | | ${o.seconds.toFixed(1)} |`);
+    if (o.kind === 'error') lines.push(`| ${o.workloadId} | not measured: ${md(o.reason)} | | | ${o.seconds.toFixed(1)} |`);
     else {
       const c = (v: string) => o.gates.filter((g) => g.verdict === v).length;
       const verdicts = Object.entries(o.verdicts).map(([k, v]) => `${k} ${v}`).join(', ');
       lines.push(`| ${o.workloadId} | \`${o.bundleId}\` | ${c('PASS')} pass, ${c('FAIL')} fail, ${c('INSUFFICIENT_EVIDENCE')} insufficient | ${verdicts} | ${o.seconds.toFixed(1)} |`);
     }
   }
-  const failed = outcomes.flatMap((o) => (o.kind === 'bundle' ? o.gates.filter((g) => g.verdict === 'FAIL').map((g) => `- ${o.workloadId} / ${g.id}: ${g.reason}`) : []));
-  const insufficient = outcomes.flatMap((o) => (o.kind === 'bundle' ? o.gates.filter((g) => g.verdict === 'INSUFFICIENT_EVIDENCE').map((g) => `- ${o.workloadId} / ${g.id}: ${g.reason}`) : []));
+  const failed = outcomes.flatMap((o) => (o.kind === 'bundle' ? o.gates.filter((g) => g.verdict === 'FAIL').map((g) => `- ${o.workloadId} / ${g.id}: ${md(g.reason)}`) : []));
+  const insufficient = outcomes.flatMap((o) => (o.kind === 'bundle' ? o.gates.filter((g) => g.verdict === 'INSUFFICIENT_EVIDENCE').map((g) => `- ${o.workloadId} / ${g.id}: ${md(g.reason)}`) : []));
   if (failed.length) lines.push('', '## Failed gates', '', ...failed);
   if (insufficient.length) lines.push('', '## Insufficient evidence (fails the job only with --strict)', '', ...insufficient);
   return `${lines.join('\n')}\n`;

@@ -22,7 +22,8 @@ function compareInterval(low: number, high: number, spec: GateSpec): Decided {
     case '>':
       return low > t ? 'PASS' : high <= t ? 'FAIL' : 'INSUFFICIENT_EVIDENCE';
     case '==': {
-      const tol = spec.tolerance ?? 0;
+      // Widen by a few ulps so 0.04 ± 0.004 treats 0.036 and 0.044 alike despite binary rounding.
+      const tol = (spec.tolerance ?? 0) + 4 * Number.EPSILON * Math.max(Math.abs(t), spec.tolerance ?? 0);
       if (low >= t - tol && high <= t + tol) return 'PASS';
       return high < t - tol || low > t + tol ? 'FAIL' : 'INSUFFICIENT_EVIDENCE';
     }
@@ -45,7 +46,7 @@ export function evaluateGate(spec: GateSpec, metric: MetricValue | undefined, ct
     metric: spec.metric,
     comparison: spec.comparison,
     threshold: spec.threshold,
-    ...(spec.tolerance !== undefined ? { tolerance: { value: spec.tolerance, unit: spec.threshold.unit, label: spec.threshold.label, source: spec.threshold.source } } : {}),
+    ...(spec.tolerance !== undefined ? { tolerance: { value: spec.tolerance, unit: spec.threshold.unit, label: 'Gated' as const, source: `tolerance of gate ${spec.id} as the manifest states it: part of its acceptance threshold` } } : {}),
   };
   if (!metric) {
     const why = ctx.unavailable.find((u) => u.metric === spec.metric)?.reason ?? 'this run produced no such metric';

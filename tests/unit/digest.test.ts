@@ -53,3 +53,10 @@ describe('sha256 and digestOf', () => {
     expect(digestOf({})).toBe(sha256('{}'));
   });
 });
+
+describe('canonicalJson with integer-like keys', () => {
+  it('sorts them as strings, like JCS', () => {
+    // Object.fromEntries would put '2' and '10' first in numeric order; code-unit order is '10' < '2' < 'b'.
+    expect(canonicalJson({ b: 1, '10': 2, '2': 3 })).toBe('{"10":2,"2":3,"b":1}');
+  });
+});

@@ -190,7 +190,8 @@ describe('evaluateGate: result shape', () => {
     // |0.041 - 0.04| = 0.001 <= 0.004
     expect(r.verdict).toBe('PASS');
     expect(r).toMatchObject({ id: spec.id, claim: spec.claim, metric: spec.metric, comparison: '==', threshold: spec.threshold });
-    expect(r.tolerance).toEqual({ value: 0.004, unit: 'reflectance', label: 'Derived', source: 'ior 1.5 -> F0 0.04' });
+    expect(r.tolerance).toMatchObject({ value: 0.004, unit: 'reflectance', label: 'Gated' });
+    expect(r.tolerance!.source).toMatch(/manifest/);
     expect(LabelledNumber.safeParse(r.tolerance).success).toBe(true);
     expect(GateResult.safeParse(r).success).toBe(true);
   });
@@ -199,5 +200,15 @@ describe('evaluateGate: result shape', () => {
     const r = evaluateGate(gate('<=', 2), metric(1), hardware);
     expect(r).not.toHaveProperty('tolerance');
     expect(GateResult.safeParse(r).success).toBe(true);
+  });
+});
+
+describe("'==' tolerance edges under binary rounding", () => {
+  it('treats both edges of 0.04 ± 0.004 alike', () => {
+    // 0.04 - 0.004 is 0.036000000000000004 in doubles; both 0.036 and 0.044 lie on the band's edge.
+    const g = gate('==', 0.04, { tolerance: 0.004 });
+    expect(evaluateGate(g, metric(0.036), hardware).verdict).toBe('PASS');
+    expect(evaluateGate(g, metric(0.044), hardware).verdict).toBe('PASS');
+    expect(evaluateGate(g, metric(0.0359), hardware).verdict).toBe('FAIL');
   });
 });

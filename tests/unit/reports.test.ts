@@ -77,3 +77,13 @@ describe('summaryMarkdown', () => {
     expect(md).not.toContain('## Insufficient evidence');
   });
 });
+
+describe('report escaping of hostile reasons', () => {
+  it('drops control characters from XML and keeps a markdown row on one line', () => {
+    const o = { kind: 'error' as const, file: 'f.json', workloadId: 'w', seconds: 1, reason: 'boom\u001b[31m red\nsecond | line' };
+    const xmlOut = junitXml([o], false);
+    expect(xmlOut).not.toMatch(/\u001b/);
+    const row = summaryMarkdown([o], 2).split('\n').find((l) => l.startsWith('| w |'))!;
+    expect(row).toContain('boom[31m red second \\| line');
+  });
+});
