@@ -33,7 +33,8 @@ export class BrowserDriver {
     const browser = await puppeteer.launch({
       executablePath: options.chromePath,
       headless: true,
-      args: flags,
+      // puppeteer edits the array it is given (it merges --enable-features): hand it a copy.
+      args: [...flags],
       protocolTimeout: options.pageCallTimeoutMs + 30_000,
     });
     return new BrowserDriver(browser, flags, await browser.version(), options);
