@@ -6,6 +6,8 @@ import { Feature, GateComparison } from './manifest.js';
 
 const L = LabelledNumber;
 const header = { schemaVersion: z.literal(2), bundleId: z.string().min(1) };
+/** A readback target: `<arm>.<view>`. */
+const TargetName = z.string().regex(/^[a-z0-9][a-z0-9-]*\.[a-z0-9][a-z0-9-]*$/, '<arm>.<view>');
 
 export const Interval = z.strictObject({ low: L, high: L, confidence: L });
 export type Interval = z.infer<typeof Interval>;
@@ -45,6 +47,7 @@ export type Attachment = z.infer<typeof Attachment>;
 export const PassRecord = z.strictObject({ name: z.string().min(1), kind: z.string().min(1), attachments: z.array(Attachment) });
 export const ArmGraph = z.strictObject({
   name: Slug,
+  role: z.string().min(1),
   features: z.array(Feature),
   passes: z.array(PassRecord),
   nodeCounts: z.record(z.string(), L),
@@ -54,36 +57,56 @@ export type ArmGraph = z.infer<typeof ArmGraph>;
 export const PipelineGraph = z.strictObject({ ...header, graphKind: z.string(), arms: z.array(ArmGraph).min(1) });
 export type PipelineGraph = z.infer<typeof PipelineGraph>;
 
-export const StopReason = z.enum(['precision-reached', 'frame-cap', 'time-cap']);
+export const StopReason = z.enum(['precision-reached', 'gates-decided', 'frame-cap', 'time-cap']);
 /** stats is absent when no frame of the arm produced a timestamp: no zeros stand in for a measurement. */
 export const ArmTiming = z.strictObject({
   name: Slug,
   samples: L,
   stats: z.strictObject({ mean: L, p50: L, p95: L, min: L, max: L, cv: L.optional(), medianCi: Interval.optional() }).optional(),
 });
+/** One statistic sampling was driven by: a paired delta, or a single arm's median. */
+export const TimedStatistic = z.strictObject({
+  metric: z.string().min(1),
+  baseline: Slug.nullable(),
+  candidate: Slug,
+  values: L,
+  estimate: MetricValue.optional(),
+  stop: StopReason,
+  framesPerArm: L,
+  achievedRelativeHalfWidth: L.optional(),
+  achievedHalfWidthMs: L.optional(),
+});
 export const PerformanceEnvelope = z.strictObject({
   ...header,
   adapterClass: AdapterClass,
   timestampQuerySupported: z.boolean(),
   compileMs: L,
-  warmupFrames: L,
-  arms: z.array(ArmTiming).min(1),
-  comparison: z
-    .strictObject({ metric: Slug, baseline: Slug, candidate: Slug, pairs: L, deltaMedian: MetricValue, relativeHalfWidth: L.optional() })
-    .optional(),
-  stop: z.strictObject({ reason: StopReason, samples: L, seconds: L, achievedRelativeHalfWidth: L.optional(), achievedHalfWidthMs: L.optional(), targetRelativeHalfWidth: L, targetAbsoluteHalfWidthMs: L.optional() }),
+  framePolicy: z.strictObject({
+    mode: z.enum(['quick', 'standard', 'exhaustive', 'explicit']),
+    warmupFrames: L,
+    minSamples: L,
+    maxSamples: L,
+    maxSeconds: L,
+    targetRelativeHalfWidth: L,
+    targetAbsoluteHalfWidthMs: L.optional(),
+    confidence: L,
+  }),
+  arms: z.array(ArmTiming),
+  statistics: z.array(TimedStatistic),
+  /** What the run spent against the precision it reached: the measurement trade. */
+  stop: z.strictObject({ reason: StopReason, samples: L, seconds: L, worstRelativeHalfWidth: L.optional() }),
   harness: z.strictObject({ gpuMsSum: L, wallMsSampling: L, efficiency: L.optional(), missingTimestamps: L }),
 });
 export type PerformanceEnvelope = z.infer<typeof PerformanceEnvelope>;
 
 /** gpuMs is absent for a frame whose timestamp did not resolve. */
-export const FrameSample = z.strictObject({ index: L, round: L, arm: Slug, gpuMs: L.optional(), wallMs: L, passes: z.array(z.strictObject({ uid: z.string(), ms: L })) });
+export const FrameSample = z.strictObject({ index: L, round: L, group: L, arm: Slug, gpuMs: L.optional(), wallMs: L, passes: z.array(z.strictObject({ uid: z.string(), ms: L })) });
 export type FrameSample = z.infer<typeof FrameSample>;
 export const FrameTrace = z.strictObject({ ...header, samples: z.array(FrameSample) });
 
 export const TargetScan = z.strictObject({ pixels: L, nan: L, posInf: L, negInf: L, halfOverflow: L, outOfRange: L });
 export const RenderTargetRecord = z.strictObject({
-  name: Slug,
+  name: TargetName,
   arm: Slug,
   role: z.string().min(1),
   width: L,
@@ -102,7 +125,7 @@ export const RenderTargets = z.strictObject({ ...header, targets: z.array(Render
 
 export const VisualErrors = z.strictObject({
   ...header,
-  comparisons: z.array(z.strictObject({ id: Slug, reference: Slug, candidate: Slug, metric: z.string(), value: L })),
+  comparisons: z.array(z.strictObject({ id: z.string().min(1), reference: TargetName, candidate: TargetName, metric: z.string(), value: MetricValue })),
 });
 
 export const MechanismMetrics = z.strictObject({

@@ -64,7 +64,7 @@ const uniqueFeatures = z
 export const Arm = z.strictObject({ name: Slug, features: uniqueFeatures });
 export type Arm = z.infer<typeof Arm>;
 
-export const FramePolicy = z
+export const ExplicitFramePolicy = z
   .strictObject({
     warmupFrames: int(0, MANIFEST_LIMITS.maxWarmupFrames),
     minSamples: int(2, MANIFEST_LIMITS.maxSamples),
@@ -77,7 +77,21 @@ export const FramePolicy = z
     confidence: real(0.5, 0.999),
   })
   .refine((p) => p.minSamples <= p.maxSamples, { message: 'minSamples must not exceed maxSamples', path: ['minSamples'] });
-export type FramePolicy = z.infer<typeof FramePolicy>;
+export type FramePolicy = z.infer<typeof ExplicitFramePolicy>;
+
+/** Named trade-offs between measurement time and confidence. */
+export const FRAME_POLICY_PRESETS = {
+  quick: { warmupFrames: 2, minSamples: 8, maxSamples: 40, maxSeconds: 10, targetRelativeHalfWidth: 0.1, confidence: 0.9 },
+  standard: { warmupFrames: 6, minSamples: 16, maxSamples: 200, maxSeconds: 60, targetRelativeHalfWidth: 0.05, confidence: 0.95 },
+  exhaustive: { warmupFrames: 12, minSamples: 50, maxSamples: 2000, maxSeconds: 300, targetRelativeHalfWidth: 0.02, confidence: 0.99 },
+} as const satisfies Record<string, FramePolicy>;
+
+export const FramePolicy = z.union([ExplicitFramePolicy, z.strictObject({ mode: z.enum(['quick', 'standard', 'exhaustive']) })]);
+export type FramePolicyInput = z.infer<typeof FramePolicy>;
+
+export function resolveFramePolicy(p: FramePolicyInput): FramePolicy {
+  return 'mode' in p ? { ...FRAME_POLICY_PRESETS[p.mode] } : p;
+}
 
 export const Comparison = z
   .strictObject({ metric: Slug, baseline: Arm, candidate: Arm })
@@ -99,6 +113,39 @@ export const GateSpec = z.strictObject({
 });
 export type GateSpec = z.infer<typeof GateSpec>;
 
+/** A graph parameter value in a sweep or extreme: merged into the graph and validated there. */
+const ParamValue = z.union([z.number(), z.boolean(), z.string().max(64)]);
+const ParamOverrides = z.record(z.string().regex(/^(features\.)?[a-zA-Z][a-zA-Z0-9-]*$/), ParamValue);
+
+export const SWEEP_LIMITS = { maxVariants: 32, maxValuesPerParameter: 8, maxExtremes: 16 } as const;
+
+export const Sweep = z.strictObject({
+  /** Shared baseline every variant is interleaved against, so costs are paired deltas. */
+  baseline: Arm,
+  /** Features of every variant; `features.<name>` parameters toggle one per variant. */
+  features: uniqueFeatures,
+  parameters: z.record(z.string().regex(/^(features\.)?[a-zA-Z][a-zA-Z0-9-]*$/), z.array(ParamValue).min(1).max(SWEEP_LIMITS.maxValuesPerParameter)),
+  reference: z.strictObject({
+    params: ParamOverrides,
+    /** Render at k times the resolution and box-filter down in linear light. */
+    supersample: int(1, 4),
+  }),
+  error: z.strictObject({
+    metric: z.enum(['rmse', 'relative-mse', 'flip-ldr', 'flip-hdr', 'one-minus-ssim']),
+    view: Slug,
+    tilePixels: int(4, 64),
+  }),
+  budget: z.strictObject({ maxError: z.number().min(0).optional(), maxCostMs: z.number().min(0).optional() }).optional(),
+});
+export type Sweep = z.infer<typeof Sweep>;
+
+export const Extreme = z.strictObject({
+  id: Slug,
+  params: ParamOverrides,
+  resolution: z.strictObject({ width: int(1, MANIFEST_LIMITS.maxDimension), height: int(1, MANIFEST_LIMITS.maxDimension) }).optional(),
+});
+export type Extreme = z.infer<typeof Extreme>;
+
 const RouteIds = z.strictObject({
   scenario: Slug.nullable(),
   mechanism: Slug.nullable(),
@@ -107,8 +154,7 @@ const RouteIds = z.strictObject({
   camera: Slug.nullable(),
 });
 
-export const WorkloadManifest = z
-  .strictObject({
+const ManifestShape = z.strictObject({
     manifestVersion: z.literal(1),
     id: Slug.max(80),
     skill: Skill,
@@ -124,9 +170,12 @@ export const WorkloadManifest = z
     features: uniqueFeatures,
     framePolicy: FramePolicy,
     comparison: Comparison.optional(),
+    sweep: Sweep.optional(),
+    extremes: z.array(Extreme).max(SWEEP_LIMITS.maxExtremes).optional(),
     gates: z.array(GateSpec).min(1).max(MANIFEST_LIMITS.maxGates),
-  })
-  .superRefine((m, ctx) => {
+  });
+
+export const WorkloadManifest = ManifestShape.superRefine((m, ctx) => {
     const { width, height, dpr } = m.resolution;
     const device = Math.round(width * dpr) * Math.round(height * dpr);
     if (device > MANIFEST_LIMITS.maxDevicePixels) {
@@ -143,6 +192,7 @@ export const WorkloadManifest = z
         ctx.addIssue({ code: 'custom', path: ['gates', i, 'tolerance'], message: "a '==' gate needs a tolerance" });
       }
     });
+    checkOverrides(m, ctx);
     const expectedSkill = SKILL_OF_GRAPH[m.graph.kind];
     if (m.skill !== expectedSkill) {
       ctx.addIssue({ code: 'custom', path: ['skill'], message: `graph ${m.graph.kind} belongs to ${expectedSkill}` });
@@ -160,3 +210,51 @@ export const SKILL_OF_GRAPH: Record<GraphKind, Skill> = {
 export function devicePixelSize(m: WorkloadManifest): { width: number; height: number } {
   return { width: Math.round(m.resolution.width * m.resolution.dpr), height: Math.round(m.resolution.height * m.resolution.dpr) };
 }
+
+/** Apply parameter overrides to a graph; `features.<name>` keys toggle features instead. */
+export function applyOverrides(graph: Graph, features: Feature[], params: Record<string, string | number | boolean>): { graph: unknown; features: Feature[] } {
+  const g: Record<string, unknown> = { ...graph };
+  let f = [...features];
+  for (const [key, value] of Object.entries(params)) {
+    if (key.startsWith('features.')) {
+      const name = key.slice('features.'.length) as Feature;
+      f = f.filter((x) => x !== name);
+      if (value === true) f.push(name);
+    } else g[key] = value;
+  }
+  return { graph: g, features: f };
+}
+
+/** Every combination of a sweep's parameter values, in a stable order. */
+export function sweepGrid(parameters: Record<string, (string | number | boolean)[]>): Record<string, string | number | boolean>[] {
+  return Object.entries(parameters).reduce<Record<string, string | number | boolean>[]>((acc, [key, values]) => acc.flatMap((combo) => values.map((v) => ({ ...combo, [key]: v }))), [{}]);
+}
+
+function checkOverrides(m: z.infer<typeof ManifestShape>, ctx: z.RefinementCtx): void {
+  const check = (params: Record<string, string | number | boolean>, path: (string | number)[]) => {
+    for (const key of Object.keys(params)) {
+      if (key.startsWith('features.')) {
+        if (!Feature.safeParse(key.slice('features.'.length)).success) ctx.addIssue({ code: 'custom', path: [...path, key], message: `unknown feature ${key.slice(9)}` });
+        else if (typeof params[key] !== 'boolean') ctx.addIssue({ code: 'custom', path: [...path, key], message: 'a feature toggle takes true or false' });
+      } else if (key === 'kind' || !(key in GRAPH_SHAPES[m.graph.kind])) {
+        ctx.addIssue({ code: 'custom', path: [...path, key], message: `${m.graph.kind} graphs have no parameter ${key}` });
+      }
+    }
+    const merged = Graph.safeParse(applyOverrides(m.graph, m.features, params).graph);
+    if (!merged.success) for (const issue of merged.error.issues) ctx.addIssue({ code: 'custom', path: [...path, ...issue.path.map(String)], message: issue.message });
+  };
+  if (m.sweep) {
+    const size = Object.values(m.sweep.parameters).reduce((n, values) => n * values.length, 1);
+    if (size > SWEEP_LIMITS.maxVariants) ctx.addIssue({ code: 'custom', path: ['sweep', 'parameters'], message: `the sweep expands to ${size} variants, more than ${SWEEP_LIMITS.maxVariants}` });
+    else for (const [i, combo] of sweepGrid(m.sweep.parameters).entries()) check(combo, ['sweep', 'parameters', `variant ${i}`]);
+    check(m.sweep.reference.params, ['sweep', 'reference', 'params']);
+  }
+  const ids = new Set<string>();
+  m.extremes?.forEach((e, i) => {
+    if (ids.has(e.id)) ctx.addIssue({ code: 'custom', path: ['extremes', i, 'id'], message: `duplicate extreme id ${e.id}` });
+    ids.add(e.id);
+    check(e.params, ['extremes', i, 'params']);
+  });
+}
+
+const GRAPH_SHAPES = { 'material-plate': MaterialPlateGraph.shape, gtao: GtaoGraph.shape, 'aurora-slab': AuroraGraph.shape } as const;

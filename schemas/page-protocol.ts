@@ -30,17 +30,8 @@ export const PageAttachment = z.strictObject({
 });
 export type PageAttachment = z.infer<typeof PageAttachment>;
 
-export const PageArm = z.strictObject({
-  name: z.string(),
-  features: z.array(z.string()),
-  passes: z.array(z.strictObject({ name: z.string(), kind: z.string(), attachments: z.array(PageAttachment) })),
-  nodeCounts: z.record(z.string(), z.number().int().min(0)),
-});
-export type PageArm = z.infer<typeof PageArm>;
-
 export const PageView = z.strictObject({
   name: z.string(),
-  arm: z.string(),
   role: z.string(),
   width: z.number().int().min(1),
   height: z.number().int().min(1),
@@ -49,11 +40,19 @@ export const PageView = z.strictObject({
 });
 export type PageView = z.infer<typeof PageView>;
 
-export const PageBuildResult = z.strictObject({
-  arms: z.array(PageArm).min(1),
-  views: z.array(PageView).min(1),
+export const PageArm = z.strictObject({
+  name: z.string(),
+  features: z.array(z.string()),
+  passes: z.array(z.strictObject({ name: z.string(), kind: z.string(), attachments: z.array(PageAttachment) })),
+  nodeCounts: z.record(z.string(), z.number().int().min(0)),
   /** Values read from the objects actually built (uniforms, material slots), keyed like metrics. */
   facts: z.record(z.string(), z.number()),
+  views: z.array(PageView).min(1),
+});
+export type PageArm = z.infer<typeof PageArm>;
+
+export const PageBuildResult = z.strictObject({
+  arms: z.array(PageArm).min(1),
   compileMs: z.number().min(0),
 });
 export type PageBuildResult = z.infer<typeof PageBuildResult>;
@@ -68,7 +67,10 @@ export const PageSample = z.strictObject({
 export type PageSample = z.infer<typeof PageSample>;
 
 export const PageReadback = z.strictObject({
+  /** `<arm>.<view>` */
   name: z.string(),
+  /** The ingest slot the bytes were POSTed to. */
+  slot: z.string().regex(/^r\d+$/),
   arm: z.string(),
   role: z.string(),
   width: z.number().int().min(1),

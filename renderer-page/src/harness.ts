@@ -1,8 +1,8 @@
 import * as THREE from 'three/webgpu';
-import type { Arm, WorkloadManifest } from '../../schemas/manifest.js';
+import type { ArmPlan } from '../../schemas/arm-plan.js';
 import type { PageBuildResult, PageReadback, PageRendererInfo, PageSample } from '../../schemas/page-protocol.js';
-import { buildGraph } from './graphs/index.js';
-import type { BuiltGraph } from './graphs/types.js';
+import { buildArm } from './graphs/index.js';
+import type { BuiltArm } from './graphs/types.js';
 import { rendererInfo } from './renderer-info.js';
 import { timedFrame } from './timing.js';
 
@@ -12,13 +12,26 @@ import { timedFrame } from './timing.js';
  */
 
 let renderer: THREE.WebGPURenderer | null = null;
-let graph: BuiltGraph | null = null;
+interface LiveArm {
+  name: string;
+  width: number;
+  height: number;
+  built: BuiltArm;
+}
+let arms: LiveArm[] = [];
 let deviceLost: string | null = null;
 
-function active(): { renderer: THREE.WebGPURenderer; graph: BuiltGraph } {
+function active(): THREE.WebGPURenderer {
   if (deviceLost !== null) throw new Error(`device lost: ${deviceLost}`);
-  if (!renderer || !graph) throw new Error('no graph built');
-  return { renderer, graph };
+  if (!renderer || arms.length === 0) throw new Error('no graph built');
+  return renderer;
+}
+
+/** Passes size themselves from the drawing buffer: make it the arm's device-pixel size first. */
+function sized(r: THREE.WebGPURenderer, arm: LiveArm, draw: () => void): void {
+  const size = r.getDrawingBufferSize(new THREE.Vector2());
+  if (size.x !== arm.width || size.y !== arm.height) r.setSize(arm.width, arm.height, false);
+  draw();
 }
 
 async function init(): Promise<PageRendererInfo> {
@@ -38,55 +51,66 @@ async function init(): Promise<PageRendererInfo> {
   return info;
 }
 
-async function build(manifest: WorkloadManifest, width: number, height: number): Promise<PageBuildResult> {
+async function build(plan: ArmPlan): Promise<PageBuildResult> {
   if (!renderer) throw new Error('renderer not initialised');
-  graph?.dispose();
-  const arms: Arm[] = manifest.comparison
-    ? [manifest.comparison.baseline, manifest.comparison.candidate]
-    : [{ name: 'main', features: manifest.features }];
-  // Passes size themselves from the drawing buffer: make it the device-pixel size we measure at.
-  renderer.setPixelRatio(1);
-  renderer.setSize(width, height, false);
-  graph = buildGraph({ renderer, manifest, width, height }, manifest.graph, arms);
+  const r = renderer;
+  dispose();
+  r.setPixelRatio(1);
+  arms = plan.arms.map((arm) => {
+    r.setSize(arm.width, arm.height, false);
+    return { name: arm.name, width: arm.width, height: arm.height, built: buildArm(r, arm) };
+  });
   const started = performance.now();
-  for (const arm of graph.arms) arm.draw();
-  for (const view of graph.views) view.draw();
-  await (renderer.backend as unknown as { device: GPUDevice }).device.queue.onSubmittedWorkDone();
+  for (const arm of arms) sized(r, arm, () => {
+    arm.built.draw();
+    for (const view of arm.built.views) view.draw();
+  });
+  await (r.backend as unknown as { device: GPUDevice }).device.queue.onSubmittedWorkDone();
   const compileMs = performance.now() - started;
   return {
-    arms: graph.arms.map((a) => ({ name: a.name, features: a.features, passes: a.passes(), nodeCounts: a.nodeCounts() })),
-    views: graph.views.map((v) => ({ name: v.name, arm: v.arm, role: v.role, width: v.target.width, height: v.target.height, channels: v.channels, texelType: v.texelType })),
-    facts: graph.facts,
+    arms: plan.arms.map((p, i) => {
+      const a = arms[i]!.built;
+      return {
+        name: p.name,
+        features: p.features,
+        passes: a.passes(),
+        nodeCounts: a.nodeCounts(),
+        facts: a.facts,
+        views: a.views.map((v) => ({ name: v.name, role: v.role, width: v.target.width, height: v.target.height, channels: 4, texelType: v.texelType })),
+      };
+    }),
     compileMs,
   };
 }
 
 async function frames(order: string[]): Promise<PageSample[]> {
-  const { renderer: r, graph: g } = active();
+  const r = active();
   const out: PageSample[] = [];
   for (const name of order) {
-    const arm = g.arms.find((a) => a.name === name);
+    const arm = arms.find((a) => a.name === name);
     if (!arm) throw new Error(`unknown arm ${name}`);
-    out.push(await timedFrame(r, name, () => arm.draw()));
+    out.push(await timedFrame(r, name, () => sized(r, arm, () => arm.built.draw())));
   }
   active();
   return out;
 }
 
 async function readback(ingestUrl: string): Promise<PageReadback[]> {
-  const { renderer: r, graph: g } = active();
+  const r = active();
   const out: PageReadback[] = [];
-  for (const view of g.views) {
-    view.draw();
+  for (const arm of arms) for (const view of arm.built.views) {
+    sized(r, arm, () => view.draw());
     const { width, height } = view.target;
     const pixels = (await r.readRenderTargetPixelsAsync(view.target, 0, 0, width, height)) as Uint8Array | Uint16Array | Float32Array;
     const bytes = new Uint8Array(pixels.buffer as ArrayBuffer, pixels.byteOffset, pixels.byteLength);
     const bytesPerTexel = pixels.BYTES_PER_ELEMENT * 4;
     // three copies with rows padded to 256 bytes and returns the padded buffer; Node unpads.
     const bytesPerRow = Math.ceil((width * bytesPerTexel) / 256) * 256;
-    const response = await fetch(`${ingestUrl}/${view.name}`, { method: 'POST', body: bytes, headers: { 'content-type': 'application/octet-stream' } });
-    if (!response.ok) throw new Error(`readback upload of ${view.name} failed: ${response.status}`);
-    out.push({ name: view.name, arm: view.arm, role: view.role, width, height, channels: 4, texelType: view.texelType, bytesPerRow, byteLength: bytes.byteLength });
+    const key = `${arm.name}.${view.name}`;
+    const slot = `r${out.length}`;
+    const response = await fetch(`${ingestUrl}/${slot}`, { method: 'POST', body: bytes, headers: { 'content-type': 'application/octet-stream' } });
+    if (!response.ok) throw new Error(`readback upload of ${key} failed: ${response.status}`);
+    out.push({ name: key, slot, arm: arm.name, role: view.role, width, height, channels: 4, texelType: view.texelType, bytesPerRow, byteLength: bytes.byteLength });
   }
   return out;
 }
@@ -97,8 +121,8 @@ function loseDevice(): void {
 }
 
 function dispose(): void {
-  graph?.dispose();
-  graph = null;
+  for (const arm of arms) arm.built.dispose();
+  arms = [];
 }
 
 const harness = { init, build, frames, readback, loseDevice, dispose, deviceLost: () => deviceLost };

@@ -3,10 +3,7 @@ import os from 'node:os';
 import type { z } from 'zod';
 import * as Files from '../../schemas/bundle-files.js';
 import { EvidenceManifest, type FileEntry, type ImageEntry, type Limitation, type Route } from '../../schemas/evidence-manifest.js';
-import { labelled, type LabelledNumber, type NumberLabel } from '../../schemas/labelled.js';
 import type { WorkloadManifest } from '../../schemas/manifest.js';
-import { textureBytes } from '../derived/formulas.js';
-import { bytesPerChannel, unpadRows } from '../image/readback.js';
 import type { GateResult } from '../../schemas/bundle-files.js';
 import type { ClaimVerdicts } from '../../schemas/evidence-manifest.js';
 import type { ComputedMetrics } from '../mechanisms/compute-metrics.js';
@@ -14,7 +11,11 @@ import type { Measurement } from '../run/measure.js';
 import type { TimingAnalysis } from '../run/timing-analysis.js';
 import { adapterLabel } from './adapter-class.js';
 import { digestOf, sha256 } from './digest.js';
-import { PREVIEW_METHOD, previewPng } from './preview-png.js';
+import { json, measured as M, num } from './labels.js';
+import { performanceEnvelope, frameTrace } from './performance-files.js';
+import { pipelineGraph } from './pipeline-file.js';
+import { PREVIEW_METHOD } from './preview-png.js';
+import { renderTargetFiles } from './render-target-files.js';
 import { buildIdentity } from './source-closure.js';
 
 export interface BundleInputs {
@@ -38,9 +39,6 @@ export interface BuiltBundle {
   envelope: EvidenceManifest;
 }
 
-const json = (value: unknown) => Buffer.from(`${JSON.stringify(value, null, 2)}\n`);
-const M = (value: number, unit: string, source: string): LabelledNumber => labelled(value, unit, 'Measured', source);
-const num = (value: number, unit: string, label: NumberLabel, source: string) => labelled(value, unit, label, source);
 
 function validated<S extends z.ZodType>(schema: S, value: z.infer<S>, file: string): z.infer<S> {
   const r = schema.safeParse(value);
@@ -77,60 +75,11 @@ export async function buildBundle(inp: BundleInputs): Promise<BuiltBundle> {
   const ident = await buildIdentity();
   const files: BuiltBundle['files'] = [];
   const add = (path: string, kind: FileEntry['kind'], body: Buffer) => files.push({ path, kind, body });
-  const images: ImageEntry[] = [];
 
-  // Raw readbacks (tightly packed rows) and their sRGB previews.
-  const targets: Files.RenderTargetRecord[] = [];
-  for (const [i, r] of m.readbacks.entries()) {
-    const t = computed.targets[i]!;
-    const scan = computed.scans.get(t.name)!;
-    const raw = `readbacks/${r.name}.${r.texelType}.bin`;
-    const png = `images/${r.name}.png`;
-    const packedRow = r.width * r.channels * bytesPerChannel(r.texelType);
-    const packed = unpadRows(r.bytes, r.width, r.height, r.channels * bytesPerChannel(r.texelType), r.bytesPerRow);
-    const rawBody = Buffer.from(packed.buffer, packed.byteOffset, packed.byteLength);
-    add(raw, 'raw-readback', rawBody);
-    const pngBody = await previewPng(t);
-    add(png, 'binary-artifact', pngBody);
-    images.push({
-      path: png,
-      status: 'captured',
-      kind: 'derived-image',
-      role: r.role,
-      mediaType: 'image/png',
-      sha256: sha256(pngBody),
-      byteLength: pngBody.byteLength,
-      derivation: { method: PREVIEW_METHOD, implementation: 'server/bundle/preview-png.ts', parametersDigest: digestOf({ method: PREVIEW_METHOD }) },
-      sourceCaptures: [raw],
-    });
-    const src = `readback of ${r.name} on ${adapter}`;
-    targets.push({
-      name: r.name,
-      arm: r.arm,
-      role: r.role,
-      width: M(r.width, 'px', src),
-      height: M(r.height, 'px', src),
-      channels: M(r.channels, 'channels', src),
-      texelType: r.texelType,
-      bytesPerRow: num(packedRow, 'bytes', 'Derived', `width * channels * bytes per channel; the GPU copy used ${r.bytesPerRow}-byte rows (256-byte aligned), removed before writing`),
-      byteLength: M(rawBody.byteLength, 'bytes', src),
-      readbackPath: raw,
-      previewPath: png,
-      scan: {
-        pixels: M(scan.pixels, 'pixels', src),
-        nan: M(scan.nan, 'values', src),
-        posInf: M(scan.posInf, 'values', src),
-        negInf: M(scan.negInf, 'values', src),
-        halfOverflow: M(scan.halfOverflow, 'values', `finite values above 65504 (half-float max), ${src}`),
-        outOfRange: M(scan.outOfRange, 'values', src),
-      },
-      perChannel: scan.perChannel.map((c) => ({
-        ...(Number.isFinite(c.min) ? { min: M(c.min, 'linear', src) } : {}),
-        ...(Number.isFinite(c.max) ? { max: M(c.max, 'linear', src) } : {}),
-        ...(Number.isFinite(c.mean) ? { mean: M(c.mean, 'linear', src) } : {}),
-      })),
-    });
-  }
+  const targetFiles = await renderTargetFiles(m, computed, adapter);
+  files.push(...targetFiles.files);
+  const images: ImageEntry[] = [...targetFiles.images];
+  const targets = targetFiles.records;
 
   const limitSrc = `GPUDevice.limits on ${adapter}`;
   const rendererInfo: Files.RendererInfo = {
@@ -146,110 +95,12 @@ export async function buildBundle(inp: BundleInputs): Promise<BuiltBundle> {
     threeRevision: ident.threeVersion,
   };
 
-  const pipelineGraph: Files.PipelineGraph = {
-    ...header,
-    graphKind: manifest.graph.kind,
-    arms: m.build.arms.map((arm) => {
-      const passes = arm.passes.map((p) => ({
-        name: p.name,
-        kind: p.kind,
-        attachments: p.attachments.map((a) => {
-          const src = `${a.name} as built in the page, arm ${arm.name}`;
-          return {
-            ...a,
-            neededBy: a.neededBy as Files.Attachment['neededBy'],
-            width: M(a.width, 'px', src),
-            height: M(a.height, 'px', src),
-            bytes: num(textureBytes(a.width, a.height, a.format, a.type), 'bytes', 'Derived', `bytesPerTexel(${a.format}, ${a.type}) * ${a.width} * ${a.height}`),
-          };
-        }),
-      }));
-      const total = passes.flatMap((p) => p.attachments).reduce((s, a) => s + a.bytes.value, 0);
-      return {
-        name: arm.name,
-        features: arm.features as Files.ArmGraph['features'],
-        passes,
-        nodeCounts: Object.fromEntries(Object.entries(arm.nodeCounts).map(([k, v]) => [k, M(v, 'nodes', `traversal of arm ${arm.name}'s output graph`)])),
-        attachmentBytes: num(total, 'bytes', 'Derived', 'sum of the attachment bytes of every pass of this arm'),
-      };
-    }),
-  };
-
-  const timingSrc = `GPU timestamp queries (${m.info.timestampQuerySupported ? 'timestamp-query' : 'unsupported'}), ${adapter}`;
-  const policy = manifest.framePolicy;
-  const performanceEnvelope: Files.PerformanceEnvelope = {
-    ...header,
-    adapterClass: inp.adapterClass,
-    timestampQuerySupported: m.info.timestampQuerySupported,
-    compileMs: M(m.build.compileMs, 'ms', 'wall time of the first draw of every arm and view, pipeline compilation included'),
-    warmupFrames: num(policy.warmupFrames, 'frames', 'Authored', 'manifest framePolicy.warmupFrames'),
-    arms: timing.arms.map((a) => {
-      const s = a.summary;
-      if (!s) return { name: a.name, samples: M(0, 'frames', `timestamped frames, ${timingSrc}`) };
-      const ci = s.medianCi;
-      return {
-        name: a.name,
-        samples: M(s.n, 'frames', `timestamped frames, ${timingSrc}`),
-        stats: {
-          mean: M(s.mean, 'ms', timingSrc),
-          p50: M(s.p50, 'ms', timingSrc),
-          p95: M(s.p95, 'ms', timingSrc),
-          min: M(s.min, 'ms', timingSrc),
-          max: M(s.max, 'ms', timingSrc),
-          ...(Number.isFinite(s.cv) ? { cv: M(s.cv, 'ratio', `stddev / mean, ${timingSrc}`) } : {}),
-          ...(Number.isFinite(ci.low)
-            ? { medianCi: { low: M(ci.low, 'ms', 'seeded percentile bootstrap of the median'), high: M(ci.high, 'ms', 'seeded percentile bootstrap of the median'), confidence: num(ci.confidence, 'probability', 'Authored', 'manifest framePolicy.confidence') } }
-            : {}),
-        },
-      };
-    }),
-    ...(timing.delta && computed.set.metrics[`timing.${timing.delta.metric}`]
-      ? {
-          comparison: {
-            metric: timing.delta.metric,
-            baseline: timing.delta.baseline,
-            candidate: timing.delta.candidate,
-            pairs: M(timing.delta.pairs, 'pairs', 'complete ABBA pairs'),
-            deltaMedian: computed.set.metrics[`timing.${timing.delta.metric}`]!,
-            ...(timing.achieved && Number.isFinite(timing.achieved.relativeHalfWidth) ? { relativeHalfWidth: M(timing.achieved.relativeHalfWidth, 'ratio', 'CI half-width / |median delta|') } : {}),
-          },
-        }
-      : {}),
-    stop: {
-      reason: m.stop.reason,
-      samples: M(m.samples.length, 'frames', 'frames sampled after warm-up, all arms'),
-      seconds: M(m.stop.seconds, 's', 'wall time of the sampling phase'),
-      ...(timing.achieved && Number.isFinite(timing.achieved.relativeHalfWidth) ? { achievedRelativeHalfWidth: M(timing.achieved.relativeHalfWidth, 'ratio', 'CI half-width / |estimate| of the statistic sampling was driven by') } : {}),
-      ...(timing.achieved ? { achievedHalfWidthMs: M(timing.achieved.halfWidthMs, 'ms', 'CI half-width of the statistic sampling was driven by') } : {}),
-      targetRelativeHalfWidth: num(policy.targetRelativeHalfWidth, 'ratio', 'Authored', 'manifest framePolicy.targetRelativeHalfWidth'),
-      ...(policy.targetAbsoluteHalfWidthMs !== undefined ? { targetAbsoluteHalfWidthMs: num(policy.targetAbsoluteHalfWidthMs, 'ms', 'Authored', 'manifest framePolicy.targetAbsoluteHalfWidthMs') } : {}),
-    },
-    harness: {
-      gpuMsSum: M(timing.gpuMsSum, 'ms', `sum of per-frame GPU timestamp time, ${timingSrc}`),
-      wallMsSampling: M(m.samplingWallMs, 'ms', 'wall time of the sampling phase, driver round trips included'),
-      ...(Number.isFinite(timing.efficiency) ? { efficiency: M(timing.efficiency, 'ratio', 'sum of GPU timestamp time / sampling wall time') } : {}),
-      missingTimestamps: M(timing.missingTimestamps, 'frames', 'frames whose timestamp query did not resolve for that frame (never filled in)'),
-    },
-  };
-
-  const frameTrace = {
-    ...header,
-    samples: m.samples.map((s, i) => ({
-      index: num(i, 'index', 'Measured', 'sampling order'),
-      round: num(s.round, 'index', 'Measured', 'ABBA round'),
-      arm: s.arm,
-      ...(s.gpuMs !== null ? { gpuMs: M(s.gpuMs, 'ms', timingSrc) } : {}),
-      wallMs: M(s.wallMs, 'ms', 'page wall time from draw to timestamp resolve'),
-      passes: s.passes.map((p) => ({ uid: p.uid, ms: M(p.ms, 'ms', timingSrc) })),
-    })),
-  };
-
   const gatesFile: Files.GatesFile = { ...header, gates: inp.gates };
   const normative: [string, z.ZodType, unknown][] = [
     ['renderer-info.json', Files.RendererInfo, rendererInfo],
-    ['pipeline-graph.json', Files.PipelineGraph, pipelineGraph],
-    ['performance-envelope.json', Files.PerformanceEnvelope, performanceEnvelope],
-    ['frame-trace.json', Files.FrameTrace, frameTrace],
+    ['pipeline-graph.json', Files.PipelineGraph, pipelineGraph(header, m, manifest.graph.kind)],
+    ['performance-envelope.json', Files.PerformanceEnvelope, performanceEnvelope(header, m, timing, manifest, computed.set, inp.adapterClass, adapter)],
+    ['frame-trace.json', Files.FrameTrace, frameTrace(header, m, adapter)],
     ['render-targets.json', Files.RenderTargets, { ...header, targets }],
     ['visual-errors.json', Files.VisualErrors, { ...header, comparisons: [] }],
     ['mechanism-metrics.json', Files.MechanismMetrics, { ...header, metrics: computed.set.metrics, unavailable: computed.set.unavailable }],

@@ -9,9 +9,15 @@ export interface GateContext {
 
 type Decided = Exclude<Verdict, 'NOT_CLAIMED'>;
 
+export interface Threshold {
+  comparison: GateSpec['comparison'];
+  value: number;
+  tolerance?: number;
+}
+
 /** Compare an interval [low, high] with a threshold: decided only when the whole interval agrees. */
-function compareInterval(low: number, high: number, spec: GateSpec): Decided {
-  const t = spec.threshold.value;
+export function compareInterval(low: number, high: number, spec: Threshold): Decided {
+  const t = spec.value;
   switch (spec.comparison) {
     case '<=':
       return high <= t ? 'PASS' : low > t ? 'FAIL' : 'INSUFFICIENT_EVIDENCE';
@@ -54,7 +60,7 @@ export function evaluateGate(spec: GateSpec, metric: MetricValue | undefined, ct
   }
   const low = metric.ci ? metric.ci.low.value : metric.value;
   const high = metric.ci ? metric.ci.high.value : metric.value;
-  const verdict = compareInterval(low, high, spec);
+  const verdict = compareInterval(low, high, { comparison: spec.comparison, value: spec.threshold.value, tolerance: spec.tolerance });
   const shown = metric.ci ? `${round(metric.value)} [${round(low)}, ${round(high)}] (${round(metric.ci.confidence.value * 100)}% CI)` : `${round(metric.value)}`;
   if (spec.claim === 'performanceCompliance' && ctx.adapterClass !== 'hardware') {
     return { ...base, value: metric, verdict: 'INSUFFICIENT_EVIDENCE', reason: `${ctx.adapterClass} adapter: ${shown} ${metric.unit} is Measured here but does not transfer to a GPU (would be ${verdict} against ${describe(spec)})` };

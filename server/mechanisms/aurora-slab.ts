@@ -1,12 +1,12 @@
 import { mean, quantile } from '../stats/statistics.js';
 import { luminances } from './decoded-target.js';
-import type { MetricInputs, MetricSet } from './metric-set.js';
+import { primaryView, type MetricInputs, type MetricSet } from './metric-set.js';
 
 /** Brightness must not depend on ray-step count: compare the screen steps with each reference count. */
 export function auroraSlabMetrics(inputs: MetricInputs, out: MetricSet): void {
   if (inputs.manifest.graph.kind !== 'aurora-slab') return;
-  const base = inputs.targets.get('hdr');
-  const refs = inputs.manifest.graph.referenceSteps.map((n) => ({ n, t: inputs.targets.get(`hdr-steps-${n}`) }));
+  const base = primaryView(inputs, 'hdr');
+  const refs = inputs.manifest.graph.referenceSteps.map((n) => ({ n, t: primaryView(inputs, `hdr-steps-${n}`) }));
   if (!base || refs.some((r) => !r.t)) {
     out.missing('aurora.step-mean-relative-change', 'step-count readbacks missing');
     out.missing('aurora.step-p95-relative-change', 'step-count readbacks missing');

@@ -1,5 +1,6 @@
 import type { GraphKind, WorkloadManifest } from '../../schemas/manifest.js';
 import { scanValues, type ScanResult } from '../image/readback.js';
+import { primaryArmName } from '../run/arm-plan.js';
 import type { Measurement } from '../run/measure.js';
 import type { TimingAnalysis } from '../run/timing-analysis.js';
 import { auroraSlabMetrics } from './aurora-slab.js';
@@ -7,6 +8,8 @@ import { decodeTarget, type DecodedTarget } from './decoded-target.js';
 import { gtaoMetrics } from './gtao.js';
 import { materialPlateMetrics } from './material-plate.js';
 import { MetricSet, type MetricInputs } from './metric-set.js';
+import { pipelineMetrics } from './pipeline-metrics.js';
+import { timingMetrics } from './timing-metrics.js';
 
 const MECHANISMS: Record<GraphKind, (inputs: MetricInputs, out: MetricSet) => void> = {
   'material-plate': materialPlateMetrics,
@@ -20,46 +23,32 @@ export interface ComputedMetrics {
   scans: Map<string, ScanResult>;
 }
 
+/** Inf in a half-float target is an overflow (|x| > 65504) or a true Inf: both gate at zero. */
+const overflowOf = (s: ScanResult) => s.posInf + s.negInf + s.halfOverflow;
+
+/** Readback health over a set of targets: non-finite values and half-float overflow. */
+function readbackMetrics(prefix: string, targets: DecodedTarget[], scans: Map<string, ScanResult>, adapter: string, out: MetricSet): void {
+  const list = targets.map((t) => t.name).join(', ');
+  const sum = (f: (s: ScanResult) => number) => targets.reduce((n, t) => n + f(scans.get(t.name)!), 0);
+  out.put(`${prefix}.non-finite-values`, sum((s) => s.nan + s.posInf + s.negInf), 'values', 'Measured', `NaN and Inf values over ${targets.length} readback targets (${list}), ${adapter}`);
+  out.put(`${prefix}.half-overflow`, sum(overflowOf), 'values', 'Measured', `values beyond half-float range (Inf in float16 targets, |x| > 65504 in float32 ones) over ${list}, ${adapter}`);
+}
+
 /** Every metric a run can gate on: readback health, timing, graph structure, then the mechanism's own. */
 export function computeMetrics(m: Measurement, manifest: WorkloadManifest, timing: TimingAnalysis, adapter: string): ComputedMetrics {
   const set = new MetricSet();
   const targets = m.readbacks.map(decodeTarget);
   const scans = new Map(targets.map((t, i) => [t.name, scanValues(t.data, t.channels, { type: m.readbacks[i]!.texelType })]));
+  const roleOf = new Map(m.plan.arms.map((a) => [a.name, a]));
 
-  let nonFinite = 0;
-  for (const s of scans.values()) nonFinite += s.nan + s.posInf + s.negInf;
-  set.put('readback.non-finite-values', nonFinite, 'values', 'Measured', `NaN and Inf values counted over ${targets.length} readback targets (${targets.map((t) => t.name).join(', ')}), ${adapter}`);
-
-  for (const arm of timing.arms) {
-    if (arm.summary) {
-      const { p50, medianCi } = arm.summary;
-      set.put(`timing.${arm.name}.p50`, p50, 'ms', 'Measured', `median GPU timestamp time per frame of arm ${arm.name} over ${arm.summary.n} frames, ${adapter}`, {
-        low: { value: medianCi.low, unit: 'ms', label: 'Measured', source: 'seeded percentile bootstrap of the median' },
-        high: { value: medianCi.high, unit: 'ms', label: 'Measured', source: 'seeded percentile bootstrap of the median' },
-        confidence: { value: medianCi.confidence, unit: 'probability', label: 'Authored', source: 'manifest framePolicy.confidence' },
-      });
-    } else set.missing(`timing.${arm.name}.p50`, 'no frame of this arm produced a GPU timestamp');
+  readbackMetrics('readback', targets.filter((t) => roleOf.get(t.arm)?.role !== 'extreme'), scans, adapter, set);
+  for (const arm of m.plan.arms.filter((a) => a.role === 'extreme')) {
+    readbackMetrics(`extremes.${arm.name.slice(2)}`, targets.filter((t) => t.arm === arm.name), scans, adapter, set);
   }
-  if (manifest.comparison) {
-    const key = `timing.${manifest.comparison.metric}`;
-    const d = timing.delta;
-    if (d?.ci) {
-      const src = `median of ${d.pairs} paired ABBA deltas (${d.candidate} - ${d.baseline}), seeded percentile bootstrap`;
-      set.put(key, d.ci.estimate, 'ms', 'Measured', `${src}, ${adapter}`, {
-        low: { value: d.ci.low, unit: 'ms', label: 'Measured', source: src },
-        high: { value: d.ci.high, unit: 'ms', label: 'Measured', source: src },
-        confidence: { value: d.ci.confidence, unit: 'probability', label: 'Authored', source: 'manifest framePolicy.confidence' },
-      });
-    } else set.missing(key, 'no complete timestamp pair was measured');
-  }
+  timingMetrics(timing, adapter, set);
+  pipelineMetrics(m, set);
 
-  for (const arm of m.build.arms) {
-    for (const [node, count] of Object.entries(arm.nodeCounts)) {
-      const slug = node.replace(/Node$/, '').replace(/([a-z])([A-Z])/g, '$1-$2').toLowerCase();
-      set.put(`graph.${arm.name}.${slug}-nodes`, count, 'nodes', 'Measured', `${node} instances reachable from arm ${arm.name}'s output graph as built in the page`);
-    }
-  }
-
-  MECHANISMS[manifest.graph.kind]({ manifest, build: m.build, targets: new Map(targets.map((t) => [t.name, t])), adapter }, set);
+  const inputs: MetricInputs = { manifest, build: m.build, targets: new Map(targets.map((t) => [t.name, t])), adapter, primary: primaryArmName(manifest) };
+  MECHANISMS[manifest.graph.kind](inputs, set);
   return { set, targets, scans };
 }

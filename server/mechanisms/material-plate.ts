@@ -1,6 +1,6 @@
 import { fresnelF0 } from '../derived/formulas.js';
 import { regionMean } from '../image/readback.js';
-import type { MetricInputs, MetricSet } from './metric-set.js';
+import { primaryFacts, primaryView, type MetricInputs, type MetricSet } from './metric-set.js';
 
 /** The centre quarter of a target: away from plate edges, at normal incidence. */
 function centre(width: number, height: number) {
@@ -8,7 +8,7 @@ function centre(width: number, height: number) {
 }
 
 function centreLuma(inputs: MetricInputs, name: string): number | undefined {
-  const t = inputs.targets.get(name);
+  const t = primaryView(inputs, name);
   if (!t) return undefined;
   const rect = centre(t.width, t.height);
   const [r, g, b] = [0, 1, 2].map((c) => regionMean(t.data, t.width, t.channels, rect, c).mean);
@@ -16,7 +16,7 @@ function centreLuma(inputs: MetricInputs, name: string): number | undefined {
 }
 
 export function materialPlateMetrics(inputs: MetricInputs, out: MetricSet): void {
-  const ior = inputs.build.facts['built.dielectric-probe-ior'];
+  const ior = primaryFacts(inputs)['built.dielectric-probe-ior'];
   if (ior === undefined) out.missing('derived.dielectric-f0', 'the page did not report the built probe ior');
   else out.put('derived.dielectric-f0', fresnelF0(ior), 'reflectance', 'Derived', `((n2 - 1)/(n2 + 1))^2 with the built material's ior ${ior}`);
 
@@ -29,7 +29,7 @@ export function materialPlateMetrics(inputs: MetricInputs, out: MetricSet): void
     out.put('materials.measured-f0', (d - black) / (white - black), 'reflectance', 'Measured', `(L_dielectric - L_black) / (L_white - L_black), centre-quarter luminance of mirror plates at normal incidence under uniform radiance, ${inputs.adapter}`);
   }
 
-  const m = inputs.targets.get('metalness');
+  const m = primaryView(inputs, 'metalness');
   if (!m) {
     for (const k of ['materials.metalness-interior-mixture-fraction', 'materials.metalness-boundary-fraction']) out.missing(k, 'metalness channel readback missing');
     return;

@@ -8,8 +8,11 @@ import type { DecodedTarget } from './decoded-target.js';
 export interface MetricInputs {
   manifest: WorkloadManifest;
   build: PageBuildResult;
+  /** Readbacks keyed `<arm>.<view>`. */
   targets: Map<string, DecodedTarget>;
   adapter: string;
+  /** The arm whose graph the mechanism's claims are about. */
+  primary: string;
 }
 
 /** Collects metrics, and says why a metric could not be produced instead of inventing it. */
@@ -30,6 +33,12 @@ export class MetricSet {
   }
 }
 
-export function target(inputs: MetricInputs, name: string): DecodedTarget | undefined {
-  return inputs.targets.get(name);
+/** A view of the primary arm. */
+export function primaryView(inputs: MetricInputs, view: string): DecodedTarget | undefined {
+  return inputs.targets.get(`${inputs.primary}.${view}`);
+}
+
+/** What the page read from the primary arm's built objects. */
+export function primaryFacts(inputs: MetricInputs): Record<string, number> {
+  return inputs.build.arms.find((a) => a.name === inputs.primary)?.facts ?? {};
 }

@@ -1,21 +1,29 @@
-import type { WorkloadManifest } from '../../schemas/manifest.js';
-import { devicePixelSize } from '../../schemas/manifest.js';
-import { PageBuildResult, PageReadback, PageRendererInfo, PageSample } from '../../schemas/page-protocol.js';
 import { z } from 'zod';
+import type { ArmPlan } from '../../schemas/arm-plan.js';
+import { resolveFramePolicy, type WorkloadManifest } from '../../schemas/manifest.js';
+import { PageBuildResult, PageReadback, PageRendererInfo, PageSample } from '../../schemas/page-protocol.js';
 import type { PageSession } from '../browser/browser-driver.js';
 import { PageCallError } from '../browser/browser-driver.js';
 import type { HarnessServer } from '../harness/harness-server.js';
-import { decideStop, roundOrder, targetValues, type StopReason, type TimedSample } from './sampling-plan.js';
+import { planArms } from './arm-plan.js';
+import { decideStop, groupValues, roundOrder, timingGroups, type StopReason, type TimedSample, type TimingGroup } from './sampling-plan.js';
 
 export interface ReadbackBytes extends PageReadback {
   bytes: Uint8Array;
 }
 
+export interface GroupStop {
+  reason: StopReason;
+  framesPerArm: number;
+}
+
 export interface Measurement {
   info: PageRendererInfo;
+  plan: ArmPlan;
   build: PageBuildResult;
-  samples: (PageSample & { round: number })[];
-  stop: { reason: StopReason; seconds: number };
+  groups: TimingGroup[];
+  samples: (PageSample & { round: number; group: number })[];
+  stop: { reason: StopReason; seconds: number; groups: GroupStop[] };
   samplingWallMs: number;
   readbacks: ReadbackBytes[];
   events: { at: string; event: string; detail: string }[];
@@ -32,53 +40,69 @@ export class MeasurementError extends Error {
 
 export type Progress = (fraction: number, message: string) => void;
 
+/** The overall stop: precision only if every group reached it, else the weakest group's reason. */
+function overallReason(stops: GroupStop[]): StopReason {
+  const order: StopReason[] = ['time-cap', 'frame-cap', 'gates-decided', 'precision-reached'];
+  return order.find((r) => stops.some((s) => s.reason === r)) ?? 'precision-reached';
+}
+
 /** Drive one page through init, build, warm-up, auto-sampling and readback. */
 export async function measure(session: PageSession, harness: HarnessServer, manifest: WorkloadManifest, progress: Progress = () => undefined): Promise<Measurement> {
   const events: Measurement['events'] = [];
   const note = (event: string, detail = '') => events.push({ at: new Date().toISOString(), event, detail });
   const info = await session.call('init', [], PageRendererInfo);
   note('renderer-initialised', `${info.adapter.vendor} ${info.adapter.architecture}`);
-  const { width, height } = devicePixelSize(manifest);
+  const plan = planArms(manifest);
   const maxDim = info.limits.maxTextureDimension2D ?? 8192;
-  if (width > maxDim || height > maxDim) {
-    throw new MeasurementError(`resolution ${width}x${height} exceeds this adapter's maxTextureDimension2D ${maxDim}`, ['resolution']);
+  for (const arm of plan.arms) {
+    if (arm.width > maxDim || arm.height > maxDim) {
+      throw new MeasurementError(`arm ${arm.name} needs ${arm.width}x${arm.height}, beyond this adapter's maxTextureDimension2D ${maxDim}`, [arm.role === 'reference' ? 'sweep' : 'resolution']);
+    }
   }
   progress(0.05, 'building graph');
-  const build = await session.call('build', [manifest, width, height], PageBuildResult);
+  const build = await session.call('build', [plan], PageBuildResult);
   note('graph-built', `${build.arms.length} arm(s), compile ${build.compileMs.toFixed(1)} ms`);
 
-  const arms = build.arms.map((a) => a.name);
-  const policy = manifest.framePolicy;
-  const warmupOrder = Array.from({ length: policy.warmupFrames }, (_, i) => arms[i % arms.length]!);
+  const policy = resolveFramePolicy(manifest.framePolicy);
+  const groups = timingGroups(plan, manifest.gates);
+  const timed = plan.arms.filter((a) => a.timed).map((a) => a.name);
+  const warmupOrder = Array.from({ length: policy.warmupFrames * timed.length }, (_, i) => timed[i % timed.length]!);
   if (warmupOrder.length > 0) await session.call('frames', [warmupOrder], z.array(PageSample));
   note('warm-up-done', `${warmupOrder.length} frames`);
 
   const samples: Measurement['samples'] = [];
+  const stops: (GroupStop | undefined)[] = groups.map(() => undefined);
   const started = performance.now();
-  let reason: StopReason | undefined;
-  for (let round = 0; reason === undefined; round++) {
-    const frames = await session.call('frames', [roundOrder(arms)], z.array(PageSample));
-    for (const f of frames) samples.push({ ...f, round });
-    const framesPerArm = samples.length / arms.length;
+  for (let round = 0; stops.some((s) => s === undefined); round++) {
+    const active = groups.map((g, i) => ({ g, i })).filter(({ i }) => stops[i] === undefined);
+    const order = active.flatMap(({ g, i }) => roundOrder(g).map((arm) => ({ arm, group: i })));
+    const frames = await session.call('frames', [order.map((o) => o.arm)], z.array(PageSample));
+    frames.forEach((f, k) => samples.push({ ...f, round, group: order[k]!.group }));
     const elapsedSeconds = (performance.now() - started) / 1000;
-    const decision = decideStop({ values: targetValues(samples as TimedSample[], arms), framesPerArm, elapsedSeconds, policy, seed: manifest.seed });
-    reason = decision.stop ? decision.reason : undefined;
-    progress(0.1 + 0.7 * Math.min(1, Math.max(framesPerArm / policy.maxSamples, elapsedSeconds / policy.maxSeconds)), `sampling: ${samples.length} frames`);
+    for (const { g, i } of active) {
+      const framesPerArm = (round + 1) * 2 * (g.baseline === null ? 2 : 1);
+      const d = decideStop({ values: groupValues(samples as TimedSample[], i, g), framesPerArm, elapsedSeconds, policy, seed: manifest.seed, thresholds: g.thresholds });
+      if (d.stop) stops[i] = { reason: d.reason!, framesPerArm };
+    }
+    const done = stops.filter(Boolean).length;
+    progress(0.1 + 0.7 * Math.max(done / groups.length, Math.min(1, elapsedSeconds / policy.maxSeconds)), `sampling: ${samples.length} frames, ${done}/${groups.length} statistics settled`);
   }
   const samplingWallMs = performance.now() - started;
-  note('sampling-stopped', reason);
+  const groupStops = stops as GroupStop[];
+  const reason = overallReason(groupStops);
+  note('sampling-stopped', `${reason}: ${groups.map((g, i) => `${g.metric} ${groupStops[i]!.reason}`).join(', ')}`);
 
   progress(0.85, 'reading back targets');
   const ingest = harness.openIngest();
   try {
     const meta = await session.call('readback', [ingest.url], z.array(PageReadback));
     const readbacks = meta.map((m) => {
-      const bytes = ingest.take(m.name);
+      const bytes = ingest.take(m.slot);
       if (!bytes || bytes.byteLength !== m.byteLength) throw new PageCallError(`readback ${m.name} did not arrive intact`, 'protocol');
       return { ...m, bytes: new Uint8Array(bytes.buffer, bytes.byteOffset, bytes.byteLength) };
     });
     note('readback-done', `${readbacks.length} targets`);
-    return { info, build, samples, stop: { reason, seconds: samplingWallMs / 1000 }, samplingWallMs, readbacks, events };
+    return { info, plan, build, groups, samples, stop: { reason, seconds: samplingWallMs / 1000, groups: groupStops }, samplingWallMs, readbacks, events };
   } finally {
     ingest.close();
   }

@@ -50,7 +50,7 @@ describe('dashboard in real headless Chromium', () => {
     expect(text).toContain('taps-per-pixel');
     expect(text).toMatch(/36 depth taps \/ AO pixel/);
     expect(text).toContain('Integrity: verified');
-    expect(text).toMatch(/paired ao − no-ao: [\d.]+ ms/);
+    expect(text).toMatch(/delta-ao\s+ao − no-ao\s+[\d.]+ ms/);
     const images = await page.$$eval('img', (imgs) => imgs.map((i) => ({ ok: i.complete && i.naturalWidth > 0, alt: i.alt })));
     expect(images.length).toBe(2);
     for (const img of images) expect(img.ok, img.alt).toBe(true);

@@ -1,26 +1,25 @@
 import { describe, it, expect } from 'vitest';
-import { roundOrder, pairedDeltas, armTimes, targetValues, decideStop, type TimedSample } from '../../server/run/sampling-plan.js';
+import { roundOrder, pairedDeltas, armTimes, groupValues, decideStop, type TimedSample, type TimingGroup } from '../../server/run/sampling-plan.js';
 import type { FramePolicy } from '../../schemas/manifest.js';
 
-describe('roundOrder', () => {
-  it('is ABBA for two arms and four frames of one arm otherwise', () => {
-    expect(roundOrder(['no-ao', 'ao'])).toEqual(['no-ao', 'ao', 'ao', 'no-ao']);
-    expect(roundOrder(['solo'])).toEqual(['solo', 'solo', 'solo', 'solo']);
-  });
+const pair: TimingGroup = { metric: 'delta', baseline: 'base', candidate: 'cand', thresholds: [] };
+const solo: TimingGroup = { metric: 'solo.p50', baseline: null, candidate: 'solo', thresholds: [] };
 
-  it('rejects an empty arm list', () => {
-    expect(() => roundOrder([])).toThrow(RangeError);
+describe('roundOrder', () => {
+  it('is ABBA for a pair and four frames of a single arm', () => {
+    expect(roundOrder({ ...pair, baseline: 'no-ao', candidate: 'ao' })).toEqual(['no-ao', 'ao', 'ao', 'no-ao']);
+    expect(roundOrder(solo)).toEqual(['solo', 'solo', 'solo', 'solo']);
   });
 });
 
-/** One ABBA round: base, cand, cand, base. */
+/** One ABBA round of group 0: base, cand, cand, base. */
 type Ms = number | null;
-function round(r: number, [b0, c1, c2, b3]: [Ms, Ms, Ms, Ms]): TimedSample[] {
+function round(r: number, [b0, c1, c2, b3]: [Ms, Ms, Ms, Ms], group = 0): TimedSample[] {
   return [
-    { arm: 'base', round: r, gpuMs: b0 },
-    { arm: 'cand', round: r, gpuMs: c1 },
-    { arm: 'cand', round: r, gpuMs: c2 },
-    { arm: 'base', round: r, gpuMs: b3 },
+    { arm: 'base', group, round: r, gpuMs: b0 },
+    { arm: 'cand', group, round: r, gpuMs: c1 },
+    { arm: 'cand', group, round: r, gpuMs: c2 },
+    { arm: 'base', group, round: r, gpuMs: b3 },
   ];
 }
 
@@ -28,36 +27,38 @@ describe('pairedDeltas', () => {
   it('pairs positions (0,1) and (3,2) within each round', () => {
     // round 0: 13 - 10 = 3, 12.5 - 10.5 = 2; round 1: 11 - 11 = 0, 14 - 12 = 2
     const samples = [...round(0, [10, 13, 12.5, 10.5]), ...round(1, [11, 11, 14, 12])];
-    expect(pairedDeltas(samples, 'base', 'cand')).toEqual([3, 2, 0, 2]);
+    expect(pairedDeltas(samples, 0, pair)).toEqual([3, 2, 0, 2]);
     // swapping the roles negates every delta
-    expect(pairedDeltas(samples, 'cand', 'base')).toEqual([-3, -2, 0, -2]);
+    expect(pairedDeltas(samples, 0, { ...pair, baseline: 'cand', candidate: 'base' })).toEqual([-3, -2, 0, -2]);
   });
 
   it('drops a pair with a null gpuMs, never fills it in', () => {
     // round 0: (0,1) 13 - 10 = 3, (3,2) dropped (cand null); round 1: (0,1) dropped (base null), (3,2) 14 - 12 = 2
     const samples = [...round(0, [10, 13, null, 10.5]), ...round(1, [null, 11, 14, 12]), ...round(2, [null, null, null, null])];
-    expect(pairedDeltas(samples, 'base', 'cand')).toEqual([3, 2]);
+    expect(pairedDeltas(samples, 0, pair)).toEqual([3, 2]);
   });
 
-  it('does not pair across rounds', () => {
+  it('does not pair across rounds or across groups', () => {
     // round 0 holds only a baseline frame, round 1 only a candidate frame: nothing pairs
     const samples: TimedSample[] = [
-      { arm: 'base', round: 0, gpuMs: 10 },
-      { arm: 'cand', round: 1, gpuMs: 12 },
+      { arm: 'base', group: 0, round: 0, gpuMs: 10 },
+      { arm: 'cand', group: 0, round: 1, gpuMs: 12 },
     ];
-    expect(pairedDeltas(samples, 'base', 'cand')).toEqual([]);
+    expect(pairedDeltas(samples, 0, pair)).toEqual([]);
+    // the same round of another group (a sweep variant sharing the baseline) is not this group's
+    expect(pairedDeltas(round(0, [10, 13, 12, 10], 1), 0, pair)).toEqual([]);
   });
 });
 
-describe('armTimes and targetValues', () => {
+describe('armTimes and groupValues', () => {
   const samples = [...round(0, [10, 13, null, 10.5])];
   it('armTimes skips missing timestamps', () => {
     expect(armTimes(samples, 'base')).toEqual([10, 10.5]);
     expect(armTimes(samples, 'cand')).toEqual([13]);
   });
-  it('targetValues is the arm times for one arm and the paired deltas for two', () => {
-    expect(targetValues(samples, ['base'])).toEqual([10, 10.5]);
-    expect(targetValues(samples, ['base', 'cand'])).toEqual([3]); // 13 - 10; the (3,2) pair has a null
+  it('groupValues is the frame times of a single arm and the paired deltas of a pair', () => {
+    expect(groupValues(samples, 0, { ...solo, candidate: 'base' })).toEqual([10, 10.5]);
+    expect(groupValues(samples, 0, pair)).toEqual([3]); // 13 - 10; the (3,2) pair has a null
   });
 });
 
@@ -121,5 +122,17 @@ describe('decideStop', () => {
     const nearZero = [0.01, -0.01, 0, 0, 0.01, -0.01, 0, 0];
     const d = decideStop({ values: nearZero, framesPerArm: 8, elapsedSeconds: 1, policy: { ...policy, targetAbsoluteHalfWidthMs: 0.05 }, seed });
     expect(d).toMatchObject({ stop: true, reason: 'precision-reached' });
+  });
+});
+
+describe('decideStop on gate thresholds', () => {
+  const policy: FramePolicy = { warmupFrames: 0, minSamples: 4, maxSamples: 400, maxSeconds: 60, targetRelativeHalfWidth: 0.001, confidence: 0.95 };
+  it('stops once every gate on the statistic is decided, even before the precision target', () => {
+    // values around 10 with spread 1: the CI [~9.5, ~10.5] is far from the precision target 0.1% but wholly above 2
+    const values = [9, 10, 11, 9.5, 10.5, 10, 9.8, 10.2];
+    const d = decideStop({ values, framesPerArm: 8, elapsedSeconds: 1, policy, seed: 1, thresholds: [{ comparison: '<=', value: 2 }] });
+    expect(d).toMatchObject({ stop: true, reason: 'gates-decided' });
+    const undecided = decideStop({ values, framesPerArm: 8, elapsedSeconds: 1, policy, seed: 1, thresholds: [{ comparison: '<=', value: 10 }] });
+    expect(undecided.stop).toBe(false);
   });
 });

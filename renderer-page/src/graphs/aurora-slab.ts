@@ -1,6 +1,6 @@
 import * as THREE from 'three/webgpu';
 import { Fn, If, Loop, abs, cos, dot, float, floor, fract, int, length, max, min, mix, normalize, pow, screenCoordinate, sin, step, tan, uniform, vec2, vec3, vec4 } from 'three/tsl';
-import type { GraphBuilder, ReadbackView } from './types.js';
+import type { ArmBuilder, ReadbackView } from './types.js';
 import { describeTarget, hdrTarget } from './targets.js';
 
 type F = THREE.Node<'float'>;
@@ -60,8 +60,8 @@ const curtainDensity = Fn(([p, timeFlow]: [V3, F]) => {
  * accumulation without extinction. The screen material reconstructs the raster ray from the
  * drawing-buffer size, vertical FOV and camera basis.
  */
-export const buildAuroraSlab: GraphBuilder<'aurora-slab'> = (ctx, graph, arms) => {
-  const { renderer, width, height } = ctx;
+export const buildAuroraSlab: ArmBuilder<'aurora-slab'> = (renderer, arm) => {
+  const { graph, width, height } = arm;
   const steps = uniform(graph.steps, 'int');
   const time = uniform(graph.timeSeconds);
   const intensity = uniform(graph.intensity);
@@ -117,23 +117,17 @@ export const buildAuroraSlab: GraphBuilder<'aurora-slab'> = (ctx, graph, arms) =
     quad.render(renderer);
   };
 
-  const arm = arms[0]!;
   const stepViews: ReadbackView[] = graph.referenceSteps.map((n) => {
     const target = hdrTarget(width, height, `aurora-hdr-steps-${n}`);
-    return { name: `hdr-steps-${n}`, arm: arm.name, role: `steps.${n}`, target, channels: 4, texelType: 'float16', draw: drawAt(target, n) };
+    return { name: `hdr-steps-${n}`, role: `steps.${n}`, target, texelType: 'float16', draw: drawAt(target, n) };
   });
-  const views: ReadbackView[] = [{ name: 'hdr', arm: arm.name, role: 'final-hdr', target: hdr, channels: 4, texelType: 'float16', draw: drawAt(hdr, graph.steps) }, ...stepViews];
+  const views: ReadbackView[] = [{ name: 'hdr', role: 'final-hdr', target: hdr, texelType: 'float16', draw: drawAt(hdr, graph.steps) }, ...stepViews];
 
   return {
-    arms: arms.map((a) => ({
-      name: a.name,
-      features: a.features,
-      draw: drawAt(hdr, graph.steps),
-      passes: () => [{ name: 'aurora-raymarch', kind: 'fullscreen', attachments: describeTarget(hdr, () => ['output']) }],
-      nodeCounts: () => ({}),
-      dispose: () => undefined,
-    })),
+    draw: drawAt(hdr, graph.steps),
     views,
+    passes: () => [{ name: 'aurora-raymarch', kind: 'fullscreen', attachments: describeTarget(hdr, () => ['output']) }],
+    nodeCounts: () => ({}),
     facts: { 'built.aurora-steps': graph.steps },
     dispose() {
       for (const v of views) v.target.dispose();

@@ -2,8 +2,7 @@ import * as THREE from 'three/webgpu';
 import { builtinAOContext, mrt, normalView, output, pass, rtt, screenUV } from 'three/tsl';
 import GTAONode, { ao } from 'three/addons/tsl/display/GTAONode.js';
 import { denoise } from 'three/addons/tsl/display/DenoiseNode.js';
-import type { Arm } from '../../../schemas/manifest.js';
-import type { BuiltArm, GraphBuilder, GraphOf, PassDescription } from './types.js';
+import type { ArmBuilder, PassDescription } from './types.js';
 import { describeTarget, describeTexture, hdrTarget } from './targets.js';
 
 /**
@@ -12,46 +11,23 @@ import { describeTarget, describeTexture, hdrTarget } from './targets.js';
  * builtinAOContext(visibility sampled with screenUV). An arm without the `ao` feature is rebuilt
  * as a single lit pass: no AO node stays in its graph.
  */
-export const buildGtao: GraphBuilder<'gtao'> = (ctx, graph, arms) => {
-  const { renderer, width, height } = ctx;
+export const buildGtao: ArmBuilder<'gtao'> = (renderer, arm) => {
   if ((renderer as unknown as { reversedDepthBuffer?: boolean }).reversedDepthBuffer === true) {
     throw new Error('r185 GTAONode is not validated for reversed depth');
   }
+  const { graph, width, height } = arm;
   const { scene, camera } = wallReceiverScene(width / height);
-  const built = arms.map((arm) => buildArm(renderer, scene, camera, graph, arm, width, height));
-  const views = built.map((b) => ({ name: `hdr-${b.arm.name}`, arm: b.arm.name, role: 'final-hdr', target: b.target, channels: 4, texelType: 'float16' as const, draw: b.arm.draw }));
-  const facts: Record<string, number> = {};
-  for (const b of built) {
-    if (b.aoNode) {
-      facts['built.gtao-samples'] = b.aoNode.samples.value as number;
-      facts['built.gtao-resolution-scale'] = b.aoNode.resolutionScale;
-    }
-  }
-  return {
-    arms: built.map((b) => b.arm),
-    views,
-    facts,
-    dispose() {
-      for (const b of built) b.arm.dispose();
-      scene.traverse((o) => {
-        if (o instanceof THREE.Mesh) (o.geometry as THREE.BufferGeometry).dispose();
-      });
-    },
-  };
-};
-
-function buildArm(renderer: THREE.WebGPURenderer, scene: THREE.Scene, camera: THREE.PerspectiveCamera, graph: GraphOf<'gtao'>, arm: Arm, width: number, height: number) {
   const target = hdrTarget(width, height, `hdr-${arm.name}`);
   const pipeline = new THREE.RenderPipeline(renderer);
   pipeline.outputColorTransform = false;
-  const has = (f: Arm['features'][number]) => arm.features.includes(f);
+  const has = (f: (typeof arm.features)[number]) => arm.features.includes(f);
 
   const litPass = pass(scene, camera);
-  let aoNode: GTAONode | null = null;
-  let prepass: ReturnType<typeof pass> | null = null;
   // What the output graph depends on: the lit pass and, with AO, the visibility handed to the
   // material context (a closure three cannot traverse, so we keep the reference ourselves).
   const roots: THREE.Node[] = [litPass];
+  let aoNode: GTAONode | null = null;
+  let prepass: ReturnType<typeof pass> | null = null;
   if (has('ao')) {
     prepass = pass(scene, camera);
     if (has('normal-mrt')) prepass.setMRT(mrt({ output, normal: normalView }));
@@ -104,23 +80,27 @@ function buildArm(renderer: THREE.WebGPURenderer, scene: THREE.Scene, camera: TH
     return counts;
   };
 
-  const builtArm: BuiltArm = {
-    name: arm.name,
-    features: arm.features,
-    draw() {
-      renderer.setRenderTarget(target);
-      pipeline.render();
-    },
+  const draw = () => {
+    renderer.setRenderTarget(target);
+    pipeline.render();
+  };
+  const facts: Record<string, number> = aoNode ? { 'built.gtao-samples': aoNode.samples.value as number, 'built.gtao-resolution-scale': aoNode.resolutionScale } : {};
+  return {
+    draw,
+    views: [{ name: 'hdr', role: 'final-hdr', target, texelType: 'float16', draw }],
     passes,
     nodeCounts,
+    facts,
     dispose() {
       pipeline.dispose();
       target.dispose();
       aoNode?.dispose();
+      scene.traverse((o) => {
+        if (o instanceof THREE.Mesh) (o.geometry as THREE.BufferGeometry).dispose();
+      });
     },
   };
-  return { arm: builtArm, target, aoNode };
-}
+};
 
 /** A wall with a box resting against it on a floor: open floor, a contact crease, sky above. */
 function wallReceiverScene(aspect: number) {

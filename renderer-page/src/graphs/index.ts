@@ -1,17 +1,18 @@
-import type { Arm, Graph } from '../../../schemas/manifest.js';
+import type { WebGPURenderer } from 'three/webgpu';
+import type { PlannedArm } from '../../../schemas/arm-plan.js';
 import { buildAuroraSlab } from './aurora-slab.js';
 import { buildGtao } from './gtao.js';
 import { buildMaterialPlate } from './material-plate.js';
-import type { BuiltGraph, GraphContext } from './types.js';
+import type { ArmOf, BuiltArm } from './types.js';
 
-/** One builder per mechanism; the manifest's graph kind picks it. */
-export function buildGraph(ctx: GraphContext, graph: Graph, arms: Arm[]): BuiltGraph {
-  switch (graph.kind) {
+/** One builder per mechanism; the arm's graph kind picks it. */
+export function buildArm(renderer: WebGPURenderer, arm: PlannedArm): BuiltArm {
+  switch (arm.graph.kind) {
     case 'material-plate':
-      return buildMaterialPlate(ctx, graph, arms);
+      return buildMaterialPlate(renderer, arm as ArmOf<'material-plate'>);
     case 'gtao':
-      return buildGtao(ctx, graph, arms);
+      return buildGtao(renderer, arm as ArmOf<'gtao'>);
     case 'aurora-slab':
-      return buildAuroraSlab(ctx, graph, arms);
+      return buildAuroraSlab(renderer, arm as ArmOf<'aurora-slab'>);
   }
 }

@@ -1,6 +1,6 @@
 import * as THREE from 'three/webgpu';
 import { bumpMap, color, dFdx, dFdy, float, fwidth, mix, mx_noise_float, normalView, positionLocal, positionWorld, smoothstep, sqrt, uv, vec2, vec4 } from 'three/tsl';
-import type { GraphBuilder, ReadbackView } from './types.js';
+import type { ArmBuilder, ReadbackView } from './types.js';
 import { describeTarget, hdrTarget } from './targets.js';
 
 /**
@@ -9,8 +9,8 @@ import { describeTarget, hdrTarget } from './targets.js';
  * -> derivative normals and specular AA -> NodeMaterial slots.
  * Plus three probe plates under uniform radiance that measure dielectric F0.
  */
-export const buildMaterialPlate: GraphBuilder<'material-plate'> = (ctx, graph, arms) => {
-  const { renderer, width, height } = ctx;
+export const buildMaterialPlate: ArmBuilder<'material-plate'> = (renderer, arm) => {
+  const { graph, width, height } = arm;
   const camera = new THREE.OrthographicCamera(-1, 1, 1, -1, 0.1, 10);
   camera.position.set(0, 0, 2);
 
@@ -78,21 +78,16 @@ export const buildMaterialPlate: GraphBuilder<'material-plate'> = (ctx, graph, a
   const probeTargets = probes.map((probe) => ({ ...probe, target: hdrTarget(width, height, `f0-${probe.name}`) }));
 
   const views: ReadbackView[] = [
-    { name: 'hdr', arm: arms[0]!.name, role: 'final-hdr', target: hdr, channels: 4, texelType: 'float16', draw: draw(hdr, scene) },
-    { name: 'metalness', arm: arms[0]!.name, role: 'channel.metalness', target: metalnessTarget, channels: 4, texelType: 'float16', draw: draw(metalnessTarget, metalnessScene) },
-    ...probeTargets.map((p) => ({ name: `f0-${p.name}`, arm: arms[0]!.name, role: `probe.${p.name}`, target: p.target, channels: 4, texelType: 'float16' as const, draw: draw(p.target, p.scene) })),
+    { name: 'hdr', role: 'final-hdr', target: hdr, texelType: 'float16', draw: draw(hdr, scene) },
+    { name: 'metalness', role: 'channel.metalness', target: metalnessTarget, texelType: 'float16', draw: draw(metalnessTarget, metalnessScene) },
+    ...probeTargets.map((p) => ({ name: `f0-${p.name}`, role: `probe.${p.name}`, target: p.target, texelType: 'float16' as const, draw: draw(p.target, p.scene) })),
   ];
 
   return {
-    arms: arms.map((arm) => ({
-      name: arm.name,
-      features: arm.features,
-      draw: draw(hdr, scene),
-      passes: () => [{ name: 'forward', kind: 'scene', attachments: describeTarget(hdr, () => ['output']) }],
-      nodeCounts: () => ({}),
-      dispose: () => undefined,
-    })),
+    draw: draw(hdr, scene),
     views,
+    passes: () => [{ name: 'forward', kind: 'scene', attachments: describeTarget(hdr, () => ['output']) }],
+    nodeCounts: () => ({}),
     facts: {
       'built.dielectric-probe-ior': probes[0]!.material.ior,
       'built.identity-count': graph.identities.length,

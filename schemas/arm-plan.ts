@@ -1,0 +1,28 @@
+import { z } from 'zod';
+import { Feature, Graph } from './manifest.js';
+
+/**
+ * The arms a run builds, planned in Node from the manifest and sent to the page: every arm is a
+ * full graph with its own features and size, so the page builds exactly what the plan lists.
+ */
+export const ArmRole = z.enum(['primary', 'baseline', 'candidate', 'sweep-baseline', 'variant', 'reference', 'extreme']);
+export type ArmRole = z.infer<typeof ArmRole>;
+
+export const PlannedArm = z.strictObject({
+  name: z.string().regex(/^[a-z0-9][a-z0-9-]*$/),
+  role: ArmRole,
+  features: z.array(Feature),
+  graph: Graph,
+  width: z.number().int().min(1),
+  height: z.number().int().min(1),
+  /** Timed arms are sampled; the others render once for their readbacks. */
+  timed: z.boolean(),
+});
+export type PlannedArm = z.infer<typeof PlannedArm>;
+
+/** A paired timing comparison: candidate minus baseline, interleaved ABBA. */
+export const TimingPair = z.strictObject({ metric: z.string(), baseline: z.string(), candidate: z.string() });
+export type TimingPair = z.infer<typeof TimingPair>;
+
+export const ArmPlan = z.strictObject({ arms: z.array(PlannedArm).min(1), pairs: z.array(TimingPair), single: z.string().nullable() });
+export type ArmPlan = z.infer<typeof ArmPlan>;

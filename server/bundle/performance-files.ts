@@ -1,0 +1,93 @@
+import type { FrameSample, PerformanceEnvelope } from '../../schemas/bundle-files.js';
+import { resolveFramePolicy, type WorkloadManifest } from '../../schemas/manifest.js';
+import type { MetricSet } from '../mechanisms/metric-set.js';
+import type { Measurement } from '../run/measure.js';
+import type { TimingAnalysis } from '../run/timing-analysis.js';
+import { ifFinite, measured as M, num } from './labels.js';
+
+const BOOT = 'seeded percentile bootstrap of the median';
+
+/** performance-envelope.json: per-arm timing, each driven statistic, and what precision cost. */
+export function performanceEnvelope(header: { schemaVersion: 2; bundleId: string }, m: Measurement, timing: TimingAnalysis, manifest: WorkloadManifest, metrics: MetricSet, adapterClass: PerformanceEnvelope['adapterClass'], adapter: string): PerformanceEnvelope {
+  const src = `GPU timestamp queries (${m.info.timestampQuerySupported ? 'timestamp-query' : 'unsupported'}), ${adapter}`;
+  const policy = resolveFramePolicy(manifest.framePolicy);
+  const authored = (v: number, unit: string, field: string) => num(v, unit, 'Authored', 'mode' in manifest.framePolicy ? `framePolicy preset ${manifest.framePolicy.mode}: ${field}` : `manifest framePolicy.${field}`);
+  const widths = timing.groups.map((g) => g.achieved?.relativeHalfWidth ?? Infinity).filter(Number.isFinite);
+  return {
+    ...header,
+    adapterClass,
+    timestampQuerySupported: m.info.timestampQuerySupported,
+    compileMs: M(m.build.compileMs, 'ms', 'wall time of the first draw of every arm and view, pipeline compilation included'),
+    framePolicy: {
+      mode: 'mode' in manifest.framePolicy ? manifest.framePolicy.mode : 'explicit',
+      warmupFrames: authored(policy.warmupFrames, 'frames', 'warmupFrames'),
+      minSamples: authored(policy.minSamples, 'frames', 'minSamples'),
+      maxSamples: authored(policy.maxSamples, 'frames', 'maxSamples'),
+      maxSeconds: authored(policy.maxSeconds, 's', 'maxSeconds'),
+      targetRelativeHalfWidth: authored(policy.targetRelativeHalfWidth, 'ratio', 'targetRelativeHalfWidth'),
+      ...(policy.targetAbsoluteHalfWidthMs !== undefined ? { targetAbsoluteHalfWidthMs: authored(policy.targetAbsoluteHalfWidthMs, 'ms', 'targetAbsoluteHalfWidthMs') } : {}),
+      confidence: authored(policy.confidence, 'probability', 'confidence'),
+    },
+    arms: timing.arms.map((a) => {
+      const s = a.summary;
+      if (!s) return { name: a.name, samples: M(0, 'frames', `timestamped frames, ${src}`) };
+      const ci = s.medianCi;
+      return {
+        name: a.name,
+        samples: M(s.n, 'frames', `timestamped frames, ${src}`),
+        stats: {
+          mean: M(s.mean, 'ms', src),
+          p50: M(s.p50, 'ms', src),
+          p95: M(s.p95, 'ms', src),
+          min: M(s.min, 'ms', src),
+          max: M(s.max, 'ms', src),
+          ...ifFinite('cv', s.cv, (v) => M(v, 'ratio', `stddev / mean, ${src}`)),
+          ...(Number.isFinite(ci.low) ? { medianCi: { low: M(ci.low, 'ms', BOOT), high: M(ci.high, 'ms', BOOT), confidence: num(ci.confidence, 'probability', 'Authored', 'framePolicy confidence') } } : {}),
+        },
+      };
+    }),
+    statistics: timing.groups.map((g) => {
+      const estimate = metrics.metrics[`timing.${g.metric}`];
+      return {
+        metric: g.metric,
+        baseline: g.baseline,
+        candidate: g.candidate,
+        values: M(g.n, g.baseline === null ? 'frames' : 'pairs', g.baseline === null ? 'timestamped frames' : 'complete ABBA pairs'),
+        ...(estimate ? { estimate } : {}),
+        stop: g.stop.reason,
+        framesPerArm: M(g.stop.framesPerArm, 'frames', 'frames sampled per arm of this statistic'),
+        ...ifFinite('achievedRelativeHalfWidth', g.achieved?.relativeHalfWidth ?? NaN, (v) => M(v, 'ratio', 'CI half-width / |estimate|')),
+        ...ifFinite('achievedHalfWidthMs', g.achieved?.halfWidthMs ?? NaN, (v) => M(v, 'ms', 'CI half-width')),
+      };
+    }),
+    stop: {
+      reason: m.stop.reason,
+      samples: M(m.samples.length, 'frames', 'frames sampled after warm-up, all arms'),
+      seconds: M(m.stop.seconds, 's', 'wall time of the sampling phase'),
+      ...(widths.length ? { worstRelativeHalfWidth: M(Math.max(...widths), 'ratio', 'widest relative CI half-width over the driven statistics') } : {}),
+    },
+    harness: {
+      gpuMsSum: M(timing.gpuMsSum, 'ms', `sum of per-frame GPU timestamp time, ${src}`),
+      wallMsSampling: M(m.samplingWallMs, 'ms', 'wall time of the sampling phase, driver round trips included'),
+      ...ifFinite('efficiency', timing.efficiency, (v) => M(v, 'ratio', 'sum of GPU timestamp time / sampling wall time')),
+      missingTimestamps: M(timing.missingTimestamps, 'frames', 'frames whose timestamp query did not resolve for that frame (never filled in)'),
+    },
+  };
+}
+
+/** frame-trace.json: every sampled frame, raw. */
+export function frameTrace(header: { schemaVersion: 2; bundleId: string }, m: Measurement, adapter: string): { schemaVersion: 2; bundleId: string; samples: FrameSample[] } {
+  const src = `GPU timestamp queries, ${adapter}`;
+  return {
+    ...header,
+    samples: m.samples.map((s, i) => ({
+      index: num(i, 'index', 'Measured', 'sampling order'),
+      round: num(s.round, 'index', 'Measured', 'sampling round'),
+      group: num(s.group, 'index', 'Measured', 'timed statistic this frame belongs to (performance-envelope statistics order)'),
+      arm: s.arm,
+      ...(s.gpuMs !== null ? { gpuMs: M(s.gpuMs, 'ms', src) } : {}),
+      wallMs: M(s.wallMs, 'ms', 'page wall time from draw to timestamp resolve'),
+      passes: s.passes.map((p) => ({ uid: p.uid, ms: M(p.ms, 'ms', src) })),
+    })),
+  };
+}

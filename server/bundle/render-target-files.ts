@@ -1,0 +1,71 @@
+import type { RenderTargetRecord } from '../../schemas/bundle-files.js';
+import type { FileEntry, ImageEntry } from '../../schemas/evidence-manifest.js';
+import { bytesPerChannel, unpadRows } from '../image/readback.js';
+import type { ComputedMetrics } from '../mechanisms/compute-metrics.js';
+import type { Measurement } from '../run/measure.js';
+import { digestOf, sha256 } from './digest.js';
+import { measured as M, num } from './labels.js';
+import { PREVIEW_METHOD, previewPng } from './preview-png.js';
+
+export interface BundleFile {
+  path: string;
+  kind: FileEntry['kind'];
+  body: Buffer;
+}
+
+/** Raw readbacks (tightly packed rows), their sRGB previews, and render-targets.json records. */
+export async function renderTargetFiles(m: Measurement, computed: ComputedMetrics, adapter: string): Promise<{ files: BundleFile[]; images: ImageEntry[]; records: RenderTargetRecord[] }> {
+  const files: BundleFile[] = [];
+  const images: ImageEntry[] = [];
+  const records: RenderTargetRecord[] = [];
+  for (const [i, r] of m.readbacks.entries()) {
+    const t = computed.targets[i]!;
+    const scan = computed.scans.get(t.name)!;
+    const raw = `readbacks/${r.name}.${r.texelType}.bin`;
+    const png = `images/${r.name}.png`;
+    const texel = r.channels * bytesPerChannel(r.texelType);
+    const packed = unpadRows(r.bytes, r.width, r.height, texel, r.bytesPerRow);
+    const rawBody = Buffer.from(packed.buffer, packed.byteOffset, packed.byteLength);
+    const pngBody = await previewPng(t);
+    files.push({ path: raw, kind: 'raw-readback', body: rawBody }, { path: png, kind: 'binary-artifact', body: pngBody });
+    images.push({
+      path: png,
+      status: 'captured',
+      kind: 'derived-image',
+      role: r.role,
+      mediaType: 'image/png',
+      sha256: sha256(pngBody),
+      byteLength: pngBody.byteLength,
+      derivation: { method: PREVIEW_METHOD, implementation: 'server/bundle/preview-png.ts', parametersDigest: digestOf({ method: PREVIEW_METHOD }) },
+      sourceCaptures: [raw],
+    });
+    const src = `readback of ${r.name} on ${adapter}`;
+    records.push({
+      name: r.name,
+      arm: r.arm,
+      role: r.role,
+      width: M(r.width, 'px', src),
+      height: M(r.height, 'px', src),
+      channels: M(r.channels, 'channels', src),
+      texelType: r.texelType,
+      bytesPerRow: num(r.width * texel, 'bytes', 'Derived', `width * channels * bytes per channel; the GPU copy used ${r.bytesPerRow}-byte rows (256-byte aligned), removed before writing`),
+      byteLength: M(rawBody.byteLength, 'bytes', src),
+      readbackPath: raw,
+      previewPath: png,
+      scan: {
+        pixels: M(scan.pixels, 'pixels', src),
+        nan: M(scan.nan, 'values', src),
+        posInf: M(scan.posInf, 'values', src),
+        negInf: M(scan.negInf, 'values', src),
+        halfOverflow: M(scan.halfOverflow, 'values', `finite values above 65504 (half-float max), ${src}`),
+        outOfRange: M(scan.outOfRange, 'values', src),
+      },
+      perChannel: scan.perChannel.map((c) => ({
+        ...(Number.isFinite(c.min) ? { min: M(c.min, 'linear', src) } : {}),
+        ...(Number.isFinite(c.max) ? { max: M(c.max, 'linear', src) } : {}),
+        ...(Number.isFinite(c.mean) ? { mean: M(c.mean, 'linear', src) } : {}),
+      })),
+    });
+  }
+  return { files, images, records };
+}

@@ -1,0 +1,51 @@
+import type { ArmPlan, PlannedArm, TimingPair } from '../../schemas/arm-plan.js';
+import { applyOverrides, devicePixelSize, Graph, sweepGrid, type WorkloadManifest } from '../../schemas/manifest.js';
+
+/** The arm the mechanism metrics read: the comparison's candidate, or the manifest graph itself. */
+export function primaryArmName(m: WorkloadManifest): string {
+  return m.comparison ? m.comparison.candidate.name : 'main';
+}
+
+/** A stable, readable id for a sweep variant: v01, v02, ... in grid order. */
+export const variantName = (i: number) => `v${String(i + 1).padStart(2, '0')}`;
+
+/**
+ * Plan every arm a manifest needs. Timed arms: the comparison pair (or the single main arm) and,
+ * for a sweep, its shared baseline plus each variant. Untimed arms: the sweep's supersampled
+ * reference and each declared extreme, rendered once for their readbacks.
+ */
+export function planArms(m: WorkloadManifest): ArmPlan {
+  const { width, height } = devicePixelSize(m);
+  const arms: PlannedArm[] = [];
+  const pairs: TimingPair[] = [];
+  let single: string | null = null;
+  const arm = (name: string, role: PlannedArm['role'], features: PlannedArm['features'], graph: Graph, timed: boolean, w = width, h = height): PlannedArm => ({ name, role, features, graph, width: w, height: h, timed });
+
+  if (m.comparison) {
+    const c = m.comparison;
+    arms.push(arm(c.baseline.name, 'baseline', c.baseline.features, m.graph, true), arm(c.candidate.name, 'candidate', c.candidate.features, m.graph, true));
+    pairs.push({ metric: c.metric, baseline: c.baseline.name, candidate: c.candidate.name });
+  } else {
+    arms.push(arm('main', 'primary', m.features, m.graph, !m.sweep));
+    if (!m.sweep) single = 'main';
+  }
+
+  if (m.sweep) {
+    const s = m.sweep;
+    const baseline = `sweep-${s.baseline.name}`;
+    arms.push(arm(baseline, 'sweep-baseline', s.baseline.features, m.graph, true));
+    sweepGrid(s.parameters).forEach((combo, i) => {
+      const v = applyOverrides(m.graph, s.features, combo);
+      arms.push(arm(variantName(i), 'variant', v.features, Graph.parse(v.graph), true));
+      pairs.push({ metric: `sweep.${variantName(i)}`, baseline, candidate: variantName(i) });
+    });
+    const r = applyOverrides(m.graph, s.features, s.reference.params);
+    arms.push(arm('reference', 'reference', r.features, Graph.parse(r.graph), false, width * s.reference.supersample, height * s.reference.supersample));
+  }
+
+  for (const e of m.extremes ?? []) {
+    const x = applyOverrides(m.graph, m.features, e.params);
+    arms.push(arm(`x-${e.id}`, 'extreme', x.features, Graph.parse(x.graph), false, e.resolution?.width ?? width, e.resolution?.height ?? height));
+  }
+  return { arms, pairs, single };
+}
