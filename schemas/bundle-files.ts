@@ -167,3 +167,24 @@ export const WriteLedger = z.strictObject({
   writes: z.array(z.strictObject({ seq: L, path: z.string().min(1), sha256: Sha256, byteLength: L, writtenAt: z.string() })),
 });
 export type WriteLedger = z.infer<typeof WriteLedger>;
+
+const ParamValue = z.union([L, z.string(), z.boolean()]);
+/** sweep-results.json: cost and error per variant, the Pareto split and the budgeted recommendation. */
+export const SweepResults = z.strictObject({
+  ...header,
+  errorMetric: z.string().min(1),
+  view: z.string().min(1),
+  reference: z.strictObject({ arm: z.string(), supersample: L, cacheKey: Sha256, cacheHit: z.boolean(), params: z.record(z.string(), ParamValue) }),
+  variants: z.array(
+    z.strictObject({
+      name: Slug,
+      params: z.record(z.string(), ParamValue),
+      cost: MetricValue.optional(),
+      error: MetricValue.optional(),
+      paretoOptimal: z.boolean(),
+      dominatedBy: z.array(Slug),
+    }),
+  ),
+  recommendation: z.strictObject({ maxError: L.optional(), maxCostMs: L.optional(), variant: Slug.nullable(), reason: z.string().min(1) }),
+});
+export type SweepResults = z.infer<typeof SweepResults>;

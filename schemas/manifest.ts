@@ -40,6 +40,11 @@ export const GtaoGraph = z.strictObject({
   resolutionScale: real(0.1, 1),
   radius: real(0.01, 10),
   thickness: real(0.01, 10),
+  /**
+   * How an arm without the `ao` feature turns AO off: `rebuild` the output graph without it (the
+   * seed's rule), or `zero-strength`, the known mistake that keeps its passes in the graph.
+   */
+  aoBypass: z.enum(['rebuild', 'zero-strength']).default('rebuild'),
 });
 
 export const AuroraGraph = z.strictObject({
@@ -131,7 +136,7 @@ export const Sweep = z.strictObject({
     supersample: int(1, 4),
   }),
   error: z.strictObject({
-    metric: z.enum(['rmse', 'relative-mse', 'flip-ldr', 'flip-hdr', 'one-minus-ssim']),
+    metric: z.enum(['rmse', 'relative-mse', 'flip-ldr', 'flip-hdr']),
     view: Slug,
     tilePixels: int(4, 64),
   }),

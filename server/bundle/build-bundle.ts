@@ -16,6 +16,7 @@ import { performanceEnvelope, frameTrace } from './performance-files.js';
 import { pipelineGraph } from './pipeline-file.js';
 import { PREVIEW_METHOD } from './preview-png.js';
 import { renderTargetFiles } from './render-target-files.js';
+import { sweepFiles } from './sweep-files.js';
 import { buildIdentity } from './source-closure.js';
 
 export interface BundleInputs {
@@ -95,6 +96,11 @@ export async function buildBundle(inp: BundleInputs): Promise<BuiltBundle> {
     threeRevision: ident.threeVersion,
   };
 
+  const sweep = computed.sweep ? await sweepFiles(header, computed.sweep) : null;
+  if (sweep) {
+    files.push(...sweep.files);
+    images.push(sweep.image);
+  }
   const gatesFile: Files.GatesFile = { ...header, gates: inp.gates };
   const normative: [string, z.ZodType, unknown][] = [
     ['renderer-info.json', Files.RendererInfo, rendererInfo],
@@ -105,6 +111,7 @@ export async function buildBundle(inp: BundleInputs): Promise<BuiltBundle> {
     ['visual-errors.json', Files.VisualErrors, { ...header, comparisons: [] }],
     ['mechanism-metrics.json', Files.MechanismMetrics, { ...header, metrics: computed.set.metrics, unavailable: computed.set.unavailable }],
     ['gates.json', Files.GatesFile, gatesFile],
+    ...(sweep ? [['sweep-results.json', Files.SweepResults, sweep.results] as [string, z.ZodType, unknown]] : []),
   ];
   for (const [file, schema, value] of normative) add(file, 'normative-json', json(validated(schema, value, file)));
   const manifestBody = json(manifest);

@@ -9,6 +9,7 @@ import { gtaoMetrics } from './gtao.js';
 import { materialPlateMetrics } from './material-plate.js';
 import { MetricSet, type MetricInputs } from './metric-set.js';
 import { pipelineMetrics } from './pipeline-metrics.js';
+import { sweepMetrics, type SweepOutcome } from './sweep-metrics.js';
 import { timingMetrics } from './timing-metrics.js';
 
 const MECHANISMS: Record<GraphKind, (inputs: MetricInputs, out: MetricSet) => void> = {
@@ -21,6 +22,7 @@ export interface ComputedMetrics {
   set: MetricSet;
   targets: DecodedTarget[];
   scans: Map<string, ScanResult>;
+  sweep: SweepOutcome | null;
 }
 
 /** Inf in a half-float target is an overflow (|x| > 65504) or a true Inf: both gate at zero. */
@@ -48,7 +50,8 @@ export function computeMetrics(m: Measurement, manifest: WorkloadManifest, timin
   timingMetrics(timing, adapter, set);
   pipelineMetrics(m, set);
 
-  const inputs: MetricInputs = { manifest, build: m.build, targets: new Map(targets.map((t) => [t.name, t])), adapter, primary: primaryArmName(manifest) };
-  MECHANISMS[manifest.graph.kind](inputs, set);
-  return { set, targets, scans };
+  const byName = new Map(targets.map((t) => [t.name, t]));
+  const sweep = sweepMetrics(m, manifest, byName, set, adapter);
+  MECHANISMS[manifest.graph.kind]({ manifest, build: m.build, targets: byName, adapter, primary: primaryArmName(manifest) }, set);
+  return { set, targets, scans, sweep };
 }

@@ -5,7 +5,10 @@ import { PageBuildResult, PageReadback, PageRendererInfo, PageSample } from '../
 import type { PageSession } from '../browser/browser-driver.js';
 import { PageCallError } from '../browser/browser-driver.js';
 import type { HarnessServer } from '../harness/harness-server.js';
+import { buildIdentity } from '../bundle/source-closure.js';
+import { effectiveGates } from '../gates/effective-gates.js';
 import { planArms } from './arm-plan.js';
+import { loadReference, referenceKey, storeReference } from './reference-cache.js';
 import { decideStop, groupValues, roundOrder, timingGroups, type StopReason, type TimedSample, type TimingGroup } from './sampling-plan.js';
 
 export interface ReadbackBytes extends PageReadback {
@@ -26,6 +29,8 @@ export interface Measurement {
   stop: { reason: StopReason; seconds: number; groups: GroupStop[] };
   samplingWallMs: number;
   readbacks: ReadbackBytes[];
+  /** The sweep reference, rendered here or reused from the cache by content hash. */
+  reference: { key: string; hit: boolean } | null;
   events: { at: string; event: string; detail: string }[];
 }
 
@@ -52,7 +57,12 @@ export async function measure(session: PageSession, harness: HarnessServer, mani
   const note = (event: string, detail = '') => events.push({ at: new Date().toISOString(), event, detail });
   const info = await session.call('init', [], PageRendererInfo);
   note('renderer-initialised', `${info.adapter.vendor} ${info.adapter.architecture}`);
-  const plan = planArms(manifest);
+  const planned = planArms(manifest);
+  const referenceArm = planned.arms.find((a) => a.role === 'reference');
+  const key = referenceArm ? referenceKey(referenceArm, info, (await buildIdentity()).sourceClosureHash) : null;
+  const cached = key ? await loadReference(key) : null;
+  if (cached) note('reference-cache-hit', key!);
+  const plan = cached ? { ...planned, arms: planned.arms.filter((a) => a !== referenceArm) } : planned;
   const maxDim = info.limits.maxTextureDimension2D ?? 8192;
   for (const arm of plan.arms) {
     if (arm.width > maxDim || arm.height > maxDim) {
@@ -64,7 +74,7 @@ export async function measure(session: PageSession, harness: HarnessServer, mani
   note('graph-built', `${build.arms.length} arm(s), compile ${build.compileMs.toFixed(1)} ms`);
 
   const policy = resolveFramePolicy(manifest.framePolicy);
-  const groups = timingGroups(plan, manifest.gates);
+  const groups = timingGroups(plan, effectiveGates(manifest));
   const timed = plan.arms.filter((a) => a.timed).map((a) => a.name);
   const warmupOrder = Array.from({ length: policy.warmupFrames * timed.length }, (_, i) => timed[i % timed.length]!);
   if (warmupOrder.length > 0) await session.call('frames', [warmupOrder], z.array(PageSample));
@@ -102,7 +112,19 @@ export async function measure(session: PageSession, harness: HarnessServer, mani
       return { ...m, bytes: new Uint8Array(bytes.buffer, bytes.byteOffset, bytes.byteLength) };
     });
     note('readback-done', `${readbacks.length} targets`);
-    return { info, plan, build, groups, samples, stop: { reason, seconds: samplingWallMs / 1000, groups: groupStops }, samplingWallMs, readbacks, events };
+    if (key && !cached) await storeReference(key, readbacks.filter((r) => r.arm === referenceArm!.name));
+    return {
+      info,
+      plan,
+      build,
+      groups,
+      samples,
+      stop: { reason, seconds: samplingWallMs / 1000, groups: groupStops },
+      samplingWallMs,
+      readbacks: [...readbacks, ...(cached ?? [])],
+      reference: key ? { key, hit: cached !== null } : null,
+      events,
+    };
   } finally {
     ingest.close();
   }

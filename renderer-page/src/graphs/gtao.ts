@@ -28,7 +28,9 @@ export const buildGtao: ArmBuilder<'gtao'> = (renderer, arm) => {
   const roots: THREE.Node[] = [litPass];
   let aoNode: GTAONode | null = null;
   let prepass: ReturnType<typeof pass> | null = null;
-  if (has('ao')) {
+  // 'zero-strength' is the seed's wrong way to disable AO: its passes stay and still execute.
+  const aoOn = has('ao');
+  if (aoOn || graph.aoBypass === 'zero-strength') {
     prepass = pass(scene, camera);
     if (has('normal-mrt')) prepass.setMRT(mrt({ output, normal: normalView }));
     const depth = prepass.getTextureNode('depth');
@@ -42,7 +44,8 @@ export const buildGtao: ArmBuilder<'gtao'> = (renderer, arm) => {
     // Reconstruction is materialised once with rtt(); inline it would repeat its 17 taps per shaded fragment.
     const visibility = has('denoise') ? rtt(denoise(aoNode.getTextureNode(), depth, normal, camera)) : aoNode.getTextureNode();
     // Sample with screenUV: a bare texture node would resolve each mesh's own uv().
-    const visibilityAtPixel = visibility.sample(screenUV).r;
+    const sampled = visibility.sample(screenUV).r;
+    const visibilityAtPixel = aoOn ? sampled : sampled.mul(0).add(1);
     litPass.contextNode = builtinAOContext(visibilityAtPixel);
     roots.push(visibilityAtPixel);
   }
