@@ -1,5 +1,5 @@
 import type { BundleSummary } from '../../schemas/api.js';
-import type { GatesFile, PerformanceEnvelope } from '../../schemas/bundle-files.js';
+import type { GatesFile, PerformanceEnvelope, SweepResults } from '../../schemas/bundle-files.js';
 import type { EvidenceManifest } from '../../schemas/evidence-manifest.js';
 import type { LabelledNumber } from '../../schemas/labelled.js';
 import { html, page, verdictBadge } from './html.js';
@@ -9,6 +9,7 @@ export interface BundleView {
   envelope: EvidenceManifest;
   gates: GatesFile;
   performance: PerformanceEnvelope;
+  sweep: SweepResults | null;
   integrity: { ok: boolean; problems: string[] };
 }
 
@@ -26,7 +27,7 @@ export function bundlePage(v: BundleView): string {
       <td>${verdictBadge(g.verdict)}<br><small>${g.reason}</small></td>
     </tr>`,
   );
-  const images = v.envelope.images.map((img) => html`<figure><img src="/v1/bundles/${id}/files/${img.path}" alt="${img.role} readback preview"><figcaption>${img.path.replace(/^images\/|\.png$/g, '')} <small>(${img.role})</small></figcaption></figure>`);
+  const images = v.envelope.images.filter((img) => img.role !== 'sweep.pareto').map((img) => html`<figure><img src="/v1/bundles/${id}/files/${img.path}" alt="${img.role} readback preview"><figcaption>${img.path.replace(/^images\/|\.png$/g, '')} <small>(${img.role})</small></figcaption></figure>`);
   const p = v.performance;
   const timingRows = p.arms.map((a) => html`<tr><td>${a.name}</td><td>${a.samples.value}</td><td>${fmt(a.stats?.p50)}</td><td>${fmt(a.stats?.p95)}</td><td>${a.stats?.cv ? a.stats.cv.value.toFixed(3) : '—'}</td></tr>`);
   const statRows = p.statistics.map(
@@ -45,7 +46,30 @@ export function bundlePage(v: BundleView): string {
     compile ${p.compileMs.value.toFixed(0)} ms${p.stop.worstRelativeHalfWidth ? html`; widest CI half-width ${(p.stop.worstRelativeHalfWidth.value * 100).toFixed(1)}% of its estimate` : ''}.</p>
   <div class="table-wrap"><table aria-label="Timed statistics"><thead><tr><th scope="col">Statistic</th><th scope="col">Arms</th><th scope="col">Estimate</th><th scope="col">CI</th><th scope="col">Stopped</th></tr></thead><tbody>${statRows}</tbody></table></div>
   <div class="table-wrap"><table aria-label="Timing per arm"><thead><tr><th scope="col">Arm</th><th scope="col">Frames</th><th scope="col">p50</th><th scope="col">p95</th><th scope="col">CV</th></tr></thead><tbody>${timingRows}</tbody></table></div>
+  ${v.sweep ? sweepSection(v.sweep, id) : ''}
   <h2>Images</h2><div class="images">${images}</div>
   <h2>Limitations</h2><ul>${v.envelope.limitations.filter((l) => l.status === 'ACTIVE').map((l) => html`<li><strong>${l.id}</strong>: ${l.statement}</li>`)}</ul>`;
   return page(`render-evidence: ${v.summary.workloadId}`, body);
+}
+
+const param = (p: SweepResults['variants'][number]['params']) =>
+  Object.entries(p)
+    .map(([k, x]) => `${k}=${typeof x === 'object' ? x.value : String(x)}`)
+    .join(', ');
+
+/** The speed/accuracy trade: the Pareto plot, then each variant's cost and error with CIs. */
+function sweepSection(s: SweepResults, id: string) {
+  const rows = s.variants.map(
+    (x) => html`<tr${x.name === s.recommendation.variant ? html` class="recommended"` : ''}>
+      <td>${x.name}${x.name === s.recommendation.variant ? html` <strong>(recommended)</strong>` : ''}</td><td>${param(x.params)}</td>
+      <td>${fmt(x.cost)}${x.cost?.ci ? html`<br><small>[${fmt(x.cost.ci.low)}, ${fmt(x.cost.ci.high)}]</small>` : ''}</td>
+      <td>${fmt(x.error)}${x.error?.ci ? html`<br><small>[${fmt(x.error.ci.low)}, ${fmt(x.error.ci.high)}]</small>` : ''}</td>
+      <td>${x.paretoOptimal ? 'Pareto-optimal' : `dominated by ${x.dominatedBy.join(', ')}`}</td></tr>`,
+  );
+  return html`<h2 id="sweep">Speed against accuracy</h2>
+  <p>Error: ${s.errorMetric} of <code>${s.view}</code> against a ${s.reference.supersample.value}x supersampled reference (${param(s.reference.params)}${s.reference.cacheHit ? ', reused from the reference cache' : ''}).
+     Recommendation${s.recommendation.maxError ? html` for error ≤ ${s.recommendation.maxError.value}` : ''}${s.recommendation.maxCostMs ? html` for cost ≤ ${s.recommendation.maxCostMs.value} ms` : ''}:
+     <strong>${s.recommendation.variant ?? 'none'}</strong> (${s.recommendation.reason}).</p>
+  <figure><img class="plot" src="/v1/bundles/${id}/files/images/pareto.png" alt="Pareto plot: paired GPU cost against ${s.errorMetric}, with 95% confidence intervals"><figcaption>Cost against error; blue points are Pareto-optimal, red is recommended.</figcaption></figure>
+  <div class="table-wrap"><table aria-labelledby="sweep"><thead><tr><th scope="col">Variant</th><th scope="col">Parameters</th><th scope="col">Cost (paired)</th><th scope="col">Error</th><th scope="col">Pareto</th></tr></thead><tbody>${rows}</tbody></table></div>`;
 }

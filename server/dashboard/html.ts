@@ -26,6 +26,7 @@ th, td { text-align: left; padding: .35rem .5rem; border-bottom: 1px solid #d0d7
 .verdict { font-weight: 600; padding: .05rem .4rem; border-radius: .3rem; color: #fff; white-space: nowrap; }
 .PASS { background: var(--pass); } .FAIL { background: var(--fail); } .INSUFFICIENT_EVIDENCE { background: var(--insuf); } .NOT_CLAIMED { background: var(--nc); }
 .images { display: flex; flex-wrap: wrap; gap: 1rem; } figure { margin: 0; } figure img { width: 256px; max-width: 100%; image-rendering: pixelated; border: 1px solid #d0d7de; }
+figure img.plot { width: 640px; image-rendering: auto; } tr.recommended { background: #fff8c5; color: #24292f; }
 .table-wrap { overflow-x: auto; }
 `;
 

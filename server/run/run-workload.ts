@@ -6,6 +6,7 @@ import { buildBundle } from '../bundle/build-bundle.js';
 import { limitationsOf } from '../bundle/limitations.js';
 import { writeBundle } from '../bundle/write-bundle.js';
 import { claimVerdicts } from '../gates/claim-verdicts.js';
+import { effectiveGates } from '../gates/effective-gates.js';
 import { evaluateGate } from '../gates/evaluate-gates.js';
 import { computeMetrics } from '../mechanisms/compute-metrics.js';
 import { measure, type Progress } from './measure.js';
@@ -33,7 +34,7 @@ export async function runWorkload(runtime: RenderRuntime, manifest: WorkloadMani
     const timing = analyseTiming(measurement, manifest);
     const computed = computeMetrics(measurement, manifest, timing, adapter);
     const ctx = { adapterClass, unavailable: computed.set.unavailable };
-    const gates = manifest.gates.map((g) => evaluateGate(g, computed.set.metrics[g.metric], ctx));
+    const gates = effectiveGates(manifest).map((g) => evaluateGate(g, computed.set.metrics[g.metric], ctx));
     const verdicts = claimVerdicts(gates, { adapterClass, timestampQuerySupported: measurement.info.timestampQuerySupported });
     if (session.blockedRequests.length > 0) measurement.events.push({ at: new Date().toISOString(), event: 'requests-blocked', detail: session.blockedRequests.join(' ') });
     const bundle = await buildBundle({

@@ -22,9 +22,11 @@ describe('render-evidence run workloads (real Chromium, SwiftShader)', () => {
   it('exits 0 with one bundle per workload, junit.xml and summary.md', async () => {
     expect(result.stderr).not.toMatch(/not measured/);
     expect(result.code).toBe(0);
-    expect(bundles.map((b) => path.basename(b).split('.')[0]).sort()).toEqual(['aurora-slab', 'gold-walnut-plate', 'gtao-wall-receiver']);
+    expect(bundles.map((b) => path.basename(b).split('.')[0]).sort()).toEqual(['aurora-slab', 'gold-walnut-plate', 'gtao-sweep', 'gtao-wall-receiver']);
     const junit = await readFile(path.join(out, 'junit.xml'), 'utf8');
-    expect(junit.match(/<testcase /g)).toHaveLength(12);
+    let gates = 0;
+    for (const b of bundles) gates += ((await readJson(path.join(b, 'gates.json'))) as { gates: unknown[] }).gates.length;
+    expect(junit.match(/<testcase /g)).toHaveLength(gates);
     const summary = await readFile(path.join(out, 'summary.md'), 'utf8');
     expect(summary).toContain('Insufficient evidence');
     expect(summary).toContain('delta-ao-budget');

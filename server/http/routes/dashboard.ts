@@ -2,7 +2,7 @@ import { readFile } from 'node:fs/promises';
 import path from 'node:path';
 import type { FastifyPluginAsyncZod } from 'fastify-type-provider-zod';
 import { z } from 'zod';
-import type { GatesFile, PerformanceEnvelope } from '../../../schemas/bundle-files.js';
+import type { GatesFile, PerformanceEnvelope, SweepResults } from '../../../schemas/bundle-files.js';
 import { verifyBundle } from '../../bundle/verify-bundle.js';
 import { bundlePage } from '../../dashboard/bundle-page.js';
 import { overviewPage } from '../../dashboard/overview-page.js';
@@ -18,11 +18,13 @@ export const dashboardRoutes: FastifyPluginAsyncZod<AppDeps> = async (app, { sto
     const integrity = await verifyBundle(dir);
     if (!integrity.envelope) return reply.code(500).type('text/plain').send(`bundle ${summary.id} is unreadable: ${integrity.problems.join('; ')}`);
     const read = async <T>(file: string) => JSON.parse(await readFile(path.join(dir, file), 'utf8')) as T;
+    const hasSweep = integrity.envelope.files.some((f) => f.path === 'sweep-results.json');
     const html = bundlePage({
       summary,
       envelope: integrity.envelope,
       gates: await read<GatesFile>('gates.json'),
       performance: await read<PerformanceEnvelope>('performance-envelope.json'),
+      sweep: hasSweep ? await read<SweepResults>('sweep-results.json') : null,
       integrity: { ok: integrity.ok, problems: integrity.problems },
     });
     return reply.type('text/html; charset=utf-8').send(html);
