@@ -127,6 +127,26 @@ export function bootstrapCi(
   return { ...base, estimate, low: quantile(replicates, alpha), high: quantile(replicates, 1 - alpha) };
 }
 
+/**
+ * CI of median(candidate) - median(baseline) resampling each arm independently: what an unpaired
+ * comparison of two separately measured distributions can claim (benchmarks set it beside the
+ * paired CI to show what interleaving buys).
+ */
+export function unpairedMedianDifferenceCi(baseline: readonly number[], candidate: readonly number[], opts: BootstrapOptions): BootstrapCi {
+  const iterations = opts.iterations ?? 2000;
+  const confidence = opts.confidence ?? 0.95;
+  assertFinite(baseline);
+  assertFinite(candidate);
+  const n = Math.min(baseline.length, candidate.length);
+  const base = { confidence, iterations, n };
+  if (baseline.length === 0 || candidate.length === 0) return { ...base, estimate: NaN, low: NaN, high: NaN };
+  const rand = mulberry32(opts.seed);
+  const draw = (xs: readonly number[]) => median(Array.from(xs, () => xs[Math.floor(rand() * xs.length)] as number));
+  const replicates = Array.from({ length: iterations }, () => draw(candidate) - draw(baseline));
+  const alpha = (1 - confidence) / 2;
+  return { ...base, estimate: median(candidate) - median(baseline), low: quantile(replicates, alpha), high: quantile(replicates, 1 - alpha) };
+}
+
 /** Element-wise candidate[i] - baseline[i] for paired runs; lengths must match. */
 export function pairDeltas(baseline: readonly number[], candidate: readonly number[]): number[] {
   if (baseline.length !== candidate.length) {

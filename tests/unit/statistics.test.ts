@@ -12,6 +12,7 @@ import {
   summarize,
   relativeHalfWidth,
   precisionReached,
+  unpairedMedianDifferenceCi,
 } from '../../server/stats/statistics.js';
 
 const finite = fc.double({ noNaN: true, noDefaultInfinity: true });
@@ -270,5 +271,43 @@ describe('relativeHalfWidth and precisionReached', () => {
     expect(precisionReached(ci, {})).toBe(false);
     expect(precisionReached({ low: NaN, high: NaN, estimate: NaN }, { absolute: 1 })).toBe(false);
     expect(precisionReached({ low: -Infinity, high: 1, estimate: 0 }, { relative: 1 })).toBe(false);
+  });
+});
+
+describe('unpairedMedianDifferenceCi', () => {
+  it('estimates median(candidate) - median(baseline) and brackets it', () => {
+    // medians: baseline [1, 2, 3] -> 2, candidate [11, 12, 13] -> 12: difference 10
+    const ci = unpairedMedianDifferenceCi([1, 2, 3], [11, 12, 13], { seed: 3 });
+    expect(ci.estimate).toBe(10);
+    expect(ci.low).toBeLessThanOrEqual(10);
+    expect(ci.high).toBeGreaterThanOrEqual(10);
+  });
+  it('is wider than the paired CI when a shared drift dominates the spread', () => {
+    // both arms drift together from 0 to 99; the candidate is always exactly 1 slower
+    const base = Array.from({ length: 100 }, (_, i) => i);
+    const cand = base.map((x) => x + 1);
+    const unpaired = unpairedMedianDifferenceCi(base, cand, { seed: 1 });
+    const paired = bootstrapCi(pairDeltas(base, cand), median, { seed: 1 });
+    expect(paired.high - paired.low).toBe(0);
+    expect(unpaired.high - unpaired.low).toBeGreaterThan(10);
+  });
+  it('is NaN for an empty arm and refuses NaN samples', () => {
+    expect(Number.isNaN(unpairedMedianDifferenceCi([], [1], { seed: 1 }).estimate)).toBe(true);
+    expect(() => unpairedMedianDifferenceCi([NaN], [1], { seed: 1 })).toThrow(RangeError);
+  });
+});
+
+describe('quantized timestamps (property)', () => {
+  it('bootstrap CIs of 0.1 ms-quantized samples stay within the data range and are deterministic', () => {
+    fc.assert(
+      fc.property(fc.array(fc.integer({ min: 0, max: 500 }), { minLength: 2, maxLength: 60 }), fc.integer(), (ticks, seed) => {
+        const values = ticks.map((t) => t / 10);
+        const a = bootstrapCi(values, median, { seed, iterations: 200 });
+        const b = bootstrapCi(values, median, { seed, iterations: 200 });
+        expect(a).toEqual(b);
+        expect(a.low).toBeGreaterThanOrEqual(Math.min(...values));
+        expect(a.high).toBeLessThanOrEqual(Math.max(...values));
+      }),
+    );
   });
 });
