@@ -4,9 +4,11 @@ import path from 'node:path';
 import pino from 'pino';
 import { configFromEnv } from '../server/config.js';
 import { buildApp } from '../server/http/app.js';
-import { JobQueue } from '../server/queue/job-queue.js';
-import { RenderRuntime } from '../server/run/render-runtime.js';
+import { JobQueue, queueOptionsFrom } from '../server/queue/job-queue.js';
+import { processTreeRssBytes } from '../server/browser/process-rss.js';
+import { RenderRuntime, runtimeOptionsFrom } from '../server/run/render-runtime.js';
 import { runWorkload } from '../server/run/run-workload.js';
+import { measurementTrade } from './measurement-trade.js';
 import { Store } from '../server/store/store.js';
 import { WorkloadManifest } from '../schemas/manifest.js';
 
@@ -14,7 +16,9 @@ import { WorkloadManifest } from '../schemas/manifest.js';
 
 const WORKLOADS = ['workloads/materials/gold-walnut-plate.json', 'workloads/ao/gtao-wall-receiver.json', 'workloads/vfx/aurora-slab.json'];
 const config = configFromEnv();
-const driverOptions = { chromePath: config.chromePath, hardwareGpu: config.hardwareGpu, extraFlags: config.extraChromeFlags, pageCallTimeoutMs: config.pageCallTimeoutMs };
+const driverOptions = runtimeOptionsFrom(config);
+// The bench polls jobs every 50 ms for timing resolution: that is not the traffic the rate limit is for.
+const http = { ...config, rateLimitPerMinute: 0 };
 const load = async (f: string) => WorkloadManifest.parse(JSON.parse(await readFile(f, 'utf8')));
 const seconds = (t0: number) => (performance.now() - t0) / 1000;
 
@@ -39,8 +43,8 @@ async function postToBundle() {
   const logger = pino({ level: 'warn' });
   const store = new Store(dataDir);
   const runtime = new RenderRuntime(driverOptions);
-  const queue = new JobQueue(store, runtime, logger);
-  const app = await buildApp({ store, queue, runtime, logger });
+  const queue = new JobQueue(store, runtime, logger, queueOptionsFrom(config));
+  const app = await buildApp({ store, queue, runtime, logger, http });
   await app.listen({ host: '127.0.0.1', port: 0 });
   queue.start();
   const address = app.server.address();
@@ -88,8 +92,78 @@ async function coldVersusWarm(out: string) {
   console.log(`cold median ${med(cold).toFixed(2)} s, warm median ${med(warm).toFixed(2)} s, cold/warm ${(med(cold) / med(warm)).toFixed(2)}x (${rounds} interleaved rounds)`);
 }
 
+async function soak() {
+  const jobs = 100;
+  console.log(`\n## Soak: ${jobs} cheapest jobs (aurora-slab at 32x18, 8 vs 16 steps, 2-4 samples, no warm-up) through the HTTP service, all queued at once`);
+  const manifest = JSON.parse(await readFile(WORKLOADS[2]!, 'utf8')) as Record<string, Record<string, unknown>>;
+  manifest.resolution = { width: 32, height: 18, dpr: 1 };
+  manifest.graph = { ...manifest.graph, steps: 8, referenceSteps: [16] };
+  manifest.framePolicy = { ...manifest.framePolicy, warmupFrames: 0, minSamples: 2, maxSamples: 4 };
+  const body = JSON.stringify(manifest);
+  const dataDir = await mkdtemp(path.join(os.tmpdir(), 're-bench-soak-'));
+  const logger = pino({ level: 'warn' });
+  const store = new Store(dataDir);
+  const runtime = new RenderRuntime(driverOptions);
+  const queue = new JobQueue(store, runtime, logger, { ...queueOptionsFrom(config), queueCap: jobs });
+  const app = await buildApp({ store, queue, runtime, logger, http });
+  await app.listen({ host: '127.0.0.1', port: 0 });
+  queue.start();
+  const address = app.server.address();
+  const base = `http://127.0.0.1:${typeof address === 'object' && address ? address.port : 0}`;
+  const mib = (b: number) => b / 1024 / 1024;
+  // One memory sample per finished job: the service's own RSS and Chromium's whole process tree.
+  const samples: { finishedAt: number; service: number; chromium: number }[] = [];
+  const done = new Promise<void>((resolve) => {
+    const pending: Promise<void>[] = [];
+    queue.onChange((job) => {
+      if (job.state !== 'succeeded' && job.state !== 'failed') return;
+      const pid = runtime.browserProcess()?.pid;
+      pending.push(
+        (pid ? processTreeRssBytes(pid) : Promise.resolve(0)).then((chromium) => {
+          samples.push({ finishedAt: performance.now(), service: process.memoryUsage().rss, chromium });
+          if (samples.length === jobs) resolve();
+        }),
+      );
+    });
+  });
+  try {
+    const t0 = performance.now();
+    for (let i = 0; i < jobs; i++) {
+      const res = await fetch(`${base}/v1/workloads`, { method: 'POST', body, headers: { 'content-type': 'application/json' } });
+      if (res.status !== 202) throw new Error(`soak POST ${i} answered ${res.status}: ${await res.text()}`);
+    }
+    await done;
+    const failed = store.countByState('failed');
+    // Steady state: from the 10th finished job to the last, past the first launch and warm-up.
+    const steady = samples.slice(9);
+    const perMinute = ((steady.length - 1) / ((steady.at(-1)!.finishedAt - steady[0]!.finishedAt) / 60_000));
+    const mean = (xs: number[]) => xs.reduce((a, b) => a + b, 0) / xs.length;
+    const window = (xs: typeof samples) => `service ${mib(mean(xs.map((s) => s.service))).toFixed(0)} MiB, chromium ${mib(mean(xs.map((s) => s.chromium))).toFixed(0)} MiB`;
+    const peak = Math.max(...samples.map((s) => s.service + s.chromium));
+    console.log(`${jobs} jobs in ${seconds(t0).toFixed(1)} s, ${failed} failed, ${runtime.launches} browser launches (recycled every ${driverOptions.recycleAfterJobs} jobs)`);
+    console.log(`steady state ${perMinute.toFixed(1)} jobs/min (jobs 10-${jobs})`);
+    console.log(`RSS first 10 jobs: ${window(samples.slice(0, 10))}`);
+    console.log(`RSS last 10 jobs:  ${window(samples.slice(-10))}`);
+    console.log(`peak service + chromium RSS ${mib(peak).toFixed(0)} MiB`);
+  } finally {
+    await app.close();
+    await queue.stop();
+    await runtime.close();
+    store.close();
+  }
+}
+
 const out = await mkdtemp(path.join(os.tmpdir(), 're-bench-out-'));
 console.log(`# render-evidence bench (${os.cpus().length} cores, ${config.hardwareGpu ? 'hardware' : 'software'} GPU flags)`);
 await harnessEfficiency(out);
 await postToBundle();
 await coldVersusWarm(out);
+{
+  const runtime = new RenderRuntime(driverOptions);
+  try {
+    await measurementTrade(runtime, out);
+  } finally {
+    await runtime.close();
+  }
+}
+await soak();

@@ -3,7 +3,7 @@ import { ClaimVerdicts } from './evidence-manifest.js';
 
 /** Bodies the HTTP API returns; OpenAPI is generated from these. */
 
-export const JobState = z.enum(['queued', 'running', 'succeeded', 'failed']);
+export const JobState = z.enum(['queued', 'running', 'succeeded', 'failed', 'cancelled']);
 export type JobState = z.infer<typeof JobState>;
 
 export const JobStatus = z.strictObject({
@@ -42,6 +42,8 @@ export type BundleSummary = z.infer<typeof BundleSummary>;
 
 export const BundleDetail = z.strictObject({
   summary: BundleSummary,
+  /** True when a file no longer matches its envelope entry (altered, missing, escaping the folder). */
+  corrupt: z.boolean(),
   integrity: z.strictObject({ ok: z.boolean(), problems: z.array(z.string()) }),
   files: z.array(z.string()),
 });
@@ -54,7 +56,17 @@ export type ApiError = z.infer<typeof ApiError>;
 
 export const Health = z.strictObject({
   status: z.enum(['ok', 'degraded']),
-  browser: z.strictObject({ launched: z.boolean(), connected: z.boolean(), version: z.string().optional(), sandboxed: z.boolean().optional(), flags: z.array(z.string()).optional() }),
+  browser: z.strictObject({
+    launched: z.boolean(),
+    connected: z.boolean(),
+    version: z.string().optional(),
+    sandboxed: z.boolean().optional(),
+    flags: z.array(z.string()).optional(),
+    /** Launches since the service started: crashes, device losses, timeouts and recycling add one each. */
+    launches: z.number().int(),
+    jobsOnThisBrowser: z.number().int(),
+    recycleAfterJobs: z.number().int(),
+  }),
   adapter: z.strictObject({ seen: z.boolean(), adapterClass: z.string().optional(), description: z.string().optional() }),
-  queue: z.strictObject({ queued: z.number().int(), running: z.number().int() }),
+  queue: z.strictObject({ queued: z.number().int(), running: z.number().int(), cap: z.number().int(), paused: z.boolean() }),
 });

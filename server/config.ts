@@ -1,5 +1,6 @@
 import path from 'node:path';
 import { fileURLToPath } from 'node:url';
+import { parseFaultPlan, type FaultPlan } from './browser/fault-injection.js';
 
 /** The project root, whether running from source (tests) or from dist/. */
 export const PROJECT_ROOT = (() => {
@@ -20,7 +21,28 @@ export interface ServiceConfig {
   /** Drop SwiftShader selection so a real adapter is used. */
   hardwareGpu: boolean;
   pageCallTimeoutMs: number;
+  /** Bearer token for write routes (POST, DELETE); unset leaves them open. */
   token: string | undefined;
+  /** Bearer token for read routes; unset leaves them open. The write token reads too. */
+  readToken: string | undefined;
+  /** Queued plus running jobs past which a POST is answered 429. */
+  queueCap: number;
+  /** Starts a job gets before an interruption (browser crash, expired lease) fails it. */
+  maxAttempts: number;
+  /** How long a running job's lease lasts without a heartbeat before it counts as stalled. */
+  leaseMs: number;
+  /** A fresh Chromium after this many jobs, so slow leaks in the browser cannot pile up. */
+  browserRecycleJobs: number;
+  /** Requests per minute per bearer token (or per client address without one); 0 turns it off. */
+  rateLimitPerMinute: number;
+  /** Event-loop delay past which the service answers 503; 0 turns the check off. */
+  maxEventLoopDelayMs: number;
+  /** Service RSS past which it answers 503 (Chromium is a separate process); 0 turns it off. */
+  maxRssBytes: number;
+  /** On SIGTERM, how long the running job may take to finish before it is requeued. */
+  shutdownGraceMs: number;
+  /** Test only: a fault to inject into page sessions (see fault-injection.ts). */
+  testFault: FaultPlan | undefined;
 }
 
 export function configFromEnv(overrides: Partial<ServiceConfig> = {}): ServiceConfig {
@@ -32,8 +54,27 @@ export function configFromEnv(overrides: Partial<ServiceConfig> = {}): ServiceCo
     chromePath: env.CHROME_PATH ?? '/usr/bin/chromium',
     extraChromeFlags: (env.RENDER_EVIDENCE_CHROME_FLAGS ?? '').split(/\s+/).filter(Boolean),
     hardwareGpu: env.RENDER_EVIDENCE_GPU === 'hardware',
-    pageCallTimeoutMs: Number(env.RENDER_EVIDENCE_PAGE_TIMEOUT_MS ?? 120_000),
+    pageCallTimeoutMs: intFromEnv('RENDER_EVIDENCE_PAGE_TIMEOUT_MS', 120_000, 1),
     token: env.RENDER_EVIDENCE_TOKEN || undefined,
+    readToken: env.RENDER_EVIDENCE_READ_TOKEN || undefined,
+    queueCap: intFromEnv('RENDER_EVIDENCE_QUEUE_CAP', 100, 1),
+    maxAttempts: intFromEnv('RENDER_EVIDENCE_MAX_ATTEMPTS', 2, 1),
+    leaseMs: intFromEnv('RENDER_EVIDENCE_LEASE_MS', 30_000, 100),
+    browserRecycleJobs: intFromEnv('RENDER_EVIDENCE_BROWSER_RECYCLE_JOBS', 50, 1),
+    rateLimitPerMinute: intFromEnv('RENDER_EVIDENCE_RATE_LIMIT', 1200, 0),
+    maxEventLoopDelayMs: intFromEnv('RENDER_EVIDENCE_MAX_EVENT_LOOP_DELAY_MS', 1000, 0),
+    maxRssBytes: intFromEnv('RENDER_EVIDENCE_MAX_RSS_MB', 2048, 0) * 1024 * 1024,
+    shutdownGraceMs: intFromEnv('RENDER_EVIDENCE_SHUTDOWN_GRACE_MS', 60_000, 0),
+    testFault: env.RENDER_EVIDENCE_TEST_FAULT ? parseFaultPlan(env.RENDER_EVIDENCE_TEST_FAULT, 'RENDER_EVIDENCE_TEST_FAULT') : undefined,
     ...overrides,
   };
+}
+
+/** A misspelt limit must stop the service with the variable's name, not run with NaN. */
+function intFromEnv(name: string, fallback: number, min: number): number {
+  const raw = process.env[name];
+  if (raw === undefined || raw === '') return fallback;
+  const n = Number(raw);
+  if (!Number.isInteger(n) || n < min) throw new Error(`${name} must be an integer >= ${min}, got ${JSON.stringify(raw)}`);
+  return n;
 }

@@ -1,16 +1,13 @@
-import puppeteer, { type Browser, type Page } from 'puppeteer-core';
-import type { z } from 'zod';
+import { mkdtemp, rm } from 'node:fs/promises';
+import os from 'node:os';
+import path from 'node:path';
+import puppeteer, { type Browser } from 'puppeteer-core';
 import { chromiumFlags, needsNoSandbox } from './chromium-flags.js';
+import type { FaultInjector } from './fault-injection.js';
+import { PageCallError, PageSession } from './page-session.js';
 import type { HarnessServer } from '../harness/harness-server.js';
 
-export class PageCallError extends Error {
-  constructor(
-    message: string,
-    readonly kind: 'timeout' | 'device-lost' | 'page-error' | 'browser-gone' | 'protocol',
-  ) {
-    super(message);
-  }
-}
+export { PageCallError, PageSession, type BlockedRequest } from './page-session.js';
 
 export interface DriverOptions {
   chromePath: string;
@@ -19,25 +16,40 @@ export interface DriverOptions {
   pageCallTimeoutMs: number;
 }
 
-/** One Chromium, launched once and reused; a fresh page per job. */
+/** How long Chromium gets to exit on close before it is killed. */
+const BROWSER_CLOSE_MS = 5_000;
+
+/**
+ * One Chromium with its own profile folder under the OS temp dir; a fresh page per job. The profile
+ * is ours (not puppeteer's) so that it is removed on close even after the browser crashed.
+ */
 export class BrowserDriver {
   private constructor(
     private readonly browser: Browser,
     readonly flags: string[],
     readonly version: string,
     readonly options: DriverOptions,
+    readonly profileDir: string,
+    private readonly faults: FaultInjector | undefined,
   ) {}
 
-  static async launch(options: DriverOptions): Promise<BrowserDriver> {
+  static async launch(options: DriverOptions, faults?: FaultInjector): Promise<BrowserDriver> {
     const flags = chromiumFlags({ hardwareGpu: options.hardwareGpu, extra: options.extraFlags });
-    const browser = await puppeteer.launch({
-      executablePath: options.chromePath,
-      headless: true,
-      // puppeteer edits the array it is given (it merges --enable-features): hand it a copy.
-      args: [...flags],
-      protocolTimeout: options.pageCallTimeoutMs + 30_000,
-    });
-    return new BrowserDriver(browser, flags, await browser.version(), options);
+    const profileDir = await mkdtemp(path.join(os.tmpdir(), 're-chromium-profile-'));
+    try {
+      const browser = await puppeteer.launch({
+        executablePath: options.chromePath,
+        headless: true,
+        // puppeteer edits the array it is given (it merges --enable-features): hand it a copy.
+        args: [...flags],
+        userDataDir: profileDir,
+        protocolTimeout: options.pageCallTimeoutMs + 30_000,
+      });
+      return new BrowserDriver(browser, flags, await browser.version(), options, profileDir, faults);
+    } catch (err) {
+      await removeProfile(profileDir);
+      throw err;
+    }
   }
 
   get sandboxed(): boolean {
@@ -53,86 +65,26 @@ export class BrowserDriver {
   }
 
   async openSession(harness: HarnessServer): Promise<PageSession> {
-    const page = await this.browser.newPage();
-    const session = new PageSession(page, harness.origin, this.options.pageCallTimeoutMs);
+    const page = await this.browser.newPage().catch((err: unknown) => {
+      throw new PageCallError(`could not open a page: ${err instanceof Error ? err.message : String(err)}`, this.connected ? 'page-error' : 'browser-gone');
+    });
+    const session = new PageSession(page, harness.origin, this.options.pageCallTimeoutMs, this.faults);
     await session.open();
     return session;
   }
 
+  /** Close Chromium (killing it if it does not exit in time) and remove its profile folder. */
   async close(): Promise<void> {
-    await this.browser.close().catch(() => undefined);
+    let timer: NodeJS.Timeout | undefined;
+    const late = new Promise<'late'>((resolve) => (timer = setTimeout(() => resolve('late'), BROWSER_CLOSE_MS)));
+    const outcome = await Promise.race([this.browser.close().catch(() => undefined), late]);
+    clearTimeout(timer);
+    if (outcome === 'late') this.browser.process()?.kill('SIGKILL');
+    await removeProfile(this.profileDir);
   }
 }
 
-/** A page on our harness origin; every call has a timeout and every foreign request is refused. */
-export class PageSession {
-  readonly blockedRequests: string[] = [];
-  readonly consoleErrors: string[] = [];
-
-  constructor(
-    private readonly page: Page,
-    private readonly origin: string,
-    private readonly timeoutMs: number,
-  ) {}
-
-  async open(): Promise<void> {
-    await this.page.setRequestInterception(true);
-    this.page.on('request', (req) => {
-      const url = req.url();
-      if (url.startsWith(`${this.origin}/`)) void req.continue();
-      else {
-        this.blockedRequests.push(url);
-        void req.abort('blockedbyclient');
-      }
-    });
-    this.page.on('console', (msg) => {
-      if (msg.type() === 'error') this.consoleErrors.push(msg.text());
-    });
-    this.page.on('pageerror', (err) => this.consoleErrors.push(String(err)));
-    await this.withTimeout('open', this.page.goto(`${this.origin}/harness/index.html`, { waitUntil: 'load' }));
-    await this.withTimeout('ready', this.page.waitForFunction(() => document.documentElement.dataset.harness === 'ready'));
-  }
-
-  /** Call `window.harness[name](...args)` and validate the reply. */
-  async call<S extends z.ZodType>(name: string, args: unknown[], schema: S, timeoutMs = this.timeoutMs): Promise<z.infer<S>> {
-    const result = await this.withTimeout(
-      name,
-      this.page.evaluate(
-        (n: string, a: unknown[]) => (window as unknown as { harness: Record<string, (...x: unknown[]) => unknown> }).harness[n]!(...a),
-        name,
-        args,
-      ),
-      timeoutMs,
-    );
-    const parsed = schema.safeParse(result);
-    if (!parsed.success) throw new PageCallError(`page reply to ${name} is malformed: ${parsed.error.issues[0]?.message ?? ''}`, 'protocol');
-    return parsed.data;
-  }
-
-  /** Evaluate arbitrary script in the page (tests use it to probe the sandbox). */
-  evaluate<T>(fn: () => T | Promise<T>): Promise<T> {
-    return this.withTimeout('evaluate', this.page.evaluate(fn) as Promise<T>);
-  }
-
-  private async withTimeout<T>(what: string, promise: Promise<T>, ms = this.timeoutMs): Promise<T> {
-    let timer: NodeJS.Timeout | undefined;
-    const timeout = new Promise<never>((_, reject) => {
-      timer = setTimeout(() => reject(new PageCallError(`timeout: page call ${what} exceeded ${ms} ms`, 'timeout')), ms);
-    });
-    try {
-      return await Promise.race([promise, timeout]);
-    } catch (err) {
-      if (err instanceof PageCallError) throw err;
-      const message = err instanceof Error ? err.message : String(err);
-      if (/device lost/i.test(message)) throw new PageCallError(message, 'device-lost');
-      if (/Target closed|Session closed|detached|Protocol error.*closed|browser has disconnected/i.test(message)) throw new PageCallError(message, 'browser-gone');
-      throw new PageCallError(`page call ${what} failed: ${message}`, 'page-error');
-    } finally {
-      clearTimeout(timer);
-    }
-  }
-
-  async close(): Promise<void> {
-    await this.page.close().catch(() => undefined);
-  }
+/** Child processes may still be writing into the profile for a moment after the browser exits. */
+function removeProfile(dir: string): Promise<void> {
+  return rm(dir, { recursive: true, force: true, maxRetries: 10, retryDelay: 100 });
 }

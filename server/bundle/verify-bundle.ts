@@ -1,8 +1,8 @@
 import { readFile } from 'node:fs/promises';
-import path from 'node:path';
 import type { z } from 'zod';
 import * as Files from '../../schemas/bundle-files.js';
 import { EvidenceManifest } from '../../schemas/evidence-manifest.js';
+import { resolveInside } from './confined-path.js';
 import { sha256 } from './digest.js';
 
 const NORMATIVE: Record<string, z.ZodType> = {
@@ -28,8 +28,10 @@ export interface Verification {
 export async function verifyBundle(dir: string): Promise<Verification> {
   const problems: string[] = [];
   let envelope: EvidenceManifest;
+  const envelopeFile = await resolveInside(dir, 'evidence-manifest.json');
+  if ('refused' in envelopeFile) return { ok: false, problems: [`evidence-manifest.json ${envelopeFile.refused === 'missing' ? 'missing' : 'escapes the bundle folder'}`] };
   try {
-    const parsed = EvidenceManifest.safeParse(JSON.parse(await readFile(path.join(dir, 'evidence-manifest.json'), 'utf8')));
+    const parsed = EvidenceManifest.safeParse(JSON.parse(await readFile(envelopeFile.file, 'utf8')));
     if (!parsed.success) return { ok: false, problems: parsed.error.issues.map((i) => `evidence-manifest.json ${i.path.join('.')}: ${i.message}`) };
     envelope = parsed.data;
   } catch (err) {
@@ -37,11 +39,17 @@ export async function verifyBundle(dir: string): Promise<Verification> {
   }
   for (const f of envelope.files) {
     if (f.status !== 'captured') continue;
+    // A listed path or symlink that leads out of the folder is reported, never followed.
+    const located = await resolveInside(dir, f.path);
+    if ('refused' in located) {
+      problems.push(located.refused === 'missing' ? `${f.path}: missing` : `${f.path}: escapes the bundle folder`);
+      continue;
+    }
     let body: Buffer;
     try {
-      body = await readFile(path.join(dir, f.path));
+      body = await readFile(located.file);
     } catch {
-      problems.push(`${f.path}: missing`);
+      problems.push(`${f.path}: unreadable`);
       continue;
     }
     if (body.byteLength !== f.byteLength) problems.push(`${f.path}: ${body.byteLength} bytes, envelope says ${f.byteLength}`);

@@ -1,7 +1,7 @@
 import { mkdir, writeFile } from 'node:fs/promises';
 import path from 'node:path';
-import { failureOf } from '../run/failure.js';
-import { RenderRuntime } from '../run/render-runtime.js';
+import { failureOf, leavesBrowserInDoubt } from '../run/failure.js';
+import { RenderRuntime, runtimeOptionsFrom } from '../run/render-runtime.js';
 import { runWorkload } from '../run/run-workload.js';
 import type { ServiceConfig } from '../config.js';
 import { collectManifestFiles, loadManifest } from './manifest-files.js';
@@ -17,7 +17,7 @@ export async function runCommand(inputs: string[], opts: { out: string; strict: 
     return EXIT.notMeasured;
   }
   await mkdir(opts.out, { recursive: true });
-  const runtime = new RenderRuntime({ chromePath: opts.config.chromePath, hardwareGpu: opts.config.hardwareGpu, extraFlags: opts.config.extraChromeFlags, pageCallTimeoutMs: opts.config.pageCallTimeoutMs });
+  const runtime = new RenderRuntime(runtimeOptionsFrom(opts.config));
   const tty = process.stderr.isTTY === true;
   const outcomes: WorkloadOutcome[] = [];
   try {
@@ -41,7 +41,7 @@ export async function runCommand(inputs: string[], opts: { out: string; strict: 
         process.stderr.write(`${tty ? '\r\x1b[2K' : ''}${label}: ${run.bundleId} (${run.gates.length - failed}/${run.gates.length} gates not failed, ${seconds().toFixed(1)} s)\n`);
       } catch (err) {
         const { kind, reason } = failureOf(err);
-        if (kind === 'browser-gone' || kind === 'device-lost') await runtime.restartBrowser();
+        if (leavesBrowserInDoubt(kind)) await runtime.restartBrowser();
         outcomes.push({ kind: 'error', file, workloadId: manifest.id, seconds: seconds(), reason: `${kind}: ${reason}` });
         process.stderr.write(`${tty ? '\r\x1b[2K' : ''}${label}: not measured (${kind}): ${reason}\n`);
       }

@@ -1,7 +1,7 @@
 import { PageCallError } from '../browser/browser-driver.js';
 import { MeasurementError } from './measure.js';
 
-export type FailureKind = 'invalid-manifest' | 'no-webgpu' | 'timeout' | 'device-lost' | 'browser-gone' | 'page-error' | 'protocol' | 'internal';
+export type FailureKind = 'invalid-manifest' | 'no-webgpu' | 'timeout' | 'device-lost' | 'browser-gone' | 'page-error' | 'protocol' | 'cancelled' | 'stalled' | 'internal';
 
 /** A one-line reason and a kind for anything that stopped a run from being measured. */
 export function failureOf(err: unknown): { kind: FailureKind; reason: string } {
@@ -12,4 +12,12 @@ export function failureOf(err: unknown): { kind: FailureKind; reason: string } {
     return { kind: err.kind, reason: message };
   }
   return { kind: 'internal', reason: message };
+}
+
+/**
+ * Failures after which the browser is not trusted with the next job: it is gone, its device is, or a
+ * page stopped answering (a wedged GPU process would wedge the next page too).
+ */
+export function leavesBrowserInDoubt(kind: FailureKind): boolean {
+  return kind === 'browser-gone' || kind === 'device-lost' || kind === 'timeout';
 }

@@ -9,6 +9,7 @@ import { claimVerdicts } from '../gates/claim-verdicts.js';
 import { effectiveGates } from '../gates/effective-gates.js';
 import { evaluateGate } from '../gates/evaluate-gates.js';
 import { computeMetrics } from '../mechanisms/compute-metrics.js';
+import { PageCallError } from '../browser/browser-driver.js';
 import { measure, type Progress } from './measure.js';
 import type { RenderRuntime } from './render-runtime.js';
 import { analyseTiming } from './timing-analysis.js';
@@ -21,13 +22,28 @@ export interface RunResult {
   adapter: string;
 }
 
+export interface RunControl {
+  /** Aborting closes the page: pending page calls fail with kind 'cancelled' and nothing is written. */
+  signal?: AbortSignal;
+  /** Called with the bundle id just before the bundle is written; throwing stops the write. */
+  beforeWrite?: (bundleId: string) => void;
+}
+
 /** The one path from a validated manifest to a written, verified bundle (CLI and service alike). */
-export async function runWorkload(runtime: RenderRuntime, manifest: WorkloadManifest, outDir: string, progress: Progress = () => undefined): Promise<RunResult> {
+export async function runWorkload(runtime: RenderRuntime, manifest: WorkloadManifest, outDir: string, progress: Progress = () => undefined, control: RunControl = {}): Promise<RunResult> {
+  const { signal } = control;
+  const cancelled = () => new PageCallError(`cancelled: ${String(signal?.reason ?? 'aborted')}`, 'cancelled');
+  if (signal?.aborted) throw cancelled();
   const startedAt = new Date().toISOString();
   const { harness, driver } = await runtime.acquire();
   const session = await driver.openSession(harness);
+  const kill = () => void session.kill(cancelled());
+  signal?.addEventListener('abort', kill, { once: true });
   try {
+    // Cancelled while the browser launched or the page opened: the listener came too late to hear it.
+    if (signal?.aborted) throw cancelled();
     const measurement = await measure(session, harness, manifest, progress);
+    runtime.observeAdapterLimits(measurement.info.limits);
     progress(0.9, 'evaluating gates');
     const adapterClass = classifyAdapter(measurement.info);
     const adapter = adapterLabel(measurement.info);
@@ -36,7 +52,9 @@ export async function runWorkload(runtime: RenderRuntime, manifest: WorkloadMani
     const ctx = { adapterClass, unavailable: computed.set.unavailable };
     const gates = effectiveGates(manifest).map((g) => evaluateGate(g, computed.set.metrics[g.metric], ctx));
     const verdicts = claimVerdicts(gates, { adapterClass, timestampQuerySupported: measurement.info.timestampQuerySupported });
-    if (session.blockedRequests.length > 0) measurement.events.push({ at: new Date().toISOString(), event: 'requests-blocked', detail: session.blockedRequests.join(' ') });
+    if (session.blockedRequests.length > 0) {
+      measurement.events.push({ at: new Date().toISOString(), event: 'requests-blocked', detail: session.blockedRequests.map((b) => `${b.url} (${b.blockedBy})`).join(' ') });
+    }
     const bundle = await buildBundle({
       manifest,
       measurement,
@@ -50,11 +68,14 @@ export async function runWorkload(runtime: RenderRuntime, manifest: WorkloadMani
       startedAt,
       finishedAt: new Date().toISOString(),
     });
+    if (signal?.aborted) throw cancelled();
+    control.beforeWrite?.(bundle.bundleId);
     progress(0.95, 'writing bundle');
     const dir = await writeBundle(bundle, outDir);
     progress(1, 'done');
     return { bundleId: bundle.bundleId, dir, envelope: bundle.envelope, gates, adapter };
   } finally {
+    signal?.removeEventListener('abort', kill);
     await session.close();
   }
 }

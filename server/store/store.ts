@@ -2,8 +2,38 @@ import Database from 'better-sqlite3';
 import { mkdirSync } from 'node:fs';
 import path from 'node:path';
 import type { BundleSummary, JobState, JobStatus } from '../../schemas/api.js';
+import { migrate } from './schema.js';
 
-/** The embedded store: jobs and the bundle index in SQLite; bundle folders live beside it on disk. */
+export interface NewJob {
+  id: string;
+  workloadId: string;
+  manifest: unknown;
+  requestDigest: string;
+  idempotencyKey?: string | undefined;
+  /** Queued plus running jobs at which the queue counts as full. */
+  cap: number;
+}
+
+export type EnqueueOutcome =
+  | { outcome: 'created'; job: JobStatus }
+  /** The same key with the same body: the job the first request created. */
+  | { outcome: 'replayed'; job: JobStatus }
+  /** The same key with a different body. */
+  | { outcome: 'key-conflict'; job: JobStatus }
+  | { outcome: 'full'; depth: number };
+
+export interface ClaimedJob {
+  job: JobStatus;
+  manifest: unknown;
+}
+
+export type CancelOutcome = { outcome: 'cancelled'; was: 'queued' | 'running'; job: JobStatus } | { outcome: 'finished'; job: JobStatus } | { outcome: 'missing' };
+
+/**
+ * The embedded store: a durable job queue and the bundle index in SQLite; bundle folders live beside
+ * it on disk. Every state change of a running job is conditional on its lease owner, so a worker that
+ * lost its job (cancelled, or requeued after its lease expired) cannot write over what came after.
+ */
 export class Store {
   private readonly db: Database.Database;
   readonly bundlesDir: string;
@@ -15,23 +45,27 @@ export class Store {
     this.db = new Database(path.join(dataDir, 'render-evidence.sqlite'));
     this.db.pragma('journal_mode = WAL');
     this.db.pragma('synchronous = FULL');
-    this.db.exec(`
-      CREATE TABLE IF NOT EXISTS jobs (
-        id TEXT PRIMARY KEY, workload_id TEXT NOT NULL, state TEXT NOT NULL, manifest TEXT NOT NULL,
-        progress REAL NOT NULL DEFAULT 0, message TEXT, error TEXT, error_kind TEXT, bundle_id TEXT,
-        attempts INTEGER NOT NULL DEFAULT 0, created_at TEXT NOT NULL, started_at TEXT, finished_at TEXT);
-      CREATE INDEX IF NOT EXISTS jobs_state ON jobs (state, created_at);
-      CREATE TABLE IF NOT EXISTS bundles (
-        id TEXT PRIMARY KEY, workload_id TEXT NOT NULL, skill TEXT NOT NULL, title TEXT NOT NULL,
-        created_at TEXT NOT NULL, adapter_class TEXT NOT NULL, adapter TEXT NOT NULL, verdicts TEXT NOT NULL,
-        gates_passed INTEGER NOT NULL, gates_failed INTEGER NOT NULL, gates_insufficient INTEGER NOT NULL, job_id TEXT);
-      CREATE INDEX IF NOT EXISTS bundles_workload ON bundles (workload_id, created_at);
-    `);
+    // Another process on the same data folder waits for the write lock instead of failing.
+    this.db.pragma('busy_timeout = 5000');
+    migrate(this.db);
   }
 
-  insertJob(id: string, workloadId: string, manifest: unknown): JobStatus {
-    this.db.prepare('INSERT INTO jobs (id, workload_id, state, manifest, created_at) VALUES (?, ?, ?, ?, ?)').run(id, workloadId, 'queued', JSON.stringify(manifest), new Date().toISOString());
-    return this.job(id)!;
+  /** Persist a job before it is acknowledged, unless its key was seen or the queue is full. */
+  enqueue(req: NewJob): EnqueueOutcome {
+    return this.db
+      .transaction((): EnqueueOutcome => {
+        if (req.idempotencyKey !== undefined) {
+          const seen = this.db.prepare('SELECT id, request_digest FROM jobs WHERE idempotency_key = ?').get(req.idempotencyKey) as { id: string; request_digest: string } | undefined;
+          if (seen) return { outcome: seen.request_digest === req.requestDigest ? 'replayed' : 'key-conflict', job: this.job(seen.id)! };
+        }
+        const depth = this.depth();
+        if (depth >= req.cap) return { outcome: 'full', depth };
+        this.db
+          .prepare('INSERT INTO jobs (id, workload_id, state, manifest, created_at, idempotency_key, request_digest) VALUES (?, ?, ?, ?, ?, ?, ?)')
+          .run(req.id, req.workloadId, 'queued', JSON.stringify(req.manifest), new Date().toISOString(), req.idempotencyKey ?? null, req.requestDigest);
+        return { outcome: 'created', job: this.job(req.id)! };
+      })
+      .immediate();
   }
 
   job(id: string): JobStatus | undefined {
@@ -40,45 +74,155 @@ export class Store {
   }
 
   jobs(limit = 100): JobStatus[] {
-    return (this.db.prepare('SELECT * FROM jobs ORDER BY created_at DESC LIMIT ?').all(limit) as JobRow[]).map(toJob);
-  }
-
-  manifestOf(id: string): unknown {
-    const row = this.db.prepare('SELECT manifest FROM jobs WHERE id = ?').get(id) as { manifest: string } | undefined;
-    return row && (JSON.parse(row.manifest) as unknown);
+    return (this.db.prepare('SELECT * FROM jobs ORDER BY created_at DESC, rowid DESC LIMIT ?').all(limit) as JobRow[]).map(toJob);
   }
 
   countByState(state: JobState): number {
     return (this.db.prepare('SELECT COUNT(*) AS n FROM jobs WHERE state = ?').get(state) as { n: number }).n;
   }
 
-  /** Claim the oldest queued job, atomically. */
-  claimNext(): JobStatus | undefined {
-    const claim = this.db.transaction(() => {
-      const row = this.db.prepare("SELECT id FROM jobs WHERE state = 'queued' ORDER BY created_at, rowid LIMIT 1").get() as { id: string } | undefined;
-      if (!row) return undefined;
-      this.db.prepare("UPDATE jobs SET state = 'running', attempts = attempts + 1, started_at = ?, progress = 0 WHERE id = ?").run(new Date().toISOString(), row.id);
-      return row.id;
-    });
-    const id = claim();
-    return id ? this.job(id) : undefined;
+  /** Jobs waiting or being worked on: what the queue cap bounds. */
+  depth(): number {
+    return (this.db.prepare("SELECT COUNT(*) AS n FROM jobs WHERE state IN ('queued', 'running')").get() as { n: number }).n;
   }
 
-  progress(id: string, fraction: number, message: string): void {
-    this.db.prepare('UPDATE jobs SET progress = ?, message = ? WHERE id = ?').run(fraction, message, id);
+  /** Mean seconds of the last succeeded jobs: how long until the queue frees a slot (Retry-After). */
+  typicalJobSeconds(): number | undefined {
+    const row = this.db
+      .prepare("SELECT AVG((julianday(finished_at) - julianday(started_at)) * 86400) AS s FROM (SELECT started_at, finished_at FROM jobs WHERE state = 'succeeded' ORDER BY finished_at DESC LIMIT 20)")
+      .get() as { s: number | null };
+    return row.s ?? undefined;
   }
 
-  succeed(id: string, bundleId: string): void {
-    this.db.prepare("UPDATE jobs SET state = 'succeeded', progress = 1, message = 'done', bundle_id = ?, finished_at = ? WHERE id = ?").run(bundleId, new Date().toISOString(), id);
+  /** Claim the oldest queued job for `owner` with a lease of `leaseMs`, atomically. */
+  claimNext(owner: string, leaseMs: number): ClaimedJob | undefined {
+    return this.db
+      .transaction((): ClaimedJob | undefined => {
+        const row = this.db.prepare("SELECT id, manifest FROM jobs WHERE state = 'queued' ORDER BY created_at, rowid LIMIT 1").get() as { id: string; manifest: string } | undefined;
+        if (!row) return undefined;
+        this.db
+          .prepare("UPDATE jobs SET state = 'running', attempts = attempts + 1, started_at = ?, progress = 0, message = 'started', lease_owner = ?, lease_expires_at = ? WHERE id = ?")
+          .run(new Date().toISOString(), owner, Date.now() + leaseMs, row.id);
+        return { job: this.job(row.id)!, manifest: JSON.parse(row.manifest) as unknown };
+      })
+      .immediate();
   }
 
-  fail(id: string, error: string, kind: string): void {
-    this.db.prepare("UPDATE jobs SET state = 'failed', error = ?, error_kind = ?, finished_at = ? WHERE id = ?").run(error, kind, new Date().toISOString(), id);
+  /** The heartbeat: false when the job is no longer ours (cancelled, or taken after an expiry). */
+  renewLease(id: string, owner: string, leaseMs: number): boolean {
+    return this.db.prepare("UPDATE jobs SET lease_expires_at = ? WHERE id = ? AND state = 'running' AND lease_owner = ?").run(Date.now() + leaseMs, id, owner).changes === 1;
   }
 
-  /** After a restart, a job left running was interrupted: queue it again (its attempt count stays). */
-  requeueInterrupted(): number {
-    return this.db.prepare("UPDATE jobs SET state = 'queued', message = 'requeued after restart' WHERE state = 'running'").run().changes;
+  /**
+   * Running jobs whose lease expired (their worker died or hung) go back to the queue with their
+   * attempt count, or fail once they have had `maxAttempts` starts. `exceptOwner` is the caller's
+   * own worker, which knows first-hand whether its job is alive.
+   */
+  requeueExpired(maxAttempts: number, exceptOwner: string, now = Date.now()): { requeued: string[]; failed: string[] } {
+    return this.db
+      .transaction(() => {
+        const stalled = this.db
+          .prepare("SELECT id, attempts FROM jobs WHERE state = 'running' AND (lease_expires_at IS NULL OR lease_expires_at < ?) AND (lease_owner IS NULL OR lease_owner != ?)")
+          .all(now, exceptOwner) as { id: string; attempts: number }[];
+        const requeued: string[] = [];
+        const failed: string[] = [];
+        for (const { id, attempts } of stalled) {
+          const what = `its lease expired during attempt ${attempts} of ${maxAttempts} (the worker died or hung)`;
+          if (attempts >= maxAttempts) {
+            this.finish(id, 'failed', { error: `stalled: ${what}`, kind: 'stalled' });
+            failed.push(id);
+          } else {
+            this.db.prepare("UPDATE jobs SET state = 'queued', message = ?, lease_owner = NULL, lease_expires_at = NULL WHERE id = ?").run(`requeued: ${what}`, id);
+            requeued.push(id);
+          }
+        }
+        return { requeued, failed };
+      })
+      .immediate();
+  }
+
+  /** After an interruption that was not the job's fault: run it again, or fail it once it had `maxAttempts` starts. */
+  retryOrFail(id: string, owner: string, maxAttempts: number, failure: { kind: string; reason: string }): 'requeued' | 'failed' | 'lost' {
+    return this.db.transaction(() => {
+      const row = this.db.prepare("SELECT attempts FROM jobs WHERE id = ? AND state = 'running' AND lease_owner = ?").get(id, owner) as { attempts: number } | undefined;
+      if (!row) return 'lost';
+      const what = `${failure.kind} on attempt ${row.attempts} of ${maxAttempts}: ${failure.reason}`;
+      if (row.attempts >= maxAttempts) {
+        this.finish(id, 'failed', { error: what, kind: failure.kind });
+        return 'failed';
+      }
+      this.db.prepare("UPDATE jobs SET state = 'queued', message = ?, lease_owner = NULL, lease_expires_at = NULL WHERE id = ?").run(`requeued after ${what}`, id);
+      return 'requeued';
+    })();
+  }
+
+  /** Graceful shutdown: the service stopped the job on purpose, so that start is given back. */
+  release(id: string, owner: string): boolean {
+    return (
+      this.db
+        .prepare("UPDATE jobs SET state = 'queued', attempts = attempts - 1, message = 'requeued: the service stopped before the job finished', lease_owner = NULL, lease_expires_at = NULL WHERE id = ? AND state = 'running' AND lease_owner = ?")
+        .run(id, owner).changes === 1
+    );
+  }
+
+  /** Just before a bundle is renamed into place: false when the job is no longer ours to write. */
+  markWriting(id: string, owner: string, bundleId: string): boolean {
+    return this.db.prepare("UPDATE jobs SET pending_bundle_id = ? WHERE id = ? AND state = 'running' AND lease_owner = ?").run(bundleId, id, owner).changes === 1;
+  }
+
+  /**
+   * Bundles renamed into place by attempts that never committed (the process died in between), of
+   * jobs no worker holds now. They were never acknowledged: the caller removes their folders.
+   */
+  uncommittedBundles(): { jobId: string; bundleId: string }[] {
+    return this.db
+      .prepare("SELECT id AS jobId, pending_bundle_id AS bundleId FROM jobs WHERE pending_bundle_id IS NOT NULL AND state != 'running' AND pending_bundle_id NOT IN (SELECT id FROM bundles)")
+      .all() as { jobId: string; bundleId: string }[];
+  }
+
+  forgetUncommittedBundle(jobId: string): void {
+    this.db.prepare('UPDATE jobs SET pending_bundle_id = NULL WHERE id = ?').run(jobId);
+  }
+
+  /** Commit a written bundle: index it and mark the job succeeded, or neither when the job is no longer ours. */
+  succeed(id: string, owner: string, bundle: BundleSummary): boolean {
+    return this.db.transaction(() => {
+      const changed = this.db
+        .prepare("UPDATE jobs SET state = 'succeeded', progress = 1, message = 'done', bundle_id = ?, pending_bundle_id = NULL, finished_at = ?, lease_owner = NULL, lease_expires_at = NULL WHERE id = ? AND state = 'running' AND lease_owner = ?")
+        .run(bundle.id, new Date().toISOString(), id, owner).changes;
+      if (changed === 1) this.indexBundle(bundle);
+      return changed === 1;
+    })();
+  }
+
+  fail(id: string, owner: string, error: string, kind: string): boolean {
+    const owned = this.db.prepare("SELECT 1 FROM jobs WHERE id = ? AND state = 'running' AND lease_owner = ?").get(id, owner);
+    if (!owned) return false;
+    this.finish(id, 'failed', { error, kind });
+    return true;
+  }
+
+  /** Cancel a queued or running job; a running one's worker notices (directly or by its heartbeat) and stops. */
+  cancel(id: string): CancelOutcome {
+    return this.db
+      .transaction((): CancelOutcome => {
+        const job = this.job(id);
+        if (!job) return { outcome: 'missing' };
+        if (job.state !== 'queued' && job.state !== 'running') return { outcome: 'finished', job };
+        this.finish(id, 'cancelled', { error: 'cancelled by request', kind: 'cancelled' });
+        return { outcome: 'cancelled', was: job.state, job: this.job(id)! };
+      })
+      .immediate();
+  }
+
+  progress(id: string, owner: string, fraction: number, message: string): void {
+    this.db.prepare("UPDATE jobs SET progress = ?, message = ? WHERE id = ? AND state = 'running' AND lease_owner = ?").run(fraction, message, id, owner);
+  }
+
+  private finish(id: string, state: 'failed' | 'cancelled', why: { error: string; kind: string }): void {
+    this.db
+      .prepare('UPDATE jobs SET state = ?, error = ?, error_kind = ?, finished_at = ?, lease_owner = NULL, lease_expires_at = NULL WHERE id = ?')
+      .run(state, why.error, why.kind, new Date().toISOString(), id);
   }
 
   indexBundle(b: BundleSummary): void {
@@ -87,7 +231,7 @@ export class Store {
       .run(b.id, b.workloadId, b.skill, b.title, b.createdAt, b.adapterClass, b.adapter, JSON.stringify(b.claimVerdicts), b.gates.passed, b.gates.failed, b.gates.insufficient, b.jobId);
   }
 
-  bundles(filter: { workloadId?: string; limit?: number } = {}): BundleSummary[] {
+  bundles(filter: { workloadId?: string | undefined; limit?: number } = {}): BundleSummary[] {
     const rows = filter.workloadId
       ? this.db.prepare('SELECT * FROM bundles WHERE workload_id = ? ORDER BY created_at DESC LIMIT ?').all(filter.workloadId, filter.limit ?? 500)
       : this.db.prepare('SELECT * FROM bundles ORDER BY created_at DESC LIMIT ?').all(filter.limit ?? 500);

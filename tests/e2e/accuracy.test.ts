@@ -1,4 +1,4 @@
-import { mkdtemp, readFile, writeFile } from 'node:fs/promises';
+import { mkdir, mkdtemp, readdir, readFile, writeFile } from 'node:fs/promises';
 import os from 'node:os';
 import path from 'node:path';
 import puppeteer from 'puppeteer-core';
@@ -11,7 +11,6 @@ import { startService, waitForJob, type TestService } from '../helpers/service.j
 const tmp = (name: string) => mkdtemp(path.join(os.tmpdir(), `re-${name}-`));
 const readJson = async <T = Record<string, unknown>>(file: string) => JSON.parse(await readFile(file, 'utf8')) as T;
 const onlyBundle = async (out: string) => {
-  const { readdir } = await import('node:fs/promises');
   const dirs = (await readdir(out, { withFileTypes: true })).filter((d) => d.isDirectory() && !d.name.startsWith('.'));
   expect(dirs).toHaveLength(1);
   return path.join(out, dirs[0]!.name);
@@ -66,6 +65,7 @@ describe('speed against accuracy: a GTAO sweep (real Chromium)', () => {
       expect(plot.ok).toBe(true);
       const rows = await page.$$eval('table[aria-labelledby="sweep"] tbody tr', (trs) => trs.length);
       expect(rows).toBe(12);
+      await mkdir('test-artifacts', { recursive: true });
       await page.screenshot({ path: path.resolve('test-artifacts', 'dashboard-sweep.png'), fullPage: true });
     } finally {
       await browser.close();

@@ -2,6 +2,7 @@ import { mkdtemp, readFile, readdir, writeFile, mkdir } from 'node:fs/promises';
 import os from 'node:os';
 import path from 'node:path';
 import { beforeAll, describe, expect, it } from 'vitest';
+import { collectManifestFiles } from '../../server/cli/manifest-files.js';
 import { runCli, type CliResult } from '../helpers/cli.js';
 import { unlabelledNumbers, validateWithExportedSchema } from '../helpers/bundle-checks.js';
 
@@ -22,7 +23,8 @@ describe('render-evidence run workloads (real Chromium, SwiftShader)', () => {
   it('exits 0 with one bundle per workload, junit.xml and summary.md', async () => {
     expect(result.stderr).not.toMatch(/not measured/);
     expect(result.code).toBe(0);
-    expect(bundles.map((b) => path.basename(b).split('.')[0]).sort()).toEqual(['aurora-slab', 'gold-walnut-plate', 'gtao-sweep', 'gtao-wall-receiver']);
+    const ids = await Promise.all((await collectManifestFiles(['workloads'])).map(async (f) => (await readJson(f)).id as string));
+    expect(bundles.map((b) => path.basename(b).split('.')[0]).sort()).toEqual(ids.sort());
     const junit = await readFile(path.join(out, 'junit.xml'), 'utf8');
     let gates = 0;
     for (const b of bundles) gates += ((await readJson(path.join(b, 'gates.json'))) as { gates: unknown[] }).gates.length;

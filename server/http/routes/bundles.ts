@@ -3,11 +3,13 @@ import path from 'node:path';
 import type { FastifyPluginAsyncZod } from 'fastify-type-provider-zod';
 import { z } from 'zod';
 import { ApiError, BundleDetail, BundleSummary } from '../../../schemas/api.js';
+import { resolveInside } from '../../bundle/confined-path.js';
 import { verifyBundle } from '../../bundle/verify-bundle.js';
 import type { AppDeps } from '../app.js';
 
 const BundleId = z.string().regex(/^[A-Za-z0-9][A-Za-z0-9._:-]{0,159}$/);
 const MEDIA: Record<string, string> = { '.json': 'application/json', '.png': 'image/png', '.bin': 'application/octet-stream' };
+const ENVELOPE = 'evidence-manifest.json';
 
 export const bundleRoutes: FastifyPluginAsyncZod<AppDeps> = async (app, { store }) => {
   app.get(
@@ -23,7 +25,8 @@ export const bundleRoutes: FastifyPluginAsyncZod<AppDeps> = async (app, { store 
       const summary = store.bundle(req.params.id);
       if (!summary) return reply.code(404).send({ error: `no bundle ${req.params.id}` });
       const check = await verifyBundle(store.bundleDir(summary.id));
-      return { summary, integrity: { ok: check.ok, problems: check.problems }, files: ['evidence-manifest.json', ...(check.envelope?.files.filter((f) => f.status === 'captured').map((f) => f.path) ?? [])] };
+      const files = [ENVELOPE, ...(check.envelope?.files.filter((f) => f.status === 'captured').map((f) => f.path) ?? [])];
+      return { summary, corrupt: !check.ok, integrity: { ok: check.ok, problems: check.problems }, files };
     },
   );
 
@@ -35,11 +38,17 @@ export const bundleRoutes: FastifyPluginAsyncZod<AppDeps> = async (app, { store 
       if (!summary) return reply.code(404).send({ error: `no bundle ${req.params.id}` });
       const dir = store.bundleDir(summary.id);
       const wanted = req.params['*'];
-      // Only paths the envelope lists are served: nothing else under the data folder is reachable.
-      const envelope = JSON.parse(await readFile(path.join(dir, 'evidence-manifest.json'), 'utf8')) as { files: { path: string; status: string }[] };
-      const listed = wanted === 'evidence-manifest.json' || envelope.files.some((f) => f.path === wanted && f.status === 'captured');
-      if (!listed) return reply.code(404).send({ error: `bundle ${summary.id} lists no file ${wanted}` });
-      return reply.type(MEDIA[path.extname(wanted)] ?? 'application/octet-stream').send(await readFile(path.join(dir, wanted)));
+      const refuse = () => reply.code(404).send({ error: `bundle ${summary.id} lists no file ${wanted}` });
+      // Two fences: only paths the envelope lists are served, and only where they really lie inside the
+      // bundle folder (no `..`, no symlink out): nothing else under the data folder is reachable.
+      const envelopeFile = await resolveInside(dir, ENVELOPE);
+      if ('refused' in envelopeFile) return refuse();
+      const envelope = JSON.parse(await readFile(envelopeFile.file, 'utf8')) as { files: { path: string; status: string }[] };
+      const listed = wanted === ENVELOPE || envelope.files.some((f) => f.path === wanted && f.status === 'captured');
+      if (!listed) return refuse();
+      const located = await resolveInside(dir, wanted);
+      if ('refused' in located) return refuse();
+      return reply.type(MEDIA[path.extname(wanted)] ?? 'application/octet-stream').send(await readFile(located.file));
     },
   );
 };

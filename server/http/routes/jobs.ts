@@ -3,14 +3,34 @@ import { z } from 'zod';
 import { ApiError, JobStatus } from '../../../schemas/api.js';
 import type { AppDeps } from '../app.js';
 
-export const jobRoutes: FastifyPluginAsyncZod<AppDeps> = async (app, { store }) => {
+const JobParams = z.object({ id: z.string().uuid() });
+
+export const jobRoutes: FastifyPluginAsyncZod<AppDeps> = async (app, { store, queue }) => {
   app.get('/v1/jobs', { schema: { summary: 'Recent jobs', response: { 200: z.array(JobStatus) } } }, async () => store.jobs());
   app.get(
     '/v1/jobs/:id',
-    { schema: { summary: 'One job: state, progress, error', params: z.object({ id: z.string().uuid() }), response: { 200: JobStatus, 404: ApiError } } },
+    { schema: { summary: 'One job: state, progress, error', params: JobParams, response: { 200: JobStatus, 404: ApiError } } },
     async (req, reply) => {
       const job = store.job(req.params.id);
       return job ? job : reply.code(404).send({ error: `no job ${req.params.id}` });
+    },
+  );
+  app.delete(
+    '/v1/jobs/:id',
+    {
+      schema: {
+        summary: 'Cancel a queued or running job',
+        description: 'A running job has its page closed and writes no bundle. A finished job is answered 409.',
+        security: [{ bearer: [] }],
+        params: JobParams,
+        response: { 200: JobStatus, 401: ApiError, 404: ApiError, 409: ApiError },
+      },
+    },
+    async (req, reply) => {
+      const cancelled = queue.cancel(req.params.id);
+      if (cancelled.outcome === 'missing') return reply.code(404).send({ error: `no job ${req.params.id}` });
+      if (cancelled.outcome === 'finished') return reply.code(409).send({ error: `job ${req.params.id} already ${cancelled.job.state}: nothing to cancel` });
+      return cancelled.job;
     },
   );
 };

@@ -1,0 +1,42 @@
+import type Database from 'better-sqlite3';
+
+/**
+ * Tables of the embedded store. A running job holds a lease (owner + expiry) renewed by its worker's
+ * heartbeat; an expired lease means the worker died or hung, and the job goes back to the queue.
+ */
+const TABLES = `
+  CREATE TABLE IF NOT EXISTS jobs (
+    id TEXT PRIMARY KEY, workload_id TEXT NOT NULL, state TEXT NOT NULL, manifest TEXT NOT NULL,
+    progress REAL NOT NULL DEFAULT 0, message TEXT, error TEXT, error_kind TEXT, bundle_id TEXT,
+    attempts INTEGER NOT NULL DEFAULT 0, created_at TEXT NOT NULL, started_at TEXT, finished_at TEXT);
+  CREATE INDEX IF NOT EXISTS jobs_state ON jobs (state, created_at);
+  CREATE TABLE IF NOT EXISTS bundles (
+    id TEXT PRIMARY KEY, workload_id TEXT NOT NULL, skill TEXT NOT NULL, title TEXT NOT NULL,
+    created_at TEXT NOT NULL, adapter_class TEXT NOT NULL, adapter TEXT NOT NULL, verdicts TEXT NOT NULL,
+    gates_passed INTEGER NOT NULL, gates_failed INTEGER NOT NULL, gates_insufficient INTEGER NOT NULL, job_id TEXT);
+  CREATE INDEX IF NOT EXISTS bundles_workload ON bundles (workload_id, created_at);
+`;
+
+/** Columns added after the first release; a data folder written by it gains them on open. */
+const ADDED_JOB_COLUMNS: Record<string, string> = {
+  lease_owner: 'TEXT',
+  /** Epoch milliseconds. */
+  lease_expires_at: 'INTEGER',
+  idempotency_key: 'TEXT',
+  /** Digest of the canonical JSON of the accepted manifest, to tell a replay from a reused key. */
+  request_digest: 'TEXT',
+  /** Set just before a bundle folder is renamed into place, cleared when the job commits. */
+  pending_bundle_id: 'TEXT',
+};
+
+const INDEXES = `
+  CREATE UNIQUE INDEX IF NOT EXISTS jobs_idempotency ON jobs (idempotency_key) WHERE idempotency_key IS NOT NULL;
+  CREATE INDEX IF NOT EXISTS jobs_bundle ON bundles (job_id);
+`;
+
+export function migrate(db: Database.Database): void {
+  db.exec(TABLES);
+  const have = new Set((db.prepare('PRAGMA table_info(jobs)').all() as { name: string }[]).map((c) => c.name));
+  for (const [name, type] of Object.entries(ADDED_JOB_COLUMNS)) if (!have.has(name)) db.exec(`ALTER TABLE jobs ADD COLUMN ${name} ${type}`);
+  db.exec(INDEXES);
+}

@@ -1,0 +1,23 @@
+import { readFileSync } from 'node:fs';
+
+/**
+ * The cheapest real render: the aurora slab at 32x18 with few ray steps and 2-4 samples, no warm-up.
+ * Its gates may fail at these settings; the job still measures and writes a bundle, which is what
+ * the fault, load and queue tests need. `framePolicy` overrides widen it where a test needs a long
+ * sampling phase to act in.
+ */
+export function cheapAurora(framePolicy: Record<string, number> = {}): Record<string, unknown> {
+  const m = JSON.parse(readFileSync('workloads/vfx/aurora-slab.json', 'utf8')) as Record<string, Record<string, unknown>>;
+  return {
+    ...m,
+    resolution: { width: 32, height: 18, dpr: 1 },
+    graph: { ...m.graph, steps: 8, referenceSteps: [16] },
+    framePolicy: { ...m.framePolicy, warmupFrames: 0, minSamples: 2, maxSamples: 4, ...framePolicy },
+  };
+}
+
+/** A sampling phase of about two seconds at these settings: time for a test to kill, cancel or stop mid-job. */
+export const LONG_SAMPLING = { minSamples: 200, maxSamples: 200, maxSeconds: 60 };
+
+export const postJson = (base: string, body: unknown, headers: Record<string, string> = {}) =>
+  fetch(`${base}/v1/workloads`, { method: 'POST', body: typeof body === 'string' ? body : JSON.stringify(body), headers: { 'content-type': 'application/json', ...headers } });
