@@ -1,5 +1,6 @@
 import { z } from 'zod';
 import { ClaimName, LabelledNumber, Slug } from './labelled.js';
+import { MATERIAL_PLATE_OPTIONS, MaterialColorGraph, MaterialInstancesGraph, MaterialLedgerGraph, MaterialProbeGraph, MaterialTerrainGraph } from './material-graphs.js';
 
 /** Limits that hold on any adapter; the adapter's own maxTextureDimension2D is checked at run time. */
 export const MANIFEST_LIMITS = {
@@ -21,7 +22,7 @@ export type Feature = z.infer<typeof Feature>;
 const int = (min: number, max: number) => z.number().int().min(min).max(max);
 const real = (min: number, max: number) => z.number().min(min).max(max);
 
-export const MaterialIdentity = z.enum(['antique-gold', 'walnut']);
+export const MaterialIdentity = z.enum(['antique-gold', 'walnut', 'ebony', 'lava']);
 
 export const MaterialPlateGraph = z.strictObject({
   kind: z.literal('material-plate'),
@@ -31,20 +32,52 @@ export const MaterialPlateGraph = z.strictObject({
   textureScaleMeters: real(1e-3, 100),
   heightScaleMeters: real(0, 0.1),
   f0ProbeIor: real(1, 3),
+  ...MATERIAL_PLATE_OPTIONS,
 });
 
 export const GtaoGraph = z.strictObject({
   kind: z.literal('gtao'),
-  scene: z.enum(['wall-receiver']),
+  /**
+   * `wall-receiver` (hemisphere + sun), the same geometry lit by `direct-only` light or by
+   * `emissive-only` materials (AO must not change either), an `open-plane` with no occluder in
+   * radius, `thin-silhouette` slats floating far in front of a wall/floor crease, and
+   * `transparent-receiver` (a transparent box beside the opaque one).
+   */
+  scene: z.enum(['wall-receiver', 'direct-only', 'emissive-only', 'open-plane', 'thin-silhouette', 'transparent-receiver']),
   samples: int(1, 64),
   resolutionScale: real(0.1, 1),
   radius: real(0.01, 10),
   thickness: real(0.01, 10),
+  /** Camera path: the scene's `three-quarter` view or a `grazing` view a few degrees above the receiver. */
+  camera: z.enum(['three-quarter', 'grazing']).default('three-quarter'),
+  /** Camera near/far planes (the page refuses near >= far). */
+  near: real(1e-4, 10).default(0.1),
+  far: real(1, 1e6).default(50),
+  /** The seed tier the manifest claims; gated against the built graph, never applied to it. */
+  tier: z.enum(['none', 'full', 'balanced', 'constrained']).default('none'),
   /**
    * How an arm without the `ao` feature turns AO off: `rebuild` the output graph without it (the
    * seed's rule), or `zero-strength`, the known mistake that keeps its passes in the graph.
    */
   aoBypass: z.enum(['rebuild', 'zero-strength']).default('rebuild'),
+  /**
+   * `candidate`: the comparison candidate (without `ao`) is built with the complete AO graph, drawn,
+   * then switched off at run time by `aoBypass`; the baseline is built without AO from the start.
+   */
+  toggleOff: z.enum(['none', 'candidate']).default('none'),
+  /**
+   * Temporal policy: `traa` enables GTAO's temporal rotation with a live TRAA resolve;
+   * `rotation-only` is the known mistake of rotating the pattern without TRAA.
+   */
+  temporal: z.enum(['off', 'traa', 'rotation-only']).default('off'),
+  /** On a camera cut: `rebuild` the TRAA node and output graph (the seed's rule), or the mistake of keeping its history. */
+  cameraCut: z.enum(['none', 'rebuild', 'keep-history']).default('none'),
+  /** Known mistakes, each modelled so a negative test can catch it: AO as a final-colour multiply, ... */
+  aoComposition: z.enum(['indirect', 'final-multiply']).default('indirect'),
+  /** ... visibility read through each mesh's uv() instead of screenUV, ... */
+  aoSampling: z.enum(['screen-uv', 'mesh-uv']).default('screen-uv'),
+  /** ... and denoise() embedded in builtinAOContext instead of materialised once with rtt(). */
+  denoisePlacement: z.enum(['materialized', 'inline']).default('materialized'),
 });
 
 export const AuroraGraph = z.strictObject({
@@ -55,9 +88,77 @@ export const AuroraGraph = z.strictObject({
   timeSeconds: real(0, 1e4),
   fovDeg: real(10, 120),
   pitchDeg: real(-10, 89),
+  /** Observer anchor height (seed: 10); the ray is advanced 10 units before intersection. 50..125 starts inside the slab. */
+  observerHeight: real(-100, 1000).default(10),
+  /** `step-length` (the seed) or `unweighted`, the known mistake that drops stepLength from accumulation. */
+  accumulation: z.enum(['step-length', 'unweighted']).default('step-length'),
+  /** `seed` 500 x 1000 footprint, or `widened` (x40), the known mistake that stuffs a horizon band. */
+  footprint: z.enum(['seed', 'widened']).default('seed'),
 });
 
-export const Graph = z.discriminatedUnion('kind', [MaterialPlateGraph, GtaoGraph, AuroraGraph]);
+/** The 32x16 upper-hemisphere equirect probe of the same emitting field (4 supersamples per texel). */
+export const AuroraProbeGraph = z.strictObject({
+  kind: z.literal('aurora-probe'),
+  steps: int(1, 1000),
+  intensity: real(0, 10),
+  timeSeconds: real(0, 1e4),
+  /** The probe is also read back with the frame clock this much later (field time held). */
+  laterSeconds: real(0.001, 1e4),
+  observerHeight: real(-100, 1000).default(10),
+  /** `texel` (the seed: texel + sampleIndex*3.7) or `frame-time`, the known mistake that makes the probe pulse. */
+  probeJitter: z.enum(['texel', 'frame-time']).default('texel'),
+  footprint: z.enum(['seed', 'widened']).default('seed'),
+});
+
+/** Filmic HDR lens flare over a procedural HDR plate; the source placed by its 3D field angle. */
+export const LensFlareGraph = z.strictObject({
+  kind: z.literal('lens-flare'),
+  /** Vertical FOV, the seed's permitted 26-105 degrees. */
+  fovDeg: real(26, 105),
+  /** Second FOV the isolated pupil is also rendered at, the source's field angle unchanged. */
+  compareFovDeg: real(26, 105),
+  /** Angle between the source direction and the camera forward; 0 is the optical axis, > 90 behind. */
+  fieldAngleDeg: real(0, 180),
+  /** Direction of the field offset around the axis, 0 = screen right, 90 = up. */
+  rollDeg: real(-180, 180),
+  cameraPitchDeg: real(-30, 60).default(6),
+  /** Peak linear luminance of the plate's sun core (HDR; the extraction gate is 4-18). */
+  sunLuminance: real(0, 20000),
+  strength: real(0, 2),
+  effectMix: int(0, 1).default(1),
+  timeSeconds: real(0, 1e4).default(0),
+  /** `last-finite` (the seed) or `normalize-zero`, the known mistake that normalises a zero optical-axis vector. */
+  axisDirection: z.enum(['last-finite', 'normalize-zero']).default('last-finite'),
+  /** `field-angle` (the seed's 3D field cosine) or `screen-radius`, the known mistake that deforms from screen radius. */
+  deformation: z.enum(['field-angle', 'screen-radius']).default('field-angle'),
+  /** `facing-and-frame` (the seed) or `frame-only`, the known mistake without the 0.015-0.12 facing fade. */
+  visibility: z.enum(['facing-and-frame', 'frame-only']).default('facing-and-frame'),
+});
+
+/** Additive holographic rim shells: a two-shape handover, a far band probe and a squashed rim instance. */
+export const HologramGraph = z.strictObject({
+  kind: z.literal('hologram'),
+  /** Absolute elapsed time: the cycle index and sweep progress are read from it. */
+  timeSeconds: real(0, 1e4),
+  cameraDistance: real(2, 5000).default(5),
+  /** Camera elevation about the live sweep line (0: the eye on the line's plane). */
+  cameraElevationDeg: real(-85, 85).default(0),
+  /** Distance of the far shell whose scanlines must fade to the band mean. */
+  farDistance: real(10, 1e5).default(150),
+  /** Non-uniform scale of the rim-check instance. */
+  rimScaleX: real(0.001, 10).default(1.6),
+  rimScaleY: real(0.001, 10).default(0.6),
+  rimScaleZ: real(0.001, 10).default(1),
+  glitch: z.boolean().default(true),
+  /** `band-mean` (the seed: 0.25 for pow(fract(x), 3)) or `zero`, the known mistake that dims with distance. */
+  scanlineFade: z.enum(['band-mean', 'zero']).default('band-mean'),
+  /** `shared` union range (the seed) or `per-shape`, the known mistake that makes the sweep line jump. */
+  sweepRange: z.enum(['shared', 'per-shape']).default('shared'),
+  /** `inverse-transpose` normal matrix (the seed) or `model-basis`, the known mistake on squashed instances. */
+  rimNormal: z.enum(['inverse-transpose', 'model-basis']).default('inverse-transpose'),
+});
+
+export const Graph = z.discriminatedUnion('kind', [MaterialPlateGraph, MaterialProbeGraph, MaterialColorGraph, MaterialLedgerGraph, MaterialInstancesGraph, MaterialTerrainGraph, GtaoGraph, AuroraGraph, AuroraProbeGraph, LensFlareGraph, HologramGraph]);
 export type Graph = z.infer<typeof Graph>;
 export type GraphKind = Graph['kind'];
 
@@ -207,8 +308,16 @@ export type WorkloadManifest = z.infer<typeof WorkloadManifest>;
 
 export const SKILL_OF_GRAPH: Record<GraphKind, Skill> = {
   'material-plate': 'threejs-procedural-materials',
+  'material-probe': 'threejs-procedural-materials',
+  'material-color': 'threejs-procedural-materials',
+  'material-ledger': 'threejs-procedural-materials',
+  'material-instances': 'threejs-procedural-materials',
+  'material-terrain': 'threejs-procedural-materials',
   gtao: 'threejs-ambient-contact-shading',
   'aurora-slab': 'threejs-procedural-vfx',
+  'aurora-probe': 'threejs-procedural-vfx',
+  'lens-flare': 'threejs-procedural-vfx',
+  hologram: 'threejs-procedural-vfx',
 };
 
 /** Device-pixel size of the render targets a manifest asks for. */
@@ -262,4 +371,4 @@ function checkOverrides(m: z.infer<typeof ManifestShape>, ctx: z.RefinementCtx):
   });
 }
 
-const GRAPH_SHAPES = { 'material-plate': MaterialPlateGraph.shape, gtao: GtaoGraph.shape, 'aurora-slab': AuroraGraph.shape } as const;
+const GRAPH_SHAPES = { 'material-plate': MaterialPlateGraph.shape, 'material-probe': MaterialProbeGraph.shape, 'material-color': MaterialColorGraph.shape, 'material-ledger': MaterialLedgerGraph.shape, 'material-instances': MaterialInstancesGraph.shape, 'material-terrain': MaterialTerrainGraph.shape, gtao: GtaoGraph.shape, 'aurora-slab': AuroraGraph.shape, 'aurora-probe': AuroraProbeGraph.shape, 'lens-flare': LensFlareGraph.shape, hologram: HologramGraph.shape } as const;

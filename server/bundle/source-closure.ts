@@ -12,6 +12,7 @@ const CLOSURE = [
   path.join(THREE_DIR, 'build', 'three.tsl.js'),
   path.join(THREE_DIR, 'examples', 'jsm', 'tsl', 'display', 'GTAONode.js'),
   path.join(THREE_DIR, 'examples', 'jsm', 'tsl', 'display', 'DenoiseNode.js'),
+  path.join(THREE_DIR, 'examples', 'jsm', 'tsl', 'display', 'BloomNode.js'),
 ];
 
 let cached: Promise<{ sourceClosureHash: Sha256; buildRevision: Sha256; threeVersion: string }> | undefined;

@@ -3,10 +3,18 @@ import { scanValues, type ScanResult } from '../image/readback.js';
 import { primaryArmName } from '../run/arm-plan.js';
 import type { Measurement } from '../run/measure.js';
 import type { TimingAnalysis } from '../run/timing-analysis.js';
+import { auroraProbeMetrics } from './aurora-probe.js';
 import { auroraSlabMetrics } from './aurora-slab.js';
 import { decodeTarget, type DecodedTarget } from './decoded-target.js';
 import { gtaoMetrics } from './gtao.js';
+import { hologramMetrics } from './hologram.js';
+import { lensFlareMetrics } from './lens-flare.js';
+import { materialColorMetrics } from './material-color.js';
+import { materialInstancesMetrics } from './material-instances.js';
+import { materialLedgerMetrics } from './material-ledger.js';
 import { materialPlateMetrics } from './material-plate.js';
+import { materialProbeMetrics } from './material-probe.js';
+import { materialTerrainMetrics } from './material-terrain.js';
 import { MetricSet, type MetricInputs } from './metric-set.js';
 import { pipelineMetrics } from './pipeline-metrics.js';
 import { sweepMetrics, type SweepOutcome } from './sweep-metrics.js';
@@ -14,8 +22,16 @@ import { timingMetrics } from './timing-metrics.js';
 
 const MECHANISMS: Record<GraphKind, (inputs: MetricInputs, out: MetricSet) => void> = {
   'material-plate': materialPlateMetrics,
+  'material-probe': materialProbeMetrics,
+  'material-color': materialColorMetrics,
+  'material-ledger': materialLedgerMetrics,
+  'material-instances': materialInstancesMetrics,
+  'material-terrain': materialTerrainMetrics,
   gtao: gtaoMetrics,
   'aurora-slab': auroraSlabMetrics,
+  'aurora-probe': auroraProbeMetrics,
+  'lens-flare': lensFlareMetrics,
+  hologram: hologramMetrics,
 };
 
 export interface ComputedMetrics {

@@ -27,3 +27,14 @@ export function luminances(t: DecodedTarget): number[] {
   }
   return out;
 }
+
+/** One channel of a packed view as its own target (in channel 0), alpha kept so coverage still reads. */
+export function channelOf(t: DecodedTarget, channel: number, name: string): DecodedTarget {
+  if (channel < 0 || channel >= t.channels) throw new RangeError(`${t.name} has no channel ${channel}`);
+  const data = new Float32Array(t.width * t.height * 4);
+  for (let i = 0; i < t.width * t.height; i++) {
+    data[i * 4] = t.data[i * t.channels + channel]!;
+    data[i * 4 + 3] = t.channels === 4 ? t.data[i * 4 + 3]! : 1;
+  }
+  return { ...t, name, channels: 4, data };
+}

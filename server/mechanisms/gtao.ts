@@ -1,8 +1,16 @@
-import { gtaoTapsPerPixel } from '../derived/formulas.js';
-import { primaryFacts, type MetricInputs, type MetricSet } from './metric-set.js';
+import { gtaoAccuracyMetrics } from './gtao-accuracy.js';
+import { gtaoDerivedMetrics } from './gtao-derived.js';
+import { gtaoPlacementMetrics } from './gtao-placement.js';
+import { gtaoReconstructionMetrics } from './gtao-reconstruction.js';
+import { gtaoTemporalMetrics } from './gtao-temporal.js';
+import type { MetricInputs, MetricSet } from './metric-set.js';
 
+/** Every GTAO claim group: derived vs built, placement, reconstruction, temporal, accuracy. */
 export function gtaoMetrics(inputs: MetricInputs, out: MetricSet): void {
-  const samples = primaryFacts(inputs)['built.gtao-samples'];
-  if (samples === undefined) out.missing('derived.gtao-taps-per-pixel', `arm ${inputs.primary} built no GTAONode`);
-  else out.put('derived.gtao-taps-per-pixel', gtaoTapsPerPixel(samples), 'depth taps / AO pixel', 'Derived', `2 * D * S, D = samples < 30 ? 3 : 5, S = floor((samples + D - 1) / D), with the built GTAONode's samples uniform ${samples}`);
+  if (process.env.AO_DEBUG) for (const a of inputs.build.arms) for (const [k, v] of Object.entries(a.facts)) out.put(`debug.${a.name}.${k}`, v, 'x', 'Measured', 'debug');
+  gtaoDerivedMetrics(inputs, out);
+  gtaoPlacementMetrics(inputs, out);
+  gtaoReconstructionMetrics(inputs, out);
+  gtaoTemporalMetrics(inputs, out);
+  gtaoAccuracyMetrics(inputs, out);
 }

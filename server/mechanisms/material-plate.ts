@@ -1,5 +1,8 @@
 import { fresnelF0 } from '../derived/formulas.js';
+import { maskedMax, pairedChange, thresholdMask, unitLengthError } from '../image/material-measures.js';
 import { regionMean } from '../image/readback.js';
+import { channelOf, type DecodedTarget } from './decoded-target.js';
+import { attachmentMetrics, interior, views } from './material-common.js';
 import { primaryFacts, primaryView, type MetricInputs, type MetricSet } from './metric-set.js';
 
 /** The centre quarter of a target: away from plate edges, at normal incidence. */
@@ -29,15 +32,77 @@ export function materialPlateMetrics(inputs: MetricInputs, out: MetricSet): void
     out.put('materials.measured-f0', (d - black) / (white - black), 'reflectance', 'Measured', `(L_dielectric - L_black) / (L_white - L_black), centre-quarter luminance of mirror plates at normal incidence under uniform radiance, ${inputs.adapter}`);
   }
 
-  const m = primaryView(inputs, 'metalness');
-  if (!m) {
-    for (const k of ['materials.metalness-interior-mixture-fraction', 'materials.metalness-boundary-fraction']) out.missing(k, 'metalness channel readback missing');
+  metalnessMetrics(inputs, out);
+  normalMetrics(inputs, out, 'normal', 'materials');
+  specularAAMetrics(inputs, out);
+  emissionMetrics(inputs, out);
+  attachmentMetrics(inputs, out);
+}
+
+function metalnessMetrics(inputs: MetricInputs, out: MetricSet): void {
+  const slots = primaryView(inputs, 'slots');
+  if (!slots) {
+    for (const k of ['materials.metalness-interior-mixture-fraction', 'materials.metalness-boundary-fraction']) out.missing(k, `readback of ${inputs.primary}.slots (metalness channel) missing`);
     return;
   }
+  const m = channelOf(slots, 0, 'metalness');
   const { interior, boundary, covered } = classifyMetalness(m.data, m.width, m.height, m.channels);
-  const src = `metalness channel readback, pixels farther than 1e-3 from 0 and 1, ${inputs.adapter}`;
+  const src = `metalness property of the lit material (MRT channel view), pixels farther than 1e-3 from 0 and 1, ${inputs.adapter}`;
   out.put('materials.metalness-interior-mixture-fraction', covered ? interior / covered : NaN, 'fraction of covered pixels', 'Measured', `${src}, not on a filtered identity boundary`);
   out.put('materials.metalness-boundary-fraction', covered ? boundary / covered : NaN, 'fraction of covered pixels', 'Measured', `${src}, on a filtered identity boundary (3x3 range >= 0.25)`);
+}
+
+/** Covered pixels of a normal view must be unit length (mean and max of | |n| - 1 |). */
+export function normalMetrics(inputs: MetricInputs, out: MetricSet, view: string, prefix: string): void {
+  const keys = [`${prefix}.normal-unit-length-mean-error`, `${prefix}.normal-unit-length-max-error`];
+  const n = primaryView(inputs, view);
+  if (!n) return keys.forEach((k) => out.missing(k, `normal view ${inputs.primary}.${view} missing`));
+  const e = unitLengthError(n, interior(n));
+  const src = `| |n| - 1 | of normalView read back from the lit material (MRT view ${view}) over ${e.pixels} covered pixels, ${inputs.adapter}`;
+  out.put(keys[0]!, e.mean, 'length error', 'Measured', `mean ${src}`);
+  out.put(keys[1]!, e.max, 'length error', 'Measured', `max ${src}`);
+}
+
+/** Roughness after AA >= before everywhere and <= 1; unchanged on the control with zero material detail. */
+function specularAAMetrics(inputs: MetricInputs, out: MetricSet): void {
+  // The page packs views: slots = (metalness, roughness before AA, after AA), aa-control = (before, after).
+  const slots = primaryView(inputs, 'slots');
+  const mainKeys = ['materials.aa-min-roughness-increase', 'materials.aa-max-roughness', 'materials.aa-mean-roughness-increase'];
+  if (!slots) mainKeys.forEach((k) => out.missing(k, `readback of ${inputs.primary}.slots missing`));
+  else {
+    const [before, after] = [channelOf(slots, 1, 'roughness-before'), channelOf(slots, 2, 'roughness-after')];
+    const c = pairedChange(before, after, interior(after));
+    const src = `roughness slot after minus before specular AA, read back from the lit material over ${c.pixels} covered pixels, ${inputs.adapter}`;
+    out.put(mainKeys[0]!, c.minIncrease, 'roughness', 'Measured', `min of ${src}`);
+    out.put(mainKeys[1]!, c.maxAfter, 'roughness', 'Measured', `max roughness after AA over ${c.pixels} covered pixels, ${inputs.adapter}`);
+    out.put(mainKeys[2]!, c.meanIncrease, 'roughness', 'Measured', `mean of ${src}`);
+  }
+  const control = primaryView(inputs, 'aa-control');
+  if (!control) out.missing('materials.aa-control-max-change', `readback of ${inputs.primary}.aa-control missing`);
+  else {
+    const [before, after] = [channelOf(control, 0, 'aa-control-before'), channelOf(control, 1, 'aa-control-after')];
+    const c = pairedChange(before, after, interior(after));
+    out.put('materials.aa-control-max-change', c.maxAbsChange, 'roughness', 'Measured', `max |after - before| of the AA on a sphere with zero material height (geometric normal varies, material detail none) over ${c.pixels} covered pixels, ${inputs.adapter}`);
+  }
+}
+
+/** Raw emission in scene-linear HDR: peak above 1, none outside the molten mask; the HDR frame unclipped. */
+function emissionMetrics(inputs: MetricInputs, out: MetricSet): void {
+  const v = views(inputs, ['emission', 'molten-mask', 'hdr']);
+  if (typeof v === 'string') {
+    if (inputs.manifest.graph.kind === 'material-plate' && inputs.manifest.graph.identities.includes('lava')) {
+      for (const k of ['materials.emission-max-channel', 'materials.emission-outside-molten-max', 'materials.hdr-max-channel']) out.missing(k, v);
+    }
+    return;
+  }
+  const [emission, molten, hdr] = v as [DecodedTarget, DecodedTarget, DecodedTarget];
+  const covered = interior(emission);
+  const all = maskedMax(emission, covered);
+  const outside = maskedMax(emission, thresholdMask(molten, 1e-3, true, covered));
+  out.put('materials.emission-max-channel', all.maxChannel, 'scene-linear radiance', 'Measured', `max RGB of the emissive property read back linear (raw-emission MRT view) over ${all.pixels} pixels, ${inputs.adapter}`);
+  out.put('materials.emission-outside-molten-max', outside.pixels ? outside.maxChannel : 0, 'scene-linear radiance', 'Measured', `max RGB emission over the ${outside.pixels} covered pixels whose molten mask is < 1e-3, ${inputs.adapter}`);
+  const h = maskedMax(hdr, interior(hdr));
+  out.put('materials.hdr-max-channel', h.maxChannel, 'scene-linear radiance', 'Measured', `max RGB of the linear HDR frame (before any output transform) over ${h.pixels} pixels, ${inputs.adapter}`);
 }
 
 /**

@@ -1,128 +1,132 @@
 import * as THREE from 'three/webgpu';
-import { builtinAOContext, mrt, normalView, output, pass, rtt, screenUV } from 'three/tsl';
-import GTAONode, { ao } from 'three/addons/tsl/display/GTAONode.js';
-import { denoise } from 'three/addons/tsl/display/DenoiseNode.js';
-import type { ArmBuilder, PassDescription } from './types.js';
-import { describeTarget, describeTexture, hdrTarget } from './targets.js';
+import { AO_REGION, AO_VIEW } from '../../../schemas/gtao-probe.js';
+import type { ArmBuilder, ArmOf, PassDescription } from './types.js';
+import { describeTarget, hdrTarget } from './targets.js';
+import { aoChain, countNodes, litOutput, type AoChain } from './gtao-chain.js';
+import { buildAoScene, scrambleUvs } from './gtao-scenes.js';
+import { buildGtaoTemporal } from './gtao-temporal.js';
+import { geometryView, imageView, nextFrame, scalarView, type OwnedView } from './gtao-views.js';
+
+/** The seed's hard gate: stock r185 GTAONode has no reversed-depth branch. */
+export function refuseReversedDepth(renderer: THREE.WebGPURenderer): void {
+  if ((renderer as unknown as { reversedDepthBuffer?: boolean }).reversedDepthBuffer === true) {
+    throw new Error('r185 GTAONode is not validated for reversed depth');
+  }
+}
+
+/**
+ * How an arm stands with AO: `on`; `never` built (the no-AO graph, or AO off by rebuilding);
+ * `zero-strength` (the mistake: every pass kept, strength 0); `toggled` (built on, drawn, then
+ * switched off at run time by the manifest's aoBypass).
+ */
+function aoState(arm: ArmOf<'gtao'>): 'on' | 'never' | 'zero-strength' | 'toggled' {
+  const g = arm.graph;
+  if (arm.features.includes('ao')) return 'on';
+  if (g.toggleOff === 'candidate') return arm.role === 'candidate' ? 'toggled' : 'never';
+  return g.aoBypass === 'zero-strength' ? 'zero-strength' : 'never';
+}
+
+/** Arms whose claims the mechanism reads get the extra probe views; sweep variants do not. */
+const isProbeArm = (arm: ArmOf<'gtao'>) => arm.role === 'primary' || arm.role === 'candidate';
 
 /**
  * The seed's production graph for stock r185 forward lighting:
  * depth(+normal MRT) scene pass -> GTAONode -> optional rtt(denoise) -> second lit pass with
- * builtinAOContext(visibility sampled with screenUV). An arm without the `ao` feature is rebuilt
- * as a single lit pass: no AO node stays in its graph.
+ * builtinAOContext(visibility sampled with screenUV). AO off is a rebuilt single lit pass.
  */
 export const buildGtao: ArmBuilder<'gtao'> = (renderer, arm) => {
-  if ((renderer as unknown as { reversedDepthBuffer?: boolean }).reversedDepthBuffer === true) {
-    throw new Error('r185 GTAONode is not validated for reversed depth');
-  }
+  refuseReversedDepth(renderer);
+  if (arm.graph.temporal !== 'off' || arm.graph.cameraCut !== 'none') return buildGtaoTemporal(renderer, arm);
   const { graph, width, height } = arm;
-  const { scene, camera } = wallReceiverScene(width / height);
+  const s = buildAoScene(graph, width / height);
+  const { scene, camera } = s;
   const target = hdrTarget(width, height, `hdr-${arm.name}`);
   const pipeline = new THREE.RenderPipeline(renderer);
   pipeline.outputColorTransform = false;
   const has = (f: (typeof arm.features)[number]) => arm.features.includes(f);
+  const state = aoState(arm);
 
-  const litPass = pass(scene, camera);
-  // What the output graph depends on: the lit pass and, with AO, the visibility handed to the
-  // material context (a closure three cannot traverse, so we keep the reference ourselves).
-  const roots: THREE.Node[] = [litPass];
-  let aoNode: GTAONode | null = null;
-  let prepass: ReturnType<typeof pass> | null = null;
-  // 'zero-strength' is the seed's wrong way to disable AO: its passes stay and still execute.
-  const aoOn = has('ao');
-  if (aoOn || graph.aoBypass === 'zero-strength') {
-    prepass = pass(scene, camera);
-    if (has('normal-mrt')) prepass.setMRT(mrt({ output, normal: normalView }));
-    const depth = prepass.getTextureNode('depth');
-    // r185 accepts a null normal node (normals reconstructed from depth); @types/three does not say so.
-    const normal = (has('normal-mrt') ? prepass.getTextureNode('normal') : null) as THREE.TextureNode;
-    aoNode = ao(depth, normal, camera);
-    aoNode.resolutionScale = graph.resolutionScale;
-    aoNode.samples.value = graph.samples;
-    aoNode.radius.value = graph.radius;
-    aoNode.thickness.value = graph.thickness;
-    // Reconstruction is materialised once with rtt(); inline it would repeat its 17 taps per shaded fragment.
-    const visibility = has('denoise') ? rtt(denoise(aoNode.getTextureNode(), depth, normal, camera)) : aoNode.getTextureNode();
-    // Sample with screenUV: a bare texture node would resolve each mesh's own uv().
-    const sampled = visibility.sample(screenUV).r;
-    const visibilityAtPixel = aoOn ? sampled : sampled.mul(0).add(1);
-    litPass.contextNode = builtinAOContext(visibilityAtPixel);
-    roots.push(visibilityAtPixel);
-  }
-  pipeline.outputNode = litPass;
-
-  const passes = (): PassDescription[] => {
-    const out: PassDescription[] = [];
-    if (prepass) {
-      out.push({ name: 'ao-prepass', kind: 'scene', attachments: describeTarget(prepass.renderTarget, (n) => (n === 'normal' ? ['normal-mrt'] : ['ao'])) });
-    }
-    if (aoNode) {
-      const tex = aoNode.getTextureNode().value as THREE.Texture;
-      const image = tex.image as { width: number; height: number };
-      out.push({ name: 'gtao', kind: 'ao', attachments: [describeTexture(tex, image.width, image.height, ['ao'])] });
-    }
-    out.push({ name: 'lit', kind: 'scene', attachments: describeTarget(litPass.renderTarget, () => ['output']) });
-    out.push({ name: 'output', kind: 'output', attachments: describeTarget(target, () => ['output']) });
-    return out;
-  };
-
-  const nodeCounts = () => {
-    const counts: Record<string, number> = { GTAONode: 0, DenoiseNode: 0, PassNode: 0 };
-    const seen = new Set<unknown>();
-    const visit = (node: THREE.Node) => {
-      if (seen.has(node)) return;
-      seen.add(node);
-      if (node instanceof GTAONode) counts.GTAONode! += 1;
-      if (node.constructor.name === 'DenoiseNode') counts.DenoiseNode! += 1;
-      if ((node as unknown as { isPassNode?: boolean }).isPassNode) counts.PassNode! += 1;
-      node.traverse((child: THREE.Node) => {
-        if (child !== node) visit(child);
-      });
-    };
-    roots.forEach(visit);
-    return counts;
-  };
-
+  let chain: AoChain | null = state === 'never' ? null : aoChain(scene, camera, graph, { normalMrt: has('normal-mrt'), denoise: has('denoise') });
+  if (chain && state === 'zero-strength') chain.strength.value = 0;
+  let lit = litOutput(scene, camera, graph, chain);
+  pipeline.outputNode = lit.outputNode;
   const draw = () => {
+    nextFrame(renderer);
     renderer.setRenderTarget(target);
     pipeline.render();
   };
-  const facts: Record<string, number> = aoNode ? { 'built.gtao-samples': aoNode.samples.value as number, 'built.gtao-resolution-scale': aoNode.resolutionScale } : {};
+
+  if (state === 'toggled' && chain) {
+    draw();
+    if (graph.aoBypass === 'rebuild') {
+      // The seed's rule: replace the output graph and mark the pipeline dirty; nothing of AO stays.
+      chain.dispose();
+      lit.litPass.dispose();
+      chain = null;
+      lit = litOutput(scene, camera, graph, null);
+      pipeline.outputNode = lit.outputNode;
+      pipeline.needsUpdate = true;
+    } else chain.strength.value = 0;
+  }
+
+  const views: OwnedView[] = [];
+  if (chain) {
+    const c = chain;
+    views.push(scalarView(renderer, AO_VIEW.visibility, 'ao-visibility', c.screenVisibility, width, height));
+    // Sweep variants and the reference are scored on their visibility and final image only.
+    if (arm.role !== 'variant' && arm.role !== 'reference') views.push(geometryView(renderer, s, width, height));
+    if (isProbeArm(arm)) {
+      if (has('denoise')) views.push(scalarView(renderer, AO_VIEW.rawVisibility, 'ao-raw-visibility', c.rawScreenVisibility, width, height));
+      views.push(
+        imageView(renderer, AO_VIEW.hdrScrambledUv, 'final-hdr-scrambled-uv', pipeline, width, height, (d) => {
+          const restore = scrambleUvs(s);
+          d();
+          restore();
+        }),
+      );
+      const fg = s.meshes.filter((m) => m.region === AO_REGION.foreground).map((m) => m.mesh);
+      if (fg.length > 0) {
+        views.push(
+          scalarView(renderer, AO_VIEW.visibilityNoForeground, 'ao-visibility-no-foreground', c.screenVisibility, width, height, (d) => {
+            fg.forEach((m) => (m.visible = false));
+            d();
+            fg.forEach((m) => (m.visible = true));
+          }),
+        );
+      }
+    }
+  }
+
+  const passes = (): PassDescription[] => [
+    ...(chain?.passes() ?? []),
+    { name: 'lit', kind: 'scene', attachments: describeTarget(lit.litPass.renderTarget, () => ['output']) },
+    { name: 'output', kind: 'output', attachments: describeTarget(target, () => ['output']) },
+  ];
+  const roots = (): THREE.Node[] => [lit.outputNode, lit.litPass, ...(chain ? [chain.materialVisibility] : [])];
+
+  const facts: Record<string, number> = {
+    'built.transparent-materials': s.meshes.filter((m) => (m.mesh.material as THREE.Material).transparent).length,
+    'built.camera-aspect': camera.aspect,
+  };
+  if (chain) {
+    facts['built.gtao-samples'] = chain.aoNode.samples.value as number;
+    facts['built.gtao-resolution-scale'] = chain.aoNode.resolutionScale;
+    facts['built.gtao-normal-from-mrt'] = chain.aoNode.normalNode !== null ? 1 : 0;
+    facts['built.gtao-temporal-filtering'] = chain.aoNode.useTemporalFiltering ? 1 : 0;
+    facts['built.ao-strength'] = chain.strength.value;
+  }
   return {
     draw,
-    views: [{ name: 'hdr', role: 'final-hdr', target, texelType: 'float16', draw }],
+    views: [{ name: AO_VIEW.hdr, role: 'final-hdr', target, texelType: 'float16', draw }, ...views],
     passes,
-    nodeCounts,
+    nodeCounts: () => countNodes(roots()),
     facts,
     dispose() {
+      views.forEach((v) => v.dispose());
       pipeline.dispose();
       target.dispose();
-      aoNode?.dispose();
-      scene.traverse((o) => {
-        if (o instanceof THREE.Mesh) (o.geometry as THREE.BufferGeometry).dispose();
-      });
+      chain?.dispose();
+      s.dispose();
     },
   };
 };
-
-/** A wall with a box resting against it on a floor: open floor, a contact crease, sky above. */
-function wallReceiverScene(aspect: number) {
-  const scene = new THREE.Scene();
-  scene.background = new THREE.Color(0.35, 0.45, 0.6);
-  const grey = new THREE.MeshStandardNodeMaterial({ color: 0xb0b0b0, roughness: 0.9 });
-  const floor = new THREE.Mesh(new THREE.PlaneGeometry(8, 8), grey);
-  floor.rotation.x = -Math.PI / 2;
-  const wall = new THREE.Mesh(new THREE.BoxGeometry(8, 3, 0.2), grey);
-  wall.position.set(0, 1.5, -1.1);
-  const box = new THREE.Mesh(new THREE.BoxGeometry(1, 1, 1), new THREE.MeshStandardNodeMaterial({ color: 0xc08040, roughness: 0.7 }));
-  box.position.set(0.4, 0.5, -0.5);
-  scene.add(floor, wall, box);
-  scene.add(new THREE.HemisphereLight(0xdde8ff, 0x404040, 1.5));
-  const sun = new THREE.DirectionalLight(0xffffff, 1.5);
-  sun.position.set(2, 4, 3);
-  scene.add(sun);
-  const camera = new THREE.PerspectiveCamera(50, aspect, 0.1, 50);
-  camera.position.set(2.2, 1.8, 3.2);
-  camera.lookAt(0, 0.5, -0.6);
-  return { scene, camera };
-}

@@ -1,8 +1,16 @@
 import type { WebGPURenderer } from 'three/webgpu';
 import type { PlannedArm } from '../../../schemas/arm-plan.js';
+import { buildAuroraProbe } from './aurora-probe.js';
 import { buildAuroraSlab } from './aurora-slab.js';
 import { buildGtao } from './gtao.js';
+import { buildHologram } from './hologram.js';
+import { buildLensFlare } from './lens-flare.js';
+import { buildMaterialColor } from './material-color.js';
+import { buildMaterialInstances } from './material-instances.js';
+import { buildMaterialLedger } from './material-ledger.js';
 import { buildMaterialPlate } from './material-plate.js';
+import { buildMaterialProbe } from './material-probe.js';
+import { buildMaterialTerrain } from './material-terrain.js';
 import type { ArmOf, BuiltArm } from './types.js';
 
 /** One builder per mechanism; the arm's graph kind picks it. */
@@ -10,9 +18,25 @@ export function buildArm(renderer: WebGPURenderer, arm: PlannedArm): BuiltArm {
   switch (arm.graph.kind) {
     case 'material-plate':
       return buildMaterialPlate(renderer, arm as ArmOf<'material-plate'>);
+    case 'material-probe':
+      return buildMaterialProbe(renderer, arm as ArmOf<'material-probe'>);
+    case 'material-color':
+      return buildMaterialColor(renderer, arm as ArmOf<'material-color'>);
+    case 'material-ledger':
+      return buildMaterialLedger(renderer, arm as ArmOf<'material-ledger'>);
+    case 'material-instances':
+      return buildMaterialInstances(renderer, arm as ArmOf<'material-instances'>);
+    case 'material-terrain':
+      return buildMaterialTerrain(renderer, arm as ArmOf<'material-terrain'>);
     case 'gtao':
       return buildGtao(renderer, arm as ArmOf<'gtao'>);
     case 'aurora-slab':
       return buildAuroraSlab(renderer, arm as ArmOf<'aurora-slab'>);
+    case 'aurora-probe':
+      return buildAuroraProbe(renderer, arm as ArmOf<'aurora-probe'>);
+    case 'lens-flare':
+      return buildLensFlare(renderer, arm as ArmOf<'lens-flare'>);
+    case 'hologram':
+      return buildHologram(renderer, arm as ArmOf<'hologram'>);
   }
 }

@@ -1,109 +1,144 @@
 import * as THREE from 'three/webgpu';
-import { bumpMap, color, dFdx, dFdy, float, fwidth, mix, mx_noise_float, normalView, positionLocal, positionWorld, smoothstep, sqrt, uv, vec2, vec4 } from 'three/tsl';
-import type { ArmBuilder, ReadbackView } from './types.js';
-import { describeTarget, hdrTarget } from './targets.js';
+import { color, emissive, metalness, mrt, normalView, output, pass } from 'three/tsl';
+import { bloom } from 'three/addons/tsl/display/BloomNode.js';
+import type { ArmBuilder, PassDescription, ReadbackView } from './types.js';
+import { describeTarget, describeTexture, hdrTarget } from './targets.js';
+import { plateSlots, type PlateGraph } from './material-causes.js';
+import { channelView, deviceLimitFacts, drawCovered, packed, plateCamera, rgbView } from './material-views.js';
 
 /**
- * A flat plate carrying the antique-gold / walnut cause graph:
- * stable coordinates -> structural fields -> identity weights -> causal modifiers
- * -> derivative normals and specular AA -> NodeMaterial slots.
- * Plus three probe plates under uniform radiance that measure dielectric F0.
+ * A flat plate carrying one or two identities of the shared cause graph (walnut, antique gold,
+ * ebony, lava) in a MeshPhysicalNodeMaterial, plus:
+ * - channel views of that same lit material (metalness with roughness before/after AA packed in
+ *   one view, normal, raw emission, molten mask) written through the renderer's MRT, so they read
+ *   the slots lighting actually used;
+ * - an AA control: the same graph with zero material height on a sphere, whose geometric normal
+ *   varies, so a specular AA that re-adds r185's geometric term shows up;
+ * - three mirror probe plates under uniform radiance that measure dielectric F0.
+ * With the `bloom` and `emissive-mrt` features, the HDR frame is a RenderPipeline: scene pass with
+ * an emissive MRT attachment -> BloomNode on the emission -> added to the linear output.
  */
 export const buildMaterialPlate: ArmBuilder<'material-plate'> = (renderer, arm) => {
   const { graph, width, height } = arm;
-  const camera = new THREE.OrthographicCamera(-1, 1, 1, -1, 0.1, 10);
-  camera.position.set(0, 0, 2);
-
-  // Stable coordinates, in metres, from the declared projection.
-  const coordinates = {
-    uv: uv().mul(2),
-    object: positionLocal.xy,
-    world: positionWorld.xy,
-  }[graph.projection];
-  const p = coordinates.mul(float(1 / graph.textureScaleMeters));
-
-  // Structural fields shared by every channel.
-  const grain = mx_noise_float(p.mul(vec2(1, 12)));
-  const rings = smoothstep(0.35, 0.65, grain.mul(0.5).add(0.5));
-  const tarnishField = mx_noise_float(p.mul(0.6).add(7.1));
-
-  // Identity weights, filtered only across their projected footprint.
-  const split = uv().x.sub(0.5);
-  const both = graph.identities.length === 2;
-  const first = graph.identities[0];
-  const goldWeight = both ? smoothstep(fwidth(split).negate(), fwidth(split), split) : float(first === 'antique-gold' ? 1 : 0);
-  const tarnishWidth = fwidth(tarnishField);
-  const tarnish = smoothstep(float(0.45).sub(tarnishWidth), float(0.45).add(tarnishWidth), tarnishField);
-
-  // Gold is a conductor; tarnish is a separate dielectric identity, not fractional metalness.
-  const goldMetal = goldWeight.mul(tarnish.oneMinus());
-  const walnutColor = mix(color(0.12, 0.055, 0.025), color(0.2, 0.1, 0.045), rings);
-  const goldColor = mix(color(0.95, 0.7, 0.32), color(0.12, 0.1, 0.07), tarnish);
-  const baseColor = mix(walnutColor, goldColor, goldWeight);
-  const baseRoughness = mix(float(0.5).add(rings.mul(0.15)), mix(float(0.28), float(0.65), tarnish), goldWeight);
-
-  // One height evaluation drives the normal and the removed-slope variance.
-  const heightMeters = mix(rings, grain.mul(0.5).add(0.5), goldWeight).mul(graph.heightScaleMeters / graph.metersPerWorldUnit);
-  const normal = bumpMap(heightMeters, float(1));
-  const dn = dFdx(normalView).dot(dFdx(normalView)).add(dFdy(normalView).dot(dFdy(normalView)));
-  // Box-filter variance of material detail only (r185 adds the geometric term itself).
-  const alpha = baseRoughness.mul(baseRoughness).add(dn.div(12).min(0.18));
-  const roughness = sqrt(alpha).min(1);
-
-  const material = new THREE.MeshPhysicalNodeMaterial();
-  material.colorNode = baseColor;
-  material.metalnessNode = goldMetal;
-  material.roughnessNode = roughness;
-  material.normalNode = normal;
-  material.envNode = UNIFORM_RADIANCE;
+  const camera = plateCamera();
+  const slots = plateSlots(graph, graph.heightScaleMeters);
+  const material = physical(slots);
 
   const plate = new THREE.Mesh(new THREE.PlaneGeometry(2, 2), material);
+  plate.rotation.x = -THREE.MathUtils.degToRad(graph.viewAngleDeg);
   const scene = new THREE.Scene();
   scene.add(plate);
   scene.add(new THREE.DirectionalLight(0xffffff, 2).translateX(0.5).translateZ(1));
 
-  const metalnessScene = new THREE.Scene();
-  const metalnessView = new THREE.MeshBasicNodeMaterial();
-  metalnessView.colorNode = vec4(goldMetal, goldMetal, goldMetal, 1);
-  metalnessScene.add(new THREE.Mesh(plate.geometry, metalnessView));
-
   const hdr = hdrTarget(width, height, 'plate-hdr');
-  const metalnessTarget = hdrTarget(width, height, 'metalness-channel');
-  const draw = (target: THREE.RenderTarget, s: THREE.Scene) => () => {
-    renderer.setRenderTarget(target);
-    renderer.render(s, camera);
+  const features = new Set(arm.features);
+  const pipeline = features.has('bloom') ? bloomPipeline(renderer, scene, camera, features.has('emissive-mrt')) : null;
+  const drawHdr = () =>
+    drawCovered(renderer, hdr, () => {
+      if (pipeline) pipeline.pipeline.render();
+      else renderer.render(scene, camera);
+    });
+
+  const facts: Record<string, number> = {
+    'built.identity-count': graph.identities.length,
+    'built.detail-bands': graph.detailBands,
+    ...deviceLimitFacts(renderer),
   };
+  const views: ReadbackView[] = [{ name: 'hdr', role: 'final-hdr', target: hdr, texelType: 'float16', draw: drawHdr }];
+  const disposables: { dispose(): void }[] = [material, plate.geometry];
+  // Sweep arms are compared on their HDR view only; every other arm carries the diagnostic views.
+  if (!['variant', 'reference', 'sweep-baseline'].includes(arm.role)) {
+    const ch = (name: string, role: string, value: THREE.Node<'vec4'>) => channelView(renderer, name, role, scene, camera, value, width, height);
+    views.push(
+      // R metalness, G roughness before AA, B roughness after AA: the slots lighting used.
+      ch('slots', 'channel.metalness-roughness-before-after-aa', packed(metalness, slots.roughnessBefore, slots.roughnessAfter)),
+      ch('normal', 'channel.normal-view', rgbView(normalView)),
+    );
+    if (slots.emissive && slots.moltenMask) views.push(ch('emission', 'channel.raw-emission', rgbView(emissive)), ch('molten-mask', 'mask.molten', packed(slots.moltenMask)));
 
-  const probes = f0Probes(graph.f0ProbeIor, plate.geometry);
-  const probeTargets = probes.map((probe) => ({ ...probe, target: hdrTarget(width, height, `f0-${probe.name}`) }));
+    const control = aaControl(renderer, graph, width, height);
+    views.push(...control.views);
+    disposables.push(control);
 
-  const views: ReadbackView[] = [
-    { name: 'hdr', role: 'final-hdr', target: hdr, texelType: 'float16', draw: draw(hdr, scene) },
-    { name: 'metalness', role: 'channel.metalness', target: metalnessTarget, texelType: 'float16', draw: draw(metalnessTarget, metalnessScene) },
-    ...probeTargets.map((p) => ({ name: `f0-${p.name}`, role: `probe.${p.name}`, target: p.target, texelType: 'float16' as const, draw: draw(p.target, p.scene) })),
-  ];
+    const probes = f0Probes(graph.f0ProbeIor, plate.geometry);
+    for (const p of probes) {
+      const target = hdrTarget(width, height, `f0-${p.name}`);
+      views.push({ name: `f0-${p.name}`, role: `probe.${p.name}`, target, texelType: 'float16', draw: () => drawCovered(renderer, target, () => renderer.render(p.scene, camera)) });
+      disposables.push(p.material);
+    }
+    facts['built.dielectric-probe-ior'] = probes[0]!.material.ior;
+  }
 
   return {
-    draw: draw(hdr, scene),
+    draw: drawHdr,
     views,
-    passes: () => [{ name: 'forward', kind: 'scene', attachments: describeTarget(hdr, () => ['output']) }],
-    nodeCounts: () => ({}),
-    facts: {
-      'built.dielectric-probe-ior': probes[0]!.material.ior,
-      'built.identity-count': graph.identities.length,
+    passes: () => {
+      if (!pipeline) return [{ name: 'forward', kind: 'scene', attachments: describeTarget(hdr, () => ['output']) }];
+      const passes: PassDescription[] = [
+        { name: 'scene', kind: 'scene', attachments: describeTarget(pipeline.scenePass.renderTarget, (t) => (t === 'emissive' ? ['emissive-mrt', 'bloom'] : ['output'])) },
+        { name: 'bloom', kind: 'post', attachments: pipeline.bloomTargets().map((t) => describeTexture(t.texture, t.width, t.height, ['bloom'])) },
+        { name: 'output', kind: 'output', attachments: describeTarget(hdr, () => ['output']) },
+      ];
+      return passes;
     },
+    nodeCounts: () => ({}),
+    facts,
     dispose() {
       for (const v of views) v.target.dispose();
-      material.dispose();
-      metalnessView.dispose();
-      for (const p of probes) p.material.dispose();
-      plate.geometry.dispose();
+      for (const d of disposables) d.dispose();
+      pipeline?.pipeline.dispose();
     },
   };
 };
 
+function physical(slots: ReturnType<typeof plateSlots>): THREE.MeshPhysicalNodeMaterial {
+  const material = new THREE.MeshPhysicalNodeMaterial();
+  material.colorNode = slots.color;
+  material.metalnessNode = slots.metalness;
+  material.roughnessNode = slots.roughnessAfter;
+  material.normalNode = slots.normal;
+  if (slots.emissive) material.emissiveNode = slots.emissive;
+  material.envNode = UNIFORM_RADIANCE;
+  return material;
+}
+
+/** The same cause graph with zero material height on a sphere: its AA term must change nothing. */
+function aaControl(renderer: THREE.WebGPURenderer, graph: PlateGraph, width: number, height: number) {
+  const slots = plateSlots({ ...graph, roughnessOverride: undefined }, 0);
+  const material = physical(slots);
+  const sphere = new THREE.Mesh(new THREE.SphereGeometry(0.9, 64, 32), material);
+  const scene = new THREE.Scene();
+  scene.add(sphere);
+  const camera = plateCamera();
+  // R roughness before AA, G after.
+  const views = [channelView(renderer, 'aa-control', 'control.roughness-before-after-aa', scene, camera, packed(slots.roughnessBefore, slots.roughnessAfter), width, height)];
+  return {
+    views,
+    dispose() {
+      material.dispose();
+      sphere.geometry.dispose();
+    },
+  };
+}
+
+/** Scene pass (+ emissive MRT) -> bloom of the emission -> added in linear HDR; no output transform here. */
+function bloomPipeline(renderer: THREE.WebGPURenderer, scene: THREE.Scene, camera: THREE.Camera, emissiveMrt: boolean) {
+  const scenePass = pass(scene, camera);
+  if (emissiveMrt) scenePass.setMRT(mrt({ output, emissive }));
+  const source = emissiveMrt ? scenePass.getTextureNode('emissive') : scenePass.getTextureNode('output');
+  const glow = bloom(source, 0.6, 0.2, 0);
+  const pipeline = new THREE.RenderPipeline(renderer, scenePass.getTextureNode('output').add(glow));
+  pipeline.outputColorTransform = false;
+  const internals = glow as unknown as { _renderTargetBright: THREE.RenderTarget; _renderTargetsHorizontal: THREE.RenderTarget[]; _renderTargetsVertical: THREE.RenderTarget[] };
+  return {
+    pipeline,
+    scenePass,
+    bloomTargets: () => [internals._renderTargetBright, ...internals._renderTargetsHorizontal, ...internals._renderTargetsVertical],
+  };
+}
+
 /** Radiance 1 from every direction: a non-texture envNode is used as the radiance itself, no PMREM. */
-const UNIFORM_RADIANCE = color(1, 1, 1);
+export const UNIFORM_RADIANCE = color(1, 1, 1);
 
 /**
  * Mirror plates at normal incidence: a black dielectric of the probe ior and black / white

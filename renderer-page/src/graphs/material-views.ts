@@ -1,0 +1,101 @@
+import * as THREE from 'three/webgpu';
+import { float, mrt, vec4 } from 'three/tsl';
+import type { ReadbackView } from './types.js';
+import { hdrTarget } from './targets.js';
+
+/** Helpers shared by the material builders: coverage-aware draws and channel views of the lit material. */
+
+/** Draw with a transparent clear, so alpha = 1 marks covered pixels; the renderer's clear state is restored. */
+export function drawCovered(renderer: THREE.WebGPURenderer, target: THREE.RenderTarget, draw: () => void): void {
+  const colour = renderer.getClearColor(new THREE.Color());
+  const alpha = renderer.getClearAlpha();
+  renderer.setClearColor(0x000000, 0);
+  renderer.setRenderTarget(target);
+  try {
+    draw();
+  } finally {
+    renderer.setClearColor(colour, alpha);
+  }
+}
+
+/** A view drawn by rendering `scene` with `camera` into its own half-float target, background alpha 0. */
+export function sceneView(renderer: THREE.WebGPURenderer, name: string, role: string, scene: THREE.Scene, camera: THREE.Camera, width: number, height: number): ReadbackView {
+  const target = hdrTarget(width, height, name);
+  return { name, role, target, texelType: 'float16', draw: () => drawCovered(renderer, target, () => renderer.render(scene, camera)) };
+}
+
+/**
+ * A channel view of the lit material itself: the same scene, material and slots, with the
+ * renderer's MRT writing `value` (evaluated inside that material's fragment) into a one-texture
+ * target whose texture carries the MRT key as its name. Pack up to three scalars per view with
+ * `packed()`; alpha stays 1 so it marks covered pixels.
+ */
+export function channelView(renderer: THREE.WebGPURenderer, name: string, role: string, scene: THREE.Scene, camera: THREE.Camera, value: THREE.Node<'vec4'>, width: number, height: number): ReadbackView {
+  const target = hdrTarget(width, height, name);
+  const outputs = mrt({ [name]: value });
+  return {
+    name,
+    role,
+    target,
+    texelType: 'float16',
+    draw: () =>
+      drawCovered(renderer, target, () => {
+        const previous = renderer.getMRT();
+        renderer.setMRT(outputs);
+        try {
+          renderer.render(scene, camera);
+        } finally {
+          renderer.setMRT(previous);
+        }
+      }),
+  };
+}
+
+type F = THREE.Node<'float'>;
+/** RGB = up to three scalars (missing ones 0), A = 1. */
+export const packed = (r: F, g?: F, b?: F): THREE.Node<'vec4'> => vec4(r, g ?? float(0), b ?? float(0), 1);
+/** RGB = a vector, A = 1. */
+export const rgbView = (v: THREE.Node<'vec3'>): THREE.Node<'vec4'> => vec4(v, 1);
+
+interface RenderObjectLike {
+  pipeline?: unknown;
+  getNodeBuilderState(): { fragmentShader: string | null; vertexShader: string | null };
+}
+interface RendererInternals {
+  _objects: { get(...args: unknown[]): RenderObjectLike };
+  _renderLists: { get(scene: THREE.Scene, camera: THREE.Camera): { lightsNode: unknown } };
+  _renderContexts: { get(target: THREE.RenderTarget | null, mrt: unknown): { clippingContext: unknown } };
+  _mrt: unknown;
+}
+
+/**
+ * The render object three used for `mesh` in the last render of `scene` into `target`: the same
+ * lookup `renderer.debug.getShaderAsync()` performs after compiling, done synchronously after a
+ * real render so it returns the cached object (its pipeline and generated WGSL).
+ */
+export function renderObjectOf(renderer: THREE.WebGPURenderer, scene: THREE.Scene, camera: THREE.Camera, target: THREE.RenderTarget, mesh: THREE.Mesh): RenderObjectLike {
+  const r = renderer as unknown as RendererInternals;
+  const list = r._renderLists.get(scene, camera);
+  const context = r._renderContexts.get(target, r._mrt);
+  return r._objects.get(mesh, mesh.material, scene, camera, list.lightsNode, context, context.clippingContext);
+}
+
+/** Device limits the material pipeline spends from, read from the device the renderer uses. */
+export function deviceLimitFacts(renderer: THREE.WebGPURenderer): Record<string, number> {
+  const limits = (renderer.backend as unknown as { device?: GPUDevice }).device?.limits;
+  if (!limits) return {};
+  return {
+    'built.limit.max-sampled-textures-per-shader-stage': limits.maxSampledTexturesPerShaderStage,
+    'built.limit.max-samplers-per-shader-stage': limits.maxSamplersPerShaderStage,
+    'built.limit.max-storage-textures-per-shader-stage': limits.maxStorageTexturesPerShaderStage,
+    'built.limit.max-color-attachment-bytes-per-sample': limits.maxColorAttachmentBytesPerSample,
+    'built.limit.max-color-attachments': limits.maxColorAttachments,
+  };
+}
+
+/** An orthographic camera looking down -z at the unit square [-1, 1]^2. */
+export function plateCamera(): THREE.OrthographicCamera {
+  const camera = new THREE.OrthographicCamera(-1, 1, 1, -1, 0.1, 10);
+  camera.position.set(0, 0, 2);
+  return camera;
+}
