@@ -3,6 +3,8 @@
  * statistics the AO gates are stated in. Images are row-major, row 0 at the top.
  */
 
+import { dilateBits, erodeBits } from './morphology.js';
+
 export interface Plane {
   width: number;
   height: number;
@@ -81,42 +83,12 @@ export function count(m: Mask): number {
  * band of r pixels along inner boundaries (the image border itself is not a boundary).
  */
 export function erode(m: Mask, r: number): Mask {
-  return morph(m, r, true);
+  return { width: m.width, height: m.height, bits: erodeBits(m.bits, m.width, m.height, r, true) };
 }
 
 /** Add every pixel within Chebyshev radius r of the mask. */
 export function dilate(m: Mask, r: number): Mask {
-  return morph(m, r, false);
-}
-
-function morph(m: Mask, r: number, erodeIt: boolean): Mask {
-  if (!Number.isInteger(r) || r < 0) throw new RangeError(`radius must be a non-negative integer, got ${r}`);
-  const { width: w, height: h } = m;
-  const bits = new Uint8Array(w * h);
-  for (let y = 0; y < h; y++) {
-    for (let x = 0; x < w; x++) {
-      let out = erodeIt ? 1 : 0;
-      for (let dy = -r; dy <= r && out === (erodeIt ? 1 : 0); dy++) {
-        const yy = y + dy;
-        if (yy < 0 || yy >= h) continue;
-        for (let dx = -r; dx <= r; dx++) {
-          const xx = x + dx;
-          if (xx < 0 || xx >= w) continue;
-          const b = m.bits[yy * w + xx]!;
-          if (erodeIt && b === 0) {
-            out = 0;
-            break;
-          }
-          if (!erodeIt && b === 1) {
-            out = 1;
-            break;
-          }
-        }
-      }
-      bits[y * w + x] = out;
-    }
-  }
-  return { width: w, height: h, bits };
+  return { width: m.width, height: m.height, bits: dilateBits(m.bits, m.width, m.height, r) };
 }
 
 export interface MaskedStats {

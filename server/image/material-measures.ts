@@ -4,6 +4,8 @@
  * their agreement across channels, and probe-ratio reflectance.
  */
 
+import { dilateBits, erodeBits } from './morphology.js';
+
 export interface Rgba {
   width: number;
   height: number;
@@ -23,45 +25,11 @@ export function coverage(t: Rgba, threshold = 0.5): Uint8Array {
   return out;
 }
 
-/** Shrink a mask by r pixels (a pixel stays if its whole (2r+1)^2 neighbourhood is set). */
-export function erode(mask: Uint8Array, width: number, height: number, r: number): Uint8Array {
-  const out = new Uint8Array(mask.length);
-  for (let y = 0; y < height; y++) {
-    for (let x = 0; x < width; x++) {
-      let keep = 1;
-      for (let dy = -r; dy <= r && keep; dy++) {
-        for (let dx = -r; dx <= r; dx++) {
-          const nx = x + dx;
-          const ny = y + dy;
-          if (nx < 0 || ny < 0 || nx >= width || ny >= height || !mask[ny * width + nx]) {
-            keep = 0;
-            break;
-          }
-        }
-      }
-      out[y * width + x] = keep;
-    }
-  }
-  return out;
-}
+/** Shrink a mask by r pixels (a pixel stays if its whole (2r+1)^2 neighbourhood, inside the image, is set). */
+export const erode = (mask: Uint8Array, width: number, height: number, r: number) => erodeBits(mask, width, height, r, false);
 
 /** Grow a mask by r pixels (Chebyshev distance). */
-export function dilate(mask: Uint8Array, width: number, height: number, r: number): Uint8Array {
-  const out = new Uint8Array(mask.length);
-  for (let y = 0; y < height; y++) {
-    for (let x = 0; x < width; x++) {
-      if (!mask[y * width + x]) continue;
-      for (let dy = -r; dy <= r; dy++) {
-        for (let dx = -r; dx <= r; dx++) {
-          const nx = x + dx;
-          const ny = y + dy;
-          if (nx >= 0 && ny >= 0 && nx < width && ny < height) out[ny * width + nx] = 1;
-        }
-      }
-    }
-  }
-  return out;
-}
+export const dilate = dilateBits;
 
 export const count = (mask: Uint8Array) => mask.reduce((n, v) => n + v, 0);
 

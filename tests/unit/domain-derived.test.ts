@@ -1,0 +1,150 @@
+import { describe, expect, it } from 'vitest';
+import { slabInterval, probeDirection, elevationDeg } from '../../server/derived/aurora.js';
+import { tierViolations } from '../../server/derived/gtao-tiers.js';
+import { handoverState, sharedSweepRange } from '../../server/derived/hologram.js';
+import { distanceToLine, fieldCos, ghostCentre, imageGhostT, projectSource, pupilAxisRatio } from '../../server/derived/lens-flare.js';
+import { colorAttachmentBytesPerSample, halfSpacing, schlick, srgbDecode, srgbEncode, transformCount, waterColumnDepth } from '../../server/derived/material-formulas.js';
+import { materialSamples, wgslLedger } from '../../server/derived/wgsl-ledger.js';
+
+describe('material formulas', () => {
+  it('Schlick: F0 at normal incidence, 1 at grazing, F0 + (1-F0)/32 at cos 0.5', () => {
+    expect(schlick(0.04, 1)).toBe(0.04);
+    expect(schlick(0.04, 0)).toBe(1);
+    expect(schlick(0.04, 0.5)).toBeCloseTo(0.04 + 0.96 / 32, 12);
+    expect(() => schlick(0.04, 1.5)).toThrow(RangeError);
+    expect(() => schlick(0.04, NaN)).toThrow(RangeError);
+  });
+  it('sRGB transfer: the linear segment, 0.5 -> 0.7353569, round trips, NaN refused', () => {
+    expect(srgbEncode(0.002)).toBeCloseTo(0.02584, 12);
+    expect(srgbEncode(0.5)).toBeCloseTo(0.7353569, 6);
+    expect(srgbDecode(188 / 255)).toBeCloseTo(0.5028864, 6);
+    for (const x of [0, 0.001, 0.18, 0.5, 1]) expect(srgbDecode(srgbEncode(x))).toBeCloseTo(x, 12);
+    expect(() => srgbEncode(NaN)).toThrow(RangeError);
+  });
+  it('counts the output transforms that explain a value, with the margin to the next count', () => {
+    expect(transformCount(0.18, 0.18).n).toBe(0);
+    expect(transformCount(0.18, srgbEncode(0.18)).n).toBe(1);
+    const twice = transformCount(0.18, srgbEncode(srgbEncode(0.18)));
+    expect(twice.n).toBe(2);
+    expect(twice.residual).toBe(0);
+    expect(twice.margin).toBeGreaterThan(0.05);
+    // 1 is a fixed point of the encoding: no count can be told apart.
+    expect(transformCount(1, 1).margin).toBeCloseTo(0, 12);
+  });
+  it('colour-attachment bytes per sample with component alignment (WebGPU table)', () => {
+    const h = { format: 'RGBAFormat', type: 'HalfFloatType' };
+    expect(colorAttachmentBytesPerSample([h])).toBe(8);
+    expect(colorAttachmentBytesPerSample([h, h, h, h])).toBe(32);
+    // r8 (1 byte) then rgba32float aligns to 4: 4 + 16 = 20.
+    expect(colorAttachmentBytesPerSample([{ format: 'RedFormat', type: 'UnsignedByteType' }, { format: 'RGBAFormat', type: 'FloatType' }])).toBe(20);
+    expect(colorAttachmentBytesPerSample([])).toBe(0);
+    expect(() => colorAttachmentBytesPerSample([{ format: 'RGBFormat', type: 'HalfFloatType' }])).toThrow(/no render-target byte cost/);
+  });
+  it('water-column depth is clamped at the shore; half-float spacing', () => {
+    expect(waterColumnDepth(0, -3.5)).toBe(3.5);
+    expect(waterColumnDepth(0, 2)).toBe(0);
+    expect(() => waterColumnDepth(NaN, 0)).toThrow(RangeError);
+    expect(halfSpacing(1)).toBe(2 ** -10);
+    expect(halfSpacing(1000)).toBe(0.5);
+    expect(halfSpacing(0)).toBe(2 ** -24);
+  });
+});
+
+describe('WGSL sample ledger', () => {
+  const wgsl = `
+    @group(0) @binding(0) var colourMap : texture_2d<f32>;
+    @group(0) @binding(1) var colourSampler : sampler;
+    @group(0) @binding(2) var depthMap : texture_depth_2d;
+    @group(0) @binding(3) var out : texture_storage_2d<rgba8unorm, write>;
+    fn main() {
+      let a = textureSample( colourMap, colourSampler, uv );
+      let b = textureSampleLevel(depthMap, colourSampler, uv, 0.0);
+      let c = textureGather(0, colourMap, colourSampler, uv);
+      // let d = textureSample(colourMap, colourSampler, uv);
+      /* textureLoad(colourMap, vec2i(0), 0) */
+    }`;
+  it('counts each sampling call site once, bindings by kind, comments ignored', () => {
+    expect(wgslLedger(wgsl, new Set(['colourMap']))).toEqual({ sampleOps: 3, ownSampleOps: 2, sampledTextures: 2, samplers: 1, storageTextures: 1 });
+    expect(wgslLedger('')).toEqual({ sampleOps: 0, ownSampleOps: 0, sampledTextures: 0, samplers: 0, storageTextures: 0 });
+  });
+  it('Derived samples: triplanar colour + data = 6, plus a normal texture = 9', () => {
+    expect(materialSamples([{ projections: 3, lookups: 2, taps: 1 }])).toBe(6);
+    expect(materialSamples([{ projections: 3, lookups: 3, taps: 1 }])).toBe(9);
+    expect(materialSamples([])).toBe(0);
+    expect(() => materialSamples([{ projections: 1.5, lookups: 1, taps: 1 }])).toThrow(/projections/);
+  });
+});
+
+describe('lens-flare geometry', () => {
+  const right: [number, number, number] = [1, 0, 0];
+  const up: [number, number, number] = [0, 1, 0];
+  const fwd: [number, number, number] = [0, 0, -1];
+  it('projects the optical axis to the centre and a 45-degree source at 90 degrees FOV to the edge', () => {
+    expect(projectSource([0, 0, -1], right, up, fwd, 1, Math.PI / 2)).toEqual([0.5, 0.5]);
+    const p = projectSource([1, 0, -1], right, up, fwd, 1, Math.PI / 2);
+    expect(p[0]).toBeCloseTo(1, 12);
+    expect(p[1]).toBeCloseTo(0.5, 12);
+    expect(() => projectSource([0, 0, -1], right, up, fwd, 0, 1)).toThrow(RangeError);
+  });
+  it('ghost centres lie on the line from the source through the centre', () => {
+    expect(ghostCentre([0.9, 0.1], 0)).toEqual([0.9, 0.1]);
+    expect(ghostCentre([0.9, 0.1], 1)).toEqual([0.5, 0.5]);
+    const g = ghostCentre([0.9, 0.1], 1.7);
+    expect(distanceToLine(g, [0.9, 0.1], [0.5, 0.5])).toBeCloseTo(0, 12);
+    expect(imageGhostT(-0.5)).toBe(1.5);
+    expect(() => imageGhostT(0)).toThrow(RangeError);
+    expect(distanceToLine([3, 4], [0, 0], [0, 0])).toBe(5);
+  });
+  it('field cosine and the pupil axis ratio floor of 0.34', () => {
+    expect(fieldCos([0, 0, -1], fwd)).toBe(1);
+    expect(fieldCos([0, 0, 1], fwd)).toBe(0);
+    expect(fieldCos([1, 0, -1], fwd)).toBeCloseTo(Math.SQRT1_2, 12);
+    expect(pupilAxisRatio(0.9)).toBe(0.9);
+    expect(pupilAxisRatio(0.1)).toBe(0.34);
+  });
+});
+
+describe('aurora slab and probe geometry', () => {
+  const lower: [number, number, number] = [-250, 50, -500];
+  const upper: [number, number, number] = [250, 125, 500];
+  it('intersects the slab from below, rejects rays that miss, enters at 1e-4 from inside', () => {
+    const up = slabInterval([0, 10, 0], [0, 1, 0], lower, upper);
+    expect(up).toEqual({ entry: 40, exit: 115, hit: true });
+    expect(slabInterval([0, 10, 0], [0, -1, 0], lower, upper).hit).toBe(false);
+    expect(slabInterval([0, 10, 0], [1, 0, 0], lower, upper).hit).toBe(false);
+    expect(slabInterval([0, 60, 0], [0, 1, 0], lower, upper)).toEqual({ entry: 0.0001, exit: 65, hit: true });
+  });
+  it('maps probe texels to azimuth and elevation', () => {
+    const d = probeDirection(0, 15, 32, 16, Math.PI / 2, [-0.5, 0.5]);
+    expect(elevationDeg(d)).toBeCloseTo(0, 9);
+    expect(elevationDeg(probeDirection(0, 0, 32, 16, Math.PI / 2, [0, -0.5]))).toBeCloseTo(90, 9);
+  });
+});
+
+describe('hologram handover', () => {
+  it('reads cycle, shapes and progress from absolute time', () => {
+    expect(handoverState(0, 3)).toEqual({ cycle: 0, current: 0, next: 1, progress: 0 });
+    const s = handoverState(8.75, 3);
+    expect(s.cycle).toBe(2);
+    expect([s.current, s.next]).toEqual([2, 0]);
+    expect(s.progress).toBeCloseTo(0.5, 12);
+    expect(handoverState(11, 3).progress).toBe(1);
+    expect(() => handoverState(-1, 3)).toThrow(RangeError);
+    expect(() => handoverState(1, 0)).toThrow(RangeError);
+  });
+  it('shares one sweep range over the union of the shapes', () => {
+    expect(sharedSweepRange([{ minY: -1, maxY: 1 }, { minY: -0.5, maxY: 2 }], 3)).toEqual({ min: 1.9, max: 5.1 });
+    expect(() => sharedSweepRange([], 0)).toThrow(RangeError);
+  });
+});
+
+describe('GTAO tiers', () => {
+  const full = { samples: 16, resolutionScale: 0.5, normalFromMrt: true, denoiseNodes: 1, inlineDenoiseNodes: 0, temporalFiltering: false, traaNodes: 0 };
+  it('accepts the Full tier as authored and names each broken constraint', () => {
+    expect(tierViolations('full', full)).toEqual([]);
+    expect(tierViolations('full', { ...full, inlineDenoiseNodes: 1 })).toEqual(['1 inline DenoiseNode(s), the tier materialises denoise with rtt()']);
+    expect(tierViolations('full', { ...full, samples: 8, normalFromMrt: false })).toHaveLength(2);
+    expect(tierViolations('balanced', { ...full, samples: 12, temporalFiltering: true, traaNodes: 1 })).toEqual(['temporal rotation or TRAA present, the tier keeps no temporal history']);
+    expect(tierViolations('constrained', { ...full, resolutionScale: 0.25, samples: 8, temporalFiltering: true })).toEqual(['temporal rotation without a TRAA resolve']);
+  });
+});
