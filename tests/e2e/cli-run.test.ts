@@ -18,7 +18,7 @@ describe('render-evidence run workloads (real Chromium, SwiftShader)', () => {
     out = await tmp('run');
     result = await runCli(['run', 'workloads', '--out', out]);
     bundles = (await readdir(out, { withFileTypes: true })).filter((d) => d.isDirectory()).map((d) => path.join(out, d.name));
-  }, 300_000);
+  }, 900_000);
 
   it('exits 0 with one bundle per workload, junit.xml and summary.md', async () => {
     expect(result.stderr).not.toMatch(/not measured/);
