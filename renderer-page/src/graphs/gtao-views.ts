@@ -21,24 +21,15 @@ export function nextFrame(renderer: THREE.WebGPURenderer): void {
  * drawing it re-runs the AO chain for the current frame.
  */
 export function scalarView(renderer: THREE.WebGPURenderer, name: string, role: string, node: THREE.Node<'float'>, width: number, height: number, around: (draw: () => void) => void = (d) => d()): OwnedView {
-  const target = hdrTarget(width, height, name);
   const pipeline = new THREE.RenderPipeline(renderer);
   pipeline.outputColorTransform = false;
   pipeline.outputNode = vec4(vec3(node), 1);
+  const view = imageView(renderer, name, role, pipeline, width, height, around);
   return {
-    name,
-    role,
-    target,
-    texelType: 'float16',
-    draw: () =>
-      around(() => {
-        nextFrame(renderer);
-        renderer.setRenderTarget(target);
-        pipeline.render();
-      }),
+    ...view,
     dispose() {
       pipeline.dispose();
-      target.dispose();
+      view.dispose();
     },
   };
 }
