@@ -72,6 +72,12 @@ export const GtaoGraph = z.strictObject({
   temporal: z.enum(['off', 'traa', 'rotation-only']).default('off'),
   /** On a camera cut: `rebuild` the TRAA node and output graph (the seed's rule), or the mistake of keeping its history. */
   cameraCut: z.enum(['none', 'rebuild', 'keep-history']).default('none'),
+  /**
+   * How far the production graph is drawn: the complete `lit` image; only the AO `visibility`
+   * (scene pass -> GTAO -> reconstruction, shown fullscreen, no second lit pass); or only the
+   * depth(+normal) scene `prepass`. Comparison arms set it to isolate deltaSecondScene and deltaNormal.
+   */
+  drawUntil: z.enum(['lit', 'visibility', 'prepass']).default('lit'),
   /** Known mistakes, each modelled so a negative test can catch it: AO as a final-colour multiply, ... */
   aoComposition: z.enum(['indirect', 'final-multiply']).default('indirect'),
   /** ... visibility read through each mesh's uv() instead of screenUV, ... */
@@ -167,7 +173,16 @@ const uniqueFeatures = z
   .max(Feature.options.length)
   .refine((xs) => new Set(xs).size === xs.length, 'features must be unique');
 
-export const Arm = z.strictObject({ name: Slug, features: uniqueFeatures });
+/** A graph parameter value in a sweep or extreme: merged into the graph and validated there. */
+const ParamValue = z.union([z.number(), z.boolean(), z.string().max(64)]);
+const ParamOverrides = z.record(z.string().regex(/^(features\.)?[a-zA-Z][a-zA-Z0-9-]*$/), ParamValue);
+
+export const Arm = z.strictObject({
+  name: Slug,
+  features: uniqueFeatures,
+  /** Graph parameters this arm alone overrides (e.g. how far a GTAO arm draws); features are listed above. */
+  params: z.record(z.string().regex(/^[a-zA-Z][a-zA-Z0-9-]*$/), ParamValue).optional(),
+});
 export type Arm = z.infer<typeof Arm>;
 
 export const ExplicitFramePolicy = z
@@ -219,9 +234,6 @@ export const GateSpec = z.strictObject({
 });
 export type GateSpec = z.infer<typeof GateSpec>;
 
-/** A graph parameter value in a sweep or extreme: merged into the graph and validated there. */
-const ParamValue = z.union([z.number(), z.boolean(), z.string().max(64)]);
-const ParamOverrides = z.record(z.string().regex(/^(features\.)?[a-zA-Z][a-zA-Z0-9-]*$/), ParamValue);
 
 export const SWEEP_LIMITS = { maxVariants: 32, maxValuesPerParameter: 8, maxExtremes: 16 } as const;
 
@@ -357,7 +369,9 @@ function checkOverrides(m: z.infer<typeof ManifestShape>, ctx: z.RefinementCtx):
     const merged = Graph.safeParse(applyOverrides(m.graph, m.features, params).graph);
     if (!merged.success) for (const issue of merged.error.issues) ctx.addIssue({ code: 'custom', path: [...path, ...issue.path.map(String)], message: issue.message });
   };
+  if (m.comparison) for (const side of ['baseline', 'candidate'] as const) check(m.comparison[side].params ?? {}, ['comparison', side, 'params']);
   if (m.sweep) {
+    check(m.sweep.baseline.params ?? {}, ['sweep', 'baseline', 'params']);
     const size = Object.values(m.sweep.parameters).reduce((n, values) => n * values.length, 1);
     if (size > SWEEP_LIMITS.maxVariants) ctx.addIssue({ code: 'custom', path: ['sweep', 'parameters'], message: `the sweep expands to ${size} variants, more than ${SWEEP_LIMITS.maxVariants}` });
     else for (const [i, combo] of sweepGrid(m.sweep.parameters).entries()) check(combo, ['sweep', 'parameters', `variant ${i}`]);

@@ -1,10 +1,13 @@
 import type { ArmPlan, PlannedArm, TimingPair } from '../../schemas/arm-plan.js';
-import { applyOverrides, devicePixelSize, Graph, sweepGrid, type WorkloadManifest } from '../../schemas/manifest.js';
+import { applyOverrides, devicePixelSize, Graph, sweepGrid, type Arm, type WorkloadManifest } from '../../schemas/manifest.js';
 
 /** The arm the mechanism metrics read: the comparison's candidate, or the manifest graph itself. */
 export function primaryArmName(m: WorkloadManifest): string {
   return m.comparison ? m.comparison.candidate.name : 'main';
 }
+
+/** The manifest graph with an arm's own parameter overrides. */
+const armGraph = (graph: Graph, a: Arm): Graph => (a.params ? Graph.parse(applyOverrides(graph, a.features, a.params).graph) : graph);
 
 /** A stable, readable id for a sweep variant: v01, v02, ... in grid order. */
 export const variantName = (i: number) => `v${String(i + 1).padStart(2, '0')}`;
@@ -23,7 +26,7 @@ export function planArms(m: WorkloadManifest): ArmPlan {
 
   if (m.comparison) {
     const c = m.comparison;
-    arms.push(arm(c.baseline.name, 'baseline', c.baseline.features, m.graph, true), arm(c.candidate.name, 'candidate', c.candidate.features, m.graph, true));
+    arms.push(arm(c.baseline.name, 'baseline', c.baseline.features, armGraph(m.graph, c.baseline), true), arm(c.candidate.name, 'candidate', c.candidate.features, armGraph(m.graph, c.candidate), true));
     pairs.push({ metric: c.metric, baseline: c.baseline.name, candidate: c.candidate.name });
   } else {
     arms.push(arm('main', 'primary', m.features, m.graph, !m.sweep));
@@ -33,7 +36,7 @@ export function planArms(m: WorkloadManifest): ArmPlan {
   if (m.sweep) {
     const s = m.sweep;
     const baseline = `sweep-${s.baseline.name}`;
-    arms.push(arm(baseline, 'sweep-baseline', s.baseline.features, m.graph, true));
+    arms.push(arm(baseline, 'sweep-baseline', s.baseline.features, armGraph(m.graph, s.baseline), true));
     sweepGrid(s.parameters).forEach((combo, i) => {
       const v = applyOverrides(m.graph, s.features, combo);
       arms.push(arm(variantName(i), 'variant', v.features, Graph.parse(v.graph), true));

@@ -1,12 +1,14 @@
 import { describe, it, expect } from 'vitest';
 import fc from 'fast-check';
-import { readFileSync } from 'node:fs';
+import { readdirSync, readFileSync } from 'node:fs';
 import { WorkloadManifest, SKILL_OF_GRAPH } from '../../schemas/manifest.js';
 
 /** Manifests are mutated freely here, so they are untyped JSON. */
 type Json = any;
 
-const files = ['materials/gold-walnut-plate.json', 'ao/gtao-wall-receiver.json', 'vfx/aurora-slab.json'] as const;
+const files = readdirSync(new URL('../../workloads/', import.meta.url), { recursive: true, encoding: 'utf8' })
+  .filter((f) => f.endsWith('.json'))
+  .sort();
 const load = (rel: string): Json => JSON.parse(readFileSync(new URL(`../../workloads/${rel}`, import.meta.url), 'utf8'));
 const gtao = load('ao/gtao-wall-receiver.json');
 const copy = (): Json => structuredClone(gtao);
@@ -38,6 +40,18 @@ describe('WorkloadManifest: rejections name the path', () => {
     const m = copy();
     m.graph.samples = 65;
     expect(issues(m)).toContainEqual({ path: 'graph.samples', message: expect.stringContaining('64') });
+  });
+
+  it("checks a comparison arm's own parameter overrides against the graph, at comparison.<arm>.params", () => {
+    const m = copy();
+    m.comparison.baseline.params = { drawUntil: 'visibility' };
+    expect(WorkloadManifest.safeParse(m).success).toBe(true);
+    m.comparison.baseline.params = { drawUntill: 'visibility' };
+    expect(issues(m)).toContainEqual({ path: 'comparison.baseline.params.drawUntill', message: 'gtao graphs have no parameter drawUntill' });
+    m.comparison.baseline.params = { samples: 0 };
+    expect(issues(m)).toContainEqual({ path: 'comparison.baseline.params.samples', message: expect.stringContaining('>=1') });
+    m.comparison.baseline.params = { 'features.ao': true };
+    expect(issues(m).map((i) => i.path)).toContain('comparison.baseline.params.features.ao');
   });
 
   it('rejects width 9000 at resolution.width', () => {

@@ -19,6 +19,7 @@ const HISTORY_FRAMES = 4;
  */
 export const buildGtaoTemporal: ArmBuilder<'gtao'> = (renderer, arm) => {
   const { graph, width, height } = arm;
+  if (graph.drawUntil !== 'lit') throw new Error(`drawUntil '${graph.drawUntil}' is for the non-temporal graph: temporal AO always draws the lit image`);
   const s = buildAoScene(graph, width / height);
   const { scene, camera } = s;
   const target = hdrTarget(width, height, `hdr-${arm.name}`);

@@ -1,4 +1,5 @@
 import * as THREE from 'three/webgpu';
+import { vec3, vec4 } from 'three/tsl';
 import { AO_REGION, AO_VIEW } from '../../../schemas/gtao-probe.js';
 import type { ArmBuilder, ArmOf, PassDescription } from './types.js';
 import { describeTarget, hdrTarget } from './targets.js';
@@ -26,6 +27,13 @@ function aoState(arm: ArmOf<'gtao'>): 'on' | 'never' | 'zero-strength' | 'toggle
   return g.aoBypass === 'zero-strength' ? 'zero-strength' : 'never';
 }
 
+/** The node an arm's pipeline outputs for `drawUntil`; the partial draws need the AO chain built. */
+function drawnOutput(drawUntil: ArmOf<'gtao'>['graph']['drawUntil'], litNode: THREE.Node, chain: AoChain | null): THREE.Node {
+  if (drawUntil === 'lit') return litNode;
+  if (!chain) throw new Error(`drawUntil '${drawUntil}' draws part of the AO chain: the arm needs the 'ao' feature`);
+  return drawUntil === 'visibility' ? vec4(vec3(chain.screenVisibility), 1) : chain.prepass.getTextureNode('output');
+}
+
 /** Arms whose claims the mechanism reads get the extra probe views; sweep variants do not. */
 const isProbeArm = (arm: ArmOf<'gtao'>) => arm.role === 'primary' || arm.role === 'candidate';
 
@@ -49,7 +57,7 @@ export const buildGtao: ArmBuilder<'gtao'> = (renderer, arm) => {
   let chain: AoChain | null = state === 'never' ? null : aoChain(scene, camera, graph, { normalMrt: has('normal-mrt'), denoise: has('denoise') });
   if (chain && state === 'zero-strength') chain.strength.value = 0;
   let lit = litOutput(scene, camera, graph, chain);
-  pipeline.outputNode = lit.outputNode;
+  pipeline.outputNode = drawnOutput(graph.drawUntil, lit.outputNode, chain);
   const draw = () => {
     nextFrame(renderer);
     renderer.setRenderTarget(target);
@@ -97,12 +105,13 @@ export const buildGtao: ArmBuilder<'gtao'> = (renderer, arm) => {
     }
   }
 
+  // Only what this arm draws: the prepass alone, the AO chain without the lit pass, or all of it.
   const passes = (): PassDescription[] => [
-    ...(chain?.passes() ?? []),
-    { name: 'lit', kind: 'scene', attachments: describeTarget(lit.litPass.renderTarget, () => ['output']) },
+    ...(chain?.passes() ?? []).slice(0, graph.drawUntil === 'prepass' ? 1 : undefined),
+    ...(graph.drawUntil === 'lit' ? [{ name: 'lit', kind: 'scene', attachments: describeTarget(lit.litPass.renderTarget, () => ['output']) }] : []),
     { name: 'output', kind: 'output', attachments: describeTarget(target, () => ['output']) },
   ];
-  const roots = (): THREE.Node[] => [lit.outputNode, lit.litPass, ...(chain ? [chain.materialVisibility] : [])];
+  const roots = (): THREE.Node[] => (graph.drawUntil === 'lit' ? [lit.outputNode, lit.litPass, ...(chain ? [chain.materialVisibility] : [])] : [pipeline.outputNode]);
 
   const facts: Record<string, number> = {
     'built.transparent-materials': s.meshes.filter((m) => (m.mesh.material as THREE.Material).transparent).length,
