@@ -54,3 +54,45 @@ export function materialSamples(paths: { projections: number; lookups: number; t
   }
   return total;
 }
+
+export interface DerivativeSites {
+  /** dpdx/dpdy/fwidth (any precision) and implicit-derivative textureSample/textureSampleBias call sites. */
+  total: number;
+  /** Those inside an if/else/switch/loop body: their uniformity depends on the branch condition. */
+  inControlFlow: number;
+}
+
+const DERIVATIVE = /\b(?:dpdx|dpdy|fwidth)(?:Coarse|Fine)?\s*\(|\btextureSample(?:Bias)?\s*\(/g;
+const CONTROL_FLOW = /^(?:if|else|switch|for|while|loop|continuing|case|default)\b/;
+
+/**
+ * Where derivative operations sit in a fragment stage. WGSL needs them in uniform control flow;
+ * outside every branch and loop is uniform by construction, so the count inside any is the risk.
+ */
+export function derivativeSites(code: string): DerivativeSites {
+  const text = stripComments(code);
+  // For every brace: does it open a control-flow body? The text since the previous ; { or } says.
+  const opens: boolean[] = [];
+  const inside: number[] = [];
+  let depth = 0;
+  let statementStart = 0;
+  for (let i = 0; i < text.length; i++) {
+    const c = text[i];
+    if (c === '{') {
+      opens.push(CONTROL_FLOW.test(text.slice(statementStart, i).trim()));
+      depth += opens.at(-1) ? 1 : 0;
+      statementStart = i + 1;
+    } else if (c === '}') {
+      if (opens.pop()) depth--;
+      statementStart = i + 1;
+    } else if (c === ';') statementStart = i + 1;
+    inside[i] = depth;
+  }
+  let total = 0;
+  let inControlFlow = 0;
+  for (const m of text.matchAll(DERIVATIVE)) {
+    total++;
+    if ((inside[m.index ?? 0] ?? 0) > 0) inControlFlow++;
+  }
+  return { total, inControlFlow };
+}

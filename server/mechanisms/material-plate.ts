@@ -32,11 +32,26 @@ export function materialPlateMetrics(inputs: MetricInputs, out: MetricSet): void
     out.put('materials.measured-f0', (d - black) / (white - black), 'reflectance', 'Measured', `(L_dielectric - L_black) / (L_white - L_black), centre-quarter luminance of mirror plates at normal incidence under uniform radiance, ${inputs.adapter}`);
   }
 
+  derivativeMetrics(inputs, out);
   metalnessMetrics(inputs, out);
   normalMetrics(inputs, out, 'normal', 'materials');
   specularAAMetrics(inputs, out);
   emissionMetrics(inputs, out);
   attachmentMetrics(inputs, out);
+}
+
+/** Derivative normals and AA need uniform control flow: where the generated fragment WGSL puts them. */
+function derivativeMetrics(inputs: MetricInputs, out: MetricSet): void {
+  const facts = primaryFacts(inputs);
+  const total = facts['built.wgsl.fragment-derivative-ops'];
+  const branched = facts['built.wgsl.fragment-derivatives-in-control-flow'];
+  if (total === undefined || branched === undefined) {
+    for (const k of ['materials.wgsl.derivative-ops', 'materials.wgsl.derivatives-in-control-flow']) out.missing(k, `the page read no fragment WGSL for arm ${inputs.primary} (a post pipeline draws it)`);
+    return;
+  }
+  const src = `the fragment WGSL three generated for the plate material of arm ${inputs.primary}, read after its first render`;
+  out.put('materials.wgsl.derivative-ops', total, 'call sites', 'Measured', `dpdx/dpdy/fwidth and implicit-derivative textureSample call sites in ${src}`);
+  out.put('materials.wgsl.derivatives-in-control-flow', branched, 'call sites', 'Measured', `of those, the call sites inside an if/else/switch/loop body in ${src}`);
 }
 
 function metalnessMetrics(inputs: MetricInputs, out: MetricSet): void {

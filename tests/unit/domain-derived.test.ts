@@ -4,7 +4,7 @@ import { tierViolations } from '../../server/derived/gtao-tiers.js';
 import { handoverState, sharedSweepRange } from '../../server/derived/hologram.js';
 import { distanceToLine, fieldCos, ghostCentre, imageGhostT, projectSource, pupilAxisRatio } from '../../server/derived/lens-flare.js';
 import { colorAttachmentBytesPerSample, halfSpacing, schlick, srgbDecode, srgbEncode, transformCount, waterColumnDepth } from '../../server/derived/material-formulas.js';
-import { materialSamples, wgslLedger } from '../../server/derived/wgsl-ledger.js';
+import { derivativeSites, materialSamples, wgslLedger } from '../../server/derived/wgsl-ledger.js';
 
 describe('material formulas', () => {
   it('Schlick: F0 at normal incidence, 1 at grazing, F0 + (1-F0)/32 at cos 0.5', () => {
@@ -146,5 +146,25 @@ describe('GTAO tiers', () => {
     expect(tierViolations('full', { ...full, samples: 8, normalFromMrt: false })).toHaveLength(2);
     expect(tierViolations('balanced', { ...full, samples: 12, temporalFiltering: true, traaNodes: 1 })).toEqual(['temporal rotation or TRAA present, the tier keeps no temporal history']);
     expect(tierViolations('constrained', { ...full, resolutionScale: 0.25, samples: 8, temporalFiltering: true })).toEqual(['temporal rotation without a TRAA resolve']);
+  });
+});
+
+describe('derivative sites in WGSL', () => {
+  it('counts derivatives and implicit-derivative samples, and those inside any branch or loop', () => {
+    const code = `
+      struct S { a : f32 };
+      fn main(@location(0) uv : vec2<f32>) -> @location(0) vec4<f32> {
+        let n = vec3<f32>(dpdx(uv.x), dpdyFine(uv.y), fwidth(uv.x));
+        var c = textureSample(t, s, uv);
+        if (uv.x > 0.5) {
+          c = c + vec4<f32>(dpdx(uv.y));
+        } else if (uv.y > 0.5) {
+          for (var i = 0; i < 2; i++) { c = c + textureSampleBias(t, s, uv, 1.0); }
+        }
+        let l = textureSampleLevel(t, s, uv, 0.0); // dpdx(uv) in a comment
+        return c;
+      }`;
+    expect(derivativeSites(code)).toEqual({ total: 6, inControlFlow: 2 });
+    expect(derivativeSites('')).toEqual({ total: 0, inControlFlow: 0 });
   });
 });

@@ -4,7 +4,8 @@ import { bloom } from 'three/addons/tsl/display/BloomNode.js';
 import type { ArmBuilder, PassDescription, ReadbackView } from './types.js';
 import { describeTarget, describeTexture, hdrTarget } from './targets.js';
 import { plateSlots, type PlateGraph } from './material-causes.js';
-import { channelView, deviceLimitFacts, drawCovered, packed, plateCamera, rgbView } from './material-views.js';
+import { derivativeSites } from '../../../server/derived/wgsl-ledger.js';
+import { channelView, deviceLimitFacts, drawCovered, packed, plateCamera, renderObjectOf, rgbView } from './material-views.js';
 
 /**
  * A flat plate carrying one or two identities of the shared cause graph (walnut, antique gold,
@@ -33,17 +34,27 @@ export const buildMaterialPlate: ArmBuilder<'material-plate'> = (renderer, arm) 
   const hdr = hdrTarget(width, height, 'plate-hdr');
   const features = new Set(arm.features);
   const pipeline = features.has('bloom') ? bloomPipeline(renderer, scene, camera, features.has('emissive-mrt')) : null;
-  const drawHdr = () =>
-    drawCovered(renderer, hdr, () => {
-      if (pipeline) pipeline.pipeline.render();
-      else renderer.render(scene, camera);
-    });
-
   const facts: Record<string, number> = {
     'built.identity-count': graph.identities.length,
     'built.detail-bands': graph.detailBands,
     ...deviceLimitFacts(renderer),
   };
+  const drawHdr = () =>
+    drawCovered(renderer, hdr, () => {
+      if (pipeline) pipeline.pipeline.render();
+      else {
+        renderer.render(scene, camera);
+        // After the first real render, where the fragment WGSL places its derivatives (normals, AA).
+        if (!('built.wgsl.fragment-derivative-ops' in facts)) {
+          const code = renderObjectOf(renderer, scene, camera, hdr, plate).getNodeBuilderState().fragmentShader;
+          if (code !== null) {
+            const d = derivativeSites(code);
+            facts['built.wgsl.fragment-derivative-ops'] = d.total;
+            facts['built.wgsl.fragment-derivatives-in-control-flow'] = d.inControlFlow;
+          }
+        }
+      }
+    });
   const views: ReadbackView[] = [{ name: 'hdr', role: 'final-hdr', target: hdr, texelType: 'float16', draw: drawHdr }];
   const disposables: { dispose(): void }[] = [material, plate.geometry];
   // Sweep arms are compared on their HDR view only; every other arm carries the diagnostic views.
