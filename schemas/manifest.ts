@@ -133,6 +133,8 @@ export const LensFlareGraph = z.strictObject({
   strength: real(0, 2),
   effectMix: int(0, 1).default(1),
   timeSeconds: real(0, 1e4).default(0),
+  /** Resolution scale of the three localized bloom nodes (with the `bloom` feature); the seed's BloomNode default is 0.5. */
+  bloomResolutionScale: real(0.125, 1).default(0.5),
   /** `last-finite` (the seed) or `normalize-zero`, the known mistake that normalises a zero optical-axis vector. */
   axisDirection: z.enum(['last-finite', 'normalize-zero']).default('last-finite'),
   /** `field-angle` (the seed's 3D field cosine) or `screen-radius`, the known mistake that deforms from screen radius. */

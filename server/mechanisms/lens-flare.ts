@@ -43,6 +43,7 @@ export function lensFlareMetrics(inputs: MetricInputs, out: MetricSet): void {
     shapeMetrics(inputs, out, o);
   }
   emitterMetrics(inputs, out);
+  bloomMetrics(inputs, out);
 }
 
 type Optics = NonNullable<ReturnType<typeof builtOptics>>;
@@ -137,4 +138,25 @@ function emitterMetrics(inputs: MetricInputs, out: MetricSet): void {
     for (const v of l) max = Math.max(max, Number.isFinite(v) ? v : Infinity);
     out.put('flare.behind-camera-max-luma', max, 'linear luminance', 'Measured', `max luminance of the flare contribution on black with the source direction negated (behind the camera, mirrored into the frame by projection), ${inputs.adapter}`);
   }
+}
+
+/** With the `bloom` feature: bloom is a response to the HDR signals, not the effect's only shape. */
+function bloomMetrics(inputs: MetricInputs, out: MetricSet): void {
+  const arm = inputs.build.arms.find((a) => a.name === inputs.primary);
+  if (!arm?.features.includes('bloom')) return;
+  const keys = ['flare.bloom-energy-fraction', 'flare.bloom-final-change'];
+  const bloomed = primaryView(inputs, 'bloom');
+  const flare = primaryView(inputs, 'flare-only');
+  const final = primaryView(inputs, 'hdr');
+  const baseline = primaryView(inputs, 'no-bloom');
+  if (!bloomed || !flare || !final || !baseline) return keys.forEach((k) => out.missing(k, 'bloom, flare-only, hdr or no-bloom readback missing'));
+  const sum = (xs: Float64Array) => xs.reduce((a, b) => a + (Number.isFinite(b) ? b : 0), 0);
+  const b = sum(lumaOf(bloomed));
+  const f = sum(lumaOf(flare));
+  out.put(keys[0]!, b + f > 0 ? b / (b + f) : NaN, 'fraction', 'Measured', `summed luminance of the gained localized-bloom target / (bloom + the flare signal on black), ${inputs.adapter}`);
+  const a = lumaOf(final);
+  const n = lumaOf(baseline);
+  let change = 0;
+  for (let i = 0; i < a.length; i++) change = Math.max(change, Math.abs(a[i]! - n[i]!));
+  out.put(keys[1]!, change, 'luminance', 'Measured', `max |luminance(final) - luminance(non-bloom baseline)| over the frame, after the film stage, ${inputs.adapter}`);
 }

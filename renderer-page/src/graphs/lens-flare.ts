@@ -3,6 +3,7 @@ import { Fn, asin, atan, clamp, cos, dot, exp, float, floor, fract, max, mix, no
 import { IMAGE_GHOSTS, PUPILS, RING, beyondFrame, ellipseDistance, fieldSinOf, ghostCentre, hot, layerProfile, luma, radialScale, sensor, star } from './lens-flare-optics.js';
 import type { ArmBuilder, ReadbackView } from './types.js';
 import { describeTarget, hdrTarget } from './targets.js';
+import { localizedBloom } from './lens-flare-bloom.js';
 
 type V2 = THREE.Node<'vec2'>;
 type V3 = THREE.Node<'vec3'>;
@@ -18,7 +19,8 @@ export const SHAPE_PUPIL = 3;
  * sun) sampled through the seed's panorama-ray reconstruction, then a compositor that extracts
  * the emitter (4-18 gate), places every ghost on mix(sourceUV, centre, t), deforms pupils by the
  * 3D field cosine, adds the spectral ring, source star and veil, and applies the film response.
- * Bloom is not built: every view is the raw, non-bloom HDR result.
+ * With the `bloom` feature, the seed's three localized bloom nodes respond to the HDR signals before
+ * the film stage, and a non-bloom baseline view is kept; without it every view is the raw result.
  */
 export const buildLensFlare: ArmBuilder<'lens-flare'> = (renderer, arm) => {
   const { graph, width, height } = arm;
@@ -78,6 +80,11 @@ export const buildLensFlare: ArmBuilder<'lens-flare'> = (renderer, arm) => {
   const plateQuad = new THREE.QuadMesh(plateMaterial);
   const plateTarget = hdrTarget(width, height, 'flare-plate');
   const plateAt = (uv: V2) => texture(plateTarget.texture, uv).rgb;
+
+  // Localized bloom only where the arm declares it: the flare signal is rendered first, bloomed, then added before film.
+  const flareSignal = hdrTarget(width, height, 'flare-signal');
+  const localBloom = arm.features.includes('bloom') ? localizedBloom(renderer, plateTarget.texture, flareSignal.texture, width, height, graph.bloomResolutionScale) : null;
+  const uBloom = uniform(1);
 
   // Pass 2: the compositor.
   const composite = Fn(() => {
@@ -139,7 +146,8 @@ export const buildLensFlare: ArmBuilder<'lens-flare'> = (renderer, arm) => {
 
     const raw = plateAt(uv);
     const graded = gradePlate(uv, plateAt);
-    const final = film(graded.add(flare.mul(uMix)), uv, p, uTime);
+    const bloomed = localBloom ? texture(localBloom.target.texture, uv).rgb.mul(uBloom) : vec3(0);
+    const final = film(graded.add(flare.mul(uMix)).add(bloomed), uv, p, uTime);
     const hotMask = vec3(hot(luma(raw)));
     // Diagnostic: radial field direction, field cosine and source visibility.
     const field = vec4(axis, fieldCos, visibility);
@@ -149,23 +157,37 @@ export const buildLensFlare: ArmBuilder<'lens-flare'> = (renderer, arm) => {
   const compositeQuad = new THREE.QuadMesh(compositeMaterial);
 
   const targets: THREE.RenderTarget[] = [plateTarget];
-  const view = (name: string, role: string, opts: { mode: number; isolate?: number; fovDeg?: number; sun?: THREE.Vector3; plateOnly?: boolean }): ReadbackView => {
-    const target = opts.plateOnly ? plateTarget : hdrTarget(width, height, `flare-${name}`);
-    if (!opts.plateOnly) targets.push(target);
+  const composeInto = (target: THREE.RenderTarget, mode: number, isolate: number) => {
+    uMode.value = mode;
+    uIsolate.value = isolate;
+    renderer.setRenderTarget(target);
+    compositeQuad.render(renderer);
+  };
+  type ViewOpts = { mode: number; isolate?: number; fovDeg?: number; sun?: THREE.Vector3; plateOnly?: boolean; bloom?: 'on' | 'off' | 'only' };
+  const view = (name: string, role: string, opts: ViewOpts): ReadbackView => {
+    const target = opts.plateOnly ? plateTarget : opts.bloom === 'only' ? localBloom!.target : hdrTarget(width, height, `flare-${name}`);
+    if (!opts.plateOnly && opts.bloom !== 'only') targets.push(target);
     const draw = () => {
       setView(opts.fovDeg ?? graph.fovDeg, opts.sun ?? sunFront);
       renderer.setRenderTarget(plateTarget);
       plateQuad.render(renderer);
       if (opts.plateOnly) return;
-      uMode.value = opts.mode;
-      uIsolate.value = opts.isolate ?? -1;
-      renderer.setRenderTarget(target);
-      compositeQuad.render(renderer);
+      if (localBloom && (opts.bloom === 'on' || opts.bloom === 'only')) {
+        composeInto(flareSignal, MODE.flare, -1);
+        localBloom.draw();
+        if (opts.bloom === 'only') return;
+      }
+      uBloom.value = opts.bloom === 'on' ? 1 : 0;
+      composeInto(target, opts.mode, opts.isolate ?? -1);
     };
     return { name, role, target, texelType: 'float16', draw };
   };
-  const views: ReadbackView[] = [
-    view('hdr', 'final-hdr', { mode: MODE.final }),
+  const main = view('hdr', 'final-hdr', { mode: MODE.final, bloom: 'on' });
+  // Sweep arms are compared on their final HDR view only; every other arm carries the diagnostics.
+  const scoredOnly = ['variant', 'reference', 'sweep-baseline'].includes(arm.role);
+  const views: ReadbackView[] = scoredOnly ? [main] : [
+    main,
+    ...(localBloom ? [view('no-bloom', 'diagnostic.non-bloom-baseline', { mode: MODE.final, bloom: 'off' }), view('bloom', 'diagnostic.bloom-contribution', { mode: MODE.final, bloom: 'only' })] : []),
     view('plate', 'diagnostic.hdr-plate-without-flare', { mode: MODE.final, plateOnly: true }),
     view('hot-mask', 'diagnostic.highlight-extraction-mask', { mode: MODE.hot }),
     view('flare-only', 'diagnostic.flare-on-black', { mode: MODE.flare }),
@@ -175,7 +197,6 @@ export const buildLensFlare: ArmBuilder<'lens-flare'> = (renderer, arm) => {
     view('shape-fov-b', `diagnostic.pupil-${SHAPE_PUPIL}-at-fov-${graph.compareFovDeg}`, { mode: MODE.flare, isolate: SHAPE_PUPIL, fovDeg: graph.compareFovDeg }),
     ...Array.from({ length: ID.ring + 1 }, (_, i) => view(`ghost-${String(i).padStart(2, '0')}`, `diagnostic.ghost-element-${i}`, { mode: MODE.flare, isolate: i })),
   ];
-  const main = views[0]!;
   setView(graph.fovDeg, sunFront);
   const builtSource = { u: uSource.value.x, v: uSource.value.y };
   const facts: Record<string, number> = {
@@ -202,11 +223,14 @@ export const buildLensFlare: ArmBuilder<'lens-flare'> = (renderer, arm) => {
     passes: () => [
       { name: 'flare-plate', kind: 'fullscreen', attachments: describeTarget(plateTarget, () => ['output']) },
       { name: 'flare-composite', kind: 'fullscreen', attachments: targets.filter((t) => t !== plateTarget).flatMap((t) => describeTarget(t, () => ['output'])) },
+      ...(localBloom ? [{ name: 'flare-signal', kind: 'fullscreen', attachments: describeTarget(flareSignal, () => ['bloom']) }, ...localBloom.passes()] : []),
     ],
     nodeCounts: () => ({}),
     facts,
     dispose() {
       for (const t of targets) t.dispose();
+      flareSignal.dispose();
+      localBloom?.dispose();
       plateMaterial.dispose();
       compositeMaterial.dispose();
     },
