@@ -15,6 +15,8 @@ export const PlannedArm = z.strictObject({
   graph: Graph,
   width: z.number().int().min(1),
   height: z.number().int().min(1),
+  /** The manifest's seed, for graphs that draw random numbers (never Math.random). */
+  seed: z.number().int().min(0).max(0xffffffff),
   /** Timed arms are sampled; the others render once for their readbacks. */
   timed: z.boolean(),
 });

@@ -143,6 +143,24 @@ export const LensFlareGraph = z.strictObject({
   visibility: z.enum(['facing-and-frame', 'frame-only']).default('facing-and-frame'),
 });
 
+/** The preallocated instanced spark pool: seeded bursts, analytic age, dense-swap removal. */
+export const SparkPoolGraph = z.strictObject({
+  kind: z.literal('spark-pool'),
+  /** Preallocated instances (the seed's full tier: 12000). */
+  capacity: int(1, 20000),
+  bursts: int(1, 200),
+  burstSize: int(1, 20000),
+  burstIntervalSeconds: real(0.01, 10),
+  /** `dense` swap (matrix, every attribute slice, entity map), or the known mistake `count-only` (only mesh.count). */
+  swap: z.enum(['dense', 'count-only']).default('dense'),
+  /** `seeded` per-entity generators from the manifest seed, or the known mistake `math-random`. */
+  random: z.enum(['seeded', 'math-random']).default('seeded'),
+  /** HDR multipliers of the seed's hierarchy (spark core > projectile > laser > ordinary surface). */
+  sparkMultiplier: real(0, 1000).default(80),
+  projectileMultiplier: real(0, 1000).default(30),
+  laserMultiplier: real(0, 1000).default(10),
+});
+
 /** Additive holographic rim shells: a two-shape handover, a far band probe and a squashed rim instance. */
 export const HologramGraph = z.strictObject({
   kind: z.literal('hologram'),
@@ -166,7 +184,7 @@ export const HologramGraph = z.strictObject({
   rimNormal: z.enum(['inverse-transpose', 'model-basis']).default('inverse-transpose'),
 });
 
-export const Graph = z.discriminatedUnion('kind', [MaterialPlateGraph, MaterialProbeGraph, MaterialColorGraph, MaterialLedgerGraph, MaterialInstancesGraph, MaterialTerrainGraph, GtaoGraph, AuroraGraph, AuroraProbeGraph, LensFlareGraph, HologramGraph]);
+export const Graph = z.discriminatedUnion('kind', [MaterialPlateGraph, MaterialProbeGraph, MaterialColorGraph, MaterialLedgerGraph, MaterialInstancesGraph, MaterialTerrainGraph, GtaoGraph, AuroraGraph, AuroraProbeGraph, LensFlareGraph, HologramGraph, SparkPoolGraph]);
 export type Graph = z.infer<typeof Graph>;
 export type GraphKind = Graph['kind'];
 
@@ -332,6 +350,7 @@ export const SKILL_OF_GRAPH: Record<GraphKind, Skill> = {
   'aurora-probe': 'threejs-procedural-vfx',
   'lens-flare': 'threejs-procedural-vfx',
   hologram: 'threejs-procedural-vfx',
+  'spark-pool': 'threejs-procedural-vfx',
 };
 
 /** Device-pixel size of the render targets a manifest asks for. */
@@ -387,4 +406,4 @@ function checkOverrides(m: z.infer<typeof ManifestShape>, ctx: z.RefinementCtx):
   });
 }
 
-const GRAPH_SHAPES = { 'material-plate': MaterialPlateGraph.shape, 'material-probe': MaterialProbeGraph.shape, 'material-color': MaterialColorGraph.shape, 'material-ledger': MaterialLedgerGraph.shape, 'material-instances': MaterialInstancesGraph.shape, 'material-terrain': MaterialTerrainGraph.shape, gtao: GtaoGraph.shape, 'aurora-slab': AuroraGraph.shape, 'aurora-probe': AuroraProbeGraph.shape, 'lens-flare': LensFlareGraph.shape, hologram: HologramGraph.shape } as const;
+const GRAPH_SHAPES = { 'material-plate': MaterialPlateGraph.shape, 'material-probe': MaterialProbeGraph.shape, 'material-color': MaterialColorGraph.shape, 'material-ledger': MaterialLedgerGraph.shape, 'material-instances': MaterialInstancesGraph.shape, 'material-terrain': MaterialTerrainGraph.shape, gtao: GtaoGraph.shape, 'aurora-slab': AuroraGraph.shape, 'aurora-probe': AuroraProbeGraph.shape, 'lens-flare': LensFlareGraph.shape, hologram: HologramGraph.shape, 'spark-pool': SparkPoolGraph.shape } as const;

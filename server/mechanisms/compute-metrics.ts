@@ -17,6 +17,7 @@ import { materialProbeMetrics } from './material-probe.js';
 import { materialTerrainMetrics } from './material-terrain.js';
 import { MetricSet, type MetricInputs } from './metric-set.js';
 import { pipelineMetrics } from './pipeline-metrics.js';
+import { sparkPoolMetrics } from './spark-pool.js';
 import { sweepMetrics, type SweepOutcome } from './sweep-metrics.js';
 import { timingMetrics } from './timing-metrics.js';
 
@@ -32,6 +33,7 @@ const MECHANISMS: Record<GraphKind, (inputs: MetricInputs, out: MetricSet) => vo
   'aurora-probe': auroraProbeMetrics,
   'lens-flare': lensFlareMetrics,
   hologram: hologramMetrics,
+  'spark-pool': sparkPoolMetrics,
 };
 
 export interface ComputedMetrics {

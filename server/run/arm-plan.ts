@@ -22,7 +22,7 @@ export function planArms(m: WorkloadManifest): ArmPlan {
   const arms: PlannedArm[] = [];
   const pairs: TimingPair[] = [];
   let single: string | null = null;
-  const arm = (name: string, role: PlannedArm['role'], features: PlannedArm['features'], graph: Graph, timed: boolean, w = width, h = height): PlannedArm => ({ name, role, features, graph, width: w, height: h, timed });
+  const arm = (name: string, role: PlannedArm['role'], features: PlannedArm['features'], graph: Graph, timed: boolean, w = width, h = height): PlannedArm => ({ name, role, features, graph, seed: m.seed, width: w, height: h, timed });
 
   if (m.comparison) {
     const c = m.comparison;

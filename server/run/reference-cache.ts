@@ -17,7 +17,7 @@ export function referenceCacheDir(): string {
  * and size, the renderer sources, and the adapter that rendered it.
  */
 export function referenceKey(arm: PlannedArm, info: PageRendererInfo, sourceClosureHash: string): string {
-  return digestOf({ graph: arm.graph, features: arm.features, width: arm.width, height: arm.height, sourceClosureHash, adapter: info.adapter, three: info.threeRevision });
+  return digestOf({ graph: arm.graph, features: arm.features, seed: arm.seed, width: arm.width, height: arm.height, sourceClosureHash, adapter: info.adapter, three: info.threeRevision });
 }
 
 const folderOf = (key: string) => path.join(referenceCacheDir(), key.replace('sha256:', ''));

@@ -27,6 +27,8 @@ const BROKEN: { mistake: string; workload: string; graph: Record<string, unknown
   { mistake: 'screen-radius deformation instead of field angle', workload: 'vfx/lens-flare', graph: { deformation: 'screen-radius' }, gate: 'pupil-deformed-by-field-angle' },
   { mistake: 'scanlines faded to zero', workload: 'vfx/hologram', graph: { scanlineFade: 'zero' }, gate: 'far-scanlines-fade-to-band-mean' },
   { mistake: 'per-shape sweep ranges', workload: 'vfx/hologram', graph: { sweepRange: 'per-shape' }, gate: 'sweep-line-continuous' },
+  { mistake: 'a dense swap that updates only mesh.count', workload: 'vfx/spark-pool', graph: { swap: 'count-only' }, gate: 'dense-swap-invariant' },
+  { mistake: 'Math.random seeding', workload: 'vfx/spark-pool', graph: { random: 'math-random' }, gate: 'seeded-rerun-identical' },
 ];
 
 async function variant(workload: string, graph: Record<string, unknown>, gate: string): Promise<WorkloadManifest> {

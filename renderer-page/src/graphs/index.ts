@@ -11,6 +11,7 @@ import { buildMaterialLedger } from './material-ledger.js';
 import { buildMaterialPlate } from './material-plate.js';
 import { buildMaterialProbe } from './material-probe.js';
 import { buildMaterialTerrain } from './material-terrain.js';
+import { buildSparkPool } from './spark-pool.js';
 import type { ArmOf, BuiltArm } from './types.js';
 
 /** One builder per mechanism; the arm's graph kind picks it. */
@@ -38,5 +39,7 @@ export function buildArm(renderer: WebGPURenderer, arm: PlannedArm): BuiltArm {
       return buildLensFlare(renderer, arm as ArmOf<'lens-flare'>);
     case 'hologram':
       return buildHologram(renderer, arm as ArmOf<'hologram'>);
+    case 'spark-pool':
+      return buildSparkPool(renderer, arm as ArmOf<'spark-pool'>);
   }
 }
