@@ -143,6 +143,43 @@ export const LensFlareGraph = z.strictObject({
   visibility: z.enum(['facing-and-frame', 'frame-only']).default('facing-and-frame'),
 });
 
+const vec3Of = (min: number, max: number) => z.tuple([real(min, max), real(min, max), real(min, max)]);
+
+/** Bounded volumetric fluid fire: the seed's 3D textures, fixed compute schedule and raymarch, sized by tier. */
+export const FluidFireGraph = z.strictObject({
+  kind: z.literal('fluid-fire'),
+  /** `fire`: mesh-vertex emission under buoyancy; `translation`: a uniform velocity carrying a dye blob (advection check). */
+  scenario: z.enum(['fire', 'translation']).default('fire'),
+  /** World box in metres (seed: 7.6200376 x 5.9751163 x 3.7697034). */
+  worldSize: vec3Of(0.1, 100).default([7.6200376, 5.9751163, 3.7697034]),
+  /** Voxels along the longest world axis (seed full tier: physics 80, render 100). */
+  physicsVoxels: int(4, 128),
+  renderVoxels: int(4, 160),
+  /** Side of the periodic curl-noise texture (seed: 64). */
+  curlSize: int(4, 64).default(64),
+  /** Accumulator steps run from a reset before each frame's raymarch. */
+  steps: int(1, 120),
+  /** Shader step (seed: 1/30 s x simulation speed 1.5 = 0.05 s). */
+  stepSeconds: real(1e-4, 10).default(0.05),
+  /** Alternating Jacobi iterations (seed: 4; an odd count projects with stale pressure). */
+  jacobiIterations: int(1, 400).default(4),
+  /** `world-size` (velocity / worldSize into UVW, the seed) or the known mistake `none`. */
+  velocityConversion: z.enum(['world-size', 'none']).default('world-size'),
+  translationVelocity: vec3Of(-20, 20).default([1, 0, 0.5]),
+  collider: z.enum(['box', 'none']).default('box'),
+  /** Collider centre and half extents, volume-local metres (origin at the box centre). */
+  colliderCenter: vec3Of(-100, 100).default([1.2, 0.4, 0]),
+  colliderHalfExtents: vec3Of(0.01, 100).default([0.5, 0.5, 0.5]),
+  /** Emitter: an icosphere's vertices at this centre (volume-local metres) and radius. */
+  emitterCenter: vec3Of(-100, 100).default([0, -2, 0]),
+  emitterRadius: real(0.01, 10).default(0.6),
+  /** Emitter multiplier (seed: 13 for the broad mesh). */
+  emitMultiplier: real(0, 100).default(13),
+  /** Raymarch steps (seed: 22) and volume pass scale (seed: 0.75). */
+  raymarchSteps: int(1, 512).default(22),
+  volumeScale: real(0.25, 1).default(0.75),
+});
+
 /** The preallocated instanced spark pool: seeded bursts, analytic age, dense-swap removal. */
 export const SparkPoolGraph = z.strictObject({
   kind: z.literal('spark-pool'),
@@ -184,7 +221,7 @@ export const HologramGraph = z.strictObject({
   rimNormal: z.enum(['inverse-transpose', 'model-basis']).default('inverse-transpose'),
 });
 
-export const Graph = z.discriminatedUnion('kind', [MaterialPlateGraph, MaterialProbeGraph, MaterialColorGraph, MaterialLedgerGraph, MaterialInstancesGraph, MaterialTerrainGraph, GtaoGraph, AuroraGraph, AuroraProbeGraph, LensFlareGraph, HologramGraph, SparkPoolGraph]);
+export const Graph = z.discriminatedUnion('kind', [MaterialPlateGraph, MaterialProbeGraph, MaterialColorGraph, MaterialLedgerGraph, MaterialInstancesGraph, MaterialTerrainGraph, GtaoGraph, AuroraGraph, AuroraProbeGraph, LensFlareGraph, HologramGraph, SparkPoolGraph, FluidFireGraph]);
 export type Graph = z.infer<typeof Graph>;
 export type GraphKind = Graph['kind'];
 
@@ -351,6 +388,7 @@ export const SKILL_OF_GRAPH: Record<GraphKind, Skill> = {
   'lens-flare': 'threejs-procedural-vfx',
   hologram: 'threejs-procedural-vfx',
   'spark-pool': 'threejs-procedural-vfx',
+  'fluid-fire': 'threejs-procedural-vfx',
 };
 
 /** Device-pixel size of the render targets a manifest asks for. */
@@ -406,4 +444,4 @@ function checkOverrides(m: z.infer<typeof ManifestShape>, ctx: z.RefinementCtx):
   });
 }
 
-const GRAPH_SHAPES = { 'material-plate': MaterialPlateGraph.shape, 'material-probe': MaterialProbeGraph.shape, 'material-color': MaterialColorGraph.shape, 'material-ledger': MaterialLedgerGraph.shape, 'material-instances': MaterialInstancesGraph.shape, 'material-terrain': MaterialTerrainGraph.shape, gtao: GtaoGraph.shape, 'aurora-slab': AuroraGraph.shape, 'aurora-probe': AuroraProbeGraph.shape, 'lens-flare': LensFlareGraph.shape, hologram: HologramGraph.shape, 'spark-pool': SparkPoolGraph.shape } as const;
+const GRAPH_SHAPES = { 'material-plate': MaterialPlateGraph.shape, 'material-probe': MaterialProbeGraph.shape, 'material-color': MaterialColorGraph.shape, 'material-ledger': MaterialLedgerGraph.shape, 'material-instances': MaterialInstancesGraph.shape, 'material-terrain': MaterialTerrainGraph.shape, gtao: GtaoGraph.shape, 'aurora-slab': AuroraGraph.shape, 'aurora-probe': AuroraProbeGraph.shape, 'lens-flare': LensFlareGraph.shape, hologram: HologramGraph.shape, 'spark-pool': SparkPoolGraph.shape, 'fluid-fire': FluidFireGraph.shape } as const;

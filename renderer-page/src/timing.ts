@@ -6,11 +6,15 @@ interface TimestampPool {
   currentQueryIndex: number;
   frames: number[];
   timestamps: Map<string, number>;
+  queryOffsets: Map<string, number>;
 }
 
-function renderPool(renderer: WebGPURenderer): TimestampPool | undefined {
+/** three keeps one pool per kind of pass: render passes and compute dispatches are timed apart. */
+const POOL_TYPES = ['render', 'compute'] as const;
+
+function pool(renderer: WebGPURenderer, type: (typeof POOL_TYPES)[number]): TimestampPool | undefined {
   const backend = renderer.backend as unknown as { timestampQueryPool?: Record<string, TimestampPool | undefined> };
-  return backend.timestampQueryPool?.render;
+  return backend.timestampQueryPool?.[type];
 }
 
 let frameSerial = 0;
@@ -26,21 +30,25 @@ export async function timedFrame(renderer: WebGPURenderer, arm: string, draw: ()
   (renderer.info as { frame: number }).frame = frame;
   const started = performance.now();
   draw();
-  const pool = renderPool(renderer);
+  const suffix = `:f${frame}`;
+  // The pools that queried this frame (render passes, compute dispatches); each must resolve it.
+  const queried = POOL_TYPES.filter((t) => [...(pool(renderer, t)?.queryOffsets.keys() ?? [])].some((uid) => uid.endsWith(suffix)));
   let gpuMs: number | null = null;
   const passes: PageSample['passes'] = [];
-  if (pool && pool.currentQueryIndex > 0) {
-    await renderer.resolveTimestampsAsync('render');
-    if (pool.frames.includes(frame)) {
-      const suffix = `:f${frame}`;
-      for (const [uid, ms] of pool.timestamps) {
+  if (queried.length > 0) {
+    let resolved = true;
+    for (const type of queried) {
+      await renderer.resolveTimestampsAsync(type);
+      const p = pool(renderer, type)!;
+      if (!p.frames.includes(frame)) resolved = false;
+      for (const [uid, ms] of p.timestamps) {
         if (uid.endsWith(suffix)) {
           passes.push({ uid, ms });
-          pool.timestamps.delete(uid);
+          p.timestamps.delete(uid);
         }
       }
-      gpuMs = passes.reduce((s, p) => s + p.ms, 0);
     }
+    if (resolved) gpuMs = passes.reduce((s, p) => s + p.ms, 0);
   } else {
     const device = (renderer.backend as unknown as { device: GPUDevice }).device;
     await device.queue.onSubmittedWorkDone();

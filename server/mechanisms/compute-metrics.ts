@@ -6,6 +6,7 @@ import type { TimingAnalysis } from '../run/timing-analysis.js';
 import { auroraProbeMetrics } from './aurora-probe.js';
 import { auroraSlabMetrics } from './aurora-slab.js';
 import { decodeTarget, type DecodedTarget } from './decoded-target.js';
+import { fluidFireMetrics } from './fluid-fire.js';
 import { gtaoMetrics } from './gtao.js';
 import { hologramMetrics } from './hologram.js';
 import { lensFlareMetrics } from './lens-flare.js';
@@ -34,6 +35,7 @@ const MECHANISMS: Record<GraphKind, (inputs: MetricInputs, out: MetricSet) => vo
   'lens-flare': lensFlareMetrics,
   hologram: hologramMetrics,
   'spark-pool': sparkPoolMetrics,
+  'fluid-fire': fluidFireMetrics,
 };
 
 export interface ComputedMetrics {

@@ -28,6 +28,8 @@ const BROKEN: { mistake: string; workload: string; graph: Record<string, unknown
   { mistake: 'scanlines faded to zero', workload: 'vfx/hologram', graph: { scanlineFade: 'zero' }, gate: 'far-scanlines-fade-to-band-mean' },
   { mistake: 'per-shape sweep ranges', workload: 'vfx/hologram', graph: { sweepRange: 'per-shape' }, gate: 'sweep-line-continuous' },
   { mistake: 'a dense swap that updates only mesh.count', workload: 'vfx/spark-pool', graph: { swap: 'count-only' }, gate: 'dense-swap-invariant' },
+  { mistake: 'an odd Jacobi count (projection reads stale pressure A)', workload: 'vfx/fluid-fire', graph: { jacobiIterations: 3 }, gate: 'no-stale-pressure' },
+  { mistake: 'velocity advected without world-size conversion on a non-cubic box', workload: 'vfx/fluid-advection', graph: { velocityConversion: 'none' }, gate: 'dye-moves-by-velocity' },
   { mistake: 'Math.random seeding', workload: 'vfx/spark-pool', graph: { random: 'math-random' }, gate: 'seeded-rerun-identical' },
 ];
 

@@ -2,6 +2,7 @@ import type { WebGPURenderer } from 'three/webgpu';
 import type { PlannedArm } from '../../../schemas/arm-plan.js';
 import { buildAuroraProbe } from './aurora-probe.js';
 import { buildAuroraSlab } from './aurora-slab.js';
+import { buildFluidFire } from './fluid-fire.js';
 import { buildGtao } from './gtao.js';
 import { buildHologram } from './hologram.js';
 import { buildLensFlare } from './lens-flare.js';
@@ -39,6 +40,8 @@ export function buildArm(renderer: WebGPURenderer, arm: PlannedArm): BuiltArm {
       return buildLensFlare(renderer, arm as ArmOf<'lens-flare'>);
     case 'hologram':
       return buildHologram(renderer, arm as ArmOf<'hologram'>);
+    case 'fluid-fire':
+      return buildFluidFire(renderer, arm as ArmOf<'fluid-fire'>);
     case 'spark-pool':
       return buildSparkPool(renderer, arm as ArmOf<'spark-pool'>);
   }

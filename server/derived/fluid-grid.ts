@@ -1,0 +1,174 @@
+/**
+ * The volumetric-fluid-fire seed's grids and texture ownership, Derived from the world box: voxel
+ * width from the longest axis, each axis rounded (never forced cubic), and the 11 3D textures with
+ * their formats and bytes.
+ */
+
+export type Vec3 = [number, number, number];
+
+/** Axis counts for a grid whose longest axis has `longest` voxels: round(size / (max(size) / longest)). */
+export function gridDims(worldSize: Vec3, longest: number): Vec3 {
+  if (!worldSize.every((s) => s > 0 && Number.isFinite(s))) throw new RangeError(`world size must be positive, got ${worldSize.join(' x ')}`);
+  if (!Number.isInteger(longest) || longest < 1) throw new RangeError(`longest-axis voxels must be a positive integer, got ${longest}`);
+  const width = Math.max(...worldSize) / longest;
+  return worldSize.map((s) => Math.max(1, Math.round(s / width))) as Vec3;
+}
+
+export interface FluidTexture {
+  name: string;
+  format: 'rgba16float' | 'r32float';
+  dims: Vec3;
+}
+
+const BYTES = { rgba16float: 8, r32float: 4 } as const;
+
+/** The seed's 11 textures: curl noise (periodic, its own size), velocity/divergence/pressure/vorticity/SDF on physics, dye on render. */
+export function fluidTextures(physics: Vec3, render: Vec3, curlSize: number): FluidTexture[] {
+  const curl: Vec3 = [curlSize, curlSize, curlSize];
+  return [
+    { name: 'curl-noise', format: 'rgba16float', dims: curl },
+    { name: 'velocity-a', format: 'rgba16float', dims: physics },
+    { name: 'velocity-b', format: 'rgba16float', dims: physics },
+    { name: 'dye-a', format: 'rgba16float', dims: render },
+    { name: 'dye-b', format: 'rgba16float', dims: render },
+    { name: 'divergence', format: 'r32float', dims: physics },
+    { name: 'pressure-a', format: 'r32float', dims: physics },
+    { name: 'pressure-b', format: 'r32float', dims: physics },
+    { name: 'vorticity', format: 'rgba16float', dims: physics },
+    { name: 'sdf', format: 'rgba16float', dims: physics },
+    { name: 'sdf-velocity', format: 'rgba16float', dims: physics },
+  ];
+}
+
+export const textureBytes3d = (t: FluidTexture) => BYTES[t.format] * t.dims[0] * t.dims[1] * t.dims[2];
+
+/** Workgroups per axis for 4x4x4 groups: ceil(n / 4). */
+export const workgroups = (dims: Vec3): Vec3 => dims.map((n) => Math.ceil(n / 4)) as Vec3;
+
+/** The pressure texture the last of n alternating Jacobi iterations (A->B, B->A, ...) wrote. */
+export const latestPressure = (iterations: number): 'pressure-a' | 'pressure-b' => (iterations % 2 === 0 ? 'pressure-a' : 'pressure-b');
+
+/** Box SDF: q = |p| - h; length(max(q, 0)) + min(max(q.x, q.y, q.z), 0). */
+export function boxSdf(p: Vec3, centre: Vec3, half: Vec3): number {
+  const q = p.map((v, i) => Math.abs(v - centre[i]!) - half[i]!);
+  const outside = Math.hypot(...q.map((v) => Math.max(v, 0)));
+  return outside + Math.min(Math.max(q[0]!, q[1]!, q[2]!), 0);
+}
+
+/** World position (volume-local metres, origin at the box centre) of voxel (i, j, k) of a grid. */
+export function voxelCentre(i: number, j: number, k: number, dims: Vec3, worldSize: Vec3): Vec3 {
+  return [((i + 0.5) / dims[0] - 0.5) * worldSize[0], ((j + 0.5) / dims[1] - 0.5) * worldSize[1], ((k + 0.5) / dims[2] - 0.5) * worldSize[2]];
+}
+
+/** RMS and max |divergence| (the seed's rule, see divergenceField) over the open voxels of a field. */
+export function divergenceResidual(velocity: Float32Array, sdf: Float32Array, dims: Vec3): { rms: number; max: number; voxels: number } {
+  const d = divergenceField(velocity, sdf, dims);
+  let sum = 0;
+  let max = 0;
+  let voxels = 0;
+  for (let v = 0; v < d.length; v++) {
+    if (sdf[v * 4 + 3]! < 0) continue;
+    if (!Number.isFinite(d[v]!)) return { rms: NaN, max: NaN, voxels };
+    sum += d[v]! ** 2;
+    max = Math.max(max, Math.abs(d[v]!));
+    voxels++;
+  }
+  return { rms: voxels ? Math.sqrt(sum / voxels) : NaN, max, voxels };
+}
+
+const OFFSETS = [
+  [1, 0, 0],
+  [-1, 0, 0],
+  [0, 1, 0],
+  [0, -1, 0],
+  [0, 0, 1],
+  [0, 0, -1],
+] as const;
+
+/**
+ * The seed's divergence, 0.5 * ((vR.x - vL.x) + (vU.y - vD.y) + (vF.z - vB.z)) with clamped edges,
+ * a solid neighbour contributing the current velocity reflected across its normal (velocity and
+ * SDF both RGBA).
+ */
+export function divergenceField(velocity: Float32Array, sdf: Float32Array, dims: Vec3): Float64Array {
+  const [nx, ny, nz] = dims;
+  const idx = (i: number, j: number, k: number) => Math.min(nx - 1, Math.max(0, i)) + nx * (Math.min(ny - 1, Math.max(0, j)) + ny * Math.min(nz - 1, Math.max(0, k)));
+  const out = new Float64Array(nx * ny * nz);
+  for (let k = 0; k < nz; k++) {
+    for (let j = 0; j < ny; j++) {
+      for (let i = 0; i < nx; i++) {
+        const v = i + nx * (j + ny * k);
+        const vc = [velocity[v * 4]!, velocity[v * 4 + 1]!, velocity[v * 4 + 2]!];
+        const comp = (o: readonly [number, number, number], axis: number) => {
+          const w = idx(i + o[0], j + o[1], k + o[2]);
+          if (!(sdf[w * 4 + 3]! < 0)) return velocity[w * 4 + axis]!;
+          const nrm = [sdf[w * 4]!, sdf[w * 4 + 1]!, sdf[w * 4 + 2]!];
+          const d = Math.min(vc[0]! * nrm[0]! + vc[1]! * nrm[1]! + vc[2]! * nrm[2]!, 0);
+          return vc[axis]! - nrm[axis]! * 2 * d;
+        };
+        out[v] = 0.5 * (comp(OFFSETS[0], 0) - comp(OFFSETS[1], 0) + comp(OFFSETS[2], 1) - comp(OFFSETS[3], 1) + comp(OFFSETS[4], 2) - comp(OFFSETS[5], 2));
+      }
+    }
+  }
+  return out;
+}
+
+/**
+ * The seed's projection sub-step (divergence with reflected solid neighbours, alternating Jacobi
+ * from zero pressure, pressure-A gradient with solid/outside neighbours at the centre pressure,
+ * inward velocity removed within 0.1 m of a static collider, zero inside solids) in float64, from a
+ * read-back velocity B and SDF (RGBA each). For comparing one GPU step against a CPU reference.
+ */
+export function cpuProjection(velocityB: Float32Array, sdf: Float32Array, dims: Vec3, iterations: number): { divergence: Float64Array; pressureA: Float64Array; velocityA: Float64Array } {
+  const [nx, ny, nz] = dims;
+  const n = nx * ny * nz;
+  const idx = (i: number, j: number, k: number) => Math.min(nx - 1, Math.max(0, i)) + nx * (Math.min(ny - 1, Math.max(0, j)) + ny * Math.min(nz - 1, Math.max(0, k)));
+  const inGrid = (i: number, j: number, k: number) => i >= 0 && j >= 0 && k >= 0 && i < nx && j < ny && k < nz;
+  const solid = (v: number) => sdf[v * 4 + 3]! < 0;
+  const offsets = OFFSETS;
+  const each = (f: (i: number, j: number, k: number, v: number) => void) => {
+    for (let k = 0; k < nz; k++) for (let j = 0; j < ny; j++) for (let i = 0; i < nx; i++) f(i, j, k, i + nx * (j + ny * k));
+  };
+  const divergence = divergenceField(velocityB, sdf, dims);
+  let a = new Float64Array(n);
+  let b = new Float64Array(n);
+  for (let it = 0; it < iterations; it++) {
+    const src = it % 2 === 0 ? a : b;
+    const dst = it % 2 === 0 ? b : a;
+    each((i, j, k, v) => {
+      let sum = 0;
+      let count = 0;
+      for (const o of offsets) {
+        const [ii, jj, kk] = [i + o[0], j + o[1], k + o[2]];
+        const w = idx(ii, jj, kk);
+        if (inGrid(ii, jj, kk) && !solid(w)) {
+          sum += src[w]!;
+          count++;
+        }
+      }
+      dst[v] = solid(v) || count === 0 ? 0 : (sum - divergence[v]!) / Math.max(count, 1);
+    });
+    if (it % 2 === 0) b = dst;
+    else a = dst;
+  }
+  const pressureA = a;
+  const velocityA = new Float64Array(n * 4);
+  each((i, j, k, v) => {
+    const pc = pressureA[v]!;
+    const p = (o: readonly [number, number, number]) => {
+      const [ii, jj, kk] = [i + o[0], j + o[1], k + o[2]];
+      const w = idx(ii, jj, kk);
+      return inGrid(ii, jj, kk) && !solid(w) ? pressureA[w]! : pc;
+    };
+    const grad = [p(offsets[0]) - p(offsets[1]), p(offsets[2]) - p(offsets[3]), p(offsets[4]) - p(offsets[5])].map((g) => g * 0.5);
+    const vel = [0, 1, 2].map((c) => velocityB[v * 4 + c]! - grad[c]!);
+    const nrm = [sdf[v * 4]!, sdf[v * 4 + 1]!, sdf[v * 4 + 2]!];
+    const dist = sdf[v * 4 + 3]!;
+    if (dist < 0.1) {
+      const inward = Math.min(vel[0]! * nrm[0]! + vel[1]! * nrm[1]! + vel[2]! * nrm[2]!, 0);
+      for (let c = 0; c < 3; c++) vel[c]! -= nrm[c]! * inward;
+    }
+    for (let c = 0; c < 3; c++) velocityA[v * 4 + c] = dist < 0 ? 0 : vel[c]!;
+  });
+  return { divergence, pressureA, velocityA };
+}
