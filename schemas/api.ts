@@ -26,6 +26,19 @@ export const Accepted = z.strictObject({ jobId: z.string(), state: JobState, loc
 
 export const GateCounts = z.strictObject({ passed: z.number().int(), failed: z.number().int(), insufficient: z.number().int() });
 
+/** One gate of a bundle as the dashboard trends it: its metric's value and CI, and the verdict. */
+export const GatePoint = z.strictObject({
+  id: z.string(),
+  metric: z.string(),
+  unit: z.string(),
+  label: z.string(),
+  value: z.number().nullable(),
+  low: z.number().optional(),
+  high: z.number().optional(),
+  verdict: z.enum(['PASS', 'FAIL', 'INSUFFICIENT_EVIDENCE']),
+});
+export type GatePoint = z.infer<typeof GatePoint>;
+
 export const BundleSummary = z.strictObject({
   id: z.string(),
   workloadId: z.string(),
@@ -36,9 +49,14 @@ export const BundleSummary = z.strictObject({
   adapter: z.string(),
   claimVerdicts: ClaimVerdicts,
   gates: GateCounts,
+  gatePoints: z.array(GatePoint),
+  /** The approved baseline of its workload (at most one per workload). */
+  baseline: z.boolean(),
   jobId: z.string().nullable(),
 });
 export type BundleSummary = z.infer<typeof BundleSummary>;
+
+export const BaselineApproval = z.strictObject({ workloadId: z.string(), bundleId: z.string() });
 
 export const BundleDetail = z.strictObject({
   summary: BundleSummary,

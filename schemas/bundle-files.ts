@@ -122,6 +122,7 @@ export const RenderTargetRecord = z.strictObject({
 });
 export type RenderTargetRecord = z.infer<typeof RenderTargetRecord>;
 export const RenderTargets = z.strictObject({ ...header, targets: z.array(RenderTargetRecord) });
+export type RenderTargets = z.infer<typeof RenderTargets>;
 
 export const VisualErrors = z.strictObject({
   ...header,

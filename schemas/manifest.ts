@@ -166,8 +166,8 @@ export const FluidFireGraph = z.strictObject({
   /** `world-size` (velocity / worldSize into UVW, the seed) or the known mistake `none`. */
   velocityConversion: z.enum(['world-size', 'none']).default('world-size'),
   translationVelocity: vec3Of(-20, 20).default([1, 0, 0.5]),
-  collider: z.enum(['box', 'none']).default('box'),
-  /** Collider centre and half extents, volume-local metres (origin at the box centre). */
+  collider: z.enum(['box', 'ellipsoid', 'none']).default('box'),
+  /** Collider centre and half extents (the ellipsoid's radii), volume-local metres (origin at the box centre). */
   colliderCenter: vec3Of(-100, 100).default([1.2, 0.4, 0]),
   colliderHalfExtents: vec3Of(0.01, 100).default([0.5, 0.5, 0.5]),
   /** Emitter: an icosphere's vertices at this centre (volume-local metres) and radius. */

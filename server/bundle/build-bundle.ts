@@ -99,7 +99,7 @@ export async function buildBundle(inp: BundleInputs): Promise<BuiltBundle> {
   const sweep = computed.sweep ? await sweepFiles(header, computed.sweep) : null;
   if (sweep) {
     files.push(...sweep.files);
-    images.push(sweep.image);
+    images.push(...sweep.images);
   }
   const gatesFile: Files.GatesFile = { ...header, gates: inp.gates };
   const normative: [string, z.ZodType, unknown][] = [

@@ -15,6 +15,16 @@ export function summarizeBundle(run: RunResult, manifest: WorkloadManifest, jobI
     adapter: run.adapter,
     claimVerdicts: run.envelope.claimVerdicts,
     gates: { passed: count('PASS'), failed: count('FAIL'), insufficient: count('INSUFFICIENT_EVIDENCE') },
+    gatePoints: run.gates.map((g) => ({
+      id: g.id,
+      metric: g.metric,
+      unit: g.value?.unit ?? g.threshold.unit,
+      label: g.value?.label ?? 'Measured',
+      value: g.value?.value ?? null,
+      ...(g.value?.ci ? { low: g.value.ci.low.value, high: g.value.ci.high.value } : {}),
+      verdict: g.verdict,
+    })),
+    baseline: false,
     jobId,
   };
 }

@@ -3,14 +3,15 @@ import type { ImageEntry } from '../../schemas/evidence-manifest.js';
 import type { SweepOutcome } from '../mechanisms/sweep-metrics.js';
 import { digestOf, sha256 } from './digest.js';
 import { num } from './labels.js';
+import { HEATMAP_METHOD, heatmapPng } from '../image/heatmap-png.js';
 import { paretoPng, paretoSvg } from './pareto-plot.js';
 import type { BundleFile } from './render-target-files.js';
 
 const params = (p: Record<string, string | number | boolean>, source: string) =>
   Object.fromEntries(Object.entries(p).map(([k, v]) => [k, typeof v === 'number' ? num(v, k.startsWith('features.') ? 'toggle' : 'parameter', 'Authored', source) : v]));
 
-/** sweep-results.json plus the Pareto plot (SVG, and a PNG the envelope lists as an image). */
-export async function sweepFiles(header: { schemaVersion: 2; bundleId: string }, s: SweepOutcome): Promise<{ results: SweepResults; files: BundleFile[]; image: ImageEntry }> {
+/** sweep-results.json, the Pareto plot (SVG, and a PNG the envelope lists), and each variant's error heat map. */
+export async function sweepFiles(header: { schemaVersion: 2; bundleId: string }, s: SweepOutcome): Promise<{ results: SweepResults; files: BundleFile[]; images: ImageEntry[] }> {
   const dominated = new Map(s.split.dominated.map((d) => [d.name, d.dominatedBy]));
   const results: SweepResults = {
     ...header,
@@ -45,5 +46,24 @@ export async function sweepFiles(header: { schemaVersion: 2; bundleId: string },
     derivation: { method: 'cost (paired GPU delta) against error with CIs, Pareto front joined', implementation: 'server/bundle/pareto-plot.ts', parametersDigest: digestOf({ metric: s.sweep.error.metric, view: s.sweep.error.view }) },
     sourceCaptures: ['sweep-results.json'],
   };
-  return { results, files: [{ path: 'images/pareto.svg', kind: 'binary-artifact', body: svg }, { path: 'images/pareto.png', kind: 'binary-artifact', body: png }], image };
+  const files: BundleFile[] = [{ path: 'images/pareto.svg', kind: 'binary-artifact', body: svg }, { path: 'images/pareto.png', kind: 'binary-artifact', body: png }];
+  const images = [image];
+  for (const v of s.variants) {
+    if (!v.errorMap) continue;
+    const heat = await heatmapPng(v.errorMap);
+    const path = `images/${v.name}.error-heatmap.png`;
+    files.push({ path, kind: 'binary-artifact', body: heat.png });
+    images.push({
+      path,
+      status: 'captured',
+      kind: 'derived-image',
+      role: 'sweep.error-heatmap',
+      mediaType: 'image/png',
+      sha256: sha256(heat.png),
+      byteLength: heat.png.byteLength,
+      derivation: { method: `${s.sweep.error.metric} per pixel of ${v.name}.${s.sweep.error.view} against the reference; ${HEATMAP_METHOD} (${heat.max.toPrecision(4)})`, implementation: 'server/image/heatmap-png.ts', parametersDigest: digestOf({ metric: s.sweep.error.metric, view: s.sweep.error.view, variant: v.name }) },
+      sourceCaptures: ['sweep-results.json'],
+    });
+  }
+  return { results, files, images };
 }

@@ -11,6 +11,8 @@ export interface BundleView {
   performance: PerformanceEnvelope;
   sweep: SweepResults | null;
   integrity: { ok: boolean; problems: string[] };
+  /** The workload's approved baseline, when there is one. */
+  baseline: BundleSummary | undefined;
 }
 
 const fmt = (n: LabelledNumber | undefined) => (n ? `${Number(n.value.toPrecision(5))} ${n.unit}` : '—');
@@ -34,7 +36,11 @@ export function bundlePage(v: BundleView): string {
     (st) => html`<tr><td><code>${st.metric}</code></td><td>${st.baseline ? html`${st.candidate} − ${st.baseline}` : st.candidate}</td><td>${fmt(st.estimate)}</td>
       <td>${st.estimate?.ci ? html`[${fmt(st.estimate.ci.low)}, ${fmt(st.estimate.ci.high)}]` : '—'}</td><td>${st.stop} (${st.framesPerArm.value} frames/arm)</td></tr>`,
   );
-  const body = html`<p><a href="/">← all bundles</a></p>
+  const wl = encodeURIComponent(v.summary.workloadId);
+  const b = v.baseline;
+  const body = html`<p><a href="/">← all workloads</a> · <a href="/workloads/${wl}">${v.summary.workloadId} history</a> · <a href="/v1/bundles/${id}/archive" download>Download bundle (.tar.gz)</a>${
+    b && b.id !== v.summary.id ? html` · <a href="/compare?a=${encodeURIComponent(b.id)}&amp;b=${id}">Difference to baseline</a>` : b ? ' · this run is the baseline' : ''
+  }</p>
   <h1>${v.summary.workloadId}</h1><p>${v.summary.title}</p>
   <p>Bundle <code>${v.summary.id}</code>, ${v.summary.adapterClass} adapter (${v.summary.adapter}).
      Integrity: ${v.integrity.ok ? 'verified' : html`<strong>CORRUPT</strong> ${v.integrity.problems.join('; ')}`}</p>

@@ -55,6 +55,14 @@ export function boxSdf(p: Vec3, centre: Vec3, half: Vec3): number {
   return outside + Math.min(Math.max(q[0]!, q[1]!, q[2]!), 0);
 }
 
+/** Ellipsoid SDF estimate (the seed's): k0 = |q / r|, k1 = |q / r^2|, d = k0 (k0 - 1) / k1. */
+export function ellipsoidSdf(p: Vec3, centre: Vec3, radii: Vec3): number {
+  const q = p.map((v, i) => v - centre[i]!);
+  const k0 = Math.hypot(...q.map((v, i) => v / radii[i]!));
+  const k1 = Math.hypot(...q.map((v, i) => v / radii[i]! ** 2));
+  return k1 > 0 ? (k0 * (k0 - 1)) / k1 : -Math.min(...radii);
+}
+
 /** World position (volume-local metres, origin at the box centre) of voxel (i, j, k) of a grid. */
 export function voxelCentre(i: number, j: number, k: number, dims: Vec3, worldSize: Vec3): Vec3 {
   return [((i + 0.5) / dims[0] - 0.5) * worldSize[0], ((j + 0.5) / dims[1] - 0.5) * worldSize[1], ((k + 0.5) / dims[2] - 0.5) * worldSize[2]];

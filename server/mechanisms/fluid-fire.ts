@@ -1,4 +1,4 @@
-import { boxSdf, cpuProjection, divergenceResidual, fluidTextures, gridDims, latestPressure, textureBytes3d, voxelCentre, type Vec3 } from '../derived/fluid-grid.js';
+import { boxSdf, cpuProjection, ellipsoidSdf, divergenceResidual, fluidTextures, gridDims, latestPressure, textureBytes3d, voxelCentre, type Vec3 } from '../derived/fluid-grid.js';
 import type { DecodedTarget } from './decoded-target.js';
 import { primaryFacts, primaryView, type MetricInputs, type MetricSet } from './metric-set.js';
 
@@ -61,7 +61,7 @@ export function fluidFireMetrics(inputs: MetricInputs, out: MetricSet): void {
       inside++;
       worst = Math.max(worst, Math.hypot(va.data[v * 4]!, va.data[v * 4 + 1]!, va.data[v * 4 + 2]!));
     }
-    if (inside === 0 && g.collider === 'box') out.missing(keys[3]!, 'the collider covers no physics voxel centre');
+    if (inside === 0 && g.collider !== 'none') out.missing(keys[3]!, 'the collider covers no physics voxel centre');
     else if (inside > 0) out.put(keys[3]!, worst, 'm/s', 'Measured', `max |velocity A| over the ${inside} voxels whose baked SDF is negative, ${inputs.adapter}`);
   }
 
@@ -122,7 +122,7 @@ function dyeMetrics(inputs: MetricInputs, out: MetricSet, render: Vec3): void {
       for (let i = 0; i < nx; i++) {
         const d = dye[(i + nx * (j + ny * k)) * 4]!;
         const p = voxelCentre(i, j, k, render, g.worldSize);
-        if (g.collider === 'box' && boxSdf(p, g.colliderCenter, g.colliderHalfExtents) < 0) {
+        if (g.collider !== 'none' && (g.collider === 'box' ? boxSdf : ellipsoidSdf)(p, g.colliderCenter, g.colliderHalfExtents) < 0) {
           insideVoxels++;
           inside = Math.max(inside, d);
         }
@@ -132,7 +132,7 @@ function dyeMetrics(inputs: MetricInputs, out: MetricSet, render: Vec3): void {
       }
     }
   }
-  if (g.collider === 'box' && insideVoxels > 0) out.put('fluid.dye-inside-collider-max', inside, 'density', 'Measured', `max dye density over the ${insideVoxels} render voxels inside the collider box (analytic SDF < 0), ${inputs.adapter}`);
+  if (g.collider !== 'none' && insideVoxels > 0) out.put('fluid.dye-inside-collider-max', inside, 'density', 'Measured', `max dye density over the ${insideVoxels} render voxels inside the ${g.collider} collider (analytic SDF < 0), ${inputs.adapter}`);
   out.put('fluid.dye-boundary-max', boundary, 'density', 'Measured', `max dye density on the outermost voxel shell of the ${render.join(' x ')} render grid after ${g.steps} steps, ${inputs.adapter}`);
   // The analytic displacement holds for free flow only.
   if (g.scenario !== 'translation' || g.collider !== 'none') return;

@@ -12,7 +12,8 @@ import type { MetricSet } from './metric-set.js';
 
 export interface SweepOutcome {
   sweep: Sweep;
-  variants: { name: string; params: Record<string, string | number | boolean>; cost?: MetricValue; error?: MetricValue }[];
+  /** Each variant's cost and error, and its per-pixel error map against the reference (the metric's own map). */
+  variants: { name: string; params: Record<string, string | number | boolean>; cost?: MetricValue; error?: MetricValue; errorMap?: FloatImage }[];
   split: ParetoSplit;
   recommendation: Recommendation;
   reference: { key: string; hit: boolean };
@@ -36,6 +37,7 @@ export function sweepMetrics(m: Measurement, manifest: WorkloadManifest, targets
   const how = MAPS[metric];
   const variants = sweepGrid(sweep.parameters).map((params, i) => {
     const name = variantName(i);
+    let errorMap: FloatImage | undefined;
     const key = `sweep.${name}.error`;
     const test = targets.get(`${name}.${view}`);
     if (!reference || !test) set.missing(key, `readback ${reference ? `${name}.${view}` : `reference.${view}`} missing`);
@@ -46,11 +48,12 @@ export function sweepMetrics(m: Measurement, manifest: WorkloadManifest, targets
         const src = `${how.describe} of ${name}.${view} against the ${sweep.reference.supersample}x supersampled reference (box-filtered in linear light), bootstrap over ${ci.tiles} tiles of ${tilePixels}px, ${ci.excludedNonFinite} non-finite pixels excluded, ${adapter}`;
         const bound = (v: number) => ({ value: how.finish(v), unit: how.unit, label: 'Measured' as const, source: src });
         set.put(key, how.finish(ci.estimate), how.unit, 'Measured', src, { low: bound(ci.low), high: bound(ci.high), confidence: { value: ci.confidence, unit: 'probability', label: 'Authored', source: 'error CI confidence' } });
+        errorMap = how.map(test, reference);
       } catch (err) {
         set.missing(key, `error metric failed: ${(err as Error).message}`);
       }
     }
-    return { name, params, cost: set.metrics[`timing.sweep.${name}`], error: set.metrics[key] };
+    return { name, params, cost: set.metrics[`timing.sweep.${name}`], error: set.metrics[key], ...(errorMap ? { errorMap } : {}) };
   });
   const points: TradePoint[] = variants.map((v) => ({
     name: v.name,

@@ -29,6 +29,12 @@ const ADDED_JOB_COLUMNS: Record<string, string> = {
   pending_bundle_id: 'TEXT',
 };
 
+/** Bundle columns added later: each gate's value/CI/verdict for trends, and the approved-baseline flag. */
+const ADDED_BUNDLE_COLUMNS: Record<string, string> = {
+  gate_points: "TEXT NOT NULL DEFAULT '[]'",
+  baseline: 'INTEGER NOT NULL DEFAULT 0',
+};
+
 const INDEXES = `
   CREATE UNIQUE INDEX IF NOT EXISTS jobs_idempotency ON jobs (idempotency_key) WHERE idempotency_key IS NOT NULL;
   CREATE INDEX IF NOT EXISTS jobs_bundle ON bundles (job_id);
@@ -38,5 +44,7 @@ export function migrate(db: Database.Database): void {
   db.exec(TABLES);
   const have = new Set((db.prepare('PRAGMA table_info(jobs)').all() as { name: string }[]).map((c) => c.name));
   for (const [name, type] of Object.entries(ADDED_JOB_COLUMNS)) if (!have.has(name)) db.exec(`ALTER TABLE jobs ADD COLUMN ${name} ${type}`);
+  const bundleColumns = new Set((db.prepare('PRAGMA table_info(bundles)').all() as { name: string }[]).map((c) => c.name));
+  for (const [name, type] of Object.entries(ADDED_BUNDLE_COLUMNS)) if (!bundleColumns.has(name)) db.exec(`ALTER TABLE bundles ADD COLUMN ${name} ${type}`);
   db.exec(INDEXES);
 }

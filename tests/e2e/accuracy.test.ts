@@ -50,6 +50,10 @@ describe('speed against accuracy: a GTAO sweep (real Chromium)', () => {
     expect(sweep.variants.some((v) => v.paretoOptimal)).toBe(true);
     expect(sweep.recommendation.variant).toMatch(/^v\d\d$/);
     expect(sweep.reference.cacheHit).toBe(false);
+    const envelope = (await (await fetch(`${svc.base}/v1/bundles/${bundleId}/files/evidence-manifest.json`)).json()) as { images: { path: string; role: string }[] };
+    const heat = envelope.images.filter((i) => i.role === 'sweep.error-heatmap').map((i) => i.path);
+    expect(heat).toHaveLength(12);
+    expect((await fetch(`${svc.base}/v1/bundles/${bundleId}/files/${heat[0]}`)).headers.get('content-type')).toBe('image/png');
   });
 
   it('shows the Pareto plot, the CIs and the recommendation on the dashboard', async () => {

@@ -1,5 +1,5 @@
 import { describe, expect, it } from 'vitest';
-import { boxSdf, cpuProjection, divergenceField, divergenceResidual, fluidTextures, gridDims, latestPressure, textureBytes3d, voxelCentre, workgroups, type Vec3 } from '../../server/derived/fluid-grid.js';
+import { boxSdf, cpuProjection, ellipsoidSdf, divergenceField, divergenceResidual, fluidTextures, gridDims, latestPressure, textureBytes3d, voxelCentre, workgroups, type Vec3 } from '../../server/derived/fluid-grid.js';
 
 const SEED_BOX: Vec3 = [7.6200376, 5.9751163, 3.7697034];
 
@@ -35,6 +35,10 @@ describe('fluid grids and textures', () => {
     expect(boxSdf([3, 0, 0], [0, 0, 0], [1, 1, 1])).toBe(2);
     expect(boxSdf([2, 2, 1], [0, 0, 0], [1, 1, 1])).toBeCloseTo(Math.SQRT2, 12);
     expect(voxelCentre(0, 0, 0, [2, 2, 2], [2, 2, 2])).toEqual([-0.5, -0.5, -0.5]);
+    // The ellipsoid estimate is exact on its axes and finite at its centre.
+    expect(ellipsoidSdf([1, 0, 0], [0, 0, 0], [1, 2, 3])).toBe(0);
+    expect(ellipsoidSdf([2, 0, 0], [0, 0, 0], [1, 2, 3])).toBeCloseTo(1, 12);
+    expect(ellipsoidSdf([0, 0, 0], [0, 0, 0], [1, 2, 3])).toBe(-1);
   });
 });
 

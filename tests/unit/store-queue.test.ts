@@ -28,7 +28,7 @@ const job = (over: Partial<{ key: string; digest: string; cap: number }> = {}) =
 });
 const summary = (id: string, jobId: string): BundleSummary => ({
   id, workloadId: 'w', skill: 's', title: 't', createdAt: new Date().toISOString(), adapterClass: 'software', adapter: 'a',
-  claimVerdicts: {} as BundleSummary['claimVerdicts'], gates: { passed: 0, failed: 0, insufficient: 0 }, jobId,
+  claimVerdicts: {} as BundleSummary['claimVerdicts'], gates: { passed: 0, failed: 0, insufficient: 0 }, gatePoints: [], baseline: false, jobId,
 });
 
 describe('Store as a durable queue', () => {

@@ -115,13 +115,21 @@ export function fluidKernels(g: FluidGraph, tex: FluidTextures, physics: Vec3, r
     textureStore(tex.dyeA, c, translation ? vec4(exp(dot(p, p).div(-0.36)), 0, 0, 0) : vec4(0));
   });
 
-  // 1. Bake the box collider (margin, normal by central differences at 0.1 m, surface velocity).
+  // 1. Bake the collider (margin, normal by central differences at 0.1 m, surface velocity).
   const half = vec3(...g.colliderHalfExtents);
   const centre = vec3(...g.colliderCenter);
   const boxSdf = (p: T): T => {
     const q = abs(p.sub(centre)).sub(half);
     return length(max(q, vec3(0))).add(min(max(q.x, max(q.y, q.z)), 0));
   };
+  // Ellipsoid (the radii are the half extents): k0 = |p / r|, k1 = |p / r^2|, d = k0 (k0 - 1) / k1.
+  const ellipsoidSdf = (p: T): T => {
+    const q = p.sub(centre);
+    const k0 = length(q.div(half));
+    const k1 = length(q.div(half.mul(half)));
+    return k0.mul(k0.sub(1)).div(max(k1, 1e-6));
+  };
+  const colliderSdf = g.collider === 'ellipsoid' ? ellipsoidSdf : boxSdf;
   const bake = kernel(physics, (id, c) => {
     const p: T = uvwOf(id, physics).sub(0.5).mul(world);
     if (g.collider === 'none') {
@@ -130,9 +138,9 @@ export function fluidKernels(g: FluidGraph, tex: FluidTextures, physics: Vec3, r
       return;
     }
     const h = 0.1;
-    const grad = vec3(boxSdf(p.add(vec3(h, 0, 0))).sub(boxSdf(p.sub(vec3(h, 0, 0)))), boxSdf(p.add(vec3(0, h, 0))).sub(boxSdf(p.sub(vec3(0, h, 0)))), boxSdf(p.add(vec3(0, 0, h))).sub(boxSdf(p.sub(vec3(0, 0, h)))));
+    const grad = vec3(colliderSdf(p.add(vec3(h, 0, 0))).sub(colliderSdf(p.sub(vec3(h, 0, 0)))), colliderSdf(p.add(vec3(0, h, 0))).sub(colliderSdf(p.sub(vec3(0, h, 0)))), colliderSdf(p.add(vec3(0, 0, h))).sub(colliderSdf(p.sub(vec3(0, 0, h)))));
     const normal = grad.div(length(grad).add(1e-6));
-    textureStore(tex.sdf, c, vec4(normal, boxSdf(p).mul(1 - FIRE.collisionMargin)));
+    textureStore(tex.sdf, c, vec4(normal, colliderSdf(p).mul(1 - FIRE.collisionMargin)));
     textureStore(tex.sdfVelocity, c, vec4(0));
   });
 

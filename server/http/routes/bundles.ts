@@ -1,4 +1,5 @@
 import { readFile } from 'node:fs/promises';
+import * as tar from 'tar';
 import path from 'node:path';
 import type { FastifyPluginAsyncZod } from 'fastify-type-provider-zod';
 import { z } from 'zod';
@@ -49,6 +50,22 @@ export const bundleRoutes: FastifyPluginAsyncZod<AppDeps> = async (app, { store 
       const located = await resolveInside(dir, wanted);
       if ('refused' in located) return refuse();
       return reply.type(MEDIA[path.extname(wanted)] ?? 'application/octet-stream').send(await readFile(located.file));
+    },
+  );
+
+  app.get(
+    '/v1/bundles/:id/archive',
+    { schema: { summary: 'The whole bundle as a .tar.gz, re-verified first (409 when corrupt)', params: z.object({ id: BundleId }) } },
+    async (req, reply) => {
+      const summary = store.bundle(req.params.id);
+      if (!summary) return reply.code(404).send({ error: `no bundle ${req.params.id}` });
+      const dir = store.bundleDir(summary.id);
+      const check = await verifyBundle(dir);
+      if (!check.ok || !check.envelope) return reply.code(409).send({ error: `bundle ${summary.id} is corrupt: ${check.problems.join('; ')}` });
+      // Only the files the envelope lists, under one folder named after the bundle.
+      const files = [ENVELOPE, ...check.envelope.files.filter((f) => f.status === 'captured').map((f) => f.path)];
+      const stream = tar.create({ gzip: true, cwd: path.dirname(dir), portable: true }, files.map((f) => path.join(path.basename(dir), f)));
+      return reply.type('application/gzip').header('content-disposition', `attachment; filename="${summary.id}.tar.gz"`).send(stream);
     },
   );
 };

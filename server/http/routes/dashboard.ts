@@ -2,14 +2,63 @@ import { readFile } from 'node:fs/promises';
 import path from 'node:path';
 import type { FastifyPluginAsyncZod } from 'fastify-type-provider-zod';
 import { z } from 'zod';
-import type { GatesFile, PerformanceEnvelope, SweepResults } from '../../../schemas/bundle-files.js';
+import type { GatesFile, PerformanceEnvelope, RenderTargets, SweepResults } from '../../../schemas/bundle-files.js';
+import { errorHeatmap } from '../../image/error-metrics.js';
+import { heatmapPng } from '../../image/heatmap-png.js';
+import { toFloat32 } from '../../image/readback.js';
 import { verifyBundle } from '../../bundle/verify-bundle.js';
 import { bundlePage } from '../../dashboard/bundle-page.js';
+import { comparePage } from '../../dashboard/compare-page.js';
 import { overviewPage } from '../../dashboard/overview-page.js';
+import { workloadPage } from '../../dashboard/workload-page.js';
 import type { AppDeps } from '../app.js';
 
 export const dashboardRoutes: FastifyPluginAsyncZod<AppDeps> = async (app, { store }) => {
-  app.get('/', { schema: { hide: true } }, async (_req, reply) => reply.type('text/html; charset=utf-8').send(overviewPage(store.bundles())));
+  // Trends show each workload's last 20 runs.
+  const HISTORY = 20;
+  const filter = z.object({ skill: z.string().max(80).optional(), verdict: z.string().max(40).optional(), adapter: z.string().max(40).optional() });
+  app.get('/', { schema: { hide: true, querystring: filter } }, async (req, reply) => {
+    const histories = store.workloadHistories(HISTORY);
+    const baselines = new Map(histories.flatMap((h) => h.filter((b) => b.baseline).map((b) => [b.workloadId, b] as const)));
+    const f = Object.fromEntries(Object.entries(req.query).filter(([, v]) => v)) as typeof req.query;
+    return reply.type('text/html; charset=utf-8').send(overviewPage(histories, baselines, f));
+  });
+
+  app.get('/workloads/:id', { schema: { hide: true, params: z.object({ id: z.string().max(160) }) } }, async (req, reply) => {
+    const history = store.bundles({ workloadId: req.params.id });
+    if (history.length === 0) return reply.code(404).type('text/plain').send(`no bundles of workload ${req.params.id}`);
+    return reply.type('text/html; charset=utf-8').send(workloadPage(req.params.id, history));
+  });
+
+  app.get('/compare', { schema: { hide: true, querystring: z.object({ a: z.string().max(160), b: z.string().max(160) }) } }, async (req, reply) => {
+    const [a, b] = [store.bundle(req.query.a), store.bundle(req.query.b)];
+    if (!a || !b) return reply.code(404).type('text/plain').send(`no bundle ${a ? req.query.b : req.query.a}`);
+    const finals = async (s: typeof a) => {
+      const check = await verifyBundle(store.bundleDir(s.id));
+      // The arms' own final images, not extremes (x-*), sweep variants (vNN) or the reference.
+      return (check.envelope?.images ?? []).filter((img) => (img.role === 'final-hdr' || img.role === 'final-hdr-no-bloom') && !/^images\/(x-|v\d\d\.|reference\.|sweep-)/.test(img.path)).map((img) => img.path).slice(0, 4);
+    };
+    return reply.type('text/html; charset=utf-8').send(comparePage(a, b, { a: await finals(a), b: await finals(b) }));
+  });
+
+  // Per-pixel |B - A| of one readback both bundles hold, from their linear readbacks (not the previews).
+  app.get('/compare/heatmap.png', { schema: { hide: true, querystring: z.object({ a: z.string().max(160), b: z.string().max(160), view: z.string().regex(/^[a-z0-9-]+\.[a-z0-9-]+$/) }) } }, async (req, reply) => {
+    const load = async (id: string) => {
+      const s = store.bundle(id);
+      if (!s) return undefined;
+      const dir = store.bundleDir(s.id);
+      const targets = JSON.parse(await readFile(path.join(dir, 'render-targets.json'), 'utf8')) as RenderTargets;
+      const t = targets.targets.find((x) => x.name === req.query.view);
+      if (!t) return undefined;
+      const bytes = new Uint8Array(await readFile(path.join(dir, t.readbackPath)));
+      return { width: t.width.value, height: t.height.value, channels: t.channels.value, data: toFloat32(bytes, t.texelType) };
+    };
+    const [a, b] = await Promise.all([load(req.query.a), load(req.query.b)]);
+    if (!a || !b) return reply.code(404).type('text/plain').send(`both bundles need a readback ${req.query.view}`);
+    if (a.width !== b.width || a.height !== b.height) return reply.code(409).type('text/plain').send(`${req.query.view} is ${a.width}x${a.height} in A and ${b.width}x${b.height} in B`);
+    const { png, max } = await heatmapPng(errorHeatmap(a, b));
+    return reply.type('image/png').header('x-heatmap-max', String(max)).send(png);
+  });
 
   app.get('/bundles/:id', { schema: { hide: true, params: z.object({ id: z.string() }) } }, async (req, reply) => {
     const summary = store.bundle(req.params.id);
@@ -26,6 +75,7 @@ export const dashboardRoutes: FastifyPluginAsyncZod<AppDeps> = async (app, { sto
       performance: await read<PerformanceEnvelope>('performance-envelope.json'),
       sweep: hasSweep ? await read<SweepResults>('sweep-results.json') : null,
       integrity: { ok: integrity.ok, problems: integrity.problems },
+      baseline: store.baselineOf(summary.workloadId),
     });
     return reply.type('text/html; charset=utf-8').send(html);
   });
