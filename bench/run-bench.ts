@@ -8,6 +8,7 @@ import { JobQueue, queueOptionsFrom } from '../server/queue/job-queue.js';
 import { processTreeRssBytes } from '../server/browser/process-rss.js';
 import { RenderRuntime, runtimeOptionsFrom } from '../server/run/render-runtime.js';
 import { runWorkload } from '../server/run/run-workload.js';
+import { dashboardScale } from './dashboard-scale.js';
 import { measurementTrade } from './measurement-trade.js';
 import { Store } from '../server/store/store.js';
 import { WorkloadManifest } from '../schemas/manifest.js';
@@ -167,3 +168,4 @@ await coldVersusWarm(out);
   }
 }
 await soak();
+await dashboardScale(config, http, driverOptions);

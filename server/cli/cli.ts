@@ -7,9 +7,9 @@ import { serveCommand } from './serve-command.js';
 
 const USAGE = `usage:
   render-evidence serve [--port 8080] [--host 127.0.0.1] [--data ./data]
-  render-evidence run <manifest-or-folder>... --out <dir> [--strict] [--hardware-gpu]
+  render-evidence run <manifest-or-folder>... --out <dir> [--strict] [--hardware-gpu] [--baseline <dir or http://server>]
   render-evidence verify <bundle-dir>...
-exit codes (run): 0 no gate failed, 1 a gate failed, 2 something could not be measured`;
+exit codes (run): 0 no gate failed, 1 a gate failed, 2 something could not be measured, 3 a gate regressed against its baseline`;
 
 async function main(argv: string[]): Promise<number> {
   const [command, ...rest] = argv;
@@ -22,6 +22,7 @@ async function main(argv: string[]): Promise<number> {
       data: { type: 'string' },
       out: { type: 'string' },
       strict: { type: 'boolean', default: false },
+      baseline: { type: 'string' },
       'hardware-gpu': { type: 'boolean', default: false },
     },
   });
@@ -39,7 +40,7 @@ async function main(argv: string[]): Promise<number> {
     case 'run':
       if (!values.out) throw new UsageError('run needs --out <dir>');
       if (positionals.length === 0) throw new UsageError('run needs at least one manifest file or folder');
-      return runCommand(positionals, { out: path.resolve(values.out), strict: values.strict ?? false, config });
+      return runCommand(positionals, { out: path.resolve(values.out), strict: values.strict ?? false, baseline: values.baseline, config });
     case 'verify': {
       let bad = 0;
       for (const dir of positionals) {

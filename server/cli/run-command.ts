@@ -5,12 +5,14 @@ import { RenderRuntime, runtimeOptionsFrom } from '../run/render-runtime.js';
 import { runWorkload } from '../run/run-workload.js';
 import type { ServiceConfig } from '../config.js';
 import { collectManifestFiles, loadManifest } from './manifest-files.js';
+import { baselineRegressions } from '../gates/baseline-regressions.js';
+import { baselineSource, type BaselineSource } from './baseline-source.js';
 import { junitXml, summaryMarkdown, type WorkloadOutcome } from './reports.js';
 
-export const EXIT = { ok: 0, gateFailed: 1, notMeasured: 2 } as const;
+export const EXIT = { ok: 0, gateFailed: 1, notMeasured: 2, regressed: 3 } as const;
 
 /** `render-evidence run`: the CI evidence job. Same code path as the service, no server. */
-export async function runCommand(inputs: string[], opts: { out: string; strict: boolean; config: ServiceConfig }): Promise<number> {
+export async function runCommand(inputs: string[], opts: { out: string; strict: boolean; baseline?: string | undefined; config: ServiceConfig }): Promise<number> {
   const files = await collectManifestFiles(inputs);
   if (files.length === 0) {
     process.stderr.write('render-evidence run: no manifest files found\n');
@@ -49,11 +51,30 @@ export async function runCommand(inputs: string[], opts: { out: string; strict: 
   } finally {
     await runtime.close();
   }
+  const regressed = opts.baseline ? await compareWithBaseline(outcomes, baselineSource(opts.baseline, opts.config.token)) : false;
   const notMeasured = outcomes.some((o) => o.kind === 'error');
   const gateFailed = outcomes.some((o) => o.kind === 'bundle' && o.gates.some((g) => g.verdict === 'FAIL' || (opts.strict && g.verdict === 'INSUFFICIENT_EVIDENCE')));
-  const code = notMeasured ? EXIT.notMeasured : gateFailed ? EXIT.gateFailed : EXIT.ok;
+  const code = notMeasured ? EXIT.notMeasured : gateFailed ? EXIT.gateFailed : regressed ? EXIT.regressed : EXIT.ok;
   await writeFile(path.join(opts.out, 'junit.xml'), junitXml(outcomes, opts.strict));
   await writeFile(path.join(opts.out, 'summary.md'), summaryMarkdown(outcomes, code));
   for (const o of outcomes) if (o.kind === 'error') process.stderr.write(`not measured: ${o.file}: ${o.reason}\n`);
   return code;
+}
+
+/** Every measured workload against its baseline; prints each regression and says whether any gate regressed. */
+async function compareWithBaseline(outcomes: WorkloadOutcome[], source: BaselineSource): Promise<boolean> {
+  let any = false;
+  for (const o of outcomes) {
+    if (o.kind !== 'bundle') continue;
+    const base = await source(o.workloadId);
+    if (!base) {
+      process.stderr.write(`baseline: ${o.workloadId} has none; not compared\n`);
+      continue;
+    }
+    const found = baselineRegressions(base.gates, o.gates);
+    for (const r of found) process.stderr.write(`baseline: ${o.workloadId}: ${r.gate} regressed against ${base.bundleId}: ${r.reason}\n`);
+    if (found.length === 0) process.stderr.write(`baseline: ${o.workloadId}: no gate regressed against ${base.bundleId}\n`);
+    any ||= found.length > 0;
+  }
+  return any;
 }
