@@ -175,6 +175,10 @@ export const FluidFireGraph = z.strictObject({
   emitterRadius: real(0.01, 10).default(0.6),
   /** Emitter multiplier (seed: 13 for the broad mesh). */
   emitMultiplier: real(0, 100).default(13),
+  /** An opaque box in front of the fire: the raymarch must end at the scene depth it writes. */
+  occluder: z.boolean().default(false),
+  occluderCenter: vec3Of(-100, 100).default([0, -1.8, 2.3]),
+  occluderHalfExtents: vec3Of(0.01, 100).default([0.7, 0.6, 0.3]),
   /** Raymarch steps (seed: 22) and volume pass scale (seed: 0.75). */
   raymarchSteps: int(1, 512).default(22),
   volumeScale: real(0.25, 1).default(0.75),
@@ -188,6 +192,8 @@ export const SparkPoolGraph = z.strictObject({
   bursts: int(1, 200),
   burstSize: int(1, 20000),
   burstIntervalSeconds: real(0.01, 10),
+  /** `sparks`: additive HDR points; `debris`: opaque pieces that dissolve per instance over their life, removed at its end. */
+  particles: z.enum(['sparks', 'debris']).default('sparks'),
   /** `dense` swap (matrix, every attribute slice, entity map), or the known mistake `count-only` (only mesh.count). */
   swap: z.enum(['dense', 'count-only']).default('dense'),
   /** `seeded` per-entity generators from the manifest seed, or the known mistake `math-random`. */

@@ -74,6 +74,7 @@ export function fluidFireMetrics(inputs: MetricInputs, out: MetricSet): void {
     for (let v = 0; v < physics[0] * physics[1] * physics[2]; v++) stale = Math.max(stale, Math.abs(pa.data[v * 4]! - latest.data[v * 4]!));
     out.put('fluid.stale-pressure', stale, 'pressure', 'Measured', `max |pressure A (what projection reads) - pressure ${latestPressure(g.jacobiIterations).slice(-1).toUpperCase()} (what the last of ${g.jacobiIterations} iterations wrote)|, ${inputs.adapter}`);
   }
+  occluderMetrics(inputs, out);
   cpuReferenceMetrics(inputs, out, physics, { sdf, vb, va, pa, divergence: view('divergence', physics) });
   dyeMetrics(inputs, out, render);
 }
@@ -146,4 +147,27 @@ function dyeMetrics(inputs: MetricInputs, out: MetricSet, render: Vec3): void {
   const err = Math.max(...axes.map((a) => Math.abs(measured[a]! - expected[a]!) / Math.abs(expected[a]!)));
   out.put('derived.fluid.expected-displacement-x', expected[0]!, 'm', 'Derived', `sum over ${g.steps} steps of vx * (1 - 0.25 dt)^s * dt`);
   out.put('fluid.advection-displacement-error', err, 'relative', 'Measured', `max over the horizontal axes of |dye-centroid displacement - expected| / expected (measured ${measured.map((m) => m.toFixed(4)).join(', ')} m), ${inputs.adapter}`);
+}
+
+/** The raymarch ends at scene depth: no emission where the opaque occluder covers, though there is fire behind it. */
+function occluderMetrics(inputs: MetricInputs, out: MetricSet): void {
+  const g = inputs.manifest.graph;
+  if (g.kind !== 'fluid-fire' || !g.occluder) return;
+  const keys = ['fluid.emission-behind-occluder-max', 'fluid.fire-behind-occluder-max'];
+  const occluded = primaryView(inputs, 'emission-occluded');
+  const open = primaryView(inputs, 'emission-unoccluded');
+  if (!occluded || !open) return keys.forEach((k) => out.missing(k, 'emission views missing'));
+  let hidden = 0;
+  let behind = 0;
+  let covered = 0;
+  for (let i = 0; i < occluded.width * occluded.height; i++) {
+    const o = i * occluded.channels;
+    if (!(occluded.data[o + 3]! > 0.5)) continue;
+    covered++;
+    hidden = Math.max(hidden, occluded.data[o]!, occluded.data[o + 1]!, occluded.data[o + 2]!);
+    behind = Math.max(behind, open.data[o]!, open.data[o + 1]!, open.data[o + 2]!);
+  }
+  if (covered === 0) return keys.forEach((k) => out.missing(k, 'the occluder covers no pixel'));
+  out.put(keys[0]!, hidden, 'linear radiance', 'Measured', `max emission of the depth-tested raymarch over the ${covered} pixels the opaque occluder covers, ${inputs.adapter}`);
+  out.put(keys[1]!, behind, 'linear radiance', 'Measured', `max emission over the same pixels with the depth test off: the fire the occluder hides, ${inputs.adapter}`);
 }

@@ -1,5 +1,6 @@
 import * as THREE from 'three/webgpu';
 import * as TSLTyped from 'three/tsl';
+import { bloom } from 'three/addons/tsl/display/BloomNode.js';
 import { fluidTextures, gridDims, type Vec3 } from '../../../server/derived/fluid-grid.js';
 import { fluidKernels, storage3d, texture3DLoad, type FluidTextures } from './fluid-kernels.js';
 import type { ArmBuilder, ReadbackView } from './types.js';
@@ -8,7 +9,7 @@ import { describeTarget, hdrTarget } from './targets.js';
 // eslint-disable-next-line @typescript-eslint/no-explicit-any
 type T = any;
 /** The TSL builders, untyped here for the same reason. */
-const { Fn, If, Loop, clamp, exp, float, floor, fract, int, ivec3, max, min, mix, screenCoordinate, screenUV, smoothstep, texture3D, uniform, vec3, vec4 }: T = TSLTyped;
+const { Fn, If, Loop, clamp, dot, exp, float, floor, fract, int, ivec3, max, min, mix, perspectiveDepthToViewZ, screenCoordinate, screenUV, select, smoothstep, texture, texture3D, uniform, vec3, vec4 }: T = TSLTyped;
 
 const KEYS: Record<string, keyof FluidTextures> = {
   'curl-noise': 'curl',
@@ -62,6 +63,29 @@ function atlasView(renderer: THREE.WebGPURenderer, name: string, role: string, t
   };
 }
 
+function bloomView(renderer: THREE.WebGPURenderer, hdr: THREE.RenderTarget, size: readonly [number, number]): ReadbackView & { dispose(): void } {
+  const source = texture(hdr.texture);
+  const glow = bloom(source, 0.01, 0.1, 13);
+  glow.setResolutionScale(0.5);
+  const pipeline = new THREE.RenderPipeline(renderer, source.add(glow));
+  pipeline.outputColorTransform = false;
+  const target = hdrTarget(size[0], size[1], 'fluid-bloom');
+  return {
+    name: 'hdr-bloom',
+    role: 'final-hdr',
+    target,
+    texelType: 'float16',
+    draw: () => {
+      renderer.setRenderTarget(target);
+      pipeline.render();
+    },
+    dispose: () => {
+      pipeline.dispose();
+      target.dispose();
+    },
+  };
+}
+
 /**
  * The seed's bounded fluid fire: 11 owned 3D textures, 4x4x4 kernels, and per step the fixed
  * schedule (vorticity, velocity advection with forces, divergence, alternating Jacobi, projection,
@@ -108,6 +132,19 @@ export const buildFluidFire: ArmBuilder<'fluid-fire'> = (renderer, arm) => {
   const invView = uniform(camera.matrixWorld);
   const invProjection = uniform(camera.projectionMatrixInverse);
   const half = vec3(...graph.worldSize).mul(0.5);
+  const size = [Math.max(1, Math.round(width * graph.volumeScale)), Math.max(1, Math.round(height * graph.volumeScale))] as const;
+
+  // The opaque scene (the occluder, lit) with its depth: the volume composites over it and stops at it.
+  const scene = new THREE.Scene();
+  scene.add(new THREE.HemisphereLight(0xffffff, 0x404040, 0.6));
+  const occluder = new THREE.Mesh(new THREE.BoxGeometry(...graph.occluderHalfExtents.map((h) => h * 2) as [number, number, number]), new THREE.MeshStandardNodeMaterial({ color: 0x606870, roughness: 0.8 }));
+  occluder.position.set(...graph.occluderCenter);
+  occluder.visible = graph.occluder;
+  scene.add(occluder);
+  const sceneTarget = new THREE.RenderTarget(size[0], size[1], { type: THREE.HalfFloatType, depthTexture: new THREE.DepthTexture(size[0], size[1]) });
+  sceneTarget.texture.name = 'fluid-scene';
+  const useDepth = uniform(1);
+  const withScene = uniform(1);
   const rayMaterial = new THREE.NodeMaterial();
   rayMaterial.fragmentNode = Fn(() => {
     const ndc = vec4(screenUV.x.mul(2).sub(1), float(1).sub(screenUV.y.mul(2)), 1, 1);
@@ -117,7 +154,11 @@ export const buildFluidFire: ArmBuilder<'fluid-fire'> = (renderer, arm) => {
     const t0 = half.negate().sub(origin).div(dir);
     const t1 = half.sub(origin).div(dir);
     const near = max(max(min(t0.x, t1.x), min(t0.y, t1.y)), min(t0.z, t1.z)).max(0);
-    const far = min(min(max(t0.x, t1.x), max(t0.y, t1.y)), max(t0.z, t1.z));
+    // Scene depth -> distance along this ray; the march never passes opaque geometry.
+    const viewZ = perspectiveDepthToViewZ(texture(sceneTarget.depthTexture!, screenUV).x, camera.near, camera.far);
+    const forward = vec3(0, 0, -1);
+    const sceneT = viewZ.negate().div(max(dot(dir, forward), 1e-4));
+    const far = min(min(min(max(t0.x, t1.x), max(t0.y, t1.y)), max(t0.z, t1.z)), select(useDepth.greaterThan(0), sceneT, float(1e9)));
     const colour: T = vec3(0).toVar();
     If(far.greaterThan(near), () => {
       const stepLength = far.sub(near).div(graph.raymarchSteps);
@@ -135,16 +176,34 @@ export const buildFluidFire: ArmBuilder<'fluid-fire'> = (renderer, arm) => {
         colour.addAssign(palette.mul(radiance).mul(crisp).mul(absorption).mul(stepLength));
       });
     });
-    return vec4(clamp(colour, 0, 60000), 1);
+    const under = texture(sceneTarget.texture, screenUV);
+    return vec4(clamp(colour.add(under.rgb.mul(withScene)), 0, 60000), select(withScene.greaterThan(0), float(1), under.a));
   })();
   const rayQuad = new THREE.QuadMesh(rayMaterial);
-  const hdr = hdrTarget(Math.max(1, Math.round(width * graph.volumeScale)), Math.max(1, Math.round(height * graph.volumeScale)), 'fluid-hdr');
+  const hdr = hdrTarget(size[0], size[1], 'fluid-hdr');
+  const march = (target: THREE.RenderTarget, depth: number, sceneColour: number) => {
+    useDepth.value = depth;
+    withScene.value = sceneColour;
+    renderer.setRenderTarget(target);
+    rayQuad.render(renderer);
+  };
   const draw = () => {
     simulate();
     syncDye();
-    renderer.setRenderTarget(hdr);
-    rayQuad.render(renderer);
+    renderer.setClearColor(0x000000, 0);
+    renderer.setRenderTarget(sceneTarget);
+    renderer.render(scene, camera);
+    march(hdr, 1, 1);
   };
+  // Emission only (alpha = occluder coverage), with and without the depth test: what the occluder hides.
+  const emissionView = (name: string, depth: number): ReadbackView & { dispose(): void } => {
+    const target = hdrTarget(size[0], size[1], `fluid-${name}`);
+    return { name, role: `diagnostic.${name}`, target, texelType: 'float16', draw: () => march(target, depth, 0), dispose: () => target.dispose() };
+  };
+  const emissions = graph.occluder ? [emissionView('emission-occluded', 1), emissionView('emission-unoccluded', 0)] : [];
+
+  // With the bloom feature: the seed's half-resolution bloom (strength 0.01, radius 0.1, HDR threshold 13) over the raw volume.
+  const bloomed = arm.features.includes('bloom') ? bloomView(renderer, hdr, size) : null;
 
   const atlases = [
     atlasView(renderer, 'velocity-b', 'field.velocity-before-projection', tex.velocityB, physics),
@@ -173,14 +232,19 @@ export const buildFluidFire: ArmBuilder<'fluid-fire'> = (renderer, arm) => {
 
   return {
     draw,
-    views: [{ name: 'hdr', role: 'final-hdr-no-bloom', target: hdr, texelType: 'float16', draw: () => undefined }, ...atlases],
-    passes: () => [{ name: 'fluid-raymarch', kind: 'fullscreen', attachments: describeTarget(hdr, () => ['output']) }],
+    views: [{ name: 'hdr', role: 'final-hdr-no-bloom', target: hdr, texelType: 'float16', draw: () => undefined }, ...(bloomed ? [bloomed] : []), ...emissions, ...atlases],
+    passes: () => [
+      { name: 'fluid-scene', kind: 'scene', attachments: describeTarget(sceneTarget, () => ['output']) },
+      { name: 'fluid-raymarch', kind: 'fullscreen', attachments: describeTarget(hdr, () => ['output']) },
+    ],
     nodeCounts: () => ({}),
     facts,
     dispose() {
       for (const t of Object.values(tex)) t.dispose();
-      for (const a of atlases) a.dispose();
+      for (const a of [...atlases, ...emissions, ...(bloomed ? [bloomed] : [])]) a.dispose();
       hdr.dispose();
+      sceneTarget.dispose();
+      occluder.geometry.dispose();
       rayMaterial.dispose();
       emitter?.dispose();
     },

@@ -1,5 +1,5 @@
 import * as THREE from 'three/webgpu';
-import { color, float, instanceIndex, instancedBufferAttribute, mix, positionGeometry, smoothstep, uniform, vec3, vec4 } from 'three/tsl';
+import { color, dot, float, fract, instanceIndex, instancedBufferAttribute, mix, positionGeometry, sin, smoothstep, uniform, vec3, vec4 } from 'three/tsl';
 import { ATTRIBUTE_SLICES, AUDIT_START_OFFSET, DensePool, entityRandom, runSchedule } from '../../../server/derived/effect-pool.js';
 import type { ArmBuilder, ArmOf, ReadbackView } from './types.js';
 import { describeTarget, hdrTarget } from './targets.js';
@@ -29,12 +29,20 @@ function poolMesh(graph: PoolGraph, pool: DensePool) {
   const alive = age.greaterThanEqual(0).and(age.lessThan(lifetime));
   const fade = float(1).sub(smoothstep(0, lifetime, age));
 
-  const material = new THREE.MeshBasicNodeMaterial({ depthWrite: false });
-  material.blending = THREE.AdditiveBlending;
-  material.transparent = true;
+  const debris = graph.particles === 'debris';
+  const material = new THREE.MeshBasicNodeMaterial({ depthWrite: debris });
+  if (!debris) {
+    material.blending = THREE.AdditiveBlending;
+    material.transparent = true;
+  }
   // A dead instance collapses to its origin: no fragment, nothing reallocated.
-  material.positionNode = alive.select(positionGeometry.mul(0.04).add(start).add(velocity.mul(age)).add(acceleration.mul(age.mul(age))), vec3(0));
-  material.colorNode = vec4(mix(color(1, 0.35, 0.08), color(1, 0.9, 0.6), fade).mul(fade).mul(graph.sparkMultiplier), 1);
+  material.positionNode = alive.select(positionGeometry.mul(debris ? 0.12 : 0.04).add(start).add(velocity.mul(age)).add(acceleration.mul(age.mul(age))), vec3(0));
+  if (debris) {
+    // Per-instance dissolve: a fragment survives while its fixed noise value exceeds the life fraction.
+    const noise = fract(sin(dot(positionGeometry, vec3(12.9898, 78.233, 37.719))).mul(43758.5453));
+    material.maskNode = noise.greaterThanEqual(age.div(lifetime));
+    material.colorNode = vec4(color(0.35, 0.3, 0.28), 1);
+  } else material.colorNode = vec4(mix(color(1, 0.35, 0.08), color(1, 0.9, 0.6), fade).mul(fade).mul(graph.sparkMultiplier), 1);
 
   const geometry = new THREE.IcosahedronGeometry(1, 0);
   const mesh = new THREE.InstancedMesh(geometry, material, graph.capacity);
