@@ -1,6 +1,6 @@
 import { z } from 'zod';
 import { ClaimName, LabelledNumber, Slug } from './labelled.js';
-import { MATERIAL_PLATE_OPTIONS, MaterialColorGraph, MaterialInstancesGraph, MaterialLedgerGraph, MaterialProbeGraph, MaterialTerrainGraph } from './material-graphs.js';
+import { MATERIAL_PLATE_OPTIONS, MaterialAtlasGraph, MaterialColorGraph, MaterialInstancesGraph, MaterialLedgerGraph, MaterialProbeGraph, MaterialTerrainGraph } from './material-graphs.js';
 
 /** Limits that hold on any adapter; the adapter's own maxTextureDimension2D is checked at run time. */
 export const MANIFEST_LIMITS = {
@@ -227,7 +227,7 @@ export const HologramGraph = z.strictObject({
   rimNormal: z.enum(['inverse-transpose', 'model-basis']).default('inverse-transpose'),
 });
 
-export const Graph = z.discriminatedUnion('kind', [MaterialPlateGraph, MaterialProbeGraph, MaterialColorGraph, MaterialLedgerGraph, MaterialInstancesGraph, MaterialTerrainGraph, GtaoGraph, AuroraGraph, AuroraProbeGraph, LensFlareGraph, HologramGraph, SparkPoolGraph, FluidFireGraph]);
+export const Graph = z.discriminatedUnion('kind', [MaterialPlateGraph, MaterialProbeGraph, MaterialColorGraph, MaterialLedgerGraph, MaterialInstancesGraph, MaterialTerrainGraph, MaterialAtlasGraph, GtaoGraph, AuroraGraph, AuroraProbeGraph, LensFlareGraph, HologramGraph, SparkPoolGraph, FluidFireGraph]);
 export type Graph = z.infer<typeof Graph>;
 export type GraphKind = Graph['kind'];
 
@@ -388,6 +388,7 @@ export const SKILL_OF_GRAPH: Record<GraphKind, Skill> = {
   'material-ledger': 'threejs-procedural-materials',
   'material-instances': 'threejs-procedural-materials',
   'material-terrain': 'threejs-procedural-materials',
+  'material-atlas': 'threejs-procedural-materials',
   gtao: 'threejs-ambient-contact-shading',
   'aurora-slab': 'threejs-procedural-vfx',
   'aurora-probe': 'threejs-procedural-vfx',
@@ -450,4 +451,4 @@ function checkOverrides(m: z.infer<typeof ManifestShape>, ctx: z.RefinementCtx):
   });
 }
 
-const GRAPH_SHAPES = { 'material-plate': MaterialPlateGraph.shape, 'material-probe': MaterialProbeGraph.shape, 'material-color': MaterialColorGraph.shape, 'material-ledger': MaterialLedgerGraph.shape, 'material-instances': MaterialInstancesGraph.shape, 'material-terrain': MaterialTerrainGraph.shape, gtao: GtaoGraph.shape, 'aurora-slab': AuroraGraph.shape, 'aurora-probe': AuroraProbeGraph.shape, 'lens-flare': LensFlareGraph.shape, hologram: HologramGraph.shape, 'spark-pool': SparkPoolGraph.shape, 'fluid-fire': FluidFireGraph.shape } as const;
+const GRAPH_SHAPES = { 'material-plate': MaterialPlateGraph.shape, 'material-probe': MaterialProbeGraph.shape, 'material-color': MaterialColorGraph.shape, 'material-ledger': MaterialLedgerGraph.shape, 'material-instances': MaterialInstancesGraph.shape, 'material-terrain': MaterialTerrainGraph.shape, 'material-atlas': MaterialAtlasGraph.shape, gtao: GtaoGraph.shape, 'aurora-slab': AuroraGraph.shape, 'aurora-probe': AuroraProbeGraph.shape, 'lens-flare': LensFlareGraph.shape, hologram: HologramGraph.shape, 'spark-pool': SparkPoolGraph.shape, 'fluid-fire': FluidFireGraph.shape } as const;

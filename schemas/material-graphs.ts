@@ -33,6 +33,9 @@ export const MATERIAL_PLATE_OPTIONS = {
   lavaEmission: real(0, 1000).default(8),
   /** Plate tilt away from the camera; N.V = cos(angle) (grazing extremes). */
   viewAngleDeg: real(0, 89).default(0),
+  /** Stylized palette policy: `palette` quantizes base colour to `paletteLevels` per channel, on top of the identity, touching no other slot. */
+  stylize: z.enum(['none', 'palette']).default('none'),
+  paletteLevels: int(2, 16).default(4),
 };
 
 /** Fresnel, clearcoat, conductor and white-furnace probes under uniform radiance. */
@@ -120,4 +123,15 @@ export const MaterialTerrainGraph = z.strictObject({
   reefDepthMeters: real(0, 100),
   /** Known mistake `material-noise`: wetness and water depth from material-local noise (a second coastline). */
   coastSource: z.enum(['field', 'material-noise']).default('field'),
+});
+
+/** A texture atlas of solid tiles with mip gutters, minified on a plate (one tile per 1/n of it). */
+export const MaterialAtlasGraph = z.strictObject({
+  kind: z.literal('material-atlas'),
+  tilesPerSide: int(2, 3),
+  tileTexels: int(4, 256),
+  /** Texels of each tile's own colour around it; mip level L needs about 2^L of them. 0 is the known mistake. */
+  gutterTexels: int(0, 64),
+  /** How often the tile repeats inside its part of the plate: sets the minification, hence the mip level. */
+  repeatsPerTile: int(1, 512),
 });

@@ -10,6 +10,7 @@ import { fluidFireMetrics } from './fluid-fire.js';
 import { gtaoMetrics } from './gtao.js';
 import { hologramMetrics } from './hologram.js';
 import { lensFlareMetrics } from './lens-flare.js';
+import { materialAtlasMetrics } from './material-atlas.js';
 import { materialColorMetrics } from './material-color.js';
 import { materialInstancesMetrics } from './material-instances.js';
 import { materialLedgerMetrics } from './material-ledger.js';
@@ -29,6 +30,7 @@ const MECHANISMS: Record<GraphKind, (inputs: MetricInputs, out: MetricSet) => vo
   'material-ledger': materialLedgerMetrics,
   'material-instances': materialInstancesMetrics,
   'material-terrain': materialTerrainMetrics,
+  'material-atlas': materialAtlasMetrics,
   gtao: gtaoMetrics,
   'aurora-slab': auroraSlabMetrics,
   'aurora-probe': auroraProbeMetrics,

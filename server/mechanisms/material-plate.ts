@@ -33,11 +33,49 @@ export function materialPlateMetrics(inputs: MetricInputs, out: MetricSet): void
   }
 
   derivativeMetrics(inputs, out);
+  stylizeMetrics(inputs, out);
   metalnessMetrics(inputs, out);
   normalMetrics(inputs, out, 'normal', 'materials');
   specularAAMetrics(inputs, out);
   emissionMetrics(inputs, out);
   attachmentMetrics(inputs, out);
+}
+
+/** A palette policy quantizes colour only: colours on the palette, every other slot identical to the unstylized arm. */
+function stylizeMetrics(inputs: MetricInputs, out: MetricSet): void {
+  const g = inputs.manifest.graph;
+  if (g.kind !== 'material-plate' || g.stylize === 'none') return;
+  const colour = primaryView(inputs, 'colour');
+  if (!colour) out.missing('materials.off-palette-fraction', `readback ${inputs.primary}.colour missing`);
+  else {
+    const steps = g.paletteLevels - 1;
+    const mask = interior(colour);
+    let off = 0;
+    let covered = 0;
+    for (let i = 0; i < mask.length; i++) {
+      if (!mask[i]) continue;
+      covered++;
+      for (let c = 0; c < 3; c++) {
+        const v = colour.data[i * colour.channels + c]!;
+        // Half-float storage: a palette level k/steps is off by at most ~2^-11 relative.
+        if (Math.abs(v - Math.round(v * steps) / steps) > 2e-3) {
+          off++;
+          break;
+        }
+      }
+    }
+    out.put('materials.off-palette-fraction', covered ? off / covered : NaN, 'fraction of covered pixels', 'Measured', `base-colour readback pixels with a channel farther than 2e-3 from the ${g.paletteLevels}-level palette, over ${covered} covered pixels, ${inputs.adapter}`);
+  }
+  const baseline = inputs.manifest.comparison?.baseline.name;
+  if (!baseline) return;
+  let change = 0;
+  for (const view of ['slots', 'normal']) {
+    const a = inputs.targets.get(`${baseline}.${view}`);
+    const b = primaryView(inputs, view);
+    if (!a || !b) return out.missing('materials.stylize-slot-change', `${view} readback of ${baseline} or ${inputs.primary} missing`);
+    for (let i = 0; i < a.data.length; i++) if (i % 4 !== 3) change = Math.max(change, Math.abs(a.data[i]! - b.data[i]!));
+  }
+  out.put('materials.stylize-slot-change', change, 'slot value', 'Measured', `max |stylized - unstylized (${baseline})| over the metalness, roughness (before/after AA) and normal readbacks of the same plate, ${inputs.adapter}`);
 }
 
 /** Derivative normals and AA need uniform control flow: where the generated fragment WGSL puts them. */

@@ -22,6 +22,7 @@ const BROKEN: { mistake: string; workload: string; graph: Record<string, unknown
   { mistake: 'a cloned material per instance', workload: 'materials/instanced-dissolve', graph: { perInstanceState: 'cloned-material' }, gate: 'one-material' },
   { mistake: 'specular AA adding the geometric term again', workload: 'materials/gold-walnut-plate', graph: { specularAA: 'geometric-again' }, gate: 'aa-no-geometric-double-count' },
   { mistake: 'a colour texture sampled as NoColorSpace', workload: 'materials/colour-management', graph: { colorTextureColorSpace: 'none' }, gate: 'colour-texture-decoded' },
+  { mistake: 'an atlas without mip gutters', workload: 'materials/atlas-mip-gutters', graph: { gutterTexels: 0 }, gate: 'no-atlas-bleed' },
   { mistake: 'aurora accumulation without step length', workload: 'vfx/aurora-slab', graph: { accumulation: 'unweighted' }, gate: 'mean-radiance-step-independent' },
   { mistake: 'a normalised zero optical-axis vector', workload: 'vfx/lens-flare', graph: { axisDirection: 'normalize-zero' }, gate: 'extreme-source-on-axis-finite' },
   { mistake: 'screen-radius deformation instead of field angle', workload: 'vfx/lens-flare', graph: { deformation: 'screen-radius' }, gate: 'pupil-deformed-by-field-angle' },

@@ -6,6 +6,7 @@ import { buildFluidFire } from './fluid-fire.js';
 import { buildGtao } from './gtao.js';
 import { buildHologram } from './hologram.js';
 import { buildLensFlare } from './lens-flare.js';
+import { buildMaterialAtlas } from './material-atlas.js';
 import { buildMaterialColor } from './material-color.js';
 import { buildMaterialInstances } from './material-instances.js';
 import { buildMaterialLedger } from './material-ledger.js';
@@ -28,6 +29,8 @@ export function buildArm(renderer: WebGPURenderer, arm: PlannedArm): BuiltArm {
       return buildMaterialLedger(renderer, arm as ArmOf<'material-ledger'>);
     case 'material-instances':
       return buildMaterialInstances(renderer, arm as ArmOf<'material-instances'>);
+    case 'material-atlas':
+      return buildMaterialAtlas(renderer, arm as ArmOf<'material-atlas'>);
     case 'material-terrain':
       return buildMaterialTerrain(renderer, arm as ArmOf<'material-terrain'>);
     case 'gtao':

@@ -1,5 +1,5 @@
 import type * as THREE from 'three/webgpu';
-import { abs, dFdx, dFdy, exp, float, fwidth, max, mix, mx_noise_float, normalize, normalView, normalViewGeometry, positionLocal, positionView, positionViewDirection, positionWorld, pow, smoothstep, sqrt, uv, vec2, vec3 } from 'three/tsl';
+import { abs, dFdx, dFdy, exp, float, fwidth, max, mix, mx_noise_float, normalize, normalView, normalViewGeometry, positionLocal, positionView, positionViewDirection, positionWorld, pow, smoothstep, sqrt, uv, vec2, vec3, floor } from 'three/tsl';
 import type { GraphOf } from './types.js';
 
 /**
@@ -187,6 +187,12 @@ export function plateSlots(graph: PlateGraph, heightScaleMeters: number): PlateS
   if (graph.colorFresnel === 'multiplied') {
     // Known mistake: a second Fresnel lobe multiplied into the colour slot.
     colour = colour.mul(schlick(0.04, normalView.dot(positionViewDirection)).add(1));
+  }
+
+  if (graph.stylize === 'palette') {
+    // An identity transform: the palette applies to the identity's colour only; every other slot is the identity's own.
+    const steps = graph.paletteLevels - 1;
+    colour = floor(colour.mul(steps).add(0.5)).div(steps);
   }
 
   return { color: colour, metalness, roughnessBefore, roughnessAfter, normal, emissive, moltenMask, transferredVariance };

@@ -65,6 +65,7 @@ export const buildMaterialPlate: ArmBuilder<'material-plate'> = (renderer, arm) 
       ch('slots', 'channel.metalness-roughness-before-after-aa', packed(metalness, slots.roughnessBefore, slots.roughnessAfter)),
       ch('normal', 'channel.normal-view', rgbView(normalView)),
     );
+    if (graph.stylize !== 'none') views.push(ch('colour', 'channel.base-colour', rgbView(slots.color)));
     if (slots.emissive && slots.moltenMask) views.push(ch('emission', 'channel.raw-emission', rgbView(emissive)), ch('molten-mask', 'mask.molten', packed(slots.moltenMask)));
 
     const control = aaControl(renderer, graph, width, height);
