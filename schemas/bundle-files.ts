@@ -103,6 +103,7 @@ export type PerformanceEnvelope = z.infer<typeof PerformanceEnvelope>;
 export const FrameSample = z.strictObject({ index: L, round: L, group: L, arm: Slug, gpuMs: L.optional(), wallMs: L, passes: z.array(z.strictObject({ uid: z.string(), ms: L })) });
 export type FrameSample = z.infer<typeof FrameSample>;
 export const FrameTrace = z.strictObject({ ...header, samples: z.array(FrameSample) });
+export type FrameTrace = z.infer<typeof FrameTrace>;
 
 export const TargetScan = z.strictObject({ pixels: L, nan: L, posInf: L, negInf: L, halfOverflow: L, outOfRange: L });
 export const RenderTargetRecord = z.strictObject({

@@ -1,5 +1,6 @@
 import type { BundleSummary } from '../../schemas/api.js';
-import type { GatesFile, PerformanceEnvelope, SweepResults } from '../../schemas/bundle-files.js';
+import type { FrameTrace, GatesFile, PerformanceEnvelope, RendererInfo, SweepResults } from '../../schemas/bundle-files.js';
+import { histogramSvg } from './histogram-svg.js';
 import type { EvidenceManifest } from '../../schemas/evidence-manifest.js';
 import type { LabelledNumber } from '../../schemas/labelled.js';
 import { html, page, verdictBadge } from './html.js';
@@ -13,6 +14,8 @@ export interface BundleView {
   integrity: { ok: boolean; problems: string[] };
   /** The workload's approved baseline, when there is one. */
   baseline: BundleSummary | undefined;
+  renderer: RendererInfo;
+  trace: FrameTrace;
 }
 
 const fmt = (n: LabelledNumber | undefined) => (n ? `${Number(n.value.toPrecision(5))} ${n.unit}` : '—');
@@ -29,7 +32,31 @@ export function bundlePage(v: BundleView): string {
       <td>${verdictBadge(g.verdict)}<br><small>${g.reason}</small></td>
     </tr>`,
   );
-  const images = v.envelope.images.filter((img) => img.role !== 'sweep.pareto').map((img) => html`<figure><img src="/v1/bundles/${id}/files/${img.path}" alt="${img.role} readback preview"><figcaption>${img.path.replace(/^images\/|\.png$/g, '')} <small>(${img.role})</small></figcaption></figure>`);
+  // Images grouped by arm (the part of the file name before the view), each group a toggle.
+  const byArm = new Map<string, typeof v.envelope.images>();
+  for (const img of v.envelope.images.filter((i) => i.role !== 'sweep.pareto')) {
+    const arm = img.path.replace(/^images\//, '').split('.')[0]!;
+    byArm.set(arm, [...(byArm.get(arm) ?? []), img]);
+  }
+  const images = [...byArm].map(
+    ([arm, imgs], i) => html`<details ${i === 0 ? 'open' : ''}><summary>${arm} <small>(${imgs.length} view(s): ${[...new Set(imgs.map((x) => x.role.split('.')[0]))].join(', ')})</small></summary><div class="images">${imgs.map(
+      (img) => html`<figure><img src="/v1/bundles/${id}/files/${img.path}" alt="${img.role} readback preview"><figcaption>${img.path.replace(/^images\/|\.png$/g, '')} <small>(${img.role})</small></figcaption></figure>`,
+    )}</div></details>`,
+  );
+  const extremeRows = v.gates.gates
+    .filter((g) => g.id.startsWith('extreme-'))
+    .map((g) => html`<tr><td>${g.id.replace(/^extreme-/, '').replace(/-(finite|no-overflow)$/, '')}</td><td><code>${g.metric}</code></td><td>${g.value ? fmt(g.value) : '—'}</td><td>${verdictBadge(g.verdict)}</td></tr>`);
+  const frames = new Map<string, number[]>();
+  for (const s of v.trace.samples) if (s.gpuMs) frames.set(s.arm, [...(frames.get(s.arm) ?? []), s.gpuMs.value]);
+  const r = v.renderer;
+  const envRows: [string, string][] = [
+    ['Browser', `${r.browser.version} (${r.browser.userAgent})`],
+    ['Chromium flags', r.browser.flags.join(' ')],
+    ['Adapter', `${r.adapter.vendor} ${r.adapter.architecture} ${r.adapter.device}: ${r.adapter.description}${r.adapter.isFallbackAdapter ? ' (fallback adapter)' : ''}; class ${r.adapterClass}`],
+    ['three', `${r.threeRevision}, WebGPU backend ${r.isWebGPUBackend}, timestamp queries ${r.timestampQuerySupported}, reversed depth ${r.reversedDepthBuffer}`],
+    ['Limits', ['maxTextureDimension2D', 'maxColorAttachmentBytesPerSample', 'maxStorageTexturesPerShaderStage', 'maxComputeWorkgroupSizeX'].map((k) => `${k} ${r.limits[k]?.value ?? '—'}`).join(', ')],
+    ['Features', r.features.join(', ') || 'none'],
+  ];
   const p = v.performance;
   const timingRows = p.arms.map((a) => html`<tr><td>${a.name}</td><td>${a.samples.value}</td><td>${fmt(a.stats?.p50)}</td><td>${fmt(a.stats?.p95)}</td><td>${a.stats?.cv ? a.stats.cv.value.toFixed(3) : '—'}</td></tr>`);
   const statRows = p.statistics.map(
@@ -53,7 +80,10 @@ export function bundlePage(v: BundleView): string {
   <div class="table-wrap"><table aria-label="Timed statistics"><thead><tr><th scope="col">Statistic</th><th scope="col">Arms</th><th scope="col">Estimate</th><th scope="col">CI</th><th scope="col">Stopped</th></tr></thead><tbody>${statRows}</tbody></table></div>
   <div class="table-wrap"><table aria-label="Timing per arm"><thead><tr><th scope="col">Arm</th><th scope="col">Frames</th><th scope="col">p50</th><th scope="col">p95</th><th scope="col">CV</th></tr></thead><tbody>${timingRows}</tbody></table></div>
   ${v.sweep ? sweepSection(v.sweep, id) : ''}
-  <h2>Images</h2><div class="images">${images}</div>
+  <h2 id="histogram">Raw frame times</h2>${histogramSvg(frames, { width: 480, height: 120, bins: 24 })}
+  ${extremeRows.length ? html`<h2 id="extremes">Extremes</h2><div class="table-wrap"><table aria-labelledby="extremes"><thead><tr><th scope="col">Extreme</th><th scope="col">Metric</th><th scope="col">Value</th><th scope="col">Verdict</th></tr></thead><tbody>${extremeRows}</tbody></table></div>` : ''}
+  <h2>Images</h2>${images}
+  <h2 id="environment">Environment</h2><div class="table-wrap"><table aria-labelledby="environment"><tbody>${envRows.map(([k, val]) => html`<tr><th scope="row">${k}</th><td>${val}</td></tr>`)}</tbody></table></div>
   <h2>Limitations</h2><ul>${v.envelope.limitations.filter((l) => l.status === 'ACTIVE').map((l) => html`<li><strong>${l.id}</strong>: ${l.statement}</li>`)}</ul>`;
   return page(`render-evidence: ${v.summary.workloadId}`, body);
 }

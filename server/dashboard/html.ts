@@ -33,6 +33,8 @@ svg.trend .dot { fill: #0969da; } svg.trend .dot.FAIL { fill: var(--fail); } svg
 .trends { display: flex; flex-wrap: wrap; gap: 1rem; } .filters { display: flex; flex-wrap: wrap; gap: .75rem; align-items: end; margin: .5rem 0 1rem; }
 .regressed, .changed th { color: var(--fail); } .baseline { color: var(--pass); } button, select { font: inherit; padding: .2rem .5rem; }
 tr.changed { background: #ffebe9; color: #24292f; }
+svg.histogram text { font-size: 10px; fill: currentColor; } .arm0 { fill: #0969da; background: #0969da; } .arm1 { fill: #bf3989; background: #bf3989; } .arm2 { fill: #1a7f37; background: #1a7f37; } .arm3 { fill: #9a6700; background: #9a6700; }
+.swatch { display: inline-block; width: .8em; height: .8em; } details { margin: .5rem 0; } summary { cursor: pointer; }
 `;
 
 /** The live overview: job events from /v1/events update the list and swap in the new table when a bundle lands. */

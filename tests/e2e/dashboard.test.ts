@@ -121,9 +121,17 @@ describe('dashboard in real headless Chromium', () => {
     expect(t).toMatch(/36 depth taps \/ AO pixel/);
     expect(t).toContain('Integrity: verified');
     expect(t).toMatch(/delta-ao\s+ao − no-ao\s+[\d.]+ ms/);
+    // Every arm's images are a toggle: open them all and every preview loads.
+    expect(await page.$$eval('details', (d) => d.length)).toBeGreaterThanOrEqual(2);
+    await page.$$eval('details', (ds) => ds.forEach((d) => ((d as HTMLDetailsElement).open = true)));
+    await page.waitForFunction(() => [...document.images].every((i) => i.complete), { timeout: 30_000 });
     const images = await page.$$eval('img', (imgs) => imgs.map((i) => ({ ok: i.complete && i.naturalWidth > 0, alt: i.alt })));
     expect(images.length).toBeGreaterThanOrEqual(2);
     for (const img of images) expect(img.ok, img.alt).toBe(true);
+    expect(t).toMatch(/Chromium flags\s+--enable-unsafe-webgpu/);
+    expect(t).toMatch(/three\s+0\.185\.1/);
+    expect(await page.$('svg.histogram')).not.toBeNull();
+    expect(await page.$$eval('table[aria-labelledby="extremes"] tbody tr', (r) => r.length)).toBeGreaterThan(5);
     await page.screenshot({ path: path.join(ARTIFACTS, 'dashboard-bundle.png'), fullPage: true });
     await page.setViewport({ width: 390, height: 800 });
     await page.screenshot({ path: path.join(ARTIFACTS, 'dashboard-bundle-phone.png'), fullPage: true });

@@ -2,7 +2,7 @@ import { readFile } from 'node:fs/promises';
 import path from 'node:path';
 import type { FastifyPluginAsyncZod } from 'fastify-type-provider-zod';
 import { z } from 'zod';
-import type { GatesFile, PerformanceEnvelope, RenderTargets, SweepResults } from '../../../schemas/bundle-files.js';
+import type { FrameTrace, GatesFile, PerformanceEnvelope, RendererInfo, RenderTargets, SweepResults } from '../../../schemas/bundle-files.js';
 import { errorHeatmap } from '../../image/error-metrics.js';
 import { heatmapPng } from '../../image/heatmap-png.js';
 import { toFloat32 } from '../../image/readback.js';
@@ -76,6 +76,8 @@ export const dashboardRoutes: FastifyPluginAsyncZod<AppDeps> = async (app, { sto
       sweep: hasSweep ? await read<SweepResults>('sweep-results.json') : null,
       integrity: { ok: integrity.ok, problems: integrity.problems },
       baseline: store.baselineOf(summary.workloadId),
+      renderer: await read<RendererInfo>('renderer-info.json'),
+      trace: await read<FrameTrace>('frame-trace.json'),
     });
     return reply.type('text/html; charset=utf-8').send(html);
   });
