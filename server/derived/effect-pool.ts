@@ -4,18 +4,7 @@
  * burst/removal schedule. The page drives its instanced mesh from it; the server replays it to
  * know which entity every live slot must hold.
  */
-
-/** mulberry32: a small seeded 32-bit generator (replaces Math.random for regression work). */
-export function mulberry32(seed: number): () => number {
-  let a = seed >>> 0;
-  return () => {
-    a = (a + 0x6d2b79f5) >>> 0;
-    let t = a;
-    t = Math.imul(t ^ (t >>> 15), t | 1);
-    t ^= t + Math.imul(t ^ (t >>> 7), t | 61);
-    return ((t ^ (t >>> 14)) >>> 0) / 4294967296;
-  };
-}
+import { mulberry32 } from '../stats/statistics.js';
 
 /** Per-instance spawn state: start position, velocity, acceleration (m, m/s, m/s^2), spawn time and lifetime (s). */
 export interface SparkAttributes {

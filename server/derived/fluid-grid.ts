@@ -84,7 +84,8 @@ export function divergenceResidual(velocity: Float32Array, sdf: Float32Array, di
   return { rms: voxels ? Math.sqrt(sum / voxels) : NaN, max, voxels };
 }
 
-const OFFSETS = [
+/** The six face neighbours, in the +x, -x, +y, -y, +z, -z order every stencil here uses. */
+export const OFFSETS = [
   [1, 0, 0],
   [-1, 0, 0],
   [0, 1, 0],

@@ -1,5 +1,6 @@
 import { describe, expect, it } from 'vitest';
-import { DensePool, entityRandom, mulberry32, runSchedule, sparkAttributes } from '../../server/derived/effect-pool.js';
+import { DensePool, entityRandom, runSchedule, sparkAttributes } from '../../server/derived/effect-pool.js';
+import { mulberry32 } from '../../server/stats/statistics.js';
 
 const attrs = (e: number) => sparkAttributes(entityRandom(7, e), e);
 

@@ -1,6 +1,6 @@
 import * as THREE from 'three/webgpu';
 import * as TSLTyped from 'three/tsl';
-import { workgroups, type Vec3 } from '../../../server/derived/fluid-grid.js';
+import { OFFSETS, workgroups, type Vec3 } from '../../../server/derived/fluid-grid.js';
 import type { GraphOf } from './types.js';
 
 /** TSL nodes in these kernels change width through loads, swizzles and selects that @types/three cannot follow. */
@@ -53,14 +53,6 @@ function kernel(dims: Vec3, body: (id: T, coord: T) => void) {
 /** Clamped integer neighbour coordinate. */
 const clampCoord = (c: T, d: Vec3) => clamp(c, ivec3(0, 0, 0), ivec3(d[0] - 1, d[1] - 1, d[2] - 1));
 const uvwOf = (id: T, d: Vec3): T => vec3(id).add(0.5).div(vec3(...d));
-const OFFSETS = [
-  [1, 0, 0],
-  [-1, 0, 0],
-  [0, 1, 0],
-  [0, -1, 0],
-  [0, 0, 1],
-  [0, 0, -1],
-] as const;
 
 export interface FluidTextures {
   curl: THREE.Storage3DTexture;
