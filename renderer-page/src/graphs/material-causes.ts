@@ -71,6 +71,8 @@ export interface PlateSlots {
   moltenMask: N | null;
   /** Slope variance removed by band-limiting and moved into alpha (0 when nothing is removed). */
   transferredVariance: N;
+  /** Cycles per pixel of the finest detail band: the footprint band-limiting is decided on. */
+  footprint: N;
 }
 
 interface IdentityResponse {
@@ -195,5 +197,8 @@ export function plateSlots(graph: PlateGraph, heightScaleMeters: number): PlateS
     colour = floor(colour.mul(steps).add(0.5)).div(steps);
   }
 
-  return { color: colour, metalness, roughnessBefore, roughnessAfter, normal, emissive, moltenMask, transferredVariance };
+  // The footprint diagnostic: cycles per pixel of the finest detail band (band-limiting fades it past 0.5).
+  const footprint = cyclesPerPixel(BAND_BASE_FREQUENCY * 2 ** (graph.detailBands - 1), BAND_BASE_FREQUENCY * 2 ** (graph.detailBands - 1));
+
+  return { color: colour, metalness, roughnessBefore, roughnessAfter, normal, emissive, moltenMask, transferredVariance, footprint };
 }

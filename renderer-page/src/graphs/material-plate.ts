@@ -66,6 +66,8 @@ export const buildMaterialPlate: ArmBuilder<'material-plate'> = (renderer, arm) 
       ch('normal', 'channel.normal-view', rgbView(normalView)),
     );
     if (graph.stylize !== 'none') views.push(ch('colour', 'channel.base-colour', rgbView(slots.color)));
+    // R: cycles per pixel of the finest band (footprint), G: slope variance moved into roughness (normal variance).
+    views.push(ch('footprint', 'diagnostic.footprint-normal-variance', packed(slots.footprint, slots.transferredVariance)));
     if (slots.emissive && slots.moltenMask) views.push(ch('emission', 'channel.raw-emission', rgbView(emissive)), ch('molten-mask', 'mask.molten', packed(slots.moltenMask)));
 
     const control = aaControl(renderer, graph, width, height);
