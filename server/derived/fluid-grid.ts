@@ -42,6 +42,12 @@ export function fluidTextures(physics: Vec3, render: Vec3, curlSize: number): Fl
 
 export const textureBytes3d = (t: FluidTexture) => BYTES[t.format] * t.dims[0] * t.dims[1] * t.dims[2];
 
+/** The slice atlas a 3D field is read back as: z-slice t is tile (t % tilesX, floor(t / tilesX)). */
+export function atlasLayout(dims: Vec3): { tilesX: number; tilesY: number } {
+  const tilesX = Math.ceil(Math.sqrt(dims[2]));
+  return { tilesX, tilesY: Math.ceil(dims[2] / tilesX) };
+}
+
 /** Workgroups per axis for 4x4x4 groups: ceil(n / 4). */
 export const workgroups = (dims: Vec3): Vec3 => dims.map((n) => Math.ceil(n / 4)) as Vec3;
 

@@ -1,11 +1,11 @@
-import { boxSdf, cpuProjection, ellipsoidSdf, divergenceResidual, fluidTextures, gridDims, latestPressure, textureBytes3d, voxelCentre, type Vec3 } from '../derived/fluid-grid.js';
+import { atlasLayout, boxSdf, cpuProjection, ellipsoidSdf, divergenceResidual, fluidTextures, gridDims, latestPressure, textureBytes3d, voxelCentre, type Vec3 } from '../derived/fluid-grid.js';
 import type { DecodedTarget } from './decoded-target.js';
 import { primaryFacts, primaryView, type MetricInputs, type MetricSet } from './metric-set.js';
 
 /** A 3D field back from its slice atlas (tile t = slice z), channels kept. */
 function unatlas(t: DecodedTarget, dims: Vec3): Float32Array {
   const [nx, ny, nz] = dims;
-  const tilesX = Math.ceil(Math.sqrt(nz));
+  const { tilesX } = atlasLayout(dims);
   const out = new Float32Array(nx * ny * nz * t.channels);
   for (let z = 0; z < nz; z++) {
     const ox = (z % tilesX) * nx;

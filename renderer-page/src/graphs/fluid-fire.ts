@@ -1,7 +1,7 @@
 import * as THREE from 'three/webgpu';
 import * as TSLTyped from 'three/tsl';
 import { bloom } from 'three/addons/tsl/display/BloomNode.js';
-import { fluidTextures, gridDims, type Vec3 } from '../../../server/derived/fluid-grid.js';
+import { atlasLayout, fluidTextures, gridDims, type Vec3 } from '../../../server/derived/fluid-grid.js';
 import { fluidKernels, storage3d, texture3DLoad, type FluidTextures } from './fluid-kernels.js';
 import type { ArmBuilder, ReadbackView } from './types.js';
 import { describeTarget, hdrTarget } from './targets.js';
@@ -27,8 +27,7 @@ const KEYS: Record<string, keyof FluidTextures> = {
 
 /** z-slices of a 3D texture laid out as tiles in one float32 target: tile t holds slice z = t. */
 function atlasView(renderer: THREE.WebGPURenderer, name: string, role: string, texture: THREE.Storage3DTexture, dims: Vec3): ReadbackView & { node: T; dispose(): void } {
-  const tilesX = Math.ceil(Math.sqrt(dims[2]));
-  const tilesY = Math.ceil(dims[2] / tilesX);
+  const { tilesX, tilesY } = atlasLayout(dims);
   const target = new THREE.RenderTarget(dims[0] * tilesX, dims[1] * tilesY, { type: THREE.FloatType, depthBuffer: false });
   target.texture.name = `fluid-${name}`;
   const coord: T = ivec3(0).toVar();
