@@ -3,6 +3,7 @@ import path from 'node:path';
 import type { FastifyPluginAsyncZod } from 'fastify-type-provider-zod';
 import { z } from 'zod';
 import type { FrameTrace, GatesFile, PerformanceEnvelope, RendererInfo, RenderTargets, SweepResults } from '../../../schemas/bundle-files.js';
+import type { EvidenceManifest } from '../../../schemas/evidence-manifest.js';
 import { errorHeatmap } from '../../image/error-metrics.js';
 import { heatmapPng } from '../../image/heatmap-png.js';
 import { toFloat32 } from '../../image/readback.js';
@@ -33,10 +34,11 @@ export const dashboardRoutes: FastifyPluginAsyncZod<AppDeps> = async (app, { sto
   app.get('/compare', { schema: { hide: true, querystring: z.object({ a: z.string().max(160), b: z.string().max(160) }) } }, async (req, reply) => {
     const [a, b] = [store.bundle(req.query.a), store.bundle(req.query.b)];
     if (!a || !b) return reply.code(404).type('text/plain').send(`no bundle ${a ? req.query.b : req.query.a}`);
+    // Listing images needs the envelope only; each bundle's own page re-hashes its files.
     const finals = async (s: typeof a) => {
-      const check = await verifyBundle(store.bundleDir(s.id));
+      const envelope = JSON.parse(await readFile(path.join(store.bundleDir(s.id), 'evidence-manifest.json'), 'utf8')) as EvidenceManifest;
       // The arms' own final images, not extremes (x-*), sweep variants (vNN) or the reference.
-      return (check.envelope?.images ?? []).filter((img) => (img.role === 'final-hdr' || img.role === 'final-hdr-no-bloom') && !/^images\/(x-|v\d\d\.|reference\.|sweep-)/.test(img.path)).map((img) => img.path).slice(0, 4);
+      return envelope.images.filter((img) => (img.role === 'final-hdr' || img.role === 'final-hdr-no-bloom') && !/^images\/(x-|v\d\d\.|reference\.|sweep-)/.test(img.path)).map((img) => img.path).slice(0, 4);
     };
     return reply.type('text/html; charset=utf-8').send(comparePage(a, b, { a: await finals(a), b: await finals(b) }));
   });
