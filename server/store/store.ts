@@ -263,6 +263,12 @@ export class Store {
     })();
   }
 
+  /** Every workload's approved baseline, however old. */
+  baselines(): Map<string, BundleSummary> {
+    const rows = this.db.prepare('SELECT * FROM bundles WHERE baseline = 1').all() as BundleRow[];
+    return new Map(rows.map((r) => [r.workload_id, toBundle(r)]));
+  }
+
   baselineOf(workloadId: string): BundleSummary | undefined {
     const row = this.db.prepare('SELECT * FROM bundles WHERE workload_id = ? AND baseline = 1').get(workloadId) as BundleRow | undefined;
     return row && toBundle(row);

@@ -129,3 +129,19 @@ describe('Store as a durable queue', () => {
     expect(s.job('j1')).toMatchObject({ state: 'queued', attempts: 1 });
   });
 });
+
+describe('Store baselines and histories', () => {
+  it('keeps one baseline per workload, found however far back it lies, and histories capped per workload', () => {
+    const s = fresh();
+    for (let i = 0; i < 5; i++) s.indexBundle({ ...summary(`b${i}`, 'j'), createdAt: new Date(Date.UTC(2026, 0, 1, 0, i)).toISOString() });
+    expect(s.approveBaseline('w', 'b0')).toBe(true);
+    expect(s.approveBaseline('w', 'nope')).toBe(false);
+    expect(s.approveBaseline('other', 'b1')).toBe(false);
+    const histories = s.workloadHistories(2);
+    expect(histories.map((h) => h.map((b) => b.id))).toEqual([['b4', 'b3']]);
+    expect(s.baselines().get('w')?.id).toBe('b0');
+    expect(s.approveBaseline('w', 'b3')).toBe(true);
+    expect([...s.baselines().values()].map((b) => b.id)).toEqual(['b3']);
+    expect(s.baselineOf('w')?.baseline).toBe(true);
+  });
+});

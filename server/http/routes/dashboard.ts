@@ -20,7 +20,7 @@ export const dashboardRoutes: FastifyPluginAsyncZod<AppDeps> = async (app, { sto
   const filter = z.object({ skill: z.string().max(80).optional(), verdict: z.string().max(40).optional(), adapter: z.string().max(40).optional() });
   app.get('/', { schema: { hide: true, querystring: filter } }, async (req, reply) => {
     const histories = store.workloadHistories(HISTORY);
-    const baselines = new Map(histories.flatMap((h) => h.filter((b) => b.baseline).map((b) => [b.workloadId, b] as const)));
+    const baselines = store.baselines();
     const f = Object.fromEntries(Object.entries(req.query).filter(([, v]) => v)) as typeof req.query;
     return reply.type('text/html; charset=utf-8').send(overviewPage(histories, baselines, f));
   });
