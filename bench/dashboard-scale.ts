@@ -28,7 +28,7 @@ export async function dashboardScale(config: ServiceConfig, http: HttpConfig, ru
         adapter: 'bench adapter',
         claimVerdicts: { visualCorrectness: 'PASS', mechanismCorrectness: 'PASS', performanceCompliance: 'NOT_CLAIMED', gpuAttribution: 'PASS', lifecycleStability: 'NOT_CLAIMED' } as BundleSummary['claimVerdicts'],
         gates: { passed: 10, failed: 1, insufficient: 1 },
-        gatePoints: Array.from({ length: 12 }, (_, g) => ({ id: `gate-${g}`, metric: `m.g${g}`, unit: 'ms', label: 'Measured', value: 5 + Math.sin(r + g), low: 4 + Math.sin(r + g), high: 6 + Math.sin(r + g), verdict: verdicts[(r + g) % 3]! })),
+        gatePoints: Array.from({ length: 12 }, (_, g) => ({ id: `gate-${g}`, metric: `m.g${g}`, unit: 'ms', label: 'Measured', comparison: '<=' as const, value: 5 + Math.sin(r + g), low: 4 + Math.sin(r + g), high: 6 + Math.sin(r + g), verdict: verdicts[(r + g) % 3]! })),
         baseline: r === 0,
         jobId: null,
       };

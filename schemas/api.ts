@@ -1,5 +1,6 @@
 import { z } from 'zod';
 import { ClaimVerdicts } from './evidence-manifest.js';
+import { GateComparison } from './manifest.js';
 
 /** Bodies the HTTP API returns; OpenAPI is generated from these. */
 
@@ -32,6 +33,7 @@ export const GatePoint = z.strictObject({
   metric: z.string(),
   unit: z.string(),
   label: z.string(),
+  comparison: GateComparison,
   value: z.number().nullable(),
   low: z.number().optional(),
   high: z.number().optional(),

@@ -1,5 +1,6 @@
 import type { BundleSummary } from '../../schemas/api.js';
 import type { WorkloadManifest } from '../../schemas/manifest.js';
+import { gatePoint } from '../gates/baseline-regressions.js';
 import type { RunResult } from '../run/run-workload.js';
 
 /** The index row of a bundle: what lists and the dashboard show without opening it. */
@@ -15,15 +16,7 @@ export function summarizeBundle(run: RunResult, manifest: WorkloadManifest, jobI
     adapter: run.adapter,
     claimVerdicts: run.envelope.claimVerdicts,
     gates: { passed: count('PASS'), failed: count('FAIL'), insufficient: count('INSUFFICIENT_EVIDENCE') },
-    gatePoints: run.gates.map((g) => ({
-      id: g.id,
-      metric: g.metric,
-      unit: g.value?.unit ?? g.threshold.unit,
-      label: g.value?.label ?? 'Measured',
-      value: g.value?.value ?? null,
-      ...(g.value?.ci ? { low: g.value.ci.low.value, high: g.value.ci.high.value } : {}),
-      verdict: g.verdict,
-    })),
+    gatePoints: run.gates.map(gatePoint),
     baseline: false,
     jobId,
   };

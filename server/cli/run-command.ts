@@ -5,7 +5,7 @@ import { RenderRuntime, runtimeOptionsFrom } from '../run/render-runtime.js';
 import { runWorkload } from '../run/run-workload.js';
 import type { ServiceConfig } from '../config.js';
 import { collectManifestFiles, loadManifest } from './manifest-files.js';
-import { baselineRegressions } from '../gates/baseline-regressions.js';
+import { baselineRegressions, gatePoint } from '../gates/baseline-regressions.js';
 import { baselineSource, type BaselineSource } from './baseline-source.js';
 import { junitXml, summaryMarkdown, type WorkloadOutcome } from './reports.js';
 
@@ -71,7 +71,7 @@ async function compareWithBaseline(outcomes: WorkloadOutcome[], source: Baseline
       process.stderr.write(`baseline: ${o.workloadId} has none; not compared\n`);
       continue;
     }
-    const found = baselineRegressions(base.gates, o.gates);
+    const found = baselineRegressions(base.gates.map(gatePoint), o.gates.map(gatePoint));
     for (const r of found) process.stderr.write(`baseline: ${o.workloadId}: ${r.gate} regressed against ${base.bundleId}: ${r.reason}\n`);
     if (found.length === 0) process.stderr.write(`baseline: ${o.workloadId}: no gate regressed against ${base.bundleId}\n`);
     any ||= found.length > 0;

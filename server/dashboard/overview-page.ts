@@ -1,4 +1,5 @@
 import type { BundleSummary } from '../../schemas/api.js';
+import { baselineRegressions } from '../gates/baseline-regressions.js';
 import { html, page, verdictBadge } from './html.js';
 import { keyGate, seriesOf, trendSvg } from './trend-svg.js';
 
@@ -11,10 +12,10 @@ export interface OverviewFilter {
   adapter?: string | undefined;
 }
 
-/** Gates that passed in the baseline and fail now: a regression against the approved run. */
+/** Gates of a run that regressed against the approved baseline (the rule `run --baseline` applies). */
 export function regressions(latest: BundleSummary, baseline: BundleSummary | undefined): string[] {
   if (!baseline || baseline.id === latest.id) return [];
-  return latest.gatePoints.filter((g) => g.verdict === 'FAIL' && baseline.gatePoints.find((b) => b.id === g.id)?.verdict === 'PASS').map((g) => g.id);
+  return baselineRegressions(baseline.gatePoints, latest.gatePoints).map((r) => r.gate);
 }
 
 function matches(latest: BundleSummary, f: OverviewFilter): boolean {

@@ -1,6 +1,9 @@
 import { describe, expect, it } from 'vitest';
 import type { GateResult } from '../../schemas/bundle-files.js';
-import { baselineRegressions } from '../../server/gates/baseline-regressions.js';
+import { baselineRegressions as onPoints, gatePoint } from '../../server/gates/baseline-regressions.js';
+
+/** The rule over gate results as a run writes them (gates.json), through the shared point form. */
+const baselineRegressions = (a: GateResult[], b: GateResult[]) => onPoints(a.map(gatePoint), b.map(gatePoint));
 
 const L = (value: number) => ({ value, unit: 'ms', label: 'Measured' as const, source: 'test' });
 const gate = (id: string, verdict: GateResult['verdict'], comparison: GateResult['comparison'], v: number | null, ci?: [number, number]): GateResult => ({

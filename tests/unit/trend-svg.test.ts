@@ -1,7 +1,7 @@
 import { describe, expect, it } from 'vitest';
 import { keyGate, seriesOf, trendSvg } from '../../server/dashboard/trend-svg.js';
 
-const gp = (id: string, value: number | null, verdict: 'PASS' | 'FAIL', ci?: [number, number]) => ({ id, metric: `m.${id}`, unit: 'ms', label: 'Measured', value, verdict, ...(ci ? { low: ci[0], high: ci[1] } : {}) });
+const gp = (id: string, value: number | null, verdict: 'PASS' | 'FAIL', ci?: [number, number]) => ({ id, metric: `m.${id}`, unit: 'ms', label: 'Measured', comparison: '<=' as const, value, verdict, ...(ci ? { low: ci[0], high: ci[1] } : {}) });
 
 describe('trend SVG', () => {
   it('draws the line, the CI band and a marker where the verdict flips', () => {
