@@ -29,7 +29,7 @@ export function luminances(t: DecodedTarget): number[] {
 }
 
 /** One channel of a packed view as its own target (in channel 0), alpha kept so coverage still reads. */
-export function channelOf(t: DecodedTarget, channel: number, name: string): DecodedTarget {
+export function unpackChannel(t: DecodedTarget, channel: number, name: string): DecodedTarget {
   if (channel < 0 || channel >= t.channels) throw new RangeError(`${t.name} has no channel ${channel}`);
   const data = new Float32Array(t.width * t.height * 4);
   for (let i = 0; i < t.width * t.height; i++) {

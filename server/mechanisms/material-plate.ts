@@ -1,7 +1,7 @@
 import { fresnelF0 } from '../derived/formulas.js';
 import { maskedMax, pairedChange, thresholdMask, unitLengthError } from '../image/material-measures.js';
 import { regionMean } from '../image/readback.js';
-import { channelOf, type DecodedTarget } from './decoded-target.js';
+import { unpackChannel, type DecodedTarget } from './decoded-target.js';
 import { attachmentMetrics, interior, views } from './material-common.js';
 import { primaryFacts, primaryView, type MetricInputs, type MetricSet } from './metric-set.js';
 
@@ -98,7 +98,7 @@ function metalnessMetrics(inputs: MetricInputs, out: MetricSet): void {
     for (const k of ['materials.metalness-interior-mixture-fraction', 'materials.metalness-boundary-fraction']) out.missing(k, `readback of ${inputs.primary}.slots (metalness channel) missing`);
     return;
   }
-  const m = channelOf(slots, 0, 'metalness');
+  const m = unpackChannel(slots, 0, 'metalness');
   const { interior, boundary, covered } = classifyMetalness(m.data, m.width, m.height, m.channels);
   const src = `metalness property of the lit material (MRT channel view), pixels farther than 1e-3 from 0 and 1, ${inputs.adapter}`;
   out.put('materials.metalness-interior-mixture-fraction', covered ? interior / covered : NaN, 'fraction of covered pixels', 'Measured', `${src}, not on a filtered identity boundary`);
@@ -123,7 +123,7 @@ function specularAAMetrics(inputs: MetricInputs, out: MetricSet): void {
   const mainKeys = ['materials.aa-min-roughness-increase', 'materials.aa-max-roughness', 'materials.aa-mean-roughness-increase'];
   if (!slots) mainKeys.forEach((k) => out.missing(k, `readback of ${inputs.primary}.slots missing`));
   else {
-    const [before, after] = [channelOf(slots, 1, 'roughness-before'), channelOf(slots, 2, 'roughness-after')];
+    const [before, after] = [unpackChannel(slots, 1, 'roughness-before'), unpackChannel(slots, 2, 'roughness-after')];
     const c = pairedChange(before, after, interior(after));
     const src = `roughness slot after minus before specular AA, read back from the lit material over ${c.pixels} covered pixels, ${inputs.adapter}`;
     out.put(mainKeys[0]!, c.minIncrease, 'roughness', 'Measured', `min of ${src}`);
@@ -133,7 +133,7 @@ function specularAAMetrics(inputs: MetricInputs, out: MetricSet): void {
   const control = primaryView(inputs, 'aa-control');
   if (!control) out.missing('materials.aa-control-max-change', `readback of ${inputs.primary}.aa-control missing`);
   else {
-    const [before, after] = [channelOf(control, 0, 'aa-control-before'), channelOf(control, 1, 'aa-control-after')];
+    const [before, after] = [unpackChannel(control, 0, 'aa-control-before'), unpackChannel(control, 1, 'aa-control-after')];
     const c = pairedChange(before, after, interior(after));
     out.put('materials.aa-control-max-change', c.maxAbsChange, 'roughness', 'Measured', `max |after - before| of the AA on a sphere with zero material height (geometric normal varies, material detail none) over ${c.pixels} covered pixels, ${inputs.adapter}`);
   }
