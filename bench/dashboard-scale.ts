@@ -5,7 +5,8 @@ import pino from 'pino';
 import type { BundleSummary } from '../schemas/api.js';
 import type { ServiceConfig } from '../server/config.js';
 import { buildApp, type HttpConfig } from '../server/http/app.js';
-import { JobQueue, queueOptionsFrom } from '../server/queue/job-queue.js';
+import { queueOptionsFrom } from '../server/queue/job-queue.js';
+import { SqliteQueue } from '../server/queue/sqlite-queue.js';
 import { RenderRuntime, type RuntimeOptions } from '../server/run/render-runtime.js';
 import { Store } from '../server/store/store.js';
 
@@ -31,14 +32,15 @@ export async function dashboardScale(config: ServiceConfig, http: HttpConfig, ru
         gatePoints: Array.from({ length: 12 }, (_, g) => ({ id: `gate-${g}`, metric: `m.g${g}`, unit: 'ms', label: 'Measured', comparison: '<=' as const, value: 5 + Math.sin(r + g), low: 4 + Math.sin(r + g), high: 6 + Math.sin(r + g), verdict: verdicts[(r + g) % 3]! })),
         baseline: r === 0,
         jobId: null,
+        workerId: null,
       };
       store.indexBundle(b);
     }
   }
   const logger = pino({ level: 'warn' });
   const runtime = new RenderRuntime(runtimeOptions);
-  const queue = new JobQueue(store, runtime, logger, queueOptionsFrom(config));
-  const app = await buildApp({ store, queue, runtime, logger, http });
+  const queue = new SqliteQueue(store, logger, queueOptionsFrom(config));
+  const app = await buildApp({ store, queue, runtime, worker: undefined, logger, http });
   try {
     const times: number[] = [];
     let bytes = 0;

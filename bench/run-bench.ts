@@ -3,14 +3,13 @@ import os from 'node:os';
 import path from 'node:path';
 import pino from 'pino';
 import { configFromEnv } from '../server/config.js';
-import { buildApp } from '../server/http/app.js';
-import { JobQueue, queueOptionsFrom } from '../server/queue/job-queue.js';
 import { processTreeRssBytes } from '../server/browser/process-rss.js';
 import { RenderRuntime, runtimeOptionsFrom } from '../server/run/render-runtime.js';
 import { runWorkload } from '../server/run/run-workload.js';
 import { dashboardScale } from './dashboard-scale.js';
 import { measurementTrade } from './measurement-trade.js';
-import { Store } from '../server/store/store.js';
+import { startService, type Service } from '../server/service.js';
+import type { JobStatus } from '../schemas/api.js';
 import { WorkloadManifest } from '../schemas/manifest.js';
 
 /** Benchmarks, measured side by side in one run. Nothing here is asserted: it is printed. */
@@ -20,6 +19,14 @@ const config = configFromEnv();
 const driverOptions = runtimeOptionsFrom(config);
 // The bench polls jobs every 50 ms for timing resolution: that is not the traffic the rate limit is for.
 const http = { ...config, rateLimitPerMinute: 0 };
+
+/** The real service on a free port with a fresh data folder. */
+async function benchService(over: Partial<typeof config> = {}): Promise<{ service: Service; base: string }> {
+  const dataDir = await mkdtemp(path.join(os.tmpdir(), 're-bench-'));
+  const service = await startService({ ...http, host: '127.0.0.1', port: 0, dataDir, bundlesDir: path.join(dataDir, 'bundles'), ...over }, pino({ level: 'warn' }));
+  const address = service.app.server.address();
+  return { service, base: `http://127.0.0.1:${typeof address === 'object' && address ? address.port : 0}` };
+}
 const load = async (f: string) => WorkloadManifest.parse(JSON.parse(await readFile(f, 'utf8')));
 const seconds = (t0: number) => (performance.now() - t0) / 1000;
 
@@ -40,16 +47,7 @@ async function harnessEfficiency(out: string) {
 
 async function postToBundle() {
   console.log('\n## POST-to-bundle seconds through the HTTP service (warm browser after the first job)');
-  const dataDir = await mkdtemp(path.join(os.tmpdir(), 're-bench-'));
-  const logger = pino({ level: 'warn' });
-  const store = new Store(dataDir);
-  const runtime = new RenderRuntime(driverOptions);
-  const queue = new JobQueue(store, runtime, logger, queueOptionsFrom(config));
-  const app = await buildApp({ store, queue, runtime, logger, http });
-  await app.listen({ host: '127.0.0.1', port: 0 });
-  queue.start();
-  const address = app.server.address();
-  const base = `http://127.0.0.1:${typeof address === 'object' && address ? address.port : 0}`;
+  const { service, base } = await benchService();
   try {
     for (const f of WORKLOADS) {
       const t0 = performance.now();
@@ -63,10 +61,7 @@ async function postToBundle() {
       console.log(`${path.basename(f, '.json').padEnd(22)} ${seconds(t0).toFixed(2)} s (${state})`);
     }
   } finally {
-    await app.close();
-    await queue.stop();
-    await runtime.close();
-    store.close();
+    await service.close();
   }
 }
 
@@ -101,22 +96,14 @@ async function soak() {
   manifest.graph = { ...manifest.graph, steps: 8, referenceSteps: [16] };
   manifest.framePolicy = { ...manifest.framePolicy, warmupFrames: 0, minSamples: 2, maxSamples: 4 };
   const body = JSON.stringify(manifest);
-  const dataDir = await mkdtemp(path.join(os.tmpdir(), 're-bench-soak-'));
-  const logger = pino({ level: 'warn' });
-  const store = new Store(dataDir);
-  const runtime = new RenderRuntime(driverOptions);
-  const queue = new JobQueue(store, runtime, logger, { ...queueOptionsFrom(config), queueCap: jobs });
-  const app = await buildApp({ store, queue, runtime, logger, http });
-  await app.listen({ host: '127.0.0.1', port: 0 });
-  queue.start();
-  const address = app.server.address();
-  const base = `http://127.0.0.1:${typeof address === 'object' && address ? address.port : 0}`;
+  const { service, base } = await benchService({ queueCap: jobs });
+  const { queue, runtime, store } = service;
   const mib = (b: number) => b / 1024 / 1024;
   // One memory sample per finished job: the service's own RSS and Chromium's whole process tree.
   const samples: { finishedAt: number; service: number; chromium: number }[] = [];
   const done = new Promise<void>((resolve) => {
     const pending: Promise<void>[] = [];
-    queue.onChange((job) => {
+    queue.onChange((job: JobStatus) => {
       if (job.state !== 'succeeded' && job.state !== 'failed') return;
       const pid = runtime.browserProcess()?.pid;
       pending.push(
@@ -147,10 +134,7 @@ async function soak() {
     console.log(`RSS last 10 jobs:  ${window(samples.slice(-10))}`);
     console.log(`peak service + chromium RSS ${mib(peak).toFixed(0)} MiB`);
   } finally {
-    await app.close();
-    await queue.stop();
-    await runtime.close();
-    store.close();
+    await service.close();
   }
 }
 

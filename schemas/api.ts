@@ -20,6 +20,10 @@ export const JobStatus = z.strictObject({
   createdAt: z.string(),
   startedAt: z.string().nullable(),
   finishedAt: z.string().nullable(),
+  /** The lane the job waits in, named by what it requires of a worker ('any' when nothing). */
+  lane: z.string(),
+  /** The worker that ran (or runs) its latest attempt. */
+  workerId: z.string().nullable(),
 });
 export type JobStatus = z.infer<typeof JobStatus>;
 
@@ -55,6 +59,8 @@ export const BundleSummary = z.strictObject({
   /** The approved baseline of its workload (at most one per workload). */
   baseline: z.boolean(),
   jobId: z.string().nullable(),
+  /** The worker that measured it (every arm of a bundle runs on one worker). */
+  workerId: z.string().nullable(),
 });
 export type BundleSummary = z.infer<typeof BundleSummary>;
 
@@ -88,5 +94,36 @@ export const Health = z.strictObject({
     recycleAfterJobs: z.number().int(),
   }),
   adapter: z.strictObject({ seen: z.boolean(), adapterClass: z.string().optional(), description: z.string().optional() }),
-  queue: z.strictObject({ queued: z.number().int(), running: z.number().int(), cap: z.number().int(), paused: z.boolean() }),
+  queue: z.strictObject({ backend: z.enum(['sqlite', 'redis']), queued: z.number().int(), running: z.number().int(), cap: z.number().int() }),
+  /** This process's worker, or null for an API tier started with --no-worker. */
+  worker: z.strictObject({ id: z.string(), state: z.string() }).nullable(),
+  /** Workers whose heartbeat is current, across every host. */
+  liveWorkers: z.number().int(),
 });
+
+/** What a worker can run on: jobs are routed to it by these. */
+export const WorkerCapabilities = z.strictObject({
+  adapterClass: z.enum(['hardware', 'software', 'unknown']),
+  /** Digest of the adapter identity document, as bundles record it. */
+  adapterIdentity: z.string(),
+  adapter: z.string(),
+  browser: z.string(),
+  maxTextureDimension2D: z.number().int(),
+});
+export type WorkerCapabilities = z.infer<typeof WorkerCapabilities>;
+
+export const WorkerInfo = z.strictObject({
+  id: z.string(),
+  host: z.string(),
+  pid: z.number().int(),
+  state: z.enum(['idle', 'busy', 'draining']),
+  capabilities: WorkerCapabilities,
+  /** The lanes it takes jobs from. */
+  lanes: z.array(z.string()),
+  currentJob: z.string().nullable(),
+  jobsDone: z.number().int(),
+  jobsFailed: z.number().int(),
+  startedAt: z.string(),
+  heartbeatAt: z.string(),
+});
+export type WorkerInfo = z.infer<typeof WorkerInfo>;

@@ -152,6 +152,20 @@ export type GateResult = z.infer<typeof GateResult>;
 export const GatesFile = z.strictObject({ ...header, gates: z.array(GateResult).min(1) });
 export type GatesFile = z.infer<typeof GatesFile>;
 
+/**
+ * The process that measured a bundle. Every arm of a bundle (sweep variants, paired baseline, the
+ * reference) runs on this one worker's adapter: a paired delta is only valid on one device.
+ */
+export const Producer = z.strictObject({
+  workerId: z.string().min(1),
+  host: z.string().min(1),
+  lane: z.string().min(1),
+  arms: z.array(z.string()),
+  pairedArms: z.array(z.string()),
+  placement: z.string().min(1),
+});
+export type Producer = z.infer<typeof Producer>;
+
 export const CaptureSessionDocument = z.strictObject({
   ...header,
   sessionId: z.string().min(1),
@@ -162,6 +176,7 @@ export const CaptureSessionDocument = z.strictObject({
   identities: z.record(z.string(), z.strictObject({ digest: Sha256, document: z.record(z.string(), z.string()) })),
   events: z.array(z.strictObject({ at: z.string(), event: z.string().min(1), detail: z.string() })),
   workloadManifestSha256: Sha256,
+  producer: Producer,
 });
 
 export const WriteLedger = z.strictObject({

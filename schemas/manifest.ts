@@ -1,5 +1,5 @@
 import { z } from 'zod';
-import { ClaimName, LabelledNumber, Slug } from './labelled.js';
+import { ClaimName, LabelledNumber, Sha256, Slug } from './labelled.js';
 import { MATERIAL_PLATE_OPTIONS, MaterialAtlasGraph, MaterialColorGraph, MaterialInstancesGraph, MaterialLedgerGraph, MaterialProbeGraph, MaterialTerrainGraph } from './material-graphs.js';
 
 /** Limits that hold on any adapter; the adapter's own maxTextureDimension2D is checked at run time. */
@@ -335,6 +335,18 @@ const RouteIds = z.strictObject({
   camera: Slug.nullable(),
 });
 
+/**
+ * The worker a workload needs: performance evidence wants a real GPU (`adapterClass: hardware`) or one
+ * named adapter (its identity digest, as bundles record it); correctness workloads leave this out and run anywhere.
+ */
+export const WorkerRequirement = z
+  .strictObject({
+    adapterClass: z.enum(['hardware', 'software']).optional(),
+    adapterIdentity: Sha256.optional(),
+  })
+  .refine((r) => r.adapterClass !== undefined || r.adapterIdentity !== undefined, 'name an adapterClass, an adapterIdentity or both');
+export type WorkerRequirement = z.infer<typeof WorkerRequirement>;
+
 const ManifestShape = z.strictObject({
     manifestVersion: z.literal(1),
     id: Slug.max(80),
@@ -354,6 +366,7 @@ const ManifestShape = z.strictObject({
     sweep: Sweep.optional(),
     extremes: z.array(Extreme).max(SWEEP_LIMITS.maxExtremes).optional(),
     gates: z.array(GateSpec).min(1).max(MANIFEST_LIMITS.maxGates),
+    requires: WorkerRequirement.optional(),
   });
 
 export const WorkloadManifest = ManifestShape.superRefine((m, ctx) => {

@@ -15,6 +15,14 @@ export interface ServiceConfig {
   port: number;
   host: string;
   dataDir: string;
+  /** Where bundles are written and served from: a local folder, or a filesystem path shared by every worker host. */
+  bundlesDir: string;
+  /** Unset: the embedded SQLite queue in dataDir. `redis://...`: BullMQ on that Redis. */
+  queueUrl: string | undefined;
+  /** Namespace of this service's keys in Redis. */
+  queuePrefix: string;
+  /** False for an API tier that accepts, lists and serves but renders nothing (serve --no-worker). */
+  worker: boolean;
   chromePath: string;
   /** Extra Chromium flags, e.g. the hardware-GPU set. */
   extraChromeFlags: string[];
@@ -29,6 +37,8 @@ export interface ServiceConfig {
   queueCap: number;
   /** Starts a job gets before an interruption (browser crash, expired lease) fails it. */
   maxAttempts: number;
+  /** First retry delay after an interruption that was not the job's fault; doubles each retry. */
+  retryBackoffMs: number;
   /** How long a running job's lease lasts without a heartbeat before it counts as stalled. */
   leaseMs: number;
   /** A fresh Chromium after this many jobs, so slow leaks in the browser cannot pile up. */
@@ -47,10 +57,17 @@ export interface ServiceConfig {
 
 export function configFromEnv(overrides: Partial<ServiceConfig> = {}): ServiceConfig {
   const env = process.env;
+  const dataDir = overrides.dataDir ?? path.resolve(env.RENDER_EVIDENCE_DATA ?? 'data');
+  const queueUrl = env.RENDER_EVIDENCE_QUEUE || undefined;
+  if (queueUrl !== undefined && !/^rediss?:\/\//.test(queueUrl)) throw new Error(`RENDER_EVIDENCE_QUEUE must be a redis:// or rediss:// URL (or unset for the embedded queue), got ${JSON.stringify(queueUrl)}`);
   return {
     port: Number(env.PORT ?? 8080),
     host: env.HOST ?? '127.0.0.1',
-    dataDir: path.resolve(env.RENDER_EVIDENCE_DATA ?? 'data'),
+    dataDir,
+    bundlesDir: env.RENDER_EVIDENCE_BUNDLES ? path.resolve(env.RENDER_EVIDENCE_BUNDLES) : path.join(dataDir, 'bundles'),
+    queueUrl,
+    queuePrefix: env.RENDER_EVIDENCE_QUEUE_PREFIX || 'render-evidence',
+    worker: true,
     chromePath: env.CHROME_PATH ?? '/usr/bin/chromium',
     extraChromeFlags: (env.RENDER_EVIDENCE_CHROME_FLAGS ?? '').split(/\s+/).filter(Boolean),
     hardwareGpu: env.RENDER_EVIDENCE_GPU === 'hardware',
@@ -60,6 +77,7 @@ export function configFromEnv(overrides: Partial<ServiceConfig> = {}): ServiceCo
     queueCap: intFromEnv('RENDER_EVIDENCE_QUEUE_CAP', 100, 1),
     maxAttempts: intFromEnv('RENDER_EVIDENCE_MAX_ATTEMPTS', 2, 1),
     leaseMs: intFromEnv('RENDER_EVIDENCE_LEASE_MS', 30_000, 100),
+    retryBackoffMs: intFromEnv('RENDER_EVIDENCE_RETRY_BACKOFF_MS', 1000, 0),
     browserRecycleJobs: intFromEnv('RENDER_EVIDENCE_BROWSER_RECYCLE_JOBS', 50, 1),
     rateLimitPerMinute: intFromEnv('RENDER_EVIDENCE_RATE_LIMIT', 1200, 0),
     maxEventLoopDelayMs: intFromEnv('RENDER_EVIDENCE_MAX_EVENT_LOOP_DELAY_MS', 1000, 0),

@@ -4,6 +4,8 @@ import type { z } from 'zod';
 import * as Files from '../../schemas/bundle-files.js';
 import { EvidenceManifest, type FileEntry, type ImageEntry, type Limitation, type Route } from '../../schemas/evidence-manifest.js';
 import type { WorkloadManifest } from '../../schemas/manifest.js';
+import type { ArmPlan } from '../../schemas/arm-plan.js';
+import type { PageRendererInfo } from '../../schemas/page-protocol.js';
 import type { GateResult } from '../../schemas/bundle-files.js';
 import type { ClaimVerdicts } from '../../schemas/evidence-manifest.js';
 import type { ComputedMetrics } from '../mechanisms/compute-metrics.js';
@@ -31,6 +33,7 @@ export interface BundleInputs {
   browser: { version: string; flags: string[]; automationSurface: string };
   startedAt: string;
   finishedAt: string;
+  producer: { workerId: string; host: string; lane: string };
 }
 
 /** A bundle ready to be written: file bodies in ledger order, the envelope last. */
@@ -40,6 +43,24 @@ export interface BuiltBundle {
   envelope: EvidenceManifest;
 }
 
+
+/** The identity document of an adapter; its digest names the adapter for routing and comparison. */
+export function adapterIdentityDocument(info: PageRendererInfo): Record<string, string> {
+  return { ...info.adapter, isFallbackAdapter: String(info.adapter.isFallbackAdapter) };
+}
+
+/** Where the arms ran and why they stayed together. */
+function producerOf(who: BundleInputs['producer'], plan: ArmPlan): Files.Producer {
+  const arms = plan.arms.map((a) => a.name);
+  const pairedArms = [...new Set(plan.pairs.flatMap((p) => [p.baseline, p.candidate]))];
+  const placement =
+    pairedArms.length > 0
+      ? `one worker: ${plan.pairs.length} paired timing comparison(s) interleave their arms frame by frame, and a paired delta is only valid on one device`
+      : arms.length > 1
+        ? 'one worker: the arms share one page and one adapter, so their errors and costs compare on one device'
+        : 'one worker: a single arm';
+  return { ...who, arms, pairedArms, placement };
+}
 
 function validated<S extends z.ZodType>(schema: S, value: z.infer<S>, file: string): z.infer<S> {
   const r = schema.safeParse(value);
@@ -119,7 +140,7 @@ export async function buildBundle(inp: BundleInputs): Promise<BuiltBundle> {
 
   // Identities: each a small string-valued document, digested canonically.
   const identities = {
-    'gpu-adapter': { ...m.info.adapter, isFallbackAdapter: String(m.info.adapter.isFallbackAdapter) },
+    'gpu-adapter': adapterIdentityDocument(m.info),
     'gpu-device': { features: m.info.features.join(','), limitsDigest: digestOf(m.info.limits) },
     browser: { version: inp.browser.version, userAgent: m.info.userAgent, flags: inp.browser.flags.join(' ') },
     'operating-system': { platform: os.platform(), release: os.release(), arch: os.arch() },
@@ -139,6 +160,7 @@ export async function buildBundle(inp: BundleInputs): Promise<BuiltBundle> {
     identities: identity,
     events: m.events,
     workloadManifestSha256: sha256(manifestBody),
+    producer: producerOf(inp.producer, m.plan),
   } as const;
   add('capture-session.json', 'capture-session-document', json(validated(Files.CaptureSessionDocument, sessionDoc, 'capture-session.json')));
 

@@ -4,7 +4,7 @@ import { gatePoint } from '../gates/baseline-regressions.js';
 import type { RunResult } from '../run/run-workload.js';
 
 /** The index row of a bundle: what lists and the dashboard show without opening it. */
-export function summarizeBundle(run: RunResult, manifest: WorkloadManifest, jobId: string | null): BundleSummary {
+export function summarizeBundle(run: RunResult, manifest: WorkloadManifest, jobId: string | null, workerId: string | null = null): BundleSummary {
   const count = (v: string) => run.gates.filter((g) => g.verdict === v).length;
   return {
     id: run.bundleId,
@@ -19,5 +19,6 @@ export function summarizeBundle(run: RunResult, manifest: WorkloadManifest, jobI
     gatePoints: run.gates.map(gatePoint),
     baseline: false,
     jobId,
+    workerId,
   };
 }

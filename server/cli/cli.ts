@@ -3,12 +3,15 @@ import path from 'node:path';
 import { configFromEnv } from '../config.js';
 import { verifyBundle } from '../bundle/verify-bundle.js';
 import { runCommand } from './run-command.js';
-import { serveCommand } from './serve-command.js';
+import { serveCommand, workerCommand } from './serve-command.js';
 
 const USAGE = `usage:
-  render-evidence serve [--port 8080] [--host 127.0.0.1] [--data ./data]
+  render-evidence serve [--port 8080] [--host 127.0.0.1] [--data ./data] [--no-worker]
+  render-evidence worker [--data ./data]
   render-evidence run <manifest-or-folder>... --out <dir> [--strict] [--hardware-gpu] [--baseline <dir or http://server>]
   render-evidence verify <bundle-dir>...
+queue: RENDER_EVIDENCE_QUEUE=redis://host:6379 puts jobs on BullMQ (API tier and workers on many hosts);
+       unset, the embedded SQLite queue in --data. RENDER_EVIDENCE_BUNDLES: the bundle path workers share.
 exit codes (run): 0 no gate failed, 1 a gate failed, 2 something could not be measured, 3 a gate regressed against its baseline`;
 
 async function main(argv: string[]): Promise<number> {
@@ -24,6 +27,7 @@ async function main(argv: string[]): Promise<number> {
       strict: { type: 'boolean', default: false },
       baseline: { type: 'string' },
       'hardware-gpu': { type: 'boolean', default: false },
+      'no-worker': { type: 'boolean', default: false },
     },
   });
   const config = configFromEnv({
@@ -31,11 +35,15 @@ async function main(argv: string[]): Promise<number> {
     ...(values.host ? { host: values.host } : {}),
     ...(values.data ? { dataDir: path.resolve(values.data) } : {}),
     ...(values['hardware-gpu'] ? { hardwareGpu: true } : {}),
+    ...(values['no-worker'] ? { worker: false } : {}),
   });
   switch (command) {
     case 'serve':
       if (!Number.isInteger(config.port) || config.port < 0 || config.port > 65535) throw new UsageError(`--port must be an integer 0-65535, got ${values.port}`);
       await serveCommand(config);
+      return 0;
+    case 'worker':
+      await workerCommand(config);
       return 0;
     case 'run':
       if (!values.out) throw new UsageError('run needs --out <dir>');

@@ -1,33 +1,39 @@
 import pino from 'pino';
-import { buildApp } from '../http/app.js';
-import { JobQueue, queueOptionsFrom } from '../queue/job-queue.js';
-import { RenderRuntime, runtimeOptionsFrom } from '../run/render-runtime.js';
-import { Store } from '../store/store.js';
 import type { ServiceConfig } from '../config.js';
+import { startService, startWorker } from '../service.js';
 
-/** Start the HTTP service with the embedded store and one render worker; stop cleanly on a signal. */
-export async function serveCommand(config: ServiceConfig): Promise<void> {
-  const logger = pino({ level: process.env.LOG_LEVEL ?? 'info' });
-  if (config.testFault) logger.warn({ fault: config.testFault }, 'RENDER_EVIDENCE_TEST_FAULT is set: faults will be injected into jobs (test only)');
-  const store = new Store(config.dataDir);
-  const runtime = new RenderRuntime(runtimeOptionsFrom(config));
-  const queue = new JobQueue(store, runtime, logger, queueOptionsFrom(config));
-  const app = await buildApp({ store, queue, runtime, logger, http: config });
-  await app.listen({ host: config.host, port: config.port });
-  queue.start();
+function logger() {
+  return pino({ level: process.env.LOG_LEVEL ?? 'info' });
+}
+
+/** Stop cleanly on SIGINT or SIGTERM: the running job gets the grace period, then goes back to the queue. */
+function onSignal(log: pino.Logger, graceMs: number, close: (graceMs: number) => Promise<void>): void {
   let closing = false;
-  // Stop accepting, give the running job the grace period (then requeue it), close Chromium and the store.
   const shutdown = async (signal: string) => {
     if (closing) return;
     closing = true;
-    logger.info({ signal, graceMs: config.shutdownGraceMs }, 'shutting down: no new requests, finishing the running job');
-    const closed = app.close();
-    await queue.stop(config.shutdownGraceMs);
-    await closed;
-    await runtime.close();
-    store.close();
-    logger.info('shut down');
+    log.info({ signal, graceMs }, 'shutting down: no new work, finishing the running job');
+    await close(graceMs);
+    log.info('shut down');
   };
   process.once('SIGINT', () => void shutdown('SIGINT'));
   process.once('SIGTERM', () => void shutdown('SIGTERM'));
+}
+
+/** The HTTP service: the embedded store and queue (or BullMQ), and one render worker unless --no-worker. */
+export async function serveCommand(config: ServiceConfig): Promise<void> {
+  const log = logger();
+  if (config.testFault) log.warn({ fault: config.testFault }, 'RENDER_EVIDENCE_TEST_FAULT is set: faults will be injected into jobs (test only)');
+  const service = await startService(config, log);
+  log.info({ queue: service.queue.backend, worker: service.worker?.id ?? null, bundles: config.bundlesDir }, 'serving');
+  onSignal(log, config.shutdownGraceMs, (g) => service.close(g));
+}
+
+/** A render worker without HTTP: claims jobs from the configured queue and writes bundles to the bundle path. */
+export async function workerCommand(config: ServiceConfig): Promise<void> {
+  const log = logger();
+  if (config.testFault) log.warn({ fault: config.testFault }, 'RENDER_EVIDENCE_TEST_FAULT is set: faults will be injected into jobs (test only)');
+  const { worker, close } = await startWorker(config, log);
+  log.info({ worker: worker.id, queue: config.queueUrl ? 'redis' : 'sqlite', bundles: config.bundlesDir }, 'worker started');
+  onSignal(log, config.shutdownGraceMs, close);
 }

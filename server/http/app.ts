@@ -9,6 +9,7 @@ import type { ServiceConfig } from '../config.js';
 import type { JobQueue } from '../queue/job-queue.js';
 import type { RenderRuntime } from '../run/render-runtime.js';
 import type { Store } from '../store/store.js';
+import type { WorkerLoop } from '../worker/worker-loop.js';
 import { authHook, bearerOf } from './auth.js';
 import { baselineRoutes } from './routes/baselines.js';
 import { bundleRoutes } from './routes/bundles.js';
@@ -16,6 +17,8 @@ import { dashboardRoutes } from './routes/dashboard.js';
 import { eventRoutes } from './routes/events.js';
 import { healthRoutes } from './routes/health.js';
 import { jobRoutes } from './routes/jobs.js';
+import { metricsRoutes } from './routes/metrics.js';
+import { workerRoutes } from './routes/workers.js';
 import { workloadRoutes } from './routes/workloads.js';
 
 export type HttpConfig = Pick<ServiceConfig, 'token' | 'readToken' | 'rateLimitPerMinute' | 'maxEventLoopDelayMs' | 'maxRssBytes'>;
@@ -24,6 +27,8 @@ export interface AppDeps {
   store: Store;
   queue: JobQueue;
   runtime: RenderRuntime;
+  /** This process's render worker, if it has one. */
+  worker: WorkerLoop | undefined;
   logger: Logger;
   http: HttpConfig;
 }
@@ -98,6 +103,8 @@ export async function buildApp(deps: AppDeps): Promise<FastifyInstance> {
   await app.register(baselineRoutes, deps);
   await app.register(eventRoutes, deps);
   await app.register(healthRoutes, deps);
+  await app.register(workerRoutes, deps);
+  await app.register(metricsRoutes, deps);
   await app.register(dashboardRoutes, deps);
   return app;
 }

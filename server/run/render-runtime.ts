@@ -29,7 +29,6 @@ export class RenderRuntime {
   private harness: HarnessServer | undefined;
   private driver: BrowserDriver | undefined;
   private jobsOnDriver = 0;
-  private adapterLimits: Record<string, number> | undefined;
   private readonly faults: FaultInjector | undefined;
   launches = 0;
 
@@ -37,26 +36,16 @@ export class RenderRuntime {
     this.faults = options.testFault && new FaultInjector(options.testFault);
   }
 
-  /** The harness and a live browser for one job. */
-  async acquire(): Promise<{ harness: HarnessServer; driver: BrowserDriver }> {
+  /** The harness and a live browser for one job (or for a worker's adapter probe, which recycling does not count). */
+  async acquire(use: 'job' | 'probe' = 'job'): Promise<{ harness: HarnessServer; driver: BrowserDriver }> {
     this.harness ??= await startHarnessServer();
     if (this.driver && (!this.driver.connected || this.jobsOnDriver >= this.options.recycleAfterJobs)) await this.restartBrowser();
     if (!this.driver) {
       this.driver = await BrowserDriver.launch(this.options, this.faults);
       this.launches++;
     }
-    this.jobsOnDriver++;
+    if (use === 'job') this.jobsOnDriver++;
     return { harness: this.harness, driver: this.driver };
-  }
-
-  /** Remember what an adapter reported, so later manifests can be checked against it before queueing. */
-  observeAdapterLimits(limits: Record<string, number>): void {
-    this.adapterLimits = limits;
-  }
-
-  /** The limits of the adapter an earlier job ran on; undefined until a job has initialised one. */
-  knownAdapterLimits(): Record<string, number> | undefined {
-    return this.adapterLimits;
   }
 
   /** The running browser's process and profile folder (tests and the bench watch them). */

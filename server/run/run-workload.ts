@@ -1,3 +1,4 @@
+import os from 'node:os';
 import type { WorkloadManifest } from '../../schemas/manifest.js';
 import type { EvidenceManifest } from '../../schemas/evidence-manifest.js';
 import type { GateResult } from '../../schemas/bundle-files.js';
@@ -26,7 +27,9 @@ export interface RunControl {
   /** Aborting closes the page: pending page calls fail with kind 'cancelled' and nothing is written. */
   signal?: AbortSignal;
   /** Called with the bundle id just before the bundle is written; throwing stops the write. */
-  beforeWrite?: (bundleId: string) => void;
+  beforeWrite?: (bundleId: string) => void | Promise<void>;
+  /** Who is measuring: recorded in the bundle. The CLI leaves it out. */
+  producer?: { workerId: string; host: string; lane: string };
 }
 
 /** The one path from a validated manifest to a written, verified bundle (CLI and service alike). */
@@ -43,7 +46,6 @@ export async function runWorkload(runtime: RenderRuntime, manifest: WorkloadMani
     // Cancelled while the browser launched or the page opened: the listener came too late to hear it.
     if (signal?.aborted) throw cancelled();
     const measurement = await measure(session, harness, manifest, progress);
-    runtime.observeAdapterLimits(measurement.info.limits);
     progress(0.9, 'evaluating gates');
     const adapterClass = classifyAdapter(measurement.info);
     const adapter = adapterLabel(measurement.info);
@@ -67,9 +69,10 @@ export async function runWorkload(runtime: RenderRuntime, manifest: WorkloadMani
       browser: { version: driver.version, flags: driver.flags, automationSurface: `puppeteer-core + ${driver.version} headless` },
       startedAt,
       finishedAt: new Date().toISOString(),
+      producer: control.producer ?? { workerId: `cli-${process.pid}`, host: os.hostname(), lane: 'local' },
     });
     if (signal?.aborted) throw cancelled();
-    control.beforeWrite?.(bundle.bundleId);
+    await control.beforeWrite?.(bundle.bundleId);
     progress(0.95, 'writing bundle');
     const dir = await writeBundle(bundle, outDir);
     progress(1, 'done');

@@ -15,6 +15,7 @@ const TABLES = `
     created_at TEXT NOT NULL, adapter_class TEXT NOT NULL, adapter TEXT NOT NULL, verdicts TEXT NOT NULL,
     gates_passed INTEGER NOT NULL, gates_failed INTEGER NOT NULL, gates_insufficient INTEGER NOT NULL, job_id TEXT);
   CREATE INDEX IF NOT EXISTS bundles_workload ON bundles (workload_id, created_at);
+  CREATE TABLE IF NOT EXISTS workers (id TEXT PRIMARY KEY, info TEXT NOT NULL, expires_at INTEGER NOT NULL);
 `;
 
 /** Columns added after the first release; a data folder written by it gains them on open. */
@@ -27,12 +28,19 @@ const ADDED_JOB_COLUMNS: Record<string, string> = {
   request_digest: 'TEXT',
   /** Set just before a bundle folder is renamed into place, cleared when the job commits. */
   pending_bundle_id: 'TEXT',
+  /** What the job requires of a worker (see queue/lanes.ts). */
+  lane: "TEXT NOT NULL DEFAULT 'any'",
+  /** The worker of the latest attempt; unlike lease_owner it stays after the job finishes. */
+  worker_id: 'TEXT',
+  /** Epoch milliseconds before which a retried job is not claimed (backoff). */
+  not_before: 'INTEGER',
 };
 
 /** Bundle columns added later: each gate's value/CI/verdict for trends, and the approved-baseline flag. */
 const ADDED_BUNDLE_COLUMNS: Record<string, string> = {
   gate_points: "TEXT NOT NULL DEFAULT '[]'",
   baseline: 'INTEGER NOT NULL DEFAULT 0',
+  worker_id: 'TEXT',
 };
 
 const INDEXES = `

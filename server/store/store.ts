@@ -1,7 +1,8 @@
 import Database from 'better-sqlite3';
 import { mkdirSync } from 'node:fs';
 import path from 'node:path';
-import type { BundleSummary, JobState, JobStatus } from '../../schemas/api.js';
+import type { BundleSummary, JobState, JobStatus, WorkerInfo } from '../../schemas/api.js';
+import type { CancelOutcome, EnqueueOutcome } from '../queue/job-queue.js';
 import { migrate } from './schema.js';
 
 export interface NewJob {
@@ -10,24 +11,15 @@ export interface NewJob {
   manifest: unknown;
   requestDigest: string;
   idempotencyKey?: string | undefined;
+  lane: string;
   /** Queued plus running jobs at which the queue counts as full. */
   cap: number;
 }
-
-export type EnqueueOutcome =
-  | { outcome: 'created'; job: JobStatus }
-  /** The same key with the same body: the job the first request created. */
-  | { outcome: 'replayed'; job: JobStatus }
-  /** The same key with a different body. */
-  | { outcome: 'key-conflict'; job: JobStatus }
-  | { outcome: 'full'; depth: number };
 
 export interface ClaimedJob {
   job: JobStatus;
   manifest: unknown;
 }
-
-export type CancelOutcome = { outcome: 'cancelled'; was: 'queued' | 'running'; job: JobStatus } | { outcome: 'finished'; job: JobStatus } | { outcome: 'missing' };
 
 /**
  * The embedded store: a durable job queue and the bundle index in SQLite; bundle folders live beside
@@ -38,9 +30,13 @@ export class Store {
   private readonly db: Database.Database;
   readonly bundlesDir: string;
 
-  constructor(readonly dataDir: string) {
+  /** `bundlesDir` may be a shared filesystem path that workers on other hosts write into. */
+  constructor(
+    readonly dataDir: string,
+    bundlesDir = path.join(dataDir, 'bundles'),
+  ) {
     mkdirSync(dataDir, { recursive: true });
-    this.bundlesDir = path.join(dataDir, 'bundles');
+    this.bundlesDir = bundlesDir;
     mkdirSync(this.bundlesDir, { recursive: true });
     this.db = new Database(path.join(dataDir, 'render-evidence.sqlite'));
     this.db.pragma('journal_mode = WAL');
@@ -61,8 +57,8 @@ export class Store {
         const depth = this.depth();
         if (depth >= req.cap) return { outcome: 'full', depth };
         this.db
-          .prepare('INSERT INTO jobs (id, workload_id, state, manifest, created_at, idempotency_key, request_digest) VALUES (?, ?, ?, ?, ?, ?, ?)')
-          .run(req.id, req.workloadId, 'queued', JSON.stringify(req.manifest), new Date().toISOString(), req.idempotencyKey ?? null, req.requestDigest);
+          .prepare('INSERT INTO jobs (id, workload_id, state, manifest, created_at, idempotency_key, request_digest, lane) VALUES (?, ?, ?, ?, ?, ?, ?, ?)')
+          .run(req.id, req.workloadId, 'queued', JSON.stringify(req.manifest), new Date().toISOString(), req.idempotencyKey ?? null, req.requestDigest, req.lane);
         return { outcome: 'created', job: this.job(req.id)! };
       })
       .immediate();
@@ -94,18 +90,26 @@ export class Store {
     return row.s ?? undefined;
   }
 
-  /** Claim the oldest queued job for `owner` with a lease of `leaseMs`, atomically. */
-  claimNext(owner: string, leaseMs: number): ClaimedJob | undefined {
+  /** Claim the oldest ready job of the first of `lanes` that has one, for `owner` with a lease of `leaseMs`, atomically. */
+  claimNext(owner: string, leaseMs: number, lanes: string[]): ClaimedJob | undefined {
     return this.db
       .transaction((): ClaimedJob | undefined => {
-        const row = this.db.prepare("SELECT id, manifest FROM jobs WHERE state = 'queued' ORDER BY created_at, rowid LIMIT 1").get() as { id: string; manifest: string } | undefined;
+        const now = Date.now();
+        const pick = this.db.prepare("SELECT id, manifest FROM jobs WHERE state = 'queued' AND lane = ? AND (not_before IS NULL OR not_before <= ?) ORDER BY created_at, rowid LIMIT 1");
+        const row = lanes.map((lane) => pick.get(lane, now) as { id: string; manifest: string } | undefined).find(Boolean);
         if (!row) return undefined;
         this.db
-          .prepare("UPDATE jobs SET state = 'running', attempts = attempts + 1, started_at = ?, progress = 0, message = 'started', lease_owner = ?, lease_expires_at = ? WHERE id = ?")
-          .run(new Date().toISOString(), owner, Date.now() + leaseMs, row.id);
+          .prepare("UPDATE jobs SET state = 'running', attempts = attempts + 1, started_at = ?, progress = 0, message = 'started', lease_owner = ?, worker_id = ?, lease_expires_at = ?, not_before = NULL WHERE id = ?")
+          .run(new Date().toISOString(), owner, owner, now + leaseMs, row.id);
         return { job: this.job(row.id)!, manifest: JSON.parse(row.manifest) as unknown };
       })
       .immediate();
+  }
+
+  /** When the next delayed retry of `lanes` becomes ready (epoch ms), if one waits. */
+  nextRetryAt(lanes: string[]): number | undefined {
+    const row = this.db.prepare(`SELECT MIN(not_before) AS t FROM jobs WHERE state = 'queued' AND not_before IS NOT NULL AND lane IN (${lanes.map(() => '?').join(',')})`).get(...lanes) as { t: number | null };
+    return row.t ?? undefined;
   }
 
   /** The heartbeat: false when the job is no longer ours (cancelled, or taken after an expiry). */
@@ -115,15 +119,16 @@ export class Store {
 
   /**
    * Running jobs whose lease expired (their worker died or hung) go back to the queue with their
-   * attempt count, or fail once they have had `maxAttempts` starts. `exceptOwner` is the caller's
-   * own worker, which knows first-hand whether its job is alive.
+   * attempt count, or fail once they have had `maxAttempts` starts. `exceptOwners` are the caller's
+   * own workers, which know first-hand whether their jobs are alive.
    */
-  requeueExpired(maxAttempts: number, exceptOwner: string, now = Date.now()): { requeued: string[]; failed: string[] } {
+  requeueExpired(maxAttempts: number, exceptOwners: string[] = [], now = Date.now()): { requeued: string[]; failed: string[] } {
     return this.db
       .transaction(() => {
         const stalled = this.db
-          .prepare("SELECT id, attempts FROM jobs WHERE state = 'running' AND (lease_expires_at IS NULL OR lease_expires_at < ?) AND (lease_owner IS NULL OR lease_owner != ?)")
-          .all(now, exceptOwner) as { id: string; attempts: number }[];
+          .prepare("SELECT id, attempts, lease_owner AS owner FROM jobs WHERE state = 'running' AND (lease_expires_at IS NULL OR lease_expires_at < ?)")
+          .all(now)
+          .filter((r) => !exceptOwners.includes((r as { owner: string | null }).owner ?? '')) as { id: string; attempts: number }[];
         const requeued: string[] = [];
         const failed: string[] = [];
         for (const { id, attempts } of stalled) {
@@ -142,7 +147,7 @@ export class Store {
   }
 
   /** After an interruption that was not the job's fault: run it again, or fail it once it had `maxAttempts` starts. */
-  retryOrFail(id: string, owner: string, maxAttempts: number, failure: { kind: string; reason: string }): 'requeued' | 'failed' | 'lost' {
+  retryOrFail(id: string, owner: string, maxAttempts: number, failure: { kind: string; reason: string }, backoffMs = 0): 'requeued' | 'failed' | 'lost' {
     return this.db.transaction(() => {
       const row = this.db.prepare("SELECT attempts FROM jobs WHERE id = ? AND state = 'running' AND lease_owner = ?").get(id, owner) as { attempts: number } | undefined;
       if (!row) return 'lost';
@@ -151,7 +156,9 @@ export class Store {
         this.finish(id, 'failed', { error: what, kind: failure.kind });
         return 'failed';
       }
-      this.db.prepare("UPDATE jobs SET state = 'queued', message = ?, lease_owner = NULL, lease_expires_at = NULL WHERE id = ?").run(`requeued after ${what}`, id);
+      // Exponential backoff: the first retry waits backoffMs, each later one twice the last.
+      const delay = backoffMs * 2 ** (row.attempts - 1);
+      this.db.prepare("UPDATE jobs SET state = 'queued', message = ?, lease_owner = NULL, lease_expires_at = NULL, not_before = ? WHERE id = ?").run(`requeued after ${what} (retry in ${delay} ms)`, Date.now() + delay, id);
       return 'requeued';
     })();
   }
@@ -225,10 +232,23 @@ export class Store {
       .run(state, why.error, why.kind, new Date().toISOString(), id);
   }
 
+  /** A worker's heartbeat: its row lives until `ttlMs` after the last one. */
+  heartbeatWorker(info: WorkerInfo, ttlMs: number): void {
+    this.db.prepare('INSERT OR REPLACE INTO workers (id, info, expires_at) VALUES (?, ?, ?)').run(info.id, JSON.stringify(info), Date.now() + ttlMs);
+  }
+
+  removeWorker(id: string): void {
+    this.db.prepare('DELETE FROM workers WHERE id = ?').run(id);
+  }
+
+  liveWorkers(now = Date.now()): WorkerInfo[] {
+    return (this.db.prepare('SELECT info FROM workers WHERE expires_at >= ? ORDER BY id').all(now) as { info: string }[]).map((r) => JSON.parse(r.info) as WorkerInfo);
+  }
+
   indexBundle(b: BundleSummary): void {
     this.db
-      .prepare('INSERT OR REPLACE INTO bundles (id, workload_id, skill, title, created_at, adapter_class, adapter, verdicts, gates_passed, gates_failed, gates_insufficient, job_id, gate_points, baseline) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)')
-      .run(b.id, b.workloadId, b.skill, b.title, b.createdAt, b.adapterClass, b.adapter, JSON.stringify(b.claimVerdicts), b.gates.passed, b.gates.failed, b.gates.insufficient, b.jobId, JSON.stringify(b.gatePoints), b.baseline ? 1 : 0);
+      .prepare('INSERT OR REPLACE INTO bundles (id, workload_id, skill, title, created_at, adapter_class, adapter, verdicts, gates_passed, gates_failed, gates_insufficient, job_id, gate_points, baseline, worker_id) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)')
+      .run(b.id, b.workloadId, b.skill, b.title, b.createdAt, b.adapterClass, b.adapter, JSON.stringify(b.claimVerdicts), b.gates.passed, b.gates.failed, b.gates.insufficient, b.jobId, JSON.stringify(b.gatePoints), b.baseline ? 1 : 0, b.workerId);
   }
 
   bundles(filter: { workloadId?: string | undefined; limit?: number } = {}): BundleSummary[] {
@@ -290,17 +310,17 @@ export class Store {
 
 interface JobRow {
   id: string; workload_id: string; state: JobState; progress: number; message: string | null; error: string | null; error_kind: string | null;
-  bundle_id: string | null; attempts: number; created_at: string; started_at: string | null; finished_at: string | null;
+  bundle_id: string | null; attempts: number; created_at: string; started_at: string | null; finished_at: string | null; lane: string; worker_id: string | null;
 }
 interface BundleRow {
   id: string; workload_id: string; skill: string; title: string; created_at: string; adapter_class: string; adapter: string; verdicts: string;
-  gates_passed: number; gates_failed: number; gates_insufficient: number; job_id: string | null; gate_points: string; baseline: number;
+  gates_passed: number; gates_failed: number; gates_insufficient: number; job_id: string | null; gate_points: string; baseline: number; worker_id: string | null;
 }
 
 function toJob(r: JobRow): JobStatus {
   return {
     id: r.id, workloadId: r.workload_id, state: r.state, progress: r.progress, message: r.message, error: r.error, errorKind: r.error_kind,
-    bundleId: r.bundle_id, attempts: r.attempts, createdAt: r.created_at, startedAt: r.started_at, finishedAt: r.finished_at,
+    bundleId: r.bundle_id, attempts: r.attempts, createdAt: r.created_at, startedAt: r.started_at, finishedAt: r.finished_at, lane: r.lane, workerId: r.worker_id,
   };
 }
 
@@ -309,6 +329,6 @@ function toBundle(r: BundleRow): BundleSummary {
     id: r.id, workloadId: r.workload_id, skill: r.skill, title: r.title, createdAt: r.created_at, adapterClass: r.adapter_class, adapter: r.adapter,
     claimVerdicts: JSON.parse(r.verdicts) as BundleSummary['claimVerdicts'],
     gates: { passed: r.gates_passed, failed: r.gates_failed, insufficient: r.gates_insufficient },
-    gatePoints: JSON.parse(r.gate_points) as BundleSummary['gatePoints'], baseline: r.baseline === 1, jobId: r.job_id,
+    gatePoints: JSON.parse(r.gate_points) as BundleSummary['gatePoints'], baseline: r.baseline === 1, jobId: r.job_id, workerId: r.worker_id,
   };
 }

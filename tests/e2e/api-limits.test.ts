@@ -1,12 +1,13 @@
 import { afterEach, describe, expect, it } from 'vitest';
 import { BODY_LIMIT_BYTES } from '../../server/http/app.js';
 import { cheapAurora, postJson } from '../helpers/cheap-workload.js';
-import { startService, type ServiceOptions, type TestService } from '../helpers/service.js';
+import type { ServiceConfig } from '../../server/config.js';
+import { startService, type TestService } from '../helpers/service.js';
 
-/** These services never render: the worker is paused, so accepted jobs stay queued. */
+/** These services never render: API tiers without a worker, so accepted jobs stay queued. */
 const running: TestService[] = [];
-const apiOnly = async (opts: ServiceOptions = {}) => {
-  const svc = await startService({ autostart: false, ...opts });
+const apiOnly = async (opts: Partial<ServiceConfig> = {}) => {
+  const svc = await startService({ worker: false, ...opts });
   running.push(svc);
   return svc;
 };
@@ -58,10 +59,12 @@ describe('limits of the HTTP API', () => {
     expect(svc.store.jobs()).toHaveLength(1);
   });
 
-  it("refuses at POST a resolution past the adapter's maxTextureDimension2D once an earlier job reported it", async () => {
+  it("refuses at POST a resolution past every live worker's maxTextureDimension2D", async () => {
     const svc = await apiOnly();
-    // What a finished job on a small adapter leaves behind (SwiftShader's own 8192 equals the schema's cap).
-    svc.runtime.observeAdapterLimits({ maxTextureDimension2D: 64 });
+    // A worker on a small adapter registers (SwiftShader's own 8192 equals the schema's cap).
+    const caps = { adapterClass: 'hardware' as const, adapterIdentity: `sha256:${'a'.repeat(64)}`, adapter: 'small adapter', browser: 'test', maxTextureDimension2D: 64 };
+    const now = new Date().toISOString();
+    await svc.queue.heartbeatWorker({ id: 'small-1', host: 'h', pid: 1, state: 'idle', capabilities: caps, lanes: ['any'], currentJob: null, jobsDone: 0, jobsFailed: 0, startedAt: now, heartbeatAt: now }, 60_000);
     const res = await postJson(svc.base, { ...cheapAurora(), resolution: { width: 128, height: 32, dpr: 1 } });
     expect(res.status).toBe(400);
     expect(await res.json()).toEqual({

@@ -39,10 +39,10 @@ describe('restarting the service with queued and running jobs (real Chromium)', 
     // and a bundle folder the dead attempt renamed into place but never committed.
     const before = new Store(dataDir);
     const ids = [0, 1, 2].map(() => {
-      const r = before.enqueue({ id: randomUUID(), workloadId: 'aurora-slab', manifest: manifest(), requestDigest: 'sha256:x', cap: 10 });
+      const r = before.enqueue({ id: randomUUID(), workloadId: 'aurora-slab', manifest: manifest(), requestDigest: 'sha256:x', lane: 'any', cap: 10 });
       return r.outcome === 'created' ? r.job.id : '';
     });
-    const interrupted = before.claimNext('worker-of-a-dead-process', 1)!.job;
+    const interrupted = before.claimNext('worker-of-a-dead-process', 1, ['any'])!.job;
     before.markWriting(interrupted.id, 'worker-of-a-dead-process', 'never-committed');
     await mkdir(path.join(before.bundlesDir, 'never-committed'));
     before.close();
@@ -88,7 +88,7 @@ describe('leases between two services on one data folder', () => {
     const leaseMs = 300;
     const worker = await startService({ leaseMs });
     // The second service sweeps for expired leases every leaseMs/2 but runs nothing itself.
-    const watcher = await startService({ dataDir: worker.dataDir, leaseMs, autostart: false });
+    const watcher = await startService({ dataDir: worker.dataDir, leaseMs, worker: false });
     try {
       // Sampling outlasts several leases here.
       const { jobId } = (await (await postJson(worker.base, cheapAurora(LONG_SAMPLING))).json()) as { jobId: string };

@@ -36,7 +36,7 @@ describe(`manifest fuzzer: ${RUNS} random and mutated manifests against the real
   let svc: TestService;
   beforeAll(async () => {
     // The worker is paused: accepted manifests are persisted but not rendered.
-    svc = await startService({ autostart: false, queueCap: 10 * RUNS, rateLimitPerMinute: 0 });
+    svc = await startService({ worker: false, queueCap: 10 * RUNS, rateLimitPerMinute: 0 });
   });
   afterAll(async () => svc.close());
 

@@ -25,10 +25,11 @@ const job = (over: Partial<{ key: string; digest: string; cap: number }> = {}) =
   requestDigest: over.digest ?? 'sha256:a',
   idempotencyKey: over.key,
   cap: over.cap ?? 100,
+  lane: 'any',
 });
 const summary = (id: string, jobId: string): BundleSummary => ({
   id, workloadId: 'w', skill: 's', title: 't', createdAt: new Date().toISOString(), adapterClass: 'software', adapter: 'a',
-  claimVerdicts: {} as BundleSummary['claimVerdicts'], gates: { passed: 0, failed: 0, insufficient: 0 }, gatePoints: [], baseline: false, jobId,
+  claimVerdicts: {} as BundleSummary['claimVerdicts'], gates: { passed: 0, failed: 0, insufficient: 0 }, gatePoints: [], baseline: false, jobId, workerId: null,
 });
 
 describe('Store as a durable queue', () => {
@@ -39,8 +40,8 @@ describe('Store as a durable queue', () => {
     a.close();
     const b = fresh(a.dataDir);
     expect(b.countByState('queued')).toBe(2);
-    expect(b.claimNext('w1', 1000)!.job.id).toBe(first.outcome === 'created' ? first.job.id : '');
-    expect(b.claimNext('w1', 1000)!.job.id).toBe(second.outcome === 'created' ? second.job.id : '');
+    expect(b.claimNext('w1', 1000, ['any'])!.job.id).toBe(first.outcome === 'created' ? first.job.id : '');
+    expect(b.claimNext('w1', 1000, ['any'])!.job.id).toBe(second.outcome === 'created' ? second.job.id : '');
   });
 
   it('replays a key with the same body, refuses it with another, and does not count replays against the cap', () => {
@@ -57,11 +58,11 @@ describe('Store as a durable queue', () => {
   it('requeues a job whose lease expired with its attempt count, then fails it at the bound', () => {
     const s = fresh();
     s.enqueue(job());
-    const { job: j } = s.claimNext('dead-worker', 1)!;
-    expect(s.requeueExpired(2, 'me', Date.now() + 10)).toEqual({ requeued: [j.id], failed: [] });
+    const { job: j } = s.claimNext('dead-worker', 1, ['any'])!;
+    expect(s.requeueExpired(2, ['me'], Date.now() + 10)).toEqual({ requeued: [j.id], failed: [] });
     expect(s.job(j.id)).toMatchObject({ state: 'queued', attempts: 1, message: expect.stringMatching(/lease expired during attempt 1 of 2/) });
-    s.claimNext('dead-again', 1);
-    expect(s.requeueExpired(2, 'me', Date.now() + 10)).toEqual({ requeued: [], failed: [j.id] });
+    s.claimNext('dead-again', 1, ['any']);
+    expect(s.requeueExpired(2, ['me'], Date.now() + 10)).toEqual({ requeued: [], failed: [j.id] });
     expect(s.job(j.id)).toMatchObject({ state: 'failed', attempts: 2, errorKind: 'stalled', error: expect.stringMatching(/^stalled: .*attempt 2 of 2/) });
   });
 
@@ -69,9 +70,9 @@ describe('Store as a durable queue', () => {
     const s = fresh();
     s.enqueue(job());
     s.enqueue(job());
-    const live = s.claimNext('other', 60_000)!.job;
-    const mine = s.claimNext('me', 1)!.job;
-    expect(s.requeueExpired(2, 'me', Date.now() + 10)).toEqual({ requeued: [], failed: [] });
+    const live = s.claimNext('other', 60_000, ['any'])!.job;
+    const mine = s.claimNext('me', 1, ['any'])!.job;
+    expect(s.requeueExpired(2, ['me'], Date.now() + 10)).toEqual({ requeued: [], failed: [] });
     expect(s.renewLease(live.id, 'other', 1000)).toBe(true);
     expect(s.renewLease(live.id, 'me', 1000)).toBe(false);
     expect(s.job(mine.id)!.state).toBe('running');
@@ -80,10 +81,10 @@ describe('Store as a durable queue', () => {
   it('retries an interrupted job once, then fails it with the reason', () => {
     const s = fresh();
     s.enqueue(job());
-    const { job: j } = s.claimNext('w', 1000)!;
+    const { job: j } = s.claimNext('w', 1000, ['any'])!;
     const crash = { kind: 'browser-gone', reason: 'Target closed' };
     expect(s.retryOrFail(j.id, 'w', 2, crash)).toBe('requeued');
-    s.claimNext('w', 1000);
+    s.claimNext('w', 1000, ['any']);
     expect(s.retryOrFail(j.id, 'w', 2, crash)).toBe('failed');
     expect(s.job(j.id)).toMatchObject({ state: 'failed', attempts: 2, errorKind: 'browser-gone', error: 'browser-gone on attempt 2 of 2: Target closed' });
   });
@@ -92,14 +93,14 @@ describe('Store as a durable queue', () => {
     const s = fresh();
     s.enqueue(job());
     s.enqueue(job());
-    const a = s.claimNext('w', 1000)!.job;
+    const a = s.claimNext('w', 1000, ['any'])!.job;
     expect(s.cancel(a.id)).toMatchObject({ outcome: 'cancelled', was: 'running', job: { state: 'cancelled' } });
     expect(s.markWriting(a.id, 'w', 'b1')).toBe(false);
     expect(s.succeed(a.id, 'w', summary('b1', a.id))).toBe(false);
     expect(s.bundles()).toEqual([]);
     expect(s.cancel(a.id).outcome).toBe('finished');
     expect(s.cancel('00000000-0000-4000-8000-999999999999').outcome).toBe('missing');
-    const b = s.claimNext('w', 1000)!.job;
+    const b = s.claimNext('w', 1000, ['any'])!.job;
     expect(s.release(b.id, 'w')).toBe(true);
     expect(s.job(b.id)).toMatchObject({ state: 'queued', attempts: 0 });
   });
@@ -107,10 +108,10 @@ describe('Store as a durable queue', () => {
   it('lists a bundle renamed into place but never committed once its job is no longer running', () => {
     const s = fresh();
     s.enqueue(job());
-    const j = s.claimNext('dead', 1)!.job;
+    const j = s.claimNext('dead', 1, ['any'])!.job;
     expect(s.markWriting(j.id, 'dead', 'orphan')).toBe(true);
     expect(s.uncommittedBundles()).toEqual([]);
-    s.requeueExpired(2, 'me', Date.now() + 10);
+    s.requeueExpired(2, ['me'], Date.now() + 10);
     expect(s.uncommittedBundles()).toEqual([{ jobId: j.id, bundleId: 'orphan' }]);
     s.forgetUncommittedBundle(j.id);
     expect(s.uncommittedBundles()).toEqual([]);
@@ -125,7 +126,7 @@ describe('Store as a durable queue', () => {
     old.prepare("INSERT INTO jobs (id, workload_id, state, manifest, attempts, created_at) VALUES ('j1', 'w', 'running', '{}', 1, '2026-01-01T00:00:00Z')").run();
     old.close();
     const s = fresh(dir);
-    expect(s.requeueExpired(3, 'me')).toEqual({ requeued: ['j1'], failed: [] });
+    expect(s.requeueExpired(3, ['me'])).toEqual({ requeued: ['j1'], failed: [] });
     expect(s.job('j1')).toMatchObject({ state: 'queued', attempts: 1 });
   });
 });

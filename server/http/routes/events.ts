@@ -3,12 +3,13 @@ import type { JobStatus } from '../../../schemas/api.js';
 import type { AppDeps } from '../app.js';
 
 /** Server-sent job events for the live dashboard: the queued and running jobs on connect, then every change. */
-export const eventRoutes: FastifyPluginAsyncZod<AppDeps> = async (app, { store, queue }) => {
-  app.get('/v1/events', { schema: { summary: 'Job changes as server-sent events (event: job, data: JobStatus)' } }, (req, reply) => {
+export const eventRoutes: FastifyPluginAsyncZod<AppDeps> = async (app, { queue }) => {
+  app.get('/v1/events', { schema: { summary: 'Job changes as server-sent events (event: job, data: JobStatus)' } }, async (req, reply) => {
+    const open = (await queue.jobs()).filter((j) => j.state === 'queued' || j.state === 'running');
     reply.hijack();
     reply.raw.writeHead(200, { 'content-type': 'text/event-stream', 'cache-control': 'no-cache', connection: 'keep-alive' });
     const send = (job: JobStatus) => reply.raw.write(`event: job\ndata: ${JSON.stringify(job)}\n\n`);
-    for (const job of store.jobs().filter((j) => j.state === 'queued' || j.state === 'running')) send(job);
+    for (const job of open) send(job);
     const unsubscribe = queue.onChange(send);
     // A comment line now and then keeps proxies from closing an idle stream.
     const keepAlive = setInterval(() => reply.raw.write(': keep-alive\n\n'), 15_000);

@@ -1,18 +1,26 @@
 import type { FastifyPluginAsyncZod } from 'fastify-type-provider-zod';
 import { z } from 'zod';
 import { ApiError, JobStatus } from '../../../schemas/api.js';
+import { explainWaiting } from '../../queue/lanes.js';
 import type { AppDeps } from '../app.js';
 
 const JobParams = z.object({ id: z.string().uuid() });
 
-export const jobRoutes: FastifyPluginAsyncZod<AppDeps> = async (app, { store, queue }) => {
-  app.get('/v1/jobs', { schema: { summary: 'Recent jobs', response: { 200: z.array(JobStatus) } } }, async () => store.jobs());
+export const jobRoutes: FastifyPluginAsyncZod<AppDeps> = async (app, { queue }) => {
+  app.get('/v1/jobs', { schema: { summary: 'Recent jobs', response: { 200: z.array(JobStatus) } } }, async () => explainWaiting(await queue.jobs(), await queue.workers()));
   app.get(
     '/v1/jobs/:id',
-    { schema: { summary: 'One job: state, progress, error', params: JobParams, response: { 200: JobStatus, 404: ApiError } } },
+    {
+      schema: {
+        summary: 'One job: state, progress, error',
+        description: 'A queued job that no live worker can take (its manifest requires an adapter none has) says so in its message.',
+        params: JobParams,
+        response: { 200: JobStatus, 404: ApiError },
+      },
+    },
     async (req, reply) => {
-      const job = store.job(req.params.id);
-      return job ? job : reply.code(404).send({ error: `no job ${req.params.id}` });
+      const job = await queue.job(req.params.id);
+      return job ? explainWaiting([job], await queue.workers())[0]! : reply.code(404).send({ error: `no job ${req.params.id}` });
     },
   );
   app.delete(
@@ -27,7 +35,7 @@ export const jobRoutes: FastifyPluginAsyncZod<AppDeps> = async (app, { store, qu
       },
     },
     async (req, reply) => {
-      const cancelled = queue.cancel(req.params.id);
+      const cancelled = await queue.cancel(req.params.id);
       if (cancelled.outcome === 'missing') return reply.code(404).send({ error: `no job ${req.params.id}` });
       if (cancelled.outcome === 'finished') return reply.code(409).send({ error: `job ${req.params.id} already ${cancelled.job.state}: nothing to cancel` });
       return cancelled.job;

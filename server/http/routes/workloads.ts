@@ -11,7 +11,7 @@ const IdempotencyKey = z.string().min(1).max(255).regex(/^[\x21-\x7e]+$/, 'print
 /** Retry-After when no job has finished yet to tell how long one takes. */
 const FALLBACK_JOB_SECONDS = 10;
 
-export const workloadRoutes: FastifyPluginAsyncZod<AppDeps> = async (app, { queue, runtime, store }) => {
+export const workloadRoutes: FastifyPluginAsyncZod<AppDeps> = async (app, { queue }) => {
   app.post(
     '/v1/workloads',
     {
@@ -26,14 +26,15 @@ export const workloadRoutes: FastifyPluginAsyncZod<AppDeps> = async (app, { queu
       },
     },
     async (req, reply) => {
-      const limits = runtime.knownAdapterLimits();
-      const problem = limits?.maxTextureDimension2D === undefined ? undefined : resolutionProblem(req.body, limits.maxTextureDimension2D);
+      // Refused now when no live worker's adapter could hold the targets; with no worker known yet it is checked at run time.
+      const dims = (await queue.workers()).map((w) => w.capabilities.maxTextureDimension2D);
+      const problem = dims.length === 0 ? undefined : resolutionProblem(req.body, Math.max(...dims));
       if (problem) {
         const path = problem.path.join('.');
         return reply.code(400).send({ error: `invalid body: ${path}: ${problem.message}`, issues: [{ path, message: problem.message }] });
       }
       const key = req.headers['idempotency-key'];
-      const submitted = queue.submit(req.body, key);
+      const submitted = await queue.submit(req.body, key);
       switch (submitted.outcome) {
         case 'created':
         case 'replayed': {
@@ -48,7 +49,7 @@ export const workloadRoutes: FastifyPluginAsyncZod<AppDeps> = async (app, { queu
             issues: [{ path: 'idempotency-key', message: 'reused with a different body' }],
           });
         case 'full': {
-          const seconds = Math.max(1, Math.ceil(store.typicalJobSeconds() ?? FALLBACK_JOB_SECONDS));
+          const seconds = Math.max(1, Math.ceil((await queue.typicalJobSeconds()) ?? FALLBACK_JOB_SECONDS));
           return reply
             .code(429)
             .header('retry-after', seconds)

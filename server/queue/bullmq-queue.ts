@@ -1,0 +1,371 @@
+import { createHash, randomUUID } from 'node:crypto';
+import { EventEmitter } from 'node:events';
+import { rm } from 'node:fs/promises';
+import { Job, Queue, QueueEvents, UnrecoverableError, Worker } from 'bullmq';
+import { Redis } from 'ioredis';
+import type { Logger } from 'pino';
+import type { BundleSummary, JobState, JobStatus, WorkerInfo } from '../../schemas/api.js';
+import type { WorkloadManifest } from '../../schemas/manifest.js';
+import { digestOf } from '../bundle/digest.js';
+import { verifyBundle } from '../bundle/verify-bundle.js';
+import type { Store } from '../store/store.js';
+import type { CancelOutcome, EnqueueOutcome, JobFailure, JobLease, JobQueue, QueueOptions } from './job-queue.js';
+import { laneOf } from './lanes.js';
+
+/** What the job index keeps beside BullMQ's own job: its lane (which queue holds it) and the request digest. */
+interface JobMeta {
+  lane: string;
+  requestDigest: string;
+  workloadId: string;
+}
+
+/** A running job's progress as this backend stores it: the worker rides along so status can name it. */
+interface Progress {
+  fraction: number;
+  message: string;
+  workerId: string;
+}
+
+type BullJob = Job<{ manifest: unknown } & JobMeta, BundleSummary>;
+
+const QUEUED: ReadonlySet<string> = new Set(['waiting', 'delayed', 'prioritized', 'waiting-children', 'paused']);
+const FAILURE_TEXT = /^\[([a-z-]+)\] ([\s\S]*)$/;
+
+/** An idempotency key names one job on every API instance: its id is derived from the key (UUID v8 layout). */
+function keyedJobId(key: string): string {
+  const h = createHash('sha256').update(`idempotency-key:${key}`).digest('hex');
+  return `${h.slice(0, 8)}-${h.slice(8, 12)}-8${h.slice(13, 16)}-${((parseInt(h[16]!, 16) & 0x3) | 0x8).toString(16)}${h.slice(17, 20)}-${h.slice(20, 32)}`;
+}
+
+/**
+ * BullMQ on Redis: one BullMQ queue per lane, so a worker fetches only jobs it can honour. Workers
+ * fetch manually (one job at a time across their lanes) and hold BullMQ's lock, which they extend
+ * as their heartbeat; BullMQ's stalled-job checker returns a dead worker's job to the queue, and
+ * retries use BullMQ's attempts and exponential backoff. The API tier (the instance given `index`)
+ * hears completions and indexes each verified bundle into its store.
+ */
+export class BullmqQueue implements JobQueue {
+  readonly backend = 'redis' as const;
+  private readonly redis: Redis;
+  private readonly queues = new Map<string, Queue>();
+  private readonly claimers = new Map<string, Worker>();
+  private readonly listeners = new Map<string, QueueEvents>();
+  private readonly events = new EventEmitter();
+  private readonly key: (name: string) => string;
+  private timer: NodeJS.Timeout | undefined;
+
+  constructor(
+    url: string,
+    private readonly prefix: string,
+    private readonly log: Logger,
+    readonly options: QueueOptions,
+    /** The API tier's bundle index; workers leave it out. */
+    private readonly index?: Store,
+  ) {
+    // BullMQ's blocking commands need requests that never give up on a reconnecting server.
+    this.redis = new Redis(url, { maxRetriesPerRequest: null });
+    this.key = (name) => `${prefix}:re:${name}`;
+    this.events.setMaxListeners(0);
+  }
+
+  private queue(lane: string): Queue {
+    let q = this.queues.get(lane);
+    if (!q) {
+      q = new Queue(lane, { connection: this.redis, prefix: this.prefix });
+      this.queues.set(lane, q);
+    }
+    return q;
+  }
+
+  private async lanes(): Promise<string[]> {
+    return this.redis.smembers(this.key('lanes'));
+  }
+
+  async submit(manifest: WorkloadManifest, idempotencyKey?: string): Promise<EnqueueOutcome> {
+    const id = idempotencyKey === undefined ? randomUUID() : keyedJobId(idempotencyKey);
+    const meta: JobMeta = { lane: laneOf(manifest.requires), requestDigest: digestOf(manifest), workloadId: manifest.id };
+    const replay = async (): Promise<EnqueueOutcome | undefined> => {
+      const seen = await this.meta(id);
+      const job = seen && (await this.job(id));
+      if (seen && job) return { outcome: seen.requestDigest === meta.requestDigest ? 'replayed' : 'key-conflict', job };
+      return undefined;
+    };
+    if (idempotencyKey !== undefined) {
+      const replayed = await replay();
+      if (replayed) return replayed;
+    }
+    const { queued, running } = await this.counts();
+    if (queued + running >= this.options.queueCap) return { outcome: 'full', depth: queued + running };
+    // HSETNX settles a race between two API instances given the same key: one of them adds the job.
+    if ((await this.redis.hsetnx(this.key('jobs'), id, JSON.stringify(meta))) === 0) {
+      const replayed = await replay();
+      if (replayed) return replayed;
+    }
+    await this.redis.sadd(this.key('lanes'), meta.lane);
+    await this.queue(meta.lane).add(
+      manifest.id,
+      { manifest, ...meta },
+      { jobId: id, attempts: this.options.maxAttempts, backoff: { type: 'exponential', delay: this.options.retryBackoffMs }, removeOnComplete: false, removeOnFail: false },
+    );
+    const job = (await this.job(id))!;
+    this.events.emit('job', job);
+    return { outcome: 'created', job };
+  }
+
+  private async meta(id: string): Promise<JobMeta | undefined> {
+    const raw = await this.redis.hget(this.key('jobs'), id);
+    return raw ? (JSON.parse(raw) as JobMeta) : undefined;
+  }
+
+  async job(id: string): Promise<JobStatus | undefined> {
+    const cancelled = await this.redis.hget(this.key('cancelled'), id);
+    if (cancelled) return JSON.parse(cancelled) as JobStatus;
+    const meta = await this.meta(id);
+    const job = meta && ((await this.queue(meta.lane).getJob(id)) as BullJob | undefined);
+    return job && statusOf(job, await job.getState());
+  }
+
+  async jobs(limit = 100): Promise<JobStatus[]> {
+    const ids = Object.keys(await this.redis.hgetall(this.key('jobs')));
+    const all = (await Promise.all(ids.map((id) => this.job(id)))).filter((j): j is JobStatus => j !== undefined);
+    return all.sort((a, b) => b.createdAt.localeCompare(a.createdAt)).slice(0, limit);
+  }
+
+  async counts(): Promise<{ queued: number; running: number }> {
+    let queued = 0;
+    let running = 0;
+    for (const lane of await this.lanes()) {
+      const c = await this.queue(lane).getJobCounts('waiting', 'delayed', 'prioritized', 'active');
+      queued += (c.waiting ?? 0) + (c.delayed ?? 0) + (c.prioritized ?? 0);
+      running += c.active ?? 0;
+    }
+    return { queued, running };
+  }
+
+  async typicalJobSeconds(): Promise<number | undefined> {
+    const done: number[] = [];
+    for (const lane of await this.lanes()) {
+      for (const j of await this.queue(lane).getJobs(['completed'], 0, 19)) if (j.finishedOn && j.processedOn) done.push((j.finishedOn - j.processedOn) / 1000);
+    }
+    return done.length > 0 ? done.reduce((a, b) => a + b, 0) / done.length : undefined;
+  }
+
+  async cancel(id: string): Promise<CancelOutcome> {
+    const meta = await this.meta(id);
+    const job = meta && ((await this.queue(meta.lane).getJob(id)) as BullJob | undefined);
+    if (!job) return { outcome: 'missing' };
+    const current = (await this.job(id))!;
+    if (current.state !== 'queued' && current.state !== 'running') return { outcome: 'finished', job: current };
+    let was: 'queued' | 'running' = current.state;
+    // A waiting job is removed so it frees its slot; one that got locked meanwhile is stopped by its worker.
+    if (was === 'queued') await job.remove().catch(() => (was = 'running'));
+    const cancelled: JobStatus = { ...current, state: 'cancelled', error: 'cancelled by request', errorKind: 'cancelled', finishedAt: new Date().toISOString() };
+    await this.redis.hset(this.key('cancelled'), id, JSON.stringify(cancelled));
+    this.events.emit('job', cancelled);
+    return { outcome: 'cancelled', was, job: cancelled };
+  }
+
+  onChange(listener: (job: JobStatus) => void): () => void {
+    this.events.on('job', listener);
+    return () => this.events.off('job', listener);
+  }
+
+  /** The fetcher of one lane; it also runs BullMQ's stalled-job checker for that lane. */
+  private claimer(lane: string): Worker {
+    let w = this.claimers.get(lane);
+    if (!w) {
+      const { leaseMs, maxAttempts } = this.options;
+      w = new Worker(lane, null, { connection: this.redis, prefix: this.prefix, autorun: false, lockDuration: leaseMs, stalledInterval: Math.max(100, leaseMs / 2), maxStalledCount: maxAttempts - 1 });
+      w.on('error', (err) => this.log.warn({ err, lane }, 'BullMQ worker error'));
+      void w.startStalledCheckTimer().catch((err: unknown) => this.log.warn({ err, lane }, 'stalled-job checker stopped'));
+      this.claimers.set(lane, w);
+    }
+    return w;
+  }
+
+  async claim(workerId: string, lanes: string[]): Promise<JobLease | undefined> {
+    for (const lane of lanes) {
+      const token = `${workerId}:${randomUUID()}`;
+      const job = (await this.claimer(lane).getNextJob(token, { block: false })) as BullJob | undefined;
+      if (!job) continue;
+      if (await this.redis.hexists(this.key('cancelled'), job.id!)) {
+        await job.moveToFailed(new UnrecoverableError('[cancelled] cancelled by request'), token).catch(() => undefined);
+        continue;
+      }
+      const lease = new BullLease(this, this.redis, this.key, job, token, workerId);
+      await lease.progress(0, 'started');
+      return lease;
+    }
+    return undefined;
+  }
+
+  async waitForWork(_lanes: string[], ms: number): Promise<void> {
+    await new Promise((r) => setTimeout(r, ms));
+  }
+
+  async heartbeatWorker(info: WorkerInfo, ttlMs: number): Promise<void> {
+    await this.redis.multi().hset(this.key('workers'), info.id, JSON.stringify(info)).zadd(this.key('worker-beats'), Date.now() + ttlMs, info.id).exec();
+  }
+
+  async removeWorker(id: string): Promise<void> {
+    await this.redis.multi().hdel(this.key('workers'), id).zrem(this.key('worker-beats'), id).exec();
+  }
+
+  async workers(): Promise<WorkerInfo[]> {
+    const now = Date.now();
+    const gone = await this.redis.zrangebyscore(this.key('worker-beats'), '-inf', now);
+    if (gone.length > 0) await this.redis.multi().hdel(this.key('workers'), ...gone).zrem(this.key('worker-beats'), ...gone).exec();
+    const live = await this.redis.zrangebyscore(this.key('worker-beats'), now, '+inf');
+    if (live.length === 0) return [];
+    const infos = await this.redis.hmget(this.key('workers'), ...live);
+    return infos.filter((i): i is string => i !== null).map((i) => JSON.parse(i) as WorkerInfo).sort((a, b) => a.id.localeCompare(b.id));
+  }
+
+  emit(id: string): void {
+    void this.job(id).then((job) => job && this.events.emit('job', job));
+  }
+
+  /** API tier: hear every lane's job events, index completed bundles, clean up after dead writers. */
+  async start(): Promise<void> {
+    if (!this.index) return;
+    const tick = () => void this.reconcile().catch((err: unknown) => this.log.error({ err }, 'queue reconcile failed'));
+    tick();
+    this.timer = setInterval(tick, Math.min(2000, this.options.leaseMs / 2));
+    this.timer.unref();
+  }
+
+  private async reconcile(): Promise<void> {
+    const index = this.index!;
+    for (const lane of await this.lanes()) {
+      if (!this.listeners.has(lane)) {
+        const events = new QueueEvents(lane, { connection: this.redis, prefix: this.prefix });
+        for (const name of ['waiting', 'active', 'progress', 'stalled', 'failed', 'removed', 'retries-exhausted'] as const) events.on(name, ({ jobId }: { jobId: string }) => this.emit(jobId));
+        events.on('completed', ({ jobId }) => void this.indexCompleted(jobId).finally(() => this.emit(jobId)));
+        this.listeners.set(lane, events);
+      }
+      // Completions this instance missed (it was down, or the event was lost) are indexed here.
+      for (const job of (await this.queue(lane).getJobs(['completed'], 0, 199)) as BullJob[]) if (job.returnvalue && !index.bundle(job.returnvalue.id)) await this.indexCompleted(job.id!);
+    }
+    // A worker that died between renaming a bundle into place and committing it left a folder no job acknowledges.
+    for (const [jobId, bundleId] of Object.entries(await this.redis.hgetall(this.key('pending')))) {
+      const status = await this.job(jobId);
+      if (status?.state === 'running' || (status?.state === 'queued' && status.attempts === 0)) continue;
+      if (status?.bundleId !== bundleId) {
+        await rm(index.bundleDir(bundleId), { recursive: true, force: true });
+        this.log.warn({ job: jobId, bundle: bundleId }, 'removed a bundle its job never committed');
+      }
+      await this.redis.hdel(this.key('pending'), jobId);
+    }
+  }
+
+  /** Index a completed job's bundle once its folder on the shared path verifies. */
+  private async indexCompleted(jobId: string): Promise<void> {
+    const index = this.index!;
+    const status = await this.job(jobId);
+    const meta = await this.meta(jobId);
+    const job = meta && ((await this.queue(meta.lane).getJob(jobId)) as BullJob | undefined);
+    const summary = job?.returnvalue;
+    if (!summary || status?.state !== 'succeeded' || index.bundle(summary.id)) return;
+    const check = await verifyBundle(index.bundleDir(summary.id));
+    if (!check.ok) {
+      this.log.error({ job: jobId, bundle: summary.id, problems: check.problems.slice(0, 5) }, 'a worker reported a bundle this API cannot verify on the bundle path: not indexed');
+      return;
+    }
+    index.indexBundle(summary);
+  }
+
+  async close(): Promise<void> {
+    clearInterval(this.timer);
+    await Promise.all([...this.listeners.values()].map((e) => e.close()));
+    await Promise.all([...this.claimers.values()].map((w) => w.close(true)));
+    await Promise.all([...this.queues.values()].map((q) => q.close()));
+    await this.redis.quit().catch(() => undefined);
+  }
+}
+
+class BullLease implements JobLease {
+  readonly job: JobStatus;
+  readonly manifest: unknown;
+
+  constructor(
+    private readonly owner: BullmqQueue,
+    private readonly redis: Redis,
+    private readonly key: (name: string) => string,
+    private readonly bull: BullJob,
+    private readonly token: string,
+    private readonly workerId: string,
+  ) {
+    this.manifest = bull.data.manifest;
+    this.job = { ...statusOf(bull, 'active'), workerId };
+  }
+
+  async renew(): Promise<boolean> {
+    if (await this.redis.hexists(this.key('cancelled'), this.bull.id!)) return false;
+    return (await this.bull.extendLock(this.token, this.owner.options.leaseMs)) === 1;
+  }
+
+  async progress(fraction: number, message: string): Promise<void> {
+    const p: Progress = { fraction, message, workerId: this.workerId };
+    await this.bull.updateProgress(p).catch(() => undefined);
+  }
+
+  async markWriting(bundleId: string): Promise<boolean> {
+    if (!(await this.renew())) return false;
+    await this.redis.hset(this.key('pending'), this.bull.id!, bundleId);
+    return true;
+  }
+
+  async succeed(bundle: BundleSummary): Promise<boolean> {
+    try {
+      await this.bull.moveToCompleted(bundle, this.token, false);
+    } catch {
+      return false;
+    }
+    await this.redis.hdel(this.key('pending'), this.bull.id!);
+    return true;
+  }
+
+  async fail(failure: JobFailure, retryable: boolean): Promise<'requeued' | 'failed' | 'lost'> {
+    const text = `[${failure.kind}] ${failure.reason}`;
+    try {
+      await this.bull.moveToFailed(retryable ? new Error(text) : new UnrecoverableError(text), this.token);
+    } catch {
+      return 'lost';
+    }
+    return (await this.bull.getState()) === 'failed' ? 'failed' : 'requeued';
+  }
+
+  async release(): Promise<void> {
+    await this.bull.moveToWait(this.token).catch(() => undefined);
+    this.owner.emit(this.bull.id!);
+  }
+}
+
+function statusOf(job: BullJob, bullState: string): JobStatus {
+  const state: JobState = bullState === 'active' ? 'running' : bullState === 'completed' ? 'succeeded' : bullState === 'failed' ? 'failed' : 'queued';
+  const progress = typeof job.progress === 'object' && job.progress !== null ? (job.progress as Partial<Progress>) : {};
+  const failure = job.failedReason ? (FAILURE_TEXT.exec(job.failedReason) ?? [job.failedReason, job.stalledCounter > 0 ? 'stalled' : 'internal', job.failedReason]) : undefined;
+  let message: string | null = progress.message ?? null;
+  if (state === 'queued') {
+    if (job.stalledCounter > 0 && !failure) message = `requeued: its worker stopped renewing the lock (stalled ${job.stalledCounter} time(s))`;
+    else if (failure) message = `requeued after ${failure[1]} on attempt ${job.attemptsMade} of ${job.opts.attempts ?? 1}: ${failure[2]}`;
+    else message = QUEUED.has(bullState) && job.attemptsStarted === 0 ? 'queued' : message;
+  }
+  if (state === 'succeeded') message = 'done';
+  return {
+    id: job.id!,
+    workloadId: job.data.workloadId,
+    state,
+    progress: state === 'succeeded' ? 1 : Math.min(1, Math.max(0, progress.fraction ?? 0)),
+    message,
+    error: state === 'failed' ? (failure?.[2] ?? null) : null,
+    errorKind: state === 'failed' ? (failure?.[1] ?? null) : null,
+    bundleId: state === 'succeeded' ? (job.returnvalue?.id ?? null) : null,
+    attempts: job.attemptsStarted,
+    createdAt: new Date(job.timestamp).toISOString(),
+    startedAt: job.processedOn ? new Date(job.processedOn).toISOString() : null,
+    finishedAt: job.finishedOn ? new Date(job.finishedOn).toISOString() : null,
+    lane: job.data.lane,
+    workerId: progress.workerId ?? job.returnvalue?.workerId ?? null,
+  };
+}

@@ -1,0 +1,182 @@
+import { randomUUID } from 'node:crypto';
+import { EventEmitter } from 'node:events';
+import { rm } from 'node:fs/promises';
+import type { Logger } from 'pino';
+import type { BundleSummary, JobStatus, WorkerInfo } from '../../schemas/api.js';
+import type { WorkloadManifest } from '../../schemas/manifest.js';
+import { digestOf } from '../bundle/digest.js';
+import type { Store } from '../store/store.js';
+import type { CancelOutcome, EnqueueOutcome, JobFailure, JobLease, JobQueue, QueueOptions } from './job-queue.js';
+import { laneOf } from './lanes.js';
+
+/**
+ * The embedded backend: jobs in the store's SQLite file. Workers in this process and in other
+ * processes on the same data folder claim jobs in transactions; a lease renewed by the worker's
+ * heartbeat marks a job alive, and jobs whose lease expired are requeued, as BullMQ does with stalled jobs.
+ */
+export class SqliteQueue implements JobQueue {
+  readonly backend = 'sqlite' as const;
+  private readonly events = new EventEmitter();
+  /** Workers of this process: their jobs are known to be alive, whatever their lease says. */
+  private readonly localWorkers = new Set<string>();
+  private sweeper: NodeJS.Timeout | undefined;
+
+  constructor(
+    private readonly store: Store,
+    private readonly log: Logger,
+    readonly options: QueueOptions,
+  ) {
+    this.events.setMaxListeners(0);
+  }
+
+  async start(): Promise<void> {
+    const sweep = () => void this.sweep().catch((err: unknown) => this.log.error({ err }, 'stalled-job sweep failed'));
+    sweep();
+    this.sweeper = setInterval(sweep, this.options.leaseMs / 2);
+    this.sweeper.unref();
+  }
+
+  async close(): Promise<void> {
+    clearInterval(this.sweeper);
+  }
+
+  async submit(manifest: WorkloadManifest, idempotencyKey?: string): Promise<EnqueueOutcome> {
+    const outcome = this.store.enqueue({
+      id: randomUUID(), workloadId: manifest.id, manifest, requestDigest: digestOf(manifest), idempotencyKey, lane: laneOf(manifest.requires), cap: this.options.queueCap,
+    });
+    if (outcome.outcome === 'created') {
+      this.emit(outcome.job);
+      this.events.emit('work');
+    }
+    return outcome;
+  }
+
+  async job(id: string): Promise<JobStatus | undefined> {
+    return this.store.job(id);
+  }
+
+  async jobs(limit = 100): Promise<JobStatus[]> {
+    return this.store.jobs(limit);
+  }
+
+  async counts(): Promise<{ queued: number; running: number }> {
+    return { queued: this.store.countByState('queued'), running: this.store.countByState('running') };
+  }
+
+  async typicalJobSeconds(): Promise<number | undefined> {
+    return this.store.typicalJobSeconds();
+  }
+
+  async cancel(id: string): Promise<CancelOutcome> {
+    const outcome = this.store.cancel(id);
+    if (outcome.outcome === 'cancelled') this.emit(outcome.job);
+    return outcome;
+  }
+
+  onChange(listener: (job: JobStatus) => void): () => void {
+    this.events.on('job', listener);
+    return () => this.events.off('job', listener);
+  }
+
+  async claim(workerId: string, lanes: string[]): Promise<JobLease | undefined> {
+    const claimed = this.store.claimNext(workerId, this.options.leaseMs, lanes);
+    if (!claimed) return undefined;
+    this.emit(claimed.job);
+    return new SqliteLease(this, this.store, workerId, claimed.job, claimed.manifest);
+  }
+
+  async waitForWork(lanes: string[], ms: number): Promise<void> {
+    const retryAt = this.store.nextRetryAt(lanes);
+    const wait = retryAt === undefined ? ms : Math.max(0, Math.min(ms, retryAt - Date.now()));
+    await new Promise<void>((resolve) => {
+      const done = () => {
+        clearTimeout(timer);
+        this.events.off('work', done);
+        resolve();
+      };
+      const timer = setTimeout(done, wait);
+      this.events.on('work', done);
+    });
+  }
+
+  async heartbeatWorker(info: WorkerInfo, ttlMs: number): Promise<void> {
+    if (info.pid === process.pid) this.localWorkers.add(info.id);
+    this.store.heartbeatWorker(info, ttlMs);
+  }
+
+  async removeWorker(id: string): Promise<void> {
+    this.localWorkers.delete(id);
+    this.store.removeWorker(id);
+  }
+
+  async workers(): Promise<WorkerInfo[]> {
+    return this.store.liveWorkers();
+  }
+
+  emit(job: JobStatus | undefined): void {
+    if (job) this.events.emit('job', job);
+  }
+
+  private async sweep(): Promise<void> {
+    const { requeued, failed } = this.store.requeueExpired(this.options.maxAttempts, [...this.localWorkers]);
+    if (requeued.length > 0 || failed.length > 0) this.log.warn({ requeued, failed }, 'recovered jobs whose lease expired');
+    for (const id of [...requeued, ...failed]) this.emit(this.store.job(id));
+    if (requeued.length > 0) this.events.emit('work');
+    // A process that died between renaming a bundle into place and committing it left an unacknowledged folder.
+    for (const { jobId, bundleId } of this.store.uncommittedBundles()) {
+      await rm(this.store.bundleDir(bundleId), { recursive: true, force: true });
+      this.store.forgetUncommittedBundle(jobId);
+      this.log.warn({ job: jobId, bundle: bundleId }, 'removed a bundle its job never committed');
+    }
+  }
+}
+
+class SqliteLease implements JobLease {
+  private lastEmit = 0;
+
+  constructor(
+    private readonly queue: SqliteQueue,
+    private readonly store: Store,
+    private readonly owner: string,
+    readonly job: JobStatus,
+    readonly manifest: unknown,
+  ) {}
+
+  async renew(): Promise<boolean> {
+    return this.store.renewLease(this.job.id, this.owner, this.queue.options.leaseMs);
+  }
+
+  async progress(fraction: number, message: string): Promise<void> {
+    this.store.progress(this.job.id, this.owner, fraction, message);
+    if (Date.now() - this.lastEmit > 250) {
+      this.lastEmit = Date.now();
+      this.queue.emit(this.store.job(this.job.id));
+    }
+  }
+
+  async markWriting(bundleId: string): Promise<boolean> {
+    return this.store.markWriting(this.job.id, this.owner, bundleId);
+  }
+
+  async succeed(bundle: BundleSummary): Promise<boolean> {
+    const ok = this.store.succeed(this.job.id, this.owner, bundle);
+    this.queue.emit(this.store.job(this.job.id));
+    return ok;
+  }
+
+  async fail(failure: JobFailure, retryable: boolean): Promise<'requeued' | 'failed' | 'lost'> {
+    const { maxAttempts, retryBackoffMs } = this.queue.options;
+    const outcome = retryable
+      ? this.store.retryOrFail(this.job.id, this.owner, maxAttempts, failure, retryBackoffMs)
+      : this.store.fail(this.job.id, this.owner, failure.reason, failure.kind)
+        ? 'failed'
+        : 'lost';
+    this.queue.emit(this.store.job(this.job.id));
+    return outcome;
+  }
+
+  async release(): Promise<void> {
+    this.store.release(this.job.id, this.owner);
+    this.queue.emit(this.store.job(this.job.id));
+  }
+}
