@@ -192,6 +192,13 @@ export class BullmqQueue implements JobQueue {
         await job.moveToFailed(new UnrecoverableError('[cancelled] cancelled by request'), token).catch(() => undefined);
         continue;
       }
+      // BullMQ marks a job that stalled past maxStalledCount and leaves failing it to the next fetch.
+      if (job.deferredFailure) {
+        const what = `its worker stopped renewing the lock on each of its ${this.options.maxAttempts} start(s) (BullMQ: ${job.deferredFailure})`;
+        await job.moveToFailed(new UnrecoverableError(`[stalled] ${what}`), token).catch(() => undefined);
+        this.emit(job.id!);
+        continue;
+      }
       const lease = new BullLease(this, this.redis, this.key, job, token, workerId);
       await lease.progress(0, 'started');
       return lease;
@@ -316,6 +323,7 @@ class BullLease implements JobLease {
   }
 
   async succeed(bundle: BundleSummary): Promise<boolean> {
+    if (await this.redis.hexists(this.key('cancelled'), this.bull.id!)) return false;
     try {
       await this.bull.moveToCompleted(bundle, this.token, false);
     } catch {
