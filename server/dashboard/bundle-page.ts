@@ -69,7 +69,7 @@ export function bundlePage(v: BundleView): string {
     b && b.id !== v.summary.id ? html` · <a href="/compare?a=${encodeURIComponent(b.id)}&amp;b=${id}">Difference to baseline</a>` : b ? ' · this run is the baseline' : ''
   }</p>
   <h1>${v.summary.workloadId}</h1><p>${v.summary.title}</p>
-  <p>Bundle <code>${v.summary.id}</code>, ${v.summary.adapterClass} adapter (${v.summary.adapter}).
+  <p>Bundle <code>${v.summary.id}</code>, ${v.summary.adapterClass} adapter (${v.summary.adapter})${v.summary.workerId ? html`, measured by worker <code>${v.summary.workerId}</code>` : ''}.
      Integrity: ${v.integrity.ok ? 'verified' : html`<strong>CORRUPT</strong> ${v.integrity.problems.join('; ')}`}</p>
   <h2>Claims</h2><ul>${Object.entries(v.envelope.claimVerdicts).map(([k, val]) => html`<li>${k}: ${verdictBadge(val)}</li>`)}</ul>
   <h2 id="gates">Gates</h2><div class="table-wrap"><table aria-labelledby="gates">

@@ -1,7 +1,8 @@
-import type { BundleSummary } from '../../schemas/api.js';
+import type { BundleSummary, WorkerInfo } from '../../schemas/api.js';
 import { baselineRegressions } from '../gates/baseline-regressions.js';
 import { html, page, verdictBadge } from './html.js';
 import { keyGate, seriesOf, trendSvg } from './trend-svg.js';
+import { workersSection } from './workers-section.js';
 
 export const CLAIMS = ['visualCorrectness', 'mechanismCorrectness', 'performanceCompliance', 'gpuAttribution', 'lifecycleStability'] as const;
 
@@ -30,7 +31,7 @@ const select = (name: string, label: string, options: string[], current: string 
   html`<label>${label} <select name="${name}"><option value="">any</option>${options.map((o) => html`<option value="${o}" ${o === current ? 'selected' : ''}>${o.replace('_', ' ')}</option>`)}</select></label>`;
 
 /** Every workload as a row: its latest verdicts and gates, adapter, when, and the trend of its key metric. */
-export function overviewPage(histories: BundleSummary[][], baselines: Map<string, BundleSummary>, filter: OverviewFilter): string {
+export function overviewPage(histories: BundleSummary[][], baselines: Map<string, BundleSummary>, filter: OverviewFilter, workers: WorkerInfo[]): string {
   const all = histories.map((h) => h[0]!);
   const shown = histories.filter((h) => matches(h[0]!, filter));
   const rows = shown.map((history) => {
@@ -39,7 +40,7 @@ export function overviewPage(histories: BundleSummary[][], baselines: Map<string
     const regressed = regressions(b, baselines.get(b.workloadId));
     return html`<tr>
       <td><a href="/workloads/${encodeURIComponent(b.workloadId)}">${b.workloadId}</a><br><small>${b.title}</small><br><small>${b.skill}</small></td>
-      <td><a href="/bundles/${encodeURIComponent(b.id)}"><time datetime="${b.createdAt}">${b.createdAt.replace('T', ' ').replace(/\.\d+Z$/, 'Z')}</time></a><br><small>${history.length} run(s)</small></td>
+      <td><a href="/bundles/${encodeURIComponent(b.id)}"><time datetime="${b.createdAt}">${b.createdAt.replace('T', ' ').replace(/\.\d+Z$/, 'Z')}</time></a><br><small>${history.length} run(s)</small>${b.workerId ? html`<br><small>by <code>${b.workerId}</code></small>` : ''}</td>
       <td>${b.adapterClass}<br><small>${b.adapter}</small></td>
       <td>${CLAIMS.map((c) => html`<div>${c}: ${verdictBadge(b.claimVerdicts[c])}</div>`)}</td>
       <td>${b.gates.passed} passed, ${b.gates.failed} failed, ${b.gates.insufficient} insufficient${regressed.length ? html`<br><strong class="regressed">${regressed.length} regressed vs baseline: ${regressed.join(', ')}</strong>` : ''}</td>
@@ -53,6 +54,7 @@ export function overviewPage(histories: BundleSummary[][], baselines: Map<string
     ${select('adapter', 'Adapter', [...new Set(all.map((b) => b.adapterClass))].sort(), filter.adapter)}
     <button type="submit">Filter</button>
   </form>
+  ${workersSection(workers)}
   <section aria-labelledby="live-title"><h2 id="live-title">Live</h2><ul id="live" aria-live="polite"><li>No running or queued jobs.</li></ul></section>
   <main id="workloads"><div class="table-wrap"><table aria-label="Workloads">
     <thead><tr><th scope="col">Workload</th><th scope="col">Latest run</th><th scope="col">Adapter</th><th scope="col">Claims</th><th scope="col">Gates</th><th scope="col">Trend</th></tr></thead>

@@ -14,7 +14,7 @@ import { overviewPage } from '../../dashboard/overview-page.js';
 import { workloadPage } from '../../dashboard/workload-page.js';
 import type { AppDeps } from '../app.js';
 
-export const dashboardRoutes: FastifyPluginAsyncZod<AppDeps> = async (app, { store }) => {
+export const dashboardRoutes: FastifyPluginAsyncZod<AppDeps> = async (app, { store, queue }) => {
   // Trends show each workload's last 20 runs.
   const HISTORY = 20;
   const filter = z.object({ skill: z.string().max(80).optional(), verdict: z.string().max(40).optional(), adapter: z.string().max(40).optional() });
@@ -22,7 +22,7 @@ export const dashboardRoutes: FastifyPluginAsyncZod<AppDeps> = async (app, { sto
     const histories = store.workloadHistories(HISTORY);
     const baselines = store.baselines();
     const f = Object.fromEntries(Object.entries(req.query).filter(([, v]) => v)) as typeof req.query;
-    return reply.type('text/html; charset=utf-8').send(overviewPage(histories, baselines, f));
+    return reply.type('text/html; charset=utf-8').send(overviewPage(histories, baselines, f, await queue.workers()));
   });
 
   app.get('/workloads/:id', { schema: { hide: true, params: z.object({ id: z.string().max(160) }) } }, async (req, reply) => {

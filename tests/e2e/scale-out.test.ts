@@ -1,0 +1,134 @@
+import { spawn, type ChildProcess } from 'node:child_process';
+import { randomUUID } from 'node:crypto';
+import { mkdtemp, readdir, readFile } from 'node:fs/promises';
+import os from 'node:os';
+import path from 'node:path';
+import { afterAll, beforeAll, describe, expect, it } from 'vitest';
+import type { JobStatus, WorkerInfo } from '../../schemas/api.js';
+import { cheapAurora, LONG_SAMPLING, postJson } from '../helpers/cheap-workload.js';
+import { startRedis, type RedisServer } from '../helpers/redis-server.js';
+import { startService, type TestService } from '../helpers/service.js';
+
+/**
+ * The API tier (no worker) and two `render-evidence worker` processes on one machine against a real
+ * Redis, sharing one bundle folder: jobs spread over both workers, one worker is killed mid-job and
+ * its job moves to the other by BullMQ's stalled-job recovery, and nothing is lost or duplicated.
+ */
+const JOBS = 20;
+const LEASE_MS = 3000;
+
+let redis: RedisServer;
+let api: TestService;
+let shared: string;
+const prefix = `re-scale-${randomUUID().slice(0, 8)}`;
+const workers: ChildProcess[] = [];
+const logs: string[] = [];
+
+function spawnWorker(): ChildProcess {
+  const env = {
+    ...process.env,
+    RENDER_EVIDENCE_QUEUE: redis.url,
+    RENDER_EVIDENCE_QUEUE_PREFIX: prefix,
+    RENDER_EVIDENCE_BUNDLES: shared,
+    RENDER_EVIDENCE_LEASE_MS: String(LEASE_MS),
+    LOG_LEVEL: 'warn',
+  };
+  // Its own process group: killing the group takes its Chromium with it, as a host going down would.
+  const child = spawn(process.execPath, [path.resolve('bin/render-evidence.js'), 'worker'], { env, detached: true, stdio: ['ignore', 'ignore', 'pipe'] });
+  child.stderr!.on('data', (d: Buffer) => logs.push(d.toString()));
+  workers.push(child);
+  return child;
+}
+
+const get = async <T>(url: string): Promise<T> => (await (await fetch(`${api.base}${url}`)).json()) as T;
+
+async function until<T>(what: string, probe: () => Promise<T | undefined | false>, ms: number): Promise<T> {
+  for (const deadline = Date.now() + ms; Date.now() < deadline; await new Promise((r) => setTimeout(r, 100))) {
+    const v = await probe();
+    if (v) return v;
+  }
+  throw new Error(`timed out waiting for ${what}\n${logs.join('').slice(-4000)}`);
+}
+
+beforeAll(async () => {
+  redis = await startRedis();
+  shared = await mkdtemp(path.join(os.tmpdir(), 're-shared-bundles-'));
+  api = await startService({ queueUrl: redis.url, queuePrefix: prefix, worker: false, bundlesDir: shared, leaseMs: LEASE_MS, rateLimitPerMinute: 0, queueCap: 100 });
+  spawnWorker();
+  spawnWorker();
+});
+
+afterAll(async () => {
+  for (const w of workers) if (w.exitCode === null && w.signalCode === null) process.kill(-w.pid!, 'SIGKILL');
+  await api?.close();
+  await redis?.stop();
+});
+
+describe('an API tier and two GPU workers on Redis (real Chromium in each worker)', () => {
+  it('spreads 20 jobs over both workers, recovers a killed worker’s job on the other, lands every bundle once, and holds a hardware-only job', async () => {
+    const live = await until('two registered workers', async () => {
+      const ws = await get<WorkerInfo[]>('/v1/workers');
+      return ws.length === 2 && ws;
+    }, 90_000);
+    expect(live.every((w) => w.capabilities.adapterClass === 'software' && w.lanes.includes('any'))).toBe(true);
+
+    const hardware = (await (await postJson(api.base, { ...cheapAurora(), requires: { adapterClass: 'hardware' } })).json()) as { jobId: string };
+    // Every third job samples for about two seconds: there is always a long job to kill a worker in.
+    const ids: string[] = [];
+    for (let i = 0; i < JOBS; i++) {
+      const res = await postJson(api.base, { ...cheapAurora(i % 3 === 2 ? LONG_SAMPLING : {}), seed: 1000 + i });
+      expect(res.status).toBe(202);
+      ids.push(((await res.json()) as { jobId: string }).jobId);
+    }
+
+    // Once each worker has committed a bundle, kill the one sampling a long job.
+    const victim = await until('a long job running after both workers produced a bundle', async () => {
+      const producers = new Set(api.store.bundles().map((b) => b.workerId));
+      if (!live.every((w) => producers.has(w.id))) return undefined;
+      const jobs = await get<JobStatus[]>('/v1/jobs');
+      return jobs.find((j) => j.state === 'running' && j.message?.startsWith('sampling') && ids.indexOf(j.id) % 3 === 2);
+    }, 180_000);
+    const victimWorker = live.find((w) => w.id === victim.workerId)!;
+    const survivor = live.find((w) => w.id !== victim.workerId)!;
+    process.kill(-workers[live.indexOf(victimWorker)]!.pid!, 'SIGKILL');
+
+    const finished = await until('every job finished', async () => {
+      const all = await Promise.all(ids.map((id) => get<JobStatus>(`/v1/jobs/${id}`)));
+      return all.every((j) => j.state === 'succeeded' || j.state === 'failed') && all;
+    }, 240_000);
+    expect(finished.filter((j) => j.state !== 'succeeded').map((j) => `${j.id}: ${j.error}`)).toEqual([]);
+
+    // The killed worker's job moved to the survivor, on a second start.
+    const moved = finished.find((j) => j.id === victim.id)!;
+    expect(moved).toMatchObject({ attempts: 2, workerId: survivor.id });
+
+    // Every bundle landed once: one indexed bundle per job, and the shared folder holds exactly those.
+    await until('all bundles indexed', async () => api.store.bundles().length >= JOBS, 30_000);
+    const bundles = api.store.bundles();
+    expect(bundles.map((b) => b.jobId).sort()).toEqual([...ids].sort());
+    expect(finished.map((j) => j.bundleId).sort()).toEqual(bundles.map((b) => b.id).sort());
+    expect((await readdir(shared)).filter((f) => !f.startsWith('.')).sort()).toEqual(bundles.map((b) => b.id).sort());
+    const byWorker = new Map<string, number>();
+    for (const b of bundles) byWorker.set(b.workerId!, (byWorker.get(b.workerId!) ?? 0) + 1);
+    expect(byWorker.get(victimWorker.id)).toBeGreaterThan(0);
+    expect(byWorker.get(survivor.id)).toBeGreaterThan(0);
+    expect(bundles.find((b) => b.jobId === victim.id)!.workerId).toBe(survivor.id);
+
+    // The bundle itself records where it ran.
+    const session = JSON.parse(await readFile(path.join(shared, moved.bundleId!, 'capture-session.json'), 'utf8')) as { producer: { workerId: string; lane: string } };
+    expect(session.producer).toMatchObject({ workerId: survivor.id, lane: 'any' });
+
+    // The hardware-only job never ran on a software worker, and says why it waits.
+    const held = await get<JobStatus>(`/v1/jobs/${hardware.jobId}`);
+    expect(held).toMatchObject({ state: 'queued', attempts: 0, lane: 'class-hardware' });
+    expect(held.message).toMatch(/^waiting for a worker with adapterClass hardware: none of the \d live worker\(s\) qualifies/);
+
+    const metrics = await (await fetch(`${api.base}/metrics`)).text();
+    expect(metrics).toMatch(/render_evidence_queue_jobs\{state="queued"\} 1\b/);
+    expect(metrics).toMatch(new RegExp(`render_evidence_jobs_finished_total\\{state="succeeded"\\} ${JOBS}\\b`));
+
+    // The dashboard lists the surviving worker and its adapter.
+    const overview = await (await fetch(`${api.base}/`)).text();
+    expect(overview).toContain(survivor.id);
+  }, 600_000);
+});
