@@ -8,6 +8,7 @@ import { RenderRuntime, runtimeOptionsFrom } from '../server/run/render-runtime.
 import { runWorkload } from '../server/run/run-workload.js';
 import { dashboardScale } from './dashboard-scale.js';
 import { measurementTrade } from './measurement-trade.js';
+import { workerThroughput } from './worker-throughput.js';
 import { startService, type Service } from '../server/service.js';
 import type { JobStatus } from '../schemas/api.js';
 import { WorkloadManifest } from '../schemas/manifest.js';
@@ -88,14 +89,19 @@ async function coldVersusWarm(out: string) {
   console.log(`cold median ${med(cold).toFixed(2)} s, warm median ${med(warm).toFixed(2)} s, cold/warm ${(med(cold) / med(warm)).toFixed(2)}x (${rounds} interleaved rounds)`);
 }
 
-async function soak() {
-  const jobs = 100;
-  console.log(`\n## Soak: ${jobs} cheapest jobs (aurora-slab at 32x18, 8 vs 16 steps, 2-4 samples, no warm-up) through the HTTP service, all queued at once`);
+/** The cheapest real job: aurora-slab at 32x18, 8 vs 16 steps, 2-4 samples, no warm-up. */
+async function cheapestBody(): Promise<string> {
   const manifest = JSON.parse(await readFile(WORKLOADS[2]!, 'utf8')) as Record<string, Record<string, unknown>>;
   manifest.resolution = { width: 32, height: 18, dpr: 1 };
   manifest.graph = { ...manifest.graph, steps: 8, referenceSteps: [16] };
   manifest.framePolicy = { ...manifest.framePolicy, warmupFrames: 0, minSamples: 2, maxSamples: 4 };
-  const body = JSON.stringify(manifest);
+  return JSON.stringify(manifest);
+}
+
+async function soak() {
+  const jobs = 100;
+  console.log(`\n## Soak: ${jobs} cheapest jobs (aurora-slab at 32x18, 8 vs 16 steps, 2-4 samples, no warm-up) through the HTTP service, all queued at once`);
+  const body = await cheapestBody();
   const { service, base } = await benchService({ queueCap: jobs });
   const { queue, runtime, store } = service;
   const mib = (b: number) => b / 1024 / 1024;
@@ -152,4 +158,5 @@ await coldVersusWarm(out);
   }
 }
 await soak();
+await workerThroughput(http, await cheapestBody(), 40);
 await dashboardScale(config, http, driverOptions);

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Installs what is missing on a fresh Debian machine with Node 20, then builds:
-# Debian chromium (when CHROME_PATH is absent), the npm packages from the lock file, and dist/.
+# Debian chromium (when CHROME_PATH is absent), Debian redis-server (the BullMQ backend's tests
+# start their own on 127.0.0.1), the npm packages from the lock file, and dist/.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -11,12 +12,15 @@ if [ "$node_major" -lt 20 ]; then
 fi
 
 chrome="${CHROME_PATH:-/usr/bin/chromium}"
-if [ ! -x "$chrome" ]; then
-  echo "setup: installing Debian chromium (no browser at $chrome)" >&2
+missing=()
+if [ ! -x "$chrome" ]; then missing+=(chromium); fi
+if ! command -v redis-server >/dev/null 2>&1; then missing+=(redis-server); fi
+if [ ${#missing[@]} -gt 0 ]; then
+  echo "setup: installing Debian ${missing[*]}" >&2
   sudo=""
   if [ "$(id -u)" -ne 0 ]; then sudo="sudo"; fi
   $sudo apt-get update -qq
-  DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq --no-install-recommends chromium >/dev/null
+  DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
 fi
 
 if [ ! -d node_modules ] || [ package-lock.json -nt node_modules/.package-lock.json ]; then

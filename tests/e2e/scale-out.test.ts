@@ -1,4 +1,3 @@
-import { spawn, type ChildProcess } from 'node:child_process';
 import { randomUUID } from 'node:crypto';
 import { mkdtemp, readdir, readFile } from 'node:fs/promises';
 import os from 'node:os';
@@ -8,6 +7,7 @@ import type { JobStatus, WorkerInfo } from '../../schemas/api.js';
 import { cheapAurora, LONG_SAMPLING, postJson } from '../helpers/cheap-workload.js';
 import { startRedis, type RedisServer } from '../helpers/redis-server.js';
 import { startService, type TestService } from '../helpers/service.js';
+import { spawnWorker, type WorkerProcess } from '../helpers/worker-process.js';
 
 /**
  * The API tier (no worker) and two `render-evidence worker` processes on one machine against a real
@@ -21,24 +21,10 @@ let redis: RedisServer;
 let api: TestService;
 let shared: string;
 const prefix = `re-scale-${randomUUID().slice(0, 8)}`;
-const workers: ChildProcess[] = [];
-const logs: string[] = [];
+const workers: WorkerProcess[] = [];
 
-function spawnWorker(): ChildProcess {
-  const env = {
-    ...process.env,
-    RENDER_EVIDENCE_QUEUE: redis.url,
-    RENDER_EVIDENCE_QUEUE_PREFIX: prefix,
-    RENDER_EVIDENCE_BUNDLES: shared,
-    RENDER_EVIDENCE_LEASE_MS: String(LEASE_MS),
-    LOG_LEVEL: 'warn',
-  };
-  // Its own process group: killing the group takes its Chromium with it, as a host going down would.
-  const child = spawn(process.execPath, [path.resolve('bin/render-evidence.js'), 'worker'], { env, detached: true, stdio: ['ignore', 'ignore', 'pipe'] });
-  child.stderr!.on('data', (d: Buffer) => logs.push(d.toString()));
-  workers.push(child);
-  return child;
-}
+const startWorker = () =>
+  workers.push(spawnWorker({ RENDER_EVIDENCE_QUEUE: redis.url, RENDER_EVIDENCE_QUEUE_PREFIX: prefix, RENDER_EVIDENCE_BUNDLES: shared, RENDER_EVIDENCE_LEASE_MS: String(LEASE_MS) }));
 
 const get = async <T>(url: string): Promise<T> => (await (await fetch(`${api.base}${url}`)).json()) as T;
 
@@ -47,19 +33,19 @@ async function until<T>(what: string, probe: () => Promise<T | undefined | false
     const v = await probe();
     if (v) return v;
   }
-  throw new Error(`timed out waiting for ${what}\n${logs.join('').slice(-4000)}`);
+  throw new Error(`timed out waiting for ${what}\n${workers.map((w) => w.log().slice(-2000)).join('\n')}`);
 }
 
 beforeAll(async () => {
   redis = await startRedis();
   shared = await mkdtemp(path.join(os.tmpdir(), 're-shared-bundles-'));
   api = await startService({ queueUrl: redis.url, queuePrefix: prefix, worker: false, bundlesDir: shared, leaseMs: LEASE_MS, rateLimitPerMinute: 0, queueCap: 100 });
-  spawnWorker();
-  spawnWorker();
+  startWorker();
+  startWorker();
 });
 
 afterAll(async () => {
-  for (const w of workers) if (w.exitCode === null && w.signalCode === null) process.kill(-w.pid!, 'SIGKILL');
+  for (const w of workers) w.kill();
   await api?.close();
   await redis?.stop();
 });
@@ -90,7 +76,7 @@ describe('an API tier and two GPU workers on Redis (real Chromium in each worker
     }, 180_000);
     const victimWorker = live.find((w) => w.id === victim.workerId)!;
     const survivor = live.find((w) => w.id !== victim.workerId)!;
-    process.kill(-workers[live.indexOf(victimWorker)]!.pid!, 'SIGKILL');
+    workers.find((w) => w.child.pid === victimWorker.pid)!.kill();
 
     const finished = await until('every job finished', async () => {
       const all = await Promise.all(ids.map((id) => get<JobStatus>(`/v1/jobs/${id}`)));
