@@ -50,6 +50,7 @@ export async function startWorker(config: ServiceConfig, logger: Logger): Promis
   const runtime = new RenderRuntime(runtimeOptionsFrom(config));
   const queue = openQueue(config, logger, store);
   const worker = new WorkerLoop(queue, renderProcessor(runtime, config.bundlesDir), () => probeCapabilities(runtime), logger);
+  await queue.start();
   worker.start();
   return {
     worker,

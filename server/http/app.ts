@@ -6,7 +6,7 @@ import underPressure from '@fastify/under-pressure';
 import { hasZodFastifySchemaValidationErrors, jsonSchemaTransform, serializerCompiler, validatorCompiler, type ZodTypeProvider } from 'fastify-type-provider-zod';
 import type { Logger } from 'pino';
 import type { ServiceConfig } from '../config.js';
-import type { JobQueue } from '../queue/job-queue.js';
+import { QueueUnavailableError, type JobQueue } from '../queue/job-queue.js';
 import type { RenderRuntime } from '../run/render-runtime.js';
 import type { Store } from '../store/store.js';
 import type { WorkerLoop } from '../worker/worker-loop.js';
@@ -50,6 +50,10 @@ export async function buildApp(deps: AppDeps): Promise<FastifyInstance> {
     if (hasZodFastifySchemaValidationErrors(err)) {
       const issues = err.validation.map((v) => ({ path: v.instancePath.split('/').filter(Boolean).join('.') || '(root)', message: v.message ?? v.keyword }));
       return reply.code(400).send({ error: `invalid ${err.validationContext ?? 'request'}: ${issues.map((i) => `${i.path}: ${i.message}`).join('; ')}`, issues });
+    }
+    if (err instanceof QueueUnavailableError) {
+      req.log.warn({ err: err.message }, 'queue unavailable');
+      return reply.code(503).header('retry-after', PRESSURE_RETRY_AFTER_S).send({ error: `${err.message}; retry after ${PRESSURE_RETRY_AFTER_S} s` });
     }
     const status = err.statusCode ?? 500;
     if (status >= 500) {

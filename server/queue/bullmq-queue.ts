@@ -1,5 +1,5 @@
 import { createHash, randomUUID } from 'node:crypto';
-import { EventEmitter } from 'node:events';
+import { EventEmitter, once } from 'node:events';
 import { rm } from 'node:fs/promises';
 import { Job, Queue, QueueEvents, UnrecoverableError, Worker } from 'bullmq';
 import { Redis } from 'ioredis';
@@ -9,7 +9,7 @@ import type { WorkloadManifest } from '../../schemas/manifest.js';
 import { digestOf } from '../bundle/digest.js';
 import { verifyBundle } from '../bundle/verify-bundle.js';
 import type { Store } from '../store/store.js';
-import type { CancelOutcome, EnqueueOutcome, JobFailure, JobLease, JobQueue, QueueOptions } from './job-queue.js';
+import { QueueUnavailableError, type CancelOutcome, type EnqueueOutcome, type JobFailure, type JobLease, type JobQueue, type QueueOptions } from './job-queue.js';
 import { laneOf } from './lanes.js';
 
 /** What the job index keeps beside BullMQ's own job: its lane (which queue holds it) and the request digest. */
@@ -30,6 +30,8 @@ type BullJob = Job<{ manifest: unknown } & JobMeta, BundleSummary>;
 
 const QUEUED: ReadonlySet<string> = new Set(['waiting', 'delayed', 'prioritized', 'waiting-children', 'paused']);
 const FAILURE_TEXT = /^\[([a-z-]+)\] ([\s\S]*)$/;
+/** How long a request waits for a (re)connecting Redis before it is answered 503. */
+const READY_WAIT_MS = 2000;
 
 /** An idempotency key names one job on every API instance: its id is derived from the key (UUID v8 layout). */
 function keyedJobId(key: string): string {
@@ -47,6 +49,8 @@ function keyedJobId(key: string): string {
 export class BullmqQueue implements JobQueue {
   readonly backend = 'redis' as const;
   private readonly redis: Redis;
+  /** BullMQ's fetchers and event readers block: they get their own connection that never gives up. */
+  private readonly blocking: Redis;
   private readonly queues = new Map<string, Queue>();
   private readonly claimers = new Map<string, Worker>();
   private readonly listeners = new Map<string, QueueEvents>();
@@ -62,8 +66,20 @@ export class BullmqQueue implements JobQueue {
     /** The API tier's bundle index; workers leave it out. */
     private readonly index?: Store,
   ) {
-    // BullMQ's blocking commands need requests that never give up on a reconnecting server.
-    this.redis = new Redis(url, { maxRetriesPerRequest: null });
+    // Requests fail at once while Redis is away (the API answers 503), rather than queueing in memory.
+    this.redis = new Redis(url, { enableOfflineQueue: false, maxRetriesPerRequest: 1 });
+    // Reconnect attempts repeat the same error: say it once per outage, and when it is over.
+    let down = false;
+    this.redis.on('error', (err) => {
+      if (!down) this.log.warn({ err: err.message }, 'lost the Redis connection; reconnecting');
+      down = true;
+    });
+    this.redis.on('ready', () => {
+      if (down) this.log.info('Redis connection back');
+      down = false;
+    });
+    this.blocking = new Redis(url, { maxRetriesPerRequest: null });
+    this.blocking.on('error', () => undefined);
     this.key = (name) => `${prefix}:re:${name}`;
     this.events.setMaxListeners(0);
   }
@@ -72,6 +88,8 @@ export class BullmqQueue implements JobQueue {
     let q = this.queues.get(lane);
     if (!q) {
       q = new Queue(lane, { connection: this.redis, prefix: this.prefix });
+      // Connection trouble is reported once by the connection's own listener.
+      q.on('error', () => undefined);
       this.queues.set(lane, q);
     }
     return q;
@@ -82,34 +100,36 @@ export class BullmqQueue implements JobQueue {
   }
 
   async submit(manifest: WorkloadManifest, idempotencyKey?: string): Promise<EnqueueOutcome> {
-    const id = idempotencyKey === undefined ? randomUUID() : keyedJobId(idempotencyKey);
-    const meta: JobMeta = { lane: laneOf(manifest.requires), requestDigest: digestOf(manifest), workloadId: manifest.id };
-    const replay = async (): Promise<EnqueueOutcome | undefined> => {
-      const seen = await this.meta(id);
-      const job = seen && (await this.job(id));
-      if (seen && job) return { outcome: seen.requestDigest === meta.requestDigest ? 'replayed' : 'key-conflict', job };
-      return undefined;
-    };
-    if (idempotencyKey !== undefined) {
-      const replayed = await replay();
-      if (replayed) return replayed;
-    }
-    const { queued, running } = await this.counts();
-    if (queued + running >= this.options.queueCap) return { outcome: 'full', depth: queued + running };
-    // HSETNX settles a race between two API instances given the same key: one of them adds the job.
-    if ((await this.redis.hsetnx(this.key('jobs'), id, JSON.stringify(meta))) === 0) {
-      const replayed = await replay();
-      if (replayed) return replayed;
-    }
-    await this.redis.sadd(this.key('lanes'), meta.lane);
-    await this.queue(meta.lane).add(
-      manifest.id,
-      { manifest, ...meta },
-      { jobId: id, attempts: this.options.maxAttempts, backoff: { type: 'exponential', delay: this.options.retryBackoffMs }, removeOnComplete: false, removeOnFail: false },
-    );
-    const job = (await this.job(id))!;
-    this.events.emit('job', job);
-    return { outcome: 'created', job };
+    return this.available('queueing a job', async () => {
+      const id = idempotencyKey === undefined ? randomUUID() : keyedJobId(idempotencyKey);
+      const meta: JobMeta = { lane: laneOf(manifest.requires), requestDigest: digestOf(manifest), workloadId: manifest.id };
+      const replay = async (): Promise<EnqueueOutcome | undefined> => {
+        const seen = await this.meta(id);
+        const job = seen && (await this.job(id));
+        if (seen && job) return { outcome: seen.requestDigest === meta.requestDigest ? 'replayed' : 'key-conflict', job };
+        return undefined;
+      };
+      if (idempotencyKey !== undefined) {
+        const replayed = await replay();
+        if (replayed) return replayed;
+      }
+      const { queued, running } = await this.counts();
+      if (queued + running >= this.options.queueCap) return { outcome: 'full', depth: queued + running };
+      // HSETNX settles a race between two API instances given the same key: one of them adds the job.
+      if ((await this.redis.hsetnx(this.key('jobs'), id, JSON.stringify(meta))) === 0) {
+        const replayed = await replay();
+        if (replayed) return replayed;
+      }
+      await this.redis.multi().sadd(this.key('lanes'), meta.lane).zadd(this.key('jobs-by-time'), Date.now(), id).exec();
+      await this.queue(meta.lane).add(
+        manifest.id,
+        { manifest, ...meta },
+        { jobId: id, attempts: this.options.maxAttempts, backoff: { type: 'exponential', delay: this.options.retryBackoffMs }, removeOnComplete: false, removeOnFail: false },
+      );
+      const job = (await this.job(id))!;
+      this.events.emit('job', job);
+      return { outcome: 'created', job };
+    });
   }
 
   private async meta(id: string): Promise<JobMeta | undefined> {
@@ -118,51 +138,79 @@ export class BullmqQueue implements JobQueue {
   }
 
   async job(id: string): Promise<JobStatus | undefined> {
-    const cancelled = await this.redis.hget(this.key('cancelled'), id);
-    if (cancelled) return JSON.parse(cancelled) as JobStatus;
-    const meta = await this.meta(id);
-    const job = meta && ((await this.queue(meta.lane).getJob(id)) as BullJob | undefined);
-    return job && statusOf(job, await job.getState());
+    return this.available('reading a job', async () => {
+      const cancelled = await this.redis.hget(this.key('cancelled'), id);
+      if (cancelled) return JSON.parse(cancelled) as JobStatus;
+      const meta = await this.meta(id);
+      const job = meta && ((await this.queue(meta.lane).getJob(id)) as BullJob | undefined);
+      return job && statusOf(job, await job.getState());
+    });
   }
 
   async jobs(limit = 100): Promise<JobStatus[]> {
-    const ids = Object.keys(await this.redis.hgetall(this.key('jobs')));
-    const all = (await Promise.all(ids.map((id) => this.job(id)))).filter((j): j is JobStatus => j !== undefined);
-    return all.sort((a, b) => b.createdAt.localeCompare(a.createdAt)).slice(0, limit);
+    return this.available('listing jobs', async () => {
+      const ids = await this.redis.zrevrange(this.key('jobs-by-time'), 0, limit - 1);
+      return (await Promise.all(ids.map((id) => this.job(id)))).filter((j): j is JobStatus => j !== undefined);
+    });
+  }
+
+  /** Give a connection that is (re)connecting a moment to become ready. */
+  private async connected(): Promise<void> {
+    if (this.redis.status === 'ready') return;
+    let timer: NodeJS.Timeout | undefined;
+    await Promise.race([once(this.redis, 'ready'), new Promise((r) => (timer = setTimeout(r, READY_WAIT_MS)))]).catch(() => undefined);
+    clearTimeout(timer);
+  }
+
+  /** Redis errors while it is unreachable become QueueUnavailableError; others stay what they are. */
+  private async available<T>(what: string, run: () => Promise<T>): Promise<T> {
+    await this.connected();
+    try {
+      return await run();
+    } catch (err) {
+      if (this.redis.status !== 'ready') throw new QueueUnavailableError(`the queue's Redis is unreachable (connection ${this.redis.status}) while ${what}`);
+      throw err;
+    }
   }
 
   async counts(): Promise<{ queued: number; running: number }> {
-    let queued = 0;
-    let running = 0;
-    for (const lane of await this.lanes()) {
-      const c = await this.queue(lane).getJobCounts('waiting', 'delayed', 'prioritized', 'active');
-      queued += (c.waiting ?? 0) + (c.delayed ?? 0) + (c.prioritized ?? 0);
-      running += c.active ?? 0;
-    }
-    return { queued, running };
+    return this.available('counting jobs', async () => {
+      let queued = 0;
+      let running = 0;
+      for (const lane of await this.lanes()) {
+        const c = await this.queue(lane).getJobCounts('waiting', 'delayed', 'prioritized', 'active');
+        queued += (c.waiting ?? 0) + (c.delayed ?? 0) + (c.prioritized ?? 0);
+        running += c.active ?? 0;
+      }
+      return { queued, running };
+    });
   }
 
   async typicalJobSeconds(): Promise<number | undefined> {
-    const done: number[] = [];
-    for (const lane of await this.lanes()) {
-      for (const j of await this.queue(lane).getJobs(['completed'], 0, 19)) if (j.finishedOn && j.processedOn) done.push((j.finishedOn - j.processedOn) / 1000);
-    }
-    return done.length > 0 ? done.reduce((a, b) => a + b, 0) / done.length : undefined;
+    return this.available('timing recent jobs', async () => {
+      const done: number[] = [];
+      for (const lane of await this.lanes()) {
+        for (const j of await this.queue(lane).getJobs(['completed'], 0, 19)) if (j.finishedOn && j.processedOn) done.push((j.finishedOn - j.processedOn) / 1000);
+      }
+      return done.length > 0 ? done.reduce((a, b) => a + b, 0) / done.length : undefined;
+    });
   }
 
   async cancel(id: string): Promise<CancelOutcome> {
-    const meta = await this.meta(id);
-    const job = meta && ((await this.queue(meta.lane).getJob(id)) as BullJob | undefined);
-    if (!job) return { outcome: 'missing' };
-    const current = (await this.job(id))!;
-    if (current.state !== 'queued' && current.state !== 'running') return { outcome: 'finished', job: current };
-    let was: 'queued' | 'running' = current.state;
-    // A waiting job is removed so it frees its slot; one that got locked meanwhile is stopped by its worker.
-    if (was === 'queued') await job.remove().catch(() => (was = 'running'));
-    const cancelled: JobStatus = { ...current, state: 'cancelled', error: 'cancelled by request', errorKind: 'cancelled', finishedAt: new Date().toISOString() };
-    await this.redis.hset(this.key('cancelled'), id, JSON.stringify(cancelled));
-    this.events.emit('job', cancelled);
-    return { outcome: 'cancelled', was, job: cancelled };
+    return this.available('cancelling a job', async () => {
+      const meta = await this.meta(id);
+      const job = meta && ((await this.queue(meta.lane).getJob(id)) as BullJob | undefined);
+      if (!job) return { outcome: 'missing' };
+      const current = (await this.job(id))!;
+      if (current.state !== 'queued' && current.state !== 'running') return { outcome: 'finished', job: current };
+      let was: 'queued' | 'running' = current.state;
+      // A waiting job is removed so it frees its slot; one that got locked meanwhile is stopped by its worker.
+      if (was === 'queued') await job.remove().catch(() => (was = 'running'));
+      const cancelled: JobStatus = { ...current, state: 'cancelled', error: 'cancelled by request', errorKind: 'cancelled', finishedAt: new Date().toISOString() };
+      await this.redis.hset(this.key('cancelled'), id, JSON.stringify(cancelled));
+      this.events.emit('job', cancelled);
+      return { outcome: 'cancelled', was, job: cancelled };
+    });
   }
 
   onChange(listener: (job: JobStatus) => void): () => void {
@@ -175,8 +223,8 @@ export class BullmqQueue implements JobQueue {
     let w = this.claimers.get(lane);
     if (!w) {
       const { leaseMs, maxAttempts } = this.options;
-      w = new Worker(lane, null, { connection: this.redis, prefix: this.prefix, autorun: false, lockDuration: leaseMs, stalledInterval: Math.max(100, leaseMs / 2), maxStalledCount: maxAttempts - 1 });
-      w.on('error', (err) => this.log.warn({ err, lane }, 'BullMQ worker error'));
+      w = new Worker(lane, null, { connection: this.blocking, prefix: this.prefix, autorun: false, lockDuration: leaseMs, stalledInterval: Math.max(100, leaseMs / 2), maxStalledCount: maxAttempts - 1 });
+      w.on('error', (err) => this.redis.status === 'ready' && this.log.warn({ err, lane }, 'BullMQ worker error'));
       void w.startStalledCheckTimer().catch((err: unknown) => this.log.warn({ err, lane }, 'stalled-job checker stopped'));
       this.claimers.set(lane, w);
     }
@@ -184,6 +232,7 @@ export class BullmqQueue implements JobQueue {
   }
 
   async claim(workerId: string, lanes: string[]): Promise<JobLease | undefined> {
+    await this.connected();
     for (const lane of lanes) {
       const token = `${workerId}:${randomUUID()}`;
       const job = (await this.claimer(lane).getNextJob(token, { block: false })) as BullJob | undefined;
@@ -211,21 +260,25 @@ export class BullmqQueue implements JobQueue {
   }
 
   async heartbeatWorker(info: WorkerInfo, ttlMs: number): Promise<void> {
+    await this.connected();
     await this.redis.multi().hset(this.key('workers'), info.id, JSON.stringify(info)).zadd(this.key('worker-beats'), Date.now() + ttlMs, info.id).exec();
   }
 
   async removeWorker(id: string): Promise<void> {
+    await this.connected();
     await this.redis.multi().hdel(this.key('workers'), id).zrem(this.key('worker-beats'), id).exec();
   }
 
   async workers(): Promise<WorkerInfo[]> {
-    const now = Date.now();
-    const gone = await this.redis.zrangebyscore(this.key('worker-beats'), '-inf', now);
-    if (gone.length > 0) await this.redis.multi().hdel(this.key('workers'), ...gone).zrem(this.key('worker-beats'), ...gone).exec();
-    const live = await this.redis.zrangebyscore(this.key('worker-beats'), now, '+inf');
-    if (live.length === 0) return [];
-    const infos = await this.redis.hmget(this.key('workers'), ...live);
-    return infos.filter((i): i is string => i !== null).map((i) => JSON.parse(i) as WorkerInfo).sort((a, b) => a.id.localeCompare(b.id));
+    return this.available('listing workers', async () => {
+      const now = Date.now();
+      const gone = await this.redis.zrangebyscore(this.key('worker-beats'), '-inf', now);
+      if (gone.length > 0) await this.redis.multi().hdel(this.key('workers'), ...gone).zrem(this.key('worker-beats'), ...gone).exec();
+      const live = await this.redis.zrangebyscore(this.key('worker-beats'), now, '+inf');
+      if (live.length === 0) return [];
+      const infos = await this.redis.hmget(this.key('workers'), ...live);
+      return infos.filter((i): i is string => i !== null).map((i) => JSON.parse(i) as WorkerInfo).sort((a, b) => a.id.localeCompare(b.id));
+    });
   }
 
   emit(id: string): void {
@@ -234,6 +287,8 @@ export class BullmqQueue implements JobQueue {
 
   /** API tier: hear every lane's job events, index completed bundles, clean up after dead writers. */
   async start(): Promise<void> {
+    await this.connected();
+    if (this.redis.status !== 'ready') this.log.warn({ status: this.redis.status }, 'Redis is not reachable yet: requests are answered 503 until it is');
     if (!this.index) return;
     const tick = () => void this.reconcile().catch((err: unknown) => this.log.error({ err }, 'queue reconcile failed'));
     tick();
@@ -245,7 +300,8 @@ export class BullmqQueue implements JobQueue {
     const index = this.index!;
     for (const lane of await this.lanes()) {
       if (!this.listeners.has(lane)) {
-        const events = new QueueEvents(lane, { connection: this.redis, prefix: this.prefix });
+        const events = new QueueEvents(lane, { connection: this.blocking, prefix: this.prefix });
+        events.on('error', () => undefined);
         for (const name of ['waiting', 'active', 'progress', 'stalled', 'failed', 'removed', 'retries-exhausted'] as const) events.on(name, ({ jobId }: { jobId: string }) => this.emit(jobId));
         events.on('completed', ({ jobId }) => void this.indexCompleted(jobId).finally(() => this.emit(jobId)));
         this.listeners.set(lane, events);
@@ -286,7 +342,7 @@ export class BullmqQueue implements JobQueue {
     await Promise.all([...this.listeners.values()].map((e) => e.close()));
     await Promise.all([...this.claimers.values()].map((w) => w.close(true)));
     await Promise.all([...this.queues.values()].map((q) => q.close()));
-    await this.redis.quit().catch(() => undefined);
+    await Promise.all([this.redis.quit().catch(() => undefined), this.blocking.quit().catch(() => undefined)]);
   }
 }
 

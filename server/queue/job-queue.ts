@@ -27,6 +27,9 @@ export function queueOptionsFrom(config: ServiceConfig): QueueOptions {
   return { queueCap: config.queueCap, maxAttempts: config.maxAttempts, leaseMs: config.leaseMs, retryBackoffMs: config.retryBackoffMs };
 }
 
+/** The queue's store cannot be reached (Redis down): the HTTP tier answers 503 instead of waiting. */
+export class QueueUnavailableError extends Error {}
+
 /** Why a job stopped without succeeding, as the worker classified it. */
 export interface JobFailure {
   kind: string;

@@ -12,6 +12,7 @@ import { SqliteQueue } from '../../server/queue/sqlite-queue.js';
 import { Store } from '../../server/store/store.js';
 import { cheapAurora } from '../helpers/cheap-workload.js';
 import { startRedis, type RedisServer } from '../helpers/redis-server.js';
+import { startService } from '../helpers/service.js';
 
 /**
  * The same queue guarantees on both backends, against the real SQLite file and a real Redis:
@@ -236,4 +237,24 @@ describe.each(backends)('the %s queue backend', (_name, backend) => {
     await q.removeWorker('w-1');
     expect(await q.workers()).toEqual([]);
   });
+});
+
+describe('an API tier whose Redis goes away', () => {
+  it('answers 503 with Retry-After instead of hanging, and /healthz reports the queue unreachable', async () => {
+    const own = await startRedis();
+    const api = await startService({ queueUrl: own.url, queuePrefix: `re-test-${randomUUID().slice(0, 8)}`, worker: false });
+    try {
+      expect((await fetch(`${api.base}/v1/workloads`, { method: 'POST', body: JSON.stringify(cheapAurora()), headers: { 'content-type': 'application/json' } })).status).toBe(202);
+      await own.stop();
+      const res = await fetch(`${api.base}/v1/workloads`, { method: 'POST', body: JSON.stringify(cheapAurora()), headers: { 'content-type': 'application/json' } });
+      expect(res.status).toBe(503);
+      expect(res.headers.get('retry-after')).toBe('5');
+      expect(((await res.json()) as { error: string }).error).toMatch(/^the queue's Redis is unreachable \(connection \w+\) while [a-z ]+; retry after 5 s$/);
+      expect((await fetch(`${api.base}/v1/jobs`)).status).toBe(503);
+      const health = (await (await fetch(`${api.base}/healthz`)).json()) as Record<string, unknown>;
+      expect(health).toMatchObject({ status: 'degraded', queue: { backend: 'redis', reachable: false, queued: null, running: null }, liveWorkers: null });
+    } finally {
+      await api.close();
+    }
+  }, 30_000);
 });
