@@ -9,6 +9,9 @@ import type { Store } from '../store/store.js';
 import type { CancelOutcome, EnqueueOutcome, JobFailure, JobLease, JobQueue, QueueOptions } from './job-queue.js';
 import { laneOf } from './lanes.js';
 
+/** How often changes made by other processes are looked for. */
+const WATCH_MS = 1000;
+
 /**
  * The embedded backend: jobs in the store's SQLite file. Workers in this process and in other
  * processes on the same data folder claim jobs in transactions; a lease renewed by the worker's
@@ -20,6 +23,9 @@ export class SqliteQueue implements JobQueue {
   /** Workers of this process: their jobs are known to be alive, whatever their lease says. */
   private readonly localWorkers = new Set<string>();
   private sweeper: NodeJS.Timeout | undefined;
+  private watcher: NodeJS.Timeout | undefined;
+  /** The last state emitted per job, so a change is heard once whichever process made it. */
+  private readonly heard = new Map<string, string>();
 
   constructor(
     private readonly store: Store,
@@ -34,10 +40,23 @@ export class SqliteQueue implements JobQueue {
     sweep();
     this.sweeper = setInterval(sweep, this.options.leaseMs / 2);
     this.sweeper.unref();
+    // Workers in other processes on this data folder change jobs too: re-read the open ones.
+    let since = new Date().toISOString();
+    this.watcher = setInterval(() => {
+      const now = new Date().toISOString();
+      const current = this.store.openOrFinishedSince(since);
+      for (const job of current) this.emit(job);
+      // Jobs that finished before `since` are not read again: forget them.
+      const ids = new Set(current.map((j) => j.id));
+      for (const id of this.heard.keys()) if (!ids.has(id)) this.heard.delete(id);
+      since = now;
+    }, WATCH_MS);
+    this.watcher.unref();
   }
 
   async close(): Promise<void> {
     clearInterval(this.sweeper);
+    clearInterval(this.watcher);
   }
 
   async submit(manifest: WorkloadManifest, idempotencyKey?: string): Promise<EnqueueOutcome> {
@@ -114,7 +133,11 @@ export class SqliteQueue implements JobQueue {
   }
 
   emit(job: JobStatus | undefined): void {
-    if (job) this.events.emit('job', job);
+    if (!job) return;
+    const state = `${job.state} ${job.attempts} ${job.progress} ${job.message}`;
+    if (this.heard.get(job.id) === state) return;
+    this.heard.set(job.id, state);
+    this.events.emit('job', job);
   }
 
   private async sweep(): Promise<void> {

@@ -73,6 +73,11 @@ export class Store {
     return (this.db.prepare('SELECT * FROM jobs ORDER BY created_at DESC, rowid DESC LIMIT ?').all(limit) as JobRow[]).map(toJob);
   }
 
+  /** Queued and running jobs, and those finished since `since` (ISO time): what a change watcher re-reads. */
+  openOrFinishedSince(since: string): JobStatus[] {
+    return (this.db.prepare("SELECT * FROM jobs WHERE state IN ('queued', 'running') OR finished_at >= ? ORDER BY created_at, rowid").all(since) as JobRow[]).map(toJob);
+  }
+
   countByState(state: JobState): number {
     return (this.db.prepare('SELECT COUNT(*) AS n FROM jobs WHERE state = ?').get(state) as { n: number }).n;
   }

@@ -36,21 +36,21 @@ async function until<T>(what: string, probe: () => Promise<T | undefined | false
   throw new Error(`timed out waiting for ${what}\n${workers.map((w) => w.log().slice(-2000)).join('\n')}`);
 }
 
-beforeAll(async () => {
-  redis = await startRedis();
-  shared = await mkdtemp(path.join(os.tmpdir(), 're-shared-bundles-'));
-  api = await startService({ queueUrl: redis.url, queuePrefix: prefix, worker: false, bundlesDir: shared, leaseMs: LEASE_MS, rateLimitPerMinute: 0, queueCap: 100 });
-  startWorker();
-  startWorker();
-});
-
-afterAll(async () => {
-  for (const w of workers) w.kill();
-  await api?.close();
-  await redis?.stop();
-});
-
 describe('an API tier and two GPU workers on Redis (real Chromium in each worker)', () => {
+  beforeAll(async () => {
+    redis = await startRedis();
+    shared = await mkdtemp(path.join(os.tmpdir(), 're-shared-bundles-'));
+    api = await startService({ queueUrl: redis.url, queuePrefix: prefix, worker: false, bundlesDir: shared, leaseMs: LEASE_MS, rateLimitPerMinute: 0, queueCap: 100 });
+    startWorker();
+    startWorker();
+  });
+
+  afterAll(async () => {
+    for (const w of workers) w.kill();
+    await api?.close();
+    await redis?.stop();
+  });
+
   it('spreads 20 jobs over both workers, recovers a killed worker’s job on the other, lands every bundle once, and holds a hardware-only job', async () => {
     const live = await until('two registered workers', async () => {
       const ws = await get<WorkerInfo[]>('/v1/workers');
@@ -118,3 +118,56 @@ describe('an API tier and two GPU workers on Redis (real Chromium in each worker
     expect(overview).toContain(survivor.id);
   }, 600_000);
 });
+
+describe('an API tier and a worker process on one data folder (the embedded SQLite queue)', () => {
+  it('runs jobs in the worker process, streams their changes to the API’s live view, and drains on SIGTERM by releasing its job', async () => {
+    const dataDir = await mkdtemp(path.join(os.tmpdir(), 're-sqlite-workers-'));
+    const svc = await startService({ dataDir, worker: false, leaseMs: LEASE_MS, rateLimitPerMinute: 0 });
+    const worker = spawnWorker({ RENDER_EVIDENCE_DATA: dataDir, RENDER_EVIDENCE_LEASE_MS: String(LEASE_MS), RENDER_EVIDENCE_SHUTDOWN_GRACE_MS: '0' });
+    const stream = new AbortController();
+    try {
+      const heard: JobStatus[] = [];
+      const events = await fetch(`${svc.base}/v1/events`, { signal: stream.signal });
+      void (async () => {
+        let buffer = '';
+        for await (const chunk of events.body!) {
+          buffer += Buffer.from(chunk).toString();
+          for (let end = buffer.indexOf('\n\n'); end >= 0; end = buffer.indexOf('\n\n')) {
+            const data = /^data: (.*)$/m.exec(buffer.slice(0, end));
+            if (data) heard.push(JSON.parse(data[1]!) as JobStatus);
+            buffer = buffer.slice(end + 2);
+          }
+        }
+      })().catch(() => undefined);
+      const [info] = await waitFor('the worker to register', async () => {
+        const ws = (await (await fetch(`${svc.base}/v1/workers`)).json()) as WorkerInfo[];
+        return ws.length === 1 && ws;
+      }, () => worker.log());
+      const ids: string[] = [];
+      for (let i = 0; i < 3; i++) ids.push(((await (await postJson(svc.base, { ...cheapAurora(), seed: 2000 + i })).json()) as { jobId: string }).jobId);
+      for (const id of ids) await waitFor(`job ${id}`, async () => heard.some((j) => j.id === id && j.state === 'succeeded'), () => worker.log());
+      expect(svc.store.bundles().map((b) => [b.jobId, b.workerId]).sort()).toEqual(ids.map((id) => [id, info!.id]).sort());
+      expect(heard.some((j) => ids.includes(j.id) && j.state === 'running' && j.workerId === info!.id)).toBe(true);
+
+      const long = ((await (await postJson(svc.base, cheapAurora(LONG_SAMPLING))).json()) as { jobId: string }).jobId;
+      await waitFor('the long job to sample', async () => svc.store.job(long)?.message?.startsWith('sampling'), () => worker.log());
+      await worker.stop();
+      expect(worker.child.exitCode).toBe(0);
+      expect(svc.store.job(long)).toMatchObject({ state: 'queued', attempts: 0, bundleId: null });
+      expect(await (await fetch(`${svc.base}/v1/workers`)).json()).toEqual([]);
+      expect(((await (await fetch(`${svc.base}/v1/jobs/${long}`)).json()) as JobStatus).message).toBe('waiting for any worker: no worker is live');
+    } finally {
+      stream.abort();
+      worker.kill();
+      await svc.close();
+    }
+  }, 180_000);
+});
+
+async function waitFor<T>(what: string, probe: () => Promise<T | undefined | false>, log: () => string, ms = 90_000): Promise<T> {
+  for (const deadline = Date.now() + ms; Date.now() < deadline; await new Promise((r) => setTimeout(r, 100))) {
+    const v = await probe();
+    if (v) return v;
+  }
+  throw new Error(`timed out waiting for ${what}\n${log().slice(-3000)}`);
+}
