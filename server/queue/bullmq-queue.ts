@@ -30,6 +30,10 @@ type BullJob = Job<{ manifest: unknown } & JobMeta, BundleSummary>;
 
 const QUEUED: ReadonlySet<string> = new Set(['waiting', 'delayed', 'prioritized', 'waiting-children', 'paused']);
 const FAILURE_TEXT = /^\[([a-z-]+)\] ([\s\S]*)$/;
+/** The submit lock: held for one count-and-add (milliseconds), waited for at most a few seconds. */
+const LOCK_TTL_MS = 5000;
+const LOCK_WAIT_MS = 5000;
+const RELEASE_LOCK = "if redis.call('get', KEYS[1]) == ARGV[1] then return redis.call('del', KEYS[1]) else return 0 end";
 /** How long a request waits for a (re)connecting Redis before it is answered 503. */
 const READY_WAIT_MS = 2000;
 
@@ -113,23 +117,44 @@ export class BullmqQueue implements JobQueue {
         const replayed = await replay();
         if (replayed) return replayed;
       }
-      const { queued, running } = await this.counts();
-      if (queued + running >= this.options.queueCap) return { outcome: 'full', depth: queued + running };
-      // HSETNX settles a race between two API instances given the same key: one of them adds the job.
-      if ((await this.redis.hsetnx(this.key('jobs'), id, JSON.stringify(meta))) === 0) {
-        const replayed = await replay();
-        if (replayed) return replayed;
-      }
-      await this.redis.multi().sadd(this.key('lanes'), meta.lane).zadd(this.key('jobs-by-time'), Date.now(), id).exec();
-      await this.queue(meta.lane).add(
-        manifest.id,
-        { manifest, ...meta },
-        { jobId: id, attempts: this.options.maxAttempts, backoff: { type: 'exponential', delay: this.options.retryBackoffMs }, removeOnComplete: false, removeOnFail: false },
-      );
+      // One submitter at a time across every API instance, so the cap holds between the count and the add.
+      const added = await this.exclusively('submit', async (): Promise<EnqueueOutcome | undefined> => {
+        const { queued, running } = await this.counts();
+        if (queued + running >= this.options.queueCap) return { outcome: 'full', depth: queued + running };
+        // The key was used meanwhile: answer as a replay. An index entry without its job is what a
+        // submitter that died between the two writes leaves; this request adds the job.
+        if ((await this.redis.hsetnx(this.key('jobs'), id, JSON.stringify(meta))) === 0) {
+          const replayed = await replay();
+          if (replayed) return replayed;
+        }
+        await this.redis.multi().sadd(this.key('lanes'), meta.lane).zadd(this.key('jobs-by-time'), Date.now(), id).exec();
+        await this.queue(meta.lane).add(
+          manifest.id,
+          { manifest, ...meta },
+          { jobId: id, attempts: this.options.maxAttempts, backoff: { type: 'exponential', delay: this.options.retryBackoffMs }, removeOnComplete: false, removeOnFail: false },
+        );
+        return undefined;
+      });
+      if (added) return added;
       const job = (await this.job(id))!;
       this.events.emit('job', job);
       return { outcome: 'created', job };
     });
+  }
+
+  /** Run `fn` holding a Redis lock shared by every instance on this prefix (released by its token only). */
+  private async exclusively<T>(name: string, fn: () => Promise<T>): Promise<T> {
+    const lock = this.key(`lock:${name}`);
+    const token = randomUUID();
+    for (const deadline = Date.now() + LOCK_WAIT_MS; (await this.redis.set(lock, token, 'PX', LOCK_TTL_MS, 'NX')) !== 'OK'; ) {
+      if (Date.now() > deadline) throw new QueueUnavailableError(`another instance held the ${name} lock for over ${LOCK_WAIT_MS} ms`);
+      await new Promise((r) => setTimeout(r, 5));
+    }
+    try {
+      return await fn();
+    } finally {
+      await this.redis.eval(RELEASE_LOCK, 1, lock, token);
+    }
   }
 
   private async meta(id: string): Promise<JobMeta | undefined> {
@@ -289,11 +314,24 @@ export class BullmqQueue implements JobQueue {
   async start(): Promise<void> {
     await this.connected();
     if (this.redis.status !== 'ready') this.log.warn({ status: this.redis.status }, 'Redis is not reachable yet: requests are answered 503 until it is');
+    else await this.checkPersistence();
     if (!this.index) return;
     const tick = () => void this.reconcile().catch((err: unknown) => this.log.error({ err }, 'queue reconcile failed'));
     tick();
     this.timer = setInterval(tick, Math.min(2000, this.options.leaseMs / 2));
     this.timer.unref();
+  }
+
+  /** A 202 promises the job survives: say so when this Redis would lose it on a restart. */
+  private async checkPersistence(): Promise<void> {
+    try {
+      const [, aof] = (await this.redis.config('GET', 'appendonly')) as string[];
+      const [, fsync] = (await this.redis.config('GET', 'appendfsync')) as string[];
+      if (aof !== 'yes') this.log.warn('Redis runs without the append-only file: jobs accepted since its last snapshot are lost if it restarts (run it with --appendonly yes)');
+      else if (fsync !== 'always') this.log.info({ appendfsync: fsync }, 'Redis fsyncs its append-only file less than every write: a power loss can drop the last second of accepted jobs');
+    } catch {
+      // Managed Redis often refuses CONFIG: nothing to say then.
+    }
   }
 
   private async reconcile(): Promise<void> {

@@ -115,6 +115,20 @@ describe.each(backends)('the %s queue backend', (_name, backend) => {
     expect(await q.submit(manifest())).toEqual({ outcome: 'full', depth: 2 });
   });
 
+  it('holds the cap and the idempotency key across two instances submitting at once', async () => {
+    const place = await backend.place();
+    const [a, b] = [backend.open(place, { ...OPTIONS, queueCap: 5 }), backend.open(place, { ...OPTIONS, queueCap: 5 })];
+    const outcomes = await Promise.all(Array.from({ length: 16 }, (_, i) => (i % 2 ? a : b).submit(manifest({ seed: i }))));
+    expect(outcomes.filter((o) => o.outcome === 'created')).toHaveLength(5);
+    expect(outcomes.filter((o) => o.outcome === 'full')).toHaveLength(11);
+    const place2 = await backend.place();
+    const [c, d] = [backend.open(place2), backend.open(place2)];
+    const same = await Promise.all(Array.from({ length: 6 }, (_, i) => (i % 2 ? c : d).submit(manifest(), 'shared-key')));
+    expect(same.filter((o) => o.outcome === 'created')).toHaveLength(1);
+    expect(new Set(same.map((o) => (o.outcome === 'full' ? '' : o.job.id))).size).toBe(1);
+    expect(await c.jobs()).toHaveLength(1);
+  });
+
   it('gives a job that requires a hardware adapter only to a worker serving that lane', async () => {
     const q = backend.open(await backend.place());
     const hw = await q.submit(manifest({ requires: { adapterClass: 'hardware' } }));
