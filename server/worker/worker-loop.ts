@@ -187,7 +187,10 @@ export class WorkerLoop {
   private async settleFailure(lease: JobLease, err: unknown, signal: AbortSignal, log: Logger): Promise<void> {
     if (signal.aborted || err instanceof JobNotOurs) {
       const why = (signal.reason as StopReason | undefined) ?? 'lease-lost';
+      // Shutdown gives the job back. Otherwise settle it as cancelled where it is still ours (on BullMQ
+      // a cancelled job would else hold its lock until it lapsed); a job taken over refuses this.
       if (why === 'shutdown') await lease.release();
+      else await lease.fail({ kind: 'cancelled', reason: `stopped: ${why}` }, false);
       log.warn({ why }, 'job stopped before it finished');
       return;
     }

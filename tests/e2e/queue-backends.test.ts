@@ -225,7 +225,10 @@ describe.each(backends)('the %s queue backend', (_name, backend) => {
     expect(await q.job(running.job.id)).toMatchObject({ state: 'cancelled', bundleId: null });
     expect((await q.cancel(running.job.id)).outcome).toBe('finished');
     expect((await q.cancel(randomUUID())).outcome).toBe('missing');
-    expect(await q.counts()).toMatchObject({ queued: 0 });
+    // The worker settles its stopped job; it stays cancelled and stops counting as running.
+    await lease.fail({ kind: 'cancelled', reason: 'stopped: cancelled' }, false);
+    expect(await q.job(running.job.id)).toMatchObject({ state: 'cancelled' });
+    expect(await q.counts()).toEqual({ queued: 0, running: 0 });
   });
 
   it('gives a released job (graceful drain) back to the queue for another worker', async () => {
