@@ -307,7 +307,10 @@ export class BullmqQueue implements JobQueue {
   }
 
   emit(id: string): void {
-    void this.job(id).then((job) => job && this.events.emit('job', job));
+    this.job(id).then(
+      (job) => job && this.events.emit('job', job),
+      () => undefined,
+    );
   }
 
   /** API tier: hear every lane's job events, index completed bundles, clean up after dead writers. */

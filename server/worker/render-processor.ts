@@ -17,7 +17,7 @@ export function renderProcessor(runtime: RenderRuntime, bundlesDir: string): Job
   return {
     async process(lease, { signal, workerId }) {
       const manifest = WorkloadManifest.parse(lease.manifest);
-      const run = await runWorkload(runtime, manifest, bundlesDir, (fraction, message) => void lease.progress(fraction, message), {
+      const run = await runWorkload(runtime, manifest, bundlesDir, (fraction, message) => void lease.progress(fraction, message).catch(() => undefined), {
         signal,
         producer: { workerId, host: os.hostname(), lane: lease.job.lane },
         beforeWrite: async (bundleId) => {

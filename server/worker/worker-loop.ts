@@ -139,12 +139,17 @@ export class WorkerLoop {
 
   private async loop(): Promise<void> {
     await this.register();
+    let failing = false;
     while (!this.stopping) {
       let lease: JobLease | undefined;
       try {
         lease = await this.queue.claim(this.id, this.lanes);
+        if (failing) this.log.info('claiming jobs again');
+        failing = false;
       } catch (err) {
-        this.log.error({ err }, 'could not claim a job');
+        // Once per outage (the queue's store is away), not every poll.
+        if (!failing) this.log.error({ err }, 'could not claim a job; retrying');
+        failing = true;
       }
       if (lease) await this.execute(lease);
       else await Promise.race([this.queue.waitForWork(this.lanes, this.options.idlePollMs), this.pause(this.options.idlePollMs)]);
