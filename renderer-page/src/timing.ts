@@ -17,7 +17,12 @@ function pool(renderer: WebGPURenderer, type: (typeof POOL_TYPES)[number]): Time
   return backend.timestampQueryPool?.[type];
 }
 
-let frameSerial = 0;
+/**
+ * Our frame ids start far above three's own: its animation loop sets info.frame from a per-tick
+ * counter, so renders outside our timed frames (graph build, readback) carry small ids that a serial
+ * from 1 would reuse, and their passes would be summed into a sampled frame.
+ */
+let frameSerial = 1_000_000_000;
 
 /**
  * Render one frame and return its GPU time. three's resolve returns the *previous* value when no
@@ -26,7 +31,7 @@ let frameSerial = 0;
  */
 export async function timedFrame(renderer: WebGPURenderer, arm: string, draw: () => void): Promise<PageSample> {
   const frame = ++frameSerial;
-  // Without an animation loop three never advances info.frame; our own id keys this frame's queries.
+  // Set just before the synchronous draw, so this frame's queries are keyed by our own id.
   (renderer.info as { frame: number }).frame = frame;
   const started = performance.now();
   draw();
@@ -41,12 +46,9 @@ export async function timedFrame(renderer: WebGPURenderer, arm: string, draw: ()
       await renderer.resolveTimestampsAsync(type);
       const p = pool(renderer, type)!;
       if (!p.frames.includes(frame)) resolved = false;
-      for (const [uid, ms] of p.timestamps) {
-        if (uid.endsWith(suffix)) {
-          passes.push({ uid, ms });
-          p.timestamps.delete(uid);
-        }
-      }
+      for (const [uid, ms] of p.timestamps) if (uid.endsWith(suffix)) passes.push({ uid, ms });
+      // What else resolved belongs to renders outside timed frames: it is never read.
+      p.timestamps.clear();
     }
     if (resolved) gpuMs = passes.reduce((s, p) => s + p.ms, 0);
   } else {
