@@ -43,6 +43,8 @@ export class BrowserDriver {
         // puppeteer edits the array it is given (it merges --enable-features): hand it a copy.
         args: [...flags],
         userDataDir: profileDir,
+        // DevTools over a pipe: Chromium exits when this process dies (a killed worker leaves no browser behind).
+        pipe: true,
         protocolTimeout: options.pageCallTimeoutMs + 30_000,
       });
       return new BrowserDriver(browser, flags, await browser.version(), options, profileDir, faults);

@@ -7,7 +7,7 @@ import type { JobStatus, WorkerInfo } from '../../schemas/api.js';
 import { cheapAurora, LONG_SAMPLING, postJson } from '../helpers/cheap-workload.js';
 import { startRedis, type RedisServer } from '../helpers/redis-server.js';
 import { startService, type TestService } from '../helpers/service.js';
-import { spawnWorker, type WorkerProcess } from '../helpers/worker-process.js';
+import { isAlive, spawnWorker, type WorkerProcess } from '../helpers/worker-process.js';
 
 /**
  * The API tier (no worker) and two `render-evidence worker` processes on one machine against a real
@@ -46,7 +46,7 @@ describe('an API tier and two GPU workers on Redis (real Chromium in each worker
   });
 
   afterAll(async () => {
-    for (const w of workers) w.kill();
+    await Promise.all(workers.map((w) => w.stop()));
     await api?.close();
     await redis?.stop();
   });
@@ -76,7 +76,12 @@ describe('an API tier and two GPU workers on Redis (real Chromium in each worker
     }, 180_000);
     const victimWorker = live.find((w) => w.id === victim.workerId)!;
     const survivor = live.find((w) => w.id !== victim.workerId)!;
-    workers.find((w) => w.child.pid === victimWorker.pid)!.kill();
+    const victimProcess = workers.find((w) => w.child.pid === victimWorker.pid)!;
+    const victimBrowser = await victimProcess.children();
+    expect(victimBrowser.length).toBeGreaterThan(0);
+    victimProcess.kill();
+    // Its Chromium exits with it (DevTools over a pipe): a dead worker leaves no browser running.
+    await until('the killed worker’s Chromium to exit', async () => victimBrowser.every((pid) => !isAlive(pid)), 15_000);
 
     const finished = await until('every job finished', async () => {
       const all = await Promise.all(ids.map((id) => get<JobStatus>(`/v1/jobs/${id}`)));
