@@ -178,6 +178,7 @@ export const CaptureSessionDocument = z.strictObject({
   workloadManifestSha256: Sha256,
   producer: Producer,
 });
+export type CaptureSessionDocument = z.infer<typeof CaptureSessionDocument>;
 
 export const WriteLedger = z.strictObject({
   ...header,

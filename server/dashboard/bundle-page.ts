@@ -1,5 +1,5 @@
 import type { BundleSummary } from '../../schemas/api.js';
-import type { FrameTrace, GatesFile, PerformanceEnvelope, RendererInfo, SweepResults } from '../../schemas/bundle-files.js';
+import type { FrameTrace, GatesFile, PerformanceEnvelope, Producer, RendererInfo, SweepResults } from '../../schemas/bundle-files.js';
 import { histogramSvg } from './histogram-svg.js';
 import type { EvidenceManifest } from '../../schemas/evidence-manifest.js';
 import type { LabelledNumber } from '../../schemas/labelled.js';
@@ -16,6 +16,8 @@ export interface BundleView {
   baseline: BundleSummary | undefined;
   renderer: RendererInfo;
   trace: FrameTrace;
+  /** Which worker measured it, in which lane, and why its arms stayed on that worker. */
+  producer: Producer;
 }
 
 const fmt = (n: LabelledNumber | undefined) => (n ? `${Number(n.value.toPrecision(5))} ${n.unit}` : '—');
@@ -56,6 +58,7 @@ export function bundlePage(v: BundleView): string {
     ['three', `${r.threeRevision}, WebGPU backend ${r.isWebGPUBackend}, timestamp queries ${r.timestampQuerySupported}, reversed depth ${r.reversedDepthBuffer}`],
     ['Limits', ['maxTextureDimension2D', 'maxColorAttachmentBytesPerSample', 'maxStorageTexturesPerShaderStage', 'maxComputeWorkgroupSizeX'].map((k) => `${k} ${r.limits[k]?.value ?? '—'}`).join(', ')],
     ['Features', r.features.join(', ') || 'none'],
+    ['Measured by', `worker ${v.producer.workerId} on ${v.producer.host}, lane ${v.producer.lane}; ${v.producer.placement}`],
   ];
   const p = v.performance;
   const timingRows = p.arms.map((a) => html`<tr><td>${a.name}</td><td>${a.samples.value}</td><td>${fmt(a.stats?.p50)}</td><td>${fmt(a.stats?.p95)}</td><td>${a.stats?.cv ? a.stats.cv.value.toFixed(3) : '—'}</td></tr>`);

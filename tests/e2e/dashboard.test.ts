@@ -130,6 +130,8 @@ describe('dashboard in real headless Chromium', () => {
     for (const img of images) expect(img.ok, img.alt).toBe(true);
     expect(t).toMatch(/Chromium flags\s+--enable-unsafe-webgpu/);
     expect(t).toMatch(/three\s+0\.185\.1/);
+    expect(t).toMatch(/Measured by\s+worker \S+ on \S+, lane any; one worker: 1 paired timing comparison\(s\) interleave their arms/);
+    expect(t).toMatch(/measured by worker \S+\./);
     expect(await page.$('svg.histogram')).not.toBeNull();
     expect(await page.$$eval('table[aria-labelledby="extremes"] tbody tr', (r) => r.length)).toBeGreaterThan(5);
     await page.screenshot({ path: path.join(ARTIFACTS, 'dashboard-bundle.png'), fullPage: true });

@@ -2,7 +2,7 @@ import { readFile } from 'node:fs/promises';
 import path from 'node:path';
 import type { FastifyPluginAsyncZod } from 'fastify-type-provider-zod';
 import { z } from 'zod';
-import type { FrameTrace, GatesFile, PerformanceEnvelope, RendererInfo, RenderTargets, SweepResults } from '../../../schemas/bundle-files.js';
+import type { CaptureSessionDocument, FrameTrace, GatesFile, PerformanceEnvelope, RendererInfo, RenderTargets, SweepResults } from '../../../schemas/bundle-files.js';
 import type { EvidenceManifest } from '../../../schemas/evidence-manifest.js';
 import { errorHeatmap } from '../../image/error-metrics.js';
 import { heatmapPng } from '../../image/heatmap-png.js';
@@ -80,6 +80,7 @@ export const dashboardRoutes: FastifyPluginAsyncZod<AppDeps> = async (app, { sto
       baseline: store.baselineOf(summary.workloadId),
       renderer: await read<RendererInfo>('renderer-info.json'),
       trace: await read<FrameTrace>('frame-trace.json'),
+      producer: (await read<CaptureSessionDocument>('capture-session.json')).producer,
     });
     return reply.type('text/html; charset=utf-8').send(html);
   });
