@@ -43,13 +43,17 @@ export class SqliteQueue implements JobQueue {
     // Workers in other processes on this data folder change jobs too: re-read the open ones.
     let since = new Date().toISOString();
     this.watcher = setInterval(() => {
-      const now = new Date().toISOString();
-      const current = this.store.openOrFinishedSince(since);
-      for (const job of current) this.emit(job);
-      // Jobs that finished before `since` are not read again: forget them.
-      const ids = new Set(current.map((j) => j.id));
-      for (const id of this.heard.keys()) if (!ids.has(id)) this.heard.delete(id);
-      since = now;
+      try {
+        const now = new Date().toISOString();
+        const current = this.store.openOrFinishedSince(since);
+        for (const job of current) this.emit(job);
+        // Jobs that finished before `since` are not read again: forget them.
+        const ids = new Set(current.map((j) => j.id));
+        for (const id of this.heard.keys()) if (!ids.has(id)) this.heard.delete(id);
+        since = now;
+      } catch (err) {
+        this.log.warn({ err }, 'could not re-read jobs (the database is busy); trying again');
+      }
     }, WATCH_MS);
     this.watcher.unref();
   }
