@@ -4,7 +4,7 @@ import { bloom } from 'three/addons/tsl/display/BloomNode.js';
 import { atlasLayout, fluidTextures, gridDims, type Vec3 } from '../../../server/derived/fluid-grid.js';
 import { fluidKernels, storage3d, texture3DLoad, type FluidTextures } from './fluid-kernels.js';
 import type { ArmBuilder, ReadbackView } from './types.js';
-import { describeTarget, hdrTarget } from './targets.js';
+import { describeTarget, hdrTarget, scenePass } from './targets.js';
 
 // eslint-disable-next-line @typescript-eslint/no-explicit-any
 type T = any;
@@ -233,7 +233,7 @@ export const buildFluidFire: ArmBuilder<'fluid-fire'> = (renderer, arm) => {
     draw,
     views: [{ name: 'hdr', role: 'final-hdr-no-bloom', target: hdr, texelType: 'float16', draw: () => undefined }, ...(bloomed ? [bloomed] : []), ...emissions, ...atlases],
     passes: () => [
-      { name: 'fluid-scene', kind: 'scene', attachments: describeTarget(sceneTarget, () => ['output']) },
+      scenePass('fluid-scene', sceneTarget),
       { name: 'fluid-raymarch', kind: 'fullscreen', attachments: describeTarget(hdr, () => ['output']) },
     ],
     nodeCounts: () => ({}),

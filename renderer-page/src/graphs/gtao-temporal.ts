@@ -3,7 +3,7 @@ import { builtinAOContext, mrt, output, pass, velocity } from 'three/tsl';
 import TRAANode, { traa } from 'three/addons/tsl/display/TRAANode.js';
 import { AO_VIEW } from '../../../schemas/gtao-probe.js';
 import type { ArmBuilder, PassDescription } from './types.js';
-import { describeTarget, hdrTarget } from './targets.js';
+import { describeTarget, hdrTarget, scenePass } from './targets.js';
 import { aoChain, countNodes } from './gtao-chain.js';
 import { buildAoScene } from './gtao-scenes.js';
 import { geometryView, imageView, nextFrame, scalarView, type OwnedView } from './gtao-views.js';
@@ -111,7 +111,7 @@ export const buildGtaoTemporal: ArmBuilder<'gtao'> = (renderer, arm) => {
   }
 
   const passes = (): PassDescription[] => {
-    const out = [...(chain?.passes() ?? []), { name: 'lit', kind: 'scene', attachments: describeTarget(litPass.renderTarget, () => ['output']) }];
+    const out = [...(chain?.passes() ?? []), scenePass('lit', litPass.renderTarget)];
     out.push({ name: 'output', kind: 'output', attachments: describeTarget(target, () => ['output']) });
     return out;
   };

@@ -2,7 +2,7 @@ import * as THREE from 'three/webgpu';
 import { vec3, vec4 } from 'three/tsl';
 import { AO_REGION, AO_VIEW } from '../../../schemas/gtao-probe.js';
 import type { ArmBuilder, ArmOf, PassDescription } from './types.js';
-import { describeTarget, hdrTarget } from './targets.js';
+import { describeTarget, hdrTarget, scenePass } from './targets.js';
 import { aoChain, countNodes, litOutput, type AoChain } from './gtao-chain.js';
 import { buildAoScene, scrambleUvs } from './gtao-scenes.js';
 import { buildGtaoTemporal } from './gtao-temporal.js';
@@ -108,7 +108,7 @@ export const buildGtao: ArmBuilder<'gtao'> = (renderer, arm) => {
   // Only what this arm draws: the prepass alone, the AO chain without the lit pass, or all of it.
   const passes = (): PassDescription[] => [
     ...(chain?.passes() ?? []).slice(0, graph.drawUntil === 'prepass' ? 1 : undefined),
-    ...(graph.drawUntil === 'lit' ? [{ name: 'lit', kind: 'scene', attachments: describeTarget(lit.litPass.renderTarget, () => ['output']) }] : []),
+    ...(graph.drawUntil === 'lit' ? [scenePass('lit', lit.litPass.renderTarget)] : []),
     { name: 'output', kind: 'output', attachments: describeTarget(target, () => ['output']) },
   ];
   const roots = (): THREE.Node[] => (graph.drawUntil === 'lit' ? [lit.outputNode, lit.litPass, ...(chain ? [chain.materialVisibility] : [])] : [pipeline.outputNode]);

@@ -1,7 +1,7 @@
 import * as THREE from 'three/webgpu';
 import { dFdx, dFdy, floor, fract, texture, uv, vec2 } from 'three/tsl';
 import type { ArmBuilder } from './types.js';
-import { describeTarget, hdrTarget } from './targets.js';
+import { hdrTarget, scenePass } from './targets.js';
 import { UNIFORM_RADIANCE } from './material-plate.js';
 import { channelView, deviceLimitFacts, drawCovered, plateCamera, rgbView } from './material-views.js';
 
@@ -69,7 +69,7 @@ export const buildMaterialAtlas: ArmBuilder<'material-atlas'> = (renderer, arm) 
   return {
     draw,
     views,
-    passes: () => [{ name: 'forward', kind: 'scene', attachments: describeTarget(hdr, () => ['output']) }],
+    passes: () => [scenePass('forward', hdr)],
     nodeCounts: () => ({}),
     facts,
     dispose() {

@@ -1,7 +1,7 @@
 import * as THREE from 'three/webgpu';
 import { pass, sRGBTransferOETF, texture, uv, vec3 } from 'three/tsl';
 import type { ArmBuilder, ReadbackView } from './types.js';
-import { describeTarget, hdrTarget } from './targets.js';
+import { describeTarget, hdrTarget, scenePass } from './targets.js';
 import { deviceLimitFacts, drawCovered, plateCamera } from './material-views.js';
 
 /**
@@ -95,8 +95,8 @@ export const buildMaterialColor: ArmBuilder<'material-color'> = (renderer, arm) 
     draw: out.view.draw,
     views,
     passes: () => [
-      { name: 'scene-no-post', kind: 'scene', attachments: describeTarget(noPost.scenePass.renderTarget, () => ['output']) },
-      { name: 'scene', kind: 'scene', attachments: describeTarget(out.scenePass.renderTarget, () => ['output']) },
+      scenePass('scene-no-post', noPost.scenePass.renderTarget),
+      scenePass('scene', out.scenePass.renderTarget),
       { name: 'output', kind: 'output', attachments: describeTarget(out.view.target, () => ['output']) },
     ],
     nodeCounts: () => ({}),

@@ -1,7 +1,7 @@
 import * as THREE from 'three/webgpu';
 import { bool, color, float, instancedBufferAttribute, mx_noise_float, positionGeometry, uniform, vec4 } from 'three/tsl';
 import type { ArmBuilder, ReadbackView } from './types.js';
-import { describeTarget, hdrTarget } from './targets.js';
+import { hdrTarget, scenePass } from './targets.js';
 import { UNIFORM_RADIANCE } from './material-plate.js';
 import { deviceLimitFacts, drawCovered, renderObjectOf } from './material-views.js';
 
@@ -154,7 +154,7 @@ export const buildMaterialInstances: ArmBuilder<'material-instances'> = (rendere
   return {
     draw: views[0]!.draw,
     views,
-    passes: () => [{ name: 'forward', kind: 'scene', attachments: describeTarget(hdr, () => ['output']) }],
+    passes: () => [scenePass('forward', hdr)],
     nodeCounts: () => ({}),
     facts,
     dispose() {

@@ -2,7 +2,7 @@ import * as THREE from 'three/webgpu';
 import { abs, float, normalLocal, normalize, positionLocal, pow, texture, transformNormalToView, vec3 } from 'three/tsl';
 import { materialSamples, wgslLedger } from '../../../server/derived/wgsl-ledger.js';
 import type { ArmBuilder } from './types.js';
-import { describeTarget, hdrTarget } from './targets.js';
+import { hdrTarget, scenePass } from './targets.js';
 import { UNIFORM_RADIANCE } from './material-plate.js';
 import { deviceLimitFacts, drawCovered, plateCamera, renderObjectOf } from './material-views.js';
 
@@ -115,7 +115,7 @@ export const buildMaterialLedger: ArmBuilder<'material-ledger'> = (renderer, arm
   return {
     draw,
     views: [{ name: 'hdr', role: 'final-hdr', target: hdr, texelType: 'float16', draw }],
-    passes: () => [{ name: 'forward', kind: 'scene', attachments: describeTarget(hdr, () => ['output']) }],
+    passes: () => [scenePass('forward', hdr)],
     nodeCounts: () => ({}),
     facts,
     dispose() {

@@ -2,7 +2,7 @@ import * as THREE from 'three/webgpu';
 import { color, emissive, metalness, mrt, normalView, output, pass } from 'three/tsl';
 import { bloom } from 'three/addons/tsl/display/BloomNode.js';
 import type { ArmBuilder, PassDescription, ReadbackView } from './types.js';
-import { describeTarget, describeTexture, hdrTarget } from './targets.js';
+import { describeTarget, describeTexture, hdrTarget, scenePass } from './targets.js';
 import { plateSlots, type PlateGraph } from './material-causes.js';
 import { derivativeSites } from '../../../server/derived/wgsl-ledger.js';
 import { channelView, deviceLimitFacts, drawCovered, packed, plateCamera, renderObjectOf, rgbView } from './material-views.js';
@@ -87,7 +87,7 @@ export const buildMaterialPlate: ArmBuilder<'material-plate'> = (renderer, arm) 
     draw: drawHdr,
     views,
     passes: () => {
-      if (!pipeline) return [{ name: 'forward', kind: 'scene', attachments: describeTarget(hdr, () => ['output']) }];
+      if (!pipeline) return [scenePass('forward', hdr)];
       const passes: PassDescription[] = [
         { name: 'scene', kind: 'scene', attachments: describeTarget(pipeline.scenePass.renderTarget, (t) => (t === 'emissive' ? ['emissive-mrt', 'bloom'] : ['output'])) },
         { name: 'bloom', kind: 'post', attachments: pipeline.bloomTargets().map((t) => describeTexture(t.texture, t.width, t.height, ['bloom'])) },

@@ -1,7 +1,7 @@
 import * as THREE from 'three/webgpu';
 import { float, normalView, pow, positionViewDirection, vec3 } from 'three/tsl';
 import type { ArmBuilder, ReadbackView } from './types.js';
-import { describeTarget } from './targets.js';
+import { scenePass } from './targets.js';
 import { BUNDLES, rgb } from './material-causes.js';
 import { UNIFORM_RADIANCE } from './material-plate.js';
 import { deviceLimitFacts, plateCamera, sceneView } from './material-views.js';
@@ -77,7 +77,7 @@ export const buildMaterialProbe: ArmBuilder<'material-probe'> = (renderer, arm) 
   return {
     draw: hdr.draw,
     views,
-    passes: () => [{ name: 'probe', kind: 'scene', attachments: describeTarget(hdr.target, () => ['output']) }],
+    passes: () => [scenePass('probe', hdr.target)],
     nodeCounts: () => ({}),
     facts: {
       'built.dielectric-probe-ior': glass.ior,

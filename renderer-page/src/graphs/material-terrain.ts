@@ -1,7 +1,7 @@
 import * as THREE from 'three/webgpu';
 import { float, fwidth, max, mx_noise_float, normalize, normalView, positionWorld, select, smoothstep, sqrt, transformNormalToView, vec2, vec3 } from 'three/tsl';
 import type { ArmBuilder, ReadbackView } from './types.js';
-import { describeTarget, hdrTarget } from './targets.js';
+import { hdrTarget, scenePass } from './targets.js';
 import { rgb } from './material-causes.js';
 import { UNIFORM_RADIANCE } from './material-plate.js';
 import { channelView, deviceLimitFacts, drawCovered, packed, rgbView } from './material-views.js';
@@ -118,7 +118,7 @@ export const buildMaterialTerrain: ArmBuilder<'material-terrain'> = (renderer, a
   return {
     draw: views[0]!.draw,
     views,
-    passes: () => [{ name: 'forward', kind: 'scene', attachments: describeTarget(hdr, () => ['output']) }],
+    passes: () => [scenePass('forward', hdr)],
     nodeCounts: () => ({}),
     facts: {
       'built.field-version': graph.fieldVersion,

@@ -1,6 +1,7 @@
 import * as THREE from 'three/webgpu';
 import type { RenderTarget, Texture } from 'three/webgpu';
 import type { PageAttachment } from '../../../schemas/page-protocol.js';
+import type { PassDescription } from './types.js';
 
 /** HDR colour targets stay half float until the output owner (seed colour rule). */
 export function hdrTarget(width: number, height: number, name: string): RenderTarget {
@@ -24,6 +25,11 @@ function typeName(texture: Texture): string {
 /** Describe a texture that exists, from the object itself, so byte counts can be checked against it. */
 export function describeTexture(texture: Texture, width: number, height: number, neededBy: string[]): PageAttachment {
   return { name: texture.name || 'unnamed', format: formatName(texture), type: typeName(texture), width, height, neededBy };
+}
+
+/** A pass that renders a scene into `target`, whose colour is the pass's output. */
+export function scenePass(name: string, target: RenderTarget): PassDescription {
+  return { name, kind: 'scene', attachments: describeTarget(target, () => ['output']) };
 }
 
 /** Every colour and depth attachment of a render target. */
