@@ -162,12 +162,17 @@ export class BullmqQueue implements JobQueue {
     return raw ? (JSON.parse(raw) as JobMeta) : undefined;
   }
 
+  /** BullMQ's own job, found in the lane the index keeps for it. */
+  private async bullJob(id: string): Promise<BullJob | undefined> {
+    const meta = await this.meta(id);
+    return meta && ((await this.queue(meta.lane).getJob(id)) as BullJob | undefined);
+  }
+
   async job(id: string): Promise<JobStatus | undefined> {
     return this.available('reading a job', async () => {
       const cancelled = await this.redis.hget(this.key('cancelled'), id);
       if (cancelled) return JSON.parse(cancelled) as JobStatus;
-      const meta = await this.meta(id);
-      const job = meta && ((await this.queue(meta.lane).getJob(id)) as BullJob | undefined);
+      const job = await this.bullJob(id);
       return job && statusOf(job, await job.getState());
     });
   }
@@ -223,8 +228,7 @@ export class BullmqQueue implements JobQueue {
 
   async cancel(id: string): Promise<CancelOutcome> {
     return this.available('cancelling a job', async () => {
-      const meta = await this.meta(id);
-      const job = meta && ((await this.queue(meta.lane).getJob(id)) as BullJob | undefined);
+      const job = await this.bullJob(id);
       if (!job) return { outcome: 'missing' };
       const current = (await this.job(id))!;
       if (current.state !== 'queued' && current.state !== 'running') return { outcome: 'finished', job: current };
@@ -344,11 +348,16 @@ export class BullmqQueue implements JobQueue {
         const events = new QueueEvents(lane, { connection: this.blocking, prefix: this.prefix });
         events.on('error', () => undefined);
         for (const name of ['waiting', 'active', 'progress', 'stalled', 'failed', 'removed', 'retries-exhausted'] as const) events.on(name, ({ jobId }: { jobId: string }) => this.emit(jobId));
-        events.on('completed', ({ jobId }) => void this.indexCompleted(jobId).finally(() => this.emit(jobId)));
+        events.on('completed', ({ jobId }) => {
+          this.bullJob(jobId)
+            .then((job) => job && this.indexCompleted(job))
+            .catch((err: unknown) => this.log.error({ err, job: jobId }, 'could not index a completed job'))
+            .finally(() => this.emit(jobId));
+        });
         this.listeners.set(lane, events);
       }
       // Completions this instance missed (it was down, or the event was lost) are indexed here.
-      for (const job of (await this.queue(lane).getJobs(['completed'], 0, 199)) as BullJob[]) if (job.returnvalue && !index.bundle(job.returnvalue.id)) await this.indexCompleted(job.id!);
+      for (const job of (await this.queue(lane).getJobs(['completed'], 0, 199)) as BullJob[]) await this.indexCompleted(job);
     }
     // A worker that died between renaming a bundle into place and committing it left a folder no job acknowledges.
     for (const [jobId, bundleId] of Object.entries(await this.redis.hgetall(this.key('pending')))) {
@@ -363,16 +372,15 @@ export class BullmqQueue implements JobQueue {
   }
 
   /** Index a completed job's bundle once its folder on the shared path verifies. */
-  private async indexCompleted(jobId: string): Promise<void> {
+  private async indexCompleted(job: BullJob): Promise<void> {
     const index = this.index!;
-    const status = await this.job(jobId);
-    const meta = await this.meta(jobId);
-    const job = meta && ((await this.queue(meta.lane).getJob(jobId)) as BullJob | undefined);
-    const summary = job?.returnvalue;
-    if (!summary || status?.state !== 'succeeded' || index.bundle(summary.id)) return;
+    const summary = job.returnvalue;
+    if (!summary || index.bundle(summary.id)) return;
+    // A job cancelled as it committed was never acknowledged: its bundle is not indexed.
+    if ((await job.getState()) !== 'completed' || (await this.redis.hexists(this.key('cancelled'), job.id!))) return;
     const check = await verifyBundle(index.bundleDir(summary.id));
     if (!check.ok) {
-      this.log.error({ job: jobId, bundle: summary.id, problems: check.problems.slice(0, 5) }, 'a worker reported a bundle this API cannot verify on the bundle path: not indexed');
+      this.log.error({ job: job.id, bundle: summary.id, problems: check.problems.slice(0, 5) }, 'a worker reported a bundle this API cannot verify on the bundle path: not indexed');
       return;
     }
     index.indexBundle(summary);
