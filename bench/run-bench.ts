@@ -25,8 +25,7 @@ const http = { ...config, rateLimitPerMinute: 0 };
 async function benchService(over: Partial<typeof config> = {}): Promise<{ service: Service; base: string }> {
   const dataDir = await mkdtemp(path.join(os.tmpdir(), 're-bench-'));
   const service = await startService({ ...http, host: '127.0.0.1', port: 0, dataDir, bundlesDir: path.join(dataDir, 'bundles'), ...over }, pino({ level: 'warn' }));
-  const address = service.app.server.address();
-  return { service, base: `http://127.0.0.1:${typeof address === 'object' && address ? address.port : 0}` };
+  return { service, base: service.url };
 }
 const load = async (f: string) => WorkloadManifest.parse(JSON.parse(await readFile(f, 'utf8')));
 const seconds = (t0: number) => (performance.now() - t0) / 1000;

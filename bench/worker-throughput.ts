@@ -25,8 +25,7 @@ export async function workerThroughput(config: ServiceConfig, body: string, jobs
       const bundlesDir = await mkdtemp(path.join(os.tmpdir(), 're-bench-shared-'));
       const dataDir = await mkdtemp(path.join(os.tmpdir(), 're-bench-api-'));
       const api = await startService({ ...config, host: '127.0.0.1', port: 0, dataDir, bundlesDir, queueUrl: redis.url, queuePrefix: prefix, worker: false, queueCap: jobs + 10 }, pino({ level: 'warn' }));
-      const address = api.app.server.address();
-      const base = `http://127.0.0.1:${typeof address === 'object' && address ? address.port : 0}`;
+      const base = api.url;
       const workers = Array.from({ length: n }, () => spawnWorker({ RENDER_EVIDENCE_QUEUE: redis.url, RENDER_EVIDENCE_QUEUE_PREFIX: prefix, RENDER_EVIDENCE_BUNDLES: bundlesDir }));
       try {
         // Workers count once registered: their Chromium is up and the adapter probed.

@@ -11,6 +11,8 @@ import { WorkerLoop } from './worker/worker-loop.js';
 
 export interface Service {
   app: FastifyInstance;
+  /** Where it listens, e.g. http://127.0.0.1:8080 (the port the OS gave when asked for 0). */
+  url: string;
   store: Store;
   queue: JobQueue;
   runtime: RenderRuntime;
@@ -20,18 +22,23 @@ export interface Service {
   close(graceMs?: number): Promise<void>;
 }
 
+/** A render worker in this process: its own Chromium, bundles written into `bundlesDir`. */
+function renderWorker(queue: JobQueue, runtime: RenderRuntime, bundlesDir: string, logger: Logger): WorkerLoop {
+  return new WorkerLoop(queue, renderProcessor(runtime, bundlesDir), () => probeCapabilities(runtime), logger);
+}
+
 /** The HTTP service: store (bundle index), queue, and unless turned off one render worker. */
 export async function startService(config: ServiceConfig, logger: Logger): Promise<Service> {
   const store = new Store(config.dataDir, config.bundlesDir);
   const runtime = new RenderRuntime(runtimeOptionsFrom(config));
   const queue = openQueue(config, logger, store);
-  const worker = config.worker ? new WorkerLoop(queue, renderProcessor(runtime, store.bundlesDir), () => probeCapabilities(runtime), logger) : undefined;
+  const worker = config.worker ? renderWorker(queue, runtime, store.bundlesDir, logger) : undefined;
   const app = await buildApp({ store, queue, runtime, worker, logger, http: config });
-  await app.listen({ host: config.host, port: config.port });
+  const url = await app.listen({ host: config.host, port: config.port });
   await queue.start();
   worker?.start();
   return {
-    app, store, queue, runtime, worker,
+    app, url, store, queue, runtime, worker,
     async close(graceMs) {
       const closed = app.close();
       await worker?.stop(graceMs);
@@ -49,7 +56,7 @@ export async function startWorker(config: ServiceConfig, logger: Logger): Promis
   const store = config.queueUrl ? undefined : new Store(config.dataDir, config.bundlesDir);
   const runtime = new RenderRuntime(runtimeOptionsFrom(config));
   const queue = openQueue(config, logger, store);
-  const worker = new WorkerLoop(queue, renderProcessor(runtime, config.bundlesDir), () => probeCapabilities(runtime), logger);
+  const worker = renderWorker(queue, runtime, config.bundlesDir, logger);
   await queue.start();
   worker.start();
   return {

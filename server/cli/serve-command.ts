@@ -25,7 +25,7 @@ export async function serveCommand(config: ServiceConfig): Promise<void> {
   const log = logger();
   if (config.testFault) log.warn({ fault: config.testFault }, 'RENDER_EVIDENCE_TEST_FAULT is set: faults will be injected into jobs (test only)');
   const service = await startService(config, log);
-  log.info({ queue: service.queue.backend, worker: service.worker?.id ?? null, bundles: config.bundlesDir }, 'serving');
+  log.info({ url: service.url, queue: service.queue.backend, worker: service.worker?.id ?? null, bundles: config.bundlesDir }, 'serving');
   onSignal(log, config.shutdownGraceMs, (g) => service.close(g));
 }
 

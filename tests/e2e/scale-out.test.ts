@@ -28,13 +28,9 @@ const startWorker = () =>
 
 const get = async <T>(url: string): Promise<T> => (await (await fetch(`${api.base}${url}`)).json()) as T;
 
-async function until<T>(what: string, probe: () => Promise<T | undefined | false>, ms: number): Promise<T> {
-  for (const deadline = Date.now() + ms; Date.now() < deadline; await new Promise((r) => setTimeout(r, 100))) {
-    const v = await probe();
-    if (v) return v;
-  }
-  throw new Error(`timed out waiting for ${what}\n${workers.map((w) => w.log().slice(-2000)).join('\n')}`);
-}
+/** Polls `probe` until it answers, failing with the Redis workers' logs. */
+const until = <T>(what: string, probe: () => Promise<T | undefined | false>, ms: number) =>
+  waitFor(what, probe, () => workers.map((w) => w.log().slice(-2000)).join('\n'), ms);
 
 describe('an API tier and two GPU workers on Redis (real Chromium in each worker)', () => {
   beforeAll(async () => {

@@ -15,9 +15,7 @@ export async function startService(overrides: Partial<ServiceConfig> = {}): Prom
   const dataDir = overrides.dataDir ?? (await mkdtemp(path.join(os.tmpdir(), 're-data-')));
   const config = configFromEnv({ hardwareGpu: false, extraChromeFlags: [], ...overrides, host: '127.0.0.1', port: 0, dataDir, bundlesDir: overrides.bundlesDir ?? path.join(dataDir, 'bundles') });
   const service = await startServiceProcess(config, pino({ level: 'warn' }));
-  const address = service.app.server.address();
-  const port = typeof address === 'object' && address ? address.port : 0;
-  return { ...service, base: `http://127.0.0.1:${port}`, dataDir };
+  return { ...service, base: service.url, dataDir };
 }
 
 const FINISHED = new Set(['succeeded', 'failed', 'cancelled']);
