@@ -18,9 +18,13 @@ export type MetricValue = z.infer<typeof MetricValue>;
 
 export const AdapterClass = z.enum(['hardware', 'software', 'unknown']);
 export type AdapterClass = z.infer<typeof AdapterClass>;
+/** What ran the renderer page: a headless Chromium page, or the same page module in Node on Dawn's binding (dawn.node). */
+export const RuntimeKind = z.enum(['chromium', 'dawn-node']);
+export type RuntimeKind = z.infer<typeof RuntimeKind>;
 
 export const RendererInfo = z.strictObject({
   ...header,
+  runtime: RuntimeKind,
   browser: z.strictObject({ version: z.string(), userAgent: z.string(), flags: z.array(z.string()) }),
   adapter: z.strictObject({ vendor: z.string(), architecture: z.string(), device: z.string(), description: z.string(), isFallbackAdapter: z.boolean() }),
   adapterClass: AdapterClass,
@@ -173,6 +177,7 @@ export const CaptureSessionDocument = z.strictObject({
   startedAt: z.string(),
   finishedAt: z.string(),
   automationSurface: z.string(),
+  runtime: RuntimeKind,
   identities: z.record(z.string(), z.strictObject({ digest: Sha256, document: z.record(z.string(), z.string()) })),
   events: z.array(z.strictObject({ at: z.string(), event: z.string().min(1), detail: z.string() })),
   workloadManifestSha256: Sha256,

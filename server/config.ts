@@ -28,6 +28,8 @@ export interface ServiceConfig {
   extraChromeFlags: string[];
   /** Drop SwiftShader selection so a real adapter is used. */
   hardwareGpu: boolean;
+  /** SwiftShader's Vulkan ICD, for the dawn runtime on a software adapter (Debian chromium ships one). */
+  swiftshaderIcd: string;
   pageCallTimeoutMs: number;
   /** Bearer token for write routes (POST, DELETE); unset leaves them open. */
   token: string | undefined;
@@ -71,6 +73,7 @@ export function configFromEnv(overrides: Partial<ServiceConfig> = {}): ServiceCo
     chromePath: env.CHROME_PATH ?? '/usr/bin/chromium',
     extraChromeFlags: (env.RENDER_EVIDENCE_CHROME_FLAGS ?? '').split(/\s+/).filter(Boolean),
     hardwareGpu: env.RENDER_EVIDENCE_GPU === 'hardware',
+    swiftshaderIcd: env.RENDER_EVIDENCE_SWIFTSHADER_ICD ?? '/usr/lib/chromium/vk_swiftshader_icd.json',
     pageCallTimeoutMs: intFromEnv('RENDER_EVIDENCE_PAGE_TIMEOUT_MS', 120_000, 1),
     token: env.RENDER_EVIDENCE_TOKEN || undefined,
     readToken: env.RENDER_EVIDENCE_READ_TOKEN || undefined,

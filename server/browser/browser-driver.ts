@@ -24,6 +24,8 @@ const BROWSER_CLOSE_MS = 5_000;
  * is ours (not puppeteer's) so that it is removed on close even after the browser crashed.
  */
 export class BrowserDriver {
+  readonly runtime = 'chromium' as const;
+
   private constructor(
     private readonly browser: Browser,
     readonly flags: string[],
@@ -52,6 +54,10 @@ export class BrowserDriver {
       await removeProfile(profileDir);
       throw err;
     }
+  }
+
+  get automationSurface(): string {
+    return `puppeteer-core + ${this.version} headless`;
   }
 
   get sandboxed(): boolean {

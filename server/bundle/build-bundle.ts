@@ -30,7 +30,7 @@ export interface BundleInputs {
   verdicts: ClaimVerdicts;
   limitations: Limitation[];
   adapterClass: Files.AdapterClass;
-  browser: { version: string; flags: string[]; automationSurface: string };
+  browser: { runtime: Files.RuntimeKind; version: string; flags: string[]; automationSurface: string };
   startedAt: string;
   finishedAt: string;
   producer: { workerId: string; host: string; lane: string };
@@ -106,6 +106,7 @@ export async function buildBundle(inp: BundleInputs): Promise<BuiltBundle> {
   const limitSrc = `GPUDevice.limits on ${adapter}`;
   const rendererInfo: Files.RendererInfo = {
     ...header,
+    runtime: inp.browser.runtime,
     browser: { version: inp.browser.version, userAgent: m.info.userAgent, flags: inp.browser.flags },
     adapter: m.info.adapter,
     adapterClass: inp.adapterClass,
@@ -157,6 +158,7 @@ export async function buildBundle(inp: BundleInputs): Promise<BuiltBundle> {
     startedAt: inp.startedAt,
     finishedAt: inp.finishedAt,
     automationSurface: inp.browser.automationSurface,
+    runtime: inp.browser.runtime,
     identities: identity,
     events: m.events,
     workloadManifestSha256: sha256(manifestBody),

@@ -1,10 +1,10 @@
 import type { Limitation } from '../../schemas/evidence-manifest.js';
-import type { AdapterClass } from '../../schemas/bundle-files.js';
+import type { AdapterClass, RuntimeKind } from '../../schemas/bundle-files.js';
 import type { Measurement } from '../run/measure.js';
 import type { TimingAnalysis } from '../run/timing-analysis.js';
 
 /** What this run could not establish, stated in the bundle rather than hidden. */
-export function limitationsOf(m: Measurement, adapterClass: AdapterClass, timing: TimingAnalysis): Limitation[] {
+export function limitationsOf(m: Measurement, adapterClass: AdapterClass, timing: TimingAnalysis, runtime: RuntimeKind): Limitation[] {
   const out: Limitation[] = [
     {
       id: 'software-adapter-timings',
@@ -27,6 +27,15 @@ export function limitationsOf(m: Measurement, adapterClass: AdapterClass, timing
   }
   if (m.stop.reason !== 'precision-reached') {
     out.push({ id: 'target-precision-not-reached', status: 'ACTIVE', statement: `Sampling stopped at the ${m.stop.reason} before the target CI half-width was reached.`, affectedClaims: ['gpuAttribution', 'performanceCompliance'] });
+  }
+  if (runtime === 'dawn-node') {
+    out.push({
+      id: 'dawn-node-runtime',
+      status: 'ACTIVE',
+      statement:
+        "The page ran in Node on Dawn's own binding (dawn.node), not in a browser: the same graph code, readbacks, timestamps and generated WGSL, on that package's Dawn build rather than Chromium's. No browser sandbox, page CSP or request interception applied (the page's only reachable origin was the driver's readback ingest), and browser overhead is not in any wall time.",
+      affectedClaims: [],
+    });
   }
   return out;
 }

@@ -3,10 +3,11 @@ import path from 'node:path';
 import { PROJECT_ROOT, RENDERER_PAGE_DIR, THREE_DIR } from '../config.js';
 import { digestOf, sha256, type Sha256 } from './digest.js';
 
-/** The renderer sources a run executes: our page bundle and the three.js modules it imports. */
+/** The renderer sources a run executes: our page bundles (browser and dawn.node) and the three.js modules they import. */
 const CLOSURE = [
   path.join(RENDERER_PAGE_DIR, 'index.html'),
   path.join(RENDERER_PAGE_DIR, 'dist', 'harness.js'),
+  path.join(RENDERER_PAGE_DIR, 'dist', 'dawn-page.js'),
   path.join(THREE_DIR, 'build', 'three.core.js'),
   path.join(THREE_DIR, 'build', 'three.webgpu.js'),
   path.join(THREE_DIR, 'build', 'three.tsl.js'),

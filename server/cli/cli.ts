@@ -2,13 +2,13 @@ import { parseArgs } from 'node:util';
 import path from 'node:path';
 import { configFromEnv } from '../config.js';
 import { verifyBundle } from '../bundle/verify-bundle.js';
-import { runCommand } from './run-command.js';
+import { isRunRuntime, runCommand } from './run-command.js';
 import { serveCommand, workerCommand } from './serve-command.js';
 
 const USAGE = `usage:
   render-evidence serve [--port 8080] [--host 127.0.0.1] [--data ./data] [--no-worker]
   render-evidence worker [--data ./data]
-  render-evidence run <manifest-or-folder>... --out <dir> [--strict] [--hardware-gpu] [--baseline <dir or http://server>]
+  render-evidence run <manifest-or-folder>... --out <dir> [--strict] [--hardware-gpu] [--runtime chromium|dawn] [--baseline <dir or http://server>]
   render-evidence verify <bundle-dir>...
 queue: RENDER_EVIDENCE_QUEUE=redis://host:6379 puts jobs on BullMQ (API tier and workers on many hosts);
        unset, the embedded SQLite queue in --data. RENDER_EVIDENCE_BUNDLES: the bundle path workers share.
@@ -26,6 +26,7 @@ async function main(argv: string[]): Promise<number> {
       out: { type: 'string' },
       strict: { type: 'boolean', default: false },
       baseline: { type: 'string' },
+      runtime: { type: 'string', default: 'chromium' },
       'hardware-gpu': { type: 'boolean', default: false },
       'no-worker': { type: 'boolean', default: false },
     },
@@ -48,7 +49,8 @@ async function main(argv: string[]): Promise<number> {
     case 'run':
       if (!values.out) throw new UsageError('run needs --out <dir>');
       if (positionals.length === 0) throw new UsageError('run needs at least one manifest file or folder');
-      return runCommand(positionals, { out: path.resolve(values.out), strict: values.strict ?? false, baseline: values.baseline, config });
+      if (!isRunRuntime(values.runtime)) throw new UsageError(`--runtime must be chromium or dawn, got ${values.runtime}`);
+      return runCommand(positionals, { out: path.resolve(values.out), strict: values.strict ?? false, baseline: values.baseline, runtime: values.runtime, config });
     case 'verify': {
       let bad = 0;
       for (const dir of positionals) {

@@ -1,6 +1,7 @@
 import { mkdir, writeFile } from 'node:fs/promises';
 import path from 'node:path';
 import { failureOf, leavesBrowserInDoubt } from '../run/failure.js';
+import { DawnRuntime, dawnOptionsFrom } from '../dawn/dawn-runtime.js';
 import { RenderRuntime, runtimeOptionsFrom } from '../run/render-runtime.js';
 import { runWorkload } from '../run/run-workload.js';
 import type { ServiceConfig } from '../config.js';
@@ -11,15 +12,20 @@ import { junitXml, summaryMarkdown, type WorkloadOutcome } from './reports.js';
 
 export const EXIT = { ok: 0, gateFailed: 1, notMeasured: 2, regressed: 3 } as const;
 
+/** `--runtime`: Chromium (the default) or the same page in Node on dawn.node. */
+const RUN_RUNTIMES = ['chromium', 'dawn'] as const;
+export type RunRuntime = (typeof RUN_RUNTIMES)[number];
+export const isRunRuntime = (v: unknown): v is RunRuntime => (RUN_RUNTIMES as readonly unknown[]).includes(v);
+
 /** `render-evidence run`: the CI evidence job. Same code path as the service, no server. */
-export async function runCommand(inputs: string[], opts: { out: string; strict: boolean; baseline?: string | undefined; config: ServiceConfig }): Promise<number> {
+export async function runCommand(inputs: string[], opts: { out: string; strict: boolean; baseline?: string | undefined; runtime?: RunRuntime; config: ServiceConfig }): Promise<number> {
   const files = await collectManifestFiles(inputs);
   if (files.length === 0) {
     process.stderr.write('render-evidence run: no manifest files found\n');
     return EXIT.notMeasured;
   }
   await mkdir(opts.out, { recursive: true });
-  const runtime = new RenderRuntime(runtimeOptionsFrom(opts.config));
+  const runtime = opts.runtime === 'dawn' ? new DawnRuntime(dawnOptionsFrom(opts.config)) : new RenderRuntime(runtimeOptionsFrom(opts.config));
   const tty = process.stderr.isTTY === true;
   const outcomes: WorkloadOutcome[] = [];
   try {

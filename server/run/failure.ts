@@ -1,4 +1,4 @@
-import { PageCallError } from '../browser/browser-driver.js';
+import { PageCallError } from '../browser/page-session.js';
 import { MeasurementError } from './measure.js';
 
 export type FailureKind = 'invalid-manifest' | 'no-webgpu' | 'timeout' | 'device-lost' | 'browser-gone' | 'page-error' | 'protocol' | 'cancelled' | 'stalled' | 'internal';

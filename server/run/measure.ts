@@ -2,13 +2,12 @@ import { z } from 'zod';
 import type { ArmPlan } from '../../schemas/arm-plan.js';
 import { resolveFramePolicy, type WorkloadManifest } from '../../schemas/manifest.js';
 import { PageBuildResult, PageReadback, PageRendererInfo, PageSample } from '../../schemas/page-protocol.js';
-import type { PageSession } from '../browser/browser-driver.js';
-import { PageCallError } from '../browser/browser-driver.js';
-import type { HarnessServer } from '../harness/harness-server.js';
+import { PageCallError } from '../browser/page-session.js';
 import { buildIdentity } from '../bundle/source-closure.js';
 import { effectiveGates } from '../gates/effective-gates.js';
 import { planArms } from './arm-plan.js';
 import { loadReference, referenceKey, storeReference } from './reference-cache.js';
+import type { ReadbackIngest, RenderSession } from './workload-runtime.js';
 import { decideStop, groupValues, roundOrder, timingGroups, type StopReason, type TimedSample, type TimingGroup } from './sampling-plan.js';
 
 export interface ReadbackBytes extends PageReadback {
@@ -52,7 +51,7 @@ function overallReason(stops: GroupStop[]): StopReason {
 }
 
 /** Drive one page through init, build, warm-up, auto-sampling and readback. */
-export async function measure(session: PageSession, harness: HarnessServer, manifest: WorkloadManifest, progress: Progress = () => undefined): Promise<Measurement> {
+export async function measure(session: RenderSession, harness: ReadbackIngest, manifest: WorkloadManifest, progress: Progress = () => undefined): Promise<Measurement> {
   const events: Measurement['events'] = [];
   const note = (event: string, detail = '') => events.push({ at: new Date().toISOString(), event, detail });
   const info = await session.call('init', [], PageRendererInfo);

@@ -10,10 +10,10 @@ import { claimVerdicts } from '../gates/claim-verdicts.js';
 import { effectiveGates } from '../gates/effective-gates.js';
 import { evaluateGate } from '../gates/evaluate-gates.js';
 import { computeMetrics } from '../mechanisms/compute-metrics.js';
-import { PageCallError } from '../browser/browser-driver.js';
+import { PageCallError } from '../browser/page-session.js';
 import { measure, type Progress } from './measure.js';
-import type { RenderRuntime } from './render-runtime.js';
 import { analyseTiming } from './timing-analysis.js';
+import type { WorkloadRuntime } from './workload-runtime.js';
 
 export interface RunResult {
   bundleId: string;
@@ -33,7 +33,7 @@ export interface RunControl {
 }
 
 /** The one path from a validated manifest to a written, verified bundle (CLI and service alike). */
-export async function runWorkload(runtime: RenderRuntime, manifest: WorkloadManifest, outDir: string, progress: Progress = () => undefined, control: RunControl = {}): Promise<RunResult> {
+export async function runWorkload(runtime: WorkloadRuntime, manifest: WorkloadManifest, outDir: string, progress: Progress = () => undefined, control: RunControl = {}): Promise<RunResult> {
   const { signal } = control;
   const cancelled = () => new PageCallError(`cancelled: ${String(signal?.reason ?? 'aborted')}`, 'cancelled');
   if (signal?.aborted) throw cancelled();
@@ -64,9 +64,9 @@ export async function runWorkload(runtime: RenderRuntime, manifest: WorkloadMani
       computed,
       gates,
       verdicts,
-      limitations: limitationsOf(measurement, adapterClass, timing),
+      limitations: limitationsOf(measurement, adapterClass, timing, driver.runtime),
       adapterClass,
-      browser: { version: driver.version, flags: driver.flags, automationSurface: `puppeteer-core + ${driver.version} headless` },
+      browser: { runtime: driver.runtime, version: driver.version, flags: driver.flags, automationSurface: driver.automationSurface },
       startedAt,
       finishedAt: new Date().toISOString(),
       producer: control.producer ?? { workerId: `cli-${process.pid}`, host: os.hostname(), lane: 'local' },
