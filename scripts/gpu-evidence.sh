@@ -64,6 +64,8 @@ else
   export VK_DRIVER_FILES="$icd" VK_ICD_FILENAMES="$icd"
   say "Vulkan driver: $icd"
 fi
+# Container images keep the driver's libraries here, not always where ldconfig looks.
+[ -d /usr/local/nvidia/lib64 ] && export LD_LIBRARY_PATH="/usr/local/nvidia/lib64${LD_LIBRARY_PATH:+:$LD_LIBRARY_PATH}"
 if command -v nvidia-smi >/dev/null; then
   nvidia-smi --query-gpu=name,driver_version,memory.total --format=csv >"$out/nvidia-smi.csv" 2>&1 || true
 fi
