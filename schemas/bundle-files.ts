@@ -75,6 +75,12 @@ export const TimedStatistic = z.strictObject({
   framesPerArm: L,
   achievedRelativeHalfWidth: L.optional(),
   achievedHalfWidthMs: L.optional(),
+  /** The confidence sequence the stop was decided on and the gates read; a side it could not bound yet is absent. */
+  interval: z.strictObject({ method: z.string().min(1), confidence: L, low: L.optional(), high: L.optional() }).optional(),
+  /** Median excess of each place in a round over the round mean: what counterbalancing the order cancels. */
+  positionEffect: z.array(z.strictObject({ position: L, ms: L })),
+  /** Smallest effect the sequence decides with `power` at these frames per arm; ms is absent where none is decidable. */
+  minimumDetectableEffect: z.strictObject({ power: L, confidence: L, atFrames: z.array(z.strictObject({ framesPerArm: L, ms: L.optional() })).min(1) }),
 });
 export const PerformanceEnvelope = z.strictObject({
   ...header,
@@ -100,9 +106,10 @@ export const PerformanceEnvelope = z.strictObject({
 export type PerformanceEnvelope = z.infer<typeof PerformanceEnvelope>;
 
 /** gpuMs is absent for a frame whose timestamp did not resolve. */
-export const FrameSample = z.strictObject({ index: L, round: L, group: L, arm: Slug, gpuMs: L.optional(), wallMs: L, passes: z.array(z.strictObject({ uid: z.string(), ms: L })) });
+export const FrameSample = z.strictObject({ index: L, round: L, position: L, group: L, arm: Slug, gpuMs: L.optional(), wallMs: L, passes: z.array(z.strictObject({ uid: z.string(), ms: L })) });
 export type FrameSample = z.infer<typeof FrameSample>;
-export const FrameTrace = z.strictObject({ ...header, samples: z.array(FrameSample) });
+/** roundOrder says how each round's arm order was chosen, so the trace can be replayed. */
+export const FrameTrace = z.strictObject({ ...header, roundOrder: z.string().min(1), samples: z.array(FrameSample) });
 export type FrameTrace = z.infer<typeof FrameTrace>;
 
 export const TargetScan = z.strictObject({ pixels: L, nan: L, posInf: L, negInf: L, halfOverflow: L, outOfRange: L });

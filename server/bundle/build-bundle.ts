@@ -127,7 +127,7 @@ export async function buildBundle(inp: BundleInputs): Promise<BuiltBundle> {
     ['renderer-info.json', Files.RendererInfo, rendererInfo],
     ['pipeline-graph.json', Files.PipelineGraph, pipelineGraph(header, m, manifest.graph.kind)],
     ['performance-envelope.json', Files.PerformanceEnvelope, performanceEnvelope(header, m, timing, manifest, computed.set, inp.adapterClass, adapter)],
-    ['frame-trace.json', Files.FrameTrace, frameTrace(header, m, adapter)],
+    ['frame-trace.json', Files.FrameTrace, frameTrace(header, m, manifest, adapter)],
     ['render-targets.json', Files.RenderTargets, { ...header, targets }],
     ['visual-errors.json', Files.VisualErrors, { ...header, comparisons: [] }],
     ['mechanism-metrics.json', Files.MechanismMetrics, { ...header, metrics: computed.set.metrics, unavailable: computed.set.unavailable }],

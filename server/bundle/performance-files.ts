@@ -1,17 +1,18 @@
-import type { FrameSample, PerformanceEnvelope } from '../../schemas/bundle-files.js';
+import type { FrameTrace, PerformanceEnvelope } from '../../schemas/bundle-files.js';
 import { resolveFramePolicy, type WorkloadManifest } from '../../schemas/manifest.js';
 import type { MetricSet } from '../mechanisms/metric-set.js';
 import type { Measurement } from '../run/measure.js';
-import type { TimingAnalysis } from '../run/timing-analysis.js';
+import { MDE_POWER, type TimingAnalysis } from '../run/timing-analysis.js';
+import { SEQUENCE_METHOD } from '../mechanisms/timing-metrics.js';
 import { ifFinite, measured as M, num } from './labels.js';
 
-const BOOT = 'seeded percentile bootstrap of the median';
 
 /** performance-envelope.json: per-arm timing, each driven statistic, and what precision cost. */
 export function performanceEnvelope(header: { schemaVersion: 2; bundleId: string }, m: Measurement, timing: TimingAnalysis, manifest: WorkloadManifest, metrics: MetricSet, adapterClass: PerformanceEnvelope['adapterClass'], adapter: string): PerformanceEnvelope {
   const src = `GPU timestamp queries (${m.info.timestampQuerySupported ? 'timestamp-query' : 'unsupported'}), ${adapter}`;
   const policy = resolveFramePolicy(manifest.framePolicy);
   const authored = (v: number, unit: string, field: string) => num(v, unit, 'Authored', 'mode' in manifest.framePolicy ? `framePolicy preset ${manifest.framePolicy.mode}: ${field}` : `manifest framePolicy.${field}`);
+  const confidence = (v: number) => num(v, 'probability', 'Authored', 'manifest framePolicy confidence');
   const widths = timing.groups.map((g) => g.achieved?.relativeHalfWidth ?? Infinity).filter(Number.isFinite);
   return {
     ...header,
@@ -42,7 +43,7 @@ export function performanceEnvelope(header: { schemaVersion: 2; bundleId: string
           min: M(s.min, 'ms', src),
           max: M(s.max, 'ms', src),
           ...ifFinite('cv', s.cv, (v) => M(v, 'ratio', `stddev / mean, ${src}`)),
-          ...(Number.isFinite(ci.low) ? { medianCi: { low: M(ci.low, 'ms', BOOT), high: M(ci.high, 'ms', BOOT), confidence: num(ci.confidence, 'probability', 'Authored', 'framePolicy confidence') } } : {}),
+          ...(Number.isFinite(ci.low) && Number.isFinite(ci.high) ? { medianCi: { low: M(ci.low, 'ms', SEQUENCE_METHOD), high: M(ci.high, 'ms', SEQUENCE_METHOD), confidence: confidence(ci.confidence) } } : {}),
         },
       };
     }),
@@ -52,12 +53,33 @@ export function performanceEnvelope(header: { schemaVersion: 2; bundleId: string
         metric: g.metric,
         baseline: g.baseline,
         candidate: g.candidate,
-        values: M(g.n, g.baseline === null ? 'frames' : 'pairs', g.baseline === null ? 'timestamped frames' : 'complete ABBA pairs'),
+        values: M(g.n, g.baseline === null ? 'frames' : 'rounds', g.baseline === null ? 'timestamped frames' : 'complete timestamped ABBA/BAAB rounds, one delta each'),
         ...(estimate ? { estimate } : {}),
         stop: g.stop.reason,
         framesPerArm: M(g.stop.framesPerArm, 'frames', 'frames sampled per arm of this statistic'),
         ...ifFinite('achievedRelativeHalfWidth', g.achieved?.relativeHalfWidth ?? NaN, (v) => M(v, 'ratio', 'CI half-width / |estimate|')),
         ...ifFinite('achievedHalfWidthMs', g.achieved?.halfWidthMs ?? NaN, (v) => M(v, 'ms', 'CI half-width')),
+        ...(g.ci
+          ? {
+              interval: {
+                method: `${SEQUENCE_METHOD}; tuned for ${g.stop.horizon} ${g.baseline === null ? 'frames' : 'rounds'} (the frame cap)`,
+                confidence: confidence(g.ci.confidence),
+                ...ifFinite('low', g.ci.low, (v) => M(v, 'ms', `order statistic ${g.ci!.lowRank} of ${g.ci!.n}`)),
+                ...ifFinite('high', g.ci.high, (v) => M(v, 'ms', `order statistic ${g.ci!.highRank} of ${g.ci!.n}`)),
+              },
+            }
+          : {}),
+        positionEffect: g.positionEffectMs.flatMap((ms, position) =>
+          Number.isFinite(ms) ? [{ position: num(position, 'index', 'Measured', 'place of the frame in its round'), ms: M(ms, 'ms', `median over complete rounds of the frame's excess over its round mean, arm difference removed, ${src}`) }] : [],
+        ),
+        minimumDetectableEffect: {
+          power: num(MDE_POWER, 'probability', 'Authored', 'conventional 80% power (Cohen 1988)'),
+          confidence: confidence(policy.confidence),
+          atFrames: g.mde.map((d, k) => ({
+            framesPerArm: num(d.framesPerArm, 'frames', k === 0 ? 'Measured' : 'Derived', k === 0 ? 'frames per arm this run sampled' : `${d.framesPerArm / g.stop.framesPerArm} x the frames this run sampled`),
+            ...ifFinite('ms', d.ms, (v) => M(v, 'ms', `smallest shift the confidence sequence excludes 0 for with ${MDE_POWER * 100}% power, from this run's ${g.n} units about their median (binomial power of the order-statistic bound)`)),
+          })),
+        },
       };
     }),
     stop: {
@@ -76,13 +98,15 @@ export function performanceEnvelope(header: { schemaVersion: 2; bundleId: string
 }
 
 /** frame-trace.json: every sampled frame, raw. */
-export function frameTrace(header: { schemaVersion: 2; bundleId: string }, m: Measurement, adapter: string): { schemaVersion: 2; bundleId: string; samples: FrameSample[] } {
+export function frameTrace(header: { schemaVersion: 2; bundleId: string }, m: Measurement, manifest: WorkloadManifest, adapter: string): FrameTrace {
   const src = `GPU timestamp queries, ${adapter}`;
   return {
     ...header,
+    roundOrder: `pairs: ABBA or BAAB per round, a fair coin from mixSeed(manifest seed ${manifest.seed}, group, round) (server/run/sampling-plan.ts roundOrder); single arms: four frames`,
     samples: m.samples.map((s, i) => ({
       index: num(i, 'index', 'Measured', 'sampling order'),
       round: num(s.round, 'index', 'Measured', 'sampling round'),
+      position: num(s.position, 'index', 'Measured', 'place of the frame in its round'),
       group: num(s.group, 'index', 'Measured', 'timed statistic this frame belongs to (performance-envelope statistics order)'),
       arm: s.arm,
       ...(s.gpuMs !== null ? { gpuMs: M(s.gpuMs, 'ms', src) } : {}),

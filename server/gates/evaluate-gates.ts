@@ -62,8 +62,9 @@ export function evaluateGate(spec: GateSpec, metric: MetricValue | undefined, ct
   const high = metric.ci ? metric.ci.high.value : metric.value;
   const verdict = compareInterval(low, high, { comparison: spec.comparison, value: spec.threshold.value, tolerance: spec.tolerance });
   const shown = metric.ci ? `${round(metric.value)} [${round(low)}, ${round(high)}] (${round(metric.ci.confidence.value * 100)}% CI)` : `${round(metric.value)}`;
-  if (spec.claim === 'performanceCompliance' && ctx.adapterClass !== 'hardware') {
-    return { ...base, value: metric, verdict: 'INSUFFICIENT_EVIDENCE', reason: `${ctx.adapterClass} adapter: ${shown} ${metric.unit} is Measured here but does not transfer to a GPU (would be ${verdict} against ${describe(spec)})` };
+  // Off a hardware adapter GPU timestamps time CPU emulation: no timing gate of any claim is decided on them.
+  if ((spec.claim === 'performanceCompliance' || spec.metric.startsWith('timing.')) && ctx.adapterClass !== 'hardware') {
+    return { ...base, value: metric, verdict: 'INSUFFICIENT_EVIDENCE', reason: `${ctx.adapterClass} adapter: its GPU timestamps measure CPU emulation, so ${shown} ${metric.unit} is Measured and shown but decides nothing on a GPU (would be ${verdict} against ${describe(spec)})` };
   }
   const outcome = verdict === 'INSUFFICIENT_EVIDENCE' ? 'the interval straddles the threshold' : verdict === 'PASS' ? 'holds' : 'violated';
   return { ...base, value: metric, verdict, reason: `${shown} ${metric.unit} ${describe(spec)}: ${outcome}` };

@@ -1,9 +1,11 @@
 import type { MetricValue } from '../../schemas/bundle-files.js';
-import type { BootstrapCi } from '../stats/statistics.js';
+import type { MedianSequenceInterval } from '../stats/confidence-sequence.js';
 import type { TimingAnalysis } from '../run/timing-analysis.js';
 import type { MetricSet } from './metric-set.js';
 
-function interval(ci: BootstrapCi, source: string): NonNullable<MetricValue['ci']> {
+export const SEQUENCE_METHOD = 'time-uniform confidence sequence of the median (Howard & Ramdas 2022), valid at every look';
+
+function interval(ci: MedianSequenceInterval, source: string): NonNullable<MetricValue['ci']> {
   return {
     low: { value: ci.low, unit: 'ms', label: 'Measured', source },
     high: { value: ci.high, unit: 'ms', label: 'Measured', source },
@@ -11,25 +13,42 @@ function interval(ci: BootstrapCi, source: string): NonNullable<MetricValue['ci'
   };
 }
 
-/** Per-arm medians and, for each paired group, the median delta with its bootstrap CI. */
+const bounded = (ci: MedianSequenceInterval) => Number.isFinite(ci.low) && Number.isFinite(ci.high);
+
+/**
+ * Per-arm medians and, for each paired group, the median round delta, each with its confidence
+ * sequence. A median whose sequence is still unbounded is reported missing with its estimate in
+ * the reason: a point value alone would let a gate decide on nothing.
+ */
 export function timingMetrics(timing: TimingAnalysis, adapter: string, set: MetricSet): void {
+  const unbounded = (ci: MedianSequenceInterval, units: string) =>
+    `its ${Math.round(ci.confidence * 100)}% confidence sequence is still unbounded after ${ci.n} ${units} (median ${Number(ci.estimate.toPrecision(6))} ms): more rounds are needed`;
   for (const arm of timing.arms) {
+    const key = `timing.${arm.name}.p50`;
     if (!arm.summary) {
-      set.missing(`timing.${arm.name}.p50`, 'no frame of this arm produced a GPU timestamp');
+      set.missing(key, 'no frame of this arm produced a GPU timestamp');
       continue;
     }
     const { p50, medianCi, n } = arm.summary;
-    const src = `median GPU timestamp time per frame of arm ${arm.name} over ${n} frames, seeded percentile bootstrap, ${adapter}`;
-    set.put(`timing.${arm.name}.p50`, p50, 'ms', 'Measured', src, Number.isFinite(medianCi.low) ? interval({ ...medianCi, estimate: p50, iterations: 0, n }, src) : undefined);
+    if (!bounded(medianCi)) {
+      set.missing(key, unbounded(medianCi, 'frames'));
+      continue;
+    }
+    const src = `median GPU timestamp time per frame of arm ${arm.name} over ${n} frames, ${SEQUENCE_METHOD}, ${adapter}`;
+    set.put(key, p50, 'ms', 'Measured', src, interval(medianCi, src));
   }
   for (const g of timing.groups) {
     if (g.baseline === null) continue;
     const key = `timing.${g.metric}`;
     if (!g.ci) {
-      set.missing(key, 'no complete timestamp pair was measured');
+      set.missing(key, 'no complete timestamped round was measured');
       continue;
     }
-    const src = `median of ${g.n} paired ABBA deltas (${g.candidate} - ${g.baseline}), seeded percentile bootstrap, ${adapter}`;
+    if (!bounded(g.ci)) {
+      set.missing(key, unbounded(g.ci, 'round deltas'));
+      continue;
+    }
+    const src = `median of ${g.n} round deltas (${g.candidate} - ${g.baseline}, counterbalanced ABBA/BAAB rounds), ${SEQUENCE_METHOD}, ${adapter}`;
     set.put(key, g.ci.estimate, 'ms', 'Measured', src, interval(g.ci, src));
   }
 }

@@ -9,15 +9,12 @@ import { buildIdentity } from '../bundle/source-closure.js';
 import { effectiveGates } from '../gates/effective-gates.js';
 import { planArms } from './arm-plan.js';
 import { loadReference, referenceKey, storeReference } from './reference-cache.js';
-import { decideStop, groupValues, roundOrder, timingGroups, type StopReason, type TimedSample, type TimingGroup } from './sampling-plan.js';
+import { sampleUntilStopped, timingGroups, type GroupStop, type StopReason, type TimingGroup } from './sampling-plan.js';
+
+export type { GroupStop } from './sampling-plan.js';
 
 export interface ReadbackBytes extends PageReadback {
   bytes: Uint8Array;
-}
-
-export interface GroupStop {
-  reason: StopReason;
-  framesPerArm: number;
 }
 
 export interface Measurement {
@@ -25,7 +22,7 @@ export interface Measurement {
   plan: ArmPlan;
   build: PageBuildResult;
   groups: TimingGroup[];
-  samples: (PageSample & { round: number; group: number })[];
+  samples: (PageSample & { round: number; group: number; position: number })[];
   stop: { reason: StopReason; seconds: number; groups: GroupStop[] };
   samplingWallMs: number;
   readbacks: ReadbackBytes[];
@@ -49,6 +46,14 @@ export type Progress = (fraction: number, message: string) => void;
 function overallReason(stops: GroupStop[]): StopReason {
   const order: StopReason[] = ['time-cap', 'frame-cap', 'gates-decided', 'precision-reached'];
   return order.find((r) => stops.some((s) => s.reason === r)) ?? 'precision-reached';
+}
+
+/** Rounds per look: the stop rule holds after any number, so a page that renders a block of rounds per call only changes this. */
+const ROUNDS_PER_LOOK = 1;
+
+/** The one place the run asks the page to render: these arms, back to back, one timestamp sample each. */
+function renderFrames(session: PageSession, arms: string[]): Promise<PageSample[]> {
+  return session.call('frames', [arms], z.array(PageSample));
 }
 
 /** Drive one page through init, build, warm-up, auto-sampling and readback. */
@@ -77,28 +82,21 @@ export async function measure(session: PageSession, harness: HarnessServer, mani
   const groups = timingGroups(plan, effectiveGates(manifest));
   const timed = plan.arms.filter((a) => a.timed).map((a) => a.name);
   const warmupOrder = Array.from({ length: policy.warmupFrames * timed.length }, (_, i) => timed[i % timed.length]!);
-  if (warmupOrder.length > 0) await session.call('frames', [warmupOrder], z.array(PageSample));
+  if (warmupOrder.length > 0) await renderFrames(session, warmupOrder);
   note('warm-up-done', `${warmupOrder.length} frames`);
 
-  const samples: Measurement['samples'] = [];
-  const stops: (GroupStop | undefined)[] = groups.map(() => undefined);
   const started = performance.now();
-  for (let round = 0; stops.some((s) => s === undefined); round++) {
-    const active = groups.map((g, i) => ({ g, i })).filter(({ i }) => stops[i] === undefined);
-    const order = active.flatMap(({ g, i }) => roundOrder(g).map((arm) => ({ arm, group: i })));
-    const frames = await session.call('frames', [order.map((o) => o.arm)], z.array(PageSample));
-    frames.forEach((f, k) => samples.push({ ...f, round, group: order[k]!.group }));
-    const elapsedSeconds = (performance.now() - started) / 1000;
-    for (const { g, i } of active) {
-      const framesPerArm = (round + 1) * 2 * (g.baseline === null ? 2 : 1);
-      const d = decideStop({ values: groupValues(samples as TimedSample[], i, g), framesPerArm, elapsedSeconds, policy, seed: manifest.seed, thresholds: g.thresholds });
-      if (d.stop) stops[i] = { reason: d.reason!, framesPerArm };
-    }
-    const done = stops.filter(Boolean).length;
-    progress(0.1 + 0.7 * Math.max(done / groups.length, Math.min(1, elapsedSeconds / policy.maxSeconds)), `sampling: ${samples.length} frames, ${done}/${groups.length} statistics settled`);
-  }
+  const { samples, stops: groupStops } = await sampleUntilStopped({
+    groups,
+    policy,
+    seed: manifest.seed,
+    roundsPerLook: ROUNDS_PER_LOOK,
+    render: (arms) => renderFrames(session, arms),
+    elapsedSeconds: () => (performance.now() - started) / 1000,
+    onLook: (frames, done, elapsedSeconds) =>
+      progress(0.1 + 0.7 * Math.max(done / groups.length, Math.min(1, elapsedSeconds / policy.maxSeconds)), `sampling: ${frames} frames, ${done}/${groups.length} statistics settled`),
+  });
   const samplingWallMs = performance.now() - started;
-  const groupStops = stops as GroupStop[];
   const reason = overallReason(groupStops);
   note('sampling-stopped', `${reason}: ${groups.map((g, i) => `${g.metric} ${groupStops[i]!.reason}`).join(', ')}`);
 

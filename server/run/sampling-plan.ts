@@ -1,11 +1,12 @@
 import type { ArmPlan } from '../../schemas/arm-plan.js';
 import type { FramePolicy, GateComparison } from '../../schemas/manifest.js';
 import { compareInterval, type Threshold } from '../gates/evaluate-gates.js';
-import { bootstrapCi, median, precisionReached, type BootstrapCi } from '../stats/statistics.js';
+import { medianConfidenceSequence, seededCoin, type MedianSequenceInterval } from '../stats/confidence-sequence.js';
+import { median, precisionReached } from '../stats/statistics.js';
 
 /**
  * A timing group is what one statistic is driven to precision for: a paired comparison
- * (candidate - baseline, ABBA rounds) or one arm on its own (four frames a round).
+ * (candidate - baseline, counterbalanced ABBA/BAAB rounds) or one arm on its own (four frames a round).
  */
 export interface TimingGroup {
   metric: string;
@@ -19,6 +20,8 @@ export interface TimedSample {
   arm: string;
   group: number;
   round: number;
+  /** Place of the frame in its round (0-3): the position effect is measured against it. */
+  position: number;
   gpuMs: number | null;
 }
 
@@ -30,25 +33,69 @@ export function timingGroups(plan: ArmPlan, gates: { metric: string; comparison:
   return groups;
 }
 
-/** One round of a group: ABBA for a pair (cancels linear drift), four frames of a single arm. */
-export function roundOrder(g: TimingGroup): string[] {
-  return g.baseline === null ? [g.candidate, g.candidate, g.candidate, g.candidate] : [g.baseline, g.candidate, g.candidate, g.baseline];
+/**
+ * One round of a group. A pair runs ABBA or BAAB, drawn per round from the manifest seed: each
+ * order cancels linear drift within the round, and drawing it (rather than always ABBA) stops a
+ * slow first frame from always landing on the same arm, so the round deltas of identical arms are
+ * symmetric about 0 and independent across rounds. The draw depends only on (seed, group, round),
+ * so it is the same whether a look covers one round or a block of many. A single arm runs four frames.
+ */
+export function roundOrder(g: TimingGroup, seed: number, group: number, round: number): string[] {
+  if (g.baseline === null) return [g.candidate, g.candidate, g.candidate, g.candidate];
+  return seededCoin(seed, group, round) ? [g.baseline, g.candidate, g.candidate, g.baseline] : [g.candidate, g.baseline, g.baseline, g.candidate];
 }
 
-/** Paired deltas (candidate - baseline) within each round of a group; a pair missing a timestamp is dropped. */
-export function pairedDeltas(samples: readonly TimedSample[], group: number, g: TimingGroup): number[] {
-  const byRound = new Map<number, TimedSample[]>();
-  for (const s of samples) if (s.group === group) byRound.set(s.round, [...(byRound.get(s.round) ?? []), s]);
-  const deltas: number[] = [];
-  for (const round of byRound.values()) {
-    const base = round.filter((s) => s.arm === g.baseline);
-    const cand = round.filter((s) => s.arm === g.candidate);
-    for (let i = 0; i < Math.min(base.length, cand.length); i++) {
-      const b = base[i]!.gpuMs;
-      const c = cand[i]!.gpuMs;
-      if (b !== null && c !== null) deltas.push(c - b);
-    }
+export interface PlannedFrame {
+  arm: string;
+  group: number;
+  round: number;
+  position: number;
+}
+
+/** The frames of the next look: `rounds` rounds of every active group, from `firstRound` on. */
+export function lookFrames(groups: readonly { g: TimingGroup; i: number }[], seed: number, firstRound: number, rounds: number): PlannedFrame[] {
+  const frames: PlannedFrame[] = [];
+  for (let round = firstRound; round < firstRound + rounds; round++) {
+    for (const { g, i } of groups) roundOrder(g, seed, i, round).forEach((arm, position) => frames.push({ arm, group: i, round, position }));
   }
+  return frames;
+}
+
+/** Frames each arm of a group gets per round: two for a pair, four for a single arm. */
+export const framesPerArmPerRound = (g: TimingGroup) => (g.baseline === null ? 4 : 2);
+
+/** The most units a group can collect under the frame cap: one delta per round of a pair, one per frame of a single arm. */
+export const horizonUnits = (g: TimingGroup, policy: FramePolicy) => (g.baseline === null ? policy.maxSamples : Math.ceil(policy.maxSamples / framesPerArmPerRound(g)));
+
+const byRound = (samples: readonly TimedSample[], group: number) => {
+  const rounds = new Map<number, TimedSample[]>();
+  for (const s of samples) {
+    if (s.group !== group) continue;
+    const round = rounds.get(s.round);
+    if (round) round.push(s);
+    else rounds.set(s.round, [s]);
+  }
+  return rounds;
+};
+
+/**
+ * One delta per complete round: mean(candidate frames) - mean(baseline frames). A round with a
+ * missing timestamp is dropped whole, never filled in: half a round would keep its drift and its
+ * position effect.
+ */
+export function roundDeltas(samples: readonly TimedSample[], group: number, g: TimingGroup): number[] {
+  // One pass of running sums per round: this runs at every look over every sample so far.
+  const rounds = new Map<number, { base: number; nBase: number; cand: number; nCand: number; missing: boolean }>();
+  for (const s of samples) {
+    if (s.group !== group || (s.arm !== g.baseline && s.arm !== g.candidate)) continue;
+    let r = rounds.get(s.round);
+    if (!r) rounds.set(s.round, (r = { base: 0, nBase: 0, cand: 0, nCand: 0, missing: false }));
+    if (s.gpuMs === null) r.missing = true;
+    else if (s.arm === g.candidate) (r.cand += s.gpuMs), r.nCand++;
+    else (r.base += s.gpuMs), r.nBase++;
+  }
+  const deltas: number[] = [];
+  for (const r of rounds.values()) if (!r.missing && r.nBase > 0 && r.nBase === r.nCand) deltas.push(r.cand / r.nCand - r.base / r.nBase);
   return deltas;
 }
 
@@ -56,9 +103,27 @@ export function armTimes(samples: readonly TimedSample[], arm: string): number[]
   return samples.filter((s) => s.arm === arm && s.gpuMs !== null).map((s) => s.gpuMs as number);
 }
 
-/** The values a group's statistic (a median) is computed over. */
+/** The units a group's statistic (a median) is computed over: frame times of a single arm, round deltas of a pair. */
 export function groupValues(samples: readonly TimedSample[], group: number, g: TimingGroup): number[] {
-  return g.baseline === null ? samples.filter((s) => s.group === group && s.arm === g.candidate && s.gpuMs !== null).map((s) => s.gpuMs as number) : pairedDeltas(samples, group, g);
+  return g.baseline === null ? samples.filter((s) => s.group === group && s.arm === g.candidate && s.gpuMs !== null).map((s) => s.gpuMs as number) : roundDeltas(samples, group, g);
+}
+
+/**
+ * Position effect of a group: per place in the round, the median over rounds of the frame's
+ * excess over its round's mean, after taking out the arm difference (half the median round delta
+ * either way). Counterbalanced orders put each arm at each place equally often in expectation, so
+ * what remains is the cost of the place itself (a slow first frame, say).
+ */
+export function positionEffect(samples: readonly TimedSample[], group: number, g: TimingGroup): number[] {
+  const half = g.baseline === null ? 0 : median(roundDeltas(samples, group, g)) / 2;
+  const excess: number[][] = [[], [], [], []];
+  for (const round of byRound(samples, group).values()) {
+    if (round.length !== 4 || round.some((s) => s.gpuMs === null)) continue;
+    const adjusted = round.map((s) => ({ position: s.position, ms: (s.gpuMs as number) + (g.baseline === null ? 0 : s.arm === g.candidate ? -half : half) }));
+    const avg = adjusted.reduce((a, s) => a + s.ms, 0) / 4;
+    for (const s of adjusted) excess[s.position]?.push(s.ms - avg);
+  }
+  return excess.map((xs) => (xs.length > 0 ? median(xs) : NaN));
 }
 
 export type StopReason = 'precision-reached' | 'gates-decided' | 'frame-cap' | 'time-cap';
@@ -66,19 +131,22 @@ export type StopReason = 'precision-reached' | 'gates-decided' | 'frame-cap' | '
 export interface StopDecision {
   stop: boolean;
   reason?: StopReason;
-  ci?: BootstrapCi;
+  /** The confidence sequence at this look: the same interval the bundle reports when sampling stops here. */
+  ci: MedianSequenceInterval | undefined;
 }
 
 /** A gate is decided when its verdict no longer depends on more samples. */
-const decided = (ci: BootstrapCi, t: Threshold) => compareInterval(ci.low, ci.high, t) !== 'INSUFFICIENT_EVIDENCE';
+const decided = (ci: MedianSequenceInterval, t: Threshold) => compareInterval(ci.low, ci.high, t) !== 'INSUFFICIENT_EVIDENCE';
 
 /**
- * Tachometer-style auto-sampling: continue until the CI is narrow enough, or every gate on the
- * statistic is decided by its CI, or a cap is hit (which leaves those gates insufficient, not PASS).
+ * Tachometer-style auto-sampling on a confidence sequence: continue until its interval is narrow
+ * enough, or every gate on the statistic is decided by it, or a cap is hit (which leaves those
+ * gates insufficient, not PASS). Because the sequence covers the median at every look at once,
+ * stopping on the first decided look keeps the declared confidence (see confidence-sequence.ts).
  */
-export function decideStop(input: { values: readonly number[]; framesPerArm: number; elapsedSeconds: number; policy: FramePolicy; seed: number; thresholds?: TimingGroup['thresholds'] }): StopDecision {
-  const { values, framesPerArm, elapsedSeconds, policy, seed } = input;
-  const ci = values.length >= 2 ? bootstrapCi(values, median, { seed, confidence: policy.confidence, iterations: 1000 }) : undefined;
+export function decideStop(input: { values: readonly number[]; framesPerArm: number; elapsedSeconds: number; policy: FramePolicy; horizon: number; thresholds?: TimingGroup['thresholds'] }): StopDecision {
+  const { values, framesPerArm, elapsedSeconds, policy } = input;
+  const ci = values.length >= 1 ? medianConfidenceSequence(values, { confidence: policy.confidence, horizon: input.horizon }) : undefined;
   if (framesPerArm >= policy.minSamples && ci) {
     if (precisionReached(ci, { relative: policy.targetRelativeHalfWidth, absolute: policy.targetAbsoluteHalfWidthMs })) return { stop: true, reason: 'precision-reached', ci };
     const thresholds = input.thresholds ?? [];
@@ -87,4 +155,48 @@ export function decideStop(input: { values: readonly number[]; framesPerArm: num
   if (framesPerArm >= policy.maxSamples) return { stop: true, reason: 'frame-cap', ci };
   if (elapsedSeconds >= policy.maxSeconds && framesPerArm >= Math.min(policy.minSamples, 2)) return { stop: true, reason: 'time-cap', ci };
   return { stop: false, ci };
+}
+
+export interface GroupStop {
+  reason: StopReason;
+  framesPerArm: number;
+  /** The confidence sequence the stop was decided on; the bundle reports this very interval. */
+  ci: MedianSequenceInterval | undefined;
+  /** Units the sequence was tuned for (the frame cap in rounds or frames). */
+  horizon: number;
+}
+
+/**
+ * The sampling loop: each look renders `roundsPerLook` rounds of every unsettled group through
+ * `render` (one call, the arms back to back), then asks decideStop of each. A group stops on its
+ * own; the loop ends when all have.
+ */
+export async function sampleUntilStopped<F extends { gpuMs: number | null }>(input: {
+  groups: readonly TimingGroup[];
+  policy: FramePolicy;
+  seed: number;
+  roundsPerLook: number;
+  render: (arms: string[]) => Promise<F[]>;
+  elapsedSeconds: () => number;
+  onLook?: (frames: number, settled: number, elapsedSeconds: number) => void;
+}): Promise<{ samples: (F & PlannedFrame)[]; stops: GroupStop[] }> {
+  const { groups, policy, roundsPerLook } = input;
+  const samples: (F & PlannedFrame)[] = [];
+  const stops: (GroupStop | undefined)[] = groups.map(() => undefined);
+  for (let round = 0; stops.some((s) => s === undefined); round += roundsPerLook) {
+    const active = groups.map((g, i) => ({ g, i })).filter(({ i }) => stops[i] === undefined);
+    const planned = lookFrames(active, input.seed, round, roundsPerLook);
+    const frames = await input.render(planned.map((o) => o.arm));
+    if (frames.length !== planned.length) throw new RangeError(`asked for ${planned.length} frames, got ${frames.length}`);
+    frames.forEach((f, k) => samples.push({ ...f, ...planned[k]! }));
+    const elapsedSeconds = input.elapsedSeconds();
+    for (const { g, i } of active) {
+      const framesPerArm = (round + roundsPerLook) * framesPerArmPerRound(g);
+      const horizon = horizonUnits(g, policy);
+      const d = decideStop({ values: groupValues(samples, i, g), framesPerArm, elapsedSeconds, policy, horizon, thresholds: g.thresholds });
+      if (d.stop) stops[i] = { reason: d.reason!, framesPerArm, ci: d.ci, horizon };
+    }
+    input.onLook?.(samples.length, stops.filter(Boolean).length, elapsedSeconds);
+  }
+  return { samples, stops: stops as GroupStop[] };
 }

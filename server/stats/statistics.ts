@@ -155,35 +155,6 @@ export function pairDeltas(baseline: readonly number[], candidate: readonly numb
   return candidate.map((c, i) => c - (baseline[i] as number));
 }
 
-export interface Summary {
-  n: number;
-  mean: number;
-  p50: number;
-  p95: number;
-  min: number;
-  max: number;
-  stdDev: number;
-  cv: number;
-  medianCi: { low: number; high: number; confidence: number };
-}
-
-/** Summary statistics plus a bootstrap CI of the median (default 2000 iterations, 95%). */
-export function summarize(values: readonly number[], seed: number): Summary {
-  const ci = bootstrapCi(values, median, { seed });
-  return {
-    n: values.length,
-    mean: mean(values),
-    p50: ci.estimate,
-    p95: quantile(values, 0.95),
-    // quantile 0 / 1 rather than Math.min/max: NaN (not ±Infinity) for empty input.
-    min: quantile(values, 0),
-    max: quantile(values, 1),
-    stdDev: sampleStdDev(values),
-    cv: coefficientOfVariation(values),
-    medianCi: { low: ci.low, high: ci.high, confidence: ci.confidence },
-  };
-}
-
 /** Relative half-width (high - low) / 2 / |estimate|; for estimate 0: 0 if the interval is a point, else Infinity. */
 export function relativeHalfWidth(ci: { low: number; high: number; estimate: number }): number {
   const half = (ci.high - ci.low) / 2;

@@ -164,10 +164,26 @@ describe('evaluateGate: missing metrics and adapters', () => {
       const r = evaluateGate(perf, metric(1, [0.9, 1.1]), { adapterClass, unavailable: [] });
       expect(r.verdict).toBe('INSUFFICIENT_EVIDENCE');
       expect(r.value).toEqual(metric(1, [0.9, 1.1]));
-      expect(r.reason).toBe(`${adapterClass} adapter: 1 [0.9, 1.1] (95% CI) ms is Measured here but does not transfer to a GPU (would be PASS against <= 2 ms)`);
+      expect(r.reason).toBe(`${adapterClass} adapter: its GPU timestamps measure CPU emulation, so 1 [0.9, 1.1] (95% CI) ms is Measured and shown but decides nothing on a GPU (would be PASS against <= 2 ms)`);
     }
     // the same gate on hardware passes
     expect(evaluateGate(perf, metric(1, [0.9, 1.1]), hardware).verdict).toBe('PASS');
+  });
+
+  it('a timing gate of any claim off hardware is INSUFFICIENT_EVIDENCE, and decided on hardware', () => {
+    const attributed = gate('>', 0, { claim: 'gpuAttribution' });
+    const equivalent = gate('==', 0, { claim: 'gpuAttribution', tolerance: 0.5 });
+    for (const adapterClass of ['software', 'unknown'] as const) {
+      for (const [spec, m] of [[attributed, metric(1, [0.9, 1.1])], [attributed, metric(-1, [-1.1, -0.9])], [equivalent, metric(0, [-0.1, 0.1])]] as const) {
+        const r = evaluateGate(spec, m, { adapterClass, unavailable: [] });
+        expect(r.verdict).toBe('INSUFFICIENT_EVIDENCE');
+        expect(r.value).toEqual(m);
+        expect(r.reason).toMatch(new RegExp(`^${adapterClass} adapter: its GPU timestamps measure CPU emulation`));
+      }
+    }
+    expect(evaluateGate(attributed, metric(1, [0.9, 1.1]), hardware).verdict).toBe('PASS');
+    expect(evaluateGate(attributed, metric(-1, [-1.1, -0.9]), hardware).verdict).toBe('FAIL');
+    expect(evaluateGate(equivalent, metric(0, [-0.1, 0.1]), hardware).verdict).toBe('PASS');
   });
 
   it('other claims are decided normally on a software adapter', () => {

@@ -1,82 +1,121 @@
 import { describe, it, expect } from 'vitest';
-import { roundOrder, pairedDeltas, armTimes, groupValues, decideStop, type TimedSample, type TimingGroup } from '../../server/run/sampling-plan.js';
+import { roundOrder, lookFrames, framesPerArmPerRound, horizonUnits, roundDeltas, positionEffect, armTimes, groupValues, decideStop, type TimedSample, type TimingGroup } from '../../server/run/sampling-plan.js';
 import type { FramePolicy } from '../../schemas/manifest.js';
 
 const pair: TimingGroup = { metric: 'delta', baseline: 'base', candidate: 'cand', thresholds: [] };
 const solo: TimingGroup = { metric: 'solo.p50', baseline: null, candidate: 'solo', thresholds: [] };
 
-describe('roundOrder', () => {
-  it('is ABBA for a pair and four frames of a single arm', () => {
-    expect(roundOrder({ ...pair, baseline: 'no-ao', candidate: 'ao' })).toEqual(['no-ao', 'ao', 'ao', 'no-ao']);
-    expect(roundOrder(solo)).toEqual(['solo', 'solo', 'solo', 'solo']);
+describe('roundOrder and lookFrames', () => {
+  it('runs ABBA or BAAB per round for a pair and four frames of a single arm', () => {
+    const g = { ...pair, baseline: 'no-ao', candidate: 'ao' };
+    const orders = new Set(Array.from({ length: 64 }, (_, r) => roundOrder(g, 20250, 0, r).join(',')));
+    expect(orders).toEqual(new Set(['no-ao,ao,ao,no-ao', 'ao,no-ao,no-ao,ao']));
+    expect(roundOrder(solo, 1, 0, 0)).toEqual(['solo', 'solo', 'solo', 'solo']);
+  });
+
+  it('counterbalances: each arm opens about half the rounds, and the order depends only on (seed, group, round)', () => {
+    const firsts = Array.from({ length: 2000 }, (_, r) => roundOrder(pair, 7, 0, r)[0]);
+    const baseFirst = firsts.filter((a) => a === 'base').length;
+    expect(Math.abs(baseFirst - 1000)).toBeLessThan(70); // 3 sigma of a fair coin over 2000 rounds: 67
+    expect(roundOrder(pair, 7, 0, 5)).toEqual(roundOrder(pair, 7, 0, 5));
+    expect(Array.from({ length: 32 }, (_, r) => roundOrder(pair, 7, 0, r)[0])).not.toEqual(Array.from({ length: 32 }, (_, r) => roundOrder(pair, 8, 0, r)[0]));
+  });
+
+  it('gives the same frames whether a look covers one round or a block of many', () => {
+    const groups = [{ g: pair, i: 0 }, { g: solo, i: 1 }];
+    const oneByOne = Array.from({ length: 6 }, (_, r) => lookFrames(groups, 3, r, 1)).flat();
+    expect(lookFrames(groups, 3, 0, 6)).toEqual(oneByOne);
+    expect(oneByOne).toHaveLength(6 * 8);
+    expect(oneByOne.slice(0, 4).map((f) => [f.group, f.round, f.position])).toEqual([[0, 0, 0], [0, 0, 1], [0, 0, 2], [0, 0, 3]]);
+  });
+
+  it('counts frames per arm per round and the horizon in units', () => {
+    const policy = { warmupFrames: 0, minSamples: 16, maxSamples: 81, maxSeconds: 20, targetRelativeHalfWidth: 0.05, confidence: 0.95 };
+    expect([framesPerArmPerRound(pair), framesPerArmPerRound(solo)]).toEqual([2, 4]);
+    expect([horizonUnits(pair, policy), horizonUnits(solo, policy)]).toEqual([41, 81]);
   });
 });
 
-/** One ABBA round of group 0: base, cand, cand, base. */
 type Ms = number | null;
-function round(r: number, [b0, c1, c2, b3]: [Ms, Ms, Ms, Ms], group = 0): TimedSample[] {
-  return [
-    { arm: 'base', group, round: r, gpuMs: b0 },
-    { arm: 'cand', group, round: r, gpuMs: c1 },
-    { arm: 'cand', group, round: r, gpuMs: c2 },
-    { arm: 'base', group, round: r, gpuMs: b3 },
-  ];
+/** One round of group 0 in the given order (ABBA unless `baab`). */
+function round(r: number, times: [Ms, Ms, Ms, Ms], baab = false, group = 0): TimedSample[] {
+  const arms = baab ? ['cand', 'base', 'base', 'cand'] : ['base', 'cand', 'cand', 'base'];
+  return times.map((gpuMs, position) => ({ arm: arms[position]!, group, round: r, position, gpuMs }));
 }
 
-describe('pairedDeltas', () => {
-  it('pairs positions (0,1) and (3,2) within each round', () => {
-    // round 0: 13 - 10 = 3, 12.5 - 10.5 = 2; round 1: 11 - 11 = 0, 14 - 12 = 2
-    const samples = [...round(0, [10, 13, 12.5, 10.5]), ...round(1, [11, 11, 14, 12])];
-    expect(pairedDeltas(samples, 0, pair)).toEqual([3, 2, 0, 2]);
-    // swapping the roles negates every delta
-    expect(pairedDeltas(samples, 0, { ...pair, baseline: 'cand', candidate: 'base' })).toEqual([-3, -2, 0, -2]);
+describe('roundDeltas', () => {
+  it('is mean(candidate) - mean(baseline) per round, in either order', () => {
+    // ABBA [10, 13, 12.5, 10.5]: (13 + 12.5) / 2 - (10 + 10.5) / 2 = 2.5; BAAB [11, 11, 14, 12]: (11 + 12) / 2 - (11 + 14) / 2 = -1
+    const samples = [...round(0, [10, 13, 12.5, 10.5]), ...round(1, [11, 11, 14, 12], true)];
+    expect(roundDeltas(samples, 0, pair)).toEqual([2.5, -1]);
+    expect(roundDeltas(samples, 0, { ...pair, baseline: 'cand', candidate: 'base' })).toEqual([-2.5, 1]);
   });
 
-  it('drops a pair with a null gpuMs, never fills it in', () => {
-    // round 0: (0,1) 13 - 10 = 3, (3,2) dropped (cand null); round 1: (0,1) dropped (base null), (3,2) 14 - 12 = 2
-    const samples = [...round(0, [10, 13, null, 10.5]), ...round(1, [null, 11, 14, 12]), ...round(2, [null, null, null, null])];
-    expect(pairedDeltas(samples, 0, pair)).toEqual([3, 2]);
+  it('cancels linear drift in either order', () => {
+    // frame k of the run costs 10 + 0.3 k: identical arms, rounds at k = 0..3 and 4..7
+    const drift = (k: number) => 10 + 0.3 * k;
+    const samples = [...round(0, [drift(0), drift(1), drift(2), drift(3)]), ...round(1, [drift(4), drift(5), drift(6), drift(7)], true)];
+    for (const d of roundDeltas(samples, 0, pair)) expect(d).toBeCloseTo(0, 12);
   });
 
-  it('does not pair across rounds or across groups', () => {
-    // round 0 holds only a baseline frame, round 1 only a candidate frame: nothing pairs
+  it('drops a round with a missing timestamp whole, never fills it in', () => {
+    const samples = [...round(0, [10, 13, null, 10.5]), ...round(1, [12, 14, 14, 12])];
+    expect(roundDeltas(samples, 0, pair)).toEqual([2]);
+  });
+
+  it('does not mix rounds or groups', () => {
     const samples: TimedSample[] = [
-      { arm: 'base', group: 0, round: 0, gpuMs: 10 },
-      { arm: 'cand', group: 0, round: 1, gpuMs: 12 },
+      { arm: 'base', group: 0, round: 0, position: 0, gpuMs: 10 },
+      { arm: 'cand', group: 0, round: 1, position: 1, gpuMs: 12 },
     ];
-    expect(pairedDeltas(samples, 0, pair)).toEqual([]);
-    // the same round of another group (a sweep variant sharing the baseline) is not this group's
-    expect(pairedDeltas(round(0, [10, 13, 12, 10], 1), 0, pair)).toEqual([]);
+    expect(roundDeltas(samples, 0, pair)).toEqual([]);
+    expect(roundDeltas(round(0, [10, 13, 12, 10], false, 1), 0, pair)).toEqual([]);
   });
 });
 
 describe('armTimes and groupValues', () => {
-  const samples = [...round(0, [10, 13, null, 10.5])];
+  const samples = [...round(0, [10, 13, null, 10.5]), ...round(1, [10, 12, 12, 10])];
   it('armTimes skips missing timestamps', () => {
-    expect(armTimes(samples, 'base')).toEqual([10, 10.5]);
-    expect(armTimes(samples, 'cand')).toEqual([13]);
+    expect(armTimes(samples, 'base')).toEqual([10, 10.5, 10, 10]);
+    expect(armTimes(samples, 'cand')).toEqual([13, 12, 12]);
   });
-  it('groupValues is the frame times of a single arm and the paired deltas of a pair', () => {
-    expect(groupValues(samples, 0, { ...solo, candidate: 'base' })).toEqual([10, 10.5]);
-    expect(groupValues(samples, 0, pair)).toEqual([3]); // 13 - 10; the (3,2) pair has a null
+  it('groupValues is the frame times of a single arm and the round deltas of a pair', () => {
+    expect(groupValues(samples, 0, { ...solo, candidate: 'base' })).toEqual([10, 10.5, 10, 10]);
+    expect(groupValues(samples, 0, pair)).toEqual([2]);
+  });
+});
+
+describe('positionEffect', () => {
+  it('recovers a slow first frame under counterbalanced orders, with the arm difference taken out', () => {
+    // candidate costs 1 ms more; the first frame of each round 0.8 ms more, whichever arm it is
+    const t = (arm: string, position: number) => 10 + (arm === 'cand' ? 1 : 0) + (position === 0 ? 0.8 : 0);
+    const samples = [0, 1, 2, 3].flatMap((r) => {
+      const baab = r % 2 === 1;
+      const arms = baab ? ['cand', 'base', 'base', 'cand'] : ['base', 'cand', 'cand', 'base'];
+      return round(r, arms.map((a, k) => t(a, k)) as [number, number, number, number], baab);
+    });
+    // round deltas: ABBA 1 - 0.4 = 0.6, BAAB 1 + 0.4 = 1.4: median 1; excess over the round mean 0.6 at the first place, -0.2 elsewhere
+    const effect = positionEffect(samples, 0, pair);
+    expect(effect[0]).toBeCloseTo(0.6, 12);
+    for (const e of effect.slice(1)) expect(e).toBeCloseTo(-0.2, 12);
+    expect(positionEffect([], 0, pair).every(Number.isNaN)).toBe(true);
   });
 });
 
 describe('decideStop', () => {
   const policy: FramePolicy = { warmupFrames: 0, minSamples: 8, maxSamples: 40, maxSeconds: 20, targetRelativeHalfWidth: 0.05, confidence: 0.95 };
-  const seed = 7;
-  // median of [9.9, 9.9, 10, 10, 10, 10, 10.1, 10.1] = 10; every bootstrap median lies in [9.9, 10.1],
-  // so the half-width is at most 0.1 and the relative half-width at most 0.1 / 10 = 0.01 <= 0.05
-  const tight = [10, 10.1, 9.9, 10, 10.1, 9.9, 10, 10];
-  // n = 2: resamples {1,1} -> 1, {1,3}/{3,1} -> 2, {3,3} -> 3, each end with probability 1/4, so the
-  // 2.5% and 97.5% quantiles of 1000 replicates are 1 and 3: half-width 1, relative 1 / 2 = 0.5 > 0.05
-  const wide = [1, 3];
+  const horizon = 20;
+  // 20 units at horizon 20 and 95%: the sequence is [X_(4), X_(17)] (medianSequenceRanks)
+  // tight: 9.9..10.1, median 10, so the half-width is at most 0.1 and the relative half-width at most 0.01 <= 0.05
+  const tight = Array.from({ length: 20 }, (_, i) => 10 + ((i % 5) - 2) * 0.05);
+  // wide: 1..20, sequence [4, 17] around 10.5: relative half-width 6.5 / 10.5 > 0.05
+  const wide = Array.from({ length: 20 }, (_, i) => i + 1);
 
   it('stops on precision only once minSamples frames per arm are in', () => {
-    const early = decideStop({ values: tight, framesPerArm: 7, elapsedSeconds: 1, policy, seed });
+    const early = decideStop({ values: tight, framesPerArm: 7, elapsedSeconds: 1, policy, horizon });
     expect(early.stop).toBe(false);
     expect(early.ci).toBeDefined();
-    const done = decideStop({ values: tight, framesPerArm: 8, elapsedSeconds: 1, policy, seed });
+    const done = decideStop({ values: tight, framesPerArm: 8, elapsedSeconds: 1, policy, horizon });
     expect(done).toMatchObject({ stop: true, reason: 'precision-reached' });
     expect(done.ci!.estimate).toBe(10);
     expect(done.ci!.low).toBeGreaterThanOrEqual(9.9);
@@ -84,43 +123,47 @@ describe('decideStop', () => {
   });
 
   it('precision is reported ahead of a cap reached at the same time', () => {
-    expect(decideStop({ values: tight, framesPerArm: 40, elapsedSeconds: 30, policy, seed }).reason).toBe('precision-reached');
+    expect(decideStop({ values: tight, framesPerArm: 40, elapsedSeconds: 30, policy, horizon }).reason).toBe('precision-reached');
   });
 
   it('stops at the frame cap when precision is not reached', () => {
-    const d = decideStop({ values: wide, framesPerArm: 39, elapsedSeconds: 1, policy, seed });
+    const d = decideStop({ values: wide, framesPerArm: 39, elapsedSeconds: 1, policy, horizon });
     expect(d.stop).toBe(false);
-    expect([d.ci!.low, d.ci!.estimate, d.ci!.high]).toEqual([1, 2, 3]);
-    expect(decideStop({ values: wide, framesPerArm: 40, elapsedSeconds: 1, policy, seed })).toMatchObject({ stop: true, reason: 'frame-cap' });
+    expect([d.ci!.low, d.ci!.estimate, d.ci!.high]).toEqual([4, 10.5, 17]);
+    expect(decideStop({ values: wide, framesPerArm: 40, elapsedSeconds: 1, policy, horizon })).toMatchObject({ stop: true, reason: 'frame-cap' });
   });
 
   it('stops at the time cap, but not before two frames per arm', () => {
-    expect(decideStop({ values: wide, framesPerArm: 2, elapsedSeconds: 19.99, policy, seed }).stop).toBe(false);
-    expect(decideStop({ values: wide, framesPerArm: 2, elapsedSeconds: 20, policy, seed })).toMatchObject({ stop: true, reason: 'time-cap' });
-    expect(decideStop({ values: [5], framesPerArm: 1, elapsedSeconds: 100, policy, seed }).stop).toBe(false);
+    expect(decideStop({ values: wide, framesPerArm: 2, elapsedSeconds: 19.99, policy, horizon }).stop).toBe(false);
+    expect(decideStop({ values: wide, framesPerArm: 2, elapsedSeconds: 20, policy, horizon })).toMatchObject({ stop: true, reason: 'time-cap' });
+    expect(decideStop({ values: [5], framesPerArm: 1, elapsedSeconds: 100, policy, horizon }).stop).toBe(false);
   });
 
-  it('zero-variance samples stop at minSamples with a CI of width 0', () => {
-    const flat = Array.from({ length: 8 }, () => 5.25);
-    expect(decideStop({ values: flat.slice(0, 7), framesPerArm: 7, elapsedSeconds: 1, policy, seed }).stop).toBe(false);
-    const d = decideStop({ values: flat, framesPerArm: 8, elapsedSeconds: 1, policy, seed });
+  it('zero-variance units stop on precision only once the sequence is bounded', () => {
+    // 8 identical units: the sequence cannot be bounded yet (ranks 0 and 9 of 8), so no precision
+    const flat8 = decideStop({ values: Array.from({ length: 8 }, () => 5.25), framesPerArm: 16, elapsedSeconds: 1, policy, horizon });
+    expect(flat8.stop).toBe(false);
+    expect([flat8.ci!.low, flat8.ci!.high]).toEqual([-Infinity, Infinity]);
+    const d = decideStop({ values: Array.from({ length: 20 }, () => 5.25), framesPerArm: 40, elapsedSeconds: 1, policy, horizon });
     expect(d).toMatchObject({ stop: true, reason: 'precision-reached' });
     expect([d.ci!.low, d.ci!.estimate, d.ci!.high]).toEqual([5.25, 5.25, 5.25]);
     // a zero delta (identical arms): half-width 0 at estimate 0 is relative width 0
-    expect(decideStop({ values: Array.from({ length: 8 }, () => 0), framesPerArm: 8, elapsedSeconds: 1, policy, seed }).reason).toBe('precision-reached');
+    expect(decideStop({ values: Array.from({ length: 20 }, () => 0), framesPerArm: 8, elapsedSeconds: 1, policy, horizon }).reason).toBe('precision-reached');
   });
 
-  it('one sample never stops on precision', () => {
-    const d = decideStop({ values: [5], framesPerArm: 8, elapsedSeconds: 1, policy, seed });
+  it('one unit never stops on precision', () => {
+    const d = decideStop({ values: [5], framesPerArm: 8, elapsedSeconds: 1, policy, horizon });
     expect(d.stop).toBe(false);
-    expect(d.ci).toBeUndefined();
-    expect(decideStop({ values: [5], framesPerArm: 40, elapsedSeconds: 1, policy, seed })).toMatchObject({ stop: true, reason: 'frame-cap' });
+    expect(d.ci!.high).toBe(Infinity);
+    expect(decideStop({ values: [], framesPerArm: 8, elapsedSeconds: 1, policy, horizon }).ci).toBeUndefined();
+    expect(decideStop({ values: [5], framesPerArm: 40, elapsedSeconds: 1, policy, horizon })).toMatchObject({ stop: true, reason: 'frame-cap' });
   });
 
   it('an absolute half-width target stops a delta near zero', () => {
-    // median of [-0.01, -0.01, 0, 0, 0, 0, 0.01, 0.01] = 0; half-width <= (0.01 - -0.01) / 2 = 0.01 <= 0.05 ms
-    const nearZero = [0.01, -0.01, 0, 0, 0.01, -0.01, 0, 0];
-    const d = decideStop({ values: nearZero, framesPerArm: 8, elapsedSeconds: 1, policy: { ...policy, targetAbsoluteHalfWidthMs: 0.05 }, seed });
+    // units in [-0.01, 0.01] around 0: half-width <= 0.01 <= 0.05 ms, relative width infinite
+    const nearZero = Array.from({ length: 20 }, (_, i) => ((i % 3) - 1) * 0.01);
+    expect(decideStop({ values: nearZero, framesPerArm: 8, elapsedSeconds: 1, policy, horizon }).stop).toBe(false);
+    const d = decideStop({ values: nearZero, framesPerArm: 8, elapsedSeconds: 1, policy: { ...policy, targetAbsoluteHalfWidthMs: 0.05 }, horizon });
     expect(d).toMatchObject({ stop: true, reason: 'precision-reached' });
   });
 });
@@ -128,11 +171,11 @@ describe('decideStop', () => {
 describe('decideStop on gate thresholds', () => {
   const policy: FramePolicy = { warmupFrames: 0, minSamples: 4, maxSamples: 400, maxSeconds: 60, targetRelativeHalfWidth: 0.001, confidence: 0.95 };
   it('stops once every gate on the statistic is decided, even before the precision target', () => {
-    // values around 10 with spread 1: the CI [~9.5, ~10.5] is far from the precision target 0.1% but wholly above 2
-    const values = [9, 10, 11, 9.5, 10.5, 10, 9.8, 10.2];
-    const d = decideStop({ values, framesPerArm: 8, elapsedSeconds: 1, policy, seed: 1, thresholds: [{ comparison: '<=', value: 2 }] });
+    // 40 units 9..11: the sequence [~9.5, ~10.5] is far from the 0.1% precision target but wholly above 2
+    const values = Array.from({ length: 40 }, (_, i) => 9 + (i % 21) / 10);
+    const d = decideStop({ values, framesPerArm: 80, elapsedSeconds: 1, policy, horizon: 200, thresholds: [{ comparison: '<=', value: 2 }] });
     expect(d).toMatchObject({ stop: true, reason: 'gates-decided' });
-    const undecided = decideStop({ values, framesPerArm: 8, elapsedSeconds: 1, policy, seed: 1, thresholds: [{ comparison: '<=', value: 10 }] });
+    const undecided = decideStop({ values, framesPerArm: 80, elapsedSeconds: 1, policy, horizon: 200, thresholds: [{ comparison: '<=', value: 2 }, { comparison: '<=', value: 10 }] });
     expect(undecided.stop).toBe(false);
   });
 });

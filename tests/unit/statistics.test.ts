@@ -9,7 +9,6 @@ import {
   mulberry32,
   bootstrapCi,
   pairDeltas,
-  summarize,
   relativeHalfWidth,
   precisionReached,
   unpairedMedianDifferenceCi,
@@ -220,31 +219,6 @@ describe('pairDeltas', () => {
 
   it('rejects mismatched lengths', () => {
     expect(() => pairDeltas([1, 2], [1])).toThrow(RangeError);
-  });
-});
-
-describe('summarize', () => {
-  it('summarizes hand-computed values', () => {
-    // [1..5]: mean 3; p95: h = 4*0.95 = 3.8 -> 4.8; squared deviations 4+1+0+1+4 = 10 -> sqrt(10/4) = 1.5811388300841898
-    const s = summarize([5, 3, 1, 4, 2], 123);
-    expect(s).toMatchObject({ n: 5, mean: 3, p50: 3, min: 1, max: 5 });
-    expect(s.p95).toBeCloseTo(4.8, 12);
-    expect(s.stdDev).toBeCloseTo(1.5811388300841898, 12);
-    expect(s.cv).toBeCloseTo(1.5811388300841898 / 3, 12);
-    expect(s.medianCi.confidence).toBe(0.95);
-    expect(s.medianCi.low).toBeLessThanOrEqual(3);
-    expect(s.medianCi.high).toBeGreaterThanOrEqual(3);
-    expect(summarize([5, 3, 1, 4, 2], 123)).toEqual(s);
-  });
-
-  it('returns NaN fields for empty input', () => {
-    const s = summarize([], 1);
-    expect(s.n).toBe(0);
-    for (const v of [s.mean, s.p50, s.p95, s.min, s.max, s.stdDev, s.cv, s.medianCi.low, s.medianCi.high]) expect(v).toBeNaN();
-  });
-
-  it('handles identical samples', () => {
-    expect(summarize([8, 8, 8], 1)).toMatchObject({ mean: 8, p50: 8, p95: 8, stdDev: 0, cv: 0, medianCi: { low: 8, high: 8 } });
   });
 });
 
