@@ -1,8 +1,12 @@
 import type { AdapterClass } from '../../schemas/bundle-files.js';
 import type { PageRendererInfo } from '../../schemas/page-protocol.js';
 
-const SOFTWARE = /swiftshader|llvmpipe|lavapipe|software|warp|basic render/i;
-const HARDWARE = /nvidia|amd|ati|intel|apple|qualcomm|adreno|arm|mali|imagination|powervr|samsung/i;
+/**
+ * Whole words only: a substring test would class "emulation" as hardware through "ati", or
+ * "smartphone" through "arm". Vendor and driver names as GPUAdapterInfo and driver strings spell them.
+ */
+const SOFTWARE = /\b(swiftshader|llvmpipe|lavapipe|softpipe|software|warp|basic render)\b/i;
+const HARDWARE = /\b(nvidia|geforce|quadro|amd|ati|radeon|intel|apple|qualcomm|adreno|arm|mali|imagination|powervr|samsung|xclipse|broadcom|videocore)\b/i;
 
 /** SwiftShader, lavapipe and friends are software: their "GPU" time is CPU time. */
 export function classifyAdapter(info: PageRendererInfo): AdapterClass {

@@ -1,10 +1,11 @@
 import type { Limitation } from '../../schemas/evidence-manifest.js';
 import type { AdapterClass } from '../../schemas/bundle-files.js';
+import type { WorkerRequirement } from '../../schemas/manifest.js';
 import type { Measurement } from '../run/measure.js';
 import type { TimingAnalysis } from '../run/timing-analysis.js';
 
 /** What this run could not establish, stated in the bundle rather than hidden. */
-export function limitationsOf(m: Measurement, adapterClass: AdapterClass, timing: TimingAnalysis): Limitation[] {
+export function limitationsOf(m: Measurement, adapterClass: AdapterClass, timing: TimingAnalysis, requires?: WorkerRequirement): Limitation[] {
   const out: Limitation[] = [
     {
       id: 'software-adapter-timings',
@@ -12,8 +13,8 @@ export function limitationsOf(m: Measurement, adapterClass: AdapterClass, timing
       statement:
         adapterClass === 'hardware'
           ? 'Timings come from a hardware adapter.'
-          : `The adapter is ${adapterClass} (${m.info.adapter.architecture || m.info.adapter.vendor}): GPU timestamps measure CPU emulation. Timings are Measured and shown; performance is not claimed.`,
-      affectedClaims: ['performanceCompliance'],
+          : `The adapter is ${adapterClass} (${m.info.adapter.architecture || m.info.adapter.vendor}): GPU timestamps measure CPU emulation. Timings are Measured and shown; every timing gate is INSUFFICIENT_EVIDENCE and performance is not claimed.`,
+      affectedClaims: ['performanceCompliance', 'gpuAttribution'],
     },
     {
       id: 'timestamp-query',
@@ -22,6 +23,10 @@ export function limitationsOf(m: Measurement, adapterClass: AdapterClass, timing
       affectedClaims: ['gpuAttribution', 'performanceCompliance'],
     },
   ];
+  // The service routes a manifest only to workers that meet its `requires`; the CLI runs what it is given on the local adapter.
+  if (requires?.adapterClass && requires.adapterClass !== adapterClass) {
+    out.push({ id: 'requirement-not-met', status: 'ACTIVE', statement: `The manifest requires a ${requires.adapterClass} adapter and ran on a ${adapterClass} one (a local run runs every manifest it is given): what needs that adapter is INSUFFICIENT_EVIDENCE here.`, affectedClaims: ['gpuAttribution', 'performanceCompliance'] });
+  }
   if (timing.missingTimestamps > 0) {
     out.push({ id: 'missing-timestamps', status: 'ACTIVE', statement: `${timing.missingTimestamps} sampled frames produced no fresh timestamp and were left out, not filled in.`, affectedClaims: ['gpuAttribution', 'performanceCompliance'] });
   }

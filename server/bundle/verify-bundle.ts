@@ -2,6 +2,7 @@ import { readFile } from 'node:fs/promises';
 import type { z } from 'zod';
 import * as Files from '../../schemas/bundle-files.js';
 import { EvidenceManifest } from '../../schemas/evidence-manifest.js';
+import { claimVerdicts } from '../gates/claim-verdicts.js';
 import { resolveInside } from './confined-path.js';
 import { sha256 } from './digest.js';
 
@@ -24,7 +25,22 @@ export interface Verification {
   envelope?: EvidenceManifest;
 }
 
-/** Re-read every listed file, re-hash it, and validate the envelope and normative files. */
+/**
+ * Claim verdicts are rolled up from gates, never written by hand: roll gates.json up again, with
+ * the adapter renderer-info.json records, and name every claim whose verdict differs.
+ */
+function claimMismatches(envelope: EvidenceManifest, parsed: Map<string, unknown>): string[] {
+  const gates = parsed.get('gates.json') as Files.GatesFile | undefined;
+  const info = parsed.get('renderer-info.json') as Files.RendererInfo | undefined;
+  if (!gates || !info) return [];
+  const derived = claimVerdicts(gates.gates, { adapterClass: info.adapterClass, timestampQuerySupported: info.timestampQuerySupported });
+  const claims = new Set([...Object.keys(derived), ...Object.keys(envelope.claimVerdicts)]) as Set<keyof typeof derived>;
+  return [...claims]
+    .filter((c) => derived[c] !== envelope.claimVerdicts[c])
+    .map((c) => `claimVerdicts.${c}: the envelope says ${envelope.claimVerdicts[c] ?? 'nothing'}, gates.json rolls up to ${derived[c] ?? 'nothing'}`);
+}
+
+/** Re-read every listed file, re-hash it, validate the envelope and normative files, and re-derive the claim verdicts. */
 export async function verifyBundle(dir: string): Promise<Verification> {
   const problems: string[] = [];
   let envelope: EvidenceManifest;
@@ -37,6 +53,7 @@ export async function verifyBundle(dir: string): Promise<Verification> {
   } catch (err) {
     return { ok: false, problems: [`evidence-manifest.json unreadable: ${(err as Error).message}`] };
   }
+  const parsed = new Map<string, unknown>();
   for (const f of envelope.files) {
     if (f.status !== 'captured') continue;
     // A listed path or symlink that leads out of the folder is reported, never followed.
@@ -59,10 +76,12 @@ export async function verifyBundle(dir: string): Promise<Verification> {
       try {
         const r = schema.safeParse(JSON.parse(body.toString('utf8')));
         if (!r.success) problems.push(`${f.path}: ${r.error.issues[0]?.path.join('.')}: ${r.error.issues[0]?.message}`);
+        else parsed.set(f.path, r.data);
       } catch {
         problems.push(`${f.path}: not JSON`);
       }
     }
   }
+  problems.push(...claimMismatches(envelope, parsed));
   return { ok: problems.length === 0, problems, envelope };
 }

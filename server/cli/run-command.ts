@@ -40,6 +40,10 @@ export async function runCommand(inputs: string[], opts: { out: string; strict: 
         });
         outcomes.push({ kind: 'bundle', file, workloadId: manifest.id, bundleId: run.bundleId, seconds: seconds(), gates: run.gates, verdicts: run.envelope.claimVerdicts });
         const failed = run.gates.filter((g) => g.verdict === 'FAIL').length;
+        const ranOn = run.envelope.captureSessions[0]?.adapterClass;
+        if (manifest.requires?.adapterClass && ranOn !== manifest.requires.adapterClass) {
+          process.stderr.write(`${tty ? '\r\x1b[2K' : ''}${label}: requires a ${manifest.requires.adapterClass} adapter, ran on this ${ranOn} one: its timing gates are INSUFFICIENT_EVIDENCE\n`);
+        }
         process.stderr.write(`${tty ? '\r\x1b[2K' : ''}${label}: ${run.bundleId} (${run.gates.length - failed}/${run.gates.length} gates not failed, ${seconds().toFixed(1)} s)\n`);
       } catch (err) {
         const { kind, reason } = failureOf(err);

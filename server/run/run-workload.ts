@@ -64,7 +64,7 @@ export async function runWorkload(runtime: RenderRuntime, manifest: WorkloadMani
       computed,
       gates,
       verdicts,
-      limitations: limitationsOf(measurement, adapterClass, timing),
+      limitations: limitationsOf(measurement, adapterClass, timing, manifest.requires),
       adapterClass,
       browser: { version: driver.version, flags: driver.flags, automationSurface: `puppeteer-core + ${driver.version} headless` },
       startedAt,

@@ -171,6 +171,18 @@ describe('security of the service, its files and its browser (real Chromium)', (
     expect(cli.stdout).toMatch(/mechanism-metrics\.json: sha256 differs/);
   });
 
+  it('re-derives claim verdicts from gates.json: an envelope whose verdict was edited does not verify', async () => {
+    const dir = svc.store.bundleDir(bundleIds[0]!);
+    const file = path.join(dir, 'evidence-manifest.json');
+    const envelope = JSON.parse(await readFile(file, 'utf8')) as { claimVerdicts: Record<string, string> };
+    const was = envelope.claimVerdicts.visualCorrectness;
+    envelope.claimVerdicts.visualCorrectness = was === 'PASS' ? 'FAIL' : 'PASS';
+    await writeFile(file, JSON.stringify(envelope, null, 2));
+    const cli = await runCli(['verify', dir]);
+    expect(cli.code).toBe(1);
+    expect(cli.stdout).toContain(`claimVerdicts.visualCorrectness: the envelope says ${envelope.claimVerdicts.visualCorrectness}, gates.json rolls up to ${was}`);
+  });
+
   it('runs Chromium with its sandbox unless the service runs as root, and /healthz says which', async () => {
     const health = (await (await get('/healthz', {})).json()) as { browser: { sandboxed: boolean; flags: string[] } };
     const root = process.getuid?.() === 0;
