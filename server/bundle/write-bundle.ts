@@ -1,5 +1,6 @@
 import { mkdir, open, rename, rm } from 'node:fs/promises';
 import path from 'node:path';
+import { crashPoint } from '../browser/fault-injection.js';
 import type { BuiltBundle } from './build-bundle.js';
 import { verifyBundle } from './verify-bundle.js';
 
@@ -14,23 +15,48 @@ async function writeDurably(file: string, body: Buffer): Promise<void> {
   }
 }
 
+/** A rename is durable once the folder holding the entry is synced (POSIX leaves it to the caller). */
+async function syncFolder(dir: string): Promise<void> {
+  const handle = await open(dir, 'r');
+  try {
+    await handle.sync();
+  } finally {
+    await handle.close();
+  }
+}
+
+const tempDirOf = (outDir: string, bundleId: string) => path.join(outDir, `.tmp-${bundleId}`);
+
 /**
  * Write into a temporary sibling folder, verify it there, then rename into place: a reader sees
- * either no bundle or a whole, verified one. Returns the final folder.
+ * either no bundle or a whole, verified one. Returns the final folder. On any failure (a full disk
+ * included) the temporary folder is removed before the error is rethrown.
  */
 export async function writeBundle(bundle: BuiltBundle, outDir: string): Promise<string> {
   const finalDir = path.join(outDir, bundle.bundleId);
-  const tempDir = path.join(outDir, `.tmp-${bundle.bundleId}`);
+  const tempDir = tempDirOf(outDir, bundle.bundleId);
   await mkdir(outDir, { recursive: true });
   try {
     for (const f of bundle.files) await writeDurably(path.join(tempDir, f.path), f.body);
     await writeDurably(path.join(tempDir, 'evidence-manifest.json'), Buffer.from(`${JSON.stringify(bundle.envelope, null, 2)}\n`));
     const check = await verifyBundle(tempDir);
     if (!check.ok) throw new Error(`bundle failed verification after writing: ${check.problems.join('; ')}`);
+    crashPoint('bundle-temp');
     await rename(tempDir, finalDir);
-    return finalDir;
+    await syncFolder(outDir);
   } catch (err) {
     await rm(tempDir, { recursive: true, force: true });
     throw err;
   }
+  crashPoint('bundle-renamed');
+  return finalDir;
+}
+
+/**
+ * Remove what an attempt that never committed left of a bundle: the folder renamed into place and
+ * the temporary one, whichever exists (a process can die before, during or after the rename).
+ */
+export async function removeUncommittedBundle(outDir: string, bundleId: string): Promise<void> {
+  await rm(path.join(outDir, bundleId), { recursive: true, force: true });
+  await rm(tempDirOf(outDir, bundleId), { recursive: true, force: true });
 }

@@ -1,13 +1,14 @@
 import { createHash, randomUUID } from 'node:crypto';
 import { EventEmitter, once } from 'node:events';
-import { rm } from 'node:fs/promises';
 import { Job, Queue, QueueEvents, UnrecoverableError, Worker } from 'bullmq';
 import { Redis } from 'ioredis';
 import type { Logger } from 'pino';
 import type { BundleSummary, JobState, JobStatus, WorkerInfo } from '../../schemas/api.js';
 import type { WorkloadManifest } from '../../schemas/manifest.js';
+import { crashPoint } from '../browser/fault-injection.js';
 import { digestOf } from '../bundle/digest.js';
 import { verifyBundle } from '../bundle/verify-bundle.js';
+import { removeUncommittedBundle } from '../bundle/write-bundle.js';
 import type { Store } from '../store/store.js';
 import { QueueUnavailableError, type CancelOutcome, type EnqueueOutcome, type JobFailure, type JobLease, type JobQueue, type QueueOptions } from './job-queue.js';
 import { laneOf } from './lanes.js';
@@ -24,6 +25,15 @@ interface Progress {
   fraction: number;
   message: string;
   workerId: string;
+}
+
+/**
+ * A bundle folder an attempt may have written (field: the bundle id), recorded before the write: it
+ * is removed unless that attempt commits it, whichever step the writer died at.
+ */
+interface PendingBundle {
+  jobId: string;
+  attempt: number;
 }
 
 type BullJob = Job<{ manifest: unknown } & JobMeta, BundleSummary>;
@@ -128,11 +138,13 @@ export class BullmqQueue implements JobQueue {
           if (replayed) return replayed;
         }
         await this.redis.multi().sadd(this.key('lanes'), meta.lane).zadd(this.key('jobs-by-time'), Date.now(), id).exec();
+        crashPoint('submit-recorded');
         await this.queue(meta.lane).add(
           manifest.id,
           { manifest, ...meta },
           { jobId: id, attempts: this.options.maxAttempts, backoff: { type: 'exponential', delay: this.options.retryBackoffMs }, removeOnComplete: false, removeOnFail: false },
         );
+        crashPoint('submit-persisted');
         return undefined;
       });
       if (added) return added;
@@ -359,15 +371,17 @@ export class BullmqQueue implements JobQueue {
       // Completions this instance missed (it was down, or the event was lost) are indexed here.
       for (const job of (await this.queue(lane).getJobs(['completed'], 0, 199)) as BullJob[]) await this.indexCompleted(job);
     }
-    // A worker that died between renaming a bundle into place and committing it left a folder no job acknowledges.
-    for (const [jobId, bundleId] of Object.entries(await this.redis.hgetall(this.key('pending')))) {
+    // An attempt that died (or was stopped) while writing its bundle left a folder no job acknowledges.
+    for (const [bundleId, raw] of Object.entries(await this.redis.hgetall(this.key('pending')))) {
+      const { jobId, attempt } = JSON.parse(raw) as PendingBundle;
       const status = await this.job(jobId);
-      if (status?.state === 'running' || (status?.state === 'queued' && status.attempts === 0)) continue;
-      if (status?.bundleId !== bundleId) {
-        await rm(index.bundleDir(bundleId), { recursive: true, force: true });
+      if (status?.state === 'running' && status.attempts === attempt) continue;
+      // Committed (the writer died before it cleared this entry): kept, and indexed above.
+      if (status?.state !== 'succeeded' || status.bundleId !== bundleId) {
+        await removeUncommittedBundle(index.bundlesDir, bundleId);
         this.log.warn({ job: jobId, bundle: bundleId }, 'removed a bundle its job never committed');
       }
-      await this.redis.hdel(this.key('pending'), jobId);
+      await this.redis.hdel(this.key('pending'), bundleId);
     }
   }
 
@@ -383,7 +397,9 @@ export class BullmqQueue implements JobQueue {
       this.log.error({ job: job.id, bundle: summary.id, problems: check.problems.slice(0, 5) }, 'a worker reported a bundle this API cannot verify on the bundle path: not indexed');
       return;
     }
+    crashPoint('index-verified');
     index.indexBundle(summary);
+    crashPoint('indexed');
   }
 
   async close(): Promise<void> {
@@ -423,7 +439,8 @@ class BullLease implements JobLease {
 
   async markWriting(bundleId: string): Promise<boolean> {
     if (!(await this.renew())) return false;
-    await this.redis.hset(this.key('pending'), this.bull.id!, bundleId);
+    const pending: PendingBundle = { jobId: this.bull.id!, attempt: this.job.attempts };
+    await this.redis.hset(this.key('pending'), bundleId, JSON.stringify(pending));
     return true;
   }
 
@@ -434,7 +451,7 @@ class BullLease implements JobLease {
     } catch {
       return false;
     }
-    await this.redis.hdel(this.key('pending'), this.bull.id!);
+    await this.redis.hdel(this.key('pending'), bundle.id);
     return true;
   }
 

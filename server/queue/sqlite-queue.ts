@@ -1,10 +1,11 @@
 import { randomUUID } from 'node:crypto';
 import { EventEmitter } from 'node:events';
-import { rm } from 'node:fs/promises';
 import type { Logger } from 'pino';
 import type { BundleSummary, JobStatus, WorkerInfo } from '../../schemas/api.js';
 import type { WorkloadManifest } from '../../schemas/manifest.js';
+import { crashPoint } from '../browser/fault-injection.js';
 import { digestOf } from '../bundle/digest.js';
+import { removeUncommittedBundle } from '../bundle/write-bundle.js';
 import type { Store } from '../store/store.js';
 import type { CancelOutcome, EnqueueOutcome, JobFailure, JobLease, JobQueue, QueueOptions } from './job-queue.js';
 import { laneOf } from './lanes.js';
@@ -68,6 +69,7 @@ export class SqliteQueue implements JobQueue {
       id: randomUUID(), workloadId: manifest.id, manifest, requestDigest: digestOf(manifest), idempotencyKey, lane: laneOf(manifest.requires), cap: this.options.queueCap,
     });
     if (outcome.outcome === 'created') {
+      crashPoint('submit-persisted');
       this.emit(outcome.job);
       this.events.emit('work');
     }
@@ -149,10 +151,10 @@ export class SqliteQueue implements JobQueue {
     if (requeued.length > 0 || failed.length > 0) this.log.warn({ requeued, failed }, 'recovered jobs whose lease expired');
     for (const id of [...requeued, ...failed]) this.emit(this.store.job(id));
     if (requeued.length > 0) this.events.emit('work');
-    // A process that died between renaming a bundle into place and committing it left an unacknowledged folder.
+    // An attempt that died (or was stopped) while writing its bundle left an unacknowledged folder.
     for (const { jobId, bundleId } of this.store.uncommittedBundles()) {
-      await rm(this.store.bundleDir(bundleId), { recursive: true, force: true });
-      this.store.forgetUncommittedBundle(jobId);
+      await removeUncommittedBundle(this.store.bundlesDir, bundleId);
+      this.store.forgetUncommittedBundle(bundleId);
       this.log.warn({ job: jobId, bundle: bundleId }, 'removed a bundle its job never committed');
     }
   }

@@ -16,6 +16,7 @@ const TABLES = `
     gates_passed INTEGER NOT NULL, gates_failed INTEGER NOT NULL, gates_insufficient INTEGER NOT NULL, job_id TEXT);
   CREATE INDEX IF NOT EXISTS bundles_workload ON bundles (workload_id, created_at);
   CREATE TABLE IF NOT EXISTS workers (id TEXT PRIMARY KEY, info TEXT NOT NULL, expires_at INTEGER NOT NULL);
+  CREATE TABLE IF NOT EXISTS pending_bundles (bundle_id TEXT PRIMARY KEY, job_id TEXT NOT NULL, attempt INTEGER NOT NULL);
 `;
 
 /** Columns added after the first release; a data folder written by it gains them on open. */
@@ -26,8 +27,6 @@ const ADDED_JOB_COLUMNS: Record<string, string> = {
   idempotency_key: 'TEXT',
   /** Digest of the canonical JSON of the accepted manifest, to tell a replay from a reused key. */
   request_digest: 'TEXT',
-  /** Set just before a bundle folder is renamed into place, cleared when the job commits. */
-  pending_bundle_id: 'TEXT',
   /** What the job requires of a worker (see queue/lanes.ts). */
   lane: "TEXT NOT NULL DEFAULT 'any'",
   /** The worker of the latest attempt; unlike lease_owner it stays after the job finishes. */
@@ -55,4 +54,12 @@ export function migrate(db: Database.Database): void {
   const bundleColumns = new Set((db.prepare('PRAGMA table_info(bundles)').all() as { name: string }[]).map((c) => c.name));
   for (const [name, type] of Object.entries(ADDED_BUNDLE_COLUMNS)) if (!bundleColumns.has(name)) db.exec(`ALTER TABLE bundles ADD COLUMN ${name} ${type}`);
   db.exec(INDEXES);
+  // A single pending bundle per job let a retry's write hide the folder a dead attempt left: one row
+  // per attempt in pending_bundles now (bundle folders an attempt may have written, see Store.markWriting).
+  if (have.has('pending_bundle_id')) {
+    db.transaction(() => {
+      db.exec('INSERT OR IGNORE INTO pending_bundles (bundle_id, job_id, attempt) SELECT pending_bundle_id, id, attempts FROM jobs WHERE pending_bundle_id IS NOT NULL');
+      db.exec('ALTER TABLE jobs DROP COLUMN pending_bundle_id');
+    })();
+  }
 }

@@ -177,32 +177,46 @@ export class Store {
     );
   }
 
-  /** Just before a bundle is renamed into place: false when the job is no longer ours to write. */
+  /**
+   * Just before an attempt writes its bundle (temporary folder, then the rename into place): record
+   * the folder it may leave, so that it is removed if the attempt never commits. False when the job is
+   * no longer ours to write.
+   */
   markWriting(id: string, owner: string, bundleId: string): boolean {
-    return this.db.prepare("UPDATE jobs SET pending_bundle_id = ? WHERE id = ? AND state = 'running' AND lease_owner = ?").run(bundleId, id, owner).changes === 1;
+    return (
+      this.db
+        .prepare("INSERT INTO pending_bundles (bundle_id, job_id, attempt) SELECT ?, id, attempts FROM jobs WHERE id = ? AND state = 'running' AND lease_owner = ?")
+        .run(bundleId, id, owner).changes === 1
+    );
   }
 
   /**
-   * Bundles renamed into place by attempts that never committed (the process died in between), of
-   * jobs no worker holds now. They were never acknowledged: the caller removes their folders.
+   * Bundles written by attempts that will never commit them: the job finished or moved on to a later
+   * attempt (the writer died, was cancelled or was taken over). Never acknowledged: the caller removes
+   * their folders, then forgets them.
    */
   uncommittedBundles(): { jobId: string; bundleId: string }[] {
     return this.db
-      .prepare("SELECT id AS jobId, pending_bundle_id AS bundleId FROM jobs WHERE pending_bundle_id IS NOT NULL AND state != 'running' AND pending_bundle_id NOT IN (SELECT id FROM bundles)")
+      .prepare(
+        "SELECT p.job_id AS jobId, p.bundle_id AS bundleId FROM pending_bundles p LEFT JOIN jobs j ON j.id = p.job_id WHERE (j.id IS NULL OR j.state != 'running' OR j.attempts != p.attempt) AND p.bundle_id NOT IN (SELECT id FROM bundles)",
+      )
       .all() as { jobId: string; bundleId: string }[];
   }
 
-  forgetUncommittedBundle(jobId: string): void {
-    this.db.prepare('UPDATE jobs SET pending_bundle_id = NULL WHERE id = ?').run(jobId);
+  forgetUncommittedBundle(bundleId: string): void {
+    this.db.prepare('DELETE FROM pending_bundles WHERE bundle_id = ?').run(bundleId);
   }
 
   /** Commit a written bundle: index it and mark the job succeeded, or neither when the job is no longer ours. */
   succeed(id: string, owner: string, bundle: BundleSummary): boolean {
     return this.db.transaction(() => {
       const changed = this.db
-        .prepare("UPDATE jobs SET state = 'succeeded', progress = 1, message = 'done', bundle_id = ?, pending_bundle_id = NULL, finished_at = ?, lease_owner = NULL, lease_expires_at = NULL WHERE id = ? AND state = 'running' AND lease_owner = ?")
+        .prepare("UPDATE jobs SET state = 'succeeded', progress = 1, message = 'done', bundle_id = ?, finished_at = ?, lease_owner = NULL, lease_expires_at = NULL WHERE id = ? AND state = 'running' AND lease_owner = ?")
         .run(bundle.id, new Date().toISOString(), id, owner).changes;
-      if (changed === 1) this.indexBundle(bundle);
+      if (changed === 1) {
+        this.indexBundle(bundle);
+        this.forgetUncommittedBundle(bundle.id);
+      }
       return changed === 1;
     })();
   }

@@ -10,6 +10,7 @@ import { digestOf } from '../bundle/digest.js';
 import { failureOf, leavesBrowserInDoubt } from '../run/failure.js';
 import type { RenderRuntime } from '../run/render-runtime.js';
 import { runWorkload } from '../run/run-workload.js';
+import type { JobFailure } from '../queue/job-queue.js';
 import { JobNotOurs, type JobProcessor } from './worker-loop.js';
 
 /** Renders a job's manifest in this worker's Chromium and writes the bundle into `bundlesDir` (local or shared). */
@@ -27,6 +28,8 @@ export function renderProcessor(runtime: RenderRuntime, bundlesDir: string): Job
       return { summary: summarizeBundle(run, manifest, lease.job.id, workerId), dir: run.dir };
     },
     async classify(err) {
+      const storage = storageFailureOf(err);
+      if (storage) return { failure: storage, retryable: false };
       const failure = failureOf(err);
       if (leavesBrowserInDoubt(failure.kind)) await runtime.restartBrowser();
       // A crashed browser is the machine's fault, not the manifest's: the job gets another start.
@@ -36,6 +39,18 @@ export function renderProcessor(runtime: RenderRuntime, bundlesDir: string): Job
       await rm(dir, { recursive: true, force: true });
     },
   };
+}
+
+/**
+ * The bundle path could not take the bundle: a full disk (or quota) is the machine's state, not the
+ * manifest's fault, and another start on the same path would fail the same way, so the job fails now
+ * with the reason named (the partial bundle is already removed).
+ */
+function storageFailureOf(err: unknown): JobFailure | undefined {
+  const code = (err as NodeJS.ErrnoException | undefined)?.code;
+  if (code !== 'ENOSPC' && code !== 'EDQUOT') return undefined;
+  const what = code === 'ENOSPC' ? 'no space left on the bundle path' : 'disk quota exceeded on the bundle path';
+  return { kind: 'no-space', reason: `${what}: ${(err as Error).message}` };
 }
 
 /** Ask this worker's browser what adapter it renders on: the capabilities jobs are routed by. */

@@ -2,6 +2,7 @@ import { randomUUID } from 'node:crypto';
 import os from 'node:os';
 import type { Logger } from 'pino';
 import type { BundleSummary, WorkerCapabilities, WorkerInfo } from '../../schemas/api.js';
+import { crashPoint } from '../browser/fault-injection.js';
 import type { JobFailure, JobLease, JobQueue } from '../queue/job-queue.js';
 import { lanesServedBy } from '../queue/lanes.js';
 
@@ -151,8 +152,10 @@ export class WorkerLoop {
         if (!failing) this.log.error({ err }, 'could not claim a job; retrying');
         failing = true;
       }
-      if (lease) await this.execute(lease);
-      else await Promise.race([this.queue.waitForWork(this.lanes, this.options.idlePollMs), this.pause(this.options.idlePollMs)]);
+      if (lease) {
+        crashPoint('claimed');
+        await this.execute(lease);
+      } else await Promise.race([this.queue.waitForWork(this.lanes, this.options.idlePollMs), this.pause(this.options.idlePollMs)]);
     }
   }
 
@@ -174,6 +177,7 @@ export class WorkerLoop {
     try {
       const done = await this.processor.process(lease, { signal: abort.signal, workerId: this.id });
       if (await lease.succeed(done.summary)) {
+        crashPoint('committed');
         this.jobsDone++;
         log.info({ bundle: done.summary.id, verdicts: done.summary.claimVerdicts }, 'bundle written');
       } else {
@@ -182,7 +186,10 @@ export class WorkerLoop {
         log.warn({ bundle: done.summary.id }, 'job stopped being ours while its bundle was written: bundle removed');
       }
     } catch (err) {
-      await this.settleFailure(lease, err, abort.signal, log);
+      // The queue's store can be away too (Redis down): the job is then left to lapse and be recovered.
+      await this.settleFailure(lease, err, abort.signal, log).catch((settleErr: unknown) =>
+        log.error({ err: settleErr, cause: err instanceof Error ? err.message : String(err) }, 'could not settle the job; it goes back to the queue when its lease lapses'),
+      );
     } finally {
       clearInterval(heartbeat);
       this.current = undefined;

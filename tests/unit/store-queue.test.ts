@@ -113,8 +113,22 @@ describe('Store as a durable queue', () => {
     expect(s.uncommittedBundles()).toEqual([]);
     s.requeueExpired(2, ['me'], Date.now() + 10);
     expect(s.uncommittedBundles()).toEqual([{ jobId: j.id, bundleId: 'orphan' }]);
-    s.forgetUncommittedBundle(j.id);
+    s.forgetUncommittedBundle('orphan');
     expect(s.uncommittedBundles()).toEqual([]);
+  });
+
+  it('keeps listing a dead attempt’s bundle after the retry claimed the job and wrote its own, until the retry commits', () => {
+    const s = fresh();
+    s.enqueue(job());
+    const j = s.claimNext('dead', 1, ['any'])!.job;
+    s.markWriting(j.id, 'dead', 'first-attempt');
+    s.requeueExpired(2, [], Date.now() + 10);
+    // The retry is claimed before any sweep removed the first attempt's folder.
+    s.claimNext('live', 60_000, ['any']);
+    expect(s.markWriting(j.id, 'live', 'second-attempt')).toBe(true);
+    expect(s.uncommittedBundles()).toEqual([{ jobId: j.id, bundleId: 'first-attempt' }]);
+    expect(s.succeed(j.id, 'live', summary('second-attempt', j.id))).toBe(true);
+    expect(s.uncommittedBundles()).toEqual([{ jobId: j.id, bundleId: 'first-attempt' }]);
   });
 
   it('opens a data folder of the first release and recovers its interrupted jobs', () => {
@@ -128,6 +142,18 @@ describe('Store as a durable queue', () => {
     const s = fresh(dir);
     expect(s.requeueExpired(3, ['me'])).toEqual({ requeued: ['j1'], failed: [] });
     expect(s.job('j1')).toMatchObject({ state: 'queued', attempts: 1 });
+  });
+
+  it('carries a pending bundle recorded in the older one-per-job column over to the per-attempt list', () => {
+    const dir = mkdtempSync(path.join(os.tmpdir(), 're-store-pending-'));
+    const before = fresh(dir);
+    before.close();
+    const old = new Database(path.join(dir, 'render-evidence.sqlite'));
+    old.exec('ALTER TABLE jobs ADD COLUMN pending_bundle_id TEXT');
+    old.prepare("INSERT INTO jobs (id, workload_id, state, manifest, attempts, created_at, pending_bundle_id) VALUES ('j1', 'w', 'failed', '{}', 1, '2026-01-01T00:00:00Z', 'left-behind')").run();
+    old.close();
+    const s = fresh(dir);
+    expect(s.uncommittedBundles()).toEqual([{ jobId: 'j1', bundleId: 'left-behind' }]);
   });
 });
 
