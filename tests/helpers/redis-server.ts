@@ -6,6 +6,10 @@ import path from 'node:path';
 
 export interface RedisServer {
   url: string;
+  /** SIGKILL redis-server, as a crash would: only what its append-only file holds survives. */
+  kill(): Promise<void>;
+  /** Start it again on the same port and folder: it replays its append-only file. */
+  restart(): Promise<void>;
   stop(): Promise<void>;
 }
 
@@ -20,13 +24,7 @@ async function freePort(): Promise<number> {
   });
 }
 
-/**
- * A real Redis (Debian's redis-server) on 127.0.0.1 and a free port, in a temporary folder, with the
- * append-only file fsynced on every write: what a durable queue deployment would run.
- */
-export async function startRedis(): Promise<RedisServer> {
-  const dir = await mkdtemp(path.join(os.tmpdir(), 're-redis-'));
-  const port = await freePort();
+async function launch(port: number, dir: string): Promise<ChildProcess> {
   const child: ChildProcess = spawn('redis-server', ['--port', String(port), '--bind', '127.0.0.1', '--dir', dir, '--save', '', '--appendonly', 'yes', '--appendfsync', 'always'], {
     stdio: ['ignore', 'pipe', 'pipe'],
   });
@@ -40,12 +38,33 @@ export async function startRedis(): Promise<RedisServer> {
     child.once('error', (err) => reject(new Error(`could not start redis-server (is it installed? scripts/setup.sh installs it): ${err.message}`)));
     child.once('exit', (code) => reject(new Error(`redis-server exited with ${code}: ${log}`)));
   });
+  return child;
+}
+
+async function end(child: ChildProcess, signal: NodeJS.Signals): Promise<void> {
+  if (child.exitCode !== null || child.signalCode !== null) return;
+  const exited = new Promise((r) => child.once('exit', r));
+  child.kill(signal);
+  await exited;
+}
+
+/**
+ * A real Redis (Debian's redis-server) on 127.0.0.1 and a free port, in a temporary folder, with the
+ * append-only file fsynced on every write: what a durable queue deployment would run.
+ */
+export async function startRedis(): Promise<RedisServer> {
+  const dir = await mkdtemp(path.join(os.tmpdir(), 're-redis-'));
+  const port = await freePort();
+  let child = await launch(port, dir);
   return {
     url: `redis://127.0.0.1:${port}`,
+    kill: () => end(child, 'SIGKILL'),
+    async restart() {
+      await end(child, 'SIGKILL');
+      child = await launch(port, dir);
+    },
     async stop() {
-      const exited = new Promise((r) => child.once('exit', r));
-      child.kill('SIGTERM');
-      await exited;
+      await end(child, 'SIGTERM');
       await rm(dir, { recursive: true, force: true });
     },
   };
