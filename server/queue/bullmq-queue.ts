@@ -199,9 +199,8 @@ export class BullmqQueue implements JobQueue {
   /** Give a connection that is (re)connecting a moment to become ready. */
   private async connected(): Promise<void> {
     if (this.redis.status === 'ready') return;
-    let timer: NodeJS.Timeout | undefined;
-    await Promise.race([once(this.redis, 'ready'), new Promise((r) => (timer = setTimeout(r, READY_WAIT_MS)))]).catch(() => undefined);
-    clearTimeout(timer);
+    // The signal takes the listeners off again: requests during a long outage must not pile them up.
+    await once(this.redis, 'ready', { signal: AbortSignal.timeout(READY_WAIT_MS) }).catch(() => undefined);
   }
 
   /** Redis errors while it is unreachable become QueueUnavailableError; others stay what they are. */
@@ -335,7 +334,8 @@ export class BullmqQueue implements JobQueue {
     if (this.redis.status !== 'ready') this.log.warn({ status: this.redis.status }, 'Redis is not reachable yet: requests are answered 503 until it is');
     else await this.checkPersistence();
     if (!this.index) return;
-    const tick = () => void this.reconcile().catch((err: unknown) => this.log.error({ err }, 'queue reconcile failed'));
+    // While Redis is away the connection's listener has said so once; the next tick after it is back catches up.
+    const tick = () => void (this.redis.status === 'ready' ? this.reconcile() : Promise.resolve()).catch((err: unknown) => this.redis.status === 'ready' && this.log.error({ err }, 'queue reconcile failed'));
     tick();
     this.timer = setInterval(tick, Math.min(2000, this.options.leaseMs / 2));
     this.timer.unref();
