@@ -1,4 +1,4 @@
-import { mkdir, open, rename, rm } from 'node:fs/promises';
+import { mkdir, open, rename, rm, stat } from 'node:fs/promises';
 import path from 'node:path';
 import { crashPoint } from '../browser/fault-injection.js';
 import type { BuiltBundle } from './build-bundle.js';
@@ -55,8 +55,11 @@ export async function writeBundle(bundle: BuiltBundle, outDir: string): Promise<
 /**
  * Remove what an attempt that never committed left of a bundle: the folder renamed into place and
  * the temporary one, whichever exists (a process can die before, during or after the rename).
+ * True when there was something to remove.
  */
-export async function removeUncommittedBundle(outDir: string, bundleId: string): Promise<void> {
-  await rm(path.join(outDir, bundleId), { recursive: true, force: true });
-  await rm(tempDirOf(outDir, bundleId), { recursive: true, force: true });
+export async function removeUncommittedBundle(outDir: string, bundleId: string): Promise<boolean> {
+  const dirs = [path.join(outDir, bundleId), tempDirOf(outDir, bundleId)];
+  const found = await Promise.all(dirs.map((d) => stat(d).then(() => true, () => false)));
+  for (const d of dirs) await rm(d, { recursive: true, force: true });
+  return found.some(Boolean);
 }

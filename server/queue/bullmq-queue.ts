@@ -378,8 +378,7 @@ export class BullmqQueue implements JobQueue {
       if (status?.state === 'running' && status.attempts === attempt) continue;
       // Committed (the writer died before it cleared this entry): kept, and indexed above.
       if (status?.state !== 'succeeded' || status.bundleId !== bundleId) {
-        await removeUncommittedBundle(index.bundlesDir, bundleId);
-        this.log.warn({ job: jobId, bundle: bundleId }, 'removed a bundle its job never committed');
+        if (await removeUncommittedBundle(index.bundlesDir, bundleId)) this.log.warn({ job: jobId, bundle: bundleId }, 'removed a bundle its job never committed');
       }
       await this.redis.hdel(this.key('pending'), bundleId);
     }

@@ -153,9 +153,8 @@ export class SqliteQueue implements JobQueue {
     if (requeued.length > 0) this.events.emit('work');
     // An attempt that died (or was stopped) while writing its bundle left an unacknowledged folder.
     for (const { jobId, bundleId } of this.store.uncommittedBundles()) {
-      await removeUncommittedBundle(this.store.bundlesDir, bundleId);
+      if (await removeUncommittedBundle(this.store.bundlesDir, bundleId)) this.log.warn({ job: jobId, bundle: bundleId }, 'removed a bundle its job never committed');
       this.store.forgetUncommittedBundle(bundleId);
-      this.log.warn({ job: jobId, bundle: bundleId }, 'removed a bundle its job never committed');
     }
   }
 }
