@@ -149,7 +149,15 @@ export const GateResult = z.strictObject({
   reason: z.string().min(1),
 });
 export type GateResult = z.infer<typeof GateResult>;
-export const GatesFile = z.strictObject({ ...header, gates: z.array(GateResult).min(1) });
+/** A configuration check as evaluated: what the manifest or the page's constants say, not evidence; no claim reads it. */
+export const ConfigurationResult = GateResult.omit({ claim: true });
+export type ConfigurationResult = z.infer<typeof ConfigurationResult>;
+export const GatesFile = z.strictObject({
+  ...header,
+  gates: z.array(GateResult).min(1),
+  /** Checks of configuration (constants, formulas of manifest parameters): shown, never rolled into a claim. */
+  configuration: z.array(ConfigurationResult),
+});
 export type GatesFile = z.infer<typeof GatesFile>;
 
 /**

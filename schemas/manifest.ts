@@ -297,6 +297,27 @@ export const GateSpec = z.strictObject({
 });
 export type GateSpec = z.infer<typeof GateSpec>;
 
+/**
+ * A check of configuration: a value that follows from the manifest or a constant the page was built
+ * with (a formula of manifest parameters, a list length in the page's code). It is shown in the
+ * bundle as configuration, never as evidence, and feeds no claim.
+ */
+export const ConfigurationCheckSpec = GateSpec.omit({ claim: true });
+export type ConfigurationCheckSpec = z.infer<typeof ConfigurationCheckSpec>;
+
+/**
+ * Numbers the seed states (ghost positions, slab bounds, probe size, ...), copied into the manifest
+ * so mechanisms compare what was measured against them. The page never sees them: a page whose own
+ * constant drifted from the seed fails instead of agreeing with itself.
+ */
+export const SeedValue = z.strictObject({
+  values: z.array(z.number().refine(Number.isFinite, 'must be a finite number')).min(1).max(64),
+  unit: z.string().min(1),
+  label: z.literal('Authored'),
+  source: z.string().min(1),
+});
+export type SeedValue = z.infer<typeof SeedValue>;
+
 
 export const SWEEP_LIMITS = { maxVariants: 32, maxValuesPerParameter: 8, maxExtremes: 16 } as const;
 
@@ -366,6 +387,8 @@ const ManifestShape = z.strictObject({
     sweep: Sweep.optional(),
     extremes: z.array(Extreme).max(SWEEP_LIMITS.maxExtremes).optional(),
     gates: z.array(GateSpec).min(1).max(MANIFEST_LIMITS.maxGates),
+    configuration: z.array(ConfigurationCheckSpec).max(MANIFEST_LIMITS.maxGates).optional(),
+    seedValues: z.record(Slug, SeedValue).optional(),
     requires: WorkerRequirement.optional(),
   });
 
@@ -379,13 +402,16 @@ export const WorkloadManifest = ManifestShape.superRefine((m, ctx) => {
       ctx.addIssue({ code: 'custom', path: ['resolution', 'dpr'], message: `width or height times dpr exceeds ${MANIFEST_LIMITS.maxDimension}` });
     }
     const ids = new Set<string>();
-    m.gates.forEach((g, i) => {
-      if (ids.has(g.id)) ctx.addIssue({ code: 'custom', path: ['gates', i, 'id'], message: `duplicate gate id ${g.id}` });
-      ids.add(g.id);
-      if (g.comparison === '==' && g.tolerance === undefined) {
-        ctx.addIssue({ code: 'custom', path: ['gates', i, 'tolerance'], message: "a '==' gate needs a tolerance" });
-      }
-    });
+    const checkIds = (list: ConfigurationCheckSpec[], field: 'gates' | 'configuration') =>
+      list.forEach((g, i) => {
+        if (ids.has(g.id)) ctx.addIssue({ code: 'custom', path: [field, i, 'id'], message: `duplicate gate id ${g.id}` });
+        ids.add(g.id);
+        if (g.comparison === '==' && g.tolerance === undefined) {
+          ctx.addIssue({ code: 'custom', path: [field, i, 'tolerance'], message: "a '==' gate needs a tolerance" });
+        }
+      });
+    checkIds(m.gates, 'gates');
+    checkIds(m.configuration ?? [], 'configuration');
     checkOverrides(m, ctx);
     const expectedSkill = SKILL_OF_GRAPH[m.graph.kind];
     if (m.skill !== expectedSkill) {

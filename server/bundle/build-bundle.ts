@@ -6,7 +6,7 @@ import { EvidenceManifest, type FileEntry, type ImageEntry, type Limitation, typ
 import type { WorkloadManifest } from '../../schemas/manifest.js';
 import type { ArmPlan } from '../../schemas/arm-plan.js';
 import type { PageRendererInfo } from '../../schemas/page-protocol.js';
-import type { GateResult } from '../../schemas/bundle-files.js';
+import type { ConfigurationResult, GateResult } from '../../schemas/bundle-files.js';
 import type { ClaimVerdicts } from '../../schemas/evidence-manifest.js';
 import type { ComputedMetrics } from '../mechanisms/compute-metrics.js';
 import type { Measurement } from '../run/measure.js';
@@ -27,6 +27,7 @@ export interface BundleInputs {
   timing: TimingAnalysis;
   computed: ComputedMetrics;
   gates: GateResult[];
+  configuration: ConfigurationResult[];
   verdicts: ClaimVerdicts;
   limitations: Limitation[];
   adapterClass: Files.AdapterClass;
@@ -122,7 +123,7 @@ export async function buildBundle(inp: BundleInputs): Promise<BuiltBundle> {
     files.push(...sweep.files);
     images.push(...sweep.images);
   }
-  const gatesFile: Files.GatesFile = { ...header, gates: inp.gates };
+  const gatesFile: Files.GatesFile = { ...header, gates: inp.gates, configuration: inp.configuration };
   const normative: [string, z.ZodType, unknown][] = [
     ['renderer-info.json', Files.RendererInfo, rendererInfo],
     ['pipeline-graph.json', Files.PipelineGraph, pipelineGraph(header, m, manifest.graph.kind)],

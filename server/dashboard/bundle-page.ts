@@ -45,6 +45,9 @@ export function bundlePage(v: BundleView): string {
       (img) => html`<figure><img src="/v1/bundles/${id}/files/${img.path}" alt="${img.role} readback preview"><figcaption>${img.path.replace(/^images\/|\.png$/g, '')} <small>(${img.role})</small></figcaption></figure>`,
     )}</div></details>`,
   );
+  const configRows = v.gates.configuration.map(
+    (c) => html`<tr><td>${c.id}</td><td><code>${c.metric}</code></td><td>${c.value ? fmt(c.value) : '—'}</td><td>${c.comparison} ${fmt(c.threshold)}</td><td>${verdictBadge(c.verdict)}</td></tr>`,
+  );
   const extremeRows = v.gates.gates
     .filter((g) => g.id.startsWith('extreme-'))
     .map((g) => html`<tr><td>${g.id.replace(/^extreme-/, '').replace(/-(finite|no-overflow)$/, '')}</td><td><code>${g.metric}</code></td><td>${g.value ? fmt(g.value) : '—'}</td><td>${verdictBadge(g.verdict)}</td></tr>`);
@@ -78,6 +81,7 @@ export function bundlePage(v: BundleView): string {
   <h2 id="gates">Gates</h2><div class="table-wrap"><table aria-labelledby="gates">
     <thead><tr><th scope="col">Gate</th><th scope="col">Metric</th><th scope="col">Value</th><th scope="col">Label</th><th scope="col">Threshold</th><th scope="col">Verdict</th></tr></thead>
     <tbody>${gateRows}</tbody></table></div>
+  ${configRows.length ? html`<h2 id="configuration">Configuration</h2><p>Checks of constants and of formulas of the manifest's own parameters: what was configured, not evidence; no claim reads them.</p><div class="table-wrap"><table aria-labelledby="configuration"><thead><tr><th scope="col">Check</th><th scope="col">Metric</th><th scope="col">Value</th><th scope="col">Expected</th><th scope="col">Result</th></tr></thead><tbody>${configRows}</tbody></table></div>` : ''}
   <h2>Timing</h2><p>Stopped: ${p.stop.reason} after ${p.stop.samples.value} frames in ${p.stop.seconds.value.toFixed(2)} s (${p.framePolicy.mode} policy);
     compile ${p.compileMs.value.toFixed(0)} ms${p.stop.worstRelativeHalfWidth ? html`; widest CI half-width ${(p.stop.worstRelativeHalfWidth.value * 100).toFixed(1)}% of its estimate` : ''}.</p>
   <div class="table-wrap"><table aria-label="Timed statistics"><thead><tr><th scope="col">Statistic</th><th scope="col">Arms</th><th scope="col">Estimate</th><th scope="col">CI</th><th scope="col">Stopped</th></tr></thead><tbody>${statRows}</tbody></table></div>

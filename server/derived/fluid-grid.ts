@@ -51,9 +51,6 @@ export function atlasLayout(dims: Vec3): { tilesX: number; tilesY: number } {
 /** Workgroups per axis for 4x4x4 groups: ceil(n / 4). */
 export const workgroups = (dims: Vec3): Vec3 => dims.map((n) => Math.ceil(n / 4)) as Vec3;
 
-/** The pressure texture the last of n alternating Jacobi iterations (A->B, B->A, ...) wrote. */
-export const latestPressure = (iterations: number): 'pressure-a' | 'pressure-b' => (iterations % 2 === 0 ? 'pressure-a' : 'pressure-b');
-
 /** Box SDF: q = |p| - h; length(max(q, 0)) + min(max(q.x, q.y, q.z), 0). */
 export function boxSdf(p: Vec3, centre: Vec3, half: Vec3): number {
   const q = p.map((v, i) => Math.abs(v - centre[i]!) - half[i]!);
@@ -129,6 +126,54 @@ export function divergenceField(velocity: Float32Array, sdf: Float32Array, dims:
 }
 
 /**
+ * One of the seed's Jacobi iterations: zero in solids; for a fluid voxel, the open in-grid
+ * neighbours' pressure minus the divergence, divided by their count (pressure and divergence scalar,
+ * SDF RGBA).
+ */
+export function jacobiStep(pressure: ArrayLike<number>, divergence: ArrayLike<number>, sdf: Float32Array, dims: Vec3): Float64Array {
+  const [nx, ny, nz] = dims;
+  const inGrid = (i: number, j: number, k: number) => i >= 0 && j >= 0 && k >= 0 && i < nx && j < ny && k < nz;
+  const solid = (v: number) => sdf[v * 4 + 3]! < 0;
+  const out = new Float64Array(nx * ny * nz);
+  for (let k = 0; k < nz; k++) {
+    for (let j = 0; j < ny; j++) {
+      for (let i = 0; i < nx; i++) {
+        const v = i + nx * (j + ny * k);
+        let sum = 0;
+        let count = 0;
+        for (const o of OFFSETS) {
+          const [ii, jj, kk] = [i + o[0], j + o[1], k + o[2]];
+          const w = ii + nx * (jj + ny * kk);
+          if (inGrid(ii, jj, kk) && !solid(w)) {
+            sum += pressure[w]!;
+            count++;
+          }
+        }
+        out[v] = solid(v) || count === 0 ? 0 : (sum - divergence[v]!) / count;
+      }
+    }
+  }
+  return out;
+}
+
+/**
+ * Which of two ping-pong pressures the last Jacobi iteration wrote, from the fields alone: the
+ * newer one is one iteration of the older (same divergence), so the pair with the smaller residual
+ * max |J(older) - newer| names it. Scalars, SDF RGBA.
+ */
+export function newestPressure(a: ArrayLike<number>, b: ArrayLike<number>, divergence: ArrayLike<number>, sdf: Float32Array, dims: Vec3): { newest: 'pressure-a' | 'pressure-b'; residualA: number; residualB: number } {
+  const residual = (older: ArrayLike<number>, newer: ArrayLike<number>) => {
+    const j = jacobiStep(older, divergence, sdf, dims);
+    let r = 0;
+    for (let v = 0; v < j.length; v++) r = Math.max(r, Math.abs(j[v]! - newer[v]!));
+    return r;
+  };
+  const residualA = residual(b, a);
+  const residualB = residual(a, b);
+  return { newest: residualA <= residualB ? 'pressure-a' : 'pressure-b', residualA, residualB };
+}
+
+/**
  * The seed's projection sub-step (divergence with reflected solid neighbours, alternating Jacobi
  * from zero pressure, pressure-A gradient with solid/outside neighbours at the centre pressure,
  * inward velocity removed within 0.1 m of a static collider, zero inside solids) in float64, from a
@@ -145,26 +190,11 @@ export function cpuProjection(velocityB: Float32Array, sdf: Float32Array, dims: 
     for (let k = 0; k < nz; k++) for (let j = 0; j < ny; j++) for (let i = 0; i < nx; i++) f(i, j, k, i + nx * (j + ny * k));
   };
   const divergence = divergenceField(velocityB, sdf, dims);
-  let a = new Float64Array(n);
-  let b = new Float64Array(n);
+  let a: Float64Array = new Float64Array(n);
+  let b: Float64Array = new Float64Array(n);
   for (let it = 0; it < iterations; it++) {
-    const src = it % 2 === 0 ? a : b;
-    const dst = it % 2 === 0 ? b : a;
-    each((i, j, k, v) => {
-      let sum = 0;
-      let count = 0;
-      for (const o of offsets) {
-        const [ii, jj, kk] = [i + o[0], j + o[1], k + o[2]];
-        const w = idx(ii, jj, kk);
-        if (inGrid(ii, jj, kk) && !solid(w)) {
-          sum += src[w]!;
-          count++;
-        }
-      }
-      dst[v] = solid(v) || count === 0 ? 0 : (sum - divergence[v]!) / Math.max(count, 1);
-    });
-    if (it % 2 === 0) b = dst;
-    else a = dst;
+    if (it % 2 === 0) b = jacobiStep(a, divergence, sdf, dims);
+    else a = jacobiStep(b, divergence, sdf, dims);
   }
   const pressureA = a;
   const velocityA = new Float64Array(n * 4);

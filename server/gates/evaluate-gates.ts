@@ -1,5 +1,5 @@
-import type { GateResult, MetricValue } from '../../schemas/bundle-files.js';
-import type { GateSpec } from '../../schemas/manifest.js';
+import type { ConfigurationResult, GateResult, MetricValue } from '../../schemas/bundle-files.js';
+import type { ConfigurationCheckSpec, GateSpec } from '../../schemas/manifest.js';
 import type { Verdict } from '../../schemas/labelled.js';
 
 export interface GateContext {
@@ -39,16 +39,15 @@ export function compareInterval(low: number, high: number, spec: Threshold): Dec
 /** Six significant digits are plenty for a sentence; the exact value stays in the labelled number. */
 const round = (x: number) => Number(x.toPrecision(6));
 
-function describe(spec: GateSpec): string {
+function describe(spec: ConfigurationCheckSpec): string {
   const tol = spec.comparison === '==' ? ` ± ${spec.tolerance ?? 0}` : '';
   return `${spec.comparison} ${spec.threshold.value}${tol} ${spec.threshold.unit}`;
 }
 
-/** One gate from one metric. A missing metric or a non-transferable timing is never a PASS. */
-export function evaluateGate(spec: GateSpec, metric: MetricValue | undefined, ctx: GateContext): GateResult {
+/** One check from one metric, claim aside. A missing metric is never a PASS. */
+function evaluateCheck(spec: ConfigurationCheckSpec, metric: MetricValue | undefined, ctx: GateContext): { result: ConfigurationResult; shown: string; verdict: Decided } {
   const base = {
     id: spec.id,
-    claim: spec.claim,
     metric: spec.metric,
     comparison: spec.comparison,
     threshold: spec.threshold,
@@ -56,15 +55,26 @@ export function evaluateGate(spec: GateSpec, metric: MetricValue | undefined, ct
   };
   if (!metric) {
     const why = ctx.unavailable.find((u) => u.metric === spec.metric)?.reason ?? 'this run produced no such metric';
-    return { ...base, value: null, verdict: 'INSUFFICIENT_EVIDENCE', reason: `metric ${spec.metric} unavailable: ${why}` };
+    return { result: { ...base, value: null, verdict: 'INSUFFICIENT_EVIDENCE', reason: `metric ${spec.metric} unavailable: ${why}` }, shown: '', verdict: 'INSUFFICIENT_EVIDENCE' };
   }
   const low = metric.ci ? metric.ci.low.value : metric.value;
   const high = metric.ci ? metric.ci.high.value : metric.value;
   const verdict = compareInterval(low, high, { comparison: spec.comparison, value: spec.threshold.value, tolerance: spec.tolerance });
   const shown = metric.ci ? `${round(metric.value)} [${round(low)}, ${round(high)}] (${round(metric.ci.confidence.value * 100)}% CI)` : `${round(metric.value)}`;
-  if (spec.claim === 'performanceCompliance' && ctx.adapterClass !== 'hardware') {
-    return { ...base, value: metric, verdict: 'INSUFFICIENT_EVIDENCE', reason: `${ctx.adapterClass} adapter: ${shown} ${metric.unit} is Measured here but does not transfer to a GPU (would be ${verdict} against ${describe(spec)})` };
-  }
   const outcome = verdict === 'INSUFFICIENT_EVIDENCE' ? 'the interval straddles the threshold' : verdict === 'PASS' ? 'holds' : 'violated';
-  return { ...base, value: metric, verdict, reason: `${shown} ${metric.unit} ${describe(spec)}: ${outcome}` };
+  return { result: { ...base, value: metric, verdict, reason: `${shown} ${metric.unit} ${describe(spec)}: ${outcome}` }, shown, verdict };
+}
+
+/** A configuration check: evaluated like a gate, reported as configuration, read by no claim. */
+export function evaluateConfiguration(spec: ConfigurationCheckSpec, metric: MetricValue | undefined, ctx: GateContext): ConfigurationResult {
+  return evaluateCheck(spec, metric, ctx).result;
+}
+
+/** One gate from one metric. A missing metric or a non-transferable timing is never a PASS. */
+export function evaluateGate(spec: GateSpec, metric: MetricValue | undefined, ctx: GateContext): GateResult {
+  const { result: { id, ...result }, shown, verdict } = evaluateCheck(spec, metric, ctx);
+  if (metric && spec.claim === 'performanceCompliance' && ctx.adapterClass !== 'hardware') {
+    return { id, claim: spec.claim, ...result, verdict: 'INSUFFICIENT_EVIDENCE', reason: `${ctx.adapterClass} adapter: ${shown} ${metric.unit} is Measured here but does not transfer to a GPU (would be ${verdict} against ${describe(spec)})` };
+  }
+  return { id, claim: spec.claim, ...result };
 }

@@ -1,6 +1,6 @@
 import { lumaOf, maxAbsDifference, rowMeans, wrapSeam } from '../image/bands.js';
 import { HORIZON_BAND_DEG } from './aurora-slab.js';
-import { primaryFacts, primaryView, type MetricInputs, type MetricSet } from './metric-set.js';
+import { primaryFacts, primaryView, seedValues, type MetricInputs, type MetricSet } from './metric-set.js';
 
 /** Probe contract: static in time, wraps horizontally, no horizon band; its size and supersampling as built. */
 export function auroraProbeMetrics(inputs: MetricInputs, out: MetricSet): void {
@@ -13,10 +13,12 @@ export function auroraProbeMetrics(inputs: MetricInputs, out: MetricSet): void {
   if (samples === undefined) out.missing('derived.aurora-probe-samples-per-texel', 'the page did not report built.probe-supersamples');
   else out.put('derived.aurora-probe-samples-per-texel', samples, 'rays / texel', 'Derived', 'length of the supersample offset list the probe material was built with');
   if (!probe || !later) {
-    for (const k of ['aurora.probe-texels', 'aurora.probe-time-max-difference', 'aurora.probe-seam-ratio', 'aurora.probe-horizon-band-ratio']) out.missing(k, 'probe readbacks missing');
+    for (const k of ['aurora.probe-size-error', 'aurora.probe-time-max-difference', 'aurora.probe-seam-ratio', 'aurora.probe-horizon-band-ratio']) out.missing(k, 'probe readbacks missing');
     return;
   }
-  out.put('aurora.probe-texels', probe.width * probe.height, 'texels', 'Measured', `size of the probe readback, ${probe.width}x${probe.height}`);
+  const size = seedValues(inputs, 'probe-size', 2);
+  if (typeof size === 'string') out.missing('aurora.probe-size-error', size);
+  else out.put('aurora.probe-size-error', Math.abs(probe.width - size[0]!) + Math.abs(probe.height - size[1]!), 'texels', 'Measured', `|width - ${size[0]}| + |height - ${size[1]}| of the probe readback (${probe.width}x${probe.height}) against the seed's probe size, ${inputs.adapter}`);
   out.put('aurora.probe-time-max-difference', maxAbsDifference(probe, later), 'linear RGBA', 'Measured', `max |probe(frame clock ${g.timeSeconds} s) - probe(frame clock ${g.timeSeconds + g.laterSeconds} s)| over every texel and channel, field time held at ${g.timeSeconds} s, ${inputs.adapter}`);
 
   const luma = lumaOf(probe);

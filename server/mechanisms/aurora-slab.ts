@@ -2,7 +2,7 @@ import { elevationDeg, rasterRay, rayOrigin, slabInterval, type RasterCamera, ty
 import { lumaOf, maskMismatches, maskedMean } from '../image/bands.js';
 import { mean, quantile } from '../stats/statistics.js';
 import { luminances } from './decoded-target.js';
-import { primaryFacts, primaryView, type MetricInputs, type MetricSet } from './metric-set.js';
+import { primaryFacts, primaryView, seedValues, type MetricInputs, type MetricSet } from './metric-set.js';
 
 /** Rays below this elevation (degrees above the horizontal) form the near-horizontal band. */
 export const HORIZON_BAND_DEG = 8;
@@ -35,26 +35,35 @@ function stepMetrics(inputs: MetricInputs, out: MetricSet): void {
   out.put('aurora.step-p95-relative-change', worst((v) => quantile(v, 0.95)), 'relative change', 'Measured', `max |p95 L(${steps}) - p95 L(N)| / p95 L(N) over N in {${against}}, HDR luminance readback, ${inputs.adapter}`);
 }
 
-/** The camera, observer and slab the page built, or the name of the first fact it did not report. */
-export function builtSlabGeometry(facts: Record<string, number>): { cam: Omit<RasterCamera, 'width' | 'height'>; observer: Vec3; advance: number; lower: Vec3; upper: Vec3 } | string {
-  const need = (k: string) => facts[`built.${k}`];
-  const keys = ['camera-fov-rad', 'aurora-observer-y', 'aurora-origin-advance', ...['x', 'y', 'z'].flatMap((a) => [`slab-lower-${a}`, `slab-upper-${a}`])];
+/**
+ * The camera the page built (its basis and FOV, the renderer's own object), the observer height the
+ * manifest asks for, and the slab and origin advance from the seed's numbers the manifest states:
+ * the analytic hit mask is the seed's slab, not whatever slab the page happened to build.
+ */
+export function slabGeometry(inputs: MetricInputs): { cam: Omit<RasterCamera, 'width' | 'height'>; observer: Vec3; advance: number; lower: Vec3; upper: Vec3 } | string {
+  const g = inputs.manifest.graph;
+  if (g.kind !== 'aurora-slab') return 'not an aurora-slab graph';
+  const facts = primaryFacts(inputs);
+  const keys = ['camera-fov-rad'];
   for (let r = 0; r < 3; r++) for (let c = 0; c < 3; c++) keys.push(`camera-basis-${r}${c}`);
-  const absent = keys.find((k) => need(k) === undefined);
-  if (absent) return absent;
-  const basis = [0, 1, 2].map((r) => [0, 1, 2].map((c) => need(`camera-basis-${r}${c}`)!));
-  const v = (p: string): Vec3 => [need(`${p}-x`)!, need(`${p}-y`)!, need(`${p}-z`)!];
-  return { cam: { basis, fovRad: need('camera-fov-rad')! }, observer: [0, need('aurora-observer-y')!, 0], advance: need('aurora-origin-advance')!, lower: v('slab-lower'), upper: v('slab-upper') };
+  const absent = keys.find((k) => facts[`built.${k}`] === undefined);
+  if (absent) return `the page did not report built.${absent}`;
+  const lower = seedValues(inputs, 'slab-lower', 3);
+  const upper = seedValues(inputs, 'slab-upper', 3);
+  const advance = seedValues(inputs, 'origin-advance', 1);
+  for (const v of [lower, upper, advance]) if (typeof v === 'string') return v;
+  const basis = [0, 1, 2].map((r) => [0, 1, 2].map((c) => facts[`built.camera-basis-${r}${c}`]!));
+  return { cam: { basis, fovRad: facts['built.camera-fov-rad']! }, observer: [0, g.observerHeight, 0], advance: (advance as number[])[0]!, lower: lower as Vec3, upper: upper as Vec3 };
 }
 
 /** Hit mask vs the analytic slab interval, and the near-horizontal band, per pixel from the built camera. */
 function geometryMetrics(inputs: MetricInputs, out: MetricSet): void {
   const mask = primaryView(inputs, 'hit-mask');
   const hdr = primaryView(inputs, 'hdr');
-  const g = builtSlabGeometry(primaryFacts(inputs));
+  const g = slabGeometry(inputs);
   const keys = ['aurora.hit-mask-mismatch-fraction', 'aurora.horizon-band-ratio'];
   if (!mask || !hdr || typeof g === 'string') {
-    for (const k of keys) out.missing(k, !mask || !hdr ? 'hit-mask or hdr readback missing' : `the page did not report built.${g as string}`);
+    for (const k of keys) out.missing(k, !mask || !hdr ? 'hit-mask or hdr readback missing' : (g as string));
     return;
   }
   const cam: RasterCamera = { ...g.cam, width: mask.width, height: mask.height };
@@ -71,7 +80,7 @@ function geometryMetrics(inputs: MetricInputs, out: MetricSet): void {
   const measured = Float64Array.from({ length: n }, (_, i) => mask.data[i * mask.channels]!);
   const mismatches = maskMismatches(measured, expected);
   const hits = expected.filter(Boolean).length;
-  out.put('derived.aurora-hit-pixels', hits, 'pixels', 'Derived', `pixels whose ray (built camera basis and FOV, observer (0, ${g.observer[1]}, 0) advanced ${g.advance}) meets the slab [${g.lower.join(', ')}]..[${g.upper.join(', ')}] with entry > 0 and entry < exit, slab-method intersection in float64`);
+  out.put('derived.aurora-hit-pixels', hits, 'pixels', 'Derived', `pixels whose ray (built camera basis and FOV, observer (0, ${g.observer[1]}, 0) advanced ${g.advance}) meets the seed's slab [${g.lower.join(', ')}]..[${g.upper.join(', ')}] with entry > 0 and entry < exit, slab-method intersection in float64`);
   out.put('aurora.hit-mask-mismatch-fraction', mismatches / n, 'fraction of pixels', 'Measured', `${mismatches} of ${n} pixels where the page's hit-mask readback (> 0.5) disagrees with the analytic slab intersection (${hits} Derived hit pixels), ${inputs.adapter}`);
 
   const luma = lumaOf(hdr);

@@ -51,7 +51,12 @@ export interface ComputedMetrics {
 const overflowOf = (s: ScanResult) => s.posInf + s.negInf + s.halfOverflow;
 
 /** Readback health over a set of targets: non-finite values and half-float overflow. */
-function readbackMetrics(prefix: string, targets: DecodedTarget[], scans: Map<string, ScanResult>, adapter: string, out: MetricSet): void {
+export function readbackMetrics(prefix: string, targets: DecodedTarget[], scans: Map<string, ScanResult>, adapter: string, out: MetricSet): void {
+  if (targets.length === 0) {
+    // No readback is no evidence of health: zero NaNs over zero values would be a PASS from nothing.
+    for (const k of ['non-finite-values', 'half-overflow']) out.missing(`${prefix}.${k}`, 'no readback target was captured');
+    return;
+  }
   const list = targets.map((t) => t.name).join(', ');
   const sum = (f: (s: ScanResult) => number) => targets.reduce((n, t) => n + f(scans.get(t.name)!), 0);
   out.put(`${prefix}.non-finite-values`, sum((s) => s.nan + s.posInf + s.negInf), 'values', 'Measured', `NaN and Inf values over ${targets.length} readback targets (${list}), ${adapter}`);

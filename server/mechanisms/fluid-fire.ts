@@ -1,4 +1,4 @@
-import { atlasLayout, boxSdf, cpuProjection, ellipsoidSdf, divergenceResidual, fluidTextures, gridDims, latestPressure, textureBytes3d, voxelCentre, type Vec3 } from '../derived/fluid-grid.js';
+import { atlasLayout, boxSdf, cpuProjection, ellipsoidSdf, divergenceResidual, fluidTextures, gridDims, newestPressure, textureBytes3d, voxelCentre, type Vec3 } from '../derived/fluid-grid.js';
 import type { DecodedTarget } from './decoded-target.js';
 import { primaryFacts, primaryView, type MetricInputs, type MetricSet } from './metric-set.js';
 
@@ -67,15 +67,21 @@ export function fluidFireMetrics(inputs: MetricInputs, out: MetricSet): void {
 
   const pa = view('pressure-a', physics);
   const pb = view('pressure-b', physics);
-  if (!pa || !pb) out.missing('fluid.stale-pressure', 'pressure atlases missing');
+  const divergence = view('divergence', physics);
+  if (!pa || !pb || !divergence || !sdf) out.missing('fluid.stale-pressure', 'pressure, divergence or sdf atlases missing');
   else {
-    const latest = latestPressure(g.jacobiIterations) === 'pressure-a' ? pa : pb;
+    // Which pressure is newest is read from the fields (one Jacobi iteration of the older gives the
+    // newer), not from the iteration count; the projection reads pressure A, as the seed's does.
+    const scalar = (f: { data: Float32Array }) => Float64Array.from({ length: f.data.length / 4 }, (_, v) => f.data[v * 4]!);
+    const [a, b] = [scalar(pa), scalar(pb)];
+    const n = newestPressure(a, b, scalar(divergence), sdf.data, physics);
+    const latest = n.newest === 'pressure-a' ? a : b;
     let stale = 0;
-    for (let v = 0; v < physics[0] * physics[1] * physics[2]; v++) stale = Math.max(stale, Math.abs(pa.data[v * 4]! - latest.data[v * 4]!));
-    out.put('fluid.stale-pressure', stale, 'pressure', 'Measured', `max |pressure A (what projection reads) - pressure ${latestPressure(g.jacobiIterations).slice(-1).toUpperCase()} (what the last of ${g.jacobiIterations} iterations wrote)|, ${inputs.adapter}`);
+    for (let v = 0; v < a.length; v++) stale = Math.max(stale, Math.abs(a[v]! - latest[v]!));
+    out.put('fluid.stale-pressure', stale, 'pressure', 'Measured', `max |pressure A (what the projection reads) - the newest pressure| over the read-back fields; newest ${n.newest}, found from the fields: max |J(B) - A| = ${n.residualA.toPrecision(3)}, max |J(A) - B| = ${n.residualB.toPrecision(3)} (J one Jacobi iteration with the read-back divergence and SDF, float64); ${g.jacobiIterations} iterations asked for, ${inputs.adapter}`);
   }
   occluderMetrics(inputs, out);
-  cpuReferenceMetrics(inputs, out, physics, { sdf, vb, va, pa, divergence: view('divergence', physics) });
+  cpuReferenceMetrics(inputs, out, physics, { sdf, vb, va, pa, divergence });
   dyeMetrics(inputs, out, render);
 }
 

@@ -1,15 +1,21 @@
 import { boundSource, distanceToLine, fieldCos, ghostCentre, imageGhostT, projectSource, pupilAxisRatio, uvToPixel, type V2, type V3 } from '../derived/lens-flare.js';
 import { lumaOf } from '../image/bands.js';
 import { blobOf } from '../image/centroid.js';
-import { primaryFacts, primaryView, type MetricInputs, type MetricSet } from './metric-set.js';
+import { primaryFacts, primaryView, seedValues, type MetricInputs, type MetricSet } from './metric-set.js';
 
 /** Only pixels above this fraction of a view's peak enter its centroid (the seed's sun-detector rule, 22%). */
 const CENTROID_THRESHOLD = 0.22;
 /** The seed's emitter gate: luminance below 4 must extract nothing. */
 const GATE_LOW = 4;
 
-/** The camera, source and ghost list the page built, or the first fact it did not report. */
-function builtOptics(facts: Record<string, number>) {
+/**
+ * The camera and source the page built (the renderer's own camera basis and sun direction), and
+ * every ghost element's t from the seed's numbers the manifest states (pupil families, image-ghost
+ * warp scales as t = 1 - k, the ring), in the page's element order. A page whose own constants
+ * drifted from the seed then puts its ghosts where the seed says they are not.
+ */
+function builtOptics(inputs: MetricInputs): Optics | string {
+  const facts = primaryFacts(inputs);
   const f = (k: string) => facts[`built.${k}`];
   const vec = (p: string): V3 | undefined => (['x', 'y', 'z'].every((a) => f(`${p}-${a}`) !== undefined) ? [f(`${p}-x`)!, f(`${p}-y`)!, f(`${p}-z`)!] : undefined);
   const right = vec('camera-right');
@@ -17,26 +23,23 @@ function builtOptics(facts: Record<string, number>) {
   const forward = vec('camera-forward');
   const sun = vec('sun');
   const fov = f('camera-fov-rad');
-  const compareFov = f('compare-fov-rad');
   const aspect = f('aspect');
   const pupils = f('pupil-centres');
-  const images = f('image-ghosts');
-  const ringT = f('ring-t');
   const shape = f('shape-pupil');
-  if (!right || !up || !forward || !sun || fov === undefined || compareFov === undefined || aspect === undefined || pupils === undefined || images === undefined || ringT === undefined || shape === undefined) return null;
-  const ts: number[] = [];
-  for (let i = 0; i < pupils; i++) ts.push(f(`ghost-t-${String(i).padStart(2, '0')}`) ?? NaN);
-  for (let j = 0; j < images; j++) ts.push(imageGhostT(f(`image-ghost-k-${j}`) ?? NaN));
-  ts.push(ringT);
-  if (ts.some((t) => !Number.isFinite(t))) return null;
-  return { right, up, forward, sun, fov, compareFov, aspect, pupils, ts, shape };
+  if (!right || !up || !forward || !sun || fov === undefined || aspect === undefined || pupils === undefined || shape === undefined) return 'the page did not report the built camera, source and ghost list';
+  const pupilT = seedValues(inputs, 'pupil-ghost-t');
+  const imageK = seedValues(inputs, 'image-ghost-k');
+  const ringT = seedValues(inputs, 'ring-t', 1);
+  for (const v of [pupilT, imageK, ringT]) if (typeof v === 'string') return v;
+  const ts = [...(pupilT as number[]), ...(imageK as number[]).map(imageGhostT), ...(ringT as number[])];
+  return { right, up, forward, sun, fov, aspect, pupils, seedPupils: (pupilT as number[]).length, ts, shape };
 }
 
 export function lensFlareMetrics(inputs: MetricInputs, out: MetricSet): void {
   if (inputs.manifest.graph.kind !== 'lens-flare') return;
-  const o = builtOptics(primaryFacts(inputs));
-  if (!o) {
-    for (const k of ['derived.flare-pupil-centres', 'flare.ghost-max-axis-distance-px', 'flare.ghost-max-position-error-px', 'flare.shape-axis-ratio-change', 'flare.shape-size-change', 'flare.shape-axis-ratio-error']) out.missing(k, 'the page did not report the built camera, source and ghost list');
+  const o = builtOptics(inputs);
+  if (typeof o === 'string') {
+    for (const k of ['derived.flare-pupil-centres', 'flare.ghost-max-axis-distance-px', 'flare.ghost-max-position-error-px', 'flare.shape-axis-ratio-change', 'flare.shape-size-change', 'flare.shape-axis-ratio-error']) out.missing(k, o);
   } else {
     out.put('derived.flare-pupil-centres', o.pupils, 'ghost centres', 'Derived', 'length of the pupil-family list the compositor was built with (one centre per entry)');
     ghostMetrics(inputs, out, o);
@@ -46,7 +49,18 @@ export function lensFlareMetrics(inputs: MetricInputs, out: MetricSet): void {
   bloomMetrics(inputs, out);
 }
 
-type Optics = NonNullable<ReturnType<typeof builtOptics>>;
+interface Optics {
+  right: V3;
+  up: V3;
+  forward: V3;
+  sun: V3;
+  fov: number;
+  aspect: number;
+  pupils: number;
+  seedPupils: number;
+  ts: number[];
+  shape: number;
+}
 
 /** Every isolated ghost's measured centroid against the optical-axis line and its Derived centre. */
 function ghostMetrics(inputs: MetricInputs, out: MetricSet, o: Optics): void {
@@ -71,7 +85,7 @@ function ghostMetrics(inputs: MetricInputs, out: MetricSet, o: Optics): void {
     worstPosition = Math.max(worstPosition, Math.hypot(c[0] - expected[0], c[1] - expected[1]));
     measured++;
   });
-  const list = `${o.pupils} pupil centres, ${o.ts.length - o.pupils - 1} image ghosts (t = 1 - k) and the spectral ring`;
+  const list = `${o.seedPupils} pupil centres, ${o.ts.length - o.seedPupils - 1} image ghosts (t = 1 - k) and the spectral ring, t from the manifest's seedValues`;
   if (absent.length || !size) {
     const why = `ghost elements not measurable: ${absent.join(', ')}`;
     out.missing('flare.ghost-max-axis-distance-px', why);
@@ -81,7 +95,7 @@ function ghostMetrics(inputs: MetricInputs, out: MetricSet, o: Optics): void {
   const { w, h } = size as { w: number; h: number };
   const how = `luminance-weighted centroid of pixels above ${CENTROID_THRESHOLD * 100}% of each isolated element's peak, ${measured} elements (${list}), ${w}x${h}; source UV (${src.map((x) => x.toFixed(4)).join(', ')}) Derived by projecting the built sun direction with the built camera basis, ${inputs.adapter}`;
   out.put('flare.ghost-max-axis-distance-px', worstAxis, 'px', 'Measured', `max perpendicular distance of a measured ghost centroid from the line through the source and the image centre; ${how}`);
-  out.put('flare.ghost-max-position-error-px', worstPosition, 'px', 'Measured', `max |measured centroid - Derived mix(sourceUV, (0.5, 0.5), t)|; ${how}`);
+  out.put('flare.ghost-max-position-error-px', worstPosition, 'px', 'Measured', `max |measured centroid - Derived mix(sourceUV, (0.5, 0.5), t)|, t the seed's; ${how}`);
 }
 
 /** The isolated pupil at two FOVs, same field angle: axis ratio and size must not change. */

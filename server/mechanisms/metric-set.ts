@@ -42,3 +42,11 @@ export function primaryView(inputs: MetricInputs, view: string): DecodedTarget |
 export function primaryFacts(inputs: MetricInputs): Record<string, number> {
   return inputs.build.arms.find((a) => a.name === inputs.primary)?.facts ?? {};
 }
+
+/** The seed's numbers the manifest wrote under `seedValues.<key>` (Authored), or why they cannot be used. */
+export function seedValues(inputs: MetricInputs, key: string, count?: number): number[] | string {
+  const v = inputs.manifest.seedValues?.[key];
+  if (!v) return `the manifest states no seedValues.${key}`;
+  if (count !== undefined && v.values.length !== count) return `seedValues.${key} has ${v.values.length} values, ${count} expected`;
+  return v.values;
+}

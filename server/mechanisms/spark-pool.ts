@@ -9,10 +9,10 @@ export function sparkPoolMetrics(inputs: MetricInputs, out: MetricSet): void {
   const f = primaryFacts(inputs);
   const fact = (k: string) => f[`built.pool.${k}`];
   const src = `the page's pool after ${g.bursts} bursts of ${g.burstSize}`;
-  if (fact('max-occupancy') === undefined) {
-    for (const k of ['pool.occupancy-over-capacity', 'pool.dropped', 'pool.geometry-growth', 'pool.texture-growth']) out.missing(k, 'the page reported no pool facts');
+  if (fact('mesh-max-count') === undefined || fact('instance-slots') === undefined) {
+    for (const k of ['pool.max-drawn-instances', 'pool.dropped', 'pool.geometry-growth', 'pool.texture-growth']) out.missing(k, 'the page reported no pool facts');
   } else {
-    out.put('pool.occupancy-over-capacity', fact('max-occupancy')! - g.capacity, 'instances', 'Measured', `largest live count over every burst minus the capacity ${g.capacity}, ${src}`);
+    out.put('pool.max-drawn-instances', Math.max(fact('mesh-max-count')!, fact('instance-slots')!), 'instances', 'Measured', `the larger of the InstancedMesh's count over every burst's drawn frame (${fact('mesh-max-count')}) and the instance slots it allocated (${fact('instance-slots')}), read from the mesh the renderer drew, ${src}`);
     out.put('pool.dropped', fact('dropped')!, 'instances', 'Measured', `spawns refused because the pool was full, ${src}`);
     out.put('pool.geometry-growth', fact('geometries-after-last-burst')! - fact('geometries-after-first-burst')!, 'geometries', 'Measured', `renderer.info.memory.geometries after the last burst minus after the first (a frame rendered after each), ${inputs.adapter}`);
     out.put('pool.texture-growth', fact('textures-after-last-burst')! - fact('textures-after-first-burst')!, 'textures', 'Measured', `renderer.info.memory.textures after the last burst minus after the first, ${inputs.adapter}`);

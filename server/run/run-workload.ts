@@ -8,7 +8,7 @@ import { limitationsOf } from '../bundle/limitations.js';
 import { writeBundle } from '../bundle/write-bundle.js';
 import { claimVerdicts } from '../gates/claim-verdicts.js';
 import { effectiveGates } from '../gates/effective-gates.js';
-import { evaluateGate } from '../gates/evaluate-gates.js';
+import { evaluateConfiguration, evaluateGate } from '../gates/evaluate-gates.js';
 import { computeMetrics } from '../mechanisms/compute-metrics.js';
 import { PageCallError } from '../browser/browser-driver.js';
 import { measure, type Progress } from './measure.js';
@@ -53,6 +53,7 @@ export async function runWorkload(runtime: RenderRuntime, manifest: WorkloadMani
     const computed = computeMetrics(measurement, manifest, timing, adapter);
     const ctx = { adapterClass, unavailable: computed.set.unavailable };
     const gates = effectiveGates(manifest).map((g) => evaluateGate(g, computed.set.metrics[g.metric], ctx));
+    const configuration = (manifest.configuration ?? []).map((c) => evaluateConfiguration(c, computed.set.metrics[c.metric], ctx));
     const verdicts = claimVerdicts(gates, { adapterClass, timestampQuerySupported: measurement.info.timestampQuerySupported });
     if (session.blockedRequests.length > 0) {
       measurement.events.push({ at: new Date().toISOString(), event: 'requests-blocked', detail: session.blockedRequests.map((b) => `${b.url} (${b.blockedBy})`).join(' ') });
@@ -63,6 +64,7 @@ export async function runWorkload(runtime: RenderRuntime, manifest: WorkloadMani
       timing,
       computed,
       gates,
+      configuration,
       verdicts,
       limitations: limitationsOf(measurement, adapterClass, timing),
       adapterClass,

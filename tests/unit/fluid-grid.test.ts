@@ -1,5 +1,5 @@
 import { describe, expect, it } from 'vitest';
-import { boxSdf, cpuProjection, ellipsoidSdf, divergenceField, divergenceResidual, fluidTextures, gridDims, latestPressure, textureBytes3d, voxelCentre, workgroups, type Vec3 } from '../../server/derived/fluid-grid.js';
+import { boxSdf, cpuProjection, ellipsoidSdf, divergenceField, divergenceResidual, fluidTextures, gridDims, jacobiStep, newestPressure, textureBytes3d, voxelCentre, workgroups, type Vec3 } from '../../server/derived/fluid-grid.js';
 
 const SEED_BOX: Vec3 = [7.6200376, 5.9751163, 3.7697034];
 
@@ -26,9 +26,30 @@ describe('fluid grids and textures', () => {
     expect(textureBytes3d(t.find((x) => x.name === 'pressure-a')!)).toBe(4 * 80 * 63 * 40);
     expect(workgroups([80, 63, 40])).toEqual([20, 16, 10]);
   });
-  it('names the pressure the last Jacobi iteration wrote: A for an even count, B for an odd one', () => {
-    expect(latestPressure(4)).toBe('pressure-a');
-    expect(latestPressure(3)).toBe('pressure-b');
+  it('finds the pressure the last Jacobi iteration wrote from the fields: A after an even count, B after an odd one', () => {
+    const dims: Vec3 = [4, 3, 2];
+    const n = 24;
+    const sdf = new Float32Array(n * 4).fill(1);
+    sdf[5 * 4 + 3] = -1; // one solid voxel
+    const div = Float64Array.from({ length: n }, (_, v) => Math.sin(v * 1.7));
+    let a: Float64Array = new Float64Array(n);
+    let b: Float64Array = new Float64Array(n);
+    const run = (iterations: number) => {
+      a = new Float64Array(n);
+      b = new Float64Array(n);
+      for (let it = 0; it < iterations; it++) {
+        if (it % 2 === 0) b = jacobiStep(a, div, sdf, dims);
+        else a = jacobiStep(b, div, sdf, dims);
+      }
+      return newestPressure(a, b, div, sdf, dims);
+    };
+    expect(run(4).newest).toBe('pressure-a');
+    expect(run(4).residualA).toBe(0);
+    expect(run(3).newest).toBe('pressure-b');
+    expect(run(1).newest).toBe('pressure-b');
+    // Hand-computed: voxel 0 of J(0) has neighbours +x, +y, +z open, so (0 - div0) / 3.
+    expect(jacobiStep(new Float64Array(n), div, sdf, dims)[0]).toBeCloseTo(-div[0]! / 3, 12);
+    expect(jacobiStep(new Float64Array(n), div, sdf, dims)[5]).toBe(0);
   });
   it('box SDF: negative inside, the face distance outside, voxel centres symmetric about 0', () => {
     expect(boxSdf([0, 0, 0], [0, 0, 0], [1, 1, 1])).toBe(-1);

@@ -33,7 +33,6 @@ export const buildGtaoTemporal: ArmBuilder<'gtao'> = (renderer, arm) => {
   const makeTraa = () => traa(litPass.getTextureNode('output'), litPass.getTextureNode('depth'), litPass.getTextureNode('velocity'), camera);
   let traaNode: TRAANode | null = withTraa ? makeTraa() : null;
   let traaCreated = traaNode ? 1 : 0;
-  let rebuildsAtCut = 0;
   const pipeline = new THREE.RenderPipeline(renderer);
   pipeline.outputColorTransform = false;
   pipeline.outputNode = traaNode ?? litPass;
@@ -82,13 +81,14 @@ export const buildGtaoTemporal: ArmBuilder<'gtao'> = (renderer, arm) => {
     views.push(
       imageView(renderer, AO_VIEW.afterCut, 'final-hdr-after-cut', pipeline, width, height, (d) => {
         for (let i = 0; i < HISTORY_FRAMES; i++) draw();
+        // Read from the pipeline itself: which output node drew the history, which the first frame after the cut.
+        const historyNode = (pipeline.outputNode as THREE.Node).id;
         pose('cut');
-        if (graph.cameraCut === 'rebuild') {
-          replaceTraa();
-          rebuildsAtCut += 1;
-        }
+        if (graph.cameraCut === 'rebuild') replaceTraa();
         jitterAtCut = jitterOf(traaNode!)._jitterIndex;
         d();
+        facts['built.traa-history-node-id'] = historyNode;
+        facts['built.traa-after-cut-node-id'] = (pipeline.outputNode as THREE.Node).id;
         pose('home');
         if (graph.cameraCut === 'rebuild') replaceTraa();
       }),
@@ -122,7 +122,7 @@ export const buildGtaoTemporal: ArmBuilder<'gtao'> = (renderer, arm) => {
     passes,
     nodeCounts: () => countNodes([pipeline.outputNode as THREE.Node, litPass, ...(chain ? [chain.materialVisibility] : [])]),
     get facts() {
-      return { ...facts, 'built.traa-nodes-created': traaCreated, 'built.traa-rebuilds-at-cut': rebuildsAtCut };
+      return { ...facts, 'built.traa-nodes-created': traaCreated };
     },
     dispose() {
       views.forEach((v) => v.dispose());

@@ -110,8 +110,10 @@ export const buildSparkPool: ArmBuilder<'spark-pool'> = (renderer, arm) => {
     const memory = () => ({ geometries: renderer.info.memory.geometries, textures: renderer.info.memory.textures });
     let first = memory();
     let last = first;
+    let meshMaxCount = 0;
     runSchedule(graph, pool, random, (b) => {
       m.upload();
+      meshMaxCount = Math.max(meshMaxCount, m.mesh.count);
       m.time.value = b * graph.burstIntervalSeconds;
       renderer.setRenderTarget(probe);
       renderer.render(scene, camera);
@@ -123,6 +125,9 @@ export const buildSparkPool: ArmBuilder<'spark-pool'> = (renderer, arm) => {
       facts['built.pool.capacity'] = graph.capacity;
       facts['built.pool.count'] = pool.count;
       facts['built.pool.max-occupancy'] = pool.maxOccupancy;
+      // The renderer's own objects, not the pool's bookkeeping: the instance count each burst drew with and the slots allocated.
+      facts['built.pool.mesh-max-count'] = meshMaxCount;
+      facts['built.pool.instance-slots'] = m.mesh.instanceMatrix.count;
       facts['built.pool.dropped'] = pool.dropped;
       facts['built.pool.spawned'] = graph.bursts * graph.burstSize;
       facts['built.pool.geometries-after-first-burst'] = first.geometries;
