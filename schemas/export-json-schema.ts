@@ -2,6 +2,7 @@ import { mkdir, writeFile } from 'node:fs/promises';
 import path from 'node:path';
 import { z } from 'zod';
 import { PROJECT_ROOT } from '../server/config.js';
+import { ClaimsLedger } from './claims-ledger.js';
 import { EvidenceManifest } from './evidence-manifest.js';
 import { WorkloadManifest } from './manifest.js';
 
@@ -9,6 +10,7 @@ import { WorkloadManifest } from './manifest.js';
 export const JSON_SCHEMAS = {
   'workload-manifest.schema.json': WorkloadManifest,
   'evidence-manifest.schema.json': EvidenceManifest,
+  'claims-ledger.schema.json': ClaimsLedger,
 } as const;
 
 export function jsonSchemaOf(schema: z.ZodType, title: string): Record<string, unknown> {
