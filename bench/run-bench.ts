@@ -2,6 +2,7 @@ import { mkdtemp, readFile } from 'node:fs/promises';
 import os from 'node:os';
 import path from 'node:path';
 import pino from 'pino';
+import { loadLedgers, coverageLine } from '../server/claims/claims-ledgers.js';
 import { configFromEnv } from '../server/config.js';
 import { processTreeRssBytes } from '../server/browser/process-rss.js';
 import { RenderRuntime, runtimeOptionsFrom } from '../server/run/render-runtime.js';
@@ -145,6 +146,8 @@ async function soak() {
 
 const out = await mkdtemp(path.join(os.tmpdir(), 're-bench-out-'));
 console.log(`# render-evidence bench (${os.cpus().length} cores, ${config.hardwareGpu ? 'hardware' : 'software'} GPU flags)`);
+console.log('\n## Claims coverage (claims/<skill>.json)');
+for (const ledger of await loadLedgers()) console.log(`${ledger.skill.padEnd(34)} ${coverageLine(ledger)}`);
 await harnessEfficiency(out);
 await postToBundle();
 await coldVersusWarm(out);

@@ -1,8 +1,10 @@
 import type { GateResult } from '../../schemas/bundle-files.js';
+import type { ClaimsLedger } from '../../schemas/claims-ledger.js';
 import type { ClaimVerdicts } from '../../schemas/evidence-manifest.js';
+import { claimsAnsweredBy, coverageLine } from '../claims/claims-ledgers.js';
 
 export type WorkloadOutcome =
-  | { kind: 'bundle'; file: string; workloadId: string; bundleId: string; seconds: number; gates: GateResult[]; verdicts: ClaimVerdicts }
+  | { kind: 'bundle'; file: string; workloadId: string; skill: string; bundleId: string; seconds: number; gates: GateResult[]; verdicts: ClaimVerdicts }
   | { kind: 'error'; file: string; workloadId: string; seconds: number; reason: string };
 
 // Control characters (ANSI colours from a browser error, say) are not allowed in XML 1.0.
@@ -34,7 +36,29 @@ export function junitXml(outcomes: WorkloadOutcome[], strict: boolean): string {
   return `<?xml version="1.0" encoding="UTF-8"?>\n<testsuites name="render-evidence">\n${suites.join('\n')}\n</testsuites>\n`;
 }
 
-export function summaryMarkdown(outcomes: WorkloadOutcome[], exitCode: number): string {
+/**
+ * Per bundle, the seed claims its gates answer (from the skill's claims ledger) with each answering
+ * gate's verdict in this run; then each skill's ledger coverage.
+ */
+function claimsSection(outcomes: WorkloadOutcome[], ledgers: ClaimsLedger[]): string[] {
+  const bundles = outcomes.filter((o): o is Extract<WorkloadOutcome, { kind: 'bundle' }> => o.kind === 'bundle');
+  const skills = [...new Set(bundles.map((o) => o.skill))];
+  const lines: string[] = [];
+  for (const o of bundles) {
+    const ledger = ledgers.find((l) => l.skill === o.skill);
+    const answered = ledger ? claimsAnsweredBy(ledger, o.workloadId) : [];
+    if (answered.length === 0) continue;
+    const verdict = (id: string) => o.gates.find((g) => g.id === id)?.verdict ?? 'not run';
+    lines.push(`- ${o.workloadId}: ${answered.map(({ claim, gates }) => `${claim.id} (${claim.status}; ${gates.map((g) => `${g} ${verdict(g)}`).join(', ')})`).join('; ')}`);
+  }
+  const coverage = skills.flatMap((skill) => {
+    const ledger = ledgers.find((l) => l.skill === skill);
+    return ledger ? [`- ${skill}: ${coverageLine(ledger)}`] : [];
+  });
+  return [...(coverage.length ? ['', '## Claims ledger coverage', '', ...coverage] : []), ...(lines.length ? ['', '## Seed claims each bundle answers', '', ...lines] : [])];
+}
+
+export function summaryMarkdown(outcomes: WorkloadOutcome[], exitCode: number, ledgers: ClaimsLedger[] = []): string {
   const lines = ['# render-evidence run', '', `Exit code ${exitCode}.`, '', '| workload | bundle | gates | verdicts | seconds |', '|---|---|---|---|---|'];
   for (const o of outcomes) {
     if (o.kind === 'error') lines.push(`| ${o.workloadId} | not measured: ${md(o.reason)} | | | ${o.seconds.toFixed(1)} |`);
@@ -48,5 +72,6 @@ export function summaryMarkdown(outcomes: WorkloadOutcome[], exitCode: number): 
   const insufficient = outcomes.flatMap((o) => (o.kind === 'bundle' ? o.gates.filter((g) => g.verdict === 'INSUFFICIENT_EVIDENCE').map((g) => `- ${o.workloadId} / ${g.id}: ${md(g.reason)}`) : []));
   if (failed.length) lines.push('', '## Failed gates', '', ...failed);
   if (insufficient.length) lines.push('', '## Insufficient evidence (fails the job only with --strict)', '', ...insufficient);
+  lines.push(...claimsSection(outcomes, ledgers));
   return `${lines.join('\n')}\n`;
 }

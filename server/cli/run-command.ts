@@ -8,6 +8,7 @@ import { collectManifestFiles, loadManifest } from './manifest-files.js';
 import { baselineRegressions, gatePoint } from '../gates/baseline-regressions.js';
 import { baselineSource, type BaselineSource } from './baseline-source.js';
 import { junitXml, summaryMarkdown, type WorkloadOutcome } from './reports.js';
+import { loadLedgers } from '../claims/claims-ledgers.js';
 
 export const EXIT = { ok: 0, gateFailed: 1, notMeasured: 2, regressed: 3 } as const;
 
@@ -38,7 +39,7 @@ export async function runCommand(inputs: string[], opts: { out: string; strict: 
         const run = await runWorkload(runtime, manifest, opts.out, (fraction, message) => {
           if (tty) process.stderr.write(`\r\x1b[2K${label} ${Math.round(fraction * 100)}% ${message}`);
         });
-        outcomes.push({ kind: 'bundle', file, workloadId: manifest.id, bundleId: run.bundleId, seconds: seconds(), gates: run.gates, verdicts: run.envelope.claimVerdicts });
+        outcomes.push({ kind: 'bundle', file, workloadId: manifest.id, skill: manifest.skill, bundleId: run.bundleId, seconds: seconds(), gates: run.gates, verdicts: run.envelope.claimVerdicts });
         const failed = run.gates.filter((g) => g.verdict === 'FAIL').length;
         process.stderr.write(`${tty ? '\r\x1b[2K' : ''}${label}: ${run.bundleId} (${run.gates.length - failed}/${run.gates.length} gates not failed, ${seconds().toFixed(1)} s)\n`);
       } catch (err) {
@@ -56,7 +57,7 @@ export async function runCommand(inputs: string[], opts: { out: string; strict: 
   const gateFailed = outcomes.some((o) => o.kind === 'bundle' && o.gates.some((g) => g.verdict === 'FAIL' || (opts.strict && g.verdict === 'INSUFFICIENT_EVIDENCE')));
   const code = notMeasured ? EXIT.notMeasured : gateFailed ? EXIT.gateFailed : regressed ? EXIT.regressed : EXIT.ok;
   await writeFile(path.join(opts.out, 'junit.xml'), junitXml(outcomes, opts.strict));
-  await writeFile(path.join(opts.out, 'summary.md'), summaryMarkdown(outcomes, code));
+  await writeFile(path.join(opts.out, 'summary.md'), summaryMarkdown(outcomes, code, await loadLedgers()));
   for (const o of outcomes) if (o.kind === 'error') process.stderr.write(`not measured: ${o.file}: ${o.reason}\n`);
   return code;
 }

@@ -31,7 +31,7 @@ const select = (name: string, label: string, options: string[], current: string 
   html`<label>${label} <select name="${name}"><option value="">any</option>${options.map((o) => html`<option value="${o}" ${o === current ? 'selected' : ''}>${o.replace('_', ' ')}</option>`)}</select></label>`;
 
 /** Every workload as a row: its latest verdicts and gates, adapter, when, and the trend of its key metric. */
-export function overviewPage(histories: BundleSummary[][], baselines: Map<string, BundleSummary>, filter: OverviewFilter, workers: WorkerInfo[]): string {
+export function overviewPage(histories: BundleSummary[][], baselines: Map<string, BundleSummary>, filter: OverviewFilter, workers: WorkerInfo[], ledgerSkills: string[] = []): string {
   const all = histories.map((h) => h[0]!);
   const shown = histories.filter((h) => matches(h[0]!, filter));
   const rows = shown.map((history) => {
@@ -47,7 +47,8 @@ export function overviewPage(histories: BundleSummary[][], baselines: Map<string
       <td>${key ? html`${trendSvg(seriesOf(history, key), { width: 140, height: 32, label: `trend of ${key}` })}<br><small>${key}</small>` : html`<small>no measured value</small>`}</td>
     </tr>`;
   });
-  const body = html`<header><h1>render-evidence</h1><p>${shown.length} of ${all.length} workload(s). Verdicts are computed from gates measured in each run.</p></header>
+  const body = html`<header><h1>render-evidence</h1><p>${shown.length} of ${all.length} workload(s). Verdicts are computed from gates measured in each run.</p>
+    ${ledgerSkills.length ? html`<nav aria-label="Claims coverage"><p>Claims coverage: ${ledgerSkills.map((s, i) => html`${i ? ', ' : ''}<a href="/coverage/${encodeURIComponent(s)}">${s}</a>`)}</p></nav>` : ''}</header>
   <form class="filters" method="get" action="/" aria-label="Filter workloads">
     ${select('skill', 'Skill', [...new Set(all.map((b) => b.skill))].sort(), filter.skill)}
     ${select('verdict', 'Verdict', ['PASS', 'FAIL', 'INSUFFICIENT_EVIDENCE', 'NOT_CLAIMED'], filter.verdict)}

@@ -66,6 +66,18 @@ describe('dashboard in real headless Chromium', () => {
     await page.close();
   });
 
+  it('shows a skill\'s claims coverage with the latest verdict of each answering gate', async () => {
+    const overview = await open('/');
+    await Promise.all([overview.waitForNavigation(), overview.click('a[href="/coverage/threejs-ambient-contact-shading"]')]);
+    const t = await text(overview);
+    expect(t).toMatch(/gated \d+ \/ hardware-only \d+ \/ not-gated \d+ of \d+/);
+    const row = await overview.$eval('tr#samples-16-36-taps', (r) => (r as HTMLElement).innerText);
+    expect(row).toMatch(/gtao-wall-receiver \/ taps-per-pixel\s+PASS/);
+    expect(await overview.$eval('tr#bias-render-from-meters', (r) => (r as HTMLElement).innerText)).toContain('not-gated');
+    expect(t).toContain('not run yet');
+    expect((await fetch(`${svc.base}/coverage/no-such-skill`)).status).toBe(404);
+  });
+
   it('opens a workload history with per-gate trends and compares two runs side by side', async () => {
     const page = await open('/workloads/aurora-slab');
     const t = await text(page);

@@ -1,6 +1,7 @@
 import { describe, it, expect } from 'vitest';
 import { junitXml, summaryMarkdown, type WorkloadOutcome } from '../../server/cli/reports.js';
 import type { GateResult } from '../../schemas/bundle-files.js';
+import { ClaimsLedger } from '../../schemas/claims-ledger.js';
 import type { ClaimVerdicts } from '../../schemas/evidence-manifest.js';
 
 function g(id: string, verdict: GateResult['verdict'], reason = `${id} reason`): GateResult {
@@ -13,7 +14,7 @@ const verdicts: ClaimVerdicts = {
   gpuAttribution: 'NOT_CLAIMED',
   lifecycleStability: 'NOT_CLAIMED',
 };
-const bundle = (workloadId: string, gates: GateResult[]): WorkloadOutcome => ({ kind: 'bundle', file: `${workloadId}.json`, workloadId, bundleId: `${workloadId}-b1`, seconds: 1.5, gates, verdicts });
+const bundle = (workloadId: string, gates: GateResult[]): WorkloadOutcome => ({ kind: 'bundle', file: `${workloadId}.json`, workloadId, skill: 'threejs-ambient-contact-shading', bundleId: `${workloadId}-b1`, seconds: 1.5, gates, verdicts });
 const error: WorkloadOutcome = { kind: 'error', file: 'aurora-slab.json', workloadId: 'aurora-slab', seconds: 0.5, reason: 'no WebGPU adapter | fallback refused' };
 
 const outcomes = [bundle('gtao', [g('taps', 'PASS'), g('budget', 'FAIL'), g('attributed', 'INSUFFICIENT_EVIDENCE')]), bundle('plate', [g('f0', 'PASS')]), error];
@@ -85,5 +86,26 @@ describe('report escaping of hostile reasons', () => {
     expect(xmlOut).not.toMatch(/\u001b/);
     const row = summaryMarkdown([o], 2).split('\n').find((l) => l.startsWith('| w |'))!;
     expect(row).toContain('boom[31m red second \\| line');
+  });
+});
+
+describe('summaryMarkdown: seed claims', () => {
+  const ledger = ClaimsLedger.parse({
+    ledgerVersion: 1,
+    skill: 'threejs-ambient-contact-shading',
+    seed: 'seed.txt',
+    coverage: 'complete',
+    claims: [
+      { id: 'taps-formula', quote: '2 * D * S', section: 'Quality gates', kind: 'numeric-formula', status: 'gated', gates: [{ workload: 'gtao', gate: 'taps' }] },
+      { id: 'budget', quote: 'deltaAO <= budget', section: 'Budget', kind: 'budget', status: 'hardware-only', gates: [{ workload: 'gtao', gate: 'budget' }] },
+      { id: 'abi', quote: 'latch the snapshot', section: 'Physics', kind: 'identity-contract', status: 'not-gated', reason: 'no physics ABI in the harness' },
+    ],
+  });
+
+  it('lists the claims each bundle answers with the verdicts of its gates, and the skill coverage', () => {
+    const md = summaryMarkdown(outcomes, 1, [ledger]);
+    expect(md).toContain('- threejs-ambient-contact-shading: gated 1 / hardware-only 1 / not-gated 1 of 3 (67% gated or hardware-only)');
+    expect(md).toContain('- gtao: taps-formula (gated; taps PASS); budget (hardware-only; budget FAIL)');
+    expect(md).not.toContain('- plate:');
   });
 });

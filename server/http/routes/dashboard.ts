@@ -10,6 +10,8 @@ import { toFloat32 } from '../../image/readback.js';
 import { verifyBundle } from '../../bundle/verify-bundle.js';
 import { bundlePage } from '../../dashboard/bundle-page.js';
 import { comparePage } from '../../dashboard/compare-page.js';
+import { coveragePage } from '../../dashboard/coverage-page.js';
+import { loadLedgers } from '../../claims/claims-ledgers.js';
 import { overviewPage } from '../../dashboard/overview-page.js';
 import { workloadPage } from '../../dashboard/workload-page.js';
 import type { AppDeps } from '../app.js';
@@ -17,12 +19,20 @@ import type { AppDeps } from '../app.js';
 export const dashboardRoutes: FastifyPluginAsyncZod<AppDeps> = async (app, { store, queue }) => {
   // Trends show each workload's last 20 runs.
   const HISTORY = 20;
+  const ledgers = await loadLedgers();
   const filter = z.object({ skill: z.string().max(80).optional(), verdict: z.string().max(40).optional(), adapter: z.string().max(40).optional() });
   app.get('/', { schema: { hide: true, querystring: filter } }, async (req, reply) => {
     const histories = store.workloadHistories(HISTORY);
     const baselines = store.baselines();
     const f = Object.fromEntries(Object.entries(req.query).filter(([, v]) => v)) as typeof req.query;
-    return reply.type('text/html; charset=utf-8').send(overviewPage(histories, baselines, f, await queue.workers()));
+    return reply.type('text/html; charset=utf-8').send(overviewPage(histories, baselines, f, await queue.workers(), ledgers.map((l) => l.skill)));
+  });
+
+  app.get('/coverage/:skill', { schema: { hide: true, params: z.object({ skill: z.string().max(80) }) } }, async (req, reply) => {
+    const ledger = ledgers.find((l) => l.skill === req.params.skill);
+    if (!ledger) return reply.code(404).type('text/plain').send(`no claims ledger for skill ${req.params.skill}`);
+    const latest = new Map(store.workloadHistories(1).map((h) => [h[0]!.workloadId, h[0]!]));
+    return reply.type('text/html; charset=utf-8').send(coveragePage(ledger, latest));
   });
 
   app.get('/workloads/:id', { schema: { hide: true, params: z.object({ id: z.string().max(160) }) } }, async (req, reply) => {
