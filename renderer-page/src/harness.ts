@@ -34,12 +34,21 @@ function sized(r: THREE.WebGPURenderer, arm: LiveArm, draw: () => void): void {
   draw();
 }
 
-async function init(): Promise<PageRendererInfo> {
+/**
+ * What the renderer is created with. The service always takes the defaults; the hard-gate tests ask
+ * for the WebGL backend or a reversed depth buffer to show that both are refused.
+ */
+interface InitOptions {
+  backend?: 'webgpu' | 'webgl';
+  reversedDepth?: boolean;
+}
+
+async function init(options: InitOptions = {}): Promise<PageRendererInfo> {
   if (!navigator.gpu) throw new Error('no WebGPU: navigator.gpu is missing (secure context and --enable-unsafe-webgpu needed)');
   // Ask for the adapter ourselves: three would otherwise fall back to WebGL without a word.
   const adapter = await navigator.gpu.requestAdapter();
   if (!adapter) throw new Error('no WebGPU adapter: navigator.gpu.requestAdapter() returned null');
-  const r = new THREE.WebGPURenderer({ trackTimestamp: true, antialias: false });
+  const r = new THREE.WebGPURenderer({ trackTimestamp: true, antialias: false, forceWebGL: options.backend === 'webgl', reversedDepthBuffer: options.reversedDepth === true });
   r.onDeviceLost = (info: { message?: string; reason?: string | null }) => {
     deviceLost = `${info.reason ?? 'unknown'}: ${info.message ?? ''}`;
   };
