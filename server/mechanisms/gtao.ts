@@ -2,6 +2,7 @@ import { gtaoAccuracyMetrics } from './gtao-accuracy.js';
 import { gtaoDerivedMetrics } from './gtao-derived.js';
 import { gtaoPlacementMetrics } from './gtao-placement.js';
 import { gtaoReconstructionMetrics } from './gtao-reconstruction.js';
+import { gtaoShaderMetrics } from './gtao-shaders.js';
 import { gtaoTemporalMetrics } from './gtao-temporal.js';
 import type { MetricInputs, MetricSet } from './metric-set.js';
 
@@ -13,4 +14,5 @@ export function gtaoMetrics(inputs: MetricInputs, out: MetricSet): void {
   gtaoReconstructionMetrics(inputs, out);
   gtaoTemporalMetrics(inputs, out);
   gtaoAccuracyMetrics(inputs, out);
+  gtaoShaderMetrics(inputs, out);
 }

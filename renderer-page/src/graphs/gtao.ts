@@ -5,6 +5,7 @@ import type { ArmBuilder, ArmOf, PassDescription } from './types.js';
 import { describeTarget, hdrTarget, scenePass } from './targets.js';
 import { aoChain, countNodes, litOutput, type AoChain } from './gtao-chain.js';
 import { buildAoScene, scrambleUvs } from './gtao-scenes.js';
+import { countShaderReadsOnFirstDraw } from './gtao-shaders.js';
 import { buildGtaoTemporal } from './gtao-temporal.js';
 import { geometryView, imageView, nextFrame, scalarView, type OwnedView } from './gtao-views.js';
 
@@ -58,11 +59,15 @@ export const buildGtao: ArmBuilder<'gtao'> = (renderer, arm) => {
   if (chain && state === 'zero-strength') chain.strength.value = 0;
   let lit = litOutput(scene, camera, graph, chain);
   pipeline.outputNode = drawnOutput(graph.drawUntil, lit.outputNode, chain);
-  const draw = () => {
+  const facts: Record<string, number> = {
+    'built.transparent-materials': s.meshes.filter((m) => (m.mesh.material as THREE.Material).transparent).length,
+    'built.camera-aspect': camera.aspect,
+  };
+  const draw = countShaderReadsOnFirstDraw(renderer, () => {
     nextFrame(renderer);
     renderer.setRenderTarget(target);
     pipeline.render();
-  };
+  }, facts);
 
   if (state === 'toggled' && chain) {
     draw();
@@ -113,10 +118,6 @@ export const buildGtao: ArmBuilder<'gtao'> = (renderer, arm) => {
   ];
   const roots = (): THREE.Node[] => (graph.drawUntil === 'lit' ? [lit.outputNode, lit.litPass, ...(chain ? [chain.materialVisibility] : [])] : [pipeline.outputNode]);
 
-  const facts: Record<string, number> = {
-    'built.transparent-materials': s.meshes.filter((m) => (m.mesh.material as THREE.Material).transparent).length,
-    'built.camera-aspect': camera.aspect,
-  };
   if (chain) {
     facts['built.gtao-samples'] = chain.aoNode.samples.value as number;
     facts['built.gtao-resolution-scale'] = chain.aoNode.resolutionScale;
