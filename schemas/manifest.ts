@@ -84,6 +84,17 @@ export const GtaoGraph = z.strictObject({
   aoSampling: z.enum(['screen-uv', 'mesh-uv']).default('screen-uv'),
   /** ... and denoise() embedded in builtinAOContext instead of materialised once with rtt(). */
   denoisePlacement: z.enum(['materialized', 'inline']).default('materialized'),
+  /**
+   * Physics scale: the scene is authored in metres and presented at sRender = 1 / metersPerWorldUnit
+   * render units per metre (geometry, camera and clip planes scaled). `radius` and `thickness` are
+   * metres converted to render units (`meters`, the seed's rule), or the mistake of applying them
+   * as `scene` units unchanged.
+   */
+  metersPerWorldUnit: real(1e-3, 1e3).default(1),
+  distanceUnits: z.enum(['meters', 'scene']).default('meters'),
+  /** An origin rebase: scene content moved by this many render units along x and z; `compensated` moves the camera with it, `uncompensated` is the mistake that does not. */
+  originOffset: real(-1e5, 1e5).default(0),
+  rebase: z.enum(['compensated', 'uncompensated']).default('compensated'),
 });
 
 export const AuroraGraph = z.strictObject({

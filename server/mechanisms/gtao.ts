@@ -1,5 +1,6 @@
 import { gtaoAccuracyMetrics } from './gtao-accuracy.js';
 import { gtaoDerivedMetrics } from './gtao-derived.js';
+import { gtaoPhysicsMetrics } from './gtao-physics.js';
 import { gtaoPlacementMetrics } from './gtao-placement.js';
 import { gtaoReconstructionMetrics } from './gtao-reconstruction.js';
 import { gtaoShaderMetrics } from './gtao-shaders.js';
@@ -15,4 +16,5 @@ export function gtaoMetrics(inputs: MetricInputs, out: MetricSet): void {
   gtaoTemporalMetrics(inputs, out);
   gtaoAccuracyMetrics(inputs, out);
   gtaoShaderMetrics(inputs, out);
+  gtaoPhysicsMetrics(inputs, out);
 }

@@ -4,6 +4,7 @@ import GTAONode, { ao } from 'three/addons/tsl/display/GTAONode.js';
 import { denoise } from 'three/addons/tsl/display/DenoiseNode.js';
 import type { PassDescription } from './types.js';
 import { describeTarget, describeTexture } from './targets.js';
+import { renderDistance } from './gtao-physics.js';
 import type { GraphOf } from './types.js';
 
 type GtaoGraph = GraphOf<'gtao'>;
@@ -44,8 +45,8 @@ export function aoChain(scene: THREE.Scene, camera: THREE.Camera, graph: GtaoGra
   const aoNode = ao(depth, normal, camera);
   aoNode.resolutionScale = graph.resolutionScale;
   aoNode.samples.value = graph.samples;
-  aoNode.radius.value = graph.radius;
-  aoNode.thickness.value = graph.thickness;
+  aoNode.radius.value = renderDistance(graph, graph.radius);
+  aoNode.thickness.value = renderDistance(graph, graph.thickness);
   aoNode.useTemporalFiltering = graph.temporal !== 'off';
   const aoTexture = aoNode.getTextureNode();
   const strength = uniform(1) as THREE.UniformNode<'float', number>;

@@ -3,11 +3,25 @@ import { executedReads, textureReads } from '../../../server/derived/wgsl-execut
 
 type CreateShaderModule = GPUDevice['createShaderModule'];
 
+/** Every WGSL code this page's recorded draws created, by module label (one page measures one job). */
+const created = new Map<string, Set<string>>();
+
+/**
+ * The code an arm's stage ran: the one created during its first draw, or, when three reused an
+ * earlier arm's identical program, the only code ever created under that label (none is ambiguous).
+ */
+function stageCode(label: string, during: Map<string, string>): string | undefined {
+  const own = during.get(label);
+  if (own !== undefined) return own;
+  const all = created.get(label);
+  return all?.size === 1 ? [...all][0] : undefined;
+}
+
 /**
  * The first call of `draw` with every shader module the device creates meanwhile recorded, and
  * the texture reads of the GTAO and reconstruction fragment stages counted from that WGSL into
  * `facts` (three labels a module `<stage>_<material name>`: `fragment_GTAO`, `fragment_RTT`). A
- * stage three reused from an earlier arm's identical code is not created again and gets no facts.
+ * stage three reused from an earlier arm's identical code is not created again: see stageCode.
  */
 export function countShaderReadsOnFirstDraw(renderer: THREE.WebGPURenderer, draw: () => void, facts: Record<string, number>): () => void {
   let first = true;
@@ -18,7 +32,10 @@ export function countShaderReadsOnFirstDraw(renderer: THREE.WebGPURenderer, draw
     const modules = new Map<string, string>();
     const original: CreateShaderModule = device.createShaderModule;
     device.createShaderModule = ((d: GPUShaderModuleDescriptor) => {
-      if (d.label) modules.set(d.label, d.code);
+      if (d.label) {
+        modules.set(d.label, d.code);
+        created.set(d.label, (created.get(d.label) ?? new Set()).add(d.code));
+      }
       return original.call(device, d);
     }) as CreateShaderModule;
     try {
@@ -27,9 +44,9 @@ export function countShaderReadsOnFirstDraw(renderer: THREE.WebGPURenderer, draw
       device.createShaderModule = original;
     }
     const depth = (r: { type: string }) => r.type === 'texture_depth_2d';
-    const gtao = modules.get('fragment_GTAO');
+    const gtao = stageCode('fragment_GTAO', modules);
     if (gtao !== undefined) facts['built.wgsl.gtao-depth-read-sites'] = executedReads(textureReads(gtao), depth).sites;
-    const rtt = modules.get('fragment_RTT');
+    const rtt = stageCode('fragment_RTT', modules);
     if (rtt !== undefined) {
       const reads = textureReads(rtt);
       const d = executedReads(reads, depth);

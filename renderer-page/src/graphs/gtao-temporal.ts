@@ -5,6 +5,7 @@ import { AO_VIEW } from '../../../schemas/gtao-probe.js';
 import type { ArmBuilder, PassDescription } from './types.js';
 import { describeTarget, hdrTarget, scenePass } from './targets.js';
 import { aoChain, countNodes } from './gtao-chain.js';
+import { presentScene } from './gtao-physics.js';
 import { buildAoScene } from './gtao-scenes.js';
 import { geometryView, imageView, nextFrame, scalarView, type OwnedView } from './gtao-views.js';
 
@@ -21,6 +22,7 @@ export const buildGtaoTemporal: ArmBuilder<'gtao'> = (renderer, arm) => {
   const { graph, width, height } = arm;
   if (graph.drawUntil !== 'lit') throw new Error(`drawUntil '${graph.drawUntil}' is for the non-temporal graph: temporal AO always draws the lit image`);
   const s = buildAoScene(graph, width / height);
+  presentScene(s, graph);
   const { scene, camera } = s;
   const target = hdrTarget(width, height, `hdr-${arm.name}`);
   const has = (f: (typeof arm.features)[number]) => arm.features.includes(f);

@@ -5,6 +5,7 @@ import type { ArmBuilder, ArmOf, PassDescription } from './types.js';
 import { describeTarget, hdrTarget, scenePass } from './targets.js';
 import { aoChain, countNodes, litOutput, type AoChain } from './gtao-chain.js';
 import { buildAoScene, scrambleUvs } from './gtao-scenes.js';
+import { presentScene } from './gtao-physics.js';
 import { countShaderReadsOnFirstDraw } from './gtao-shaders.js';
 import { buildGtaoTemporal } from './gtao-temporal.js';
 import { geometryView, imageView, nextFrame, scalarView, type OwnedView } from './gtao-views.js';
@@ -48,6 +49,7 @@ export const buildGtao: ArmBuilder<'gtao'> = (renderer, arm) => {
   if (arm.graph.temporal !== 'off' || arm.graph.cameraCut !== 'none') return buildGtaoTemporal(renderer, arm);
   const { graph, width, height } = arm;
   const s = buildAoScene(graph, width / height);
+  presentScene(s, graph);
   const { scene, camera } = s;
   const target = hdrTarget(width, height, `hdr-${arm.name}`);
   const pipeline = new THREE.RenderPipeline(renderer);
@@ -124,6 +126,9 @@ export const buildGtao: ArmBuilder<'gtao'> = (renderer, arm) => {
     facts['built.gtao-normal-from-mrt'] = chain.aoNode.normalNode !== null ? 1 : 0;
     facts['built.gtao-temporal-filtering'] = chain.aoNode.useTemporalFiltering ? 1 : 0;
     facts['built.ao-strength'] = chain.strength.value;
+    facts['built.gtao-radius'] = chain.aoNode.radius.value as number;
+    facts['built.gtao-thickness'] = chain.aoNode.thickness.value as number;
+    facts['built.render-units-per-meter'] = new THREE.Vector3().setFromMatrixScale(s.scene.matrixWorld).x;
   }
   return {
     draw,
