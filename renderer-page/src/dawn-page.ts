@@ -13,7 +13,7 @@ import type { Harness } from './harness.js';
 /** Dawn toggles and dawn.node options from the driver, one per line. */
 const dawnFlags = (process.env.RENDER_EVIDENCE_DAWN_FLAGS ?? '').split('\n').filter(Boolean);
 /** Where readbacks are "POSTed": the driver hands out ingest URLs under this prefix. */
-const INGEST_PREFIX = 'ipc://driver/ingest/';
+const INGEST_PREFIX = process.env.RENDER_EVIDENCE_DAWN_INGEST ?? '';
 /** A headless browser ticks its animation frames at the display rate: 60 Hz. */
 const FRAME_MS = 1000 / 60;
 
@@ -44,11 +44,12 @@ async function ingestFetch(input: string | URL, init?: { method?: string; body?:
     send({ blocked: url });
     throw new TypeError(`fetch refused: ${url} is outside the driver's ingest`);
   }
-  send({ ingest: url.slice(INGEST_PREFIX.length), bytes: init.body });
+  send({ ingest: url, bytes: init.body });
   return new Response(null, { status: 204 });
 }
 
 async function serve(): Promise<void> {
+  if (!INGEST_PREFIX) throw new Error('RENDER_EVIDENCE_DAWN_INGEST is unset: the driver names its readback ingest');
   pageGlobals();
   await import('./harness.js');
   const harness = (globalThis as unknown as { harness: Harness & Record<string, (...a: unknown[]) => unknown> }).harness;

@@ -4,7 +4,7 @@ import type { z } from 'zod';
 import { PageCallError, type BlockedRequest } from '../browser/page-session.js';
 import type { ReadbackIngest, RenderSession } from '../run/workload-runtime.js';
 
-/** How the page names the driver's ingest (renderer-page/src/dawn-page.ts posts under it). */
+/** The ingest URLs' prefix; the page (renderer-page/src/dawn-page.ts) is told it and POSTs nothing else. */
 const INGEST_PREFIX = 'ipc://driver/ingest/';
 /** A quick question to a page that just failed a call. */
 const PROBE_MS = 2_000;
@@ -30,9 +30,10 @@ export class IpcIngest implements ReadbackIngest {
     return { url: `${INGEST_PREFIX}${id}`, take: (name: string) => slot.get(name), close: () => void this.slots.delete(id) };
   }
 
-  /** `path` is `<slot id>/<name>`, as the page derived it from the ingest URL; unknown slots are dropped. */
-  deliver(path: string, bytes: Uint8Array): void {
-    const [id, name, ...rest] = path.split('/');
+  /** `url` is `<ingest url>/<name>`, as the page POSTed it; anything else is dropped. */
+  deliver(url: string, bytes: Uint8Array): void {
+    if (!url.startsWith(INGEST_PREFIX)) return;
+    const [id, name, ...rest] = url.slice(INGEST_PREFIX.length).split('/');
     const slot = this.slots.get(id ?? '');
     if (slot && name && rest.length === 0 && /^[a-z0-9-]+$/.test(name)) slot.set(name, Buffer.from(bytes.buffer, bytes.byteOffset, bytes.byteLength));
   }
@@ -73,7 +74,7 @@ export class DawnSession implements RenderSession {
 
   /** Start the page process and wait until its harness is installed. */
   static async open(ingest: IpcIngest, opts: DawnPageOptions): Promise<DawnSession> {
-    const child = fork(opts.script, [], { env: opts.env, serialization: 'advanced', stdio: ['ignore', 'ignore', 'pipe', 'ipc'] });
+    const child = fork(opts.script, [], { env: { ...opts.env, RENDER_EVIDENCE_DAWN_INGEST: INGEST_PREFIX }, serialization: 'advanced', stdio: ['ignore', 'ignore', 'pipe', 'ipc'] });
     const session = new DawnSession(child, ingest, opts.timeoutMs);
     await session.withTimeout('ready', new Promise<void>((resolve, reject) => {
       child.on('message', (m: PageMessage) => {
@@ -90,7 +91,7 @@ export class DawnSession implements RenderSession {
   }
 
   private onMessage(m: PageMessage): void {
-    if ('ingest' in m) this.ingest.deliver(m.ingest.startsWith(INGEST_PREFIX) ? m.ingest.slice(INGEST_PREFIX.length) : m.ingest, m.bytes);
+    if ('ingest' in m) this.ingest.deliver(m.ingest, m.bytes);
     else if ('blocked' in m) this.blockedRequests.push({ url: m.blocked, blockedBy: 'dawn-page-fetch' });
     else if ('consoleError' in m) this.consoleErrors.push(m.consoleError);
     else if ('id' in m) {

@@ -17,7 +17,7 @@ const calls = {
   lost: () => { throw new Error('mapAsync failed'); },
   deviceLost: () => globalThis.lostReason ?? null,
   loseDevice: () => { globalThis.lostReason = 'destroyed: test'; },
-  readback: (url) => { process.send({ ingest: url.slice('ipc://driver/ingest/'.length) + '/r0', bytes: new Uint8Array([1, 2, 3]) }); return 3; },
+  readback: (url) => { process.send({ ingest: url + '/r0', bytes: new Uint8Array([1, 2, 3]) }); return 3; },
   hang: () => new Promise(() => {}),
   exit: () => process.exit(7),
 };
