@@ -88,5 +88,9 @@ tar -C "$work" -cf - bundles | xz_from_stdin >"$out/bundles.tar.xz" || fail "cou
 if [ "$(stat -c %s "$out/bundles.tar.xz")" -gt $((16 * 1048576)) ]; then
   split -b 15M -d "$out/bundles.tar.xz" "$out/bundles.tar.xz." && rm "$out/bundles.tar.xz"
 fi
+files=$(ls "$out" | wc -l)
+[ "$files" -le 8 ] || say "$files files in $OUT: the device tool returns 8 at most; run fewer workloads per call"
+bytes=$(cat "$out"/bundles.tar.xz* | wc -c)
+[ "$bytes" -le $((60 * 1048576)) ] || say "the bundles are $bytes bytes compressed: the device tool returns 64 MiB at most; run fewer workloads per call"
 say "bundles: $(cd "$out" && ls bundles.tar.xz* | tr '\n' ' ')(cat bundles.tar.xz* | xz -dc | tar -x)"
 exit "$code"

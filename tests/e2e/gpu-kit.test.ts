@@ -12,7 +12,7 @@ import { runCli } from '../helpers/cli.js';
  * What the launcher may use on the GPU machine: a shell, coreutils, tar, dpkg-deb and Python. No
  * node, no Chromium, and no xz either, so unpacking and packing go through Python's lzma.
  */
-const TOOLS = ['bash', 'sh', 'env', 'cat', 'mkdir', 'mktemp', 'rm', 'cp', 'ls', 'tee', 'tr', 'head', 'dirname', 'basename', 'realpath', 'stat', 'split', 'find', 'xargs', 'awk', 'grep', 'tar', 'dpkg-deb', 'ldconfig', 'python3'];
+const TOOLS = ['bash', 'sh', 'env', 'cat', 'mkdir', 'mktemp', 'rm', 'cp', 'ls', 'tee', 'tr', 'head', 'dirname', 'basename', 'realpath', 'stat', 'split', 'wc', 'find', 'xargs', 'awk', 'grep', 'tar', 'dpkg-deb', 'ldconfig', 'python3'];
 const SYSTEM_PATH = '/usr/local/sbin:/usr/local/bin:/usr/sbin:/usr/bin:/sbin:/bin';
 const SWIFTSHADER_ICD = process.env.RENDER_EVIDENCE_SWIFTSHADER_ICD ?? '/usr/lib/chromium/vk_swiftshader_icd.json';
 const KIT_LIMIT_BYTES = 60 * 1024 * 1024;
