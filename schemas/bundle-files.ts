@@ -95,15 +95,29 @@ export const PerformanceEnvelope = z.strictObject({
   statistics: z.array(TimedStatistic),
   /** What the run spent against the precision it reached: the measurement trade. */
   stop: z.strictObject({ reason: StopReason, samples: L, seconds: L, worstRelativeHalfWidth: L.optional() }),
-  harness: z.strictObject({ gpuMsSum: L, wallMsSampling: L, efficiency: L.optional(), missingTimestamps: L }),
+  harness: z.strictObject({
+    /** How the frames were submitted (manifest framePolicy.frames): back to back, or each on a drained queue. */
+    frameMode: z.enum(['pipelined', 'isolated']),
+    /** Page calls of the sampling phase, each a block of rounds between looks of the stopping rule. */
+    blocks: L,
+    gpuMsSum: L,
+    wallMsSampling: L,
+    efficiency: L.optional(),
+    /** (sampling wall - GPU time) / frames: what the harness adds to each sampled frame. */
+    overheadMsPerFrame: L.optional(),
+    missingTimestamps: L,
+  }),
 });
 export type PerformanceEnvelope = z.infer<typeof PerformanceEnvelope>;
 
 /** gpuMs is absent for a frame whose timestamp did not resolve. */
-export const FrameSample = z.strictObject({ index: L, round: L, group: L, arm: Slug, gpuMs: L.optional(), wallMs: L, passes: z.array(z.strictObject({ uid: z.string(), ms: L })) });
+export const FrameSample = z.strictObject({ index: L, round: L, group: L, block: L, arm: Slug, gpuMs: L.optional(), cpuMs: L, wallMs: L, passes: z.array(z.strictObject({ uid: z.string(), ms: L })) });
 export type FrameSample = z.infer<typeof FrameSample>;
 export const FrameTrace = z.strictObject({ ...header, samples: z.array(FrameSample) });
 export type FrameTrace = z.infer<typeof FrameTrace>;
+
+/** How a readback file encodes its packed texels (lossless; server/image/readback-codec.ts). */
+export const ReadbackEncoding = z.literal('byte-planes+row-delta+deflate');
 
 export const TargetScan = z.strictObject({ pixels: L, nan: L, posInf: L, negInf: L, halfOverflow: L, outOfRange: L });
 export const RenderTargetRecord = z.strictObject({
@@ -115,9 +129,13 @@ export const RenderTargetRecord = z.strictObject({
   channels: L,
   texelType: z.enum(['float16', 'float32', 'uint8']),
   bytesPerRow: L,
+  /** Bytes of the tightly packed texels; the file at readbackPath holds them encoded. */
   byteLength: L,
   readbackPath: z.string().min(1),
-  previewPath: z.string().min(1),
+  encoding: ReadbackEncoding,
+  storedByteLength: L,
+  /** Only final images get a preview: the linear data is in the readback. */
+  previewPath: z.string().min(1).optional(),
   scan: TargetScan,
   perChannel: z.array(z.strictObject({ min: L.optional(), max: L.optional(), mean: L.optional() })),
 });
@@ -166,6 +184,15 @@ export const Producer = z.strictObject({
 });
 export type Producer = z.infer<typeof Producer>;
 
+/**
+ * The phases of one job, in the order they run. Writing the bundle and indexing it come after the
+ * bundle's own documents are hashed, so they are reported by the run (and the bench), not inside it.
+ */
+export const JobPhase = z.enum(['browser-launch', 'browser-reuse', 'page-load', 'renderer-init', 'graph-build', 'warm-up', 'sampling', 'readback', 'references', 'extremes', 'metrics-and-gates', 'bundle-build', 'bundle-write', 'index']);
+export type JobPhase = z.infer<typeof JobPhase>;
+export const PhaseTiming = z.strictObject({ phase: JobPhase, ms: L, detail: z.string() });
+export type PhaseTiming = z.infer<typeof PhaseTiming>;
+
 export const CaptureSessionDocument = z.strictObject({
   ...header,
   sessionId: z.string().min(1),
@@ -177,6 +204,8 @@ export const CaptureSessionDocument = z.strictObject({
   events: z.array(z.strictObject({ at: z.string(), event: z.string().min(1), detail: z.string() })),
   workloadManifestSha256: Sha256,
   producer: Producer,
+  /** Wall time of every phase up to and including building this bundle (Measured, this process's clock). */
+  phases: z.array(PhaseTiming),
 });
 export type CaptureSessionDocument = z.infer<typeof CaptureSessionDocument>;
 

@@ -1,4 +1,5 @@
 import { z } from 'zod';
+import { FrameMode } from './page-protocol.js';
 import { ClaimName, LabelledNumber, Sha256, Slug } from './labelled.js';
 import { MATERIAL_PLATE_OPTIONS, MaterialAtlasGraph, MaterialColorGraph, MaterialInstancesGraph, MaterialLedgerGraph, MaterialProbeGraph, MaterialTerrainGraph } from './material-graphs.js';
 
@@ -259,6 +260,8 @@ export const ExplicitFramePolicy = z
     /** ... or within this many milliseconds (a delta near zero has no useful relative width). */
     targetAbsoluteHalfWidthMs: real(0, 1000).optional(),
     confidence: real(0.5, 0.999),
+    /** `pipelined` (default): frames back to back, as an application renders; `isolated`: the queue drained after each. */
+    frames: FrameMode.optional(),
   })
   .refine((p) => p.minSamples <= p.maxSamples, { message: 'minSamples must not exceed maxSamples', path: ['minSamples'] });
 export type FramePolicy = z.infer<typeof ExplicitFramePolicy>;
@@ -270,11 +273,11 @@ export const FRAME_POLICY_PRESETS = {
   exhaustive: { warmupFrames: 12, minSamples: 50, maxSamples: 2000, maxSeconds: 300, targetRelativeHalfWidth: 0.02, confidence: 0.99 },
 } as const satisfies Record<string, FramePolicy>;
 
-export const FramePolicy = z.union([ExplicitFramePolicy, z.strictObject({ mode: z.enum(['quick', 'standard', 'exhaustive']) })]);
+export const FramePolicy = z.union([ExplicitFramePolicy, z.strictObject({ mode: z.enum(['quick', 'standard', 'exhaustive']), frames: FrameMode.optional() })]);
 export type FramePolicyInput = z.infer<typeof FramePolicy>;
 
-export function resolveFramePolicy(p: FramePolicyInput): FramePolicy {
-  return 'mode' in p ? { ...FRAME_POLICY_PRESETS[p.mode] } : p;
+export function resolveFramePolicy(p: FramePolicyInput): FramePolicy & { frames: FrameMode } {
+  return 'mode' in p ? { ...FRAME_POLICY_PRESETS[p.mode], frames: p.frames ?? 'pipelined' } : { ...p, frames: p.frames ?? 'pipelined' };
 }
 
 export const Comparison = z

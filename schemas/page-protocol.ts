@@ -48,6 +48,8 @@ export const PageArm = z.strictObject({
   /** Values read from the objects actually built (uniforms, material slots), keyed like metrics. */
   facts: z.record(z.string(), z.number()),
   views: z.array(PageView).min(1),
+  /** Wall time of this arm's first draw of itself and its views, pipeline compilation included. */
+  compileMs: z.number().min(0),
 });
 export type PageArm = z.infer<typeof PageArm>;
 
@@ -57,14 +59,32 @@ export const PageBuildResult = z.strictObject({
 });
 export type PageBuildResult = z.infer<typeof PageBuildResult>;
 
+/** How a block's frames are submitted: back to back as an application renders, or each on an idle GPU. */
+export const FrameMode = z.enum(['pipelined', 'isolated']);
+export type FrameMode = z.infer<typeof FrameMode>;
+
 export const PageSample = z.strictObject({
   arm: z.string(),
   /** null when the frame produced no fresh timestamp query: never a repeat of the previous value. */
   gpuMs: z.number().nullable(),
   passes: z.array(z.strictObject({ uid: z.string(), ms: z.number() })),
-  wallMs: z.number(),
+  /** Page wall time of the draw call itself: encoding and submission. */
+  cpuMs: z.number().min(0),
+  /** Isolated: draw to queue drained. Pipelined: draw to the next frame's draw (the last: to the block's resolve). */
+  wallMs: z.number().min(0),
 });
 export type PageSample = z.infer<typeof PageSample>;
+
+/** One `frames` call: the frames of a block, in the order asked, and what the block cost the page. */
+export const PageFrameBlock = z.strictObject({
+  mode: FrameMode,
+  samples: z.array(PageSample),
+  /** From the first draw to the last timestamp resolved. */
+  wallMs: z.number().min(0),
+  /** Waits for the GPU inside the block: timestamp resolves (pool rotations included) and the final drain. */
+  resolves: z.number().int().min(0),
+});
+export type PageFrameBlock = z.infer<typeof PageFrameBlock>;
 
 export const PageReadback = z.strictObject({
   /** `<arm>.<view>` */
@@ -79,5 +99,7 @@ export const PageReadback = z.strictObject({
   texelType: TexelType,
   bytesPerRow: z.number().int().min(1),
   byteLength: z.number().int().min(1),
+  /** Page wall time of this view's draw, copy and upload. */
+  ms: z.number().min(0),
 });
 export type PageReadback = z.infer<typeof PageReadback>;

@@ -1,10 +1,10 @@
 import * as THREE from 'three/webgpu';
 import type { ArmPlan } from '../../schemas/arm-plan.js';
-import type { PageBuildResult, PageReadback, PageRendererInfo, PageSample } from '../../schemas/page-protocol.js';
+import type { FrameMode, PageBuildResult, PageFrameBlock, PageReadback, PageRendererInfo } from '../../schemas/page-protocol.js';
 import { buildArm } from './graphs/index.js';
 import type { BuiltArm } from './graphs/types.js';
 import { rendererInfo } from './renderer-info.js';
-import { timedFrame } from './timing.js';
+import { timedFrames } from './timing.js';
 
 /**
  * The page side of the driver protocol. Node calls these one at a time; each returns plain JSON
@@ -60,12 +60,18 @@ async function build(plan: ArmPlan): Promise<PageBuildResult> {
     r.setSize(arm.width, arm.height, false);
     return { name: arm.name, width: arm.width, height: arm.height, built: buildArm(r, arm) };
   });
+  const device = (r.backend as unknown as { device: GPUDevice }).device;
   const started = performance.now();
-  for (const arm of arms) sized(r, arm, () => {
-    arm.built.draw();
-    for (const view of arm.built.views) view.draw();
-  });
-  await (r.backend as unknown as { device: GPUDevice }).device.queue.onSubmittedWorkDone();
+  const compiled: number[] = [];
+  for (const arm of arms) {
+    const armStarted = performance.now();
+    sized(r, arm, () => {
+      arm.built.draw();
+      for (const view of arm.built.views) view.draw();
+    });
+    await device.queue.onSubmittedWorkDone();
+    compiled.push(performance.now() - armStarted);
+  }
   const compileMs = performance.now() - started;
   return {
     arms: plan.arms.map((p, i) => {
@@ -77,28 +83,31 @@ async function build(plan: ArmPlan): Promise<PageBuildResult> {
         nodeCounts: a.nodeCounts(),
         facts: a.facts,
         views: a.views.map((v) => ({ name: v.name, role: v.role, width: v.target.width, height: v.target.height, channels: 4, texelType: v.texelType })),
+        compileMs: compiled[i]!,
       };
     }),
     compileMs,
   };
 }
 
-async function frames(order: string[]): Promise<PageSample[]> {
+/** Render the arms in `order` (the driver's choice, one entry per frame) as one block. */
+async function frames(order: string[], mode: FrameMode): Promise<PageFrameBlock> {
   const r = active();
-  const out: PageSample[] = [];
-  for (const name of order) {
+  const draws = order.map((name) => {
     const arm = arms.find((a) => a.name === name);
     if (!arm) throw new Error(`unknown arm ${name}`);
-    out.push(await timedFrame(r, name, () => sized(r, arm, () => arm.built.draw())));
-  }
+    return { arm: name, draw: () => sized(r, arm, () => arm.built.draw()) };
+  });
+  const block = await timedFrames(r, draws, mode);
   active();
-  return out;
+  return block;
 }
 
 async function readback(ingestUrl: string): Promise<PageReadback[]> {
   const r = active();
   const out: PageReadback[] = [];
   for (const arm of arms) for (const view of arm.built.views) {
+    const started = performance.now();
     sized(r, arm, () => view.draw());
     const { width, height } = view.target;
     const pixels = (await r.readRenderTargetPixelsAsync(view.target, 0, 0, width, height)) as Uint8Array | Uint16Array | Float32Array;
@@ -110,7 +119,7 @@ async function readback(ingestUrl: string): Promise<PageReadback[]> {
     const slot = `r${out.length}`;
     const response = await fetch(`${ingestUrl}/${slot}`, { method: 'POST', body: bytes, headers: { 'content-type': 'application/octet-stream' } });
     if (!response.ok) throw new Error(`readback upload of ${key} failed: ${response.status}`);
-    out.push({ name: key, slot, arm: arm.name, role: view.role, width, height, channels: 4, texelType: view.texelType, bytesPerRow, byteLength: bytes.byteLength });
+    out.push({ name: key, slot, arm: arm.name, role: view.role, width, height, channels: 4, texelType: view.texelType, bytesPerRow, byteLength: bytes.byteLength, ms: performance.now() - started });
   }
   return out;
 }

@@ -1,18 +1,19 @@
 import type { WebGPURenderer } from 'three/webgpu';
-import type { PageSample } from '../../schemas/page-protocol.js';
+import type { FrameMode, PageFrameBlock, PageSample } from '../../schemas/page-protocol.js';
 
-/** The parts of three's WebGPU timestamp pool we read; r185 keeps per-pass durations keyed `<ctx>:f<frame>`. */
+/** The parts of three's WebGPU timestamp pool we read; r185 keeps per-pass durations keyed `<pass>:f<frame>`. */
 interface TimestampPool {
   currentQueryIndex: number;
-  frames: number[];
+  maxQueries: number;
   timestamps: Map<string, number>;
   queryOffsets: Map<string, number>;
 }
 
 /** three keeps one pool per kind of pass: render passes and compute dispatches are timed apart. */
 const POOL_TYPES = ['render', 'compute'] as const;
+type PoolType = (typeof POOL_TYPES)[number];
 
-function pool(renderer: WebGPURenderer, type: (typeof POOL_TYPES)[number]): TimestampPool | undefined {
+function pool(renderer: WebGPURenderer, type: PoolType): TimestampPool | undefined {
   const backend = renderer.backend as unknown as { timestampQueryPool?: Record<string, TimestampPool | undefined> };
   return backend.timestampQueryPool?.[type];
 }
@@ -24,36 +25,75 @@ function pool(renderer: WebGPURenderer, type: (typeof POOL_TYPES)[number]): Time
  */
 let frameSerial = 1_000_000_000;
 
+export interface FrameDraw {
+  arm: string;
+  draw: () => void;
+}
+
 /**
- * Render one frame and return its GPU time. three's resolve returns the *previous* value when no
- * query was written or its buffer is still mapped; we check the frame id ourselves so such a frame
- * is reported as missing (gpuMs null), never as a silent repeat.
+ * Resolve one pool and keep what it measured. Queries of renders outside timed frames resolve
+ * too; they are never read, because no timed frame lists their ids.
  */
-export async function timedFrame(renderer: WebGPURenderer, arm: string, draw: () => void): Promise<PageSample> {
-  const frame = ++frameSerial;
-  // Set just before the synchronous draw, so this frame's queries are keyed by our own id.
-  (renderer.info as { frame: number }).frame = frame;
+async function collect(renderer: WebGPURenderer, type: PoolType, into: Map<string, number>): Promise<void> {
+  const p = pool(renderer, type);
+  if (!p || p.currentQueryIndex === 0) return;
+  await renderer.resolveTimestampsAsync(type);
+  for (const [uid, ms] of p.timestamps) into.set(uid, ms);
+  p.timestamps.clear();
+}
+
+/**
+ * Render a block of frames and return each one's GPU time, attributed by its own frame id.
+ *
+ * `pipelined` submits the frames back to back, as an application's render loop does, and resolves
+ * the timestamp queries once at the end; `isolated` drains the queue after every frame, so each is
+ * measured on an idle GPU. three's query pool holds a fixed number of queries (2048 in r185): when
+ * the next frame might not fit, the queries so far are resolved first (one wait in the block).
+ *
+ * A frame whose every pass did not come back with its own timestamp is reported as missing (gpuMs
+ * null), never as a value left over from another frame: three returns the previous value when a
+ * query was not written or its buffer was still mapped.
+ */
+export async function timedFrames(renderer: WebGPURenderer, frames: FrameDraw[], mode: FrameMode): Promise<PageFrameBlock> {
+  const device = (renderer.backend as unknown as { device: GPUDevice }).device;
+  const resolved = new Map<string, number>();
+  const drawn: { arm: string; uids: string[]; cpuMs: number; startedAt: number; endedAt: number }[] = [];
+  let mostQueriesPerFrame = 2;
+  let resolves = 0;
   const started = performance.now();
-  draw();
-  const suffix = `:f${frame}`;
-  // The pools that queried this frame (render passes, compute dispatches); each must resolve it.
-  const queried = POOL_TYPES.filter((t) => [...(pool(renderer, t)?.queryOffsets.keys() ?? [])].some((uid) => uid.endsWith(suffix)));
-  let gpuMs: number | null = null;
-  const passes: PageSample['passes'] = [];
-  if (queried.length > 0) {
-    let resolved = true;
-    for (const type of queried) {
-      await renderer.resolveTimestampsAsync(type);
-      const p = pool(renderer, type)!;
-      if (!p.frames.includes(frame)) resolved = false;
-      for (const [uid, ms] of p.timestamps) if (uid.endsWith(suffix)) passes.push({ uid, ms });
-      // What else resolved belongs to renders outside timed frames: it is never read.
-      p.timestamps.clear();
+  for (const f of frames) {
+    for (const type of POOL_TYPES) {
+      const p = pool(renderer, type);
+      if (p && p.currentQueryIndex + mostQueriesPerFrame > p.maxQueries) {
+        await collect(renderer, type, resolved);
+        resolves++;
+      }
     }
-    if (resolved) gpuMs = passes.reduce((s, p) => s + p.ms, 0);
-  } else {
-    const device = (renderer.backend as unknown as { device: GPUDevice }).device;
-    await device.queue.onSubmittedWorkDone();
+    const frame = ++frameSerial;
+    // Set just before the synchronous draw, so this frame's queries are keyed by our own id.
+    (renderer.info as { frame: number }).frame = frame;
+    const frameStarted = performance.now();
+    f.draw();
+    const cpuMs = performance.now() - frameStarted;
+    const suffix = `:f${frame}`;
+    const uids = POOL_TYPES.flatMap((t) => [...(pool(renderer, t)?.queryOffsets.keys() ?? [])].filter((uid) => uid.endsWith(suffix)));
+    mostQueriesPerFrame = Math.max(mostQueriesPerFrame, 2 * uids.length);
+    if (mode === 'isolated') await device.queue.onSubmittedWorkDone();
+    drawn.push({ arm: f.arm, uids, cpuMs, startedAt: frameStarted, endedAt: performance.now() });
   }
-  return { arm, gpuMs, passes, wallMs: performance.now() - started };
+  for (const type of POOL_TYPES) await collect(renderer, type, resolved);
+  // Frames that wrote no query (no timestamp-query feature) are still waited for: the block's wall
+  // time must cover their GPU work.
+  await device.queue.onSubmittedWorkDone();
+  resolves++;
+  const ended = performance.now();
+  const samples = drawn.map((d, i): PageSample => {
+    const passes = d.uids.filter((uid) => resolved.has(uid)).map((uid) => ({ uid, ms: resolved.get(uid)! }));
+    const complete = d.uids.length > 0 && passes.length === d.uids.length;
+    // Pipelined, a frame's wall time is its slot in the loop: until the next frame starts (the
+    // last one until the block's queries are resolved), so the slots add up to the block.
+    const until = mode === 'isolated' ? d.endedAt : (drawn[i + 1]?.startedAt ?? ended);
+    return { arm: d.arm, gpuMs: complete ? passes.reduce((s, p) => s + p.ms, 0) : null, passes, cpuMs: d.cpuMs, wallMs: until - d.startedAt };
+  });
+  return { mode, samples, wallMs: ended - started, resolves };
 }

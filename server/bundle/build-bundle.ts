@@ -9,6 +9,7 @@ import type { PageRendererInfo } from '../../schemas/page-protocol.js';
 import type { GateResult } from '../../schemas/bundle-files.js';
 import type { ClaimVerdicts } from '../../schemas/evidence-manifest.js';
 import type { ComputedMetrics } from '../mechanisms/compute-metrics.js';
+import type { PhaseEntry } from '../run/job-phases.js';
 import type { Measurement } from '../run/measure.js';
 import type { TimingAnalysis } from '../run/timing-analysis.js';
 import { adapterLabel } from './adapter-class.js';
@@ -34,6 +35,9 @@ export interface BundleInputs {
   startedAt: string;
   finishedAt: string;
   producer: { workerId: string; host: string; lane: string };
+  /** The job's phases so far; this bundle's own build is timed from `bundleStarted` (performance.now()). */
+  phases: PhaseEntry[];
+  bundleStarted: number;
 }
 
 /** A bundle ready to be written: file bodies in ledger order, the envelope last. */
@@ -150,6 +154,8 @@ export async function buildBundle(inp: BundleInputs): Promise<BuiltBundle> {
   const identity = Object.fromEntries(Object.entries(identities).map(([k, doc]) => [k, { digest: digestOf(doc), document: doc }]));
   const route = routeOf(manifest);
   const profile = manifest.comparison || manifest.gates.some((g) => g.claim === 'performanceCompliance') ? 'performance' : 'correctness';
+  // Everything but the session document, the ledger and the envelope is built and hashed by now.
+  const phases = [...inp.phases, { phase: 'bundle-build' as const, ms: performance.now() - inp.bundleStarted, detail: `${files.length} files encoded and hashed` }];
   const sessionDoc = {
     ...header,
     sessionId: bundleId,
@@ -161,6 +167,7 @@ export async function buildBundle(inp: BundleInputs): Promise<BuiltBundle> {
     events: m.events,
     workloadManifestSha256: sha256(manifestBody),
     producer: producerOf(inp.producer, m.plan),
+    phases: phases.map((p) => ({ phase: p.phase, ms: M(p.ms, 'ms', 'wall time on the driver process clock'), detail: p.detail })),
   } as const;
   add('capture-session.json', 'capture-session-document', json(validated(Files.CaptureSessionDocument, sessionDoc, 'capture-session.json')));
 

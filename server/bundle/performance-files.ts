@@ -67,9 +67,12 @@ export function performanceEnvelope(header: { schemaVersion: 2; bundleId: string
       ...(widths.length ? { worstRelativeHalfWidth: M(Math.max(...widths), 'ratio', 'widest relative CI half-width over the driven statistics') } : {}),
     },
     harness: {
+      frameMode: m.frameMode,
+      blocks: M(m.blocks.length, 'calls', 'page calls of the sampling phase'),
       gpuMsSum: M(timing.gpuMsSum, 'ms', `sum of per-frame GPU timestamp time, ${src}`),
       wallMsSampling: M(m.samplingWallMs, 'ms', 'wall time of the sampling phase, driver round trips included'),
       ...ifFinite('efficiency', timing.efficiency, (v) => M(v, 'ratio', 'sum of GPU timestamp time / sampling wall time')),
+      ...ifFinite('overheadMsPerFrame', m.samples.length > 0 ? (m.samplingWallMs - timing.gpuMsSum) / m.samples.length : NaN, (v) => M(v, 'ms', '(sampling wall time - sum of GPU timestamp time) / frames sampled')),
       missingTimestamps: M(timing.missingTimestamps, 'frames', 'frames whose timestamp query did not resolve for that frame (never filled in)'),
     },
   };
@@ -84,9 +87,11 @@ export function frameTrace(header: { schemaVersion: 2; bundleId: string }, m: Me
       index: num(i, 'index', 'Measured', 'sampling order'),
       round: num(s.round, 'index', 'Measured', 'sampling round'),
       group: num(s.group, 'index', 'Measured', 'timed statistic this frame belongs to (performance-envelope statistics order)'),
+      block: num(s.block, 'index', 'Measured', 'page call (block of rounds) that rendered this frame'),
       arm: s.arm,
       ...(s.gpuMs !== null ? { gpuMs: M(s.gpuMs, 'ms', src) } : {}),
-      wallMs: M(s.wallMs, 'ms', 'page wall time from draw to timestamp resolve'),
+      cpuMs: M(s.cpuMs, 'ms', 'page wall time of the draw call: encoding and submission'),
+      wallMs: M(s.wallMs, 'ms', m.frameMode === 'isolated' ? 'page wall time from draw to queue drained' : 'page wall time from this draw to the next frame\'s (the last frame: to its block\'s timestamps resolved)'),
       passes: s.passes.map((p) => ({ uid: p.uid, ms: M(p.ms, 'ms', src) })),
     })),
   };

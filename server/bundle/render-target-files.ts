@@ -1,6 +1,9 @@
+import { readFile } from 'node:fs/promises';
+import path from 'node:path';
 import type { RenderTargetRecord } from '../../schemas/bundle-files.js';
 import type { FileEntry, ImageEntry } from '../../schemas/evidence-manifest.js';
-import { bytesPerChannel, unpadRows } from '../image/readback.js';
+import { bytesPerChannel, toFloat32, unpadRows } from '../image/readback.js';
+import { decodeReadback, encodeReadback, READBACK_ENCODING } from '../image/readback-codec.js';
 import type { ComputedMetrics } from '../mechanisms/compute-metrics.js';
 import type { Measurement } from '../run/measure.js';
 import { digestOf, sha256 } from './digest.js';
@@ -13,7 +16,13 @@ export interface BundleFile {
   body: Buffer;
 }
 
-/** Raw readbacks (tightly packed rows), their sRGB previews, and render-targets.json records. */
+/**
+ * A person looks at the final images (the bundle and compare pages show them); intermediate views
+ * (AO, normals, masks, diagnostics) are measured from their readbacks and get no preview.
+ */
+export const hasPreview = (role: string) => role.startsWith('final');
+
+/** Readbacks (tightly packed rows, stored encoded), sRGB previews of final images, and render-targets.json records. */
 export async function renderTargetFiles(m: Measurement, computed: ComputedMetrics, adapter: string): Promise<{ files: BundleFile[]; images: ImageEntry[]; records: RenderTargetRecord[] }> {
   const files: BundleFile[] = [];
   const images: ImageEntry[] = [];
@@ -21,24 +30,27 @@ export async function renderTargetFiles(m: Measurement, computed: ComputedMetric
   for (const [i, r] of m.readbacks.entries()) {
     const t = computed.targets[i]!;
     const scan = computed.scans.get(t.name)!;
-    const raw = `readbacks/${r.name}.${r.texelType}.bin`;
-    const png = `images/${r.name}.png`;
+    const raw = `readbacks/${r.name}.${r.texelType}.planes.deflate`;
+    const png = hasPreview(r.role) ? `images/${r.name}.png` : undefined;
     const texel = r.channels * bytesPerChannel(r.texelType);
     const packed = unpadRows(r.bytes, r.width, r.height, texel, r.bytesPerRow);
-    const rawBody = Buffer.from(packed.buffer, packed.byteOffset, packed.byteLength);
-    const pngBody = await previewPng(t);
-    files.push({ path: raw, kind: 'raw-readback', body: rawBody }, { path: png, kind: 'binary-artifact', body: pngBody });
-    images.push({
-      path: png,
-      status: 'captured',
-      kind: 'derived-image',
-      role: r.role,
-      mediaType: 'image/png',
-      sha256: sha256(pngBody),
-      byteLength: pngBody.byteLength,
-      derivation: { method: PREVIEW_METHOD, implementation: 'server/bundle/preview-png.ts', parametersDigest: digestOf({ method: PREVIEW_METHOD }) },
-      sourceCaptures: [raw],
-    });
+    const rawBody = encodeReadback(packed, r.width, r.height, texel);
+    files.push({ path: raw, kind: 'raw-readback', body: rawBody });
+    if (png) {
+      const pngBody = await previewPng(t);
+      files.push({ path: png, kind: 'binary-artifact', body: pngBody });
+      images.push({
+        path: png,
+        status: 'captured',
+        kind: 'derived-image',
+        role: r.role,
+        mediaType: 'image/png',
+        sha256: sha256(pngBody),
+        byteLength: pngBody.byteLength,
+        derivation: { method: PREVIEW_METHOD, implementation: 'server/bundle/preview-png.ts', parametersDigest: digestOf({ method: PREVIEW_METHOD }) },
+        sourceCaptures: [raw],
+      });
+    }
     const src = `readback of ${r.name} on ${adapter}`;
     records.push({
       name: r.name,
@@ -49,9 +61,11 @@ export async function renderTargetFiles(m: Measurement, computed: ComputedMetric
       channels: M(r.channels, 'channels', src),
       texelType: r.texelType,
       bytesPerRow: num(r.width * texel, 'bytes', 'Derived', `width * channels * bytes per channel; the GPU copy used ${r.bytesPerRow}-byte rows (256-byte aligned), removed before writing`),
-      byteLength: M(rawBody.byteLength, 'bytes', src),
+      byteLength: M(packed.byteLength, 'bytes', src),
       readbackPath: raw,
-      previewPath: png,
+      encoding: READBACK_ENCODING,
+      storedByteLength: M(rawBody.byteLength, 'bytes', `${READBACK_ENCODING} of the packed texels`),
+      ...(png ? { previewPath: png } : {}),
       scan: {
         pixels: M(scan.pixels, 'pixels', src),
         nan: M(scan.nan, 'values', src),
@@ -68,4 +82,12 @@ export async function renderTargetFiles(m: Measurement, computed: ComputedMetric
     });
   }
   return { files, images, records };
+}
+
+/** The linear texels of a bundle's readback, decoded from what the bundle stores. */
+export async function readStoredTexels(bundleDir: string, t: RenderTargetRecord): Promise<{ width: number; height: number; channels: number; data: Float32Array }> {
+  const [width, height, channels] = [t.width.value, t.height.value, t.channels.value];
+  const stored = await readFile(path.join(bundleDir, t.readbackPath));
+  const packed = decodeReadback(stored, width, height, channels * bytesPerChannel(t.texelType));
+  return { width, height, channels, data: toFloat32(packed, t.texelType) };
 }

@@ -11,6 +11,7 @@ import { effectiveGates } from '../gates/effective-gates.js';
 import { evaluateGate } from '../gates/evaluate-gates.js';
 import { computeMetrics } from '../mechanisms/compute-metrics.js';
 import { PageCallError } from '../browser/browser-driver.js';
+import { PhaseClock, type PhaseEntry } from './job-phases.js';
 import { measure, type Progress } from './measure.js';
 import type { RenderRuntime } from './render-runtime.js';
 import { analyseTiming } from './timing-analysis.js';
@@ -21,6 +22,8 @@ export interface RunResult {
   envelope: EvidenceManifest;
   gates: GateResult[];
   adapter: string;
+  /** Every phase of the job, the bundle's write and verification included. */
+  phases: PhaseEntry[];
 }
 
 export interface RunControl {
@@ -30,6 +33,8 @@ export interface RunControl {
   beforeWrite?: (bundleId: string) => void | Promise<void>;
   /** Who is measuring: recorded in the bundle. The CLI leaves it out. */
   producer?: { workerId: string; host: string; lane: string };
+  /** Rounds per page call instead of one block per look of the stopping rule (the bench compares both). */
+  roundsPerCall?: number;
 }
 
 /** The one path from a validated manifest to a written, verified bundle (CLI and service alike). */
@@ -38,15 +43,21 @@ export async function runWorkload(runtime: RenderRuntime, manifest: WorkloadMani
   const cancelled = () => new PageCallError(`cancelled: ${String(signal?.reason ?? 'aborted')}`, 'cancelled');
   if (signal?.aborted) throw cancelled();
   const startedAt = new Date().toISOString();
+  const clock = new PhaseClock();
+  const launchesBefore = runtime.launches;
+  const acquireStarted = performance.now();
   const { harness, driver } = await runtime.acquire();
-  const session = await driver.openSession(harness);
+  const launched = runtime.launches > launchesBefore;
+  clock.add(launched ? 'browser-launch' : 'browser-reuse', performance.now() - acquireStarted, launched ? `Chromium ${driver.version} launched` : `Chromium ${driver.version}, already running`);
+  const session = await clock.time('page-load', () => driver.openSession(harness), 'harness page opened and ready');
   const kill = () => void session.kill(cancelled());
   signal?.addEventListener('abort', kill, { once: true });
   try {
     // Cancelled while the browser launched or the page opened: the listener came too late to hear it.
     if (signal?.aborted) throw cancelled();
-    const measurement = await measure(session, harness, manifest, progress);
+    const measurement = await measure(session, harness, manifest, progress, clock, control.roundsPerCall);
     progress(0.9, 'evaluating gates');
+    const gatesStarted = performance.now();
     const adapterClass = classifyAdapter(measurement.info);
     const adapter = adapterLabel(measurement.info);
     const timing = analyseTiming(measurement, manifest);
@@ -54,9 +65,11 @@ export async function runWorkload(runtime: RenderRuntime, manifest: WorkloadMani
     const ctx = { adapterClass, unavailable: computed.set.unavailable };
     const gates = effectiveGates(manifest).map((g) => evaluateGate(g, computed.set.metrics[g.metric], ctx));
     const verdicts = claimVerdicts(gates, { adapterClass, timestampQuerySupported: measurement.info.timestampQuerySupported });
+    clock.add('metrics-and-gates', performance.now() - gatesStarted, `${gates.length} gates`);
     if (session.blockedRequests.length > 0) {
       measurement.events.push({ at: new Date().toISOString(), event: 'requests-blocked', detail: session.blockedRequests.map((b) => `${b.url} (${b.blockedBy})`).join(' ') });
     }
+    const bundleStarted = performance.now();
     const bundle = await buildBundle({
       manifest,
       measurement,
@@ -70,13 +83,15 @@ export async function runWorkload(runtime: RenderRuntime, manifest: WorkloadMani
       startedAt,
       finishedAt: new Date().toISOString(),
       producer: control.producer ?? { workerId: `cli-${process.pid}`, host: os.hostname(), lane: 'local' },
+      phases: clock.entries,
+      bundleStarted,
     });
     if (signal?.aborted) throw cancelled();
     await control.beforeWrite?.(bundle.bundleId);
     progress(0.95, 'writing bundle');
-    const dir = await writeBundle(bundle, outDir);
+    const dir = await clock.time('bundle-write', () => writeBundle(bundle, outDir), `${bundle.files.length + 1} files written, synced and verified`);
     progress(1, 'done');
-    return { bundleId: bundle.bundleId, dir, envelope: bundle.envelope, gates, adapter };
+    return { bundleId: bundle.bundleId, dir, envelope: bundle.envelope, gates, adapter, phases: clock.entries };
   } finally {
     signal?.removeEventListener('abort', kill);
     await session.close();

@@ -6,7 +6,7 @@ import type { CaptureSessionDocument, FrameTrace, GatesFile, PerformanceEnvelope
 import type { EvidenceManifest } from '../../../schemas/evidence-manifest.js';
 import { errorHeatmap } from '../../image/error-metrics.js';
 import { heatmapPng } from '../../image/heatmap-png.js';
-import { toFloat32 } from '../../image/readback.js';
+import { readStoredTexels } from '../../bundle/render-target-files.js';
 import { verifyBundle } from '../../bundle/verify-bundle.js';
 import { bundlePage } from '../../dashboard/bundle-page.js';
 import { comparePage } from '../../dashboard/compare-page.js';
@@ -52,8 +52,7 @@ export const dashboardRoutes: FastifyPluginAsyncZod<AppDeps> = async (app, { sto
       const targets = JSON.parse(await readFile(path.join(dir, 'render-targets.json'), 'utf8')) as RenderTargets;
       const t = targets.targets.find((x) => x.name === req.query.view);
       if (!t) return undefined;
-      const bytes = new Uint8Array(await readFile(path.join(dir, t.readbackPath)));
-      return { width: t.width.value, height: t.height.value, channels: t.channels.value, data: toFloat32(bytes, t.texelType) };
+      return readStoredTexels(dir, t);
     };
     const [a, b] = await Promise.all([load(req.query.a), load(req.query.b)]);
     if (!a || !b) return reply.code(404).type('text/plain').send(`both bundles need a readback ${req.query.view}`);
