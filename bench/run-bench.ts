@@ -5,13 +5,13 @@ import pino from 'pino';
 import { configFromEnv } from '../server/config.js';
 import { processTreeRssBytes } from '../server/browser/process-rss.js';
 import { RenderRuntime, runtimeOptionsFrom } from '../server/run/render-runtime.js';
-import { runWorkload } from '../server/run/run-workload.js';
 import { dashboardScale } from './dashboard-scale.js';
 import { measurementTrade } from './measurement-trade.js';
 import { workerThroughput } from './worker-throughput.js';
 import { startService, type Service } from '../server/service.js';
 import type { JobStatus } from '../schemas/api.js';
-import { WorkloadManifest } from '../schemas/manifest.js';
+import type { CaptureSessionDocument } from '../schemas/bundle-files.js';
+import { benchJob, harnessLine, IN_PAGE, loadManifest, phaseLine, phasesOf, sumPhases, type JobFigures } from './job-phases.js';
 
 /** Benchmarks, measured side by side in one run. Nothing here is asserted: it is printed. */
 
@@ -27,18 +27,40 @@ async function benchService(over: Partial<typeof config> = {}): Promise<{ servic
   const service = await startService({ ...http, host: '127.0.0.1', port: 0, dataDir, bundlesDir: path.join(dataDir, 'bundles'), ...over }, pino({ level: 'warn' }));
   return { service, base: service.url };
 }
-const load = async (f: string) => WorkloadManifest.parse(JSON.parse(await readFile(f, 'utf8')));
 const seconds = (t0: number) => (performance.now() - t0) / 1000;
 
 async function harnessEfficiency(out: string) {
-  console.log('\n## Harness efficiency (sum of GPU timestamp time / wall time during sampling)');
+  console.log('\n## Harness efficiency (GPU timestamp time / sampling wall) and overhead ((sampling wall - GPU time) / frames)');
+  console.log('per-frame method: one round per page call, each frame on a drained queue; blocks: one call per look of the stopping rule, frames pipelined');
   const runtime = new RenderRuntime(driverOptions);
   try {
     for (const f of WORKLOADS) {
-      const run = await runWorkload(runtime, await load(f), out);
-      const perf = JSON.parse(await readFile(path.join(run.dir, 'performance-envelope.json'), 'utf8')) as { harness: { gpuMsSum: { value: number }; wallMsSampling: { value: number }; efficiency?: { value: number } }; stop: { samples: { value: number } } };
-      const h = perf.harness;
-      console.log(`${path.basename(f, '.json').padEnd(22)} frames ${String(perf.stop.samples.value).padStart(4)}  gpu ${h.gpuMsSum.value.toFixed(0).padStart(6)} ms  wall ${h.wallMsSampling.value.toFixed(0).padStart(6)} ms  efficiency ${h.efficiency?.value.toFixed(3) ?? 'n/a'}`);
+      const manifest = await loadManifest(f);
+      const isolated = await loadManifest(f, { framePolicy: { ...manifest.framePolicy, frames: 'isolated' } });
+      const perFrame = await benchJob(runtime, isolated, out, { roundsPerCall: 1 });
+      const blocks = await benchJob(runtime, manifest, out);
+      const name = path.basename(f, '.json');
+      console.log(`${name.padEnd(22)} per-frame ${harnessLine(perFrame)}`);
+      console.log(`${''.padEnd(22)} blocks    ${harnessLine(blocks)}`);
+      console.log(`${''.padEnd(22)} phases (blocks run): ${phaseLine(blocks.phases)}; bundle ${(blocks.bytes / 1e6).toFixed(2)} MB`);
+    }
+  } finally {
+    await runtime.close();
+  }
+}
+
+async function peerSizedGtao(out: string) {
+  console.log('\n## gtao-wall-receiver at 1200x800 (the peer capture\'s size), all gates: a warm browser\'s first GTAO job, then a second on the page it left warm');
+  const runtime = new RenderRuntime(driverOptions);
+  try {
+    await benchJob(runtime, await loadManifest(WORKLOADS[2]!, { resolution: { width: 32, height: 18, dpr: 1 } }), out);
+    const manifest = await loadManifest(WORKLOADS[1]!, { resolution: { width: 1200, height: 800, dpr: 1 } });
+    for (const label of ['first', 'warm page']) {
+      const job = await benchJob(runtime, manifest, out);
+      const sampling = job.perf.harness.wallMsSampling.value;
+      console.log(`${label.padEnd(10)} job wall ${(job.wallMs / 1000).toFixed(1)} s, timestamped sampling ${(sampling / 1000).toFixed(1)} s (job/sampling ${(job.wallMs / sampling).toFixed(2)}x), bundle ${(job.bytes / 1e6).toFixed(1)} MB`);
+      console.log(`${''.padEnd(10)} phases: ${phaseLine(job.phases)}`);
+      console.log(`${''.padEnd(10)} harness: ${harnessLine(job)}`);
     }
   } finally {
     await runtime.close();
@@ -46,19 +68,23 @@ async function harnessEfficiency(out: string) {
 }
 
 async function postToBundle() {
-  console.log('\n## POST-to-bundle seconds through the HTTP service (warm browser after the first job)');
+  console.log('\n## POST-to-bundle seconds through the HTTP service (warm browser after the first job); outside the page: the wall minus the page calls and the browser launch');
   const { service, base } = await benchService();
   try {
     for (const f of WORKLOADS) {
       const t0 = performance.now();
       const res = await fetch(`${base}/v1/workloads`, { method: 'POST', body: await readFile(f, 'utf8'), headers: { 'content-type': 'application/json' } });
       const { location } = (await res.json()) as { location: string };
-      let state = 'queued';
-      while (state === 'queued' || state === 'running') {
+      let job: { state: string; bundleId: string | null } = { state: 'queued', bundleId: null };
+      while (job.state === 'queued' || job.state === 'running') {
         await new Promise((r) => setTimeout(r, 50));
-        state = ((await (await fetch(`${base}${location}`)).json()) as { state: string }).state;
+        job = (await (await fetch(`${base}${location}`)).json()) as typeof job;
       }
-      console.log(`${path.basename(f, '.json').padEnd(22)} ${seconds(t0).toFixed(2)} s (${state})`);
+      const wallMs = performance.now() - t0;
+      const session = job.bundleId ? ((await (await fetch(`${base}/v1/bundles/${job.bundleId}/files/capture-session.json`)).json()) as CaptureSessionDocument) : null;
+      const phases = session ? phasesOf(session) : [];
+      const outside = wallMs - sumPhases(phases, [...IN_PAGE, 'browser-launch']);
+      console.log(`${path.basename(f, '.json').padEnd(22)} ${(wallMs / 1000).toFixed(2)} s (${job.state}), outside the page ${(outside / 1000).toFixed(2)} s: ${phaseLine(phases.filter((p) => !IN_PAGE.includes(p.phase)))}`);
     }
   } finally {
     await service.close();
@@ -67,25 +93,29 @@ async function postToBundle() {
 
 async function coldVersusWarm(out: string) {
   console.log('\n## Cold vs warm browser: the same workload on a fresh Chromium, then again on the same one');
-  const manifest = await load(WORKLOADS[2]!);
+  const manifest = await loadManifest(WORKLOADS[2]!);
   const rounds = 3;
   const cold: number[] = [];
   const warm: number[] = [];
+  const coldBuild: number[] = [];
+  const warmBuild: number[] = [];
+  const buildOf = (j: JobFigures) => sumPhases(j.phases, ['graph-build', 'extremes', 'references']) / 1000;
   for (let i = 0; i < rounds; i++) {
     const runtime = new RenderRuntime(driverOptions);
     try {
-      let t0 = performance.now();
-      await runWorkload(runtime, manifest, out);
-      cold.push(seconds(t0));
-      t0 = performance.now();
-      await runWorkload(runtime, manifest, out);
-      warm.push(seconds(t0));
+      const c = await benchJob(runtime, manifest, out);
+      const w = await benchJob(runtime, manifest, out);
+      cold.push(c.wallMs / 1000);
+      warm.push(w.wallMs / 1000);
+      coldBuild.push(buildOf(c));
+      warmBuild.push(buildOf(w));
     } finally {
       await runtime.close();
     }
   }
   const med = (xs: number[]) => [...xs].sort((a, b) => a - b)[Math.floor(xs.length / 2)]!;
   console.log(`cold median ${med(cold).toFixed(2)} s, warm median ${med(warm).toFixed(2)} s, cold/warm ${(med(cold) / med(warm)).toFixed(2)}x (${rounds} interleaved rounds)`);
+  console.log(`graph build and first draws (pipeline compilation; extremes and references included): cold median ${med(coldBuild).toFixed(2)} s, warm median ${med(warmBuild).toFixed(2)} s`);
 }
 
 /** The cheapest real job: aurora-slab at 32x18, 8 vs 16 steps, 2-4 samples, no warm-up. */
@@ -144,18 +174,26 @@ async function soak() {
 }
 
 const out = await mkdtemp(path.join(os.tmpdir(), 're-bench-out-'));
+const SECTIONS: Record<string, () => Promise<void>> = {
+  harness: () => harnessEfficiency(out),
+  gtao: () => peerSizedGtao(out),
+  post: () => postToBundle(),
+  cold: () => coldVersusWarm(out),
+  trade: async () => {
+    const runtime = new RenderRuntime(driverOptions);
+    try {
+      await measurementTrade(runtime, out);
+    } finally {
+      await runtime.close();
+    }
+  },
+  soak: () => soak(),
+  workers: async () => workerThroughput(http, await cheapestBody(), 40),
+  dashboard: () => dashboardScale(config, http, driverOptions),
+};
+// `npm run bench -- harness gtao` runs those sections only; no argument runs them all, in this order.
+const chosen = process.argv.slice(2);
+const unknown = chosen.filter((c) => !(c in SECTIONS));
+if (unknown.length > 0) throw new Error(`unknown bench section(s) ${unknown.join(', ')}: choose from ${Object.keys(SECTIONS).join(', ')}`);
 console.log(`# render-evidence bench (${os.cpus().length} cores, ${config.hardwareGpu ? 'hardware' : 'software'} GPU flags)`);
-await harnessEfficiency(out);
-await postToBundle();
-await coldVersusWarm(out);
-{
-  const runtime = new RenderRuntime(driverOptions);
-  try {
-    await measurementTrade(runtime, out);
-  } finally {
-    await runtime.close();
-  }
-}
-await soak();
-await workerThroughput(http, await cheapestBody(), 40);
-await dashboardScale(config, http, driverOptions);
+for (const [name, run] of Object.entries(SECTIONS)) if (chosen.length === 0 || chosen.includes(name)) await run();

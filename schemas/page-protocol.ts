@@ -1,4 +1,5 @@
 import { z } from 'zod';
+import type { ArmPlan } from './arm-plan.js';
 
 /**
  * What the renderer page reports back to the driver. The page is code we run in a browser we do
@@ -70,7 +71,7 @@ export const PageSample = z.strictObject({
   passes: z.array(z.strictObject({ uid: z.string(), ms: z.number() })),
   /** Page wall time of the draw call itself: encoding and submission. */
   cpuMs: z.number().min(0),
-  /** Isolated: draw to queue drained. Pipelined: draw to the next frame's draw (the last: to the block's resolve). */
+  /** The frame's turn in the block (a query pool rotation before its draw included) until the queue drained (isolated) or the next frame's turn (pipelined; the last: its block's timestamps resolved). */
   wallMs: z.number().min(0),
 });
 export type PageSample = z.infer<typeof PageSample>;
@@ -99,7 +100,20 @@ export const PageReadback = z.strictObject({
   texelType: TexelType,
   bytesPerRow: z.number().int().min(1),
   byteLength: z.number().int().min(1),
-  /** Page wall time of this view's draw, copy and upload. */
+  /** Page wall time of this view's draw and copy to a mapped buffer (its upload overlaps the next view). */
   ms: z.number().min(0),
 });
 export type PageReadback = z.infer<typeof PageReadback>;
+
+/**
+ * The calls a driver makes into a renderer runtime (the Chromium page, or any other runtime that
+ * renders the same graphs), each reply checked against the schemas above.
+ */
+export interface PageProtocol {
+  init(): Promise<PageRendererInfo>;
+  build(plan: ArmPlan): Promise<PageBuildResult>;
+  /** Render one frame per entry of `order`, in that order, as one block; timings by frame id. */
+  frames(order: string[], mode: FrameMode): Promise<PageFrameBlock>;
+  /** Read back every arm's views, POSTing the bytes to `<ingestUrl>/<slot>`. */
+  readback(ingestUrl: string): Promise<PageReadback[]>;
+}

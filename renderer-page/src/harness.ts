@@ -1,6 +1,6 @@
 import * as THREE from 'three/webgpu';
 import type { ArmPlan } from '../../schemas/arm-plan.js';
-import type { FrameMode, PageBuildResult, PageFrameBlock, PageReadback, PageRendererInfo } from '../../schemas/page-protocol.js';
+import type { FrameMode, PageBuildResult, PageFrameBlock, PageProtocol, PageReadback, PageRendererInfo } from '../../schemas/page-protocol.js';
 import { buildArm } from './graphs/index.js';
 import type { BuiltArm } from './graphs/types.js';
 import { rendererInfo } from './renderer-info.js';
@@ -34,7 +34,9 @@ function sized(r: THREE.WebGPURenderer, arm: LiveArm, draw: () => void): void {
   draw();
 }
 
+/** A page kept warm for the next job keeps its renderer: a second init reports the same one. */
 async function init(): Promise<PageRendererInfo> {
+  if (renderer && deviceLost === null) return rendererInfo(renderer);
   if (!navigator.gpu) throw new Error('no WebGPU: navigator.gpu is missing (secure context and --enable-unsafe-webgpu needed)');
   // Ask for the adapter ourselves: three would otherwise fall back to WebGL without a word.
   const adapter = await navigator.gpu.requestAdapter();
@@ -54,7 +56,10 @@ async function init(): Promise<PageRendererInfo> {
 async function build(plan: ArmPlan): Promise<PageBuildResult> {
   if (!renderer) throw new Error('renderer not initialised');
   const r = renderer;
-  dispose();
+  // The previous job's arms stay until these are drawn: three shares a pipeline between render
+  // objects with the same shaders and state, and releases it only when no object uses it, so
+  // whatever this graph shares with the last one on this page is not compiled again.
+  const previous = arms;
   r.setPixelRatio(1);
   arms = plan.arms.map((arm) => {
     r.setSize(arm.width, arm.height, false);
@@ -73,6 +78,7 @@ async function build(plan: ArmPlan): Promise<PageBuildResult> {
     compiled.push(performance.now() - armStarted);
   }
   const compileMs = performance.now() - started;
+  for (const arm of previous) arm.built.dispose();
   return {
     arms: plan.arms.map((p, i) => {
       const a = arms[i]!.built;
@@ -106,6 +112,8 @@ async function frames(order: string[], mode: FrameMode): Promise<PageFrameBlock>
 async function readback(ingestUrl: string): Promise<PageReadback[]> {
   const r = active();
   const out: PageReadback[] = [];
+  // Each upload runs while the next view renders; all must have arrived before the call returns.
+  const uploads: Promise<void>[] = [];
   for (const arm of arms) for (const view of arm.built.views) {
     const started = performance.now();
     sized(r, arm, () => view.draw());
@@ -117,10 +125,15 @@ async function readback(ingestUrl: string): Promise<PageReadback[]> {
     const bytesPerRow = Math.ceil((width * bytesPerTexel) / 256) * 256;
     const key = `${arm.name}.${view.name}`;
     const slot = `r${out.length}`;
-    const response = await fetch(`${ingestUrl}/${slot}`, { method: 'POST', body: bytes, headers: { 'content-type': 'application/octet-stream' } });
-    if (!response.ok) throw new Error(`readback upload of ${key} failed: ${response.status}`);
+    const upload = fetch(`${ingestUrl}/${slot}`, { method: 'POST', body: bytes, headers: { 'content-type': 'application/octet-stream' } }).then((response) => {
+      if (!response.ok) throw new Error(`readback upload of ${key} failed: ${response.status}`);
+    });
+    // Handled by Promise.all below; until then a failure must not count as an unhandled rejection.
+    upload.catch(() => undefined);
+    uploads.push(upload);
     out.push({ name: key, slot, arm: arm.name, role: view.role, width, height, channels: 4, texelType: view.texelType, bytesPerRow, byteLength: bytes.byteLength, ms: performance.now() - started });
   }
+  await Promise.all(uploads);
   return out;
 }
 
@@ -129,12 +142,18 @@ function loseDevice(): void {
   (renderer?.backend as unknown as { device?: GPUDevice } | undefined)?.device?.destroy();
 }
 
+/** Test hook: shrink three's timestamp query pools, so a short block must rotate them (0: no frame gets a query). */
+function limitTimestampQueries(max: number): void {
+  const pools = (active().backend as unknown as { timestampQueryPool: Record<string, { maxQueries: number } | undefined> }).timestampQueryPool;
+  for (const p of Object.values(pools)) if (p) p.maxQueries = max;
+}
+
 function dispose(): void {
   for (const arm of arms) arm.built.dispose();
   arms = [];
 }
 
-const harness = { init, build, frames, readback, loseDevice, dispose, deviceLost: () => deviceLost };
+const harness = { init, build, frames, readback, loseDevice, limitTimestampQueries, dispose, deviceLost: () => deviceLost } satisfies PageProtocol & Record<string, unknown>;
 export type Harness = typeof harness;
 (window as unknown as { harness: Harness }).harness = harness;
 document.documentElement.dataset.harness = 'ready';

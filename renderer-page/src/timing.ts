@@ -61,7 +61,9 @@ export async function timedFrames(renderer: WebGPURenderer, frames: FrameDraw[],
   let mostQueriesPerFrame = 2;
   let resolves = 0;
   const started = performance.now();
-  for (const f of frames) {
+  for (const [i, f] of frames.entries()) {
+    // A frame's turn starts here, a pool rotation included: the turns add up to the block.
+    const turnStarted = i === 0 ? started : performance.now();
     for (const type of POOL_TYPES) {
       const p = pool(renderer, type);
       if (p && p.currentQueryIndex + mostQueriesPerFrame > p.maxQueries) {
@@ -79,7 +81,7 @@ export async function timedFrames(renderer: WebGPURenderer, frames: FrameDraw[],
     const uids = POOL_TYPES.flatMap((t) => [...(pool(renderer, t)?.queryOffsets.keys() ?? [])].filter((uid) => uid.endsWith(suffix)));
     mostQueriesPerFrame = Math.max(mostQueriesPerFrame, 2 * uids.length);
     if (mode === 'isolated') await device.queue.onSubmittedWorkDone();
-    drawn.push({ arm: f.arm, uids, cpuMs, startedAt: frameStarted, endedAt: performance.now() });
+    drawn.push({ arm: f.arm, uids, cpuMs, startedAt: turnStarted, endedAt: performance.now() });
   }
   for (const type of POOL_TYPES) await collect(renderer, type, resolved);
   // Frames that wrote no query (no timestamp-query feature) are still waited for: the block's wall
@@ -90,8 +92,8 @@ export async function timedFrames(renderer: WebGPURenderer, frames: FrameDraw[],
   const samples = drawn.map((d, i): PageSample => {
     const passes = d.uids.filter((uid) => resolved.has(uid)).map((uid) => ({ uid, ms: resolved.get(uid)! }));
     const complete = d.uids.length > 0 && passes.length === d.uids.length;
-    // Pipelined, a frame's wall time is its slot in the loop: until the next frame starts (the
-    // last one until the block's queries are resolved), so the slots add up to the block.
+    // Pipelined, a frame's wall time is its turn in the loop: until the next frame's turn (the
+    // last one until the block's queries are resolved).
     const until = mode === 'isolated' ? d.endedAt : (drawn[i + 1]?.startedAt ?? ended);
     return { arm: d.arm, gpuMs: complete ? passes.reduce((s, p) => s + p.ms, 0) : null, passes, cpuMs: d.cpuMs, wallMs: until - d.startedAt };
   });

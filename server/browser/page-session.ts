@@ -53,6 +53,17 @@ export class PageSession {
     await this.withTimeout('ready', this.page.waitForFunction(() => document.documentElement.dataset.harness === 'ready'));
   }
 
+  /** Whether another job may use this page: it was never killed or closed. */
+  get reusable(): boolean {
+    return !this.killedBy && !this.page.isClosed();
+  }
+
+  /** A page kept warm starts the next job with nothing recorded against it. */
+  clearRecords(): void {
+    this.blockedRequests.length = 0;
+    this.consoleErrors.length = 0;
+  }
+
   /** Refuse and record every request off our origin; collect the page's errors. */
   private async guard(): Promise<void> {
     await this.page.setRequestInterception(true);

@@ -91,7 +91,7 @@ export function frameTrace(header: { schemaVersion: 2; bundleId: string }, m: Me
       arm: s.arm,
       ...(s.gpuMs !== null ? { gpuMs: M(s.gpuMs, 'ms', src) } : {}),
       cpuMs: M(s.cpuMs, 'ms', 'page wall time of the draw call: encoding and submission'),
-      wallMs: M(s.wallMs, 'ms', m.frameMode === 'isolated' ? 'page wall time from draw to queue drained' : 'page wall time from this draw to the next frame\'s (the last frame: to its block\'s timestamps resolved)'),
+      wallMs: M(s.wallMs, 'ms', m.frameMode === 'isolated' ? 'page wall time from this frame\'s turn to the queue drained' : 'page wall time from this frame\'s turn to the next frame\'s (the last frame: to its block\'s timestamps resolved)'),
       passes: s.passes.map((p) => ({ uid: p.uid, ms: M(p.ms, 'ms', src) })),
     })),
   };

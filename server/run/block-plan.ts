@@ -4,7 +4,7 @@
  * group can have its minimum samples, later looks geometrically spaced (each block half the rounds
  * done so far, so a run that needs n rounds makes O(log n) calls and overshoots its stopping point
  * by at most half), never past the frame cap, and short enough to end near the time cap at the pace
- * measured so far.
+ * measured so far. Without a pace (no warm-up, nothing sampled yet) one round measures it first.
  */
 export interface BlockInput {
   roundsDone: number;
@@ -12,7 +12,7 @@ export interface BlockInput {
   minRounds: number;
   /** Rounds until the active group with the largest cap reaches it. */
   maxRounds: number;
-  /** Wall milliseconds per round so far (NaN before the first block). */
+  /** Wall milliseconds per round so far (NaN when nothing has measured it yet). */
   msPerRound: number;
   /** Seconds left before the time cap. */
   secondsLeft: number;
@@ -22,8 +22,9 @@ export interface BlockInput {
 const LOOK_GROWTH = 1.5;
 
 export function nextBlockRounds(b: BlockInput): number {
+  if (!Number.isFinite(b.msPerRound)) return 1;
   const left = Math.max(1, b.maxRounds - b.roundsDone);
   const toLook = b.roundsDone < b.minRounds ? b.minRounds - b.roundsDone : Math.ceil(b.roundsDone * (LOOK_GROWTH - 1));
-  const inTime = Number.isFinite(b.msPerRound) && b.msPerRound > 0 ? Math.floor((Math.max(0, b.secondsLeft) * 1000) / b.msPerRound) : Infinity;
+  const inTime = b.msPerRound > 0 ? Math.floor((Math.max(0, b.secondsLeft) * 1000) / b.msPerRound) : Infinity;
   return Math.max(1, Math.min(left, toLook, inTime));
 }

@@ -125,6 +125,10 @@ export async function measure(session: PageSession, harness: HarnessServer, mani
         secondsLeft: policy.maxSeconds - (performance.now() - started) / 1000,
       });
     const order = Array.from({ length: rounds }, (_, r) => roundOrderOf.map((o) => ({ ...o, round: round + r }))).flat();
+    // Reported before the block, which may be the whole sampling phase: a job says it is sampling once it is.
+    const done = stops.filter(Boolean).length;
+    const elapsed = (performance.now() - started) / 1000;
+    progress(0.1 + 0.7 * Math.max(done / groups.length, Math.min(1, elapsed / policy.maxSeconds)), `sampling: ${samples.length} frames, ${done}/${groups.length} statistics settled, next block ${order.length} frames`);
     const block = await session.call('frames', [order.map((o) => o.arm), policy.frames], PageFrameBlock);
     if (block.samples.length !== order.length) throw new PageCallError(`page returned ${block.samples.length} frames for a block of ${order.length}`, 'protocol');
     block.samples.forEach((f, k) => samples.push({ ...f, round: order[k]!.round, group: order[k]!.group, block: blocks.length }));
@@ -137,8 +141,6 @@ export async function measure(session: PageSession, harness: HarnessServer, mani
       const d = decideStop({ values: groupValues(samples as TimedSample[], i, g), framesPerArm, elapsedSeconds, policy, seed: manifest.seed, thresholds: g.thresholds });
       if (d.stop) stops[i] = { reason: d.reason!, framesPerArm };
     }
-    const done = stops.filter(Boolean).length;
-    progress(0.1 + 0.7 * Math.max(done / groups.length, Math.min(1, elapsedSeconds / policy.maxSeconds)), `sampling: ${samples.length} frames, ${done}/${groups.length} statistics settled`);
   }
   const samplingWallMs = performance.now() - started;
   clock.add('sampling', samplingWallMs, `${samples.length} frames`);

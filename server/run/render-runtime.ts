@@ -1,4 +1,4 @@
-import { BrowserDriver, type DriverOptions } from '../browser/browser-driver.js';
+import { BrowserDriver, type DriverOptions, type PageSession } from '../browser/browser-driver.js';
 import { FaultInjector, type FaultPlan } from '../browser/fault-injection.js';
 import { startHarnessServer, type HarnessServer } from '../harness/harness-server.js';
 import type { ServiceConfig } from '../config.js';
@@ -29,6 +29,8 @@ export class RenderRuntime {
   private harness: HarnessServer | undefined;
   private driver: BrowserDriver | undefined;
   private jobsOnDriver = 0;
+  /** The last job's page, kept for the next job of the same graph kind on the same browser. */
+  private warm: { session: PageSession; kind: string; driver: BrowserDriver } | undefined;
   private readonly faults: FaultInjector | undefined;
   launches = 0;
 
@@ -48,6 +50,28 @@ export class RenderRuntime {
     return { harness: this.harness, driver: this.driver };
   }
 
+  /**
+   * A page for a job of graph `kind`: the warm page when the last job on this browser rendered the
+   * same kind and left it usable (its renderer, and the pipelines the new graph shares with the
+   * last one, are reused), else a fresh page.
+   */
+  async page(driver: BrowserDriver, harness: HarnessServer, kind: string): Promise<{ session: PageSession; warm: boolean }> {
+    const w = this.warm;
+    this.warm = undefined;
+    if (w && w.kind === kind && w.driver === driver && driver.connected && w.session.reusable) {
+      w.session.clearRecords();
+      return { session: w.session, warm: true };
+    }
+    await w?.session.close();
+    return { session: await driver.openSession(harness), warm: false };
+  }
+
+  /** After a job: keep its page warm when the job succeeded and the page is usable, else close it. */
+  async release(session: PageSession, kind: string, driver: BrowserDriver, succeeded: boolean): Promise<void> {
+    if (succeeded && session.reusable && driver === this.driver && driver.connected) this.warm = { session, kind, driver };
+    else await session.close();
+  }
+
   /** The running browser's process and profile folder (tests and the bench watch them). */
   browserProcess(): { pid: number | undefined; profileDir: string } | undefined {
     return this.driver && { pid: this.driver.pid, profileDir: this.driver.profileDir };
@@ -61,6 +85,8 @@ export class RenderRuntime {
   }
 
   async restartBrowser(): Promise<void> {
+    await this.warm?.session.close();
+    this.warm = undefined;
     const old = this.driver;
     this.driver = undefined;
     this.jobsOnDriver = 0;

@@ -49,7 +49,10 @@ export async function runWorkload(runtime: RenderRuntime, manifest: WorkloadMani
   const { harness, driver } = await runtime.acquire();
   const launched = runtime.launches > launchesBefore;
   clock.add(launched ? 'browser-launch' : 'browser-reuse', performance.now() - acquireStarted, launched ? `Chromium ${driver.version} launched` : `Chromium ${driver.version}, already running`);
-  const session = await clock.time('page-load', () => driver.openSession(harness), 'harness page opened and ready');
+  const pageStarted = performance.now();
+  const { session, warm } = await runtime.page(driver, harness, manifest.graph.kind);
+  clock.add('page-load', performance.now() - pageStarted, warm ? `warm page of the last ${manifest.graph.kind} job reused` : 'harness page opened and ready');
+  let succeeded = false;
   const kill = () => void session.kill(cancelled());
   signal?.addEventListener('abort', kill, { once: true });
   try {
@@ -91,9 +94,10 @@ export async function runWorkload(runtime: RenderRuntime, manifest: WorkloadMani
     progress(0.95, 'writing bundle');
     const dir = await clock.time('bundle-write', () => writeBundle(bundle, outDir), `${bundle.files.length + 1} files written, synced and verified`);
     progress(1, 'done');
+    succeeded = true;
     return { bundleId: bundle.bundleId, dir, envelope: bundle.envelope, gates, adapter, phases: clock.entries };
   } finally {
     signal?.removeEventListener('abort', kill);
-    await session.close();
+    await runtime.release(session, manifest.graph.kind, driver, succeeded && !signal?.aborted);
   }
 }

@@ -11,7 +11,7 @@ const submit = async (svc: TestService, body: unknown) => {
   return ((await res.json()) as { jobId: string; location: string });
 };
 
-/** Resolve once the job reports sampling progress on attempt `attempt` (progress is written to the store per round). */
+/** Resolve once the job reports sampling progress on attempt `attempt` (progress is written to the store before each sampling block). */
 async function whenSampling(svc: TestService, jobId: string, attempt: number): Promise<void> {
   const deadline = Date.now() + 60_000;
   while (Date.now() < deadline) {

@@ -16,8 +16,11 @@ export function cheapAurora(framePolicy: Record<string, number> = {}): Record<st
   };
 }
 
-/** A sampling phase of about two seconds at these settings: time for a test to kill, cancel or stop mid-job. */
-export const LONG_SAMPLING = { minSamples: 200, maxSamples: 200, maxSeconds: 60 };
+/**
+ * A sampling phase of about two seconds whatever the harness's pace: more frames than two seconds
+ * hold, stopped by the time cap. Time for a test to kill, cancel or stop mid-job.
+ */
+export const LONG_SAMPLING = { minSamples: 5000, maxSamples: 5000, maxSeconds: 2 };
 
 export const postJson = (base: string, body: unknown, headers: Record<string, string> = {}) =>
   fetch(`${base}/v1/workloads`, { method: 'POST', body: typeof body === 'string' ? body : JSON.stringify(body), headers: { 'content-type': 'application/json', ...headers } });

@@ -1,11 +1,15 @@
 import { describe, expect, it } from 'vitest';
 import { nextBlockRounds } from '../../server/run/block-plan.js';
 
-const base = { roundsDone: 0, minRounds: 4, maxRounds: 100, msPerRound: NaN, secondsLeft: 60 };
+const base = { roundsDone: 0, minRounds: 4, maxRounds: 100, msPerRound: 10, secondsLeft: 60 };
 
 describe('rounds per sampling block (one block from look to look)', () => {
   it('first block reaches the minimum samples in one call', () => {
     expect(nextBlockRounds(base)).toBe(4);
+  });
+
+  it('measures the pace with one round when nothing has yet', () => {
+    expect(nextBlockRounds({ ...base, msPerRound: NaN })).toBe(1);
   });
 
   it('later looks are 1.5x apart: half the rounds done so far, rounded up', () => {
