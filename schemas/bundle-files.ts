@@ -77,7 +77,7 @@ export const TimedStatistic = z.strictObject({
   achievedHalfWidthMs: L.optional(),
   /** The confidence sequence the stop was decided on and the gates read; a side it could not bound yet is absent. */
   interval: z.strictObject({ method: z.string().min(1), confidence: L, low: L.optional(), high: L.optional() }).optional(),
-  /** Median excess of each place in a round over the round mean: what counterbalancing the order cancels. */
+  /** Median excess of each place in a round over the round median: what counterbalancing the order cancels. */
   positionEffect: z.array(z.strictObject({ position: L, ms: L })),
   /** Smallest effect the sequence decides with `power` at these frames per arm; ms is absent where none is decidable. */
   minimumDetectableEffect: z.strictObject({ power: L, confidence: L, atFrames: z.array(z.strictObject({ framesPerArm: L, ms: L.optional() })).min(1) }),

@@ -367,6 +367,8 @@ const ManifestShape = z.strictObject({
     extremes: z.array(Extreme).max(SWEEP_LIMITS.maxExtremes).optional(),
     gates: z.array(GateSpec).min(1).max(MANIFEST_LIMITS.maxGates),
     requires: WorkerRequirement.optional(),
+    /** The A/A self-check of this workload: `render-evidence calibrate` runs its arm against itself this many times. */
+    calibration: z.strictObject({ runs: int(2, 200) }).optional(),
   });
 
 export const WorkloadManifest = ManifestShape.superRefine((m, ctx) => {

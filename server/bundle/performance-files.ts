@@ -70,7 +70,7 @@ export function performanceEnvelope(header: { schemaVersion: 2; bundleId: string
             }
           : {}),
         positionEffect: g.positionEffectMs.flatMap((ms, position) =>
-          Number.isFinite(ms) ? [{ position: num(position, 'index', 'Measured', 'place of the frame in its round'), ms: M(ms, 'ms', `median over complete rounds of the frame's excess over its round mean, arm difference removed, ${src}`) }] : [],
+          Number.isFinite(ms) ? [{ position: num(position, 'index', 'Measured', 'place of the frame in its round'), ms: M(ms, 'ms', `median over complete rounds of the frame's excess over its round median, arm difference removed, ${src}`) }] : [],
         ),
         minimumDetectableEffect: {
           power: num(MDE_POWER, 'probability', 'Authored', 'conventional 80% power (Cohen 1988)'),

@@ -1,7 +1,8 @@
 import { parseArgs } from 'node:util';
 import path from 'node:path';
 import { configFromEnv } from '../config.js';
-import { verifyBundle } from '../bundle/verify-bundle.js';
+import { verifyFolder } from '../bundle/calibration-bundle.js';
+import { CALIBRATE_USAGE, calibrateCommand } from './calibrate-command.js';
 import { runCommand } from './run-command.js';
 import { serveCommand, workerCommand } from './serve-command.js';
 
@@ -10,12 +11,14 @@ const USAGE = `usage:
   render-evidence worker [--data ./data]
   render-evidence run <manifest-or-folder>... --out <dir> [--strict] [--hardware-gpu] [--baseline <dir or http://server>]
   render-evidence verify <bundle-dir>...
+  ${CALIBRATE_USAGE}
 queue: RENDER_EVIDENCE_QUEUE=redis://host:6379 puts jobs on BullMQ (API tier and workers on many hosts);
        unset, the embedded SQLite queue in --data. RENDER_EVIDENCE_BUNDLES: the bundle path workers share.
 exit codes (run): 0 no gate failed, 1 a gate failed, 2 something could not be measured, 3 a gate regressed against its baseline`;
 
 async function main(argv: string[]): Promise<number> {
   const [command, ...rest] = argv;
+  if (command === 'calibrate') return calibrateCommand(rest);
   const { values, positionals } = parseArgs({
     args: rest,
     allowPositionals: true,
@@ -52,7 +55,7 @@ async function main(argv: string[]): Promise<number> {
     case 'verify': {
       let bad = 0;
       for (const dir of positionals) {
-        const r = await verifyBundle(dir);
+        const r = await verifyFolder(dir);
         process.stdout.write(r.ok ? `${dir}: verified\n` : `${dir}: CORRUPT\n${r.problems.map((p) => `  ${p}`).join('\n')}\n`);
         if (!r.ok) bad++;
       }

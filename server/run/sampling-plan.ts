@@ -110,8 +110,8 @@ export function groupValues(samples: readonly TimedSample[], group: number, g: T
 
 /**
  * Position effect of a group: per place in the round, the median over rounds of the frame's
- * excess over its round's mean, after taking out the arm difference (half the median round delta
- * either way). Counterbalanced orders put each arm at each place equally often in expectation, so
+ * excess over its round's median (robust to one spike in the round), after taking out the arm
+ * difference (half the median round delta either way). Counterbalanced orders put each arm at each place equally often in expectation, so
  * what remains is the cost of the place itself (a slow first frame, say).
  */
 export function positionEffect(samples: readonly TimedSample[], group: number, g: TimingGroup): number[] {
@@ -120,8 +120,8 @@ export function positionEffect(samples: readonly TimedSample[], group: number, g
   for (const round of byRound(samples, group).values()) {
     if (round.length !== 4 || round.some((s) => s.gpuMs === null)) continue;
     const adjusted = round.map((s) => ({ position: s.position, ms: (s.gpuMs as number) + (g.baseline === null ? 0 : s.arm === g.candidate ? -half : half) }));
-    const avg = adjusted.reduce((a, s) => a + s.ms, 0) / 4;
-    for (const s of adjusted) excess[s.position]?.push(s.ms - avg);
+    const mid = median(adjusted.map((s) => s.ms));
+    for (const s of adjusted) excess[s.position]?.push(s.ms - mid);
   }
   return excess.map((xs) => (xs.length > 0 ? median(xs) : NaN));
 }

@@ -29,7 +29,7 @@ export interface GroupTiming {
   ci: MedianSequenceInterval | null;
   stop: GroupStop;
   achieved: { relativeHalfWidth: number; halfWidthMs: number } | null;
-  /** Median excess of each place in the round over the round mean (ms), NaN where no round was complete. */
+  /** Median excess of each place in the round over the round median (ms), NaN where no round was complete. */
   positionEffectMs: number[];
   /** Minimum detectable effect at the run's frames per arm and at multiples of it (ms, Infinity where none is decidable). */
   mde: { framesPerArm: number; ms: number }[];

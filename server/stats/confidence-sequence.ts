@@ -124,6 +124,32 @@ export function binomialCdf(k: number, n: number, p: number): number {
 }
 
 /**
+ * Exact (Clopper-Pearson 1934) interval for a binomial proportion with k successes in n trials,
+ * by bisection on the binomial CDF: conservative, so a calibration's false-decision rate is not
+ * reported tighter than its run count allows.
+ */
+export function clopperPearson(k: number, n: number, confidence: number): { low: number; high: number } {
+  if (!(Number.isInteger(n) && n >= 1 && Number.isInteger(k) && k >= 0 && k <= n)) throw new RangeError(`need integers 0 <= k <= n, n >= 1; got k ${k}, n ${n}`);
+  const tail = (1 - confidence) / 2;
+  /** The p where an increasing g(p) reaches target. */
+  const solve = (g: (p: number) => number, target: number) => {
+    let lo = 0;
+    let hi = 1;
+    for (let i = 0; i < 60; i++) {
+      const mid = (lo + hi) / 2;
+      if (g(mid) < target) lo = mid;
+      else hi = mid;
+    }
+    return (lo + hi) / 2;
+  };
+  return {
+    // P(X >= k; p) = tail, and P(X <= k; p) = tail
+    low: k === 0 ? 0 : solve((p) => 1 - binomialCdf(k - 1, n, p), tail),
+    high: k === n ? 1 : solve((p) => 1 - binomialCdf(k, n, p), 1 - tail),
+  };
+}
+
+/**
  * Minimum detectable effect of the median sequence at n units: the smallest shift of the unit
  * distribution that the interval at n excludes 0 with probability `power`.
  *

@@ -94,10 +94,11 @@ describe('positionEffect', () => {
       const arms = baab ? ['cand', 'base', 'base', 'cand'] : ['base', 'cand', 'cand', 'base'];
       return round(r, arms.map((a, k) => t(a, k)) as [number, number, number, number], baab);
     });
-    // round deltas: ABBA 1 - 0.4 = 0.6, BAAB 1 + 0.4 = 1.4: median 1; excess over the round mean 0.6 at the first place, -0.2 elsewhere
+    // round deltas: ABBA 1 - 0.4 = 0.6, BAAB 1 + 0.4 = 1.4: median 1, so each frame moves by 0.5 towards the
+    // other arm; then every round is [10.5 + 0.8, 10.5, 10.5, 10.5]: excess over the round median 0.8 first, 0 elsewhere
     const effect = positionEffect(samples, 0, pair);
-    expect(effect[0]).toBeCloseTo(0.6, 12);
-    for (const e of effect.slice(1)) expect(e).toBeCloseTo(-0.2, 12);
+    expect(effect[0]).toBeCloseTo(0.8, 12);
+    for (const e of effect.slice(1)) expect(e).toBeCloseTo(0, 12);
     expect(positionEffect([], 0, pair).every(Number.isNaN)).toBe(true);
   });
 });
