@@ -289,8 +289,20 @@ export function resolveFramePolicy(p: FramePolicyInput): FramePolicy {
 }
 
 export const Comparison = z
-  .strictObject({ metric: Slug, baseline: Arm, candidate: Arm })
-  .refine((c) => c.baseline.name !== c.candidate.name, { message: 'arms need distinct names', path: ['candidate', 'name'] });
+  .strictObject({
+    metric: Slug,
+    baseline: Arm,
+    candidate: Arm,
+    /**
+     * A third arm measured against the same baseline: its paired delta is the cost an equivalence
+     * gate must rule out, and `timing.<metric>.share-of-<reference.metric>` states the candidate's
+     * delta as a share of it.
+     */
+    reference: z.strictObject({ metric: Slug, arm: Arm }).optional(),
+  })
+  .refine((c) => c.baseline.name !== c.candidate.name, { message: 'arms need distinct names', path: ['candidate', 'name'] })
+  .refine((c) => !c.reference || ![c.baseline.name, c.candidate.name].includes(c.reference.arm.name), { message: 'arms need distinct names', path: ['reference', 'arm', 'name'] })
+  .refine((c) => !c.reference || c.reference.metric !== c.metric, { message: 'the reference needs a metric of its own', path: ['reference', 'metric'] });
 export type Comparison = z.infer<typeof Comparison>;
 
 export const GateComparison = z.enum(['<=', '>=', '<', '>', '==']);
@@ -488,6 +500,7 @@ function checkOverrides(m: z.infer<typeof ManifestShape>, ctx: z.RefinementCtx):
     if (!merged.success) for (const issue of merged.error.issues) ctx.addIssue({ code: 'custom', path: [...path, ...issue.path.map(String)], message: issue.message });
   };
   if (m.comparison) for (const side of ['baseline', 'candidate'] as const) check(m.comparison[side].params ?? {}, ['comparison', side, 'params']);
+  if (m.comparison?.reference) check(m.comparison.reference.arm.params ?? {}, ['comparison', 'reference', 'arm', 'params']);
   if (m.sweep) {
     check(m.sweep.baseline.params ?? {}, ['sweep', 'baseline', 'params']);
     const size = Object.values(m.sweep.parameters).reduce((n, values) => n * values.length, 1);

@@ -51,4 +51,14 @@ export function timingMetrics(timing: TimingAnalysis, adapter: string, set: Metr
     const src = `median of ${g.n} round deltas (${g.candidate} - ${g.baseline}, counterbalanced ABBA/BAAB rounds), ${SEQUENCE_METHOD}, ${adapter}`;
     set.put(key, g.ci.estimate, 'ms', 'Measured', src, interval(g.ci, src));
   }
+  for (const sh of timing.shares) {
+    const key = `timing.${sh.metric}`;
+    if (!sh.interval) {
+      set.missing(key, sh.reason);
+      continue;
+    }
+    const src = `${sh.reason}, ${adapter}`;
+    const bound = (value: number) => ({ value, unit: 'ratio', label: 'Measured' as const, source: src });
+    set.put(key, sh.estimate, 'ratio', 'Measured', src, { low: bound(sh.interval.low), high: bound(sh.interval.high), confidence: { value: sh.interval.confidence, unit: 'probability', label: 'Authored', source: 'manifest framePolicy confidence' } });
+  }
 }

@@ -28,6 +28,11 @@ export function planArms(m: WorkloadManifest): ArmPlan {
     const c = m.comparison;
     arms.push(arm(c.baseline.name, 'baseline', c.baseline.features, armGraph(m.graph, c.baseline), true), arm(c.candidate.name, 'candidate', c.candidate.features, armGraph(m.graph, c.candidate), true));
     pairs.push({ metric: c.metric, baseline: c.baseline.name, candidate: c.candidate.name });
+    if (c.reference) {
+      // Timed against the same baseline; a baseline-role arm, so the page builds it as its features say and no probe views.
+      arms.push(arm(c.reference.arm.name, 'baseline', c.reference.arm.features, armGraph(m.graph, c.reference.arm), true));
+      pairs.push({ metric: c.reference.metric, baseline: c.baseline.name, candidate: c.reference.arm.name });
+    }
   } else {
     arms.push(arm('main', 'primary', m.features, m.graph, !m.sweep));
     if (!m.sweep) single = 'main';

@@ -1,6 +1,6 @@
 import { resolveFramePolicy, type FramePolicy, type WorkloadManifest } from '../../schemas/manifest.js';
 import { medianConfidenceSequence, minimumDetectableEffect, type MedianSequenceInterval } from '../stats/confidence-sequence.js';
-import { coefficientOfVariation, mean, quantile, relativeHalfWidth } from '../stats/statistics.js';
+import { coefficientOfVariation, mean, quantile, ratioBounds, relativeHalfWidth } from '../stats/statistics.js';
 import type { GroupStop, Measurement } from './measure.js';
 import { armTimes, framesPerArmPerRound, groupValues, positionEffect, type TimedSample, type TimingGroup } from './sampling-plan.js';
 
@@ -35,9 +35,21 @@ export interface GroupTiming {
   mde: { framesPerArm: number; ms: number }[];
 }
 
+/** A paired delta as a share of the reference delta: what an equivalence gate compares with its margin. */
+export interface DeltaShare {
+  metric: string;
+  candidate: string;
+  reference: string;
+  estimate: number;
+  /** Absent with the reason when the share cannot be bounded. */
+  interval: { low: number; high: number; confidence: number } | null;
+  reason: string;
+}
+
 export interface TimingAnalysis {
   arms: { name: string; summary: ArmSummary | null }[];
   groups: GroupTiming[];
+  shares: DeltaShare[];
   missingTimestamps: number;
   gpuMsSum: number;
   efficiency: number;
@@ -68,6 +80,23 @@ export function groupMde(units: readonly number[], g: TimingGroup, framesPerArm:
   return minimumDetectableEffect(units, n, { confidence: policy.confidence, horizon, power: MDE_POWER });
 }
 
+/**
+ * The candidate's delta as a share of the reference delta, at the manifest's confidence jointly:
+ * each median's confidence sequence at 1 - (1 - confidence) / 2 (Bonferroni), then the ratio's
+ * corners. An equivalence gate on it is two one-sided tests (Schuirmann 1987): the interval inside
+ * (-margin, margin) rejects both |share| >= margin hypotheses at once.
+ */
+export function deltaShare(metric: string, referenceMetric: string, delta: { units: number[]; horizon: number }, ref: { units: number[]; horizon: number }, confidence: number): DeltaShare {
+  const each = 1 - (1 - confidence) / 2;
+  const d = medianConfidenceSequence(delta.units, { confidence: each, horizon: delta.horizon });
+  const r = medianConfidenceSequence(ref.units, { confidence: each, horizon: ref.horizon });
+  const base = { metric: `${metric}.share-of-${referenceMetric}`, candidate: metric, reference: referenceMetric, estimate: d.estimate / r.estimate };
+  const bounds = ratioBounds(d, r);
+  if (![d.low, d.high, r.low, r.high].every(Number.isFinite)) return { ...base, interval: null, reason: `a ${each * 100}% confidence sequence is still unbounded (${d.n} and ${r.n} round deltas): more rounds are needed` };
+  if (!bounds) return { ...base, interval: null, reason: `the reference delta ${referenceMetric} is not above 0 at ${each * 100}% ([${r.low}, ${r.high}] ms): it states no cost to take a share of` };
+  return { ...base, interval: { ...bounds, confidence }, reason: `median ${metric} / median ${referenceMetric}, each bounded by its ${each * 100}% confidence sequence (Bonferroni: ${confidence * 100}% jointly), interval arithmetic at the corners` };
+}
+
 /** Final statistics: the intervals the stop rule decided on, the position effect and what more frames would buy. */
 export function analyseTiming(m: Measurement, manifest: WorkloadManifest): TimingAnalysis {
   const samples = m.samples as TimedSample[];
@@ -96,9 +125,15 @@ export function analyseTiming(m: Measurement, manifest: WorkloadManifest): Timin
     };
   });
   const gpuMsSum = m.samples.reduce((s, x) => s + (x.gpuMs ?? 0), 0);
+  const reference = manifest.comparison?.reference;
+  const unitsOf = (metric: string) => {
+    const i = m.groups.findIndex((g) => g.metric === metric);
+    return { units: groupValues(samples, i, m.groups[i]!), horizon: m.stop.groups[i]!.horizon };
+  };
   return {
     arms,
     groups,
+    shares: reference ? [deltaShare(manifest.comparison!.metric, reference.metric, unitsOf(manifest.comparison!.metric), unitsOf(reference.metric), policy.confidence)] : [],
     missingTimestamps: m.samples.filter((s) => s.gpuMs === null).length,
     gpuMsSum,
     efficiency: m.samplingWallMs > 0 ? gpuMsSum / m.samplingWallMs : NaN,

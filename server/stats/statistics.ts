@@ -173,3 +173,12 @@ export function precisionReached(
   const relativeOk = target.relative !== undefined && relativeHalfWidth(ci) <= target.relative;
   return absoluteOk || relativeOk;
 }
+
+/**
+ * Bounds of x / y for x in [x.low, x.high] and y in [y.low, y.high] with y.low > 0 (interval
+ * arithmetic: the extremes sit at the corners). Null when y may be 0 or negative: no ratio is bounded.
+ */
+export function ratioBounds(x: { low: number; high: number }, y: { low: number; high: number }): { low: number; high: number } | null {
+  if (!(y.low > 0) || !(y.high >= y.low) || !(x.high >= x.low)) return null;
+  return { low: x.low / (x.low < 0 ? y.low : y.high), high: x.high / (x.high > 0 ? y.low : y.high) };
+}
