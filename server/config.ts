@@ -49,6 +49,8 @@ export interface ServiceConfig {
   maxEventLoopDelayMs: number;
   /** Service RSS past which it answers 503 (Chromium is a separate process); 0 turns it off. */
   maxRssBytes: number;
+  /** A request whose headers and body have not all arrived after this long is answered 408 and closed. */
+  requestTimeoutMs: number;
   /** On SIGTERM, how long the running job may take to finish before it is requeued. */
   shutdownGraceMs: number;
   /** Test only: a fault to inject into page sessions (see fault-injection.ts). */
@@ -82,6 +84,7 @@ export function configFromEnv(overrides: Partial<ServiceConfig> = {}): ServiceCo
     rateLimitPerMinute: intFromEnv('RENDER_EVIDENCE_RATE_LIMIT', 1200, 0),
     maxEventLoopDelayMs: intFromEnv('RENDER_EVIDENCE_MAX_EVENT_LOOP_DELAY_MS', 1000, 0),
     maxRssBytes: intFromEnv('RENDER_EVIDENCE_MAX_RSS_MB', 2048, 0) * 1024 * 1024,
+    requestTimeoutMs: intFromEnv('RENDER_EVIDENCE_REQUEST_TIMEOUT_MS', 30_000, 100),
     shutdownGraceMs: intFromEnv('RENDER_EVIDENCE_SHUTDOWN_GRACE_MS', 60_000, 0),
     testFault: env.RENDER_EVIDENCE_TEST_FAULT ? parseFaultPlan(env.RENDER_EVIDENCE_TEST_FAULT, 'RENDER_EVIDENCE_TEST_FAULT') : undefined,
     ...overrides,

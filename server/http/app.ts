@@ -21,7 +21,7 @@ import { metricsRoutes } from './routes/metrics.js';
 import { workerRoutes } from './routes/workers.js';
 import { workloadRoutes } from './routes/workloads.js';
 
-export type HttpConfig = Pick<ServiceConfig, 'token' | 'readToken' | 'rateLimitPerMinute' | 'maxEventLoopDelayMs' | 'maxRssBytes'>;
+export type HttpConfig = Pick<ServiceConfig, 'token' | 'readToken' | 'rateLimitPerMinute' | 'maxEventLoopDelayMs' | 'maxRssBytes' | 'requestTimeoutMs'>;
 
 export interface AppDeps {
   store: Store;
@@ -41,7 +41,14 @@ const PRESSURE_RETRY_AFTER_S = 5;
 
 export async function buildApp(deps: AppDeps): Promise<FastifyInstance> {
   const { http } = deps;
-  const app = Fastify({ loggerInstance: deps.logger as FastifyBaseLogger, bodyLimit: BODY_LIMIT_BYTES }).withTypeProvider<ZodTypeProvider>();
+  const app = Fastify({
+    loggerInstance: deps.logger as FastifyBaseLogger,
+    bodyLimit: BODY_LIMIT_BYTES,
+    // A body that never finishes holds a socket and a parser: Node answers 408 and closes it. The
+    // check runs every second (Node's default is 30 s), so the limit holds to about a second.
+    requestTimeout: http.requestTimeoutMs,
+    http: { headersTimeout: http.requestTimeoutMs, connectionsCheckingInterval: Math.min(1000, http.requestTimeoutMs) },
+  }).withTypeProvider<ZodTypeProvider>();
   app.setValidatorCompiler(validatorCompiler);
   app.setSerializerCompiler(serializerCompiler);
 
