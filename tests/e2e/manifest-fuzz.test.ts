@@ -30,12 +30,12 @@ const mutated = (base: Json): fc.Arbitrary<Json> =>
       return root;
     });
 
-const RUNS = 300;
+const RUNS = 10_000;
 
 describe(`manifest fuzzer: ${RUNS} random and mutated manifests against the real service`, () => {
   let svc: TestService;
   beforeAll(async () => {
-    // The worker is paused: accepted manifests are persisted but not rendered.
+    // No worker: accepted manifests are persisted but not rendered.
     svc = await startService({ worker: false, queueCap: 10 * RUNS, rateLimitPerMinute: 0 });
   });
   afterAll(async () => svc.close());
@@ -45,14 +45,16 @@ describe(`manifest fuzzer: ${RUNS} random and mutated manifests against the real
     const statuses = new Map<number, number>();
     await fc.assert(
       fc.asyncProperty(fc.oneof({ arbitrary: mutated(valid), weight: 4 }, { arbitrary: fc.jsonValue({ maxDepth: 3 }), weight: 1 }), async (body) => {
-        const res = await postJson(svc.base, JSON.stringify(body));
-        statuses.set(res.status, (statuses.get(res.status) ?? 0) + 1);
-        const reply = (await res.json()) as { jobId?: string; error?: string; issues?: { path: string; message: string }[] };
-        if (res.status === 202) {
+        // In process (fastify inject): the full route, validation and queue, without a socket per request.
+        const res = await svc.app.inject({ method: 'POST', url: '/v1/workloads', headers: { 'content-type': 'application/json' }, payload: JSON.stringify(body) });
+        const status = res.statusCode;
+        statuses.set(status, (statuses.get(status) ?? 0) + 1);
+        const reply = res.json<{ jobId?: string; error?: string; issues?: { path: string; message: string }[] }>();
+        if (status === 202) {
           expect(reply.jobId).toBeTruthy();
           return;
         }
-        expect(res.status, JSON.stringify(reply)).toBe(400);
+        expect(status, JSON.stringify(reply)).toBe(400);
         expect(reply.issues?.length, JSON.stringify(reply)).toBeGreaterThan(0);
         for (const issue of reply.issues!) {
           expect(issue.path).toMatch(/\S/);
@@ -64,7 +66,9 @@ describe(`manifest fuzzer: ${RUNS} random and mutated manifests against the real
     // Both branches of the property ran: some mutations keep the manifest valid.
     expect(statuses.get(202)).toBeGreaterThan(0);
     expect(statuses.get(400)).toBeGreaterThan(0);
+    // One real request over loopback, so the socket path answers the same.
+    expect((await postJson(svc.base, valid)).status).toBe(202);
     expect((await fetch(`${svc.base}/healthz`)).status).toBe(200);
     expect(svc.store.countByState('running')).toBe(0);
-  }, 120_000);
+  }, 180_000);
 });
