@@ -2,6 +2,7 @@ import { mkdtemp, readFile } from 'node:fs/promises';
 import os from 'node:os';
 import path from 'node:path';
 import pino from 'pino';
+import { loadLedgers, coverageLine } from '../server/claims/claims-ledgers.js';
 import { configFromEnv } from '../server/config.js';
 import { processTreeRssBytes } from '../server/browser/process-rss.js';
 import { RenderRuntime, runtimeOptionsFrom } from '../server/run/render-runtime.js';
@@ -175,6 +176,10 @@ async function soak() {
 
 const out = await mkdtemp(path.join(os.tmpdir(), 're-bench-out-'));
 const SECTIONS: Record<string, () => Promise<void>> = {
+  claims: async () => {
+    console.log('\n## Claims coverage (claims/<skill>.json)');
+    for (const ledger of await loadLedgers()) console.log(`${ledger.skill.padEnd(34)} ${coverageLine(ledger)}`);
+  },
   harness: () => harnessEfficiency(out),
   gtao: () => peerSizedGtao(out),
   post: () => postToBundle(),

@@ -20,6 +20,7 @@ interface LiveArm {
 }
 let arms: LiveArm[] = [];
 let deviceLost: string | null = null;
+let rendererHasDefaults = false;
 
 function active(): THREE.WebGPURenderer {
   if (deviceLost !== null) throw new Error(`device lost: ${deviceLost}`);
@@ -34,14 +35,24 @@ function sized(r: THREE.WebGPURenderer, arm: LiveArm, draw: () => void): void {
   draw();
 }
 
-/** A page kept warm for the next job keeps its renderer: a second init reports the same one. */
-async function init(): Promise<PageRendererInfo> {
-  if (renderer && deviceLost === null) return rendererInfo(renderer);
+/**
+ * What the renderer is created with. The service always takes the defaults; the hard-gate tests ask
+ * for the WebGL backend or a reversed depth buffer to show that both are refused.
+ */
+interface InitOptions {
+  backend?: 'webgpu' | 'webgl';
+  reversedDepth?: boolean;
+}
+
+/** A page kept warm for the next job keeps its renderer: a second init with the defaults reports the same one. */
+async function init(options: InitOptions = {}): Promise<PageRendererInfo> {
+  const defaults = options.backend === undefined && options.reversedDepth === undefined;
+  if (renderer && deviceLost === null && defaults && rendererHasDefaults) return rendererInfo(renderer);
   if (!navigator.gpu) throw new Error('no WebGPU: navigator.gpu is missing (secure context and --enable-unsafe-webgpu needed)');
   // Ask for the adapter ourselves: three would otherwise fall back to WebGL without a word.
   const adapter = await navigator.gpu.requestAdapter();
   if (!adapter) throw new Error('no WebGPU adapter: navigator.gpu.requestAdapter() returned null');
-  const r = new THREE.WebGPURenderer({ trackTimestamp: true, antialias: false });
+  const r = new THREE.WebGPURenderer({ trackTimestamp: true, antialias: false, forceWebGL: options.backend === 'webgl', reversedDepthBuffer: options.reversedDepth === true });
   r.onDeviceLost = (info: { message?: string; reason?: string | null }) => {
     deviceLost = `${info.reason ?? 'unknown'}: ${info.message ?? ''}`;
   };
@@ -50,6 +61,7 @@ async function init(): Promise<PageRendererInfo> {
   // The seed skills have one production path: refuse anything but the WebGPU backend.
   if (!info.isWebGPUBackend) throw new Error('WebGPU backend required: renderer fell back to another backend');
   renderer = r;
+  rendererHasDefaults = defaults;
   return info;
 }
 

@@ -2,24 +2,20 @@ import { z } from 'zod';
 import type { ArmPlan } from '../../schemas/arm-plan.js';
 import { resolveFramePolicy, type WorkloadManifest } from '../../schemas/manifest.js';
 import { PageBuildResult, PageFrameBlock, PageReadback, PageRendererInfo, type FrameMode, type PageSample } from '../../schemas/page-protocol.js';
-import type { PageSession } from '../browser/browser-driver.js';
-import { PageCallError } from '../browser/browser-driver.js';
-import type { HarnessServer } from '../harness/harness-server.js';
+import { PageCallError } from '../browser/page-session.js';
 import { buildIdentity } from '../bundle/source-closure.js';
 import { effectiveGates } from '../gates/effective-gates.js';
 import { planArms } from './arm-plan.js';
 import { nextBlockRounds } from './block-plan.js';
 import type { PhaseClock } from './job-phases.js';
 import { loadReference, referenceKey, storeReference } from './reference-cache.js';
-import { decideStop, groupValues, roundOrder, timingGroups, type StopReason, type TimedSample, type TimingGroup } from './sampling-plan.js';
+import type { ReadbackIngest, RenderSession } from './workload-runtime.js';
+import { framesPerArmPerRound, sampleUntilStopped, timingGroups, type GroupStop, type StopReason, type TimingGroup } from './sampling-plan.js';
+
+export type { GroupStop } from './sampling-plan.js';
 
 export interface ReadbackBytes extends PageReadback {
   bytes: Uint8Array;
-}
-
-export interface GroupStop {
-  reason: StopReason;
-  framesPerArm: number;
 }
 
 export interface Measurement {
@@ -27,9 +23,9 @@ export interface Measurement {
   plan: ArmPlan;
   build: PageBuildResult;
   groups: TimingGroup[];
-  samples: (PageSample & { round: number; group: number; block: number })[];
-  /** Page calls of the sampling phase: each renders `rounds` rounds as one block of frames. */
-  blocks: { frames: number; rounds: number; wallMs: number; resolves: number }[];
+  samples: (PageSample & { round: number; group: number; position: number; block: number })[];
+  /** Page calls of the sampling phase: each renders the rounds up to the next look as one block of frames. */
+  blocks: { frames: number; wallMs: number; resolves: number }[];
   frameMode: FrameMode;
   stop: { reason: StopReason; seconds: number; groups: GroupStop[] };
   samplingWallMs: number;
@@ -56,6 +52,13 @@ function overallReason(stops: GroupStop[]): StopReason {
   return order.find((r) => stops.some((s) => s.reason === r)) ?? 'precision-reached';
 }
 
+/** The one place the run asks the page to render: these arms, in this order, as one block. */
+async function renderFrames(session: RenderSession, arms: string[], mode: FrameMode): Promise<PageFrameBlock> {
+  const block = await session.call('frames', [arms, mode], PageFrameBlock);
+  if (block.samples.length !== arms.length || block.samples.some((s, i) => s.arm !== arms[i])) throw new PageCallError(`page rendered [${block.samples.map((s) => s.arm).join(', ')}] for a block of [${arms.join(', ')}]`, 'protocol');
+  return block;
+}
+
 /** Sum of `ms` over the entries whose arm has `role`. */
 function msOfRole(plan: ArmPlan, role: string, entries: { arm: string; ms: number }[]): number {
   const names = new Set(plan.arms.filter((a) => a.role === role).map((a) => a.name));
@@ -63,13 +66,13 @@ function msOfRole(plan: ArmPlan, role: string, entries: { arm: string; ms: numbe
 }
 
 /**
- * Drive one page through init, build, warm-up, auto-sampling and readback. Sampling renders blocks
- * of rounds, one page call each, from one look of the stopping rule to the next (block-plan.ts);
- * `roundsPerCall` fixes the block instead (the bench's one-round-per-call comparison). The reference and the
- * extremes are built and read back with the other arms; their share of those calls is timed as
- * phases of their own (the page reports each arm's compile and each view's readback).
+ * Drive one page through init, build, warm-up, auto-sampling and readback. Each look of the
+ * stopping rule is one page call rendering the block of rounds up to it (block-plan.ts sizes them;
+ * `roundsPerCall` fixes them instead, for the bench's one-round-per-call comparison). The reference
+ * and the extremes are built and read back with the other arms; their share of those calls is timed
+ * as phases of their own (the page reports each arm's compile and each view's readback).
  */
-export async function measure(session: PageSession, harness: HarnessServer, manifest: WorkloadManifest, progress: Progress, clock: PhaseClock, roundsPerCall?: number): Promise<Measurement> {
+export async function measure(session: RenderSession, harness: ReadbackIngest, manifest: WorkloadManifest, progress: Progress, clock: PhaseClock, roundsPerCall?: number): Promise<Measurement> {
   const events: Measurement['events'] = [];
   const note = (event: string, detail = '') => events.push({ at: new Date().toISOString(), event, detail });
   const info = await clock.time('renderer-init', () => session.call('init', [], PageRendererInfo));
@@ -102,49 +105,43 @@ export async function measure(session: PageSession, harness: HarnessServer, mani
   const groups = timingGroups(plan, effectiveGates(manifest));
   const timed = plan.arms.filter((a) => a.timed).map((a) => a.name);
   const warmupOrder = Array.from({ length: policy.warmupFrames * timed.length }, (_, i) => timed[i % timed.length]!);
-  const warmup = await clock.time('warm-up', async () => (warmupOrder.length > 0 ? await session.call('frames', [warmupOrder, policy.frames], PageFrameBlock) : null), `${warmupOrder.length} frames`);
+  const warmup = await clock.time('warm-up', async () => (warmupOrder.length > 0 ? await renderFrames(session, warmupOrder, policy.frames) : null), `${warmupOrder.length} frames`);
   note('warm-up-done', `${warmupOrder.length} frames`);
 
-  const samples: Measurement['samples'] = [];
   const blocks: Measurement['blocks'] = [];
-  const stops: (GroupStop | undefined)[] = groups.map(() => undefined);
-  const perRound = (g: TimingGroup) => (g.baseline === null ? 4 : 2);
-  // The pace of a round before any was sampled: the warm-up's, frame for frame.
+  // The pace of a frame before any was sampled: the warm-up's.
   let msPerFrame = warmup && warmup.samples.length > 0 ? warmup.wallMs / warmup.samples.length : NaN;
   const started = performance.now();
-  for (let round = 0; stops.some((s) => s === undefined); ) {
-    const active = groups.map((g, i) => ({ g, i })).filter(({ i }) => stops[i] === undefined);
-    const roundOrderOf = active.flatMap(({ g, i }) => roundOrder(g).map((arm) => ({ arm, group: i })));
-    const rounds =
-      roundsPerCall ??
-      nextBlockRounds({
-        roundsDone: round,
-        minRounds: Math.max(...active.map(({ g }) => Math.ceil(policy.minSamples / perRound(g)))),
-        maxRounds: Math.max(...active.map(({ g }) => Math.ceil(policy.maxSamples / perRound(g)))),
-        msPerRound: msPerFrame * roundOrderOf.length,
-        secondsLeft: policy.maxSeconds - (performance.now() - started) / 1000,
-      });
-    const order = Array.from({ length: rounds }, (_, r) => roundOrderOf.map((o) => ({ ...o, round: round + r }))).flat();
-    // Reported before the block, which may be the whole sampling phase: a job says it is sampling once it is.
-    const done = stops.filter(Boolean).length;
-    const elapsed = (performance.now() - started) / 1000;
-    progress(0.1 + 0.7 * Math.max(done / groups.length, Math.min(1, elapsed / policy.maxSeconds)), `sampling: ${samples.length} frames, ${done}/${groups.length} statistics settled, next block ${order.length} frames`);
-    const block = await session.call('frames', [order.map((o) => o.arm), policy.frames], PageFrameBlock);
-    if (block.samples.length !== order.length) throw new PageCallError(`page returned ${block.samples.length} frames for a block of ${order.length}`, 'protocol');
-    block.samples.forEach((f, k) => samples.push({ ...f, round: order[k]!.round, group: order[k]!.group, block: blocks.length }));
-    blocks.push({ frames: order.length, rounds, wallMs: block.wallMs, resolves: block.resolves });
-    round += rounds;
-    msPerFrame = samples.reduce((s, f) => s + f.wallMs, 0) / samples.length;
-    const elapsedSeconds = (performance.now() - started) / 1000;
-    for (const { g, i } of active) {
-      const framesPerArm = round * perRound(g);
-      const d = decideStop({ values: groupValues(samples as TimedSample[], i, g), framesPerArm, elapsedSeconds, policy, seed: manifest.seed, thresholds: g.thresholds });
-      if (d.stop) stops[i] = { reason: d.reason!, framesPerArm };
-    }
-  }
+  const elapsedSeconds = () => (performance.now() - started) / 1000;
+  const blockRounds = (roundsDone: number, active: readonly TimingGroup[]) =>
+    roundsPerCall ??
+    nextBlockRounds({
+      roundsDone,
+      minRounds: Math.max(...active.map((g) => Math.ceil(policy.minSamples / framesPerArmPerRound(g)))),
+      maxRounds: Math.max(...active.map((g) => Math.ceil(policy.maxSamples / framesPerArmPerRound(g)))),
+      msPerRound: msPerFrame * active.length * 4,
+      secondsLeft: policy.maxSeconds - elapsedSeconds(),
+    });
+  const { samples, stops: groupStops } = await sampleUntilStopped({
+    groups,
+    policy,
+    seed: manifest.seed,
+    roundsPerLook: blockRounds,
+    render: async (arms) => {
+      // Reported before the block, which may be the whole sampling phase: a job says it is sampling once it is.
+      progress(0.1 + 0.7 * Math.min(1, elapsedSeconds() / policy.maxSeconds), `sampling: block ${blocks.length + 1}, ${arms.length} frames`);
+      const block = await renderFrames(session, arms, policy.frames);
+      blocks.push({ frames: arms.length, wallMs: block.wallMs, resolves: block.resolves });
+      const wall = blocks.reduce((s, b) => s + b.wallMs, 0);
+      msPerFrame = wall / blocks.reduce((s, b) => s + b.frames, 0);
+      return block.samples.map((f) => ({ ...f, block: blocks.length - 1 }));
+    },
+    elapsedSeconds,
+    onLook: (frames, done, elapsedSeconds) =>
+      progress(0.1 + 0.7 * Math.max(done / groups.length, Math.min(1, elapsedSeconds / policy.maxSeconds)), `sampling: ${frames} frames, ${done}/${groups.length} statistics settled`),
+  });
   const samplingWallMs = performance.now() - started;
-  clock.add('sampling', samplingWallMs, `${samples.length} frames`);
-  const groupStops = stops as GroupStop[];
+  clock.add('sampling', samplingWallMs, `${samples.length} frames in ${blocks.length} block(s), ${policy.frames}`);
   const reason = overallReason(groupStops);
   note('sampling-stopped', `${reason}: ${groups.map((g, i) => `${g.metric} ${groupStops[i]!.reason}`).join(', ')}`);
 

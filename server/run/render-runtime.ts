@@ -2,6 +2,7 @@ import { BrowserDriver, type DriverOptions, type PageSession } from '../browser/
 import { FaultInjector, type FaultPlan } from '../browser/fault-injection.js';
 import { startHarnessServer, type HarnessServer } from '../harness/harness-server.js';
 import type { ServiceConfig } from '../config.js';
+import type { WorkloadRuntime } from './workload-runtime.js';
 
 export interface RuntimeOptions extends DriverOptions {
   /** Relaunch Chromium after this many jobs on one browser. */
@@ -25,7 +26,7 @@ export function runtimeOptionsFrom(config: ServiceConfig): RuntimeOptions {
  * The harness origin plus one Chromium, launched on first use and relaunched when it went away, when
  * a job left it in doubt (the caller restarts it), or after `recycleAfterJobs` jobs.
  */
-export class RenderRuntime {
+export class RenderRuntime implements WorkloadRuntime {
   private harness: HarnessServer | undefined;
   private driver: BrowserDriver | undefined;
   private jobsOnDriver = 0;

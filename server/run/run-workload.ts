@@ -8,13 +8,13 @@ import { limitationsOf } from '../bundle/limitations.js';
 import { writeBundle } from '../bundle/write-bundle.js';
 import { claimVerdicts } from '../gates/claim-verdicts.js';
 import { effectiveGates } from '../gates/effective-gates.js';
-import { evaluateGate } from '../gates/evaluate-gates.js';
+import { evaluateConfiguration, evaluateGate } from '../gates/evaluate-gates.js';
 import { computeMetrics } from '../mechanisms/compute-metrics.js';
-import { PageCallError } from '../browser/browser-driver.js';
+import { PageCallError } from '../browser/page-session.js';
 import { PhaseClock, type PhaseEntry } from './job-phases.js';
 import { measure, type Progress } from './measure.js';
-import type { RenderRuntime } from './render-runtime.js';
 import { analyseTiming } from './timing-analysis.js';
+import type { WorkloadRuntime } from './workload-runtime.js';
 
 export interface RunResult {
   bundleId: string;
@@ -38,7 +38,7 @@ export interface RunControl {
 }
 
 /** The one path from a validated manifest to a written, verified bundle (CLI and service alike). */
-export async function runWorkload(runtime: RenderRuntime, manifest: WorkloadManifest, outDir: string, progress: Progress = () => undefined, control: RunControl = {}): Promise<RunResult> {
+export async function runWorkload(runtime: WorkloadRuntime, manifest: WorkloadManifest, outDir: string, progress: Progress = () => undefined, control: RunControl = {}): Promise<RunResult> {
   const { signal } = control;
   const cancelled = () => new PageCallError(`cancelled: ${String(signal?.reason ?? 'aborted')}`, 'cancelled');
   if (signal?.aborted) throw cancelled();
@@ -48,7 +48,7 @@ export async function runWorkload(runtime: RenderRuntime, manifest: WorkloadMani
   const acquireStarted = performance.now();
   const { harness, driver } = await runtime.acquire();
   const launched = runtime.launches > launchesBefore;
-  clock.add(launched ? 'browser-launch' : 'browser-reuse', performance.now() - acquireStarted, launched ? `Chromium ${driver.version} launched` : `Chromium ${driver.version}, already running`);
+  clock.add(launched ? 'browser-launch' : 'browser-reuse', performance.now() - acquireStarted, launched ? `${driver.version} launched` : `${driver.version}, already running`);
   const pageStarted = performance.now();
   const { session, warm } = await runtime.page(driver, harness, manifest.graph.kind);
   clock.add('page-load', performance.now() - pageStarted, warm ? `warm page of the last ${manifest.graph.kind} job reused` : 'harness page opened and ready');
@@ -67,6 +67,7 @@ export async function runWorkload(runtime: RenderRuntime, manifest: WorkloadMani
     const computed = computeMetrics(measurement, manifest, timing, adapter);
     const ctx = { adapterClass, unavailable: computed.set.unavailable };
     const gates = effectiveGates(manifest).map((g) => evaluateGate(g, computed.set.metrics[g.metric], ctx));
+    const configuration = (manifest.configuration ?? []).map((c) => evaluateConfiguration(c, computed.set.metrics[c.metric], ctx));
     const verdicts = claimVerdicts(gates, { adapterClass, timestampQuerySupported: measurement.info.timestampQuerySupported });
     clock.add('metrics-and-gates', performance.now() - gatesStarted, `${gates.length} gates`);
     if (session.blockedRequests.length > 0) {
@@ -79,10 +80,11 @@ export async function runWorkload(runtime: RenderRuntime, manifest: WorkloadMani
       timing,
       computed,
       gates,
+      configuration,
       verdicts,
-      limitations: limitationsOf(measurement, adapterClass, timing),
+      limitations: limitationsOf(measurement, adapterClass, timing, driver.runtime, manifest.requires),
       adapterClass,
-      browser: { version: driver.version, flags: driver.flags, automationSurface: `puppeteer-core + ${driver.version} headless` },
+      browser: { runtime: driver.runtime, version: driver.version, flags: driver.flags, automationSurface: driver.automationSurface },
       startedAt,
       finishedAt: new Date().toISOString(),
       producer: control.producer ?? { workerId: `cli-${process.pid}`, host: os.hostname(), lane: 'local' },

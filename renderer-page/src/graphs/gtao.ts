@@ -5,6 +5,8 @@ import type { ArmBuilder, ArmOf, PassDescription } from './types.js';
 import { describeTarget, hdrTarget, scenePass } from './targets.js';
 import { aoChain, countNodes, litOutput, type AoChain } from './gtao-chain.js';
 import { buildAoScene, scrambleUvs } from './gtao-scenes.js';
+import { presentScene } from './gtao-physics.js';
+import { countShaderReadsOnFirstDraw } from './gtao-shaders.js';
 import { buildGtaoTemporal } from './gtao-temporal.js';
 import { geometryView, imageView, nextFrame, scalarView, type OwnedView } from './gtao-views.js';
 
@@ -47,6 +49,7 @@ export const buildGtao: ArmBuilder<'gtao'> = (renderer, arm) => {
   if (arm.graph.temporal !== 'off' || arm.graph.cameraCut !== 'none') return buildGtaoTemporal(renderer, arm);
   const { graph, width, height } = arm;
   const s = buildAoScene(graph, width / height);
+  presentScene(s, graph);
   const { scene, camera } = s;
   const target = hdrTarget(width, height, `hdr-${arm.name}`);
   const pipeline = new THREE.RenderPipeline(renderer);
@@ -58,11 +61,15 @@ export const buildGtao: ArmBuilder<'gtao'> = (renderer, arm) => {
   if (chain && state === 'zero-strength') chain.strength.value = 0;
   let lit = litOutput(scene, camera, graph, chain);
   pipeline.outputNode = drawnOutput(graph.drawUntil, lit.outputNode, chain);
-  const draw = () => {
+  const facts: Record<string, number> = {
+    'built.transparent-materials': s.meshes.filter((m) => (m.mesh.material as THREE.Material).transparent).length,
+    'built.camera-aspect': camera.aspect,
+  };
+  const draw = countShaderReadsOnFirstDraw(renderer, () => {
     nextFrame(renderer);
     renderer.setRenderTarget(target);
     pipeline.render();
-  };
+  }, facts);
 
   if (state === 'toggled' && chain) {
     draw();
@@ -113,16 +120,15 @@ export const buildGtao: ArmBuilder<'gtao'> = (renderer, arm) => {
   ];
   const roots = (): THREE.Node[] => (graph.drawUntil === 'lit' ? [lit.outputNode, lit.litPass, ...(chain ? [chain.materialVisibility] : [])] : [pipeline.outputNode]);
 
-  const facts: Record<string, number> = {
-    'built.transparent-materials': s.meshes.filter((m) => (m.mesh.material as THREE.Material).transparent).length,
-    'built.camera-aspect': camera.aspect,
-  };
   if (chain) {
     facts['built.gtao-samples'] = chain.aoNode.samples.value as number;
     facts['built.gtao-resolution-scale'] = chain.aoNode.resolutionScale;
     facts['built.gtao-normal-from-mrt'] = chain.aoNode.normalNode !== null ? 1 : 0;
     facts['built.gtao-temporal-filtering'] = chain.aoNode.useTemporalFiltering ? 1 : 0;
     facts['built.ao-strength'] = chain.strength.value;
+    facts['built.gtao-radius'] = chain.aoNode.radius.value as number;
+    facts['built.gtao-thickness'] = chain.aoNode.thickness.value as number;
+    facts['built.render-units-per-meter'] = new THREE.Vector3().setFromMatrixScale(s.scene.matrixWorld).x;
   }
   return {
     draw,
