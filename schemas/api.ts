@@ -74,6 +74,12 @@ export const BundleDetail = z.strictObject({
   files: z.array(z.string()),
 });
 
+/** The answer to a bundle upload: created, or already indexed with the same envelope (nothing changed). */
+export const BundleUploaded = z.strictObject({ bundleId: z.string(), created: z.boolean(), location: z.string() });
+
+/** An uploaded bundle that failed verification: each file that does not match its envelope, or why it cannot be indexed. */
+export const BundleRefused = z.strictObject({ error: z.string(), problems: z.array(z.string()) });
+
 export const ApiError = z.strictObject({
   error: z.string(),
   issues: z.array(z.strictObject({ path: z.string(), message: z.string() })).optional(),

@@ -4,11 +4,13 @@ import { z } from 'zod';
 import { PROJECT_ROOT } from '../server/config.js';
 import { EvidenceManifest } from './evidence-manifest.js';
 import { WorkloadManifest } from './manifest.js';
+import { RunResults } from './run-results.js';
 
 /** JSON Schema files generated from the zod schemas: never written by hand. */
 export const JSON_SCHEMAS = {
   'workload-manifest.schema.json': WorkloadManifest,
   'evidence-manifest.schema.json': EvidenceManifest,
+  'run-results.schema.json': RunResults,
 } as const;
 
 export function jsonSchemaOf(schema: z.ZodType, title: string): Record<string, unknown> {

@@ -1,3 +1,4 @@
+import { createRequire } from 'node:module';
 import path from 'node:path';
 import { fileURLToPath } from 'node:url';
 import { parseFaultPlan, type FaultPlan } from './browser/fault-injection.js';
@@ -9,7 +10,8 @@ export const PROJECT_ROOT = (() => {
 })();
 
 export const RENDERER_PAGE_DIR = path.join(PROJECT_ROOT, 'renderer-page');
-export const THREE_DIR = path.join(PROJECT_ROOT, 'node_modules', 'three');
+/** three's package folder wherever npm put it: in our node_modules, or hoisted beside us in a user's project. */
+export const THREE_DIR = path.resolve(path.dirname(createRequire(import.meta.url).resolve('three')), '..');
 
 export interface ServiceConfig {
   port: number;

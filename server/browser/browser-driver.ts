@@ -1,4 +1,5 @@
-import { mkdtemp, rm } from 'node:fs/promises';
+import { constants } from 'node:fs';
+import { access, mkdtemp, rm } from 'node:fs/promises';
 import os from 'node:os';
 import path from 'node:path';
 import puppeteer, { type Browser } from 'puppeteer-core';
@@ -34,6 +35,9 @@ export class BrowserDriver {
   ) {}
 
   static async launch(options: DriverOptions, faults?: FaultInjector): Promise<BrowserDriver> {
+    await access(options.chromePath, constants.X_OK).catch(() => {
+      throw new PageCallError(`no Chromium executable at ${options.chromePath}: install Debian's chromium package (apt-get install chromium) or set CHROME_PATH to a Chromium or Chrome executable`, 'browser-gone');
+    });
     const flags = chromiumFlags({ hardwareGpu: options.hardwareGpu, extra: options.extraFlags });
     const profileDir = await mkdtemp(path.join(os.tmpdir(), 're-chromium-profile-'));
     try {

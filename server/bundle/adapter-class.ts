@@ -13,7 +13,7 @@ export function classifyAdapter(info: PageRendererInfo): AdapterClass {
   return HARDWARE.test(text) ? 'hardware' : 'unknown';
 }
 
-export function adapterLabel(info: PageRendererInfo): string {
+export function adapterLabel(info: { adapter: Pick<PageRendererInfo['adapter'], 'vendor' | 'architecture' | 'device'> }): string {
   const a = info.adapter;
   return `${[a.vendor, a.architecture, a.device].filter(Boolean).join(' ') || 'unnamed adapter'}`;
 }

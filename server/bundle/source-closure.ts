@@ -19,8 +19,11 @@ let cached: Promise<{ sourceClosureHash: Sha256; buildRevision: Sha256; threeVer
 
 export function buildIdentity() {
   cached ??= (async () => {
-    const entries = await Promise.all(CLOSURE.map(async (f) => ({ path: path.relative(PROJECT_ROOT, f), sha256: sha256(await readFile(f)) })));
-    const lock = await readFile(path.join(PROJECT_ROOT, 'package-lock.json'));
+    // Paths as a checkout lays them out, so a checkout and an installed copy running the same sources hash alike.
+    const named = (f: string) => (f.startsWith(THREE_DIR + path.sep) ? path.join('node_modules', 'three', path.relative(THREE_DIR, f)) : path.relative(PROJECT_ROOT, f));
+    const entries = await Promise.all(CLOSURE.map(async (f) => ({ path: named(f), sha256: sha256(await readFile(f)) })));
+    // npm never ships package-lock.json: an installed copy is identified by its package.json, which pins every direct dependency.
+    const lock = await readFile(path.join(PROJECT_ROOT, 'package-lock.json')).catch(() => readFile(path.join(PROJECT_ROOT, 'package.json')));
     const threeVersion = (JSON.parse(await readFile(path.join(THREE_DIR, 'package.json'), 'utf8')) as { version: string }).version;
     return { sourceClosureHash: digestOf(entries), buildRevision: sha256(lock), threeVersion };
   })();

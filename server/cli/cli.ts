@@ -1,76 +1,58 @@
-import { parseArgs } from 'node:util';
-import path from 'node:path';
-import { configFromEnv } from '../config.js';
-import { verifyBundle } from '../bundle/verify-bundle.js';
-import { runCommand } from './run-command.js';
-import { serveCommand, workerCommand } from './serve-command.js';
+import { packageVersion } from '../package-info.js';
+import { EXIT, exitCodesText } from './exit-codes.js';
+import { parseSubcommand, synopsis, UsageError, usageOf, wantsHelp } from './subcommand.js';
+import { SUBCOMMANDS } from './subcommands.js';
 
-const USAGE = `usage:
-  render-evidence serve [--port 8080] [--host 127.0.0.1] [--data ./data] [--no-worker]
-  render-evidence worker [--data ./data]
-  render-evidence run <manifest-or-folder>... --out <dir> [--strict] [--hardware-gpu] [--baseline <dir or http://server>]
-  render-evidence verify <bundle-dir>...
-queue: RENDER_EVIDENCE_QUEUE=redis://host:6379 puts jobs on BullMQ (API tier and workers on many hosts);
-       unset, the embedded SQLite queue in --data. RENDER_EVIDENCE_BUNDLES: the bundle path workers share.
-exit codes (run): 0 no gate failed, 1 a gate failed, 2 something could not be measured, 3 a gate regressed against its baseline`;
-
-async function main(argv: string[]): Promise<number> {
-  const [command, ...rest] = argv;
-  const { values, positionals } = parseArgs({
-    args: rest,
-    allowPositionals: true,
-    options: {
-      port: { type: 'string' },
-      host: { type: 'string' },
-      data: { type: 'string' },
-      out: { type: 'string' },
-      strict: { type: 'boolean', default: false },
-      baseline: { type: 'string' },
-      'hardware-gpu': { type: 'boolean', default: false },
-      'no-worker': { type: 'boolean', default: false },
-    },
-  });
-  const config = configFromEnv({
-    ...(values.port ? { port: Number(values.port) } : {}),
-    ...(values.host ? { host: values.host } : {}),
-    ...(values.data ? { dataDir: path.resolve(values.data) } : {}),
-    ...(values['hardware-gpu'] ? { hardwareGpu: true } : {}),
-    ...(values['no-worker'] ? { worker: false } : {}),
-  });
-  switch (command) {
-    case 'serve':
-      if (!Number.isInteger(config.port) || config.port < 0 || config.port > 65535) throw new UsageError(`--port must be an integer 0-65535, got ${values.port}`);
-      await serveCommand(config);
-      return 0;
-    case 'worker':
-      await workerCommand(config);
-      return 0;
-    case 'run':
-      if (!values.out) throw new UsageError('run needs --out <dir>');
-      if (positionals.length === 0) throw new UsageError('run needs at least one manifest file or folder');
-      return runCommand(positionals, { out: path.resolve(values.out), strict: values.strict ?? false, baseline: values.baseline, config });
-    case 'verify': {
-      let bad = 0;
-      for (const dir of positionals) {
-        const r = await verifyBundle(dir);
-        process.stdout.write(r.ok ? `${dir}: verified\n` : `${dir}: CORRUPT\n${r.problems.map((p) => `  ${p}`).join('\n')}\n`);
-        if (!r.ok) bad++;
-      }
-      return positionals.length === 0 ? 2 : bad > 0 ? 1 : 0;
-    }
-    default:
-      throw new UsageError(command ? `unknown command ${command}` : 'no command given');
-  }
+function toolUsage(): string {
+  const width = Math.max(...SUBCOMMANDS.map((c) => c.name.length));
+  return [
+    'usage: render-evidence <command> [flags]   (render-evidence <command> --help for its flags)',
+    '',
+    'commands:',
+    ...SUBCOMMANDS.map((c) => `  ${c.name.padEnd(width)}  ${c.summary}`),
+    '',
+    ...SUBCOMMANDS.map((c) => `  ${synopsis(c)}`),
+    '',
+    '  render-evidence --version   print the version',
+    '',
+    exitCodesText(),
+  ].join('\n');
 }
 
-class UsageError extends Error {}
+async function main(argv: string[]): Promise<number> {
+  const [name, ...rest] = argv;
+  if (name === '--version') {
+    process.stdout.write(`${packageVersion()}\n`);
+    return EXIT.ok;
+  }
+  if (name === '--help' || name === '-h' || name === 'help') {
+    const about = name === 'help' ? SUBCOMMANDS.find((c) => c.name === rest[0]) : undefined;
+    process.stdout.write(`${about ? usageOf(about) : toolUsage()}\n`);
+    return EXIT.ok;
+  }
+  if (name === undefined) throw new UsageError('no command given');
+  const command = SUBCOMMANDS.find((c) => c.name === name);
+  if (!command) throw new UsageError(name.startsWith('-') ? `unknown flag ${name}` : `unknown command ${name}`);
+  if (wantsHelp(rest)) {
+    process.stdout.write(`${usageOf(command)}\n`);
+    return EXIT.ok;
+  }
+  try {
+    return await command.run(parseSubcommand(command, rest));
+  } catch (err) {
+    // A subcommand's own usage check (a flag's value out of range, say) prints that subcommand's usage.
+    if (err instanceof UsageError && !err.command) throw new UsageError(err.message, command);
+    throw err;
+  }
+}
 
 main(process.argv.slice(2)).then(
   (code) => {
     process.exitCode = code;
   },
   (err: unknown) => {
-    process.stderr.write(`render-evidence: ${(err as Error).message}\n${err instanceof UsageError ? `${USAGE}\n` : ''}`);
-    process.exitCode = 2;
+    const usage = err instanceof UsageError ? `\n${err.command ? usageOf(err.command) : toolUsage()}\n` : '\n';
+    process.stderr.write(`render-evidence: ${(err as Error).message}${usage}`);
+    process.exitCode = EXIT.notDone;
   },
 );

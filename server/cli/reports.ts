@@ -1,9 +1,16 @@
+import path from 'node:path';
 import type { GateResult } from '../../schemas/bundle-files.js';
 import type { ClaimVerdicts } from '../../schemas/evidence-manifest.js';
+import type { BaselineComparison, RunResults } from '../../schemas/run-results.js';
 
 export type WorkloadOutcome =
-  | { kind: 'bundle'; file: string; workloadId: string; bundleId: string; seconds: number; gates: GateResult[]; verdicts: ClaimVerdicts }
+  | { kind: 'bundle'; file: string; workloadId: string; bundleId: string; dir: string; seconds: number; gates: GateResult[]; verdicts: ClaimVerdicts; baseline: BaselineComparison }
   | { kind: 'error'; file: string; workloadId: string; seconds: number; reason: string };
+
+/** Each gate of a measured workload that regressed against its baseline. */
+export function regressionsOf(outcomes: WorkloadOutcome[]): { workloadId: string; file: string; baselineBundleId: string; gate: string; reason: string }[] {
+  return outcomes.flatMap((o) => (o.kind === 'bundle' && o.baseline.status === 'compared' ? o.baseline.regressions.map((r) => ({ workloadId: o.workloadId, file: o.file, baselineBundleId: (o.baseline as { baselineBundleId: string }).baselineBundleId, ...r })) : []));
+}
 
 // Control characters (ANSI colours from a browser error, say) are not allowed in XML 1.0.
 // eslint-disable-next-line no-control-regex
@@ -46,7 +53,38 @@ export function summaryMarkdown(outcomes: WorkloadOutcome[], exitCode: number): 
   }
   const failed = outcomes.flatMap((o) => (o.kind === 'bundle' ? o.gates.filter((g) => g.verdict === 'FAIL').map((g) => `- ${o.workloadId} / ${g.id}: ${md(g.reason)}`) : []));
   const insufficient = outcomes.flatMap((o) => (o.kind === 'bundle' ? o.gates.filter((g) => g.verdict === 'INSUFFICIENT_EVIDENCE').map((g) => `- ${o.workloadId} / ${g.id}: ${md(g.reason)}`) : []));
+  const regressed = regressionsOf(outcomes).map((r) => `- ${r.workloadId} / ${r.gate} against \`${r.baselineBundleId}\`: ${md(r.reason)}`);
   if (failed.length) lines.push('', '## Failed gates', '', ...failed);
+  if (regressed.length) lines.push('', '## Regressed against the baseline', '', ...regressed);
   if (insufficient.length) lines.push('', '## Insufficient evidence (fails the job only with --strict)', '', ...insufficient);
   return `${lines.join('\n')}\n`;
+}
+
+/** results.json: the run as data, every workload with its gates (verdict, labelled value and CI) and its baseline comparison. */
+export function runResults(outcomes: WorkloadOutcome[], run: { outDir: string; version: string; startedAt: string; finishedAt: string; exitCode: 0 | 1 | 2 | 3; strict: boolean; baseline: string | undefined }): RunResults {
+  const gates = outcomes.flatMap((o) => (o.kind === 'bundle' ? o.gates : []));
+  const count = (v: string) => gates.filter((g) => g.verdict === v).length;
+  return {
+    resultsVersion: 1,
+    tool: { name: 'render-evidence', version: run.version },
+    startedAt: run.startedAt,
+    finishedAt: run.finishedAt,
+    exitCode: run.exitCode,
+    strict: run.strict,
+    baseline: run.baseline ?? null,
+    totals: {
+      workloads: outcomes.length,
+      measured: outcomes.filter((o) => o.kind === 'bundle').length,
+      notMeasured: outcomes.filter((o) => o.kind === 'error').length,
+      gatesPassed: count('PASS'),
+      gatesFailed: count('FAIL'),
+      gatesInsufficient: count('INSUFFICIENT_EVIDENCE'),
+      regressions: regressionsOf(outcomes).length,
+    },
+    workloads: outcomes.map((o) =>
+      o.kind === 'bundle'
+        ? { status: 'measured', workloadId: o.workloadId, file: o.file, bundleId: o.bundleId, bundlePath: path.relative(run.outDir, o.dir) || '.', seconds: o.seconds, claimVerdicts: o.verdicts, gates: o.gates, baseline: o.baseline }
+        : { status: 'not-measured', workloadId: o.workloadId, file: o.file, seconds: o.seconds, reason: o.reason },
+    ),
+  };
 }

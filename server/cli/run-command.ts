@@ -3,20 +3,47 @@ import path from 'node:path';
 import { failureOf, leavesBrowserInDoubt } from '../run/failure.js';
 import { RenderRuntime, runtimeOptionsFrom } from '../run/render-runtime.js';
 import { runWorkload } from '../run/run-workload.js';
-import type { ServiceConfig } from '../config.js';
+import { configFromEnv, type ServiceConfig } from '../config.js';
+import { packageVersion } from '../package-info.js';
+import { writeHtmlReport } from '../report/html-report.js';
 import { collectManifestFiles, loadManifest } from './manifest-files.js';
 import { baselineRegressions, gatePoint } from '../gates/baseline-regressions.js';
 import { baselineSource, type BaselineSource } from './baseline-source.js';
-import { junitXml, summaryMarkdown, type WorkloadOutcome } from './reports.js';
+import { EXIT, type ExitCode } from './exit-codes.js';
+import { reportToGitHub } from './github-actions.js';
+import { junitXml, runResults, summaryMarkdown, type WorkloadOutcome } from './reports.js';
+import { defineSubcommand, UsageError } from './subcommand.js';
 
-export const EXIT = { ok: 0, gateFailed: 1, notMeasured: 2, regressed: 3 } as const;
+export const runSubcommand = defineSubcommand({
+  name: 'run',
+  summary: 'run workload manifests in headless Chromium: a bundle each, junit.xml, summary.md and results.json in --out',
+  positionals: { usage: '<manifest-or-folder>...', min: 1, missing: 'needs at least one manifest file or folder (a folder means every .json under it)' },
+  flags: {
+    out: { type: 'string', value: '<dir>', required: true, description: 'where the bundles and the run reports are written' },
+    strict: { type: 'boolean', description: 'INSUFFICIENT_EVIDENCE fails the job too' },
+    baseline: { type: 'string', value: '<dir|http://server>', description: "compare each workload with its baseline: the newest of its bundles in a folder, or a server's approved one" },
+    report: { type: 'string', value: 'html', description: 'also write <out>/report/index.html: a static HTML report, images inlined' },
+    'hardware-gpu': { type: 'boolean', description: 'use the real GPU adapter instead of SwiftShader (or RENDER_EVIDENCE_GPU=hardware)' },
+  },
+  notes: [
+    "CHROME_PATH: the Chromium to drive (default /usr/bin/chromium, Debian's chromium package).",
+    'RENDER_EVIDENCE_TOKEN: bearer token for a --baseline server that needs one.',
+    'GITHUB_STEP_SUMMARY set: the summary is appended to it. GITHUB_ACTIONS=true: failed gates and regressions are printed as ::error annotations.',
+  ],
+  async run({ flags, positionals }) {
+    if (flags.report !== undefined && flags.report !== 'html') throw new UsageError(`run: --report must be html, got ${flags.report}`);
+    const config = configFromEnv(flags['hardware-gpu'] ? { hardwareGpu: true } : {});
+    return runCommand(positionals, { out: path.resolve(flags.out), strict: flags.strict, baseline: flags.baseline, report: flags.report === 'html', config });
+  },
+});
 
 /** `render-evidence run`: the CI evidence job. Same code path as the service, no server. */
-export async function runCommand(inputs: string[], opts: { out: string; strict: boolean; baseline?: string | undefined; config: ServiceConfig }): Promise<number> {
+export async function runCommand(inputs: string[], opts: { out: string; strict: boolean; baseline?: string | undefined; report: boolean; config: ServiceConfig }): Promise<ExitCode> {
+  const startedAt = new Date().toISOString();
   const files = await collectManifestFiles(inputs);
   if (files.length === 0) {
     process.stderr.write('render-evidence run: no manifest files found\n');
-    return EXIT.notMeasured;
+    return EXIT.notDone;
   }
   await mkdir(opts.out, { recursive: true });
   const runtime = new RenderRuntime(runtimeOptionsFrom(opts.config));
@@ -38,7 +65,7 @@ export async function runCommand(inputs: string[], opts: { out: string; strict: 
         const run = await runWorkload(runtime, manifest, opts.out, (fraction, message) => {
           if (tty) process.stderr.write(`\r\x1b[2K${label} ${Math.round(fraction * 100)}% ${message}`);
         });
-        outcomes.push({ kind: 'bundle', file, workloadId: manifest.id, bundleId: run.bundleId, seconds: seconds(), gates: run.gates, verdicts: run.envelope.claimVerdicts });
+        outcomes.push({ kind: 'bundle', file, workloadId: manifest.id, bundleId: run.bundleId, dir: run.dir, seconds: seconds(), gates: run.gates, verdicts: run.envelope.claimVerdicts, baseline: { status: 'not-compared' } });
         const failed = run.gates.filter((g) => g.verdict === 'FAIL').length;
         process.stderr.write(`${tty ? '\r\x1b[2K' : ''}${label}: ${run.bundleId} (${run.gates.length - failed}/${run.gates.length} gates not failed, ${seconds().toFixed(1)} s)\n`);
       } catch (err) {
@@ -54,9 +81,14 @@ export async function runCommand(inputs: string[], opts: { out: string; strict: 
   const regressed = opts.baseline ? await compareWithBaseline(outcomes, baselineSource(opts.baseline, opts.config.token)) : false;
   const notMeasured = outcomes.some((o) => o.kind === 'error');
   const gateFailed = outcomes.some((o) => o.kind === 'bundle' && o.gates.some((g) => g.verdict === 'FAIL' || (opts.strict && g.verdict === 'INSUFFICIENT_EVIDENCE')));
-  const code = notMeasured ? EXIT.notMeasured : gateFailed ? EXIT.gateFailed : regressed ? EXIT.regressed : EXIT.ok;
+  const code = notMeasured ? EXIT.notDone : gateFailed ? EXIT.failed : regressed ? EXIT.regressed : EXIT.ok;
+  const summary = summaryMarkdown(outcomes, code);
+  const results = runResults(outcomes, { outDir: opts.out, version: packageVersion(), startedAt, finishedAt: new Date().toISOString(), exitCode: code, strict: opts.strict, baseline: opts.baseline });
   await writeFile(path.join(opts.out, 'junit.xml'), junitXml(outcomes, opts.strict));
-  await writeFile(path.join(opts.out, 'summary.md'), summaryMarkdown(outcomes, code));
+  await writeFile(path.join(opts.out, 'summary.md'), summary);
+  await writeFile(path.join(opts.out, 'results.json'), `${JSON.stringify(results, null, 2)}\n`);
+  if (opts.report) process.stderr.write(`report: ${await writeHtmlReport(opts.out, outcomes, code)}\n`);
+  await reportToGitHub(process.env, summary, outcomes, opts.strict);
   for (const o of outcomes) if (o.kind === 'error') process.stderr.write(`not measured: ${o.file}: ${o.reason}\n`);
   return code;
 }
@@ -69,9 +101,11 @@ async function compareWithBaseline(outcomes: WorkloadOutcome[], source: Baseline
     const base = await source(o.workloadId);
     if (!base) {
       process.stderr.write(`baseline: ${o.workloadId} has none; not compared\n`);
+      o.baseline = { status: 'no-baseline' };
       continue;
     }
     const found = baselineRegressions(base.gates.map(gatePoint), o.gates.map(gatePoint));
+    o.baseline = { status: 'compared', baselineBundleId: base.bundleId, regressions: found };
     for (const r of found) process.stderr.write(`baseline: ${o.workloadId}: ${r.gate} regressed against ${base.bundleId}: ${r.reason}\n`);
     if (found.length === 0) process.stderr.write(`baseline: ${o.workloadId}: no gate regressed against ${base.bundleId}\n`);
     any ||= found.length > 0;

@@ -4,6 +4,7 @@ import { histogramSvg } from './histogram-svg.js';
 import type { EvidenceManifest } from '../../schemas/evidence-manifest.js';
 import type { LabelledNumber } from '../../schemas/labelled.js';
 import { html, page, verdictBadge } from './html.js';
+import { SERVICE_LINKS, type PageLinks } from './links.js';
 
 export interface BundleView {
   summary: BundleSummary;
@@ -23,8 +24,7 @@ export interface BundleView {
 const fmt = (n: LabelledNumber | undefined) => (n ? `${Number(n.value.toPrecision(5))} ${n.unit}` : '—');
 
 /** One bundle: its gates table, images and timing summary. */
-export function bundlePage(v: BundleView): string {
-  const id = encodeURIComponent(v.summary.id);
+export function bundlePage(v: BundleView, links: PageLinks = SERVICE_LINKS): string {
   const gateRows = v.gates.gates.map(
     (g) => html`<tr>
       <td>${g.id}<br><small>${g.claim}</small></td><td><code>${g.metric}</code></td>
@@ -42,7 +42,7 @@ export function bundlePage(v: BundleView): string {
   }
   const images = [...byArm].map(
     ([arm, imgs], i) => html`<details ${i === 0 ? 'open' : ''}><summary>${arm} <small>(${imgs.length} view(s): ${[...new Set(imgs.map((x) => x.role.split('.')[0]))].join(', ')})</small></summary><div class="images">${imgs.map(
-      (img) => html`<figure><img src="/v1/bundles/${id}/files/${img.path}" alt="${img.role} readback preview"><figcaption>${img.path.replace(/^images\/|\.png$/g, '')} <small>(${img.role})</small></figcaption></figure>`,
+      (img) => html`<figure><img src="${links.file(v.summary.id, img.path)}" alt="${img.role} readback preview"><figcaption>${img.path.replace(/^images\/|\.png$/g, '')} <small>(${img.role})</small></figcaption></figure>`,
     )}</div></details>`,
   );
   const extremeRows = v.gates.gates
@@ -66,10 +66,12 @@ export function bundlePage(v: BundleView): string {
     (st) => html`<tr><td><code>${st.metric}</code></td><td>${st.baseline ? html`${st.candidate} − ${st.baseline}` : st.candidate}</td><td>${fmt(st.estimate)}</td>
       <td>${st.estimate?.ci ? html`[${fmt(st.estimate.ci.low)}, ${fmt(st.estimate.ci.high)}]` : '—'}</td><td>${st.stop} (${st.framesPerArm.value} frames/arm)</td></tr>`,
   );
-  const wl = encodeURIComponent(v.summary.workloadId);
   const b = v.baseline;
-  const body = html`<p><a href="/">← all workloads</a> · <a href="/workloads/${wl}">${v.summary.workloadId} history</a> · <a href="/v1/bundles/${id}/archive" download>Download bundle (.tar.gz)</a>${
-    b && b.id !== v.summary.id ? html` · <a href="/compare?a=${encodeURIComponent(b.id)}&amp;b=${id}">Difference to baseline</a>` : b ? ' · this run is the baseline' : ''
+  const history = links.workload(v.summary.workloadId);
+  const archive = links.archive(v.summary.id);
+  const toBaseline = b && b.id !== v.summary.id ? links.compare(b.id, v.summary.id) : undefined;
+  const body = html`<p><a href="${links.home}">← all workloads</a>${history ? html` · <a href="${history}">${v.summary.workloadId} history</a>` : ''}${archive ? html` · <a href="${archive}" download>Download bundle (.tar.gz)</a>` : ''}${
+    toBaseline ? html` · <a href="${toBaseline}">Difference to baseline</a>` : b && b.id === v.summary.id ? ' · this run is the baseline' : ''
   }</p>
   <h1>${v.summary.workloadId}</h1><p>${v.summary.title}</p>
   <p>Bundle <code>${v.summary.id}</code>, ${v.summary.adapterClass} adapter (${v.summary.adapter})${v.summary.workerId ? html`, measured by worker <code>${v.summary.workerId}</code>` : ''}.
@@ -82,7 +84,7 @@ export function bundlePage(v: BundleView): string {
     compile ${p.compileMs.value.toFixed(0)} ms${p.stop.worstRelativeHalfWidth ? html`; widest CI half-width ${(p.stop.worstRelativeHalfWidth.value * 100).toFixed(1)}% of its estimate` : ''}.</p>
   <div class="table-wrap"><table aria-label="Timed statistics"><thead><tr><th scope="col">Statistic</th><th scope="col">Arms</th><th scope="col">Estimate</th><th scope="col">CI</th><th scope="col">Stopped</th></tr></thead><tbody>${statRows}</tbody></table></div>
   <div class="table-wrap"><table aria-label="Timing per arm"><thead><tr><th scope="col">Arm</th><th scope="col">Frames</th><th scope="col">p50</th><th scope="col">p95</th><th scope="col">CV</th></tr></thead><tbody>${timingRows}</tbody></table></div>
-  ${v.sweep ? sweepSection(v.sweep, id) : ''}
+  ${v.sweep ? sweepSection(v.sweep, links.file(v.summary.id, 'images/pareto.png')) : ''}
   <h2 id="histogram">Raw frame times</h2>${histogramSvg(frames, { width: 480, height: 120, bins: 24 })}
   ${extremeRows.length ? html`<h2 id="extremes">Extremes</h2><div class="table-wrap"><table aria-labelledby="extremes"><thead><tr><th scope="col">Extreme</th><th scope="col">Metric</th><th scope="col">Value</th><th scope="col">Verdict</th></tr></thead><tbody>${extremeRows}</tbody></table></div>` : ''}
   <h2>Images</h2>${images}
@@ -97,7 +99,7 @@ const param = (p: SweepResults['variants'][number]['params']) =>
     .join(', ');
 
 /** The speed/accuracy trade: the Pareto plot, then each variant's cost and error with CIs. */
-function sweepSection(s: SweepResults, id: string) {
+function sweepSection(s: SweepResults, paretoSrc: string) {
   const rows = s.variants.map(
     (x) => html`<tr${x.name === s.recommendation.variant ? html` class="recommended"` : ''}>
       <td>${x.name}${x.name === s.recommendation.variant ? html` <strong>(recommended)</strong>` : ''}</td><td>${param(x.params)}</td>
@@ -109,6 +111,6 @@ function sweepSection(s: SweepResults, id: string) {
   <p>Error: ${s.errorMetric} of <code>${s.view}</code> against a ${s.reference.supersample.value}x supersampled reference (${param(s.reference.params)}${s.reference.cacheHit ? ', reused from the reference cache' : ''}).
      Recommendation${s.recommendation.maxError ? html` for error ≤ ${s.recommendation.maxError.value}` : ''}${s.recommendation.maxCostMs ? html` for cost ≤ ${s.recommendation.maxCostMs.value} ms` : ''}:
      <strong>${s.recommendation.variant ?? 'none'}</strong> (${s.recommendation.reason}).</p>
-  <figure><img class="plot" src="/v1/bundles/${id}/files/images/pareto.png" alt="Pareto plot: paired GPU cost against ${s.errorMetric}, with 95% confidence intervals"><figcaption>Cost against error; blue points are Pareto-optimal, red is recommended.</figcaption></figure>
+  <figure><img class="plot" src="${paretoSrc}" alt="Pareto plot: paired GPU cost against ${s.errorMetric}, with 95% confidence intervals"><figcaption>Cost against error; blue points are Pareto-optimal, red is recommended.</figcaption></figure>
   <div class="table-wrap"><table aria-labelledby="sweep"><thead><tr><th scope="col">Variant</th><th scope="col">Parameters</th><th scope="col">Cost (paired)</th><th scope="col">Error</th><th scope="col">Pareto</th></tr></thead><tbody>${rows}</tbody></table></div>`;
 }

@@ -1,6 +1,7 @@
 import type { BundleSummary, WorkerInfo } from '../../schemas/api.js';
 import { baselineRegressions } from '../gates/baseline-regressions.js';
-import { html, page, verdictBadge } from './html.js';
+import { html, page, verdictBadge, type Raw } from './html.js';
+import { SERVICE_LINKS, type PageLinks } from './links.js';
 import { keyGate, seriesOf, trendSvg } from './trend-svg.js';
 import { workersSection } from './workers-section.js';
 
@@ -30,23 +31,36 @@ function matches(latest: BundleSummary, f: OverviewFilter): boolean {
 const select = (name: string, label: string, options: string[], current: string | undefined) =>
   html`<label>${label} <select name="${name}"><option value="">any</option>${options.map((o) => html`<option value="${o}" ${o === current ? 'selected' : ''}>${o.replace('_', ' ')}</option>`)}</select></label>`;
 
-/** Every workload as a row: its latest verdicts and gates, adapter, when, and the trend of its key metric. */
-export function overviewPage(histories: BundleSummary[][], baselines: Map<string, BundleSummary>, filter: OverviewFilter, workers: WorkerInfo[]): string {
-  const all = histories.map((h) => h[0]!);
-  const shown = histories.filter((h) => matches(h[0]!, filter));
-  const rows = shown.map((history) => {
+/** A row per workload (histories newest first): its latest verdicts and gates, adapter, when, and the trend of its key metric. */
+export function workloadRows(histories: BundleSummary[][], baselines: Map<string, BundleSummary>, links: PageLinks = SERVICE_LINKS): Raw[] {
+  return histories.map((history) => {
     const b = history[0]!;
     const key = keyGate(history);
     const regressed = regressions(b, baselines.get(b.workloadId));
     return html`<tr>
-      <td><a href="/workloads/${encodeURIComponent(b.workloadId)}">${b.workloadId}</a><br><small>${b.title}</small><br><small>${b.skill}</small></td>
-      <td><a href="/bundles/${encodeURIComponent(b.id)}"><time datetime="${b.createdAt}">${b.createdAt.replace('T', ' ').replace(/\.\d+Z$/, 'Z')}</time></a><br><small>${history.length} run(s)</small>${b.workerId ? html`<br><small>by <code>${b.workerId}</code></small>` : ''}</td>
+      <td><a href="${links.workload(b.workloadId) ?? links.bundle(b.id)}">${b.workloadId}</a><br><small>${b.title}</small><br><small>${b.skill}</small></td>
+      <td><a href="${links.bundle(b.id)}"><time datetime="${b.createdAt}">${b.createdAt.replace('T', ' ').replace(/\.\d+Z$/, 'Z')}</time></a><br><small>${history.length} run(s)</small>${b.workerId ? html`<br><small>by <code>${b.workerId}</code></small>` : ''}</td>
       <td>${b.adapterClass}<br><small>${b.adapter}</small></td>
       <td>${CLAIMS.map((c) => html`<div>${c}: ${verdictBadge(b.claimVerdicts[c])}</div>`)}</td>
       <td>${b.gates.passed} passed, ${b.gates.failed} failed, ${b.gates.insufficient} insufficient${regressed.length ? html`<br><strong class="regressed">${regressed.length} regressed vs baseline: ${regressed.join(', ')}</strong>` : ''}</td>
       <td>${key ? html`${trendSvg(seriesOf(history, key), { width: 140, height: 32, label: `trend of ${key}` })}<br><small>${key}</small>` : html`<small>no measured value</small>`}</td>
     </tr>`;
   });
+}
+
+/** The table workloadRows() fills. */
+export function workloadTable(rows: Raw[], empty: string): Raw {
+  return html`<div class="table-wrap"><table aria-label="Workloads">
+    <thead><tr><th scope="col">Workload</th><th scope="col">Latest run</th><th scope="col">Adapter</th><th scope="col">Claims</th><th scope="col">Gates</th><th scope="col">Trend</th></tr></thead>
+    <tbody>${rows.length ? rows : html`<tr><td colspan="6">${empty}</td></tr>`}</tbody>
+  </table></div>`;
+}
+
+/** Every workload's latest run, filterable, with the live job list and the workers. */
+export function overviewPage(histories: BundleSummary[][], baselines: Map<string, BundleSummary>, filter: OverviewFilter, workers: WorkerInfo[]): string {
+  const all = histories.map((h) => h[0]!);
+  const shown = histories.filter((h) => matches(h[0]!, filter));
+  const rows = workloadRows(shown, baselines);
   const body = html`<header><h1>render-evidence</h1><p>${shown.length} of ${all.length} workload(s). Verdicts are computed from gates measured in each run.</p></header>
   <form class="filters" method="get" action="/" aria-label="Filter workloads">
     ${select('skill', 'Skill', [...new Set(all.map((b) => b.skill))].sort(), filter.skill)}
@@ -56,9 +70,6 @@ export function overviewPage(histories: BundleSummary[][], baselines: Map<string
   </form>
   ${workersSection(workers)}
   <section aria-labelledby="live-title"><h2 id="live-title">Live</h2><ul id="live" aria-live="polite"><li>No running or queued jobs.</li></ul></section>
-  <main id="workloads"><div class="table-wrap"><table aria-label="Workloads">
-    <thead><tr><th scope="col">Workload</th><th scope="col">Latest run</th><th scope="col">Adapter</th><th scope="col">Claims</th><th scope="col">Gates</th><th scope="col">Trend</th></tr></thead>
-    <tbody>${rows.length ? rows : html`<tr><td colspan="6">${all.length ? 'No workload matches the filter.' : 'No bundles yet: POST a manifest to /v1/workloads.'}</td></tr>`}</tbody>
-  </table></div></main>`;
+  <main id="workloads">${workloadTable(rows, all.length ? 'No workload matches the filter.' : 'No bundles yet: POST a manifest to /v1/workloads.')}</main>`;
   return page('render-evidence: workloads', body, { live: true });
 }

@@ -1,5 +1,7 @@
 import { describe, it, expect } from 'vitest';
-import { junitXml, summaryMarkdown, type WorkloadOutcome } from '../../server/cli/reports.js';
+import { junitXml, runResults, summaryMarkdown, type WorkloadOutcome } from '../../server/cli/reports.js';
+import { annotations } from '../../server/cli/github-actions.js';
+import { RunResults, type BaselineComparison } from '../../schemas/run-results.js';
 import type { GateResult } from '../../schemas/bundle-files.js';
 import type { ClaimVerdicts } from '../../schemas/evidence-manifest.js';
 
@@ -13,7 +15,17 @@ const verdicts: ClaimVerdicts = {
   gpuAttribution: 'NOT_CLAIMED',
   lifecycleStability: 'NOT_CLAIMED',
 };
-const bundle = (workloadId: string, gates: GateResult[]): WorkloadOutcome => ({ kind: 'bundle', file: `${workloadId}.json`, workloadId, bundleId: `${workloadId}-b1`, seconds: 1.5, gates, verdicts });
+const bundle = (workloadId: string, gates: GateResult[], baseline: BaselineComparison = { status: 'not-compared' }): WorkloadOutcome => ({
+  kind: 'bundle',
+  file: `${workloadId}.json`,
+  workloadId,
+  bundleId: `${workloadId}-b1`,
+  dir: `/out/${workloadId}-b1`,
+  seconds: 1.5,
+  gates,
+  verdicts,
+  baseline,
+});
 const error: WorkloadOutcome = { kind: 'error', file: 'aurora-slab.json', workloadId: 'aurora-slab', seconds: 0.5, reason: 'no WebGPU adapter | fallback refused' };
 
 const outcomes = [bundle('gtao', [g('taps', 'PASS'), g('budget', 'FAIL'), g('attributed', 'INSUFFICIENT_EVIDENCE')]), bundle('plate', [g('f0', 'PASS')]), error];
@@ -85,5 +97,40 @@ describe('report escaping of hostile reasons', () => {
     expect(xmlOut).not.toMatch(/\u001b/);
     const row = summaryMarkdown([o], 2).split('\n').find((l) => l.startsWith('| w |'))!;
     expect(row).toContain('boom[31m red second \\| line');
+  });
+});
+
+describe('baseline regressions in the reports', () => {
+  const regressed = bundle('plate', [g('f0', 'FAIL', 'f0 0.06 > 0.05')], { status: 'compared', baselineBundleId: 'plate-b0', regressions: [{ gate: 'f0', reason: 'PASS in the baseline, FAIL now' }] });
+
+  it('summary.md lists each regressed gate with the baseline bundle', () => {
+    const md = summaryMarkdown([regressed], 1);
+    expect(md).toContain('## Regressed against the baseline\n\n- plate / f0 against `plate-b0`: PASS in the baseline, FAIL now');
+    expect(summaryMarkdown([bundle('plate', [g('f0', 'PASS')], { status: 'compared', baselineBundleId: 'plate-b0', regressions: [] })], 0)).not.toContain('Regressed');
+  });
+
+  it('results.json holds every workload, gate, verdict and comparison, and validates against its schema', () => {
+    const r = runResults([...outcomes, regressed], { outDir: '/out', version: '0.1.0', startedAt: '2026-01-01T00:00:00.000Z', finishedAt: '2026-01-01T00:00:05.000Z', exitCode: 2, strict: false, baseline: 'http://server' });
+    expect(RunResults.safeParse(r).error).toBeUndefined();
+    expect(r.totals).toEqual({ workloads: 4, measured: 3, notMeasured: 1, gatesPassed: 2, gatesFailed: 2, gatesInsufficient: 1, regressions: 1 });
+    expect(r.workloads[0]).toMatchObject({ status: 'measured', bundlePath: 'gtao-b1', baseline: { status: 'not-compared' } });
+    expect(r.workloads[0]!.status === 'measured' && r.workloads[0]!.gates.map((x) => x.verdict)).toEqual(['PASS', 'FAIL', 'INSUFFICIENT_EVIDENCE']);
+    expect(r.workloads[2]).toMatchObject({ status: 'not-measured', reason: 'no WebGPU adapter | fallback refused' });
+    // A verdict a gate did not compute cannot be written.
+    expect(RunResults.safeParse({ ...r, exitCode: 4 }).success).toBe(false);
+  });
+});
+
+describe('GitHub Actions annotations', () => {
+  it('one ::error per failed gate, unmeasured workload and regression, escaped as the toolkit escapes', () => {
+    const hostile = bundle('w', [g('g', 'FAIL', '50% over, see:\nline two'), g('ok', 'PASS')], { status: 'compared', baselineBundleId: 'w-b0', regressions: [{ gate: 'g', reason: 'PASS in the baseline, FAIL now' }] });
+    const lines = annotations([hostile, error], false, '/repo');
+    expect(lines).toEqual([
+      '::error file=w.json,title=w / g%3A FAIL::50%25 over, see:%0Aline two',
+      '::error file=aurora-slab.json,title=aurora-slab%3A not measured::no WebGPU adapter | fallback refused',
+      '::error file=w.json,title=w / g%3A regressed::against w-b0: PASS in the baseline, FAIL now',
+    ]);
+    expect(annotations(outcomes, false, '/repo').filter((l) => l.includes('attributed'))).toEqual([]);
+    expect(annotations(outcomes, true, '/repo').filter((l) => l.includes('attributed'))).toHaveLength(1);
   });
 });

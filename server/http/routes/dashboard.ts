@@ -2,12 +2,12 @@ import { readFile } from 'node:fs/promises';
 import path from 'node:path';
 import type { FastifyPluginAsyncZod } from 'fastify-type-provider-zod';
 import { z } from 'zod';
-import type { CaptureSessionDocument, FrameTrace, GatesFile, PerformanceEnvelope, RendererInfo, RenderTargets, SweepResults } from '../../../schemas/bundle-files.js';
+import type { RenderTargets } from '../../../schemas/bundle-files.js';
 import type { EvidenceManifest } from '../../../schemas/evidence-manifest.js';
 import { errorHeatmap } from '../../image/error-metrics.js';
 import { heatmapPng } from '../../image/heatmap-png.js';
 import { toFloat32 } from '../../image/readback.js';
-import { verifyBundle } from '../../bundle/verify-bundle.js';
+import { readBundle, type BundleContents } from '../../bundle/read-bundle.js';
 import { bundlePage } from '../../dashboard/bundle-page.js';
 import { comparePage } from '../../dashboard/compare-page.js';
 import { overviewPage } from '../../dashboard/overview-page.js';
@@ -65,23 +65,13 @@ export const dashboardRoutes: FastifyPluginAsyncZod<AppDeps> = async (app, { sto
   app.get('/bundles/:id', { schema: { hide: true, params: z.object({ id: z.string() }) } }, async (req, reply) => {
     const summary = store.bundle(req.params.id);
     if (!summary) return reply.code(404).type('text/plain').send(`no bundle ${req.params.id}`);
-    const dir = store.bundleDir(summary.id);
-    const integrity = await verifyBundle(dir);
-    if (!integrity.envelope) return reply.code(500).type('text/plain').send(`bundle ${summary.id} is unreadable: ${integrity.problems.join('; ')}`);
-    const read = async <T>(file: string) => JSON.parse(await readFile(path.join(dir, file), 'utf8')) as T;
-    const hasSweep = integrity.envelope.files.some((f) => f.path === 'sweep-results.json');
-    const html = bundlePage({
-      summary,
-      envelope: integrity.envelope,
-      gates: await read<GatesFile>('gates.json'),
-      performance: await read<PerformanceEnvelope>('performance-envelope.json'),
-      sweep: hasSweep ? await read<SweepResults>('sweep-results.json') : null,
-      integrity: { ok: integrity.ok, problems: integrity.problems },
-      baseline: store.baselineOf(summary.workloadId),
-      renderer: await read<RendererInfo>('renderer-info.json'),
-      trace: await read<FrameTrace>('frame-trace.json'),
-      producer: (await read<CaptureSessionDocument>('capture-session.json')).producer,
-    });
+    let b: BundleContents;
+    try {
+      b = await readBundle(store.bundleDir(summary.id));
+    } catch (err) {
+      return reply.code(500).type('text/plain').send(`bundle ${summary.id} is unreadable: ${(err as Error).message}`);
+    }
+    const html = bundlePage({ ...b, summary, baseline: store.baselineOf(summary.workloadId), producer: b.session.producer });
     return reply.type('text/html; charset=utf-8').send(html);
   });
 };

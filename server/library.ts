@@ -1,0 +1,32 @@
+/**
+ * The package's library entry (`import { runManifest, readBundle } from 'render-evidence'`): run a
+ * workload manifest the way `render-evidence run` does, and read a bundle back with its integrity.
+ */
+import { WorkloadManifest } from '../schemas/manifest.js';
+import { configFromEnv, type ServiceConfig } from './config.js';
+import { RenderRuntime, runtimeOptionsFrom } from './run/render-runtime.js';
+import { runWorkload, type RunResult } from './run/run-workload.js';
+
+export { readBundle, type BundleContents } from './bundle/read-bundle.js';
+export { verifyBundle, type Verification } from './bundle/verify-bundle.js';
+export { RenderRuntime, runtimeOptionsFrom } from './run/render-runtime.js';
+export { runWorkload, type RunResult } from './run/run-workload.js';
+export { configFromEnv, type ServiceConfig } from './config.js';
+export { WorkloadManifest } from '../schemas/manifest.js';
+export { EvidenceManifest } from '../schemas/evidence-manifest.js';
+export { RunResults } from '../schemas/run-results.js';
+
+/**
+ * Validate `manifest` and measure it in a Chromium of its own, writing the bundle under `outDir`.
+ * Throws a ZodError naming the field for an invalid manifest. For many workloads, share one
+ * RenderRuntime and call runWorkload instead.
+ */
+export async function runManifest(manifest: unknown, outDir: string, config: Partial<ServiceConfig> = {}): Promise<RunResult> {
+  const parsed = WorkloadManifest.parse(manifest);
+  const runtime = new RenderRuntime(runtimeOptionsFrom(configFromEnv(config)));
+  try {
+    return await runWorkload(runtime, parsed, outDir);
+  } finally {
+    await runtime.close();
+  }
+}
