@@ -1,2 +1,4 @@
 #!/usr/bin/env node
-import '../dist/server/cli/cli.js';
+import { cli } from '../dist/server/cli/cli.js';
+
+process.exitCode = await cli(process.argv.slice(2));

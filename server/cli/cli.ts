@@ -19,22 +19,27 @@ function toolUsage(): string {
   ].join('\n');
 }
 
-async function main(argv: string[]): Promise<number> {
+interface Io {
+  stdout: { write(s: string): unknown };
+  stderr: { write(s: string): unknown };
+}
+
+async function dispatch(argv: string[], io: Io): Promise<number> {
   const [name, ...rest] = argv;
   if (name === '--version') {
-    process.stdout.write(`${packageVersion()}\n`);
+    io.stdout.write(`${packageVersion()}\n`);
     return EXIT.ok;
   }
   if (name === '--help' || name === '-h' || name === 'help') {
     const about = name === 'help' ? SUBCOMMANDS.find((c) => c.name === rest[0]) : undefined;
-    process.stdout.write(`${about ? usageOf(about) : toolUsage()}\n`);
+    io.stdout.write(`${about ? usageOf(about) : toolUsage()}\n`);
     return EXIT.ok;
   }
   if (name === undefined) throw new UsageError('no command given');
   const command = SUBCOMMANDS.find((c) => c.name === name);
   if (!command) throw new UsageError(name.startsWith('-') ? `unknown flag ${name}` : `unknown command ${name}`);
   if (wantsHelp(rest)) {
-    process.stdout.write(`${usageOf(command)}\n`);
+    io.stdout.write(`${usageOf(command)}\n`);
     return EXIT.ok;
   }
   try {
@@ -46,13 +51,13 @@ async function main(argv: string[]): Promise<number> {
   }
 }
 
-main(process.argv.slice(2)).then(
-  (code) => {
-    process.exitCode = code;
-  },
-  (err: unknown) => {
+/** The tool: runs one command line and returns its exit code; a refusal is one line to stderr (with the usage when it was wrong usage). */
+export async function cli(argv: string[], io: Io = process): Promise<number> {
+  try {
+    return await dispatch(argv, io);
+  } catch (err) {
     const usage = err instanceof UsageError ? `\n${err.command ? usageOf(err.command) : toolUsage()}\n` : '\n';
-    process.stderr.write(`render-evidence: ${(err as Error).message}${usage}`);
-    process.exitCode = EXIT.notDone;
-  },
-);
+    io.stderr.write(`render-evidence: ${(err as Error).message}${usage}`);
+    return EXIT.notDone;
+  }
+}

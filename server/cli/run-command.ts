@@ -1,8 +1,5 @@
 import { mkdir, writeFile } from 'node:fs/promises';
 import path from 'node:path';
-import { failureOf, leavesBrowserInDoubt } from '../run/failure.js';
-import { RenderRuntime, runtimeOptionsFrom } from '../run/render-runtime.js';
-import { runWorkload } from '../run/run-workload.js';
 import { configFromEnv, type ServiceConfig } from '../config.js';
 import { packageVersion } from '../package-info.js';
 import { writeHtmlReport } from '../report/html-report.js';
@@ -46,6 +43,8 @@ export async function runCommand(inputs: string[], opts: { out: string; strict: 
     return EXIT.notDone;
   }
   await mkdir(opts.out, { recursive: true });
+  // The browser stack is loaded when a run starts: help and usage errors need none of it.
+  const [{ failureOf, leavesBrowserInDoubt }, { RenderRuntime, runtimeOptionsFrom }, { runWorkload }] = await Promise.all([import('../run/failure.js'), import('../run/render-runtime.js'), import('../run/run-workload.js')]);
   const runtime = new RenderRuntime(runtimeOptionsFrom(opts.config));
   const tty = process.stderr.isTTY === true;
   const outcomes: WorkloadOutcome[] = [];

@@ -1,8 +1,9 @@
 import path from 'node:path';
 import pino from 'pino';
 import { configFromEnv, type ServiceConfig } from '../config.js';
-import { startService, startWorker } from '../service.js';
 import { defineSubcommand, UsageError } from './subcommand.js';
+
+// The service is loaded when a command starts it: help and the other subcommands need none of it.
 
 function logger() {
   return pino({ level: process.env.LOG_LEVEL ?? 'info' });
@@ -26,6 +27,7 @@ function onSignal(log: pino.Logger, graceMs: number, close: (graceMs: number) =>
 export async function serveCommand(config: ServiceConfig): Promise<void> {
   const log = logger();
   if (config.testFault) log.warn({ fault: config.testFault }, 'RENDER_EVIDENCE_TEST_FAULT is set: faults will be injected into jobs (test only)');
+  const { startService } = await import('../service.js');
   const service = await startService(config, log);
   log.info({ url: service.url, queue: service.queue.backend, worker: service.worker?.id ?? null, bundles: config.bundlesDir }, 'serving');
   onSignal(log, config.shutdownGraceMs, (g) => service.close(g));
@@ -35,6 +37,7 @@ export async function serveCommand(config: ServiceConfig): Promise<void> {
 export async function workerCommand(config: ServiceConfig): Promise<void> {
   const log = logger();
   if (config.testFault) log.warn({ fault: config.testFault }, 'RENDER_EVIDENCE_TEST_FAULT is set: faults will be injected into jobs (test only)');
+  const { startWorker } = await import('../service.js');
   const { worker, close } = await startWorker(config, log);
   log.info({ worker: worker.id, queue: config.queueUrl ? 'redis' : 'sqlite', bundles: config.bundlesDir }, 'worker started');
   onSignal(log, config.shutdownGraceMs, close);

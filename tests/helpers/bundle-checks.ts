@@ -5,14 +5,19 @@ import addFormatsModule from 'ajv-formats';
 
 const addFormats = addFormatsModule as unknown as (ajv: Ajv2020) => void;
 
-/** Validate a parsed envelope against the JSON Schema file exported from zod at build time. */
-export async function validateWithExportedSchema(envelope: unknown): Promise<string[]> {
-  const schema = JSON.parse(await readFile(path.resolve('schemas/json/evidence-manifest.schema.json'), 'utf8')) as Record<string, unknown>;
-  const ajv = new Ajv2020({ strict: false, allErrors: true });
-  addFormats(ajv);
-  const validate = ajv.compile(schema);
-  return validate(envelope) ? [] : (validate.errors ?? []).map((e) => `${e.instancePath} ${e.message ?? ''}`);
+/** A validator for one JSON Schema file exported from zod at build time (schemas/json/). */
+export function jsonSchemaValidator(file: string): (value: unknown) => Promise<string[]> {
+  return async (value) => {
+    const schema = JSON.parse(await readFile(path.resolve('schemas/json', file), 'utf8')) as Record<string, unknown>;
+    const ajv = new Ajv2020({ strict: false, allErrors: true });
+    addFormats(ajv);
+    const validate = ajv.compile(schema);
+    return validate(value) ? [] : (validate.errors ?? []).map((e) => `${e.instancePath} ${e.message ?? ''}`);
+  };
 }
+
+/** Validate a parsed envelope against the JSON Schema file exported from zod at build time. */
+export const validateWithExportedSchema = jsonSchemaValidator('evidence-manifest.schema.json');
 
 const LABELS = new Set(['Authored', 'Derived', 'Measured', 'Gated']);
 
