@@ -1,4 +1,3 @@
-import { spawn } from 'node:child_process';
 import { cp, mkdir, mkdtemp, readFile, readdir, symlink, writeFile } from 'node:fs/promises';
 import os from 'node:os';
 import path from 'node:path';
@@ -10,7 +9,7 @@ import { chromiumFlags } from '../../server/browser/chromium-flags.js';
 import { configFromEnv } from '../../server/config.js';
 import { jsonSchemaValidator } from '../helpers/bundle-checks.js';
 import { cheapAurora } from '../helpers/cheap-workload.js';
-import { runCli, type CliResult } from '../helpers/cli.js';
+import { runCli, runProgram, type CliResult } from '../helpers/cli.js';
 import { startService, type TestService } from '../helpers/service.js';
 
 const ARTIFACTS = path.resolve('test-artifacts');
@@ -30,17 +29,7 @@ async function auroraFolder(broken: boolean): Promise<string> {
 }
 
 /** The shell recipe of examples/ci, with the tool called from this checkout. */
-function recipe(env: Record<string, string>): Promise<CliResult> {
-  return new Promise((resolve, reject) => {
-    const child = spawn('bash', ['examples/ci/render-evidence-ci.sh'], { env: { ...process.env, RENDER_EVIDENCE: `${process.execPath} ${path.resolve('bin/render-evidence.js')}`, ...env }, stdio: ['ignore', 'pipe', 'pipe'] });
-    let stdout = '';
-    let stderr = '';
-    child.stdout.on('data', (d: Buffer) => (stdout += d.toString()));
-    child.stderr.on('data', (d: Buffer) => (stderr += d.toString()));
-    child.on('error', reject);
-    child.on('close', (code) => resolve({ code, stdout, stderr }));
-  });
-}
+const recipe = (env: Record<string, string>) => runProgram('bash', ['examples/ci/render-evidence-ci.sh'], { RENDER_EVIDENCE: `${process.execPath} ${path.resolve('bin/render-evidence.js')}`, ...env });
 
 describe('a CI run: shell recipe, HTML report, results.json, upload, baseline (real Chromium)', () => {
   let svc: TestService;

@@ -120,5 +120,6 @@ describe('render-evidence run exit codes', () => {
     const r = await runCli(['run', 'workloads/vfx', '--out', await tmp('nobrowser')], { CHROME_PATH: '/nonexistent/chromium' });
     expect(r.code).toBe(2);
     expect(r.stderr).toMatch(/not measured/);
+    expect(r.stderr).toContain("no Chromium executable at /nonexistent/chromium: install Debian's chromium package (apt-get install chromium) or set CHROME_PATH");
   });
 });

@@ -7,10 +7,10 @@ export interface CliResult {
   stderr: string;
 }
 
-/** Run the built CLI as a user would, with extra environment variables. */
-export function runCli(args: string[], env: Record<string, string> = {}): Promise<CliResult> {
+/** Run a program to its end, with extra environment variables, collecting its output. */
+export function runProgram(file: string, args: string[], env: Record<string, string> = {}): Promise<CliResult> {
   return new Promise((resolve, reject) => {
-    const child = spawn(process.execPath, [path.resolve('bin/render-evidence.js'), ...args], { env: { ...process.env, ...env }, stdio: ['ignore', 'pipe', 'pipe'] });
+    const child = spawn(file, args, { env: { ...process.env, ...env }, stdio: ['ignore', 'pipe', 'pipe'] });
     let stdout = '';
     let stderr = '';
     child.stdout.on('data', (d: Buffer) => (stdout += d.toString()));
@@ -18,4 +18,9 @@ export function runCli(args: string[], env: Record<string, string> = {}): Promis
     child.on('error', reject);
     child.on('close', (code) => resolve({ code, stdout, stderr }));
   });
+}
+
+/** Run the built CLI as a user would, with extra environment variables. */
+export function runCli(args: string[], env: Record<string, string> = {}): Promise<CliResult> {
+  return runProgram(process.execPath, [path.resolve('bin/render-evidence.js'), ...args], env);
 }
