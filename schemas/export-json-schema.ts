@@ -2,6 +2,7 @@ import { mkdir, writeFile } from 'node:fs/promises';
 import path from 'node:path';
 import { z } from 'zod';
 import { PROJECT_ROOT } from '../server/config.js';
+import { ClaimsLedger } from './claims-ledger.js';
 import { EvidenceManifest } from './evidence-manifest.js';
 import { WorkloadManifest } from './manifest.js';
 import { RunResults } from './run-results.js';
@@ -11,6 +12,7 @@ export const JSON_SCHEMAS = {
   'workload-manifest.schema.json': WorkloadManifest,
   'evidence-manifest.schema.json': EvidenceManifest,
   'run-results.schema.json': RunResults,
+  'claims-ledger.schema.json': ClaimsLedger,
 } as const;
 
 export function jsonSchemaOf(schema: z.ZodType, title: string): Record<string, unknown> {

@@ -84,6 +84,17 @@ export const GtaoGraph = z.strictObject({
   aoSampling: z.enum(['screen-uv', 'mesh-uv']).default('screen-uv'),
   /** ... and denoise() embedded in builtinAOContext instead of materialised once with rtt(). */
   denoisePlacement: z.enum(['materialized', 'inline']).default('materialized'),
+  /**
+   * Physics scale: the scene is authored in metres and presented at sRender = 1 / metersPerWorldUnit
+   * render units per metre (geometry, camera and clip planes scaled). `radius` and `thickness` are
+   * metres converted to render units (`meters`, the seed's rule), or the mistake of applying them
+   * as `scene` units unchanged.
+   */
+  metersPerWorldUnit: real(1e-3, 1e3).default(1),
+  distanceUnits: z.enum(['meters', 'scene']).default('meters'),
+  /** An origin rebase: scene content moved by this many render units along x and z; `compensated` moves the camera with it, `uncompensated` is the mistake that does not. */
+  originOffset: real(-1e5, 1e5).default(0),
+  rebase: z.enum(['compensated', 'uncompensated']).default('compensated'),
 });
 
 export const AuroraGraph = z.strictObject({
@@ -278,8 +289,20 @@ export function resolveFramePolicy(p: FramePolicyInput): FramePolicy {
 }
 
 export const Comparison = z
-  .strictObject({ metric: Slug, baseline: Arm, candidate: Arm })
-  .refine((c) => c.baseline.name !== c.candidate.name, { message: 'arms need distinct names', path: ['candidate', 'name'] });
+  .strictObject({
+    metric: Slug,
+    baseline: Arm,
+    candidate: Arm,
+    /**
+     * A third arm measured against the same baseline: its paired delta is the cost an equivalence
+     * gate must rule out, and `timing.<metric>.share-of-<reference.metric>` states the candidate's
+     * delta as a share of it.
+     */
+    reference: z.strictObject({ metric: Slug, arm: Arm }).optional(),
+  })
+  .refine((c) => c.baseline.name !== c.candidate.name, { message: 'arms need distinct names', path: ['candidate', 'name'] })
+  .refine((c) => !c.reference || ![c.baseline.name, c.candidate.name].includes(c.reference.arm.name), { message: 'arms need distinct names', path: ['reference', 'arm', 'name'] })
+  .refine((c) => !c.reference || c.reference.metric !== c.metric, { message: 'the reference needs a metric of its own', path: ['reference', 'metric'] });
 export type Comparison = z.infer<typeof Comparison>;
 
 export const GateComparison = z.enum(['<=', '>=', '<', '>', '==']);
@@ -296,6 +319,27 @@ export const GateSpec = z.strictObject({
   tolerance: z.number().min(0).max(1e6).optional(),
 });
 export type GateSpec = z.infer<typeof GateSpec>;
+
+/**
+ * A check of configuration: a value that follows from the manifest or a constant the page was built
+ * with (a formula of manifest parameters, a list length in the page's code). It is shown in the
+ * bundle as configuration, never as evidence, and feeds no claim.
+ */
+export const ConfigurationCheckSpec = GateSpec.omit({ claim: true });
+export type ConfigurationCheckSpec = z.infer<typeof ConfigurationCheckSpec>;
+
+/**
+ * Numbers the seed states (ghost positions, slab bounds, probe size, ...), copied into the manifest
+ * so mechanisms compare what was measured against them. The page never sees them: a page whose own
+ * constant drifted from the seed fails instead of agreeing with itself.
+ */
+export const SeedValue = z.strictObject({
+  values: z.array(z.number().refine(Number.isFinite, 'must be a finite number')).min(1).max(64),
+  unit: z.string().min(1),
+  label: z.literal('Authored'),
+  source: z.string().min(1),
+});
+export type SeedValue = z.infer<typeof SeedValue>;
 
 
 export const SWEEP_LIMITS = { maxVariants: 32, maxValuesPerParameter: 8, maxExtremes: 16 } as const;
@@ -366,7 +410,11 @@ const ManifestShape = z.strictObject({
     sweep: Sweep.optional(),
     extremes: z.array(Extreme).max(SWEEP_LIMITS.maxExtremes).optional(),
     gates: z.array(GateSpec).min(1).max(MANIFEST_LIMITS.maxGates),
+    configuration: z.array(ConfigurationCheckSpec).max(MANIFEST_LIMITS.maxGates).optional(),
+    seedValues: z.record(Slug, SeedValue).optional(),
     requires: WorkerRequirement.optional(),
+    /** The A/A self-check of this workload: `render-evidence calibrate` runs its arm against itself this many times. */
+    calibration: z.strictObject({ runs: int(2, 200) }).optional(),
   });
 
 export const WorkloadManifest = ManifestShape.superRefine((m, ctx) => {
@@ -379,13 +427,16 @@ export const WorkloadManifest = ManifestShape.superRefine((m, ctx) => {
       ctx.addIssue({ code: 'custom', path: ['resolution', 'dpr'], message: `width or height times dpr exceeds ${MANIFEST_LIMITS.maxDimension}` });
     }
     const ids = new Set<string>();
-    m.gates.forEach((g, i) => {
-      if (ids.has(g.id)) ctx.addIssue({ code: 'custom', path: ['gates', i, 'id'], message: `duplicate gate id ${g.id}` });
-      ids.add(g.id);
-      if (g.comparison === '==' && g.tolerance === undefined) {
-        ctx.addIssue({ code: 'custom', path: ['gates', i, 'tolerance'], message: "a '==' gate needs a tolerance" });
-      }
-    });
+    const checkIds = (list: ConfigurationCheckSpec[], field: 'gates' | 'configuration') =>
+      list.forEach((g, i) => {
+        if (ids.has(g.id)) ctx.addIssue({ code: 'custom', path: [field, i, 'id'], message: `duplicate gate id ${g.id}` });
+        ids.add(g.id);
+        if (g.comparison === '==' && g.tolerance === undefined) {
+          ctx.addIssue({ code: 'custom', path: [field, i, 'tolerance'], message: "a '==' gate needs a tolerance" });
+        }
+      });
+    checkIds(m.gates, 'gates');
+    checkIds(m.configuration ?? [], 'configuration');
     checkOverrides(m, ctx);
     const expectedSkill = SKILL_OF_GRAPH[m.graph.kind];
     if (m.skill !== expectedSkill) {
@@ -449,6 +500,7 @@ function checkOverrides(m: z.infer<typeof ManifestShape>, ctx: z.RefinementCtx):
     if (!merged.success) for (const issue of merged.error.issues) ctx.addIssue({ code: 'custom', path: [...path, ...issue.path.map(String)], message: issue.message });
   };
   if (m.comparison) for (const side of ['baseline', 'candidate'] as const) check(m.comparison[side].params ?? {}, ['comparison', side, 'params']);
+  if (m.comparison?.reference) check(m.comparison.reference.arm.params ?? {}, ['comparison', 'reference', 'arm', 'params']);
   if (m.sweep) {
     check(m.sweep.baseline.params ?? {}, ['sweep', 'baseline', 'params']);
     const size = Object.values(m.sweep.parameters).reduce((n, values) => n * values.length, 1);

@@ -1,3 +1,4 @@
+import { existsSync } from 'node:fs';
 import { createRequire } from 'node:module';
 import path from 'node:path';
 import { fileURLToPath } from 'node:url';
@@ -10,8 +11,10 @@ export const PROJECT_ROOT = (() => {
 })();
 
 export const RENDERER_PAGE_DIR = path.join(PROJECT_ROOT, 'renderer-page');
-/** three's package folder wherever npm put it: in our node_modules, or hoisted beside us in a user's project. */
-export const THREE_DIR = path.resolve(path.dirname(createRequire(import.meta.url).resolve('three')), '..');
+/** three's package folder: in our own node_modules (a checkout, the GPU kit), else wherever npm hoisted it in a user's project. */
+export const THREE_DIR = existsSync(path.join(PROJECT_ROOT, 'node_modules', 'three', 'package.json'))
+  ? path.join(PROJECT_ROOT, 'node_modules', 'three')
+  : path.resolve(path.dirname(createRequire(import.meta.url).resolve('three')), '..');
 
 export interface ServiceConfig {
   port: number;
@@ -30,6 +33,8 @@ export interface ServiceConfig {
   extraChromeFlags: string[];
   /** Drop SwiftShader selection so a real adapter is used. */
   hardwareGpu: boolean;
+  /** SwiftShader's Vulkan ICD, for the dawn runtime on a software adapter (Debian chromium ships one). */
+  swiftshaderIcd: string;
   pageCallTimeoutMs: number;
   /** Bearer token for write routes (POST, DELETE); unset leaves them open. */
   token: string | undefined;
@@ -51,6 +56,8 @@ export interface ServiceConfig {
   maxEventLoopDelayMs: number;
   /** Service RSS past which it answers 503 (Chromium is a separate process); 0 turns it off. */
   maxRssBytes: number;
+  /** A request whose headers and body have not all arrived after this long is answered 408 and closed. */
+  requestTimeoutMs: number;
   /** On SIGTERM, how long the running job may take to finish before it is requeued. */
   shutdownGraceMs: number;
   /** Test only: a fault to inject into page sessions (see fault-injection.ts). */
@@ -73,6 +80,7 @@ export function configFromEnv(overrides: Partial<ServiceConfig> = {}): ServiceCo
     chromePath: env.CHROME_PATH ?? '/usr/bin/chromium',
     extraChromeFlags: (env.RENDER_EVIDENCE_CHROME_FLAGS ?? '').split(/\s+/).filter(Boolean),
     hardwareGpu: env.RENDER_EVIDENCE_GPU === 'hardware',
+    swiftshaderIcd: env.RENDER_EVIDENCE_SWIFTSHADER_ICD ?? '/usr/lib/chromium/vk_swiftshader_icd.json',
     pageCallTimeoutMs: intFromEnv('RENDER_EVIDENCE_PAGE_TIMEOUT_MS', 120_000, 1),
     token: env.RENDER_EVIDENCE_TOKEN || undefined,
     readToken: env.RENDER_EVIDENCE_READ_TOKEN || undefined,
@@ -84,6 +92,7 @@ export function configFromEnv(overrides: Partial<ServiceConfig> = {}): ServiceCo
     rateLimitPerMinute: intFromEnv('RENDER_EVIDENCE_RATE_LIMIT', 1200, 0),
     maxEventLoopDelayMs: intFromEnv('RENDER_EVIDENCE_MAX_EVENT_LOOP_DELAY_MS', 1000, 0),
     maxRssBytes: intFromEnv('RENDER_EVIDENCE_MAX_RSS_MB', 2048, 0) * 1024 * 1024,
+    requestTimeoutMs: intFromEnv('RENDER_EVIDENCE_REQUEST_TIMEOUT_MS', 30_000, 100),
     shutdownGraceMs: intFromEnv('RENDER_EVIDENCE_SHUTDOWN_GRACE_MS', 60_000, 0),
     testFault: env.RENDER_EVIDENCE_TEST_FAULT ? parseFaultPlan(env.RENDER_EVIDENCE_TEST_FAULT, 'RENDER_EVIDENCE_TEST_FAULT') : undefined,
     ...overrides,

@@ -6,7 +6,7 @@ import { EvidenceManifest, type FileEntry, type ImageEntry, type Limitation, typ
 import type { WorkloadManifest } from '../../schemas/manifest.js';
 import type { ArmPlan } from '../../schemas/arm-plan.js';
 import type { PageRendererInfo } from '../../schemas/page-protocol.js';
-import type { GateResult } from '../../schemas/bundle-files.js';
+import type { ConfigurationResult, GateResult } from '../../schemas/bundle-files.js';
 import type { ClaimVerdicts } from '../../schemas/evidence-manifest.js';
 import type { ComputedMetrics } from '../mechanisms/compute-metrics.js';
 import type { Measurement } from '../run/measure.js';
@@ -27,10 +27,11 @@ export interface BundleInputs {
   timing: TimingAnalysis;
   computed: ComputedMetrics;
   gates: GateResult[];
+  configuration: ConfigurationResult[];
   verdicts: ClaimVerdicts;
   limitations: Limitation[];
   adapterClass: Files.AdapterClass;
-  browser: { version: string; flags: string[]; automationSurface: string };
+  browser: { runtime: Files.RuntimeKind; version: string; flags: string[]; automationSurface: string };
   startedAt: string;
   finishedAt: string;
   producer: { workerId: string; host: string; lane: string };
@@ -106,6 +107,7 @@ export async function buildBundle(inp: BundleInputs): Promise<BuiltBundle> {
   const limitSrc = `GPUDevice.limits on ${adapter}`;
   const rendererInfo: Files.RendererInfo = {
     ...header,
+    runtime: inp.browser.runtime,
     browser: { version: inp.browser.version, userAgent: m.info.userAgent, flags: inp.browser.flags },
     adapter: m.info.adapter,
     adapterClass: inp.adapterClass,
@@ -122,12 +124,12 @@ export async function buildBundle(inp: BundleInputs): Promise<BuiltBundle> {
     files.push(...sweep.files);
     images.push(...sweep.images);
   }
-  const gatesFile: Files.GatesFile = { ...header, gates: inp.gates };
+  const gatesFile: Files.GatesFile = { ...header, gates: inp.gates, configuration: inp.configuration };
   const normative: [string, z.ZodType, unknown][] = [
     ['renderer-info.json', Files.RendererInfo, rendererInfo],
     ['pipeline-graph.json', Files.PipelineGraph, pipelineGraph(header, m, manifest.graph.kind)],
     ['performance-envelope.json', Files.PerformanceEnvelope, performanceEnvelope(header, m, timing, manifest, computed.set, inp.adapterClass, adapter)],
-    ['frame-trace.json', Files.FrameTrace, frameTrace(header, m, adapter)],
+    ['frame-trace.json', Files.FrameTrace, frameTrace(header, m, manifest, adapter)],
     ['render-targets.json', Files.RenderTargets, { ...header, targets }],
     ['visual-errors.json', Files.VisualErrors, { ...header, comparisons: [] }],
     ['mechanism-metrics.json', Files.MechanismMetrics, { ...header, metrics: computed.set.metrics, unavailable: computed.set.unavailable }],
@@ -157,6 +159,7 @@ export async function buildBundle(inp: BundleInputs): Promise<BuiltBundle> {
     startedAt: inp.startedAt,
     finishedAt: inp.finishedAt,
     automationSurface: inp.browser.automationSurface,
+    runtime: inp.browser.runtime,
     identities: identity,
     events: m.events,
     workloadManifestSha256: sha256(manifestBody),

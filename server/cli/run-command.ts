@@ -3,6 +3,7 @@ import path from 'node:path';
 import { configFromEnv, type ServiceConfig } from '../config.js';
 import { packageVersion } from '../package-info.js';
 import { writeHtmlReport } from '../report/html-report.js';
+import { loadLedgers } from '../claims/claims-ledgers.js';
 import { collectManifestFiles, loadManifest } from './manifest-files.js';
 import { baselineRegressions, gatePoint } from '../gates/baseline-regressions.js';
 import { baselineSource, type BaselineSource } from './baseline-source.js';
@@ -10,6 +11,11 @@ import { EXIT, type ExitCode } from './exit-codes.js';
 import { reportToGitHub } from './github-actions.js';
 import { junitXml, runResults, summaryMarkdown, type WorkloadOutcome } from './reports.js';
 import { defineSubcommand, UsageError } from './subcommand.js';
+
+/** `--runtime`: Chromium (the default) or the same page in Node on dawn.node. */
+const RUN_RUNTIMES = ['chromium', 'dawn'] as const;
+export type RunRuntime = (typeof RUN_RUNTIMES)[number];
+export const isRunRuntime = (v: unknown): v is RunRuntime => (RUN_RUNTIMES as readonly unknown[]).includes(v);
 
 export const runSubcommand = defineSubcommand({
   name: 'run',
@@ -21,6 +27,7 @@ export const runSubcommand = defineSubcommand({
     baseline: { type: 'string', value: '<dir|http://server>', description: "compare each workload with its baseline: the newest of its bundles in a folder, or a server's approved one" },
     report: { type: 'string', value: 'html', description: 'also write <out>/report/index.html: a static HTML report, images inlined' },
     'hardware-gpu': { type: 'boolean', description: 'use the real GPU adapter instead of SwiftShader (or RENDER_EVIDENCE_GPU=hardware)' },
+    runtime: { type: 'string', value: 'chromium|dawn', description: 'where the page runs: headless Chromium (default), or Node on dawn.node' },
   },
   notes: [
     "CHROME_PATH: the Chromium to drive (default /usr/bin/chromium, Debian's chromium package).",
@@ -29,13 +36,15 @@ export const runSubcommand = defineSubcommand({
   ],
   async run({ flags, positionals }) {
     if (flags.report !== undefined && flags.report !== 'html') throw new UsageError(`run: --report must be html, got ${flags.report}`);
+    const runtime = flags.runtime ?? 'chromium';
+    if (!isRunRuntime(runtime)) throw new UsageError(`run: --runtime must be chromium or dawn, got ${runtime}`);
     const config = configFromEnv(flags['hardware-gpu'] ? { hardwareGpu: true } : {});
-    return runCommand(positionals, { out: path.resolve(flags.out), strict: flags.strict, baseline: flags.baseline, report: flags.report === 'html', config });
+    return runCommand(positionals, { out: path.resolve(flags.out), strict: flags.strict, baseline: flags.baseline, report: flags.report === 'html', runtime, config });
   },
 });
 
 /** `render-evidence run`: the CI evidence job. Same code path as the service, no server. */
-export async function runCommand(inputs: string[], opts: { out: string; strict: boolean; baseline?: string | undefined; report: boolean; config: ServiceConfig }): Promise<ExitCode> {
+export async function runCommand(inputs: string[], opts: { out: string; strict: boolean; baseline?: string | undefined; report: boolean; runtime?: RunRuntime; config: ServiceConfig }): Promise<ExitCode> {
   const startedAt = new Date().toISOString();
   const files = await collectManifestFiles(inputs);
   if (files.length === 0) {
@@ -43,9 +52,12 @@ export async function runCommand(inputs: string[], opts: { out: string; strict: 
     return EXIT.notDone;
   }
   await mkdir(opts.out, { recursive: true });
-  // The browser stack is loaded when a run starts: help and usage errors need none of it.
-  const [{ failureOf, leavesBrowserInDoubt }, { RenderRuntime, runtimeOptionsFrom }, { runWorkload }] = await Promise.all([import('../run/failure.js'), import('../run/render-runtime.js'), import('../run/run-workload.js')]);
-  const runtime = new RenderRuntime(runtimeOptionsFrom(opts.config));
+  // The browser stack (or dawn.node) is loaded when a run starts: help and usage errors need none of it.
+  const [{ failureOf, leavesBrowserInDoubt }, { runWorkload }] = await Promise.all([import('../run/failure.js'), import('../run/run-workload.js')]);
+  const runtime =
+    opts.runtime === 'dawn'
+      ? await import('../dawn/dawn-runtime.js').then(({ DawnRuntime, dawnOptionsFrom }) => new DawnRuntime(dawnOptionsFrom(opts.config)))
+      : await import('../run/render-runtime.js').then(({ RenderRuntime, runtimeOptionsFrom }) => new RenderRuntime(runtimeOptionsFrom(opts.config)));
   const tty = process.stderr.isTTY === true;
   const outcomes: WorkloadOutcome[] = [];
   try {
@@ -64,8 +76,12 @@ export async function runCommand(inputs: string[], opts: { out: string; strict: 
         const run = await runWorkload(runtime, manifest, opts.out, (fraction, message) => {
           if (tty) process.stderr.write(`\r\x1b[2K${label} ${Math.round(fraction * 100)}% ${message}`);
         });
-        outcomes.push({ kind: 'bundle', file, workloadId: manifest.id, bundleId: run.bundleId, dir: run.dir, seconds: seconds(), gates: run.gates, verdicts: run.envelope.claimVerdicts, baseline: { status: 'not-compared' } });
+        outcomes.push({ kind: 'bundle', file, workloadId: manifest.id, skill: manifest.skill, bundleId: run.bundleId, dir: run.dir, seconds: seconds(), gates: run.gates, verdicts: run.envelope.claimVerdicts, baseline: { status: 'not-compared' } });
         const failed = run.gates.filter((g) => g.verdict === 'FAIL').length;
+        const ranOn = run.envelope.captureSessions[0]?.adapterClass;
+        if (manifest.requires?.adapterClass && ranOn !== manifest.requires.adapterClass) {
+          process.stderr.write(`${tty ? '\r\x1b[2K' : ''}${label}: requires a ${manifest.requires.adapterClass} adapter, ran on this ${ranOn} one: its timing gates are INSUFFICIENT_EVIDENCE\n`);
+        }
         process.stderr.write(`${tty ? '\r\x1b[2K' : ''}${label}: ${run.bundleId} (${run.gates.length - failed}/${run.gates.length} gates not failed, ${seconds().toFixed(1)} s)\n`);
       } catch (err) {
         const { kind, reason } = failureOf(err);
@@ -81,7 +97,7 @@ export async function runCommand(inputs: string[], opts: { out: string; strict: 
   const notMeasured = outcomes.some((o) => o.kind === 'error');
   const gateFailed = outcomes.some((o) => o.kind === 'bundle' && o.gates.some((g) => g.verdict === 'FAIL' || (opts.strict && g.verdict === 'INSUFFICIENT_EVIDENCE')));
   const code = notMeasured ? EXIT.notDone : gateFailed ? EXIT.failed : regressed ? EXIT.regressed : EXIT.ok;
-  const summary = summaryMarkdown(outcomes, code);
+  const summary = summaryMarkdown(outcomes, code, await loadLedgers());
   const results = runResults(outcomes, { outDir: opts.out, version: packageVersion(), startedAt, finishedAt: new Date().toISOString(), exitCode: code, strict: opts.strict, baseline: opts.baseline });
   await writeFile(path.join(opts.out, 'junit.xml'), junitXml(outcomes, opts.strict));
   await writeFile(path.join(opts.out, 'summary.md'), summary);

@@ -26,7 +26,8 @@ export interface Subcommand<F extends Record<string, Flag> = Record<string, Flag
   flags: F;
   /** Lines printed after the flags: environment variables, examples. */
   notes?: string[];
-  run(args: { flags: FlagValues<F>; positionals: string[] }): Promise<number>;
+  /** `args` is the command line after the subcommand's name, for a subcommand that parses its own (once they passed the declared flags). */
+  run(args: { flags: FlagValues<F>; positionals: string[]; args: string[] }): Promise<number>;
 }
 
 export function defineSubcommand<F extends Record<string, Flag>>(command: Subcommand<F>): Subcommand<F> {
@@ -63,7 +64,7 @@ export const wantsHelp = (args: string[]) => {
 };
 
 /** Parse a subcommand's arguments against its declaration; every refusal is a UsageError naming the flag. */
-export function parseSubcommand<F extends Record<string, Flag>>(c: Subcommand<F>, args: string[]): { flags: FlagValues<F>; positionals: string[] } {
+export function parseSubcommand<F extends Record<string, Flag>>(c: Subcommand<F>, args: string[]): { flags: FlagValues<F>; positionals: string[]; args: string[] } {
   const options = Object.fromEntries(Object.entries(c.flags).map(([name, f]) => [name, { type: f.type }]));
   let parsed: ReturnType<typeof parseArgs>;
   try {
@@ -81,5 +82,5 @@ export function parseSubcommand<F extends Record<string, Flag>>(c: Subcommand<F>
   if (c.positionals && parsed.positionals.length < c.positionals.min) throw new UsageError(`${c.name}: ${c.positionals.missing}`, c as unknown as Subcommand);
   if (!c.positionals && parsed.positionals.length > 0) throw new UsageError(`${c.name} takes no arguments, got ${parsed.positionals.join(' ')}`, c as unknown as Subcommand);
   const values = Object.fromEntries(Object.entries(c.flags).map(([name, f]) => [name, parsed.values[name] ?? (f.type === 'boolean' ? false : undefined)]));
-  return { flags: values as FlagValues<F>, positionals: parsed.positionals };
+  return { flags: values as FlagValues<F>, positionals: parsed.positionals, args };
 }

@@ -56,12 +56,13 @@ export function workloadTable(rows: Raw[], empty: string): Raw {
   </table></div>`;
 }
 
-/** Every workload's latest run, filterable, with the live job list and the workers. */
-export function overviewPage(histories: BundleSummary[][], baselines: Map<string, BundleSummary>, filter: OverviewFilter, workers: WorkerInfo[]): string {
+/** Every workload's latest run, filterable, with the live job list, the workers and the claims coverage. */
+export function overviewPage(histories: BundleSummary[][], baselines: Map<string, BundleSummary>, filter: OverviewFilter, workers: WorkerInfo[], ledgerSkills: string[] = []): string {
   const all = histories.map((h) => h[0]!);
   const shown = histories.filter((h) => matches(h[0]!, filter));
   const rows = workloadRows(shown, baselines);
-  const body = html`<header><h1>render-evidence</h1><p>${shown.length} of ${all.length} workload(s). Verdicts are computed from gates measured in each run.</p></header>
+  const body = html`<header><h1>render-evidence</h1><p>${shown.length} of ${all.length} workload(s). Verdicts are computed from gates measured in each run.</p>
+    ${ledgerSkills.length ? html`<nav aria-label="Claims coverage"><p>Claims coverage: ${ledgerSkills.map((s, i) => html`${i ? ', ' : ''}<a href="/coverage/${encodeURIComponent(s)}">${s}</a>`)}</p></nav>` : ''}</header>
   <form class="filters" method="get" action="/" aria-label="Filter workloads">
     ${select('skill', 'Skill', [...new Set(all.map((b) => b.skill))].sort(), filter.skill)}
     ${select('verdict', 'Verdict', ['PASS', 'FAIL', 'INSUFFICIENT_EVIDENCE', 'NOT_CLAIMED'], filter.verdict)}

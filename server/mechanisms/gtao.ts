@@ -1,7 +1,9 @@
 import { gtaoAccuracyMetrics } from './gtao-accuracy.js';
 import { gtaoDerivedMetrics } from './gtao-derived.js';
+import { gtaoPhysicsMetrics } from './gtao-physics.js';
 import { gtaoPlacementMetrics } from './gtao-placement.js';
 import { gtaoReconstructionMetrics } from './gtao-reconstruction.js';
+import { gtaoShaderMetrics } from './gtao-shaders.js';
 import { gtaoTemporalMetrics } from './gtao-temporal.js';
 import type { MetricInputs, MetricSet } from './metric-set.js';
 
@@ -13,4 +15,6 @@ export function gtaoMetrics(inputs: MetricInputs, out: MetricSet): void {
   gtaoReconstructionMetrics(inputs, out);
   gtaoTemporalMetrics(inputs, out);
   gtaoAccuracyMetrics(inputs, out);
+  gtaoShaderMetrics(inputs, out);
+  gtaoPhysicsMetrics(inputs, out);
 }

@@ -8,12 +8,12 @@ import { limitationsOf } from '../bundle/limitations.js';
 import { writeBundle } from '../bundle/write-bundle.js';
 import { claimVerdicts } from '../gates/claim-verdicts.js';
 import { effectiveGates } from '../gates/effective-gates.js';
-import { evaluateGate } from '../gates/evaluate-gates.js';
+import { evaluateConfiguration, evaluateGate } from '../gates/evaluate-gates.js';
 import { computeMetrics } from '../mechanisms/compute-metrics.js';
-import { PageCallError } from '../browser/browser-driver.js';
+import { PageCallError } from '../browser/page-session.js';
 import { measure, type Progress } from './measure.js';
-import type { RenderRuntime } from './render-runtime.js';
 import { analyseTiming } from './timing-analysis.js';
+import type { WorkloadRuntime } from './workload-runtime.js';
 
 export interface RunResult {
   bundleId: string;
@@ -33,7 +33,7 @@ export interface RunControl {
 }
 
 /** The one path from a validated manifest to a written, verified bundle (CLI and service alike). */
-export async function runWorkload(runtime: RenderRuntime, manifest: WorkloadManifest, outDir: string, progress: Progress = () => undefined, control: RunControl = {}): Promise<RunResult> {
+export async function runWorkload(runtime: WorkloadRuntime, manifest: WorkloadManifest, outDir: string, progress: Progress = () => undefined, control: RunControl = {}): Promise<RunResult> {
   const { signal } = control;
   const cancelled = () => new PageCallError(`cancelled: ${String(signal?.reason ?? 'aborted')}`, 'cancelled');
   if (signal?.aborted) throw cancelled();
@@ -53,6 +53,7 @@ export async function runWorkload(runtime: RenderRuntime, manifest: WorkloadMani
     const computed = computeMetrics(measurement, manifest, timing, adapter);
     const ctx = { adapterClass, unavailable: computed.set.unavailable };
     const gates = effectiveGates(manifest).map((g) => evaluateGate(g, computed.set.metrics[g.metric], ctx));
+    const configuration = (manifest.configuration ?? []).map((c) => evaluateConfiguration(c, computed.set.metrics[c.metric], ctx));
     const verdicts = claimVerdicts(gates, { adapterClass, timestampQuerySupported: measurement.info.timestampQuerySupported });
     if (session.blockedRequests.length > 0) {
       measurement.events.push({ at: new Date().toISOString(), event: 'requests-blocked', detail: session.blockedRequests.map((b) => `${b.url} (${b.blockedBy})`).join(' ') });
@@ -63,10 +64,11 @@ export async function runWorkload(runtime: RenderRuntime, manifest: WorkloadMani
       timing,
       computed,
       gates,
+      configuration,
       verdicts,
-      limitations: limitationsOf(measurement, adapterClass, timing),
+      limitations: limitationsOf(measurement, adapterClass, timing, driver.runtime, manifest.requires),
       adapterClass,
-      browser: { version: driver.version, flags: driver.flags, automationSurface: `puppeteer-core + ${driver.version} headless` },
+      browser: { runtime: driver.runtime, version: driver.version, flags: driver.flags, automationSurface: driver.automationSurface },
       startedAt,
       finishedAt: new Date().toISOString(),
       producer: control.producer ?? { workerId: `cli-${process.pid}`, host: os.hostname(), lane: 'local' },

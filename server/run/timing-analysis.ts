@@ -1,55 +1,139 @@
-import { resolveFramePolicy, type WorkloadManifest } from '../../schemas/manifest.js';
-import { bootstrapCi, median, relativeHalfWidth, summarize, type BootstrapCi, type Summary } from '../stats/statistics.js';
+import { resolveFramePolicy, type FramePolicy, type WorkloadManifest } from '../../schemas/manifest.js';
+import { medianConfidenceSequence, minimumDetectableEffect, type MedianSequenceInterval } from '../stats/confidence-sequence.js';
+import { coefficientOfVariation, mean, quantile, ratioBounds, relativeHalfWidth } from '../stats/statistics.js';
 import type { GroupStop, Measurement } from './measure.js';
-import { armTimes, groupValues, type TimedSample } from './sampling-plan.js';
+import { armTimes, framesPerArmPerRound, groupValues, positionEffect, type TimedSample, type TimingGroup } from './sampling-plan.js';
+
+/** The power a minimum detectable effect is stated at (the usual 80%, Cohen 1988). */
+export const MDE_POWER = 0.8;
+
+export interface ArmSummary {
+  n: number;
+  mean: number;
+  p50: number;
+  p95: number;
+  min: number;
+  max: number;
+  cv: number;
+  /** The median's confidence sequence at the manifest's confidence. */
+  medianCi: MedianSequenceInterval;
+}
 
 export interface GroupTiming {
   metric: string;
   baseline: string | null;
   candidate: string;
-  /** Paired deltas for a pair, frame times for a single arm. */
+  /** Round deltas for a pair, frame times for a single arm. */
   n: number;
-  ci: BootstrapCi | null;
+  /** The interval the stop was decided on (absent when no unit was measured). */
+  ci: MedianSequenceInterval | null;
   stop: GroupStop;
   achieved: { relativeHalfWidth: number; halfWidthMs: number } | null;
+  /** Median excess of each place in the round over the round median (ms), NaN where no round was complete. */
+  positionEffectMs: number[];
+  /** Minimum detectable effect at the run's frames per arm and at multiples of it (ms, Infinity where none is decidable). */
+  mde: { framesPerArm: number; ms: number }[];
+}
+
+/** A paired delta as a share of the reference delta: what an equivalence gate compares with its margin. */
+export interface DeltaShare {
+  metric: string;
+  candidate: string;
+  reference: string;
+  estimate: number;
+  /** Absent with the reason when the share cannot be bounded. */
+  interval: { low: number; high: number; confidence: number } | null;
+  reason: string;
 }
 
 export interface TimingAnalysis {
-  arms: { name: string; summary: Summary | null }[];
+  arms: { name: string; summary: ArmSummary | null }[];
   groups: GroupTiming[];
+  shares: DeltaShare[];
   missingTimestamps: number;
   gpuMsSum: number;
   efficiency: number;
 }
 
-/** Final statistics with the full bootstrap; seeded by the manifest, so reruns agree. */
+/** Frame times of one arm: descriptive statistics and the median's confidence sequence. */
+export function armSummary(times: readonly number[], policy: FramePolicy): ArmSummary {
+  return {
+    n: times.length,
+    mean: mean(times),
+    p50: quantile(times, 0.5),
+    p95: quantile(times, 0.95),
+    min: quantile(times, 0),
+    max: quantile(times, 1),
+    cv: coefficientOfVariation(times),
+    medianCi: medianConfidenceSequence(times, { confidence: policy.confidence, horizon: Math.max(policy.maxSamples, times.length) }),
+  };
+}
+
+/**
+ * MDE of a group's statistic at a frame count per arm, from its own units about their median.
+ * At the run's frame cap the sequence is the one the run used; a larger count projects a run whose
+ * cap (and so whose sequence) is that count.
+ */
+export function groupMde(units: readonly number[], g: TimingGroup, framesPerArm: number, policy: FramePolicy): number {
+  const n = g.baseline === null ? framesPerArm : Math.floor(framesPerArm / framesPerArmPerRound(g));
+  const horizon = Math.max(n, g.baseline === null ? policy.maxSamples : Math.ceil(policy.maxSamples / framesPerArmPerRound(g)));
+  return minimumDetectableEffect(units, n, { confidence: policy.confidence, horizon, power: MDE_POWER });
+}
+
+/**
+ * The candidate's delta as a share of the reference delta, at the manifest's confidence jointly:
+ * each median's confidence sequence at 1 - (1 - confidence) / 2 (Bonferroni), then the ratio's
+ * corners. An equivalence gate on it is two one-sided tests (Schuirmann 1987): the interval inside
+ * (-margin, margin) rejects both |share| >= margin hypotheses at once.
+ */
+export function deltaShare(metric: string, referenceMetric: string, delta: { units: number[]; horizon: number }, ref: { units: number[]; horizon: number }, confidence: number): DeltaShare {
+  const each = 1 - (1 - confidence) / 2;
+  const d = medianConfidenceSequence(delta.units, { confidence: each, horizon: delta.horizon });
+  const r = medianConfidenceSequence(ref.units, { confidence: each, horizon: ref.horizon });
+  const base = { metric: `${metric}.share-of-${referenceMetric}`, candidate: metric, reference: referenceMetric, estimate: d.estimate / r.estimate };
+  const bounds = ratioBounds(d, r);
+  if (![d.low, d.high, r.low, r.high].every(Number.isFinite)) return { ...base, interval: null, reason: `a ${each * 100}% confidence sequence is still unbounded (${d.n} and ${r.n} round deltas): more rounds are needed` };
+  if (!bounds) return { ...base, interval: null, reason: `the reference delta ${referenceMetric} is not above 0 at ${each * 100}% ([${r.low}, ${r.high}] ms): it states no cost to take a share of` };
+  return { ...base, interval: { ...bounds, confidence }, reason: `median ${metric} / median ${referenceMetric}, each bounded by its ${each * 100}% confidence sequence (Bonferroni: ${confidence * 100}% jointly), interval arithmetic at the corners` };
+}
+
+/** Final statistics: the intervals the stop rule decided on, the position effect and what more frames would buy. */
 export function analyseTiming(m: Measurement, manifest: WorkloadManifest): TimingAnalysis {
   const samples = m.samples as TimedSample[];
-  const seed = manifest.seed;
-  const { confidence } = resolveFramePolicy(manifest.framePolicy);
+  const policy = resolveFramePolicy(manifest.framePolicy);
   const arms = m.plan.arms
     .filter((a) => a.timed)
     .map((a) => {
       const times = armTimes(samples, a.name);
-      return { name: a.name, summary: times.length > 0 ? summarize(times, seed) : null };
+      return { name: a.name, summary: times.length > 0 ? armSummary(times, policy) : null };
     });
   const groups = m.groups.map((g, i) => {
-    const values = groupValues(samples, i, g);
-    const ci = values.length > 0 ? bootstrapCi(values, median, { seed, confidence }) : null;
+    const stop = m.stop.groups[i]!;
+    const units = groupValues(samples, i, g);
+    const ci = stop.ci && stop.ci.n > 0 ? stop.ci : null;
+    const bounded = ci !== null && Number.isFinite(ci.low) && Number.isFinite(ci.high);
     return {
       metric: g.metric,
       baseline: g.baseline,
       candidate: g.candidate,
-      n: values.length,
+      n: units.length,
       ci,
-      stop: m.stop.groups[i]!,
-      achieved: ci ? { relativeHalfWidth: relativeHalfWidth(ci), halfWidthMs: (ci.high - ci.low) / 2 } : null,
+      stop,
+      achieved: ci && bounded ? { relativeHalfWidth: relativeHalfWidth(ci), halfWidthMs: (ci.high - ci.low) / 2 } : null,
+      positionEffectMs: positionEffect(samples, i, g),
+      mde: [1, 2, 4].map((k) => ({ framesPerArm: k * stop.framesPerArm, ms: groupMde(units, g, k * stop.framesPerArm, policy) })),
     };
   });
   const gpuMsSum = m.samples.reduce((s, x) => s + (x.gpuMs ?? 0), 0);
+  const reference = manifest.comparison?.reference;
+  const unitsOf = (metric: string) => {
+    const i = m.groups.findIndex((g) => g.metric === metric);
+    return { units: groupValues(samples, i, m.groups[i]!), horizon: m.stop.groups[i]!.horizon };
+  };
   return {
     arms,
     groups,
+    shares: reference ? [deltaShare(manifest.comparison!.metric, reference.metric, unitsOf(manifest.comparison!.metric), unitsOf(reference.metric), policy.confidence)] : [],
     missingTimestamps: m.samples.filter((s) => s.gpuMs === null).length,
     gpuMsSum,
     efficiency: m.samplingWallMs > 0 ? gpuMsSum / m.samplingWallMs : NaN,

@@ -45,7 +45,7 @@ describe('render-evidence CLI conventions', () => {
   });
 
   it('verify with no argument says so; run without --out says so; an unknown command is named', async () => {
-    expect(await inProcess(['verify'])).toMatchObject({ code: 2, stderr: expect.stringContaining('verify: needs at least one bundle folder') });
+    expect(await inProcess(['verify'])).toMatchObject({ code: 2, stderr: expect.stringContaining('verify: needs at least one bundle or calibration folder') });
     expect(await inProcess(['run', 'workloads'])).toMatchObject({ code: 2, stderr: expect.stringContaining('run needs --out <dir>') });
     const unknown = await inProcess(['frobnicate']);
     expect(unknown.code).toBe(2);

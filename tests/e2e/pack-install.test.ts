@@ -50,7 +50,7 @@ describe('the packed tarball installs into an empty folder and runs a workload t
   }, 420_000);
 
   it('ships the built output, the renderer page, the JSON Schemas and the licence, and no sources or tests', () => {
-    for (const f of ['bin/render-evidence.js', 'dist/server/cli/cli.js', 'dist/server/library.js', 'renderer-page/index.html', 'renderer-page/dist/harness.js', 'schemas/json/evidence-manifest.schema.json', 'schemas/json/run-results.schema.json', 'LICENSE', 'package.json']) {
+    for (const f of ['bin/render-evidence.js', 'dist/server/cli/cli.js', 'dist/server/library.js', 'renderer-page/index.html', 'renderer-page/dist/harness.js', 'schemas/json/evidence-manifest.schema.json', 'schemas/json/run-results.schema.json', 'claims/threejs-procedural-vfx.json', 'LICENSE', 'package.json']) {
       expect(packed, f).toContain(f);
     }
     expect(packed.filter((f) => f.endsWith('.ts') || f.startsWith('tests/') || f.endsWith('.map'))).toEqual([]);

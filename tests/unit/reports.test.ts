@@ -3,6 +3,7 @@ import { junitXml, runResults, summaryMarkdown, type WorkloadOutcome } from '../
 import { annotations } from '../../server/cli/github-actions.js';
 import { RunResults, type BaselineComparison } from '../../schemas/run-results.js';
 import type { GateResult } from '../../schemas/bundle-files.js';
+import { ClaimsLedger } from '../../schemas/claims-ledger.js';
 import type { ClaimVerdicts } from '../../schemas/evidence-manifest.js';
 
 function g(id: string, verdict: GateResult['verdict'], reason = `${id} reason`): GateResult {
@@ -19,6 +20,7 @@ const bundle = (workloadId: string, gates: GateResult[], baseline: BaselineCompa
   kind: 'bundle',
   file: `${workloadId}.json`,
   workloadId,
+  skill: 'threejs-ambient-contact-shading',
   bundleId: `${workloadId}-b1`,
   dir: `/out/${workloadId}-b1`,
   seconds: 1.5,
@@ -132,5 +134,26 @@ describe('GitHub Actions annotations', () => {
     ]);
     expect(annotations(outcomes, false, '/repo').filter((l) => l.includes('attributed'))).toEqual([]);
     expect(annotations(outcomes, true, '/repo').filter((l) => l.includes('attributed'))).toHaveLength(1);
+  });
+});
+
+describe('summaryMarkdown: seed claims', () => {
+  const ledger = ClaimsLedger.parse({
+    ledgerVersion: 1,
+    skill: 'threejs-ambient-contact-shading',
+    seed: 'seed.txt',
+    coverage: 'complete',
+    claims: [
+      { id: 'taps-formula', quote: '2 * D * S', section: 'Quality gates', kind: 'numeric-formula', status: 'gated', gates: [{ workload: 'gtao', gate: 'taps' }] },
+      { id: 'budget', quote: 'deltaAO <= budget', section: 'Budget', kind: 'budget', status: 'hardware-only', gates: [{ workload: 'gtao', gate: 'budget' }] },
+      { id: 'abi', quote: 'latch the snapshot', section: 'Physics', kind: 'identity-contract', status: 'not-gated', reason: 'no physics ABI in the harness' },
+    ],
+  });
+
+  it('lists the claims each bundle answers with the verdicts of its gates, and the skill coverage', () => {
+    const md = summaryMarkdown(outcomes, 1, [ledger]);
+    expect(md).toContain('- threejs-ambient-contact-shading: gated 1 / hardware-only 1 / not-gated 1 of 3 (67% gated or hardware-only)');
+    expect(md).toContain('- gtao: taps-formula (gated; taps PASS); budget (hardware-only; budget FAIL)');
+    expect(md).not.toContain('- plate:');
   });
 });
