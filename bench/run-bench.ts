@@ -8,6 +8,7 @@ import { processTreeRssBytes } from '../server/browser/process-rss.js';
 import { RenderRuntime, runtimeOptionsFrom } from '../server/run/render-runtime.js';
 import { runWorkload } from '../server/run/run-workload.js';
 import { dashboardScale } from './dashboard-scale.js';
+import { aaCalibration } from './aa-calibration.js';
 import { measurementTrade } from './measurement-trade.js';
 import { workerThroughput } from './worker-throughput.js';
 import { startService, type Service } from '../server/service.js';
@@ -155,6 +156,7 @@ await coldVersusWarm(out);
   const runtime = new RenderRuntime(driverOptions);
   try {
     await measurementTrade(runtime, out);
+    await aaCalibration(runtime, out);
   } finally {
     await runtime.close();
   }
