@@ -52,8 +52,10 @@ function overallReason(stops: GroupStop[]): StopReason {
 const ROUNDS_PER_LOOK = 1;
 
 /** The one place the run asks the page to render: these arms, back to back, one timestamp sample each. */
-function renderFrames(session: PageSession, arms: string[]): Promise<PageSample[]> {
-  return session.call('frames', [arms], z.array(PageSample));
+async function renderFrames(session: PageSession, arms: string[]): Promise<PageSample[]> {
+  const frames = await session.call('frames', [arms], z.array(PageSample));
+  if (frames.length !== arms.length) throw new PageCallError(`asked the page for ${arms.length} frames, got ${frames.length}`, 'protocol');
+  return frames;
 }
 
 /** Drive one page through init, build, warm-up, auto-sampling and readback. */

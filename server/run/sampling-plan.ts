@@ -187,7 +187,6 @@ export async function sampleUntilStopped<F extends { gpuMs: number | null }>(inp
     const active = groups.map((g, i) => ({ g, i })).filter(({ i }) => stops[i] === undefined);
     const planned = lookFrames(active, input.seed, round, roundsPerLook);
     const frames = await input.render(planned.map((o) => o.arm));
-    if (frames.length !== planned.length) throw new RangeError(`asked for ${planned.length} frames, got ${frames.length}`);
     frames.forEach((f, k) => samples.push({ ...f, ...planned[k]! }));
     const elapsedSeconds = input.elapsedSeconds();
     for (const { g, i } of active) {

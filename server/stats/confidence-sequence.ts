@@ -21,7 +21,7 @@
  * (a continuous one; with ties each side still holds at level alpha), so heavy tails cost nothing.
  */
 
-import { median, mulberry32 } from './statistics.js';
+import { median, mulberry32, quantile } from './statistics.js';
 
 export interface MedianSequenceInterval {
   estimate: number;
@@ -178,10 +178,9 @@ export function minimumDetectableEffect(units: readonly number[], n: number, opt
   }
   const pi = lo;
   const m = median(sorted);
-  // Quantiles of the empirical distribution (inverse CDF, no interpolation): a fraction pi of units lies at or below it.
-  const at = (q: number) => sorted[Math.min(sorted.length - 1, Math.max(0, Math.ceil(q * sorted.length) - 1))]!;
+  // Beyond the data below its smallest unit; inside it, quantiles interpolated between order statistics.
   if (pi * sorted.length < 1) return Infinity;
-  return Math.max(m - at(pi), at(1 - pi) - m);
+  return Math.max(m - quantile(sorted, pi), quantile(sorted, 1 - pi) - m);
 }
 
 /** A stable uint32 from (seed, a, b): seeds a per-round draw independent of how rounds are batched into looks. */
