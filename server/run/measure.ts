@@ -2,13 +2,12 @@ import { z } from 'zod';
 import type { ArmPlan } from '../../schemas/arm-plan.js';
 import { resolveFramePolicy, type WorkloadManifest } from '../../schemas/manifest.js';
 import { PageBuildResult, PageReadback, PageRendererInfo, PageSample } from '../../schemas/page-protocol.js';
-import type { PageSession } from '../browser/browser-driver.js';
-import { PageCallError } from '../browser/browser-driver.js';
-import type { HarnessServer } from '../harness/harness-server.js';
+import { PageCallError } from '../browser/page-session.js';
 import { buildIdentity } from '../bundle/source-closure.js';
 import { effectiveGates } from '../gates/effective-gates.js';
 import { planArms } from './arm-plan.js';
 import { loadReference, referenceKey, storeReference } from './reference-cache.js';
+import type { ReadbackIngest, RenderSession } from './workload-runtime.js';
 import { sampleUntilStopped, timingGroups, type GroupStop, type StopReason, type TimingGroup } from './sampling-plan.js';
 
 export type { GroupStop } from './sampling-plan.js';
@@ -52,14 +51,12 @@ function overallReason(stops: GroupStop[]): StopReason {
 const ROUNDS_PER_LOOK = 1;
 
 /** The one place the run asks the page to render: these arms, back to back, one timestamp sample each. */
-async function renderFrames(session: PageSession, arms: string[]): Promise<PageSample[]> {
-  const frames = await session.call('frames', [arms], z.array(PageSample));
-  if (frames.length !== arms.length) throw new PageCallError(`asked the page for ${arms.length} frames, got ${frames.length}`, 'protocol');
-  return frames;
+function renderFrames(session: RenderSession, arms: string[]): Promise<PageSample[]> {
+  return session.call('frames', [arms], z.array(PageSample));
 }
 
 /** Drive one page through init, build, warm-up, auto-sampling and readback. */
-export async function measure(session: PageSession, harness: HarnessServer, manifest: WorkloadManifest, progress: Progress = () => undefined): Promise<Measurement> {
+export async function measure(session: RenderSession, harness: ReadbackIngest, manifest: WorkloadManifest, progress: Progress = () => undefined): Promise<Measurement> {
   const events: Measurement['events'] = [];
   const note = (event: string, detail = '') => events.push({ at: new Date().toISOString(), event, detail });
   const info = await session.call('init', [], PageRendererInfo);
