@@ -31,5 +31,14 @@ export const AO_VIEW = {
   visibilityNoForeground: 'visibility-no-foreground',
   /** The first frame after a camera cut, and the same camera rendered with no history. */
   afterCut: 'hdr-after-cut',
+  /** With a display output: the lit HDR frame before the output transform (the `hdr` view is then display-referred). */
+  litHdr: 'lit-hdr',
   freshAtCut: 'hdr-fresh-at-cut',
 } as const;
+
+/**
+ * The UI overlay of a display output: opaque rows of constant colour, `rows` of every `period`
+ * device-pixel rows counted from the top, so the overlay crosses occluded and open pixels alike.
+ */
+export const AO_UI = { period: 8, rows: 2, color: [0.9, 0.2, 0.6] } as const;
+export const isUiRow = (y: number) => y % AO_UI.period < AO_UI.rows;

@@ -79,7 +79,15 @@ export const GtaoGraph = z.strictObject({
    */
   drawUntil: z.enum(['lit', 'visibility', 'prepass']).default('lit'),
   /** Known mistakes, each modelled so a negative test can catch it: AO as a final-colour multiply, ... */
-  aoComposition: z.enum(['indirect', 'final-multiply']).default('indirect'),
+  aoComposition: z.enum(['indirect', 'final-multiply', 'display-multiply']).default('indirect'),
+  /**
+   * `hdr`: the lit HDR frame is the output; `display`: one output owner tone-maps it (Reinhard) and
+   * encodes sRGB, then a UI overlay is composited over the display-referred frame. `display-multiply`
+   * above is the mistake of multiplying that finished frame, UI included, by the visibility.
+   */
+  output: z.enum(['hdr', 'display']).default('hdr'),
+  /** `once` (the seed's single tone-map/output owner) or the mistake of the pipeline transforming the displayed frame `twice`. */
+  outputTransform: z.enum(['once', 'twice']).default('once'),
   /** ... visibility read through each mesh's uv() instead of screenUV, ... */
   aoSampling: z.enum(['screen-uv', 'mesh-uv']).default('screen-uv'),
   /** ... and denoise() embedded in builtinAOContext instead of materialised once with rtt(). */

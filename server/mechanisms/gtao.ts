@@ -1,5 +1,6 @@
 import { gtaoAccuracyMetrics } from './gtao-accuracy.js';
 import { gtaoDerivedMetrics } from './gtao-derived.js';
+import { gtaoDisplayMetrics } from './gtao-display.js';
 import { gtaoPhysicsMetrics } from './gtao-physics.js';
 import { gtaoPlacementMetrics } from './gtao-placement.js';
 import { gtaoReconstructionMetrics } from './gtao-reconstruction.js';
@@ -17,4 +18,5 @@ export function gtaoMetrics(inputs: MetricInputs, out: MetricSet): void {
   gtaoAccuracyMetrics(inputs, out);
   gtaoShaderMetrics(inputs, out);
   gtaoPhysicsMetrics(inputs, out);
+  gtaoDisplayMetrics(inputs, out);
 }

@@ -106,6 +106,8 @@ export function litOutput(scene: THREE.Scene, camera: THREE.Camera, graph: GtaoG
   const litPass = pass(scene, camera);
   if (!chain) return { litPass, outputNode: litPass };
   if (graph.aoComposition === 'final-multiply') return { litPass, outputNode: litPass.mul(vec4(vec3(chain.screenVisibility), 1)) };
+  // The display-multiply mistake applies AO to the finished display frame instead (gtao-display.ts).
+  if (graph.aoComposition === 'display-multiply') return { litPass, outputNode: litPass };
   litPass.contextNode = builtinAOContext(chain.materialVisibility);
   return { litPass, outputNode: litPass };
 }

@@ -5,6 +5,7 @@ import type { ArmBuilder, ArmOf, PassDescription } from './types.js';
 import { describeTarget, hdrTarget, scenePass } from './targets.js';
 import { aoChain, countNodes, litOutput, type AoChain } from './gtao-chain.js';
 import { buildAoScene, scrambleUvs } from './gtao-scenes.js';
+import { displayOutput, outputTransforms } from './gtao-display.js';
 import { presentScene } from './gtao-physics.js';
 import { countShaderReadsOnFirstDraw } from './gtao-shaders.js';
 import { buildGtaoTemporal } from './gtao-temporal.js';
@@ -60,7 +61,9 @@ export const buildGtao: ArmBuilder<'gtao'> = (renderer, arm) => {
   let chain: AoChain | null = state === 'never' ? null : aoChain(scene, camera, graph, { normalMrt: has('normal-mrt'), denoise: has('denoise') });
   if (chain && state === 'zero-strength') chain.strength.value = 0;
   let lit = litOutput(scene, camera, graph, chain);
-  pipeline.outputNode = drawnOutput(graph.drawUntil, lit.outputNode, chain);
+  // A display output puts one output owner and the UI after the lit frame.
+  const present = (n: THREE.Node) => (graph.output === 'display' ? displayOutput(n, graph, chain) : n);
+  pipeline.outputNode = drawnOutput(graph.drawUntil, present(lit.outputNode), chain);
   const facts: Record<string, number> = {
     'built.transparent-materials': s.meshes.filter((m) => (m.mesh.material as THREE.Material).transparent).length,
     'built.camera-aspect': camera.aspect,
@@ -79,12 +82,20 @@ export const buildGtao: ArmBuilder<'gtao'> = (renderer, arm) => {
       lit.litPass.dispose();
       chain = null;
       lit = litOutput(scene, camera, graph, null);
-      pipeline.outputNode = lit.outputNode;
+      pipeline.outputNode = present(lit.outputNode);
       pipeline.needsUpdate = true;
     } else chain.strength.value = 0;
   }
 
   const views: OwnedView[] = [];
+  if (graph.output === 'display') {
+    facts['built.output-transforms'] = outputTransforms(pipeline);
+    const hdrPipeline = new THREE.RenderPipeline(renderer);
+    hdrPipeline.outputColorTransform = false;
+    hdrPipeline.outputNode = lit.outputNode;
+    const v = imageView(renderer, AO_VIEW.litHdr, 'lit-hdr', hdrPipeline, width, height, (d) => d());
+    views.push({ ...v, dispose: () => (v.dispose(), hdrPipeline.dispose()) });
+  }
   if (chain) {
     const c = chain;
     views.push(scalarView(renderer, AO_VIEW.visibility, 'ao-visibility', c.screenVisibility, width, height));
