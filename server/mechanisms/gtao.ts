@@ -5,6 +5,7 @@ import { gtaoPhysicsMetrics } from './gtao-physics.js';
 import { gtaoPlacementMetrics } from './gtao-placement.js';
 import { gtaoReconstructionMetrics } from './gtao-reconstruction.js';
 import { gtaoShaderMetrics } from './gtao-shaders.js';
+import { gtaoTraversalMetrics } from './gtao-traversals.js';
 import { gtaoTemporalMetrics } from './gtao-temporal.js';
 import type { MetricInputs, MetricSet } from './metric-set.js';
 
@@ -19,4 +20,5 @@ export function gtaoMetrics(inputs: MetricInputs, out: MetricSet): void {
   gtaoShaderMetrics(inputs, out);
   gtaoPhysicsMetrics(inputs, out);
   gtaoDisplayMetrics(inputs, out);
+  gtaoTraversalMetrics(inputs, out);
 }

@@ -8,6 +8,7 @@ import { buildAoScene, scrambleUvs } from './gtao-scenes.js';
 import { displayOutput, outputTransforms } from './gtao-display.js';
 import { presentScene } from './gtao-physics.js';
 import { countShaderReadsOnFirstDraw } from './gtao-shaders.js';
+import { countTraversals } from './gtao-traversals.js';
 import { buildGtaoTemporal } from './gtao-temporal.js';
 import { geometryView, imageView, nextFrame, scalarView, type OwnedView } from './gtao-views.js';
 
@@ -68,11 +69,12 @@ export const buildGtao: ArmBuilder<'gtao'> = (renderer, arm) => {
     'built.transparent-materials': s.meshes.filter((m) => (m.mesh.material as THREE.Material).transparent).length,
     'built.camera-aspect': camera.aspect,
   };
-  const draw = countShaderReadsOnFirstDraw(renderer, () => {
+  const frame = () => {
     nextFrame(renderer);
     renderer.setRenderTarget(target);
     pipeline.render();
-  }, facts);
+  };
+  const draw = countTraversals(s.meshes[0]!.mesh, countShaderReadsOnFirstDraw(renderer, frame, facts), facts);
 
   if (state === 'toggled' && chain) {
     draw();
