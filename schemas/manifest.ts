@@ -86,6 +86,11 @@ export const GtaoGraph = z.strictObject({
    * above is the mistake of multiplying that finished frame, UI included, by the visibility.
    */
   output: z.enum(['hdr', 'display']).default('hdr'),
+  /**
+   * Where occlusion comes from: `screen` GTAO (the production graph), or `authored-map`, the seed's
+   * first decision row: a static aoMap on every material and one forward scene render.
+   */
+  occlusion: z.enum(['screen', 'authored-map']).default('screen'),
   /** `once` (the seed's single tone-map/output owner) or the mistake of the pipeline transforming the displayed frame `twice`. */
   outputTransform: z.enum(['once', 'twice']).default('once'),
   /** ... visibility read through each mesh's uv() instead of screenUV, ... */

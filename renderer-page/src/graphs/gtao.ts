@@ -5,6 +5,7 @@ import type { ArmBuilder, ArmOf, PassDescription } from './types.js';
 import { describeTarget, hdrTarget, scenePass } from './targets.js';
 import { aoChain, countNodes, litOutput, type AoChain } from './gtao-chain.js';
 import { buildAoScene, scrambleUvs } from './gtao-scenes.js';
+import { buildAuthoredAo } from './gtao-authored.js';
 import { displayOutput, outputTransforms } from './gtao-display.js';
 import { presentScene } from './gtao-physics.js';
 import { countShaderReadsOnFirstDraw } from './gtao-shaders.js';
@@ -48,6 +49,7 @@ const isProbeArm = (arm: ArmOf<'gtao'>) => arm.role === 'primary' || arm.role ==
  */
 export const buildGtao: ArmBuilder<'gtao'> = (renderer, arm) => {
   refuseReversedDepth(renderer);
+  if (arm.graph.occlusion === 'authored-map') return buildAuthoredAo(renderer, arm);
   if (arm.graph.temporal !== 'off' || arm.graph.cameraCut !== 'none') return buildGtaoTemporal(renderer, arm);
   const { graph, width, height } = arm;
   const s = buildAoScene(graph, width / height);
