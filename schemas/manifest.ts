@@ -1,4 +1,5 @@
 import { z } from 'zod';
+import { FrameMode } from './page-protocol.js';
 import { ClaimName, LabelledNumber, Sha256, Slug } from './labelled.js';
 import { MATERIAL_PLATE_OPTIONS, MaterialAtlasGraph, MaterialColorGraph, MaterialInstancesGraph, MaterialLedgerGraph, MaterialProbeGraph, MaterialTerrainGraph } from './material-graphs.js';
 
@@ -283,6 +284,8 @@ export const ExplicitFramePolicy = z
     /** ... or within this many milliseconds (a delta near zero has no useful relative width). */
     targetAbsoluteHalfWidthMs: real(0, 1000).optional(),
     confidence: real(0.5, 0.999),
+    /** `pipelined` (default): frames back to back, as an application renders; `isolated`: the queue drained after each. */
+    frames: FrameMode.optional(),
   })
   .refine((p) => p.minSamples <= p.maxSamples, { message: 'minSamples must not exceed maxSamples', path: ['minSamples'] });
 export type FramePolicy = z.infer<typeof ExplicitFramePolicy>;
@@ -294,16 +297,28 @@ export const FRAME_POLICY_PRESETS = {
   exhaustive: { warmupFrames: 12, minSamples: 50, maxSamples: 2000, maxSeconds: 300, targetRelativeHalfWidth: 0.02, confidence: 0.99 },
 } as const satisfies Record<string, FramePolicy>;
 
-export const FramePolicy = z.union([ExplicitFramePolicy, z.strictObject({ mode: z.enum(['quick', 'standard', 'exhaustive']) })]);
+export const FramePolicy = z.union([ExplicitFramePolicy, z.strictObject({ mode: z.enum(['quick', 'standard', 'exhaustive']), frames: FrameMode.optional() })]);
 export type FramePolicyInput = z.infer<typeof FramePolicy>;
 
-export function resolveFramePolicy(p: FramePolicyInput): FramePolicy {
-  return 'mode' in p ? { ...FRAME_POLICY_PRESETS[p.mode] } : p;
+export function resolveFramePolicy(p: FramePolicyInput): FramePolicy & { frames: FrameMode } {
+  return 'mode' in p ? { ...FRAME_POLICY_PRESETS[p.mode], frames: p.frames ?? 'pipelined' } : { ...p, frames: p.frames ?? 'pipelined' };
 }
 
 export const Comparison = z
-  .strictObject({ metric: Slug, baseline: Arm, candidate: Arm })
-  .refine((c) => c.baseline.name !== c.candidate.name, { message: 'arms need distinct names', path: ['candidate', 'name'] });
+  .strictObject({
+    metric: Slug,
+    baseline: Arm,
+    candidate: Arm,
+    /**
+     * A third arm measured against the same baseline: its paired delta is the cost an equivalence
+     * gate must rule out, and `timing.<metric>.share-of-<reference.metric>` states the candidate's
+     * delta as a share of it.
+     */
+    reference: z.strictObject({ metric: Slug, arm: Arm }).optional(),
+  })
+  .refine((c) => c.baseline.name !== c.candidate.name, { message: 'arms need distinct names', path: ['candidate', 'name'] })
+  .refine((c) => !c.reference || ![c.baseline.name, c.candidate.name].includes(c.reference.arm.name), { message: 'arms need distinct names', path: ['reference', 'arm', 'name'] })
+  .refine((c) => !c.reference || c.reference.metric !== c.metric, { message: 'the reference needs a metric of its own', path: ['reference', 'metric'] });
 export type Comparison = z.infer<typeof Comparison>;
 
 export const GateComparison = z.enum(['<=', '>=', '<', '>', '==']);
@@ -414,6 +429,8 @@ const ManifestShape = z.strictObject({
     configuration: z.array(ConfigurationCheckSpec).max(MANIFEST_LIMITS.maxGates).optional(),
     seedValues: z.record(Slug, SeedValue).optional(),
     requires: WorkerRequirement.optional(),
+    /** The A/A self-check of this workload: `render-evidence calibrate` runs its arm against itself this many times. */
+    calibration: z.strictObject({ runs: int(2, 200) }).optional(),
   });
 
 export const WorkloadManifest = ManifestShape.superRefine((m, ctx) => {
@@ -499,6 +516,7 @@ function checkOverrides(m: z.infer<typeof ManifestShape>, ctx: z.RefinementCtx):
     if (!merged.success) for (const issue of merged.error.issues) ctx.addIssue({ code: 'custom', path: [...path, ...issue.path.map(String)], message: issue.message });
   };
   if (m.comparison) for (const side of ['baseline', 'candidate'] as const) check(m.comparison[side].params ?? {}, ['comparison', side, 'params']);
+  if (m.comparison?.reference) check(m.comparison.reference.arm.params ?? {}, ['comparison', 'reference', 'arm', 'params']);
   if (m.sweep) {
     check(m.sweep.baseline.params ?? {}, ['sweep', 'baseline', 'params']);
     const size = Object.values(m.sweep.parameters).reduce((n, values) => n * values.length, 1);
