@@ -1,9 +1,11 @@
 import { gtaoAccuracyMetrics } from './gtao-accuracy.js';
 import { gtaoDerivedMetrics } from './gtao-derived.js';
+import { gtaoDisplayMetrics } from './gtao-display.js';
 import { gtaoPhysicsMetrics } from './gtao-physics.js';
 import { gtaoPlacementMetrics } from './gtao-placement.js';
 import { gtaoReconstructionMetrics } from './gtao-reconstruction.js';
 import { gtaoShaderMetrics } from './gtao-shaders.js';
+import { gtaoTraversalMetrics } from './gtao-traversals.js';
 import { gtaoTemporalMetrics } from './gtao-temporal.js';
 import type { MetricInputs, MetricSet } from './metric-set.js';
 
@@ -17,4 +19,6 @@ export function gtaoMetrics(inputs: MetricInputs, out: MetricSet): void {
   gtaoAccuracyMetrics(inputs, out);
   gtaoShaderMetrics(inputs, out);
   gtaoPhysicsMetrics(inputs, out);
+  gtaoDisplayMetrics(inputs, out);
+  gtaoTraversalMetrics(inputs, out);
 }
