@@ -4,14 +4,13 @@ import path from 'node:path';
 import pino from 'pino';
 import { loadLedgers, coverageLine } from '../server/claims/claims-ledgers.js';
 import { configFromEnv } from '../server/config.js';
-import { processTreeRssBytes } from '../server/browser/process-rss.js';
 import { RenderRuntime, runtimeOptionsFrom } from '../server/run/render-runtime.js';
 import { runWorkload } from '../server/run/run-workload.js';
 import { dashboardScale } from './dashboard-scale.js';
 import { measurementTrade } from './measurement-trade.js';
+import { soak } from './soak.js';
 import { workerThroughput } from './worker-throughput.js';
 import { startService, type Service } from '../server/service.js';
-import type { JobStatus } from '../schemas/api.js';
 import { WorkloadManifest } from '../schemas/manifest.js';
 
 /** Benchmarks, measured side by side in one run. Nothing here is asserted: it is printed. */
@@ -98,51 +97,8 @@ async function cheapestBody(): Promise<string> {
   return JSON.stringify(manifest);
 }
 
-async function soak() {
-  const jobs = 100;
-  console.log(`\n## Soak: ${jobs} cheapest jobs (aurora-slab at 32x18, 8 vs 16 steps, 2-4 samples, no warm-up) through the HTTP service, all queued at once`);
-  const body = await cheapestBody();
-  const { service, base } = await benchService({ queueCap: jobs });
-  const { queue, runtime, store } = service;
-  const mib = (b: number) => b / 1024 / 1024;
-  // One memory sample per finished job: the service's own RSS and Chromium's whole process tree.
-  const samples: { finishedAt: number; service: number; chromium: number }[] = [];
-  const done = new Promise<void>((resolve) => {
-    const pending: Promise<void>[] = [];
-    queue.onChange((job: JobStatus) => {
-      if (job.state !== 'succeeded' && job.state !== 'failed') return;
-      const pid = runtime.browserProcess()?.pid;
-      pending.push(
-        (pid ? processTreeRssBytes(pid) : Promise.resolve(0)).then((chromium) => {
-          samples.push({ finishedAt: performance.now(), service: process.memoryUsage().rss, chromium });
-          if (samples.length === jobs) resolve();
-        }),
-      );
-    });
-  });
-  try {
-    const t0 = performance.now();
-    for (let i = 0; i < jobs; i++) {
-      const res = await fetch(`${base}/v1/workloads`, { method: 'POST', body, headers: { 'content-type': 'application/json' } });
-      if (res.status !== 202) throw new Error(`soak POST ${i} answered ${res.status}: ${await res.text()}`);
-    }
-    await done;
-    const failed = store.countByState('failed');
-    // Steady state: from the 10th finished job to the last, past the first launch and warm-up.
-    const steady = samples.slice(9);
-    const perMinute = ((steady.length - 1) / ((steady.at(-1)!.finishedAt - steady[0]!.finishedAt) / 60_000));
-    const mean = (xs: number[]) => xs.reduce((a, b) => a + b, 0) / xs.length;
-    const window = (xs: typeof samples) => `service ${mib(mean(xs.map((s) => s.service))).toFixed(0)} MiB, chromium ${mib(mean(xs.map((s) => s.chromium))).toFixed(0)} MiB`;
-    const peak = Math.max(...samples.map((s) => s.service + s.chromium));
-    console.log(`${jobs} jobs in ${seconds(t0).toFixed(1)} s, ${failed} failed, ${runtime.launches} browser launches (recycled every ${driverOptions.recycleAfterJobs} jobs)`);
-    console.log(`steady state ${perMinute.toFixed(1)} jobs/min (jobs 10-${jobs})`);
-    console.log(`RSS first 10 jobs: ${window(samples.slice(0, 10))}`);
-    console.log(`RSS last 10 jobs:  ${window(samples.slice(-10))}`);
-    console.log(`peak service + chromium RSS ${mib(peak).toFixed(0)} MiB`);
-  } finally {
-    await service.close();
-  }
-}
+/** Jobs in the soak; a shorter soak for a quick look: RENDER_EVIDENCE_BENCH_SOAK_JOBS=200. */
+const SOAK_JOBS = Number(process.env.RENDER_EVIDENCE_BENCH_SOAK_JOBS ?? 1000);
 
 const out = await mkdtemp(path.join(os.tmpdir(), 're-bench-out-'));
 console.log(`# render-evidence bench (${os.cpus().length} cores, ${config.hardwareGpu ? 'hardware' : 'software'} GPU flags)`);
@@ -159,6 +115,6 @@ await coldVersusWarm(out);
     await runtime.close();
   }
 }
-await soak();
+await soak(http, await cheapestBody(), SOAK_JOBS);
 await workerThroughput(http, await cheapestBody(), 40);
 await dashboardScale(config, http, driverOptions);
