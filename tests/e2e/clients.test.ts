@@ -15,7 +15,7 @@ const REQUEST_TIMEOUT_MS = 1500;
 
 let svc: TestService;
 beforeAll(async () => {
-  svc = await startService({ worker: false, rateLimitPerMinute: 0, queueCap: 1000, requestTimeoutMs: REQUEST_TIMEOUT_MS });
+  svc = await startService({ worker: false, rateLimitPerMinute: 0, maxEventLoopDelayMs: 0, queueCap: 1000, requestTimeoutMs: REQUEST_TIMEOUT_MS });
 });
 afterAll(async () => svc?.close());
 
@@ -71,7 +71,7 @@ describe('clients that hold the API', () => {
     const closing = svc.close();
     await Promise.all(streams.map((s) => s.ended));
     await closing;
-    svc = await startService({ worker: false, rateLimitPerMinute: 0, queueCap: 1000, requestTimeoutMs: REQUEST_TIMEOUT_MS });
+    svc = await startService({ worker: false, rateLimitPerMinute: 0, maxEventLoopDelayMs: 0, queueCap: 1000, requestTimeoutMs: REQUEST_TIMEOUT_MS });
   }, 60_000);
 
   it('answers 408 and closes the connection when a body or the headers never finish, and keeps serving others meanwhile', async () => {

@@ -76,7 +76,15 @@ const backends: [string, Backend][] = [
 describe.each(backends)('crash matrix on the %s queue (real processes, SIGKILL at each point)', (_name, backend) => {
   it('ends every accepted job exactly once with one verified bundle, no orphan or temporary folder, the index matching the folder', async () => {
     const { env: deployment, bundlesDir } = await backend.env();
-    const env = { ...deployment, RENDER_EVIDENCE_LEASE_MS: String(LEASE_MS), RENDER_EVIDENCE_MAX_ATTEMPTS: '10', RENDER_EVIDENCE_RETRY_BACKOFF_MS: '100', RENDER_EVIDENCE_RATE_LIMIT: '0' };
+    const env = {
+      ...deployment,
+      RENDER_EVIDENCE_LEASE_MS: String(LEASE_MS),
+      RENDER_EVIDENCE_MAX_ATTEMPTS: '10',
+      RENDER_EVIDENCE_RETRY_BACKOFF_MS: '100',
+      RENDER_EVIDENCE_RATE_LIMIT: '0',
+      // Load shedding answers 503 before a request reaches the queue: on a busy machine it would hide the submit points.
+      RENDER_EVIDENCE_MAX_EVENT_LOOP_DELAY_MS: '0',
+    };
     const processes: WorkerProcess[] = [];
     const accepted: string[] = [];
     // Each restarted API is armed with the next API point; the last one runs clean.

@@ -26,7 +26,7 @@ beforeAll(async () => {
   redis = await startRedis();
   shared = await mkdtemp(path.join(os.tmpdir(), 're-outage-bundles-'));
   const prefix = `re-outage-${randomUUID().slice(0, 8)}`;
-  api = await startService({ queueUrl: redis.url, queuePrefix: prefix, worker: false, bundlesDir: shared, leaseMs: LEASE_MS, rateLimitPerMinute: 0, maxAttempts: 5 });
+  api = await startService({ queueUrl: redis.url, queuePrefix: prefix, worker: false, bundlesDir: shared, leaseMs: LEASE_MS, rateLimitPerMinute: 0, maxEventLoopDelayMs: 0, maxAttempts: 5 });
   worker = spawnWorker({ RENDER_EVIDENCE_QUEUE: redis.url, RENDER_EVIDENCE_QUEUE_PREFIX: prefix, RENDER_EVIDENCE_BUNDLES: shared, RENDER_EVIDENCE_LEASE_MS: String(LEASE_MS), RENDER_EVIDENCE_MAX_ATTEMPTS: '5' });
 });
 
