@@ -13,7 +13,6 @@ import { workerThroughput } from './worker-throughput.js';
 import { startService, type Service } from '../server/service.js';
 import type { CaptureSessionDocument } from '../schemas/bundle-files.js';
 import { benchJob, harnessLine, IN_PAGE, loadManifest, phaseLine, phasesOf, sumPhases, type JobFigures } from './job-phases.js';
-import { WorkloadManifest } from '../schemas/manifest.js';
 
 /** Benchmarks, measured side by side in one run. Nothing here is asserted: it is printed. */
 
