@@ -4,15 +4,15 @@ import path from 'node:path';
 import pino from 'pino';
 import { loadLedgers, coverageLine } from '../server/claims/claims-ledgers.js';
 import { configFromEnv } from '../server/config.js';
-import { processTreeRssBytes } from '../server/browser/process-rss.js';
 import { RenderRuntime, runtimeOptionsFrom } from '../server/run/render-runtime.js';
-import { runWorkload } from '../server/run/run-workload.js';
 import { dashboardScale } from './dashboard-scale.js';
+import { aaCalibration } from './aa-calibration.js';
 import { measurementTrade } from './measurement-trade.js';
+import { soak } from './soak.js';
 import { workerThroughput } from './worker-throughput.js';
 import { startService, type Service } from '../server/service.js';
-import type { JobStatus } from '../schemas/api.js';
-import { WorkloadManifest } from '../schemas/manifest.js';
+import type { CaptureSessionDocument } from '../schemas/bundle-files.js';
+import { benchJob, harnessLine, IN_PAGE, loadManifest, phaseLine, phasesOf, sumPhases, type JobFigures } from './job-phases.js';
 
 /** Benchmarks, measured side by side in one run. Nothing here is asserted: it is printed. */
 
@@ -28,18 +28,40 @@ async function benchService(over: Partial<typeof config> = {}): Promise<{ servic
   const service = await startService({ ...http, host: '127.0.0.1', port: 0, dataDir, bundlesDir: path.join(dataDir, 'bundles'), ...over }, pino({ level: 'warn' }));
   return { service, base: service.url };
 }
-const load = async (f: string) => WorkloadManifest.parse(JSON.parse(await readFile(f, 'utf8')));
 const seconds = (t0: number) => (performance.now() - t0) / 1000;
 
 async function harnessEfficiency(out: string) {
-  console.log('\n## Harness efficiency (sum of GPU timestamp time / wall time during sampling)');
+  console.log('\n## Harness efficiency (GPU timestamp time / sampling wall) and overhead ((sampling wall - GPU time) / frames)');
+  console.log('per-frame method: one round per page call, each frame on a drained queue; blocks: one call per look of the stopping rule, frames pipelined');
   const runtime = new RenderRuntime(driverOptions);
   try {
     for (const f of WORKLOADS) {
-      const run = await runWorkload(runtime, await load(f), out);
-      const perf = JSON.parse(await readFile(path.join(run.dir, 'performance-envelope.json'), 'utf8')) as { harness: { gpuMsSum: { value: number }; wallMsSampling: { value: number }; efficiency?: { value: number } }; stop: { samples: { value: number } } };
-      const h = perf.harness;
-      console.log(`${path.basename(f, '.json').padEnd(22)} frames ${String(perf.stop.samples.value).padStart(4)}  gpu ${h.gpuMsSum.value.toFixed(0).padStart(6)} ms  wall ${h.wallMsSampling.value.toFixed(0).padStart(6)} ms  efficiency ${h.efficiency?.value.toFixed(3) ?? 'n/a'}`);
+      const manifest = await loadManifest(f);
+      const isolated = await loadManifest(f, { framePolicy: { ...manifest.framePolicy, frames: 'isolated' } });
+      const perFrame = await benchJob(runtime, isolated, out, { roundsPerCall: 1 });
+      const blocks = await benchJob(runtime, manifest, out);
+      const name = path.basename(f, '.json');
+      console.log(`${name.padEnd(22)} per-frame ${harnessLine(perFrame)}`);
+      console.log(`${''.padEnd(22)} blocks    ${harnessLine(blocks)}`);
+      console.log(`${''.padEnd(22)} phases (blocks run): ${phaseLine(blocks.phases)}; bundle ${(blocks.bytes / 1e6).toFixed(2)} MB`);
+    }
+  } finally {
+    await runtime.close();
+  }
+}
+
+async function peerSizedGtao(out: string) {
+  console.log('\n## gtao-wall-receiver at 1200x800 (the peer capture\'s size), all gates: a warm browser\'s first GTAO job, then a second on the page it left warm');
+  const runtime = new RenderRuntime(driverOptions);
+  try {
+    await benchJob(runtime, await loadManifest(WORKLOADS[2]!, { resolution: { width: 32, height: 18, dpr: 1 } }), out);
+    const manifest = await loadManifest(WORKLOADS[1]!, { resolution: { width: 1200, height: 800, dpr: 1 } });
+    for (const label of ['first', 'warm page']) {
+      const job = await benchJob(runtime, manifest, out);
+      const sampling = job.perf.harness.wallMsSampling.value;
+      console.log(`${label.padEnd(10)} job wall ${(job.wallMs / 1000).toFixed(1)} s, timestamped sampling ${(sampling / 1000).toFixed(1)} s (job/sampling ${(job.wallMs / sampling).toFixed(2)}x), bundle ${(job.bytes / 1e6).toFixed(1)} MB`);
+      console.log(`${''.padEnd(10)} phases: ${phaseLine(job.phases)}`);
+      console.log(`${''.padEnd(10)} harness: ${harnessLine(job)}`);
     }
   } finally {
     await runtime.close();
@@ -47,19 +69,23 @@ async function harnessEfficiency(out: string) {
 }
 
 async function postToBundle() {
-  console.log('\n## POST-to-bundle seconds through the HTTP service (warm browser after the first job)');
+  console.log('\n## POST-to-bundle seconds through the HTTP service (warm browser after the first job); outside the page: the wall minus the page calls and the browser launch');
   const { service, base } = await benchService();
   try {
     for (const f of WORKLOADS) {
       const t0 = performance.now();
       const res = await fetch(`${base}/v1/workloads`, { method: 'POST', body: await readFile(f, 'utf8'), headers: { 'content-type': 'application/json' } });
       const { location } = (await res.json()) as { location: string };
-      let state = 'queued';
-      while (state === 'queued' || state === 'running') {
+      let job: { state: string; bundleId: string | null } = { state: 'queued', bundleId: null };
+      while (job.state === 'queued' || job.state === 'running') {
         await new Promise((r) => setTimeout(r, 50));
-        state = ((await (await fetch(`${base}${location}`)).json()) as { state: string }).state;
+        job = (await (await fetch(`${base}${location}`)).json()) as typeof job;
       }
-      console.log(`${path.basename(f, '.json').padEnd(22)} ${seconds(t0).toFixed(2)} s (${state})`);
+      const wallMs = performance.now() - t0;
+      const session = job.bundleId ? ((await (await fetch(`${base}/v1/bundles/${job.bundleId}/files/capture-session.json`)).json()) as CaptureSessionDocument) : null;
+      const phases = session ? phasesOf(session) : [];
+      const outside = wallMs - sumPhases(phases, [...IN_PAGE, 'browser-launch']);
+      console.log(`${path.basename(f, '.json').padEnd(22)} ${(wallMs / 1000).toFixed(2)} s (${job.state}), outside the page ${(outside / 1000).toFixed(2)} s: ${phaseLine(phases.filter((p) => !IN_PAGE.includes(p.phase)))}`);
     }
   } finally {
     await service.close();
@@ -68,25 +94,29 @@ async function postToBundle() {
 
 async function coldVersusWarm(out: string) {
   console.log('\n## Cold vs warm browser: the same workload on a fresh Chromium, then again on the same one');
-  const manifest = await load(WORKLOADS[2]!);
+  const manifest = await loadManifest(WORKLOADS[2]!);
   const rounds = 3;
   const cold: number[] = [];
   const warm: number[] = [];
+  const coldBuild: number[] = [];
+  const warmBuild: number[] = [];
+  const buildOf = (j: JobFigures) => sumPhases(j.phases, ['graph-build', 'extremes', 'references']) / 1000;
   for (let i = 0; i < rounds; i++) {
     const runtime = new RenderRuntime(driverOptions);
     try {
-      let t0 = performance.now();
-      await runWorkload(runtime, manifest, out);
-      cold.push(seconds(t0));
-      t0 = performance.now();
-      await runWorkload(runtime, manifest, out);
-      warm.push(seconds(t0));
+      const c = await benchJob(runtime, manifest, out);
+      const w = await benchJob(runtime, manifest, out);
+      cold.push(c.wallMs / 1000);
+      warm.push(w.wallMs / 1000);
+      coldBuild.push(buildOf(c));
+      warmBuild.push(buildOf(w));
     } finally {
       await runtime.close();
     }
   }
   const med = (xs: number[]) => [...xs].sort((a, b) => a - b)[Math.floor(xs.length / 2)]!;
   console.log(`cold median ${med(cold).toFixed(2)} s, warm median ${med(warm).toFixed(2)} s, cold/warm ${(med(cold) / med(warm)).toFixed(2)}x (${rounds} interleaved rounds)`);
+  console.log(`graph build and first draws (pipeline compilation; extremes and references included): cold median ${med(coldBuild).toFixed(2)} s, warm median ${med(warmBuild).toFixed(2)} s`);
 }
 
 /** The cheapest real job: aurora-slab at 32x18, 8 vs 16 steps, 2-4 samples, no warm-up. */
@@ -98,67 +128,42 @@ async function cheapestBody(): Promise<string> {
   return JSON.stringify(manifest);
 }
 
-async function soak() {
-  const jobs = 100;
-  console.log(`\n## Soak: ${jobs} cheapest jobs (aurora-slab at 32x18, 8 vs 16 steps, 2-4 samples, no warm-up) through the HTTP service, all queued at once`);
-  const body = await cheapestBody();
-  const { service, base } = await benchService({ queueCap: jobs });
-  const { queue, runtime, store } = service;
-  const mib = (b: number) => b / 1024 / 1024;
-  // One memory sample per finished job: the service's own RSS and Chromium's whole process tree.
-  const samples: { finishedAt: number; service: number; chromium: number }[] = [];
-  const done = new Promise<void>((resolve) => {
-    const pending: Promise<void>[] = [];
-    queue.onChange((job: JobStatus) => {
-      if (job.state !== 'succeeded' && job.state !== 'failed') return;
-      const pid = runtime.browserProcess()?.pid;
-      pending.push(
-        (pid ? processTreeRssBytes(pid) : Promise.resolve(0)).then((chromium) => {
-          samples.push({ finishedAt: performance.now(), service: process.memoryUsage().rss, chromium });
-          if (samples.length === jobs) resolve();
-        }),
-      );
-    });
-  });
-  try {
-    const t0 = performance.now();
-    for (let i = 0; i < jobs; i++) {
-      const res = await fetch(`${base}/v1/workloads`, { method: 'POST', body, headers: { 'content-type': 'application/json' } });
-      if (res.status !== 202) throw new Error(`soak POST ${i} answered ${res.status}: ${await res.text()}`);
-    }
-    await done;
-    const failed = store.countByState('failed');
-    // Steady state: from the 10th finished job to the last, past the first launch and warm-up.
-    const steady = samples.slice(9);
-    const perMinute = ((steady.length - 1) / ((steady.at(-1)!.finishedAt - steady[0]!.finishedAt) / 60_000));
-    const mean = (xs: number[]) => xs.reduce((a, b) => a + b, 0) / xs.length;
-    const window = (xs: typeof samples) => `service ${mib(mean(xs.map((s) => s.service))).toFixed(0)} MiB, chromium ${mib(mean(xs.map((s) => s.chromium))).toFixed(0)} MiB`;
-    const peak = Math.max(...samples.map((s) => s.service + s.chromium));
-    console.log(`${jobs} jobs in ${seconds(t0).toFixed(1)} s, ${failed} failed, ${runtime.launches} browser launches (recycled every ${driverOptions.recycleAfterJobs} jobs)`);
-    console.log(`steady state ${perMinute.toFixed(1)} jobs/min (jobs 10-${jobs})`);
-    console.log(`RSS first 10 jobs: ${window(samples.slice(0, 10))}`);
-    console.log(`RSS last 10 jobs:  ${window(samples.slice(-10))}`);
-    console.log(`peak service + chromium RSS ${mib(peak).toFixed(0)} MiB`);
-  } finally {
-    await service.close();
-  }
-}
+/** Jobs in the soak; a shorter soak for a quick look: RENDER_EVIDENCE_BENCH_SOAK_JOBS=200. */
+const SOAK_JOBS = Number(process.env.RENDER_EVIDENCE_BENCH_SOAK_JOBS ?? 1000);
 
 const out = await mkdtemp(path.join(os.tmpdir(), 're-bench-out-'));
+const SECTIONS: Record<string, () => Promise<void>> = {
+  claims: async () => {
+    console.log('\n## Claims coverage (claims/<skill>.json)');
+    for (const ledger of await loadLedgers()) console.log(`${ledger.skill.padEnd(34)} ${coverageLine(ledger)}`);
+  },
+  harness: () => harnessEfficiency(out),
+  gtao: () => peerSizedGtao(out),
+  post: () => postToBundle(),
+  cold: () => coldVersusWarm(out),
+  trade: async () => {
+    const runtime = new RenderRuntime(driverOptions);
+    try {
+      await measurementTrade(runtime, out);
+    } finally {
+      await runtime.close();
+    }
+  },
+  aa: async () => {
+    const runtime = new RenderRuntime(driverOptions);
+    try {
+      await aaCalibration(runtime, out);
+    } finally {
+      await runtime.close();
+    }
+  },
+  soak: async () => soak(http, await cheapestBody(), SOAK_JOBS),
+  workers: async () => workerThroughput(http, await cheapestBody(), 40),
+  dashboard: () => dashboardScale(config, http, driverOptions),
+};
+// `npm run bench -- harness gtao` runs those sections only; no argument runs them all, in this order.
+const chosen = process.argv.slice(2);
+const unknown = chosen.filter((c) => !(c in SECTIONS));
+if (unknown.length > 0) throw new Error(`unknown bench section(s) ${unknown.join(', ')}: choose from ${Object.keys(SECTIONS).join(', ')}`);
 console.log(`# render-evidence bench (${os.cpus().length} cores, ${config.hardwareGpu ? 'hardware' : 'software'} GPU flags)`);
-console.log('\n## Claims coverage (claims/<skill>.json)');
-for (const ledger of await loadLedgers()) console.log(`${ledger.skill.padEnd(34)} ${coverageLine(ledger)}`);
-await harnessEfficiency(out);
-await postToBundle();
-await coldVersusWarm(out);
-{
-  const runtime = new RenderRuntime(driverOptions);
-  try {
-    await measurementTrade(runtime, out);
-  } finally {
-    await runtime.close();
-  }
-}
-await soak();
-await workerThroughput(http, await cheapestBody(), 40);
-await dashboardScale(config, http, driverOptions);
+for (const [name, run] of Object.entries(SECTIONS)) if (chosen.length === 0 || chosen.includes(name)) await run();

@@ -1,3 +1,5 @@
+import { existsSync } from 'node:fs';
+import { createRequire } from 'node:module';
 import path from 'node:path';
 import { fileURLToPath } from 'node:url';
 import { parseFaultPlan, type FaultPlan } from './browser/fault-injection.js';
@@ -9,7 +11,10 @@ export const PROJECT_ROOT = (() => {
 })();
 
 export const RENDERER_PAGE_DIR = path.join(PROJECT_ROOT, 'renderer-page');
-export const THREE_DIR = path.join(PROJECT_ROOT, 'node_modules', 'three');
+/** three's package folder: in our own node_modules (a checkout, the GPU kit), else wherever npm hoisted it in a user's project. */
+export const THREE_DIR = existsSync(path.join(PROJECT_ROOT, 'node_modules', 'three', 'package.json'))
+  ? path.join(PROJECT_ROOT, 'node_modules', 'three')
+  : path.resolve(path.dirname(createRequire(import.meta.url).resolve('three')), '..');
 
 export interface ServiceConfig {
   port: number;
@@ -51,6 +56,8 @@ export interface ServiceConfig {
   maxEventLoopDelayMs: number;
   /** Service RSS past which it answers 503 (Chromium is a separate process); 0 turns it off. */
   maxRssBytes: number;
+  /** A request whose headers and body have not all arrived after this long is answered 408 and closed. */
+  requestTimeoutMs: number;
   /** On SIGTERM, how long the running job may take to finish before it is requeued. */
   shutdownGraceMs: number;
   /** Test only: a fault to inject into page sessions (see fault-injection.ts). */
@@ -85,6 +92,7 @@ export function configFromEnv(overrides: Partial<ServiceConfig> = {}): ServiceCo
     rateLimitPerMinute: intFromEnv('RENDER_EVIDENCE_RATE_LIMIT', 1200, 0),
     maxEventLoopDelayMs: intFromEnv('RENDER_EVIDENCE_MAX_EVENT_LOOP_DELAY_MS', 1000, 0),
     maxRssBytes: intFromEnv('RENDER_EVIDENCE_MAX_RSS_MB', 2048, 0) * 1024 * 1024,
+    requestTimeoutMs: intFromEnv('RENDER_EVIDENCE_REQUEST_TIMEOUT_MS', 30_000, 100),
     shutdownGraceMs: intFromEnv('RENDER_EVIDENCE_SHUTDOWN_GRACE_MS', 60_000, 0),
     testFault: env.RENDER_EVIDENCE_TEST_FAULT ? parseFaultPlan(env.RENDER_EVIDENCE_TEST_FAULT, 'RENDER_EVIDENCE_TEST_FAULT') : undefined,
     ...overrides,

@@ -110,8 +110,8 @@ export function groupValues(samples: readonly TimedSample[], group: number, g: T
 
 /**
  * Position effect of a group: per place in the round, the median over rounds of the frame's
- * excess over its round's mean, after taking out the arm difference (half the median round delta
- * either way). Counterbalanced orders put each arm at each place equally often in expectation, so
+ * excess over its round's median (robust to one spike in the round), after taking out the arm
+ * difference (half the median round delta either way). Counterbalanced orders put each arm at each place equally often in expectation, so
  * what remains is the cost of the place itself (a slow first frame, say).
  */
 export function positionEffect(samples: readonly TimedSample[], group: number, g: TimingGroup): number[] {
@@ -120,8 +120,8 @@ export function positionEffect(samples: readonly TimedSample[], group: number, g
   for (const round of byRound(samples, group).values()) {
     if (round.length !== 4 || round.some((s) => s.gpuMs === null)) continue;
     const adjusted = round.map((s) => ({ position: s.position, ms: (s.gpuMs as number) + (g.baseline === null ? 0 : s.arm === g.candidate ? -half : half) }));
-    const avg = adjusted.reduce((a, s) => a + s.ms, 0) / 4;
-    for (const s of adjusted) excess[s.position]?.push(s.ms - avg);
+    const mid = median(adjusted.map((s) => s.ms));
+    for (const s of adjusted) excess[s.position]?.push(s.ms - mid);
   }
   return excess.map((xs) => (xs.length > 0 ? median(xs) : NaN));
 }
@@ -169,29 +169,31 @@ export interface GroupStop {
 /**
  * The sampling loop: each look renders `roundsPerLook` rounds of every unsettled group through
  * `render` (one call, the arms back to back), then asks decideStop of each. A group stops on its
- * own; the loop ends when all have.
+ * own; the loop ends when all have. `roundsPerLook` may be chosen look by look from the rounds done
+ * and the groups still sampling (the run sizes its blocks so: block-plan.ts).
  */
 export async function sampleUntilStopped<F extends { gpuMs: number | null }>(input: {
   groups: readonly TimingGroup[];
   policy: FramePolicy;
   seed: number;
-  roundsPerLook: number;
+  roundsPerLook: number | ((roundsDone: number, active: readonly TimingGroup[]) => number);
   render: (arms: string[]) => Promise<F[]>;
   elapsedSeconds: () => number;
   onLook?: (frames: number, settled: number, elapsedSeconds: number) => void;
 }): Promise<{ samples: (F & PlannedFrame)[]; stops: GroupStop[] }> {
-  const { groups, policy, roundsPerLook } = input;
+  const { groups, policy } = input;
   const samples: (F & PlannedFrame)[] = [];
   const stops: (GroupStop | undefined)[] = groups.map(() => undefined);
-  for (let round = 0; stops.some((s) => s === undefined); round += roundsPerLook) {
+  for (let round = 0, rounds = 0; stops.some((s) => s === undefined); round += rounds) {
     const active = groups.map((g, i) => ({ g, i })).filter(({ i }) => stops[i] === undefined);
-    const planned = lookFrames(active, input.seed, round, roundsPerLook);
+    rounds = typeof input.roundsPerLook === 'number' ? input.roundsPerLook : input.roundsPerLook(round, active.map(({ g }) => g));
+    const planned = lookFrames(active, input.seed, round, rounds);
     const frames = await input.render(planned.map((o) => o.arm));
     if (frames.length !== planned.length) throw new RangeError(`asked for ${planned.length} frames, got ${frames.length}`);
     frames.forEach((f, k) => samples.push({ ...f, ...planned[k]! }));
     const elapsedSeconds = input.elapsedSeconds();
     for (const { g, i } of active) {
-      const framesPerArm = (round + roundsPerLook) * framesPerArmPerRound(g);
+      const framesPerArm = (round + rounds) * framesPerArmPerRound(g);
       const horizon = horizonUnits(g, policy);
       const d = decideStop({ values: groupValues(samples, i, g), framesPerArm, elapsedSeconds, policy, horizon, thresholds: g.thresholds });
       if (d.stop) stops[i] = { reason: d.reason!, framesPerArm, ci: d.ci, horizon };

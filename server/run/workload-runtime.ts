@@ -26,7 +26,13 @@ export interface RuntimeDriver {
 
 /** What the run code needs from a runtime: a page per job, restarted when a job left it in doubt. */
 export interface WorkloadRuntime {
+  /** Browsers (or other long-lived renderer processes) started so far: a job that raised it paid the launch. */
+  readonly launches: number;
   acquire(): Promise<{ harness: ReadbackIngest; driver: RuntimeDriver }>;
+  /** A page for a job of graph `kind`; `warm` when one kept from an earlier job of that kind is reused. */
+  page(driver: RuntimeDriver, harness: ReadbackIngest, kind: string): Promise<{ session: RenderSession; warm: boolean }>;
+  /** After a job: the runtime may keep a page that served a successful job warm, else it is closed. */
+  release(session: RenderSession, kind: string, driver: RuntimeDriver, succeeded: boolean): Promise<void>;
   restartBrowser(): Promise<void>;
   close(): Promise<void>;
 }
