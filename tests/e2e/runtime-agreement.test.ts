@@ -2,6 +2,7 @@ import { mkdir, mkdtemp, readdir, readFile, writeFile } from 'node:fs/promises';
 import os from 'node:os';
 import path from 'node:path';
 import { beforeAll, describe, expect, it } from 'vitest';
+import { decodeReadback } from '../../server/image/readback-codec.js';
 import { cheapAurora } from '../helpers/cheap-workload.js';
 import { runCli, type CliResult } from '../helpers/cli.js';
 
@@ -28,7 +29,7 @@ interface Bundle {
   dir: string;
   gates: { id: string; metric: string; verdict: string }[];
   claimVerdicts: Record<string, string>;
-  targets: { name: string; texelType: string; readbackPath: string }[];
+  targets: { name: string; texelType: string; readbackPath: string; width: { value: number }; height: { value: number }; channels: { value: number } }[];
 }
 
 async function bundlesIn(out: string): Promise<Map<string, Bundle>> {
@@ -89,8 +90,9 @@ describe('chromium and dawn runtimes agree (SwiftShader)', () => {
       expect(d.targets.map((t) => [t.name, t.texelType]), id).toEqual(c.targets.map((t) => [t.name, t.texelType]));
       for (const t of d.targets) {
         expect(t.texelType).toBe('float16');
-        const a = await readFile(path.join(d.dir, t.readbackPath));
-        const b = await readFile(path.join(c.dir, t.readbackPath));
+        // The stored texels, decoded from the bundle's encoding: little-endian binary16 bit patterns.
+        const texels = async (dir: string) => Buffer.from(decodeReadback(await readFile(path.join(dir, t.readbackPath)), t.width.value, t.height.value, t.channels.value * 2));
+        const [a, b] = [await texels(d.dir), await texels(c.dir)];
         expect(a.byteLength, `${id} ${t.name}`).toBe(b.byteLength);
         let worst = 0;
         for (let i = 0; i < a.byteLength; i += 2) worst = Math.max(worst, halfUlpDistance(a.readUInt16LE(i), b.readUInt16LE(i)));
