@@ -8,7 +8,7 @@
 #   node_modules/three        the three.js modules the page imports, and its package.json
 #   node_modules/webgpu       dawn.node for linux-x64 and its JS entry (with debug, ms)
 #   node_modules/sharp, @img  PNG encoding: sharp and its linux-x64 libvips
-#   workloads/, claims/, package-lock.json, vulkan/libvulkan1_*.deb (Debian's Vulkan loader), KIT.txt
+#   workloads/, claims/, package.json, package-lock.json, vulkan/libvulkan1_*.deb (Debian's Vulkan loader), KIT.txt
 # Needs a built checkout (npm ci && npm run build) on linux-x64, and the npm registry and Debian's
 # archive the first time (the loader package is then kept in the kit cache below).
 set -euo pipefail
@@ -45,8 +45,8 @@ npx esbuild server/cli/main.ts --bundle --platform=node --format=esm --target=no
 
 # The page as the repository runs it (same files, so the same source-closure hash), the
 # three.js modules it imports (esbuild lists them), the workloads, the claims ledgers the
-# summary reports against, and the lock file.
-cp --parents renderer-page/index.html renderer-page/dist/harness.js renderer-page/dist/dawn-page.js package-lock.json "$kit/"
+# summary reports against, package.json (the version) and the lock file.
+cp --parents renderer-page/index.html renderer-page/dist/harness.js renderer-page/dist/dawn-page.js package.json package-lock.json "$kit/"
 cp -r workloads claims "$kit/"
 npx esbuild renderer-page/dist/dawn-page.js --bundle --platform=node --format=esm --external:webgpu \
   --metafile="$stage/page-meta.json" --outfile="$stage/page-check.js" --log-level=warning

@@ -68,7 +68,7 @@ describe('the hardware-evidence kit, run with nothing but its own files (dawn.no
     expect(launcher.stderr).toMatch(/Vulkan driver: as given/);
     // The cheap aurora's step-count gate fails at 8 steps (see cheap-workload.ts): exit 1, measured.
     expect(launcher.stdout + launcher.stderr).not.toMatch(/not measured/);
-    expect(launcher.status).toBe(1);
+    expect(launcher.status, launcher.stderr).toBe(1);
   });
 
   it('writes bundles that validate, verify and name the dawn runtime', async () => {
