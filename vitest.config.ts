@@ -1,11 +1,19 @@
 import { defineConfig } from 'vitest/config';
 
 /**
- * Two groups, one after the other. Unit tests are pure and run in parallel. Browser tests (every
- * file under tests/e2e) each start their own Chromium, service or CLI process on free ports and
- * temporary folders, so two files run at once: on two cores one file's Chromium renders while the
- * other's Node side builds, checks or waits. No test asserts a duration, so sharing the cores
- * slows a bundle's timings without changing what a test checks.
+ * Browser test files that assert behaviour under a deadline of the service itself (leases of a few
+ * hundred milliseconds renewed by a heartbeat, a 1 s event-loop-delay limit under 200 concurrent
+ * POSTs): a second browser test on the same two cores can starve them into a false failure, so they
+ * run alone, after the others.
+ */
+const ALONE = ['tests/e2e/load.test.ts', 'tests/e2e/durable-queue.test.ts', 'tests/e2e/scale-out.test.ts'];
+
+/**
+ * Three groups, one after the other. Unit tests are pure and run in parallel. Browser tests (every
+ * other file under tests/e2e) each start their own Chromium, service or CLI process on free ports
+ * and temporary folders, so two files run at once: on two cores one file's Chromium renders while
+ * the other's Node side builds, checks or waits. No test asserts a duration, so sharing the cores
+ * slows a bundle's timings without changing what a test checks. Then the ALONE files, one at a time.
  */
 export default defineConfig({
   test: {
@@ -13,7 +21,8 @@ export default defineConfig({
     hookTimeout: 180_000,
     projects: [
       { extends: true, test: { name: 'unit', include: ['tests/unit/**/*.test.ts'], sequence: { groupOrder: 0 } } },
-      { extends: true, test: { name: 'browser', include: ['tests/e2e/**/*.test.ts'], maxWorkers: 2, sequence: { groupOrder: 1 } } },
+      { extends: true, test: { name: 'browser', include: ['tests/e2e/**/*.test.ts'], exclude: ALONE, maxWorkers: 2, sequence: { groupOrder: 1 } } },
+      { extends: true, test: { name: 'browser-alone', include: ALONE, maxWorkers: 1, sequence: { groupOrder: 2 } } },
     ],
   },
 });

@@ -84,10 +84,13 @@ export async function renderTargetFiles(m: Measurement, computed: ComputedMetric
   return { files, images, records };
 }
 
-/** The linear texels of a bundle's readback, decoded from what the bundle stores. */
-export async function readStoredTexels(bundleDir: string, t: RenderTargetRecord): Promise<{ width: number; height: number; channels: number; data: Float32Array }> {
-  const [width, height, channels] = [t.width.value, t.height.value, t.channels.value];
+/** The packed texel bytes of a bundle's readback (little-endian, rows tight), decoded from what the bundle stores. */
+export async function readStoredReadback(bundleDir: string, t: RenderTargetRecord): Promise<Uint8Array> {
   const stored = await readFile(path.join(bundleDir, t.readbackPath));
-  const packed = decodeReadback(stored, width, height, channels * bytesPerChannel(t.texelType));
-  return { width, height, channels, data: toFloat32(packed, t.texelType) };
+  return decodeReadback(stored, t.width.value, t.height.value, t.channels.value * bytesPerChannel(t.texelType));
+}
+
+/** The linear texels of a bundle's readback. */
+export async function readStoredTexels(bundleDir: string, t: RenderTargetRecord): Promise<{ width: number; height: number; channels: number; data: Float32Array }> {
+  return { width: t.width.value, height: t.height.value, channels: t.channels.value, data: toFloat32(await readStoredReadback(bundleDir, t), t.texelType) };
 }

@@ -2,6 +2,8 @@ import { mkdir, mkdtemp, readdir, readFile, writeFile } from 'node:fs/promises';
 import os from 'node:os';
 import path from 'node:path';
 import { beforeAll, describe, expect, it } from 'vitest';
+import type { RenderTargetRecord } from '../../schemas/bundle-files.js';
+import { readStoredReadback } from '../../server/bundle/render-target-files.js';
 import { cheapAurora } from '../helpers/cheap-workload.js';
 import { runCli, type CliResult } from '../helpers/cli.js';
 
@@ -28,7 +30,7 @@ interface Bundle {
   dir: string;
   gates: { id: string; metric: string; verdict: string }[];
   claimVerdicts: Record<string, string>;
-  targets: { name: string; texelType: string; readbackPath: string }[];
+  targets: RenderTargetRecord[];
 }
 
 async function bundlesIn(out: string): Promise<Map<string, Bundle>> {
@@ -89,8 +91,8 @@ describe('chromium and dawn runtimes agree (SwiftShader)', () => {
       expect(d.targets.map((t) => [t.name, t.texelType]), id).toEqual(c.targets.map((t) => [t.name, t.texelType]));
       for (const t of d.targets) {
         expect(t.texelType).toBe('float16');
-        const a = await readFile(path.join(d.dir, t.readbackPath));
-        const b = await readFile(path.join(c.dir, t.readbackPath));
+        const a = Buffer.from(await readStoredReadback(d.dir, t));
+        const b = Buffer.from(await readStoredReadback(c.dir, c.targets.find((x) => x.name === t.name)!));
         expect(a.byteLength, `${id} ${t.name}`).toBe(b.byteLength);
         let worst = 0;
         for (let i = 0; i < a.byteLength; i += 2) worst = Math.max(worst, halfUlpDistance(a.readUInt16LE(i), b.readUInt16LE(i)));
