@@ -57,7 +57,11 @@ async function peerSizedGtao(out: string) {
     await benchJob(runtime, await loadManifest(WORKLOADS[2]!, { resolution: { width: 32, height: 18, dpr: 1 } }), out);
     const manifest = await loadManifest(WORKLOADS[1]!, { resolution: { width: 1200, height: 800, dpr: 1 } });
     for (const label of ['first', 'warm page']) {
-      const job = await benchJob(runtime, manifest, out);
+      const job = await benchJob(runtime, manifest, out).catch((err: unknown) => {
+        console.log(`${label.padEnd(10)} not measured: ${err instanceof Error ? err.message : String(err)}`);
+        return null;
+      });
+      if (!job) break;
       const sampling = job.perf.harness.wallMsSampling.value;
       console.log(`${label.padEnd(10)} job wall ${(job.wallMs / 1000).toFixed(1)} s, timestamped sampling ${(sampling / 1000).toFixed(1)} s (job/sampling ${(job.wallMs / sampling).toFixed(2)}x), bundle ${(job.bytes / 1e6).toFixed(1)} MB`);
       console.log(`${''.padEnd(10)} phases: ${phaseLine(job.phases)}`);

@@ -46,6 +46,8 @@ export interface BuiltBundle {
   bundleId: string;
   files: { path: string; kind: FileEntry['kind']; body: Buffer }[];
   envelope: EvidenceManifest;
+  /** This bundle's own build, as its capture-session.json records it. */
+  buildPhase: PhaseEntry;
 }
 
 
@@ -157,7 +159,8 @@ export async function buildBundle(inp: BundleInputs): Promise<BuiltBundle> {
   const route = routeOf(manifest);
   const profile = manifest.comparison || manifest.gates.some((g) => g.claim === 'performanceCompliance') ? 'performance' : 'correctness';
   // Everything but the session document, the ledger and the envelope is built and hashed by now.
-  const phases = [...inp.phases, { phase: 'bundle-build' as const, ms: performance.now() - inp.bundleStarted, detail: `${files.length} files encoded and hashed` }];
+  const buildPhase: PhaseEntry = { phase: 'bundle-build', ms: performance.now() - inp.bundleStarted, detail: `${files.length} files encoded and hashed` };
+  const phases = [...inp.phases, buildPhase];
   const sessionDoc = {
     ...header,
     sessionId: bundleId,
@@ -241,6 +244,6 @@ export async function buildBundle(inp: BundleInputs): Promise<BuiltBundle> {
     },
     'evidence-manifest.json',
   );
-  return { bundleId, files, envelope };
+  return { bundleId, files, envelope, buildPhase };
 }
 

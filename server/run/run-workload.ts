@@ -91,6 +91,7 @@ export async function runWorkload(runtime: WorkloadRuntime, manifest: WorkloadMa
       phases: clock.entries,
       bundleStarted,
     });
+    clock.entries.push(bundle.buildPhase);
     if (signal?.aborted) throw cancelled();
     await control.beforeWrite?.(bundle.bundleId);
     progress(0.95, 'writing bundle');
