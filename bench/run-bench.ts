@@ -7,6 +7,7 @@ import { configFromEnv } from '../server/config.js';
 import { processTreeRssBytes } from '../server/browser/process-rss.js';
 import { RenderRuntime, runtimeOptionsFrom } from '../server/run/render-runtime.js';
 import { dashboardScale } from './dashboard-scale.js';
+import { aaCalibration } from './aa-calibration.js';
 import { measurementTrade } from './measurement-trade.js';
 import { workerThroughput } from './worker-throughput.js';
 import { startService, type Service } from '../server/service.js';
@@ -192,6 +193,14 @@ const SECTIONS: Record<string, () => Promise<void>> = {
     const runtime = new RenderRuntime(driverOptions);
     try {
       await measurementTrade(runtime, out);
+    } finally {
+      await runtime.close();
+    }
+  },
+  aa: async () => {
+    const runtime = new RenderRuntime(driverOptions);
+    try {
+      await aaCalibration(runtime, out);
     } finally {
       await runtime.close();
     }
