@@ -73,6 +73,17 @@ export class DawnRuntime implements WorkloadRuntime, RuntimeDriver {
     return env;
   }
 
+  /** No long-lived process: each page is its own, started by page() and ended with its job. */
+  readonly launches = 0;
+
+  async page(driver: RuntimeDriver, ingest: IpcIngest): Promise<{ session: RenderSession; warm: boolean }> {
+    return { session: await driver.openSession(ingest), warm: false };
+  }
+
+  async release(session: RenderSession): Promise<void> {
+    await session.close();
+  }
+
   /** Every session is its own process, ended with its job: nothing outlives a job to restart. */
   async restartBrowser(): Promise<void> {}
 

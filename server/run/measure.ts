@@ -1,14 +1,16 @@
 import { z } from 'zod';
 import type { ArmPlan } from '../../schemas/arm-plan.js';
 import { resolveFramePolicy, type WorkloadManifest } from '../../schemas/manifest.js';
-import { PageBuildResult, PageReadback, PageRendererInfo, PageSample } from '../../schemas/page-protocol.js';
+import { PageBuildResult, PageFrameBlock, PageReadback, PageRendererInfo, type FrameMode, type PageSample } from '../../schemas/page-protocol.js';
 import { PageCallError } from '../browser/page-session.js';
 import { buildIdentity } from '../bundle/source-closure.js';
 import { effectiveGates } from '../gates/effective-gates.js';
 import { planArms } from './arm-plan.js';
+import { nextBlockRounds } from './block-plan.js';
+import type { PhaseClock } from './job-phases.js';
 import { loadReference, referenceKey, storeReference } from './reference-cache.js';
 import type { ReadbackIngest, RenderSession } from './workload-runtime.js';
-import { sampleUntilStopped, timingGroups, type GroupStop, type StopReason, type TimingGroup } from './sampling-plan.js';
+import { framesPerArmPerRound, sampleUntilStopped, timingGroups, type GroupStop, type StopReason, type TimingGroup } from './sampling-plan.js';
 
 export type { GroupStop } from './sampling-plan.js';
 
@@ -21,7 +23,10 @@ export interface Measurement {
   plan: ArmPlan;
   build: PageBuildResult;
   groups: TimingGroup[];
-  samples: (PageSample & { round: number; group: number; position: number })[];
+  samples: (PageSample & { round: number; group: number; position: number; block: number })[];
+  /** Page calls of the sampling phase: each renders the rounds up to the next look as one block of frames. */
+  blocks: { frames: number; wallMs: number; resolves: number }[];
+  frameMode: FrameMode;
   stop: { reason: StopReason; seconds: number; groups: GroupStop[] };
   samplingWallMs: number;
   readbacks: ReadbackBytes[];
@@ -47,25 +52,38 @@ function overallReason(stops: GroupStop[]): StopReason {
   return order.find((r) => stops.some((s) => s.reason === r)) ?? 'precision-reached';
 }
 
-/** Rounds per look: the stop rule holds after any number, so a page that renders a block of rounds per call only changes this. */
-const ROUNDS_PER_LOOK = 1;
-
-/** The one place the run asks the page to render: these arms, back to back, one timestamp sample each. */
-function renderFrames(session: RenderSession, arms: string[]): Promise<PageSample[]> {
-  return session.call('frames', [arms], z.array(PageSample));
+/** The one place the run asks the page to render: these arms, in this order, as one block. */
+async function renderFrames(session: RenderSession, arms: string[], mode: FrameMode): Promise<PageFrameBlock> {
+  const block = await session.call('frames', [arms, mode], PageFrameBlock);
+  if (block.samples.length !== arms.length || block.samples.some((s, i) => s.arm !== arms[i])) throw new PageCallError(`page rendered [${block.samples.map((s) => s.arm).join(', ')}] for a block of [${arms.join(', ')}]`, 'protocol');
+  return block;
 }
 
-/** Drive one page through init, build, warm-up, auto-sampling and readback. */
-export async function measure(session: RenderSession, harness: ReadbackIngest, manifest: WorkloadManifest, progress: Progress = () => undefined): Promise<Measurement> {
+/** Sum of `ms` over the entries whose arm has `role`. */
+function msOfRole(plan: ArmPlan, role: string, entries: { arm: string; ms: number }[]): number {
+  const names = new Set(plan.arms.filter((a) => a.role === role).map((a) => a.name));
+  return entries.filter((e) => names.has(e.arm)).reduce((s, e) => s + e.ms, 0);
+}
+
+/**
+ * Drive one page through init, build, warm-up, auto-sampling and readback. Each look of the
+ * stopping rule is one page call rendering the block of rounds up to it (block-plan.ts sizes them;
+ * `roundsPerCall` fixes them instead, for the bench's one-round-per-call comparison). The reference
+ * and the extremes are built and read back with the other arms; their share of those calls is timed
+ * as phases of their own (the page reports each arm's compile and each view's readback).
+ */
+export async function measure(session: RenderSession, harness: ReadbackIngest, manifest: WorkloadManifest, progress: Progress, clock: PhaseClock, roundsPerCall?: number): Promise<Measurement> {
   const events: Measurement['events'] = [];
   const note = (event: string, detail = '') => events.push({ at: new Date().toISOString(), event, detail });
-  const info = await session.call('init', [], PageRendererInfo);
+  const info = await clock.time('renderer-init', () => session.call('init', [], PageRendererInfo));
+  const referenceStarted = performance.now();
   note('renderer-initialised', `${info.adapter.vendor} ${info.adapter.architecture}`);
   const planned = planArms(manifest);
   const referenceArm = planned.arms.find((a) => a.role === 'reference');
   const key = referenceArm ? referenceKey(referenceArm, info, (await buildIdentity()).sourceClosureHash) : null;
   const cached = key ? await loadReference(key) : null;
   if (cached) note('reference-cache-hit', key!);
+  let referenceMs = performance.now() - referenceStarted;
   const plan = cached ? { ...planned, arms: planned.arms.filter((a) => a !== referenceArm) } : planned;
   const maxDim = info.limits.maxTextureDimension2D ?? 8192;
   for (const arm of plan.arms) {
@@ -74,42 +92,83 @@ export async function measure(session: RenderSession, harness: ReadbackIngest, m
     }
   }
   progress(0.05, 'building graph');
+  const buildStarted = performance.now();
   const build = await session.call('build', [plan], PageBuildResult);
+  const buildMs = performance.now() - buildStarted;
   note('graph-built', `${build.arms.length} arm(s), compile ${build.compileMs.toFixed(1)} ms`);
+  const compileOf = (role: string) => msOfRole(plan, role, build.arms.map((a) => ({ arm: a.name, ms: a.compileMs })));
+  referenceMs += compileOf('reference');
+  let extremesMs = compileOf('extreme');
+  clock.add('graph-build', buildMs - compileOf('reference') - extremesMs, `${build.arms.length} arm(s) built and first drawn; the reference's and extremes' share is in their own phases`);
 
   const policy = resolveFramePolicy(manifest.framePolicy);
   const groups = timingGroups(plan, effectiveGates(manifest));
   const timed = plan.arms.filter((a) => a.timed).map((a) => a.name);
   const warmupOrder = Array.from({ length: policy.warmupFrames * timed.length }, (_, i) => timed[i % timed.length]!);
-  if (warmupOrder.length > 0) await renderFrames(session, warmupOrder);
+  const warmup = await clock.time('warm-up', async () => (warmupOrder.length > 0 ? await renderFrames(session, warmupOrder, policy.frames) : null), `${warmupOrder.length} frames`);
   note('warm-up-done', `${warmupOrder.length} frames`);
 
+  const blocks: Measurement['blocks'] = [];
+  // The pace of a frame before any was sampled: the warm-up's.
+  let msPerFrame = warmup && warmup.samples.length > 0 ? warmup.wallMs / warmup.samples.length : NaN;
   const started = performance.now();
+  const elapsedSeconds = () => (performance.now() - started) / 1000;
+  const blockRounds = (roundsDone: number, active: readonly TimingGroup[]) =>
+    roundsPerCall ??
+    nextBlockRounds({
+      roundsDone,
+      minRounds: Math.max(...active.map((g) => Math.ceil(policy.minSamples / framesPerArmPerRound(g)))),
+      maxRounds: Math.max(...active.map((g) => Math.ceil(policy.maxSamples / framesPerArmPerRound(g)))),
+      msPerRound: msPerFrame * active.length * 4,
+      secondsLeft: policy.maxSeconds - elapsedSeconds(),
+    });
   const { samples, stops: groupStops } = await sampleUntilStopped({
     groups,
     policy,
     seed: manifest.seed,
-    roundsPerLook: ROUNDS_PER_LOOK,
-    render: (arms) => renderFrames(session, arms),
-    elapsedSeconds: () => (performance.now() - started) / 1000,
+    roundsPerLook: blockRounds,
+    render: async (arms) => {
+      // Reported before the block, which may be the whole sampling phase: a job says it is sampling once it is.
+      progress(0.1 + 0.7 * Math.min(1, elapsedSeconds() / policy.maxSeconds), `sampling: block ${blocks.length + 1}, ${arms.length} frames`);
+      const block = await renderFrames(session, arms, policy.frames);
+      blocks.push({ frames: arms.length, wallMs: block.wallMs, resolves: block.resolves });
+      const wall = blocks.reduce((s, b) => s + b.wallMs, 0);
+      msPerFrame = wall / blocks.reduce((s, b) => s + b.frames, 0);
+      return block.samples.map((f) => ({ ...f, block: blocks.length - 1 }));
+    },
+    elapsedSeconds,
     onLook: (frames, done, elapsedSeconds) =>
       progress(0.1 + 0.7 * Math.max(done / groups.length, Math.min(1, elapsedSeconds / policy.maxSeconds)), `sampling: ${frames} frames, ${done}/${groups.length} statistics settled`),
   });
   const samplingWallMs = performance.now() - started;
+  clock.add('sampling', samplingWallMs, `${samples.length} frames in ${blocks.length} block(s), ${policy.frames}`);
   const reason = overallReason(groupStops);
   note('sampling-stopped', `${reason}: ${groups.map((g, i) => `${g.metric} ${groupStops[i]!.reason}`).join(', ')}`);
 
   progress(0.85, 'reading back targets');
   const ingest = harness.openIngest();
   try {
+    const readbackStarted = performance.now();
     const meta = await session.call('readback', [ingest.url], z.array(PageReadback));
     const readbacks = meta.map((m) => {
       const bytes = ingest.take(m.slot);
       if (!bytes || bytes.byteLength !== m.byteLength) throw new PageCallError(`readback ${m.name} did not arrive intact`, 'protocol');
       return { ...m, bytes: new Uint8Array(bytes.buffer, bytes.byteOffset, bytes.byteLength) };
     });
+    const readbackMs = performance.now() - readbackStarted;
     note('readback-done', `${readbacks.length} targets`);
-    if (key && !cached) await storeReference(key, readbacks.filter((r) => r.arm === referenceArm!.name));
+    const ofRole = (role: string) => msOfRole(plan, role, meta);
+    extremesMs += ofRole('extreme');
+    referenceMs += ofRole('reference');
+    clock.add('readback', readbackMs - ofRole('extreme') - ofRole('reference'), `${readbacks.length} targets in all`);
+    if (key && !cached) {
+      const storeStarted = performance.now();
+      await storeReference(key, readbacks.filter((r) => r.arm === referenceArm!.name));
+      referenceMs += performance.now() - storeStarted;
+    }
+    if (key) clock.add('references', referenceMs, cached ? 'reference cache hit: loaded, not rendered' : 'reference rendered, read back and cached');
+    const extremes = plan.arms.filter((a) => a.role === 'extreme').length;
+    if (extremes > 0) clock.add('extremes', extremesMs, `${extremes} extreme(s) built and read back`);
     return {
       info,
       plan,
@@ -118,6 +177,8 @@ export async function measure(session: RenderSession, harness: ReadbackIngest, m
       samples,
       stop: { reason, seconds: samplingWallMs / 1000, groups: groupStops },
       samplingWallMs,
+      blocks,
+      frameMode: policy.frames,
       readbacks: [...readbacks, ...(cached ?? [])],
       reference: key ? { key, hit: cached !== null } : null,
       events,
