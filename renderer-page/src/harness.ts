@@ -1,10 +1,10 @@
 import * as THREE from 'three/webgpu';
 import type { ArmPlan } from '../../schemas/arm-plan.js';
-import type { PageBuildResult, PageReadback, PageRendererInfo, PageSample } from '../../schemas/page-protocol.js';
+import type { FrameMode, PageBuildResult, PageFrameBlock, PageProtocol, PageReadback, PageRendererInfo } from '../../schemas/page-protocol.js';
 import { buildArm } from './graphs/index.js';
 import type { BuiltArm } from './graphs/types.js';
 import { rendererInfo } from './renderer-info.js';
-import { timedFrame } from './timing.js';
+import { timedFrames } from './timing.js';
 
 /**
  * The page side of the driver protocol. Node calls these one at a time; each returns plain JSON
@@ -20,6 +20,7 @@ interface LiveArm {
 }
 let arms: LiveArm[] = [];
 let deviceLost: string | null = null;
+let rendererHasDefaults = false;
 
 function active(): THREE.WebGPURenderer {
   if (deviceLost !== null) throw new Error(`device lost: ${deviceLost}`);
@@ -43,7 +44,10 @@ interface InitOptions {
   reversedDepth?: boolean;
 }
 
+/** A page kept warm for the next job keeps its renderer: a second init with the defaults reports the same one. */
 async function init(options: InitOptions = {}): Promise<PageRendererInfo> {
+  const defaults = options.backend === undefined && options.reversedDepth === undefined;
+  if (renderer && deviceLost === null && defaults && rendererHasDefaults) return rendererInfo(renderer);
   if (!navigator.gpu) throw new Error('no WebGPU: navigator.gpu is missing (secure context and --enable-unsafe-webgpu needed)');
   // Ask for the adapter ourselves: three would otherwise fall back to WebGL without a word.
   const adapter = await navigator.gpu.requestAdapter();
@@ -57,25 +61,36 @@ async function init(options: InitOptions = {}): Promise<PageRendererInfo> {
   // The seed skills have one production path: refuse anything but the WebGPU backend.
   if (!info.isWebGPUBackend) throw new Error('WebGPU backend required: renderer fell back to another backend');
   renderer = r;
+  rendererHasDefaults = defaults;
   return info;
 }
 
 async function build(plan: ArmPlan): Promise<PageBuildResult> {
   if (!renderer) throw new Error('renderer not initialised');
   const r = renderer;
-  dispose();
+  // The previous job's arms stay until these are drawn: three shares a pipeline between render
+  // objects with the same shaders and state, and releases it only when no object uses it, so
+  // whatever this graph shares with the last one on this page is not compiled again.
+  const previous = arms;
   r.setPixelRatio(1);
   arms = plan.arms.map((arm) => {
     r.setSize(arm.width, arm.height, false);
     return { name: arm.name, width: arm.width, height: arm.height, built: buildArm(r, arm) };
   });
+  const device = (r.backend as unknown as { device: GPUDevice }).device;
   const started = performance.now();
-  for (const arm of arms) sized(r, arm, () => {
-    arm.built.draw();
-    for (const view of arm.built.views) view.draw();
-  });
-  await (r.backend as unknown as { device: GPUDevice }).device.queue.onSubmittedWorkDone();
+  const compiled: number[] = [];
+  for (const arm of arms) {
+    const armStarted = performance.now();
+    sized(r, arm, () => {
+      arm.built.draw();
+      for (const view of arm.built.views) view.draw();
+    });
+    await device.queue.onSubmittedWorkDone();
+    compiled.push(performance.now() - armStarted);
+  }
   const compileMs = performance.now() - started;
+  for (const arm of previous) arm.built.dispose();
   return {
     arms: plan.arms.map((p, i) => {
       const a = arms[i]!.built;
@@ -86,28 +101,33 @@ async function build(plan: ArmPlan): Promise<PageBuildResult> {
         nodeCounts: a.nodeCounts(),
         facts: a.facts,
         views: a.views.map((v) => ({ name: v.name, role: v.role, width: v.target.width, height: v.target.height, channels: 4, texelType: v.texelType })),
+        compileMs: compiled[i]!,
       };
     }),
     compileMs,
   };
 }
 
-async function frames(order: string[]): Promise<PageSample[]> {
+/** Render the arms in `order` (the driver's choice, one entry per frame) as one block. */
+async function frames(order: string[], mode: FrameMode): Promise<PageFrameBlock> {
   const r = active();
-  const out: PageSample[] = [];
-  for (const name of order) {
+  const draws = order.map((name) => {
     const arm = arms.find((a) => a.name === name);
     if (!arm) throw new Error(`unknown arm ${name}`);
-    out.push(await timedFrame(r, name, () => sized(r, arm, () => arm.built.draw())));
-  }
+    return { arm: name, draw: () => sized(r, arm, () => arm.built.draw()) };
+  });
+  const block = await timedFrames(r, draws, mode);
   active();
-  return out;
+  return block;
 }
 
 async function readback(ingestUrl: string): Promise<PageReadback[]> {
   const r = active();
   const out: PageReadback[] = [];
+  // Each upload runs while the next view renders; all must have arrived before the call returns.
+  const uploads: Promise<void>[] = [];
   for (const arm of arms) for (const view of arm.built.views) {
+    const started = performance.now();
     sized(r, arm, () => view.draw());
     const { width, height } = view.target;
     const pixels = (await r.readRenderTargetPixelsAsync(view.target, 0, 0, width, height)) as Uint8Array | Uint16Array | Float32Array;
@@ -117,10 +137,15 @@ async function readback(ingestUrl: string): Promise<PageReadback[]> {
     const bytesPerRow = Math.ceil((width * bytesPerTexel) / 256) * 256;
     const key = `${arm.name}.${view.name}`;
     const slot = `r${out.length}`;
-    const response = await fetch(`${ingestUrl}/${slot}`, { method: 'POST', body: bytes, headers: { 'content-type': 'application/octet-stream' } });
-    if (!response.ok) throw new Error(`readback upload of ${key} failed: ${response.status}`);
-    out.push({ name: key, slot, arm: arm.name, role: view.role, width, height, channels: 4, texelType: view.texelType, bytesPerRow, byteLength: bytes.byteLength });
+    const upload = fetch(`${ingestUrl}/${slot}`, { method: 'POST', body: bytes, headers: { 'content-type': 'application/octet-stream' } }).then((response) => {
+      if (!response.ok) throw new Error(`readback upload of ${key} failed: ${response.status}`);
+    });
+    // Handled by Promise.all below; until then a failure must not count as an unhandled rejection.
+    upload.catch(() => undefined);
+    uploads.push(upload);
+    out.push({ name: key, slot, arm: arm.name, role: view.role, width, height, channels: 4, texelType: view.texelType, bytesPerRow, byteLength: bytes.byteLength, ms: performance.now() - started });
   }
+  await Promise.all(uploads);
   return out;
 }
 
@@ -129,12 +154,18 @@ function loseDevice(): void {
   (renderer?.backend as unknown as { device?: GPUDevice } | undefined)?.device?.destroy();
 }
 
+/** Test hook: shrink three's timestamp query pools, so a short block must rotate them (0: no frame gets a query). */
+function limitTimestampQueries(max: number): void {
+  const pools = (active().backend as unknown as { timestampQueryPool: Record<string, { maxQueries: number } | undefined> }).timestampQueryPool;
+  for (const p of Object.values(pools)) if (p) p.maxQueries = max;
+}
+
 function dispose(): void {
   for (const arm of arms) arm.built.dispose();
   arms = [];
 }
 
-const harness = { init, build, frames, readback, loseDevice, dispose, deviceLost: () => deviceLost };
+const harness = { init, build, frames, readback, loseDevice, limitTimestampQueries, dispose, deviceLost: () => deviceLost } satisfies PageProtocol & Record<string, unknown>;
 export type Harness = typeof harness;
 (window as unknown as { harness: Harness }).harness = harness;
 document.documentElement.dataset.harness = 'ready';
