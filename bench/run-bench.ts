@@ -12,6 +12,7 @@ import { workerThroughput } from './worker-throughput.js';
 import { startService, type Service } from '../server/service.js';
 import type { JobStatus } from '../schemas/api.js';
 import { WorkloadManifest } from '../schemas/manifest.js';
+import { falsifiabilityListing, formatListing } from '../tests/falsifiers/listing.js';
 
 /** Benchmarks, measured side by side in one run. Nothing here is asserted: it is printed. */
 
@@ -143,8 +144,17 @@ async function soak() {
   }
 }
 
+/** Every shipped gate with the tests that make it FAIL (tests/falsifiers); the last line counts those with none. */
+function falsifiability() {
+  console.log('\n## Falsifiability: every gate of every shipped workload and the test that makes it FAIL');
+  const lines = formatListing(falsifiabilityListing());
+  for (const line of lines.filter((l) => l.includes('0 (no falsifying test)'))) console.log(line);
+  console.log(lines.at(-1));
+}
+
 const out = await mkdtemp(path.join(os.tmpdir(), 're-bench-out-'));
 console.log(`# render-evidence bench (${os.cpus().length} cores, ${config.hardwareGpu ? 'hardware' : 'software'} GPU flags)`);
+falsifiability();
 await harnessEfficiency(out);
 await postToBundle();
 await coldVersusWarm(out);

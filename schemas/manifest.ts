@@ -47,6 +47,12 @@ export const GtaoGraph = z.strictObject({
   samples: int(1, 64),
   resolutionScale: real(0.1, 1),
   radius: real(0.01, 10),
+  /**
+   * The radius in pixels instead of world units: the page sets radius = radiusPixels x the world
+   * size of one pixel at the nearest occluder (2 d tan(fov/2) / height), so "below a pixel" means
+   * the same at every resolution.
+   */
+  radiusPixels: real(0.001, 1000).optional(),
   thickness: real(0.01, 10),
   /** Camera path: the scene's `three-quarter` view or a `grazing` view a few degrees above the receiver. */
   camera: z.enum(['three-quarter', 'grazing']).default('three-quarter'),
@@ -344,7 +350,8 @@ export type Sweep = z.infer<typeof Sweep>;
 export const Extreme = z.strictObject({
   id: Slug,
   params: ParamOverrides,
-  resolution: z.strictObject({ width: int(1, MANIFEST_LIMITS.maxDimension), height: int(1, MANIFEST_LIMITS.maxDimension) }).optional(),
+  /** A fixed size, or `transpose`: the manifest's own resolution turned portrait/landscape, so the extreme follows it. */
+  resolution: z.union([z.strictObject({ width: int(1, MANIFEST_LIMITS.maxDimension), height: int(1, MANIFEST_LIMITS.maxDimension) }), z.literal('transpose')]).optional(),
 });
 export type Extreme = z.infer<typeof Extreme>;
 

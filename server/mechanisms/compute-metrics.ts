@@ -40,6 +40,9 @@ const MECHANISMS: Record<GraphKind, (inputs: MetricInputs, out: MetricSet) => vo
   'fluid-fire': fluidFireMetrics,
 };
 
+/** The mechanism that computes a graph kind's own metrics from its inputs. */
+export const mechanismOf = (kind: GraphKind): ((inputs: MetricInputs, out: MetricSet) => void) => MECHANISMS[kind];
+
 export interface ComputedMetrics {
   set: MetricSet;
   targets: DecodedTarget[];

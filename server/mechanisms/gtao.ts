@@ -7,7 +7,6 @@ import type { MetricInputs, MetricSet } from './metric-set.js';
 
 /** Every GTAO claim group: derived vs built, placement, reconstruction, temporal, accuracy. */
 export function gtaoMetrics(inputs: MetricInputs, out: MetricSet): void {
-  if (process.env.AO_DEBUG) for (const a of inputs.build.arms) for (const [k, v] of Object.entries(a.facts)) out.put(`debug.${a.name}.${k}`, v, 'x', 'Measured', 'debug');
   gtaoDerivedMetrics(inputs, out);
   gtaoPlacementMetrics(inputs, out);
   gtaoReconstructionMetrics(inputs, out);

@@ -48,7 +48,8 @@ export function planArms(m: WorkloadManifest): ArmPlan {
 
   for (const e of m.extremes ?? []) {
     const x = applyOverrides(m.graph, m.features, e.params);
-    arms.push(arm(`x-${e.id}`, 'extreme', x.features, Graph.parse(x.graph), false, e.resolution?.width ?? width, e.resolution?.height ?? height));
+    const size = e.resolution === 'transpose' ? { width: height, height: width } : (e.resolution ?? { width, height });
+    arms.push(arm(`x-${e.id}`, 'extreme', x.features, Graph.parse(x.graph), false, size.width, size.height));
   }
   return { arms, pairs, single };
 }

@@ -11,7 +11,7 @@ import { effectiveGates } from '../gates/effective-gates.js';
 import { evaluateConfiguration, evaluateGate } from '../gates/evaluate-gates.js';
 import { computeMetrics } from '../mechanisms/compute-metrics.js';
 import { PageCallError } from '../browser/browser-driver.js';
-import { measure, type Progress } from './measure.js';
+import { measure, type Measurement, type Progress } from './measure.js';
 import type { RenderRuntime } from './render-runtime.js';
 import { analyseTiming } from './timing-analysis.js';
 
@@ -32,6 +32,18 @@ export interface RunControl {
   producer?: { workerId: string; host: string; lane: string };
 }
 
+/** Metrics, gates and configuration checks from one measurement: what a bundle's verdicts rest on. */
+export function evaluateMeasurement(measurement: Measurement, manifest: WorkloadManifest) {
+  const adapterClass = classifyAdapter(measurement.info);
+  const adapter = adapterLabel(measurement.info);
+  const timing = analyseTiming(measurement, manifest);
+  const computed = computeMetrics(measurement, manifest, timing, adapter);
+  const ctx = { adapterClass, unavailable: computed.set.unavailable };
+  const gates = effectiveGates(manifest).map((g) => evaluateGate(g, computed.set.metrics[g.metric], ctx));
+  const configuration = (manifest.configuration ?? []).map((c) => evaluateConfiguration(c, computed.set.metrics[c.metric], ctx));
+  return { adapterClass, adapter, timing, computed, gates, configuration };
+}
+
 /** The one path from a validated manifest to a written, verified bundle (CLI and service alike). */
 export async function runWorkload(runtime: RenderRuntime, manifest: WorkloadManifest, outDir: string, progress: Progress = () => undefined, control: RunControl = {}): Promise<RunResult> {
   const { signal } = control;
@@ -47,13 +59,7 @@ export async function runWorkload(runtime: RenderRuntime, manifest: WorkloadMani
     if (signal?.aborted) throw cancelled();
     const measurement = await measure(session, harness, manifest, progress);
     progress(0.9, 'evaluating gates');
-    const adapterClass = classifyAdapter(measurement.info);
-    const adapter = adapterLabel(measurement.info);
-    const timing = analyseTiming(measurement, manifest);
-    const computed = computeMetrics(measurement, manifest, timing, adapter);
-    const ctx = { adapterClass, unavailable: computed.set.unavailable };
-    const gates = effectiveGates(manifest).map((g) => evaluateGate(g, computed.set.metrics[g.metric], ctx));
-    const configuration = (manifest.configuration ?? []).map((c) => evaluateConfiguration(c, computed.set.metrics[c.metric], ctx));
+    const { adapterClass, adapter, timing, computed, gates, configuration } = evaluateMeasurement(measurement, manifest);
     const verdicts = claimVerdicts(gates, { adapterClass, timestampQuerySupported: measurement.info.timestampQuerySupported });
     if (session.blockedRequests.length > 0) {
       measurement.events.push({ at: new Date().toISOString(), event: 'requests-blocked', detail: session.blockedRequests.map((b) => `${b.url} (${b.blockedBy})`).join(' ') });

@@ -1,67 +1,102 @@
-import { mkdtemp, readFile } from 'node:fs/promises';
-import os from 'node:os';
-import path from 'node:path';
+import { readFile } from 'node:fs/promises';
 import { afterAll, beforeAll, describe, expect, it } from 'vitest';
 import { WorkloadManifest } from '../../schemas/manifest.js';
+import type { GateResult } from '../../schemas/bundle-files.js';
 import { configFromEnv } from '../../server/config.js';
+import { primaryArmName } from '../../server/run/arm-plan.js';
+import { measure, type Measurement } from '../../server/run/measure.js';
 import { RenderRuntime, runtimeOptionsFrom } from '../../server/run/render-runtime.js';
-import { runWorkload } from '../../server/run/run-workload.js';
+import { evaluateMeasurement } from '../../server/run/run-workload.js';
+import { BROKEN } from '../falsifiers/broken-variants.js';
+import { perturbReadback, READBACK_PERTURBATIONS } from '../falsifiers/readback-perturbations.js';
 
 /**
- * Every known mistake the seeds name, built on purpose from a shipped workload, must be caught by
- * the gate the seed names for it; the same gate must pass on the workload as shipped. Extremes are
- * kept only where the catching gate is an extreme's, so each run stays a few seconds.
+ * Falsifiers that need Chromium, one shipped render per workload: every known mistake the seeds
+ * name, built on purpose, must make the gates listed for it FAIL, and every readback perturbation
+ * applied to the shipped run's own readbacks must make its gates FAIL; the same gates PASS on the
+ * workload as shipped. No gate here reads a timing, so every render samples the fewest frames the
+ * schema allows; only the extremes a listed gate reads are rendered.
  */
-const BROKEN: { mistake: string; workload: string; graph: Record<string, unknown>; gate: string }[] = [
-  { mistake: 'AO multiplied into the final colour', workload: 'ao/gtao-direct-only', graph: { aoComposition: 'final-multiply' }, gate: 'ao-leaves-direct-light' },
-  { mistake: 'AO sampled with mesh uv()', workload: 'ao/gtao-wall-receiver', graph: { aoSampling: 'mesh-uv' }, gate: 'scrambled-uvs-leave-ao-unchanged' },
-  { mistake: 'denoise embedded in builtinAOContext', workload: 'ao/gtao-tier-full', graph: { denoisePlacement: 'inline' }, gate: 'denoise-materialised-once' },
-  { mistake: "AO 'off' by zero strength", workload: 'ao/gtao-ao-off', graph: { aoBypass: 'zero-strength' }, gate: 'no-unneeded-attachments' },
-  { mistake: 'fractional metalness 0.78 for gold', workload: 'materials/gold-walnut-plate', graph: { goldMetalness: 0.78 }, gate: 'metalness-endpoints' },
-  { mistake: 'Fresnel multiplied into colorNode', workload: 'materials/fresnel-furnace-probes', graph: { colorFresnel: 'multiplied' }, gate: 'furnace-never-exceeds-incident' },
-  { mistake: 'a cloned material per instance', workload: 'materials/instanced-dissolve', graph: { perInstanceState: 'cloned-material' }, gate: 'one-material' },
-  { mistake: 'specular AA adding the geometric term again', workload: 'materials/gold-walnut-plate', graph: { specularAA: 'geometric-again' }, gate: 'aa-no-geometric-double-count' },
-  { mistake: 'a colour texture sampled as NoColorSpace', workload: 'materials/colour-management', graph: { colorTextureColorSpace: 'none' }, gate: 'colour-texture-decoded' },
-  { mistake: 'an atlas without mip gutters', workload: 'materials/atlas-mip-gutters', graph: { gutterTexels: 0 }, gate: 'no-atlas-bleed' },
-  { mistake: 'aurora accumulation without step length', workload: 'vfx/aurora-slab', graph: { accumulation: 'unweighted' }, gate: 'mean-radiance-step-independent' },
-  { mistake: 'a normalised zero optical-axis vector', workload: 'vfx/lens-flare', graph: { axisDirection: 'normalize-zero' }, gate: 'extreme-source-on-axis-finite' },
-  { mistake: 'screen-radius deformation instead of field angle', workload: 'vfx/lens-flare', graph: { deformation: 'screen-radius' }, gate: 'pupil-deformed-by-field-angle' },
-  { mistake: 'scanlines faded to zero', workload: 'vfx/hologram', graph: { scanlineFade: 'zero' }, gate: 'far-scanlines-fade-to-band-mean' },
-  { mistake: 'per-shape sweep ranges', workload: 'vfx/hologram', graph: { sweepRange: 'per-shape' }, gate: 'sweep-line-continuous' },
-  { mistake: 'a dense swap that updates only mesh.count', workload: 'vfx/spark-pool', graph: { swap: 'count-only' }, gate: 'dense-swap-invariant' },
-  { mistake: 'an odd Jacobi count (projection reads stale pressure A)', workload: 'vfx/fluid-fire', graph: { jacobiIterations: 3 }, gate: 'no-stale-pressure' },
-  { mistake: 'velocity advected without world-size conversion on a non-cubic box', workload: 'vfx/fluid-advection', graph: { velocityConversion: 'none' }, gate: 'dye-moves-by-velocity' },
-  { mistake: 'Math.random seeding', workload: 'vfx/spark-pool', graph: { random: 'math-random' }, gate: 'seeded-rerun-identical' },
-];
+const FEWEST_FRAMES = { warmupFrames: 0, minSamples: 2, maxSamples: 4, maxSeconds: 5, targetRelativeHalfWidth: 0.5, confidence: 0.95 };
 
-async function variant(workload: string, graph: Record<string, unknown>, gate: string): Promise<WorkloadManifest> {
-  const m = JSON.parse(await readFile(`workloads/${workload}.json`, 'utf8')) as Record<string, unknown> & { graph: Record<string, unknown> };
-  const { extremes, sweep: _sweep, ...rest } = m;
-  return WorkloadManifest.parse({ ...rest, graph: { ...m.graph, ...graph }, ...(gate.startsWith('extreme-') ? { extremes } : {}) });
+type Raw = Record<string, unknown> & { graph: Record<string, unknown>; gates: { id: string; metric: string }[]; extremes?: { id: string }[] };
+
+/** The extremes a list of gates reads: `extreme-<id>-...` gates and `extremes.<id>.*` metrics. */
+function extremesRead(raw: Raw, gates: string[]): Set<string> {
+  const ids = new Set<string>();
+  for (const id of gates) {
+    const metric = raw.gates.find((g) => g.id === id)?.metric ?? '';
+    for (const e of raw.extremes ?? []) if (id.startsWith(`extreme-${e.id}-`) || metric.startsWith(`extremes.${e.id}.`)) ids.add(e.id);
+  }
+  // The portrait extreme is what aspect-footprint compares the landscape view with.
+  if (gates.includes('aspect-footprint')) ids.add('portrait');
+  return ids;
 }
 
-describe('known mistakes are caught by the gate the seed names (real Chromium)', () => {
+function manifestOf(raw: Raw, graph: Record<string, unknown>, gates: string[]): WorkloadManifest {
+  const { extremes, sweep: _sweep, ...rest } = raw;
+  const read = extremesRead(raw, gates);
+  const kept = (extremes ?? []).filter((e) => read.has(e.id));
+  return WorkloadManifest.parse({ ...rest, graph: { ...raw.graph, ...graph }, framePolicy: FEWEST_FRAMES, ...(kept.length ? { extremes: kept } : {}) });
+}
+
+const workloads = [...new Set([...BROKEN, ...READBACK_PERTURBATIONS].map((e) => e.workload))];
+
+describe('known mistakes and perturbed readbacks make their gates FAIL (real Chromium)', () => {
   let runtime: RenderRuntime;
-  let out: string;
-  const verdict = async (m: WorkloadManifest, gate: string) => {
-    const run = await runWorkload(runtime, m, out);
-    const g = run.gates.find((x) => x.id === gate);
-    expect(g, `gate ${gate} in ${m.id}`).toBeDefined();
-    return g!.verdict;
+  const render = async (m: WorkloadManifest): Promise<Measurement> => {
+    const { harness, driver } = await runtime.acquire();
+    const session = await driver.openSession(harness);
+    try {
+      return await measure(session, harness, m);
+    } finally {
+      await session.close();
+    }
+  };
+  const gatesOf = (m: Measurement, manifest: WorkloadManifest) => new Map<string, GateResult>(evaluateMeasurement(m, manifest).gates.map((g) => [g.id, g]));
+  const expectVerdict = (gates: Map<string, GateResult>, ids: string[], verdict: 'PASS' | 'FAIL', what: string) => {
+    for (const id of ids) {
+      const g = gates.get(id);
+      expect(g, `gate ${id} (${what})`).toBeDefined();
+      expect(g!.verdict, `${id} (${what}): ${g!.reason}`).toBe(verdict);
+    }
   };
 
-  beforeAll(async () => {
+  beforeAll(() => {
     runtime = new RenderRuntime(runtimeOptionsFrom(configFromEnv()));
-    out = await mkdtemp(path.join(os.tmpdir(), 're-broken-'));
   });
   afterAll(async () => {
     await runtime?.close();
   });
 
-  for (const b of BROKEN) {
-    it(`${b.mistake}: ${b.gate} passes as shipped, fails when broken`, async () => {
-      expect(await verdict(await variant(b.workload, {}, b.gate), b.gate)).toBe('PASS');
-      expect(await verdict(await variant(b.workload, b.graph, b.gate), b.gate)).toBe('FAIL');
-    }, 120_000);
+  for (const workload of workloads) {
+    const variants = BROKEN.filter((b) => b.workload === workload);
+    const perturbations = READBACK_PERTURBATIONS.filter((p) => p.workload === workload);
+    const listed = [...new Set([...variants, ...perturbations].flatMap((e) => e.gates))];
+    let raw: Raw;
+    let shipped: { manifest: WorkloadManifest; measurement: Measurement } | undefined;
+
+    it(`${workload} as shipped: ${listed.join(', ')} PASS`, async () => {
+      raw = JSON.parse(await readFile(`workloads/${workload}.json`, 'utf8')) as Raw;
+      const manifest = manifestOf(raw, {}, listed);
+      const measurement = await render(manifest);
+      shipped = { manifest, measurement };
+      expectVerdict(gatesOf(measurement, manifest), listed, 'PASS', 'as shipped');
+    }, 180_000);
+
+    for (const p of perturbations) {
+      it(`${workload}, readback ${p.view} (${p.change}): ${p.gates.join(', ')} FAIL`, () => {
+        expect(shipped, 'the shipped run of this workload').toBeDefined();
+        const perturbed = perturbReadback(shipped!.measurement, p, primaryArmName(shipped!.manifest));
+        expectVerdict(gatesOf(perturbed, shipped!.manifest), p.gates, 'FAIL', p.change);
+      });
+    }
+
+    for (const b of variants) {
+      it(`${workload}, ${b.mistake}: ${b.gates.join(', ')} FAIL`, async () => {
+        const manifest = manifestOf(raw, b.graph, b.gates);
+        expectVerdict(gatesOf(await render(manifest), manifest), b.gates, 'FAIL', b.mistake);
+      }, 120_000);
+    }
   }
 });

@@ -1,6 +1,7 @@
 import { describe, it, expect } from 'vitest';
 import fc from 'fast-check';
-import { evaluateGate, type GateContext } from '../../server/gates/evaluate-gates.js';
+import { evaluateConfiguration, evaluateGate, type GateContext } from '../../server/gates/evaluate-gates.js';
+import { ConfigurationResult } from '../../schemas/bundle-files.js';
 import { GateResult, type MetricValue } from '../../schemas/bundle-files.js';
 import { LabelledNumber, type ClaimName } from '../../schemas/labelled.js';
 import type { GateComparison, GateSpec } from '../../schemas/manifest.js';
@@ -210,5 +211,17 @@ describe("'==' tolerance edges under binary rounding", () => {
     expect(evaluateGate(g, metric(0.036), hardware).verdict).toBe('PASS');
     expect(evaluateGate(g, metric(0.044), hardware).verdict).toBe('PASS');
     expect(evaluateGate(g, metric(0.0359), hardware).verdict).toBe('FAIL');
+  });
+});
+
+describe('configuration checks', () => {
+  it('are evaluated like gates but carry no claim, so no claim verdict reads them', () => {
+    const { claim: _claim, ...spec } = gate('==', 9, { tolerance: 0, metric: 'derived.material-texture-samples' });
+    const value: MetricValue = { value: 8, unit: 'samples', label: 'Derived', source: 'formula of manifest parameters' };
+    const r = evaluateConfiguration(spec, value, hardware);
+    expect(ConfigurationResult.parse(r)).toEqual(r);
+    expect(r.verdict).toBe('FAIL');
+    expect('claim' in r).toBe(false);
+    expect(evaluateConfiguration(spec, undefined, hardware).verdict).toBe('INSUFFICIENT_EVIDENCE');
   });
 });

@@ -79,6 +79,26 @@ describe('WorkloadManifest: rejections name the path', () => {
     expect(issues(m)).toEqual([{ path: 'gates.1.id', message: 'duplicate gate id taps-per-pixel' }]);
   });
 
+  it('rejects a configuration check that reuses a gate id, at configuration.0.id', () => {
+    const m = copy();
+    m.configuration = [{ ...m.gates[0], claim: undefined }].map(({ claim: _c, ...rest }: Json) => rest);
+    expect(issues(m)).toContainEqual({ path: 'configuration.0.id', message: `duplicate gate id ${m.gates[0].id}` });
+  });
+
+  it('rejects a seed value that is not Authored, at seedValues.<key>.label', () => {
+    const m = copy();
+    m.seedValues = { 'probe-size': { values: [32, 16], unit: 'texels', label: 'Measured', source: 'seed' } };
+    expect(issues(m).map((i) => i.path)).toContain('seedValues.probe-size.label');
+  });
+
+  it("accepts an extreme resolution 'transpose' and nothing else as a word", () => {
+    const m = copy();
+    m.extremes = [{ id: 'portrait', params: {}, resolution: 'transpose' }];
+    expect(WorkloadManifest.safeParse(m).success).toBe(true);
+    m.extremes = [{ id: 'portrait', params: {}, resolution: 'portrait' }];
+    expect(issues(m).map((i) => i.path)).toContain('extremes.0.resolution');
+  });
+
   it("rejects a '==' gate without tolerance at its tolerance", () => {
     const m = copy();
     delete m.gates[4].tolerance; // hdr-finite, '=='

@@ -163,3 +163,14 @@ describe('regionMean', () => {
     expect(() => regionMean(values, width, 2, { x: 0, y: 0, w: 1, h: 1 }, 2)).toThrow(RangeError);
   });
 });
+
+describe('readback health over no readback', () => {
+  it('is unavailable (INSUFFICIENT), not a count of zero', async () => {
+    const { readbackMetrics } = await import('../../server/mechanisms/compute-metrics.js');
+    const { MetricSet } = await import('../../server/mechanisms/metric-set.js');
+    const out = new MetricSet();
+    readbackMetrics('readback', [], new Map(), 'no adapter', out);
+    expect(out.metrics).toEqual({});
+    expect(out.unavailable.map((u) => u.metric)).toEqual(['readback.non-finite-values', 'readback.half-overflow']);
+  });
+});

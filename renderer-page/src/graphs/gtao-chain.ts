@@ -31,6 +31,13 @@ export interface AoChain {
 export interface ChainOptions {
   normalMrt: boolean;
   denoise: boolean;
+  /** World size of one pixel at the nearest occluder: what `radiusPixels` multiplies. */
+  pixelWorldSize: number;
+}
+
+/** World size of one pixel at distance d through a perspective camera: 2 d tan(fov / 2) / height (pinhole projection). */
+export function pixelWorldSize(camera: THREE.PerspectiveCamera, distance: number, heightPx: number): number {
+  return (2 * distance * Math.tan((camera.fov * Math.PI) / 360)) / (camera.zoom * heightPx);
 }
 
 export function aoChain(scene: THREE.Scene, camera: THREE.Camera, graph: GtaoGraph, opts: ChainOptions): AoChain {
@@ -44,7 +51,7 @@ export function aoChain(scene: THREE.Scene, camera: THREE.Camera, graph: GtaoGra
   const aoNode = ao(depth, normal, camera);
   aoNode.resolutionScale = graph.resolutionScale;
   aoNode.samples.value = graph.samples;
-  aoNode.radius.value = graph.radius;
+  aoNode.radius.value = graph.radiusPixels !== undefined ? graph.radiusPixels * opts.pixelWorldSize : graph.radius;
   aoNode.thickness.value = graph.thickness;
   aoNode.useTemporalFiltering = graph.temporal !== 'off';
   const aoTexture = aoNode.getTextureNode();

@@ -8,6 +8,8 @@ export interface AoScene {
   scene: THREE.Scene;
   camera: THREE.PerspectiveCamera;
   meshes: { mesh: THREE.Mesh; region: AoRegion }[];
+  /** Distance from the camera to the nearest mesh's bounds: where one pixel covers the least world. */
+  nearest: number;
   /** World AABBs of everything that can occlude a receiver (opaque or transparent), for the distance channel. */
   occluders: THREE.Box3[];
   /** A second camera pose, far from the first: the camera-cut test jumps to it. */
@@ -92,10 +94,12 @@ export function buildAoScene(graph: GtaoGraph, aspect: number): AoScene {
   scene.updateMatrixWorld(true);
   const occluders = meshes.filter((m) => m.region === AO_REGION.occluder || m.region === AO_REGION.transparent).map((m) => new THREE.Box3().setFromObject(m.mesh));
   const cutPose = { position: new THREE.Vector3(-2.6, 1.2, 2.4), target: new THREE.Vector3(0.2, 0.4, -0.8) };
+  const nearest = Math.min(...meshes.map((m) => new THREE.Box3().setFromObject(m.mesh).distanceToPoint(camera.position)));
   return {
     scene,
     camera,
     meshes,
+    nearest,
     occluders,
     cutPose,
     dispose() {

@@ -4,7 +4,7 @@ import TRAANode, { traa } from 'three/addons/tsl/display/TRAANode.js';
 import { AO_VIEW } from '../../../schemas/gtao-probe.js';
 import type { ArmBuilder, PassDescription } from './types.js';
 import { describeTarget, hdrTarget, scenePass } from './targets.js';
-import { aoChain, countNodes } from './gtao-chain.js';
+import { aoChain, countNodes, pixelWorldSize } from './gtao-chain.js';
 import { buildAoScene } from './gtao-scenes.js';
 import { geometryView, imageView, nextFrame, scalarView, type OwnedView } from './gtao-views.js';
 
@@ -24,7 +24,7 @@ export const buildGtaoTemporal: ArmBuilder<'gtao'> = (renderer, arm) => {
   const { scene, camera } = s;
   const target = hdrTarget(width, height, `hdr-${arm.name}`);
   const has = (f: (typeof arm.features)[number]) => arm.features.includes(f);
-  const chain = has('ao') ? aoChain(scene, camera, graph, { normalMrt: has('normal-mrt'), denoise: has('denoise') }) : null;
+  const chain = has('ao') ? aoChain(scene, camera, graph, { normalMrt: has('normal-mrt'), denoise: has('denoise'), pixelWorldSize: pixelWorldSize(camera, s.nearest, height) }) : null;
 
   const litPass = pass(scene, camera);
   if (chain) litPass.contextNode = builtinAOContext(chain.materialVisibility);

@@ -3,7 +3,7 @@ import { vec3, vec4 } from 'three/tsl';
 import { AO_REGION, AO_VIEW } from '../../../schemas/gtao-probe.js';
 import type { ArmBuilder, ArmOf, PassDescription } from './types.js';
 import { describeTarget, hdrTarget, scenePass } from './targets.js';
-import { aoChain, countNodes, litOutput, type AoChain } from './gtao-chain.js';
+import { aoChain, countNodes, litOutput, pixelWorldSize, type AoChain } from './gtao-chain.js';
 import { buildAoScene, scrambleUvs } from './gtao-scenes.js';
 import { buildGtaoTemporal } from './gtao-temporal.js';
 import { geometryView, imageView, nextFrame, scalarView, type OwnedView } from './gtao-views.js';
@@ -54,7 +54,7 @@ export const buildGtao: ArmBuilder<'gtao'> = (renderer, arm) => {
   const has = (f: (typeof arm.features)[number]) => arm.features.includes(f);
   const state = aoState(arm);
 
-  let chain: AoChain | null = state === 'never' ? null : aoChain(scene, camera, graph, { normalMrt: has('normal-mrt'), denoise: has('denoise') });
+  let chain: AoChain | null = state === 'never' ? null : aoChain(scene, camera, graph, { normalMrt: has('normal-mrt'), denoise: has('denoise'), pixelWorldSize: pixelWorldSize(camera, s.nearest, height) });
   if (chain && state === 'zero-strength') chain.strength.value = 0;
   let lit = litOutput(scene, camera, graph, chain);
   pipeline.outputNode = drawnOutput(graph.drawUntil, lit.outputNode, chain);
@@ -119,6 +119,7 @@ export const buildGtao: ArmBuilder<'gtao'> = (renderer, arm) => {
   };
   if (chain) {
     facts['built.gtao-samples'] = chain.aoNode.samples.value as number;
+    facts['built.gtao-radius'] = chain.aoNode.radius.value as number;
     facts['built.gtao-resolution-scale'] = chain.aoNode.resolutionScale;
     facts['built.gtao-normal-from-mrt'] = chain.aoNode.normalNode !== null ? 1 : 0;
     facts['built.gtao-temporal-filtering'] = chain.aoNode.useTemporalFiltering ? 1 : 0;

@@ -1,0 +1,49 @@
+/**
+ * Every known mistake the seeds name, as a change to a shipped workload's graph parameters, with
+ * the gates it must make FAIL (the first is the gate the seed names for it). The e2e broken-variants
+ * test runs each in Chromium and asserts those gates PASS as shipped and FAIL when broken; the
+ * falsifiability listing counts each as the falsifier of its gates.
+ */
+export interface BrokenVariant {
+  mistake: string;
+  /** Path under workloads/ without `.json`. */
+  workload: string;
+  graph: Record<string, unknown>;
+  gates: string[];
+}
+
+export const BROKEN_VARIANTS_TEST = 'tests/e2e/broken-variants.test.ts';
+
+export const BROKEN: BrokenVariant[] = [
+  { mistake: 'AO multiplied into the final colour', workload: 'ao/gtao-direct-only', graph: { aoComposition: 'final-multiply' }, gates: ['ao-leaves-direct-light'] },
+  { mistake: 'AO sampled with mesh uv()', workload: 'ao/gtao-wall-receiver', graph: { aoSampling: 'mesh-uv' }, gates: ['scrambled-uvs-leave-ao-unchanged'] },
+  { mistake: 'denoise embedded in builtinAOContext', workload: 'ao/gtao-tier-full', graph: { denoisePlacement: 'inline' }, gates: ['denoise-materialised-once'] },
+  { mistake: "AO 'off' by zero strength", workload: 'ao/gtao-ao-off', graph: { aoBypass: 'zero-strength' }, gates: ['no-unneeded-attachments'] },
+  { mistake: 'fractional metalness 0.78 for gold', workload: 'materials/gold-walnut-plate', graph: { goldMetalness: 0.78 }, gates: ['metalness-endpoints'] },
+  { mistake: 'Fresnel multiplied into colorNode', workload: 'materials/fresnel-furnace-probes', graph: { colorFresnel: 'multiplied' }, gates: ['furnace-never-exceeds-incident'] },
+  { mistake: 'a cloned material per instance', workload: 'materials/instanced-dissolve', graph: { perInstanceState: 'cloned-material' }, gates: ['one-material'] },
+  { mistake: 'specular AA adding the geometric term again', workload: 'materials/gold-walnut-plate', graph: { specularAA: 'geometric-again' }, gates: ['aa-no-geometric-double-count'] },
+  { mistake: 'a colour texture sampled as NoColorSpace', workload: 'materials/colour-management', graph: { colorTextureColorSpace: 'none' }, gates: ['colour-texture-decoded'] },
+  { mistake: 'an atlas without mip gutters', workload: 'materials/atlas-mip-gutters', graph: { gutterTexels: 0 }, gates: ['no-atlas-bleed'] },
+  { mistake: 'aurora accumulation without step length', workload: 'vfx/aurora-slab', graph: { accumulation: 'unweighted' }, gates: ['mean-radiance-step-independent'] },
+  { mistake: 'a normalised zero optical-axis vector', workload: 'vfx/lens-flare', graph: { axisDirection: 'normalize-zero' }, gates: ['extreme-source-on-axis-finite'] },
+  { mistake: 'screen-radius deformation instead of field angle', workload: 'vfx/lens-flare', graph: { deformation: 'screen-radius' }, gates: ['pupil-deformed-by-field-angle'] },
+  { mistake: 'scanlines faded to zero', workload: 'vfx/hologram', graph: { scanlineFade: 'zero' }, gates: ['far-scanlines-fade-to-band-mean'] },
+  { mistake: 'per-shape sweep ranges', workload: 'vfx/hologram', graph: { sweepRange: 'per-shape' }, gates: ['sweep-line-continuous'] },
+  { mistake: 'a dense swap that updates only mesh.count', workload: 'vfx/spark-pool', graph: { swap: 'count-only' }, gates: ['dense-swap-invariant'] },
+  { mistake: 'an odd Jacobi count (projection reads stale pressure A)', workload: 'vfx/fluid-fire', graph: { jacobiIterations: 3 }, gates: ['no-stale-pressure'] },
+  { mistake: 'velocity advected without world-size conversion on a non-cubic box', workload: 'vfx/fluid-advection', graph: { velocityConversion: 'none' }, gates: ['dye-moves-by-velocity'] },
+  { mistake: 'Math.random seeding', workload: 'vfx/spark-pool', graph: { random: 'math-random' }, gates: ['seeded-rerun-identical'] },
+  { mistake: 'an aurora slab footprint widened x40', workload: 'vfx/aurora-slab', graph: { footprint: 'widened' }, gates: ['hit-mask-matches-analytic-slab', 'no-horizon-band'] },
+  { mistake: 'probe jitter from the frame time', workload: 'vfx/aurora-probe', graph: { probeJitter: 'frame-time' }, gates: ['probe-static-in-time'] },
+  { mistake: 'an aurora probe of a widened footprint', workload: 'vfx/aurora-probe', graph: { footprint: 'widened' }, gates: ['probe-no-horizon-band'] },
+  { mistake: 'flare visibility from the frame only, no facing fade', workload: 'vfx/lens-flare', graph: { visibility: 'frame-only' }, gates: ['invisible-behind-camera'] },
+  { mistake: 'GTAO temporal rotation without TRAA', workload: 'ao/gtao-temporal', graph: { temporal: 'rotation-only' }, gates: ['no-rotation-without-traa', 'traa-live'] },
+  { mistake: 'TRAA history kept across a camera cut', workload: 'ao/gtao-temporal', graph: { cameraCut: 'keep-history' }, gates: ['camera-cut-rebuilds-traa'] },
+  { mistake: 'a shadow mask that ignores the dissolve', workload: 'materials/instanced-dissolve', graph: { shadowMask: 'ignores-dissolve' }, gates: ['shadow-mask-matches'] },
+  { mistake: 'coast wetness and water depth from material noise', workload: 'materials/coast-terrain', graph: { coastSource: 'material-noise' }, gates: ['water-depth-from-field', 'wetness-boundaries-agree'] },
+  { mistake: 'roughness from its own texture instead of the shared data texture', workload: 'materials/triplanar-ledger', graph: { channelTextures: 'per-channel' }, gates: ['wgsl-matches-ledger'] },
+  { mistake: 'an output transform in the material and again in the pipeline', workload: 'materials/colour-management', graph: { outputTransform: 'material-and-pipeline' }, gates: ['one-output-transform', 'no-post-view-linear', 'data-texture-unchanged', 'colour-texture-decoded', 'hdr-survives'] },
+  { mistake: 'an 8-bit scene target before tone mapping', workload: 'materials/colour-management', graph: { intermediateType: 'unorm8' }, gates: ['hdr-half-float', 'hdr-survives'] },
+  { mistake: 'the rim normal in the model basis instead of the inverse transpose', workload: 'vfx/hologram', graph: { rimNormal: 'model-basis' }, gates: ['rim-fresnel-inverse-transpose'] },
+];

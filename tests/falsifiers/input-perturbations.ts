@@ -1,0 +1,226 @@
+/**
+ * Falsifiers that change a gate's measured input rather than the graph: where a gate is a pure
+ * function of what was measured (a readback, a GPU timestamp delta, a fact read from the built
+ * objects), the real metric code runs on a perturbed input and the manifest's own gate must FAIL.
+ * The unit input-falsifiers test runs every (gate, falsifier) pair the listing assigns.
+ */
+import { devicePixelSize, type GateSpec, type WorkloadManifest } from '../../schemas/manifest.js';
+import type { PageArm } from '../../schemas/page-protocol.js';
+import { compareInterval } from '../../server/gates/evaluate-gates.js';
+import { scanValues } from '../../server/image/readback.js';
+import { mechanismOf, readbackMetrics } from '../../server/mechanisms/compute-metrics.js';
+import type { DecodedTarget } from '../../server/mechanisms/decoded-target.js';
+import { MetricSet } from '../../server/mechanisms/metric-set.js';
+import { pipelineMetrics } from '../../server/mechanisms/pipeline-metrics.js';
+import { sweepMetrics } from '../../server/mechanisms/sweep-metrics.js';
+import { timingMetrics } from '../../server/mechanisms/timing-metrics.js';
+import { atlasLayout, fluidTextures, gridDims, textureBytes3d } from '../../server/derived/fluid-grid.js';
+import { primaryArmName } from '../../server/run/arm-plan.js';
+import type { Measurement } from '../../server/run/measure.js';
+import type { TimingAnalysis } from '../../server/run/timing-analysis.js';
+
+export const INPUT_FALSIFIERS_TEST = 'tests/unit/input-falsifiers.test.ts';
+
+export interface InputFalsifier {
+  id: string;
+  /** The change to the input, in words. */
+  change: string;
+  applies(gate: GateSpec, m: WorkloadManifest): boolean;
+  /** The metrics the real metric code computes from the perturbed input. */
+  metrics(gate: GateSpec, m: WorkloadManifest): MetricSet;
+}
+
+/** Would the gate pass on this exact value? Picks which way an input must move to violate it. */
+const passesAt = (gate: GateSpec, value: number) => compareInterval(value, value, { comparison: gate.comparison, value: gate.threshold.value, tolerance: gate.tolerance }) === 'PASS';
+/** A value beyond the gate's threshold on its failing side, by a margin of 1 + 10% of its size. */
+function violating(gate: GateSpec): number {
+  const t = gate.threshold.value;
+  const margin = 1 + Math.abs(t) * 0.1 + (gate.tolerance ?? 0);
+  return gate.comparison === '>=' || gate.comparison === '>' ? t - margin : t + margin;
+}
+
+function target(name: string, arm: string, width: number, height: number, fill: (i: number) => number): DecodedTarget {
+  return { name: `${arm}.${name}`, role: 'final-hdr', arm, width, height, channels: 4, data: Float32Array.from({ length: width * height * 4 }, (_, i) => fill(i)) };
+}
+
+const READBACK_HEALTH = /^(readback|extremes\.[a-z0-9-]+)\.(non-finite-values|half-overflow)$/;
+
+/** One readback whose values break (or, for a gate that expects an instability, keep) its health. */
+const readbackHealth: InputFalsifier = {
+  id: 'readback-health',
+  change: 'one NaN (non-finite gates) or one float16 overflow (half-overflow gates) written into a readback; a clean readback for a gate that expects an instability',
+  applies: (g) => READBACK_HEALTH.test(g.metric),
+  metrics(g) {
+    const [, prefix, kind] = READBACK_HEALTH.exec(g.metric)!;
+    const broken = passesAt(g, 0);
+    const t = target('hdr', 'main', 4, 4, (i) => (broken && i === 5 ? (kind === 'half-overflow' ? Infinity : NaN) : 0.5));
+    const out = new MetricSet();
+    readbackMetrics(prefix!, [t], new Map([[t.name, scanValues(t.data, 4, { type: 'float16' })]]), 'perturbed input', out);
+    return out;
+  },
+};
+
+const NODE_COUNT = /^graph\.([a-z0-9-]+)\.([a-z0-9-]+)-nodes$/;
+const pascal = (slug: string) => slug.split('-').map((w) => w[0]!.toUpperCase() + w.slice(1)).join('');
+const arm = (over: Partial<PageArm>): PageArm => ({ name: 'main', features: [], passes: [], nodeCounts: {}, facts: {}, views: [{ name: 'hdr', role: 'final-hdr', width: 4, height: 4, channels: 4, texelType: 'float16' }], ...over });
+const builtMeasurement = (arms: PageArm[]) => ({ build: { arms, compileMs: 0 } }) as unknown as Measurement;
+
+/** A node count in the built graph moved across its gate (an AO node left in an AO-off graph, a second RTT). */
+const nodeCount: InputFalsifier = {
+  id: 'graph-node-count',
+  change: 'the built output graph holds a different number of the counted node',
+  applies: (g) => NODE_COUNT.test(g.metric),
+  metrics(g) {
+    const [, armName, slug] = NODE_COUNT.exec(g.metric)!;
+    const out = new MetricSet();
+    pipelineMetrics(builtMeasurement([arm({ name: armName!, nodeCounts: { [`${pascal(slug!)}Node`]: Math.max(0, Math.round(violating(g))) } })]), out);
+    return out;
+  },
+};
+
+/** An attachment built that no declared feature needs (a normal MRT on an arm without `normal-mrt`). */
+const unneededAttachment: InputFalsifier = {
+  id: 'unneeded-attachment',
+  change: 'the built scene pass carries a normal attachment that only the undeclared normal-mrt feature needs',
+  applies: (g) => g.metric === 'graph.unneeded-attachments',
+  metrics() {
+    const out = new MetricSet();
+    const normal = { name: 'normal', format: 'RGBAFormat', type: 'HalfFloatType', width: 4, height: 4, neededBy: ['normal-mrt'] };
+    pipelineMetrics(builtMeasurement([arm({ passes: [{ name: 'scene', kind: 'scene', attachments: [normal] }] })]), out);
+    return out;
+  },
+};
+
+/** The paired GPU-timestamp delta measured on the failing side of its gate. */
+const timingDelta: InputFalsifier = {
+  id: 'timing-delta',
+  change: 'the paired timestamp deltas moved so their whole CI lies beyond the threshold (decided as on a hardware adapter)',
+  applies: (g) => /^timing\.[a-z0-9-.]+$/.test(g.metric) && !/\.p50$/.test(g.metric),
+  metrics(g) {
+    const v = violating(g);
+    const timing = {
+      arms: [],
+      groups: [{ metric: g.metric.slice('timing.'.length), baseline: 'baseline', candidate: 'candidate', n: 32, ci: { estimate: v, low: v - 0.1, high: v + 0.1, confidence: 0.95, iterations: 2000, n: 32 } }],
+      missingTimestamps: 0,
+      gpuMsSum: 0,
+      efficiency: 0,
+    } as unknown as TimingAnalysis;
+    const out = new MetricSet();
+    timingMetrics(timing, 'perturbed input', out);
+    return out;
+  },
+};
+
+/** A sweep variant's readback moved away from the reference's (an error the gate must not accept). */
+const sweepError: InputFalsifier = {
+  id: 'sweep-error',
+  change: "the variant's error-view readback offset from the reference's by 4 in every channel",
+  applies: (g, m) => /^sweep\.v\d\d\.error$/.test(g.metric) && m.sweep !== undefined,
+  metrics(g, m) {
+    const sweep = m.sweep!;
+    const { width, height } = m.resolution;
+    const k = sweep.reference.supersample;
+    const variant = g.metric.split('.')[1]!;
+    const targets = new Map<string, DecodedTarget>([
+      [`reference.${sweep.error.view}`, target(sweep.error.view, 'reference', width * k, height * k, () => 0.25)],
+      [`${variant}.${sweep.error.view}`, target(sweep.error.view, variant, width, height, () => 4.25)],
+    ]);
+    const out = new MetricSet();
+    sweepMetrics({ reference: { key: 'perturbed', hit: false } } as Measurement, m, targets, out, 'perturbed input');
+    return out;
+  },
+};
+
+/** Facts read from the built objects, perturbed one at a time; the graph's mechanism computes the metric. */
+const BUILT_FACTS: Record<string, (m: WorkloadManifest, g: GateSpec) => Partial<PageArm>> = {
+  'pool.max-drawn-instances': (m) => ({ facts: poolFacts(m, { 'built.pool.mesh-max-count': capacityOf(m) + 1 }) }),
+  'pool.geometry-growth': (m) => ({ facts: poolFacts(m, { 'built.pool.geometries-after-last-burst': 2 }) }),
+  'pool.texture-growth': (m) => ({ facts: poolFacts(m, { 'built.pool.textures-after-last-burst': 2 }) }),
+  'pool.dropped': (m, g) => ({ facts: poolFacts(m, { 'built.pool.dropped': passesAt(g, 0) ? 7 : 0 }) }),
+  'ao.traa-live': () => ({ nodeCounts: {}, facts: { 'built.traa-resolved': 0 } }),
+  'ao.temporal-rotation-without-traa': () => ({ nodeCounts: {}, facts: { 'built.gtao-temporal-filtering': 1 } }),
+  'ao.traa-rebuilt-at-cut': () => ({ nodeCounts: { TRAANode: 1 }, facts: { 'built.traa-resolved': 1, 'built.traa-history-node-id': 41, 'built.traa-after-cut-node-id': 41 } }),
+  'graph.inline-denoise-nodes': () => ({ nodeCounts: { InlineDenoiseNode: 1, DenoiseNode: 1 } }),
+  'derived.gtao-taps-per-pixel': (m) => ({ facts: { 'built.gtao-samples': (m.graph.kind === 'gtao' ? m.graph.samples : 16) + 7 } }),
+  'tier.violations': () => ({ facts: { 'built.gtao-samples': 3, 'built.gtao-resolution-scale': 0.125, 'built.gtao-normal-from-mrt': 0, 'built.gtao-temporal-filtering': 1 } }),
+  'ao.transparent-materials-outside-context': () => ({ facts: { 'built.transparent-materials': 0 } }),
+  'fluid.texture-ledger-mismatches': (m) => ({ facts: fluidFacts(m) }),
+  'materials.wgsl.derivatives-in-control-flow': () => ({ facts: { 'built.wgsl.fragment-derivative-ops': 4, 'built.wgsl.fragment-derivatives-in-control-flow': 1 } }),
+  'materials.wgsl.derivative-ops': () => ({ facts: { 'built.wgsl.fragment-derivative-ops': 0, 'built.wgsl.fragment-derivatives-in-control-flow': 0 } }),
+  'materials.hdr-attachments-not-half-float': () => ({ passes: [scenePass([attachment('output', 'RGBAFormat', 'UnsignedByteType', 4, 4)])] }),
+  'materials.color-attachment-bytes-over-limit': () => ({ passes: [scenePass([attachment('output', 'RGBAFormat', 'HalfFloatType', 4, 4)])], facts: { 'built.limit.max-color-attachment-bytes-per-sample': 4 } }),
+  'materials.wgsl.fragment-sampled-textures-headroom': () => ({ facts: { 'built.wgsl.fragment-sampled-textures': 17, 'built.limit.max-sampled-textures-per-shader-stage': 16 } }),
+  'materials.wgsl.fragment-samplers-headroom': () => ({ facts: { 'built.wgsl.fragment-samplers': 17, 'built.limit.max-samplers-per-shader-stage': 16 } }),
+  'materials.wgsl.fragment-storage-textures-headroom': () => ({ facts: { 'built.wgsl.fragment-storage-textures': 5, 'built.limit.max-storage-textures-per-shader-stage': 4 } }),
+  'materials.triplanar-geometry-has-uv': () => ({ facts: { 'built.geometry-has-uv': 1 } }),
+  'materials.instancing.pipelines': () => ({ facts: { 'built.caster-pipelines': 2 } }),
+  'materials.instancing.draw-calls': () => ({ facts: { 'built.caster-draw-calls': 3 } }),
+  // A full-size AO target where the built scale asks for half: four times the seed formula's bytes.
+  'derived.gtao-target-bytes-ratio': (m) => ({ facts: { 'built.gtao-resolution-scale': 0.5 }, passes: [{ name: 'gtao', kind: 'post', attachments: [attachment('ao', 'RedFormat', 'UnsignedByteType', ...size(m))] }] }),
+  // An 8-bit normal attachment: half the bytes of the half-float one the seed's formula counts.
+  'derived.normal-mrt-bytes-ratio': (m) => ({ passes: [{ name: 'ao-prepass', kind: 'scene', attachments: [attachment('normal', 'RGBAFormat', 'UnsignedByteType', ...size(m))] }] }),
+};
+
+const attachment = (name: string, format: string, type: string, width: number, height: number) => ({ name, format, type, width, height, neededBy: ['output'] });
+const scenePass = (attachments: ReturnType<typeof attachment>[]) => ({ name: 'scene', kind: 'scene', attachments });
+const size = (m: WorkloadManifest): [number, number] => [devicePixelSize(m).width, devicePixelSize(m).height];
+
+const capacityOf = (m: WorkloadManifest) => (m.graph.kind === 'spark-pool' ? m.graph.capacity : 0);
+function poolFacts(m: WorkloadManifest, over: Record<string, number>): Record<string, number> {
+  const base = { 'built.pool.mesh-max-count': capacityOf(m), 'built.pool.instance-slots': capacityOf(m), 'built.pool.dropped': 0, 'built.pool.geometries-after-first-burst': 1, 'built.pool.geometries-after-last-burst': 1, 'built.pool.textures-after-first-burst': 1, 'built.pool.textures-after-last-burst': 1 };
+  return { ...base, ...over };
+}
+/** The seed's texture ledger as built, with one texture's bytes one texel short. */
+function fluidFacts(m: WorkloadManifest): Record<string, number> {
+  if (m.graph.kind !== 'fluid-fire') return {};
+  const ledger = fluidTextures(gridDims(m.graph.worldSize, m.graph.physicsVoxels), gridDims(m.graph.worldSize, m.graph.renderVoxels), m.graph.curlSize);
+  const facts: Record<string, number> = { 'built.fluid.textures': ledger.length };
+  ledger.forEach((t, i) => (facts[`built.fluid.texture.${t.name}.bytes`] = textureBytes3d(t) - (i === 0 ? 8 : 0)));
+  return facts;
+}
+
+const builtFacts: InputFalsifier = {
+  id: 'built-facts',
+  change: 'one value read from the built objects (instance count, allocations, node ids, uniforms, texture bytes) moved across its gate',
+  applies: (g) => g.metric in BUILT_FACTS,
+  metrics(g, m) {
+    const out = new MetricSet();
+    const inputs = { manifest: m, build: { arms: [arm({ name: primaryArmName(m), ...BUILT_FACTS[g.metric]!(m, g) })], compileMs: 0 }, targets: new Map(), adapter: 'perturbed input', primary: primaryArmName(m) };
+    mechanismOf(m.graph.kind)(inputs, out);
+    return out;
+  },
+};
+
+/** The mechanism run on synthetic readbacks only: the views a metric reads, with the stated change. */
+function onViews(m: WorkloadManifest, views: DecodedTarget[]): MetricSet {
+  const out = new MetricSet();
+  const primary = primaryArmName(m);
+  const inputs = { manifest: m, build: { arms: [arm({ name: primary })], compileMs: 0 }, targets: new Map(views.map((v) => [`${primary}.${v.name.split('.').pop()}`, { ...v, name: `${primary}.${v.name.split('.').pop()}`, arm: primary }])), adapter: 'perturbed input', primary };
+  mechanismOf(m.graph.kind)(inputs, out);
+  return out;
+}
+
+/** A probe readback of 64 x 8 texels: as many texels as 32 x 16, the wrong shape. */
+const probeSize: InputFalsifier = {
+  id: 'probe-readback-size',
+  change: 'the probe read back 64 x 8 instead of the seed 32 x 16 (same texel count)',
+  applies: (g) => g.metric === 'aurora.probe-size-error',
+  metrics: (_g, m) => onViews(m, ['probe', 'probe-later'].map((n) => target(n, 'main', 64, 8, () => 0.5))),
+};
+
+/** Velocity A read back equal to velocity B: the projection removed no divergence. */
+const projectionUndone: InputFalsifier = {
+  id: 'projection-undone',
+  change: 'velocity A equal to velocity B (a non-solenoidal field, all voxels open): divergence after = before',
+  applies: (g) => g.metric === 'fluid.projection-residual-ratio',
+  metrics(_g, m) {
+    if (m.graph.kind !== 'fluid-fire') return new MetricSet();
+    const dims = gridDims(m.graph.worldSize, m.graph.physicsVoxels);
+    const { tilesX, tilesY } = atlasLayout(dims);
+    const [w, h] = [dims[0] * tilesX, dims[1] * tilesY];
+    const velocity = (i: number) => (i % 4 === 3 ? 0 : Math.sin(i * 0.37) * (1 + (i % 4)));
+    return onViews(m, [target('sdf', 'main', w, h, (i) => (i % 4 === 3 ? 1 : 0)), target('velocity-b', 'main', w, h, velocity), target('velocity-a', 'main', w, h, velocity)]);
+  },
+};
+
+export const INPUT_FALSIFIERS: InputFalsifier[] = [readbackHealth, nodeCount, unneededAttachment, timingDelta, sweepError, builtFacts, probeSize, projectionUndone];
