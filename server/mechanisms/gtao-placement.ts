@@ -96,7 +96,7 @@ function aspectFootprint(inputs: MetricInputs, p: AoProbes, out: MetricSet): voi
   const key = 'ao.aspect-footprint-difference';
   const q = probesOf(inputs, 'x-portrait');
   if (typeof q === 'string') {
-    out.missing(key, `readback ${q} missing: declare an extreme 'portrait' with a portrait resolution`);
+    out.missing(key, `readback ${q} missing: declare an extreme 'portrait' with resolution 'transpose'`);
     return;
   }
   const band = (x: AoProbes) => receiverBand(x, 0, FOOTPRINT_WITHIN, 1);

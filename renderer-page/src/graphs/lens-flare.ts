@@ -209,13 +209,9 @@ export const buildLensFlare: ArmBuilder<'lens-flare'> = (renderer, arm) => {
     'built.source-u': builtSource.u,
     'built.source-v': builtSource.v,
     'built.pupil-centres': PUPILS.length,
-    'built.image-ghosts': IMAGE_GHOSTS.length,
-    'built.ring-t': RING.t,
     'built.shape-pupil': SHAPE_PUPIL,
   };
   [right, up, forward].forEach((v, c) => ['x', 'y', 'z'].forEach((a, r) => (facts[`built.camera-${['right', 'up', 'forward'][c]}-${a}`] = v.getComponent(r))));
-  PUPILS.forEach((p, i) => (facts[`built.ghost-t-${String(i).padStart(2, '0')}`] = p.t));
-  IMAGE_GHOSTS.forEach((g, j) => (facts[`built.image-ghost-k-${j}`] = g.k));
 
   return {
     draw: main.draw,
