@@ -90,6 +90,17 @@ export const GtaoGraph = z.strictObject({
   aoSampling: z.enum(['screen-uv', 'mesh-uv']).default('screen-uv'),
   /** ... and denoise() embedded in builtinAOContext instead of materialised once with rtt(). */
   denoisePlacement: z.enum(['materialized', 'inline']).default('materialized'),
+  /**
+   * Physics scale: the scene is authored in metres and presented at sRender = 1 / metersPerWorldUnit
+   * render units per metre (geometry, camera and clip planes scaled). `radius` and `thickness` are
+   * metres converted to render units (`meters`, the seed's rule), or the mistake of applying them
+   * as `scene` units unchanged.
+   */
+  metersPerWorldUnit: real(1e-3, 1e3).default(1),
+  distanceUnits: z.enum(['meters', 'scene']).default('meters'),
+  /** An origin rebase: scene content moved by this many render units along x and z; `compensated` moves the camera with it, `uncompensated` is the mistake that does not. */
+  originOffset: real(-1e5, 1e5).default(0),
+  rebase: z.enum(['compensated', 'uncompensated']).default('compensated'),
 });
 
 export const AuroraGraph = z.strictObject({
@@ -284,8 +295,20 @@ export function resolveFramePolicy(p: FramePolicyInput): FramePolicy {
 }
 
 export const Comparison = z
-  .strictObject({ metric: Slug, baseline: Arm, candidate: Arm })
-  .refine((c) => c.baseline.name !== c.candidate.name, { message: 'arms need distinct names', path: ['candidate', 'name'] });
+  .strictObject({
+    metric: Slug,
+    baseline: Arm,
+    candidate: Arm,
+    /**
+     * A third arm measured against the same baseline: its paired delta is the cost an equivalence
+     * gate must rule out, and `timing.<metric>.share-of-<reference.metric>` states the candidate's
+     * delta as a share of it.
+     */
+    reference: z.strictObject({ metric: Slug, arm: Arm }).optional(),
+  })
+  .refine((c) => c.baseline.name !== c.candidate.name, { message: 'arms need distinct names', path: ['candidate', 'name'] })
+  .refine((c) => !c.reference || ![c.baseline.name, c.candidate.name].includes(c.reference.arm.name), { message: 'arms need distinct names', path: ['reference', 'arm', 'name'] })
+  .refine((c) => !c.reference || c.reference.metric !== c.metric, { message: 'the reference needs a metric of its own', path: ['reference', 'metric'] });
 export type Comparison = z.infer<typeof Comparison>;
 
 export const GateComparison = z.enum(['<=', '>=', '<', '>', '==']);
@@ -397,6 +420,8 @@ const ManifestShape = z.strictObject({
     configuration: z.array(ConfigurationCheckSpec).max(MANIFEST_LIMITS.maxGates).optional(),
     seedValues: z.record(Slug, SeedValue).optional(),
     requires: WorkerRequirement.optional(),
+    /** The A/A self-check of this workload: `render-evidence calibrate` runs its arm against itself this many times. */
+    calibration: z.strictObject({ runs: int(2, 200) }).optional(),
   });
 
 export const WorkloadManifest = ManifestShape.superRefine((m, ctx) => {
@@ -482,6 +507,7 @@ function checkOverrides(m: z.infer<typeof ManifestShape>, ctx: z.RefinementCtx):
     if (!merged.success) for (const issue of merged.error.issues) ctx.addIssue({ code: 'custom', path: [...path, ...issue.path.map(String)], message: issue.message });
   };
   if (m.comparison) for (const side of ['baseline', 'candidate'] as const) check(m.comparison[side].params ?? {}, ['comparison', side, 'params']);
+  if (m.comparison?.reference) check(m.comparison.reference.arm.params ?? {}, ['comparison', 'reference', 'arm', 'params']);
   if (m.sweep) {
     check(m.sweep.baseline.params ?? {}, ['sweep', 'baseline', 'params']);
     const size = Object.values(m.sweep.parameters).reduce((n, values) => n * values.length, 1);

@@ -28,6 +28,8 @@ export interface ServiceConfig {
   extraChromeFlags: string[];
   /** Drop SwiftShader selection so a real adapter is used. */
   hardwareGpu: boolean;
+  /** SwiftShader's Vulkan ICD, for the dawn runtime on a software adapter (Debian chromium ships one). */
+  swiftshaderIcd: string;
   pageCallTimeoutMs: number;
   /** Bearer token for write routes (POST, DELETE); unset leaves them open. */
   token: string | undefined;
@@ -49,6 +51,8 @@ export interface ServiceConfig {
   maxEventLoopDelayMs: number;
   /** Service RSS past which it answers 503 (Chromium is a separate process); 0 turns it off. */
   maxRssBytes: number;
+  /** A request whose headers and body have not all arrived after this long is answered 408 and closed. */
+  requestTimeoutMs: number;
   /** On SIGTERM, how long the running job may take to finish before it is requeued. */
   shutdownGraceMs: number;
   /** Test only: a fault to inject into page sessions (see fault-injection.ts). */
@@ -71,6 +75,7 @@ export function configFromEnv(overrides: Partial<ServiceConfig> = {}): ServiceCo
     chromePath: env.CHROME_PATH ?? '/usr/bin/chromium',
     extraChromeFlags: (env.RENDER_EVIDENCE_CHROME_FLAGS ?? '').split(/\s+/).filter(Boolean),
     hardwareGpu: env.RENDER_EVIDENCE_GPU === 'hardware',
+    swiftshaderIcd: env.RENDER_EVIDENCE_SWIFTSHADER_ICD ?? '/usr/lib/chromium/vk_swiftshader_icd.json',
     pageCallTimeoutMs: intFromEnv('RENDER_EVIDENCE_PAGE_TIMEOUT_MS', 120_000, 1),
     token: env.RENDER_EVIDENCE_TOKEN || undefined,
     readToken: env.RENDER_EVIDENCE_READ_TOKEN || undefined,
@@ -82,6 +87,7 @@ export function configFromEnv(overrides: Partial<ServiceConfig> = {}): ServiceCo
     rateLimitPerMinute: intFromEnv('RENDER_EVIDENCE_RATE_LIMIT', 1200, 0),
     maxEventLoopDelayMs: intFromEnv('RENDER_EVIDENCE_MAX_EVENT_LOOP_DELAY_MS', 1000, 0),
     maxRssBytes: intFromEnv('RENDER_EVIDENCE_MAX_RSS_MB', 2048, 0) * 1024 * 1024,
+    requestTimeoutMs: intFromEnv('RENDER_EVIDENCE_REQUEST_TIMEOUT_MS', 30_000, 100),
     shutdownGraceMs: intFromEnv('RENDER_EVIDENCE_SHUTDOWN_GRACE_MS', 60_000, 0),
     testFault: env.RENDER_EVIDENCE_TEST_FAULT ? parseFaultPlan(env.RENDER_EVIDENCE_TEST_FAULT, 'RENDER_EVIDENCE_TEST_FAULT') : undefined,
     ...overrides,

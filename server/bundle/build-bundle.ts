@@ -31,7 +31,7 @@ export interface BundleInputs {
   verdicts: ClaimVerdicts;
   limitations: Limitation[];
   adapterClass: Files.AdapterClass;
-  browser: { version: string; flags: string[]; automationSurface: string };
+  browser: { runtime: Files.RuntimeKind; version: string; flags: string[]; automationSurface: string };
   startedAt: string;
   finishedAt: string;
   producer: { workerId: string; host: string; lane: string };
@@ -107,6 +107,7 @@ export async function buildBundle(inp: BundleInputs): Promise<BuiltBundle> {
   const limitSrc = `GPUDevice.limits on ${adapter}`;
   const rendererInfo: Files.RendererInfo = {
     ...header,
+    runtime: inp.browser.runtime,
     browser: { version: inp.browser.version, userAgent: m.info.userAgent, flags: inp.browser.flags },
     adapter: m.info.adapter,
     adapterClass: inp.adapterClass,
@@ -128,7 +129,7 @@ export async function buildBundle(inp: BundleInputs): Promise<BuiltBundle> {
     ['renderer-info.json', Files.RendererInfo, rendererInfo],
     ['pipeline-graph.json', Files.PipelineGraph, pipelineGraph(header, m, manifest.graph.kind)],
     ['performance-envelope.json', Files.PerformanceEnvelope, performanceEnvelope(header, m, timing, manifest, computed.set, inp.adapterClass, adapter)],
-    ['frame-trace.json', Files.FrameTrace, frameTrace(header, m, adapter)],
+    ['frame-trace.json', Files.FrameTrace, frameTrace(header, m, manifest, adapter)],
     ['render-targets.json', Files.RenderTargets, { ...header, targets }],
     ['visual-errors.json', Files.VisualErrors, { ...header, comparisons: [] }],
     ['mechanism-metrics.json', Files.MechanismMetrics, { ...header, metrics: computed.set.metrics, unavailable: computed.set.unavailable }],
@@ -158,6 +159,7 @@ export async function buildBundle(inp: BundleInputs): Promise<BuiltBundle> {
     startedAt: inp.startedAt,
     finishedAt: inp.finishedAt,
     automationSurface: inp.browser.automationSurface,
+    runtime: inp.browser.runtime,
     identities: identity,
     events: m.events,
     workloadManifestSha256: sha256(manifestBody),

@@ -73,8 +73,9 @@ export function evaluateConfiguration(spec: ConfigurationCheckSpec, metric: Metr
 /** One gate from one metric. A missing metric or a non-transferable timing is never a PASS. */
 export function evaluateGate(spec: GateSpec, metric: MetricValue | undefined, ctx: GateContext): GateResult {
   const { result: { id, ...result }, shown, verdict } = evaluateCheck(spec, metric, ctx);
-  if (metric && spec.claim === 'performanceCompliance' && ctx.adapterClass !== 'hardware') {
-    return { id, claim: spec.claim, ...result, verdict: 'INSUFFICIENT_EVIDENCE', reason: `${ctx.adapterClass} adapter: ${shown} ${metric.unit} is Measured here but does not transfer to a GPU (would be ${verdict} against ${describe(spec)})` };
+  // Off a hardware adapter GPU timestamps time CPU emulation: no timing gate of any claim is decided on them.
+  if (metric && (spec.claim === 'performanceCompliance' || spec.metric.startsWith('timing.')) && ctx.adapterClass !== 'hardware') {
+    return { id, claim: spec.claim, ...result, verdict: 'INSUFFICIENT_EVIDENCE', reason: `${ctx.adapterClass} adapter: its GPU timestamps measure CPU emulation, so ${shown} ${metric.unit} is Measured and shown but decides nothing on a GPU (would be ${verdict} against ${describe(spec)})` };
   }
   return { id, claim: spec.claim, ...result };
 }

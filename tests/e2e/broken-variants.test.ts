@@ -21,21 +21,19 @@ const FEWEST_FRAMES = { warmupFrames: 0, minSamples: 2, maxSamples: 4, maxSecond
 
 type Raw = Record<string, unknown> & { graph: Record<string, unknown>; gates: { id: string; metric: string }[]; extremes?: { id: string }[] };
 
-/** The extremes a list of gates reads: `extreme-<id>-...` gates and `extremes.<id>.*` metrics. */
-function extremesRead(raw: Raw, gates: string[]): Set<string> {
+/** The extremes listed gates read (`extreme-<id>-...` gates, `extremes.<id>.*` metrics) or perturbed views name (`x-<id>.<view>`). */
+function extremesRead(raw: Raw, gates: string[], views: string[]): Set<string> {
   const ids = new Set<string>();
-  for (const id of gates) {
-    const metric = raw.gates.find((g) => g.id === id)?.metric ?? '';
-    for (const e of raw.extremes ?? []) if (id.startsWith(`extreme-${e.id}-`) || metric.startsWith(`extremes.${e.id}.`)) ids.add(e.id);
+  for (const e of raw.extremes ?? []) {
+    const metricOf = (id: string) => raw.gates.find((g) => g.id === id)?.metric ?? '';
+    if (gates.some((id) => id.startsWith(`extreme-${e.id}-`) || metricOf(id).startsWith(`extremes.${e.id}.`)) || views.some((v) => v.startsWith(`x-${e.id}.`))) ids.add(e.id);
   }
-  // The portrait extreme is what aspect-footprint compares the landscape view with.
-  if (gates.includes('aspect-footprint')) ids.add('portrait');
   return ids;
 }
 
-function manifestOf(raw: Raw, graph: Record<string, unknown>, gates: string[]): WorkloadManifest {
+function manifestOf(raw: Raw, graph: Record<string, unknown>, gates: string[], views: string[] = []): WorkloadManifest {
   const { extremes, sweep: _sweep, ...rest } = raw;
-  const read = extremesRead(raw, gates);
+  const read = extremesRead(raw, gates, views);
   const kept = (extremes ?? []).filter((e) => read.has(e.id));
   return WorkloadManifest.parse({ ...rest, graph: { ...raw.graph, ...graph }, framePolicy: FEWEST_FRAMES, ...(kept.length ? { extremes: kept } : {}) });
 }
@@ -78,7 +76,7 @@ describe('known mistakes and perturbed readbacks make their gates FAIL (real Chr
 
     it(`${workload} as shipped: ${listed.join(', ')} PASS`, async () => {
       raw = JSON.parse(await readFile(`workloads/${workload}.json`, 'utf8')) as Raw;
-      const manifest = manifestOf(raw, {}, listed);
+      const manifest = manifestOf(raw, {}, listed, perturbations.map((p) => p.view));
       const measurement = await render(manifest);
       shipped = { manifest, measurement };
       expectVerdict(gatesOf(measurement, manifest), listed, 'PASS', 'as shipped');

@@ -98,9 +98,14 @@ const timingDelta: InputFalsifier = {
   applies: (g) => /^timing\.[a-z0-9-.]+$/.test(g.metric) && !/\.p50$/.test(g.metric),
   metrics(g) {
     const v = violating(g);
+    const metric = g.metric.slice('timing.'.length);
+    const interval = { low: v - 0.1, high: v + 0.1, confidence: 0.95 };
+    // A share (overhead / cost of a reference delta) or a paired round delta, as the analysis reports either.
+    const share = metric.includes('.share-of-');
     const timing = {
       arms: [],
-      groups: [{ metric: g.metric.slice('timing.'.length), baseline: 'baseline', candidate: 'candidate', n: 32, ci: { estimate: v, low: v - 0.1, high: v + 0.1, confidence: 0.95, iterations: 2000, n: 32 } }],
+      groups: share ? [] : [{ metric, baseline: 'baseline', candidate: 'candidate', n: 32, ci: { estimate: v, ...interval, n: 32 } }],
+      shares: share ? [{ metric, candidate: 'candidate', reference: 'reference', estimate: v, interval, reason: 'perturbed share' }] : [],
       missingTimestamps: 0,
       gpuMsSum: 0,
       efficiency: 0,
@@ -132,7 +137,9 @@ const sweepError: InputFalsifier = {
 };
 
 /** Facts read from the built objects, perturbed one at a time; the graph's mechanism computes the metric. */
-const BUILT_FACTS: Record<string, (m: WorkloadManifest, g: GateSpec) => Partial<PageArm>> = {
+type Built = Partial<PageArm> & { others?: PageArm[] };
+const RECONSTRUCTED = 'x-reconstructed-normals';
+const BUILT_FACTS: Record<string, (m: WorkloadManifest, g: GateSpec) => Built> = {
   'pool.max-drawn-instances': (m) => ({ facts: poolFacts(m, { 'built.pool.mesh-max-count': capacityOf(m) + 1 }) }),
   'pool.geometry-growth': (m) => ({ facts: poolFacts(m, { 'built.pool.geometries-after-last-burst': 2 }) }),
   'pool.texture-growth': (m) => ({ facts: poolFacts(m, { 'built.pool.textures-after-last-burst': 2 }) }),
@@ -158,6 +165,11 @@ const BUILT_FACTS: Record<string, (m: WorkloadManifest, g: GateSpec) => Partial<
   // A full-size AO target where the built scale asks for half: four times the seed formula's bytes.
   'derived.gtao-target-bytes-ratio': (m) => ({ facts: { 'built.gtao-resolution-scale': 0.5 }, passes: [{ name: 'gtao', kind: 'post', attachments: [attachment('ao', 'RedFormat', 'UnsignedByteType', ...size(m))] }] }),
   // An 8-bit normal attachment: half the bytes of the half-float one the seed's formula counts.
+  // WGSL counts read from the generated shaders of the primary arm and the reconstructed-normals extreme.
+  'wgsl.denoise-taps-per-pixel': () => ({ others: [arm({ name: RECONSTRUCTED, facts: { 'built.wgsl.denoise-filtered-samples': 18 } })] }),
+  'wgsl.denoise-depth-loads-per-normal': () => ({ facts: { 'built.wgsl.denoise-depth-reads': 17 }, others: [arm({ name: RECONSTRUCTED, facts: { 'built.wgsl.denoise-filtered-samples': 17, 'built.wgsl.denoise-depth-reads': 17 + 17 * 8 } })] }),
+  'wgsl.gtao-depth-loads-per-normal': () => ({ facts: { 'built.wgsl.gtao-depth-read-sites': 1 }, others: [arm({ name: RECONSTRUCTED, facts: { 'built.wgsl.gtao-depth-read-sites': 11 } })] }),
+  'wgsl.denoise-depth-reads-per-pixel': () => ({ facts: { 'built.wgsl.denoise-depth-reads': 34 } }),
   'derived.normal-mrt-bytes-ratio': (m) => ({ passes: [{ name: 'ao-prepass', kind: 'scene', attachments: [attachment('normal', 'RGBAFormat', 'UnsignedByteType', ...size(m))] }] }),
 };
 
@@ -185,7 +197,8 @@ const builtFacts: InputFalsifier = {
   applies: (g) => g.metric in BUILT_FACTS,
   metrics(g, m) {
     const out = new MetricSet();
-    const inputs = { manifest: m, build: { arms: [arm({ name: primaryArmName(m), ...BUILT_FACTS[g.metric]!(m, g) })], compileMs: 0 }, targets: new Map(), adapter: 'perturbed input', primary: primaryArmName(m) };
+    const { others = [], ...primary } = BUILT_FACTS[g.metric]!(m, g);
+    const inputs = { manifest: m, build: { arms: [arm({ name: primaryArmName(m), ...primary }), ...others], compileMs: 0 }, targets: new Map(), adapter: 'perturbed input', primary: primaryArmName(m) };
     mechanismOf(m.graph.kind)(inputs, out);
     return out;
   },

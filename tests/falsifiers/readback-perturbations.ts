@@ -107,6 +107,8 @@ export const READBACK_PERTURBATIONS: ReadbackPerturbation[] = [
   { workload: 'ao/gtao-tier-balanced', view: '@.visibility', change: 'a one-pixel checkerboard of +-0.2 on the reconstructed visibility', gates: ['denoised-variance-below-raw'], op: checker(0.2, [0]) },
   { workload: 'ao/gtao-tier-balanced', view: '@.visibility-no-foreground', change: 'the no-foreground reference visibility raised by 0.5', gates: ['no-cross-edge-halo'], op: add(0.5, [0]) },
   { workload: 'ao/gtao-tier-constrained', view: '@.visibility', change: 'visibility 1 everywhere (no contact shadow)', gates: ['contact-still-darkens'], op: fill(1, [0]) },
+  { workload: 'ao/gtao-physics-scale', view: '@.visibility', change: "the centimetre world's visibility halved", gates: ['same-ao-at-two-scales'], op: scale(0.5, [0]) },
+  { workload: 'ao/gtao-physics-scale', view: 'x-rebased.visibility', change: "the rebased extreme's visibility halved", gates: ['same-ao-after-origin-rebase'], op: scale(0.5, [0]) },
   { workload: 'ao/gtao-temporal', view: '@.hdr-after-cut', change: 'the first frame after the cut doubled (a trail of history)', gates: ['camera-cut-no-trail'], op: scale(2) },
   // Materials
   { workload: 'materials/gold-walnut-plate', view: '@.f0-dielectric', change: 'the dielectric probe doubled', gates: ['dielectric-f0-measured'], op: scale(2) },

@@ -4,6 +4,7 @@ import GTAONode, { ao } from 'three/addons/tsl/display/GTAONode.js';
 import { denoise } from 'three/addons/tsl/display/DenoiseNode.js';
 import type { PassDescription } from './types.js';
 import { describeTarget, describeTexture } from './targets.js';
+import { renderDistance } from './gtao-physics.js';
 import type { GraphOf } from './types.js';
 
 type GtaoGraph = GraphOf<'gtao'>;
@@ -51,8 +52,9 @@ export function aoChain(scene: THREE.Scene, camera: THREE.Camera, graph: GtaoGra
   const aoNode = ao(depth, normal, camera);
   aoNode.resolutionScale = graph.resolutionScale;
   aoNode.samples.value = graph.samples;
-  aoNode.radius.value = graph.radiusPixels !== undefined ? graph.radiusPixels * opts.pixelWorldSize : graph.radius;
-  aoNode.thickness.value = graph.thickness;
+  // radiusPixels is already in render units: the pixel's world size is measured in the rendered scene.
+  aoNode.radius.value = graph.radiusPixels !== undefined ? graph.radiusPixels * opts.pixelWorldSize : renderDistance(graph, graph.radius);
+  aoNode.thickness.value = renderDistance(graph, graph.thickness);
   aoNode.useTemporalFiltering = graph.temporal !== 'off';
   const aoTexture = aoNode.getTextureNode();
   const strength = uniform(1) as THREE.UniformNode<'float', number>;
