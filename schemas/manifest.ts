@@ -1,4 +1,5 @@
 import { z } from 'zod';
+import { FrameMode } from './page-protocol.js';
 import { ClaimName, LabelledNumber, Sha256, Slug } from './labelled.js';
 import { MATERIAL_PLATE_OPTIONS, MaterialAtlasGraph, MaterialColorGraph, MaterialInstancesGraph, MaterialLedgerGraph, MaterialProbeGraph, MaterialTerrainGraph } from './material-graphs.js';
 
@@ -85,7 +86,20 @@ export const GtaoGraph = z.strictObject({
    */
   drawUntil: z.enum(['lit', 'visibility', 'prepass']).default('lit'),
   /** Known mistakes, each modelled so a negative test can catch it: AO as a final-colour multiply, ... */
-  aoComposition: z.enum(['indirect', 'final-multiply']).default('indirect'),
+  aoComposition: z.enum(['indirect', 'final-multiply', 'display-multiply']).default('indirect'),
+  /**
+   * `hdr`: the lit HDR frame is the output; `display`: one output owner tone-maps it (Reinhard) and
+   * encodes sRGB, then a UI overlay is composited over the display-referred frame. `display-multiply`
+   * above is the mistake of multiplying that finished frame, UI included, by the visibility.
+   */
+  output: z.enum(['hdr', 'display']).default('hdr'),
+  /**
+   * Where occlusion comes from: `screen` GTAO (the production graph), or `authored-map`, the seed's
+   * first decision row: a static aoMap on every material and one forward scene render.
+   */
+  occlusion: z.enum(['screen', 'authored-map']).default('screen'),
+  /** `once` (the seed's single tone-map/output owner) or the mistake of the pipeline transforming the displayed frame `twice`. */
+  outputTransform: z.enum(['once', 'twice']).default('once'),
   /** ... visibility read through each mesh's uv() instead of screenUV, ... */
   aoSampling: z.enum(['screen-uv', 'mesh-uv']).default('screen-uv'),
   /** ... and denoise() embedded in builtinAOContext instead of materialised once with rtt(). */
@@ -276,6 +290,8 @@ export const ExplicitFramePolicy = z
     /** ... or within this many milliseconds (a delta near zero has no useful relative width). */
     targetAbsoluteHalfWidthMs: real(0, 1000).optional(),
     confidence: real(0.5, 0.999),
+    /** `pipelined` (default): frames back to back, as an application renders; `isolated`: the queue drained after each. */
+    frames: FrameMode.optional(),
   })
   .refine((p) => p.minSamples <= p.maxSamples, { message: 'minSamples must not exceed maxSamples', path: ['minSamples'] });
 export type FramePolicy = z.infer<typeof ExplicitFramePolicy>;
@@ -287,11 +303,11 @@ export const FRAME_POLICY_PRESETS = {
   exhaustive: { warmupFrames: 12, minSamples: 50, maxSamples: 2000, maxSeconds: 300, targetRelativeHalfWidth: 0.02, confidence: 0.99 },
 } as const satisfies Record<string, FramePolicy>;
 
-export const FramePolicy = z.union([ExplicitFramePolicy, z.strictObject({ mode: z.enum(['quick', 'standard', 'exhaustive']) })]);
+export const FramePolicy = z.union([ExplicitFramePolicy, z.strictObject({ mode: z.enum(['quick', 'standard', 'exhaustive']), frames: FrameMode.optional() })]);
 export type FramePolicyInput = z.infer<typeof FramePolicy>;
 
-export function resolveFramePolicy(p: FramePolicyInput): FramePolicy {
-  return 'mode' in p ? { ...FRAME_POLICY_PRESETS[p.mode] } : p;
+export function resolveFramePolicy(p: FramePolicyInput): FramePolicy & { frames: FrameMode } {
+  return 'mode' in p ? { ...FRAME_POLICY_PRESETS[p.mode], frames: p.frames ?? 'pipelined' } : { ...p, frames: p.frames ?? 'pipelined' };
 }
 
 export const Comparison = z

@@ -169,29 +169,31 @@ export interface GroupStop {
 /**
  * The sampling loop: each look renders `roundsPerLook` rounds of every unsettled group through
  * `render` (one call, the arms back to back), then asks decideStop of each. A group stops on its
- * own; the loop ends when all have.
+ * own; the loop ends when all have. `roundsPerLook` may be chosen look by look from the rounds done
+ * and the groups still sampling (the run sizes its blocks so: block-plan.ts).
  */
 export async function sampleUntilStopped<F extends { gpuMs: number | null }>(input: {
   groups: readonly TimingGroup[];
   policy: FramePolicy;
   seed: number;
-  roundsPerLook: number;
+  roundsPerLook: number | ((roundsDone: number, active: readonly TimingGroup[]) => number);
   render: (arms: string[]) => Promise<F[]>;
   elapsedSeconds: () => number;
   onLook?: (frames: number, settled: number, elapsedSeconds: number) => void;
 }): Promise<{ samples: (F & PlannedFrame)[]; stops: GroupStop[] }> {
-  const { groups, policy, roundsPerLook } = input;
+  const { groups, policy } = input;
   const samples: (F & PlannedFrame)[] = [];
   const stops: (GroupStop | undefined)[] = groups.map(() => undefined);
-  for (let round = 0; stops.some((s) => s === undefined); round += roundsPerLook) {
+  for (let round = 0, rounds = 0; stops.some((s) => s === undefined); round += rounds) {
     const active = groups.map((g, i) => ({ g, i })).filter(({ i }) => stops[i] === undefined);
-    const planned = lookFrames(active, input.seed, round, roundsPerLook);
+    rounds = typeof input.roundsPerLook === 'number' ? input.roundsPerLook : input.roundsPerLook(round, active.map(({ g }) => g));
+    const planned = lookFrames(active, input.seed, round, rounds);
     const frames = await input.render(planned.map((o) => o.arm));
     if (frames.length !== planned.length) throw new RangeError(`asked for ${planned.length} frames, got ${frames.length}`);
     frames.forEach((f, k) => samples.push({ ...f, ...planned[k]! }));
     const elapsedSeconds = input.elapsedSeconds();
     for (const { g, i } of active) {
-      const framesPerArm = (round + roundsPerLook) * framesPerArmPerRound(g);
+      const framesPerArm = (round + rounds) * framesPerArmPerRound(g);
       const horizon = horizonUnits(g, policy);
       const d = decideStop({ values: groupValues(samples, i, g), framesPerArm, elapsedSeconds, policy, horizon, thresholds: g.thresholds });
       if (d.stop) stops[i] = { reason: d.reason!, framesPerArm, ci: d.ci, horizon };

@@ -4,6 +4,7 @@ import { WorkloadManifest } from '../../schemas/manifest.js';
 import type { GateResult } from '../../schemas/bundle-files.js';
 import { configFromEnv } from '../../server/config.js';
 import { primaryArmName } from '../../server/run/arm-plan.js';
+import { PhaseClock } from '../../server/run/job-phases.js';
 import { measure, type Measurement } from '../../server/run/measure.js';
 import { RenderRuntime, runtimeOptionsFrom } from '../../server/run/render-runtime.js';
 import { evaluateMeasurement } from '../../server/run/run-workload.js';
@@ -46,7 +47,7 @@ describe('known mistakes and perturbed readbacks make their gates FAIL (real Chr
     const { harness, driver } = await runtime.acquire();
     const session = await driver.openSession(harness);
     try {
-      return await measure(session, harness, m);
+      return await measure(session, harness, m, () => undefined, new PhaseClock());
     } finally {
       await session.close();
     }

@@ -2,6 +2,7 @@ import { readFile } from 'node:fs/promises';
 import { afterAll, beforeAll, describe, expect, it } from 'vitest';
 import { WorkloadManifest } from '../../schemas/manifest.js';
 import { configFromEnv } from '../../server/config.js';
+import { PhaseClock } from '../../server/run/job-phases.js';
 import { measure } from '../../server/run/measure.js';
 import { RenderRuntime, runtimeOptionsFrom } from '../../server/run/render-runtime.js';
 import { evaluateMeasurement } from '../../server/run/run-workload.js';
@@ -25,7 +26,7 @@ describe('verdicts do not depend on the resolution (real Chromium)', () => {
     const { harness, driver } = await runtime.acquire();
     const session = await driver.openSession(harness);
     try {
-      const { gates } = evaluateMeasurement(await measure(session, harness, m), m);
+      const { gates } = evaluateMeasurement(await measure(session, harness, m, () => undefined, new PhaseClock()), m);
       return Object.fromEntries(gates.filter((g) => !g.metric.startsWith('timing.')).map((g) => [g.id, g.verdict]));
     } finally {
       await session.close();

@@ -62,7 +62,7 @@ const readbackHealth: InputFalsifier = {
 
 const NODE_COUNT = /^graph\.([a-z0-9-]+)\.([a-z0-9-]+)-nodes$/;
 const pascal = (slug: string) => slug.split('-').map((w) => w[0]!.toUpperCase() + w.slice(1)).join('');
-const arm = (over: Partial<PageArm>): PageArm => ({ name: 'main', features: [], passes: [], nodeCounts: {}, facts: {}, views: [{ name: 'hdr', role: 'final-hdr', width: 4, height: 4, channels: 4, texelType: 'float16' }], ...over });
+const arm = (over: Partial<PageArm>): PageArm => ({ name: 'main', features: [], passes: [], nodeCounts: {}, facts: {}, compileMs: 0, views: [{ name: 'hdr', role: 'final-hdr', width: 4, height: 4, channels: 4, texelType: 'float16' }], ...over });
 const builtMeasurement = (arms: PageArm[]) => ({ build: { arms, compileMs: 0 } }) as unknown as Measurement;
 
 /** A node count in the built graph moved across its gate (an AO node left in an AO-off graph, a second RTT). */
@@ -169,6 +169,10 @@ const BUILT_FACTS: Record<string, (m: WorkloadManifest, g: GateSpec) => Built> =
   'wgsl.denoise-taps-per-pixel': () => ({ others: [arm({ name: RECONSTRUCTED, facts: { 'built.wgsl.denoise-filtered-samples': 18 } })] }),
   'wgsl.denoise-depth-loads-per-normal': () => ({ facts: { 'built.wgsl.denoise-depth-reads': 17 }, others: [arm({ name: RECONSTRUCTED, facts: { 'built.wgsl.denoise-filtered-samples': 17, 'built.wgsl.denoise-depth-reads': 17 + 17 * 8 } })] }),
   'wgsl.gtao-depth-loads-per-normal': () => ({ facts: { 'built.wgsl.gtao-depth-read-sites': 1 }, others: [arm({ name: RECONSTRUCTED, facts: { 'built.wgsl.gtao-depth-read-sites': 11 } })] }),
+  // Receiver draws per frame (onBeforeRender calls counted on the built mesh), and output transforms in the built graph.
+  'graph.scene-traversals': (_m, g) => ({ facts: { 'built.scene-traversals': Math.round(violating(g)) } }),
+  'graph.no-ao.scene-traversals': (_m, g) => ({ others: [arm({ name: 'no-ao', facts: { 'built.scene-traversals': Math.round(violating(g)) } })] }),
+  'graph.output-transforms': () => ({ facts: { 'built.output-transforms': 2 } }),
   'wgsl.denoise-depth-reads-per-pixel': () => ({ facts: { 'built.wgsl.denoise-depth-reads': 34 } }),
   'derived.normal-mrt-bytes-ratio': (m) => ({ passes: [{ name: 'ao-prepass', kind: 'scene', attachments: [attachment('normal', 'RGBAFormat', 'UnsignedByteType', ...size(m))] }] }),
 };

@@ -109,6 +109,10 @@ export const READBACK_PERTURBATIONS: ReadbackPerturbation[] = [
   { workload: 'ao/gtao-tier-constrained', view: '@.visibility', change: 'visibility 1 everywhere (no contact shadow)', gates: ['contact-still-darkens'], op: fill(1, [0]) },
   { workload: 'ao/gtao-physics-scale', view: '@.visibility', change: "the centimetre world's visibility halved", gates: ['same-ao-at-two-scales'], op: scale(0.5, [0]) },
   { workload: 'ao/gtao-physics-scale', view: 'x-rebased.visibility', change: "the rebased extreme's visibility halved", gates: ['same-ao-after-origin-rebase'], op: scale(0.5, [0]) },
+  { workload: 'ao/gtao-authored-direct-only', view: '@.hdr', change: 'the authored-AO arm image halved', gates: ['authored-ao-leaves-direct-light'], op: scale(0.5) },
+  { workload: 'ao/gtao-authored-aomap', view: '@.hdr', change: "the authored-AO arm image replaced by the no-AO arm's", gates: ['authored-occlusion-darkens-indirect'], op: copyFrom('no-ao.hdr') },
+  { workload: 'ao/gtao-ui-overlay', view: '@.hdr', change: 'the displayed frame halved, UI included', gates: ['ui-unchanged-by-ao'], op: scale(0.5) },
+  { workload: 'ao/gtao-ui-overlay', view: '@.lit-hdr', change: 'the lit HDR frame before display doubled', gates: ['ao-before-tone-mapping'], op: scale(2) },
   { workload: 'ao/gtao-temporal', view: '@.hdr-after-cut', change: 'the first frame after the cut doubled (a trail of history)', gates: ['camera-cut-no-trail'], op: scale(2) },
   // Materials
   { workload: 'materials/gold-walnut-plate', view: '@.f0-dielectric', change: 'the dielectric probe doubled', gates: ['dielectric-f0-measured'], op: scale(2) },
