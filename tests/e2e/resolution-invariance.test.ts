@@ -15,8 +15,8 @@ import { evaluateMeasurement } from '../../server/run/run-workload.js';
  */
 const SECOND: { workload: string; width: number; height: number }[] = [
   { workload: 'ao/gtao-wall-receiver', width: 144, height: 96 }, // 4:3 -> 3:2; its portrait extreme follows (96x144)
-  { workload: 'materials/gold-walnut-plate', width: 128, height: 80 }, // 1:1 -> 8:5
-  { workload: 'vfx/lens-flare', width: 160, height: 96 }, // 4:3 -> 5:3
+  { workload: 'materials/fresnel-furnace-probes', width: 96, height: 64 }, // 1:1 -> 3:2
+  { workload: 'vfx/aurora-slab', width: 96, height: 72 }, // 16:9 -> 4:3
 ];
 const FEWEST_FRAMES = { warmupFrames: 0, minSamples: 2, maxSamples: 4, maxSeconds: 5, targetRelativeHalfWidth: 0.5, confidence: 0.95 };
 
