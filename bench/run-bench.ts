@@ -11,6 +11,7 @@ import { measurementTrade } from './measurement-trade.js';
 import { soak } from './soak.js';
 import { workerThroughput } from './worker-throughput.js';
 import { startService, type Service } from '../server/service.js';
+import { falsifiabilityListing, formatListing } from '../tests/falsifiers/listing.js';
 import type { CaptureSessionDocument } from '../schemas/bundle-files.js';
 import { benchJob, harnessLine, IN_PAGE, loadManifest, phaseLine, phasesOf, sumPhases, type JobFigures } from './job-phases.js';
 
@@ -140,6 +141,13 @@ const SECTIONS: Record<string, () => Promise<void>> = {
   claims: async () => {
     console.log('\n## Claims coverage (claims/<skill>.json)');
     for (const ledger of await loadLedgers()) console.log(`${ledger.skill.padEnd(34)} ${coverageLine(ledger)}`);
+  },
+  // Every shipped gate with the tests that make it FAIL (tests/falsifiers); the last line counts those with none.
+  falsifiability: async () => {
+    console.log('\n## Falsifiability: every gate of every shipped workload and the test that makes it FAIL');
+    const lines = formatListing(falsifiabilityListing());
+    for (const line of lines.filter((l) => l.includes('0 (no falsifying test)'))) console.log(line);
+    console.log(lines.at(-1));
   },
   harness: () => harnessEfficiency(out),
   gtao: () => peerSizedGtao(out),

@@ -12,7 +12,7 @@ import { evaluateConfiguration, evaluateGate } from '../gates/evaluate-gates.js'
 import { computeMetrics } from '../mechanisms/compute-metrics.js';
 import { PageCallError } from '../browser/page-session.js';
 import { PhaseClock, type PhaseEntry } from './job-phases.js';
-import { measure, type Progress } from './measure.js';
+import { measure, type Measurement, type Progress } from './measure.js';
 import { analyseTiming } from './timing-analysis.js';
 import type { WorkloadRuntime } from './workload-runtime.js';
 
@@ -35,6 +35,18 @@ export interface RunControl {
   producer?: { workerId: string; host: string; lane: string };
   /** Rounds per page call instead of one block per look of the stopping rule (the bench compares both). */
   roundsPerCall?: number;
+}
+
+/** Metrics, gates and configuration checks from one measurement: what a bundle's verdicts rest on. */
+export function evaluateMeasurement(measurement: Measurement, manifest: WorkloadManifest) {
+  const adapterClass = classifyAdapter(measurement.info);
+  const adapter = adapterLabel(measurement.info);
+  const timing = analyseTiming(measurement, manifest);
+  const computed = computeMetrics(measurement, manifest, timing, adapter);
+  const ctx = { adapterClass, unavailable: computed.set.unavailable };
+  const gates = effectiveGates(manifest).map((g) => evaluateGate(g, computed.set.metrics[g.metric], ctx));
+  const configuration = (manifest.configuration ?? []).map((c) => evaluateConfiguration(c, computed.set.metrics[c.metric], ctx));
+  return { adapterClass, adapter, timing, computed, gates, configuration };
 }
 
 /** The one path from a validated manifest to a written, verified bundle (CLI and service alike). */
@@ -61,13 +73,7 @@ export async function runWorkload(runtime: WorkloadRuntime, manifest: WorkloadMa
     const measurement = await measure(session, harness, manifest, progress, clock, control.roundsPerCall);
     progress(0.9, 'evaluating gates');
     const gatesStarted = performance.now();
-    const adapterClass = classifyAdapter(measurement.info);
-    const adapter = adapterLabel(measurement.info);
-    const timing = analyseTiming(measurement, manifest);
-    const computed = computeMetrics(measurement, manifest, timing, adapter);
-    const ctx = { adapterClass, unavailable: computed.set.unavailable };
-    const gates = effectiveGates(manifest).map((g) => evaluateGate(g, computed.set.metrics[g.metric], ctx));
-    const configuration = (manifest.configuration ?? []).map((c) => evaluateConfiguration(c, computed.set.metrics[c.metric], ctx));
+    const { adapterClass, adapter, timing, computed, gates, configuration } = evaluateMeasurement(measurement, manifest);
     const verdicts = claimVerdicts(gates, { adapterClass, timestampQuerySupported: measurement.info.timestampQuerySupported });
     clock.add('metrics-and-gates', performance.now() - gatesStarted, `${gates.length} gates`);
     if (session.blockedRequests.length > 0) {

@@ -32,6 +32,13 @@ export interface AoChain {
 export interface ChainOptions {
   normalMrt: boolean;
   denoise: boolean;
+  /** World size of one pixel at the nearest occluder: what `radiusPixels` multiplies. */
+  pixelWorldSize: number;
+}
+
+/** World size of one pixel at distance d through a perspective camera: 2 d tan(fov / 2) / height (pinhole projection). */
+export function pixelWorldSize(camera: THREE.PerspectiveCamera, distance: number, heightPx: number): number {
+  return (2 * distance * Math.tan((camera.fov * Math.PI) / 360)) / (camera.zoom * heightPx);
 }
 
 export function aoChain(scene: THREE.Scene, camera: THREE.Camera, graph: GtaoGraph, opts: ChainOptions): AoChain {
@@ -45,7 +52,8 @@ export function aoChain(scene: THREE.Scene, camera: THREE.Camera, graph: GtaoGra
   const aoNode = ao(depth, normal, camera);
   aoNode.resolutionScale = graph.resolutionScale;
   aoNode.samples.value = graph.samples;
-  aoNode.radius.value = renderDistance(graph, graph.radius);
+  // radiusPixels is already in render units: the pixel's world size is measured in the rendered scene.
+  aoNode.radius.value = graph.radiusPixels !== undefined ? graph.radiusPixels * opts.pixelWorldSize : renderDistance(graph, graph.radius);
   aoNode.thickness.value = renderDistance(graph, graph.thickness);
   aoNode.useTemporalFiltering = graph.temporal !== 'off';
   const aoTexture = aoNode.getTextureNode();
