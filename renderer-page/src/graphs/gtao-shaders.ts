@@ -1,52 +1,42 @@
 import type * as THREE from 'three/webgpu';
 import { executedReads, textureReads } from '../../../server/derived/wgsl-executed.js';
 
-type CreateShaderModule = GPUDevice['createShaderModule'];
-
-/** Every WGSL code this page's recorded draws created, by module label (one page measures one job). */
-const created = new Map<string, Set<string>>();
-
-/**
- * The code an arm's stage ran: the one created during its first draw, or, when three reused an
- * earlier arm's identical program, the only code ever created under that label (none is ambiguous).
- */
-function stageCode(label: string, during: Map<string, string>): string | undefined {
-  const own = during.get(label);
-  if (own !== undefined) return own;
-  const all = created.get(label);
-  return all?.size === 1 ? [...all][0] : undefined;
+interface Stage {
+  stage: string;
+  name: string;
+  code: string;
 }
+type GetForRender = (renderObject: unknown, promises?: unknown) => { fragmentProgram?: Stage } | undefined;
 
 /**
- * The first call of `draw` with every shader module the device creates meanwhile recorded, and
- * the texture reads of the GTAO and reconstruction fragment stages counted from that WGSL into
- * `facts` (three labels a module `<stage>_<material name>`: `fragment_GTAO`, `fragment_RTT`). A
- * stage three reused from an earlier arm's identical code is not created again: see stageCode.
+ * The first call of `draw` with the fragment stage of every object it draws recorded (three asks
+ * its pipeline cache for each render object it draws, so a stage reused from an earlier arm or job
+ * is seen too), and the texture reads of the GTAO and reconstruction fragment stages counted from
+ * their WGSL into `facts`. Stages are known by material name: `GTAO`, and `RTT` for rtt(denoise).
  */
 export function countShaderReadsOnFirstDraw(renderer: THREE.WebGPURenderer, draw: () => void, facts: Record<string, number>): () => void {
   let first = true;
   return () => {
     if (!first) return draw();
     first = false;
-    const device = (renderer.backend as unknown as { device: GPUDevice }).device;
-    const modules = new Map<string, string>();
-    const original: CreateShaderModule = device.createShaderModule;
-    device.createShaderModule = ((d: GPUShaderModuleDescriptor) => {
-      if (d.label) {
-        modules.set(d.label, d.code);
-        created.set(d.label, (created.get(d.label) ?? new Set()).add(d.code));
-      }
-      return original.call(device, d);
-    }) as CreateShaderModule;
+    const pipelines = (renderer as unknown as { _pipelines: { getForRender: GetForRender } })._pipelines;
+    const original = pipelines.getForRender;
+    const stages = new Map<string, string>();
+    pipelines.getForRender = function (...args) {
+      const pipeline = original.apply(this, args);
+      const f = pipeline?.fragmentProgram;
+      if (f) stages.set(f.name, f.code);
+      return pipeline;
+    };
     try {
       draw();
     } finally {
-      device.createShaderModule = original;
+      pipelines.getForRender = original;
     }
     const depth = (r: { type: string }) => r.type === 'texture_depth_2d';
-    const gtao = stageCode('fragment_GTAO', modules);
+    const gtao = stages.get('GTAO');
     if (gtao !== undefined) facts['built.wgsl.gtao-depth-read-sites'] = executedReads(textureReads(gtao), depth).sites;
-    const rtt = stageCode('fragment_RTT', modules);
+    const rtt = stages.get('RTT');
     if (rtt !== undefined) {
       const reads = textureReads(rtt);
       const d = executedReads(reads, depth);
