@@ -5,7 +5,7 @@ import { countNodes } from './gtao-chain.js';
 import { presentScene } from './gtao-physics.js';
 import { buildAoScene } from './gtao-scenes.js';
 import { countTraversals } from './gtao-traversals.js';
-import { geometryView, nextFrame, type OwnedView } from './gtao-views.js';
+import { drawWithMaterials, geometryView, nextFrame, type OwnedView } from './gtao-views.js';
 import { describeTarget, hdrTarget, scenePass } from './targets.js';
 import type { ArmBuilder } from './types.js';
 
@@ -84,27 +84,12 @@ function mapView(renderer: THREE.WebGPURenderer, s: ReturnType<typeof buildAoSce
   const target = hdrTarget(width, height, AO_VIEW.visibility);
   const material = new THREE.MeshBasicNodeMaterial();
   material.fragmentNode = vec4(texture(aoMap, uv()).rrr, 1);
-  const clear = new THREE.Color();
   return {
     name: AO_VIEW.visibility,
     role: 'ao-visibility',
     target,
     texelType: 'float16',
-    draw() {
-      const saved = s.meshes.map(({ mesh }) => mesh.material);
-      const background = s.scene.background;
-      renderer.getClearColor(clear);
-      const alpha = renderer.getClearAlpha();
-      s.meshes.forEach(({ mesh }) => (mesh.material = material));
-      s.scene.background = null;
-      renderer.setClearColor(0xffffff, 1);
-      nextFrame(renderer);
-      renderer.setRenderTarget(target);
-      renderer.render(s.scene, s.camera);
-      s.meshes.forEach(({ mesh }, i) => (mesh.material = saved[i]!));
-      s.scene.background = background;
-      renderer.setClearColor(clear, alpha);
-    },
+    draw: () => drawWithMaterials(renderer, s, target, () => material, 0xffffff, 1),
     dispose() {
       target.dispose();
       material.dispose();

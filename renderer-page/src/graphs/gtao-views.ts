@@ -52,31 +52,37 @@ export function imageView(renderer: THREE.WebGPURenderer, name: string, role: st
   };
 }
 
+/**
+ * The scene drawn into `target` with every mesh's material replaced by `materialOf(mesh)`, no
+ * background and the clear colour `clearHex`/`clearAlpha`; materials, background and clear restored.
+ */
+export function drawWithMaterials(renderer: THREE.WebGPURenderer, s: AoScene, target: THREE.RenderTarget, materialOf: (mesh: THREE.Mesh) => THREE.Material, clearHex: number, clearAlpha: number): void {
+  const clear = new THREE.Color();
+  const saved = s.meshes.map(({ mesh }) => mesh.material);
+  const background = s.scene.background;
+  renderer.getClearColor(clear);
+  const alpha = renderer.getClearAlpha();
+  s.meshes.forEach(({ mesh }) => (mesh.material = materialOf(mesh)));
+  s.scene.background = null;
+  renderer.setClearColor(clearHex, clearAlpha);
+  nextFrame(renderer);
+  renderer.setRenderTarget(target);
+  renderer.render(s.scene, s.camera);
+  s.meshes.forEach(({ mesh }, i) => (mesh.material = saved[i]!));
+  s.scene.background = background;
+  renderer.setClearColor(clear, alpha);
+}
+
 /** Region, occluder distance and world x/z per pixel (see schemas/gtao-probe.ts), sky cleared to 0. */
 export function geometryView(renderer: THREE.WebGPURenderer, s: AoScene, width: number, height: number): OwnedView {
   const target = hdrTarget(width, height, 'geometry');
   const materials = geometryMaterials(s);
-  const clear = new THREE.Color();
   return {
     name: 'geometry',
     role: 'probe-geometry',
     target,
     texelType: 'float16',
-    draw() {
-      const saved = s.meshes.map(({ mesh }) => mesh.material);
-      const background = s.scene.background;
-      renderer.getClearColor(clear);
-      const alpha = renderer.getClearAlpha();
-      s.meshes.forEach(({ mesh }) => (mesh.material = materials.get(mesh)!));
-      s.scene.background = null;
-      renderer.setClearColor(0x000000, 0);
-      nextFrame(renderer);
-      renderer.setRenderTarget(target);
-      renderer.render(s.scene, s.camera);
-      s.meshes.forEach(({ mesh }, i) => (mesh.material = saved[i]!));
-      s.scene.background = background;
-      renderer.setClearColor(clear, alpha);
-    },
+    draw: () => drawWithMaterials(renderer, s, target, (mesh) => materials.get(mesh)!, 0x000000, 0),
     dispose() {
       target.dispose();
       materials.forEach((m) => m.dispose());
