@@ -39,7 +39,7 @@ mv "$stage/package/bin/node" "$kit/bin/node"
 
 # The CLI: esbuild inlines every pure-JS dependency; CommonJS ones get a require of their own.
 # sharp stays a package because its native binding loads from its own folder.
-npx esbuild server/cli/cli.ts --bundle --platform=node --format=esm --target=node20 --external:sharp \
+npx esbuild server/cli/main.ts --bundle --platform=node --format=esm --target=node20 --external:sharp \
   --banner:js="import { createRequire as __kitRequire } from 'node:module'; const require = __kitRequire(import.meta.url);" \
   --outfile="$kit/dist/kit/cli.js" --log-level=warning
 

@@ -1,3 +1,5 @@
+import { existsSync } from 'node:fs';
+import { createRequire } from 'node:module';
 import path from 'node:path';
 import { fileURLToPath } from 'node:url';
 import { parseFaultPlan, type FaultPlan } from './browser/fault-injection.js';
@@ -9,7 +11,10 @@ export const PROJECT_ROOT = (() => {
 })();
 
 export const RENDERER_PAGE_DIR = path.join(PROJECT_ROOT, 'renderer-page');
-export const THREE_DIR = path.join(PROJECT_ROOT, 'node_modules', 'three');
+/** three's package folder: in our own node_modules (a checkout, the GPU kit), else wherever npm hoisted it in a user's project. */
+export const THREE_DIR = existsSync(path.join(PROJECT_ROOT, 'node_modules', 'three', 'package.json'))
+  ? path.join(PROJECT_ROOT, 'node_modules', 'three')
+  : path.resolve(path.dirname(createRequire(import.meta.url).resolve('three')), '..');
 
 export interface ServiceConfig {
   port: number;
