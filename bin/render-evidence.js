@@ -1,2 +1,2 @@
 #!/usr/bin/env node
-import '../dist/server/cli/cli.js';
+import '../dist/server/cli/main.js';

@@ -1,3 +1,5 @@
+import { existsSync } from 'node:fs';
+import { createRequire } from 'node:module';
 import path from 'node:path';
 import { fileURLToPath } from 'node:url';
 import { parseFaultPlan, type FaultPlan } from './browser/fault-injection.js';
@@ -9,7 +11,10 @@ export const PROJECT_ROOT = (() => {
 })();
 
 export const RENDERER_PAGE_DIR = path.join(PROJECT_ROOT, 'renderer-page');
-export const THREE_DIR = path.join(PROJECT_ROOT, 'node_modules', 'three');
+/** three's package folder: in our own node_modules (a checkout, the GPU kit), else wherever npm hoisted it in a user's project. */
+export const THREE_DIR = existsSync(path.join(PROJECT_ROOT, 'node_modules', 'three', 'package.json'))
+  ? path.join(PROJECT_ROOT, 'node_modules', 'three')
+  : path.resolve(path.dirname(createRequire(import.meta.url).resolve('three')), '..');
 
 export interface ServiceConfig {
   port: number;
@@ -28,6 +33,8 @@ export interface ServiceConfig {
   extraChromeFlags: string[];
   /** Drop SwiftShader selection so a real adapter is used. */
   hardwareGpu: boolean;
+  /** SwiftShader's Vulkan ICD, for the dawn runtime on a software adapter (Debian chromium ships one). */
+  swiftshaderIcd: string;
   pageCallTimeoutMs: number;
   /** Bearer token for write routes (POST, DELETE); unset leaves them open. */
   token: string | undefined;
@@ -73,6 +80,7 @@ export function configFromEnv(overrides: Partial<ServiceConfig> = {}): ServiceCo
     chromePath: env.CHROME_PATH ?? '/usr/bin/chromium',
     extraChromeFlags: (env.RENDER_EVIDENCE_CHROME_FLAGS ?? '').split(/\s+/).filter(Boolean),
     hardwareGpu: env.RENDER_EVIDENCE_GPU === 'hardware',
+    swiftshaderIcd: env.RENDER_EVIDENCE_SWIFTSHADER_ICD ?? '/usr/lib/chromium/vk_swiftshader_icd.json',
     pageCallTimeoutMs: intFromEnv('RENDER_EVIDENCE_PAGE_TIMEOUT_MS', 120_000, 1),
     token: env.RENDER_EVIDENCE_TOKEN || undefined,
     readToken: env.RENDER_EVIDENCE_READ_TOKEN || undefined,

@@ -3,10 +3,11 @@ import path from 'node:path';
 import { PROJECT_ROOT, RENDERER_PAGE_DIR, THREE_DIR } from '../config.js';
 import { digestOf, sha256, type Sha256 } from './digest.js';
 
-/** The renderer sources a run executes: our page bundle and the three.js modules it imports. */
+/** The renderer sources a run executes: our page bundles (browser and dawn.node) and the three.js modules they import. */
 const CLOSURE = [
   path.join(RENDERER_PAGE_DIR, 'index.html'),
   path.join(RENDERER_PAGE_DIR, 'dist', 'harness.js'),
+  path.join(RENDERER_PAGE_DIR, 'dist', 'dawn-page.js'),
   path.join(THREE_DIR, 'build', 'three.core.js'),
   path.join(THREE_DIR, 'build', 'three.webgpu.js'),
   path.join(THREE_DIR, 'build', 'three.tsl.js'),
@@ -19,8 +20,11 @@ let cached: Promise<{ sourceClosureHash: Sha256; buildRevision: Sha256; threeVer
 
 export function buildIdentity() {
   cached ??= (async () => {
-    const entries = await Promise.all(CLOSURE.map(async (f) => ({ path: path.relative(PROJECT_ROOT, f), sha256: sha256(await readFile(f)) })));
-    const lock = await readFile(path.join(PROJECT_ROOT, 'package-lock.json'));
+    // Paths as a checkout lays them out, so a checkout and an installed copy running the same sources hash alike.
+    const named = (f: string) => (f.startsWith(THREE_DIR + path.sep) ? path.join('node_modules', 'three', path.relative(THREE_DIR, f)) : path.relative(PROJECT_ROOT, f));
+    const entries = await Promise.all(CLOSURE.map(async (f) => ({ path: named(f), sha256: sha256(await readFile(f)) })));
+    // npm never ships package-lock.json: an installed copy is identified by its package.json, which pins every direct dependency.
+    const lock = await readFile(path.join(PROJECT_ROOT, 'package-lock.json')).catch(() => readFile(path.join(PROJECT_ROOT, 'package.json')));
     const threeVersion = (JSON.parse(await readFile(path.join(THREE_DIR, 'package.json'), 'utf8')) as { version: string }).version;
     return { sourceClosureHash: digestOf(entries), buildRevision: sha256(lock), threeVersion };
   })();

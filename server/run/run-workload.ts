@@ -10,10 +10,11 @@ import { claimVerdicts } from '../gates/claim-verdicts.js';
 import { effectiveGates } from '../gates/effective-gates.js';
 import { evaluateConfiguration, evaluateGate } from '../gates/evaluate-gates.js';
 import { computeMetrics } from '../mechanisms/compute-metrics.js';
-import { PageCallError } from '../browser/browser-driver.js';
+import { PageCallError } from '../browser/page-session.js';
+import { PhaseClock, type PhaseEntry } from './job-phases.js';
 import { measure, type Progress } from './measure.js';
-import type { RenderRuntime } from './render-runtime.js';
 import { analyseTiming } from './timing-analysis.js';
+import type { WorkloadRuntime } from './workload-runtime.js';
 
 export interface RunResult {
   bundleId: string;
@@ -21,6 +22,8 @@ export interface RunResult {
   envelope: EvidenceManifest;
   gates: GateResult[];
   adapter: string;
+  /** Every phase of the job, the bundle's write and verification included. */
+  phases: PhaseEntry[];
 }
 
 export interface RunControl {
@@ -30,23 +33,34 @@ export interface RunControl {
   beforeWrite?: (bundleId: string) => void | Promise<void>;
   /** Who is measuring: recorded in the bundle. The CLI leaves it out. */
   producer?: { workerId: string; host: string; lane: string };
+  /** Rounds per page call instead of one block per look of the stopping rule (the bench compares both). */
+  roundsPerCall?: number;
 }
 
 /** The one path from a validated manifest to a written, verified bundle (CLI and service alike). */
-export async function runWorkload(runtime: RenderRuntime, manifest: WorkloadManifest, outDir: string, progress: Progress = () => undefined, control: RunControl = {}): Promise<RunResult> {
+export async function runWorkload(runtime: WorkloadRuntime, manifest: WorkloadManifest, outDir: string, progress: Progress = () => undefined, control: RunControl = {}): Promise<RunResult> {
   const { signal } = control;
   const cancelled = () => new PageCallError(`cancelled: ${String(signal?.reason ?? 'aborted')}`, 'cancelled');
   if (signal?.aborted) throw cancelled();
   const startedAt = new Date().toISOString();
+  const clock = new PhaseClock();
+  const launchesBefore = runtime.launches;
+  const acquireStarted = performance.now();
   const { harness, driver } = await runtime.acquire();
-  const session = await driver.openSession(harness);
+  const launched = runtime.launches > launchesBefore;
+  clock.add(launched ? 'browser-launch' : 'browser-reuse', performance.now() - acquireStarted, launched ? `${driver.version} launched` : `${driver.version}, already running`);
+  const pageStarted = performance.now();
+  const { session, warm } = await runtime.page(driver, harness, manifest.graph.kind);
+  clock.add('page-load', performance.now() - pageStarted, warm ? `warm page of the last ${manifest.graph.kind} job reused` : 'harness page opened and ready');
+  let succeeded = false;
   const kill = () => void session.kill(cancelled());
   signal?.addEventListener('abort', kill, { once: true });
   try {
     // Cancelled while the browser launched or the page opened: the listener came too late to hear it.
     if (signal?.aborted) throw cancelled();
-    const measurement = await measure(session, harness, manifest, progress);
+    const measurement = await measure(session, harness, manifest, progress, clock, control.roundsPerCall);
     progress(0.9, 'evaluating gates');
+    const gatesStarted = performance.now();
     const adapterClass = classifyAdapter(measurement.info);
     const adapter = adapterLabel(measurement.info);
     const timing = analyseTiming(measurement, manifest);
@@ -55,9 +69,11 @@ export async function runWorkload(runtime: RenderRuntime, manifest: WorkloadMani
     const gates = effectiveGates(manifest).map((g) => evaluateGate(g, computed.set.metrics[g.metric], ctx));
     const configuration = (manifest.configuration ?? []).map((c) => evaluateConfiguration(c, computed.set.metrics[c.metric], ctx));
     const verdicts = claimVerdicts(gates, { adapterClass, timestampQuerySupported: measurement.info.timestampQuerySupported });
+    clock.add('metrics-and-gates', performance.now() - gatesStarted, `${gates.length} gates`);
     if (session.blockedRequests.length > 0) {
       measurement.events.push({ at: new Date().toISOString(), event: 'requests-blocked', detail: session.blockedRequests.map((b) => `${b.url} (${b.blockedBy})`).join(' ') });
     }
+    const bundleStarted = performance.now();
     const bundle = await buildBundle({
       manifest,
       measurement,
@@ -66,21 +82,24 @@ export async function runWorkload(runtime: RenderRuntime, manifest: WorkloadMani
       gates,
       configuration,
       verdicts,
-      limitations: limitationsOf(measurement, adapterClass, timing, manifest.requires),
+      limitations: limitationsOf(measurement, adapterClass, timing, driver.runtime, manifest.requires),
       adapterClass,
-      browser: { version: driver.version, flags: driver.flags, automationSurface: `puppeteer-core + ${driver.version} headless` },
+      browser: { runtime: driver.runtime, version: driver.version, flags: driver.flags, automationSurface: driver.automationSurface },
       startedAt,
       finishedAt: new Date().toISOString(),
       producer: control.producer ?? { workerId: `cli-${process.pid}`, host: os.hostname(), lane: 'local' },
+      phases: clock.entries,
+      bundleStarted,
     });
     if (signal?.aborted) throw cancelled();
     await control.beforeWrite?.(bundle.bundleId);
     progress(0.95, 'writing bundle');
-    const dir = await writeBundle(bundle, outDir);
+    const dir = await clock.time('bundle-write', () => writeBundle(bundle, outDir), `${bundle.files.length + 1} files written, synced and verified`);
     progress(1, 'done');
-    return { bundleId: bundle.bundleId, dir, envelope: bundle.envelope, gates, adapter };
+    succeeded = true;
+    return { bundleId: bundle.bundleId, dir, envelope: bundle.envelope, gates, adapter, phases: clock.entries };
   } finally {
     signal?.removeEventListener('abort', kill);
-    await session.close();
+    await runtime.release(session, manifest.graph.kind, driver, succeeded && !signal?.aborted);
   }
 }

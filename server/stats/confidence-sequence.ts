@@ -21,7 +21,7 @@
  * (a continuous one; with ties each side still holds at level alpha), so heavy tails cost nothing.
  */
 
-import { median, mulberry32 } from './statistics.js';
+import { median, mulberry32, quantile } from './statistics.js';
 
 export interface MedianSequenceInterval {
   estimate: number;
@@ -124,6 +124,32 @@ export function binomialCdf(k: number, n: number, p: number): number {
 }
 
 /**
+ * Exact (Clopper-Pearson 1934) interval for a binomial proportion with k successes in n trials,
+ * by bisection on the binomial CDF: conservative, so a calibration's false-decision rate is not
+ * reported tighter than its run count allows.
+ */
+export function clopperPearson(k: number, n: number, confidence: number): { low: number; high: number } {
+  if (!(Number.isInteger(n) && n >= 1 && Number.isInteger(k) && k >= 0 && k <= n)) throw new RangeError(`need integers 0 <= k <= n, n >= 1; got k ${k}, n ${n}`);
+  const tail = (1 - confidence) / 2;
+  /** The p where an increasing g(p) reaches target. */
+  const solve = (g: (p: number) => number, target: number) => {
+    let lo = 0;
+    let hi = 1;
+    for (let i = 0; i < 60; i++) {
+      const mid = (lo + hi) / 2;
+      if (g(mid) < target) lo = mid;
+      else hi = mid;
+    }
+    return (lo + hi) / 2;
+  };
+  return {
+    // P(X >= k; p) = tail, and P(X <= k; p) = tail
+    low: k === 0 ? 0 : solve((p) => 1 - binomialCdf(k - 1, n, p), tail),
+    high: k === n ? 1 : solve((p) => 1 - binomialCdf(k, n, p), 1 - tail),
+  };
+}
+
+/**
  * Minimum detectable effect of the median sequence at n units: the smallest shift of the unit
  * distribution that the interval at n excludes 0 with probability `power`.
  *
@@ -152,10 +178,9 @@ export function minimumDetectableEffect(units: readonly number[], n: number, opt
   }
   const pi = lo;
   const m = median(sorted);
-  // Quantiles of the empirical distribution (inverse CDF, no interpolation): a fraction pi of units lies at or below it.
-  const at = (q: number) => sorted[Math.min(sorted.length - 1, Math.max(0, Math.ceil(q * sorted.length) - 1))]!;
+  // Beyond the data below its smallest unit; inside it, quantiles interpolated between order statistics.
   if (pi * sorted.length < 1) return Infinity;
-  return Math.max(m - at(pi), at(1 - pi) - m);
+  return Math.max(m - quantile(sorted, pi), quantile(sorted, 1 - pi) - m);
 }
 
 /** A stable uint32 from (seed, a, b): seeds a per-round draw independent of how rounds are batched into looks. */
