@@ -11,6 +11,7 @@ import { measurementTrade } from './measurement-trade.js';
 import { soak } from './soak.js';
 import { workerThroughput } from './worker-throughput.js';
 import { startService, type Service } from '../server/service.js';
+import { falsifiabilityListing, formatListing } from '../tests/falsifiers/listing.js';
 import type { CaptureSessionDocument } from '../schemas/bundle-files.js';
 import { benchJob, harnessLine, IN_PAGE, loadManifest, phaseLine, phasesOf, sumPhases, type JobFigures } from './job-phases.js';
 
@@ -57,7 +58,11 @@ async function peerSizedGtao(out: string) {
     await benchJob(runtime, await loadManifest(WORKLOADS[2]!, { resolution: { width: 32, height: 18, dpr: 1 } }), out);
     const manifest = await loadManifest(WORKLOADS[1]!, { resolution: { width: 1200, height: 800, dpr: 1 } });
     for (const label of ['first', 'warm page']) {
-      const job = await benchJob(runtime, manifest, out);
+      const job = await benchJob(runtime, manifest, out).catch((err: unknown) => {
+        console.log(`${label.padEnd(10)} not measured: ${err instanceof Error ? err.message : String(err)}`);
+        return null;
+      });
+      if (!job) break;
       const sampling = job.perf.harness.wallMsSampling.value;
       console.log(`${label.padEnd(10)} job wall ${(job.wallMs / 1000).toFixed(1)} s, timestamped sampling ${(sampling / 1000).toFixed(1)} s (job/sampling ${(job.wallMs / sampling).toFixed(2)}x), bundle ${(job.bytes / 1e6).toFixed(1)} MB`);
       console.log(`${''.padEnd(10)} phases: ${phaseLine(job.phases)}`);
@@ -136,6 +141,13 @@ const SECTIONS: Record<string, () => Promise<void>> = {
   claims: async () => {
     console.log('\n## Claims coverage (claims/<skill>.json)');
     for (const ledger of await loadLedgers()) console.log(`${ledger.skill.padEnd(34)} ${coverageLine(ledger)}`);
+  },
+  // Every shipped gate with the tests that make it FAIL (tests/falsifiers); the last line counts those with none.
+  falsifiability: async () => {
+    console.log('\n## Falsifiability: every gate of every shipped workload and the test that makes it FAIL');
+    const lines = formatListing(falsifiabilityListing());
+    for (const line of lines.filter((l) => l.includes('0 (no falsifying test)'))) console.log(line);
+    console.log(lines.at(-1));
   },
   harness: () => harnessEfficiency(out),
   gtao: () => peerSizedGtao(out),
