@@ -44,6 +44,8 @@ const FAILURE_TEXT = /^\[([a-z-]+)\] ([\s\S]*)$/;
 const LOCK_TTL_MS = 5000;
 const LOCK_WAIT_MS = 5000;
 const RELEASE_LOCK = "if redis.call('get', KEYS[1]) == ARGV[1] then return redis.call('del', KEYS[1]) else return 0 end";
+/** ioredis's messages for a command lost with its connection. */
+const CONNECTION_LOST = /Connection is closed|Stream isn't writeable|ECONNREFUSED|ECONNRESET|EPIPE/;
 /** How long a request waits for a (re)connecting Redis before it is answered 503. */
 const READY_WAIT_MS = 2000;
 
@@ -209,7 +211,10 @@ export class BullmqQueue implements JobQueue {
     try {
       return await run();
     } catch (err) {
-      if (this.redis.status !== 'ready') throw new QueueUnavailableError(`the queue's Redis is unreachable (connection ${this.redis.status}) while ${what}`);
+      // A connection that dropped mid-command can fail it before its status leaves 'ready'.
+      if (this.redis.status !== 'ready' || CONNECTION_LOST.test((err as Error).message ?? '')) {
+        throw new QueueUnavailableError(`the queue's Redis is unreachable (connection ${this.redis.status}) while ${what}`);
+      }
       throw err;
     }
   }
