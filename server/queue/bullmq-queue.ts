@@ -378,9 +378,11 @@ export class BullmqQueue implements JobQueue {
     }
     // An attempt that died (or was stopped) while writing its bundle left a folder no job acknowledges.
     for (const [bundleId, raw] of Object.entries(await this.redis.hgetall(this.key('pending')))) {
-      const { jobId, attempt } = JSON.parse(raw) as PendingBundle;
+      const { jobId } = JSON.parse(raw) as PendingBundle;
       const status = await this.job(jobId);
-      if (status?.state === 'running' && status.attempts === attempt) continue;
+      // While the job runs its live attempt may be writing this very folder (BullMQ's start count can
+      // move past the attempt's own, e.g. a stalled fetch): a dead attempt's folder waits until it ends.
+      if (status?.state === 'running') continue;
       // Committed (the writer died before it cleared this entry): kept, and indexed above.
       if (status?.state !== 'succeeded' || status.bundleId !== bundleId) {
         if (await removeUncommittedBundle(index.bundlesDir, bundleId)) this.log.warn({ job: jobId, bundle: bundleId }, 'removed a bundle its job never committed');

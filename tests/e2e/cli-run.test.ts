@@ -107,7 +107,7 @@ describe('render-evidence run exit codes', () => {
     const r = await runCli(['run', path.join(dir, 'in'), '--out', out]);
     expect(r.code).toBe(2);
     expect(r.stderr).toMatch(/bad\.json: invalid manifest: graph\.steps: Too big/);
-    expect((await readdir(out)).sort()).toEqual(['junit.xml', 'summary.md']);
+    expect((await readdir(out)).sort()).toEqual(['junit.xml', 'results.json', 'summary.md']);
   });
 
   it('exits 2 on a page call timeout, with the reason', async () => {

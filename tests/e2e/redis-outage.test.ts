@@ -62,6 +62,8 @@ describe('Redis killed mid-run and unreachable for a while (real redis-server, r
       const j = await get<JobStatus>(`/v1/jobs/${first}`);
       return j.state === 'succeeded' && j;
     });
+    // The API tier indexes a completed job's bundle from BullMQ's completion event, a moment after the job reads succeeded.
+    await until('the first bundle to be indexed', async () => (await fetch(`${api.base}/v1/bundles/${done.bundleId}`)).status === 200);
     await until('the long job to sample', async () => (await get<JobStatus>(`/v1/jobs/${long}`)).message?.startsWith('sampling'));
 
     await redis.kill();
