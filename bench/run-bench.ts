@@ -136,6 +136,16 @@ async function cheapestBody(): Promise<string> {
 /** Jobs in the soak; a shorter soak for a quick look: RENDER_EVIDENCE_BENCH_SOAK_JOBS=200. */
 const SOAK_JOBS = Number(process.env.RENDER_EVIDENCE_BENCH_SOAK_JOBS ?? 1000);
 
+/** A section that drives its own browser, closed whatever the section throws. */
+async function withRuntime(section: (runtime: RenderRuntime) => Promise<unknown>): Promise<void> {
+  const runtime = new RenderRuntime(driverOptions);
+  try {
+    await section(runtime);
+  } finally {
+    await runtime.close();
+  }
+}
+
 const out = await mkdtemp(path.join(os.tmpdir(), 're-bench-out-'));
 const SECTIONS: Record<string, () => Promise<void>> = {
   claims: async () => {
@@ -153,22 +163,8 @@ const SECTIONS: Record<string, () => Promise<void>> = {
   gtao: () => peerSizedGtao(out),
   post: () => postToBundle(),
   cold: () => coldVersusWarm(out),
-  trade: async () => {
-    const runtime = new RenderRuntime(driverOptions);
-    try {
-      await measurementTrade(runtime, out);
-    } finally {
-      await runtime.close();
-    }
-  },
-  aa: async () => {
-    const runtime = new RenderRuntime(driverOptions);
-    try {
-      await aaCalibration(runtime, out);
-    } finally {
-      await runtime.close();
-    }
-  },
+  trade: () => withRuntime((runtime) => measurementTrade(runtime, out)),
+  aa: () => withRuntime((runtime) => aaCalibration(runtime, out)),
   soak: async () => soak(http, await cheapestBody(), SOAK_JOBS),
   workers: async () => workerThroughput(http, await cheapestBody(), 40),
   dashboard: () => dashboardScale(config, http, driverOptions),
