@@ -28,12 +28,11 @@ interface Progress {
 }
 
 /**
- * A bundle folder an attempt may have written (field: the bundle id), recorded before the write: it
- * is removed unless that attempt commits it, whichever step the writer died at.
+ * A bundle folder an attempt may have written (field: the bundle id), recorded before the write: once
+ * its job no longer runs it is removed unless that attempt committed it, whichever step the writer died at.
  */
 interface PendingBundle {
   jobId: string;
-  attempt: number;
 }
 
 type BullJob = Job<{ manifest: unknown } & JobMeta, BundleSummary>;
@@ -445,7 +444,7 @@ class BullLease implements JobLease {
 
   async markWriting(bundleId: string): Promise<boolean> {
     if (!(await this.renew())) return false;
-    const pending: PendingBundle = { jobId: this.bull.id!, attempt: this.job.attempts };
+    const pending: PendingBundle = { jobId: this.bull.id! };
     await this.redis.hset(this.key('pending'), bundleId, JSON.stringify(pending));
     return true;
   }
