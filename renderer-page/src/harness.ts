@@ -1,8 +1,8 @@
 import * as THREE from 'three/webgpu';
 import type { ArmPlan } from '../../schemas/arm-plan.js';
 import type { FrameMode, PageBuildResult, PageFrameBlock, PageProtocol, PageReadback, PageRendererInfo } from '../../schemas/page-protocol.js';
-import { buildArm } from './graphs/index.js';
-import type { BuiltArm } from './graphs/types.js';
+import { buildArm } from './build-arm.js';
+import type { BuiltArm } from '../../mechanisms/shared/page/types.js';
 import { rendererInfo } from './renderer-info.js';
 import { timedFrames } from './timing.js';
 

@@ -8,7 +8,7 @@ import type { ArmPlan } from '../../schemas/arm-plan.js';
 import type { PageRendererInfo } from '../../schemas/page-protocol.js';
 import type { ConfigurationResult, GateResult } from '../../schemas/bundle-files.js';
 import type { ClaimVerdicts } from '../../schemas/evidence-manifest.js';
-import type { ComputedMetrics } from '../mechanisms/compute-metrics.js';
+import type { ComputedMetrics } from '../metrics/compute-metrics.js';
 import type { PhaseEntry } from '../run/job-phases.js';
 import type { Measurement } from '../run/measure.js';
 import type { TimingAnalysis } from '../run/timing-analysis.js';

@@ -1,5 +1,5 @@
 import sharp from 'sharp';
-import type { SweepOutcome } from '../mechanisms/sweep-metrics.js';
+import type { SweepOutcome } from '../metrics/sweep-metrics.js';
 
 const W = 640;
 const H = 420;

@@ -1,9 +1,9 @@
 import type { FrameTrace, PerformanceEnvelope } from '../../schemas/bundle-files.js';
 import { resolveFramePolicy, type WorkloadManifest } from '../../schemas/manifest.js';
-import type { MetricSet } from '../mechanisms/metric-set.js';
+import type { MetricSet } from '../../mechanisms/shared/metric-set.js';
 import type { Measurement } from '../run/measure.js';
 import { MDE_POWER, type TimingAnalysis } from '../run/timing-analysis.js';
-import { SEQUENCE_METHOD } from '../mechanisms/timing-metrics.js';
+import { SEQUENCE_METHOD } from '../metrics/timing-metrics.js';
 import { ifFinite, measured as M, num } from './labels.js';
 
 

@@ -1,5 +1,5 @@
 import type { Attachment, ArmGraph, PipelineGraph } from '../../schemas/bundle-files.js';
-import { textureBytes } from '../derived/formulas.js';
+import { textureBytes } from '../../mechanisms/shared/formulas.js';
 import type { Measurement } from '../run/measure.js';
 import { measured as M, num } from './labels.js';
 

@@ -1,5 +1,5 @@
 import sharp from 'sharp';
-import type { DecodedTarget } from '../mechanisms/decoded-target.js';
+import type { DecodedTarget } from '../../mechanisms/shared/decoded-target.js';
 
 /** sRGB OETF of a linear value in [0, 1]. */
 export function linearToSrgb(x: number): number {

@@ -4,7 +4,7 @@ import type { RenderTargetRecord } from '../../schemas/bundle-files.js';
 import type { FileEntry, ImageEntry } from '../../schemas/evidence-manifest.js';
 import { bytesPerChannel, toFloat32, unpadRows } from '../image/readback.js';
 import { decodeReadback, encodeReadback, READBACK_ENCODING } from '../image/readback-codec.js';
-import type { ComputedMetrics } from '../mechanisms/compute-metrics.js';
+import type { ComputedMetrics } from '../metrics/compute-metrics.js';
 import type { Measurement } from '../run/measure.js';
 import { digestOf, sha256 } from './digest.js';
 import { measured as M, num } from './labels.js';

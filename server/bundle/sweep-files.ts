@@ -1,6 +1,6 @@
 import type { SweepResults } from '../../schemas/bundle-files.js';
 import type { ImageEntry } from '../../schemas/evidence-manifest.js';
-import type { SweepOutcome } from '../mechanisms/sweep-metrics.js';
+import type { SweepOutcome } from '../metrics/sweep-metrics.js';
 import { digestOf, sha256 } from './digest.js';
 import { num } from './labels.js';
 import { HEATMAP_METHOD, heatmapPng } from '../image/heatmap-png.js';

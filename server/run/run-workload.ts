@@ -9,7 +9,7 @@ import { writeBundle } from '../bundle/write-bundle.js';
 import { claimVerdicts } from '../gates/claim-verdicts.js';
 import { effectiveGates } from '../gates/effective-gates.js';
 import { evaluateConfiguration, evaluateGate } from '../gates/evaluate-gates.js';
-import { computeMetrics } from '../mechanisms/compute-metrics.js';
+import { computeMetrics } from '../metrics/compute-metrics.js';
 import { PageCallError } from '../browser/page-session.js';
 import { PhaseClock, type PhaseEntry } from './job-phases.js';
 import { measure, type Measurement, type Progress } from './measure.js';

@@ -4,7 +4,7 @@
  * recomputes metrics and gates with the real code and asserts the named gates FAIL. Cheaper than a
  * broken graph (no second render) and still the gate's own measured input.
  */
-import { decodeTarget, type DecodedTarget } from '../../server/mechanisms/decoded-target.js';
+import { decodeTarget, type DecodedTarget } from '../../mechanisms/shared/decoded-target.js';
 import type { Measurement } from '../../server/run/measure.js';
 
 type Op = (t: DecodedTarget, m: Measurement, primary: string) => Float32Array;

@@ -1,5 +1,5 @@
 import { describe, expect, it } from 'vitest';
-import { unpackChannel, type DecodedTarget } from '../../server/mechanisms/decoded-target.js';
+import { unpackChannel, type DecodedTarget } from '../../mechanisms/shared/decoded-target.js';
 
 const packed: DecodedTarget = { name: 'slots', role: 'r', arm: 'main', width: 2, height: 1, channels: 4, data: Float32Array.from([0.1, 0.2, 0.3, 1, 0.4, 0.5, 0.6, 0]) };
 

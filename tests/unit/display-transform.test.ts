@@ -1,5 +1,5 @@
 import { describe, expect, it } from 'vitest';
-import { displayOf, reinhard, srgbEncode } from '../../server/derived/display-transform.js';
+import { displayOf, reinhard, srgbEncode } from '../../mechanisms/gtao/display-transform.js';
 
 describe('display transform: Reinhard then the sRGB transfer function', () => {
   it('Reinhard maps c to c / (1 + c), exposure first, clamped to [0, 1]', () => {

@@ -1,10 +1,10 @@
 import { describe, expect, it } from 'vitest';
-import { slabInterval, probeDirection, elevationDeg } from '../../server/derived/aurora.js';
-import { tierViolations } from '../../server/derived/gtao-tiers.js';
-import { handoverState, sharedSweepRange } from '../../server/derived/hologram.js';
-import { distanceToLine, fieldCos, ghostCentre, imageGhostT, projectSource, pupilAxisRatio } from '../../server/derived/lens-flare.js';
-import { colorAttachmentBytesPerSample, halfSpacing, schlick, srgbDecode, srgbEncode, transformCount, waterColumnDepth } from '../../server/derived/material-formulas.js';
-import { derivativeSites, materialSamples, wgslLedger } from '../../server/derived/wgsl-ledger.js';
+import { slabInterval, probeDirection, elevationDeg } from '../../mechanisms/aurora-slab/derived.js';
+import { tierViolations } from '../../mechanisms/gtao/tiers.js';
+import { handoverState, sharedSweepRange } from '../../mechanisms/hologram/derived.js';
+import { distanceToLine, fieldCos, ghostCentre, imageGhostT, projectSource, pupilAxisRatio } from '../../mechanisms/lens-flare/derived.js';
+import { colorAttachmentBytesPerSample, halfSpacing, schlick, srgbDecode, srgbEncode, transformCount, waterColumnDepth } from '../../mechanisms/shared/material-formulas.js';
+import { derivativeSites, materialSamples, wgslLedger } from '../../mechanisms/shared/wgsl-ledger.js';
 
 describe('material formulas', () => {
   it('Schlick: F0 at normal incidence, 1 at grazing, F0 + (1-F0)/32 at cos 0.5', () => {

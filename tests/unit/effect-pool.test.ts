@@ -1,5 +1,5 @@
 import { describe, expect, it } from 'vitest';
-import { DensePool, entityRandom, runSchedule, sparkAttributes } from '../../server/derived/effect-pool.js';
+import { DensePool, entityRandom, runSchedule, sparkAttributes } from '../../mechanisms/spark-pool/effect-pool.js';
 import { mulberry32 } from '../../server/stats/statistics.js';
 
 const attrs = (e: number) => sparkAttributes(entityRandom(7, e), e);

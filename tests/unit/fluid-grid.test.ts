@@ -1,5 +1,5 @@
 import { describe, expect, it } from 'vitest';
-import { boxSdf, cpuProjection, ellipsoidSdf, divergenceField, divergenceResidual, fluidTextures, gridDims, jacobiStep, newestPressure, textureBytes3d, voxelCentre, workgroups, type Vec3 } from '../../server/derived/fluid-grid.js';
+import { boxSdf, cpuProjection, ellipsoidSdf, divergenceField, divergenceResidual, fluidTextures, gridDims, jacobiStep, newestPressure, textureBytes3d, voxelCentre, workgroups, type Vec3 } from '../../mechanisms/fluid-fire/grid.js';
 
 const SEED_BOX: Vec3 = [7.6200376, 5.9751163, 3.7697034];
 

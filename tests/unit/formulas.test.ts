@@ -9,7 +9,7 @@ import {
   textureBytes,
   gtaoTargetBytes,
   extraHalfFloatMrtBytes,
-} from '../../server/derived/formulas.js';
+} from '../../mechanisms/shared/formulas.js';
 
 describe('GTAO sample counts', () => {
   it('matches hand-computed taps', () => {

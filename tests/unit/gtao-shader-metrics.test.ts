@@ -3,8 +3,8 @@ import { describe, expect, it } from 'vitest';
 import { WorkloadManifest } from '../../schemas/manifest.js';
 import type { PageBuildResult } from '../../schemas/page-protocol.js';
 import { evaluateGate } from '../../server/gates/evaluate-gates.js';
-import { gtaoShaderMetrics } from '../../server/mechanisms/gtao-shaders.js';
-import { MetricSet } from '../../server/mechanisms/metric-set.js';
+import { gtaoShaderMetrics } from '../../mechanisms/gtao/gtao-shaders.js';
+import { MetricSet } from '../../mechanisms/shared/metric-set.js';
 
 const manifest = WorkloadManifest.parse(JSON.parse(readFileSync(new URL('../../workloads/ao/gtao-shader-taps.json', import.meta.url), 'utf8')));
 const arm = (name: string, facts: Record<string, number>): PageBuildResult['arms'][number] => ({ name, features: [], passes: [], nodeCounts: {}, facts, views: [] });

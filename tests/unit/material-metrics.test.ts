@@ -1,5 +1,5 @@
 import { describe, it, expect } from 'vitest';
-import { classifyMetalness } from '../../server/mechanisms/material-plate.js';
+import { classifyMetalness } from '../../mechanisms/material-plate/metrics.js';
 
 /** A 4-channel image whose channel 0 is `metal[y][x]`; channels 1..3 hold junk that must be ignored. */
 function image(metal: number[][]): { data: Float32Array; width: number; height: number } {

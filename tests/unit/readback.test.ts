@@ -166,8 +166,8 @@ describe('regionMean', () => {
 
 describe('readback health over no readback', () => {
   it('is unavailable (INSUFFICIENT), not a count of zero', async () => {
-    const { readbackMetrics } = await import('../../server/mechanisms/compute-metrics.js');
-    const { MetricSet } = await import('../../server/mechanisms/metric-set.js');
+    const { readbackMetrics } = await import('../../server/metrics/compute-metrics.js');
+    const { MetricSet } = await import('../../mechanisms/shared/metric-set.js');
     const out = new MetricSet();
     readbackMetrics('readback', [], new Map(), 'no adapter', out);
     expect(out.metrics).toEqual({});

@@ -1,5 +1,5 @@
 import { describe, expect, it } from 'vitest';
-import { executedReads, textureReads } from '../../server/derived/wgsl-executed.js';
+import { executedReads, textureReads } from '../../mechanisms/shared/wgsl-executed.js';
 
 const WGSL = `
 @binding( 0 ) @group( 1 ) var depthTex : texture_depth_2d;

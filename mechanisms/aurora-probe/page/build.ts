@@ -1,0 +1,79 @@
+import * as THREE from 'three/webgpu';
+import { Fn, cos, float, floor, max, screenCoordinate, sin, uniform, vec2, vec3, vec4 } from 'three/tsl';
+import { AURORA, hash2, marchEmission, slabBounds } from '../../aurora-slab/page/field.js';
+import { boundsFacts } from '../../aurora-slab/page/build.js';
+import type { ArmBuilder, ReadbackView } from '../../shared/page/types.js';
+import { describeTarget, hdrTarget } from '../../shared/page/targets.js';
+
+/** Seed probe contract: four supersample offsets (texels) and the elevation span in radians. */
+export const PROBE_OFFSETS = [[-0.25, -0.25], [0.25, -0.25], [-0.25, 0.25], [0.25, 0.25]] as const;
+export const PROBE_ELEVATION_SPAN = 1.5407;
+
+/**
+ * The upper-hemisphere equirect radiance probe of the same emitting field: every texel averages
+ * four rays, each jittered by a hash of its texel plus sampleIndex*3.7, so it is static in time.
+ * Rows: v = 1 at the top (readback row 0), v = 0 at the horizon.
+ */
+export const buildAuroraProbe: ArmBuilder<'aurora-probe'> = (renderer, arm) => {
+  const { graph, width, height } = arm;
+  const steps = uniform(graph.steps, 'int');
+  const fieldTime = uniform(graph.timeSeconds);
+  // The clock a frame is drawn at; only the known mistake lets it reach the probe's jitter.
+  const frameTime = uniform(graph.timeSeconds);
+  const intensity = uniform(graph.intensity);
+  const observerHeight = uniform(graph.observerHeight);
+  const size = uniform(new THREE.Vector2(width, height));
+
+  const probe = Fn(() => {
+    const texel = floor(screenCoordinate.xy);
+    const sum = vec3(0).toVar();
+    PROBE_OFFSETS.forEach(([ox, oy], s) => {
+      const u = texel.x.add(0.5 + ox).div(size.x);
+      const v = float(1).sub(texel.y.add(0.5 + oy).div(size.y));
+      const azimuth = u.mul(2 * Math.PI);
+      const elevation = max(v, 0).mul(PROBE_ELEVATION_SPAN);
+      const dir = vec3(cos(elevation).mul(cos(azimuth)), sin(elevation), cos(elevation).mul(sin(azimuth)));
+      const key = texel.add(s * 3.7);
+      const jitter = hash2(graph.probeJitter === 'frame-time' ? key.add(vec2(frameTime.mul(13), frameTime.mul(27))) : key);
+      sum.addAssign(marchEmission(dir, { steps, jitter, fieldTime, intensity, observerHeight, footprint: graph.footprint, accumulation: 'step-length' }));
+    });
+    return vec4(sum.div(PROBE_OFFSETS.length), 1);
+  });
+
+  const material = new THREE.NodeMaterial();
+  material.fragmentNode = probe();
+  material.depthTest = false;
+  material.depthWrite = false;
+  const quad = new THREE.QuadMesh(material);
+  const now = hdrTarget(width, height, 'aurora-probe');
+  const later = hdrTarget(width, height, 'aurora-probe-later');
+  const drawAt = (target: THREE.RenderTarget, clock: number) => () => {
+    frameTime.value = clock;
+    renderer.setRenderTarget(target);
+    quad.render(renderer);
+  };
+  const views: ReadbackView[] = [
+    { name: 'probe', role: 'final-hdr', target: now, texelType: 'float16', draw: drawAt(now, graph.timeSeconds) },
+    { name: 'probe-later', role: 'probe.later-frame-clock', target: later, texelType: 'float16', draw: drawAt(later, graph.timeSeconds + graph.laterSeconds) },
+  ];
+  const { lower, upper } = slabBounds(graph.footprint);
+  return {
+    draw: drawAt(now, graph.timeSeconds),
+    views,
+    passes: () => [{ name: 'aurora-probe', kind: 'fullscreen', attachments: [...describeTarget(now, () => ['output']), ...describeTarget(later, () => ['output'])] }],
+    nodeCounts: () => ({}),
+    facts: {
+      'built.aurora-steps': steps.value as number,
+      'built.probe-supersamples': PROBE_OFFSETS.length,
+      'built.probe-elevation-span-rad': PROBE_ELEVATION_SPAN,
+      'built.aurora-observer-y': observerHeight.value as number,
+      'built.aurora-origin-advance': AURORA.originAdvance,
+      ...boundsFacts(lower, upper),
+    },
+    dispose() {
+      now.dispose();
+      later.dispose();
+      material.dispose();
+    },
+  };
+};

@@ -1,0 +1,253 @@
+import * as THREE from 'three/webgpu';
+import * as TSLTyped from 'three/tsl';
+import { bloom } from 'three/addons/tsl/display/BloomNode.js';
+import { atlasLayout, fluidTextures, gridDims, type Vec3 } from '../grid.js';
+import { fluidKernels, storage3d, texture3DLoad, type FluidTextures } from './kernels.js';
+import type { ArmBuilder, ReadbackView } from '../../shared/page/types.js';
+import { describeTarget, hdrTarget, scenePass } from '../../shared/page/targets.js';
+
+// eslint-disable-next-line @typescript-eslint/no-explicit-any
+type T = any;
+/** The TSL builders, untyped here for the same reason. */
+const { Fn, If, Loop, clamp, dot, exp, float, floor, fract, int, ivec3, max, min, mix, perspectiveDepthToViewZ, screenCoordinate, screenUV, select, smoothstep, texture, texture3D, uniform, vec3, vec4 }: T = TSLTyped;
+
+const KEYS: Record<string, keyof FluidTextures> = {
+  'curl-noise': 'curl',
+  'velocity-a': 'velocityA',
+  'velocity-b': 'velocityB',
+  'dye-a': 'dyeA',
+  'dye-b': 'dyeB',
+  divergence: 'divergence',
+  'pressure-a': 'pressureA',
+  'pressure-b': 'pressureB',
+  vorticity: 'vorticity',
+  sdf: 'sdf',
+  'sdf-velocity': 'sdfVelocity',
+};
+
+/** z-slices of a 3D texture laid out as tiles in one float32 target: tile t holds slice z = t. */
+function atlasView(renderer: THREE.WebGPURenderer, name: string, role: string, texture: THREE.Storage3DTexture, dims: Vec3): ReadbackView & { node: T; dispose(): void } {
+  const { tilesX, tilesY } = atlasLayout(dims);
+  const target = new THREE.RenderTarget(dims[0] * tilesX, dims[1] * tilesY, { type: THREE.FloatType, depthBuffer: false });
+  target.texture.name = `fluid-${name}`;
+  const coord: T = ivec3(0).toVar();
+  const node: T = texture3DLoad(texture, coord);
+  const material = new THREE.NodeMaterial();
+  material.fragmentNode = Fn(() => {
+    const px: T = int(floor(screenCoordinate.x));
+    const py: T = int(floor(screenCoordinate.y));
+    const z = py.div(dims[1]).mul(tilesX).add(px.div(dims[0]));
+    const out: T = vec4(0).toVar();
+    If(z.lessThan(dims[2]), () => {
+      coord.assign(ivec3(px.mod(dims[0]), py.mod(dims[1]), z));
+      out.assign(node);
+    });
+    return out;
+  })();
+  const quad = new THREE.QuadMesh(material);
+  return {
+    name,
+    role,
+    node,
+    target,
+    texelType: 'float32',
+    draw: () => {
+      renderer.setRenderTarget(target);
+      quad.render(renderer);
+    },
+    dispose: () => {
+      target.dispose();
+      material.dispose();
+    },
+  };
+}
+
+function bloomView(renderer: THREE.WebGPURenderer, hdr: THREE.RenderTarget, size: readonly [number, number]): ReadbackView & { dispose(): void } {
+  const source = texture(hdr.texture);
+  const glow = bloom(source, 0.01, 0.1, 13);
+  glow.setResolutionScale(0.5);
+  const pipeline = new THREE.RenderPipeline(renderer, source.add(glow));
+  pipeline.outputColorTransform = false;
+  const target = hdrTarget(size[0], size[1], 'fluid-bloom');
+  return {
+    name: 'hdr-bloom',
+    role: 'final-hdr',
+    target,
+    texelType: 'float16',
+    draw: () => {
+      renderer.setRenderTarget(target);
+      pipeline.render();
+    },
+    dispose: () => {
+      pipeline.dispose();
+      target.dispose();
+    },
+  };
+}
+
+/**
+ * The seed's bounded fluid fire: 11 owned 3D textures, 4x4x4 kernels, and per step the fixed
+ * schedule (vorticity, velocity advection with forces, divergence, alternating Jacobi, projection,
+ * dye advection, mesh-vertex injection, dye swap). Each frame resets and runs `steps` steps, so
+ * every frame computes the same state; then a 22-step raymarch of the dye at the volume scale.
+ */
+export const buildFluidFire: ArmBuilder<'fluid-fire'> = (renderer, arm) => {
+  const { graph, width, height } = arm;
+  const physics = gridDims(graph.worldSize, graph.physicsVoxels);
+  const render = gridDims(graph.worldSize, graph.renderVoxels);
+  const ledger = fluidTextures(physics, render, graph.curlSize);
+  const tex = Object.fromEntries(ledger.map((t) => [KEYS[t.name]!, storage3d(t.dims, t.format, t.name)])) as unknown as FluidTextures;
+  const emitter = graph.scenario === 'fire' ? new THREE.IcosahedronGeometry(graph.emitterRadius, 2) : null;
+  const vertices = new Float32Array(emitter ? (emitter.getAttribute('position').array as Float32Array) : []);
+  for (let i = 0; i < vertices.length; i += 3) for (let a = 0; a < 3; a++) vertices[i + a]! += graph.emitterCenter[a]!;
+  const k = fluidKernels(graph, tex, physics, render, vertices);
+
+  let parity = 0;
+  const simulate = () => {
+    parity = 0;
+    renderer.compute([k.resetPhysics, k.resetDye, k.bake]);
+    for (let s = 0; s < graph.steps; s++) {
+      k.time.value = s * graph.stepSeconds;
+      const d = k.dyeSteps[parity]!;
+      const jacobi = Array.from({ length: graph.jacobiIterations }, (_, i) => (i % 2 === 0 ? k.jacobiAB : k.jacobiBA));
+      renderer.compute([k.vorticity, d.velocity, k.divergence, ...jacobi, k.project, d.dye, ...(k.hasEmitter ? [d.inject] : [])]);
+      parity ^= 1;
+    }
+  };
+  renderer.compute(k.curl);
+
+  // The raymarch and the dye views read whichever texture is dye A now.
+  const dyeNow = texture3D(tex.dyeA);
+  const syncDye = () => {
+    const a = parity === 0 ? tex.dyeA : tex.dyeB;
+    dyeNow.value = a;
+    atlases.at(-1)!.node.value = a;
+  };
+
+  const camera = new THREE.PerspectiveCamera(50, width / height, 0.1, 100);
+  camera.position.set(0, 0, Math.max(...graph.worldSize) * 1.6);
+  camera.lookAt(0, 0, 0);
+  camera.updateMatrixWorld();
+  const invView = uniform(camera.matrixWorld);
+  const invProjection = uniform(camera.projectionMatrixInverse);
+  const half = vec3(...graph.worldSize).mul(0.5);
+  const size = [Math.max(1, Math.round(width * graph.volumeScale)), Math.max(1, Math.round(height * graph.volumeScale))] as const;
+
+  // The opaque scene (the occluder, lit) with its depth: the volume composites over it and stops at it.
+  const scene = new THREE.Scene();
+  scene.add(new THREE.HemisphereLight(0xffffff, 0x404040, 0.6));
+  const occluder = new THREE.Mesh(new THREE.BoxGeometry(...graph.occluderHalfExtents.map((h) => h * 2) as [number, number, number]), new THREE.MeshStandardNodeMaterial({ color: 0x606870, roughness: 0.8 }));
+  occluder.position.set(...graph.occluderCenter);
+  occluder.visible = graph.occluder;
+  scene.add(occluder);
+  const sceneTarget = new THREE.RenderTarget(size[0], size[1], { type: THREE.HalfFloatType, depthTexture: new THREE.DepthTexture(size[0], size[1]) });
+  sceneTarget.texture.name = 'fluid-scene';
+  const useDepth = uniform(1);
+  const withScene = uniform(1);
+  const rayMaterial = new THREE.NodeMaterial();
+  rayMaterial.fragmentNode = Fn(() => {
+    const ndc = vec4(screenUV.x.mul(2).sub(1), float(1).sub(screenUV.y.mul(2)), 1, 1);
+    const viewDir: T = invProjection.mul(ndc);
+    const dir: T = invView.mul(vec4(viewDir.xyz.div(viewDir.w), 0)).xyz.normalize();
+    const origin: T = vec3(camera.position.x, camera.position.y, camera.position.z);
+    const t0 = half.negate().sub(origin).div(dir);
+    const t1 = half.sub(origin).div(dir);
+    const near = max(max(min(t0.x, t1.x), min(t0.y, t1.y)), min(t0.z, t1.z)).max(0);
+    // Scene depth -> distance along this ray; the march never passes opaque geometry.
+    const viewZ = perspectiveDepthToViewZ(texture(sceneTarget.depthTexture!, screenUV).x, camera.near, camera.far);
+    const forward = vec3(0, 0, -1);
+    const sceneT = viewZ.negate().div(max(dot(dir, forward), 1e-4));
+    const far = min(min(min(max(t0.x, t1.x), max(t0.y, t1.y)), max(t0.z, t1.z)), select(useDepth.greaterThan(0), sceneT, float(1e9)));
+    const colour: T = vec3(0).toVar();
+    If(far.greaterThan(near), () => {
+      const stepLength = far.sub(near).div(graph.raymarchSteps);
+      // Interleaved-gradient-noise jitter (frame 0).
+      const jitter = fract(float(52.9829189).mul(fract(screenCoordinate.x.mul(0.06711056).add(screenCoordinate.y.mul(0.00583715)))));
+      Loop(graph.raymarchSteps, ({ i }: { i: T }) => {
+        const p = origin.add(dir.mul(near.add(float(i).add(jitter).mul(stepLength))));
+        const dye: T = dyeNow.sample(p.div(vec3(...graph.worldSize)).add(0.5)).level(0);
+        const crisp = max(dye.x, 0).pow(1.5);
+        const temperature = max(dye.y, 0);
+        const radiance = temperature.pow(3).mul(14.78).add(1);
+        const absorption = mix(float(1), exp(crisp.mul(-2)), smoothstep(0.2, 0, temperature));
+        const tn = temperature.div(10);
+        const palette = mix(mix(mix(vec3(0), vec3(1, 0.349, 0), smoothstep(0.01, 0.1, tn)), vec3(1, 1, 0.424), smoothstep(0.3, 0.5, tn)), vec3(1), smoothstep(0.7, 0.8, tn));
+        colour.addAssign(palette.mul(radiance).mul(crisp).mul(absorption).mul(stepLength));
+      });
+    });
+    const under = texture(sceneTarget.texture, screenUV);
+    return vec4(clamp(colour.add(under.rgb.mul(withScene)), 0, 60000), select(withScene.greaterThan(0), float(1), under.a));
+  })();
+  const rayQuad = new THREE.QuadMesh(rayMaterial);
+  const hdr = hdrTarget(size[0], size[1], 'fluid-hdr');
+  const march = (target: THREE.RenderTarget, depth: number, sceneColour: number) => {
+    useDepth.value = depth;
+    withScene.value = sceneColour;
+    renderer.setRenderTarget(target);
+    rayQuad.render(renderer);
+  };
+  const draw = () => {
+    simulate();
+    syncDye();
+    renderer.setClearColor(0x000000, 0);
+    renderer.setRenderTarget(sceneTarget);
+    renderer.render(scene, camera);
+    march(hdr, 1, 1);
+  };
+  // Emission only (alpha = occluder coverage), with and without the depth test: what the occluder hides.
+  const emissionView = (name: string, depth: number): ReadbackView & { dispose(): void } => {
+    const target = hdrTarget(size[0], size[1], `fluid-${name}`);
+    return { name, role: `diagnostic.${name}`, target, texelType: 'float16', draw: () => march(target, depth, 0), dispose: () => target.dispose() };
+  };
+  const emissions = graph.occluder ? [emissionView('emission-occluded', 1), emissionView('emission-unoccluded', 0)] : [];
+
+  // With the bloom feature: the seed's half-resolution bloom (strength 0.01, radius 0.1, HDR threshold 13) over the raw volume.
+  const bloomed = arm.features.includes('bloom') ? bloomView(renderer, hdr, size) : null;
+
+  const atlases = [
+    atlasView(renderer, 'velocity-b', 'field.velocity-before-projection', tex.velocityB, physics),
+    atlasView(renderer, 'velocity-a', 'field.velocity-after-projection', tex.velocityA, physics),
+    atlasView(renderer, 'divergence', 'field.divergence-of-velocity-b', tex.divergence, physics),
+    atlasView(renderer, 'pressure-a', 'field.pressure-a', tex.pressureA, physics),
+    atlasView(renderer, 'pressure-b', 'field.pressure-b', tex.pressureB, physics),
+    atlasView(renderer, 'sdf', 'field.sdf-normal-distance', tex.sdf, physics),
+    atlasView(renderer, 'dye', 'field.dye-density-temperature-age-mass', tex.dyeA, render),
+  ];
+  const bytesPerTexel = (t: THREE.Storage3DTexture) => (t.type === THREE.FloatType ? 4 : 2) * (t.format === THREE.RedFormat ? 1 : 4);
+  const facts: Record<string, number> = {
+    'built.fluid.physics-x': physics[0],
+    'built.fluid.physics-y': physics[1],
+    'built.fluid.physics-z': physics[2],
+    'built.fluid.render-x': render[0],
+    'built.fluid.render-y': render[1],
+    'built.fluid.render-z': render[2],
+    'built.fluid.jacobi-iterations': graph.jacobiIterations,
+    'built.fluid.steps': graph.steps,
+    'built.fluid.textures': Object.keys(tex).length,
+    'built.fluid.emitter-vertices': vertices.length / 3,
+    'built.fluid.workgroup-size': 4,
+  };
+  for (const t of Object.values(tex)) facts[`built.fluid.texture.${t.name}.bytes`] = bytesPerTexel(t) * t.image.width * t.image.height * t.image.depth;
+
+  return {
+    draw,
+    views: [{ name: 'hdr', role: 'final-hdr-no-bloom', target: hdr, texelType: 'float16', draw: () => undefined }, ...(bloomed ? [bloomed] : []), ...emissions, ...atlases],
+    passes: () => [
+      scenePass('fluid-scene', sceneTarget),
+      { name: 'fluid-raymarch', kind: 'fullscreen', attachments: describeTarget(hdr, () => ['output']) },
+    ],
+    nodeCounts: () => ({}),
+    facts,
+    dispose() {
+      for (const t of Object.values(tex)) t.dispose();
+      for (const a of [...atlases, ...emissions, ...(bloomed ? [bloomed] : [])]) a.dispose();
+      hdr.dispose();
+      sceneTarget.dispose();
+      occluder.geometry.dispose();
+      rayMaterial.dispose();
+      emitter?.dispose();
+    },
+  };
+};
+
+

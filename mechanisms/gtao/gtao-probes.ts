@@ -1,0 +1,41 @@
+import { AO_REGION, AO_VIEW } from './probe-views.js';
+import { and, channelPlane, count, erode, maskWhere, not, regionMask, type Mask, type Plane } from '../../server/image/ao-measures.js';
+import type { MetricInputs } from '../shared/metric-set.js';
+
+/** An AO arm's probe readbacks as planes: visibility, and the geometry view's channels. */
+export interface AoProbes {
+  arm: string;
+  visibility: Plane;
+  region: Plane;
+  distance: Plane;
+  worldX: Plane;
+  worldZ: Plane;
+  /** Everything that is not sky. */
+  surface: Mask;
+}
+
+/** The probes of one arm, or the name of the readback that is missing. */
+export function probesOf(inputs: MetricInputs, arm: string): AoProbes | string {
+  const vis = inputs.targets.get(`${arm}.${AO_VIEW.visibility}`);
+  const geo = inputs.targets.get(`${arm}.${AO_VIEW.geometry}`);
+  if (!vis) return `${arm}.${AO_VIEW.visibility}`;
+  if (!geo) return `${arm}.${AO_VIEW.geometry}`;
+  const region = channelPlane(geo, 0);
+  return {
+    arm,
+    visibility: channelPlane(vis, 0),
+    region,
+    distance: channelPlane(geo, 1),
+    worldX: channelPlane(geo, 2),
+    worldZ: channelPlane(geo, 3),
+    surface: not(regionMask(region, AO_REGION.sky)),
+  };
+}
+
+/** Receiver pixels in a distance band from the nearest occluder, eroded so region edges stay out. */
+export function receiverBand(p: AoProbes, minDistance: number, maxDistance: number, erodePx = 1): Mask {
+  const receivers = erode(regionMask(p.region, AO_REGION.receiver), erodePx);
+  return and(receivers, maskWhere(p.distance, (d) => d >= minDistance && d <= maxDistance));
+}
+
+export const describeMask = (m: Mask, what: string) => `${count(m)} ${what} pixels`;

@@ -1,0 +1,23 @@
+import { gtaoAccuracyMetrics } from './gtao-accuracy.js';
+import { gtaoDerivedMetrics } from './gtao-derived.js';
+import { gtaoDisplayMetrics } from './gtao-display.js';
+import { gtaoPhysicsMetrics } from './gtao-physics.js';
+import { gtaoPlacementMetrics } from './gtao-placement.js';
+import { gtaoReconstructionMetrics } from './gtao-reconstruction.js';
+import { gtaoShaderMetrics } from './gtao-shaders.js';
+import { gtaoTraversalMetrics } from './gtao-traversals.js';
+import { gtaoTemporalMetrics } from './gtao-temporal.js';
+import type { MetricInputs, MetricSet } from '../shared/metric-set.js';
+
+/** Every GTAO claim group: derived vs built, placement, reconstruction, temporal, accuracy. */
+export function gtaoMetrics(inputs: MetricInputs, out: MetricSet): void {
+  gtaoDerivedMetrics(inputs, out);
+  gtaoPlacementMetrics(inputs, out);
+  gtaoReconstructionMetrics(inputs, out);
+  gtaoTemporalMetrics(inputs, out);
+  gtaoAccuracyMetrics(inputs, out);
+  gtaoShaderMetrics(inputs, out);
+  gtaoPhysicsMetrics(inputs, out);
+  gtaoDisplayMetrics(inputs, out);
+  gtaoTraversalMetrics(inputs, out);
+}

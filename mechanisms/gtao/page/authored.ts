@@ -1,0 +1,98 @@
+import * as THREE from 'three/webgpu';
+import { pass, texture, uv, vec4 } from 'three/tsl';
+import { AO_VIEW } from '../probe-views.js';
+import { countNodes } from './chain.js';
+import { presentScene } from './physics.js';
+import { buildAoScene } from './scenes.js';
+import { countTraversals } from './traversals.js';
+import { drawWithMaterials, geometryView, nextFrame, type OwnedView } from './views.js';
+import { describeTarget, hdrTarget, scenePass } from '../../shared/page/targets.js';
+import type { ArmBuilder } from '../../shared/page/types.js';
+
+/** Authored static occlusion: a gradient across each mesh's u from 0.4 to 1 (values Authored here). */
+function authoredAoMap(): THREE.DataTexture {
+  const n = 32;
+  const data = new Uint8Array(n * n * 4);
+  for (let y = 0; y < n; y++) {
+    for (let x = 0; x < n; x++) {
+      const v = Math.round(255 * (0.4 + (0.6 * x) / (n - 1)));
+      data.set([v, v, v, 255], 4 * (y * n + x));
+    }
+  }
+  const t = new THREE.DataTexture(data, n, n);
+  t.name = 'authored-ao-map';
+  t.needsUpdate = true;
+  return t;
+}
+
+/**
+ * The seed's first decision row: static occlusion authored in the assets (material aoMap), one
+ * forward scene render, three's own placement of the map into indirect light. An arm with the `ao`
+ * feature has the map on every material; its `visibility` view shows the map each pixel receives.
+ */
+export const buildAuthoredAo: ArmBuilder<'gtao'> = (renderer, arm) => {
+  const { graph, width, height } = arm;
+  const s = buildAoScene(graph, width / height);
+  presentScene(s, graph);
+  const withMap = arm.features.includes('ao');
+  const aoMap = authoredAoMap();
+  if (withMap) {
+    for (const { mesh } of s.meshes) {
+      const m = mesh.material as THREE.MeshStandardNodeMaterial;
+      m.aoMap = aoMap;
+      m.aoMapIntensity = 1;
+      m.needsUpdate = true;
+    }
+  }
+  const target = hdrTarget(width, height, `hdr-${arm.name}`);
+  const forward = pass(s.scene, s.camera);
+  const pipeline = new THREE.RenderPipeline(renderer);
+  pipeline.outputColorTransform = false;
+  pipeline.outputNode = forward;
+  const facts: Record<string, number> = { 'built.transparent-materials': s.meshes.filter((m) => (m.mesh.material as THREE.Material).transparent).length };
+  const draw = countTraversals(
+    s.meshes[0]!.mesh,
+    () => {
+      nextFrame(renderer);
+      renderer.setRenderTarget(target);
+      pipeline.render();
+    },
+    facts,
+  );
+
+  const views: OwnedView[] = [geometryView(renderer, s, width, height)];
+  if (withMap) views.push(mapView(renderer, s, aoMap, width, height));
+  return {
+    draw,
+    views: [{ name: AO_VIEW.hdr, role: 'final-hdr', target, texelType: 'float16', draw }, ...views],
+    passes: () => [scenePass('forward', forward.renderTarget), { name: 'output', kind: 'output', attachments: describeTarget(target, () => ['output']) }],
+    nodeCounts: () => countNodes([pipeline.outputNode]),
+    facts,
+    dispose() {
+      views.forEach((v) => v.dispose());
+      pipeline.dispose();
+      forward.dispose();
+      target.dispose();
+      aoMap.dispose();
+      s.dispose();
+    },
+  };
+};
+
+/** The authored visibility each pixel's material receives (its aoMap at the mesh uv), sky at 1. */
+function mapView(renderer: THREE.WebGPURenderer, s: ReturnType<typeof buildAoScene>, aoMap: THREE.Texture, width: number, height: number): OwnedView {
+  const target = hdrTarget(width, height, AO_VIEW.visibility);
+  const material = new THREE.MeshBasicNodeMaterial();
+  material.fragmentNode = vec4(texture(aoMap, uv()).rrr, 1);
+  return {
+    name: AO_VIEW.visibility,
+    role: 'ao-visibility',
+    target,
+    texelType: 'float16',
+    draw: () => drawWithMaterials(renderer, s, target, () => material, 0xffffff, 1),
+    dispose() {
+      target.dispose();
+      material.dispose();
+    },
+  };
+}

@@ -1,0 +1,163 @@
+import * as THREE from 'three/webgpu';
+import { vec3, vec4 } from 'three/tsl';
+import { AO_REGION, AO_VIEW } from '../probe-views.js';
+import type { ArmBuilder, ArmOf, PassDescription } from '../../shared/page/types.js';
+import { describeTarget, hdrTarget, scenePass } from '../../shared/page/targets.js';
+import { aoChain, countNodes, litOutput, pixelWorldSize, type AoChain } from './chain.js';
+import { buildAoScene, scrambleUvs } from './scenes.js';
+import { buildAuthoredAo } from './authored.js';
+import { displayOutput, outputTransforms } from './display.js';
+import { presentScene } from './physics.js';
+import { countShaderReadsOnFirstDraw } from './shaders.js';
+import { countTraversals } from './traversals.js';
+import { buildGtaoTemporal } from './temporal.js';
+import { geometryView, imageView, nextFrame, scalarView, type OwnedView } from './views.js';
+
+/** The seed's hard gate: stock r185 GTAONode has no reversed-depth branch. */
+export function refuseReversedDepth(renderer: THREE.WebGPURenderer): void {
+  if ((renderer as unknown as { reversedDepthBuffer?: boolean }).reversedDepthBuffer === true) {
+    throw new Error('r185 GTAONode is not validated for reversed depth');
+  }
+}
+
+/**
+ * How an arm stands with AO: `on`; `never` built (the no-AO graph, or AO off by rebuilding);
+ * `zero-strength` (the mistake: every pass kept, strength 0); `toggled` (built on, drawn, then
+ * switched off at run time by the manifest's aoBypass).
+ */
+function aoState(arm: ArmOf<'gtao'>): 'on' | 'never' | 'zero-strength' | 'toggled' {
+  const g = arm.graph;
+  if (arm.features.includes('ao')) return 'on';
+  if (g.toggleOff === 'candidate') return arm.role === 'candidate' ? 'toggled' : 'never';
+  return g.aoBypass === 'zero-strength' ? 'zero-strength' : 'never';
+}
+
+/** The node an arm's pipeline outputs for `drawUntil`; the partial draws need the AO chain built. */
+function drawnOutput(drawUntil: ArmOf<'gtao'>['graph']['drawUntil'], litNode: THREE.Node, chain: AoChain | null): THREE.Node {
+  if (drawUntil === 'lit') return litNode;
+  if (!chain) throw new Error(`drawUntil '${drawUntil}' draws part of the AO chain: the arm needs the 'ao' feature`);
+  return drawUntil === 'visibility' ? vec4(vec3(chain.screenVisibility), 1) : chain.prepass.getTextureNode('output');
+}
+
+/** Arms whose claims the mechanism reads get the extra probe views; sweep variants do not. */
+const isProbeArm = (arm: ArmOf<'gtao'>) => arm.role === 'primary' || arm.role === 'candidate';
+
+/**
+ * The seed's production graph for stock r185 forward lighting:
+ * depth(+normal MRT) scene pass -> GTAONode -> optional rtt(denoise) -> second lit pass with
+ * builtinAOContext(visibility sampled with screenUV). AO off is a rebuilt single lit pass.
+ */
+export const buildGtao: ArmBuilder<'gtao'> = (renderer, arm) => {
+  refuseReversedDepth(renderer);
+  if (arm.graph.occlusion === 'authored-map') return buildAuthoredAo(renderer, arm);
+  if (arm.graph.temporal !== 'off' || arm.graph.cameraCut !== 'none') return buildGtaoTemporal(renderer, arm);
+  const { graph, width, height } = arm;
+  const s = buildAoScene(graph, width / height);
+  presentScene(s, graph);
+  const { scene, camera } = s;
+  const target = hdrTarget(width, height, `hdr-${arm.name}`);
+  const pipeline = new THREE.RenderPipeline(renderer);
+  pipeline.outputColorTransform = false;
+  const has = (f: (typeof arm.features)[number]) => arm.features.includes(f);
+  const state = aoState(arm);
+
+  let chain: AoChain | null = state === 'never' ? null : aoChain(scene, camera, graph, { normalMrt: has('normal-mrt'), denoise: has('denoise'), pixelWorldSize: pixelWorldSize(camera, s.nearest, height) });
+  if (chain && state === 'zero-strength') chain.strength.value = 0;
+  let lit = litOutput(scene, camera, graph, chain);
+  // A display output puts one output owner and the UI after the lit frame.
+  const present = (n: THREE.Node) => (graph.output === 'display' ? displayOutput(n, graph, chain) : n);
+  pipeline.outputNode = drawnOutput(graph.drawUntil, present(lit.outputNode), chain);
+  const facts: Record<string, number> = {
+    'built.transparent-materials': s.meshes.filter((m) => (m.mesh.material as THREE.Material).transparent).length,
+    'built.camera-aspect': camera.aspect,
+  };
+  const frame = () => {
+    nextFrame(renderer);
+    renderer.setRenderTarget(target);
+    pipeline.render();
+  };
+  const draw = countTraversals(s.meshes[0]!.mesh, countShaderReadsOnFirstDraw(renderer, frame, facts), facts);
+
+  if (state === 'toggled' && chain) {
+    draw();
+    if (graph.aoBypass === 'rebuild') {
+      // The seed's rule: replace the output graph and mark the pipeline dirty; nothing of AO stays.
+      chain.dispose();
+      lit.litPass.dispose();
+      chain = null;
+      lit = litOutput(scene, camera, graph, null);
+      pipeline.outputNode = present(lit.outputNode);
+      pipeline.needsUpdate = true;
+    } else chain.strength.value = 0;
+  }
+
+  const views: OwnedView[] = [];
+  if (graph.output === 'display') {
+    facts['built.output-transforms'] = outputTransforms(pipeline);
+    const hdrPipeline = new THREE.RenderPipeline(renderer);
+    hdrPipeline.outputColorTransform = false;
+    hdrPipeline.outputNode = lit.outputNode;
+    const v = imageView(renderer, AO_VIEW.litHdr, 'lit-hdr', hdrPipeline, width, height, (d) => d());
+    views.push({ ...v, dispose: () => (v.dispose(), hdrPipeline.dispose()) });
+  }
+  if (chain) {
+    const c = chain;
+    views.push(scalarView(renderer, AO_VIEW.visibility, 'ao-visibility', c.screenVisibility, width, height));
+    // Sweep variants and the reference are scored on their visibility and final image only.
+    if (arm.role !== 'variant' && arm.role !== 'reference') views.push(geometryView(renderer, s, width, height));
+    if (isProbeArm(arm)) {
+      if (has('denoise')) views.push(scalarView(renderer, AO_VIEW.rawVisibility, 'ao-raw-visibility', c.rawScreenVisibility, width, height));
+      views.push(
+        imageView(renderer, AO_VIEW.hdrScrambledUv, 'final-hdr-scrambled-uv', pipeline, width, height, (d) => {
+          const restore = scrambleUvs(s);
+          d();
+          restore();
+        }),
+      );
+      const fg = s.meshes.filter((m) => m.region === AO_REGION.foreground).map((m) => m.mesh);
+      if (fg.length > 0) {
+        views.push(
+          scalarView(renderer, AO_VIEW.visibilityNoForeground, 'ao-visibility-no-foreground', c.screenVisibility, width, height, (d) => {
+            fg.forEach((m) => (m.visible = false));
+            d();
+            fg.forEach((m) => (m.visible = true));
+          }),
+        );
+      }
+    }
+  }
+
+  // Only what this arm draws: the prepass alone, the AO chain without the lit pass, or all of it.
+  const passes = (): PassDescription[] => [
+    ...(chain?.passes() ?? []).slice(0, graph.drawUntil === 'prepass' ? 1 : undefined),
+    ...(graph.drawUntil === 'lit' ? [scenePass('lit', lit.litPass.renderTarget)] : []),
+    { name: 'output', kind: 'output', attachments: describeTarget(target, () => ['output']) },
+  ];
+  const roots = (): THREE.Node[] => (graph.drawUntil === 'lit' ? [lit.outputNode, lit.litPass, ...(chain ? [chain.materialVisibility] : [])] : [pipeline.outputNode]);
+
+  if (chain) {
+    facts['built.gtao-samples'] = chain.aoNode.samples.value as number;
+    facts['built.gtao-radius'] = chain.aoNode.radius.value as number;
+    facts['built.gtao-resolution-scale'] = chain.aoNode.resolutionScale;
+    facts['built.gtao-normal-from-mrt'] = chain.aoNode.normalNode !== null ? 1 : 0;
+    facts['built.gtao-temporal-filtering'] = chain.aoNode.useTemporalFiltering ? 1 : 0;
+    facts['built.ao-strength'] = chain.strength.value;
+    facts['built.gtao-radius'] = chain.aoNode.radius.value as number;
+    facts['built.gtao-thickness'] = chain.aoNode.thickness.value as number;
+    facts['built.render-units-per-meter'] = new THREE.Vector3().setFromMatrixScale(s.scene.matrixWorld).x;
+  }
+  return {
+    draw,
+    views: [{ name: AO_VIEW.hdr, role: 'final-hdr', target, texelType: 'float16', draw }, ...views],
+    passes,
+    nodeCounts: () => countNodes(roots()),
+    facts,
+    dispose() {
+      views.forEach((v) => v.dispose());
+      pipeline.dispose();
+      target.dispose();
+      chain?.dispose();
+      s.dispose();
+    },
+  };
+};

@@ -1,0 +1,140 @@
+import * as THREE from 'three/webgpu';
+import { builtinAOContext, mrt, output, pass, velocity } from 'three/tsl';
+import TRAANode, { traa } from 'three/addons/tsl/display/TRAANode.js';
+import { AO_VIEW } from '../probe-views.js';
+import type { ArmBuilder, PassDescription } from '../../shared/page/types.js';
+import { describeTarget, hdrTarget, scenePass } from '../../shared/page/targets.js';
+import { aoChain, countNodes, pixelWorldSize } from './chain.js';
+import { presentScene } from './physics.js';
+import { buildAoScene } from './scenes.js';
+import { geometryView, imageView, nextFrame, scalarView, type OwnedView } from './views.js';
+
+/** Frames of history accumulated at the first pose before the cut. */
+const HISTORY_FRAMES = 4;
+
+/**
+ * Temporal GTAO: useTemporalFiltering only rotates the pattern; a TRAANode over the final HDR
+ * beauty (with velocity) supplies history. `rotation-only` is the mistake of rotating without it.
+ * A camera cut either replaces and disposes the TRAA node and the output graph (the seed's rule:
+ * TRAANode has no public reset) or keeps its history (the mistake).
+ */
+export const buildGtaoTemporal: ArmBuilder<'gtao'> = (renderer, arm) => {
+  const { graph, width, height } = arm;
+  if (graph.drawUntil !== 'lit') throw new Error(`drawUntil '${graph.drawUntil}' is for the non-temporal graph: temporal AO always draws the lit image`);
+  const s = buildAoScene(graph, width / height);
+  presentScene(s, graph);
+  const { scene, camera } = s;
+  const target = hdrTarget(width, height, `hdr-${arm.name}`);
+  const has = (f: (typeof arm.features)[number]) => arm.features.includes(f);
+  const chain = has('ao') ? aoChain(scene, camera, graph, { normalMrt: has('normal-mrt'), denoise: has('denoise'), pixelWorldSize: pixelWorldSize(camera, s.nearest, height) }) : null;
+
+  const litPass = pass(scene, camera);
+  if (chain) litPass.contextNode = builtinAOContext(chain.materialVisibility);
+  const withTraa = graph.temporal === 'traa';
+  if (withTraa) litPass.setMRT(mrt({ output, velocity }));
+  const makeTraa = () => traa(litPass.getTextureNode('output'), litPass.getTextureNode('depth'), litPass.getTextureNode('velocity'), camera);
+  let traaNode: TRAANode | null = withTraa ? makeTraa() : null;
+  let traaCreated = traaNode ? 1 : 0;
+  const pipeline = new THREE.RenderPipeline(renderer);
+  pipeline.outputColorTransform = false;
+  pipeline.outputNode = traaNode ?? litPass;
+
+  const facts: Record<string, number> = { 'built.camera-aspect': camera.aspect };
+  const draw = () => {
+    nextFrame(renderer);
+    renderer.setRenderTarget(target);
+    pipeline.render();
+    // A live resolve has sized its private resolve target to the beauty pass (read from the object).
+    const resolve = (traaNode as unknown as { _resolveRenderTarget?: THREE.RenderTarget } | null)?._resolveRenderTarget;
+    facts['built.traa-resolved'] = resolve && resolve.width === width && resolve.height === height ? 1 : 0;
+  };
+
+  const replaceTraa = () => {
+    traaNode?.dispose();
+    traaNode = makeTraa();
+    traaCreated += 1;
+    pipeline.outputNode = traaNode;
+    pipeline.needsUpdate = true;
+  };
+  const home = { position: camera.position.clone(), quaternion: camera.quaternion.clone() };
+  const pose = (to: 'home' | 'cut') => {
+    if (to === 'home') {
+      camera.position.copy(home.position);
+      camera.quaternion.copy(home.quaternion);
+    } else {
+      camera.position.copy(s.cutPose.position);
+      camera.lookAt(s.cutPose.target);
+    }
+    camera.updateMatrixWorld(true);
+  };
+
+  const views: OwnedView[] = [];
+  if (chain) {
+    views.push(scalarView(renderer, AO_VIEW.visibility, 'ao-visibility', chain.screenVisibility, width, height));
+    views.push(geometryView(renderer, s, width, height));
+  }
+  let reference: THREE.RenderPipeline | null = null;
+  let freshTraa: TRAANode | null = null;
+  if (withTraa && graph.cameraCut !== 'none') {
+    // The first frame after the cut, against a TRAANode that has never drawn (no history) at the
+    // same pose and the same jitter phase: any difference is history carried across the cut.
+    let jitterAtCut = 0;
+    const jitterOf = (t: TRAANode) => t as unknown as { _jitterIndex: number };
+    views.push(
+      imageView(renderer, AO_VIEW.afterCut, 'final-hdr-after-cut', pipeline, width, height, (d) => {
+        for (let i = 0; i < HISTORY_FRAMES; i++) draw();
+        // Read from the pipeline itself: which output node drew the history, which the first frame after the cut.
+        const historyNode = (pipeline.outputNode as THREE.Node).id;
+        pose('cut');
+        if (graph.cameraCut === 'rebuild') replaceTraa();
+        jitterAtCut = jitterOf(traaNode!)._jitterIndex;
+        d();
+        facts['built.traa-history-node-id'] = historyNode;
+        facts['built.traa-after-cut-node-id'] = (pipeline.outputNode as THREE.Node).id;
+        pose('home');
+        if (graph.cameraCut === 'rebuild') replaceTraa();
+      }),
+    );
+    const ref = new THREE.RenderPipeline(renderer);
+    ref.outputColorTransform = false;
+    reference = ref;
+    views.push(
+      imageView(renderer, AO_VIEW.freshAtCut, 'final-hdr-fresh-at-cut', ref, width, height, (d) => {
+        freshTraa?.dispose();
+        freshTraa = makeTraa();
+        jitterOf(freshTraa)._jitterIndex = jitterAtCut;
+        ref.outputNode = freshTraa;
+        ref.needsUpdate = true;
+        pose('cut');
+        d();
+        pose('home');
+      }),
+    );
+  }
+
+  const passes = (): PassDescription[] => {
+    const out = [...(chain?.passes() ?? []), scenePass('lit', litPass.renderTarget)];
+    out.push({ name: 'output', kind: 'output', attachments: describeTarget(target, () => ['output']) });
+    return out;
+  };
+  Object.assign(facts, chain ? { 'built.gtao-samples': chain.aoNode.samples.value as number, 'built.gtao-resolution-scale': chain.aoNode.resolutionScale, 'built.gtao-normal-from-mrt': chain.aoNode.normalNode !== null ? 1 : 0, 'built.gtao-temporal-filtering': chain.aoNode.useTemporalFiltering ? 1 : 0 } : {});
+  return {
+    draw,
+    views: [{ name: AO_VIEW.hdr, role: 'final-hdr', target, texelType: 'float16', draw }, ...views],
+    passes,
+    nodeCounts: () => countNodes([pipeline.outputNode as THREE.Node, litPass, ...(chain ? [chain.materialVisibility] : [])]),
+    get facts() {
+      return { ...facts, 'built.traa-nodes-created': traaCreated };
+    },
+    dispose() {
+      views.forEach((v) => v.dispose());
+      reference?.dispose();
+      freshTraa?.dispose();
+      pipeline.dispose();
+      traaNode?.dispose();
+      target.dispose();
+      chain?.dispose();
+      s.dispose();
+    },
+  };
+};

@@ -1,0 +1,91 @@
+import * as THREE from 'three/webgpu';
+import { vec3, vec4 } from 'three/tsl';
+import { geometryMaterials, type AoScene } from './scenes.js';
+import { hdrTarget } from '../../shared/page/targets.js';
+import type { ReadbackView } from '../../shared/page/types.js';
+
+export type OwnedView = ReadbackView & { dispose(): void };
+
+/**
+ * Start a new node frame. three runs FRAME-type nodes (PassNode, GTAONode, DenoiseNode, TRAANode)
+ * once per animation-loop tick, so two draws in one task would reuse the first one's passes: a
+ * timed frame, or a probe that changes the scene and redraws, must advance the frame itself.
+ */
+export function nextFrame(renderer: THREE.WebGPURenderer): void {
+  (renderer as unknown as { _nodes: { nodeFrame: { update(): void } } })._nodes.nodeFrame.update();
+}
+
+/**
+ * A scalar node copied into a float16 target by a fullscreen pass: the AO visibility becomes a
+ * readback without leaving its R8 home. The pass samples the same nodes the materials do, so
+ * drawing it re-runs the AO chain for the current frame.
+ */
+export function scalarView(renderer: THREE.WebGPURenderer, name: string, role: string, node: THREE.Node<'float'>, width: number, height: number, around: (draw: () => void) => void = (d) => d()): OwnedView {
+  const pipeline = new THREE.RenderPipeline(renderer);
+  pipeline.outputColorTransform = false;
+  pipeline.outputNode = vec4(vec3(node), 1);
+  const view = imageView(renderer, name, role, pipeline, width, height, around);
+  return {
+    ...view,
+    dispose() {
+      pipeline.dispose();
+      view.dispose();
+    },
+  };
+}
+
+/** The final image drawn by `draw` into its own target, with `around` changing the scene for it. */
+export function imageView(renderer: THREE.WebGPURenderer, name: string, role: string, pipeline: THREE.RenderPipeline, width: number, height: number, around: (draw: () => void) => void): OwnedView {
+  const target = hdrTarget(width, height, name);
+  return {
+    name,
+    role,
+    target,
+    texelType: 'float16',
+    draw: () =>
+      around(() => {
+        nextFrame(renderer);
+        renderer.setRenderTarget(target);
+        pipeline.render();
+      }),
+    dispose: () => target.dispose(),
+  };
+}
+
+/**
+ * The scene drawn into `target` with every mesh's material replaced by `materialOf(mesh)`, no
+ * background and the clear colour `clearHex`/`clearAlpha`; materials, background and clear restored.
+ */
+export function drawWithMaterials(renderer: THREE.WebGPURenderer, s: AoScene, target: THREE.RenderTarget, materialOf: (mesh: THREE.Mesh) => THREE.Material, clearHex: number, clearAlpha: number): void {
+  const clear = new THREE.Color();
+  const saved = s.meshes.map(({ mesh }) => mesh.material);
+  const background = s.scene.background;
+  renderer.getClearColor(clear);
+  const alpha = renderer.getClearAlpha();
+  s.meshes.forEach(({ mesh }) => (mesh.material = materialOf(mesh)));
+  s.scene.background = null;
+  renderer.setClearColor(clearHex, clearAlpha);
+  nextFrame(renderer);
+  renderer.setRenderTarget(target);
+  renderer.render(s.scene, s.camera);
+  s.meshes.forEach(({ mesh }, i) => (mesh.material = saved[i]!));
+  s.scene.background = background;
+  renderer.setClearColor(clear, alpha);
+}
+
+/** Region, occluder distance and world x/z per pixel (see schemas/gtao-probe.ts), sky cleared to 0. */
+export function geometryView(renderer: THREE.WebGPURenderer, s: AoScene, width: number, height: number): OwnedView {
+  const target = hdrTarget(width, height, 'geometry');
+  const materials = geometryMaterials(s);
+  return {
+    name: 'geometry',
+    role: 'probe-geometry',
+    target,
+    texelType: 'float16',
+    draw: () => drawWithMaterials(renderer, s, target, (mesh) => materials.get(mesh)!, 0x000000, 0),
+    dispose() {
+      target.dispose();
+      materials.forEach((m) => m.dispose());
+    },
+  };
+}

@@ -1,0 +1,119 @@
+import { ellipsoidFresnel, handoverState, perspectiveRay } from './derived.js';
+import { channelOf, lumaOf, maskedMean } from '../../server/image/bands.js';
+import type { DecodedTarget } from '../shared/decoded-target.js';
+import { primaryFacts, primaryView, type MetricInputs, type MetricSet } from '../shared/metric-set.js';
+
+const covered = (t: DecodedTarget) => Array.from({ length: t.width * t.height }, (_, i) => t.data[i * t.channels + 3]! > 0.5);
+const maxOf = (v: ArrayLike<number>) => {
+  let m = -Infinity;
+  for (let i = 0; i < v.length; i++) m = Math.max(m, Number.isNaN(v[i]!) ? Infinity : v[i]!);
+  return m;
+};
+
+export function hologramMetrics(inputs: MetricInputs, out: MetricSet): void {
+  const g = inputs.manifest.graph;
+  if (g.kind !== 'hologram') return;
+  const facts = primaryFacts(inputs);
+  handoverMetrics(inputs, out, facts, g.timeSeconds);
+  bandMetrics(inputs, out);
+  rimMetrics(inputs, out, facts);
+}
+
+/** Complementary discards: no doubled brightness, and one sweep line shared by both shapes. */
+function handoverMetrics(inputs: MetricInputs, out: MetricSet, facts: Record<string, number>, elapsed: number): void {
+  const count = facts['built.hologram-shapes'];
+  const minY = facts['built.sweep-min-y'];
+  const maxY = facts['built.sweep-max-y'];
+  if (count === undefined || minY === undefined || maxY === undefined) {
+    for (const k of ['derived.hologram-progress', 'hologram.handover-brightness-ratio', 'hologram.sweep-line-step']) out.missing(k, 'the page did not report its shape set and shared sweep range');
+    return;
+  }
+  const state = handoverState(elapsed, count);
+  out.put('derived.hologram-progress', state.progress, 'normalised height', 'Derived', `min((elapsed - floor(elapsed * 0.25) / 0.25) / 1.5, 1) at elapsed ${elapsed} s: cycle ${state.cycle}, current ${state.current}, next ${state.next} of ${count} shapes`);
+
+  const hdr = primaryView(inputs, 'hdr');
+  const alone = Array.from({ length: count }, (_, i) => primaryView(inputs, `shape-${i}-alone`));
+  if (!hdr || alone.some((t) => !t)) out.missing('hologram.handover-brightness-ratio', 'handover or single-shape readbacks missing');
+  else {
+    const single = Math.max(...alone.map((t) => maxOf(lumaOf(t!))));
+    const mid = maxOf(lumaOf(hdr));
+    if (!(single > 0)) out.missing('hologram.handover-brightness-ratio', 'no single shape rendered any brightness');
+    else out.put('hologram.handover-brightness-ratio', mid / single, 'ratio', 'Measured', `max additive HDR luminance mid-handover (${mid.toPrecision(4)}, progress ${state.progress.toFixed(3)}) / max luminance of any shape rendered alone without discards (${single.toPrecision(4)}), ${inputs.adapter}`);
+  }
+
+  const cur = primaryView(inputs, 'height-current');
+  const nxt = primaryView(inputs, 'height-next');
+  if (!cur || !nxt) {
+    out.missing('hologram.sweep-line-step', 'surviving-height readbacks missing');
+    return;
+  }
+  const surviving = (t: DecodedTarget) => {
+    const mask = covered(t);
+    return Array.from(channelOf(t, 0)).filter((_, i) => mask[i]);
+  };
+  const lowestCurrent = Math.min(...surviving(cur));
+  const highestNext = Math.max(...surviving(nxt));
+  if (!Number.isFinite(lowestCurrent) || !Number.isFinite(highestNext)) {
+    out.missing('hologram.sweep-line-step', 'current or next shape left no surviving fragment');
+    return;
+  }
+  const range = maxY - minY;
+  out.put('hologram.sweep-line-step', Math.abs(lowestCurrent - highestNext) / range, 'normalised height', 'Measured', `|lowest surviving world height of the current shape (${lowestCurrent.toFixed(4)}) - highest of the next (${highestNext.toFixed(4)})| / shared range ${range.toFixed(3)} (union of bounding boxes +- 0.1), from the surviving-height readbacks, ${inputs.adapter}`);
+}
+
+/** Footprint-filtered scanlines fade to the band's own mean (0.25 for pow(fract(x), 3)). */
+function bandMetrics(inputs: MetricInputs, out: MetricSet): void {
+  for (const [key, view, where] of [['hologram.far-band-mean', 'far-density', 'far'], ['hologram.near-band-mean', 'near-density', 'near']] as const) {
+    const t = primaryView(inputs, view);
+    if (!t) {
+      out.missing(key, `${view} readback missing`);
+      continue;
+    }
+    const mask = covered(t);
+    const n = mask.filter(Boolean).length;
+    const m = maskedMean(channelOf(t, 0), mask);
+    const keep = maskedMean(channelOf(t, 1), mask);
+    if (!n) out.missing(key, `the ${where} shell covered no pixel`);
+    else out.put(key, m, 'density', 'Measured', `mean scanline density after the footprint keep over the ${n} pixels the ${where} shell covers (mean keep ${keep.toFixed(3)}), ${inputs.adapter}`);
+  }
+}
+
+/** The squashed instance's pre-falloff Fresnel against the analytic ellipsoid traced from the built camera. */
+function rimMetrics(inputs: MetricInputs, out: MetricSet, facts: Record<string, number>): void {
+  const t = primaryView(inputs, 'rim-fresnel');
+  const cam = Array.from({ length: 16 }, (_, i) => facts[`built.camera-matrix-${i}`]);
+  const rim = Array.from({ length: 16 }, (_, i) => facts[`built.rim-matrix-${i}`]);
+  const fov = facts['built.camera-fov-rad'];
+  const aspect = facts['built.aspect'];
+  if (!t || cam.some((v) => v === undefined) || rim.some((v) => v === undefined) || fov === undefined || aspect === undefined) {
+    out.missing('hologram.rim-fresnel-error', 'rim-fresnel readback or the built camera / instance matrices missing');
+    return;
+  }
+  const w = t.width;
+  const h = t.height;
+  const cover = covered(t);
+  const analytic = new Float64Array(w * h);
+  const hit = new Array<boolean>(w * h);
+  for (let y = 0; y < h; y++) {
+    for (let x = 0; x < w; x++) {
+      const r = perspectiveRay(cam as number[], fov, aspect, w, h, x, y);
+      const f = ellipsoidFresnel(rim as number[], r.origin, r.dir);
+      hit[y * w + x] = f.hit;
+      analytic[y * w + x] = f.fresnel;
+    }
+  }
+  // Interior pixels: covered in both and with all 8 neighbours covered in both (silhouette tessellation excluded).
+  let sum = 0;
+  let n = 0;
+  for (let y = 1; y < h - 1; y++) {
+    for (let x = 1; x < w - 1; x++) {
+      let inside = true;
+      for (let dy = -1; dy <= 1 && inside; dy++) for (let dx = -1; dx <= 1; dx++) if (!cover[(y + dy) * w + x + dx] || !hit[(y + dy) * w + x + dx]) inside = false;
+      if (!inside) continue;
+      sum += Math.abs(t.data[(y * w + x) * t.channels]! - analytic[y * w + x]!);
+      n++;
+    }
+  }
+  if (!n) out.missing('hologram.rim-fresnel-error', 'the squashed instance covers no interior pixel');
+  else out.put('hologram.rim-fresnel-error', sum / n, 'Fresnel', 'Measured', `mean |F(readback) - F(analytic)| over ${n} interior pixels of the non-uniformly scaled instance, F = (1 - |N.V|)^2 with N from the inverse-transpose of the built instance matrix on the exact ellipsoid, rays from the built camera, ${inputs.adapter}`);
+}

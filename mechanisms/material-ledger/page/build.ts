@@ -1,0 +1,128 @@
+import * as THREE from 'three/webgpu';
+import { abs, float, normalLocal, normalize, positionLocal, pow, texture, transformNormalToView, vec3 } from 'three/tsl';
+import { materialSamples, wgslLedger } from '../../shared/wgsl-ledger.js';
+import type { ArmBuilder } from '../../shared/page/types.js';
+import { hdrTarget, scenePass } from '../../shared/page/targets.js';
+import { UNIFORM_RADIANCE } from '../../material-plate/page/build.js';
+import { deviceLimitFacts, drawCovered, plateCamera, renderObjectOf } from '../../shared/page/material-views.js';
+
+type V3 = THREE.Node<'vec3'>;
+interface NodeBuilderState {
+  fragmentShader: string | null;
+  vertexShader: string | null;
+  bindings: { bindings: { name: string; texture?: THREE.Texture }[] }[];
+}
+
+/**
+ * A UV-less body (an icosphere whose uv attribute is removed), so projection is triplanar: three
+ * axis projections of an sRGB colour texture and a NoColorSpace data texture (roughness, occlusion),
+ * plus optionally a NoColorSpace normal texture, blended with w_i = |n_i|^k / sum |n_j|^k.
+ * After a real render the page counts the sample operations and bindings in the fragment WGSL
+ * three generated for this material, next to the declared ledger (projections x lookups x taps).
+ */
+export const buildMaterialLedger: ArmBuilder<'material-ledger'> = (renderer, arm) => {
+  const { graph, width, height } = arm;
+  const camera = plateCamera();
+  const textures: THREE.Texture[] = [];
+  const make = (colorSpace: string, texel: (x: number, y: number) => number[]) => {
+    const size = 8;
+    const bytes = new Uint8Array(size * size * 4);
+    for (let y = 0; y < size; y++) for (let x = 0; x < size; x++) bytes.set(texel(x, y), (y * size + x) * 4);
+    const t = new THREE.DataTexture(bytes, size, size, THREE.RGBAFormat, THREE.UnsignedByteType);
+    t.colorSpace = colorSpace;
+    t.wrapS = t.wrapT = THREE.RepeatWrapping;
+    t.magFilter = THREE.LinearFilter;
+    t.minFilter = THREE.LinearMipmapLinearFilter;
+    t.generateMipmaps = true;
+    t.needsUpdate = true;
+    textures.push(t);
+    return t;
+  };
+  const checker = (x: number, y: number) => (x + y) % 2;
+  const colourMap = make(THREE.SRGBColorSpace, (x, y) => (checker(x, y) ? [200, 150, 110, 255] : [90, 70, 60, 255]));
+  const dataMap = make(THREE.NoColorSpace, (x, y) => [checker(x, y) ? 160 : 110, (x * 37 + y * 11) % 256, 0, 255]);
+  const normalMap = make(THREE.NoColorSpace, (x, y) => [128 + ((x % 3) - 1) * 20, 128 + ((y % 3) - 1) * 20, 255, 255]);
+  const unrelated = make(THREE.NoColorSpace, (x, y) => [(x * 53 + y * 29) % 256, 0, 0, 255]);
+
+  // Object-space triplanar coordinates in texture periods, blend weights from the object normal.
+  const p = positionLocal.mul(graph.metersPerWorldUnit / graph.textureScaleMeters);
+  const sharpened = pow(abs(normalLocal), vec3(graph.sharpness, graph.sharpness, graph.sharpness));
+  const w = sharpened.div(sharpened.x.add(sharpened.y).add(sharpened.z));
+  const planes = [p.yz, p.zx, p.xy];
+  const triplanar = (map: THREE.Texture) => {
+    const s = planes.map((uvNode) => texture(map, uvNode));
+    return s[0]!.mul(w.x).add(s[1]!.mul(w.y)).add(s[2]!.mul(w.z));
+  };
+
+  const colour = triplanar(colourMap).rgb;
+  const data = triplanar(dataMap);
+  const material = new THREE.MeshStandardNodeMaterial();
+  material.colorNode = colour;
+  // Known mistake `per-channel`: roughness from its own unrelated texture, outside the declared ledger.
+  material.roughnessNode = graph.channelTextures === 'shared' ? data.r : triplanar(unrelated).r;
+  material.metalnessNode = float(0);
+  // The data texture's second channel is cavity occlusion: data drives two slots from one lookup.
+  material.aoNode = data.g.mul(0.5).add(0.5);
+  if (graph.normalTexture) {
+    // Each projection's tangent-space offset swizzled onto its axes (whiteout-style), then to view space.
+    const offset = (map: THREE.Texture) => planes.map((uvNode) => texture(map, uvNode).xy.mul(2).sub(1));
+    const [ox, oy, oz] = offset(normalMap) as [THREE.Node<'vec2'>, THREE.Node<'vec2'>, THREE.Node<'vec2'>];
+    const local = normalLocal
+      .add(vec3(0, ox.x, ox.y).mul(w.x))
+      .add(vec3(oy.y, 0, oy.x).mul(w.y))
+      .add(vec3(oz.x, oz.y, 0).mul(w.z));
+    material.normalNode = normalize(transformNormalToView(normalize(local))) as unknown as V3;
+  }
+  material.envNode = UNIFORM_RADIANCE;
+
+  const geometry = new THREE.IcosahedronGeometry(0.85, 6);
+  geometry.deleteAttribute('uv');
+  const body = new THREE.Mesh(geometry, material);
+  const scene = new THREE.Scene();
+  scene.add(body);
+  scene.add(new THREE.DirectionalLight(0xffffff, 2).translateX(0.5).translateZ(1));
+
+  const materialTextures = new Set<THREE.Texture>([colourMap, dataMap, ...(graph.normalTexture ? [normalMap] : []), ...(graph.channelTextures === 'shared' ? [] : [unrelated])]);
+  const lookups = 2 + (graph.normalTexture ? 1 : 0);
+  const facts: Record<string, number> = {
+    'built.projection-count': planes.length,
+    'built.declared-texture-lookups': lookups,
+    'built.manual-taps': 1,
+    'built.declared-material-samples': materialSamples([{ projections: planes.length, lookups, taps: 1 }]),
+    'built.geometry-has-uv': geometry.hasAttribute('uv') ? 1 : 0,
+    ...deviceLimitFacts(renderer),
+  };
+  const hdr = hdrTarget(width, height, 'ledger-hdr');
+  const draw = () =>
+    drawCovered(renderer, hdr, () => {
+      renderer.render(scene, camera);
+      // Count once, after the first real render: the pipeline does not change afterwards.
+      if ('built.wgsl.fragment-sample-ops' in facts) return;
+      const state = renderObjectOf(renderer, scene, camera, hdr, body).getNodeBuilderState() as unknown as NodeBuilderState;
+      // Binding names of the material's own textures; the rest (e.g. r185's DFG LUT) belong to the renderer.
+      const own = new Set(state.bindings.flatMap((g) => g.bindings.filter((b) => b.texture !== undefined && materialTextures.has(b.texture)).map((b) => b.name)));
+      for (const [stage, code] of [['fragment', state.fragmentShader], ['vertex', state.vertexShader]] as const) {
+        if (code === null) continue;
+        const l = wgslLedger(code, own);
+        facts[`built.wgsl.${stage}-sample-ops`] = l.sampleOps;
+        facts[`built.wgsl.${stage}-material-sample-ops`] = l.ownSampleOps;
+        facts[`built.wgsl.${stage}-sampled-textures`] = l.sampledTextures;
+        facts[`built.wgsl.${stage}-samplers`] = l.samplers;
+        facts[`built.wgsl.${stage}-storage-textures`] = l.storageTextures;
+      }
+    });
+
+  return {
+    draw,
+    views: [{ name: 'hdr', role: 'final-hdr', target: hdr, texelType: 'float16', draw }],
+    passes: () => [scenePass('forward', hdr)],
+    nodeCounts: () => ({}),
+    facts,
+    dispose() {
+      hdr.dispose();
+      material.dispose();
+      geometry.dispose();
+      for (const t of textures) t.dispose();
+    },
+  };
+};

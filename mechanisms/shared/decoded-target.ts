@@ -1,0 +1,40 @@
+import type { ReadbackBytes } from '../../server/run/measure.js';
+import { bytesPerChannel, toFloat32, unpadRows } from '../../server/image/readback.js';
+
+/** A readback as linear floats, tightly packed, row 0 at the top. */
+export interface DecodedTarget {
+  name: string;
+  role: string;
+  arm: string;
+  width: number;
+  height: number;
+  channels: number;
+  data: Float32Array;
+}
+
+export function decodeTarget(r: ReadbackBytes): DecodedTarget {
+  const packed = unpadRows(r.bytes, r.width, r.height, r.channels * bytesPerChannel(r.texelType), r.bytesPerRow);
+  return { name: r.name, role: r.role, arm: r.arm, width: r.width, height: r.height, channels: r.channels, data: toFloat32(packed, r.texelType) };
+}
+
+/** Rec. 709 luminance of every pixel whose RGB is finite. */
+export function luminances(t: DecodedTarget): number[] {
+  const out: number[] = [];
+  for (let i = 0; i < t.width * t.height; i++) {
+    const o = i * t.channels;
+    const y = 0.2126 * t.data[o]! + 0.7152 * t.data[o + 1]! + 0.0722 * t.data[o + 2]!;
+    if (Number.isFinite(y)) out.push(y);
+  }
+  return out;
+}
+
+/** One channel of a packed view as its own target (in channel 0), alpha kept so coverage still reads. */
+export function unpackChannel(t: DecodedTarget, channel: number, name: string): DecodedTarget {
+  if (channel < 0 || channel >= t.channels) throw new RangeError(`${t.name} has no channel ${channel}`);
+  const data = new Float32Array(t.width * t.height * 4);
+  for (let i = 0; i < t.width * t.height; i++) {
+    data[i * 4] = t.data[i * t.channels + channel]!;
+    data[i * 4 + 3] = t.channels === 4 ? t.data[i * 4 + 3]! : 1;
+  }
+  return { ...t, name, channels: 4, data };
+}

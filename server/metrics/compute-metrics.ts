@@ -1,0 +1,87 @@
+import type { GraphKind, WorkloadManifest } from '../../schemas/manifest.js';
+import { scanValues, type ScanResult } from '../image/readback.js';
+import { primaryArmName } from '../run/arm-plan.js';
+import type { Measurement } from '../run/measure.js';
+import type { TimingAnalysis } from '../run/timing-analysis.js';
+import { auroraProbeMetrics } from '../../mechanisms/aurora-probe/metrics.js';
+import { auroraSlabMetrics } from '../../mechanisms/aurora-slab/metrics.js';
+import { decodeTarget, type DecodedTarget } from '../../mechanisms/shared/decoded-target.js';
+import { fluidFireMetrics } from '../../mechanisms/fluid-fire/metrics.js';
+import { gtaoMetrics } from '../../mechanisms/gtao/metrics.js';
+import { hologramMetrics } from '../../mechanisms/hologram/metrics.js';
+import { lensFlareMetrics } from '../../mechanisms/lens-flare/metrics.js';
+import { materialAtlasMetrics } from '../../mechanisms/material-atlas/metrics.js';
+import { materialColorMetrics } from '../../mechanisms/material-color/metrics.js';
+import { materialInstancesMetrics } from '../../mechanisms/material-instances/metrics.js';
+import { materialLedgerMetrics } from '../../mechanisms/material-ledger/metrics.js';
+import { materialPlateMetrics } from '../../mechanisms/material-plate/metrics.js';
+import { materialProbeMetrics } from '../../mechanisms/material-probe/metrics.js';
+import { materialTerrainMetrics } from '../../mechanisms/material-terrain/metrics.js';
+import { MetricSet, type MetricInputs } from '../../mechanisms/shared/metric-set.js';
+import { pipelineMetrics } from './pipeline-metrics.js';
+import { sparkPoolMetrics } from '../../mechanisms/spark-pool/metrics.js';
+import { sweepMetrics, type SweepOutcome } from './sweep-metrics.js';
+import { timingMetrics } from './timing-metrics.js';
+
+const MECHANISMS: Record<GraphKind, (inputs: MetricInputs, out: MetricSet) => void> = {
+  'material-plate': materialPlateMetrics,
+  'material-probe': materialProbeMetrics,
+  'material-color': materialColorMetrics,
+  'material-ledger': materialLedgerMetrics,
+  'material-instances': materialInstancesMetrics,
+  'material-terrain': materialTerrainMetrics,
+  'material-atlas': materialAtlasMetrics,
+  gtao: gtaoMetrics,
+  'aurora-slab': auroraSlabMetrics,
+  'aurora-probe': auroraProbeMetrics,
+  'lens-flare': lensFlareMetrics,
+  hologram: hologramMetrics,
+  'spark-pool': sparkPoolMetrics,
+  'fluid-fire': fluidFireMetrics,
+};
+
+/** The mechanism that computes a graph kind's own metrics from its inputs. */
+export const mechanismOf = (kind: GraphKind): ((inputs: MetricInputs, out: MetricSet) => void) => MECHANISMS[kind];
+
+export interface ComputedMetrics {
+  set: MetricSet;
+  targets: DecodedTarget[];
+  scans: Map<string, ScanResult>;
+  sweep: SweepOutcome | null;
+}
+
+/** Inf in a half-float target is an overflow (|x| > 65504) or a true Inf: both gate at zero. */
+const overflowOf = (s: ScanResult) => s.posInf + s.negInf + s.halfOverflow;
+
+/** Readback health over a set of targets: non-finite values and half-float overflow. */
+export function readbackMetrics(prefix: string, targets: DecodedTarget[], scans: Map<string, ScanResult>, adapter: string, out: MetricSet): void {
+  if (targets.length === 0) {
+    // No readback is no evidence of health: zero NaNs over zero values would be a PASS from nothing.
+    for (const k of ['non-finite-values', 'half-overflow']) out.missing(`${prefix}.${k}`, 'no readback target was captured');
+    return;
+  }
+  const list = targets.map((t) => t.name).join(', ');
+  const sum = (f: (s: ScanResult) => number) => targets.reduce((n, t) => n + f(scans.get(t.name)!), 0);
+  out.put(`${prefix}.non-finite-values`, sum((s) => s.nan + s.posInf + s.negInf), 'values', 'Measured', `NaN and Inf values over ${targets.length} readback targets (${list}), ${adapter}`);
+  out.put(`${prefix}.half-overflow`, sum(overflowOf), 'values', 'Measured', `values beyond half-float range (Inf in float16 targets, |x| > 65504 in float32 ones) over ${list}, ${adapter}`);
+}
+
+/** Every metric a run can gate on: readback health, timing, graph structure, then the mechanism's own. */
+export function computeMetrics(m: Measurement, manifest: WorkloadManifest, timing: TimingAnalysis, adapter: string): ComputedMetrics {
+  const set = new MetricSet();
+  const targets = m.readbacks.map(decodeTarget);
+  const scans = new Map(targets.map((t, i) => [t.name, scanValues(t.data, t.channels, { type: m.readbacks[i]!.texelType })]));
+  const roleOf = new Map(m.plan.arms.map((a) => [a.name, a]));
+
+  readbackMetrics('readback', targets.filter((t) => roleOf.get(t.arm)?.role !== 'extreme'), scans, adapter, set);
+  for (const arm of m.plan.arms.filter((a) => a.role === 'extreme')) {
+    readbackMetrics(`extremes.${arm.name.slice(2)}`, targets.filter((t) => t.arm === arm.name), scans, adapter, set);
+  }
+  timingMetrics(timing, adapter, set);
+  pipelineMetrics(m, set);
+
+  const byName = new Map(targets.map((t) => [t.name, t]));
+  const sweep = sweepMetrics(m, manifest, byName, set, adapter);
+  MECHANISMS[manifest.graph.kind]({ manifest, build: m.build, targets: byName, adapter, primary: primaryArmName(manifest) }, set);
+  return { set, targets, scans, sweep };
+}
