@@ -2,6 +2,7 @@ import { z } from 'zod';
 import { FrameMode } from './page-protocol.js';
 import { ClaimName, LabelledNumber, Sha256, Slug } from './labelled.js';
 import { MATERIAL_PLATE_OPTIONS, MaterialAtlasGraph, MaterialColorGraph, MaterialInstancesGraph, MaterialLedgerGraph, MaterialProbeGraph, MaterialTerrainGraph } from '../mechanisms/shared/material-graphs.js';
+import { ReentryGraph } from '../mechanisms/reentry/graph.js';
 
 /** Limits that hold on any adapter; the adapter's own maxTextureDimension2D is checked at run time. */
 export const MANIFEST_LIMITS = {
@@ -258,7 +259,7 @@ export const HologramGraph = z.strictObject({
   rimNormal: z.enum(['inverse-transpose', 'model-basis']).default('inverse-transpose'),
 });
 
-export const Graph = z.discriminatedUnion('kind', [MaterialPlateGraph, MaterialProbeGraph, MaterialColorGraph, MaterialLedgerGraph, MaterialInstancesGraph, MaterialTerrainGraph, MaterialAtlasGraph, GtaoGraph, AuroraGraph, AuroraProbeGraph, LensFlareGraph, HologramGraph, SparkPoolGraph, FluidFireGraph]);
+export const Graph = z.discriminatedUnion('kind', [MaterialPlateGraph, MaterialProbeGraph, MaterialColorGraph, MaterialLedgerGraph, MaterialInstancesGraph, MaterialTerrainGraph, MaterialAtlasGraph, GtaoGraph, AuroraGraph, AuroraProbeGraph, LensFlareGraph, HologramGraph, SparkPoolGraph, FluidFireGraph, ReentryGraph]);
 export type Graph = z.infer<typeof Graph>;
 export type GraphKind = Graph['kind'];
 
@@ -483,6 +484,7 @@ export const SKILL_OF_GRAPH: Record<GraphKind, Skill> = {
   hologram: 'threejs-procedural-vfx',
   'spark-pool': 'threejs-procedural-vfx',
   'fluid-fire': 'threejs-procedural-vfx',
+  reentry: 'threejs-procedural-vfx',
 };
 
 /** Device-pixel size of the render targets a manifest asks for. */
@@ -539,4 +541,4 @@ function checkOverrides(m: z.infer<typeof ManifestShape>, ctx: z.RefinementCtx):
   });
 }
 
-const GRAPH_SHAPES = { 'material-plate': MaterialPlateGraph.shape, 'material-probe': MaterialProbeGraph.shape, 'material-color': MaterialColorGraph.shape, 'material-ledger': MaterialLedgerGraph.shape, 'material-instances': MaterialInstancesGraph.shape, 'material-terrain': MaterialTerrainGraph.shape, 'material-atlas': MaterialAtlasGraph.shape, gtao: GtaoGraph.shape, 'aurora-slab': AuroraGraph.shape, 'aurora-probe': AuroraProbeGraph.shape, 'lens-flare': LensFlareGraph.shape, hologram: HologramGraph.shape, 'spark-pool': SparkPoolGraph.shape, 'fluid-fire': FluidFireGraph.shape } as const;
+const GRAPH_SHAPES = { 'material-plate': MaterialPlateGraph.shape, 'material-probe': MaterialProbeGraph.shape, 'material-color': MaterialColorGraph.shape, 'material-ledger': MaterialLedgerGraph.shape, 'material-instances': MaterialInstancesGraph.shape, 'material-terrain': MaterialTerrainGraph.shape, 'material-atlas': MaterialAtlasGraph.shape, gtao: GtaoGraph.shape, 'aurora-slab': AuroraGraph.shape, 'aurora-probe': AuroraProbeGraph.shape, 'lens-flare': LensFlareGraph.shape, hologram: HologramGraph.shape, 'spark-pool': SparkPoolGraph.shape, 'fluid-fire': FluidFireGraph.shape, reentry: ReentryGraph.shape } as const;

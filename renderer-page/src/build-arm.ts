@@ -13,6 +13,7 @@ import { buildMaterialLedger } from '../../mechanisms/material-ledger/page/build
 import { buildMaterialPlate } from '../../mechanisms/material-plate/page/build.js';
 import { buildMaterialProbe } from '../../mechanisms/material-probe/page/build.js';
 import { buildMaterialTerrain } from '../../mechanisms/material-terrain/page/build.js';
+import { buildReentry } from '../../mechanisms/reentry/page/build.js';
 import { buildSparkPool } from '../../mechanisms/spark-pool/page/build.js';
 import type { ArmOf, BuiltArm } from '../../mechanisms/shared/page/types.js';
 
@@ -47,5 +48,7 @@ export function buildArm(renderer: WebGPURenderer, arm: PlannedArm): BuiltArm {
       return buildFluidFire(renderer, arm as ArmOf<'fluid-fire'>);
     case 'spark-pool':
       return buildSparkPool(renderer, arm as ArmOf<'spark-pool'>);
+    case 'reentry':
+      return buildReentry(renderer, arm as ArmOf<'reentry'>);
   }
 }

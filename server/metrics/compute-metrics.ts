@@ -18,6 +18,7 @@ import { materialPlateMetrics } from '../../mechanisms/material-plate/metrics.js
 import { materialProbeMetrics } from '../../mechanisms/material-probe/metrics.js';
 import { materialTerrainMetrics } from '../../mechanisms/material-terrain/metrics.js';
 import { MetricSet, type MetricInputs } from '../../mechanisms/shared/metric-set.js';
+import { reentryMetrics } from '../../mechanisms/reentry/metrics.js';
 import { pipelineMetrics } from './pipeline-metrics.js';
 import { sparkPoolMetrics } from '../../mechanisms/spark-pool/metrics.js';
 import { sweepMetrics, type SweepOutcome } from './sweep-metrics.js';
@@ -38,6 +39,7 @@ const MECHANISMS: Record<GraphKind, (inputs: MetricInputs, out: MetricSet) => vo
   hologram: hologramMetrics,
   'spark-pool': sparkPoolMetrics,
   'fluid-fire': fluidFireMetrics,
+  reentry: reentryMetrics,
 };
 
 /** The mechanism that computes a graph kind's own metrics from its inputs. */

@@ -46,4 +46,11 @@ export const BROKEN: BrokenVariant[] = [
   { mistake: 'an output transform in the material and again in the pipeline', workload: 'materials/colour-management', graph: { outputTransform: 'material-and-pipeline' }, gates: ['one-output-transform', 'no-post-view-linear', 'data-texture-unchanged', 'colour-texture-decoded', 'hdr-survives'] },
   { mistake: 'an 8-bit scene target before tone mapping', workload: 'materials/colour-management', graph: { intermediateType: 'unorm8' }, gates: ['hdr-half-float', 'hdr-survives'] },
   { mistake: 'the rim normal in the model basis instead of the inverse transpose', workload: 'vfx/hologram', graph: { rimNormal: 'model-basis' }, gates: ['rim-fresnel-inverse-transpose'] },
+  { mistake: 'one emitter instead of the composed shell, core, haze and two lobes', workload: 'vfx/reentry', graph: { composition: 'single-emitter' }, gates: ['composed-layers'] },
+  { mistake: 'a generic sphere shell instead of a clone of the ship mesh', workload: 'vfx/reentry', graph: { shellShape: 'sphere' }, gates: ['shell-is-ship-clone'] },
+  { mistake: "the wake started at the ship's centre instead of its support point", workload: 'vfx/reentry', graph: { wakeOrigin: 'centre' }, gates: ['wake-origin-at-support-point', 'wake-origin-on-hull'] },
+  { mistake: 'an unrelated occluder in front of the depth-test-off wake', workload: 'vfx/reentry', graph: { occluder: 'in-front' }, gates: ['wake-not-drawn-through-occluders'] },
+  { mistake: "three's default material state on the shell and wakes, and a 48-segment core", workload: 'vfx/reentry', graph: { passState: 'default-material', coreRadialSegments: 48 }, gates: ['shell-pass-state', 'wake-pass-state', 'wake-tessellation'] },
+  { mistake: "page constants drifted from the seed's (shell scale, expansion, haze and lobe opacity, facing edge)", workload: 'vfx/reentry', graph: { shellScale: 1.05, expansion: 1.5, hazeOpacity: 0.5, lobeOpacity: 0.2, facingLow: 0.3 }, gates: ['shell-scale-1-005', 'wake-capsule-profile', 'haze-opacity-0-28', 'lobe-opacity-0-34', 'shell-facing-mask'] },
+  { mistake: 'a wake frame without the local-right fallback when the fall is parallel to up', workload: 'vfx/reentry-parallel-fall', graph: { wakeFrameFallback: 'none' }, gates: ['wake-frame-orthonormal'] },
 ];

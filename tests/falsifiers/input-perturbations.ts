@@ -174,6 +174,8 @@ const BUILT_FACTS: Record<string, (m: WorkloadManifest, g: GateSpec) => Built> =
   'graph.no-ao.scene-traversals': (_m, g) => ({ others: [arm({ name: 'no-ao', facts: { 'built.scene-traversals': Math.round(violating(g)) } })] }),
   'graph.output-transforms': () => ({ facts: { 'built.output-transforms': 2 } }),
   'wgsl.denoise-depth-reads-per-pixel': () => ({ facts: { 'built.wgsl.denoise-depth-reads': 34 } }),
+  // The core wake drawn with the identity basis: not the frame built from the fall direction.
+  'reentry.wake-frame-error': () => ({ facts: Object.fromEntries(new Array(16).fill(0).map((_, i) => [`drawn.core.matrix-${i}`, i % 5 === 0 ? 1 : 0])) }),
   'derived.normal-mrt-bytes-ratio': (m) => ({ passes: [{ name: 'ao-prepass', kind: 'scene', attachments: [attachment('normal', 'RGBAFormat', 'UnsignedByteType', ...size(m))] }] }),
 };
 

@@ -166,4 +166,9 @@ export const READBACK_PERTURBATIONS: ReadbackPerturbation[] = [
   { workload: 'vfx/fluid-cpu-reference', view: '@.pressure-a', change: 'the GPU pressure A doubled', gates: ['pressure-matches-cpu'], op: scale(2, [0]) },
   { workload: 'vfx/fluid-cpu-reference', view: '@.velocity-a', change: 'the GPU velocity A doubled', gates: ['velocity-matches-cpu'], op: scale(2) },
   { workload: 'vfx/fluid-cpu-reference', view: '@.velocity-a', change: 'velocity A raised by 1 m/s in x everywhere, solids included', gates: ['zero-velocity-in-solids'], op: add(1, [0]) },
+  { workload: 'vfx/reentry', view: '@.shell-masks', change: 'the coarse noise band raised by 0.05', gates: ['shell-noise-bands'], op: add(0.05, [1]) },
+  { workload: 'vfx/reentry', view: '@.shell-normal', change: 'the shell normals reversed', gates: ['shell-facing-mask'], op: scale(-1) },
+  { workload: 'vfx/reentry', view: '@.shell-core', change: 'red and blue of the hot-core emission exchanged', gates: ['shell-colour-hierarchy'], op: map((_v, c, p, t) => t.data[p * t.channels + 2 - c]!, [0, 2]) },
+  { workload: 'vfx/reentry', view: '@.haze', change: 'the haze emission doubled', gates: ['haze-opacity-0-28'], op: scale(2) },
+  { workload: 'vfx/reentry', view: '@.lobes', change: 'the lobe emission halved', gates: ['lobe-opacity-0-34'], op: scale(0.5) },
 ];

@@ -4,6 +4,7 @@ import { tierViolations } from '../../mechanisms/gtao/tiers.js';
 import { handoverState, sharedSweepRange } from '../../mechanisms/hologram/derived.js';
 import { distanceToLine, fieldCos, ghostCentre, imageGhostT, projectSource, pupilAxisRatio } from '../../mechanisms/lens-flare/derived.js';
 import { colorAttachmentBytesPerSample, halfSpacing, schlick, srgbDecode, srgbEncode, transformCount, waterColumnDepth } from '../../mechanisms/shared/material-formulas.js';
+import { band, ellipsoidSupport, facingMask, hierarchyViolations, normalize, shellNoise, smoothstep, tessellatedSupportShortfall, wakeFrame, wakeVertex } from '../../mechanisms/reentry/derived.js';
 import { derivativeSites, materialSamples, wgslLedger } from '../../mechanisms/shared/wgsl-ledger.js';
 
 describe('material formulas', () => {
@@ -135,6 +136,56 @@ describe('hologram handover', () => {
   it('shares one sweep range over the union of the shapes', () => {
     expect(sharedSweepRange([{ minY: -1, maxY: 1 }, { minY: -0.5, maxY: 2 }], 3)).toEqual({ min: 1.9, max: 5.1 });
     expect(() => sharedSweepRange([], 0)).toThrow(RangeError);
+  });
+});
+
+describe('reentry shell and wake', () => {
+  it('facing mask: smoothstep(0.18, 0.96) of saturate(N . -fall); the midpoint edge is 1/2', () => {
+    expect(smoothstep(0.18, 0.96, 0.57)).toBeCloseTo(0.5, 12);
+    expect(facingMask([0, 0, 2], [0, 0, -1], 0.18, 0.96)).toBe(1);
+    expect(facingMask([0, 0, 1], [0, 0, 1], 0.18, 0.96)).toBe(0);
+    expect(() => facingMask([0, 0, 0], [0, 0, 1], 0.18, 0.96)).toThrow(RangeError);
+  });
+  it('shell bands: at p . fall = 0 and no flow every band is band(0) = 0.5 + 0.25 sin 1.3', () => {
+    expect(band(0)).toBeCloseTo(0.5 + 0.25 * 0.963558185417193, 12);
+    const c = { coarseFrequency: 3.6, fineFrequency: 11.2, coarseMix: 0.62, fineMix: 0.38, filamentExponent: 3.1, timeSpeed: 5.4, flowSpeed: 0.08 };
+    const n = shellNoise([0, 1, 0], [1, 0, 0], 0, 0, c);
+    expect(n.coarse).toBeCloseTo(0.740889546, 8);
+    expect(n.noise).toBeCloseTo(0.62 * 0.740889546 + 0.38 * Math.pow(0.740889546, 3.1), 8);
+    // 1 s of time and 10 of external flow shift every band's phase by -(5.4 + 0.8)
+    expect(shellNoise([0, 0, 0], [1, 0, 0], 1, 10, c).coarse).toBeCloseTo(band(-6.2), 12);
+    expect(shellNoise([0.5, 0, 0], [1, 0, 0], 0, 0, c).fine).toBeCloseTo(band(5.6), 12);
+  });
+  it('capsule profile: the front ring starts at half the profile length; the tail ring spread by hand', () => {
+    const w = { profileLength: 1.11, profileRadius: 0.102, trailLength: 2.325, expansion: 1.9 };
+    const front = wakeVertex(w, 0, 0, 52, 26);
+    expect(front[0]).toBeCloseTo(0.555, 12);
+    expect(front[1]).toBe(0);
+    expect(front[2]).toBe(-0);
+    // t = 1: turbulence 1 + sin(8.7) 0.1 = 1.066296923, (0.453 * 1.1 + 0.102 * 2.9) * turbulence
+    const tail = wakeVertex(w, 0, 26, 52, 26);
+    expect(tail[0]).toBeCloseTo(0.846746, 6);
+    expect(tail[2]).toBeCloseTo(-2.325, 12);
+    // a quarter turn lies on the straight top of the stadium's +x cap at height radius
+    expect(wakeVertex(w, 13, 0, 52, 26)[1]).toBeCloseTo(0.102, 12);
+  });
+  it('wake frame: projected up, right = up x forward, local right when up is parallel', () => {
+    expect(wakeFrame([2, 0, 0])).toEqual({ forward: [1, 0, 0], up: [0, 1, 0], right: [0, 0, -1] });
+    const parallel = wakeFrame([0, -1, 0]);
+    expect(parallel.up).toEqual([1, 0, 0]);
+    expect(parallel.right.map((v) => v + 0)).toEqual([0, 0, -1]);
+    expect(() => normalize([0, 0, 0])).toThrow(RangeError);
+  });
+  it('support of an ellipsoid and the shortfall of a 128 x 64 tessellation', () => {
+    expect(ellipsoidSupport([0.75, 0.16, 0.32], [1, 0, 0])).toBe(0.75);
+    expect(ellipsoidSupport([3, 4, 1], [Math.SQRT1_2, Math.SQRT1_2, 0])).toBeCloseTo(5 * Math.SQRT1_2, 12);
+    expect(tessellatedSupportShortfall(128, 64)).toBeCloseTo(1 - Math.cos(Math.SQRT2 * Math.PI / 128), 15);
+    expect(tessellatedSupportShortfall(128, 64)).toBeCloseTo(6.0236e-4, 7);
+  });
+  it('colour hierarchy: channel orders per term', () => {
+    const good = { core: [1, 0.6, 0.2], envelope: [0.7, 0.1, 0.9], sheath: [0.3, 0.5, 1], shock: [0.6, 0.7, 1] } as const;
+    expect(hierarchyViolations({ ...good } as never)).toEqual([]);
+    expect(hierarchyViolations({ ...good, core: [0.2, 0.6, 1], shock: [1, 1, 0.2] } as never)).toEqual(['core', 'shock']);
   });
 });
 
