@@ -1,7 +1,9 @@
 import { z } from 'zod';
 import { FrameMode } from './page-protocol.js';
 import { ClaimName, LabelledNumber, Sha256, Slug } from './labelled.js';
-import { MATERIAL_PLATE_OPTIONS, MaterialAtlasGraph, MaterialColorGraph, MaterialInstancesGraph, MaterialLedgerGraph, MaterialProbeGraph, MaterialTerrainGraph } from '../mechanisms/shared/material-graphs.js';
+import { int, real } from './param-ranges.js';
+import { Skill } from './skill.js';
+import { kindOf, MECHANISM_GRAPHS, MECHANISMS, type MechanismKind } from '../mechanisms/registry.js';
 
 /** Limits that hold on any adapter; the adapter's own maxTextureDimension2D is checked at run time. */
 export const MANIFEST_LIMITS = {
@@ -13,252 +15,14 @@ export const MANIFEST_LIMITS = {
   maxGates: 64,
 } as const;
 
-export const Skill = z.enum(['threejs-procedural-materials', 'threejs-ambient-contact-shading', 'threejs-procedural-vfx']);
-export type Skill = z.infer<typeof Skill>;
+export { Skill };
 
 /** Passes a scene may declare; the page builds a pass only when a declared feature needs it. */
 export const Feature = z.enum(['ao', 'normal-mrt', 'denoise', 'bloom', 'emissive-mrt']);
 export type Feature = z.infer<typeof Feature>;
 
-const int = (min: number, max: number) => z.number().int().min(min).max(max);
-const real = (min: number, max: number) => z.number().min(min).max(max);
-
-export const MaterialIdentity = z.enum(['antique-gold', 'walnut', 'ebony', 'lava']);
-
-export const MaterialPlateGraph = z.strictObject({
-  kind: z.literal('material-plate'),
-  identities: z.array(MaterialIdentity).min(1).max(2),
-  projection: z.enum(['uv', 'object', 'world']),
-  metersPerWorldUnit: real(1e-3, 1e3),
-  textureScaleMeters: real(1e-3, 100),
-  heightScaleMeters: real(0, 0.1),
-  f0ProbeIor: real(1, 3),
-  ...MATERIAL_PLATE_OPTIONS,
-});
-
-export const GtaoGraph = z.strictObject({
-  kind: z.literal('gtao'),
-  /**
-   * `wall-receiver` (hemisphere + sun), the same geometry lit by `direct-only` light or by
-   * `emissive-only` materials (AO must not change either), an `open-plane` with no occluder in
-   * radius, `thin-silhouette` slats floating far in front of a wall/floor crease, and
-   * `transparent-receiver` (a transparent box beside the opaque one).
-   */
-  scene: z.enum(['wall-receiver', 'direct-only', 'emissive-only', 'open-plane', 'thin-silhouette', 'transparent-receiver']),
-  samples: int(1, 64),
-  resolutionScale: real(0.1, 1),
-  radius: real(0.01, 10),
-  /**
-   * The radius in pixels instead of world units: the page sets radius = radiusPixels x the world
-   * size of one pixel at the nearest occluder (2 d tan(fov/2) / height), so "below a pixel" means
-   * the same at every resolution.
-   */
-  radiusPixels: real(0.001, 1000).optional(),
-  thickness: real(0.01, 10),
-  /** Camera path: the scene's `three-quarter` view or a `grazing` view a few degrees above the receiver. */
-  camera: z.enum(['three-quarter', 'grazing']).default('three-quarter'),
-  /** Camera near/far planes (the page refuses near >= far). */
-  near: real(1e-4, 10).default(0.1),
-  far: real(1, 1e6).default(50),
-  /** The seed tier the manifest claims; gated against the built graph, never applied to it. */
-  tier: z.enum(['none', 'full', 'balanced', 'constrained']).default('none'),
-  /**
-   * How an arm without the `ao` feature turns AO off: `rebuild` the output graph without it (the
-   * seed's rule), or `zero-strength`, the known mistake that keeps its passes in the graph.
-   */
-  aoBypass: z.enum(['rebuild', 'zero-strength']).default('rebuild'),
-  /**
-   * `candidate`: the comparison candidate (without `ao`) is built with the complete AO graph, drawn,
-   * then switched off at run time by `aoBypass`; the baseline is built without AO from the start.
-   */
-  toggleOff: z.enum(['none', 'candidate']).default('none'),
-  /**
-   * Temporal policy: `traa` enables GTAO's temporal rotation with a live TRAA resolve;
-   * `rotation-only` is the known mistake of rotating the pattern without TRAA.
-   */
-  temporal: z.enum(['off', 'traa', 'rotation-only']).default('off'),
-  /** On a camera cut: `rebuild` the TRAA node and output graph (the seed's rule), or the mistake of keeping its history. */
-  cameraCut: z.enum(['none', 'rebuild', 'keep-history']).default('none'),
-  /**
-   * How far the production graph is drawn: the complete `lit` image; only the AO `visibility`
-   * (scene pass -> GTAO -> reconstruction, shown fullscreen, no second lit pass); or only the
-   * depth(+normal) scene `prepass`. Comparison arms set it to isolate deltaSecondScene and deltaNormal.
-   */
-  drawUntil: z.enum(['lit', 'visibility', 'prepass']).default('lit'),
-  /** Known mistakes, each modelled so a negative test can catch it: AO as a final-colour multiply, ... */
-  aoComposition: z.enum(['indirect', 'final-multiply', 'display-multiply']).default('indirect'),
-  /**
-   * `hdr`: the lit HDR frame is the output; `display`: one output owner tone-maps it (Reinhard) and
-   * encodes sRGB, then a UI overlay is composited over the display-referred frame. `display-multiply`
-   * above is the mistake of multiplying that finished frame, UI included, by the visibility.
-   */
-  output: z.enum(['hdr', 'display']).default('hdr'),
-  /**
-   * Where occlusion comes from: `screen` GTAO (the production graph), or `authored-map`, the seed's
-   * first decision row: a static aoMap on every material and one forward scene render.
-   */
-  occlusion: z.enum(['screen', 'authored-map']).default('screen'),
-  /** `once` (the seed's single tone-map/output owner) or the mistake of the pipeline transforming the displayed frame `twice`. */
-  outputTransform: z.enum(['once', 'twice']).default('once'),
-  /** ... visibility read through each mesh's uv() instead of screenUV, ... */
-  aoSampling: z.enum(['screen-uv', 'mesh-uv']).default('screen-uv'),
-  /** ... and denoise() embedded in builtinAOContext instead of materialised once with rtt(). */
-  denoisePlacement: z.enum(['materialized', 'inline']).default('materialized'),
-  /**
-   * Physics scale: the scene is authored in metres and presented at sRender = 1 / metersPerWorldUnit
-   * render units per metre (geometry, camera and clip planes scaled). `radius` and `thickness` are
-   * metres converted to render units (`meters`, the seed's rule), or the mistake of applying them
-   * as `scene` units unchanged.
-   */
-  metersPerWorldUnit: real(1e-3, 1e3).default(1),
-  distanceUnits: z.enum(['meters', 'scene']).default('meters'),
-  /** An origin rebase: scene content moved by this many render units along x and z; `compensated` moves the camera with it, `uncompensated` is the mistake that does not. */
-  originOffset: real(-1e5, 1e5).default(0),
-  rebase: z.enum(['compensated', 'uncompensated']).default('compensated'),
-});
-
-export const AuroraGraph = z.strictObject({
-  kind: z.literal('aurora-slab'),
-  steps: int(1, 1000),
-  referenceSteps: z.array(int(1, 1000)).min(1).max(4),
-  intensity: real(0, 10),
-  timeSeconds: real(0, 1e4),
-  fovDeg: real(10, 120),
-  pitchDeg: real(-10, 89),
-  /** Observer anchor height (seed: 10); the ray is advanced 10 units before intersection. 50..125 starts inside the slab. */
-  observerHeight: real(-100, 1000).default(10),
-  /** `step-length` (the seed) or `unweighted`, the known mistake that drops stepLength from accumulation. */
-  accumulation: z.enum(['step-length', 'unweighted']).default('step-length'),
-  /** `seed` 500 x 1000 footprint, or `widened` (x40), the known mistake that stuffs a horizon band. */
-  footprint: z.enum(['seed', 'widened']).default('seed'),
-});
-
-/** The 32x16 upper-hemisphere equirect probe of the same emitting field (4 supersamples per texel). */
-export const AuroraProbeGraph = z.strictObject({
-  kind: z.literal('aurora-probe'),
-  steps: int(1, 1000),
-  intensity: real(0, 10),
-  timeSeconds: real(0, 1e4),
-  /** The probe is also read back with the frame clock this much later (field time held). */
-  laterSeconds: real(0.001, 1e4),
-  observerHeight: real(-100, 1000).default(10),
-  /** `texel` (the seed: texel + sampleIndex*3.7) or `frame-time`, the known mistake that makes the probe pulse. */
-  probeJitter: z.enum(['texel', 'frame-time']).default('texel'),
-  footprint: z.enum(['seed', 'widened']).default('seed'),
-});
-
-/** Filmic HDR lens flare over a procedural HDR plate; the source placed by its 3D field angle. */
-export const LensFlareGraph = z.strictObject({
-  kind: z.literal('lens-flare'),
-  /** Vertical FOV, the seed's permitted 26-105 degrees. */
-  fovDeg: real(26, 105),
-  /** Second FOV the isolated pupil is also rendered at, the source's field angle unchanged. */
-  compareFovDeg: real(26, 105),
-  /** Angle between the source direction and the camera forward; 0 is the optical axis, > 90 behind. */
-  fieldAngleDeg: real(0, 180),
-  /** Direction of the field offset around the axis, 0 = screen right, 90 = up. */
-  rollDeg: real(-180, 180),
-  cameraPitchDeg: real(-30, 60).default(6),
-  /** Peak linear luminance of the plate's sun core (HDR; the extraction gate is 4-18). */
-  sunLuminance: real(0, 20000),
-  strength: real(0, 2),
-  effectMix: int(0, 1).default(1),
-  timeSeconds: real(0, 1e4).default(0),
-  /** Resolution scale of the three localized bloom nodes (with the `bloom` feature); the seed's BloomNode default is 0.5. */
-  bloomResolutionScale: real(0.125, 1).default(0.5),
-  /** `last-finite` (the seed) or `normalize-zero`, the known mistake that normalises a zero optical-axis vector. */
-  axisDirection: z.enum(['last-finite', 'normalize-zero']).default('last-finite'),
-  /** `field-angle` (the seed's 3D field cosine) or `screen-radius`, the known mistake that deforms from screen radius. */
-  deformation: z.enum(['field-angle', 'screen-radius']).default('field-angle'),
-  /** `facing-and-frame` (the seed) or `frame-only`, the known mistake without the 0.015-0.12 facing fade. */
-  visibility: z.enum(['facing-and-frame', 'frame-only']).default('facing-and-frame'),
-});
-
-const vec3Of = (min: number, max: number) => z.tuple([real(min, max), real(min, max), real(min, max)]);
-
-/** Bounded volumetric fluid fire: the seed's 3D textures, fixed compute schedule and raymarch, sized by tier. */
-export const FluidFireGraph = z.strictObject({
-  kind: z.literal('fluid-fire'),
-  /** `fire`: mesh-vertex emission under buoyancy; `translation`: a uniform velocity carrying a dye blob (advection check). */
-  scenario: z.enum(['fire', 'translation']).default('fire'),
-  /** World box in metres (seed: 7.6200376 x 5.9751163 x 3.7697034). */
-  worldSize: vec3Of(0.1, 100).default([7.6200376, 5.9751163, 3.7697034]),
-  /** Voxels along the longest world axis (seed full tier: physics 80, render 100). */
-  physicsVoxels: int(4, 128),
-  renderVoxels: int(4, 160),
-  /** Side of the periodic curl-noise texture (seed: 64). */
-  curlSize: int(4, 64).default(64),
-  /** Accumulator steps run from a reset before each frame's raymarch. */
-  steps: int(1, 120),
-  /** Shader step (seed: 1/30 s x simulation speed 1.5 = 0.05 s). */
-  stepSeconds: real(1e-4, 10).default(0.05),
-  /** Alternating Jacobi iterations (seed: 4; an odd count projects with stale pressure). */
-  jacobiIterations: int(1, 400).default(4),
-  /** `world-size` (velocity / worldSize into UVW, the seed) or the known mistake `none`. */
-  velocityConversion: z.enum(['world-size', 'none']).default('world-size'),
-  translationVelocity: vec3Of(-20, 20).default([1, 0, 0.5]),
-  collider: z.enum(['box', 'ellipsoid', 'none']).default('box'),
-  /** Collider centre and half extents (the ellipsoid's radii), volume-local metres (origin at the box centre). */
-  colliderCenter: vec3Of(-100, 100).default([1.2, 0.4, 0]),
-  colliderHalfExtents: vec3Of(0.01, 100).default([0.5, 0.5, 0.5]),
-  /** Emitter: an icosphere's vertices at this centre (volume-local metres) and radius. */
-  emitterCenter: vec3Of(-100, 100).default([0, -2, 0]),
-  emitterRadius: real(0.01, 10).default(0.6),
-  /** Emitter multiplier (seed: 13 for the broad mesh). */
-  emitMultiplier: real(0, 100).default(13),
-  /** An opaque box in front of the fire: the raymarch must end at the scene depth it writes. */
-  occluder: z.boolean().default(false),
-  occluderCenter: vec3Of(-100, 100).default([0, -1.8, 2.3]),
-  occluderHalfExtents: vec3Of(0.01, 100).default([0.7, 0.6, 0.3]),
-  /** Raymarch steps (seed: 22) and volume pass scale (seed: 0.75). */
-  raymarchSteps: int(1, 512).default(22),
-  volumeScale: real(0.25, 1).default(0.75),
-});
-
-/** The preallocated instanced spark pool: seeded bursts, analytic age, dense-swap removal. */
-export const SparkPoolGraph = z.strictObject({
-  kind: z.literal('spark-pool'),
-  /** Preallocated instances (the seed's full tier: 12000). */
-  capacity: int(1, 20000),
-  bursts: int(1, 200),
-  burstSize: int(1, 20000),
-  burstIntervalSeconds: real(0.01, 10),
-  /** `sparks`: additive HDR points; `debris`: opaque pieces that dissolve per instance over their life, removed at its end. */
-  particles: z.enum(['sparks', 'debris']).default('sparks'),
-  /** `dense` swap (matrix, every attribute slice, entity map), or the known mistake `count-only` (only mesh.count). */
-  swap: z.enum(['dense', 'count-only']).default('dense'),
-  /** `seeded` per-entity generators from the manifest seed, or the known mistake `math-random`. */
-  random: z.enum(['seeded', 'math-random']).default('seeded'),
-  /** HDR multipliers of the seed's hierarchy (spark core > projectile > laser > ordinary surface). */
-  sparkMultiplier: real(0, 1000).default(80),
-  projectileMultiplier: real(0, 1000).default(30),
-  laserMultiplier: real(0, 1000).default(10),
-});
-
-/** Additive holographic rim shells: a two-shape handover, a far band probe and a squashed rim instance. */
-export const HologramGraph = z.strictObject({
-  kind: z.literal('hologram'),
-  /** Absolute elapsed time: the cycle index and sweep progress are read from it. */
-  timeSeconds: real(0, 1e4),
-  cameraDistance: real(2, 5000).default(5),
-  /** Camera elevation about the live sweep line (0: the eye on the line's plane). */
-  cameraElevationDeg: real(-85, 85).default(0),
-  /** Distance of the far shell whose scanlines must fade to the band mean. */
-  farDistance: real(10, 1e5).default(150),
-  /** Non-uniform scale of the rim-check instance. */
-  rimScaleX: real(0.001, 10).default(1.6),
-  rimScaleY: real(0.001, 10).default(0.6),
-  rimScaleZ: real(0.001, 10).default(1),
-  glitch: z.boolean().default(true),
-  /** `band-mean` (the seed: 0.25 for pow(fract(x), 3)) or `zero`, the known mistake that dims with distance. */
-  scanlineFade: z.enum(['band-mean', 'zero']).default('band-mean'),
-  /** `shared` union range (the seed) or `per-shape`, the known mistake that makes the sweep line jump. */
-  sweepRange: z.enum(['shared', 'per-shape']).default('shared'),
-  /** `inverse-transpose` normal matrix (the seed) or `model-basis`, the known mistake on squashed instances. */
-  rimNormal: z.enum(['inverse-transpose', 'model-basis']).default('inverse-transpose'),
-});
-
-export const Graph = z.discriminatedUnion('kind', [MaterialPlateGraph, MaterialProbeGraph, MaterialColorGraph, MaterialLedgerGraph, MaterialInstancesGraph, MaterialTerrainGraph, MaterialAtlasGraph, GtaoGraph, AuroraGraph, AuroraProbeGraph, LensFlareGraph, HologramGraph, SparkPoolGraph, FluidFireGraph]);
+/** A workload's graph: one of the registered mechanisms' parameter schemas, picked by `kind`. */
+export const Graph = z.discriminatedUnion('kind', MECHANISM_GRAPHS);
 export type Graph = z.infer<typeof Graph>;
 export type GraphKind = Graph['kind'];
 
@@ -468,22 +232,7 @@ export const WorkloadManifest = ManifestShape.superRefine((m, ctx) => {
   });
 export type WorkloadManifest = z.infer<typeof WorkloadManifest>;
 
-export const SKILL_OF_GRAPH: Record<GraphKind, Skill> = {
-  'material-plate': 'threejs-procedural-materials',
-  'material-probe': 'threejs-procedural-materials',
-  'material-color': 'threejs-procedural-materials',
-  'material-ledger': 'threejs-procedural-materials',
-  'material-instances': 'threejs-procedural-materials',
-  'material-terrain': 'threejs-procedural-materials',
-  'material-atlas': 'threejs-procedural-materials',
-  gtao: 'threejs-ambient-contact-shading',
-  'aurora-slab': 'threejs-procedural-vfx',
-  'aurora-probe': 'threejs-procedural-vfx',
-  'lens-flare': 'threejs-procedural-vfx',
-  hologram: 'threejs-procedural-vfx',
-  'spark-pool': 'threejs-procedural-vfx',
-  'fluid-fire': 'threejs-procedural-vfx',
-};
+export const SKILL_OF_GRAPH = Object.fromEntries(MECHANISMS.map((m) => [kindOf(m), m.skill])) as Record<MechanismKind, Skill>;
 
 /** Device-pixel size of the render targets a manifest asks for. */
 export function devicePixelSize(m: WorkloadManifest): { width: number; height: number } {
@@ -539,4 +288,5 @@ function checkOverrides(m: z.infer<typeof ManifestShape>, ctx: z.RefinementCtx):
   });
 }
 
-const GRAPH_SHAPES = { 'material-plate': MaterialPlateGraph.shape, 'material-probe': MaterialProbeGraph.shape, 'material-color': MaterialColorGraph.shape, 'material-ledger': MaterialLedgerGraph.shape, 'material-instances': MaterialInstancesGraph.shape, 'material-terrain': MaterialTerrainGraph.shape, 'material-atlas': MaterialAtlasGraph.shape, gtao: GtaoGraph.shape, 'aurora-slab': AuroraGraph.shape, 'aurora-probe': AuroraProbeGraph.shape, 'lens-flare': LensFlareGraph.shape, hologram: HologramGraph.shape, 'spark-pool': SparkPoolGraph.shape, 'fluid-fire': FluidFireGraph.shape } as const;
+/** Each kind's parameter names, for naming an override the graph does not have. */
+const GRAPH_SHAPES = Object.fromEntries(MECHANISMS.map((m) => [kindOf(m), m.graph.shape])) as Record<MechanismKind, object>;

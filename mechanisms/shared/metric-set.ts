@@ -15,6 +15,9 @@ export interface MetricInputs {
   primary: string;
 }
 
+/** What each mechanism's metrics module exports: its metrics, computed from the inputs into the set. */
+export type MechanismMetrics = (inputs: MetricInputs, out: MetricSet) => void;
+
 /** Collects metrics, and says why a metric could not be produced instead of inventing it. */
 export class MetricSet {
   readonly metrics: Record<string, MetricValue> = {};

@@ -14,38 +14,28 @@ import { buildMaterialPlate } from '../../mechanisms/material-plate/page/build.j
 import { buildMaterialProbe } from '../../mechanisms/material-probe/page/build.js';
 import { buildMaterialTerrain } from '../../mechanisms/material-terrain/page/build.js';
 import { buildSparkPool } from '../../mechanisms/spark-pool/page/build.js';
-import type { ArmOf, BuiltArm } from '../../mechanisms/shared/page/types.js';
+import type { MechanismKind } from '../../mechanisms/registry.js';
+import type { ArmBuilder, BuiltArm } from '../../mechanisms/shared/page/types.js';
 
-/** One builder per mechanism; the arm's graph kind picks it. */
+/** One builder per registered mechanism: a kind without its builder, or a builder of another kind's arm, does not compile. */
+const BUILDERS: { [K in MechanismKind]: ArmBuilder<K> } = {
+  'material-plate': buildMaterialPlate,
+  'material-probe': buildMaterialProbe,
+  'material-color': buildMaterialColor,
+  'material-ledger': buildMaterialLedger,
+  'material-instances': buildMaterialInstances,
+  'material-atlas': buildMaterialAtlas,
+  'material-terrain': buildMaterialTerrain,
+  gtao: buildGtao,
+  'aurora-slab': buildAuroraSlab,
+  'aurora-probe': buildAuroraProbe,
+  'lens-flare': buildLensFlare,
+  hologram: buildHologram,
+  'fluid-fire': buildFluidFire,
+  'spark-pool': buildSparkPool,
+};
+
+/** The arm's graph kind picks its mechanism's builder. */
 export function buildArm(renderer: WebGPURenderer, arm: PlannedArm): BuiltArm {
-  switch (arm.graph.kind) {
-    case 'material-plate':
-      return buildMaterialPlate(renderer, arm as ArmOf<'material-plate'>);
-    case 'material-probe':
-      return buildMaterialProbe(renderer, arm as ArmOf<'material-probe'>);
-    case 'material-color':
-      return buildMaterialColor(renderer, arm as ArmOf<'material-color'>);
-    case 'material-ledger':
-      return buildMaterialLedger(renderer, arm as ArmOf<'material-ledger'>);
-    case 'material-instances':
-      return buildMaterialInstances(renderer, arm as ArmOf<'material-instances'>);
-    case 'material-atlas':
-      return buildMaterialAtlas(renderer, arm as ArmOf<'material-atlas'>);
-    case 'material-terrain':
-      return buildMaterialTerrain(renderer, arm as ArmOf<'material-terrain'>);
-    case 'gtao':
-      return buildGtao(renderer, arm as ArmOf<'gtao'>);
-    case 'aurora-slab':
-      return buildAuroraSlab(renderer, arm as ArmOf<'aurora-slab'>);
-    case 'aurora-probe':
-      return buildAuroraProbe(renderer, arm as ArmOf<'aurora-probe'>);
-    case 'lens-flare':
-      return buildLensFlare(renderer, arm as ArmOf<'lens-flare'>);
-    case 'hologram':
-      return buildHologram(renderer, arm as ArmOf<'hologram'>);
-    case 'fluid-fire':
-      return buildFluidFire(renderer, arm as ArmOf<'fluid-fire'>);
-    case 'spark-pool':
-      return buildSparkPool(renderer, arm as ArmOf<'spark-pool'>);
-  }
+  return (BUILDERS[arm.graph.kind] as ArmBuilder<MechanismKind>)(renderer, arm as Parameters<ArmBuilder<MechanismKind>>[1]);
 }

@@ -1,4 +1,5 @@
-import type { GraphKind, WorkloadManifest } from '../../schemas/manifest.js';
+import type { WorkloadManifest } from '../../schemas/manifest.js';
+import type { MechanismKind } from '../../mechanisms/registry.js';
 import { scanValues, type ScanResult } from '../image/readback.js';
 import { primaryArmName } from '../run/arm-plan.js';
 import type { Measurement } from '../run/measure.js';
@@ -17,13 +18,14 @@ import { materialLedgerMetrics } from '../../mechanisms/material-ledger/metrics.
 import { materialPlateMetrics } from '../../mechanisms/material-plate/metrics.js';
 import { materialProbeMetrics } from '../../mechanisms/material-probe/metrics.js';
 import { materialTerrainMetrics } from '../../mechanisms/material-terrain/metrics.js';
-import { MetricSet, type MetricInputs } from '../../mechanisms/shared/metric-set.js';
+import { MetricSet, type MechanismMetrics } from '../../mechanisms/shared/metric-set.js';
 import { pipelineMetrics } from './pipeline-metrics.js';
 import { sparkPoolMetrics } from '../../mechanisms/spark-pool/metrics.js';
 import { sweepMetrics, type SweepOutcome } from './sweep-metrics.js';
 import { timingMetrics } from './timing-metrics.js';
 
-const MECHANISMS: Record<GraphKind, (inputs: MetricInputs, out: MetricSet) => void> = {
+/** Each registered mechanism's own metrics: a kind without them does not compile. */
+const MECHANISMS: { [K in MechanismKind]: MechanismMetrics } = {
   'material-plate': materialPlateMetrics,
   'material-probe': materialProbeMetrics,
   'material-color': materialColorMetrics,
@@ -41,7 +43,7 @@ const MECHANISMS: Record<GraphKind, (inputs: MetricInputs, out: MetricSet) => vo
 };
 
 /** The mechanism that computes a graph kind's own metrics from its inputs. */
-export const mechanismOf = (kind: GraphKind): ((inputs: MetricInputs, out: MetricSet) => void) => MECHANISMS[kind];
+export const mechanismOf = (kind: MechanismKind): MechanismMetrics => MECHANISMS[kind];
 
 export interface ComputedMetrics {
   set: MetricSet;

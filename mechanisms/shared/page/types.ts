@@ -31,4 +31,9 @@ export interface BuiltArm {
 
 export type GraphOf<K extends Graph['kind']> = Extract<Graph, { kind: K }>;
 export type ArmOf<K extends Graph['kind']> = PlannedArm & { graph: GraphOf<K> };
+/**
+ * What each mechanism's page module exports: given the renderer and one planned arm (its graph's
+ * parameters, declared features, device-pixel size and the manifest's seed), it builds the arm and
+ * returns its draw, readback views, pass descriptions and the facts read from the built objects.
+ */
 export type ArmBuilder<K extends Graph['kind']> = (renderer: WebGPURenderer, arm: ArmOf<K>) => BuiltArm;

@@ -1,0 +1,83 @@
+import { z } from 'zod';
+import { int, real } from '../../schemas/param-ranges.js';
+
+export const GtaoGraph = z.strictObject({
+  kind: z.literal('gtao'),
+  /**
+   * `wall-receiver` (hemisphere + sun), the same geometry lit by `direct-only` light or by
+   * `emissive-only` materials (AO must not change either), an `open-plane` with no occluder in
+   * radius, `thin-silhouette` slats floating far in front of a wall/floor crease, and
+   * `transparent-receiver` (a transparent box beside the opaque one).
+   */
+  scene: z.enum(['wall-receiver', 'direct-only', 'emissive-only', 'open-plane', 'thin-silhouette', 'transparent-receiver']),
+  samples: int(1, 64),
+  resolutionScale: real(0.1, 1),
+  radius: real(0.01, 10),
+  /**
+   * The radius in pixels instead of world units: the page sets radius = radiusPixels x the world
+   * size of one pixel at the nearest occluder (2 d tan(fov/2) / height), so "below a pixel" means
+   * the same at every resolution.
+   */
+  radiusPixels: real(0.001, 1000).optional(),
+  thickness: real(0.01, 10),
+  /** Camera path: the scene's `three-quarter` view or a `grazing` view a few degrees above the receiver. */
+  camera: z.enum(['three-quarter', 'grazing']).default('three-quarter'),
+  /** Camera near/far planes (the page refuses near >= far). */
+  near: real(1e-4, 10).default(0.1),
+  far: real(1, 1e6).default(50),
+  /** The seed tier the manifest claims; gated against the built graph, never applied to it. */
+  tier: z.enum(['none', 'full', 'balanced', 'constrained']).default('none'),
+  /**
+   * How an arm without the `ao` feature turns AO off: `rebuild` the output graph without it (the
+   * seed's rule), or `zero-strength`, the known mistake that keeps its passes in the graph.
+   */
+  aoBypass: z.enum(['rebuild', 'zero-strength']).default('rebuild'),
+  /**
+   * `candidate`: the comparison candidate (without `ao`) is built with the complete AO graph, drawn,
+   * then switched off at run time by `aoBypass`; the baseline is built without AO from the start.
+   */
+  toggleOff: z.enum(['none', 'candidate']).default('none'),
+  /**
+   * Temporal policy: `traa` enables GTAO's temporal rotation with a live TRAA resolve;
+   * `rotation-only` is the known mistake of rotating the pattern without TRAA.
+   */
+  temporal: z.enum(['off', 'traa', 'rotation-only']).default('off'),
+  /** On a camera cut: `rebuild` the TRAA node and output graph (the seed's rule), or the mistake of keeping its history. */
+  cameraCut: z.enum(['none', 'rebuild', 'keep-history']).default('none'),
+  /**
+   * How far the production graph is drawn: the complete `lit` image; only the AO `visibility`
+   * (scene pass -> GTAO -> reconstruction, shown fullscreen, no second lit pass); or only the
+   * depth(+normal) scene `prepass`. Comparison arms set it to isolate deltaSecondScene and deltaNormal.
+   */
+  drawUntil: z.enum(['lit', 'visibility', 'prepass']).default('lit'),
+  /** Known mistakes, each modelled so a negative test can catch it: AO as a final-colour multiply, ... */
+  aoComposition: z.enum(['indirect', 'final-multiply', 'display-multiply']).default('indirect'),
+  /**
+   * `hdr`: the lit HDR frame is the output; `display`: one output owner tone-maps it (Reinhard) and
+   * encodes sRGB, then a UI overlay is composited over the display-referred frame. `display-multiply`
+   * above is the mistake of multiplying that finished frame, UI included, by the visibility.
+   */
+  output: z.enum(['hdr', 'display']).default('hdr'),
+  /**
+   * Where occlusion comes from: `screen` GTAO (the production graph), or `authored-map`, the seed's
+   * first decision row: a static aoMap on every material and one forward scene render.
+   */
+  occlusion: z.enum(['screen', 'authored-map']).default('screen'),
+  /** `once` (the seed's single tone-map/output owner) or the mistake of the pipeline transforming the displayed frame `twice`. */
+  outputTransform: z.enum(['once', 'twice']).default('once'),
+  /** ... visibility read through each mesh's uv() instead of screenUV, ... */
+  aoSampling: z.enum(['screen-uv', 'mesh-uv']).default('screen-uv'),
+  /** ... and denoise() embedded in builtinAOContext instead of materialised once with rtt(). */
+  denoisePlacement: z.enum(['materialized', 'inline']).default('materialized'),
+  /**
+   * Physics scale: the scene is authored in metres and presented at sRender = 1 / metersPerWorldUnit
+   * render units per metre (geometry, camera and clip planes scaled). `radius` and `thickness` are
+   * metres converted to render units (`meters`, the seed's rule), or the mistake of applying them
+   * as `scene` units unchanged.
+   */
+  metersPerWorldUnit: real(1e-3, 1e3).default(1),
+  distanceUnits: z.enum(['meters', 'scene']).default('meters'),
+  /** An origin rebase: scene content moved by this many render units along x and z; `compensated` moves the camera with it, `uncompensated` is the mistake that does not. */
+  originOffset: real(-1e5, 1e5).default(0),
+  rebase: z.enum(['compensated', 'uncompensated']).default('compensated'),
+});

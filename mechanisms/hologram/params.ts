@@ -1,0 +1,25 @@
+import { z } from 'zod';
+import { real } from '../../schemas/param-ranges.js';
+
+/** Additive holographic rim shells: a two-shape handover, a far band probe and a squashed rim instance. */
+export const HologramGraph = z.strictObject({
+  kind: z.literal('hologram'),
+  /** Absolute elapsed time: the cycle index and sweep progress are read from it. */
+  timeSeconds: real(0, 1e4),
+  cameraDistance: real(2, 5000).default(5),
+  /** Camera elevation about the live sweep line (0: the eye on the line's plane). */
+  cameraElevationDeg: real(-85, 85).default(0),
+  /** Distance of the far shell whose scanlines must fade to the band mean. */
+  farDistance: real(10, 1e5).default(150),
+  /** Non-uniform scale of the rim-check instance. */
+  rimScaleX: real(0.001, 10).default(1.6),
+  rimScaleY: real(0.001, 10).default(0.6),
+  rimScaleZ: real(0.001, 10).default(1),
+  glitch: z.boolean().default(true),
+  /** `band-mean` (the seed: 0.25 for pow(fract(x), 3)) or `zero`, the known mistake that dims with distance. */
+  scanlineFade: z.enum(['band-mean', 'zero']).default('band-mean'),
+  /** `shared` union range (the seed) or `per-shape`, the known mistake that makes the sweep line jump. */
+  sweepRange: z.enum(['shared', 'per-shape']).default('shared'),
+  /** `inverse-transpose` normal matrix (the seed) or `model-basis`, the known mistake on squashed instances. */
+  rimNormal: z.enum(['inverse-transpose', 'model-basis']).default('inverse-transpose'),
+});

@@ -1,0 +1,44 @@
+import { z } from 'zod';
+import { int, real } from '../../schemas/param-ranges.js';
+
+export const MaterialIdentity = z.enum(['antique-gold', 'walnut', 'ebony', 'lava']);
+
+/** Extra parameters of `material-plate` (spread into its schema); all have defaults. */
+export const MATERIAL_PLATE_OPTIONS = {
+  /** Height bands of the filtered microstructure (Full 4, Budgeted 2, Minimum 1: Authored tiers). */
+  detailBands: int(1, 4).default(2),
+  /** Fade structural and height bands to their mean before they pass Nyquist of their projected footprint. */
+  bandLimit: z.boolean().default(true),
+  /**
+   * `material`: move the slope variance removed by band-limiting into alpha (the seed). `none`: no AA.
+   * `geometric-again`: the known mistake that also adds r185's geometric-normal roughness term,
+   * which getRoughness() already adds.
+   */
+  specularAA: z.enum(['material', 'none', 'geometric-again']).default('material'),
+  /** Authored calibration from removed slope variance to GGX alpha (seed: no universal multiplier). */
+  aaCalibration: real(0, 8).default(1),
+  /** Metalness of exposed gold. 1 is the seed's endpoint; anything else (e.g. 0.78) is the known fractional-metalness mistake. */
+  goldMetalness: real(0, 1).default(1),
+  /** `multiplied`: the known mistake of multiplying a second Fresnel lobe (1 + F_schlick) into colorNode. */
+  colorFresnel: z.enum(['none', 'multiplied']).default('none'),
+  /** Replace every identity's roughness (extremes 0 and 1). */
+  roughnessOverride: real(0, 1).optional(),
+  /** Peak lava emission in scene-linear HDR units at the hot end of its blackbody ramp (Authored). */
+  lavaEmission: real(0, 1000).default(8),
+  /** Plate tilt away from the camera; N.V = cos(angle) (grazing extremes). */
+  viewAngleDeg: real(0, 89).default(0),
+  /** Stylized palette policy: `palette` quantizes base colour to `paletteLevels` per channel, on top of the identity, touching no other slot. */
+  stylize: z.enum(['none', 'palette']).default('none'),
+  paletteLevels: int(2, 16).default(4),
+};
+
+export const MaterialPlateGraph = z.strictObject({
+  kind: z.literal('material-plate'),
+  identities: z.array(MaterialIdentity).min(1).max(2),
+  projection: z.enum(['uv', 'object', 'world']),
+  metersPerWorldUnit: real(1e-3, 1e3),
+  textureScaleMeters: real(1e-3, 100),
+  heightScaleMeters: real(0, 0.1),
+  f0ProbeIor: real(1, 3),
+  ...MATERIAL_PLATE_OPTIONS,
+});

@@ -1,0 +1,23 @@
+import { z } from 'zod';
+import { int, real } from '../../schemas/param-ranges.js';
+
+/** The coupled terrain/coast identities driven by one versioned field contract. */
+export const MaterialTerrainGraph = z.strictObject({
+  kind: z.literal('material-terrain'),
+  /** Version of the field contract the identities are keyed to (reported in the bundle). */
+  fieldVersion: int(1, 1_000_000),
+  metersPerWorldUnit: real(1e-3, 1e3),
+  /** Plate width in metres. */
+  extentMeters: real(1, 1e4),
+  waterRestElevationMeters: real(-100, 100),
+  /** Elevation above the water line that is wet sand (run-up envelope). */
+  wetBandMeters: real(0, 100),
+  /** Elevation above the wet band that is dry sand. */
+  beachBandMeters: real(0, 100),
+  /** Slope (rise over run) above which land is cliff rock. */
+  cliffSlope: real(0, 10),
+  /** Water-column depth beyond which submerged sand becomes reef. */
+  reefDepthMeters: real(0, 100),
+  /** Known mistake `material-noise`: wetness and water depth from material-local noise (a second coastline). */
+  coastSource: z.enum(['field', 'material-noise']).default('field'),
+});
