@@ -5,6 +5,7 @@ import { PageBuildResult, PageFrameBlock, PageReadback, PageRendererInfo, type F
 import { PageCallError } from '../browser/page-session.js';
 import { buildIdentity } from '../bundle/source-closure.js';
 import { effectiveGates } from '../gates/effective-gates.js';
+import { resolutionProblem } from './adapter-fit.js';
 import { planArms } from './arm-plan.js';
 import { nextBlockRounds } from './block-plan.js';
 import type { PhaseClock } from './job-phases.js';
@@ -85,12 +86,8 @@ export async function measure(session: RenderSession, harness: ReadbackIngest, m
   if (cached) note('reference-cache-hit', key!);
   let referenceMs = performance.now() - referenceStarted;
   const plan = cached ? { ...planned, arms: planned.arms.filter((a) => a !== referenceArm) } : planned;
-  const maxDim = info.limits.maxTextureDimension2D ?? 8192;
-  for (const arm of plan.arms) {
-    if (arm.width > maxDim || arm.height > maxDim) {
-      throw new MeasurementError(`arm ${arm.name} needs ${arm.width}x${arm.height}, beyond this adapter's maxTextureDimension2D ${maxDim}`, [arm.role === 'reference' ? 'sweep' : 'resolution']);
-    }
-  }
+  const tooLarge = resolutionProblem(manifest, info.limits.maxTextureDimension2D ?? 8192);
+  if (tooLarge) throw new MeasurementError(tooLarge.message, tooLarge.path);
   progress(0.05, 'building graph');
   const buildStarted = performance.now();
   const build = await session.call('build', [plan], PageBuildResult);
