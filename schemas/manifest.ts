@@ -294,20 +294,24 @@ export const ExplicitFramePolicy = z
     frames: FrameMode.optional(),
   })
   .refine((p) => p.minSamples <= p.maxSamples, { message: 'minSamples must not exceed maxSamples', path: ['minSamples'] });
-export type FramePolicy = z.infer<typeof ExplicitFramePolicy>;
+export type ExplicitFramePolicy = z.infer<typeof ExplicitFramePolicy>;
 
 /** Named trade-offs between measurement time and confidence. */
 export const FRAME_POLICY_PRESETS = {
   quick: { warmupFrames: 2, minSamples: 8, maxSamples: 40, maxSeconds: 10, targetRelativeHalfWidth: 0.1, confidence: 0.9 },
   standard: { warmupFrames: 6, minSamples: 16, maxSamples: 200, maxSeconds: 60, targetRelativeHalfWidth: 0.05, confidence: 0.95 },
   exhaustive: { warmupFrames: 12, minSamples: 50, maxSamples: 2000, maxSeconds: 300, targetRelativeHalfWidth: 0.02, confidence: 0.99 },
-} as const satisfies Record<string, FramePolicy>;
+} as const satisfies Record<string, ExplicitFramePolicy>;
 
-export const FramePolicy = z.union([ExplicitFramePolicy, z.strictObject({ mode: z.enum(['quick', 'standard', 'exhaustive']), frames: FrameMode.optional() })]);
-export type FramePolicyInput = z.infer<typeof FramePolicy>;
+/** A manifest's framePolicy as written: explicit numbers, or a preset by name. */
+export const FramePolicyInput = z.union([ExplicitFramePolicy, z.strictObject({ mode: z.enum(['quick', 'standard', 'exhaustive']), frames: FrameMode.optional() })]);
+export type FramePolicyInput = z.infer<typeof FramePolicyInput>;
 
-export function resolveFramePolicy(p: FramePolicyInput): FramePolicy & { frames: FrameMode } {
-  return 'mode' in p ? { ...FRAME_POLICY_PRESETS[p.mode], frames: p.frames ?? 'pipelined' } : { ...p, frames: p.frames ?? 'pipelined' };
+/** The policy a run samples under: every number set, the frame mode chosen, and where the numbers came from (`mode`). */
+export type ResolvedFramePolicy = Omit<ExplicitFramePolicy, 'frames'> & { mode: keyof typeof FRAME_POLICY_PRESETS | 'explicit'; frames: FrameMode };
+
+export function resolveFramePolicy(p: FramePolicyInput): ResolvedFramePolicy {
+  return 'mode' in p ? { ...FRAME_POLICY_PRESETS[p.mode], mode: p.mode, frames: p.frames ?? 'pipelined' } : { ...p, mode: 'explicit', frames: p.frames ?? 'pipelined' };
 }
 
 export const Comparison = z
@@ -428,7 +432,7 @@ const ManifestShape = z.strictObject({
     }),
     graph: Graph,
     features: uniqueFeatures,
-    framePolicy: FramePolicy,
+    framePolicy: FramePolicyInput,
     comparison: Comparison.optional(),
     sweep: Sweep.optional(),
     extremes: z.array(Extreme).max(SWEEP_LIMITS.maxExtremes).optional(),

@@ -134,7 +134,7 @@ export async function buildBundle(inp: BundleInputs): Promise<BuiltBundle> {
   const normative: [string, z.ZodType, unknown][] = [
     ['renderer-info.json', Files.RendererInfo, rendererInfo],
     ['pipeline-graph.json', Files.PipelineGraph, pipelineGraph(header, m, manifest.graph.kind)],
-    ['performance-envelope.json', Files.PerformanceEnvelope, performanceEnvelope(header, m, timing, manifest, computed.set, inp.adapterClass, adapter)],
+    ['performance-envelope.json', Files.PerformanceEnvelope, performanceEnvelope(header, m, timing, computed.set, inp.adapterClass, adapter)],
     ['frame-trace.json', Files.FrameTrace, frameTrace(header, m, manifest, adapter)],
     ['render-targets.json', Files.RenderTargets, { ...header, targets }],
     ['visual-errors.json', Files.VisualErrors, { ...header, comparisons: [] }],

@@ -3,7 +3,7 @@ import { mkdir, readFile, rename, rm, writeFile } from 'node:fs/promises';
 import path from 'node:path';
 import { CalibrationReport } from '../../schemas/calibration.js';
 import type { AdapterClass } from '../../schemas/bundle-files.js';
-import type { FramePolicy, WorkloadManifest } from '../../schemas/manifest.js';
+import type { ResolvedFramePolicy, WorkloadManifest } from '../../schemas/manifest.js';
 import { AA_GROUP, calibrationSummary, readAaRun, type AaRun } from '../run/calibration.js';
 import { MDE_POWER } from '../run/timing-analysis.js';
 import { json, measured as M, num } from './labels.js';
@@ -12,7 +12,7 @@ import { verifyBundle } from './verify-bundle.js';
 export const CALIBRATION_FILE = 'calibration.json';
 
 /** calibration.json for A/A runs already written under `runs/` of the calibration folder. */
-export function calibrationReport(input: { bundleId: string; manifest: WorkloadManifest; policy: FramePolicy; adapter: string; adapterClass: AdapterClass; runs: AaRun[] }): CalibrationReport {
+export function calibrationReport(input: { bundleId: string; manifest: WorkloadManifest; policy: ResolvedFramePolicy; adapter: string; adapterClass: AdapterClass; runs: AaRun[] }): CalibrationReport {
   const s = calibrationSummary(input.runs, input.policy);
   const confidence = num(input.policy.confidence, 'probability', 'Authored', 'manifest framePolicy confidence');
   const src = `${s.runs} A/A runs of ${input.manifest.id} (identical arms ${AA_GROUP.baseline} and ${AA_GROUP.candidate}), ${input.adapter}`;

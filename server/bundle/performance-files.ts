@@ -1,5 +1,5 @@
 import type { FrameTrace, PerformanceEnvelope } from '../../schemas/bundle-files.js';
-import { resolveFramePolicy, type WorkloadManifest } from '../../schemas/manifest.js';
+import type { WorkloadManifest } from '../../schemas/manifest.js';
 import type { MetricSet } from '../mechanisms/metric-set.js';
 import type { Measurement } from '../run/measure.js';
 import { MDE_POWER, type TimingAnalysis } from '../run/timing-analysis.js';
@@ -8,10 +8,10 @@ import { ifFinite, measured as M, num } from './labels.js';
 
 
 /** performance-envelope.json: per-arm timing, each driven statistic, and what precision cost. */
-export function performanceEnvelope(header: { schemaVersion: 2; bundleId: string }, m: Measurement, timing: TimingAnalysis, manifest: WorkloadManifest, metrics: MetricSet, adapterClass: PerformanceEnvelope['adapterClass'], adapter: string): PerformanceEnvelope {
+export function performanceEnvelope(header: { schemaVersion: 2; bundleId: string }, m: Measurement, timing: TimingAnalysis, metrics: MetricSet, adapterClass: PerformanceEnvelope['adapterClass'], adapter: string): PerformanceEnvelope {
   const src = `GPU timestamp queries (${m.info.timestampQuerySupported ? 'timestamp-query' : 'unsupported'}), ${adapter}`;
-  const policy = resolveFramePolicy(manifest.framePolicy);
-  const authored = (v: number, unit: string, field: string) => num(v, unit, 'Authored', 'mode' in manifest.framePolicy ? `framePolicy preset ${manifest.framePolicy.mode}: ${field}` : `manifest framePolicy.${field}`);
+  const { policy } = m.stop;
+  const authored = (v: number, unit: string, field: string) => num(v, unit, 'Authored', policy.mode === 'explicit' ? `manifest framePolicy.${field}` : `framePolicy preset ${policy.mode}: ${field}`);
   const confidence = (v: number) => num(v, 'probability', 'Authored', 'manifest framePolicy confidence');
   const widths = timing.groups.map((g) => g.achieved?.relativeHalfWidth ?? Infinity).filter(Number.isFinite);
   return {
@@ -20,7 +20,7 @@ export function performanceEnvelope(header: { schemaVersion: 2; bundleId: string
     timestampQuerySupported: m.info.timestampQuerySupported,
     compileMs: M(m.build.compileMs, 'ms', 'wall time of the first draw of every arm and view, pipeline compilation included'),
     framePolicy: {
-      mode: 'mode' in manifest.framePolicy ? manifest.framePolicy.mode : 'explicit',
+      mode: policy.mode,
       warmupFrames: authored(policy.warmupFrames, 'frames', 'warmupFrames'),
       minSamples: authored(policy.minSamples, 'frames', 'minSamples'),
       maxSamples: authored(policy.maxSamples, 'frames', 'maxSamples'),
@@ -89,7 +89,7 @@ export function performanceEnvelope(header: { schemaVersion: 2; bundleId: string
       ...(widths.length ? { worstRelativeHalfWidth: M(Math.max(...widths), 'ratio', 'widest relative CI half-width over the driven statistics') } : {}),
     },
     harness: {
-      frameMode: m.frameMode,
+      frameMode: policy.frames,
       blocks: M(m.blocks.length, 'calls', 'page calls of the sampling phase'),
       gpuMsSum: M(timing.gpuMsSum, 'ms', `sum of per-frame GPU timestamp time, ${src}`),
       wallMsSampling: M(m.samplingWallMs, 'ms', 'wall time of the sampling phase, driver round trips included'),
@@ -115,7 +115,7 @@ export function frameTrace(header: { schemaVersion: 2; bundleId: string }, m: Me
       arm: s.arm,
       ...(s.gpuMs !== null ? { gpuMs: M(s.gpuMs, 'ms', src) } : {}),
       cpuMs: M(s.cpuMs, 'ms', 'page wall time of the draw call: encoding and submission'),
-      wallMs: M(s.wallMs, 'ms', m.frameMode === 'isolated' ? 'page wall time from this frame\'s turn to the queue drained' : 'page wall time from this frame\'s turn to the next frame\'s (the last frame: to its block\'s timestamps resolved)'),
+      wallMs: M(s.wallMs, 'ms', m.stop.policy.frames === 'isolated' ? 'page wall time from this frame\'s turn to the queue drained' : 'page wall time from this frame\'s turn to the next frame\'s (the last frame: to its block\'s timestamps resolved)'),
       passes: s.passes.map((p) => ({ uid: p.uid, ms: M(p.ms, 'ms', src) })),
     })),
   };

@@ -1,7 +1,7 @@
 import { readFile } from 'node:fs/promises';
 import path from 'node:path';
 import type { AdapterClass, FrameTrace, PerformanceEnvelope } from '../../schemas/bundle-files.js';
-import { WorkloadManifest, type FramePolicy } from '../../schemas/manifest.js';
+import { WorkloadManifest, type ResolvedFramePolicy } from '../../schemas/manifest.js';
 import { sha256 } from '../bundle/digest.js';
 import { clopperPearson } from '../stats/confidence-sequence.js';
 import { median } from '../stats/statistics.js';
@@ -98,7 +98,7 @@ export async function runCalibration(runtime: RenderRuntime, manifest: WorkloadM
 }
 
 /** Frame counts the MDE table covers: doubling from the minimum to four times the cap, the cap itself included. */
-export function mdeFrameCounts(policy: FramePolicy): number[] {
+export function mdeFrameCounts(policy: ResolvedFramePolicy): number[] {
   const counts = new Set<number>([policy.maxSamples]);
   for (let f = Math.max(2, policy.minSamples); f <= 4 * policy.maxSamples; f *= 2) counts.add(f);
   return [...counts].sort((a, b) => a - b);
@@ -120,7 +120,7 @@ export interface CalibrationSummary {
  * every run's round deltas about that run's own median (pooled, so drift between runs does not
  * widen it).
  */
-export function calibrationSummary(runs: readonly AaRun[], policy: FramePolicy): CalibrationSummary {
+export function calibrationSummary(runs: readonly AaRun[], policy: ResolvedFramePolicy): CalibrationSummary {
   const falseDecisions = runs.filter((r) => r.decided).length;
   const pooled = runs.flatMap((r) => {
     const m = r.units.length > 0 ? median(r.units) : 0;

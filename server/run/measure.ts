@@ -1,6 +1,6 @@
 import { z } from 'zod';
 import type { ArmPlan } from '../../schemas/arm-plan.js';
-import { resolveFramePolicy, type WorkloadManifest } from '../../schemas/manifest.js';
+import { resolveFramePolicy, type ResolvedFramePolicy, type WorkloadManifest } from '../../schemas/manifest.js';
 import { PageBuildResult, PageFrameBlock, PageReadback, PageRendererInfo, type FrameMode, type PageSample } from '../../schemas/page-protocol.js';
 import { PageCallError } from '../browser/page-session.js';
 import { buildIdentity } from '../bundle/source-closure.js';
@@ -27,8 +27,8 @@ export interface Measurement {
   samples: (PageSample & { round: number; group: number; position: number; block: number })[];
   /** Page calls of the sampling phase: each renders the rounds up to the next look as one block of frames. */
   blocks: { frames: number; wallMs: number; resolves: number }[];
-  frameMode: FrameMode;
-  stop: { reason: StopReason; seconds: number; groups: GroupStop[] };
+  /** Why sampling stopped, each group's stop and interval, and the policy (resolved once, here) they were decided under. */
+  stop: { reason: StopReason; seconds: number; policy: ResolvedFramePolicy; groups: GroupStop[] };
   samplingWallMs: number;
   readbacks: ReadbackBytes[];
   /** The sweep reference, rendered here or reused from the cache by content hash. */
@@ -172,10 +172,9 @@ export async function measure(session: RenderSession, harness: ReadbackIngest, m
       build,
       groups,
       samples,
-      stop: { reason, seconds: samplingWallMs / 1000, groups: groupStops },
+      stop: { reason, seconds: samplingWallMs / 1000, policy, groups: groupStops },
       samplingWallMs,
       blocks,
-      frameMode: policy.frames,
       readbacks: [...readbacks, ...(cached ?? [])],
       reference: key ? { key, hit: cached !== null } : null,
       events,

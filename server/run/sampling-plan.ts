@@ -1,5 +1,5 @@
 import type { ArmPlan } from '../../schemas/arm-plan.js';
-import type { FramePolicy, GateComparison } from '../../schemas/manifest.js';
+import type { ResolvedFramePolicy, GateComparison } from '../../schemas/manifest.js';
 import { compareInterval, type Threshold } from '../gates/evaluate-gates.js';
 import { medianConfidenceSequence, seededCoin, type MedianSequenceInterval } from '../stats/confidence-sequence.js';
 import { median, precisionReached } from '../stats/statistics.js';
@@ -65,7 +65,7 @@ export function lookFrames(groups: readonly { g: TimingGroup; i: number }[], see
 export const framesPerArmPerRound = (g: TimingGroup) => (g.baseline === null ? 4 : 2);
 
 /** The most units a group can collect under the frame cap: one delta per round of a pair, one per frame of a single arm. */
-export const horizonUnits = (g: TimingGroup, policy: FramePolicy) => (g.baseline === null ? policy.maxSamples : Math.ceil(policy.maxSamples / framesPerArmPerRound(g)));
+export const horizonUnits = (g: TimingGroup, policy: ResolvedFramePolicy) => (g.baseline === null ? policy.maxSamples : Math.ceil(policy.maxSamples / framesPerArmPerRound(g)));
 
 const byRound = (samples: readonly TimedSample[], group: number) => {
   const rounds = new Map<number, TimedSample[]>();
@@ -144,7 +144,7 @@ const decided = (ci: MedianSequenceInterval, t: Threshold) => compareInterval(ci
  * gates insufficient, not PASS). Because the sequence covers the median at every look at once,
  * stopping on the first decided look keeps the declared confidence (see confidence-sequence.ts).
  */
-export function decideStop(input: { values: readonly number[]; framesPerArm: number; elapsedSeconds: number; policy: FramePolicy; horizon: number; thresholds?: TimingGroup['thresholds'] }): StopDecision {
+export function decideStop(input: { values: readonly number[]; framesPerArm: number; elapsedSeconds: number; policy: ResolvedFramePolicy; horizon: number; thresholds?: TimingGroup['thresholds'] }): StopDecision {
   const { values, framesPerArm, elapsedSeconds, policy } = input;
   const ci = values.length >= 1 ? medianConfidenceSequence(values, { confidence: policy.confidence, horizon: input.horizon }) : undefined;
   if (framesPerArm >= policy.minSamples && ci) {
@@ -174,7 +174,7 @@ export interface GroupStop {
  */
 export async function sampleUntilStopped<F extends { gpuMs: number | null }>(input: {
   groups: readonly TimingGroup[];
-  policy: FramePolicy;
+  policy: ResolvedFramePolicy;
   seed: number;
   roundsPerLook: number | ((roundsDone: number, active: readonly TimingGroup[]) => number);
   render: (arms: string[]) => Promise<F[]>;

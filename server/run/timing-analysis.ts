@@ -1,4 +1,4 @@
-import { resolveFramePolicy, type FramePolicy, type WorkloadManifest } from '../../schemas/manifest.js';
+import type { ResolvedFramePolicy, WorkloadManifest } from '../../schemas/manifest.js';
 import { medianConfidenceSequence, minimumDetectableEffect, type MedianSequenceInterval } from '../stats/confidence-sequence.js';
 import { coefficientOfVariation, mean, quantile, ratioBounds, relativeHalfWidth } from '../stats/statistics.js';
 import type { GroupStop, Measurement } from './measure.js';
@@ -56,7 +56,7 @@ export interface TimingAnalysis {
 }
 
 /** Frame times of one arm: descriptive statistics and the median's confidence sequence. */
-export function armSummary(times: readonly number[], policy: FramePolicy): ArmSummary {
+export function armSummary(times: readonly number[], policy: ResolvedFramePolicy): ArmSummary {
   return {
     n: times.length,
     mean: mean(times),
@@ -74,7 +74,7 @@ export function armSummary(times: readonly number[], policy: FramePolicy): ArmSu
  * At the run's frame cap the sequence is the one the run used; a larger count projects a run whose
  * cap (and so whose sequence) is that count.
  */
-export function groupMde(units: readonly number[], g: TimingGroup, framesPerArm: number, policy: FramePolicy): number {
+export function groupMde(units: readonly number[], g: TimingGroup, framesPerArm: number, policy: ResolvedFramePolicy): number {
   const n = g.baseline === null ? framesPerArm : Math.floor(framesPerArm / framesPerArmPerRound(g));
   const horizon = Math.max(n, g.baseline === null ? policy.maxSamples : Math.ceil(policy.maxSamples / framesPerArmPerRound(g)));
   return minimumDetectableEffect(units, n, { confidence: policy.confidence, horizon, power: MDE_POWER });
@@ -100,7 +100,7 @@ export function deltaShare(metric: string, referenceMetric: string, delta: { uni
 /** Final statistics: the intervals the stop rule decided on, the position effect and what more frames would buy. */
 export function analyseTiming(m: Measurement, manifest: WorkloadManifest): TimingAnalysis {
   const samples = m.samples as TimedSample[];
-  const policy = resolveFramePolicy(manifest.framePolicy);
+  const { policy } = m.stop;
   const arms = m.plan.arms
     .filter((a) => a.timed)
     .map((a) => {

@@ -1,6 +1,6 @@
 import { readFileSync } from 'node:fs';
 import { describe, expect, it } from 'vitest';
-import { WorkloadManifest, type FramePolicy } from '../../schemas/manifest.js';
+import { WorkloadManifest, type ResolvedFramePolicy } from '../../schemas/manifest.js';
 import { aaManifest, calibrationSummary, mdeFrameCounts, type AaRun } from '../../server/run/calibration.js';
 import { clopperPearson } from '../../server/stats/confidence-sequence.js';
 
@@ -42,7 +42,7 @@ describe('clopperPearson', () => {
 });
 
 describe('calibrationSummary', () => {
-  const policy: FramePolicy = { warmupFrames: 0, minSamples: 16, maxSamples: 80, maxSeconds: 40, targetRelativeHalfWidth: 0.1, confidence: 0.95 };
+  const policy: ResolvedFramePolicy = { mode: 'explicit', frames: 'pipelined', warmupFrames: 0, minSamples: 16, maxSamples: 80, maxSeconds: 40, targetRelativeHalfWidth: 0.1, confidence: 0.95 };
   const run = (decided: boolean, offset: number, first: number): AaRun => ({
     bundleId: 'b',
     dir: '/x',

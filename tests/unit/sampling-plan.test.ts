@@ -1,6 +1,6 @@
 import { describe, it, expect } from 'vitest';
 import { roundOrder, lookFrames, framesPerArmPerRound, horizonUnits, roundDeltas, positionEffect, armTimes, groupValues, decideStop, type TimedSample, type TimingGroup } from '../../server/run/sampling-plan.js';
-import type { FramePolicy } from '../../schemas/manifest.js';
+import type { ResolvedFramePolicy } from '../../schemas/manifest.js';
 
 const pair: TimingGroup = { metric: 'delta', baseline: 'base', candidate: 'cand', thresholds: [] };
 const solo: TimingGroup = { metric: 'solo.p50', baseline: null, candidate: 'solo', thresholds: [] };
@@ -104,7 +104,7 @@ describe('positionEffect', () => {
 });
 
 describe('decideStop', () => {
-  const policy: FramePolicy = { warmupFrames: 0, minSamples: 8, maxSamples: 40, maxSeconds: 20, targetRelativeHalfWidth: 0.05, confidence: 0.95 };
+  const policy: ResolvedFramePolicy = { mode: 'explicit', frames: 'pipelined', warmupFrames: 0, minSamples: 8, maxSamples: 40, maxSeconds: 20, targetRelativeHalfWidth: 0.05, confidence: 0.95 };
   const horizon = 20;
   // 20 units at horizon 20 and 95%: the sequence is [X_(4), X_(17)] (medianSequenceRanks)
   // tight: 9.9..10.1, median 10, so the half-width is at most 0.1 and the relative half-width at most 0.01 <= 0.05
@@ -170,7 +170,7 @@ describe('decideStop', () => {
 });
 
 describe('decideStop on gate thresholds', () => {
-  const policy: FramePolicy = { warmupFrames: 0, minSamples: 4, maxSamples: 400, maxSeconds: 60, targetRelativeHalfWidth: 0.001, confidence: 0.95 };
+  const policy: ResolvedFramePolicy = { mode: 'explicit', frames: 'pipelined', warmupFrames: 0, minSamples: 4, maxSamples: 400, maxSeconds: 60, targetRelativeHalfWidth: 0.001, confidence: 0.95 };
   it('stops once every gate on the statistic is decided, even before the precision target', () => {
     // 40 units 9..11: the sequence [~9.5, ~10.5] is far from the 0.1% precision target but wholly above 2
     const values = Array.from({ length: 40 }, (_, i) => 9 + (i % 21) / 10);

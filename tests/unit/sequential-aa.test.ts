@@ -1,5 +1,5 @@
 import { describe, it, expect } from 'vitest';
-import type { FramePolicy } from '../../schemas/manifest.js';
+import type { ResolvedFramePolicy } from '../../schemas/manifest.js';
 import { groupValues, sampleUntilStopped, type TimingGroup } from '../../server/run/sampling-plan.js';
 import { groupMde } from '../../server/run/timing-analysis.js';
 import { mulberry32 } from '../../server/stats/statistics.js';
@@ -10,7 +10,7 @@ import { mulberry32 } from '../../server/stats/statistics.js';
  * (a linear creep plus a slow oscillation), a first frame per round 0.9 ms slower whichever arm
  * it is, and heavy tails (Student t with 3 degrees of freedom plus 3% spikes of several ms).
  */
-const policy: FramePolicy = { warmupFrames: 0, minSamples: 16, maxSamples: 80, maxSeconds: 40, targetRelativeHalfWidth: 0.1, confidence: 0.95 };
+const policy: ResolvedFramePolicy = { mode: 'explicit', frames: 'pipelined', warmupFrames: 0, minSamples: 16, maxSamples: 80, maxSeconds: 40, targetRelativeHalfWidth: 0.1, confidence: 0.95 };
 // The gates of the A/A manifest the problem was found with: timing > 0 and timing < 0.
 const group: TimingGroup = { metric: 'aa', baseline: 'a', candidate: 'b', thresholds: [{ comparison: '>', value: 0 }, { comparison: '<', value: 0 }] };
 

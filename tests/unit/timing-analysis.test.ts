@@ -1,9 +1,9 @@
 import { describe, expect, it } from 'vitest';
-import type { FramePolicy } from '../../schemas/manifest.js';
+import type { ResolvedFramePolicy } from '../../schemas/manifest.js';
 import { armSummary } from '../../server/run/timing-analysis.js';
 import { medianConfidenceSequence } from '../../server/stats/confidence-sequence.js';
 
-const policy = (confidence: number): FramePolicy => ({ warmupFrames: 0, minSamples: 4, maxSamples: 40, maxSeconds: 10, targetRelativeHalfWidth: 0.1, confidence });
+const policy = (confidence: number): ResolvedFramePolicy => ({ mode: 'explicit', frames: 'pipelined', warmupFrames: 0, minSamples: 4, maxSamples: 40, maxSeconds: 10, targetRelativeHalfWidth: 0.1, confidence });
 
 describe('armSummary', () => {
   it('summarizes hand-computed values', () => {
