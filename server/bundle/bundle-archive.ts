@@ -2,9 +2,10 @@ import { readdir } from 'node:fs/promises';
 import path from 'node:path';
 import { Transform, type Readable } from 'node:stream';
 import * as tar from 'tar';
+import type { BundleFileName } from '../../schemas/bundle-layout.js';
 import type { EvidenceManifest } from '../../schemas/evidence-manifest.js';
 
-export const ENVELOPE = 'evidence-manifest.json';
+export const ENVELOPE = 'evidence-manifest.json' satisfies BundleFileName;
 
 /** What an archive of a bundle holds: the envelope and every file it lists as captured. */
 export function archivedFiles(envelope: EvidenceManifest): string[] {

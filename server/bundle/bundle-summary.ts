@@ -1,7 +1,7 @@
 import type { BundleSummary } from '../../schemas/api.js';
 import type { GateResult } from '../../schemas/bundle-files.js';
 import type { EvidenceManifest } from '../../schemas/evidence-manifest.js';
-import { WorkloadManifest } from '../../schemas/manifest.js';
+import type { WorkloadManifest } from '../../schemas/manifest.js';
 import { gatePoint } from '../gates/baseline-regressions.js';
 import type { RunResult } from '../run/run-workload.js';
 import { adapterLabel } from './adapter-class.js';
@@ -43,7 +43,5 @@ export function summarizeBundle(run: RunResult, manifest: WorkloadManifest, jobI
 
 /** The index row of a bundle read back from its folder (a CI run's upload, a static report), measured by the producer it records. */
 export function summarizeBundleContents(b: BundleContents, jobId: string | null = null): BundleSummary {
-  const workload = WorkloadManifest.safeParse(b.workload);
-  if (!workload.success) throw new Error(`workload-manifest.json ${workload.error.issues[0]?.path.join('.')}: ${workload.error.issues[0]?.message}`);
-  return summaryOf({ bundleId: b.envelope.bundleId, manifest: workload.data, envelope: b.envelope, gates: b.gates.gates, adapter: adapterLabel(b.renderer), jobId, workerId: b.session.producer.workerId });
+  return summaryOf({ bundleId: b.envelope.bundleId, manifest: b.workload, envelope: b.envelope, gates: b.gates.gates, adapter: adapterLabel(b.renderer), jobId, workerId: b.session.producer.workerId });
 }

@@ -1,15 +1,17 @@
 import { randomBytes } from 'node:crypto';
 import { mkdir, readFile, rename, rm, writeFile } from 'node:fs/promises';
 import path from 'node:path';
+import type { BundleFileName } from '../../schemas/bundle-layout.js';
 import { CalibrationReport } from '../../schemas/calibration.js';
 import type { AdapterClass } from '../../schemas/bundle-files.js';
 import type { ResolvedFramePolicy, WorkloadManifest } from '../../schemas/manifest.js';
 import { AA_GROUP, calibrationSummary, readAaRun, type AaRun } from '../run/calibration.js';
 import { MDE_POWER } from '../run/timing-analysis.js';
+import { BundleFileError, readBundleFile } from './bundle-file.js';
 import { json, measured as M, num } from './labels.js';
 import { verifyBundle } from './verify-bundle.js';
 
-export const CALIBRATION_FILE = 'calibration.json';
+export const CALIBRATION_FILE = 'calibration.json' satisfies BundleFileName;
 
 /** calibration.json for A/A runs already written under `runs/` of the calibration folder. */
 export function calibrationReport(input: { bundleId: string; manifest: WorkloadManifest; policy: ResolvedFramePolicy; adapter: string; adapterClass: AdapterClass; runs: AaRun[] }): CalibrationReport {
@@ -86,11 +88,10 @@ export async function writeCalibration(outDir: string, bundleId: string, fill: (
 export async function verifyCalibration(dir: string): Promise<{ ok: boolean; problems: string[] }> {
   let report: CalibrationReport;
   try {
-    const parsed = CalibrationReport.safeParse(JSON.parse(await readFile(path.join(dir, CALIBRATION_FILE), 'utf8')));
-    if (!parsed.success) return { ok: false, problems: parsed.error.issues.map((i) => `${CALIBRATION_FILE} ${i.path.join('.')}: ${i.message}`) };
-    report = parsed.data;
+    report = await readBundleFile(dir, CALIBRATION_FILE);
   } catch (err) {
-    return { ok: false, problems: [`${CALIBRATION_FILE} unreadable: ${(err as Error).message}`] };
+    if (err instanceof BundleFileError) return { ok: false, problems: err.problems };
+    throw err;
   }
   const problems: string[] = [];
   let decided = 0;

@@ -1,23 +1,10 @@
 import { readFile } from 'node:fs/promises';
-import type { z } from 'zod';
-import * as Files from '../../schemas/bundle-files.js';
-import { EvidenceManifest } from '../../schemas/evidence-manifest.js';
+import { isBundleFileName, type BundleFile, type BundleFileName } from '../../schemas/bundle-layout.js';
+import type { EvidenceManifest } from '../../schemas/evidence-manifest.js';
 import { claimVerdicts } from '../gates/claim-verdicts.js';
+import { BundleFileError, parseBundleFile, readBundleFile } from './bundle-file.js';
 import { resolveInside } from './confined-path.js';
 import { sha256 } from './digest.js';
-
-const NORMATIVE: Record<string, z.ZodType> = {
-  'renderer-info.json': Files.RendererInfo,
-  'pipeline-graph.json': Files.PipelineGraph,
-  'performance-envelope.json': Files.PerformanceEnvelope,
-  'frame-trace.json': Files.FrameTrace,
-  'render-targets.json': Files.RenderTargets,
-  'visual-errors.json': Files.VisualErrors,
-  'mechanism-metrics.json': Files.MechanismMetrics,
-  'gates.json': Files.GatesFile,
-  'capture-session.json': Files.CaptureSessionDocument,
-  'write-ledger.json': Files.WriteLedger,
-};
 
 export interface Verification {
   ok: boolean;
@@ -29,9 +16,7 @@ export interface Verification {
  * Claim verdicts are rolled up from gates, never written by hand: roll gates.json up again, with
  * the adapter renderer-info.json records, and name every claim whose verdict differs.
  */
-function claimMismatches(envelope: EvidenceManifest, parsed: Map<string, unknown>): string[] {
-  const gates = parsed.get('gates.json') as Files.GatesFile | undefined;
-  const info = parsed.get('renderer-info.json') as Files.RendererInfo | undefined;
+function claimMismatches(envelope: EvidenceManifest, gates: BundleFile<'gates.json'> | undefined, info: BundleFile<'renderer-info.json'> | undefined): string[] {
   if (!gates || !info) return [];
   const derived = claimVerdicts(gates.gates, { adapterClass: info.adapterClass, timestampQuerySupported: info.timestampQuerySupported });
   const claims = new Set([...Object.keys(derived), ...Object.keys(envelope.claimVerdicts)]) as Set<keyof typeof derived>;
@@ -40,20 +25,17 @@ function claimMismatches(envelope: EvidenceManifest, parsed: Map<string, unknown
     .map((c) => `claimVerdicts.${c}: the envelope says ${envelope.claimVerdicts[c] ?? 'nothing'}, gates.json rolls up to ${derived[c] ?? 'nothing'}`);
 }
 
-/** Re-read every listed file, re-hash it, validate the envelope and normative files, and re-derive the claim verdicts. */
+/** Re-read every listed file, re-hash it, validate the envelope and every file of a known schema, and re-derive the claim verdicts. */
 export async function verifyBundle(dir: string): Promise<Verification> {
   const problems: string[] = [];
   let envelope: EvidenceManifest;
-  const envelopeFile = await resolveInside(dir, 'evidence-manifest.json');
-  if ('refused' in envelopeFile) return { ok: false, problems: [`evidence-manifest.json ${envelopeFile.refused === 'missing' ? 'missing' : 'escapes the bundle folder'}`] };
   try {
-    const parsed = EvidenceManifest.safeParse(JSON.parse(await readFile(envelopeFile.file, 'utf8')));
-    if (!parsed.success) return { ok: false, problems: parsed.error.issues.map((i) => `evidence-manifest.json ${i.path.join('.')}: ${i.message}`) };
-    envelope = parsed.data;
+    envelope = await readBundleFile(dir, 'evidence-manifest.json');
   } catch (err) {
-    return { ok: false, problems: [`evidence-manifest.json unreadable: ${(err as Error).message}`] };
+    if (err instanceof BundleFileError) return { ok: false, problems: err.problems };
+    throw err;
   }
-  const parsed = new Map<string, unknown>();
+  const parsed: { [N in BundleFileName]?: BundleFile<N> } = {};
   for (const f of envelope.files) {
     if (f.status !== 'captured') continue;
     // A listed path or symlink that leads out of the folder is reported, never followed.
@@ -71,17 +53,14 @@ export async function verifyBundle(dir: string): Promise<Verification> {
     }
     if (body.byteLength !== f.byteLength) problems.push(`${f.path}: ${body.byteLength} bytes, envelope says ${f.byteLength}`);
     if (sha256(body) !== f.sha256) problems.push(`${f.path}: sha256 differs from the envelope`);
-    const schema = NORMATIVE[f.path];
-    if (schema) {
-      try {
-        const r = schema.safeParse(JSON.parse(body.toString('utf8')));
-        if (!r.success) problems.push(`${f.path}: ${r.error.issues[0]?.path.join('.')}: ${r.error.issues[0]?.message}`);
-        else parsed.set(f.path, r.data);
-      } catch {
-        problems.push(`${f.path}: not JSON`);
-      }
+    if (!isBundleFileName(f.path)) continue;
+    try {
+      (parsed as Record<string, unknown>)[f.path] = parseBundleFile(f.path, body);
+    } catch (err) {
+      if (!(err instanceof BundleFileError)) throw err;
+      problems.push(...err.problems);
     }
   }
-  problems.push(...claimMismatches(envelope, parsed));
+  problems.push(...claimMismatches(envelope, parsed['gates.json'], parsed['renderer-info.json']));
   return { ok: problems.length === 0, problems, envelope };
 }

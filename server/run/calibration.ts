@@ -1,7 +1,8 @@
 import { readFile } from 'node:fs/promises';
 import path from 'node:path';
-import type { AdapterClass, FrameTrace, PerformanceEnvelope } from '../../schemas/bundle-files.js';
+import type { AdapterClass, PerformanceEnvelope } from '../../schemas/bundle-files.js';
 import { WorkloadManifest, type ResolvedFramePolicy } from '../../schemas/manifest.js';
+import { readBundleFile } from '../bundle/bundle-file.js';
 import { sha256 } from '../bundle/digest.js';
 import { clopperPearson } from '../stats/confidence-sequence.js';
 import { median } from '../stats/statistics.js';
@@ -53,8 +54,6 @@ export interface AaRun {
   framePolicy: PerformanceEnvelope['framePolicy'];
 }
 
-const readJson = async <T>(file: string) => JSON.parse(await readFile(file, 'utf8')) as T;
-
 /** Decided when the reported interval excludes 0; an absent end is unbounded. */
 export function intervalExcludesZero(stat: PerformanceEnvelope['statistics'][number]): boolean {
   const i = stat.interval;
@@ -63,8 +62,8 @@ export function intervalExcludesZero(stat: PerformanceEnvelope['statistics'][num
 
 /** Read one A/A bundle: its interval and stop from performance-envelope.json, its round deltas re-derived from frame-trace.json. */
 export async function readAaRun(dir: string): Promise<AaRun> {
-  const perf = await readJson<PerformanceEnvelope>(path.join(dir, 'performance-envelope.json'));
-  const trace = await readJson<FrameTrace>(path.join(dir, 'frame-trace.json'));
+  const perf = await readBundleFile(dir, 'performance-envelope.json');
+  const trace = await readBundleFile(dir, 'frame-trace.json');
   const stat = perf.statistics.find((s) => s.metric === AA_GROUP.metric);
   if (!stat) throw new Error(`${dir}: performance-envelope.json has no ${AA_GROUP.metric} statistic`);
   const samples: TimedSample[] = trace.samples.map((s) => ({ arm: s.arm, group: s.group.value, round: s.round.value, position: s.position.value, gpuMs: s.gpuMs?.value ?? null }));

@@ -5,10 +5,12 @@ import type { Readable } from 'node:stream';
 import type { FastifyPluginAsyncZod } from 'fastify-type-provider-zod';
 import { z } from 'zod';
 import { ApiError, BundleDetail, BundleRefused, BundleSummary, BundleUploaded } from '../../../schemas/api.js';
+import type { BundleFile } from '../../../schemas/bundle-layout.js';
 import { ArchiveRefused, archivedFiles, bundleArchive, ENVELOPE, filesUnder, unpackBundleArchive } from '../../bundle/bundle-archive.js';
 import { summarizeBundleContents } from '../../bundle/bundle-summary.js';
 import { resolveInside } from '../../bundle/confined-path.js';
 import { sha256 } from '../../bundle/digest.js';
+import { BundleFileError, readBundleFile } from '../../bundle/bundle-file.js';
 import { readBundle } from '../../bundle/read-bundle.js';
 import { verifyBundle } from '../../bundle/verify-bundle.js';
 import type { AppDeps } from '../app.js';
@@ -48,9 +50,13 @@ export const bundleRoutes: FastifyPluginAsyncZod<AppDeps> = async (app, { store 
       const refuse = () => reply.code(404).send({ error: `bundle ${summary.id} lists no file ${wanted}` });
       // Two fences: only paths the envelope lists are served, and only where they really lie inside the
       // bundle folder (no `..`, no symlink out): nothing else under the data folder is reachable.
-      const envelopeFile = await resolveInside(dir, ENVELOPE);
-      if ('refused' in envelopeFile) return refuse();
-      const envelope = JSON.parse(await readFile(envelopeFile.file, 'utf8')) as { files: { path: string; status: string }[] };
+      let envelope: BundleFile<typeof ENVELOPE>;
+      try {
+        envelope = await readBundleFile(dir, ENVELOPE);
+      } catch (err) {
+        if (err instanceof BundleFileError) return reply.code(409).send({ error: `bundle ${summary.id} is corrupt: ${err.message}` });
+        throw err;
+      }
       const listed = wanted === ENVELOPE || envelope.files.some((f) => f.path === wanted && f.status === 'captured');
       if (!listed) return refuse();
       const located = await resolveInside(dir, wanted);

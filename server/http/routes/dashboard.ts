@@ -1,11 +1,8 @@
-import { readFile } from 'node:fs/promises';
-import path from 'node:path';
 import type { FastifyPluginAsyncZod } from 'fastify-type-provider-zod';
 import { z } from 'zod';
-import type { RenderTargets } from '../../../schemas/bundle-files.js';
-import type { EvidenceManifest } from '../../../schemas/evidence-manifest.js';
 import { errorHeatmap } from '../../image/error-metrics.js';
 import { heatmapPng } from '../../image/heatmap-png.js';
+import { readBundleFile } from '../../bundle/bundle-file.js';
 import { readStoredTexels } from '../../bundle/render-target-files.js';
 import { readBundle, type BundleContents } from '../../bundle/read-bundle.js';
 import { bundlePage } from '../../dashboard/bundle-page.js';
@@ -46,7 +43,7 @@ export const dashboardRoutes: FastifyPluginAsyncZod<AppDeps> = async (app, { sto
     if (!a || !b) return reply.code(404).type('text/plain').send(`no bundle ${a ? req.query.b : req.query.a}`);
     // Listing images needs the envelope only; each bundle's own page re-hashes its files.
     const finals = async (s: typeof a) => {
-      const envelope = JSON.parse(await readFile(path.join(store.bundleDir(s.id), 'evidence-manifest.json'), 'utf8')) as EvidenceManifest;
+      const envelope = await readBundleFile(store.bundleDir(s.id), 'evidence-manifest.json');
       // The arms' own final images, not extremes (x-*), sweep variants (vNN) or the reference.
       return envelope.images.filter((img) => (img.role === 'final-hdr' || img.role === 'final-hdr-no-bloom') && !/^images\/(x-|v\d\d\.|reference\.|sweep-)/.test(img.path)).map((img) => img.path).slice(0, 4);
     };
@@ -59,7 +56,7 @@ export const dashboardRoutes: FastifyPluginAsyncZod<AppDeps> = async (app, { sto
       const s = store.bundle(id);
       if (!s) return undefined;
       const dir = store.bundleDir(s.id);
-      const targets = JSON.parse(await readFile(path.join(dir, 'render-targets.json'), 'utf8')) as RenderTargets;
+      const targets = await readBundleFile(dir, 'render-targets.json');
       const t = targets.targets.find((x) => x.name === req.query.view);
       if (!t) return undefined;
       return readStoredTexels(dir, t);
