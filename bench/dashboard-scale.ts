@@ -34,13 +34,13 @@ export async function dashboardScale(config: ServiceConfig, http: HttpConfig, ru
         jobId: null,
         workerId: null,
       };
-      store.indexBundle(b);
+      store.index.indexBundle(b);
     }
   }
   const logger = pino({ level: 'warn' });
   const runtime = new RenderRuntime(runtimeOptions);
-  const queue = new SqliteQueue(store, logger, queueOptionsFrom(config));
-  const app = await buildApp({ store, queue, runtime, worker: undefined, logger, http });
+  const queue = new SqliteQueue(store.jobs, logger, queueOptionsFrom(config));
+  const app = await buildApp({ index: store.index, queue, runtime, worker: undefined, logger, http });
   try {
     const times: number[] = [];
     let bytes = 0;

@@ -40,7 +40,7 @@ export async function soak(config: ServiceConfig, body: string, jobs: number): P
       if (res.status !== 202) throw new Error(`soak POST ${i} answered ${res.status}: ${await res.text()}`);
     }
     await done;
-    const failed = store.countByState('failed');
+    const failed = store.jobs.countByState('failed');
     // Steady state: from the 10th finished job to the last, past the first launch and warm-up.
     const steady = samples.slice(9);
     const perMinute = (steady.length - 1) / ((steady.at(-1)!.finishedAt - steady[0]!.finishedAt) / 60_000);

@@ -32,8 +32,8 @@ export async function startService(config: ServiceConfig, logger: Logger): Promi
   const store = new Store(config.dataDir, config.bundlesDir);
   const runtime = new RenderRuntime(runtimeOptionsFrom(config));
   const queue = openQueue(config, logger, store);
-  const worker = config.worker ? renderWorker(queue, runtime, store.bundlesDir, logger) : undefined;
-  const app = await buildApp({ store, queue, runtime, worker, logger, http: config });
+  const worker = config.worker ? renderWorker(queue, runtime, store.index.bundlesDir, logger) : undefined;
+  const app = await buildApp({ index: store.index, queue, runtime, worker, logger, http: config });
   const url = await app.listen({ host: config.host, port: config.port });
   await queue.start();
   worker?.start();

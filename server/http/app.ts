@@ -8,7 +8,7 @@ import type { Logger } from 'pino';
 import type { ServiceConfig } from '../config.js';
 import { QueueUnavailableError, type JobQueue } from '../queue/job-queue.js';
 import type { RenderRuntime } from '../run/render-runtime.js';
-import type { Store } from '../store/store.js';
+import type { BundleIndex } from '../store/bundle-index.js';
 import type { WorkerLoop } from '../worker/worker-loop.js';
 import { authHook, bearerOf } from './auth.js';
 import { baselineRoutes } from './routes/baselines.js';
@@ -24,7 +24,7 @@ import { workloadRoutes } from './routes/workloads.js';
 export type HttpConfig = Pick<ServiceConfig, 'token' | 'readToken' | 'rateLimitPerMinute' | 'maxEventLoopDelayMs' | 'maxRssBytes' | 'requestTimeoutMs'>;
 
 export interface AppDeps {
-  store: Store;
+  index: BundleIndex;
   queue: JobQueue;
   runtime: RenderRuntime;
   /** This process's render worker, if it has one. */

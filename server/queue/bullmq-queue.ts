@@ -9,8 +9,9 @@ import { crashPoint } from '../browser/fault-injection.js';
 import { digestOf } from '../bundle/digest.js';
 import { verifyBundle } from '../bundle/verify-bundle.js';
 import { removeUncommittedBundle } from '../bundle/write-bundle.js';
-import type { Store } from '../store/store.js';
-import { QueueUnavailableError, type CancelOutcome, type EnqueueOutcome, type JobFailure, type JobLease, type JobQueue, type QueueOptions } from './job-queue.js';
+import type { BundleIndex } from '../store/bundle-index.js';
+import type { CancelOutcome, EnqueueOutcome } from '../store/job-table.js';
+import { QueueUnavailableError, type JobFailure, type JobLease, type JobQueue, type QueueOptions } from './job-queue.js';
 import { laneOf } from './lanes.js';
 
 /** What the job index keeps beside BullMQ's own job: its lane (which queue holds it) and the request digest. */
@@ -79,7 +80,7 @@ export class BullmqQueue implements JobQueue {
     private readonly log: Logger,
     readonly options: QueueOptions,
     /** The API tier's bundle index; workers leave it out. */
-    private readonly index?: Store,
+    private readonly index?: BundleIndex,
   ) {
     // Requests fail at once while Redis is away (the API answers 503), rather than queueing in memory.
     this.redis = new Redis(url, { enableOfflineQueue: false, maxRetriesPerRequest: 1 });

@@ -1,16 +1,7 @@
 import type { BundleSummary, JobStatus, WorkerInfo } from '../../schemas/api.js';
 import type { WorkloadManifest } from '../../schemas/manifest.js';
 import type { ServiceConfig } from '../config.js';
-
-export type EnqueueOutcome =
-  | { outcome: 'created'; job: JobStatus }
-  /** The same key with the same body: the job the first request created. */
-  | { outcome: 'replayed'; job: JobStatus }
-  /** The same key with a different body. */
-  | { outcome: 'key-conflict'; job: JobStatus }
-  | { outcome: 'full'; depth: number };
-
-export type CancelOutcome = { outcome: 'cancelled'; was: 'queued' | 'running'; job: JobStatus } | { outcome: 'finished'; job: JobStatus } | { outcome: 'missing' };
+import type { CancelOutcome, EnqueueOutcome } from '../store/job-table.js';
 
 export interface QueueOptions {
   /** Queued plus running jobs past which submit answers 'full'. */

@@ -7,12 +7,12 @@ import { SqliteQueue } from './sqlite-queue.js';
 
 /**
  * The queue the configuration names: BullMQ when RENDER_EVIDENCE_QUEUE is a Redis URL, else the
- * embedded SQLite queue. `index` is the API tier's store (bundle index); a worker-only process on
- * Redis has none, while the SQLite queue lives in it.
+ * embedded SQLite queue. `store` is the data folder's: on Redis the API tier indexes bundles into it
+ * (a worker-only process has none), while the SQLite queue is its job table.
  */
-export function openQueue(config: ServiceConfig, log: Logger, index: Store | undefined): JobQueue {
+export function openQueue(config: ServiceConfig, log: Logger, store: Store | undefined): JobQueue {
   const options = queueOptionsFrom(config);
-  if (config.queueUrl) return new BullmqQueue(config.queueUrl, config.queuePrefix, log, options, index);
-  if (!index) throw new Error('the embedded queue lives in the data folder: open its store first');
-  return new SqliteQueue(index, log, options);
+  if (config.queueUrl) return new BullmqQueue(config.queueUrl, config.queuePrefix, log, options, store?.index);
+  if (!store) throw new Error('the embedded queue lives in the data folder: open its store first');
+  return new SqliteQueue(store.jobs, log, options);
 }

@@ -6,15 +6,15 @@ import type { WorkloadManifest } from '../../schemas/manifest.js';
 import { crashPoint } from '../browser/fault-injection.js';
 import { digestOf } from '../bundle/digest.js';
 import { removeUncommittedBundle } from '../bundle/write-bundle.js';
-import type { Store } from '../store/store.js';
-import type { CancelOutcome, EnqueueOutcome, JobFailure, JobLease, JobQueue, QueueOptions } from './job-queue.js';
+import type { CancelOutcome, EnqueueOutcome, JobTable } from '../store/job-table.js';
+import type { JobFailure, JobLease, JobQueue, QueueOptions } from './job-queue.js';
 import { laneOf } from './lanes.js';
 
 /** How often changes made by other processes are looked for. */
 const WATCH_MS = 1000;
 
 /**
- * The embedded backend: jobs in the store's SQLite file. Workers in this process and in other
+ * The embedded backend: jobs in the store's job table (its SQLite file). Workers in this process and in other
  * processes on the same data folder claim jobs in transactions; a lease renewed by the worker's
  * heartbeat marks a job alive, and jobs whose lease expired are requeued, as BullMQ does with stalled jobs.
  */
@@ -29,7 +29,7 @@ export class SqliteQueue implements JobQueue {
   private readonly heard = new Map<string, string>();
 
   constructor(
-    private readonly store: Store,
+    private readonly table: JobTable,
     private readonly log: Logger,
     readonly options: QueueOptions,
   ) {
@@ -46,7 +46,7 @@ export class SqliteQueue implements JobQueue {
     this.watcher = setInterval(() => {
       try {
         const now = new Date().toISOString();
-        const current = this.store.openOrFinishedSince(since);
+        const current = this.table.openOrFinishedSince(since);
         for (const job of current) this.emit(job);
         // Jobs that finished before `since` are not read again: forget them.
         const ids = new Set(current.map((j) => j.id));
@@ -65,7 +65,7 @@ export class SqliteQueue implements JobQueue {
   }
 
   async submit(manifest: WorkloadManifest, idempotencyKey?: string): Promise<EnqueueOutcome> {
-    const outcome = this.store.enqueue({
+    const outcome = this.table.enqueue({
       id: randomUUID(), workloadId: manifest.id, manifest, requestDigest: digestOf(manifest), idempotencyKey, lane: laneOf(manifest.requires), cap: this.options.queueCap,
     });
     if (outcome.outcome === 'created') {
@@ -77,23 +77,23 @@ export class SqliteQueue implements JobQueue {
   }
 
   async job(id: string): Promise<JobStatus | undefined> {
-    return this.store.job(id);
+    return this.table.job(id);
   }
 
   async jobs(limit = 100): Promise<JobStatus[]> {
-    return this.store.jobs(limit);
+    return this.table.recent(limit);
   }
 
   async counts(): Promise<{ queued: number; running: number }> {
-    return { queued: this.store.countByState('queued'), running: this.store.countByState('running') };
+    return { queued: this.table.countByState('queued'), running: this.table.countByState('running') };
   }
 
   async typicalJobSeconds(): Promise<number | undefined> {
-    return this.store.typicalJobSeconds();
+    return this.table.typicalJobSeconds();
   }
 
   async cancel(id: string): Promise<CancelOutcome> {
-    const outcome = this.store.cancel(id);
+    const outcome = this.table.cancel(id);
     if (outcome.outcome === 'cancelled') this.emit(outcome.job);
     return outcome;
   }
@@ -104,14 +104,14 @@ export class SqliteQueue implements JobQueue {
   }
 
   async claim(workerId: string, lanes: string[]): Promise<JobLease | undefined> {
-    const claimed = this.store.claimNext(workerId, this.options.leaseMs, lanes);
+    const claimed = this.table.claimNext(workerId, this.options.leaseMs, lanes);
     if (!claimed) return undefined;
     this.emit(claimed.job);
-    return new SqliteLease(this, this.store, workerId, claimed.job, claimed.manifest);
+    return new SqliteLease(this, this.table, workerId, claimed.job, claimed.manifest);
   }
 
   async waitForWork(lanes: string[], ms: number): Promise<void> {
-    const retryAt = this.store.nextRetryAt(lanes);
+    const retryAt = this.table.nextRetryAt(lanes);
     const wait = retryAt === undefined ? ms : Math.max(0, Math.min(ms, retryAt - Date.now()));
     await new Promise<void>((resolve) => {
       const done = () => {
@@ -126,16 +126,16 @@ export class SqliteQueue implements JobQueue {
 
   async heartbeatWorker(info: WorkerInfo, ttlMs: number): Promise<void> {
     if (info.pid === process.pid) this.localWorkers.add(info.id);
-    this.store.heartbeatWorker(info, ttlMs);
+    this.table.heartbeatWorker(info, ttlMs);
   }
 
   async removeWorker(id: string): Promise<void> {
     this.localWorkers.delete(id);
-    this.store.removeWorker(id);
+    this.table.removeWorker(id);
   }
 
   async workers(): Promise<WorkerInfo[]> {
-    return this.store.liveWorkers();
+    return this.table.liveWorkers();
   }
 
   emit(job: JobStatus | undefined): void {
@@ -147,14 +147,14 @@ export class SqliteQueue implements JobQueue {
   }
 
   private async sweep(): Promise<void> {
-    const { requeued, failed } = this.store.requeueExpired(this.options.maxAttempts, [...this.localWorkers]);
+    const { requeued, failed } = this.table.requeueExpired(this.options.maxAttempts, [...this.localWorkers]);
     if (requeued.length > 0 || failed.length > 0) this.log.warn({ requeued, failed }, 'recovered jobs whose lease expired');
-    for (const id of [...requeued, ...failed]) this.emit(this.store.job(id));
+    for (const id of [...requeued, ...failed]) this.emit(this.table.job(id));
     if (requeued.length > 0) this.events.emit('work');
     // An attempt that died (or was stopped) while writing its bundle left an unacknowledged folder.
-    for (const { jobId, bundleId } of this.store.uncommittedBundles()) {
-      if (await removeUncommittedBundle(this.store.bundlesDir, bundleId)) this.log.warn({ job: jobId, bundle: bundleId }, 'removed a bundle its job never committed');
-      this.store.forgetUncommittedBundle(bundleId);
+    for (const { jobId, bundleId } of this.table.uncommittedBundles()) {
+      if (await removeUncommittedBundle(this.table.bundlesDir, bundleId)) this.log.warn({ job: jobId, bundle: bundleId }, 'removed a bundle its job never committed');
+      this.table.forgetUncommittedBundle(bundleId);
     }
   }
 }
@@ -164,47 +164,47 @@ class SqliteLease implements JobLease {
 
   constructor(
     private readonly queue: SqliteQueue,
-    private readonly store: Store,
+    private readonly table: JobTable,
     private readonly owner: string,
     readonly job: JobStatus,
     readonly manifest: unknown,
   ) {}
 
   async renew(): Promise<boolean> {
-    return this.store.renewLease(this.job.id, this.owner, this.queue.options.leaseMs);
+    return this.table.renewLease(this.job.id, this.owner, this.queue.options.leaseMs);
   }
 
   async progress(fraction: number, message: string): Promise<void> {
-    this.store.progress(this.job.id, this.owner, fraction, message);
+    this.table.progress(this.job.id, this.owner, fraction, message);
     if (Date.now() - this.lastEmit > 250) {
       this.lastEmit = Date.now();
-      this.queue.emit(this.store.job(this.job.id));
+      this.queue.emit(this.table.job(this.job.id));
     }
   }
 
   async markWriting(bundleId: string): Promise<boolean> {
-    return this.store.markWriting(this.job.id, this.owner, bundleId);
+    return this.table.markWriting(this.job.id, this.owner, bundleId);
   }
 
   async succeed(bundle: BundleSummary): Promise<boolean> {
-    const ok = this.store.succeed(this.job.id, this.owner, bundle);
-    this.queue.emit(this.store.job(this.job.id));
+    const ok = this.table.succeed(this.job.id, this.owner, bundle);
+    this.queue.emit(this.table.job(this.job.id));
     return ok;
   }
 
   async fail(failure: JobFailure, retryable: boolean): Promise<'requeued' | 'failed' | 'lost'> {
     const { maxAttempts, retryBackoffMs } = this.queue.options;
     const outcome = retryable
-      ? this.store.retryOrFail(this.job.id, this.owner, maxAttempts, failure, retryBackoffMs)
-      : this.store.fail(this.job.id, this.owner, failure.reason, failure.kind)
+      ? this.table.retryOrFail(this.job.id, this.owner, maxAttempts, failure, retryBackoffMs)
+      : this.table.fail(this.job.id, this.owner, failure.reason, failure.kind)
         ? 'failed'
         : 'lost';
-    this.queue.emit(this.store.job(this.job.id));
+    this.queue.emit(this.table.job(this.job.id));
     return outcome;
   }
 
   async release(): Promise<void> {
-    this.store.release(this.job.id, this.owner);
-    this.queue.emit(this.store.job(this.job.id));
+    this.table.release(this.job.id, this.owner);
+    this.queue.emit(this.table.job(this.job.id));
   }
 }

@@ -21,7 +21,7 @@ describe('limits of the HTTP API', () => {
     const res = await postJson(svc.base, { ...cheapAurora(), title: 'x'.repeat(BODY_LIMIT_BYTES) });
     expect(res.status).toBe(413);
     expect(((await res.json()) as { error: string }).error).toMatch(/too large/i);
-    expect(svc.store.jobs()).toEqual([]);
+    expect(svc.store.jobs.recent()).toEqual([]);
   });
 
   it('answers 429 with Retry-After once the queue holds its cap, and still replays a known key', async () => {
@@ -34,7 +34,7 @@ describe('limits of the HTTP API', () => {
     expect(Number(full.headers.get('retry-after'))).toBeGreaterThanOrEqual(1);
     expect(((await full.json()) as { error: string }).error).toBe('queue is full: 2 jobs queued or running (cap 2); retry after 10 s');
     expect((await postJson(svc.base, cheapAurora(), key)).status).toBe(202);
-    expect(svc.store.jobs()).toHaveLength(2);
+    expect(svc.store.jobs.recent()).toHaveLength(2);
   });
 
   it('returns the same job for the same Idempotency-Key and body, and 422 for the same key with another body', async () => {
@@ -56,7 +56,7 @@ describe('limits of the HTTP API', () => {
     const bad = await postJson(svc.base, cheapAurora(), { 'idempotency-key': 'has space' });
     expect(bad.status).toBe(400);
     expect(((await bad.json()) as { issues: { path: string }[] }).issues[0]!.path).toBe('idempotency-key');
-    expect(svc.store.jobs()).toHaveLength(1);
+    expect(svc.store.jobs.recent()).toHaveLength(1);
   });
 
   it("refuses at POST a resolution past every live worker's maxTextureDimension2D", async () => {

@@ -17,17 +17,17 @@ async function expectEachEndedOnce(svc: TestService, ids: string[]) {
   for (const id of ids) {
     const job = await waitForJob(svc.base, `/v1/jobs/${id}`);
     expect(job.state, `${id}: ${String(job.error)}`).toBe('succeeded');
-    expect(svc.store.bundles().filter((b) => b.jobId === id), id).toHaveLength(1);
+    expect(svc.store.index.bundles().filter((b) => b.jobId === id), id).toHaveLength(1);
   }
-  expect(svc.store.jobs()).toHaveLength(ids.length);
-  const folders = await readdir(svc.store.bundlesDir);
+  expect(svc.store.jobs.recent()).toHaveLength(ids.length);
+  const folders = await readdir(svc.store.index.bundlesDir);
   expect(folders.filter((f) => f.startsWith('.tmp-'))).toEqual([]);
-  expect(folders.sort()).toEqual(svc.store.bundles().map((b) => b.id).sort());
+  expect(folders.sort()).toEqual(svc.store.index.bundles().map((b) => b.id).sort());
 }
 
 async function whenRunning(svc: TestService, id: string): Promise<void> {
   for (const deadline = Date.now() + 60_000; Date.now() < deadline; await new Promise((r) => setTimeout(r, 20))) {
-    if (svc.store.job(id)?.message?.startsWith('sampling')) return;
+    if (svc.store.jobs.job(id)?.message?.startsWith('sampling')) return;
   }
   throw new Error(`job ${id} never started sampling`);
 }
@@ -39,20 +39,20 @@ describe('restarting the service with queued and running jobs (real Chromium)', 
     // and a bundle folder the dead attempt renamed into place but never committed.
     const before = new Store(dataDir);
     const ids = [0, 1, 2].map(() => {
-      const r = before.enqueue({ id: randomUUID(), workloadId: 'aurora-slab', manifest: manifest(), requestDigest: 'sha256:x', lane: 'any', cap: 10 });
+      const r = before.jobs.enqueue({ id: randomUUID(), workloadId: 'aurora-slab', manifest: manifest(), requestDigest: 'sha256:x', lane: 'any', cap: 10 });
       return r.outcome === 'created' ? r.job.id : '';
     });
-    const interrupted = before.claimNext('worker-of-a-dead-process', 1, ['any'])!.job;
-    before.markWriting(interrupted.id, 'worker-of-a-dead-process', 'never-committed');
-    await mkdir(path.join(before.bundlesDir, 'never-committed'));
+    const interrupted = before.jobs.claimNext('worker-of-a-dead-process', 1, ['any'])!.job;
+    before.jobs.markWriting(interrupted.id, 'worker-of-a-dead-process', 'never-committed');
+    await mkdir(path.join(before.index.bundlesDir, 'never-committed'));
     before.close();
 
     const svc = await startService({ dataDir });
     try {
       await expectEachEndedOnce(svc, ids);
-      expect(svc.store.job(interrupted.id)!.attempts).toBe(2);
-      for (const id of ids.filter((i) => i !== interrupted.id)) expect(svc.store.job(id)!.attempts).toBe(1);
-      expect(existsSync(path.join(svc.store.bundlesDir, 'never-committed'))).toBe(false);
+      expect(svc.store.jobs.job(interrupted.id)!.attempts).toBe(2);
+      for (const id of ids.filter((i) => i !== interrupted.id)) expect(svc.store.jobs.job(id)!.attempts).toBe(1);
+      expect(existsSync(path.join(svc.store.index.bundlesDir, 'never-committed'))).toBe(false);
     } finally {
       await svc.close();
     }
@@ -69,14 +69,14 @@ describe('restarting the service with queued and running jobs (real Chromium)', 
     // No grace: the running job is stopped at once and given back to the queue.
     await first.close(0);
     const stopped = new Store(first.dataDir);
-    expect(stopped.jobs().map((j) => j.state)).toEqual(['queued', 'queued', 'queued']);
-    expect(stopped.job(ids[0]!)).toMatchObject({ attempts: 0, message: expect.stringMatching(/service stopped/) });
+    expect(stopped.jobs.recent().map((j) => j.state)).toEqual(['queued', 'queued', 'queued']);
+    expect(stopped.jobs.job(ids[0]!)).toMatchObject({ attempts: 0, message: expect.stringMatching(/service stopped/) });
     stopped.close();
 
     const second = await startService({ dataDir: first.dataDir });
     try {
       await expectEachEndedOnce(second, ids);
-      for (const id of ids) expect(second.store.job(id)!.attempts).toBe(1);
+      for (const id of ids) expect(second.store.jobs.job(id)!.attempts).toBe(1);
     } finally {
       await second.close();
     }
@@ -94,7 +94,7 @@ describe('leases between two services on one data folder', () => {
       const { jobId } = (await (await postJson(worker.base, cheapAurora(LONG_SAMPLING))).json()) as { jobId: string };
       await whenRunning(worker, jobId);
       await new Promise((r) => setTimeout(r, 4 * leaseMs));
-      expect(watcher.store.job(jobId)).toMatchObject({ state: 'running', attempts: 1 });
+      expect(watcher.store.jobs.job(jobId)).toMatchObject({ state: 'running', attempts: 1 });
       const job = await waitForJob(worker.base, `/v1/jobs/${jobId}`);
       expect(job, String(job.error)).toMatchObject({ state: 'succeeded', attempts: 1 });
     } finally {
@@ -147,7 +147,7 @@ describe('render-evidence serve on SIGTERM', () => {
     expect([...(await chromiumProfiles()).values()]).not.toContain(profile);
     expect(existsSync(profile!)).toBe(false);
     const store = new Store(dataDir);
-    expect(store.job(jobId)).toMatchObject({ state: 'queued', attempts: 0, message: expect.stringMatching(/service stopped/) });
+    expect(store.jobs.job(jobId)).toMatchObject({ state: 'queued', attempts: 0, message: expect.stringMatching(/service stopped/) });
     store.close();
   }, 60_000);
 });
@@ -166,10 +166,10 @@ describe('cancelling jobs', () => {
       }
       const next = await waitForJob(svc.base, ((await (await postJson(svc.base, cheapAurora())).json()) as { location: string }).location);
       expect(next.state, String(next.error)).toBe('succeeded');
-      for (const { jobId } of [queued, running]) expect(svc.store.job(jobId)).toMatchObject({ state: 'cancelled', bundleId: null });
-      expect(svc.store.job(queued.jobId)!.attempts).toBe(0);
-      expect(svc.store.bundles().map((b) => b.jobId)).toEqual([next.id]);
-      expect((await readdir(svc.store.bundlesDir)).filter((f) => f.startsWith('.tmp-'))).toEqual([]);
+      for (const { jobId } of [queued, running]) expect(svc.store.jobs.job(jobId)).toMatchObject({ state: 'cancelled', bundleId: null });
+      expect(svc.store.jobs.job(queued.jobId)!.attempts).toBe(0);
+      expect(svc.store.index.bundles().map((b) => b.jobId)).toEqual([next.id]);
+      expect((await readdir(svc.store.index.bundlesDir)).filter((f) => f.startsWith('.tmp-'))).toEqual([]);
       expect((await fetch(`${svc.base}/v1/jobs/${running.jobId}`, { method: 'DELETE' })).status).toBe(409);
       expect((await fetch(`${svc.base}/v1/jobs/${randomUUID()}`, { method: 'DELETE' })).status).toBe(404);
     } finally {

@@ -15,7 +15,7 @@ const submit = async (svc: TestService, body: unknown) => {
 async function whenSampling(svc: TestService, jobId: string, attempt: number): Promise<void> {
   const deadline = Date.now() + 60_000;
   while (Date.now() < deadline) {
-    const job = svc.store.job(jobId)!;
+    const job = svc.store.jobs.job(jobId)!;
     if (job.state === 'running' && job.attempts === attempt && job.message?.startsWith('sampling')) return;
     await new Promise((r) => setTimeout(r, 20));
   }
@@ -29,7 +29,7 @@ function killBrowser(svc: TestService): { pid: number; profileDir: string } {
   return { pid: browser.pid, profileDir: browser.profileDir };
 }
 
-const leftovers = async (svc: TestService) => (await readdir(svc.store.bundlesDir)).filter((d) => d.startsWith('.tmp-'));
+const leftovers = async (svc: TestService) => (await readdir(svc.store.index.bundlesDir)).filter((d) => d.startsWith('.tmp-'));
 
 describe('Chromium killed in the middle of a job (real Chromium, SIGKILL by pid)', () => {
   let svc: TestService;
@@ -49,7 +49,7 @@ describe('Chromium killed in the middle of a job (real Chromium, SIGKILL by pid)
     // The killed browser's profile folder went with it.
     expect(existsSync(killed.profileDir)).toBe(false);
     expect(await leftovers(svc)).toEqual([]);
-    expect(svc.store.bundles().filter((b) => b.jobId === jobId)).toHaveLength(1);
+    expect(svc.store.index.bundles().filter((b) => b.jobId === jobId)).toHaveLength(1);
   }, 120_000);
 
   it('fails the job with the reason when the browser dies again on its retry, and the next job runs', async () => {

@@ -41,16 +41,16 @@ describe(`${POSTS} concurrent POSTs on 127.0.0.1 (queue cap ${QUEUE_CAP}, real C
       else jobOfKey.set(keyOf(a.i), a.jobId!);
     }
     const jobIds = [...new Set(jobOfKey.values())];
-    expect(svc.store.jobs(1000).map((j) => j.id).sort()).toEqual([...jobIds].sort());
+    expect(svc.store.jobs.recent(1000).map((j) => j.id).sort()).toEqual([...jobIds].sort());
 
     for (const id of jobIds) {
       const job = await waitForJob(svc.base, `/v1/jobs/${id}`);
       expect(job.state, `${id}: ${String(job.error)}`).toBe('succeeded');
       expect(job.attempts).toBe(1);
     }
-    const bundles = svc.store.bundles({ limit: 1000 });
+    const bundles = svc.store.index.bundles({ limit: 1000 });
     expect(bundles.map((b) => b.jobId).sort()).toEqual([...jobIds].sort());
-    const folders = await readdir(svc.store.bundlesDir);
+    const folders = await readdir(svc.store.index.bundlesDir);
     expect(folders.sort()).toEqual(bundles.map((b) => b.id).sort());
     expect((await fetch(`${svc.base}/healthz`)).status).toBe(200);
   }, 150_000);

@@ -69,6 +69,6 @@ describe(`manifest fuzzer: ${RUNS} random and mutated manifests against the real
     // One real request over loopback, so the socket path answers the same.
     expect((await postJson(svc.base, valid)).status).toBe(202);
     expect((await fetch(`${svc.base}/healthz`)).status).toBe(200);
-    expect(svc.store.countByState('running')).toBe(0);
+    expect(svc.store.jobs.countByState('running')).toBe(0);
   }, 180_000);
 });

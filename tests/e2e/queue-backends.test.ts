@@ -65,7 +65,7 @@ const backends: [string, Backend][] = [
       place: () => mkdtemp(path.join(os.tmpdir(), 're-queue-')),
       open(dir, options = OPTIONS) {
         const store = new Store(dir);
-        const q = new SqliteQueue(store, log, options);
+        const q = new SqliteQueue(store.jobs, log, options);
         opened.push(store, q);
         return q;
       },

@@ -65,7 +65,7 @@ describe('an API tier and two GPU workers on Redis (real Chromium in each worker
 
     // Once each worker has committed a bundle, kill the one sampling a long job.
     const victim = await until('a long job running after both workers produced a bundle', async () => {
-      const producers = new Set(api.store.bundles().map((b) => b.workerId));
+      const producers = new Set(api.store.index.bundles().map((b) => b.workerId));
       if (!live.every((w) => producers.has(w.id))) return undefined;
       const jobs = await get<JobStatus[]>('/v1/jobs');
       return jobs.find((j) => j.state === 'running' && j.message?.startsWith('sampling') && ids.indexOf(j.id) % 3 === 2);
@@ -90,8 +90,8 @@ describe('an API tier and two GPU workers on Redis (real Chromium in each worker
     expect(moved).toMatchObject({ attempts: 2, workerId: survivor.id });
 
     // Every bundle landed once: one indexed bundle per job, and the shared folder holds exactly those.
-    await until('all bundles indexed', async () => api.store.bundles().length >= JOBS, 30_000);
-    const bundles = api.store.bundles();
+    await until('all bundles indexed', async () => api.store.index.bundles().length >= JOBS, 30_000);
+    const bundles = api.store.index.bundles();
     expect(bundles.map((b) => b.jobId).sort()).toEqual([...ids].sort());
     expect(finished.map((j) => j.bundleId).sort()).toEqual(bundles.map((b) => b.id).sort());
     expect((await readdir(shared)).filter((f) => !f.startsWith('.')).sort()).toEqual(bundles.map((b) => b.id).sort());
@@ -147,14 +147,14 @@ describe('an API tier and a worker process on one data folder (the embedded SQLi
       const ids: string[] = [];
       for (let i = 0; i < 3; i++) ids.push(((await (await postJson(svc.base, { ...cheapAurora(), seed: 2000 + i })).json()) as { jobId: string }).jobId);
       for (const id of ids) await waitFor(`job ${id}`, async () => heard.some((j) => j.id === id && j.state === 'succeeded'), () => worker.log());
-      expect(svc.store.bundles().map((b) => [b.jobId, b.workerId]).sort()).toEqual(ids.map((id) => [id, info!.id]).sort());
+      expect(svc.store.index.bundles().map((b) => [b.jobId, b.workerId]).sort()).toEqual(ids.map((id) => [id, info!.id]).sort());
       expect(heard.some((j) => ids.includes(j.id) && j.state === 'running' && j.workerId === info!.id)).toBe(true);
 
       const long = ((await (await postJson(svc.base, cheapAurora(LONG_SAMPLING))).json()) as { jobId: string }).jobId;
-      await waitFor('the long job to sample', async () => svc.store.job(long)?.message?.startsWith('sampling'), () => worker.log());
+      await waitFor('the long job to sample', async () => svc.store.jobs.job(long)?.message?.startsWith('sampling'), () => worker.log());
       await worker.stop();
       expect(worker.child.exitCode).toBe(0);
-      expect(svc.store.job(long)).toMatchObject({ state: 'queued', attempts: 0, bundleId: null });
+      expect(svc.store.jobs.job(long)).toMatchObject({ state: 'queued', attempts: 0, bundleId: null });
       expect(await (await fetch(`${svc.base}/v1/workers`)).json()).toEqual([]);
       expect(((await (await fetch(`${svc.base}/v1/jobs/${long}`)).json()) as JobStatus).message).toBe('waiting for any worker: no worker is live');
     } finally {

@@ -50,9 +50,9 @@ describe('security of the service, its files and its browser (real Chromium)', (
     expect((await postJson(svc.base, body)).status).toBe(401);
     expect((await postJson(svc.base, body, READ)).status).toBe(401);
     expect((await postJson(svc.base, body, { authorization: 'Bearer wrong' })).status).toBe(401);
-    const job = svc.store.jobs()[0]!;
+    const job = svc.store.jobs.recent()[0]!;
     for (const headers of [{}, READ]) expect((await fetch(`${svc.base}/v1/jobs/${job.id}`, { method: 'DELETE', headers })).status).toBe(401);
-    expect(svc.store.jobs()).toHaveLength(2);
+    expect(svc.store.jobs.recent()).toHaveLength(2);
     for (const p of ['/v1/bundles', `/v1/jobs/${job.id}`, `/v1/bundles/${bundleIds[0]}`, '/']) {
       const open = await get(p, {});
       expect(open.status, p).toBe(401);
@@ -75,7 +75,7 @@ describe('security of the service, its files and its browser (real Chromium)', (
       const reply = (await res.json()) as { issues: { path: string; message: string }[] };
       expect(reply.issues).toContainEqual({ path: field, message: expect.stringMatching(/asset|texture/) });
     }
-    expect(svc.store.jobs()).toHaveLength(2);
+    expect(svc.store.jobs.recent()).toHaveLength(2);
   });
 
   it('never fetches a URL found in a string field: the page tried no foreign request and the trap got none', async () => {
@@ -144,7 +144,7 @@ describe('security of the service, its files and its browser (real Chromium)', (
       expect(await res.text(), p).not.toMatch(/SQLite format|root:/);
     }
     // A listed file replaced by a symlink to the store: listed, but no longer inside the bundle.
-    const dir = svc.store.bundleDir(id);
+    const dir = svc.store.index.bundleDir(id);
     await rm(path.join(dir, 'gates.json'));
     await symlink(path.join(svc.dataDir, 'render-evidence.sqlite'), path.join(dir, 'gates.json'));
     const linked = await get(`/v1/bundles/${id}/files/gates.json`);
@@ -157,7 +157,7 @@ describe('security of the service, its files and its browser (real Chromium)', (
 
   it('reports a bundle whose file was altered after writing as corrupt, through the API and the CLI', async () => {
     const id = bundleIds[0]!;
-    const dir = svc.store.bundleDir(id);
+    const dir = svc.store.index.bundleDir(id);
     expect(((await (await get(`/v1/bundles/${id}`)).json()) as { corrupt: boolean }).corrupt).toBe(false);
     expect((await runCli(['verify', dir])).code).toBe(0);
     const file = path.join(dir, 'mechanism-metrics.json');
@@ -172,7 +172,7 @@ describe('security of the service, its files and its browser (real Chromium)', (
   });
 
   it('re-derives claim verdicts from gates.json: an envelope whose verdict was edited does not verify', async () => {
-    const dir = svc.store.bundleDir(bundleIds[0]!);
+    const dir = svc.store.index.bundleDir(bundleIds[0]!);
     const file = path.join(dir, 'evidence-manifest.json');
     const envelope = JSON.parse(await readFile(file, 'utf8')) as { claimVerdicts: Record<string, string> };
     const was = envelope.claimVerdicts.visualCorrectness;

@@ -36,13 +36,13 @@ describe('HTTP service end to end (real Chromium)', () => {
   it('answers a broken manifest with 400 naming the field and the rule, and queues nothing', async () => {
     const m = JSON.parse(await readFile(WORKLOADS[1]!, 'utf8')) as { graph: { samples: number } };
     m.graph.samples = 0;
-    const before = svc.store.jobs().length;
+    const before = svc.store.jobs.recent().length;
     const res = await post(svc.base, JSON.stringify(m));
     expect(res.status).toBe(400);
     const body = (await res.json()) as { issues: { path: string; message: string }[] };
     expect(body.issues[0]).toMatchObject({ path: 'graph.samples' });
     expect(body.issues[0]!.message).toMatch(/>=1/);
-    expect(svc.store.jobs().length).toBe(before);
+    expect(svc.store.jobs.recent().length).toBe(before);
     const unknown = await post(svc.base, JSON.stringify({ ...m, graph: { ...m.graph, samples: 16 }, extra: true }));
     expect(unknown.status).toBe(400);
     expect(((await unknown.json()) as { error: string }).error).toMatch(/extra/);

@@ -30,7 +30,7 @@ describe('roundOrder and lookFrames', () => {
   });
 
   it('counts frames per arm per round and the horizon in units', () => {
-    const policy = { warmupFrames: 0, minSamples: 16, maxSamples: 81, maxSeconds: 20, targetRelativeHalfWidth: 0.05, confidence: 0.95 };
+    const policy: ResolvedFramePolicy = { mode: 'explicit', frames: 'pipelined', warmupFrames: 0, minSamples: 16, maxSamples: 81, maxSeconds: 20, targetRelativeHalfWidth: 0.05, confidence: 0.95 };
     expect([framesPerArmPerRound(pair), framesPerArmPerRound(solo)]).toEqual([2, 4]);
     expect([horizonUnits(pair, policy), horizonUnits(solo, policy)]).toEqual([41, 81]);
   });

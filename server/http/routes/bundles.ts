@@ -20,20 +20,20 @@ const MEDIA: Record<string, string> = { '.json': 'application/json', '.png': 'im
 /** An uploaded archive: its compressed size, what it may unpack to, and how many entries it may hold. */
 const UPLOAD_LIMITS = { maxBytes: 256 * 1024 * 1024, maxUnpackedBytes: 1024 * 1024 * 1024, maxEntries: 20_000 };
 
-export const bundleRoutes: FastifyPluginAsyncZod<AppDeps> = async (app, { store }) => {
+export const bundleRoutes: FastifyPluginAsyncZod<AppDeps> = async (app, { index }) => {
   app.get(
     '/v1/bundles',
     { schema: { summary: 'Bundle index, newest first', querystring: z.object({ workload: z.string().optional() }), response: { 200: z.array(BundleSummary) } } },
-    async (req) => store.bundles({ workloadId: req.query.workload }),
+    async (req) => index.bundles({ workloadId: req.query.workload }),
   );
 
   app.get(
     '/v1/bundles/:id',
     { schema: { summary: 'A bundle, re-verified on every read', params: z.object({ id: BundleId }), response: { 200: BundleDetail, 404: ApiError } } },
     async (req, reply) => {
-      const summary = store.bundle(req.params.id);
+      const summary = index.bundle(req.params.id);
       if (!summary) return reply.code(404).send({ error: `no bundle ${req.params.id}` });
-      const check = await verifyBundle(store.bundleDir(summary.id));
+      const check = await verifyBundle(index.bundleDir(summary.id));
       const files = [ENVELOPE, ...(check.envelope?.files.filter((f) => f.status === 'captured').map((f) => f.path) ?? [])];
       return { summary, corrupt: !check.ok, integrity: { ok: check.ok, problems: check.problems }, files };
     },
@@ -43,9 +43,9 @@ export const bundleRoutes: FastifyPluginAsyncZod<AppDeps> = async (app, { store 
     '/v1/bundles/:id/files/*',
     { schema: { summary: 'A file the bundle envelope lists', params: z.object({ id: BundleId, '*': z.string() }) } },
     async (req, reply) => {
-      const summary = store.bundle(req.params.id);
+      const summary = index.bundle(req.params.id);
       if (!summary) return reply.code(404).send({ error: `no bundle ${req.params.id}` });
-      const dir = store.bundleDir(summary.id);
+      const dir = index.bundleDir(summary.id);
       const wanted = req.params['*'];
       const refuse = () => reply.code(404).send({ error: `bundle ${summary.id} lists no file ${wanted}` });
       // Two fences: only paths the envelope lists are served, and only where they really lie inside the
@@ -69,9 +69,9 @@ export const bundleRoutes: FastifyPluginAsyncZod<AppDeps> = async (app, { store 
     '/v1/bundles/:id/archive',
     { schema: { summary: 'The whole bundle as a .tar.gz, re-verified first (409 when corrupt)', params: z.object({ id: BundleId }) } },
     async (req, reply) => {
-      const summary = store.bundle(req.params.id);
+      const summary = index.bundle(req.params.id);
       if (!summary) return reply.code(404).send({ error: `no bundle ${req.params.id}` });
-      const dir = store.bundleDir(summary.id);
+      const dir = index.bundleDir(summary.id);
       const check = await verifyBundle(dir);
       if (!check.ok || !check.envelope) return reply.code(409).send({ error: `bundle ${summary.id} is corrupt: ${check.problems.join('; ')}` });
       return reply.type('application/gzip').header('content-disposition', `attachment; filename="${summary.id}.tar.gz"`).send(bundleArchive(dir, check.envelope));
@@ -90,7 +90,7 @@ export const bundleRoutes: FastifyPluginAsyncZod<AppDeps> = async (app, { store 
     },
     async (req, reply) => {
       if (!/^application\/(x-)?gzip\b/.test(req.headers['content-type'] ?? '')) return reply.code(415).send({ error: 'a bundle upload is a .tar.gz body with content-type application/gzip' });
-      const staging = path.join(store.bundlesDir, '.incoming', randomUUID());
+      const staging = path.join(index.bundlesDir, '.incoming', randomUUID());
       await mkdir(staging, { recursive: true });
       try {
         let folder: string;
@@ -116,7 +116,7 @@ export const bundleRoutes: FastifyPluginAsyncZod<AppDeps> = async (app, { store 
           return refused([(err as Error).message]);
         }
         const answer = (code: 200 | 201) => reply.code(code).header('location', `/v1/bundles/${encodeURIComponent(folder)}`).send({ bundleId: folder, created: code === 201, location: `/v1/bundles/${encodeURIComponent(folder)}` });
-        const target = store.bundleDir(folder);
+        const target = index.bundleDir(folder);
         const moved = await rename(stagedDir, target).then(
           () => true,
           (err: NodeJS.ErrnoException) => {
@@ -129,8 +129,8 @@ export const bundleRoutes: FastifyPluginAsyncZod<AppDeps> = async (app, { store 
           const envelopeOf = async (dir: string) => sha256(await readFile(path.join(dir, ENVELOPE)));
           if ((await envelopeOf(stagedDir)) !== (await envelopeOf(target).catch(() => ''))) return reply.code(409).send({ error: `bundle ${folder} already exists with a different envelope` });
         }
-        if (store.bundle(folder)) return answer(200);
-        store.indexBundle(summary);
+        if (index.bundle(folder)) return answer(200);
+        index.indexBundle(summary);
         return answer(201);
       } finally {
         await rm(staging, { recursive: true, force: true });

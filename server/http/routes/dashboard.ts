@@ -13,14 +13,14 @@ import { overviewPage } from '../../dashboard/overview-page.js';
 import { workloadPage } from '../../dashboard/workload-page.js';
 import type { AppDeps } from '../app.js';
 
-export const dashboardRoutes: FastifyPluginAsyncZod<AppDeps> = async (app, { store, queue }) => {
+export const dashboardRoutes: FastifyPluginAsyncZod<AppDeps> = async (app, { index, queue }) => {
   // Trends show each workload's last 20 runs.
   const HISTORY = 20;
   const ledgers = await loadLedgers();
   const filter = z.object({ skill: z.string().max(80).optional(), verdict: z.string().max(40).optional(), adapter: z.string().max(40).optional() });
   app.get('/', { schema: { hide: true, querystring: filter } }, async (req, reply) => {
-    const histories = store.workloadHistories(HISTORY);
-    const baselines = store.baselines();
+    const histories = index.workloadHistories(HISTORY);
+    const baselines = index.baselines();
     const f = Object.fromEntries(Object.entries(req.query).filter(([, v]) => v)) as typeof req.query;
     return reply.type('text/html; charset=utf-8').send(overviewPage(histories, baselines, f, await queue.workers(), ledgers.map((l) => l.skill)));
   });
@@ -28,22 +28,22 @@ export const dashboardRoutes: FastifyPluginAsyncZod<AppDeps> = async (app, { sto
   app.get('/coverage/:skill', { schema: { hide: true, params: z.object({ skill: z.string().max(80) }) } }, async (req, reply) => {
     const ledger = ledgers.find((l) => l.skill === req.params.skill);
     if (!ledger) return reply.code(404).type('text/plain').send(`no claims ledger for skill ${req.params.skill}`);
-    const latest = new Map(store.workloadHistories(1).map((h) => [h[0]!.workloadId, h[0]!]));
+    const latest = new Map(index.workloadHistories(1).map((h) => [h[0]!.workloadId, h[0]!]));
     return reply.type('text/html; charset=utf-8').send(coveragePage(ledger, latest));
   });
 
   app.get('/workloads/:id', { schema: { hide: true, params: z.object({ id: z.string().max(160) }) } }, async (req, reply) => {
-    const history = store.bundles({ workloadId: req.params.id });
+    const history = index.bundles({ workloadId: req.params.id });
     if (history.length === 0) return reply.code(404).type('text/plain').send(`no bundles of workload ${req.params.id}`);
     return reply.type('text/html; charset=utf-8').send(workloadPage(req.params.id, history));
   });
 
   app.get('/compare', { schema: { hide: true, querystring: z.object({ a: z.string().max(160), b: z.string().max(160) }) } }, async (req, reply) => {
-    const [a, b] = [store.bundle(req.query.a), store.bundle(req.query.b)];
+    const [a, b] = [index.bundle(req.query.a), index.bundle(req.query.b)];
     if (!a || !b) return reply.code(404).type('text/plain').send(`no bundle ${a ? req.query.b : req.query.a}`);
     // Listing images needs the envelope only; each bundle's own page re-hashes its files.
     const finals = async (s: typeof a) => {
-      const envelope = await readBundleFile(store.bundleDir(s.id), 'evidence-manifest.json');
+      const envelope = await readBundleFile(index.bundleDir(s.id), 'evidence-manifest.json');
       // The arms' own final images, not extremes (x-*), sweep variants (vNN) or the reference.
       return envelope.images.filter((img) => (img.role === 'final-hdr' || img.role === 'final-hdr-no-bloom') && !/^images\/(x-|v\d\d\.|reference\.|sweep-)/.test(img.path)).map((img) => img.path).slice(0, 4);
     };
@@ -53,9 +53,9 @@ export const dashboardRoutes: FastifyPluginAsyncZod<AppDeps> = async (app, { sto
   // Per-pixel |B - A| of one readback both bundles hold, from their linear readbacks (not the previews).
   app.get('/compare/heatmap.png', { schema: { hide: true, querystring: z.object({ a: z.string().max(160), b: z.string().max(160), view: z.string().regex(/^[a-z0-9-]+\.[a-z0-9-]+$/) }) } }, async (req, reply) => {
     const load = async (id: string) => {
-      const s = store.bundle(id);
+      const s = index.bundle(id);
       if (!s) return undefined;
-      const dir = store.bundleDir(s.id);
+      const dir = index.bundleDir(s.id);
       const targets = await readBundleFile(dir, 'render-targets.json');
       const t = targets.targets.find((x) => x.name === req.query.view);
       if (!t) return undefined;
@@ -69,15 +69,15 @@ export const dashboardRoutes: FastifyPluginAsyncZod<AppDeps> = async (app, { sto
   });
 
   app.get('/bundles/:id', { schema: { hide: true, params: z.object({ id: z.string() }) } }, async (req, reply) => {
-    const summary = store.bundle(req.params.id);
+    const summary = index.bundle(req.params.id);
     if (!summary) return reply.code(404).type('text/plain').send(`no bundle ${req.params.id}`);
     let b: BundleContents;
     try {
-      b = await readBundle(store.bundleDir(summary.id));
+      b = await readBundle(index.bundleDir(summary.id));
     } catch (err) {
       return reply.code(500).type('text/plain').send(`bundle ${summary.id} is unreadable: ${(err as Error).message}`);
     }
-    const html = bundlePage({ ...b, summary, baseline: store.baselineOf(summary.workloadId), producer: b.session.producer });
+    const html = bundlePage({ ...b, summary, baseline: index.baselineOf(summary.workloadId), producer: b.session.producer });
     return reply.type('text/html; charset=utf-8').send(html);
   });
 };

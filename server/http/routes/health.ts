@@ -3,10 +3,10 @@ import { Health } from '../../../schemas/api.js';
 import { QueueUnavailableError } from '../../queue/job-queue.js';
 import type { AppDeps } from '../app.js';
 
-export const healthRoutes: FastifyPluginAsyncZod<AppDeps> = async (app, { store, runtime, queue, worker }) => {
+export const healthRoutes: FastifyPluginAsyncZod<AppDeps> = async (app, { index, runtime, queue, worker }) => {
   app.get('/healthz', { schema: { summary: 'Browser, adapter, queue and worker state', response: { 200: Health } } }, async () => {
     const browser = runtime.status();
-    const latest = store.bundles({ limit: 1 })[0];
+    const latest = index.bundles({ limit: 1 })[0];
     // An unreachable queue makes the service degraded, not its health check fail.
     const reached = await Promise.all([queue.counts(), queue.workers()]).catch((err: unknown) => {
       if (err instanceof QueueUnavailableError) return undefined;
