@@ -1,7 +1,8 @@
 import { randomBytes } from 'node:crypto';
 import os from 'node:os';
 import type { z } from 'zod';
-import * as Files from '../../schemas/bundle-files.js';
+import type * as Files from '../../schemas/bundle-files.js';
+import { BUNDLE_FILES, type BundleFileName } from '../../schemas/bundle-layout.js';
 import { EvidenceManifest, type FileEntry, type ImageEntry, type Limitation, type Route } from '../../schemas/evidence-manifest.js';
 import type { WorkloadManifest } from '../../schemas/manifest.js';
 import type { ArmPlan } from '../../schemas/arm-plan.js';
@@ -131,18 +132,18 @@ export async function buildBundle(inp: BundleInputs): Promise<BuiltBundle> {
     images.push(...sweep.images);
   }
   const gatesFile: Files.GatesFile = { ...header, gates: inp.gates, configuration: inp.configuration };
-  const normative: [string, z.ZodType, unknown][] = [
-    ['renderer-info.json', Files.RendererInfo, rendererInfo],
-    ['pipeline-graph.json', Files.PipelineGraph, pipelineGraph(header, m, manifest.graph.kind)],
-    ['performance-envelope.json', Files.PerformanceEnvelope, performanceEnvelope(header, m, timing, computed.set, inp.adapterClass, adapter)],
-    ['frame-trace.json', Files.FrameTrace, frameTrace(header, m, manifest, adapter)],
-    ['render-targets.json', Files.RenderTargets, { ...header, targets }],
-    ['visual-errors.json', Files.VisualErrors, { ...header, comparisons: [] }],
-    ['mechanism-metrics.json', Files.MechanismMetrics, { ...header, metrics: computed.set.metrics, unavailable: computed.set.unavailable }],
-    ['gates.json', Files.GatesFile, gatesFile],
-    ...(sweep ? [['sweep-results.json', Files.SweepResults, sweep.results] as [string, z.ZodType, unknown]] : []),
+  const normative: [BundleFileName, unknown][] = [
+    ['renderer-info.json', rendererInfo],
+    ['pipeline-graph.json', pipelineGraph(header, m, manifest.graph.kind)],
+    ['performance-envelope.json', performanceEnvelope(header, m, timing, computed.set, inp.adapterClass, adapter)],
+    ['frame-trace.json', frameTrace(header, m, manifest, adapter)],
+    ['render-targets.json', { ...header, targets }],
+    ['visual-errors.json', { ...header, comparisons: [] }],
+    ['mechanism-metrics.json', { ...header, metrics: computed.set.metrics, unavailable: computed.set.unavailable }],
+    ['gates.json', gatesFile],
+    ...(sweep ? [['sweep-results.json', sweep.results] as [BundleFileName, unknown]] : []),
   ];
-  for (const [file, schema, value] of normative) add(file, 'normative-json', json(validated(schema, value, file)));
+  for (const [file, value] of normative) add(file, 'normative-json', json(validated(BUNDLE_FILES[file] as z.ZodType, value, file)));
   const manifestBody = json(manifest);
   add('workload-manifest.json', 'supplementary-json', manifestBody);
 
@@ -175,13 +176,13 @@ export async function buildBundle(inp: BundleInputs): Promise<BuiltBundle> {
     producer: producerOf(inp.producer, m.plan),
     phases: phases.map((p) => ({ phase: p.phase, ms: M(p.ms, 'ms', 'wall time on the driver process clock'), detail: p.detail })),
   } as const;
-  add('capture-session.json', 'capture-session-document', json(validated(Files.CaptureSessionDocument, sessionDoc, 'capture-session.json')));
+  add('capture-session.json', 'capture-session-document', json(validated(BUNDLE_FILES['capture-session.json'], sessionDoc, 'capture-session.json')));
 
   const ledger: Files.WriteLedger = {
     ...header,
     writes: files.map((f, i) => ({ seq: num(i, 'index', 'Measured', 'write order'), path: f.path, sha256: sha256(f.body), byteLength: num(f.body.byteLength, 'bytes', 'Measured', 'bytes written'), writtenAt: inp.finishedAt })),
   };
-  add('write-ledger.json', 'capture-session-write-ledger', json(validated(Files.WriteLedger, ledger, 'write-ledger.json')));
+  add('write-ledger.json', 'capture-session-write-ledger', json(validated(BUNDLE_FILES['write-ledger.json'], ledger, 'write-ledger.json')));
 
   const ref = (path: string) => {
     const f = files.find((x) => x.path === path)!;

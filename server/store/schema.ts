@@ -55,7 +55,7 @@ export function migrate(db: Database.Database): void {
   for (const [name, type] of Object.entries(ADDED_BUNDLE_COLUMNS)) if (!bundleColumns.has(name)) db.exec(`ALTER TABLE bundles ADD COLUMN ${name} ${type}`);
   db.exec(INDEXES);
   // A single pending bundle per job let a retry's write hide the folder a dead attempt left: one row
-  // per attempt in pending_bundles now (bundle folders an attempt may have written, see Store.markWriting).
+  // per attempt in pending_bundles now (bundle folders an attempt may have written, see JobTable.markWriting).
   if (have.has('pending_bundle_id')) {
     db.transaction(() => {
       db.exec('INSERT OR IGNORE INTO pending_bundles (bundle_id, job_id, attempt) SELECT pending_bundle_id, id, attempts FROM jobs WHERE pending_bundle_id IS NOT NULL');
