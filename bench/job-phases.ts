@@ -1,8 +1,8 @@
 import { readFile, stat } from 'node:fs/promises';
 import path from 'node:path';
 import type { CaptureSessionDocument, JobPhase, PerformanceEnvelope } from '../schemas/bundle-files.js';
-import type { EvidenceManifest } from '../schemas/evidence-manifest.js';
 import { WorkloadManifest } from '../schemas/manifest.js';
+import { readBundleFile } from '../server/bundle/bundle-file.js';
 import type { PhaseEntry } from '../server/run/job-phases.js';
 import type { RenderRuntime } from '../server/run/render-runtime.js';
 import { runWorkload, type RunControl } from '../server/run/run-workload.js';
@@ -11,11 +11,10 @@ import { runWorkload, type RunControl } from '../server/run/run-workload.js';
 export const IN_PAGE: readonly JobPhase[] = ['renderer-init', 'graph-build', 'warm-up', 'sampling', 'readback', 'references', 'extremes'];
 
 export const loadManifest = async (file: string, over: Record<string, unknown> = {}) => WorkloadManifest.parse({ ...JSON.parse(await readFile(file, 'utf8')), ...over });
-const readJson = async <T>(dir: string, file: string) => JSON.parse(await readFile(path.join(dir, file), 'utf8')) as T;
 
 /** Bytes a bundle keeps on disk: every file the envelope lists, and the envelope. */
 export async function bundleBytes(dir: string): Promise<number> {
-  const envelope = await readJson<EvidenceManifest>(dir, 'evidence-manifest.json');
+  const envelope = await readBundleFile(dir, 'evidence-manifest.json');
   const listed = envelope.files.reduce((s, f) => s + ('byteLength' in f ? f.byteLength : 0), 0);
   return listed + (await stat(path.join(dir, 'evidence-manifest.json'))).size;
 }
@@ -36,7 +35,7 @@ export async function benchJob(runtime: RenderRuntime, manifest: WorkloadManifes
   const t0 = performance.now();
   const run = await runWorkload(runtime, manifest, out, undefined, control);
   const wallMs = performance.now() - t0;
-  return { phases: run.phases, perf: await readJson<PerformanceEnvelope>(run.dir, 'performance-envelope.json'), bytes: await bundleBytes(run.dir), wallMs };
+  return { phases: run.phases, perf: await readBundleFile(run.dir, 'performance-envelope.json'), bytes: await bundleBytes(run.dir), wallMs };
 }
 
 /** The harness figures of one job: frames, GPU and wall time of sampling, efficiency and overhead per frame. */

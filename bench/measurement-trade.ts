@@ -1,6 +1,6 @@
 import { readFile } from 'node:fs/promises';
-import path from 'node:path';
 import { WorkloadManifest } from '../schemas/manifest.js';
+import { readBundleFile } from '../server/bundle/bundle-file.js';
 import type { RenderRuntime } from '../server/run/render-runtime.js';
 import { runWorkload } from '../server/run/run-workload.js';
 import { bootstrapCi, median, pairDeltas, unpairedMedianDifferenceCi } from '../server/stats/statistics.js';
@@ -14,7 +14,7 @@ export async function measurementTrade(runtime: RenderRuntime, out: string): Pro
   // A precision target no run reaches, so both statistics see exactly the same frames.
   const fixed = { ...withoutExtremes, framePolicy: { warmupFrames: 6, minSamples: 64, maxSamples: 64, maxSeconds: 600, targetRelativeHalfWidth: 0.001, confidence: 0.95 } };
   const run = await runWorkload(runtime, WorkloadManifest.parse(fixed), out);
-  const trace = JSON.parse(await readFile(path.join(run.dir, 'frame-trace.json'), 'utf8')) as { samples: { arm: string; round: { value: number }; gpuMs?: { value: number } }[] };
+  const trace = await readBundleFile(run.dir, 'frame-trace.json');
   const byRound = new Map<number, { a: number[]; b: number[] }>();
   for (const s of trace.samples) {
     if (!s.gpuMs) continue;
@@ -35,6 +35,6 @@ export async function measurementTrade(runtime: RenderRuntime, out: string): Pro
   const target = { ...withoutExtremes, gates: withoutExtremes.gates.filter((g) => !g.metric.startsWith('timing.')), framePolicy: { warmupFrames: 6, minSamples: 16, maxSamples: 2000, maxSeconds: 120, targetRelativeHalfWidth: 0.05, confidence: 0.95 } };
   const t0 = performance.now();
   const r2 = await runWorkload(runtime, WorkloadManifest.parse(target), out);
-  const perf = JSON.parse(await readFile(path.join(r2.dir, 'performance-envelope.json'), 'utf8')) as { stop: { reason: string; seconds: { value: number }; worstRelativeHalfWidth?: { value: number } }; statistics: { framesPerArm: { value: number } }[] };
+  const perf = await readBundleFile(r2.dir, 'performance-envelope.json');
   console.log(`${perf.stop.reason} after ${perf.stop.seconds.value.toFixed(2)} s of sampling (${perf.statistics[0]?.framesPerArm.value} frames per arm, CI ±${((perf.stop.worstRelativeHalfWidth?.value ?? NaN) * 100).toFixed(1)}%), ${((performance.now() - t0) / 1000).toFixed(2)} s POST-free end to end`);
 }
