@@ -43,13 +43,17 @@ const workloads = [...new Set([...BROKEN, ...READBACK_PERTURBATIONS].map((e) => 
 
 describe('known mistakes and perturbed readbacks make their gates FAIL (real Chromium)', () => {
   let runtime: RenderRuntime;
+  // As the service runs jobs: a page kept warm for the next render of the same graph kind.
   const render = async (m: WorkloadManifest): Promise<Measurement> => {
     const { harness, driver } = await runtime.acquire();
-    const session = await driver.openSession(harness);
+    const { session } = await runtime.page(driver, harness, m.graph.kind);
+    let succeeded = false;
     try {
-      return await measure(session, harness, m, () => undefined, new PhaseClock());
+      const measurement = await measure(session, harness, m, () => undefined, new PhaseClock());
+      succeeded = true;
+      return measurement;
     } finally {
-      await session.close();
+      await runtime.release(session, m.graph.kind, driver, succeeded);
     }
   };
   const gatesOf = (m: Measurement, manifest: WorkloadManifest) => new Map<string, GateResult>(evaluateMeasurement(m, manifest).gates.map((g) => [g.id, g]));

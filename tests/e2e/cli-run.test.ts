@@ -38,10 +38,11 @@ describe('render-evidence run workloads (real Chromium, SwiftShader)', () => {
     for (const b of bundles) {
       const envelope = await readJson(path.join(b, 'evidence-manifest.json'));
       expect(await validateWithExportedSchema(envelope), b).toEqual([]);
-      const verify = await runCli(['verify', b]);
-      expect(verify.stdout).toContain('verified');
-      expect(verify.code).toBe(0);
     }
+    // One verify of every bundle: it checks each folder on its own and prints a line per folder.
+    const verify = await runCli(['verify', ...bundles]);
+    expect(verify.stdout.trim().split('\n').sort()).toEqual(bundles.map((b) => `${b}: verified`).sort());
+    expect(verify.code).toBe(0);
   });
 
   it('leaves no unlabelled number in any normative JSON file', async () => {
@@ -79,7 +80,13 @@ describe('render-evidence run workloads (real Chromium, SwiftShader)', () => {
   });
 
   it('--strict turns insufficient evidence into a failing job (exit 1)', async () => {
-    const r = await runCli(['run', 'workloads/ao', '--out', await tmp('strict'), '--strict']);
+    // A hardware-only timing budget: INSUFFICIENT_EVIDENCE on this software adapter, exit 0 in the run above.
+    const budget = 'workloads/ao/gtao-budget-delta-ao.json';
+    const bundle = bundles.find((b) => path.basename(b).startsWith('gtao-budget-delta-ao.'))!;
+    const gates = ((await readJson(path.join(bundle, 'gates.json'))) as { gates: { verdict: string }[] }).gates;
+    expect(gates.some((g) => g.verdict === 'INSUFFICIENT_EVIDENCE')).toBe(true);
+    expect(gates.some((g) => g.verdict === 'FAIL')).toBe(false);
+    const r = await runCli(['run', budget, '--out', await tmp('strict'), '--strict']);
     expect(r.code).toBe(1);
   }, 120_000);
 });
@@ -90,6 +97,8 @@ describe('render-evidence run exit codes', () => {
     const m = await readJson('workloads/ao/gtao-wall-receiver.json');
     const gates = m.gates as { id: string; threshold: { value: number } }[];
     gates.find((g) => g.id === 'taps-per-pixel')!.threshold.value = 35;
+    // The exit code needs one failing gate, not the extremes' renders.
+    delete m.extremes;
     await writeFile(path.join(dir, 'wrong-taps.json'), JSON.stringify(m));
     const out = path.join(dir, 'out');
     const r = await runCli(['run', path.join(dir, 'wrong-taps.json'), '--out', out]);
@@ -111,7 +120,7 @@ describe('render-evidence run exit codes', () => {
   });
 
   it('exits 2 on a page call timeout, with the reason', async () => {
-    const r = await runCli(['run', 'workloads/vfx', '--out', await tmp('timeout')], { RENDER_EVIDENCE_PAGE_TIMEOUT_MS: '1' });
+    const r = await runCli(['run', 'workloads/vfx/aurora-slab.json', '--out', await tmp('timeout')], { RENDER_EVIDENCE_PAGE_TIMEOUT_MS: '1' });
     expect(r.code).toBe(2);
     expect(r.stderr).toMatch(/timeout/);
   }, 120_000);
