@@ -31,16 +31,22 @@ export interface FrameDraw {
 }
 
 /**
- * Resolve one pool and keep what it measured. Queries of renders outside timed frames resolve
- * too; they are never read, because no timed frame lists their ids.
+ * Resolve one pool and keep what it measured. Before the pool forgets its queries, each one keyed
+ * by a frame of this block is listed under that frame: one pass over the pool per resolve, rather
+ * than one per frame drawn. Queries of renders outside timed frames resolve too; they are never
+ * read, because no timed frame lists their ids.
  */
-async function collect(renderer: WebGPURenderer, type: PoolType, into: Map<string, number>): Promise<void> {
+async function collect(renderer: WebGPURenderer, type: PoolType, into: Map<string, number>, uidsOf: Map<number, string[]>): Promise<void> {
   const p = pool(renderer, type);
   if (!p || p.currentQueryIndex === 0) return;
+  for (const uid of p.queryOffsets.keys()) uidsOf.get(Number(uid.slice(uid.lastIndexOf(':f') + 2)))?.push(uid);
   await renderer.resolveTimestampsAsync(type);
   for (const [uid, ms] of p.timestamps) into.set(uid, ms);
   p.timestamps.clear();
 }
+
+/** Queries the pools have handed out so far: a frame's share is the difference across its draw. */
+const queriesHandedOut = (renderer: WebGPURenderer) => POOL_TYPES.reduce((n, t) => n + (pool(renderer, t)?.currentQueryIndex ?? 0), 0);
 
 /**
  * Render a block of frames and return each one's GPU time, attributed by its own frame id.
@@ -49,6 +55,8 @@ async function collect(renderer: WebGPURenderer, type: PoolType, into: Map<strin
  * the timestamp queries once at the end; `isolated` drains the queue after every frame, so each is
  * measured on an idle GPU. three's query pool holds a fixed number of queries (2048 in r185): when
  * the next frame might not fit, the queries so far are resolved first (one wait in the block).
+ * Between frames the loop does no more than set the frame id and draw: which queries belong to
+ * which frame is read from the pools when they are resolved.
  *
  * A frame whose every pass did not come back with its own timestamp is reported as missing (gpuMs
  * null), never as a value left over from another frame: three returns the previous value when a
@@ -57,6 +65,7 @@ async function collect(renderer: WebGPURenderer, type: PoolType, into: Map<strin
 export async function timedFrames(renderer: WebGPURenderer, frames: FrameDraw[], mode: FrameMode): Promise<PageFrameBlock> {
   const device = (renderer.backend as unknown as { device: GPUDevice }).device;
   const resolved = new Map<string, number>();
+  const uidsOf = new Map<number, string[]>();
   const drawn: { arm: string; uids: string[]; cpuMs: number; startedAt: number; endedAt: number }[] = [];
   let mostQueriesPerFrame = 2;
   let resolves = 0;
@@ -67,26 +76,26 @@ export async function timedFrames(renderer: WebGPURenderer, frames: FrameDraw[],
     for (const type of POOL_TYPES) {
       const p = pool(renderer, type);
       if (p && p.currentQueryIndex + mostQueriesPerFrame > p.maxQueries) {
-        await collect(renderer, type, resolved);
+        await collect(renderer, type, resolved, uidsOf);
         resolves++;
       }
     }
     const frame = ++frameSerial;
+    const uids: string[] = [];
+    uidsOf.set(frame, uids);
+    const queriesBefore = queriesHandedOut(renderer);
     // Set just before the synchronous draw, so this frame's queries are keyed by our own id.
     (renderer.info as { frame: number }).frame = frame;
     const frameStarted = performance.now();
     f.draw();
     const cpuMs = performance.now() - frameStarted;
-    const suffix = `:f${frame}`;
-    const uids = POOL_TYPES.flatMap((t) => [...(pool(renderer, t)?.queryOffsets.keys() ?? [])].filter((uid) => uid.endsWith(suffix)));
-    mostQueriesPerFrame = Math.max(mostQueriesPerFrame, 2 * uids.length);
+    mostQueriesPerFrame = Math.max(mostQueriesPerFrame, queriesHandedOut(renderer) - queriesBefore);
     if (mode === 'isolated') await device.queue.onSubmittedWorkDone();
     drawn.push({ arm: f.arm, uids, cpuMs, startedAt: turnStarted, endedAt: performance.now() });
   }
-  for (const type of POOL_TYPES) await collect(renderer, type, resolved);
-  // Frames that wrote no query (no timestamp-query feature) are still waited for: the block's wall
-  // time must cover their GPU work.
-  await device.queue.onSubmittedWorkDone();
+  // Both pools resolve at once, and frames that wrote no query (no timestamp-query feature) are
+  // still waited for: the block's wall time must cover their GPU work.
+  await Promise.all([...POOL_TYPES.map((type) => collect(renderer, type, resolved, uidsOf)), device.queue.onSubmittedWorkDone()]);
   resolves++;
   const ended = performance.now();
   const samples = drawn.map((d, i): PageSample => {
