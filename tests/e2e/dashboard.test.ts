@@ -31,7 +31,10 @@ describe('dashboard in real headless Chromium', () => {
   beforeAll(async () => {
     await mkdir(ARTIFACTS, { recursive: true });
     svc = await startService();
-    for (const file of ['workloads/ao/gtao-wall-receiver.json', 'workloads/materials/gold-walnut-plate.json']) await run(await readFile(file, 'utf8'));
+    await run(await readFile('workloads/ao/gtao-wall-receiver.json', 'utf8'));
+    // A materials row for the skill filter; its extremes' renders are read by no page here.
+    const { extremes: _extremes, ...plate } = JSON.parse(await readFile('workloads/materials/gold-walnut-plate.json', 'utf8')) as Record<string, unknown>;
+    await run(plate);
     auroraRuns = [await run(cheapAurora()), await run(cheapAurora())];
     browser = await puppeteer.launch({ executablePath: configFromEnv().chromePath, headless: true, args: chromiumFlags({ hardwareGpu: false, extra: [] }) });
   }, 300_000);
