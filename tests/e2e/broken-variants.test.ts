@@ -4,12 +4,12 @@ import { WorkloadManifest } from '../../schemas/manifest.js';
 import type { GateResult } from '../../schemas/bundle-files.js';
 import { configFromEnv } from '../../server/config.js';
 import { primaryArmName } from '../../server/run/arm-plan.js';
-import { PhaseClock } from '../../server/run/job-phases.js';
-import { measure, type Measurement } from '../../server/run/measure.js';
+import type { Measurement } from '../../server/run/measure.js';
 import { RenderRuntime, runtimeOptionsFrom } from '../../server/run/render-runtime.js';
 import { evaluateMeasurement } from '../../server/run/run-workload.js';
 import { BROKEN } from '../falsifiers/broken-variants.js';
 import { perturbReadback, READBACK_PERTURBATIONS } from '../falsifiers/readback-perturbations.js';
+import { measureOnWarmPage } from '../helpers/warm-measure.js';
 
 /**
  * Falsifiers that need Chromium, one shipped render per workload: every known mistake the seeds
@@ -43,19 +43,7 @@ const workloads = [...new Set([...BROKEN, ...READBACK_PERTURBATIONS].map((e) => 
 
 describe('known mistakes and perturbed readbacks make their gates FAIL (real Chromium)', () => {
   let runtime: RenderRuntime;
-  // As the service runs jobs: a page kept warm for the next render of the same graph kind.
-  const render = async (m: WorkloadManifest): Promise<Measurement> => {
-    const { harness, driver } = await runtime.acquire();
-    const { session } = await runtime.page(driver, harness, m.graph.kind);
-    let succeeded = false;
-    try {
-      const measurement = await measure(session, harness, m, () => undefined, new PhaseClock());
-      succeeded = true;
-      return measurement;
-    } finally {
-      await runtime.release(session, m.graph.kind, driver, succeeded);
-    }
-  };
+  const render = (m: WorkloadManifest) => measureOnWarmPage(runtime, m);
   const gatesOf = (m: Measurement, manifest: WorkloadManifest) => new Map<string, GateResult>(evaluateMeasurement(m, manifest).gates.map((g) => [g.id, g]));
   const expectVerdict = (gates: Map<string, GateResult>, ids: string[], verdict: 'PASS' | 'FAIL', what: string) => {
     for (const id of ids) {

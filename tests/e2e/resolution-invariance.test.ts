@@ -2,10 +2,9 @@ import { readFile } from 'node:fs/promises';
 import { afterAll, beforeAll, describe, expect, it } from 'vitest';
 import { WorkloadManifest } from '../../schemas/manifest.js';
 import { configFromEnv } from '../../server/config.js';
-import { PhaseClock } from '../../server/run/job-phases.js';
-import { measure } from '../../server/run/measure.js';
 import { RenderRuntime, runtimeOptionsFrom } from '../../server/run/render-runtime.js';
 import { evaluateMeasurement } from '../../server/run/run-workload.js';
+import { measureOnWarmPage } from '../helpers/warm-measure.js';
 
 /**
  * A claim about a mechanism means the same at any resolution: a shipped GTAO, material and VFX
@@ -22,15 +21,10 @@ const FEWEST_FRAMES = { warmupFrames: 0, minSamples: 2, maxSamples: 4, maxSecond
 
 describe('verdicts do not depend on the resolution (real Chromium)', () => {
   let runtime: RenderRuntime;
+  // The second resolution renders on the page the first left warm, as a job of the same graph kind would.
   const verdicts = async (m: WorkloadManifest) => {
-    const { harness, driver } = await runtime.acquire();
-    const session = await driver.openSession(harness);
-    try {
-      const { gates } = evaluateMeasurement(await measure(session, harness, m, () => undefined, new PhaseClock()), m);
-      return Object.fromEntries(gates.filter((g) => !g.metric.startsWith('timing.')).map((g) => [g.id, g.verdict]));
-    } finally {
-      await session.close();
-    }
+    const { gates } = evaluateMeasurement(await measureOnWarmPage(runtime, m), m);
+    return Object.fromEntries(gates.filter((g) => !g.metric.startsWith('timing.')).map((g) => [g.id, g.verdict]));
   };
 
   beforeAll(() => {
