@@ -24,6 +24,8 @@ if [ ${#missing[@]} -gt 0 ]; then
 fi
 
 if [ ! -d node_modules ] || [ package-lock.json -nt node_modules/.package-lock.json ]; then
-  npm ci --no-audit --no-fund
+  # better-sqlite3 compiles from source when its prebuilt binary cannot be fetched: SQLite and the
+  # binding are two compile units, so node-gyp's make runs them on all cores (JOBS=max).
+  JOBS=max npm ci --no-audit --no-fund
 fi
 npm run build --silent
