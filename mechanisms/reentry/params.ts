@@ -1,8 +1,5 @@
 import { z } from 'zod';
-
-const int = (min: number, max: number) => z.number().int().min(min).max(max);
-const real = (min: number, max: number) => z.number().min(min).max(max);
-const vec3Of = (min: number, max: number) => z.tuple([real(min, max), real(min, max), real(min, max)]);
+import { int, real, vec3Of } from '../../schemas/param-ranges.js';
 
 /**
  * Ship-conforming reentry plasma (procedural-vfx seed, procedural-vfx-system reference): a shell
