@@ -2,6 +2,7 @@ import { elevationDeg, rasterRay, rayOrigin, slabInterval, type RasterCamera, ty
 import { lumaOf, maskMismatches, maskedMean } from '../../server/image/bands.js';
 import { mean, quantile } from '../../server/stats/statistics.js';
 import { luminances } from '../shared/decoded-target.js';
+import { is, pipelineViolations } from '../shared/pipeline-rules.js';
 import { primaryFacts, primaryView, seedValues, type MetricInputs, type MetricSet } from '../shared/metric-set.js';
 
 /** Rays below this elevation (degrees above the horizontal) form the near-horizontal band. */
@@ -12,6 +13,16 @@ export function auroraSlabMetrics(inputs: MetricInputs, out: MetricSet): void {
   if (inputs.manifest.graph.kind !== 'aurora-slab') return;
   stepMetrics(inputs, out);
   geometryMetrics(inputs, out);
+  passMetrics(inputs, out);
+}
+
+/** The curtain's pass: additive, depth test and depth write off, from the GPU pipeline it was drawn with. */
+function passMetrics(inputs: MetricInputs, out: MetricSet): void {
+  const f = primaryFacts(inputs);
+  const n = f['drawn.aurora.passes'] ?? 0;
+  const bad = pipelineViolations(f, 'drawn.aurora', n, [['blend-additive', is(1)], ['depth-write', is(0)], ['depth-test', is(0)]]);
+  if (!bad) out.missing('aurora.pass-violations', 'no pipeline descriptor was recorded for the curtain');
+  else out.put('aurora.pass-violations', bad.length, 'violations', 'Measured', `GPU pipeline descriptors of the ${n} render objects of the curtain against additive blend, no depth test, no depth write${bad.length ? `: ${bad.join(', ')}` : ''}, ${inputs.adapter}`);
 }
 
 function stepMetrics(inputs: MetricInputs, out: MetricSet): void {

@@ -1,7 +1,8 @@
 import { ellipsoidFresnel, handoverState, perspectiveRay } from './derived.js';
 import { channelOf, lumaOf, maskedMean } from '../../server/image/bands.js';
 import type { DecodedTarget } from '../shared/decoded-target.js';
-import { primaryFacts, primaryView, type MetricInputs, type MetricSet } from '../shared/metric-set.js';
+import { is, pipelineViolations } from '../shared/pipeline-rules.js';
+import { primaryFacts, primaryView, seedValues, type MetricInputs, type MetricSet } from '../shared/metric-set.js';
 
 const covered = (t: DecodedTarget) => Array.from({ length: t.width * t.height }, (_, i) => t.data[i * t.channels + 3]! > 0.5);
 const maxOf = (v: ArrayLike<number>) => {
@@ -17,6 +18,54 @@ export function hologramMetrics(inputs: MetricInputs, out: MetricSet): void {
   handoverMetrics(inputs, out, facts, g.timeSeconds);
   bandMetrics(inputs, out);
   rimMetrics(inputs, out, facts);
+  passMetrics(inputs, out, facts);
+  alphaMetrics(inputs, out);
+}
+
+/**
+ * alpha = (density * F + F * gain) * smoothstep(edge0, edge1, F) on every pixel of the squashed
+ * instance and of the near shell (coverage from their Fresnel and density views), from the density,
+ * F and falloff read back with it; and the rim that survives where the scanline band is dark.
+ */
+function alphaMetrics(inputs: MetricInputs, out: MetricSet): void {
+  const pairs = [['rim-terms', 'rim-fresnel'], ['near-terms', 'near-density']] as const;
+  const views = pairs.map(([t, c]) => [primaryView(inputs, t), primaryView(inputs, c)] as const);
+  const seed = seedValues(inputs, 'hologram-alpha', 3);
+  const keys = ['hologram.alpha-formula-error', 'hologram.dark-band-rim-min'];
+  if (views.some(([t, c]) => !t || !c)) return keys.forEach((k) => out.missing(k, 'rim-terms, near-terms or their coverage readbacks missing'));
+  if (typeof seed === 'string') return keys.forEach((k) => out.missing(k, seed));
+  const [gain, e0, e1] = seed as [number, number, number];
+  let worst = 0;
+  let n = 0;
+  let darkMin = Infinity;
+  let dark = 0;
+  for (const [terms, cover] of views as [DecodedTarget, DecodedTarget][]) {
+    const mask = covered(cover);
+    for (let i = 0; i < mask.length; i++) {
+      if (!mask[i]) continue;
+      const [d, f, falloff, alpha] = [0, 1, 2, 3].map((c) => terms.data[i * terms.channels + c]!) as [number, number, number, number];
+      const t = Math.min(Math.max((f - e0) / (e1 - e0), 0), 1);
+      worst = Math.max(worst, Math.abs(alpha - (d * f + f * gain) * t * t * (3 - 2 * t)));
+      n++;
+      // A dark band on the visible rim: the density term gone, only the gain term left.
+      if (d < 0.02 && f > 0.05 && falloff > 0.05) {
+        dark++;
+        darkMin = Math.min(darkMin, alpha / (f * falloff));
+      }
+    }
+  }
+  if (!n) out.missing('hologram.alpha-formula-error', 'neither shell covers a pixel');
+  else out.put('hologram.alpha-formula-error', worst, 'alpha', 'Measured', `max |alpha - (density F + ${gain} F) smoothstep(${e0}, ${e1}, F)| over ${n} pixels of the squashed instance and the near shell, density, F and alpha read back together, ${inputs.adapter}`);
+  if (!dark) out.missing('hologram.dark-band-rim-min', 'no rim pixel lies in a dark scanline band');
+  else out.put('hologram.dark-band-rim-min', darkMin, 'alpha / (F falloff)', 'Measured', `min alpha / (F falloff) over ${dark} rim pixels (F > 0.05) in dark bands (density < 0.02): the rim gain term that keeps the silhouette between bands, ${inputs.adapter}`);
+}
+
+/** One shell pass per shape: front faces only, additive, no depth write, from the drawn render objects' pipelines. */
+function passMetrics(inputs: MetricInputs, out: MetricSet, facts: Record<string, number>): void {
+  const n = facts['drawn.hologram-shell.passes'] ?? 0;
+  const bad = pipelineViolations(facts, 'drawn.hologram-shell', n, [['blend-additive', is(1)], ['depth-write', is(0)], ['draws-front-faces', is(1)], ['draws-back-faces', is(0)]]);
+  if (!bad) out.missing('hologram.shell-pass-violations', 'no pipeline descriptor was recorded for the handover frame');
+  else out.put('hologram.shell-pass-violations', bad.length, 'violations', 'Measured', `GPU pipeline descriptors of the ${n} render objects of the handover frame against front faces only, additive blend, no depth write${bad.length ? `: ${bad.join(', ')}` : ''}, ${inputs.adapter}`);
 }
 
 /** Complementary discards: no doubled brightness, and one sweep line shared by both shapes. */

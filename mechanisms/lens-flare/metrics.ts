@@ -144,6 +144,7 @@ function emitterMetrics(inputs: MetricInputs, out: MetricSet): void {
     }
     out.put('flare.plate-peak-luma', peak, 'linear luminance', 'Measured', `max Rec. 709 luminance of the raw HDR plate readback (bloom off), ${inputs.adapter}`);
     out.put('flare.hot-mask-below-gate-max', leak, 'hot', 'Measured', `max of the highlight-extraction mask over the ${below} plate pixels with luminance < ${GATE_LOW} (sky, ground, snow), ${inputs.adapter}`);
+    hotCurveMetrics(inputs, out, l, m);
   }
   if (!behind) out.missing('flare.behind-camera-max-luma', 'flare-behind readback missing');
   else {
@@ -152,6 +153,30 @@ function emitterMetrics(inputs: MetricInputs, out: MetricSet): void {
     for (const v of l) max = Math.max(max, Number.isFinite(v) ? v : Infinity);
     out.put('flare.behind-camera-max-luma', max, 'linear luminance', 'Measured', `max luminance of the flare contribution on black with the source direction negated (behind the camera, mirrored into the frame by projection), ${inputs.adapter}`);
   }
+}
+
+/**
+ * The extraction as a response curve: every plate pixel's mask against the seed's
+ * hot = smoothstep(low, high, L) * (clamp(L / scale, 0, cap) + offset) of its own luminance.
+ */
+function hotCurveMetrics(inputs: MetricInputs, out: MetricSet, plateLuma: Float64Array, maskLuma: Float64Array): void {
+  const c = seedValues(inputs, 'hot-response', 5);
+  if (typeof c === 'string') return out.missing('flare.hot-curve-error', c);
+  const [low, high, scale, cap, offset] = c as [number, number, number, number, number];
+  let worst = 0;
+  let ramp = 0;
+  let above = 0;
+  for (let i = 0; i < plateLuma.length; i++) {
+    const L = plateLuma[i]!;
+    const t = Math.min(Math.max((L - low) / (high - low), 0), 1);
+    const want = t * t * (3 - 2 * t) * (Math.min(Math.max(L / scale, 0), cap) + offset);
+    if (L > low && L < high) ramp++;
+    if (L >= high) above++;
+    worst = Math.max(worst, Math.abs(maskLuma[i]! - want) / Math.max(1, want));
+  }
+  // Without an extracted pixel the curve would be checked at zero only.
+  if (!above) return out.missing('flare.hot-curve-error', `no plate pixel reaches the top of the ${low}-${high} gate`);
+  out.put('flare.hot-curve-error', worst, 'relative', 'Measured', `max |hot mask - smoothstep(${low}, ${high}, L) (clamp(L / ${scale}, 0, ${cap}) + ${offset})| / max(1, hot) over every plate pixel (${ramp} inside the ramp, ${above} above it), L the Rec. 709 luminance of the raw plate readback, ${inputs.adapter}`);
 }
 
 /** With the `bloom` feature: bloom is a response to the HDR signals, not the effect's only shape. */

@@ -2,6 +2,7 @@ import { ellipsoidSupport, facingMask, hierarchyViolations, normalize, shellNois
 import { sampledVertices, WAKE_LAYERS, type WakeLayer } from './samples.js';
 import { lumaOf } from '../../server/image/bands.js';
 import type { DecodedTarget } from '../shared/decoded-target.js';
+import { is, pipelineViolations, type PipelineRule } from '../shared/pipeline-rules.js';
 import { primaryFacts, primaryView, seedValues, type MetricInputs, type MetricSet } from '../shared/metric-set.js';
 
 type Facts = Record<string, number>;
@@ -72,20 +73,17 @@ function frameMetrics(inputs: MetricInputs, out: MetricSet, f: Facts, fall: V3):
 
 /** The GPU pipeline state of every render object the shell and the wakes were drawn with. */
 function passMetrics(out: MetricSet, f: Facts): void {
-  type Check = [string, (v: number) => boolean];
-  const rule = (layer: string, checks: Check[], doubleSided: boolean): string[] | undefined => {
-    const passes = Array.from({ length: f[`drawn.layers.${layer}`] ?? 0 }, (_, k) => `drawn.${layer}.pass-${k}`);
-    if (!passes.length || passes.some((p) => f[`${p}.pipeline-recorded`] === undefined)) return undefined;
-    const bad = passes.flatMap((p, k) => checks.filter(([key, ok]) => !ok(f[`${p}.${key}`] ?? NaN)).map(([key]) => `${layer} pass ${k} ${key}`));
-    const faces = (side: string) => passes.some((p) => f[`${p}.draws-${side}-faces`] === 1);
-    if (doubleSided && !(faces('front') && faces('back'))) bad.push(`${layer} not double sided`);
-    return bad;
-  };
-  const additive: Check[] = [['blend-additive', (v) => v === 1], ['depth-write', (v) => v === 0]];
-  const shell = rule('shell', [...additive, ['depth-test', (v) => v === 1], ['depth-bias', (v) => v < 0]], true);
+  const additive: PipelineRule[] = [['blend-additive', is(1)], ['depth-write', is(0)]];
+  const violations = (layer: string, rules: PipelineRule[]) => pipelineViolations(f, `drawn.${layer}`, f[`drawn.layers.${layer}`] ?? 0, rules)?.map((v) => `${layer} ${v}`);
+  const shell = violations('shell', [...additive, ['depth-test', is(1)], ['depth-bias', (v) => v < 0]]);
   if (!shell) out.missing('reentry.shell-pass-violations', 'no pipeline descriptor was recorded for the drawn shell');
-  else out.put('reentry.shell-pass-violations', shell.length, 'violations', 'Measured', `pipeline descriptors of the ${f['drawn.layers.shell']} render objects of the shell against additive blend, no depth write, depth test on, negative depth bias, and front and back faces drawn${shell.length ? `: ${shell.join(', ')}` : ''}`);
-  const wakes = WAKE_LAYERS.map((l) => rule(l, [...additive, ['depth-test', (v) => v === 0]], false));
+  else {
+    // Double sided: front and back faces drawn, in one pass or in three's two.
+    const faces = (side: string) => Array.from({ length: f['drawn.layers.shell'] ?? 0 }, (_, k) => f[`drawn.shell.pass-${k}.draws-${side}-faces`]).includes(1);
+    if (!(faces('front') && faces('back'))) shell.push('shell not double sided');
+    out.put('reentry.shell-pass-violations', shell.length, 'violations', 'Measured', `pipeline descriptors of the ${f['drawn.layers.shell']} render objects of the shell against additive blend, no depth write, depth test on, negative depth bias, and front and back faces drawn${shell.length ? `: ${shell.join(', ')}` : ''}`);
+  }
+  const wakes = WAKE_LAYERS.map((l) => violations(l, [...additive, ['depth-test', is(0)]]));
   if (wakes.some((w) => !w)) out.missing('reentry.wake-pass-violations', 'no pipeline descriptor was recorded for a drawn wake layer');
   else {
     const all = wakes.flat() as string[];

@@ -176,6 +176,10 @@ const BUILT_FACTS: Record<string, (m: WorkloadManifest, g: GateSpec) => Built> =
   'wgsl.denoise-depth-reads-per-pixel': () => ({ facts: { 'built.wgsl.denoise-depth-reads': 34 } }),
   // The core wake drawn with the identity basis: not the frame built from the fall direction.
   'reentry.wake-frame-error': () => ({ facts: Object.fromEntries(new Array(16).fill(0).map((_, i) => [`drawn.core.matrix-${i}`, i % 5 === 0 ? 1 : 0])) }),
+  // A shell pass that writes depth and draws both faces.
+  'hologram.shell-pass-violations': () => ({ facts: { 'drawn.hologram-shell.passes': 1, 'drawn.hologram-shell.pass-0.pipeline-recorded': 1, 'drawn.hologram-shell.pass-0.blend-additive': 1, 'drawn.hologram-shell.pass-0.depth-write': 1, 'drawn.hologram-shell.pass-0.draws-front-faces': 1, 'drawn.hologram-shell.pass-0.draws-back-faces': 1 } }),
+  // A curtain drawn with normal blending and a depth test.
+  'aurora.pass-violations': () => ({ facts: { 'drawn.aurora.passes': 1, 'drawn.aurora.pass-0.pipeline-recorded': 1, 'drawn.aurora.pass-0.blend-additive': 0, 'drawn.aurora.pass-0.depth-write': 0, 'drawn.aurora.pass-0.depth-test': 1 } }),
   'derived.normal-mrt-bytes-ratio': (m) => ({ passes: [{ name: 'ao-prepass', kind: 'scene', attachments: [attachment('normal', 'RGBAFormat', 'UnsignedByteType', ...size(m))] }] }),
 };
 

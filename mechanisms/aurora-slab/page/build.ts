@@ -3,6 +3,7 @@ import { Fn, normalize, screenCoordinate, tan, uniform, vec2, vec3, vec4 } from 
 import { AURORA, hash2, marchEmission, rayOrigin, slabBounds, slabInterval } from './field.js';
 import type { ArmBuilder, ReadbackView } from '../../shared/page/types.js';
 import { describeTarget, hdrTarget } from '../../shared/page/targets.js';
+import { pipelineFacts, recordDraws, watchPipelines } from '../../shared/page/drawn-objects.js';
 
 /**
  * The perspective aurora material: the raster camera ray from drawing-buffer size, vertical FOV
@@ -10,6 +11,7 @@ import { describeTarget, hdrTarget } from '../../shared/page/targets.js';
  * emission at the graph's steps and at each reference count, and the finite-box hit mask.
  */
 export const buildAuroraSlab: ArmBuilder<'aurora-slab'> = (renderer, arm) => {
+  watchPipelines(renderer);
   const { graph, width, height } = arm;
   const steps = uniform(graph.steps, 'int');
   const time = uniform(graph.timeSeconds);
@@ -51,6 +53,9 @@ export const buildAuroraSlab: ArmBuilder<'aurora-slab'> = (renderer, arm) => {
     return { material, quad: new THREE.QuadMesh(material) };
   };
   const main = quadOf(emission());
+  // The curtain is emission added over whatever is behind it (seed: additive, depth test and write off).
+  main.material.transparent = true;
+  main.material.blending = THREE.AdditiveBlending;
   const mask = quadOf(hitMask());
   const hdr = hdrTarget(width, height, 'aurora-hdr');
   const maskTarget = hdrTarget(width, height, 'aurora-hit-mask');
@@ -58,6 +63,17 @@ export const buildAuroraSlab: ArmBuilder<'aurora-slab'> = (renderer, arm) => {
     steps.value = n;
     renderer.setRenderTarget(target);
     main.quad.render(renderer);
+  };
+  const pipelineState: Record<string, number> = {};
+  let recorded = false;
+  const drawMain = drawAt(hdr, graph.steps);
+  // The first frame records the GPU pipeline state the curtain is drawn with.
+  const drawFirst = () => {
+    if (recorded) return drawMain();
+    recorded = true;
+    const drawn = recordDraws(renderer, drawMain);
+    pipelineState['drawn.aurora.passes'] = drawn.length;
+    drawn.forEach((d, k) => d.pipeline && pipelineFacts(`drawn.aurora.pass-${k}`, d.pipeline, pipelineState));
   };
 
   const stepViews: ReadbackView[] = graph.referenceSteps.map((n) => {
@@ -69,27 +85,27 @@ export const buildAuroraSlab: ArmBuilder<'aurora-slab'> = (renderer, arm) => {
     mask.quad.render(renderer);
   };
   const views: ReadbackView[] = [
-    { name: 'hdr', role: 'final-hdr', target: hdr, texelType: 'float16', draw: drawAt(hdr, graph.steps) },
+    { name: 'hdr', role: 'final-hdr', target: hdr, texelType: 'float16', draw: drawFirst },
     ...stepViews,
     { name: 'hit-mask', role: 'diagnostic.finite-box-hit-mask', target: maskTarget, texelType: 'float16', draw: drawMask },
   ];
 
   const { lower, upper } = slabBounds(graph.footprint);
   return {
-    draw: drawAt(hdr, graph.steps),
+    draw: drawFirst,
     views,
     passes: () => [
       { name: 'aurora-raymarch', kind: 'fullscreen', attachments: describeTarget(hdr, () => ['output']) },
       { name: 'aurora-hit-mask', kind: 'diagnostic', attachments: describeTarget(maskTarget, () => ['output']) },
     ],
     nodeCounts: () => ({}),
-    facts: {
+    facts: Object.assign(pipelineState, {
       'built.aurora-steps': steps.value as number,
       ...cameraFacts(basisMatrix, camera.position, fov.value as number),
       ...boundsFacts(lower, upper),
       'built.aurora-observer-y': observerHeight.value as number,
       'built.aurora-origin-advance': AURORA.originAdvance,
-    },
+    }),
     dispose() {
       for (const v of views) v.target.dispose();
       main.material.dispose();

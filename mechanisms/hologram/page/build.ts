@@ -3,6 +3,7 @@ import { uniform } from 'three/tsl';
 import { shellMaterial, type HandoverUniforms, type ShellOptions } from './material.js';
 import type { ArmBuilder, ReadbackView } from '../../shared/page/types.js';
 import { describeTarget, hdrTarget } from '../../shared/page/targets.js';
+import { pipelineFacts, recordDraws, watchPipelines } from '../../shared/page/drawn-objects.js';
 
 /** The seed's handover timing: 0.25 shapes/s, a 1.5 s linear sweep, 0.1 range margins, 0.5 rad/s spin. */
 export const HANDOVER = { cycleSpeed: 0.25, sweepSeconds: 1.5, margin: 0.1, spin: 0.5 } as const;
@@ -17,6 +18,7 @@ const FOV = 50;
  * scanline density of a near and a far shell, and the pre-falloff Fresnel of a squashed instance.
  */
 export const buildHologram: ArmBuilder<'hologram'> = (renderer, arm) => {
+  watchPipelines(renderer);
   const { graph, width, height } = arm;
   const aspect = width / height;
   const u: HandoverUniforms = { time: uniform(graph.timeSeconds), current: uniform(0, 'int'), next: uniform(1, 'int'), progress: uniform(0) };
@@ -80,6 +82,9 @@ export const buildHologram: ArmBuilder<'hologram'> = (renderer, arm) => {
   const nearMesh = new THREE.Mesh(geometries[0]!, material({ ...base, output: 'density', handover: null }));
   nearMesh.position.copy(camera.position).addScaledVector(viewDir, 1.6);
   const near = sceneOf(nearMesh);
+  const nearTermsMesh = new THREE.Mesh(geometries[0]!, material({ ...base, output: 'terms', handover: null }));
+  nearTermsMesh.position.copy(nearMesh.position);
+  const nearTerms = sceneOf(nearTermsMesh);
 
   // Rim check: a squashed, rotated instance, no glitch so the analytic ellipsoid is its exact reference.
   const rimGeometry = new THREE.SphereGeometry(1, 128, 64);
@@ -96,10 +101,12 @@ export const buildHologram: ArmBuilder<'hologram'> = (renderer, arm) => {
   const rimHdr = sceneOf(rimOf('additive'));
 
   const targets: THREE.RenderTarget[] = [];
+  const facts: Record<string, number> = {};
   const view = (name: string, role: string, scene: THREE.Scene): ReadbackView => {
     const target = hdrTarget(width, height, `hologram-${name}`);
     targets.push(target);
-    const draw = () => {
+    let first = name === 'hdr';
+    const render = () => {
       // Cleared to transparent black so alpha marks coverage; the renderer's clear state is restored.
       const colour = renderer.getClearColor(new THREE.Color());
       const alpha = renderer.getClearAlpha();
@@ -107,6 +114,14 @@ export const buildHologram: ArmBuilder<'hologram'> = (renderer, arm) => {
       renderer.setClearColor(0x000000, 0);
       renderer.render(scene, camera);
       renderer.setClearColor(colour, alpha);
+    };
+    // The shells' pass state as the GPU pipelines of the handover frame's render objects hold it.
+    const draw = () => {
+      if (!first) return render();
+      first = false;
+      const drawn = recordDraws(renderer, render);
+      facts['drawn.hologram-shell.passes'] = drawn.length;
+      drawn.forEach((d, k) => d.pipeline && pipelineFacts(`drawn.hologram-shell.pass-${k}`, d.pipeline, facts));
     };
     return { name, role, target, texelType: 'float16', draw };
   };
@@ -119,9 +134,11 @@ export const buildHologram: ArmBuilder<'hologram'> = (renderer, arm) => {
     view('far-density', 'diagnostic.scanline-density-after-keep-far', far),
     view('rim-fresnel', 'diagnostic.fresnel-before-falloff-squashed-instance', rimFresnel),
     view('rim-hdr', 'diagnostic.additive-rim-squashed-instance', rimHdr),
+    view('rim-terms', 'diagnostic.density-fresnel-falloff-alpha-squashed-instance', sceneOf(rimOf('terms'))),
+    view('near-terms', 'diagnostic.density-fresnel-falloff-alpha-near', nearTerms),
   ];
 
-  const facts: Record<string, number> = {
+  Object.assign(facts, {
     'built.hologram-current': current,
     'built.hologram-next': next,
     'built.hologram-progress': progress,
@@ -134,7 +151,7 @@ export const buildHologram: ArmBuilder<'hologram'> = (renderer, arm) => {
     'built.camera-x': camera.position.x,
     'built.camera-y': camera.position.y,
     'built.camera-z': camera.position.z,
-  };
+  });
   perShape.forEach((r, i) => {
     facts[`built.shape-${i}-min-y`] = r.min;
     facts[`built.shape-${i}-max-y`] = r.max;

@@ -27,7 +27,7 @@ export interface HandoverUniforms {
 
 export interface ShellOptions {
   /** What the fragment writes: the additive shell, or one diagnostic (opaque, coverage in alpha). */
-  output: 'additive' | 'density' | 'fresnel' | 'height';
+  output: 'additive' | 'density' | 'fresnel' | 'height' | 'terms';
   /** Index-gated participation with this shape index and sweep range, or none. */
   handover: { index: number; minY: F; maxY: F } | null;
   glitch: boolean;
@@ -83,6 +83,8 @@ export function shellMaterial(u: HandoverUniforms, o: ShellOptions): THREE.NodeM
     const alpha = density.mul(fresnel).add(fresnel.mul(1.25)).mul(falloff);
     if (o.output === 'density') return vec4(density, keep, 0, 1);
     if (o.output === 'fresnel') return vec4(fresnel, falloff, 0, 1);
+    // Coverage is not in alpha here: the three terms and the alpha they make, on a covered pixel alpha > 0 or F = 0.
+    if (o.output === 'terms') return vec4(density, fresnel, falloff, alpha);
     if (o.output === 'height') {
       const n = o.handover ? y.sub(o.handover.minY).div(o.handover.maxY.sub(o.handover.minY)) : float(0);
       return vec4(y, n, 0, 1);
