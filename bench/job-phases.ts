@@ -3,9 +3,9 @@ import path from 'node:path';
 import type { CaptureSessionDocument, JobPhase, PerformanceEnvelope } from '../schemas/bundle-files.js';
 import type { EvidenceManifest } from '../schemas/evidence-manifest.js';
 import { WorkloadManifest } from '../schemas/manifest.js';
-import type { PhaseEntry } from '../server/run/job-phases.js';
 import type { RenderRuntime } from '../server/run/render-runtime.js';
 import { runWorkload, type RunControl } from '../server/run/run-workload.js';
+import type { PhaseEntry } from '../server/measurement.js';
 
 /** Phases spent inside the page (its calls) rather than in the driver, the browser launch or the disk. */
 export const IN_PAGE: readonly JobPhase[] = ['renderer-init', 'graph-build', 'warm-up', 'sampling', 'readback', 'references', 'extremes'];

@@ -1,5 +1,5 @@
 import { z } from 'zod';
-import { Feature, Graph } from './manifest.js';
+import { Feature, Graph, type WorkloadManifest } from './manifest.js';
 
 /**
  * The arms a run builds, planned in Node from the manifest and sent to the page: every arm is a
@@ -28,3 +28,11 @@ export type TimingPair = z.infer<typeof TimingPair>;
 
 export const ArmPlan = z.strictObject({ arms: z.array(PlannedArm).min(1), pairs: z.array(TimingPair), single: z.string().nullable() });
 export type ArmPlan = z.infer<typeof ArmPlan>;
+
+/** The arm the mechanism metrics read: the comparison's candidate, or the manifest graph itself. */
+export function primaryArmName(m: WorkloadManifest): string {
+  return m.comparison ? m.comparison.candidate.name : 'main';
+}
+
+/** A stable, readable id for a sweep variant: v01, v02, ... in grid order. */
+export const variantName = (i: number) => `v${String(i + 1).padStart(2, '0')}`;

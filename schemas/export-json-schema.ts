@@ -1,7 +1,6 @@
 import { mkdir, writeFile } from 'node:fs/promises';
 import path from 'node:path';
 import { z } from 'zod';
-import { PROJECT_ROOT } from '../server/config.js';
 import { ClaimsLedger } from './claims-ledger.js';
 import { EvidenceManifest } from './evidence-manifest.js';
 import { WorkloadManifest } from './manifest.js';
@@ -21,7 +20,8 @@ export function jsonSchemaOf(schema: z.ZodType, title: string): Record<string, u
 }
 
 async function main(): Promise<void> {
-  const dir = path.join(PROJECT_ROOT, 'schemas', 'json');
+  // `npm run build` runs this from the package root.
+  const dir = path.resolve('schemas', 'json');
   await mkdir(dir, { recursive: true });
   for (const [file, schema] of Object.entries(JSON_SCHEMAS)) {
     await writeFile(path.join(dir, file), `${JSON.stringify(jsonSchemaOf(schema, file.replace('.schema.json', '')), null, 2)}\n`);

@@ -1,5 +1,4 @@
 import { z } from 'zod';
-import { FrameMode } from './page-protocol.js';
 import { ClaimName, LabelledNumber, Sha256, Slug } from './labelled.js';
 import { int, real } from './param-ranges.js';
 import { Skill } from './skill.js';
@@ -16,6 +15,10 @@ export const MANIFEST_LIMITS = {
 } as const;
 
 export { Skill };
+
+/** How a block's frames are submitted: back to back as an application renders, or each on an idle GPU. */
+export const FrameMode = z.enum(['pipelined', 'isolated']);
+export type FrameMode = z.infer<typeof FrameMode>;
 
 /** Passes a scene may declare; the page builds a pass only when a declared feature needs it. */
 export const Feature = z.enum(['ao', 'normal-mrt', 'denoise', 'bloom', 'emissive-mrt']);

@@ -1,5 +1,9 @@
 import { z } from 'zod';
 import type { ArmPlan } from './arm-plan.js';
+import { FrameMode } from './manifest.js';
+
+/** The page protocol speaks the manifest's frame modes. */
+export { FrameMode };
 
 /**
  * What the renderer page reports back to the driver. The page is code we run in a browser we do
@@ -59,10 +63,6 @@ export const PageBuildResult = z.strictObject({
   compileMs: z.number().min(0),
 });
 export type PageBuildResult = z.infer<typeof PageBuildResult>;
-
-/** How a block's frames are submitted: back to back as an application renders, or each on an idle GPU. */
-export const FrameMode = z.enum(['pipelined', 'isolated']);
-export type FrameMode = z.infer<typeof FrameMode>;
 
 export const PageSample = z.strictObject({
   arm: z.string(),

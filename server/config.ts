@@ -2,7 +2,7 @@ import { existsSync } from 'node:fs';
 import { createRequire } from 'node:module';
 import path from 'node:path';
 import { fileURLToPath } from 'node:url';
-import { parseFaultPlan, type FaultPlan } from './browser/fault-injection.js';
+import { parseFaultPlan, type FaultPlan } from './fault-injection.js';
 
 /** The project root, whether running from source (tests) or from dist/. */
 export const PROJECT_ROOT = (() => {

@@ -5,12 +5,14 @@
 import { WorkloadManifest } from '../schemas/manifest.js';
 import { configFromEnv, type ServiceConfig } from './config.js';
 import { RenderRuntime, runtimeOptionsFrom } from './run/render-runtime.js';
-import { runWorkload, type RunResult } from './run/run-workload.js';
+import { runWorkload } from './run/run-workload.js';
+import type { RunResult } from './measurement.js';
 
 export { readBundle, type BundleContents } from './bundle/read-bundle.js';
 export { verifyBundle, type Verification } from './bundle/verify-bundle.js';
 export { RenderRuntime, runtimeOptionsFrom } from './run/render-runtime.js';
-export { runWorkload, type RunResult } from './run/run-workload.js';
+export { runWorkload } from './run/run-workload.js';
+export type { RunResult } from './measurement.js';
 export { configFromEnv, type ServiceConfig } from './config.js';
 export { WorkloadManifest } from '../schemas/manifest.js';
 export { EvidenceManifest } from '../schemas/evidence-manifest.js';

@@ -3,7 +3,7 @@ import { sweepGrid } from '../../schemas/manifest.js';
 import { boxDownsample } from '../../server/image/downsample.js';
 import { squaredErrorMap, tileBootstrap } from '../../server/image/error-metrics.js';
 import { maskedStats } from '../../server/image/ao-measures.js';
-import { variantName } from '../../server/run/arm-plan.js';
+import { variantName } from '../../schemas/arm-plan.js';
 import { probesOf, receiverBand } from './gtao-probes.js';
 import type { MetricInputs, MetricSet } from '../shared/metric-set.js';
 

@@ -1,5 +1,5 @@
-import type { ReadbackBytes } from '../../server/run/measure.js';
 import { bytesPerChannel, toFloat32, unpadRows } from '../../server/image/readback.js';
+import type { ReadbackBytes } from '../../server/measurement.js';
 
 /** A readback as linear floats, tightly packed, row 0 at the top. */
 export interface DecodedTarget {

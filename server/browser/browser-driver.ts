@@ -4,7 +4,7 @@ import os from 'node:os';
 import path from 'node:path';
 import puppeteer, { type Browser } from 'puppeteer-core';
 import { chromiumFlags, needsNoSandbox } from './chromium-flags.js';
-import type { FaultInjector } from './fault-injection.js';
+import type { FaultInjector } from '../fault-injection.js';
 import { PageCallError, PageSession } from './page-session.js';
 import type { HarnessServer } from '../harness/harness-server.js';
 

@@ -1,6 +1,6 @@
 import type { EvaluateFunc, Page } from 'puppeteer-core';
 import type { z } from 'zod';
-import type { FaultInjector } from './fault-injection.js';
+import type { FaultInjector } from '../fault-injection.js';
 
 export type PageCallErrorKind = 'timeout' | 'device-lost' | 'page-error' | 'browser-gone' | 'protocol' | 'cancelled';
 

@@ -9,9 +9,6 @@ import type { PageRendererInfo } from '../../schemas/page-protocol.js';
 import type { ConfigurationResult, GateResult } from '../../schemas/bundle-files.js';
 import type { ClaimVerdicts } from '../../schemas/evidence-manifest.js';
 import type { ComputedMetrics } from '../metrics/compute-metrics.js';
-import type { PhaseEntry } from '../run/job-phases.js';
-import type { Measurement } from '../run/measure.js';
-import type { TimingAnalysis } from '../run/timing-analysis.js';
 import { adapterLabel } from './adapter-class.js';
 import { digestOf, sha256 } from './digest.js';
 import { json, measured as M, num } from './labels.js';
@@ -21,6 +18,7 @@ import { PREVIEW_METHOD } from './preview-png.js';
 import { renderTargetFiles } from './render-target-files.js';
 import { sweepFiles } from './sweep-files.js';
 import { buildIdentity } from './source-closure.js';
+import type { Measurement, PhaseEntry, TimingAnalysis } from '../measurement.js';
 
 export interface BundleInputs {
   manifest: WorkloadManifest;

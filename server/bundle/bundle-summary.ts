@@ -3,9 +3,9 @@ import type { GateResult } from '../../schemas/bundle-files.js';
 import type { EvidenceManifest } from '../../schemas/evidence-manifest.js';
 import type { WorkloadManifest } from '../../schemas/manifest.js';
 import { gatePoint } from '../gates/baseline-regressions.js';
-import type { RunResult } from '../run/run-workload.js';
 import { adapterLabel } from './adapter-class.js';
 import type { BundleContents } from './read-bundle.js';
+import type { RunResult } from '../measurement.js';
 
 interface SummaryParts {
   bundleId: string;

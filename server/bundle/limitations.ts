@@ -1,8 +1,7 @@
 import type { Limitation } from '../../schemas/evidence-manifest.js';
 import type { AdapterClass, RuntimeKind } from '../../schemas/bundle-files.js';
 import type { WorkerRequirement } from '../../schemas/manifest.js';
-import type { Measurement } from '../run/measure.js';
-import type { TimingAnalysis } from '../run/timing-analysis.js';
+import type { Measurement, TimingAnalysis } from '../measurement.js';
 
 /** What this run could not establish, stated in the bundle rather than hidden. */
 export function limitationsOf(m: Measurement, adapterClass: AdapterClass, timing: TimingAnalysis, runtime: RuntimeKind, requires?: WorkerRequirement): Limitation[] {

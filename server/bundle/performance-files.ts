@@ -1,10 +1,9 @@
 import type { FrameTrace, PerformanceEnvelope } from '../../schemas/bundle-files.js';
 import type { WorkloadManifest } from '../../schemas/manifest.js';
 import type { MetricSet } from '../../mechanisms/shared/metric-set.js';
-import type { Measurement } from '../run/measure.js';
-import { MDE_POWER, type TimingAnalysis } from '../run/timing-analysis.js';
 import { SEQUENCE_METHOD } from '../metrics/timing-metrics.js';
 import { ifFinite, measured as M, num } from './labels.js';
+import { MDE_POWER, type Measurement, type TimingAnalysis } from '../measurement.js';
 
 
 /** performance-envelope.json: per-arm timing, each driven statistic, and what precision cost. */

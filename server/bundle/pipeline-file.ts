@@ -1,7 +1,7 @@
 import type { Attachment, ArmGraph, PipelineGraph } from '../../schemas/bundle-files.js';
 import { textureBytes } from '../../mechanisms/shared/formulas.js';
-import type { Measurement } from '../run/measure.js';
 import { measured as M, num } from './labels.js';
+import type { Measurement } from '../measurement.js';
 
 /** pipeline-graph.json: every pass, attachment, format and byte count each arm built. */
 export function pipelineGraph(header: { schemaVersion: 2; bundleId: string }, m: Measurement, graphKind: string): PipelineGraph {

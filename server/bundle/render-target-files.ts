@@ -5,10 +5,10 @@ import type { FileEntry, ImageEntry } from '../../schemas/evidence-manifest.js';
 import { bytesPerChannel, toFloat32, unpadRows } from '../image/readback.js';
 import { decodeReadback, encodeReadback, READBACK_ENCODING } from '../image/readback-codec.js';
 import type { ComputedMetrics } from '../metrics/compute-metrics.js';
-import type { Measurement } from '../run/measure.js';
 import { digestOf, sha256 } from './digest.js';
 import { measured as M, num } from './labels.js';
 import { PREVIEW_METHOD, previewPng } from './preview-png.js';
+import type { Measurement } from '../measurement.js';
 
 export interface BundleFile {
   path: string;

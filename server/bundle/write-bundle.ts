@@ -1,6 +1,6 @@
 import { mkdir, open, rename, rm, stat } from 'node:fs/promises';
 import path from 'node:path';
-import { crashPoint } from '../browser/fault-injection.js';
+import { crashPoint } from '../fault-injection.js';
 import type { BuiltBundle } from './build-bundle.js';
 import { verifyBundle } from './verify-bundle.js';
 

@@ -2,7 +2,7 @@ import { parseArgs } from 'node:util';
 import path from 'node:path';
 import { resolveFramePolicy, type WorkloadManifest } from '../../schemas/manifest.js';
 import type { CalibrationReport } from '../../schemas/calibration.js';
-import { calibrationBundleId, calibrationReport, writeCalibration } from '../bundle/calibration-bundle.js';
+import { calibrationBundleId, calibrationReport, writeCalibration } from '../run/calibration-bundle.js';
 import { configFromEnv } from '../config.js';
 import { runCalibration } from '../run/calibration.js';
 import { RenderRuntime, runtimeOptionsFrom } from '../run/render-runtime.js';

@@ -2,7 +2,7 @@ import { mkdir, writeFile } from 'node:fs/promises';
 import path from 'node:path';
 import { configFromEnv, type ServiceConfig } from '../config.js';
 import { packageVersion } from '../package-info.js';
-import { writeHtmlReport } from '../report/html-report.js';
+import { writeHtmlReport } from './html-report.js';
 import { loadLedgers } from '../claims/claims-ledgers.js';
 import { collectManifestFiles, loadManifest } from './manifest-files.js';
 import { baselineRegressions, gatePoint } from '../gates/baseline-regressions.js';

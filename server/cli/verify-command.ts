@@ -1,4 +1,4 @@
-import { verifyFolder } from '../bundle/calibration-bundle.js';
+import { verifyFolder } from '../run/calibration-bundle.js';
 import { EXIT } from './exit-codes.js';
 import { defineSubcommand } from './subcommand.js';
 

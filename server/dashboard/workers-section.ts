@@ -1,5 +1,5 @@
 import type { WorkerInfo } from '../../schemas/api.js';
-import { describeLane } from '../queue/lanes.js';
+import { describeLane } from '../lanes.js';
 import { html, type Raw } from './html.js';
 
 /** The live workers: where they run, on what adapter, which lanes they take, what they are doing. */

@@ -1,6 +1,7 @@
 import type { ConfigurationResult, GateResult, MetricValue } from '../../schemas/bundle-files.js';
 import type { ConfigurationCheckSpec, GateSpec } from '../../schemas/manifest.js';
 import type { Verdict } from '../../schemas/labelled.js';
+import type { Threshold } from '../measurement.js';
 
 export interface GateContext {
   adapterClass: 'hardware' | 'software' | 'unknown';
@@ -8,12 +9,6 @@ export interface GateContext {
 }
 
 type Decided = Exclude<Verdict, 'NOT_CLAIMED'>;
-
-export interface Threshold {
-  comparison: GateSpec['comparison'];
-  value: number;
-  tolerance?: number;
-}
 
 /** Compare an interval [low, high] with a threshold: decided only when the whole interval agrees. */
 export function compareInterval(low: number, high: number, spec: Threshold): Decided {

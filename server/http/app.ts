@@ -4,12 +4,8 @@ import rateLimit from '@fastify/rate-limit';
 import swagger from '@fastify/swagger';
 import underPressure from '@fastify/under-pressure';
 import { hasZodFastifySchemaValidationErrors, jsonSchemaTransform, serializerCompiler, validatorCompiler, type ZodTypeProvider } from 'fastify-type-provider-zod';
-import type { Logger } from 'pino';
-import type { ServiceConfig } from '../config.js';
-import { QueueUnavailableError, type JobQueue } from '../queue/job-queue.js';
-import type { RenderRuntime } from '../run/render-runtime.js';
-import type { BundleIndex } from '../store/bundle-index.js';
-import type { WorkerLoop } from '../worker/worker-loop.js';
+import { QueueUnavailableError } from '../queue/job-queue.js';
+import type { AppDeps } from './app-deps.js';
 import { authHook, bearerOf } from './auth.js';
 import { baselineRoutes } from './routes/baselines.js';
 import { bundleRoutes } from './routes/bundles.js';
@@ -20,18 +16,6 @@ import { jobRoutes } from './routes/jobs.js';
 import { metricsRoutes } from './routes/metrics.js';
 import { workerRoutes } from './routes/workers.js';
 import { workloadRoutes } from './routes/workloads.js';
-
-export type HttpConfig = Pick<ServiceConfig, 'token' | 'readToken' | 'rateLimitPerMinute' | 'maxEventLoopDelayMs' | 'maxRssBytes' | 'requestTimeoutMs'>;
-
-export interface AppDeps {
-  index: BundleIndex;
-  queue: JobQueue;
-  runtime: RenderRuntime;
-  /** This process's render worker, if it has one. */
-  worker: WorkerLoop | undefined;
-  logger: Logger;
-  http: HttpConfig;
-}
 
 /** Request bodies past this are refused with 413 before they are parsed. */
 export const BODY_LIMIT_BYTES = 1024 * 1024;

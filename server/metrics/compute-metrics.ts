@@ -1,9 +1,7 @@
 import type { WorkloadManifest } from '../../schemas/manifest.js';
 import type { MechanismKind } from '../../mechanisms/registry.js';
 import { scanValues, type ScanResult } from '../image/readback.js';
-import { primaryArmName } from '../run/arm-plan.js';
-import type { Measurement } from '../run/measure.js';
-import type { TimingAnalysis } from '../run/timing-analysis.js';
+import { primaryArmName } from '../../schemas/arm-plan.js';
 import { auroraProbeMetrics } from '../../mechanisms/aurora-probe/metrics.js';
 import { auroraSlabMetrics } from '../../mechanisms/aurora-slab/metrics.js';
 import { decodeTarget, type DecodedTarget } from '../../mechanisms/shared/decoded-target.js';
@@ -23,6 +21,7 @@ import { pipelineMetrics } from './pipeline-metrics.js';
 import { sparkPoolMetrics } from '../../mechanisms/spark-pool/metrics.js';
 import { sweepMetrics, type SweepOutcome } from './sweep-metrics.js';
 import { timingMetrics } from './timing-metrics.js';
+import type { Measurement, TimingAnalysis } from '../measurement.js';
 
 /** Each registered mechanism's own metrics: a kind without them does not compile. */
 const MECHANISMS: { [K in MechanismKind]: MechanismMetrics } = {

@@ -1,5 +1,5 @@
-import type { Measurement } from '../run/measure.js';
 import type { MetricSet } from '../../mechanisms/shared/metric-set.js';
+import type { Measurement } from '../measurement.js';
 
 const slugOf = (node: string) => node.replace(/Node$/, '').replace(/([a-z])([A-Z])/g, '$1-$2').toLowerCase();
 

@@ -4,11 +4,11 @@ import { boxDownsample } from '../image/downsample.js';
 import { relativeSquaredErrorMap, squaredErrorMap, tileBootstrap, type PixelErrorMap } from '../image/error-metrics.js';
 import { hdrFlip, ldrFlip } from '../image/flip.js';
 import type { FloatImage } from '../image/image.js';
-import { variantName } from '../run/arm-plan.js';
-import type { Measurement } from '../run/measure.js';
+import { variantName } from '../../schemas/arm-plan.js';
 import { paretoSplit, recommend, type ParetoSplit, type Recommendation, type TradePoint } from '../stats/pareto.js';
 import type { DecodedTarget } from '../../mechanisms/shared/decoded-target.js';
 import type { MetricSet } from '../../mechanisms/shared/metric-set.js';
+import type { Measurement } from '../measurement.js';
 
 export interface SweepOutcome {
   sweep: Sweep;

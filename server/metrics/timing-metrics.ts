@@ -1,7 +1,6 @@
 import type { MetricValue } from '../../schemas/bundle-files.js';
-import type { MedianSequenceInterval } from '../stats/confidence-sequence.js';
-import type { TimingAnalysis } from '../run/timing-analysis.js';
 import type { MetricSet } from '../../mechanisms/shared/metric-set.js';
+import type { MedianSequenceInterval, TimingAnalysis } from '../measurement.js';
 
 export const SEQUENCE_METHOD = 'time-uniform confidence sequence of the median (Howard & Ramdas 2022), valid at every look';
 

@@ -5,14 +5,14 @@ import { Redis } from 'ioredis';
 import type { Logger } from 'pino';
 import type { BundleSummary, JobState, JobStatus, WorkerInfo } from '../../schemas/api.js';
 import type { WorkloadManifest } from '../../schemas/manifest.js';
-import { crashPoint } from '../browser/fault-injection.js';
+import { crashPoint } from '../fault-injection.js';
 import { digestOf } from '../bundle/digest.js';
 import { verifyBundle } from '../bundle/verify-bundle.js';
 import { removeUncommittedBundle } from '../bundle/write-bundle.js';
 import type { BundleIndex } from '../store/bundle-index.js';
 import type { CancelOutcome, EnqueueOutcome } from '../store/job-table.js';
 import { QueueUnavailableError, type JobFailure, type JobLease, type JobQueue, type QueueOptions } from './job-queue.js';
-import { laneOf } from './lanes.js';
+import { laneOf } from '../lanes.js';
 
 /** What the job index keeps beside BullMQ's own job: its lane (which queue holds it) and the request digest. */
 interface JobMeta {

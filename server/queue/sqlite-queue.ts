@@ -3,12 +3,12 @@ import { EventEmitter } from 'node:events';
 import type { Logger } from 'pino';
 import type { BundleSummary, JobStatus, WorkerInfo } from '../../schemas/api.js';
 import type { WorkloadManifest } from '../../schemas/manifest.js';
-import { crashPoint } from '../browser/fault-injection.js';
+import { crashPoint } from '../fault-injection.js';
 import { digestOf } from '../bundle/digest.js';
 import { removeUncommittedBundle } from '../bundle/write-bundle.js';
 import type { CancelOutcome, EnqueueOutcome, JobTable } from '../store/job-table.js';
 import type { JobFailure, JobLease, JobQueue, QueueOptions } from './job-queue.js';
-import { laneOf } from './lanes.js';
+import { laneOf } from '../lanes.js';
 
 /** How often changes made by other processes are looked for. */
 const WATCH_MS = 1000;

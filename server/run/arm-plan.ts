@@ -1,16 +1,8 @@
-import type { ArmPlan, PlannedArm, TimingPair } from '../../schemas/arm-plan.js';
+import { variantName, type ArmPlan, type PlannedArm, type TimingPair } from '../../schemas/arm-plan.js';
 import { applyOverrides, devicePixelSize, Graph, sweepGrid, type Arm, type WorkloadManifest } from '../../schemas/manifest.js';
-
-/** The arm the mechanism metrics read: the comparison's candidate, or the manifest graph itself. */
-export function primaryArmName(m: WorkloadManifest): string {
-  return m.comparison ? m.comparison.candidate.name : 'main';
-}
 
 /** The manifest graph with an arm's own parameter overrides. */
 const armGraph = (graph: Graph, a: Arm): Graph => (a.params ? Graph.parse(applyOverrides(graph, a.features, a.params).graph) : graph);
-
-/** A stable, readable id for a sweep variant: v01, v02, ... in grid order. */
-export const variantName = (i: number) => `v${String(i + 1).padStart(2, '0')}`;
 
 /**
  * Plan every arm a manifest needs. Timed arms: the comparison pair (or the single main arm) and,

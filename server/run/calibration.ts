@@ -9,8 +9,9 @@ import { median } from '../stats/statistics.js';
 import type { Progress } from './measure.js';
 import type { RenderRuntime } from './render-runtime.js';
 import { runWorkload } from './run-workload.js';
-import { groupValues, type StopReason, type TimedSample, type TimingGroup } from './sampling-plan.js';
+import { groupValues, type TimedSample } from './sampling-plan.js';
 import { groupMde } from './timing-analysis.js';
+import type { StopReason, TimingGroup } from '../measurement.js';
 
 /** The paired statistic of an A/A run: identical arms a and b. */
 export const AA_GROUP: TimingGroup = { metric: 'aa', baseline: 'a', candidate: 'b', thresholds: [{ comparison: '>', value: 0 }, { comparison: '<', value: 0 }] };

@@ -1,10 +1,5 @@
 import type { JobPhase } from '../../schemas/bundle-files.js';
-
-export interface PhaseEntry {
-  phase: JobPhase;
-  ms: number;
-  detail: string;
-}
+import type { PhaseEntry } from '../measurement.js';
 
 /** Wall time of a job's phases, on this process's monotonic clock, in the order they ran. */
 export class PhaseClock {

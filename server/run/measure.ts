@@ -11,30 +11,8 @@ import { nextBlockRounds } from './block-plan.js';
 import type { PhaseClock } from './job-phases.js';
 import { loadReference, referenceKey, storeReference } from './reference-cache.js';
 import type { ReadbackIngest, RenderSession } from './workload-runtime.js';
-import { framesPerArmPerRound, sampleUntilStopped, timingGroups, type GroupStop, type StopReason, type TimingGroup } from './sampling-plan.js';
-
-export type { GroupStop } from './sampling-plan.js';
-
-export interface ReadbackBytes extends PageReadback {
-  bytes: Uint8Array;
-}
-
-export interface Measurement {
-  info: PageRendererInfo;
-  plan: ArmPlan;
-  build: PageBuildResult;
-  groups: TimingGroup[];
-  samples: (PageSample & { round: number; group: number; position: number; block: number })[];
-  /** Page calls of the sampling phase: each renders the rounds up to the next look as one block of frames. */
-  blocks: { frames: number; wallMs: number; resolves: number }[];
-  /** Why sampling stopped, each group's stop and interval, and the policy (resolved once, here) they were decided under. */
-  stop: { reason: StopReason; seconds: number; policy: ResolvedFramePolicy; groups: GroupStop[] };
-  samplingWallMs: number;
-  readbacks: ReadbackBytes[];
-  /** The sweep reference, rendered here or reused from the cache by content hash. */
-  reference: { key: string; hit: boolean } | null;
-  events: { at: string; event: string; detail: string }[];
-}
+import { framesPerArmPerRound, sampleUntilStopped, timingGroups } from './sampling-plan.js';
+import type { GroupStop, Measurement, StopReason, TimingGroup } from '../measurement.js';
 
 export class MeasurementError extends Error {
   constructor(

@@ -5,7 +5,7 @@ import type { PlannedArm } from '../../schemas/arm-plan.js';
 import { PageReadback, type PageRendererInfo } from '../../schemas/page-protocol.js';
 import { z } from 'zod';
 import { digestOf } from '../bundle/digest.js';
-import type { ReadbackBytes } from './measure.js';
+import type { ReadbackBytes } from '../measurement.js';
 
 /** Where references are kept between runs: RENDER_EVIDENCE_REFERENCE_CACHE, else the user cache. */
 export function referenceCacheDir(): string {

@@ -1,5 +1,5 @@
 import { BrowserDriver, type DriverOptions, type PageSession } from '../browser/browser-driver.js';
-import { FaultInjector, type FaultPlan } from '../browser/fault-injection.js';
+import { FaultInjector, type FaultPlan } from '../fault-injection.js';
 import { startHarnessServer, type HarnessServer } from '../harness/harness-server.js';
 import type { ServiceConfig } from '../config.js';
 import type { WorkloadRuntime } from './workload-runtime.js';

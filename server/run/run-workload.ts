@@ -11,20 +11,11 @@ import { effectiveGates } from '../gates/effective-gates.js';
 import { evaluateConfiguration, evaluateGate } from '../gates/evaluate-gates.js';
 import { computeMetrics } from '../metrics/compute-metrics.js';
 import { PageCallError } from '../browser/page-session.js';
-import { PhaseClock, type PhaseEntry } from './job-phases.js';
-import { measure, type Measurement, type Progress } from './measure.js';
+import { PhaseClock } from './job-phases.js';
+import { measure, type Progress } from './measure.js';
 import { analyseTiming } from './timing-analysis.js';
 import type { WorkloadRuntime } from './workload-runtime.js';
-
-export interface RunResult {
-  bundleId: string;
-  dir: string;
-  envelope: EvidenceManifest;
-  gates: GateResult[];
-  adapter: string;
-  /** Every phase of the job, the bundle's write and verification included. */
-  phases: PhaseEntry[];
-}
+import type { Measurement, PhaseEntry, RunResult } from '../measurement.js';
 
 export interface RunControl {
   /** Aborting closes the page: pending page calls fail with kind 'cancelled' and nothing is written. */

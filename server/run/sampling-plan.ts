@@ -1,20 +1,9 @@
 import type { ArmPlan } from '../../schemas/arm-plan.js';
 import type { ResolvedFramePolicy, GateComparison } from '../../schemas/manifest.js';
-import { compareInterval, type Threshold } from '../gates/evaluate-gates.js';
-import { medianConfidenceSequence, seededCoin, type MedianSequenceInterval } from '../stats/confidence-sequence.js';
+import { compareInterval } from '../gates/evaluate-gates.js';
+import { medianConfidenceSequence, seededCoin } from '../stats/confidence-sequence.js';
 import { median, precisionReached } from '../stats/statistics.js';
-
-/**
- * A timing group is what one statistic is driven to precision for: a paired comparison
- * (candidate - baseline, counterbalanced ABBA/BAAB rounds) or one arm on its own (four frames a round).
- */
-export interface TimingGroup {
-  metric: string;
-  baseline: string | null;
-  candidate: string;
-  /** Thresholds of the gates on this group's metric: sampling may stop once each is decided. */
-  thresholds: Threshold[];
-}
+import type { GroupStop, MedianSequenceInterval, StopReason, Threshold, TimingGroup } from '../measurement.js';
 
 export interface TimedSample {
   arm: string;
@@ -126,8 +115,6 @@ export function positionEffect(samples: readonly TimedSample[], group: number, g
   return excess.map((xs) => (xs.length > 0 ? median(xs) : NaN));
 }
 
-export type StopReason = 'precision-reached' | 'gates-decided' | 'frame-cap' | 'time-cap';
-
 export interface StopDecision {
   stop: boolean;
   reason?: StopReason;
@@ -155,15 +142,6 @@ export function decideStop(input: { values: readonly number[]; framesPerArm: num
   if (framesPerArm >= policy.maxSamples) return { stop: true, reason: 'frame-cap', ci };
   if (elapsedSeconds >= policy.maxSeconds && framesPerArm >= Math.min(policy.minSamples, 2)) return { stop: true, reason: 'time-cap', ci };
   return { stop: false, ci };
-}
-
-export interface GroupStop {
-  reason: StopReason;
-  framesPerArm: number;
-  /** The confidence sequence the stop was decided on; the bundle reports this very interval. */
-  ci: MedianSequenceInterval | undefined;
-  /** Units the sequence was tuned for (the frame cap in rounds or frames). */
-  horizon: number;
 }
 
 /**

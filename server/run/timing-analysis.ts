@@ -1,59 +1,8 @@
 import type { ResolvedFramePolicy, WorkloadManifest } from '../../schemas/manifest.js';
-import { medianConfidenceSequence, minimumDetectableEffect, type MedianSequenceInterval } from '../stats/confidence-sequence.js';
+import { medianConfidenceSequence, minimumDetectableEffect } from '../stats/confidence-sequence.js';
 import { coefficientOfVariation, mean, quantile, ratioBounds, relativeHalfWidth } from '../stats/statistics.js';
-import type { GroupStop, Measurement } from './measure.js';
-import { armTimes, framesPerArmPerRound, groupValues, positionEffect, type TimedSample, type TimingGroup } from './sampling-plan.js';
-
-/** The power a minimum detectable effect is stated at (the usual 80%, Cohen 1988). */
-export const MDE_POWER = 0.8;
-
-export interface ArmSummary {
-  n: number;
-  mean: number;
-  p50: number;
-  p95: number;
-  min: number;
-  max: number;
-  cv: number;
-  /** The median's confidence sequence at the manifest's confidence. */
-  medianCi: MedianSequenceInterval;
-}
-
-export interface GroupTiming {
-  metric: string;
-  baseline: string | null;
-  candidate: string;
-  /** Round deltas for a pair, frame times for a single arm. */
-  n: number;
-  /** The interval the stop was decided on (absent when no unit was measured). */
-  ci: MedianSequenceInterval | null;
-  stop: GroupStop;
-  achieved: { relativeHalfWidth: number; halfWidthMs: number } | null;
-  /** Median excess of each place in the round over the round median (ms), NaN where no round was complete. */
-  positionEffectMs: number[];
-  /** Minimum detectable effect at the run's frames per arm and at multiples of it (ms, Infinity where none is decidable). */
-  mde: { framesPerArm: number; ms: number }[];
-}
-
-/** A paired delta as a share of the reference delta: what an equivalence gate compares with its margin. */
-export interface DeltaShare {
-  metric: string;
-  candidate: string;
-  reference: string;
-  estimate: number;
-  /** Absent with the reason when the share cannot be bounded. */
-  interval: { low: number; high: number; confidence: number } | null;
-  reason: string;
-}
-
-export interface TimingAnalysis {
-  arms: { name: string; summary: ArmSummary | null }[];
-  groups: GroupTiming[];
-  shares: DeltaShare[];
-  missingTimestamps: number;
-  gpuMsSum: number;
-  efficiency: number;
-}
+import { armTimes, framesPerArmPerRound, groupValues, positionEffect, type TimedSample } from './sampling-plan.js';
+import { MDE_POWER, type ArmSummary, type DeltaShare, type GroupStop, type Measurement, type MedianSequenceInterval, type TimingAnalysis, type TimingGroup } from '../measurement.js';
 
 /** Frame times of one arm: descriptive statistics and the median's confidence sequence. */
 export function armSummary(times: readonly number[], policy: ResolvedFramePolicy): ArmSummary {

@@ -22,18 +22,7 @@
  */
 
 import { median, mulberry32, quantile } from './statistics.js';
-
-export interface MedianSequenceInterval {
-  estimate: number;
-  /** -Infinity / +Infinity while too few units bound that side. */
-  low: number;
-  high: number;
-  confidence: number;
-  n: number;
-  /** 1-based ranks of the order statistics that bound the interval (may lie outside 1..n). */
-  lowRank: number;
-  highRank: number;
-}
+import type { MedianSequenceInterval } from '../measurement.js';
 
 export interface SequenceOptions {
   confidence: number;

@@ -27,7 +27,7 @@ const ADDED_JOB_COLUMNS: Record<string, string> = {
   idempotency_key: 'TEXT',
   /** Digest of the canonical JSON of the accepted manifest, to tell a replay from a reused key. */
   request_digest: 'TEXT',
-  /** What the job requires of a worker (see queue/lanes.ts). */
+  /** What the job requires of a worker (see server/lanes.ts). */
   lane: "TEXT NOT NULL DEFAULT 'any'",
   /** The worker of the latest attempt; unlike lease_owner it stays after the job finishes. */
   worker_id: 'TEXT',

@@ -2,9 +2,9 @@ import { randomUUID } from 'node:crypto';
 import os from 'node:os';
 import type { Logger } from 'pino';
 import type { BundleSummary, WorkerCapabilities, WorkerInfo } from '../../schemas/api.js';
-import { crashPoint } from '../browser/fault-injection.js';
+import { crashPoint } from '../fault-injection.js';
 import type { JobFailure, JobLease, JobQueue } from '../queue/job-queue.js';
-import { lanesServedBy } from '../queue/lanes.js';
+import { lanesServedBy } from '../lanes.js';
 
 /** Why this worker stopped its own running job. */
 type StopReason = 'cancelled' | 'shutdown' | 'lease-lost';

@@ -3,13 +3,14 @@ import { afterAll, beforeAll, describe, expect, it } from 'vitest';
 import { WorkloadManifest } from '../../schemas/manifest.js';
 import type { GateResult } from '../../schemas/bundle-files.js';
 import { configFromEnv } from '../../server/config.js';
-import { primaryArmName } from '../../server/run/arm-plan.js';
+import { primaryArmName } from '../../schemas/arm-plan.js';
 import { PhaseClock } from '../../server/run/job-phases.js';
-import { measure, type Measurement } from '../../server/run/measure.js';
+import { measure } from '../../server/run/measure.js';
 import { RenderRuntime, runtimeOptionsFrom } from '../../server/run/render-runtime.js';
 import { evaluateMeasurement } from '../../server/run/run-workload.js';
 import { BROKEN } from '../falsifiers/broken-variants.js';
 import { perturbReadback, READBACK_PERTURBATIONS } from '../falsifiers/readback-perturbations.js';
+import type { Measurement } from '../../server/measurement.js';
 
 /**
  * Falsifiers that need Chromium, one shipped render per workload: every known mistake the seeds

@@ -3,7 +3,7 @@ import { mkdtemp } from 'node:fs/promises';
 import os from 'node:os';
 import path from 'node:path';
 import { afterAll, beforeAll, describe, expect, it } from 'vitest';
-import type { CrashPoint } from '../../server/browser/fault-injection.js';
+import type { CrashPoint } from '../../server/fault-injection.js';
 import { cheapAurora, postJson } from '../helpers/cheap-workload.js';
 import { expectConsistent } from '../helpers/consistency.js';
 import { startRedis, type RedisServer } from '../helpers/redis-server.js';

@@ -15,9 +15,8 @@ import { pipelineMetrics } from '../../server/metrics/pipeline-metrics.js';
 import { sweepMetrics } from '../../server/metrics/sweep-metrics.js';
 import { timingMetrics } from '../../server/metrics/timing-metrics.js';
 import { atlasLayout, fluidTextures, gridDims, textureBytes3d } from '../../mechanisms/fluid-fire/grid.js';
-import { primaryArmName } from '../../server/run/arm-plan.js';
-import type { Measurement } from '../../server/run/measure.js';
-import type { TimingAnalysis } from '../../server/run/timing-analysis.js';
+import { primaryArmName } from '../../schemas/arm-plan.js';
+import type { Measurement, TimingAnalysis } from '../../server/measurement.js';
 
 export const INPUT_FALSIFIERS_TEST = 'tests/unit/input-falsifiers.test.ts';
 

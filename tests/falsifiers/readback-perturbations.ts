@@ -5,7 +5,7 @@
  * broken graph (no second render) and still the gate's own measured input.
  */
 import { decodeTarget, type DecodedTarget } from '../../mechanisms/shared/decoded-target.js';
-import type { Measurement } from '../../server/run/measure.js';
+import type { Measurement } from '../../server/measurement.js';
 
 type Op = (t: DecodedTarget, m: Measurement, primary: string) => Float32Array;
 

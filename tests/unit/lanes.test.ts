@@ -1,7 +1,7 @@
 import { describe, expect, it } from 'vitest';
 import type { JobStatus, WorkerInfo } from '../../schemas/api.js';
 import { WorkloadManifest } from '../../schemas/manifest.js';
-import { ANY_LANE, explainWaiting, laneOf, lanesServedBy, waitingReason } from '../../server/queue/lanes.js';
+import { ANY_LANE, explainWaiting, laneOf, lanesServedBy, waitingReason } from '../../server/lanes.js';
 import { cheapAurora } from '../helpers/cheap-workload.js';
 
 const digest = (c: string) => `sha256:${c.repeat(64)}`;

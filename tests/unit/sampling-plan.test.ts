@@ -1,6 +1,7 @@
 import { describe, it, expect } from 'vitest';
-import { roundOrder, lookFrames, framesPerArmPerRound, horizonUnits, roundDeltas, positionEffect, armTimes, groupValues, decideStop, type TimedSample, type TimingGroup } from '../../server/run/sampling-plan.js';
+import { roundOrder, lookFrames, framesPerArmPerRound, horizonUnits, roundDeltas, positionEffect, armTimes, groupValues, decideStop, type TimedSample } from '../../server/run/sampling-plan.js';
 import type { ResolvedFramePolicy } from '../../schemas/manifest.js';
+import type { TimingGroup } from '../../server/measurement.js';
 
 const pair: TimingGroup = { metric: 'delta', baseline: 'base', candidate: 'cand', thresholds: [] };
 const solo: TimingGroup = { metric: 'solo.p50', baseline: null, candidate: 'solo', thresholds: [] };

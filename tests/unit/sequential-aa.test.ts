@@ -1,8 +1,9 @@
 import { describe, it, expect } from 'vitest';
 import type { ResolvedFramePolicy } from '../../schemas/manifest.js';
-import { groupValues, sampleUntilStopped, type TimingGroup } from '../../server/run/sampling-plan.js';
+import { groupValues, sampleUntilStopped } from '../../server/run/sampling-plan.js';
 import { groupMde } from '../../server/run/timing-analysis.js';
 import { mulberry32 } from '../../server/stats/statistics.js';
+import type { TimingGroup } from '../../server/measurement.js';
 
 /**
  * Simulated runs through the real sampling loop, order generator, stop rule and confidence

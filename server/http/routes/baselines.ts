@@ -1,7 +1,7 @@
 import type { FastifyPluginAsyncZod } from 'fastify-type-provider-zod';
 import { z } from 'zod';
 import { ApiError, BaselineApproval } from '../../../schemas/api.js';
-import type { AppDeps } from '../app.js';
+import type { AppDeps } from '../app-deps.js';
 
 /** The approved baseline of a workload: later runs are shown, and CI-gated, against it. */
 export const baselineRoutes: FastifyPluginAsyncZod<AppDeps> = async (app, { index }) => {

@@ -13,7 +13,7 @@ import { sha256 } from '../../bundle/digest.js';
 import { BundleFileError, readBundleFile } from '../../bundle/bundle-file.js';
 import { readBundle } from '../../bundle/read-bundle.js';
 import { verifyBundle } from '../../bundle/verify-bundle.js';
-import type { AppDeps } from '../app.js';
+import type { AppDeps } from '../app-deps.js';
 
 const BundleId = z.string().regex(/^[A-Za-z0-9][A-Za-z0-9._:-]{0,159}$/);
 const MEDIA: Record<string, string> = { '.json': 'application/json', '.png': 'image/png', '.bin': 'application/octet-stream' };

@@ -11,7 +11,7 @@ import { coveragePage } from '../../dashboard/coverage-page.js';
 import { loadLedgers } from '../../claims/claims-ledgers.js';
 import { overviewPage } from '../../dashboard/overview-page.js';
 import { workloadPage } from '../../dashboard/workload-page.js';
-import type { AppDeps } from '../app.js';
+import type { AppDeps } from '../app-deps.js';
 
 export const dashboardRoutes: FastifyPluginAsyncZod<AppDeps> = async (app, { index, queue }) => {
   // Trends show each workload's last 20 runs.

@@ -1,8 +1,8 @@
 import type { ServerResponse } from 'node:http';
 import type { FastifyPluginAsyncZod } from 'fastify-type-provider-zod';
 import type { JobStatus, WorkerInfo } from '../../../schemas/api.js';
-import { explainWaiting } from '../../queue/lanes.js';
-import type { AppDeps } from '../app.js';
+import { explainWaiting } from '../../lanes.js';
+import type { AppDeps } from '../app-deps.js';
 
 /** How often a stream re-reads the live workers, to say why a queued job waits. */
 const WORKERS_REFRESH_MS = 2000;

@@ -1,7 +1,7 @@
 import type { FastifyPluginAsyncZod } from 'fastify-type-provider-zod';
 import { Health } from '../../../schemas/api.js';
 import { QueueUnavailableError } from '../../queue/job-queue.js';
-import type { AppDeps } from '../app.js';
+import type { AppDeps } from '../app-deps.js';
 
 export const healthRoutes: FastifyPluginAsyncZod<AppDeps> = async (app, { index, runtime, queue, worker }) => {
   app.get('/healthz', { schema: { summary: 'Browser, adapter, queue and worker state', response: { 200: Health } } }, async () => {

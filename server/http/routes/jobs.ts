@@ -1,8 +1,8 @@
 import type { FastifyPluginAsyncZod } from 'fastify-type-provider-zod';
 import { z } from 'zod';
 import { ApiError, JobStatus } from '../../../schemas/api.js';
-import { explainWaiting } from '../../queue/lanes.js';
-import type { AppDeps } from '../app.js';
+import { explainWaiting } from '../../lanes.js';
+import type { AppDeps } from '../app-deps.js';
 
 const JobParams = z.object({ id: z.string().uuid() });
 

@@ -1,7 +1,7 @@
 import type { FastifyPluginAsyncZod } from 'fastify-type-provider-zod';
 import { z } from 'zod';
 import { WorkerInfo } from '../../../schemas/api.js';
-import type { AppDeps } from '../app.js';
+import type { AppDeps } from '../app-deps.js';
 
 export const workerRoutes: FastifyPluginAsyncZod<AppDeps> = async (app, { queue }) => {
   app.get(

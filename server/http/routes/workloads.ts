@@ -3,7 +3,7 @@ import { z } from 'zod';
 import { Accepted, ApiError } from '../../../schemas/api.js';
 import { WorkloadManifest } from '../../../schemas/manifest.js';
 import { resolutionProblem } from '../../run/adapter-fit.js';
-import type { AppDeps } from '../app.js';
+import type { AppDeps } from '../app-deps.js';
 
 /** Printable ASCII without spaces, as the IETF Idempotency-Key draft's examples use. */
 const IdempotencyKey = z.string().min(1).max(255).regex(/^[\x21-\x7e]+$/, 'printable ASCII without spaces');

@@ -5,11 +5,11 @@ import type { BundleFileName } from '../../schemas/bundle-layout.js';
 import { CalibrationReport } from '../../schemas/calibration.js';
 import type { AdapterClass } from '../../schemas/bundle-files.js';
 import type { ResolvedFramePolicy, WorkloadManifest } from '../../schemas/manifest.js';
-import { AA_GROUP, calibrationSummary, readAaRun, type AaRun } from '../run/calibration.js';
-import { MDE_POWER } from '../run/timing-analysis.js';
-import { BundleFileError, readBundleFile } from './bundle-file.js';
-import { json, measured as M, num } from './labels.js';
-import { verifyBundle } from './verify-bundle.js';
+import { AA_GROUP, calibrationSummary, readAaRun, type AaRun } from './calibration.js';
+import { MDE_POWER } from '../measurement.js';
+import { BundleFileError, readBundleFile } from '../bundle/bundle-file.js';
+import { json, measured as M, num } from '../bundle/labels.js';
+import { verifyBundle } from '../bundle/verify-bundle.js';
 
 export const CALIBRATION_FILE = 'calibration.json' satisfies BundleFileName;
 

@@ -1,5 +1,5 @@
-import type { JobStatus, WorkerCapabilities, WorkerInfo } from '../../schemas/api.js';
-import type { WorkerRequirement } from '../../schemas/manifest.js';
+import type { JobStatus, WorkerCapabilities, WorkerInfo } from '../schemas/api.js';
+import type { WorkerRequirement } from '../schemas/manifest.js';
 
 /**
  * Jobs wait in lanes named by what they require of a worker, and a worker takes jobs only from the

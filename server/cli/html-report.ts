@@ -6,8 +6,8 @@ import { bundlePage } from '../dashboard/bundle-page.js';
 import { html, page } from '../dashboard/html.js';
 import type { PageLinks } from '../dashboard/links.js';
 import { workloadRows, workloadTable } from '../dashboard/overview-page.js';
-import { EXIT_CODE_MEANINGS, type ExitCode } from '../cli/exit-codes.js';
-import { regressionsOf, type WorkloadOutcome } from '../cli/reports.js';
+import { EXIT_CODE_MEANINGS, type ExitCode } from './exit-codes.js';
+import { regressionsOf, type WorkloadOutcome } from './reports.js';
 
 const MEDIA: Record<string, string> = { '.png': 'image/png', '.svg': 'image/svg+xml' };
 const pageName = (bundleId: string) => `${bundleId.replace(/[^A-Za-z0-9._-]/g, '_')}.html`;
