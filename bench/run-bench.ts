@@ -74,12 +74,12 @@ async function peerSizedGtao(out: string) {
 }
 
 async function postToBundle() {
-  console.log('\n## POST-to-bundle seconds through the HTTP service (warm browser after the first job); outside the page: the wall minus the page calls and the browser launch');
+  console.log('\n## POST-to-bundle seconds through the HTTP service on a warm browser (the cheapest job launched it); outside the page: the wall minus the page calls and the browser launch');
   const { service, base } = await benchService();
   try {
-    for (const f of WORKLOADS) {
+    for (const [name, body] of [['(browser launch)', await cheapestBody()], ...(await Promise.all(WORKLOADS.map(async (f) => [path.basename(f, '.json'), await readFile(f, 'utf8')])))] as [string, string][]) {
       const t0 = performance.now();
-      const res = await fetch(`${base}/v1/workloads`, { method: 'POST', body: await readFile(f, 'utf8'), headers: { 'content-type': 'application/json' } });
+      const res = await fetch(`${base}/v1/workloads`, { method: 'POST', body, headers: { 'content-type': 'application/json' } });
       const { location } = (await res.json()) as { location: string };
       let job: { state: string; bundleId: string | null } = { state: 'queued', bundleId: null };
       while (job.state === 'queued' || job.state === 'running') {
@@ -90,7 +90,7 @@ async function postToBundle() {
       const session = job.bundleId ? ((await (await fetch(`${base}/v1/bundles/${job.bundleId}/files/capture-session.json`)).json()) as CaptureSessionDocument) : null;
       const phases = session ? phasesOf(session) : [];
       const outside = wallMs - sumPhases(phases, [...IN_PAGE, 'browser-launch']);
-      console.log(`${path.basename(f, '.json').padEnd(22)} ${(wallMs / 1000).toFixed(2)} s (${job.state}), outside the page ${(outside / 1000).toFixed(2)} s: ${phaseLine(phases.filter((p) => !IN_PAGE.includes(p.phase)))}`);
+      console.log(`${name.padEnd(22)} ${(wallMs / 1000).toFixed(2)} s (${job.state}), outside the page ${(outside / 1000).toFixed(2)} s: ${phaseLine(phases.filter((p) => !IN_PAGE.includes(p.phase)))}`);
     }
   } finally {
     await service.close();
