@@ -108,6 +108,12 @@ function handoverMetrics(inputs: MetricInputs, out: MetricSet, facts: Record<str
   }
   const range = maxY - minY;
   out.put('hologram.sweep-line-step', Math.abs(lowestCurrent - highestNext) / range, 'normalised height', 'Measured', `|lowest surviving world height of the current shape (${lowestCurrent.toFixed(4)}) - highest of the next (${highestNext.toFixed(4)})| / shared range ${range.toFixed(3)} (union of bounding boxes +- 0.1), from the surviving-height readbacks, ${inputs.adapter}`);
+  // Where the line is against where the seed's timing puts it at this absolute time.
+  const timing = seedValues(inputs, 'handover-timing', 2);
+  if (typeof timing === 'string') return out.missing('hologram.sweep-progress-error', timing);
+  const seedState = handoverState(elapsed, count, timing[0]!, timing[1]!);
+  const line = ((lowestCurrent + highestNext) / 2 - minY) / range;
+  out.put('hologram.sweep-progress-error', Math.abs(line - seedState.progress), 'normalised height', 'Measured', `|normalised height of the measured sweep line (${line.toFixed(4)}, midway between the current shape's lowest and the next shape's highest surviving height) - seed progress ${seedState.progress.toFixed(4)} (cycle floor(${elapsed} * ${timing[0]}) % ${count}, ${timing[1]} s linear ramp)|, ${inputs.adapter}`);
 }
 
 /** Footprint-filtered scanlines fade to the band's own mean (0.25 for pow(fract(x), 3)). */

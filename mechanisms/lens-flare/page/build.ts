@@ -8,7 +8,7 @@ import { localizedBloom } from './bloom.js';
 type V2 = THREE.Node<'vec2'>;
 type V3 = THREE.Node<'vec3'>;
 
-const MODE = { final: 0, flare: 1, hot: 2, field: 3 } as const;
+const MODE = { final: 0, flare: 1, hot: 2, field: 3, graded: 4 } as const;
 /** Isolate ids: pupils 0..11, image ghosts 12..15, spectral ring 16, star 17, veil 18; -1 = all. */
 const ID = { image: PUPILS.length, ring: PUPILS.length + IMAGE_GHOSTS.length, star: PUPILS.length + IMAGE_GHOSTS.length + 1, veil: PUPILS.length + IMAGE_GHOSTS.length + 2 } as const;
 /** The pupil whose shape is compared across FOVs: warm 0 (t = 1.62), fully inside the frame here. */
@@ -151,7 +151,7 @@ export const buildLensFlare: ArmBuilder<'lens-flare'> = (renderer, arm) => {
     const hotMask = vec3(hot(luma(raw)));
     // Diagnostic: radial field direction, field cosine and source visibility.
     const field = vec4(axis, fieldCos, visibility);
-    return uMode.equal(MODE.field).select(field, vec4(uMode.equal(MODE.flare).select(flare, uMode.equal(MODE.hot).select(hotMask, final)), 1));
+    return uMode.equal(MODE.field).select(field, vec4(uMode.equal(MODE.flare).select(flare, uMode.equal(MODE.hot).select(hotMask, uMode.equal(MODE.graded).select(graded, final))), 1));
   });
   const compositeMaterial = quadMaterial(composite());
   const compositeQuad = new THREE.QuadMesh(compositeMaterial);
@@ -190,6 +190,7 @@ export const buildLensFlare: ArmBuilder<'lens-flare'> = (renderer, arm) => {
     ...(localBloom ? [view('no-bloom', 'diagnostic.non-bloom-baseline', { mode: MODE.final, bloom: 'off' }), view('bloom', 'diagnostic.bloom-contribution', { mode: MODE.final, bloom: 'only' })] : []),
     view('plate', 'diagnostic.hdr-plate-without-flare', { mode: MODE.final, plateOnly: true }),
     view('hot-mask', 'diagnostic.highlight-extraction-mask', { mode: MODE.hot }),
+    view('graded-plate', 'diagnostic.graded-plate-before-composition', { mode: MODE.graded }),
     view('flare-only', 'diagnostic.flare-on-black', { mode: MODE.flare }),
     view('field-basis', 'diagnostic.radial-direction-field-cosine-visibility', { mode: MODE.field }),
     view('flare-behind', 'diagnostic.flare-on-black-source-behind-camera', { mode: MODE.flare, sun: sunFront.clone().negate() }),
