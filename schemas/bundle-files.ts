@@ -207,7 +207,7 @@ export type Producer = z.infer<typeof Producer>;
  * The phases of one job, in the order they run. Writing the bundle and indexing it come after the
  * bundle's own documents are hashed, so they are reported by the run (and the bench), not inside it.
  */
-export const JobPhase = z.enum(['browser-launch', 'browser-reuse', 'page-load', 'renderer-init', 'graph-build', 'warm-up', 'sampling', 'readback', 'references', 'extremes', 'metrics-and-gates', 'bundle-build', 'bundle-write', 'index']);
+export const JobPhase = z.enum(['browser-launch', 'browser-reuse', 'page-load', 'module-bundle', 'renderer-init', 'graph-build', 'warm-up', 'sampling', 'readback', 'references', 'extremes', 'metrics-and-gates', 'bundle-build', 'bundle-write', 'index']);
 export type JobPhase = z.infer<typeof JobPhase>;
 export const PhaseTiming = z.strictObject({ phase: JobPhase, ms: L, detail: z.string() });
 export type PhaseTiming = z.infer<typeof PhaseTiming>;

@@ -1,6 +1,7 @@
 import { z } from 'zod';
 import { FrameMode } from './page-protocol.js';
 import { ClaimName, LabelledNumber, Sha256, Slug } from './labelled.js';
+import { GoldenImage, ModuleGraph, normalPath, WorkloadFiles } from './module-graph.js';
 import { MATERIAL_PLATE_OPTIONS, MaterialAtlasGraph, MaterialColorGraph, MaterialInstancesGraph, MaterialLedgerGraph, MaterialProbeGraph, MaterialTerrainGraph } from './material-graphs.js';
 
 /** Limits that hold on any adapter; the adapter's own maxTextureDimension2D is checked at run time. */
@@ -258,7 +259,7 @@ export const HologramGraph = z.strictObject({
   rimNormal: z.enum(['inverse-transpose', 'model-basis']).default('inverse-transpose'),
 });
 
-export const Graph = z.discriminatedUnion('kind', [MaterialPlateGraph, MaterialProbeGraph, MaterialColorGraph, MaterialLedgerGraph, MaterialInstancesGraph, MaterialTerrainGraph, MaterialAtlasGraph, GtaoGraph, AuroraGraph, AuroraProbeGraph, LensFlareGraph, HologramGraph, SparkPoolGraph, FluidFireGraph]);
+export const Graph = z.discriminatedUnion('kind', [MaterialPlateGraph, MaterialProbeGraph, MaterialColorGraph, MaterialLedgerGraph, MaterialInstancesGraph, MaterialTerrainGraph, MaterialAtlasGraph, GtaoGraph, AuroraGraph, AuroraProbeGraph, LensFlareGraph, HologramGraph, SparkPoolGraph, FluidFireGraph, ModuleGraph]);
 export type Graph = z.infer<typeof Graph>;
 export type GraphKind = Graph['kind'];
 
@@ -438,6 +439,10 @@ const ManifestShape = z.strictObject({
     requires: WorkerRequirement.optional(),
     /** The A/A self-check of this workload: `render-evidence calibrate` runs its arm against itself this many times. */
     calibration: z.strictObject({ runs: int(2, 200) }).optional(),
+    /** Golden images views are compared against, by name (`golden.<name>.<metric>`). */
+    goldens: z.record(Slug, GoldenImage).optional(),
+    /** The files beside the manifest it reads (a module's sources, golden images); filled in by the CLI or the archive upload. */
+    files: WorkloadFiles.optional(),
   });
 
 export const WorkloadManifest = ManifestShape.superRefine((m, ctx) => {
@@ -461,14 +466,16 @@ export const WorkloadManifest = ManifestShape.superRefine((m, ctx) => {
     checkIds(m.gates, 'gates');
     checkIds(m.configuration ?? [], 'configuration');
     checkOverrides(m, ctx);
+    checkFiles(m, ctx);
     const expectedSkill = SKILL_OF_GRAPH[m.graph.kind];
-    if (m.skill !== expectedSkill) {
+    if (expectedSkill !== null && m.skill !== expectedSkill) {
       ctx.addIssue({ code: 'custom', path: ['skill'], message: `graph ${m.graph.kind} belongs to ${expectedSkill}` });
     }
   });
 export type WorkloadManifest = z.infer<typeof WorkloadManifest>;
 
-export const SKILL_OF_GRAPH: Record<GraphKind, Skill> = {
+/** The skill each shipped graph kind belongs to; a user's module may claim under any skill (null). */
+export const SKILL_OF_GRAPH: Record<GraphKind, Skill | null> = {
   'material-plate': 'threejs-procedural-materials',
   'material-probe': 'threejs-procedural-materials',
   'material-color': 'threejs-procedural-materials',
@@ -483,6 +490,7 @@ export const SKILL_OF_GRAPH: Record<GraphKind, Skill> = {
   hologram: 'threejs-procedural-vfx',
   'spark-pool': 'threejs-procedural-vfx',
   'fluid-fire': 'threejs-procedural-vfx',
+  module: null,
 };
 
 /** Device-pixel size of the render targets a manifest asks for. */
@@ -492,7 +500,7 @@ export function devicePixelSize(m: WorkloadManifest): { width: number; height: n
 
 /** Apply parameter overrides to a graph; `features.<name>` keys toggle features instead. */
 export function applyOverrides(graph: Graph, features: Feature[], params: Record<string, string | number | boolean>): { graph: unknown; features: Feature[] } {
-  const g: Record<string, unknown> = { ...graph };
+  const g: Record<string, unknown> = graph.kind === 'module' ? { ...graph.params } : { ...graph };
   let f = [...features];
   for (const [key, value] of Object.entries(params)) {
     if (key.startsWith('features.')) {
@@ -501,7 +509,8 @@ export function applyOverrides(graph: Graph, features: Feature[], params: Record
       if (value === true) f.push(name);
     } else g[key] = value;
   }
-  return { graph: g, features: f };
+  // A module's parameters live under `params`: an override replaces one of them.
+  return { graph: graph.kind === 'module' ? { ...graph, params: g } : g, features: f };
 }
 
 /** Every combination of a sweep's parameter values, in a stable order. */
@@ -515,7 +524,7 @@ function checkOverrides(m: z.infer<typeof ManifestShape>, ctx: z.RefinementCtx):
       if (key.startsWith('features.')) {
         if (!Feature.safeParse(key.slice('features.'.length)).success) ctx.addIssue({ code: 'custom', path: [...path, key], message: `unknown feature ${key.slice(9)}` });
         else if (typeof params[key] !== 'boolean') ctx.addIssue({ code: 'custom', path: [...path, key], message: 'a feature toggle takes true or false' });
-      } else if (key === 'kind' || !(key in GRAPH_SHAPES[m.graph.kind])) {
+      } else if (m.graph.kind === 'module' ? !(key in m.graph.params) : key === 'kind' || !(key in GRAPH_SHAPES[m.graph.kind])) {
         ctx.addIssue({ code: 'custom', path: [...path, key], message: `${m.graph.kind} graphs have no parameter ${key}` });
       }
     }
@@ -539,4 +548,14 @@ function checkOverrides(m: z.infer<typeof ManifestShape>, ctx: z.RefinementCtx):
   });
 }
 
-const GRAPH_SHAPES = { 'material-plate': MaterialPlateGraph.shape, 'material-probe': MaterialProbeGraph.shape, 'material-color': MaterialColorGraph.shape, 'material-ledger': MaterialLedgerGraph.shape, 'material-instances': MaterialInstancesGraph.shape, 'material-terrain': MaterialTerrainGraph.shape, 'material-atlas': MaterialAtlasGraph.shape, gtao: GtaoGraph.shape, 'aurora-slab': AuroraGraph.shape, 'aurora-probe': AuroraProbeGraph.shape, 'lens-flare': LensFlareGraph.shape, hologram: HologramGraph.shape, 'spark-pool': SparkPoolGraph.shape, 'fluid-fire': FluidFireGraph.shape } as const;
+/** Every file the manifest names must travel with it, once its files are attached. */
+function checkFiles(m: z.infer<typeof ManifestShape>, ctx: z.RefinementCtx): void {
+  if (!m.files) return;
+  const present = new Set(Object.keys(m.files).map(normalPath));
+  if (m.graph.kind === 'module' && !present.has(normalPath(m.graph.entry))) ctx.addIssue({ code: 'custom', path: ['graph', 'entry'], message: `${m.graph.entry} is not among the workload's files` });
+  for (const [name, g] of Object.entries(m.goldens ?? {})) {
+    if (!present.has(normalPath(g.file))) ctx.addIssue({ code: 'custom', path: ['goldens', name, 'file'], message: `${g.file} is not among the workload's files` });
+  }
+}
+
+const GRAPH_SHAPES = { 'material-plate': MaterialPlateGraph.shape, 'material-probe': MaterialProbeGraph.shape, 'material-color': MaterialColorGraph.shape, 'material-ledger': MaterialLedgerGraph.shape, 'material-instances': MaterialInstancesGraph.shape, 'material-terrain': MaterialTerrainGraph.shape, 'material-atlas': MaterialAtlasGraph.shape, gtao: GtaoGraph.shape, 'aurora-slab': AuroraGraph.shape, 'aurora-probe': AuroraProbeGraph.shape, 'lens-flare': LensFlareGraph.shape, hologram: HologramGraph.shape, 'spark-pool': SparkPoolGraph.shape, 'fluid-fire': FluidFireGraph.shape, module: ModuleGraph.shape } as const;

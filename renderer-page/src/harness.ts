@@ -2,6 +2,7 @@ import * as THREE from 'three/webgpu';
 import type { ArmPlan } from '../../schemas/arm-plan.js';
 import type { FrameMode, PageBuildResult, PageFrameBlock, PageProtocol, PageReadback, PageRendererInfo } from '../../schemas/page-protocol.js';
 import { buildArm } from './graphs/index.js';
+import { loadModule } from './graphs/module.js';
 import type { BuiltArm } from './graphs/types.js';
 import { rendererInfo } from './renderer-info.js';
 import { timedFrames } from './timing.js';
@@ -165,7 +166,7 @@ function dispose(): void {
   arms = [];
 }
 
-const harness = { init, build, frames, readback, loseDevice, limitTimestampQueries, dispose, deviceLost: () => deviceLost } satisfies PageProtocol & Record<string, unknown>;
+const harness = { init, build, frames, readback, loadModule, loseDevice, limitTimestampQueries, dispose, deviceLost: () => deviceLost } satisfies PageProtocol & Record<string, unknown>;
 export type Harness = typeof harness;
 (window as unknown as { harness: Harness }).harness = harness;
 document.documentElement.dataset.harness = 'ready';

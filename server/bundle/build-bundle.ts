@@ -20,7 +20,7 @@ import { pipelineGraph } from './pipeline-file.js';
 import { PREVIEW_METHOD } from './preview-png.js';
 import { renderTargetFiles } from './render-target-files.js';
 import { sweepFiles } from './sweep-files.js';
-import { buildIdentity } from './source-closure.js';
+import { buildIdentity, closureWithModule } from './source-closure.js';
 
 export interface BundleInputs {
   manifest: WorkloadManifest;
@@ -39,6 +39,8 @@ export interface BundleInputs {
   /** The job's phases so far; this bundle's own build is timed from `bundleStarted` (performance.now()). */
   phases: PhaseEntry[];
   bundleStarted: number;
+  /** A user's module: the source closure it was bundled from, recorded as `module-sources.json`. */
+  moduleSources?: { entry: string; bundleSha256: string; files: { path: string; sha256: string; bytes: number }[] } | null;
 }
 
 /** A bundle ready to be written: file bodies in ledger order, the envelope last. */
@@ -101,7 +103,8 @@ export async function buildBundle(inp: BundleInputs): Promise<BuiltBundle> {
   const bundleId = bundleIdFor(manifest, new Date(inp.finishedAt));
   const header = { schemaVersion: 2 as const, bundleId };
   const adapter = adapterLabel(m.info);
-  const ident = await buildIdentity();
+  const built = await buildIdentity();
+  const ident = { ...built, sourceClosureHash: closureWithModule(built.sourceClosureHash, inp.moduleSources) };
   const files: BuiltBundle['files'] = [];
   const add = (path: string, kind: FileEntry['kind'], body: Buffer) => files.push({ path, kind, body });
 
@@ -145,6 +148,7 @@ export async function buildBundle(inp: BundleInputs): Promise<BuiltBundle> {
   for (const [file, schema, value] of normative) add(file, 'normative-json', json(validated(schema, value, file)));
   const manifestBody = json(manifest);
   add('workload-manifest.json', 'supplementary-json', manifestBody);
+  if (inp.moduleSources) add('module-sources.json', 'supplementary-json', json({ ...header, ...inp.moduleSources }));
 
   // Identities: each a small string-valued document, digested canonically.
   const identities = {

@@ -30,3 +30,11 @@ export function buildIdentity() {
   })();
   return cached;
 }
+
+/**
+ * The closure of a run that executed a user's module as well: the renderer's closure and the
+ * module's own source files (path and hash each), so the envelope names all the code it measured.
+ */
+export function closureWithModule(rendererClosure: Sha256, module: { files: { path: string; sha256: string }[] } | null | undefined): Sha256 {
+  return module ? digestOf({ renderer: rendererClosure, module: module.files.map((f) => ({ path: f.path, sha256: f.sha256 })) }) : rendererClosure;
+}

@@ -1,6 +1,7 @@
 import { readdir, readFile, stat } from 'node:fs/promises';
 import path from 'node:path';
 import { WorkloadManifest } from '../../schemas/manifest.js';
+import { attachFiles, needsFiles, readFromFolder } from '../module/workload-files.js';
 
 export type LoadedManifest = { file: string; manifest: WorkloadManifest } | { file: string; error: string };
 
@@ -26,6 +27,8 @@ export async function loadManifest(file: string): Promise<LoadedManifest> {
     return { file, error: `not valid JSON: ${(err as Error).message}` };
   }
   const r = WorkloadManifest.safeParse(raw);
-  if (r.success) return { file, manifest: r.data };
+  if (r.success && !needsFiles(r.data)) return { file, manifest: r.data };
+  // A module and golden images are read from the manifest's own folder, and nothing outside it.
+  if (r.success) return attachFiles(r.data, readFromFolder(path.dirname(file))).then((manifest) => ({ file, manifest }), (err: Error) => ({ file, error: err.message }));
   return { file, error: r.error.issues.map((i) => `${i.path.join('.') || '(root)'}: ${i.message}`).join('; ') };
 }

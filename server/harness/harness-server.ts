@@ -13,6 +13,8 @@ export interface HarnessServer {
   origin: string;
   /** A fresh ingest slot; the page POSTs `<url>/<name>` for each readback. */
   openIngest(): { url: string; take(name: string): Buffer | undefined; close(): void };
+  /** Serve a bundled module at a URL of its own on this origin until closed (a user's graph, imported by the page). */
+  serveModule(code: string): { url: string; close(): void };
   close(): Promise<void>;
 }
 
@@ -27,6 +29,7 @@ export async function startHarnessServer(): Promise<HarnessServer> {
   // Strict CSP: only our own origin, and the one inline import map by its hash.
   const csp = `default-src 'none'; script-src 'self' 'sha256-${importMapHash}'; connect-src 'self'; img-src 'self' data: blob:; style-src 'self'`;
   const slots = new Map<string, Map<string, Buffer>>();
+  const modules = new Map<string, string>();
 
   app.addContentTypeParser('application/octet-stream', { parseAs: 'buffer', bodyLimit: MAX_READBACK_BYTES }, (_req, body, done) => done(null, body));
 
@@ -39,6 +42,10 @@ export async function startHarnessServer(): Promise<HarnessServer> {
       return reply.code(404).send();
     }
     return sendFile(reply, path.join(THREE_DIR, rel));
+  });
+  app.get<{ Params: { id: string } }>('/modules/:id', async (req, reply) => {
+    const code = modules.get(req.params.id);
+    return code === undefined ? reply.code(404).send() : reply.type(MIME['.js']!).send(code);
   });
   app.post<{ Params: { slot: string; name: string }; Body: Buffer }>('/ingest/:slot/:name', async (req, reply) => {
     const slot = slots.get(req.params.slot);
@@ -58,6 +65,11 @@ export async function startHarnessServer(): Promise<HarnessServer> {
       const slot = new Map<string, Buffer>();
       slots.set(id, slot);
       return { url: `${origin}/ingest/${id}`, take: (name) => slot.get(name), close: () => void slots.delete(id) };
+    },
+    serveModule(code) {
+      const id = `${randomUUID()}.js`;
+      modules.set(id, code);
+      return { url: `${origin}/modules/${id}`, close: () => void modules.delete(id) };
     },
     close: () => app.close(),
   };

@@ -7,6 +7,7 @@ import { auroraProbeMetrics } from './aurora-probe.js';
 import { auroraSlabMetrics } from './aurora-slab.js';
 import { decodeTarget, type DecodedTarget } from './decoded-target.js';
 import { fluidFireMetrics } from './fluid-fire.js';
+import { genericMetrics } from './generic-metrics.js';
 import { gtaoMetrics } from './gtao.js';
 import { hologramMetrics } from './hologram.js';
 import { lensFlareMetrics } from './lens-flare.js';
@@ -23,7 +24,8 @@ import { sparkPoolMetrics } from './spark-pool.js';
 import { sweepMetrics, type SweepOutcome } from './sweep-metrics.js';
 import { timingMetrics } from './timing-metrics.js';
 
-const MECHANISMS: Record<GraphKind, (inputs: MetricInputs, out: MetricSet) => void> = {
+/** A user's module has no mechanism code of its own: its gates use the generic metrics. */
+const MECHANISMS: Record<GraphKind, ((inputs: MetricInputs, out: MetricSet) => void) | null> = {
   'material-plate': materialPlateMetrics,
   'material-probe': materialProbeMetrics,
   'material-color': materialColorMetrics,
@@ -38,10 +40,11 @@ const MECHANISMS: Record<GraphKind, (inputs: MetricInputs, out: MetricSet) => vo
   hologram: hologramMetrics,
   'spark-pool': sparkPoolMetrics,
   'fluid-fire': fluidFireMetrics,
+  module: null,
 };
 
 /** The mechanism that computes a graph kind's own metrics from its inputs. */
-export const mechanismOf = (kind: GraphKind): ((inputs: MetricInputs, out: MetricSet) => void) => MECHANISMS[kind];
+export const mechanismOf = (kind: GraphKind): ((inputs: MetricInputs, out: MetricSet) => void) => MECHANISMS[kind] ?? (() => undefined);
 
 export interface ComputedMetrics {
   set: MetricSet;
@@ -82,6 +85,8 @@ export function computeMetrics(m: Measurement, manifest: WorkloadManifest, timin
 
   const byName = new Map(targets.map((t) => [t.name, t]));
   const sweep = sweepMetrics(m, manifest, byName, set, adapter);
-  MECHANISMS[manifest.graph.kind]({ manifest, build: m.build, targets: byName, adapter, primary: primaryArmName(manifest) }, set);
+  const inputs: MetricInputs = { manifest, build: m.build, targets: byName, adapter, primary: primaryArmName(manifest) };
+  mechanismOf(manifest.graph.kind)(inputs, set);
+  genericMetrics({ ...inputs, scans, requested: [...manifest.gates, ...(manifest.configuration ?? [])].map((g) => g.metric) }, set);
   return { set, targets, scans, sweep };
 }

@@ -13,6 +13,7 @@ import { computeMetrics } from '../mechanisms/compute-metrics.js';
 import { PageCallError } from '../browser/page-session.js';
 import { PhaseClock, type PhaseEntry } from './job-phases.js';
 import { measure, type Measurement, type Progress } from './measure.js';
+import { loadModule, type LoadedModule } from './module-run.js';
 import { analyseTiming } from './timing-analysis.js';
 import type { WorkloadRuntime } from './workload-runtime.js';
 
@@ -65,12 +66,17 @@ export async function runWorkload(runtime: WorkloadRuntime, manifest: WorkloadMa
   const { session, warm } = await runtime.page(driver, harness, manifest.graph.kind);
   clock.add('page-load', performance.now() - pageStarted, warm ? `warm page of the last ${manifest.graph.kind} job reused` : 'harness page opened and ready');
   let succeeded = false;
+  let module: LoadedModule | null = null;
   const kill = () => void session.kill(cancelled());
   signal?.addEventListener('abort', kill, { once: true });
   try {
     // Cancelled while the browser launched or the page opened: the listener came too late to hear it.
     if (signal?.aborted) throw cancelled();
-    const measurement = await measure(session, harness, manifest, progress, clock, control.roundsPerCall);
+    if (manifest.graph.kind === 'module') module = await clock.time('module-bundle', () => loadModule(manifest, harness, session), (m) => `${m.bundle.closure.length} source file(s) bundled and imported by the page`);
+    const measurement = await measure(session, harness, manifest, progress, clock, control.roundsPerCall).catch((err: unknown) => {
+      throw module ? module.explain(err, session.blockedRequests) : err;
+    });
+    module?.checkConfined(session.blockedRequests);
     progress(0.9, 'evaluating gates');
     const gatesStarted = performance.now();
     const { adapterClass, adapter, timing, computed, gates, configuration } = evaluateMeasurement(measurement, manifest);
@@ -96,6 +102,7 @@ export async function runWorkload(runtime: WorkloadRuntime, manifest: WorkloadMa
       producer: control.producer ?? { workerId: `cli-${process.pid}`, host: os.hostname(), lane: 'local' },
       phases: clock.entries,
       bundleStarted,
+      moduleSources: module ? { entry: module.bundle.closure[0]!.path, bundleSha256: module.bundle.codeSha256, files: module.bundle.closure } : null,
     });
     clock.entries.push(bundle.buildPhase);
     if (signal?.aborted) throw cancelled();
@@ -107,6 +114,8 @@ export async function runWorkload(runtime: WorkloadRuntime, manifest: WorkloadMa
     return { bundleId: bundle.bundleId, dir, envelope: bundle.envelope, gates, adapter, phases: clock.entries };
   } finally {
     signal?.removeEventListener('abort', kill);
-    await runtime.release(session, manifest.graph.kind, driver, succeeded && !signal?.aborted);
+    module?.close();
+    // A page that ran a user's module is never kept for another job.
+    await runtime.release(session, manifest.graph.kind, driver, succeeded && !signal?.aborted && !module);
   }
 }

@@ -13,6 +13,7 @@ import { buildMaterialLedger } from './material-ledger.js';
 import { buildMaterialPlate } from './material-plate.js';
 import { buildMaterialProbe } from './material-probe.js';
 import { buildMaterialTerrain } from './material-terrain.js';
+import { buildModule } from './module.js';
 import { buildSparkPool } from './spark-pool.js';
 import type { ArmOf, BuiltArm } from './types.js';
 
@@ -47,5 +48,7 @@ export function buildArm(renderer: WebGPURenderer, arm: PlannedArm): BuiltArm {
       return buildFluidFire(renderer, arm as ArmOf<'fluid-fire'>);
     case 'spark-pool':
       return buildSparkPool(renderer, arm as ArmOf<'spark-pool'>);
+    case 'module':
+      return buildModule(renderer, arm as ArmOf<'module'>);
   }
 }

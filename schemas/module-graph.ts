@@ -1,0 +1,53 @@
+import { z } from 'zod';
+import { Slug } from './labelled.js';
+
+/**
+ * A graph the user brings: an ES module (TypeScript or JavaScript) beside the manifest, whose default
+ * export builds the arm from the same context the shipped builders get. The manifest names its entry
+ * and parameters; the files travel with the workload (read from the manifest's folder by the CLI, or
+ * from the uploaded archive) so that every worker bundles the same sources.
+ */
+
+export const MODULE_LIMITS = { maxFiles: 64, maxFileBytes: 1_048_576, maxTotalBytes: 4_194_304, maxParams: 64 } as const;
+
+/** A POSIX path relative to the manifest's folder: plain segments only, never `..`, absolute or empty. */
+export const WorkloadPath = z
+  .string()
+  .min(1)
+  .max(200)
+  .regex(/^(\.\/)?[A-Za-z0-9_][A-Za-z0-9_.-]*(\/[A-Za-z0-9_][A-Za-z0-9_.-]*)*$/, 'a relative path inside the manifest folder: plain names separated by /, no .. or absolute path');
+
+/** `./a/b.ts` and `a/b.ts` name the same file. */
+export const normalPath = (p: string) => p.replace(/^\.\//, '');
+
+const ParamValue = z.union([z.number(), z.boolean(), z.string().max(64)]);
+
+export const ModuleGraph = z.strictObject({
+  kind: z.literal('module'),
+  /** The module's entry, relative to the manifest (e.g. `./my-material.ts`). */
+  entry: WorkloadPath.refine((p) => /\.(ts|js|mjs|mts)$/.test(p), 'the entry is a .ts, .mts, .js or .mjs file'),
+  /** Handed to the module as `context.params`; arms, sweeps and extremes override them by name. */
+  params: z.record(z.string().regex(/^[a-zA-Z][a-zA-Z0-9-]*$/), ParamValue).refine((p) => Object.keys(p).length <= MODULE_LIMITS.maxParams, `at most ${MODULE_LIMITS.maxParams} parameters`).default({}),
+});
+export type ModuleGraph = z.infer<typeof ModuleGraph>;
+
+/**
+ * The files a workload reads beside its manifest (module sources, golden images), base64 by path.
+ * The CLI and the archive upload fill this in; the bundle hashes each file it used.
+ */
+export const WorkloadFiles = z
+  .record(WorkloadPath, z.base64().max(Math.ceil(MODULE_LIMITS.maxFileBytes / 3) * 4))
+  .refine((f) => Object.keys(f).length <= MODULE_LIMITS.maxFiles, `at most ${MODULE_LIMITS.maxFiles} files`);
+export type WorkloadFiles = z.infer<typeof WorkloadFiles>;
+
+/**
+ * A golden image a view is compared against (a perceptual visual regression test): a PNG (8-bit sRGB,
+ * as a bundle's preview) or a `.f32` file of raw little-endian RGBA float32 linear texels, beside the manifest.
+ * `golden.<name>.<rmse|ssim|flip-ldr|flip-hdr>` are its metrics.
+ */
+export const GoldenImage = z.strictObject({
+  arm: Slug.default('main'),
+  view: Slug,
+  file: WorkloadPath.refine((p) => /\.(png|f32)$/.test(p), 'a golden image is a .png or a raw .f32 file'),
+});
+export type GoldenImage = z.infer<typeof GoldenImage>;
