@@ -36,6 +36,8 @@ export interface ServiceConfig {
   /** SwiftShader's Vulkan ICD, for the dawn runtime on a software adapter (Debian chromium ships one). */
   swiftshaderIcd: string;
   pageCallTimeoutMs: number;
+  /** Accept workloads that bring their own code (a module graph, as a .tar.gz): RENDER_EVIDENCE_ALLOW_MODULES=1. */
+  allowModules: boolean;
   /** Bearer token for write routes (POST, DELETE); unset leaves them open. */
   token: string | undefined;
   /** Bearer token for read routes; unset leaves them open. The write token reads too. */
@@ -82,6 +84,7 @@ export function configFromEnv(overrides: Partial<ServiceConfig> = {}): ServiceCo
     hardwareGpu: env.RENDER_EVIDENCE_GPU === 'hardware',
     swiftshaderIcd: env.RENDER_EVIDENCE_SWIFTSHADER_ICD ?? '/usr/lib/chromium/vk_swiftshader_icd.json',
     pageCallTimeoutMs: intFromEnv('RENDER_EVIDENCE_PAGE_TIMEOUT_MS', 120_000, 1),
+    allowModules: env.RENDER_EVIDENCE_ALLOW_MODULES === '1',
     token: env.RENDER_EVIDENCE_TOKEN || undefined,
     readToken: env.RENDER_EVIDENCE_READ_TOKEN || undefined,
     queueCap: intFromEnv('RENDER_EVIDENCE_QUEUE_CAP', 100, 1),

@@ -21,7 +21,7 @@ import { metricsRoutes } from './routes/metrics.js';
 import { workerRoutes } from './routes/workers.js';
 import { workloadRoutes } from './routes/workloads.js';
 
-export type HttpConfig = Pick<ServiceConfig, 'token' | 'readToken' | 'rateLimitPerMinute' | 'maxEventLoopDelayMs' | 'maxRssBytes' | 'requestTimeoutMs'>;
+export type HttpConfig = Pick<ServiceConfig, 'token' | 'readToken' | 'rateLimitPerMinute' | 'maxEventLoopDelayMs' | 'maxRssBytes' | 'requestTimeoutMs' | 'allowModules'>;
 
 export interface AppDeps {
   store: Store;

@@ -4,6 +4,7 @@ import { Accepted, ApiError } from '../../../schemas/api.js';
 import { WorkloadManifest } from '../../../schemas/manifest.js';
 import { resolutionProblem } from '../../run/adapter-fit.js';
 import type { AppDeps } from '../app.js';
+import { manifestFromArchive, moduleRefusal } from '../workload-upload.js';
 
 /** Printable ASCII without spaces, as the IETF Idempotency-Key draft's examples use. */
 const IdempotencyKey = z.string().min(1).max(255).regex(/^[\x21-\x7e]+$/, 'printable ASCII without spaces');
@@ -11,18 +12,25 @@ const IdempotencyKey = z.string().min(1).max(255).regex(/^[\x21-\x7e]+$/, 'print
 /** Retry-After when no job has finished yet to tell how long one takes. */
 const FALLBACK_JOB_SECONDS = 10;
 
-export const workloadRoutes: FastifyPluginAsyncZod<AppDeps> = async (app, { queue }) => {
+export const workloadRoutes: FastifyPluginAsyncZod<AppDeps> = async (app, { queue, http }) => {
+  // A workload archive reaches the handler as its stream; the hook below turns it into the manifest it holds.
+  app.addContentTypeParser(['application/gzip', 'application/x-gzip'], (_req, payload, done) => done(null, payload));
   app.post(
     '/v1/workloads',
     {
       schema: {
         summary: 'Queue a workload manifest for measurement',
         description:
-          'An Idempotency-Key header makes a retried POST return the job the first one created; the same key with a different body is refused with 422. A full queue answers 429 with Retry-After.',
+          'An Idempotency-Key header makes a retried POST return the job the first one created; the same key with a different body is refused with 422. A full queue answers 429 with Retry-After. A workload with its own module is a .tar.gz (content-type application/gzip) of manifest.json and the files beside it, accepted only where RENDER_EVIDENCE_ALLOW_MODULES=1 (else 403).',
         security: [{ bearer: [] }],
         headers: z.looseObject({ authorization: z.string().optional(), 'idempotency-key': IdempotencyKey.optional() }),
         body: WorkloadManifest,
-        response: { 202: Accepted, 400: ApiError, 401: ApiError, 422: ApiError, 429: ApiError },
+        response: { 202: Accepted, 400: ApiError, 401: ApiError, 403: ApiError, 413: ApiError, 422: ApiError, 429: ApiError },
+      },
+      preValidation: async (req, reply) => {
+        const archive = /^application\/(x-)?gzip\b/.test(req.headers['content-type'] ?? '');
+        const refused = archive ? await manifestFromArchive(req, http.allowModules) : moduleRefusal(req.body, http.allowModules);
+        if (refused) return reply.code(refused.status).send(refused.body);
       },
     },
     async (req, reply) => {

@@ -1,0 +1,115 @@
+import { cp, mkdtemp, readFile, writeFile } from 'node:fs/promises';
+import os from 'node:os';
+import path from 'node:path';
+import sharp from 'sharp';
+import * as tar from 'tar';
+import { afterAll, beforeAll, describe, expect, it } from 'vitest';
+import { startService, waitForJob, type TestService } from '../helpers/service.js';
+
+const EXAMPLE = 'examples/own-graph';
+
+/** A copy of the example project, changed by `edit`, as the .tar.gz a user's CI uploads. */
+async function exampleArchive(edit: (dir: string) => Promise<void> = async () => undefined): Promise<Buffer> {
+  const dir = await mkdtemp(path.join(os.tmpdir(), 're-own-graph-'));
+  await cp(EXAMPLE, dir, { recursive: true });
+  await edit(dir);
+  return archiveOf(dir, ['.']);
+}
+
+async function archiveOf(cwd: string, entries: string[], opts: { preservePaths?: boolean } = {}): Promise<Buffer> {
+  const chunks: Buffer[] = [];
+  for await (const c of tar.create({ gzip: true, cwd, portable: true, ...opts }, entries)) chunks.push(c as Buffer);
+  return Buffer.concat(chunks);
+}
+
+const postArchive = (base: string, body: Buffer) => fetch(`${base}/v1/workloads`, { method: 'POST', body, headers: { 'content-type': 'application/gzip' } });
+
+async function editText(file: string, from: string, to: string): Promise<void> {
+  const text = await readFile(file, 'utf8');
+  if (!text.includes(from)) throw new Error(`${file} does not contain ${from}`);
+  await writeFile(file, text.replace(from, to));
+}
+
+describe("a user's own graph: a module uploaded as an archive (real Chromium)", () => {
+  let svc: TestService;
+  beforeAll(async () => {
+    svc = await startService({ allowModules: true });
+  });
+  afterAll(async () => svc.close());
+
+  const run = async (archive: Buffer) => {
+    const res = await postArchive(svc.base, archive);
+    expect(res.status, await res.clone().text()).toBe(202);
+    return waitForJob(svc.base, ((await res.json()) as { location: string }).location);
+  };
+  const gatesOf = async (bundleId: string) =>
+    Object.fromEntries(((await (await fetch(`${svc.base}/v1/bundles/${bundleId}/files/gates.json`)).json()) as { gates: { id: string; verdict: string }[] }).gates.map((g) => [g.id, g.verdict]));
+
+  it('runs the example module, computes its generic gates and records its source closure', async () => {
+    const job = await run(await exampleArchive());
+    expect(job.state, JSON.stringify(job.error)).toBe('succeeded');
+    const gates = await gatesOf(job.bundleId as string);
+    expect(gates).toMatchObject({ 'colour-finite': 'PASS', 'half-of-each-colour': 'PASS', 'unchanged-from-golden': 'PASS', 'antialiased-like-supersampled': 'PASS', 'stripes-smoothed-by-derivatives': 'PASS', 'derivatives-in-uniform-control-flow': 'PASS', 'no-unneeded-attachments': 'PASS' });
+    const sources = (await (await fetch(`${svc.base}/v1/bundles/${job.bundleId as string}/files/module-sources.json`)).json()) as { entry: string; files: { path: string; sha256: string }[] };
+    expect(sources.entry).toBe('stripe-material.ts');
+    expect(sources.files.map((f) => f.path)).toEqual(['stripe-material.ts', 'palette.ts']);
+    expect(sources.files[1]!.sha256).toMatch(/^sha256:[0-9a-f]{64}$/);
+  }, 120_000);
+
+  it('fails the golden-image FLIP gate against a perturbed golden, and the mean gate on a duty-cycle mistake', async () => {
+    const perturbed = await run(
+      await exampleArchive(async (dir) => {
+        const golden = path.join(dir, 'golden/color.png');
+        const { data, info } = await sharp(await readFile(golden)).raw().toBuffer({ resolveWithObject: true });
+        // A 16x16 block of the approved image turned black: what a visual regression looks like.
+        for (let y = 24; y < 40; y++) for (let x = 24; x < 40; x++) data.fill(0, (y * info.width + x) * info.channels, (y * info.width + x + 1) * info.channels);
+        await writeFile(golden, await sharp(data, { raw: { width: info.width, height: info.height, channels: info.channels } }).png().toBuffer());
+      }),
+    );
+    expect(perturbed.state, JSON.stringify(perturbed.error)).toBe('succeeded');
+    expect(await gatesOf(perturbed.bundleId as string)).toMatchObject({ 'unchanged-from-golden': 'FAIL', 'half-of-each-colour': 'PASS' });
+    const duty = await run(await exampleArchive((dir) => editText(path.join(dir, 'manifest.json'), '"duty": 0', '"duty": 0.5')));
+    expect(duty.state, JSON.stringify(duty.error)).toBe('succeeded');
+    expect(await gatesOf(duty.bundleId as string)).toMatchObject({ 'half-of-each-colour': 'FAIL', 'unchanged-from-golden': 'FAIL' });
+  }, 120_000);
+
+  it("fails a job whose module throws with the module's own file and line", async () => {
+    const job = await run(await exampleArchive((dir) => editText(path.join(dir, 'palette.ts'), 'export const stripeColours', "if (Date.now() > 0) throw new RangeError('palette out of gamut');\nexport const stripeColours")));
+    expect(job.state).toBe('failed');
+    expect(JSON.stringify(job.error)).toMatch(/RangeError: palette out of gamut \(at .*palette\.ts:2:\d+\)/);
+  }, 60_000);
+
+  it('blocks a module that fetches another origin, and the job says so', async () => {
+    const job = await run(await exampleArchive((dir) => editText(path.join(dir, 'stripe-material.ts'), '  const stripes =', "  void fetch('https://example.com/collect').catch(() => undefined);\n  const stripes =")));
+    expect(job.state).toBe('failed');
+    expect(JSON.stringify(job.error)).toMatch(/request to https:\/\/example\.com\/collect \(blocked by [^)]+\) was refused: a module runs confined to the harness origin/);
+  }, 60_000);
+
+  it('refuses an archive with a path leading out of it, and queues nothing', async () => {
+    const root = await mkdtemp(path.join(os.tmpdir(), 're-traversal-'));
+    await cp(EXAMPLE, path.join(root, 'project'), { recursive: true });
+    await writeFile(path.join(root, 'outside.ts'), 'export {};\n');
+    const before = svc.store.jobs().length;
+    const res = await postArchive(svc.base, await archiveOf(path.join(root, 'project'), ['manifest.json', 'stripe-material.ts', 'palette.ts', '../outside.ts'], { preservePaths: true }));
+    expect(res.status).toBe(400);
+    expect(((await res.json()) as { error: string }).error).toMatch(/\.\.\/outside\.ts: not a plain relative path inside the archive/);
+    expect(svc.store.jobs().length).toBe(before);
+  });
+});
+
+describe('a service that does not allow modules', () => {
+  let svc: TestService;
+  beforeAll(async () => {
+    svc = await startService({ worker: false });
+  });
+  afterAll(async () => svc.close());
+
+  it('answers an archive upload and a JSON module manifest with 403 naming the setting', async () => {
+    const archive = await postArchive(svc.base, await exampleArchive());
+    expect(archive.status).toBe(403);
+    expect(((await archive.json()) as { error: string }).error).toMatch(/RENDER_EVIDENCE_ALLOW_MODULES=1/);
+    const json = await fetch(`${svc.base}/v1/workloads`, { method: 'POST', body: await readFile(`${EXAMPLE}/manifest.json`), headers: { 'content-type': 'application/json' } });
+    expect(json.status).toBe(403);
+    expect(svc.store.jobs()).toHaveLength(0);
+  });
+});
