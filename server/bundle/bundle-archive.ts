@@ -69,31 +69,41 @@ export async function unpackBundleArchive(source: Readable, stagingDir: string, 
       return true;
     },
   });
+  await pipeWithin(source, unpack as unknown as NodeJS.WritableStream, limits.maxBytes, (message, tooLarge) => new ArchiveRefused(tooLarge ? message : `not a readable .tar.gz bundle archive: ${message}`, tooLarge));
+  if (refusal) throw refusal;
+  const [folder] = folders;
+  if (!folder) throw new ArchiveRefused('the archive is empty');
+  return folder;
+}
+
+/**
+ * Pipe an uploaded archive into `sink` (a tar parser), reading at most `maxBytes` from `source`.
+ * Whatever stops it (the limit, the source, the sink) rejects with `refusal(message, tooLarge)`;
+ * the rest of the upload is drained so the request can still be answered.
+ */
+export async function pipeWithin(source: Readable, sink: NodeJS.WritableStream, maxBytes: number, refusal: (message: string, tooLarge: boolean) => Error): Promise<void> {
   let read = 0;
+  const limit = new Error(`archive larger than ${maxBytes} bytes`);
   const counter = new Transform({
     transform(chunk: Buffer, _enc, done) {
       read += chunk.byteLength;
-      if (read > limits.maxBytes) done(new ArchiveRefused(`archive larger than ${limits.maxBytes} bytes`, true));
+      if (read > maxBytes) done(limit);
       else done(null, chunk);
     },
   });
   await new Promise<void>((resolve, reject) => {
     const fail = (err: unknown) => {
       source.unpipe(counter);
-      counter.unpipe(unpack as unknown as NodeJS.WritableStream);
+      counter.unpipe(sink);
       source.resume();
-      reject(err instanceof ArchiveRefused ? err : new ArchiveRefused(`not a readable .tar.gz bundle archive: ${(err as Error).message}`));
+      reject(err === limit ? refusal(limit.message, true) : refusal((err as Error).message, false));
     };
     source.on('error', fail);
     counter.on('error', fail);
-    unpack.on('error', fail);
-    unpack.on('close', () => resolve());
-    source.pipe(counter).pipe(unpack as unknown as NodeJS.WritableStream);
+    sink.on('error', fail);
+    sink.on('close', () => resolve());
+    source.pipe(counter).pipe(sink);
   });
-  if (refusal) throw refusal;
-  const [folder] = folders;
-  if (!folder) throw new ArchiveRefused('the archive is empty');
-  return folder;
 }
 
 /** Every file under a folder, as relative POSIX paths. */

@@ -1,6 +1,7 @@
-import { Transform, type Readable } from 'node:stream';
+import type { Readable } from 'node:stream';
 import * as tar from 'tar';
 import { MODULE_LIMITS } from '../../schemas/module-graph.js';
+import { pipeWithin } from '../bundle/bundle-archive.js';
 
 /**
  * A workload uploaded with its files: a .tar.gz holding `manifest.json` and the files beside it (at
@@ -52,26 +53,7 @@ export async function readWorkloadArchive(source: Readable, limits: typeof ARCHI
       entry.on('end', () => files.set(name, Buffer.concat(chunks)));
     },
   });
-  let read = 0;
-  const counter = new Transform({
-    transform(chunk: Buffer, _enc, done) {
-      read += chunk.byteLength;
-      if (read > limits.maxBytes) done(new WorkloadArchiveRefused(`archive larger than ${limits.maxBytes} bytes`, true));
-      else done(null, chunk);
-    },
-  });
-  await new Promise<void>((resolve, reject) => {
-    const fail = (err: unknown) => {
-      source.unpipe(counter);
-      source.resume();
-      reject(err instanceof WorkloadArchiveRefused ? err : new WorkloadArchiveRefused(`not a readable .tar.gz workload archive: ${(err as Error).message}`));
-    };
-    source.on('error', fail);
-    counter.on('error', fail);
-    parser.on('error', fail);
-    parser.on('close', () => resolve());
-    source.pipe(counter).pipe(parser as unknown as NodeJS.WritableStream);
-  });
+  await pipeWithin(source, parser as unknown as NodeJS.WritableStream, limits.maxBytes, (message, tooLarge) => new WorkloadArchiveRefused(tooLarge ? message : `not a readable .tar.gz workload archive: ${message}`, tooLarge));
   if (refusal) throw refusal;
   return rooted(files);
 }

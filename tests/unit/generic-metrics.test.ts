@@ -20,6 +20,22 @@ const image = (width: number, height: number, rgba: (x: number, y: number) => nu
   for (let y = 0; y < height; y++) for (let x = 0; x < width; x++) data.set(rgba(x, y), (y * width + x) * 4);
   return { width, height, channels: 4, data };
 };
+/** A module workload gating `gates` (metric keys) at <= 0. */
+const moduleManifest = (entry: string, gates = ['view.main.color.non-finite'], extra: Record<string, unknown> = {}) =>
+  WorkloadManifest.parse({
+    manifestVersion: 1,
+    id: 'generic',
+    skill: 'threejs-procedural-materials',
+    title: 'generic metrics',
+    route: { scenario: null, mechanism: null, mode: null, tier: null, camera: null },
+    seed: 1,
+    resolution: { width: 16, height: 16, dpr: 1 },
+    graph: { kind: 'module', entry, params: {} },
+    features: [],
+    framePolicy: { mode: 'quick' },
+    gates: gates.map((metric, i) => ({ id: `g${i}`, claim: 'visualCorrectness', metric, comparison: '<=', threshold: { value: 0, unit: 'x', label: 'Gated', source: 'test' } })),
+    ...extra,
+  });
 const target = (arm: string, view: string, img: ReturnType<typeof image>): DecodedTarget => ({ ...img, name: `${arm}.${view}`, arm, role: 'final-linear' });
 
 describe('view statistics', () => {
@@ -64,21 +80,7 @@ describe('golden PNG decoding', () => {
 });
 
 describe('generic metrics', () => {
-  const manifestWith = (gates: string[], extra: Record<string, unknown> = {}) =>
-    WorkloadManifest.parse({
-      manifestVersion: 1,
-      id: 'generic',
-      skill: 'threejs-procedural-materials',
-      title: 'generic metrics',
-      route: { scenario: null, mechanism: null, mode: null, tier: null, camera: null },
-      seed: 1,
-      resolution: { width: 16, height: 16, dpr: 1 },
-      graph: { kind: 'module', entry: './m.ts', params: {} },
-      features: [],
-      framePolicy: { mode: 'quick' },
-      gates: gates.map((metric, i) => ({ id: `g${i}`, claim: 'visualCorrectness', metric, comparison: '<=', threshold: { value: 0, unit: 'x', label: 'Gated', source: 'test' } })),
-      ...extra,
-    });
+  const manifestWith = (gates: string[], extra: Record<string, unknown> = {}) => moduleManifest('./m.ts', gates, extra);
   const compute = (manifest: WorkloadManifest, targets: DecodedTarget[], facts: Record<string, number> = {}) => {
     const set = new MetricSet();
     const scans = new Map(targets.map((t) => [t.name, scanValues(t.data, 4, { type: 'float32' })]));
@@ -126,21 +128,6 @@ describe('generic metrics', () => {
 });
 
 describe("a module's files", () => {
-  const moduleManifest = (entry: string) =>
-    WorkloadManifest.parse({
-      manifestVersion: 1,
-      id: 'files',
-      skill: 'threejs-procedural-vfx',
-      title: 'files',
-      route: { scenario: null, mechanism: null, mode: null, tier: null, camera: null },
-      seed: 1,
-      resolution: { width: 16, height: 16, dpr: 1 },
-      graph: { kind: 'module', entry, params: {} },
-      features: [],
-      framePolicy: { mode: 'quick' },
-      gates: [{ id: 'g', claim: 'visualCorrectness', metric: 'view.main.color.non-finite', comparison: '<=', threshold: { value: 0, unit: 'x', label: 'Gated', source: 'test' } }],
-    });
-
   it('carries exactly the source closure, and refuses imports from outside the folder or of other packages', async () => {
     const root = await mkdtemp(path.join(os.tmpdir(), 're-files-'));
     const dir = path.join(root, 'project');
