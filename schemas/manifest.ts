@@ -554,7 +554,7 @@ function checkFiles(m: z.infer<typeof ManifestShape>, ctx: z.RefinementCtx): voi
   const present = new Set(Object.keys(m.files).map(normalPath));
   if (m.graph.kind === 'module' && !present.has(normalPath(m.graph.entry))) ctx.addIssue({ code: 'custom', path: ['graph', 'entry'], message: `${m.graph.entry} is not among the workload's files` });
   for (const [name, g] of Object.entries(m.goldens ?? {})) {
-    if (!present.has(normalPath(g.file))) ctx.addIssue({ code: 'custom', path: ['goldens', name, 'file'], message: `${g.file} is not among the workload's files` });
+    if ('file' in g && !present.has(normalPath(g.file))) ctx.addIssue({ code: 'custom', path: ['goldens', name, 'file'], message: `${g.file} is not among the workload's files` });
   }
 }
 

@@ -41,13 +41,18 @@ export const WorkloadFiles = z
 export type WorkloadFiles = z.infer<typeof WorkloadFiles>;
 
 /**
- * A golden image a view is compared against (a perceptual visual regression test): a PNG (8-bit sRGB,
- * as a bundle's preview) or a `.f32` file of raw little-endian RGBA float32 linear texels, beside the manifest.
+ * A golden image a view is compared against (a perceptual visual regression test): a file beside
+ * the manifest, a PNG (8-bit sRGB, as a bundle's preview) or a `.f32` of raw little-endian RGBA
+ * float32 linear texels; or `baseline: true`, the same view of the workload's approved baseline on
+ * the server, fetched when the job is submitted (and then named as the `.f32` file it became).
  * `golden.<name>.<rmse|ssim|flip-ldr|flip-hdr>` are its metrics.
  */
-export const GoldenImage = z.strictObject({
-  arm: Slug.default('main'),
-  view: Slug,
-  file: WorkloadPath.refine((p) => /\.(png|f32)$/.test(p), 'a golden image is a .png or a raw .f32 file'),
-});
+export const GoldenImage = z.union([
+  z.strictObject({
+    arm: Slug.default('main'),
+    view: Slug,
+    file: WorkloadPath.refine((p) => /\.(png|f32)$/.test(p), 'a golden image is a .png or a raw .f32 file'),
+  }),
+  z.strictObject({ arm: Slug.default('main'), view: Slug, baseline: z.literal(true) }),
+]);
 export type GoldenImage = z.infer<typeof GoldenImage>;

@@ -1,6 +1,8 @@
 import type { Readable } from 'node:stream';
 import type { FastifyRequest } from 'fastify';
 import { WorkloadManifest } from '../../schemas/manifest.js';
+import type { Store } from '../store/store.js';
+import { BaselineGoldenError, withBaselineGoldens } from '../module/baseline-golden.js';
 import { ModuleBuildError } from '../module/bundle-module.js';
 import { readWorkloadArchive, WorkloadArchiveRefused } from '../module/workload-archive.js';
 import { attachFiles, WorkloadFilesError } from '../module/workload-files.js';
@@ -64,4 +66,15 @@ export async function manifestFromArchive(req: FastifyRequest, allowModules: boo
     throw err;
   }
   return undefined;
+}
+
+/** The manifest with its `baseline: true` goldens taken from the workload's approved baseline (left unresolved when it has none). */
+export async function resolveBaselineGoldens(manifest: WorkloadManifest, store: Pick<Store, 'baselineOf' | 'bundleDir'>): Promise<WorkloadManifest | Refusal> {
+  const approved = store.baselineOf(manifest.id);
+  try {
+    return await withBaselineGoldens(manifest, approved && { bundleId: approved.id, dir: store.bundleDir(approved.id) });
+  } catch (err) {
+    if (err instanceof BaselineGoldenError) return invalid('goldens', err.message);
+    throw err;
+  }
 }

@@ -20,7 +20,7 @@ export class WorkloadFilesError extends Error {
 }
 
 /** Whether the manifest names files beside it. */
-export const needsFiles = (m: WorkloadManifest) => m.graph.kind === 'module' || Object.keys(m.goldens ?? {}).length > 0;
+export const needsFiles = (m: WorkloadManifest) => m.graph.kind === 'module' || Object.values(m.goldens ?? {}).some((g) => 'file' in g);
 
 /** Files under `root` by relative path: plain files only, no path (or symlink) leading out of it. */
 export function readFromFolder(root: string): ReadWorkloadFile {
@@ -63,6 +63,7 @@ export async function attachFiles(manifest: WorkloadManifest, read: ReadWorkload
   const files = new Map<string, Uint8Array>();
   if (manifest.graph.kind === 'module') for (const [p, bytes] of (await bundleOf(manifest, read)).sources) files.set(p, bytes);
   for (const [name, golden] of Object.entries(manifest.goldens ?? {})) {
+    if (!('file' in golden)) continue;
     const bytes = read(normalPath(golden.file));
     if (!bytes) throw new WorkloadFilesError(`golden image ${golden.file} not found beside the manifest`, `goldens.${name}.file`);
     files.set(normalPath(golden.file), bytes);

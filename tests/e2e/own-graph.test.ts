@@ -37,6 +37,14 @@ describe("a user's own graph: a module uploaded as an archive (real Chromium)", 
   });
   afterAll(async () => svc.close());
 
+  let baselineId = '';
+  /** The example's manifest with one more golden, the approved baseline's colour view, gated like its file golden. */
+  const withBaselineGolden = (dir: string) =>
+    editText(
+      path.join(dir, 'manifest.json'),
+      '"gates": [',
+      `"gates": [{ "id": "unchanged-from-baseline", "claim": "visualCorrectness", "metric": "golden.approved.flip-ldr", "comparison": "<=", "threshold": { "value": 0.001, "unit": "FLIP", "label": "Gated", "source": "the approved run on the same adapter renders the same texels" } },`,
+    ).then(() => editText(path.join(dir, 'manifest.json'), '"goldens": {', '"goldens": { "approved": { "view": "color", "baseline": true },'));
   const run = async (archive: Buffer) => {
     const res = await postArchive(svc.base, archive);
     expect(res.status, await res.clone().text()).toBe(202);
@@ -54,9 +62,23 @@ describe("a user's own graph: a module uploaded as an archive (real Chromium)", 
     expect(sources.entry).toBe('stripe-material.ts');
     expect(sources.files.map((f) => f.path)).toEqual(['stripe-material.ts', 'palette.ts']);
     expect(sources.files[1]!.sha256).toMatch(/^sha256:[0-9a-f]{64}$/);
+    const approved = await fetch(`${svc.base}/v1/workloads/own-graph-stripes/baseline`, { method: 'POST', body: JSON.stringify({ bundleId: job.bundleId }), headers: { 'content-type': 'application/json' } });
+    expect(approved.status).toBeLessThan(300);
+    baselineId = job.bundleId as string;
   }, 120_000);
 
-  it('fails the golden-image FLIP gate against a perturbed golden, and the mean gate on a duty-cycle mistake', async () => {
+  it("compares with the server's approved baseline: the same image passes, a duty-cycle mistake fails it and the mean gate", async () => {
+    const same = await run(await exampleArchive(withBaselineGolden));
+    expect(same.state, JSON.stringify(same.error)).toBe('succeeded');
+    expect(await gatesOf(same.bundleId as string)).toMatchObject({ 'unchanged-from-baseline': 'PASS', 'unchanged-from-golden': 'PASS' });
+    const manifest = (await (await fetch(`${svc.base}/v1/bundles/${same.bundleId as string}/files/workload-manifest.json`)).json()) as { goldens: Record<string, { file: string }> };
+    expect(manifest.goldens.approved!.file).toBe(`baseline/${baselineId}/main.color.f32`);
+    const duty = await run(await exampleArchive((dir) => withBaselineGolden(dir).then(() => editText(path.join(dir, 'manifest.json'), '"duty": 0', '"duty": 0.5'))));
+    expect(duty.state, JSON.stringify(duty.error)).toBe('succeeded');
+    expect(await gatesOf(duty.bundleId as string)).toMatchObject({ 'unchanged-from-baseline': 'FAIL', 'half-of-each-colour': 'FAIL', 'unchanged-from-golden': 'FAIL' });
+  }, 120_000);
+
+  it('fails the golden-image FLIP gate against a perturbed golden', async () => {
     const perturbed = await run(
       await exampleArchive(async (dir) => {
         const golden = path.join(dir, 'golden/color.png');
@@ -68,9 +90,6 @@ describe("a user's own graph: a module uploaded as an archive (real Chromium)", 
     );
     expect(perturbed.state, JSON.stringify(perturbed.error)).toBe('succeeded');
     expect(await gatesOf(perturbed.bundleId as string)).toMatchObject({ 'unchanged-from-golden': 'FAIL', 'half-of-each-colour': 'PASS' });
-    const duty = await run(await exampleArchive((dir) => editText(path.join(dir, 'manifest.json'), '"duty": 0', '"duty": 0.5')));
-    expect(duty.state, JSON.stringify(duty.error)).toBe('succeeded');
-    expect(await gatesOf(duty.bundleId as string)).toMatchObject({ 'half-of-each-colour': 'FAIL', 'unchanged-from-golden': 'FAIL' });
   }, 120_000);
 
   it("fails a job whose module throws with the module's own file and line", async () => {

@@ -4,7 +4,7 @@ import { Accepted, ApiError } from '../../../schemas/api.js';
 import { WorkloadManifest } from '../../../schemas/manifest.js';
 import { resolutionProblem } from '../../run/adapter-fit.js';
 import type { AppDeps } from '../app.js';
-import { manifestFromArchive, moduleRefusal } from '../workload-upload.js';
+import { manifestFromArchive, moduleRefusal, resolveBaselineGoldens } from '../workload-upload.js';
 
 /** Printable ASCII without spaces, as the IETF Idempotency-Key draft's examples use. */
 const IdempotencyKey = z.string().min(1).max(255).regex(/^[\x21-\x7e]+$/, 'printable ASCII without spaces');
@@ -12,7 +12,7 @@ const IdempotencyKey = z.string().min(1).max(255).regex(/^[\x21-\x7e]+$/, 'print
 /** Retry-After when no job has finished yet to tell how long one takes. */
 const FALLBACK_JOB_SECONDS = 10;
 
-export const workloadRoutes: FastifyPluginAsyncZod<AppDeps> = async (app, { queue, http }) => {
+export const workloadRoutes: FastifyPluginAsyncZod<AppDeps> = async (app, { queue, http, store }) => {
   // A workload archive reaches the handler as its stream; the hook below turns it into the manifest it holds.
   app.addContentTypeParser(['application/gzip', 'application/x-gzip'], (_req, payload, done) => done(null, payload));
   app.post(
@@ -41,8 +41,10 @@ export const workloadRoutes: FastifyPluginAsyncZod<AppDeps> = async (app, { queu
         const path = problem.path.join('.');
         return reply.code(400).send({ error: `invalid body: ${path}: ${problem.message}`, issues: [{ path, message: problem.message }] });
       }
+      const manifest = await resolveBaselineGoldens(req.body, store);
+      if ('status' in manifest) return reply.code(manifest.status).send(manifest.body);
       const key = req.headers['idempotency-key'];
-      const submitted = await queue.submit(req.body, key);
+      const submitted = await queue.submit(manifest, key);
       switch (submitted.outcome) {
         case 'created':
         case 'replayed': {
