@@ -2,10 +2,14 @@ import { readdir, readFile } from 'node:fs/promises';
 import path from 'node:path';
 import type { GateResult } from '../../schemas/bundle-files.js';
 
-/** Where `run --baseline` finds a workload's baseline gates: a folder of bundles, or a service's approved baseline. */
-export type BaselineSource = (workloadId: string) => Promise<{ bundleId: string; gates: GateResult[] } | undefined>;
+/** A workload's baseline bundle: its id, and its files by path inside the bundle. */
+export interface BaselineBundle {
+  bundleId: string;
+  read(file: string): Promise<Buffer>;
+}
 
-export function baselineSource(where: string, token?: string): BaselineSource {
+/** Where `run --baseline` finds a workload's baseline bundle: a folder of bundles, or a service's approved baseline. */
+export function baselineBundle(where: string, token?: string): (workloadId: string) => Promise<BaselineBundle | undefined> {
   if (/^https?:\/\//.test(where)) {
     const base = where.replace(/\/+$/, '');
     const headers: Record<string, string> = token ? { authorization: `Bearer ${token}` } : {};
@@ -14,17 +18,32 @@ export function baselineSource(where: string, token?: string): BaselineSource {
       if (approved.status === 404) return undefined;
       if (!approved.ok) throw new Error(`baseline of ${workloadId} from ${base}: HTTP ${approved.status}`);
       const { bundleId } = (await approved.json()) as { bundleId: string };
-      const gates = await fetch(`${base}/v1/bundles/${encodeURIComponent(bundleId)}/files/gates.json`, { headers });
-      if (!gates.ok) throw new Error(`gates of baseline ${bundleId} from ${base}: HTTP ${gates.status}`);
-      return { bundleId, gates: ((await gates.json()) as { gates: GateResult[] }).gates };
+      return {
+        bundleId,
+        async read(file) {
+          const res = await fetch(`${base}/v1/bundles/${encodeURIComponent(bundleId)}/files/${file}`, { headers });
+          if (!res.ok) throw new Error(`${file} of baseline ${bundleId} from ${base}: HTTP ${res.status}`);
+          return Buffer.from(await res.arrayBuffer());
+        },
+      };
     };
   }
   // A folder written by an earlier `run --out`: the newest bundle of the workload (ids sort by time).
   return async (workloadId) => {
     const names = (await readdir(where, { withFileTypes: true })).filter((d) => d.isDirectory() && d.name.startsWith(`${workloadId}.`)).map((d) => d.name).sort();
     const newest = names.at(-1);
-    if (!newest) return undefined;
-    const file = JSON.parse(await readFile(path.join(where, newest, 'gates.json'), 'utf8')) as { gates: GateResult[] };
-    return { bundleId: newest, gates: file.gates };
+    return newest === undefined ? undefined : { bundleId: newest, read: (file) => readFile(path.join(where, newest, file)) };
+  };
+}
+
+/** A workload's baseline gates. */
+export type BaselineSource = (workloadId: string) => Promise<{ bundleId: string; gates: GateResult[] } | undefined>;
+
+export function baselineSource(where: string, token?: string): BaselineSource {
+  const find = baselineBundle(where, token);
+  return async (workloadId) => {
+    const bundle = await find(workloadId);
+    if (!bundle) return undefined;
+    return { bundleId: bundle.bundleId, gates: (JSON.parse((await bundle.read('gates.json')).toString('utf8')) as { gates: GateResult[] }).gates };
   };
 }

@@ -6,7 +6,8 @@ import { writeHtmlReport } from '../report/html-report.js';
 import { loadLedgers } from '../claims/claims-ledgers.js';
 import { collectManifestFiles, loadManifest } from './manifest-files.js';
 import { baselineRegressions, gatePoint } from '../gates/baseline-regressions.js';
-import { baselineSource, type BaselineSource } from './baseline-source.js';
+import { wantsBaselineGoldens, withBaselineGoldens } from '../module/baseline-golden.js';
+import { baselineBundle, baselineSource, type BaselineSource } from './baseline-source.js';
 import { EXIT, type ExitCode } from './exit-codes.js';
 import { reportToGitHub } from './github-actions.js';
 import { junitXml, runResults, summaryMarkdown, type WorkloadOutcome } from './reports.js';
@@ -73,7 +74,9 @@ export async function runCommand(inputs: string[], opts: { out: string; strict: 
       }
       const { manifest } = loaded;
       try {
-        const run = await runWorkload(runtime, manifest, opts.out, (fraction, message) => {
+        // Golden images from the baseline: the same view of the bundle --baseline names for this workload.
+        const measured = opts.baseline && wantsBaselineGoldens(manifest) ? await withBaselineGoldens(manifest, await baselineBundle(opts.baseline, opts.config.token)(manifest.id)) : manifest;
+        const run = await runWorkload(runtime, measured, opts.out, (fraction, message) => {
           if (tty) process.stderr.write(`\r\x1b[2K${label} ${Math.round(fraction * 100)}% ${message}`);
         });
         outcomes.push({ kind: 'bundle', file, workloadId: manifest.id, skill: manifest.skill, bundleId: run.bundleId, dir: run.dir, seconds: seconds(), gates: run.gates, verdicts: run.envelope.claimVerdicts, baseline: { status: 'not-compared' } });

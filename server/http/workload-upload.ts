@@ -1,3 +1,5 @@
+import { readFile } from 'node:fs/promises';
+import path from 'node:path';
 import type { Readable } from 'node:stream';
 import type { FastifyRequest } from 'fastify';
 import { WorkloadManifest } from '../../schemas/manifest.js';
@@ -72,7 +74,7 @@ export async function manifestFromArchive(req: FastifyRequest, allowModules: boo
 export async function resolveBaselineGoldens(manifest: WorkloadManifest, store: Pick<Store, 'baselineOf' | 'bundleDir'>): Promise<WorkloadManifest | Refusal> {
   const approved = store.baselineOf(manifest.id);
   try {
-    return await withBaselineGoldens(manifest, approved && { bundleId: approved.id, dir: store.bundleDir(approved.id) });
+    return await withBaselineGoldens(manifest, approved && { bundleId: approved.id, read: (file) => readFile(path.join(store.bundleDir(approved.id), file)) });
   } catch (err) {
     if (err instanceof BaselineGoldenError) return invalid('goldens', err.message);
     throw err;

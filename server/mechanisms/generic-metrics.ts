@@ -111,7 +111,7 @@ function genericMetric(key: string, inputs: GenericInputs, out: MetricSet): stri
       if (rest.length !== 2 || !isComparison(metric)) return `${key}: expected golden.<name>.<${Object.keys(COMPARISONS).join('|')}>`;
       const golden = inputs.manifest.goldens?.[name!];
       if (!golden) return `the manifest declares no golden image ${name}`;
-      if (!('file' in golden)) return `the workload ${inputs.manifest.id} had no approved baseline when the job was submitted`;
+      if (!('file' in golden)) return `no baseline image of ${inputs.manifest.id} was taken: the server had no approved baseline when the job was submitted, or run had no --baseline`;
       const test = view(golden.arm, golden.view);
       if (!test) return noView(golden.arm, golden.view);
       const image = goldenImage(inputs.manifest, golden.file, test);
