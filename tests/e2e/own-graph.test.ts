@@ -4,6 +4,7 @@ import path from 'node:path';
 import sharp from 'sharp';
 import * as tar from 'tar';
 import { afterAll, beforeAll, describe, expect, it } from 'vitest';
+import { validateWithExportedSchema } from '../helpers/bundle-checks.js';
 import { startService, waitForJob, type TestService } from '../helpers/service.js';
 
 const EXAMPLE = 'examples/own-graph';
@@ -58,6 +59,9 @@ describe("a user's own graph: a module uploaded as an archive (real Chromium)", 
     expect(job.state, JSON.stringify(job.error)).toBe('succeeded');
     const gates = await gatesOf(job.bundleId as string);
     expect(gates).toMatchObject({ 'colour-finite': 'PASS', 'half-of-each-colour': 'PASS', 'unchanged-from-golden': 'PASS', 'antialiased-like-supersampled': 'PASS', 'stripes-smoothed-by-derivatives': 'PASS', 'derivatives-in-uniform-control-flow': 'PASS', 'no-unneeded-attachments': 'PASS' });
+    const detail = (await (await fetch(`${svc.base}/v1/bundles/${job.bundleId as string}`)).json()) as { integrity: { ok: boolean } };
+    expect(detail.integrity.ok).toBe(true);
+    expect(await validateWithExportedSchema(await (await fetch(`${svc.base}/v1/bundles/${job.bundleId as string}/files/evidence-manifest.json`)).json())).toEqual([]);
     const sources = (await (await fetch(`${svc.base}/v1/bundles/${job.bundleId as string}/files/module-sources.json`)).json()) as { entry: string; files: { path: string; sha256: string }[] };
     expect(sources.entry).toBe('stripe-material.ts');
     expect(sources.files.map((f) => f.path)).toEqual(['stripe-material.ts', 'palette.ts']);
