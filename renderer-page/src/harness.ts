@@ -1,9 +1,9 @@
 import * as THREE from 'three/webgpu';
 import type { ArmPlan } from '../../schemas/arm-plan.js';
 import type { FrameMode, PageBuildResult, PageFrameBlock, PageProtocol, PageReadback, PageRendererInfo } from '../../schemas/page-protocol.js';
-import { buildArm } from './graphs/index.js';
-import { loadModule } from './graphs/module.js';
-import type { BuiltArm } from './graphs/types.js';
+import { buildArm } from './build-arm.js';
+import { loadModule } from '../../mechanisms/module/page/build.js';
+import type { BuiltArm } from '../../mechanisms/shared/page/types.js';
 import { rendererInfo } from './renderer-info.js';
 import { timedFrames } from './timing.js';
 

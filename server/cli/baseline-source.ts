@@ -1,6 +1,8 @@
 import { readdir, readFile } from 'node:fs/promises';
 import path from 'node:path';
+import { BaselineApproval } from '../../schemas/api.js';
 import type { GateResult } from '../../schemas/bundle-files.js';
+import { parseBundleFile } from '../bundle/bundle-file.js';
 
 /** A workload's baseline bundle: its id, and its files by path inside the bundle. */
 export interface BaselineBundle {
@@ -17,7 +19,7 @@ export function baselineBundle(where: string, token?: string): (workloadId: stri
       const approved = await fetch(`${base}/v1/workloads/${encodeURIComponent(workloadId)}/baseline`, { headers });
       if (approved.status === 404) return undefined;
       if (!approved.ok) throw new Error(`baseline of ${workloadId} from ${base}: HTTP ${approved.status}`);
-      const { bundleId } = (await approved.json()) as { bundleId: string };
+      const { bundleId } = BaselineApproval.parse(await approved.json());
       return {
         bundleId,
         async read(file) {
@@ -43,7 +45,6 @@ export function baselineSource(where: string, token?: string): BaselineSource {
   const find = baselineBundle(where, token);
   return async (workloadId) => {
     const bundle = await find(workloadId);
-    if (!bundle) return undefined;
-    return { bundleId: bundle.bundleId, gates: (JSON.parse((await bundle.read('gates.json')).toString('utf8')) as { gates: GateResult[] }).gates };
+    return bundle && { bundleId: bundle.bundleId, gates: parseBundleFile('gates.json', await bundle.read('gates.json')).gates };
   };
 }

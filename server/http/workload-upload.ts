@@ -3,7 +3,7 @@ import path from 'node:path';
 import type { Readable } from 'node:stream';
 import type { FastifyRequest } from 'fastify';
 import { WorkloadManifest } from '../../schemas/manifest.js';
-import type { Store } from '../store/store.js';
+import type { BundleIndex } from '../store/bundle-index.js';
 import { BaselineGoldenError, withBaselineGoldens } from '../module/baseline-golden.js';
 import { ModuleBuildError } from '../module/bundle-module.js';
 import { readWorkloadArchive, WorkloadArchiveRefused } from '../module/workload-archive.js';
@@ -71,10 +71,10 @@ export async function manifestFromArchive(req: FastifyRequest, allowModules: boo
 }
 
 /** The manifest with its `baseline: true` goldens taken from the workload's approved baseline (left unresolved when it has none). */
-export async function resolveBaselineGoldens(manifest: WorkloadManifest, store: Pick<Store, 'baselineOf' | 'bundleDir'>): Promise<WorkloadManifest | Refusal> {
-  const approved = store.baselineOf(manifest.id);
+export async function resolveBaselineGoldens(manifest: WorkloadManifest, index: Pick<BundleIndex, 'baselineOf' | 'bundleDir'>): Promise<WorkloadManifest | Refusal> {
+  const approved = index.baselineOf(manifest.id);
   try {
-    return await withBaselineGoldens(manifest, approved && { bundleId: approved.id, read: (file) => readFile(path.join(store.bundleDir(approved.id), file)) });
+    return await withBaselineGoldens(manifest, approved && { bundleId: approved.id, read: (file) => readFile(path.join(index.bundleDir(approved.id), file)) });
   } catch (err) {
     if (err instanceof BaselineGoldenError) return invalid('goldens', err.message);
     throw err;

@@ -1,6 +1,6 @@
-import { RenderTargets } from '../../schemas/bundle-files.js';
 import type { WorkloadManifest } from '../../schemas/manifest.js';
 import { MODULE_LIMITS } from '../../schemas/module-graph.js';
+import { parseBundleFile } from '../bundle/bundle-file.js';
 import { decodeReadback } from '../image/readback-codec.js';
 import { bytesPerChannel, toFloat32 } from '../image/readback.js';
 
@@ -18,7 +18,7 @@ export interface ApprovedBundle {
 
 /** The linear RGBA texels of `<arm>.<view>` in a bundle, or why there are none. */
 async function bundleViewTexels(bundle: ApprovedBundle, arm: string, view: string): Promise<Float32Array | string> {
-  const targets = RenderTargets.parse(JSON.parse((await bundle.read('render-targets.json')).toString('utf8')));
+  const targets = parseBundleFile('render-targets.json', await bundle.read('render-targets.json'));
   const t = targets.targets.find((r) => r.name === `${arm}.${view}`);
   if (!t) return `the baseline ${bundle.bundleId} has no readback ${arm}.${view}`;
   if (t.channels.value !== 4) return `the baseline's ${arm}.${view} has ${t.channels.value} channels, 4 expected`;

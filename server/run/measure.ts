@@ -1,10 +1,11 @@
 import { z } from 'zod';
 import type { ArmPlan } from '../../schemas/arm-plan.js';
-import { resolveFramePolicy, type WorkloadManifest } from '../../schemas/manifest.js';
+import { resolveFramePolicy, type ResolvedFramePolicy, type WorkloadManifest } from '../../schemas/manifest.js';
 import { PageBuildResult, PageFrameBlock, PageReadback, PageRendererInfo, type FrameMode, type PageSample } from '../../schemas/page-protocol.js';
 import { PageCallError } from '../browser/page-session.js';
 import { buildIdentity } from '../bundle/source-closure.js';
 import { effectiveGates } from '../gates/effective-gates.js';
+import { resolutionProblem } from './adapter-fit.js';
 import { planArms } from './arm-plan.js';
 import { nextBlockRounds } from './block-plan.js';
 import type { PhaseClock } from './job-phases.js';
@@ -26,8 +27,8 @@ export interface Measurement {
   samples: (PageSample & { round: number; group: number; position: number; block: number })[];
   /** Page calls of the sampling phase: each renders the rounds up to the next look as one block of frames. */
   blocks: { frames: number; wallMs: number; resolves: number }[];
-  frameMode: FrameMode;
-  stop: { reason: StopReason; seconds: number; groups: GroupStop[] };
+  /** Why sampling stopped, each group's stop and interval, and the policy (resolved once, here) they were decided under. */
+  stop: { reason: StopReason; seconds: number; policy: ResolvedFramePolicy; groups: GroupStop[] };
   samplingWallMs: number;
   readbacks: ReadbackBytes[];
   /** The sweep reference, rendered here or reused from the cache by content hash. */
@@ -85,12 +86,8 @@ export async function measure(session: RenderSession, harness: ReadbackIngest, m
   if (cached) note('reference-cache-hit', key!);
   let referenceMs = performance.now() - referenceStarted;
   const plan = cached ? { ...planned, arms: planned.arms.filter((a) => a !== referenceArm) } : planned;
-  const maxDim = info.limits.maxTextureDimension2D ?? 8192;
-  for (const arm of plan.arms) {
-    if (arm.width > maxDim || arm.height > maxDim) {
-      throw new MeasurementError(`arm ${arm.name} needs ${arm.width}x${arm.height}, beyond this adapter's maxTextureDimension2D ${maxDim}`, [arm.role === 'reference' ? 'sweep' : 'resolution']);
-    }
-  }
+  const tooLarge = resolutionProblem(manifest, info.limits.maxTextureDimension2D ?? 8192);
+  if (tooLarge) throw new MeasurementError(tooLarge.message, tooLarge.path);
   progress(0.05, 'building graph');
   const buildStarted = performance.now();
   const build = await session.call('build', [plan], PageBuildResult);
@@ -175,10 +172,9 @@ export async function measure(session: RenderSession, harness: ReadbackIngest, m
       build,
       groups,
       samples,
-      stop: { reason, seconds: samplingWallMs / 1000, groups: groupStops },
+      stop: { reason, seconds: samplingWallMs / 1000, policy, groups: groupStops },
       samplingWallMs,
       blocks,
-      frameMode: policy.frames,
       readbacks: [...readbacks, ...(cached ?? [])],
       reference: key ? { key, hit: cached !== null } : null,
       events,

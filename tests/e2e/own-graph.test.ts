@@ -112,11 +112,11 @@ describe("a user's own graph: a module uploaded as an archive (real Chromium)", 
     const root = await mkdtemp(path.join(os.tmpdir(), 're-traversal-'));
     await cp(EXAMPLE, path.join(root, 'project'), { recursive: true });
     await writeFile(path.join(root, 'outside.ts'), 'export {};\n');
-    const before = svc.store.jobs().length;
+    const before = svc.store.jobs.recent().length;
     const res = await postArchive(svc.base, await archiveOf(path.join(root, 'project'), ['manifest.json', 'stripe-material.ts', 'palette.ts', '../outside.ts'], { preservePaths: true }));
     expect(res.status).toBe(400);
     expect(((await res.json()) as { error: string }).error).toMatch(/\.\.\/outside\.ts: not a plain relative path inside the archive/);
-    expect(svc.store.jobs().length).toBe(before);
+    expect(svc.store.jobs.recent().length).toBe(before);
   });
 });
 
@@ -133,6 +133,6 @@ describe('a service that does not allow modules', () => {
     expect(((await archive.json()) as { error: string }).error).toMatch(/RENDER_EVIDENCE_ALLOW_MODULES=1/);
     const json = await fetch(`${svc.base}/v1/workloads`, { method: 'POST', body: await readFile(`${EXAMPLE}/manifest.json`), headers: { 'content-type': 'application/json' } });
     expect(json.status).toBe(403);
-    expect(svc.store.jobs()).toHaveLength(0);
+    expect(svc.store.jobs.recent()).toHaveLength(0);
   });
 });

@@ -9,9 +9,9 @@ import { WorkloadManifest } from '../../schemas/manifest.js';
 import { decodePngLinear, srgbToLinear } from '../../server/image/png-decode.js';
 import { scanValues } from '../../server/image/readback.js';
 import { viewStatistic } from '../../server/image/view-statistics.js';
-import type { DecodedTarget } from '../../server/mechanisms/decoded-target.js';
-import { genericMetrics } from '../../server/mechanisms/generic-metrics.js';
-import { MetricSet } from '../../server/mechanisms/metric-set.js';
+import type { DecodedTarget } from '../../mechanisms/shared/decoded-target.js';
+import { genericMetrics } from '../../server/metrics/generic-metrics.js';
+import { MetricSet } from '../../mechanisms/shared/metric-set.js';
 import { readWorkloadArchive } from '../../server/module/workload-archive.js';
 import { attachFiles, readFromFolder } from '../../server/module/workload-files.js';
 
