@@ -1,4 +1,5 @@
-import type { GraphKind, WorkloadManifest } from '../../schemas/manifest.js';
+import type { WorkloadManifest } from '../../schemas/manifest.js';
+import type { MechanismKind } from '../../mechanisms/registry.js';
 import { scanValues, type ScanResult } from '../image/readback.js';
 import { primaryArmName } from '../run/arm-plan.js';
 import type { Measurement } from '../run/measure.js';
@@ -7,7 +8,6 @@ import { auroraProbeMetrics } from '../../mechanisms/aurora-probe/metrics.js';
 import { auroraSlabMetrics } from '../../mechanisms/aurora-slab/metrics.js';
 import { decodeTarget, type DecodedTarget } from '../../mechanisms/shared/decoded-target.js';
 import { fluidFireMetrics } from '../../mechanisms/fluid-fire/metrics.js';
-import { genericMetrics } from './generic-metrics.js';
 import { gtaoMetrics } from '../../mechanisms/gtao/metrics.js';
 import { hologramMetrics } from '../../mechanisms/hologram/metrics.js';
 import { lensFlareMetrics } from '../../mechanisms/lens-flare/metrics.js';
@@ -18,14 +18,16 @@ import { materialLedgerMetrics } from '../../mechanisms/material-ledger/metrics.
 import { materialPlateMetrics } from '../../mechanisms/material-plate/metrics.js';
 import { materialProbeMetrics } from '../../mechanisms/material-probe/metrics.js';
 import { materialTerrainMetrics } from '../../mechanisms/material-terrain/metrics.js';
-import { MetricSet, type MetricInputs } from '../../mechanisms/shared/metric-set.js';
+import { MetricSet, type MechanismMetrics } from '../../mechanisms/shared/metric-set.js';
+import { moduleMetrics } from '../../mechanisms/module/metrics.js';
+import { genericMetrics } from './generic-metrics.js';
 import { pipelineMetrics } from './pipeline-metrics.js';
 import { sparkPoolMetrics } from '../../mechanisms/spark-pool/metrics.js';
 import { sweepMetrics, type SweepOutcome } from './sweep-metrics.js';
 import { timingMetrics } from './timing-metrics.js';
 
-/** A user's module has no mechanism code of its own: its gates use the generic metrics. */
-const MECHANISMS: Record<GraphKind, ((inputs: MetricInputs, out: MetricSet) => void) | null> = {
+/** Each registered mechanism's own metrics: a kind without them does not compile. */
+const MECHANISMS: { [K in MechanismKind]: MechanismMetrics } = {
   'material-plate': materialPlateMetrics,
   'material-probe': materialProbeMetrics,
   'material-color': materialColorMetrics,
@@ -40,11 +42,11 @@ const MECHANISMS: Record<GraphKind, ((inputs: MetricInputs, out: MetricSet) => v
   hologram: hologramMetrics,
   'spark-pool': sparkPoolMetrics,
   'fluid-fire': fluidFireMetrics,
-  module: null,
+  module: moduleMetrics,
 };
 
 /** The mechanism that computes a graph kind's own metrics from its inputs. */
-export const mechanismOf = (kind: GraphKind): ((inputs: MetricInputs, out: MetricSet) => void) => MECHANISMS[kind] ?? (() => undefined);
+export const mechanismOf = (kind: MechanismKind): MechanismMetrics => MECHANISMS[kind];
 
 export interface ComputedMetrics {
   set: MetricSet;
@@ -85,8 +87,8 @@ export function computeMetrics(m: Measurement, manifest: WorkloadManifest, timin
 
   const byName = new Map(targets.map((t) => [t.name, t]));
   const sweep = sweepMetrics(m, manifest, byName, set, adapter);
-  const inputs: MetricInputs = { manifest, build: m.build, targets: byName, adapter, primary: primaryArmName(manifest) };
-  mechanismOf(manifest.graph.kind)(inputs, set);
+  const inputs = { manifest, build: m.build, targets: byName, adapter, primary: primaryArmName(manifest) };
+  MECHANISMS[manifest.graph.kind](inputs, set);
   genericMetrics({ ...inputs, scans, requested: [...manifest.gates, ...(manifest.configuration ?? [])].map((g) => g.metric) }, set);
   return { set, targets, scans, sweep };
 }

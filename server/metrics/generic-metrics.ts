@@ -1,5 +1,5 @@
 import type { WorkloadManifest } from '../../schemas/manifest.js';
-import { normalPath } from '../../schemas/module-graph.js';
+import { normalPath } from '../../schemas/workload-files.js';
 import { boxDownsample } from '../image/downsample.js';
 import { rmse, ssim } from '../image/error-metrics.js';
 import { hdrFlip, ldrFlip } from '../image/flip.js';

@@ -1,5 +1,5 @@
 import type { WorkloadManifest } from '../../schemas/manifest.js';
-import { MODULE_LIMITS } from '../../schemas/module-graph.js';
+import { MODULE_LIMITS } from '../../schemas/workload-files.js';
 import { parseBundleFile } from '../bundle/bundle-file.js';
 import { decodeReadback } from '../image/readback-codec.js';
 import { bytesPerChannel, toFloat32 } from '../image/readback.js';

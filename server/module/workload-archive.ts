@@ -1,6 +1,6 @@
 import type { Readable } from 'node:stream';
 import * as tar from 'tar';
-import { MODULE_LIMITS } from '../../schemas/module-graph.js';
+import { MODULE_LIMITS } from '../../schemas/workload-files.js';
 import { pipeWithin } from '../bundle/bundle-archive.js';
 
 /**

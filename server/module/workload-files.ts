@@ -1,7 +1,7 @@
 import { readFileSync, realpathSync, statSync } from 'node:fs';
 import path from 'node:path';
 import { WorkloadManifest } from '../../schemas/manifest.js';
-import { MODULE_LIMITS, normalPath, type WorkloadFiles } from '../../schemas/module-graph.js';
+import { MODULE_LIMITS, normalPath, type WorkloadFiles } from '../../schemas/workload-files.js';
 import { bundleModule, type ModuleBundle, type ReadWorkloadFile } from './bundle-module.js';
 
 /**

@@ -2,10 +2,9 @@ import { z } from 'zod';
 import { Slug } from './labelled.js';
 
 /**
- * A graph the user brings: an ES module (TypeScript or JavaScript) beside the manifest, whose default
- * export builds the arm from the same context the shipped builders get. The manifest names its entry
- * and parameters; the files travel with the workload (read from the manifest's folder by the CLI, or
- * from the uploaded archive) so that every worker bundles the same sources.
+ * The files a workload brings beside its manifest (a module's sources, golden images): their paths,
+ * limits and how they travel. The files travel with the workload (read from the manifest's folder
+ * by the CLI, or from the uploaded archive) so that every worker uses the same bytes.
  */
 
 export const MODULE_LIMITS = { maxFiles: 64, maxFileBytes: 1_048_576, maxTotalBytes: 4_194_304, maxParams: 64 } as const;
@@ -19,17 +18,6 @@ export const WorkloadPath = z
 
 /** `./a/b.ts` and `a/b.ts` name the same file. */
 export const normalPath = (p: string) => p.replace(/^\.\//, '');
-
-const ParamValue = z.union([z.number(), z.boolean(), z.string().max(64)]);
-
-export const ModuleGraph = z.strictObject({
-  kind: z.literal('module'),
-  /** The module's entry, relative to the manifest (e.g. `./my-material.ts`). */
-  entry: WorkloadPath.refine((p) => /\.(ts|js|mjs|mts)$/.test(p), 'the entry is a .ts, .mts, .js or .mjs file'),
-  /** Handed to the module as `context.params`; arms, sweeps and extremes override them by name. */
-  params: z.record(z.string().regex(/^[a-zA-Z][a-zA-Z0-9-]*$/), ParamValue).refine((p) => Object.keys(p).length <= MODULE_LIMITS.maxParams, `at most ${MODULE_LIMITS.maxParams} parameters`).default({}),
-});
-export type ModuleGraph = z.infer<typeof ModuleGraph>;
 
 /**
  * The files a workload reads beside its manifest (module sources, golden images), base64 by path.
