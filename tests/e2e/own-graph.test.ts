@@ -5,6 +5,7 @@ import sharp from 'sharp';
 import * as tar from 'tar';
 import { afterAll, beforeAll, describe, expect, it } from 'vitest';
 import { validateWithExportedSchema } from '../helpers/bundle-checks.js';
+import { runCli } from '../helpers/cli.js';
 import { startService, waitForJob, type TestService } from '../helpers/service.js';
 
 const EXAMPLE = 'examples/own-graph';
@@ -69,6 +70,7 @@ describe("a user's own graph: a module uploaded as an archive (real Chromium)", 
     const approved = await fetch(`${svc.base}/v1/workloads/own-graph-stripes/baseline`, { method: 'POST', body: JSON.stringify({ bundleId: job.bundleId }), headers: { 'content-type': 'application/json' } });
     expect(approved.status).toBeLessThan(300);
     baselineId = job.bundleId as string;
+    for (const page of ['/', '/workloads/own-graph-stripes', `/bundles/${baselineId}`]) expect((await fetch(`${svc.base}${page}`)).status, page).toBe(200);
   }, 120_000);
 
   it("compares with the server's approved baseline: the same image passes, a duty-cycle mistake fails it and the mean gate", async () => {
@@ -135,4 +137,15 @@ describe('a service that does not allow modules', () => {
     expect(json.status).toBe(403);
     expect(svc.store.jobs.recent()).toHaveLength(0);
   });
+});
+
+describe('render-evidence run <manifest> of a module workload', () => {
+  it("reads the module and its golden from the manifest's folder, measures it and exits 0", async () => {
+    const out = await mkdtemp(path.join(os.tmpdir(), 're-own-graph-cli-'));
+    const cli = await runCli(['run', `${EXAMPLE}/manifest.json`, '--out', out]);
+    expect(cli.code, cli.stderr).toBe(0);
+    const results = JSON.parse(await readFile(path.join(out, 'results.json'), 'utf8')) as { workloads: { gates: { id: string; verdict: string }[] }[] };
+    const verdicts = Object.fromEntries(results.workloads[0]!.gates.map((g) => [g.id, g.verdict]));
+    expect(verdicts).toMatchObject({ 'unchanged-from-golden': 'PASS', 'half-of-each-colour': 'PASS', 'derivatives-in-uniform-control-flow': 'PASS' });
+  }, 120_000);
 });
