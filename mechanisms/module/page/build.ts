@@ -1,4 +1,4 @@
-import type { RenderTarget, WebGPURenderer } from 'three/webgpu';
+import { FloatType, HalfFloatType, UnsignedByteType, type RenderTarget, type WebGPURenderer } from 'three/webgpu';
 import { derivativeSites, wgslLedger } from '../../shared/wgsl-ledger.js';
 import { mulberry32 } from '../../../server/stats/statistics.js';
 import type { ArmRole } from '../../../schemas/arm-plan.js';
@@ -32,10 +32,24 @@ export interface ModuleContext {
 
 export interface ModuleView {
   name: string;
+  /** `final-…` roles get a PNG preview in the bundle (default `final-linear`). */
   role?: string;
+  /** A half-float, float or 8-bit RGBA target: read back as its texture type says. */
   target: RenderTarget;
-  texelType?: TexelType;
   draw(): void;
+}
+
+const TEXEL_TYPES = new Map<number, TexelType>([
+  [HalfFloatType, 'float16'],
+  [FloatType, 'float32'],
+  [UnsignedByteType, 'uint8'],
+]);
+
+/** How a view's target reads back, from its own texture type (the module cannot say otherwise). */
+function texelTypeOf(view: ModuleView): TexelType {
+  const type = TEXEL_TYPES.get(view.target.texture.type);
+  if (!type) throw new Error(`view ${view.name}: its target's texture type ${view.target.texture.type} is not half float, float or unsigned byte`);
+  return type;
 }
 
 export interface ModuleArm {
@@ -152,7 +166,7 @@ export function buildModule(renderer: WebGPURenderer, arm: ArmOf<'module'>): Bui
   const passes = built.passes;
   return {
     draw: firstRecorded('draw', () => built.draw()),
-    views: built.views.map((v) => ({ name: v.name, role: v.role ?? 'final-linear', target: v.target, texelType: v.texelType ?? 'float16', draw: firstRecorded(`view:${v.name}`, () => v.draw()) })),
+    views: built.views.map((v) => ({ name: v.name, role: v.role ?? 'final-linear', target: v.target, texelType: texelTypeOf(v), draw: firstRecorded(`view:${v.name}`, () => v.draw()) })),
     passes: guarded(() => (typeof passes === 'function' ? passes() : (passes ?? []))),
     nodeCounts: () => ({}),
     facts,
