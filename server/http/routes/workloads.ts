@@ -3,7 +3,7 @@ import { z } from 'zod';
 import { Accepted, ApiError } from '../../../schemas/api.js';
 import { WorkloadManifest } from '../../../schemas/manifest.js';
 import { resolutionProblem } from '../../run/adapter-fit.js';
-import type { AppDeps } from '../app.js';
+import type { AppDeps } from '../app-deps.js';
 import { manifestFromArchive, moduleRefusal, resolveBaselineGoldens } from '../workload-upload.js';
 
 /** Printable ASCII without spaces, as the IETF Idempotency-Key draft's examples use. */
