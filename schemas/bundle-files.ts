@@ -255,3 +255,13 @@ export const SweepResults = z.strictObject({
   recommendation: z.strictObject({ maxError: L.optional(), maxCostMs: L.optional(), variant: Slug.nullable(), reason: z.string().min(1) }),
 });
 export type SweepResults = z.infer<typeof SweepResults>;
+
+/** module-sources.json: the files a user's module was bundled from (its source closure) and the bundled code, by hash. */
+export const ModuleSources = z.strictObject({
+  ...header,
+  /** The entry, relative to the manifest. */
+  entry: z.string().min(1),
+  bundleSha256: Sha256,
+  files: z.array(z.strictObject({ path: z.string().min(1), sha256: Sha256, bytes: z.number().int().min(0) })).min(1),
+});
+export type ModuleSources = z.infer<typeof ModuleSources>;

@@ -19,6 +19,7 @@ export const BUNDLE_FILES = {
   'sweep-results.json': Files.SweepResults,
   'capture-session.json': Files.CaptureSessionDocument,
   'write-ledger.json': Files.WriteLedger,
+  'module-sources.json': Files.ModuleSources,
   /** Not in a bundle: the report of a calibration folder, beside its run bundles. */
   'calibration.json': CalibrationReport,
 } as const satisfies Record<string, z.ZodType>;

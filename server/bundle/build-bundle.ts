@@ -39,7 +39,7 @@ export interface BundleInputs {
   phases: PhaseEntry[];
   bundleStarted: number;
   /** A user's module: the source closure it was bundled from, recorded as `module-sources.json`. */
-  moduleSources?: { entry: string; bundleSha256: string; files: { path: string; sha256: string; bytes: number }[] } | null;
+  moduleSources?: Omit<Files.ModuleSources, 'schemaVersion' | 'bundleId'> | null;
 }
 
 /** A bundle ready to be written: file bodies in ledger order, the envelope last. */
@@ -147,7 +147,7 @@ export async function buildBundle(inp: BundleInputs): Promise<BuiltBundle> {
   for (const [file, value] of normative) add(file, 'normative-json', json(validated(BUNDLE_FILES[file] as z.ZodType, value, file)));
   const manifestBody = json(manifest);
   add('workload-manifest.json', 'supplementary-json', manifestBody);
-  if (inp.moduleSources) add('module-sources.json', 'supplementary-json', json({ ...header, ...inp.moduleSources }));
+  if (inp.moduleSources) add('module-sources.json', 'supplementary-json', json(validated(BUNDLE_FILES['module-sources.json'], { ...header, ...inp.moduleSources }, 'module-sources.json')));
 
   // Identities: each a small string-valued document, digested canonically.
   const identities = {
