@@ -162,3 +162,17 @@ describe("a module's files", () => {
     await expect(readWorkloadArchive(Readable.from([Buffer.from('not gzip at all')]))).rejects.toThrow(/workload archive|manifest/);
   });
 });
+
+describe('module manifests', () => {
+  const issuesOf = (extra: Record<string, unknown>, graph: Record<string, unknown> = {}) => {
+    const base = moduleManifest('./m.ts');
+    const r = WorkloadManifest.safeParse({ ...base, graph: { ...base.graph, params: { stripes: 4 }, ...graph }, ...extra });
+    return r.success ? [] : r.error.issues.map((i) => `${i.path.join('.')}: ${i.message}`);
+  };
+  it('take any skill, override only the parameters the module declares, and name only files that travel with them', () => {
+    expect(issuesOf({ skill: 'threejs-procedural-vfx' })).toEqual([]);
+    expect(issuesOf({ comparison: { metric: 'd', baseline: { name: 'a', features: [], params: { stripes: 8 } }, candidate: { name: 'b', features: [], params: { stripe: 8 } } } })).toEqual(['comparison.candidate.params.stripe: module graphs have no parameter stripe']);
+    expect(issuesOf({}, { entry: '../outside.ts' })[0]).toMatch(/^graph.entry: a relative path inside the manifest folder/);
+    expect(issuesOf({ files: { 'other.ts': 'AA==' }, goldens: { g: { view: 'color', file: 'g.png' } } })).toEqual(["graph.entry: ./m.ts is not among the workload's files", "goldens.g.file: g.png is not among the workload's files"]);
+  });
+});
