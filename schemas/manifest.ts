@@ -3,6 +3,7 @@ import { ClaimName, LabelledNumber, Sha256, Slug } from './labelled.js';
 import { int, real } from './param-ranges.js';
 import { Skill } from './skill.js';
 import { kindOf, MECHANISM_GRAPHS, MECHANISMS, type MechanismKind } from '../mechanisms/registry.js';
+import { GoldenImage, normalPath, WorkloadFiles } from './workload-files.js';
 
 /** Limits that hold on any adapter; the adapter's own maxTextureDimension2D is checked at run time. */
 export const MANIFEST_LIMITS = {
@@ -209,6 +210,10 @@ const ManifestShape = z.strictObject({
     requires: WorkerRequirement.optional(),
     /** The A/A self-check of this workload: `render-evidence calibrate` runs its arm against itself this many times. */
     calibration: z.strictObject({ runs: int(2, 200) }).optional(),
+    /** Golden images views are compared against, by name (`golden.<name>.<metric>`). */
+    goldens: z.record(Slug, GoldenImage).optional(),
+    /** The files beside the manifest it reads (a module's sources, golden images); filled in by the CLI or the archive upload. */
+    files: WorkloadFiles.optional(),
   });
 
 export const WorkloadManifest = ManifestShape.superRefine((m, ctx) => {
@@ -232,14 +237,16 @@ export const WorkloadManifest = ManifestShape.superRefine((m, ctx) => {
     checkIds(m.gates, 'gates');
     checkIds(m.configuration ?? [], 'configuration');
     checkOverrides(m, ctx);
+    checkFiles(m, ctx);
     const expectedSkill = SKILL_OF_GRAPH[m.graph.kind];
-    if (m.skill !== expectedSkill) {
+    if (expectedSkill !== null && m.skill !== expectedSkill) {
       ctx.addIssue({ code: 'custom', path: ['skill'], message: `graph ${m.graph.kind} belongs to ${expectedSkill}` });
     }
   });
 export type WorkloadManifest = z.infer<typeof WorkloadManifest>;
 
-export const SKILL_OF_GRAPH = Object.fromEntries(MECHANISMS.map((m) => [kindOf(m), m.skill])) as Record<MechanismKind, Skill>;
+/** The skill each graph kind belongs to; a user's module may claim under any skill (null). */
+export const SKILL_OF_GRAPH = Object.fromEntries(MECHANISMS.map((m) => [kindOf(m), m.skill])) as Record<MechanismKind, Skill | null>;
 
 /** Device-pixel size of the render targets a manifest asks for. */
 export function devicePixelSize(m: WorkloadManifest): { width: number; height: number } {
@@ -248,7 +255,7 @@ export function devicePixelSize(m: WorkloadManifest): { width: number; height: n
 
 /** Apply parameter overrides to a graph; `features.<name>` keys toggle features instead. */
 export function applyOverrides(graph: Graph, features: Feature[], params: Record<string, string | number | boolean>): { graph: unknown; features: Feature[] } {
-  const g: Record<string, unknown> = { ...graph };
+  const g: Record<string, unknown> = graph.kind === 'module' ? { ...graph.params } : { ...graph };
   let f = [...features];
   for (const [key, value] of Object.entries(params)) {
     if (key.startsWith('features.')) {
@@ -257,7 +264,8 @@ export function applyOverrides(graph: Graph, features: Feature[], params: Record
       if (value === true) f.push(name);
     } else g[key] = value;
   }
-  return { graph: g, features: f };
+  // A module's parameters live under `params`: an override replaces one of them.
+  return { graph: graph.kind === 'module' ? { ...graph, params: g } : g, features: f };
 }
 
 /** Every combination of a sweep's parameter values, in a stable order. */
@@ -271,7 +279,7 @@ function checkOverrides(m: z.infer<typeof ManifestShape>, ctx: z.RefinementCtx):
       if (key.startsWith('features.')) {
         if (!Feature.safeParse(key.slice('features.'.length)).success) ctx.addIssue({ code: 'custom', path: [...path, key], message: `unknown feature ${key.slice(9)}` });
         else if (typeof params[key] !== 'boolean') ctx.addIssue({ code: 'custom', path: [...path, key], message: 'a feature toggle takes true or false' });
-      } else if (key === 'kind' || !(key in GRAPH_SHAPES[m.graph.kind])) {
+      } else if (m.graph.kind === 'module' ? !(key in m.graph.params) : key === 'kind' || !(key in GRAPH_SHAPES[m.graph.kind])) {
         ctx.addIssue({ code: 'custom', path: [...path, key], message: `${m.graph.kind} graphs have no parameter ${key}` });
       }
     }
@@ -296,4 +304,14 @@ function checkOverrides(m: z.infer<typeof ManifestShape>, ctx: z.RefinementCtx):
 }
 
 /** Each kind's parameter names, for naming an override the graph does not have. */
+/** Every file the manifest names must travel with it, once its files are attached. */
+function checkFiles(m: z.infer<typeof ManifestShape>, ctx: z.RefinementCtx): void {
+  if (!m.files) return;
+  const present = new Set(Object.keys(m.files).map(normalPath));
+  if (m.graph.kind === 'module' && !present.has(normalPath(m.graph.entry))) ctx.addIssue({ code: 'custom', path: ['graph', 'entry'], message: `${m.graph.entry} is not among the workload's files` });
+  for (const [name, g] of Object.entries(m.goldens ?? {})) {
+    if ('file' in g && !present.has(normalPath(g.file))) ctx.addIssue({ code: 'custom', path: ['goldens', name, 'file'], message: `${g.file} is not among the workload's files` });
+  }
+}
+
 const GRAPH_SHAPES = Object.fromEntries(MECHANISMS.map((m) => [kindOf(m), m.graph.shape])) as Record<MechanismKind, object>;

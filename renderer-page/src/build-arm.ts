@@ -14,6 +14,7 @@ import { buildMaterialPlate } from '../../mechanisms/material-plate/page/build.j
 import { buildMaterialProbe } from '../../mechanisms/material-probe/page/build.js';
 import { buildMaterialTerrain } from '../../mechanisms/material-terrain/page/build.js';
 import { buildReentry } from '../../mechanisms/reentry/page/build.js';
+import { buildModule } from '../../mechanisms/module/page/build.js';
 import { buildSparkPool } from '../../mechanisms/spark-pool/page/build.js';
 import type { MechanismKind } from '../../mechanisms/registry.js';
 import type { ArmBuilder, BuiltArm } from '../../mechanisms/shared/page/types.js';
@@ -35,6 +36,7 @@ const BUILDERS: { [K in MechanismKind]: ArmBuilder<K> } = {
   'fluid-fire': buildFluidFire,
   'spark-pool': buildSparkPool,
   reentry: buildReentry,
+  module: buildModule,
 };
 
 /** The arm's graph kind picks its mechanism's builder. */

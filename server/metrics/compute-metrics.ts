@@ -18,6 +18,8 @@ import { materialProbeMetrics } from '../../mechanisms/material-probe/metrics.js
 import { materialTerrainMetrics } from '../../mechanisms/material-terrain/metrics.js';
 import { MetricSet, type MechanismMetrics } from '../../mechanisms/shared/metric-set.js';
 import { reentryMetrics } from '../../mechanisms/reentry/metrics.js';
+import { moduleMetrics } from '../../mechanisms/module/metrics.js';
+import { genericMetrics } from './generic-metrics.js';
 import { pipelineMetrics } from './pipeline-metrics.js';
 import { sparkPoolMetrics } from '../../mechanisms/spark-pool/metrics.js';
 import { sweepMetrics, type SweepOutcome } from './sweep-metrics.js';
@@ -41,6 +43,7 @@ const MECHANISMS: { [K in MechanismKind]: MechanismMetrics } = {
   'spark-pool': sparkPoolMetrics,
   'fluid-fire': fluidFireMetrics,
   reentry: reentryMetrics,
+  module: moduleMetrics,
 };
 
 /** The mechanism that computes a graph kind's own metrics from its inputs. */
@@ -85,6 +88,8 @@ export function computeMetrics(m: Measurement, manifest: WorkloadManifest, timin
 
   const byName = new Map(targets.map((t) => [t.name, t]));
   const sweep = sweepMetrics(m, manifest, byName, set, adapter);
-  MECHANISMS[manifest.graph.kind]({ manifest, build: m.build, targets: byName, adapter, primary: primaryArmName(manifest) }, set);
+  const inputs = { manifest, build: m.build, targets: byName, adapter, primary: primaryArmName(manifest) };
+  MECHANISMS[manifest.graph.kind](inputs, set);
+  genericMetrics({ ...inputs, scans, requested: [...manifest.gates, ...(manifest.configuration ?? [])].map((g) => g.metric) }, set);
   return { set, targets, scans, sweep };
 }
