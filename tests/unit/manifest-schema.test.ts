@@ -36,6 +36,14 @@ describe('WorkloadManifest: rejections name the path', () => {
     expect(issues(m)).toContainEqual({ path: '', message: expect.stringContaining('notes') });
   });
 
+  it("refuses a lens flare outside the seed's configuration ranges (FOV 26-105, strength 0-2, effect mix 0 or 1)", () => {
+    const flare = (over: Record<string, unknown>) => ({ ...load('vfx/lens-flare.json'), graph: { ...load('vfx/lens-flare.json').graph, ...over } });
+    expect(issues(flare({ fovDeg: 25 }))).toContainEqual({ path: 'graph.fovDeg', message: 'Too small: expected number to be >=26' });
+    expect(issues(flare({ fovDeg: 106 }))).toContainEqual({ path: 'graph.fovDeg', message: 'Too big: expected number to be <=105' });
+    expect(issues(flare({ strength: 2.5 }))).toContainEqual({ path: 'graph.strength', message: 'Too big: expected number to be <=2' });
+    expect(issues(flare({ effectMix: 0.5 }))).toContainEqual({ path: 'graph.effectMix', message: 'Invalid input: expected int, received number' });
+  });
+
   it('rejects GTAO samples 65 at graph.samples', () => {
     const m = copy();
     m.graph.samples = 65;
