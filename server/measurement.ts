@@ -63,7 +63,7 @@ export interface Measurement {
   samples: (PageSample & { round: number; group: number; position: number; block: number })[];
   /** Page calls of the sampling phase: each renders the rounds up to the next look as one block of frames. */
   blocks: { frames: number; wallMs: number; resolves: number }[];
-  /** Why sampling stopped, each group's stop and interval, and the policy (resolved once, here) they were decided under. */
+  /** Why sampling stopped, each group's stop and interval, and the policy they were decided under (resolved once, by measure). */
   stop: { reason: StopReason; seconds: number; policy: ResolvedFramePolicy; groups: GroupStop[] };
   samplingWallMs: number;
   readbacks: ReadbackBytes[];
