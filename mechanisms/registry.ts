@@ -12,13 +12,15 @@ import { MaterialLedgerGraph } from './material-ledger/params.js';
 import { MaterialPlateGraph } from './material-plate/params.js';
 import { MaterialProbeGraph } from './material-probe/params.js';
 import { MaterialTerrainGraph } from './material-terrain/params.js';
+import { ModuleGraph } from './module/params.js';
 import { SparkPoolGraph } from './spark-pool/params.js';
 
 /**
  * Every shipped mechanism, once: its parameter schema (whose `kind` literal names it) and the skill
  * it belongs to. The manifest's graph union, its skill table and parameter-name check derive from
  * this list; the page's builders (pages.ts) and the metrics table (metrics.ts) are typed by its kinds,
- * so a kind without its builder or its metrics does not compile.
+ * so a kind without its builder or its metrics does not compile. A user's `module` belongs to no
+ * skill of its own (null): its manifest names the skill it claims under.
  */
 export const MECHANISMS = [
   { graph: MaterialPlateGraph, skill: 'threejs-procedural-materials' },
@@ -35,7 +37,8 @@ export const MECHANISMS = [
   { graph: HologramGraph, skill: 'threejs-procedural-vfx' },
   { graph: SparkPoolGraph, skill: 'threejs-procedural-vfx' },
   { graph: FluidFireGraph, skill: 'threejs-procedural-vfx' },
-] as const satisfies readonly { graph: unknown; skill: Skill }[];
+  { graph: ModuleGraph, skill: null },
+] as const satisfies readonly { graph: unknown; skill: Skill | null }[];
 
 type Mechanisms = typeof MECHANISMS;
 export type MechanismKind = Mechanisms[number]['graph']['shape']['kind']['value'];

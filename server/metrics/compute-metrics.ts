@@ -17,6 +17,8 @@ import { materialPlateMetrics } from '../../mechanisms/material-plate/metrics.js
 import { materialProbeMetrics } from '../../mechanisms/material-probe/metrics.js';
 import { materialTerrainMetrics } from '../../mechanisms/material-terrain/metrics.js';
 import { MetricSet, type MechanismMetrics } from '../../mechanisms/shared/metric-set.js';
+import { moduleMetrics } from '../../mechanisms/module/metrics.js';
+import { genericMetrics } from './generic-metrics.js';
 import { pipelineMetrics } from './pipeline-metrics.js';
 import { sparkPoolMetrics } from '../../mechanisms/spark-pool/metrics.js';
 import { sweepMetrics, type SweepOutcome } from './sweep-metrics.js';
@@ -39,6 +41,7 @@ const MECHANISMS: { [K in MechanismKind]: MechanismMetrics } = {
   hologram: hologramMetrics,
   'spark-pool': sparkPoolMetrics,
   'fluid-fire': fluidFireMetrics,
+  module: moduleMetrics,
 };
 
 /** The mechanism that computes a graph kind's own metrics from its inputs. */
@@ -83,6 +86,8 @@ export function computeMetrics(m: Measurement, manifest: WorkloadManifest, timin
 
   const byName = new Map(targets.map((t) => [t.name, t]));
   const sweep = sweepMetrics(m, manifest, byName, set, adapter);
-  MECHANISMS[manifest.graph.kind]({ manifest, build: m.build, targets: byName, adapter, primary: primaryArmName(manifest) }, set);
+  const inputs = { manifest, build: m.build, targets: byName, adapter, primary: primaryArmName(manifest) };
+  MECHANISMS[manifest.graph.kind](inputs, set);
+  genericMetrics({ ...inputs, scans, requested: [...manifest.gates, ...(manifest.configuration ?? [])].map((g) => g.metric) }, set);
   return { set, targets, scans, sweep };
 }
