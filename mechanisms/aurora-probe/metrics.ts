@@ -1,6 +1,7 @@
 import { lumaOf, maxAbsDifference, rowMeans, wrapSeam } from '../../server/image/bands.js';
 import { HORIZON_BAND_DEG } from '../aurora-slab/metrics.js';
 import { primaryFacts, primaryView, seedValues, type MetricInputs, type MetricSet } from '../shared/metric-set.js';
+import { AURORA_PROBE_FACTS } from './facts.js';
 
 /** Probe contract: static in time, wraps horizontally, no horizon band; its size and supersampling as built. */
 export function auroraProbeMetrics(inputs: MetricInputs, out: MetricSet): void {
@@ -9,7 +10,7 @@ export function auroraProbeMetrics(inputs: MetricInputs, out: MetricSet): void {
   const facts = primaryFacts(inputs);
   const probe = primaryView(inputs, 'probe');
   const later = primaryView(inputs, 'probe-later');
-  const samples = facts['built.probe-supersamples'];
+  const samples = facts[AURORA_PROBE_FACTS.probeSupersamples];
   if (samples === undefined) out.missing('derived.aurora-probe-samples-per-texel', 'the page did not report built.probe-supersamples');
   else out.put('derived.aurora-probe-samples-per-texel', samples, 'rays / texel', 'Derived', 'length of the supersample offset list the probe material was built with');
   if (!probe || !later) {
@@ -25,7 +26,7 @@ export function auroraProbeMetrics(inputs: MetricInputs, out: MetricSet): void {
   const seam = wrapSeam(luma, probe.width, probe.height);
   out.put('aurora.probe-seam-ratio', seam.ratio, 'ratio', 'Measured', `mean |L(col 0) - L(col ${probe.width - 1})| = ${seam.seam.toPrecision(4)} / mean |L(col x) - L(col x+1)| over interior neighbours = ${seam.interior.toPrecision(4)}, ${inputs.adapter}`);
 
-  const span = facts['built.probe-elevation-span-rad'];
+  const span = facts[AURORA_PROBE_FACTS.probeElevationSpanRad];
   if (span === undefined) {
     out.missing('aurora.probe-horizon-band-ratio', 'the page did not report built.probe-elevation-span-rad');
     return;

@@ -3,6 +3,7 @@ import { lumaOf, maskMismatches, maskedMean } from '../../server/image/bands.js'
 import { mean, quantile } from '../../server/stats/statistics.js';
 import { luminances } from '../shared/decoded-target.js';
 import { primaryFacts, primaryView, seedValues, type MetricInputs, type MetricSet } from '../shared/metric-set.js';
+import { BUILT_FACTS } from '../shared/facts.js';
 
 /** Rays below this elevation (degrees above the horizontal) form the near-horizontal band. */
 export const HORIZON_BAND_DEG = 8;
@@ -53,7 +54,7 @@ export function slabGeometry(inputs: MetricInputs): { cam: Omit<RasterCamera, 'w
   const advance = seedValues(inputs, 'origin-advance', 1);
   for (const v of [lower, upper, advance]) if (typeof v === 'string') return v;
   const basis = [0, 1, 2].map((r) => [0, 1, 2].map((c) => facts[`built.camera-basis-${r}${c}`]!));
-  return { cam: { basis, fovRad: facts['built.camera-fov-rad']! }, observer: [0, g.observerHeight, 0], advance: (advance as number[])[0]!, lower: lower as Vec3, upper: upper as Vec3 };
+  return { cam: { basis, fovRad: facts[BUILT_FACTS.cameraFovRad]! }, observer: [0, g.observerHeight, 0], advance: (advance as number[])[0]!, lower: lower as Vec3, upper: upper as Vec3 };
 }
 
 /** Hit mask vs the analytic slab interval, and the near-horizontal band, per pixel from the built camera. */

@@ -1,6 +1,7 @@
 import { atlasLayout, boxSdf, cpuProjection, ellipsoidSdf, divergenceResidual, fluidTextures, gridDims, newestPressure, textureBytes3d, voxelCentre, type Vec3 } from './grid.js';
 import type { DecodedTarget } from '../shared/decoded-target.js';
 import { primaryFacts, primaryView, type MetricInputs, type MetricSet } from '../shared/metric-set.js';
+import { FLUID_FIRE_FACTS } from './facts.js';
 
 /** A 3D field back from its slice atlas (tile t = slice z), channels kept. */
 function unatlas(t: DecodedTarget, dims: Vec3): Float32Array {
@@ -32,10 +33,10 @@ export function fluidFireMetrics(inputs: MetricInputs, out: MetricSet): void {
   out.put('derived.fluid.render-voxels', render[0] * render[1] * render[2], 'voxels', 'Derived', `render grid ${render.join(' x ')}, longest axis ${g.renderVoxels}`);
   out.put('derived.fluid.texture-bytes', ledger.reduce((n, t) => n + textureBytes3d(t), 0), 'bytes', 'Derived', `the seed's 11 3D textures, bytes per texel (rgba16float 8, r32float 4) x their grid`);
   const built = ledger.map((t) => f[`built.fluid.texture.${t.name}.bytes`]);
-  if (built.some((b) => b === undefined) || f['built.fluid.textures'] === undefined) out.missing('fluid.texture-ledger-mismatches', 'the page did not report its textures');
+  if (built.some((b) => b === undefined) || f[FLUID_FIRE_FACTS.fluidTextures] === undefined) out.missing('fluid.texture-ledger-mismatches', 'the page did not report its textures');
   else {
-    const wrong = ledger.filter((t, i) => built[i] !== textureBytes3d(t)).length + Math.abs(f['built.fluid.textures']! - ledger.length);
-    out.put('fluid.texture-ledger-mismatches', wrong, 'textures', 'Measured', `allocated 3D textures (${f['built.fluid.textures']}) whose bytes from their own size, format and type differ from the Derived ledger, or missing/extra ones`);
+    const wrong = ledger.filter((t, i) => built[i] !== textureBytes3d(t)).length + Math.abs(f[FLUID_FIRE_FACTS.fluidTextures]! - ledger.length);
+    out.put('fluid.texture-ledger-mismatches', wrong, 'textures', 'Measured', `allocated 3D textures (${f[FLUID_FIRE_FACTS.fluidTextures]}) whose bytes from their own size, format and type differ from the Derived ledger, or missing/extra ones`);
   }
 
   const view = (n: string, dims: Vec3) => {

@@ -2,6 +2,7 @@ import { devicePixelSize } from '../../schemas/manifest.js';
 import { extraHalfFloatMrtBytes, gtaoTapsPerPixel, textureBytes } from '../shared/formulas.js';
 import { AO_TIERS, tierViolations } from './tiers.js';
 import { primaryFacts, type MetricInputs, type MetricSet } from '../shared/metric-set.js';
+import { GTAO_FACTS } from './facts.js';
 
 const SEED = 'ambient-contact-shading seed';
 
@@ -13,7 +14,7 @@ const SEED = 'ambient-contact-shading seed';
 export function gtaoDerivedMetrics(inputs: MetricInputs, out: MetricSet): void {
   const facts = primaryFacts(inputs);
   const arm = inputs.build.arms.find((a) => a.name === inputs.primary);
-  const samples = facts['built.gtao-samples'];
+  const samples = facts[GTAO_FACTS.gtaoSamples];
   if (samples === undefined) out.missing('derived.gtao-taps-per-pixel', `arm ${inputs.primary} built no GTAONode`);
   else out.put('derived.gtao-taps-per-pixel', gtaoTapsPerPixel(samples), 'depth taps / AO pixel', 'Derived', `2 * D * S, D = samples < 30 ? 3 : 5, S = floor((samples + D - 1) / D), with the built GTAONode's samples uniform ${samples}`);
 
@@ -21,7 +22,7 @@ export function gtaoDerivedMetrics(inputs: MetricInputs, out: MetricSet): void {
   const attachment = (pass: string, name?: string) => arm?.passes.find((p) => p.name === pass)?.attachments.find((a) => name === undefined || a.name === name);
 
   // AO target: scale^2 * W * H bytes for R8, against the GTAONode target that exists.
-  const scale = facts['built.gtao-resolution-scale'];
+  const scale = facts[GTAO_FACTS.gtaoResolutionScale];
   const aoTarget = attachment('gtao');
   if (scale === undefined || !aoTarget) out.missing('derived.gtao-target-bytes-ratio', `arm ${inputs.primary} has no GTAO target`);
   else {
@@ -47,10 +48,11 @@ export function gtaoDerivedMetrics(inputs: MetricInputs, out: MetricSet): void {
   const nodes = arm.nodeCounts;
   const count = (k: string) => nodes[k] ?? 0;
   out.put('graph.inline-denoise-nodes', count('InlineDenoiseNode'), 'nodes', 'Measured', `DenoiseNode instances reachable from arm ${arm.name}'s output graph without an RTTNode between (${count('DenoiseNode')} DenoiseNode, ${count('RTTNode')} RTTNode in all): inline, their 17 taps run per shaded fragment`);
-  const rotating = facts['built.gtao-temporal-filtering'] === 1;
+  const rotating = facts[GTAO_FACTS.gtaoTemporalFiltering] === 1;
   out.put('ao.temporal-rotation-without-traa', rotating && count('TRAANode') === 0 ? 1 : 0, 'graphs', 'Measured', `built GTAONode.useTemporalFiltering = ${rotating} with ${count('TRAANode')} TRAANode in arm ${arm.name}'s output graph (1 = rotating the pattern with no TRAA resolve)`);
-  if (facts['built.transparent-materials'] !== undefined) {
-    out.put('ao.transparent-materials-outside-context', facts['built.transparent-materials'], 'materials', 'Derived', `materials with transparent = true in arm ${arm.name}'s scene: r185 builtinAOContext() returns their own AO unchanged (ContextNode.js), so screen AO does not reach them`);
+  const transparent = facts[GTAO_FACTS.transparentMaterials];
+  if (transparent !== undefined) {
+    out.put('ao.transparent-materials-outside-context', transparent, 'materials', 'Derived', `materials with transparent = true in arm ${arm.name}'s scene: r185 builtinAOContext() returns their own AO unchanged (ContextNode.js), so screen AO does not reach them`);
   }
 
   const tier = inputs.manifest.graph.kind === 'gtao' ? inputs.manifest.graph.tier : 'none';
@@ -60,7 +62,7 @@ export function gtaoDerivedMetrics(inputs: MetricInputs, out: MetricSet): void {
       const v = tierViolations(tier, {
         samples,
         resolutionScale: scale,
-        normalFromMrt: facts['built.gtao-normal-from-mrt'] === 1,
+        normalFromMrt: facts[GTAO_FACTS.gtaoNormalFromMrt] === 1,
         denoiseNodes: count('DenoiseNode'),
         inlineDenoiseNodes: count('InlineDenoiseNode'),
         temporalFiltering: rotating,

@@ -3,6 +3,7 @@ import { displayOf } from './display-transform.js';
 import { and, channelPlane, count, luminancePlane, maskWhere, not, relativeChange, type Mask } from '../../server/image/ao-measures.js';
 import type { DecodedTarget } from '../shared/decoded-target.js';
 import { primaryFacts, type MetricInputs, type MetricSet } from '../shared/metric-set.js';
+import { GTAO_FACTS } from './facts.js';
 
 /** Occluded: where the visibility is below this, multiplying by it would show. */
 const OCCLUDED_BELOW = 0.9;
@@ -30,7 +31,8 @@ export function gtaoDisplayMetrics(inputs: MetricInputs, out: MetricSet): void {
   const graph = inputs.manifest.graph;
   if (graph.kind !== 'gtao' || graph.output !== 'display') return;
   const facts = primaryFacts(inputs);
-  if (facts['built.output-transforms'] !== undefined) out.put('graph.output-transforms', facts['built.output-transforms'], 'transforms', 'Measured', `RenderOutputNodes in arm ${inputs.primary}'s output graph plus the RenderPipeline's own outputColorTransform, as built`);
+  const transforms = facts[GTAO_FACTS.outputTransforms];
+  if (transforms !== undefined) out.put('graph.output-transforms', transforms, 'transforms', 'Measured', `RenderOutputNodes in arm ${inputs.primary}'s output graph plus the RenderPipeline's own outputColorTransform, as built`);
 
   const on = inputs.targets.get(`${inputs.primary}.${AO_VIEW.hdr}`);
   const hdr = inputs.targets.get(`${inputs.primary}.${AO_VIEW.litHdr}`);

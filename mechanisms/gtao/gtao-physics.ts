@@ -2,6 +2,7 @@ import { AO_VIEW } from './probe-views.js';
 import { channelPlane, maskWhere, meanAbsDifference } from '../../server/image/ao-measures.js';
 import type { DecodedTarget } from '../shared/decoded-target.js';
 import { primaryFacts, type MetricInputs, type MetricSet } from '../shared/metric-set.js';
+import { GTAO_FACTS } from './facts.js';
 
 /** The extreme that rebases the origin of the primary graph. */
 const REBASED = 'x-rebased';
@@ -23,7 +24,7 @@ export function gtaoPhysicsMetrics(inputs: MetricInputs, out: MetricSet): void {
   const graph = inputs.manifest.graph;
   if (graph.kind !== 'gtao') return;
   const facts = primaryFacts(inputs);
-  const s = facts['built.render-units-per-meter'];
+  const s = facts[GTAO_FACTS.renderUnitsPerMeter];
   for (const [name, meters] of [['radius', graph.radius], ['thickness', graph.thickness]] as const) {
     const built = facts[`built.gtao-${name}`];
     if (built === undefined || s === undefined) continue;
@@ -32,7 +33,7 @@ export function gtaoPhysicsMetrics(inputs: MetricInputs, out: MetricSet): void {
 
   const vis = (arm: string) => inputs.targets.get(`${arm}.${AO_VIEW.visibility}`);
   const c = inputs.manifest.comparison;
-  const armScale = (name: string) => inputs.build.arms.find((a) => a.name === name)?.facts['built.render-units-per-meter'];
+  const armScale = (name: string) => inputs.build.arms.find((a) => a.name === name)?.facts[GTAO_FACTS.renderUnitsPerMeter];
   if (c && armScale(c.baseline.name) !== undefined && armScale(c.baseline.name) !== armScale(c.candidate.name)) {
     const a = vis(c.baseline.name);
     const b = vis(c.candidate.name);

@@ -1,6 +1,7 @@
 import { AO_VIEW } from './probe-views.js';
 import { luminancePlane, maskWhere, relativeChange } from '../../server/image/ao-measures.js';
 import { primaryFacts, type MetricInputs, type MetricSet } from '../shared/metric-set.js';
+import { GTAO_FACTS } from './facts.js';
 
 /**
  * Temporal AO: a live TRAA resolve (a TRAANode in the output graph that sized its resolve target
@@ -12,13 +13,13 @@ export function gtaoTemporalMetrics(inputs: MetricInputs, out: MetricSet): void 
   const arm = inputs.build.arms.find((a) => a.name === inputs.primary);
   const facts = primaryFacts(inputs);
   const traaNodes = arm?.nodeCounts.TRAANode ?? 0;
-  const resolved = facts['built.traa-resolved'] === 1;
+  const resolved = facts[GTAO_FACTS.traaResolved] === 1;
   out.put('ao.traa-live', traaNodes > 0 && resolved ? 1 : 0, 'graphs', 'Measured', `${traaNodes} TRAANode in arm ${inputs.primary}'s output graph; its resolve target ${resolved ? 'was' : 'was not'} sized to the beauty pass after a drawn frame`);
 
   if (graph.cameraCut === 'none') return;
-  const created = facts['built.traa-nodes-created'] ?? 0;
-  const before = facts['built.traa-history-node-id'];
-  const afterId = facts['built.traa-after-cut-node-id'];
+  const created = facts[GTAO_FACTS.traaNodesCreated] ?? 0;
+  const before = facts[GTAO_FACTS.traaHistoryNodeId];
+  const afterId = facts[GTAO_FACTS.traaAfterCutNodeId];
   if (before === undefined || afterId === undefined) out.missing('ao.traa-rebuilt-at-cut', 'the page did not report the output nodes around the cut');
   else out.put('ao.traa-rebuilt-at-cut', before !== afterId ? 1 : 0, 'rebuilds', 'Measured', `1 when the RenderPipeline output node that drew the first frame after the cut (node id ${afterId}) is not the one that drew the history before it (node id ${before}), read from arm ${inputs.primary}'s pipeline; ${created} TRAANode(s) created in all`);
   const after = inputs.targets.get(`${inputs.primary}.${AO_VIEW.afterCut}`);

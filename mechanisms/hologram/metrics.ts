@@ -2,6 +2,8 @@ import { ellipsoidFresnel, handoverState, perspectiveRay } from './derived.js';
 import { channelOf, lumaOf, maskedMean } from '../../server/image/bands.js';
 import type { DecodedTarget } from '../shared/decoded-target.js';
 import { primaryFacts, primaryView, type MetricInputs, type MetricSet } from '../shared/metric-set.js';
+import { HOLOGRAM_FACTS } from './facts.js';
+import { BUILT_FACTS } from '../shared/facts.js';
 
 const covered = (t: DecodedTarget) => Array.from({ length: t.width * t.height }, (_, i) => t.data[i * t.channels + 3]! > 0.5);
 const maxOf = (v: ArrayLike<number>) => {
@@ -21,9 +23,9 @@ export function hologramMetrics(inputs: MetricInputs, out: MetricSet): void {
 
 /** Complementary discards: no doubled brightness, and one sweep line shared by both shapes. */
 function handoverMetrics(inputs: MetricInputs, out: MetricSet, facts: Record<string, number>, elapsed: number): void {
-  const count = facts['built.hologram-shapes'];
-  const minY = facts['built.sweep-min-y'];
-  const maxY = facts['built.sweep-max-y'];
+  const count = facts[HOLOGRAM_FACTS.hologramShapes];
+  const minY = facts[HOLOGRAM_FACTS.sweepMinY];
+  const maxY = facts[HOLOGRAM_FACTS.sweepMaxY];
   if (count === undefined || minY === undefined || maxY === undefined) {
     for (const k of ['derived.hologram-progress', 'hologram.handover-brightness-ratio', 'hologram.sweep-line-step']) out.missing(k, 'the page did not report its shape set and shared sweep range');
     return;
@@ -83,8 +85,8 @@ function rimMetrics(inputs: MetricInputs, out: MetricSet, facts: Record<string, 
   const t = primaryView(inputs, 'rim-fresnel');
   const cam = Array.from({ length: 16 }, (_, i) => facts[`built.camera-matrix-${i}`]);
   const rim = Array.from({ length: 16 }, (_, i) => facts[`built.rim-matrix-${i}`]);
-  const fov = facts['built.camera-fov-rad'];
-  const aspect = facts['built.aspect'];
+  const fov = facts[BUILT_FACTS.cameraFovRad];
+  const aspect = facts[BUILT_FACTS.aspect];
   if (!t || cam.some((v) => v === undefined) || rim.some((v) => v === undefined) || fov === undefined || aspect === undefined) {
     out.missing('hologram.rim-fresnel-error', 'rim-fresnel readback or the built camera / instance matrices missing');
     return;

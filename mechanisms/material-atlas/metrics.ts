@@ -1,12 +1,13 @@
 import { srgbDecode } from '../shared/material-formulas.js';
 import { fact, interior } from '../shared/material-common.js';
 import { primaryView, type MetricInputs, type MetricSet } from '../shared/metric-set.js';
+import { MATERIAL_ATLAS_FACTS } from './facts.js';
 
 /** Atlas bleed: pixels whose sampled colour is not their own tile's, away from the tile boundaries on screen. */
 export function materialAtlasMetrics(inputs: MetricInputs, out: MetricSet): void {
   if (inputs.manifest.graph.kind !== 'material-atlas') return;
   const view = primaryView(inputs, 'atlas-sample');
-  const n = fact(inputs, 'built.atlas.tiles-per-side');
+  const n = fact(inputs, MATERIAL_ATLAS_FACTS.atlasTilesPerSide);
   if (!view || n === undefined) return out.missing('materials.atlas-bleed-fraction', 'atlas-sample readback or the built tile layout missing');
   const colours = Array.from({ length: n * n }, (_, t) => ['r', 'g', 'b'].map((c) => srgbDecode((fact(inputs, `built.atlas.tile-${t}.${c}`) ?? NaN) / 255)));
   const covered = interior(view);

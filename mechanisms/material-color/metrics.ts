@@ -3,6 +3,7 @@ import { maskedMeanRgb, rectMask } from '../../server/image/material-measures.js
 import type { DecodedTarget } from '../shared/decoded-target.js';
 import { attachmentMetrics, fact, views } from '../shared/material-common.js';
 import type { MetricInputs, MetricSet } from '../shared/metric-set.js';
+import { MATERIAL_COLOR_FACTS } from './facts.js';
 
 /** Mean RGB of the inner half of cell i of `cells` (the page lays cells out left to right, middle 80% high). */
 function cellMean(t: DecodedTarget, i: number, cells: number): [number, number, number] {
@@ -47,8 +48,8 @@ export function materialColorMetrics(inputs: MetricInputs, out: MetricSet): void
   }
 
   const byte = (k: string) => fact(inputs, k);
-  const dataByte = byte('built.data-texture-byte');
-  const colourByte = byte('built.color-texture-byte');
+  const dataByte = byte(MATERIAL_COLOR_FACTS.dataTextureByte);
+  const colourByte = byte(MATERIAL_COLOR_FACTS.colorTextureByte);
   const texError = (key: string, cell: number, expected: number | undefined, what: string) => {
     if (expected === undefined) return out.missing(key, 'the page did not report the texture byte');
     const m = cellMean(noPost, cell, cells);

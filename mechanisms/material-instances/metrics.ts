@@ -2,6 +2,7 @@ import { maskedMax, maskIoU, thresholdMask } from '../../server/image/material-m
 import type { DecodedTarget } from '../shared/decoded-target.js';
 import { fact, interior, views } from '../shared/material-common.js';
 import type { MetricInputs, MetricSet } from '../shared/metric-set.js';
+import { MATERIAL_INSTANCES_FACTS } from './facts.js';
 
 /**
  * Instanced dissolve: one material and one pipeline for every instance, and the dissolve mask of
@@ -14,11 +15,11 @@ export function materialInstancesMetrics(inputs: MetricInputs, out: MetricSet): 
     if (v === undefined) out.missing(metric, `the page did not report ${key}`);
     else out.put(metric, v, unit, 'Measured', `${source}, ${inputs.adapter}`);
   };
-  const n = fact(inputs, 'built.instances');
-  from('built.caster-materials', 'materials.instancing.materials', 'materials', `distinct materials over the ${n ?? '?'} instances' scene objects as built`);
-  from('built.caster-pipelines', 'materials.instancing.pipelines', 'render pipelines', `distinct render pipelines of the casters' render objects after a real render (renderer internals, as renderer.debug reads them)`);
-  from('built.caster-draw-calls', 'materials.instancing.draw-calls', 'draw calls', 'renderer.info.render.drawCalls issued by one render of the casters');
-  from('built.caster-objects', 'materials.instancing.objects', 'objects', 'scene objects carrying the instances');
+  const n = fact(inputs, MATERIAL_INSTANCES_FACTS.instances);
+  from(MATERIAL_INSTANCES_FACTS.casterMaterials, 'materials.instancing.materials', 'materials', `distinct materials over the ${n ?? '?'} instances' scene objects as built`);
+  from(MATERIAL_INSTANCES_FACTS.casterPipelines, 'materials.instancing.pipelines', 'render pipelines', `distinct render pipelines of the casters' render objects after a real render (renderer internals, as renderer.debug reads them)`);
+  from(MATERIAL_INSTANCES_FACTS.casterDrawCalls, 'materials.instancing.draw-calls', 'draw calls', 'renderer.info.render.drawCalls issued by one render of the casters');
+  from(MATERIAL_INSTANCES_FACTS.casterObjects, 'materials.instancing.objects', 'objects', 'scene objects carrying the instances');
 
   const v = views(inputs, ['visible-mask', 'shadow-mask']);
   const keys = ['materials.dissolve-mask-iou', 'materials.dissolve-visible-fraction'];

@@ -1,6 +1,8 @@
 import { materialSamples } from '../shared/wgsl-ledger.js';
 import { fact } from '../shared/material-common.js';
 import type { MetricInputs, MetricSet } from '../shared/metric-set.js';
+import { MATERIAL_LEDGER_FACTS } from './facts.js';
+import { BUILT_FACTS } from '../shared/facts.js';
 
 /**
  * The sample and binding ledger: the declared material samples (projections x lookups x taps,
@@ -9,11 +11,11 @@ import type { MetricInputs, MetricSet } from '../shared/metric-set.js';
  * this device's per-stage limits.
  */
 export function materialLedgerMetrics(inputs: MetricInputs, out: MetricSet): void {
-  const projections = fact(inputs, 'built.projection-count');
-  const lookups = fact(inputs, 'built.declared-texture-lookups');
-  const taps = fact(inputs, 'built.manual-taps');
+  const projections = fact(inputs, MATERIAL_LEDGER_FACTS.projectionCount);
+  const lookups = fact(inputs, MATERIAL_LEDGER_FACTS.declaredTextureLookups);
+  const taps = fact(inputs, MATERIAL_LEDGER_FACTS.manualTaps);
   const counted = fact(inputs, 'built.wgsl.fragment-material-sample-ops');
-  const total = fact(inputs, 'built.wgsl.fragment-sample-ops');
+  const total = fact(inputs, MATERIAL_LEDGER_FACTS.wgslFragmentSampleOps);
   let derived: number | undefined;
   if (projections === undefined || lookups === undefined || taps === undefined) out.missing('derived.material-texture-samples', 'the page did not report the declared ledger');
   else {
@@ -30,9 +32,9 @@ export function materialLedgerMetrics(inputs: MetricInputs, out: MetricSet): voi
   else out.put('materials.wgsl.sample-ledger-mismatch', counted - derived, 'sample operations', 'Measured', `WGSL sample operations ${counted} minus the declared ledger ${derived}`);
 
   for (const [what, limitKey] of [
-    ['sampled-textures', 'built.limit.max-sampled-textures-per-shader-stage'],
-    ['samplers', 'built.limit.max-samplers-per-shader-stage'],
-    ['storage-textures', 'built.limit.max-storage-textures-per-shader-stage'],
+    ['sampled-textures', BUILT_FACTS.limitMaxSampledTexturesPerShaderStage],
+    ['samplers', BUILT_FACTS.limitMaxSamplersPerShaderStage],
+    ['storage-textures', BUILT_FACTS.limitMaxStorageTexturesPerShaderStage],
   ] as const) {
     const used = fact(inputs, `built.wgsl.fragment-${what}`);
     const limit = fact(inputs, limitKey);
@@ -44,7 +46,7 @@ export function materialLedgerMetrics(inputs: MetricInputs, out: MetricSet): voi
     out.put(`materials.wgsl.fragment-${what}`, used, 'bindings', 'Measured', `${what} bindings declared in the material's fragment WGSL (renderer and scene bindings included), ${inputs.adapter}`);
     out.put(key, limit - used, 'bindings', 'Measured', `device.limits ${limitKey.replace('built.limit.', '')} ${limit} minus the ${used} declared in the fragment stage, ${inputs.adapter}`);
   }
-  const uv = fact(inputs, 'built.geometry-has-uv');
+  const uv = fact(inputs, MATERIAL_LEDGER_FACTS.geometryHasUv);
   if (uv === undefined) out.missing('materials.triplanar-geometry-has-uv', 'not reported');
   else out.put('materials.triplanar-geometry-has-uv', uv, 'boolean', 'Measured', 'whether the triplanar body as built carries a uv attribute (triplanar only where a workload is UV-less)');
 }

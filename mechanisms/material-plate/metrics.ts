@@ -4,6 +4,8 @@ import { regionMean } from '../../server/image/readback.js';
 import { unpackChannel, type DecodedTarget } from '../shared/decoded-target.js';
 import { attachmentMetrics, interior, views } from '../shared/material-common.js';
 import { primaryFacts, primaryView, type MetricInputs, type MetricSet } from '../shared/metric-set.js';
+import { MATERIAL_PLATE_FACTS } from './facts.js';
+import { BUILT_FACTS } from '../shared/facts.js';
 
 /** The centre quarter of a target: away from plate edges, at normal incidence. */
 function centre(width: number, height: number) {
@@ -19,7 +21,7 @@ function centreLuma(inputs: MetricInputs, name: string): number | undefined {
 }
 
 export function materialPlateMetrics(inputs: MetricInputs, out: MetricSet): void {
-  const ior = primaryFacts(inputs)['built.dielectric-probe-ior'];
+  const ior = primaryFacts(inputs)[BUILT_FACTS.dielectricProbeIor];
   if (ior === undefined) out.missing('derived.dielectric-f0', 'the page did not report the built probe ior');
   else out.put('derived.dielectric-f0', fresnelF0(ior), 'reflectance', 'Derived', `((n2 - 1)/(n2 + 1))^2 with the built material's ior ${ior}`);
 
@@ -81,8 +83,8 @@ function stylizeMetrics(inputs: MetricInputs, out: MetricSet): void {
 /** Derivative normals and AA need uniform control flow: where the generated fragment WGSL puts them. */
 function derivativeMetrics(inputs: MetricInputs, out: MetricSet): void {
   const facts = primaryFacts(inputs);
-  const total = facts['built.wgsl.fragment-derivative-ops'];
-  const branched = facts['built.wgsl.fragment-derivatives-in-control-flow'];
+  const total = facts[MATERIAL_PLATE_FACTS.wgslFragmentDerivativeOps];
+  const branched = facts[MATERIAL_PLATE_FACTS.wgslFragmentDerivativesInControlFlow];
   if (total === undefined || branched === undefined) {
     for (const k of ['materials.wgsl.derivative-ops', 'materials.wgsl.derivatives-in-control-flow']) out.missing(k, `the page read no fragment WGSL for arm ${inputs.primary} (a post pipeline draws it)`);
     return;

@@ -3,6 +3,8 @@ import { and, erode, maskedMax, maskedMeanRgb, probeRatio } from '../../server/i
 import type { DecodedTarget } from '../shared/decoded-target.js';
 import { fact, interior, views } from '../shared/material-common.js';
 import type { MetricInputs, MetricSet } from '../shared/metric-set.js';
+import { MATERIAL_PROBE_FACTS } from './facts.js';
+import { BUILT_FACTS } from '../shared/facts.js';
 
 const luma = ([r, g, b]: [number, number, number]) => 0.2126 * r + 0.7152 * g + 0.0722 * b;
 
@@ -21,13 +23,13 @@ function sharedMeans(targets: DecodedTarget[]): { means: [number, number, number
  * shared at equal roughness and N.V, so reflectance = (L - L_black)/(L_white - L_black) per channel.
  */
 export function materialProbeMetrics(inputs: MetricInputs, out: MetricSet): void {
-  for (const [id, key] of [['dielectric', 'built.dielectric-probe-ior'], ['water', 'built.water-probe-ior']] as const) {
+  for (const [id, key] of [['dielectric', BUILT_FACTS.dielectricProbeIor], ['water', MATERIAL_PROBE_FACTS.waterProbeIor]] as const) {
     const ior = fact(inputs, key);
     if (ior === undefined) out.missing(`derived.f0.${id}`, `the page did not report ${key}`);
     else out.put(`derived.f0.${id}`, fresnelF0(ior), 'reflectance', 'Derived', `((n2 - 1)/(n2 + 1))^2 with the built ${id} probe's ior ${ior}`);
   }
   const at = (prefix: string) => `${inputs.adapter}, ${prefix}`;
-  const angle = fact(inputs, 'built.view-angle-deg') ?? 0;
+  const angle = fact(inputs, MATERIAL_PROBE_FACTS.viewAngleDeg) ?? 0;
 
   const measured = (name: string, view: string, black = 'f0-conductor-black', white = 'f0-conductor-white') => {
     const key = `materials.measured-f0.${name}`;
@@ -48,7 +50,7 @@ export function materialProbeMetrics(inputs: MetricInputs, out: MetricSet): void
     if (typeof v === 'string') return out.missing(key, v);
     const { means, pixels } = sharedMeans(v);
     const [cc, water] = means.map(luma) as [number, number];
-    out.put(key, water > 0 ? (cc - water) / water : NaN, 'relative radiance', 'Measured', `(L_clearcoat - L_water) / L_water over ${pixels} shared pixels, ${where === 'grazing' ? `grazing view ${fact(inputs, 'built.grazing-view-deg') ?? '?'} deg` : `${angle} deg`}: clearcoat-as-wetness overstates the film's reflection, ${inputs.adapter}`);
+    out.put(key, water > 0 ? (cc - water) / water : NaN, 'relative radiance', 'Measured', `(L_clearcoat - L_water) / L_water over ${pixels} shared pixels, ${where === 'grazing' ? `grazing view ${fact(inputs, MATERIAL_PROBE_FACTS.grazingViewDeg) ?? '?'} deg` : `${angle} deg`}: clearcoat-as-wetness overstates the film's reflection, ${inputs.adapter}`);
   };
   film('normal', 'f0-');
   film('grazing', 'grazing-');

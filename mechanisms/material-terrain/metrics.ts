@@ -3,6 +3,7 @@ import { waterColumnDepth } from '../shared/material-formulas.js';
 import type { DecodedTarget } from '../shared/decoded-target.js';
 import { fact, interior, views } from '../shared/material-common.js';
 import type { MetricInputs, MetricSet } from '../shared/metric-set.js';
+import { MATERIAL_TERRAIN_FACTS } from './facts.js';
 
 /** Per channel: which channels to compare and the jump that counts as a boundary (Authored, below every adjacent identity contrast). */
 const CHANNELS: { view: string; channels: number[]; threshold: number; recall: boolean }[] = [
@@ -43,7 +44,7 @@ export function materialTerrainMetrics(inputs: MetricInputs, out: MetricSet): vo
     if (c.recall) out.put(`terrain.boundary-recall.${c.view}`, a.recall, 'fraction', 'Measured', `fraction of semantic boundary pixels with a ${c.view} boundary near them, ${src}`);
   }
 
-  const w = fact(inputs, 'built.water-rest-elevation-m');
+  const w = fact(inputs, MATERIAL_TERRAIN_FACTS.waterRestElevationM);
   if (w === undefined) return out.missing('terrain.water-depth-max-error', 'the page did not report the water-rest elevation');
   const e = byName.get('elevation')!;
   const d = byName.get('water-depth')!;
@@ -54,5 +55,5 @@ export function materialTerrainMetrics(inputs: MetricInputs, out: MetricSet): vo
     worst = Math.max(worst, Math.abs(d.data[i * d.channels]! - waterColumnDepth(w, e.data[i * e.channels]!)));
     pixels++;
   }
-  out.put('terrain.water-depth-max-error', worst, 'm', 'Measured', `max |water-depth readback - max(${w} - elevation readback, 0)| over ${pixels} pixels (half-float readbacks), field version ${fact(inputs, 'built.field-version') ?? '?'}, ${inputs.adapter}`);
+  out.put('terrain.water-depth-max-error', worst, 'm', 'Measured', `max |water-depth readback - max(${w} - elevation readback, 0)| over ${pixels} pixels (half-float readbacks), field version ${fact(inputs, MATERIAL_TERRAIN_FACTS.fieldVersion) ?? '?'}, ${inputs.adapter}`);
 }

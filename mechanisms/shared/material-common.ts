@@ -2,6 +2,7 @@ import { colorAttachmentBytesPerSample } from './material-formulas.js';
 import { coverage, erode, type Rgba } from '../../server/image/material-measures.js';
 import type { DecodedTarget } from './decoded-target.js';
 import { primaryFacts, primaryView, type MetricInputs, type MetricSet } from './metric-set.js';
+import { BUILT_FACTS } from './facts.js';
 
 /** Helpers every material mechanism shares: views, coverage, facts and the attachment ledger. */
 
@@ -58,7 +59,7 @@ export function attachmentMetrics(inputs: MetricInputs, out: MetricSet): void {
     return;
   }
   out.put('derived.color-attachment-bytes-per-sample', worst, 'bytes', 'Derived', `WebGPU colour-attachment bytes per sample (byte cost at component alignment, summed over the MRT) of the widest pass, ${worstPass}, from its attachments' formats as built`);
-  const limit = fact(inputs, 'built.limit.max-color-attachment-bytes-per-sample');
+  const limit = fact(inputs, BUILT_FACTS.limitMaxColorAttachmentBytesPerSample);
   if (limit === undefined) out.missing('materials.color-attachment-bytes-over-limit', 'the page did not report maxColorAttachmentBytesPerSample');
   else out.put('materials.color-attachment-bytes-over-limit', worst - limit, 'bytes', 'Derived', `bytes per sample ${worst} minus this device's maxColorAttachmentBytesPerSample ${limit}, ${inputs.adapter}`);
 }

@@ -4,6 +4,7 @@ import { AURORA, hash2, marchEmission, slabBounds } from '../../aurora-slab/page
 import { boundsFacts } from '../../aurora-slab/page/build.js';
 import type { ArmBuilder, ReadbackView } from '../../shared/page/types.js';
 import { describeTarget, hdrTarget } from '../../shared/page/targets.js';
+import { AURORA_PROBE_FACTS } from '../facts.js';
 
 /** Seed probe contract: four supersample offsets (texels) and the elevation span in radians. */
 export const PROBE_OFFSETS = [[-0.25, -0.25], [0.25, -0.25], [-0.25, 0.25], [0.25, 0.25]] as const;
@@ -64,8 +65,8 @@ export const buildAuroraProbe: ArmBuilder<'aurora-probe'> = (renderer, arm) => {
     nodeCounts: () => ({}),
     facts: {
       'built.aurora-steps': steps.value as number,
-      'built.probe-supersamples': PROBE_OFFSETS.length,
-      'built.probe-elevation-span-rad': PROBE_ELEVATION_SPAN,
+      [AURORA_PROBE_FACTS.probeSupersamples]: PROBE_OFFSETS.length,
+      [AURORA_PROBE_FACTS.probeElevationSpanRad]: PROBE_ELEVATION_SPAN,
       'built.aurora-observer-y': observerHeight.value as number,
       'built.aurora-origin-advance': AURORA.originAdvance,
       ...boundsFacts(lower, upper),

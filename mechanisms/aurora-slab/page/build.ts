@@ -3,6 +3,7 @@ import { Fn, normalize, screenCoordinate, tan, uniform, vec2, vec3, vec4 } from 
 import { AURORA, hash2, marchEmission, rayOrigin, slabBounds, slabInterval } from './field.js';
 import type { ArmBuilder, ReadbackView } from '../../shared/page/types.js';
 import { describeTarget, hdrTarget } from '../../shared/page/targets.js';
+import { BUILT_FACTS } from '../../shared/facts.js';
 
 /**
  * The perspective aurora material: the raster camera ray from drawing-buffer size, vertical FOV
@@ -100,7 +101,7 @@ export const buildAuroraSlab: ArmBuilder<'aurora-slab'> = (renderer, arm) => {
 
 /** The camera the material actually used, so Node can rebuild each pixel's ray. */
 export function cameraFacts(basis: THREE.Matrix3, position: THREE.Vector3, fovRad: number): Record<string, number> {
-  const out: Record<string, number> = { 'built.camera-fov-rad': fovRad, 'built.camera-x': position.x, 'built.camera-y': position.y, 'built.camera-z': position.z };
+  const out: Record<string, number> = { [BUILT_FACTS.cameraFovRad]: fovRad, 'built.camera-x': position.x, 'built.camera-y': position.y, 'built.camera-z': position.z };
   // Matrix3.elements is column-major: element [c*3 + r] is row r, column c.
   basis.elements.forEach((v, i) => (out[`built.camera-basis-${i % 3}${Math.floor(i / 3)}`] = v));
   return out;

@@ -5,6 +5,7 @@ import { atlasLayout, fluidTextures, gridDims, type Vec3 } from '../grid.js';
 import { fluidKernels, storage3d, texture3DLoad, type FluidTextures } from './kernels.js';
 import type { ArmBuilder, ReadbackView } from '../../shared/page/types.js';
 import { describeTarget, hdrTarget, scenePass } from '../../shared/page/targets.js';
+import { FLUID_FIRE_FACTS } from '../facts.js';
 
 // eslint-disable-next-line @typescript-eslint/no-explicit-any
 type T = any;
@@ -223,7 +224,7 @@ export const buildFluidFire: ArmBuilder<'fluid-fire'> = (renderer, arm) => {
     'built.fluid.render-z': render[2],
     'built.fluid.jacobi-iterations': graph.jacobiIterations,
     'built.fluid.steps': graph.steps,
-    'built.fluid.textures': Object.keys(tex).length,
+    [FLUID_FIRE_FACTS.fluidTextures]: Object.keys(tex).length,
     'built.fluid.emitter-vertices': vertices.length / 3,
     'built.fluid.workgroup-size': 4,
   };

@@ -8,6 +8,7 @@ import { countTraversals } from './traversals.js';
 import { drawWithMaterials, geometryView, nextFrame, type OwnedView } from './views.js';
 import { describeTarget, hdrTarget, scenePass } from '../../shared/page/targets.js';
 import type { ArmBuilder } from '../../shared/page/types.js';
+import { GTAO_FACTS } from '../facts.js';
 
 /** Authored static occlusion: a gradient across each mesh's u from 0.4 to 1 (values Authored here). */
 function authoredAoMap(): THREE.DataTexture {
@@ -49,7 +50,7 @@ export const buildAuthoredAo: ArmBuilder<'gtao'> = (renderer, arm) => {
   const pipeline = new THREE.RenderPipeline(renderer);
   pipeline.outputColorTransform = false;
   pipeline.outputNode = forward;
-  const facts: Record<string, number> = { 'built.transparent-materials': s.meshes.filter((m) => (m.mesh.material as THREE.Material).transparent).length };
+  const facts: Record<string, number> = { [GTAO_FACTS.transparentMaterials]: s.meshes.filter((m) => (m.mesh.material as THREE.Material).transparent).length };
   const draw = countTraversals(
     s.meshes[0]!.mesh,
     () => {

@@ -12,6 +12,7 @@ import { countShaderReadsOnFirstDraw } from './shaders.js';
 import { countTraversals } from './traversals.js';
 import { buildGtaoTemporal } from './temporal.js';
 import { geometryView, imageView, nextFrame, scalarView, type OwnedView } from './views.js';
+import { GTAO_FACTS } from '../facts.js';
 
 /** The seed's hard gate: stock r185 GTAONode has no reversed-depth branch. */
 export function refuseReversedDepth(renderer: THREE.WebGPURenderer): void {
@@ -68,7 +69,7 @@ export const buildGtao: ArmBuilder<'gtao'> = (renderer, arm) => {
   const present = (n: THREE.Node) => (graph.output === 'display' ? displayOutput(n, graph, chain) : n);
   pipeline.outputNode = drawnOutput(graph.drawUntil, present(lit.outputNode), chain);
   const facts: Record<string, number> = {
-    'built.transparent-materials': s.meshes.filter((m) => (m.mesh.material as THREE.Material).transparent).length,
+    [GTAO_FACTS.transparentMaterials]: s.meshes.filter((m) => (m.mesh.material as THREE.Material).transparent).length,
     'built.camera-aspect': camera.aspect,
   };
   const frame = () => {
@@ -93,7 +94,7 @@ export const buildGtao: ArmBuilder<'gtao'> = (renderer, arm) => {
 
   const views: OwnedView[] = [];
   if (graph.output === 'display') {
-    facts['built.output-transforms'] = outputTransforms(pipeline);
+    facts[GTAO_FACTS.outputTransforms] = outputTransforms(pipeline);
     const hdrPipeline = new THREE.RenderPipeline(renderer);
     hdrPipeline.outputColorTransform = false;
     hdrPipeline.outputNode = lit.outputNode;
@@ -136,15 +137,15 @@ export const buildGtao: ArmBuilder<'gtao'> = (renderer, arm) => {
   const roots = (): THREE.Node[] => (graph.drawUntil === 'lit' ? [lit.outputNode, lit.litPass, ...(chain ? [chain.materialVisibility] : [])] : [pipeline.outputNode]);
 
   if (chain) {
-    facts['built.gtao-samples'] = chain.aoNode.samples.value as number;
+    facts[GTAO_FACTS.gtaoSamples] = chain.aoNode.samples.value as number;
     facts['built.gtao-radius'] = chain.aoNode.radius.value as number;
-    facts['built.gtao-resolution-scale'] = chain.aoNode.resolutionScale;
-    facts['built.gtao-normal-from-mrt'] = chain.aoNode.normalNode !== null ? 1 : 0;
-    facts['built.gtao-temporal-filtering'] = chain.aoNode.useTemporalFiltering ? 1 : 0;
+    facts[GTAO_FACTS.gtaoResolutionScale] = chain.aoNode.resolutionScale;
+    facts[GTAO_FACTS.gtaoNormalFromMrt] = chain.aoNode.normalNode !== null ? 1 : 0;
+    facts[GTAO_FACTS.gtaoTemporalFiltering] = chain.aoNode.useTemporalFiltering ? 1 : 0;
     facts['built.ao-strength'] = chain.strength.value;
     facts['built.gtao-radius'] = chain.aoNode.radius.value as number;
     facts['built.gtao-thickness'] = chain.aoNode.thickness.value as number;
-    facts['built.render-units-per-meter'] = new THREE.Vector3().setFromMatrixScale(s.scene.matrixWorld).x;
+    facts[GTAO_FACTS.renderUnitsPerMeter] = new THREE.Vector3().setFromMatrixScale(s.scene.matrixWorld).x;
   }
   return {
     draw,

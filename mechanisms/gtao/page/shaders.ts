@@ -1,5 +1,6 @@
 import type * as THREE from 'three/webgpu';
 import { executedReads, textureReads } from '../../shared/wgsl-executed.js';
+import { GTAO_FACTS } from '../facts.js';
 
 interface Stage {
   stage: string;
@@ -35,14 +36,14 @@ export function countShaderReadsOnFirstDraw(renderer: THREE.WebGPURenderer, draw
     }
     const depth = (r: { type: string }) => r.type === 'texture_depth_2d';
     const gtao = stages.get('GTAO');
-    if (gtao !== undefined) facts['built.wgsl.gtao-depth-read-sites'] = executedReads(textureReads(gtao), depth).sites;
+    if (gtao !== undefined) facts[GTAO_FACTS.wgslGtaoDepthReadSites] = executedReads(textureReads(gtao), depth).sites;
     const rtt = stages.get('RTT');
     if (rtt !== undefined) {
       const reads = textureReads(rtt);
       const d = executedReads(reads, depth);
       const filtered = executedReads(reads, (r) => r.op === 'sample');
-      if (d.unbounded === 0) facts['built.wgsl.denoise-depth-reads'] = d.executions;
-      if (filtered.unbounded === 0) facts['built.wgsl.denoise-filtered-samples'] = filtered.executions;
+      if (d.unbounded === 0) facts[GTAO_FACTS.wgslDenoiseDepthReads] = d.executions;
+      if (filtered.unbounded === 0) facts[GTAO_FACTS.wgslDenoiseFilteredSamples] = filtered.executions;
     }
   };
 }

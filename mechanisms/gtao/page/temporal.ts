@@ -8,6 +8,7 @@ import { aoChain, countNodes, pixelWorldSize } from './chain.js';
 import { presentScene } from './physics.js';
 import { buildAoScene } from './scenes.js';
 import { geometryView, imageView, nextFrame, scalarView, type OwnedView } from './views.js';
+import { GTAO_FACTS } from '../facts.js';
 
 /** Frames of history accumulated at the first pose before the cut. */
 const HISTORY_FRAMES = 4;
@@ -46,7 +47,7 @@ export const buildGtaoTemporal: ArmBuilder<'gtao'> = (renderer, arm) => {
     pipeline.render();
     // A live resolve has sized its private resolve target to the beauty pass (read from the object).
     const resolve = (traaNode as unknown as { _resolveRenderTarget?: THREE.RenderTarget } | null)?._resolveRenderTarget;
-    facts['built.traa-resolved'] = resolve && resolve.width === width && resolve.height === height ? 1 : 0;
+    facts[GTAO_FACTS.traaResolved] = resolve && resolve.width === width && resolve.height === height ? 1 : 0;
   };
 
   const replaceTraa = () => {
@@ -89,8 +90,8 @@ export const buildGtaoTemporal: ArmBuilder<'gtao'> = (renderer, arm) => {
         if (graph.cameraCut === 'rebuild') replaceTraa();
         jitterAtCut = jitterOf(traaNode!)._jitterIndex;
         d();
-        facts['built.traa-history-node-id'] = historyNode;
-        facts['built.traa-after-cut-node-id'] = (pipeline.outputNode as THREE.Node).id;
+        facts[GTAO_FACTS.traaHistoryNodeId] = historyNode;
+        facts[GTAO_FACTS.traaAfterCutNodeId] = (pipeline.outputNode as THREE.Node).id;
         pose('home');
         if (graph.cameraCut === 'rebuild') replaceTraa();
       }),
@@ -117,14 +118,14 @@ export const buildGtaoTemporal: ArmBuilder<'gtao'> = (renderer, arm) => {
     out.push({ name: 'output', kind: 'output', attachments: describeTarget(target, () => ['output']) });
     return out;
   };
-  Object.assign(facts, chain ? { 'built.gtao-samples': chain.aoNode.samples.value as number, 'built.gtao-resolution-scale': chain.aoNode.resolutionScale, 'built.gtao-normal-from-mrt': chain.aoNode.normalNode !== null ? 1 : 0, 'built.gtao-temporal-filtering': chain.aoNode.useTemporalFiltering ? 1 : 0 } : {});
+  Object.assign(facts, chain ? { [GTAO_FACTS.gtaoSamples]: chain.aoNode.samples.value as number, [GTAO_FACTS.gtaoResolutionScale]: chain.aoNode.resolutionScale, [GTAO_FACTS.gtaoNormalFromMrt]: chain.aoNode.normalNode !== null ? 1 : 0, [GTAO_FACTS.gtaoTemporalFiltering]: chain.aoNode.useTemporalFiltering ? 1 : 0 } : {});
   return {
     draw,
     views: [{ name: AO_VIEW.hdr, role: 'final-hdr', target, texelType: 'float16', draw }, ...views],
     passes,
     nodeCounts: () => countNodes([pipeline.outputNode as THREE.Node, litPass, ...(chain ? [chain.materialVisibility] : [])]),
     get facts() {
-      return { ...facts, 'built.traa-nodes-created': traaCreated };
+      return { ...facts, [GTAO_FACTS.traaNodesCreated]: traaCreated };
     },
     dispose() {
       views.forEach((v) => v.dispose());

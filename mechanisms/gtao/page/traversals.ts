@@ -1,9 +1,10 @@
 import type * as THREE from 'three/webgpu';
+import { GTAO_FACTS } from '../facts.js';
 
 /**
  * `draw` with the times the renderer draws `mesh` counted (three calls onBeforeRender once per
  * draw of an object): the scene traversals of the latest frame of the graph, kept in
- * `facts['built.scene-traversals']`.
+ * `facts[GTAO_FACTS.sceneTraversals]`.
  */
 export function countTraversals(mesh: THREE.Object3D, draw: () => void, facts: Record<string, number>): () => void {
   return () => {
@@ -18,6 +19,6 @@ export function countTraversals(mesh: THREE.Object3D, draw: () => void, facts: R
     } finally {
       mesh.onBeforeRender = original;
     }
-    facts['built.scene-traversals'] = calls;
+    facts[GTAO_FACTS.sceneTraversals] = calls;
   };
 }

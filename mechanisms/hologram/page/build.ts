@@ -3,6 +3,8 @@ import { uniform } from 'three/tsl';
 import { shellMaterial, type HandoverUniforms, type ShellOptions } from './material.js';
 import type { ArmBuilder, ReadbackView } from '../../shared/page/types.js';
 import { describeTarget, hdrTarget } from '../../shared/page/targets.js';
+import { HOLOGRAM_FACTS } from '../facts.js';
+import { BUILT_FACTS } from '../../shared/facts.js';
 
 /** The seed's handover timing: 0.25 shapes/s, a 1.5 s linear sweep, 0.1 range margins, 0.5 rad/s spin. */
 export const HANDOVER = { cycleSpeed: 0.25, sweepSeconds: 1.5, margin: 0.1, spin: 0.5 } as const;
@@ -125,12 +127,12 @@ export const buildHologram: ArmBuilder<'hologram'> = (renderer, arm) => {
     'built.hologram-current': current,
     'built.hologram-next': next,
     'built.hologram-progress': progress,
-    'built.hologram-shapes': SHAPES.length,
-    'built.sweep-min-y': shared.min,
-    'built.sweep-max-y': shared.max,
+    [HOLOGRAM_FACTS.hologramShapes]: SHAPES.length,
+    [HOLOGRAM_FACTS.sweepMinY]: shared.min,
+    [HOLOGRAM_FACTS.sweepMaxY]: shared.max,
     'built.sweep-line-y': sweepLine,
-    'built.camera-fov-rad': (FOV * Math.PI) / 180,
-    'built.aspect': aspect,
+    [BUILT_FACTS.cameraFovRad]: (FOV * Math.PI) / 180,
+    [BUILT_FACTS.aspect]: aspect,
     'built.camera-x': camera.position.x,
     'built.camera-y': camera.position.y,
     'built.camera-z': camera.position.z,

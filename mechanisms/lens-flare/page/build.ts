@@ -4,6 +4,7 @@ import { IMAGE_GHOSTS, PUPILS, RING, beyondFrame, ellipseDistance, fieldSinOf, g
 import type { ArmBuilder, ReadbackView } from '../../shared/page/types.js';
 import { describeTarget, hdrTarget } from '../../shared/page/targets.js';
 import { localizedBloom } from './bloom.js';
+import { BUILT_FACTS } from '../../shared/facts.js';
 
 type V2 = THREE.Node<'vec2'>;
 type V3 = THREE.Node<'vec3'>;
@@ -200,9 +201,9 @@ export const buildLensFlare: ArmBuilder<'lens-flare'> = (renderer, arm) => {
   setView(graph.fovDeg, sunFront);
   const builtSource = { u: uSource.value.x, v: uSource.value.y };
   const facts: Record<string, number> = {
-    'built.camera-fov-rad': (graph.fovDeg * Math.PI) / 180,
+    [BUILT_FACTS.cameraFovRad]: (graph.fovDeg * Math.PI) / 180,
     'built.compare-fov-rad': (graph.compareFovDeg * Math.PI) / 180,
-    'built.aspect': aspectValue,
+    [BUILT_FACTS.aspect]: aspectValue,
     'built.sun-x': sunFront.x,
     'built.sun-y': sunFront.y,
     'built.sun-z': sunFront.z,

@@ -3,6 +3,7 @@ import { pass, sRGBTransferOETF, texture, uv, vec3 } from 'three/tsl';
 import type { ArmBuilder, ReadbackView } from '../../shared/page/types.js';
 import { describeTarget, hdrTarget, scenePass } from '../../shared/page/targets.js';
 import { deviceLimitFacts, drawCovered, plateCamera } from '../../shared/page/material-views.js';
+import { MATERIAL_COLOR_FACTS } from '../facts.js';
 
 /**
  * Colour ownership: a row of unlit cells, left to right: each authored linear patch, then a
@@ -82,8 +83,8 @@ export const buildMaterialColor: ArmBuilder<'material-color'> = (renderer, arm) 
 
   const facts: Record<string, number> = {
     'built.patch-count': graph.patches.length,
-    'built.data-texture-byte': graph.dataTextureByte,
-    'built.color-texture-byte': graph.colorTextureByte,
+    [MATERIAL_COLOR_FACTS.dataTextureByte]: graph.dataTextureByte,
+    [MATERIAL_COLOR_FACTS.colorTextureByte]: graph.colorTextureByte,
     'built.data-texture-is-srgb': data.colorSpace === THREE.SRGBColorSpace ? 1 : 0,
     'built.color-texture-is-srgb': colour.colorSpace === THREE.SRGBColorSpace ? 1 : 0,
     'built.tone-mapping-none': renderer.toneMapping === THREE.NoToneMapping ? 1 : 0,

@@ -4,6 +4,7 @@ import type { ArmBuilder, ReadbackView } from '../../shared/page/types.js';
 import { hdrTarget, scenePass } from '../../shared/page/targets.js';
 import { UNIFORM_RADIANCE } from '../../material-plate/page/build.js';
 import { deviceLimitFacts, drawCovered, renderObjectOf } from '../../shared/page/material-views.js';
+import { MATERIAL_INSTANCES_FACTS } from '../facts.js';
 
 /**
  * N quads with per-instance dissolve: one InstancedMesh, one material, the threshold an instance
@@ -119,9 +120,9 @@ export const buildMaterialInstances: ArmBuilder<'material-instances'> = (rendere
   };
 
   const facts: Record<string, number> = {
-    'built.instances': n,
-    'built.caster-objects': casters.length,
-    'built.caster-materials': new Set(casters.map((c) => c.material)).size,
+    [MATERIAL_INSTANCES_FACTS.instances]: n,
+    [MATERIAL_INSTANCES_FACTS.casterObjects]: casters.length,
+    [MATERIAL_INSTANCES_FACTS.casterMaterials]: new Set(casters.map((c) => c.material)).size,
     'built.dissolve-threshold': graph.dissolveThreshold,
     ...deviceLimitFacts(renderer),
   };
@@ -143,8 +144,8 @@ export const buildMaterialInstances: ArmBuilder<'material-instances'> = (rendere
             const before = renderer.info.render.drawCalls;
             renderer.render(scene, maskCamera);
             // What this render of the casters cost: draw calls and the pipelines their render objects use.
-            facts['built.caster-draw-calls'] = renderer.info.render.drawCalls - before;
-            facts['built.caster-pipelines'] = new Set(casters.map((c) => renderObjectOf(renderer, scene, maskCamera, visible, c).pipeline)).size;
+            facts[MATERIAL_INSTANCES_FACTS.casterDrawCalls] = renderer.info.render.drawCalls - before;
+            facts[MATERIAL_INSTANCES_FACTS.casterPipelines] = new Set(casters.map((c) => renderObjectOf(renderer, scene, maskCamera, visible, c).pipeline)).size;
           }),
         ),
     },

@@ -5,6 +5,7 @@ import type { ArmBuilder } from '../../shared/page/types.js';
 import { hdrTarget, scenePass } from '../../shared/page/targets.js';
 import { UNIFORM_RADIANCE } from '../../material-plate/page/build.js';
 import { deviceLimitFacts, drawCovered, plateCamera, renderObjectOf } from '../../shared/page/material-views.js';
+import { MATERIAL_LEDGER_FACTS } from '../facts.js';
 
 type V3 = THREE.Node<'vec3'>;
 interface NodeBuilderState {
@@ -85,11 +86,11 @@ export const buildMaterialLedger: ArmBuilder<'material-ledger'> = (renderer, arm
   const materialTextures = new Set<THREE.Texture>([colourMap, dataMap, ...(graph.normalTexture ? [normalMap] : []), ...(graph.channelTextures === 'shared' ? [] : [unrelated])]);
   const lookups = 2 + (graph.normalTexture ? 1 : 0);
   const facts: Record<string, number> = {
-    'built.projection-count': planes.length,
-    'built.declared-texture-lookups': lookups,
-    'built.manual-taps': 1,
+    [MATERIAL_LEDGER_FACTS.projectionCount]: planes.length,
+    [MATERIAL_LEDGER_FACTS.declaredTextureLookups]: lookups,
+    [MATERIAL_LEDGER_FACTS.manualTaps]: 1,
     'built.declared-material-samples': materialSamples([{ projections: planes.length, lookups, taps: 1 }]),
-    'built.geometry-has-uv': geometry.hasAttribute('uv') ? 1 : 0,
+    [MATERIAL_LEDGER_FACTS.geometryHasUv]: geometry.hasAttribute('uv') ? 1 : 0,
     ...deviceLimitFacts(renderer),
   };
   const hdr = hdrTarget(width, height, 'ledger-hdr');
@@ -97,7 +98,7 @@ export const buildMaterialLedger: ArmBuilder<'material-ledger'> = (renderer, arm
     drawCovered(renderer, hdr, () => {
       renderer.render(scene, camera);
       // Count once, after the first real render: the pipeline does not change afterwards.
-      if ('built.wgsl.fragment-sample-ops' in facts) return;
+      if (MATERIAL_LEDGER_FACTS.wgslFragmentSampleOps in facts) return;
       const state = renderObjectOf(renderer, scene, camera, hdr, body).getNodeBuilderState() as unknown as NodeBuilderState;
       // Binding names of the material's own textures; the rest (e.g. r185's DFG LUT) belong to the renderer.
       const own = new Set(state.bindings.flatMap((g) => g.bindings.filter((b) => b.texture !== undefined && materialTextures.has(b.texture)).map((b) => b.name)));

@@ -6,6 +6,8 @@ import { describeTarget, describeTexture, hdrTarget, scenePass } from '../../sha
 import { plateSlots, type PlateGraph } from '../../shared/page/material-causes.js';
 import { derivativeSites } from '../../shared/wgsl-ledger.js';
 import { channelView, deviceLimitFacts, drawCovered, packed, plateCamera, renderObjectOf, rgbView } from '../../shared/page/material-views.js';
+import { MATERIAL_PLATE_FACTS } from '../facts.js';
+import { BUILT_FACTS } from '../../shared/facts.js';
 
 /**
  * A flat plate carrying one or two identities of the shared cause graph (walnut, antique gold,
@@ -45,12 +47,12 @@ export const buildMaterialPlate: ArmBuilder<'material-plate'> = (renderer, arm) 
       else {
         renderer.render(scene, camera);
         // After the first real render, where the fragment WGSL places its derivatives (normals, AA).
-        if (!('built.wgsl.fragment-derivative-ops' in facts)) {
+        if (!(MATERIAL_PLATE_FACTS.wgslFragmentDerivativeOps in facts)) {
           const code = renderObjectOf(renderer, scene, camera, hdr, plate).getNodeBuilderState().fragmentShader;
           if (code !== null) {
             const d = derivativeSites(code);
-            facts['built.wgsl.fragment-derivative-ops'] = d.total;
-            facts['built.wgsl.fragment-derivatives-in-control-flow'] = d.inControlFlow;
+            facts[MATERIAL_PLATE_FACTS.wgslFragmentDerivativeOps] = d.total;
+            facts[MATERIAL_PLATE_FACTS.wgslFragmentDerivativesInControlFlow] = d.inControlFlow;
           }
         }
       }
@@ -80,7 +82,7 @@ export const buildMaterialPlate: ArmBuilder<'material-plate'> = (renderer, arm) 
       views.push({ name: `f0-${p.name}`, role: `probe.${p.name}`, target, texelType: 'float16', draw: () => drawCovered(renderer, target, () => renderer.render(p.scene, camera)) });
       disposables.push(p.material);
     }
-    facts['built.dielectric-probe-ior'] = probes[0]!.material.ior;
+    facts[BUILT_FACTS.dielectricProbeIor] = probes[0]!.material.ior;
   }
 
   return {

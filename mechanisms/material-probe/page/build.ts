@@ -5,6 +5,8 @@ import { scenePass } from '../../shared/page/targets.js';
 import { BUNDLES, rgb } from '../../shared/page/material-causes.js';
 import { UNIFORM_RADIANCE } from '../../material-plate/page/build.js';
 import { deviceLimitFacts, plateCamera, sceneView } from '../../shared/page/material-views.js';
+import { MATERIAL_PROBE_FACTS } from '../facts.js';
+import { BUILT_FACTS } from '../../shared/facts.js';
 
 /**
  * Fresnel and energy probes under uniform radiance 1 (a non-texture envNode, no lights):
@@ -80,14 +82,14 @@ export const buildMaterialProbe: ArmBuilder<'material-probe'> = (renderer, arm) 
     passes: () => [scenePass('probe', hdr.target)],
     nodeCounts: () => ({}),
     facts: {
-      'built.dielectric-probe-ior': glass.ior,
-      'built.water-probe-ior': water.ior,
+      [BUILT_FACTS.dielectricProbeIor]: glass.ior,
+      [MATERIAL_PROBE_FACTS.waterProbeIor]: water.ior,
       'built.conductor-gold-r': gold[0],
       'built.conductor-gold-g': gold[1],
       'built.conductor-gold-b': gold[2],
       'built.gold-metalness': graph.goldMetalness,
-      'built.view-angle-deg': graph.viewAngleDeg,
-      'built.grazing-view-deg': graph.grazingViewDeg,
+      [MATERIAL_PROBE_FACTS.viewAngleDeg]: graph.viewAngleDeg,
+      [MATERIAL_PROBE_FACTS.grazingViewDeg]: graph.grazingViewDeg,
       ...deviceLimitFacts(renderer),
     },
     dispose() {

@@ -5,6 +5,7 @@ import { hdrTarget, scenePass } from '../../shared/page/targets.js';
 import { rgb } from '../../shared/page/material-causes.js';
 import { UNIFORM_RADIANCE } from '../../material-plate/page/build.js';
 import { channelView, deviceLimitFacts, drawCovered, packed, rgbView } from '../../shared/page/material-views.js';
+import { MATERIAL_TERRAIN_FACTS } from '../facts.js';
 
 type N = THREE.Node<'float'>;
 type V2 = THREE.Node<'vec2'>;
@@ -121,8 +122,8 @@ export const buildMaterialTerrain: ArmBuilder<'material-terrain'> = (renderer, a
     passes: () => [scenePass('forward', hdr)],
     nodeCounts: () => ({}),
     facts: {
-      'built.field-version': graph.fieldVersion,
-      'built.water-rest-elevation-m': graph.waterRestElevationMeters,
+      [MATERIAL_TERRAIN_FACTS.fieldVersion]: graph.fieldVersion,
+      [MATERIAL_TERRAIN_FACTS.waterRestElevationM]: graph.waterRestElevationMeters,
       'built.identity-count': TERRAIN_IDENTITIES.length,
       ...deviceLimitFacts(renderer),
     },

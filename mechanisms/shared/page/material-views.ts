@@ -2,6 +2,7 @@ import * as THREE from 'three/webgpu';
 import { float, mrt, vec4 } from 'three/tsl';
 import type { ReadbackView } from './types.js';
 import { hdrTarget } from './targets.js';
+import { BUILT_FACTS } from '../facts.js';
 
 /** Helpers shared by the material builders: coverage-aware draws and channel views of the lit material. */
 
@@ -85,10 +86,10 @@ export function deviceLimitFacts(renderer: THREE.WebGPURenderer): Record<string,
   const limits = (renderer.backend as unknown as { device?: GPUDevice }).device?.limits;
   if (!limits) return {};
   return {
-    'built.limit.max-sampled-textures-per-shader-stage': limits.maxSampledTexturesPerShaderStage,
-    'built.limit.max-samplers-per-shader-stage': limits.maxSamplersPerShaderStage,
-    'built.limit.max-storage-textures-per-shader-stage': limits.maxStorageTexturesPerShaderStage,
-    'built.limit.max-color-attachment-bytes-per-sample': limits.maxColorAttachmentBytesPerSample,
+    [BUILT_FACTS.limitMaxSampledTexturesPerShaderStage]: limits.maxSampledTexturesPerShaderStage,
+    [BUILT_FACTS.limitMaxSamplersPerShaderStage]: limits.maxSamplersPerShaderStage,
+    [BUILT_FACTS.limitMaxStorageTexturesPerShaderStage]: limits.maxStorageTexturesPerShaderStage,
+    [BUILT_FACTS.limitMaxColorAttachmentBytesPerSample]: limits.maxColorAttachmentBytesPerSample,
     'built.limit.max-color-attachments': limits.maxColorAttachments,
   };
 }

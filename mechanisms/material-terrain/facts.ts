@@ -1,0 +1,5 @@
+/** Facts the material-terrain page reads from its built objects, under the keys its metrics read them by. */
+export const MATERIAL_TERRAIN_FACTS = {
+  fieldVersion: 'built.field-version',
+  waterRestElevationM: 'built.water-rest-elevation-m',
+} as const;
