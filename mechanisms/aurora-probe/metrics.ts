@@ -1,5 +1,5 @@
 import { lumaOf, maxAbsDifference, rowMeans, wrapSeam } from '../../server/image/bands.js';
-import { HORIZON_BAND_DEG } from '../aurora-slab/metrics.js';
+import { auroraPassMetrics, HORIZON_BAND_DEG } from '../aurora-slab/metrics.js';
 import { primaryFacts, primaryView, seedValues, type MetricInputs, type MetricSet } from '../shared/metric-set.js';
 import { AURORA_PROBE_FACTS } from './facts.js';
 
@@ -7,6 +7,7 @@ import { AURORA_PROBE_FACTS } from './facts.js';
 export function auroraProbeMetrics(inputs: MetricInputs, out: MetricSet): void {
   const g = inputs.manifest.graph;
   if (g.kind !== 'aurora-probe') return;
+  auroraPassMetrics(inputs, out);
   const facts = primaryFacts(inputs);
   const probe = primaryView(inputs, 'probe');
   const later = primaryView(inputs, 'probe-later');

@@ -14,11 +14,11 @@ export function auroraSlabMetrics(inputs: MetricInputs, out: MetricSet): void {
   if (inputs.manifest.graph.kind !== 'aurora-slab') return;
   stepMetrics(inputs, out);
   geometryMetrics(inputs, out);
-  passMetrics(inputs, out);
+  auroraPassMetrics(inputs, out);
 }
 
-/** The curtain's pass: additive, depth test and depth write off, from the GPU pipeline it was drawn with. */
-function passMetrics(inputs: MetricInputs, out: MetricSet): void {
+/** The curtain's pass (screen or probe material): additive, depth test and depth write off, from the GPU pipeline it was drawn with. */
+export function auroraPassMetrics(inputs: MetricInputs, out: MetricSet): void {
   const f = primaryFacts(inputs);
   const n = f['drawn.aurora.passes'] ?? 0;
   const bad = pipelineViolations(f, 'drawn.aurora', n, [['blend-additive', is(1)], ['depth-write', is(0)], ['depth-test', is(0)]]);

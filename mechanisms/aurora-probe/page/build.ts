@@ -4,6 +4,7 @@ import { AURORA, hash2, marchEmission, slabBounds } from '../../aurora-slab/page
 import { boundsFacts } from '../../aurora-slab/page/build.js';
 import type { ArmBuilder, ReadbackView } from '../../shared/page/types.js';
 import { describeTarget, hdrTarget } from '../../shared/page/targets.js';
+import { recordingPipelinesOnFirstDraw, watchPipelines } from '../../shared/page/drawn-objects.js';
 import { AURORA_PROBE_FACTS } from '../facts.js';
 
 /** Seed probe contract: four supersample offsets (texels) and the elevation span in radians. */
@@ -16,6 +17,7 @@ export const PROBE_ELEVATION_SPAN = 1.5407;
  * Rows: v = 1 at the top (readback row 0), v = 0 at the horizon.
  */
 export const buildAuroraProbe: ArmBuilder<'aurora-probe'> = (renderer, arm) => {
+  watchPipelines(renderer);
   const { graph, width, height } = arm;
   const steps = uniform(graph.steps, 'int');
   const fieldTime = uniform(graph.timeSeconds);
@@ -45,6 +47,9 @@ export const buildAuroraProbe: ArmBuilder<'aurora-probe'> = (renderer, arm) => {
   material.fragmentNode = probe();
   material.depthTest = false;
   material.depthWrite = false;
+  // Emission added over whatever the probe holds (seed: additive, depth test and write off).
+  material.transparent = true;
+  material.blending = THREE.AdditiveBlending;
   const quad = new THREE.QuadMesh(material);
   const now = hdrTarget(width, height, 'aurora-probe');
   const later = hdrTarget(width, height, 'aurora-probe-later');
@@ -53,24 +58,26 @@ export const buildAuroraProbe: ArmBuilder<'aurora-probe'> = (renderer, arm) => {
     renderer.setRenderTarget(target);
     quad.render(renderer);
   };
+  const pipelineState: Record<string, number> = {};
+  const drawNow = recordingPipelinesOnFirstDraw(renderer, drawAt(now, graph.timeSeconds), 'drawn.aurora', pipelineState);
   const views: ReadbackView[] = [
-    { name: 'probe', role: 'final-hdr', target: now, texelType: 'float16', draw: drawAt(now, graph.timeSeconds) },
+    { name: 'probe', role: 'final-hdr', target: now, texelType: 'float16', draw: drawNow },
     { name: 'probe-later', role: 'probe.later-frame-clock', target: later, texelType: 'float16', draw: drawAt(later, graph.timeSeconds + graph.laterSeconds) },
   ];
   const { lower, upper } = slabBounds(graph.footprint);
   return {
-    draw: drawAt(now, graph.timeSeconds),
+    draw: drawNow,
     views,
     passes: () => [{ name: 'aurora-probe', kind: 'fullscreen', attachments: [...describeTarget(now, () => ['output']), ...describeTarget(later, () => ['output'])] }],
     nodeCounts: () => ({}),
-    facts: {
+    facts: Object.assign(pipelineState, {
       'built.aurora-steps': steps.value as number,
       [AURORA_PROBE_FACTS.probeSupersamples]: PROBE_OFFSETS.length,
       [AURORA_PROBE_FACTS.probeElevationSpanRad]: PROBE_ELEVATION_SPAN,
       'built.aurora-observer-y': observerHeight.value as number,
       'built.aurora-origin-advance': AURORA.originAdvance,
       ...boundsFacts(lower, upper),
-    },
+    }),
     dispose() {
       now.dispose();
       later.dispose();

@@ -3,7 +3,7 @@ import { Fn, normalize, screenCoordinate, tan, uniform, vec2, vec3, vec4 } from 
 import { AURORA, hash2, marchEmission, rayOrigin, slabBounds, slabInterval } from './field.js';
 import type { ArmBuilder, ReadbackView } from '../../shared/page/types.js';
 import { describeTarget, hdrTarget } from '../../shared/page/targets.js';
-import { pipelineFacts, recordDraws, watchPipelines } from '../../shared/page/drawn-objects.js';
+import { recordingPipelinesOnFirstDraw, watchPipelines } from '../../shared/page/drawn-objects.js';
 import { BUILT_FACTS } from '../../shared/facts.js';
 
 /**
@@ -66,16 +66,7 @@ export const buildAuroraSlab: ArmBuilder<'aurora-slab'> = (renderer, arm) => {
     main.quad.render(renderer);
   };
   const pipelineState: Record<string, number> = {};
-  let recorded = false;
-  const drawMain = drawAt(hdr, graph.steps);
-  // The first frame records the GPU pipeline state the curtain is drawn with.
-  const drawFirst = () => {
-    if (recorded) return drawMain();
-    recorded = true;
-    const drawn = recordDraws(renderer, drawMain);
-    pipelineState['drawn.aurora.passes'] = drawn.length;
-    drawn.forEach((d, k) => d.pipeline && pipelineFacts(`drawn.aurora.pass-${k}`, d.pipeline, pipelineState));
-  };
+  const drawFirst = recordingPipelinesOnFirstDraw(renderer, drawAt(hdr, graph.steps), 'drawn.aurora', pipelineState);
 
   const stepViews: ReadbackView[] = graph.referenceSteps.map((n) => {
     const target = hdrTarget(width, height, `aurora-hdr-steps-${n}`);

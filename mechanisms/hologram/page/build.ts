@@ -3,7 +3,7 @@ import { uniform } from 'three/tsl';
 import { shellMaterial, type HandoverUniforms, type ShellOptions } from './material.js';
 import type { ArmBuilder, ReadbackView } from '../../shared/page/types.js';
 import { describeTarget, hdrTarget } from '../../shared/page/targets.js';
-import { pipelineFacts, recordDraws, watchPipelines } from '../../shared/page/drawn-objects.js';
+import { recordingPipelinesOnFirstDraw, watchPipelines } from '../../shared/page/drawn-objects.js';
 import { HOLOGRAM_FACTS } from '../facts.js';
 import { BUILT_FACTS } from '../../shared/facts.js';
 
@@ -107,7 +107,6 @@ export const buildHologram: ArmBuilder<'hologram'> = (renderer, arm) => {
   const view = (name: string, role: string, scene: THREE.Scene): ReadbackView => {
     const target = hdrTarget(width, height, `hologram-${name}`);
     targets.push(target);
-    let first = name === 'hdr';
     const render = () => {
       // Cleared to transparent black so alpha marks coverage; the renderer's clear state is restored.
       const colour = renderer.getClearColor(new THREE.Color());
@@ -118,13 +117,7 @@ export const buildHologram: ArmBuilder<'hologram'> = (renderer, arm) => {
       renderer.setClearColor(colour, alpha);
     };
     // The shells' pass state as the GPU pipelines of the handover frame's render objects hold it.
-    const draw = () => {
-      if (!first) return render();
-      first = false;
-      const drawn = recordDraws(renderer, render);
-      facts['drawn.hologram-shell.passes'] = drawn.length;
-      drawn.forEach((d, k) => d.pipeline && pipelineFacts(`drawn.hologram-shell.pass-${k}`, d.pipeline, facts));
-    };
+    const draw = name === 'hdr' ? recordingPipelinesOnFirstDraw(renderer, render, 'drawn.hologram-shell', facts) : render;
     return { name, role, target, texelType: 'float16', draw };
   };
   const views: ReadbackView[] = [

@@ -107,3 +107,18 @@ export function pipelineFacts(prefix: string, p: PipelineState, facts: Record<st
   // Additive: the destination kept whole and the source added (three's AdditiveBlending: src-alpha or one, one, add).
   facts[`${prefix}.blend-additive`] = c && c.dstFactor === 'one' && (c.srcFactor === 'src-alpha' || c.srcFactor === 'one') && (c.operation ?? 'add') === 'add' ? 1 : 0;
 }
+
+/**
+ * `draw`, whose first call also records the pipeline state of every render object it draws as
+ * `<prefix>.passes` and `<prefix>.pass-<k>.*` facts.
+ */
+export function recordingPipelinesOnFirstDraw(renderer: THREE.WebGPURenderer, draw: () => void, prefix: string, facts: Record<string, number>): () => void {
+  let recorded = false;
+  return () => {
+    if (recorded) return draw();
+    recorded = true;
+    const drawn = recordDraws(renderer, draw);
+    facts[`${prefix}.passes`] = drawn.length;
+    drawn.forEach((d, k) => d.pipeline && pipelineFacts(`${prefix}.pass-${k}`, d.pipeline, facts));
+  };
+}
