@@ -1,3 +1,5 @@
+import type { AoHistoryEvent } from './manifest.js';
+
 /**
  * What the GTAO page's probe views encode, shared by the page that writes them and the mechanism
  * that reads them. The `geometry` view holds, per pixel: R = surface region (below), G = world
@@ -42,3 +44,14 @@ export const AO_VIEW = {
  */
 export const AO_UI = { period: 8, rows: 2, color: [0.9, 0.2, 0.6] } as const;
 export const isUiRow = (y: number) => y % AO_UI.period < AO_UI.rows;
+
+/**
+ * The readbacks and built facts of one history event of a temporal graph: the first frame after the
+ * event, the same state drawn by a TRAANode that never drew, the visibility after the event (at the
+ * GTAO rotation phase of the `visibility` view), and the ids of the output nodes that drew the
+ * history and the first frame after it. The camera cut keeps its original names.
+ */
+export function historyKeys(e: AoHistoryEvent) {
+  if (e === 'camera-cut') return { after: AO_VIEW.afterCut, fresh: AO_VIEW.freshAtCut, visibilityAfter: 'visibility-after-cut', historyNode: 'built.traa-history-node-id', afterNode: 'built.traa-after-cut-node-id' };
+  return { after: `hdr-after-${e}`, fresh: `hdr-fresh-${e}`, visibilityAfter: `visibility-after-${e}`, historyNode: `built.history.${e}.history-node-id`, afterNode: `built.history.${e}.after-node-id` };
+}

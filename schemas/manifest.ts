@@ -36,6 +36,16 @@ export const MaterialPlateGraph = z.strictObject({
   ...MATERIAL_PLATE_OPTIONS,
 });
 
+/**
+ * A discontinuity under a temporal AO graph: a `camera-cut`; changed `geometry` (an occluder moved),
+ * `deformation` (its vertices sheared) or `coverage` (an occluder hidden); an `ao-parameter` change
+ * (radius, thickness); a `quality` migration (GTAO resolution scale); an uncompensated `rebase`
+ * (content moved, camera not); a world `scale` change (AO distances converted); and the radiance-only
+ * changes `direct-light` (the sun dimmed, as a shadow does) and `emissive` (an occluder starts to glow).
+ */
+export const AoHistoryEvent = z.enum(['camera-cut', 'geometry', 'deformation', 'coverage', 'ao-parameter', 'quality', 'rebase', 'scale', 'direct-light', 'emissive']);
+export type AoHistoryEvent = z.infer<typeof AoHistoryEvent>;
+
 export const GtaoGraph = z.strictObject({
   kind: z.literal('gtao'),
   /**
@@ -77,8 +87,13 @@ export const GtaoGraph = z.strictObject({
    * `rotation-only` is the known mistake of rotating the pattern without TRAA.
    */
   temporal: z.enum(['off', 'traa', 'rotation-only']).default('off'),
-  /** On a camera cut: `rebuild` the TRAA node and output graph (the seed's rule), or the mistake of keeping its history. */
+  /**
+   * At each history event: `rebuild` the TRAA node and output graph (the seed's rule: TRAANode has
+   * no public reset and no radiance-reactive mask), or the mistake of keeping its history.
+   */
   cameraCut: z.enum(['none', 'rebuild', 'keep-history']).default('none'),
+  /** The discontinuities drawn after accumulated history, each answered by `cameraCut` (see AoHistoryEvent). */
+  historyEvents: z.array(AoHistoryEvent).min(1).max(AoHistoryEvent.options.length).refine((xs) => new Set(xs).size === xs.length, 'history events must be unique').default(['camera-cut']),
   /**
    * How far the production graph is drawn: the complete `lit` image; only the AO `visibility`
    * (scene pass -> GTAO -> reconstruction, shown fullscreen, no second lit pass); or only the

@@ -1,10 +1,11 @@
-import { AO_VIEW } from '../../schemas/gtao-probe.js';
-import { luminancePlane, maskWhere, relativeChange } from '../image/ao-measures.js';
+import { AO_VIEW, historyKeys } from '../../schemas/gtao-probe.js';
+import type { AoHistoryEvent } from '../../schemas/manifest.js';
+import { channelPlane, luminancePlane, maskWhere, meanAbsDifference, relativeChange } from '../image/ao-measures.js';
 import { primaryFacts, type MetricInputs, type MetricSet } from './metric-set.js';
 
 /**
  * Temporal AO: a live TRAA resolve (a TRAANode in the output graph that sized its resolve target
- * to the beauty pass), and no trail on the first frame after a camera cut.
+ * to the beauty pass), and per history event a TRAA rebuild and no trail on the first frame after it.
  */
 export function gtaoTemporalMetrics(inputs: MetricInputs, out: MetricSet): void {
   const graph = inputs.manifest.graph;
@@ -16,18 +17,42 @@ export function gtaoTemporalMetrics(inputs: MetricInputs, out: MetricSet): void 
   out.put('ao.traa-live', traaNodes > 0 && resolved ? 1 : 0, 'graphs', 'Measured', `${traaNodes} TRAANode in arm ${inputs.primary}'s output graph; its resolve target ${resolved ? 'was' : 'was not'} sized to the beauty pass after a drawn frame`);
 
   if (graph.cameraCut === 'none') return;
+  for (const e of graph.historyEvents) historyEventMetrics(inputs, e, graph.cameraCut, out);
+}
+
+/** The metric names of one history event; the camera cut keeps its original ones. */
+export function historyMetrics(e: AoHistoryEvent) {
+  if (e === 'camera-cut') return { reset: 'ao.traa-rebuilt-at-cut', trail: 'ao.camera-cut-trail', visibility: 'ao.camera-cut-visibility-change' };
+  return { reset: `ao.history.${e}.reset`, trail: `ao.history.${e}.trail`, visibility: `ao.history.${e}.visibility-change` };
+}
+
+/**
+ * One history event: whether the output node that drew the first frame after it is not the one
+ * that drew the history (TRAA replaced), the trail (that frame against a TRAANode that never drew,
+ * same state, jitter and rotation phase), and the change of the scalar visibility it makes.
+ */
+function historyEventMetrics(inputs: MetricInputs, e: AoHistoryEvent, policy: string, out: MetricSet): void {
+  const facts = primaryFacts(inputs);
+  const keys = historyKeys(e);
+  const names = historyMetrics(e);
+  const arm = inputs.primary;
   const created = facts['built.traa-nodes-created'] ?? 0;
-  const before = facts['built.traa-history-node-id'];
-  const afterId = facts['built.traa-after-cut-node-id'];
-  if (before === undefined || afterId === undefined) out.missing('ao.traa-rebuilt-at-cut', 'the page did not report the output nodes around the cut');
-  else out.put('ao.traa-rebuilt-at-cut', before !== afterId ? 1 : 0, 'rebuilds', 'Measured', `1 when the RenderPipeline output node that drew the first frame after the cut (node id ${afterId}) is not the one that drew the history before it (node id ${before}), read from arm ${inputs.primary}'s pipeline; ${created} TRAANode(s) created in all`);
-  const after = inputs.targets.get(`${inputs.primary}.${AO_VIEW.afterCut}`);
-  const fresh = inputs.targets.get(`${inputs.primary}.${AO_VIEW.freshAtCut}`);
-  if (!after || !fresh) {
-    out.missing('ao.camera-cut-trail', `readback ${inputs.primary}.${after ? AO_VIEW.freshAtCut : AO_VIEW.afterCut} missing`);
-    return;
+  const before = facts[keys.historyNode];
+  const afterId = facts[keys.afterNode];
+  if (before === undefined || afterId === undefined) out.missing(names.reset, `the page did not report the output nodes around the ${e} event`);
+  else out.put(names.reset, before !== afterId ? 1 : 0, 'rebuilds', 'Measured', `1 when the RenderPipeline output node that drew the first frame after the ${e} event (node id ${afterId}) is not the one that drew the history before it (node id ${before}), read from arm ${arm}'s pipeline; ${created} TRAANode(s) created in all`);
+  const after = inputs.targets.get(`${arm}.${keys.after}`);
+  const fresh = inputs.targets.get(`${arm}.${keys.fresh}`);
+  if (!after || !fresh) out.missing(names.trail, `readback ${arm}.${after ? keys.fresh : keys.after} missing`);
+  else {
+    const y = luminancePlane(fresh);
+    out.put(names.trail, relativeChange(luminancePlane(after), y, maskWhere(y, () => true)), 'relative', 'Measured', `sum |Y(first TRAA frame after the ${e} event) - Y(the same state drawn with no temporal state)| / sum Y over all ${y.values.length} pixels, the reference a TRAANode that never drew, at the same jitter and GTAO rotation phase (cameraCut '${policy}'), arm ${arm}, ${inputs.adapter}`);
   }
-  const y = luminancePlane(fresh);
-  const all = maskWhere(y, () => true);
-  out.put('ao.camera-cut-trail', relativeChange(luminancePlane(after), y, all), 'relative', 'Measured', `sum |Y(first TRAA frame after the cut) - Y(the cut pose drawn with no temporal state)| / sum Y over all ${y.values.length} pixels, the reference a TRAANode that never drew, at the same pose and jitter phase (cameraCut '${graph.cameraCut}'), arm ${inputs.primary}, ${inputs.adapter}`);
+  const v0 = inputs.targets.get(`${arm}.${AO_VIEW.visibility}`);
+  const v1 = inputs.targets.get(`${arm}.${keys.visibilityAfter}`);
+  if (!v0 || !v1) out.missing(names.visibility, `readback ${arm}.${v0 ? keys.visibilityAfter : AO_VIEW.visibility} missing`);
+  else {
+    const p0 = channelPlane(v0, 0);
+    out.put(names.visibility, meanAbsDifference(channelPlane(v1, 0), p0, maskWhere(p0, () => true)), 'visibility', 'Measured', `mean |V(after the ${e} event) - V| over all ${p0.values.length} pixels of arm ${arm}, both drawn at the same GTAO rotation phase, ${inputs.adapter}`);
+  }
 }

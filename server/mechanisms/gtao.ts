@@ -7,6 +7,7 @@ import { gtaoReconstructionMetrics } from './gtao-reconstruction.js';
 import { gtaoShaderMetrics } from './gtao-shaders.js';
 import { gtaoTraversalMetrics } from './gtao-traversals.js';
 import { gtaoTemporalMetrics } from './gtao-temporal.js';
+import { gtaoWorldScaleMetrics } from './gtao-world-scale.js';
 import type { MetricInputs, MetricSet } from './metric-set.js';
 
 /** Every GTAO claim group: derived vs built, placement, reconstruction, temporal, accuracy. */
@@ -18,6 +19,7 @@ export function gtaoMetrics(inputs: MetricInputs, out: MetricSet): void {
   gtaoAccuracyMetrics(inputs, out);
   gtaoShaderMetrics(inputs, out);
   gtaoPhysicsMetrics(inputs, out);
+  gtaoWorldScaleMetrics(inputs, out);
   gtaoDisplayMetrics(inputs, out);
   gtaoTraversalMetrics(inputs, out);
 }

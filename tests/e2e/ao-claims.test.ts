@@ -17,7 +17,8 @@ const BUILT_ELSEWHERE = new Set([
   'gtao-tier-full {"denoisePlacement":"inline"} denoise-materialised-once',
   'gtao-ao-off {"aoBypass":"zero-strength"} no-unneeded-attachments',
 ]);
-const keyOf = (b: BrokenVariant) => `${b.workload} ${JSON.stringify(b.graph)}${b.features ? ` [${b.features.join(',')}]` : ''} ${b.gate}`;
+const variantOf = (b: BrokenVariant) => `${b.workload} ${JSON.stringify(b.graph)}${b.features ? ` [${b.features.join(',')}]` : ''}`;
+const keyOf = (b: BrokenVariant) => `${variantOf(b)} ${b.gate}`;
 
 const ao = (await loadLedgers()).find((l) => l.skill === 'threejs-ambient-contact-shading')!;
 const variants = [...new Map(ao.claims.flatMap((c) => (c.status === 'gated' && c.brokenVariant ? [[keyOf(c.brokenVariant), { claim: c.id, ...c.brokenVariant }] as const] : []))).values()].filter((b) => !BUILT_ELSEWHERE.has(keyOf(b)));
@@ -37,6 +38,8 @@ describe('AO claims ledger: each broken variant fails the gate that answers its 
   let runtime: RenderRuntime;
   let out: string;
   const shipped = new Map<string, Promise<GateResult[]>>();
+  // One render per broken manifest, however many claims name its gates.
+  const broken = new Map<string, Promise<GateResult[]>>();
   const gatesOf = async (m: WorkloadManifest) => (await runWorkload(runtime, m, out)).gates;
   const verdict = (gates: GateResult[], id: string) => {
     const g = gates.find((x) => x.id === id);
@@ -60,7 +63,9 @@ describe('AO claims ledger: each broken variant fails the gate that answers its 
     it(`${b.claim}: ${b.workload} ${JSON.stringify(b.graph)}${b.features ? ` features [${b.features.join(', ')}]` : ''} fails ${b.gate}`, async () => {
       if (!shipped.has(b.workload)) shipped.set(b.workload, manifestOf(b.workload).then(gatesOf));
       expect(verdict(await shipped.get(b.workload)!, b.gate)).toMatch(/^PASS/);
-      expect(verdict(await gatesOf(await manifestOf(b.workload, b)), b.gate)).toMatch(/^FAIL/);
+      const change = variantOf(b);
+      if (!broken.has(change)) broken.set(change, manifestOf(b.workload, b).then(gatesOf));
+      expect(verdict(await broken.get(change)!, b.gate)).toMatch(/^FAIL/);
     }, 120_000);
   }
 });

@@ -4,12 +4,14 @@
  * objects), the real metric code runs on a perturbed input and the manifest's own gate must FAIL.
  * The unit input-falsifiers test runs every (gate, falsifier) pair the listing assigns.
  */
-import { devicePixelSize, type GateSpec, type WorkloadManifest } from '../../schemas/manifest.js';
+import { historyKeys } from '../../schemas/gtao-probe.js';
+import { AoHistoryEvent, devicePixelSize, type GateSpec, type WorkloadManifest } from '../../schemas/manifest.js';
 import type { PageArm } from '../../schemas/page-protocol.js';
 import { compareInterval } from '../../server/gates/evaluate-gates.js';
 import { scanValues } from '../../server/image/readback.js';
 import { mechanismOf, readbackMetrics } from '../../server/mechanisms/compute-metrics.js';
 import type { DecodedTarget } from '../../server/mechanisms/decoded-target.js';
+import { historyMetrics } from '../../server/mechanisms/gtao-temporal.js';
 import { MetricSet } from '../../server/mechanisms/metric-set.js';
 import { pipelineMetrics } from '../../server/mechanisms/pipeline-metrics.js';
 import { sweepMetrics } from '../../server/mechanisms/sweep-metrics.js';
@@ -175,6 +177,13 @@ const BUILT_FACTS: Record<string, (m: WorkloadManifest, g: GateSpec) => Built> =
   'graph.output-transforms': () => ({ facts: { 'built.output-transforms': 2 } }),
   'wgsl.denoise-depth-reads-per-pixel': () => ({ facts: { 'built.wgsl.denoise-depth-reads': 34 } }),
   'derived.normal-mrt-bytes-ratio': (m) => ({ passes: [{ name: 'ao-prepass', kind: 'scene', attachments: [attachment('normal', 'RGBAFormat', 'UnsignedByteType', ...size(m))] }] }),
+  // Each history event: the output node that drew the first frame after it is the one that drew the history.
+  ...Object.fromEntries(
+    AoHistoryEvent.options.filter((e) => e !== 'camera-cut').map((e) => {
+      const keys = historyKeys(e);
+      return [historyMetrics(e).reset, (): Built => ({ nodeCounts: { TRAANode: 1 }, facts: { 'built.traa-resolved': 1, [keys.historyNode]: 41, [keys.afterNode]: 41 } })];
+    }),
+  ),
 };
 
 const attachment = (name: string, format: string, type: string, width: number, height: number) => ({ name, format, type, width, height, neededBy: ['output'] });

@@ -1,7 +1,8 @@
 import * as THREE from 'three/webgpu';
 import { builtinAOContext, mrt, output, pass, velocity } from 'three/tsl';
 import TRAANode, { traa } from 'three/addons/tsl/display/TRAANode.js';
-import { AO_VIEW } from '../../../schemas/gtao-probe.js';
+import { AO_VIEW, historyKeys } from '../../../schemas/gtao-probe.js';
+import { applyHistoryEvent } from './gtao-history.js';
 import type { ArmBuilder, PassDescription } from './types.js';
 import { describeTarget, hdrTarget, scenePass } from './targets.js';
 import { aoChain, countNodes, pixelWorldSize } from './gtao-chain.js';
@@ -15,8 +16,9 @@ const HISTORY_FRAMES = 4;
 /**
  * Temporal GTAO: useTemporalFiltering only rotates the pattern; a TRAANode over the final HDR
  * beauty (with velocity) supplies history. `rotation-only` is the mistake of rotating without it.
- * A camera cut either replaces and disposes the TRAA node and the output graph (the seed's rule:
- * TRAANode has no public reset) or keeps its history (the mistake).
+ * Each history event (a camera cut, changed geometry, parameters, quality, scale or radiance) either
+ * replaces and disposes the TRAA node and the output graph (the seed's rule: TRAANode has no public
+ * reset and no radiance-reactive mask) or keeps its history (the mistake).
  */
 export const buildGtaoTemporal: ArmBuilder<'gtao'> = (renderer, arm) => {
   const { graph, width, height } = arm;
@@ -56,60 +58,73 @@ export const buildGtaoTemporal: ArmBuilder<'gtao'> = (renderer, arm) => {
     pipeline.outputNode = traaNode;
     pipeline.needsUpdate = true;
   };
-  const home = { position: camera.position.clone(), quaternion: camera.quaternion.clone() };
-  const pose = (to: 'home' | 'cut') => {
-    if (to === 'home') {
-      camera.position.copy(home.position);
-      camera.quaternion.copy(home.quaternion);
-    } else {
-      camera.position.copy(s.cutPose.position);
-      camera.lookAt(s.cutPose.target);
-    }
-    camera.updateMatrixWorld(true);
+  const frameId = () => (renderer as unknown as { _nodes: { nodeFrame: { frameId: number } } })._nodes.nodeFrame.frameId;
+  /** GTAO rotates its pattern with frameId % 6: the phase the `visibility` view was drawn at. */
+  let visibilityPhase = 0;
+  const ROTATIONS = 6;
+  /** Advance node frames so the next draw renders at this rotation phase. */
+  const atPhase = (phase: number) => {
+    while ((frameId() + 1) % ROTATIONS !== phase) nextFrame(renderer);
   };
-
   const views: OwnedView[] = [];
   if (chain) {
-    views.push(scalarView(renderer, AO_VIEW.visibility, 'ao-visibility', chain.screenVisibility, width, height));
+    views.push(scalarView(renderer, AO_VIEW.visibility, 'ao-visibility', chain.screenVisibility, width, height, (d) => (d(), (visibilityPhase = frameId() % ROTATIONS))));
     views.push(geometryView(renderer, s, width, height));
   }
   let reference: THREE.RenderPipeline | null = null;
   let freshTraa: TRAANode | null = null;
-  if (withTraa && graph.cameraCut !== 'none') {
-    // The first frame after the cut, against a TRAANode that has never drawn (no history) at the
-    // same pose and the same jitter phase: any difference is history carried across the cut.
-    let jitterAtCut = 0;
-    const jitterOf = (t: TRAANode) => t as unknown as { _jitterIndex: number };
-    views.push(
-      imageView(renderer, AO_VIEW.afterCut, 'final-hdr-after-cut', pipeline, width, height, (d) => {
-        for (let i = 0; i < HISTORY_FRAMES; i++) draw();
-        // Read from the pipeline itself: which output node drew the history, which the first frame after the cut.
-        const historyNode = (pipeline.outputNode as THREE.Node).id;
-        pose('cut');
-        if (graph.cameraCut === 'rebuild') replaceTraa();
-        jitterAtCut = jitterOf(traaNode!)._jitterIndex;
-        d();
-        facts['built.traa-history-node-id'] = historyNode;
-        facts['built.traa-after-cut-node-id'] = (pipeline.outputNode as THREE.Node).id;
-        pose('home');
-        if (graph.cameraCut === 'rebuild') replaceTraa();
-      }),
-    );
+  const events = withTraa && graph.cameraCut !== 'none' ? graph.historyEvents : [];
+  if (events.length > 0) {
     const ref = new THREE.RenderPipeline(renderer);
     ref.outputColorTransform = false;
     reference = ref;
-    views.push(
-      imageView(renderer, AO_VIEW.freshAtCut, 'final-hdr-fresh-at-cut', ref, width, height, (d) => {
-        freshTraa?.dispose();
-        freshTraa = makeTraa();
-        jitterOf(freshTraa)._jitterIndex = jitterAtCut;
-        ref.outputNode = freshTraa;
-        ref.needsUpdate = true;
-        pose('cut');
-        d();
-        pose('home');
-      }),
-    );
+    const jitterOf = (t: TRAANode) => t as unknown as { _jitterIndex: number };
+    for (const e of events) {
+      const keys = historyKeys(e);
+      // The first frame after the event, against a TRAANode that has never drawn (no history) in
+      // the same state and the same jitter phase: any difference is history carried across it.
+      let jitterAtEvent = 0;
+      let phaseAtEvent = 0;
+      views.push(
+        imageView(renderer, keys.after, `final-hdr-after-${e}`, pipeline, width, height, (d) => {
+          for (let i = 0; i < HISTORY_FRAMES; i++) draw();
+          // Read from the pipeline itself: which output node drew the history, which the first frame after the event.
+          const historyNode = (pipeline.outputNode as THREE.Node).id;
+          const undo = applyHistoryEvent(e, s, chain);
+          if (graph.cameraCut === 'rebuild') replaceTraa();
+          jitterAtEvent = jitterOf(traaNode!)._jitterIndex;
+          d();
+          phaseAtEvent = frameId() % ROTATIONS;
+          facts[keys.historyNode] = historyNode;
+          facts[keys.afterNode] = (pipeline.outputNode as THREE.Node).id;
+          undo();
+          if (graph.cameraCut === 'rebuild') replaceTraa();
+        }),
+      );
+      views.push(
+        imageView(renderer, keys.fresh, `final-hdr-fresh-${e}`, ref, width, height, (d) => {
+          freshTraa?.dispose();
+          freshTraa = makeTraa();
+          jitterOf(freshTraa)._jitterIndex = jitterAtEvent;
+          ref.outputNode = freshTraa;
+          ref.needsUpdate = true;
+          atPhase(phaseAtEvent);
+          const undo = applyHistoryEvent(e, s, chain);
+          d();
+          undo();
+        }),
+      );
+      if (chain) {
+        views.push(
+          scalarView(renderer, keys.visibilityAfter, `ao-visibility-after-${e}`, chain.screenVisibility, width, height, (d) => {
+            atPhase(visibilityPhase);
+            const undo = applyHistoryEvent(e, s, chain);
+            d();
+            undo();
+          }),
+        );
+      }
+    }
   }
 
   const passes = (): PassDescription[] => {
