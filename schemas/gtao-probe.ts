@@ -36,12 +36,17 @@ export const AO_VIEW = {
   /** With a display output: the lit HDR frame before the output transform (the `hdr` view is then display-referred). */
   litHdr: 'lit-hdr',
   freshAtCut: 'hdr-fresh-at-cut',
+  /** With the `screen-edge` camera: the visibility with the window moved right by half its width (the box out of view). */
+  visibilityEdge: 'visibility-edge',
 } as const;
 
 /**
  * The UI overlay of a display output: opaque rows of constant colour, `rows` of every `period`
  * device-pixel rows counted from the top, so the overlay crosses occluded and open pixels alike.
  */
+/** The `screen-edge` camera: the plane x of the box's right face (metres) the eye stands in, and the wall's front face z. */
+export const AO_EDGE = { planeX: 0.9, wallFrontZ: -1 } as const;
+
 export const AO_UI = { period: 8, rows: 2, color: [0.9, 0.2, 0.6] } as const;
 export const isUiRow = (y: number) => y % AO_UI.period < AO_UI.rows;
 

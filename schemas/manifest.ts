@@ -65,8 +65,13 @@ export const GtaoGraph = z.strictObject({
    */
   radiusPixels: real(0.001, 1000).optional(),
   thickness: real(0.01, 10),
-  /** Camera path: the scene's `three-quarter` view or a `grazing` view a few degrees above the receiver. */
-  camera: z.enum(['three-quarter', 'grazing']).default('three-quarter'),
+  /**
+   * Camera path: the scene's `three-quarter` view, a `grazing` view a few degrees above the
+   * receiver, or `screen-edge`: the eye in the plane of the box's right face, the frame a window of
+   * a view twice as wide, centred (the box's face on the middle column); the `visibility-edge` probe
+   * moves the window right by half its width, so the box leaves the view and its contact lies on the left edge.
+   */
+  camera: z.enum(['three-quarter', 'grazing', 'screen-edge']).default('three-quarter'),
   /** Camera near/far planes (the page refuses near >= far). */
   near: real(1e-4, 10).default(0.1),
   far: real(1, 1e6).default(50),
@@ -113,6 +118,11 @@ export const GtaoGraph = z.strictObject({
    * first decision row: a static aoMap on every material and one forward scene render.
    */
   occlusion: z.enum(['screen', 'authored-map']).default('screen'),
+  /**
+   * Transparent materials, which builtinAOContext() skips: `none` (they get no screen AO), or the
+   * authored policy `screen-ao-node`: their own material aoNode samples the visibility with screenUV.
+   */
+  transparentPolicy: z.enum(['none', 'screen-ao-node']).default('none'),
   /** `once` (the seed's single tone-map/output owner) or the mistake of the pipeline transforming the displayed frame `twice`. */
   outputTransform: z.enum(['once', 'twice']).default('once'),
   /** ... visibility read through each mesh's uv() instead of screenUV, ... */

@@ -17,6 +17,9 @@ export function gtaoDerivedMetrics(inputs: MetricInputs, out: MetricSet): void {
   if (samples === undefined) out.missing('derived.gtao-taps-per-pixel', `arm ${inputs.primary} built no GTAONode`);
   else out.put('derived.gtao-taps-per-pixel', gtaoTapsPerPixel(samples), 'depth taps / AO pixel', 'Derived', `2 * D * S, D = samples < 30 ? 3 : 5, S = floor((samples + D - 1) / D), with the built GTAONode's samples uniform ${samples}`);
 
+  const defaultScale = facts['built.gtao-default-resolution-scale'];
+  if (defaultScale !== undefined) out.put('derived.gtao-default-resolution-scale', defaultScale, 'scale', 'Derived', `GTAONode.resolutionScale of the node ao() constructed in arm ${inputs.primary}, read before the graph assigned its own (${facts['built.gtao-resolution-scale']})`);
+
   const { width: W, height: H } = devicePixelSize(inputs.manifest);
   const attachment = (pass: string, name?: string) => arm?.passes.find((p) => p.name === pass)?.attachments.find((a) => name === undefined || a.name === name);
 

@@ -4,6 +4,7 @@ import { gtaoDisplayMetrics } from './gtao-display.js';
 import { gtaoPhysicsMetrics } from './gtao-physics.js';
 import { gtaoPlacementMetrics } from './gtao-placement.js';
 import { gtaoReconstructionMetrics } from './gtao-reconstruction.js';
+import { gtaoScreenEdgeMetrics } from './gtao-screen-edge.js';
 import { gtaoShaderMetrics } from './gtao-shaders.js';
 import { gtaoTraversalMetrics } from './gtao-traversals.js';
 import { gtaoTemporalMetrics } from './gtao-temporal.js';
@@ -21,5 +22,6 @@ export function gtaoMetrics(inputs: MetricInputs, out: MetricSet): void {
   gtaoPhysicsMetrics(inputs, out);
   gtaoWorldScaleMetrics(inputs, out);
   gtaoDisplayMetrics(inputs, out);
+  gtaoScreenEdgeMetrics(inputs, out);
   gtaoTraversalMetrics(inputs, out);
 }

@@ -175,6 +175,7 @@ const BUILT_FACTS: Record<string, (m: WorkloadManifest, g: GateSpec) => Built> =
   'graph.scene-traversals': (_m, g) => ({ facts: { 'built.scene-traversals': Math.round(violating(g)) } }),
   'graph.no-ao.scene-traversals': (_m, g) => ({ others: [arm({ name: 'no-ao', facts: { 'built.scene-traversals': Math.round(violating(g)) } })] }),
   'graph.output-transforms': () => ({ facts: { 'built.output-transforms': 2 } }),
+  'derived.gtao-default-resolution-scale': () => ({ facts: { 'built.gtao-default-resolution-scale': 0.5 } }),
   'wgsl.denoise-depth-reads-per-pixel': () => ({ facts: { 'built.wgsl.denoise-depth-reads': 34 } }),
   'derived.normal-mrt-bytes-ratio': (m) => ({ passes: [{ name: 'ao-prepass', kind: 'scene', attachments: [attachment('normal', 'RGBAFormat', 'UnsignedByteType', ...size(m))] }] }),
   // Each history event: the output node that drew the first frame after it is the one that drew the history.

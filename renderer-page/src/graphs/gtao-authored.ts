@@ -3,7 +3,7 @@ import { pass, texture, uv, vec4 } from 'three/tsl';
 import { AO_VIEW } from '../../../schemas/gtao-probe.js';
 import { countNodes } from './gtao-chain.js';
 import { presentScene } from './gtao-physics.js';
-import { buildAoScene } from './gtao-scenes.js';
+import { buildAoScene, setEdgeWindow } from './gtao-scenes.js';
 import { countTraversals } from './gtao-traversals.js';
 import { drawWithMaterials, geometryView, nextFrame, type OwnedView } from './gtao-views.js';
 import { describeTarget, hdrTarget, scenePass } from './targets.js';
@@ -61,7 +61,16 @@ export const buildAuthoredAo: ArmBuilder<'gtao'> = (renderer, arm) => {
   );
 
   const views: OwnedView[] = [geometryView(renderer, s, width, height)];
-  if (withMap) views.push(mapView(renderer, s, aoMap, width, height));
+  if (withMap) views.push(mapView(renderer, s, aoMap, width, height, AO_VIEW.visibility));
+  if (withMap && graph.camera === 'screen-edge') {
+    views.push(
+      mapView(renderer, s, aoMap, width, height, AO_VIEW.visibilityEdge, (d) => {
+        setEdgeWindow(s.camera, width / height, 'edge');
+        d();
+        setEdgeWindow(s.camera, width / height, 'centre');
+      }),
+    );
+  }
   return {
     draw,
     views: [{ name: AO_VIEW.hdr, role: 'final-hdr', target, texelType: 'float16', draw }, ...views],
@@ -79,17 +88,17 @@ export const buildAuthoredAo: ArmBuilder<'gtao'> = (renderer, arm) => {
   };
 };
 
-/** The authored visibility each pixel's material receives (its aoMap at the mesh uv), sky at 1. */
-function mapView(renderer: THREE.WebGPURenderer, s: ReturnType<typeof buildAoScene>, aoMap: THREE.Texture, width: number, height: number): OwnedView {
-  const target = hdrTarget(width, height, AO_VIEW.visibility);
+/** The authored visibility each pixel's material receives (its aoMap at the mesh uv), sky at 1; `around` changes the view for it. */
+function mapView(renderer: THREE.WebGPURenderer, s: ReturnType<typeof buildAoScene>, aoMap: THREE.Texture, width: number, height: number, name: string, around: (draw: () => void) => void = (d) => d()): OwnedView {
+  const target = hdrTarget(width, height, name);
   const material = new THREE.MeshBasicNodeMaterial();
   material.fragmentNode = vec4(texture(aoMap, uv()).rrr, 1);
   return {
-    name: AO_VIEW.visibility,
+    name,
     role: 'ao-visibility',
     target,
     texelType: 'float16',
-    draw: () => drawWithMaterials(renderer, s, target, () => material, 0xffffff, 1),
+    draw: () => around(() => drawWithMaterials(renderer, s, target, () => material, 0xffffff, 1)),
     dispose() {
       target.dispose();
       material.dispose();

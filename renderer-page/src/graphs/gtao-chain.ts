@@ -15,6 +15,8 @@ type Float = THREE.Node<'float'>;
 export interface AoChain {
   prepass: PassNode;
   aoNode: GTAONode;
+  /** GTAONode.resolutionScale as three constructed it, before the graph assigned its own. */
+  defaultResolutionScale: number;
   /** A materialised reconstruction (rtt(denoise)) when there is one. */
   rttNode: THREE.RTTNode | null;
   /** What builtinAOContext (or the final multiply) receives. */
@@ -50,6 +52,7 @@ export function aoChain(scene: THREE.Scene, camera: THREE.Camera, graph: GtaoGra
   // r185 accepts a null normal node (normals reconstructed from depth); @types/three does not say so.
   const normal = (opts.normalMrt ? prepass.getTextureNode('normal') : null) as THREE.TextureNode;
   const aoNode = ao(depth, normal, camera);
+  const defaultResolutionScale = aoNode.resolutionScale;
   aoNode.resolutionScale = graph.resolutionScale;
   aoNode.samples.value = graph.samples;
   // radiusPixels is already in render units: the pixel's world size is measured in the rendered scene.
@@ -92,6 +95,7 @@ export function aoChain(scene: THREE.Scene, camera: THREE.Camera, graph: GtaoGra
   return {
     prepass,
     aoNode,
+    defaultResolutionScale,
     rttNode,
     materialVisibility: withStrength(materialRaw),
     screenVisibility: withStrength(screenRaw),

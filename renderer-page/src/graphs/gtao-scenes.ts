@@ -1,6 +1,6 @@
 import * as THREE from 'three/webgpu';
 import { float, length, max, min, positionWorld, vec3, vec4 } from 'three/tsl';
-import { AO_REGION, type AoRegion } from '../../../schemas/gtao-probe.js';
+import { AO_EDGE, AO_REGION, type AoRegion } from '../../../schemas/gtao-probe.js';
 import type { GraphOf } from './types.js';
 
 /** A GTAO test scene: what is drawn, which region each mesh belongs to, and what occludes. */
@@ -87,10 +87,16 @@ export function buildAoScene(graph: GtaoGraph, aspect: number): AoScene {
     eye.set(eye.x * 1.2, 0.15, eye.z * 1.2);
     lookAt.set(lookAt.x, 0.05, lookAt.z);
   }
+  if (graph.camera === 'screen-edge') {
+    // In the plane of the box's right face and looking along -z: that plane projects to the middle column.
+    eye.set(AO_EDGE.planeX, 1.3, 2.6);
+    lookAt.set(AO_EDGE.planeX, 0.2, -0.5);
+  }
   if (!(graph.near < graph.far)) throw new Error(`camera near ${graph.near} must be below far ${graph.far}`);
   const camera = new THREE.PerspectiveCamera(50, aspect, graph.near, graph.far);
   camera.position.copy(eye);
   camera.lookAt(lookAt);
+  if (graph.camera === 'screen-edge') setEdgeWindow(camera, aspect, 'centre');
   scene.updateMatrixWorld(true);
   const occluders = meshes.filter((m) => m.region === AO_REGION.occluder || m.region === AO_REGION.transparent).map((m) => new THREE.Box3().setFromObject(m.mesh));
   const cutPose = { position: new THREE.Vector3(-2.6, 1.2, 2.4), target: new THREE.Vector3(0.2, 0.4, -0.8) };
@@ -154,4 +160,14 @@ export function scrambleUvs(s: AoScene): () => void {
       attr.needsUpdate = true;
     }
   };
+}
+
+/**
+ * The `screen-edge` frame of aspect `aspect`: a window of a view twice as wide (square pixels),
+ * `centre`d on the box's face or moved to the `edge` (its left edge on that face). The projection
+ * three builds from the view offset is the one the depth pass, GTAO and the lit pass all use.
+ */
+export function setEdgeWindow(camera: THREE.PerspectiveCamera, aspect: number, at: 'centre' | 'edge'): void {
+  camera.aspect = 2 * aspect;
+  camera.setViewOffset(2 * aspect, 1, at === 'centre' ? aspect / 2 : aspect, 0, aspect, 1);
 }

@@ -4,7 +4,7 @@ import { AO_REGION, AO_VIEW } from '../../../schemas/gtao-probe.js';
 import type { ArmBuilder, ArmOf, PassDescription } from './types.js';
 import { describeTarget, hdrTarget, scenePass } from './targets.js';
 import { aoChain, countNodes, litOutput, pixelWorldSize, type AoChain } from './gtao-chain.js';
-import { buildAoScene, scrambleUvs } from './gtao-scenes.js';
+import { buildAoScene, scrambleUvs, setEdgeWindow } from './gtao-scenes.js';
 import { buildAuthoredAo } from './gtao-authored.js';
 import { displayOutput, outputTransforms } from './gtao-display.js';
 import { presentScene } from './gtao-physics.js';
@@ -63,6 +63,13 @@ export const buildGtao: ArmBuilder<'gtao'> = (renderer, arm) => {
 
   let chain: AoChain | null = state === 'never' ? null : aoChain(scene, camera, graph, { normalMrt: has('normal-mrt'), denoise: has('denoise'), pixelWorldSize: pixelWorldSize(camera, s.nearest, height) });
   if (chain && state === 'zero-strength') chain.strength.value = 0;
+  if (chain && graph.transparentPolicy === 'screen-ao-node') {
+    // builtinAOContext() returns a transparent material's own AO unchanged: the policy authors it.
+    for (const { mesh } of s.meshes) {
+      const m = mesh.material as THREE.MeshStandardNodeMaterial;
+      if (m.transparent) m.aoNode = chain.materialVisibility;
+    }
+  }
   let lit = litOutput(scene, camera, graph, chain);
   // A display output puts one output owner and the UI after the lit frame.
   const present = (n: THREE.Node) => (graph.output === 'display' ? displayOutput(n, graph, chain) : n);
@@ -114,6 +121,15 @@ export const buildGtao: ArmBuilder<'gtao'> = (renderer, arm) => {
           restore();
         }),
       );
+      if (graph.camera === 'screen-edge') {
+        views.push(
+          scalarView(renderer, AO_VIEW.visibilityEdge, 'ao-visibility-edge', c.screenVisibility, width, height, (d) => {
+            setEdgeWindow(camera, width / height, 'edge');
+            d();
+            setEdgeWindow(camera, width / height, 'centre');
+          }),
+        );
+      }
       const fg = s.meshes.filter((m) => m.region === AO_REGION.foreground).map((m) => m.mesh);
       if (fg.length > 0) {
         views.push(
@@ -139,6 +155,7 @@ export const buildGtao: ArmBuilder<'gtao'> = (renderer, arm) => {
     facts['built.gtao-samples'] = chain.aoNode.samples.value as number;
     facts['built.gtao-radius'] = chain.aoNode.radius.value as number;
     facts['built.gtao-resolution-scale'] = chain.aoNode.resolutionScale;
+    facts['built.gtao-default-resolution-scale'] = chain.defaultResolutionScale;
     facts['built.gtao-normal-from-mrt'] = chain.aoNode.normalNode !== null ? 1 : 0;
     facts['built.gtao-temporal-filtering'] = chain.aoNode.useTemporalFiltering ? 1 : 0;
     facts['built.ao-strength'] = chain.strength.value;
