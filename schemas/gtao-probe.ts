@@ -38,14 +38,16 @@ export const AO_VIEW = {
   freshAtCut: 'hdr-fresh-at-cut',
   /** With the `screen-edge` camera: the visibility with the window moved right by half its width (the box out of view). */
   visibilityEdge: 'visibility-edge',
+  /** The visibility with the box lifted 2 m off the floor: where its contact was, nothing occludes now. */
+  visibilityLifted: 'visibility-occluder-lifted',
 } as const;
 
 /**
  * The UI overlay of a display output: opaque rows of constant colour, `rows` of every `period`
  * device-pixel rows counted from the top, so the overlay crosses occluded and open pixels alike.
  */
-/** The `screen-edge` camera: the plane x of the box's right face (metres) the eye stands in, and the wall's front face z. */
-export const AO_EDGE = { planeX: 0.9, wallFrontZ: -1 } as const;
+/** Wall-receiver scene constants (metres): the x of the box's right face (the `screen-edge` eye stands in its plane) and the z of the wall's front face. */
+export const AO_SCENE = { boxRightX: 0.9, wallFrontZ: -1 } as const;
 
 export const AO_UI = { period: 8, rows: 2, color: [0.9, 0.2, 0.6] } as const;
 export const isUiRow = (y: number) => y % AO_UI.period < AO_UI.rows;

@@ -1,4 +1,4 @@
-import { AO_EDGE, AO_VIEW } from '../../schemas/gtao-probe.js';
+import { AO_SCENE, AO_VIEW } from '../../schemas/gtao-probe.js';
 import { and, channelPlane, count, maskWhere } from '../image/ao-measures.js';
 import { probesOf, receiverBand } from './gtao-probes.js';
 import type { MetricInputs, MetricSet } from './metric-set.js';
@@ -25,7 +25,7 @@ export function gtaoScreenEdgeMetrics(inputs: MetricInputs, out: MetricSet): voi
   if (!Number.isInteger(half) || edge.width !== width || edge.height !== height) return out.missing(key, `the moved window must match the ${width}x${height} frame and shift it by a whole number of pixels (an even width)`);
   const band = and(
     receiverBand(p, 0, CONTACT_WITHIN, 1),
-    maskWhere(p.worldX, (x, i) => x > AO_EDGE.planeX && i % width >= half && p.worldZ.values[i]! > AO_EDGE.wallFrontZ + graph.radius),
+    maskWhere(p.worldX, (x, i) => x > AO_SCENE.boxRightX && i % width >= half && p.worldZ.values[i]! > AO_SCENE.wallFrontZ + graph.radius),
   );
   const n = count(band);
   if (n === 0) return out.missing(key, `no receiver pixel within ${CONTACT_WITHIN} of the box, right of its face and beyond the radius from the wall`);

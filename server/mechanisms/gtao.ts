@@ -1,6 +1,7 @@
 import { gtaoAccuracyMetrics } from './gtao-accuracy.js';
 import { gtaoDerivedMetrics } from './gtao-derived.js';
 import { gtaoDisplayMetrics } from './gtao-display.js';
+import { gtaoDynamicContactMetrics } from './gtao-dynamic-contact.js';
 import { gtaoPhysicsMetrics } from './gtao-physics.js';
 import { gtaoPlacementMetrics } from './gtao-placement.js';
 import { gtaoReconstructionMetrics } from './gtao-reconstruction.js';
@@ -23,5 +24,6 @@ export function gtaoMetrics(inputs: MetricInputs, out: MetricSet): void {
   gtaoWorldScaleMetrics(inputs, out);
   gtaoDisplayMetrics(inputs, out);
   gtaoScreenEdgeMetrics(inputs, out);
+  gtaoDynamicContactMetrics(inputs, out);
   gtaoTraversalMetrics(inputs, out);
 }

@@ -1,4 +1,4 @@
-import { mkdtemp, readFile, readdir, writeFile, mkdir } from 'node:fs/promises';
+import { cp, mkdtemp, readFile, readdir, rm, writeFile, mkdir } from 'node:fs/promises';
 import os from 'node:os';
 import path from 'node:path';
 import { beforeAll, describe, expect, it } from 'vitest';
@@ -42,6 +42,17 @@ describe('render-evidence run workloads (real Chromium, SwiftShader)', () => {
       expect(verify.stdout).toContain('verified');
       expect(verify.code).toBe(0);
     }
+  });
+
+  it('refuses a bundle that lost a render-target readback: acceptance needs the readbacks, not only the numbers', async () => {
+    const copy = path.join(await tmp('lost-readback'), 'bundle');
+    await cp(bundles.find((b) => path.basename(b).startsWith('gtao-wall-receiver.'))!, copy, { recursive: true });
+    const readback = (await readdir(path.join(copy, 'readbacks')))[0]!;
+    await rm(path.join(copy, 'readbacks', readback));
+    const verify = await runCli(['verify', copy]);
+    expect(verify.code).toBe(1);
+    expect(verify.stdout).toContain('CORRUPT');
+    expect(verify.stdout).toMatch(/readbacks\/[^:]+: missing/);
   });
 
   it('leaves no unlabelled number in any normative JSON file', async () => {

@@ -3,6 +3,7 @@ import { pass, texture, uv, vec4 } from 'three/tsl';
 import { AO_VIEW } from '../../../schemas/gtao-probe.js';
 import { countNodes } from './gtao-chain.js';
 import { presentScene } from './gtao-physics.js';
+import { boxOf } from './gtao-history.js';
 import { buildAoScene, setEdgeWindow } from './gtao-scenes.js';
 import { countTraversals } from './gtao-traversals.js';
 import { drawWithMaterials, geometryView, nextFrame, type OwnedView } from './gtao-views.js';
@@ -62,6 +63,19 @@ export const buildAuthoredAo: ArmBuilder<'gtao'> = (renderer, arm) => {
 
   const views: OwnedView[] = [geometryView(renderer, s, width, height)];
   if (withMap) views.push(mapView(renderer, s, aoMap, width, height, AO_VIEW.visibility));
+  if (withMap && arm.role !== 'variant' && arm.role !== 'reference') {
+    // The box lifted 2 m: an authored map cannot follow it, so its contact band keeps its occlusion.
+    const box = boxOf(s);
+    views.push(
+      mapView(renderer, s, aoMap, width, height, AO_VIEW.visibilityLifted, (d) => {
+        box.position.y += 2;
+        box.updateMatrixWorld(true);
+        d();
+        box.position.y -= 2;
+        box.updateMatrixWorld(true);
+      }),
+    );
+  }
   if (withMap && graph.camera === 'screen-edge') {
     views.push(
       mapView(renderer, s, aoMap, width, height, AO_VIEW.visibilityEdge, (d) => {

@@ -5,7 +5,7 @@ import type { AoChain } from './gtao-chain.js';
 import type { AoScene } from './gtao-scenes.js';
 
 /** The scene's box: the last opaque occluder buildAoScene adds (the wall comes first). */
-function boxOf(s: AoScene): THREE.Mesh {
+export function boxOf(s: AoScene): THREE.Mesh {
   const box = s.meshes.filter((m) => m.region === AO_REGION.occluder).at(-1)?.mesh;
   if (!box) throw new Error('this scene has no occluder a geometry event could change');
   return box;

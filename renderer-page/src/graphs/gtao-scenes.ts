@@ -1,6 +1,6 @@
 import * as THREE from 'three/webgpu';
 import { float, length, max, min, positionWorld, vec3, vec4 } from 'three/tsl';
-import { AO_EDGE, AO_REGION, type AoRegion } from '../../../schemas/gtao-probe.js';
+import { AO_SCENE, AO_REGION, type AoRegion } from '../../../schemas/gtao-probe.js';
 import type { GraphOf } from './types.js';
 
 /** A GTAO test scene: what is drawn, which region each mesh belongs to, and what occludes. */
@@ -89,8 +89,8 @@ export function buildAoScene(graph: GtaoGraph, aspect: number): AoScene {
   }
   if (graph.camera === 'screen-edge') {
     // In the plane of the box's right face and looking along -z: that plane projects to the middle column.
-    eye.set(AO_EDGE.planeX, 1.3, 2.6);
-    lookAt.set(AO_EDGE.planeX, 0.2, -0.5);
+    eye.set(AO_SCENE.boxRightX, 1.3, 2.6);
+    lookAt.set(AO_SCENE.boxRightX, 0.2, -0.5);
   }
   if (!(graph.near < graph.far)) throw new Error(`camera near ${graph.near} must be below far ${graph.far}`);
   const camera = new THREE.PerspectiveCamera(50, aspect, graph.near, graph.far);

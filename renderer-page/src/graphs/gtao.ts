@@ -10,6 +10,7 @@ import { displayOutput, outputTransforms } from './gtao-display.js';
 import { presentScene } from './gtao-physics.js';
 import { countShaderReadsOnFirstDraw } from './gtao-shaders.js';
 import { countTraversals } from './gtao-traversals.js';
+import { boxOf } from './gtao-history.js';
 import { buildGtaoTemporal } from './gtao-temporal.js';
 import { geometryView, imageView, nextFrame, scalarView, type OwnedView } from './gtao-views.js';
 
@@ -127,6 +128,17 @@ export const buildGtao: ArmBuilder<'gtao'> = (renderer, arm) => {
             setEdgeWindow(camera, width / height, 'edge');
             d();
             setEdgeWindow(camera, width / height, 'centre');
+          }),
+        );
+        // Dynamic contact: the same frame with the box lifted 2 m off the floor.
+        const box = boxOf(s);
+        views.push(
+          scalarView(renderer, AO_VIEW.visibilityLifted, 'ao-visibility-occluder-lifted', c.screenVisibility, width, height, (d) => {
+            box.position.y += 2;
+            box.updateMatrixWorld(true);
+            d();
+            box.position.y -= 2;
+            box.updateMatrixWorld(true);
           }),
         );
       }
