@@ -17,7 +17,7 @@ export const Skill = z.enum(['threejs-procedural-materials', 'threejs-ambient-co
 export type Skill = z.infer<typeof Skill>;
 
 /** Passes a scene may declare; the page builds a pass only when a declared feature needs it. */
-export const Feature = z.enum(['ao', 'normal-mrt', 'denoise', 'bloom', 'emissive-mrt']);
+export const Feature = z.enum(['ao', 'normal-mrt', 'denoise', 'bloom', 'emissive-mrt', 'velocity-mrt']);
 export type Feature = z.infer<typeof Feature>;
 
 const int = (min: number, max: number) => z.number().int().min(min).max(max);

@@ -1,5 +1,5 @@
 import * as THREE from 'three/webgpu';
-import { builtinAOContext, float, mrt, normalView, output, pass, rtt, screenUV, uniform, vec3, vec4 } from 'three/tsl';
+import { builtinAOContext, float, mrt, normalView, output, pass, rtt, screenUV, uniform, vec3, vec4, velocity } from 'three/tsl';
 import GTAONode, { ao } from 'three/addons/tsl/display/GTAONode.js';
 import { denoise } from 'three/addons/tsl/display/DenoiseNode.js';
 import type { PassDescription } from './types.js';
@@ -33,6 +33,8 @@ export interface AoChain {
 
 export interface ChainOptions {
   normalMrt: boolean;
+  /** A velocity attachment on the scene pass (deltaVelocity's candidate); nothing of AO reads it. */
+  velocityMrt?: boolean;
   denoise: boolean;
   /** World size of one pixel at the nearest occluder: what `radiusPixels` multiplies. */
   pixelWorldSize: number;
@@ -47,6 +49,7 @@ export function aoChain(scene: THREE.Scene, camera: THREE.Camera, graph: GtaoGra
   const prepass = pass(scene, camera);
   const outputs: Record<string, THREE.Node> = { output };
   if (opts.normalMrt) outputs.normal = normalView;
+  if (opts.velocityMrt) outputs.velocity = velocity;
   if (Object.keys(outputs).length > 1) prepass.setMRT(mrt(outputs));
   const depth = prepass.getTextureNode('depth');
   // r185 accepts a null normal node (normals reconstructed from depth); @types/three does not say so.
@@ -84,7 +87,7 @@ export function aoChain(scene: THREE.Scene, camera: THREE.Camera, graph: GtaoGra
   }
 
   const passes = (): PassDescription[] => {
-    const out: PassDescription[] = [{ name: 'ao-prepass', kind: 'scene', attachments: describeTarget(prepass.renderTarget, (n) => (n === 'normal' ? ['normal-mrt'] : ['ao'])) }];
+    const out: PassDescription[] = [{ name: 'ao-prepass', kind: 'scene', attachments: describeTarget(prepass.renderTarget, (n) => (n === 'normal' ? ['normal-mrt'] : n === 'velocity' ? ['velocity-mrt'] : ['ao'])) }];
     const tex = aoTexture.value as THREE.Texture;
     const image = tex.image as { width: number; height: number };
     out.push({ name: 'gtao', kind: 'ao', attachments: [describeTexture(tex, image.width, image.height, ['ao'])] });

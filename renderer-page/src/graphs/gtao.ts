@@ -62,7 +62,7 @@ export const buildGtao: ArmBuilder<'gtao'> = (renderer, arm) => {
   const has = (f: (typeof arm.features)[number]) => arm.features.includes(f);
   const state = aoState(arm);
 
-  let chain: AoChain | null = state === 'never' ? null : aoChain(scene, camera, graph, { normalMrt: has('normal-mrt'), denoise: has('denoise'), pixelWorldSize: pixelWorldSize(camera, s.nearest, height) });
+  let chain: AoChain | null = state === 'never' ? null : aoChain(scene, camera, graph, { normalMrt: has('normal-mrt'), velocityMrt: has('velocity-mrt'), denoise: has('denoise'), pixelWorldSize: pixelWorldSize(camera, s.nearest, height) });
   if (chain && state === 'zero-strength') chain.strength.value = 0;
   if (chain && graph.transparentPolicy === 'screen-ao-node') {
     // builtinAOContext() returns a transparent material's own AO unchanged: the policy authors it.
