@@ -51,6 +51,8 @@ export function aoChain(scene: THREE.Scene, camera: THREE.Camera, graph: GtaoGra
   if (opts.normalMrt) outputs.normal = normalView;
   if (opts.velocityMrt) outputs.velocity = velocity;
   if (Object.keys(outputs).length > 1) prepass.setMRT(mrt(outputs));
+  // PassNode attaches an MRT output only once its texture is asked for, as a consumer (TRAA) would.
+  if (opts.velocityMrt) prepass.getTexture('velocity');
   const depth = prepass.getTextureNode('depth');
   // r185 accepts a null normal node (normals reconstructed from depth); @types/three does not say so.
   const normal = (opts.normalMrt ? prepass.getTextureNode('normal') : null) as THREE.TextureNode;
