@@ -114,10 +114,12 @@ export const GtaoGraph = z.strictObject({
    */
   output: z.enum(['hdr', 'display']).default('hdr'),
   /**
-   * Where occlusion comes from: `screen` GTAO (the production graph), or `authored-map`, the seed's
-   * first decision row: a static aoMap on every material and one forward scene render.
+   * Where occlusion comes from: `screen` GTAO (the production graph); `authored-map`, the seed's
+   * first decision row: a static aoMap on every material and one forward scene render; or
+   * `deferred-indirect`, its second row: one G-buffer pass, GTAO, and deferred lighting that applies
+   * the visibility to its exposed indirect term.
    */
-  occlusion: z.enum(['screen', 'authored-map']).default('screen'),
+  occlusion: z.enum(['screen', 'authored-map', 'deferred-indirect']).default('screen'),
   /**
    * Transparent materials, which builtinAOContext() skips: `none` (they get no screen AO), or the
    * authored policy `screen-ao-node`: their own material aoNode samples the visibility with screenUV.

@@ -107,6 +107,8 @@ export const READBACK_PERTURBATIONS: ReadbackPerturbation[] = [
   { workload: 'ao/gtao-authored-screen-edge', view: '@.visibility-edge', change: 'the authored visibility with the box out of view raised by 0.1 (contact lost at the edge)', gates: ['authored-contact-kept-at-edge'], op: add(0.1, [0]) },
   { workload: 'ao/gtao-screen-edge', view: '@.visibility-occluder-lifted', change: "the lifted-box visibility replaced by the in-contact one (no dynamic contact)", gates: ['screen-contact-follows-occluder'], op: copyFrom('@.visibility') },
   { workload: 'ao/gtao-authored-aomap', view: '@.visibility-occluder-lifted', change: 'the authored visibility with the box lifted raised by 0.1 (the map followed the box)', gates: ['authored-contact-static'], op: add(0.1, [0]) },
+  { workload: 'ao/gtao-deferred-indirect', view: '@.hdr', change: "the AO arm image replaced by the no-AO arm's", gates: ['contact-darkens-indirect'], op: copyFrom('no-ao.hdr') },
+  { workload: 'ao/gtao-deferred-direct-only', view: '@.hdr', change: 'the AO arm image halved', gates: ['ao-leaves-direct-light'], op: scale(0.5) },
   { workload: 'ao/gtao-tier-full', view: '@.visibility', change: 'a one-pixel checkerboard of +-0.2 on the reconstructed visibility', gates: ['denoised-variance-below-raw'], op: checker(0.2, [0]) },
   { workload: 'ao/gtao-tier-full', view: '@.visibility-no-foreground', change: 'the no-foreground reference visibility raised by 0.5', gates: ['thin-silhouette-no-halo'], op: add(0.5, [0]) },
   { workload: 'ao/gtao-tier-balanced', view: '@.visibility', change: 'a one-pixel checkerboard of +-0.2 on the reconstructed visibility', gates: ['denoised-variance-below-raw'], op: checker(0.2, [0]) },

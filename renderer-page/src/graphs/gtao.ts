@@ -6,6 +6,7 @@ import { describeTarget, hdrTarget, scenePass } from './targets.js';
 import { aoChain, countNodes, litOutput, pixelWorldSize, type AoChain } from './gtao-chain.js';
 import { buildAoScene, scrambleUvs, setEdgeWindow } from './gtao-scenes.js';
 import { buildAuthoredAo } from './gtao-authored.js';
+import { buildDeferredAo } from './gtao-deferred.js';
 import { displayOutput, outputTransforms } from './gtao-display.js';
 import { presentScene } from './gtao-physics.js';
 import { countShaderReadsOnFirstDraw } from './gtao-shaders.js';
@@ -51,6 +52,7 @@ const isProbeArm = (arm: ArmOf<'gtao'>) => arm.role === 'primary' || arm.role ==
 export const buildGtao: ArmBuilder<'gtao'> = (renderer, arm) => {
   refuseReversedDepth(renderer);
   if (arm.graph.occlusion === 'authored-map') return buildAuthoredAo(renderer, arm);
+  if (arm.graph.occlusion === 'deferred-indirect') return buildDeferredAo(renderer, arm);
   if (arm.graph.temporal !== 'off' || arm.graph.cameraCut !== 'none') return buildGtaoTemporal(renderer, arm);
   const { graph, width, height } = arm;
   const s = buildAoScene(graph, width / height);
