@@ -4,19 +4,19 @@
  * objects), the real metric code runs on a perturbed input and the manifest's own gate must FAIL.
  * The unit input-falsifiers test runs every (gate, falsifier) pair the listing assigns.
  */
-import { historyKeys } from '../../schemas/gtao-probe.js';
+import { historyKeys } from '../../mechanisms/gtao/probe-views.js';
 import { AoHistoryEvent, devicePixelSize, type GateSpec, type WorkloadManifest } from '../../schemas/manifest.js';
 import type { PageArm } from '../../schemas/page-protocol.js';
 import { compareInterval } from '../../server/gates/evaluate-gates.js';
 import { scanValues } from '../../server/image/readback.js';
-import { mechanismOf, readbackMetrics } from '../../server/mechanisms/compute-metrics.js';
-import type { DecodedTarget } from '../../server/mechanisms/decoded-target.js';
-import { historyMetrics } from '../../server/mechanisms/gtao-temporal.js';
-import { MetricSet } from '../../server/mechanisms/metric-set.js';
-import { pipelineMetrics } from '../../server/mechanisms/pipeline-metrics.js';
-import { sweepMetrics } from '../../server/mechanisms/sweep-metrics.js';
-import { timingMetrics } from '../../server/mechanisms/timing-metrics.js';
-import { atlasLayout, fluidTextures, gridDims, textureBytes3d } from '../../server/derived/fluid-grid.js';
+import { mechanismOf, readbackMetrics } from '../../server/metrics/compute-metrics.js';
+import type { DecodedTarget } from '../../mechanisms/shared/decoded-target.js';
+import { historyMetrics } from '../../mechanisms/gtao/gtao-temporal.js';
+import { MetricSet } from '../../mechanisms/shared/metric-set.js';
+import { pipelineMetrics } from '../../server/metrics/pipeline-metrics.js';
+import { sweepMetrics } from '../../server/metrics/sweep-metrics.js';
+import { timingMetrics } from '../../server/metrics/timing-metrics.js';
+import { atlasLayout, fluidTextures, gridDims, textureBytes3d } from '../../mechanisms/fluid-fire/grid.js';
 import { primaryArmName } from '../../server/run/arm-plan.js';
 import type { Measurement } from '../../server/run/measure.js';
 import type { TimingAnalysis } from '../../server/run/timing-analysis.js';

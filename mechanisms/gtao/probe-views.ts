@@ -1,0 +1,64 @@
+import type { AoHistoryEvent } from '../../schemas/manifest.js';
+
+/**
+ * What the GTAO page's probe views encode, shared by the page that writes them and the mechanism
+ * that reads them. The `geometry` view holds, per pixel: R = surface region (below), G = world
+ * distance from a receiver point to the nearest opaque occluder (-1 elsewhere), B = world x,
+ * A = world z. Sky is the cleared value 0 in every channel.
+ */
+export const AO_REGION = {
+  sky: 0,
+  /** Surfaces that receive contact occlusion (floor, open plane, background wall). */
+  receiver: 1,
+  /** Opaque occluders (walls, boxes). */
+  occluder: 2,
+  /** Materials with transparent = true: builtinAOContext() skips them. */
+  transparent: 3,
+  /** Thin foreground slats far in front of the receivers (depth-edge tests). */
+  foreground: 4,
+} as const;
+export type AoRegion = (typeof AO_REGION)[keyof typeof AO_REGION];
+
+/** Readback views of a GTAO arm. */
+export const AO_VIEW = {
+  hdr: 'hdr',
+  /** The scalar visibility each pixel's material receives, copied into a float16 target. */
+  visibility: 'visibility',
+  /** GTAO's own target sampled with screenUV, before any reconstruction. */
+  rawVisibility: 'raw-visibility',
+  geometry: 'geometry',
+  /** The final image with every mesh's uv attribute scrambled. */
+  hdrScrambledUv: 'hdr-scrambled-uv',
+  /** Visibility with the foreground slats hidden: the no-halo reference for the same view. */
+  visibilityNoForeground: 'visibility-no-foreground',
+  /** The first frame after a camera cut, and the same camera rendered with no history. */
+  afterCut: 'hdr-after-cut',
+  /** With a display output: the lit HDR frame before the output transform (the `hdr` view is then display-referred). */
+  litHdr: 'lit-hdr',
+  freshAtCut: 'hdr-fresh-at-cut',
+  /** With the `screen-edge` camera: the visibility with the window moved right by half its width (the box out of view). */
+  visibilityEdge: 'visibility-edge',
+  /** The visibility with the box lifted 2 m off the floor: where its contact was, nothing occludes now. */
+  visibilityLifted: 'visibility-occluder-lifted',
+} as const;
+
+/**
+ * The UI overlay of a display output: opaque rows of constant colour, `rows` of every `period`
+ * device-pixel rows counted from the top, so the overlay crosses occluded and open pixels alike.
+ */
+/** Wall-receiver scene constants (metres): the x of the box's right face (the `screen-edge` eye stands in its plane) and the z of the wall's front face. */
+export const AO_SCENE = { boxRightX: 0.9, wallFrontZ: -1 } as const;
+
+export const AO_UI = { period: 8, rows: 2, color: [0.9, 0.2, 0.6] } as const;
+export const isUiRow = (y: number) => y % AO_UI.period < AO_UI.rows;
+
+/**
+ * The readbacks and built facts of one history event of a temporal graph: the first frame after the
+ * event, the same state drawn by a TRAANode that never drew, the visibility after the event (at the
+ * GTAO rotation phase of the `visibility` view), and the ids of the output nodes that drew the
+ * history and the first frame after it. The camera cut keeps its original names.
+ */
+export function historyKeys(e: AoHistoryEvent) {
+  if (e === 'camera-cut') return { after: AO_VIEW.afterCut, fresh: AO_VIEW.freshAtCut, visibilityAfter: 'visibility-after-cut', historyNode: 'built.traa-history-node-id', afterNode: 'built.traa-after-cut-node-id' };
+  return { after: `hdr-after-${e}`, fresh: `hdr-fresh-${e}`, visibilityAfter: `visibility-after-${e}`, historyNode: `built.history.${e}.history-node-id`, afterNode: `built.history.${e}.after-node-id` };
+}
