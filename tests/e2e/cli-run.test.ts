@@ -1,3 +1,4 @@
+import { createHash } from 'node:crypto';
 import { cp, mkdtemp, readFile, readdir, rm, writeFile, mkdir } from 'node:fs/promises';
 import os from 'node:os';
 import path from 'node:path';
@@ -53,6 +54,22 @@ describe('render-evidence run workloads (real Chromium, SwiftShader)', () => {
     expect(verify.code).toBe(1);
     expect(verify.stdout).toContain('CORRUPT');
     expect(verify.stdout).toMatch(/readbacks\/[^:]+: missing/);
+  });
+
+  it('refuses a bundle with a number that lost its provenance label, even re-hashed into the envelope', async () => {
+    const copy = path.join(await tmp('unlabelled'), 'bundle');
+    await cp(bundles.find((b) => path.basename(b).startsWith('gtao-wall-receiver.'))!, copy, { recursive: true });
+    const metrics = (await readJson(path.join(copy, 'mechanism-metrics.json'))) as { metrics: Record<string, { label?: string }> };
+    delete Object.values(metrics.metrics)[0]!.label;
+    const body = Buffer.from(JSON.stringify(metrics));
+    await writeFile(path.join(copy, 'mechanism-metrics.json'), body);
+    const envelope = (await readJson(path.join(copy, 'evidence-manifest.json'))) as { files: { path: string; sha256: string; byteLength: number }[] };
+    const entry = envelope.files.find((f) => f.path === 'mechanism-metrics.json')!;
+    Object.assign(entry, { sha256: `sha256:${createHash('sha256').update(body).digest('hex')}`, byteLength: body.byteLength });
+    await writeFile(path.join(copy, 'evidence-manifest.json'), JSON.stringify(envelope));
+    const verify = await runCli(['verify', copy]);
+    expect(verify.code).toBe(1);
+    expect(verify.stdout).toContain('label: Invalid option: expected one of "Authored"|"Derived"|"Measured"|"Gated"');
   });
 
   it('leaves no unlabelled number in any normative JSON file', async () => {
