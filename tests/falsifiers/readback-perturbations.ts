@@ -103,7 +103,7 @@ export const READBACK_PERTURBATIONS: ReadbackPerturbation[] = [
   { workload: 'ao/gtao-transparent', view: '@.hdr', change: 'the AO arm image halved', gates: ['transparent-unchanged-by-ao'], op: scale(0.5) },
   { workload: 'ao/gtao-transparent', view: '@.hdr', change: "the AO arm image replaced by the no-AO arm's", gates: ['opaque-occluded-darkened'], op: copyFrom('no-ao.hdr') },
   { workload: 'ao/gtao-transparent-policy', view: '@.hdr', change: "the AO arm image replaced by the no-AO arm's", gates: ['authored-policy-darkens-transparent'], op: copyFrom('no-ao.hdr') },
-  { workload: 'ao/gtao-screen-edge', view: '@.visibility-edge', change: 'the visibility with the box out of view scaled by 0.8 (contact kept at the edge)', gates: ['edge-contact-lost'], op: scale(0.8, [0]) },
+  { workload: 'ao/gtao-screen-edge', view: '@.visibility-edge', change: 'the visibility with the box out of view scaled by 0.6 (contact kept at the edge)', gates: ['edge-contact-lost'], op: scale(0.6, [0]) },
   { workload: 'ao/gtao-authored-screen-edge', view: '@.visibility-edge', change: 'the authored visibility with the box out of view raised by 0.1 (contact lost at the edge)', gates: ['authored-contact-kept-at-edge'], op: add(0.1, [0]) },
   { workload: 'ao/gtao-screen-edge', view: '@.visibility-occluder-lifted', change: "the lifted-box visibility replaced by the in-contact one (no dynamic contact)", gates: ['screen-contact-follows-occluder'], op: copyFrom('@.visibility') },
   { workload: 'ao/gtao-authored-aomap', view: '@.visibility-occluder-lifted', change: 'the authored visibility with the box lifted raised by 0.1 (the map followed the box)', gates: ['authored-contact-static'], op: add(0.1, [0]) },

@@ -6,7 +6,7 @@ import { presentScene } from './physics.js';
 import { boxOf } from './history.js';
 import { buildAoScene, setEdgeWindow } from './scenes.js';
 import { countTraversals } from './traversals.js';
-import { drawWithMaterials, geometryView, nextFrame, type OwnedView } from './views.js';
+import { drawWithMaterials, geometryView, pipelineDraw, type OwnedView } from './views.js';
 import { describeTarget, hdrTarget, scenePass } from '../../shared/page/targets.js';
 import type { ArmBuilder } from '../../shared/page/types.js';
 
@@ -51,15 +51,7 @@ export const buildAuthoredAo: ArmBuilder<'gtao'> = (renderer, arm) => {
   pipeline.outputColorTransform = false;
   pipeline.outputNode = forward;
   const facts: Record<string, number> = { 'built.transparent-materials': s.meshes.filter((m) => (m.mesh.material as THREE.Material).transparent).length };
-  const draw = countTraversals(
-    s.meshes[0]!.mesh,
-    () => {
-      nextFrame(renderer);
-      renderer.setRenderTarget(target);
-      pipeline.render();
-    },
-    facts,
-  );
+  const draw = countTraversals(s.meshes[0]!.mesh, pipelineDraw(renderer, target, pipeline), facts);
 
   const views: OwnedView[] = [geometryView(renderer, s, width, height)];
   if (withMap) views.push(mapView(renderer, s, aoMap, width, height, AO_VIEW.visibility));

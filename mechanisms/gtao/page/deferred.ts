@@ -8,7 +8,7 @@ import { countNodes } from './chain.js';
 import { presentScene, renderDistance } from './physics.js';
 import { buildAoScene } from './scenes.js';
 import { countTraversals } from './traversals.js';
-import { geometryView, nextFrame, scalarView, type OwnedView } from './views.js';
+import { geometryView, pipelineDraw, scalarView, type OwnedView } from './views.js';
 
 type Vec3 = THREE.Node<'vec3'>;
 
@@ -80,15 +80,7 @@ export const buildDeferredAo: ArmBuilder<'gtao'> = (renderer, arm) => {
 
   const target = hdrTarget(width, height, `hdr-${arm.name}`);
   const facts: Record<string, number> = {};
-  const draw = countTraversals(
-    s.meshes[0]!.mesh,
-    () => {
-      nextFrame(renderer);
-      renderer.setRenderTarget(target);
-      pipeline.render();
-    },
-    facts,
-  );
+  const draw = countTraversals(s.meshes[0]!.mesh, pipelineDraw(renderer, target, pipeline), facts);
   const views: OwnedView[] = [geometryView(renderer, s, width, height)];
   if (aoNode) views.push(scalarView(renderer, AO_VIEW.visibility, 'ao-visibility', visibility, width, height));
   const passes = (): PassDescription[] => {

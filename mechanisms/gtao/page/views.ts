@@ -34,6 +34,15 @@ export function scalarView(renderer: THREE.WebGPURenderer, name: string, role: s
   };
 }
 
+/** One frame of `pipeline` into `target`, as a new node frame. */
+export function pipelineDraw(renderer: THREE.WebGPURenderer, target: THREE.RenderTarget, pipeline: THREE.RenderPipeline): () => void {
+  return () => {
+    nextFrame(renderer);
+    renderer.setRenderTarget(target);
+    pipeline.render();
+  };
+}
+
 /** The final image drawn by `draw` into its own target, with `around` changing the scene for it. */
 export function imageView(renderer: THREE.WebGPURenderer, name: string, role: string, pipeline: THREE.RenderPipeline, width: number, height: number, around: (draw: () => void) => void): OwnedView {
   const target = hdrTarget(width, height, name);
@@ -42,12 +51,7 @@ export function imageView(renderer: THREE.WebGPURenderer, name: string, role: st
     role,
     target,
     texelType: 'float16',
-    draw: () =>
-      around(() => {
-        nextFrame(renderer);
-        renderer.setRenderTarget(target);
-        pipeline.render();
-      }),
+    draw: () => around(pipelineDraw(renderer, target, pipeline)),
     dispose: () => target.dispose(),
   };
 }
