@@ -1,5 +1,5 @@
 import { AO_VIEW, historyKeys } from './probe-views.js';
-import type { AoHistoryEvent } from '../../schemas/manifest.js';
+import type { AoHistoryEvent } from './params.js';
 import { channelPlane, luminancePlane, maskWhere, meanAbsDifference, relativeChange } from '../../server/image/ao-measures.js';
 import { primaryFacts, type MetricInputs, type MetricSet } from '../shared/metric-set.js';
 

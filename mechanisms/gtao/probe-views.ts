@@ -1,4 +1,4 @@
-import type { AoHistoryEvent } from '../../schemas/manifest.js';
+import type { AoHistoryEvent } from './params.js';
 
 /**
  * What the GTAO page's probe views encode, shared by the page that writes them and the mechanism

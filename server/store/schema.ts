@@ -27,7 +27,7 @@ const ADDED_JOB_COLUMNS: Record<string, string> = {
   idempotency_key: 'TEXT',
   /** Digest of the canonical JSON of the accepted manifest, to tell a replay from a reused key. */
   request_digest: 'TEXT',
-  /** What the job requires of a worker (see queue/lanes.ts). */
+  /** What the job requires of a worker (see server/lanes.ts). */
   lane: "TEXT NOT NULL DEFAULT 'any'",
   /** The worker of the latest attempt; unlike lease_owner it stays after the job finishes. */
   worker_id: 'TEXT',
@@ -55,7 +55,7 @@ export function migrate(db: Database.Database): void {
   for (const [name, type] of Object.entries(ADDED_BUNDLE_COLUMNS)) if (!bundleColumns.has(name)) db.exec(`ALTER TABLE bundles ADD COLUMN ${name} ${type}`);
   db.exec(INDEXES);
   // A single pending bundle per job let a retry's write hide the folder a dead attempt left: one row
-  // per attempt in pending_bundles now (bundle folders an attempt may have written, see Store.markWriting).
+  // per attempt in pending_bundles now (bundle folders an attempt may have written, see JobTable.markWriting).
   if (have.has('pending_bundle_id')) {
     db.transaction(() => {
       db.exec('INSERT OR IGNORE INTO pending_bundles (bundle_id, job_id, attempt) SELECT pending_bundle_id, id, attempts FROM jobs WHERE pending_bundle_id IS NOT NULL');

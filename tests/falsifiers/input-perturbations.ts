@@ -5,7 +5,8 @@
  * The unit input-falsifiers test runs every (gate, falsifier) pair the listing assigns.
  */
 import { historyKeys } from '../../mechanisms/gtao/probe-views.js';
-import { AoHistoryEvent, devicePixelSize, type GateSpec, type WorkloadManifest } from '../../schemas/manifest.js';
+import { AoHistoryEvent } from '../../mechanisms/gtao/params.js';
+import { devicePixelSize, type GateSpec, type WorkloadManifest } from '../../schemas/manifest.js';
 import type { PageArm } from '../../schemas/page-protocol.js';
 import { compareInterval } from '../../server/gates/evaluate-gates.js';
 import { scanValues } from '../../server/image/readback.js';
@@ -17,9 +18,8 @@ import { pipelineMetrics } from '../../server/metrics/pipeline-metrics.js';
 import { sweepMetrics } from '../../server/metrics/sweep-metrics.js';
 import { timingMetrics } from '../../server/metrics/timing-metrics.js';
 import { atlasLayout, fluidTextures, gridDims, textureBytes3d } from '../../mechanisms/fluid-fire/grid.js';
-import { primaryArmName } from '../../server/run/arm-plan.js';
-import type { Measurement } from '../../server/run/measure.js';
-import type { TimingAnalysis } from '../../server/run/timing-analysis.js';
+import { primaryArmName } from '../../schemas/arm-plan.js';
+import type { Measurement, TimingAnalysis } from '../../server/measurement.js';
 
 export const INPUT_FALSIFIERS_TEST = 'tests/unit/input-falsifiers.test.ts';
 

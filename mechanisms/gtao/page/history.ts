@@ -1,6 +1,6 @@
 import * as THREE from 'three/webgpu';
 import { AO_REGION } from '../probe-views.js';
-import type { AoHistoryEvent } from '../../../schemas/manifest.js';
+import type { AoHistoryEvent } from '../params.js';
 import type { AoChain } from './chain.js';
 import type { AoScene } from './scenes.js';
 
