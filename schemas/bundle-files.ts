@@ -207,7 +207,7 @@ export type Producer = z.infer<typeof Producer>;
  * The phases of one job, in the order they run. Writing the bundle and indexing it come after the
  * bundle's own documents are hashed, so they are reported by the run (and the bench), not inside it.
  */
-export const JobPhase = z.enum(['browser-launch', 'browser-reuse', 'page-load', 'renderer-init', 'graph-build', 'warm-up', 'sampling', 'readback', 'references', 'extremes', 'metrics-and-gates', 'bundle-build', 'bundle-write', 'index']);
+export const JobPhase = z.enum(['browser-launch', 'browser-reuse', 'page-load', 'module-bundle', 'renderer-init', 'graph-build', 'warm-up', 'sampling', 'readback', 'references', 'extremes', 'metrics-and-gates', 'bundle-build', 'bundle-write', 'index']);
 export type JobPhase = z.infer<typeof JobPhase>;
 export const PhaseTiming = z.strictObject({ phase: JobPhase, ms: L, detail: z.string() });
 export type PhaseTiming = z.infer<typeof PhaseTiming>;
@@ -255,3 +255,13 @@ export const SweepResults = z.strictObject({
   recommendation: z.strictObject({ maxError: L.optional(), maxCostMs: L.optional(), variant: Slug.nullable(), reason: z.string().min(1) }),
 });
 export type SweepResults = z.infer<typeof SweepResults>;
+
+/** module-sources.json: the files a user's module was bundled from (its source closure) and the bundled code, by hash. */
+export const ModuleSources = z.strictObject({
+  ...header,
+  /** The entry, relative to the manifest. */
+  entry: z.string().min(1),
+  bundleSha256: Sha256,
+  files: z.array(z.strictObject({ path: z.string().min(1), sha256: Sha256, bytes: z.number().int().min(0) })).min(1),
+});
+export type ModuleSources = z.infer<typeof ModuleSources>;

@@ -2,6 +2,7 @@ import { AO_VIEW, historyKeys } from './probe-views.js';
 import type { AoHistoryEvent } from './params.js';
 import { channelPlane, luminancePlane, maskWhere, meanAbsDifference, relativeChange } from '../../server/image/ao-measures.js';
 import { primaryFacts, type MetricInputs, type MetricSet } from '../shared/metric-set.js';
+import { GTAO_FACTS } from './facts.js';
 
 /**
  * Temporal AO: a live TRAA resolve (a TRAANode in the output graph that sized its resolve target
@@ -13,7 +14,7 @@ export function gtaoTemporalMetrics(inputs: MetricInputs, out: MetricSet): void 
   const arm = inputs.build.arms.find((a) => a.name === inputs.primary);
   const facts = primaryFacts(inputs);
   const traaNodes = arm?.nodeCounts.TRAANode ?? 0;
-  const resolved = facts['built.traa-resolved'] === 1;
+  const resolved = facts[GTAO_FACTS.traaResolved] === 1;
   out.put('ao.traa-live', traaNodes > 0 && resolved ? 1 : 0, 'graphs', 'Measured', `${traaNodes} TRAANode in arm ${inputs.primary}'s output graph; its resolve target ${resolved ? 'was' : 'was not'} sized to the beauty pass after a drawn frame`);
 
   if (graph.cameraCut === 'none') return;
@@ -36,7 +37,7 @@ function historyEventMetrics(inputs: MetricInputs, e: AoHistoryEvent, policy: st
   const keys = historyKeys(e);
   const names = historyMetrics(e);
   const arm = inputs.primary;
-  const created = facts['built.traa-nodes-created'] ?? 0;
+  const created = facts[GTAO_FACTS.traaNodesCreated] ?? 0;
   const before = facts[keys.historyNode];
   const afterId = facts[keys.afterNode];
   if (before === undefined || afterId === undefined) out.missing(names.reset, `the page did not report the output nodes around the ${e} event`);

@@ -1,3 +1,4 @@
+import { GTAO_FACTS } from './facts.js';
 import type { AoHistoryEvent } from './params.js';
 
 /**
@@ -59,6 +60,6 @@ export const isUiRow = (y: number) => y % AO_UI.period < AO_UI.rows;
  * history and the first frame after it. The camera cut keeps its original names.
  */
 export function historyKeys(e: AoHistoryEvent) {
-  if (e === 'camera-cut') return { after: AO_VIEW.afterCut, fresh: AO_VIEW.freshAtCut, visibilityAfter: 'visibility-after-cut', historyNode: 'built.traa-history-node-id', afterNode: 'built.traa-after-cut-node-id' };
+  if (e === 'camera-cut') return { after: AO_VIEW.afterCut, fresh: AO_VIEW.freshAtCut, visibilityAfter: 'visibility-after-cut', historyNode: GTAO_FACTS.traaHistoryNodeId, afterNode: GTAO_FACTS.traaAfterCutNodeId };
   return { after: `hdr-after-${e}`, fresh: `hdr-fresh-${e}`, visibilityAfter: `visibility-after-${e}`, historyNode: `built.history.${e}.history-node-id`, afterNode: `built.history.${e}.after-node-id` };
 }

@@ -18,7 +18,7 @@ import { pipelineGraph } from './pipeline-file.js';
 import { PREVIEW_METHOD } from './preview-png.js';
 import { renderTargetFiles } from './render-target-files.js';
 import { sweepFiles } from './sweep-files.js';
-import { buildIdentity } from './source-closure.js';
+import { buildIdentity, closureWithModule } from './source-closure.js';
 import type { Measurement, PhaseEntry, TimingAnalysis } from '../measurement.js';
 
 export interface BundleInputs {
@@ -38,6 +38,8 @@ export interface BundleInputs {
   /** The job's phases so far; this bundle's own build is timed from `bundleStarted` (performance.now()). */
   phases: PhaseEntry[];
   bundleStarted: number;
+  /** A user's module: the source closure it was bundled from, recorded as `module-sources.json`. */
+  moduleSources?: Omit<Files.ModuleSources, 'schemaVersion' | 'bundleId'> | null;
 }
 
 /** A bundle ready to be written: file bodies in ledger order, the envelope last. */
@@ -100,7 +102,8 @@ export async function buildBundle(inp: BundleInputs): Promise<BuiltBundle> {
   const bundleId = bundleIdFor(manifest, new Date(inp.finishedAt));
   const header = { schemaVersion: 2 as const, bundleId };
   const adapter = adapterLabel(m.info);
-  const ident = await buildIdentity();
+  const built = await buildIdentity();
+  const ident = { ...built, sourceClosureHash: closureWithModule(built.sourceClosureHash, inp.moduleSources) };
   const files: BuiltBundle['files'] = [];
   const add = (path: string, kind: FileEntry['kind'], body: Buffer) => files.push({ path, kind, body });
 
@@ -144,6 +147,7 @@ export async function buildBundle(inp: BundleInputs): Promise<BuiltBundle> {
   for (const [file, value] of normative) add(file, 'normative-json', json(validated(BUNDLE_FILES[file] as z.ZodType, value, file)));
   const manifestBody = json(manifest);
   add('workload-manifest.json', 'supplementary-json', manifestBody);
+  if (inp.moduleSources) add('module-sources.json', 'supplementary-json', json(validated(BUNDLE_FILES['module-sources.json'], { ...header, ...inp.moduleSources }, 'module-sources.json')));
 
   // Identities: each a small string-valued document, digested canonically.
   const identities = {
