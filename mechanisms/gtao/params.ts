@@ -1,6 +1,16 @@
 import { z } from 'zod';
 import { int, real } from '../../schemas/param-ranges.js';
 
+/**
+ * A discontinuity under a temporal AO graph: a `camera-cut`; changed `geometry` (an occluder moved),
+ * `deformation` (its vertices sheared) or `coverage` (an occluder hidden); an `ao-parameter` change
+ * (radius, thickness); a `quality` migration (GTAO resolution scale); an uncompensated `rebase`
+ * (content moved, camera not); a world `scale` change (AO distances converted); and the radiance-only
+ * changes `direct-light` (the sun dimmed, as a shadow does) and `emissive` (an occluder starts to glow).
+ */
+export const AoHistoryEvent = z.enum(['camera-cut', 'geometry', 'deformation', 'coverage', 'ao-parameter', 'quality', 'rebase', 'scale', 'direct-light', 'emissive']);
+export type AoHistoryEvent = z.infer<typeof AoHistoryEvent>;
+
 export const GtaoGraph = z.strictObject({
   kind: z.literal('gtao'),
   /**
@@ -20,8 +30,13 @@ export const GtaoGraph = z.strictObject({
    */
   radiusPixels: real(0.001, 1000).optional(),
   thickness: real(0.01, 10),
-  /** Camera path: the scene's `three-quarter` view or a `grazing` view a few degrees above the receiver. */
-  camera: z.enum(['three-quarter', 'grazing']).default('three-quarter'),
+  /**
+   * Camera path: the scene's `three-quarter` view, a `grazing` view a few degrees above the
+   * receiver, or `screen-edge`: the eye in the plane of the box's right face, the frame a window of
+   * a view twice as wide, centred (the box's face on the middle column); the `visibility-edge` probe
+   * moves the window right by half its width, so the box leaves the view and its contact lies on the left edge.
+   */
+  camera: z.enum(['three-quarter', 'grazing', 'screen-edge']).default('three-quarter'),
   /** Camera near/far planes (the page refuses near >= far). */
   near: real(1e-4, 10).default(0.1),
   far: real(1, 1e6).default(50),
@@ -42,8 +57,13 @@ export const GtaoGraph = z.strictObject({
    * `rotation-only` is the known mistake of rotating the pattern without TRAA.
    */
   temporal: z.enum(['off', 'traa', 'rotation-only']).default('off'),
-  /** On a camera cut: `rebuild` the TRAA node and output graph (the seed's rule), or the mistake of keeping its history. */
+  /**
+   * At each history event: `rebuild` the TRAA node and output graph (the seed's rule: TRAANode has
+   * no public reset and no radiance-reactive mask), or the mistake of keeping its history.
+   */
   cameraCut: z.enum(['none', 'rebuild', 'keep-history']).default('none'),
+  /** The discontinuities drawn after accumulated history, each answered by `cameraCut` (see AoHistoryEvent). */
+  historyEvents: z.array(AoHistoryEvent).min(1).max(AoHistoryEvent.options.length).refine((xs) => new Set(xs).size === xs.length, 'history events must be unique').default(['camera-cut']),
   /**
    * How far the production graph is drawn: the complete `lit` image; only the AO `visibility`
    * (scene pass -> GTAO -> reconstruction, shown fullscreen, no second lit pass); or only the
@@ -59,10 +79,17 @@ export const GtaoGraph = z.strictObject({
    */
   output: z.enum(['hdr', 'display']).default('hdr'),
   /**
-   * Where occlusion comes from: `screen` GTAO (the production graph), or `authored-map`, the seed's
-   * first decision row: a static aoMap on every material and one forward scene render.
+   * Where occlusion comes from: `screen` GTAO (the production graph); `authored-map`, the seed's
+   * first decision row: a static aoMap on every material and one forward scene render; or
+   * `deferred-indirect`, its second row: one G-buffer pass, GTAO, and deferred lighting that applies
+   * the visibility to its exposed indirect term.
    */
-  occlusion: z.enum(['screen', 'authored-map']).default('screen'),
+  occlusion: z.enum(['screen', 'authored-map', 'deferred-indirect']).default('screen'),
+  /**
+   * Transparent materials, which builtinAOContext() skips: `none` (they get no screen AO), or the
+   * authored policy `screen-ao-node`: their own material aoNode samples the visibility with screenUV.
+   */
+  transparentPolicy: z.enum(['none', 'screen-ao-node']).default('none'),
   /** `once` (the seed's single tone-map/output owner) or the mistake of the pipeline transforming the displayed frame `twice`. */
   outputTransform: z.enum(['once', 'twice']).default('once'),
   /** ... visibility read through each mesh's uv() instead of screenUV, ... */

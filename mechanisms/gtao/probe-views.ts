@@ -1,3 +1,6 @@
+import { GTAO_FACTS } from './facts.js';
+import type { AoHistoryEvent } from './params.js';
+
 /**
  * What the GTAO page's probe views encode, shared by the page that writes them and the mechanism
  * that reads them. The `geometry` view holds, per pixel: R = surface region (below), G = world
@@ -34,11 +37,29 @@ export const AO_VIEW = {
   /** With a display output: the lit HDR frame before the output transform (the `hdr` view is then display-referred). */
   litHdr: 'lit-hdr',
   freshAtCut: 'hdr-fresh-at-cut',
+  /** With the `screen-edge` camera: the visibility with the window moved right by half its width (the box out of view). */
+  visibilityEdge: 'visibility-edge',
+  /** The visibility with the box lifted 2 m off the floor: where its contact was, nothing occludes now. */
+  visibilityLifted: 'visibility-occluder-lifted',
 } as const;
 
 /**
  * The UI overlay of a display output: opaque rows of constant colour, `rows` of every `period`
  * device-pixel rows counted from the top, so the overlay crosses occluded and open pixels alike.
  */
+/** Wall-receiver scene constants (metres): the x of the box's right face (the `screen-edge` eye stands in its plane) and the z of the wall's front face. */
+export const AO_SCENE = { boxRightX: 0.9, wallFrontZ: -1 } as const;
+
 export const AO_UI = { period: 8, rows: 2, color: [0.9, 0.2, 0.6] } as const;
 export const isUiRow = (y: number) => y % AO_UI.period < AO_UI.rows;
+
+/**
+ * The readbacks and built facts of one history event of a temporal graph: the first frame after the
+ * event, the same state drawn by a TRAANode that never drew, the visibility after the event (at the
+ * GTAO rotation phase of the `visibility` view), and the ids of the output nodes that drew the
+ * history and the first frame after it. The camera cut keeps its original names.
+ */
+export function historyKeys(e: AoHistoryEvent) {
+  if (e === 'camera-cut') return { after: AO_VIEW.afterCut, fresh: AO_VIEW.freshAtCut, visibilityAfter: 'visibility-after-cut', historyNode: GTAO_FACTS.traaHistoryNodeId, afterNode: GTAO_FACTS.traaAfterCutNodeId };
+  return { after: `hdr-after-${e}`, fresh: `hdr-fresh-${e}`, visibilityAfter: `visibility-after-${e}`, historyNode: `built.history.${e}.history-node-id`, afterNode: `built.history.${e}.after-node-id` };
+}

@@ -1,4 +1,5 @@
-import { mkdtemp, readFile, readdir, writeFile, mkdir } from 'node:fs/promises';
+import { createHash } from 'node:crypto';
+import { cp, mkdtemp, readFile, readdir, rm, writeFile, mkdir } from 'node:fs/promises';
 import os from 'node:os';
 import path from 'node:path';
 import { beforeAll, describe, expect, it } from 'vitest';
@@ -43,6 +44,33 @@ describe('render-evidence run workloads (real Chromium, SwiftShader)', () => {
     const verify = await runCli(['verify', ...bundles]);
     expect(verify.stdout.trim().split('\n').sort()).toEqual(bundles.map((b) => `${b}: verified`).sort());
     expect(verify.code).toBe(0);
+  });
+
+  it('refuses a bundle that lost a render-target readback: acceptance needs the readbacks, not only the numbers', async () => {
+    const copy = path.join(await tmp('lost-readback'), 'bundle');
+    await cp(bundles.find((b) => path.basename(b).startsWith('gtao-wall-receiver.'))!, copy, { recursive: true });
+    const readback = (await readdir(path.join(copy, 'readbacks')))[0]!;
+    await rm(path.join(copy, 'readbacks', readback));
+    const verify = await runCli(['verify', copy]);
+    expect(verify.code).toBe(1);
+    expect(verify.stdout).toContain('CORRUPT');
+    expect(verify.stdout).toMatch(/readbacks\/[^:]+: missing/);
+  });
+
+  it('refuses a bundle with a number that lost its provenance label, even re-hashed into the envelope', async () => {
+    const copy = path.join(await tmp('unlabelled'), 'bundle');
+    await cp(bundles.find((b) => path.basename(b).startsWith('gtao-wall-receiver.'))!, copy, { recursive: true });
+    const metrics = (await readJson(path.join(copy, 'mechanism-metrics.json'))) as { metrics: Record<string, { label?: string }> };
+    delete Object.values(metrics.metrics)[0]!.label;
+    const body = Buffer.from(JSON.stringify(metrics));
+    await writeFile(path.join(copy, 'mechanism-metrics.json'), body);
+    const envelope = (await readJson(path.join(copy, 'evidence-manifest.json'))) as { files: { path: string; sha256: string; byteLength: number }[] };
+    const entry = envelope.files.find((f) => f.path === 'mechanism-metrics.json')!;
+    Object.assign(entry, { sha256: `sha256:${createHash('sha256').update(body).digest('hex')}`, byteLength: body.byteLength });
+    await writeFile(path.join(copy, 'evidence-manifest.json'), JSON.stringify(envelope));
+    const verify = await runCli(['verify', copy]);
+    expect(verify.code).toBe(1);
+    expect(verify.stdout).toContain('label: Invalid option: expected one of "Authored"|"Derived"|"Measured"|"Gated"');
   });
 
   it('leaves no unlabelled number in any normative JSON file', async () => {

@@ -4,12 +4,15 @@
  * objects), the real metric code runs on a perturbed input and the manifest's own gate must FAIL.
  * The unit input-falsifiers test runs every (gate, falsifier) pair the listing assigns.
  */
+import { historyKeys } from '../../mechanisms/gtao/probe-views.js';
+import { AoHistoryEvent } from '../../mechanisms/gtao/params.js';
 import { devicePixelSize, type GateSpec, type WorkloadManifest } from '../../schemas/manifest.js';
 import type { PageArm } from '../../schemas/page-protocol.js';
 import { compareInterval } from '../../server/gates/evaluate-gates.js';
 import { scanValues } from '../../server/image/readback.js';
 import { mechanismOf, readbackMetrics } from '../../server/metrics/compute-metrics.js';
 import type { DecodedTarget } from '../../mechanisms/shared/decoded-target.js';
+import { historyMetrics } from '../../mechanisms/gtao/gtao-temporal.js';
 import { MetricSet } from '../../mechanisms/shared/metric-set.js';
 import { pipelineMetrics } from '../../server/metrics/pipeline-metrics.js';
 import { sweepMetrics } from '../../server/metrics/sweep-metrics.js';
@@ -172,6 +175,7 @@ const BUILT_FACTS: Record<string, (m: WorkloadManifest, g: GateSpec) => Built> =
   'graph.scene-traversals': (_m, g) => ({ facts: { 'built.scene-traversals': Math.round(violating(g)) } }),
   'graph.no-ao.scene-traversals': (_m, g) => ({ others: [arm({ name: 'no-ao', facts: { 'built.scene-traversals': Math.round(violating(g)) } })] }),
   'graph.output-transforms': () => ({ facts: { 'built.output-transforms': 2 } }),
+  'derived.gtao-default-resolution-scale': () => ({ facts: { 'built.gtao-default-resolution-scale': 0.5 } }),
   'wgsl.denoise-depth-reads-per-pixel': () => ({ facts: { 'built.wgsl.denoise-depth-reads': 34 } }),
   // The core wake drawn with the identity basis: not the frame built from the fall direction.
   'reentry.wake-frame-error': () => ({ facts: Object.fromEntries(new Array(16).fill(0).map((_, i) => [`drawn.core.matrix-${i}`, i % 5 === 0 ? 1 : 0])) }),
@@ -180,6 +184,13 @@ const BUILT_FACTS: Record<string, (m: WorkloadManifest, g: GateSpec) => Built> =
   // A curtain drawn with normal blending and a depth test.
   'aurora.pass-violations': () => ({ facts: { 'drawn.aurora.passes': 1, 'drawn.aurora.pass-0.pipeline-recorded': 1, 'drawn.aurora.pass-0.blend-additive': 0, 'drawn.aurora.pass-0.depth-write': 0, 'drawn.aurora.pass-0.depth-test': 1 } }),
   'derived.normal-mrt-bytes-ratio': (m) => ({ passes: [{ name: 'ao-prepass', kind: 'scene', attachments: [attachment('normal', 'RGBAFormat', 'UnsignedByteType', ...size(m))] }] }),
+  // Each history event: the output node that drew the first frame after it is the one that drew the history.
+  ...Object.fromEntries(
+    AoHistoryEvent.options.filter((e) => e !== 'camera-cut').map((e) => {
+      const keys = historyKeys(e);
+      return [historyMetrics(e).reset, (): Built => ({ nodeCounts: { TRAANode: 1 }, facts: { 'built.traa-resolved': 1, [keys.historyNode]: 41, [keys.afterNode]: 41 } })];
+    }),
+  ),
 };
 
 const attachment = (name: string, format: string, type: string, width: number, height: number) => ({ name, format, type, width, height, neededBy: ['output'] });

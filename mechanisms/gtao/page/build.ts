@@ -4,12 +4,14 @@ import { AO_REGION, AO_VIEW } from '../probe-views.js';
 import type { ArmBuilder, ArmOf, PassDescription } from '../../shared/page/types.js';
 import { describeTarget, hdrTarget, scenePass } from '../../shared/page/targets.js';
 import { aoChain, countNodes, litOutput, pixelWorldSize, type AoChain } from './chain.js';
-import { buildAoScene, scrambleUvs } from './scenes.js';
+import { buildAoScene, scrambleUvs, setEdgeWindow } from './scenes.js';
 import { buildAuthoredAo } from './authored.js';
+import { buildDeferredAo } from './deferred.js';
 import { displayOutput, outputTransforms } from './display.js';
 import { presentScene } from './physics.js';
 import { countShaderReadsOnFirstDraw } from './shaders.js';
 import { countTraversals } from './traversals.js';
+import { boxOf } from './history.js';
 import { buildGtaoTemporal } from './temporal.js';
 import { geometryView, imageView, nextFrame, scalarView, type OwnedView } from './views.js';
 import { GTAO_FACTS } from '../facts.js';
@@ -51,6 +53,7 @@ const isProbeArm = (arm: ArmOf<'gtao'>) => arm.role === 'primary' || arm.role ==
 export const buildGtao: ArmBuilder<'gtao'> = (renderer, arm) => {
   refuseReversedDepth(renderer);
   if (arm.graph.occlusion === 'authored-map') return buildAuthoredAo(renderer, arm);
+  if (arm.graph.occlusion === 'deferred-indirect') return buildDeferredAo(renderer, arm);
   if (arm.graph.temporal !== 'off' || arm.graph.cameraCut !== 'none') return buildGtaoTemporal(renderer, arm);
   const { graph, width, height } = arm;
   const s = buildAoScene(graph, width / height);
@@ -62,8 +65,15 @@ export const buildGtao: ArmBuilder<'gtao'> = (renderer, arm) => {
   const has = (f: (typeof arm.features)[number]) => arm.features.includes(f);
   const state = aoState(arm);
 
-  let chain: AoChain | null = state === 'never' ? null : aoChain(scene, camera, graph, { normalMrt: has('normal-mrt'), denoise: has('denoise'), pixelWorldSize: pixelWorldSize(camera, s.nearest, height) });
+  let chain: AoChain | null = state === 'never' ? null : aoChain(scene, camera, graph, { normalMrt: has('normal-mrt'), velocityMrt: has('velocity-mrt'), denoise: has('denoise'), pixelWorldSize: pixelWorldSize(camera, s.nearest, height) });
   if (chain && state === 'zero-strength') chain.strength.value = 0;
+  if (chain && graph.transparentPolicy === 'screen-ao-node') {
+    // builtinAOContext() returns a transparent material's own AO unchanged: the policy authors it.
+    for (const { mesh } of s.meshes) {
+      const m = mesh.material as THREE.MeshStandardNodeMaterial;
+      if (m.transparent) m.aoNode = chain.materialVisibility;
+    }
+  }
   let lit = litOutput(scene, camera, graph, chain);
   // A display output puts one output owner and the UI after the lit frame.
   const present = (n: THREE.Node) => (graph.output === 'display' ? displayOutput(n, graph, chain) : n);
@@ -115,6 +125,26 @@ export const buildGtao: ArmBuilder<'gtao'> = (renderer, arm) => {
           restore();
         }),
       );
+      if (graph.camera === 'screen-edge') {
+        views.push(
+          scalarView(renderer, AO_VIEW.visibilityEdge, 'ao-visibility-edge', c.screenVisibility, width, height, (d) => {
+            setEdgeWindow(camera, width / height, 'edge');
+            d();
+            setEdgeWindow(camera, width / height, 'centre');
+          }),
+        );
+        // Dynamic contact: the same frame with the box lifted 2 m off the floor.
+        const box = boxOf(s);
+        views.push(
+          scalarView(renderer, AO_VIEW.visibilityLifted, 'ao-visibility-occluder-lifted', c.screenVisibility, width, height, (d) => {
+            box.position.y += 2;
+            box.updateMatrixWorld(true);
+            d();
+            box.position.y -= 2;
+            box.updateMatrixWorld(true);
+          }),
+        );
+      }
       const fg = s.meshes.filter((m) => m.region === AO_REGION.foreground).map((m) => m.mesh);
       if (fg.length > 0) {
         views.push(
@@ -140,6 +170,7 @@ export const buildGtao: ArmBuilder<'gtao'> = (renderer, arm) => {
     facts[GTAO_FACTS.gtaoSamples] = chain.aoNode.samples.value as number;
     facts['built.gtao-radius'] = chain.aoNode.radius.value as number;
     facts[GTAO_FACTS.gtaoResolutionScale] = chain.aoNode.resolutionScale;
+    facts[GTAO_FACTS.gtaoDefaultResolutionScale] = chain.defaultResolutionScale;
     facts[GTAO_FACTS.gtaoNormalFromMrt] = chain.aoNode.normalNode !== null ? 1 : 0;
     facts[GTAO_FACTS.gtaoTemporalFiltering] = chain.aoNode.useTemporalFiltering ? 1 : 0;
     facts['built.ao-strength'] = chain.strength.value;

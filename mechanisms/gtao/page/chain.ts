@@ -1,5 +1,5 @@
 import * as THREE from 'three/webgpu';
-import { builtinAOContext, float, mrt, normalView, output, pass, rtt, screenUV, uniform, vec3, vec4 } from 'three/tsl';
+import { builtinAOContext, float, mrt, normalView, output, pass, rtt, screenUV, uniform, vec3, vec4, velocity } from 'three/tsl';
 import GTAONode, { ao } from 'three/addons/tsl/display/GTAONode.js';
 import { denoise } from 'three/addons/tsl/display/DenoiseNode.js';
 import type { PassDescription } from '../../shared/page/types.js';
@@ -15,6 +15,8 @@ type Float = THREE.Node<'float'>;
 export interface AoChain {
   prepass: PassNode;
   aoNode: GTAONode;
+  /** GTAONode.resolutionScale as three constructed it, before the graph assigned its own. */
+  defaultResolutionScale: number;
   /** A materialised reconstruction (rtt(denoise)) when there is one. */
   rttNode: THREE.RTTNode | null;
   /** What builtinAOContext (or the final multiply) receives. */
@@ -31,6 +33,8 @@ export interface AoChain {
 
 export interface ChainOptions {
   normalMrt: boolean;
+  /** A velocity attachment on the scene pass (deltaVelocity's candidate); nothing of AO reads it. */
+  velocityMrt?: boolean;
   denoise: boolean;
   /** World size of one pixel at the nearest occluder: what `radiusPixels` multiplies. */
   pixelWorldSize: number;
@@ -45,11 +49,15 @@ export function aoChain(scene: THREE.Scene, camera: THREE.Camera, graph: GtaoGra
   const prepass = pass(scene, camera);
   const outputs: Record<string, THREE.Node> = { output };
   if (opts.normalMrt) outputs.normal = normalView;
+  if (opts.velocityMrt) outputs.velocity = velocity;
   if (Object.keys(outputs).length > 1) prepass.setMRT(mrt(outputs));
+  // PassNode attaches an MRT output only once its texture is asked for, as a consumer (TRAA) would.
+  if (opts.velocityMrt) prepass.getTexture('velocity');
   const depth = prepass.getTextureNode('depth');
   // r185 accepts a null normal node (normals reconstructed from depth); @types/three does not say so.
   const normal = (opts.normalMrt ? prepass.getTextureNode('normal') : null) as THREE.TextureNode;
   const aoNode = ao(depth, normal, camera);
+  const defaultResolutionScale = aoNode.resolutionScale;
   aoNode.resolutionScale = graph.resolutionScale;
   aoNode.samples.value = graph.samples;
   // radiusPixels is already in render units: the pixel's world size is measured in the rendered scene.
@@ -81,7 +89,7 @@ export function aoChain(scene: THREE.Scene, camera: THREE.Camera, graph: GtaoGra
   }
 
   const passes = (): PassDescription[] => {
-    const out: PassDescription[] = [{ name: 'ao-prepass', kind: 'scene', attachments: describeTarget(prepass.renderTarget, (n) => (n === 'normal' ? ['normal-mrt'] : ['ao'])) }];
+    const out: PassDescription[] = [{ name: 'ao-prepass', kind: 'scene', attachments: describeTarget(prepass.renderTarget, (n) => (n === 'normal' ? ['normal-mrt'] : n === 'velocity' ? ['velocity-mrt'] : ['ao'])) }];
     const tex = aoTexture.value as THREE.Texture;
     const image = tex.image as { width: number; height: number };
     out.push({ name: 'gtao', kind: 'ao', attachments: [describeTexture(tex, image.width, image.height, ['ao'])] });
@@ -92,6 +100,7 @@ export function aoChain(scene: THREE.Scene, camera: THREE.Camera, graph: GtaoGra
   return {
     prepass,
     aoNode,
+    defaultResolutionScale,
     rttNode,
     materialVisibility: withStrength(materialRaw),
     screenVisibility: withStrength(screenRaw),
