@@ -1,5 +1,6 @@
 import { materialSamples } from '../shared/wgsl-ledger.js';
-import { fact } from '../shared/material-common.js';
+import { fact, interior, views } from '../shared/material-common.js';
+import type { DecodedTarget } from '../shared/decoded-target.js';
 import type { MetricInputs, MetricSet } from '../shared/metric-set.js';
 
 /**
@@ -44,7 +45,56 @@ export function materialLedgerMetrics(inputs: MetricInputs, out: MetricSet): voi
     out.put(`materials.wgsl.fragment-${what}`, used, 'bindings', 'Measured', `${what} bindings declared in the material's fragment WGSL (renderer and scene bindings included), ${inputs.adapter}`);
     out.put(key, limit - used, 'bindings', 'Measured', `device.limits ${limitKey.replace('built.limit.', '')} ${limit} minus the ${used} declared in the fragment stage, ${inputs.adapter}`);
   }
+  materialAllowance(inputs, out);
+  triplanarMetrics(inputs, out);
+
   const uv = fact(inputs, 'built.geometry-has-uv');
   if (uv === undefined) out.missing('materials.triplanar-geometry-has-uv', 'not reported');
   else out.put('materials.triplanar-geometry-has-uv', uv, 'boolean', 'Measured', 'whether the triplanar body as built carries a uv attribute (triplanar only where a workload is UV-less)');
+}
+
+/**
+ * The seed's allowance B_material = B_device - B_renderer - B_scene_shared for sampled textures of
+ * the fragment stage: B_device from device.limits, the bindings that are not the material's own
+ * (renderer and scene, e.g. r185's DFG LUT) counted in the generated WGSL, and the material's own.
+ */
+function materialAllowance(inputs: MetricInputs, out: MetricSet): void {
+  const keys = ['derived.b-material.sampled-textures', 'materials.wgsl.material-sampled-textures-over-allowance'];
+  const device = fact(inputs, 'built.limit.max-sampled-textures-per-shader-stage');
+  const all = fact(inputs, 'built.wgsl.fragment-sampled-textures');
+  const own = fact(inputs, 'built.wgsl.fragment-material-sampled-textures');
+  if (device === undefined || all === undefined || own === undefined) return keys.forEach((k) => out.missing(k, 'the device limit or the fragment WGSL binding counts were not reported'));
+  const allowance = device - (all - own);
+  out.put(keys[0]!, allowance, 'bindings', 'Derived', `B_material = B_device ${device} - (B_renderer + B_scene_shared) ${all - own}: sampled-texture bindings of the fragment WGSL that are not the material's own, ${inputs.adapter}`);
+  out.put(keys[1]!, own - allowance, 'bindings', 'Measured', `the material's own ${own} sampled-texture bindings in its fragment WGSL minus B_material ${allowance}, ${inputs.adapter}`);
+}
+
+/**
+ * Triplanar blend weights against the seed's w_i = |n_i|^k / sum |n_j|^k from the object-normal
+ * readback (k the manifest's sharpness), and the project's projection at k = 1 against r185's
+ * triplanarTexture() (weights |n| / sum |n|) on the same texture and coordinates.
+ */
+function triplanarMetrics(inputs: MetricInputs, out: MetricSet): void {
+  const g = inputs.manifest.graph;
+  if (g.kind !== 'material-ledger') return;
+  const keys = ['materials.triplanar-weight-max-error', 'materials.triplanar-r185-max-difference'];
+  const v = views(inputs, ['triplanar-weights', 'normal-local', 'own-triplanar-k1', 'r185-triplanar']);
+  if (typeof v === 'string') return keys.forEach((k) => out.missing(k, v));
+  const [weights, normal, own, r185] = v as DecodedTarget[];
+  const mask = interior(weights!, 1);
+  let weightError = 0;
+  let difference = 0;
+  let pixels = 0;
+  for (let i = 0; i < mask.length; i++) {
+    if (!mask[i]) continue;
+    const n = [0, 1, 2].map((c) => Math.abs(normal!.data[i * normal!.channels + c]!) ** g.sharpness);
+    const sum = n[0]! + n[1]! + n[2]!;
+    for (let c = 0; c < 3; c++) {
+      weightError = Math.max(weightError, Math.abs(weights!.data[i * weights!.channels + c]! - n[c]! / sum));
+      difference = Math.max(difference, Math.abs(own!.data[i * own!.channels + c]! - r185!.data[i * r185!.channels + c]!));
+    }
+    pixels++;
+  }
+  out.put(keys[0]!, pixels ? weightError : NaN, 'weight', 'Measured', `max |blend-weight readback - Derived |n_i|^${g.sharpness} / sum_j |n_j|^${g.sharpness}| from the object-normal readback, over ${pixels} covered pixels, ${inputs.adapter}`);
+  out.put(keys[1]!, pixels ? difference : NaN, 'linear colour', 'Measured', `max channel |own triplanar colour at k = 1 - r185 triplanarTexture() colour| on the same texture, coordinates and scale, over ${pixels} covered pixels, ${inputs.adapter}`);
 }

@@ -1,4 +1,5 @@
 import { fresnelF0 } from '../shared/formulas.js';
+import { detailBands, halfSpacing, IDENTITY_HEIGHT_WEIGHT, lavaEmission, transferredVariance } from '../shared/material-formulas.js';
 import { maskedMax, pairedChange, thresholdMask, unitLengthError } from '../../server/image/material-measures.js';
 import { regionMean } from '../../server/image/readback.js';
 import { unpackChannel, type DecodedTarget } from '../shared/decoded-target.js';
@@ -37,6 +38,7 @@ export function materialPlateMetrics(inputs: MetricInputs, out: MetricSet): void
   metalnessMetrics(inputs, out);
   normalMetrics(inputs, out, 'normal', 'materials');
   specularAAMetrics(inputs, out);
+  footprintAAMetrics(inputs, out);
   emissionMetrics(inputs, out);
   attachmentMetrics(inputs, out);
 }
@@ -139,6 +141,54 @@ function specularAAMetrics(inputs: MetricInputs, out: MetricSet): void {
   }
 }
 
+const FOOTPRINT_METRICS = ['materials.band-variance-max-error', 'materials.aa-alpha-formula-max-error', 'materials.aa-widened-fraction'];
+/** Pixels whose Derived transferred variance exceeds this must show a wider lobe (4e-3 moves roughness 0.95 by 4 half-float steps). */
+const WIDENED_VARIANCE = 4e-3;
+
+/**
+ * Band-limiting and specular AA against the seed's formulas, per pixel, on a one-identity plate:
+ * from the footprint readback (cycles per pixel of the finest band), the Derived slope variance
+ * the bands' fade removes, v = sum_j (2 pi A_j f_j)^2 / 2 (1 - w_j^2) (Authored spectrum and
+ * calibration); the variance view must hold it, and the lit roughness slot must be
+ * alpha' = sqrt(alpha^2 + v) (alpha = roughness^2 before AA): widened where detail was removed,
+ * and by that term alone (no box statistic on top, no band left unfaded).
+ */
+function footprintAAMetrics(inputs: MetricInputs, out: MetricSet): void {
+  const g = inputs.manifest.graph;
+  if (g.kind !== 'material-plate') return;
+  const v = views(inputs, ['footprint', 'slots']);
+  if (typeof v === 'string') return FOOTPRINT_METRICS.forEach((k) => out.missing(k, v));
+  if (g.identities.length !== 1) return FOOTPRINT_METRICS.forEach((k) => out.missing(k, 'the per-pixel formula needs a one-identity plate (one height weight)'));
+  const [footprint, slots] = v as [DecodedTarget, DecodedTarget];
+  const bands = detailBands(g.detailBands, g.heightScaleMeters, g.textureScaleMeters);
+  const weight = IDENTITY_HEIGHT_WEIGHT[g.identities[0]!];
+  const mask = interior(footprint, 1);
+  let bandError = 0;
+  let alphaError = 0;
+  let varied = 0;
+  let widened = 0;
+  let pixels = 0;
+  for (let i = 0; i < mask.length; i++) {
+    if (!mask[i]) continue;
+    const o = i * footprint.channels;
+    // What the seed's band-limiting removes at this footprint, whatever the graph chose to do.
+    const derived = transferredVariance(bands, footprint.data[o]!, weight, g.aaCalibration);
+    const before = slots.data[i * slots.channels + 1]!;
+    const after = slots.data[i * slots.channels + 2]!;
+    bandError = Math.max(bandError, Math.abs(footprint.data[o + 1]! - derived));
+    alphaError = Math.max(alphaError, Math.abs(after * after - Math.min(before * before + derived, 1)));
+    if (derived > WIDENED_VARIANCE) {
+      varied++;
+      if (after > before) widened++;
+    }
+    pixels++;
+  }
+  const src = `${g.detailBands} bands (Authored spectrum, height weight ${weight}, calibration ${g.aaCalibration}) over ${pixels} covered pixels, ${inputs.adapter}`;
+  out.put(FOOTPRINT_METRICS[0]!, pixels ? bandError : NaN, 'slope variance', 'Measured', `max |variance-view readback - Derived sum_j (2 pi A_j f_j)^2/2 (1 - w_j^2)| with w_j from the footprint readback, ${src}`);
+  out.put(FOOTPRINT_METRICS[1]!, pixels ? alphaError : NaN, 'alpha', 'Measured', `max |after-AA roughness^2 - min(before-AA roughness^2 + Derived v, 1)| of the lit roughness slot, ${src}`);
+  out.put(FOOTPRINT_METRICS[2]!, varied ? widened / varied : NaN, 'fraction', 'Measured', `of the ${varied} pixels whose Derived removed variance exceeds ${WIDENED_VARIANCE}, the share whose roughness after AA exceeds before, ${src}`);
+}
+
 /** Raw emission in scene-linear HDR: peak above 1, none outside the molten mask; the HDR frame unclipped. */
 function emissionMetrics(inputs: MetricInputs, out: MetricSet): void {
   const v = views(inputs, ['emission', 'molten-mask', 'hdr']);
@@ -156,6 +206,46 @@ function emissionMetrics(inputs: MetricInputs, out: MetricSet): void {
   out.put('materials.emission-outside-molten-max', outside.pixels ? outside.maxChannel : 0, 'scene-linear radiance', 'Measured', `max RGB emission over the ${outside.pixels} covered pixels whose molten mask is < 1e-3, ${inputs.adapter}`);
   const h = maskedMax(hdr, interior(hdr));
   out.put('materials.hdr-max-channel', h.maxChannel, 'scene-linear radiance', 'Measured', `max RGB of the linear HDR frame (before any output transform) over ${h.pixels} pixels, ${inputs.adapter}`);
+  emissionRampMetrics(inputs, out, emission, molten);
+}
+
+/** Below this Derived radiance a channel's error is taken absolute, not relative (Authored floor, 1/1000 of an HDR unit). */
+const RAMP_FLOOR = 1e-3;
+
+/**
+ * Emission against the blackbody ramp, per pixel of the lava half away from the identity split
+ * (the plate fills the view at normal incidence; identities[0] is the right half): from the molten
+ * mask readback m, the Derived emission scale * m * Planck RGB at T = mix(coolK, hotK, m) must be
+ * what the emissive property holds: nothing outside the ramp (an occlusion, say) darkens or brightens it.
+ */
+function emissionRampMetrics(inputs: MetricInputs, out: MetricSet, emission: DecodedTarget, molten: DecodedTarget): void {
+  const key = 'materials.emission-ramp-max-relative-error';
+  const g = inputs.manifest.graph;
+  if (g.kind !== 'material-plate') return;
+  const side = g.identities.indexOf('lava');
+  if (g.viewAngleDeg !== 0) return out.missing(key, 'the per-pixel ramp needs the plate at normal incidence (its halves at known columns)');
+  const covered = interior(emission);
+  const { width, height } = emission;
+  let worst = 0;
+  let pixels = 0;
+  for (let y = 0; y < height; y++) {
+    for (let x = 0; x < width; x++) {
+      // identities[0] covers uv.x > 0.5 (right), identities[1] the left; stay 3 px off the filtered split.
+      const onLava = g.identities.length === 1 || (side === 0 ? x >= width / 2 + 3 : x < width / 2 - 3);
+      const i = y * width + x;
+      if (!onLava || !covered[i]) continue;
+      // The mask is read back in half float: the ramp is steep in m, so hold the emission to the ramp over m's rounding interval.
+      const m = molten.data[i * molten.channels]!;
+      const r = halfSpacing(m) / 2;
+      const [lo, hi] = [lavaEmission(Math.max(m - r, 0), g.lavaEmission), lavaEmission(Math.min(m + r, 1), g.lavaEmission)];
+      for (let c = 0; c < 3; c++) {
+        const e = emission.data[i * emission.channels + c]!;
+        worst = Math.max(worst, Math.max(0, lo[c]! - e, e - hi[c]!) / Math.max(hi[c]!, RAMP_FLOOR));
+      }
+      pixels++;
+    }
+  }
+  out.put(key, pixels ? worst : NaN, 'relative radiance', 'Measured', `max per channel distance of the emissive readback outside the Derived scale m Planck(T(m)) over the half-float rounding interval of m (the molten-mask readback), relative to max(Derived, ${RAMP_FLOOR}), over ${pixels} lava pixels, ${inputs.adapter}`);
 }
 
 /**

@@ -1,8 +1,9 @@
-import { boundaryAgreement, boundaryMap } from '../../server/image/material-measures.js';
+import { boundaryAgreement, boundaryMap, maskedMax } from '../../server/image/material-measures.js';
 import { waterColumnDepth } from '../shared/material-formulas.js';
 import type { DecodedTarget } from '../shared/decoded-target.js';
 import { fact, interior, views } from '../shared/material-common.js';
 import type { MetricInputs, MetricSet } from '../shared/metric-set.js';
+import { GRASS_MOISTURE_RANGE, TERRAIN_IDENTITIES } from './identities.js';
 
 /** Per channel: which channels to compare and the jump that counts as a boundary (Authored, below every adjacent identity contrast). */
 const CHANNELS: { view: string; channels: number[]; threshold: number; recall: boolean }[] = [
@@ -21,10 +22,10 @@ const RADIUS = 2;
  * difference of the field contract.
  */
 export function materialTerrainMetrics(inputs: MetricInputs, out: MetricSet): void {
-  const all = views(inputs, ['semantic-id', ...CHANNELS.map((c) => c.view), 'elevation', 'water-depth']);
+  const all = views(inputs, ['semantic-id', ...CHANNELS.map((c) => c.view), 'elevation', 'water-depth', 'emission']);
   if (typeof all === 'string') {
     for (const c of CHANNELS) out.missing(`terrain.boundary-precision.${c.view}`, all);
-    out.missing('terrain.water-depth-max-error', all);
+    for (const k of ['terrain.water-depth-max-error', ...BUNDLE_METRICS]) out.missing(k, all);
     return;
   }
   const byName = new Map((all as DecodedTarget[]).map((t) => [t.name.split('.').pop()!, t]));
@@ -43,6 +44,8 @@ export function materialTerrainMetrics(inputs: MetricInputs, out: MetricSet): vo
     if (c.recall) out.put(`terrain.boundary-recall.${c.view}`, a.recall, 'fraction', 'Measured', `fraction of semantic boundary pixels with a ${c.view} boundary near them, ${src}`);
   }
 
+  bundleMetrics(inputs, out, id, mask, byName);
+
   const w = fact(inputs, 'built.water-rest-elevation-m');
   if (w === undefined) return out.missing('terrain.water-depth-max-error', 'the page did not report the water-rest elevation');
   const e = byName.get('elevation')!;
@@ -55,4 +58,117 @@ export function materialTerrainMetrics(inputs: MetricInputs, out: MetricSet): vo
     pixels++;
   }
   out.put('terrain.water-depth-max-error', worst, 'm', 'Measured', `max |water-depth readback - max(${w} - elevation readback, 0)| over ${pixels} pixels (half-float readbacks), field version ${fact(inputs, 'built.field-version') ?? '?'}, ${inputs.adapter}`);
+}
+
+const BUNDLE_METRICS = ['terrain.bundle-colour-max-error', 'terrain.bundle-roughness-max-error', 'terrain.emission-max', 'terrain.blend-alpha-max-error'];
+/** Pixels this far from any other semantic id lie inside one identity, beyond its filtered transition. */
+const INSIDE_RADIUS = 3;
+
+/** Covered pixels whose (2r+1)^2 neighbourhood is covered and holds one semantic id only. */
+export function insideIdentity(id: DecodedTarget, covered: Uint8Array, r: number): Uint8Array {
+  const { width, height, channels } = id;
+  const out = new Uint8Array(width * height);
+  for (let y = r; y < height - r; y++) {
+    for (let x = r; x < width - r; x++) {
+      const own = Math.round(id.data[(y * width + x) * channels]!);
+      let same = true;
+      for (let dy = -r; dy <= r && same; dy++) for (let dx = -r; dx <= r && same; dx++) {
+        const j = (y + dy) * width + x + dx;
+        same = covered[j] === 1 && Math.round(id.data[j * channels]!) === own;
+      }
+      if (same) out[y * width + x] = 1;
+    }
+  }
+  return out;
+}
+
+/**
+ * Distance of a colour from its identity bundle: the largest channel difference to the bundle
+ * colour times the scale in `range` that fits best (grass varies by moisture within its range).
+ */
+export function bundleColourError(colour: readonly number[], bundle: readonly number[], range: readonly [number, number] = [1, 1]): number {
+  const dot = (a: readonly number[], b: readonly number[]) => a[0]! * b[0]! + a[1]! * b[1]! + a[2]! * b[2]!;
+  const s = Math.min(range[1], Math.max(range[0], dot(colour, bundle) / dot(bundle, bundle)));
+  return Math.max(...[0, 1, 2].map((c) => Math.abs(colour[c]! - s * bundle[c]!)));
+}
+
+/**
+ * Inside each identity, the colour and roughness read back from the lit material are that
+ * identity's response bundle (no stripe painted into the shore, no baked lighting, the seabed
+ * its substrate's colour and roughness), and the terrain emits nothing (the water owner, not a
+ * cyan seabed, supplies shallow-water transport).
+ */
+function bundleMetrics(inputs: MetricInputs, out: MetricSet, id: DecodedTarget, covered: Uint8Array, byName: Map<string, DecodedTarget>): void {
+  const inside = insideIdentity(id, covered, INSIDE_RADIUS);
+  const colour = byName.get('colour')!;
+  const rough = byName.get('roughness')!;
+  let colourError = 0;
+  let roughError = 0;
+  let pixels = 0;
+  for (let i = 0; i < inside.length; i++) {
+    if (!inside[i]) continue;
+    const k = Math.round(id.data[i * id.channels]!);
+    const b = TERRAIN_IDENTITIES[k];
+    if (!b) return out.missing('terrain.bundle-colour-max-error', `semantic id ${k} read back names no identity`);
+    const c = [0, 1, 2].map((j) => colour.data[i * colour.channels + j]!);
+    colourError = Math.max(colourError, bundleColourError(c, b.colour, k === 0 ? GRASS_MOISTURE_RANGE : [1, 1]));
+    roughError = Math.max(roughError, Math.abs(rough.data[i * rough.channels]! - b.roughness));
+    pixels++;
+  }
+  const src = `over ${pixels} pixels at least ${INSIDE_RADIUS} px inside one semantic id, against the identity's Authored response bundle, ${inputs.adapter}`;
+  out.put('terrain.bundle-colour-max-error', pixels ? colourError : NaN, 'linear colour', 'Measured', `max channel |colour readback - bundle colour| (grass scaled within its moisture range ${GRASS_MOISTURE_RANGE.join('-')}) ${src}`);
+  out.put('terrain.bundle-roughness-max-error', pixels ? roughError : NaN, 'roughness', 'Measured', `max |roughness readback - bundle roughness| ${src}`);
+  blendMetrics(inputs, out, id, covered, colour, rough);
+  const e = maskedMax(byName.get('emission')!, covered);
+  out.put('terrain.emission-max', e.maxChannel, 'scene-linear radiance', 'Measured', `max RGB of the terrain material's emissive property read back over ${e.pixels} covered pixels, ${inputs.adapter}`);
+}
+
+/**
+ * The weight w of identity a against b at a transition pixel, from its colour readback projected on
+ * the segment between the two bundle colours, and how far the colour lies off that segment.
+ */
+export function transitionWeight(colour: readonly number[], a: readonly number[], b: readonly number[]): { w: number; residual: number } {
+  const d = [0, 1, 2].map((c) => a[c]! - b[c]!);
+  const len2 = d[0]! ** 2 + d[1]! ** 2 + d[2]! ** 2;
+  if (len2 === 0) throw new RangeError('the two bundle colours are equal: no weight can be read from colour');
+  const w = [0, 1, 2].reduce((s, c) => s + (colour[c]! - b[c]!) * d[c]!, 0) / len2;
+  const residual = Math.max(...[0, 1, 2].map((c) => Math.abs(colour[c]! - (b[c]! + w * d[c]!))));
+  return { w, residual };
+}
+
+/** A transition pixel's colour must lie this close to the segment between its two bundles (8 half-float steps), else a third identity takes part. */
+const SEGMENT_RESIDUAL = 0.002;
+
+/**
+ * Identity transitions blend alpha = roughness^2, then sqrt: at every pixel whose 3x3
+ * neighbourhood holds exactly two identities (grass left out: its colour varies by moisture), the
+ * weight read from the colour readback gives the Derived roughness sqrt(w r_a^2 + (1 - w) r_b^2)
+ * that the roughness readback must show. Colour and roughness read the same weights.
+ */
+function blendMetrics(inputs: MetricInputs, out: MetricSet, id: DecodedTarget, covered: Uint8Array, colour: DecodedTarget, rough: DecodedTarget): void {
+  const { width, height } = id;
+  const idAt = (x: number, y: number) => Math.round(id.data[(y * width + x) * id.channels]!);
+  let worst = 0;
+  let pixels = 0;
+  for (let y = 1; y < height - 1; y++) {
+    for (let x = 1; x < width - 1; x++) {
+      const ids = new Set<number>();
+      let all = true;
+      for (let dy = -1; dy <= 1; dy++) for (let dx = -1; dx <= 1; dx++) {
+        all &&= covered[(y + dy) * width + x + dx] === 1;
+        ids.add(idAt(x + dx, y + dy));
+      }
+      if (!all || ids.size !== 2 || ids.has(0)) continue;
+      const [a, b] = [...ids].map((k) => TERRAIN_IDENTITIES[k]);
+      if (!a || !b) continue;
+      const i = y * width + x;
+      const c = [0, 1, 2].map((j) => colour.data[i * colour.channels + j]!);
+      const { w, residual } = transitionWeight(c, a.colour, b.colour);
+      if (residual > SEGMENT_RESIDUAL || w < 0.05 || w > 0.95) continue;
+      const derived = Math.sqrt(w * a.roughness ** 2 + (1 - w) * b.roughness ** 2);
+      worst = Math.max(worst, Math.abs(rough.data[i * rough.channels]! - derived));
+      pixels++;
+    }
+  }
+  out.put('terrain.blend-alpha-max-error', pixels ? worst : NaN, 'roughness', 'Measured', `max |roughness readback - Derived sqrt(w r_a^2 + (1 - w) r_b^2)| with w read from the colour readback, over ${pixels} two-identity transition pixels (grass left out, colour within ${SEGMENT_RESIDUAL} of the bundle segment, 0.05 <= w <= 0.95), ${inputs.adapter}`);
 }

@@ -79,3 +79,74 @@ export function halfSpacing(x: number): number {
   if (a < 2 ** -14) return 2 ** -24;
   return 2 ** (Math.floor(Math.log2(a)) - 10);
 }
+
+/**
+ * The filtered microstructure of the identity plates (Authored spectrum): band j has frequency
+ * `baseFrequency * 2^j` cycles per texture period and amplitude `heightScale * 0.5^j`; a band fades
+ * to its mean between `fadeStart` and `fadeEnd` cycles per pixel (gone at Nyquist); the slope
+ * variance moved into alpha is capped at `maxTransferredVariance` (Authored clamp).
+ */
+export const DETAIL_BANDS = { baseFrequency: 2, fadeStart: 0.25, fadeEnd: 0.5, maxTransferredVariance: 0.18 } as const;
+
+/** Height-band weight of each identity's microstructure (Authored response bundles). */
+export const IDENTITY_HEIGHT_WEIGHT = { walnut: 1, ebony: 0.4, 'antique-gold': 0.6, lava: 1.5 } as const;
+
+/** Hermite smoothstep, as WGSL's smoothstep(e0, e1, x). */
+export function smoothstep(e0: number, e1: number, x: number): number {
+  const t = Math.min(1, Math.max(0, (x - e0) / (e1 - e0)));
+  return t * t * (3 - 2 * t);
+}
+
+/** Weight of a band whose projected footprint is `cyclesPerPixel`: 1 well below Nyquist, 0 at it. */
+export function bandFadeWeight(cyclesPerPixel: number): number {
+  return 1 - smoothstep(DETAIL_BANDS.fadeStart, DETAIL_BANDS.fadeEnd, cyclesPerPixel);
+}
+
+/** The bands of a plate: amplitude in metres, frequency in cycles per texture period and per metre. */
+export function detailBands(count: number, heightScaleMeters: number, textureScaleMeters: number): { amplitudeMeters: number; cyclesPerPeriod: number; cyclesPerMeter: number }[] {
+  return Array.from({ length: count }, (_, j) => {
+    const cyclesPerPeriod = DETAIL_BANDS.baseFrequency * 2 ** j;
+    return { amplitudeMeters: heightScaleMeters * 0.5 ** j, cyclesPerPeriod, cyclesPerMeter: cyclesPerPeriod / textureScaleMeters };
+  });
+}
+
+/**
+ * Slope variance removed by band-limiting a random-phase sinusoid of amplitude A and frequency f
+ * faded to weight w: v = (2 pi A f)^2 / 2 * (1 - w^2) (the seed); independent bands add.
+ */
+export function removedSlopeVariance(amplitudeMeters: number, cyclesPerMeter: number, weight: number): number {
+  if (!(weight >= 0 && weight <= 1)) throw new RangeError(`band weight must lie in [0, 1], got ${weight}`);
+  const slope = 2 * Math.PI * amplitudeMeters * cyclesPerMeter;
+  return ((slope * slope) / 2) * (1 - weight * weight);
+}
+
+/**
+ * The variance a plate moves into alpha at a pixel whose finest band spans `finestCyclesPerPixel`:
+ * every band's footprint scales with its frequency (fwidth of one coordinate), each band's removed
+ * variance is summed, scaled by the identity's height weight squared and the calibration, clamped.
+ */
+export function transferredVariance(bands: ReturnType<typeof detailBands>, finestCyclesPerPixel: number, heightWeight: number, calibration: number): number {
+  const finest = bands[bands.length - 1]!.cyclesPerPeriod;
+  const sum = bands.reduce((s, b) => s + removedSlopeVariance(b.amplitudeMeters, b.cyclesPerMeter, bandFadeWeight((finestCyclesPerPixel * b.cyclesPerPeriod) / finest)), 0);
+  return Math.min(sum * heightWeight * heightWeight * calibration, DETAIL_BANDS.maxTransferredVariance);
+}
+
+/** The lava identity's temperature ramp: cool crust to hot melt (Authored), and the wavelengths of its RGB (nm). */
+export const LAVA_RAMP = { coolK: 900, hotK: 2200, wavelengthsNm: [610, 550, 465] } as const;
+/** Second radiation constant c2 = hc/k in nm K (CODATA 2018: 1.438777e-2 m K). */
+export const PLANCK_C2_NM_K = 1.4388e7;
+
+/**
+ * Planck spectral radiance at `lambdaNm` relative to 550 nm at `hotK`:
+ * B(lambda, T) / B(550, hotK) = (550/lambda)^5 (exp(c2/(550 hotK)) - 1) / (exp(c2/(lambda T)) - 1).
+ */
+export function planckRelative(lambdaNm: number, temperatureK: number, hotK: number): number {
+  if (!(temperatureK > 0 && hotK > 0 && lambdaNm > 0)) throw new RangeError('wavelength and temperatures must be positive');
+  return ((550 / lambdaNm) ** 5 * Math.expm1(PLANCK_C2_NM_K / (550 * hotK))) / Math.expm1(PLANCK_C2_NM_K / (lambdaNm * temperatureK));
+}
+
+/** Lava emission at molten fraction m: scale * m * Planck RGB at T = mix(coolK, hotK, m). */
+export function lavaEmission(molten: number, scale: number): [number, number, number] {
+  const t = LAVA_RAMP.coolK + (LAVA_RAMP.hotK - LAVA_RAMP.coolK) * molten;
+  return LAVA_RAMP.wavelengthsNm.map((l) => scale * molten * planckRelative(l, t, LAVA_RAMP.hotK)) as [number, number, number];
+}

@@ -18,9 +18,10 @@ export const MATERIAL_PLATE_OPTIONS = {
   /**
    * `material`: move the slope variance removed by band-limiting into alpha (the seed). `none`: no AA.
    * `geometric-again`: the known mistake that also adds r185's geometric-normal roughness term,
-   * which getRoughness() already adds.
+   * which getRoughness() already adds. `band-and-box`: the known mistake that also adds the box
+   * statistic (|dNdx|^2 + |dNdy|^2) / 12 of the derivative normal for the same unresolved energy.
    */
-  specularAA: z.enum(['material', 'none', 'geometric-again']).default('material'),
+  specularAA: z.enum(['material', 'none', 'geometric-again', 'band-and-box']).default('material'),
   /** Authored calibration from removed slope variance to GGX alpha (seed: no universal multiplier). */
   aaCalibration: real(0, 8).default(1),
   /** Metalness of exposed gold. 1 is the seed's endpoint; anything else (e.g. 0.78) is the known fractional-metalness mistake. */
@@ -31,6 +32,13 @@ export const MATERIAL_PLATE_OPTIONS = {
   roughnessOverride: real(0, 1).optional(),
   /** Peak lava emission in scene-linear HDR units at the hot end of its blackbody ramp (Authored). */
   lavaEmission: real(0, 1000).default(8),
+  /**
+   * Projected environmental occlusion of crust cavities: `ambient` feeds the aoNode (ambient response
+   * only); `emission-too` is the known mistake that also darkens the emission.
+   */
+  environmentOcclusion: z.enum(['none', 'ambient', 'emission-too']).default('none'),
+  /** Where lava emission goes: the emissive slot, or `colour`, the known mistake of emission owning lighting and bloom through the colour slot. */
+  emissionSlot: z.enum(['emissive', 'colour']).default('emissive'),
   /** Plate tilt away from the camera; N.V = cos(angle) (grazing extremes). */
   viewAngleDeg: real(0, 89).default(0),
   /** Stylized palette policy: `palette` quantizes base colour to `paletteLevels` per channel, on top of the identity, touching no other slot. */
@@ -123,6 +131,17 @@ export const MaterialTerrainGraph = z.strictObject({
   reefDepthMeters: real(0, 100),
   /** Known mistake `material-noise`: wetness and water depth from material-local noise (a second coastline). */
   coastSource: z.enum(['field', 'material-noise']).default('field'),
+  /** Known mistake `white-stripe`: foam painted into the shore albedo along the waterline. */
+  shoreAlbedo: z.enum(['substrate', 'white-stripe']).default('substrate'),
+  /** Known mistake `cyan-emission`: shallow water faked with cyan emission from the seabed. */
+  seabed: z.enum(['substrate', 'cyan-emission']).default('substrate'),
+  /**
+   * Roughness from the identity weights (`identity`), or a known mistake: `scalar` (an afterthought),
+   * `own-noise` (its own unrelated noise), `own-thresholds` (weights of its own whose transitions detach).
+   */
+  roughnessSource: z.enum(['identity', 'scalar', 'own-noise', 'own-thresholds']).default('identity'),
+  /** Identity roughness blends as alpha = roughness^2 then sqrt; `linear` is the known mistake of blending roughness scalars. */
+  roughnessBlend: z.enum(['alpha', 'linear']).default('alpha'),
 });
 
 /** A texture atlas of solid tiles with mip gutters, minified on a plate (one tile per 1/n of it). */

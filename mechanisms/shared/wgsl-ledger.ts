@@ -10,6 +10,8 @@ export interface WgslLedger {
   /** The call sites whose texture argument is one of `ownTextures` (e.g. the material's own bindings). */
   ownSampleOps: number;
   sampledTextures: number;
+  /** The sampled-texture bindings that are one of `ownTextures`: B_material of the seed's ledger. */
+  ownSampledTextures: number;
   samplers: number;
   storageTextures: number;
 }
@@ -21,7 +23,7 @@ function stripComments(code: string): string {
 
 const SAMPLE_OP = /\b(?:textureSample(?:Level|Bias|Grad|Compare|CompareLevel|BaseClampToEdge)?|textureGather(?:Compare)?|textureLoad)\s*\(\s*([A-Za-z_]\w*)?/g;
 // `var name : texture_2d<f32>;` etc. at module scope (bindings); storage textures counted separately.
-const SAMPLED_TEXTURE = /\bvar\s+\w+\s*:\s*texture_(?:1d|2d|2d_array|3d|cube|cube_array|multisampled_2d|depth_2d|depth_2d_array|depth_cube|depth_cube_array|depth_multisampled_2d|external)\b/g;
+const SAMPLED_TEXTURE = /\bvar\s+(\w+)\s*:\s*texture_(?:1d|2d|2d_array|3d|cube|cube_array|multisampled_2d|depth_2d|depth_2d_array|depth_cube|depth_cube_array|depth_multisampled_2d|external)\b/g;
 const SAMPLER = /\bvar\s+\w+\s*:\s*sampler(?:_comparison)?\b/g;
 const STORAGE_TEXTURE = /\bvar\s+\w+\s*:\s*texture_storage_\w+/g;
 
@@ -37,7 +39,8 @@ export function wgslLedger(code: string, ownTextures: ReadonlySet<string> = new 
     const name = gather && !(args[0] && ownTextures.has(args[0])) ? args[1] : args[0];
     if (name !== undefined && ownTextures.has(name)) ownSampleOps++;
   }
-  return { sampleOps: count(SAMPLE_OP), ownSampleOps, sampledTextures: count(SAMPLED_TEXTURE), samplers: count(SAMPLER), storageTextures: count(STORAGE_TEXTURE) };
+  const ownSampledTextures = [...text.matchAll(SAMPLED_TEXTURE)].filter((m) => ownTextures.has(m[1]!)).length;
+  return { sampleOps: count(SAMPLE_OP), ownSampleOps, sampledTextures: count(SAMPLED_TEXTURE), ownSampledTextures, samplers: count(SAMPLER), storageTextures: count(STORAGE_TEXTURE) };
 }
 
 /**

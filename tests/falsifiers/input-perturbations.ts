@@ -157,6 +157,7 @@ const BUILT_FACTS: Record<string, (m: WorkloadManifest, g: GateSpec) => Built> =
   'materials.hdr-attachments-not-half-float': () => ({ passes: [scenePass([attachment('output', 'RGBAFormat', 'UnsignedByteType', 4, 4)])] }),
   'materials.color-attachment-bytes-over-limit': () => ({ passes: [scenePass([attachment('output', 'RGBAFormat', 'HalfFloatType', 4, 4)])], facts: { 'built.limit.max-color-attachment-bytes-per-sample': 4 } }),
   'materials.wgsl.fragment-sampled-textures-headroom': () => ({ facts: { 'built.wgsl.fragment-sampled-textures': 17, 'built.limit.max-sampled-textures-per-shader-stage': 16 } }),
+  'materials.wgsl.material-sampled-textures-over-allowance': () => ({ facts: { 'built.wgsl.fragment-sampled-textures': 17, 'built.wgsl.fragment-material-sampled-textures': 3, 'built.limit.max-sampled-textures-per-shader-stage': 16 } }),
   'materials.wgsl.fragment-samplers-headroom': () => ({ facts: { 'built.wgsl.fragment-samplers': 17, 'built.limit.max-samplers-per-shader-stage': 16 } }),
   'materials.wgsl.fragment-storage-textures-headroom': () => ({ facts: { 'built.wgsl.fragment-storage-textures': 5, 'built.limit.max-storage-textures-per-shader-stage': 4 } }),
   'materials.triplanar-geometry-has-uv': () => ({ facts: { 'built.geometry-has-uv': 1 } }),

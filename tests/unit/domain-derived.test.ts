@@ -64,8 +64,8 @@ describe('WGSL sample ledger', () => {
       /* textureLoad(colourMap, vec2i(0), 0) */
     }`;
   it('counts each sampling call site once, bindings by kind, comments ignored', () => {
-    expect(wgslLedger(wgsl, new Set(['colourMap']))).toEqual({ sampleOps: 3, ownSampleOps: 2, sampledTextures: 2, samplers: 1, storageTextures: 1 });
-    expect(wgslLedger('')).toEqual({ sampleOps: 0, ownSampleOps: 0, sampledTextures: 0, samplers: 0, storageTextures: 0 });
+    expect(wgslLedger(wgsl, new Set(['colourMap']))).toEqual({ sampleOps: 3, ownSampleOps: 2, sampledTextures: 2, ownSampledTextures: 1, samplers: 1, storageTextures: 1 });
+    expect(wgslLedger('')).toEqual({ sampleOps: 0, ownSampleOps: 0, sampledTextures: 0, ownSampledTextures: 0, samplers: 0, storageTextures: 0 });
   });
   it('Derived samples: triplanar colour + data = 6, plus a normal texture = 9', () => {
     expect(materialSamples([{ projections: 3, lookups: 2, taps: 1 }])).toBe(6);

@@ -1,10 +1,10 @@
 import * as THREE from 'three/webgpu';
-import { abs, float, normalLocal, normalize, positionLocal, pow, texture, transformNormalToView, vec3 } from 'three/tsl';
+import { abs, float, normalLocal, normalize, positionLocal, pow, texture, transformNormalToView, triplanarTexture, vec3 } from 'three/tsl';
 import { materialSamples, wgslLedger } from '../../shared/wgsl-ledger.js';
 import type { ArmBuilder } from '../../shared/page/types.js';
 import { hdrTarget, scenePass } from '../../shared/page/targets.js';
 import { UNIFORM_RADIANCE } from '../../material-plate/page/build.js';
-import { deviceLimitFacts, drawCovered, plateCamera, renderObjectOf } from '../../shared/page/material-views.js';
+import { channelView, deviceLimitFacts, drawCovered, packed, plateCamera, renderObjectOf, rgbView } from '../../shared/page/material-views.js';
 
 type V3 = THREE.Node<'vec3'>;
 interface NodeBuilderState {
@@ -44,15 +44,20 @@ export const buildMaterialLedger: ArmBuilder<'material-ledger'> = (renderer, arm
   const normalMap = make(THREE.NoColorSpace, (x, y) => [128 + ((x % 3) - 1) * 20, 128 + ((y % 3) - 1) * 20, 255, 255]);
   const unrelated = make(THREE.NoColorSpace, (x, y) => [(x * 53 + y * 29) % 256, 0, 0, 255]);
 
-  // Object-space triplanar coordinates in texture periods, blend weights from the object normal.
-  const p = positionLocal.mul(graph.metersPerWorldUnit / graph.textureScaleMeters);
-  const sharpened = pow(abs(normalLocal), vec3(graph.sharpness, graph.sharpness, graph.sharpness));
-  const w = sharpened.div(sharpened.x.add(sharpened.y).add(sharpened.z));
-  const planes = [p.yz, p.zx, p.xy];
-  const triplanar = (map: THREE.Texture) => {
-    const s = planes.map((uvNode) => texture(map, uvNode));
-    return s[0]!.mul(w.x).add(s[1]!.mul(w.y)).add(s[2]!.mul(w.z));
+  // Object-space triplanar coordinates in texture periods, blend weights w_i = |n_i|^k / sum |n_j|^k from the object normal.
+  const scale = graph.metersPerWorldUnit / graph.textureScaleMeters;
+  const p = positionLocal.mul(scale);
+  const weightsOf = (k: number) => {
+    const sharpened = pow(abs(normalLocal), vec3(k, k, k));
+    return sharpened.div(sharpened.x.add(sharpened.y).add(sharpened.z));
   };
+  const w = weightsOf(graph.sharpness);
+  const planes = [p.yz, p.zx, p.xy];
+  const triplanarWith = (map: THREE.Texture, weights: THREE.Node<'vec3'>) => {
+    const s = planes.map((uvNode) => texture(map, uvNode));
+    return s[0]!.mul(weights.x).add(s[1]!.mul(weights.y)).add(s[2]!.mul(weights.z));
+  };
+  const triplanar = (map: THREE.Texture) => triplanarWith(map, w);
 
   const colour = triplanar(colourMap).rgb;
   const data = triplanar(dataMap);
@@ -107,19 +112,31 @@ export const buildMaterialLedger: ArmBuilder<'material-ledger'> = (renderer, arm
         facts[`built.wgsl.${stage}-sample-ops`] = l.sampleOps;
         facts[`built.wgsl.${stage}-material-sample-ops`] = l.ownSampleOps;
         facts[`built.wgsl.${stage}-sampled-textures`] = l.sampledTextures;
+        facts[`built.wgsl.${stage}-material-sampled-textures`] = l.ownSampledTextures;
         facts[`built.wgsl.${stage}-samplers`] = l.samplers;
         facts[`built.wgsl.${stage}-storage-textures`] = l.storageTextures;
       }
     });
 
+  // Channel views of the lit body: its blend weights, its object normal, and its colour projection at k = 1 next to
+  // r185's triplanarTexture() (3 samples, weights |n| / sum |n|) on the same texture, coordinates and scale.
+  const ch = (name: string, role: string, value: THREE.Node<'vec4'>) => channelView(renderer, name, role, scene, camera, value, width, height);
+  const views = [
+    { name: 'hdr', role: 'final-hdr', target: hdr, texelType: 'float16' as const, draw },
+    ch('triplanar-weights', 'channel.triplanar-weights', packed(w.x, w.y, w.z)),
+    ch('normal-local', 'channel.normal-local', rgbView(normalLocal)),
+    ch('own-triplanar-k1', 'channel.own-triplanar-k1', rgbView(triplanarWith(colourMap, weightsOf(1)).rgb)),
+    ch('r185-triplanar', 'reference.r185-triplanar-texture', rgbView(triplanarTexture(texture(colourMap), null, null, float(scale)).rgb)),
+  ];
+
   return {
     draw,
-    views: [{ name: 'hdr', role: 'final-hdr', target: hdr, texelType: 'float16', draw }],
+    views,
     passes: () => [scenePass('forward', hdr)],
     nodeCounts: () => ({}),
     facts,
     dispose() {
-      hdr.dispose();
+      for (const v of views) v.target.dispose();
       material.dispose();
       geometry.dispose();
       for (const t of textures) t.dispose();

@@ -112,6 +112,7 @@ function physical(slots: ReturnType<typeof plateSlots>): THREE.MeshPhysicalNodeM
   material.roughnessNode = slots.roughnessAfter;
   material.normalNode = slots.normal;
   if (slots.emissive) material.emissiveNode = slots.emissive;
+  if (slots.occlusion) material.aoNode = slots.occlusion;
   material.envNode = UNIFORM_RADIANCE;
   return material;
 }

@@ -1,23 +1,15 @@
 import * as THREE from 'three/webgpu';
-import { float, fwidth, max, mx_noise_float, normalize, normalView, positionWorld, select, smoothstep, sqrt, transformNormalToView, vec2, vec3 } from 'three/tsl';
+import { emissive, float, fwidth, max, mx_noise_float, normalize, normalView, positionWorld, select, smoothstep, sqrt, transformNormalToView, vec2, vec3 } from 'three/tsl';
 import type { ArmBuilder, ReadbackView } from '../../shared/page/types.js';
 import { hdrTarget, scenePass } from '../../shared/page/targets.js';
 import { rgb } from '../../shared/page/material-causes.js';
 import { UNIFORM_RADIANCE } from '../../material-plate/page/build.js';
 import { channelView, deviceLimitFacts, drawCovered, packed, rgbView } from '../../shared/page/material-views.js';
+import { GRASS_MOISTURE_RANGE, TERRAIN_IDENTITIES } from '../identities.js';
 
 type N = THREE.Node<'float'>;
 type V2 = THREE.Node<'vec2'>;
 
-/** Authored response bundles, in semantic-id order; adjacent identities differ in colour and roughness. */
-export const TERRAIN_IDENTITIES = [
-  { id: 'grass', colour: [0.09, 0.16, 0.04], roughness: 0.8, wetness: 0, normalStrength: 1 },
-  { id: 'cliff-rock', colour: [0.22, 0.2, 0.18], roughness: 0.6, wetness: 0, normalStrength: 1.6 },
-  { id: 'dry-sand', colour: [0.55, 0.45, 0.3], roughness: 0.95, wetness: 0, normalStrength: 0.6 },
-  { id: 'wet-sand', colour: [0.3, 0.24, 0.16], roughness: 0.3, wetness: 0.8, normalStrength: 0.4 },
-  { id: 'submerged-sand', colour: [0.2, 0.17, 0.12], roughness: 0.5, wetness: 1, normalStrength: 0.3 },
-  { id: 'reef', colour: [0.28, 0.12, 0.16], roughness: 0.75, wetness: 1, normalStrength: 1.2 },
-] as const;
 
 /**
  * The coupled terrain/coast set on one versioned field contract, all in metres:
@@ -54,16 +46,19 @@ export const buildMaterialTerrain: ArmBuilder<'material-terrain'> = (renderer, a
     const e0 = typeof edge === 'number' ? float(edge) : edge;
     return smoothstep(e0.sub(fw), e0.add(fw), field);
   };
-  const submerged = step(above.negate(), 0);
-  const land = submerged.oneMinus();
-  const reef = submerged.mul(step(depth, graph.reefDepthMeters));
-  const submergedSand = submerged.sub(reef);
-  const wet = land.mul(step(above, graph.wetBandMeters).oneMinus());
-  const dry = land.sub(wet).mul(step(above, graph.wetBandMeters + graph.beachBandMeters).oneMinus());
-  const rest = land.sub(wet).sub(dry);
-  const cliff = rest.mul(step(slope, graph.cliffSlope));
-  const grass = rest.sub(cliff);
-  const weights = [grass, cliff, dry, wet, submergedSand, reef];
+  /** Identity weights (grass, cliff, dry, wet, submerged sand, reef) from a height above the water line. */
+  const weightsFrom = (a: N) => {
+    const submerged = step(a.negate(), 0);
+    const land = submerged.oneMinus();
+    const reef = submerged.mul(step(max(a.negate(), 0), graph.reefDepthMeters));
+    const wet = land.mul(step(a, graph.wetBandMeters).oneMinus());
+    const dry = land.sub(wet).mul(step(a, graph.wetBandMeters + graph.beachBandMeters).oneMinus());
+    const rest = land.sub(wet).sub(dry);
+    const cliff = rest.mul(step(slope, graph.cliffSlope));
+    return [rest.sub(cliff), cliff, dry, wet, submerged.sub(reef), reef];
+  };
+  const weights = weightsFrom(above);
+  const land = weights.slice(0, 4).reduce((a, b) => a.add(b));
 
   let semanticId: N = float(0);
   let best: N = weights[0]!;
@@ -74,8 +69,26 @@ export const buildMaterialTerrain: ArmBuilder<'material-terrain'> = (renderer, a
   });
   const sum = <T extends N>(f: (i: number) => T) => weights.map((wi, i) => f(i).mul(wi)).reduce((a, b) => a.add(b));
   const bundle = (i: number) => TERRAIN_IDENTITIES[i]!;
-  const colour = sum((i) => rgb(bundle(i).colour).mul(i === 0 ? moisture.mul(0.2).add(0.9) : float(1)) as unknown as N);
-  const roughness = sqrt(sum((i) => float(bundle(i).roughness ** 2)));
+  const [lo, hi] = GRASS_MOISTURE_RANGE;
+  let colour = sum((i) => rgb(bundle(i).colour).mul(i === 0 ? moisture.mul(hi - lo).add(lo) : float(1)) as unknown as N);
+  if (graph.shoreAlbedo === 'white-stripe') {
+    // Known mistake: foam painted into the terrain albedo as a white stripe along the waterline.
+    const stripe = land.mul(step(above, graph.wetBandMeters / 2).oneMinus());
+    colour = colour.add(vec3(0.9, 0.9, 0.9).sub(colour as unknown as THREE.Node<'vec3'>).mul(stripe)) as unknown as N;
+  }
+  // Roughness blends as alpha = roughness^2, then sqrt (seed); `linear` is the known mistake of blending roughness itself.
+  let roughness = graph.roughnessBlend === 'linear' ? sum((i) => float(bundle(i).roughness)) : sqrt(sum((i) => float(bundle(i).roughness ** 2)));
+  if (graph.roughnessSource === 'scalar') {
+    // Known mistake: roughness as a scalar afterthought, not from the identities.
+    roughness = float(0.5);
+  } else if (graph.roughnessSource === 'own-noise') {
+    // Known mistake: roughness modulated by its own noise, unrelated to the fields the other slots read.
+    roughness = roughness.mul(mx_noise_float(metres.mul(0.7).add(17)).mul(0.3).add(1)).min(1);
+  } else if (graph.roughnessSource === 'own-thresholds') {
+    // Known mistake: roughness weights from thresholds of its own (the waterline raised by one wet band), so its transitions detach from colour and ids.
+    const own = weightsFrom(above.sub(graph.wetBandMeters));
+    roughness = sqrt(own.map((wi, i) => wi.mul(bundle(i).roughness ** 2)).reduce((x, y) => x.add(y)));
+  }
   const normalStrength = sum((i) => float(bundle(i).normalStrength));
   let wetness = sum((i) => float(bundle(i).wetness));
   let waterDepth: N = depth;
@@ -93,6 +106,10 @@ export const buildMaterialTerrain: ArmBuilder<'material-terrain'> = (renderer, a
   material.metalnessNode = float(0);
   material.normalNode = transformNormalToView(worldNormal);
   material.envNode = UNIFORM_RADIANCE.mul(0.5);
+  if (graph.seabed === 'cyan-emission') {
+    // Known mistake: shallow water faked as cyan seabed emission instead of the water owner's transport.
+    material.emissiveNode = vec3(0, 0.35, 0.4).mul(weights[4]!);
+  }
 
   const plate = new THREE.Mesh(new THREE.PlaneGeometry(size, size), material);
   const scene = new THREE.Scene();
@@ -110,6 +127,8 @@ export const buildMaterialTerrain: ArmBuilder<'material-terrain'> = (renderer, a
     ch('roughness', packed(roughness)),
     ch('normal', rgbView(normalView)),
     ch('wetness', packed(wetness)),
+    // The emissive property of the lit material as lighting used it (the slot, not the graph's intent).
+    ch('emission', rgbView(emissive)),
     ch('elevation', packed(e)),
     ch('water-depth', packed(waterDepth)),
     ch('coast-distance', packed(coastDistance)),

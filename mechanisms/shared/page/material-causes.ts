@@ -1,6 +1,7 @@
 import type * as THREE from 'three/webgpu';
 import { abs, dFdx, dFdy, exp, float, fwidth, max, mix, mx_noise_float, normalize, normalView, normalViewGeometry, positionLocal, positionView, positionViewDirection, positionWorld, pow, smoothstep, sqrt, uv, vec2, vec3, floor } from 'three/tsl';
 import type { GraphOf } from './types.js';
+import { DETAIL_BANDS, detailBands, IDENTITY_HEIGHT_WEIGHT, LAVA_RAMP, PLANCK_C2_NM_K } from '../material-formulas.js';
 
 /**
  * The shared cause graph of the identity plates:
@@ -16,20 +17,16 @@ type Identity = PlateGraph['identities'][number];
 
 /** Authored response bundles (linear colours, roughness ranges, metalness endpoints). */
 export const BUNDLES = {
-  walnut: { low: [0.12, 0.055, 0.025], high: [0.2, 0.1, 0.045], roughness: [0.5, 0.65], height: 1 },
-  ebony: { low: [0.02, 0.016, 0.014], high: [0.045, 0.035, 0.03], roughness: [0.3, 0.4], height: 0.4 },
-  'antique-gold': { metal: [0.95, 0.7, 0.32], tarnish: [0.12, 0.1, 0.07], roughness: [0.28, 0.65], height: 0.6 },
-  lava: { crust: [0.03, 0.025, 0.022], roughness: [0.85, 0.4], height: 1.5, coolK: 900, hotK: 2200 },
+  walnut: { low: [0.12, 0.055, 0.025], high: [0.2, 0.1, 0.045], roughness: [0.5, 0.65], height: IDENTITY_HEIGHT_WEIGHT.walnut },
+  ebony: { low: [0.02, 0.016, 0.014], high: [0.045, 0.035, 0.03], roughness: [0.3, 0.4], height: IDENTITY_HEIGHT_WEIGHT.ebony },
+  'antique-gold': { metal: [0.95, 0.7, 0.32], tarnish: [0.12, 0.1, 0.07], roughness: [0.28, 0.65], height: IDENTITY_HEIGHT_WEIGHT['antique-gold'] },
+  lava: { crust: [0.03, 0.025, 0.022], roughness: [0.85, 0.4], height: IDENTITY_HEIGHT_WEIGHT.lava, coolK: LAVA_RAMP.coolK, hotK: LAVA_RAMP.hotK },
 } as const;
 
 export const rgb = (c: readonly number[]): V3 => vec3(c[0]!, c[1]!, c[2]!);
 
-/** Height bands: frequency (cycles per texture period) doubles and amplitude halves per band (Authored). */
-const BAND_BASE_FREQUENCY = 2;
-/** Cap on the slope variance moved into alpha (Authored clamp, seed: clamp and expose). */
-const MAX_TRANSFERRED_VARIANCE = 0.18;
-/** Fade a band between 0.25 and 0.5 cycles per pixel: gone at Nyquist. */
-const bandWeight = (cyclesPerPixel: N, enabled: boolean): N => (enabled ? float(1).sub(smoothstep(0.25, 0.5, cyclesPerPixel)) : float(1));
+/** Fade a band to its mean as its footprint nears Nyquist (DETAIL_BANDS), unless band-limiting is off. */
+const bandWeight = (cyclesPerPixel: N, enabled: boolean): N => (enabled ? float(1).sub(smoothstep(DETAIL_BANDS.fadeStart, DETAIL_BANDS.fadeEnd, cyclesPerPixel)) : float(1));
 
 /** Normal-incidence-aware Schlick Fresnel, used only by the known-mistake colour path. */
 const schlick = (f0: number, cosTheta: N): N => float(f0).add(float(1 - f0).mul(pow(float(1).sub(cosTheta.clamp(0, 1)), 5)));
@@ -51,18 +48,21 @@ export function surfaceGradientNormal(heightWorld: N): V3 {
 }
 
 /**
- * Blackbody-style ramp: Planck radiance at 610/550/465 nm relative to 550 nm at `hotK`, so the
- * emission is in scene-linear HDR units scaled by `scale` (Authored) and rises steeply with T.
+ * Blackbody-style ramp: Planck radiance at the ramp's three wavelengths relative to 550 nm at
+ * `hotK` (planckRelative), so the emission is in scene-linear HDR units scaled by `scale`
+ * (Authored) and rises steeply with T.
  */
 export function blackbody(temperatureK: N, hotK: number, scale: number): V3 {
-  const c2 = 1.4388e7; // second radiation constant, nm K
-  const reference = Math.exp(c2 / (550 * hotK)) - 1;
-  const band = (lambda: number) => float(((550 / lambda) ** 5) * reference).div(exp(float(c2 / lambda).div(temperatureK)).sub(1));
-  return vec3(band(610), band(550), band(465)).mul(scale);
+  const reference = Math.expm1(PLANCK_C2_NM_K / (550 * hotK));
+  const band = (lambda: number) => float(((550 / lambda) ** 5) * reference).div(exp(float(PLANCK_C2_NM_K / lambda).div(temperatureK)).sub(1));
+  const [r, g, b] = LAVA_RAMP.wavelengthsNm;
+  return vec3(band(r), band(g), band(b)).mul(scale);
 }
 
 export interface PlateSlots {
   color: V3;
+  /** Environmental occlusion for the aoNode (ambient response only), or null when the graph applies none. */
+  occlusion: N | null;
   metalness: N;
   roughnessBefore: N;
   roughnessAfter: N;
@@ -97,6 +97,8 @@ export function plateSlots(graph: PlateGraph, heightScaleMeters: number): PlateS
   const rings = mix(float(0.5), smoothstep(0.35, 0.65, grain.mul(0.5).add(0.5)), bandWeight(cyclesPerPixel(1, 4), limit));
   const tarnishField = mx_noise_float(p.mul(0.6).add(7.1));
   const crackField = abs(mx_noise_float(p.mul(1.5).add(3.3)));
+  // Projected environmental occlusion of the crust's cavities (the aoNode when enabled): deep cracks see less sky.
+  const cavityOcclusion = smoothstep(0, 0.3, crackField).mul(0.6).add(0.4);
 
   const fwMask = (field: N, edge: number) => {
     const w = fwidth(field);
@@ -128,13 +130,18 @@ export function plateSlots(graph: PlateGraph, heightScaleMeters: number): PlateS
         const b = BUNDLES.lava;
         const molten = fwMask(crackField, 0.12).oneMinus();
         const temperature = mix(float(b.coolK), float(b.hotK), molten);
+        // Emission only where the surface is molten.
+        let emission = blackbody(temperature, b.hotK, graph.lavaEmission).mul(molten);
+        // Known mistake `emission-too`: the projected environmental occlusion also darkens the emission.
+        if (graph.environmentOcclusion === 'emission-too') emission = emission.mul(cavityOcclusion);
+        const inColour = graph.emissionSlot === 'colour';
         return {
-          color: rgb(b.crust),
+          // Known mistake `colour`: the emission in the colour slot, lit and bloomed, with no emissive property to debug.
+          color: inColour ? rgb(b.crust).add(emission) : rgb(b.crust),
           roughness: roughnessOf(mix(float(b.roughness[0]), float(b.roughness[1]), molten)),
           metalness: float(0),
           heightWeight: b.height,
-          // Emission only where the surface is molten.
-          emissive: blackbody(temperature, b.hotK, graph.lavaEmission).mul(molten),
+          emissive: inColour ? vec3(0, 0, 0) : emission,
           molten,
         };
       }
@@ -160,25 +167,37 @@ export function plateSlots(graph: PlateGraph, heightScaleMeters: number): PlateS
   const moltenMask = a.molten || b?.molten ? blend(a.molten ?? float(0), b ? (b.molten ?? float(0)) : undefined) : null;
 
   // Filtered microstructure: one height drives the normal and the removed-slope variance.
-  let heightMeters: N = float(0);
   let removed: N = float(0);
-  for (let j = 0; j < graph.detailBands; j++) {
-    const f = BAND_BASE_FREQUENCY * 2 ** j;
-    const amplitude = heightScaleMeters * 0.5 ** j;
-    const w = bandWeight(cyclesPerPixel(f, f), limit);
-    heightMeters = heightMeters.add(mx_noise_float(p.mul(f).add(11.3 * j)).mul(w).mul(amplitude));
+  const bands = detailBands(graph.detailBands, heightScaleMeters, graph.textureScaleMeters);
+  const weights = bands.map((band) => bandWeight(cyclesPerPixel(band.cyclesPerPeriod, band.cyclesPerPeriod), limit));
+  /** Band j's height in metres at texture coordinates q (periods), times its fade weight unless `faded` is false. */
+  const bandHeight = (q: THREE.Node<'vec2'>, j: number, faded = true): N => mx_noise_float(q.mul(bands[j]!.cyclesPerPeriod).add(11.3 * j)).mul(faded ? weights[j]! : 1).mul(bands[j]!.amplitudeMeters);
+  bands.forEach((band, j) => {
     // Seed, random-phase sinusoid: v_j = (2 pi A_j f_j)^2 / 2 * (1 - w_j^2), f_j in cycles per metre.
-    const slope = 2 * Math.PI * amplitude * (f / graph.textureScaleMeters);
-    removed = removed.add(float((slope * slope) / 2).mul(float(1).sub(w.mul(w))));
-  }
-  heightMeters = heightMeters.mul(heightWeight);
-  const transferredVariance = removed.mul(heightWeight.mul(heightWeight)).mul(graph.aaCalibration).min(MAX_TRANSFERRED_VARIANCE);
+    const slope = 2 * Math.PI * band.amplitudeMeters * band.cyclesPerMeter;
+    removed = removed.add(float((slope * slope) / 2).mul(float(1).sub(weights[j]!.mul(weights[j]!))));
+  });
+  const heightMeters = bands.reduce<N>((h, _band, j) => h.add(bandHeight(p, j)), float(0)).mul(heightWeight);
+  const transferredVariance = removed.mul(heightWeight.mul(heightWeight)).mul(graph.aaCalibration).min(DETAIL_BANDS.maxTransferredVariance);
   const normal = surfaceGradientNormal(heightMeters.div(graph.metersPerWorldUnit));
 
   let roughnessAfter: N;
   if (graph.specularAA === 'none') roughnessAfter = roughnessBefore;
   else {
     roughnessAfter = sqrt(alphaBase.add(transferredVariance)).min(1);
+    if (graph.specularAA === 'band-and-box') {
+      // Known mistake: the one-pixel box statistic (|dNdx|^2 + |dNdy|^2) / 12 of the two finest bands' full-detail normal
+      // added on top of the band term, which already moved that unresolved energy into alpha. The normal comes from forward
+      // differences of the unfaded bands in texture space (a derivative of the screen-derivative normal is constant per quad).
+      const d = 1e-3;
+      const fine = bands.map((_b, j) => j).slice(-2);
+      const h = (q: THREE.Node<'vec2'>) => fine.reduce<N>((sum, j) => sum.add(bandHeight(q, j, false)), float(0));
+      const h0 = h(p);
+      const toSlope = heightWeight.mul(-1 / (d * graph.textureScaleMeters));
+      const nt = normalize(vec3(h(p.add(vec2(d, 0))).sub(h0).mul(toSlope), h(p.add(vec2(0, d))).sub(h0).mul(toSlope), 1));
+      const box = dFdx(nt).dot(dFdx(nt)).add(dFdy(nt).dot(dFdy(nt))).div(12);
+      roughnessAfter = sqrt(alphaBase.add(transferredVariance).add(box)).min(1);
+    }
     if (graph.specularAA === 'geometric-again') {
       // Known mistake: r185's getRoughness() already adds this geometric-normal term.
       const dxy = max(abs(dFdx(normalViewGeometry)), abs(dFdy(normalViewGeometry)));
@@ -198,7 +217,9 @@ export function plateSlots(graph: PlateGraph, heightScaleMeters: number): PlateS
   }
 
   // The footprint diagnostic: cycles per pixel of the finest detail band (band-limiting fades it past 0.5).
-  const footprint = cyclesPerPixel(BAND_BASE_FREQUENCY * 2 ** (graph.detailBands - 1), BAND_BASE_FREQUENCY * 2 ** (graph.detailBands - 1));
+  const finest = bands[bands.length - 1]!.cyclesPerPeriod;
+  const footprint = cyclesPerPixel(finest, finest);
 
-  return { color: colour, metalness, roughnessBefore, roughnessAfter, normal, emissive, moltenMask, transferredVariance, footprint };
+  const occlusion = graph.environmentOcclusion === 'none' ? null : cavityOcclusion;
+  return { color: colour, occlusion, metalness, roughnessBefore, roughnessAfter, normal, emissive, moltenMask, transferredVariance, footprint };
 }
