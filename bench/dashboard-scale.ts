@@ -4,7 +4,8 @@ import path from 'node:path';
 import pino from 'pino';
 import type { BundleSummary } from '../schemas/api.js';
 import type { ServiceConfig } from '../server/config.js';
-import { buildApp, type HttpConfig } from '../server/http/app.js';
+import { buildApp } from '../server/http/app.js';
+import type { HttpConfig } from '../server/http/app-deps.js';
 import { queueOptionsFrom } from '../server/queue/job-queue.js';
 import { SqliteQueue } from '../server/queue/sqlite-queue.js';
 import { RenderRuntime, type RuntimeOptions } from '../server/run/render-runtime.js';
@@ -34,13 +35,13 @@ export async function dashboardScale(config: ServiceConfig, http: HttpConfig, ru
         jobId: null,
         workerId: null,
       };
-      store.indexBundle(b);
+      store.index.indexBundle(b);
     }
   }
   const logger = pino({ level: 'warn' });
   const runtime = new RenderRuntime(runtimeOptions);
-  const queue = new SqliteQueue(store, logger, queueOptionsFrom(config));
-  const app = await buildApp({ store, queue, runtime, worker: undefined, logger, http });
+  const queue = new SqliteQueue(store.jobs, logger, queueOptionsFrom(config));
+  const app = await buildApp({ index: store.index, queue, runtime, worker: undefined, logger, http });
   try {
     const times: number[] = [];
     let bytes = 0;

@@ -1,39 +1,18 @@
 import { z } from 'zod';
 import type { ArmPlan } from '../../schemas/arm-plan.js';
-import { resolveFramePolicy, type WorkloadManifest } from '../../schemas/manifest.js';
+import { resolveFramePolicy, type ResolvedFramePolicy, type WorkloadManifest } from '../../schemas/manifest.js';
 import { PageBuildResult, PageFrameBlock, PageReadback, PageRendererInfo, type FrameMode, type PageSample } from '../../schemas/page-protocol.js';
 import { PageCallError } from '../browser/page-session.js';
 import { buildIdentity } from '../bundle/source-closure.js';
 import { effectiveGates } from '../gates/effective-gates.js';
+import { resolutionProblem } from './adapter-fit.js';
 import { planArms } from './arm-plan.js';
 import { nextBlockRounds } from './block-plan.js';
 import type { PhaseClock } from './job-phases.js';
 import { loadReference, referenceKey, storeReference } from './reference-cache.js';
 import type { ReadbackIngest, RenderSession } from './workload-runtime.js';
-import { framesPerArmPerRound, sampleUntilStopped, timingGroups, type GroupStop, type StopReason, type TimingGroup } from './sampling-plan.js';
-
-export type { GroupStop } from './sampling-plan.js';
-
-export interface ReadbackBytes extends PageReadback {
-  bytes: Uint8Array;
-}
-
-export interface Measurement {
-  info: PageRendererInfo;
-  plan: ArmPlan;
-  build: PageBuildResult;
-  groups: TimingGroup[];
-  samples: (PageSample & { round: number; group: number; position: number; block: number })[];
-  /** Page calls of the sampling phase: each renders the rounds up to the next look as one block of frames. */
-  blocks: { frames: number; wallMs: number; resolves: number }[];
-  frameMode: FrameMode;
-  stop: { reason: StopReason; seconds: number; groups: GroupStop[] };
-  samplingWallMs: number;
-  readbacks: ReadbackBytes[];
-  /** The sweep reference, rendered here or reused from the cache by content hash. */
-  reference: { key: string; hit: boolean } | null;
-  events: { at: string; event: string; detail: string }[];
-}
+import { framesPerArmPerRound, sampleUntilStopped, timingGroups } from './sampling-plan.js';
+import type { GroupStop, Measurement, StopReason, TimingGroup } from '../measurement.js';
 
 export class MeasurementError extends Error {
   constructor(
@@ -85,12 +64,8 @@ export async function measure(session: RenderSession, harness: ReadbackIngest, m
   if (cached) note('reference-cache-hit', key!);
   let referenceMs = performance.now() - referenceStarted;
   const plan = cached ? { ...planned, arms: planned.arms.filter((a) => a !== referenceArm) } : planned;
-  const maxDim = info.limits.maxTextureDimension2D ?? 8192;
-  for (const arm of plan.arms) {
-    if (arm.width > maxDim || arm.height > maxDim) {
-      throw new MeasurementError(`arm ${arm.name} needs ${arm.width}x${arm.height}, beyond this adapter's maxTextureDimension2D ${maxDim}`, [arm.role === 'reference' ? 'sweep' : 'resolution']);
-    }
-  }
+  const tooLarge = resolutionProblem(manifest, info.limits.maxTextureDimension2D ?? 8192);
+  if (tooLarge) throw new MeasurementError(tooLarge.message, tooLarge.path);
   progress(0.05, 'building graph');
   const buildStarted = performance.now();
   const build = await session.call('build', [plan], PageBuildResult);
@@ -175,10 +150,9 @@ export async function measure(session: RenderSession, harness: ReadbackIngest, m
       build,
       groups,
       samples,
-      stop: { reason, seconds: samplingWallMs / 1000, groups: groupStops },
+      stop: { reason, seconds: samplingWallMs / 1000, policy, groups: groupStops },
       samplingWallMs,
       blocks,
-      frameMode: policy.frames,
       readbacks: [...readbacks, ...(cached ?? [])],
       reference: key ? { key, hit: cached !== null } : null,
       events,

@@ -1,20 +1,9 @@
 import type { ArmPlan } from '../../schemas/arm-plan.js';
-import type { FramePolicy, GateComparison } from '../../schemas/manifest.js';
-import { compareInterval, type Threshold } from '../gates/evaluate-gates.js';
-import { medianConfidenceSequence, seededCoin, type MedianSequenceInterval } from '../stats/confidence-sequence.js';
+import type { ResolvedFramePolicy, GateComparison } from '../../schemas/manifest.js';
+import { compareInterval } from '../gates/evaluate-gates.js';
+import { medianConfidenceSequence, seededCoin } from '../stats/confidence-sequence.js';
 import { median, precisionReached } from '../stats/statistics.js';
-
-/**
- * A timing group is what one statistic is driven to precision for: a paired comparison
- * (candidate - baseline, counterbalanced ABBA/BAAB rounds) or one arm on its own (four frames a round).
- */
-export interface TimingGroup {
-  metric: string;
-  baseline: string | null;
-  candidate: string;
-  /** Thresholds of the gates on this group's metric: sampling may stop once each is decided. */
-  thresholds: Threshold[];
-}
+import type { GroupStop, MedianSequenceInterval, StopReason, Threshold, TimingGroup } from '../measurement.js';
 
 export interface TimedSample {
   arm: string;
@@ -65,7 +54,7 @@ export function lookFrames(groups: readonly { g: TimingGroup; i: number }[], see
 export const framesPerArmPerRound = (g: TimingGroup) => (g.baseline === null ? 4 : 2);
 
 /** The most units a group can collect under the frame cap: one delta per round of a pair, one per frame of a single arm. */
-export const horizonUnits = (g: TimingGroup, policy: FramePolicy) => (g.baseline === null ? policy.maxSamples : Math.ceil(policy.maxSamples / framesPerArmPerRound(g)));
+export const horizonUnits = (g: TimingGroup, policy: ResolvedFramePolicy) => (g.baseline === null ? policy.maxSamples : Math.ceil(policy.maxSamples / framesPerArmPerRound(g)));
 
 const byRound = (samples: readonly TimedSample[], group: number) => {
   const rounds = new Map<number, TimedSample[]>();
@@ -126,8 +115,6 @@ export function positionEffect(samples: readonly TimedSample[], group: number, g
   return excess.map((xs) => (xs.length > 0 ? median(xs) : NaN));
 }
 
-export type StopReason = 'precision-reached' | 'gates-decided' | 'frame-cap' | 'time-cap';
-
 export interface StopDecision {
   stop: boolean;
   reason?: StopReason;
@@ -144,7 +131,7 @@ const decided = (ci: MedianSequenceInterval, t: Threshold) => compareInterval(ci
  * gates insufficient, not PASS). Because the sequence covers the median at every look at once,
  * stopping on the first decided look keeps the declared confidence (see confidence-sequence.ts).
  */
-export function decideStop(input: { values: readonly number[]; framesPerArm: number; elapsedSeconds: number; policy: FramePolicy; horizon: number; thresholds?: TimingGroup['thresholds'] }): StopDecision {
+export function decideStop(input: { values: readonly number[]; framesPerArm: number; elapsedSeconds: number; policy: ResolvedFramePolicy; horizon: number; thresholds?: TimingGroup['thresholds'] }): StopDecision {
   const { values, framesPerArm, elapsedSeconds, policy } = input;
   const ci = values.length >= 1 ? medianConfidenceSequence(values, { confidence: policy.confidence, horizon: input.horizon }) : undefined;
   if (framesPerArm >= policy.minSamples && ci) {
@@ -157,15 +144,6 @@ export function decideStop(input: { values: readonly number[]; framesPerArm: num
   return { stop: false, ci };
 }
 
-export interface GroupStop {
-  reason: StopReason;
-  framesPerArm: number;
-  /** The confidence sequence the stop was decided on; the bundle reports this very interval. */
-  ci: MedianSequenceInterval | undefined;
-  /** Units the sequence was tuned for (the frame cap in rounds or frames). */
-  horizon: number;
-}
-
 /**
  * The sampling loop: each look renders `roundsPerLook` rounds of every unsettled group through
  * `render` (one call, the arms back to back), then asks decideStop of each. A group stops on its
@@ -174,7 +152,7 @@ export interface GroupStop {
  */
 export async function sampleUntilStopped<F extends { gpuMs: number | null }>(input: {
   groups: readonly TimingGroup[];
-  policy: FramePolicy;
+  policy: ResolvedFramePolicy;
   seed: number;
   roundsPerLook: number | ((roundsDone: number, active: readonly TimingGroup[]) => number);
   render: (arms: string[]) => Promise<F[]>;

@@ -1,62 +1,11 @@
-import { resolveFramePolicy, type FramePolicy, type WorkloadManifest } from '../../schemas/manifest.js';
-import { medianConfidenceSequence, minimumDetectableEffect, type MedianSequenceInterval } from '../stats/confidence-sequence.js';
+import type { ResolvedFramePolicy, WorkloadManifest } from '../../schemas/manifest.js';
+import { medianConfidenceSequence, minimumDetectableEffect } from '../stats/confidence-sequence.js';
 import { coefficientOfVariation, mean, quantile, ratioBounds, relativeHalfWidth } from '../stats/statistics.js';
-import type { GroupStop, Measurement } from './measure.js';
-import { armTimes, framesPerArmPerRound, groupValues, positionEffect, type TimedSample, type TimingGroup } from './sampling-plan.js';
-
-/** The power a minimum detectable effect is stated at (the usual 80%, Cohen 1988). */
-export const MDE_POWER = 0.8;
-
-export interface ArmSummary {
-  n: number;
-  mean: number;
-  p50: number;
-  p95: number;
-  min: number;
-  max: number;
-  cv: number;
-  /** The median's confidence sequence at the manifest's confidence. */
-  medianCi: MedianSequenceInterval;
-}
-
-export interface GroupTiming {
-  metric: string;
-  baseline: string | null;
-  candidate: string;
-  /** Round deltas for a pair, frame times for a single arm. */
-  n: number;
-  /** The interval the stop was decided on (absent when no unit was measured). */
-  ci: MedianSequenceInterval | null;
-  stop: GroupStop;
-  achieved: { relativeHalfWidth: number; halfWidthMs: number } | null;
-  /** Median excess of each place in the round over the round median (ms), NaN where no round was complete. */
-  positionEffectMs: number[];
-  /** Minimum detectable effect at the run's frames per arm and at multiples of it (ms, Infinity where none is decidable). */
-  mde: { framesPerArm: number; ms: number }[];
-}
-
-/** A paired delta as a share of the reference delta: what an equivalence gate compares with its margin. */
-export interface DeltaShare {
-  metric: string;
-  candidate: string;
-  reference: string;
-  estimate: number;
-  /** Absent with the reason when the share cannot be bounded. */
-  interval: { low: number; high: number; confidence: number } | null;
-  reason: string;
-}
-
-export interface TimingAnalysis {
-  arms: { name: string; summary: ArmSummary | null }[];
-  groups: GroupTiming[];
-  shares: DeltaShare[];
-  missingTimestamps: number;
-  gpuMsSum: number;
-  efficiency: number;
-}
+import { armTimes, framesPerArmPerRound, groupValues, positionEffect, type TimedSample } from './sampling-plan.js';
+import { MDE_POWER, type ArmSummary, type DeltaShare, type GroupStop, type Measurement, type MedianSequenceInterval, type TimingAnalysis, type TimingGroup } from '../measurement.js';
 
 /** Frame times of one arm: descriptive statistics and the median's confidence sequence. */
-export function armSummary(times: readonly number[], policy: FramePolicy): ArmSummary {
+export function armSummary(times: readonly number[], policy: ResolvedFramePolicy): ArmSummary {
   return {
     n: times.length,
     mean: mean(times),
@@ -74,7 +23,7 @@ export function armSummary(times: readonly number[], policy: FramePolicy): ArmSu
  * At the run's frame cap the sequence is the one the run used; a larger count projects a run whose
  * cap (and so whose sequence) is that count.
  */
-export function groupMde(units: readonly number[], g: TimingGroup, framesPerArm: number, policy: FramePolicy): number {
+export function groupMde(units: readonly number[], g: TimingGroup, framesPerArm: number, policy: ResolvedFramePolicy): number {
   const n = g.baseline === null ? framesPerArm : Math.floor(framesPerArm / framesPerArmPerRound(g));
   const horizon = Math.max(n, g.baseline === null ? policy.maxSamples : Math.ceil(policy.maxSamples / framesPerArmPerRound(g)));
   return minimumDetectableEffect(units, n, { confidence: policy.confidence, horizon, power: MDE_POWER });
@@ -100,7 +49,7 @@ export function deltaShare(metric: string, referenceMetric: string, delta: { uni
 /** Final statistics: the intervals the stop rule decided on, the position effect and what more frames would buy. */
 export function analyseTiming(m: Measurement, manifest: WorkloadManifest): TimingAnalysis {
   const samples = m.samples as TimedSample[];
-  const policy = resolveFramePolicy(manifest.framePolicy);
+  const { policy } = m.stop;
   const arms = m.plan.arms
     .filter((a) => a.timed)
     .map((a) => {
