@@ -4,6 +4,7 @@ import type { DecodedTarget } from '../shared/decoded-target.js';
 import { fact, interior, views } from '../shared/material-common.js';
 import type { MetricInputs, MetricSet } from '../shared/metric-set.js';
 import { GRASS_MOISTURE_RANGE, TERRAIN_IDENTITIES } from './identities.js';
+import { MATERIAL_TERRAIN_FACTS } from './facts.js';
 
 /** Per channel: which channels to compare and the jump that counts as a boundary (Authored, below every adjacent identity contrast). */
 const CHANNELS: { view: string; channels: number[]; threshold: number; recall: boolean }[] = [
@@ -46,7 +47,7 @@ export function materialTerrainMetrics(inputs: MetricInputs, out: MetricSet): vo
 
   bundleMetrics(inputs, out, id, mask, byName);
 
-  const w = fact(inputs, 'built.water-rest-elevation-m');
+  const w = fact(inputs, MATERIAL_TERRAIN_FACTS.waterRestElevationM);
   if (w === undefined) return out.missing('terrain.water-depth-max-error', 'the page did not report the water-rest elevation');
   const e = byName.get('elevation')!;
   const d = byName.get('water-depth')!;
@@ -57,7 +58,7 @@ export function materialTerrainMetrics(inputs: MetricInputs, out: MetricSet): vo
     worst = Math.max(worst, Math.abs(d.data[i * d.channels]! - waterColumnDepth(w, e.data[i * e.channels]!)));
     pixels++;
   }
-  out.put('terrain.water-depth-max-error', worst, 'm', 'Measured', `max |water-depth readback - max(${w} - elevation readback, 0)| over ${pixels} pixels (half-float readbacks), field version ${fact(inputs, 'built.field-version') ?? '?'}, ${inputs.adapter}`);
+  out.put('terrain.water-depth-max-error', worst, 'm', 'Measured', `max |water-depth readback - max(${w} - elevation readback, 0)| over ${pixels} pixels (half-float readbacks), field version ${fact(inputs, MATERIAL_TERRAIN_FACTS.fieldVersion) ?? '?'}, ${inputs.adapter}`);
 }
 
 const BUNDLE_METRICS = ['terrain.bundle-colour-max-error', 'terrain.bundle-roughness-max-error', 'terrain.emission-max', 'terrain.blend-alpha-max-error'];

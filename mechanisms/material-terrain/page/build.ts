@@ -6,10 +6,10 @@ import { rgb } from '../../shared/page/material-causes.js';
 import { UNIFORM_RADIANCE } from '../../material-plate/page/build.js';
 import { channelView, deviceLimitFacts, drawCovered, packed, rgbView } from '../../shared/page/material-views.js';
 import { GRASS_MOISTURE_RANGE, TERRAIN_IDENTITIES } from '../identities.js';
+import { MATERIAL_TERRAIN_FACTS } from '../facts.js';
 
 type N = THREE.Node<'float'>;
 type V2 = THREE.Node<'vec2'>;
-
 
 /**
  * The coupled terrain/coast set on one versioned field contract, all in metres:
@@ -140,8 +140,8 @@ export const buildMaterialTerrain: ArmBuilder<'material-terrain'> = (renderer, a
     passes: () => [scenePass('forward', hdr)],
     nodeCounts: () => ({}),
     facts: {
-      'built.field-version': graph.fieldVersion,
-      'built.water-rest-elevation-m': graph.waterRestElevationMeters,
+      [MATERIAL_TERRAIN_FACTS.fieldVersion]: graph.fieldVersion,
+      [MATERIAL_TERRAIN_FACTS.waterRestElevationM]: graph.waterRestElevationMeters,
       'built.identity-count': TERRAIN_IDENTITIES.length,
       ...deviceLimitFacts(renderer),
     },
