@@ -61,7 +61,7 @@ export function materialTerrainMetrics(inputs: MetricInputs, out: MetricSet): vo
   out.put('terrain.water-depth-max-error', worst, 'm', 'Measured', `max |water-depth readback - max(${w} - elevation readback, 0)| over ${pixels} pixels (half-float readbacks), field version ${fact(inputs, MATERIAL_TERRAIN_FACTS.fieldVersion) ?? '?'}, ${inputs.adapter}`);
 }
 
-const BUNDLE_METRICS = ['terrain.bundle-colour-max-error', 'terrain.bundle-roughness-max-error', 'terrain.emission-max', 'terrain.blend-alpha-max-error'];
+const BUNDLE_METRICS = ['terrain.bundle-colour-max-error', 'terrain.bundle-roughness-max-error', 'terrain.emission-max', 'terrain.blend-alpha-max-error', 'terrain.transition-off-segment-max'];
 /** Pixels this far from any other semantic id lie inside one identity, beyond its filtered transition. */
 const INSIDE_RADIUS = 3;
 
@@ -150,6 +150,8 @@ function blendMetrics(inputs: MetricInputs, out: MetricSet, id: DecodedTarget, c
   const { width, height } = id;
   const idAt = (x: number, y: number) => Math.round(id.data[(y * width + x) * id.channels]!);
   let worst = 0;
+  let offSegment = 0;
+  let transitions = 0;
   let pixels = 0;
   for (let y = 1; y < height - 1; y++) {
     for (let x = 1; x < width - 1; x++) {
@@ -165,11 +167,16 @@ function blendMetrics(inputs: MetricInputs, out: MetricSet, id: DecodedTarget, c
       const i = y * width + x;
       const c = [0, 1, 2].map((j) => colour.data[i * colour.channels + j]!);
       const { w, residual } = transitionWeight(c, a.colour, b.colour);
-      if (residual > SEGMENT_RESIDUAL || w < 0.05 || w > 0.95) continue;
+      if (w < 0.05 || w > 0.95) continue;
+      // Normalized weights put a two-identity colour on the segment between the bundles.
+      offSegment = Math.max(offSegment, residual);
+      transitions++;
+      if (residual > SEGMENT_RESIDUAL) continue;
       const derived = Math.sqrt(w * a.roughness ** 2 + (1 - w) * b.roughness ** 2);
       worst = Math.max(worst, Math.abs(rough.data[i * rough.channels]! - derived));
       pixels++;
     }
   }
+  out.put('terrain.transition-off-segment-max', transitions ? offSegment : NaN, 'linear colour', 'Measured', `max channel distance of the colour readback from the segment between its two bundle colours, over ${transitions} two-identity transition pixels (grass left out, 0.05 <= w <= 0.95): weights that do not sum to 1 leave it, ${inputs.adapter}`);
   out.put('terrain.blend-alpha-max-error', pixels ? worst : NaN, 'roughness', 'Measured', `max |roughness readback - Derived sqrt(w r_a^2 + (1 - w) r_b^2)| with w read from the colour readback, over ${pixels} two-identity transition pixels (grass left out, colour within ${SEGMENT_RESIDUAL} of the bundle segment, 0.05 <= w <= 0.95), ${inputs.adapter}`);
 }

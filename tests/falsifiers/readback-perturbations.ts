@@ -136,6 +136,7 @@ export const READBACK_PERTURBATIONS: ReadbackPerturbation[] = [
   { workload: 'materials/stylized-palette-plate', view: '@.slots', change: 'metalness 0.5 everywhere', gates: ['metalness-endpoints', 'identity-slots-untouched'], op: fill(0.5, SLOTS_METALNESS) },
   { workload: 'materials/coast-terrain', view: '@.colour', change: 'a one-pixel checkerboard of +-0.3 on the colour channel', gates: ['colour-boundaries-agree'], op: checker(0.3) },
   { workload: 'materials/coast-terrain', view: '@.roughness', change: 'a one-pixel checkerboard of +-0.3 on the roughness channel', gates: ['roughness-boundaries-agree'], op: checker(0.3) },
+  { workload: 'materials/coast-terrain', view: '@.colour', change: 'colour scaled by 1.2 (weights summing to 1.2)', gates: ['transition-weights-normalized'], op: scale(1.2) },
   { workload: 'materials/coast-terrain', view: '@.semantic-id', change: 'every semantic id 0', gates: ['identities-present'], op: fill(0, [0]) },
   // VFX
   { workload: 'vfx/aurora-slab', view: '@.hdr', change: 'the screen-step image scaled by 1.5', gates: ['p95-radiance-step-independent'], op: scale(1.5) },
