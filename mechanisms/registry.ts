@@ -12,6 +12,7 @@ import { MaterialLedgerGraph } from './material-ledger/params.js';
 import { MaterialPlateGraph } from './material-plate/params.js';
 import { MaterialProbeGraph } from './material-probe/params.js';
 import { MaterialTerrainGraph } from './material-terrain/params.js';
+import { ReentryGraph } from './reentry/params.js';
 import { ModuleGraph } from './module/params.js';
 import { SparkPoolGraph } from './spark-pool/params.js';
 
@@ -37,6 +38,7 @@ export const MECHANISMS = [
   { graph: HologramGraph, skill: 'threejs-procedural-vfx' },
   { graph: SparkPoolGraph, skill: 'threejs-procedural-vfx' },
   { graph: FluidFireGraph, skill: 'threejs-procedural-vfx' },
+  { graph: ReentryGraph, skill: 'threejs-procedural-vfx' },
   { graph: ModuleGraph, skill: null },
 ] as const satisfies readonly { graph: unknown; skill: Skill | null }[];
 

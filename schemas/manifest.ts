@@ -22,7 +22,7 @@ export const FrameMode = z.enum(['pipelined', 'isolated']);
 export type FrameMode = z.infer<typeof FrameMode>;
 
 /** Passes a scene may declare; the page builds a pass only when a declared feature needs it. */
-export const Feature = z.enum(['ao', 'normal-mrt', 'denoise', 'bloom', 'emissive-mrt']);
+export const Feature = z.enum(['ao', 'normal-mrt', 'denoise', 'bloom', 'emissive-mrt', 'velocity-mrt']);
 export type Feature = z.infer<typeof Feature>;
 
 /** A workload's graph: one of the registered mechanisms' parameter schemas, picked by `kind`. */

@@ -1,5 +1,6 @@
 /** Facts the gtao page reads from its built objects, under the keys its metrics read them by. */
 export const GTAO_FACTS = {
+  gtaoDefaultResolutionScale: 'built.gtao-default-resolution-scale',
   gtaoNormalFromMrt: 'built.gtao-normal-from-mrt',
   gtaoResolutionScale: 'built.gtao-resolution-scale',
   gtaoSamples: 'built.gtao-samples',

@@ -13,6 +13,7 @@ import { buildMaterialLedger } from '../../mechanisms/material-ledger/page/build
 import { buildMaterialPlate } from '../../mechanisms/material-plate/page/build.js';
 import { buildMaterialProbe } from '../../mechanisms/material-probe/page/build.js';
 import { buildMaterialTerrain } from '../../mechanisms/material-terrain/page/build.js';
+import { buildReentry } from '../../mechanisms/reentry/page/build.js';
 import { buildModule } from '../../mechanisms/module/page/build.js';
 import { buildSparkPool } from '../../mechanisms/spark-pool/page/build.js';
 import type { MechanismKind } from '../../mechanisms/registry.js';
@@ -34,6 +35,7 @@ const BUILDERS: { [K in MechanismKind]: ArmBuilder<K> } = {
   hologram: buildHologram,
   'fluid-fire': buildFluidFire,
   'spark-pool': buildSparkPool,
+  reentry: buildReentry,
   module: buildModule,
 };
 

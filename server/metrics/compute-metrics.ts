@@ -17,6 +17,7 @@ import { materialPlateMetrics } from '../../mechanisms/material-plate/metrics.js
 import { materialProbeMetrics } from '../../mechanisms/material-probe/metrics.js';
 import { materialTerrainMetrics } from '../../mechanisms/material-terrain/metrics.js';
 import { MetricSet, type MechanismMetrics } from '../../mechanisms/shared/metric-set.js';
+import { reentryMetrics } from '../../mechanisms/reentry/metrics.js';
 import { moduleMetrics } from '../../mechanisms/module/metrics.js';
 import { genericMetrics } from './generic-metrics.js';
 import { pipelineMetrics } from './pipeline-metrics.js';
@@ -41,6 +42,7 @@ const MECHANISMS: { [K in MechanismKind]: MechanismMetrics } = {
   hologram: hologramMetrics,
   'spark-pool': sparkPoolMetrics,
   'fluid-fire': fluidFireMetrics,
+  reentry: reentryMetrics,
   module: moduleMetrics,
 };
 

@@ -3,6 +3,7 @@ import { Fn, normalize, screenCoordinate, tan, uniform, vec2, vec3, vec4 } from 
 import { AURORA, hash2, marchEmission, rayOrigin, slabBounds, slabInterval } from './field.js';
 import type { ArmBuilder, ReadbackView } from '../../shared/page/types.js';
 import { describeTarget, hdrTarget } from '../../shared/page/targets.js';
+import { recordingPipelinesOnFirstDraw, watchPipelines } from '../../shared/page/drawn-objects.js';
 import { BUILT_FACTS } from '../../shared/facts.js';
 
 /**
@@ -11,6 +12,7 @@ import { BUILT_FACTS } from '../../shared/facts.js';
  * emission at the graph's steps and at each reference count, and the finite-box hit mask.
  */
 export const buildAuroraSlab: ArmBuilder<'aurora-slab'> = (renderer, arm) => {
+  watchPipelines(renderer);
   const { graph, width, height } = arm;
   const steps = uniform(graph.steps, 'int');
   const time = uniform(graph.timeSeconds);
@@ -52,6 +54,9 @@ export const buildAuroraSlab: ArmBuilder<'aurora-slab'> = (renderer, arm) => {
     return { material, quad: new THREE.QuadMesh(material) };
   };
   const main = quadOf(emission());
+  // The curtain is emission added over whatever is behind it (seed: additive, depth test and write off).
+  main.material.transparent = true;
+  main.material.blending = THREE.AdditiveBlending;
   const mask = quadOf(hitMask());
   const hdr = hdrTarget(width, height, 'aurora-hdr');
   const maskTarget = hdrTarget(width, height, 'aurora-hit-mask');
@@ -60,6 +65,8 @@ export const buildAuroraSlab: ArmBuilder<'aurora-slab'> = (renderer, arm) => {
     renderer.setRenderTarget(target);
     main.quad.render(renderer);
   };
+  const pipelineState: Record<string, number> = {};
+  const drawFirst = recordingPipelinesOnFirstDraw(renderer, drawAt(hdr, graph.steps), 'drawn.aurora', pipelineState);
 
   const stepViews: ReadbackView[] = graph.referenceSteps.map((n) => {
     const target = hdrTarget(width, height, `aurora-hdr-steps-${n}`);
@@ -70,27 +77,27 @@ export const buildAuroraSlab: ArmBuilder<'aurora-slab'> = (renderer, arm) => {
     mask.quad.render(renderer);
   };
   const views: ReadbackView[] = [
-    { name: 'hdr', role: 'final-hdr', target: hdr, texelType: 'float16', draw: drawAt(hdr, graph.steps) },
+    { name: 'hdr', role: 'final-hdr', target: hdr, texelType: 'float16', draw: drawFirst },
     ...stepViews,
     { name: 'hit-mask', role: 'diagnostic.finite-box-hit-mask', target: maskTarget, texelType: 'float16', draw: drawMask },
   ];
 
   const { lower, upper } = slabBounds(graph.footprint);
   return {
-    draw: drawAt(hdr, graph.steps),
+    draw: drawFirst,
     views,
     passes: () => [
       { name: 'aurora-raymarch', kind: 'fullscreen', attachments: describeTarget(hdr, () => ['output']) },
       { name: 'aurora-hit-mask', kind: 'diagnostic', attachments: describeTarget(maskTarget, () => ['output']) },
     ],
     nodeCounts: () => ({}),
-    facts: {
+    facts: Object.assign(pipelineState, {
       'built.aurora-steps': steps.value as number,
       ...cameraFacts(basisMatrix, camera.position, fov.value as number),
       ...boundsFacts(lower, upper),
       'built.aurora-observer-y': observerHeight.value as number,
       'built.aurora-origin-advance': AURORA.originAdvance,
-    },
+    }),
     dispose() {
       for (const v of views) v.target.dispose();
       main.material.dispose();

@@ -3,9 +3,10 @@ import { pass, texture, uv, vec4 } from 'three/tsl';
 import { AO_VIEW } from '../probe-views.js';
 import { countNodes } from './chain.js';
 import { presentScene } from './physics.js';
-import { buildAoScene } from './scenes.js';
+import { boxOf } from './history.js';
+import { buildAoScene, setEdgeWindow } from './scenes.js';
 import { countTraversals } from './traversals.js';
-import { drawWithMaterials, geometryView, nextFrame, type OwnedView } from './views.js';
+import { drawWithMaterials, geometryView, pipelineDraw, type OwnedView } from './views.js';
 import { describeTarget, hdrTarget, scenePass } from '../../shared/page/targets.js';
 import type { ArmBuilder } from '../../shared/page/types.js';
 import { GTAO_FACTS } from '../facts.js';
@@ -51,18 +52,32 @@ export const buildAuthoredAo: ArmBuilder<'gtao'> = (renderer, arm) => {
   pipeline.outputColorTransform = false;
   pipeline.outputNode = forward;
   const facts: Record<string, number> = { [GTAO_FACTS.transparentMaterials]: s.meshes.filter((m) => (m.mesh.material as THREE.Material).transparent).length };
-  const draw = countTraversals(
-    s.meshes[0]!.mesh,
-    () => {
-      nextFrame(renderer);
-      renderer.setRenderTarget(target);
-      pipeline.render();
-    },
-    facts,
-  );
+  const draw = countTraversals(s.meshes[0]!.mesh, pipelineDraw(renderer, target, pipeline), facts);
 
   const views: OwnedView[] = [geometryView(renderer, s, width, height)];
-  if (withMap) views.push(mapView(renderer, s, aoMap, width, height));
+  if (withMap) views.push(mapView(renderer, s, aoMap, width, height, AO_VIEW.visibility));
+  if (withMap && arm.role !== 'variant' && arm.role !== 'reference') {
+    // The box lifted 2 m: an authored map cannot follow it, so its contact band keeps its occlusion.
+    const box = boxOf(s);
+    views.push(
+      mapView(renderer, s, aoMap, width, height, AO_VIEW.visibilityLifted, (d) => {
+        box.position.y += 2;
+        box.updateMatrixWorld(true);
+        d();
+        box.position.y -= 2;
+        box.updateMatrixWorld(true);
+      }),
+    );
+  }
+  if (withMap && graph.camera === 'screen-edge') {
+    views.push(
+      mapView(renderer, s, aoMap, width, height, AO_VIEW.visibilityEdge, (d) => {
+        setEdgeWindow(s.camera, width / height, 'edge');
+        d();
+        setEdgeWindow(s.camera, width / height, 'centre');
+      }),
+    );
+  }
   return {
     draw,
     views: [{ name: AO_VIEW.hdr, role: 'final-hdr', target, texelType: 'float16', draw }, ...views],
@@ -80,17 +95,17 @@ export const buildAuthoredAo: ArmBuilder<'gtao'> = (renderer, arm) => {
   };
 };
 
-/** The authored visibility each pixel's material receives (its aoMap at the mesh uv), sky at 1. */
-function mapView(renderer: THREE.WebGPURenderer, s: ReturnType<typeof buildAoScene>, aoMap: THREE.Texture, width: number, height: number): OwnedView {
-  const target = hdrTarget(width, height, AO_VIEW.visibility);
+/** The authored visibility each pixel's material receives (its aoMap at the mesh uv), sky at 1; `around` changes the view for it. */
+function mapView(renderer: THREE.WebGPURenderer, s: ReturnType<typeof buildAoScene>, aoMap: THREE.Texture, width: number, height: number, name: string, around: (draw: () => void) => void = (d) => d()): OwnedView {
+  const target = hdrTarget(width, height, name);
   const material = new THREE.MeshBasicNodeMaterial();
   material.fragmentNode = vec4(texture(aoMap, uv()).rrr, 1);
   return {
-    name: AO_VIEW.visibility,
+    name,
     role: 'ao-visibility',
     target,
     texelType: 'float16',
-    draw: () => drawWithMaterials(renderer, s, target, () => material, 0xffffff, 1),
+    draw: () => around(() => drawWithMaterials(renderer, s, target, () => material, 0xffffff, 1)),
     dispose() {
       target.dispose();
       material.dispose();
