@@ -20,4 +20,15 @@ export const MaterialTerrainGraph = z.strictObject({
   reefDepthMeters: real(0, 100),
   /** Known mistake `material-noise`: wetness and water depth from material-local noise (a second coastline). */
   coastSource: z.enum(['field', 'material-noise']).default('field'),
+  /** Known mistake `white-stripe`: foam painted into the shore albedo along the waterline. */
+  shoreAlbedo: z.enum(['substrate', 'white-stripe']).default('substrate'),
+  /** Known mistake `cyan-emission`: shallow water faked with cyan emission from the seabed. */
+  seabed: z.enum(['substrate', 'cyan-emission']).default('substrate'),
+  /**
+   * Roughness from the identity weights (`identity`), or a known mistake: `scalar` (an afterthought),
+   * `own-noise` (its own unrelated noise), `own-thresholds` (weights of its own whose transitions detach).
+   */
+  roughnessSource: z.enum(['identity', 'scalar', 'own-noise', 'own-thresholds']).default('identity'),
+  /** Identity roughness blends as alpha = roughness^2 then sqrt; `linear` is the known mistake of blending roughness scalars. */
+  roughnessBlend: z.enum(['alpha', 'linear']).default('alpha'),
 });
