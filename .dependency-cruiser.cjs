@@ -17,11 +17,20 @@ const STAGES = [
   '^server/store/',
   '^server/dashboard/',
 ];
-const laterStages = (i) => STAGES.slice(i + 1).map((p) => p.slice(1, -1)).join('|');
+const laterStages = (i) =>
+  STAGES.slice(i + 1)
+    .map((p) => p.slice(1, -1))
+    .join('|');
 
 module.exports = {
   forbidden: [
-    { name: 'no-circular', severity: 'error', comment: 'an import loop: the modules cannot be read (or tested) one without the other', from: {}, to: { circular: true } },
+    {
+      name: 'no-circular',
+      severity: 'error',
+      comment: 'an import loop: the modules cannot be read (or tested) one without the other',
+      from: {},
+      to: { circular: true },
+    },
     {
       name: 'schemas-are-the-base',
       severity: 'error',
@@ -32,7 +41,7 @@ module.exports = {
     {
       name: 'registry-holds-schemas-only',
       severity: 'error',
-      comment: 'the registry and each kind\'s params.ts are schema code: they import only schemas/ and each other',
+      comment: "the registry and each kind's params.ts are schema code: they import only schemas/ and each other",
       from: { path: '^mechanisms/(registry|[^/]+/params)\\.ts$' },
       to: { dependencyTypesNot: ['npm', 'core'], pathNot: '^(schemas/|mechanisms/[^/]+/params\\.ts$)' },
     },
@@ -46,13 +55,29 @@ module.exports = {
     {
       name: 'stages-do-not-import-orchestration',
       severity: 'error',
-      comment: 'mechanisms, metrics, gates, bundle, store, dashboard and the helpers below them are called by the orchestration, never the other way',
-      from: { pathNot: ORCHESTRATION.replace('([/.]|$)', '/') + '|^(bench|tests)/|^server/(cli|service|library)\\.ts$' },
+      comment:
+        'mechanisms, metrics, gates, bundle, store, dashboard and the helpers below them are called by the orchestration, never the other way',
+      from: { pathNot: `${ORCHESTRATION.replace('([/.]|$)', '/')}|^(bench|tests)/|^server/(cli|service|library)\\.ts$` },
       to: { path: ORCHESTRATION },
     },
-    { name: 'run-is-below-worker-and-queue', severity: 'error', from: { path: '^server/run/' }, to: { path: '^server/(cli|service|library|http|worker|queue)([/.]|$)' } },
-    { name: 'queue-is-below-worker', severity: 'error', from: { path: '^server/queue/' }, to: { path: '^server/(cli|service|library|http|worker)([/.]|$)' } },
-    { name: 'worker-is-below-the-entry-points', severity: 'error', from: { path: '^server/worker/' }, to: { path: '^server/(cli|service|library|http)([/.]|$)' } },
+    {
+      name: 'run-is-below-worker-and-queue',
+      severity: 'error',
+      from: { path: '^server/run/' },
+      to: { path: '^server/(cli|service|library|http|worker|queue)([/.]|$)' },
+    },
+    {
+      name: 'queue-is-below-worker',
+      severity: 'error',
+      from: { path: '^server/queue/' },
+      to: { path: '^server/(cli|service|library|http|worker)([/.]|$)' },
+    },
+    {
+      name: 'worker-is-below-the-entry-points',
+      severity: 'error',
+      from: { path: '^server/worker/' },
+      to: { path: '^server/(cli|service|library|http)([/.]|$)' },
+    },
     ...STAGES.slice(0, -1).map((from, i) => ({
       name: `no-import-from-a-later-stage-${i + 1}`,
       severity: 'error',

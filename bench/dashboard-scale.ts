@@ -28,9 +28,25 @@ export async function dashboardScale(config: ServiceConfig, http: HttpConfig, ru
         createdAt: new Date(Date.UTC(2026, 0, 1) + (w * perWorkload + r) * 60_000).toISOString(),
         adapterClass: w % 2 ? 'software' : 'hardware',
         adapter: 'bench adapter',
-        claimVerdicts: { visualCorrectness: 'PASS', mechanismCorrectness: 'PASS', performanceCompliance: 'NOT_CLAIMED', gpuAttribution: 'PASS', lifecycleStability: 'NOT_CLAIMED' } as BundleSummary['claimVerdicts'],
+        claimVerdicts: {
+          visualCorrectness: 'PASS',
+          mechanismCorrectness: 'PASS',
+          performanceCompliance: 'NOT_CLAIMED',
+          gpuAttribution: 'PASS',
+          lifecycleStability: 'NOT_CLAIMED',
+        } as BundleSummary['claimVerdicts'],
         gates: { passed: 10, failed: 1, insufficient: 1 },
-        gatePoints: Array.from({ length: 12 }, (_, g) => ({ id: `gate-${g}`, metric: `m.g${g}`, unit: 'ms', label: 'Measured', comparison: '<=' as const, value: 5 + Math.sin(r + g), low: 4 + Math.sin(r + g), high: 6 + Math.sin(r + g), verdict: verdicts[(r + g) % 3]! })),
+        gatePoints: Array.from({ length: 12 }, (_, g) => ({
+          id: `gate-${g}`,
+          metric: `m.g${g}`,
+          unit: 'ms',
+          label: 'Measured',
+          comparison: '<=' as const,
+          value: 5 + Math.sin(r + g),
+          low: 4 + Math.sin(r + g),
+          high: 6 + Math.sin(r + g),
+          verdict: verdicts[(r + g) % 3]!,
+        })),
         baseline: r === 0,
         jobId: null,
         workerId: null,
@@ -53,7 +69,9 @@ export async function dashboardScale(config: ServiceConfig, http: HttpConfig, ru
       if (res.statusCode !== 200) throw new Error(`overview answered ${res.statusCode}`);
     }
     const warm = [...times.slice(1)].sort((a, b) => a - b);
-    console.log(`first load ${times[0]!.toFixed(0)} ms, warm median ${warm[Math.floor(warm.length / 2)]!.toFixed(0)} ms (${bytes} bytes of HTML, ${workloads * perWorkload} bundles); target < 1000 ms`);
+    console.log(
+      `first load ${times[0]!.toFixed(0)} ms, warm median ${warm[Math.floor(warm.length / 2)]!.toFixed(0)} ms (${bytes} bytes of HTML, ${workloads * perWorkload} bundles); target < 1000 ms`,
+    );
   } finally {
     await app.close();
     await runtime.close();

@@ -3,14 +3,15 @@ import path from 'node:path';
 import type { CaptureSessionDocument, JobPhase, PerformanceEnvelope } from '../schemas/bundle-files.js';
 import { WorkloadManifest } from '../schemas/manifest.js';
 import { readBundleFile } from '../server/bundle/bundle-file.js';
-import type { RenderRuntime } from '../server/run/render-runtime.js';
-import { runWorkload, type RunControl } from '../server/run/run-workload.js';
 import type { PhaseEntry } from '../server/measurement.js';
+import type { RenderRuntime } from '../server/run/render-runtime.js';
+import { type RunControl, runWorkload } from '../server/run/run-workload.js';
 
 /** Phases spent inside the page (its calls) rather than in the driver, the browser launch or the disk. */
 export const IN_PAGE: readonly JobPhase[] = ['renderer-init', 'graph-build', 'warm-up', 'sampling', 'readback', 'references', 'extremes'];
 
-export const loadManifest = async (file: string, over: Record<string, unknown> = {}) => WorkloadManifest.parse({ ...JSON.parse(await readFile(file, 'utf8')), ...over });
+export const loadManifest = async (file: string, over: Record<string, unknown> = {}) =>
+  WorkloadManifest.parse({ ...JSON.parse(await readFile(file, 'utf8')), ...over });
 
 /** Bytes a bundle keeps on disk: every file the envelope lists, and the envelope. */
 export async function bundleBytes(dir: string): Promise<number> {
@@ -19,8 +20,10 @@ export async function bundleBytes(dir: string): Promise<number> {
   return listed + (await stat(path.join(dir, 'evidence-manifest.json'))).size;
 }
 
-export const phaseLine = (phases: { phase: string; ms: number }[]) => phases.map((p) => `${p.phase} ${p.ms >= 1000 ? `${(p.ms / 1000).toFixed(1)} s` : `${p.ms.toFixed(0)} ms`}`).join(', ');
-export const sumPhases = (phases: { phase: string; ms: number }[], which: readonly string[]) => phases.filter((p) => which.includes(p.phase)).reduce((s, p) => s + p.ms, 0);
+export const phaseLine = (phases: { phase: string; ms: number }[]) =>
+  phases.map((p) => `${p.phase} ${p.ms >= 1000 ? `${(p.ms / 1000).toFixed(1)} s` : `${p.ms.toFixed(0)} ms`}`).join(', ');
+export const sumPhases = (phases: { phase: string; ms: number }[], which: readonly string[]) =>
+  phases.filter((p) => which.includes(p.phase)).reduce((s, p) => s + p.ms, 0);
 export const phasesOf = (doc: CaptureSessionDocument) => doc.phases.map((p) => ({ phase: p.phase, ms: p.ms.value, detail: p.detail }));
 
 export interface JobFigures {
@@ -31,11 +34,21 @@ export interface JobFigures {
 }
 
 /** One job through runWorkload, with what the bench prints about it. */
-export async function benchJob(runtime: RenderRuntime, manifest: WorkloadManifest, out: string, control: RunControl = {}): Promise<JobFigures> {
+export async function benchJob(
+  runtime: RenderRuntime,
+  manifest: WorkloadManifest,
+  out: string,
+  control: RunControl = {},
+): Promise<JobFigures> {
   const t0 = performance.now();
   const run = await runWorkload(runtime, manifest, out, undefined, control);
   const wallMs = performance.now() - t0;
-  return { phases: run.phases, perf: await readBundleFile(run.dir, 'performance-envelope.json'), bytes: await bundleBytes(run.dir), wallMs };
+  return {
+    phases: run.phases,
+    perf: await readBundleFile(run.dir, 'performance-envelope.json'),
+    bytes: await bundleBytes(run.dir),
+    wallMs,
+  };
 }
 
 /** The harness figures of one job: frames, GPU and wall time of sampling, efficiency and overhead per frame. */

@@ -2,18 +2,18 @@ import { mkdtemp, readFile } from 'node:fs/promises';
 import os from 'node:os';
 import path from 'node:path';
 import pino from 'pino';
-import { loadLedgers, coverageLine } from '../server/claims/claims-ledgers.js';
+import type { CaptureSessionDocument } from '../schemas/bundle-files.js';
+import { coverageLine, loadLedgers } from '../server/claims/claims-ledgers.js';
 import { configFromEnv } from '../server/config.js';
 import { RenderRuntime, runtimeOptionsFrom } from '../server/run/render-runtime.js';
-import { dashboardScale } from './dashboard-scale.js';
+import { type Service, startService } from '../server/service.js';
+import { falsifiabilityListing, formatListing } from '../tests/falsifiers/listing.js';
 import { aaCalibration } from './aa-calibration.js';
+import { dashboardScale } from './dashboard-scale.js';
+import { benchJob, harnessLine, IN_PAGE, type JobFigures, loadManifest, phaseLine, phasesOf, sumPhases } from './job-phases.js';
 import { measurementTrade } from './measurement-trade.js';
 import { soak } from './soak.js';
 import { workerThroughput } from './worker-throughput.js';
-import { startService, type Service } from '../server/service.js';
-import { falsifiabilityListing, formatListing } from '../tests/falsifiers/listing.js';
-import type { CaptureSessionDocument } from '../schemas/bundle-files.js';
-import { benchJob, harnessLine, IN_PAGE, loadManifest, phaseLine, phasesOf, sumPhases, type JobFigures } from './job-phases.js';
 
 /** Benchmarks, measured side by side in one run. Nothing here is asserted: it is printed. */
 
@@ -26,14 +26,18 @@ const http = { ...config, rateLimitPerMinute: 0 };
 /** The real service on a free port with a fresh data folder. */
 async function benchService(over: Partial<typeof config> = {}): Promise<{ service: Service; base: string }> {
   const dataDir = await mkdtemp(path.join(os.tmpdir(), 're-bench-'));
-  const service = await startService({ ...http, host: '127.0.0.1', port: 0, dataDir, bundlesDir: path.join(dataDir, 'bundles'), ...over }, pino({ level: 'warn' }));
+  const service = await startService(
+    { ...http, host: '127.0.0.1', port: 0, dataDir, bundlesDir: path.join(dataDir, 'bundles'), ...over },
+    pino({ level: 'warn' }),
+  );
   return { service, base: service.url };
 }
-const seconds = (t0: number) => (performance.now() - t0) / 1000;
 
 async function harnessEfficiency(out: string) {
   console.log('\n## Harness efficiency (GPU timestamp time / sampling wall) and overhead ((sampling wall - GPU time) / frames)');
-  console.log('per-frame method: one round per page call, each frame on a drained queue; blocks: one call per look of the stopping rule, frames pipelined');
+  console.log(
+    'per-frame method: one round per page call, each frame on a drained queue; blocks: one call per look of the stopping rule, frames pipelined',
+  );
   const runtime = new RenderRuntime(driverOptions);
   try {
     for (const f of WORKLOADS) {
@@ -52,7 +56,9 @@ async function harnessEfficiency(out: string) {
 }
 
 async function peerSizedGtao(out: string) {
-  console.log('\n## gtao-wall-receiver at 1200x800 (the peer capture\'s size), all gates: a warm browser\'s first GTAO job, then a second on the page it left warm');
+  console.log(
+    "\n## gtao-wall-receiver at 1200x800 (the peer capture's size), all gates: a warm browser's first GTAO job, then a second on the page it left warm",
+  );
   const runtime = new RenderRuntime(driverOptions);
   try {
     await benchJob(runtime, await loadManifest(WORKLOADS[2]!, { resolution: { width: 32, height: 18, dpr: 1 } }), out);
@@ -64,7 +70,9 @@ async function peerSizedGtao(out: string) {
       });
       if (!job) break;
       const sampling = job.perf.harness.wallMsSampling.value;
-      console.log(`${label.padEnd(10)} job wall ${(job.wallMs / 1000).toFixed(1)} s, timestamped sampling ${(sampling / 1000).toFixed(1)} s (job/sampling ${(job.wallMs / sampling).toFixed(2)}x), bundle ${(job.bytes / 1e6).toFixed(1)} MB`);
+      console.log(
+        `${label.padEnd(10)} job wall ${(job.wallMs / 1000).toFixed(1)} s, timestamped sampling ${(sampling / 1000).toFixed(1)} s (job/sampling ${(job.wallMs / sampling).toFixed(2)}x), bundle ${(job.bytes / 1e6).toFixed(1)} MB`,
+      );
       console.log(`${''.padEnd(10)} phases: ${phaseLine(job.phases)}`);
       console.log(`${''.padEnd(10)} harness: ${harnessLine(job)}`);
     }
@@ -74,10 +82,15 @@ async function peerSizedGtao(out: string) {
 }
 
 async function postToBundle() {
-  console.log('\n## POST-to-bundle seconds through the HTTP service on a warm browser (the cheapest job launched it); outside the page: the wall minus the page calls and the browser launch');
+  console.log(
+    '\n## POST-to-bundle seconds through the HTTP service on a warm browser (the cheapest job launched it); outside the page: the wall minus the page calls and the browser launch',
+  );
   const { service, base } = await benchService();
   try {
-    for (const [name, body] of [['(browser launch)', await cheapestBody()], ...(await Promise.all(WORKLOADS.map(async (f) => [path.basename(f, '.json'), await readFile(f, 'utf8')])))] as [string, string][]) {
+    for (const [name, body] of [
+      ['(browser launch)', await cheapestBody()],
+      ...(await Promise.all(WORKLOADS.map(async (f) => [path.basename(f, '.json'), await readFile(f, 'utf8')]))),
+    ] as [string, string][]) {
       const t0 = performance.now();
       const res = await fetch(`${base}/v1/workloads`, { method: 'POST', body, headers: { 'content-type': 'application/json' } });
       const { location } = (await res.json()) as { location: string };
@@ -87,10 +100,14 @@ async function postToBundle() {
         job = (await (await fetch(`${base}${location}`)).json()) as typeof job;
       }
       const wallMs = performance.now() - t0;
-      const session = job.bundleId ? ((await (await fetch(`${base}/v1/bundles/${job.bundleId}/files/capture-session.json`)).json()) as CaptureSessionDocument) : null;
+      const session = job.bundleId
+        ? ((await (await fetch(`${base}/v1/bundles/${job.bundleId}/files/capture-session.json`)).json()) as CaptureSessionDocument)
+        : null;
       const phases = session ? phasesOf(session) : [];
       const outside = wallMs - sumPhases(phases, [...IN_PAGE, 'browser-launch']);
-      console.log(`${name.padEnd(22)} ${(wallMs / 1000).toFixed(2)} s (${job.state}), outside the page ${(outside / 1000).toFixed(2)} s: ${phaseLine(phases.filter((p) => !IN_PAGE.includes(p.phase)))}`);
+      console.log(
+        `${name.padEnd(22)} ${(wallMs / 1000).toFixed(2)} s (${job.state}), outside the page ${(outside / 1000).toFixed(2)} s: ${phaseLine(phases.filter((p) => !IN_PAGE.includes(p.phase)))}`,
+      );
     }
   } finally {
     await service.close();
@@ -120,8 +137,12 @@ async function coldVersusWarm(out: string) {
     }
   }
   const med = (xs: number[]) => [...xs].sort((a, b) => a - b)[Math.floor(xs.length / 2)]!;
-  console.log(`cold median ${med(cold).toFixed(2)} s, warm median ${med(warm).toFixed(2)} s, cold/warm ${(med(cold) / med(warm)).toFixed(2)}x (${rounds} interleaved rounds)`);
-  console.log(`graph build and first draws (pipeline compilation; extremes and references included): cold median ${med(coldBuild).toFixed(2)} s, warm median ${med(warmBuild).toFixed(2)} s`);
+  console.log(
+    `cold median ${med(cold).toFixed(2)} s, warm median ${med(warm).toFixed(2)} s, cold/warm ${(med(cold) / med(warm)).toFixed(2)}x (${rounds} interleaved rounds)`,
+  );
+  console.log(
+    `graph build and first draws (pipeline compilation; extremes and references included): cold median ${med(coldBuild).toFixed(2)} s, warm median ${med(warmBuild).toFixed(2)} s`,
+  );
 }
 
 /** The cheapest real job: aurora-slab at 32x18, 8 vs 16 steps, 2-4 samples, no warm-up. */

@@ -12,8 +12,8 @@ import { MaterialLedgerGraph } from './material-ledger/params.js';
 import { MaterialPlateGraph } from './material-plate/params.js';
 import { MaterialProbeGraph } from './material-probe/params.js';
 import { MaterialTerrainGraph } from './material-terrain/params.js';
-import { ReentryGraph } from './reentry/params.js';
 import { ModuleGraph } from './module/params.js';
+import { ReentryGraph } from './reentry/params.js';
 import { SparkPoolGraph } from './spark-pool/params.js';
 
 /**

@@ -101,7 +101,13 @@ export const Health = z.strictObject({
   }),
   adapter: z.strictObject({ seen: z.boolean(), adapterClass: z.string().optional(), description: z.string().optional() }),
   /** Counts are null while the queue's store (Redis) cannot be reached. */
-  queue: z.strictObject({ backend: z.enum(['sqlite', 'redis']), reachable: z.boolean(), queued: z.number().int().nullable(), running: z.number().int().nullable(), cap: z.number().int() }),
+  queue: z.strictObject({
+    backend: z.enum(['sqlite', 'redis']),
+    reachable: z.boolean(),
+    queued: z.number().int().nullable(),
+    running: z.number().int().nullable(),
+    cap: z.number().int(),
+  }),
   /** This process's worker, or null for an API tier started with --no-worker. */
   worker: z.strictObject({ id: z.string(), state: z.string() }).nullable(),
   /** Workers whose heartbeat is current, across every host. */

@@ -26,7 +26,13 @@ export const RendererInfo = z.strictObject({
   ...header,
   runtime: RuntimeKind,
   browser: z.strictObject({ version: z.string(), userAgent: z.string(), flags: z.array(z.string()) }),
-  adapter: z.strictObject({ vendor: z.string(), architecture: z.string(), device: z.string(), description: z.string(), isFallbackAdapter: z.boolean() }),
+  adapter: z.strictObject({
+    vendor: z.string(),
+    architecture: z.string(),
+    device: z.string(),
+    description: z.string(),
+    isFallbackAdapter: z.boolean(),
+  }),
   adapterClass: AdapterClass,
   features: z.array(z.string()),
   limits: z.record(z.string(), L),
@@ -84,7 +90,11 @@ export const TimedStatistic = z.strictObject({
   /** Median excess of each place in a round over the round median: what counterbalancing the order cancels. */
   positionEffect: z.array(z.strictObject({ position: L, ms: L })),
   /** Smallest effect the sequence decides with `power` at these frames per arm; ms is absent where none is decidable. */
-  minimumDetectableEffect: z.strictObject({ power: L, confidence: L, atFrames: z.array(z.strictObject({ framesPerArm: L, ms: L.optional() })).min(1) }),
+  minimumDetectableEffect: z.strictObject({
+    power: L,
+    confidence: L,
+    atFrames: z.array(z.strictObject({ framesPerArm: L, ms: L.optional() })).min(1),
+  }),
 });
 export const PerformanceEnvelope = z.strictObject({
   ...header,
@@ -121,7 +131,18 @@ export const PerformanceEnvelope = z.strictObject({
 export type PerformanceEnvelope = z.infer<typeof PerformanceEnvelope>;
 
 /** gpuMs is absent for a frame whose timestamp did not resolve. */
-export const FrameSample = z.strictObject({ index: L, round: L, position: L, group: L, block: L, arm: Slug, gpuMs: L.optional(), cpuMs: L, wallMs: L, passes: z.array(z.strictObject({ uid: z.string(), ms: L })) });
+export const FrameSample = z.strictObject({
+  index: L,
+  round: L,
+  position: L,
+  group: L,
+  block: L,
+  arm: Slug,
+  gpuMs: L.optional(),
+  cpuMs: L,
+  wallMs: L,
+  passes: z.array(z.strictObject({ uid: z.string(), ms: L })),
+});
 export type FrameSample = z.infer<typeof FrameSample>;
 /** roundOrder says how each round's arm order was chosen, so the trace can be replayed. */
 export const FrameTrace = z.strictObject({ ...header, roundOrder: z.string().min(1), samples: z.array(FrameSample) });
@@ -156,7 +177,9 @@ export type RenderTargets = z.infer<typeof RenderTargets>;
 
 export const VisualErrors = z.strictObject({
   ...header,
-  comparisons: z.array(z.strictObject({ id: z.string().min(1), reference: TargetName, candidate: TargetName, metric: z.string(), value: MetricValue })),
+  comparisons: z.array(
+    z.strictObject({ id: z.string().min(1), reference: TargetName, candidate: TargetName, metric: z.string(), value: MetricValue }),
+  ),
 });
 
 export const MechanismMetrics = z.strictObject({
@@ -207,7 +230,23 @@ export type Producer = z.infer<typeof Producer>;
  * The phases of one job, in the order they run. Writing the bundle and indexing it come after the
  * bundle's own documents are hashed, so they are reported by the run (and the bench), not inside it.
  */
-export const JobPhase = z.enum(['browser-launch', 'browser-reuse', 'page-load', 'module-bundle', 'renderer-init', 'graph-build', 'warm-up', 'sampling', 'readback', 'references', 'extremes', 'metrics-and-gates', 'bundle-build', 'bundle-write', 'index']);
+export const JobPhase = z.enum([
+  'browser-launch',
+  'browser-reuse',
+  'page-load',
+  'module-bundle',
+  'renderer-init',
+  'graph-build',
+  'warm-up',
+  'sampling',
+  'readback',
+  'references',
+  'extremes',
+  'metrics-and-gates',
+  'bundle-build',
+  'bundle-write',
+  'index',
+]);
 export type JobPhase = z.infer<typeof JobPhase>;
 export const PhaseTiming = z.strictObject({ phase: JobPhase, ms: L, detail: z.string() });
 export type PhaseTiming = z.infer<typeof PhaseTiming>;
@@ -241,7 +280,13 @@ export const SweepResults = z.strictObject({
   ...header,
   errorMetric: z.string().min(1),
   view: z.string().min(1),
-  reference: z.strictObject({ arm: z.string(), supersample: L, cacheKey: Sha256, cacheHit: z.boolean(), params: z.record(z.string(), ParamValue) }),
+  reference: z.strictObject({
+    arm: z.string(),
+    supersample: L,
+    cacheKey: Sha256,
+    cacheHit: z.boolean(),
+    params: z.record(z.string(), ParamValue),
+  }),
   variants: z.array(
     z.strictObject({
       name: Slug,

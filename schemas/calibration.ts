@@ -36,7 +36,11 @@ export const CalibrationReport = z.strictObject({
   runs: L,
   falseDecisions: z.strictObject({ count: L, rate: L, nominal: L, interval: z.strictObject({ low: L, high: L, confidence: L }) }),
   positionEffect: z.array(z.strictObject({ position: L, ms: L })),
-  minimumDetectableEffect: z.strictObject({ power: L, confidence: L, atFrames: z.array(z.strictObject({ framesPerArm: L, ms: L.optional() })).min(1) }),
+  minimumDetectableEffect: z.strictObject({
+    power: L,
+    confidence: L,
+    atFrames: z.array(z.strictObject({ framesPerArm: L, ms: L.optional() })).min(1),
+  }),
   runBundles: z.array(CalibrationRun).min(1),
 });
 export type CalibrationReport = z.infer<typeof CalibrationReport>;

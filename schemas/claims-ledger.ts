@@ -3,7 +3,16 @@ import { Slug } from './labelled.js';
 import { Skill } from './manifest.js';
 
 /** What sort of statement a seed makes; the kind decides what evidence can answer it. */
-export const ClaimKind = z.enum(['numeric-formula', 'identity-contract', 'decision-table-row', 'budget', 'named-mistake', 'required-diagnostic-view', 'tier', 'signature']);
+export const ClaimKind = z.enum([
+  'numeric-formula',
+  'identity-contract',
+  'decision-table-row',
+  'budget',
+  'named-mistake',
+  'required-diagnostic-view',
+  'tier',
+  'signature',
+]);
 export type ClaimKind = z.infer<typeof ClaimKind>;
 
 /** A gate of a shipped workload: the workload's manifest id and the gate's id in it. */
@@ -63,8 +72,10 @@ export const NotGatedClaim = z.strictObject({
 
 export const Claim = z.discriminatedUnion('status', [GatedClaim, HardwareOnlyClaim, NotGatedClaim]).superRefine((c, ctx) => {
   if (c.status !== 'gated') return;
-  if (c.gates.length === 0 && !c.refusals?.length) ctx.addIssue({ code: 'custom', path: ['gates'], message: 'a gated claim names at least one gate or refusal' });
-  if (c.kind === 'named-mistake' && !c.brokenVariant) ctx.addIssue({ code: 'custom', path: ['brokenVariant'], message: 'a gated named mistake names the broken variant whose gate fails' });
+  if (c.gates.length === 0 && !c.refusals?.length)
+    ctx.addIssue({ code: 'custom', path: ['gates'], message: 'a gated claim names at least one gate or refusal' });
+  if (c.kind === 'named-mistake' && !c.brokenVariant)
+    ctx.addIssue({ code: 'custom', path: ['brokenVariant'], message: 'a gated named mistake names the broken variant whose gate fails' });
 });
 export type Claim = z.infer<typeof Claim>;
 export type ClaimStatus = Claim['status'];
@@ -88,7 +99,8 @@ export const ClaimsLedger = z
       if (seen.has(c.id)) ctx.addIssue({ code: 'custom', path: ['claims', i, 'id'], message: `duplicate claim id ${c.id}` });
       seen.add(c.id);
     });
-    if (l.coverage === 'complete' && l.claims.length === 0) ctx.addIssue({ code: 'custom', path: ['claims'], message: 'a complete ledger lists the seed\'s claims' });
+    if (l.coverage === 'complete' && l.claims.length === 0)
+      ctx.addIssue({ code: 'custom', path: ['claims'], message: "a complete ledger lists the seed's claims" });
   });
 export type ClaimsLedger = z.infer<typeof ClaimsLedger>;
 
@@ -102,6 +114,7 @@ export function coverageCounts(ledger: ClaimsLedger): Record<ClaimStatus, number
 export function gatesOf(claim: Claim): GateRef[] {
   if (claim.status === 'not-gated') return [];
   const own = claim.gates;
-  const broken = claim.status === 'gated' && claim.brokenVariant ? [{ workload: claim.brokenVariant.workload, gate: claim.brokenVariant.gate }] : [];
+  const broken =
+    claim.status === 'gated' && claim.brokenVariant ? [{ workload: claim.brokenVariant.workload, gate: claim.brokenVariant.gate }] : [];
   return [...own, ...broken];
 }

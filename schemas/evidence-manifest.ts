@@ -12,7 +12,11 @@ const RelPath = z
   .refine((p) => !p.startsWith('/') && !p.split('/').includes('..'), 'no leading / and no .. segment');
 const RoutePath = z.string().regex(/^\/demos\/[a-z0-9][a-z0-9/-]*\/(?:\?scenario=[a-z0-9][a-z0-9-]*)?$/, 'route path pattern');
 const IsoDate = z.iso.datetime({ offset: true });
-const BundleId = z.string().min(1).max(160).regex(/^[A-Za-z0-9][A-Za-z0-9._:-]*$/);
+const BundleId = z
+  .string()
+  .min(1)
+  .max(160)
+  .regex(/^[A-Za-z0-9][A-Za-z0-9._:-]*$/);
 
 export const Route = z.strictObject({
   path: RoutePath,
@@ -95,14 +99,27 @@ export type FileKind = z.infer<typeof FileKind>;
 export const FileEntry = z.discriminatedUnion('status', [
   z.strictObject({ path: RelPath, status: z.literal('captured'), kind: FileKind, sha256: Sha256, byteLength: z.number().int().min(0) }),
   z.strictObject({ path: RelPath, status: z.literal('not-applicable'), kind: FileKind, reason: z.string().min(1) }),
-  z.strictObject({ path: z.literal('evidence-manifest.json'), status: z.literal('self-excluded'), kind: z.literal('evidence-manifest'), reason: z.string().min(1) }),
+  z.strictObject({
+    path: z.literal('evidence-manifest.json'),
+    status: z.literal('self-excluded'),
+    kind: z.literal('evidence-manifest'),
+    reason: z.string().min(1),
+  }),
 ]);
 export type FileEntry = z.infer<typeof FileEntry>;
 
 const PngPath = RelPath.refine((p) => p.endsWith('.png'), 'must end .png');
 const ImageRole = z.string().regex(/^[a-z0-9][a-z0-9.-]*$/);
 export const ImageEntry = z.union([
-  z.strictObject({ path: PngPath, status: z.literal('captured'), kind: z.literal('direct-capture'), role: ImageRole, mediaType: z.literal('image/png'), sha256: Sha256, byteLength: z.number().int().min(1) }),
+  z.strictObject({
+    path: PngPath,
+    status: z.literal('captured'),
+    kind: z.literal('direct-capture'),
+    role: ImageRole,
+    mediaType: z.literal('image/png'),
+    sha256: Sha256,
+    byteLength: z.number().int().min(1),
+  }),
   z.strictObject({
     path: PngPath,
     status: z.literal('captured'),
@@ -119,7 +136,11 @@ export const ImageEntry = z.union([
     status: z.literal('not-applicable'),
     kind: z.literal('not-applicable'),
     role: ImageRole,
-    notApplicableProof: z.strictObject({ reason: z.string().min(1), pipelineGraphPath: z.literal('pipeline-graph.json'), pipelineGraphDigest: Sha256 }),
+    notApplicableProof: z.strictObject({
+      reason: z.string().min(1),
+      pipelineGraphPath: z.literal('pipeline-graph.json'),
+      pipelineGraphDigest: Sha256,
+    }),
   }),
 ]);
 export type ImageEntry = z.infer<typeof ImageEntry>;
@@ -143,7 +164,12 @@ const Reviewed = z.strictObject({
 const Binding = z.strictObject({ envelopeFilesDigest: Sha256, imagesDigest: Sha256, claimVerdictsDigest: Sha256 });
 export const Promotion = z.discriminatedUnion('status', [
   z.strictObject({ status: z.literal('NOT_ELIGIBLE'), binding: z.null(), bindingDigest: z.null(), visualSignoff: NotReviewed }),
-  z.strictObject({ status: z.enum(['PENDING_VISUAL_SIGNOFF', 'APPROVED', 'REJECTED']), binding: Binding, bindingDigest: Sha256, visualSignoff: Reviewed }),
+  z.strictObject({
+    status: z.enum(['PENDING_VISUAL_SIGNOFF', 'APPROVED', 'REJECTED']),
+    binding: Binding,
+    bindingDigest: Sha256,
+    visualSignoff: Reviewed,
+  }),
 ]);
 export type Promotion = z.infer<typeof Promotion>;
 
@@ -174,27 +200,43 @@ export const EvidenceManifest = z
       ctx.addIssue({ code: 'custom', path: ['files'], message: 'the envelope lists itself exactly once as self-excluded' });
     }
     if (m.bundleKind === 'raw-capture-session') {
-      if (m.captureSessions.length !== 1) ctx.addIssue({ code: 'custom', path: ['captureSessions'], message: 'a raw capture session has exactly one capture session' });
+      if (m.captureSessions.length !== 1)
+        ctx.addIssue({ code: 'custom', path: ['captureSessions'], message: 'a raw capture session has exactly one capture session' });
       if (m.publishable) ctx.addIssue({ code: 'custom', path: ['publishable'], message: 'a raw capture session is not publishable' });
-      if (m.promotion.status !== 'NOT_ELIGIBLE') ctx.addIssue({ code: 'custom', path: ['promotion', 'status'], message: 'a raw capture session is NOT_ELIGIBLE' });
+      if (m.promotion.status !== 'NOT_ELIGIBLE')
+        ctx.addIssue({ code: 'custom', path: ['promotion', 'status'], message: 'a raw capture session is NOT_ELIGIBLE' });
     }
     const verdicts = Object.values(m.claimVerdicts);
     if (m.bundleKind === 'contract-fixture') {
-      if (m.captureSessions.length !== 0) ctx.addIssue({ code: 'custom', path: ['captureSessions'], message: 'a contract fixture has no capture sessions' });
-      if (verdicts.includes('PASS')) ctx.addIssue({ code: 'custom', path: ['claimVerdicts'], message: 'a contract fixture claims no PASS' });
+      if (m.captureSessions.length !== 0)
+        ctx.addIssue({ code: 'custom', path: ['captureSessions'], message: 'a contract fixture has no capture sessions' });
+      if (verdicts.includes('PASS'))
+        ctx.addIssue({ code: 'custom', path: ['claimVerdicts'], message: 'a contract fixture claims no PASS' });
     }
     if (m.claimVerdicts.performanceCompliance === 'PASS') {
       const ok =
         m.claimVerdicts.gpuAttribution === 'PASS' &&
         m.captureSessions.some((s) => s.profile === 'performance' && s.adapterClass === 'hardware' && s.timestampQuerySupported);
       if (!ok) {
-        ctx.addIssue({ code: 'custom', path: ['claimVerdicts', 'performanceCompliance'], message: 'performance PASS needs gpuAttribution PASS and a hardware performance session with timestamps' });
+        ctx.addIssue({
+          code: 'custom',
+          path: ['claimVerdicts', 'performanceCompliance'],
+          message: 'performance PASS needs gpuAttribution PASS and a hardware performance session with timestamps',
+        });
       }
     }
     if (m.publishable) {
       const c = m.claimVerdicts;
-      const ok = m.bundleKind === 'release-bundle' && m.promotion.status === 'APPROVED' && [c.visualCorrectness, c.mechanismCorrectness, c.lifecycleStability].every((v) => v === 'PASS');
-      if (!ok) ctx.addIssue({ code: 'custom', path: ['publishable'], message: 'publishable needs a release bundle, APPROVED promotion and visual/mechanism/lifecycle PASS' });
+      const ok =
+        m.bundleKind === 'release-bundle' &&
+        m.promotion.status === 'APPROVED' &&
+        [c.visualCorrectness, c.mechanismCorrectness, c.lifecycleStability].every((v) => v === 'PASS');
+      if (!ok)
+        ctx.addIssue({
+          code: 'custom',
+          path: ['publishable'],
+          message: 'publishable needs a release bundle, APPROVED promotion and visual/mechanism/lifecycle PASS',
+        });
     }
   });
 export type EvidenceManifest = z.infer<typeof EvidenceManifest>;

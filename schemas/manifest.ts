@@ -1,8 +1,8 @@
 import { z } from 'zod';
+import { kindOf, MECHANISM_GRAPHS, MECHANISMS, type MechanismKind } from '../mechanisms/registry.js';
 import { ClaimName, LabelledNumber, Sha256, Slug } from './labelled.js';
 import { int, real } from './param-ranges.js';
 import { Skill } from './skill.js';
-import { kindOf, MECHANISM_GRAPHS, MECHANISMS, type MechanismKind } from '../mechanisms/registry.js';
 import { GoldenImage, normalPath, WorkloadFiles } from './workload-files.js';
 
 /** Limits that hold on any adapter; the adapter's own maxTextureDimension2D is checked at run time. */
@@ -72,14 +72,22 @@ export const FRAME_POLICY_PRESETS = {
 } as const satisfies Record<string, ExplicitFramePolicy>;
 
 /** A manifest's framePolicy as written: explicit numbers, or a preset by name. */
-export const FramePolicyInput = z.union([ExplicitFramePolicy, z.strictObject({ mode: z.enum(['quick', 'standard', 'exhaustive']), frames: FrameMode.optional() })]);
+export const FramePolicyInput = z.union([
+  ExplicitFramePolicy,
+  z.strictObject({ mode: z.enum(['quick', 'standard', 'exhaustive']), frames: FrameMode.optional() }),
+]);
 export type FramePolicyInput = z.infer<typeof FramePolicyInput>;
 
 /** The policy a run samples under: every number set, the frame mode chosen, and where the numbers came from (`mode`). */
-export type ResolvedFramePolicy = Omit<ExplicitFramePolicy, 'frames'> & { mode: keyof typeof FRAME_POLICY_PRESETS | 'explicit'; frames: FrameMode };
+export type ResolvedFramePolicy = Omit<ExplicitFramePolicy, 'frames'> & {
+  mode: keyof typeof FRAME_POLICY_PRESETS | 'explicit';
+  frames: FrameMode;
+};
 
 export function resolveFramePolicy(p: FramePolicyInput): ResolvedFramePolicy {
-  return 'mode' in p ? { ...FRAME_POLICY_PRESETS[p.mode], mode: p.mode, frames: p.frames ?? 'pipelined' } : { ...p, mode: 'explicit', frames: p.frames ?? 'pipelined' };
+  return 'mode' in p
+    ? { ...FRAME_POLICY_PRESETS[p.mode], mode: p.mode, frames: p.frames ?? 'pipelined' }
+    : { ...p, mode: 'explicit', frames: p.frames ?? 'pipelined' };
 }
 
 export const Comparison = z
@@ -95,8 +103,14 @@ export const Comparison = z
     reference: z.strictObject({ metric: Slug, arm: Arm }).optional(),
   })
   .refine((c) => c.baseline.name !== c.candidate.name, { message: 'arms need distinct names', path: ['candidate', 'name'] })
-  .refine((c) => !c.reference || ![c.baseline.name, c.candidate.name].includes(c.reference.arm.name), { message: 'arms need distinct names', path: ['reference', 'arm', 'name'] })
-  .refine((c) => !c.reference || c.reference.metric !== c.metric, { message: 'the reference needs a metric of its own', path: ['reference', 'metric'] });
+  .refine((c) => !c.reference || ![c.baseline.name, c.candidate.name].includes(c.reference.arm.name), {
+    message: 'arms need distinct names',
+    path: ['reference', 'arm', 'name'],
+  })
+  .refine((c) => !c.reference || c.reference.metric !== c.metric, {
+    message: 'the reference needs a metric of its own',
+    path: ['reference', 'metric'],
+  });
 export type Comparison = z.infer<typeof Comparison>;
 
 export const GateComparison = z.enum(['<=', '>=', '<', '>', '==']);
@@ -135,7 +149,6 @@ export const SeedValue = z.strictObject({
 });
 export type SeedValue = z.infer<typeof SeedValue>;
 
-
 export const SWEEP_LIMITS = { maxVariants: 32, maxValuesPerParameter: 8, maxExtremes: 16 } as const;
 
 export const Sweep = z.strictObject({
@@ -143,7 +156,10 @@ export const Sweep = z.strictObject({
   baseline: Arm,
   /** Features of every variant; `features.<name>` parameters toggle one per variant. */
   features: uniqueFeatures,
-  parameters: z.record(z.string().regex(/^(features\.)?[a-zA-Z][a-zA-Z0-9-]*$/), z.array(ParamValue).min(1).max(SWEEP_LIMITS.maxValuesPerParameter)),
+  parameters: z.record(
+    z.string().regex(/^(features\.)?[a-zA-Z][a-zA-Z0-9-]*$/),
+    z.array(ParamValue).min(1).max(SWEEP_LIMITS.maxValuesPerParameter),
+  ),
   reference: z.strictObject({
     params: ParamOverrides,
     /** Render at k times the resolution and box-filter down in linear light. */
@@ -162,7 +178,12 @@ export const Extreme = z.strictObject({
   id: Slug,
   params: ParamOverrides,
   /** A fixed size, or `transpose`: the manifest's own resolution turned portrait/landscape, so the extreme follows it. */
-  resolution: z.union([z.strictObject({ width: int(1, MANIFEST_LIMITS.maxDimension), height: int(1, MANIFEST_LIMITS.maxDimension) }), z.literal('transpose')]).optional(),
+  resolution: z
+    .union([
+      z.strictObject({ width: int(1, MANIFEST_LIMITS.maxDimension), height: int(1, MANIFEST_LIMITS.maxDimension) }),
+      z.literal('transpose'),
+    ])
+    .optional(),
 });
 export type Extreme = z.infer<typeof Extreme>;
 
@@ -187,62 +208,70 @@ export const WorkerRequirement = z
 export type WorkerRequirement = z.infer<typeof WorkerRequirement>;
 
 const ManifestShape = z.strictObject({
-    manifestVersion: z.literal(1),
-    id: Slug.max(80),
-    skill: Skill,
-    title: z.string().min(1).max(200),
-    route: RouteIds,
-    seed: z.number().int().min(0).max(0xffffffff),
-    resolution: z.strictObject({
-      width: int(16, MANIFEST_LIMITS.maxDimension),
-      height: int(16, MANIFEST_LIMITS.maxDimension),
-      dpr: real(0.5, 4),
-    }),
-    graph: Graph,
-    features: uniqueFeatures,
-    framePolicy: FramePolicyInput,
-    comparison: Comparison.optional(),
-    sweep: Sweep.optional(),
-    extremes: z.array(Extreme).max(SWEEP_LIMITS.maxExtremes).optional(),
-    gates: z.array(GateSpec).min(1).max(MANIFEST_LIMITS.maxGates),
-    configuration: z.array(ConfigurationCheckSpec).max(MANIFEST_LIMITS.maxGates).optional(),
-    seedValues: z.record(Slug, SeedValue).optional(),
-    requires: WorkerRequirement.optional(),
-    /** The A/A self-check of this workload: `render-evidence calibrate` runs its arm against itself this many times. */
-    calibration: z.strictObject({ runs: int(2, 200) }).optional(),
-    /** Golden images views are compared against, by name (`golden.<name>.<metric>`). */
-    goldens: z.record(Slug, GoldenImage).optional(),
-    /** The files beside the manifest it reads (a module's sources, golden images); filled in by the CLI or the archive upload. */
-    files: WorkloadFiles.optional(),
-  });
+  manifestVersion: z.literal(1),
+  id: Slug.max(80),
+  skill: Skill,
+  title: z.string().min(1).max(200),
+  route: RouteIds,
+  seed: z.number().int().min(0).max(0xffffffff),
+  resolution: z.strictObject({
+    width: int(16, MANIFEST_LIMITS.maxDimension),
+    height: int(16, MANIFEST_LIMITS.maxDimension),
+    dpr: real(0.5, 4),
+  }),
+  graph: Graph,
+  features: uniqueFeatures,
+  framePolicy: FramePolicyInput,
+  comparison: Comparison.optional(),
+  sweep: Sweep.optional(),
+  extremes: z.array(Extreme).max(SWEEP_LIMITS.maxExtremes).optional(),
+  gates: z.array(GateSpec).min(1).max(MANIFEST_LIMITS.maxGates),
+  configuration: z.array(ConfigurationCheckSpec).max(MANIFEST_LIMITS.maxGates).optional(),
+  seedValues: z.record(Slug, SeedValue).optional(),
+  requires: WorkerRequirement.optional(),
+  /** The A/A self-check of this workload: `render-evidence calibrate` runs its arm against itself this many times. */
+  calibration: z.strictObject({ runs: int(2, 200) }).optional(),
+  /** Golden images views are compared against, by name (`golden.<name>.<metric>`). */
+  goldens: z.record(Slug, GoldenImage).optional(),
+  /** The files beside the manifest it reads (a module's sources, golden images); filled in by the CLI or the archive upload. */
+  files: WorkloadFiles.optional(),
+});
 
 export const WorkloadManifest = ManifestShape.superRefine((m, ctx) => {
-    const { width, height, dpr } = m.resolution;
-    const device = Math.round(width * dpr) * Math.round(height * dpr);
-    if (device > MANIFEST_LIMITS.maxDevicePixels) {
-      ctx.addIssue({ code: 'custom', path: ['resolution'], message: `device pixels ${device} exceed the budget ${MANIFEST_LIMITS.maxDevicePixels}` });
-    }
-    if (Math.max(Math.round(width * dpr), Math.round(height * dpr)) > MANIFEST_LIMITS.maxDimension) {
-      ctx.addIssue({ code: 'custom', path: ['resolution', 'dpr'], message: `width or height times dpr exceeds ${MANIFEST_LIMITS.maxDimension}` });
-    }
-    const ids = new Set<string>();
-    const checkIds = (list: ConfigurationCheckSpec[], field: 'gates' | 'configuration') =>
-      list.forEach((g, i) => {
-        if (ids.has(g.id)) ctx.addIssue({ code: 'custom', path: [field, i, 'id'], message: `duplicate gate id ${g.id}` });
-        ids.add(g.id);
-        if (g.comparison === '==' && g.tolerance === undefined) {
-          ctx.addIssue({ code: 'custom', path: [field, i, 'tolerance'], message: "a '==' gate needs a tolerance" });
-        }
-      });
-    checkIds(m.gates, 'gates');
-    checkIds(m.configuration ?? [], 'configuration');
-    checkOverrides(m, ctx);
-    checkFiles(m, ctx);
-    const expectedSkill = SKILL_OF_GRAPH[m.graph.kind];
-    if (expectedSkill !== null && m.skill !== expectedSkill) {
-      ctx.addIssue({ code: 'custom', path: ['skill'], message: `graph ${m.graph.kind} belongs to ${expectedSkill}` });
-    }
-  });
+  const { width, height, dpr } = m.resolution;
+  const device = Math.round(width * dpr) * Math.round(height * dpr);
+  if (device > MANIFEST_LIMITS.maxDevicePixels) {
+    ctx.addIssue({
+      code: 'custom',
+      path: ['resolution'],
+      message: `device pixels ${device} exceed the budget ${MANIFEST_LIMITS.maxDevicePixels}`,
+    });
+  }
+  if (Math.max(Math.round(width * dpr), Math.round(height * dpr)) > MANIFEST_LIMITS.maxDimension) {
+    ctx.addIssue({
+      code: 'custom',
+      path: ['resolution', 'dpr'],
+      message: `width or height times dpr exceeds ${MANIFEST_LIMITS.maxDimension}`,
+    });
+  }
+  const ids = new Set<string>();
+  const checkIds = (list: ConfigurationCheckSpec[], field: 'gates' | 'configuration') =>
+    list.forEach((g, i) => {
+      if (ids.has(g.id)) ctx.addIssue({ code: 'custom', path: [field, i, 'id'], message: `duplicate gate id ${g.id}` });
+      ids.add(g.id);
+      if (g.comparison === '==' && g.tolerance === undefined) {
+        ctx.addIssue({ code: 'custom', path: [field, i, 'tolerance'], message: "a '==' gate needs a tolerance" });
+      }
+    });
+  checkIds(m.gates, 'gates');
+  checkIds(m.configuration ?? [], 'configuration');
+  checkOverrides(m, ctx);
+  checkFiles(m, ctx);
+  const expectedSkill = SKILL_OF_GRAPH[m.graph.kind];
+  if (expectedSkill !== null && m.skill !== expectedSkill) {
+    ctx.addIssue({ code: 'custom', path: ['skill'], message: `graph ${m.graph.kind} belongs to ${expectedSkill}` });
+  }
+});
 export type WorkloadManifest = z.infer<typeof WorkloadManifest>;
 
 /** The skill each graph kind belongs to; a user's module may claim under any skill (null). */
@@ -254,7 +283,11 @@ export function devicePixelSize(m: WorkloadManifest): { width: number; height: n
 }
 
 /** Apply parameter overrides to a graph; `features.<name>` keys toggle features instead. */
-export function applyOverrides(graph: Graph, features: Feature[], params: Record<string, string | number | boolean>): { graph: unknown; features: Feature[] } {
+export function applyOverrides(
+  graph: Graph,
+  features: Feature[],
+  params: Record<string, string | number | boolean>,
+): { graph: unknown; features: Feature[] } {
   const g: Record<string, unknown> = graph.kind === 'module' ? { ...graph.params } : { ...graph };
   let f = [...features];
   for (const [key, value] of Object.entries(params)) {
@@ -270,28 +303,41 @@ export function applyOverrides(graph: Graph, features: Feature[], params: Record
 
 /** Every combination of a sweep's parameter values, in a stable order. */
 export function sweepGrid(parameters: Record<string, (string | number | boolean)[]>): Record<string, string | number | boolean>[] {
-  return Object.entries(parameters).reduce<Record<string, string | number | boolean>[]>((acc, [key, values]) => acc.flatMap((combo) => values.map((v) => ({ ...combo, [key]: v }))), [{}]);
+  return Object.entries(parameters).reduce<Record<string, string | number | boolean>[]>(
+    (acc, [key, values]) => acc.flatMap((combo) => values.map((v) => ({ ...combo, [key]: v }))),
+    [{}],
+  );
 }
 
 function checkOverrides(m: z.infer<typeof ManifestShape>, ctx: z.RefinementCtx): void {
   const check = (params: Record<string, string | number | boolean>, path: (string | number)[]) => {
     for (const key of Object.keys(params)) {
       if (key.startsWith('features.')) {
-        if (!Feature.safeParse(key.slice('features.'.length)).success) ctx.addIssue({ code: 'custom', path: [...path, key], message: `unknown feature ${key.slice(9)}` });
-        else if (typeof params[key] !== 'boolean') ctx.addIssue({ code: 'custom', path: [...path, key], message: 'a feature toggle takes true or false' });
+        if (!Feature.safeParse(key.slice('features.'.length)).success)
+          ctx.addIssue({ code: 'custom', path: [...path, key], message: `unknown feature ${key.slice(9)}` });
+        else if (typeof params[key] !== 'boolean')
+          ctx.addIssue({ code: 'custom', path: [...path, key], message: 'a feature toggle takes true or false' });
       } else if (m.graph.kind === 'module' ? !(key in m.graph.params) : key === 'kind' || !(key in GRAPH_SHAPES[m.graph.kind])) {
         ctx.addIssue({ code: 'custom', path: [...path, key], message: `${m.graph.kind} graphs have no parameter ${key}` });
       }
     }
     const merged = Graph.safeParse(applyOverrides(m.graph, m.features, params).graph);
-    if (!merged.success) for (const issue of merged.error.issues) ctx.addIssue({ code: 'custom', path: [...path, ...issue.path.map(String)], message: issue.message });
+    if (!merged.success)
+      for (const issue of merged.error.issues)
+        ctx.addIssue({ code: 'custom', path: [...path, ...issue.path.map(String)], message: issue.message });
   };
-  if (m.comparison) for (const side of ['baseline', 'candidate'] as const) check(m.comparison[side].params ?? {}, ['comparison', side, 'params']);
+  if (m.comparison)
+    for (const side of ['baseline', 'candidate'] as const) check(m.comparison[side].params ?? {}, ['comparison', side, 'params']);
   if (m.comparison?.reference) check(m.comparison.reference.arm.params ?? {}, ['comparison', 'reference', 'arm', 'params']);
   if (m.sweep) {
     check(m.sweep.baseline.params ?? {}, ['sweep', 'baseline', 'params']);
     const size = Object.values(m.sweep.parameters).reduce((n, values) => n * values.length, 1);
-    if (size > SWEEP_LIMITS.maxVariants) ctx.addIssue({ code: 'custom', path: ['sweep', 'parameters'], message: `the sweep expands to ${size} variants, more than ${SWEEP_LIMITS.maxVariants}` });
+    if (size > SWEEP_LIMITS.maxVariants)
+      ctx.addIssue({
+        code: 'custom',
+        path: ['sweep', 'parameters'],
+        message: `the sweep expands to ${size} variants, more than ${SWEEP_LIMITS.maxVariants}`,
+      });
     else for (const [i, combo] of sweepGrid(m.sweep.parameters).entries()) check(combo, ['sweep', 'parameters', `variant ${i}`]);
     check(m.sweep.reference.params, ['sweep', 'reference', 'params']);
   }
@@ -308,9 +354,11 @@ function checkOverrides(m: z.infer<typeof ManifestShape>, ctx: z.RefinementCtx):
 function checkFiles(m: z.infer<typeof ManifestShape>, ctx: z.RefinementCtx): void {
   if (!m.files) return;
   const present = new Set(Object.keys(m.files).map(normalPath));
-  if (m.graph.kind === 'module' && !present.has(normalPath(m.graph.entry))) ctx.addIssue({ code: 'custom', path: ['graph', 'entry'], message: `${m.graph.entry} is not among the workload's files` });
+  if (m.graph.kind === 'module' && !present.has(normalPath(m.graph.entry)))
+    ctx.addIssue({ code: 'custom', path: ['graph', 'entry'], message: `${m.graph.entry} is not among the workload's files` });
   for (const [name, g] of Object.entries(m.goldens ?? {})) {
-    if ('file' in g && !present.has(normalPath(g.file))) ctx.addIssue({ code: 'custom', path: ['goldens', name, 'file'], message: `${g.file} is not among the workload's files` });
+    if ('file' in g && !present.has(normalPath(g.file)))
+      ctx.addIssue({ code: 'custom', path: ['goldens', name, 'file'], message: `${g.file} is not among the workload's files` });
   }
 }
 

@@ -14,7 +14,13 @@ export const TexelType = z.enum(['float16', 'float32', 'uint8']);
 export type TexelType = z.infer<typeof TexelType>;
 
 export const PageRendererInfo = z.strictObject({
-  adapter: z.strictObject({ vendor: z.string(), architecture: z.string(), device: z.string(), description: z.string(), isFallbackAdapter: z.boolean() }),
+  adapter: z.strictObject({
+    vendor: z.string(),
+    architecture: z.string(),
+    device: z.string(),
+    description: z.string(),
+    isFallbackAdapter: z.boolean(),
+  }),
   features: z.array(z.string()),
   limits: z.record(z.string(), z.number()),
   isWebGPUBackend: z.boolean(),

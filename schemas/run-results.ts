@@ -29,7 +29,13 @@ export const WorkloadResult = z.discriminatedUnion('status', [
     gates: z.array(GateResult).min(1),
     baseline: BaselineComparison,
   }),
-  z.strictObject({ status: z.literal('not-measured'), workloadId: z.string().min(1), file: z.string().min(1), seconds: z.number().min(0), reason: z.string().min(1) }),
+  z.strictObject({
+    status: z.literal('not-measured'),
+    workloadId: z.string().min(1),
+    file: z.string().min(1),
+    seconds: z.number().min(0),
+    reason: z.string().min(1),
+  }),
 ]);
 export type WorkloadResult = z.infer<typeof WorkloadResult>;
 

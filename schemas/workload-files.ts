@@ -14,7 +14,10 @@ export const WorkloadPath = z
   .string()
   .min(1)
   .max(200)
-  .regex(/^(\.\/)?[A-Za-z0-9_][A-Za-z0-9_.-]*(\/[A-Za-z0-9_][A-Za-z0-9_.-]*)*$/, 'a relative path inside the manifest folder: plain names separated by /, no .. or absolute path');
+  .regex(
+    /^(\.\/)?[A-Za-z0-9_][A-Za-z0-9_.-]*(\/[A-Za-z0-9_][A-Za-z0-9_.-]*)*$/,
+    'a relative path inside the manifest folder: plain names separated by /, no .. or absolute path',
+  );
 
 /** `./a/b.ts` and `a/b.ts` name the same file. */
 export const normalPath = (p: string) => p.replace(/^\.\//, '');

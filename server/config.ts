@@ -2,7 +2,7 @@ import { existsSync } from 'node:fs';
 import { createRequire } from 'node:module';
 import path from 'node:path';
 import { fileURLToPath } from 'node:url';
-import { parseFaultPlan, type FaultPlan } from './fault-injection.js';
+import { type FaultPlan, parseFaultPlan } from './fault-injection.js';
 
 /** The project root, whether running from source (tests) or from dist/. */
 export const PROJECT_ROOT = (() => {
@@ -70,7 +70,10 @@ export function configFromEnv(overrides: Partial<ServiceConfig> = {}): ServiceCo
   const env = process.env;
   const dataDir = overrides.dataDir ?? path.resolve(env.RENDER_EVIDENCE_DATA ?? 'data');
   const queueUrl = env.RENDER_EVIDENCE_QUEUE || undefined;
-  if (queueUrl !== undefined && !/^rediss?:\/\//.test(queueUrl)) throw new Error(`RENDER_EVIDENCE_QUEUE must be a redis:// or rediss:// URL (or unset for the embedded queue), got ${JSON.stringify(queueUrl)}`);
+  if (queueUrl !== undefined && !/^rediss?:\/\//.test(queueUrl))
+    throw new Error(
+      `RENDER_EVIDENCE_QUEUE must be a redis:// or rediss:// URL (or unset for the embedded queue), got ${JSON.stringify(queueUrl)}`,
+    );
   return {
     port: Number(env.PORT ?? 8080),
     host: env.HOST ?? '127.0.0.1',

@@ -56,16 +56,20 @@ const PAGE_CALL_POINTS: Record<string, CrashPoint> = { build: 'page-built', fram
 
 export function parseFaultPlan(text: string, source: string): FaultPlan {
   const [action, ...rest] = text.split(':');
-  if (!FAULT_ACTIONS.includes(action as FaultAction)) throw new Error(`${source} must be one of ${FAULT_ACTIONS.join(', ')} (optionally :<times>), got ${JSON.stringify(text)}`);
+  if (!FAULT_ACTIONS.includes(action as FaultAction))
+    throw new Error(`${source} must be one of ${FAULT_ACTIONS.join(', ')} (optionally :<times>), got ${JSON.stringify(text)}`);
   let point: string | undefined;
   if (action === 'crash-at') {
     point = rest.shift();
-    if (!CRASH_POINTS.includes(point as CrashPoint)) throw new Error(`${source}: crash-at needs a point, one of ${CRASH_POINTS.join(', ')}, got ${JSON.stringify(point ?? '')}`);
+    if (!CRASH_POINTS.includes(point as CrashPoint))
+      throw new Error(`${source}: crash-at needs a point, one of ${CRASH_POINTS.join(', ')}, got ${JSON.stringify(point ?? '')}`);
   }
   const [times = '1'] = rest;
   const n = Number(times);
   if (!Number.isInteger(n) || n < 1) throw new Error(`${source}: times must be an integer >= 1, got ${JSON.stringify(times)}`);
-  return point === undefined ? { action: action as 'lose-device' | 'hang-page', times: n } : { action: 'crash-at', point: point as CrashPoint, times: n };
+  return point === undefined
+    ? { action: action as 'lose-device' | 'hang-page', times: n }
+    : { action: 'crash-at', point: point as CrashPoint, times: n };
 }
 
 /** The crash point this process dies at, armed by a `crash-at` plan. */

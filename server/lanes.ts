@@ -31,7 +31,10 @@ export function describeLane(lane: string): string {
 /** Why a queued job is not being picked up, or undefined when some live worker serves its lane. */
 export function waitingReason(lane: string, workers: WorkerInfo[]): string | undefined {
   if (workers.some((w) => w.state !== 'draining' && w.lanes.includes(lane))) return undefined;
-  const live = workers.length === 0 ? 'no worker is live' : `none of the ${workers.length} live worker(s) qualifies (${workers.map((w) => `${w.id}: ${w.capabilities.adapterClass} ${w.capabilities.adapter}`).join('; ')})`;
+  const live =
+    workers.length === 0
+      ? 'no worker is live'
+      : `none of the ${workers.length} live worker(s) qualifies (${workers.map((w) => `${w.id}: ${w.capabilities.adapterClass} ${w.capabilities.adapter}`).join('; ')})`;
   return `waiting for ${describeLane(lane)}: ${live}`;
 }
 

@@ -4,19 +4,19 @@
  */
 import { WorkloadManifest } from '../schemas/manifest.js';
 import { configFromEnv, type ServiceConfig } from './config.js';
+import type { RunResult } from './measurement.js';
 import { RenderRuntime, runtimeOptionsFrom } from './run/render-runtime.js';
 import { runWorkload } from './run/run-workload.js';
-import type { RunResult } from './measurement.js';
 
-export { readBundle, type BundleContents } from './bundle/read-bundle.js';
-export { verifyBundle, type Verification } from './bundle/verify-bundle.js';
+export { EvidenceManifest } from '../schemas/evidence-manifest.js';
+export { WorkloadManifest } from '../schemas/manifest.js';
+export { RunResults } from '../schemas/run-results.js';
+export { type BundleContents, readBundle } from './bundle/read-bundle.js';
+export { type Verification, verifyBundle } from './bundle/verify-bundle.js';
+export { configFromEnv, type ServiceConfig } from './config.js';
+export type { RunResult } from './measurement.js';
 export { RenderRuntime, runtimeOptionsFrom } from './run/render-runtime.js';
 export { runWorkload } from './run/run-workload.js';
-export type { RunResult } from './measurement.js';
-export { configFromEnv, type ServiceConfig } from './config.js';
-export { WorkloadManifest } from '../schemas/manifest.js';
-export { EvidenceManifest } from '../schemas/evidence-manifest.js';
-export { RunResults } from '../schemas/run-results.js';
 
 /**
  * Validate `manifest` and measure it in a Chromium of its own, writing the bundle under `outDir`.

@@ -38,7 +38,12 @@ export async function startService(config: ServiceConfig, logger: Logger): Promi
   await queue.start();
   worker?.start();
   return {
-    app, url, store, queue, runtime, worker,
+    app,
+    url,
+    store,
+    queue,
+    runtime,
+    worker,
     async close(graceMs) {
       const closed = app.close();
       await worker?.stop(graceMs);
@@ -51,7 +56,10 @@ export async function startService(config: ServiceConfig, logger: Logger): Promi
 }
 
 /** A render worker alone (render-evidence worker): claims jobs, writes bundles to the shared bundle path. */
-export async function startWorker(config: ServiceConfig, logger: Logger): Promise<{ worker: WorkerLoop; close(graceMs?: number): Promise<void> }> {
+export async function startWorker(
+  config: ServiceConfig,
+  logger: Logger,
+): Promise<{ worker: WorkerLoop; close(graceMs?: number): Promise<void> }> {
   // On SQLite the queue lives in the data folder, shared with the service on this host.
   const store = config.queueUrl ? undefined : new Store(config.dataDir, config.bundlesDir);
   const runtime = new RenderRuntime(runtimeOptionsFrom(config));

@@ -1,5 +1,5 @@
-import * as THREE from 'three/webgpu';
 import { color, fwidth, mix, sin, smoothstep, uv } from 'three/tsl';
+import * as THREE from 'three/webgpu';
 import { stripeColours } from './palette.ts';
 
 /**
@@ -28,7 +28,11 @@ export default function build(ctx: Context) {
   // One pixel of smoothing, from the screen-space derivative of the wave: no aliasing, no blur.
   const width = fwidth(wave);
   const material = new THREE.MeshBasicNodeMaterial();
-  material.colorNode = mix(color(...stripeColours.b), color(...stripeColours.a), smoothstep(width.negate().add(duty), width.add(duty), wave));
+  material.colorNode = mix(
+    color(...stripeColours.b),
+    color(...stripeColours.a),
+    smoothstep(width.negate().add(duty), width.add(duty), wave),
+  );
   const scene = new THREE.Scene();
   scene.add(new THREE.Mesh(plate, material));
 
@@ -45,7 +49,12 @@ export default function build(ctx: Context) {
     draw,
     views: [
       { name: 'color', role: 'final-linear', target: colourTarget, draw },
-      { name: 'coverage', role: 'mask', target: coverageTarget, draw: () => ctx.renderTo(coverageTarget, () => ctx.renderer.render(coverageScene, camera)) },
+      {
+        name: 'coverage',
+        role: 'mask',
+        target: coverageTarget,
+        draw: () => ctx.renderTo(coverageTarget, () => ctx.renderer.render(coverageScene, camera)),
+      },
     ],
     passes: [ctx.scenePass('stripes', colourTarget)],
     facts: { stripes },

@@ -8,7 +8,8 @@ export type Vec3 = [number, number, number];
 
 /** Axis counts for a grid whose longest axis has `longest` voxels: round(size / (max(size) / longest)). */
 export function gridDims(worldSize: Vec3, longest: number): Vec3 {
-  if (!worldSize.every((s) => s > 0 && Number.isFinite(s))) throw new RangeError(`world size must be positive, got ${worldSize.join(' x ')}`);
+  if (!worldSize.every((s) => s > 0 && Number.isFinite(s)))
+    throw new RangeError(`world size must be positive, got ${worldSize.join(' x ')}`);
   if (!Number.isInteger(longest) || longest < 1) throw new RangeError(`longest-axis voxels must be a positive integer, got ${longest}`);
   const width = Math.max(...worldSize) / longest;
   return worldSize.map((s) => Math.max(1, Math.round(s / width))) as Vec3;
@@ -68,7 +69,11 @@ export function ellipsoidSdf(p: Vec3, centre: Vec3, radii: Vec3): number {
 
 /** World position (volume-local metres, origin at the box centre) of voxel (i, j, k) of a grid. */
 export function voxelCentre(i: number, j: number, k: number, dims: Vec3, worldSize: Vec3): Vec3 {
-  return [((i + 0.5) / dims[0] - 0.5) * worldSize[0], ((j + 0.5) / dims[1] - 0.5) * worldSize[1], ((k + 0.5) / dims[2] - 0.5) * worldSize[2]];
+  return [
+    ((i + 0.5) / dims[0] - 0.5) * worldSize[0],
+    ((j + 0.5) / dims[1] - 0.5) * worldSize[1],
+    ((k + 0.5) / dims[2] - 0.5) * worldSize[2],
+  ];
 }
 
 /** RMS and max |divergence| (the seed's rule, see divergenceField) over the open voxels of a field. */
@@ -104,7 +109,8 @@ export const OFFSETS = [
  */
 export function divergenceField(velocity: Float32Array, sdf: Float32Array, dims: Vec3): Float64Array {
   const [nx, ny, nz] = dims;
-  const idx = (i: number, j: number, k: number) => Math.min(nx - 1, Math.max(0, i)) + nx * (Math.min(ny - 1, Math.max(0, j)) + ny * Math.min(nz - 1, Math.max(0, k)));
+  const idx = (i: number, j: number, k: number) =>
+    Math.min(nx - 1, Math.max(0, i)) + nx * (Math.min(ny - 1, Math.max(0, j)) + ny * Math.min(nz - 1, Math.max(0, k)));
   const out = new Float64Array(nx * ny * nz);
   for (let k = 0; k < nz; k++) {
     for (let j = 0; j < ny; j++) {
@@ -118,7 +124,14 @@ export function divergenceField(velocity: Float32Array, sdf: Float32Array, dims:
           const d = Math.min(vc[0]! * nrm[0]! + vc[1]! * nrm[1]! + vc[2]! * nrm[2]!, 0);
           return vc[axis]! - nrm[axis]! * 2 * d;
         };
-        out[v] = 0.5 * (comp(OFFSETS[0], 0) - comp(OFFSETS[1], 0) + comp(OFFSETS[2], 1) - comp(OFFSETS[3], 1) + comp(OFFSETS[4], 2) - comp(OFFSETS[5], 2));
+        out[v] =
+          0.5 *
+          (comp(OFFSETS[0], 0) -
+            comp(OFFSETS[1], 0) +
+            comp(OFFSETS[2], 1) -
+            comp(OFFSETS[3], 1) +
+            comp(OFFSETS[4], 2) -
+            comp(OFFSETS[5], 2));
       }
     }
   }
@@ -161,7 +174,13 @@ export function jacobiStep(pressure: ArrayLike<number>, divergence: ArrayLike<nu
  * newer one is one iteration of the older (same divergence), so the pair with the smaller residual
  * max |J(older) - newer| names it. Scalars, SDF RGBA.
  */
-export function newestPressure(a: ArrayLike<number>, b: ArrayLike<number>, divergence: ArrayLike<number>, sdf: Float32Array, dims: Vec3): { newest: 'pressure-a' | 'pressure-b'; residualA: number; residualB: number } {
+export function newestPressure(
+  a: ArrayLike<number>,
+  b: ArrayLike<number>,
+  divergence: ArrayLike<number>,
+  sdf: Float32Array,
+  dims: Vec3,
+): { newest: 'pressure-a' | 'pressure-b'; residualA: number; residualB: number } {
   const residual = (older: ArrayLike<number>, newer: ArrayLike<number>) => {
     const j = jacobiStep(older, divergence, sdf, dims);
     let r = 0;
@@ -179,10 +198,16 @@ export function newestPressure(a: ArrayLike<number>, b: ArrayLike<number>, diver
  * inward velocity removed within 0.1 m of a static collider, zero inside solids) in float64, from a
  * read-back velocity B and SDF (RGBA each). For comparing one GPU step against a CPU reference.
  */
-export function cpuProjection(velocityB: Float32Array, sdf: Float32Array, dims: Vec3, iterations: number): { divergence: Float64Array; pressureA: Float64Array; velocityA: Float64Array } {
+export function cpuProjection(
+  velocityB: Float32Array,
+  sdf: Float32Array,
+  dims: Vec3,
+  iterations: number,
+): { divergence: Float64Array; pressureA: Float64Array; velocityA: Float64Array } {
   const [nx, ny, nz] = dims;
   const n = nx * ny * nz;
-  const idx = (i: number, j: number, k: number) => Math.min(nx - 1, Math.max(0, i)) + nx * (Math.min(ny - 1, Math.max(0, j)) + ny * Math.min(nz - 1, Math.max(0, k)));
+  const idx = (i: number, j: number, k: number) =>
+    Math.min(nx - 1, Math.max(0, i)) + nx * (Math.min(ny - 1, Math.max(0, j)) + ny * Math.min(nz - 1, Math.max(0, k)));
   const inGrid = (i: number, j: number, k: number) => i >= 0 && j >= 0 && k >= 0 && i < nx && j < ny && k < nz;
   const solid = (v: number) => sdf[v * 4 + 3]! < 0;
   const offsets = OFFSETS;

@@ -1,7 +1,19 @@
-import { atlasLayout, boxSdf, cpuProjection, ellipsoidSdf, divergenceResidual, fluidTextures, gridDims, newestPressure, textureBytes3d, voxelCentre, type Vec3 } from './grid.js';
 import type { DecodedTarget } from '../shared/decoded-target.js';
-import { primaryFacts, primaryView, type MetricInputs, type MetricSet } from '../shared/metric-set.js';
+import { type MetricInputs, type MetricSet, primaryFacts, primaryView } from '../shared/metric-set.js';
 import { FLUID_FIRE_FACTS } from './facts.js';
+import {
+  atlasLayout,
+  boxSdf,
+  cpuProjection,
+  divergenceResidual,
+  ellipsoidSdf,
+  fluidTextures,
+  gridDims,
+  newestPressure,
+  textureBytes3d,
+  type Vec3,
+  voxelCentre,
+} from './grid.js';
 
 /** A 3D field back from its slice atlas (tile t = slice z), channels kept. */
 function unatlas(t: DecodedTarget, dims: Vec3): Float32Array {
@@ -29,14 +41,40 @@ export function fluidFireMetrics(inputs: MetricInputs, out: MetricSet): void {
   const physics = gridDims(g.worldSize, g.physicsVoxels);
   const render = gridDims(g.worldSize, g.renderVoxels);
   const ledger = fluidTextures(physics, render, g.curlSize);
-  out.put('derived.fluid.physics-voxels', physics[0] * physics[1] * physics[2], 'voxels', 'Derived', `physics grid ${physics.join(' x ')} from world ${g.worldSize.join(' x ')} m, longest axis ${g.physicsVoxels}`);
-  out.put('derived.fluid.render-voxels', render[0] * render[1] * render[2], 'voxels', 'Derived', `render grid ${render.join(' x ')}, longest axis ${g.renderVoxels}`);
-  out.put('derived.fluid.texture-bytes', ledger.reduce((n, t) => n + textureBytes3d(t), 0), 'bytes', 'Derived', `the seed's 11 3D textures, bytes per texel (rgba16float 8, r32float 4) x their grid`);
+  out.put(
+    'derived.fluid.physics-voxels',
+    physics[0] * physics[1] * physics[2],
+    'voxels',
+    'Derived',
+    `physics grid ${physics.join(' x ')} from world ${g.worldSize.join(' x ')} m, longest axis ${g.physicsVoxels}`,
+  );
+  out.put(
+    'derived.fluid.render-voxels',
+    render[0] * render[1] * render[2],
+    'voxels',
+    'Derived',
+    `render grid ${render.join(' x ')}, longest axis ${g.renderVoxels}`,
+  );
+  out.put(
+    'derived.fluid.texture-bytes',
+    ledger.reduce((n, t) => n + textureBytes3d(t), 0),
+    'bytes',
+    'Derived',
+    `the seed's 11 3D textures, bytes per texel (rgba16float 8, r32float 4) x their grid`,
+  );
   const built = ledger.map((t) => f[`built.fluid.texture.${t.name}.bytes`]);
-  if (built.some((b) => b === undefined) || f[FLUID_FIRE_FACTS.fluidTextures] === undefined) out.missing('fluid.texture-ledger-mismatches', 'the page did not report its textures');
+  if (built.some((b) => b === undefined) || f[FLUID_FIRE_FACTS.fluidTextures] === undefined)
+    out.missing('fluid.texture-ledger-mismatches', 'the page did not report its textures');
   else {
-    const wrong = ledger.filter((t, i) => built[i] !== textureBytes3d(t)).length + Math.abs(f[FLUID_FIRE_FACTS.fluidTextures]! - ledger.length);
-    out.put('fluid.texture-ledger-mismatches', wrong, 'textures', 'Measured', `allocated 3D textures (${f[FLUID_FIRE_FACTS.fluidTextures]}) whose bytes from their own size, format and type differ from the Derived ledger, or missing/extra ones`);
+    const wrong =
+      ledger.filter((t, i) => built[i] !== textureBytes3d(t)).length + Math.abs(f[FLUID_FIRE_FACTS.fluidTextures]! - ledger.length);
+    out.put(
+      'fluid.texture-ledger-mismatches',
+      wrong,
+      'textures',
+      'Measured',
+      `allocated 3D textures (${f[FLUID_FIRE_FACTS.fluidTextures]}) whose bytes from their own size, format and type differ from the Derived ledger, or missing/extra ones`,
+    );
   }
 
   const view = (n: string, dims: Vec3) => {
@@ -53,7 +91,13 @@ export function fluidFireMetrics(inputs: MetricInputs, out: MetricSet): void {
     const after = divergenceResidual(va.data, sdf.data, physics);
     const src = `over ${after.voxels} open physics voxels after ${g.steps} steps, recomputed here from the read-back field (seed discretisation), ${inputs.adapter}`;
     out.put(keys[0]!, before.rms, 'velocity / voxel', 'Measured', `RMS divergence of velocity B (before projection) ${src}`);
-    out.put(keys[1]!, after.rms, 'velocity / voxel', 'Measured', `RMS divergence of velocity A (after ${g.jacobiIterations} Jacobi iterations and projection) ${src}`);
+    out.put(
+      keys[1]!,
+      after.rms,
+      'velocity / voxel',
+      'Measured',
+      `RMS divergence of velocity A (after ${g.jacobiIterations} Jacobi iterations and projection) ${src}`,
+    );
     out.put(keys[2]!, before.rms > 0 ? after.rms / before.rms : NaN, 'ratio', 'Measured', `after / before RMS divergence ${src}`);
     let worst = 0;
     let inside = 0;
@@ -63,7 +107,14 @@ export function fluidFireMetrics(inputs: MetricInputs, out: MetricSet): void {
       worst = Math.max(worst, Math.hypot(va.data[v * 4]!, va.data[v * 4 + 1]!, va.data[v * 4 + 2]!));
     }
     if (inside === 0 && g.collider !== 'none') out.missing(keys[3]!, 'the collider covers no physics voxel centre');
-    else if (inside > 0) out.put(keys[3]!, worst, 'm/s', 'Measured', `max |velocity A| over the ${inside} voxels whose baked SDF is negative, ${inputs.adapter}`);
+    else if (inside > 0)
+      out.put(
+        keys[3]!,
+        worst,
+        'm/s',
+        'Measured',
+        `max |velocity A| over the ${inside} voxels whose baked SDF is negative, ${inputs.adapter}`,
+      );
   }
 
   const pa = view('pressure-a', physics);
@@ -79,7 +130,13 @@ export function fluidFireMetrics(inputs: MetricInputs, out: MetricSet): void {
     const latest = n.newest === 'pressure-a' ? a : b;
     let stale = 0;
     for (let v = 0; v < a.length; v++) stale = Math.max(stale, Math.abs(a[v]! - latest[v]!));
-    out.put('fluid.stale-pressure', stale, 'pressure', 'Measured', `max |pressure A (what the projection reads) - the newest pressure| over the read-back fields; newest ${n.newest}, found from the fields: max |J(B) - A| = ${n.residualA.toPrecision(3)}, max |J(A) - B| = ${n.residualB.toPrecision(3)} (J one Jacobi iteration with the read-back divergence and SDF, float64); ${g.jacobiIterations} iterations asked for, ${inputs.adapter}`);
+    out.put(
+      'fluid.stale-pressure',
+      stale,
+      'pressure',
+      'Measured',
+      `max |pressure A (what the projection reads) - the newest pressure| over the read-back fields; newest ${n.newest}, found from the fields: max |J(B) - A| = ${n.residualA.toPrecision(3)}, max |J(A) - B| = ${n.residualB.toPrecision(3)} (J one Jacobi iteration with the read-back divergence and SDF, float64); ${g.jacobiIterations} iterations asked for, ${inputs.adapter}`,
+    );
   }
   occluderMetrics(inputs, out);
   cpuReferenceMetrics(inputs, out, physics, { sdf, vb, va, pa, divergence });
@@ -89,7 +146,12 @@ export function fluidFireMetrics(inputs: MetricInputs, out: MetricSet): void {
 type Field = { data: Float32Array; channels: number } | null;
 
 /** After one step from a reset, the GPU's divergence, pressure A and velocity A against the CPU projection of its velocity B. */
-function cpuReferenceMetrics(inputs: MetricInputs, out: MetricSet, physics: Vec3, f: { sdf: Field; vb: Field; va: Field; pa: Field; divergence: Field }): void {
+function cpuReferenceMetrics(
+  inputs: MetricInputs,
+  out: MetricSet,
+  physics: Vec3,
+  f: { sdf: Field; vb: Field; va: Field; pa: Field; divergence: Field },
+): void {
   const g = inputs.manifest.graph;
   if (g.kind !== 'fluid-fire' || g.steps !== 1) return;
   const keys = ['fluid.cpu-divergence-error', 'fluid.cpu-pressure-error', 'fluid.cpu-velocity-error'];
@@ -109,7 +171,13 @@ function cpuReferenceMetrics(inputs: MetricInputs, out: MetricSet, physics: Vec3
   };
   const src = `max |GPU - CPU| / max |CPU| over the ${physics.join(' x ')} physics grid after one step, the CPU running the seed's projection in float64 on the GPU's read-back velocity B and SDF, ${inputs.adapter}`;
   out.put(keys[0]!, rel(f.divergence.data, ref.divergence, 1, 1), 'relative', 'Measured', `divergence: ${src}`);
-  out.put(keys[1]!, rel(f.pa.data, ref.pressureA, 1, 1), 'relative', 'Measured', `pressure A after ${g.jacobiIterations} Jacobi iterations: ${src}`);
+  out.put(
+    keys[1]!,
+    rel(f.pa.data, ref.pressureA, 1, 1),
+    'relative',
+    'Measured',
+    `pressure A after ${g.jacobiIterations} Jacobi iterations: ${src}`,
+  );
   out.put(keys[2]!, rel(f.va.data, ref.velocityA, 4, 3), 'relative', 'Measured', `projected velocity A (xyz): ${src}`);
 }
 
@@ -117,7 +185,10 @@ function dyeMetrics(inputs: MetricInputs, out: MetricSet, render: Vec3): void {
   const g = inputs.manifest.graph;
   if (g.kind !== 'fluid-fire') return;
   const t = primaryView(inputs, 'dye');
-  if (!t) return ['fluid.dye-inside-collider-max', 'fluid.dye-boundary-max', 'fluid.advection-displacement-error'].forEach((k) => out.missing(k, 'dye atlas missing'));
+  if (!t)
+    return ['fluid.dye-inside-collider-max', 'fluid.dye-boundary-max', 'fluid.advection-displacement-error'].forEach((k) =>
+      out.missing(k, 'dye atlas missing'),
+    );
   const dye = unatlas(t, render);
   const [nx, ny, nz] = render;
   let inside = 0;
@@ -140,8 +211,21 @@ function dyeMetrics(inputs: MetricInputs, out: MetricSet, render: Vec3): void {
       }
     }
   }
-  if (g.collider !== 'none' && insideVoxels > 0) out.put('fluid.dye-inside-collider-max', inside, 'density', 'Measured', `max dye density over the ${insideVoxels} render voxels inside the ${g.collider} collider (analytic SDF < 0), ${inputs.adapter}`);
-  out.put('fluid.dye-boundary-max', boundary, 'density', 'Measured', `max dye density on the outermost voxel shell of the ${render.join(' x ')} render grid after ${g.steps} steps, ${inputs.adapter}`);
+  if (g.collider !== 'none' && insideVoxels > 0)
+    out.put(
+      'fluid.dye-inside-collider-max',
+      inside,
+      'density',
+      'Measured',
+      `max dye density over the ${insideVoxels} render voxels inside the ${g.collider} collider (analytic SDF < 0), ${inputs.adapter}`,
+    );
+  out.put(
+    'fluid.dye-boundary-max',
+    boundary,
+    'density',
+    'Measured',
+    `max dye density on the outermost voxel shell of the ${render.join(' x ')} render grid after ${g.steps} steps, ${inputs.adapter}`,
+  );
   // The analytic displacement holds for free flow only.
   if (g.scenario !== 'translation' || g.collider !== 'none') return;
   // Expected: each step's projected velocity is damped once more before the dye moves with it.
@@ -153,7 +237,13 @@ function dyeMetrics(inputs: MetricInputs, out: MetricSet, render: Vec3): void {
   const axes = [0, 2].filter((a) => expected[a] !== 0);
   const err = Math.max(...axes.map((a) => Math.abs(measured[a]! - expected[a]!) / Math.abs(expected[a]!)));
   out.put('derived.fluid.expected-displacement-x', expected[0]!, 'm', 'Derived', `sum over ${g.steps} steps of vx * (1 - 0.25 dt)^s * dt`);
-  out.put('fluid.advection-displacement-error', err, 'relative', 'Measured', `max over the horizontal axes of |dye-centroid displacement - expected| / expected (measured ${measured.map((m) => m.toFixed(4)).join(', ')} m), ${inputs.adapter}`);
+  out.put(
+    'fluid.advection-displacement-error',
+    err,
+    'relative',
+    'Measured',
+    `max over the horizontal axes of |dye-centroid displacement - expected| / expected (measured ${measured.map((m) => m.toFixed(4)).join(', ')} m), ${inputs.adapter}`,
+  );
 }
 
 /** The raymarch ends at scene depth: no emission where the opaque occluder covers, though there is fire behind it. */
@@ -175,6 +265,18 @@ function occluderMetrics(inputs: MetricInputs, out: MetricSet): void {
     behind = Math.max(behind, open.data[o]!, open.data[o + 1]!, open.data[o + 2]!);
   }
   if (covered === 0) return keys.forEach((k) => out.missing(k, 'the occluder covers no pixel'));
-  out.put(keys[0]!, hidden, 'linear radiance', 'Measured', `max emission of the depth-tested raymarch over the ${covered} pixels the opaque occluder covers, ${inputs.adapter}`);
-  out.put(keys[1]!, behind, 'linear radiance', 'Measured', `max emission over the same pixels with the depth test off: the fire the occluder hides, ${inputs.adapter}`);
+  out.put(
+    keys[0]!,
+    hidden,
+    'linear radiance',
+    'Measured',
+    `max emission of the depth-tested raymarch over the ${covered} pixels the opaque occluder covers, ${inputs.adapter}`,
+  );
+  out.put(
+    keys[1]!,
+    behind,
+    'linear radiance',
+    'Measured',
+    `max emission over the same pixels with the depth test off: the fire the occluder hides, ${inputs.adapter}`,
+  );
 }

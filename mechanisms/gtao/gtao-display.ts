@@ -1,9 +1,9 @@
-import { AO_VIEW, isUiRow } from './probe-views.js';
-import { displayOf } from './display-transform.js';
-import { and, channelPlane, count, luminancePlane, maskWhere, not, relativeChange, type Mask } from '../../server/image/ao-measures.js';
+import { and, channelPlane, count, luminancePlane, type Mask, maskWhere, not, relativeChange } from '../../server/image/ao-measures.js';
 import type { DecodedTarget } from '../shared/decoded-target.js';
-import { primaryFacts, type MetricInputs, type MetricSet } from '../shared/metric-set.js';
+import { type MetricInputs, type MetricSet, primaryFacts } from '../shared/metric-set.js';
+import { displayOf } from './display-transform.js';
 import { GTAO_FACTS } from './facts.js';
+import { AO_VIEW, isUiRow } from './probe-views.js';
 
 /** Occluded: where the visibility is below this, multiplying by it would show. */
 const OCCLUDED_BELOW = 0.9;
@@ -15,7 +15,8 @@ function toneMapError(display: DecodedTarget, hdr: DecodedTarget, mask: Mask): n
   for (let i = 0; i < display.width * display.height; i++) {
     if (!mask.bits[i]) continue;
     let worst = 0;
-    for (let ch = 0; ch < 3; ch++) worst = Math.max(worst, Math.abs(display.data[i * display.channels + ch]! - displayOf(hdr.data[i * hdr.channels + ch]!)));
+    for (let ch = 0; ch < 3; ch++)
+      worst = Math.max(worst, Math.abs(display.data[i * display.channels + ch]! - displayOf(hdr.data[i * hdr.channels + ch]!)));
     sum += worst;
     n++;
   }
@@ -32,7 +33,14 @@ export function gtaoDisplayMetrics(inputs: MetricInputs, out: MetricSet): void {
   if (graph.kind !== 'gtao' || graph.output !== 'display') return;
   const facts = primaryFacts(inputs);
   const transforms = facts[GTAO_FACTS.outputTransforms];
-  if (transforms !== undefined) out.put('graph.output-transforms', transforms, 'transforms', 'Measured', `RenderOutputNodes in arm ${inputs.primary}'s output graph plus the RenderPipeline's own outputColorTransform, as built`);
+  if (transforms !== undefined)
+    out.put(
+      'graph.output-transforms',
+      transforms,
+      'transforms',
+      'Measured',
+      `RenderOutputNodes in arm ${inputs.primary}'s output graph plus the RenderPipeline's own outputColorTransform, as built`,
+    );
 
   const on = inputs.targets.get(`${inputs.primary}.${AO_VIEW.hdr}`);
   const hdr = inputs.targets.get(`${inputs.primary}.${AO_VIEW.litHdr}`);
@@ -40,7 +48,8 @@ export function gtaoDisplayMetrics(inputs: MetricInputs, out: MetricSet): void {
   const offArm = inputs.manifest.comparison?.baseline.name;
   const off = offArm ? inputs.targets.get(`${offArm}.${AO_VIEW.hdr}`) : undefined;
   if (!on || !hdr || !vis) {
-    for (const k of ['ao.ui-relative-change', 'ao.display-tone-map-error']) out.missing(k, `arm ${inputs.primary} lacks its display, lit HDR or visibility readback`);
+    for (const k of ['ao.ui-relative-change', 'ao.display-tone-map-error'])
+      out.missing(k, `arm ${inputs.primary} lacks its display, lit HDR or visibility readback`);
     return;
   }
   const v = channelPlane(vis, 0);
@@ -50,9 +59,24 @@ export function gtaoDisplayMetrics(inputs: MetricInputs, out: MetricSet): void {
   const sceneOccluded = and(occluded, not(ui));
 
   if (!off) out.missing('ao.ui-relative-change', 'needs a comparison whose baseline is the AO-off graph');
-  else if (count(uiOccluded) === 0) out.missing('ao.ui-relative-change', `no UI pixel lies over visibility below ${OCCLUDED_BELOW}: the test has nothing AO could change`);
-  else out.put('ao.ui-relative-change', relativeChange(luminancePlane(on), luminancePlane(off), uiOccluded), 'relative', 'Measured', `sum |Y(${inputs.primary}) - Y(${offArm})| / sum Y(${offArm}) over ${count(uiOccluded)} UI-row pixels over visibility below ${OCCLUDED_BELOW}, display frames, ${inputs.adapter}`);
+  else if (count(uiOccluded) === 0)
+    out.missing('ao.ui-relative-change', `no UI pixel lies over visibility below ${OCCLUDED_BELOW}: the test has nothing AO could change`);
+  else
+    out.put(
+      'ao.ui-relative-change',
+      relativeChange(luminancePlane(on), luminancePlane(off), uiOccluded),
+      'relative',
+      'Measured',
+      `sum |Y(${inputs.primary}) - Y(${offArm})| / sum Y(${offArm}) over ${count(uiOccluded)} UI-row pixels over visibility below ${OCCLUDED_BELOW}, display frames, ${inputs.adapter}`,
+    );
 
   if (count(sceneOccluded) === 0) out.missing('ao.display-tone-map-error', `no scene pixel with visibility below ${OCCLUDED_BELOW}`);
-  else out.put('ao.display-tone-map-error', toneMapError(on, hdr, sceneOccluded), 'display value', 'Measured', `mean over ${count(sceneOccluded)} occluded non-UI pixels of the largest channel |display - sRGB(Reinhard(lit HDR))|, the transform recomputed here from arm ${inputs.primary}'s lit HDR readback, ${inputs.adapter}`);
+  else
+    out.put(
+      'ao.display-tone-map-error',
+      toneMapError(on, hdr, sceneOccluded),
+      'display value',
+      'Measured',
+      `mean over ${count(sceneOccluded)} occluded non-UI pixels of the largest channel |display - sRGB(Reinhard(lit HDR))|, the transform recomputed here from arm ${inputs.primary}'s lit HDR readback, ${inputs.adapter}`,
+    );
 }

@@ -1,8 +1,8 @@
-import { AO_VIEW } from './probe-views.js';
 import { channelPlane, maskWhere, meanAbsDifference } from '../../server/image/ao-measures.js';
 import type { DecodedTarget } from '../shared/decoded-target.js';
-import { primaryFacts, type MetricInputs, type MetricSet } from '../shared/metric-set.js';
+import { type MetricInputs, type MetricSet, primaryFacts } from '../shared/metric-set.js';
 import { GTAO_FACTS } from './facts.js';
+import { AO_VIEW } from './probe-views.js';
 
 /** The extreme that rebases the origin of the primary graph. */
 const REBASED = 'x-rebased';
@@ -11,7 +11,11 @@ const REBASED = 'x-rebased';
 function visibilityDifference(a: DecodedTarget, b: DecodedTarget): number {
   if (a.width !== b.width || a.height !== b.height) return NaN;
   const pa = channelPlane(a, 0);
-  return meanAbsDifference(pa, channelPlane(b, 0), maskWhere(pa, () => true));
+  return meanAbsDifference(
+    pa,
+    channelPlane(b, 0),
+    maskWhere(pa, () => true),
+  );
 }
 
 /**
@@ -25,10 +29,19 @@ export function gtaoPhysicsMetrics(inputs: MetricInputs, out: MetricSet): void {
   if (graph.kind !== 'gtao') return;
   const facts = primaryFacts(inputs);
   const s = facts[GTAO_FACTS.renderUnitsPerMeter];
-  for (const [name, meters] of [['radius', graph.radius], ['thickness', graph.thickness]] as const) {
+  for (const [name, meters] of [
+    ['radius', graph.radius],
+    ['thickness', graph.thickness],
+  ] as const) {
     const built = facts[`built.gtao-${name}`];
     if (built === undefined || s === undefined) continue;
-    out.put(`ao.${name}-render-ratio`, built / (meters * s), 'ratio', 'Measured', `GTAONode ${name} uniform as built ${built} / (${name}Meters ${meters} * sRender ${s}, render units per metre from the presented scene's world matrix), arm ${inputs.primary}`);
+    out.put(
+      `ao.${name}-render-ratio`,
+      built / (meters * s),
+      'ratio',
+      'Measured',
+      `GTAONode ${name} uniform as built ${built} / (${name}Meters ${meters} * sRender ${s}, render units per metre from the presented scene's world matrix), arm ${inputs.primary}`,
+    );
   }
 
   const vis = (arm: string) => inputs.targets.get(`${arm}.${AO_VIEW.visibility}`);
@@ -37,14 +50,29 @@ export function gtaoPhysicsMetrics(inputs: MetricInputs, out: MetricSet): void {
   if (c && armScale(c.baseline.name) !== undefined && armScale(c.baseline.name) !== armScale(c.candidate.name)) {
     const a = vis(c.baseline.name);
     const b = vis(c.candidate.name);
-    if (!a || !b) out.missing('ao.scale-visibility-difference', `readback ${a ? c.candidate.name : c.baseline.name}.${AO_VIEW.visibility} missing`);
-    else out.put('ao.scale-visibility-difference', visibilityDifference(a, b), 'visibility', 'Measured', `mean |V(${c.candidate.name}, sRender ${armScale(c.candidate.name)}) - V(${c.baseline.name}, sRender ${armScale(c.baseline.name)})| over all ${a.width * a.height} pixels, the same metre-authored scene and camera path, ${inputs.adapter}`);
+    if (!a || !b)
+      out.missing('ao.scale-visibility-difference', `readback ${a ? c.candidate.name : c.baseline.name}.${AO_VIEW.visibility} missing`);
+    else
+      out.put(
+        'ao.scale-visibility-difference',
+        visibilityDifference(a, b),
+        'visibility',
+        'Measured',
+        `mean |V(${c.candidate.name}, sRender ${armScale(c.candidate.name)}) - V(${c.baseline.name}, sRender ${armScale(c.baseline.name)})| over all ${a.width * a.height} pixels, the same metre-authored scene and camera path, ${inputs.adapter}`,
+      );
   }
 
   if (inputs.build.arms.some((a) => a.name === REBASED)) {
     const a = vis(inputs.primary);
     const b = vis(REBASED);
     if (!a || !b) out.missing('ao.rebase-visibility-difference', `readback ${a ? REBASED : inputs.primary}.${AO_VIEW.visibility} missing`);
-    else out.put('ao.rebase-visibility-difference', visibilityDifference(a, b), 'visibility', 'Measured', `mean |V(${REBASED}, origin moved by ${inputs.manifest.extremes?.find((e) => e.id === 'rebased')?.params.originOffset} render units) - V(${inputs.primary})| over all ${a.width * a.height} pixels, same uniform scale, ${inputs.adapter}`);
+    else
+      out.put(
+        'ao.rebase-visibility-difference',
+        visibilityDifference(a, b),
+        'visibility',
+        'Measured',
+        `mean |V(${REBASED}, origin moved by ${inputs.manifest.extremes?.find((e) => e.id === 'rebased')?.params.originOffset} render units) - V(${inputs.primary})| over all ${a.width * a.height} pixels, same uniform scale, ${inputs.adapter}`,
+      );
   }
 }

@@ -1,7 +1,18 @@
-import { AO_REGION, AO_VIEW } from './probe-views.js';
-import { and, count, erode, luminancePlane, maskedStats, maskWhere, occlusionFootprint, regionMask, relativeChange, type Mask } from '../../server/image/ao-measures.js';
-import { describeMask, probesOf, receiverBand, type AoProbes } from './gtao-probes.js';
+import {
+  and,
+  count,
+  erode,
+  luminancePlane,
+  type Mask,
+  maskedStats,
+  maskWhere,
+  occlusionFootprint,
+  regionMask,
+  relativeChange,
+} from '../../server/image/ao-measures.js';
 import type { MetricInputs, MetricSet } from '../shared/metric-set.js';
+import { type AoProbes, describeMask, probesOf, receiverBand } from './gtao-probes.js';
+import { AO_REGION, AO_VIEW } from './probe-views.js';
 
 /** Occluded: where the visibility the materials receive is below this, AO has something to change. */
 const OCCLUDED_BELOW = 0.9;
@@ -21,7 +32,8 @@ export function gtaoPlacementMetrics(inputs: MetricInputs, out: MetricSet): void
   if (graph.kind !== 'gtao') return;
   const p = probesOf(inputs, inputs.primary);
   if (typeof p === 'string') {
-    for (const key of ['ao.sky-visibility-min', 'ao.open-visibility-mean', 'ao.contact-delta', 'ao.placement-relative-change']) out.missing(key, `readback ${p} missing: arm ${inputs.primary} built no AO visibility`);
+    for (const key of ['ao.sky-visibility-min', 'ao.open-visibility-mean', 'ao.contact-delta', 'ao.placement-relative-change'])
+      out.missing(key, `readback ${p} missing: arm ${inputs.primary} built no AO visibility`);
     return;
   }
   const src = (what: string) => `${what}, arm ${inputs.primary}, ${inputs.adapter}`;
@@ -30,22 +42,52 @@ export function gtaoPlacementMetrics(inputs: MetricInputs, out: MetricSet): void
   const sky = erode(regionMask(p.region, AO_REGION.sky), 2);
   const skyStats = maskedStats(p.visibility, sky);
   if (skyStats.n === 0) out.missing('ao.sky-visibility-min', 'no sky pixel two pixels away from geometry');
-  else out.put('ao.sky-visibility-min', skyStats.min, 'visibility', 'Measured', src(`minimum visibility over ${skyStats.n} sky pixels (eroded 2 px from geometry), mean ${skyStats.mean.toFixed(4)}`));
+  else
+    out.put(
+      'ao.sky-visibility-min',
+      skyStats.min,
+      'visibility',
+      'Measured',
+      src(`minimum visibility over ${skyStats.n} sky pixels (eroded 2 px from geometry), mean ${skyStats.mean.toFixed(4)}`),
+    );
 
   // Open receiver: nothing within two radii.
   const open = receiverBand(p, 2 * graph.radius, Infinity, 2);
   const openStats = maskedStats(p.visibility, open);
-  if (openStats.n === 0) out.missing('ao.open-visibility-mean', `no receiver pixel farther than 2 * radius = ${2 * graph.radius} from every occluder`);
+  if (openStats.n === 0)
+    out.missing('ao.open-visibility-mean', `no receiver pixel farther than 2 * radius = ${2 * graph.radius} from every occluder`);
   else {
-    out.put('ao.open-visibility-mean', openStats.mean, 'visibility', 'Measured', src(`mean visibility over ${openStats.n} receiver pixels farther than 2 * radius (${2 * graph.radius}) from any occluder`));
-    out.put('ao.open-visibility-min', openStats.min, 'visibility', 'Measured', src(`minimum visibility over the same ${openStats.n} open receiver pixels`));
+    out.put(
+      'ao.open-visibility-mean',
+      openStats.mean,
+      'visibility',
+      'Measured',
+      src(`mean visibility over ${openStats.n} receiver pixels farther than 2 * radius (${2 * graph.radius}) from any occluder`),
+    );
+    out.put(
+      'ao.open-visibility-min',
+      openStats.min,
+      'visibility',
+      'Measured',
+      src(`minimum visibility over the same ${openStats.n} open receiver pixels`),
+    );
   }
 
   // Contact: open minus the contact band.
   const contact = receiverBand(p, 0, CONTACT_WITHIN, 1);
   const contactStats = maskedStats(p.visibility, contact);
-  if (contactStats.n === 0 || openStats.n === 0) out.missing('ao.contact-delta', `needs contact (${contactStats.n}) and open (${openStats.n}) receiver pixels`);
-  else out.put('ao.contact-delta', openStats.mean - contactStats.mean, 'visibility', 'Measured', src(`mean open-receiver visibility ${openStats.mean.toFixed(4)} minus mean over ${contactStats.n} receiver pixels within ${CONTACT_WITHIN} of an occluder ${contactStats.mean.toFixed(4)} (band ${AUTHORED})`));
+  if (contactStats.n === 0 || openStats.n === 0)
+    out.missing('ao.contact-delta', `needs contact (${contactStats.n}) and open (${openStats.n}) receiver pixels`);
+  else
+    out.put(
+      'ao.contact-delta',
+      openStats.mean - contactStats.mean,
+      'visibility',
+      'Measured',
+      src(
+        `mean open-receiver visibility ${openStats.mean.toFixed(4)} minus mean over ${contactStats.n} receiver pixels within ${CONTACT_WITHIN} of an occluder ${contactStats.mean.toFixed(4)} (band ${AUTHORED})`,
+      ),
+    );
 
   placementChange(inputs, p, out);
   scrambledUv(inputs, p, out);
@@ -58,7 +100,10 @@ function placementChange(inputs: MetricInputs, p: AoProbes, out: MetricSet): voi
   const on = inputs.targets.get(`${inputs.primary}.${AO_VIEW.hdr}`);
   const off = offArm ? inputs.targets.get(`${offArm}.${AO_VIEW.hdr}`) : undefined;
   if (!on || !off) {
-    out.missing('ao.placement-relative-change', offArm ? `readback ${offArm}.hdr missing` : 'needs a comparison whose baseline is the AO-off graph');
+    out.missing(
+      'ao.placement-relative-change',
+      offArm ? `readback ${offArm}.hdr missing` : 'needs a comparison whose baseline is the AO-off graph',
+    );
     return;
   }
   const lumOn = luminancePlane(on);
@@ -70,11 +115,24 @@ function placementChange(inputs: MetricInputs, p: AoProbes, out: MetricSet): voi
       out.missing(key, `no ${what} pixel with visibility below ${OCCLUDED_BELOW}: the test has nothing AO could change`);
       return;
     }
-    out.put(key, relativeChange(lumOn, lumOff, mask), 'relative', 'Measured', `sum |Y(${inputs.primary}) - Y(${offArm})| / sum Y(${offArm}) over ${n} ${what} pixels whose AO visibility is below ${OCCLUDED_BELOW} (threshold ${AUTHORED}), ${inputs.adapter}`);
+    out.put(
+      key,
+      relativeChange(lumOn, lumOff, mask),
+      'relative',
+      'Measured',
+      `sum |Y(${inputs.primary}) - Y(${offArm})| / sum Y(${offArm}) over ${n} ${what} pixels whose AO visibility is below ${OCCLUDED_BELOW} (threshold ${AUTHORED}), ${inputs.adapter}`,
+    );
   };
-  const opaque = and(occluded, and(p.surface, maskWhere(p.region, (r) => r !== AO_REGION.transparent)));
+  const opaque = and(
+    occluded,
+    and(
+      p.surface,
+      maskWhere(p.region, (r) => r !== AO_REGION.transparent),
+    ),
+  );
   measure('ao.placement-relative-change', opaque, 'opaque occluded');
-  if (count(regionMask(p.region, AO_REGION.transparent)) > 0) measure('ao.transparent-relative-change', and(occluded, regionMask(p.region, AO_REGION.transparent)), 'transparent-material occluded');
+  if (count(regionMask(p.region, AO_REGION.transparent)) > 0)
+    measure('ao.transparent-relative-change', and(occluded, regionMask(p.region, AO_REGION.transparent)), 'transparent-material occluded');
 }
 
 /** The final image with every mesh's uvs scrambled against the same frame with authored uvs. */
@@ -85,7 +143,13 @@ function scrambledUv(inputs: MetricInputs, p: AoProbes, out: MetricSet): void {
     out.missing('ao.scrambled-uv-change', `readback ${inputs.primary}.${AO_VIEW.hdrScrambledUv} missing`);
     return;
   }
-  out.put('ao.scrambled-uv-change', relativeChange(luminancePlane(b), luminancePlane(a), p.surface), 'relative', 'Measured', `sum |Y(scrambled uvs) - Y(authored uvs)| / sum Y over ${describeMask(p.surface, 'non-sky')}, same graph and frame, arm ${inputs.primary}, ${inputs.adapter}`);
+  out.put(
+    'ao.scrambled-uv-change',
+    relativeChange(luminancePlane(b), luminancePlane(a), p.surface),
+    'relative',
+    'Measured',
+    `sum |Y(scrambled uvs) - Y(authored uvs)| / sum Y over ${describeMask(p.surface, 'non-sky')}, same graph and frame, arm ${inputs.primary}, ${inputs.adapter}`,
+  );
 }
 
 /**
@@ -116,14 +180,39 @@ function aspectFootprint(inputs: MetricInputs, p: AoProbes, out: MetricSet): voi
     out.missing(key, 'the landscape and portrait views share no receiver window near an occluder');
     return;
   }
-  const inWindow = (x: AoProbes) => and(band(x), and(maskWhere(x.worldX, (v) => v >= x0 && v <= x1), maskWhere(x.worldZ, (v) => v >= z0 && v <= z1)));
+  const inWindow = (x: AoProbes) =>
+    and(
+      band(x),
+      and(
+        maskWhere(x.worldX, (v) => v >= x0 && v <= x1),
+        maskWhere(x.worldZ, (v) => v >= z0 && v <= z1),
+      ),
+    );
   const fa = occlusionFootprint(p.visibility, p.distance, inWindow(p), FOOTPRINT_WITHIN);
   const fb = occlusionFootprint(q.visibility, q.distance, inWindow(q), FOOTPRINT_WITHIN);
   if (!(fa.footprint > 0) || !Number.isFinite(fb.footprint)) {
     out.missing(key, `no occlusion in the shared window (landscape ${fa.pixels} px, portrait ${fb.pixels} px)`);
     return;
   }
-  out.put('ao.footprint-landscape', fa.footprint, 'world units', 'Measured', `occlusion-weighted mean distance from occluders over ${fa.pixels} receiver pixels of arm ${inputs.primary} in world window x [${x0.toFixed(2)}, ${x1.toFixed(2)}], z [${z0.toFixed(2)}, ${z1.toFixed(2)}], ${inputs.adapter}`);
-  out.put('ao.footprint-portrait', fb.footprint, 'world units', 'Measured', `the same over ${fb.pixels} receiver pixels of arm x-portrait (${q.visibility.width}x${q.visibility.height}), ${inputs.adapter}`);
-  out.put(key, Math.abs(fa.footprint - fb.footprint) / fa.footprint, 'relative', 'Measured', `|footprint(landscape) - footprint(portrait)| / footprint(landscape) = |${fa.footprint.toFixed(4)} - ${fb.footprint.toFixed(4)}| / ${fa.footprint.toFixed(4)}, ${inputs.adapter}`);
+  out.put(
+    'ao.footprint-landscape',
+    fa.footprint,
+    'world units',
+    'Measured',
+    `occlusion-weighted mean distance from occluders over ${fa.pixels} receiver pixels of arm ${inputs.primary} in world window x [${x0.toFixed(2)}, ${x1.toFixed(2)}], z [${z0.toFixed(2)}, ${z1.toFixed(2)}], ${inputs.adapter}`,
+  );
+  out.put(
+    'ao.footprint-portrait',
+    fb.footprint,
+    'world units',
+    'Measured',
+    `the same over ${fb.pixels} receiver pixels of arm x-portrait (${q.visibility.width}x${q.visibility.height}), ${inputs.adapter}`,
+  );
+  out.put(
+    key,
+    Math.abs(fa.footprint - fb.footprint) / fa.footprint,
+    'relative',
+    'Measured',
+    `|footprint(landscape) - footprint(portrait)| / footprint(landscape) = |${fa.footprint.toFixed(4)} - ${fb.footprint.toFixed(4)}| / ${fa.footprint.toFixed(4)}, ${inputs.adapter}`,
+  );
 }

@@ -1,6 +1,6 @@
-import { AO_REGION, AO_VIEW } from './probe-views.js';
-import { and, channelPlane, count, erode, maskWhere, not, regionMask, type Mask, type Plane } from '../../server/image/ao-measures.js';
+import { and, channelPlane, count, erode, type Mask, maskWhere, not, type Plane, regionMask } from '../../server/image/ao-measures.js';
 import type { MetricInputs } from '../shared/metric-set.js';
+import { AO_REGION, AO_VIEW } from './probe-views.js';
 
 /** An AO arm's probe readbacks as planes: visibility, and the geometry view's channels. */
 export interface AoProbes {
@@ -35,7 +35,10 @@ export function probesOf(inputs: MetricInputs, arm: string): AoProbes | string {
 /** Receiver pixels in a distance band from the nearest occluder, eroded so region edges stay out. */
 export function receiverBand(p: AoProbes, minDistance: number, maxDistance: number, erodePx = 1): Mask {
   const receivers = erode(regionMask(p.region, AO_REGION.receiver), erodePx);
-  return and(receivers, maskWhere(p.distance, (d) => d >= minDistance && d <= maxDistance));
+  return and(
+    receivers,
+    maskWhere(p.distance, (d) => d >= minDistance && d <= maxDistance),
+  );
 }
 
 export const describeMask = (m: Mask, what: string) => `${count(m)} ${what} pixels`;

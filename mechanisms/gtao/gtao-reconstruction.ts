@@ -1,7 +1,7 @@
-import { AO_REGION, AO_VIEW } from './probe-views.js';
 import { and, channelPlane, count, dilate, localVariance, meanAbsDifference, not, regionMask } from '../../server/image/ao-measures.js';
-import { probesOf } from './gtao-probes.js';
 import type { MetricInputs, MetricSet } from '../shared/metric-set.js';
+import { probesOf } from './gtao-probes.js';
+import { AO_REGION, AO_VIEW } from './probe-views.js';
 
 /** Window radius of the high-frequency variance (a 5x5 window spans GTAO's half-resolution grain). */
 const VARIANCE_RADIUS = 2;
@@ -38,9 +38,28 @@ export function gtaoReconstructionMetrics(inputs: MetricInputs, out: MetricSet):
     const r = pooled(rawPlane);
     const d = pooled(p.visibility);
     const what = `high-frequency variance (mean squared deviation from the ${2 * VARIANCE_RADIUS + 1}x${2 * VARIANCE_RADIUS + 1} window mean, windows inside one surface kind) over ${r.pixels} pixels`;
-    out.put('ao.raw-local-variance', r.variance, 'visibility^2', 'Measured', `${what} of the raw GTAO target sampled with screenUV, arm ${arm}, ${inputs.adapter}`);
-    out.put('ao.denoised-local-variance', d.variance, 'visibility^2', 'Measured', `${what} of the reconstructed visibility the materials receive, arm ${arm}, ${inputs.adapter}`);
-    if (r.variance > 0) out.put('ao.denoise-variance-ratio', d.variance / r.variance, 'ratio', 'Measured', `denoised / raw high-frequency variance = ${d.variance.toExponential(3)} / ${r.variance.toExponential(3)}, arm ${arm}, ${inputs.adapter}`);
+    out.put(
+      'ao.raw-local-variance',
+      r.variance,
+      'visibility^2',
+      'Measured',
+      `${what} of the raw GTAO target sampled with screenUV, arm ${arm}, ${inputs.adapter}`,
+    );
+    out.put(
+      'ao.denoised-local-variance',
+      d.variance,
+      'visibility^2',
+      'Measured',
+      `${what} of the reconstructed visibility the materials receive, arm ${arm}, ${inputs.adapter}`,
+    );
+    if (r.variance > 0)
+      out.put(
+        'ao.denoise-variance-ratio',
+        d.variance / r.variance,
+        'ratio',
+        'Measured',
+        `denoised / raw high-frequency variance = ${d.variance.toExponential(3)} / ${r.variance.toExponential(3)}, arm ${arm}, ${inputs.adapter}`,
+      );
     else out.missing('ao.denoise-variance-ratio', 'the raw visibility has no high-frequency variance to reduce');
   }
 
@@ -58,5 +77,11 @@ export function gtaoReconstructionMetrics(inputs: MetricInputs, out: MetricSet):
     out.missing('ao.silhouette-leakage', 'no background pixel borders the foreground silhouettes');
     return;
   }
-  out.put('ao.silhouette-leakage', meanAbsDifference(p.visibility, channelPlane(noFg, 0), band), 'visibility', 'Measured', `mean |visibility - visibility with the foreground slats hidden| over ${n} background pixels within ${HALO_BAND_PX} px of their silhouettes (band Authored here), same camera and graph, arm ${arm}, ${inputs.adapter}`);
+  out.put(
+    'ao.silhouette-leakage',
+    meanAbsDifference(p.visibility, channelPlane(noFg, 0), band),
+    'visibility',
+    'Measured',
+    `mean |visibility - visibility with the foreground slats hidden| over ${n} background pixels within ${HALO_BAND_PX} px of their silhouettes (band Authored here), same camera and graph, arm ${arm}, ${inputs.adapter}`,
+  );
 }

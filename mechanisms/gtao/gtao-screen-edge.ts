@@ -1,7 +1,7 @@
-import { AO_SCENE, AO_VIEW } from './probe-views.js';
 import { and, channelPlane, count, maskWhere } from '../../server/image/ao-measures.js';
-import { probesOf, receiverBand } from './gtao-probes.js';
 import type { MetricInputs, MetricSet } from '../shared/metric-set.js';
+import { probesOf, receiverBand } from './gtao-probes.js';
+import { AO_SCENE, AO_VIEW } from './probe-views.js';
 
 /** Receiver pixels this close (world units) to the box are its contact band, as for the placement gates. */
 const CONTACT_WITHIN = 0.15;
@@ -19,16 +19,22 @@ export function gtaoScreenEdgeMetrics(inputs: MetricInputs, out: MetricSet): voi
   const key = 'ao.edge-contact-loss';
   const p = probesOf(inputs, inputs.primary);
   const edge = inputs.targets.get(`${inputs.primary}.${AO_VIEW.visibilityEdge}`);
-  if (typeof p === 'string' || !edge) return out.missing(key, `readback ${typeof p === 'string' ? p : `${inputs.primary}.${AO_VIEW.visibilityEdge}`} missing`);
+  if (typeof p === 'string' || !edge)
+    return out.missing(key, `readback ${typeof p === 'string' ? p : `${inputs.primary}.${AO_VIEW.visibilityEdge}`} missing`);
   const { width, height } = p.visibility;
   const half = width / 2;
-  if (!Number.isInteger(half) || edge.width !== width || edge.height !== height) return out.missing(key, `the moved window must match the ${width}x${height} frame and shift it by a whole number of pixels (an even width)`);
+  if (!Number.isInteger(half) || edge.width !== width || edge.height !== height)
+    return out.missing(
+      key,
+      `the moved window must match the ${width}x${height} frame and shift it by a whole number of pixels (an even width)`,
+    );
   const band = and(
     receiverBand(p, 0, CONTACT_WITHIN, 1),
     maskWhere(p.worldX, (x, i) => x > AO_SCENE.boxRightX && i % width >= half && p.worldZ.values[i]! > AO_SCENE.wallFrontZ + graph.radius),
   );
   const n = count(band);
-  if (n === 0) return out.missing(key, `no receiver pixel within ${CONTACT_WITHIN} of the box, right of its face and beyond the radius from the wall`);
+  if (n === 0)
+    return out.missing(key, `no receiver pixel within ${CONTACT_WITHIN} of the box, right of its face and beyond the radius from the wall`);
   const moved = channelPlane(edge, 0);
   let loss = 0;
   let centre = 0;
@@ -37,6 +43,18 @@ export function gtaoScreenEdgeMetrics(inputs: MetricInputs, out: MetricSet): voi
     centre += p.visibility.values[i]!;
     loss += moved.values[i - half]! - p.visibility.values[i]!;
   }
-  out.put('ao.edge-contact-visibility', centre / n, 'visibility', 'Measured', `mean visibility over ${n} receiver pixels within ${CONTACT_WITHIN} of the box in view, arm ${inputs.primary}, ${inputs.adapter}`);
-  out.put(key, loss / n, 'visibility', 'Measured', `mean V(box out of view) - V(box in view) over the same ${n} receiver points (the window moved by ${half} px, the band on its left edge), arm ${inputs.primary}, ${inputs.adapter}`);
+  out.put(
+    'ao.edge-contact-visibility',
+    centre / n,
+    'visibility',
+    'Measured',
+    `mean visibility over ${n} receiver pixels within ${CONTACT_WITHIN} of the box in view, arm ${inputs.primary}, ${inputs.adapter}`,
+  );
+  out.put(
+    key,
+    loss / n,
+    'visibility',
+    'Measured',
+    `mean V(box out of view) - V(box in view) over the same ${n} receiver points (the window moved by ${half} px, the band on its left edge), arm ${inputs.primary}, ${inputs.adapter}`,
+  );
 }

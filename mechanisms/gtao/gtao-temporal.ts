@@ -1,8 +1,8 @@
-import { AO_VIEW, historyKeys } from './probe-views.js';
-import type { AoHistoryEvent } from './params.js';
 import { channelPlane, luminancePlane, maskWhere, meanAbsDifference, relativeChange } from '../../server/image/ao-measures.js';
-import { primaryFacts, type MetricInputs, type MetricSet } from '../shared/metric-set.js';
+import { type MetricInputs, type MetricSet, primaryFacts } from '../shared/metric-set.js';
 import { GTAO_FACTS } from './facts.js';
+import type { AoHistoryEvent } from './params.js';
+import { AO_VIEW, historyKeys } from './probe-views.js';
 
 /**
  * Temporal AO: a live TRAA resolve (a TRAANode in the output graph that sized its resolve target
@@ -15,7 +15,13 @@ export function gtaoTemporalMetrics(inputs: MetricInputs, out: MetricSet): void 
   const facts = primaryFacts(inputs);
   const traaNodes = arm?.nodeCounts.TRAANode ?? 0;
   const resolved = facts[GTAO_FACTS.traaResolved] === 1;
-  out.put('ao.traa-live', traaNodes > 0 && resolved ? 1 : 0, 'graphs', 'Measured', `${traaNodes} TRAANode in arm ${inputs.primary}'s output graph; its resolve target ${resolved ? 'was' : 'was not'} sized to the beauty pass after a drawn frame`);
+  out.put(
+    'ao.traa-live',
+    traaNodes > 0 && resolved ? 1 : 0,
+    'graphs',
+    'Measured',
+    `${traaNodes} TRAANode in arm ${inputs.primary}'s output graph; its resolve target ${resolved ? 'was' : 'was not'} sized to the beauty pass after a drawn frame`,
+  );
 
   if (graph.cameraCut === 'none') return;
   for (const e of graph.historyEvents) historyEventMetrics(inputs, e, graph.cameraCut, out);
@@ -23,7 +29,8 @@ export function gtaoTemporalMetrics(inputs: MetricInputs, out: MetricSet): void 
 
 /** The metric names of one history event; the camera cut keeps its original ones. */
 export function historyMetrics(e: AoHistoryEvent) {
-  if (e === 'camera-cut') return { reset: 'ao.traa-rebuilt-at-cut', trail: 'ao.camera-cut-trail', visibility: 'ao.camera-cut-visibility-change' };
+  if (e === 'camera-cut')
+    return { reset: 'ao.traa-rebuilt-at-cut', trail: 'ao.camera-cut-trail', visibility: 'ao.camera-cut-visibility-change' };
   return { reset: `ao.history.${e}.reset`, trail: `ao.history.${e}.trail`, visibility: `ao.history.${e}.visibility-change` };
 }
 
@@ -40,20 +47,48 @@ function historyEventMetrics(inputs: MetricInputs, e: AoHistoryEvent, policy: st
   const created = facts[GTAO_FACTS.traaNodesCreated] ?? 0;
   const before = facts[keys.historyNode];
   const afterId = facts[keys.afterNode];
-  if (before === undefined || afterId === undefined) out.missing(names.reset, `the page did not report the output nodes around the ${e} event`);
-  else out.put(names.reset, before !== afterId ? 1 : 0, 'rebuilds', 'Measured', `1 when the RenderPipeline output node that drew the first frame after the ${e} event (node id ${afterId}) is not the one that drew the history before it (node id ${before}), read from arm ${arm}'s pipeline; ${created} TRAANode(s) created in all`);
+  if (before === undefined || afterId === undefined)
+    out.missing(names.reset, `the page did not report the output nodes around the ${e} event`);
+  else
+    out.put(
+      names.reset,
+      before !== afterId ? 1 : 0,
+      'rebuilds',
+      'Measured',
+      `1 when the RenderPipeline output node that drew the first frame after the ${e} event (node id ${afterId}) is not the one that drew the history before it (node id ${before}), read from arm ${arm}'s pipeline; ${created} TRAANode(s) created in all`,
+    );
   const after = inputs.targets.get(`${arm}.${keys.after}`);
   const fresh = inputs.targets.get(`${arm}.${keys.fresh}`);
   if (!after || !fresh) out.missing(names.trail, `readback ${arm}.${after ? keys.fresh : keys.after} missing`);
   else {
     const y = luminancePlane(fresh);
-    out.put(names.trail, relativeChange(luminancePlane(after), y, maskWhere(y, () => true)), 'relative', 'Measured', `sum |Y(first TRAA frame after the ${e} event) - Y(the same state drawn with no temporal state)| / sum Y over all ${y.values.length} pixels, the reference a TRAANode that never drew, at the same jitter and GTAO rotation phase (cameraCut '${policy}'), arm ${arm}, ${inputs.adapter}`);
+    out.put(
+      names.trail,
+      relativeChange(
+        luminancePlane(after),
+        y,
+        maskWhere(y, () => true),
+      ),
+      'relative',
+      'Measured',
+      `sum |Y(first TRAA frame after the ${e} event) - Y(the same state drawn with no temporal state)| / sum Y over all ${y.values.length} pixels, the reference a TRAANode that never drew, at the same jitter and GTAO rotation phase (cameraCut '${policy}'), arm ${arm}, ${inputs.adapter}`,
+    );
   }
   const v0 = inputs.targets.get(`${arm}.${AO_VIEW.visibility}`);
   const v1 = inputs.targets.get(`${arm}.${keys.visibilityAfter}`);
   if (!v0 || !v1) out.missing(names.visibility, `readback ${arm}.${v0 ? keys.visibilityAfter : AO_VIEW.visibility} missing`);
   else {
     const p0 = channelPlane(v0, 0);
-    out.put(names.visibility, meanAbsDifference(channelPlane(v1, 0), p0, maskWhere(p0, () => true)), 'visibility', 'Measured', `mean |V(after the ${e} event) - V| over all ${p0.values.length} pixels of arm ${arm}, both drawn at the same GTAO rotation phase, ${inputs.adapter}`);
+    out.put(
+      names.visibility,
+      meanAbsDifference(
+        channelPlane(v1, 0),
+        p0,
+        maskWhere(p0, () => true),
+      ),
+      'visibility',
+      'Measured',
+      `mean |V(after the ${e} event) - V| over all ${p0.values.length} pixels of arm ${arm}, both drawn at the same GTAO rotation phase, ${inputs.adapter}`,
+    );
   }
 }

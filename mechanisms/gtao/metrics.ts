@@ -1,3 +1,4 @@
+import type { MetricInputs, MetricSet } from '../shared/metric-set.js';
 import { gtaoAccuracyMetrics } from './gtao-accuracy.js';
 import { gtaoDerivedMetrics } from './gtao-derived.js';
 import { gtaoDisplayMetrics } from './gtao-display.js';
@@ -7,10 +8,9 @@ import { gtaoPlacementMetrics } from './gtao-placement.js';
 import { gtaoReconstructionMetrics } from './gtao-reconstruction.js';
 import { gtaoScreenEdgeMetrics } from './gtao-screen-edge.js';
 import { gtaoShaderMetrics } from './gtao-shaders.js';
-import { gtaoTraversalMetrics } from './gtao-traversals.js';
 import { gtaoTemporalMetrics } from './gtao-temporal.js';
+import { gtaoTraversalMetrics } from './gtao-traversals.js';
 import { gtaoWorldScaleMetrics } from './gtao-world-scale.js';
-import type { MetricInputs, MetricSet } from '../shared/metric-set.js';
 
 /** Every GTAO claim group: derived vs built, placement, reconstruction, temporal, accuracy. */
 export function gtaoMetrics(inputs: MetricInputs, out: MetricSet): void {

@@ -8,7 +8,18 @@ import { int, real } from '../../schemas/param-ranges.js';
  * (content moved, camera not); a world `scale` change (AO distances converted); and the radiance-only
  * changes `direct-light` (the sun dimmed, as a shadow does) and `emissive` (an occluder starts to glow).
  */
-export const AoHistoryEvent = z.enum(['camera-cut', 'geometry', 'deformation', 'coverage', 'ao-parameter', 'quality', 'rebase', 'scale', 'direct-light', 'emissive']);
+export const AoHistoryEvent = z.enum([
+  'camera-cut',
+  'geometry',
+  'deformation',
+  'coverage',
+  'ao-parameter',
+  'quality',
+  'rebase',
+  'scale',
+  'direct-light',
+  'emissive',
+]);
 export type AoHistoryEvent = z.infer<typeof AoHistoryEvent>;
 
 export const GtaoGraph = z.strictObject({
@@ -63,7 +74,12 @@ export const GtaoGraph = z.strictObject({
    */
   cameraCut: z.enum(['none', 'rebuild', 'keep-history']).default('none'),
   /** The discontinuities drawn after accumulated history, each answered by `cameraCut` (see AoHistoryEvent). */
-  historyEvents: z.array(AoHistoryEvent).min(1).max(AoHistoryEvent.options.length).refine((xs) => new Set(xs).size === xs.length, 'history events must be unique').default(['camera-cut']),
+  historyEvents: z
+    .array(AoHistoryEvent)
+    .min(1)
+    .max(AoHistoryEvent.options.length)
+    .refine((xs) => new Set(xs).size === xs.length, 'history events must be unique')
+    .default(['camera-cut']),
   /**
    * How far the production graph is drawn: the complete `lit` image; only the AO `visibility`
    * (scene pass -> GTAO -> reconstruction, shown fullscreen, no second lit pass); or only the

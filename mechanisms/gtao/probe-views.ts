@@ -60,6 +60,19 @@ export const isUiRow = (y: number) => y % AO_UI.period < AO_UI.rows;
  * history and the first frame after it. The camera cut keeps its original names.
  */
 export function historyKeys(e: AoHistoryEvent) {
-  if (e === 'camera-cut') return { after: AO_VIEW.afterCut, fresh: AO_VIEW.freshAtCut, visibilityAfter: 'visibility-after-cut', historyNode: GTAO_FACTS.traaHistoryNodeId, afterNode: GTAO_FACTS.traaAfterCutNodeId };
-  return { after: `hdr-after-${e}`, fresh: `hdr-fresh-${e}`, visibilityAfter: `visibility-after-${e}`, historyNode: `built.history.${e}.history-node-id`, afterNode: `built.history.${e}.after-node-id` };
+  if (e === 'camera-cut')
+    return {
+      after: AO_VIEW.afterCut,
+      fresh: AO_VIEW.freshAtCut,
+      visibilityAfter: 'visibility-after-cut',
+      historyNode: GTAO_FACTS.traaHistoryNodeId,
+      afterNode: GTAO_FACTS.traaAfterCutNodeId,
+    };
+  return {
+    after: `hdr-after-${e}`,
+    fresh: `hdr-fresh-${e}`,
+    visibilityAfter: `visibility-after-${e}`,
+    historyNode: `built.history.${e}.history-node-id`,
+    afterNode: `built.history.${e}.after-node-id`,
+  };
 }

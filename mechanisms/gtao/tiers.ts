@@ -19,9 +19,30 @@ export interface TierSpec {
 
 /** Authored starting values, verbatim from the seed's quality-gates table. */
 export const AO_TIERS: Record<AoTier, TierSpec> = {
-  full: { scale: [0.5, 0.5], samples: [16, 16], normal: 'mrt', denoise: 'materialized', temporal: 'optional', seedText: 'scale 0.5, samples 16, MRT normal, materialized denoise, optional TRAA' },
-  balanced: { scale: [0.5, 0.5], samples: [8, 12], normal: 'any', denoise: 'any', temporal: 'off', seedText: 'scale 0.5, samples 8-12, MRT normal if shared, no temporal history' },
-  constrained: { scale: [0.25, 0.33], samples: [8, 8], normal: 'any', denoise: 'any', temporal: 'optional', seedText: 'scale 0.25-0.33, samples 8, depth-reconstructed normal only if it beats the MRT attachment' },
+  full: {
+    scale: [0.5, 0.5],
+    samples: [16, 16],
+    normal: 'mrt',
+    denoise: 'materialized',
+    temporal: 'optional',
+    seedText: 'scale 0.5, samples 16, MRT normal, materialized denoise, optional TRAA',
+  },
+  balanced: {
+    scale: [0.5, 0.5],
+    samples: [8, 12],
+    normal: 'any',
+    denoise: 'any',
+    temporal: 'off',
+    seedText: 'scale 0.5, samples 8-12, MRT normal if shared, no temporal history',
+  },
+  constrained: {
+    scale: [0.25, 0.33],
+    samples: [8, 8],
+    normal: 'any',
+    denoise: 'any',
+    temporal: 'optional',
+    seedText: 'scale 0.25-0.33, samples 8, depth-reconstructed normal only if it beats the MRT attachment',
+  },
 };
 
 /** What the page read from the graph it built. */
@@ -46,9 +67,14 @@ export function tierViolations(tier: AoTier, built: BuiltAoGraph): string[] {
   if (!within(built.samples, spec.samples)) out.push(`samples ${built.samples} outside [${spec.samples.join(', ')}]`);
   if (spec.normal === 'mrt' && !built.normalFromMrt) out.push('normals reconstructed from depth, the tier uses the MRT normal');
   if (spec.denoise === 'materialized' && (built.denoiseNodes === 0 || built.inlineDenoiseNodes > 0)) {
-    out.push(built.denoiseNodes === 0 ? 'no reconstruction, the tier materialises denoise' : `${built.inlineDenoiseNodes} inline DenoiseNode(s), the tier materialises denoise with rtt()`);
+    out.push(
+      built.denoiseNodes === 0
+        ? 'no reconstruction, the tier materialises denoise'
+        : `${built.inlineDenoiseNodes} inline DenoiseNode(s), the tier materialises denoise with rtt()`,
+    );
   }
-  if (spec.temporal === 'off' && (built.temporalFiltering || built.traaNodes > 0)) out.push('temporal rotation or TRAA present, the tier keeps no temporal history');
+  if (spec.temporal === 'off' && (built.temporalFiltering || built.traaNodes > 0))
+    out.push('temporal rotation or TRAA present, the tier keeps no temporal history');
   if (built.temporalFiltering && built.traaNodes === 0) out.push('temporal rotation without a TRAA resolve');
   return out;
 }

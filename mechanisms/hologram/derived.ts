@@ -18,7 +18,8 @@ export interface HandoverState {
  * progress = min((elapsed - cycle / cycleSpeed) / sweepSeconds, 1).
  */
 export function handoverState(elapsed: number, count: number, cycleSpeed = 0.25, sweepSeconds = 1.5): HandoverState {
-  if (!(elapsed >= 0) || !Number.isInteger(count) || count < 1 || !(cycleSpeed > 0) || !(sweepSeconds > 0)) throw new RangeError('elapsed >= 0, integer count >= 1, positive speed and sweep needed');
+  if (!(elapsed >= 0) || !Number.isInteger(count) || count < 1 || !(cycleSpeed > 0) || !(sweepSeconds > 0))
+    throw new RangeError('elapsed >= 0, integer count >= 1, positive speed and sweep needed');
   const cycle = Math.floor(elapsed * cycleSpeed);
   const current = cycle % count;
   return { cycle, current, next: (current + 1) % count, progress: Math.min((elapsed - cycle / cycleSpeed) / sweepSeconds, 1) };
@@ -27,17 +28,24 @@ export function handoverState(elapsed: number, count: number, cycleSpeed = 0.25,
 /** minY = min(box.min.y) + positionY - margin, maxY = max(box.max.y) + positionY + margin over every shape. */
 export function sharedSweepRange(boxes: { minY: number; maxY: number }[], positionY: number, margin = 0.1): { min: number; max: number } {
   if (boxes.length === 0) throw new RangeError('a sweep range needs at least one shape');
-  return { min: Math.min(...boxes.map((b) => b.minY)) + positionY - margin, max: Math.max(...boxes.map((b) => b.maxY)) + positionY + margin };
+  return {
+    min: Math.min(...boxes.map((b) => b.minY)) + positionY - margin,
+    max: Math.max(...boxes.map((b) => b.maxY)) + positionY + margin,
+  };
 }
 
 /** Column-major 4x4 (three's Matrix4.elements) applied to a point or a direction. */
-const apply = (m: number[], v: V3, w: number): V3 => [0, 1, 2].map((r) => m[r]! * v[0] + m[4 + r]! * v[1] + m[8 + r]! * v[2] + m[12 + r]! * w) as V3;
+const apply = (m: number[], v: V3, w: number): V3 =>
+  [0, 1, 2].map((r) => m[r]! * v[0] + m[4 + r]! * v[1] + m[8 + r]! * v[2] + m[12 + r]! * w) as V3;
 
 /** Inverse of the upper 3x3 of a column-major 4x4, as row-major rows. */
 function inverse3(m: number[]): number[][] {
   const a = [0, 1, 2].map((r) => [m[r]!, m[4 + r]!, m[8 + r]!]);
   const [a0, a1, a2] = a as [number[], number[], number[]];
-  const det = a0[0]! * (a1[1]! * a2[2]! - a1[2]! * a2[1]!) - a0[1]! * (a1[0]! * a2[2]! - a1[2]! * a2[0]!) + a0[2]! * (a1[0]! * a2[1]! - a1[1]! * a2[0]!);
+  const det =
+    a0[0]! * (a1[1]! * a2[2]! - a1[2]! * a2[1]!) -
+    a0[1]! * (a1[0]! * a2[2]! - a1[2]! * a2[0]!) +
+    a0[2]! * (a1[0]! * a2[1]! - a1[1]! * a2[0]!);
   if (det === 0 || !Number.isFinite(det)) throw new RangeError('singular instance matrix');
   const c = (r: number, col: number) => {
     const rows = [0, 1, 2].filter((i) => i !== col);
@@ -54,7 +62,15 @@ const norm = (v: V3): V3 => {
 };
 
 /** World ray through pixel (px, py) (row 0 at the top, pixel centres) of a perspective camera. */
-export function perspectiveRay(cameraMatrix: number[], fovRad: number, aspect: number, width: number, height: number, px: number, py: number): { origin: V3; dir: V3 } {
+export function perspectiveRay(
+  cameraMatrix: number[],
+  fovRad: number,
+  aspect: number,
+  width: number,
+  height: number,
+  px: number,
+  py: number,
+): { origin: V3; dir: V3 } {
   const t = Math.tan(fovRad / 2);
   const x = (((px + 0.5) / width) * 2 - 1) * aspect * t;
   const y = (1 - ((py + 0.5) / height) * 2) * t;

@@ -1,10 +1,10 @@
-import { ellipsoidFresnel, handoverState, perspectiveRay } from './derived.js';
 import { channelOf, lumaOf, maskedMean } from '../../server/image/bands.js';
 import type { DecodedTarget } from '../shared/decoded-target.js';
-import { is, pipelineViolations } from '../shared/pipeline-rules.js';
-import { primaryFacts, primaryView, seedValues, type MetricInputs, type MetricSet } from '../shared/metric-set.js';
-import { HOLOGRAM_FACTS } from './facts.js';
 import { BUILT_FACTS } from '../shared/facts.js';
+import { type MetricInputs, type MetricSet, primaryFacts, primaryView, seedValues } from '../shared/metric-set.js';
+import { is, pipelineViolations } from '../shared/pipeline-rules.js';
+import { ellipsoidFresnel, handoverState, perspectiveRay } from './derived.js';
+import { HOLOGRAM_FACTS } from './facts.js';
 
 const covered = (t: DecodedTarget) => Array.from({ length: t.width * t.height }, (_, i) => t.data[i * t.channels + 3]! > 0.5);
 const maxOf = (v: ArrayLike<number>) => {
@@ -30,11 +30,15 @@ export function hologramMetrics(inputs: MetricInputs, out: MetricSet): void {
  * F and falloff read back with it; and the rim that survives where the scanline band is dark.
  */
 function alphaMetrics(inputs: MetricInputs, out: MetricSet): void {
-  const pairs = [['rim-terms', 'rim-fresnel'], ['near-terms', 'near-density']] as const;
+  const pairs = [
+    ['rim-terms', 'rim-fresnel'],
+    ['near-terms', 'near-density'],
+  ] as const;
   const views = pairs.map(([t, c]) => [primaryView(inputs, t), primaryView(inputs, c)] as const);
   const seed = seedValues(inputs, 'hologram-alpha', 3);
   const keys = ['hologram.alpha-formula-error', 'hologram.dark-band-rim-min'];
-  if (views.some(([t, c]) => !t || !c)) return keys.forEach((k) => out.missing(k, 'rim-terms, near-terms or their coverage readbacks missing'));
+  if (views.some(([t, c]) => !t || !c))
+    return keys.forEach((k) => out.missing(k, 'rim-terms, near-terms or their coverage readbacks missing'));
   if (typeof seed === 'string') return keys.forEach((k) => out.missing(k, seed));
   const [gain, e0, e1] = seed as [number, number, number];
   let worst = 0;
@@ -57,17 +61,43 @@ function alphaMetrics(inputs: MetricInputs, out: MetricSet): void {
     }
   }
   if (!n) out.missing('hologram.alpha-formula-error', 'neither shell covers a pixel');
-  else out.put('hologram.alpha-formula-error', worst, 'alpha', 'Measured', `max |alpha - (density F + ${gain} F) smoothstep(${e0}, ${e1}, F)| over ${n} pixels of the squashed instance and the near shell, density, F and alpha read back together, ${inputs.adapter}`);
+  else
+    out.put(
+      'hologram.alpha-formula-error',
+      worst,
+      'alpha',
+      'Measured',
+      `max |alpha - (density F + ${gain} F) smoothstep(${e0}, ${e1}, F)| over ${n} pixels of the squashed instance and the near shell, density, F and alpha read back together, ${inputs.adapter}`,
+    );
   if (!dark) out.missing('hologram.dark-band-rim-min', 'no rim pixel lies in a dark scanline band');
-  else out.put('hologram.dark-band-rim-min', darkMin, 'alpha / (F falloff)', 'Measured', `min alpha / (F falloff) over ${dark} rim pixels (F > 0.05) in dark bands (density < 0.02): the rim gain term that keeps the silhouette between bands, ${inputs.adapter}`);
+  else
+    out.put(
+      'hologram.dark-band-rim-min',
+      darkMin,
+      'alpha / (F falloff)',
+      'Measured',
+      `min alpha / (F falloff) over ${dark} rim pixels (F > 0.05) in dark bands (density < 0.02): the rim gain term that keeps the silhouette between bands, ${inputs.adapter}`,
+    );
 }
 
 /** One shell pass per shape: front faces only, additive, no depth write, from the drawn render objects' pipelines. */
 function passMetrics(inputs: MetricInputs, out: MetricSet, facts: Record<string, number>): void {
   const n = facts['drawn.hologram-shell.passes'] ?? 0;
-  const bad = pipelineViolations(facts, 'drawn.hologram-shell', n, [['blend-additive', is(1)], ['depth-write', is(0)], ['draws-front-faces', is(1)], ['draws-back-faces', is(0)]]);
+  const bad = pipelineViolations(facts, 'drawn.hologram-shell', n, [
+    ['blend-additive', is(1)],
+    ['depth-write', is(0)],
+    ['draws-front-faces', is(1)],
+    ['draws-back-faces', is(0)],
+  ]);
   if (!bad) out.missing('hologram.shell-pass-violations', 'no pipeline descriptor was recorded for the handover frame');
-  else out.put('hologram.shell-pass-violations', bad.length, 'violations', 'Measured', `GPU pipeline descriptors of the ${n} render objects of the handover frame against front faces only, additive blend, no depth write${bad.length ? `: ${bad.join(', ')}` : ''}, ${inputs.adapter}`);
+  else
+    out.put(
+      'hologram.shell-pass-violations',
+      bad.length,
+      'violations',
+      'Measured',
+      `GPU pipeline descriptors of the ${n} render objects of the handover frame against front faces only, additive blend, no depth write${bad.length ? `: ${bad.join(', ')}` : ''}, ${inputs.adapter}`,
+    );
 }
 
 /** Complementary discards: no doubled brightness, and one sweep line shared by both shapes. */
@@ -76,11 +106,18 @@ function handoverMetrics(inputs: MetricInputs, out: MetricSet, facts: Record<str
   const minY = facts[HOLOGRAM_FACTS.sweepMinY];
   const maxY = facts[HOLOGRAM_FACTS.sweepMaxY];
   if (count === undefined || minY === undefined || maxY === undefined) {
-    for (const k of ['derived.hologram-progress', 'hologram.handover-brightness-ratio', 'hologram.sweep-line-step']) out.missing(k, 'the page did not report its shape set and shared sweep range');
+    for (const k of ['derived.hologram-progress', 'hologram.handover-brightness-ratio', 'hologram.sweep-line-step'])
+      out.missing(k, 'the page did not report its shape set and shared sweep range');
     return;
   }
   const state = handoverState(elapsed, count);
-  out.put('derived.hologram-progress', state.progress, 'normalised height', 'Derived', `min((elapsed - floor(elapsed * 0.25) / 0.25) / 1.5, 1) at elapsed ${elapsed} s: cycle ${state.cycle}, current ${state.current}, next ${state.next} of ${count} shapes`);
+  out.put(
+    'derived.hologram-progress',
+    state.progress,
+    'normalised height',
+    'Derived',
+    `min((elapsed - floor(elapsed * 0.25) / 0.25) / 1.5, 1) at elapsed ${elapsed} s: cycle ${state.cycle}, current ${state.current}, next ${state.next} of ${count} shapes`,
+  );
 
   const hdr = primaryView(inputs, 'hdr');
   const alone = Array.from({ length: count }, (_, i) => primaryView(inputs, `shape-${i}-alone`));
@@ -89,7 +126,14 @@ function handoverMetrics(inputs: MetricInputs, out: MetricSet, facts: Record<str
     const single = Math.max(...alone.map((t) => maxOf(lumaOf(t!))));
     const mid = maxOf(lumaOf(hdr));
     if (!(single > 0)) out.missing('hologram.handover-brightness-ratio', 'no single shape rendered any brightness');
-    else out.put('hologram.handover-brightness-ratio', mid / single, 'ratio', 'Measured', `max additive HDR luminance mid-handover (${mid.toPrecision(4)}, progress ${state.progress.toFixed(3)}) / max luminance of any shape rendered alone without discards (${single.toPrecision(4)}), ${inputs.adapter}`);
+    else
+      out.put(
+        'hologram.handover-brightness-ratio',
+        mid / single,
+        'ratio',
+        'Measured',
+        `max additive HDR luminance mid-handover (${mid.toPrecision(4)}, progress ${state.progress.toFixed(3)}) / max luminance of any shape rendered alone without discards (${single.toPrecision(4)}), ${inputs.adapter}`,
+      );
   }
 
   const cur = primaryView(inputs, 'height-current');
@@ -109,18 +153,33 @@ function handoverMetrics(inputs: MetricInputs, out: MetricSet, facts: Record<str
     return;
   }
   const range = maxY - minY;
-  out.put('hologram.sweep-line-step', Math.abs(lowestCurrent - highestNext) / range, 'normalised height', 'Measured', `|lowest surviving world height of the current shape (${lowestCurrent.toFixed(4)}) - highest of the next (${highestNext.toFixed(4)})| / shared range ${range.toFixed(3)} (union of bounding boxes +- 0.1), from the surviving-height readbacks, ${inputs.adapter}`);
+  out.put(
+    'hologram.sweep-line-step',
+    Math.abs(lowestCurrent - highestNext) / range,
+    'normalised height',
+    'Measured',
+    `|lowest surviving world height of the current shape (${lowestCurrent.toFixed(4)}) - highest of the next (${highestNext.toFixed(4)})| / shared range ${range.toFixed(3)} (union of bounding boxes +- 0.1), from the surviving-height readbacks, ${inputs.adapter}`,
+  );
   // Where the line is against where the seed's timing puts it at this absolute time.
   const timing = seedValues(inputs, 'handover-timing', 2);
   if (typeof timing === 'string') return out.missing('hologram.sweep-progress-error', timing);
   const seedState = handoverState(elapsed, count, timing[0]!, timing[1]!);
   const line = ((lowestCurrent + highestNext) / 2 - minY) / range;
-  out.put('hologram.sweep-progress-error', Math.abs(line - seedState.progress), 'normalised height', 'Measured', `|normalised height of the measured sweep line (${line.toFixed(4)}, midway between the current shape's lowest and the next shape's highest surviving height) - seed progress ${seedState.progress.toFixed(4)} (cycle floor(${elapsed} * ${timing[0]}) % ${count}, ${timing[1]} s linear ramp)|, ${inputs.adapter}`);
+  out.put(
+    'hologram.sweep-progress-error',
+    Math.abs(line - seedState.progress),
+    'normalised height',
+    'Measured',
+    `|normalised height of the measured sweep line (${line.toFixed(4)}, midway between the current shape's lowest and the next shape's highest surviving height) - seed progress ${seedState.progress.toFixed(4)} (cycle floor(${elapsed} * ${timing[0]}) % ${count}, ${timing[1]} s linear ramp)|, ${inputs.adapter}`,
+  );
 }
 
 /** Footprint-filtered scanlines fade to the band's own mean (0.25 for pow(fract(x), 3)). */
 function bandMetrics(inputs: MetricInputs, out: MetricSet): void {
-  for (const [key, view, where] of [['hologram.far-band-mean', 'far-density', 'far'], ['hologram.near-band-mean', 'near-density', 'near']] as const) {
+  for (const [key, view, where] of [
+    ['hologram.far-band-mean', 'far-density', 'far'],
+    ['hologram.near-band-mean', 'near-density', 'near'],
+  ] as const) {
     const t = primaryView(inputs, view);
     if (!t) {
       out.missing(key, `${view} readback missing`);
@@ -131,7 +190,14 @@ function bandMetrics(inputs: MetricInputs, out: MetricSet): void {
     const m = maskedMean(channelOf(t, 0), mask);
     const keep = maskedMean(channelOf(t, 1), mask);
     if (!n) out.missing(key, `the ${where} shell covered no pixel`);
-    else out.put(key, m, 'density', 'Measured', `mean scanline density after the footprint keep over the ${n} pixels the ${where} shell covers (mean keep ${keep.toFixed(3)}), ${inputs.adapter}`);
+    else
+      out.put(
+        key,
+        m,
+        'density',
+        'Measured',
+        `mean scanline density after the footprint keep over the ${n} pixels the ${where} shell covers (mean keep ${keep.toFixed(3)}), ${inputs.adapter}`,
+      );
   }
 }
 
@@ -165,12 +231,20 @@ function rimMetrics(inputs: MetricInputs, out: MetricSet, facts: Record<string, 
   for (let y = 1; y < h - 1; y++) {
     for (let x = 1; x < w - 1; x++) {
       let inside = true;
-      for (let dy = -1; dy <= 1 && inside; dy++) for (let dx = -1; dx <= 1; dx++) if (!cover[(y + dy) * w + x + dx] || !hit[(y + dy) * w + x + dx]) inside = false;
+      for (let dy = -1; dy <= 1 && inside; dy++)
+        for (let dx = -1; dx <= 1; dx++) if (!cover[(y + dy) * w + x + dx] || !hit[(y + dy) * w + x + dx]) inside = false;
       if (!inside) continue;
       sum += Math.abs(t.data[(y * w + x) * t.channels]! - analytic[y * w + x]!);
       n++;
     }
   }
   if (!n) out.missing('hologram.rim-fresnel-error', 'the squashed instance covers no interior pixel');
-  else out.put('hologram.rim-fresnel-error', sum / n, 'Fresnel', 'Measured', `mean |F(readback) - F(analytic)| over ${n} interior pixels of the non-uniformly scaled instance, F = (1 - |N.V|)^2 with N from the inverse-transpose of the built instance matrix on the exact ellipsoid, rays from the built camera, ${inputs.adapter}`);
+  else
+    out.put(
+      'hologram.rim-fresnel-error',
+      sum / n,
+      'Fresnel',
+      'Measured',
+      `mean |F(readback) - F(analytic)| over ${n} interior pixels of the non-uniformly scaled instance, F = (1 - |N.V|)^2 with N from the inverse-transpose of the built instance matrix on the exact ellipsoid, rays from the built camera, ${inputs.adapter}`,
+    );
 }

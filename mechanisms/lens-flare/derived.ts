@@ -15,7 +15,8 @@ const dot = (a: V3, b: V3) => a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
  * z = s.forward (a zero z is nudged to +-1e-9; behind the camera the point mirrors).
  */
 export function projectSource(sun: V3, right: V3, up: V3, forward: V3, aspect: number, fovRad: number): V2 {
-  if (!(aspect > 0) || !(fovRad > 0 && fovRad < Math.PI)) throw new RangeError(`aspect must be > 0 and fov in (0, pi), got ${aspect}, ${fovRad}`);
+  if (!(aspect > 0) || !(fovRad > 0 && fovRad < Math.PI))
+    throw new RangeError(`aspect must be > 0 and fov in (0, pi), got ${aspect}, ${fovRad}`);
   const t = Math.tan(fovRad / 2);
   const z = dot(sun, forward);
   const zs = Math.abs(z) < 1e-9 ? (z < 0 ? -1e-9 : 1e-9) : z;

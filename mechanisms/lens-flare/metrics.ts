@@ -1,8 +1,19 @@
-import { boundSource, distanceToLine, fieldCos, ghostCentre, imageGhostT, projectSource, pupilAxisRatio, uvToPixel, type V2, type V3 } from './derived.js';
 import { lumaOf } from '../../server/image/bands.js';
 import { blobOf } from '../../server/image/centroid.js';
 import type { DecodedTarget } from '../shared/decoded-target.js';
-import { primaryFacts, primaryView, seedValues, type MetricInputs, type MetricSet } from '../shared/metric-set.js';
+import { type MetricInputs, type MetricSet, primaryFacts, primaryView, seedValues } from '../shared/metric-set.js';
+import {
+  boundSource,
+  distanceToLine,
+  fieldCos,
+  ghostCentre,
+  imageGhostT,
+  projectSource,
+  pupilAxisRatio,
+  uvToPixel,
+  type V2,
+  type V3,
+} from './derived.js';
 
 /** Only pixels above this fraction of a view's peak enter its centroid (the seed's sun-detector rule, 22%). */
 const CENTROID_THRESHOLD = 0.22;
@@ -18,7 +29,8 @@ const GATE_LOW = 4;
 function builtOptics(inputs: MetricInputs): Optics | string {
   const facts = primaryFacts(inputs);
   const f = (k: string) => facts[`built.${k}`];
-  const vec = (p: string): V3 | undefined => (['x', 'y', 'z'].every((a) => f(`${p}-${a}`) !== undefined) ? [f(`${p}-x`)!, f(`${p}-y`)!, f(`${p}-z`)!] : undefined);
+  const vec = (p: string): V3 | undefined =>
+    ['x', 'y', 'z'].every((a) => f(`${p}-${a}`) !== undefined) ? [f(`${p}-x`)!, f(`${p}-y`)!, f(`${p}-z`)!] : undefined;
   const right = vec('camera-right');
   const up = vec('camera-up');
   const forward = vec('camera-forward');
@@ -27,7 +39,8 @@ function builtOptics(inputs: MetricInputs): Optics | string {
   const aspect = f('aspect');
   const pupils = f('pupil-centres');
   const shape = f('shape-pupil');
-  if (!right || !up || !forward || !sun || fov === undefined || aspect === undefined || pupils === undefined || shape === undefined) return 'the page did not report the built camera, source and ghost list';
+  if (!right || !up || !forward || !sun || fov === undefined || aspect === undefined || pupils === undefined || shape === undefined)
+    return 'the page did not report the built camera, source and ghost list';
   const pupilT = seedValues(inputs, 'pupil-ghost-t');
   const imageK = seedValues(inputs, 'image-ghost-k');
   const ringT = seedValues(inputs, 'ring-t', 1);
@@ -40,9 +53,23 @@ export function lensFlareMetrics(inputs: MetricInputs, out: MetricSet): void {
   if (inputs.manifest.graph.kind !== 'lens-flare') return;
   const o = builtOptics(inputs);
   if (typeof o === 'string') {
-    for (const k of ['derived.flare-pupil-centres', 'flare.ghost-max-axis-distance-px', 'flare.ghost-max-position-error-px', 'flare.shape-axis-ratio-change', 'flare.shape-size-change', 'flare.shape-axis-ratio-error']) out.missing(k, o);
+    for (const k of [
+      'derived.flare-pupil-centres',
+      'flare.ghost-max-axis-distance-px',
+      'flare.ghost-max-position-error-px',
+      'flare.shape-axis-ratio-change',
+      'flare.shape-size-change',
+      'flare.shape-axis-ratio-error',
+    ])
+      out.missing(k, o);
   } else {
-    out.put('derived.flare-pupil-centres', o.pupils, 'ghost centres', 'Derived', 'length of the pupil-family list the compositor was built with (one centre per entry)');
+    out.put(
+      'derived.flare-pupil-centres',
+      o.pupils,
+      'ghost centres',
+      'Derived',
+      'length of the pupil-family list the compositor was built with (one centre per entry)',
+    );
     ghostMetrics(inputs, out, o);
     shapeMetrics(inputs, out, o);
   }
@@ -95,8 +122,20 @@ function ghostMetrics(inputs: MetricInputs, out: MetricSet, o: Optics): void {
   }
   const { w, h } = size as { w: number; h: number };
   const how = `luminance-weighted centroid of pixels above ${CENTROID_THRESHOLD * 100}% of each isolated element's peak, ${measured} elements (${list}), ${w}x${h}; source UV (${src.map((x) => x.toFixed(4)).join(', ')}) Derived by projecting the built sun direction with the built camera basis, ${inputs.adapter}`;
-  out.put('flare.ghost-max-axis-distance-px', worstAxis, 'px', 'Measured', `max perpendicular distance of a measured ghost centroid from the line through the source and the image centre; ${how}`);
-  out.put('flare.ghost-max-position-error-px', worstPosition, 'px', 'Measured', `max |measured centroid - Derived mix(sourceUV, (0.5, 0.5), t)|, t the seed's; ${how}`);
+  out.put(
+    'flare.ghost-max-axis-distance-px',
+    worstAxis,
+    'px',
+    'Measured',
+    `max perpendicular distance of a measured ghost centroid from the line through the source and the image centre; ${how}`,
+  );
+  out.put(
+    'flare.ghost-max-position-error-px',
+    worstPosition,
+    'px',
+    'Measured',
+    `max |measured centroid - Derived mix(sourceUV, (0.5, 0.5), t)|, t the seed's; ${how}`,
+  );
 }
 
 /** The isolated pupil at two FOVs, same field angle: axis ratio and size must not change. */
@@ -113,14 +152,38 @@ function shapeMetrics(inputs: MetricInputs, out: MetricSet, o: Optics): void {
   const g = inputs.manifest.graph;
   const fovs = g.kind === 'lens-flare' ? `${g.fovDeg} and ${g.compareFovDeg} deg` : 'two FOVs';
   const how = `second moments of pixels above ${CENTROID_THRESHOLD * 100}% of the peak of isolated pupil ${o.shape} rendered at vertical FOV ${fovs}, the source at the same field angle, ${inputs.adapter}`;
-  out.put('flare.shape-axis-ratio-change', Math.abs(blobA.axisRatio - blobB.axisRatio) / blobA.axisRatio, 'relative change', 'Measured', `|r(A) - r(B)| / r(A), r = sqrt(minor/major) = ${blobA.axisRatio.toFixed(4)} vs ${blobB.axisRatio.toFixed(4)}; ${how}`);
+  out.put(
+    'flare.shape-axis-ratio-change',
+    Math.abs(blobA.axisRatio - blobB.axisRatio) / blobA.axisRatio,
+    'relative change',
+    'Measured',
+    `|r(A) - r(B)| / r(A), r = sqrt(minor/major) = ${blobA.axisRatio.toFixed(4)} vs ${blobB.axisRatio.toFixed(4)}; ${how}`,
+  );
   const sizeA = Math.sqrt(blobA.major) / a.height;
   const sizeB = Math.sqrt(blobB.major) / b.height;
-  out.put('flare.shape-size-change', Math.abs(sizeA - sizeB) / sizeA, 'relative change', 'Measured', `|s(A) - s(B)| / s(A), s = sqrt(major moment) in screen heights = ${sizeA.toFixed(5)} vs ${sizeB.toFixed(5)}; ${how}`);
+  out.put(
+    'flare.shape-size-change',
+    Math.abs(sizeA - sizeB) / sizeA,
+    'relative change',
+    'Measured',
+    `|s(A) - s(B)| / s(A), s = sqrt(major moment) in screen heights = ${sizeA.toFixed(5)} vs ${sizeB.toFixed(5)}; ${how}`,
+  );
   const cosine = fieldCos(o.sun, o.forward);
   const expected = pupilAxisRatio(cosine);
-  out.put('derived.flare-pupil-axis-ratio', expected, 'ratio', 'Derived', `radialRadius / tangentRadius = max(fieldCos, 0.34), fieldCos = clamp(dot(built sun, built forward), 0, 1) = ${cosine.toFixed(5)}`);
-  out.put('flare.shape-axis-ratio-error', Math.abs(blobA.axisRatio - expected), 'ratio', 'Measured', `|measured axis ratio at FOV A (${blobA.axisRatio.toFixed(4)}) - Derived max(fieldCos, 0.34) (${expected.toFixed(4)})|; ${how}`);
+  out.put(
+    'derived.flare-pupil-axis-ratio',
+    expected,
+    'ratio',
+    'Derived',
+    `radialRadius / tangentRadius = max(fieldCos, 0.34), fieldCos = clamp(dot(built sun, built forward), 0, 1) = ${cosine.toFixed(5)}`,
+  );
+  out.put(
+    'flare.shape-axis-ratio-error',
+    Math.abs(blobA.axisRatio - expected),
+    'ratio',
+    'Measured',
+    `|measured axis ratio at FOV A (${blobA.axisRatio.toFixed(4)}) - Derived max(fieldCos, 0.34) (${expected.toFixed(4)})|; ${how}`,
+  );
 }
 
 /** HDR emitter extraction and visibility, from the raw HDR plate and the flare-on-black views. */
@@ -143,8 +206,20 @@ function emitterMetrics(inputs: MetricInputs, out: MetricSet): void {
         leak = Math.max(leak, m[i]!);
       }
     }
-    out.put('flare.plate-peak-luma', peak, 'linear luminance', 'Measured', `max Rec. 709 luminance of the raw HDR plate readback (bloom off), ${inputs.adapter}`);
-    out.put('flare.hot-mask-below-gate-max', leak, 'hot', 'Measured', `max of the highlight-extraction mask over the ${below} plate pixels with luminance < ${GATE_LOW} (sky, ground, snow), ${inputs.adapter}`);
+    out.put(
+      'flare.plate-peak-luma',
+      peak,
+      'linear luminance',
+      'Measured',
+      `max Rec. 709 luminance of the raw HDR plate readback (bloom off), ${inputs.adapter}`,
+    );
+    out.put(
+      'flare.hot-mask-below-gate-max',
+      leak,
+      'hot',
+      'Measured',
+      `max of the highlight-extraction mask over the ${below} plate pixels with luminance < ${GATE_LOW} (sky, ground, snow), ${inputs.adapter}`,
+    );
     hotCurveMetrics(inputs, out, l, m);
     gradingMetrics(inputs, out, plate);
   }
@@ -153,7 +228,13 @@ function emitterMetrics(inputs: MetricInputs, out: MetricSet): void {
     const l = lumaOf(behind);
     let max = 0;
     for (const v of l) max = Math.max(max, Number.isFinite(v) ? v : Infinity);
-    out.put('flare.behind-camera-max-luma', max, 'linear luminance', 'Measured', `max luminance of the flare contribution on black with the source direction negated (behind the camera, mirrored into the frame by projection), ${inputs.adapter}`);
+    out.put(
+      'flare.behind-camera-max-luma',
+      max,
+      'linear luminance',
+      'Measured',
+      `max luminance of the flare contribution on black with the source direction negated (behind the camera, mirrored into the frame by projection), ${inputs.adapter}`,
+    );
   }
 }
 
@@ -178,7 +259,13 @@ function hotCurveMetrics(inputs: MetricInputs, out: MetricSet, plateLuma: Float6
   }
   // Without an extracted pixel the curve would be checked at zero only.
   if (!above) return out.missing('flare.hot-curve-error', `no plate pixel reaches the top of the ${low}-${high} gate`);
-  out.put('flare.hot-curve-error', worst, 'relative', 'Measured', `max |hot mask - smoothstep(${low}, ${high}, L) (clamp(L / ${scale}, 0, ${cap}) + ${offset})| / max(1, hot) over every plate pixel (${ramp} inside the ramp, ${above} above it), L the Rec. 709 luminance of the raw plate readback, ${inputs.adapter}`);
+  out.put(
+    'flare.hot-curve-error',
+    worst,
+    'relative',
+    'Measured',
+    `max |hot mask - smoothstep(${low}, ${high}, L) (clamp(L / ${scale}, 0, ${cap}) + ${offset})| / max(1, hot) over every plate pixel (${ramp} inside the ramp, ${above} above it), L the Rec. 709 luminance of the raw plate readback, ${inputs.adapter}`,
+  );
 }
 
 /**
@@ -200,7 +287,14 @@ function gradingMetrics(inputs: MetricInputs, out: MetricSet, plate: DecodedTarg
   for (let y = 1; y < h - 1; y++) {
     for (let x = 1; x < w - 1; x++) {
       const rgb = [0, 1, 2].map((ch) => at(x, y, ch));
-      const smooth = [0, 1, 2].every((ch) => [[1, 0], [-1, 0], [0, 1], [0, -1]].every(([dx, dy]) => Math.abs(at(x + dx!, y + dy!, ch) - rgb[ch]!) <= 0.01 * Math.max(rgb[ch]!, 1e-3)));
+      const smooth = [0, 1, 2].every((ch) =>
+        [
+          [1, 0],
+          [-1, 0],
+          [0, 1],
+          [0, -1],
+        ].every(([dx, dy]) => Math.abs(at(x + dx!, y + dy!, ch) - rgb[ch]!) <= 0.01 * Math.max(rgb[ch]!, 1e-3)),
+      );
       if (!smooth) continue;
       const scaled = rgb.map((v) => v * gain!);
       const l = 0.2126 * scaled[0]! + 0.7152 * scaled[1]! + 0.0722 * scaled[2]!;
@@ -212,7 +306,13 @@ function gradingMetrics(inputs: MetricInputs, out: MetricSet, plate: DecodedTarg
     }
   }
   if (!n) return out.missing('flare.plate-grading-error', 'no smooth plate pixel');
-  out.put('flare.plate-grading-error', worst, 'relative', 'Measured', `max relative |graded plate - (${channel.join(', ')}) * mix(luma(c), c, ${saturation}), c = ${gain} * plate| over ${n} smooth plate pixels (edge chromatic offset not resolved), ${inputs.adapter}`);
+  out.put(
+    'flare.plate-grading-error',
+    worst,
+    'relative',
+    'Measured',
+    `max relative |graded plate - (${channel.join(', ')}) * mix(luma(c), c, ${saturation}), c = ${gain} * plate| over ${n} smooth plate pixels (edge chromatic offset not resolved), ${inputs.adapter}`,
+  );
 }
 
 /** With the `bloom` feature: bloom is a response to the HDR signals, not the effect's only shape. */
@@ -224,14 +324,27 @@ function bloomMetrics(inputs: MetricInputs, out: MetricSet): void {
   const flare = primaryView(inputs, 'flare-only');
   const final = primaryView(inputs, 'hdr');
   const baseline = primaryView(inputs, 'no-bloom');
-  if (!bloomed || !flare || !final || !baseline) return keys.forEach((k) => out.missing(k, 'bloom, flare-only, hdr or no-bloom readback missing'));
+  if (!bloomed || !flare || !final || !baseline)
+    return keys.forEach((k) => out.missing(k, 'bloom, flare-only, hdr or no-bloom readback missing'));
   const sum = (xs: Float64Array) => xs.reduce((a, b) => a + (Number.isFinite(b) ? b : 0), 0);
   const b = sum(lumaOf(bloomed));
   const f = sum(lumaOf(flare));
-  out.put(keys[0]!, b + f > 0 ? b / (b + f) : NaN, 'fraction', 'Measured', `summed luminance of the gained localized-bloom target / (bloom + the flare signal on black), ${inputs.adapter}`);
+  out.put(
+    keys[0]!,
+    b + f > 0 ? b / (b + f) : NaN,
+    'fraction',
+    'Measured',
+    `summed luminance of the gained localized-bloom target / (bloom + the flare signal on black), ${inputs.adapter}`,
+  );
   const a = lumaOf(final);
   const n = lumaOf(baseline);
   let change = 0;
   for (let i = 0; i < a.length; i++) change = Math.max(change, Math.abs(a[i]! - n[i]!));
-  out.put(keys[1]!, change, 'luminance', 'Measured', `max |luminance(final) - luminance(non-bloom baseline)| over the frame, after the film stage, ${inputs.adapter}`);
+  out.put(
+    keys[1]!,
+    change,
+    'luminance',
+    'Measured',
+    `max |luminance(final) - luminance(non-bloom baseline)| over the frame, after the film stage, ${inputs.adapter}`,
+  );
 }

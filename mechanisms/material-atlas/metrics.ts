@@ -1,6 +1,6 @@
-import { srgbDecode } from '../shared/material-formulas.js';
 import { fact, interior } from '../shared/material-common.js';
-import { primaryView, type MetricInputs, type MetricSet } from '../shared/metric-set.js';
+import { srgbDecode } from '../shared/material-formulas.js';
+import { type MetricInputs, type MetricSet, primaryView } from '../shared/metric-set.js';
 import { MATERIAL_ATLAS_FACTS } from './facts.js';
 
 /** Atlas bleed: pixels whose sampled colour is not their own tile's, away from the tile boundaries on screen. */
@@ -8,8 +8,11 @@ export function materialAtlasMetrics(inputs: MetricInputs, out: MetricSet): void
   if (inputs.manifest.graph.kind !== 'material-atlas') return;
   const view = primaryView(inputs, 'atlas-sample');
   const n = fact(inputs, MATERIAL_ATLAS_FACTS.atlasTilesPerSide);
-  if (!view || n === undefined) return out.missing('materials.atlas-bleed-fraction', 'atlas-sample readback or the built tile layout missing');
-  const colours = Array.from({ length: n * n }, (_, t) => ['r', 'g', 'b'].map((c) => srgbDecode((fact(inputs, `built.atlas.tile-${t}.${c}`) ?? NaN) / 255)));
+  if (!view || n === undefined)
+    return out.missing('materials.atlas-bleed-fraction', 'atlas-sample readback or the built tile layout missing');
+  const colours = Array.from({ length: n * n }, (_, t) =>
+    ['r', 'g', 'b'].map((c) => srgbDecode((fact(inputs, `built.atlas.tile-${t}.${c}`) ?? NaN) / 255)),
+  );
   const covered = interior(view);
   let bled = 0;
   let counted = 0;
@@ -29,5 +32,11 @@ export function materialAtlasMetrics(inputs: MetricInputs, out: MetricSet): void
       if (err > 0.02) bled++;
     }
   }
-  out.put('materials.atlas-bleed-fraction', counted ? bled / counted : NaN, 'fraction of pixels', 'Measured', `pixels whose mip-sampled atlas colour differs from their own tile's by more than 0.02 (linear) in any channel, over ${counted} pixels inside the on-screen tiles (max difference ${worst.toFixed(4)}), ${inputs.adapter}`);
+  out.put(
+    'materials.atlas-bleed-fraction',
+    counted ? bled / counted : NaN,
+    'fraction of pixels',
+    'Measured',
+    `pixels whose mip-sampled atlas colour differs from their own tile's by more than 0.02 (linear) in any channel, over ${counted} pixels inside the on-screen tiles (max difference ${worst.toFixed(4)}), ${inputs.adapter}`,
+  );
 }

@@ -16,9 +16,24 @@ export function materialInstancesMetrics(inputs: MetricInputs, out: MetricSet): 
     else out.put(metric, v, unit, 'Measured', `${source}, ${inputs.adapter}`);
   };
   const n = fact(inputs, MATERIAL_INSTANCES_FACTS.instances);
-  from(MATERIAL_INSTANCES_FACTS.casterMaterials, 'materials.instancing.materials', 'materials', `distinct materials over the ${n ?? '?'} instances' scene objects as built`);
-  from(MATERIAL_INSTANCES_FACTS.casterPipelines, 'materials.instancing.pipelines', 'render pipelines', `distinct render pipelines of the casters' render objects after a real render (renderer internals, as renderer.debug reads them)`);
-  from(MATERIAL_INSTANCES_FACTS.casterDrawCalls, 'materials.instancing.draw-calls', 'draw calls', 'renderer.info.render.drawCalls issued by one render of the casters');
+  from(
+    MATERIAL_INSTANCES_FACTS.casterMaterials,
+    'materials.instancing.materials',
+    'materials',
+    `distinct materials over the ${n ?? '?'} instances' scene objects as built`,
+  );
+  from(
+    MATERIAL_INSTANCES_FACTS.casterPipelines,
+    'materials.instancing.pipelines',
+    'render pipelines',
+    `distinct render pipelines of the casters' render objects after a real render (renderer internals, as renderer.debug reads them)`,
+  );
+  from(
+    MATERIAL_INSTANCES_FACTS.casterDrawCalls,
+    'materials.instancing.draw-calls',
+    'draw calls',
+    'renderer.info.render.drawCalls issued by one render of the casters',
+  );
   from(MATERIAL_INSTANCES_FACTS.casterObjects, 'materials.instancing.objects', 'objects', 'scene objects carrying the instances');
 
   const v = views(inputs, ['visible-mask', 'shadow-mask']);
@@ -31,7 +46,19 @@ export function materialInstancesMetrics(inputs: MetricInputs, out: MetricSet): 
   const brightest = maskedMax(shadow, lit).maxChannel;
   const shadowed = thresholdMask(shadow, brightest / 2, true, lit);
   const r = maskIoU(seen, shadowed);
-  out.put(keys[0]!, r.iou, 'IoU', 'Measured', `IoU of the casters' visible coverage (alpha > 0.5 through the shadow camera's projection) and the lit receiver's shadowed pixels (radiance below half its maximum, BasicShadowMap, same projection): ${r.intersection} / ${r.union} pixels, ${inputs.adapter}`);
+  out.put(
+    keys[0]!,
+    r.iou,
+    'IoU',
+    'Measured',
+    `IoU of the casters' visible coverage (alpha > 0.5 through the shadow camera's projection) and the lit receiver's shadowed pixels (radiance below half its maximum, BasicShadowMap, same projection): ${r.intersection} / ${r.union} pixels, ${inputs.adapter}`,
+  );
   const pixels = visible.width * visible.height;
-  out.put(keys[1]!, seen.reduce((s, x) => s + x, 0) / pixels, 'fraction of pixels', 'Measured', `visible caster coverage after per-instance dissolve, ${inputs.adapter}`);
+  out.put(
+    keys[1]!,
+    seen.reduce((s, x) => s + x, 0) / pixels,
+    'fraction of pixels',
+    'Measured',
+    `visible caster coverage after per-instance dissolve, ${inputs.adapter}`,
+  );
 }

@@ -1,9 +1,9 @@
-import { materialSamples } from '../shared/wgsl-ledger.js';
-import { fact, interior, views } from '../shared/material-common.js';
 import type { DecodedTarget } from '../shared/decoded-target.js';
-import type { MetricInputs, MetricSet } from '../shared/metric-set.js';
-import { MATERIAL_LEDGER_FACTS } from './facts.js';
 import { BUILT_FACTS } from '../shared/facts.js';
+import { fact, interior, views } from '../shared/material-common.js';
+import type { MetricInputs, MetricSet } from '../shared/metric-set.js';
+import { materialSamples } from '../shared/wgsl-ledger.js';
+import { MATERIAL_LEDGER_FACTS } from './facts.js';
 
 /**
  * The sample and binding ledger: the declared material samples (projections x lookups x taps,
@@ -18,19 +18,48 @@ export function materialLedgerMetrics(inputs: MetricInputs, out: MetricSet): voi
   const counted = fact(inputs, 'built.wgsl.fragment-material-sample-ops');
   const total = fact(inputs, MATERIAL_LEDGER_FACTS.wgslFragmentSampleOps);
   let derived: number | undefined;
-  if (projections === undefined || lookups === undefined || taps === undefined) out.missing('derived.material-texture-samples', 'the page did not report the declared ledger');
+  if (projections === undefined || lookups === undefined || taps === undefined)
+    out.missing('derived.material-texture-samples', 'the page did not report the declared ledger');
   else {
     derived = materialSamples([{ projections, lookups, taps }]);
-    out.put('derived.material-texture-samples', derived, 'samples per fragment', 'Derived', `seed S_material = projectionCount x textureLookups x manualTaps = ${projections} x ${lookups} x ${taps} (declared: colour + data${lookups > 2 ? ' + normal' : ''} textures, triplanar)`);
+    out.put(
+      'derived.material-texture-samples',
+      derived,
+      'samples per fragment',
+      'Derived',
+      `seed S_material = projectionCount x textureLookups x manualTaps = ${projections} x ${lookups} x ${taps} (declared: colour + data${lookups > 2 ? ' + normal' : ''} textures, triplanar)`,
+    );
   }
-  const wgsl = 'counted (each call site once) in the fragment WGSL three generated for the material, read from its render object after a real render';
-  if (counted === undefined || total === undefined) out.missing('materials.wgsl.fragment-texture-samples', 'the page did not count the generated WGSL (no render happened)');
+  const wgsl =
+    'counted (each call site once) in the fragment WGSL three generated for the material, read from its render object after a real render';
+  if (counted === undefined || total === undefined)
+    out.missing('materials.wgsl.fragment-texture-samples', 'the page did not count the generated WGSL (no render happened)');
   else {
-    out.put('materials.wgsl.fragment-texture-samples', counted, 'sample operations', 'Measured', `textureSample*/textureGather*/textureLoad on the material's own texture bindings, ${wgsl}, ${inputs.adapter}`);
-    out.put('materials.wgsl.fragment-renderer-texture-samples', total - counted, 'sample operations', 'Measured', `sample operations on textures the renderer binds into the same pipeline (r185 lighting's DFG LUT), ${wgsl}, ${inputs.adapter}`);
+    out.put(
+      'materials.wgsl.fragment-texture-samples',
+      counted,
+      'sample operations',
+      'Measured',
+      `textureSample*/textureGather*/textureLoad on the material's own texture bindings, ${wgsl}, ${inputs.adapter}`,
+    );
+    out.put(
+      'materials.wgsl.fragment-renderer-texture-samples',
+      total - counted,
+      'sample operations',
+      'Measured',
+      `sample operations on textures the renderer binds into the same pipeline (r185 lighting's DFG LUT), ${wgsl}, ${inputs.adapter}`,
+    );
   }
-  if (derived === undefined || counted === undefined) out.missing('materials.wgsl.sample-ledger-mismatch', 'declared or counted samples missing');
-  else out.put('materials.wgsl.sample-ledger-mismatch', counted - derived, 'sample operations', 'Measured', `WGSL sample operations ${counted} minus the declared ledger ${derived}`);
+  if (derived === undefined || counted === undefined)
+    out.missing('materials.wgsl.sample-ledger-mismatch', 'declared or counted samples missing');
+  else
+    out.put(
+      'materials.wgsl.sample-ledger-mismatch',
+      counted - derived,
+      'sample operations',
+      'Measured',
+      `WGSL sample operations ${counted} minus the declared ledger ${derived}`,
+    );
 
   for (const [what, limitKey] of [
     ['sampled-textures', BUILT_FACTS.limitMaxSampledTexturesPerShaderStage],
@@ -44,15 +73,34 @@ export function materialLedgerMetrics(inputs: MetricInputs, out: MetricSet): voi
       out.missing(key, `fragment ${what} or the device limit not reported`);
       continue;
     }
-    out.put(`materials.wgsl.fragment-${what}`, used, 'bindings', 'Measured', `${what} bindings declared in the material's fragment WGSL (renderer and scene bindings included), ${inputs.adapter}`);
-    out.put(key, limit - used, 'bindings', 'Measured', `device.limits ${limitKey.replace('built.limit.', '')} ${limit} minus the ${used} declared in the fragment stage, ${inputs.adapter}`);
+    out.put(
+      `materials.wgsl.fragment-${what}`,
+      used,
+      'bindings',
+      'Measured',
+      `${what} bindings declared in the material's fragment WGSL (renderer and scene bindings included), ${inputs.adapter}`,
+    );
+    out.put(
+      key,
+      limit - used,
+      'bindings',
+      'Measured',
+      `device.limits ${limitKey.replace('built.limit.', '')} ${limit} minus the ${used} declared in the fragment stage, ${inputs.adapter}`,
+    );
   }
   materialAllowance(inputs, out);
   triplanarMetrics(inputs, out);
 
   const uv = fact(inputs, MATERIAL_LEDGER_FACTS.geometryHasUv);
   if (uv === undefined) out.missing('materials.triplanar-geometry-has-uv', 'not reported');
-  else out.put('materials.triplanar-geometry-has-uv', uv, 'boolean', 'Measured', 'whether the triplanar body as built carries a uv attribute (triplanar only where a workload is UV-less)');
+  else
+    out.put(
+      'materials.triplanar-geometry-has-uv',
+      uv,
+      'boolean',
+      'Measured',
+      'whether the triplanar body as built carries a uv attribute (triplanar only where a workload is UV-less)',
+    );
 }
 
 /**
@@ -65,10 +113,23 @@ function materialAllowance(inputs: MetricInputs, out: MetricSet): void {
   const device = fact(inputs, BUILT_FACTS.limitMaxSampledTexturesPerShaderStage);
   const all = fact(inputs, 'built.wgsl.fragment-sampled-textures');
   const own = fact(inputs, 'built.wgsl.fragment-material-sampled-textures');
-  if (device === undefined || all === undefined || own === undefined) return keys.forEach((k) => out.missing(k, 'the device limit or the fragment WGSL binding counts were not reported'));
+  if (device === undefined || all === undefined || own === undefined)
+    return keys.forEach((k) => out.missing(k, 'the device limit or the fragment WGSL binding counts were not reported'));
   const allowance = device - (all - own);
-  out.put(keys[0]!, allowance, 'bindings', 'Derived', `B_material = B_device ${device} - (B_renderer + B_scene_shared) ${all - own}: sampled-texture bindings of the fragment WGSL that are not the material's own, ${inputs.adapter}`);
-  out.put(keys[1]!, own - allowance, 'bindings', 'Measured', `the material's own ${own} sampled-texture bindings in its fragment WGSL minus B_material ${allowance}, ${inputs.adapter}`);
+  out.put(
+    keys[0]!,
+    allowance,
+    'bindings',
+    'Derived',
+    `B_material = B_device ${device} - (B_renderer + B_scene_shared) ${all - own}: sampled-texture bindings of the fragment WGSL that are not the material's own, ${inputs.adapter}`,
+  );
+  out.put(
+    keys[1]!,
+    own - allowance,
+    'bindings',
+    'Measured',
+    `the material's own ${own} sampled-texture bindings in its fragment WGSL minus B_material ${allowance}, ${inputs.adapter}`,
+  );
 }
 
 /**
@@ -97,6 +158,18 @@ function triplanarMetrics(inputs: MetricInputs, out: MetricSet): void {
     }
     pixels++;
   }
-  out.put(keys[0]!, pixels ? weightError : NaN, 'weight', 'Measured', `max |blend-weight readback - Derived |n_i|^${g.sharpness} / sum_j |n_j|^${g.sharpness}| from the object-normal readback, over ${pixels} covered pixels, ${inputs.adapter}`);
-  out.put(keys[1]!, pixels ? difference : NaN, 'linear colour', 'Measured', `max channel |own triplanar colour at k = 1 - r185 triplanarTexture() colour| on the same texture, coordinates and scale, over ${pixels} covered pixels, ${inputs.adapter}`);
+  out.put(
+    keys[0]!,
+    pixels ? weightError : NaN,
+    'weight',
+    'Measured',
+    `max |blend-weight readback - Derived |n_i|^${g.sharpness} / sum_j |n_j|^${g.sharpness}| from the object-normal readback, over ${pixels} covered pixels, ${inputs.adapter}`,
+  );
+  out.put(
+    keys[1]!,
+    pixels ? difference : NaN,
+    'linear colour',
+    'Measured',
+    `max channel |own triplanar colour at k = 1 - r185 triplanarTexture() colour| on the same texture, coordinates and scale, over ${pixels} covered pixels, ${inputs.adapter}`,
+  );
 }

@@ -1,16 +1,21 @@
-import { fresnelF0 } from '../shared/formulas.js';
-import { detailBands, halfSpacing, IDENTITY_HEIGHT_WEIGHT, lavaEmission, transferredVariance } from '../shared/material-formulas.js';
 import { maskedMax, pairedChange, thresholdMask, unitLengthError } from '../../server/image/material-measures.js';
 import { regionMean } from '../../server/image/readback.js';
-import { unpackChannel, type DecodedTarget } from '../shared/decoded-target.js';
-import { attachmentMetrics, interior, views } from '../shared/material-common.js';
-import { primaryFacts, primaryView, type MetricInputs, type MetricSet } from '../shared/metric-set.js';
-import { MATERIAL_PLATE_FACTS } from './facts.js';
+import { type DecodedTarget, unpackChannel } from '../shared/decoded-target.js';
 import { BUILT_FACTS } from '../shared/facts.js';
+import { fresnelF0 } from '../shared/formulas.js';
+import { attachmentMetrics, interior, views } from '../shared/material-common.js';
+import { detailBands, halfSpacing, IDENTITY_HEIGHT_WEIGHT, lavaEmission, transferredVariance } from '../shared/material-formulas.js';
+import { type MetricInputs, type MetricSet, primaryFacts, primaryView } from '../shared/metric-set.js';
+import { MATERIAL_PLATE_FACTS } from './facts.js';
 
 /** The centre quarter of a target: away from plate edges, at normal incidence. */
 function centre(width: number, height: number) {
-  return { x: Math.floor(width / 4), y: Math.floor(height / 4), w: Math.max(1, Math.floor(width / 2)), h: Math.max(1, Math.floor(height / 2)) };
+  return {
+    x: Math.floor(width / 4),
+    y: Math.floor(height / 4),
+    w: Math.max(1, Math.floor(width / 2)),
+    h: Math.max(1, Math.floor(height / 2)),
+  };
 }
 
 function centreLuma(inputs: MetricInputs, name: string): number | undefined {
@@ -24,15 +29,29 @@ function centreLuma(inputs: MetricInputs, name: string): number | undefined {
 export function materialPlateMetrics(inputs: MetricInputs, out: MetricSet): void {
   const ior = primaryFacts(inputs)[BUILT_FACTS.dielectricProbeIor];
   if (ior === undefined) out.missing('derived.dielectric-f0', 'the page did not report the built probe ior');
-  else out.put('derived.dielectric-f0', fresnelF0(ior), 'reflectance', 'Derived', `((n2 - 1)/(n2 + 1))^2 with the built material's ior ${ior}`);
+  else
+    out.put(
+      'derived.dielectric-f0',
+      fresnelF0(ior),
+      'reflectance',
+      'Derived',
+      `((n2 - 1)/(n2 + 1))^2 with the built material's ior ${ior}`,
+    );
 
   const d = centreLuma(inputs, 'f0-dielectric');
   const black = centreLuma(inputs, 'f0-conductor-black');
   const white = centreLuma(inputs, 'f0-conductor-white');
   if (d === undefined || black === undefined || white === undefined) out.missing('materials.measured-f0', 'probe readbacks missing');
-  else if (white - black <= 1e-6) out.missing('materials.measured-f0', `white and black conductor probes do not differ (${white} vs ${black}): no reflection to measure`);
+  else if (white - black <= 1e-6)
+    out.missing('materials.measured-f0', `white and black conductor probes do not differ (${white} vs ${black}): no reflection to measure`);
   else {
-    out.put('materials.measured-f0', (d - black) / (white - black), 'reflectance', 'Measured', `(L_dielectric - L_black) / (L_white - L_black), centre-quarter luminance of mirror plates at normal incidence under uniform radiance, ${inputs.adapter}`);
+    out.put(
+      'materials.measured-f0',
+      (d - black) / (white - black),
+      'reflectance',
+      'Measured',
+      `(L_dielectric - L_black) / (L_white - L_black), centre-quarter luminance of mirror plates at normal incidence under uniform radiance, ${inputs.adapter}`,
+    );
   }
 
   derivativeMetrics(inputs, out);
@@ -68,7 +87,13 @@ function stylizeMetrics(inputs: MetricInputs, out: MetricSet): void {
         }
       }
     }
-    out.put('materials.off-palette-fraction', covered ? off / covered : NaN, 'fraction of covered pixels', 'Measured', `base-colour readback pixels with a channel farther than 2e-3 from the ${g.paletteLevels}-level palette, over ${covered} covered pixels, ${inputs.adapter}`);
+    out.put(
+      'materials.off-palette-fraction',
+      covered ? off / covered : NaN,
+      'fraction of covered pixels',
+      'Measured',
+      `base-colour readback pixels with a channel farther than 2e-3 from the ${g.paletteLevels}-level palette, over ${covered} covered pixels, ${inputs.adapter}`,
+    );
   }
   const baseline = inputs.manifest.comparison?.baseline.name;
   if (!baseline) return;
@@ -79,7 +104,13 @@ function stylizeMetrics(inputs: MetricInputs, out: MetricSet): void {
     if (!a || !b) return out.missing('materials.stylize-slot-change', `${view} readback of ${baseline} or ${inputs.primary} missing`);
     for (let i = 0; i < a.data.length; i++) if (i % 4 !== 3) change = Math.max(change, Math.abs(a.data[i]! - b.data[i]!));
   }
-  out.put('materials.stylize-slot-change', change, 'slot value', 'Measured', `max |stylized - unstylized (${baseline})| over the metalness, roughness (before/after AA) and normal readbacks of the same plate, ${inputs.adapter}`);
+  out.put(
+    'materials.stylize-slot-change',
+    change,
+    'slot value',
+    'Measured',
+    `max |stylized - unstylized (${baseline})| over the metalness, roughness (before/after AA) and normal readbacks of the same plate, ${inputs.adapter}`,
+  );
 }
 
 /** Derivative normals and AA need uniform control flow: where the generated fragment WGSL puts them. */
@@ -88,25 +119,51 @@ function derivativeMetrics(inputs: MetricInputs, out: MetricSet): void {
   const total = facts[MATERIAL_PLATE_FACTS.wgslFragmentDerivativeOps];
   const branched = facts[MATERIAL_PLATE_FACTS.wgslFragmentDerivativesInControlFlow];
   if (total === undefined || branched === undefined) {
-    for (const k of ['materials.wgsl.derivative-ops', 'materials.wgsl.derivatives-in-control-flow']) out.missing(k, `the page read no fragment WGSL for arm ${inputs.primary} (a post pipeline draws it)`);
+    for (const k of ['materials.wgsl.derivative-ops', 'materials.wgsl.derivatives-in-control-flow'])
+      out.missing(k, `the page read no fragment WGSL for arm ${inputs.primary} (a post pipeline draws it)`);
     return;
   }
   const src = `the fragment WGSL three generated for the plate material of arm ${inputs.primary}, read after its first render`;
-  out.put('materials.wgsl.derivative-ops', total, 'call sites', 'Measured', `dpdx/dpdy/fwidth and implicit-derivative textureSample call sites in ${src}`);
-  out.put('materials.wgsl.derivatives-in-control-flow', branched, 'call sites', 'Measured', `of those, the call sites inside an if/else/switch/loop body in ${src}`);
+  out.put(
+    'materials.wgsl.derivative-ops',
+    total,
+    'call sites',
+    'Measured',
+    `dpdx/dpdy/fwidth and implicit-derivative textureSample call sites in ${src}`,
+  );
+  out.put(
+    'materials.wgsl.derivatives-in-control-flow',
+    branched,
+    'call sites',
+    'Measured',
+    `of those, the call sites inside an if/else/switch/loop body in ${src}`,
+  );
 }
 
 function metalnessMetrics(inputs: MetricInputs, out: MetricSet): void {
   const slots = primaryView(inputs, 'slots');
   if (!slots) {
-    for (const k of ['materials.metalness-interior-mixture-fraction', 'materials.metalness-boundary-fraction']) out.missing(k, `readback of ${inputs.primary}.slots (metalness channel) missing`);
+    for (const k of ['materials.metalness-interior-mixture-fraction', 'materials.metalness-boundary-fraction'])
+      out.missing(k, `readback of ${inputs.primary}.slots (metalness channel) missing`);
     return;
   }
   const m = unpackChannel(slots, 0, 'metalness');
   const { interior, boundary, covered } = classifyMetalness(m.data, m.width, m.height, m.channels);
   const src = `metalness property of the lit material (MRT channel view), pixels farther than 1e-3 from 0 and 1, ${inputs.adapter}`;
-  out.put('materials.metalness-interior-mixture-fraction', covered ? interior / covered : NaN, 'fraction of covered pixels', 'Measured', `${src}, not on a filtered identity boundary`);
-  out.put('materials.metalness-boundary-fraction', covered ? boundary / covered : NaN, 'fraction of covered pixels', 'Measured', `${src}, on a filtered identity boundary (3x3 range >= 0.25)`);
+  out.put(
+    'materials.metalness-interior-mixture-fraction',
+    covered ? interior / covered : NaN,
+    'fraction of covered pixels',
+    'Measured',
+    `${src}, not on a filtered identity boundary`,
+  );
+  out.put(
+    'materials.metalness-boundary-fraction',
+    covered ? boundary / covered : NaN,
+    'fraction of covered pixels',
+    'Measured',
+    `${src}, on a filtered identity boundary (3x3 range >= 0.25)`,
+  );
 }
 
 /** Covered pixels of a normal view must be unit length (mean and max of | |n| - 1 |). */
@@ -139,7 +196,13 @@ function specularAAMetrics(inputs: MetricInputs, out: MetricSet): void {
   else {
     const [before, after] = [unpackChannel(control, 0, 'aa-control-before'), unpackChannel(control, 1, 'aa-control-after')];
     const c = pairedChange(before, after, interior(after));
-    out.put('materials.aa-control-max-change', c.maxAbsChange, 'roughness', 'Measured', `max |after - before| of the AA on a sphere with zero material height (geometric normal varies, material detail none) over ${c.pixels} covered pixels, ${inputs.adapter}`);
+    out.put(
+      'materials.aa-control-max-change',
+      c.maxAbsChange,
+      'roughness',
+      'Measured',
+      `max |after - before| of the AA on a sphere with zero material height (geometric normal varies, material detail none) over ${c.pixels} covered pixels, ${inputs.adapter}`,
+    );
   }
 }
 
@@ -160,7 +223,8 @@ function footprintAAMetrics(inputs: MetricInputs, out: MetricSet): void {
   if (g.kind !== 'material-plate') return;
   const v = views(inputs, ['footprint', 'slots']);
   if (typeof v === 'string') return FOOTPRINT_METRICS.forEach((k) => out.missing(k, v));
-  if (g.identities.length !== 1) return FOOTPRINT_METRICS.forEach((k) => out.missing(k, 'the per-pixel formula needs a one-identity plate (one height weight)'));
+  if (g.identities.length !== 1)
+    return FOOTPRINT_METRICS.forEach((k) => out.missing(k, 'the per-pixel formula needs a one-identity plate (one height weight)'));
   const [footprint, slots] = v as [DecodedTarget, DecodedTarget];
   const bands = detailBands(g.detailBands, g.heightScaleMeters, g.textureScaleMeters);
   const weight = IDENTITY_HEIGHT_WEIGHT[g.identities[0]!];
@@ -186,9 +250,27 @@ function footprintAAMetrics(inputs: MetricInputs, out: MetricSet): void {
     pixels++;
   }
   const src = `${g.detailBands} bands (Authored spectrum, height weight ${weight}, calibration ${g.aaCalibration}) over ${pixels} covered pixels, ${inputs.adapter}`;
-  out.put(FOOTPRINT_METRICS[0]!, pixels ? bandError : NaN, 'slope variance', 'Measured', `max |variance-view readback - Derived sum_j (2 pi A_j f_j)^2/2 (1 - w_j^2)| with w_j from the footprint readback, ${src}`);
-  out.put(FOOTPRINT_METRICS[1]!, pixels ? alphaError : NaN, 'alpha', 'Measured', `max |after-AA roughness^2 - min(before-AA roughness^2 + Derived v, 1)| of the lit roughness slot, ${src}`);
-  out.put(FOOTPRINT_METRICS[2]!, varied ? widened / varied : NaN, 'fraction', 'Measured', `of the ${varied} pixels whose Derived removed variance exceeds ${WIDENED_VARIANCE}, the share whose roughness after AA exceeds before, ${src}`);
+  out.put(
+    FOOTPRINT_METRICS[0]!,
+    pixels ? bandError : NaN,
+    'slope variance',
+    'Measured',
+    `max |variance-view readback - Derived sum_j (2 pi A_j f_j)^2/2 (1 - w_j^2)| with w_j from the footprint readback, ${src}`,
+  );
+  out.put(
+    FOOTPRINT_METRICS[1]!,
+    pixels ? alphaError : NaN,
+    'alpha',
+    'Measured',
+    `max |after-AA roughness^2 - min(before-AA roughness^2 + Derived v, 1)| of the lit roughness slot, ${src}`,
+  );
+  out.put(
+    FOOTPRINT_METRICS[2]!,
+    varied ? widened / varied : NaN,
+    'fraction',
+    'Measured',
+    `of the ${varied} pixels whose Derived removed variance exceeds ${WIDENED_VARIANCE}, the share whose roughness after AA exceeds before, ${src}`,
+  );
 }
 
 /** Raw emission in scene-linear HDR: peak above 1, none outside the molten mask; the HDR frame unclipped. */
@@ -196,7 +278,8 @@ function emissionMetrics(inputs: MetricInputs, out: MetricSet): void {
   const v = views(inputs, ['emission', 'molten-mask', 'hdr']);
   if (typeof v === 'string') {
     if (inputs.manifest.graph.kind === 'material-plate' && inputs.manifest.graph.identities.includes('lava')) {
-      for (const k of ['materials.emission-max-channel', 'materials.emission-outside-molten-max', 'materials.hdr-max-channel']) out.missing(k, v);
+      for (const k of ['materials.emission-max-channel', 'materials.emission-outside-molten-max', 'materials.hdr-max-channel'])
+        out.missing(k, v);
     }
     return;
   }
@@ -204,10 +287,28 @@ function emissionMetrics(inputs: MetricInputs, out: MetricSet): void {
   const covered = interior(emission);
   const all = maskedMax(emission, covered);
   const outside = maskedMax(emission, thresholdMask(molten, 1e-3, true, covered));
-  out.put('materials.emission-max-channel', all.maxChannel, 'scene-linear radiance', 'Measured', `max RGB of the emissive property read back linear (raw-emission MRT view) over ${all.pixels} pixels, ${inputs.adapter}`);
-  out.put('materials.emission-outside-molten-max', outside.pixels ? outside.maxChannel : 0, 'scene-linear radiance', 'Measured', `max RGB emission over the ${outside.pixels} covered pixels whose molten mask is < 1e-3, ${inputs.adapter}`);
+  out.put(
+    'materials.emission-max-channel',
+    all.maxChannel,
+    'scene-linear radiance',
+    'Measured',
+    `max RGB of the emissive property read back linear (raw-emission MRT view) over ${all.pixels} pixels, ${inputs.adapter}`,
+  );
+  out.put(
+    'materials.emission-outside-molten-max',
+    outside.pixels ? outside.maxChannel : 0,
+    'scene-linear radiance',
+    'Measured',
+    `max RGB emission over the ${outside.pixels} covered pixels whose molten mask is < 1e-3, ${inputs.adapter}`,
+  );
   const h = maskedMax(hdr, interior(hdr));
-  out.put('materials.hdr-max-channel', h.maxChannel, 'scene-linear radiance', 'Measured', `max RGB of the linear HDR frame (before any output transform) over ${h.pixels} pixels, ${inputs.adapter}`);
+  out.put(
+    'materials.hdr-max-channel',
+    h.maxChannel,
+    'scene-linear radiance',
+    'Measured',
+    `max RGB of the linear HDR frame (before any output transform) over ${h.pixels} pixels, ${inputs.adapter}`,
+  );
   emissionRampMetrics(inputs, out, emission, molten);
 }
 
@@ -247,7 +348,13 @@ function emissionRampMetrics(inputs: MetricInputs, out: MetricSet, emission: Dec
       pixels++;
     }
   }
-  out.put(key, pixels ? worst : NaN, 'relative radiance', 'Measured', `max per channel distance of the emissive readback outside the Derived scale m Planck(T(m)) over the half-float rounding interval of m (the molten-mask readback), relative to max(Derived, ${RAMP_FLOOR}), over ${pixels} lava pixels, ${inputs.adapter}`);
+  out.put(
+    key,
+    pixels ? worst : NaN,
+    'relative radiance',
+    'Measured',
+    `max per channel distance of the emissive readback outside the Derived scale m Planck(T(m)) over the half-float rounding interval of m (the molten-mask readback), relative to max(Derived, ${RAMP_FLOOR}), over ${pixels} lava pixels, ${inputs.adapter}`,
+  );
 }
 
 /**

@@ -1,10 +1,10 @@
-import { fresnelF0 } from '../shared/formulas.js';
 import { and, erode, maskedMax, maskedMeanRgb, probeRatio } from '../../server/image/material-measures.js';
 import type { DecodedTarget } from '../shared/decoded-target.js';
+import { BUILT_FACTS } from '../shared/facts.js';
+import { fresnelF0 } from '../shared/formulas.js';
 import { fact, interior, views } from '../shared/material-common.js';
 import type { MetricInputs, MetricSet } from '../shared/metric-set.js';
 import { MATERIAL_PROBE_FACTS } from './facts.js';
-import { BUILT_FACTS } from '../shared/facts.js';
 
 const luma = ([r, g, b]: [number, number, number]) => 0.2126 * r + 0.7152 * g + 0.0722 * b;
 
@@ -23,10 +23,20 @@ function sharedMeans(targets: DecodedTarget[]): { means: [number, number, number
  * shared at equal roughness and N.V, so reflectance = (L - L_black)/(L_white - L_black) per channel.
  */
 export function materialProbeMetrics(inputs: MetricInputs, out: MetricSet): void {
-  for (const [id, key] of [['dielectric', BUILT_FACTS.dielectricProbeIor], ['water', MATERIAL_PROBE_FACTS.waterProbeIor]] as const) {
+  for (const [id, key] of [
+    ['dielectric', BUILT_FACTS.dielectricProbeIor],
+    ['water', MATERIAL_PROBE_FACTS.waterProbeIor],
+  ] as const) {
     const ior = fact(inputs, key);
     if (ior === undefined) out.missing(`derived.f0.${id}`, `the page did not report ${key}`);
-    else out.put(`derived.f0.${id}`, fresnelF0(ior), 'reflectance', 'Derived', `((n2 - 1)/(n2 + 1))^2 with the built ${id} probe's ior ${ior}`);
+    else
+      out.put(
+        `derived.f0.${id}`,
+        fresnelF0(ior),
+        'reflectance',
+        'Derived',
+        `((n2 - 1)/(n2 + 1))^2 with the built ${id} probe's ior ${ior}`,
+      );
   }
   const at = (prefix: string) => `${inputs.adapter}, ${prefix}`;
   const angle = fact(inputs, MATERIAL_PROBE_FACTS.viewAngleDeg) ?? 0;
@@ -37,7 +47,13 @@ export function materialProbeMetrics(inputs: MetricInputs, out: MetricSet): void
     if (typeof v === 'string') return out.missing(key, v);
     const { means, pixels } = sharedMeans(v);
     const [l, b, w] = means.map(luma) as [number, number, number];
-    out.put(key, probeRatio(l, b, w), 'reflectance', 'Measured', `(L_${name} - L_black) / (L_white - L_black), luminance over ${pixels} shared interior pixels of mirror-probe plates under uniform radiance at ${angle} deg from normal incidence, ${at('roughness as built')}`);
+    out.put(
+      key,
+      probeRatio(l, b, w),
+      'reflectance',
+      'Measured',
+      `(L_${name} - L_black) / (L_white - L_black), luminance over ${pixels} shared interior pixels of mirror-probe plates under uniform radiance at ${angle} deg from normal incidence, ${at('roughness as built')}`,
+    );
   };
   measured('dielectric', 'f0-dielectric');
   measured('water', 'f0-water');
@@ -50,7 +66,13 @@ export function materialProbeMetrics(inputs: MetricInputs, out: MetricSet): void
     if (typeof v === 'string') return out.missing(key, v);
     const { means, pixels } = sharedMeans(v);
     const [cc, water] = means.map(luma) as [number, number];
-    out.put(key, water > 0 ? (cc - water) / water : NaN, 'relative radiance', 'Measured', `(L_clearcoat - L_water) / L_water over ${pixels} shared pixels, ${where === 'grazing' ? `grazing view ${fact(inputs, MATERIAL_PROBE_FACTS.grazingViewDeg) ?? '?'} deg` : `${angle} deg`}: clearcoat-as-wetness overstates the film's reflection, ${inputs.adapter}`);
+    out.put(
+      key,
+      water > 0 ? (cc - water) / water : NaN,
+      'relative radiance',
+      'Measured',
+      `(L_clearcoat - L_water) / L_water over ${pixels} shared pixels, ${where === 'grazing' ? `grazing view ${fact(inputs, MATERIAL_PROBE_FACTS.grazingViewDeg) ?? '?'} deg` : `${angle} deg`}: clearcoat-as-wetness overstates the film's reflection, ${inputs.adapter}`,
+    );
   };
   film('normal', 'f0-');
   film('grazing', 'grazing-');
@@ -69,9 +91,23 @@ function conductorMetrics(inputs: MetricInputs, out: MetricSet): void {
   const { means, pixels } = sharedMeans(v);
   const [gold, black, white] = means;
   const measured = [0, 1, 2].map((c) => probeRatio(gold![c]!, black![c]!, white![c]!));
-  measured.forEach((m, c) => out.put(`materials.conductor-gold.${'rgb'[c]}`, m, 'reflectance', 'Measured', `channel ${'rgb'[c]} of (L_gold - L_black)/(L_white - L_black) over ${pixels} pixels, ${inputs.adapter}`));
+  measured.forEach((m, c) =>
+    out.put(
+      `materials.conductor-gold.${'rgb'[c]}`,
+      m,
+      'reflectance',
+      'Measured',
+      `channel ${'rgb'[c]} of (L_gold - L_black)/(L_white - L_black) over ${pixels} pixels, ${inputs.adapter}`,
+    ),
+  );
   const error = Math.max(...measured.map((m, c) => Math.abs(m - authored[c]!)));
-  out.put(key, error, 'reflectance', 'Measured', `max over RGB of |measured - authored| for the gold conductor bundle (authored ${authored.map((x) => x!.toFixed(3)).join(', ')}), ${inputs.adapter}`);
+  out.put(
+    key,
+    error,
+    'reflectance',
+    'Measured',
+    `max over RGB of |measured - authored| for the gold conductor bundle (authored ${authored.map((x) => x!.toFixed(3)).join(', ')}), ${inputs.adapter}`,
+  );
 }
 
 /** White furnace: albedo-1 spheres under radiance 1 must never return more than 1. */

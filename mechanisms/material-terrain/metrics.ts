@@ -1,10 +1,10 @@
 import { boundaryAgreement, boundaryMap, maskedMax } from '../../server/image/material-measures.js';
-import { waterColumnDepth } from '../shared/material-formulas.js';
 import type { DecodedTarget } from '../shared/decoded-target.js';
 import { fact, interior, views } from '../shared/material-common.js';
+import { waterColumnDepth } from '../shared/material-formulas.js';
 import type { MetricInputs, MetricSet } from '../shared/metric-set.js';
-import { GRASS_MOISTURE_RANGE, TERRAIN_IDENTITIES } from './identities.js';
 import { MATERIAL_TERRAIN_FACTS } from './facts.js';
+import { GRASS_MOISTURE_RANGE, TERRAIN_IDENTITIES } from './identities.js';
 
 /** Per channel: which channels to compare and the jump that counts as a boundary (Authored, below every adjacent identity contrast). */
 const CHANNELS: { view: string; channels: number[]; threshold: number; recall: boolean }[] = [
@@ -35,14 +35,27 @@ export function materialTerrainMetrics(inputs: MetricInputs, out: MetricSet): vo
   const idEdges = boundaryMap(id, [0], 0.5, mask);
   const present = new Set<number>();
   for (let i = 0; i < mask.length; i++) if (mask[i]) present.add(Math.round(id.data[i * id.channels]!));
-  out.put('terrain.identities-present', present.size, 'identities', 'Measured', `distinct semantic ids read back (${[...present].sort().join(', ')}), ${inputs.adapter}`);
+  out.put(
+    'terrain.identities-present',
+    present.size,
+    'identities',
+    'Measured',
+    `distinct semantic ids read back (${[...present].sort().join(', ')}), ${inputs.adapter}`,
+  );
   for (const c of CHANNELS) {
     const t = byName.get(c.view)!;
     const edges = boundaryMap(t, c.channels, c.threshold, mask);
     const a = boundaryAgreement(edges, idEdges, id.width, id.height, RADIUS);
     const src = `${c.view} readback boundary pixels (3x3 range >= ${c.threshold}, Authored) against semantic-id boundaries within ${RADIUS} px: ${a.channelEdges} channel and ${a.referenceEdges} semantic boundary pixels, ${inputs.adapter}`;
     out.put(`terrain.boundary-precision.${c.view}`, a.channelEdges ? a.precision : 1, 'fraction', 'Measured', `fraction of ${src}`);
-    if (c.recall) out.put(`terrain.boundary-recall.${c.view}`, a.recall, 'fraction', 'Measured', `fraction of semantic boundary pixels with a ${c.view} boundary near them, ${src}`);
+    if (c.recall)
+      out.put(
+        `terrain.boundary-recall.${c.view}`,
+        a.recall,
+        'fraction',
+        'Measured',
+        `fraction of semantic boundary pixels with a ${c.view} boundary near them, ${src}`,
+      );
   }
 
   bundleMetrics(inputs, out, id, mask, byName);
@@ -58,10 +71,22 @@ export function materialTerrainMetrics(inputs: MetricInputs, out: MetricSet): vo
     worst = Math.max(worst, Math.abs(d.data[i * d.channels]! - waterColumnDepth(w, e.data[i * e.channels]!)));
     pixels++;
   }
-  out.put('terrain.water-depth-max-error', worst, 'm', 'Measured', `max |water-depth readback - max(${w} - elevation readback, 0)| over ${pixels} pixels (half-float readbacks), field version ${fact(inputs, MATERIAL_TERRAIN_FACTS.fieldVersion) ?? '?'}, ${inputs.adapter}`);
+  out.put(
+    'terrain.water-depth-max-error',
+    worst,
+    'm',
+    'Measured',
+    `max |water-depth readback - max(${w} - elevation readback, 0)| over ${pixels} pixels (half-float readbacks), field version ${fact(inputs, MATERIAL_TERRAIN_FACTS.fieldVersion) ?? '?'}, ${inputs.adapter}`,
+  );
 }
 
-const BUNDLE_METRICS = ['terrain.bundle-colour-max-error', 'terrain.bundle-roughness-max-error', 'terrain.emission-max', 'terrain.blend-alpha-max-error', 'terrain.transition-off-segment-max'];
+const BUNDLE_METRICS = [
+  'terrain.bundle-colour-max-error',
+  'terrain.bundle-roughness-max-error',
+  'terrain.emission-max',
+  'terrain.blend-alpha-max-error',
+  'terrain.transition-off-segment-max',
+];
 /** Pixels this far from any other semantic id lie inside one identity, beyond its filtered transition. */
 const INSIDE_RADIUS = 3;
 
@@ -73,10 +98,11 @@ export function insideIdentity(id: DecodedTarget, covered: Uint8Array, r: number
     for (let x = r; x < width - r; x++) {
       const own = Math.round(id.data[(y * width + x) * channels]!);
       let same = true;
-      for (let dy = -r; dy <= r && same; dy++) for (let dx = -r; dx <= r && same; dx++) {
-        const j = (y + dy) * width + x + dx;
-        same = covered[j] === 1 && Math.round(id.data[j * channels]!) === own;
-      }
+      for (let dy = -r; dy <= r && same; dy++)
+        for (let dx = -r; dx <= r && same; dx++) {
+          const j = (y + dy) * width + x + dx;
+          same = covered[j] === 1 && Math.round(id.data[j * channels]!) === own;
+        }
       if (same) out[y * width + x] = 1;
     }
   }
@@ -99,7 +125,13 @@ export function bundleColourError(colour: readonly number[], bundle: readonly nu
  * its substrate's colour and roughness), and the terrain emits nothing (the water owner, not a
  * cyan seabed, supplies shallow-water transport).
  */
-function bundleMetrics(inputs: MetricInputs, out: MetricSet, id: DecodedTarget, covered: Uint8Array, byName: Map<string, DecodedTarget>): void {
+function bundleMetrics(
+  inputs: MetricInputs,
+  out: MetricSet,
+  id: DecodedTarget,
+  covered: Uint8Array,
+  byName: Map<string, DecodedTarget>,
+): void {
   const inside = insideIdentity(id, covered, INSIDE_RADIUS);
   const colour = byName.get('colour')!;
   const rough = byName.get('roughness')!;
@@ -117,11 +149,29 @@ function bundleMetrics(inputs: MetricInputs, out: MetricSet, id: DecodedTarget, 
     pixels++;
   }
   const src = `over ${pixels} pixels at least ${INSIDE_RADIUS} px inside one semantic id, against the identity's Authored response bundle, ${inputs.adapter}`;
-  out.put('terrain.bundle-colour-max-error', pixels ? colourError : NaN, 'linear colour', 'Measured', `max channel |colour readback - bundle colour| (grass scaled within its moisture range ${GRASS_MOISTURE_RANGE.join('-')}) ${src}`);
-  out.put('terrain.bundle-roughness-max-error', pixels ? roughError : NaN, 'roughness', 'Measured', `max |roughness readback - bundle roughness| ${src}`);
+  out.put(
+    'terrain.bundle-colour-max-error',
+    pixels ? colourError : NaN,
+    'linear colour',
+    'Measured',
+    `max channel |colour readback - bundle colour| (grass scaled within its moisture range ${GRASS_MOISTURE_RANGE.join('-')}) ${src}`,
+  );
+  out.put(
+    'terrain.bundle-roughness-max-error',
+    pixels ? roughError : NaN,
+    'roughness',
+    'Measured',
+    `max |roughness readback - bundle roughness| ${src}`,
+  );
   blendMetrics(inputs, out, id, covered, colour, rough);
   const e = maskedMax(byName.get('emission')!, covered);
-  out.put('terrain.emission-max', e.maxChannel, 'scene-linear radiance', 'Measured', `max RGB of the terrain material's emissive property read back over ${e.pixels} covered pixels, ${inputs.adapter}`);
+  out.put(
+    'terrain.emission-max',
+    e.maxChannel,
+    'scene-linear radiance',
+    'Measured',
+    `max RGB of the terrain material's emissive property read back over ${e.pixels} covered pixels, ${inputs.adapter}`,
+  );
 }
 
 /**
@@ -146,7 +196,14 @@ const SEGMENT_RESIDUAL = 0.002;
  * weight read from the colour readback gives the Derived roughness sqrt(w r_a^2 + (1 - w) r_b^2)
  * that the roughness readback must show. Colour and roughness read the same weights.
  */
-function blendMetrics(inputs: MetricInputs, out: MetricSet, id: DecodedTarget, covered: Uint8Array, colour: DecodedTarget, rough: DecodedTarget): void {
+function blendMetrics(
+  inputs: MetricInputs,
+  out: MetricSet,
+  id: DecodedTarget,
+  covered: Uint8Array,
+  colour: DecodedTarget,
+  rough: DecodedTarget,
+): void {
   const { width, height } = id;
   const idAt = (x: number, y: number) => Math.round(id.data[(y * width + x) * id.channels]!);
   let worst = 0;
@@ -157,10 +214,11 @@ function blendMetrics(inputs: MetricInputs, out: MetricSet, id: DecodedTarget, c
     for (let x = 1; x < width - 1; x++) {
       const ids = new Set<number>();
       let all = true;
-      for (let dy = -1; dy <= 1; dy++) for (let dx = -1; dx <= 1; dx++) {
-        all &&= covered[(y + dy) * width + x + dx] === 1;
-        ids.add(idAt(x + dx, y + dy));
-      }
+      for (let dy = -1; dy <= 1; dy++)
+        for (let dx = -1; dx <= 1; dx++) {
+          all &&= covered[(y + dy) * width + x + dx] === 1;
+          ids.add(idAt(x + dx, y + dy));
+        }
       if (!all || ids.size !== 2 || ids.has(0)) continue;
       const [a, b] = [...ids].map((k) => TERRAIN_IDENTITIES[k]);
       if (!a || !b) continue;
@@ -177,6 +235,18 @@ function blendMetrics(inputs: MetricInputs, out: MetricSet, id: DecodedTarget, c
       pixels++;
     }
   }
-  out.put('terrain.transition-off-segment-max', transitions ? offSegment : NaN, 'linear colour', 'Measured', `max channel distance of the colour readback from the segment between its two bundle colours, over ${transitions} two-identity transition pixels (grass left out, 0.05 <= w <= 0.95): weights that do not sum to 1 leave it, ${inputs.adapter}`);
-  out.put('terrain.blend-alpha-max-error', pixels ? worst : NaN, 'roughness', 'Measured', `max |roughness readback - Derived sqrt(w r_a^2 + (1 - w) r_b^2)| with w read from the colour readback, over ${pixels} two-identity transition pixels (grass left out, colour within ${SEGMENT_RESIDUAL} of the bundle segment, 0.05 <= w <= 0.95), ${inputs.adapter}`);
+  out.put(
+    'terrain.transition-off-segment-max',
+    transitions ? offSegment : NaN,
+    'linear colour',
+    'Measured',
+    `max channel distance of the colour readback from the segment between its two bundle colours, over ${transitions} two-identity transition pixels (grass left out, 0.05 <= w <= 0.95): weights that do not sum to 1 leave it, ${inputs.adapter}`,
+  );
+  out.put(
+    'terrain.blend-alpha-max-error',
+    pixels ? worst : NaN,
+    'roughness',
+    'Measured',
+    `max |roughness readback - Derived sqrt(w r_a^2 + (1 - w) r_b^2)| with w read from the colour readback, over ${pixels} two-identity transition pixels (grass left out, colour within ${SEGMENT_RESIDUAL} of the bundle segment, 0.05 <= w <= 0.95), ${inputs.adapter}`,
+  );
 }

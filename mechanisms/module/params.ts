@@ -13,7 +13,9 @@ export const ModuleGraph = z.strictObject({
   /** The module's entry, relative to the manifest (e.g. `./my-material.ts`). */
   entry: WorkloadPath.refine((p) => /\.(ts|js|mjs|mts)$/.test(p), 'the entry is a .ts, .mts, .js or .mjs file'),
   /** Handed to the module as `context.params`; arms, sweeps and extremes override them by name. */
-  params: z.record(z.string().regex(/^[a-zA-Z][a-zA-Z0-9-]*$/), ParamValue).refine((p) => Object.keys(p).length <= MODULE_LIMITS.maxParams, `at most ${MODULE_LIMITS.maxParams} parameters`).default({}),
+  params: z
+    .record(z.string().regex(/^[a-zA-Z][a-zA-Z0-9-]*$/), ParamValue)
+    .refine((p) => Object.keys(p).length <= MODULE_LIMITS.maxParams, `at most ${MODULE_LIMITS.maxParams} parameters`)
+    .default({}),
 });
 export type ModuleGraph = z.infer<typeof ModuleGraph>;
-

@@ -40,12 +40,18 @@ export interface ShellNoiseConstants {
 }
 
 /** Coarse and fine world-space bands moving along the fall direction; filament = fine^exponent; noise = coarse * mix + filament * mix. */
-export function shellNoise(p: V3, fall: V3, time: number, externalFlow: number, c: ShellNoiseConstants): { coarse: number; fine: number; noise: number } {
+export function shellNoise(
+  p: V3,
+  fall: V3,
+  time: number,
+  externalFlow: number,
+  c: ShellNoiseConstants,
+): { coarse: number; fine: number; noise: number } {
   const flow = time * c.timeSpeed + externalFlow * c.flowSpeed;
   const along = dot(p, fall);
   const coarse = band(along * c.coarseFrequency - flow);
   const fine = band(along * c.fineFrequency - flow);
-  return { coarse, fine, noise: coarse * c.coarseMix + Math.pow(fine, c.filamentExponent) * c.fineMix };
+  return { coarse, fine, noise: coarse * c.coarseMix + fine ** c.filamentExponent * c.fineMix };
 }
 
 export interface WakeProfile {
@@ -64,7 +70,7 @@ export function wakeVertex(w: WakeProfile, i: number, j: number, R: number, L: n
   const t = j / L;
   const theta = (2 * Math.PI * i) / R;
   const turbulence = 1 + Math.sin(theta * 3.3 + t * 8.7) * 0.1 * t;
-  const radius = w.profileRadius * (1 + Math.pow(t, 1.24) * w.expansion);
+  const radius = w.profileRadius * (1 + t ** 1.24 * w.expansion);
   const straight = Math.max(w.profileLength / 2 - w.profileRadius, 0) * (1 + 0.1 * t);
   const cap = Math.cos(theta) >= 0 ? straight : -straight;
   return [(cap + radius * Math.cos(theta)) * turbulence, radius * Math.sin(theta) * turbulence, -w.trailLength * t];
@@ -89,7 +95,8 @@ export const ellipsoidSupport = (radii: V3, d: V3) => Math.hypot(radii[0] * d[0]
  * `heightSegments` against the smooth support value: the nearest vertex is at most half a cell
  * diagonal away in angle, and h scales by its cosine (the ellipsoid is the sphere under a linear map).
  */
-export const tessellatedSupportShortfall = (widthSegments: number, heightSegments: number) => 1 - Math.cos(Math.hypot(Math.PI / widthSegments, Math.PI / (2 * heightSegments)));
+export const tessellatedSupportShortfall = (widthSegments: number, heightSegments: number) =>
+  1 - Math.cos(Math.hypot(Math.PI / widthSegments, Math.PI / (2 * heightSegments)));
 
 /** The seed's colour hierarchy as channel orders of each term's mean colour; returns the terms that break theirs. */
 export function hierarchyViolations(mean: Record<'core' | 'envelope' | 'sheath' | 'shock', V3>): string[] {

@@ -1,9 +1,9 @@
-import { ellipsoidSupport, facingMask, hierarchyViolations, normalize, shellNoise, tessellatedSupportShortfall, wakeFrame, wakeVertex, type V3 } from './derived.js';
-import { sampledVertices, WAKE_LAYERS, type WakeLayer } from './samples.js';
 import { lumaOf } from '../../server/image/bands.js';
 import type { DecodedTarget } from '../shared/decoded-target.js';
-import { is, pipelineViolations, type PipelineRule } from '../shared/pipeline-rules.js';
-import { primaryFacts, primaryView, seedValues, type MetricInputs, type MetricSet } from '../shared/metric-set.js';
+import { type MetricInputs, type MetricSet, primaryFacts, primaryView, seedValues } from '../shared/metric-set.js';
+import { is, type PipelineRule, pipelineViolations } from '../shared/pipeline-rules.js';
+import { ellipsoidSupport, facingMask, hierarchyViolations, normalize, shellNoise, type V3, wakeFrame, wakeVertex } from './derived.js';
+import { sampledVertices, WAKE_LAYERS, type WakeLayer } from './samples.js';
 
 type Facts = Record<string, number>;
 const covered = (t: DecodedTarget, i: number) => t.data[i * t.channels + 3]! > 0.5;
@@ -19,7 +19,7 @@ export function reentryMetrics(inputs: MetricInputs, out: MetricSet): void {
   const f = primaryFacts(inputs);
   const fall = normalize(g.fallDirection);
   compositionMetrics(inputs, out, f);
-  frameMetrics(inputs, out, f, fall);
+  frameMetrics(out, f, fall);
   passMetrics(out, f);
   wakeGeometryMetrics(inputs, out, f);
   shellMetrics(inputs, out, fall, g.timeSeconds, g.externalFlow);
@@ -30,25 +30,46 @@ export function reentryMetrics(inputs: MetricInputs, out: MetricSet): void {
 /** Shell + core + haze + two lobes drawn in the composite; the shell the ship's own vertices, scaled. */
 function compositionMetrics(inputs: MetricInputs, out: MetricSet, f: Facts): void {
   const n = (l: string) => f[`drawn.layers.${l}`] ?? 0;
-  const layers = Math.min(n('shell'), 1) + Math.min(n('core'), 1) + Math.min(n('haze'), 1) + Math.min(n('lobe-left'), 1) + Math.min(n('lobe-right'), 1);
-  out.put('reentry.layers-composed', layers, 'layers', 'Measured', `distinct seed layers among the render objects the composite drew (shell ${n('shell')}, core ${n('core')}, haze ${n('haze')}, lobes ${n('lobe-left')} + ${n('lobe-right')}), ${inputs.adapter}`);
+  const layers =
+    Math.min(n('shell'), 1) + Math.min(n('core'), 1) + Math.min(n('haze'), 1) + Math.min(n('lobe-left'), 1) + Math.min(n('lobe-right'), 1);
+  out.put(
+    'reentry.layers-composed',
+    layers,
+    'layers',
+    'Measured',
+    `distinct seed layers among the render objects the composite drew (shell ${n('shell')}, core ${n('core')}, haze ${n('haze')}, lobes ${n('lobe-left')} + ${n('lobe-right')}), ${inputs.adapter}`,
+  );
 
   const scale = seedValues(inputs, 'shell-scale', 1);
   const shipCols = [0, 1, 2].map((c) => column(f, 'ship', c));
   const shellCols = [0, 1, 2].map((c) => column(f, 'shell', c));
   if (typeof scale === 'string') out.missing('reentry.shell-scale-error', scale);
-  else if (shipCols.some((c) => !c) || shellCols.some((c) => !c)) out.missing('reentry.shell-scale-error', 'the composite drew no ship or no shell');
+  else if (shipCols.some((c) => !c) || shellCols.some((c) => !c))
+    out.missing('reentry.shell-scale-error', 'the composite drew no ship or no shell');
   else {
     const ratios = [0, 1, 2].map((c) => Math.hypot(...shellCols[c]!) / Math.hypot(...shipCols[c]!));
-    out.put('reentry.shell-scale-error', Math.max(...ratios.map((r) => Math.abs(r - scale[0]!))), 'scale', 'Measured', `max |shell axis length / ship axis length - ${scale[0]}| over the drawn meshes' world matrices (ratios ${ratios.map((r) => r.toFixed(6)).join(', ')})`);
+    out.put(
+      'reentry.shell-scale-error',
+      Math.max(...ratios.map((r) => Math.abs(r - scale[0]!))),
+      'scale',
+      'Measured',
+      `max |shell axis length / ship axis length - ${scale[0]}| over the drawn meshes' world matrices (ratios ${ratios.map((r) => r.toFixed(6)).join(', ')})`,
+    );
   }
   const shares = f['drawn.shell.shares-ship-vertices'];
   if (shares === undefined) out.missing('reentry.shell-shares-ship-vertices', 'the composite drew no ship or no shell');
-  else out.put('reentry.shell-shares-ship-vertices', shares, 'flag', 'Measured', 'the drawn shell\'s position buffer equals the drawn ship\'s element by element (1) or not (0)');
+  else
+    out.put(
+      'reentry.shell-shares-ship-vertices',
+      shares,
+      'flag',
+      'Measured',
+      "the drawn shell's position buffer equals the drawn ship's element by element (1) or not (0)",
+    );
 }
 
 /** Wake origin at the hull's support point; the wake frame orthonormal from fall and projected up. */
-function frameMetrics(inputs: MetricInputs, out: MetricSet, f: Facts, fall: V3): void {
+function frameMetrics(out: MetricSet, f: Facts, fall: V3): void {
   const radii = (['x', 'y', 'z'] as const).map((a) => ((f[`drawn.ship.max-${a}`] ?? NaN) - (f[`drawn.ship.min-${a}`] ?? NaN)) / 2) as V3;
   const originAt = [12, 13, 14].map((k) => f[`drawn.core.matrix-${k}`]);
   if (radii.some((r) => !(r > 0)) || originAt.some((v) => v === undefined)) {
@@ -57,8 +78,20 @@ function frameMetrics(inputs: MetricInputs, out: MetricSet, f: Facts, fall: V3):
     const o = originAt as V3;
     const h = ellipsoidSupport(radii, fall);
     const along = o[0] * fall[0] + o[1] * fall[1] + o[2] * fall[2];
-    out.put('reentry.support-shortfall', 1 - along / h, 'relative', 'Measured', `1 - (drawn core origin . fall) / h(fall), h = |diag(radii) fall| = ${h.toFixed(5)} of the drawn hull (half extents ${radii.map((r) => r.toFixed(4)).join(', ')}; the hull is an ellipsoid); origin (${o.map((v) => v.toFixed(4)).join(', ')})`);
-    out.put('reentry.support-off-hull', Math.abs(o.reduce((s, v, i) => s + (v / radii[i]!) ** 2, 0) - 1), 'level', 'Measured', '|sum((origin_i / radius_i)^2) - 1|: zero when the wake origin is a point of the drawn hull');
+    out.put(
+      'reentry.support-shortfall',
+      1 - along / h,
+      'relative',
+      'Measured',
+      `1 - (drawn core origin . fall) / h(fall), h = |diag(radii) fall| = ${h.toFixed(5)} of the drawn hull (half extents ${radii.map((r) => r.toFixed(4)).join(', ')}; the hull is an ellipsoid); origin (${o.map((v) => v.toFixed(4)).join(', ')})`,
+    );
+    out.put(
+      'reentry.support-off-hull',
+      Math.abs(o.reduce((s, v, i) => s + (v / radii[i]!) ** 2, 0) - 1),
+      'level',
+      'Measured',
+      '|sum((origin_i / radius_i)^2) - 1|: zero when the wake origin is a point of the drawn hull',
+    );
   }
   const cols = [0, 1, 2].map((c) => column(f, 'core', c));
   if (cols.some((c) => !c)) {
@@ -68,26 +101,49 @@ function frameMetrics(inputs: MetricInputs, out: MetricSet, f: Facts, fall: V3):
   const want = wakeFrame(fall);
   const axes = [want.right, want.up, want.forward];
   const err = Math.max(...cols.flatMap((c, k) => c!.map((v, r) => Math.abs(v - axes[k]![r]!))));
-  out.put('reentry.wake-frame-error', err, 'unit vector', 'Measured', `max |drawn core basis - (right, up, forward)| with forward = fall (${fall.map((v) => v.toFixed(3)).join(', ')}), up = local up projected off it (local right when nearly parallel), right = up x forward`);
+  out.put(
+    'reentry.wake-frame-error',
+    err,
+    'unit vector',
+    'Measured',
+    `max |drawn core basis - (right, up, forward)| with forward = fall (${fall.map((v) => v.toFixed(3)).join(', ')}), up = local up projected off it (local right when nearly parallel), right = up x forward`,
+  );
 }
 
 /** The GPU pipeline state of every render object the shell and the wakes were drawn with. */
 function passMetrics(out: MetricSet, f: Facts): void {
-  const additive: PipelineRule[] = [['blend-additive', is(1)], ['depth-write', is(0)]];
-  const violations = (layer: string, rules: PipelineRule[]) => pipelineViolations(f, `drawn.${layer}`, f[`drawn.layers.${layer}`] ?? 0, rules)?.map((v) => `${layer} ${v}`);
+  const additive: PipelineRule[] = [
+    ['blend-additive', is(1)],
+    ['depth-write', is(0)],
+  ];
+  const violations = (layer: string, rules: PipelineRule[]) =>
+    pipelineViolations(f, `drawn.${layer}`, f[`drawn.layers.${layer}`] ?? 0, rules)?.map((v) => `${layer} ${v}`);
   const shell = violations('shell', [...additive, ['depth-test', is(1)], ['depth-bias', (v) => v < 0]]);
   if (!shell) out.missing('reentry.shell-pass-violations', 'no pipeline descriptor was recorded for the drawn shell');
   else {
     // Double sided: front and back faces drawn, in one pass or in three's two.
-    const faces = (side: string) => Array.from({ length: f['drawn.layers.shell'] ?? 0 }, (_, k) => f[`drawn.shell.pass-${k}.draws-${side}-faces`]).includes(1);
+    const faces = (side: string) =>
+      Array.from({ length: f['drawn.layers.shell'] ?? 0 }, (_, k) => f[`drawn.shell.pass-${k}.draws-${side}-faces`]).includes(1);
     if (!(faces('front') && faces('back'))) shell.push('shell not double sided');
-    out.put('reentry.shell-pass-violations', shell.length, 'violations', 'Measured', `pipeline descriptors of the ${f['drawn.layers.shell']} render objects of the shell against additive blend, no depth write, depth test on, negative depth bias, and front and back faces drawn${shell.length ? `: ${shell.join(', ')}` : ''}`);
+    out.put(
+      'reentry.shell-pass-violations',
+      shell.length,
+      'violations',
+      'Measured',
+      `pipeline descriptors of the ${f['drawn.layers.shell']} render objects of the shell against additive blend, no depth write, depth test on, negative depth bias, and front and back faces drawn${shell.length ? `: ${shell.join(', ')}` : ''}`,
+    );
   }
   const wakes = WAKE_LAYERS.map((l) => violations(l, [...additive, ['depth-test', is(0)]]));
   if (wakes.some((w) => !w)) out.missing('reentry.wake-pass-violations', 'no pipeline descriptor was recorded for a drawn wake layer');
   else {
     const all = wakes.flat() as string[];
-    out.put('reentry.wake-pass-violations', all.length, 'violations', 'Measured', `pipeline descriptors of every render object of ${WAKE_LAYERS.join(', ')} against additive blend, no depth write, depth test off${all.length ? `: ${all.join(', ')}` : ''}`);
+    out.put(
+      'reentry.wake-pass-violations',
+      all.length,
+      'violations',
+      'Measured',
+      `pipeline descriptors of every render object of ${WAKE_LAYERS.join(', ')} against additive blend, no depth write, depth test off${all.length ? `: ${all.join(', ')}` : ''}`,
+    );
   }
 }
 
@@ -115,17 +171,31 @@ function wakeGeometryMetrics(inputs: MetricInputs, out: MetricSet, f: Facts): vo
   };
   const drawnLayers = WAKE_LAYERS.filter((l) => f[`drawn.${l}.index-count`] !== undefined);
   if (drawnLayers.length < WAKE_LAYERS.length || !(shipLength > 0)) {
-    for (const k of ['reentry.tessellation-mismatches', 'reentry.wake-profile-error']) out.missing(k, `the composite drew ${drawnLayers.length} of the ${WAKE_LAYERS.length} wake layers (or no ship)`);
+    for (const k of ['reentry.tessellation-mismatches', 'reentry.wake-profile-error'])
+      out.missing(k, `the composite drew ${drawnLayers.length} of the ${WAKE_LAYERS.length} wake layers (or no ship)`);
     return;
   }
-  const mismatches = drawnLayers.filter((l) => f[`drawn.${l}.index-count`] !== 6 * spec[l].R * spec[l].L || f[`drawn.${l}.vertex-count`] !== (spec[l].R + 1) * (spec[l].L + 1));
-  out.put('reentry.tessellation-mismatches', mismatches.length, 'layers', 'Measured', `wake layers whose drawn index count differs from 6 R L or vertex count from (R + 1)(L + 1), seed R x L: core ${cR} x ${cL}, haze ${hR} x ${hL}, lobes ${lR} x ${lL}${mismatches.length ? `: ${mismatches.join(', ')}` : ''}`);
+  const mismatches = drawnLayers.filter(
+    (l) => f[`drawn.${l}.index-count`] !== 6 * spec[l].R * spec[l].L || f[`drawn.${l}.vertex-count`] !== (spec[l].R + 1) * (spec[l].L + 1),
+  );
+  out.put(
+    'reentry.tessellation-mismatches',
+    mismatches.length,
+    'layers',
+    'Measured',
+    `wake layers whose drawn index count differs from 6 R L or vertex count from (R + 1)(L + 1), seed R x L: core ${cR} x ${cL}, haze ${hR} x ${hL}, lobes ${lR} x ${lL}${mismatches.length ? `: ${mismatches.join(', ')}` : ''}`,
+  );
 
   let worst = 0;
   let n = 0;
   for (const l of drawnLayers) {
     const s = spec[l];
-    const w = { profileLength: s.length * shipLength, profileRadius: s.radius * shipLength, trailLength: s.trail * shipLength, expansion: expansion! };
+    const w = {
+      profileLength: s.length * shipLength,
+      profileRadius: s.radius * shipLength,
+      trailLength: s.trail * shipLength,
+      expansion: expansion!,
+    };
     for (const [i, j] of sampledVertices(s.R, s.L)) {
       const drawn = (['x', 'y', 'z'] as const).map((a) => f[`drawn.${l}.vertex-${i}-${j}-${a}`]);
       if (drawn.some((v) => v === undefined)) {
@@ -137,7 +207,13 @@ function wakeGeometryMetrics(inputs: MetricInputs, out: MetricSet, f: Facts): vo
       n++;
     }
   }
-  out.put('reentry.wake-profile-error', worst, 'profile radii', 'Measured', `max |drawn vertex - seed capsule profile| / profile radius over ${n} sampled vertices of ${drawnLayers.length} wake buffers (ship length ${shipLength.toFixed(4)} from the drawn hull)`);
+  out.put(
+    'reentry.wake-profile-error',
+    worst,
+    'profile radii',
+    'Measured',
+    `max |drawn vertex - seed capsule profile| / profile radius over ${n} sampled vertices of ${drawnLayers.length} wake buffers (ship length ${shipLength.toFixed(4)} from the drawn hull)`,
+  );
 }
 
 /** The shell's facing mask and noise bands from its own world position and normal readbacks. */
@@ -150,24 +226,53 @@ function shellMetrics(inputs: MetricInputs, out: MetricSet, fall: V3, time: numb
   if (!geometry || !normal || !masks) {
     for (const k of ['reentry.facing-mask-error', 'reentry.noise-error']) out.missing(k, 'shell geometry, normal or mask readback missing');
   } else {
-    const pixels = Array.from({ length: masks.width * masks.height }, (_, i) => i).filter((i) => covered(masks, i) && covered(geometry, i) && covered(normal, i));
+    const pixels = Array.from({ length: masks.width * masks.height }, (_, i) => i).filter(
+      (i) => covered(masks, i) && covered(geometry, i) && covered(normal, i),
+    );
     if (typeof edges === 'string') out.missing('reentry.facing-mask-error', edges);
     else if (!pixels.length) out.missing('reentry.facing-mask-error', 'the shell covered no pixel');
     else {
-      const err = pixels.reduce((s, i) => s + Math.abs(masks.data[i * 4]! - facingMask(px(normal, i), fall, edges[0]!, edges[1]!)), 0) / pixels.length;
-      out.put('reentry.facing-mask-error', err, 'mask', 'Measured', `mean |facing mask - smoothstep(${edges[0]}, ${edges[1]}, saturate(N . -fall))| over ${pixels.length} shell pixels, N from the shell's world-normal readback, ${inputs.adapter}`);
+      const err =
+        pixels.reduce((s, i) => s + Math.abs(masks.data[i * 4]! - facingMask(px(normal, i), fall, edges[0]!, edges[1]!)), 0) /
+        pixels.length;
+      out.put(
+        'reentry.facing-mask-error',
+        err,
+        'mask',
+        'Measured',
+        `mean |facing mask - smoothstep(${edges[0]}, ${edges[1]}, saturate(N . -fall))| over ${pixels.length} shell pixels, N from the shell's world-normal readback, ${inputs.adapter}`,
+      );
     }
     if (typeof noise === 'string') out.missing('reentry.noise-error', noise);
     else if (!pixels.length) out.missing('reentry.noise-error', 'the shell covered no pixel');
     else {
-      const [coarseFrequency, fineFrequency, coarseMix, fineMix, filamentExponent, timeSpeed, flowSpeed] = noise as [number, number, number, number, number, number, number];
+      const [coarseFrequency, fineFrequency, coarseMix, fineMix, filamentExponent, timeSpeed, flowSpeed] = noise as [
+        number,
+        number,
+        number,
+        number,
+        number,
+        number,
+        number,
+      ];
       const c = { coarseFrequency, fineFrequency, coarseMix, fineMix, filamentExponent, timeSpeed, flowSpeed };
       let worst = 0;
       for (const i of pixels) {
         const want = shellNoise(px(geometry, i), fall, time, externalFlow, c);
-        worst = Math.max(worst, Math.abs(masks.data[i * 4 + 1]! - want.coarse), Math.abs(masks.data[i * 4 + 2]! - want.fine), Math.abs(masks.data[i * 4 + 3]! - want.noise));
+        worst = Math.max(
+          worst,
+          Math.abs(masks.data[i * 4 + 1]! - want.coarse),
+          Math.abs(masks.data[i * 4 + 2]! - want.fine),
+          Math.abs(masks.data[i * 4 + 3]! - want.noise),
+        );
       }
-      out.put('reentry.noise-error', worst, 'band', 'Measured', `max |coarse, fine, mixed noise readback - seed bands (frequencies ${coarseFrequency} / ${fineFrequency}, mix ${coarseMix} / ${fineMix}, filament exponent ${filamentExponent}, flow time * ${timeSpeed} + external * ${flowSpeed})| over ${pixels.length} shell pixels at their read-back world positions, ${inputs.adapter}`);
+      out.put(
+        'reentry.noise-error',
+        worst,
+        'band',
+        'Measured',
+        `max |coarse, fine, mixed noise readback - seed bands (frequencies ${coarseFrequency} / ${fineFrequency}, mix ${coarseMix} / ${fineMix}, filament exponent ${filamentExponent}, flow time * ${timeSpeed} + external * ${flowSpeed})| over ${pixels.length} shell pixels at their read-back world positions, ${inputs.adapter}`,
+      );
     }
   }
 
@@ -176,18 +281,29 @@ function shellMetrics(inputs: MetricInputs, out: MetricSet, fall: V3, time: numb
     out.missing('reentry.colour-hierarchy-violations', 'a shell colour-term readback is missing');
     return;
   }
-  const mean = Object.fromEntries(terms.map(([t, v]) => {
-    const sum: V3 = [0, 0, 0];
-    for (let i = 0; i < v!.width * v!.height; i++) if (covered(v!, i)) for (let c = 0; c < 3; c++) sum[c] = sum[c]! + v!.data[i * 4 + c]!;
-    return [t, sum];
-  })) as Record<'core' | 'envelope' | 'sheath' | 'shock', V3>;
+  const mean = Object.fromEntries(
+    terms.map(([t, v]) => {
+      const sum: V3 = [0, 0, 0];
+      for (let i = 0; i < v!.width * v!.height; i++) if (covered(v!, i)) for (let c = 0; c < 3; c++) sum[c] = sum[c]! + v!.data[i * 4 + c]!;
+      return [t, sum];
+    }),
+  ) as Record<'core' | 'envelope' | 'sheath' | 'shock', V3>;
   const bad = hierarchyViolations(mean);
-  out.put('reentry.colour-hierarchy-violations', bad.length, 'terms', 'Measured', `shell terms whose summed emission breaks the seed's hierarchy (core orange -> near white R >= G >= B; envelope magenta -> violet G weakest; sheath violet -> cyan B strongest; shock white -> blue B >= G >= R)${bad.length ? `: ${bad.join(', ')}` : ''}, ${inputs.adapter}`);
+  out.put(
+    'reentry.colour-hierarchy-violations',
+    bad.length,
+    'terms',
+    'Measured',
+    `shell terms whose summed emission breaks the seed's hierarchy (core orange -> near white R >= G >= B; envelope magenta -> violet G weakest; sheath violet -> cyan B strongest; shock white -> blue B >= G >= R)${bad.length ? `: ${bad.join(', ')}` : ''}, ${inputs.adapter}`,
+  );
 }
 
 /** Haze and lobe opacity: the emission each adds with its opacity over the same shading without it. */
 function opacityMetrics(inputs: MetricInputs, out: MetricSet): void {
-  for (const [key, view] of [['reentry.haze-opacity', 'haze'], ['reentry.lobe-opacity', 'lobes']] as const) {
+  for (const [key, view] of [
+    ['reentry.haze-opacity', 'haze'],
+    ['reentry.lobe-opacity', 'lobes'],
+  ] as const) {
     const built = primaryView(inputs, view);
     const unit = primaryView(inputs, `${view}-unit`);
     if (!built || !unit) {
@@ -197,7 +313,14 @@ function opacityMetrics(inputs: MetricInputs, out: MetricSet): void {
     const sum = (t: DecodedTarget) => lumaOf(t).reduce((s, v) => s + v, 0);
     const whole = sum(unit);
     if (!(whole > 0)) out.missing(key, `the ${view} drew no emission`);
-    else out.put(key, sum(built) / whole, 'ratio', 'Measured', `summed luminance of the ${view} as built / the same layer at opacity 1 (${whole.toPrecision(4)}), additive over black, ${inputs.adapter}`);
+    else
+      out.put(
+        key,
+        sum(built) / whole,
+        'ratio',
+        'Measured',
+        `summed luminance of the ${view} as built / the same layer at opacity 1 (${whole.toPrecision(4)}), additive over black, ${inputs.adapter}`,
+      );
   }
 }
 
@@ -220,5 +343,11 @@ function occluderMetrics(inputs: MetricInputs, out: MetricSet): void {
     overlap++;
     if (a[i]! - b[i]! > 1e-3) through++;
   }
-  out.put('reentry.wake-through-occluder-pixels', through, 'pixels', 'Measured', `pixels where the unrelated occluder's view depth is nearer than the wake's (${overlap}) and the composite still gains luminance > 1e-3 over the composite without wakes, ${inputs.adapter}`);
+  out.put(
+    'reentry.wake-through-occluder-pixels',
+    through,
+    'pixels',
+    'Measured',
+    `pixels where the unrelated occluder's view depth is nearer than the wake's (${overlap}) and the composite still gains luminance > 1e-3 over the composite without wakes, ${inputs.adapter}`,
+  );
 }

@@ -14,7 +14,15 @@ export interface DecodedTarget {
 
 export function decodeTarget(r: ReadbackBytes): DecodedTarget {
   const packed = unpadRows(r.bytes, r.width, r.height, r.channels * bytesPerChannel(r.texelType), r.bytesPerRow);
-  return { name: r.name, role: r.role, arm: r.arm, width: r.width, height: r.height, channels: r.channels, data: toFloat32(packed, r.texelType) };
+  return {
+    name: r.name,
+    role: r.role,
+    arm: r.arm,
+    width: r.width,
+    height: r.height,
+    channels: r.channels,
+    data: toFloat32(packed, r.texelType),
+  };
 }
 
 /** Rec. 709 luminance of every pixel whose RGB is finite. */

@@ -45,8 +45,7 @@ const DEPTH_BYTES: Record<string, number> = { FloatType: 4, UnsignedIntType: 4 }
 export function bytesPerTexel(format: string, type: string): number {
   const channels = CHANNELS[format];
   const size = TYPE_BYTES[type];
-  const bytes =
-    format === 'DepthFormat' ? DEPTH_BYTES[type] : channels !== undefined && size !== undefined ? channels * size : undefined;
+  const bytes = format === 'DepthFormat' ? DEPTH_BYTES[type] : channels !== undefined && size !== undefined ? channels * size : undefined;
   if (bytes === undefined) throw new RangeError(`unknown texture format/type: ${format} + ${type}`);
   return bytes;
 }

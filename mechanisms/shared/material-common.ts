@@ -1,8 +1,8 @@
-import { colorAttachmentBytesPerSample } from './material-formulas.js';
 import { coverage, erode, type Rgba } from '../../server/image/material-measures.js';
 import type { DecodedTarget } from './decoded-target.js';
-import { primaryFacts, primaryView, type MetricInputs, type MetricSet } from './metric-set.js';
 import { BUILT_FACTS } from './facts.js';
+import { colorAttachmentBytesPerSample } from './material-formulas.js';
+import { type MetricInputs, type MetricSet, primaryFacts, primaryView } from './metric-set.js';
 
 /** Helpers every material mechanism shares: views, coverage, facts and the attachment ledger. */
 
@@ -34,12 +34,25 @@ export function fact(inputs: MetricInputs, key: string): number | undefined {
 export function attachmentMetrics(inputs: MetricInputs, out: MetricSet): void {
   const arm = inputs.build.arms.find((a) => a.name === inputs.primary);
   if (!arm) {
-    for (const k of ['materials.hdr-attachments-not-half-float', 'derived.color-attachment-bytes-per-sample', 'materials.color-attachment-bytes-over-limit']) out.missing(k, `arm ${inputs.primary} was not built`);
+    for (const k of [
+      'materials.hdr-attachments-not-half-float',
+      'derived.color-attachment-bytes-per-sample',
+      'materials.color-attachment-bytes-over-limit',
+    ])
+      out.missing(k, `arm ${inputs.primary} was not built`);
     return;
   }
-  const colour = arm.passes.flatMap((p) => p.attachments.filter((a) => a.format !== 'DepthFormat' && a.format !== 'DepthStencilFormat').map((a) => ({ pass: p.name, ...a })));
+  const colour = arm.passes.flatMap((p) =>
+    p.attachments.filter((a) => a.format !== 'DepthFormat' && a.format !== 'DepthStencilFormat').map((a) => ({ pass: p.name, ...a })),
+  );
   const notHalf = colour.filter((a) => a.type !== 'HalfFloatType');
-  out.put('materials.hdr-attachments-not-half-float', notHalf.length, 'attachments', 'Measured', `colour attachments of arm ${inputs.primary}'s passes as built whose type is not HalfFloatType (${colour.length} checked)${notHalf.length ? `: ${notHalf.map((a) => `${a.pass}/${a.name} ${a.type}`).join(', ')}` : ''}`);
+  out.put(
+    'materials.hdr-attachments-not-half-float',
+    notHalf.length,
+    'attachments',
+    'Measured',
+    `colour attachments of arm ${inputs.primary}'s passes as built whose type is not HalfFloatType (${colour.length} checked)${notHalf.length ? `: ${notHalf.map((a) => `${a.pass}/${a.name} ${a.type}`).join(', ')}` : ''}`,
+  );
 
   let worst = 0;
   let worstPass = '';
@@ -47,7 +60,8 @@ export function attachmentMetrics(inputs: MetricInputs, out: MetricSet): void {
     for (const p of arm.passes) {
       const list = p.attachments.filter((a) => a.format !== 'DepthFormat' && a.format !== 'DepthStencilFormat');
       // A post pass lists its internal targets, each rendered alone: they are not one MRT.
-      const bytes = p.kind === 'post' ? Math.max(0, ...list.map((a) => colorAttachmentBytesPerSample([a]))) : colorAttachmentBytesPerSample(list);
+      const bytes =
+        p.kind === 'post' ? Math.max(0, ...list.map((a) => colorAttachmentBytesPerSample([a]))) : colorAttachmentBytesPerSample(list);
       if (bytes > worst) {
         worst = bytes;
         worstPass = p.name;
@@ -58,8 +72,22 @@ export function attachmentMetrics(inputs: MetricInputs, out: MetricSet): void {
     out.missing('materials.color-attachment-bytes-over-limit', (err as Error).message);
     return;
   }
-  out.put('derived.color-attachment-bytes-per-sample', worst, 'bytes', 'Derived', `WebGPU colour-attachment bytes per sample (byte cost at component alignment, summed over the MRT) of the widest pass, ${worstPass}, from its attachments' formats as built`);
+  out.put(
+    'derived.color-attachment-bytes-per-sample',
+    worst,
+    'bytes',
+    'Derived',
+    `WebGPU colour-attachment bytes per sample (byte cost at component alignment, summed over the MRT) of the widest pass, ${worstPass}, from its attachments' formats as built`,
+  );
   const limit = fact(inputs, BUILT_FACTS.limitMaxColorAttachmentBytesPerSample);
-  if (limit === undefined) out.missing('materials.color-attachment-bytes-over-limit', 'the page did not report maxColorAttachmentBytesPerSample');
-  else out.put('materials.color-attachment-bytes-over-limit', worst - limit, 'bytes', 'Derived', `bytes per sample ${worst} minus this device's maxColorAttachmentBytesPerSample ${limit}, ${inputs.adapter}`);
+  if (limit === undefined)
+    out.missing('materials.color-attachment-bytes-over-limit', 'the page did not report maxColorAttachmentBytesPerSample');
+  else
+    out.put(
+      'materials.color-attachment-bytes-over-limit',
+      worst - limit,
+      'bytes',
+      'Derived',
+      `bytes per sample ${worst} minus this device's maxColorAttachmentBytesPerSample ${limit}, ${inputs.adapter}`,
+    );
 }

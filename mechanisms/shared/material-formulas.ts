@@ -103,7 +103,11 @@ export function bandFadeWeight(cyclesPerPixel: number): number {
 }
 
 /** The bands of a plate: amplitude in metres, frequency in cycles per texture period and per metre. */
-export function detailBands(count: number, heightScaleMeters: number, textureScaleMeters: number): { amplitudeMeters: number; cyclesPerPeriod: number; cyclesPerMeter: number }[] {
+export function detailBands(
+  count: number,
+  heightScaleMeters: number,
+  textureScaleMeters: number,
+): { amplitudeMeters: number; cyclesPerPeriod: number; cyclesPerMeter: number }[] {
   return Array.from({ length: count }, (_, j) => {
     const cyclesPerPeriod = DETAIL_BANDS.baseFrequency * 2 ** j;
     return { amplitudeMeters: heightScaleMeters * 0.5 ** j, cyclesPerPeriod, cyclesPerMeter: cyclesPerPeriod / textureScaleMeters };
@@ -125,9 +129,18 @@ export function removedSlopeVariance(amplitudeMeters: number, cyclesPerMeter: nu
  * every band's footprint scales with its frequency (fwidth of one coordinate), each band's removed
  * variance is summed, scaled by the identity's height weight squared and the calibration, clamped.
  */
-export function transferredVariance(bands: ReturnType<typeof detailBands>, finestCyclesPerPixel: number, heightWeight: number, calibration: number): number {
+export function transferredVariance(
+  bands: ReturnType<typeof detailBands>,
+  finestCyclesPerPixel: number,
+  heightWeight: number,
+  calibration: number,
+): number {
   const finest = bands[bands.length - 1]!.cyclesPerPeriod;
-  const sum = bands.reduce((s, b) => s + removedSlopeVariance(b.amplitudeMeters, b.cyclesPerMeter, bandFadeWeight((finestCyclesPerPixel * b.cyclesPerPeriod) / finest)), 0);
+  const sum = bands.reduce(
+    (s, b) =>
+      s + removedSlopeVariance(b.amplitudeMeters, b.cyclesPerMeter, bandFadeWeight((finestCyclesPerPixel * b.cyclesPerPeriod) / finest)),
+    0,
+  );
   return Math.min(sum * heightWeight * heightWeight * calibration, DETAIL_BANDS.maxTransferredVariance);
 }
 

@@ -1,7 +1,7 @@
 import type { MetricValue } from '../../schemas/bundle-files.js';
-import type { PageBuildResult } from '../../schemas/page-protocol.js';
-import type { WorkloadManifest } from '../../schemas/manifest.js';
 import type { NumberLabel } from '../../schemas/labelled.js';
+import type { WorkloadManifest } from '../../schemas/manifest.js';
+import type { PageBuildResult } from '../../schemas/page-protocol.js';
 import type { DecodedTarget } from './decoded-target.js';
 
 /** Everything a mechanism may compute its metrics from. */

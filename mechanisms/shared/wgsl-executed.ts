@@ -41,8 +41,14 @@ export function textureReads(code: string): TextureRead[] {
   const types = new Map([...text.matchAll(BINDING)].map((m) => [m[1]!, m[2]!]));
   const loops = [...text.matchAll(FOR)].map((m) => {
     const open = (m.index ?? 0) + m[0].length - 1;
-    const start = m[2]!.trim().replace(/^\w+\(\s*(.*?)\s*\)$/, '$1').match(LITERAL);
-    const end = m[4]!.trim().replace(/^\w+\(\s*(.*?)\s*\)$/, '$1').match(LITERAL);
+    const start = m[2]!
+      .trim()
+      .replace(/^\w+\(\s*(.*?)\s*\)$/, '$1')
+      .match(LITERAL);
+    const end = m[4]!
+      .trim()
+      .replace(/^\w+\(\s*(.*?)\s*\)$/, '$1')
+      .match(LITERAL);
     const trips = start && end ? Math.max(0, Number(end[1]) - Number(start[1]) + (m[3] === '<=' ? 1 : 0)) : null;
     return { open, close: closingBrace(text, open), trips };
   });
@@ -60,7 +66,10 @@ export function textureReads(code: string): TextureRead[] {
 }
 
 /** Sum of executions over the reads that match, and how many of them sit in an unbounded loop. */
-export function executedReads(reads: TextureRead[], match: (r: TextureRead) => boolean): { executions: number; sites: number; unbounded: number } {
+export function executedReads(
+  reads: TextureRead[],
+  match: (r: TextureRead) => boolean,
+): { executions: number; sites: number; unbounded: number } {
   const m = reads.filter(match);
   return { executions: m.reduce((n, r) => n + r.executions, 0), sites: m.length, unbounded: m.filter((r) => r.unboundedLoops > 0).length };
 }

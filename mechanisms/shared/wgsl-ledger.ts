@@ -21,9 +21,11 @@ function stripComments(code: string): string {
   return code.replace(/\/\*[\s\S]*?\*\//g, ' ').replace(/\/\/[^\n]*/g, ' ');
 }
 
-const SAMPLE_OP = /\b(?:textureSample(?:Level|Bias|Grad|Compare|CompareLevel|BaseClampToEdge)?|textureGather(?:Compare)?|textureLoad)\s*\(\s*([A-Za-z_]\w*)?/g;
+const SAMPLE_OP =
+  /\b(?:textureSample(?:Level|Bias|Grad|Compare|CompareLevel|BaseClampToEdge)?|textureGather(?:Compare)?|textureLoad)\s*\(\s*([A-Za-z_]\w*)?/g;
 // `var name : texture_2d<f32>;` etc. at module scope (bindings); storage textures counted separately.
-const SAMPLED_TEXTURE = /\bvar\s+(\w+)\s*:\s*texture_(?:1d|2d|2d_array|3d|cube|cube_array|multisampled_2d|depth_2d|depth_2d_array|depth_cube|depth_cube_array|depth_multisampled_2d|external)\b/g;
+const SAMPLED_TEXTURE =
+  /\bvar\s+(\w+)\s*:\s*texture_(?:1d|2d|2d_array|3d|cube|cube_array|multisampled_2d|depth_2d|depth_2d_array|depth_cube|depth_cube_array|depth_multisampled_2d|external)\b/g;
 const SAMPLER = /\bvar\s+\w+\s*:\s*sampler(?:_comparison)?\b/g;
 const STORAGE_TEXTURE = /\bvar\s+\w+\s*:\s*texture_storage_\w+/g;
 
@@ -34,13 +36,23 @@ export function wgslLedger(code: string, ownTextures: ReadonlySet<string> = new 
   let ownSampleOps = 0;
   for (const m of text.matchAll(SAMPLE_OP)) {
     // The texture is the first argument, except for textureGather(component, t, s, coords).
-    const args = text.slice((m.index ?? 0) + m[0].length - (m[1]?.length ?? 0)).split(',', 2).map((a) => a.trim().match(/^[A-Za-z_]\w*/)?.[0]);
+    const args = text
+      .slice((m.index ?? 0) + m[0].length - (m[1]?.length ?? 0))
+      .split(',', 2)
+      .map((a) => a.trim().match(/^[A-Za-z_]\w*/)?.[0]);
     const gather = m[0].startsWith('textureGather');
     const name = gather && !(args[0] && ownTextures.has(args[0])) ? args[1] : args[0];
     if (name !== undefined && ownTextures.has(name)) ownSampleOps++;
   }
   const ownSampledTextures = [...text.matchAll(SAMPLED_TEXTURE)].filter((m) => ownTextures.has(m[1]!)).length;
-  return { sampleOps: count(SAMPLE_OP), ownSampleOps, sampledTextures: count(SAMPLED_TEXTURE), ownSampledTextures, samplers: count(SAMPLER), storageTextures: count(STORAGE_TEXTURE) };
+  return {
+    sampleOps: count(SAMPLE_OP),
+    ownSampleOps,
+    sampledTextures: count(SAMPLED_TEXTURE),
+    ownSampledTextures,
+    samplers: count(SAMPLER),
+    storageTextures: count(STORAGE_TEXTURE),
+  };
 }
 
 /**

@@ -57,7 +57,9 @@ export class DensePool {
     readonly swap: SwapPolicy,
   ) {
     this.slotEntity = new Int32Array(capacity).fill(-1);
-    this.slices = Object.fromEntries(Object.entries(ATTRIBUTE_SLICES).map(([k, w]) => [k, new Float32Array(capacity * w)])) as DensePool['slices'];
+    this.slices = Object.fromEntries(
+      Object.entries(ATTRIBUTE_SLICES).map(([k, w]) => [k, new Float32Array(capacity * w)]),
+    ) as DensePool['slices'];
   }
 
   /** Place an entity in the next free slot; false (and counted as dropped) when the pool is full. */
@@ -84,7 +86,8 @@ export class DensePool {
       if (slot === last) this.slotEntity[last] = -1;
       return;
     }
-    for (const [k, w] of Object.entries(ATTRIBUTE_SLICES) as [keyof typeof ATTRIBUTE_SLICES, number][]) this.slices[k].copyWithin(slot * w, last * w, last * w + w);
+    for (const [k, w] of Object.entries(ATTRIBUTE_SLICES) as [keyof typeof ATTRIBUTE_SLICES, number][])
+      this.slices[k].copyWithin(slot * w, last * w, last * w + w);
     const moved = this.slotEntity[last]!;
     this.slotEntity[slot] = moved;
     this.slotEntity[last] = -1;
@@ -110,7 +113,12 @@ export interface PoolSchedule {
  * Bursts at t = b * interval; before each burst, every live entity whose lifetime has ended is
  * removed (in entity order). `random(entity)` gives each entity its generator.
  */
-export function runSchedule(s: PoolSchedule, pool: DensePool, random: (entity: number) => () => number, afterBurst: (burst: number) => void = () => undefined): DensePool {
+export function runSchedule(
+  s: PoolSchedule,
+  pool: DensePool,
+  random: (entity: number) => () => number,
+  afterBurst: (burst: number) => void = () => undefined,
+): DensePool {
   const ends = new Map<number, number>();
   let next = 0;
   for (let b = 0; b < s.bursts; b++) {

@@ -1,5 +1,4 @@
 import type { WebGPURenderer } from 'three/webgpu';
-import type { PlannedArm } from '../../schemas/arm-plan.js';
 import { buildAuroraProbe } from '../../mechanisms/aurora-probe/page/build.js';
 import { buildAuroraSlab } from '../../mechanisms/aurora-slab/page/build.js';
 import { buildFluidFire } from '../../mechanisms/fluid-fire/page/build.js';
@@ -13,11 +12,12 @@ import { buildMaterialLedger } from '../../mechanisms/material-ledger/page/build
 import { buildMaterialPlate } from '../../mechanisms/material-plate/page/build.js';
 import { buildMaterialProbe } from '../../mechanisms/material-probe/page/build.js';
 import { buildMaterialTerrain } from '../../mechanisms/material-terrain/page/build.js';
-import { buildReentry } from '../../mechanisms/reentry/page/build.js';
 import { buildModule } from '../../mechanisms/module/page/build.js';
-import { buildSparkPool } from '../../mechanisms/spark-pool/page/build.js';
+import { buildReentry } from '../../mechanisms/reentry/page/build.js';
 import type { MechanismKind } from '../../mechanisms/registry.js';
 import type { ArmBuilder, BuiltArm } from '../../mechanisms/shared/page/types.js';
+import { buildSparkPool } from '../../mechanisms/spark-pool/page/build.js';
+import type { PlannedArm } from '../../schemas/arm-plan.js';
 
 /** One builder per registered mechanism: a kind without its builder, or a builder of another kind's arm, does not compile. */
 const BUILDERS: { [K in MechanismKind]: ArmBuilder<K> } = {

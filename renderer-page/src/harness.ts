@@ -1,9 +1,16 @@
 import * as THREE from 'three/webgpu';
-import type { ArmPlan } from '../../schemas/arm-plan.js';
-import type { FrameMode, PageBuildResult, PageFrameBlock, PageProtocol, PageReadback, PageRendererInfo } from '../../schemas/page-protocol.js';
-import { buildArm } from './build-arm.js';
 import { loadModule } from '../../mechanisms/module/page/build.js';
 import type { BuiltArm } from '../../mechanisms/shared/page/types.js';
+import type { ArmPlan } from '../../schemas/arm-plan.js';
+import type {
+  FrameMode,
+  PageBuildResult,
+  PageFrameBlock,
+  PageProtocol,
+  PageReadback,
+  PageRendererInfo,
+} from '../../schemas/page-protocol.js';
+import { buildArm } from './build-arm.js';
 import { rendererInfo } from './renderer-info.js';
 import { timedFrames } from './timing.js';
 
@@ -53,7 +60,12 @@ async function init(options: InitOptions = {}): Promise<PageRendererInfo> {
   // Ask for the adapter ourselves: three would otherwise fall back to WebGL without a word.
   const adapter = await navigator.gpu.requestAdapter();
   if (!adapter) throw new Error('no WebGPU adapter: navigator.gpu.requestAdapter() returned null');
-  const r = new THREE.WebGPURenderer({ trackTimestamp: true, antialias: false, forceWebGL: options.backend === 'webgl', reversedDepthBuffer: options.reversedDepth === true });
+  const r = new THREE.WebGPURenderer({
+    trackTimestamp: true,
+    antialias: false,
+    forceWebGL: options.backend === 'webgl',
+    reversedDepthBuffer: options.reversedDepth === true,
+  });
   r.onDeviceLost = (info: { message?: string; reason?: string | null }) => {
     deviceLost = `${info.reason ?? 'unknown'}: ${info.message ?? ''}`;
   };
@@ -101,7 +113,14 @@ async function build(plan: ArmPlan): Promise<PageBuildResult> {
         passes: a.passes(),
         nodeCounts: a.nodeCounts(),
         facts: a.facts,
-        views: a.views.map((v) => ({ name: v.name, role: v.role, width: v.target.width, height: v.target.height, channels: 4, texelType: v.texelType })),
+        views: a.views.map((v) => ({
+          name: v.name,
+          role: v.role,
+          width: v.target.width,
+          height: v.target.height,
+          channels: 4,
+          texelType: v.texelType,
+        })),
         compileMs: compiled[i]!,
       };
     }),
@@ -127,25 +146,42 @@ async function readback(ingestUrl: string): Promise<PageReadback[]> {
   const out: PageReadback[] = [];
   // Each upload runs while the next view renders; all must have arrived before the call returns.
   const uploads: Promise<void>[] = [];
-  for (const arm of arms) for (const view of arm.built.views) {
-    const started = performance.now();
-    sized(r, arm, () => view.draw());
-    const { width, height } = view.target;
-    const pixels = (await r.readRenderTargetPixelsAsync(view.target, 0, 0, width, height)) as Uint8Array | Uint16Array | Float32Array;
-    const bytes = new Uint8Array(pixels.buffer as ArrayBuffer, pixels.byteOffset, pixels.byteLength);
-    const bytesPerTexel = pixels.BYTES_PER_ELEMENT * 4;
-    // three copies with rows padded to 256 bytes and returns the padded buffer; Node unpads.
-    const bytesPerRow = Math.ceil((width * bytesPerTexel) / 256) * 256;
-    const key = `${arm.name}.${view.name}`;
-    const slot = `r${out.length}`;
-    const upload = fetch(`${ingestUrl}/${slot}`, { method: 'POST', body: bytes, headers: { 'content-type': 'application/octet-stream' } }).then((response) => {
-      if (!response.ok) throw new Error(`readback upload of ${key} failed: ${response.status}`);
-    });
-    // Handled by Promise.all below; until then a failure must not count as an unhandled rejection.
-    upload.catch(() => undefined);
-    uploads.push(upload);
-    out.push({ name: key, slot, arm: arm.name, role: view.role, width, height, channels: 4, texelType: view.texelType, bytesPerRow, byteLength: bytes.byteLength, ms: performance.now() - started });
-  }
+  for (const arm of arms)
+    for (const view of arm.built.views) {
+      const started = performance.now();
+      sized(r, arm, () => view.draw());
+      const { width, height } = view.target;
+      const pixels = (await r.readRenderTargetPixelsAsync(view.target, 0, 0, width, height)) as Uint8Array | Uint16Array | Float32Array;
+      const bytes = new Uint8Array(pixels.buffer as ArrayBuffer, pixels.byteOffset, pixels.byteLength);
+      const bytesPerTexel = pixels.BYTES_PER_ELEMENT * 4;
+      // three copies with rows padded to 256 bytes and returns the padded buffer; Node unpads.
+      const bytesPerRow = Math.ceil((width * bytesPerTexel) / 256) * 256;
+      const key = `${arm.name}.${view.name}`;
+      const slot = `r${out.length}`;
+      const upload = fetch(`${ingestUrl}/${slot}`, {
+        method: 'POST',
+        body: bytes,
+        headers: { 'content-type': 'application/octet-stream' },
+      }).then((response) => {
+        if (!response.ok) throw new Error(`readback upload of ${key} failed: ${response.status}`);
+      });
+      // Handled by Promise.all below; until then a failure must not count as an unhandled rejection.
+      upload.catch(() => undefined);
+      uploads.push(upload);
+      out.push({
+        name: key,
+        slot,
+        arm: arm.name,
+        role: view.role,
+        width,
+        height,
+        channels: 4,
+        texelType: view.texelType,
+        bytesPerRow,
+        byteLength: bytes.byteLength,
+        ms: performance.now() - started,
+      });
+    }
   await Promise.all(uploads);
   return out;
 }
@@ -157,7 +193,8 @@ function loseDevice(): void {
 
 /** Test hook: shrink three's timestamp query pools, so a short block must rotate them (0: no frame gets a query). */
 function limitTimestampQueries(max: number): void {
-  const pools = (active().backend as unknown as { timestampQueryPool: Record<string, { maxQueries: number } | undefined> }).timestampQueryPool;
+  const pools = (active().backend as unknown as { timestampQueryPool: Record<string, { maxQueries: number } | undefined> })
+    .timestampQueryPool;
   for (const p of Object.values(pools)) if (p) p.maxQueries = max;
 }
 
@@ -166,7 +203,17 @@ function dispose(): void {
   arms = [];
 }
 
-const harness = { init, build, frames, readback, loadModule, loseDevice, limitTimestampQueries, dispose, deviceLost: () => deviceLost } satisfies PageProtocol & Record<string, unknown>;
+const harness = {
+  init,
+  build,
+  frames,
+  readback,
+  loadModule,
+  loseDevice,
+  limitTimestampQueries,
+  dispose,
+  deviceLost: () => deviceLost,
+} satisfies PageProtocol & Record<string, unknown>;
 export type Harness = typeof harness;
 (window as unknown as { harness: Harness }).harness = harness;
 document.documentElement.dataset.harness = 'ready';

@@ -1,5 +1,5 @@
-import * as THREE from 'three/webgpu';
 import type { WebGPURenderer } from 'three/webgpu';
+import * as THREE from 'three/webgpu';
 import type { PageRendererInfo } from '../../schemas/page-protocol.js';
 
 /** Adapter, features and limits of the device the renderer actually uses. */

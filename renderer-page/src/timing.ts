@@ -104,7 +104,13 @@ export async function timedFrames(renderer: WebGPURenderer, frames: FrameDraw[],
     // Pipelined, a frame's wall time is its turn in the loop: until the next frame's turn (the
     // last one until the block's queries are resolved).
     const until = mode === 'isolated' ? d.endedAt : (drawn[i + 1]?.startedAt ?? ended);
-    return { arm: d.arm, gpuMs: complete ? passes.reduce((s, p) => s + p.ms, 0) : null, passes, cpuMs: d.cpuMs, wallMs: until - d.startedAt };
+    return {
+      arm: d.arm,
+      gpuMs: complete ? passes.reduce((s, p) => s + p.ms, 0) : null,
+      passes,
+      cpuMs: d.cpuMs,
+      wallMs: until - d.startedAt,
+    };
   });
   return { mode, samples, wallMs: ended - started, resolves };
 }

@@ -3,12 +3,12 @@ import { access, mkdtemp, rm } from 'node:fs/promises';
 import os from 'node:os';
 import path from 'node:path';
 import puppeteer, { type Browser } from 'puppeteer-core';
-import { chromiumFlags, needsNoSandbox } from './chromium-flags.js';
 import type { FaultInjector } from '../fault-injection.js';
-import { PageCallError, PageSession } from './page-session.js';
 import type { HarnessServer } from '../harness/harness-server.js';
+import { chromiumFlags, needsNoSandbox } from './chromium-flags.js';
+import { PageCallError, PageSession } from './page-session.js';
 
-export { PageCallError, PageSession, type BlockedRequest } from './page-session.js';
+export { type BlockedRequest, PageCallError, PageSession } from './page-session.js';
 
 export interface DriverOptions {
   chromePath: string;
@@ -38,7 +38,10 @@ export class BrowserDriver {
 
   static async launch(options: DriverOptions, faults?: FaultInjector): Promise<BrowserDriver> {
     await access(options.chromePath, constants.X_OK).catch(() => {
-      throw new PageCallError(`no Chromium executable at ${options.chromePath}: install Debian's chromium package (apt-get install chromium) or set CHROME_PATH to a Chromium or Chrome executable`, 'browser-gone');
+      throw new PageCallError(
+        `no Chromium executable at ${options.chromePath}: install Debian's chromium package (apt-get install chromium) or set CHROME_PATH to a Chromium or Chrome executable`,
+        'browser-gone',
+      );
     });
     const flags = chromiumFlags({ hardwareGpu: options.hardwareGpu, extra: options.extraFlags });
     const profileDir = await mkdtemp(path.join(os.tmpdir(), 're-chromium-profile-'));
@@ -78,7 +81,10 @@ export class BrowserDriver {
 
   async openSession(harness: HarnessServer): Promise<PageSession> {
     const page = await this.browser.newPage().catch((err: unknown) => {
-      throw new PageCallError(`could not open a page: ${err instanceof Error ? err.message : String(err)}`, this.connected ? 'page-error' : 'browser-gone');
+      throw new PageCallError(
+        `could not open a page: ${err instanceof Error ? err.message : String(err)}`,
+        this.connected ? 'page-error' : 'browser-gone',
+      );
     });
     const session = new PageSession(page, harness.origin, this.options.pageCallTimeoutMs, this.faults);
     await session.open();

@@ -50,7 +50,10 @@ export class PageSession {
   async open(): Promise<void> {
     await this.withTimeout('open', this.guard());
     await this.withTimeout('open', this.page.goto(`${this.origin}/harness/index.html`, { waitUntil: 'load' }));
-    await this.withTimeout('ready', this.page.waitForFunction(() => document.documentElement.dataset.harness === 'ready'));
+    await this.withTimeout(
+      'ready',
+      this.page.waitForFunction(() => document.documentElement.dataset.harness === 'ready'),
+    );
   }
 
   /** Whether another job may use this page: it was never killed or closed. */
@@ -79,7 +82,8 @@ export class PageSession {
     const cdp = await this.page.createCDPSession();
     cdp.on('Audits.issueAdded', ({ issue }) => {
       const csp = issue.details.contentSecurityPolicyIssueDetails;
-      if (csp && !csp.isReportOnly) this.blockedRequests.push({ url: csp.blockedURL ?? '(inline)', blockedBy: `csp:${csp.violatedDirective}` });
+      if (csp && !csp.isReportOnly)
+        this.blockedRequests.push({ url: csp.blockedURL ?? '(inline)', blockedBy: `csp:${csp.violatedDirective}` });
     });
     await cdp.send('Audits.enable');
     this.page.on('console', (msg) => {
@@ -92,12 +96,17 @@ export class PageSession {
   async call<S extends z.ZodType>(name: string, args: unknown[], schema: S, timeoutMs = this.timeoutMs): Promise<z.infer<S>> {
     let result: unknown;
     try {
-      result = await this.withTimeout(name, this.page.evaluate((n: string, a: unknown[]) => (window as unknown as PageWindow).harness[n]!(...a), name, args), timeoutMs);
+      result = await this.withTimeout(
+        name,
+        this.page.evaluate((n: string, a: unknown[]) => (window as unknown as PageWindow).harness[n]!(...a), name, args),
+        timeoutMs,
+      );
     } catch (err) {
       throw await this.blameLostDevice(err);
     }
     const parsed = schema.safeParse(result);
-    if (!parsed.success) throw new PageCallError(`page reply to ${name} is malformed: ${parsed.error.issues[0]?.message ?? ''}`, 'protocol');
+    if (!parsed.success)
+      throw new PageCallError(`page reply to ${name} is malformed: ${parsed.error.issues[0]?.message ?? ''}`, 'protocol');
     if (this.faults) await this.withTimeout(`${name} (injected fault)`, this.faults.afterCall(name, this.page));
     return parsed.data;
   }
@@ -108,7 +117,11 @@ export class PageSession {
    */
   private async blameLostDevice(err: unknown): Promise<unknown> {
     if (!(err instanceof PageCallError) || (err.kind !== 'page-error' && err.kind !== 'device-lost')) return err;
-    const lost = await this.withTimeout('deviceLost', this.page.evaluate(() => (window as unknown as PageWindow).harness.deviceLost!() as string | null), PROBE_MS).catch(() => null);
+    const lost = await this.withTimeout(
+      'deviceLost',
+      this.page.evaluate(() => (window as unknown as PageWindow).harness.deviceLost!() as string | null),
+      PROBE_MS,
+    ).catch(() => null);
     if (!lost && err.kind === 'page-error') return err;
     return new PageCallError(`device lost${lost ? ` (${lost})` : ''}; ${err.message}`, 'device-lost');
   }
@@ -153,7 +166,10 @@ export class PageSession {
     const message = err instanceof Error ? err.message : String(err);
     if (/device (was )?lost/i.test(message)) return new PageCallError(`page call ${what} failed: ${message}`, 'device-lost');
     // Whatever puppeteer's wording, a call that failed while the browser is gone failed because of it.
-    if (!this.page.browser().connected || /Target closed|Target crashed|Session closed|detached|Connection closed|browser has disconnected/i.test(message)) {
+    if (
+      !this.page.browser().connected ||
+      /Target closed|Target crashed|Session closed|detached|Connection closed|browser has disconnected/i.test(message)
+    ) {
       return new PageCallError(`browser gone during page call ${what}: ${message}`, 'browser-gone');
     }
     return new PageCallError(`page call ${what} failed: ${message}`, 'page-error');

@@ -16,7 +16,8 @@ export async function processTreeRssBytes(rootPid: number): Promise<number> {
     if (Number.isInteger(ppid)) parentOf.set(Number(entry), ppid);
   }
   const inTree = (pid: number): boolean => {
-    for (let p: number | undefined = pid, hops = 0; p !== undefined && p > 0 && hops < 64; p = parentOf.get(p), hops++) if (p === rootPid) return true;
+    for (let p: number | undefined = pid, hops = 0; p !== undefined && p > 0 && hops < 64; p = parentOf.get(p), hops++)
+      if (p === rootPid) return true;
     return false;
   };
   let total = 0;

@@ -6,7 +6,8 @@ import type { PageRendererInfo } from '../../schemas/page-protocol.js';
  * "smartphone" through "arm". Vendor and driver names as GPUAdapterInfo and driver strings spell them.
  */
 const SOFTWARE = /\b(swiftshader|llvmpipe|lavapipe|softpipe|software|warp|basic render)\b/i;
-const HARDWARE = /\b(nvidia|geforce|quadro|amd|ati|radeon|intel|apple|qualcomm|adreno|arm|mali|imagination|powervr|samsung|xclipse|broadcom|videocore)\b/i;
+const HARDWARE =
+  /\b(nvidia|geforce|quadro|amd|ati|radeon|intel|apple|qualcomm|adreno|arm|mali|imagination|powervr|samsung|xclipse|broadcom|videocore)\b/i;
 
 /** SwiftShader, lavapipe and friends are software: their "GPU" time is CPU time. */
 export function classifyAdapter(info: PageRendererInfo): AdapterClass {

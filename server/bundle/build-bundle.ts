@@ -1,25 +1,25 @@
 import { randomBytes } from 'node:crypto';
 import os from 'node:os';
 import type { z } from 'zod';
+import type { ArmPlan } from '../../schemas/arm-plan.js';
 import type * as Files from '../../schemas/bundle-files.js';
+import type { ConfigurationResult, GateResult } from '../../schemas/bundle-files.js';
 import { BUNDLE_FILES, type BundleFileName } from '../../schemas/bundle-layout.js';
+import type { ClaimVerdicts } from '../../schemas/evidence-manifest.js';
 import { EvidenceManifest, type FileEntry, type ImageEntry, type Limitation, type Route } from '../../schemas/evidence-manifest.js';
 import type { WorkloadManifest } from '../../schemas/manifest.js';
-import type { ArmPlan } from '../../schemas/arm-plan.js';
 import type { PageRendererInfo } from '../../schemas/page-protocol.js';
-import type { ConfigurationResult, GateResult } from '../../schemas/bundle-files.js';
-import type { ClaimVerdicts } from '../../schemas/evidence-manifest.js';
+import type { Measurement, PhaseEntry, TimingAnalysis } from '../measurement.js';
 import type { ComputedMetrics } from '../metrics/compute-metrics.js';
 import { adapterLabel } from './adapter-class.js';
 import { digestOf, sha256 } from './digest.js';
 import { json, measured as M, num } from './labels.js';
-import { performanceEnvelope, frameTrace } from './performance-files.js';
+import { frameTrace, performanceEnvelope } from './performance-files.js';
 import { pipelineGraph } from './pipeline-file.js';
 import { PREVIEW_METHOD } from './preview-png.js';
 import { renderTargetFiles } from './render-target-files.js';
-import { sweepFiles } from './sweep-files.js';
 import { buildIdentity, closureWithModule } from './source-closure.js';
-import type { Measurement, PhaseEntry, TimingAnalysis } from '../measurement.js';
+import { sweepFiles } from './sweep-files.js';
 
 export interface BundleInputs {
   manifest: WorkloadManifest;
@@ -51,7 +51,6 @@ export interface BuiltBundle {
   buildPhase: PhaseEntry;
 }
 
-
 /** The identity document of an adapter; its digest names the adapter for routing and comparison. */
 export function adapterIdentityDocument(info: PageRendererInfo): Record<string, string> {
   return { ...info.adapter, isFallbackAdapter: String(info.adapter.isFallbackAdapter) };
@@ -72,12 +71,16 @@ function producerOf(who: BundleInputs['producer'], plan: ArmPlan): Files.Produce
 
 function validated<S extends z.ZodType>(schema: S, value: z.infer<S>, file: string): z.infer<S> {
   const r = schema.safeParse(value);
-  if (!r.success) throw new Error(`${file} does not validate: ${r.error.issues.map((i) => `${i.path.join('.')}: ${i.message}`).join('; ')}`);
+  if (!r.success)
+    throw new Error(`${file} does not validate: ${r.error.issues.map((i) => `${i.path.join('.')}: ${i.message}`).join('; ')}`);
   return r.data;
 }
 
 export function bundleIdFor(manifest: WorkloadManifest, at: Date): string {
-  const stamp = at.toISOString().replace(/[-:]/g, '').replace(/\.\d+Z$/, 'Z');
+  const stamp = at
+    .toISOString()
+    .replace(/[-:]/g, '')
+    .replace(/\.\d+Z$/, 'Z');
   return `${manifest.id}.${stamp}.${randomBytes(4).toString('hex')}`;
 }
 
@@ -147,7 +150,12 @@ export async function buildBundle(inp: BundleInputs): Promise<BuiltBundle> {
   for (const [file, value] of normative) add(file, 'normative-json', json(validated(BUNDLE_FILES[file] as z.ZodType, value, file)));
   const manifestBody = json(manifest);
   add('workload-manifest.json', 'supplementary-json', manifestBody);
-  if (inp.moduleSources) add('module-sources.json', 'supplementary-json', json(validated(BUNDLE_FILES['module-sources.json'], { ...header, ...inp.moduleSources }, 'module-sources.json')));
+  if (inp.moduleSources)
+    add(
+      'module-sources.json',
+      'supplementary-json',
+      json(validated(BUNDLE_FILES['module-sources.json'], { ...header, ...inp.moduleSources }, 'module-sources.json')),
+    );
 
   // Identities: each a small string-valued document, digested canonically.
   const identities = {
@@ -156,13 +164,21 @@ export async function buildBundle(inp: BundleInputs): Promise<BuiltBundle> {
     browser: { version: inp.browser.version, userAgent: m.info.userAgent, flags: inp.browser.flags.join(' ') },
     'operating-system': { platform: os.platform(), release: os.release(), arch: os.arch() },
     'display-refresh': { presentation: 'offscreen render targets, no swap chain', vsync: 'none' },
-    'color-pipeline': { readback: 'linear scene-referred half float, no tone mapping', preview: PREVIEW_METHOD, workingColorSpace: 'srgb-linear' },
+    'color-pipeline': {
+      readback: 'linear scene-referred half float, no tone mapping',
+      preview: PREVIEW_METHOD,
+      workingColorSpace: 'srgb-linear',
+    },
   };
   const identity = Object.fromEntries(Object.entries(identities).map(([k, doc]) => [k, { digest: digestOf(doc), document: doc }]));
   const route = routeOf(manifest);
   const profile = manifest.comparison || manifest.gates.some((g) => g.claim === 'performanceCompliance') ? 'performance' : 'correctness';
   // Everything but the session document, the ledger and the envelope is built and hashed by now.
-  const buildPhase: PhaseEntry = { phase: 'bundle-build', ms: performance.now() - inp.bundleStarted, detail: `${files.length} files encoded and hashed` };
+  const buildPhase: PhaseEntry = {
+    phase: 'bundle-build',
+    ms: performance.now() - inp.bundleStarted,
+    detail: `${files.length} files encoded and hashed`,
+  };
   const phases = [...inp.phases, buildPhase];
   const sessionDoc = {
     ...header,
@@ -178,11 +194,21 @@ export async function buildBundle(inp: BundleInputs): Promise<BuiltBundle> {
     producer: producerOf(inp.producer, m.plan),
     phases: phases.map((p) => ({ phase: p.phase, ms: M(p.ms, 'ms', 'wall time on the driver process clock'), detail: p.detail })),
   } as const;
-  add('capture-session.json', 'capture-session-document', json(validated(BUNDLE_FILES['capture-session.json'], sessionDoc, 'capture-session.json')));
+  add(
+    'capture-session.json',
+    'capture-session-document',
+    json(validated(BUNDLE_FILES['capture-session.json'], sessionDoc, 'capture-session.json')),
+  );
 
   const ledger: Files.WriteLedger = {
     ...header,
-    writes: files.map((f, i) => ({ seq: num(i, 'index', 'Measured', 'write order'), path: f.path, sha256: sha256(f.body), byteLength: num(f.body.byteLength, 'bytes', 'Measured', 'bytes written'), writtenAt: inp.finishedAt })),
+    writes: files.map((f, i) => ({
+      seq: num(i, 'index', 'Measured', 'write order'),
+      path: f.path,
+      sha256: sha256(f.body),
+      byteLength: num(f.body.byteLength, 'bytes', 'Measured', 'bytes written'),
+      writtenAt: inp.finishedAt,
+    })),
   };
   add('write-ledger.json', 'capture-session-write-ledger', json(validated(BUNDLE_FILES['write-ledger.json'], ledger, 'write-ledger.json')));
 
@@ -235,7 +261,13 @@ export async function buildBundle(inp: BundleInputs): Promise<BuiltBundle> {
       ],
       files: [
         { path: 'evidence-manifest.json', status: 'self-excluded', kind: 'evidence-manifest', reason: 'the envelope cannot hash itself' },
-        ...files.map((f) => ({ path: f.path, status: 'captured' as const, kind: f.kind, sha256: sha256(f.body), byteLength: f.body.byteLength })),
+        ...files.map((f) => ({
+          path: f.path,
+          status: 'captured' as const,
+          kind: f.kind,
+          sha256: sha256(f.body),
+          byteLength: f.body.byteLength,
+        })),
       ],
       images,
       promotion: {
@@ -249,4 +281,3 @@ export async function buildBundle(inp: BundleInputs): Promise<BuiltBundle> {
   );
   return { bundleId, files, envelope, buildPhase };
 }
-

@@ -1,6 +1,6 @@
 import { readdir } from 'node:fs/promises';
 import path from 'node:path';
-import { Transform, type Readable } from 'node:stream';
+import { type Readable, Transform } from 'node:stream';
 import * as tar from 'tar';
 import type { BundleFileName } from '../../schemas/bundle-layout.js';
 import type { EvidenceManifest } from '../../schemas/evidence-manifest.js';
@@ -15,7 +15,10 @@ export function archivedFiles(envelope: EvidenceManifest): string[] {
 /** A bundle folder as a .tar.gz: one folder named after the bundle, holding only the files its envelope lists. */
 export function bundleArchive(dir: string, envelope: EvidenceManifest): Readable {
   const folder = path.basename(dir);
-  return tar.create({ gzip: true, cwd: path.dirname(dir), portable: true }, archivedFiles(envelope).map((f) => path.join(folder, f))) as unknown as Readable;
+  return tar.create(
+    { gzip: true, cwd: path.dirname(dir), portable: true },
+    archivedFiles(envelope).map((f) => path.join(folder, f)),
+  ) as unknown as Readable;
 }
 
 export interface UnpackLimits {
@@ -60,17 +63,26 @@ export async function unpackBundleArchive(source: Readable, stagingDir: string, 
       if (refusal) return false;
       if (!('type' in entry)) return refuse(new ArchiveRefused(`${p}: not an archive entry`));
       if (++entries > limits.maxEntries) return refuse(new ArchiveRefused(`more than ${limits.maxEntries} entries`, true));
-      if (entry.type !== 'File' && entry.type !== 'OldFile' && entry.type !== 'Directory') return refuse(new ArchiveRefused(`${p}: a ${entry.type} entry; a bundle archive holds plain files and folders only`));
+      if (entry.type !== 'File' && entry.type !== 'OldFile' && entry.type !== 'Directory')
+        return refuse(new ArchiveRefused(`${p}: a ${entry.type} entry; a bundle archive holds plain files and folders only`));
       const segments = p.replace(/\/+$/, '').split('/');
-      if (p.startsWith('/') || !segments.every((s) => SAFE_SEGMENT.test(s))) return refuse(new ArchiveRefused(`${p}: not a plain relative path inside the bundle folder`));
+      if (p.startsWith('/') || !segments.every((s) => SAFE_SEGMENT.test(s)))
+        return refuse(new ArchiveRefused(`${p}: not a plain relative path inside the bundle folder`));
       folders.add(segments[0]!);
-      if (folders.size > 1) return refuse(new ArchiveRefused(`holds more than one top folder (${[...folders].join(', ')}); upload one bundle per archive`));
+      if (folders.size > 1)
+        return refuse(new ArchiveRefused(`holds more than one top folder (${[...folders].join(', ')}); upload one bundle per archive`));
       unpacked += entry.size;
-      if (unpacked > limits.maxUnpackedBytes) return refuse(new ArchiveRefused(`unpacks to more than ${limits.maxUnpackedBytes} bytes`, true));
+      if (unpacked > limits.maxUnpackedBytes)
+        return refuse(new ArchiveRefused(`unpacks to more than ${limits.maxUnpackedBytes} bytes`, true));
       return true;
     },
   });
-  await pipeWithin(source, unpack as unknown as NodeJS.WritableStream, limits.maxBytes, (message, tooLarge) => new ArchiveRefused(tooLarge ? message : `not a readable .tar.gz bundle archive: ${message}`, tooLarge));
+  await pipeWithin(
+    source,
+    unpack as unknown as NodeJS.WritableStream,
+    limits.maxBytes,
+    (message, tooLarge) => new ArchiveRefused(tooLarge ? message : `not a readable .tar.gz bundle archive: ${message}`, tooLarge),
+  );
   if (refusal) throw refusal;
   const [folder] = folders;
   if (!folder) throw new ArchiveRefused('the archive is empty');
@@ -82,7 +94,12 @@ export async function unpackBundleArchive(source: Readable, stagingDir: string, 
  * Whatever stops it (the limit, the source, the sink) rejects with `refusal(message, tooLarge)`;
  * the rest of the upload is drained so the request can still be answered.
  */
-export async function pipeWithin(source: Readable, sink: NodeJS.WritableStream, maxBytes: number, refusal: (message: string, tooLarge: boolean) => Error): Promise<void> {
+export async function pipeWithin(
+  source: Readable,
+  sink: NodeJS.WritableStream,
+  maxBytes: number,
+  refusal: (message: string, tooLarge: boolean) => Error,
+): Promise<void> {
   let read = 0;
   const limit = new Error(`archive larger than ${maxBytes} bytes`);
   const counter = new Transform({

@@ -21,14 +21,19 @@ export function parseBundleFile<N extends BundleFileName>(name: N, body: string 
     throw new BundleFileError(name, [`${name}: not JSON (${(err as Error).message})`]);
   }
   const parsed = BUNDLE_FILES[name].safeParse(json);
-  if (!parsed.success) throw new BundleFileError(name, parsed.error.issues.map((i) => `${name} ${i.path.map(String).join('.') || '(root)'}: ${i.message}`));
+  if (!parsed.success)
+    throw new BundleFileError(
+      name,
+      parsed.error.issues.map((i) => `${name} ${i.path.map(String).join('.') || '(root)'}: ${i.message}`),
+    );
   return parsed.data as BundleFile<N>;
 }
 
 /** Read the bundle file `name` from `dir` (only where it really lies inside it) and parse it with its schema. */
 export async function readBundleFile<N extends BundleFileName>(dir: string, name: N): Promise<BundleFile<N>> {
   const located = await resolveInside(dir, name);
-  if ('refused' in located) throw new BundleFileError(name, [`${name}: ${located.refused === 'missing' ? 'missing' : 'escapes the bundle folder'}`]);
+  if ('refused' in located)
+    throw new BundleFileError(name, [`${name}: ${located.refused === 'missing' ? 'missing' : 'escapes the bundle folder'}`]);
   let body: Buffer;
   try {
     body = await readFile(located.file);

@@ -3,9 +3,9 @@ import type { GateResult } from '../../schemas/bundle-files.js';
 import type { EvidenceManifest } from '../../schemas/evidence-manifest.js';
 import type { WorkloadManifest } from '../../schemas/manifest.js';
 import { gatePoint } from '../gates/baseline-regressions.js';
+import type { RunResult } from '../measurement.js';
 import { adapterLabel } from './adapter-class.js';
 import type { BundleContents } from './read-bundle.js';
-import type { RunResult } from '../measurement.js';
 
 interface SummaryParts {
   bundleId: string;
@@ -37,11 +37,24 @@ function summaryOf(p: SummaryParts): BundleSummary {
 }
 
 /** The index row of a bundle: what lists and the dashboard show without opening it. */
-export function summarizeBundle(run: RunResult, manifest: WorkloadManifest, jobId: string | null, workerId: string | null = null): BundleSummary {
+export function summarizeBundle(
+  run: RunResult,
+  manifest: WorkloadManifest,
+  jobId: string | null,
+  workerId: string | null = null,
+): BundleSummary {
   return summaryOf({ bundleId: run.bundleId, manifest, envelope: run.envelope, gates: run.gates, adapter: run.adapter, jobId, workerId });
 }
 
 /** The index row of a bundle read back from its folder (a CI run's upload, a static report), measured by the producer it records. */
 export function summarizeBundleContents(b: BundleContents, jobId: string | null = null): BundleSummary {
-  return summaryOf({ bundleId: b.envelope.bundleId, manifest: b.workload, envelope: b.envelope, gates: b.gates.gates, adapter: adapterLabel(b.renderer), jobId, workerId: b.session.producer.workerId });
+  return summaryOf({
+    bundleId: b.envelope.bundleId,
+    manifest: b.workload,
+    envelope: b.envelope,
+    gates: b.gates.gates,
+    adapter: adapterLabel(b.renderer),
+    jobId,
+    workerId: b.session.producer.workerId,
+  });
 }

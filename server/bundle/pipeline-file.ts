@@ -1,7 +1,7 @@
-import type { Attachment, ArmGraph, PipelineGraph } from '../../schemas/bundle-files.js';
 import { textureBytes } from '../../mechanisms/shared/formulas.js';
-import { measured as M, num } from './labels.js';
+import type { ArmGraph, Attachment, PipelineGraph } from '../../schemas/bundle-files.js';
 import type { Measurement } from '../measurement.js';
+import { measured as M, num } from './labels.js';
 
 /** pipeline-graph.json: every pass, attachment, format and byte count each arm built. */
 export function pipelineGraph(header: { schemaVersion: 2; bundleId: string }, m: Measurement, graphKind: string): PipelineGraph {
@@ -19,7 +19,12 @@ export function pipelineGraph(header: { schemaVersion: 2; bundleId: string }, m:
             neededBy: a.neededBy as Attachment['neededBy'],
             width: M(a.width, 'px', src),
             height: M(a.height, 'px', src),
-            bytes: num(textureBytes(a.width, a.height, a.format, a.type), 'bytes', 'Derived', `bytesPerTexel(${a.format}, ${a.type}) * ${a.width} * ${a.height}`),
+            bytes: num(
+              textureBytes(a.width, a.height, a.format, a.type),
+              'bytes',
+              'Derived',
+              `bytesPerTexel(${a.format}, ${a.type}) * ${a.width} * ${a.height}`,
+            ),
           };
         }),
       }));
@@ -29,7 +34,9 @@ export function pipelineGraph(header: { schemaVersion: 2; bundleId: string }, m:
         role: m.plan.arms[i]!.role,
         features: arm.features as ArmGraph['features'],
         passes,
-        nodeCounts: Object.fromEntries(Object.entries(arm.nodeCounts).map(([k, v]) => [k, M(v, 'nodes', `traversal of arm ${arm.name}'s output graph`)])),
+        nodeCounts: Object.fromEntries(
+          Object.entries(arm.nodeCounts).map(([k, v]) => [k, M(v, 'nodes', `traversal of arm ${arm.name}'s output graph`)]),
+        ),
         attachmentBytes: num(total, 'bytes', 'Derived', 'sum of the attachment bytes of every pass of this arm'),
       };
     }),

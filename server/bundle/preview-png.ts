@@ -3,7 +3,7 @@ import type { DecodedTarget } from '../../mechanisms/shared/decoded-target.js';
 
 /** sRGB OETF of a linear value in [0, 1]. */
 export function linearToSrgb(x: number): number {
-  return x <= 0.0031308 ? 12.92 * x : 1.055 * Math.pow(x, 1 / 2.4) - 0.055;
+  return x <= 0.0031308 ? 12.92 * x : 1.055 * x ** (1 / 2.4) - 0.055;
 }
 
 export const PREVIEW_METHOD = 'clamp linear RGB to [0, 1], sRGB OETF, 8-bit; non-finite pixels drawn magenta';
@@ -19,5 +19,7 @@ export async function previewPng(t: DecodedTarget): Promise<Buffer> {
       rgb[i * 3 + c] = bad ? (c === 1 ? 0 : 255) : Math.round(255 * linearToSrgb(Math.min(1, Math.max(0, px[c]!))));
     }
   }
-  return sharp(rgb, { raw: { width: t.width, height: t.height, channels: 3 } }).png({ compressionLevel: 9 }).toBuffer();
+  return sharp(rgb, { raw: { width: t.width, height: t.height, channels: 3 } })
+    .png({ compressionLevel: 9 })
+    .toBuffer();
 }

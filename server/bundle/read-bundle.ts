@@ -29,7 +29,9 @@ export async function readBundle(dir: string): Promise<BundleContents> {
     workload: await readBundleFile(dir, 'workload-manifest.json'),
     gates: await readBundleFile(dir, 'gates.json'),
     performance: await readBundleFile(dir, 'performance-envelope.json'),
-    sweep: envelope.files.some((f) => f.path === 'sweep-results.json' && f.status === 'captured') ? await readBundleFile(dir, 'sweep-results.json') : null,
+    sweep: envelope.files.some((f) => f.path === 'sweep-results.json' && f.status === 'captured')
+      ? await readBundleFile(dir, 'sweep-results.json')
+      : null,
     renderer: await readBundleFile(dir, 'renderer-info.json'),
     trace: await readBundleFile(dir, 'frame-trace.json'),
     session: await readBundleFile(dir, 'capture-session.json'),

@@ -4,11 +4,11 @@ import type { RenderTargetRecord } from '../../schemas/bundle-files.js';
 import type { FileEntry, ImageEntry } from '../../schemas/evidence-manifest.js';
 import { bytesPerChannel, toFloat32, unpadRows } from '../image/readback.js';
 import { decodeReadback, encodeReadback, READBACK_ENCODING } from '../image/readback-codec.js';
+import type { Measurement } from '../measurement.js';
 import type { ComputedMetrics } from '../metrics/compute-metrics.js';
 import { digestOf, sha256 } from './digest.js';
 import { measured as M, num } from './labels.js';
 import { PREVIEW_METHOD, previewPng } from './preview-png.js';
-import type { Measurement } from '../measurement.js';
 
 export interface BundleFile {
   path: string;
@@ -23,7 +23,11 @@ export interface BundleFile {
 export const hasPreview = (role: string) => role.startsWith('final');
 
 /** Readbacks (tightly packed rows, stored encoded), sRGB previews of final images, and render-targets.json records. */
-export async function renderTargetFiles(m: Measurement, computed: ComputedMetrics, adapter: string): Promise<{ files: BundleFile[]; images: ImageEntry[]; records: RenderTargetRecord[] }> {
+export async function renderTargetFiles(
+  m: Measurement,
+  computed: ComputedMetrics,
+  adapter: string,
+): Promise<{ files: BundleFile[]; images: ImageEntry[]; records: RenderTargetRecord[] }> {
   const files: BundleFile[] = [];
   const images: ImageEntry[] = [];
   const records: RenderTargetRecord[] = [];
@@ -47,7 +51,11 @@ export async function renderTargetFiles(m: Measurement, computed: ComputedMetric
         mediaType: 'image/png',
         sha256: sha256(pngBody),
         byteLength: pngBody.byteLength,
-        derivation: { method: PREVIEW_METHOD, implementation: 'server/bundle/preview-png.ts', parametersDigest: digestOf({ method: PREVIEW_METHOD }) },
+        derivation: {
+          method: PREVIEW_METHOD,
+          implementation: 'server/bundle/preview-png.ts',
+          parametersDigest: digestOf({ method: PREVIEW_METHOD }),
+        },
         sourceCaptures: [raw],
       });
     }
@@ -60,7 +68,12 @@ export async function renderTargetFiles(m: Measurement, computed: ComputedMetric
       height: M(r.height, 'px', src),
       channels: M(r.channels, 'channels', src),
       texelType: r.texelType,
-      bytesPerRow: num(r.width * texel, 'bytes', 'Derived', `width * channels * bytes per channel; the GPU copy used ${r.bytesPerRow}-byte rows (256-byte aligned), removed before writing`),
+      bytesPerRow: num(
+        r.width * texel,
+        'bytes',
+        'Derived',
+        `width * channels * bytes per channel; the GPU copy used ${r.bytesPerRow}-byte rows (256-byte aligned), removed before writing`,
+      ),
       byteLength: M(packed.byteLength, 'bytes', src),
       readbackPath: raw,
       encoding: READBACK_ENCODING,
@@ -91,6 +104,14 @@ export async function readStoredReadback(bundleDir: string, t: RenderTargetRecor
 }
 
 /** The linear texels of a bundle's readback. */
-export async function readStoredTexels(bundleDir: string, t: RenderTargetRecord): Promise<{ width: number; height: number; channels: number; data: Float32Array }> {
-  return { width: t.width.value, height: t.height.value, channels: t.channels.value, data: toFloat32(await readStoredReadback(bundleDir, t), t.texelType) };
+export async function readStoredTexels(
+  bundleDir: string,
+  t: RenderTargetRecord,
+): Promise<{ width: number; height: number; channels: number; data: Float32Array }> {
+  return {
+    width: t.width.value,
+    height: t.height.value,
+    channels: t.channels.value,
+    data: toFloat32(await readStoredReadback(bundleDir, t), t.texelType),
+  };
 }

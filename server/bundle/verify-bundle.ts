@@ -1,5 +1,5 @@
 import { readFile } from 'node:fs/promises';
-import { isBundleFileName, type BundleFile, type BundleFileName } from '../../schemas/bundle-layout.js';
+import { type BundleFile, type BundleFileName, isBundleFileName } from '../../schemas/bundle-layout.js';
 import type { EvidenceManifest } from '../../schemas/evidence-manifest.js';
 import { claimVerdicts } from '../gates/claim-verdicts.js';
 import { BundleFileError, parseBundleFile, readBundleFile } from './bundle-file.js';
@@ -16,13 +16,20 @@ export interface Verification {
  * Claim verdicts are rolled up from gates, never written by hand: roll gates.json up again, with
  * the adapter renderer-info.json records, and name every claim whose verdict differs.
  */
-function claimMismatches(envelope: EvidenceManifest, gates: BundleFile<'gates.json'> | undefined, info: BundleFile<'renderer-info.json'> | undefined): string[] {
+function claimMismatches(
+  envelope: EvidenceManifest,
+  gates: BundleFile<'gates.json'> | undefined,
+  info: BundleFile<'renderer-info.json'> | undefined,
+): string[] {
   if (!gates || !info) return [];
   const derived = claimVerdicts(gates.gates, { adapterClass: info.adapterClass, timestampQuerySupported: info.timestampQuerySupported });
   const claims = new Set([...Object.keys(derived), ...Object.keys(envelope.claimVerdicts)]) as Set<keyof typeof derived>;
   return [...claims]
     .filter((c) => derived[c] !== envelope.claimVerdicts[c])
-    .map((c) => `claimVerdicts.${c}: the envelope says ${envelope.claimVerdicts[c] ?? 'nothing'}, gates.json rolls up to ${derived[c] ?? 'nothing'}`);
+    .map(
+      (c) =>
+        `claimVerdicts.${c}: the envelope says ${envelope.claimVerdicts[c] ?? 'nothing'}, gates.json rolls up to ${derived[c] ?? 'nothing'}`,
+    );
 }
 
 /** Re-read every listed file, re-hash it, validate the envelope and every file of a known schema, and re-derive the claim verdicts. */

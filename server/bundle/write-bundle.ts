@@ -59,7 +59,14 @@ export async function writeBundle(bundle: BuiltBundle, outDir: string): Promise<
  */
 export async function removeUncommittedBundle(outDir: string, bundleId: string): Promise<boolean> {
   const dirs = [path.join(outDir, bundleId), tempDirOf(outDir, bundleId)];
-  const found = await Promise.all(dirs.map((d) => stat(d).then(() => true, () => false)));
+  const found = await Promise.all(
+    dirs.map((d) =>
+      stat(d).then(
+        () => true,
+        () => false,
+      ),
+    ),
+  );
   for (const d of dirs) await rm(d, { recursive: true, force: true });
   return found.some(Boolean);
 }

@@ -1,7 +1,7 @@
 import { readdir, readFile } from 'node:fs/promises';
 import path from 'node:path';
-import { ClaimsLedger, coverageCounts, gatesOf, type Claim } from '../../schemas/claims-ledger.js';
-import { applyOverrides, WorkloadManifest, type Skill } from '../../schemas/manifest.js';
+import { type Claim, ClaimsLedger, coverageCounts, gatesOf } from '../../schemas/claims-ledger.js';
+import { applyOverrides, type Skill, WorkloadManifest } from '../../schemas/manifest.js';
 import { PROJECT_ROOT } from '../config.js';
 
 /** The shipped ledgers, one `claims/<skill>.json` per skill. */
@@ -13,8 +13,10 @@ export async function loadLedgers(dir: string = CLAIMS_DIR): Promise<ClaimsLedge
   const out: ClaimsLedger[] = [];
   for (const f of files) {
     const r = ClaimsLedger.safeParse(JSON.parse(await readFile(path.join(dir, f), 'utf8')));
-    if (!r.success) throw new Error(`claims ledger ${f}: ${r.error.issues.map((i) => `${i.path.join('.') || '(root)'}: ${i.message}`).join('; ')}`);
-    if (f !== `${r.data.skill}.json`) throw new Error(`claims ledger ${f}: a ledger of skill ${r.data.skill} is named ${r.data.skill}.json`);
+    if (!r.success)
+      throw new Error(`claims ledger ${f}: ${r.error.issues.map((i) => `${i.path.join('.') || '(root)'}: ${i.message}`).join('; ')}`);
+    if (f !== `${r.data.skill}.json`)
+      throw new Error(`claims ledger ${f}: a ledger of skill ${r.data.skill} is named ${r.data.skill}.json`);
     out.push(r.data);
   }
   return out;
@@ -26,7 +28,11 @@ export async function loadLedgers(dir: string = CLAIMS_DIR): Promise<ClaimsLedge
  * variant that is no valid manifest, a refusal whose test does not assert its error, and (for a
  * complete ledger) a gate of the skill's workloads that answers no claim.
  */
-export function ledgerProblems(ledger: ClaimsLedger, workloads: WorkloadManifest[], testText: (file: string) => string | undefined): string[] {
+export function ledgerProblems(
+  ledger: ClaimsLedger,
+  workloads: WorkloadManifest[],
+  testText: (file: string) => string | undefined,
+): string[] {
   const problems: string[] = [];
   const byId = new Map(workloads.map((w) => [w.id, w]));
   const answered = new Set<string>();
@@ -37,7 +43,8 @@ export function ledgerProblems(ledger: ClaimsLedger, workloads: WorkloadManifest
       if (!w) problems.push(`${claim.id}: no workload ${ref.workload}`);
       else if (w.skill !== ledger.skill) problems.push(`${claim.id}: workload ${ref.workload} belongs to ${w.skill}`);
       else if (!w.gates.some((g) => g.id === ref.gate)) problems.push(`${claim.id}: workload ${ref.workload} has no gate ${ref.gate}`);
-      else if (claim.status === 'hardware-only' && w.requires?.adapterClass !== 'hardware') problems.push(`${claim.id}: hardware-only, but workload ${ref.workload} does not declare requires.adapterClass hardware`);
+      else if (claim.status === 'hardware-only' && w.requires?.adapterClass !== 'hardware')
+        problems.push(`${claim.id}: hardware-only, but workload ${ref.workload} does not declare requires.adapterClass hardware`);
     }
     if (claim.status === 'gated' && claim.brokenVariant) {
       const b = claim.brokenVariant;
@@ -45,7 +52,10 @@ export function ledgerProblems(ledger: ClaimsLedger, workloads: WorkloadManifest
       if (w) {
         const { graph, features } = applyOverrides(w.graph, b.features ? [] : w.features, b.graph);
         const parsed = WorkloadManifest.safeParse({ ...w, graph, features: b.features ?? features });
-        if (!parsed.success) problems.push(`${claim.id}: broken variant of ${b.workload} is no valid manifest: ${parsed.error.issues.map((i) => `${i.path.join('.')}: ${i.message}`).join('; ')}`);
+        if (!parsed.success)
+          problems.push(
+            `${claim.id}: broken variant of ${b.workload} is no valid manifest: ${parsed.error.issues.map((i) => `${i.path.join('.')}: ${i.message}`).join('; ')}`,
+          );
       }
     }
     if (claim.status === 'gated') {
@@ -58,7 +68,8 @@ export function ledgerProblems(ledger: ClaimsLedger, workloads: WorkloadManifest
   }
   if (ledger.coverage === 'complete') {
     for (const w of workloads.filter((x) => x.skill === ledger.skill)) {
-      for (const g of w.gates) if (!answered.has(`${w.id}/${g.id}`)) problems.push(`gate ${w.id}/${g.id} answers no claim of the ${ledger.skill} ledger`);
+      for (const g of w.gates)
+        if (!answered.has(`${w.id}/${g.id}`)) problems.push(`gate ${w.id}/${g.id} answers no claim of the ${ledger.skill} ledger`);
     }
   }
   return [...new Set(problems)];
@@ -72,7 +83,13 @@ export function ledgerOf(ledgers: ClaimsLedger[], skill: Skill): ClaimsLedger | 
 /** The claims a workload's gates answer, each with the answering gates of that workload. */
 export function claimsAnsweredBy(ledger: ClaimsLedger, workloadId: string): { claim: Claim; gates: string[] }[] {
   return ledger.claims.flatMap((claim) => {
-    const gates = [...new Set(gatesOf(claim).filter((g) => g.workload === workloadId).map((g) => g.gate))];
+    const gates = [
+      ...new Set(
+        gatesOf(claim)
+          .filter((g) => g.workload === workloadId)
+          .map((g) => g.gate),
+      ),
+    ];
     return gates.length ? [{ claim, gates }] : [];
   });
 }

@@ -32,7 +32,10 @@ export function baselineBundle(where: string, token?: string): (workloadId: stri
   }
   // A folder written by an earlier `run --out`: the newest bundle of the workload (ids sort by time).
   return async (workloadId) => {
-    const names = (await readdir(where, { withFileTypes: true })).filter((d) => d.isDirectory() && d.name.startsWith(`${workloadId}.`)).map((d) => d.name).sort();
+    const names = (await readdir(where, { withFileTypes: true }))
+      .filter((d) => d.isDirectory() && d.name.startsWith(`${workloadId}.`))
+      .map((d) => d.name)
+      .sort();
     const newest = names.at(-1);
     return newest === undefined ? undefined : { bundleId: newest, read: (file) => readFile(path.join(where, newest, file)) };
   };

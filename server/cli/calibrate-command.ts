@@ -1,10 +1,10 @@
-import { parseArgs } from 'node:util';
 import path from 'node:path';
-import { resolveFramePolicy, type WorkloadManifest } from '../../schemas/manifest.js';
+import { parseArgs } from 'node:util';
 import type { CalibrationReport } from '../../schemas/calibration.js';
-import { calibrationBundleId, calibrationReport, writeCalibration } from '../run/calibration-bundle.js';
+import { resolveFramePolicy, type WorkloadManifest } from '../../schemas/manifest.js';
 import { configFromEnv } from '../config.js';
 import { runCalibration } from '../run/calibration.js';
+import { calibrationBundleId, calibrationReport, writeCalibration } from '../run/calibration-bundle.js';
 import { RenderRuntime, runtimeOptionsFrom } from '../run/render-runtime.js';
 import { loadManifest } from './manifest-files.js';
 
@@ -43,7 +43,8 @@ export async function calibrateCommand(args: string[]): Promise<number> {
   }
   const { manifest } = loaded;
   const runs = values.runs !== undefined ? Number(values.runs) : (manifest.calibration?.runs ?? DEFAULT_RUNS);
-  if (!Number.isInteger(runs) || runs < 2 || runs > 200) throw new Error(`--runs must be an integer 2-200, got ${values.runs}\nusage: ${CALIBRATE_USAGE}`);
+  if (!Number.isInteger(runs) || runs < 2 || runs > 200)
+    throw new Error(`--runs must be an integer 2-200, got ${values.runs}\nusage: ${CALIBRATE_USAGE}`);
   const config = configFromEnv(values['hardware-gpu'] ? { hardwareGpu: true } : {});
   const runtime = new RenderRuntime(runtimeOptionsFrom(config));
   const tty = process.stderr.isTTY === true;
@@ -60,7 +61,13 @@ export async function calibrateCommand(args: string[]): Promise<number> {
 }
 
 /** Run and write one calibration; the folder it returns has verified. */
-export async function calibrate(runtime: RenderRuntime, manifest: WorkloadManifest, runs: number, out: string, progress?: (run: number, message: string) => void): Promise<{ dir: string; report: CalibrationReport }> {
+export async function calibrate(
+  runtime: RenderRuntime,
+  manifest: WorkloadManifest,
+  runs: number,
+  out: string,
+  progress?: (run: number, message: string) => void,
+): Promise<{ dir: string; report: CalibrationReport }> {
   const bundleId = calibrationBundleId(manifest, new Date());
   let report: CalibrationReport | undefined;
   const dir = await writeCalibration(out, bundleId, async (runsDir) => {

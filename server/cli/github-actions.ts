@@ -17,9 +17,14 @@ export function annotations(outcomes: WorkloadOutcome[], strict: boolean, cwd = 
   const lines = outcomes.flatMap((o) =>
     o.kind === 'error'
       ? [errorCommand({ file: file(o.file), title: `${o.workloadId}: not measured` }, o.reason)]
-      : o.gates.filter((g) => g.verdict === 'FAIL' || (strict && g.verdict === 'INSUFFICIENT_EVIDENCE')).map((g) => errorCommand({ file: file(o.file), title: `${o.workloadId} / ${g.id}: ${g.verdict}` }, g.reason)),
+      : o.gates
+          .filter((g) => g.verdict === 'FAIL' || (strict && g.verdict === 'INSUFFICIENT_EVIDENCE'))
+          .map((g) => errorCommand({ file: file(o.file), title: `${o.workloadId} / ${g.id}: ${g.verdict}` }, g.reason)),
   );
-  for (const r of regressionsOf(outcomes)) lines.push(errorCommand({ file: file(r.file), title: `${r.workloadId} / ${r.gate}: regressed` }, `against ${r.baselineBundleId}: ${r.reason}`));
+  for (const r of regressionsOf(outcomes))
+    lines.push(
+      errorCommand({ file: file(r.file), title: `${r.workloadId} / ${r.gate}: regressed` }, `against ${r.baselineBundleId}: ${r.reason}`),
+    );
   return lines;
 }
 

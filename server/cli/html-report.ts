@@ -1,7 +1,7 @@
 import { mkdir, readFile, writeFile } from 'node:fs/promises';
 import path from 'node:path';
-import { readBundle } from '../bundle/read-bundle.js';
 import { summarizeBundleContents } from '../bundle/bundle-summary.js';
+import { readBundle } from '../bundle/read-bundle.js';
 import { bundlePage } from '../dashboard/bundle-page.js';
 import { html, page } from '../dashboard/html.js';
 import type { PageLinks } from '../dashboard/links.js';
@@ -43,11 +43,17 @@ export async function writeHtmlReport(outDir: string, outcomes: WorkloadOutcome[
     for (const img of b.envelope.images) {
       if (img.status !== 'captured') continue;
       const body = await readFile(path.join(o.dir, img.path));
-      inlined.set(`${o.bundleId}/${img.path}`, `data:${MEDIA[path.extname(img.path)] ?? 'application/octet-stream'};base64,${body.toString('base64')}`);
+      inlined.set(
+        `${o.bundleId}/${img.path}`,
+        `data:${MEDIA[path.extname(img.path)] ?? 'application/octet-stream'};base64,${body.toString('base64')}`,
+      );
     }
     const summary = summarizeBundleContents(b);
     histories.push([summary]);
-    await writeFile(path.join(reportDir, pageName(o.bundleId)), bundlePage({ ...b, summary, baseline: undefined, producer: b.session.producer }, links));
+    await writeFile(
+      path.join(reportDir, pageName(o.bundleId)),
+      bundlePage({ ...b, summary, baseline: undefined, producer: b.session.producer }, links),
+    );
   }
   const regressed = regressionsOf(outcomes);
   const notMeasured = outcomes.filter((o) => o.kind === 'error');

@@ -12,7 +12,12 @@ export async function collectManifestFiles(args: string[]): Promise<string[]> {
     const s = await stat(arg);
     if (s.isDirectory()) {
       const entries = await readdir(arg, { recursive: true });
-      out.push(...entries.filter((e) => e.endsWith('.json')).map((e) => path.join(arg, e)).sort());
+      out.push(
+        ...entries
+          .filter((e) => e.endsWith('.json'))
+          .map((e) => path.join(arg, e))
+          .sort(),
+      );
     } else out.push(arg);
   }
   return out;
@@ -29,6 +34,10 @@ export async function loadManifest(file: string): Promise<LoadedManifest> {
   const r = WorkloadManifest.safeParse(raw);
   if (r.success && !needsFiles(r.data)) return { file, manifest: r.data };
   // A module and golden images are read from the manifest's own folder, and nothing outside it.
-  if (r.success) return attachFiles(r.data, readFromFolder(path.dirname(file))).then((manifest) => ({ file, manifest }), (err: Error) => ({ file, error: err.message }));
+  if (r.success)
+    return attachFiles(r.data, readFromFolder(path.dirname(file))).then(
+      (manifest) => ({ file, manifest }),
+      (err: Error) => ({ file, error: err.message }),
+    );
   return { file, error: r.error.issues.map((i) => `${i.path.join('.') || '(root)'}: ${i.message}`).join('; ') };
 }

@@ -6,20 +6,47 @@ import type { BaselineComparison, RunResults } from '../../schemas/run-results.j
 import { claimsAnsweredBy, coverageLine } from '../claims/claims-ledgers.js';
 
 export type WorkloadOutcome =
-  | { kind: 'bundle'; file: string; workloadId: string; skill: string; bundleId: string; dir: string; seconds: number; gates: GateResult[]; verdicts: ClaimVerdicts; baseline: BaselineComparison }
+  | {
+      kind: 'bundle';
+      file: string;
+      workloadId: string;
+      skill: string;
+      bundleId: string;
+      dir: string;
+      seconds: number;
+      gates: GateResult[];
+      verdicts: ClaimVerdicts;
+      baseline: BaselineComparison;
+    }
   | { kind: 'error'; file: string; workloadId: string; seconds: number; reason: string };
 
 /** Each gate of a measured workload that regressed against its baseline. */
-export function regressionsOf(outcomes: WorkloadOutcome[]): { workloadId: string; file: string; baselineBundleId: string; gate: string; reason: string }[] {
-  return outcomes.flatMap((o) => (o.kind === 'bundle' && o.baseline.status === 'compared' ? o.baseline.regressions.map((r) => ({ workloadId: o.workloadId, file: o.file, baselineBundleId: (o.baseline as { baselineBundleId: string }).baselineBundleId, ...r })) : []));
+export function regressionsOf(
+  outcomes: WorkloadOutcome[],
+): { workloadId: string; file: string; baselineBundleId: string; gate: string; reason: string }[] {
+  return outcomes.flatMap((o) =>
+    o.kind === 'bundle' && o.baseline.status === 'compared'
+      ? o.baseline.regressions.map((r) => ({
+          workloadId: o.workloadId,
+          file: o.file,
+          baselineBundleId: (o.baseline as { baselineBundleId: string }).baselineBundleId,
+          ...r,
+        }))
+      : [],
+  );
 }
 
 // Control characters (ANSI colours from a browser error, say) are not allowed in XML 1.0.
-// eslint-disable-next-line no-control-regex
+// biome-ignore lint/suspicious/noControlCharactersInRegex: matching control characters is this pattern's purpose
 const CONTROL = /[\u0000-\u0008\u000b\u000c\u000e-\u001f\u007f]/g;
-const xml = (s: string) => s.replace(CONTROL, '').replace(/[<>&"']/g, (c) => ({ '<': '&lt;', '>': '&gt;', '&': '&amp;', '"': '&quot;', "'": '&apos;' })[c]!);
+const xml = (s: string) =>
+  s.replace(CONTROL, '').replace(/[<>&"']/g, (c) => ({ '<': '&lt;', '>': '&gt;', '&': '&amp;', '"': '&quot;', "'": '&apos;' })[c]!);
 /** One table cell or list line of markdown: no pipes, no line breaks. */
-const md = (s: string) => s.replace(CONTROL, '').replace(/\s*\n\s*/g, ' ').replace(/\|/g, '\\|');
+const md = (s: string) =>
+  s
+    .replace(CONTROL, '')
+    .replace(/\s*\n\s*/g, ' ')
+    .replace(/\|/g, '\\|');
 
 /** One test case per workload x gate; a workload that could not be measured is one errored case. */
 export function junitXml(outcomes: WorkloadOutcome[], strict: boolean): string {
@@ -56,27 +83,49 @@ function claimsSection(outcomes: WorkloadOutcome[], ledgers: ClaimsLedger[]): st
     const answered = ledger ? claimsAnsweredBy(ledger, o.workloadId) : [];
     if (answered.length === 0) continue;
     const verdict = (id: string) => o.gates.find((g) => g.id === id)?.verdict ?? 'not run';
-    lines.push(`- ${o.workloadId}: ${answered.map(({ claim, gates }) => `${claim.id} (${claim.status}; ${gates.map((g) => `${g} ${verdict(g)}`).join(', ')})`).join('; ')}`);
+    lines.push(
+      `- ${o.workloadId}: ${answered.map(({ claim, gates }) => `${claim.id} (${claim.status}; ${gates.map((g) => `${g} ${verdict(g)}`).join(', ')})`).join('; ')}`,
+    );
   }
   const coverage = skills.flatMap((skill) => {
     const ledger = ledgers.find((l) => l.skill === skill);
     return ledger ? [`- ${skill}: ${coverageLine(ledger)}`] : [];
   });
-  return [...(coverage.length ? ['', '## Claims ledger coverage', '', ...coverage] : []), ...(lines.length ? ['', '## Seed claims each bundle answers', '', ...lines] : [])];
+  return [
+    ...(coverage.length ? ['', '## Claims ledger coverage', '', ...coverage] : []),
+    ...(lines.length ? ['', '## Seed claims each bundle answers', '', ...lines] : []),
+  ];
 }
 
 export function summaryMarkdown(outcomes: WorkloadOutcome[], exitCode: number, ledgers: ClaimsLedger[] = []): string {
-  const lines = ['# render-evidence run', '', `Exit code ${exitCode}.`, '', '| workload | bundle | gates | verdicts | seconds |', '|---|---|---|---|---|'];
+  const lines = [
+    '# render-evidence run',
+    '',
+    `Exit code ${exitCode}.`,
+    '',
+    '| workload | bundle | gates | verdicts | seconds |',
+    '|---|---|---|---|---|',
+  ];
   for (const o of outcomes) {
     if (o.kind === 'error') lines.push(`| ${o.workloadId} | not measured: ${md(o.reason)} | | | ${o.seconds.toFixed(1)} |`);
     else {
       const c = (v: string) => o.gates.filter((g) => g.verdict === v).length;
-      const verdicts = Object.entries(o.verdicts).map(([k, v]) => `${k} ${v}`).join(', ');
-      lines.push(`| ${o.workloadId} | \`${o.bundleId}\` | ${c('PASS')} pass, ${c('FAIL')} fail, ${c('INSUFFICIENT_EVIDENCE')} insufficient | ${verdicts} | ${o.seconds.toFixed(1)} |`);
+      const verdicts = Object.entries(o.verdicts)
+        .map(([k, v]) => `${k} ${v}`)
+        .join(', ');
+      lines.push(
+        `| ${o.workloadId} | \`${o.bundleId}\` | ${c('PASS')} pass, ${c('FAIL')} fail, ${c('INSUFFICIENT_EVIDENCE')} insufficient | ${verdicts} | ${o.seconds.toFixed(1)} |`,
+      );
     }
   }
-  const failed = outcomes.flatMap((o) => (o.kind === 'bundle' ? o.gates.filter((g) => g.verdict === 'FAIL').map((g) => `- ${o.workloadId} / ${g.id}: ${md(g.reason)}`) : []));
-  const insufficient = outcomes.flatMap((o) => (o.kind === 'bundle' ? o.gates.filter((g) => g.verdict === 'INSUFFICIENT_EVIDENCE').map((g) => `- ${o.workloadId} / ${g.id}: ${md(g.reason)}`) : []));
+  const failed = outcomes.flatMap((o) =>
+    o.kind === 'bundle' ? o.gates.filter((g) => g.verdict === 'FAIL').map((g) => `- ${o.workloadId} / ${g.id}: ${md(g.reason)}`) : [],
+  );
+  const insufficient = outcomes.flatMap((o) =>
+    o.kind === 'bundle'
+      ? o.gates.filter((g) => g.verdict === 'INSUFFICIENT_EVIDENCE').map((g) => `- ${o.workloadId} / ${g.id}: ${md(g.reason)}`)
+      : [],
+  );
   const regressed = regressionsOf(outcomes).map((r) => `- ${r.workloadId} / ${r.gate} against \`${r.baselineBundleId}\`: ${md(r.reason)}`);
   if (failed.length) lines.push('', '## Failed gates', '', ...failed);
   if (regressed.length) lines.push('', '## Regressed against the baseline', '', ...regressed);
@@ -86,7 +135,18 @@ export function summaryMarkdown(outcomes: WorkloadOutcome[], exitCode: number, l
 }
 
 /** results.json: the run as data, every workload with its gates (verdict, labelled value and CI) and its baseline comparison. */
-export function runResults(outcomes: WorkloadOutcome[], run: { outDir: string; version: string; startedAt: string; finishedAt: string; exitCode: 0 | 1 | 2 | 3; strict: boolean; baseline: string | undefined }): RunResults {
+export function runResults(
+  outcomes: WorkloadOutcome[],
+  run: {
+    outDir: string;
+    version: string;
+    startedAt: string;
+    finishedAt: string;
+    exitCode: 0 | 1 | 2 | 3;
+    strict: boolean;
+    baseline: string | undefined;
+  },
+): RunResults {
   const gates = outcomes.flatMap((o) => (o.kind === 'bundle' ? o.gates : []));
   const count = (v: string) => gates.filter((g) => g.verdict === v).length;
   return {
@@ -108,7 +168,17 @@ export function runResults(outcomes: WorkloadOutcome[], run: { outDir: string; v
     },
     workloads: outcomes.map((o) =>
       o.kind === 'bundle'
-        ? { status: 'measured', workloadId: o.workloadId, file: o.file, bundleId: o.bundleId, bundlePath: path.relative(run.outDir, o.dir) || '.', seconds: o.seconds, claimVerdicts: o.verdicts, gates: o.gates, baseline: o.baseline }
+        ? {
+            status: 'measured',
+            workloadId: o.workloadId,
+            file: o.file,
+            bundleId: o.bundleId,
+            bundlePath: path.relative(run.outDir, o.dir) || '.',
+            seconds: o.seconds,
+            claimVerdicts: o.verdicts,
+            gates: o.gates,
+            baseline: o.baseline,
+          }
         : { status: 'not-measured', workloadId: o.workloadId, file: o.file, seconds: o.seconds, reason: o.reason },
     ),
   };

@@ -26,7 +26,8 @@ function onSignal(log: pino.Logger, graceMs: number, close: (graceMs: number) =>
 /** The HTTP service: the embedded store and queue (or BullMQ), and one render worker unless --no-worker. */
 export async function serveCommand(config: ServiceConfig): Promise<void> {
   const log = logger();
-  if (config.testFault) log.warn({ fault: config.testFault }, 'RENDER_EVIDENCE_TEST_FAULT is set: faults will be injected into jobs (test only)');
+  if (config.testFault)
+    log.warn({ fault: config.testFault }, 'RENDER_EVIDENCE_TEST_FAULT is set: faults will be injected into jobs (test only)');
   const { startService } = await import('../service.js');
   const service = await startService(config, log);
   log.info({ url: service.url, queue: service.queue.backend, worker: service.worker?.id ?? null, bundles: config.bundlesDir }, 'serving');
@@ -36,15 +37,23 @@ export async function serveCommand(config: ServiceConfig): Promise<void> {
 /** A render worker without HTTP: claims jobs from the configured queue and writes bundles to the bundle path. */
 export async function workerCommand(config: ServiceConfig): Promise<void> {
   const log = logger();
-  if (config.testFault) log.warn({ fault: config.testFault }, 'RENDER_EVIDENCE_TEST_FAULT is set: faults will be injected into jobs (test only)');
+  if (config.testFault)
+    log.warn({ fault: config.testFault }, 'RENDER_EVIDENCE_TEST_FAULT is set: faults will be injected into jobs (test only)');
   const { startWorker } = await import('../service.js');
   const { worker, close } = await startWorker(config, log);
   log.info({ worker: worker.id, queue: config.queueUrl ? 'redis' : 'sqlite', bundles: config.bundlesDir }, 'worker started');
   onSignal(log, config.shutdownGraceMs, close);
 }
 
-const DATA = { type: 'string', value: '<dir>', description: 'the data folder: SQLite store and queue, bundles under bundles/ (default ./data, or RENDER_EVIDENCE_DATA)' } as const;
-const HARDWARE_GPU = { type: 'boolean', description: 'use the real GPU adapter instead of SwiftShader (or RENDER_EVIDENCE_GPU=hardware)' } as const;
+const DATA = {
+  type: 'string',
+  value: '<dir>',
+  description: 'the data folder: SQLite store and queue, bundles under bundles/ (default ./data, or RENDER_EVIDENCE_DATA)',
+} as const;
+const HARDWARE_GPU = {
+  type: 'boolean',
+  description: 'use the real GPU adapter instead of SwiftShader (or RENDER_EVIDENCE_GPU=hardware)',
+} as const;
 const QUEUE_NOTE = [
   'queue: RENDER_EVIDENCE_QUEUE=redis://host:6379 puts jobs on BullMQ (API tier and workers on many hosts);',
   '       unset, the embedded SQLite queue in --data. RENDER_EVIDENCE_BUNDLES: the bundle path workers share.',
@@ -60,10 +69,14 @@ export const serveSubcommand = defineSubcommand({
     'no-worker': { type: 'boolean', description: 'an API tier that renders nothing; workers run elsewhere' },
     'hardware-gpu': HARDWARE_GPU,
   },
-  notes: [...QUEUE_NOTE, 'RENDER_EVIDENCE_TOKEN: the bearer token writes (POST, DELETE) need; RENDER_EVIDENCE_READ_TOKEN: the one reads need.'],
+  notes: [
+    ...QUEUE_NOTE,
+    'RENDER_EVIDENCE_TOKEN: the bearer token writes (POST, DELETE) need; RENDER_EVIDENCE_READ_TOKEN: the one reads need.',
+  ],
   async run({ flags }) {
     const port = flags.port === undefined ? undefined : Number(flags.port);
-    if (port !== undefined && (!Number.isInteger(port) || port < 0 || port > 65535)) throw new UsageError(`serve: --port must be an integer 0-65535, got ${flags.port}`);
+    if (port !== undefined && (!Number.isInteger(port) || port < 0 || port > 65535))
+      throw new UsageError(`serve: --port must be an integer 0-65535, got ${flags.port}`);
     await serveCommand(
       configFromEnv({
         ...(port !== undefined ? { port } : {}),
@@ -83,7 +96,12 @@ export const workerSubcommand = defineSubcommand({
   flags: { data: DATA, 'hardware-gpu': HARDWARE_GPU },
   notes: QUEUE_NOTE,
   async run({ flags }) {
-    await workerCommand(configFromEnv({ ...(flags.data ? { dataDir: path.resolve(flags.data) } : {}), ...(flags['hardware-gpu'] ? { hardwareGpu: true } : {}) }));
+    await workerCommand(
+      configFromEnv({
+        ...(flags.data ? { dataDir: path.resolve(flags.data) } : {}),
+        ...(flags['hardware-gpu'] ? { hardwareGpu: true } : {}),
+      }),
+    );
     return 0;
   },
 });

@@ -11,7 +11,9 @@ export interface Flag {
   required?: boolean;
 }
 
-export type FlagValues<F extends Record<string, Flag>> = { [K in keyof F]: F[K]['type'] extends 'boolean' ? boolean : F[K]['required'] extends true ? string : string | undefined };
+export type FlagValues<F extends Record<string, Flag>> = {
+  [K in keyof F]: F[K]['type'] extends 'boolean' ? boolean : F[K]['required'] extends true ? string : string | undefined;
+};
 
 /**
  * A subcommand declares its usage, positionals and flags; help, flag parsing and usage errors come
@@ -52,9 +54,25 @@ export function synopsis(c: Subcommand): string {
 }
 
 export function usageOf(c: Subcommand): string {
-  const rows: [string, string][] = [...Object.entries(c.flags).map(([name, f]): [string, string] => [flagLabel(name, f), `${f.description}${f.required ? ' (required)' : ''}`]), ['-h, --help', 'print this help']];
+  const rows: [string, string][] = [
+    ...Object.entries(c.flags).map(([name, f]): [string, string] => [
+      flagLabel(name, f),
+      `${f.description}${f.required ? ' (required)' : ''}`,
+    ]),
+    ['-h, --help', 'print this help'],
+  ];
   const width = Math.max(...rows.map(([l]) => l.length));
-  return [`usage: ${synopsis(c)}`, '', c.summary, '', 'flags:', ...rows.map(([l, d]) => `  ${l.padEnd(width)}  ${d}`), ...(c.notes?.length ? ['', ...c.notes] : []), '', exitCodesText()].join('\n');
+  return [
+    `usage: ${synopsis(c)}`,
+    '',
+    c.summary,
+    '',
+    'flags:',
+    ...rows.map(([l, d]) => `  ${l.padEnd(width)}  ${d}`),
+    ...(c.notes?.length ? ['', ...c.notes] : []),
+    '',
+    exitCodesText(),
+  ].join('\n');
 }
 
 /** `--help` or `-h` before a `--` separator. */
@@ -64,7 +82,10 @@ export const wantsHelp = (args: string[]) => {
 };
 
 /** Parse a subcommand's arguments against its declaration; every refusal is a UsageError naming the flag. */
-export function parseSubcommand<F extends Record<string, Flag>>(c: Subcommand<F>, args: string[]): { flags: FlagValues<F>; positionals: string[]; args: string[] } {
+export function parseSubcommand<F extends Record<string, Flag>>(
+  c: Subcommand<F>,
+  args: string[],
+): { flags: FlagValues<F>; positionals: string[]; args: string[] } {
   const options = Object.fromEntries(Object.entries(c.flags).map(([name, f]) => [name, { type: f.type }]));
   let parsed: ReturnType<typeof parseArgs>;
   try {
@@ -73,14 +94,23 @@ export function parseSubcommand<F extends Record<string, Flag>>(c: Subcommand<F>
     const e = err as Error & { code?: string };
     const flag = /'([^']+)'/.exec(e.message)?.[1]?.split(' ')[0] ?? '';
     if (e.code === 'ERR_PARSE_ARGS_UNKNOWN_OPTION') throw new UsageError(`${c.name}: unknown flag ${flag}`, c as unknown as Subcommand);
-    if (e.code === 'ERR_PARSE_ARGS_INVALID_OPTION_VALUE') throw new UsageError(`${c.name}: ${flag} ${c.flags[flag.replace(/^--/, '')]?.type === 'boolean' ? 'takes no value' : 'needs a value'}`, c as unknown as Subcommand);
+    if (e.code === 'ERR_PARSE_ARGS_INVALID_OPTION_VALUE')
+      throw new UsageError(
+        `${c.name}: ${flag} ${c.flags[flag.replace(/^--/, '')]?.type === 'boolean' ? 'takes no value' : 'needs a value'}`,
+        c as unknown as Subcommand,
+      );
     throw new UsageError(`${c.name}: ${e.message}`, c as unknown as Subcommand);
   }
   for (const [name, f] of Object.entries(c.flags)) {
-    if (f.required && parsed.values[name] === undefined) throw new UsageError(`${c.name} needs ${flagLabel(name, f)}`, c as unknown as Subcommand);
+    if (f.required && parsed.values[name] === undefined)
+      throw new UsageError(`${c.name} needs ${flagLabel(name, f)}`, c as unknown as Subcommand);
   }
-  if (c.positionals && parsed.positionals.length < c.positionals.min) throw new UsageError(`${c.name}: ${c.positionals.missing}`, c as unknown as Subcommand);
-  if (!c.positionals && parsed.positionals.length > 0) throw new UsageError(`${c.name} takes no arguments, got ${parsed.positionals.join(' ')}`, c as unknown as Subcommand);
-  const values = Object.fromEntries(Object.entries(c.flags).map(([name, f]) => [name, parsed.values[name] ?? (f.type === 'boolean' ? false : undefined)]));
+  if (c.positionals && parsed.positionals.length < c.positionals.min)
+    throw new UsageError(`${c.name}: ${c.positionals.missing}`, c as unknown as Subcommand);
+  if (!c.positionals && parsed.positionals.length > 0)
+    throw new UsageError(`${c.name} takes no arguments, got ${parsed.positionals.join(' ')}`, c as unknown as Subcommand);
+  const values = Object.fromEntries(
+    Object.entries(c.flags).map(([name, f]) => [name, parsed.values[name] ?? (f.type === 'boolean' ? false : undefined)]),
+  );
   return { flags: values as FlagValues<F>, positionals: parsed.positionals, args };
 }

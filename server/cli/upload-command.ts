@@ -7,9 +7,15 @@ import { defineSubcommand, UsageError } from './subcommand.js';
 
 /** The bundle folders of a run's output folder (or the folder itself when it is one bundle). */
 async function bundleFolders(dir: string): Promise<string[]> {
-  const isBundle = (d: string) => stat(path.join(d, ENVELOPE)).then((s) => s.isFile(), () => false);
+  const isBundle = (d: string) =>
+    stat(path.join(d, ENVELOPE)).then(
+      (s) => s.isFile(),
+      () => false,
+    );
   if (await isBundle(dir)) return [dir];
-  const names = (await readdir(dir, { withFileTypes: true })).filter((d) => d.isDirectory() && !d.name.startsWith('.')).map((d) => path.join(dir, d.name));
+  const names = (await readdir(dir, { withFileTypes: true }))
+    .filter((d) => d.isDirectory() && !d.name.startsWith('.'))
+    .map((d) => path.join(dir, d.name));
   const found: string[] = [];
   for (const d of names.sort()) if (await isBundle(d)) found.push(d);
   return found;
@@ -31,7 +37,8 @@ export const uploadSubcommand = defineSubcommand({
   },
   async run({ flags, positionals }) {
     if (positionals.length > 1) throw new UsageError(`upload takes one folder, got ${positionals.length}`);
-    if (!/^https?:\/\//.test(flags.server)) throw new UsageError(`upload: --server must be an http:// or https:// URL, got ${flags.server}`);
+    if (!/^https?:\/\//.test(flags.server))
+      throw new UsageError(`upload: --server must be an http:// or https:// URL, got ${flags.server}`);
     const base = flags.server.replace(/\/+$/, '');
     const token = flags.token ?? process.env.RENDER_EVIDENCE_TOKEN;
     const dirs = await bundleFolders(positionals[0]!).catch((err: Error) => {
@@ -54,13 +61,20 @@ export const uploadSubcommand = defineSubcommand({
       let res: Response;
       try {
         const body = await collect(bundleArchive(dir, envelope));
-        res = await fetch(`${base}/v1/bundles`, { method: 'POST', body: new Uint8Array(body), headers: { 'content-type': 'application/gzip', ...(token ? { authorization: `Bearer ${token}` } : {}) } });
+        res = await fetch(`${base}/v1/bundles`, {
+          method: 'POST',
+          body: new Uint8Array(body),
+          headers: { 'content-type': 'application/gzip', ...(token ? { authorization: `Bearer ${token}` } : {}) },
+        });
       } catch (err) {
-        process.stderr.write(`${name}: not sent: ${(err as Error).message}${(err as { cause?: Error }).cause ? ` (${(err as { cause: Error }).cause.message})` : ''}\n`);
+        process.stderr.write(
+          `${name}: not sent: ${(err as Error).message}${(err as { cause?: Error }).cause ? ` (${(err as { cause: Error }).cause.message})` : ''}\n`,
+        );
         return EXIT.notDone;
       }
       const answer = (await res.json().catch(() => ({}))) as { created?: boolean; error?: string };
-      if (res.status === 201 || res.status === 200) process.stdout.write(`${name}: ${answer.created ? 'uploaded and indexed' : 'already indexed, unchanged'}\n`);
+      if (res.status === 201 || res.status === 200)
+        process.stdout.write(`${name}: ${answer.created ? 'uploaded and indexed' : 'already indexed, unchanged'}\n`);
       else if (res.status === 401 || res.status === 403 || res.status >= 500) {
         process.stderr.write(`${name}: HTTP ${res.status}: ${answer.error ?? res.statusText}\n`);
         return EXIT.notDone;

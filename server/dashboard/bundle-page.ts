@@ -1,10 +1,10 @@
 import type { BundleSummary } from '../../schemas/api.js';
 import type { FrameTrace, GatesFile, PerformanceEnvelope, Producer, RendererInfo, SweepResults } from '../../schemas/bundle-files.js';
-import { histogramSvg } from './histogram-svg.js';
 import type { EvidenceManifest } from '../../schemas/evidence-manifest.js';
 import type { LabelledNumber } from '../../schemas/labelled.js';
+import { histogramSvg } from './histogram-svg.js';
 import { html, page, verdictBadge } from './html.js';
-import { SERVICE_LINKS, type PageLinks } from './links.js';
+import { type PageLinks, SERVICE_LINKS } from './links.js';
 
 export interface BundleView {
   summary: BundleSummary;
@@ -41,32 +41,54 @@ export function bundlePage(v: BundleView, links: PageLinks = SERVICE_LINKS): str
     byArm.set(arm, [...(byArm.get(arm) ?? []), img]);
   }
   const images = [...byArm].map(
-    ([arm, imgs], i) => html`<details ${i === 0 ? 'open' : ''}><summary>${arm} <small>(${imgs.length} view(s): ${[...new Set(imgs.map((x) => x.role.split('.')[0]))].join(', ')})</small></summary><div class="images">${imgs.map(
-      (img) => html`<figure><img src="${links.file(v.summary.id, img.path)}" alt="${img.role} readback preview"><figcaption>${img.path.replace(/^images\/|\.png$/g, '')} <small>(${img.role})</small></figcaption></figure>`,
-    )}</div></details>`,
+    ([arm, imgs], i) =>
+      html`<details ${i === 0 ? 'open' : ''}><summary>${arm} <small>(${imgs.length} view(s): ${[...new Set(imgs.map((x) => x.role.split('.')[0]))].join(', ')})</small></summary><div class="images">${imgs.map(
+        (img) =>
+          html`<figure><img src="${links.file(v.summary.id, img.path)}" alt="${img.role} readback preview"><figcaption>${img.path.replace(/^images\/|\.png$/g, '')} <small>(${img.role})</small></figcaption></figure>`,
+      )}</div></details>`,
   );
   const configRows = v.gates.configuration.map(
-    (c) => html`<tr><td>${c.id}</td><td><code>${c.metric}</code></td><td>${c.value ? fmt(c.value) : '—'}</td><td>${c.comparison} ${fmt(c.threshold)}</td><td>${verdictBadge(c.verdict)}</td></tr>`,
+    (c) =>
+      html`<tr><td>${c.id}</td><td><code>${c.metric}</code></td><td>${c.value ? fmt(c.value) : '—'}</td><td>${c.comparison} ${fmt(c.threshold)}</td><td>${verdictBadge(c.verdict)}</td></tr>`,
   );
   const extremeRows = v.gates.gates
     .filter((g) => g.id.startsWith('extreme-'))
-    .map((g) => html`<tr><td>${g.id.replace(/^extreme-/, '').replace(/-(finite|no-overflow)$/, '')}</td><td><code>${g.metric}</code></td><td>${g.value ? fmt(g.value) : '—'}</td><td>${verdictBadge(g.verdict)}</td></tr>`);
+    .map(
+      (g) =>
+        html`<tr><td>${g.id.replace(/^extreme-/, '').replace(/-(finite|no-overflow)$/, '')}</td><td><code>${g.metric}</code></td><td>${g.value ? fmt(g.value) : '—'}</td><td>${verdictBadge(g.verdict)}</td></tr>`,
+    );
   const frames = new Map<string, number[]>();
   for (const s of v.trace.samples) if (s.gpuMs) frames.set(s.arm, [...(frames.get(s.arm) ?? []), s.gpuMs.value]);
   const r = v.renderer;
   const envRows: [string, string][] = [
     ['Browser', `${r.browser.version} (${r.browser.userAgent})`],
     ['Chromium flags', r.browser.flags.join(' ')],
-    ['Adapter', `${r.adapter.vendor} ${r.adapter.architecture} ${r.adapter.device}: ${r.adapter.description}${r.adapter.isFallbackAdapter ? ' (fallback adapter)' : ''}; class ${r.adapterClass}`],
-    ['three', `${r.threeRevision}, WebGPU backend ${r.isWebGPUBackend}, timestamp queries ${r.timestampQuerySupported}, reversed depth ${r.reversedDepthBuffer}`],
-    ['Limits', ['maxTextureDimension2D', 'maxColorAttachmentBytesPerSample', 'maxStorageTexturesPerShaderStage', 'maxComputeWorkgroupSizeX'].map((k) => `${k} ${r.limits[k]?.value ?? '—'}`).join(', ')],
+    [
+      'Adapter',
+      `${r.adapter.vendor} ${r.adapter.architecture} ${r.adapter.device}: ${r.adapter.description}${r.adapter.isFallbackAdapter ? ' (fallback adapter)' : ''}; class ${r.adapterClass}`,
+    ],
+    [
+      'three',
+      `${r.threeRevision}, WebGPU backend ${r.isWebGPUBackend}, timestamp queries ${r.timestampQuerySupported}, reversed depth ${r.reversedDepthBuffer}`,
+    ],
+    [
+      'Limits',
+      ['maxTextureDimension2D', 'maxColorAttachmentBytesPerSample', 'maxStorageTexturesPerShaderStage', 'maxComputeWorkgroupSizeX']
+        .map((k) => `${k} ${r.limits[k]?.value ?? '—'}`)
+        .join(', '),
+    ],
     ['Features', r.features.join(', ') || 'none'],
     ['Measured by', `worker ${v.producer.workerId} on ${v.producer.host}, lane ${v.producer.lane}; ${v.producer.placement}`],
   ];
   const p = v.performance;
-  const timingRows = p.arms.map((a) => html`<tr><td>${a.name}</td><td>${a.samples.value}</td><td>${fmt(a.stats?.p50)}</td><td>${fmt(a.stats?.p95)}</td><td>${a.stats?.cv ? a.stats.cv.value.toFixed(3) : '—'}</td></tr>`);
+  const timingRows = p.arms.map(
+    (a) =>
+      html`<tr><td>${a.name}</td><td>${a.samples.value}</td><td>${fmt(a.stats?.p50)}</td><td>${fmt(a.stats?.p95)}</td><td>${a.stats?.cv ? a.stats.cv.value.toFixed(3) : '—'}</td></tr>`,
+  );
   const statRows = p.statistics.map(
-    (st) => html`<tr><td><code>${st.metric}</code></td><td>${st.baseline ? html`${st.candidate} − ${st.baseline}` : st.candidate}</td><td>${fmt(st.estimate)}</td>
+    (
+      st,
+    ) => html`<tr><td><code>${st.metric}</code></td><td>${st.baseline ? html`${st.candidate} − ${st.baseline}` : st.candidate}</td><td>${fmt(st.estimate)}</td>
       <td>${st.estimate?.ci ? html`[${fmt(st.estimate.ci.low)}, ${fmt(st.estimate.ci.high)}]` : '—'}</td><td>${st.stop} (${st.framesPerArm.value} frames/arm)</td></tr>`,
   );
   const b = v.baseline;
@@ -74,7 +96,11 @@ export function bundlePage(v: BundleView, links: PageLinks = SERVICE_LINKS): str
   const archive = links.archive(v.summary.id);
   const toBaseline = b && b.id !== v.summary.id ? links.compare(b.id, v.summary.id) : undefined;
   const body = html`<p><a href="${links.home}">← all workloads</a>${history ? html` · <a href="${history}">${v.summary.workloadId} history</a>` : ''}${archive ? html` · <a href="${archive}" download>Download bundle (.tar.gz)</a>` : ''}${
-    toBaseline ? html` · <a href="${toBaseline}">Difference to baseline</a>` : b && b.id === v.summary.id ? ' · this run is the baseline' : ''
+    toBaseline
+      ? html` · <a href="${toBaseline}">Difference to baseline</a>`
+      : b && b.id === v.summary.id
+        ? ' · this run is the baseline'
+        : ''
   }</p>
   <h1>${v.summary.workloadId}</h1><p>${v.summary.title}</p>
   <p>Bundle <code>${v.summary.id}</code>, ${v.summary.adapterClass} adapter (${v.summary.adapter})${v.summary.workerId ? html`, measured by worker <code>${v.summary.workerId}</code>` : ''}.

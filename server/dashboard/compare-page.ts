@@ -1,7 +1,8 @@
 import type { BundleSummary } from '../../schemas/api.js';
 import { html, page, verdictBadge } from './html.js';
 
-const fmt = (v: number | null | undefined) => (v === null || v === undefined ? '—' : Math.abs(v) >= 1e4 || (Math.abs(v) < 1e-3 && v !== 0) ? v.toExponential(3) : v.toPrecision(4));
+const fmt = (v: number | null | undefined) =>
+  v === null || v === undefined ? '—' : Math.abs(v) >= 1e4 || (Math.abs(v) < 1e-3 && v !== 0) ? v.toExponential(3) : v.toPrecision(4);
 
 /** Two bundles side by side: every gate's value and verdict in each, the difference, what changed; their final images. */
 export function comparePage(a: BundleSummary, b: BundleSummary, images: { a: string[]; b: string[] }): string {
@@ -12,7 +13,8 @@ export function comparePage(a: BundleSummary, b: BundleSummary, images: { a: str
     const ga = a.gatePoints.find((g) => g.id === id);
     const gb = b.gatePoints.find((g) => g.id === id);
     const changed = ga?.verdict !== gb?.verdict;
-    const delta = ga?.value !== null && ga?.value !== undefined && gb?.value !== null && gb?.value !== undefined ? gb.value - ga.value : null;
+    const delta =
+      ga?.value !== null && ga?.value !== undefined && gb?.value !== null && gb?.value !== undefined ? gb.value - ga.value : null;
     const ci = (g: typeof ga) => (g?.low !== undefined ? html` <small>[${fmt(g.low)}, ${fmt(g.high)}]</small>` : '');
     return html`<tr class="${changed ? 'changed' : ''}">
       <th scope="row">${id}${changed ? html` <strong>(verdict changed)</strong>` : ''}</th>
@@ -21,7 +23,11 @@ export function comparePage(a: BundleSummary, b: BundleSummary, images: { a: str
       <td>${fmt(delta)} <small>${gb?.unit ?? ga?.unit ?? ''}</small></td>
     </tr>`;
   });
-  const figures = (side: 'a' | 'b', s: BundleSummary) => images[side].map((src) => html`<figure><img src="/v1/bundles/${encodeURIComponent(s.id)}/files/${src}" alt="${side.toUpperCase()}: ${src}"><figcaption>${side.toUpperCase()}: ${src}</figcaption></figure>`);
+  const figures = (side: 'a' | 'b', s: BundleSummary) =>
+    images[side].map(
+      (src) =>
+        html`<figure><img src="/v1/bundles/${encodeURIComponent(s.id)}/files/${src}" alt="${side.toUpperCase()}: ${src}"><figcaption>${side.toUpperCase()}: ${src}</figcaption></figure>`,
+    );
   const body = html`<header><p><a href="/workloads/${encodeURIComponent(b.workloadId)}">${b.workloadId}</a></p><h1>Compare two runs</h1>
     <p>A: <a href="/bundles/${encodeURIComponent(a.id)}">${a.id}</a> (${a.adapterClass}, ${a.createdAt})<br>B: <a href="/bundles/${encodeURIComponent(b.id)}">${b.id}</a> (${b.adapterClass}, ${b.createdAt})</p></header>
   <main>

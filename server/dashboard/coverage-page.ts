@@ -1,5 +1,5 @@
 import type { BundleSummary } from '../../schemas/api.js';
-import { gatesOf, type ClaimsLedger } from '../../schemas/claims-ledger.js';
+import { type ClaimsLedger, gatesOf } from '../../schemas/claims-ledger.js';
 import { coverageLine } from '../claims/claims-ledgers.js';
 import { html, page, verdictBadge } from './html.js';
 
@@ -12,7 +12,9 @@ export function coveragePage(ledger: ClaimsLedger, latest: Map<string, BundleSum
     const gates = gatesOf(c).map((ref) => {
       const b = latest.get(ref.workload);
       const point = b?.gatePoints.find((g) => g.id === ref.gate);
-      const verdict = point ? html` ${verdictBadge(point.verdict)} <a href="/bundles/${encodeURIComponent(b!.id)}"><small>${b!.createdAt.replace('T', ' ').replace(/\.\d+Z$/, 'Z')}</small></a>` : html` <small>not run yet</small>`;
+      const verdict = point
+        ? html` ${verdictBadge(point.verdict)} <a href="/bundles/${encodeURIComponent(b!.id)}"><small>${b!.createdAt.replace('T', ' ').replace(/\.\d+Z$/, 'Z')}</small></a>`
+        : html` <small>not run yet</small>`;
       return html`<li><a href="/workloads/${encodeURIComponent(ref.workload)}">${ref.workload}</a> / <code>${ref.gate}</code>${verdict}</li>`;
     });
     const evidence =

@@ -4,14 +4,20 @@ export class Raw {
 }
 export const raw = (html: string) => new Raw(html);
 
-function escape(v: unknown): string {
+function escapeHtml(v: unknown): string {
   return String(v).replace(/[&<>"']/g, (c) => ({ '&': '&amp;', '<': '&lt;', '>': '&gt;', '"': '&quot;', "'": '&#39;' })[c]!);
 }
 
 export function html(strings: TemplateStringsArray, ...values: unknown[]): Raw {
   let out = strings[0]!;
   values.forEach((v, i) => {
-    const part = Array.isArray(v) ? v.map((x) => (x instanceof Raw ? x.html : escape(x))).join('') : v instanceof Raw ? v.html : v === undefined || v === null ? '' : escape(v);
+    const part = Array.isArray(v)
+      ? v.map((x) => (x instanceof Raw ? x.html : escapeHtml(x))).join('')
+      : v instanceof Raw
+        ? v.html
+        : v === undefined || v === null
+          ? ''
+          : escapeHtml(v);
     out += part + strings[i + 1]!;
   });
   return raw(out);
@@ -72,7 +78,7 @@ for (const b of document.querySelectorAll('button.approve')) b.addEventListener(
 
 export function page(title: string, body: Raw, scripts: { live?: boolean; approve?: boolean } = {}): string {
   const js = [scripts.live ? LIVE_SCRIPT : '', scripts.approve ? APPROVE_SCRIPT : ''].join('');
-  return `<!doctype html><html lang="en"><head><meta charset="utf-8"><meta name="viewport" content="width=device-width, initial-scale=1"><title>${escape(title)}</title><style>${CSS}</style></head><body>${body.html}${js ? `<script type="module">${js}</script>` : ''}</body></html>`;
+  return `<!doctype html><html lang="en"><head><meta charset="utf-8"><meta name="viewport" content="width=device-width, initial-scale=1"><title>${escapeHtml(title)}</title><style>${CSS}</style></head><body>${body.html}${js ? `<script type="module">${js}</script>` : ''}</body></html>`;
 }
 
 export function verdictBadge(v: string): Raw {

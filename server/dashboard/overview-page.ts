@@ -1,11 +1,17 @@
 import type { BundleSummary, WorkerInfo } from '../../schemas/api.js';
 import { baselineRegressions } from '../gates/baseline-regressions.js';
-import { html, page, verdictBadge, type Raw } from './html.js';
-import { SERVICE_LINKS, type PageLinks } from './links.js';
+import { html, page, type Raw, verdictBadge } from './html.js';
+import { type PageLinks, SERVICE_LINKS } from './links.js';
 import { keyGate, seriesOf, trendSvg } from './trend-svg.js';
 import { workersSection } from './workers-section.js';
 
-export const CLAIMS = ['visualCorrectness', 'mechanismCorrectness', 'performanceCompliance', 'gpuAttribution', 'lifecycleStability'] as const;
+export const CLAIMS = [
+  'visualCorrectness',
+  'mechanismCorrectness',
+  'performanceCompliance',
+  'gpuAttribution',
+  'lifecycleStability',
+] as const;
 
 export interface OverviewFilter {
   skill?: string | undefined;
@@ -57,7 +63,13 @@ export function workloadTable(rows: Raw[], empty: string): Raw {
 }
 
 /** Every workload's latest run, filterable, with the live job list, the workers and the claims coverage. */
-export function overviewPage(histories: BundleSummary[][], baselines: Map<string, BundleSummary>, filter: OverviewFilter, workers: WorkerInfo[], ledgerSkills: string[] = []): string {
+export function overviewPage(
+  histories: BundleSummary[][],
+  baselines: Map<string, BundleSummary>,
+  filter: OverviewFilter,
+  workers: WorkerInfo[],
+  ledgerSkills: string[] = [],
+): string {
   const all = histories.map((h) => h[0]!);
   const shown = histories.filter((h) => matches(h[0]!, filter));
   const rows = workloadRows(shown, baselines);

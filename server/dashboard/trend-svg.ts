@@ -15,7 +15,8 @@ export interface TrendPoint {
 export function trendSvg(points: TrendPoint[], opts: { width: number; height: number; label: string }): Raw {
   const { width: w, height: h } = opts;
   const ys = points.flatMap((p) => [p.value, p.low, p.high]).filter((v): v is number => typeof v === 'number' && Number.isFinite(v));
-  if (ys.length === 0) return html`<svg role="img" aria-label="${opts.label}: no measured values" width="${w}" height="${h}" class="trend"></svg>`;
+  if (ys.length === 0)
+    return html`<svg role="img" aria-label="${opts.label}: no measured values" width="${w}" height="${h}" class="trend"></svg>`;
   let lo = Math.min(...ys);
   let hi = Math.max(...ys);
   if (hi === lo) {
@@ -27,7 +28,13 @@ export function trendSvg(points: TrendPoint[], opts: { width: number; height: nu
   const y = (v: number) => h - pad - ((v - lo) * (h - 2 * pad)) / (hi - lo);
   const f = (n: number) => n.toFixed(1);
   const withBand = points.map((p, i) => ({ p, i })).filter(({ p }) => typeof p.low === 'number' && typeof p.high === 'number');
-  const band = withBand.length > 1 ? [...withBand.map(({ p, i }) => `${f(x(i))},${f(y(p.high!))}`), ...withBand.reverse().map(({ p, i }) => `${f(x(i))},${f(y(p.low!))}`)].join(' ') : '';
+  const band =
+    withBand.length > 1
+      ? [
+          ...withBand.map(({ p, i }) => `${f(x(i))},${f(y(p.high!))}`),
+          ...withBand.reverse().map(({ p, i }) => `${f(x(i))},${f(y(p.low!))}`),
+        ].join(' ')
+      : '';
   const segments: string[] = [];
   let current: string[] = [];
   points.forEach((p, i) => {
@@ -37,7 +44,9 @@ export function trendSvg(points: TrendPoint[], opts: { width: number; height: nu
     } else current.push(`${f(x(i))},${f(y(p.value))}`);
   });
   if (current.length) segments.push(current.join(' '));
-  const flips = points.map((p, i) => ({ p, i })).filter(({ p, i }) => i > 0 && p.verdict !== undefined && points[i - 1]!.verdict !== undefined && p.verdict !== points[i - 1]!.verdict);
+  const flips = points
+    .map((p, i) => ({ p, i }))
+    .filter(({ p, i }) => i > 0 && p.verdict !== undefined && points[i - 1]!.verdict !== undefined && p.verdict !== points[i - 1]!.verdict);
   const last = [...points].reverse().find((p) => p.value !== null);
   return html`<svg role="img" aria-label="${opts.label}: ${points.length} runs, latest ${last?.value ?? 'none'}${flips.length ? `, verdict changed ${flips.length} time(s)` : ''}" width="${w}" height="${h}" viewBox="0 0 ${w} ${h}" class="trend">
     ${band ? html`<polygon points="${band}" class="band"></polygon>` : ''}
@@ -50,7 +59,11 @@ export function trendSvg(points: TrendPoint[], opts: { width: number; height: nu
 /** The gate a workload is trended by: the first one whose metric carries a CI in its history, else the first with a value. */
 export function keyGate(history: { gatePoints: GatePoint[] }[]): string | undefined {
   const all = history.flatMap((b) => b.gatePoints);
-  return all.find((g) => g.low !== undefined && g.value !== null)?.id ?? all.find((g) => g.value !== null && g.label === 'Measured')?.id ?? all.find((g) => g.value !== null)?.id;
+  return (
+    all.find((g) => g.low !== undefined && g.value !== null)?.id ??
+    all.find((g) => g.value !== null && g.label === 'Measured')?.id ??
+    all.find((g) => g.value !== null)?.id
+  );
 }
 
 /** One gate's points over a history given newest first, returned oldest first. */

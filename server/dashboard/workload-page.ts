@@ -14,7 +14,9 @@ export function workloadPage(workloadId: string, history: BundleSummary[]): stri
   });
   const rows = history.map((b, i) => {
     const previous = history[i + 1];
-    const flipped = previous ? b.gatePoints.filter((g) => previous.gatePoints.find((p) => p.id === g.id && p.verdict !== g.verdict)).map((g) => g.id) : [];
+    const flipped = previous
+      ? b.gatePoints.filter((g) => previous.gatePoints.find((p) => p.id === g.id && p.verdict !== g.verdict)).map((g) => g.id)
+      : [];
     const regressed = regressions(b, baseline);
     return html`<tr>
       <td><input type="radio" name="a" value="${b.id}" aria-label="compare ${b.id} as A" ${i === 1 ? 'checked' : ''}> <input type="radio" name="b" value="${b.id}" aria-label="compare ${b.id} as B" ${i === 0 ? 'checked' : ''}></td>

@@ -53,7 +53,8 @@ export class DawnRuntime implements WorkloadRuntime, RuntimeDriver {
   }
 
   async openSession(ingest: IpcIngest): Promise<RenderSession> {
-    if (!existsSync(DAWN_PAGE_SCRIPT)) throw new PageCallError(`no WebGPU page for the dawn runtime: ${DAWN_PAGE_SCRIPT} is missing (npm run build)`, 'page-error');
+    if (!existsSync(DAWN_PAGE_SCRIPT))
+      throw new PageCallError(`no WebGPU page for the dawn runtime: ${DAWN_PAGE_SCRIPT} is missing (npm run build)`, 'page-error');
     return DawnSession.open(ingest, { script: DAWN_PAGE_SCRIPT, env: this.pageEnv(), timeoutMs: this.options.pageCallTimeoutMs });
   }
 
@@ -63,7 +64,10 @@ export class DawnRuntime implements WorkloadRuntime, RuntimeDriver {
     if (this.options.hardwareGpu) return env;
     const icd = this.options.swiftshaderIcd;
     if (!existsSync(icd)) {
-      throw new PageCallError(`no WebGPU adapter for the dawn runtime: no SwiftShader Vulkan ICD at ${icd} (set RENDER_EVIDENCE_SWIFTSHADER_ICD, or --hardware-gpu for the system's Vulkan driver)`, 'page-error');
+      throw new PageCallError(
+        `no WebGPU adapter for the dawn runtime: no SwiftShader Vulkan ICD at ${icd} (set RENDER_EVIDENCE_SWIFTSHADER_ICD, or --hardware-gpu for the system's Vulkan driver)`,
+        'page-error',
+      );
     }
     // The newer loader variable wins over the older one: drop it so only SwiftShader is seen.
     delete env.VK_DRIVER_FILES;
@@ -94,6 +98,9 @@ function webgpuVersion(): string {
   try {
     return (JSON.parse(readFileSync(WEBGPU_PACKAGE, 'utf8')) as { version: string }).version;
   } catch {
-    throw new PageCallError(`no WebGPU for the dawn runtime: npm package webgpu not found at ${path.dirname(WEBGPU_PACKAGE)} (npm install webgpu@0.6.2)`, 'page-error');
+    throw new PageCallError(
+      `no WebGPU for the dawn runtime: npm package webgpu not found at ${path.dirname(WEBGPU_PACKAGE)} (npm install webgpu@0.6.2)`,
+      'page-error',
+    );
   }
 }

@@ -1,7 +1,7 @@
-import { fork, type ChildProcess } from 'node:child_process';
+import { type ChildProcess, fork } from 'node:child_process';
 import { randomUUID } from 'node:crypto';
 import type { z } from 'zod';
-import { PageCallError, type BlockedRequest } from '../browser/page-session.js';
+import { type BlockedRequest, PageCallError } from '../browser/page-session.js';
 import type { ReadbackIngest, RenderSession } from '../run/workload-runtime.js';
 
 /** The ingest URLs' prefix; the page (renderer-page/src/dawn-page.ts) is told it and POSTs nothing else. */
@@ -35,7 +35,8 @@ export class IpcIngest implements ReadbackIngest {
     if (!url.startsWith(INGEST_PREFIX)) return;
     const [id, name, ...rest] = url.slice(INGEST_PREFIX.length).split('/');
     const slot = this.slots.get(id ?? '');
-    if (slot && name && rest.length === 0 && /^[a-z0-9-]+$/.test(name)) slot.set(name, Buffer.from(bytes.buffer, bytes.byteOffset, bytes.byteLength));
+    if (slot && name && rest.length === 0 && /^[a-z0-9-]+$/.test(name))
+      slot.set(name, Buffer.from(bytes.buffer, bytes.byteOffset, bytes.byteLength));
   }
 }
 
@@ -66,27 +67,39 @@ export class DawnSession implements RenderSession {
   ) {
     child.stderr?.on('data', (d: Buffer) => (this.stderr = (this.stderr + d.toString()).slice(-STDERR_TAIL)));
     child.on('message', (m: PageMessage) => this.onMessage(m));
-    this.exited = new Promise((resolve) => child.once('exit', (code, signal) => {
-      this.fail(new PageCallError(`dawn page process exited (${signal ?? `code ${code}`})${this.stderrTail()}`, 'browser-gone'));
-      resolve();
-    }));
+    this.exited = new Promise((resolve) =>
+      child.once('exit', (code, signal) => {
+        this.fail(new PageCallError(`dawn page process exited (${signal ?? `code ${code}`})${this.stderrTail()}`, 'browser-gone'));
+        resolve();
+      }),
+    );
   }
 
   /** Start the page process and wait until its harness is installed. */
   static async open(ingest: IpcIngest, opts: DawnPageOptions): Promise<DawnSession> {
-    const child = fork(opts.script, [], { env: { ...opts.env, RENDER_EVIDENCE_DAWN_INGEST: INGEST_PREFIX }, serialization: 'advanced', stdio: ['ignore', 'ignore', 'pipe', 'ipc'] });
-    const session = new DawnSession(child, ingest, opts.timeoutMs);
-    await session.withTimeout('ready', new Promise<void>((resolve, reject) => {
-      child.on('message', (m: PageMessage) => {
-        if ('ready' in m) resolve();
-        if ('fatal' in m) reject(new PageCallError(`dawn page failed to start: ${m.fatal}`, 'page-error'));
-      });
-      child.once('error', (err) => reject(new PageCallError(`dawn page process could not start: ${err.message}`, 'browser-gone')));
-      void session.exited.then(() => reject(session.killedBy));
-    }), opts.timeoutMs).catch(async (err: unknown) => {
-      await session.close();
-      throw err;
+    const child = fork(opts.script, [], {
+      env: { ...opts.env, RENDER_EVIDENCE_DAWN_INGEST: INGEST_PREFIX },
+      serialization: 'advanced',
+      stdio: ['ignore', 'ignore', 'pipe', 'ipc'],
     });
+    const session = new DawnSession(child, ingest, opts.timeoutMs);
+    await session
+      .withTimeout(
+        'ready',
+        new Promise<void>((resolve, reject) => {
+          child.on('message', (m: PageMessage) => {
+            if ('ready' in m) resolve();
+            if ('fatal' in m) reject(new PageCallError(`dawn page failed to start: ${m.fatal}`, 'page-error'));
+          });
+          child.once('error', (err) => reject(new PageCallError(`dawn page process could not start: ${err.message}`, 'browser-gone')));
+          void session.exited.then(() => reject(session.killedBy));
+        }),
+        opts.timeoutMs,
+      )
+      .catch(async (err: unknown) => {
+        await session.close();
+        throw err;
+      });
     return session;
   }
 
@@ -125,7 +138,8 @@ export class DawnSession implements RenderSession {
       throw await this.blameLostDevice(err as PageCallError);
     }
     const parsed = schema.safeParse(result);
-    if (!parsed.success) throw new PageCallError(`page reply to ${name} is malformed: ${parsed.error.issues[0]?.message ?? ''}`, 'protocol');
+    if (!parsed.success)
+      throw new PageCallError(`page reply to ${name} is malformed: ${parsed.error.issues[0]?.message ?? ''}`, 'protocol');
     return parsed.data;
   }
 

@@ -39,8 +39,10 @@ export function baselineRegressions(baseline: GatePoint[], next: GatePoint[]): R
     if (bl === undefined || bh === undefined || nl === undefined || nh === undefined) continue;
     const higherIsWorse = g.comparison === '<=' || g.comparison === '<';
     const lowerIsWorse = g.comparison === '>=' || g.comparison === '>';
-    if (higherIsWorse && nl > bh) out.push({ gate: g.id, reason: `rose beyond its CI: [${nl}, ${nh}] above the baseline's [${bl}, ${bh}] (${g.comparison} gate)` });
-    if (lowerIsWorse && nh < bl) out.push({ gate: g.id, reason: `fell beyond its CI: [${nl}, ${nh}] below the baseline's [${bl}, ${bh}] (${g.comparison} gate)` });
+    if (higherIsWorse && nl > bh)
+      out.push({ gate: g.id, reason: `rose beyond its CI: [${nl}, ${nh}] above the baseline's [${bl}, ${bh}] (${g.comparison} gate)` });
+    if (lowerIsWorse && nh < bl)
+      out.push({ gate: g.id, reason: `fell beyond its CI: [${nl}, ${nh}] below the baseline's [${bl}, ${bh}] (${g.comparison} gate)` });
   }
   return out;
 }

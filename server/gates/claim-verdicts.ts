@@ -1,5 +1,5 @@
-import type { ClaimVerdicts } from '../../schemas/evidence-manifest.js';
 import type { GateResult } from '../../schemas/bundle-files.js';
+import type { ClaimVerdicts } from '../../schemas/evidence-manifest.js';
 import type { ClaimName, Verdict } from '../../schemas/labelled.js';
 
 function rollUp(gates: GateResult[]): Verdict {
@@ -13,12 +13,16 @@ function rollUp(gates: GateResult[]): Verdict {
  * Claim verdicts are computed from gates only. A claim no gate feeds is NOT_CLAIMED; performance is
  * NOT_CLAIMED off hardware and PASSes only with gpuAttribution PASS and GPU timestamps.
  */
-export function claimVerdicts(gates: GateResult[], ctx: { adapterClass: 'hardware' | 'software' | 'unknown'; timestampQuerySupported: boolean }): ClaimVerdicts {
+export function claimVerdicts(
+  gates: GateResult[],
+  ctx: { adapterClass: 'hardware' | 'software' | 'unknown'; timestampQuerySupported: boolean },
+): ClaimVerdicts {
   const of = (claim: ClaimName) => rollUp(gates.filter((g) => g.claim === claim));
   const gpuAttribution = of('gpuAttribution');
   let performanceCompliance = of('performanceCompliance');
   if (ctx.adapterClass !== 'hardware') performanceCompliance = 'NOT_CLAIMED';
-  else if (performanceCompliance === 'PASS' && !(gpuAttribution === 'PASS' && ctx.timestampQuerySupported)) performanceCompliance = 'INSUFFICIENT_EVIDENCE';
+  else if (performanceCompliance === 'PASS' && !(gpuAttribution === 'PASS' && ctx.timestampQuerySupported))
+    performanceCompliance = 'INSUFFICIENT_EVIDENCE';
   const visualError = of('visualError');
   return {
     visualCorrectness: of('visualCorrectness'),

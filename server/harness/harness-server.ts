@@ -31,7 +31,9 @@ export async function startHarnessServer(): Promise<HarnessServer> {
   const slots = new Map<string, Map<string, Buffer>>();
   const modules = new Map<string, string>();
 
-  app.addContentTypeParser('application/octet-stream', { parseAs: 'buffer', bodyLimit: MAX_READBACK_BYTES }, (_req, body, done) => done(null, body));
+  app.addContentTypeParser('application/octet-stream', { parseAs: 'buffer', bodyLimit: MAX_READBACK_BYTES }, (_req, body, done) =>
+    done(null, body),
+  );
 
   app.get('/harness/index.html', async (_req, reply) => reply.header('content-security-policy', csp).type(MIME['.html']!).send(indexHtml));
   app.get('/harness/harness.js', async (_req, reply) => sendFile(reply, path.join(RENDERER_PAGE_DIR, 'dist', 'harness.js')));

@@ -6,7 +6,10 @@ import type { BundleIndex } from '../store/bundle-index.js';
 import type { WorkerLoop } from '../worker/worker-loop.js';
 
 /** What the HTTP app is built from: the app and each of its routes take these. */
-export type HttpConfig = Pick<ServiceConfig, 'token' | 'readToken' | 'rateLimitPerMinute' | 'maxEventLoopDelayMs' | 'maxRssBytes' | 'requestTimeoutMs' | 'allowModules'>;
+export type HttpConfig = Pick<
+  ServiceConfig,
+  'token' | 'readToken' | 'rateLimitPerMinute' | 'maxEventLoopDelayMs' | 'maxRssBytes' | 'requestTimeoutMs' | 'allowModules'
+>;
 
 export interface AppDeps {
   index: BundleIndex;

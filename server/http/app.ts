@@ -1,9 +1,15 @@
 import { createHash } from 'node:crypto';
-import Fastify, { type FastifyBaseLogger, type FastifyError, type FastifyInstance } from 'fastify';
 import rateLimit from '@fastify/rate-limit';
 import swagger from '@fastify/swagger';
 import underPressure from '@fastify/under-pressure';
-import { hasZodFastifySchemaValidationErrors, jsonSchemaTransform, serializerCompiler, validatorCompiler, type ZodTypeProvider } from 'fastify-type-provider-zod';
+import Fastify, { type FastifyBaseLogger, type FastifyError, type FastifyInstance } from 'fastify';
+import {
+  hasZodFastifySchemaValidationErrors,
+  jsonSchemaTransform,
+  serializerCompiler,
+  validatorCompiler,
+  type ZodTypeProvider,
+} from 'fastify-type-provider-zod';
 import { QueueUnavailableError } from '../queue/job-queue.js';
 import type { AppDeps } from './app-deps.js';
 import { authHook, bearerOf } from './auth.js';
@@ -39,12 +45,21 @@ export async function buildApp(deps: AppDeps): Promise<FastifyInstance> {
   // Every 400 names the field (zod issue path, or the body as a whole) and the rule it broke.
   app.setErrorHandler((err: FastifyError, req, reply) => {
     if (hasZodFastifySchemaValidationErrors(err)) {
-      const issues = err.validation.map((v) => ({ path: v.instancePath.split('/').filter(Boolean).join('.') || '(root)', message: v.message ?? v.keyword }));
-      return reply.code(400).send({ error: `invalid ${err.validationContext ?? 'request'}: ${issues.map((i) => `${i.path}: ${i.message}`).join('; ')}`, issues });
+      const issues = err.validation.map((v) => ({
+        path: v.instancePath.split('/').filter(Boolean).join('.') || '(root)',
+        message: v.message ?? v.keyword,
+      }));
+      return reply.code(400).send({
+        error: `invalid ${err.validationContext ?? 'request'}: ${issues.map((i) => `${i.path}: ${i.message}`).join('; ')}`,
+        issues,
+      });
     }
     if (err instanceof QueueUnavailableError) {
       req.log.warn({ err: err.message }, 'queue unavailable');
-      return reply.code(503).header('retry-after', PRESSURE_RETRY_AFTER_S).send({ error: `${err.message}; retry after ${PRESSURE_RETRY_AFTER_S} s` });
+      return reply
+        .code(503)
+        .header('retry-after', PRESSURE_RETRY_AFTER_S)
+        .send({ error: `${err.message}; retry after ${PRESSURE_RETRY_AFTER_S} s` });
     }
     const status = err.statusCode ?? 500;
     if (status >= 500) {
@@ -78,7 +93,10 @@ export async function buildApp(deps: AppDeps): Promise<FastifyInstance> {
         const token = bearerOf(req);
         return token ? `token:${createHash('sha256').update(token).digest('hex').slice(0, 32)}` : `ip:${req.ip}`;
       },
-      errorResponseBuilder: (_req, ctx) => Object.assign(new Error(`rate limit exceeded: ${ctx.max} requests per minute per token or address; retry in ${ctx.after}`), { statusCode: ctx.statusCode }),
+      errorResponseBuilder: (_req, ctx) =>
+        Object.assign(new Error(`rate limit exceeded: ${ctx.max} requests per minute per token or address; retry in ${ctx.after}`), {
+          statusCode: ctx.statusCode,
+        }),
     });
   }
   app.addHook('onRequest', authHook(http));

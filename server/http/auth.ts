@@ -36,6 +36,8 @@ export function authHook(config: AuthConfig) {
     return reply
       .code(401)
       .header('www-authenticate', 'Bearer')
-      .send({ error: `${given === undefined ? 'a' : 'a valid'} bearer token is required for ${write ? 'write' : 'read'} routes (Authorization: Bearer <token>)` });
+      .send({
+        error: `${given === undefined ? 'a' : 'a valid'} bearer token is required for ${write ? 'write' : 'read'} routes (Authorization: Bearer <token>)`,
+      });
   };
 }

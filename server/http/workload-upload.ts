@@ -3,11 +3,11 @@ import path from 'node:path';
 import type { Readable } from 'node:stream';
 import type { FastifyRequest } from 'fastify';
 import { WorkloadManifest } from '../../schemas/manifest.js';
-import type { BundleIndex } from '../store/bundle-index.js';
 import { BaselineGoldenError, withBaselineGoldens } from '../module/baseline-golden.js';
 import { ModuleBuildError } from '../module/bundle-module.js';
-import { readWorkloadArchive, WorkloadArchiveRefused } from '../module/workload-archive.js';
+import { readWorkloadArchive, type WorkloadArchive, WorkloadArchiveRefused } from '../module/workload-archive.js';
 import { attachFiles, WorkloadFilesError } from '../module/workload-files.js';
+import type { BundleIndex } from '../store/bundle-index.js';
 
 /**
  * Workloads that bring their own code. A module runs only where the operator allows it, and arrives
@@ -22,17 +22,24 @@ export interface Refusal {
 
 const NOT_ALLOWED: Refusal = {
   status: 403,
-  body: { error: 'workloads with their own code (a module graph, a .tar.gz upload) are not accepted here: the operator enables them with RENDER_EVIDENCE_ALLOW_MODULES=1' },
+  body: {
+    error:
+      'workloads with their own code (a module graph, a .tar.gz upload) are not accepted here: the operator enables them with RENDER_EVIDENCE_ALLOW_MODULES=1',
+  },
 };
 
-const invalid = (path: string, message: string): Refusal => ({ status: 400, body: { error: `invalid body: ${path}: ${message}`, issues: [{ path, message }] } });
+const invalid = (path: string, message: string): Refusal => ({
+  status: 400,
+  body: { error: `invalid body: ${path}: ${message}`, issues: [{ path, message }] },
+});
 
 /** A JSON body naming a module: refused unless modules are allowed, and then only with its files attached. */
 export function moduleRefusal(body: unknown, allowModules: boolean): Refusal | undefined {
   const graph = (body as { graph?: { kind?: unknown } } | null)?.graph;
   if (graph?.kind !== 'module') return undefined;
   if (!allowModules) return NOT_ALLOWED;
-  if ((body as { files?: unknown }).files === undefined) return invalid('files', 'a module workload is uploaded as a .tar.gz of manifest.json and its files (content-type application/gzip)');
+  if ((body as { files?: unknown }).files === undefined)
+    return invalid('files', 'a module workload is uploaded as a .tar.gz of manifest.json and its files (content-type application/gzip)');
   return undefined;
 }
 
@@ -42,11 +49,12 @@ export async function manifestFromArchive(req: FastifyRequest, allowModules: boo
     (req.body as Readable).resume();
     return NOT_ALLOWED;
   }
-  let archive;
+  let archive: WorkloadArchive;
   try {
     archive = await readWorkloadArchive(req.body as Readable);
   } catch (err) {
-    if (err instanceof WorkloadArchiveRefused) return { status: err.tooLarge ? 413 : 400, body: { error: `workload archive refused: ${err.message}` } };
+    if (err instanceof WorkloadArchiveRefused)
+      return { status: err.tooLarge ? 413 : 400, body: { error: `workload archive refused: ${err.message}` } };
     throw err;
   }
   let raw: unknown;
@@ -71,10 +79,16 @@ export async function manifestFromArchive(req: FastifyRequest, allowModules: boo
 }
 
 /** The manifest with its `baseline: true` goldens taken from the workload's approved baseline (left unresolved when it has none). */
-export async function resolveBaselineGoldens(manifest: WorkloadManifest, index: Pick<BundleIndex, 'baselineOf' | 'bundleDir'>): Promise<WorkloadManifest | Refusal> {
+export async function resolveBaselineGoldens(
+  manifest: WorkloadManifest,
+  index: Pick<BundleIndex, 'baselineOf' | 'bundleDir'>,
+): Promise<WorkloadManifest | Refusal> {
   const approved = index.baselineOf(manifest.id);
   try {
-    return await withBaselineGoldens(manifest, approved && { bundleId: approved.id, read: (file) => readFile(path.join(index.bundleDir(approved.id), file)) });
+    return await withBaselineGoldens(
+      manifest,
+      approved && { bundleId: approved.id, read: (file) => readFile(path.join(index.bundleDir(approved.id), file)) },
+    );
   } catch (err) {
     if (err instanceof BaselineGoldenError) return invalid('goldens', err.message);
     throw err;

@@ -32,7 +32,8 @@ function assertSameSize(a: { width: number; height: number }, b: { width: number
 
 /** One channel of an interleaved image as a plane. */
 export function channelPlane(img: Interleaved, channel: number): Plane {
-  if (!Number.isInteger(channel) || channel < 0 || channel >= img.channels) throw new RangeError(`channel ${channel} outside 0..${img.channels - 1}`);
+  if (!Number.isInteger(channel) || channel < 0 || channel >= img.channels)
+    throw new RangeError(`channel ${channel} outside 0..${img.channels - 1}`);
   const n = img.width * img.height;
   const values = new Float32Array(n);
   for (let i = 0; i < n; i++) values[i] = img.data[i * img.channels + channel]!;
@@ -188,7 +189,12 @@ export function localVariance(p: Plane, m: Mask, r: number): { variance: number;
  * sum((1 - v) d) / sum(1 - v), over mask pixels with 0 <= d <= maxDistance. World units, so it
  * should not depend on the viewport's aspect. NaN when nothing in the mask is occluded.
  */
-export function occlusionFootprint(visibility: Plane, distance: Plane, m: Mask, maxDistance: number): { footprint: number; pixels: number; occlusion: number } {
+export function occlusionFootprint(
+  visibility: Plane,
+  distance: Plane,
+  m: Mask,
+  maxDistance: number,
+): { footprint: number; pixels: number; occlusion: number } {
   assertSameSize(visibility, distance, 'occlusionFootprint');
   let weight = 0;
   let moment = 0;

@@ -26,8 +26,10 @@ export function channelOf(img: FloatImage, c: number): Float64Array {
 }
 
 function assertPlane(values: ArrayLike<number>, width: number, height: number): void {
-  if (!Number.isInteger(width) || !Number.isInteger(height) || width < 1 || height < 1) throw new RangeError(`plane size must be positive integers, got ${width}x${height}`);
-  if (values.length !== width * height) throw new RangeError(`plane ${width}x${height} needs ${width * height} values, got ${values.length}`);
+  if (!Number.isInteger(width) || !Number.isInteger(height) || width < 1 || height < 1)
+    throw new RangeError(`plane size must be positive integers, got ${width}x${height}`);
+  if (values.length !== width * height)
+    throw new RangeError(`plane ${width}x${height} needs ${width * height} values, got ${values.length}`);
 }
 
 /** Mean of each row (top first). */

@@ -29,9 +29,12 @@ export interface Blob {
  * positive pixel). Null when the plane holds no positive finite value.
  */
 export function blobOf(values: ArrayLike<number>, width: number, height: number, relativeThreshold = 0): Blob | null {
-  if (!Number.isInteger(width) || !Number.isInteger(height) || width < 1 || height < 1) throw new RangeError(`size must be positive integers, got ${width}x${height}`);
-  if (values.length !== width * height) throw new RangeError(`plane ${width}x${height} needs ${width * height} values, got ${values.length}`);
-  if (!(relativeThreshold >= 0 && relativeThreshold < 1)) throw new RangeError(`relativeThreshold must be in [0, 1), got ${relativeThreshold}`);
+  if (!Number.isInteger(width) || !Number.isInteger(height) || width < 1 || height < 1)
+    throw new RangeError(`size must be positive integers, got ${width}x${height}`);
+  if (values.length !== width * height)
+    throw new RangeError(`plane ${width}x${height} needs ${width * height} values, got ${values.length}`);
+  if (!(relativeThreshold >= 0 && relativeThreshold < 1))
+    throw new RangeError(`relativeThreshold must be in [0, 1), got ${relativeThreshold}`);
   let peak = 0;
   for (let i = 0; i < values.length; i++) if (Number.isFinite(values[i]!) && values[i]! > peak) peak = values[i]!;
   if (!(peak > 0)) return null;
@@ -72,5 +75,18 @@ export function blobOf(values: ArrayLike<number>, width: number, height: number,
   const half = Math.sqrt(((xx - yy) / 2) ** 2 + xy * xy);
   const major = mid + half;
   const minor = Math.max(0, mid - half);
-  return { x: cx, y: cy, weight: w, pixels: n, peak, xx, yy, xy, major, minor, axisRatio: major > 0 ? Math.sqrt(minor / major) : 1, angle: 0.5 * Math.atan2(2 * xy, xx - yy) };
+  return {
+    x: cx,
+    y: cy,
+    weight: w,
+    pixels: n,
+    peak,
+    xx,
+    yy,
+    xy,
+    major,
+    minor,
+    axisRatio: major > 0 ? Math.sqrt(minor / major) : 1,
+    angle: 0.5 * Math.atan2(2 * xy, xx - yy),
+  };
 }

@@ -9,8 +9,9 @@
  *   `value` is NaN and `pixels` is 0.
  * - Means are over pixels x compared channels.
  */
-import { assertSameShape, type FloatImage } from './image.js';
+
 import { mulberry32, quantile } from '../stats/statistics.js';
+import { assertSameShape, type FloatImage } from './image.js';
 
 export interface MetricResult {
   value: number;
@@ -145,7 +146,7 @@ export function relativeSquaredErrorMap(a: FloatImage, b: FloatImage): FloatImag
 
 /** sRGB OETF (IEC 61966-2-1) of a value already clamped to [0, 1]. */
 function srgbEncode(v: number): number {
-  return v <= 0.0031308 ? 12.92 * v : 1.055 * Math.pow(v, 1 / 2.4) - 0.055;
+  return v <= 0.0031308 ? 12.92 * v : 1.055 * v ** (1 / 2.4) - 0.055;
 }
 
 function toneMap(v: number): number {
@@ -205,7 +206,10 @@ function ssimIndex(a: FloatImage, b: FloatImage): { map: Float64Array; windows: 
     }
   }
   const badIn = (x0: number, y0: number, x1: number, y1: number): number =>
-    (sat[y1 * (w + 1) + x1] as number) - (sat[y0 * (w + 1) + x1] as number) - (sat[y1 * (w + 1) + x0] as number) + (sat[y0 * (w + 1) + x0] as number);
+    (sat[y1 * (w + 1) + x1] as number) -
+    (sat[y0 * (w + 1) + x1] as number) -
+    (sat[y1 * (w + 1) + x0] as number) +
+    (sat[y0 * (w + 1) + x0] as number);
 
   const r = SSIM_RADIUS;
   const vw = w - 2 * r;
@@ -214,11 +218,19 @@ function ssimIndex(a: FloatImage, b: FloatImage): { map: Float64Array; windows: 
 
   // Horizontal pass of the five moments over valid columns, for every row.
   const [ma, mb, maa, mbb, mab] = Array.from({ length: 5 }, () => new Float64Array(vw * h)) as [
-    Float64Array, Float64Array, Float64Array, Float64Array, Float64Array,
+    Float64Array,
+    Float64Array,
+    Float64Array,
+    Float64Array,
+    Float64Array,
   ];
   for (let y = 0; y < h; y++) {
     for (let x = 0; x < vw; x++) {
-      let sa = 0, sb = 0, saa = 0, sbb = 0, sab = 0;
+      let sa = 0,
+        sb = 0,
+        saa = 0,
+        sbb = 0,
+        sab = 0;
       for (let k = 0; k <= 2 * r; k++) {
         const wk = ssimWeights[k] as number;
         const va = ya[y * w + x + k] as number;
@@ -231,7 +243,11 @@ function ssimIndex(a: FloatImage, b: FloatImage): { map: Float64Array; windows: 
         sab += wk * (va * vb);
       }
       const i = y * vw + x;
-      ma[i] = sa; mb[i] = sb; maa[i] = saa; mbb[i] = sbb; mab[i] = sab;
+      ma[i] = sa;
+      mb[i] = sb;
+      maa[i] = saa;
+      mbb[i] = sbb;
+      mab[i] = sab;
     }
   }
 
@@ -239,7 +255,11 @@ function ssimIndex(a: FloatImage, b: FloatImage): { map: Float64Array; windows: 
   for (let cy = r; cy < h - r; cy++) {
     for (let x = 0; x < vw; x++) {
       if (excludedNonFinite > 0 && badIn(x, cy - r, x + 2 * r + 1, cy + r + 1) > 0) continue;
-      let mua = 0, mub = 0, eaa = 0, ebb = 0, eab = 0;
+      let mua = 0,
+        mub = 0,
+        eaa = 0,
+        ebb = 0,
+        eab = 0;
       for (let k = 0; k <= 2 * r; k++) {
         const wk = ssimWeights[k] as number;
         const i = (cy - r + k) * vw + x;

@@ -136,10 +136,7 @@ function hyab(p: [number, number, number], q: [number, number, number]): number 
 }
 
 /** Largest colour difference FLIP expects (pure green vs pure blue), after the qc exponent. */
-const CMAX = Math.pow(
-  hyab(huntLab(xyzToCieLab(...linearRgbToXyz(0, 1, 0))), huntLab(xyzToCieLab(...linearRgbToXyz(0, 0, 1)))),
-  QC,
-);
+const CMAX = hyab(huntLab(xyzToCieLab(...linearRgbToXyz(0, 1, 0))), huntLab(xyzToCieLab(...linearRgbToXyz(0, 0, 1)))) ** QC;
 
 /** Opponent YCxCz planes (a linearised CIELab) from linear RGB. */
 function toYCxCz(p: Planes): [Float64Array, Float64Array, Float64Array] {
@@ -168,7 +165,8 @@ function spatialFilters(ppd: number): { y: Float64Array; cx: Float64Array; cz1: 
   const radius = Math.ceil(3 * Math.sqrt(maxB / (2 * Math.PI * Math.PI)) * ppd);
   const width = 2 * radius + 1;
   const gauss = (x2: number, a: number, b: number): number => a * Math.sqrt(Math.PI / b) * Math.exp((-Math.PI * Math.PI * x2) / b);
-  const gaussSqrt = (x2: number, a: number, b: number): number => Math.sqrt(a * Math.sqrt(Math.PI / b)) * Math.exp((-Math.PI * Math.PI * x2) / b);
+  const gaussSqrt = (x2: number, a: number, b: number): number =>
+    Math.sqrt(a * Math.sqrt(Math.PI / b)) * Math.exp((-Math.PI * Math.PI * x2) / b);
   const y = new Float64Array(width);
   const cx = new Float64Array(width);
   const cz1 = new Float64Array(width);
@@ -203,7 +201,11 @@ function featureFilters(ppd: number): { g: Float64Array; dg: Float64Array; ddg: 
   const g = new Float64Array(width);
   const dg = new Float64Array(width);
   const ddg = new Float64Array(width);
-  let gSum = 0, dgPos = 0, dgNeg = 0, ddgPos = 0, ddgNeg = 0;
+  let gSum = 0,
+    dgPos = 0,
+    dgNeg = 0,
+    ddgPos = 0,
+    ddgNeg = 0;
   for (let i = 0; i < width; i++) {
     const x = i - radius;
     const gi = Math.exp(-(x * x) / (2 * sd * sd));
@@ -280,7 +282,12 @@ function perceivedLab(Y: number, Cx: number, Cz: number): [number, number, numbe
 }
 
 /** Edge and point strengths of the normalised Y plane. */
-function features(Y: Float64Array, w: number, h: number, f: ReturnType<typeof featureFilters>): { edge: Float64Array; point: Float64Array } {
+function features(
+  Y: Float64Array,
+  w: number,
+  h: number,
+  f: ReturnType<typeof featureFilters>,
+): { edge: Float64Array; point: Float64Array } {
   const yn = Y.map((v) => (v + 16) / 116); // to [0, 1]
   const gx = filterX(yn, w, h, f.g);
   const dx = filterY(filterX(yn, w, h, f.dg), w, h, f.g);
@@ -315,15 +322,15 @@ function ldrFlipMap(ref: Planes, test: Planes, ppd: number): Float64Array {
   for (let i = 0; i < w * h; i++) {
     const labR = perceivedLab(rY[i] as number, rCx[i] as number, rCz[i] as number);
     const labT = perceivedLab(tY[i] as number, tCx[i] as number, tCz[i] as number);
-    let colour = Math.pow(hyab(labR, labT), QC);
+    let colour = hyab(labR, labT) ** QC;
     // Small differences spread over [0, PT]; the rest are compressed into (PT, 1].
     colour = colour < pccmax ? (colour * PT) / pccmax : PT + ((colour - pccmax) / (CMAX - pccmax)) * (1 - PT);
 
     const edgeDiff = Math.abs((rf.edge[i] as number) - (tf.edge[i] as number));
     const pointDiff = Math.abs((rf.point[i] as number) - (tf.point[i] as number));
-    const feature = Math.pow(Math.max(edgeDiff, pointDiff) / Math.SQRT2, QF);
+    const feature = (Math.max(edgeDiff, pointDiff) / Math.SQRT2) ** QF;
     // Feature differences raise the colour error towards 1 (an exponent below 1).
-    out[i] = Math.pow(colour, 1 - feature);
+    out[i] = colour ** (1 - feature);
   }
   return out;
 }
@@ -434,7 +441,10 @@ export function hdrFlip(reference: FloatImage, test: FloatImage, opts: HdrFlipOp
 
   let start = opts.startExposure;
   let stop = opts.stopExposure;
-  for (const [k, v] of [['startExposure', start], ['stopExposure', stop]] as const) {
+  for (const [k, v] of [
+    ['startExposure', start],
+    ['stopExposure', stop],
+  ] as const) {
     if (v !== undefined && !Number.isFinite(v)) throw new RangeError(`${k} must be finite, got ${v}`);
   }
   if (start === undefined || stop === undefined) {
@@ -456,7 +466,7 @@ export function hdrFlip(reference: FloatImage, test: FloatImage, opts: HdrFlipOp
   const map = new Float64Array(n); // starts at 0 and keeps the max, as setMaxExposure does
   const step = numExposures > 1 ? (stop - start) / (numExposures - 1) : 0;
   for (let e = 0; e < numExposures; e++) {
-    const m = Math.pow(2, start + e * step);
+    const m = 2 ** (start + e * step);
     const exposed = [ref, tst].map((p) => {
       const q: Planes = { w: p.w, h: p.h, r: p.r.map((v) => v * m), g: p.g.map((v) => v * m), b: p.b.map((v) => v * m) };
       toneMap(q, tonemapper);

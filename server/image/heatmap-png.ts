@@ -1,7 +1,8 @@
 import sharp from 'sharp';
 import type { FloatImage } from './image.js';
 
-export const HEATMAP_METHOD = 'per-pixel error / max finite error over the map, ramp black -> red -> yellow -> white; excluded (non-finite) pixels magenta';
+export const HEATMAP_METHOD =
+  'per-pixel error / max finite error over the map, ramp black -> red -> yellow -> white; excluded (non-finite) pixels magenta';
 
 /** One channel 0..t of an error map as a heat-ramp PNG, scaled to its largest finite value (returned). */
 export async function heatmapPng(map: FloatImage): Promise<{ png: Buffer; max: number }> {
@@ -18,7 +19,19 @@ export async function heatmapPng(map: FloatImage): Promise<{ png: Buffer; max: n
       continue;
     }
     const t = max > 0 ? v / max : 0;
-    rgb.set([Math.round(255 * Math.min(1, t * 3)), Math.round(255 * Math.min(1, Math.max(0, t * 3 - 1))), Math.round(255 * Math.max(0, t * 3 - 2))], i * 3);
+    rgb.set(
+      [
+        Math.round(255 * Math.min(1, t * 3)),
+        Math.round(255 * Math.min(1, Math.max(0, t * 3 - 1))),
+        Math.round(255 * Math.max(0, t * 3 - 2)),
+      ],
+      i * 3,
+    );
   }
-  return { png: await sharp(rgb, { raw: { width: map.width, height: map.height, channels: 3 } }).png({ compressionLevel: 9 }).toBuffer(), max };
+  return {
+    png: await sharp(rgb, { raw: { width: map.width, height: map.height, channels: 3 } })
+      .png({ compressionLevel: 9 })
+      .toBuffer(),
+    max,
+  };
 }

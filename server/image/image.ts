@@ -13,7 +13,11 @@ export interface FloatImage {
 /** Throw a RangeError unless the dimensions are positive integers and data holds exactly width*height*channels values. */
 export function assertImage(img: FloatImage, name = 'image'): void {
   const { width, height, channels } = img;
-  for (const [k, v] of [['width', width], ['height', height], ['channels', channels]] as const) {
+  for (const [k, v] of [
+    ['width', width],
+    ['height', height],
+    ['channels', channels],
+  ] as const) {
     if (!Number.isInteger(v) || v < 1) throw new RangeError(`${name}.${k} must be a positive integer, got ${v}`);
   }
   const expected = width * height * channels;
@@ -27,8 +31,6 @@ export function assertSameShape(a: FloatImage, b: FloatImage): void {
   assertImage(a, 'a');
   assertImage(b, 'b');
   if (a.width !== b.width || a.height !== b.height || a.channels !== b.channels) {
-    throw new RangeError(
-      `images differ in shape: ${a.width}x${a.height}x${a.channels} vs ${b.width}x${b.height}x${b.channels}`,
-    );
+    throw new RangeError(`images differ in shape: ${a.width}x${a.height}x${a.channels} vs ${b.width}x${b.height}x${b.channels}`);
   }
 }

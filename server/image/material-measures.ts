@@ -62,7 +62,11 @@ export function maskIoU(a: Uint8Array, b: Uint8Array): { iou: number; intersecti
 }
 
 /** Per-pixel channel-0 differences after - before over masked pixels: min, max, max |d|, mean, and max of `after`. */
-export function pairedChange(before: Rgba, after: Rgba, mask: Uint8Array): { minIncrease: number; maxIncrease: number; maxAbsChange: number; meanIncrease: number; maxAfter: number; pixels: number } {
+export function pairedChange(
+  before: Rgba,
+  after: Rgba,
+  mask: Uint8Array,
+): { minIncrease: number; maxIncrease: number; maxAbsChange: number; meanIncrease: number; maxAfter: number; pixels: number } {
   if (before.width !== after.width || before.height !== after.height) throw new RangeError('before and after views differ in size');
   let min = Infinity;
   let max = -Infinity;
@@ -174,7 +178,11 @@ export function probeRatio(probe: number, black: number, white: number): number 
 }
 
 /** Max of the RGB channels and the Rec. 709 luminance over masked pixels, and how many masked pixels exceed `limit` in any channel. */
-export function maskedMax(t: Rgba, mask: Uint8Array, limit = Infinity): { maxChannel: number; maxLuminance: number; above: number; pixels: number } {
+export function maskedMax(
+  t: Rgba,
+  mask: Uint8Array,
+  limit = Infinity,
+): { maxChannel: number; maxLuminance: number; above: number; pixels: number } {
   let maxChannel = -Infinity;
   let maxLuminance = -Infinity;
   let above = 0;

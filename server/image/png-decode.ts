@@ -39,7 +39,10 @@ export function decodePngLinear(png: Uint8Array): FloatImage {
       height = body.readUInt32BE(4);
       const depth = body[8]!;
       colorType = body[9]!;
-      if (depth !== 8 || !(colorType in CHANNELS) || body[12] !== 0) throw new RangeError(`PNG with bit depth ${depth}, colour type ${colorType}, interlace ${body[12]}: only 8-bit, non-interlaced grey, RGB or RGBA is read`);
+      if (depth !== 8 || !(colorType in CHANNELS) || body[12] !== 0)
+        throw new RangeError(
+          `PNG with bit depth ${depth}, colour type ${colorType}, interlace ${body[12]}: only 8-bit, non-interlaced grey, RGB or RGBA is read`,
+        );
     } else if (type === 'IDAT') idat.push(body);
     else if (type === 'IEND') break;
     at += 12 + length;
@@ -58,7 +61,8 @@ export function decodePngLinear(png: Uint8Array): FloatImage {
       const a = x >= n ? px[row + x - n]! : 0;
       const b = y > 0 ? px[row - stride + x]! : 0;
       const c = x >= n && y > 0 ? px[row - stride + x - n]! : 0;
-      const predicted = filter === 0 ? 0 : filter === 1 ? a : filter === 2 ? b : filter === 3 ? (a + b) >> 1 : filter === 4 ? paeth(a, b, c) : -1;
+      const predicted =
+        filter === 0 ? 0 : filter === 1 ? a : filter === 2 ? b : filter === 3 ? (a + b) >> 1 : filter === 4 ? paeth(a, b, c) : -1;
       if (predicted < 0) throw new RangeError(`PNG row ${y} has unknown filter ${filter}`);
       px[row + x] = (src[x]! + predicted) & 0xff;
     }

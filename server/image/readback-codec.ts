@@ -14,10 +14,15 @@ export const READBACK_ENCODING = ReadbackEncoding.value;
 const DEFLATE_LEVEL = 6;
 
 function check(length: number, width: number, height: number, bytesPerTexel: number): void {
-  for (const [name, v] of [['width', width], ['height', height], ['bytesPerTexel', bytesPerTexel]] as const) {
+  for (const [name, v] of [
+    ['width', width],
+    ['height', height],
+    ['bytesPerTexel', bytesPerTexel],
+  ] as const) {
     if (!Number.isInteger(v) || v < 1) throw new RangeError(`${name} must be a positive integer, got ${v}`);
   }
-  if (length !== width * height * bytesPerTexel) throw new RangeError(`${length} bytes are not ${width}x${height} texels of ${bytesPerTexel} bytes`);
+  if (length !== width * height * bytesPerTexel)
+    throw new RangeError(`${length} bytes are not ${width}x${height} texels of ${bytesPerTexel} bytes`);
 }
 
 export function encodeReadback(packed: Uint8Array, width: number, height: number, bytesPerTexel: number): Buffer {

@@ -18,13 +18,7 @@ function assertPositiveInteger(name: string, v: number): void {
  * Copy padded rows (bytesPerRow apart, WebGPU aligns them to 256) into a tightly packed buffer.
  * The last row may be padded or not; already-tight input is returned without copying.
  */
-export function unpadRows(
-  bytes: Uint8Array,
-  width: number,
-  height: number,
-  bytesPerTexel: number,
-  bytesPerRow: number,
-): Uint8Array {
+export function unpadRows(bytes: Uint8Array, width: number, height: number, bytesPerTexel: number, bytesPerRow: number): Uint8Array {
   assertPositiveInteger('width', width);
   assertPositiveInteger('height', height);
   assertPositiveInteger('bytesPerTexel', bytesPerTexel);
@@ -81,11 +75,7 @@ export interface ScanResult {
 }
 
 /** Count non-finite, half-overflowing and out-of-range values, and per-channel min/max/mean of finite ones. */
-export function scanValues(
-  values: Float32Array,
-  channels: number,
-  opts: { type: TexelType; range?: [number, number] },
-): ScanResult {
+export function scanValues(values: Float32Array, channels: number, opts: { type: TexelType; range?: [number, number] }): ScanResult {
   assertPositiveInteger('channels', channels);
   if (values.length % channels !== 0) {
     throw new RangeError(`${values.length} values do not divide into ${channels} channels`);

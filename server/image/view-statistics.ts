@@ -1,5 +1,5 @@
-import type { FloatImage } from './image.js';
 import { quantile } from '../stats/statistics.js';
+import type { FloatImage } from './image.js';
 
 /**
  * Statistics of one channel of a view over a region, for gates that need no mechanism code. Pure.
@@ -10,7 +10,10 @@ export type ViewChannel = 'r' | 'g' | 'b' | 'a' | 'luminance';
 export type ViewStatistic = 'mean' | 'min' | 'max' | { quantile: number };
 
 /** Where to take the statistic: the whole view, the texels of a mask view whose red channel exceeds 0.5, or a pixel rectangle. */
-export type ViewRegion = { kind: 'image' } | { kind: 'mask'; mask: FloatImage } | { kind: 'rect'; x: number; y: number; width: number; height: number };
+export type ViewRegion =
+  | { kind: 'image' }
+  | { kind: 'mask'; mask: FloatImage }
+  | { kind: 'rect'; x: number; y: number; width: number; height: number };
 
 export interface ViewStatisticResult {
   value: number;
@@ -23,7 +26,8 @@ const CHANNEL_INDEX = { r: 0, g: 1, b: 2, a: 3 } as const;
 /** Rec. 709 luminance (ITU-R BT.709) of linear RGB; a one-channel view is its own luminance. */
 function valueAt(img: FloatImage, i: number, channel: ViewChannel): number {
   const o = i * img.channels;
-  if (channel === 'luminance') return img.channels < 3 ? img.data[o]! : 0.2126 * img.data[o]! + 0.7152 * img.data[o + 1]! + 0.0722 * img.data[o + 2]!;
+  if (channel === 'luminance')
+    return img.channels < 3 ? img.data[o]! : 0.2126 * img.data[o]! + 0.7152 * img.data[o + 1]! + 0.0722 * img.data[o + 2]!;
   const c = CHANNEL_INDEX[channel];
   if (c >= img.channels) throw new RangeError(`the view has ${img.channels} channels, no ${channel}`);
   return img.data[o + c]!;
@@ -35,12 +39,14 @@ function inRegion(img: FloatImage, region: ViewRegion): (i: number) => boolean {
       return () => true;
     case 'mask': {
       const m = region.mask;
-      if (m.width !== img.width || m.height !== img.height) throw new RangeError(`the mask is ${m.width}x${m.height}, the view ${img.width}x${img.height}`);
+      if (m.width !== img.width || m.height !== img.height)
+        throw new RangeError(`the mask is ${m.width}x${m.height}, the view ${img.width}x${img.height}`);
       return (i) => m.data[i * m.channels]! > 0.5;
     }
     case 'rect': {
       const { x, y, width, height } = region;
-      if (x + width > img.width || y + height > img.height) throw new RangeError(`rectangle ${x},${y} ${width}x${height} lies outside the ${img.width}x${img.height} view`);
+      if (x + width > img.width || y + height > img.height)
+        throw new RangeError(`rectangle ${x},${y} ${width}x${height} lies outside the ${img.width}x${img.height} view`);
       return (i) => {
         const px = i % img.width;
         const py = Math.floor(i / img.width);
@@ -51,7 +57,12 @@ function inRegion(img: FloatImage, region: ViewRegion): (i: number) => boolean {
 }
 
 /** The statistic over the region's finite values; NaN with pixels 0 when none is left. */
-export function viewStatistic(img: FloatImage, channel: ViewChannel, statistic: ViewStatistic, region: ViewRegion = { kind: 'image' }): ViewStatisticResult {
+export function viewStatistic(
+  img: FloatImage,
+  channel: ViewChannel,
+  statistic: ViewStatistic,
+  region: ViewRegion = { kind: 'image' },
+): ViewStatisticResult {
   const inside = inRegion(img, region);
   const values: number[] = [];
   let excludedNonFinite = 0;

@@ -1,10 +1,5 @@
-import type { WorkloadManifest } from '../../schemas/manifest.js';
-import type { MechanismKind } from '../../mechanisms/registry.js';
-import { scanValues, type ScanResult } from '../image/readback.js';
-import { primaryArmName } from '../../schemas/arm-plan.js';
 import { auroraProbeMetrics } from '../../mechanisms/aurora-probe/metrics.js';
 import { auroraSlabMetrics } from '../../mechanisms/aurora-slab/metrics.js';
-import { decodeTarget, type DecodedTarget } from '../../mechanisms/shared/decoded-target.js';
 import { fluidFireMetrics } from '../../mechanisms/fluid-fire/metrics.js';
 import { gtaoMetrics } from '../../mechanisms/gtao/metrics.js';
 import { hologramMetrics } from '../../mechanisms/hologram/metrics.js';
@@ -16,15 +11,20 @@ import { materialLedgerMetrics } from '../../mechanisms/material-ledger/metrics.
 import { materialPlateMetrics } from '../../mechanisms/material-plate/metrics.js';
 import { materialProbeMetrics } from '../../mechanisms/material-probe/metrics.js';
 import { materialTerrainMetrics } from '../../mechanisms/material-terrain/metrics.js';
-import { MetricSet, type MechanismMetrics } from '../../mechanisms/shared/metric-set.js';
-import { reentryMetrics } from '../../mechanisms/reentry/metrics.js';
 import { moduleMetrics } from '../../mechanisms/module/metrics.js';
+import { reentryMetrics } from '../../mechanisms/reentry/metrics.js';
+import type { MechanismKind } from '../../mechanisms/registry.js';
+import { type DecodedTarget, decodeTarget } from '../../mechanisms/shared/decoded-target.js';
+import { type MechanismMetrics, MetricSet } from '../../mechanisms/shared/metric-set.js';
+import { sparkPoolMetrics } from '../../mechanisms/spark-pool/metrics.js';
+import { primaryArmName } from '../../schemas/arm-plan.js';
+import type { WorkloadManifest } from '../../schemas/manifest.js';
+import { type ScanResult, scanValues } from '../image/readback.js';
+import type { Measurement, TimingAnalysis } from '../measurement.js';
 import { genericMetrics } from './generic-metrics.js';
 import { pipelineMetrics } from './pipeline-metrics.js';
-import { sparkPoolMetrics } from '../../mechanisms/spark-pool/metrics.js';
-import { sweepMetrics, type SweepOutcome } from './sweep-metrics.js';
+import { type SweepOutcome, sweepMetrics } from './sweep-metrics.js';
 import { timingMetrics } from './timing-metrics.js';
-import type { Measurement, TimingAnalysis } from '../measurement.js';
 
 /** Each registered mechanism's own metrics: a kind without them does not compile. */
 const MECHANISMS: { [K in MechanismKind]: MechanismMetrics } = {
@@ -60,7 +60,13 @@ export interface ComputedMetrics {
 const overflowOf = (s: ScanResult) => s.posInf + s.negInf + s.halfOverflow;
 
 /** Readback health over a set of targets: non-finite values and half-float overflow. */
-export function readbackMetrics(prefix: string, targets: DecodedTarget[], scans: Map<string, ScanResult>, adapter: string, out: MetricSet): void {
+export function readbackMetrics(
+  prefix: string,
+  targets: DecodedTarget[],
+  scans: Map<string, ScanResult>,
+  adapter: string,
+  out: MetricSet,
+): void {
   if (targets.length === 0) {
     // No readback is no evidence of health: zero NaNs over zero values would be a PASS from nothing.
     for (const k of ['non-finite-values', 'half-overflow']) out.missing(`${prefix}.${k}`, 'no readback target was captured');
@@ -68,8 +74,20 @@ export function readbackMetrics(prefix: string, targets: DecodedTarget[], scans:
   }
   const list = targets.map((t) => t.name).join(', ');
   const sum = (f: (s: ScanResult) => number) => targets.reduce((n, t) => n + f(scans.get(t.name)!), 0);
-  out.put(`${prefix}.non-finite-values`, sum((s) => s.nan + s.posInf + s.negInf), 'values', 'Measured', `NaN and Inf values over ${targets.length} readback targets (${list}), ${adapter}`);
-  out.put(`${prefix}.half-overflow`, sum(overflowOf), 'values', 'Measured', `values beyond half-float range (Inf in float16 targets, |x| > 65504 in float32 ones) over ${list}, ${adapter}`);
+  out.put(
+    `${prefix}.non-finite-values`,
+    sum((s) => s.nan + s.posInf + s.negInf),
+    'values',
+    'Measured',
+    `NaN and Inf values over ${targets.length} readback targets (${list}), ${adapter}`,
+  );
+  out.put(
+    `${prefix}.half-overflow`,
+    sum(overflowOf),
+    'values',
+    'Measured',
+    `values beyond half-float range (Inf in float16 targets, |x| > 65504 in float32 ones) over ${list}, ${adapter}`,
+  );
 }
 
 /** Every metric a run can gate on: readback health, timing, graph structure, then the mechanism's own. */
@@ -79,9 +97,21 @@ export function computeMetrics(m: Measurement, manifest: WorkloadManifest, timin
   const scans = new Map(targets.map((t, i) => [t.name, scanValues(t.data, t.channels, { type: m.readbacks[i]!.texelType })]));
   const roleOf = new Map(m.plan.arms.map((a) => [a.name, a]));
 
-  readbackMetrics('readback', targets.filter((t) => roleOf.get(t.arm)?.role !== 'extreme'), scans, adapter, set);
+  readbackMetrics(
+    'readback',
+    targets.filter((t) => roleOf.get(t.arm)?.role !== 'extreme'),
+    scans,
+    adapter,
+    set,
+  );
   for (const arm of m.plan.arms.filter((a) => a.role === 'extreme')) {
-    readbackMetrics(`extremes.${arm.name.slice(2)}`, targets.filter((t) => t.arm === arm.name), scans, adapter, set);
+    readbackMetrics(
+      `extremes.${arm.name.slice(2)}`,
+      targets.filter((t) => t.arm === arm.name),
+      scans,
+      adapter,
+      set,
+    );
   }
   timingMetrics(timing, adapter, set);
   pipelineMetrics(m, set);

@@ -1,3 +1,5 @@
+import type { DecodedTarget } from '../../mechanisms/shared/decoded-target.js';
+import type { MetricInputs, MetricSet } from '../../mechanisms/shared/metric-set.js';
 import type { WorkloadManifest } from '../../schemas/manifest.js';
 import { normalPath } from '../../schemas/workload-files.js';
 import { boxDownsample } from '../image/downsample.js';
@@ -6,9 +8,7 @@ import { hdrFlip, ldrFlip } from '../image/flip.js';
 import type { FloatImage } from '../image/image.js';
 import { decodePngLinear } from '../image/png-decode.js';
 import type { ScanResult } from '../image/readback.js';
-import { viewStatistic, type ViewChannel, type ViewRegion, type ViewStatistic } from '../image/view-statistics.js';
-import type { DecodedTarget } from '../../mechanisms/shared/decoded-target.js';
-import type { MetricInputs, MetricSet } from '../../mechanisms/shared/metric-set.js';
+import { type ViewChannel, type ViewRegion, type ViewStatistic, viewStatistic } from '../image/view-statistics.js';
 
 /**
  * Metrics any graph can be gated on without mechanism code of its own, computed only for the keys
@@ -33,9 +33,21 @@ export interface GenericInputs extends MetricInputs {
 const PREFIXES = ['view', 'compare', 'golden', 'facts'] as const;
 const COMPARISONS = {
   rmse: { unit: 'linear RGB', describe: 'RMSE in linear light', of: (test: FloatImage, ref: FloatImage) => rmse(test, ref).value },
-  ssim: { unit: 'SSIM', describe: 'mean SSIM (Wang et al. 2004) of display luma', of: (test: FloatImage, ref: FloatImage) => ssim(test, ref).value },
-  'flip-ldr': { unit: 'FLIP', describe: 'mean LDR-FLIP (Andersson et al. 2020)', of: (test: FloatImage, ref: FloatImage) => ldrFlip(ref, test).meanFlip },
-  'flip-hdr': { unit: 'FLIP', describe: 'mean HDR-FLIP (Andersson et al. 2021)', of: (test: FloatImage, ref: FloatImage) => hdrFlip(ref, test).meanFlip },
+  ssim: {
+    unit: 'SSIM',
+    describe: 'mean SSIM (Wang et al. 2004) of display luma',
+    of: (test: FloatImage, ref: FloatImage) => ssim(test, ref).value,
+  },
+  'flip-ldr': {
+    unit: 'FLIP',
+    describe: 'mean LDR-FLIP (Andersson et al. 2020)',
+    of: (test: FloatImage, ref: FloatImage) => ldrFlip(ref, test).meanFlip,
+  },
+  'flip-hdr': {
+    unit: 'FLIP',
+    describe: 'mean HDR-FLIP (Andersson et al. 2021)',
+    of: (test: FloatImage, ref: FloatImage) => hdrFlip(ref, test).meanFlip,
+  },
 } as const;
 type Comparison = keyof typeof COMPARISONS;
 const isComparison = (s: string | undefined): s is Comparison => s !== undefined && s in COMPARISONS;
@@ -59,7 +71,13 @@ export function genericMetrics(inputs: GenericInputs, out: MetricSet): void {
 function genericMetric(key: string, inputs: GenericInputs, out: MetricSet): string | undefined {
   const [prefix, ...rest] = key.split('.');
   const view = (arm: string, name: string) => inputs.targets.get(`${arm}.${name}`);
-  const noView = (arm: string, name: string) => `no readback ${arm}.${name}: the arm's views are ${[...inputs.targets.values()].filter((t) => t.arm === arm).map((t) => t.name).join(', ') || 'none'}`;
+  const noView = (arm: string, name: string) =>
+    `no readback ${arm}.${name}: the arm's views are ${
+      [...inputs.targets.values()]
+        .filter((t) => t.arm === arm)
+        .map((t) => t.name)
+        .join(', ') || 'none'
+    }`;
   switch (prefix) {
     case 'facts': {
       const [arm, ...fact] = rest;
@@ -77,7 +95,13 @@ function genericMetric(key: string, inputs: GenericInputs, out: MetricSet): stri
       if (what.length === 1 && (what[0] === 'non-finite' || what[0] === 'half-overflow')) {
         const s = inputs.scans.get(t.name)!;
         const value = what[0] === 'non-finite' ? s.nan + s.posInf + s.negInf : s.posInf + s.negInf + s.halfOverflow;
-        out.put(key, value, 'values', 'Measured', `${what[0] === 'non-finite' ? 'NaN and Inf values' : 'values beyond half-float range (Inf in float16, |x| > 65504 in float32)'} in readback ${t.name}, ${inputs.adapter}`);
+        out.put(
+          key,
+          value,
+          'values',
+          'Measured',
+          `${what[0] === 'non-finite' ? 'NaN and Inf values' : 'values beyond half-float range (Inf in float16, |x| > 65504 in float32)'} in readback ${t.name}, ${inputs.adapter}`,
+        );
         return;
       }
       if (what.length !== 2 && what.length !== 3) return `${key}: expected view.<arm>.<view>[.<region>].<channel>.<stat>`;
@@ -88,13 +112,25 @@ function genericMetric(key: string, inputs: GenericInputs, out: MetricSet): stri
       const statistic = statisticOf(what.at(-1)!);
       if (statistic === undefined) return `unknown statistic ${what.at(-1)} (mean, min, max or p<0-100>)`;
       const r = viewStatistic(t, channel, statistic, region);
-      const where = region.kind === 'image' ? 'the whole view' : region.kind === 'mask' ? `mask ${what[0]!.slice(5)}` : `rectangle ${what[0]!.slice(5)}`;
-      out.put(key, r.value, 'linear', 'Measured', `${what.at(-1)} of ${channel} of readback ${t.name} over ${where} (${r.pixels} pixels, ${r.excludedNonFinite} non-finite left out), ${inputs.adapter}`);
+      const where =
+        region.kind === 'image'
+          ? 'the whole view'
+          : region.kind === 'mask'
+            ? `mask ${what[0]!.slice(5)}`
+            : `rectangle ${what[0]!.slice(5)}`;
+      out.put(
+        key,
+        r.value,
+        'linear',
+        'Measured',
+        `${what.at(-1)} of ${channel} of readback ${t.name} over ${where} (${r.pixels} pixels, ${r.excludedNonFinite} non-finite left out), ${inputs.adapter}`,
+      );
       return;
     }
     case 'compare': {
       const [arm, name, refArm, metric] = rest;
-      if (rest.length !== 4 || !isComparison(metric)) return `${key}: expected compare.<arm>.<view>.<reference-arm>.<${Object.keys(COMPARISONS).join('|')}>`;
+      if (rest.length !== 4 || !isComparison(metric))
+        return `${key}: expected compare.<arm>.<view>.<reference-arm>.<${Object.keys(COMPARISONS).join('|')}>`;
       const test = view(arm!, name!);
       const ref = view(refArm!, name!);
       if (!test) return noView(arm!, name!);
@@ -103,7 +139,13 @@ function genericMetric(key: string, inputs: GenericInputs, out: MetricSet): stri
       if (typeof reference === 'string') return reference;
       const how = COMPARISONS[metric];
       const scale = ref.width === test.width ? '' : ` (rendered at ${ref.width / test.width}x and box-filtered in linear light)`;
-      out.put(key, how.of(test, reference), how.unit, 'Measured', `${how.describe} of ${test.name} against ${ref.name}${scale}, ${inputs.adapter}`);
+      out.put(
+        key,
+        how.of(test, reference),
+        how.unit,
+        'Measured',
+        `${how.describe} of ${test.name} against ${ref.name}${scale}, ${inputs.adapter}`,
+      );
       return;
     }
     case 'golden': {
@@ -111,13 +153,20 @@ function genericMetric(key: string, inputs: GenericInputs, out: MetricSet): stri
       if (rest.length !== 2 || !isComparison(metric)) return `${key}: expected golden.<name>.<${Object.keys(COMPARISONS).join('|')}>`;
       const golden = inputs.manifest.goldens?.[name!];
       if (!golden) return `the manifest declares no golden image ${name}`;
-      if (!('file' in golden)) return `no baseline image of ${inputs.manifest.id} was taken: the server had no approved baseline when the job was submitted, or run had no --baseline`;
+      if (!('file' in golden))
+        return `no baseline image of ${inputs.manifest.id} was taken: the server had no approved baseline when the job was submitted, or run had no --baseline`;
       const test = view(golden.arm, golden.view);
       if (!test) return noView(golden.arm, golden.view);
       const image = goldenImage(inputs.manifest, golden.file, test);
       if (typeof image === 'string') return image;
       const how = COMPARISONS[metric];
-      out.put(key, how.of(test, image), how.unit, 'Measured', `${how.describe} of ${test.name} against the golden image ${golden.file}, ${inputs.adapter}`);
+      out.put(
+        key,
+        how.of(test, image),
+        how.unit,
+        'Measured',
+        `${how.describe} of ${test.name} against the golden image ${golden.file}, ${inputs.adapter}`,
+      );
       return;
     }
   }
@@ -156,10 +205,17 @@ function goldenImage(manifest: WorkloadManifest, file: string, test: FloatImage)
   if (file.endsWith('.png')) image = decodePngLinear(bytes);
   else {
     const expected = test.width * test.height * 4 * 4;
-    if (bytes.byteLength !== expected) return `${file} holds ${bytes.byteLength} bytes; a ${test.width}x${test.height} RGBA float32 image needs ${expected}`;
+    if (bytes.byteLength !== expected)
+      return `${file} holds ${bytes.byteLength} bytes; a ${test.width}x${test.height} RGBA float32 image needs ${expected}`;
     // Little-endian, as every host the service runs on stores float32.
-    image = { width: test.width, height: test.height, channels: 4, data: new Float32Array(bytes.buffer.slice(bytes.byteOffset, bytes.byteOffset + bytes.byteLength)) };
+    image = {
+      width: test.width,
+      height: test.height,
+      channels: 4,
+      data: new Float32Array(bytes.buffer.slice(bytes.byteOffset, bytes.byteOffset + bytes.byteLength)),
+    };
   }
-  if (image.width !== test.width || image.height !== test.height) return `the golden image ${file} is ${image.width}x${image.height}, the view ${test.width}x${test.height}`;
+  if (image.width !== test.width || image.height !== test.height)
+    return `the golden image ${file} is ${image.width}x${image.height}, the view ${test.width}x${test.height}`;
   return image;
 }

@@ -1,5 +1,5 @@
-import type { MetricValue } from '../../schemas/bundle-files.js';
 import type { MetricSet } from '../../mechanisms/shared/metric-set.js';
+import type { MetricValue } from '../../schemas/bundle-files.js';
 import type { MedianSequenceInterval, TimingAnalysis } from '../measurement.js';
 
 export const SEQUENCE_METHOD = 'time-uniform confidence sequence of the median (Howard & Ramdas 2022), valid at every look';
@@ -58,6 +58,10 @@ export function timingMetrics(timing: TimingAnalysis, adapter: string, set: Metr
     }
     const src = `${sh.reason}, ${adapter}`;
     const bound = (value: number) => ({ value, unit: 'ratio', label: 'Measured' as const, source: src });
-    set.put(key, sh.estimate, 'ratio', 'Measured', src, { low: bound(sh.interval.low), high: bound(sh.interval.high), confidence: { value: sh.interval.confidence, unit: 'probability', label: 'Authored', source: 'manifest framePolicy confidence' } });
+    set.put(key, sh.estimate, 'ratio', 'Measured', src, {
+      low: bound(sh.interval.low),
+      high: bound(sh.interval.high),
+      confidence: { value: sh.interval.confidence, unit: 'probability', label: 'Authored', source: 'manifest framePolicy confidence' },
+    });
   }
 }

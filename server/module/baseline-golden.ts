@@ -1,8 +1,8 @@
 import type { WorkloadManifest } from '../../schemas/manifest.js';
 import { MODULE_LIMITS } from '../../schemas/workload-files.js';
 import { parseBundleFile } from '../bundle/bundle-file.js';
-import { decodeReadback } from '../image/readback-codec.js';
 import { bytesPerChannel, toFloat32 } from '../image/readback.js';
+import { decodeReadback } from '../image/readback-codec.js';
 
 /**
  * Golden images taken from the workload's approved baseline: each `baseline: true` golden becomes
@@ -22,7 +22,12 @@ async function bundleViewTexels(bundle: ApprovedBundle, arm: string, view: strin
   const t = targets.targets.find((r) => r.name === `${arm}.${view}`);
   if (!t) return `the baseline ${bundle.bundleId} has no readback ${arm}.${view}`;
   if (t.channels.value !== 4) return `the baseline's ${arm}.${view} has ${t.channels.value} channels, 4 expected`;
-  const packed = decodeReadback(await bundle.read(t.readbackPath), t.width.value, t.height.value, t.channels.value * bytesPerChannel(t.texelType));
+  const packed = decodeReadback(
+    await bundle.read(t.readbackPath),
+    t.width.value,
+    t.height.value,
+    t.channels.value * bytesPerChannel(t.texelType),
+  );
   return toFloat32(packed, t.texelType);
 }
 
@@ -40,7 +45,10 @@ export async function withBaselineGoldens(manifest: WorkloadManifest, baseline: 
   for (const [name, g] of wanted) {
     const texels = await bundleViewTexels(baseline, g.arm, g.view);
     if (typeof texels === 'string') throw new BaselineGoldenError(`goldens.${name}: ${texels}`);
-    if (texels.byteLength > MODULE_LIMITS.maxFileBytes) throw new BaselineGoldenError(`goldens.${name}: the baseline's ${g.arm}.${g.view} holds ${texels.byteLength} bytes of float32 texels, more than a workload file may (${MODULE_LIMITS.maxFileBytes})`);
+    if (texels.byteLength > MODULE_LIMITS.maxFileBytes)
+      throw new BaselineGoldenError(
+        `goldens.${name}: the baseline's ${g.arm}.${g.view} holds ${texels.byteLength} bytes of float32 texels, more than a workload file may (${MODULE_LIMITS.maxFileBytes})`,
+      );
     const file = `baseline/${baseline.bundleId}/${g.arm}.${g.view}.f32`;
     files[file] = Buffer.from(texels.buffer, texels.byteOffset, texels.byteLength).toString('base64');
     goldens[name] = { arm: g.arm, view: g.view, file };

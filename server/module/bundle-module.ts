@@ -1,7 +1,7 @@
 import { SourceMap } from 'node:module';
 import path from 'node:path';
 import type { Plugin } from 'esbuild';
-import { sha256, type Sha256 } from '../bundle/digest.js';
+import { type Sha256, sha256 } from '../bundle/digest.js';
 
 /**
  * Bundle a user's module for the renderer page with esbuild: only the workload's own files (by
@@ -57,16 +57,27 @@ function workloadFiles(read: ReadWorkloadFile, used: Map<string, Uint8Array>): P
         if (THREE_IMPORT.test(args.path)) return { path: args.path, external: true };
         const fromDir = args.kind === 'entry-point' ? '' : path.posix.dirname(args.importer);
         if (args.kind !== 'entry-point' && !args.path.startsWith('./') && !args.path.startsWith('../')) {
-          return { errors: [{ text: `cannot import ${JSON.stringify(args.path)}: a module imports its own files (relative paths) and three, three/webgpu, three/tsl or three/addons/* only` }] };
+          return {
+            errors: [
+              {
+                text: `cannot import ${JSON.stringify(args.path)}: a module imports its own files (relative paths) and three, three/webgpu, three/tsl or three/addons/* only`,
+              },
+            ],
+          };
         }
         const joined = path.posix.normalize(path.posix.join(fromDir, args.path));
-        if (joined.startsWith('../') || joined === '..' || path.posix.isAbsolute(joined)) return { errors: [{ text: `cannot import ${JSON.stringify(args.path)}: it lies outside the workload's folder` }] };
+        if (joined.startsWith('../') || joined === '..' || path.posix.isAbsolute(joined))
+          return { errors: [{ text: `cannot import ${JSON.stringify(args.path)}: it lies outside the workload's folder` }] };
         const found = find(joined);
         if (!found) return { errors: [{ text: `cannot import ${JSON.stringify(args.path)}: no such file among the workload's files` }] };
         used.set(found.candidate, found.bytes);
         return { path: found.candidate, namespace: NAMESPACE };
       });
-      build.onLoad({ filter: /.*/, namespace: NAMESPACE }, (args) => ({ contents: used.get(args.path)!, loader: loaderOf(args.path), resolveDir: '/' }));
+      build.onLoad({ filter: /.*/, namespace: NAMESPACE }, (args) => ({
+        contents: used.get(args.path)!,
+        loader: loaderOf(args.path),
+        resolveDir: '/',
+      }));
     },
   };
 }
@@ -92,13 +103,17 @@ export async function bundleModule(entry: string, read: ReadWorkloadFile): Promi
     });
   } catch (err) {
     const errors = (err as { errors?: { text: string; location?: { file: string; line: number; column: number } | null }[] }).errors ?? [];
-    const lines = errors.map((e) => (e.location ? `${e.location.file.replace(`${NAMESPACE}:`, '')}:${e.location.line}:${e.location.column + 1}: ${e.text}` : e.text));
+    const lines = errors.map((e) =>
+      e.location ? `${e.location.file.replace(`${NAMESPACE}:`, '')}:${e.location.line}:${e.location.column + 1}: ${e.text}` : e.text,
+    );
     throw new ModuleBuildError(`the module did not build: ${lines.join('; ') || (err as Error).message}`);
   }
   const js = result.outputFiles!.find((f) => f.path.endsWith('.js'))!;
   const map = new SourceMap(JSON.parse(result.outputFiles!.find((f) => f.path.endsWith('.map'))!.text));
   const code = js.text;
-  const closure = [...used.keys()].sort((a, b) => (a === entry ? -1 : b === entry ? 1 : a.localeCompare(b))).map((p) => ({ path: p, sha256: sha256(used.get(p)!), bytes: used.get(p)!.byteLength }));
+  const closure = [...used.keys()]
+    .sort((a, b) => (a === entry ? -1 : b === entry ? 1 : a.localeCompare(b)))
+    .map((p) => ({ path: p, sha256: sha256(used.get(p)!), bytes: used.get(p)!.byteLength }));
   return {
     code,
     codeSha256: sha256(code),
@@ -107,7 +122,11 @@ export async function bundleModule(entry: string, read: ReadWorkloadFile): Promi
     mapPositions(text, url) {
       const escaped = url.replace(/[.*+?^${}()|[\]\\]/g, '\\$&');
       return text.replace(new RegExp(`${escaped}:(\\d+):(\\d+)`, 'g'), (whole, line: string, column: string) => {
-        const hit = map.findEntry(Number(line) - 1, Number(column) - 1) as { originalSource?: string; originalLine?: number; originalColumn?: number };
+        const hit = map.findEntry(Number(line) - 1, Number(column) - 1) as {
+          originalSource?: string;
+          originalLine?: number;
+          originalColumn?: number;
+        };
         if (hit.originalSource === undefined || hit.originalLine === undefined) return whole;
         return `${hit.originalSource.replace(/^.*workload:/, '')}:${hit.originalLine + 1}:${(hit.originalColumn ?? 0) + 1}`;
       });

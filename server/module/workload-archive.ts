@@ -10,7 +10,11 @@ import { pipeWithin } from '../bundle/bundle-archive.js';
  * archives past the limits.
  */
 
-export const ARCHIVE_LIMITS = { maxBytes: 8 * 1024 * 1024, maxEntries: 2 * MODULE_LIMITS.maxFiles, maxUnpackedBytes: MODULE_LIMITS.maxTotalBytes + 1024 * 1024 } as const;
+export const ARCHIVE_LIMITS = {
+  maxBytes: 8 * 1024 * 1024,
+  maxEntries: 2 * MODULE_LIMITS.maxFiles,
+  maxUnpackedBytes: MODULE_LIMITS.maxTotalBytes + 1024 * 1024,
+} as const;
 export const ARCHIVE_MANIFEST = 'manifest.json';
 
 export class WorkloadArchiveRefused extends Error {
@@ -44,16 +48,25 @@ export async function readWorkloadArchive(source: Readable, limits: typeof ARCHI
       const segments = name.split('/');
       if (refusal) return entry.resume();
       if (++entries > limits.maxEntries) refuse(new WorkloadArchiveRefused(`more than ${limits.maxEntries} entries`, true));
-      else if (entry.type !== 'File' && entry.type !== 'OldFile' && entry.type !== 'Directory') refuse(new WorkloadArchiveRefused(`${entry.path}: a ${entry.type} entry; a workload archive holds plain files and folders only`));
-      else if (entry.path.startsWith('/') || (name !== '' && !segments.every((s) => SEGMENT.test(s)))) refuse(new WorkloadArchiveRefused(`${entry.path}: not a plain relative path inside the archive (no absolute path, no ..)`));
-      else if ((unpacked += entry.size) > limits.maxUnpackedBytes) refuse(new WorkloadArchiveRefused(`unpacks to more than ${limits.maxUnpackedBytes} bytes`, true));
+      else if (entry.type !== 'File' && entry.type !== 'OldFile' && entry.type !== 'Directory')
+        refuse(new WorkloadArchiveRefused(`${entry.path}: a ${entry.type} entry; a workload archive holds plain files and folders only`));
+      else if (entry.path.startsWith('/') || (name !== '' && !segments.every((s) => SEGMENT.test(s))))
+        refuse(new WorkloadArchiveRefused(`${entry.path}: not a plain relative path inside the archive (no absolute path, no ..)`));
+      else if (unpacked + entry.size > limits.maxUnpackedBytes)
+        refuse(new WorkloadArchiveRefused(`unpacks to more than ${limits.maxUnpackedBytes} bytes`, true));
+      unpacked += entry.size;
       if (refusal || entry.type === 'Directory') return entry.resume();
       const chunks: Buffer[] = [];
       entry.on('data', (c: Buffer) => chunks.push(c));
       entry.on('end', () => files.set(name, Buffer.concat(chunks)));
     },
   });
-  await pipeWithin(source, parser as unknown as NodeJS.WritableStream, limits.maxBytes, (message, tooLarge) => new WorkloadArchiveRefused(tooLarge ? message : `not a readable .tar.gz workload archive: ${message}`, tooLarge));
+  await pipeWithin(
+    source,
+    parser as unknown as NodeJS.WritableStream,
+    limits.maxBytes,
+    (message, tooLarge) => new WorkloadArchiveRefused(tooLarge ? message : `not a readable .tar.gz workload archive: ${message}`, tooLarge),
+  );
   if (refusal) throw refusal;
   return rooted(files);
 }
@@ -61,8 +74,13 @@ export async function readWorkloadArchive(source: Readable, limits: typeof ARCHI
 /** The manifest at the root, or in the one top folder everything lies under; paths become relative to it. */
 function rooted(files: Map<string, Buffer>): WorkloadArchive {
   const tops = new Set([...files.keys()].map((p) => p.split('/')[0]!));
-  const root = files.has(ARCHIVE_MANIFEST) ? '' : tops.size === 1 && files.has(`${[...tops][0]}/${ARCHIVE_MANIFEST}`) ? `${[...tops][0]}/` : undefined;
-  if (root === undefined) throw new WorkloadArchiveRefused(`the archive holds no ${ARCHIVE_MANIFEST} at its root (or under its one top folder)`);
+  const root = files.has(ARCHIVE_MANIFEST)
+    ? ''
+    : tops.size === 1 && files.has(`${[...tops][0]}/${ARCHIVE_MANIFEST}`)
+      ? `${[...tops][0]}/`
+      : undefined;
+  if (root === undefined)
+    throw new WorkloadArchiveRefused(`the archive holds no ${ARCHIVE_MANIFEST} at its root (or under its one top folder)`);
   const inside = new Map([...files].filter(([p]) => p.startsWith(root)).map(([p, b]) => [p.slice(root.length), b]));
   const manifest = inside.get(ARCHIVE_MANIFEST)!;
   inside.delete(ARCHIVE_MANIFEST);

@@ -31,7 +31,8 @@ export function readFromFolder(root: string): ReadWorkloadFile {
       const real = realpathSync(path.join(realRoot, relative));
       const rel = path.relative(realRoot, real);
       if (rel === '' || rel.startsWith('..') || path.isAbsolute(rel) || !statSync(real).isFile()) return undefined;
-      if (statSync(real).size > MODULE_LIMITS.maxFileBytes) throw new WorkloadFilesError(`${relative} is larger than ${MODULE_LIMITS.maxFileBytes} bytes`, 'files');
+      if (statSync(real).size > MODULE_LIMITS.maxFileBytes)
+        throw new WorkloadFilesError(`${relative} is larger than ${MODULE_LIMITS.maxFileBytes} bytes`, 'files');
       return readFileSync(real);
     } catch (err) {
       if (err instanceof WorkloadFilesError) throw err;
@@ -68,10 +69,19 @@ export async function attachFiles(manifest: WorkloadManifest, read: ReadWorkload
     if (!bytes) throw new WorkloadFilesError(`golden image ${golden.file} not found beside the manifest`, `goldens.${name}.file`);
     files.set(normalPath(golden.file), bytes);
   }
-  if (files.size > MODULE_LIMITS.maxFiles) throw new WorkloadFilesError(`the workload reads ${files.size} files, more than ${MODULE_LIMITS.maxFiles}`, 'files');
+  if (files.size > MODULE_LIMITS.maxFiles)
+    throw new WorkloadFilesError(`the workload reads ${files.size} files, more than ${MODULE_LIMITS.maxFiles}`, 'files');
   const total = [...files.values()].reduce((n, b) => n + b.byteLength, 0);
-  if (total > MODULE_LIMITS.maxTotalBytes) throw new WorkloadFilesError(`the workload's files hold ${total} bytes, more than ${MODULE_LIMITS.maxTotalBytes}`, 'files');
-  const attached = WorkloadManifest.safeParse({ ...manifest, files: Object.fromEntries([...files].map(([p, b]) => [p, Buffer.from(b).toString('base64')])) });
-  if (!attached.success) throw new WorkloadFilesError(attached.error.issues.map((i) => `${i.path.join('.')}: ${i.message}`).join('; '), attached.error.issues[0]?.path.join('.') ?? 'files');
+  if (total > MODULE_LIMITS.maxTotalBytes)
+    throw new WorkloadFilesError(`the workload's files hold ${total} bytes, more than ${MODULE_LIMITS.maxTotalBytes}`, 'files');
+  const attached = WorkloadManifest.safeParse({
+    ...manifest,
+    files: Object.fromEntries([...files].map(([p, b]) => [p, Buffer.from(b).toString('base64')])),
+  });
+  if (!attached.success)
+    throw new WorkloadFilesError(
+      attached.error.issues.map((i) => `${i.path.join('.')}: ${i.message}`).join('; '),
+      attached.error.issues[0]?.path.join('.') ?? 'files',
+    );
   return attached.data;
 }

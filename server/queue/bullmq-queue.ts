@@ -1,18 +1,18 @@
 import { createHash, randomUUID } from 'node:crypto';
 import { EventEmitter, once } from 'node:events';
-import { Job, Queue, QueueEvents, UnrecoverableError, Worker } from 'bullmq';
+import { type Job, Queue, QueueEvents, UnrecoverableError, Worker } from 'bullmq';
 import { Redis } from 'ioredis';
 import type { Logger } from 'pino';
 import type { BundleSummary, JobState, JobStatus, WorkerInfo } from '../../schemas/api.js';
 import type { WorkloadManifest } from '../../schemas/manifest.js';
-import { crashPoint } from '../fault-injection.js';
 import { digestOf } from '../bundle/digest.js';
 import { verifyBundle } from '../bundle/verify-bundle.js';
 import { removeUncommittedBundle } from '../bundle/write-bundle.js';
+import { crashPoint } from '../fault-injection.js';
+import { laneOf } from '../lanes.js';
 import type { BundleIndex } from '../store/bundle-index.js';
 import type { CancelOutcome, EnqueueOutcome } from '../store/job-table.js';
-import { QueueUnavailableError, type JobFailure, type JobLease, type JobQueue, type QueueOptions } from './job-queue.js';
-import { laneOf } from '../lanes.js';
+import { type JobFailure, type JobLease, type JobQueue, type QueueOptions, QueueUnavailableError } from './job-queue.js';
 
 /** What the job index keeps beside BullMQ's own job: its lane (which queue holds it) and the request digest. */
 interface JobMeta {
@@ -144,7 +144,13 @@ export class BullmqQueue implements JobQueue {
         await this.queue(meta.lane).add(
           manifest.id,
           { manifest, ...meta },
-          { jobId: id, attempts: this.options.maxAttempts, backoff: { type: 'exponential', delay: this.options.retryBackoffMs }, removeOnComplete: false, removeOnFail: false },
+          {
+            jobId: id,
+            attempts: this.options.maxAttempts,
+            backoff: { type: 'exponential', delay: this.options.retryBackoffMs },
+            removeOnComplete: false,
+            removeOnFail: false,
+          },
         );
         crashPoint('submit-persisted');
         return undefined;
@@ -236,7 +242,8 @@ export class BullmqQueue implements JobQueue {
     return this.available('timing recent jobs', async () => {
       const done: number[] = [];
       for (const lane of await this.lanes()) {
-        for (const j of await this.queue(lane).getJobs(['completed'], 0, 19)) if (j.finishedOn && j.processedOn) done.push((j.finishedOn - j.processedOn) / 1000);
+        for (const j of await this.queue(lane).getJobs(['completed'], 0, 19))
+          if (j.finishedOn && j.processedOn) done.push((j.finishedOn - j.processedOn) / 1000);
       }
       return done.length > 0 ? done.reduce((a, b) => a + b, 0) / done.length : undefined;
     });
@@ -251,7 +258,13 @@ export class BullmqQueue implements JobQueue {
       let was: 'queued' | 'running' = current.state;
       // A waiting job is removed so it frees its slot; one that got locked meanwhile is stopped by its worker.
       if (was === 'queued') await job.remove().catch(() => (was = 'running'));
-      const cancelled: JobStatus = { ...current, state: 'cancelled', error: 'cancelled by request', errorKind: 'cancelled', finishedAt: new Date().toISOString() };
+      const cancelled: JobStatus = {
+        ...current,
+        state: 'cancelled',
+        error: 'cancelled by request',
+        errorKind: 'cancelled',
+        finishedAt: new Date().toISOString(),
+      };
       await this.redis.hset(this.key('cancelled'), id, JSON.stringify(cancelled));
       this.events.emit('job', cancelled);
       return { outcome: 'cancelled', was, job: cancelled };
@@ -268,7 +281,14 @@ export class BullmqQueue implements JobQueue {
     let w = this.claimers.get(lane);
     if (!w) {
       const { leaseMs, maxAttempts } = this.options;
-      w = new Worker(lane, null, { connection: this.blocking, prefix: this.prefix, autorun: false, lockDuration: leaseMs, stalledInterval: Math.max(100, leaseMs / 2), maxStalledCount: maxAttempts - 1 });
+      w = new Worker(lane, null, {
+        connection: this.blocking,
+        prefix: this.prefix,
+        autorun: false,
+        lockDuration: leaseMs,
+        stalledInterval: Math.max(100, leaseMs / 2),
+        maxStalledCount: maxAttempts - 1,
+      });
       w.on('error', (err) => this.redis.status === 'ready' && this.log.warn({ err, lane }, 'BullMQ worker error'));
       void w.startStalledCheckTimer().catch((err: unknown) => this.log.warn({ err, lane }, 'stalled-job checker stopped'));
       this.claimers.set(lane, w);
@@ -306,7 +326,11 @@ export class BullmqQueue implements JobQueue {
 
   async heartbeatWorker(info: WorkerInfo, ttlMs: number): Promise<void> {
     await this.connected();
-    await this.redis.multi().hset(this.key('workers'), info.id, JSON.stringify(info)).zadd(this.key('worker-beats'), Date.now() + ttlMs, info.id).exec();
+    await this.redis
+      .multi()
+      .hset(this.key('workers'), info.id, JSON.stringify(info))
+      .zadd(this.key('worker-beats'), Date.now() + ttlMs, info.id)
+      .exec();
   }
 
   async removeWorker(id: string): Promise<void> {
@@ -318,11 +342,19 @@ export class BullmqQueue implements JobQueue {
     return this.available('listing workers', async () => {
       const now = Date.now();
       const gone = await this.redis.zrangebyscore(this.key('worker-beats'), '-inf', now);
-      if (gone.length > 0) await this.redis.multi().hdel(this.key('workers'), ...gone).zrem(this.key('worker-beats'), ...gone).exec();
+      if (gone.length > 0)
+        await this.redis
+          .multi()
+          .hdel(this.key('workers'), ...gone)
+          .zrem(this.key('worker-beats'), ...gone)
+          .exec();
       const live = await this.redis.zrangebyscore(this.key('worker-beats'), now, '+inf');
       if (live.length === 0) return [];
       const infos = await this.redis.hmget(this.key('workers'), ...live);
-      return infos.filter((i): i is string => i !== null).map((i) => JSON.parse(i) as WorkerInfo).sort((a, b) => a.id.localeCompare(b.id));
+      return infos
+        .filter((i): i is string => i !== null)
+        .map((i) => JSON.parse(i) as WorkerInfo)
+        .sort((a, b) => a.id.localeCompare(b.id));
     });
   }
 
@@ -336,11 +368,15 @@ export class BullmqQueue implements JobQueue {
   /** API tier: hear every lane's job events, index completed bundles, clean up after dead writers. */
   async start(): Promise<void> {
     await this.connected();
-    if (this.redis.status !== 'ready') this.log.warn({ status: this.redis.status }, 'Redis is not reachable yet: requests are answered 503 until it is');
+    if (this.redis.status !== 'ready')
+      this.log.warn({ status: this.redis.status }, 'Redis is not reachable yet: requests are answered 503 until it is');
     else await this.checkPersistence();
     if (!this.index) return;
     // While Redis is away the connection's listener has said so once; the next tick after it is back catches up.
-    const tick = () => void (this.redis.status === 'ready' ? this.reconcile() : Promise.resolve()).catch((err: unknown) => this.redis.status === 'ready' && this.log.error({ err }, 'queue reconcile failed'));
+    const tick = () =>
+      void (this.redis.status === 'ready' ? this.reconcile() : Promise.resolve()).catch(
+        (err: unknown) => this.redis.status === 'ready' && this.log.error({ err }, 'queue reconcile failed'),
+      );
     tick();
     this.timer = setInterval(tick, Math.min(2000, this.options.leaseMs / 2));
     this.timer.unref();
@@ -351,8 +387,15 @@ export class BullmqQueue implements JobQueue {
     try {
       const [, aof] = (await this.redis.config('GET', 'appendonly')) as string[];
       const [, fsync] = (await this.redis.config('GET', 'appendfsync')) as string[];
-      if (aof !== 'yes') this.log.warn('Redis runs without the append-only file: jobs accepted since its last snapshot are lost if it restarts (run it with --appendonly yes)');
-      else if (fsync !== 'always') this.log.info({ appendfsync: fsync }, 'Redis fsyncs its append-only file less than every write: a power loss can drop the last second of accepted jobs');
+      if (aof !== 'yes')
+        this.log.warn(
+          'Redis runs without the append-only file: jobs accepted since its last snapshot are lost if it restarts (run it with --appendonly yes)',
+        );
+      else if (fsync !== 'always')
+        this.log.info(
+          { appendfsync: fsync },
+          'Redis fsyncs its append-only file less than every write: a power loss can drop the last second of accepted jobs',
+        );
     } catch {
       // Managed Redis often refuses CONFIG: nothing to say then.
     }
@@ -364,7 +407,8 @@ export class BullmqQueue implements JobQueue {
       if (!this.listeners.has(lane)) {
         const events = new QueueEvents(lane, { connection: this.blocking, prefix: this.prefix });
         events.on('error', () => undefined);
-        for (const name of ['waiting', 'active', 'progress', 'stalled', 'failed', 'removed', 'retries-exhausted'] as const) events.on(name, ({ jobId }: { jobId: string }) => this.emit(jobId));
+        for (const name of ['waiting', 'active', 'progress', 'stalled', 'failed', 'removed', 'retries-exhausted'] as const)
+          events.on(name, ({ jobId }: { jobId: string }) => this.emit(jobId));
         events.on('completed', ({ jobId }) => {
           this.bullJob(jobId)
             .then((job) => job && this.indexCompleted(job))
@@ -385,7 +429,8 @@ export class BullmqQueue implements JobQueue {
       if (status?.state === 'running') continue;
       // Committed (the writer died before it cleared this entry): kept, and indexed above.
       if (status?.state !== 'succeeded' || status.bundleId !== bundleId) {
-        if (await removeUncommittedBundle(index.bundlesDir, bundleId)) this.log.warn({ job: jobId, bundle: bundleId }, 'removed a bundle its job never committed');
+        if (await removeUncommittedBundle(index.bundlesDir, bundleId))
+          this.log.warn({ job: jobId, bundle: bundleId }, 'removed a bundle its job never committed');
       }
       await this.redis.hdel(this.key('pending'), bundleId);
     }
@@ -400,7 +445,10 @@ export class BullmqQueue implements JobQueue {
     if ((await job.getState()) !== 'completed' || (await this.redis.hexists(this.key('cancelled'), job.id!))) return;
     const check = await verifyBundle(index.bundleDir(summary.id));
     if (!check.ok) {
-      this.log.error({ job: job.id, bundle: summary.id, problems: check.problems.slice(0, 5) }, 'a worker reported a bundle this API cannot verify on the bundle path: not indexed');
+      this.log.error(
+        { job: job.id, bundle: summary.id, problems: check.problems.slice(0, 5) },
+        'a worker reported a bundle this API cannot verify on the bundle path: not indexed',
+      );
       return;
     }
     crashPoint('index-verified');
@@ -478,12 +526,16 @@ class BullLease implements JobLease {
 }
 
 function statusOf(job: BullJob, bullState: string): JobStatus {
-  const state: JobState = bullState === 'active' ? 'running' : bullState === 'completed' ? 'succeeded' : bullState === 'failed' ? 'failed' : 'queued';
+  const state: JobState =
+    bullState === 'active' ? 'running' : bullState === 'completed' ? 'succeeded' : bullState === 'failed' ? 'failed' : 'queued';
   const progress = typeof job.progress === 'object' && job.progress !== null ? (job.progress as Partial<Progress>) : {};
-  const failure = job.failedReason ? (FAILURE_TEXT.exec(job.failedReason) ?? [job.failedReason, job.stalledCounter > 0 ? 'stalled' : 'internal', job.failedReason]) : undefined;
+  const failure = job.failedReason
+    ? (FAILURE_TEXT.exec(job.failedReason) ?? [job.failedReason, job.stalledCounter > 0 ? 'stalled' : 'internal', job.failedReason])
+    : undefined;
   let message: string | null = progress.message ?? null;
   if (state === 'queued') {
-    if (job.stalledCounter > 0 && !failure) message = `requeued: its worker stopped renewing the lock (stalled ${job.stalledCounter} time(s))`;
+    if (job.stalledCounter > 0 && !failure)
+      message = `requeued: its worker stopped renewing the lock (stalled ${job.stalledCounter} time(s))`;
     else if (failure) message = `requeued after ${failure[1]} on attempt ${job.attemptsMade} of ${job.opts.attempts ?? 1}: ${failure[2]}`;
     else message = QUEUED.has(bullState) && job.attemptsStarted === 0 ? 'queued' : message;
   }

@@ -2,7 +2,7 @@ import type { Logger } from 'pino';
 import type { ServiceConfig } from '../config.js';
 import type { Store } from '../store/store.js';
 import { BullmqQueue } from './bullmq-queue.js';
-import { queueOptionsFrom, type JobQueue } from './job-queue.js';
+import { type JobQueue, queueOptionsFrom } from './job-queue.js';
 import { SqliteQueue } from './sqlite-queue.js';
 
 /**

@@ -3,12 +3,12 @@ import { EventEmitter } from 'node:events';
 import type { Logger } from 'pino';
 import type { BundleSummary, JobStatus, WorkerInfo } from '../../schemas/api.js';
 import type { WorkloadManifest } from '../../schemas/manifest.js';
-import { crashPoint } from '../fault-injection.js';
 import { digestOf } from '../bundle/digest.js';
 import { removeUncommittedBundle } from '../bundle/write-bundle.js';
+import { crashPoint } from '../fault-injection.js';
+import { laneOf } from '../lanes.js';
 import type { CancelOutcome, EnqueueOutcome, JobTable } from '../store/job-table.js';
 import type { JobFailure, JobLease, JobQueue, QueueOptions } from './job-queue.js';
-import { laneOf } from '../lanes.js';
 
 /** How often changes made by other processes are looked for. */
 const WATCH_MS = 1000;
@@ -66,7 +66,13 @@ export class SqliteQueue implements JobQueue {
 
   async submit(manifest: WorkloadManifest, idempotencyKey?: string): Promise<EnqueueOutcome> {
     const outcome = this.table.enqueue({
-      id: randomUUID(), workloadId: manifest.id, manifest, requestDigest: digestOf(manifest), idempotencyKey, lane: laneOf(manifest.requires), cap: this.options.queueCap,
+      id: randomUUID(),
+      workloadId: manifest.id,
+      manifest,
+      requestDigest: digestOf(manifest),
+      idempotencyKey,
+      lane: laneOf(manifest.requires),
+      cap: this.options.queueCap,
     });
     if (outcome.outcome === 'created') {
       crashPoint('submit-persisted');
@@ -153,7 +159,8 @@ export class SqliteQueue implements JobQueue {
     if (requeued.length > 0) this.events.emit('work');
     // An attempt that died (or was stopped) while writing its bundle left an unacknowledged folder.
     for (const { jobId, bundleId } of this.table.uncommittedBundles()) {
-      if (await removeUncommittedBundle(this.table.bundlesDir, bundleId)) this.log.warn({ job: jobId, bundle: bundleId }, 'removed a bundle its job never committed');
+      if (await removeUncommittedBundle(this.table.bundlesDir, bundleId))
+        this.log.warn({ job: jobId, bundle: bundleId }, 'removed a bundle its job never committed');
       this.table.forgetUncommittedBundle(bundleId);
     }
   }

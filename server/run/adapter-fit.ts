@@ -16,7 +16,8 @@ export function resolutionProblem(manifest: WorkloadManifest, maxTextureDimensio
   const arm = planArms(manifest).arms.find((a) => a.width > maxTextureDimension2D || a.height > maxTextureDimension2D);
   if (!arm) return undefined;
   const beyond = `${arm.width}x${arm.height} exceeds this adapter's maxTextureDimension2D ${maxTextureDimension2D}`;
-  if (arm.role === 'reference') return { path: ['sweep', 'reference', 'supersample'], message: `the supersampled sweep reference at ${beyond}` };
+  if (arm.role === 'reference')
+    return { path: ['sweep', 'reference', 'supersample'], message: `the supersampled sweep reference at ${beyond}` };
   if (arm.role === 'extreme') {
     const i = (manifest.extremes ?? []).findIndex((e) => `x-${e.id}` === arm.name);
     return { path: ['extremes', i, 'resolution'], message: `extreme ${manifest.extremes![i]!.id} at ${beyond}` };

@@ -1,5 +1,5 @@
-import { variantName, type ArmPlan, type PlannedArm, type TimingPair } from '../../schemas/arm-plan.js';
-import { applyOverrides, devicePixelSize, Graph, sweepGrid, type Arm, type WorkloadManifest } from '../../schemas/manifest.js';
+import { type ArmPlan, type PlannedArm, type TimingPair, variantName } from '../../schemas/arm-plan.js';
+import { type Arm, applyOverrides, devicePixelSize, Graph, sweepGrid, type WorkloadManifest } from '../../schemas/manifest.js';
 
 /** The manifest graph with an arm's own parameter overrides. */
 const armGraph = (graph: Graph, a: Arm): Graph => (a.params ? Graph.parse(applyOverrides(graph, a.features, a.params).graph) : graph);
@@ -14,11 +14,22 @@ export function planArms(m: WorkloadManifest): ArmPlan {
   const arms: PlannedArm[] = [];
   const pairs: TimingPair[] = [];
   let single: string | null = null;
-  const arm = (name: string, role: PlannedArm['role'], features: PlannedArm['features'], graph: Graph, timed: boolean, w = width, h = height): PlannedArm => ({ name, role, features, graph, seed: m.seed, width: w, height: h, timed });
+  const arm = (
+    name: string,
+    role: PlannedArm['role'],
+    features: PlannedArm['features'],
+    graph: Graph,
+    timed: boolean,
+    w = width,
+    h = height,
+  ): PlannedArm => ({ name, role, features, graph, seed: m.seed, width: w, height: h, timed });
 
   if (m.comparison) {
     const c = m.comparison;
-    arms.push(arm(c.baseline.name, 'baseline', c.baseline.features, armGraph(m.graph, c.baseline), true), arm(c.candidate.name, 'candidate', c.candidate.features, armGraph(m.graph, c.candidate), true));
+    arms.push(
+      arm(c.baseline.name, 'baseline', c.baseline.features, armGraph(m.graph, c.baseline), true),
+      arm(c.candidate.name, 'candidate', c.candidate.features, armGraph(m.graph, c.candidate), true),
+    );
     pairs.push({ metric: c.metric, baseline: c.baseline.name, candidate: c.candidate.name });
     if (c.reference) {
       // Timed against the same baseline; a baseline-role arm, so the page builds it as its features say and no probe views.
@@ -40,7 +51,17 @@ export function planArms(m: WorkloadManifest): ArmPlan {
       pairs.push({ metric: `sweep.${variantName(i)}`, baseline, candidate: variantName(i) });
     });
     const r = applyOverrides(m.graph, s.features, s.reference.params);
-    arms.push(arm('reference', 'reference', r.features, Graph.parse(r.graph), false, width * s.reference.supersample, height * s.reference.supersample));
+    arms.push(
+      arm(
+        'reference',
+        'reference',
+        r.features,
+        Graph.parse(r.graph),
+        false,
+        width * s.reference.supersample,
+        height * s.reference.supersample,
+      ),
+    );
   }
 
   for (const e of m.extremes ?? []) {

@@ -1,20 +1,27 @@
 import { randomBytes } from 'node:crypto';
 import { mkdir, readFile, rename, rm, writeFile } from 'node:fs/promises';
 import path from 'node:path';
+import type { AdapterClass } from '../../schemas/bundle-files.js';
 import type { BundleFileName } from '../../schemas/bundle-layout.js';
 import { CalibrationReport } from '../../schemas/calibration.js';
-import type { AdapterClass } from '../../schemas/bundle-files.js';
 import type { ResolvedFramePolicy, WorkloadManifest } from '../../schemas/manifest.js';
-import { AA_GROUP, calibrationSummary, readAaRun, type AaRun } from './calibration.js';
-import { MDE_POWER } from '../measurement.js';
 import { BundleFileError, readBundleFile } from '../bundle/bundle-file.js';
 import { json, measured as M, num } from '../bundle/labels.js';
 import { verifyBundle } from '../bundle/verify-bundle.js';
+import { MDE_POWER } from '../measurement.js';
+import { AA_GROUP, type AaRun, calibrationSummary, readAaRun } from './calibration.js';
 
 export const CALIBRATION_FILE = 'calibration.json' satisfies BundleFileName;
 
 /** calibration.json for A/A runs already written under `runs/` of the calibration folder. */
-export function calibrationReport(input: { bundleId: string; manifest: WorkloadManifest; policy: ResolvedFramePolicy; adapter: string; adapterClass: AdapterClass; runs: AaRun[] }): CalibrationReport {
+export function calibrationReport(input: {
+  bundleId: string;
+  manifest: WorkloadManifest;
+  policy: ResolvedFramePolicy;
+  adapter: string;
+  adapterClass: AdapterClass;
+  runs: AaRun[];
+}): CalibrationReport {
   const s = calibrationSummary(input.runs, input.policy);
   const confidence = num(input.policy.confidence, 'probability', 'Authored', 'manifest framePolicy confidence');
   const src = `${s.runs} A/A runs of ${input.manifest.id} (identical arms ${AA_GROUP.baseline} and ${AA_GROUP.candidate}), ${input.adapter}`;
@@ -32,15 +39,30 @@ export function calibrationReport(input: { bundleId: string; manifest: WorkloadM
       count: M(s.falseDecisions, 'runs', `runs whose reported confidence sequence excluded 0, ${src}`),
       rate: M(s.rate, 'ratio', `false decisions / runs, ${src}`),
       nominal: num(s.nominal, 'ratio', 'Derived', '1 - framePolicy confidence: the most a time-uniform confidence sequence allows'),
-      interval: { low: M(s.interval.low, 'ratio', 'Clopper-Pearson exact binomial interval'), high: M(s.interval.high, 'ratio', 'Clopper-Pearson exact binomial interval'), confidence },
+      interval: {
+        low: M(s.interval.low, 'ratio', 'Clopper-Pearson exact binomial interval'),
+        high: M(s.interval.high, 'ratio', 'Clopper-Pearson exact binomial interval'),
+        confidence,
+      },
     },
-    positionEffect: s.positionEffectMs.map((p) => ({ position: num(p.position, 'index', 'Measured', 'place of the frame in its round'), ms: M(p.ms, 'ms', `median over runs of each run's position effect, ${src}`) })),
+    positionEffect: s.positionEffectMs.map((p) => ({
+      position: num(p.position, 'index', 'Measured', 'place of the frame in its round'),
+      ms: M(p.ms, 'ms', `median over runs of each run's position effect, ${src}`),
+    })),
     minimumDetectableEffect: {
       power: num(MDE_POWER, 'probability', 'Authored', 'conventional 80% power (Cohen 1988)'),
       confidence,
       atFrames: s.mde.map((d) => ({
         framesPerArm: num(d.framesPerArm, 'frames', 'Authored', 'frame counts doubling from framePolicy.minSamples, and the cap'),
-        ...(Number.isFinite(d.ms) ? { ms: M(d.ms, 'ms', `smallest shift decided with ${MDE_POWER * 100}% power at this frame count, from every run's round deltas about its own median, ${src}`) } : {}),
+        ...(Number.isFinite(d.ms)
+          ? {
+              ms: M(
+                d.ms,
+                'ms',
+                `smallest shift decided with ${MDE_POWER * 100}% power at this frame count, from every run's round deltas about its own median, ${src}`,
+              ),
+            }
+          : {}),
       })),
     },
     runBundles: input.runs.map((r) => ({
@@ -56,7 +78,10 @@ export function calibrationReport(input: { bundleId: string; manifest: WorkloadM
 }
 
 export function calibrationBundleId(manifest: WorkloadManifest, at: Date): string {
-  const stamp = at.toISOString().replace(/[-:]/g, '').replace(/\.\d+Z$/, 'Z');
+  const stamp = at
+    .toISOString()
+    .replace(/[-:]/g, '')
+    .replace(/\.\d+Z$/, 'Z');
   return `${manifest.id}-aa-calibration.${stamp}.${randomBytes(4).toString('hex')}`;
 }
 
@@ -64,7 +89,11 @@ export function calibrationBundleId(manifest: WorkloadManifest, at: Date): strin
  * A calibration folder is whole or absent: runs are written into a temporary sibling, the report
  * beside them, the folder verified there and then renamed into place.
  */
-export async function writeCalibration(outDir: string, bundleId: string, fill: (runsDir: string) => Promise<CalibrationReport>): Promise<string> {
+export async function writeCalibration(
+  outDir: string,
+  bundleId: string,
+  fill: (runsDir: string) => Promise<CalibrationReport>,
+): Promise<string> {
   const finalDir = path.join(outDir, bundleId);
   const tempDir = path.join(outDir, `.tmp-${bundleId}`);
   await mkdir(path.join(tempDir, 'runs'), { recursive: true });
@@ -101,12 +130,16 @@ export async function verifyCalibration(dir: string): Promise<{ ok: boolean; pro
     problems.push(...v.problems.map((p) => `${r.path}: ${p}`));
     if (!v.ok) continue;
     const again = await readAaRun(runDir);
-    if (again.envelopeSha256 !== r.envelopeSha256) problems.push(`${r.path}: evidence-manifest.json sha256 differs from ${CALIBRATION_FILE}`);
-    if (again.decided !== r.decided) problems.push(`${r.path}: decided is ${again.decided} in its performance envelope, ${r.decided} in ${CALIBRATION_FILE}`);
+    if (again.envelopeSha256 !== r.envelopeSha256)
+      problems.push(`${r.path}: evidence-manifest.json sha256 differs from ${CALIBRATION_FILE}`);
+    if (again.decided !== r.decided)
+      problems.push(`${r.path}: decided is ${again.decided} in its performance envelope, ${r.decided} in ${CALIBRATION_FILE}`);
     if (again.decided) decided++;
   }
-  if (problems.length === 0 && decided !== report.falseDecisions.count.value) problems.push(`falseDecisions.count: ${report.falseDecisions.count.value} in ${CALIBRATION_FILE}, ${decided} in the run bundles`);
-  if (report.runs.value !== report.runBundles.length) problems.push(`runs: ${report.runs.value}, but ${report.runBundles.length} run bundles are listed`);
+  if (problems.length === 0 && decided !== report.falseDecisions.count.value)
+    problems.push(`falseDecisions.count: ${report.falseDecisions.count.value} in ${CALIBRATION_FILE}, ${decided} in the run bundles`);
+  if (report.runs.value !== report.runBundles.length)
+    problems.push(`runs: ${report.runs.value}, but ${report.runBundles.length} run bundles are listed`);
   return { ok: problems.length === 0, problems };
 }
 

@@ -1,9 +1,10 @@
 import { readFile } from 'node:fs/promises';
 import path from 'node:path';
 import type { AdapterClass, PerformanceEnvelope } from '../../schemas/bundle-files.js';
-import { WorkloadManifest, type ResolvedFramePolicy } from '../../schemas/manifest.js';
+import { type ResolvedFramePolicy, WorkloadManifest } from '../../schemas/manifest.js';
 import { readBundleFile } from '../bundle/bundle-file.js';
 import { sha256 } from '../bundle/digest.js';
+import type { StopReason, TimingGroup } from '../measurement.js';
 import { clopperPearson } from '../stats/confidence-sequence.js';
 import { median } from '../stats/statistics.js';
 import type { Progress } from './measure.js';
@@ -11,10 +12,17 @@ import type { RenderRuntime } from './render-runtime.js';
 import { runWorkload } from './run-workload.js';
 import { groupValues, type TimedSample } from './sampling-plan.js';
 import { groupMde } from './timing-analysis.js';
-import type { StopReason, TimingGroup } from '../measurement.js';
 
 /** The paired statistic of an A/A run: identical arms a and b. */
-export const AA_GROUP: TimingGroup = { metric: 'aa', baseline: 'a', candidate: 'b', thresholds: [{ comparison: '>', value: 0 }, { comparison: '<', value: 0 }] };
+export const AA_GROUP: TimingGroup = {
+  metric: 'aa',
+  baseline: 'a',
+  candidate: 'b',
+  thresholds: [
+    { comparison: '>', value: 0 },
+    { comparison: '<', value: 0 },
+  ],
+};
 
 /**
  * The A/A manifest of a workload: its measured arm (the comparison's candidate, else the graph's
@@ -29,7 +37,12 @@ export function aaManifest(m: WorkloadManifest, run: number): WorkloadManifest {
     claim: 'gpuAttribution' as const,
     metric: `timing.${AA_GROUP.metric}`,
     comparison,
-    threshold: { value: 0, unit: 'ms', label: 'Gated' as const, source: 'A/A self-check: the arms are identical, so deciding this gate either way is a false decision' },
+    threshold: {
+      value: 0,
+      unit: 'ms',
+      label: 'Gated' as const,
+      source: 'A/A self-check: the arms are identical, so deciding this gate either way is a false decision',
+    },
   });
   return WorkloadManifest.parse({
     ...rest,
@@ -67,7 +80,13 @@ export async function readAaRun(dir: string): Promise<AaRun> {
   const trace = await readBundleFile(dir, 'frame-trace.json');
   const stat = perf.statistics.find((s) => s.metric === AA_GROUP.metric);
   if (!stat) throw new Error(`${dir}: performance-envelope.json has no ${AA_GROUP.metric} statistic`);
-  const samples: TimedSample[] = trace.samples.map((s) => ({ arm: s.arm, group: s.group.value, round: s.round.value, position: s.position.value, gpuMs: s.gpuMs?.value ?? null }));
+  const samples: TimedSample[] = trace.samples.map((s) => ({
+    arm: s.arm,
+    group: s.group.value,
+    round: s.round.value,
+    position: s.position.value,
+    gpuMs: s.gpuMs?.value ?? null,
+  }));
   return {
     bundleId: perf.bundleId,
     dir,
@@ -83,7 +102,13 @@ export async function readAaRun(dir: string): Promise<AaRun> {
 }
 
 /** Run the A/A manifest `runs` times on one runtime (one browser, one adapter), each a bundle under outDir. */
-export async function runCalibration(runtime: RenderRuntime, manifest: WorkloadManifest, runs: number, outDir: string, progress: (run: number, message: string) => void = () => undefined): Promise<{ runs: AaRun[]; adapter: string; adapterClass: AdapterClass }> {
+export async function runCalibration(
+  runtime: RenderRuntime,
+  manifest: WorkloadManifest,
+  runs: number,
+  outDir: string,
+  progress: (run: number, message: string) => void = () => undefined,
+): Promise<{ runs: AaRun[]; adapter: string; adapterClass: AdapterClass }> {
   const out: AaRun[] = [];
   let adapter = '';
   let adapterClass: AdapterClass = 'unknown';

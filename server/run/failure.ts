@@ -1,12 +1,23 @@
 import { PageCallError } from '../browser/page-session.js';
 import { MeasurementError } from './measure.js';
 
-export type FailureKind = 'invalid-manifest' | 'no-webgpu' | 'timeout' | 'device-lost' | 'browser-gone' | 'page-error' | 'protocol' | 'cancelled' | 'stalled' | 'internal';
+export type FailureKind =
+  | 'invalid-manifest'
+  | 'no-webgpu'
+  | 'timeout'
+  | 'device-lost'
+  | 'browser-gone'
+  | 'page-error'
+  | 'protocol'
+  | 'cancelled'
+  | 'stalled'
+  | 'internal';
 
 /** A one-line reason and a kind for anything that stopped a run from being measured. */
 export function failureOf(err: unknown): { kind: FailureKind; reason: string } {
   const message = (err instanceof Error ? err.message : String(err)).split('\n')[0]!;
-  if (err instanceof MeasurementError) return { kind: 'invalid-manifest', reason: err.field ? `${err.field.join('.')}: ${message}` : message };
+  if (err instanceof MeasurementError)
+    return { kind: 'invalid-manifest', reason: err.field ? `${err.field.join('.')}: ${message}` : message };
   if (err instanceof PageCallError) {
     if (/no WebGPU|WebGPU backend required/i.test(message)) return { kind: 'no-webgpu', reason: message };
     return { kind: err.kind, reason: message };

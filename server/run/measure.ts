@@ -1,18 +1,18 @@
 import { z } from 'zod';
 import type { ArmPlan } from '../../schemas/arm-plan.js';
-import { resolveFramePolicy, type ResolvedFramePolicy, type WorkloadManifest } from '../../schemas/manifest.js';
-import { PageBuildResult, PageFrameBlock, PageReadback, PageRendererInfo, type FrameMode, type PageSample } from '../../schemas/page-protocol.js';
+import { resolveFramePolicy, type WorkloadManifest } from '../../schemas/manifest.js';
+import { type FrameMode, PageBuildResult, PageFrameBlock, PageReadback, PageRendererInfo } from '../../schemas/page-protocol.js';
 import { PageCallError } from '../browser/page-session.js';
 import { buildIdentity } from '../bundle/source-closure.js';
 import { effectiveGates } from '../gates/effective-gates.js';
+import type { GroupStop, Measurement, StopReason, TimingGroup } from '../measurement.js';
 import { resolutionProblem } from './adapter-fit.js';
 import { planArms } from './arm-plan.js';
 import { nextBlockRounds } from './block-plan.js';
 import type { PhaseClock } from './job-phases.js';
 import { loadReference, referenceKey, storeReference } from './reference-cache.js';
-import type { ReadbackIngest, RenderSession } from './workload-runtime.js';
 import { framesPerArmPerRound, sampleUntilStopped, timingGroups } from './sampling-plan.js';
-import type { GroupStop, Measurement, StopReason, TimingGroup } from '../measurement.js';
+import type { ReadbackIngest, RenderSession } from './workload-runtime.js';
 
 export class MeasurementError extends Error {
   constructor(
@@ -34,7 +34,11 @@ function overallReason(stops: GroupStop[]): StopReason {
 /** The one place the run asks the page to render: these arms, in this order, as one block. */
 async function renderFrames(session: RenderSession, arms: string[], mode: FrameMode): Promise<PageFrameBlock> {
   const block = await session.call('frames', [arms, mode], PageFrameBlock);
-  if (block.samples.length !== arms.length || block.samples.some((s, i) => s.arm !== arms[i])) throw new PageCallError(`page rendered [${block.samples.map((s) => s.arm).join(', ')}] for a block of [${arms.join(', ')}]`, 'protocol');
+  if (block.samples.length !== arms.length || block.samples.some((s, i) => s.arm !== arms[i]))
+    throw new PageCallError(
+      `page rendered [${block.samples.map((s) => s.arm).join(', ')}] for a block of [${arms.join(', ')}]`,
+      'protocol',
+    );
   return block;
 }
 
@@ -51,7 +55,14 @@ function msOfRole(plan: ArmPlan, role: string, entries: { arm: string; ms: numbe
  * and the extremes are built and read back with the other arms; their share of those calls is timed
  * as phases of their own (the page reports each arm's compile and each view's readback).
  */
-export async function measure(session: RenderSession, harness: ReadbackIngest, manifest: WorkloadManifest, progress: Progress, clock: PhaseClock, roundsPerCall?: number): Promise<Measurement> {
+export async function measure(
+  session: RenderSession,
+  harness: ReadbackIngest,
+  manifest: WorkloadManifest,
+  progress: Progress,
+  clock: PhaseClock,
+  roundsPerCall?: number,
+): Promise<Measurement> {
   const events: Measurement['events'] = [];
   const note = (event: string, detail = '') => events.push({ at: new Date().toISOString(), event, detail });
   const info = await clock.time('renderer-init', () => session.call('init', [], PageRendererInfo));
@@ -71,16 +82,29 @@ export async function measure(session: RenderSession, harness: ReadbackIngest, m
   const build = await session.call('build', [plan], PageBuildResult);
   const buildMs = performance.now() - buildStarted;
   note('graph-built', `${build.arms.length} arm(s), compile ${build.compileMs.toFixed(1)} ms`);
-  const compileOf = (role: string) => msOfRole(plan, role, build.arms.map((a) => ({ arm: a.name, ms: a.compileMs })));
+  const compileOf = (role: string) =>
+    msOfRole(
+      plan,
+      role,
+      build.arms.map((a) => ({ arm: a.name, ms: a.compileMs })),
+    );
   referenceMs += compileOf('reference');
   let extremesMs = compileOf('extreme');
-  clock.add('graph-build', buildMs - compileOf('reference') - extremesMs, `${build.arms.length} arm(s) built and first drawn; the reference's and extremes' share is in their own phases`);
+  clock.add(
+    'graph-build',
+    buildMs - compileOf('reference') - extremesMs,
+    `${build.arms.length} arm(s) built and first drawn; the reference's and extremes' share is in their own phases`,
+  );
 
   const policy = resolveFramePolicy(manifest.framePolicy);
   const groups = timingGroups(plan, effectiveGates(manifest));
   const timed = plan.arms.filter((a) => a.timed).map((a) => a.name);
   const warmupOrder = Array.from({ length: policy.warmupFrames * timed.length }, (_, i) => timed[i % timed.length]!);
-  const warmup = await clock.time('warm-up', async () => (warmupOrder.length > 0 ? await renderFrames(session, warmupOrder, policy.frames) : null), `${warmupOrder.length} frames`);
+  const warmup = await clock.time(
+    'warm-up',
+    async () => (warmupOrder.length > 0 ? await renderFrames(session, warmupOrder, policy.frames) : null),
+    `${warmupOrder.length} frames`,
+  );
   note('warm-up-done', `${warmupOrder.length} frames`);
 
   const blocks: Measurement['blocks'] = [];
@@ -104,7 +128,10 @@ export async function measure(session: RenderSession, harness: ReadbackIngest, m
     roundsPerLook: blockRounds,
     render: async (arms) => {
       // Reported before the block, which may be the whole sampling phase: a job says it is sampling once it is.
-      progress(0.1 + 0.7 * Math.min(1, elapsedSeconds() / policy.maxSeconds), `sampling: block ${blocks.length + 1}, ${arms.length} frames`);
+      progress(
+        0.1 + 0.7 * Math.min(1, elapsedSeconds() / policy.maxSeconds),
+        `sampling: block ${blocks.length + 1}, ${arms.length} frames`,
+      );
       const block = await renderFrames(session, arms, policy.frames);
       blocks.push({ frames: arms.length, wallMs: block.wallMs, resolves: block.resolves });
       const wall = blocks.reduce((s, b) => s + b.wallMs, 0);
@@ -113,7 +140,10 @@ export async function measure(session: RenderSession, harness: ReadbackIngest, m
     },
     elapsedSeconds,
     onLook: (frames, done, elapsedSeconds) =>
-      progress(0.1 + 0.7 * Math.max(done / groups.length, Math.min(1, elapsedSeconds / policy.maxSeconds)), `sampling: ${frames} frames, ${done}/${groups.length} statistics settled`),
+      progress(
+        0.1 + 0.7 * Math.max(done / groups.length, Math.min(1, elapsedSeconds / policy.maxSeconds)),
+        `sampling: ${frames} frames, ${done}/${groups.length} statistics settled`,
+      ),
   });
   const samplingWallMs = performance.now() - started;
   clock.add('sampling', samplingWallMs, `${samples.length} frames in ${blocks.length} block(s), ${policy.frames}`);
@@ -138,10 +168,18 @@ export async function measure(session: RenderSession, harness: ReadbackIngest, m
     clock.add('readback', readbackMs - ofRole('extreme') - ofRole('reference'), `${readbacks.length} targets in all`);
     if (key && !cached) {
       const storeStarted = performance.now();
-      await storeReference(key, readbacks.filter((r) => r.arm === referenceArm!.name));
+      await storeReference(
+        key,
+        readbacks.filter((r) => r.arm === referenceArm!.name),
+      );
       referenceMs += performance.now() - storeStarted;
     }
-    if (key) clock.add('references', referenceMs, cached ? 'reference cache hit: loaded, not rendered' : 'reference rendered, read back and cached');
+    if (key)
+      clock.add(
+        'references',
+        referenceMs,
+        cached ? 'reference cache hit: loaded, not rendered' : 'reference rendered, read back and cached',
+      );
     const extremes = plan.arms.filter((a) => a.role === 'extreme').length;
     if (extremes > 0) clock.add('extremes', extremesMs, `${extremes} extreme(s) built and read back`);
     return {

@@ -1,10 +1,10 @@
 import { z } from 'zod';
 import type { WorkloadManifest } from '../../schemas/manifest.js';
-import { PageCallError, type BlockedRequest } from '../browser/page-session.js';
-import { MeasurementError } from './measure.js';
-import type { ReadbackIngest, RenderSession } from './workload-runtime.js';
+import { type BlockedRequest, PageCallError } from '../browser/page-session.js';
 import { ModuleBuildError, type ModuleBundle } from '../module/bundle-module.js';
 import { bundleOf, readFromFiles } from '../module/workload-files.js';
+import { MeasurementError } from './measure.js';
+import type { ReadbackIngest, RenderSession } from './workload-runtime.js';
 
 /** Where the harness serves a bundled module to its page, on its own origin. */
 export interface ModuleHost {
@@ -22,7 +22,8 @@ export interface LoadedModule {
   close(): void;
 }
 
-const hostOf = (harness: ReadbackIngest): ModuleHost | undefined => ('serveModule' in harness ? (harness as ReadbackIngest & ModuleHost) : undefined);
+const hostOf = (harness: ReadbackIngest): ModuleHost | undefined =>
+  'serveModule' in harness ? (harness as ReadbackIngest & ModuleHost) : undefined;
 
 function blockedText(blocked: readonly BlockedRequest[]): string {
   const each = [...new Set(blocked.map((b) => `${b.url} (blocked by ${b.blockedBy})`))];
@@ -32,8 +33,13 @@ function blockedText(blocked: readonly BlockedRequest[]): string {
 /** Bundle the manifest's module from the files it carries, serve it to the page and import it there. */
 export async function loadModule(manifest: WorkloadManifest, harness: ReadbackIngest, session: RenderSession): Promise<LoadedModule> {
   const host = hostOf(harness);
-  if (!host) throw new MeasurementError('a module graph runs in the Chromium page only (this runtime serves no modules)', ['graph', 'kind']);
-  if (!manifest.files) throw new MeasurementError("the module's files did not travel with the manifest: run it with `render-evidence run <manifest>` or upload the workload as a .tar.gz", ['files']);
+  if (!host)
+    throw new MeasurementError('a module graph runs in the Chromium page only (this runtime serves no modules)', ['graph', 'kind']);
+  if (!manifest.files)
+    throw new MeasurementError(
+      "the module's files did not travel with the manifest: run it with `render-evidence run <manifest>` or upload the workload as a .tar.gz",
+      ['files'],
+    );
   let bundle: ModuleBundle;
   try {
     bundle = await bundleOf(manifest, readFromFiles(manifest.files));

@@ -1,15 +1,18 @@
 import { mkdir, readFile, rename, rm, writeFile } from 'node:fs/promises';
 import os from 'node:os';
 import path from 'node:path';
+import { z } from 'zod';
 import type { PlannedArm } from '../../schemas/arm-plan.js';
 import { PageReadback, type PageRendererInfo } from '../../schemas/page-protocol.js';
-import { z } from 'zod';
 import { digestOf } from '../bundle/digest.js';
 import type { ReadbackBytes } from '../measurement.js';
 
 /** Where references are kept between runs: RENDER_EVIDENCE_REFERENCE_CACHE, else the user cache. */
 export function referenceCacheDir(): string {
-  return process.env.RENDER_EVIDENCE_REFERENCE_CACHE ?? path.join(process.env.XDG_CACHE_HOME ?? path.join(os.homedir(), '.cache'), 'render-evidence', 'references');
+  return (
+    process.env.RENDER_EVIDENCE_REFERENCE_CACHE ??
+    path.join(process.env.XDG_CACHE_HOME ?? path.join(os.homedir(), '.cache'), 'render-evidence', 'references')
+  );
 }
 
 /**
@@ -17,7 +20,16 @@ export function referenceCacheDir(): string {
  * and size, the renderer sources, and the adapter that rendered it.
  */
 export function referenceKey(arm: PlannedArm, info: PageRendererInfo, sourceClosureHash: string): string {
-  return digestOf({ graph: arm.graph, features: arm.features, seed: arm.seed, width: arm.width, height: arm.height, sourceClosureHash, adapter: info.adapter, three: info.threeRevision });
+  return digestOf({
+    graph: arm.graph,
+    features: arm.features,
+    seed: arm.seed,
+    width: arm.width,
+    height: arm.height,
+    sourceClosureHash,
+    adapter: info.adapter,
+    three: info.threeRevision,
+  });
 }
 
 const folderOf = (key: string) => path.join(referenceCacheDir(), key.replace('sha256:', ''));

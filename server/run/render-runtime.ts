@@ -1,7 +1,7 @@
 import { BrowserDriver, type DriverOptions, type PageSession } from '../browser/browser-driver.js';
-import { FaultInjector, type FaultPlan } from '../fault-injection.js';
-import { startHarnessServer, type HarnessServer } from '../harness/harness-server.js';
 import type { ServiceConfig } from '../config.js';
+import { FaultInjector, type FaultPlan } from '../fault-injection.js';
+import { type HarnessServer, startHarnessServer } from '../harness/harness-server.js';
 import type { WorkloadRuntime } from './workload-runtime.js';
 
 export interface RuntimeOptions extends DriverOptions {
@@ -80,9 +80,20 @@ export class RenderRuntime implements WorkloadRuntime {
 
   /** Browser state for /healthz, without launching anything. */
   status() {
-    const common = { launches: this.launches, jobsOnThisBrowser: this.driver ? this.jobsOnDriver : 0, recycleAfterJobs: this.options.recycleAfterJobs };
+    const common = {
+      launches: this.launches,
+      jobsOnThisBrowser: this.driver ? this.jobsOnDriver : 0,
+      recycleAfterJobs: this.options.recycleAfterJobs,
+    };
     if (!this.driver) return { launched: false, connected: false, ...common };
-    return { launched: true, connected: this.driver.connected, version: this.driver.version, sandboxed: this.driver.sandboxed, flags: this.driver.flags, ...common };
+    return {
+      launched: true,
+      connected: this.driver.connected,
+      version: this.driver.version,
+      sandboxed: this.driver.sandboxed,
+      flags: this.driver.flags,
+      ...common,
+    };
   }
 
   async restartBrowser(): Promise<void> {

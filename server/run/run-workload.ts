@@ -1,7 +1,6 @@
 import os from 'node:os';
 import type { WorkloadManifest } from '../../schemas/manifest.js';
-import type { EvidenceManifest } from '../../schemas/evidence-manifest.js';
-import type { GateResult } from '../../schemas/bundle-files.js';
+import { PageCallError } from '../browser/page-session.js';
 import { adapterLabel, classifyAdapter } from '../bundle/adapter-class.js';
 import { buildBundle } from '../bundle/build-bundle.js';
 import { limitationsOf } from '../bundle/limitations.js';
@@ -9,14 +8,13 @@ import { writeBundle } from '../bundle/write-bundle.js';
 import { claimVerdicts } from '../gates/claim-verdicts.js';
 import { effectiveGates } from '../gates/effective-gates.js';
 import { evaluateConfiguration, evaluateGate } from '../gates/evaluate-gates.js';
+import type { Measurement, RunResult } from '../measurement.js';
 import { computeMetrics } from '../metrics/compute-metrics.js';
-import { PageCallError } from '../browser/page-session.js';
 import { PhaseClock } from './job-phases.js';
 import { measure, type Progress } from './measure.js';
-import { loadModule, type LoadedModule } from './module-run.js';
+import { type LoadedModule, loadModule } from './module-run.js';
 import { analyseTiming } from './timing-analysis.js';
 import type { WorkloadRuntime } from './workload-runtime.js';
-import type { Measurement, PhaseEntry, RunResult } from '../measurement.js';
 
 export interface RunControl {
   /** Aborting closes the page: pending page calls fail with kind 'cancelled' and nothing is written. */
@@ -42,7 +40,13 @@ export function evaluateMeasurement(measurement: Measurement, manifest: Workload
 }
 
 /** The one path from a validated manifest to a written, verified bundle (CLI and service alike). */
-export async function runWorkload(runtime: WorkloadRuntime, manifest: WorkloadManifest, outDir: string, progress: Progress = () => undefined, control: RunControl = {}): Promise<RunResult> {
+export async function runWorkload(
+  runtime: WorkloadRuntime,
+  manifest: WorkloadManifest,
+  outDir: string,
+  progress: Progress = () => undefined,
+  control: RunControl = {},
+): Promise<RunResult> {
   const { signal } = control;
   const cancelled = () => new PageCallError(`cancelled: ${String(signal?.reason ?? 'aborted')}`, 'cancelled');
   if (signal?.aborted) throw cancelled();
@@ -52,10 +56,18 @@ export async function runWorkload(runtime: WorkloadRuntime, manifest: WorkloadMa
   const acquireStarted = performance.now();
   const { harness, driver } = await runtime.acquire();
   const launched = runtime.launches > launchesBefore;
-  clock.add(launched ? 'browser-launch' : 'browser-reuse', performance.now() - acquireStarted, launched ? `${driver.version} launched` : `${driver.version}, already running`);
+  clock.add(
+    launched ? 'browser-launch' : 'browser-reuse',
+    performance.now() - acquireStarted,
+    launched ? `${driver.version} launched` : `${driver.version}, already running`,
+  );
   const pageStarted = performance.now();
   const { session, warm } = await runtime.page(driver, harness, manifest.graph.kind);
-  clock.add('page-load', performance.now() - pageStarted, warm ? `warm page of the last ${manifest.graph.kind} job reused` : 'harness page opened and ready');
+  clock.add(
+    'page-load',
+    performance.now() - pageStarted,
+    warm ? `warm page of the last ${manifest.graph.kind} job reused` : 'harness page opened and ready',
+  );
   let succeeded = false;
   let module: LoadedModule | null = null;
   const kill = () => void session.kill(cancelled());
@@ -63,7 +75,12 @@ export async function runWorkload(runtime: WorkloadRuntime, manifest: WorkloadMa
   try {
     // Cancelled while the browser launched or the page opened: the listener came too late to hear it.
     if (signal?.aborted) throw cancelled();
-    if (manifest.graph.kind === 'module') module = await clock.time('module-bundle', () => loadModule(manifest, harness, session), (m) => `${m.bundle.closure.length} source file(s) bundled and imported by the page`);
+    if (manifest.graph.kind === 'module')
+      module = await clock.time(
+        'module-bundle',
+        () => loadModule(manifest, harness, session),
+        (m) => `${m.bundle.closure.length} source file(s) bundled and imported by the page`,
+      );
     const measurement = await measure(session, harness, manifest, progress, clock, control.roundsPerCall).catch((err: unknown) => {
       throw module ? module.explain(err, session.blockedRequests) : err;
     });
@@ -74,7 +91,11 @@ export async function runWorkload(runtime: WorkloadRuntime, manifest: WorkloadMa
     const verdicts = claimVerdicts(gates, { adapterClass, timestampQuerySupported: measurement.info.timestampQuerySupported });
     clock.add('metrics-and-gates', performance.now() - gatesStarted, `${gates.length} gates`);
     if (session.blockedRequests.length > 0) {
-      measurement.events.push({ at: new Date().toISOString(), event: 'requests-blocked', detail: session.blockedRequests.map((b) => `${b.url} (${b.blockedBy})`).join(' ') });
+      measurement.events.push({
+        at: new Date().toISOString(),
+        event: 'requests-blocked',
+        detail: session.blockedRequests.map((b) => `${b.url} (${b.blockedBy})`).join(' '),
+      });
     }
     const bundleStarted = performance.now();
     const bundle = await buildBundle({
@@ -93,13 +114,19 @@ export async function runWorkload(runtime: WorkloadRuntime, manifest: WorkloadMa
       producer: control.producer ?? { workerId: `cli-${process.pid}`, host: os.hostname(), lane: 'local' },
       phases: clock.entries,
       bundleStarted,
-      moduleSources: module ? { entry: module.bundle.closure[0]!.path, bundleSha256: module.bundle.codeSha256, files: module.bundle.closure } : null,
+      moduleSources: module
+        ? { entry: module.bundle.closure[0]!.path, bundleSha256: module.bundle.codeSha256, files: module.bundle.closure }
+        : null,
     });
     clock.entries.push(bundle.buildPhase);
     if (signal?.aborted) throw cancelled();
     await control.beforeWrite?.(bundle.bundleId);
     progress(0.95, 'writing bundle');
-    const dir = await clock.time('bundle-write', () => writeBundle(bundle, outDir), `${bundle.files.length + 1} files written, synced and verified`);
+    const dir = await clock.time(
+      'bundle-write',
+      () => writeBundle(bundle, outDir),
+      `${bundle.files.length + 1} files written, synced and verified`,
+    );
     progress(1, 'done');
     succeeded = true;
     return { bundleId: bundle.bundleId, dir, envelope: bundle.envelope, gates, adapter, phases: clock.entries };

@@ -1,9 +1,9 @@
 import type { ArmPlan } from '../../schemas/arm-plan.js';
-import type { ResolvedFramePolicy, GateComparison } from '../../schemas/manifest.js';
+import type { GateComparison, ResolvedFramePolicy } from '../../schemas/manifest.js';
 import { compareInterval } from '../gates/evaluate-gates.js';
+import type { GroupStop, MedianSequenceInterval, StopReason, Threshold, TimingGroup } from '../measurement.js';
 import { medianConfidenceSequence, seededCoin } from '../stats/confidence-sequence.js';
 import { median, precisionReached } from '../stats/statistics.js';
-import type { GroupStop, MedianSequenceInterval, StopReason, Threshold, TimingGroup } from '../measurement.js';
 
 export interface TimedSample {
   arm: string;
@@ -14,11 +14,26 @@ export interface TimedSample {
   gpuMs: number | null;
 }
 
-export function timingGroups(plan: ArmPlan, gates: { metric: string; comparison: GateComparison; threshold: { value: number }; tolerance?: number }[]): TimingGroup[] {
+export function timingGroups(
+  plan: ArmPlan,
+  gates: { metric: string; comparison: GateComparison; threshold: { value: number }; tolerance?: number }[],
+): TimingGroup[] {
   const thresholdsOf = (metric: string) =>
-    gates.filter((g) => g.metric === `timing.${metric}`).map((g) => ({ comparison: g.comparison, value: g.threshold.value, ...(g.tolerance !== undefined ? { tolerance: g.tolerance } : {}) }));
-  const groups: TimingGroup[] = plan.pairs.map((p) => ({ metric: p.metric, baseline: p.baseline, candidate: p.candidate, thresholds: thresholdsOf(p.metric) }));
-  if (plan.single) groups.push({ metric: `${plan.single}.p50`, baseline: null, candidate: plan.single, thresholds: thresholdsOf(`${plan.single}.p50`) });
+    gates
+      .filter((g) => g.metric === `timing.${metric}`)
+      .map((g) => ({
+        comparison: g.comparison,
+        value: g.threshold.value,
+        ...(g.tolerance !== undefined ? { tolerance: g.tolerance } : {}),
+      }));
+  const groups: TimingGroup[] = plan.pairs.map((p) => ({
+    metric: p.metric,
+    baseline: p.baseline,
+    candidate: p.candidate,
+    thresholds: thresholdsOf(p.metric),
+  }));
+  if (plan.single)
+    groups.push({ metric: `${plan.single}.p50`, baseline: null, candidate: plan.single, thresholds: thresholdsOf(`${plan.single}.p50`) });
   return groups;
 }
 
@@ -31,7 +46,9 @@ export function timingGroups(plan: ArmPlan, gates: { metric: string; comparison:
  */
 export function roundOrder(g: TimingGroup, seed: number, group: number, round: number): string[] {
   if (g.baseline === null) return [g.candidate, g.candidate, g.candidate, g.candidate];
-  return seededCoin(seed, group, round) ? [g.baseline, g.candidate, g.candidate, g.baseline] : [g.candidate, g.baseline, g.baseline, g.candidate];
+  return seededCoin(seed, group, round)
+    ? [g.baseline, g.candidate, g.candidate, g.baseline]
+    : [g.candidate, g.baseline, g.baseline, g.candidate];
 }
 
 export interface PlannedFrame {
@@ -42,10 +59,16 @@ export interface PlannedFrame {
 }
 
 /** The frames of the next look: `rounds` rounds of every active group, from `firstRound` on. */
-export function lookFrames(groups: readonly { g: TimingGroup; i: number }[], seed: number, firstRound: number, rounds: number): PlannedFrame[] {
+export function lookFrames(
+  groups: readonly { g: TimingGroup; i: number }[],
+  seed: number,
+  firstRound: number,
+  rounds: number,
+): PlannedFrame[] {
   const frames: PlannedFrame[] = [];
   for (let round = firstRound; round < firstRound + rounds; round++) {
-    for (const { g, i } of groups) roundOrder(g, seed, i, round).forEach((arm, position) => frames.push({ arm, group: i, round, position }));
+    for (const { g, i } of groups)
+      roundOrder(g, seed, i, round).forEach((arm, position) => frames.push({ arm, group: i, round, position }));
   }
   return frames;
 }
@@ -54,7 +77,8 @@ export function lookFrames(groups: readonly { g: TimingGroup; i: number }[], see
 export const framesPerArmPerRound = (g: TimingGroup) => (g.baseline === null ? 4 : 2);
 
 /** The most units a group can collect under the frame cap: one delta per round of a pair, one per frame of a single arm. */
-export const horizonUnits = (g: TimingGroup, policy: ResolvedFramePolicy) => (g.baseline === null ? policy.maxSamples : Math.ceil(policy.maxSamples / framesPerArmPerRound(g)));
+export const horizonUnits = (g: TimingGroup, policy: ResolvedFramePolicy) =>
+  g.baseline === null ? policy.maxSamples : Math.ceil(policy.maxSamples / framesPerArmPerRound(g));
 
 const byRound = (samples: readonly TimedSample[], group: number) => {
   const rounds = new Map<number, TimedSample[]>();
@@ -78,10 +102,18 @@ export function roundDeltas(samples: readonly TimedSample[], group: number, g: T
   for (const s of samples) {
     if (s.group !== group || (s.arm !== g.baseline && s.arm !== g.candidate)) continue;
     let r = rounds.get(s.round);
-    if (!r) rounds.set(s.round, (r = { base: 0, nBase: 0, cand: 0, nCand: 0, missing: false }));
+    if (!r) {
+      r = { base: 0, nBase: 0, cand: 0, nCand: 0, missing: false };
+      rounds.set(s.round, r);
+    }
     if (s.gpuMs === null) r.missing = true;
-    else if (s.arm === g.candidate) (r.cand += s.gpuMs), r.nCand++;
-    else (r.base += s.gpuMs), r.nBase++;
+    else if (s.arm === g.candidate) {
+      r.cand += s.gpuMs;
+      r.nCand++;
+    } else {
+      r.base += s.gpuMs;
+      r.nBase++;
+    }
   }
   const deltas: number[] = [];
   for (const r of rounds.values()) if (!r.missing && r.nBase > 0 && r.nBase === r.nCand) deltas.push(r.cand / r.nCand - r.base / r.nBase);
@@ -94,7 +126,9 @@ export function armTimes(samples: readonly TimedSample[], arm: string): number[]
 
 /** The units a group's statistic (a median) is computed over: frame times of a single arm, round deltas of a pair. */
 export function groupValues(samples: readonly TimedSample[], group: number, g: TimingGroup): number[] {
-  return g.baseline === null ? samples.filter((s) => s.group === group && s.arm === g.candidate && s.gpuMs !== null).map((s) => s.gpuMs as number) : roundDeltas(samples, group, g);
+  return g.baseline === null
+    ? samples.filter((s) => s.group === group && s.arm === g.candidate && s.gpuMs !== null).map((s) => s.gpuMs as number)
+    : roundDeltas(samples, group, g);
 }
 
 /**
@@ -108,7 +142,10 @@ export function positionEffect(samples: readonly TimedSample[], group: number, g
   const excess: number[][] = [[], [], [], []];
   for (const round of byRound(samples, group).values()) {
     if (round.length !== 4 || round.some((s) => s.gpuMs === null)) continue;
-    const adjusted = round.map((s) => ({ position: s.position, ms: (s.gpuMs as number) + (g.baseline === null ? 0 : s.arm === g.candidate ? -half : half) }));
+    const adjusted = round.map((s) => ({
+      position: s.position,
+      ms: (s.gpuMs as number) + (g.baseline === null ? 0 : s.arm === g.candidate ? -half : half),
+    }));
     const mid = median(adjusted.map((s) => s.ms));
     for (const s of adjusted) excess[s.position]?.push(s.ms - mid);
   }
@@ -131,11 +168,19 @@ const decided = (ci: MedianSequenceInterval, t: Threshold) => compareInterval(ci
  * gates insufficient, not PASS). Because the sequence covers the median at every look at once,
  * stopping on the first decided look keeps the declared confidence (see confidence-sequence.ts).
  */
-export function decideStop(input: { values: readonly number[]; framesPerArm: number; elapsedSeconds: number; policy: ResolvedFramePolicy; horizon: number; thresholds?: TimingGroup['thresholds'] }): StopDecision {
+export function decideStop(input: {
+  values: readonly number[];
+  framesPerArm: number;
+  elapsedSeconds: number;
+  policy: ResolvedFramePolicy;
+  horizon: number;
+  thresholds?: TimingGroup['thresholds'];
+}): StopDecision {
   const { values, framesPerArm, elapsedSeconds, policy } = input;
   const ci = values.length >= 1 ? medianConfidenceSequence(values, { confidence: policy.confidence, horizon: input.horizon }) : undefined;
   if (framesPerArm >= policy.minSamples && ci) {
-    if (precisionReached(ci, { relative: policy.targetRelativeHalfWidth, absolute: policy.targetAbsoluteHalfWidthMs })) return { stop: true, reason: 'precision-reached', ci };
+    if (precisionReached(ci, { relative: policy.targetRelativeHalfWidth, absolute: policy.targetAbsoluteHalfWidthMs }))
+      return { stop: true, reason: 'precision-reached', ci };
     const thresholds = input.thresholds ?? [];
     if (thresholds.length > 0 && thresholds.every((t) => decided(ci, t))) return { stop: true, reason: 'gates-decided', ci };
   }
@@ -164,7 +209,13 @@ export async function sampleUntilStopped<F extends { gpuMs: number | null }>(inp
   const stops: (GroupStop | undefined)[] = groups.map(() => undefined);
   for (let round = 0, rounds = 0; stops.some((s) => s === undefined); round += rounds) {
     const active = groups.map((g, i) => ({ g, i })).filter(({ i }) => stops[i] === undefined);
-    rounds = typeof input.roundsPerLook === 'number' ? input.roundsPerLook : input.roundsPerLook(round, active.map(({ g }) => g));
+    rounds =
+      typeof input.roundsPerLook === 'number'
+        ? input.roundsPerLook
+        : input.roundsPerLook(
+            round,
+            active.map(({ g }) => g),
+          );
     const planned = lookFrames(active, input.seed, round, rounds);
     const frames = await input.render(planned.map((o) => o.arm));
     if (frames.length !== planned.length) throw new RangeError(`asked for ${planned.length} frames, got ${frames.length}`);

@@ -1,8 +1,8 @@
 import type { ResolvedFramePolicy, WorkloadManifest } from '../../schemas/manifest.js';
+import { type ArmSummary, type DeltaShare, MDE_POWER, type Measurement, type TimingAnalysis, type TimingGroup } from '../measurement.js';
 import { medianConfidenceSequence, minimumDetectableEffect } from '../stats/confidence-sequence.js';
 import { coefficientOfVariation, mean, quantile, ratioBounds, relativeHalfWidth } from '../stats/statistics.js';
 import { armTimes, framesPerArmPerRound, groupValues, positionEffect, type TimedSample } from './sampling-plan.js';
-import { MDE_POWER, type ArmSummary, type DeltaShare, type GroupStop, type Measurement, type MedianSequenceInterval, type TimingAnalysis, type TimingGroup } from '../measurement.js';
 
 /** Frame times of one arm: descriptive statistics and the median's confidence sequence. */
 export function armSummary(times: readonly number[], policy: ResolvedFramePolicy): ArmSummary {
@@ -35,15 +35,40 @@ export function groupMde(units: readonly number[], g: TimingGroup, framesPerArm:
  * corners. An equivalence gate on it is two one-sided tests (Schuirmann 1987): the interval inside
  * (-margin, margin) rejects both |share| >= margin hypotheses at once.
  */
-export function deltaShare(metric: string, referenceMetric: string, delta: { units: number[]; horizon: number }, ref: { units: number[]; horizon: number }, confidence: number): DeltaShare {
+export function deltaShare(
+  metric: string,
+  referenceMetric: string,
+  delta: { units: number[]; horizon: number },
+  ref: { units: number[]; horizon: number },
+  confidence: number,
+): DeltaShare {
   const each = 1 - (1 - confidence) / 2;
   const d = medianConfidenceSequence(delta.units, { confidence: each, horizon: delta.horizon });
   const r = medianConfidenceSequence(ref.units, { confidence: each, horizon: ref.horizon });
-  const base = { metric: `${metric}.share-of-${referenceMetric}`, candidate: metric, reference: referenceMetric, estimate: d.estimate / r.estimate };
+  const base = {
+    metric: `${metric}.share-of-${referenceMetric}`,
+    candidate: metric,
+    reference: referenceMetric,
+    estimate: d.estimate / r.estimate,
+  };
   const bounds = ratioBounds(d, r);
-  if (![d.low, d.high, r.low, r.high].every(Number.isFinite)) return { ...base, interval: null, reason: `a ${each * 100}% confidence sequence is still unbounded (${d.n} and ${r.n} round deltas): more rounds are needed` };
-  if (!bounds) return { ...base, interval: null, reason: `the reference delta ${referenceMetric} is not above 0 at ${each * 100}% ([${r.low}, ${r.high}] ms): it states no cost to take a share of` };
-  return { ...base, interval: { ...bounds, confidence }, reason: `median ${metric} / median ${referenceMetric}, each bounded by its ${each * 100}% confidence sequence (Bonferroni: ${confidence * 100}% jointly), interval arithmetic at the corners` };
+  if (![d.low, d.high, r.low, r.high].every(Number.isFinite))
+    return {
+      ...base,
+      interval: null,
+      reason: `a ${each * 100}% confidence sequence is still unbounded (${d.n} and ${r.n} round deltas): more rounds are needed`,
+    };
+  if (!bounds)
+    return {
+      ...base,
+      interval: null,
+      reason: `the reference delta ${referenceMetric} is not above 0 at ${each * 100}% ([${r.low}, ${r.high}] ms): it states no cost to take a share of`,
+    };
+  return {
+    ...base,
+    interval: { ...bounds, confidence },
+    reason: `median ${metric} / median ${referenceMetric}, each bounded by its ${each * 100}% confidence sequence (Bonferroni: ${confidence * 100}% jointly), interval arithmetic at the corners`,
+  };
 }
 
 /** Final statistics: the intervals the stop rule decided on, the position effect and what more frames would buy. */
@@ -82,7 +107,17 @@ export function analyseTiming(m: Measurement, manifest: WorkloadManifest): Timin
   return {
     arms,
     groups,
-    shares: reference ? [deltaShare(manifest.comparison!.metric, reference.metric, unitsOf(manifest.comparison!.metric), unitsOf(reference.metric), policy.confidence)] : [],
+    shares: reference
+      ? [
+          deltaShare(
+            manifest.comparison!.metric,
+            reference.metric,
+            unitsOf(manifest.comparison!.metric),
+            unitsOf(reference.metric),
+            policy.confidence,
+          ),
+        ]
+      : [],
     missingTimestamps: m.samples.filter((s) => s.gpuMs === null).length,
     gpuMsSum,
     efficiency: m.samplingWallMs > 0 ? gpuMsSum / m.samplingWallMs : NaN,

@@ -21,8 +21,8 @@
  * (a continuous one; with ties each side still holds at level alpha), so heavy tails cost nothing.
  */
 
-import { median, mulberry32, quantile } from './statistics.js';
 import type { MedianSequenceInterval } from '../measurement.js';
+import { median, mulberry32, quantile } from './statistics.js';
 
 export interface SequenceOptions {
   confidence: number;
@@ -118,7 +118,8 @@ export function binomialCdf(k: number, n: number, p: number): number {
  * reported tighter than its run count allows.
  */
 export function clopperPearson(k: number, n: number, confidence: number): { low: number; high: number } {
-  if (!(Number.isInteger(n) && n >= 1 && Number.isInteger(k) && k >= 0 && k <= n)) throw new RangeError(`need integers 0 <= k <= n, n >= 1; got k ${k}, n ${n}`);
+  if (!(Number.isInteger(n) && n >= 1 && Number.isInteger(k) && k >= 0 && k <= n))
+    throw new RangeError(`need integers 0 <= k <= n, n >= 1; got k ${k}, n ${n}`);
   const tail = (1 - confidence) / 2;
   /** The p where an increasing g(p) reaches target. */
   const solve = (g: (p: number) => number, target: number) => {

@@ -40,9 +40,19 @@ export type Recommendation = { variant: string; reason: string } | { variant: nu
 export function recommend(points: readonly TradePoint[], budget: { maxError?: number; maxCost?: number }): Recommendation {
   const { maxError, maxCost } = budget;
   if (maxError === undefined && maxCost === undefined) return { variant: null, reason: 'no budget declared' };
-  const fits = points.filter((p) => (maxError === undefined || p.errorHigh <= maxError) && (maxCost === undefined || p.costHigh <= maxCost));
+  const fits = points.filter(
+    (p) => (maxError === undefined || p.errorHigh <= maxError) && (maxCost === undefined || p.costHigh <= maxCost),
+  );
   if (fits.length === 0) return { variant: null, reason: 'no variant fits the budget with its whole confidence interval' };
-  const best = [...fits].sort((a, b) => (maxError !== undefined ? a.cost - b.cost || a.error - b.error : a.error - b.error || a.cost - b.cost))[0]!;
-  const why = maxError !== undefined ? `cheapest variant whose error CI upper bound ${best.errorHigh.toPrecision(4)} <= ${maxError}` : `lowest-error variant whose cost CI upper bound ${best.costHigh.toPrecision(4)} <= ${maxCost}`;
-  return { variant: best.name, reason: maxError !== undefined && maxCost !== undefined ? `${why} and cost CI upper bound <= ${maxCost}` : why };
+  const best = [...fits].sort((a, b) =>
+    maxError !== undefined ? a.cost - b.cost || a.error - b.error : a.error - b.error || a.cost - b.cost,
+  )[0]!;
+  const why =
+    maxError !== undefined
+      ? `cheapest variant whose error CI upper bound ${best.errorHigh.toPrecision(4)} <= ${maxError}`
+      : `lowest-error variant whose cost CI upper bound ${best.costHigh.toPrecision(4)} <= ${maxCost}`;
+  return {
+    variant: best.name,
+    reason: maxError !== undefined && maxCost !== undefined ? `${why} and cost CI upper bound <= ${maxCost}` : why,
+  };
 }

@@ -95,11 +95,7 @@ export interface BootstrapCi {
 }
 
 /** Percentile bootstrap CI of `statistic`, resampling with mulberry32(seed); deterministic per seed. */
-export function bootstrapCi(
-  values: readonly number[],
-  statistic: (xs: readonly number[]) => number,
-  opts: BootstrapOptions,
-): BootstrapCi {
+export function bootstrapCi(values: readonly number[], statistic: (xs: readonly number[]) => number, opts: BootstrapOptions): BootstrapCi {
   const iterations = opts.iterations ?? 2000;
   const confidence = opts.confidence ?? 0.95;
   if (!Number.isInteger(iterations) || iterations < 1) {
@@ -144,7 +140,12 @@ export function unpairedMedianDifferenceCi(baseline: readonly number[], candidat
   const draw = (xs: readonly number[]) => median(Array.from(xs, () => xs[Math.floor(rand() * xs.length)] as number));
   const replicates = Array.from({ length: iterations }, () => draw(candidate) - draw(baseline));
   const alpha = (1 - confidence) / 2;
-  return { ...base, estimate: median(candidate) - median(baseline), low: quantile(replicates, alpha), high: quantile(replicates, 1 - alpha) };
+  return {
+    ...base,
+    estimate: median(candidate) - median(baseline),
+    low: quantile(replicates, alpha),
+    high: quantile(replicates, 1 - alpha),
+  };
 }
 
 /** Element-wise candidate[i] - baseline[i] for paired runs; lengths must match. */

@@ -52,13 +52,16 @@ export function migrate(db: Database.Database): void {
   const have = new Set((db.prepare('PRAGMA table_info(jobs)').all() as { name: string }[]).map((c) => c.name));
   for (const [name, type] of Object.entries(ADDED_JOB_COLUMNS)) if (!have.has(name)) db.exec(`ALTER TABLE jobs ADD COLUMN ${name} ${type}`);
   const bundleColumns = new Set((db.prepare('PRAGMA table_info(bundles)').all() as { name: string }[]).map((c) => c.name));
-  for (const [name, type] of Object.entries(ADDED_BUNDLE_COLUMNS)) if (!bundleColumns.has(name)) db.exec(`ALTER TABLE bundles ADD COLUMN ${name} ${type}`);
+  for (const [name, type] of Object.entries(ADDED_BUNDLE_COLUMNS))
+    if (!bundleColumns.has(name)) db.exec(`ALTER TABLE bundles ADD COLUMN ${name} ${type}`);
   db.exec(INDEXES);
   // A single pending bundle per job let a retry's write hide the folder a dead attempt left: one row
   // per attempt in pending_bundles now (bundle folders an attempt may have written, see JobTable.markWriting).
   if (have.has('pending_bundle_id')) {
     db.transaction(() => {
-      db.exec('INSERT OR IGNORE INTO pending_bundles (bundle_id, job_id, attempt) SELECT pending_bundle_id, id, attempts FROM jobs WHERE pending_bundle_id IS NOT NULL');
+      db.exec(
+        'INSERT OR IGNORE INTO pending_bundles (bundle_id, job_id, attempt) SELECT pending_bundle_id, id, attempts FROM jobs WHERE pending_bundle_id IS NOT NULL',
+      );
       db.exec('ALTER TABLE jobs DROP COLUMN pending_bundle_id');
     })();
   }

@@ -1,6 +1,6 @@
-import Database from 'better-sqlite3';
 import { mkdirSync } from 'node:fs';
 import path from 'node:path';
+import Database from 'better-sqlite3';
 import { BundleIndex } from './bundle-index.js';
 import { JobTable } from './job-table.js';
 import { migrate } from './schema.js';

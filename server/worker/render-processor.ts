@@ -1,16 +1,16 @@
 import { rm } from 'node:fs/promises';
 import os from 'node:os';
-import { WorkloadManifest } from '../../schemas/manifest.js';
 import type { WorkerCapabilities } from '../../schemas/api.js';
+import { WorkloadManifest } from '../../schemas/manifest.js';
 import { PageRendererInfo } from '../../schemas/page-protocol.js';
 import { adapterLabel, classifyAdapter } from '../bundle/adapter-class.js';
 import { adapterIdentityDocument } from '../bundle/build-bundle.js';
 import { summarizeBundle } from '../bundle/bundle-summary.js';
 import { digestOf } from '../bundle/digest.js';
+import type { JobFailure } from '../queue/job-queue.js';
 import { failureOf, leavesBrowserInDoubt } from '../run/failure.js';
 import type { RenderRuntime } from '../run/render-runtime.js';
 import { runWorkload } from '../run/run-workload.js';
-import type { JobFailure } from '../queue/job-queue.js';
 import { JobNotOurs, type JobProcessor } from './worker-loop.js';
 
 /** Renders a job's manifest in this worker's Chromium and writes the bundle into `bundlesDir` (local or shared). */
@@ -18,13 +18,20 @@ export function renderProcessor(runtime: RenderRuntime, bundlesDir: string): Job
   return {
     async process(lease, { signal, workerId }) {
       const manifest = WorkloadManifest.parse(lease.manifest);
-      const run = await runWorkload(runtime, manifest, bundlesDir, (fraction, message) => void lease.progress(fraction, message).catch(() => undefined), {
-        signal,
-        producer: { workerId, host: os.hostname(), lane: lease.job.lane },
-        beforeWrite: async (bundleId) => {
-          if (!(await lease.markWriting(bundleId))) throw new JobNotOurs('the job was cancelled or taken over while its bundle was built');
+      const run = await runWorkload(
+        runtime,
+        manifest,
+        bundlesDir,
+        (fraction, message) => void lease.progress(fraction, message).catch(() => undefined),
+        {
+          signal,
+          producer: { workerId, host: os.hostname(), lane: lease.job.lane },
+          beforeWrite: async (bundleId) => {
+            if (!(await lease.markWriting(bundleId)))
+              throw new JobNotOurs('the job was cancelled or taken over while its bundle was built');
+          },
         },
-      });
+      );
       return { summary: summarizeBundle(run, manifest, lease.job.id, workerId), dir: run.dir };
     },
     async classify(err) {

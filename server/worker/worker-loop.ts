@@ -3,8 +3,8 @@ import os from 'node:os';
 import type { Logger } from 'pino';
 import type { BundleSummary, WorkerCapabilities, WorkerInfo } from '../../schemas/api.js';
 import { crashPoint } from '../fault-injection.js';
-import type { JobFailure, JobLease, JobQueue } from '../queue/job-queue.js';
 import { lanesServedBy } from '../lanes.js';
+import type { JobFailure, JobLease, JobQueue } from '../queue/job-queue.js';
 
 /** Why this worker stopped its own running job. */
 type StopReason = 'cancelled' | 'shutdown' | 'lease-lost';
@@ -75,8 +75,17 @@ export class WorkerLoop {
     const { state, capabilities } = this;
     if (!capabilities || state === 'starting') return undefined;
     return {
-      id: this.id, host: os.hostname(), pid: process.pid, state, capabilities, lanes: this.lanes,
-      currentJob: this.current?.id ?? null, jobsDone: this.jobsDone, jobsFailed: this.jobsFailed, startedAt: this.startedAt, heartbeatAt: new Date().toISOString(),
+      id: this.id,
+      host: os.hostname(),
+      pid: process.pid,
+      state,
+      capabilities,
+      lanes: this.lanes,
+      currentJob: this.current?.id ?? null,
+      jobsDone: this.jobsDone,
+      jobsFailed: this.jobsFailed,
+      startedAt: this.startedAt,
+      heartbeatAt: new Date().toISOString(),
     };
   }
 
@@ -91,7 +100,10 @@ export class WorkerLoop {
 
   private beat(): void {
     const info = this.info();
-    if (info) void this.queue.heartbeatWorker(info, this.heartbeatMs * 5).catch((err: unknown) => this.log.warn({ err }, 'worker heartbeat failed'));
+    if (info)
+      void this.queue
+        .heartbeatWorker(info, this.heartbeatMs * 5)
+        .catch((err: unknown) => this.log.warn({ err }, 'worker heartbeat failed'));
   }
 
   /** Learn the adapter (retrying while the browser cannot start), then register. */
@@ -188,7 +200,10 @@ export class WorkerLoop {
     } catch (err) {
       // The queue's store can be away too (Redis down): the job is then left to lapse and be recovered.
       await this.settleFailure(lease, err, abort.signal, log).catch((settleErr: unknown) =>
-        log.error({ err: settleErr, cause: err instanceof Error ? err.message : String(err) }, 'could not settle the job; it goes back to the queue when its lease lapses'),
+        log.error(
+          { err: settleErr, cause: err instanceof Error ? err.message : String(err) },
+          'could not settle the job; it goes back to the queue when its lease lapses',
+        ),
       );
     } finally {
       clearInterval(heartbeat);

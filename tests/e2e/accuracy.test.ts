@@ -6,7 +6,7 @@ import { afterAll, beforeAll, describe, expect, it } from 'vitest';
 import { chromiumFlags } from '../../server/browser/chromium-flags.js';
 import { configFromEnv } from '../../server/config.js';
 import { runCli } from '../helpers/cli.js';
-import { startService, waitForJob, type TestService } from '../helpers/service.js';
+import { startService, type TestService, waitForJob } from '../helpers/service.js';
 
 const tmp = (name: string) => mkdtemp(path.join(os.tmpdir(), `re-${name}-`));
 const readJson = async <T = Record<string, unknown>>(file: string) => JSON.parse(await readFile(file, 'utf8')) as T;
@@ -30,7 +30,11 @@ describe('speed against accuracy: a GTAO sweep (real Chromium)', () => {
   beforeAll(async () => {
     process.env.RENDER_EVIDENCE_REFERENCE_CACHE = cache;
     svc = await startService();
-    const res = await fetch(`${svc.base}/v1/workloads`, { method: 'POST', body: await readFile('workloads/ao/gtao-sweep.json', 'utf8'), headers: { 'content-type': 'application/json' } });
+    const res = await fetch(`${svc.base}/v1/workloads`, {
+      method: 'POST',
+      body: await readFile('workloads/ao/gtao-sweep.json', 'utf8'),
+      headers: { 'content-type': 'application/json' },
+    });
     const job = await waitForJob(svc.base, ((await res.json()) as { location: string }).location, 180_000);
     expect(job.state, String(job.error)).toBe('succeeded');
     bundleId = job.bundleId as string;
@@ -50,14 +54,20 @@ describe('speed against accuracy: a GTAO sweep (real Chromium)', () => {
     expect(sweep.variants.some((v) => v.paretoOptimal)).toBe(true);
     expect(sweep.recommendation.variant).toMatch(/^v\d\d$/);
     expect(sweep.reference.cacheHit).toBe(false);
-    const envelope = (await (await fetch(`${svc.base}/v1/bundles/${bundleId}/files/evidence-manifest.json`)).json()) as { images: { path: string; role: string }[] };
+    const envelope = (await (await fetch(`${svc.base}/v1/bundles/${bundleId}/files/evidence-manifest.json`)).json()) as {
+      images: { path: string; role: string }[];
+    };
     const heat = envelope.images.filter((i) => i.role === 'sweep.error-heatmap').map((i) => i.path);
     expect(heat).toHaveLength(12);
     expect((await fetch(`${svc.base}/v1/bundles/${bundleId}/files/${heat[0]}`)).headers.get('content-type')).toBe('image/png');
   });
 
   it('shows the Pareto plot, the CIs and the recommendation on the dashboard', async () => {
-    const browser = await puppeteer.launch({ executablePath: configFromEnv().chromePath, headless: true, args: chromiumFlags({ hardwareGpu: false, extra: [] }) });
+    const browser = await puppeteer.launch({
+      executablePath: configFromEnv().chromePath,
+      headless: true,
+      args: chromiumFlags({ hardwareGpu: false, extra: [] }),
+    });
     try {
       const page = await browser.newPage();
       await page.setViewport({ width: 1100, height: 900 });
@@ -65,7 +75,10 @@ describe('speed against accuracy: a GTAO sweep (real Chromium)', () => {
       const text = await page.evaluate(() => document.body.innerText);
       expect(text).toContain('Speed against accuracy');
       expect(text).toMatch(/Recommendation for error ≤ 0\.02: v\d\d/);
-      const plot = await page.$eval('img.plot', (i) => ({ ok: (i as HTMLImageElement).complete && (i as HTMLImageElement).naturalWidth > 0, alt: (i as HTMLImageElement).alt }));
+      const plot = await page.$eval('img.plot', (i) => ({
+        ok: (i as HTMLImageElement).complete && (i as HTMLImageElement).naturalWidth > 0,
+        alt: (i as HTMLImageElement).alt,
+      }));
       expect(plot.ok).toBe(true);
       const rows = await page.$$eval('table[aria-labelledby="sweep"] tbody tr', (trs) => trs.length);
       expect(rows).toBe(12);
@@ -97,7 +110,9 @@ describe('model only what a scene requires', () => {
     const out = path.join(dir, 'out');
     const r = await runCli(['run', path.join(dir, 'zero-strength.json'), '--out', out]);
     expect(r.code).toBe(1);
-    const gates = await readJson<{ gates: { id: string; verdict: string; value: { value: number } | null }[] }>(path.join(await onlyBundle(out), 'gates.json'));
+    const gates = await readJson<{ gates: { id: string; verdict: string; value: { value: number } | null }[] }>(
+      path.join(await onlyBundle(out), 'gates.json'),
+    );
     const byId = new Map(gates.gates.map((g) => [g.id, g]));
     expect(byId.get('no-unneeded-attachments')).toMatchObject({ verdict: 'FAIL' });
     expect(byId.get('no-unneeded-attachments')!.value!.value).toBeGreaterThan(0);
@@ -119,7 +134,9 @@ describe('extremes and frame-policy presets', () => {
     const extremes = gates.gates.filter((g) => g.id.startsWith('extreme-'));
     expect(extremes).toHaveLength(10);
     for (const g of extremes) expect(g.verdict, g.id).toBe('PASS');
-    const perf = await readJson<{ framePolicy: { mode: string; maxSamples: { value: number } } }>(path.join(bundle, 'performance-envelope.json'));
+    const perf = await readJson<{ framePolicy: { mode: string; maxSamples: { value: number } } }>(
+      path.join(bundle, 'performance-envelope.json'),
+    );
     expect(perf.framePolicy.mode).toBe('quick');
     expect(perf.framePolicy.maxSamples.value).toBe(40);
   }, 120_000);

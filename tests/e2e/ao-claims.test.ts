@@ -21,7 +21,13 @@ const variantOf = (b: BrokenVariant) => `${b.workload} ${JSON.stringify(b.graph)
 const keyOf = (b: BrokenVariant) => `${variantOf(b)} ${b.gate}`;
 
 const ao = (await loadLedgers()).find((l) => l.skill === 'threejs-ambient-contact-shading')!;
-const variants = [...new Map(ao.claims.flatMap((c) => (c.status === 'gated' && c.brokenVariant ? [[keyOf(c.brokenVariant), { claim: c.id, ...c.brokenVariant }] as const] : []))).values()].filter((b) => !BUILT_ELSEWHERE.has(keyOf(b)));
+const variants = [
+  ...new Map(
+    ao.claims.flatMap((c) =>
+      c.status === 'gated' && c.brokenVariant ? [[keyOf(c.brokenVariant), { claim: c.id, ...c.brokenVariant }] as const] : [],
+    ),
+  ).values(),
+].filter((b) => !BUILT_ELSEWHERE.has(keyOf(b)));
 
 async function manifestOf(workload: string, b?: BrokenVariant): Promise<WorkloadManifest> {
   const m = WorkloadManifest.parse(JSON.parse(await readFile(`workloads/ao/${workload}.json`, 'utf8')));

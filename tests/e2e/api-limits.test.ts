@@ -1,7 +1,7 @@
 import { afterEach, describe, expect, it } from 'vitest';
+import type { ServiceConfig } from '../../server/config.js';
 import { BODY_LIMIT_BYTES } from '../../server/http/app.js';
 import { cheapAurora, postJson } from '../helpers/cheap-workload.js';
-import type { ServiceConfig } from '../../server/config.js';
 import { startService, type TestService } from '../helpers/service.js';
 
 /** These services never render: API tiers without a worker, so accepted jobs stay queued. */
@@ -62,9 +62,30 @@ describe('limits of the HTTP API', () => {
   it("refuses at POST a resolution past every live worker's maxTextureDimension2D", async () => {
     const svc = await apiOnly();
     // A worker on a small adapter registers (SwiftShader's own 8192 equals the schema's cap).
-    const caps = { adapterClass: 'hardware' as const, adapterIdentity: `sha256:${'a'.repeat(64)}`, adapter: 'small adapter', browser: 'test', maxTextureDimension2D: 64 };
+    const caps = {
+      adapterClass: 'hardware' as const,
+      adapterIdentity: `sha256:${'a'.repeat(64)}`,
+      adapter: 'small adapter',
+      browser: 'test',
+      maxTextureDimension2D: 64,
+    };
     const now = new Date().toISOString();
-    await svc.queue.heartbeatWorker({ id: 'small-1', host: 'h', pid: 1, state: 'idle', capabilities: caps, lanes: ['any'], currentJob: null, jobsDone: 0, jobsFailed: 0, startedAt: now, heartbeatAt: now }, 60_000);
+    await svc.queue.heartbeatWorker(
+      {
+        id: 'small-1',
+        host: 'h',
+        pid: 1,
+        state: 'idle',
+        capabilities: caps,
+        lanes: ['any'],
+        currentJob: null,
+        jobsDone: 0,
+        jobsFailed: 0,
+        startedAt: now,
+        heartbeatAt: now,
+      },
+      60_000,
+    );
     const res = await postJson(svc.base, { ...cheapAurora(), resolution: { width: 128, height: 32, dpr: 1 } });
     expect(res.status).toBe(400);
     expect(await res.json()).toEqual({

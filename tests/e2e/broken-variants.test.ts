@@ -1,15 +1,15 @@
 import { readFile } from 'node:fs/promises';
 import { afterAll, beforeAll, describe, expect, it } from 'vitest';
-import { WorkloadManifest } from '../../schemas/manifest.js';
-import type { GateResult } from '../../schemas/bundle-files.js';
-import { configFromEnv } from '../../server/config.js';
 import { primaryArmName } from '../../schemas/arm-plan.js';
+import type { GateResult } from '../../schemas/bundle-files.js';
+import { WorkloadManifest } from '../../schemas/manifest.js';
+import { configFromEnv } from '../../server/config.js';
+import type { Measurement } from '../../server/measurement.js';
 import { RenderRuntime, runtimeOptionsFrom } from '../../server/run/render-runtime.js';
 import { evaluateMeasurement } from '../../server/run/run-workload.js';
 import { BROKEN } from '../falsifiers/broken-variants.js';
 import { perturbReadback, READBACK_PERTURBATIONS } from '../falsifiers/readback-perturbations.js';
 import { measureOnWarmPage } from '../helpers/warm-measure.js';
-import type { Measurement } from '../../server/measurement.js';
 
 /**
  * Falsifiers that need Chromium, one shipped render per workload: every known mistake the seeds
@@ -20,14 +20,22 @@ import type { Measurement } from '../../server/measurement.js';
  */
 const FEWEST_FRAMES = { warmupFrames: 0, minSamples: 2, maxSamples: 4, maxSeconds: 5, targetRelativeHalfWidth: 0.5, confidence: 0.95 };
 
-type Raw = Record<string, unknown> & { graph: Record<string, unknown>; gates: { id: string; metric: string }[]; extremes?: { id: string }[] };
+type Raw = Record<string, unknown> & {
+  graph: Record<string, unknown>;
+  gates: { id: string; metric: string }[];
+  extremes?: { id: string }[];
+};
 
 /** The extremes listed gates read (`extreme-<id>-...` gates, `extremes.<id>.*` metrics) or perturbed views name (`x-<id>.<view>`). */
 function extremesRead(raw: Raw, gates: string[], views: string[]): Set<string> {
   const ids = new Set<string>();
   for (const e of raw.extremes ?? []) {
     const metricOf = (id: string) => raw.gates.find((g) => g.id === id)?.metric ?? '';
-    if (gates.some((id) => id.startsWith(`extreme-${e.id}-`) || metricOf(id).startsWith(`extremes.${e.id}.`)) || views.some((v) => v.startsWith(`x-${e.id}.`))) ids.add(e.id);
+    if (
+      gates.some((id) => id.startsWith(`extreme-${e.id}-`) || metricOf(id).startsWith(`extremes.${e.id}.`)) ||
+      views.some((v) => v.startsWith(`x-${e.id}.`))
+    )
+      ids.add(e.id);
   }
   return ids;
 }
@@ -36,7 +44,12 @@ function manifestOf(raw: Raw, graph: Record<string, unknown>, gates: string[], v
   const { extremes, sweep: _sweep, ...rest } = raw;
   const read = extremesRead(raw, gates, views);
   const kept = (extremes ?? []).filter((e) => read.has(e.id));
-  return WorkloadManifest.parse({ ...rest, graph: { ...raw.graph, ...graph }, framePolicy: FEWEST_FRAMES, ...(kept.length ? { extremes: kept } : {}) });
+  return WorkloadManifest.parse({
+    ...rest,
+    graph: { ...raw.graph, ...graph },
+    framePolicy: FEWEST_FRAMES,
+    ...(kept.length ? { extremes: kept } : {}),
+  });
 }
 
 const workloads = [...new Set([...BROKEN, ...READBACK_PERTURBATIONS].map((e) => e.workload))];
@@ -44,7 +57,8 @@ const workloads = [...new Set([...BROKEN, ...READBACK_PERTURBATIONS].map((e) => 
 describe('known mistakes and perturbed readbacks make their gates FAIL (real Chromium)', () => {
   let runtime: RenderRuntime;
   const render = (m: WorkloadManifest) => measureOnWarmPage(runtime, m);
-  const gatesOf = (m: Measurement, manifest: WorkloadManifest) => new Map<string, GateResult>(evaluateMeasurement(m, manifest).gates.map((g) => [g.id, g]));
+  const gatesOf = (m: Measurement, manifest: WorkloadManifest) =>
+    new Map<string, GateResult>(evaluateMeasurement(m, manifest).gates.map((g) => [g.id, g]));
   const expectVerdict = (gates: Map<string, GateResult>, ids: string[], verdict: 'PASS' | 'FAIL', what: string) => {
     for (const id of ids) {
       const g = gates.get(id);
@@ -69,7 +83,12 @@ describe('known mistakes and perturbed readbacks make their gates FAIL (real Chr
 
     it(`${workload} as shipped: ${listed.join(', ')} PASS`, async () => {
       raw = JSON.parse(await readFile(`workloads/${workload}.json`, 'utf8')) as Raw;
-      const manifest = manifestOf(raw, {}, listed, perturbations.map((p) => p.view));
+      const manifest = manifestOf(
+        raw,
+        {},
+        listed,
+        perturbations.map((p) => p.view),
+      );
       const measurement = await render(manifest);
       shipped = { manifest, measurement };
       expectVerdict(gatesOf(measurement, manifest), listed, 'PASS', 'as shipped');

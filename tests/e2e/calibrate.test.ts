@@ -4,7 +4,7 @@ import path from 'node:path';
 import { beforeAll, describe, expect, it } from 'vitest';
 import { CalibrationReport } from '../../schemas/calibration.js';
 import { cheapAurora } from '../helpers/cheap-workload.js';
-import { runCli, type CliResult } from '../helpers/cli.js';
+import { type CliResult, runCli } from '../helpers/cli.js';
 
 describe('render-evidence calibrate (real Chromium, SwiftShader)', () => {
   let out: string;

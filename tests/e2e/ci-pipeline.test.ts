@@ -1,4 +1,4 @@
-import { cp, mkdir, mkdtemp, readFile, readdir, symlink, writeFile } from 'node:fs/promises';
+import { cp, mkdir, mkdtemp, readdir, readFile, symlink, writeFile } from 'node:fs/promises';
 import os from 'node:os';
 import path from 'node:path';
 import puppeteer from 'puppeteer-core';
@@ -9,7 +9,7 @@ import { chromiumFlags } from '../../server/browser/chromium-flags.js';
 import { configFromEnv } from '../../server/config.js';
 import { jsonSchemaValidator } from '../helpers/bundle-checks.js';
 import { cheapAurora } from '../helpers/cheap-workload.js';
-import { runCli, runProgram, type CliResult } from '../helpers/cli.js';
+import { type CliResult, runCli, runProgram } from '../helpers/cli.js';
 import { startService, type TestService } from '../helpers/service.js';
 
 const ARTIFACTS = path.resolve('test-artifacts');
@@ -29,7 +29,11 @@ async function auroraFolder(broken: boolean): Promise<string> {
 }
 
 /** The shell recipe of examples/ci, with the tool called from this checkout. */
-const recipe = (env: Record<string, string>) => runProgram('bash', ['examples/ci/render-evidence-ci.sh'], { RENDER_EVIDENCE: `${process.execPath} ${path.resolve('bin/render-evidence.js')}`, ...env });
+const recipe = (env: Record<string, string>) =>
+  runProgram('bash', ['examples/ci/render-evidence-ci.sh'], {
+    RENDER_EVIDENCE: `${process.execPath} ${path.resolve('bin/render-evidence.js')}`,
+    ...env,
+  });
 
 describe('a CI run: shell recipe, HTML report, results.json, upload, baseline (real Chromium)', () => {
   let svc: TestService;
@@ -75,13 +79,27 @@ describe('a CI run: shell recipe, HTML report, results.json, upload, baseline (r
     expect(await jsonSchemaValidator('run-results.schema.json')(results)).toEqual([]);
     const gates = ((await readJson(path.join(bundleDir, 'gates.json'))) as { gates: unknown[] }).gates;
     expect(parsed.workloads).toHaveLength(1);
-    expect(parsed.workloads[0]).toMatchObject({ status: 'measured', bundleId, bundlePath: bundleId, gates, baseline: { status: 'no-baseline' } });
-    expect(parsed).toMatchObject({ exitCode: 0, baseline: svc.base, totals: { workloads: 1, measured: 1, gatesPassed: gates.length, gatesFailed: 0 } });
+    expect(parsed.workloads[0]).toMatchObject({
+      status: 'measured',
+      bundleId,
+      bundlePath: bundleId,
+      gates,
+      baseline: { status: 'no-baseline' },
+    });
+    expect(parsed).toMatchObject({
+      exitCode: 0,
+      baseline: svc.base,
+      totals: { workloads: 1, measured: 1, gatesPassed: gates.length, gatesFailed: 0 },
+    });
   });
 
   it('the HTML report opens in headless Chromium from disk, with verdicts and inlined images and no request beyond its files', async () => {
     await mkdir(ARTIFACTS, { recursive: true });
-    const browser = await puppeteer.launch({ executablePath: configFromEnv().chromePath, headless: true, args: chromiumFlags({ hardwareGpu: false, extra: [] }) });
+    const browser = await puppeteer.launch({
+      executablePath: configFromEnv().chromePath,
+      headless: true,
+      args: chromiumFlags({ hardwareGpu: false, extra: [] }),
+    });
     try {
       const page = await browser.newPage();
       const requested: string[] = [];
@@ -95,7 +113,9 @@ describe('a CI run: shell recipe, HTML report, results.json, upload, baseline (r
       await Promise.all([page.waitForNavigation({ waitUntil: 'load' }), page.click(`a[href="${bundleId}.html"]`)]);
       await page.screenshot({ path: path.join(ARTIFACTS, 'report-bundle.png'), fullPage: true });
       const gates = ((await readJson(path.join(bundleDir, 'gates.json'))) as { gates: { id: string; verdict: string }[] }).gates;
-      const rows = await page.$$eval('table[aria-labelledby="gates"] tbody tr', (trs) => trs.map((tr) => [tr.cells[0]!.innerText.split('\n')[0], tr.cells[5]!.innerText.split('\n')[0]]));
+      const rows = await page.$$eval('table[aria-labelledby="gates"] tbody tr', (trs) =>
+        trs.map((tr) => [tr.cells[0]!.innerText.split('\n')[0], tr.cells[5]!.innerText.split('\n')[0]]),
+      );
       expect(rows).toEqual(gates.map((g) => [g.id, g.verdict.replace('_', ' ')]));
       const images = await page.$$eval('img', (imgs) => imgs.map((i) => ({ src: i.src.slice(0, 22), width: i.naturalWidth })));
       expect(images.length).toBeGreaterThan(0);
@@ -136,7 +156,11 @@ describe('a CI run: shell recipe, HTML report, results.json, upload, baseline (r
     const archive = tar.create({ gzip: true, cwd: dir, portable: true }, ['aurora-slab.x']);
     const chunks: Buffer[] = [];
     for await (const c of archive) chunks.push(Buffer.from(c as Uint8Array));
-    const res = await fetch(`${svc.base}/v1/bundles`, { method: 'POST', body: new Uint8Array(Buffer.concat(chunks)), headers: { 'content-type': 'application/gzip', ...auth } });
+    const res = await fetch(`${svc.base}/v1/bundles`, {
+      method: 'POST',
+      body: new Uint8Array(Buffer.concat(chunks)),
+      headers: { 'content-type': 'application/gzip', ...auth },
+    });
     expect(res.status).toBe(400);
     expect(((await res.json()) as { error: string }).error).toContain('aurora-slab.x/evidence-manifest.json: a SymbolicLink entry');
     const noToken = await runCli(['upload', out, '--server', svc.base], { RENDER_EVIDENCE_TOKEN: '' });
@@ -145,23 +169,38 @@ describe('a CI run: shell recipe, HTML report, results.json, upload, baseline (r
   });
 
   it('run --baseline against the server: regressions in summary.md, the HTML report, results.json, the job summary and annotations', async () => {
-    const approve = await fetch(`${svc.base}/v1/workloads/aurora-slab/baseline`, { method: 'POST', body: JSON.stringify({ bundleId }), headers: { 'content-type': 'application/json', ...auth } });
+    const approve = await fetch(`${svc.base}/v1/workloads/aurora-slab/baseline`, {
+      method: 'POST',
+      body: JSON.stringify({ bundleId }),
+      headers: { 'content-type': 'application/json', ...auth },
+    });
     expect(approve.status).toBeLessThan(300);
     const pr = await tmp('pr');
     const stepSummary = path.join(pr, 'step-summary.md');
     const prOut = path.join(pr, 'evidence');
-    const r = await runCli(['run', await auroraFolder(true), '--out', prOut, '--baseline', svc.base, '--report', 'html'], { GITHUB_ACTIONS: 'true', GITHUB_STEP_SUMMARY: stepSummary });
+    const r = await runCli(['run', await auroraFolder(true), '--out', prOut, '--baseline', svc.base, '--report', 'html'], {
+      GITHUB_ACTIONS: 'true',
+      GITHUB_STEP_SUMMARY: stepSummary,
+    });
     expect(r.code).toBe(1);
     const summary = await readFile(path.join(prOut, 'summary.md'), 'utf8');
-    expect(summary).toContain(`## Regressed against the baseline\n\n- aurora-slab / mean-radiance-step-independent against \`${bundleId}\`: PASS in the baseline, FAIL now`);
+    expect(summary).toContain(
+      `## Regressed against the baseline\n\n- aurora-slab / mean-radiance-step-independent against \`${bundleId}\`: PASS in the baseline, FAIL now`,
+    );
     expect(await readFile(stepSummary, 'utf8')).toContain(summary);
     expect(r.stdout).toMatch(/^::error file=[^,]*aurora-slab\.json,title=aurora-slab \/ mean-radiance-step-independent%3A FAIL::/m);
-    expect(r.stdout).toMatch(/^::error file=[^,]*aurora-slab\.json,title=aurora-slab \/ mean-radiance-step-independent%3A regressed::against /m);
+    expect(r.stdout).toMatch(
+      /^::error file=[^,]*aurora-slab\.json,title=aurora-slab \/ mean-radiance-step-independent%3A regressed::against /m,
+    );
     const report = await readFile(path.join(prOut, 'report', 'index.html'), 'utf8');
     expect(report).toContain('Regressed against the baseline');
-    expect(report).toMatch(/aurora-slab \/ mean-radiance-step-independent<\/strong> against <code>[^<]+<\/code>: PASS in the baseline, FAIL now/);
+    expect(report).toMatch(
+      /aurora-slab \/ mean-radiance-step-independent<\/strong> against <code>[^<]+<\/code>: PASS in the baseline, FAIL now/,
+    );
     const results = RunResults.parse(await readJson(path.join(prOut, 'results.json')));
-    expect(results.workloads[0]).toMatchObject({ baseline: { status: 'compared', baselineBundleId: bundleId, regressions: [{ gate: 'mean-radiance-step-independent' }] } });
+    expect(results.workloads[0]).toMatchObject({
+      baseline: { status: 'compared', baselineBundleId: bundleId, regressions: [{ gate: 'mean-radiance-step-independent' }] },
+    });
     expect(results.totals.regressions).toBe(1);
   });
 });

@@ -3,7 +3,7 @@ import os from 'node:os';
 import path from 'node:path';
 import { afterAll, beforeAll, describe, expect, it } from 'vitest';
 import { runCli } from '../helpers/cli.js';
-import { startService, waitForJob, type TestService } from '../helpers/service.js';
+import { startService, type TestService, waitForJob } from '../helpers/service.js';
 
 const WORKLOAD = 'workloads/materials/fresnel-furnace-probes.json';
 const tmp = (name: string) => mkdtemp(path.join(os.tmpdir(), `re-${name}-`));
@@ -24,9 +24,17 @@ describe('render-evidence run --baseline (real Chromium)', () => {
     baselineDir = await tmp('baseline');
     expect((await runCli(['run', await manifestFile(false), '--out', baselineDir])).code).toBe(0);
     svc = await startService();
-    const res = await fetch(`${svc.base}/v1/workloads`, { method: 'POST', body: await readFile(WORKLOAD, 'utf8'), headers: { 'content-type': 'application/json' } });
+    const res = await fetch(`${svc.base}/v1/workloads`, {
+      method: 'POST',
+      body: await readFile(WORKLOAD, 'utf8'),
+      headers: { 'content-type': 'application/json' },
+    });
     const job = await waitForJob(svc.base, ((await res.json()) as { location: string }).location);
-    await fetch(`${svc.base}/v1/workloads/fresnel-furnace-probes/baseline`, { method: 'POST', body: JSON.stringify({ bundleId: job.bundleId }), headers: { 'content-type': 'application/json' } });
+    await fetch(`${svc.base}/v1/workloads/fresnel-furnace-probes/baseline`, {
+      method: 'POST',
+      body: JSON.stringify({ bundleId: job.bundleId }),
+      headers: { 'content-type': 'application/json' },
+    });
   }, 180_000);
   afterAll(async () => {
     await svc?.close();
@@ -40,7 +48,9 @@ describe('render-evidence run --baseline (real Chromium)', () => {
 
   it("fails the job and names each gate that regressed against the server's approved baseline", async () => {
     const r = await runCli(['run', await manifestFile(true), '--out', await tmp('broken'), '--baseline', svc.base]);
-    expect(r.stderr).toMatch(/furnace-never-exceeds-incident regressed against fresnel-furnace-probes\.\S+: PASS in the baseline, FAIL now/);
+    expect(r.stderr).toMatch(
+      /furnace-never-exceeds-incident regressed against fresnel-furnace-probes\.\S+: PASS in the baseline, FAIL now/,
+    );
     expect(r.code).toBe(1);
   }, 120_000);
 });

@@ -25,7 +25,11 @@ describe('render-evidence CLI conventions', () => {
 
   it.each(SUBCOMMANDS.map((c) => c.name))('%s --help and -h print its usage and every flag it declares, exit 0', async (name) => {
     const c = SUBCOMMANDS.find((x) => x.name === name)!;
-    for (const args of [[name, '--help'], [name, '-h'], ['help', name]]) {
+    for (const args of [
+      [name, '--help'],
+      [name, '-h'],
+      ['help', name],
+    ]) {
       const r = await inProcess(args);
       expect(r.code, args.join(' ')).toBe(0);
       expect(r.stdout).toContain(`usage: render-evidence ${name}`);
@@ -39,13 +43,25 @@ describe('render-evidence CLI conventions', () => {
     expect(r.code).toBe(2);
     expect(r.stderr).toContain('run: unknown flag --frobnicate');
     expect(r.stderr).toContain('usage: render-evidence run');
-    expect(await inProcess(['upload', 'evidence', '--server'])).toMatchObject({ code: 2, stderr: expect.stringContaining('upload: --server needs a value') });
-    expect(await inProcess(['verify', 'b', '--strict=yes'])).toMatchObject({ code: 2, stderr: expect.stringContaining('verify: unknown flag --strict') });
-    expect(await inProcess(['run', 'w', '--out', 'x', '--report', 'pdf'])).toMatchObject({ code: 2, stderr: expect.stringContaining('run: --report must be html, got pdf') });
+    expect(await inProcess(['upload', 'evidence', '--server'])).toMatchObject({
+      code: 2,
+      stderr: expect.stringContaining('upload: --server needs a value'),
+    });
+    expect(await inProcess(['verify', 'b', '--strict=yes'])).toMatchObject({
+      code: 2,
+      stderr: expect.stringContaining('verify: unknown flag --strict'),
+    });
+    expect(await inProcess(['run', 'w', '--out', 'x', '--report', 'pdf'])).toMatchObject({
+      code: 2,
+      stderr: expect.stringContaining('run: --report must be html, got pdf'),
+    });
   });
 
   it('verify with no argument says so; run without --out says so; an unknown command is named', async () => {
-    expect(await inProcess(['verify'])).toMatchObject({ code: 2, stderr: expect.stringContaining('verify: needs at least one bundle or calibration folder') });
+    expect(await inProcess(['verify'])).toMatchObject({
+      code: 2,
+      stderr: expect.stringContaining('verify: needs at least one bundle or calibration folder'),
+    });
     expect(await inProcess(['run', 'workloads'])).toMatchObject({ code: 2, stderr: expect.stringContaining('run needs --out <dir>') });
     const unknown = await inProcess(['frobnicate']);
     expect(unknown.code).toBe(2);

@@ -1,11 +1,11 @@
 import { createHash } from 'node:crypto';
-import { cp, mkdtemp, readFile, readdir, rm, writeFile, mkdir } from 'node:fs/promises';
+import { cp, mkdir, mkdtemp, readdir, readFile, rm, writeFile } from 'node:fs/promises';
 import os from 'node:os';
 import path from 'node:path';
 import { beforeAll, describe, expect, it } from 'vitest';
 import { collectManifestFiles } from '../../server/cli/manifest-files.js';
-import { runCli, type CliResult } from '../helpers/cli.js';
 import { unlabelledNumbers, validateWithExportedSchema } from '../helpers/bundle-checks.js';
+import { type CliResult, runCli } from '../helpers/cli.js';
 
 const tmp = (name: string) => mkdtemp(path.join(os.tmpdir(), `re-${name}-`));
 const readJson = async (file: string) => JSON.parse(await readFile(file, 'utf8')) as Record<string, unknown>;
@@ -64,7 +64,9 @@ describe('render-evidence run workloads (real Chromium, SwiftShader)', () => {
     delete Object.values(metrics.metrics)[0]!.label;
     const body = Buffer.from(JSON.stringify(metrics));
     await writeFile(path.join(copy, 'mechanism-metrics.json'), body);
-    const envelope = (await readJson(path.join(copy, 'evidence-manifest.json'))) as { files: { path: string; sha256: string; byteLength: number }[] };
+    const envelope = (await readJson(path.join(copy, 'evidence-manifest.json'))) as {
+      files: { path: string; sha256: string; byteLength: number }[];
+    };
     const entry = envelope.files.find((f) => f.path === 'mechanism-metrics.json')!;
     Object.assign(entry, { sha256: `sha256:${createHash('sha256').update(body).digest('hex')}`, byteLength: body.byteLength });
     await writeFile(path.join(copy, 'evidence-manifest.json'), JSON.stringify(envelope));
@@ -76,7 +78,9 @@ describe('render-evidence run workloads (real Chromium, SwiftShader)', () => {
   it('leaves no unlabelled number in any normative JSON file', async () => {
     for (const b of bundles) {
       const envelope = (await readJson(path.join(b, 'evidence-manifest.json'))) as { files: { path: string; kind: string }[] };
-      const normative = envelope.files.filter((f) => ['normative-json', 'capture-session-document', 'capture-session-write-ledger'].includes(f.kind));
+      const normative = envelope.files.filter((f) =>
+        ['normative-json', 'capture-session-document', 'capture-session-write-ledger'].includes(f.kind),
+      );
       expect(normative.length).toBeGreaterThanOrEqual(10);
       for (const f of normative) expect(unlabelledNumbers(await readJson(path.join(b, f.path))), `${b}/${f.path}`).toEqual([]);
     }
@@ -84,7 +88,10 @@ describe('render-evidence run workloads (real Chromium, SwiftShader)', () => {
 
   it('computes verdicts from gates: performance is never PASS on the software adapter', async () => {
     for (const b of bundles) {
-      const envelope = (await readJson(path.join(b, 'evidence-manifest.json'))) as { claimVerdicts: Record<string, string>; captureSessions: { adapterClass: string }[] };
+      const envelope = (await readJson(path.join(b, 'evidence-manifest.json'))) as {
+        claimVerdicts: Record<string, string>;
+        captureSessions: { adapterClass: string }[];
+      };
       expect(envelope.captureSessions[0]!.adapterClass).toBe('software');
       expect(envelope.claimVerdicts.performanceCompliance).not.toBe('PASS');
       const gates = (await readJson(path.join(b, 'gates.json'))) as { gates: { verdict: string; value: unknown }[] };
@@ -95,7 +102,8 @@ describe('render-evidence run workloads (real Chromium, SwiftShader)', () => {
   it('measures what the seeds say: taps 36, F0 0.04 from readback, an AO-free baseline graph', async () => {
     const metricsOf = async (prefix: string) => {
       const dir = bundles.find((b) => path.basename(b).startsWith(prefix))!;
-      return ((await readJson(path.join(dir, 'mechanism-metrics.json'))) as { metrics: Record<string, { value: number; label: string }> }).metrics;
+      return ((await readJson(path.join(dir, 'mechanism-metrics.json'))) as { metrics: Record<string, { value: number; label: string }> })
+        .metrics;
     };
     const ao = await metricsOf('gtao-wall-receiver');
     expect(ao['derived.gtao-taps-per-pixel']).toMatchObject({ value: 36, label: 'Derived' });
@@ -148,7 +156,9 @@ describe('render-evidence run exit codes', () => {
   });
 
   it('exits 2 on a page call timeout, with the reason', async () => {
-    const r = await runCli(['run', 'workloads/vfx/aurora-slab.json', '--out', await tmp('timeout')], { RENDER_EVIDENCE_PAGE_TIMEOUT_MS: '1' });
+    const r = await runCli(['run', 'workloads/vfx/aurora-slab.json', '--out', await tmp('timeout')], {
+      RENDER_EVIDENCE_PAGE_TIMEOUT_MS: '1',
+    });
     expect(r.code).toBe(2);
     expect(r.stderr).toMatch(/timeout/);
   }, 120_000);
@@ -157,6 +167,8 @@ describe('render-evidence run exit codes', () => {
     const r = await runCli(['run', 'workloads/vfx', '--out', await tmp('nobrowser')], { CHROME_PATH: '/nonexistent/chromium' });
     expect(r.code).toBe(2);
     expect(r.stderr).toMatch(/not measured/);
-    expect(r.stderr).toContain("no Chromium executable at /nonexistent/chromium: install Debian's chromium package (apt-get install chromium) or set CHROME_PATH");
+    expect(r.stderr).toContain(
+      "no Chromium executable at /nonexistent/chromium: install Debian's chromium package (apt-get install chromium) or set CHROME_PATH",
+    );
   });
 });

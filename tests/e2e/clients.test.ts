@@ -15,7 +15,13 @@ const REQUEST_TIMEOUT_MS = 1500;
 
 let svc: TestService;
 beforeAll(async () => {
-  svc = await startService({ worker: false, rateLimitPerMinute: 0, maxEventLoopDelayMs: 0, queueCap: 1000, requestTimeoutMs: REQUEST_TIMEOUT_MS });
+  svc = await startService({
+    worker: false,
+    rateLimitPerMinute: 0,
+    maxEventLoopDelayMs: 0,
+    queueCap: 1000,
+    requestTimeoutMs: REQUEST_TIMEOUT_MS,
+  });
 });
 afterAll(async () => svc?.close());
 
@@ -64,18 +70,28 @@ describe('clients that hold the API', () => {
     }
     expect((await fetch(`${svc.base}/v1/jobs`)).status).toBe(200);
     const reading = streams.slice(SLOW);
-    for (const deadline = Date.now() + 30_000; Date.now() < deadline && !reading.every((s) => ids.every((id) => s.text().includes(id))); ) await new Promise((r) => setTimeout(r, 100));
+    for (const deadline = Date.now() + 30_000; Date.now() < deadline && !reading.every((s) => ids.every((id) => s.text().includes(id))); )
+      await new Promise((r) => setTimeout(r, 100));
     for (const s of reading) expect(ids.filter((id) => !s.text().includes(id))).toEqual([]);
     // Closing the service ends every stream instead of waiting on them (a reader that never reads cannot see its end).
     for (const s of streams.slice(0, SLOW)) s.res.resume();
     const closing = svc.close();
     await Promise.all(streams.map((s) => s.ended));
     await closing;
-    svc = await startService({ worker: false, rateLimitPerMinute: 0, maxEventLoopDelayMs: 0, queueCap: 1000, requestTimeoutMs: REQUEST_TIMEOUT_MS });
+    svc = await startService({
+      worker: false,
+      rateLimitPerMinute: 0,
+      maxEventLoopDelayMs: 0,
+      queueCap: 1000,
+      requestTimeoutMs: REQUEST_TIMEOUT_MS,
+    });
   }, 60_000);
 
   it('answers 408 and closes the connection when a body or the headers never finish, and keeps serving others meanwhile', async () => {
-    const body = neverFinish(svc.base, 'POST /v1/workloads HTTP/1.1\r\nHost: localhost\r\nContent-Type: application/json\r\nContent-Length: 100000\r\n\r\n{"id":');
+    const body = neverFinish(
+      svc.base,
+      'POST /v1/workloads HTTP/1.1\r\nHost: localhost\r\nContent-Type: application/json\r\nContent-Length: 100000\r\n\r\n{"id":',
+    );
     const headers = neverFinish(svc.base, 'GET /healthz HTTP/1.1\r\nHost: localhost\r\nX-Slow: ');
     expect((await postJson(svc.base, cheapAurora())).status).toBe(202);
     const [bodyAnswer, headersAnswer] = await Promise.all([body, headers]);

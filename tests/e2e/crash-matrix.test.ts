@@ -6,8 +6,8 @@ import { afterAll, beforeAll, describe, expect, it } from 'vitest';
 import type { CrashPoint } from '../../server/fault-injection.js';
 import { cheapAurora, postJson } from '../helpers/cheap-workload.js';
 import { expectConsistent } from '../helpers/consistency.js';
-import { startRedis, type RedisServer } from '../helpers/redis-server.js';
-import { spawnApi, spawnWorker, type ApiProcess, type WorkerProcess } from '../helpers/worker-process.js';
+import { type RedisServer, startRedis } from '../helpers/redis-server.js';
+import { type ApiProcess, spawnApi, spawnWorker, type WorkerProcess } from '../helpers/worker-process.js';
 
 /**
  * Kill every process at every crash point of a job's life (RENDER_EVIDENCE_TEST_FAULT=crash-at:<point>
@@ -65,7 +65,15 @@ const backends: [string, Backend][] = [
       async env() {
         const data = await mkdtemp(path.join(os.tmpdir(), 're-crash-api-'));
         const bundlesDir = await mkdtemp(path.join(os.tmpdir(), 're-crash-shared-'));
-        return { env: { RENDER_EVIDENCE_DATA: data, RENDER_EVIDENCE_BUNDLES: bundlesDir, RENDER_EVIDENCE_QUEUE: redis.url, RENDER_EVIDENCE_QUEUE_PREFIX: `re-crash-${randomUUID().slice(0, 8)}` }, bundlesDir };
+        return {
+          env: {
+            RENDER_EVIDENCE_DATA: data,
+            RENDER_EVIDENCE_BUNDLES: bundlesDir,
+            RENDER_EVIDENCE_QUEUE: redis.url,
+            RENDER_EVIDENCE_QUEUE_PREFIX: `re-crash-${randomUUID().slice(0, 8)}`,
+          },
+          bundlesDir,
+        };
       },
       submitPoints: ['submit-recorded', 'submit-persisted'],
       indexPoints: ['index-verified', 'indexed'],

@@ -4,10 +4,10 @@ import path from 'node:path';
 import puppeteer, { type Browser, type Page } from 'puppeteer-core';
 import * as tar from 'tar';
 import { afterAll, beforeAll, describe, expect, it } from 'vitest';
-import { configFromEnv } from '../../server/config.js';
 import { chromiumFlags } from '../../server/browser/chromium-flags.js';
+import { configFromEnv } from '../../server/config.js';
 import { cheapAurora, postJson } from '../helpers/cheap-workload.js';
-import { startService, waitForJob, type TestService } from '../helpers/service.js';
+import { startService, type TestService, waitForJob } from '../helpers/service.js';
 
 const ARTIFACTS = path.resolve('test-artifacts');
 
@@ -33,10 +33,17 @@ describe('dashboard in real headless Chromium', () => {
     svc = await startService();
     await run(await readFile('workloads/ao/gtao-wall-receiver.json', 'utf8'));
     // A materials row for the skill filter; its extremes' renders are read by no page here.
-    const { extremes: _extremes, ...plate } = JSON.parse(await readFile('workloads/materials/gold-walnut-plate.json', 'utf8')) as Record<string, unknown>;
+    const { extremes: _extremes, ...plate } = JSON.parse(await readFile('workloads/materials/gold-walnut-plate.json', 'utf8')) as Record<
+      string,
+      unknown
+    >;
     await run(plate);
     auroraRuns = [await run(cheapAurora()), await run(cheapAurora())];
-    browser = await puppeteer.launch({ executablePath: configFromEnv().chromePath, headless: true, args: chromiumFlags({ hardwareGpu: false, extra: [] }) });
+    browser = await puppeteer.launch({
+      executablePath: configFromEnv().chromePath,
+      headless: true,
+      args: chromiumFlags({ hardwareGpu: false, extra: [] }),
+    });
   }, 300_000);
   afterAll(async () => {
     await browser?.close();
@@ -53,7 +60,10 @@ describe('dashboard in real headless Chromium', () => {
     expect(t).toMatch(/\d+ passed, \d+ failed, \d+ insufficient/);
     expect(await page.$$eval('svg.trend', (s) => s.length)).toBe(3);
     // Every control is labelled (keyboard and screen-reader users reach them by name).
-    const unlabelled = await page.$$eval('select, button', (els) => els.filter((e) => !(e.closest('label') || e.textContent?.trim() || e.getAttribute('aria-label'))).length);
+    const unlabelled = await page.$$eval(
+      'select, button',
+      (els) => els.filter((e) => !(e.closest('label') || e.textContent?.trim() || e.getAttribute('aria-label'))).length,
+    );
     expect(unlabelled).toBe(0);
     await page.screenshot({ path: path.join(ARTIFACTS, 'dashboard-overview.png'), fullPage: true });
     await page.select('select[name="skill"]', 'threejs-procedural-materials');
@@ -69,7 +79,7 @@ describe('dashboard in real headless Chromium', () => {
     await page.close();
   });
 
-  it('shows a skill\'s claims coverage with the latest verdict of each answering gate', async () => {
+  it("shows a skill's claims coverage with the latest verdict of each answering gate", async () => {
     const overview = await open('/');
     await Promise.all([overview.waitForNavigation(), overview.click('a[href="/coverage/threejs-ambient-contact-shading"]')]);
     const t = await text(overview);
@@ -95,7 +105,11 @@ describe('dashboard in real headless Chromium', () => {
     const rows = await page.$$eval('table[aria-labelledby="gate-diff"] tbody tr', (trs) => trs.length);
     expect(rows).toBeGreaterThan(5);
     const images = await page.$$eval('img', (imgs) => imgs.map((i) => ({ ok: i.complete && i.naturalWidth > 0, alt: i.alt })));
-    expect(images.map((i) => i.alt)).toEqual(['A: images/main.hdr.png', 'B: images/main.hdr.png', expect.stringContaining('heat map of main.hdr')]);
+    expect(images.map((i) => i.alt)).toEqual([
+      'A: images/main.hdr.png',
+      'B: images/main.hdr.png',
+      expect.stringContaining('heat map of main.hdr'),
+    ]);
     for (const img of images) expect(img.ok, img.alt).toBe(true);
     await page.screenshot({ path: path.join(ARTIFACTS, 'dashboard-compare.png'), fullPage: true });
     await page.close();
@@ -108,8 +122,18 @@ describe('dashboard in real headless Chromium', () => {
     const api = (await (await fetch(`${svc.base}/v1/workloads/aurora-slab/baseline`)).json()) as { bundleId: string };
     expect(api.bundleId).toBe(auroraRuns[0]);
     await page.goto(`${svc.base}/bundles/${encodeURIComponent(auroraRuns[1]!)}`);
-    expect(await page.$(`a[href="/compare?a=${encodeURIComponent(auroraRuns[0]!)}&b=${encodeURIComponent(auroraRuns[1]!)}"]`)).not.toBeNull();
-    expect((await fetch(`${svc.base}/v1/workloads/aurora-slab/baseline`, { method: 'POST', body: JSON.stringify({ bundleId: 'nope' }), headers: { 'content-type': 'application/json' } })).status).toBe(404);
+    expect(
+      await page.$(`a[href="/compare?a=${encodeURIComponent(auroraRuns[0]!)}&b=${encodeURIComponent(auroraRuns[1]!)}"]`),
+    ).not.toBeNull();
+    expect(
+      (
+        await fetch(`${svc.base}/v1/workloads/aurora-slab/baseline`, {
+          method: 'POST',
+          body: JSON.stringify({ bundleId: 'nope' }),
+          headers: { 'content-type': 'application/json' },
+        })
+      ).status,
+    ).toBe(404);
     await page.close();
   });
 

@@ -5,7 +5,7 @@ import path from 'node:path';
 import { afterAll, beforeAll, describe, expect, it } from 'vitest';
 import { cheapAurora, postJson } from '../helpers/cheap-workload.js';
 import { expectConsistent } from '../helpers/consistency.js';
-import { startService, waitForJob, type TestService } from '../helpers/service.js';
+import { startService, type TestService, waitForJob } from '../helpers/service.js';
 
 /**
  * The bundle path on a small tmpfs that the test fills up. Mounting needs root (tests run as root

@@ -8,7 +8,7 @@ import { describe, expect, it } from 'vitest';
 import { WorkloadManifest } from '../../schemas/manifest.js';
 import { Store } from '../../server/store/store.js';
 import { cheapAurora, LONG_SAMPLING, postJson } from '../helpers/cheap-workload.js';
-import { startService, waitForJob, type TestService } from '../helpers/service.js';
+import { startService, type TestService, waitForJob } from '../helpers/service.js';
 
 const manifest = (framePolicy: Record<string, number> = {}) => WorkloadManifest.parse(cheapAurora(framePolicy));
 
@@ -17,12 +17,20 @@ async function expectEachEndedOnce(svc: TestService, ids: string[]) {
   for (const id of ids) {
     const job = await waitForJob(svc.base, `/v1/jobs/${id}`);
     expect(job.state, `${id}: ${String(job.error)}`).toBe('succeeded');
-    expect(svc.store.index.bundles().filter((b) => b.jobId === id), id).toHaveLength(1);
+    expect(
+      svc.store.index.bundles().filter((b) => b.jobId === id),
+      id,
+    ).toHaveLength(1);
   }
   expect(svc.store.jobs.recent()).toHaveLength(ids.length);
   const folders = await readdir(svc.store.index.bundlesDir);
   expect(folders.filter((f) => f.startsWith('.tmp-'))).toEqual([]);
-  expect(folders.sort()).toEqual(svc.store.index.bundles().map((b) => b.id).sort());
+  expect(folders.sort()).toEqual(
+    svc.store.index
+      .bundles()
+      .map((b) => b.id)
+      .sort(),
+  );
 }
 
 async function whenRunning(svc: TestService, id: string): Promise<void> {
@@ -39,7 +47,14 @@ describe('restarting the service with queued and running jobs (real Chromium)', 
     // and a bundle folder the dead attempt renamed into place but never committed.
     const before = new Store(dataDir);
     const ids = [0, 1, 2].map(() => {
-      const r = before.jobs.enqueue({ id: randomUUID(), workloadId: 'aurora-slab', manifest: manifest(), requestDigest: 'sha256:x', lane: 'any', cap: 10 });
+      const r = before.jobs.enqueue({
+        id: randomUUID(),
+        workloadId: 'aurora-slab',
+        manifest: manifest(),
+        requestDigest: 'sha256:x',
+        lane: 'any',
+        cap: 10,
+      });
       return r.outcome === 'created' ? r.job.id : '';
     });
     const interrupted = before.jobs.claimNext('worker-of-a-dead-process', 1, ['any'])!.job;

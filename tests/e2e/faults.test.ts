@@ -2,13 +2,12 @@ import { existsSync } from 'node:fs';
 import { readdir } from 'node:fs/promises';
 import { afterAll, beforeAll, describe, expect, it } from 'vitest';
 import { cheapAurora, LONG_SAMPLING, postJson } from '../helpers/cheap-workload.js';
-import { startService, waitForJob, type TestService } from '../helpers/service.js';
-
+import { startService, type TestService, waitForJob } from '../helpers/service.js';
 
 const submit = async (svc: TestService, body: unknown) => {
   const res = await postJson(svc.base, body);
   expect(res.status).toBe(202);
-  return ((await res.json()) as { jobId: string; location: string });
+  return (await res.json()) as { jobId: string; location: string };
 };
 
 /** Resolve once the job reports sampling progress on attempt `attempt` (progress is written to the store before each sampling block). */
@@ -120,7 +119,9 @@ describe('browser lifecycle', () => {
     const [first, second] = [...profiles];
     expect(existsSync(first!)).toBe(false);
     expect(existsSync(second!)).toBe(true);
-    const health = (await (await fetch(`${svc.base}/healthz`)).json()) as { browser: { launches: number; jobsOnThisBrowser: number; recycleAfterJobs: number } };
+    const health = (await (await fetch(`${svc.base}/healthz`)).json()) as {
+      browser: { launches: number; jobsOnThisBrowser: number; recycleAfterJobs: number };
+    };
     expect(health.browser).toMatchObject({ launches: 2, jobsOnThisBrowser: 1, recycleAfterJobs: 2 });
     await svc.runtime.close();
     expect(existsSync(second!)).toBe(false);

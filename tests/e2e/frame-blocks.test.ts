@@ -36,7 +36,8 @@ describe('sampling blocks in the page and what the bundle records of a job (real
     await runtime?.close();
   });
 
-  const block = (frames: number, mode: 'pipelined' | 'isolated') => session.call('frames', [Array.from({ length: frames }, () => 'main'), mode], PageFrameBlock);
+  const block = (frames: number, mode: 'pipelined' | 'isolated') =>
+    session.call('frames', [Array.from({ length: frames }, () => 'main'), mode], PageFrameBlock);
 
   it('times every frame of a pipelined block by its own id, rotating a query pool too small for the block', async () => {
     // Room for two passes' queries: the pool must be resolved again and again within one block.
@@ -68,7 +69,11 @@ describe('sampling blocks in the page and what the bundle records of a job (real
 
   it('records the frame mode, the blocks and every phase, keeps a page warm for the next job of its graph, and stores readbacks the reader decodes', async () => {
     const out = await mkdtemp(path.join(os.tmpdir(), 're-blocks-'));
-    const isolated = await runWorkload(runtime, WorkloadManifest.parse({ ...cheapAurora(), framePolicy: { ...(cheapAurora().framePolicy as object), frames: 'isolated' } }), out);
+    const isolated = await runWorkload(
+      runtime,
+      WorkloadManifest.parse({ ...cheapAurora(), framePolicy: { ...(cheapAurora().framePolicy as object), frames: 'isolated' } }),
+      out,
+    );
     const pipelined = await runWorkload(runtime, manifest, out);
     const read = async <T>(dir: string, file: string) => JSON.parse(await readFile(path.join(dir, file), 'utf8')) as T;
     expect((await read<PerformanceEnvelope>(isolated.dir, 'performance-envelope.json')).harness.frameMode).toBe('isolated');
@@ -77,7 +82,18 @@ describe('sampling blocks in the page and what the bundle records of a job (real
     expect(perf.harness.blocks.value).toBeGreaterThanOrEqual(1);
 
     const session2 = await read<CaptureSessionDocument>(pipelined.dir, 'capture-session.json');
-    expect(session2.phases.map((p) => p.phase)).toEqual(['browser-reuse', 'page-load', 'renderer-init', 'graph-build', 'warm-up', 'sampling', 'readback', 'extremes', 'metrics-and-gates', 'bundle-build']);
+    expect(session2.phases.map((p) => p.phase)).toEqual([
+      'browser-reuse',
+      'page-load',
+      'renderer-init',
+      'graph-build',
+      'warm-up',
+      'sampling',
+      'readback',
+      'extremes',
+      'metrics-and-gates',
+      'bundle-build',
+    ]);
     expect(session2.phases.every((p) => p.ms.label === 'Measured' && p.ms.value >= 0)).toBe(true);
     expect(session2.phases.find((p) => p.phase === 'page-load')!.detail).toMatch(/warm page/);
     expect(pipelined.phases.at(-1)!.phase).toBe('bundle-write');
@@ -87,7 +103,10 @@ describe('sampling blocks in the page and what the bundle records of a job (real
     for (const t of targets.targets) {
       const texels = await readStoredTexels(pipelined.dir, t);
       expect(texels.data.length * (t.texelType === 'float32' ? 4 : t.texelType === 'float16' ? 2 : 1)).toBe(t.byteLength.value);
-      expect(Math.min(...texels.data.filter(Number.isFinite))).toBeCloseTo(Math.min(...t.perChannel.flatMap((c) => (c.min ? [c.min.value] : []))), 6);
+      expect(Math.min(...texels.data.filter(Number.isFinite))).toBeCloseTo(
+        Math.min(...t.perChannel.flatMap((c) => (c.min ? [c.min.value] : []))),
+        6,
+      );
       // Previews only of final images.
       expect(t.previewPath !== undefined, t.name).toBe(t.role.startsWith('final'));
     }

@@ -12,7 +12,34 @@ import { runCli } from '../helpers/cli.js';
  * What the launcher may use on the GPU machine: a shell, coreutils, tar, dpkg-deb and Python. No
  * node, no Chromium, and no xz either, so unpacking and packing go through Python's lzma.
  */
-const TOOLS = ['bash', 'sh', 'env', 'cat', 'mkdir', 'mktemp', 'rm', 'cp', 'ls', 'tee', 'tr', 'head', 'dirname', 'basename', 'realpath', 'stat', 'split', 'wc', 'find', 'xargs', 'awk', 'grep', 'tar', 'dpkg-deb', 'ldconfig', 'python3'];
+const TOOLS = [
+  'bash',
+  'sh',
+  'env',
+  'cat',
+  'mkdir',
+  'mktemp',
+  'rm',
+  'cp',
+  'ls',
+  'tee',
+  'tr',
+  'head',
+  'dirname',
+  'basename',
+  'realpath',
+  'stat',
+  'split',
+  'wc',
+  'find',
+  'xargs',
+  'awk',
+  'grep',
+  'tar',
+  'dpkg-deb',
+  'ldconfig',
+  'python3',
+];
 const SYSTEM_PATH = '/usr/local/sbin:/usr/local/bin:/usr/sbin:/usr/bin:/sbin:/bin';
 const SWIFTSHADER_ICD = process.env.RENDER_EVIDENCE_SWIFTSHADER_ICD ?? '/usr/lib/chromium/vk_swiftshader_icd.json';
 const KIT_LIMIT_BYTES = 60 * 1024 * 1024;
@@ -40,7 +67,10 @@ describe('the hardware-evidence kit, run with nothing but its own files (dawn.no
     tmp = await mkdtemp(path.join(os.tmpdir(), 're-gpu-kit-'));
     kit = path.join(tmp, 'kit.tar.xz');
     // Level 0 keeps the test fast; the kit only gets smaller at the script's default level.
-    execFileSync('bash', ['scripts/gpu-kit.sh'], { env: { ...process.env, GPU_KIT: kit, GPU_KIT_XZ_LEVEL: '0' }, stdio: ['ignore', 'ignore', 'inherit'] });
+    execFileSync('bash', ['scripts/gpu-kit.sh'], {
+      env: { ...process.env, GPU_KIT: kit, GPU_KIT_XZ_LEVEL: '0' },
+      stdio: ['ignore', 'ignore', 'inherit'],
+    });
     bin = await bareToolPath(path.join(tmp, 'bin'));
     const manifest = path.join(tmp, 'aurora-slab.json');
     await writeFile(manifest, JSON.stringify(cheapAurora()));
@@ -63,7 +93,9 @@ describe('the hardware-evidence kit, run with nothing but its own files (dawn.no
   });
 
   it('ran where neither node, Chromium nor xz is on the PATH', () => {
-    const which = spawnSync('/bin/sh', ['-c', 'command -v node || command -v nodejs || command -v chromium || command -v xz'], { env: { PATH: bin } });
+    const which = spawnSync('/bin/sh', ['-c', 'command -v node || command -v nodejs || command -v chromium || command -v xz'], {
+      env: { PATH: bin },
+    });
     expect(which.status).not.toBe(0);
     expect(launcher.stderr).toMatch(/Vulkan driver: as given/);
     // The cheap aurora's step-count gate fails at 8 steps (see cheap-workload.ts): exit 1, measured.

@@ -1,7 +1,7 @@
 import { readdir } from 'node:fs/promises';
 import { afterAll, beforeAll, describe, expect, it } from 'vitest';
 import { cheapAurora, postJson } from '../helpers/cheap-workload.js';
-import { startService, waitForJob, type TestService } from '../helpers/service.js';
+import { startService, type TestService, waitForJob } from '../helpers/service.js';
 
 const POSTS = 200;
 const QUEUE_CAP = 15;
@@ -41,7 +41,12 @@ describe(`${POSTS} concurrent POSTs on 127.0.0.1 (queue cap ${QUEUE_CAP}, real C
       else jobOfKey.set(keyOf(a.i), a.jobId!);
     }
     const jobIds = [...new Set(jobOfKey.values())];
-    expect(svc.store.jobs.recent(1000).map((j) => j.id).sort()).toEqual([...jobIds].sort());
+    expect(
+      svc.store.jobs
+        .recent(1000)
+        .map((j) => j.id)
+        .sort(),
+    ).toEqual([...jobIds].sort());
 
     for (const id of jobIds) {
       const job = await waitForJob(svc.base, `/v1/jobs/${id}`);

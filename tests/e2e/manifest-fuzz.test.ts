@@ -18,7 +18,12 @@ function positionsOf(node: Json, at: Path = []): Path[] {
 /** A valid manifest with one random edit at any position: a value replaced, removed, or an extra key added beside it. */
 const mutated = (base: Json): fc.Arbitrary<Json> =>
   fc
-    .record({ at: fc.constantFrom(...positionsOf(base)), edit: fc.constantFrom('replace', 'remove', 'add-key'), value: fc.jsonValue({ maxDepth: 2 }), key: fc.string({ maxLength: 12 }) })
+    .record({
+      at: fc.constantFrom(...positionsOf(base)),
+      edit: fc.constantFrom('replace', 'remove', 'add-key'),
+      value: fc.jsonValue({ maxDepth: 2 }),
+      key: fc.string({ maxLength: 12 }),
+    })
     .map(({ at, edit, value, key }) => {
       const root = structuredClone(base);
       const parent = at.slice(0, -1).reduce((n, k) => (n as Record<string | number, Json>)[k], root) as Record<string | number, Json>;
@@ -44,23 +49,31 @@ describe(`manifest fuzzer: ${RUNS} random and mutated manifests against the real
     const valid = cheapAurora();
     const statuses = new Map<number, number>();
     await fc.assert(
-      fc.asyncProperty(fc.oneof({ arbitrary: mutated(valid), weight: 4 }, { arbitrary: fc.jsonValue({ maxDepth: 3 }), weight: 1 }), async (body) => {
-        // In process (fastify inject): the full route, validation and queue, without a socket per request.
-        const res = await svc.app.inject({ method: 'POST', url: '/v1/workloads', headers: { 'content-type': 'application/json' }, payload: JSON.stringify(body) });
-        const status = res.statusCode;
-        statuses.set(status, (statuses.get(status) ?? 0) + 1);
-        const reply = res.json<{ jobId?: string; error?: string; issues?: { path: string; message: string }[] }>();
-        if (status === 202) {
-          expect(reply.jobId).toBeTruthy();
-          return;
-        }
-        expect(status, JSON.stringify(reply)).toBe(400);
-        expect(reply.issues?.length, JSON.stringify(reply)).toBeGreaterThan(0);
-        for (const issue of reply.issues!) {
-          expect(issue.path).toMatch(/\S/);
-          expect(issue.message).toMatch(/\S/);
-        }
-      }),
+      fc.asyncProperty(
+        fc.oneof({ arbitrary: mutated(valid), weight: 4 }, { arbitrary: fc.jsonValue({ maxDepth: 3 }), weight: 1 }),
+        async (body) => {
+          // In process (fastify inject): the full route, validation and queue, without a socket per request.
+          const res = await svc.app.inject({
+            method: 'POST',
+            url: '/v1/workloads',
+            headers: { 'content-type': 'application/json' },
+            payload: JSON.stringify(body),
+          });
+          const status = res.statusCode;
+          statuses.set(status, (statuses.get(status) ?? 0) + 1);
+          const reply = res.json<{ jobId?: string; error?: string; issues?: { path: string; message: string }[] }>();
+          if (status === 202) {
+            expect(reply.jobId).toBeTruthy();
+            return;
+          }
+          expect(status, JSON.stringify(reply)).toBe(400);
+          expect(reply.issues?.length, JSON.stringify(reply)).toBeGreaterThan(0);
+          for (const issue of reply.issues!) {
+            expect(issue.path).toMatch(/\S/);
+            expect(issue.message).toMatch(/\S/);
+          }
+        },
+      ),
       { numRuns: RUNS, seed: 20_261_213 },
     );
     // Both branches of the property ran: some mutations keep the manifest valid.

@@ -1,5 +1,5 @@
 import { execFile } from 'node:child_process';
-import { mkdtemp, readFile, readdir, writeFile } from 'node:fs/promises';
+import { mkdtemp, readdir, readFile, writeFile } from 'node:fs/promises';
 import os from 'node:os';
 import path from 'node:path';
 import { promisify } from 'node:util';
@@ -44,13 +44,34 @@ describe('the packed tarball installs into an empty folder and runs a workload t
     await exec('mkdir', [app]);
     await writeFile(path.join(app, 'package.json'), JSON.stringify({ name: 'app', private: true, type: 'module' }));
     // From the npm cache where it can; --ignore-scripts skips compiling better-sqlite3, which only the service loads.
-    install = await inApp(app, 'npm', ['install', '--prefer-offline', '--no-audit', '--no-fund', '--ignore-scripts', path.join(dir, info!.filename)]);
-    await writeFile(path.join(app, 'aurora.json'), JSON.stringify({ ...cheapAurora(), graph: { ...(cheapAurora().graph as object), steps: 75, referenceSteps: [150] } }));
+    install = await inApp(app, 'npm', [
+      'install',
+      '--prefer-offline',
+      '--no-audit',
+      '--no-fund',
+      '--ignore-scripts',
+      path.join(dir, info!.filename),
+    ]);
+    await writeFile(
+      path.join(app, 'aurora.json'),
+      JSON.stringify({ ...cheapAurora(), graph: { ...(cheapAurora().graph as object), steps: 75, referenceSteps: [150] } }),
+    );
     run = await inApp(app, bin(), ['run', 'aurora.json', '--out', 'evidence']);
   }, 420_000);
 
   it('ships the built output, the renderer page, the JSON Schemas and the licence, and no sources or tests', () => {
-    for (const f of ['bin/render-evidence.js', 'dist/server/cli/cli.js', 'dist/server/library.js', 'renderer-page/index.html', 'renderer-page/dist/harness.js', 'schemas/json/evidence-manifest.schema.json', 'schemas/json/run-results.schema.json', 'claims/threejs-procedural-vfx.json', 'LICENSE', 'package.json']) {
+    for (const f of [
+      'bin/render-evidence.js',
+      'dist/server/cli/cli.js',
+      'dist/server/library.js',
+      'renderer-page/index.html',
+      'renderer-page/dist/harness.js',
+      'schemas/json/evidence-manifest.schema.json',
+      'schemas/json/run-results.schema.json',
+      'claims/threejs-procedural-vfx.json',
+      'LICENSE',
+      'package.json',
+    ]) {
       expect(packed, f).toContain(f);
     }
     expect(packed.filter((f) => f.endsWith('.ts') || f.startsWith('tests/') || f.endsWith('.map'))).toEqual([]);
@@ -75,10 +96,15 @@ describe('the packed tarball installs into an empty folder and runs a workload t
     const lib = await inApp(app, process.execPath, ['--input-type=module', '-e', script]);
     expect(lib.code, lib.stderr).toBe(0);
     expect(JSON.parse(lib.stdout)).toMatchObject({ integrity: { ok: true, problems: [] }, results: true });
-    const schema = JSON.parse(await readFile(path.join(app, 'node_modules', 'render-evidence', 'schemas', 'json', 'evidence-manifest.schema.json'), 'utf8')) as Record<string, unknown>;
+    const schema = JSON.parse(
+      await readFile(path.join(app, 'node_modules', 'render-evidence', 'schemas', 'json', 'evidence-manifest.schema.json'), 'utf8'),
+    ) as Record<string, unknown>;
     const ajv = new Ajv2020({ strict: false, allErrors: true });
     addFormats(ajv);
     const validate = ajv.compile(schema);
-    expect(validate(JSON.parse(await readFile(path.join(app, 'evidence', bundle, 'evidence-manifest.json'), 'utf8'))), JSON.stringify(validate.errors)).toBe(true);
+    expect(
+      validate(JSON.parse(await readFile(path.join(app, 'evidence', bundle, 'evidence-manifest.json'), 'utf8'))),
+      JSON.stringify(validate.errors),
+    ).toBe(true);
   });
 });

@@ -11,7 +11,7 @@ import type { JobLease, JobQueue, QueueOptions } from '../../server/queue/job-qu
 import { SqliteQueue } from '../../server/queue/sqlite-queue.js';
 import { Store } from '../../server/store/store.js';
 import { cheapAurora } from '../helpers/cheap-workload.js';
-import { startRedis, type RedisServer } from '../helpers/redis-server.js';
+import { type RedisServer, startRedis } from '../helpers/redis-server.js';
 import { startService } from '../helpers/service.js';
 
 /**
@@ -19,14 +19,25 @@ import { startService } from '../helpers/service.js';
  * persisted before acknowledged, idempotency keys, caps, lanes, stalled-job recovery, bounded
  * retries with backoff, cancellation, the worker registry. No browser: leases are driven directly.
  */
-const SOFTWARE = ['adapter-' + 'b'.repeat(64), 'class-software', 'any'];
-const HARDWARE = ['adapter-' + 'c'.repeat(64), 'class-hardware', 'any'];
+const SOFTWARE = [`adapter-${'b'.repeat(64)}`, 'class-software', 'any'];
+const HARDWARE = [`adapter-${'c'.repeat(64)}`, 'class-hardware', 'any'];
 const OPTIONS: QueueOptions = { queueCap: 5, maxAttempts: 2, leaseMs: 600, retryBackoffMs: 400 };
 const log = pino({ level: 'silent' });
 const manifest = (over: Record<string, unknown> = {}) => WorkloadManifest.parse({ ...cheapAurora(), ...over });
 const summary = (jobId: string): BundleSummary => ({
-  id: `b-${jobId}`, workloadId: 'aurora-slab', skill: 'threejs-procedural-vfx', title: 't', createdAt: new Date().toISOString(), adapterClass: 'software', adapter: 'a',
-  claimVerdicts: {} as BundleSummary['claimVerdicts'], gates: { passed: 0, failed: 0, insufficient: 0 }, gatePoints: [], baseline: false, jobId, workerId: 'w',
+  id: `b-${jobId}`,
+  workloadId: 'aurora-slab',
+  skill: 'threejs-procedural-vfx',
+  title: 't',
+  createdAt: new Date().toISOString(),
+  adapterClass: 'software',
+  adapter: 'a',
+  claimVerdicts: {} as BundleSummary['claimVerdicts'],
+  gates: { passed: 0, failed: 0, insufficient: 0 },
+  gatePoints: [],
+  baseline: false,
+  jobId,
+  workerId: 'w',
 });
 const sleep = (ms: number) => new Promise((r) => setTimeout(r, ms));
 
@@ -200,7 +211,11 @@ describe.each(backends)('the %s queue backend', (_name, backend) => {
     const second = await claimWithin(q, 'w', SOFTWARE, 3000);
     expect(second?.job).toMatchObject({ id: job.id, attempts: 2 });
     expect(await second!.fail({ kind: 'browser-gone', reason: 'Chromium exited again' }, true)).toBe('failed');
-    expect(await q.job(job.id)).toMatchObject({ state: 'failed', errorKind: 'browser-gone', error: expect.stringContaining('Chromium exited again') as string });
+    expect(await q.job(job.id)).toMatchObject({
+      state: 'failed',
+      errorKind: 'browser-gone',
+      error: expect.stringContaining('Chromium exited again') as string,
+    });
   });
 
   it('fails a job at once when the failure is the manifest’s own', async () => {
@@ -208,7 +223,12 @@ describe.each(backends)('the %s queue backend', (_name, backend) => {
     const { job } = (await q.submit(manifest())) as { job: { id: string } };
     const lease = (await q.claim('w', SOFTWARE))!;
     expect(await lease.fail({ kind: 'invalid-manifest', reason: 'resolution: too large' }, false)).toBe('failed');
-    expect(await q.job(job.id)).toMatchObject({ state: 'failed', attempts: 1, errorKind: 'invalid-manifest', error: 'resolution: too large' });
+    expect(await q.job(job.id)).toMatchObject({
+      state: 'failed',
+      attempts: 1,
+      errorKind: 'invalid-manifest',
+      error: 'resolution: too large',
+    });
   });
 
   it('cancels a queued job (never claimed) and a running one (its lease and commit are refused)', async () => {
@@ -243,8 +263,23 @@ describe.each(backends)('the %s queue backend', (_name, backend) => {
     const q = backend.open(await backend.place());
     const now = new Date().toISOString();
     const info: WorkerInfo = {
-      id: 'w-1', host: 'h', pid: 1, state: 'idle', lanes: SOFTWARE, currentJob: null, jobsDone: 0, jobsFailed: 0, startedAt: now, heartbeatAt: now,
-      capabilities: { adapterClass: 'software', adapterIdentity: `sha256:${'b'.repeat(64)}`, adapter: 'SwiftShader', browser: 'test', maxTextureDimension2D: 8192 },
+      id: 'w-1',
+      host: 'h',
+      pid: 1,
+      state: 'idle',
+      lanes: SOFTWARE,
+      currentJob: null,
+      jobsDone: 0,
+      jobsFailed: 0,
+      startedAt: now,
+      heartbeatAt: now,
+      capabilities: {
+        adapterClass: 'software',
+        adapterIdentity: `sha256:${'b'.repeat(64)}`,
+        adapter: 'SwiftShader',
+        browser: 'test',
+        maxTextureDimension2D: 8192,
+      },
     };
     await q.heartbeatWorker(info, 300);
     expect((await q.workers()).map((w) => w.id)).toEqual(['w-1']);
@@ -261,15 +296,33 @@ describe('an API tier whose Redis goes away', () => {
     const own = await startRedis();
     const api = await startService({ queueUrl: own.url, queuePrefix: `re-test-${randomUUID().slice(0, 8)}`, worker: false });
     try {
-      expect((await fetch(`${api.base}/v1/workloads`, { method: 'POST', body: JSON.stringify(cheapAurora()), headers: { 'content-type': 'application/json' } })).status).toBe(202);
+      expect(
+        (
+          await fetch(`${api.base}/v1/workloads`, {
+            method: 'POST',
+            body: JSON.stringify(cheapAurora()),
+            headers: { 'content-type': 'application/json' },
+          })
+        ).status,
+      ).toBe(202);
       await own.stop();
-      const res = await fetch(`${api.base}/v1/workloads`, { method: 'POST', body: JSON.stringify(cheapAurora()), headers: { 'content-type': 'application/json' } });
+      const res = await fetch(`${api.base}/v1/workloads`, {
+        method: 'POST',
+        body: JSON.stringify(cheapAurora()),
+        headers: { 'content-type': 'application/json' },
+      });
       expect(res.status).toBe(503);
       expect(res.headers.get('retry-after')).toBe('5');
-      expect(((await res.json()) as { error: string }).error).toMatch(/^the queue's Redis is unreachable \(connection \w+\) while [a-z ]+; retry after 5 s$/);
+      expect(((await res.json()) as { error: string }).error).toMatch(
+        /^the queue's Redis is unreachable \(connection \w+\) while [a-z ]+; retry after 5 s$/,
+      );
       expect((await fetch(`${api.base}/v1/jobs`)).status).toBe(503);
       const health = (await (await fetch(`${api.base}/healthz`)).json()) as Record<string, unknown>;
-      expect(health).toMatchObject({ status: 'degraded', queue: { backend: 'redis', reachable: false, queued: null, running: null }, liveWorkers: null });
+      expect(health).toMatchObject({
+        status: 'degraded',
+        queue: { backend: 'redis', reachable: false, queued: null, running: null },
+        liveWorkers: null,
+      });
     } finally {
       await api.close();
     }

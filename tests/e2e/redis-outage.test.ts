@@ -6,7 +6,7 @@ import { afterAll, beforeAll, describe, expect, it } from 'vitest';
 import type { JobStatus } from '../../schemas/api.js';
 import { cheapAurora, LONG_SAMPLING, postJson } from '../helpers/cheap-workload.js';
 import { expectConsistent } from '../helpers/consistency.js';
-import { startRedis, type RedisServer } from '../helpers/redis-server.js';
+import { type RedisServer, startRedis } from '../helpers/redis-server.js';
 import { startService, type TestService } from '../helpers/service.js';
 import { spawnWorker, type WorkerProcess } from '../helpers/worker-process.js';
 
@@ -26,8 +26,23 @@ beforeAll(async () => {
   redis = await startRedis();
   shared = await mkdtemp(path.join(os.tmpdir(), 're-outage-bundles-'));
   const prefix = `re-outage-${randomUUID().slice(0, 8)}`;
-  api = await startService({ queueUrl: redis.url, queuePrefix: prefix, worker: false, bundlesDir: shared, leaseMs: LEASE_MS, rateLimitPerMinute: 0, maxEventLoopDelayMs: 0, maxAttempts: 5 });
-  worker = spawnWorker({ RENDER_EVIDENCE_QUEUE: redis.url, RENDER_EVIDENCE_QUEUE_PREFIX: prefix, RENDER_EVIDENCE_BUNDLES: shared, RENDER_EVIDENCE_LEASE_MS: String(LEASE_MS), RENDER_EVIDENCE_MAX_ATTEMPTS: '5' });
+  api = await startService({
+    queueUrl: redis.url,
+    queuePrefix: prefix,
+    worker: false,
+    bundlesDir: shared,
+    leaseMs: LEASE_MS,
+    rateLimitPerMinute: 0,
+    maxEventLoopDelayMs: 0,
+    maxAttempts: 5,
+  });
+  worker = spawnWorker({
+    RENDER_EVIDENCE_QUEUE: redis.url,
+    RENDER_EVIDENCE_QUEUE_PREFIX: prefix,
+    RENDER_EVIDENCE_BUNDLES: shared,
+    RENDER_EVIDENCE_LEASE_MS: String(LEASE_MS),
+    RENDER_EVIDENCE_MAX_ATTEMPTS: '5',
+  });
 });
 
 afterAll(async () => {

@@ -36,9 +36,12 @@ describe('verdicts do not depend on the resolution (real Chromium)', () => {
 
   for (const s of SECOND) {
     it(`${s.workload}: the same verdicts at ${s.width}x${s.height} as at its own resolution`, async () => {
-      const raw = JSON.parse(await readFile(`workloads/${s.workload}.json`, 'utf8')) as Record<string, unknown> & { resolution: Record<string, number> };
+      const raw = JSON.parse(await readFile(`workloads/${s.workload}.json`, 'utf8')) as Record<string, unknown> & {
+        resolution: Record<string, number>;
+      };
       const { sweep: _sweep, ...rest } = raw;
-      const at = (width: number, height: number) => WorkloadManifest.parse({ ...rest, resolution: { ...raw.resolution, width, height }, framePolicy: FEWEST_FRAMES });
+      const at = (width: number, height: number) =>
+        WorkloadManifest.parse({ ...rest, resolution: { ...raw.resolution, width, height }, framePolicy: FEWEST_FRAMES });
       const own = await verdicts(at(raw.resolution.width!, raw.resolution.height!));
       const second = await verdicts(at(s.width, s.height));
       expect(Object.keys(own).length).toBeGreaterThan(0);

@@ -5,7 +5,7 @@ import { beforeAll, describe, expect, it } from 'vitest';
 import type { RenderTargetRecord } from '../../schemas/bundle-files.js';
 import { readStoredReadback } from '../../server/bundle/render-target-files.js';
 import { cheapAurora } from '../helpers/cheap-workload.js';
-import { runCli, type CliResult } from '../helpers/cli.js';
+import { type CliResult, runCli } from '../helpers/cli.js';
 
 /**
  * Chromium and dawn.node are both Dawn, on the same SwiftShader library here (Chromium's ICD), so
@@ -58,7 +58,11 @@ describe('chromium and dawn runtimes agree (SwiftShader)', () => {
     // The cheapest aurora (readbacks, extremes) and the triplanar ledger at 48x48 (generated-WGSL inspection).
     await writeFile(path.join(workloads, 'aurora-slab.json'), JSON.stringify(cheapAurora()));
     const ledger = await readJson<Record<string, Record<string, unknown>>>('workloads/materials/triplanar-ledger.json');
-    const small = { ...ledger, resolution: { width: 48, height: 48, dpr: 1 }, framePolicy: { ...ledger.framePolicy, warmupFrames: 0, minSamples: 2, maxSamples: 4 } };
+    const small = {
+      ...ledger,
+      resolution: { width: 48, height: 48, dpr: 1 },
+      framePolicy: { ...ledger.framePolicy, warmupFrames: 0, minSamples: 2, maxSamples: 4 },
+    };
     await writeFile(path.join(workloads, 'triplanar-ledger.json'), JSON.stringify(small));
     runs = {
       chromium: await runCli(['run', workloads, '--out', path.join(tmp, 'chromium')]),
@@ -78,7 +82,10 @@ describe('chromium and dawn runtimes agree (SwiftShader)', () => {
   it('gives the same gate and claim verdicts', () => {
     for (const [id, d] of dawn) {
       const c = chromium.get(id)!;
-      expect(d.gates.map((g) => [g.id, g.verdict]), id).toEqual(c.gates.map((g) => [g.id, g.verdict]));
+      expect(
+        d.gates.map((g) => [g.id, g.verdict]),
+        id,
+      ).toEqual(c.gates.map((g) => [g.id, g.verdict]));
       expect(d.claimVerdicts, id).toEqual(c.claimVerdicts);
     }
   });
@@ -88,7 +95,10 @@ describe('chromium and dawn runtimes agree (SwiftShader)', () => {
     let values = 0;
     for (const [id, d] of dawn) {
       const c = chromium.get(id)!;
-      expect(d.targets.map((t) => [t.name, t.texelType]), id).toEqual(c.targets.map((t) => [t.name, t.texelType]));
+      expect(
+        d.targets.map((t) => [t.name, t.texelType]),
+        id,
+      ).toEqual(c.targets.map((t) => [t.name, t.texelType]));
       for (const t of d.targets) {
         expect(t.texelType).toBe('float16');
         const a = Buffer.from(await readStoredReadback(d.dir, t));
@@ -104,8 +114,12 @@ describe('chromium and dawn runtimes agree (SwiftShader)', () => {
   });
 
   it('records which runtime ran the page', async () => {
-    for (const [bundles, runtime] of [[dawn, 'dawn-node'], [chromium, 'chromium']] as const) {
-      for (const b of bundles.values()) expect((await readJson<{ runtime: string }>(path.join(b.dir, 'renderer-info.json'))).runtime).toBe(runtime);
+    for (const [bundles, runtime] of [
+      [dawn, 'dawn-node'],
+      [chromium, 'chromium'],
+    ] as const) {
+      for (const b of bundles.values())
+        expect((await readJson<{ runtime: string }>(path.join(b.dir, 'renderer-info.json'))).runtime).toBe(runtime);
     }
   });
 });

@@ -5,7 +5,7 @@ import path from 'node:path';
 import { afterAll, beforeAll, describe, expect, it } from 'vitest';
 import type { JobStatus, WorkerInfo } from '../../schemas/api.js';
 import { cheapAurora, LONG_SAMPLING, postJson } from '../helpers/cheap-workload.js';
-import { startRedis, type RedisServer } from '../helpers/redis-server.js';
+import { type RedisServer, startRedis } from '../helpers/redis-server.js';
 import { startService, type TestService } from '../helpers/service.js';
 import { isAlive, spawnWorker, type WorkerProcess } from '../helpers/worker-process.js';
 
@@ -24,7 +24,14 @@ const prefix = `re-scale-${randomUUID().slice(0, 8)}`;
 const workers: WorkerProcess[] = [];
 
 const startWorker = () =>
-  workers.push(spawnWorker({ RENDER_EVIDENCE_QUEUE: redis.url, RENDER_EVIDENCE_QUEUE_PREFIX: prefix, RENDER_EVIDENCE_BUNDLES: shared, RENDER_EVIDENCE_LEASE_MS: String(LEASE_MS) }));
+  workers.push(
+    spawnWorker({
+      RENDER_EVIDENCE_QUEUE: redis.url,
+      RENDER_EVIDENCE_QUEUE_PREFIX: prefix,
+      RENDER_EVIDENCE_BUNDLES: shared,
+      RENDER_EVIDENCE_LEASE_MS: String(LEASE_MS),
+    }),
+  );
 
 const get = async <T>(url: string): Promise<T> => (await (await fetch(`${api.base}${url}`)).json()) as T;
 
@@ -36,7 +43,15 @@ describe('an API tier and two GPU workers on Redis (real Chromium in each worker
   beforeAll(async () => {
     redis = await startRedis();
     shared = await mkdtemp(path.join(os.tmpdir(), 're-shared-bundles-'));
-    api = await startService({ queueUrl: redis.url, queuePrefix: prefix, worker: false, bundlesDir: shared, leaseMs: LEASE_MS, rateLimitPerMinute: 0, queueCap: 100 });
+    api = await startService({
+      queueUrl: redis.url,
+      queuePrefix: prefix,
+      worker: false,
+      bundlesDir: shared,
+      leaseMs: LEASE_MS,
+      rateLimitPerMinute: 0,
+      queueCap: 100,
+    });
     startWorker();
     startWorker();
   });
@@ -48,13 +63,19 @@ describe('an API tier and two GPU workers on Redis (real Chromium in each worker
   });
 
   it('spreads 20 jobs over both workers, recovers a killed worker’s job on the other, lands every bundle once, and holds a hardware-only job', async () => {
-    const live = await until('two registered workers', async () => {
-      const ws = await get<WorkerInfo[]>('/v1/workers');
-      return ws.length === 2 && ws;
-    }, 90_000);
+    const live = await until(
+      'two registered workers',
+      async () => {
+        const ws = await get<WorkerInfo[]>('/v1/workers');
+        return ws.length === 2 && ws;
+      },
+      90_000,
+    );
     expect(live.every((w) => w.capabilities.adapterClass === 'software' && w.lanes.includes('any'))).toBe(true);
 
-    const hardware = (await (await postJson(api.base, { ...cheapAurora(), requires: { adapterClass: 'hardware' } })).json()) as { jobId: string };
+    const hardware = (await (await postJson(api.base, { ...cheapAurora(), requires: { adapterClass: 'hardware' } })).json()) as {
+      jobId: string;
+    };
     // Every third job samples for about two seconds: there is always a long job to kill a worker in.
     const ids: string[] = [];
     for (let i = 0; i < JOBS; i++) {
@@ -64,12 +85,16 @@ describe('an API tier and two GPU workers on Redis (real Chromium in each worker
     }
 
     // Once each worker has committed a bundle, kill the one sampling a long job.
-    const victim = await until('a long job running after both workers produced a bundle', async () => {
-      const producers = new Set(api.store.index.bundles().map((b) => b.workerId));
-      if (!live.every((w) => producers.has(w.id))) return undefined;
-      const jobs = await get<JobStatus[]>('/v1/jobs');
-      return jobs.find((j) => j.state === 'running' && j.message?.startsWith('sampling') && ids.indexOf(j.id) % 3 === 2);
-    }, 180_000);
+    const victim = await until(
+      'a long job running after both workers produced a bundle',
+      async () => {
+        const producers = new Set(api.store.index.bundles().map((b) => b.workerId));
+        if (!live.every((w) => producers.has(w.id))) return undefined;
+        const jobs = await get<JobStatus[]>('/v1/jobs');
+        return jobs.find((j) => j.state === 'running' && j.message?.startsWith('sampling') && ids.indexOf(j.id) % 3 === 2);
+      },
+      180_000,
+    );
     const victimWorker = live.find((w) => w.id === victim.workerId)!;
     const survivor = live.find((w) => w.id !== victim.workerId)!;
     const victimProcess = workers.find((w) => w.child.pid === victimWorker.pid)!;
@@ -79,10 +104,14 @@ describe('an API tier and two GPU workers on Redis (real Chromium in each worker
     // Its Chromium exits with it (DevTools over a pipe): a dead worker leaves no browser running.
     await until('the killed worker’s Chromium to exit', async () => victimBrowser.every((pid) => !isAlive(pid)), 15_000);
 
-    const finished = await until('every job finished', async () => {
-      const all = await Promise.all(ids.map((id) => get<JobStatus>(`/v1/jobs/${id}`)));
-      return all.every((j) => j.state === 'succeeded' || j.state === 'failed') && all;
-    }, 240_000);
+    const finished = await until(
+      'every job finished',
+      async () => {
+        const all = await Promise.all(ids.map((id) => get<JobStatus>(`/v1/jobs/${id}`)));
+        return all.every((j) => j.state === 'succeeded' || j.state === 'failed') && all;
+      },
+      240_000,
+    );
     expect(finished.filter((j) => j.state !== 'succeeded').map((j) => `${j.id}: ${j.error}`)).toEqual([]);
 
     // The killed worker's job moved to the survivor, on a second start.
@@ -102,7 +131,9 @@ describe('an API tier and two GPU workers on Redis (real Chromium in each worker
     expect(bundles.find((b) => b.jobId === victim.id)!.workerId).toBe(survivor.id);
 
     // The bundle itself records where it ran.
-    const session = JSON.parse(await readFile(path.join(shared, moved.bundleId!, 'capture-session.json'), 'utf8')) as { producer: { workerId: string; lane: string } };
+    const session = JSON.parse(await readFile(path.join(shared, moved.bundleId!, 'capture-session.json'), 'utf8')) as {
+      producer: { workerId: string; lane: string };
+    };
     expect(session.producer).toMatchObject({ workerId: survivor.id, lane: 'any' });
 
     // The hardware-only job never ran on a software worker, and says why it waits.
@@ -124,7 +155,11 @@ describe('an API tier and a worker process on one data folder (the embedded SQLi
   it('runs jobs in the worker process, streams their changes to the API’s live view, and drains on SIGTERM by releasing its job', async () => {
     const dataDir = await mkdtemp(path.join(os.tmpdir(), 're-sqlite-workers-'));
     const svc = await startService({ dataDir, worker: false, leaseMs: LEASE_MS, rateLimitPerMinute: 0 });
-    const worker = spawnWorker({ RENDER_EVIDENCE_DATA: dataDir, RENDER_EVIDENCE_LEASE_MS: String(LEASE_MS), RENDER_EVIDENCE_SHUTDOWN_GRACE_MS: '0' });
+    const worker = spawnWorker({
+      RENDER_EVIDENCE_DATA: dataDir,
+      RENDER_EVIDENCE_LEASE_MS: String(LEASE_MS),
+      RENDER_EVIDENCE_SHUTDOWN_GRACE_MS: '0',
+    });
     const stream = new AbortController();
     try {
       const heard: JobStatus[] = [];
@@ -140,23 +175,44 @@ describe('an API tier and a worker process on one data folder (the embedded SQLi
           }
         }
       })().catch(() => undefined);
-      const [info] = await waitFor('the worker to register', async () => {
-        const ws = (await (await fetch(`${svc.base}/v1/workers`)).json()) as WorkerInfo[];
-        return ws.length === 1 && ws;
-      }, () => worker.log());
+      const [info] = await waitFor(
+        'the worker to register',
+        async () => {
+          const ws = (await (await fetch(`${svc.base}/v1/workers`)).json()) as WorkerInfo[];
+          return ws.length === 1 && ws;
+        },
+        () => worker.log(),
+      );
       const ids: string[] = [];
-      for (let i = 0; i < 3; i++) ids.push(((await (await postJson(svc.base, { ...cheapAurora(), seed: 2000 + i })).json()) as { jobId: string }).jobId);
-      for (const id of ids) await waitFor(`job ${id}`, async () => heard.some((j) => j.id === id && j.state === 'succeeded'), () => worker.log());
-      expect(svc.store.index.bundles().map((b) => [b.jobId, b.workerId]).sort()).toEqual(ids.map((id) => [id, info!.id]).sort());
+      for (let i = 0; i < 3; i++)
+        ids.push(((await (await postJson(svc.base, { ...cheapAurora(), seed: 2000 + i })).json()) as { jobId: string }).jobId);
+      for (const id of ids)
+        await waitFor(
+          `job ${id}`,
+          async () => heard.some((j) => j.id === id && j.state === 'succeeded'),
+          () => worker.log(),
+        );
+      expect(
+        svc.store.index
+          .bundles()
+          .map((b) => [b.jobId, b.workerId])
+          .sort(),
+      ).toEqual(ids.map((id) => [id, info!.id]).sort());
       expect(heard.some((j) => ids.includes(j.id) && j.state === 'running' && j.workerId === info!.id)).toBe(true);
 
       const long = ((await (await postJson(svc.base, cheapAurora(LONG_SAMPLING))).json()) as { jobId: string }).jobId;
-      await waitFor('the long job to sample', async () => svc.store.jobs.job(long)?.message?.startsWith('sampling'), () => worker.log());
+      await waitFor(
+        'the long job to sample',
+        async () => svc.store.jobs.job(long)?.message?.startsWith('sampling'),
+        () => worker.log(),
+      );
       await worker.stop();
       expect(worker.child.exitCode).toBe(0);
       expect(svc.store.jobs.job(long)).toMatchObject({ state: 'queued', attempts: 0, bundleId: null });
       expect(await (await fetch(`${svc.base}/v1/workers`)).json()).toEqual([]);
-      expect(((await (await fetch(`${svc.base}/v1/jobs/${long}`)).json()) as JobStatus).message).toBe('waiting for any worker: no worker is live');
+      expect(((await (await fetch(`${svc.base}/v1/jobs/${long}`)).json()) as JobStatus).message).toBe(
+        'waiting for any worker: no worker is live',
+      );
     } finally {
       stream.abort();
       worker.kill();

@@ -1,10 +1,10 @@
-import { createServer, type Server } from 'node:http';
 import { readFile, rm, symlink, writeFile } from 'node:fs/promises';
+import { createServer, type Server } from 'node:http';
 import path from 'node:path';
 import { afterAll, beforeAll, describe, expect, it } from 'vitest';
-import { runCli } from '../helpers/cli.js';
 import { cheapAurora, postJson } from '../helpers/cheap-workload.js';
-import { startService, waitForJob, type TestService } from '../helpers/service.js';
+import { runCli } from '../helpers/cli.js';
+import { startService, type TestService, waitForJob } from '../helpers/service.js';
 
 const WRITE = { authorization: 'Bearer write-secret' };
 const READ = { authorization: 'Bearer read-secret' };
@@ -51,7 +51,8 @@ describe('security of the service, its files and its browser (real Chromium)', (
     expect((await postJson(svc.base, body, READ)).status).toBe(401);
     expect((await postJson(svc.base, body, { authorization: 'Bearer wrong' })).status).toBe(401);
     const job = svc.store.jobs.recent()[0]!;
-    for (const headers of [{}, READ]) expect((await fetch(`${svc.base}/v1/jobs/${job.id}`, { method: 'DELETE', headers })).status).toBe(401);
+    for (const headers of [{}, READ])
+      expect((await fetch(`${svc.base}/v1/jobs/${job.id}`, { method: 'DELETE', headers })).status).toBe(401);
     expect(svc.store.jobs.recent()).toHaveLength(2);
     for (const p of ['/v1/bundles', `/v1/jobs/${job.id}`, `/v1/bundles/${bundleIds[0]}`, '/']) {
       const open = await get(p, {});
@@ -79,7 +80,9 @@ describe('security of the service, its files and its browser (real Chromium)', (
   });
 
   it('never fetches a URL found in a string field: the page tried no foreign request and the trap got none', async () => {
-    const session = JSON.parse(await (await get(`/v1/bundles/${bundleIds[0]}/files/capture-session.json`)).text()) as { events: { event: string }[] };
+    const session = JSON.parse(await (await get(`/v1/bundles/${bundleIds[0]}/files/capture-session.json`)).text()) as {
+      events: { event: string }[];
+    };
     expect(session.events.map((e) => e.event)).not.toContain('requests-blocked');
     expect(trap.hits).toEqual([]);
   });
@@ -91,7 +94,10 @@ describe('security of the service, its files and its browser (real Chromium)', (
       // Only CSP-refused subresources for non-loopback addresses: the renderer refuses them before any
       // lookup or connection. Interception (which also aborts before connecting) is shown on the loopback trap.
       const outcome = await page.evaluate(async () => {
-        const fetched = await fetch('http://example.com/').then(() => 'fetched', (e: unknown) => `refused: ${String(e)}`);
+        const fetched = await fetch('http://example.com/').then(
+          () => 'fetched',
+          (e: unknown) => `refused: ${String(e)}`,
+        );
         const image = await new Promise<string>((resolve) => {
           const img = document.createElement('img');
           img.onload = () => resolve('loaded');
@@ -161,7 +167,10 @@ describe('security of the service, its files and its browser (real Chromium)', (
     expect(((await (await get(`/v1/bundles/${id}`)).json()) as { corrupt: boolean }).corrupt).toBe(false);
     expect((await runCli(['verify', dir])).code).toBe(0);
     const file = path.join(dir, 'mechanism-metrics.json');
-    await writeFile(file, (await readFile(file, 'utf8')).replace(/"value": ?(\d)/, (_m, d: string) => `"value":${(Number(d) + 1) % 10}`));
+    await writeFile(
+      file,
+      (await readFile(file, 'utf8')).replace(/"value": ?(\d)/, (_m, d: string) => `"value":${(Number(d) + 1) % 10}`),
+    );
     const detail = (await (await get(`/v1/bundles/${id}`)).json()) as { corrupt: boolean; integrity: { ok: boolean; problems: string[] } };
     expect(detail).toMatchObject({ corrupt: true, integrity: { ok: false } });
     expect(detail.integrity.problems).toContainEqual(expect.stringMatching(/^mechanism-metrics\.json: sha256 differs from the envelope/));
@@ -180,7 +189,9 @@ describe('security of the service, its files and its browser (real Chromium)', (
     await writeFile(file, JSON.stringify(envelope, null, 2));
     const cli = await runCli(['verify', dir]);
     expect(cli.code).toBe(1);
-    expect(cli.stdout).toContain(`claimVerdicts.visualCorrectness: the envelope says ${envelope.claimVerdicts.visualCorrectness}, gates.json rolls up to ${was}`);
+    expect(cli.stdout).toContain(
+      `claimVerdicts.visualCorrectness: the envelope says ${envelope.claimVerdicts.visualCorrectness}, gates.json rolls up to ${was}`,
+    );
   });
 
   it('runs Chromium with its sandbox unless the service runs as root, and /healthz says which', async () => {

@@ -1,7 +1,7 @@
 import { readFile } from 'node:fs/promises';
 import { afterAll, beforeAll, describe, expect, it } from 'vitest';
-import { startService, waitForJob, type TestService } from '../helpers/service.js';
 import { unlabelledNumbers, validateWithExportedSchema } from '../helpers/bundle-checks.js';
+import { startService, type TestService, waitForJob } from '../helpers/service.js';
 
 const WORKLOADS = ['workloads/materials/gold-walnut-plate.json', 'workloads/ao/gtao-wall-receiver.json', 'workloads/vfx/aurora-slab.json'];
 const post = (base: string, body: string, headers: Record<string, string> = {}) =>
@@ -22,7 +22,10 @@ describe('HTTP service end to end (real Chromium)', () => {
       expect(res.headers.get('location')).toBe(accepted.location);
       const job = await waitForJob(svc.base, accepted.location);
       expect(job.state, String(job.error)).toBe('succeeded');
-      const detail = (await (await fetch(`${svc.base}/v1/bundles/${job.bundleId as string}`)).json()) as { integrity: { ok: boolean }; files: string[] };
+      const detail = (await (await fetch(`${svc.base}/v1/bundles/${job.bundleId as string}`)).json()) as {
+        integrity: { ok: boolean };
+        files: string[];
+      };
       expect(detail.integrity.ok).toBe(true);
       const envelope = await (await fetch(`${svc.base}/v1/bundles/${job.bundleId as string}/files/evidence-manifest.json`)).json();
       expect(await validateWithExportedSchema(envelope)).toEqual([]);
@@ -50,10 +53,18 @@ describe('HTTP service end to end (real Chromium)', () => {
   });
 
   it('serves OpenAPI generated from the zod schemas and a health report', async () => {
-    const spec = (await (await fetch(`${svc.base}/openapi.json`)).json()) as { paths: Record<string, Record<string, { requestBody?: { content: Record<string, { schema: { properties: Record<string, unknown> } }> } }>> };
+    const spec = (await (await fetch(`${svc.base}/openapi.json`)).json()) as {
+      paths: Record<
+        string,
+        Record<string, { requestBody?: { content: Record<string, { schema: { properties: Record<string, unknown> } }> } }>
+      >;
+    };
     const body = spec.paths['/v1/workloads']!.post!.requestBody!.content['application/json']!.schema;
     expect(Object.keys(body.properties)).toContain('framePolicy');
-    const health = (await (await fetch(`${svc.base}/healthz`)).json()) as { browser: { connected: boolean; sandboxed: boolean }; adapter: { adapterClass: string } };
+    const health = (await (await fetch(`${svc.base}/healthz`)).json()) as {
+      browser: { connected: boolean; sandboxed: boolean };
+      adapter: { adapterClass: string };
+    };
     expect(health.browser.connected).toBe(true);
     expect(health.adapter.adapterClass).toBe('software');
     expect(typeof health.browser.sandboxed).toBe('boolean');

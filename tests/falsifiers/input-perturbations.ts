@@ -4,22 +4,23 @@
  * objects), the real metric code runs on a perturbed input and the manifest's own gate must FAIL.
  * The unit input-falsifiers test runs every (gate, falsifier) pair the listing assigns.
  */
-import { historyKeys } from '../../mechanisms/gtao/probe-views.js';
+
+import { atlasLayout, fluidTextures, gridDims, textureBytes3d } from '../../mechanisms/fluid-fire/grid.js';
+import { historyMetrics } from '../../mechanisms/gtao/gtao-temporal.js';
 import { AoHistoryEvent } from '../../mechanisms/gtao/params.js';
+import { historyKeys } from '../../mechanisms/gtao/probe-views.js';
+import type { DecodedTarget } from '../../mechanisms/shared/decoded-target.js';
+import { MetricSet } from '../../mechanisms/shared/metric-set.js';
+import { primaryArmName } from '../../schemas/arm-plan.js';
 import { devicePixelSize, type GateSpec, type WorkloadManifest } from '../../schemas/manifest.js';
 import type { PageArm } from '../../schemas/page-protocol.js';
 import { compareInterval } from '../../server/gates/evaluate-gates.js';
 import { scanValues } from '../../server/image/readback.js';
+import type { Measurement, TimingAnalysis } from '../../server/measurement.js';
 import { mechanismOf, readbackMetrics } from '../../server/metrics/compute-metrics.js';
-import type { DecodedTarget } from '../../mechanisms/shared/decoded-target.js';
-import { historyMetrics } from '../../mechanisms/gtao/gtao-temporal.js';
-import { MetricSet } from '../../mechanisms/shared/metric-set.js';
 import { pipelineMetrics } from '../../server/metrics/pipeline-metrics.js';
 import { sweepMetrics } from '../../server/metrics/sweep-metrics.js';
 import { timingMetrics } from '../../server/metrics/timing-metrics.js';
-import { atlasLayout, fluidTextures, gridDims, textureBytes3d } from '../../mechanisms/fluid-fire/grid.js';
-import { primaryArmName } from '../../schemas/arm-plan.js';
-import type { Measurement, TimingAnalysis } from '../../server/measurement.js';
 
 export const INPUT_FALSIFIERS_TEST = 'tests/unit/input-falsifiers.test.ts';
 
@@ -33,7 +34,8 @@ export interface InputFalsifier {
 }
 
 /** Would the gate pass on this exact value? Picks which way an input must move to violate it. */
-const passesAt = (gate: GateSpec, value: number) => compareInterval(value, value, { comparison: gate.comparison, value: gate.threshold.value, tolerance: gate.tolerance }) === 'PASS';
+const passesAt = (gate: GateSpec, value: number) =>
+  compareInterval(value, value, { comparison: gate.comparison, value: gate.threshold.value, tolerance: gate.tolerance }) === 'PASS';
 /** A value beyond the gate's threshold on its failing side, by a margin of 1 + 10% of its size. */
 function violating(gate: GateSpec): number {
   const t = gate.threshold.value;
@@ -42,7 +44,15 @@ function violating(gate: GateSpec): number {
 }
 
 function target(name: string, arm: string, width: number, height: number, fill: (i: number) => number): DecodedTarget {
-  return { name: `${arm}.${name}`, role: 'final-hdr', arm, width, height, channels: 4, data: Float32Array.from({ length: width * height * 4 }, (_, i) => fill(i)) };
+  return {
+    name: `${arm}.${name}`,
+    role: 'final-hdr',
+    arm,
+    width,
+    height,
+    channels: 4,
+    data: Float32Array.from({ length: width * height * 4 }, (_, i) => fill(i)),
+  };
 }
 
 const READBACK_HEALTH = /^(readback|extremes\.[a-z0-9-]+)\.(non-finite-values|half-overflow)$/;
@@ -50,7 +60,8 @@ const READBACK_HEALTH = /^(readback|extremes\.[a-z0-9-]+)\.(non-finite-values|ha
 /** One readback whose values break (or, for a gate that expects an instability, keep) its health. */
 const readbackHealth: InputFalsifier = {
   id: 'readback-health',
-  change: 'one NaN (non-finite gates) or one float16 overflow (half-overflow gates) written into a readback; a clean readback for a gate that expects an instability',
+  change:
+    'one NaN (non-finite gates) or one float16 overflow (half-overflow gates) written into a readback; a clean readback for a gate that expects an instability',
   applies: (g) => READBACK_HEALTH.test(g.metric),
   metrics(g) {
     const [, prefix, kind] = READBACK_HEALTH.exec(g.metric)!;
@@ -63,8 +74,21 @@ const readbackHealth: InputFalsifier = {
 };
 
 const NODE_COUNT = /^graph\.([a-z0-9-]+)\.([a-z0-9-]+)-nodes$/;
-const pascal = (slug: string) => slug.split('-').map((w) => w[0]!.toUpperCase() + w.slice(1)).join('');
-const arm = (over: Partial<PageArm>): PageArm => ({ name: 'main', features: [], passes: [], nodeCounts: {}, facts: {}, compileMs: 0, views: [{ name: 'hdr', role: 'final-hdr', width: 4, height: 4, channels: 4, texelType: 'float16' }], ...over });
+const pascal = (slug: string) =>
+  slug
+    .split('-')
+    .map((w) => w[0]!.toUpperCase() + w.slice(1))
+    .join('');
+const arm = (over: Partial<PageArm>): PageArm => ({
+  name: 'main',
+  features: [],
+  passes: [],
+  nodeCounts: {},
+  facts: {},
+  compileMs: 0,
+  views: [{ name: 'hdr', role: 'final-hdr', width: 4, height: 4, channels: 4, texelType: 'float16' }],
+  ...over,
+});
 const builtMeasurement = (arms: PageArm[]) => ({ build: { arms, compileMs: 0 } }) as unknown as Measurement;
 
 /** A node count in the built graph moved across its gate (an AO node left in an AO-off graph, a second RTT). */
@@ -75,7 +99,10 @@ const nodeCount: InputFalsifier = {
   metrics(g) {
     const [, armName, slug] = NODE_COUNT.exec(g.metric)!;
     const out = new MetricSet();
-    pipelineMetrics(builtMeasurement([arm({ name: armName!, nodeCounts: { [`${pascal(slug!)}Node`]: Math.max(0, Math.round(violating(g))) } })]), out);
+    pipelineMetrics(
+      builtMeasurement([arm({ name: armName!, nodeCounts: { [`${pascal(slug!)}Node`]: Math.max(0, Math.round(violating(g))) } })]),
+      out,
+    );
     return out;
   },
 };
@@ -148,65 +175,154 @@ const BUILT_FACTS: Record<string, (m: WorkloadManifest, g: GateSpec) => Built> =
   'pool.dropped': (m, g) => ({ facts: poolFacts(m, { 'built.pool.dropped': passesAt(g, 0) ? 7 : 0 }) }),
   'ao.traa-live': () => ({ nodeCounts: {}, facts: { 'built.traa-resolved': 0 } }),
   'ao.temporal-rotation-without-traa': () => ({ nodeCounts: {}, facts: { 'built.gtao-temporal-filtering': 1 } }),
-  'ao.traa-rebuilt-at-cut': () => ({ nodeCounts: { TRAANode: 1 }, facts: { 'built.traa-resolved': 1, 'built.traa-history-node-id': 41, 'built.traa-after-cut-node-id': 41 } }),
+  'ao.traa-rebuilt-at-cut': () => ({
+    nodeCounts: { TRAANode: 1 },
+    facts: { 'built.traa-resolved': 1, 'built.traa-history-node-id': 41, 'built.traa-after-cut-node-id': 41 },
+  }),
   'graph.inline-denoise-nodes': () => ({ nodeCounts: { InlineDenoiseNode: 1, DenoiseNode: 1 } }),
   'derived.gtao-taps-per-pixel': (m) => ({ facts: { 'built.gtao-samples': (m.graph.kind === 'gtao' ? m.graph.samples : 16) + 7 } }),
-  'tier.violations': () => ({ facts: { 'built.gtao-samples': 3, 'built.gtao-resolution-scale': 0.125, 'built.gtao-normal-from-mrt': 0, 'built.gtao-temporal-filtering': 1 } }),
+  'tier.violations': () => ({
+    facts: {
+      'built.gtao-samples': 3,
+      'built.gtao-resolution-scale': 0.125,
+      'built.gtao-normal-from-mrt': 0,
+      'built.gtao-temporal-filtering': 1,
+    },
+  }),
   'ao.transparent-materials-outside-context': () => ({ facts: { 'built.transparent-materials': 0 } }),
   'fluid.texture-ledger-mismatches': (m) => ({ facts: fluidFacts(m) }),
-  'materials.wgsl.derivatives-in-control-flow': () => ({ facts: { 'built.wgsl.fragment-derivative-ops': 4, 'built.wgsl.fragment-derivatives-in-control-flow': 1 } }),
-  'materials.wgsl.derivative-ops': () => ({ facts: { 'built.wgsl.fragment-derivative-ops': 0, 'built.wgsl.fragment-derivatives-in-control-flow': 0 } }),
-  'materials.hdr-attachments-not-half-float': () => ({ passes: [scenePass([attachment('output', 'RGBAFormat', 'UnsignedByteType', 4, 4)])] }),
-  'materials.color-attachment-bytes-over-limit': () => ({ passes: [scenePass([attachment('output', 'RGBAFormat', 'HalfFloatType', 4, 4)])], facts: { 'built.limit.max-color-attachment-bytes-per-sample': 4 } }),
-  'materials.wgsl.fragment-sampled-textures-headroom': () => ({ facts: { 'built.wgsl.fragment-sampled-textures': 17, 'built.limit.max-sampled-textures-per-shader-stage': 16 } }),
-  'materials.wgsl.material-sampled-textures-over-allowance': () => ({ facts: { 'built.wgsl.fragment-sampled-textures': 17, 'built.wgsl.fragment-material-sampled-textures': 3, 'built.limit.max-sampled-textures-per-shader-stage': 16 } }),
-  'materials.wgsl.fragment-samplers-headroom': () => ({ facts: { 'built.wgsl.fragment-samplers': 17, 'built.limit.max-samplers-per-shader-stage': 16 } }),
-  'materials.wgsl.fragment-storage-textures-headroom': () => ({ facts: { 'built.wgsl.fragment-storage-textures': 5, 'built.limit.max-storage-textures-per-shader-stage': 4 } }),
+  'materials.wgsl.derivatives-in-control-flow': () => ({
+    facts: { 'built.wgsl.fragment-derivative-ops': 4, 'built.wgsl.fragment-derivatives-in-control-flow': 1 },
+  }),
+  'materials.wgsl.derivative-ops': () => ({
+    facts: { 'built.wgsl.fragment-derivative-ops': 0, 'built.wgsl.fragment-derivatives-in-control-flow': 0 },
+  }),
+  'materials.hdr-attachments-not-half-float': () => ({
+    passes: [scenePass([attachment('output', 'RGBAFormat', 'UnsignedByteType', 4, 4)])],
+  }),
+  'materials.color-attachment-bytes-over-limit': () => ({
+    passes: [scenePass([attachment('output', 'RGBAFormat', 'HalfFloatType', 4, 4)])],
+    facts: { 'built.limit.max-color-attachment-bytes-per-sample': 4 },
+  }),
+  'materials.wgsl.fragment-sampled-textures-headroom': () => ({
+    facts: { 'built.wgsl.fragment-sampled-textures': 17, 'built.limit.max-sampled-textures-per-shader-stage': 16 },
+  }),
+  'materials.wgsl.material-sampled-textures-over-allowance': () => ({
+    facts: {
+      'built.wgsl.fragment-sampled-textures': 17,
+      'built.wgsl.fragment-material-sampled-textures': 3,
+      'built.limit.max-sampled-textures-per-shader-stage': 16,
+    },
+  }),
+  'materials.wgsl.fragment-samplers-headroom': () => ({
+    facts: { 'built.wgsl.fragment-samplers': 17, 'built.limit.max-samplers-per-shader-stage': 16 },
+  }),
+  'materials.wgsl.fragment-storage-textures-headroom': () => ({
+    facts: { 'built.wgsl.fragment-storage-textures': 5, 'built.limit.max-storage-textures-per-shader-stage': 4 },
+  }),
   'materials.triplanar-geometry-has-uv': () => ({ facts: { 'built.geometry-has-uv': 1 } }),
   'materials.instancing.pipelines': () => ({ facts: { 'built.caster-pipelines': 2 } }),
   'materials.instancing.draw-calls': () => ({ facts: { 'built.caster-draw-calls': 3 } }),
   // A full-size AO target where the built scale asks for half: four times the seed formula's bytes.
-  'derived.gtao-target-bytes-ratio': (m) => ({ facts: { 'built.gtao-resolution-scale': 0.5 }, passes: [{ name: 'gtao', kind: 'post', attachments: [attachment('ao', 'RedFormat', 'UnsignedByteType', ...size(m))] }] }),
+  'derived.gtao-target-bytes-ratio': (m) => ({
+    facts: { 'built.gtao-resolution-scale': 0.5 },
+    passes: [{ name: 'gtao', kind: 'post', attachments: [attachment('ao', 'RedFormat', 'UnsignedByteType', ...size(m))] }],
+  }),
   // An 8-bit normal attachment: half the bytes of the half-float one the seed's formula counts.
   // WGSL counts read from the generated shaders of the primary arm and the reconstructed-normals extreme.
   'wgsl.denoise-taps-per-pixel': () => ({ others: [arm({ name: RECONSTRUCTED, facts: { 'built.wgsl.denoise-filtered-samples': 18 } })] }),
-  'wgsl.denoise-depth-loads-per-normal': () => ({ facts: { 'built.wgsl.denoise-depth-reads': 17 }, others: [arm({ name: RECONSTRUCTED, facts: { 'built.wgsl.denoise-filtered-samples': 17, 'built.wgsl.denoise-depth-reads': 17 + 17 * 8 } })] }),
-  'wgsl.gtao-depth-loads-per-normal': () => ({ facts: { 'built.wgsl.gtao-depth-read-sites': 1 }, others: [arm({ name: RECONSTRUCTED, facts: { 'built.wgsl.gtao-depth-read-sites': 11 } })] }),
+  'wgsl.denoise-depth-loads-per-normal': () => ({
+    facts: { 'built.wgsl.denoise-depth-reads': 17 },
+    others: [
+      arm({ name: RECONSTRUCTED, facts: { 'built.wgsl.denoise-filtered-samples': 17, 'built.wgsl.denoise-depth-reads': 17 + 17 * 8 } }),
+    ],
+  }),
+  'wgsl.gtao-depth-loads-per-normal': () => ({
+    facts: { 'built.wgsl.gtao-depth-read-sites': 1 },
+    others: [arm({ name: RECONSTRUCTED, facts: { 'built.wgsl.gtao-depth-read-sites': 11 } })],
+  }),
   // Receiver draws per frame (onBeforeRender calls counted on the built mesh), and output transforms in the built graph.
   'graph.scene-traversals': (_m, g) => ({ facts: { 'built.scene-traversals': Math.round(violating(g)) } }),
-  'graph.no-ao.scene-traversals': (_m, g) => ({ others: [arm({ name: 'no-ao', facts: { 'built.scene-traversals': Math.round(violating(g)) } })] }),
+  'graph.no-ao.scene-traversals': (_m, g) => ({
+    others: [arm({ name: 'no-ao', facts: { 'built.scene-traversals': Math.round(violating(g)) } })],
+  }),
   'graph.output-transforms': () => ({ facts: { 'built.output-transforms': 2 } }),
   'derived.gtao-default-resolution-scale': () => ({ facts: { 'built.gtao-default-resolution-scale': 0.5 } }),
   'wgsl.denoise-depth-reads-per-pixel': () => ({ facts: { 'built.wgsl.denoise-depth-reads': 34 } }),
   // The core wake drawn with the identity basis: not the frame built from the fall direction.
-  'reentry.wake-frame-error': () => ({ facts: Object.fromEntries(new Array(16).fill(0).map((_, i) => [`drawn.core.matrix-${i}`, i % 5 === 0 ? 1 : 0])) }),
+  'reentry.wake-frame-error': () => ({
+    facts: Object.fromEntries(new Array(16).fill(0).map((_, i) => [`drawn.core.matrix-${i}`, i % 5 === 0 ? 1 : 0])),
+  }),
   // A shell pass that writes depth and draws both faces.
-  'hologram.shell-pass-violations': () => ({ facts: { 'drawn.hologram-shell.passes': 1, 'drawn.hologram-shell.pass-0.pipeline-recorded': 1, 'drawn.hologram-shell.pass-0.blend-additive': 1, 'drawn.hologram-shell.pass-0.depth-write': 1, 'drawn.hologram-shell.pass-0.draws-front-faces': 1, 'drawn.hologram-shell.pass-0.draws-back-faces': 1 } }),
+  'hologram.shell-pass-violations': () => ({
+    facts: {
+      'drawn.hologram-shell.passes': 1,
+      'drawn.hologram-shell.pass-0.pipeline-recorded': 1,
+      'drawn.hologram-shell.pass-0.blend-additive': 1,
+      'drawn.hologram-shell.pass-0.depth-write': 1,
+      'drawn.hologram-shell.pass-0.draws-front-faces': 1,
+      'drawn.hologram-shell.pass-0.draws-back-faces': 1,
+    },
+  }),
   // A curtain drawn with normal blending and a depth test.
-  'aurora.pass-violations': () => ({ facts: { 'drawn.aurora.passes': 1, 'drawn.aurora.pass-0.pipeline-recorded': 1, 'drawn.aurora.pass-0.blend-additive': 0, 'drawn.aurora.pass-0.depth-write': 0, 'drawn.aurora.pass-0.depth-test': 1 } }),
-  'derived.normal-mrt-bytes-ratio': (m) => ({ passes: [{ name: 'ao-prepass', kind: 'scene', attachments: [attachment('normal', 'RGBAFormat', 'UnsignedByteType', ...size(m))] }] }),
+  'aurora.pass-violations': () => ({
+    facts: {
+      'drawn.aurora.passes': 1,
+      'drawn.aurora.pass-0.pipeline-recorded': 1,
+      'drawn.aurora.pass-0.blend-additive': 0,
+      'drawn.aurora.pass-0.depth-write': 0,
+      'drawn.aurora.pass-0.depth-test': 1,
+    },
+  }),
+  'derived.normal-mrt-bytes-ratio': (m) => ({
+    passes: [{ name: 'ao-prepass', kind: 'scene', attachments: [attachment('normal', 'RGBAFormat', 'UnsignedByteType', ...size(m))] }],
+  }),
   // Each history event: the output node that drew the first frame after it is the one that drew the history.
   ...Object.fromEntries(
-    AoHistoryEvent.options.filter((e) => e !== 'camera-cut').map((e) => {
-      const keys = historyKeys(e);
-      return [historyMetrics(e).reset, (): Built => ({ nodeCounts: { TRAANode: 1 }, facts: { 'built.traa-resolved': 1, [keys.historyNode]: 41, [keys.afterNode]: 41 } })];
-    }),
+    AoHistoryEvent.options
+      .filter((e) => e !== 'camera-cut')
+      .map((e) => {
+        const keys = historyKeys(e);
+        return [
+          historyMetrics(e).reset,
+          (): Built => ({ nodeCounts: { TRAANode: 1 }, facts: { 'built.traa-resolved': 1, [keys.historyNode]: 41, [keys.afterNode]: 41 } }),
+        ];
+      }),
   ),
 };
 
-const attachment = (name: string, format: string, type: string, width: number, height: number) => ({ name, format, type, width, height, neededBy: ['output'] });
+const attachment = (name: string, format: string, type: string, width: number, height: number) => ({
+  name,
+  format,
+  type,
+  width,
+  height,
+  neededBy: ['output'],
+});
 const scenePass = (attachments: ReturnType<typeof attachment>[]) => ({ name: 'scene', kind: 'scene', attachments });
 const size = (m: WorkloadManifest): [number, number] => [devicePixelSize(m).width, devicePixelSize(m).height];
 
 const capacityOf = (m: WorkloadManifest) => (m.graph.kind === 'spark-pool' ? m.graph.capacity : 0);
 function poolFacts(m: WorkloadManifest, over: Record<string, number>): Record<string, number> {
-  const base = { 'built.pool.mesh-max-count': capacityOf(m), 'built.pool.instance-slots': capacityOf(m), 'built.pool.dropped': 0, 'built.pool.geometries-after-first-burst': 1, 'built.pool.geometries-after-last-burst': 1, 'built.pool.textures-after-first-burst': 1, 'built.pool.textures-after-last-burst': 1 };
+  const base = {
+    'built.pool.mesh-max-count': capacityOf(m),
+    'built.pool.instance-slots': capacityOf(m),
+    'built.pool.dropped': 0,
+    'built.pool.geometries-after-first-burst': 1,
+    'built.pool.geometries-after-last-burst': 1,
+    'built.pool.textures-after-first-burst': 1,
+    'built.pool.textures-after-last-burst': 1,
+  };
   return { ...base, ...over };
 }
 /** The seed's texture ledger as built, with one texture's bytes one texel short. */
 function fluidFacts(m: WorkloadManifest): Record<string, number> {
   if (m.graph.kind !== 'fluid-fire') return {};
-  const ledger = fluidTextures(gridDims(m.graph.worldSize, m.graph.physicsVoxels), gridDims(m.graph.worldSize, m.graph.renderVoxels), m.graph.curlSize);
+  const ledger = fluidTextures(
+    gridDims(m.graph.worldSize, m.graph.physicsVoxels),
+    gridDims(m.graph.worldSize, m.graph.renderVoxels),
+    m.graph.curlSize,
+  );
   const facts: Record<string, number> = { 'built.fluid.textures': ledger.length };
   ledger.forEach((t, i) => (facts[`built.fluid.texture.${t.name}.bytes`] = textureBytes3d(t) - (i === 0 ? 8 : 0)));
   return facts;
@@ -219,7 +335,13 @@ const builtFacts: InputFalsifier = {
   metrics(g, m) {
     const out = new MetricSet();
     const { others = [], ...primary } = BUILT_FACTS[g.metric]!(m, g);
-    const inputs = { manifest: m, build: { arms: [arm({ name: primaryArmName(m), ...primary }), ...others], compileMs: 0 }, targets: new Map(), adapter: 'perturbed input', primary: primaryArmName(m) };
+    const inputs = {
+      manifest: m,
+      build: { arms: [arm({ name: primaryArmName(m), ...primary }), ...others], compileMs: 0 },
+      targets: new Map(),
+      adapter: 'perturbed input',
+      primary: primaryArmName(m),
+    };
     mechanismOf(m.graph.kind)(inputs, out);
     return out;
   },
@@ -229,7 +351,15 @@ const builtFacts: InputFalsifier = {
 function onViews(m: WorkloadManifest, views: DecodedTarget[]): MetricSet {
   const out = new MetricSet();
   const primary = primaryArmName(m);
-  const inputs = { manifest: m, build: { arms: [arm({ name: primary })], compileMs: 0 }, targets: new Map(views.map((v) => [`${primary}.${v.name.split('.').pop()}`, { ...v, name: `${primary}.${v.name.split('.').pop()}`, arm: primary }])), adapter: 'perturbed input', primary };
+  const inputs = {
+    manifest: m,
+    build: { arms: [arm({ name: primary })], compileMs: 0 },
+    targets: new Map(
+      views.map((v) => [`${primary}.${v.name.split('.').pop()}`, { ...v, name: `${primary}.${v.name.split('.').pop()}`, arm: primary }]),
+    ),
+    adapter: 'perturbed input',
+    primary,
+  };
   mechanismOf(m.graph.kind)(inputs, out);
   return out;
 }
@@ -239,7 +369,11 @@ const probeSize: InputFalsifier = {
   id: 'probe-readback-size',
   change: 'the probe read back 64 x 8 instead of the seed 32 x 16 (same texel count)',
   applies: (g) => g.metric === 'aurora.probe-size-error',
-  metrics: (_g, m) => onViews(m, ['probe', 'probe-later'].map((n) => target(n, 'main', 64, 8, () => 0.5))),
+  metrics: (_g, m) =>
+    onViews(
+      m,
+      ['probe', 'probe-later'].map((n) => target(n, 'main', 64, 8, () => 0.5)),
+    ),
 };
 
 /** Velocity A read back equal to velocity B: the projection removed no divergence. */
@@ -253,8 +387,21 @@ const projectionUndone: InputFalsifier = {
     const { tilesX, tilesY } = atlasLayout(dims);
     const [w, h] = [dims[0] * tilesX, dims[1] * tilesY];
     const velocity = (i: number) => (i % 4 === 3 ? 0 : Math.sin(i * 0.37) * (1 + (i % 4)));
-    return onViews(m, [target('sdf', 'main', w, h, (i) => (i % 4 === 3 ? 1 : 0)), target('velocity-b', 'main', w, h, velocity), target('velocity-a', 'main', w, h, velocity)]);
+    return onViews(m, [
+      target('sdf', 'main', w, h, (i) => (i % 4 === 3 ? 1 : 0)),
+      target('velocity-b', 'main', w, h, velocity),
+      target('velocity-a', 'main', w, h, velocity),
+    ]);
   },
 };
 
-export const INPUT_FALSIFIERS: InputFalsifier[] = [readbackHealth, nodeCount, unneededAttachment, timingDelta, sweepError, builtFacts, probeSize, projectionUndone];
+export const INPUT_FALSIFIERS: InputFalsifier[] = [
+  readbackHealth,
+  nodeCount,
+  unneededAttachment,
+  timingDelta,
+  sweepError,
+  builtFacts,
+  probeSize,
+  projectionUndone,
+];

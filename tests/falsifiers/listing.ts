@@ -6,7 +6,7 @@
  */
 import { readdirSync, readFileSync } from 'node:fs';
 import path from 'node:path';
-import { WorkloadManifest, type GateSpec } from '../../schemas/manifest.js';
+import { type GateSpec, WorkloadManifest } from '../../schemas/manifest.js';
 import { effectiveGates } from '../../server/gates/effective-gates.js';
 import { BROKEN, BROKEN_VARIANTS_TEST } from './broken-variants.js';
 import { INPUT_FALSIFIERS, INPUT_FALSIFIERS_TEST } from './input-perturbations.js';
@@ -26,10 +26,20 @@ export interface ListedGate {
 
 /** Shipped workloads by their path under workloads/ without `.json`. */
 export function shippedWorkloads(root = 'workloads'): { workload: string; manifest: WorkloadManifest }[] {
-  const walk = (dir: string): string[] => readdirSync(dir, { withFileTypes: true }).flatMap((d) => (d.isDirectory() ? walk(path.join(dir, d.name)) : d.name.endsWith('.json') ? [path.join(dir, d.name)] : []));
+  const walk = (dir: string): string[] =>
+    readdirSync(dir, { withFileTypes: true }).flatMap((d) =>
+      d.isDirectory() ? walk(path.join(dir, d.name)) : d.name.endsWith('.json') ? [path.join(dir, d.name)] : [],
+    );
   return walk(root)
     .sort()
-    .map((file) => ({ workload: path.relative(root, file).replace(/\.json$/, '').split(path.sep).join('/'), manifest: WorkloadManifest.parse(JSON.parse(readFileSync(file, 'utf8'))) }));
+    .map((file) => ({
+      workload: path
+        .relative(root, file)
+        .replace(/\.json$/, '')
+        .split(path.sep)
+        .join('/'),
+      manifest: WorkloadManifest.parse(JSON.parse(readFileSync(file, 'utf8'))),
+    }));
 }
 
 export function falsifiabilityListing(root = 'workloads'): ListedGate[] {
@@ -39,8 +49,14 @@ export function falsifiabilityListing(root = 'workloads'): ListedGate[] {
       gate,
       manifest,
       falsifiers: [
-        ...BROKEN.filter((b) => b.workload === workload && b.gates.includes(gate.id)).map((b) => ({ test: BROKEN_VARIANTS_TEST, name: b.mistake })),
-        ...READBACK_PERTURBATIONS.filter((p) => p.workload === workload && p.gates.includes(gate.id)).map((p) => ({ test: BROKEN_VARIANTS_TEST, name: `readback ${p.view}: ${p.change}` })),
+        ...BROKEN.filter((b) => b.workload === workload && b.gates.includes(gate.id)).map((b) => ({
+          test: BROKEN_VARIANTS_TEST,
+          name: b.mistake,
+        })),
+        ...READBACK_PERTURBATIONS.filter((p) => p.workload === workload && p.gates.includes(gate.id)).map((p) => ({
+          test: BROKEN_VARIANTS_TEST,
+          name: `readback ${p.view}: ${p.change}`,
+        })),
         ...INPUT_FALSIFIERS.filter((f) => f.applies(gate, manifest)).map((f) => ({ test: INPUT_FALSIFIERS_TEST, name: f.id })),
       ],
     })),
@@ -49,7 +65,13 @@ export function falsifiabilityListing(root = 'workloads'): ListedGate[] {
 
 /** One line per gate and a count of gates without a falsifying test. */
 export function formatListing(rows: ListedGate[]): string[] {
-  const lines = rows.map((r) => `${`${r.workload}/${r.gate.id}`.padEnd(72)} ${r.falsifiers.length ? r.falsifiers.map((f) => `${path.basename(f.test)}: ${f.name}`).join('; ') : '0 (no falsifying test)'}`);
+  const lines = rows.map(
+    (r) =>
+      `${`${r.workload}/${r.gate.id}`.padEnd(72)} ${r.falsifiers.length ? r.falsifiers.map((f) => `${path.basename(f.test)}: ${f.name}`).join('; ') : '0 (no falsifying test)'}`,
+  );
   const none = rows.filter((r) => r.falsifiers.length === 0).length;
-  return [...lines, `${rows.length} gates in ${new Set(rows.map((r) => r.workload)).size} shipped workloads; gates without a falsifying test: ${none}`];
+  return [
+    ...lines,
+    `${rows.length} gates in ${new Set(rows.map((r) => r.workload)).size} shipped workloads; gates without a falsifying test: ${none}`,
+  ];
 }

@@ -4,7 +4,7 @@
  * recomputes metrics and gates with the real code and asserts the named gates FAIL. Cheaper than a
  * broken graph (no second render) and still the gate's own measured input.
  */
-import { decodeTarget, type DecodedTarget } from '../../mechanisms/shared/decoded-target.js';
+import { type DecodedTarget, decodeTarget } from '../../mechanisms/shared/decoded-target.js';
 import type { Measurement } from '../../server/measurement.js';
 
 type Op = (t: DecodedTarget, m: Measurement, primary: string) => Float32Array;
@@ -21,45 +21,56 @@ export interface ReadbackPerturbation {
   swapWith?: string;
 }
 
-const map = (f: (v: number, c: number, pixel: number, t: DecodedTarget) => number, channels = [0, 1, 2]): Op => (t) =>
-  t.data.map((v, i) => (channels.includes(i % t.channels) ? f(v, i % t.channels, Math.floor(i / t.channels), t) : v));
+const map =
+  (f: (v: number, c: number, pixel: number, t: DecodedTarget) => number, channels = [0, 1, 2]): Op =>
+  (t) =>
+    t.data.map((v, i) => (channels.includes(i % t.channels) ? f(v, i % t.channels, Math.floor(i / t.channels), t) : v));
 const scale = (k: number, channels?: number[]) => map((v) => v * k, channels);
 const add = (d: number, channels?: number[]) => map((v) => v + d, channels);
 const fill = (x: number, channels?: number[]) => map(() => x, channels);
 const clampTo = (x: number) => map((v) => Math.min(v, x));
 /** +-amplitude in a one-pixel checkerboard: spurious edges and high-frequency variance. */
-const checker = (amplitude: number, channels?: number[]) => map((v, _c, p, t) => v + (((p % t.width) + Math.floor(p / t.width)) % 2 ? amplitude : -amplitude), channels);
+const checker = (amplitude: number, channels?: number[]) =>
+  map((v, _c, p, t) => v + (((p % t.width) + Math.floor(p / t.width)) % 2 ? amplitude : -amplitude), channels);
 /** Scale the columns in [from, to) (fractions of the width). */
-const columns = (from: number, to: number, k: number): Op => map((v, _c, p, t) => ((p % t.width) / t.width >= from && (p % t.width) / t.width < to ? v * k : v));
+const columns = (from: number, to: number, k: number): Op =>
+  map((v, _c, p, t) => ((p % t.width) / t.width >= from && (p % t.width) / t.width < to ? v * k : v));
 /** Move the image by (dx, dy) pixels, zeros shifted in. */
-const shift = (dx: number, dy: number): Op => (t) => {
-  const out = new Float32Array(t.data.length);
-  for (let y = 0; y < t.height; y++) {
-    for (let x = 0; x < t.width; x++) {
-      const sx = x - dx;
-      const sy = y - dy;
-      if (sx < 0 || sy < 0 || sx >= t.width || sy >= t.height) continue;
-      out.set(t.data.subarray((sy * t.width + sx) * t.channels, (sy * t.width + sx + 1) * t.channels), (y * t.width + x) * t.channels);
+const shift =
+  (dx: number, dy: number): Op =>
+  (t) => {
+    const out = new Float32Array(t.data.length);
+    for (let y = 0; y < t.height; y++) {
+      for (let x = 0; x < t.width; x++) {
+        const sx = x - dx;
+        const sy = y - dy;
+        if (sx < 0 || sy < 0 || sx >= t.width || sy >= t.height) continue;
+        out.set(t.data.subarray((sy * t.width + sx) * t.channels, (sy * t.width + sx + 1) * t.channels), (y * t.width + x) * t.channels);
+      }
     }
-  }
-  return out;
-};
+    return out;
+  };
 /** Stretch horizontally by k about the centre (nearest sample). */
-const stretchX = (k: number): Op => (t) => {
-  const out = new Float32Array(t.data.length);
-  for (let y = 0; y < t.height; y++) {
-    for (let x = 0; x < t.width; x++) {
-      const sx = Math.round((x - t.width / 2) / k + t.width / 2);
-      if (sx >= 0 && sx < t.width) out.set(t.data.subarray((y * t.width + sx) * t.channels, (y * t.width + sx + 1) * t.channels), (y * t.width + x) * t.channels);
+const stretchX =
+  (k: number): Op =>
+  (t) => {
+    const out = new Float32Array(t.data.length);
+    for (let y = 0; y < t.height; y++) {
+      for (let x = 0; x < t.width; x++) {
+        const sx = Math.round((x - t.width / 2) / k + t.width / 2);
+        if (sx >= 0 && sx < t.width)
+          out.set(t.data.subarray((y * t.width + sx) * t.channels, (y * t.width + sx + 1) * t.channels), (y * t.width + x) * t.channels);
+      }
     }
-  }
-  return out;
-};
+    return out;
+  };
 /** The RGB of another readback of the same run (same size), alpha kept. */
-const copyFrom = (view: string, channels = [0, 1, 2]): Op => (t, m, primary) => {
-  const other = decodeTarget(m.readbacks.find((r) => r.name === resolveView(view, primary))!);
-  return t.data.map((v, i) => (channels.includes(i % t.channels) ? other.data[i]! : v));
-};
+const copyFrom =
+  (view: string, channels = [0, 1, 2]): Op =>
+  (t, m, primary) => {
+    const other = decodeTarget(m.readbacks.find((r) => r.name === resolveView(view, primary))!);
+    return t.data.map((v, i) => (channels.includes(i % t.channels) ? other.data[i]! : v));
+  };
 
 /** `@.<view>` names a view of the primary arm (the comparison's candidate, else `main`). */
 export const resolveView = (view: string, primary: string): string => (view.startsWith('@.') ? `${primary}.${view.slice(2)}` : view);
@@ -95,99 +106,609 @@ const SLOTS_ROUGHNESS_AFTER = [2];
 export const READBACK_PERTURBATIONS: ReadbackPerturbation[] = [
   // AO
   { workload: 'ao/gtao-wall-receiver', view: '@.visibility', change: 'visibility halved', gates: ['sky-visibility'], op: scale(0.5, [0]) },
-  { workload: 'ao/gtao-wall-receiver', view: '@.visibility', change: 'visibility 1 everywhere (no contact shadow)', gates: ['contact-darkens'], op: fill(1, [0]) },
-  { workload: 'ao/gtao-wall-receiver', view: 'x-tiny-radius.visibility', change: "the tiny-radius extreme's visibility halved", gates: ['tiny-radius-contact-fades'], op: scale(0.5, [0]) },
-  { workload: 'ao/gtao-wall-receiver', view: 'x-portrait.visibility', change: "the portrait extreme's visibility 0 everywhere (occlusion far from every occluder)", gates: ['aspect-footprint'], op: fill(0, [0]) },
-  { workload: 'ao/gtao-open-plane', view: '@.visibility', change: 'visibility halved', gates: ['open-plane-visibility', 'sky-visibility'], op: scale(0.5, [0]) },
-  { workload: 'ao/gtao-emissive-only', view: '@.hdr', change: 'the AO arm image halved', gates: ['ao-leaves-emissive-light'], op: scale(0.5) },
-  { workload: 'ao/gtao-transparent', view: '@.hdr', change: 'the AO arm image halved', gates: ['transparent-unchanged-by-ao'], op: scale(0.5) },
-  { workload: 'ao/gtao-transparent', view: '@.hdr', change: "the AO arm image replaced by the no-AO arm's", gates: ['opaque-occluded-darkened'], op: copyFrom('no-ao.hdr') },
-  { workload: 'ao/gtao-transparent-policy', view: '@.hdr', change: "the AO arm image replaced by the no-AO arm's", gates: ['authored-policy-darkens-transparent'], op: copyFrom('no-ao.hdr') },
-  { workload: 'ao/gtao-screen-edge', view: '@.visibility-edge', change: 'the visibility with the box out of view scaled by 0.6 (contact kept at the edge)', gates: ['edge-contact-lost'], op: scale(0.6, [0]) },
-  { workload: 'ao/gtao-authored-screen-edge', view: '@.visibility-edge', change: 'the authored visibility with the box out of view raised by 0.1 (contact lost at the edge)', gates: ['authored-contact-kept-at-edge'], op: add(0.1, [0]) },
-  { workload: 'ao/gtao-screen-edge', view: '@.visibility-occluder-lifted', change: "the lifted-box visibility replaced by the in-contact one (no dynamic contact)", gates: ['screen-contact-follows-occluder'], op: copyFrom('@.visibility') },
-  { workload: 'ao/gtao-authored-aomap', view: '@.visibility-occluder-lifted', change: 'the authored visibility with the box lifted raised by 0.1 (the map followed the box)', gates: ['authored-contact-static'], op: add(0.1, [0]) },
-  { workload: 'ao/gtao-deferred-indirect', view: '@.hdr', change: "the AO arm image replaced by the no-AO arm's", gates: ['contact-darkens-indirect'], op: copyFrom('no-ao.hdr') },
-  { workload: 'ao/gtao-deferred-direct-only', view: '@.hdr', change: 'the AO arm image halved', gates: ['ao-leaves-direct-light'], op: scale(0.5) },
-  { workload: 'ao/gtao-tier-full', view: '@.visibility', change: 'a one-pixel checkerboard of +-0.2 on the reconstructed visibility', gates: ['denoised-variance-below-raw'], op: checker(0.2, [0]) },
-  { workload: 'ao/gtao-tier-full', view: '@.visibility-no-foreground', change: 'the no-foreground reference visibility raised by 0.5', gates: ['thin-silhouette-no-halo'], op: add(0.5, [0]) },
-  { workload: 'ao/gtao-tier-balanced', view: '@.visibility', change: 'a one-pixel checkerboard of +-0.2 on the reconstructed visibility', gates: ['denoised-variance-below-raw'], op: checker(0.2, [0]) },
-  { workload: 'ao/gtao-tier-balanced', view: '@.visibility-no-foreground', change: 'the no-foreground reference visibility raised by 0.5', gates: ['no-cross-edge-halo'], op: add(0.5, [0]) },
-  { workload: 'ao/gtao-tier-constrained', view: '@.visibility', change: 'visibility 1 everywhere (no contact shadow)', gates: ['contact-still-darkens'], op: fill(1, [0]) },
-  { workload: 'ao/gtao-physics-scale', view: '@.visibility', change: "the centimetre world's visibility halved", gates: ['same-ao-at-two-scales'], op: scale(0.5, [0]) },
-  { workload: 'ao/gtao-physics-scale', view: '@.geometry', change: "the centimetre world's world positions 1% larger (an sRender off by 1%)", gates: ['s-render-from-meters-per-unit'], op: scale(1.01, [2]) },
-  { workload: 'ao/gtao-physics-scale', view: 'x-rebased.visibility', change: "the rebased extreme's visibility halved", gates: ['same-ao-after-origin-rebase'], op: scale(0.5, [0]) },
-  { workload: 'ao/gtao-authored-direct-only', view: '@.hdr', change: 'the authored-AO arm image halved', gates: ['authored-ao-leaves-direct-light'], op: scale(0.5) },
-  { workload: 'ao/gtao-authored-aomap', view: '@.hdr', change: "the authored-AO arm image replaced by the no-AO arm's", gates: ['authored-occlusion-darkens-indirect'], op: copyFrom('no-ao.hdr') },
-  { workload: 'ao/gtao-ui-overlay', view: '@.hdr', change: 'the displayed frame halved, UI included', gates: ['ui-unchanged-by-ao'], op: scale(0.5) },
-  { workload: 'ao/gtao-ui-overlay', view: '@.lit-hdr', change: 'the lit HDR frame before display doubled', gates: ['ao-before-tone-mapping'], op: scale(2) },
-  { workload: 'ao/gtao-history', view: '@.visibility-after-direct-light', change: 'the visibility after the sun dimmed lowered by 0.1', gates: ['direct-light-leaves-visibility'], op: add(-0.1, [0]) },
-  { workload: 'ao/gtao-history', view: '@.visibility-after-emissive', change: 'the visibility after the box starts to glow lowered by 0.1', gates: ['emissive-leaves-visibility'], op: add(-0.1, [0]) },
-  { workload: 'ao/gtao-temporal', view: '@.hdr-after-cut', change: 'the first frame after the cut doubled (a trail of history)', gates: ['camera-cut-no-trail'], op: scale(2) },
+  {
+    workload: 'ao/gtao-wall-receiver',
+    view: '@.visibility',
+    change: 'visibility 1 everywhere (no contact shadow)',
+    gates: ['contact-darkens'],
+    op: fill(1, [0]),
+  },
+  {
+    workload: 'ao/gtao-wall-receiver',
+    view: 'x-tiny-radius.visibility',
+    change: "the tiny-radius extreme's visibility halved",
+    gates: ['tiny-radius-contact-fades'],
+    op: scale(0.5, [0]),
+  },
+  {
+    workload: 'ao/gtao-wall-receiver',
+    view: 'x-portrait.visibility',
+    change: "the portrait extreme's visibility 0 everywhere (occlusion far from every occluder)",
+    gates: ['aspect-footprint'],
+    op: fill(0, [0]),
+  },
+  {
+    workload: 'ao/gtao-open-plane',
+    view: '@.visibility',
+    change: 'visibility halved',
+    gates: ['open-plane-visibility', 'sky-visibility'],
+    op: scale(0.5, [0]),
+  },
+  {
+    workload: 'ao/gtao-emissive-only',
+    view: '@.hdr',
+    change: 'the AO arm image halved',
+    gates: ['ao-leaves-emissive-light'],
+    op: scale(0.5),
+  },
+  {
+    workload: 'ao/gtao-transparent',
+    view: '@.hdr',
+    change: 'the AO arm image halved',
+    gates: ['transparent-unchanged-by-ao'],
+    op: scale(0.5),
+  },
+  {
+    workload: 'ao/gtao-transparent',
+    view: '@.hdr',
+    change: "the AO arm image replaced by the no-AO arm's",
+    gates: ['opaque-occluded-darkened'],
+    op: copyFrom('no-ao.hdr'),
+  },
+  {
+    workload: 'ao/gtao-transparent-policy',
+    view: '@.hdr',
+    change: "the AO arm image replaced by the no-AO arm's",
+    gates: ['authored-policy-darkens-transparent'],
+    op: copyFrom('no-ao.hdr'),
+  },
+  {
+    workload: 'ao/gtao-screen-edge',
+    view: '@.visibility-edge',
+    change: 'the visibility with the box out of view scaled by 0.6 (contact kept at the edge)',
+    gates: ['edge-contact-lost'],
+    op: scale(0.6, [0]),
+  },
+  {
+    workload: 'ao/gtao-authored-screen-edge',
+    view: '@.visibility-edge',
+    change: 'the authored visibility with the box out of view raised by 0.1 (contact lost at the edge)',
+    gates: ['authored-contact-kept-at-edge'],
+    op: add(0.1, [0]),
+  },
+  {
+    workload: 'ao/gtao-screen-edge',
+    view: '@.visibility-occluder-lifted',
+    change: 'the lifted-box visibility replaced by the in-contact one (no dynamic contact)',
+    gates: ['screen-contact-follows-occluder'],
+    op: copyFrom('@.visibility'),
+  },
+  {
+    workload: 'ao/gtao-authored-aomap',
+    view: '@.visibility-occluder-lifted',
+    change: 'the authored visibility with the box lifted raised by 0.1 (the map followed the box)',
+    gates: ['authored-contact-static'],
+    op: add(0.1, [0]),
+  },
+  {
+    workload: 'ao/gtao-deferred-indirect',
+    view: '@.hdr',
+    change: "the AO arm image replaced by the no-AO arm's",
+    gates: ['contact-darkens-indirect'],
+    op: copyFrom('no-ao.hdr'),
+  },
+  {
+    workload: 'ao/gtao-deferred-direct-only',
+    view: '@.hdr',
+    change: 'the AO arm image halved',
+    gates: ['ao-leaves-direct-light'],
+    op: scale(0.5),
+  },
+  {
+    workload: 'ao/gtao-tier-full',
+    view: '@.visibility',
+    change: 'a one-pixel checkerboard of +-0.2 on the reconstructed visibility',
+    gates: ['denoised-variance-below-raw'],
+    op: checker(0.2, [0]),
+  },
+  {
+    workload: 'ao/gtao-tier-full',
+    view: '@.visibility-no-foreground',
+    change: 'the no-foreground reference visibility raised by 0.5',
+    gates: ['thin-silhouette-no-halo'],
+    op: add(0.5, [0]),
+  },
+  {
+    workload: 'ao/gtao-tier-balanced',
+    view: '@.visibility',
+    change: 'a one-pixel checkerboard of +-0.2 on the reconstructed visibility',
+    gates: ['denoised-variance-below-raw'],
+    op: checker(0.2, [0]),
+  },
+  {
+    workload: 'ao/gtao-tier-balanced',
+    view: '@.visibility-no-foreground',
+    change: 'the no-foreground reference visibility raised by 0.5',
+    gates: ['no-cross-edge-halo'],
+    op: add(0.5, [0]),
+  },
+  {
+    workload: 'ao/gtao-tier-constrained',
+    view: '@.visibility',
+    change: 'visibility 1 everywhere (no contact shadow)',
+    gates: ['contact-still-darkens'],
+    op: fill(1, [0]),
+  },
+  {
+    workload: 'ao/gtao-physics-scale',
+    view: '@.visibility',
+    change: "the centimetre world's visibility halved",
+    gates: ['same-ao-at-two-scales'],
+    op: scale(0.5, [0]),
+  },
+  {
+    workload: 'ao/gtao-physics-scale',
+    view: '@.geometry',
+    change: "the centimetre world's world positions 1% larger (an sRender off by 1%)",
+    gates: ['s-render-from-meters-per-unit'],
+    op: scale(1.01, [2]),
+  },
+  {
+    workload: 'ao/gtao-physics-scale',
+    view: 'x-rebased.visibility',
+    change: "the rebased extreme's visibility halved",
+    gates: ['same-ao-after-origin-rebase'],
+    op: scale(0.5, [0]),
+  },
+  {
+    workload: 'ao/gtao-authored-direct-only',
+    view: '@.hdr',
+    change: 'the authored-AO arm image halved',
+    gates: ['authored-ao-leaves-direct-light'],
+    op: scale(0.5),
+  },
+  {
+    workload: 'ao/gtao-authored-aomap',
+    view: '@.hdr',
+    change: "the authored-AO arm image replaced by the no-AO arm's",
+    gates: ['authored-occlusion-darkens-indirect'],
+    op: copyFrom('no-ao.hdr'),
+  },
+  {
+    workload: 'ao/gtao-ui-overlay',
+    view: '@.hdr',
+    change: 'the displayed frame halved, UI included',
+    gates: ['ui-unchanged-by-ao'],
+    op: scale(0.5),
+  },
+  {
+    workload: 'ao/gtao-ui-overlay',
+    view: '@.lit-hdr',
+    change: 'the lit HDR frame before display doubled',
+    gates: ['ao-before-tone-mapping'],
+    op: scale(2),
+  },
+  {
+    workload: 'ao/gtao-history',
+    view: '@.visibility-after-direct-light',
+    change: 'the visibility after the sun dimmed lowered by 0.1',
+    gates: ['direct-light-leaves-visibility'],
+    op: add(-0.1, [0]),
+  },
+  {
+    workload: 'ao/gtao-history',
+    view: '@.visibility-after-emissive',
+    change: 'the visibility after the box starts to glow lowered by 0.1',
+    gates: ['emissive-leaves-visibility'],
+    op: add(-0.1, [0]),
+  },
+  {
+    workload: 'ao/gtao-temporal',
+    view: '@.hdr-after-cut',
+    change: 'the first frame after the cut doubled (a trail of history)',
+    gates: ['camera-cut-no-trail'],
+    op: scale(2),
+  },
   // Materials
-  { workload: 'materials/gold-walnut-plate', view: '@.f0-dielectric', change: 'the dielectric probe doubled', gates: ['dielectric-f0-measured'], op: scale(2) },
-  { workload: 'materials/gold-walnut-plate', view: '@.slots', change: 'roughness after AA lowered by 0.5', gates: ['aa-never-lowers-roughness'], op: add(-0.5, SLOTS_ROUGHNESS_AFTER) },
-  { workload: 'materials/gold-walnut-plate', view: '@.slots', change: 'roughness after AA raised by 2', gates: ['aa-roughness-at-most-one'], op: add(2, SLOTS_ROUGHNESS_AFTER) },
-  { workload: 'materials/gold-walnut-plate', view: '@.normal', change: 'normals scaled by 1.5', gates: ['normals-unit-mean', 'normals-unit-max'], op: scale(1.5) },
-  { workload: 'materials/fresnel-furnace-probes', view: '@.f0-dielectric', change: 'the dielectric probe doubled', gates: ['dielectric-f0-measured'], op: scale(2) },
-  { workload: 'materials/fresnel-furnace-probes', view: '@.f0-water', change: 'the water probe doubled', gates: ['water-f0-measured'], op: scale(2) },
-  { workload: 'materials/fresnel-furnace-probes', view: '@.f0-clearcoat', change: 'the clearcoat probe doubled', gates: ['clearcoat-f0'], op: scale(2) },
-  { workload: 'materials/fresnel-furnace-probes', view: '@.f0-clearcoat', change: "the clearcoat probe replaced by the water probe's", gates: ['clearcoat-is-not-water'], op: copyFrom('@.f0-water') },
-  { workload: 'materials/fresnel-furnace-probes', view: '@.grazing-clearcoat', change: "the grazing clearcoat probe replaced by the grazing water probe's", gates: ['clearcoat-mismatch-at-grazing'], op: copyFrom('@.grazing-water') },
-  { workload: 'materials/fresnel-furnace-probes', view: '@.conductor-gold', change: 'the gold conductor probe halved', gates: ['conductor-returns-base-colour'], op: scale(0.5) },
-  { workload: 'materials/fresnel-furnace-probes', view: '@.furnace', change: 'the furnace doubled', gates: ['furnace-max-radiance'], op: scale(2) },
-  { workload: 'materials/triplanar-ledger', view: '@.triplanar-weights', change: 'the blend weights raised by 0.01', gates: ['triplanar-weights-sharpened'], op: add(0.01) },
-  { workload: 'materials/triplanar-ledger', view: '@.own-triplanar-k1', change: "the k = 1 projection replaced by the sharpened weights' readback", gates: ['triplanar-matches-r185-at-k1'], op: copyFrom('@.triplanar-weights') },
-  { workload: 'materials/lava-ebony-emission', view: '@.emission', change: 'emission clipped at 1', gates: ['emission-is-hdr'], op: clampTo(1) },
-  { workload: 'materials/lava-ebony-emission', view: '@.hdr', change: 'the HDR frame clipped at 1', gates: ['hdr-not-clipped'], op: clampTo(1) },
-  { workload: 'materials/lava-ebony-emission', view: '@.molten-mask', change: 'the molten mask 0 everywhere', gates: ['emission-only-where-molten'], op: fill(0) },
-  { workload: 'materials/lava-ebony-emission', view: '@.slots', change: 'metalness 0.5 everywhere', gates: ['metalness-endpoints'], op: fill(0.5, SLOTS_METALNESS) },
-  { workload: 'materials/stylized-palette-plate', view: '@.colour', change: 'base colour raised by 0.01, off the palette levels', gates: ['colours-on-palette'], op: add(0.01) },
-  { workload: 'materials/stylized-palette-plate', view: '@.slots', change: 'metalness 0.5 everywhere', gates: ['metalness-endpoints', 'identity-slots-untouched'], op: fill(0.5, SLOTS_METALNESS) },
-  { workload: 'materials/coast-terrain', view: '@.colour', change: 'a one-pixel checkerboard of +-0.3 on the colour channel', gates: ['colour-boundaries-agree'], op: checker(0.3) },
-  { workload: 'materials/coast-terrain', view: '@.roughness', change: 'a one-pixel checkerboard of +-0.3 on the roughness channel', gates: ['roughness-boundaries-agree'], op: checker(0.3) },
-  { workload: 'materials/coast-terrain', view: '@.colour', change: 'colour scaled by 1.2 (weights summing to 1.2)', gates: ['transition-weights-normalized'], op: scale(1.2) },
-  { workload: 'materials/coast-terrain', view: '@.semantic-id', change: 'every semantic id 0', gates: ['identities-present'], op: fill(0, [0]) },
+  {
+    workload: 'materials/gold-walnut-plate',
+    view: '@.f0-dielectric',
+    change: 'the dielectric probe doubled',
+    gates: ['dielectric-f0-measured'],
+    op: scale(2),
+  },
+  {
+    workload: 'materials/gold-walnut-plate',
+    view: '@.slots',
+    change: 'roughness after AA lowered by 0.5',
+    gates: ['aa-never-lowers-roughness'],
+    op: add(-0.5, SLOTS_ROUGHNESS_AFTER),
+  },
+  {
+    workload: 'materials/gold-walnut-plate',
+    view: '@.slots',
+    change: 'roughness after AA raised by 2',
+    gates: ['aa-roughness-at-most-one'],
+    op: add(2, SLOTS_ROUGHNESS_AFTER),
+  },
+  {
+    workload: 'materials/gold-walnut-plate',
+    view: '@.normal',
+    change: 'normals scaled by 1.5',
+    gates: ['normals-unit-mean', 'normals-unit-max'],
+    op: scale(1.5),
+  },
+  {
+    workload: 'materials/fresnel-furnace-probes',
+    view: '@.f0-dielectric',
+    change: 'the dielectric probe doubled',
+    gates: ['dielectric-f0-measured'],
+    op: scale(2),
+  },
+  {
+    workload: 'materials/fresnel-furnace-probes',
+    view: '@.f0-water',
+    change: 'the water probe doubled',
+    gates: ['water-f0-measured'],
+    op: scale(2),
+  },
+  {
+    workload: 'materials/fresnel-furnace-probes',
+    view: '@.f0-clearcoat',
+    change: 'the clearcoat probe doubled',
+    gates: ['clearcoat-f0'],
+    op: scale(2),
+  },
+  {
+    workload: 'materials/fresnel-furnace-probes',
+    view: '@.f0-clearcoat',
+    change: "the clearcoat probe replaced by the water probe's",
+    gates: ['clearcoat-is-not-water'],
+    op: copyFrom('@.f0-water'),
+  },
+  {
+    workload: 'materials/fresnel-furnace-probes',
+    view: '@.grazing-clearcoat',
+    change: "the grazing clearcoat probe replaced by the grazing water probe's",
+    gates: ['clearcoat-mismatch-at-grazing'],
+    op: copyFrom('@.grazing-water'),
+  },
+  {
+    workload: 'materials/fresnel-furnace-probes',
+    view: '@.conductor-gold',
+    change: 'the gold conductor probe halved',
+    gates: ['conductor-returns-base-colour'],
+    op: scale(0.5),
+  },
+  {
+    workload: 'materials/fresnel-furnace-probes',
+    view: '@.furnace',
+    change: 'the furnace doubled',
+    gates: ['furnace-max-radiance'],
+    op: scale(2),
+  },
+  {
+    workload: 'materials/triplanar-ledger',
+    view: '@.triplanar-weights',
+    change: 'the blend weights raised by 0.01',
+    gates: ['triplanar-weights-sharpened'],
+    op: add(0.01),
+  },
+  {
+    workload: 'materials/triplanar-ledger',
+    view: '@.own-triplanar-k1',
+    change: "the k = 1 projection replaced by the sharpened weights' readback",
+    gates: ['triplanar-matches-r185-at-k1'],
+    op: copyFrom('@.triplanar-weights'),
+  },
+  {
+    workload: 'materials/lava-ebony-emission',
+    view: '@.emission',
+    change: 'emission clipped at 1',
+    gates: ['emission-is-hdr'],
+    op: clampTo(1),
+  },
+  {
+    workload: 'materials/lava-ebony-emission',
+    view: '@.hdr',
+    change: 'the HDR frame clipped at 1',
+    gates: ['hdr-not-clipped'],
+    op: clampTo(1),
+  },
+  {
+    workload: 'materials/lava-ebony-emission',
+    view: '@.molten-mask',
+    change: 'the molten mask 0 everywhere',
+    gates: ['emission-only-where-molten'],
+    op: fill(0),
+  },
+  {
+    workload: 'materials/lava-ebony-emission',
+    view: '@.slots',
+    change: 'metalness 0.5 everywhere',
+    gates: ['metalness-endpoints'],
+    op: fill(0.5, SLOTS_METALNESS),
+  },
+  {
+    workload: 'materials/stylized-palette-plate',
+    view: '@.colour',
+    change: 'base colour raised by 0.01, off the palette levels',
+    gates: ['colours-on-palette'],
+    op: add(0.01),
+  },
+  {
+    workload: 'materials/stylized-palette-plate',
+    view: '@.slots',
+    change: 'metalness 0.5 everywhere',
+    gates: ['metalness-endpoints', 'identity-slots-untouched'],
+    op: fill(0.5, SLOTS_METALNESS),
+  },
+  {
+    workload: 'materials/coast-terrain',
+    view: '@.colour',
+    change: 'a one-pixel checkerboard of +-0.3 on the colour channel',
+    gates: ['colour-boundaries-agree'],
+    op: checker(0.3),
+  },
+  {
+    workload: 'materials/coast-terrain',
+    view: '@.roughness',
+    change: 'a one-pixel checkerboard of +-0.3 on the roughness channel',
+    gates: ['roughness-boundaries-agree'],
+    op: checker(0.3),
+  },
+  {
+    workload: 'materials/coast-terrain',
+    view: '@.colour',
+    change: 'colour scaled by 1.2 (weights summing to 1.2)',
+    gates: ['transition-weights-normalized'],
+    op: scale(1.2),
+  },
+  {
+    workload: 'materials/coast-terrain',
+    view: '@.semantic-id',
+    change: 'every semantic id 0',
+    gates: ['identities-present'],
+    op: fill(0, [0]),
+  },
   // VFX
-  { workload: 'vfx/aurora-slab', view: '@.hdr', change: 'the screen-step image scaled by 1.5', gates: ['p95-radiance-step-independent'], op: scale(1.5) },
-  { workload: 'vfx/aurora-probe', view: '@.probe', change: 'column 0 of the probe x10 (a seam at the azimuth wrap)', gates: ['probe-wraps-without-seam'], op: columns(0, 1 / 32, 10) },
+  {
+    workload: 'vfx/aurora-slab',
+    view: '@.hdr',
+    change: 'the screen-step image scaled by 1.5',
+    gates: ['p95-radiance-step-independent'],
+    op: scale(1.5),
+  },
+  {
+    workload: 'vfx/aurora-probe',
+    view: '@.probe',
+    change: 'column 0 of the probe x10 (a seam at the azimuth wrap)',
+    gates: ['probe-wraps-without-seam'],
+    op: columns(0, 1 / 32, 10),
+  },
   { workload: 'vfx/lens-flare', view: '@.plate', change: 'the HDR plate x0.1', gates: ['emitter-is-hdr'], op: scale(0.1) },
-  { workload: 'vfx/lens-flare', view: '@.hot-mask', change: 'the extraction mask 1 everywhere', gates: ['extraction-rejects-below-4'], op: fill(1) },
+  {
+    workload: 'vfx/lens-flare',
+    view: '@.hot-mask',
+    change: 'the extraction mask 1 everywhere',
+    gates: ['extraction-rejects-below-4'],
+    op: fill(1),
+  },
   { workload: 'vfx/lens-flare', view: '@.hot-mask', change: 'the extraction mask x1.1', gates: ['hot-response-curve'], op: scale(1.1) },
-  { workload: 'vfx/lens-flare', view: '@.graded-plate', change: 'the graded plate x1.05 (a gain of 0.83 instead of 0.79)', gates: ['plate-grading'], op: scale(1.05) },
-  { workload: 'vfx/lens-flare', view: '@.ghost-03', change: 'one isolated ghost moved 4 px down', gates: ['ghosts-on-optical-axis', 'ghost-centres-at-derived-positions'], op: shift(0, 4) },
-  { workload: 'vfx/lens-flare', view: '@.shape-fov-b', change: 'the pupil at the second FOV stretched x2 horizontally', gates: ['pupil-shape-fov-invariant', 'pupil-size-fov-invariant'], op: stretchX(2) },
-  { workload: 'vfx/lens-flare-bloom', view: '@.hdr', change: "the final image replaced by the no-bloom baseline's", gates: ['bloom-responds-to-hdr'], op: copyFrom('@.no-bloom') },
-  { workload: 'vfx/hologram', view: '@.near-density', change: 'near scanline density halved', gates: ['near-scanlines-band-mean'], op: scale(0.5, [0]) },
+  {
+    workload: 'vfx/lens-flare',
+    view: '@.graded-plate',
+    change: 'the graded plate x1.05 (a gain of 0.83 instead of 0.79)',
+    gates: ['plate-grading'],
+    op: scale(1.05),
+  },
+  {
+    workload: 'vfx/lens-flare',
+    view: '@.ghost-03',
+    change: 'one isolated ghost moved 4 px down',
+    gates: ['ghosts-on-optical-axis', 'ghost-centres-at-derived-positions'],
+    op: shift(0, 4),
+  },
+  {
+    workload: 'vfx/lens-flare',
+    view: '@.shape-fov-b',
+    change: 'the pupil at the second FOV stretched x2 horizontally',
+    gates: ['pupil-shape-fov-invariant', 'pupil-size-fov-invariant'],
+    op: stretchX(2),
+  },
+  {
+    workload: 'vfx/lens-flare-bloom',
+    view: '@.hdr',
+    change: "the final image replaced by the no-bloom baseline's",
+    gates: ['bloom-responds-to-hdr'],
+    op: copyFrom('@.no-bloom'),
+  },
+  {
+    workload: 'vfx/hologram',
+    view: '@.near-density',
+    change: 'near scanline density halved',
+    gates: ['near-scanlines-band-mean'],
+    op: scale(0.5, [0]),
+  },
   { workload: 'vfx/hologram', view: '@.hdr', change: 'the mid-handover frame tripled', gates: ['complementary-discards'], op: scale(3) },
-  { workload: 'vfx/hologram', view: '@.height-current', change: "the current shape's surviving heights raised by 0.3 (a line ahead of the seed's timing)", gates: ['sweep-at-seed-progress'], op: add(0.3, [0]) },
+  {
+    workload: 'vfx/hologram',
+    view: '@.height-current',
+    change: "the current shape's surviving heights raised by 0.3 (a line ahead of the seed's timing)",
+    gates: ['sweep-at-seed-progress'],
+    op: add(0.3, [0]),
+  },
   { workload: 'vfx/hologram', view: '@.rim-terms', change: 'the squashed rim alpha halved', gates: ['alpha-formula'], op: scale(0.5, [3]) },
-  { workload: 'vfx/hologram', view: '@.near-terms', change: 'the near shell alpha halved (the rim gain term halved in dark bands)', gates: ['alpha-formula', 'rim-survives-dark-bands'], op: scale(0.5, [3]) },
-  { workload: 'vfx/spark-pool', view: '@.hierarchy', change: 'the spark column x0.001', gates: ['spark-above-projectile'], op: columns(0, 0.25, 0.001) },
-  { workload: 'vfx/spark-pool', view: '@.hierarchy', change: 'the projectile column x0.001', gates: ['projectile-above-laser'], op: columns(0.25, 0.5, 0.001) },
-  { workload: 'vfx/spark-pool', view: '@.hierarchy', change: 'the laser column x0.001', gates: ['laser-above-surface'], op: columns(0.5, 0.75, 0.001) },
-  { workload: 'vfx/spark-pool-overflow', view: '@.audit', change: 'every audited entity id off by one', gates: ['dense-swap-invariant'], op: add(1, [0]) },
-  { workload: 'vfx/spark-pool-overflow', view: '@.hdr-rerun', change: 'the same-seed rerun brightened by 0.01', gates: ['seeded-rerun-identical'], op: add(0.01) },
-  { workload: 'vfx/debris-pool', view: '@.audit', change: 'every audited entity id off by one', gates: ['dense-swap-invariant'], op: add(1, [0]) },
-  { workload: 'vfx/debris-pool', view: '@.hdr-rerun', change: 'the same-seed rerun brightened by 0.01', gates: ['seeded-rerun-identical'], op: add(0.01) },
-  { workload: 'vfx/fluid-fire', view: '@.velocity-a', change: 'velocity A replaced by velocity B (projection undone)', gates: ['projection-reduces-divergence'], op: copyFrom('@.velocity-b') },
-  { workload: 'vfx/fluid-fire', view: '@.velocity-a', change: 'velocity A raised by 1 m/s in x everywhere, solids included', gates: ['zero-velocity-in-solids'], op: add(1, [0]) },
-  { workload: 'vfx/fluid-fire', view: '@.dye', change: 'dye density 1 everywhere', gates: ['no-dye-in-collider', 'dye-stays-in-volume'], op: fill(1, [0]) },
-  { workload: 'vfx/fluid-fire', view: '@.emission-occluded', change: 'emission raised by 1 where the occluder covers', gates: ['raymarch-ends-at-scene-depth'], op: add(1) },
-  { workload: 'vfx/fluid-fire', view: '@.emission-unoccluded', change: 'the fire behind the occluder removed', gates: ['fire-behind-occluder'], op: scale(0) },
-  { workload: 'vfx/fluid-fire-ellipsoid', view: '@.velocity-a', change: 'velocity A replaced by velocity B (projection undone)', gates: ['projection-reduces-divergence'], op: copyFrom('@.velocity-b') },
-  { workload: 'vfx/fluid-fire-ellipsoid', view: '@.velocity-a', change: 'velocity A raised by 1 m/s in x everywhere, solids included', gates: ['zero-velocity-in-solids'], op: add(1, [0]) },
-  { workload: 'vfx/fluid-fire-ellipsoid', view: '@.pressure-a', change: 'pressure A and B exchanged (the projection reads the older field)', gates: ['no-stale-pressure'], swapWith: '@.pressure-b' },
-  { workload: 'vfx/fluid-fire-ellipsoid', view: '@.dye', change: 'dye density 1 everywhere', gates: ['no-dye-in-collider', 'dye-stays-in-volume'], op: fill(1, [0]) },
-  { workload: 'vfx/fluid-fire-edges', view: '@.velocity-a', change: 'velocity A raised by 1 m/s in x everywhere, solids included', gates: ['zero-velocity-in-solids'], op: add(1, [0]) },
+  {
+    workload: 'vfx/hologram',
+    view: '@.near-terms',
+    change: 'the near shell alpha halved (the rim gain term halved in dark bands)',
+    gates: ['alpha-formula', 'rim-survives-dark-bands'],
+    op: scale(0.5, [3]),
+  },
+  {
+    workload: 'vfx/spark-pool',
+    view: '@.hierarchy',
+    change: 'the spark column x0.001',
+    gates: ['spark-above-projectile'],
+    op: columns(0, 0.25, 0.001),
+  },
+  {
+    workload: 'vfx/spark-pool',
+    view: '@.hierarchy',
+    change: 'the projectile column x0.001',
+    gates: ['projectile-above-laser'],
+    op: columns(0.25, 0.5, 0.001),
+  },
+  {
+    workload: 'vfx/spark-pool',
+    view: '@.hierarchy',
+    change: 'the laser column x0.001',
+    gates: ['laser-above-surface'],
+    op: columns(0.5, 0.75, 0.001),
+  },
+  {
+    workload: 'vfx/spark-pool-overflow',
+    view: '@.audit',
+    change: 'every audited entity id off by one',
+    gates: ['dense-swap-invariant'],
+    op: add(1, [0]),
+  },
+  {
+    workload: 'vfx/spark-pool-overflow',
+    view: '@.hdr-rerun',
+    change: 'the same-seed rerun brightened by 0.01',
+    gates: ['seeded-rerun-identical'],
+    op: add(0.01),
+  },
+  {
+    workload: 'vfx/debris-pool',
+    view: '@.audit',
+    change: 'every audited entity id off by one',
+    gates: ['dense-swap-invariant'],
+    op: add(1, [0]),
+  },
+  {
+    workload: 'vfx/debris-pool',
+    view: '@.hdr-rerun',
+    change: 'the same-seed rerun brightened by 0.01',
+    gates: ['seeded-rerun-identical'],
+    op: add(0.01),
+  },
+  {
+    workload: 'vfx/fluid-fire',
+    view: '@.velocity-a',
+    change: 'velocity A replaced by velocity B (projection undone)',
+    gates: ['projection-reduces-divergence'],
+    op: copyFrom('@.velocity-b'),
+  },
+  {
+    workload: 'vfx/fluid-fire',
+    view: '@.velocity-a',
+    change: 'velocity A raised by 1 m/s in x everywhere, solids included',
+    gates: ['zero-velocity-in-solids'],
+    op: add(1, [0]),
+  },
+  {
+    workload: 'vfx/fluid-fire',
+    view: '@.dye',
+    change: 'dye density 1 everywhere',
+    gates: ['no-dye-in-collider', 'dye-stays-in-volume'],
+    op: fill(1, [0]),
+  },
+  {
+    workload: 'vfx/fluid-fire',
+    view: '@.emission-occluded',
+    change: 'emission raised by 1 where the occluder covers',
+    gates: ['raymarch-ends-at-scene-depth'],
+    op: add(1),
+  },
+  {
+    workload: 'vfx/fluid-fire',
+    view: '@.emission-unoccluded',
+    change: 'the fire behind the occluder removed',
+    gates: ['fire-behind-occluder'],
+    op: scale(0),
+  },
+  {
+    workload: 'vfx/fluid-fire-ellipsoid',
+    view: '@.velocity-a',
+    change: 'velocity A replaced by velocity B (projection undone)',
+    gates: ['projection-reduces-divergence'],
+    op: copyFrom('@.velocity-b'),
+  },
+  {
+    workload: 'vfx/fluid-fire-ellipsoid',
+    view: '@.velocity-a',
+    change: 'velocity A raised by 1 m/s in x everywhere, solids included',
+    gates: ['zero-velocity-in-solids'],
+    op: add(1, [0]),
+  },
+  {
+    workload: 'vfx/fluid-fire-ellipsoid',
+    view: '@.pressure-a',
+    change: 'pressure A and B exchanged (the projection reads the older field)',
+    gates: ['no-stale-pressure'],
+    swapWith: '@.pressure-b',
+  },
+  {
+    workload: 'vfx/fluid-fire-ellipsoid',
+    view: '@.dye',
+    change: 'dye density 1 everywhere',
+    gates: ['no-dye-in-collider', 'dye-stays-in-volume'],
+    op: fill(1, [0]),
+  },
+  {
+    workload: 'vfx/fluid-fire-edges',
+    view: '@.velocity-a',
+    change: 'velocity A raised by 1 m/s in x everywhere, solids included',
+    gates: ['zero-velocity-in-solids'],
+    op: add(1, [0]),
+  },
   { workload: 'vfx/fluid-fire-edges', view: '@.dye', change: 'dye density 1 everywhere', gates: ['nothing-injected'], op: fill(1, [0]) },
-  { workload: 'vfx/fluid-cpu-reference', view: '@.divergence', change: 'the GPU divergence doubled', gates: ['divergence-matches-cpu'], op: scale(2, [0]) },
-  { workload: 'vfx/fluid-cpu-reference', view: '@.pressure-a', change: 'the GPU pressure A doubled', gates: ['pressure-matches-cpu'], op: scale(2, [0]) },
-  { workload: 'vfx/fluid-cpu-reference', view: '@.velocity-a', change: 'the GPU velocity A doubled', gates: ['velocity-matches-cpu'], op: scale(2) },
-  { workload: 'vfx/fluid-cpu-reference', view: '@.velocity-a', change: 'velocity A raised by 1 m/s in x everywhere, solids included', gates: ['zero-velocity-in-solids'], op: add(1, [0]) },
-  { workload: 'vfx/reentry', view: '@.shell-masks', change: 'the coarse noise band raised by 0.05', gates: ['shell-noise-bands'], op: add(0.05, [1]) },
+  {
+    workload: 'vfx/fluid-cpu-reference',
+    view: '@.divergence',
+    change: 'the GPU divergence doubled',
+    gates: ['divergence-matches-cpu'],
+    op: scale(2, [0]),
+  },
+  {
+    workload: 'vfx/fluid-cpu-reference',
+    view: '@.pressure-a',
+    change: 'the GPU pressure A doubled',
+    gates: ['pressure-matches-cpu'],
+    op: scale(2, [0]),
+  },
+  {
+    workload: 'vfx/fluid-cpu-reference',
+    view: '@.velocity-a',
+    change: 'the GPU velocity A doubled',
+    gates: ['velocity-matches-cpu'],
+    op: scale(2),
+  },
+  {
+    workload: 'vfx/fluid-cpu-reference',
+    view: '@.velocity-a',
+    change: 'velocity A raised by 1 m/s in x everywhere, solids included',
+    gates: ['zero-velocity-in-solids'],
+    op: add(1, [0]),
+  },
+  {
+    workload: 'vfx/reentry',
+    view: '@.shell-masks',
+    change: 'the coarse noise band raised by 0.05',
+    gates: ['shell-noise-bands'],
+    op: add(0.05, [1]),
+  },
   { workload: 'vfx/reentry', view: '@.shell-normal', change: 'the shell normals reversed', gates: ['shell-facing-mask'], op: scale(-1) },
-  { workload: 'vfx/reentry', view: '@.shell-core', change: 'red and blue of the hot-core emission exchanged', gates: ['shell-colour-hierarchy'], op: map((_v, c, p, t) => t.data[p * t.channels + 2 - c]!, [0, 2]) },
+  {
+    workload: 'vfx/reentry',
+    view: '@.shell-core',
+    change: 'red and blue of the hot-core emission exchanged',
+    gates: ['shell-colour-hierarchy'],
+    op: map((_v, c, p, t) => t.data[p * t.channels + 2 - c]!, [0, 2]),
+  },
   { workload: 'vfx/reentry', view: '@.haze', change: 'the haze emission doubled', gates: ['haze-opacity-0-28'], op: scale(2) },
   { workload: 'vfx/reentry', view: '@.lobes', change: 'the lobe emission halved', gates: ['lobe-opacity-0-34'], op: scale(0.5) },
 ];

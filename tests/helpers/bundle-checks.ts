@@ -27,7 +27,13 @@ export function unlabelledNumbers(node: unknown, at = '$'): string[] {
   if (Array.isArray(node)) return node.flatMap((v, i) => unlabelledNumbers(v, `${at}[${i}]`));
   if (node && typeof node === 'object') {
     const o = node as Record<string, unknown>;
-    const isLabelled = typeof o.value === 'number' && typeof o.unit === 'string' && o.unit !== '' && typeof o.source === 'string' && o.source !== '' && LABELS.has(o.label as string);
+    const isLabelled =
+      typeof o.value === 'number' &&
+      typeof o.unit === 'string' &&
+      o.unit !== '' &&
+      typeof o.source === 'string' &&
+      o.source !== '' &&
+      LABELS.has(o.label as string);
     return Object.entries(o).flatMap(([k, v]) => {
       if (k === 'schemaVersion' && v === 2) return [];
       if (isLabelled && k === 'value') return [];

@@ -23,4 +23,8 @@ export function cheapAurora(framePolicy: Record<string, number> = {}): Record<st
 export const LONG_SAMPLING = { minSamples: 5000, maxSamples: 5000, maxSeconds: 2 };
 
 export const postJson = (base: string, body: unknown, headers: Record<string, string> = {}) =>
-  fetch(`${base}/v1/workloads`, { method: 'POST', body: typeof body === 'string' ? body : JSON.stringify(body), headers: { 'content-type': 'application/json', ...headers } });
+  fetch(`${base}/v1/workloads`, {
+    method: 'POST',
+    body: typeof body === 'string' ? body : JSON.stringify(body),
+    headers: { 'content-type': 'application/json', ...headers },
+  });

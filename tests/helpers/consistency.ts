@@ -12,7 +12,12 @@ const FINISHED = new Set(['succeeded', 'failed', 'cancelled']);
  * bundle folder holds exactly the indexed bundles (no orphan, no temporary folder). Returns the
  * problems found; none means consistent.
  */
-export async function consistencyProblems(base: string, bundlesDir: string, accepted: string[], allowFailed: RegExp | undefined = undefined): Promise<string[]> {
+export async function consistencyProblems(
+  base: string,
+  bundlesDir: string,
+  accepted: string[],
+  allowFailed: RegExp | undefined = undefined,
+): Promise<string[]> {
   const problems: string[] = [];
   const jobs = (await (await fetch(`${base}/v1/jobs`)).json()) as JobStatus[];
   const bundles = (await (await fetch(`${base}/v1/bundles`)).json()) as BundleSummary[];
@@ -25,10 +30,12 @@ export async function consistencyProblems(base: string, bundlesDir: string, acce
       continue;
     }
     if (!FINISHED.has(job.state)) problems.push(`job ${id} is still ${job.state} (${job.message})`);
-    if (job.state === 'failed' && !(allowFailed?.test(job.error ?? '') ?? false)) problems.push(`job ${id} failed: ${job.errorKind}: ${job.error}`);
+    if (job.state === 'failed' && !(allowFailed?.test(job.error ?? '') ?? false))
+      problems.push(`job ${id} failed: ${job.errorKind}: ${job.error}`);
     const own = bundles.filter((b) => b.jobId === id);
     if (job.state === 'succeeded') {
-      if (own.length !== 1 || own[0]!.id !== job.bundleId) problems.push(`succeeded job ${id} has bundle ${job.bundleId} and indexed ${JSON.stringify(own.map((b) => b.id))}`);
+      if (own.length !== 1 || own[0]!.id !== job.bundleId)
+        problems.push(`succeeded job ${id} has bundle ${job.bundleId} and indexed ${JSON.stringify(own.map((b) => b.id))}`);
     } else if (own.length > 0) problems.push(`${job.state} job ${id} has indexed bundles ${own.map((b) => b.id).join(', ')}`);
   }
   for (const b of bundles) {
@@ -45,7 +52,13 @@ export async function consistencyProblems(base: string, bundlesDir: string, acce
 }
 
 /** Poll until the service is consistent (recovery runs on timers), or fail with what is still wrong. */
-export async function expectConsistent(base: string, bundlesDir: string, accepted: string[], ms = 60_000, allowFailed?: RegExp): Promise<void> {
+export async function expectConsistent(
+  base: string,
+  bundlesDir: string,
+  accepted: string[],
+  ms = 60_000,
+  allowFailed?: RegExp,
+): Promise<void> {
   let problems: string[] = [];
   for (const deadline = Date.now() + ms; Date.now() < deadline; await new Promise((r) => setTimeout(r, 250))) {
     problems = await consistencyProblems(base, bundlesDir, accepted, allowFailed);

@@ -1,4 +1,4 @@
-import { spawn, type ChildProcess } from 'node:child_process';
+import { type ChildProcess, spawn } from 'node:child_process';
 import { mkdtemp, rm } from 'node:fs/promises';
 import net from 'node:net';
 import os from 'node:os';
@@ -25,9 +25,13 @@ async function freePort(): Promise<number> {
 }
 
 async function launch(port: number, dir: string): Promise<ChildProcess> {
-  const child: ChildProcess = spawn('redis-server', ['--port', String(port), '--bind', '127.0.0.1', '--dir', dir, '--save', '', '--appendonly', 'yes', '--appendfsync', 'always'], {
-    stdio: ['ignore', 'pipe', 'pipe'],
-  });
+  const child: ChildProcess = spawn(
+    'redis-server',
+    ['--port', String(port), '--bind', '127.0.0.1', '--dir', dir, '--save', '', '--appendonly', 'yes', '--appendfsync', 'always'],
+    {
+      stdio: ['ignore', 'pipe', 'pipe'],
+    },
+  );
   let log = '';
   await new Promise<void>((resolve, reject) => {
     const onData = (d: Buffer) => {
@@ -35,7 +39,9 @@ async function launch(port: number, dir: string): Promise<ChildProcess> {
       if (log.includes('Ready to accept connections')) resolve();
     };
     child.stdout!.on('data', onData);
-    child.once('error', (err) => reject(new Error(`could not start redis-server (is it installed? scripts/setup.sh installs it): ${err.message}`)));
+    child.once('error', (err) =>
+      reject(new Error(`could not start redis-server (is it installed? scripts/setup.sh installs it): ${err.message}`)),
+    );
     child.once('exit', (code) => reject(new Error(`redis-server exited with ${code}: ${log}`)));
   });
   return child;

@@ -2,8 +2,8 @@ import { mkdtemp } from 'node:fs/promises';
 import os from 'node:os';
 import path from 'node:path';
 import pino from 'pino';
-import { startService as startServiceProcess, type Service } from '../../server/service.js';
 import { configFromEnv, type ServiceConfig } from '../../server/config.js';
+import { type Service, startService as startServiceProcess } from '../../server/service.js';
 
 export interface TestService extends Service {
   base: string;
@@ -13,7 +13,15 @@ export interface TestService extends Service {
 /** The real service on 127.0.0.1 with a fresh (or the given) data folder and real Chromium; `worker: false` is an API tier. */
 export async function startService(overrides: Partial<ServiceConfig> = {}): Promise<TestService> {
   const dataDir = overrides.dataDir ?? (await mkdtemp(path.join(os.tmpdir(), 're-data-')));
-  const config = configFromEnv({ hardwareGpu: false, extraChromeFlags: [], ...overrides, host: '127.0.0.1', port: 0, dataDir, bundlesDir: overrides.bundlesDir ?? path.join(dataDir, 'bundles') });
+  const config = configFromEnv({
+    hardwareGpu: false,
+    extraChromeFlags: [],
+    ...overrides,
+    host: '127.0.0.1',
+    port: 0,
+    dataDir,
+    bundlesDir: overrides.bundlesDir ?? path.join(dataDir, 'bundles'),
+  });
   const service = await startServiceProcess(config, pino({ level: 'warn' }));
   return { ...service, base: service.url, dataDir };
 }
@@ -21,7 +29,12 @@ export async function startService(overrides: Partial<ServiceConfig> = {}): Prom
 const FINISHED = new Set(['succeeded', 'failed', 'cancelled']);
 
 /** Poll a job until it is finished (or the deadline passes). */
-export async function waitForJob(base: string, location: string, timeoutMs = 120_000, headers: Record<string, string> = {}): Promise<Record<string, unknown>> {
+export async function waitForJob(
+  base: string,
+  location: string,
+  timeoutMs = 120_000,
+  headers: Record<string, string> = {},
+): Promise<Record<string, unknown>> {
   const deadline = Date.now() + timeoutMs;
   for (;;) {
     const job = (await (await fetch(`${base}${location}`, { headers })).json()) as Record<string, unknown>;

@@ -1,7 +1,7 @@
 import type { WorkloadManifest } from '../../schemas/manifest.js';
+import type { Measurement } from '../../server/measurement.js';
 import { PhaseClock } from '../../server/run/job-phases.js';
 import { measure } from '../../server/run/measure.js';
-import type { Measurement } from '../../server/measurement.js';
 import type { RenderRuntime } from '../../server/run/render-runtime.js';
 
 /**

@@ -1,4 +1,4 @@
-import { spawn, type ChildProcess } from 'node:child_process';
+import { type ChildProcess, spawn } from 'node:child_process';
 import { readdir, readFile } from 'node:fs/promises';
 import path from 'node:path';
 
@@ -85,7 +85,10 @@ export function spawnApi(env: Record<string, string>): ApiProcess {
     const serving = /"url":"(http:\/\/[^"]+)"[^\n]*"msg":"serving"|"msg":"serving"[^\n]*"url":"(http:\/\/[^"]+)"/.exec(stdout);
     if (serving) found((serving[1] ?? serving[2])!);
   });
-  const ready = Promise.race([url, proc.exited.then((how) => Promise.reject(new Error(`the API exited (${how}) before serving:\n${proc.log().slice(-3000)}`)))]);
+  const ready = Promise.race([
+    url,
+    proc.exited.then((how) => Promise.reject(new Error(`the API exited (${how}) before serving:\n${proc.log().slice(-3000)}`))),
+  ]);
   // Callers that never wait for the URL must not see an unhandled rejection when the process dies.
   ready.catch(() => undefined);
   return { ...proc, url: ready };

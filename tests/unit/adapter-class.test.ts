@@ -17,7 +17,8 @@ describe('classifyAdapter', () => {
       { vendor: 'qualcomm', architecture: 'adreno-6xx' },
       { vendor: 'arm', architecture: 'valhall', description: 'Mali-G78' },
       { vendor: 'samsung', description: 'Samsung Xclipse 920' },
-    ]) expect(classifyAdapter(info(a)), JSON.stringify(a)).toBe('hardware');
+    ])
+      expect(classifyAdapter(info(a)), JSON.stringify(a)).toBe('hardware');
   });
 
   it('classes CPU rasterisers as software', () => {
@@ -27,7 +28,8 @@ describe('classifyAdapter', () => {
       { vendor: 'mesa', description: 'lavapipe' },
       { vendor: 'microsoft', description: 'Microsoft Basic Render Driver' },
       { vendor: 'nvidia', architecture: 'ampere', isFallbackAdapter: true },
-    ]) expect(classifyAdapter(info(a)), JSON.stringify(a)).toBe('software');
+    ])
+      expect(classifyAdapter(info(a)), JSON.stringify(a)).toBe('software');
   });
 
   it('matches whole vendor words, not substrings of other words', () => {

@@ -1,16 +1,30 @@
 import { describe, expect, it } from 'vitest';
 import type { GateResult } from '../../schemas/bundle-files.js';
-import { baselineRegressions as onPoints, gatePoint } from '../../server/gates/baseline-regressions.js';
+import { gatePoint, baselineRegressions as onPoints } from '../../server/gates/baseline-regressions.js';
 
 /** The rule over gate results as a run writes them (gates.json), through the shared point form. */
 const baselineRegressions = (a: GateResult[], b: GateResult[]) => onPoints(a.map(gatePoint), b.map(gatePoint));
 
 const L = (value: number) => ({ value, unit: 'ms', label: 'Measured' as const, source: 'test' });
-const gate = (id: string, verdict: GateResult['verdict'], comparison: GateResult['comparison'], v: number | null, ci?: [number, number]): GateResult => ({
+const gate = (
+  id: string,
+  verdict: GateResult['verdict'],
+  comparison: GateResult['comparison'],
+  v: number | null,
+  ci?: [number, number],
+): GateResult => ({
   id,
   claim: 'performanceCompliance',
   metric: `timing.${id}`,
-  value: v === null ? null : { ...L(v), ...(ci ? { ci: { low: L(ci[0]), high: L(ci[1]), confidence: { value: 0.95, unit: 'probability', label: 'Authored', source: 'test' } } } : {}) },
+  value:
+    v === null
+      ? null
+      : {
+          ...L(v),
+          ...(ci
+            ? { ci: { low: L(ci[0]), high: L(ci[1]), confidence: { value: 0.95, unit: 'probability', label: 'Authored', source: 'test' } } }
+            : {}),
+        },
   comparison,
   threshold: { ...L(10), label: 'Gated' },
   verdict,
@@ -24,8 +38,17 @@ describe('baseline regressions', () => {
   });
   it('flags a value that moved the wrong way beyond both CIs, not one inside them', () => {
     const base = [gate('cost', 'INSUFFICIENT_EVIDENCE', '<=', 5, [4, 6]), gate('gain', 'PASS', '>=', 5, [4, 6])];
-    expect(baselineRegressions(base, [gate('cost', 'INSUFFICIENT_EVIDENCE', '<=', 8, [6.5, 9]), gate('gain', 'PASS', '>=', 5.5, [4.5, 6.5])]).map((r) => r.gate)).toEqual(['cost']);
-    expect(baselineRegressions(base, [gate('cost', 'INSUFFICIENT_EVIDENCE', '<=', 5.8, [5.5, 7]), gate('gain', 'PASS', '>=', 3, [2, 3.9])]).map((r) => r.gate)).toEqual(['gain']);
+    expect(
+      baselineRegressions(base, [
+        gate('cost', 'INSUFFICIENT_EVIDENCE', '<=', 8, [6.5, 9]),
+        gate('gain', 'PASS', '>=', 5.5, [4.5, 6.5]),
+      ]).map((r) => r.gate),
+    ).toEqual(['cost']);
+    expect(
+      baselineRegressions(base, [gate('cost', 'INSUFFICIENT_EVIDENCE', '<=', 5.8, [5.5, 7]), gate('gain', 'PASS', '>=', 3, [2, 3.9])]).map(
+        (r) => r.gate,
+      ),
+    ).toEqual(['gain']);
     // Better is never a regression.
     expect(baselineRegressions(base, [gate('cost', 'PASS', '<=', 1, [0.5, 1.5])])).toEqual([]);
   });

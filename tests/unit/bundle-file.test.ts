@@ -26,13 +26,32 @@ const failure = async (read: Promise<unknown>) => {
 
 describe('readBundleFile', () => {
   it('returns the file parsed by the schema its name maps to', async () => {
-    const gates = { schemaVersion: 2, bundleId: 'b', gates: [{ id: 'g', claim: 'visualCorrectness', metric: 'm', value: null, comparison: '<=', threshold: { value: 1, unit: 'ratio', label: 'Authored', source: 'seed' }, verdict: 'INSUFFICIENT_EVIDENCE', reason: 'not measured' }], configuration: [] };
+    const gates = {
+      schemaVersion: 2,
+      bundleId: 'b',
+      gates: [
+        {
+          id: 'g',
+          claim: 'visualCorrectness',
+          metric: 'm',
+          value: null,
+          comparison: '<=',
+          threshold: { value: 1, unit: 'ratio', label: 'Authored', source: 'seed' },
+          verdict: 'INSUFFICIENT_EVIDENCE',
+          reason: 'not measured',
+        },
+      ],
+      configuration: [],
+    };
     await writeFile(path.join(dir, 'gates.json'), JSON.stringify(gates));
     expect(await readBundleFile(dir, 'gates.json')).toEqual(gates);
   });
 
   it('names the file and the zod path of each field that fails the schema', async () => {
-    await writeFile(path.join(dir, 'render-targets.json'), JSON.stringify({ schemaVersion: 2, bundleId: 'b', targets: [{ name: 'NotAnArmView' }] }));
+    await writeFile(
+      path.join(dir, 'render-targets.json'),
+      JSON.stringify({ schemaVersion: 2, bundleId: 'b', targets: [{ name: 'NotAnArmView' }] }),
+    );
     const err = await failure(readBundleFile(dir, 'render-targets.json'));
     expect(err.file).toBe('render-targets.json');
     expect(err.problems).toContainEqual(expect.stringMatching(/^render-targets\.json targets\.0\.name: /));
@@ -51,6 +70,8 @@ describe('readBundleFile', () => {
 
 describe('parseBundleFile', () => {
   it('checks a body read elsewhere (an HTTP response) by the same schema', () => {
-    expect(() => parseBundleFile('gates.json', JSON.stringify({ schemaVersion: 2, bundleId: 'b', gates: [], configuration: [] }))).toThrow(/^gates\.json gates: /);
+    expect(() => parseBundleFile('gates.json', JSON.stringify({ schemaVersion: 2, bundleId: 'b', gates: [], configuration: [] }))).toThrow(
+      /^gates\.json gates: /,
+    );
   });
 });

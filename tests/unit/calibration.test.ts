@@ -1,7 +1,7 @@
 import { readFileSync } from 'node:fs';
 import { describe, expect, it } from 'vitest';
-import { WorkloadManifest, type ResolvedFramePolicy } from '../../schemas/manifest.js';
-import { aaManifest, calibrationSummary, mdeFrameCounts, type AaRun } from '../../server/run/calibration.js';
+import { type ResolvedFramePolicy, WorkloadManifest } from '../../schemas/manifest.js';
+import { type AaRun, aaManifest, calibrationSummary, mdeFrameCounts } from '../../server/run/calibration.js';
 import { clopperPearson } from '../../server/stats/confidence-sequence.js';
 
 const gtao = WorkloadManifest.parse(JSON.parse(readFileSync('workloads/ao/gtao-wall-receiver.json', 'utf8')));
@@ -42,7 +42,16 @@ describe('clopperPearson', () => {
 });
 
 describe('calibrationSummary', () => {
-  const policy: ResolvedFramePolicy = { mode: 'explicit', frames: 'pipelined', warmupFrames: 0, minSamples: 16, maxSamples: 80, maxSeconds: 40, targetRelativeHalfWidth: 0.1, confidence: 0.95 };
+  const policy: ResolvedFramePolicy = {
+    mode: 'explicit',
+    frames: 'pipelined',
+    warmupFrames: 0,
+    minSamples: 16,
+    maxSamples: 80,
+    maxSeconds: 40,
+    targetRelativeHalfWidth: 0.1,
+    confidence: 0.95,
+  };
   const run = (decided: boolean, offset: number, first: number): AaRun => ({
     bundleId: 'b',
     dir: '/x',

@@ -1,8 +1,8 @@
-import { describe, it, expect } from 'vitest';
-import { claimVerdicts } from '../../server/gates/claim-verdicts.js';
-import { ClaimVerdicts } from '../../schemas/evidence-manifest.js';
+import { describe, expect, it } from 'vitest';
 import type { GateResult } from '../../schemas/bundle-files.js';
+import { ClaimVerdicts } from '../../schemas/evidence-manifest.js';
 import type { ClaimName } from '../../schemas/labelled.js';
+import { claimVerdicts } from '../../server/gates/claim-verdicts.js';
 
 let n = 0;
 function g(claim: ClaimName, verdict: GateResult['verdict']): GateResult {
@@ -35,7 +35,11 @@ describe('claimVerdicts: roll-up', () => {
   });
 
   it('any FAIL -> FAIL, else any INSUFFICIENT_EVIDENCE -> INSUFFICIENT_EVIDENCE, else PASS', () => {
-    const of = (...vs: GateResult['verdict'][]) => claimVerdicts(vs.map((v) => g('mechanismCorrectness', v)), hw).mechanismCorrectness;
+    const of = (...vs: GateResult['verdict'][]) =>
+      claimVerdicts(
+        vs.map((v) => g('mechanismCorrectness', v)),
+        hw,
+      ).mechanismCorrectness;
     expect(of('PASS', 'INSUFFICIENT_EVIDENCE', 'FAIL')).toBe('FAIL');
     expect(of('FAIL', 'PASS')).toBe('FAIL');
     expect(of('PASS', 'INSUFFICIENT_EVIDENCE')).toBe('INSUFFICIENT_EVIDENCE');
@@ -45,7 +49,10 @@ describe('claimVerdicts: roll-up', () => {
   });
 
   it('each claim rolls up only its own gates', () => {
-    const v = claimVerdicts([g('visualCorrectness', 'FAIL'), g('mechanismCorrectness', 'PASS'), g('lifecycleStability', 'INSUFFICIENT_EVIDENCE')], hw);
+    const v = claimVerdicts(
+      [g('visualCorrectness', 'FAIL'), g('mechanismCorrectness', 'PASS'), g('lifecycleStability', 'INSUFFICIENT_EVIDENCE')],
+      hw,
+    );
     expect(v.visualCorrectness).toBe('FAIL');
     expect(v.mechanismCorrectness).toBe('PASS');
     expect(v.lifecycleStability).toBe('INSUFFICIENT_EVIDENCE');
@@ -57,7 +64,10 @@ describe('claimVerdicts: performanceCompliance', () => {
   it('is NOT_CLAIMED off hardware whatever its gates say', () => {
     for (const adapterClass of ['software', 'unknown'] as const) {
       for (const verdict of ['PASS', 'FAIL', 'INSUFFICIENT_EVIDENCE'] as const) {
-        const v = claimVerdicts([g('performanceCompliance', verdict), g('gpuAttribution', 'PASS')], { adapterClass, timestampQuerySupported: true });
+        const v = claimVerdicts([g('performanceCompliance', verdict), g('gpuAttribution', 'PASS')], {
+          adapterClass,
+          timestampQuerySupported: true,
+        });
         expect(v.performanceCompliance).toBe('NOT_CLAIMED');
         // gpuAttribution is still reported
         expect(v.gpuAttribution).toBe('PASS');
@@ -68,7 +78,9 @@ describe('claimVerdicts: performanceCompliance', () => {
   it('PASSes on hardware only with gpuAttribution PASS and GPU timestamps', () => {
     const perf = g('performanceCompliance', 'PASS');
     expect(claimVerdicts([perf, g('gpuAttribution', 'PASS')], hw).performanceCompliance).toBe('PASS');
-    expect(claimVerdicts([perf, g('gpuAttribution', 'PASS')], { ...hw, timestampQuerySupported: false }).performanceCompliance).toBe('INSUFFICIENT_EVIDENCE');
+    expect(claimVerdicts([perf, g('gpuAttribution', 'PASS')], { ...hw, timestampQuerySupported: false }).performanceCompliance).toBe(
+      'INSUFFICIENT_EVIDENCE',
+    );
     expect(claimVerdicts([perf], hw).performanceCompliance).toBe('INSUFFICIENT_EVIDENCE'); // gpuAttribution NOT_CLAIMED
     expect(claimVerdicts([perf, g('gpuAttribution', 'INSUFFICIENT_EVIDENCE')], hw).performanceCompliance).toBe('INSUFFICIENT_EVIDENCE');
     expect(claimVerdicts([perf, g('gpuAttribution', 'FAIL')], hw).performanceCompliance).toBe('INSUFFICIENT_EVIDENCE');
@@ -77,7 +89,9 @@ describe('claimVerdicts: performanceCompliance', () => {
   it('a FAIL or INSUFFICIENT_EVIDENCE on hardware stays as it is; no gate stays NOT_CLAIMED', () => {
     const noTs = { ...hw, timestampQuerySupported: false };
     expect(claimVerdicts([g('performanceCompliance', 'FAIL')], noTs).performanceCompliance).toBe('FAIL');
-    expect(claimVerdicts([g('performanceCompliance', 'INSUFFICIENT_EVIDENCE'), g('gpuAttribution', 'PASS')], hw).performanceCompliance).toBe('INSUFFICIENT_EVIDENCE');
+    expect(
+      claimVerdicts([g('performanceCompliance', 'INSUFFICIENT_EVIDENCE'), g('gpuAttribution', 'PASS')], hw).performanceCompliance,
+    ).toBe('INSUFFICIENT_EVIDENCE');
     expect(claimVerdicts([g('gpuAttribution', 'PASS')], hw).performanceCompliance).toBe('NOT_CLAIMED');
   });
 });
@@ -88,6 +102,8 @@ describe('claimVerdicts: visualError', () => {
     const v = claimVerdicts([g('visualError', 'PASS'), g('visualError', 'FAIL')], hw);
     expect(v.visualError).toBe('FAIL');
     expect(ClaimVerdicts.safeParse(v).success).toBe(true);
-    expect(claimVerdicts([g('visualError', 'INSUFFICIENT_EVIDENCE')], { adapterClass: 'software', timestampQuerySupported: false }).visualError).toBe('INSUFFICIENT_EVIDENCE');
+    expect(
+      claimVerdicts([g('visualError', 'INSUFFICIENT_EVIDENCE')], { adapterClass: 'software', timestampQuerySupported: false }).visualError,
+    ).toBe('INSUFFICIENT_EVIDENCE');
   });
 });

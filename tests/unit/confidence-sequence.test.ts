@@ -1,4 +1,4 @@
-import { describe, it, expect } from 'vitest';
+import { describe, expect, it } from 'vitest';
 import {
   binomialCdf,
   medianConfidenceSequence,
@@ -21,7 +21,8 @@ describe('normalMixtureBoundary and tunedRho', () => {
   it('tunes rho to the smallest boundary at the horizon, near Howard et al.s approximation', () => {
     const v = 10;
     const rho = tunedRho(v, 0.05);
-    for (const k of [0.8, 0.95, 1.05, 1.25]) expect(normalMixtureBoundary(v, rho, 0.05)).toBeLessThanOrEqual(normalMixtureBoundary(v, rho * k, 0.05));
+    for (const k of [0.8, 0.95, 1.05, 1.25])
+      expect(normalMixtureBoundary(v, rho, 0.05)).toBeLessThanOrEqual(normalMixtureBoundary(v, rho * k, 0.05));
     // approximation rho = v / (2 ln(1/alpha) + ln(1 + 2 ln(1/alpha))) = 10 / 7.93 = 1.26
     const approx = v / (2 * Math.log(20) + Math.log(1 + 2 * Math.log(20)));
     expect(Math.abs(rho / approx - 1)).toBeLessThan(0.05);
@@ -38,7 +39,15 @@ describe('medianConfidenceSequence', () => {
     expect(u).toBeLessThan(10);
     expect(medianSequenceRanks(40, opts)).toEqual({ lowRank: 11, highRank: 30 });
     const xs = Array.from({ length: 40 }, (_, i) => 40 - i); // 40..1, order does not matter
-    expect(medianConfidenceSequence(xs, opts)).toEqual({ estimate: 20.5, low: 11, high: 30, confidence: 0.95, n: 40, lowRank: 11, highRank: 30 });
+    expect(medianConfidenceSequence(xs, opts)).toEqual({
+      estimate: 20.5,
+      low: 11,
+      high: 30,
+      confidence: 0.95,
+      n: 40,
+      lowRank: 11,
+      highRank: 30,
+    });
   });
 
   it('is unbounded while too few units are in, and for none', () => {
@@ -53,7 +62,12 @@ describe('medianConfidenceSequence', () => {
   });
 
   it('collapses to the value for identical units once bounded', () => {
-    expect(medianConfidenceSequence(Array.from({ length: 40 }, () => 5.25), opts)).toMatchObject({ estimate: 5.25, low: 5.25, high: 5.25 });
+    expect(
+      medianConfidenceSequence(
+        Array.from({ length: 40 }, () => 5.25),
+        opts,
+      ),
+    ).toMatchObject({ estimate: 5.25, low: 5.25, high: 5.25 });
   });
 
   it('is wider at higher confidence and narrower with more units', () => {
@@ -62,7 +76,10 @@ describe('medianConfidenceSequence', () => {
     const b = medianConfidenceSequence(xs, { confidence: 0.99, horizon: 100 });
     expect(b.low).toBeLessThan(a.low);
     expect(b.high).toBeGreaterThan(a.high);
-    const half = medianConfidenceSequence(xs.filter((_, i) => i % 2 === 0), { confidence: 0.9, horizon: 100 });
+    const half = medianConfidenceSequence(
+      xs.filter((_, i) => i % 2 === 0),
+      { confidence: 0.9, horizon: 100 },
+    );
     expect(half.high - half.low).toBeGreaterThan(a.high - a.low);
   });
 
@@ -126,7 +143,13 @@ describe('minimumDetectableEffect', () => {
     for (let i = 1; i < at.length; i++) expect(at[i]!).toBeLessThan(at[i - 1]!);
     expect(minimumDetectableEffect(units, 8, opts(8))).toBe(Infinity);
     expect(minimumDetectableEffect([1], 40, opts(40))).toBe(Infinity);
-    expect(minimumDetectableEffect(Array.from({ length: 40 }, () => 3), 40, opts(40))).toBe(0);
+    expect(
+      minimumDetectableEffect(
+        Array.from({ length: 40 }, () => 3),
+        40,
+        opts(40),
+      ),
+    ).toBe(0);
     expect(() => minimumDetectableEffect(units, 40, { ...opts(40), power: 1 })).toThrow(RangeError);
   });
 });

@@ -21,12 +21,18 @@ describe('resolveInside', () => {
     expect(await resolveInside(bundle, 'linked-in.json')).toHaveProperty('file');
   });
 
-  it.each(['../../secret.sqlite', 'readbacks/../../../secret.sqlite', '..\\..\\secret.sqlite', '/etc/passwd', path.join(data, 'secret.sqlite'), 'gates.json\0.png', '', '.'])(
-    'refuses %j as escaping',
-    async (rel) => {
-      expect(await resolveInside(bundle, rel)).toEqual({ refused: 'escapes' });
-    },
-  );
+  it.each([
+    '../../secret.sqlite',
+    'readbacks/../../../secret.sqlite',
+    '..\\..\\secret.sqlite',
+    '/etc/passwd',
+    path.join(data, 'secret.sqlite'),
+    'gates.json\0.png',
+    '',
+    '.',
+  ])('refuses %j as escaping', async (rel) => {
+    expect(await resolveInside(bundle, rel)).toEqual({ refused: 'escapes' });
+  });
 
   it('refuses symlinks whose target lies outside', async () => {
     expect(await resolveInside(bundle, 'linked-out.json')).toEqual({ refused: 'escapes' });

@@ -50,9 +50,15 @@ describe('DawnSession (a stand-in page process)', () => {
   it('reports a page error, and blames a lost device when the page heard one', async () => {
     const s = await open();
     try {
-      await expect(s.call('fail', [], z.unknown())).rejects.toMatchObject({ kind: 'page-error', message: 'page call fail failed: graph build failed' });
+      await expect(s.call('fail', [], z.unknown())).rejects.toMatchObject({
+        kind: 'page-error',
+        message: 'page call fail failed: graph build failed',
+      });
       await s.call('loseDevice', [], z.unknown());
-      await expect(s.call('lost', [], z.unknown())).rejects.toMatchObject({ kind: 'device-lost', message: expect.stringContaining('device lost (destroyed: test)') });
+      await expect(s.call('lost', [], z.unknown())).rejects.toMatchObject({
+        kind: 'device-lost',
+        message: expect.stringContaining('device lost (destroyed: test)'),
+      });
     } finally {
       await s.close();
     }
@@ -73,7 +79,10 @@ describe('DawnSession (a stand-in page process)', () => {
 
   it('kills the page on a timeout, and later calls fail the same way', async () => {
     const s = await open();
-    await expect(s.call('hang', [], z.unknown(), 300)).rejects.toMatchObject({ kind: 'timeout', message: 'timeout: page call hang exceeded 300 ms' });
+    await expect(s.call('hang', [], z.unknown(), 300)).rejects.toMatchObject({
+      kind: 'timeout',
+      message: 'timeout: page call hang exceeded 300 ms',
+    });
     await expect(s.call('echo', [1], z.number())).rejects.toMatchObject({ kind: 'timeout' });
   });
 

@@ -1,7 +1,15 @@
 import { describe, expect, it } from 'vitest';
-import { unpackChannel, type DecodedTarget } from '../../mechanisms/shared/decoded-target.js';
+import { type DecodedTarget, unpackChannel } from '../../mechanisms/shared/decoded-target.js';
 
-const packed: DecodedTarget = { name: 'slots', role: 'r', arm: 'main', width: 2, height: 1, channels: 4, data: Float32Array.from([0.1, 0.2, 0.3, 1, 0.4, 0.5, 0.6, 0]) };
+const packed: DecodedTarget = {
+  name: 'slots',
+  role: 'r',
+  arm: 'main',
+  width: 2,
+  height: 1,
+  channels: 4,
+  data: Float32Array.from([0.1, 0.2, 0.3, 1, 0.4, 0.5, 0.6, 0]),
+};
 
 describe('unpackChannel', () => {
   it('moves one channel of a packed view into channel 0 and keeps alpha for coverage', () => {

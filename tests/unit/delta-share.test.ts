@@ -12,9 +12,25 @@ const hardware = { adapterClass: 'hardware' as const, unavailable: [] };
 /** 40 round deltas evenly spread over centre ± 0.2 ms. */
 const around = (centre: number) => Array.from({ length: 40 }, (_, i) => centre + ((i - 19.5) / 19.5) * 0.2);
 const verdictOf = (overhead: number, aoCost: number) => {
-  const s = deltaShare('ao-off-overhead', 'delta-ao', { units: around(overhead), horizon: 40 }, { units: around(aoCost), horizon: 40 }, 0.9);
+  const s = deltaShare(
+    'ao-off-overhead',
+    'delta-ao',
+    { units: around(overhead), horizon: 40 },
+    { units: around(aoCost), horizon: 40 },
+    0.9,
+  );
   const metric = s.interval
-    ? { value: s.estimate, unit: 'ratio', label: 'Measured' as const, source: s.reason, ci: { low: { value: s.interval.low, unit: 'ratio', label: 'Measured' as const, source: 'x' }, high: { value: s.interval.high, unit: 'ratio', label: 'Measured' as const, source: 'x' }, confidence: { value: 0.9, unit: 'probability', label: 'Authored' as const, source: 'x' } } }
+    ? {
+        value: s.estimate,
+        unit: 'ratio',
+        label: 'Measured' as const,
+        source: s.reason,
+        ci: {
+          low: { value: s.interval.low, unit: 'ratio', label: 'Measured' as const, source: 'x' },
+          high: { value: s.interval.high, unit: 'ratio', label: 'Measured' as const, source: 'x' },
+          confidence: { value: 0.9, unit: 'probability', label: 'Authored' as const, source: 'x' },
+        },
+      }
     : undefined;
   return { share: s, verdict: evaluateGate(gate, metric, hardware).verdict };
 };
@@ -56,12 +72,23 @@ describe('AO-off equivalence: two one-sided tests on the overhead as a share of 
     const few = deltaShare('a', 'b', { units: around(0).slice(0, 6), horizon: 40 }, { units: around(3), horizon: 40 }, 0.9);
     expect(few.interval).toBeNull();
     expect(few.reason).toMatch(/still unbounded/);
-    expect(evaluateGate(gate, undefined, { adapterClass: 'hardware', unavailable: [{ metric: gate.metric, reason: few.reason }] }).verdict).toBe('INSUFFICIENT_EVIDENCE');
+    expect(
+      evaluateGate(gate, undefined, { adapterClass: 'hardware', unavailable: [{ metric: gate.metric, reason: few.reason }] }).verdict,
+    ).toBe('INSUFFICIENT_EVIDENCE');
   });
 
   it('rejects a reference arm that reuses an arm name or the comparison metric', () => {
     const bad = (reference: unknown) => WorkloadManifest.safeParse({ ...aoOff, comparison: { ...aoOff.comparison, reference } });
-    expect(bad({ metric: 'delta-ao', arm: { name: 'no-ao', features: ['ao'] } }).error?.issues[0]?.path).toEqual(['comparison', 'reference', 'arm', 'name']);
-    expect(bad({ metric: 'ao-off-overhead', arm: { name: 'ao-on', features: ['ao'] } }).error?.issues[0]?.path).toEqual(['comparison', 'reference', 'metric']);
+    expect(bad({ metric: 'delta-ao', arm: { name: 'no-ao', features: ['ao'] } }).error?.issues[0]?.path).toEqual([
+      'comparison',
+      'reference',
+      'arm',
+      'name',
+    ]);
+    expect(bad({ metric: 'ao-off-overhead', arm: { name: 'ao-on', features: ['ao'] } }).error?.issues[0]?.path).toEqual([
+      'comparison',
+      'reference',
+      'metric',
+    ]);
   });
 });

@@ -1,12 +1,17 @@
-import { describe, it, expect } from 'vitest';
 import fc from 'fast-check';
-import { canonicalJson, digestOf, sha256 } from '../../server/bundle/digest.js';
+import { describe, expect, it } from 'vitest';
 import { Sha256 } from '../../schemas/labelled.js';
+import { canonicalJson, digestOf, sha256 } from '../../server/bundle/digest.js';
 
 /** The same JSON value with every object's keys inserted in reverse order. */
 function reverseKeys(v: unknown): unknown {
   if (Array.isArray(v)) return v.map(reverseKeys);
-  if (v && typeof v === 'object') return Object.fromEntries(Object.entries(v).reverse().map(([k, x]) => [k, reverseKeys(x)]));
+  if (v && typeof v === 'object')
+    return Object.fromEntries(
+      Object.entries(v)
+        .reverse()
+        .map(([k, x]) => [k, reverseKeys(x)]),
+    );
   return v;
 }
 

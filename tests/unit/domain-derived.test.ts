@@ -1,10 +1,29 @@
 import { describe, expect, it } from 'vitest';
-import { slabInterval, probeDirection, elevationDeg } from '../../mechanisms/aurora-slab/derived.js';
+import { elevationDeg, probeDirection, slabInterval } from '../../mechanisms/aurora-slab/derived.js';
 import { tierViolations } from '../../mechanisms/gtao/tiers.js';
 import { handoverState, sharedSweepRange } from '../../mechanisms/hologram/derived.js';
 import { distanceToLine, fieldCos, ghostCentre, imageGhostT, projectSource, pupilAxisRatio } from '../../mechanisms/lens-flare/derived.js';
-import { colorAttachmentBytesPerSample, halfSpacing, schlick, srgbDecode, srgbEncode, transformCount, waterColumnDepth } from '../../mechanisms/shared/material-formulas.js';
-import { band, ellipsoidSupport, facingMask, hierarchyViolations, normalize, shellNoise, smoothstep, tessellatedSupportShortfall, wakeFrame, wakeVertex } from '../../mechanisms/reentry/derived.js';
+import {
+  band,
+  ellipsoidSupport,
+  facingMask,
+  hierarchyViolations,
+  normalize,
+  shellNoise,
+  smoothstep,
+  tessellatedSupportShortfall,
+  wakeFrame,
+  wakeVertex,
+} from '../../mechanisms/reentry/derived.js';
+import {
+  colorAttachmentBytesPerSample,
+  halfSpacing,
+  schlick,
+  srgbDecode,
+  srgbEncode,
+  transformCount,
+  waterColumnDepth,
+} from '../../mechanisms/shared/material-formulas.js';
 import { derivativeSites, materialSamples, wgslLedger } from '../../mechanisms/shared/wgsl-ledger.js';
 
 describe('material formulas', () => {
@@ -37,7 +56,12 @@ describe('material formulas', () => {
     expect(colorAttachmentBytesPerSample([h])).toBe(8);
     expect(colorAttachmentBytesPerSample([h, h, h, h])).toBe(32);
     // r8 (1 byte) then rgba32float aligns to 4: 4 + 16 = 20.
-    expect(colorAttachmentBytesPerSample([{ format: 'RedFormat', type: 'UnsignedByteType' }, { format: 'RGBAFormat', type: 'FloatType' }])).toBe(20);
+    expect(
+      colorAttachmentBytesPerSample([
+        { format: 'RedFormat', type: 'UnsignedByteType' },
+        { format: 'RGBAFormat', type: 'FloatType' },
+      ]),
+    ).toBe(20);
     expect(colorAttachmentBytesPerSample([])).toBe(0);
     expect(() => colorAttachmentBytesPerSample([{ format: 'RGBFormat', type: 'HalfFloatType' }])).toThrow(/no render-target byte cost/);
   });
@@ -65,8 +89,22 @@ describe('WGSL sample ledger', () => {
       /* textureLoad(colourMap, vec2i(0), 0) */
     }`;
   it('counts each sampling call site once, bindings by kind, comments ignored', () => {
-    expect(wgslLedger(wgsl, new Set(['colourMap']))).toEqual({ sampleOps: 3, ownSampleOps: 2, sampledTextures: 2, ownSampledTextures: 1, samplers: 1, storageTextures: 1 });
-    expect(wgslLedger('')).toEqual({ sampleOps: 0, ownSampleOps: 0, sampledTextures: 0, ownSampledTextures: 0, samplers: 0, storageTextures: 0 });
+    expect(wgslLedger(wgsl, new Set(['colourMap']))).toEqual({
+      sampleOps: 3,
+      ownSampleOps: 2,
+      sampledTextures: 2,
+      ownSampledTextures: 1,
+      samplers: 1,
+      storageTextures: 1,
+    });
+    expect(wgslLedger('')).toEqual({
+      sampleOps: 0,
+      ownSampleOps: 0,
+      sampledTextures: 0,
+      ownSampledTextures: 0,
+      samplers: 0,
+      storageTextures: 0,
+    });
   });
   it('Derived samples: triplanar colour + data = 6, plus a normal texture = 9', () => {
     expect(materialSamples([{ projections: 3, lookups: 2, taps: 1 }])).toBe(6);
@@ -134,7 +172,15 @@ describe('hologram handover', () => {
     expect(() => handoverState(1, 0)).toThrow(RangeError);
   });
   it('shares one sweep range over the union of the shapes', () => {
-    expect(sharedSweepRange([{ minY: -1, maxY: 1 }, { minY: -0.5, maxY: 2 }], 3)).toEqual({ min: 1.9, max: 5.1 });
+    expect(
+      sharedSweepRange(
+        [
+          { minY: -1, maxY: 1 },
+          { minY: -0.5, maxY: 2 },
+        ],
+        3,
+      ),
+    ).toEqual({ min: 1.9, max: 5.1 });
     expect(() => sharedSweepRange([], 0)).toThrow(RangeError);
   });
 });
@@ -148,10 +194,18 @@ describe('reentry shell and wake', () => {
   });
   it('shell bands: at p . fall = 0 and no flow every band is band(0) = 0.5 + 0.25 sin 1.3', () => {
     expect(band(0)).toBeCloseTo(0.5 + 0.25 * 0.963558185417193, 12);
-    const c = { coarseFrequency: 3.6, fineFrequency: 11.2, coarseMix: 0.62, fineMix: 0.38, filamentExponent: 3.1, timeSpeed: 5.4, flowSpeed: 0.08 };
+    const c = {
+      coarseFrequency: 3.6,
+      fineFrequency: 11.2,
+      coarseMix: 0.62,
+      fineMix: 0.38,
+      filamentExponent: 3.1,
+      timeSpeed: 5.4,
+      flowSpeed: 0.08,
+    };
     const n = shellNoise([0, 1, 0], [1, 0, 0], 0, 0, c);
     expect(n.coarse).toBeCloseTo(0.740889546, 8);
-    expect(n.noise).toBeCloseTo(0.62 * 0.740889546 + 0.38 * Math.pow(0.740889546, 3.1), 8);
+    expect(n.noise).toBeCloseTo(0.62 * 0.740889546 + 0.38 * 0.740889546 ** 3.1, 8);
     // 1 s of time and 10 of external flow shift every band's phase by -(5.4 + 0.8)
     expect(shellNoise([0, 0, 0], [1, 0, 0], 1, 10, c).coarse).toBeCloseTo(band(-6.2), 12);
     expect(shellNoise([0.5, 0, 0], [1, 0, 0], 0, 0, c).fine).toBeCloseTo(band(5.6), 12);
@@ -179,7 +233,7 @@ describe('reentry shell and wake', () => {
   it('support of an ellipsoid and the shortfall of a 128 x 64 tessellation', () => {
     expect(ellipsoidSupport([0.75, 0.16, 0.32], [1, 0, 0])).toBe(0.75);
     expect(ellipsoidSupport([3, 4, 1], [Math.SQRT1_2, Math.SQRT1_2, 0])).toBeCloseTo(5 * Math.SQRT1_2, 12);
-    expect(tessellatedSupportShortfall(128, 64)).toBeCloseTo(1 - Math.cos(Math.SQRT2 * Math.PI / 128), 15);
+    expect(tessellatedSupportShortfall(128, 64)).toBeCloseTo(1 - Math.cos((Math.SQRT2 * Math.PI) / 128), 15);
     expect(tessellatedSupportShortfall(128, 64)).toBeCloseTo(6.0236e-4, 7);
   });
   it('colour hierarchy: channel orders per term', () => {
@@ -190,13 +244,27 @@ describe('reentry shell and wake', () => {
 });
 
 describe('GTAO tiers', () => {
-  const full = { samples: 16, resolutionScale: 0.5, normalFromMrt: true, denoiseNodes: 1, inlineDenoiseNodes: 0, temporalFiltering: false, traaNodes: 0 };
+  const full = {
+    samples: 16,
+    resolutionScale: 0.5,
+    normalFromMrt: true,
+    denoiseNodes: 1,
+    inlineDenoiseNodes: 0,
+    temporalFiltering: false,
+    traaNodes: 0,
+  };
   it('accepts the Full tier as authored and names each broken constraint', () => {
     expect(tierViolations('full', full)).toEqual([]);
-    expect(tierViolations('full', { ...full, inlineDenoiseNodes: 1 })).toEqual(['1 inline DenoiseNode(s), the tier materialises denoise with rtt()']);
+    expect(tierViolations('full', { ...full, inlineDenoiseNodes: 1 })).toEqual([
+      '1 inline DenoiseNode(s), the tier materialises denoise with rtt()',
+    ]);
     expect(tierViolations('full', { ...full, samples: 8, normalFromMrt: false })).toHaveLength(2);
-    expect(tierViolations('balanced', { ...full, samples: 12, temporalFiltering: true, traaNodes: 1 })).toEqual(['temporal rotation or TRAA present, the tier keeps no temporal history']);
-    expect(tierViolations('constrained', { ...full, resolutionScale: 0.25, samples: 8, temporalFiltering: true })).toEqual(['temporal rotation without a TRAA resolve']);
+    expect(tierViolations('balanced', { ...full, samples: 12, temporalFiltering: true, traaNodes: 1 })).toEqual([
+      'temporal rotation or TRAA present, the tier keeps no temporal history',
+    ]);
+    expect(tierViolations('constrained', { ...full, resolutionScale: 0.25, samples: 8, temporalFiltering: true })).toEqual([
+      'temporal rotation without a TRAA resolve',
+    ]);
   });
 });
 

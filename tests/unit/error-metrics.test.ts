@@ -1,24 +1,24 @@
-import { describe, it, expect } from 'vitest';
 import fc from 'fast-check';
+import { describe, expect, it } from 'vitest';
 import {
-  rmse,
-  mse,
-  relativeMse,
-  psnr,
+  errorHeatmap,
+  type MetricResult,
   maxAbsError,
   meanAbsError,
-  errorHeatmap,
-  squaredErrorMap,
+  mse,
+  psnr,
+  RELATIVE_MSE_EPSILON,
+  relativeMse,
   relativeSquaredErrorMap,
+  rmse,
+  squaredErrorMap,
   ssim,
   ssimMap,
   tileBootstrap,
-  RELATIVE_MSE_EPSILON,
-  type MetricResult,
 } from '../../server/image/error-metrics.js';
 import { ldrFlip } from '../../server/image/flip.js';
-import { mulberry32 } from '../../server/stats/statistics.js';
 import type { FloatImage } from '../../server/image/image.js';
+import { mulberry32 } from '../../server/stats/statistics.js';
 
 const img = (width: number, height: number, channels: number, values: ArrayLike<number>): FloatImage => ({
   width,
@@ -101,7 +101,11 @@ describe('identical images', () => {
     expect(relativeMse(ref, copy).value).toBe(0);
     expect(maxAbsError(ref, copy).value).toBe(0);
     expect(ssim(ref, copy)).toEqual({ value: 1, pixels: 36, excludedNonFinite: 0 });
-    const hdr = noisy(rgb(20, 14, () => [3, 0.5, 40]), 5, 7);
+    const hdr = noisy(
+      rgb(20, 14, () => [3, 0.5, 40]),
+      5,
+      7,
+    );
     expect(ssim(hdr, { ...hdr, data: hdr.data.slice() }).value).toBe(1);
   });
 });
@@ -160,7 +164,7 @@ describe('huge values', () => {
 
 describe('ssim', () => {
   it('of flat images is the luminance term of Wang et al. with sRGB-encoded luma', () => {
-    const enc = (v: number): number => 1.055 * Math.pow(v, 1 / 2.4) - 0.055;
+    const enc = (v: number): number => 1.055 * v ** (1 / 2.4) - 0.055;
     const a = rgb(12, 11, () => [0.5, 0.5, 0.5]);
     const b = rgb(12, 11, () => [0.25, 0.25, 0.25]);
     const [x, y] = [enc(Math.fround(0.5)), enc(Math.fround(0.25))];
@@ -183,7 +187,15 @@ describe('ssim', () => {
     expect(finite.reduce((s, v) => s + v, 0) / finite.length).toBeCloseTo(r.value, 6);
     expect(Number.isNaN(map.data[0])).toBe(true); // border
     expect(Number.isFinite(map.data[5 * 24 + 5])).toBe(true); // first window centre
-    const ci = tileBootstrap(test, ref, (x, y) => { const m = ssimMap(x, y); return { ...m, data: m.data.map((v) => 1 - v) }; }, { tile: 8, iterations: 200, seed: 2 });
+    const ci = tileBootstrap(
+      test,
+      ref,
+      (x, y) => {
+        const m = ssimMap(x, y);
+        return { ...m, data: m.data.map((v) => 1 - v) };
+      },
+      { tile: 8, iterations: 200, seed: 2 },
+    );
     expect(ci.estimate).toBeCloseTo(1 - r.value, 6);
     expect(ci.pixels).toBe(r.pixels);
   });
@@ -207,7 +219,8 @@ describe('ssim', () => {
 });
 
 describe('properties', () => {
-  const w = 13, h = 12;
+  const w = 13,
+    h = 12;
   const anyPixels = fc.float32Array({ minLength: w * h * 3, maxLength: w * h * 3 }); // includes NaN, ±Inf, -0, extremes
   const toImg = (d: Float32Array): FloatImage => ({ width: w, height: h, channels: 3, data: d });
   const same = (x: MetricResult, y: MetricResult): boolean =>
@@ -234,7 +247,14 @@ describe('properties', () => {
   });
 
   it('ssim lies in [-1, 1] for finite images near flat', () => {
-    const nearFlat = fc.float32Array({ minLength: w * h * 3, maxLength: w * h * 3, noNaN: true, noDefaultInfinity: true, min: 0.5, max: Math.fround(0.5000001) });
+    const nearFlat = fc.float32Array({
+      minLength: w * h * 3,
+      maxLength: w * h * 3,
+      noNaN: true,
+      noDefaultInfinity: true,
+      min: 0.5,
+      max: Math.fround(0.5000001),
+    });
     fc.assert(fc.property(nearFlat, nearFlat, (a, b) => Math.abs(ssim(toImg(a), toImg(b)).value) <= 1));
   });
 });
@@ -277,7 +297,14 @@ describe('tileBootstrap', () => {
 
   it('returns NaN without finite pixels and validates its options', () => {
     const nan = { ...ref, data: ref.data.map(() => NaN) };
-    expect(tileBootstrap(nan, ref, squaredErrorMap, { tile: 8, seed: 1 })).toMatchObject({ estimate: NaN, low: NaN, high: NaN, tiles: 0, pixels: 0, excludedNonFinite: 1200 });
+    expect(tileBootstrap(nan, ref, squaredErrorMap, { tile: 8, seed: 1 })).toMatchObject({
+      estimate: NaN,
+      low: NaN,
+      high: NaN,
+      tiles: 0,
+      pixels: 0,
+      excludedNonFinite: 1200,
+    });
     expect(() => tileBootstrap(test, ref, squaredErrorMap, { tile: 0, seed: 1 })).toThrow(RangeError);
     expect(() => tileBootstrap(test, ref, squaredErrorMap, { tile: 4, iterations: 0, seed: 1 })).toThrow(RangeError);
     expect(() => tileBootstrap(test, ref, squaredErrorMap, { tile: 4, seed: 1, confidence: 1 })).toThrow(RangeError);

@@ -1,14 +1,17 @@
-import { describe, it, expect } from 'vitest';
 import fc from 'fast-check';
-import { evaluateConfiguration, evaluateGate, type GateContext } from '../../server/gates/evaluate-gates.js';
-import { ConfigurationResult } from '../../schemas/bundle-files.js';
-import { GateResult, type MetricValue } from '../../schemas/bundle-files.js';
-import { LabelledNumber, type ClaimName } from '../../schemas/labelled.js';
+import { describe, expect, it } from 'vitest';
+import { ConfigurationResult, GateResult, type MetricValue } from '../../schemas/bundle-files.js';
+import { type ClaimName, LabelledNumber } from '../../schemas/labelled.js';
 import type { GateComparison, GateSpec } from '../../schemas/manifest.js';
+import { evaluateConfiguration, evaluateGate, type GateContext } from '../../server/gates/evaluate-gates.js';
 
 const hardware: GateContext = { adapterClass: 'hardware', unavailable: [] };
 
-function gate(comparison: GateComparison, threshold: number, opts: { tolerance?: number; claim?: ClaimName; metric?: string } = {}): GateSpec {
+function gate(
+  comparison: GateComparison,
+  threshold: number,
+  opts: { tolerance?: number; claim?: ClaimName; metric?: string } = {},
+): GateSpec {
   return {
     id: 'g',
     claim: opts.claim ?? 'mechanismCorrectness',
@@ -122,7 +125,8 @@ describe('evaluateGate: values with a CI', () => {
 
   it('PASS means every point of the interval satisfies the comparison, FAIL means none does (property)', () => {
     const num = fc.double({ min: -100, max: 100, noNaN: true });
-    const holds = (c: '<=' | '<' | '>=' | '>', x: number, t: number) => (c === '<=' ? x <= t : c === '<' ? x < t : c === '>=' ? x >= t : x > t);
+    const holds = (c: '<=' | '<' | '>=' | '>', x: number, t: number) =>
+      c === '<=' ? x <= t : c === '<' ? x < t : c === '>=' ? x >= t : x > t;
     fc.assert(
       fc.property(fc.constantFrom('<=', '<', '>=', '>' as const), num, num, num, (c, a, b, t) => {
         const [low, high] = a <= b ? [a, b] : [b, a];
@@ -165,7 +169,9 @@ describe('evaluateGate: missing metrics and adapters', () => {
       const r = evaluateGate(perf, metric(1, [0.9, 1.1]), { adapterClass, unavailable: [] });
       expect(r.verdict).toBe('INSUFFICIENT_EVIDENCE');
       expect(r.value).toEqual(metric(1, [0.9, 1.1]));
-      expect(r.reason).toBe(`${adapterClass} adapter: its GPU timestamps measure CPU emulation, so 1 [0.9, 1.1] (95% CI) ms is Measured and shown but decides nothing on a GPU (would be PASS against <= 2 ms)`);
+      expect(r.reason).toBe(
+        `${adapterClass} adapter: its GPU timestamps measure CPU emulation, so 1 [0.9, 1.1] (95% CI) ms is Measured and shown but decides nothing on a GPU (would be PASS against <= 2 ms)`,
+      );
     }
     // the same gate on hardware passes
     expect(evaluateGate(perf, metric(1, [0.9, 1.1]), hardware).verdict).toBe('PASS');
@@ -175,7 +181,11 @@ describe('evaluateGate: missing metrics and adapters', () => {
     const attributed = gate('>', 0, { claim: 'gpuAttribution' });
     const equivalent = gate('==', 0, { claim: 'gpuAttribution', tolerance: 0.5 });
     for (const adapterClass of ['software', 'unknown'] as const) {
-      for (const [spec, m] of [[attributed, metric(1, [0.9, 1.1])], [attributed, metric(-1, [-1.1, -0.9])], [equivalent, metric(0, [-0.1, 0.1])]] as const) {
+      for (const [spec, m] of [
+        [attributed, metric(1, [0.9, 1.1])],
+        [attributed, metric(-1, [-1.1, -0.9])],
+        [equivalent, metric(0, [-0.1, 0.1])],
+      ] as const) {
         const r = evaluateGate(spec, m, { adapterClass, unavailable: [] });
         expect(r.verdict).toBe('INSUFFICIENT_EVIDENCE');
         expect(r.value).toEqual(m);
@@ -188,7 +198,10 @@ describe('evaluateGate: missing metrics and adapters', () => {
   });
 
   it('other claims are decided normally on a software adapter', () => {
-    const r = evaluateGate(gate('==', 0, { tolerance: 0, metric: 'readback.non-finite-values' }), metric(0), { adapterClass: 'software', unavailable: [] });
+    const r = evaluateGate(gate('==', 0, { tolerance: 0, metric: 'readback.non-finite-values' }), metric(0), {
+      adapterClass: 'software',
+      unavailable: [],
+    });
     expect(r.verdict).toBe('PASS');
   });
 });

@@ -1,7 +1,7 @@
-import { describe, it, expect } from 'vitest';
+import { readdirSync, readFileSync } from 'node:fs';
 import fc from 'fast-check';
-import { readFileSync, readdirSync } from 'node:fs';
-import { ldrFlip, hdrFlip, DEFAULT_PIXELS_PER_DEGREE, pixelsPerDegree, type HdrFlipOptions } from '../../server/image/flip.js';
+import { describe, expect, it } from 'vitest';
+import { DEFAULT_PIXELS_PER_DEGREE, type HdrFlipOptions, hdrFlip, ldrFlip, pixelsPerDegree } from '../../server/image/flip.js';
 import type { FloatImage } from '../../server/image/image.js';
 
 // Fixtures come from tests/fixtures/flip/generate.py (flip-evaluator 1.7); see that file to regenerate.
@@ -86,15 +86,24 @@ describe('ldrFlip', () => {
   });
 
   it('clamps LDR inputs to [0, 1] and ignores alpha; grey inputs act as R = G = B', () => {
-    const w = 16, h = 12;
+    const w = 16,
+      h = 12;
     const rgba = (f: (x: number, y: number) => number, alpha: number): FloatImage => {
       const data = new Float32Array(w * h * 4);
       for (let p = 0; p < w * h; p++) data.set([f(p % w, Math.floor(p / w)), 0.3, 0.6, alpha], 4 * p);
       return { width: w, height: h, channels: 4, data };
     };
-    const base = ldrFlip(rgba((x) => x / w, 1), rgba((x, y) => (x + y) % 3 === 0 ? 1 : 0.2, 1)).meanFlip;
+    const base = ldrFlip(
+      rgba((x) => x / w, 1),
+      rgba((x, y) => ((x + y) % 3 === 0 ? 1 : 0.2), 1),
+    ).meanFlip;
     // Values beyond [0, 1] behave as their clamped values; alpha changes nothing.
-    expect(ldrFlip(rgba((x) => x / w, 0), rgba((x, y) => (x + y) % 3 === 0 ? 7 : 0.2, 0.5)).meanFlip).toBe(base);
+    expect(
+      ldrFlip(
+        rgba((x) => x / w, 0),
+        rgba((x, y) => ((x + y) % 3 === 0 ? 7 : 0.2), 0.5),
+      ).meanFlip,
+    ).toBe(base);
     const grey = (v: number[]): FloatImage => ({ width: 2, height: 2, channels: 1, data: Float32Array.from(v) });
     const rgb = (v: number[]): FloatImage => ({ width: 2, height: 2, channels: 3, data: Float32Array.from(v.flatMap((x) => [x, x, x])) });
     expect(ldrFlip(grey([0, 0.5, 1, 0.2]), grey([0.1, 0.5, 0.9, 0.2])).meanFlip).toBe(
@@ -115,11 +124,16 @@ describe('ldrFlip', () => {
   });
 
   it('stays in [0, 1] for arbitrary images', () => {
-    const w = 12, h = 10;
+    const w = 12,
+      h = 10;
     const pixels = fc.float32Array({ minLength: w * h * 3, maxLength: w * h * 3, noNaN: true, noDefaultInfinity: true, min: -2, max: 3 });
     fc.assert(
       fc.property(pixels, pixels, fc.double({ min: 5, max: 80, noNaN: true }), (a, b, ppd) => {
-        const res = ldrFlip({ width: w, height: h, channels: 3, data: a }, { width: w, height: h, channels: 3, data: b }, { pixelsPerDegree: ppd });
+        const res = ldrFlip(
+          { width: w, height: h, channels: 3, data: a },
+          { width: w, height: h, channels: 3, data: b },
+          { pixelsPerDegree: ppd },
+        );
         return res.errorMap.data.every((v) => v >= 0 && v <= 1) && res.meanFlip >= 0 && res.meanFlip <= 1;
       }),
       { numRuns: 40 },
@@ -131,7 +145,8 @@ describe('hdrFlip', () => {
   const fx = fixtures.find((f) => f.name === 'hdr-exposure') as FlipFixture;
 
   it('stays in [0, 1] for arbitrary HDR images', () => {
-    const w = 12, h = 10;
+    const w = 12,
+      h = 10;
     const pixels = fc.float32Array({ minLength: w * h * 3, maxLength: w * h * 3, noNaN: true, noDefaultInfinity: true, min: 0, max: 1000 });
     const tm = fc.constantFrom('aces' as const, 'hable' as const, 'reinhard' as const);
     fc.assert(

@@ -1,12 +1,27 @@
 import { describe, expect, it } from 'vitest';
-import { boxSdf, cpuProjection, ellipsoidSdf, divergenceField, divergenceResidual, fluidTextures, gridDims, jacobiStep, newestPressure, textureBytes3d, voxelCentre, workgroups, type Vec3 } from '../../mechanisms/fluid-fire/grid.js';
+import {
+  boxSdf,
+  cpuProjection,
+  divergenceField,
+  divergenceResidual,
+  ellipsoidSdf,
+  fluidTextures,
+  gridDims,
+  jacobiStep,
+  newestPressure,
+  textureBytes3d,
+  type Vec3,
+  voxelCentre,
+  workgroups,
+} from '../../mechanisms/fluid-fire/grid.js';
 
 const SEED_BOX: Vec3 = [7.6200376, 5.9751163, 3.7697034];
 
 /** An RGBA field from a function of the voxel index; SDF all open (distance 1). */
 function field(dims: Vec3, f: (i: number, j: number, k: number) => Vec3): Float32Array {
   const out = new Float32Array(dims[0] * dims[1] * dims[2] * 4);
-  for (let k = 0; k < dims[2]; k++) for (let j = 0; j < dims[1]; j++) for (let i = 0; i < dims[0]; i++) out.set([...f(i, j, k), 0], (i + dims[0] * (j + dims[1] * k)) * 4);
+  for (let k = 0; k < dims[2]; k++)
+    for (let j = 0; j < dims[1]; j++) for (let i = 0; i < dims[0]; i++) out.set([...f(i, j, k), 0], (i + dims[0] * (j + dims[1] * k)) * 4);
   return out;
 }
 const open = (dims: Vec3) => field(dims, () => [0, 1, 0]).map((v, i) => (i % 4 === 3 ? 1 : v));
@@ -66,8 +81,18 @@ describe('fluid grids and textures', () => {
 describe('divergence and the CPU projection', () => {
   const dims: Vec3 = [6, 5, 4];
   it('a uniform field has zero divergence; v = (x, 0, 0) has 1 per voxel inside', () => {
-    expect(divergenceResidual(field(dims, () => [1, 2, 3]), open(dims), dims).max).toBe(0);
-    const d = divergenceField(field(dims, (i) => [i, 0, 0]), open(dims), dims);
+    expect(
+      divergenceResidual(
+        field(dims, () => [1, 2, 3]),
+        open(dims),
+        dims,
+      ).max,
+    ).toBe(0);
+    const d = divergenceField(
+      field(dims, (i) => [i, 0, 0]),
+      open(dims),
+      dims,
+    );
     expect(d[2 + 6 * (2 + 5 * 1)]).toBe(1);
     // At the clamped edge the stencil sees half the step.
     expect(d[0]).toBe(0.5);
@@ -85,7 +110,12 @@ describe('divergence and the CPU projection', () => {
   it('writes zero velocity inside a solid', () => {
     const sdf = open(dims);
     sdf[3] = -1; // voxel 0 solid
-    const p = cpuProjection(field(dims, () => [1, 1, 1]), sdf, dims, 2);
+    const p = cpuProjection(
+      field(dims, () => [1, 1, 1]),
+      sdf,
+      dims,
+      2,
+    );
     expect([p.velocityA[0], p.velocityA[1], p.velocityA[2]]).toEqual([0, 0, 0]);
   });
 });

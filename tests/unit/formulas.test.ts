@@ -1,14 +1,14 @@
-import { describe, it, expect } from 'vitest';
 import fc from 'fast-check';
+import { describe, expect, it } from 'vitest';
 import {
+  bytesPerTexel,
+  extraHalfFloatMrtBytes,
+  fresnelF0,
   gtaoDirections,
   gtaoSteps,
   gtaoTapsPerPixel,
-  fresnelF0,
-  bytesPerTexel,
-  textureBytes,
   gtaoTargetBytes,
-  extraHalfFloatMrtBytes,
+  textureBytes,
 } from '../../mechanisms/shared/formulas.js';
 
 describe('GTAO sample counts', () => {

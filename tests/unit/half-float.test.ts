@@ -1,6 +1,6 @@
-import { describe, it, expect } from 'vitest';
 import fc from 'fast-check';
-import { halfToFloat, floatToHalf, decodeHalfArray, HALF_MAX } from '../../server/image/half-float.js';
+import { describe, expect, it } from 'vitest';
+import { decodeHalfArray, floatToHalf, HALF_MAX, halfToFloat } from '../../server/image/half-float.js';
 
 const isNaNPattern = (h: number) => (h & 0x7c00) === 0x7c00 && (h & 0x3ff) !== 0;
 

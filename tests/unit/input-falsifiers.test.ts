@@ -9,7 +9,9 @@ import { falsifiabilityListing } from '../falsifiers/listing.js';
  * code runs on that input perturbed. Decided as on a hardware adapter, so timing gates are decided.
  */
 describe('perturbed measured inputs make their gates FAIL', () => {
-  const rows = falsifiabilityListing().flatMap((r) => INPUT_FALSIFIERS.filter((f) => f.applies(r.gate, r.manifest)).map((f) => ({ ...r, f })));
+  const rows = falsifiabilityListing().flatMap((r) =>
+    INPUT_FALSIFIERS.filter((f) => f.applies(r.gate, r.manifest)).map((f) => ({ ...r, f })),
+  );
   it('covers the readback, graph, timing, sweep and built-object gates of the shipped workloads', () => {
     expect(new Set(rows.map((r) => r.f.id))).toEqual(new Set(INPUT_FALSIFIERS.map((f) => f.id)));
   });

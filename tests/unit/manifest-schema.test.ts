@@ -1,9 +1,10 @@
-import { describe, it, expect } from 'vitest';
-import fc from 'fast-check';
 import { readdirSync, readFileSync } from 'node:fs';
-import { WorkloadManifest, SKILL_OF_GRAPH } from '../../schemas/manifest.js';
+import fc from 'fast-check';
+import { describe, expect, it } from 'vitest';
+import { SKILL_OF_GRAPH, WorkloadManifest } from '../../schemas/manifest.js';
 
 /** Manifests are mutated freely here, so they are untyped JSON. */
+// biome-ignore lint/suspicious/noExplicitAny: manifests are mutated freely here
 type Json = any;
 
 const files = readdirSync(new URL('../../workloads/', import.meta.url), { recursive: true, encoding: 'utf8' })
@@ -37,11 +38,17 @@ describe('WorkloadManifest: rejections name the path', () => {
   });
 
   it("refuses a lens flare outside the seed's configuration ranges (FOV 26-105, strength 0-2, effect mix 0 or 1)", () => {
-    const flare = (over: Record<string, unknown>) => ({ ...load('vfx/lens-flare.json'), graph: { ...load('vfx/lens-flare.json').graph, ...over } });
+    const flare = (over: Record<string, unknown>) => ({
+      ...load('vfx/lens-flare.json'),
+      graph: { ...load('vfx/lens-flare.json').graph, ...over },
+    });
     expect(issues(flare({ fovDeg: 25 }))).toContainEqual({ path: 'graph.fovDeg', message: 'Too small: expected number to be >=26' });
     expect(issues(flare({ fovDeg: 106 }))).toContainEqual({ path: 'graph.fovDeg', message: 'Too big: expected number to be <=105' });
     expect(issues(flare({ strength: 2.5 }))).toContainEqual({ path: 'graph.strength', message: 'Too big: expected number to be <=2' });
-    expect(issues(flare({ effectMix: 0.5 }))).toContainEqual({ path: 'graph.effectMix', message: 'Invalid input: expected int, received number' });
+    expect(issues(flare({ effectMix: 0.5 }))).toContainEqual({
+      path: 'graph.effectMix',
+      message: 'Invalid input: expected int, received number',
+    });
   });
 
   it('rejects GTAO samples 65 at graph.samples', () => {
@@ -55,7 +62,10 @@ describe('WorkloadManifest: rejections name the path', () => {
     m.comparison.baseline.params = { drawUntil: 'visibility' };
     expect(WorkloadManifest.safeParse(m).success).toBe(true);
     m.comparison.baseline.params = { drawUntill: 'visibility' };
-    expect(issues(m)).toContainEqual({ path: 'comparison.baseline.params.drawUntill', message: 'gtao graphs have no parameter drawUntill' });
+    expect(issues(m)).toContainEqual({
+      path: 'comparison.baseline.params.drawUntill',
+      message: 'gtao graphs have no parameter drawUntill',
+    });
     m.comparison.baseline.params = { samples: 0 };
     expect(issues(m)).toContainEqual({ path: 'comparison.baseline.params.samples', message: expect.stringContaining('>=1') });
     m.comparison.baseline.params = { 'features.ao': true };

@@ -1,7 +1,14 @@
-import { describe, it, expect } from 'vitest';
+import { describe, expect, it } from 'vitest';
 import { classifyMetalness } from '../../mechanisms/material-plate/metrics.js';
 import { bundleColourError, insideIdentity, transitionWeight } from '../../mechanisms/material-terrain/metrics.js';
-import { bandFadeWeight, detailBands, lavaEmission, planckRelative, removedSlopeVariance, transferredVariance } from '../../mechanisms/shared/material-formulas.js';
+import {
+  bandFadeWeight,
+  detailBands,
+  lavaEmission,
+  planckRelative,
+  removedSlopeVariance,
+  transferredVariance,
+} from '../../mechanisms/shared/material-formulas.js';
 
 /** A 4-channel image whose channel 0 is `metal[y][x]`; channels 1..3 hold junk that must be ignored. */
 function image(metal: number[][]): { data: Float32Array; width: number; height: number } {
@@ -36,7 +43,12 @@ describe('classifyMetalness', () => {
 
   it('treats values within 1e-3 of an endpoint as endpoints', () => {
     // 0.9995 and 0.0005 are 5e-4 from 1 and 0: covered, neither interior nor boundary
-    expect(classify([[0.9995, 0.0005], [1, 0]])).toEqual({ interior: 0, boundary: 0, covered: 4 });
+    expect(
+      classify([
+        [0.9995, 0.0005],
+        [1, 0],
+      ]),
+    ).toEqual({ interior: 0, boundary: 0, covered: 4 });
   });
 
   it('splits interior and boundary at a 3x3 range of 0.25', () => {
@@ -52,7 +64,12 @@ describe('classifyMetalness', () => {
     m[2]![1] = NaN;
     m[3]![3] = Infinity;
     expect(classify(m)).toEqual({ interior: 13, boundary: 0, covered: 13 });
-    expect(classify([[NaN, NaN], [NaN, NaN]])).toEqual({ interior: 0, boundary: 0, covered: 0 });
+    expect(
+      classify([
+        [NaN, NaN],
+        [NaN, NaN],
+      ]),
+    ).toEqual({ interior: 0, boundary: 0, covered: 0 });
   });
 });
 
@@ -65,7 +82,9 @@ describe('band-limited slope variance (seed: v_j = (2 pi A_j f_j)^2 / 2 (1 - w_j
   });
 
   it('a band fades from 1 at 0.25 cycles per pixel to 0 at Nyquist, half way at 0.375', () => {
-    expect([bandFadeWeight(0.1), bandFadeWeight(0.25), bandFadeWeight(0.375), bandFadeWeight(0.5), bandFadeWeight(2)]).toEqual([1, 1, 0.5, 0, 0]);
+    expect([bandFadeWeight(0.1), bandFadeWeight(0.25), bandFadeWeight(0.375), bandFadeWeight(0.5), bandFadeWeight(2)]).toEqual([
+      1, 1, 0.5, 0, 0,
+    ]);
   });
 
   it('bands double in frequency and halve in amplitude; their removed variances add, scaled by the height weight squared, then clamped', () => {
@@ -101,9 +120,26 @@ describe('lava blackbody ramp', () => {
 describe('terrain identity bundles', () => {
   it('a colour is its bundle times the best scale inside the allowed range', () => {
     const grass = [0.09, 0.16, 0.04];
-    expect(bundleColourError(grass.map((c) => c * 1.05), grass, [0.9, 1.1])).toBeCloseTo(0, 12);
-    expect(bundleColourError(grass.map((c) => c * 1.05), grass)).toBeCloseTo(0.008, 12);
-    expect(bundleColourError(grass.map((c) => c * 1.3), grass, [0.9, 1.1])).toBeCloseTo(0.032, 12);
+    expect(
+      bundleColourError(
+        grass.map((c) => c * 1.05),
+        grass,
+        [0.9, 1.1],
+      ),
+    ).toBeCloseTo(0, 12);
+    expect(
+      bundleColourError(
+        grass.map((c) => c * 1.05),
+        grass,
+      ),
+    ).toBeCloseTo(0.008, 12);
+    expect(
+      bundleColourError(
+        grass.map((c) => c * 1.3),
+        grass,
+        [0.9, 1.1],
+      ),
+    ).toBeCloseTo(0.032, 12);
     expect(bundleColourError([0.9, 0.9, 0.9], [0.3, 0.24, 0.16])).toBeCloseTo(0.74, 12);
   });
 

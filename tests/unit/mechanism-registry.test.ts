@@ -1,7 +1,7 @@
 import { existsSync } from 'node:fs';
 import { describe, expect, it } from 'vitest';
-import { Graph, SKILL_OF_GRAPH } from '../../schemas/manifest.js';
 import { kindOf, MECHANISMS } from '../../mechanisms/registry.js';
+import { Graph, SKILL_OF_GRAPH } from '../../schemas/manifest.js';
 
 describe('the mechanism registry', () => {
   const kinds = MECHANISMS.map(kindOf);
@@ -14,6 +14,7 @@ describe('the mechanism registry', () => {
   });
 
   it.each(kinds)('%s owns its folder: parameter schema, page builder, metrics and README', (kind) => {
-    for (const file of ['params.ts', 'page/build.ts', 'metrics.ts', 'README.md']) expect(existsSync(`mechanisms/${kind}/${file}`), `mechanisms/${kind}/${file}`).toBe(true);
+    for (const file of ['params.ts', 'page/build.ts', 'metrics.ts', 'README.md'])
+      expect(existsSync(`mechanisms/${kind}/${file}`), `mechanisms/${kind}/${file}`).toBe(true);
   });
 });

@@ -1,9 +1,15 @@
-import { describe, expect, it } from 'vitest';
 import fc from 'fast-check';
-import { paretoSplit, recommend, type TradePoint } from '../../server/stats/pareto.js';
+import { describe, expect, it } from 'vitest';
 import { boxDownsample } from '../../server/image/downsample.js';
+import { paretoSplit, recommend, type TradePoint } from '../../server/stats/pareto.js';
 
-const p = (name: string, cost: number, error: number, spread = 0): TradePoint => ({ name, cost, costHigh: cost + spread, error, errorHigh: error + spread });
+const p = (name: string, cost: number, error: number, spread = 0): TradePoint => ({
+  name,
+  cost,
+  costHigh: cost + spread,
+  error,
+  errorHigh: error + spread,
+});
 
 describe('paretoSplit', () => {
   it('keeps the non-dominated points and names who dominates the rest', () => {
@@ -22,12 +28,18 @@ describe('paretoSplit', () => {
   });
   it('no optimal point is dominated by another (property)', () => {
     fc.assert(
-      fc.property(fc.array(fc.tuple(fc.double({ min: 0, max: 10, noNaN: true }), fc.double({ min: 0, max: 1, noNaN: true })), { minLength: 1, maxLength: 12 }), (pts) => {
-        const points = pts.map(([c, e], i) => p(`v${i}`, c, e));
-        const { optimal, dominated } = paretoSplit(points);
-        expect(optimal.length).toBeGreaterThan(0);
-        expect(optimal.length + dominated.length).toBe(points.length);
-      }),
+      fc.property(
+        fc.array(fc.tuple(fc.double({ min: 0, max: 10, noNaN: true }), fc.double({ min: 0, max: 1, noNaN: true })), {
+          minLength: 1,
+          maxLength: 12,
+        }),
+        (pts) => {
+          const points = pts.map(([c, e], i) => p(`v${i}`, c, e));
+          const { optimal, dominated } = paretoSplit(points);
+          expect(optimal.length).toBeGreaterThan(0);
+          expect(optimal.length + dominated.length).toBe(points.length);
+        },
+      ),
     );
   });
 });

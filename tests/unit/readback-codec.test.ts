@@ -14,12 +14,21 @@ describe('readback codec (byte planes, row delta, deflate)', () => {
 
   it('decodes exactly what was encoded', () => {
     fc.assert(
-      fc.property(fc.integer({ min: 1, max: 9 }), fc.integer({ min: 1, max: 7 }), fc.constantFrom(1, 4, 8, 16), fc.integer(), (w, h, bpt, seed) => {
-        const packed = new Uint8Array(w * h * bpt);
-        let x = seed >>> 0;
-        for (let i = 0; i < packed.length; i++) packed[i] = (x = (x * 1103515245 + 12345) >>> 0) >>> 24;
-        expect(decodeReadback(encodeReadback(packed, w, h, bpt), w, h, bpt)).toEqual(packed);
-      }),
+      fc.property(
+        fc.integer({ min: 1, max: 9 }),
+        fc.integer({ min: 1, max: 7 }),
+        fc.constantFrom(1, 4, 8, 16),
+        fc.integer(),
+        (w, h, bpt, seed) => {
+          const packed = new Uint8Array(w * h * bpt);
+          let x = seed >>> 0;
+          for (let i = 0; i < packed.length; i++) {
+            x = (x * 1103515245 + 12345) >>> 0;
+            packed[i] = x >>> 24;
+          }
+          expect(decodeReadback(encodeReadback(packed, w, h, bpt), w, h, bpt)).toEqual(packed);
+        },
+      ),
     );
   });
 

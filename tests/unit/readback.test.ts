@@ -1,9 +1,17 @@
-import { describe, it, expect } from 'vitest';
 import fc from 'fast-check';
-import { bytesPerChannel, unpadRows, toFloat32, scanValues, regionMean } from '../../server/image/readback.js';
+import { describe, expect, it } from 'vitest';
+import { bytesPerChannel, regionMean, scanValues, toFloat32, unpadRows } from '../../server/image/readback.js';
 
 /** Lay tight rows out bytesPerRow apart, as a GPU copy would; the padding is filled with `fill`. */
-function padRows(tight: Uint8Array, width: number, height: number, bpt: number, bytesPerRow: number, lastPadded: boolean, fill = 0): Uint8Array {
+function padRows(
+  tight: Uint8Array,
+  width: number,
+  height: number,
+  bpt: number,
+  bytesPerRow: number,
+  lastPadded: boolean,
+  fill = 0,
+): Uint8Array {
   const rowBytes = width * bpt;
   const out = new Uint8Array(lastPadded ? height * bytesPerRow : (height - 1) * bytesPerRow + rowBytes).fill(fill);
   for (let y = 0; y < height; y++) out.set(tight.subarray(y * rowBytes, (y + 1) * rowBytes), y * bytesPerRow);
@@ -58,7 +66,10 @@ describe('unpadRows', () => {
       })
       .chain((l) => {
         const bytesPerRow = (Math.ceil((l.width * l.bpt) / 256) + l.extraRows) * 256;
-        return fc.record({ l: fc.constant({ ...l, bytesPerRow }), data: fc.uint8Array({ minLength: l.width * l.height * l.bpt, maxLength: l.width * l.height * l.bpt }) });
+        return fc.record({
+          l: fc.constant({ ...l, bytesPerRow }),
+          data: fc.uint8Array({ minLength: l.width * l.height * l.bpt, maxLength: l.width * l.height * l.bpt }),
+        });
       });
     fc.assert(
       fc.property(layout, ({ l, data }) => {

@@ -1,13 +1,22 @@
-import { describe, it, expect } from 'vitest';
-import { junitXml, runResults, summaryMarkdown, type WorkloadOutcome } from '../../server/cli/reports.js';
-import { annotations } from '../../server/cli/github-actions.js';
-import { RunResults, type BaselineComparison } from '../../schemas/run-results.js';
+import { describe, expect, it } from 'vitest';
 import type { GateResult } from '../../schemas/bundle-files.js';
 import { ClaimsLedger } from '../../schemas/claims-ledger.js';
 import type { ClaimVerdicts } from '../../schemas/evidence-manifest.js';
+import { type BaselineComparison, RunResults } from '../../schemas/run-results.js';
+import { annotations } from '../../server/cli/github-actions.js';
+import { junitXml, runResults, summaryMarkdown, type WorkloadOutcome } from '../../server/cli/reports.js';
 
 function g(id: string, verdict: GateResult['verdict'], reason = `${id} reason`): GateResult {
-  return { id, claim: 'mechanismCorrectness', metric: 'test.metric', value: null, comparison: '<=', threshold: { value: 1, unit: 'ms', label: 'Gated', source: 'test' }, verdict, reason };
+  return {
+    id,
+    claim: 'mechanismCorrectness',
+    metric: 'test.metric',
+    value: null,
+    comparison: '<=',
+    threshold: { value: 1, unit: 'ms', label: 'Gated', source: 'test' },
+    verdict,
+    reason,
+  };
 }
 const verdicts: ClaimVerdicts = {
   visualCorrectness: 'PASS',
@@ -28,9 +37,19 @@ const bundle = (workloadId: string, gates: GateResult[], baseline: BaselineCompa
   verdicts,
   baseline,
 });
-const error: WorkloadOutcome = { kind: 'error', file: 'aurora-slab.json', workloadId: 'aurora-slab', seconds: 0.5, reason: 'no WebGPU adapter | fallback refused' };
+const error: WorkloadOutcome = {
+  kind: 'error',
+  file: 'aurora-slab.json',
+  workloadId: 'aurora-slab',
+  seconds: 0.5,
+  reason: 'no WebGPU adapter | fallback refused',
+};
 
-const outcomes = [bundle('gtao', [g('taps', 'PASS'), g('budget', 'FAIL'), g('attributed', 'INSUFFICIENT_EVIDENCE')]), bundle('plate', [g('f0', 'PASS')]), error];
+const outcomes = [
+  bundle('gtao', [g('taps', 'PASS'), g('budget', 'FAIL'), g('attributed', 'INSUFFICIENT_EVIDENCE')]),
+  bundle('plate', [g('f0', 'PASS')]),
+  error,
+];
 const count = (s: string, re: RegExp) => s.match(re)?.length ?? 0;
 
 describe('junitXml', () => {
@@ -46,11 +65,15 @@ describe('junitXml', () => {
   it('FAIL -> <failure>; INSUFFICIENT_EVIDENCE -> <skipped> unless strict, then <failure>', () => {
     const x = junitXml(outcomes, false);
     expect(x).toContain('<testcase classname="gtao" name="budget"><failure message="FAIL: budget reason"/></testcase>');
-    expect(x).toContain('<testcase classname="gtao" name="attributed"><skipped message="INSUFFICIENT_EVIDENCE: attributed reason"/></testcase>');
+    expect(x).toContain(
+      '<testcase classname="gtao" name="attributed"><skipped message="INSUFFICIENT_EVIDENCE: attributed reason"/></testcase>',
+    );
     expect(x).toContain('<testsuite name="gtao" tests="3" failures="1" errors="0" skipped="1" time="1.500">');
 
     const s = junitXml(outcomes, true);
-    expect(s).toContain('<testcase classname="gtao" name="attributed"><failure message="INSUFFICIENT_EVIDENCE: attributed reason"/></testcase>');
+    expect(s).toContain(
+      '<testcase classname="gtao" name="attributed"><failure message="INSUFFICIENT_EVIDENCE: attributed reason"/></testcase>',
+    );
     expect(count(s, /<skipped /g)).toBe(0);
     expect(s).toContain('<testsuite name="gtao" tests="3" failures="2" errors="0" skipped="0" time="1.500">');
   });
@@ -60,7 +83,9 @@ describe('junitXml', () => {
     expect(count(x, /<error /g)).toBe(1);
     expect(count(x, /<testcase /g)).toBe(1);
     expect(x).toContain('<testsuite name="aurora-slab" tests="1" failures="0" errors="1" skipped="0" time="0.500">');
-    expect(x).toContain('<testcase classname="aurora-slab" name="measure" time="0.500"><error message="no WebGPU adapter | fallback refused"/></testcase>');
+    expect(x).toContain(
+      '<testcase classname="aurora-slab" name="measure" time="0.500"><error message="no WebGPU adapter | fallback refused"/></testcase>',
+    );
   });
 
   it('escapes XML special characters in names and messages', () => {
@@ -77,7 +102,9 @@ describe('summaryMarkdown', () => {
   it('tabulates each workload and lists failed and insufficient gates', () => {
     const md = summaryMarkdown(outcomes, 1);
     expect(md).toContain('Exit code 1.');
-    expect(md).toContain('| gtao | `gtao-b1` | 1 pass, 1 fail, 1 insufficient | visualCorrectness PASS, mechanismCorrectness FAIL, performanceCompliance NOT_CLAIMED, gpuAttribution NOT_CLAIMED, lifecycleStability NOT_CLAIMED | 1.5 |');
+    expect(md).toContain(
+      '| gtao | `gtao-b1` | 1 pass, 1 fail, 1 insufficient | visualCorrectness PASS, mechanismCorrectness FAIL, performanceCompliance NOT_CLAIMED, gpuAttribution NOT_CLAIMED, lifecycleStability NOT_CLAIMED | 1.5 |',
+    );
     // pipes in an error reason are escaped so the table keeps its columns
     expect(md).toContain('| aurora-slab | not measured: no WebGPU adapter \\| fallback refused | | | 0.5 |');
     expect(md).toContain('## Failed gates\n\n- gtao / budget: budget reason');
@@ -96,27 +123,55 @@ describe('report escaping of hostile reasons', () => {
   it('drops control characters from XML and keeps a markdown row on one line', () => {
     const o = { kind: 'error' as const, file: 'f.json', workloadId: 'w', seconds: 1, reason: 'boom\u001b[31m red\nsecond | line' };
     const xmlOut = junitXml([o], false);
-    expect(xmlOut).not.toMatch(/\u001b/);
-    const row = summaryMarkdown([o], 2).split('\n').find((l) => l.startsWith('| w |'))!;
+    expect(xmlOut).not.toContain('\u001b');
+    const row = summaryMarkdown([o], 2)
+      .split('\n')
+      .find((l) => l.startsWith('| w |'))!;
     expect(row).toContain('boom[31m red second \\| line');
   });
 });
 
 describe('baseline regressions in the reports', () => {
-  const regressed = bundle('plate', [g('f0', 'FAIL', 'f0 0.06 > 0.05')], { status: 'compared', baselineBundleId: 'plate-b0', regressions: [{ gate: 'f0', reason: 'PASS in the baseline, FAIL now' }] });
+  const regressed = bundle('plate', [g('f0', 'FAIL', 'f0 0.06 > 0.05')], {
+    status: 'compared',
+    baselineBundleId: 'plate-b0',
+    regressions: [{ gate: 'f0', reason: 'PASS in the baseline, FAIL now' }],
+  });
 
   it('summary.md lists each regressed gate with the baseline bundle', () => {
     const md = summaryMarkdown([regressed], 1);
     expect(md).toContain('## Regressed against the baseline\n\n- plate / f0 against `plate-b0`: PASS in the baseline, FAIL now');
-    expect(summaryMarkdown([bundle('plate', [g('f0', 'PASS')], { status: 'compared', baselineBundleId: 'plate-b0', regressions: [] })], 0)).not.toContain('Regressed');
+    expect(
+      summaryMarkdown([bundle('plate', [g('f0', 'PASS')], { status: 'compared', baselineBundleId: 'plate-b0', regressions: [] })], 0),
+    ).not.toContain('Regressed');
   });
 
   it('results.json holds every workload, gate, verdict and comparison, and validates against its schema', () => {
-    const r = runResults([...outcomes, regressed], { outDir: '/out', version: '0.1.0', startedAt: '2026-01-01T00:00:00.000Z', finishedAt: '2026-01-01T00:00:05.000Z', exitCode: 2, strict: false, baseline: 'http://server' });
+    const r = runResults([...outcomes, regressed], {
+      outDir: '/out',
+      version: '0.1.0',
+      startedAt: '2026-01-01T00:00:00.000Z',
+      finishedAt: '2026-01-01T00:00:05.000Z',
+      exitCode: 2,
+      strict: false,
+      baseline: 'http://server',
+    });
     expect(RunResults.safeParse(r).error).toBeUndefined();
-    expect(r.totals).toEqual({ workloads: 4, measured: 3, notMeasured: 1, gatesPassed: 2, gatesFailed: 2, gatesInsufficient: 1, regressions: 1 });
+    expect(r.totals).toEqual({
+      workloads: 4,
+      measured: 3,
+      notMeasured: 1,
+      gatesPassed: 2,
+      gatesFailed: 2,
+      gatesInsufficient: 1,
+      regressions: 1,
+    });
     expect(r.workloads[0]).toMatchObject({ status: 'measured', bundlePath: 'gtao-b1', baseline: { status: 'not-compared' } });
-    expect(r.workloads[0]!.status === 'measured' && r.workloads[0]!.gates.map((x) => x.verdict)).toEqual(['PASS', 'FAIL', 'INSUFFICIENT_EVIDENCE']);
+    expect(r.workloads[0]!.status === 'measured' && r.workloads[0]!.gates.map((x) => x.verdict)).toEqual([
+      'PASS',
+      'FAIL',
+      'INSUFFICIENT_EVIDENCE',
+    ]);
     expect(r.workloads[2]).toMatchObject({ status: 'not-measured', reason: 'no WebGPU adapter | fallback refused' });
     // A verdict a gate did not compute cannot be written.
     expect(RunResults.safeParse({ ...r, exitCode: 4 }).success).toBe(false);
@@ -125,7 +180,11 @@ describe('baseline regressions in the reports', () => {
 
 describe('GitHub Actions annotations', () => {
   it('one ::error per failed gate, unmeasured workload and regression, escaped as the toolkit escapes', () => {
-    const hostile = bundle('w', [g('g', 'FAIL', '50% over, see:\nline two'), g('ok', 'PASS')], { status: 'compared', baselineBundleId: 'w-b0', regressions: [{ gate: 'g', reason: 'PASS in the baseline, FAIL now' }] });
+    const hostile = bundle('w', [g('g', 'FAIL', '50% over, see:\nline two'), g('ok', 'PASS')], {
+      status: 'compared',
+      baselineBundleId: 'w-b0',
+      regressions: [{ gate: 'g', reason: 'PASS in the baseline, FAIL now' }],
+    });
     const lines = annotations([hostile, error], false, '/repo');
     expect(lines).toEqual([
       '::error file=w.json,title=w / g%3A FAIL::50%25 over, see:%0Aline two',
@@ -144,9 +203,30 @@ describe('summaryMarkdown: seed claims', () => {
     seed: 'seed.txt',
     coverage: 'complete',
     claims: [
-      { id: 'taps-formula', quote: '2 * D * S', section: 'Quality gates', kind: 'numeric-formula', status: 'gated', gates: [{ workload: 'gtao', gate: 'taps' }] },
-      { id: 'budget', quote: 'deltaAO <= budget', section: 'Budget', kind: 'budget', status: 'hardware-only', gates: [{ workload: 'gtao', gate: 'budget' }] },
-      { id: 'abi', quote: 'latch the snapshot', section: 'Physics', kind: 'identity-contract', status: 'not-gated', reason: 'no physics ABI in the harness' },
+      {
+        id: 'taps-formula',
+        quote: '2 * D * S',
+        section: 'Quality gates',
+        kind: 'numeric-formula',
+        status: 'gated',
+        gates: [{ workload: 'gtao', gate: 'taps' }],
+      },
+      {
+        id: 'budget',
+        quote: 'deltaAO <= budget',
+        section: 'Budget',
+        kind: 'budget',
+        status: 'hardware-only',
+        gates: [{ workload: 'gtao', gate: 'budget' }],
+      },
+      {
+        id: 'abi',
+        quote: 'latch the snapshot',
+        section: 'Physics',
+        kind: 'identity-contract',
+        status: 'not-gated',
+        reason: 'no physics ABI in the harness',
+      },
     ],
   });
 

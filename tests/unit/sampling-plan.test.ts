@@ -1,7 +1,18 @@
-import { describe, it, expect } from 'vitest';
-import { roundOrder, lookFrames, framesPerArmPerRound, horizonUnits, roundDeltas, positionEffect, armTimes, groupValues, decideStop, type TimedSample } from '../../server/run/sampling-plan.js';
+import { describe, expect, it } from 'vitest';
 import type { ResolvedFramePolicy } from '../../schemas/manifest.js';
 import type { TimingGroup } from '../../server/measurement.js';
+import {
+  armTimes,
+  decideStop,
+  framesPerArmPerRound,
+  groupValues,
+  horizonUnits,
+  lookFrames,
+  positionEffect,
+  roundDeltas,
+  roundOrder,
+  type TimedSample,
+} from '../../server/run/sampling-plan.js';
 
 const pair: TimingGroup = { metric: 'delta', baseline: 'base', candidate: 'cand', thresholds: [] };
 const solo: TimingGroup = { metric: 'solo.p50', baseline: null, candidate: 'solo', thresholds: [] };
@@ -19,19 +30,38 @@ describe('roundOrder and lookFrames', () => {
     const baseFirst = firsts.filter((a) => a === 'base').length;
     expect(Math.abs(baseFirst - 1000)).toBeLessThan(70); // 3 sigma of a fair coin over 2000 rounds: 67
     expect(roundOrder(pair, 7, 0, 5)).toEqual(roundOrder(pair, 7, 0, 5));
-    expect(Array.from({ length: 32 }, (_, r) => roundOrder(pair, 7, 0, r)[0])).not.toEqual(Array.from({ length: 32 }, (_, r) => roundOrder(pair, 8, 0, r)[0]));
+    expect(Array.from({ length: 32 }, (_, r) => roundOrder(pair, 7, 0, r)[0])).not.toEqual(
+      Array.from({ length: 32 }, (_, r) => roundOrder(pair, 8, 0, r)[0]),
+    );
   });
 
   it('gives the same frames whether a look covers one round or a block of many', () => {
-    const groups = [{ g: pair, i: 0 }, { g: solo, i: 1 }];
+    const groups = [
+      { g: pair, i: 0 },
+      { g: solo, i: 1 },
+    ];
     const oneByOne = Array.from({ length: 6 }, (_, r) => lookFrames(groups, 3, r, 1)).flat();
     expect(lookFrames(groups, 3, 0, 6)).toEqual(oneByOne);
     expect(oneByOne).toHaveLength(6 * 8);
-    expect(oneByOne.slice(0, 4).map((f) => [f.group, f.round, f.position])).toEqual([[0, 0, 0], [0, 0, 1], [0, 0, 2], [0, 0, 3]]);
+    expect(oneByOne.slice(0, 4).map((f) => [f.group, f.round, f.position])).toEqual([
+      [0, 0, 0],
+      [0, 0, 1],
+      [0, 0, 2],
+      [0, 0, 3],
+    ]);
   });
 
   it('counts frames per arm per round and the horizon in units', () => {
-    const policy: ResolvedFramePolicy = { mode: 'explicit', frames: 'pipelined', warmupFrames: 0, minSamples: 16, maxSamples: 81, maxSeconds: 20, targetRelativeHalfWidth: 0.05, confidence: 0.95 };
+    const policy: ResolvedFramePolicy = {
+      mode: 'explicit',
+      frames: 'pipelined',
+      warmupFrames: 0,
+      minSamples: 16,
+      maxSamples: 81,
+      maxSeconds: 20,
+      targetRelativeHalfWidth: 0.05,
+      confidence: 0.95,
+    };
     expect([framesPerArmPerRound(pair), framesPerArmPerRound(solo)]).toEqual([2, 4]);
     expect([horizonUnits(pair, policy), horizonUnits(solo, policy)]).toEqual([41, 81]);
   });
@@ -105,7 +135,16 @@ describe('positionEffect', () => {
 });
 
 describe('decideStop', () => {
-  const policy: ResolvedFramePolicy = { mode: 'explicit', frames: 'pipelined', warmupFrames: 0, minSamples: 8, maxSamples: 40, maxSeconds: 20, targetRelativeHalfWidth: 0.05, confidence: 0.95 };
+  const policy: ResolvedFramePolicy = {
+    mode: 'explicit',
+    frames: 'pipelined',
+    warmupFrames: 0,
+    minSamples: 8,
+    maxSamples: 40,
+    maxSeconds: 20,
+    targetRelativeHalfWidth: 0.05,
+    confidence: 0.95,
+  };
   const horizon = 20;
   // 20 units at horizon 20 and 95%: the sequence is [X_(4), X_(17)] (medianSequenceRanks)
   // tight: 9.9..10.1, median 10, so the half-width is at most 0.1 and the relative half-width at most 0.01 <= 0.05
@@ -132,12 +171,18 @@ describe('decideStop', () => {
     const d = decideStop({ values: wide, framesPerArm: 39, elapsedSeconds: 1, policy, horizon });
     expect(d.stop).toBe(false);
     expect([d.ci!.low, d.ci!.estimate, d.ci!.high]).toEqual([4, 10.5, 17]);
-    expect(decideStop({ values: wide, framesPerArm: 40, elapsedSeconds: 1, policy, horizon })).toMatchObject({ stop: true, reason: 'frame-cap' });
+    expect(decideStop({ values: wide, framesPerArm: 40, elapsedSeconds: 1, policy, horizon })).toMatchObject({
+      stop: true,
+      reason: 'frame-cap',
+    });
   });
 
   it('stops at the time cap, but not before two frames per arm', () => {
     expect(decideStop({ values: wide, framesPerArm: 2, elapsedSeconds: 19.99, policy, horizon }).stop).toBe(false);
-    expect(decideStop({ values: wide, framesPerArm: 2, elapsedSeconds: 20, policy, horizon })).toMatchObject({ stop: true, reason: 'time-cap' });
+    expect(decideStop({ values: wide, framesPerArm: 2, elapsedSeconds: 20, policy, horizon })).toMatchObject({
+      stop: true,
+      reason: 'time-cap',
+    });
     expect(decideStop({ values: [5], framesPerArm: 1, elapsedSeconds: 100, policy, horizon }).stop).toBe(false);
   });
 
@@ -150,7 +195,9 @@ describe('decideStop', () => {
     expect(d).toMatchObject({ stop: true, reason: 'precision-reached' });
     expect([d.ci!.low, d.ci!.estimate, d.ci!.high]).toEqual([5.25, 5.25, 5.25]);
     // a zero delta (identical arms): half-width 0 at estimate 0 is relative width 0
-    expect(decideStop({ values: Array.from({ length: 20 }, () => 0), framesPerArm: 8, elapsedSeconds: 1, policy, horizon }).reason).toBe('precision-reached');
+    expect(decideStop({ values: Array.from({ length: 20 }, () => 0), framesPerArm: 8, elapsedSeconds: 1, policy, horizon }).reason).toBe(
+      'precision-reached',
+    );
   });
 
   it('one unit never stops on precision', () => {
@@ -158,26 +205,61 @@ describe('decideStop', () => {
     expect(d.stop).toBe(false);
     expect(d.ci!.high).toBe(Infinity);
     expect(decideStop({ values: [], framesPerArm: 8, elapsedSeconds: 1, policy, horizon }).ci).toBeUndefined();
-    expect(decideStop({ values: [5], framesPerArm: 40, elapsedSeconds: 1, policy, horizon })).toMatchObject({ stop: true, reason: 'frame-cap' });
+    expect(decideStop({ values: [5], framesPerArm: 40, elapsedSeconds: 1, policy, horizon })).toMatchObject({
+      stop: true,
+      reason: 'frame-cap',
+    });
   });
 
   it('an absolute half-width target stops a delta near zero', () => {
     // units in [-0.01, 0.01] around 0: half-width <= 0.01 <= 0.05 ms, relative width infinite
     const nearZero = Array.from({ length: 20 }, (_, i) => ((i % 3) - 1) * 0.01);
     expect(decideStop({ values: nearZero, framesPerArm: 8, elapsedSeconds: 1, policy, horizon }).stop).toBe(false);
-    const d = decideStop({ values: nearZero, framesPerArm: 8, elapsedSeconds: 1, policy: { ...policy, targetAbsoluteHalfWidthMs: 0.05 }, horizon });
+    const d = decideStop({
+      values: nearZero,
+      framesPerArm: 8,
+      elapsedSeconds: 1,
+      policy: { ...policy, targetAbsoluteHalfWidthMs: 0.05 },
+      horizon,
+    });
     expect(d).toMatchObject({ stop: true, reason: 'precision-reached' });
   });
 });
 
 describe('decideStop on gate thresholds', () => {
-  const policy: ResolvedFramePolicy = { mode: 'explicit', frames: 'pipelined', warmupFrames: 0, minSamples: 4, maxSamples: 400, maxSeconds: 60, targetRelativeHalfWidth: 0.001, confidence: 0.95 };
+  const policy: ResolvedFramePolicy = {
+    mode: 'explicit',
+    frames: 'pipelined',
+    warmupFrames: 0,
+    minSamples: 4,
+    maxSamples: 400,
+    maxSeconds: 60,
+    targetRelativeHalfWidth: 0.001,
+    confidence: 0.95,
+  };
   it('stops once every gate on the statistic is decided, even before the precision target', () => {
     // 40 units 9..11: the sequence [~9.5, ~10.5] is far from the 0.1% precision target but wholly above 2
     const values = Array.from({ length: 40 }, (_, i) => 9 + (i % 21) / 10);
-    const d = decideStop({ values, framesPerArm: 80, elapsedSeconds: 1, policy, horizon: 200, thresholds: [{ comparison: '<=', value: 2 }] });
+    const d = decideStop({
+      values,
+      framesPerArm: 80,
+      elapsedSeconds: 1,
+      policy,
+      horizon: 200,
+      thresholds: [{ comparison: '<=', value: 2 }],
+    });
     expect(d).toMatchObject({ stop: true, reason: 'gates-decided' });
-    const undecided = decideStop({ values, framesPerArm: 80, elapsedSeconds: 1, policy, horizon: 200, thresholds: [{ comparison: '<=', value: 2 }, { comparison: '<=', value: 10 }] });
+    const undecided = decideStop({
+      values,
+      framesPerArm: 80,
+      elapsedSeconds: 1,
+      policy,
+      horizon: 200,
+      thresholds: [
+        { comparison: '<=', value: 2 },
+        { comparison: '<=', value: 10 },
+      ],
+    });
     expect(undecided.stop).toBe(false);
   });
 });

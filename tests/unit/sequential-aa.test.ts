@@ -1,9 +1,9 @@
-import { describe, it, expect } from 'vitest';
+import { describe, expect, it } from 'vitest';
 import type { ResolvedFramePolicy } from '../../schemas/manifest.js';
+import type { TimingGroup } from '../../server/measurement.js';
 import { groupValues, sampleUntilStopped } from '../../server/run/sampling-plan.js';
 import { groupMde } from '../../server/run/timing-analysis.js';
 import { mulberry32 } from '../../server/stats/statistics.js';
-import type { TimingGroup } from '../../server/measurement.js';
 
 /**
  * Simulated runs through the real sampling loop, order generator, stop rule and confidence
@@ -11,9 +11,26 @@ import type { TimingGroup } from '../../server/measurement.js';
  * (a linear creep plus a slow oscillation), a first frame per round 0.9 ms slower whichever arm
  * it is, and heavy tails (Student t with 3 degrees of freedom plus 3% spikes of several ms).
  */
-const policy: ResolvedFramePolicy = { mode: 'explicit', frames: 'pipelined', warmupFrames: 0, minSamples: 16, maxSamples: 80, maxSeconds: 40, targetRelativeHalfWidth: 0.1, confidence: 0.95 };
+const policy: ResolvedFramePolicy = {
+  mode: 'explicit',
+  frames: 'pipelined',
+  warmupFrames: 0,
+  minSamples: 16,
+  maxSamples: 80,
+  maxSeconds: 40,
+  targetRelativeHalfWidth: 0.1,
+  confidence: 0.95,
+};
 // The gates of the A/A manifest the problem was found with: timing > 0 and timing < 0.
-const group: TimingGroup = { metric: 'aa', baseline: 'a', candidate: 'b', thresholds: [{ comparison: '>', value: 0 }, { comparison: '<', value: 0 }] };
+const group: TimingGroup = {
+  metric: 'aa',
+  baseline: 'a',
+  candidate: 'b',
+  thresholds: [
+    { comparison: '>', value: 0 },
+    { comparison: '<', value: 0 },
+  ],
+};
 
 function frameModel(seed: number, delta: number) {
   const rand = mulberry32(seed);
@@ -58,7 +75,8 @@ describe('timing verdicts under optional stopping (simulated)', () => {
     const pilot = (await Promise.all(Array.from({ length: 40 }, (_, i) => simulatedRun(90_000 + i, 0)))).flatMap((r) => r.units);
     const mde = groupMde(pilot, group, policy.maxSamples, policy);
     expect(Number.isFinite(mde)).toBe(true);
-    const decidedAt = async (delta: number, runs = 500) => (await Promise.all(Array.from({ length: runs }, (_, i) => simulatedRun(5000 + i, delta)))).filter((r) => r.up).length / runs;
+    const decidedAt = async (delta: number, runs = 500) =>
+      (await Promise.all(Array.from({ length: runs }, (_, i) => simulatedRun(5000 + i, delta)))).filter((r) => r.up).length / runs;
     // 80% less 2 sigma of Monte Carlo error: sqrt(0.8 * 0.2 / 500) = 0.018
     expect(await decidedAt(mde)).toBeGreaterThanOrEqual(0.8 - 2 * 0.018);
     // and the MDE is not a vacuous bound: half of it is decided far less often

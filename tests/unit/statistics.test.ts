@@ -1,16 +1,16 @@
-import { describe, it, expect } from 'vitest';
 import fc from 'fast-check';
+import { describe, expect, it } from 'vitest';
 import {
-  quantile,
-  median,
-  mean,
-  sampleStdDev,
-  coefficientOfVariation,
-  mulberry32,
   bootstrapCi,
+  coefficientOfVariation,
+  mean,
+  median,
+  mulberry32,
   pairDeltas,
-  relativeHalfWidth,
   precisionReached,
+  quantile,
+  relativeHalfWidth,
+  sampleStdDev,
   unpairedMedianDifferenceCi,
 } from '../../server/stats/statistics.js';
 
@@ -64,14 +64,19 @@ describe('quantile', () => {
 
   it('is monotone in q and lies within [min, max] (property)', () => {
     fc.assert(
-      fc.property(fc.array(finite, { minLength: 1, maxLength: 40 }), fc.double({ min: 0, max: 1, noNaN: true }), fc.double({ min: 0, max: 1, noNaN: true }), (xs, q1, q2) => {
-        const [lo, hi] = q1 <= q2 ? [q1, q2] : [q2, q1];
-        const a = quantile(xs, lo);
-        const b = quantile(xs, hi);
-        const min = Math.min(...xs);
-        const max = Math.max(...xs);
-        return a <= b && a >= min && b <= max;
-      }),
+      fc.property(
+        fc.array(finite, { minLength: 1, maxLength: 40 }),
+        fc.double({ min: 0, max: 1, noNaN: true }),
+        fc.double({ min: 0, max: 1, noNaN: true }),
+        (xs, q1, q2) => {
+          const [lo, hi] = q1 <= q2 ? [q1, q2] : [q2, q1];
+          const a = quantile(xs, lo);
+          const b = quantile(xs, hi);
+          const min = Math.min(...xs);
+          const max = Math.max(...xs);
+          return a <= b && a >= min && b <= max;
+        },
+      ),
     );
   });
 });

@@ -1,7 +1,7 @@
-import Database from 'better-sqlite3';
 import { mkdtempSync } from 'node:fs';
 import os from 'node:os';
 import path from 'node:path';
+import Database from 'better-sqlite3';
 import { afterEach, describe, expect, it } from 'vitest';
 import type { BundleSummary } from '../../schemas/api.js';
 import { Store } from '../../server/store/store.js';
@@ -28,8 +28,19 @@ const job = (over: Partial<{ key: string; digest: string; cap: number }> = {}) =
   lane: 'any',
 });
 const summary = (id: string, jobId: string): BundleSummary => ({
-  id, workloadId: 'w', skill: 's', title: 't', createdAt: new Date().toISOString(), adapterClass: 'software', adapter: 'a',
-  claimVerdicts: {} as BundleSummary['claimVerdicts'], gates: { passed: 0, failed: 0, insufficient: 0 }, gatePoints: [], baseline: false, jobId, workerId: null,
+  id,
+  workloadId: 'w',
+  skill: 's',
+  title: 't',
+  createdAt: new Date().toISOString(),
+  adapterClass: 'software',
+  adapter: 'a',
+  claimVerdicts: {} as BundleSummary['claimVerdicts'],
+  gates: { passed: 0, failed: 0, insufficient: 0 },
+  gatePoints: [],
+  baseline: false,
+  jobId,
+  workerId: null,
 });
 
 describe('the job table as a durable queue', () => {
@@ -60,10 +71,19 @@ describe('the job table as a durable queue', () => {
     s.jobs.enqueue(job());
     const { job: j } = s.jobs.claimNext('dead-worker', 1, ['any'])!;
     expect(s.jobs.requeueExpired(2, ['me'], Date.now() + 10)).toEqual({ requeued: [j.id], failed: [] });
-    expect(s.jobs.job(j.id)).toMatchObject({ state: 'queued', attempts: 1, message: expect.stringMatching(/lease expired during attempt 1 of 2/) });
+    expect(s.jobs.job(j.id)).toMatchObject({
+      state: 'queued',
+      attempts: 1,
+      message: expect.stringMatching(/lease expired during attempt 1 of 2/),
+    });
     s.jobs.claimNext('dead-again', 1, ['any']);
     expect(s.jobs.requeueExpired(2, ['me'], Date.now() + 10)).toEqual({ requeued: [], failed: [j.id] });
-    expect(s.jobs.job(j.id)).toMatchObject({ state: 'failed', attempts: 2, errorKind: 'stalled', error: expect.stringMatching(/^stalled: .*attempt 2 of 2/) });
+    expect(s.jobs.job(j.id)).toMatchObject({
+      state: 'failed',
+      attempts: 2,
+      errorKind: 'stalled',
+      error: expect.stringMatching(/^stalled: .*attempt 2 of 2/),
+    });
   });
 
   it("leaves a live lease and the caller's own jobs alone", () => {
@@ -86,7 +106,12 @@ describe('the job table as a durable queue', () => {
     expect(s.jobs.retryOrFail(j.id, 'w', 2, crash)).toBe('requeued');
     s.jobs.claimNext('w', 1000, ['any']);
     expect(s.jobs.retryOrFail(j.id, 'w', 2, crash)).toBe('failed');
-    expect(s.jobs.job(j.id)).toMatchObject({ state: 'failed', attempts: 2, errorKind: 'browser-gone', error: 'browser-gone on attempt 2 of 2: Target closed' });
+    expect(s.jobs.job(j.id)).toMatchObject({
+      state: 'failed',
+      attempts: 2,
+      errorKind: 'browser-gone',
+      error: 'browser-gone on attempt 2 of 2: Target closed',
+    });
   });
 
   it('does not let a cancelled job commit, and gives back the start of a released one', () => {
@@ -137,7 +162,11 @@ describe('the job table as a durable queue', () => {
     old.exec(`CREATE TABLE jobs (id TEXT PRIMARY KEY, workload_id TEXT NOT NULL, state TEXT NOT NULL, manifest TEXT NOT NULL,
       progress REAL NOT NULL DEFAULT 0, message TEXT, error TEXT, error_kind TEXT, bundle_id TEXT,
       attempts INTEGER NOT NULL DEFAULT 0, created_at TEXT NOT NULL, started_at TEXT, finished_at TEXT)`);
-    old.prepare("INSERT INTO jobs (id, workload_id, state, manifest, attempts, created_at) VALUES ('j1', 'w', 'running', '{}', 1, '2026-01-01T00:00:00Z')").run();
+    old
+      .prepare(
+        "INSERT INTO jobs (id, workload_id, state, manifest, attempts, created_at) VALUES ('j1', 'w', 'running', '{}', 1, '2026-01-01T00:00:00Z')",
+      )
+      .run();
     old.close();
     const s = fresh(dir);
     expect(s.jobs.requeueExpired(3, ['me'])).toEqual({ requeued: ['j1'], failed: [] });
@@ -150,7 +179,11 @@ describe('the job table as a durable queue', () => {
     before.close();
     const old = new Database(path.join(dir, 'render-evidence.sqlite'));
     old.exec('ALTER TABLE jobs ADD COLUMN pending_bundle_id TEXT');
-    old.prepare("INSERT INTO jobs (id, workload_id, state, manifest, attempts, created_at, pending_bundle_id) VALUES ('j1', 'w', 'failed', '{}', 1, '2026-01-01T00:00:00Z', 'left-behind')").run();
+    old
+      .prepare(
+        "INSERT INTO jobs (id, workload_id, state, manifest, attempts, created_at, pending_bundle_id) VALUES ('j1', 'w', 'failed', '{}', 1, '2026-01-01T00:00:00Z', 'left-behind')",
+      )
+      .run();
     old.close();
     const s = fresh(dir);
     expect(s.jobs.uncommittedBundles()).toEqual([{ jobId: 'j1', bundleId: 'left-behind' }]);
@@ -160,7 +193,8 @@ describe('the job table as a durable queue', () => {
 describe('the bundle index: baselines and histories', () => {
   it('keeps one baseline per workload, found however far back it lies, and histories capped per workload', () => {
     const s = fresh();
-    for (let i = 0; i < 5; i++) s.index.indexBundle({ ...summary(`b${i}`, 'j'), createdAt: new Date(Date.UTC(2026, 0, 1, 0, i)).toISOString() });
+    for (let i = 0; i < 5; i++)
+      s.index.indexBundle({ ...summary(`b${i}`, 'j'), createdAt: new Date(Date.UTC(2026, 0, 1, 0, i)).toISOString() });
     expect(s.index.approveBaseline('w', 'b0')).toBe(true);
     expect(s.index.approveBaseline('w', 'nope')).toBe(false);
     expect(s.index.approveBaseline('other', 'b1')).toBe(false);

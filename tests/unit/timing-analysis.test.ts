@@ -3,7 +3,16 @@ import type { ResolvedFramePolicy } from '../../schemas/manifest.js';
 import { armSummary } from '../../server/run/timing-analysis.js';
 import { medianConfidenceSequence } from '../../server/stats/confidence-sequence.js';
 
-const policy = (confidence: number): ResolvedFramePolicy => ({ mode: 'explicit', frames: 'pipelined', warmupFrames: 0, minSamples: 4, maxSamples: 40, maxSeconds: 10, targetRelativeHalfWidth: 0.1, confidence });
+const policy = (confidence: number): ResolvedFramePolicy => ({
+  mode: 'explicit',
+  frames: 'pipelined',
+  warmupFrames: 0,
+  minSamples: 4,
+  maxSamples: 40,
+  maxSeconds: 10,
+  targetRelativeHalfWidth: 0.1,
+  confidence,
+});
 
 describe('armSummary', () => {
   it('summarizes hand-computed values', () => {
@@ -27,6 +36,11 @@ describe('armSummary', () => {
     const none = armSummary([], policy(0.9));
     for (const v of [none.mean, none.p50, none.p95, none.min, none.max]) expect(v).toBeNaN();
     expect([none.medianCi.low, none.medianCi.high]).toEqual([-Infinity, Infinity]);
-    expect(armSummary(Array.from({ length: 40 }, () => 8), policy(0.9))).toMatchObject({ mean: 8, p50: 8, cv: 0, medianCi: { low: 8, high: 8 } });
+    expect(
+      armSummary(
+        Array.from({ length: 40 }, () => 8),
+        policy(0.9),
+      ),
+    ).toMatchObject({ mean: 8, p50: 8, cv: 0, medianCi: { low: 8, high: 8 } });
   });
 });

@@ -1,7 +1,16 @@
 import { describe, expect, it } from 'vitest';
 import { keyGate, seriesOf, trendSvg } from '../../server/dashboard/trend-svg.js';
 
-const gp = (id: string, value: number | null, verdict: 'PASS' | 'FAIL', ci?: [number, number]) => ({ id, metric: `m.${id}`, unit: 'ms', label: 'Measured', comparison: '<=' as const, value, verdict, ...(ci ? { low: ci[0], high: ci[1] } : {}) });
+const gp = (id: string, value: number | null, verdict: 'PASS' | 'FAIL', ci?: [number, number]) => ({
+  id,
+  metric: `m.${id}`,
+  unit: 'ms',
+  label: 'Measured',
+  comparison: '<=' as const,
+  value,
+  verdict,
+  ...(ci ? { low: ci[0], high: ci[1] } : {}),
+});
 
 describe('trend SVG', () => {
   it('draws the line, the CI band and a marker where the verdict flips', () => {
@@ -29,7 +38,10 @@ describe('trend SVG', () => {
     expect(trendSvg([{ value: null }], { width: 50, height: 10, label: 'x' }).html).toContain('no measured values');
   });
   it('trends a workload by its first gate with a CI, and orders a series oldest first', () => {
-    const history = [{ gatePoints: [gp('finite', 0, 'PASS'), gp('delta', 7, 'PASS', [6, 8])] }, { gatePoints: [gp('finite', 0, 'PASS'), gp('delta', 5, 'FAIL', [4, 6])] }];
+    const history = [
+      { gatePoints: [gp('finite', 0, 'PASS'), gp('delta', 7, 'PASS', [6, 8])] },
+      { gatePoints: [gp('finite', 0, 'PASS'), gp('delta', 5, 'FAIL', [4, 6])] },
+    ];
     expect(keyGate(history)).toBe('delta');
     expect(seriesOf(history, 'delta').map((p) => p.value)).toEqual([5, 7]);
     expect(seriesOf([{ gatePoints: [] }], 'delta')).toEqual([{ value: null }]);

@@ -1,14 +1,19 @@
+import { cos, Fn, float, floor, max, screenCoordinate, sin, uniform, vec2, vec3, vec4 } from 'three/tsl';
 import * as THREE from 'three/webgpu';
-import { Fn, cos, float, floor, max, screenCoordinate, sin, uniform, vec2, vec3, vec4 } from 'three/tsl';
-import { AURORA, hash2, marchEmission, slabBounds } from '../../aurora-slab/page/field.js';
 import { boundsFacts } from '../../aurora-slab/page/build.js';
-import type { ArmBuilder, ReadbackView } from '../../shared/page/types.js';
-import { describeTarget, hdrTarget } from '../../shared/page/targets.js';
+import { AURORA, hash2, marchEmission, slabBounds } from '../../aurora-slab/page/field.js';
 import { recordingPipelinesOnFirstDraw, watchPipelines } from '../../shared/page/drawn-objects.js';
+import { describeTarget, hdrTarget } from '../../shared/page/targets.js';
+import type { ArmBuilder, ReadbackView } from '../../shared/page/types.js';
 import { AURORA_PROBE_FACTS } from '../facts.js';
 
 /** Seed probe contract: four supersample offsets (texels) and the elevation span in radians. */
-export const PROBE_OFFSETS = [[-0.25, -0.25], [0.25, -0.25], [-0.25, 0.25], [0.25, 0.25]] as const;
+export const PROBE_OFFSETS = [
+  [-0.25, -0.25],
+  [0.25, -0.25],
+  [-0.25, 0.25],
+  [0.25, 0.25],
+] as const;
 export const PROBE_ELEVATION_SPAN = 1.5407;
 
 /**
@@ -38,7 +43,17 @@ export const buildAuroraProbe: ArmBuilder<'aurora-probe'> = (renderer, arm) => {
       const dir = vec3(cos(elevation).mul(cos(azimuth)), sin(elevation), cos(elevation).mul(sin(azimuth)));
       const key = texel.add(s * 3.7);
       const jitter = hash2(graph.probeJitter === 'frame-time' ? key.add(vec2(frameTime.mul(13), frameTime.mul(27))) : key);
-      sum.addAssign(marchEmission(dir, { steps, jitter, fieldTime, intensity, observerHeight, footprint: graph.footprint, accumulation: 'step-length' }));
+      sum.addAssign(
+        marchEmission(dir, {
+          steps,
+          jitter,
+          fieldTime,
+          intensity,
+          observerHeight,
+          footprint: graph.footprint,
+          accumulation: 'step-length',
+        }),
+      );
     });
     return vec4(sum.div(PROBE_OFFSETS.length), 1);
   });
@@ -62,13 +77,25 @@ export const buildAuroraProbe: ArmBuilder<'aurora-probe'> = (renderer, arm) => {
   const drawNow = recordingPipelinesOnFirstDraw(renderer, drawAt(now, graph.timeSeconds), 'drawn.aurora', pipelineState);
   const views: ReadbackView[] = [
     { name: 'probe', role: 'final-hdr', target: now, texelType: 'float16', draw: drawNow },
-    { name: 'probe-later', role: 'probe.later-frame-clock', target: later, texelType: 'float16', draw: drawAt(later, graph.timeSeconds + graph.laterSeconds) },
+    {
+      name: 'probe-later',
+      role: 'probe.later-frame-clock',
+      target: later,
+      texelType: 'float16',
+      draw: drawAt(later, graph.timeSeconds + graph.laterSeconds),
+    },
   ];
   const { lower, upper } = slabBounds(graph.footprint);
   return {
     draw: drawNow,
     views,
-    passes: () => [{ name: 'aurora-probe', kind: 'fullscreen', attachments: [...describeTarget(now, () => ['output']), ...describeTarget(later, () => ['output'])] }],
+    passes: () => [
+      {
+        name: 'aurora-probe',
+        kind: 'fullscreen',
+        attachments: [...describeTarget(now, () => ['output']), ...describeTarget(later, () => ['output'])],
+      },
+    ],
     nodeCounts: () => ({}),
     facts: Object.assign(pipelineState, {
       'built.aurora-steps': steps.value as number,

@@ -1,10 +1,10 @@
-import * as THREE from 'three/webgpu';
 import { Fn, normalize, screenCoordinate, tan, uniform, vec2, vec3, vec4 } from 'three/tsl';
-import { AURORA, hash2, marchEmission, rayOrigin, slabBounds, slabInterval } from './field.js';
-import type { ArmBuilder, ReadbackView } from '../../shared/page/types.js';
-import { describeTarget, hdrTarget } from '../../shared/page/targets.js';
-import { recordingPipelinesOnFirstDraw, watchPipelines } from '../../shared/page/drawn-objects.js';
+import * as THREE from 'three/webgpu';
 import { BUILT_FACTS } from '../../shared/facts.js';
+import { recordingPipelinesOnFirstDraw, watchPipelines } from '../../shared/page/drawn-objects.js';
+import { describeTarget, hdrTarget } from '../../shared/page/targets.js';
+import type { ArmBuilder, ReadbackView } from '../../shared/page/types.js';
+import { AURORA, hash2, marchEmission, rayOrigin, slabBounds, slabInterval } from './field.js';
 
 /**
  * The perspective aurora material: the raster camera ray from drawing-buffer size, vertical FOV
@@ -36,7 +36,15 @@ export const buildAuroraSlab: ArmBuilder<'aurora-slab'> = (renderer, arm) => {
 
   const emission = Fn(() => {
     const jitter = hash2(screenCoordinate.xy.add(vec2(time.mul(13), time.mul(27))));
-    const e = marchEmission(viewRay(), { steps, jitter, fieldTime: time, intensity, observerHeight, footprint: graph.footprint, accumulation: graph.accumulation });
+    const e = marchEmission(viewRay(), {
+      steps,
+      jitter,
+      fieldTime: time,
+      intensity,
+      observerHeight,
+      footprint: graph.footprint,
+      accumulation: graph.accumulation,
+    });
     return vec4(e, 1);
   });
   // Diagnostic: 1 where the ray's slab interval is accepted, 0 elsewhere (same ray, same box test).
@@ -108,7 +116,12 @@ export const buildAuroraSlab: ArmBuilder<'aurora-slab'> = (renderer, arm) => {
 
 /** The camera the material actually used, so Node can rebuild each pixel's ray. */
 export function cameraFacts(basis: THREE.Matrix3, position: THREE.Vector3, fovRad: number): Record<string, number> {
-  const out: Record<string, number> = { [BUILT_FACTS.cameraFovRad]: fovRad, 'built.camera-x': position.x, 'built.camera-y': position.y, 'built.camera-z': position.z };
+  const out: Record<string, number> = {
+    [BUILT_FACTS.cameraFovRad]: fovRad,
+    'built.camera-x': position.x,
+    'built.camera-y': position.y,
+    'built.camera-z': position.z,
+  };
   // Matrix3.elements is column-major: element [c*3 + r] is row r, column c.
   basis.elements.forEach((v, i) => (out[`built.camera-basis-${i % 3}${Math.floor(i / 3)}`] = v));
   return out;

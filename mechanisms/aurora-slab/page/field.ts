@@ -1,5 +1,5 @@
-import * as THREE from 'three/webgpu';
-import { Fn, If, Loop, abs, cos, dot, float, floor, fract, int, length, max, min, mix, pow, sin, step, vec2, vec3 } from 'three/tsl';
+import { abs, cos, dot, Fn, float, floor, fract, If, int, Loop, length, max, min, mix, pow, sin, step, vec2, vec3 } from 'three/tsl';
+import type * as THREE from 'three/webgpu';
 import type { GraphOf } from '../../shared/page/types.js';
 
 /**
@@ -37,7 +37,10 @@ export type Accumulation = GraphOf<'aurora-slab'>['accumulation'];
 /** The slab bounds a footprint choice builds (XZ widened for the mistake, height unchanged). */
 export function slabBounds(footprint: Footprint): { lower: [number, number, number]; upper: [number, number, number] } {
   const k = footprint === 'widened' ? WIDENED_SCALE : 1;
-  return { lower: [AURORA.lower[0] * k, AURORA.lower[1], AURORA.lower[2] * k], upper: [AURORA.upper[0] * k, AURORA.upper[1], AURORA.upper[2] * k] };
+  return {
+    lower: [AURORA.lower[0] * k, AURORA.lower[1], AURORA.lower[2] * k],
+    upper: [AURORA.upper[0] * k, AURORA.upper[1], AURORA.upper[2] * k],
+  };
 }
 
 const hash3 = (p: V3) => fract(sin(dot(p, vec3(127.1, 311.7, 74.7))).mul(43758.5453));
@@ -66,16 +69,22 @@ const lineNoise = Fn(([x]: [F]) => {
 /** Warped curtain density at world point p (seed equations, exact constants). */
 const curtainDensity = Fn(([p, timeFlow]: [V3, F]) => {
   const h = p.y.sub(AURORA.floor).div(AURORA.depth);
-  const q = vec3(p.x, timeFlow.mul(2), p.z.mul(0.225).add(timeFlow.mul(0.5))).mul(0.04).toVar();
+  const q = vec3(p.x, timeFlow.mul(2), p.z.mul(0.225).add(timeFlow.mul(0.5)))
+    .mul(0.04)
+    .toVar();
   q.x.addAssign(AURORA.seed * 17.3);
   q.z.addAssign(AURORA.seed * 29.1);
   q.x.addAssign(h.mul(0.3).add(cos(p.z.mul(0.005)).mul(5.5)));
   q.x.addAssign(lineNoise(p.z.mul(0.1).add(timeFlow.mul(2))).mul(0.02));
-  const base = valueNoise(q).oneMinus().mul(1)
+  const base = valueNoise(q)
+    .oneMinus()
+    .mul(1)
     .add(valueNoise(q.mul(2)).oneMinus().mul(0.5))
     .add(valueNoise(q.mul(4)).oneMinus().mul(0.25))
     .div(1.75);
-  const shape = vec3(base, p.y.sub(AURORA.floor), base).mul(vec3(1, 0.006, 1)).toVar();
+  const shape = vec3(base, p.y.sub(AURORA.floor), base)
+    .mul(vec3(1, 0.006, 1))
+    .toVar();
   shape.y.addAssign(0.48);
   shape.y.addAssign(lineNoise(timeFlow.add(q.z)).mul(0.015));
   shape.y.addAssign(lineNoise(timeFlow.mul(-2).add(q.z)).mul(0.015));
@@ -83,7 +92,8 @@ const curtainDensity = Fn(([p, timeFlow]: [V3, F]) => {
 });
 
 /** Ray origin: the observer anchor advanced along the ray (seed limit: parameterise both together). */
-export const rayOrigin = (observerHeight: F, dir: V3) => vec3(AURORA.observer[0], observerHeight, AURORA.observer[2]).add(dir.mul(AURORA.originAdvance));
+export const rayOrigin = (observerHeight: F, dir: V3) =>
+  vec3(AURORA.observer[0], observerHeight, AURORA.observer[2]).add(dir.mul(AURORA.originAdvance));
 
 /**
  * Slab interval along a ray: x = entry (0.0001 when the ray starts inside), y = exit, z = 1 when
@@ -93,8 +103,12 @@ export const slabInterval = (origin: V3, dir: V3, footprint: Footprint) => {
   const { lower, upper } = slabBounds(footprint);
   const signs = step(0, dir).mul(2).sub(1);
   const inv = vec3(1).div(signs.mul(max(abs(dir), 1e-8)));
-  const t0 = vec3(...lower).sub(origin).mul(inv);
-  const t1 = vec3(...upper).sub(origin).mul(inv);
+  const t0 = vec3(...lower)
+    .sub(origin)
+    .mul(inv);
+  const t1 = vec3(...upper)
+    .sub(origin)
+    .mul(inv);
   const tNear = min(t0, t1);
   const tFar = max(t0, t1);
   const entryRaw = max(max(tNear.x, tNear.y), tNear.z);

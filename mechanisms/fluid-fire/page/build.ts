@@ -1,16 +1,41 @@
-import * as THREE from 'three/webgpu';
-import * as TSLTyped from 'three/tsl';
 import { bloom } from 'three/addons/tsl/display/BloomNode.js';
-import { atlasLayout, fluidTextures, gridDims, type Vec3 } from '../grid.js';
-import { fluidKernels, storage3d, texture3DLoad, type FluidTextures } from './kernels.js';
-import type { ArmBuilder, ReadbackView } from '../../shared/page/types.js';
+import * as TSLTyped from 'three/tsl';
+import * as THREE from 'three/webgpu';
 import { describeTarget, hdrTarget, scenePass } from '../../shared/page/targets.js';
+import type { ArmBuilder, ReadbackView } from '../../shared/page/types.js';
 import { FLUID_FIRE_FACTS } from '../facts.js';
+import { atlasLayout, fluidTextures, gridDims, type Vec3 } from '../grid.js';
+import { type FluidTextures, fluidKernels, storage3d, texture3DLoad } from './kernels.js';
 
-// eslint-disable-next-line @typescript-eslint/no-explicit-any
+// biome-ignore lint/suspicious/noExplicitAny: TSL nodes change width through loads, swizzles and selects that @types/three cannot follow
 type T = any;
 /** The TSL builders, untyped here for the same reason. */
-const { Fn, If, Loop, clamp, dot, exp, float, floor, fract, int, ivec3, max, min, mix, perspectiveDepthToViewZ, screenCoordinate, screenUV, select, smoothstep, texture, texture3D, uniform, vec3, vec4 }: T = TSLTyped;
+const {
+  Fn,
+  If,
+  Loop,
+  clamp,
+  dot,
+  exp,
+  float,
+  floor,
+  fract,
+  int,
+  ivec3,
+  max,
+  min,
+  mix,
+  perspectiveDepthToViewZ,
+  screenCoordinate,
+  screenUV,
+  select,
+  smoothstep,
+  texture,
+  texture3D,
+  uniform,
+  vec3,
+  vec4,
+}: T = TSLTyped;
 
 const KEYS: Record<string, keyof FluidTextures> = {
   'curl-noise': 'curl',
@@ -27,7 +52,13 @@ const KEYS: Record<string, keyof FluidTextures> = {
 };
 
 /** z-slices of a 3D texture laid out as tiles in one float32 target: tile t holds slice z = t. */
-function atlasView(renderer: THREE.WebGPURenderer, name: string, role: string, texture: THREE.Storage3DTexture, dims: Vec3): ReadbackView & { node: T; dispose(): void } {
+function atlasView(
+  renderer: THREE.WebGPURenderer,
+  name: string,
+  role: string,
+  texture: THREE.Storage3DTexture,
+  dims: Vec3,
+): ReadbackView & { node: T; dispose(): void } {
   const { tilesX, tilesY } = atlasLayout(dims);
   const target = new THREE.RenderTarget(dims[0] * tilesX, dims[1] * tilesY, { type: THREE.FloatType, depthBuffer: false });
   target.texture.name = `fluid-${name}`;
@@ -63,7 +94,11 @@ function atlasView(renderer: THREE.WebGPURenderer, name: string, role: string, t
   };
 }
 
-function bloomView(renderer: THREE.WebGPURenderer, hdr: THREE.RenderTarget, size: readonly [number, number]): ReadbackView & { dispose(): void } {
+function bloomView(
+  renderer: THREE.WebGPURenderer,
+  hdr: THREE.RenderTarget,
+  size: readonly [number, number],
+): ReadbackView & { dispose(): void } {
   const source = texture(hdr.texture);
   const glow = bloom(source, 0.01, 0.1, 13);
   glow.setResolutionScale(0.5);
@@ -137,11 +172,17 @@ export const buildFluidFire: ArmBuilder<'fluid-fire'> = (renderer, arm) => {
   // The opaque scene (the occluder, lit) with its depth: the volume composites over it and stops at it.
   const scene = new THREE.Scene();
   scene.add(new THREE.HemisphereLight(0xffffff, 0x404040, 0.6));
-  const occluder = new THREE.Mesh(new THREE.BoxGeometry(...graph.occluderHalfExtents.map((h) => h * 2) as [number, number, number]), new THREE.MeshStandardNodeMaterial({ color: 0x606870, roughness: 0.8 }));
+  const occluder = new THREE.Mesh(
+    new THREE.BoxGeometry(...(graph.occluderHalfExtents.map((h) => h * 2) as [number, number, number])),
+    new THREE.MeshStandardNodeMaterial({ color: 0x606870, roughness: 0.8 }),
+  );
   occluder.position.set(...graph.occluderCenter);
   occluder.visible = graph.occluder;
   scene.add(occluder);
-  const sceneTarget = new THREE.RenderTarget(size[0], size[1], { type: THREE.HalfFloatType, depthTexture: new THREE.DepthTexture(size[0], size[1]) });
+  const sceneTarget = new THREE.RenderTarget(size[0], size[1], {
+    type: THREE.HalfFloatType,
+    depthTexture: new THREE.DepthTexture(size[0], size[1]),
+  });
   sceneTarget.texture.name = 'fluid-scene';
   const useDepth = uniform(1);
   const withScene = uniform(1);
@@ -172,7 +213,11 @@ export const buildFluidFire: ArmBuilder<'fluid-fire'> = (renderer, arm) => {
         const radiance = temperature.pow(3).mul(14.78).add(1);
         const absorption = mix(float(1), exp(crisp.mul(-2)), smoothstep(0.2, 0, temperature));
         const tn = temperature.div(10);
-        const palette = mix(mix(mix(vec3(0), vec3(1, 0.349, 0), smoothstep(0.01, 0.1, tn)), vec3(1, 1, 0.424), smoothstep(0.3, 0.5, tn)), vec3(1), smoothstep(0.7, 0.8, tn));
+        const palette = mix(
+          mix(mix(vec3(0), vec3(1, 0.349, 0), smoothstep(0.01, 0.1, tn)), vec3(1, 1, 0.424), smoothstep(0.3, 0.5, tn)),
+          vec3(1),
+          smoothstep(0.7, 0.8, tn),
+        );
         colour.addAssign(palette.mul(radiance).mul(crisp).mul(absorption).mul(stepLength));
       });
     });
@@ -198,7 +243,14 @@ export const buildFluidFire: ArmBuilder<'fluid-fire'> = (renderer, arm) => {
   // Emission only (alpha = occluder coverage), with and without the depth test: what the occluder hides.
   const emissionView = (name: string, depth: number): ReadbackView & { dispose(): void } => {
     const target = hdrTarget(size[0], size[1], `fluid-${name}`);
-    return { name, role: `diagnostic.${name}`, target, texelType: 'float16', draw: () => march(target, depth, 0), dispose: () => target.dispose() };
+    return {
+      name,
+      role: `diagnostic.${name}`,
+      target,
+      texelType: 'float16',
+      draw: () => march(target, depth, 0),
+      dispose: () => target.dispose(),
+    };
   };
   const emissions = graph.occluder ? [emissionView('emission-occluded', 1), emissionView('emission-unoccluded', 0)] : [];
 
@@ -228,11 +280,17 @@ export const buildFluidFire: ArmBuilder<'fluid-fire'> = (renderer, arm) => {
     'built.fluid.emitter-vertices': vertices.length / 3,
     'built.fluid.workgroup-size': 4,
   };
-  for (const t of Object.values(tex)) facts[`built.fluid.texture.${t.name}.bytes`] = bytesPerTexel(t) * t.image.width * t.image.height * t.image.depth;
+  for (const t of Object.values(tex))
+    facts[`built.fluid.texture.${t.name}.bytes`] = bytesPerTexel(t) * t.image.width * t.image.height * t.image.depth;
 
   return {
     draw,
-    views: [{ name: 'hdr', role: 'final-hdr-no-bloom', target: hdr, texelType: 'float16', draw: () => undefined }, ...(bloomed ? [bloomed] : []), ...emissions, ...atlases],
+    views: [
+      { name: 'hdr', role: 'final-hdr-no-bloom', target: hdr, texelType: 'float16', draw: () => undefined },
+      ...(bloomed ? [bloomed] : []),
+      ...emissions,
+      ...atlases,
+    ],
     passes: () => [
       scenePass('fluid-scene', sceneTarget),
       { name: 'fluid-raymarch', kind: 'fullscreen', attachments: describeTarget(hdr, () => ['output']) },
@@ -250,5 +308,3 @@ export const buildFluidFire: ArmBuilder<'fluid-fire'> = (renderer, arm) => {
     },
   };
 };
-
-

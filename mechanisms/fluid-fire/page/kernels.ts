@@ -1,13 +1,38 @@
-import * as THREE from 'three/webgpu';
 import * as TSLTyped from 'three/tsl';
-import { OFFSETS, workgroups, type Vec3 } from '../grid.js';
+import * as THREE from 'three/webgpu';
 import type { GraphOf } from '../../shared/page/types.js';
+import { OFFSETS, type Vec3, workgroups } from '../grid.js';
 
 /** TSL nodes in these kernels change width through loads, swizzles and selects that @types/three cannot follow. */
-// eslint-disable-next-line @typescript-eslint/no-explicit-any
+// biome-ignore lint/suspicious/noExplicitAny: TSL nodes change width through loads, swizzles and selects that @types/three cannot follow
 type T = any;
 /** The TSL builders, untyped here for the same reason. */
-const { Fn, If, abs, clamp, cross, dot, exp, float, floor, globalId, instanceIndex, ivec3, length, max, min, mx_noise_vec3, select, smoothstep, storage, texture3D, textureStore, uniform, vec3, vec4 }: T = TSLTyped;
+const {
+  Fn,
+  If,
+  abs,
+  clamp,
+  cross,
+  dot,
+  exp,
+  float,
+  floor,
+  globalId,
+  instanceIndex,
+  ivec3,
+  length,
+  max,
+  min,
+  mx_noise_vec3,
+  select,
+  smoothstep,
+  storage,
+  texture3D,
+  textureStore,
+  uniform,
+  vec3,
+  vec4,
+}: T = TSLTyped;
 type FluidGraph = GraphOf<'fluid-fire'>;
 
 /** textureLoad on a 3D texture (r185's build exports no texture3DLoad): a texture3D node without its sampler. */
@@ -52,7 +77,10 @@ function kernel(dims: Vec3, body: (id: T, coord: T) => void) {
 
 /** Clamped integer neighbour coordinate. */
 const clampCoord = (c: T, d: Vec3) => clamp(c, ivec3(0, 0, 0), ivec3(d[0] - 1, d[1] - 1, d[2] - 1));
-const uvwOf = (id: T, d: Vec3): T => vec3(id).add(0.5).div(vec3(...d));
+const uvwOf = (id: T, d: Vec3): T =>
+  vec3(id)
+    .add(0.5)
+    .div(vec3(...d));
 
 export interface FluidTextures {
   curl: THREE.Storage3DTexture;
@@ -79,12 +107,22 @@ export function fluidKernels(g: FluidGraph, tex: FluidTextures, physics: Vec3, r
   const toUvw = (v: T): T => (g.velocityConversion === 'world-size' ? v.div(world) : v);
   const sdfAt = (c: T): T => texture3DLoad(tex.sdf, clampCoord(c, physics));
   const solidAt = (c: T): T => sdfAt(c).w.lessThan(0);
-  const inGrid = (c: T, d: Vec3): T => c.x.greaterThanEqual(0).and(c.y.greaterThanEqual(0)).and(c.z.greaterThanEqual(0)).and(c.x.lessThan(d[0])).and(c.y.lessThan(d[1])).and(c.z.lessThan(d[2]));
+  const inGrid = (c: T, d: Vec3): T =>
+    c.x
+      .greaterThanEqual(0)
+      .and(c.y.greaterThanEqual(0))
+      .and(c.z.greaterThanEqual(0))
+      .and(c.x.lessThan(d[0]))
+      .and(c.y.lessThan(d[1]))
+      .and(c.z.lessThan(d[2]));
 
   // Precompute: the periodic curl field, central differences of noise, unnormalised and times 5.82.
   const curlSize: Vec3 = [g.curlSize, g.curlSize, g.curlSize];
   const curl = kernel(curlSize, (id, c) => {
-    const p: T = vec3(id).div(g.curlSize).mul(vec3(g.worldSize[0] / g.worldSize[1], 1, g.worldSize[2] / g.worldSize[1])).mul(FIRE.turbulenceFrequency);
+    const p: T = vec3(id)
+      .div(g.curlSize)
+      .mul(vec3(g.worldSize[0] / g.worldSize[1], 1, g.worldSize[2] / g.worldSize[1]))
+      .mul(FIRE.turbulenceFrequency);
     const e = 0.1;
     const n = (o: [number, number, number]): T => mx_noise_vec3(p.add(vec3(...o)));
     const dx0 = n([e, 0, 0]).sub(n([-e, 0, 0]));
@@ -130,7 +168,11 @@ export function fluidKernels(g: FluidGraph, tex: FluidTextures, physics: Vec3, r
       return;
     }
     const h = 0.1;
-    const grad = vec3(colliderSdf(p.add(vec3(h, 0, 0))).sub(colliderSdf(p.sub(vec3(h, 0, 0)))), colliderSdf(p.add(vec3(0, h, 0))).sub(colliderSdf(p.sub(vec3(0, h, 0)))), colliderSdf(p.add(vec3(0, 0, h))).sub(colliderSdf(p.sub(vec3(0, 0, h)))));
+    const grad = vec3(
+      colliderSdf(p.add(vec3(h, 0, 0))).sub(colliderSdf(p.sub(vec3(h, 0, 0)))),
+      colliderSdf(p.add(vec3(0, h, 0))).sub(colliderSdf(p.sub(vec3(0, h, 0)))),
+      colliderSdf(p.add(vec3(0, 0, h))).sub(colliderSdf(p.sub(vec3(0, 0, h)))),
+    );
     const normal = grad.div(length(grad).add(1e-6));
     textureStore(tex.sdf, c, vec4(normal, colliderSdf(p).mul(1 - FIRE.collisionMargin)));
     textureStore(tex.sdfVelocity, c, vec4(0));
@@ -140,9 +182,15 @@ export function fluidKernels(g: FluidGraph, tex: FluidTextures, physics: Vec3, r
   const vel = (t: THREE.Storage3DTexture, c: T): T => texture3DLoad(t, clampCoord(c, physics)).xyz;
   const vorticity = kernel(physics, (_id, c) => {
     const d = (o: [number, number, number]) => vel(tex.velocityA, c.add(ivec3(...o)));
-    const dx = d([1, 0, 0]).sub(d([-1, 0, 0])).mul(0.5);
-    const dy = d([0, 1, 0]).sub(d([0, -1, 0])).mul(0.5);
-    const dz = d([0, 0, 1]).sub(d([0, 0, -1])).mul(0.5);
+    const dx = d([1, 0, 0])
+      .sub(d([-1, 0, 0]))
+      .mul(0.5);
+    const dy = d([0, 1, 0])
+      .sub(d([0, -1, 0]))
+      .mul(0.5);
+    const dz = d([0, 0, 1])
+      .sub(d([0, 0, -1]))
+      .mul(0.5);
     textureStore(tex.vorticity, c, vec4(dy.z.sub(dz.y), dz.x.sub(dx.z), dx.y.sub(dy.x), 0));
   });
 
@@ -156,9 +204,15 @@ export function fluidKernels(g: FluidGraph, tex: FluidTextures, physics: Vec3, r
       const dye: T = texture3D(dyeRead, uvw).level(0);
       v.y.addAssign(dye.y.mul(FIRE.buoyancy).sub(dye.x.mul(FIRE.smokeWeight)).mul(dt));
       const f = FIRE.turbulenceFrequency;
-      const curlAt = (q: T): T => texture3D(tex.curl, q.mul(vec3(g.worldSize[0] / g.worldSize[1], 1, g.worldSize[2] / g.worldSize[1]))).level(0).xyz;
-      const thermal = curlAt(uvw.add(vec3(0, dye.z.mul(-0.6), dye.z.mul(0.13)).div(f))).mul(FIRE.turbulenceStrength).mul(dye.y).mul(exp(dye.z.mul(-FIRE.turbulenceDecay)));
-      const ambient = curlAt(uvw.add(vec3(0, time.mul(0.15), time.mul(0.01)).div(f))).mul(FIRE.turbulenceStrength).mul(dye.x);
+      const curlAt = (q: T): T =>
+        texture3D(tex.curl, q.mul(vec3(g.worldSize[0] / g.worldSize[1], 1, g.worldSize[2] / g.worldSize[1]))).level(0).xyz;
+      const thermal = curlAt(uvw.add(vec3(0, dye.z.mul(-0.6), dye.z.mul(0.13)).div(f)))
+        .mul(FIRE.turbulenceStrength)
+        .mul(dye.y)
+        .mul(exp(dye.z.mul(-FIRE.turbulenceDecay)));
+      const ambient = curlAt(uvw.add(vec3(0, time.mul(0.15), time.mul(0.01)).div(f)))
+        .mul(FIRE.turbulenceStrength)
+        .mul(dye.x);
       v.addAssign(thermal.add(ambient).mul(FIRE.turbulenceStrength).mul(0.1).mul(dt));
       v.mulAssign(max(float(1).sub(dt.mul(FIRE.damping)), 0));
       const edge = min(min(uvw, vec3(1).sub(uvw)).x, min(min(uvw, vec3(1).sub(uvw)).y, min(uvw, vec3(1).sub(uvw)).z));
@@ -166,7 +220,11 @@ export function fluidKernels(g: FluidGraph, tex: FluidTextures, physics: Vec3, r
       const w = (o: [number, number, number]): T => length(texture3DLoad(tex.vorticity, clampCoord(c.add(ivec3(...o)), physics)).xyz);
       const eta = vec3(w([1, 0, 0]).sub(w([-1, 0, 0])), w([0, 1, 0]).sub(w([0, -1, 0])), w([0, 0, 1]).sub(w([0, 0, -1]))).mul(0.5 * 0.5);
       const omega = texture3DLoad(tex.vorticity, c).xyz;
-      v.addAssign(cross(eta.div(length(eta).add(1e-5)), omega).mul(FIRE.vorticity).mul(dt));
+      v.addAssign(
+        cross(eta.div(length(eta).add(1e-5)), omega)
+          .mul(FIRE.vorticity)
+          .mul(dt),
+      );
       textureStore(tex.velocityB, c, vec4(v, 0));
     });
 
@@ -179,7 +237,11 @@ export function fluidKernels(g: FluidGraph, tex: FluidTextures, physics: Vec3, r
       const reflected = vc.sub(s.xyz.mul(min(dot(vc, s.xyz), 0).mul(2)));
       return select(s.w.lessThan(0), reflected, vel(tex.velocityB, cc));
     };
-    const d = nb(OFFSETS[0]).x.sub(nb(OFFSETS[1]).x).add(nb(OFFSETS[2]).y.sub(nb(OFFSETS[3]).y)).add(nb(OFFSETS[4]).z.sub(nb(OFFSETS[5]).z)).mul(0.5);
+    const d = nb(OFFSETS[0])
+      .x.sub(nb(OFFSETS[1]).x)
+      .add(nb(OFFSETS[2]).y.sub(nb(OFFSETS[3]).y))
+      .add(nb(OFFSETS[4]).z.sub(nb(OFFSETS[5]).z))
+      .mul(0.5);
     textureStore(tex.divergence, c, vec4(d, 0, 0, 0));
   });
 
@@ -229,7 +291,12 @@ export function fluidKernels(g: FluidGraph, tex: FluidTextures, physics: Vec3, r
       const d: T = texture3D(src, prev).level(0);
       const nearestAge = texture3DLoad(src, clampCoord(ivec3(floor(prev.mul(vec3(...render)))), render)).z;
       const density = d.x.mul(max(float(1).sub(dt.mul(FIRE.densityDissipation)), 0));
-      const out = vec4(density, d.y.mul(max(float(1).sub(dt.mul(FIRE.cooling)), 0)), select(density.lessThanEqual(0.01), 0, nearestAge.add(dt)), d.w.mul(max(float(1).sub(dt.mul(FIRE.densityDissipation)), 0)));
+      const out = vec4(
+        density,
+        d.y.mul(max(float(1).sub(dt.mul(FIRE.cooling)), 0)),
+        select(density.lessThanEqual(0.01), 0, nearestAge.add(dt)),
+        d.w.mul(max(float(1).sub(dt.mul(FIRE.densityDissipation)), 0)),
+      );
       textureStore(dst, c, select(s.w.lessThan(0), vec4(0), out));
     });
 
@@ -250,7 +317,11 @@ export function fluidKernels(g: FluidGraph, tex: FluidTextures, physics: Vec3, r
       });
     })().compute(vertexCount, [64]);
 
-  const dyeSteps = (a: THREE.Storage3DTexture, b: THREE.Storage3DTexture) => ({ velocity: advectVelocity(a), dye: advectDye(a, b), inject: inject(a, b) });
+  const dyeSteps = (a: THREE.Storage3DTexture, b: THREE.Storage3DTexture) => ({
+    velocity: advectVelocity(a),
+    dye: advectDye(a, b),
+    inject: inject(a, b),
+  });
   return {
     time,
     resetPhysics,

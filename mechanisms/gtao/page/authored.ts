@@ -1,15 +1,15 @@
-import * as THREE from 'three/webgpu';
 import { pass, texture, uv, vec4 } from 'three/tsl';
-import { AO_VIEW } from '../probe-views.js';
-import { countNodes } from './chain.js';
-import { presentScene } from './physics.js';
-import { boxOf } from './history.js';
-import { buildAoScene, setEdgeWindow } from './scenes.js';
-import { countTraversals } from './traversals.js';
-import { drawWithMaterials, geometryView, pipelineDraw, type OwnedView } from './views.js';
+import * as THREE from 'three/webgpu';
 import { describeTarget, hdrTarget, scenePass } from '../../shared/page/targets.js';
 import type { ArmBuilder } from '../../shared/page/types.js';
 import { GTAO_FACTS } from '../facts.js';
+import { AO_VIEW } from '../probe-views.js';
+import { countNodes } from './chain.js';
+import { boxOf } from './history.js';
+import { presentScene } from './physics.js';
+import { buildAoScene, setEdgeWindow } from './scenes.js';
+import { countTraversals } from './traversals.js';
+import { drawWithMaterials, geometryView, type OwnedView, pipelineDraw } from './views.js';
 
 /** Authored static occlusion: a gradient across each mesh's u from 0.4 to 1 (values Authored here). */
 function authoredAoMap(): THREE.DataTexture {
@@ -51,7 +51,9 @@ export const buildAuthoredAo: ArmBuilder<'gtao'> = (renderer, arm) => {
   const pipeline = new THREE.RenderPipeline(renderer);
   pipeline.outputColorTransform = false;
   pipeline.outputNode = forward;
-  const facts: Record<string, number> = { [GTAO_FACTS.transparentMaterials]: s.meshes.filter((m) => (m.mesh.material as THREE.Material).transparent).length };
+  const facts: Record<string, number> = {
+    [GTAO_FACTS.transparentMaterials]: s.meshes.filter((m) => (m.mesh.material as THREE.Material).transparent).length,
+  };
   const draw = countTraversals(s.meshes[0]!.mesh, pipelineDraw(renderer, target, pipeline), facts);
 
   const views: OwnedView[] = [geometryView(renderer, s, width, height)];
@@ -81,7 +83,10 @@ export const buildAuthoredAo: ArmBuilder<'gtao'> = (renderer, arm) => {
   return {
     draw,
     views: [{ name: AO_VIEW.hdr, role: 'final-hdr', target, texelType: 'float16', draw }, ...views],
-    passes: () => [scenePass('forward', forward.renderTarget), { name: 'output', kind: 'output', attachments: describeTarget(target, () => ['output']) }],
+    passes: () => [
+      scenePass('forward', forward.renderTarget),
+      { name: 'output', kind: 'output', attachments: describeTarget(target, () => ['output']) },
+    ],
     nodeCounts: () => countNodes([pipeline.outputNode]),
     facts,
     dispose() {
@@ -96,7 +101,15 @@ export const buildAuthoredAo: ArmBuilder<'gtao'> = (renderer, arm) => {
 };
 
 /** The authored visibility each pixel's material receives (its aoMap at the mesh uv), sky at 1; `around` changes the view for it. */
-function mapView(renderer: THREE.WebGPURenderer, s: ReturnType<typeof buildAoScene>, aoMap: THREE.Texture, width: number, height: number, name: string, around: (draw: () => void) => void = (d) => d()): OwnedView {
+function mapView(
+  renderer: THREE.WebGPURenderer,
+  s: ReturnType<typeof buildAoScene>,
+  aoMap: THREE.Texture,
+  width: number,
+  height: number,
+  name: string,
+  around: (draw: () => void) => void = (d) => d(),
+): OwnedView {
   const target = hdrTarget(width, height, name);
   const material = new THREE.MeshBasicNodeMaterial();
   material.fragmentNode = vec4(texture(aoMap, uv()).rrr, 1);

@@ -1,20 +1,20 @@
-import * as THREE from 'three/webgpu';
 import { vec3, vec4 } from 'three/tsl';
-import { AO_REGION, AO_VIEW } from '../probe-views.js';
-import type { ArmBuilder, ArmOf, PassDescription } from '../../shared/page/types.js';
+import * as THREE from 'three/webgpu';
 import { describeTarget, hdrTarget, scenePass } from '../../shared/page/targets.js';
-import { aoChain, countNodes, litOutput, pixelWorldSize, type AoChain } from './chain.js';
-import { buildAoScene, scrambleUvs, setEdgeWindow } from './scenes.js';
+import type { ArmBuilder, ArmOf, PassDescription } from '../../shared/page/types.js';
+import { GTAO_FACTS } from '../facts.js';
+import { AO_REGION, AO_VIEW } from '../probe-views.js';
 import { buildAuthoredAo } from './authored.js';
+import { type AoChain, aoChain, countNodes, litOutput, pixelWorldSize } from './chain.js';
 import { buildDeferredAo } from './deferred.js';
 import { displayOutput, outputTransforms } from './display.js';
-import { presentScene } from './physics.js';
-import { countShaderReadsOnFirstDraw } from './shaders.js';
-import { countTraversals } from './traversals.js';
 import { boxOf } from './history.js';
+import { presentScene } from './physics.js';
+import { buildAoScene, scrambleUvs, setEdgeWindow } from './scenes.js';
+import { countShaderReadsOnFirstDraw } from './shaders.js';
 import { buildGtaoTemporal } from './temporal.js';
-import { geometryView, imageView, nextFrame, scalarView, type OwnedView } from './views.js';
-import { GTAO_FACTS } from '../facts.js';
+import { countTraversals } from './traversals.js';
+import { geometryView, imageView, nextFrame, type OwnedView, scalarView } from './views.js';
 
 /** The seed's hard gate: stock r185 GTAONode has no reversed-depth branch. */
 export function refuseReversedDepth(renderer: THREE.WebGPURenderer): void {
@@ -65,7 +65,15 @@ export const buildGtao: ArmBuilder<'gtao'> = (renderer, arm) => {
   const has = (f: (typeof arm.features)[number]) => arm.features.includes(f);
   const state = aoState(arm);
 
-  let chain: AoChain | null = state === 'never' ? null : aoChain(scene, camera, graph, { normalMrt: has('normal-mrt'), velocityMrt: has('velocity-mrt'), denoise: has('denoise'), pixelWorldSize: pixelWorldSize(camera, s.nearest, height) });
+  let chain: AoChain | null =
+    state === 'never'
+      ? null
+      : aoChain(scene, camera, graph, {
+          normalMrt: has('normal-mrt'),
+          velocityMrt: has('velocity-mrt'),
+          denoise: has('denoise'),
+          pixelWorldSize: pixelWorldSize(camera, s.nearest, height),
+        });
   if (chain && state === 'zero-strength') chain.strength.value = 0;
   if (chain && graph.transparentPolicy === 'screen-ao-node') {
     // builtinAOContext() returns a transparent material's own AO unchanged: the policy authors it.
@@ -109,7 +117,13 @@ export const buildGtao: ArmBuilder<'gtao'> = (renderer, arm) => {
     hdrPipeline.outputColorTransform = false;
     hdrPipeline.outputNode = lit.outputNode;
     const v = imageView(renderer, AO_VIEW.litHdr, 'lit-hdr', hdrPipeline, width, height, (d) => d());
-    views.push({ ...v, dispose: () => (v.dispose(), hdrPipeline.dispose()) });
+    views.push({
+      ...v,
+      dispose: () => {
+        v.dispose();
+        hdrPipeline.dispose();
+      },
+    });
   }
   if (chain) {
     const c = chain;
@@ -117,7 +131,8 @@ export const buildGtao: ArmBuilder<'gtao'> = (renderer, arm) => {
     // Sweep variants and the reference are scored on their visibility and final image only.
     if (arm.role !== 'variant' && arm.role !== 'reference') views.push(geometryView(renderer, s, width, height));
     if (isProbeArm(arm)) {
-      if (has('denoise')) views.push(scalarView(renderer, AO_VIEW.rawVisibility, 'ao-raw-visibility', c.rawScreenVisibility, width, height));
+      if (has('denoise'))
+        views.push(scalarView(renderer, AO_VIEW.rawVisibility, 'ao-raw-visibility', c.rawScreenVisibility, width, height));
       views.push(
         imageView(renderer, AO_VIEW.hdrScrambledUv, 'final-hdr-scrambled-uv', pipeline, width, height, (d) => {
           const restore = scrambleUvs(s);
@@ -164,7 +179,8 @@ export const buildGtao: ArmBuilder<'gtao'> = (renderer, arm) => {
     ...(graph.drawUntil === 'lit' ? [scenePass('lit', lit.litPass.renderTarget)] : []),
     { name: 'output', kind: 'output', attachments: describeTarget(target, () => ['output']) },
   ];
-  const roots = (): THREE.Node[] => (graph.drawUntil === 'lit' ? [lit.outputNode, lit.litPass, ...(chain ? [chain.materialVisibility] : [])] : [pipeline.outputNode]);
+  const roots = (): THREE.Node[] =>
+    graph.drawUntil === 'lit' ? [lit.outputNode, lit.litPass, ...(chain ? [chain.materialVisibility] : [])] : [pipeline.outputNode];
 
   if (chain) {
     facts[GTAO_FACTS.gtaoSamples] = chain.aoNode.samples.value as number;

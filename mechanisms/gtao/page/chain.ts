@@ -1,11 +1,10 @@
-import * as THREE from 'three/webgpu';
-import { builtinAOContext, float, mrt, normalView, output, pass, rtt, screenUV, uniform, vec3, vec4, velocity } from 'three/tsl';
-import GTAONode, { ao } from 'three/addons/tsl/display/GTAONode.js';
 import { denoise } from 'three/addons/tsl/display/DenoiseNode.js';
-import type { PassDescription } from '../../shared/page/types.js';
+import GTAONode, { ao } from 'three/addons/tsl/display/GTAONode.js';
+import { builtinAOContext, float, mrt, normalView, output, pass, rtt, screenUV, uniform, vec3, vec4, velocity } from 'three/tsl';
+import type * as THREE from 'three/webgpu';
 import { describeTarget, describeTexture } from '../../shared/page/targets.js';
+import type { GraphOf, PassDescription } from '../../shared/page/types.js';
 import { renderDistance } from './physics.js';
-import type { GraphOf } from '../../shared/page/types.js';
 
 type GtaoGraph = GraphOf<'gtao'>;
 type PassNode = ReturnType<typeof pass>;
@@ -89,11 +88,20 @@ export function aoChain(scene: THREE.Scene, camera: THREE.Camera, graph: GtaoGra
   }
 
   const passes = (): PassDescription[] => {
-    const out: PassDescription[] = [{ name: 'ao-prepass', kind: 'scene', attachments: describeTarget(prepass.renderTarget, (n) => (n === 'normal' ? ['normal-mrt'] : n === 'velocity' ? ['velocity-mrt'] : ['ao'])) }];
+    const out: PassDescription[] = [
+      {
+        name: 'ao-prepass',
+        kind: 'scene',
+        attachments: describeTarget(prepass.renderTarget, (n) =>
+          n === 'normal' ? ['normal-mrt'] : n === 'velocity' ? ['velocity-mrt'] : ['ao'],
+        ),
+      },
+    ];
     const tex = aoTexture.value as THREE.Texture;
     const image = tex.image as { width: number; height: number };
     out.push({ name: 'gtao', kind: 'ao', attachments: [describeTexture(tex, image.width, image.height, ['ao'])] });
-    if (rttNode) out.push({ name: 'denoise', kind: 'reconstruction', attachments: describeTarget(rttNode.renderTarget!, () => ['denoise']) });
+    if (rttNode)
+      out.push({ name: 'denoise', kind: 'reconstruction', attachments: describeTarget(rttNode.renderTarget!, () => ['denoise']) });
     return out;
   };
 
@@ -119,7 +127,12 @@ export function aoChain(scene: THREE.Scene, camera: THREE.Camera, graph: GtaoGra
  * The lit half: a forward pass whose materials get the visibility through builtinAOContext (the
  * seed's placement), or the mistake of multiplying the finished colour by it.
  */
-export function litOutput(scene: THREE.Scene, camera: THREE.Camera, graph: GtaoGraph, chain: AoChain | null): { litPass: PassNode; outputNode: THREE.Node } {
+export function litOutput(
+  scene: THREE.Scene,
+  camera: THREE.Camera,
+  graph: GtaoGraph,
+  chain: AoChain | null,
+): { litPass: PassNode; outputNode: THREE.Node } {
   const litPass = pass(scene, camera);
   if (!chain) return { litPass, outputNode: litPass };
   if (graph.aoComposition === 'final-multiply') return { litPass, outputNode: litPass.mul(vec4(vec3(chain.screenVisibility), 1)) };

@@ -1,14 +1,29 @@
-import * as THREE from 'three/webgpu';
-import { cameraWorldMatrix, float, materialColor, max, mix, mrt, normalView, normalize, output, pass, screenUV, uniform, vec3, vec4 } from 'three/tsl';
 import { ao } from 'three/addons/tsl/display/GTAONode.js';
-import { AO_VIEW } from '../probe-views.js';
-import type { ArmBuilder, PassDescription } from '../../shared/page/types.js';
+import {
+  cameraWorldMatrix,
+  float,
+  materialColor,
+  max,
+  mix,
+  mrt,
+  normalize,
+  normalView,
+  output,
+  pass,
+  screenUV,
+  uniform,
+  vec3,
+  vec4,
+} from 'three/tsl';
+import * as THREE from 'three/webgpu';
 import { describeTarget, describeTexture, hdrTarget } from '../../shared/page/targets.js';
+import type { ArmBuilder, PassDescription } from '../../shared/page/types.js';
+import { AO_VIEW } from '../probe-views.js';
 import { countNodes } from './chain.js';
 import { presentScene, renderDistance } from './physics.js';
 import { buildAoScene } from './scenes.js';
 import { countTraversals } from './traversals.js';
-import { geometryView, pipelineDraw, scalarView, type OwnedView } from './views.js';
+import { geometryView, type OwnedView, pipelineDraw, scalarView } from './views.js';
 
 type Vec3 = THREE.Node<'vec3'>;
 
@@ -20,7 +35,8 @@ function sceneLights(scene: THREE.Scene) {
     if ((o as THREE.HemisphereLight).isHemisphereLight) hemi = o as THREE.HemisphereLight;
     if ((o as THREE.DirectionalLight).isDirectionalLight) sun = o as THREE.DirectionalLight;
   });
-  const radiance = (l: THREE.Light | undefined, c: THREE.Color | undefined) => (l && c ? c.clone().multiplyScalar(l.intensity) : new THREE.Color(0, 0, 0));
+  const radiance = (l: THREE.Light | undefined, c: THREE.Color | undefined) =>
+    l && c ? c.clone().multiplyScalar(l.intensity) : new THREE.Color(0, 0, 0);
   const toSun = sun ? sun.position.clone().sub(sun.target.position).normalize() : new THREE.Vector3(0, 1, 0);
   return {
     sky: uniform(radiance(hemi, hemi?.color)),
@@ -84,7 +100,9 @@ export const buildDeferredAo: ArmBuilder<'gtao'> = (renderer, arm) => {
   const views: OwnedView[] = [geometryView(renderer, s, width, height)];
   if (aoNode) views.push(scalarView(renderer, AO_VIEW.visibility, 'ao-visibility', visibility, width, height));
   const passes = (): PassDescription[] => {
-    const out: PassDescription[] = [{ name: 'gbuffer', kind: 'scene', attachments: describeTarget(gbuffer.renderTarget, () => ['output']) }];
+    const out: PassDescription[] = [
+      { name: 'gbuffer', kind: 'scene', attachments: describeTarget(gbuffer.renderTarget, () => ['output']) },
+    ];
     if (aoNode) {
       const tex = aoNode.getTextureNode().value as THREE.Texture;
       const image = tex.image as { width: number; height: number };

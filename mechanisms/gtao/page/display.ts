@@ -1,8 +1,8 @@
-import * as THREE from 'three/webgpu';
 import { float, floor, mod, renderOutput, screenCoordinate, select, vec3, vec4 } from 'three/tsl';
+import * as THREE from 'three/webgpu';
+import type { GraphOf } from '../../shared/page/types.js';
 import { AO_UI } from '../probe-views.js';
 import type { AoChain } from './chain.js';
-import type { GraphOf } from '../../shared/page/types.js';
 
 type GtaoGraph = GraphOf<'gtao'>;
 
@@ -14,7 +14,8 @@ type GtaoGraph = GraphOf<'gtao'>;
  */
 export function displayOutput(lit: THREE.Node, graph: GtaoGraph, chain: AoChain | null): THREE.Node {
   let displayed = renderOutput(lit, THREE.ReinhardToneMapping, THREE.SRGBColorSpace) as THREE.Node<'vec4'>;
-  if (graph.outputTransform === 'twice') displayed = renderOutput(displayed, THREE.ReinhardToneMapping, THREE.SRGBColorSpace) as THREE.Node<'vec4'>;
+  if (graph.outputTransform === 'twice')
+    displayed = renderOutput(displayed, THREE.ReinhardToneMapping, THREE.SRGBColorSpace) as THREE.Node<'vec4'>;
   const uiRow = mod(floor(screenCoordinate.y), float(AO_UI.period)).lessThan(float(AO_UI.rows));
   let frame = select(uiRow, vec4(vec3(...AO_UI.color), 1), displayed) as THREE.Node<'vec4'>;
   if (graph.aoComposition === 'display-multiply' && chain) frame = frame.mul(vec4(vec3(chain.screenVisibility), 1));

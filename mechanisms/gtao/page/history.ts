@@ -1,6 +1,6 @@
-import * as THREE from 'three/webgpu';
-import { AO_REGION } from '../probe-views.js';
+import type * as THREE from 'three/webgpu';
 import type { AoHistoryEvent } from '../params.js';
+import { AO_REGION } from '../probe-views.js';
 import type { AoChain } from './chain.js';
 import type { AoScene } from './scenes.js';
 
@@ -40,7 +40,10 @@ export function applyHistoryEvent(e: AoHistoryEvent, s: AoScene, chain: AoChain 
       const box = boxOf(s);
       box.position.x += 0.6;
       moved(box)();
-      return () => ((box.position.x -= 0.6), moved(box)());
+      return () => {
+        box.position.x -= 0.6;
+        moved(box)();
+      };
     }
     case 'deformation': {
       // Shear the box's top face sideways: the same object, its vertices moved.
@@ -56,26 +59,36 @@ export function applyHistoryEvent(e: AoHistoryEvent, s: AoScene, chain: AoChain 
     case 'coverage': {
       const box = boxOf(s);
       box.visible = false;
-      return () => void (box.visible = true);
+      return () => {
+        box.visible = true;
+      };
     }
     case 'ao-parameter': {
       const { radius, thickness } = needChain(chain, e).aoNode;
       const [r, t] = [radius.value as number, thickness.value as number];
       radius.value = r * 2;
       thickness.value = t * 2;
-      return () => ((radius.value = r), (thickness.value = t), undefined);
+      return () => {
+        radius.value = r;
+        thickness.value = t;
+      };
     }
     case 'quality': {
       const aoNode = needChain(chain, e).aoNode;
       const scale = aoNode.resolutionScale;
       aoNode.resolutionScale = scale < 1 ? 1 : 0.5;
-      return () => void (aoNode.resolutionScale = scale);
+      return () => {
+        aoNode.resolutionScale = scale;
+      };
     }
     case 'rebase': {
       // Uncompensated: the content moves by one render unit, the camera does not.
       scene.position.x += 1;
       moved(scene)();
-      return () => ((scene.position.x -= 1), moved(scene)());
+      return () => {
+        scene.position.x -= 1;
+        moved(scene)();
+      };
     }
     case 'scale': {
       // A visualisation rescale: twice the render units per metre, AO distances converted with it.
@@ -85,22 +98,34 @@ export function applyHistoryEvent(e: AoHistoryEvent, s: AoScene, chain: AoChain 
       radius.value = r * 2;
       thickness.value = t * 2;
       moved(scene)();
-      return () => (scene.scale.setScalar(k), (radius.value = r), (thickness.value = t), moved(scene)());
+      return () => {
+        scene.scale.setScalar(k);
+        radius.value = r;
+        thickness.value = t;
+        moved(scene)();
+      };
     }
     case 'direct-light': {
       const suns: THREE.DirectionalLight[] = [];
       scene.traverse((o) => (o as THREE.DirectionalLight).isDirectionalLight && suns.push(o as THREE.DirectionalLight));
       if (suns.length === 0) throw new Error(`history event '${e}' dims the sun: this scene has none`);
       const saved = suns.map((l) => l.intensity);
-      suns.forEach((l) => (l.intensity *= 0.25));
-      return () => suns.forEach((l, i) => (l.intensity = saved[i]!));
+      for (const l of suns) l.intensity *= 0.25;
+      return () => {
+        suns.forEach((l, i) => {
+          l.intensity = saved[i]!;
+        });
+      };
     }
     case 'emissive': {
       const material = boxOf(s).material as THREE.MeshStandardNodeMaterial;
       const [color, intensity] = [material.emissive.clone(), material.emissiveIntensity];
       material.emissive.setRGB(0.8, 0.4, 0.1);
       material.emissiveIntensity = 1;
-      return () => (material.emissive.copy(color), (material.emissiveIntensity = intensity), undefined);
+      return () => {
+        material.emissive.copy(color);
+        material.emissiveIntensity = intensity;
+      };
     }
   }
 }

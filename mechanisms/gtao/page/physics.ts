@@ -1,7 +1,7 @@
 import * as THREE from 'three/webgpu';
+import type { GraphOf } from '../../shared/page/types.js';
 import { AO_REGION } from '../probe-views.js';
 import type { AoScene } from './scenes.js';
-import type { GraphOf } from '../../shared/page/types.js';
 
 type GtaoGraph = GraphOf<'gtao'>;
 
@@ -9,7 +9,8 @@ type GtaoGraph = GraphOf<'gtao'>;
 export const renderUnitsPerMeter = (graph: GtaoGraph) => 1 / graph.metersPerWorldUnit;
 
 /** The seed's conversion: distanceRender = distanceMeters * sRender (the mistake keeps scene units). */
-export const renderDistance = (graph: GtaoGraph, meters: number) => (graph.distanceUnits === 'meters' ? meters * renderUnitsPerMeter(graph) : meters);
+export const renderDistance = (graph: GtaoGraph, meters: number) =>
+  graph.distanceUnits === 'meters' ? meters * renderUnitsPerMeter(graph) : meters;
 
 /**
  * Present the metre-authored scene at its world scale and origin: content scaled by sRender and

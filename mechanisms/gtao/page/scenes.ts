@@ -1,7 +1,7 @@
-import * as THREE from 'three/webgpu';
 import { float, length, max, min, positionWorld, vec3, vec4 } from 'three/tsl';
-import { AO_SCENE, AO_REGION, type AoRegion } from '../probe-views.js';
+import * as THREE from 'three/webgpu';
 import type { GraphOf } from '../../shared/page/types.js';
+import { AO_REGION, AO_SCENE, type AoRegion } from '../probe-views.js';
 
 /** A GTAO test scene: what is drawn, which region each mesh belongs to, and what occludes. */
 export interface AoScene {
@@ -60,11 +60,20 @@ export function buildAoScene(graph: GtaoGraph, aspect: number): AoScene {
     lookAt.set(0, 0, -3);
   } else {
     // The wall-receiver geometry every other variant shares: floor, wall, a box against the wall.
-    const floor = add(new THREE.Mesh(new THREE.PlaneGeometry(8, 8), emissiveOnly ? emissive(grey(), 0x606060) : grey()), AO_REGION.receiver);
+    const floor = add(
+      new THREE.Mesh(new THREE.PlaneGeometry(8, 8), emissiveOnly ? emissive(grey(), 0x606060) : grey()),
+      AO_REGION.receiver,
+    );
     floor.rotation.x = -Math.PI / 2;
-    const wall = add(new THREE.Mesh(new THREE.BoxGeometry(8, 3, 0.2), emissiveOnly ? emissive(grey(), 0x505560) : grey()), AO_REGION.occluder);
+    const wall = add(
+      new THREE.Mesh(new THREE.BoxGeometry(8, 3, 0.2), emissiveOnly ? emissive(grey(), 0x505560) : grey()),
+      AO_REGION.occluder,
+    );
     wall.position.set(0, 1.5, -1.1);
-    const box = add(new THREE.Mesh(new THREE.BoxGeometry(1, 1, 1), emissiveOnly ? emissive(orange(), 0xa05020) : orange()), AO_REGION.occluder);
+    const box = add(
+      new THREE.Mesh(new THREE.BoxGeometry(1, 1, 1), emissiveOnly ? emissive(orange(), 0xa05020) : orange()),
+      AO_REGION.occluder,
+    );
     box.position.set(0.4, 0.5, -0.5);
     if (graph.scene === 'transparent-receiver') {
       // Opacity 1 so it looks opaque: only its material flag differs, and builtinAOContext skips it.
@@ -98,7 +107,9 @@ export function buildAoScene(graph: GtaoGraph, aspect: number): AoScene {
   camera.lookAt(lookAt);
   if (graph.camera === 'screen-edge') setEdgeWindow(camera, aspect, 'centre');
   scene.updateMatrixWorld(true);
-  const occluders = meshes.filter((m) => m.region === AO_REGION.occluder || m.region === AO_REGION.transparent).map((m) => new THREE.Box3().setFromObject(m.mesh));
+  const occluders = meshes
+    .filter((m) => m.region === AO_REGION.occluder || m.region === AO_REGION.transparent)
+    .map((m) => new THREE.Box3().setFromObject(m.mesh));
   const cutPose = { position: new THREE.Vector3(-2.6, 1.2, 2.4), target: new THREE.Vector3(0.2, 0.4, -0.8) };
   const nearest = Math.min(...meshes.map((m) => new THREE.Box3().setFromObject(m.mesh).distanceToPoint(camera.position)));
   return {
@@ -129,7 +140,15 @@ export function geometryMaterials(s: AoScene): Map<THREE.Mesh, THREE.Material> {
       const d = s.occluders.map((b) => {
         const c = b.getCenter(new THREE.Vector3());
         const h = b.getSize(new THREE.Vector3()).multiplyScalar(0.5);
-        return length(max(positionWorld.sub(vec3(c.x, c.y, c.z)).abs().sub(vec3(h.x, h.y, h.z)), vec3(0)));
+        return length(
+          max(
+            positionWorld
+              .sub(vec3(c.x, c.y, c.z))
+              .abs()
+              .sub(vec3(h.x, h.y, h.z)),
+            vec3(0),
+          ),
+        );
       });
       distance = d.reduce((a, b) => min(a, b));
     } else if (region === AO_REGION.receiver) {

@@ -1,15 +1,16 @@
-import * as THREE from 'three/webgpu';
+import type TRAANode from 'three/addons/tsl/display/TRAANode.js';
+import { traa } from 'three/addons/tsl/display/TRAANode.js';
 import { builtinAOContext, mrt, output, pass, velocity } from 'three/tsl';
-import TRAANode, { traa } from 'three/addons/tsl/display/TRAANode.js';
-import { AO_VIEW, historyKeys } from '../probe-views.js';
-import { applyHistoryEvent } from './history.js';
-import type { ArmBuilder, PassDescription } from '../../shared/page/types.js';
+import * as THREE from 'three/webgpu';
 import { describeTarget, hdrTarget, scenePass } from '../../shared/page/targets.js';
+import type { ArmBuilder, PassDescription } from '../../shared/page/types.js';
+import { GTAO_FACTS } from '../facts.js';
+import { AO_VIEW, historyKeys } from '../probe-views.js';
 import { aoChain, countNodes, pixelWorldSize } from './chain.js';
+import { applyHistoryEvent } from './history.js';
 import { presentScene } from './physics.js';
 import { buildAoScene } from './scenes.js';
-import { geometryView, imageView, nextFrame, scalarView, type OwnedView } from './views.js';
-import { GTAO_FACTS } from '../facts.js';
+import { geometryView, imageView, nextFrame, type OwnedView, scalarView } from './views.js';
 
 /** Frames of history accumulated at the first pose before the cut. */
 const HISTORY_FRAMES = 4;
@@ -23,19 +24,27 @@ const HISTORY_FRAMES = 4;
  */
 export const buildGtaoTemporal: ArmBuilder<'gtao'> = (renderer, arm) => {
   const { graph, width, height } = arm;
-  if (graph.drawUntil !== 'lit') throw new Error(`drawUntil '${graph.drawUntil}' is for the non-temporal graph: temporal AO always draws the lit image`);
+  if (graph.drawUntil !== 'lit')
+    throw new Error(`drawUntil '${graph.drawUntil}' is for the non-temporal graph: temporal AO always draws the lit image`);
   const s = buildAoScene(graph, width / height);
   presentScene(s, graph);
   const { scene, camera } = s;
   const target = hdrTarget(width, height, `hdr-${arm.name}`);
   const has = (f: (typeof arm.features)[number]) => arm.features.includes(f);
-  const chain = has('ao') ? aoChain(scene, camera, graph, { normalMrt: has('normal-mrt'), denoise: has('denoise'), pixelWorldSize: pixelWorldSize(camera, s.nearest, height) }) : null;
+  const chain = has('ao')
+    ? aoChain(scene, camera, graph, {
+        normalMrt: has('normal-mrt'),
+        denoise: has('denoise'),
+        pixelWorldSize: pixelWorldSize(camera, s.nearest, height),
+      })
+    : null;
 
   const litPass = pass(scene, camera);
   if (chain) litPass.contextNode = builtinAOContext(chain.materialVisibility);
   const withTraa = graph.temporal === 'traa';
   if (withTraa) litPass.setMRT(mrt({ output, velocity }));
-  const makeTraa = () => traa(litPass.getTextureNode('output'), litPass.getTextureNode('depth'), litPass.getTextureNode('velocity'), camera);
+  const makeTraa = () =>
+    traa(litPass.getTextureNode('output'), litPass.getTextureNode('depth'), litPass.getTextureNode('velocity'), camera);
   let traaNode: TRAANode | null = withTraa ? makeTraa() : null;
   let traaCreated = traaNode ? 1 : 0;
   const pipeline = new THREE.RenderPipeline(renderer);
@@ -69,7 +78,12 @@ export const buildGtaoTemporal: ArmBuilder<'gtao'> = (renderer, arm) => {
   };
   const views: OwnedView[] = [];
   if (chain) {
-    views.push(scalarView(renderer, AO_VIEW.visibility, 'ao-visibility', chain.screenVisibility, width, height, (d) => (d(), (visibilityPhase = frameId() % ROTATIONS))));
+    views.push(
+      scalarView(renderer, AO_VIEW.visibility, 'ao-visibility', chain.screenVisibility, width, height, (d) => {
+        d();
+        visibilityPhase = frameId() % ROTATIONS;
+      }),
+    );
     views.push(geometryView(renderer, s, width, height));
   }
   let reference: THREE.RenderPipeline | null = null;
@@ -133,7 +147,17 @@ export const buildGtaoTemporal: ArmBuilder<'gtao'> = (renderer, arm) => {
     out.push({ name: 'output', kind: 'output', attachments: describeTarget(target, () => ['output']) });
     return out;
   };
-  Object.assign(facts, chain ? { [GTAO_FACTS.gtaoSamples]: chain.aoNode.samples.value as number, [GTAO_FACTS.gtaoResolutionScale]: chain.aoNode.resolutionScale, [GTAO_FACTS.gtaoNormalFromMrt]: chain.aoNode.normalNode !== null ? 1 : 0, [GTAO_FACTS.gtaoTemporalFiltering]: chain.aoNode.useTemporalFiltering ? 1 : 0 } : {});
+  Object.assign(
+    facts,
+    chain
+      ? {
+          [GTAO_FACTS.gtaoSamples]: chain.aoNode.samples.value as number,
+          [GTAO_FACTS.gtaoResolutionScale]: chain.aoNode.resolutionScale,
+          [GTAO_FACTS.gtaoNormalFromMrt]: chain.aoNode.normalNode !== null ? 1 : 0,
+          [GTAO_FACTS.gtaoTemporalFiltering]: chain.aoNode.useTemporalFiltering ? 1 : 0,
+        }
+      : {},
+  );
   return {
     draw,
     views: [{ name: AO_VIEW.hdr, role: 'final-hdr', target, texelType: 'float16', draw }, ...views],

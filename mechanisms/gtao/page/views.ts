@@ -1,8 +1,8 @@
-import * as THREE from 'three/webgpu';
 import { vec3, vec4 } from 'three/tsl';
-import { geometryMaterials, type AoScene } from './scenes.js';
+import * as THREE from 'three/webgpu';
 import { hdrTarget } from '../../shared/page/targets.js';
 import type { ReadbackView } from '../../shared/page/types.js';
+import { type AoScene, geometryMaterials } from './scenes.js';
 
 export type OwnedView = ReadbackView & { dispose(): void };
 
@@ -20,7 +20,15 @@ export function nextFrame(renderer: THREE.WebGPURenderer): void {
  * readback without leaving its R8 home. The pass samples the same nodes the materials do, so
  * drawing it re-runs the AO chain for the current frame.
  */
-export function scalarView(renderer: THREE.WebGPURenderer, name: string, role: string, node: THREE.Node<'float'>, width: number, height: number, around: (draw: () => void) => void = (d) => d()): OwnedView {
+export function scalarView(
+  renderer: THREE.WebGPURenderer,
+  name: string,
+  role: string,
+  node: THREE.Node<'float'>,
+  width: number,
+  height: number,
+  around: (draw: () => void) => void = (d) => d(),
+): OwnedView {
   const pipeline = new THREE.RenderPipeline(renderer);
   pipeline.outputColorTransform = false;
   pipeline.outputNode = vec4(vec3(node), 1);
@@ -44,7 +52,15 @@ export function pipelineDraw(renderer: THREE.WebGPURenderer, target: THREE.Rende
 }
 
 /** The final image drawn by `draw` into its own target, with `around` changing the scene for it. */
-export function imageView(renderer: THREE.WebGPURenderer, name: string, role: string, pipeline: THREE.RenderPipeline, width: number, height: number, around: (draw: () => void) => void): OwnedView {
+export function imageView(
+  renderer: THREE.WebGPURenderer,
+  name: string,
+  role: string,
+  pipeline: THREE.RenderPipeline,
+  width: number,
+  height: number,
+  around: (draw: () => void) => void,
+): OwnedView {
   const target = hdrTarget(width, height, name);
   return {
     name,
@@ -60,7 +76,14 @@ export function imageView(renderer: THREE.WebGPURenderer, name: string, role: st
  * The scene drawn into `target` with every mesh's material replaced by `materialOf(mesh)`, no
  * background and the clear colour `clearHex`/`clearAlpha`; materials, background and clear restored.
  */
-export function drawWithMaterials(renderer: THREE.WebGPURenderer, s: AoScene, target: THREE.RenderTarget, materialOf: (mesh: THREE.Mesh) => THREE.Material, clearHex: number, clearAlpha: number): void {
+export function drawWithMaterials(
+  renderer: THREE.WebGPURenderer,
+  s: AoScene,
+  target: THREE.RenderTarget,
+  materialOf: (mesh: THREE.Mesh) => THREE.Material,
+  clearHex: number,
+  clearAlpha: number,
+): void {
   const clear = new THREE.Color();
   const saved = s.meshes.map(({ mesh }) => mesh.material);
   const background = s.scene.background;

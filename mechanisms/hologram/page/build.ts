@@ -1,16 +1,19 @@
-import * as THREE from 'three/webgpu';
 import { uniform } from 'three/tsl';
-import { shellMaterial, type HandoverUniforms, type ShellOptions } from './material.js';
-import type { ArmBuilder, ReadbackView } from '../../shared/page/types.js';
-import { describeTarget, hdrTarget } from '../../shared/page/targets.js';
-import { recordingPipelinesOnFirstDraw, watchPipelines } from '../../shared/page/drawn-objects.js';
-import { HOLOGRAM_FACTS } from '../facts.js';
+import * as THREE from 'three/webgpu';
 import { BUILT_FACTS } from '../../shared/facts.js';
+import { recordingPipelinesOnFirstDraw, watchPipelines } from '../../shared/page/drawn-objects.js';
+import { describeTarget, hdrTarget } from '../../shared/page/targets.js';
+import type { ArmBuilder, ReadbackView } from '../../shared/page/types.js';
+import { HOLOGRAM_FACTS } from '../facts.js';
+import { type HandoverUniforms, type ShellOptions, shellMaterial } from './material.js';
 
 /** The seed's handover timing: 0.25 shapes/s, a 1.5 s linear sweep, 0.1 range margins, 0.5 rad/s spin. */
 export const HANDOVER = { cycleSpeed: 0.25, sweepSeconds: 1.5, margin: 0.1, spin: 0.5 } as const;
 /** Shape set: a unit sphere (spins) and a unit sphere lifted 0.6 (its bounding box differs). */
-const SHAPES = [{ lift: 0, spins: true }, { lift: 0.6, spins: false }] as const;
+const SHAPES = [
+  { lift: 0, spins: true },
+  { lift: 0.6, spins: false },
+] as const;
 const SET_Y = 0;
 const FOV = 50;
 
@@ -23,7 +26,12 @@ export const buildHologram: ArmBuilder<'hologram'> = (renderer, arm) => {
   watchPipelines(renderer);
   const { graph, width, height } = arm;
   const aspect = width / height;
-  const u: HandoverUniforms = { time: uniform(graph.timeSeconds), current: uniform(0, 'int'), next: uniform(1, 'int'), progress: uniform(0) };
+  const u: HandoverUniforms = {
+    time: uniform(graph.timeSeconds),
+    current: uniform(0, 'int'),
+    next: uniform(1, 'int'),
+    progress: uniform(0),
+  };
 
   // Absolute-time cycle: index = floor(elapsed * speed) % count, progress = min((elapsed - start) / 1.5, 1).
   const cycle = Math.floor(graph.timeSeconds * HANDOVER.cycleSpeed);
@@ -37,12 +45,19 @@ export const buildHologram: ArmBuilder<'hologram'> = (renderer, arm) => {
   const geometries = SHAPES.map((s) => new THREE.SphereGeometry(1, 64, 32).translate(0, s.lift, 0));
   for (const g of geometries) g.computeBoundingBox();
   const boxes = geometries.map((g) => g.boundingBox!);
-  const shared = { min: Math.min(...boxes.map((b) => b.min.y)) + SET_Y - HANDOVER.margin, max: Math.max(...boxes.map((b) => b.max.y)) + SET_Y + HANDOVER.margin };
+  const shared = {
+    min: Math.min(...boxes.map((b) => b.min.y)) + SET_Y - HANDOVER.margin,
+    max: Math.max(...boxes.map((b) => b.max.y)) + SET_Y + HANDOVER.margin,
+  };
   const perShape = boxes.map((b) => ({ min: b.min.y + SET_Y - HANDOVER.margin, max: b.max.y + SET_Y + HANDOVER.margin }));
   const rangeOf = (i: number) => (graph.sweepRange === 'per-shape' ? perShape[i]! : shared);
   const rangeUniforms = SHAPES.map((_, i) => ({ minY: uniform(rangeOf(i).min), maxY: uniform(rangeOf(i).max) }));
 
-  const base: Omit<ShellOptions, 'output' | 'handover'> = { glitch: graph.glitch, scanlineFade: graph.scanlineFade, rimNormal: graph.rimNormal };
+  const base: Omit<ShellOptions, 'output' | 'handover'> = {
+    glitch: graph.glitch,
+    scanlineFade: graph.scanlineFade,
+    rimNormal: graph.rimNormal,
+  };
   const materials: THREE.NodeMaterial[] = [];
   const material = (o: ShellOptions) => {
     const m = shellMaterial(u, o);
@@ -50,7 +65,10 @@ export const buildHologram: ArmBuilder<'hologram'> = (renderer, arm) => {
     return m;
   };
   const shapeMesh = (i: number, o: Pick<ShellOptions, 'output'> & { gated: boolean }) => {
-    const mesh = new THREE.Mesh(geometries[i]!, material({ ...base, output: o.output, handover: o.gated ? { index: i, ...rangeUniforms[i]! } : null }));
+    const mesh = new THREE.Mesh(
+      geometries[i]!,
+      material({ ...base, output: o.output, handover: o.gated ? { index: i, ...rangeUniforms[i]! } : null }),
+    );
     mesh.position.y = SET_Y;
     if (SHAPES[i]!.spins) mesh.rotation.set(graph.timeSeconds * HANDOVER.spin, graph.timeSeconds * HANDOVER.spin, 0);
     return mesh;
@@ -161,7 +179,9 @@ export const buildHologram: ArmBuilder<'hologram'> = (renderer, arm) => {
   return {
     draw: views[0]!.draw,
     views,
-    passes: () => [{ name: 'hologram-shells', kind: 'forward-additive', attachments: targets.flatMap((t) => describeTarget(t, () => ['output'])) }],
+    passes: () => [
+      { name: 'hologram-shells', kind: 'forward-additive', attachments: targets.flatMap((t) => describeTarget(t, () => ['output'])) },
+    ],
     nodeCounts: () => ({}),
     facts,
     dispose() {

@@ -1,8 +1,29 @@
-import * as THREE from 'three/webgpu';
 import {
-  Discard, Fn, If, abs, cameraProjectionMatrix, cameraViewMatrix, dot, float, fract, fwidth, mix, modelWorldMatrix, normalLocal, normalViewGeometry,
-  normalize, positionLocal, pow, sin, smoothstep, varying, vec2, vec3, vec4,
+  abs,
+  cameraProjectionMatrix,
+  cameraViewMatrix,
+  Discard,
+  dot,
+  Fn,
+  float,
+  fract,
+  fwidth,
+  If,
+  mix,
+  modelWorldMatrix,
+  normalize,
+  normalLocal,
+  normalViewGeometry,
+  positionLocal,
+  pow,
+  sin,
+  smoothstep,
+  varying,
+  vec2,
+  vec3,
+  vec4,
 } from 'three/tsl';
+import * as THREE from 'three/webgpu';
 
 /**
  * The holographic projection shell (procedural-vfx seed, procedural-vfx-system reference):
@@ -51,7 +72,14 @@ export function shellMaterial(u: HandoverUniforms, o: ShellOptions): THREE.NodeM
   let world = worldBase;
   if (o.glitch) {
     const gt = u.time.sub(worldBase.y);
-    const gate = smoothstep(0.5, 1, sin(gt).mul(sin(gt.mul(3.45))).add(sin(gt.mul(8.76))).div(3));
+    const gate = smoothstep(
+      0.5,
+      1,
+      sin(gt)
+        .mul(sin(gt.mul(3.45)))
+        .add(sin(gt.mul(8.76)))
+        .div(3),
+    );
     const offset = random(worldBase.xz.add(u.time)).sub(0.5).mul(gate).mul(2);
     world = vec3(worldBase.x.add(offset), worldBase.y, worldBase.z.add(offset));
   }
@@ -61,7 +89,10 @@ export function shellMaterial(u: HandoverUniforms, o: ShellOptions): THREE.NodeM
   const vView = varying(view.xyz, 'v_holoView');
   // Incidence in view space: the inverse-transpose normalMatrix (three's normalViewGeometry), or
   // the known mistake of the bare model basis, which skews on a non-uniformly scaled instance.
-  const normal = o.rimNormal === 'model-basis' ? normalize(varying(cameraViewMatrix.mul(modelWorldMatrix.mul(vec4(normalLocal, 0))).xyz, 'v_holoBasisNormal')) : normalViewGeometry;
+  const normal =
+    o.rimNormal === 'model-basis'
+      ? normalize(varying(cameraViewMatrix.mul(modelWorldMatrix.mul(vec4(normalLocal, 0))).xyz, 'v_holoBasisNormal'))
+      : normalViewGeometry;
 
   m.fragmentNode = Fn(() => {
     const y = vWorld.y;

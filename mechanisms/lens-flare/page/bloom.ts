@@ -1,9 +1,10 @@
-import * as THREE from 'three/webgpu';
+import type BloomNode from 'three/addons/tsl/display/BloomNode.js';
+import { bloom } from 'three/addons/tsl/display/BloomNode.js';
 import { smoothstep, texture, vec3, vec4 } from 'three/tsl';
-import BloomNode, { bloom } from 'three/addons/tsl/display/BloomNode.js';
-import { luma } from './optics.js';
+import * as THREE from 'three/webgpu';
 import { describeTarget, describeTexture, hdrTarget } from '../../shared/page/targets.js';
 import type { PassDescription } from '../../shared/page/types.js';
+import { luma } from './optics.js';
 
 /** The seed's three localized bloom nodes: threshold, strength, radius and composite gain (Authored). */
 export const LOCALIZED_BLOOMS = {
@@ -19,15 +20,28 @@ export const LOCALIZED_BLOOMS = {
  * resolution scale; their gained sum is rendered into one half-float target the compositor adds
  * before the film stage.
  */
-export function localizedBloom(renderer: THREE.WebGPURenderer, plate: THREE.Texture, flare: THREE.Texture, width: number, height: number, resolutionScale: number) {
+export function localizedBloom(
+  renderer: THREE.WebGPURenderer,
+  plate: THREE.Texture,
+  flare: THREE.Texture,
+  width: number,
+  height: number,
+  resolutionScale: number,
+) {
   // r185 BloomNode halves its target five times from floor(side * scale): a side under 16 reaches 0 pixels.
   const side = Math.floor(Math.min(width, height) * resolutionScale);
-  if (side < 16) throw new Error(`bloomResolutionScale ${resolutionScale} at ${width}x${height} gives a ${side}-pixel bloom target; BloomNode's five mips need at least 16`);
+  if (side < 16)
+    throw new Error(
+      `bloomResolutionScale ${resolutionScale} at ${width}x${height} gives a ${side}-pixel bloom target; BloomNode's five mips need at least 16`,
+    );
   const plateRgb = texture(plate).rgb;
   const level = luma(plateRgb);
   const seeds = {
     source: plateRgb.mul(smoothstep(2.9, 10.5, level)).min(vec3(28)),
-    halo: plateRgb.mul(smoothstep(1.8, 6.1, level)).min(vec3(18)).mul(vec3(1, 0.3, 0.055)),
+    halo: plateRgb
+      .mul(smoothstep(1.8, 6.1, level))
+      .min(vec3(18))
+      .mul(vec3(1, 0.3, 0.055)),
     flare: texture(flare).rgb,
   };
   const nodes = (Object.keys(LOCALIZED_BLOOMS) as (keyof typeof LOCALIZED_BLOOMS)[]).map((k) => {
@@ -47,13 +61,22 @@ export function localizedBloom(renderer: THREE.WebGPURenderer, plate: THREE.Text
       pipeline.render();
     },
     passes(): PassDescription[] {
-      const internals = (n: BloomNode) => n as unknown as { _renderTargetBright: THREE.RenderTarget; _renderTargetsHorizontal: THREE.RenderTarget[]; _renderTargetsVertical: THREE.RenderTarget[] };
+      const internals = (n: BloomNode) =>
+        n as unknown as {
+          _renderTargetBright: THREE.RenderTarget;
+          _renderTargetsHorizontal: THREE.RenderTarget[];
+          _renderTargetsVertical: THREE.RenderTarget[];
+        };
       const bloomTargets = nodes.flatMap(({ node }) => {
         const i = internals(node);
         return [i._renderTargetBright, ...i._renderTargetsHorizontal, ...i._renderTargetsVertical];
       });
       return [
-        { name: 'flare-bloom', kind: 'post', attachments: bloomTargets.map((t) => describeTexture(t.texture, t.width, t.height, ['bloom'])) },
+        {
+          name: 'flare-bloom',
+          kind: 'post',
+          attachments: bloomTargets.map((t) => describeTexture(t.texture, t.width, t.height, ['bloom'])),
+        },
         { name: 'flare-bloom-sum', kind: 'fullscreen', attachments: describeTarget(target, () => ['bloom']) },
       ];
     },

@@ -1,17 +1,58 @@
+import {
+  asin,
+  atan,
+  clamp,
+  cos,
+  dot,
+  exp,
+  Fn,
+  float,
+  floor,
+  fract,
+  max,
+  mix,
+  normalize,
+  screenUV,
+  sin,
+  smoothstep,
+  texture,
+  uniform,
+  vec2,
+  vec3,
+  vec4,
+} from 'three/tsl';
 import * as THREE from 'three/webgpu';
-import { Fn, asin, atan, clamp, cos, dot, exp, float, floor, fract, max, mix, normalize, screenUV, sin, smoothstep, texture, uniform, vec2, vec3, vec4 } from 'three/tsl';
-import { IMAGE_GHOSTS, PUPILS, RING, beyondFrame, ellipseDistance, fieldSinOf, ghostCentre, hot, layerProfile, luma, radialScale, sensor, star } from './optics.js';
-import type { ArmBuilder, ReadbackView } from '../../shared/page/types.js';
-import { describeTarget, hdrTarget } from '../../shared/page/targets.js';
-import { localizedBloom } from './bloom.js';
 import { BUILT_FACTS } from '../../shared/facts.js';
+import { describeTarget, hdrTarget } from '../../shared/page/targets.js';
+import type { ArmBuilder, ReadbackView } from '../../shared/page/types.js';
+import { localizedBloom } from './bloom.js';
+import {
+  beyondFrame,
+  ellipseDistance,
+  fieldSinOf,
+  ghostCentre,
+  hot,
+  IMAGE_GHOSTS,
+  layerProfile,
+  luma,
+  PUPILS,
+  RING,
+  radialScale,
+  sensor,
+  star,
+} from './optics.js';
 
 type V2 = THREE.Node<'vec2'>;
 type V3 = THREE.Node<'vec3'>;
 
 const MODE = { final: 0, flare: 1, hot: 2, field: 3, graded: 4 } as const;
 /** Isolate ids: pupils 0..11, image ghosts 12..15, spectral ring 16, star 17, veil 18; -1 = all. */
-const ID = { image: PUPILS.length, ring: PUPILS.length + IMAGE_GHOSTS.length, star: PUPILS.length + IMAGE_GHOSTS.length + 1, veil: PUPILS.length + IMAGE_GHOSTS.length + 2 } as const;
+const ID = {
+  image: PUPILS.length,
+  ring: PUPILS.length + IMAGE_GHOSTS.length,
+  star: PUPILS.length + IMAGE_GHOSTS.length + 1,
+  veil: PUPILS.length + IMAGE_GHOSTS.length + 2,
+} as const;
 /** The pupil whose shape is compared across FOVs: warm 0 (t = 1.62), fully inside the frame here. */
 export const SHAPE_PUPIL = 3;
 
@@ -84,7 +125,9 @@ export const buildLensFlare: ArmBuilder<'lens-flare'> = (renderer, arm) => {
 
   // Localized bloom only where the arm declares it: the flare signal is rendered first, bloomed, then added before film.
   const flareSignal = hdrTarget(width, height, 'flare-signal');
-  const localBloom = arm.features.includes('bloom') ? localizedBloom(renderer, plateTarget.texture, flareSignal.texture, width, height, graph.bloomResolutionScale) : null;
+  const localBloom = arm.features.includes('bloom')
+    ? localizedBloom(renderer, plateTarget.texture, flareSignal.texture, width, height, graph.bloomResolutionScale)
+    : null;
   const uBloom = uniform(1);
 
   // Pass 2: the compositor.
@@ -97,7 +140,8 @@ export const buildLensFlare: ArmBuilder<'lens-flare'> = (renderer, arm) => {
     // Bounded after visibility is evaluated.
     const source = clamp(uSource, -2, 3);
     const sourceSensor = sensor(source, uAspect);
-    const fieldCos = graph.deformation === 'screen-radius' ? clamp(float(1).sub(sourceSensor.length()), 0, 1) : clamp(dot(uSun, uForward), 0, 1);
+    const fieldCos =
+      graph.deformation === 'screen-radius' ? clamp(float(1).sub(sourceSensor.length()), 0, 1) : clamp(dot(uSun, uForward), 0, 1);
     const fieldSin = fieldSinOf(fieldCos);
     // The mistake normalises (source - centre) in the shader: on the axis that is normalize(0) = NaN.
     const axis = graph.axisDirection === 'normalize-zero' ? normalize(sourceSensor) : uAxis;
@@ -112,7 +156,11 @@ export const buildLensFlare: ArmBuilder<'lens-flare'> = (renderer, arm) => {
         const e = ellipseDistance(d, axis, radialScale(fieldCos).mul(layer.radius), float(layer.radius));
         shape = shape.add(layerProfile(e, layer.kind).mul(layer.weight));
       }
-      pupils = pupils.add(vec3(...pupil.colour).mul(max(shape, 0)).mul(keep(i).mul(pupil.gain)));
+      pupils = pupils.add(
+        vec3(...pupil.colour)
+          .mul(max(shape, 0))
+          .mul(keep(i).mul(pupil.gain)),
+      );
     });
     pupils = pupils.mul(energy);
 
@@ -124,7 +172,11 @@ export const buildLensFlare: ArmBuilder<'lens-flare'> = (renderer, arm) => {
         const inside = beyondFrame(w).equal(0).select(float(1), float(0));
         return hot(luma(plateAt(w))).mul(inside);
       };
-      const rgb = vec3(hotAt(g.k - g.dispersion).mul(g.weights[0]), hotAt(g.k).mul(g.weights[1]), hotAt(g.k + g.dispersion).mul(g.weights[2]));
+      const rgb = vec3(
+        hotAt(g.k - g.dispersion).mul(g.weights[0]),
+        hotAt(g.k).mul(g.weights[1]),
+        hotAt(g.k + g.dispersion).mul(g.weights[2]),
+      );
       image = image.add(rgb.mul(keep(ID.image + j)));
     });
     image = image.mul(visibility).mul(uStrength);
@@ -142,7 +194,11 @@ export const buildLensFlare: ArmBuilder<'lens-flare'> = (renderer, arm) => {
 
     const toSource = p.sub(sourceSensor);
     const starRgb = vec3(1, 0.96, 0.9).mul(star(toSource)).mul(energy).mul(keep(ID.star));
-    const veil = vec3(1, 0.93, 0.85).mul(exp(dot(toSource, toSource).mul(-6))).mul(energy).mul(0.004).mul(keep(ID.veil));
+    const veil = vec3(1, 0.93, 0.85)
+      .mul(exp(dot(toSource, toSource).mul(-6)))
+      .mul(energy)
+      .mul(0.004)
+      .mul(keep(ID.veil));
     const flare = pupils.add(image).add(ring).add(starRgb).add(veil);
 
     const raw = plateAt(uv);
@@ -152,7 +208,15 @@ export const buildLensFlare: ArmBuilder<'lens-flare'> = (renderer, arm) => {
     const hotMask = vec3(hot(luma(raw)));
     // Diagnostic: radial field direction, field cosine and source visibility.
     const field = vec4(axis, fieldCos, visibility);
-    return uMode.equal(MODE.field).select(field, vec4(uMode.equal(MODE.flare).select(flare, uMode.equal(MODE.hot).select(hotMask, uMode.equal(MODE.graded).select(graded, final))), 1));
+    return uMode
+      .equal(MODE.field)
+      .select(
+        field,
+        vec4(
+          uMode.equal(MODE.flare).select(flare, uMode.equal(MODE.hot).select(hotMask, uMode.equal(MODE.graded).select(graded, final))),
+          1,
+        ),
+      );
   });
   const compositeMaterial = quadMaterial(composite());
   const compositeQuad = new THREE.QuadMesh(compositeMaterial);
@@ -164,7 +228,14 @@ export const buildLensFlare: ArmBuilder<'lens-flare'> = (renderer, arm) => {
     renderer.setRenderTarget(target);
     compositeQuad.render(renderer);
   };
-  type ViewOpts = { mode: number; isolate?: number; fovDeg?: number; sun?: THREE.Vector3; plateOnly?: boolean; bloom?: 'on' | 'off' | 'only' };
+  type ViewOpts = {
+    mode: number;
+    isolate?: number;
+    fovDeg?: number;
+    sun?: THREE.Vector3;
+    plateOnly?: boolean;
+    bloom?: 'on' | 'off' | 'only';
+  };
   const view = (name: string, role: string, opts: ViewOpts): ReadbackView => {
     const target = opts.plateOnly ? plateTarget : opts.bloom === 'only' ? localBloom!.target : hdrTarget(width, height, `flare-${name}`);
     if (!opts.plateOnly && opts.bloom !== 'only') targets.push(target);
@@ -186,19 +257,36 @@ export const buildLensFlare: ArmBuilder<'lens-flare'> = (renderer, arm) => {
   const main = view('hdr', 'final-hdr', { mode: MODE.final, bloom: 'on' });
   // Sweep arms are compared on their final HDR view only; every other arm carries the diagnostics.
   const scoredOnly = ['variant', 'reference', 'sweep-baseline'].includes(arm.role);
-  const views: ReadbackView[] = scoredOnly ? [main] : [
-    main,
-    ...(localBloom ? [view('no-bloom', 'diagnostic.non-bloom-baseline', { mode: MODE.final, bloom: 'off' }), view('bloom', 'diagnostic.bloom-contribution', { mode: MODE.final, bloom: 'only' })] : []),
-    view('plate', 'diagnostic.hdr-plate-without-flare', { mode: MODE.final, plateOnly: true }),
-    view('hot-mask', 'diagnostic.highlight-extraction-mask', { mode: MODE.hot }),
-    view('graded-plate', 'diagnostic.graded-plate-before-composition', { mode: MODE.graded }),
-    view('flare-only', 'diagnostic.flare-on-black', { mode: MODE.flare }),
-    view('field-basis', 'diagnostic.radial-direction-field-cosine-visibility', { mode: MODE.field }),
-    view('flare-behind', 'diagnostic.flare-on-black-source-behind-camera', { mode: MODE.flare, sun: sunFront.clone().negate() }),
-    view('shape-fov-a', `diagnostic.pupil-${SHAPE_PUPIL}-at-fov-${graph.fovDeg}`, { mode: MODE.flare, isolate: SHAPE_PUPIL, fovDeg: graph.fovDeg }),
-    view('shape-fov-b', `diagnostic.pupil-${SHAPE_PUPIL}-at-fov-${graph.compareFovDeg}`, { mode: MODE.flare, isolate: SHAPE_PUPIL, fovDeg: graph.compareFovDeg }),
-    ...Array.from({ length: ID.ring + 1 }, (_, i) => view(`ghost-${String(i).padStart(2, '0')}`, `diagnostic.ghost-element-${i}`, { mode: MODE.flare, isolate: i })),
-  ];
+  const views: ReadbackView[] = scoredOnly
+    ? [main]
+    : [
+        main,
+        ...(localBloom
+          ? [
+              view('no-bloom', 'diagnostic.non-bloom-baseline', { mode: MODE.final, bloom: 'off' }),
+              view('bloom', 'diagnostic.bloom-contribution', { mode: MODE.final, bloom: 'only' }),
+            ]
+          : []),
+        view('plate', 'diagnostic.hdr-plate-without-flare', { mode: MODE.final, plateOnly: true }),
+        view('hot-mask', 'diagnostic.highlight-extraction-mask', { mode: MODE.hot }),
+        view('graded-plate', 'diagnostic.graded-plate-before-composition', { mode: MODE.graded }),
+        view('flare-only', 'diagnostic.flare-on-black', { mode: MODE.flare }),
+        view('field-basis', 'diagnostic.radial-direction-field-cosine-visibility', { mode: MODE.field }),
+        view('flare-behind', 'diagnostic.flare-on-black-source-behind-camera', { mode: MODE.flare, sun: sunFront.clone().negate() }),
+        view('shape-fov-a', `diagnostic.pupil-${SHAPE_PUPIL}-at-fov-${graph.fovDeg}`, {
+          mode: MODE.flare,
+          isolate: SHAPE_PUPIL,
+          fovDeg: graph.fovDeg,
+        }),
+        view('shape-fov-b', `diagnostic.pupil-${SHAPE_PUPIL}-at-fov-${graph.compareFovDeg}`, {
+          mode: MODE.flare,
+          isolate: SHAPE_PUPIL,
+          fovDeg: graph.compareFovDeg,
+        }),
+        ...Array.from({ length: ID.ring + 1 }, (_, i) =>
+          view(`ghost-${String(i).padStart(2, '0')}`, `diagnostic.ghost-element-${i}`, { mode: MODE.flare, isolate: i }),
+        ),
+      ];
   setView(graph.fovDeg, sunFront);
   const builtSource = { u: uSource.value.x, v: uSource.value.y };
   const facts: Record<string, number> = {
@@ -213,15 +301,23 @@ export const buildLensFlare: ArmBuilder<'lens-flare'> = (renderer, arm) => {
     'built.pupil-centres': PUPILS.length,
     'built.shape-pupil': SHAPE_PUPIL,
   };
-  [right, up, forward].forEach((v, c) => ['x', 'y', 'z'].forEach((a, r) => (facts[`built.camera-${['right', 'up', 'forward'][c]}-${a}`] = v.getComponent(r))));
+  [right, up, forward].forEach((v, c) =>
+    ['x', 'y', 'z'].forEach((a, r) => (facts[`built.camera-${['right', 'up', 'forward'][c]}-${a}`] = v.getComponent(r))),
+  );
 
   return {
     draw: main.draw,
     views,
     passes: () => [
       { name: 'flare-plate', kind: 'fullscreen', attachments: describeTarget(plateTarget, () => ['output']) },
-      { name: 'flare-composite', kind: 'fullscreen', attachments: targets.filter((t) => t !== plateTarget).flatMap((t) => describeTarget(t, () => ['output'])) },
-      ...(localBloom ? [{ name: 'flare-signal', kind: 'fullscreen', attachments: describeTarget(flareSignal, () => ['bloom']) }, ...localBloom.passes()] : []),
+      {
+        name: 'flare-composite',
+        kind: 'fullscreen',
+        attachments: targets.filter((t) => t !== plateTarget).flatMap((t) => describeTarget(t, () => ['output'])),
+      },
+      ...(localBloom
+        ? [{ name: 'flare-signal', kind: 'fullscreen', attachments: describeTarget(flareSignal, () => ['bloom']) }, ...localBloom.passes()]
+        : []),
     ],
     nodeCounts: () => ({}),
     facts,
@@ -244,14 +340,32 @@ function quadMaterial(node: THREE.Node): THREE.NodeMaterial {
 }
 
 /** Source direction at field angle a from forward, rotated by roll around it (0 = right, 90 = up). */
-export function fieldDirection(angleDeg: number, rollDeg: number, right: THREE.Vector3, up: THREE.Vector3, forward: THREE.Vector3): THREE.Vector3 {
+export function fieldDirection(
+  angleDeg: number,
+  rollDeg: number,
+  right: THREE.Vector3,
+  up: THREE.Vector3,
+  forward: THREE.Vector3,
+): THREE.Vector3 {
   const a = (angleDeg * Math.PI) / 180;
   const r = (rollDeg * Math.PI) / 180;
-  return forward.clone().multiplyScalar(Math.cos(a)).add(right.clone().multiplyScalar(Math.sin(a) * Math.cos(r))).add(up.clone().multiplyScalar(Math.sin(a) * Math.sin(r))).normalize();
+  return forward
+    .clone()
+    .multiplyScalar(Math.cos(a))
+    .add(right.clone().multiplyScalar(Math.sin(a) * Math.cos(r)))
+    .add(up.clone().multiplyScalar(Math.sin(a) * Math.sin(r)))
+    .normalize();
 }
 
 /** Top-origin source UV by perspective division; behind the camera it mirrors, as a plain projection does. */
-export function projectSource(sun: THREE.Vector3, right: THREE.Vector3, up: THREE.Vector3, forward: THREE.Vector3, aspect: number, tanHalf: number): { u: number; v: number } {
+export function projectSource(
+  sun: THREE.Vector3,
+  right: THREE.Vector3,
+  up: THREE.Vector3,
+  forward: THREE.Vector3,
+  aspect: number,
+  tanHalf: number,
+): { u: number; v: number } {
   const z = sun.dot(forward);
   const zs = Math.abs(z) < 1e-9 ? (z < 0 ? -1e-9 : 1e-9) : z;
   return { u: 0.5 + (0.5 * sun.dot(right)) / (zs * aspect * tanHalf), v: 0.5 - (0.5 * sun.dot(up)) / (zs * tanHalf) };
@@ -268,7 +382,10 @@ function panorama(u: THREE.Node<'float'>, vTop: THREE.Node<'float'>, sun: V3, su
   const ground = vec3(0.22, 0.2, 0.17);
   const base = mix(ground, sky, smoothstep(-0.02, 0.02, lat));
   // Snow: luminance about 3.5, bright but below the 4-18 extraction gate.
-  const snowMask = smoothstep(-0.3, -0.27, lat).mul(smoothstep(-0.05, -0.08, lat)).mul(smoothstep(-0.5, -0.45, lon)).mul(smoothstep(-0.08, -0.13, lon));
+  const snowMask = smoothstep(-0.3, -0.27, lat)
+    .mul(smoothstep(-0.05, -0.08, lat))
+    .mul(smoothstep(-0.5, -0.45, lon))
+    .mul(smoothstep(-0.08, -0.13, lon));
   const withSnow = mix(base, vec3(3.4, 3.5, 3.7), snowMask);
   // Chord length ~ angle near the sun; acos(dot) loses the sun disc to trig rounding on SwiftShader.
   const theta = dir.sub(sun).length();
@@ -301,4 +418,3 @@ function film(c: V3, uv: V2, p: V2, time: THREE.Node<'float'>): V3 {
   const grain = fract(sin(dot(cell, vec2(12.9898, 78.233))).mul(43758.5453)).sub(0.5);
   return max(vignette.add(grain.mul(0.0052).mul(float(1).sub(smoothstep(1.5, 5.2, l)))), 0);
 }
-

@@ -1,5 +1,5 @@
-import * as THREE from 'three/webgpu';
 import { abs, clamp, dot, exp, float, fwidth, max, mix, smoothstep, sqrt, vec2, vec3 } from 'three/tsl';
+import type * as THREE from 'three/webgpu';
 
 /**
  * The filmic lens-flare contract (procedural-vfx seed, filmic-lens-flare reference): the emitter
@@ -51,8 +51,25 @@ export const PUPILS: PupilFamily[] = [
     gain: 0.02,
   },
   { family: 'warm', t: 1.62, layers: outerInnerHalo(0.058, 0.037, 0.094), colour: [1.0, 0.78, 0.45], gain: 0.022 },
-  { family: 'warm', t: 1.48, layers: [{ kind: 'disc', radius: 0.027, weight: 1 }, { kind: 'halo', radius: 0.052, weight: 0.3 }], colour: [1.0, 0.72, 0.4], gain: 0.03 },
-  ...[0.0078, 0.0062, 0.0049, 0.0036, 0.0026].map((r, i): PupilFamily => ({ family: 'micro', t: [1.34, 1.23, 1.15, 1.08, 1.03][i]!, layers: [{ kind: 'disc', radius: r, weight: 1 }], colour: [0.92, 0.86, 0.8], gain: 0.06 })),
+  {
+    family: 'warm',
+    t: 1.48,
+    layers: [
+      { kind: 'disc', radius: 0.027, weight: 1 },
+      { kind: 'halo', radius: 0.052, weight: 0.3 },
+    ],
+    colour: [1.0, 0.72, 0.4],
+    gain: 0.03,
+  },
+  ...[0.0078, 0.0062, 0.0049, 0.0036, 0.0026].map(
+    (r, i): PupilFamily => ({
+      family: 'micro',
+      t: [1.34, 1.23, 1.15, 1.08, 1.03][i]!,
+      layers: [{ kind: 'disc', radius: r, weight: 1 }],
+      colour: [0.92, 0.86, 0.8],
+      gain: 0.06,
+    }),
+  ),
   // Residual haze: the seed gives positions only; the broad radii are authored.
   { family: 'haze', t: 2.34, layers: [{ kind: 'halo', radius: 0.16, weight: 1 }], colour: [0.8, 0.68, 0.55], gain: 0.006 },
   { family: 'haze', t: 2.18, layers: [{ kind: 'halo', radius: 0.13, weight: 1 }], colour: [0.78, 0.7, 0.6], gain: 0.006 },
@@ -66,7 +83,15 @@ export const IMAGE_GHOSTS = [
   { k: -0.31, dispersion: 0.003, weights: [0.038, 0.036, 0.043] },
 ] as const;
 
-export const RING = { t: 1.62, radius: 0.056, spread: 0.0075, minBlue: 0.043, widths: [0.18, 0.168, 0.185], fade: [0.02, 0.18], gain: 0.05 } as const;
+export const RING = {
+  t: 1.62,
+  radius: 0.056,
+  spread: 0.0075,
+  minBlue: 0.043,
+  widths: [0.18, 0.168, 0.185],
+  fade: [0.02, 0.18],
+  gain: 0.05,
+} as const;
 
 /** Star: horizontal, vertical, diagonal +-45 and shallow +-20 degree pairs, falloffs exact, gain 0.34. */
 export const STAR = [

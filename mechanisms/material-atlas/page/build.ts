@@ -1,9 +1,9 @@
-import * as THREE from 'three/webgpu';
 import { dFdx, dFdy, floor, fract, texture, uv, vec2 } from 'three/tsl';
-import type { ArmBuilder } from '../../shared/page/types.js';
-import { hdrTarget, scenePass } from '../../shared/page/targets.js';
+import * as THREE from 'three/webgpu';
 import { UNIFORM_RADIANCE } from '../../material-plate/page/build.js';
 import { channelView, deviceLimitFacts, drawCovered, plateCamera, rgbView } from '../../shared/page/material-views.js';
+import { hdrTarget, scenePass } from '../../shared/page/targets.js';
+import type { ArmBuilder } from '../../shared/page/types.js';
 import { MATERIAL_ATLAS_FACTS } from '../facts.js';
 
 /** Saturated sRGB bytes, one per tile, far apart so any bleed shows. */
@@ -64,8 +64,17 @@ export const buildMaterialAtlas: ArmBuilder<'material-atlas'> = (renderer, arm) 
 
   const hdr = hdrTarget(width, height, 'atlas-hdr');
   const draw = () => drawCovered(renderer, hdr, () => renderer.render(scene, camera));
-  const views = [{ name: 'hdr', role: 'final-hdr', target: hdr, texelType: 'float16' as const, draw }, channelView(renderer, 'atlas-sample', 'channel.atlas-sample', scene, camera, rgbView(sampled), width, height)];
-  const facts: Record<string, number> = { [MATERIAL_ATLAS_FACTS.atlasTilesPerSide]: n, 'built.atlas.tile-texels': graph.tileTexels, 'built.atlas.gutter-texels': graph.gutterTexels, 'built.atlas.size': size, ...deviceLimitFacts(renderer) };
+  const views = [
+    { name: 'hdr', role: 'final-hdr', target: hdr, texelType: 'float16' as const, draw },
+    channelView(renderer, 'atlas-sample', 'channel.atlas-sample', scene, camera, rgbView(sampled), width, height),
+  ];
+  const facts: Record<string, number> = {
+    [MATERIAL_ATLAS_FACTS.atlasTilesPerSide]: n,
+    'built.atlas.tile-texels': graph.tileTexels,
+    'built.atlas.gutter-texels': graph.gutterTexels,
+    'built.atlas.size': size,
+    ...deviceLimitFacts(renderer),
+  };
   TILE_BYTES.slice(0, n * n).forEach((b, i) => b.forEach((v, c) => (facts[`built.atlas.tile-${i}.${'rgb'[c]}`] = v)));
   return {
     draw,

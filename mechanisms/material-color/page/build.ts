@@ -1,8 +1,8 @@
-import * as THREE from 'three/webgpu';
 import { pass, sRGBTransferOETF, texture, uv, vec3 } from 'three/tsl';
-import type { ArmBuilder, ReadbackView } from '../../shared/page/types.js';
-import { describeTarget, hdrTarget, scenePass } from '../../shared/page/targets.js';
+import * as THREE from 'three/webgpu';
 import { deviceLimitFacts, drawCovered, plateCamera } from '../../shared/page/material-views.js';
+import { describeTarget, hdrTarget, scenePass } from '../../shared/page/targets.js';
+import type { ArmBuilder, ReadbackView } from '../../shared/page/types.js';
 import { MATERIAL_COLOR_FACTS } from '../facts.js';
 
 /**
@@ -32,7 +32,13 @@ export const buildMaterialColor: ArmBuilder<'material-color'> = (renderer, arm) 
   graph.patches.forEach((v, i) => cell(i, vec3(v, v, v)));
 
   const byteTexture = (byte: number, colorSpace: string) => {
-    const t = new THREE.DataTexture(new Uint8Array(16).fill(byte).map((b, k) => (k % 4 === 3 ? 255 : b)), 2, 2, THREE.RGBAFormat, THREE.UnsignedByteType);
+    const t = new THREE.DataTexture(
+      new Uint8Array(16).fill(byte).map((b, k) => (k % 4 === 3 ? 255 : b)),
+      2,
+      2,
+      THREE.RGBAFormat,
+      THREE.UnsignedByteType,
+    );
     t.colorSpace = colorSpace;
     t.magFilter = THREE.NearestFilter;
     t.minFilter = THREE.NearestFilter;
@@ -51,7 +57,7 @@ export const buildMaterialColor: ArmBuilder<'material-color'> = (renderer, arm) 
   const pipelineView = (name: string, role: string, transform: boolean) => {
     let scenePass: { renderTarget: THREE.RenderTarget };
     let pipeline: THREE.RenderPipeline;
-    let before = () => undefined as void;
+    let before: () => void = () => {};
     if (graph.intermediateType === 'half-float') {
       const p = pass(scene, camera);
       scenePass = p;

@@ -1,9 +1,9 @@
-import * as THREE from 'three/webgpu';
 import { bool, color, float, instancedBufferAttribute, mx_noise_float, positionGeometry, uniform, vec4 } from 'three/tsl';
-import type { ArmBuilder, ReadbackView } from '../../shared/page/types.js';
-import { hdrTarget, scenePass } from '../../shared/page/targets.js';
+import * as THREE from 'three/webgpu';
 import { UNIFORM_RADIANCE } from '../../material-plate/page/build.js';
 import { deviceLimitFacts, drawCovered, renderObjectOf } from '../../shared/page/material-views.js';
+import { hdrTarget, scenePass } from '../../shared/page/targets.js';
+import type { ArmBuilder, ReadbackView } from '../../shared/page/types.js';
 import { MATERIAL_INSTANCES_FACTS } from '../facts.js';
 
 /**
@@ -132,7 +132,13 @@ export const buildMaterialInstances: ArmBuilder<'material-instances'> = (rendere
   const shadowMask = target('shadow-mask');
   const hdr = target('instances-hdr');
   const views: ReadbackView[] = [
-    { name: 'hdr', role: 'final-hdr', target: hdr, texelType: 'float16', draw: () => withShadows(() => drawCovered(renderer, hdr, () => renderer.render(scene, hdrCamera))) },
+    {
+      name: 'hdr',
+      role: 'final-hdr',
+      target: hdr,
+      texelType: 'float16',
+      draw: () => withShadows(() => drawCovered(renderer, hdr, () => renderer.render(scene, hdrCamera))),
+    },
     {
       name: 'visible-mask',
       role: 'mask.visible',
@@ -145,11 +151,19 @@ export const buildMaterialInstances: ArmBuilder<'material-instances'> = (rendere
             renderer.render(scene, maskCamera);
             // What this render of the casters cost: draw calls and the pipelines their render objects use.
             facts[MATERIAL_INSTANCES_FACTS.casterDrawCalls] = renderer.info.render.drawCalls - before;
-            facts[MATERIAL_INSTANCES_FACTS.casterPipelines] = new Set(casters.map((c) => renderObjectOf(renderer, scene, maskCamera, visible, c).pipeline)).size;
+            facts[MATERIAL_INSTANCES_FACTS.casterPipelines] = new Set(
+              casters.map((c) => renderObjectOf(renderer, scene, maskCamera, visible, c).pipeline),
+            ).size;
           }),
         ),
     },
-    { name: 'shadow-mask', role: 'mask.shadow', target: shadowMask, texelType: 'float16', draw: () => withShadows(() => drawCovered(renderer, shadowMask, () => renderer.render(scene, receiverCamera))) },
+    {
+      name: 'shadow-mask',
+      role: 'mask.shadow',
+      target: shadowMask,
+      texelType: 'float16',
+      draw: () => withShadows(() => drawCovered(renderer, shadowMask, () => renderer.render(scene, receiverCamera))),
+    },
   ];
 
   return {

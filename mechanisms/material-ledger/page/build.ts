@@ -1,10 +1,18 @@
+import { abs, float, normalize, normalLocal, positionLocal, pow, texture, transformNormalToView, triplanarTexture, vec3 } from 'three/tsl';
 import * as THREE from 'three/webgpu';
-import { abs, float, normalLocal, normalize, positionLocal, pow, texture, transformNormalToView, triplanarTexture, vec3 } from 'three/tsl';
-import { materialSamples, wgslLedger } from '../../shared/wgsl-ledger.js';
-import type { ArmBuilder } from '../../shared/page/types.js';
-import { hdrTarget, scenePass } from '../../shared/page/targets.js';
 import { UNIFORM_RADIANCE } from '../../material-plate/page/build.js';
-import { channelView, deviceLimitFacts, drawCovered, packed, plateCamera, renderObjectOf, rgbView } from '../../shared/page/material-views.js';
+import {
+  channelView,
+  deviceLimitFacts,
+  drawCovered,
+  packed,
+  plateCamera,
+  renderObjectOf,
+  rgbView,
+} from '../../shared/page/material-views.js';
+import { hdrTarget, scenePass } from '../../shared/page/targets.js';
+import type { ArmBuilder } from '../../shared/page/types.js';
+import { materialSamples, wgslLedger } from '../../shared/wgsl-ledger.js';
 import { MATERIAL_LEDGER_FACTS } from '../facts.js';
 
 type V3 = THREE.Node<'vec3'>;
@@ -88,7 +96,12 @@ export const buildMaterialLedger: ArmBuilder<'material-ledger'> = (renderer, arm
   scene.add(body);
   scene.add(new THREE.DirectionalLight(0xffffff, 2).translateX(0.5).translateZ(1));
 
-  const materialTextures = new Set<THREE.Texture>([colourMap, dataMap, ...(graph.normalTexture ? [normalMap] : []), ...(graph.channelTextures === 'shared' ? [] : [unrelated])]);
+  const materialTextures = new Set<THREE.Texture>([
+    colourMap,
+    dataMap,
+    ...(graph.normalTexture ? [normalMap] : []),
+    ...(graph.channelTextures === 'shared' ? [] : [unrelated]),
+  ]);
   const lookups = 2 + (graph.normalTexture ? 1 : 0);
   const facts: Record<string, number> = {
     [MATERIAL_LEDGER_FACTS.projectionCount]: planes.length,
@@ -106,8 +119,15 @@ export const buildMaterialLedger: ArmBuilder<'material-ledger'> = (renderer, arm
       if (MATERIAL_LEDGER_FACTS.wgslFragmentSampleOps in facts) return;
       const state = renderObjectOf(renderer, scene, camera, hdr, body).getNodeBuilderState() as unknown as NodeBuilderState;
       // Binding names of the material's own textures; the rest (e.g. r185's DFG LUT) belong to the renderer.
-      const own = new Set(state.bindings.flatMap((g) => g.bindings.filter((b) => b.texture !== undefined && materialTextures.has(b.texture)).map((b) => b.name)));
-      for (const [stage, code] of [['fragment', state.fragmentShader], ['vertex', state.vertexShader]] as const) {
+      const own = new Set(
+        state.bindings.flatMap((g) =>
+          g.bindings.filter((b) => b.texture !== undefined && materialTextures.has(b.texture)).map((b) => b.name),
+        ),
+      );
+      for (const [stage, code] of [
+        ['fragment', state.fragmentShader],
+        ['vertex', state.vertexShader],
+      ] as const) {
         if (code === null) continue;
         const l = wgslLedger(code, own);
         facts[`built.wgsl.${stage}-sample-ops`] = l.sampleOps;
@@ -121,7 +141,8 @@ export const buildMaterialLedger: ArmBuilder<'material-ledger'> = (renderer, arm
 
   // Channel views of the lit body: its blend weights, its object normal, and its colour projection at k = 1 next to
   // r185's triplanarTexture() (3 samples, weights |n| / sum |n|) on the same texture, coordinates and scale.
-  const ch = (name: string, role: string, value: THREE.Node<'vec4'>) => channelView(renderer, name, role, scene, camera, value, width, height);
+  const ch = (name: string, role: string, value: THREE.Node<'vec4'>) =>
+    channelView(renderer, name, role, scene, camera, value, width, height);
   const views = [
     { name: 'hdr', role: 'final-hdr', target: hdr, texelType: 'float16' as const, draw },
     ch('triplanar-weights', 'channel.triplanar-weights', packed(w.x, w.y, w.z)),

@@ -1,13 +1,21 @@
-import * as THREE from 'three/webgpu';
-import { color, emissive, metalness, mrt, normalView, output, pass } from 'three/tsl';
 import { bloom } from 'three/addons/tsl/display/BloomNode.js';
-import type { ArmBuilder, PassDescription, ReadbackView } from '../../shared/page/types.js';
-import { describeTarget, describeTexture, hdrTarget, scenePass } from '../../shared/page/targets.js';
-import { plateSlots, type PlateGraph } from '../../shared/page/material-causes.js';
-import { derivativeSites } from '../../shared/wgsl-ledger.js';
-import { channelView, deviceLimitFacts, drawCovered, packed, plateCamera, renderObjectOf, rgbView } from '../../shared/page/material-views.js';
-import { MATERIAL_PLATE_FACTS } from '../facts.js';
+import { color, emissive, metalness, mrt, normalView, output, pass } from 'three/tsl';
+import * as THREE from 'three/webgpu';
 import { BUILT_FACTS } from '../../shared/facts.js';
+import { type PlateGraph, plateSlots } from '../../shared/page/material-causes.js';
+import {
+  channelView,
+  deviceLimitFacts,
+  drawCovered,
+  packed,
+  plateCamera,
+  renderObjectOf,
+  rgbView,
+} from '../../shared/page/material-views.js';
+import { describeTarget, describeTexture, hdrTarget, scenePass } from '../../shared/page/targets.js';
+import type { ArmBuilder, PassDescription, ReadbackView } from '../../shared/page/types.js';
+import { derivativeSites } from '../../shared/wgsl-ledger.js';
+import { MATERIAL_PLATE_FACTS } from '../facts.js';
 
 /**
  * A flat plate carrying one or two identities of the shared cause graph (walnut, antique gold,
@@ -61,7 +69,8 @@ export const buildMaterialPlate: ArmBuilder<'material-plate'> = (renderer, arm) 
   const disposables: { dispose(): void }[] = [material, plate.geometry];
   // Sweep arms are compared on their HDR view only; every other arm carries the diagnostic views.
   if (!['variant', 'reference', 'sweep-baseline'].includes(arm.role)) {
-    const ch = (name: string, role: string, value: THREE.Node<'vec4'>) => channelView(renderer, name, role, scene, camera, value, width, height);
+    const ch = (name: string, role: string, value: THREE.Node<'vec4'>) =>
+      channelView(renderer, name, role, scene, camera, value, width, height);
     views.push(
       // R metalness, G roughness before AA, B roughness after AA: the slots lighting used.
       ch('slots', 'channel.metalness-roughness-before-after-aa', packed(metalness, slots.roughnessBefore, slots.roughnessAfter)),
@@ -70,7 +79,8 @@ export const buildMaterialPlate: ArmBuilder<'material-plate'> = (renderer, arm) 
     if (graph.stylize !== 'none') views.push(ch('colour', 'channel.base-colour', rgbView(slots.color)));
     // R: cycles per pixel of the finest band (footprint), G: slope variance moved into roughness (normal variance).
     views.push(ch('footprint', 'diagnostic.footprint-normal-variance', packed(slots.footprint, slots.transferredVariance)));
-    if (slots.emissive && slots.moltenMask) views.push(ch('emission', 'channel.raw-emission', rgbView(emissive)), ch('molten-mask', 'mask.molten', packed(slots.moltenMask)));
+    if (slots.emissive && slots.moltenMask)
+      views.push(ch('emission', 'channel.raw-emission', rgbView(emissive)), ch('molten-mask', 'mask.molten', packed(slots.moltenMask)));
 
     const control = aaControl(renderer, graph, width, height);
     views.push(...control.views);
@@ -79,7 +89,13 @@ export const buildMaterialPlate: ArmBuilder<'material-plate'> = (renderer, arm) 
     const probes = f0Probes(graph.f0ProbeIor, plate.geometry);
     for (const p of probes) {
       const target = hdrTarget(width, height, `f0-${p.name}`);
-      views.push({ name: `f0-${p.name}`, role: `probe.${p.name}`, target, texelType: 'float16', draw: () => drawCovered(renderer, target, () => renderer.render(p.scene, camera)) });
+      views.push({
+        name: `f0-${p.name}`,
+        role: `probe.${p.name}`,
+        target,
+        texelType: 'float16',
+        draw: () => drawCovered(renderer, target, () => renderer.render(p.scene, camera)),
+      });
       disposables.push(p.material);
     }
     facts[BUILT_FACTS.dielectricProbeIor] = probes[0]!.material.ior;
@@ -91,8 +107,16 @@ export const buildMaterialPlate: ArmBuilder<'material-plate'> = (renderer, arm) 
     passes: () => {
       if (!pipeline) return [scenePass('forward', hdr)];
       const passes: PassDescription[] = [
-        { name: 'scene', kind: 'scene', attachments: describeTarget(pipeline.scenePass.renderTarget, (t) => (t === 'emissive' ? ['emissive-mrt', 'bloom'] : ['output'])) },
-        { name: 'bloom', kind: 'post', attachments: pipeline.bloomTargets().map((t) => describeTexture(t.texture, t.width, t.height, ['bloom'])) },
+        {
+          name: 'scene',
+          kind: 'scene',
+          attachments: describeTarget(pipeline.scenePass.renderTarget, (t) => (t === 'emissive' ? ['emissive-mrt', 'bloom'] : ['output'])),
+        },
+        {
+          name: 'bloom',
+          kind: 'post',
+          attachments: pipeline.bloomTargets().map((t) => describeTexture(t.texture, t.width, t.height, ['bloom'])),
+        },
         { name: 'output', kind: 'output', attachments: describeTarget(hdr, () => ['output']) },
       ];
       return passes;
@@ -128,7 +152,18 @@ function aaControl(renderer: THREE.WebGPURenderer, graph: PlateGraph, width: num
   scene.add(sphere);
   const camera = plateCamera();
   // R roughness before AA, G after.
-  const views = [channelView(renderer, 'aa-control', 'control.roughness-before-after-aa', scene, camera, packed(slots.roughnessBefore, slots.roughnessAfter), width, height)];
+  const views = [
+    channelView(
+      renderer,
+      'aa-control',
+      'control.roughness-before-after-aa',
+      scene,
+      camera,
+      packed(slots.roughnessBefore, slots.roughnessAfter),
+      width,
+      height,
+    ),
+  ];
   return {
     views,
     dispose() {
@@ -146,7 +181,11 @@ function bloomPipeline(renderer: THREE.WebGPURenderer, scene: THREE.Scene, camer
   const glow = bloom(source, 0.6, 0.2, 0);
   const pipeline = new THREE.RenderPipeline(renderer, scenePass.getTextureNode('output').add(glow));
   pipeline.outputColorTransform = false;
-  const internals = glow as unknown as { _renderTargetBright: THREE.RenderTarget; _renderTargetsHorizontal: THREE.RenderTarget[]; _renderTargetsVertical: THREE.RenderTarget[] };
+  const internals = glow as unknown as {
+    _renderTargetBright: THREE.RenderTarget;
+    _renderTargetsHorizontal: THREE.RenderTarget[];
+    _renderTargetsVertical: THREE.RenderTarget[];
+  };
   return {
     pipeline,
     scenePass,
@@ -169,7 +208,12 @@ function f0Probes(ior: number, geometry: THREE.BufferGeometry) {
     { name: 'conductor-white', colour: 1, metalness: 1 },
   ];
   return specs.map((s) => {
-    const material = new THREE.MeshPhysicalNodeMaterial({ color: new THREE.Color(s.colour, s.colour, s.colour), metalness: s.metalness, roughness: 0, ior });
+    const material = new THREE.MeshPhysicalNodeMaterial({
+      color: new THREE.Color(s.colour, s.colour, s.colour),
+      metalness: s.metalness,
+      roughness: 0,
+      ior,
+    });
     material.envNode = UNIFORM_RADIANCE;
     const scene = new THREE.Scene();
     scene.add(new THREE.Mesh(geometry, material));

@@ -1,12 +1,12 @@
+import { float, normalView, positionViewDirection, pow, vec3 } from 'three/tsl';
 import * as THREE from 'three/webgpu';
-import { float, normalView, pow, positionViewDirection, vec3 } from 'three/tsl';
-import type { ArmBuilder, ReadbackView } from '../../shared/page/types.js';
-import { scenePass } from '../../shared/page/targets.js';
-import { BUNDLES, rgb } from '../../shared/page/material-causes.js';
 import { UNIFORM_RADIANCE } from '../../material-plate/page/build.js';
-import { deviceLimitFacts, plateCamera, sceneView } from '../../shared/page/material-views.js';
-import { MATERIAL_PROBE_FACTS } from '../facts.js';
 import { BUILT_FACTS } from '../../shared/facts.js';
+import { BUNDLES, rgb } from '../../shared/page/material-causes.js';
+import { deviceLimitFacts, plateCamera, sceneView } from '../../shared/page/material-views.js';
+import { scenePass } from '../../shared/page/targets.js';
+import type { ArmBuilder, ReadbackView } from '../../shared/page/types.js';
+import { MATERIAL_PROBE_FACTS } from '../facts.js';
 
 /**
  * Fresnel and energy probes under uniform radiance 1 (a non-texture envNode, no lights):
@@ -26,9 +26,21 @@ export const buildMaterialProbe: ArmBuilder<'material-probe'> = (renderer, arm) 
   const views: ReadbackView[] = [];
 
   const colourSlot = (c: THREE.Node<'vec3'>): THREE.Node<'vec3'> =>
-    graph.colorFresnel === 'multiplied' ? c.mul(float(0.04).add(float(0.96).mul(pow(float(1).sub(normalView.dot(positionViewDirection).clamp(0, 1)), 5))).add(1)) : c;
+    graph.colorFresnel === 'multiplied'
+      ? c.mul(
+          float(0.04)
+            .add(float(0.96).mul(pow(float(1).sub(normalView.dot(positionViewDirection).clamp(0, 1)), 5)))
+            .add(1),
+        )
+      : c;
 
-  const probe = (name: string, role: string, params: THREE.MeshPhysicalNodeMaterialParameters, angleDeg: number, colour?: THREE.Node<'vec3'>) => {
+  const probe = (
+    name: string,
+    role: string,
+    params: THREE.MeshPhysicalNodeMaterialParameters,
+    angleDeg: number,
+    colour?: THREE.Node<'vec3'>,
+  ) => {
     const material = new THREE.MeshPhysicalNodeMaterial({ roughness: graph.probeRoughness, ...params });
     if (colour) material.colorNode = colour;
     material.envNode = UNIFORM_RADIANCE;
@@ -63,7 +75,10 @@ export const buildMaterialProbe: ArmBuilder<'material-probe'> = (renderer, arm) 
   const radius = Math.min(0.9 / n, 0.45);
   const sphere = new THREE.SphereGeometry(radius, 48, 24);
   graph.furnaceRoughness.forEach((r, i) => {
-    for (const [row, metal] of [[0.5, 0], [-0.5, 1]] as const) {
+    for (const [row, metal] of [
+      [0.5, 0],
+      [-0.5, 1],
+    ] as const) {
       const material = new THREE.MeshPhysicalNodeMaterial({ roughness: r, metalness: metal, ior: graph.ior });
       material.colorNode = colourSlot(vec3(1, 1, 1));
       material.envNode = UNIFORM_RADIANCE;

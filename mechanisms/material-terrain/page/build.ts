@@ -1,12 +1,27 @@
+import {
+  emissive,
+  float,
+  fwidth,
+  max,
+  mx_noise_float,
+  normalize,
+  normalView,
+  positionWorld,
+  select,
+  smoothstep,
+  sqrt,
+  transformNormalToView,
+  vec2,
+  vec3,
+} from 'three/tsl';
 import * as THREE from 'three/webgpu';
-import { emissive, float, fwidth, max, mx_noise_float, normalize, normalView, positionWorld, select, smoothstep, sqrt, transformNormalToView, vec2, vec3 } from 'three/tsl';
-import type { ArmBuilder, ReadbackView } from '../../shared/page/types.js';
-import { hdrTarget, scenePass } from '../../shared/page/targets.js';
-import { rgb } from '../../shared/page/material-causes.js';
 import { UNIFORM_RADIANCE } from '../../material-plate/page/build.js';
+import { rgb } from '../../shared/page/material-causes.js';
 import { channelView, deviceLimitFacts, drawCovered, packed, rgbView } from '../../shared/page/material-views.js';
-import { GRASS_MOISTURE_RANGE, TERRAIN_IDENTITIES } from '../identities.js';
+import { hdrTarget, scenePass } from '../../shared/page/targets.js';
+import type { ArmBuilder, ReadbackView } from '../../shared/page/types.js';
 import { MATERIAL_TERRAIN_FACTS } from '../facts.js';
+import { GRASS_MOISTURE_RANGE, TERRAIN_IDENTITIES } from '../identities.js';
 
 type N = THREE.Node<'float'>;
 type V2 = THREE.Node<'vec2'>;
@@ -26,13 +41,22 @@ export const buildMaterialTerrain: ArmBuilder<'material-terrain'> = (renderer, a
   const elevation = (q: V2): N => {
     const s = q.div(graph.extentMeters);
     return float(H)
-      .mul(s.x.mul(1.6).add(mx_noise_float(s.mul(3)).mul(0.12)).add(smoothstep(0.1, 0.35, s.x).mul(1.2)))
+      .mul(
+        s.x
+          .mul(1.6)
+          .add(mx_noise_float(s.mul(3)).mul(0.12))
+          .add(smoothstep(0.1, 0.35, s.x).mul(1.2)),
+      )
       .add(graph.waterRestElevationMeters);
   };
   const e = elevation(metres);
   const delta = graph.extentMeters * 1e-3;
-  const dx = elevation(metres.add(vec2(delta, 0))).sub(elevation(metres.sub(vec2(delta, 0)))).div(2 * delta);
-  const dy = elevation(metres.add(vec2(0, delta))).sub(elevation(metres.sub(vec2(0, delta)))).div(2 * delta);
+  const dx = elevation(metres.add(vec2(delta, 0)))
+    .sub(elevation(metres.sub(vec2(delta, 0))))
+    .div(2 * delta);
+  const dy = elevation(metres.add(vec2(0, delta)))
+    .sub(elevation(metres.sub(vec2(0, delta))))
+    .div(2 * delta);
   const slope = sqrt(dx.mul(dx).add(dy.mul(dy)));
   const w = float(graph.waterRestElevationMeters);
   const above = e.sub(w);
@@ -74,10 +98,15 @@ export const buildMaterialTerrain: ArmBuilder<'material-terrain'> = (renderer, a
   if (graph.shoreAlbedo === 'white-stripe') {
     // Known mistake: foam painted into the terrain albedo as a white stripe along the waterline.
     const stripe = land.mul(step(above, graph.wetBandMeters / 2).oneMinus());
-    colour = colour.add(vec3(0.9, 0.9, 0.9).sub(colour as unknown as THREE.Node<'vec3'>).mul(stripe)) as unknown as N;
+    colour = colour.add(
+      vec3(0.9, 0.9, 0.9)
+        .sub(colour as unknown as THREE.Node<'vec3'>)
+        .mul(stripe),
+    ) as unknown as N;
   }
   // Roughness blends as alpha = roughness^2, then sqrt (seed); `linear` is the known mistake of blending roughness itself.
-  let roughness = graph.roughnessBlend === 'linear' ? sum((i) => float(bundle(i).roughness)) : sqrt(sum((i) => float(bundle(i).roughness ** 2)));
+  let roughness =
+    graph.roughnessBlend === 'linear' ? sum((i) => float(bundle(i).roughness)) : sqrt(sum((i) => float(bundle(i).roughness ** 2)));
   if (graph.roughnessSource === 'scalar') {
     // Known mistake: roughness as a scalar afterthought, not from the identities.
     roughness = float(0.5);
@@ -119,9 +148,16 @@ export const buildMaterialTerrain: ArmBuilder<'material-terrain'> = (renderer, a
   camera.position.set(0, 0, size);
 
   const hdr = hdrTarget(width, height, 'terrain-hdr');
-  const ch = (name: string, value: THREE.Node<'vec4'>) => channelView(renderer, name, `channel.${name}`, scene, camera, value, width, height);
+  const ch = (name: string, value: THREE.Node<'vec4'>) =>
+    channelView(renderer, name, `channel.${name}`, scene, camera, value, width, height);
   const views: ReadbackView[] = [
-    { name: 'hdr', role: 'final-hdr', target: hdr, texelType: 'float16', draw: () => drawCovered(renderer, hdr, () => renderer.render(scene, camera)) },
+    {
+      name: 'hdr',
+      role: 'final-hdr',
+      target: hdr,
+      texelType: 'float16',
+      draw: () => drawCovered(renderer, hdr, () => renderer.render(scene, camera)),
+    },
     ch('semantic-id', packed(semanticId)),
     ch('colour', rgbView(colour as unknown as THREE.Node<'vec3'>)),
     ch('roughness', packed(roughness)),

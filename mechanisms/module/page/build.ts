@@ -1,12 +1,12 @@
-import { FloatType, HalfFloatType, UnsignedByteType, type RenderTarget, type WebGPURenderer } from 'three/webgpu';
-import { derivativeSites, wgslLedger } from '../../shared/wgsl-ledger.js';
-import { mulberry32 } from '../../../server/stats/statistics.js';
+import { FloatType, HalfFloatType, type RenderTarget, UnsignedByteType, type WebGPURenderer } from 'three/webgpu';
 import type { ArmRole } from '../../../schemas/arm-plan.js';
 import type { Feature } from '../../../schemas/manifest.js';
 import type { TexelType } from '../../../schemas/page-protocol.js';
+import { mulberry32 } from '../../../server/stats/statistics.js';
 import { drawCovered } from '../../shared/page/material-views.js';
 import { describeTarget, hdrTarget, scenePass } from '../../shared/page/targets.js';
 import type { ArmOf, BuiltArm, PassDescription } from '../../shared/page/types.js';
+import { derivativeSites, wgslLedger } from '../../shared/wgsl-ledger.js';
 
 /**
  * A user's graph: the default export of a module the service bundled (three resolved to this page's
@@ -17,7 +17,15 @@ import type { ArmOf, BuiltArm, PassDescription } from '../../shared/page/types.j
 export interface ModuleContext {
   renderer: WebGPURenderer;
   /** The arm: its name and role in the plan, device-pixel size, declared features, parameters and seed. */
-  arm: { name: string; role: ArmRole; width: number; height: number; features: readonly Feature[]; params: Readonly<Record<string, number | string | boolean>>; seed: number };
+  arm: {
+    name: string;
+    role: ArmRole;
+    width: number;
+    height: number;
+    features: readonly Feature[];
+    params: Readonly<Record<string, number | string | boolean>>;
+    seed: number;
+  };
   /** A seeded generator of uniform numbers in [0, 1) (mulberry32 of the manifest seed): never Math.random. */
   random: () => number;
   /** A half-float HDR render target of the arm's size: the colour rule's target for views. */
@@ -48,7 +56,8 @@ const TEXEL_TYPES = new Map<number, TexelType>([
 /** How a view's target reads back, from its own texture type (the module cannot say otherwise). */
 function texelTypeOf(view: ModuleView): TexelType {
   const type = TEXEL_TYPES.get(view.target.texture.type);
-  if (!type) throw new Error(`view ${view.name}: its target's texture type ${view.target.texture.type} is not half float, float or unsigned byte`);
+  if (!type)
+    throw new Error(`view ${view.name}: its target's texture type ${view.target.texture.type} is not half float, float or unsigned byte`);
   return type;
 }
 
@@ -70,7 +79,10 @@ let loaded: { url: string; build: ModuleBuilder } | null = null;
 /** A module's own error, with the frames of its bundle (which Node maps back to its sources). */
 export function moduleError(err: unknown, url: string): Error {
   const e = err instanceof Error ? err : new Error(String(err));
-  const frames = (e.stack ?? '').split('\n').filter((line) => line.includes(url)).map((line) => line.trim());
+  const frames = (e.stack ?? '')
+    .split('\n')
+    .filter((line) => line.includes(url))
+    .map((line) => line.trim());
   return new Error(`${e.name}: ${e.message}${frames.length ? ` (${frames.join('; ')})` : ''}`);
 }
 
@@ -141,7 +153,15 @@ export function buildModule(renderer: WebGPURenderer, arm: ArmOf<'module'>): Bui
     };
   const context: ModuleContext = {
     renderer,
-    arm: { name: arm.name, role: arm.role, width: arm.width, height: arm.height, features: arm.features, params: arm.graph.params, seed: arm.seed },
+    arm: {
+      name: arm.name,
+      role: arm.role,
+      width: arm.width,
+      height: arm.height,
+      features: arm.features,
+      params: arm.graph.params,
+      seed: arm.seed,
+    },
     random: mulberry32(arm.seed),
     hdrTarget: (name, width = arm.width, height = arm.height) => hdrTarget(width, height, name),
     renderTo: (target, draw) => drawCovered(renderer, target, draw),
@@ -149,7 +169,8 @@ export function buildModule(renderer: WebGPURenderer, arm: ArmOf<'module'>): Bui
     describeTarget,
   };
   const built = guarded(build)(context);
-  if (!built || typeof built.draw !== 'function' || !Array.isArray(built.views)) throw new Error('the module returned no arm: expected { draw(), views: [...] }');
+  if (!built || typeof built.draw !== 'function' || !Array.isArray(built.views))
+    throw new Error('the module returned no arm: expected { draw(), views: [...] }');
   if (built.views.length === 0) throw new Error('the module returned no views: at least one view is read back');
   const facts: Record<string, number> = {};
   for (const [k, v] of Object.entries(built.facts ?? {})) if (typeof v === 'number') facts[k] = v;
@@ -166,7 +187,13 @@ export function buildModule(renderer: WebGPURenderer, arm: ArmOf<'module'>): Bui
   const passes = built.passes;
   return {
     draw: firstRecorded('draw', () => built.draw()),
-    views: built.views.map((v) => ({ name: v.name, role: v.role ?? 'final-linear', target: v.target, texelType: texelTypeOf(v), draw: firstRecorded(`view:${v.name}`, () => v.draw()) })),
+    views: built.views.map((v) => ({
+      name: v.name,
+      role: v.role ?? 'final-linear',
+      target: v.target,
+      texelType: texelTypeOf(v),
+      draw: firstRecorded(`view:${v.name}`, () => v.draw()),
+    })),
     passes: guarded(() => (typeof passes === 'function' ? passes() : (passes ?? []))),
     nodeCounts: () => ({}),
     facts,

@@ -1,11 +1,11 @@
-import * as THREE from 'three/webgpu';
 import { uniform } from 'three/tsl';
-import type { ArmBuilder, ReadbackView } from '../../shared/page/types.js';
+import * as THREE from 'three/webgpu';
+import { type DrawnObject, pipelineFacts, recordDraws, watchPipelines } from '../../shared/page/drawn-objects.js';
 import { describeTarget } from '../../shared/page/targets.js';
-import { pipelineFacts, recordDraws, watchPipelines, type DrawnObject } from '../../shared/page/drawn-objects.js';
+import type { ArmBuilder, ReadbackView } from '../../shared/page/types.js';
 import { sampledVertices, WAKE_LAYERS } from '../samples.js';
-import { depthMaterial, shellMaterial, wakeMaterial, type ShellOutput, type ShellUniforms } from './materials.js';
-import { wakeGeometry, type WakeShape } from './wake-geometry.js';
+import { depthMaterial, type ShellOutput, type ShellUniforms, shellMaterial, wakeMaterial } from './materials.js';
+import { type WakeShape, wakeGeometry } from './wake-geometry.js';
 
 /** The ship: an ellipsoid hull 1.5 long along x (radii 0.75, 0.16, 0.32), at the origin. */
 const HULL: [number, number, number] = [0.75, 0.16, 0.32];
@@ -58,12 +58,43 @@ export const buildReentry: ArmBuilder<'reentry'> = (renderer, arm) => {
 
   const S = shipLength;
   const shapes: Record<(typeof WAKE_LAYERS)[number], WakeShape> = {
-    core: { radialSegments: g.coreRadialSegments, longitudinalSegments: g.coreLongitudinalSegments, profileLength: PROFILE.length * S, profileRadius: PROFILE.radius * S, trailLength: PROFILE.trail * S, expansion: g.expansion },
-    haze: { radialSegments: HAZE.radial, longitudinalSegments: HAZE.longitudinal, profileLength: PROFILE.length * S, profileRadius: PROFILE.radius * HAZE.radius * S, trailLength: PROFILE.trail * HAZE.trail * S, expansion: g.expansion },
-    'lobe-left': { radialSegments: LOBE.radial, longitudinalSegments: LOBE.longitudinal, profileLength: PROFILE.length * LOBE.profile * S, profileRadius: PROFILE.radius * LOBE.profile * S, trailLength: PROFILE.trail * LOBE.trail * S, expansion: g.expansion },
-    'lobe-right': { radialSegments: LOBE.radial, longitudinalSegments: LOBE.longitudinal, profileLength: PROFILE.length * LOBE.profile * S, profileRadius: PROFILE.radius * LOBE.profile * S, trailLength: PROFILE.trail * LOBE.trail * S, expansion: g.expansion },
+    core: {
+      radialSegments: g.coreRadialSegments,
+      longitudinalSegments: g.coreLongitudinalSegments,
+      profileLength: PROFILE.length * S,
+      profileRadius: PROFILE.radius * S,
+      trailLength: PROFILE.trail * S,
+      expansion: g.expansion,
+    },
+    haze: {
+      radialSegments: HAZE.radial,
+      longitudinalSegments: HAZE.longitudinal,
+      profileLength: PROFILE.length * S,
+      profileRadius: PROFILE.radius * HAZE.radius * S,
+      trailLength: PROFILE.trail * HAZE.trail * S,
+      expansion: g.expansion,
+    },
+    'lobe-left': {
+      radialSegments: LOBE.radial,
+      longitudinalSegments: LOBE.longitudinal,
+      profileLength: PROFILE.length * LOBE.profile * S,
+      profileRadius: PROFILE.radius * LOBE.profile * S,
+      trailLength: PROFILE.trail * LOBE.trail * S,
+      expansion: g.expansion,
+    },
+    'lobe-right': {
+      radialSegments: LOBE.radial,
+      longitudinalSegments: LOBE.longitudinal,
+      profileLength: PROFILE.length * LOBE.profile * S,
+      profileRadius: PROFILE.radius * LOBE.profile * S,
+      trailLength: PROFILE.trail * LOBE.trail * S,
+      expansion: g.expansion,
+    },
   };
-  const geometries = Object.fromEntries(WAKE_LAYERS.map((l) => [l, wakeGeometry(shapes[l])])) as Record<(typeof WAKE_LAYERS)[number], THREE.BufferGeometry>;
+  const geometries = Object.fromEntries(WAKE_LAYERS.map((l) => [l, wakeGeometry(shapes[l])])) as Record<
+    (typeof WAKE_LAYERS)[number],
+    THREE.BufferGeometry
+  >;
   const placement = (layer: (typeof WAKE_LAYERS)[number]) => {
     if (layer === 'core' || layer === 'haze') return frame.clone();
     const side = LOBE_SIDES[layer];
@@ -73,7 +104,10 @@ export const buildReentry: ArmBuilder<'reentry'> = (renderer, arm) => {
   const time = uniform(g.timeSeconds);
   const u: ShellUniforms = { fall: uniform(fall.clone()), time, externalFlow: uniform(g.externalFlow) };
   const materials: THREE.Material[] = [shipMaterial];
-  const keep = <M extends THREE.Material>(m: M) => (materials.push(m), m);
+  const keep = <M extends THREE.Material>(m: M) => {
+    materials.push(m);
+    return m;
+  };
   const shellGeometry = g.shellShape === 'sphere' ? new THREE.SphereGeometry(S / 2, 64, 32) : null;
   const ship = () => Object.assign(new THREE.Mesh(shipGeometry, shipMaterial), { name: 'ship' });
   const shell = (output: ShellOutput) => {
@@ -85,7 +119,12 @@ export const buildReentry: ArmBuilder<'reentry'> = (renderer, arm) => {
     mesh.scale.setScalar(g.shellScale);
     return mesh;
   };
-  const wakeStyle = { core: { opacity: 1, speed: 1.0, scale: 1.0 }, haze: { opacity: g.hazeOpacity, speed: 0.6, scale: 0.55 }, 'lobe-left': { opacity: g.lobeOpacity, speed: 1.3, scale: 1.6 }, 'lobe-right': { opacity: g.lobeOpacity, speed: 1.3, scale: 1.6 } };
+  const wakeStyle = {
+    core: { opacity: 1, speed: 1.0, scale: 1.0 },
+    haze: { opacity: g.hazeOpacity, speed: 0.6, scale: 0.55 },
+    'lobe-left': { opacity: g.lobeOpacity, speed: 1.3, scale: 1.6 },
+    'lobe-right': { opacity: g.lobeOpacity, speed: 1.3, scale: 1.6 },
+  };
   const wake = (layer: (typeof WAKE_LAYERS)[number], output: 'additive' | 'unit' | 'depth') => {
     const m = keep(output === 'depth' ? depthMaterial() : wakeMaterial(time, { output, pass: g.passState, ...wakeStyle[layer] }));
     const mesh = new THREE.Mesh(geometries[layer], m);
@@ -98,10 +137,17 @@ export const buildReentry: ArmBuilder<'reentry'> = (renderer, arm) => {
   const occluderGeometry = new THREE.BoxGeometry(0.7, 0.7, 0.7);
   const occluderMaterial = keep(new THREE.MeshBasicNodeMaterial({ color: 0x303840 }));
   const occluderAt = center.clone().add(new THREE.Vector3(0, 0, g.occluder === 'in-front' ? 1.5 : -1.6));
-  const occluder = (material: THREE.Material = occluderMaterial) => Object.assign(new THREE.Mesh(occluderGeometry, material), { name: 'occluder' }).translateX(occluderAt.x).translateY(occluderAt.y).translateZ(occluderAt.z);
+  const occluder = (material: THREE.Material = occluderMaterial) =>
+    Object.assign(new THREE.Mesh(occluderGeometry, material), { name: 'occluder' })
+      .translateX(occluderAt.x)
+      .translateY(occluderAt.y)
+      .translateZ(occluderAt.z);
 
   const composed = g.composition === 'composed';
-  const wakes = (output: 'additive' | 'unit' | 'depth', layers: readonly (typeof WAKE_LAYERS)[number][] = composed ? WAKE_LAYERS : ['core']) => layers.map((l) => wake(l, output));
+  const wakes = (
+    output: 'additive' | 'unit' | 'depth',
+    layers: readonly (typeof WAKE_LAYERS)[number][] = composed ? WAKE_LAYERS : ['core'],
+  ) => layers.map((l) => wake(l, output));
   const sceneOf = (...meshes: THREE.Object3D[]) => {
     const s = new THREE.Scene();
     s.add(...meshes);
@@ -116,8 +162,17 @@ export const buildReentry: ArmBuilder<'reentry'> = (renderer, arm) => {
 
   const targets: THREE.RenderTarget[] = [];
   const facts: Record<string, number> = {};
-  const view = (name: string, role: string, scene: THREE.Scene, texelType: 'float16' | 'float32' = 'float16', record = false): ReadbackView => {
-    const target = new THREE.RenderTarget(width, height, { type: texelType === 'float32' ? THREE.FloatType : THREE.HalfFloatType, depthBuffer: true });
+  const view = (
+    name: string,
+    role: string,
+    scene: THREE.Scene,
+    texelType: 'float16' | 'float32' = 'float16',
+    record = false,
+  ): ReadbackView => {
+    const target = new THREE.RenderTarget(width, height, {
+      type: texelType === 'float32' ? THREE.FloatType : THREE.HalfFloatType,
+      depthBuffer: true,
+    });
     target.texture.name = `reentry-${name}`;
     targets.push(target);
     let first = record;
@@ -144,7 +199,9 @@ export const buildReentry: ArmBuilder<'reentry'> = (renderer, arm) => {
     view('shell-geometry', 'diagnostic.shell-world-position', sceneOf(shell('geometry')), 'float32'),
     view('shell-normal', 'diagnostic.shell-world-normal', sceneOf(shell('normal')), 'float32'),
     view('shell-masks', 'diagnostic.shell-facing-mask-coarse-fine-noise', sceneOf(shell('masks')), 'float32'),
-    ...(['core', 'envelope', 'sheath', 'shock'] as const).map((t) => view(`shell-${t}`, `diagnostic.shell-${t}-emission`, sceneOf(shell(t)))),
+    ...(['core', 'envelope', 'sheath', 'shock'] as const).map((t) =>
+      view(`shell-${t}`, `diagnostic.shell-${t}-emission`, sceneOf(shell(t))),
+    ),
     view('haze', 'diagnostic.haze-emission', sceneOf(wake('haze', 'additive'))),
     view('haze-unit', 'diagnostic.haze-emission-unit-opacity', sceneOf(wake('haze', 'unit'))),
     view('lobes', 'diagnostic.lobe-emission', sceneOf(wake('lobe-left', 'additive'), wake('lobe-right', 'additive'))),
@@ -154,13 +211,16 @@ export const buildReentry: ArmBuilder<'reentry'> = (renderer, arm) => {
   return {
     draw: views[0]!.draw,
     views,
-    passes: () => [{ name: 'reentry-layers', kind: 'forward-additive', attachments: targets.flatMap((t) => describeTarget(t, () => ['output'])) }],
+    passes: () => [
+      { name: 'reentry-layers', kind: 'forward-additive', attachments: targets.flatMap((t) => describeTarget(t, () => ['output'])) },
+    ],
     nodeCounts: () => ({}),
     facts,
     dispose() {
       for (const t of targets) t.dispose();
       for (const m of materials) m.dispose();
-      for (const geometry of [shipGeometry, occluderGeometry, ...Object.values(geometries), ...(shellGeometry ? [shellGeometry] : [])]) geometry.dispose();
+      for (const geometry of [shipGeometry, occluderGeometry, ...Object.values(geometries), ...(shellGeometry ? [shellGeometry] : [])])
+        geometry.dispose();
     },
   };
 };

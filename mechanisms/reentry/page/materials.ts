@@ -1,5 +1,25 @@
+import {
+  abs,
+  cameraPosition,
+  dot,
+  Fn,
+  float,
+  mix,
+  normalize,
+  normalView,
+  normalWorld,
+  positionView,
+  positionWorld,
+  pow,
+  saturate,
+  sin,
+  smoothstep,
+  uniform,
+  uv,
+  vec3,
+  vec4,
+} from 'three/tsl';
 import * as THREE from 'three/webgpu';
-import { Fn, abs, cameraPosition, dot, float, mix, normalView, normalWorld, normalize, positionView, positionWorld, pow, saturate, sin, smoothstep, uniform, uv, vec3, vec4 } from 'three/tsl';
 
 /**
  * Reentry shell and wake materials (procedural-vfx seed, procedural-vfx-system reference). The
@@ -10,7 +30,10 @@ import { Fn, abs, cameraPosition, dot, float, mix, normalView, normalWorld, norm
 type F = THREE.Node<'float'>;
 
 /** Two incommensurate sines in [0, 1]: the band every noise term of the shell and wake reads. */
-export const band = (u: F): F => float(0.5).add(sin(u.mul(2 * Math.PI)).mul(0.25)).add(sin(u.mul(2 * Math.PI * 1.618).add(1.3)).mul(0.25));
+export const band = (u: F): F =>
+  float(0.5)
+    .add(sin(u.mul(2 * Math.PI)).mul(0.25))
+    .add(sin(u.mul(2 * Math.PI * 1.618).add(1.3)).mul(0.25));
 
 const C = {
   orange: [1.0, 0.42, 0.08],
@@ -47,7 +70,10 @@ function applyPassState(m: THREE.NodeMaterial, pass: 'seed' | 'default-material'
   } else m.depthTest = false;
 }
 
-export function shellMaterial(u: ShellUniforms, o: { output: ShellOutput; facingLow: number; facingHigh: number; pass: 'seed' | 'default-material' }): THREE.NodeMaterial {
+export function shellMaterial(
+  u: ShellUniforms,
+  o: { output: ShellOutput; facingLow: number; facingHigh: number; pass: 'seed' | 'default-material' },
+): THREE.NodeMaterial {
   const m = new THREE.NodeMaterial();
   if (o.output === 'additive') applyPassState(m, o.pass, 'shell');
   else m.side = THREE.DoubleSide;
@@ -69,7 +95,9 @@ export function shellMaterial(u: ShellUniforms, o: { output: ShellOutput; facing
     const core = facingMask.mul(noise);
     const envelope = fresnel.mul(float(1).sub(facingMask.mul(0.5)));
     const sheath = smoothstep(0.35, 1, fresnel);
-    const shock = smoothstep(0.6, 1, facing).mul(smoothstep(0.05, 0.4, fresnel)).mul(filament);
+    const shock = smoothstep(0.6, 1, facing)
+      .mul(smoothstep(0.05, 0.4, fresnel))
+      .mul(filament);
     const terms = {
       core: mix(colour(C.orange), colour(C.nearWhite), core).mul(core).mul(2),
       envelope: mix(colour(C.magenta), colour(C.violet), fresnel).mul(envelope),
@@ -92,7 +120,10 @@ export type WakeOutput = 'additive' | 'unit';
  * fade, coarse and fine longitudinal noise, Fresnel, and core / envelope / filament colours.
  * `unit` is the same shading without the layer's opacity.
  */
-export function wakeMaterial(time: THREE.UniformNode<'float', number>, o: { output: WakeOutput; opacity: number; speed: number; scale: number; pass: 'seed' | 'default-material' }): THREE.NodeMaterial {
+export function wakeMaterial(
+  time: THREE.UniformNode<'float', number>,
+  o: { output: WakeOutput; opacity: number; speed: number; scale: number; pass: 'seed' | 'default-material' },
+): THREE.NodeMaterial {
   const m = new THREE.NodeMaterial();
   applyPassState(m, o.pass, 'wake');
   const opacity = uniform(o.output === 'unit' ? 1 : o.opacity);

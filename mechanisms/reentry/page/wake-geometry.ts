@@ -26,7 +26,7 @@ export function wakeGeometry(s: WakeShape): THREE.BufferGeometry {
   const uv = new Float32Array((R + 1) * (L + 1) * 2);
   for (let j = 0; j <= L; j++) {
     const t = j / L;
-    const radial = 1 + Math.pow(t, 1.24) * s.expansion;
+    const radial = 1 + t ** 1.24 * s.expansion;
     const axial = 1 + 0.1 * t;
     for (let i = 0; i <= R; i++) {
       const theta = (2 * Math.PI * i) / R;

@@ -97,22 +97,30 @@ export function pipelineFacts(prefix: string, p: PipelineState, facts: Record<st
   facts[`${prefix}.pipeline-recorded`] = 1;
   // Which faces of the mesh this pipeline rasterises: three draws a transparent double-sided
   // material as a back-face pass then a front-face pass (frontFace flipped for the first).
-  facts[`${prefix}.draws-front-faces`] = p.cullMode === 'none' || (p.cullMode === 'back' && p.frontFace === 'ccw') || (p.cullMode === 'front' && p.frontFace === 'cw') ? 1 : 0;
-  facts[`${prefix}.draws-back-faces`] = p.cullMode === 'none' || (p.cullMode === 'back' && p.frontFace === 'cw') || (p.cullMode === 'front' && p.frontFace === 'ccw') ? 1 : 0;
+  facts[`${prefix}.draws-front-faces`] =
+    p.cullMode === 'none' || (p.cullMode === 'back' && p.frontFace === 'ccw') || (p.cullMode === 'front' && p.frontFace === 'cw') ? 1 : 0;
+  facts[`${prefix}.draws-back-faces`] =
+    p.cullMode === 'none' || (p.cullMode === 'back' && p.frontFace === 'cw') || (p.cullMode === 'front' && p.frontFace === 'ccw') ? 1 : 0;
   facts[`${prefix}.depth-write`] = p.depthWriteEnabled ? 1 : 0;
   facts[`${prefix}.depth-test`] = p.depthCompare === 'always' ? 0 : 1;
   facts[`${prefix}.depth-bias`] = p.depthBias;
   facts[`${prefix}.depth-bias-slope`] = p.depthBiasSlopeScale;
   facts[`${prefix}.blended`] = c ? 1 : 0;
   // Additive: the destination kept whole and the source added (three's AdditiveBlending: src-alpha or one, one, add).
-  facts[`${prefix}.blend-additive`] = c && c.dstFactor === 'one' && (c.srcFactor === 'src-alpha' || c.srcFactor === 'one') && (c.operation ?? 'add') === 'add' ? 1 : 0;
+  facts[`${prefix}.blend-additive`] =
+    c && c.dstFactor === 'one' && (c.srcFactor === 'src-alpha' || c.srcFactor === 'one') && (c.operation ?? 'add') === 'add' ? 1 : 0;
 }
 
 /**
  * `draw`, whose first call also records the pipeline state of every render object it draws as
  * `<prefix>.passes` and `<prefix>.pass-<k>.*` facts.
  */
-export function recordingPipelinesOnFirstDraw(renderer: THREE.WebGPURenderer, draw: () => void, prefix: string, facts: Record<string, number>): () => void {
+export function recordingPipelinesOnFirstDraw(
+  renderer: THREE.WebGPURenderer,
+  draw: () => void,
+  prefix: string,
+  facts: Record<string, number>,
+): () => void {
   let recorded = false;
   return () => {
     if (recorded) return draw();

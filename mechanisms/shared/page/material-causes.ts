@@ -1,7 +1,31 @@
+import {
+  abs,
+  dFdx,
+  dFdy,
+  exp,
+  float,
+  floor,
+  fwidth,
+  max,
+  mix,
+  mx_noise_float,
+  normalize,
+  normalView,
+  normalViewGeometry,
+  positionLocal,
+  positionView,
+  positionViewDirection,
+  positionWorld,
+  pow,
+  smoothstep,
+  sqrt,
+  uv,
+  vec2,
+  vec3,
+} from 'three/tsl';
 import type * as THREE from 'three/webgpu';
-import { abs, dFdx, dFdy, exp, float, fwidth, max, mix, mx_noise_float, normalize, normalView, normalViewGeometry, positionLocal, positionView, positionViewDirection, positionWorld, pow, smoothstep, sqrt, uv, vec2, vec3, floor } from 'three/tsl';
-import type { GraphOf } from './types.js';
 import { DETAIL_BANDS, detailBands, IDENTITY_HEIGHT_WEIGHT, LAVA_RAMP, PLANCK_C2_NM_K } from '../material-formulas.js';
+import type { GraphOf } from './types.js';
 
 /**
  * The shared cause graph of the identity plates:
@@ -19,14 +43,26 @@ type Identity = PlateGraph['identities'][number];
 export const BUNDLES = {
   walnut: { low: [0.12, 0.055, 0.025], high: [0.2, 0.1, 0.045], roughness: [0.5, 0.65], height: IDENTITY_HEIGHT_WEIGHT.walnut },
   ebony: { low: [0.02, 0.016, 0.014], high: [0.045, 0.035, 0.03], roughness: [0.3, 0.4], height: IDENTITY_HEIGHT_WEIGHT.ebony },
-  'antique-gold': { metal: [0.95, 0.7, 0.32], tarnish: [0.12, 0.1, 0.07], roughness: [0.28, 0.65], height: IDENTITY_HEIGHT_WEIGHT['antique-gold'] },
-  lava: { crust: [0.03, 0.025, 0.022], roughness: [0.85, 0.4], height: IDENTITY_HEIGHT_WEIGHT.lava, coolK: LAVA_RAMP.coolK, hotK: LAVA_RAMP.hotK },
+  'antique-gold': {
+    metal: [0.95, 0.7, 0.32],
+    tarnish: [0.12, 0.1, 0.07],
+    roughness: [0.28, 0.65],
+    height: IDENTITY_HEIGHT_WEIGHT['antique-gold'],
+  },
+  lava: {
+    crust: [0.03, 0.025, 0.022],
+    roughness: [0.85, 0.4],
+    height: IDENTITY_HEIGHT_WEIGHT.lava,
+    coolK: LAVA_RAMP.coolK,
+    hotK: LAVA_RAMP.hotK,
+  },
 } as const;
 
 export const rgb = (c: readonly number[]): V3 => vec3(c[0]!, c[1]!, c[2]!);
 
 /** Fade a band to its mean as its footprint nears Nyquist (DETAIL_BANDS), unless band-limiting is off. */
-const bandWeight = (cyclesPerPixel: N, enabled: boolean): N => (enabled ? float(1).sub(smoothstep(DETAIL_BANDS.fadeStart, DETAIL_BANDS.fadeEnd, cyclesPerPixel)) : float(1));
+const bandWeight = (cyclesPerPixel: N, enabled: boolean): N =>
+  enabled ? float(1).sub(smoothstep(DETAIL_BANDS.fadeStart, DETAIL_BANDS.fadeEnd, cyclesPerPixel)) : float(1);
 
 /** Normal-incidence-aware Schlick Fresnel, used only by the known-mistake colour path. */
 const schlick = (f0: number, cosTheta: N): N => float(f0).add(float(1 - f0).mul(pow(float(1).sub(cosTheta.clamp(0, 1)), 5)));
@@ -54,7 +90,7 @@ export function surfaceGradientNormal(heightWorld: N): V3 {
  */
 export function blackbody(temperatureK: N, hotK: number, scale: number): V3 {
   const reference = Math.expm1(PLANCK_C2_NM_K / (550 * hotK));
-  const band = (lambda: number) => float(((550 / lambda) ** 5) * reference).div(exp(float(PLANCK_C2_NM_K / lambda).div(temperatureK)).sub(1));
+  const band = (lambda: number) => float((550 / lambda) ** 5 * reference).div(exp(float(PLANCK_C2_NM_K / lambda).div(temperatureK)).sub(1));
   const [r, g, b] = LAVA_RAMP.wavelengthsNm;
   return vec3(band(r), band(g), band(b)).mul(scale);
 }
@@ -111,7 +147,14 @@ export function plateSlots(graph: PlateGraph, heightScaleMeters: number): PlateS
       case 'walnut':
       case 'ebony': {
         const b = BUNDLES[id];
-        return { color: mix(rgb(b.low), rgb(b.high), rings), roughness: roughnessOf(mix(float(b.roughness[0]), float(b.roughness[1]), rings)), metalness: float(0), heightWeight: b.height, emissive: null, molten: null };
+        return {
+          color: mix(rgb(b.low), rgb(b.high), rings),
+          roughness: roughnessOf(mix(float(b.roughness[0]), float(b.roughness[1]), rings)),
+          metalness: float(0),
+          heightWeight: b.height,
+          emissive: null,
+          molten: null,
+        };
       }
       case 'antique-gold': {
         const b = BUNDLES[id];
@@ -171,7 +214,10 @@ export function plateSlots(graph: PlateGraph, heightScaleMeters: number): PlateS
   const bands = detailBands(graph.detailBands, heightScaleMeters, graph.textureScaleMeters);
   const weights = bands.map((band) => bandWeight(cyclesPerPixel(band.cyclesPerPeriod, band.cyclesPerPeriod), limit));
   /** Band j's height in metres at texture coordinates q (periods), times its fade weight unless `faded` is false. */
-  const bandHeight = (q: THREE.Node<'vec2'>, j: number, faded = true): N => mx_noise_float(q.mul(bands[j]!.cyclesPerPeriod).add(11.3 * j)).mul(faded ? weights[j]! : 1).mul(bands[j]!.amplitudeMeters);
+  const bandHeight = (q: THREE.Node<'vec2'>, j: number, faded = true): N =>
+    mx_noise_float(q.mul(bands[j]!.cyclesPerPeriod).add(11.3 * j))
+      .mul(faded ? weights[j]! : 1)
+      .mul(bands[j]!.amplitudeMeters);
   bands.forEach((band, j) => {
     // Seed, random-phase sinusoid: v_j = (2 pi A_j f_j)^2 / 2 * (1 - w_j^2), f_j in cycles per metre.
     const slope = 2 * Math.PI * band.amplitudeMeters * band.cyclesPerMeter;
@@ -194,8 +240,21 @@ export function plateSlots(graph: PlateGraph, heightScaleMeters: number): PlateS
       const h = (q: THREE.Node<'vec2'>) => fine.reduce<N>((sum, j) => sum.add(bandHeight(q, j, false)), float(0));
       const h0 = h(p);
       const toSlope = heightWeight.mul(-1 / (d * graph.textureScaleMeters));
-      const nt = normalize(vec3(h(p.add(vec2(d, 0))).sub(h0).mul(toSlope), h(p.add(vec2(0, d))).sub(h0).mul(toSlope), 1));
-      const box = dFdx(nt).dot(dFdx(nt)).add(dFdy(nt).dot(dFdy(nt))).div(12);
+      const nt = normalize(
+        vec3(
+          h(p.add(vec2(d, 0)))
+            .sub(h0)
+            .mul(toSlope),
+          h(p.add(vec2(0, d)))
+            .sub(h0)
+            .mul(toSlope),
+          1,
+        ),
+      );
+      const box = dFdx(nt)
+        .dot(dFdx(nt))
+        .add(dFdy(nt).dot(dFdy(nt)))
+        .div(12);
       roughnessAfter = sqrt(alphaBase.add(transferredVariance).add(box)).min(1);
     }
     if (graph.specularAA === 'geometric-again') {
@@ -221,5 +280,16 @@ export function plateSlots(graph: PlateGraph, heightScaleMeters: number): PlateS
   const footprint = cyclesPerPixel(finest, finest);
 
   const occlusion = graph.environmentOcclusion === 'none' ? null : cavityOcclusion;
-  return { color: colour, occlusion, metalness, roughnessBefore, roughnessAfter, normal, emissive, moltenMask, transferredVariance, footprint };
+  return {
+    color: colour,
+    occlusion,
+    metalness,
+    roughnessBefore,
+    roughnessAfter,
+    normal,
+    emissive,
+    moltenMask,
+    transferredVariance,
+    footprint,
+  };
 }

@@ -1,8 +1,8 @@
-import * as THREE from 'three/webgpu';
 import { float, mrt, vec4 } from 'three/tsl';
-import type { ReadbackView } from './types.js';
-import { hdrTarget } from './targets.js';
+import * as THREE from 'three/webgpu';
 import { BUILT_FACTS } from '../facts.js';
+import { hdrTarget } from './targets.js';
+import type { ReadbackView } from './types.js';
 
 /** Helpers shared by the material builders: coverage-aware draws and channel views of the lit material. */
 
@@ -20,7 +20,15 @@ export function drawCovered(renderer: THREE.WebGPURenderer, target: THREE.Render
 }
 
 /** A view drawn by rendering `scene` with `camera` into its own half-float target, background alpha 0. */
-export function sceneView(renderer: THREE.WebGPURenderer, name: string, role: string, scene: THREE.Scene, camera: THREE.Camera, width: number, height: number): ReadbackView {
+export function sceneView(
+  renderer: THREE.WebGPURenderer,
+  name: string,
+  role: string,
+  scene: THREE.Scene,
+  camera: THREE.Camera,
+  width: number,
+  height: number,
+): ReadbackView {
   const target = hdrTarget(width, height, name);
   return { name, role, target, texelType: 'float16', draw: () => drawCovered(renderer, target, () => renderer.render(scene, camera)) };
 }
@@ -31,7 +39,16 @@ export function sceneView(renderer: THREE.WebGPURenderer, name: string, role: st
  * target whose texture carries the MRT key as its name. Pack up to three scalars per view with
  * `packed()`; alpha stays 1 so it marks covered pixels.
  */
-export function channelView(renderer: THREE.WebGPURenderer, name: string, role: string, scene: THREE.Scene, camera: THREE.Camera, value: THREE.Node<'vec4'>, width: number, height: number): ReadbackView {
+export function channelView(
+  renderer: THREE.WebGPURenderer,
+  name: string,
+  role: string,
+  scene: THREE.Scene,
+  camera: THREE.Camera,
+  value: THREE.Node<'vec4'>,
+  width: number,
+  height: number,
+): ReadbackView {
   const target = hdrTarget(width, height, name);
   const outputs = mrt({ [name]: value });
   return {
@@ -74,7 +91,13 @@ interface RendererInternals {
  * lookup `renderer.debug.getShaderAsync()` performs after compiling, done synchronously after a
  * real render so it returns the cached object (its pipeline and generated WGSL).
  */
-export function renderObjectOf(renderer: THREE.WebGPURenderer, scene: THREE.Scene, camera: THREE.Camera, target: THREE.RenderTarget, mesh: THREE.Mesh): RenderObjectLike {
+export function renderObjectOf(
+  renderer: THREE.WebGPURenderer,
+  scene: THREE.Scene,
+  camera: THREE.Camera,
+  target: THREE.RenderTarget,
+  mesh: THREE.Mesh,
+): RenderObjectLike {
   const r = renderer as unknown as RendererInternals;
   const list = r._renderLists.get(scene, camera);
   const context = r._renderContexts.get(target, r._mrt);

@@ -1,5 +1,5 @@
-import * as THREE from 'three/webgpu';
 import type { RenderTarget, Texture } from 'three/webgpu';
+import * as THREE from 'three/webgpu';
 import type { PageAttachment } from '../../../schemas/page-protocol.js';
 import type { PassDescription } from './types.js';
 
@@ -12,7 +12,8 @@ export function hdrTarget(width: number, height: number, name: string): RenderTa
 
 const constantNames = new Map<number, string>();
 for (const [key, value] of Object.entries(THREE)) {
-  if (typeof value === 'number' && (key.endsWith('Format') || key.endsWith('Type')) && !constantNames.has(value)) constantNames.set(value, key);
+  if (typeof value === 'number' && (key.endsWith('Format') || key.endsWith('Type')) && !constantNames.has(value))
+    constantNames.set(value, key);
 }
 
 function formatName(texture: Texture): string {

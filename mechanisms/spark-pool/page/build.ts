@@ -1,14 +1,27 @@
+import {
+  color,
+  dot,
+  float,
+  fract,
+  instancedBufferAttribute,
+  instanceIndex,
+  mix,
+  positionGeometry,
+  sin,
+  smoothstep,
+  uniform,
+  vec3,
+  vec4,
+} from 'three/tsl';
 import * as THREE from 'three/webgpu';
-import { color, dot, float, fract, instanceIndex, instancedBufferAttribute, mix, positionGeometry, sin, smoothstep, uniform, vec3, vec4 } from 'three/tsl';
-import { ATTRIBUTE_SLICES, AUDIT_START_OFFSET, DensePool, entityRandom, runSchedule } from '../effect-pool.js';
-import type { ArmBuilder, ArmOf, ReadbackView } from '../../shared/page/types.js';
 import { describeTarget, hdrTarget } from '../../shared/page/targets.js';
+import type { ArmBuilder, ArmOf, ReadbackView } from '../../shared/page/types.js';
+import { ATTRIBUTE_SLICES, AUDIT_START_OFFSET, DensePool, entityRandom, runSchedule } from '../effect-pool.js';
 
 type PoolGraph = ArmOf<'spark-pool'>['graph'];
 
 /** The audit target is this many slots wide; one pixel per slot. */
 const AUDIT_WIDTH = 128;
-
 
 /**
  * One preallocated InstancedMesh whose per-instance attributes are the pool's slices (start,
@@ -17,7 +30,10 @@ const AUDIT_WIDTH = 128;
  */
 function poolMesh(graph: PoolGraph, pool: DensePool) {
   const attrs = Object.fromEntries(
-    (Object.keys(ATTRIBUTE_SLICES) as (keyof typeof ATTRIBUTE_SLICES)[]).map((k) => [k, new THREE.InstancedBufferAttribute(pool.slices[k], ATTRIBUTE_SLICES[k])]),
+    (Object.keys(ATTRIBUTE_SLICES) as (keyof typeof ATTRIBUTE_SLICES)[]).map((k) => [
+      k,
+      new THREE.InstancedBufferAttribute(pool.slices[k], ATTRIBUTE_SLICES[k]),
+    ]),
   ) as Record<keyof typeof ATTRIBUTE_SLICES, THREE.InstancedBufferAttribute>;
   const time = uniform(0);
   const start = instancedBufferAttribute(attrs.start) as unknown as THREE.Node<'vec3'>;
@@ -36,13 +52,26 @@ function poolMesh(graph: PoolGraph, pool: DensePool) {
     material.transparent = true;
   }
   // A dead instance collapses to its origin: no fragment, nothing reallocated.
-  material.positionNode = alive.select(positionGeometry.mul(debris ? 0.12 : 0.04).add(start).add(velocity.mul(age)).add(acceleration.mul(age.mul(age))), vec3(0));
+  material.positionNode = alive.select(
+    positionGeometry
+      .mul(debris ? 0.12 : 0.04)
+      .add(start)
+      .add(velocity.mul(age))
+      .add(acceleration.mul(age.mul(age))),
+    vec3(0),
+  );
   if (debris) {
     // Per-instance dissolve: a fragment survives while its fixed noise value exceeds the life fraction.
     const noise = fract(sin(dot(positionGeometry, vec3(12.9898, 78.233, 37.719))).mul(43758.5453));
     material.maskNode = noise.greaterThanEqual(age.div(lifetime));
     material.colorNode = vec4(color(0.35, 0.3, 0.28), 1);
-  } else material.colorNode = vec4(mix(color(1, 0.35, 0.08), color(1, 0.9, 0.6), fade).mul(fade).mul(graph.sparkMultiplier), 1);
+  } else
+    material.colorNode = vec4(
+      mix(color(1, 0.35, 0.08), color(1, 0.9, 0.6), fade)
+        .mul(fade)
+        .mul(graph.sparkMultiplier),
+      1,
+    );
 
   const geometry = new THREE.IcosahedronGeometry(1, 0);
   const mesh = new THREE.InstancedMesh(geometry, material, graph.capacity);
@@ -58,7 +87,12 @@ function poolMesh(graph: PoolGraph, pool: DensePool) {
   const px = slot.mod(AUDIT_WIDTH).add(0.5).add(positionGeometry.x);
   const py = slot.div(AUDIT_WIDTH).floor().add(0.5).add(positionGeometry.y);
   auditMaterial.vertexNode = vec4(px.div(AUDIT_WIDTH).mul(2).sub(1), float(1).sub(py.div(rows).mul(2)), 0, 1);
-  auditMaterial.colorNode = vec4(instancedBufferAttribute(entityAttr) as unknown as THREE.Node<'float'>, spawnTime, start.x.add(AUDIT_START_OFFSET), 1);
+  auditMaterial.colorNode = vec4(
+    instancedBufferAttribute(entityAttr) as unknown as THREE.Node<'float'>,
+    spawnTime,
+    start.x.add(AUDIT_START_OFFSET),
+    1,
+  );
   const auditGeometry = new THREE.PlaneGeometry(1, 1);
   const audit = new THREE.InstancedMesh(auditGeometry, auditMaterial, graph.capacity);
   audit.frustumCulled = false;

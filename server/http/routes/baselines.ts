@@ -8,9 +8,17 @@ export const baselineRoutes: FastifyPluginAsyncZod<AppDeps> = async (app, { inde
   const params = z.object({ id: z.string().min(1).max(160) });
   app.post(
     '/v1/workloads/:id/baseline',
-    { schema: { summary: "Approve a bundle as its workload's baseline", params, body: z.strictObject({ bundleId: z.string().min(1).max(160) }), response: { 200: BaselineApproval, 404: ApiError } } },
+    {
+      schema: {
+        summary: "Approve a bundle as its workload's baseline",
+        params,
+        body: z.strictObject({ bundleId: z.string().min(1).max(160) }),
+        response: { 200: BaselineApproval, 404: ApiError },
+      },
+    },
     async (req, reply) => {
-      if (!index.approveBaseline(req.params.id, req.body.bundleId)) return reply.code(404).send({ error: `workload ${req.params.id} has no bundle ${req.body.bundleId}` });
+      if (!index.approveBaseline(req.params.id, req.body.bundleId))
+        return reply.code(404).send({ error: `workload ${req.params.id} has no bundle ${req.body.bundleId}` });
       return { workloadId: req.params.id, bundleId: req.body.bundleId };
     },
   );

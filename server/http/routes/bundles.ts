@@ -7,10 +7,10 @@ import { z } from 'zod';
 import { ApiError, BundleDetail, BundleRefused, BundleSummary, BundleUploaded } from '../../../schemas/api.js';
 import type { BundleFile } from '../../../schemas/bundle-layout.js';
 import { ArchiveRefused, archivedFiles, bundleArchive, ENVELOPE, filesUnder, unpackBundleArchive } from '../../bundle/bundle-archive.js';
+import { BundleFileError, readBundleFile } from '../../bundle/bundle-file.js';
 import { summarizeBundleContents } from '../../bundle/bundle-summary.js';
 import { resolveInside } from '../../bundle/confined-path.js';
 import { sha256 } from '../../bundle/digest.js';
-import { BundleFileError, readBundleFile } from '../../bundle/bundle-file.js';
 import { readBundle } from '../../bundle/read-bundle.js';
 import { verifyBundle } from '../../bundle/verify-bundle.js';
 import type { AppDeps } from '../app-deps.js';
@@ -23,13 +23,25 @@ const UPLOAD_LIMITS = { maxBytes: 256 * 1024 * 1024, maxUnpackedBytes: 1024 * 10
 export const bundleRoutes: FastifyPluginAsyncZod<AppDeps> = async (app, { index }) => {
   app.get(
     '/v1/bundles',
-    { schema: { summary: 'Bundle index, newest first', querystring: z.object({ workload: z.string().optional() }), response: { 200: z.array(BundleSummary) } } },
+    {
+      schema: {
+        summary: 'Bundle index, newest first',
+        querystring: z.object({ workload: z.string().optional() }),
+        response: { 200: z.array(BundleSummary) },
+      },
+    },
     async (req) => index.bundles({ workloadId: req.query.workload }),
   );
 
   app.get(
     '/v1/bundles/:id',
-    { schema: { summary: 'A bundle, re-verified on every read', params: z.object({ id: BundleId }), response: { 200: BundleDetail, 404: ApiError } } },
+    {
+      schema: {
+        summary: 'A bundle, re-verified on every read',
+        params: z.object({ id: BundleId }),
+        response: { 200: BundleDetail, 404: ApiError },
+      },
+    },
     async (req, reply) => {
       const summary = index.bundle(req.params.id);
       if (!summary) return reply.code(404).send({ error: `no bundle ${req.params.id}` });
@@ -73,8 +85,12 @@ export const bundleRoutes: FastifyPluginAsyncZod<AppDeps> = async (app, { index 
       if (!summary) return reply.code(404).send({ error: `no bundle ${req.params.id}` });
       const dir = index.bundleDir(summary.id);
       const check = await verifyBundle(dir);
-      if (!check.ok || !check.envelope) return reply.code(409).send({ error: `bundle ${summary.id} is corrupt: ${check.problems.join('; ')}` });
-      return reply.type('application/gzip').header('content-disposition', `attachment; filename="${summary.id}.tar.gz"`).send(bundleArchive(dir, check.envelope));
+      if (!check.ok || !check.envelope)
+        return reply.code(409).send({ error: `bundle ${summary.id} is corrupt: ${check.problems.join('; ')}` });
+      return reply
+        .type('application/gzip')
+        .header('content-disposition', `attachment; filename="${summary.id}.tar.gz"`)
+        .send(bundleArchive(dir, check.envelope));
     },
   );
 
@@ -84,12 +100,22 @@ export const bundleRoutes: FastifyPluginAsyncZod<AppDeps> = async (app, { index 
     '/v1/bundles',
     {
       schema: {
-        summary: 'Upload a bundle archive (.tar.gz as GET /v1/bundles/:id/archive gives it, one bundle folder): verified, then indexed; idempotent by bundle id',
-        response: { 200: BundleUploaded, 201: BundleUploaded, 400: ApiError, 409: ApiError, 413: ApiError, 415: ApiError, 422: BundleRefused },
+        summary:
+          'Upload a bundle archive (.tar.gz as GET /v1/bundles/:id/archive gives it, one bundle folder): verified, then indexed; idempotent by bundle id',
+        response: {
+          200: BundleUploaded,
+          201: BundleUploaded,
+          400: ApiError,
+          409: ApiError,
+          413: ApiError,
+          415: ApiError,
+          422: BundleRefused,
+        },
       },
     },
     async (req, reply) => {
-      if (!/^application\/(x-)?gzip\b/.test(req.headers['content-type'] ?? '')) return reply.code(415).send({ error: 'a bundle upload is a .tar.gz body with content-type application/gzip' });
+      if (!/^application\/(x-)?gzip\b/.test(req.headers['content-type'] ?? ''))
+        return reply.code(415).send({ error: 'a bundle upload is a .tar.gz body with content-type application/gzip' });
       const staging = path.join(index.bundlesDir, '.incoming', randomUUID());
       await mkdir(staging, { recursive: true });
       try {
@@ -97,25 +123,33 @@ export const bundleRoutes: FastifyPluginAsyncZod<AppDeps> = async (app, { index 
         try {
           folder = await unpackBundleArchive(req.body as Readable, staging, UPLOAD_LIMITS);
         } catch (err) {
-          if (err instanceof ArchiveRefused) return reply.code(err.tooLarge ? 413 : 400).send({ error: `bundle archive refused: ${err.message}` });
+          if (err instanceof ArchiveRefused)
+            return reply.code(err.tooLarge ? 413 : 400).send({ error: `bundle archive refused: ${err.message}` });
           throw err;
         }
         const stagedDir = path.join(staging, folder);
-        const refused = (problems: string[]) => reply.code(422).send({ error: `bundle ${folder} refused: ${problems.join('; ')}`, problems });
+        const refused = (problems: string[]) =>
+          reply.code(422).send({ error: `bundle ${folder} refused: ${problems.join('; ')}`, problems });
         let summary: BundleSummary;
         try {
           const b = await readBundle(stagedDir);
           if (!b.integrity.ok) return refused(b.integrity.problems);
-          if (b.envelope.bundleId !== folder) return refused([`the folder is named ${folder} but its envelope is bundle ${b.envelope.bundleId}`]);
+          if (b.envelope.bundleId !== folder)
+            return refused([`the folder is named ${folder} but its envelope is bundle ${b.envelope.bundleId}`]);
           const listed = new Set(archivedFiles(b.envelope));
           const unlisted = (await filesUnder(stagedDir)).filter((f) => !listed.has(f));
           if (unlisted.length) return refused(unlisted.map((f) => `${f}: not listed in the envelope`));
           summary = summarizeBundleContents(b);
-          if (!folder.startsWith(`${summary.workloadId}.`)) return refused([`bundle ${folder} does not belong to its workload ${summary.workloadId}`]);
+          if (!folder.startsWith(`${summary.workloadId}.`))
+            return refused([`bundle ${folder} does not belong to its workload ${summary.workloadId}`]);
         } catch (err) {
           return refused([(err as Error).message]);
         }
-        const answer = (code: 200 | 201) => reply.code(code).header('location', `/v1/bundles/${encodeURIComponent(folder)}`).send({ bundleId: folder, created: code === 201, location: `/v1/bundles/${encodeURIComponent(folder)}` });
+        const answer = (code: 200 | 201) =>
+          reply
+            .code(code)
+            .header('location', `/v1/bundles/${encodeURIComponent(folder)}`)
+            .send({ bundleId: folder, created: code === 201, location: `/v1/bundles/${encodeURIComponent(folder)}` });
         const target = index.bundleDir(folder);
         const moved = await rename(stagedDir, target).then(
           () => true,
@@ -127,7 +161,8 @@ export const bundleRoutes: FastifyPluginAsyncZod<AppDeps> = async (app, { index 
         if (!moved) {
           // Already here (an earlier upload, or a worker of this service wrote it): the same envelope changes nothing.
           const envelopeOf = async (dir: string) => sha256(await readFile(path.join(dir, ENVELOPE)));
-          if ((await envelopeOf(stagedDir)) !== (await envelopeOf(target).catch(() => ''))) return reply.code(409).send({ error: `bundle ${folder} already exists with a different envelope` });
+          if ((await envelopeOf(stagedDir)) !== (await envelopeOf(target).catch(() => '')))
+            return reply.code(409).send({ error: `bundle ${folder} already exists with a different envelope` });
         }
         if (index.bundle(folder)) return answer(200);
         index.indexBundle(summary);

@@ -20,7 +20,11 @@ export const eventRoutes: FastifyPluginAsyncZod<AppDeps> = async (app, { queue }
   let workers: WorkerInfo[] = [];
   let refresh: NodeJS.Timeout | undefined;
   let firstRead: Promise<unknown> = Promise.resolve();
-  const refreshWorkers = () => queue.workers().then((w) => (workers = w), () => undefined);
+  const refreshWorkers = () =>
+    queue.workers().then(
+      (w) => (workers = w),
+      () => undefined,
+    );
   // Streams never end on their own: closing the service ends them, or it would wait on them forever.
   app.addHook('preClose', async () => {
     clearInterval(refresh);

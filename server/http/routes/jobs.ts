@@ -7,7 +7,9 @@ import type { AppDeps } from '../app-deps.js';
 const JobParams = z.object({ id: z.string().uuid() });
 
 export const jobRoutes: FastifyPluginAsyncZod<AppDeps> = async (app, { queue }) => {
-  app.get('/v1/jobs', { schema: { summary: 'Recent jobs', response: { 200: z.array(JobStatus) } } }, async () => explainWaiting(await queue.jobs(), await queue.workers()));
+  app.get('/v1/jobs', { schema: { summary: 'Recent jobs', response: { 200: z.array(JobStatus) } } }, async () =>
+    explainWaiting(await queue.jobs(), await queue.workers()),
+  );
   app.get(
     '/v1/jobs/:id',
     {
@@ -37,7 +39,8 @@ export const jobRoutes: FastifyPluginAsyncZod<AppDeps> = async (app, { queue }) 
     async (req, reply) => {
       const cancelled = await queue.cancel(req.params.id);
       if (cancelled.outcome === 'missing') return reply.code(404).send({ error: `no job ${req.params.id}` });
-      if (cancelled.outcome === 'finished') return reply.code(409).send({ error: `job ${req.params.id} already ${cancelled.job.state}: nothing to cancel` });
+      if (cancelled.outcome === 'finished')
+        return reply.code(409).send({ error: `job ${req.params.id} already ${cancelled.job.state}: nothing to cancel` });
       return cancelled.job;
     },
   );

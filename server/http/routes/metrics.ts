@@ -1,5 +1,5 @@
 import type { FastifyPluginAsyncZod } from 'fastify-type-provider-zod';
-import { Counter, Gauge, Histogram, Registry, collectDefaultMetrics } from 'prom-client';
+import { Counter, collectDefaultMetrics, Gauge, Histogram, Registry } from 'prom-client';
 import type { JobStatus } from '../../../schemas/api.js';
 import type { AppDeps } from '../app-deps.js';
 
@@ -35,9 +35,25 @@ export const metricsRoutes: FastifyPluginAsyncZod<AppDeps> = async (app, { queue
       for (const w of await queue.workers()) this.inc({ adapter_class: w.capabilities.adapterClass, state: w.state });
     },
   });
-  const wait = new Histogram({ name: 'render_evidence_job_wait_seconds', help: 'From accepted to started, per finished job', buckets: SECONDS, registers: [registry] });
-  const run = new Histogram({ name: 'render_evidence_job_run_seconds', help: 'From started to finished, per finished job', labelNames: ['state'], buckets: SECONDS, registers: [registry] });
-  const finished = new Counter({ name: 'render_evidence_jobs_finished_total', help: 'Jobs that reached a final state', labelNames: ['state'], registers: [registry] });
+  const wait = new Histogram({
+    name: 'render_evidence_job_wait_seconds',
+    help: 'From accepted to started, per finished job',
+    buckets: SECONDS,
+    registers: [registry],
+  });
+  const run = new Histogram({
+    name: 'render_evidence_job_run_seconds',
+    help: 'From started to finished, per finished job',
+    labelNames: ['state'],
+    buckets: SECONDS,
+    registers: [registry],
+  });
+  const finished = new Counter({
+    name: 'render_evidence_jobs_finished_total',
+    help: 'Jobs that reached a final state',
+    labelNames: ['state'],
+    registers: [registry],
+  });
   const seen = new Set<string>();
   const unsubscribe = queue.onChange((job: JobStatus) => {
     if (!FINISHED.has(job.state) || seen.has(job.id)) return;

@@ -7,7 +7,11 @@ import type { AppDeps } from '../app-deps.js';
 import { manifestFromArchive, moduleRefusal, resolveBaselineGoldens } from '../workload-upload.js';
 
 /** Printable ASCII without spaces, as the IETF Idempotency-Key draft's examples use. */
-const IdempotencyKey = z.string().min(1).max(255).regex(/^[\x21-\x7e]+$/, 'printable ASCII without spaces');
+const IdempotencyKey = z
+  .string()
+  .min(1)
+  .max(255)
+  .regex(/^[\x21-\x7e]+$/, 'printable ASCII without spaces');
 
 /** Retry-After when no job has finished yet to tell how long one takes. */
 const FALLBACK_JOB_SECONDS = 10;
@@ -63,7 +67,9 @@ export const workloadRoutes: FastifyPluginAsyncZod<AppDeps> = async (app, { queu
           return reply
             .code(429)
             .header('retry-after', seconds)
-            .send({ error: `queue is full: ${submitted.depth} jobs queued or running (cap ${queue.options.queueCap}); retry after ${seconds} s` });
+            .send({
+              error: `queue is full: ${submitted.depth} jobs queued or running (cap ${queue.options.queueCap}); retry after ${seconds} s`,
+            });
         }
       }
     },
