@@ -3,6 +3,7 @@ import path from 'node:path';
 import { type Claim, ClaimsLedger, coverageCounts, gatesOf } from '../../schemas/claims-ledger.js';
 import { applyOverrides, type Skill, WorkloadManifest } from '../../schemas/manifest.js';
 import { PROJECT_ROOT } from '../config.js';
+import { effectiveGates } from '../gates/effective-gates.js';
 
 /** The shipped ledgers, one `claims/<skill>.json` per skill. */
 export const CLAIMS_DIR = path.join(PROJECT_ROOT, 'claims');
@@ -26,7 +27,9 @@ export async function loadLedgers(dir: string = CLAIMS_DIR): Promise<ClaimsLedge
  * What is wrong between a ledger and the shipped workloads: a claim naming a workload or gate
  * that does not exist, a hardware-only gate whose workload does not require hardware, a broken
  * variant that is no valid manifest, a refusal whose test does not assert its error, and (for a
- * complete ledger) a gate of the skill's workloads that answers no claim.
+ * complete ledger) a gate of the skill's workloads that answers no claim. A claim may name a gate
+ * a declared extreme implies (`extreme-<id>-finite`); completeness asks only for the manifest's own
+ * gates, since the implied ones answer the extremes' declaration, not a seed statement each.
  */
 export function ledgerProblems(
   ledger: ClaimsLedger,
@@ -42,7 +45,8 @@ export function ledgerProblems(
       answered.add(`${ref.workload}/${ref.gate}`);
       if (!w) problems.push(`${claim.id}: no workload ${ref.workload}`);
       else if (w.skill !== ledger.skill) problems.push(`${claim.id}: workload ${ref.workload} belongs to ${w.skill}`);
-      else if (!w.gates.some((g) => g.id === ref.gate)) problems.push(`${claim.id}: workload ${ref.workload} has no gate ${ref.gate}`);
+      else if (!effectiveGates(w).some((g) => g.id === ref.gate))
+        problems.push(`${claim.id}: workload ${ref.workload} has no gate ${ref.gate}`);
       else if (claim.status === 'hardware-only' && w.requires?.adapterClass !== 'hardware')
         problems.push(`${claim.id}: hardware-only, but workload ${ref.workload} does not declare requires.adapterClass hardware`);
     }

@@ -50,6 +50,14 @@ describe('claims ledgers: the check fails on what does not exist', () => {
     ).toEqual(['c: workload gtao-wall-receiver has no gate no-such-gate']);
   });
 
+  it("a gate a declared extreme implies counts as the workload's; one of an undeclared extreme does not", () => {
+    const implied = claim({ gates: [{ workload: 'gtao-wall-receiver', gate: 'extreme-one-sample-finite' }] });
+    const undeclared = claim({ id: 'd', gates: [{ workload: 'gtao-wall-receiver', gate: 'extreme-no-such-finite' }] });
+    expect(ledgerProblems(withClaims([implied, undeclared]), workloads, testText)).toEqual([
+      'd: workload gtao-wall-receiver has no gate extreme-no-such-finite',
+    ]);
+  });
+
   it('a hardware-only claim whose workload runs anywhere', () => {
     expect(ledgerProblems(withClaims([claim({ status: 'hardware-only', gates: [wall] })]), workloads, testText)).toEqual([
       'c: hardware-only, but workload gtao-wall-receiver does not declare requires.adapterClass hardware',
