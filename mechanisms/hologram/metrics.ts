@@ -20,6 +20,7 @@ export function hologramMetrics(inputs: MetricInputs, out: MetricSet): void {
   handoverMetrics(inputs, out, facts, g.timeSeconds);
   bandMetrics(inputs, out);
   rimMetrics(inputs, out, facts);
+  incidenceMetrics(inputs, out);
   passMetrics(inputs, out, facts);
   alphaMetrics(inputs, out);
 }
@@ -78,6 +79,45 @@ function alphaMetrics(inputs: MetricInputs, out: MetricSet): void {
       'Measured',
       `min alpha / (F falloff) over ${dark} rim pixels (F > 0.05) in dark bands (density < 0.02): the rim gain term that keeps the silhouette between bands, ${inputs.adapter}`,
     );
+}
+
+/**
+ * F = (1 - |N.V|)^2 lies in [0, 1]; on silhouette pixels whose interpolated normal faces away
+ * from the eye a signed dot gives (1 + |N.V|)^2 > 1. The largest pre-falloff F over every covered
+ * pixel (silhouettes included) of the coarse shell, the squashed instance and the near shell.
+ */
+function incidenceMetrics(inputs: MetricInputs, out: MetricSet): void {
+  const key = 'hologram.rim-fresnel-max';
+  const views = (
+    [
+      ['coarse-fresnel', 'coarse-fresnel', 0],
+      ['rim-fresnel', 'rim-fresnel', 0],
+      ['near-terms', 'near-density', 1],
+    ] as const
+  ).map(([v, c, ch]) => [primaryView(inputs, v), primaryView(inputs, c), ch] as const);
+  if (views.some(([t, c]) => !t || !c))
+    return out.missing(key, 'coarse-fresnel, rim-fresnel, near-terms or their coverage readbacks missing');
+  let max = -Infinity;
+  let n = 0;
+  let above = 0;
+  for (const [t, c, ch] of views as [DecodedTarget, DecodedTarget, number][]) {
+    const mask = covered(c);
+    for (let i = 0; i < mask.length; i++) {
+      if (!mask[i]) continue;
+      const f = t.data[i * t.channels + ch]!;
+      max = Math.max(max, Number.isNaN(f) ? Infinity : f);
+      n++;
+      if (f > 1) above++;
+    }
+  }
+  if (!n) return out.missing(key, 'neither shell covers a pixel');
+  out.put(
+    key,
+    max,
+    'Fresnel',
+    'Measured',
+    `max pre-falloff F over all ${n} covered pixels (silhouettes included) of the coarse shell (8 x 4 segments), the squashed instance and the near shell; ${above} above 1, ${inputs.adapter}`,
+  );
 }
 
 /** One shell pass per shape: front faces only, additive, no depth write, from the drawn render objects' pipelines. */

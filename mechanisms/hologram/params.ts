@@ -22,4 +22,6 @@ export const HologramGraph = z.strictObject({
   sweepRange: z.enum(['shared', 'per-shape']).default('shared'),
   /** `inverse-transpose` normal matrix (the seed) or `model-basis`, the known mistake on squashed instances. */
   rimNormal: z.enum(['inverse-transpose', 'model-basis']).default('inverse-transpose'),
+  /** `abs` incidence |N.V| (the seed) or `signed` N.V, the known mistake that blanks the facing-away side of a silhouette. */
+  fresnelIncidence: z.enum(['abs', 'signed']).default('abs'),
 });

@@ -192,6 +192,12 @@ export const BROKEN: BrokenVariant[] = [
     gates: ['rim-fresnel-inverse-transpose'],
   },
   {
+    mistake: 'a signed facing term in the rim Fresnel instead of abs()',
+    workload: 'vfx/hologram',
+    graph: { fresnelIncidence: 'signed' },
+    gates: ['rim-incidence-abs'],
+  },
+  {
     mistake: 'foam painted into the shore albedo as a white stripe',
     workload: 'materials/coast-terrain',
     graph: { shoreAlbedo: 'white-stripe' },

@@ -57,6 +57,7 @@ export const buildHologram: ArmBuilder<'hologram'> = (renderer, arm) => {
     glitch: graph.glitch,
     scanlineFade: graph.scanlineFade,
     rimNormal: graph.rimNormal,
+    fresnelIncidence: graph.fresnelIncidence,
   };
   const materials: THREE.NodeMaterial[] = [];
   const material = (o: ShellOptions) => {
@@ -117,6 +118,11 @@ export const buildHologram: ArmBuilder<'hologram'> = (renderer, arm) => {
     return mesh;
   };
   const rimFresnelMesh = rimOf('fresnel');
+  // Incidence check: a coarse shell whose silhouette vertex normals face away from the eye, so
+  // the interpolated normal does on its silhouette pixels (a smooth dense sphere shows none).
+  const coarseGeometry = new THREE.SphereGeometry(1, 8, 4);
+  const coarseMesh = new THREE.Mesh(coarseGeometry, material({ ...base, glitch: false, output: 'fresnel', handover: null }));
+  coarseMesh.position.copy(look);
   const rimFresnel = sceneOf(rimFresnelMesh);
   const rimHdr = sceneOf(rimOf('additive'));
 
@@ -147,6 +153,7 @@ export const buildHologram: ArmBuilder<'hologram'> = (renderer, arm) => {
     view('far-density', 'diagnostic.scanline-density-after-keep-far', far),
     view('rim-fresnel', 'diagnostic.fresnel-before-falloff-squashed-instance', rimFresnel),
     view('rim-hdr', 'diagnostic.additive-rim-squashed-instance', rimHdr),
+    view('coarse-fresnel', 'diagnostic.fresnel-before-falloff-coarse-shell', sceneOf(coarseMesh)),
     view('rim-terms', 'diagnostic.density-fresnel-falloff-alpha-squashed-instance', sceneOf(rimOf('terms'))),
     view('near-terms', 'diagnostic.density-fresnel-falloff-alpha-near', nearTerms),
   ];
@@ -189,6 +196,7 @@ export const buildHologram: ArmBuilder<'hologram'> = (renderer, arm) => {
       for (const m of materials) m.dispose();
       for (const g of geometries) g.dispose();
       rimGeometry.dispose();
+      coarseGeometry.dispose();
       (farMesh.geometry as THREE.BufferGeometry).dispose();
     },
   };

@@ -54,6 +54,7 @@ export interface ShellOptions {
   glitch: boolean;
   scanlineFade: 'band-mean' | 'zero';
   rimNormal: 'inverse-transpose' | 'model-basis';
+  fresnelIncidence: 'abs' | 'signed';
 }
 
 const random = (p: THREE.Node<'vec2'>) => fract(sin(dot(p, vec2(12.9898, 78.233))).mul(43758.5453));
@@ -109,7 +110,10 @@ export function shellMaterial(u: HandoverUniforms, o: ShellOptions): THREE.NodeM
     const keep = float(1).sub(smoothstep(SCAN.keep[0], SCAN.keep[1], fwidth(cycle)));
     const density = mix(float(o.scanlineFade === 'zero' ? 0 : BAND_MEAN), band, keep);
     const v = normalize(vView.negate());
-    const fresnel = pow(float(1).sub(abs(dot(normalize(normal), v))), 2);
+    // abs(): along a silhouette the interpolated normal faces away from the eye on some pixels;
+    // a signed dot makes F > 1 there and the falloff blanks them.
+    const facing = dot(normalize(normal), v);
+    const fresnel = pow(float(1).sub(o.fresnelIncidence === 'signed' ? facing : abs(facing)), 2);
     const falloff = smoothstep(0.8, 0, fresnel);
     const alpha = density.mul(fresnel).add(fresnel.mul(1.25)).mul(falloff);
     if (o.output === 'density') return vec4(density, keep, 0, 1);
