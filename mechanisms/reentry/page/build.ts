@@ -57,6 +57,14 @@ export const buildReentry: ArmBuilder<'reentry'> = (renderer, arm) => {
   const frame = new THREE.Matrix4().makeBasis(right, up, fall).setPosition(origin);
 
   const S = shipLength;
+  const lobeShape: WakeShape = {
+    radialSegments: LOBE.radial,
+    longitudinalSegments: LOBE.longitudinal,
+    profileLength: PROFILE.length * LOBE.profile * S,
+    profileRadius: PROFILE.radius * LOBE.profile * S,
+    trailLength: PROFILE.trail * LOBE.trail * S,
+    expansion: g.expansion,
+  };
   const shapes: Record<(typeof WAKE_LAYERS)[number], WakeShape> = {
     core: {
       radialSegments: g.coreRadialSegments,
@@ -74,22 +82,9 @@ export const buildReentry: ArmBuilder<'reentry'> = (renderer, arm) => {
       trailLength: PROFILE.trail * HAZE.trail * S,
       expansion: g.expansion,
     },
-    'lobe-left': {
-      radialSegments: LOBE.radial,
-      longitudinalSegments: LOBE.longitudinal,
-      profileLength: PROFILE.length * LOBE.profile * S,
-      profileRadius: PROFILE.radius * LOBE.profile * S,
-      trailLength: PROFILE.trail * LOBE.trail * S,
-      expansion: g.expansion,
-    },
-    'lobe-right': {
-      radialSegments: LOBE.radial,
-      longitudinalSegments: LOBE.longitudinal,
-      profileLength: PROFILE.length * LOBE.profile * S,
-      profileRadius: PROFILE.radius * LOBE.profile * S,
-      trailLength: PROFILE.trail * LOBE.trail * S,
-      expansion: g.expansion,
-    },
+    // The two lobes share one shape; their placement differs (LOBE_SIDES).
+    'lobe-left': lobeShape,
+    'lobe-right': lobeShape,
   };
   const geometries = Object.fromEntries(WAKE_LAYERS.map((l) => [l, wakeGeometry(shapes[l])])) as Record<
     (typeof WAKE_LAYERS)[number],
