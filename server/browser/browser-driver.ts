@@ -93,12 +93,28 @@ export class BrowserDriver {
 
   /** Close Chromium (killing it if it does not exit in time) and remove its profile folder. */
   async close(): Promise<void> {
+    const pid = this.browser.process()?.pid;
     let timer: NodeJS.Timeout | undefined;
     const late = new Promise<'late'>((resolve) => (timer = setTimeout(() => resolve('late'), BROWSER_CLOSE_MS)));
-    const outcome = await Promise.race([this.browser.close().catch(() => undefined), late]);
+    await Promise.race([this.browser.close().catch(() => undefined), late]);
     clearTimeout(timer);
-    if (outcome === 'late') this.browser.process()?.kill('SIGKILL');
+    if (pid !== undefined) endProcessGroup(pid);
     await removeProfile(this.profileDir);
+  }
+}
+
+/**
+ * Chromium's GPU, zygote and renderer processes can outlive the browser process by a moment (longer
+ * on a loaded machine), still holding the profile. Puppeteer starts the browser as the leader of its
+ * own process group, so one signal to the group ends what is left of it.
+ */
+function endProcessGroup(leader: number): void {
+  if (process.platform === 'win32') return;
+  try {
+    process.kill(-leader, 'SIGKILL');
+  } catch (err) {
+    // ESRCH: the whole group has already exited.
+    if ((err as NodeJS.ErrnoException).code !== 'ESRCH') throw err;
   }
 }
 
