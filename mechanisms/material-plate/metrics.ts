@@ -4,7 +4,15 @@ import { type DecodedTarget, unpackChannel } from '../shared/decoded-target.js';
 import { BUILT_FACTS } from '../shared/facts.js';
 import { fresnelF0 } from '../shared/formulas.js';
 import { attachmentMetrics, interior, views } from '../shared/material-common.js';
-import { detailBands, halfSpacing, IDENTITY_HEIGHT_WEIGHT, lavaEmission, transferredVariance } from '../shared/material-formulas.js';
+import {
+  detailBands,
+  halfSpacing,
+  IDENTITY_HEIGHT_WEIGHT,
+  lavaEmission,
+  meanNormalVariance,
+  transferredVariance,
+  unitNormalFromXY,
+} from '../shared/material-formulas.js';
 import { type MetricInputs, type MetricSet, primaryFacts, primaryView } from '../shared/metric-set.js';
 import { MATERIAL_PLATE_FACTS } from './facts.js';
 
@@ -60,6 +68,7 @@ export function materialPlateMetrics(inputs: MetricInputs, out: MetricSet): void
   normalMetrics(inputs, out, 'normal', 'materials');
   specularAAMetrics(inputs, out);
   footprintAAMetrics(inputs, out);
+  footprintNormalMetrics(inputs, out);
   emissionMetrics(inputs, out);
   attachmentMetrics(inputs, out);
 }
@@ -270,6 +279,49 @@ function footprintAAMetrics(inputs: MetricInputs, out: MetricSet): void {
     'fraction',
     'Measured',
     `of the ${varied} pixels whose Derived removed variance exceeds ${WIDENED_VARIANCE}, the share whose roughness after AA exceeds before, ${src}`,
+  );
+}
+
+/**
+ * The footprint normal statistic against the seed's formula, per pixel: from the four tap normals
+ * read back (x, y; z = sqrt(1 - x^2 - y^2)), the Derived var = max(1 - dot(m, m), 0) of their
+ * unnormalized mean m; the statistic view must hold it (a mean normalized first holds 0).
+ */
+function footprintNormalMetrics(inputs: MetricInputs, out: MetricSet): void {
+  const key = 'materials.footprint-normal-variance-max-error';
+  const g = inputs.manifest.graph;
+  if (g.kind !== 'material-plate' || g.identities.length !== 1) return;
+  const v = views(inputs, ['footprint-normals-a', 'footprint-normals-b', 'footprint-normal-variance']);
+  if (typeof v === 'string') return out.missing(key, v);
+  const [a, b, stat] = v as [DecodedTarget, DecodedTarget, DecodedTarget];
+  const mask = interior(stat, 1);
+  let worst = 0;
+  let largest = 0;
+  let pixels = 0;
+  for (let i = 0; i < mask.length; i++) {
+    if (!mask[i]) continue;
+    const [ai, bi, si] = [a, b, stat].map((t) => (c: number) => t.data[i * t.channels + c]!) as [
+      (c: number) => number,
+      (c: number) => number,
+      (c: number) => number,
+    ];
+    const taps = [
+      unitNormalFromXY(ai(0), ai(1)),
+      unitNormalFromXY(ai(2), bi(0)),
+      unitNormalFromXY(bi(1), bi(2)),
+      unitNormalFromXY(si(0), si(1)),
+    ];
+    const derived = meanNormalVariance(taps);
+    largest = Math.max(largest, derived);
+    worst = Math.max(worst, Math.abs(si(2) - derived));
+    pixels++;
+  }
+  out.put(
+    key,
+    pixels ? worst : NaN,
+    'vector variance',
+    'Measured',
+    `max |statistic-view readback - Derived max(1 - dot(m, m), 0)|, m the mean of the four footprint tap normals read back, over ${pixels} covered pixels (largest Derived ${largest.toPrecision(3)}), ${inputs.adapter}`,
   );
 }
 

@@ -16,6 +16,12 @@ export const MATERIAL_PLATE_OPTIONS = {
    * statistic (|dNdx|^2 + |dNdy|^2) / 12 of the derivative normal for the same unresolved energy.
    */
   specularAA: z.enum(['material', 'none', 'geometric-again', 'band-and-box']).default('material'),
+  /**
+   * The footprint normal statistic: the mean m of four unit full-detail normals over the pixel's
+   * footprint (the box a mip level averages) and var = max(1 - dot(m, m), 0) (`mean-length`, the
+   * seed). `normalized-mean`: the known mistake of normalizing m first, discarding its length.
+   */
+  normalStatistic: z.enum(['mean-length', 'normalized-mean']).default('mean-length'),
   /** Authored calibration from removed slope variance to GGX alpha (seed: no universal multiplier). */
   aaCalibration: real(0, 8).default(1),
   /** Metalness of exposed gold. 1 is the seed's endpoint; anything else (e.g. 0.78) is the known fractional-metalness mistake. */

@@ -163,3 +163,20 @@ export function lavaEmission(molten: number, scale: number): [number, number, nu
   const t = LAVA_RAMP.coolK + (LAVA_RAMP.hotK - LAVA_RAMP.coolK) * molten;
   return LAVA_RAMP.wavelengthsNm.map((l) => scale * molten * planckRelative(l, t, LAVA_RAMP.hotK)) as [number, number, number];
 }
+
+/** A unit tangent-space normal from its x and y (z >= 0: a height field's normal faces out of the surface). */
+export function unitNormalFromXY(x: number, y: number): [number, number, number] {
+  if (!Number.isFinite(x) || !Number.isFinite(y)) throw new RangeError(`normal components must be finite, got ${x}, ${y}`);
+  return [x, y, Math.sqrt(Math.max(1 - x * x - y * y, 0))];
+}
+
+/**
+ * Unresolved vector variance of unit normals over a footprint (the seed): their unnormalized
+ * mean m is what a mip level stores, and var = max(1 - dot(m, m), 0). Normalizing m first makes
+ * it 0 whatever the normals, the sharpening the seed names.
+ */
+export function meanNormalVariance(normals: readonly (readonly [number, number, number])[]): number {
+  if (normals.length === 0) throw new RangeError('a footprint needs at least one normal');
+  const m = [0, 1, 2].map((c) => normals.reduce((s, n) => s + n[c]!, 0) / normals.length);
+  return Math.max(1 - (m[0]! ** 2 + m[1]! ** 2 + m[2]! ** 2), 0);
+}

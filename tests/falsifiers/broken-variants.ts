@@ -228,6 +228,12 @@ export const BROKEN: BrokenVariant[] = [
     gates: ['aa-alpha-is-seed-formula'],
   },
   {
+    mistake: 'the averaged normal normalized before its variance is taken',
+    workload: 'materials/footprint-aa-plate',
+    graph: { normalStatistic: 'normalized-mean' },
+    gates: ['footprint-normal-variance-is-seed-formula'],
+  },
+  {
     mistake: 'bands surviving past their projected footprint',
     workload: 'materials/footprint-aa-plate',
     graph: { bandLimit: false },

@@ -5,9 +5,11 @@ import {
   bandFadeWeight,
   detailBands,
   lavaEmission,
+  meanNormalVariance,
   planckRelative,
   removedSlopeVariance,
   transferredVariance,
+  unitNormalFromXY,
 } from '../../mechanisms/shared/material-formulas.js';
 
 /** A 4-channel image whose channel 0 is `metal[y][x]`; channels 1..3 hold junk that must be ignored. */
@@ -166,5 +168,43 @@ describe('terrain identity bundles', () => {
     expect(inside.reduce((a, b) => a + b, 0)).toBe(15);
     covered[2 * width + 5] = 0;
     expect(insideIdentity(id, covered, 1).reduce((a, b) => a + b, 0)).toBe(15 - 6);
+  });
+});
+
+describe('footprint normal statistic (seed: var = max(1 - dot(m, m), 0) of the unnormalized mean m)', () => {
+  it('identical normals have no variance; two orthogonal ones have mean length^2 1/2; opposite ones cancel to 1', () => {
+    expect(meanNormalVariance([[0, 0, 1]])).toBe(0);
+    expect(
+      meanNormalVariance([
+        [0, 0, 1],
+        [0, 0, 1],
+        [0, 0, 1],
+        [0, 0, 1],
+      ]),
+    ).toBe(0);
+    expect(
+      meanNormalVariance([
+        [1, 0, 0],
+        [0, 0, 1],
+      ]),
+    ).toBeCloseTo(0.5, 12);
+    expect(
+      meanNormalVariance([
+        [1, 0, 0],
+        [-1, 0, 0],
+      ]),
+    ).toBe(1);
+    expect(() => meanNormalVariance([])).toThrow(RangeError);
+  });
+
+  it('never negative when rounding leaves |m| a hair above 1', () => {
+    expect(meanNormalVariance([[0, 0, 1.0001]])).toBe(0);
+  });
+
+  it('a tangent normal is rebuilt from x, y with z >= 0 (0 past the unit circle), NaN refused', () => {
+    expect(unitNormalFromXY(0.6, 0)).toEqual([0.6, 0, 0.8]);
+    expect(unitNormalFromXY(0, 0)).toEqual([0, 0, 1]);
+    expect(unitNormalFromXY(1, 0.1)[2]).toBe(0);
+    expect(() => unitNormalFromXY(Number.NaN, 0)).toThrow(RangeError);
   });
 });

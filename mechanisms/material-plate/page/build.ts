@@ -79,6 +79,20 @@ export const buildMaterialPlate: ArmBuilder<'material-plate'> = (renderer, arm) 
     if (graph.stylize !== 'none') views.push(ch('colour', 'channel.base-colour', rgbView(slots.color)));
     // R: cycles per pixel of the finest band (footprint), G: slope variance moved into roughness (normal variance).
     views.push(ch('footprint', 'diagnostic.footprint-normal-variance', packed(slots.footprint, slots.transferredVariance)));
+    if (graph.identities.length === 1) {
+      // Four footprint taps of the full-detail normal (x, y; z >= 0 follows) and the statistic of their mean, packed three per view.
+      const [t0, t1, t2, t3] = slots.footprintNormals.taps as [
+        THREE.Node<'vec3'>,
+        THREE.Node<'vec3'>,
+        THREE.Node<'vec3'>,
+        THREE.Node<'vec3'>,
+      ];
+      views.push(
+        ch('footprint-normals-a', 'diagnostic.footprint-normal-taps', packed(t0.x, t0.y, t1.x)),
+        ch('footprint-normals-b', 'diagnostic.footprint-normal-taps', packed(t1.y, t2.x, t2.y)),
+        ch('footprint-normal-variance', 'diagnostic.footprint-normal-statistic', packed(t3.x, t3.y, slots.footprintNormals.variance)),
+      );
+    }
     if (slots.emissive && slots.moltenMask)
       views.push(ch('emission', 'channel.raw-emission', rgbView(emissive)), ch('molten-mask', 'mask.molten', packed(slots.moltenMask)));
 

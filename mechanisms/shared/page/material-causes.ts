@@ -109,6 +109,8 @@ export interface PlateSlots {
   transferredVariance: N;
   /** Cycles per pixel of the finest detail band: the footprint band-limiting is decided on. */
   footprint: N;
+  /** Four unit full-detail tangent normals over the pixel footprint and the statistic of their mean. */
+  footprintNormals: { taps: V3[]; variance: N };
 }
 
 interface IdentityResponse {
@@ -223,6 +225,15 @@ export function plateSlots(graph: PlateGraph, heightScaleMeters: number): PlateS
     const slope = 2 * Math.PI * band.amplitudeMeters * band.cyclesPerMeter;
     removed = removed.add(float((slope * slope) / 2).mul(float(1).sub(weights[j]!.mul(weights[j]!))));
   });
+  /** The unit tangent normal of the unfaded bands `js` at q, from forward differences in texture space (one height per tap). */
+  const detailNormal = (q: THREE.Node<'vec2'>, js: number[]): V3 => {
+    const d = 1e-3;
+    const h = (at: THREE.Node<'vec2'>) => js.reduce<N>((sum, j) => sum.add(bandHeight(at, j, false)), float(0));
+    const h0 = h(q);
+    const toSlope = heightWeight.mul(-1 / (d * graph.textureScaleMeters));
+    const slope = (step: THREE.Node<'vec2'>) => h(q.add(step)).sub(h0).mul(toSlope);
+    return normalize(vec3(slope(vec2(d, 0)), slope(vec2(0, d)), 1)) as unknown as V3;
+  };
   const heightMeters = bands.reduce<N>((h, _band, j) => h.add(bandHeight(p, j)), float(0)).mul(heightWeight);
   const transferredVariance = removed.mul(heightWeight.mul(heightWeight)).mul(graph.aaCalibration).min(DETAIL_BANDS.maxTransferredVariance);
   const normal = surfaceGradientNormal(heightMeters.div(graph.metersPerWorldUnit));
@@ -235,22 +246,7 @@ export function plateSlots(graph: PlateGraph, heightScaleMeters: number): PlateS
       // Known mistake: the one-pixel box statistic (|dNdx|^2 + |dNdy|^2) / 12 of the two finest bands' full-detail normal
       // added on top of the band term, which already moved that unresolved energy into alpha. The normal comes from forward
       // differences of the unfaded bands in texture space (a derivative of the screen-derivative normal is constant per quad).
-      const d = 1e-3;
-      const fine = bands.map((_b, j) => j).slice(-2);
-      const h = (q: THREE.Node<'vec2'>) => fine.reduce<N>((sum, j) => sum.add(bandHeight(q, j, false)), float(0));
-      const h0 = h(p);
-      const toSlope = heightWeight.mul(-1 / (d * graph.textureScaleMeters));
-      const nt = normalize(
-        vec3(
-          h(p.add(vec2(d, 0)))
-            .sub(h0)
-            .mul(toSlope),
-          h(p.add(vec2(0, d)))
-            .sub(h0)
-            .mul(toSlope),
-          1,
-        ),
-      );
+      const nt = detailNormal(p, bands.map((_b, j) => j).slice(-2));
       const box = dFdx(nt)
         .dot(dFdx(nt))
         .add(dFdy(nt).dot(dFdy(nt)))
@@ -279,6 +275,19 @@ export function plateSlots(graph: PlateGraph, heightScaleMeters: number): PlateS
   const finest = bands[bands.length - 1]!.cyclesPerPeriod;
   const footprint = cyclesPerPixel(finest, finest);
 
+  // Footprint normal statistic: four stratified taps of the full-detail normal over the pixel's parallelogram.
+  const all = bands.map((_b, j) => j);
+  const taps = [
+    [-0.25, -0.25],
+    [0.25, -0.25],
+    [-0.25, 0.25],
+    [0.25, 0.25],
+  ].map(([ox, oy]) => detailNormal(p.add(dFdx(p).mul(ox!)).add(dFdy(p).mul(oy!)), all));
+  const mean = taps.reduce<V3>((s, t) => s.add(t), vec3(0, 0, 0)).div(taps.length);
+  // Known mistake `normalized-mean`: the mean normalized before the statistic, so its length (the variance) is lost.
+  const m = graph.normalStatistic === 'normalized-mean' ? (normalize(mean) as unknown as V3) : mean;
+  const footprintNormals = { taps, variance: max(float(1).sub(m.dot(m)), 0) };
+
   const occlusion = graph.environmentOcclusion === 'none' ? null : cavityOcclusion;
   return {
     color: colour,
@@ -291,5 +300,6 @@ export function plateSlots(graph: PlateGraph, heightScaleMeters: number): PlateS
     moltenMask,
     transferredVariance,
     footprint,
+    footprintNormals,
   };
 }
