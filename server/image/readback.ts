@@ -74,6 +74,12 @@ export interface ScanResult {
   perChannel: ChannelStats[];
 }
 
+/** NaN and Inf values of a scan. */
+export const nonFiniteOf = (s: ScanResult): number => s.nan + s.posInf + s.negInf;
+
+/** Inf in a half-float target is an overflow (|x| > 65504) or a true Inf: both gate at zero. */
+export const halfOverflowOf = (s: ScanResult): number => s.posInf + s.negInf + s.halfOverflow;
+
 /** Count non-finite, half-overflowing and out-of-range values, and per-channel min/max/mean of finite ones. */
 export function scanValues(values: Float32Array, channels: number, opts: { type: TexelType; range?: [number, number] }): ScanResult {
   assertPositiveInteger('channels', channels);

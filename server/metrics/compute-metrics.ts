@@ -19,7 +19,7 @@ import { type MechanismMetrics, MetricSet } from '../../mechanisms/shared/metric
 import { sparkPoolMetrics } from '../../mechanisms/spark-pool/metrics.js';
 import { primaryArmName } from '../../schemas/arm-plan.js';
 import type { WorkloadManifest } from '../../schemas/manifest.js';
-import { type ScanResult, scanValues } from '../image/readback.js';
+import { halfOverflowOf, nonFiniteOf, type ScanResult, scanValues } from '../image/readback.js';
 import type { Measurement, TimingAnalysis } from '../measurement.js';
 import { genericMetrics } from './generic-metrics.js';
 import { pipelineMetrics } from './pipeline-metrics.js';
@@ -56,9 +56,6 @@ export interface ComputedMetrics {
   sweep: SweepOutcome | null;
 }
 
-/** Inf in a half-float target is an overflow (|x| > 65504) or a true Inf: both gate at zero. */
-const overflowOf = (s: ScanResult) => s.posInf + s.negInf + s.halfOverflow;
-
 /** Readback health over a set of targets: non-finite values and half-float overflow. */
 export function readbackMetrics(
   prefix: string,
@@ -76,14 +73,14 @@ export function readbackMetrics(
   const sum = (f: (s: ScanResult) => number) => targets.reduce((n, t) => n + f(scans.get(t.name)!), 0);
   out.put(
     `${prefix}.non-finite-values`,
-    sum((s) => s.nan + s.posInf + s.negInf),
+    sum(nonFiniteOf),
     'values',
     'Measured',
     `NaN and Inf values over ${targets.length} readback targets (${list}), ${adapter}`,
   );
   out.put(
     `${prefix}.half-overflow`,
-    sum(overflowOf),
+    sum(halfOverflowOf),
     'values',
     'Measured',
     `values beyond half-float range (Inf in float16 targets, |x| > 65504 in float32 ones) over ${list}, ${adapter}`,

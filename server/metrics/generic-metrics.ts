@@ -7,7 +7,7 @@ import { rmse, ssim } from '../image/error-metrics.js';
 import { hdrFlip, ldrFlip } from '../image/flip.js';
 import type { FloatImage } from '../image/image.js';
 import { decodePngLinear } from '../image/png-decode.js';
-import type { ScanResult } from '../image/readback.js';
+import { halfOverflowOf, nonFiniteOf, type ScanResult } from '../image/readback.js';
 import { type ViewChannel, type ViewRegion, type ViewStatistic, viewStatistic } from '../image/view-statistics.js';
 
 /**
@@ -94,7 +94,7 @@ function genericMetric(key: string, inputs: GenericInputs, out: MetricSet): stri
       if (!t) return noView(arm ?? '', name ?? '');
       if (what.length === 1 && (what[0] === 'non-finite' || what[0] === 'half-overflow')) {
         const s = inputs.scans.get(t.name)!;
-        const value = what[0] === 'non-finite' ? s.nan + s.posInf + s.negInf : s.posInf + s.negInf + s.halfOverflow;
+        const value = what[0] === 'non-finite' ? nonFiniteOf(s) : halfOverflowOf(s);
         out.put(
           key,
           value,
