@@ -77,11 +77,35 @@ export function gtaoReconstructionMetrics(inputs: MetricInputs, out: MetricSet):
     out.missing('ao.silhouette-leakage', 'no background pixel borders the foreground silhouettes');
     return;
   }
+  const leakage = meanAbsDifference(p.visibility, channelPlane(noFg, 0), band);
+  const where = `over ${n} background pixels within ${HALO_BAND_PX} px of their silhouettes (band Authored here), same camera and graph, arm ${arm}, ${inputs.adapter}`;
   out.put(
     'ao.silhouette-leakage',
-    meanAbsDifference(p.visibility, channelPlane(noFg, 0), band),
+    leakage,
     'visibility',
     'Measured',
-    `mean |visibility - visibility with the foreground slats hidden| over ${n} background pixels within ${HALO_BAND_PX} px of their silhouettes (band Authored here), same camera and graph, arm ${arm}, ${inputs.adapter}`,
+    `mean |visibility - visibility with the foreground slats hidden| ${where}`,
   );
+
+  // The same leakage of the raw half-scale target, which reaches the full-resolution pixels through texture filtering alone.
+  const rawFiltered = inputs.targets.get(`${arm}.${AO_VIEW.rawVisibility}`);
+  const rawNoFg = inputs.targets.get(`${arm}.${AO_VIEW.rawVisibilityNoForeground}`);
+  if (!rawFiltered || !rawNoFg) return;
+  const rawLeakage = meanAbsDifference(channelPlane(rawFiltered, 0), channelPlane(rawNoFg, 0), band);
+  out.put(
+    'ao.raw-silhouette-leakage',
+    rawLeakage,
+    'visibility',
+    'Measured',
+    `mean |raw GTAO target - the same with the foreground slats hidden|, both sampled with screenUV, ${where}`,
+  );
+  if (rawLeakage > 0)
+    out.put(
+      'ao.reconstruction-leakage-ratio',
+      leakage / rawLeakage,
+      'ratio',
+      'Measured',
+      `reconstructed / raw silhouette leakage = ${leakage.toExponential(3)} / ${rawLeakage.toExponential(3)}, arm ${arm}, ${inputs.adapter}`,
+    );
+  else out.missing('ao.reconstruction-leakage-ratio', 'the raw visibility leaks nothing across the silhouettes');
 }

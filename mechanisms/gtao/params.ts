@@ -113,6 +113,12 @@ export const GtaoGraph = z.strictObject({
   /** ... and denoise() embedded in builtinAOContext instead of materialised once with rtt(). */
   denoisePlacement: z.enum(['materialized', 'inline']).default('materialized'),
   /**
+   * How the reduced-scale visibility reaches full resolution with `denoise`: the materialised
+   * depth+normal-aware `bilateral` reconstruction, or the mistake of taking the raw target's
+   * ordinary `texture-filtering` for one (the seed: that is not bilateral reconstruction).
+   */
+  upsampling: z.enum(['bilateral', 'texture-filtering']).default('bilateral'),
+  /**
    * Physics scale: the scene is authored in metres and presented at sRender = 1 / metersPerWorldUnit
    * render units per metre (geometry, camera and clip planes scaled). `radius` and `thickness` are
    * metres converted to render units (`meters`, the seed's rule), or the mistake of applying them

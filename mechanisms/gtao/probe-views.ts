@@ -32,6 +32,8 @@ export const AO_VIEW = {
   hdrScrambledUv: 'hdr-scrambled-uv',
   /** Visibility with the foreground slats hidden: the no-halo reference for the same view. */
   visibilityNoForeground: 'visibility-no-foreground',
+  /** The raw GTAO target with the foreground slats hidden: the no-halo reference of `raw-visibility`. */
+  rawVisibilityNoForeground: 'raw-visibility-no-foreground',
   /** The first frame after a camera cut, and the same camera rendered with no history. */
   afterCut: 'hdr-after-cut',
   /** With a display output: the lit HDR frame before the output transform (the `hdr` view is then display-referred). */

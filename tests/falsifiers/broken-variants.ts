@@ -34,6 +34,12 @@ export const BROKEN: BrokenVariant[] = [
     gates: ['denoise-materialised-once'],
   },
   {
+    mistake: 'raw half-scale AO through texture filtering taken for the reconstruction',
+    workload: 'ao/gtao-tier-balanced',
+    graph: { upsampling: 'texture-filtering' },
+    gates: ['reconstruction-leaks-less-than-raw'],
+  },
+  {
     mistake: "AO 'off' by zero strength",
     workload: 'ao/gtao-ao-off',
     graph: { aoBypass: 'zero-strength' },

@@ -161,14 +161,35 @@ export const buildGtao: ArmBuilder<'gtao'> = (renderer, arm) => {
         );
       }
       const fg = s.meshes.filter((m) => m.region === AO_REGION.foreground).map((m) => m.mesh);
+      const withoutForeground = (d: () => void) => {
+        fg.forEach((m) => (m.visible = false));
+        d();
+        fg.forEach((m) => (m.visible = true));
+      };
       if (fg.length > 0) {
         views.push(
-          scalarView(renderer, AO_VIEW.visibilityNoForeground, 'ao-visibility-no-foreground', c.screenVisibility, width, height, (d) => {
-            fg.forEach((m) => (m.visible = false));
-            d();
-            fg.forEach((m) => (m.visible = true));
-          }),
+          scalarView(
+            renderer,
+            AO_VIEW.visibilityNoForeground,
+            'ao-visibility-no-foreground',
+            c.screenVisibility,
+            width,
+            height,
+            withoutForeground,
+          ),
         );
+        if (has('denoise'))
+          views.push(
+            scalarView(
+              renderer,
+              AO_VIEW.rawVisibilityNoForeground,
+              'ao-raw-visibility-no-foreground',
+              c.rawScreenVisibility,
+              width,
+              height,
+              withoutForeground,
+            ),
+          );
       }
     }
   }

@@ -70,7 +70,9 @@ export function aoChain(scene: THREE.Scene, camera: THREE.Camera, graph: GtaoGra
   let rttNode: THREE.RTTNode | null = null;
   let materialRaw: Float;
   let screenRaw: Float;
-  if (opts.denoise && graph.denoisePlacement === 'inline') {
+  // The texture-filtering mistake keeps the raw target where the reconstruction should be.
+  const reconstruct = opts.denoise && graph.upsampling === 'bilateral';
+  if (reconstruct && graph.denoisePlacement === 'inline') {
     // The mistake: an inline DenoiseNode runs its 17 taps (at the material's own uv()) per shaded fragment.
     const inline = denoise(aoTexture, depth, normal, camera) as unknown as THREE.Node<'vec4'>;
     materialRaw = inline.r;
@@ -78,7 +80,7 @@ export function aoChain(scene: THREE.Scene, camera: THREE.Camera, graph: GtaoGra
   } else {
     // Reconstruction materialised once with rtt(); a bare texture is sampled at screenUV, since
     // a texture node without coordinates resolves each mesh's own uv() in a material.
-    if (opts.denoise) {
+    if (reconstruct) {
       rttNode = rtt(denoise(aoTexture, depth, normal, camera));
       rttNode.renderTarget!.texture.name = 'denoise';
     }
