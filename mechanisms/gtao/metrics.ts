@@ -3,6 +3,7 @@ import { gtaoAccuracyMetrics } from './gtao-accuracy.js';
 import { gtaoDerivedMetrics } from './gtao-derived.js';
 import { gtaoDisplayMetrics } from './gtao-display.js';
 import { gtaoDynamicContactMetrics } from './gtao-dynamic-contact.js';
+import { gtaoNormalSourceMetrics } from './gtao-normals.js';
 import { gtaoPhysicsMetrics } from './gtao-physics.js';
 import { gtaoPlacementMetrics } from './gtao-placement.js';
 import { gtaoReconstructionMetrics } from './gtao-reconstruction.js';
@@ -17,6 +18,7 @@ export function gtaoMetrics(inputs: MetricInputs, out: MetricSet): void {
   gtaoDerivedMetrics(inputs, out);
   gtaoPlacementMetrics(inputs, out);
   gtaoReconstructionMetrics(inputs, out);
+  gtaoNormalSourceMetrics(inputs, out);
   gtaoTemporalMetrics(inputs, out);
   gtaoAccuracyMetrics(inputs, out);
   gtaoShaderMetrics(inputs, out);

@@ -28,9 +28,18 @@ export const GtaoGraph = z.strictObject({
    * `wall-receiver` (hemisphere + sun), the same geometry lit by `direct-only` light or by
    * `emissive-only` materials (AO must not change either), an `open-plane` with no occluder in
    * radius, `thin-silhouette` slats floating far in front of a wall/floor crease, and
-   * `transparent-receiver` (a transparent box beside the opaque one).
+   * `transparent-receiver` (a transparent box beside the opaque one), and `smooth-sphere`: a coarse
+   * (12 x 8 segment), smooth-shaded sphere on the floor beside the box, smooth normals over faceted depth.
    */
-  scene: z.enum(['wall-receiver', 'direct-only', 'emissive-only', 'open-plane', 'thin-silhouette', 'transparent-receiver']),
+  scene: z.enum([
+    'wall-receiver',
+    'direct-only',
+    'emissive-only',
+    'open-plane',
+    'thin-silhouette',
+    'transparent-receiver',
+    'smooth-sphere',
+  ]),
   samples: int(1, 64),
   resolutionScale: real(0.1, 1),
   radius: real(0.01, 10),

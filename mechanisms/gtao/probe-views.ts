@@ -17,6 +17,8 @@ export const AO_REGION = {
   transparent: 3,
   /** Thin foreground slats far in front of the receivers (depth-edge tests). */
   foreground: 4,
+  /** Smooth-shaded curved occluders whose depth is faceted (normal-source tests). */
+  curved: 5,
 } as const;
 export type AoRegion = (typeof AO_REGION)[keyof typeof AO_REGION];
 

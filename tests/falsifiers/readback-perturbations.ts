@@ -233,6 +233,13 @@ export const READBACK_PERTURBATIONS: ReadbackPerturbation[] = [
     op: add(0.5, [0]),
   },
   {
+    workload: 'ao/gtao-smooth-normals',
+    view: '@.visibility',
+    change: 'the MRT-normal visibility replaced by the depth-reconstructed-normal one',
+    gates: ['smooth-surface-not-faceted'],
+    op: copyFrom('depth-normal.visibility', [0]),
+  },
+  {
     workload: 'ao/gtao-tier-constrained',
     view: '@.visibility',
     change: 'visibility 1 everywhere (no contact shadow)',

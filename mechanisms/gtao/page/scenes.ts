@@ -81,6 +81,11 @@ export function buildAoScene(graph: GtaoGraph, aspect: number): AoScene {
       const tbox = add(new THREE.Mesh(new THREE.BoxGeometry(1, 1, 1), clear), AO_REGION.transparent);
       tbox.position.set(-1.2, 0.5, -0.5);
     }
+    if (graph.scene === 'smooth-sphere') {
+      // Vertex normals interpolate across 12 x 8 facets: only the depth buffer sees the facets.
+      const sphere = add(new THREE.Mesh(new THREE.SphereGeometry(0.45, 12, 8), grey()), AO_REGION.curved);
+      sphere.position.set(-0.9, 0.45, 0.3);
+    }
     if (graph.scene === 'thin-silhouette') {
       // Thin slats floating far in front of the crease: a depth edge of ~3 units, beyond any radius.
       for (let i = 0; i < 3; i++) {
