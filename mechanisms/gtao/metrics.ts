@@ -3,6 +3,7 @@ import { gtaoAccuracyMetrics } from './gtao-accuracy.js';
 import { gtaoDerivedMetrics } from './gtao-derived.js';
 import { gtaoDisplayMetrics } from './gtao-display.js';
 import { gtaoDynamicContactMetrics } from './gtao-dynamic-contact.js';
+import { gtaoMotionMetrics } from './gtao-motion.js';
 import { gtaoNormalSourceMetrics } from './gtao-normals.js';
 import { gtaoPhysicsMetrics } from './gtao-physics.js';
 import { gtaoPlacementMetrics } from './gtao-placement.js';
@@ -28,4 +29,5 @@ export function gtaoMetrics(inputs: MetricInputs, out: MetricSet): void {
   gtaoScreenEdgeMetrics(inputs, out);
   gtaoDynamicContactMetrics(inputs, out);
   gtaoTraversalMetrics(inputs, out);
+  gtaoMotionMetrics(inputs, out);
 }

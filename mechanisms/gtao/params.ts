@@ -138,4 +138,15 @@ export const GtaoGraph = z.strictObject({
   /** An origin rebase: scene content moved by this many render units along x and z; `compensated` moves the camera with it, `uncompensated` is the mistake that does not. */
   originOffset: real(-1e5, 1e5).default(0),
   rebase: z.enum(['compensated', 'uncompensated']).default('compensated'),
+  /**
+   * Presented motion (with `velocity-mrt`): the box moves along +x at `boxSpeed` m/s, simulated in
+   * fixed steps of 1 / `physicsStepHz` s and presented every 1 / `presentHz` s at the pose
+   * interpolated between the step states around that time. The velocity probe draws its two frames
+   * at adjacent `presented` poses (the seed's rule) or at the `step-endpoints` the presented pose
+   * interpolates (the mistake).
+   */
+  boxSpeed: real(0, 100).default(0),
+  physicsStepHz: real(1, 1000).default(50),
+  presentHz: real(1, 1000).default(60),
+  velocityPoses: z.enum(['presented', 'step-endpoints']).default('presented'),
 });

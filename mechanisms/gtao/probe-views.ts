@@ -45,6 +45,10 @@ export const AO_VIEW = {
   visibilityEdge: 'visibility-edge',
   /** The visibility with the box lifted 2 m off the floor: where its contact was, nothing occludes now. */
   visibilityLifted: 'visibility-occluder-lifted',
+  /** With presented motion: the scene pass's velocity attachment (NDC offset in R, G) of the second of two frames. */
+  velocity: 'velocity',
+  /** With presented motion: the geometry view at the previous presented pose (the `geometry` view is the current one). */
+  geometryPrevious: 'geometry-previous',
 } as const;
 
 /**

@@ -40,6 +40,12 @@ export const BROKEN: BrokenVariant[] = [
     gates: ['reconstruction-leaks-less-than-raw'],
   },
   {
+    mistake: 'velocity from fixed-step endpoints instead of adjacent presented poses',
+    workload: 'ao/gtao-presented-velocity',
+    graph: { velocityPoses: 'step-endpoints' },
+    gates: ['velocity-from-presented-poses'],
+  },
+  {
     mistake: "AO 'off' by zero strength",
     workload: 'ao/gtao-ao-off',
     graph: { aoBypass: 'zero-strength' },

@@ -1,7 +1,7 @@
 import { vec3, vec4 } from 'three/tsl';
 import * as THREE from 'three/webgpu';
 import { describeTarget, hdrTarget, scenePass } from '../../shared/page/targets.js';
-import type { ArmBuilder, ArmOf, PassDescription } from '../../shared/page/types.js';
+import type { ArmBuilder, ArmOf, GraphOf, PassDescription } from '../../shared/page/types.js';
 import { GTAO_FACTS } from '../facts.js';
 import { AO_REGION, AO_VIEW } from '../probe-views.js';
 import { buildAuthoredAo } from './authored.js';
@@ -9,8 +9,9 @@ import { type AoChain, aoChain, countNodes, litOutput, pixelWorldSize } from './
 import { buildDeferredAo } from './deferred.js';
 import { displayOutput, outputTransforms } from './display.js';
 import { boxOf } from './history.js';
+import { velocityProbePoses } from './motion.js';
 import { presentScene } from './physics.js';
-import { buildAoScene, scrambleUvs, setEdgeWindow } from './scenes.js';
+import { type AoScene, buildAoScene, scrambleUvs, setEdgeWindow } from './scenes.js';
 import { countShaderReadsOnFirstDraw } from './shaders.js';
 import { buildGtaoTemporal } from './temporal.js';
 import { countTraversals } from './traversals.js';
@@ -194,6 +195,9 @@ export const buildGtao: ArmBuilder<'gtao'> = (renderer, arm) => {
     }
   }
 
+  if (chain && isProbeArm(arm) && has('velocity-mrt') && graph.boxSpeed > 0)
+    views.push(...velocityViews(renderer, s, chain, graph, width, height));
+
   // Only what this arm draws: the prepass alone, the AO chain without the lit pass, or all of it.
   const passes = (): PassDescription[] => [
     ...(chain?.passes() ?? []).slice(0, graph.drawUntil === 'prepass' ? 1 : undefined),
@@ -230,3 +234,55 @@ export const buildGtao: ArmBuilder<'gtao'> = (renderer, arm) => {
     },
   };
 };
+
+/**
+ * Presented motion: the scene pass's velocity attachment of the second of two frames drawn at the
+ * probe's poses (three's velocity reads each object's world matrix from its previous draw), and the
+ * geometry at the previous presented pose beside the `geometry` view at the current one.
+ */
+function velocityViews(
+  renderer: THREE.WebGPURenderer,
+  s: AoScene,
+  chain: AoChain,
+  graph: GraphOf<'gtao'>,
+  width: number,
+  height: number,
+): OwnedView[] {
+  const box = boxOf(s);
+  const x0 = box.position.x;
+  const at = (offset: number) => {
+    box.position.x = x0 + offset;
+    box.updateMatrixWorld(true);
+  };
+  const poses = velocityProbePoses(graph);
+  const pipeline = new THREE.RenderPipeline(renderer);
+  pipeline.outputColorTransform = false;
+  const v = chain.prepass.getTextureNode('velocity');
+  pipeline.outputNode = vec4(v.x, v.y, 0, 1);
+  const velocity = imageView(renderer, AO_VIEW.velocity, 'probe-velocity', pipeline, width, height, (d) => {
+    at(poses.previous);
+    d();
+    at(poses.current);
+    d();
+    at(0);
+  });
+  const previous = geometryView(renderer, s, width, height);
+  return [
+    {
+      ...velocity,
+      dispose() {
+        velocity.dispose();
+        pipeline.dispose();
+      },
+    },
+    {
+      ...previous,
+      name: AO_VIEW.geometryPrevious,
+      draw: () => {
+        at(poses.presentedPrevious);
+        previous.draw();
+        at(0);
+      },
+    },
+  ];
+}
