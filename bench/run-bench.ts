@@ -93,6 +93,10 @@ async function postToBundle() {
     ] as [string, string][]) {
       const t0 = performance.now();
       const res = await fetch(`${base}/v1/workloads`, { method: 'POST', body, headers: { 'content-type': 'application/json' } });
+      if (res.status !== 202) {
+        console.log(`${name.padEnd(22)} not queued: ${res.status} ${await res.text()}`);
+        continue;
+      }
       const { location } = (await res.json()) as { location: string };
       let job: { state: string; bundleId: string | null } = { state: 'queued', bundleId: null };
       while (job.state === 'queued' || job.state === 'running') {

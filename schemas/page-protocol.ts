@@ -120,6 +120,8 @@ export interface PageProtocol {
   build(plan: ArmPlan): Promise<PageBuildResult>;
   /** Render one frame per entry of `order`, in that order, as one block; timings by frame id. */
   frames(order: string[], mode: FrameMode): Promise<PageFrameBlock>;
+  /** Render `order` as one block and return the block the previous call rendered (null first; an empty order only returns it). */
+  framesAhead(order: string[], mode: FrameMode): Promise<PageFrameBlock | null>;
   /** Read back every arm's views, POSTing the bytes to `<ingestUrl>/<slot>`. */
   readback(ingestUrl: string): Promise<PageReadback[]>;
 }

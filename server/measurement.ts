@@ -45,7 +45,7 @@ export type StopReason = 'precision-reached' | 'gates-decided' | 'frame-cap' | '
 export interface GroupStop {
   reason: StopReason;
   framesPerArm: number;
-  /** The confidence sequence the stop was decided on; the bundle reports this very interval. */
+  /** The confidence sequence over every unit sampled (with blocks ahead, those in flight at the stop too); the bundle reports this very interval. */
   ci: MedianSequenceInterval | undefined;
   /** Units the sequence was tuned for (the frame cap in rounds or frames). */
   horizon: number;
@@ -63,6 +63,8 @@ export interface Measurement {
   samples: (PageSample & { round: number; group: number; position: number; block: number })[];
   /** Page calls of the sampling phase: each renders the rounds up to the next look as one block of frames. */
   blocks: { frames: number; wallMs: number; resolves: number }[];
+  /** Page calls of the sampling phase: one per block, and one more that returns the last block when blocks are drawn ahead. */
+  samplingCalls: number;
   /** Why sampling stopped, each group's stop and interval, and the policy they were decided under (resolved once, by measure). */
   stop: { reason: StopReason; seconds: number; policy: ResolvedFramePolicy; groups: GroupStop[] };
   samplingWallMs: number;

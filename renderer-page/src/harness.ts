@@ -12,7 +12,7 @@ import type {
 } from '../../schemas/page-protocol.js';
 import { buildArm } from './build-arm.js';
 import { rendererInfo } from './renderer-info.js';
-import { timedFrames } from './timing.js';
+import { type DrawnBlock, drawBlock, type FrameDraw, timedFrames } from './timing.js';
 
 /**
  * The page side of the driver protocol. Node calls these one at a time; each returns plain JSON
@@ -81,6 +81,7 @@ async function init(options: InitOptions = {}): Promise<PageRendererInfo> {
 async function build(plan: ArmPlan): Promise<PageBuildResult> {
   if (!renderer) throw new Error('renderer not initialised');
   const r = renderer;
+  await dropAhead();
   // The previous job's arms stay until these are drawn: three shares a pipeline between render
   // objects with the same shaders and state, and releases it only when no object uses it, so
   // whatever this graph shares with the last one on this page is not compiled again.
@@ -128,15 +129,43 @@ async function build(plan: ArmPlan): Promise<PageBuildResult> {
   };
 }
 
-/** Render the arms in `order` (the driver's choice, one entry per frame) as one block. */
-async function frames(order: string[], mode: FrameMode): Promise<PageFrameBlock> {
-  const r = active();
-  const draws = order.map((name) => {
+function frameDraws(r: THREE.WebGPURenderer, order: string[]): FrameDraw[] {
+  return order.map((name) => {
     const arm = arms.find((a) => a.name === name);
     if (!arm) throw new Error(`unknown arm ${name}`);
     return { arm: name, draw: () => sized(r, arm, () => arm.built.draw()) };
   });
-  const block = await timedFrames(r, draws, mode);
+}
+
+/** The block the last `framesAhead` call drew, not yet read. */
+let ahead: DrawnBlock | null = null;
+
+/** Wait out and forget a block left in flight (a job that ended between its calls). */
+async function dropAhead(): Promise<void> {
+  const left = ahead;
+  ahead = null;
+  await left?.resolved.catch(() => undefined);
+}
+
+/** Render the arms in `order` (the driver's choice, one entry per frame) as one block. */
+async function frames(order: string[], mode: FrameMode): Promise<PageFrameBlock> {
+  const r = active();
+  await dropAhead();
+  const block = await timedFrames(r, frameDraws(r, order), mode);
+  active();
+  return block;
+}
+
+/**
+ * Render `order` as one block and return the block the previous call drew (null on the first):
+ * the GPU renders this block while the driver looks at the last one, so no look leaves it idle.
+ * An empty order draws nothing and returns the last block.
+ */
+async function framesAhead(order: string[], mode: FrameMode): Promise<PageFrameBlock | null> {
+  const r = active();
+  const previous = ahead;
+  ahead = order.length > 0 ? await drawBlock(r, frameDraws(r, order), mode) : null;
+  const block = previous ? await previous.result() : null;
   active();
   return block;
 }
@@ -198,7 +227,8 @@ function limitTimestampQueries(max: number): void {
   for (const p of Object.values(pools)) if (p) p.maxQueries = max;
 }
 
-function dispose(): void {
+async function dispose(): Promise<void> {
+  await dropAhead();
   for (const arm of arms) arm.built.dispose();
   arms = [];
 }
@@ -207,6 +237,7 @@ const harness = {
   init,
   build,
   frames,
+  framesAhead,
   readback,
   loadModule,
   loseDevice,

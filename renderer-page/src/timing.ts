@@ -48,8 +48,30 @@ async function collect(renderer: WebGPURenderer, type: PoolType, into: Map<strin
 /** Queries the pools have handed out so far: a frame's share is the difference across its draw. */
 const queriesHandedOut = (renderer: WebGPURenderer) => POOL_TYPES.reduce((n, t) => n + (pool(renderer, t)?.currentQueryIndex ?? 0), 0);
 
+interface DrawnFrame {
+  arm: string;
+  uids: string[];
+  cpuMs: number;
+  startedAt: number;
+  endedAt: number;
+}
+
 /**
- * Render a block of frames and return each one's GPU time, attributed by its own frame id.
+ * A block whose frames are all submitted: `resolved` settles once the GPU has run them and their
+ * timestamps are read, `result` then assembles the block. Drawing the next block before reading
+ * this one keeps the GPU busy while the driver looks at this one (`pipelinedBlocks`).
+ */
+export interface DrawnBlock {
+  readonly resolved: Promise<void>;
+  result(): Promise<PageFrameBlock>;
+}
+
+/** The block whose final resolve has not settled yet: a pool holds one block's queries at a time. */
+let unresolved: DrawnBlock | null = null;
+
+/**
+ * Render a block of frames; each one's GPU time is attributed by its own frame id once the block
+ * is resolved.
  *
  * `pipelined` submits the frames back to back, as an application's render loop does, and resolves
  * the timestamp queries once at the end; `isolated` drains the queue after every frame, so each is
@@ -58,15 +80,20 @@ const queriesHandedOut = (renderer: WebGPURenderer) => POOL_TYPES.reduce((n, t) 
  * Between frames the loop does no more than set the frame id and draw: which queries belong to
  * which frame is read from the pools when they are resolved.
  *
+ * The block's final resolve is submitted only once the block before it was read (three resolves a
+ * whole pool and lets one resolve run at a time), so the caller draws the next block first and
+ * then awaits this one's `result`: the resolve of this block then waits on the GPU alone.
+ *
  * A frame whose every pass did not come back with its own timestamp is reported as missing (gpuMs
  * null), never as a value left over from another frame: three returns the previous value when a
  * query was not written or its buffer was still mapped.
  */
-export async function timedFrames(renderer: WebGPURenderer, frames: FrameDraw[], mode: FrameMode): Promise<PageFrameBlock> {
+export async function drawBlock(renderer: WebGPURenderer, frames: FrameDraw[], mode: FrameMode): Promise<DrawnBlock> {
   const device = (renderer.backend as unknown as { device: GPUDevice }).device;
-  const resolved = new Map<string, number>();
+  const resolvedMs = new Map<string, number>();
   const uidsOf = new Map<number, string[]>();
-  const drawn: { arm: string; uids: string[]; cpuMs: number; startedAt: number; endedAt: number }[] = [];
+  const drawn: DrawnFrame[] = [];
+  const before = unresolved;
   let mostQueriesPerFrame = 2;
   let resolves = 0;
   const started = performance.now();
@@ -76,7 +103,8 @@ export async function timedFrames(renderer: WebGPURenderer, frames: FrameDraw[],
     for (const type of POOL_TYPES) {
       const p = pool(renderer, type);
       if (p && p.currentQueryIndex + mostQueriesPerFrame > p.maxQueries) {
-        await collect(renderer, type, resolved, uidsOf);
+        await before?.resolved;
+        await collect(renderer, type, resolvedMs, uidsOf);
         resolves++;
       }
     }
@@ -93,11 +121,40 @@ export async function timedFrames(renderer: WebGPURenderer, frames: FrameDraw[],
     if (mode === 'isolated') await device.queue.onSubmittedWorkDone();
     drawn.push({ arm: f.arm, uids, cpuMs, startedAt: turnStarted, endedAt: performance.now() });
   }
+  let ended = Number.NaN;
   // Both pools resolve at once, and frames that wrote no query (no timestamp-query feature) are
   // still waited for: the block's wall time must cover their GPU work.
-  await Promise.all([...POOL_TYPES.map((type) => collect(renderer, type, resolved, uidsOf)), device.queue.onSubmittedWorkDone()]);
-  resolves++;
-  const ended = performance.now();
+  const resolved = (async () => {
+    await before?.resolved;
+    await Promise.all([...POOL_TYPES.map((type) => collect(renderer, type, resolvedMs, uidsOf)), device.queue.onSubmittedWorkDone()]);
+    resolves++;
+    ended = performance.now();
+  })();
+  const block: DrawnBlock = {
+    resolved,
+    async result() {
+      await resolved;
+      return assemble(mode, drawn, resolvedMs, started, ended, resolves);
+    },
+  };
+  unresolved = block;
+  resolved.then(
+    () => {
+      if (unresolved === block) unresolved = null;
+    },
+    () => undefined,
+  );
+  return block;
+}
+
+function assemble(
+  mode: FrameMode,
+  drawn: DrawnFrame[],
+  resolved: Map<string, number>,
+  started: number,
+  ended: number,
+  resolves: number,
+): PageFrameBlock {
   const samples = drawn.map((d, i): PageSample => {
     const passes = d.uids.filter((uid) => resolved.has(uid)).map((uid) => ({ uid, ms: resolved.get(uid)! }));
     const complete = d.uids.length > 0 && passes.length === d.uids.length;
@@ -113,4 +170,9 @@ export async function timedFrames(renderer: WebGPURenderer, frames: FrameDraw[],
     };
   });
   return { mode, samples, wallMs: ended - started, resolves };
+}
+
+/** Render a block and read it: the GPU is drained before the call returns. */
+export async function timedFrames(renderer: WebGPURenderer, frames: FrameDraw[], mode: FrameMode): Promise<PageFrameBlock> {
+  return (await drawBlock(renderer, frames, mode)).result();
 }

@@ -134,7 +134,7 @@ export function performanceEnvelope(
     },
     harness: {
       frameMode: policy.frames,
-      blocks: M(m.blocks.length, 'calls', 'page calls of the sampling phase'),
+      blocks: M(m.samplingCalls, 'calls', `page calls of the sampling phase: ${m.blocks.length} block(s) of frames`),
       gpuMsSum: M(timing.gpuMsSum, 'ms', `sum of per-frame GPU timestamp time, ${src}`),
       wallMsSampling: M(m.samplingWallMs, 'ms', 'wall time of the sampling phase, driver round trips included'),
       ...ifFinite('efficiency', timing.efficiency, (v) => M(v, 'ratio', 'sum of GPU timestamp time / sampling wall time')),

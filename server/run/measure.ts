@@ -11,7 +11,7 @@ import { planArms } from './arm-plan.js';
 import { nextBlockRounds } from './block-plan.js';
 import type { PhaseClock } from './job-phases.js';
 import { loadReference, referenceKey, storeReference } from './reference-cache.js';
-import { framesPerArmPerRound, sampleUntilStopped, timingGroups } from './sampling-plan.js';
+import { framesPerArmPerRound, type LoopState, sampleUntilStopped, timingGroups } from './sampling-plan.js';
 import type { ReadbackIngest, RenderSession } from './workload-runtime.js';
 
 export class MeasurementError extends Error {
@@ -31,15 +31,38 @@ function overallReason(stops: GroupStop[]): StopReason {
   return order.find((r) => stops.some((s) => s.reason === r)) ?? 'precision-reached';
 }
 
-/** The one place the run asks the page to render: these arms, in this order, as one block. */
-async function renderFrames(session: RenderSession, arms: string[], mode: FrameMode): Promise<PageFrameBlock> {
-  const block = await session.call('frames', [arms, mode], PageFrameBlock);
+/** The checks of a block the page returns: the arms asked for, in that order. */
+function checkedBlock(block: PageFrameBlock, arms: string[]): PageFrameBlock {
   if (block.samples.length !== arms.length || block.samples.some((s, i) => s.arm !== arms[i]))
     throw new PageCallError(
       `page rendered [${block.samples.map((s) => s.arm).join(', ')}] for a block of [${arms.join(', ')}]`,
       'protocol',
     );
   return block;
+}
+
+/** The one place the run asks the page to render and wait: these arms, in this order, as one block. */
+async function renderFrames(session: RenderSession, arms: string[], mode: FrameMode): Promise<PageFrameBlock> {
+  return checkedBlock(await session.call('frames', [arms, mode], PageFrameBlock), arms);
+}
+
+/**
+ * Blocks rendered ahead: each call draws its arms and returns the block drawn by the call before,
+ * so the page renders one block while the run looks at the previous one (null before there is one).
+ */
+function framesAhead(session: RenderSession, mode: FrameMode): (arms: string[]) => Promise<PageFrameBlock | null> {
+  let drawing: string[] | null = null;
+  return async (arms) => {
+    const block = await session.call('framesAhead', [arms, mode], PageFrameBlock.nullable());
+    const asked = drawing;
+    drawing = arms.length > 0 ? arms : null;
+    if (!asked) {
+      if (block) throw new PageCallError('page returned a block before one was drawn', 'protocol');
+      return null;
+    }
+    if (!block) throw new PageCallError('page returned no block for the one in flight', 'protocol');
+    return checkedBlock(block, asked);
+  };
 }
 
 /** Sum of `ms` over the entries whose arm has `role`. */
@@ -108,34 +131,44 @@ export async function measure(
   note('warm-up-done', `${warmupOrder.length} frames`);
 
   const blocks: Measurement['blocks'] = [];
-  // The pace of a frame before any was sampled: the warm-up's.
+  // The pace of a frame before any was sampled: the warm-up's; then the sampling wall per frame returned.
   let msPerFrame = warmup && warmup.samples.length > 0 ? warmup.wallMs / warmup.samples.length : NaN;
+  let framesReturned = 0;
+  let samplingCalls = 0;
   const started = performance.now();
   const elapsedSeconds = () => (performance.now() - started) / 1000;
-  const blockRounds = (roundsDone: number, active: readonly TimingGroup[]) =>
+  // A fixed number of rounds per call (the bench's per-frame method) waits for each call's frames;
+  // blocks sized by the look schedule are rendered one ahead.
+  const ahead = roundsPerCall === undefined;
+  const blockRounds = (state: LoopState, active: readonly TimingGroup[]) =>
     roundsPerCall ??
     nextBlockRounds({
-      roundsDone,
+      roundsDone: state.roundsDone,
       minRounds: Math.max(...active.map((g) => Math.ceil(policy.minSamples / framesPerArmPerRound(g)))),
       maxRounds: Math.max(...active.map((g) => Math.ceil(policy.maxSamples / framesPerArmPerRound(g)))),
       msPerRound: msPerFrame * active.length * 4,
-      secondsLeft: policy.maxSeconds - elapsedSeconds(),
+      // The block in flight takes its share of the time left first.
+      secondsLeft: policy.maxSeconds - elapsedSeconds() - (state.framesInFlight * msPerFrame) / 1000,
     });
+  const next = ahead ? framesAhead(session, policy.frames) : (arms: string[]) => renderFrames(session, arms, policy.frames);
   const { samples, stops: groupStops } = await sampleUntilStopped({
     groups,
     policy,
     seed: manifest.seed,
     roundsPerLook: blockRounds,
+    ahead,
     render: async (arms) => {
       // Reported before the block, which may be the whole sampling phase: a job says it is sampling once it is.
       progress(
         0.1 + 0.7 * Math.min(1, elapsedSeconds() / policy.maxSeconds),
         `sampling: block ${blocks.length + 1}, ${arms.length} frames`,
       );
-      const block = await renderFrames(session, arms, policy.frames);
-      blocks.push({ frames: arms.length, wallMs: block.wallMs, resolves: block.resolves });
-      const wall = blocks.reduce((s, b) => s + b.wallMs, 0);
-      msPerFrame = wall / blocks.reduce((s, b) => s + b.frames, 0);
+      const block = await next(arms);
+      samplingCalls++;
+      if (!block) return [];
+      blocks.push({ frames: block.samples.length, wallMs: block.wallMs, resolves: block.resolves });
+      framesReturned += block.samples.length;
+      msPerFrame = (performance.now() - started) / framesReturned;
       return block.samples.map((f) => ({ ...f, block: blocks.length - 1 }));
     },
     elapsedSeconds,
@@ -146,7 +179,11 @@ export async function measure(
       ),
   });
   const samplingWallMs = performance.now() - started;
-  clock.add('sampling', samplingWallMs, `${samples.length} frames in ${blocks.length} block(s), ${policy.frames}`);
+  clock.add(
+    'sampling',
+    samplingWallMs,
+    `${samples.length} frames in ${blocks.length} block(s), ${policy.frames}${ahead ? ', each drawn while the last was looked at' : ''}`,
+  );
   const reason = overallReason(groupStops);
   note('sampling-stopped', `${reason}: ${groups.map((g, i) => `${g.metric} ${groupStops[i]!.reason}`).join(', ')}`);
 
@@ -191,6 +228,7 @@ export async function measure(
       stop: { reason, seconds: samplingWallMs / 1000, policy, groups: groupStops },
       samplingWallMs,
       blocks,
+      samplingCalls,
       readbacks: [...readbacks, ...(cached ?? [])],
       reference: key ? { key, hit: cached !== null } : null,
       events,

@@ -159,6 +159,10 @@ export interface StopDecision {
   ci: MedianSequenceInterval | undefined;
 }
 
+/** The confidence sequence's interval for the median over `values` (none without a unit). */
+const sequenceInterval = (values: readonly number[], policy: ResolvedFramePolicy, horizon: number) =>
+  values.length >= 1 ? medianConfidenceSequence(values, { confidence: policy.confidence, horizon }) : undefined;
+
 /** A gate is decided when its verdict no longer depends on more samples. */
 const decided = (ci: MedianSequenceInterval, t: Threshold) => compareInterval(ci.low, ci.high, t) !== 'INSUFFICIENT_EVIDENCE';
 
@@ -177,7 +181,7 @@ export function decideStop(input: {
   thresholds?: TimingGroup['thresholds'];
 }): StopDecision {
   const { values, framesPerArm, elapsedSeconds, policy } = input;
-  const ci = values.length >= 1 ? medianConfidenceSequence(values, { confidence: policy.confidence, horizon: input.horizon }) : undefined;
+  const ci = sequenceInterval(values, policy, input.horizon);
   if (framesPerArm >= policy.minSamples && ci) {
     if (precisionReached(ci, { relative: policy.targetRelativeHalfWidth, absolute: policy.targetAbsoluteHalfWidthMs }))
       return { stop: true, reason: 'precision-reached', ci };
@@ -189,45 +193,101 @@ export function decideStop(input: {
   return { stop: false, ci };
 }
 
+/** Where the sampling loop is: rounds planned so far, and the frames submitted but not yet looked at. */
+export interface LoopState {
+  roundsDone: number;
+  framesInFlight: number;
+}
+
+interface Submitted {
+  frames: PlannedFrame[];
+  groups: number[];
+  rounds: number;
+}
+
 /**
  * The sampling loop: each look renders `roundsPerLook` rounds of every unsettled group through
  * `render` (one call, the arms back to back), then asks decideStop of each. A group stops on its
  * own; the loop ends when all have. `roundsPerLook` may be chosen look by look from the rounds done
  * and the groups still sampling (the run sizes its blocks so: block-plan.ts).
+ *
+ * `ahead`: `render` returns the frames of the block it was given the call before (none on the
+ * first call; an empty list of arms only returns them), so the next block is already rendering
+ * while a look decides on the last one. A group then gets the frames of the block in flight when
+ * it stopped as well, and its interval is the sequence's over all of them: the sequence covers the
+ * median at every number of units at once, so at this later stopping time too. No group gets
+ * rounds past its frame cap.
  */
 export async function sampleUntilStopped<F extends { gpuMs: number | null }>(input: {
   groups: readonly TimingGroup[];
   policy: ResolvedFramePolicy;
   seed: number;
-  roundsPerLook: number | ((roundsDone: number, active: readonly TimingGroup[]) => number);
+  roundsPerLook: number | ((state: LoopState, active: readonly TimingGroup[]) => number);
   render: (arms: string[]) => Promise<F[]>;
+  ahead?: boolean;
   elapsedSeconds: () => number;
   onLook?: (frames: number, settled: number, elapsedSeconds: number) => void;
 }): Promise<{ samples: (F & PlannedFrame)[]; stops: GroupStop[] }> {
   const { groups, policy } = input;
   const samples: (F & PlannedFrame)[] = [];
-  const stops: (GroupStop | undefined)[] = groups.map(() => undefined);
-  for (let round = 0, rounds = 0; stops.some((s) => s === undefined); round += rounds) {
-    const active = groups.map((g, i) => ({ g, i })).filter(({ i }) => stops[i] === undefined);
-    rounds =
-      typeof input.roundsPerLook === 'number'
-        ? input.roundsPerLook
-        : input.roundsPerLook(
-            round,
-            active.map(({ g }) => g),
-          );
-    const planned = lookFrames(active, input.seed, round, rounds);
-    const frames = await input.render(planned.map((o) => o.arm));
-    if (frames.length !== planned.length) throw new RangeError(`asked for ${planned.length} frames, got ${frames.length}`);
-    frames.forEach((f, k) => samples.push({ ...f, ...planned[k]! }));
-    const elapsedSeconds = input.elapsedSeconds();
-    for (const { g, i } of active) {
-      const framesPerArm = (round + rounds) * framesPerArmPerRound(g);
-      const horizon = horizonUnits(g, policy);
-      const d = decideStop({ values: groupValues(samples, i, g), framesPerArm, elapsedSeconds, policy, horizon, thresholds: g.thresholds });
-      if (d.stop) stops[i] = { reason: d.reason!, framesPerArm, ci: d.ci, horizon };
+  const reasons: (StopReason | undefined)[] = groups.map(() => undefined);
+  const plannedRounds = groups.map(() => 0);
+  const lookedRounds = groups.map(() => 0);
+  let inFlight: Submitted | null = null;
+  for (let round = 0; ; ) {
+    const open = groups
+      .map((g, i) => ({ g, i }))
+      .filter(({ g, i }) => reasons[i] === undefined && plannedRounds[i]! * framesPerArmPerRound(g) < policy.maxSamples);
+    let next: Submitted | null = null;
+    if (open.length > 0) {
+      const state: LoopState = { roundsDone: round, framesInFlight: inFlight?.frames.length ?? 0 };
+      const rounds: number =
+        typeof input.roundsPerLook === 'number'
+          ? input.roundsPerLook
+          : input.roundsPerLook(
+              state,
+              open.map(({ g }) => g),
+            );
+      next = { frames: lookFrames(open, input.seed, round, rounds), groups: open.map(({ i }) => i), rounds };
+      for (const { i } of open) plannedRounds[i]! += rounds;
+      round += rounds;
     }
-    input.onLook?.(samples.length, stops.filter(Boolean).length, elapsedSeconds);
+    if (!next && !inFlight) break;
+    const frames = await input.render(next?.frames.map((o) => o.arm) ?? []);
+    const looked: Submitted | null = input.ahead ? inFlight : next;
+    inFlight = input.ahead ? next : null;
+    if (!looked) {
+      if (frames.length !== 0) throw new RangeError(`asked for no frames yet, got ${frames.length}`);
+      continue;
+    }
+    if (frames.length !== looked.frames.length) throw new RangeError(`asked for ${looked.frames.length} frames, got ${frames.length}`);
+    frames.forEach((f, k) => samples.push({ ...f, ...looked.frames[k]! }));
+    const elapsedSeconds = input.elapsedSeconds();
+    for (const i of looked.groups) {
+      lookedRounds[i]! += looked.rounds;
+      if (reasons[i] !== undefined) continue;
+      const g = groups[i]!;
+      const d = decideStop({
+        values: groupValues(samples, i, g),
+        framesPerArm: lookedRounds[i]! * framesPerArmPerRound(g),
+        elapsedSeconds,
+        policy,
+        horizon: horizonUnits(g, policy),
+        thresholds: g.thresholds,
+      });
+      if (d.stop) reasons[i] = d.reason!;
+    }
+    input.onLook?.(samples.length, reasons.filter(Boolean).length, elapsedSeconds);
   }
-  return { samples, stops: stops as GroupStop[] };
+  const stops = groups.map((g, i): GroupStop => {
+    const horizon = horizonUnits(g, policy);
+    const values = groupValues(samples, i, g);
+    return {
+      reason: reasons[i]!,
+      framesPerArm: lookedRounds[i]! * framesPerArmPerRound(g),
+      ci: sequenceInterval(values, policy, horizon),
+      horizon,
+    };
+  });
+  return { samples, stops };
 }

@@ -56,6 +56,25 @@ describe('sampling blocks in the page and what the bundle records of a job (real
     await session.call('limitTimestampQueries', [2048], z.undefined());
   });
 
+  it('renders a block ahead: each call returns the block the call before drew, every frame by its own id, pools rotating meanwhile', async () => {
+    // Too small for one block: the second block rotates the pools while the first one's resolve is pending.
+    await session.call('limitTimestampQueries', [4], z.undefined());
+    const ahead = (frames: number) =>
+      session.call('framesAhead', [Array.from({ length: frames }, () => 'main'), 'pipelined'], PageFrameBlock.nullable());
+    expect(await ahead(5)).toBeNull();
+    const first = (await ahead(6))!;
+    const second = (await ahead(0))!;
+    expect(first.samples).toHaveLength(5);
+    expect(second.samples).toHaveLength(6);
+    expect(await ahead(0)).toBeNull();
+    const samples = [...first.samples, ...second.samples];
+    for (const s of samples) expect(s.gpuMs).toBeGreaterThan(0);
+    const ids = idsOf(samples);
+    expect(ids.every((i) => i.length === 1)).toBe(true);
+    expect(new Set(ids.flat()).size).toBe(11);
+    await session.call('limitTimestampQueries', [2048], z.undefined());
+  });
+
   it('drains the queue after each frame when isolated, and reports a frame without its own query as missing', async () => {
     const isolated = await block(3, 'isolated');
     expect(isolated.mode).toBe('isolated');

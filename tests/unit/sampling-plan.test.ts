@@ -11,6 +11,7 @@ import {
   positionEffect,
   roundDeltas,
   roundOrder,
+  sampleUntilStopped,
   type TimedSample,
 } from '../../server/run/sampling-plan.js';
 
@@ -261,5 +262,60 @@ describe('decideStop on gate thresholds', () => {
       ],
     });
     expect(undecided.stop).toBe(false);
+  });
+});
+
+describe('sampleUntilStopped with blocks rendered ahead', () => {
+  const policy: ResolvedFramePolicy = {
+    mode: 'explicit',
+    frames: 'pipelined',
+    warmupFrames: 0,
+    minSamples: 8,
+    maxSamples: 24,
+    maxSeconds: 20,
+    targetRelativeHalfWidth: 0.05,
+    confidence: 0.95,
+  };
+  // solo settles (10 ms give or take 0.1%); the pair's deltas swing by up to ±8 ms and never settle.
+  const frameMs = (arm: string, k: number) => (arm === 'solo' ? 10 + (k % 3) * 0.01 : arm === 'cand' ? 10 + ((k * 37) % 17) - 8 : 10);
+  const run = async (ahead: boolean) => {
+    const calls: string[][] = [];
+    let previous: string[] = [];
+    let k = 0;
+    const draw = (arms: string[]) => arms.map((arm) => ({ arm, gpuMs: frameMs(arm, k++) }));
+    const result = await sampleUntilStopped({
+      groups: [solo, pair],
+      policy,
+      seed: 3,
+      roundsPerLook: 1,
+      ahead,
+      render: async (arms) => {
+        calls.push(arms);
+        const frames = draw(ahead ? previous : arms);
+        previous = arms;
+        return frames;
+      },
+      elapsedSeconds: () => 1,
+    });
+    return { ...result, calls };
+  };
+
+  it('looks at each block while the next renders, gives a stopped group the block in flight, and never passes the frame cap', async () => {
+    const now = await run(false);
+    const ahead = await run(true);
+    // One call more: the first returns nothing, the last only returns the block in flight.
+    expect(ahead.calls).toHaveLength(now.calls.length + 1);
+    expect(ahead.calls.at(-1)).toEqual([]);
+    expect(ahead.samples.map((s) => s.arm)).toEqual(ahead.calls.flat());
+    expect(ahead.stops.map((s) => s.reason)).toEqual(now.stops.map((s) => s.reason));
+    expect(now.stops.map((s) => s.reason)).toEqual(['precision-reached', 'frame-cap']);
+    // solo stopped at a look while its next round was already drawn: it keeps that round.
+    expect(ahead.stops[0]!.framesPerArm).toBe(now.stops[0]!.framesPerArm + 4);
+    expect(ahead.samples.filter((s) => s.arm === 'solo')).toHaveLength(ahead.stops[0]!.framesPerArm);
+    expect(ahead.stops[0]!.ci!.n).toBe(ahead.stops[0]!.framesPerArm);
+    // The pair ends exactly at its cap, in both modes.
+    expect(ahead.stops[1]!.framesPerArm).toBe(policy.maxSamples);
+    expect(now.stops[1]!.framesPerArm).toBe(policy.maxSamples);
+    expect(ahead.stops[1]!.ci!.n).toBe(policy.maxSamples / 2);
   });
 });
