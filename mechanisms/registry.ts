@@ -9,6 +9,7 @@ import { MaterialAtlasGraph } from './material-atlas/params.js';
 import { MaterialColorGraph } from './material-color/params.js';
 import { MaterialInstancesGraph } from './material-instances/params.js';
 import { MaterialLedgerGraph } from './material-ledger/params.js';
+import { MaterialPhysicsGraph } from './material-physics/params.js';
 import { MaterialPlateGraph } from './material-plate/params.js';
 import { MaterialProbeGraph } from './material-probe/params.js';
 import { MaterialTerrainGraph } from './material-terrain/params.js';
@@ -31,6 +32,7 @@ export const MECHANISMS = [
   { graph: MaterialInstancesGraph, skill: 'threejs-procedural-materials' },
   { graph: MaterialTerrainGraph, skill: 'threejs-procedural-materials' },
   { graph: MaterialAtlasGraph, skill: 'threejs-procedural-materials' },
+  { graph: MaterialPhysicsGraph, skill: 'threejs-procedural-materials' },
   { graph: GtaoGraph, skill: 'threejs-ambient-contact-shading' },
   { graph: AuroraGraph, skill: 'threejs-procedural-vfx' },
   { graph: AuroraProbeGraph, skill: 'threejs-procedural-vfx' },

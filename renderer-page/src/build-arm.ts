@@ -9,6 +9,7 @@ import { buildMaterialAtlas } from '../../mechanisms/material-atlas/page/build.j
 import { buildMaterialColor } from '../../mechanisms/material-color/page/build.js';
 import { buildMaterialInstances } from '../../mechanisms/material-instances/page/build.js';
 import { buildMaterialLedger } from '../../mechanisms/material-ledger/page/build.js';
+import { buildMaterialPhysics } from '../../mechanisms/material-physics/page/build.js';
 import { buildMaterialPlate } from '../../mechanisms/material-plate/page/build.js';
 import { buildMaterialProbe } from '../../mechanisms/material-probe/page/build.js';
 import { buildMaterialTerrain } from '../../mechanisms/material-terrain/page/build.js';
@@ -28,6 +29,7 @@ const BUILDERS: { [K in MechanismKind]: ArmBuilder<K> } = {
   'material-instances': buildMaterialInstances,
   'material-atlas': buildMaterialAtlas,
   'material-terrain': buildMaterialTerrain,
+  'material-physics': buildMaterialPhysics,
   gtao: buildGtao,
   'aurora-slab': buildAuroraSlab,
   'aurora-probe': buildAuroraProbe,

@@ -8,6 +8,7 @@ import { materialAtlasMetrics } from '../../mechanisms/material-atlas/metrics.js
 import { materialColorMetrics } from '../../mechanisms/material-color/metrics.js';
 import { materialInstancesMetrics } from '../../mechanisms/material-instances/metrics.js';
 import { materialLedgerMetrics } from '../../mechanisms/material-ledger/metrics.js';
+import { materialPhysicsMetrics } from '../../mechanisms/material-physics/metrics.js';
 import { materialPlateMetrics } from '../../mechanisms/material-plate/metrics.js';
 import { materialProbeMetrics } from '../../mechanisms/material-probe/metrics.js';
 import { materialTerrainMetrics } from '../../mechanisms/material-terrain/metrics.js';
@@ -35,6 +36,7 @@ const MECHANISMS: { [K in MechanismKind]: MechanismMetrics } = {
   'material-instances': materialInstancesMetrics,
   'material-terrain': materialTerrainMetrics,
   'material-atlas': materialAtlasMetrics,
+  'material-physics': materialPhysicsMetrics,
   gtao: gtaoMetrics,
   'aurora-slab': auroraSlabMetrics,
   'aurora-probe': auroraProbeMetrics,

@@ -471,6 +471,13 @@ export const READBACK_PERTURBATIONS: ReadbackPerturbation[] = [
     gates: ['identities-present'],
     op: fill(0, [0]),
   },
+  {
+    workload: 'materials/physics-boundary',
+    view: '@.wet',
+    change: 'the wet-state render replaced by the full-state render',
+    gates: ['wet-state-changes-render'],
+    op: copyFrom('@.full'),
+  },
   // VFX
   {
     workload: 'vfx/aurora-slab',
