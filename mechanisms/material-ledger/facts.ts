@@ -2,6 +2,8 @@
 export const MATERIAL_LEDGER_FACTS = {
   declaredTextureLookups: 'built.declared-texture-lookups',
   geometryHasUv: 'built.geometry-has-uv',
+  limitVertexStorageBuffers: 'built.limit.max-storage-buffers-in-vertex-stage',
+  limitVertexStorageTextures: 'built.limit.max-storage-textures-in-vertex-stage',
   manualTaps: 'built.manual-taps',
   projectionCount: 'built.projection-count',
   wgslFragmentSampleOps: 'built.wgsl.fragment-sample-ops',

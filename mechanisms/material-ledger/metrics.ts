@@ -89,6 +89,8 @@ export function materialLedgerMetrics(inputs: MetricInputs, out: MetricSet): voi
     );
   }
   materialAllowance(inputs, out);
+  sampleCeilingMetric(inputs, out, counted);
+  vertexStageStorage(inputs, out);
   triplanarMetrics(inputs, out);
 
   const uv = fact(inputs, MATERIAL_LEDGER_FACTS.geometryHasUv);
@@ -129,6 +131,45 @@ function materialAllowance(inputs: MetricInputs, out: MetricSet): void {
     'bindings',
     'Measured',
     `the material's own ${own} sampled-texture bindings in its fragment WGSL minus B_material ${allowance}, ${inputs.adapter}`,
+  );
+}
+
+/** The counted fragment samples against the manifest's Authored trial ceiling (no portable acceptance status). */
+function sampleCeilingMetric(inputs: MetricInputs, out: MetricSet, counted: number | undefined): void {
+  const g = inputs.manifest.graph;
+  if (g.kind !== 'material-ledger' || g.sampleCeiling === undefined) return;
+  const key = 'materials.wgsl.samples-over-authored-ceiling';
+  if (counted === undefined) return out.missing(key, 'the page did not count the generated WGSL (no render happened)');
+  out.put(
+    key,
+    counted - g.sampleCeiling,
+    'sample operations',
+    'Measured',
+    `the material's ${counted} fragment sample operations in the generated WGSL minus the manifest's Authored trial ceiling graph.sampleCeiling ${g.sampleCeiling}; a ceiling is a planning value for this adapter, not a portable acceptance, ${inputs.adapter}`,
+  );
+}
+
+/**
+ * Storage resources the vertex stage declares against the vertex stage's own limits (not the
+ * per-stage aggregate): a compatibility-mode device may allow none there. The smaller headroom of
+ * storage buffers and storage textures.
+ */
+function vertexStageStorage(inputs: MetricInputs, out: MetricSet): void {
+  const key = 'materials.wgsl.vertex-storage-headroom';
+  const buffers = fact(inputs, 'built.wgsl.vertex-storage-buffers');
+  const textures = fact(inputs, 'built.wgsl.vertex-storage-textures');
+  const bufferLimit = fact(inputs, MATERIAL_LEDGER_FACTS.limitVertexStorageBuffers);
+  const textureLimit = fact(inputs, MATERIAL_LEDGER_FACTS.limitVertexStorageTextures);
+  if (buffers === undefined || textures === undefined)
+    return out.missing(key, 'the page did not count the generated vertex WGSL (no render happened)');
+  if (bufferLimit === undefined || textureLimit === undefined)
+    return out.missing(key, 'the device exposes no maxStorageBuffersInVertexStage / maxStorageTexturesInVertexStage limits');
+  out.put(
+    key,
+    Math.min(bufferLimit - buffers, textureLimit - textures),
+    'bindings',
+    'Measured',
+    `min(maxStorageBuffersInVertexStage ${bufferLimit} - ${buffers} var<storage> buffers, maxStorageTexturesInVertexStage ${textureLimit} - ${textures} storage textures) of the material's vertex WGSL, ${inputs.adapter}`,
   );
 }
 

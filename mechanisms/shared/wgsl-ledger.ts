@@ -14,6 +14,8 @@ export interface WgslLedger {
   ownSampledTextures: number;
   samplers: number;
   storageTextures: number;
+  /** `var<storage, ...>` buffer bindings: the resources compatibility-mode devices may allow none of in the vertex stage. */
+  storageBuffers: number;
 }
 
 /** Comments removed, so commented-out code is not counted. */
@@ -28,6 +30,7 @@ const SAMPLED_TEXTURE =
   /\bvar\s+(\w+)\s*:\s*texture_(?:1d|2d|2d_array|3d|cube|cube_array|multisampled_2d|depth_2d|depth_2d_array|depth_cube|depth_cube_array|depth_multisampled_2d|external)\b/g;
 const SAMPLER = /\bvar\s+\w+\s*:\s*sampler(?:_comparison)?\b/g;
 const STORAGE_TEXTURE = /\bvar\s+\w+\s*:\s*texture_storage_\w+/g;
+const STORAGE_BUFFER = /\bvar\s*<\s*storage\b/g;
 
 /** `ownTextures`: binding names of the textures to count separately (textureGather's component argument comes first and is skipped). */
 export function wgslLedger(code: string, ownTextures: ReadonlySet<string> = new Set()): WgslLedger {
@@ -52,6 +55,7 @@ export function wgslLedger(code: string, ownTextures: ReadonlySet<string> = new 
     ownSampledTextures,
     samplers: count(SAMPLER),
     storageTextures: count(STORAGE_TEXTURE),
+    storageBuffers: count(STORAGE_BUFFER),
   };
 }
 

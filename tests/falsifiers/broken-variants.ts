@@ -76,6 +76,12 @@ export const BROKEN: BrokenVariant[] = [
     gates: ['no-atlas-bleed'],
   },
   {
+    mistake: 'a static roughness / height map compressed to BC1 without per-channel error gates',
+    workload: 'materials/atlas-mip-gutters',
+    graph: { staticMapFormat: 'bc1-rgb' },
+    gates: ['static-roughness-max-error', 'static-roughness-rms-error', 'static-height-max-error', 'static-height-rms-error'],
+  },
+  {
     mistake: 'aurora accumulation without step length',
     workload: 'vfx/aurora-slab',
     graph: { accumulation: 'unweighted' },
@@ -171,7 +177,7 @@ export const BROKEN: BrokenVariant[] = [
     mistake: 'roughness from its own texture instead of the shared data texture',
     workload: 'materials/triplanar-ledger',
     graph: { channelTextures: 'per-channel' },
-    gates: ['wgsl-matches-ledger'],
+    gates: ['wgsl-matches-ledger', 'samples-within-authored-ceiling'],
   },
   {
     mistake: 'an output transform in the material and again in the pipeline',

@@ -220,6 +220,19 @@ const BUILT_FACTS: Record<string, (m: WorkloadManifest, g: GateSpec) => Built> =
   'materials.wgsl.fragment-storage-textures-headroom': () => ({
     facts: { 'built.wgsl.fragment-storage-textures': 5, 'built.limit.max-storage-textures-per-shader-stage': 4 },
   }),
+  // Twelve material samples (a fourth texture's three projections) against the manifest's ceiling of nine.
+  'materials.wgsl.samples-over-authored-ceiling': () => ({
+    facts: { 'built.wgsl.fragment-material-sample-ops': 12, 'built.wgsl.fragment-sample-ops': 13 },
+  }),
+  // A compatibility-mode device (no vertex-stage storage) and a vertex stage that reads one storage buffer.
+  'materials.wgsl.vertex-storage-headroom': () => ({
+    facts: {
+      'built.wgsl.vertex-storage-buffers': 1,
+      'built.wgsl.vertex-storage-textures': 0,
+      'built.limit.max-storage-buffers-in-vertex-stage': 0,
+      'built.limit.max-storage-textures-in-vertex-stage': 0,
+    },
+  }),
   'materials.triplanar-geometry-has-uv': () => ({ facts: { 'built.geometry-has-uv': 1 } }),
   'materials.instancing.pipelines': () => ({ facts: { 'built.caster-pipelines': 2 } }),
   'materials.instancing.draw-calls': () => ({ facts: { 'built.caster-draw-calls': 3 } }),

@@ -81,6 +81,7 @@ describe('WGSL sample ledger', () => {
     @group(0) @binding(1) var colourSampler : sampler;
     @group(0) @binding(2) var depthMap : texture_depth_2d;
     @group(0) @binding(3) var out : texture_storage_2d<rgba8unorm, write>;
+    @group(0) @binding(4) var<storage, read> instances : array<vec4<f32>>;
     fn main() {
       let a = textureSample( colourMap, colourSampler, uv );
       let b = textureSampleLevel(depthMap, colourSampler, uv, 0.0);
@@ -96,6 +97,7 @@ describe('WGSL sample ledger', () => {
       ownSampledTextures: 1,
       samplers: 1,
       storageTextures: 1,
+      storageBuffers: 1,
     });
     expect(wgslLedger('')).toEqual({
       sampleOps: 0,
@@ -104,6 +106,7 @@ describe('WGSL sample ledger', () => {
       ownSampledTextures: 0,
       samplers: 0,
       storageTextures: 0,
+      storageBuffers: 0,
     });
   });
   it('Derived samples: triplanar colour + data = 6, plus a normal texture = 9', () => {

@@ -5,6 +5,7 @@ import { channelView, deviceLimitFacts, drawCovered, plateCamera, rgbView } from
 import { hdrTarget, scenePass } from '../../shared/page/targets.js';
 import type { ArmBuilder } from '../../shared/page/types.js';
 import { MATERIAL_ATLAS_FACTS } from '../facts.js';
+import { staticMapViews } from './static-map.js';
 
 /** Saturated sRGB bytes, one per tile, far apart so any bleed shows. */
 const TILE_BYTES: [number, number, number][] = [
@@ -68,12 +69,18 @@ export const buildMaterialAtlas: ArmBuilder<'material-atlas'> = (renderer, arm) 
     { name: 'hdr', role: 'final-hdr', target: hdr, texelType: 'float16' as const, draw },
     channelView(renderer, 'atlas-sample', 'channel.atlas-sample', scene, camera, rgbView(sampled), width, height),
   ];
+  const staticMap =
+    graph.staticMapFormat === 'none'
+      ? undefined
+      : staticMapViews(renderer, { format: graph.staticMapFormat, texels: graph.staticMapTexels }, scene, camera, width, height);
+  if (staticMap) views.push(...staticMap.views);
   const facts: Record<string, number> = {
     [MATERIAL_ATLAS_FACTS.atlasTilesPerSide]: n,
     'built.atlas.tile-texels': graph.tileTexels,
     'built.atlas.gutter-texels': graph.gutterTexels,
     'built.atlas.size': size,
     ...deviceLimitFacts(renderer),
+    ...staticMap?.facts,
   };
   TILE_BYTES.slice(0, n * n).forEach((b, i) => b.forEach((v, c) => (facts[`built.atlas.tile-${i}.${'rgb'[c]}`] = v)));
   return {
@@ -87,6 +94,7 @@ export const buildMaterialAtlas: ArmBuilder<'material-atlas'> = (renderer, arm) 
       material.dispose();
       plate.geometry.dispose();
       atlas.dispose();
+      for (const t of staticMap?.textures ?? []) t.dispose();
     },
   };
 };

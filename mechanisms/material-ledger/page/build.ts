@@ -110,6 +110,7 @@ export const buildMaterialLedger: ArmBuilder<'material-ledger'> = (renderer, arm
     'built.declared-material-samples': materialSamples([{ projections: planes.length, lookups, taps: 1 }]),
     [MATERIAL_LEDGER_FACTS.geometryHasUv]: geometry.hasAttribute('uv') ? 1 : 0,
     ...deviceLimitFacts(renderer),
+    ...vertexStageStorageLimits(renderer),
   };
   const hdr = hdrTarget(width, height, 'ledger-hdr');
   const draw = () =>
@@ -136,6 +137,7 @@ export const buildMaterialLedger: ArmBuilder<'material-ledger'> = (renderer, arm
         facts[`built.wgsl.${stage}-material-sampled-textures`] = l.ownSampledTextures;
         facts[`built.wgsl.${stage}-samplers`] = l.samplers;
         facts[`built.wgsl.${stage}-storage-textures`] = l.storageTextures;
+        facts[`built.wgsl.${stage}-storage-buffers`] = l.storageBuffers;
       }
     });
 
@@ -165,3 +167,20 @@ export const buildMaterialLedger: ArmBuilder<'material-ledger'> = (renderer, arm
     },
   };
 };
+
+/**
+ * The vertex stage's own storage limits (WebGPU maxStorageBuffersInVertexStage /
+ * maxStorageTexturesInVertexStage), which a compatibility-mode device may set to 0 while the
+ * per-shader-stage aggregate stays 8; absent on a browser that does not expose them.
+ */
+function vertexStageStorageLimits(renderer: THREE.WebGPURenderer): Record<string, number> {
+  const limits = (renderer.backend as unknown as { device?: GPUDevice }).device?.limits as unknown as Record<string, number> | undefined;
+  const facts: Record<string, number> = {};
+  for (const [key, name] of [
+    [MATERIAL_LEDGER_FACTS.limitVertexStorageBuffers, 'maxStorageBuffersInVertexStage'],
+    [MATERIAL_LEDGER_FACTS.limitVertexStorageTextures, 'maxStorageTexturesInVertexStage'],
+  ] as const) {
+    if (typeof limits?.[name] === 'number') facts[key] = limits[name];
+  }
+  return facts;
+}
