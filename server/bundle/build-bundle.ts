@@ -17,7 +17,7 @@ import { json, measured as M, num } from './labels.js';
 import { frameTrace, performanceEnvelope } from './performance-files.js';
 import { pipelineGraph } from './pipeline-file.js';
 import { PREVIEW_METHOD } from './preview-png.js';
-import { renderTargetFiles } from './render-target-files.js';
+import { renderTargetFiles, type StoredReadback } from './render-target-files.js';
 import { buildIdentity, closureWithModule } from './source-closure.js';
 import { sweepFiles } from './sweep-files.js';
 
@@ -38,6 +38,8 @@ export interface BundleInputs {
   /** The job's phases so far; this bundle's own build is timed from `bundleStarted` (performance.now()). */
   phases: PhaseEntry[];
   bundleStarted: number;
+  /** The readbacks as stored (storeReadbacks, started as soon as the measurement was in). */
+  storedReadbacks: Promise<StoredReadback[]>;
   /** A user's module: the source closure it was bundled from, recorded as `module-sources.json`. */
   moduleSources?: Omit<Files.ModuleSources, 'schemaVersion' | 'bundleId'> | null;
 }
@@ -110,7 +112,7 @@ export async function buildBundle(inp: BundleInputs): Promise<BuiltBundle> {
   const files: BuiltBundle['files'] = [];
   const add = (path: string, kind: FileEntry['kind'], body: Buffer) => files.push({ path, kind, body });
 
-  const targetFiles = await renderTargetFiles(m, computed, adapter);
+  const targetFiles = await renderTargetFiles(m, computed, adapter, await inp.storedReadbacks);
   files.push(...targetFiles.files);
   const images: ImageEntry[] = [...targetFiles.images];
   const targets = targetFiles.records;

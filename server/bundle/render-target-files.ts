@@ -22,26 +22,48 @@ export interface BundleFile {
  */
 export const hasPreview = (role: string) => role.startsWith('final');
 
+/** A readback as the bundle stores it: its tightly packed texels, and those encoded. */
+export interface StoredReadback {
+  packedByteLength: number;
+  body: Buffer;
+}
+
+/**
+ * Every readback unpadded and encoded, all at once on zlib's thread pool: a run starts this as
+ * soon as it has the readbacks, so the encoding overlaps the metrics computed meanwhile.
+ */
+export function storeReadbacks(m: Measurement): Promise<StoredReadback[]> {
+  return Promise.all(
+    m.readbacks.map(async (r) => {
+      const texel = r.channels * bytesPerChannel(r.texelType);
+      const packed = unpadRows(r.bytes, r.width, r.height, texel, r.bytesPerRow);
+      return { packedByteLength: packed.byteLength, body: await encodeReadback(packed, r.width, r.height, texel) };
+    }),
+  );
+}
+
 /** Readbacks (tightly packed rows, stored encoded), sRGB previews of final images, and render-targets.json records. */
 export async function renderTargetFiles(
   m: Measurement,
   computed: ComputedMetrics,
   adapter: string,
+  stored: StoredReadback[],
 ): Promise<{ files: BundleFile[]; images: ImageEntry[]; records: RenderTargetRecord[] }> {
   const files: BundleFile[] = [];
   const images: ImageEntry[] = [];
   const records: RenderTargetRecord[] = [];
+  // Previews are encoded by sharp on its own threads: all of them at once.
+  const previews = m.readbacks.map((r, i) => (hasPreview(r.role) ? previewPng(computed.targets[i]!) : null));
   for (const [i, r] of m.readbacks.entries()) {
     const t = computed.targets[i]!;
     const scan = computed.scans.get(t.name)!;
     const raw = `readbacks/${r.name}.${r.texelType}.planes.deflate`;
     const png = hasPreview(r.role) ? `images/${r.name}.png` : undefined;
     const texel = r.channels * bytesPerChannel(r.texelType);
-    const packed = unpadRows(r.bytes, r.width, r.height, texel, r.bytesPerRow);
-    const rawBody = encodeReadback(packed, r.width, r.height, texel);
+    const { packedByteLength, body: rawBody } = stored[i]!;
     files.push({ path: raw, kind: 'raw-readback', body: rawBody });
     if (png) {
-      const pngBody = await previewPng(t);
+      const pngBody = await previews[i]!;
       files.push({ path: png, kind: 'binary-artifact', body: pngBody });
       images.push({
         path: png,
@@ -74,7 +96,7 @@ export async function renderTargetFiles(
         'Derived',
         `width * channels * bytes per channel; the GPU copy used ${r.bytesPerRow}-byte rows (256-byte aligned), removed before writing`,
       ),
-      byteLength: M(packed.byteLength, 'bytes', src),
+      byteLength: M(packedByteLength, 'bytes', src),
       readbackPath: raw,
       encoding: READBACK_ENCODING,
       storedByteLength: M(rawBody.byteLength, 'bytes', `${READBACK_ENCODING} of the packed texels`),

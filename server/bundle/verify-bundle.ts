@@ -43,31 +43,31 @@ export async function verifyBundle(dir: string): Promise<Verification> {
     throw err;
   }
   const parsed: { [N in BundleFileName]?: BundleFile<N> } = {};
-  for (const f of envelope.files) {
-    if (f.status !== 'captured') continue;
+  // Every file is read and checked at once; its problems are reported in the envelope's order.
+  const checks = envelope.files.map(async (f): Promise<string[]> => {
+    if (f.status !== 'captured') return [];
     // A listed path or symlink that leads out of the folder is reported, never followed.
     const located = await resolveInside(dir, f.path);
-    if ('refused' in located) {
-      problems.push(located.refused === 'missing' ? `${f.path}: missing` : `${f.path}: escapes the bundle folder`);
-      continue;
-    }
+    if ('refused' in located) return [located.refused === 'missing' ? `${f.path}: missing` : `${f.path}: escapes the bundle folder`];
     let body: Buffer;
     try {
       body = await readFile(located.file);
     } catch {
-      problems.push(`${f.path}: unreadable`);
-      continue;
+      return [`${f.path}: unreadable`];
     }
-    if (body.byteLength !== f.byteLength) problems.push(`${f.path}: ${body.byteLength} bytes, envelope says ${f.byteLength}`);
-    if (sha256(body) !== f.sha256) problems.push(`${f.path}: sha256 differs from the envelope`);
-    if (!isBundleFileName(f.path)) continue;
+    const found: string[] = [];
+    if (body.byteLength !== f.byteLength) found.push(`${f.path}: ${body.byteLength} bytes, envelope says ${f.byteLength}`);
+    if (sha256(body) !== f.sha256) found.push(`${f.path}: sha256 differs from the envelope`);
+    if (!isBundleFileName(f.path)) return found;
     try {
       (parsed as Record<string, unknown>)[f.path] = parseBundleFile(f.path, body);
     } catch (err) {
       if (!(err instanceof BundleFileError)) throw err;
-      problems.push(...err.problems);
+      found.push(...err.problems);
     }
-  }
+    return found;
+  });
+  for (const found of await Promise.all(checks)) problems.push(...found);
   problems.push(...claimMismatches(envelope, parsed['gates.json'], parsed['renderer-info.json']));
   return { ok: problems.length === 0, problems, envelope };
 }

@@ -37,7 +37,8 @@ export async function writeBundle(bundle: BuiltBundle, outDir: string): Promise<
   const tempDir = tempDirOf(outDir, bundle.bundleId);
   await mkdir(outDir, { recursive: true });
   try {
-    for (const f of bundle.files) await writeDurably(path.join(tempDir, f.path), f.body);
+    // Files are independent until the envelope, which lists them: written and synced all at once, then the envelope.
+    await Promise.all(bundle.files.map((f) => writeDurably(path.join(tempDir, f.path), f.body)));
     await writeDurably(path.join(tempDir, 'evidence-manifest.json'), Buffer.from(`${JSON.stringify(bundle.envelope, null, 2)}\n`));
     const check = await verifyBundle(tempDir);
     if (!check.ok) throw new Error(`bundle failed verification after writing: ${check.problems.join('; ')}`);

@@ -1,4 +1,5 @@
-import { deflateSync, inflateSync } from 'node:zlib';
+import { promisify } from 'node:util';
+import { deflate, inflateSync } from 'node:zlib';
 import { ReadbackEncoding } from '../../schemas/bundle-files.js';
 
 /**
@@ -25,7 +26,10 @@ function check(length: number, width: number, height: number, bytesPerTexel: num
     throw new RangeError(`${length} bytes are not ${width}x${height} texels of ${bytesPerTexel} bytes`);
 }
 
-export function encodeReadback(packed: Uint8Array, width: number, height: number, bytesPerTexel: number): Buffer {
+const deflateAsync = promisify(deflate);
+
+/** Encoded off the event loop: the deflate runs on libuv's thread pool, so several readbacks (and the caller's own work) proceed at once. */
+export async function encodeReadback(packed: Uint8Array, width: number, height: number, bytesPerTexel: number): Promise<Buffer> {
   check(packed.byteLength, width, height, bytesPerTexel);
   const texels = width * height;
   const planes = new Uint8Array(packed.byteLength);
@@ -41,7 +45,7 @@ export function encodeReadback(packed: Uint8Array, width: number, height: number
       }
     }
   }
-  return deflateSync(planes, { level: DEFLATE_LEVEL });
+  return deflateAsync(planes, { level: DEFLATE_LEVEL });
 }
 
 export function decodeReadback(stored: Uint8Array, width: number, height: number, bytesPerTexel: number): Uint8Array {

@@ -91,29 +91,38 @@ export function scanValues(values: Float32Array, channels: number, opts: { type:
   // A float16 readback cannot hold finite values above HALF_MAX (they already became Inf, which is
   // indistinguishable from a genuine Inf), so the check only means something for float32 data.
   const checkHalf = opts.type === 'float32';
-  const acc = Array.from({ length: channels }, () => ({ min: Infinity, max: -Infinity, sum: 0, count: 0 }));
   let nan = 0;
   let posInf = 0;
   let negInf = 0;
   let halfOverflow = 0;
   let outOfRange = 0;
-  values.forEach((v, i) => {
-    if (Number.isNaN(v)) nan++;
-    else if (v === Infinity) posInf++;
-    else if (v === -Infinity) negInf++;
-    else {
-      if (checkHalf && Math.abs(v) > HALF_MAX) halfOverflow++;
-      if (range && (v < range[0] || v > range[1])) outOfRange++;
-      const c = acc[i % channels] as (typeof acc)[number];
-      c.min = Math.min(c.min, v);
-      c.max = Math.max(c.max, v);
-      c.sum += v;
-      c.count++;
+  const perChannel: ChannelStats[] = [];
+  const [low, high] = range ?? [-Infinity, Infinity];
+  const halfLimit = checkHalf ? HALF_MAX : Infinity;
+  // One strided pass per channel with plain locals: readbacks hold millions of values.
+  for (let c = 0; c < channels; c++) {
+    let min = Infinity;
+    let max = -Infinity;
+    let sum = 0;
+    let count = 0;
+    for (let i = c; i < values.length; i += channels) {
+      const v = values[i] as number;
+      // Only NaN and ±Inf give a non-zero (NaN) difference.
+      if (v - v !== 0) {
+        if (v === Infinity) posInf++;
+        else if (v === -Infinity) negInf++;
+        else nan++;
+        continue;
+      }
+      if (v > halfLimit || v < -halfLimit) halfOverflow++;
+      if (v < low || v > high) outOfRange++;
+      min = Math.min(min, v);
+      max = Math.max(max, v);
+      sum += v;
+      count++;
     }
-  });
-  const perChannel = acc.map((c) =>
-    c.count === 0 ? { min: NaN, max: NaN, mean: NaN } : { min: c.min, max: c.max, mean: c.sum / c.count },
-  );
+    perChannel.push(count === 0 ? { min: NaN, max: NaN, mean: NaN } : { min, max, mean: sum / count });
+  }
   return { pixels: values.length / channels, nan, posInf, negInf, halfOverflow, outOfRange, perChannel };
 }
 

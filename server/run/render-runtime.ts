@@ -32,6 +32,8 @@ export class RenderRuntime implements WorkloadRuntime {
   private jobsOnDriver = 0;
   /** The last job's page, kept for the next job of the same graph kind on the same browser. */
   private warm: { session: PageSession; kind: string; driver: BrowserDriver } | undefined;
+  /** A fresh page opened while the last job built its bundle, for a next job the warm page does not fit. */
+  private spare: { session: Promise<PageSession | null>; driver: BrowserDriver } | undefined;
   private readonly faults: FaultInjector | undefined;
   launches = 0;
 
@@ -54,17 +56,45 @@ export class RenderRuntime implements WorkloadRuntime {
   /**
    * A page for a job of graph `kind`: the warm page when the last job on this browser rendered the
    * same kind and left it usable (its renderer, and the pipelines the new graph shares with the
-   * last one, are reused), else a fresh page.
+   * last one, are reused), else the page opened ahead, else a fresh page.
    */
-  async page(driver: BrowserDriver, harness: HarnessServer, kind: string): Promise<{ session: PageSession; warm: boolean }> {
+  async page(
+    driver: BrowserDriver,
+    harness: HarnessServer,
+    kind: string,
+  ): Promise<{ session: PageSession; warm: boolean; ahead: boolean }> {
     const w = this.warm;
     this.warm = undefined;
+    const spare = await this.takeSpare(driver);
     if (w && w.kind === kind && w.driver === driver && driver.connected && w.session.reusable) {
       w.session.clearRecords();
-      return { session: w.session, warm: true };
+      if (spare) this.spare = { session: Promise.resolve(spare), driver };
+      return { session: w.session, warm: true, ahead: false };
     }
     await w?.session.close();
-    return { session: await driver.openSession(harness), warm: false };
+    if (spare) return { session: spare, warm: false, ahead: true };
+    return { session: await driver.openSession(harness), warm: false, ahead: false };
+  }
+
+  /**
+   * Open the next job's page while this one builds its bundle: a job whose graph kind differs from
+   * the warm page's then starts on a page already loaded. One at most; it finishes loading before
+   * any job renders (page() waits for it), so it never loads during another job's sampling.
+   */
+  pageWorkDone(driver: BrowserDriver, harness: HarnessServer): void {
+    if (this.spare || driver !== this.driver || !driver.connected) return;
+    this.spare = { session: driver.openSession(harness).catch(() => null), driver };
+  }
+
+  /** The spare page once it has loaded, if it is usable on `driver` (closed otherwise). */
+  private async takeSpare(driver: BrowserDriver | undefined): Promise<PageSession | null> {
+    const spare = this.spare;
+    this.spare = undefined;
+    const session = await spare?.session;
+    if (!session) return null;
+    if (driver && spare!.driver === driver && driver.connected && session.reusable) return session;
+    await session.close();
+    return null;
   }
 
   /** After a job: keep its page warm when the job succeeded and the page is usable, else close it. */
@@ -99,6 +129,7 @@ export class RenderRuntime implements WorkloadRuntime {
   async restartBrowser(): Promise<void> {
     await this.warm?.session.close();
     this.warm = undefined;
+    await (await this.takeSpare(undefined))?.close();
     const old = this.driver;
     this.driver = undefined;
     this.jobsOnDriver = 0;

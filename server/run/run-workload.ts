@@ -4,6 +4,7 @@ import { PageCallError } from '../browser/page-session.js';
 import { adapterLabel, classifyAdapter } from '../bundle/adapter-class.js';
 import { buildBundle } from '../bundle/build-bundle.js';
 import { limitationsOf } from '../bundle/limitations.js';
+import { storeReadbacks } from '../bundle/render-target-files.js';
 import { writeBundle } from '../bundle/write-bundle.js';
 import { claimVerdicts } from '../gates/claim-verdicts.js';
 import { effectiveGates } from '../gates/effective-gates.js';
@@ -62,11 +63,15 @@ export async function runWorkload(
     launched ? `${driver.version} launched` : `${driver.version}, already running`,
   );
   const pageStarted = performance.now();
-  const { session, warm } = await runtime.page(driver, harness, manifest.graph.kind);
+  const { session, warm, ahead } = await runtime.page(driver, harness, manifest.graph.kind);
   clock.add(
     'page-load',
     performance.now() - pageStarted,
-    warm ? `warm page of the last ${manifest.graph.kind} job reused` : 'harness page opened and ready',
+    warm
+      ? `warm page of the last ${manifest.graph.kind} job reused`
+      : ahead
+        ? 'harness page opened while the last job built its bundle'
+        : 'harness page opened and ready',
   );
   let succeeded = false;
   let module: LoadedModule | null = null;
@@ -85,7 +90,11 @@ export async function runWorkload(
       throw module ? module.explain(err, session.blockedRequests) : err;
     });
     module?.checkConfined(session.blockedRequests);
+    runtime.pageWorkDone?.(driver, harness);
     progress(0.9, 'evaluating gates');
+    // Encoded on zlib's threads while the metrics are computed here; awaited by the bundle build.
+    const storedReadbacks = storeReadbacks(measurement);
+    storedReadbacks.catch(() => undefined);
     const gatesStarted = performance.now();
     const { adapterClass, adapter, timing, computed, gates, configuration } = evaluateMeasurement(measurement, manifest);
     const verdicts = claimVerdicts(gates, { adapterClass, timestampQuerySupported: measurement.info.timestampQuerySupported });
@@ -114,6 +123,7 @@ export async function runWorkload(
       producer: control.producer ?? { workerId: `cli-${process.pid}`, host: os.hostname(), lane: 'local' },
       phases: clock.entries,
       bundleStarted,
+      storedReadbacks,
       moduleSources: module
         ? { entry: module.bundle.closure[0]!.path, bundleSha256: module.bundle.codeSha256, files: module.bundle.closure }
         : null,
