@@ -5,6 +5,7 @@ export const MATERIAL_LEDGER_FACTS = {
   limitVertexStorageBuffers: 'built.limit.max-storage-buffers-in-vertex-stage',
   limitVertexStorageTextures: 'built.limit.max-storage-textures-in-vertex-stage',
   manualTaps: 'built.manual-taps',
+  peakLiveBytes: 'built.memory.peak-live-bytes',
   projectionCount: 'built.projection-count',
   wgslFragmentSampleOps: 'built.wgsl.fragment-sample-ops',
 } as const;

@@ -91,6 +91,16 @@ export function materialLedgerMetrics(inputs: MetricInputs, out: MetricSet): voi
   materialAllowance(inputs, out);
   sampleCeilingMetric(inputs, out, counted);
   vertexStageStorage(inputs, out);
+  const live = fact(inputs, MATERIAL_LEDGER_FACTS.peakLiveBytes);
+  if (live === undefined) out.missing('materials.memory.peak-live-bytes', 'the page did not report live bytes (no draw happened)');
+  else
+    out.put(
+      'materials.memory.peak-live-bytes',
+      live,
+      'bytes',
+      'Measured',
+      `three's renderer.info.memory.total (textures, attributes, uniform buffers) grown from before the arm was built to the most after any of its draws and views, ${inputs.adapter}`,
+    );
   triplanarMetrics(inputs, out);
 
   const uv = fact(inputs, MATERIAL_LEDGER_FACTS.geometryHasUv);

@@ -21,6 +21,7 @@ import { primaryArmName } from '../../schemas/arm-plan.js';
 import type { WorkloadManifest } from '../../schemas/manifest.js';
 import { halfOverflowOf, nonFiniteOf, type ScanResult, scanValues } from '../image/readback.js';
 import type { Measurement, TimingAnalysis } from '../measurement.js';
+import { frameQuantileMetrics } from './frame-quantiles.js';
 import { genericMetrics } from './generic-metrics.js';
 import { pipelineMetrics } from './pipeline-metrics.js';
 import { type SweepOutcome, sweepMetrics } from './sweep-metrics.js';
@@ -117,6 +118,8 @@ export function computeMetrics(m: Measurement, manifest: WorkloadManifest, timin
   const sweep = sweepMetrics(m, manifest, byName, set, adapter);
   const inputs = { manifest, build: m.build, targets: byName, adapter, primary: primaryArmName(manifest) };
   MECHANISMS[manifest.graph.kind](inputs, set);
-  genericMetrics({ ...inputs, scans, requested: [...manifest.gates, ...(manifest.configuration ?? [])].map((g) => g.metric) }, set);
+  const requested = [...manifest.gates, ...(manifest.configuration ?? [])].map((g) => g.metric);
+  frameQuantileMetrics(m, requested, adapter, set);
+  genericMetrics({ ...inputs, scans, requested }, set);
   return { set, targets, scans, sweep };
 }

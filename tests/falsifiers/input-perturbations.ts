@@ -18,6 +18,7 @@ import { compareInterval } from '../../server/gates/evaluate-gates.js';
 import { scanValues } from '../../server/image/readback.js';
 import type { Measurement, TimingAnalysis } from '../../server/measurement.js';
 import { mechanismOf, readbackMetrics } from '../../server/metrics/compute-metrics.js';
+import { frameQuantileMetrics } from '../../server/metrics/frame-quantiles.js';
 import { pipelineMetrics } from '../../server/metrics/pipeline-metrics.js';
 import { sweepMetrics } from '../../server/metrics/sweep-metrics.js';
 import { timingMetrics } from '../../server/metrics/timing-metrics.js';
@@ -124,7 +125,7 @@ const unneededAttachment: InputFalsifier = {
 const timingDelta: InputFalsifier = {
   id: 'timing-delta',
   change: 'the paired timestamp deltas moved so their whole CI lies beyond the threshold (decided as on a hardware adapter)',
-  applies: (g) => /^timing\.[a-z0-9-.]+$/.test(g.metric) && !/\.p50$/.test(g.metric),
+  applies: (g) => /^timing\.[a-z0-9-.]+$/.test(g.metric) && !/\.p(50|95)$/.test(g.metric),
   metrics(g) {
     const v = violating(g);
     const metric = g.metric.slice('timing.'.length);
@@ -141,6 +142,28 @@ const timingDelta: InputFalsifier = {
     } as unknown as TimingAnalysis;
     const out = new MetricSet();
     timingMetrics(timing, 'perturbed input', out);
+    return out;
+  },
+};
+
+/** Every frame of the arm at the failing side of its p95 gate: GPU timestamp time or CPU draw time (decided as on a hardware adapter). */
+const frameQuantile: InputFalsifier = {
+  id: 'frame-quantile',
+  change: "100 frames of the gated arm whose GPU timestamp time and CPU draw time both lie beyond the p95 gate's threshold",
+  applies: (g) => /^(timing|cpu)\.[a-z0-9-]+\.p95$/.test(g.metric),
+  metrics(g) {
+    const arm = g.metric.split('.')[1]!;
+    const v = violating(g);
+    const samples = Array.from({ length: 100 }, (_, i) => ({
+      arm,
+      gpuMs: v + (i % 3) * 0.01,
+      cpuMs: v + (i % 5) * 0.01,
+      passes: [],
+      wallMs: v,
+    }));
+    const m = { samples, stop: { policy: { confidence: 0.95 } } } as unknown as Measurement;
+    const out = new MetricSet();
+    frameQuantileMetrics(m, [g.metric], 'perturbed input', out);
     return out;
   },
 };
@@ -224,6 +247,8 @@ const BUILT_FACTS: Record<string, (m: WorkloadManifest, g: GateSpec) => Built> =
   'materials.wgsl.samples-over-authored-ceiling': () => ({
     facts: { 'built.wgsl.fragment-material-sample-ops': 12, 'built.wgsl.fragment-sample-ops': 13 },
   }),
+  // Five MiB live where the budget allows four.
+  'materials.memory.peak-live-bytes': () => ({ facts: { 'built.memory.peak-live-bytes': 5 * 2 ** 20 } }),
   // A compatibility-mode device (no vertex-stage storage) and a vertex stage that reads one storage buffer.
   'materials.wgsl.vertex-storage-headroom': () => ({
     facts: {
@@ -413,6 +438,7 @@ export const INPUT_FALSIFIERS: InputFalsifier[] = [
   nodeCount,
   unneededAttachment,
   timingDelta,
+  frameQuantile,
   sweepError,
   builtFacts,
   probeSize,

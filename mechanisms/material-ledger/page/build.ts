@@ -11,7 +11,7 @@ import {
   rgbView,
 } from '../../shared/page/material-views.js';
 import { hdrTarget, scenePass } from '../../shared/page/targets.js';
-import type { ArmBuilder } from '../../shared/page/types.js';
+import type { ArmBuilder, ReadbackView } from '../../shared/page/types.js';
 import { materialSamples, wgslLedger } from '../../shared/wgsl-ledger.js';
 import { MATERIAL_LEDGER_FACTS } from '../facts.js';
 
@@ -31,6 +31,13 @@ interface NodeBuilderState {
  */
 export const buildMaterialLedger: ArmBuilder<'material-ledger'> = (renderer, arm) => {
   const { graph, width, height } = arm;
+  // Live bytes as three accounts them (renderer.info.memory.total: textures, attributes, uniform
+  // buffers), from before this arm allocated anything to the most after each of its draws.
+  const bytesBefore = renderer.info.memory.total;
+  const trackLiveBytes = () => {
+    const live = renderer.info.memory.total - bytesBefore;
+    facts[MATERIAL_LEDGER_FACTS.peakLiveBytes] = Math.max(facts[MATERIAL_LEDGER_FACTS.peakLiveBytes] ?? 0, live);
+  };
   const camera = plateCamera();
   const textures: THREE.Texture[] = [];
   const make = (colorSpace: string, texel: (x: number, y: number) => number[]) => {
@@ -116,6 +123,7 @@ export const buildMaterialLedger: ArmBuilder<'material-ledger'> = (renderer, arm
   const draw = () =>
     drawCovered(renderer, hdr, () => {
       renderer.render(scene, camera);
+      trackLiveBytes();
       // Count once, after the first real render: the pipeline does not change afterwards.
       if (MATERIAL_LEDGER_FACTS.wgslFragmentSampleOps in facts) return;
       const state = renderObjectOf(renderer, scene, camera, hdr, body).getNodeBuilderState() as unknown as NodeBuilderState;
@@ -145,12 +153,21 @@ export const buildMaterialLedger: ArmBuilder<'material-ledger'> = (renderer, arm
   // r185's triplanarTexture() (3 samples, weights |n| / sum |n|) on the same texture, coordinates and scale.
   const ch = (name: string, role: string, value: THREE.Node<'vec4'>) =>
     channelView(renderer, name, role, scene, camera, value, width, height);
+  const tracked = (v: ReadbackView): ReadbackView => ({
+    ...v,
+    draw: () => {
+      v.draw();
+      trackLiveBytes();
+    },
+  });
   const views = [
     { name: 'hdr', role: 'final-hdr', target: hdr, texelType: 'float16' as const, draw },
-    ch('triplanar-weights', 'channel.triplanar-weights', packed(w.x, w.y, w.z)),
-    ch('normal-local', 'channel.normal-local', rgbView(normalLocal)),
-    ch('own-triplanar-k1', 'channel.own-triplanar-k1', rgbView(triplanarWith(colourMap, weightsOf(1)).rgb)),
-    ch('r185-triplanar', 'reference.r185-triplanar-texture', rgbView(triplanarTexture(texture(colourMap), null, null, float(scale)).rgb)),
+    ...[
+      ch('triplanar-weights', 'channel.triplanar-weights', packed(w.x, w.y, w.z)),
+      ch('normal-local', 'channel.normal-local', rgbView(normalLocal)),
+      ch('own-triplanar-k1', 'channel.own-triplanar-k1', rgbView(triplanarWith(colourMap, weightsOf(1)).rgb)),
+      ch('r185-triplanar', 'reference.r185-triplanar-texture', rgbView(triplanarTexture(texture(colourMap), null, null, float(scale)).rgb)),
+    ].map(tracked),
   ];
 
   return {
