@@ -49,6 +49,19 @@ export function atlasLayout(dims: Vec3): { tilesX: number; tilesY: number } {
   return { tilesX, tilesY: Math.ceil(dims[2] / tilesX) };
 }
 
+/**
+ * The dye a `forces` reset writes (density, temperature, age, colour mass) in thirds of the volume
+ * along x: heat alone (buoyancy and the thermal band), smoke alone (smoke weight and the ambient
+ * band), and a thin tail just above the 0.01 age-reset density that one step's dissipation takes below it.
+ */
+export const FORCES_DYE = [
+  [0, 0.6, 2, 0],
+  [1, 0, 0.4, 0.5],
+  [0.0106, 0.3, 0.7, 0.2],
+] as const;
+/** Which third of FORCES_DYE a normalized x coordinate lies in. */
+export const forcesRegion = (u: number) => (u < 1 / 3 ? 0 : u < 2 / 3 ? 1 : 2);
+
 /** Workgroups per axis for 4x4x4 groups: ceil(n / 4). */
 export const workgroups = (dims: Vec3): Vec3 => dims.map((n) => Math.ceil(n / 4)) as Vec3;
 
@@ -190,55 +203,4 @@ export function newestPressure(
   const residualA = residual(b, a);
   const residualB = residual(a, b);
   return { newest: residualA <= residualB ? 'pressure-a' : 'pressure-b', residualA, residualB };
-}
-
-/**
- * The seed's projection sub-step (divergence with reflected solid neighbours, alternating Jacobi
- * from zero pressure, pressure-A gradient with solid/outside neighbours at the centre pressure,
- * inward velocity removed within 0.1 m of a static collider, zero inside solids) in float64, from a
- * read-back velocity B and SDF (RGBA each). For comparing one GPU step against a CPU reference.
- */
-export function cpuProjection(
-  velocityB: Float32Array,
-  sdf: Float32Array,
-  dims: Vec3,
-  iterations: number,
-): { divergence: Float64Array; pressureA: Float64Array; velocityA: Float64Array } {
-  const [nx, ny, nz] = dims;
-  const n = nx * ny * nz;
-  const idx = (i: number, j: number, k: number) =>
-    Math.min(nx - 1, Math.max(0, i)) + nx * (Math.min(ny - 1, Math.max(0, j)) + ny * Math.min(nz - 1, Math.max(0, k)));
-  const inGrid = (i: number, j: number, k: number) => i >= 0 && j >= 0 && k >= 0 && i < nx && j < ny && k < nz;
-  const solid = (v: number) => sdf[v * 4 + 3]! < 0;
-  const offsets = OFFSETS;
-  const each = (f: (i: number, j: number, k: number, v: number) => void) => {
-    for (let k = 0; k < nz; k++) for (let j = 0; j < ny; j++) for (let i = 0; i < nx; i++) f(i, j, k, i + nx * (j + ny * k));
-  };
-  const divergence = divergenceField(velocityB, sdf, dims);
-  let a: Float64Array = new Float64Array(n);
-  let b: Float64Array = new Float64Array(n);
-  for (let it = 0; it < iterations; it++) {
-    if (it % 2 === 0) b = jacobiStep(a, divergence, sdf, dims);
-    else a = jacobiStep(b, divergence, sdf, dims);
-  }
-  const pressureA = a;
-  const velocityA = new Float64Array(n * 4);
-  each((i, j, k, v) => {
-    const pc = pressureA[v]!;
-    const p = (o: readonly [number, number, number]) => {
-      const [ii, jj, kk] = [i + o[0], j + o[1], k + o[2]];
-      const w = idx(ii, jj, kk);
-      return inGrid(ii, jj, kk) && !solid(w) ? pressureA[w]! : pc;
-    };
-    const grad = [p(offsets[0]) - p(offsets[1]), p(offsets[2]) - p(offsets[3]), p(offsets[4]) - p(offsets[5])].map((g) => g * 0.5);
-    const vel = [0, 1, 2].map((c) => velocityB[v * 4 + c]! - grad[c]!);
-    const nrm = [sdf[v * 4]!, sdf[v * 4 + 1]!, sdf[v * 4 + 2]!];
-    const dist = sdf[v * 4 + 3]!;
-    if (dist < 0.1) {
-      const inward = Math.min(vel[0]! * nrm[0]! + vel[1]! * nrm[1]! + vel[2]! * nrm[2]!, 0);
-      for (let c = 0; c < 3; c++) vel[c]! -= nrm[c]! * inward;
-    }
-    for (let c = 0; c < 3; c++) velocityA[v * 4 + c] = dist < 0 ? 0 : vel[c]!;
-  });
-  return { divergence, pressureA, velocityA };
 }

@@ -1,10 +1,7 @@
-import type { DecodedTarget } from '../shared/decoded-target.js';
 import { type MetricInputs, type MetricSet, primaryFacts, primaryView } from '../shared/metric-set.js';
 import { FLUID_FIRE_FACTS } from './facts.js';
 import {
-  atlasLayout,
   boxSdf,
-  cpuProjection,
   divergenceResidual,
   ellipsoidSdf,
   fluidTextures,
@@ -14,24 +11,8 @@ import {
   type Vec3,
   voxelCentre,
 } from './grid.js';
-
-/** A 3D field back from its slice atlas (tile t = slice z), channels kept. */
-function unatlas(t: DecodedTarget, dims: Vec3): Float32Array {
-  const [nx, ny, nz] = dims;
-  const { tilesX } = atlasLayout(dims);
-  const out = new Float32Array(nx * ny * nz * t.channels);
-  for (let z = 0; z < nz; z++) {
-    const ox = (z % tilesX) * nx;
-    const oy = Math.floor(z / tilesX) * ny;
-    for (let y = 0; y < ny; y++) {
-      for (let x = 0; x < nx; x++) {
-        const src = ((oy + y) * t.width + ox + x) * t.channels;
-        out.set(t.data.subarray(src, src + t.channels), (x + nx * (y + ny * z)) * t.channels);
-      }
-    }
-  }
-  return out;
-}
+import { presetOf, relativeError, stepReferenceMetrics, unatlas, zeroAgeMetrics } from './reference-metrics.js';
+import { project } from './step-reference.js';
 
 /** The fluid contract: texture ledger, projection, stale pressure, solids, collider crossing, containment, advection. */
 export function fluidFireMetrics(inputs: MetricInputs, out: MetricSet): void {
@@ -141,6 +122,8 @@ export function fluidFireMetrics(inputs: MetricInputs, out: MetricSet): void {
   occluderMetrics(inputs, out);
   cpuReferenceMetrics(inputs, out, physics, { sdf, vb, va, pa, divergence });
   dyeMetrics(inputs, out, render);
+  stepReferenceMetrics(inputs, out);
+  zeroAgeMetrics(inputs, out);
 }
 
 type Field = { data: Float32Array; channels: number } | null;
@@ -156,20 +139,32 @@ function cpuReferenceMetrics(
   if (g.kind !== 'fluid-fire' || g.steps !== 1) return;
   const keys = ['fluid.cpu-divergence-error', 'fluid.cpu-pressure-error', 'fluid.cpu-velocity-error'];
   if (!f.sdf || !f.vb || !f.va || !f.pa || !f.divergence) return keys.forEach((k) => out.missing(k, 'field atlases missing'));
-  const ref = cpuProjection(f.vb.data, f.sdf.data, physics, g.jacobiIterations);
-  /** Strides: GPU atlases are RGBA; the CPU divergence and pressure are scalar, its velocity RGBA. */
-  const rel = (gpu: Float32Array, cpu: Float64Array, cpuStride: number, channels: number) => {
-    let err = 0;
-    let scale = 0;
-    for (let v = 0; v < cpu.length / cpuStride; v++) {
-      for (let c = 0; c < channels; c++) {
-        err = Math.max(err, Math.abs(gpu[v * 4 + c]! - cpu[v * cpuStride + c]!));
-        scale = Math.max(scale, Math.abs(cpu[v * cpuStride + c]!));
-      }
-    }
-    return scale > 0 ? err / scale : err;
-  };
-  const src = `max |GPU - CPU| / max |CPU| over the ${physics.join(' x ')} physics grid after one step, the CPU running the seed's projection in float64 on the GPU's read-back velocity B and SDF, ${inputs.adapter}`;
+  const preset = presetOf(inputs);
+  if (typeof preset === 'string') return keys.forEach((k) => out.missing(k, preset));
+  const n = physics[0] * physics[1] * physics[2];
+  const ref = project(
+    {
+      physics,
+      render: physics,
+      worldSize: g.worldSize,
+      preset,
+      curl: { data: [], dims: [1, 1, 1] },
+      sdf: f.sdf.data,
+      sdfVelocity: new Float64Array(n * 4),
+      emitterVertices: new Float32Array(),
+      tintFactor: 0,
+    },
+    Float64Array.from(f.vb.data),
+    new Float64Array(n),
+  );
+  const rel = (gpu: Float32Array, cpu: Float64Array, stride: number, channels: number) =>
+    relativeError(
+      gpu,
+      cpu,
+      stride,
+      Array.from({ length: channels }, (_, c) => c),
+    );
+  const src = `max |GPU - CPU| / max |CPU| over the ${physics.join(' x ')} physics grid after one step, the CPU running the seed's projection (seedValues: Jacobi count, boundary width, friction) in float64 on the GPU's read-back velocity B and SDF, ${inputs.adapter}`;
   out.put(keys[0]!, rel(f.divergence.data, ref.divergence, 1, 1), 'relative', 'Measured', `divergence: ${src}`);
   out.put(
     keys[1]!,

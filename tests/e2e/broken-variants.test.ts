@@ -8,7 +8,7 @@ import type { Measurement } from '../../server/measurement.js';
 import { RenderRuntime, runtimeOptionsFrom } from '../../server/run/render-runtime.js';
 import { evaluateMeasurement } from '../../server/run/run-workload.js';
 import { BROKEN } from '../falsifiers/broken-variants.js';
-import { perturbReadback, READBACK_PERTURBATIONS } from '../falsifiers/readback-perturbations.js';
+import { perturbReadback, perturbSeedValue, READBACK_PERTURBATIONS } from '../falsifiers/readback-perturbations.js';
 import { measureOnWarmPage } from '../helpers/warm-measure.js';
 
 /**
@@ -98,7 +98,7 @@ describe('known mistakes and perturbed readbacks make their gates FAIL (real Chr
       it(`${workload}, readback ${p.view} (${p.change}): ${p.gates.join(', ')} FAIL`, () => {
         expect(shipped, 'the shipped run of this workload').toBeDefined();
         const perturbed = perturbReadback(shipped!.measurement, p, primaryArmName(shipped!.manifest));
-        expectVerdict(gatesOf(perturbed, shipped!.manifest), p.gates, 'FAIL', p.change);
+        expectVerdict(gatesOf(perturbed, perturbSeedValue(shipped!.manifest, p)), p.gates, 'FAIL', p.change);
       });
     }
 

@@ -118,6 +118,12 @@ export const BROKEN: BrokenVariant[] = [
     graph: { velocityConversion: 'none' },
     gates: ['dye-moves-by-velocity'],
   },
+  {
+    mistake: 'the turbulence bands combined without the second strength 0.2',
+    workload: 'vfx/fluid-forces-reference',
+    graph: { turbulenceCombination: 'strength-once' },
+    gates: ['turbulence-matches-cpu'],
+  },
   { mistake: 'Math.random seeding', workload: 'vfx/spark-pool', graph: { random: 'math-random' }, gates: ['seeded-rerun-identical'] },
   {
     mistake: 'an aurora slab footprint widened x40',

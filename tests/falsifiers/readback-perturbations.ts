@@ -5,6 +5,7 @@
  * broken graph (no second render) and still the gate's own measured input.
  */
 import { type DecodedTarget, decodeTarget } from '../../mechanisms/shared/decoded-target.js';
+import type { WorkloadManifest } from '../../schemas/manifest.js';
 import type { Measurement } from '../../server/measurement.js';
 
 type Op = (t: DecodedTarget, m: Measurement, primary: string) => Float32Array;
@@ -19,6 +20,21 @@ export interface ReadbackPerturbation {
   /** The new values of the view, or `swapWith`: exchange it with another readback of the run. */
   op?: Op;
   swapWith?: string;
+  /**
+   * Or the readbacks kept and one of the seed's numbers in the manifest changed: the graph now
+   * differs from the stated seed by exactly that constant, as if the graph had been built wrong.
+   */
+  seedValue?: { key: string; index: number; value: number };
+}
+
+/** The manifest with one `seedValues` entry changed (the perturbation's `seedValue`), or as it was. */
+export function perturbSeedValue(manifest: WorkloadManifest, p: ReadbackPerturbation): WorkloadManifest {
+  if (!p.seedValue) return manifest;
+  const { key, index, value } = p.seedValue;
+  const entry = manifest.seedValues?.[key];
+  if (!entry || index >= entry.values.length) throw new Error(`no seedValues.${key}[${index}] in ${manifest.id}`);
+  const values = entry.values.map((v, i) => (i === index ? value : v));
+  return { ...manifest, seedValues: { ...manifest.seedValues, [key]: { ...entry, values } } };
 }
 
 const map =
@@ -91,7 +107,10 @@ export function perturbReadback(m: Measurement, p: ReadbackPerturbation, primary
     readbacks[j] = { ...m.readbacks[i]!, name: m.readbacks[j]!.name, slot: m.readbacks[j]!.slot, role: m.readbacks[j]!.role };
     return { ...m, readbacks };
   }
-  if (!p.op) throw new Error(`perturbation of ${p.view} names neither an op nor a view to swap with`);
+  if (!p.op) {
+    if (p.seedValue) return m;
+    throw new Error(`perturbation of ${p.view} names neither an op, a view to swap with nor a seed value`);
+  }
   const t = decodeTarget(m.readbacks[i]!);
   const data = p.op(t, m, primary);
   const bytes = new Uint8Array(data.buffer.slice(0));
@@ -631,6 +650,48 @@ export const READBACK_PERTURBATIONS: ReadbackPerturbation[] = [
     op: scale(0),
   },
   {
+    workload: 'vfx/fluid-fire',
+    view: '@.sdf',
+    change: 'no collision margin (0 where the seed says 0.034)',
+    gates: ['sdf-distance-matches-formula'],
+    seedValue: { key: 'collision', index: 0, value: 0 },
+  },
+  {
+    workload: 'vfx/fluid-fire',
+    view: '@.sdf',
+    change: 'the baked normals reversed',
+    gates: ['sdf-normal-matches-formula'],
+    op: scale(-1),
+  },
+  {
+    workload: 'vfx/fluid-fire',
+    view: '@.dye',
+    change: 'dye age 0 everywhere (advection that never ages the dye)',
+    gates: ['zero-age-only-where-injected'],
+    op: fill(0, [2]),
+  },
+  {
+    workload: 'vfx/fluid-fire',
+    view: '@.dye',
+    change: 'dye age 1 s everywhere (no repeated injection at the emitter)',
+    gates: ['repeated-injection-zero-age'],
+    op: fill(1, [2]),
+  },
+  {
+    workload: 'vfx/fluid-fire-ellipsoid',
+    view: '@.sdf',
+    change: 'no collision margin (0 where the seed says 0.034)',
+    gates: ['sdf-distance-matches-formula'],
+    seedValue: { key: 'collision', index: 0, value: 0 },
+  },
+  {
+    workload: 'vfx/fluid-fire-ellipsoid',
+    view: '@.sdf',
+    change: 'normal by central differences at 0.5 m where the seed says 0.1 m',
+    gates: ['sdf-normal-matches-formula'],
+    seedValue: { key: 'collision', index: 1, value: 0.5 },
+  },
+  {
     workload: 'vfx/fluid-fire-ellipsoid',
     view: '@.velocity-a',
     change: 'velocity A replaced by velocity B (projection undone)',
@@ -693,6 +754,223 @@ export const READBACK_PERTURBATIONS: ReadbackPerturbation[] = [
     change: 'velocity A raised by 1 m/s in x everywhere, solids included',
     gates: ['zero-velocity-in-solids'],
     op: add(1, [0]),
+  },
+  {
+    workload: 'vfx/fluid-forces-reference',
+    view: '@.velocity-b',
+    change: 'buoyancy 2.0 where the seed says 2.3729',
+    gates: ['buoyancy-matches-cpu'],
+    seedValue: { key: 'buoyancy-smoke', index: 0, value: 2 },
+  },
+  {
+    workload: 'vfx/fluid-forces-reference',
+    view: '@.velocity-b',
+    change: 'no smoke weight (0 where the seed says 0.15)',
+    gates: ['buoyancy-matches-cpu'],
+    seedValue: { key: 'buoyancy-smoke', index: 1, value: 0 },
+  },
+  {
+    workload: 'vfx/fluid-forces-reference',
+    view: '@.velocity-b',
+    change: 'no velocity damping (0 where the seed says 0.25 /s)',
+    gates: ['buoyancy-matches-cpu'],
+    seedValue: { key: 'damping-fade', index: 0, value: 0 },
+  },
+  {
+    workload: 'vfx/fluid-forces-reference',
+    view: '@.velocity-b',
+    change: 'the boundary fade over 0.01 where the seed says 0.02',
+    gates: ['buoyancy-matches-cpu', 'turbulence-matches-cpu'],
+    seedValue: { key: 'damping-fade', index: 1, value: 0.01 },
+  },
+  {
+    workload: 'vfx/fluid-forces-reference',
+    view: '@.velocity-b',
+    change: 'simulation speed 1 (a 1/30 s shader step where the seed says 0.05 s)',
+    gates: ['buoyancy-matches-cpu', 'turbulence-matches-cpu', 'dye-age-matches-cpu'],
+    seedValue: { key: 'shader-step', index: 1, value: 1 },
+  },
+  {
+    workload: 'vfx/fluid-forces-reference',
+    view: '@.velocity-b',
+    change: 'turbulence frequency 5.82 where the seed says 6.81',
+    gates: ['turbulence-matches-cpu'],
+    seedValue: { key: 'turbulence', index: 0, value: 5.82 },
+  },
+  {
+    workload: 'vfx/fluid-forces-reference',
+    view: '@.velocity-b',
+    change: 'no thermal decay (0 where the seed says 0.76)',
+    gates: ['turbulence-matches-cpu'],
+    seedValue: { key: 'turbulence', index: 1, value: 0 },
+  },
+  {
+    workload: 'vfx/fluid-forces-reference',
+    view: '@.velocity-b',
+    change: 'band strength 0.1 where the seed says 0.2',
+    gates: ['turbulence-matches-cpu'],
+    seedValue: { key: 'turbulence', index: 2, value: 0.1 },
+  },
+  {
+    workload: 'vfx/fluid-forces-reference',
+    view: '@.velocity-b',
+    change: 'the thermal band drifting up (+0.6 where the seed says -0.6)',
+    gates: ['turbulence-matches-cpu'],
+    seedValue: { key: 'turbulence', index: 3, value: 0.6 },
+  },
+  {
+    workload: 'vfx/fluid-forces-reference',
+    view: '@.velocity-b',
+    change: 'no thermal z drift (0 where the seed says 0.13)',
+    gates: ['turbulence-matches-cpu'],
+    seedValue: { key: 'turbulence', index: 4, value: 0 },
+  },
+  {
+    workload: 'vfx/fluid-forces-reference',
+    view: '@.velocity-b',
+    change: 'no ambient y drift with time (0 where the seed says 0.15)',
+    gates: ['turbulence-matches-cpu'],
+    seedValue: { key: 'turbulence', index: 5, value: 0 },
+  },
+  {
+    workload: 'vfx/fluid-forces-reference',
+    view: '@.velocity-b',
+    change: 'no ambient z drift with time (0 where the seed says 0.01)',
+    gates: ['turbulence-matches-cpu'],
+    seedValue: { key: 'turbulence', index: 6, value: 0 },
+  },
+  {
+    workload: 'vfx/fluid-forces-reference',
+    view: '@.velocity-b',
+    change: 'the combined band x 0.5 where the seed says x 0.1',
+    gates: ['turbulence-matches-cpu'],
+    seedValue: { key: 'turbulence', index: 7, value: 0.5 },
+  },
+  {
+    workload: 'vfx/fluid-forces-reference',
+    view: '@.dye',
+    change: 'density dissipation 1.2 /s where the seed says 1.02',
+    gates: ['dye-density-matches-cpu', 'dye-mass-matches-cpu'],
+    seedValue: { key: 'dye-decay', index: 0, value: 1.2 },
+  },
+  {
+    workload: 'vfx/fluid-forces-reference',
+    view: '@.dye',
+    change: 'cooling 0.6 /s where the seed says 0.4831',
+    gates: ['dye-temperature-matches-cpu'],
+    seedValue: { key: 'dye-decay', index: 1, value: 0.6 },
+  },
+  {
+    workload: 'vfx/fluid-forces-reference',
+    view: '@.dye',
+    change: 'age reset below density 0.011 where the seed says 0.01',
+    gates: ['dye-age-matches-cpu'],
+    seedValue: { key: 'dye-decay', index: 2, value: 0.011 },
+  },
+  {
+    workload: 'vfx/fluid-forces-reference',
+    view: '@.dye',
+    change: 'dye age without the + dt of this step',
+    gates: ['dye-age-matches-cpu'],
+    op: add(-0.05, [2]),
+  },
+  {
+    workload: 'vfx/fluid-step-reference',
+    view: '@.vorticity',
+    change: 'vorticity doubled',
+    gates: ['vorticity-matches-cpu'],
+    op: scale(2),
+  },
+  {
+    workload: 'vfx/fluid-step-reference',
+    view: '@.velocity-b',
+    change: 'no vorticity confinement (0 where the seed says 7.01)',
+    gates: ['velocity-y-matches-cpu', 'pressure-matches-cpu'],
+    seedValue: { key: 'vorticity-confinement', index: 0, value: 0 },
+  },
+  {
+    workload: 'vfx/fluid-step-reference',
+    view: '@.velocity-a',
+    change: 'no surface friction (0 where the seed says 0.9)',
+    gates: ['projected-velocity-matches-cpu', 'velocity-xz-matches-cpu'],
+    seedValue: { key: 'collision', index: 3, value: 0 },
+  },
+  {
+    workload: 'vfx/fluid-step-reference',
+    view: '@.velocity-a',
+    change: 'a 0.05 m hard boundary where the seed says 0.1 m',
+    gates: ['projected-velocity-matches-cpu'],
+    seedValue: { key: 'collision', index: 2, value: 0.05 },
+  },
+  {
+    workload: 'vfx/fluid-step-reference',
+    view: '@.pressure-a',
+    change: '2 Jacobi iterations where the seed says 4',
+    gates: ['pressure-matches-cpu'],
+    seedValue: { key: 'pressure-iterations', index: 0, value: 2 },
+  },
+  {
+    workload: 'vfx/fluid-step-reference',
+    view: '@.dye',
+    change: 'the teapot multiplier 22 where the broad mesh uses 13',
+    gates: ['dye-density-matches-cpu', 'dye-mass-matches-cpu'],
+    seedValue: { key: 'emission', index: 4, value: 22 },
+  },
+  {
+    workload: 'vfx/fluid-step-reference',
+    view: '@.dye',
+    change: 'emission density 0.85 where the seed says 0.644',
+    gates: ['dye-density-matches-cpu', 'dye-mass-matches-cpu'],
+    seedValue: { key: 'emission', index: 0, value: 0.85 },
+  },
+  {
+    workload: 'vfx/fluid-step-reference',
+    view: '@.dye',
+    change: 'added density over 10 where the seed says over 20',
+    gates: ['dye-density-matches-cpu', 'dye-mass-matches-cpu'],
+    seedValue: { key: 'emission', index: 1, value: 10 },
+  },
+  {
+    workload: 'vfx/fluid-step-reference',
+    view: '@.dye',
+    change: 'emission temperature 10 where the seed says 8.5',
+    gates: ['dye-temperature-matches-cpu'],
+    seedValue: { key: 'emission', index: 2, value: 10 },
+  },
+  {
+    workload: 'vfx/fluid-step-reference',
+    view: '@.dye',
+    change: 'added temperature x 0.1 where the seed says x 0.05',
+    gates: ['dye-temperature-matches-cpu'],
+    seedValue: { key: 'emission', index: 3, value: 0.1 },
+  },
+  {
+    workload: 'vfx/fluid-step-reference',
+    view: '@.dye',
+    change: 'dye age raised by one step (0.05 s)',
+    gates: ['dye-age-matches-cpu'],
+    op: add(0.05, [2]),
+  },
+  {
+    workload: 'vfx/fluid-step-reference',
+    view: '@.sdf',
+    change: 'no collision margin (0 where the seed says 0.034)',
+    gates: ['sdf-distance-matches-formula'],
+    seedValue: { key: 'collision', index: 0, value: 0 },
+  },
+  {
+    workload: 'vfx/fluid-step-reference',
+    view: '@.sdf',
+    change: 'normal by central differences at 0.3 m where the seed says 0.1 m',
+    gates: ['sdf-normal-matches-formula'],
+    seedValue: { key: 'collision', index: 1, value: 0.3 },
+  },
+  {
+    workload: 'vfx/fluid-step-reference',
+    view: '@.sdf-velocity',
+    change: 'surface velocity halved',
+    gates: ['surface-velocity-matches'],
+    op: scale(0.5),
   },
   {
     workload: 'vfx/reentry',

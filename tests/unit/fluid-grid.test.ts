@@ -1,7 +1,6 @@
 import { describe, expect, it } from 'vitest';
 import {
   boxSdf,
-  cpuProjection,
   divergenceField,
   divergenceResidual,
   ellipsoidSdf,
@@ -14,6 +13,7 @@ import {
   voxelCentre,
   workgroups,
 } from '../../mechanisms/fluid-fire/grid.js';
+import { type FirePreset, project } from '../../mechanisms/fluid-fire/step-reference.js';
 
 const SEED_BOX: Vec3 = [7.6200376, 5.9751163, 3.7697034];
 
@@ -23,6 +23,14 @@ function field(dims: Vec3, f: (i: number, j: number, k: number) => Vec3): Float3
   for (let k = 0; k < dims[2]; k++)
     for (let j = 0; j < dims[1]; j++) for (let i = 0; i < dims[0]; i++) out.set([...f(i, j, k), 0], (i + dims[0] * (j + dims[1] * k)) * 4);
   return out;
+}
+/** The projection with a static collider (surface velocity zero): only the Jacobi count and the boundary response matter. */
+function cpuProjection(velocityB: Float32Array, sdf: Float32Array, dims: Vec3, jacobiIterations: number) {
+  const preset = { jacobiIterations, boundaryWidth: 0.1, friction: 0.9 } as FirePreset;
+  const none = { data: [], dims: [1, 1, 1] as Vec3 };
+  const n = dims[0] * dims[1] * dims[2];
+  const inputs = { physics: dims, render: dims, worldSize: dims, preset, curl: none, sdf, sdfVelocity: new Float64Array(n * 4) };
+  return project({ ...inputs, emitterVertices: new Float32Array(), tintFactor: 0 }, Float64Array.from(velocityB), new Float64Array(n));
 }
 const open = (dims: Vec3) => field(dims, () => [0, 1, 0]).map((v, i) => (i % 4 === 3 ? 1 : v));
 

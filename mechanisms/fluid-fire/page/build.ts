@@ -143,7 +143,7 @@ export const buildFluidFire: ArmBuilder<'fluid-fire'> = (renderer, arm) => {
     parity = 0;
     renderer.compute([k.resetPhysics, k.resetDye, k.bake]);
     for (let s = 0; s < graph.steps; s++) {
-      k.time.value = s * graph.stepSeconds;
+      k.time.value = graph.startSeconds + s * graph.stepSeconds;
       const d = k.dyeSteps[parity]!;
       const jacobi = Array.from({ length: graph.jacobiIterations }, (_, i) => (i % 2 === 0 ? k.jacobiAB : k.jacobiBA));
       renderer.compute([k.vorticity, d.velocity, k.divergence, ...jacobi, k.project, d.dye, ...(k.hasEmitter ? [d.inject] : [])]);
@@ -264,6 +264,13 @@ export const buildFluidFire: ArmBuilder<'fluid-fire'> = (renderer, arm) => {
     atlasView(renderer, 'pressure-a', 'field.pressure-a', tex.pressureA, physics),
     atlasView(renderer, 'pressure-b', 'field.pressure-b', tex.pressureB, physics),
     atlasView(renderer, 'sdf', 'field.sdf-normal-distance', tex.sdf, physics),
+    ...(graph.cpuReference
+      ? [
+          atlasView(renderer, 'curl-noise', 'field.curl-noise', tex.curl, [graph.curlSize, graph.curlSize, graph.curlSize]),
+          atlasView(renderer, 'vorticity', 'field.vorticity', tex.vorticity, physics),
+          atlasView(renderer, 'sdf-velocity', 'field.sdf-surface-velocity', tex.sdfVelocity, physics),
+        ]
+      : []),
     atlasView(renderer, 'dye', 'field.dye-density-temperature-age-mass', tex.dyeA, render),
   ];
   const bytesPerTexel = (t: THREE.Storage3DTexture) => (t.type === THREE.FloatType ? 4 : 2) * (t.format === THREE.RedFormat ? 1 : 4);

@@ -1,7 +1,7 @@
 import * as TSLTyped from 'three/tsl';
 import * as THREE from 'three/webgpu';
 import type { GraphOf } from '../../shared/page/types.js';
-import { OFFSETS, type Vec3, workgroups } from '../grid.js';
+import { FORCES_DYE, OFFSETS, type Vec3, workgroups } from '../grid.js';
 
 /** TSL nodes in these kernels change width through loads, swizzles and selects that @types/three cannot follow. */
 // biome-ignore lint/suspicious/noExplicitAny: TSL nodes change width through loads, swizzles and selects that @types/three cannot follow
@@ -52,6 +52,7 @@ export const FIRE = {
   curlMultiplier: 5.82,
   collisionMargin: 0.034,
   boundaryWidth: 0.1,
+  friction: 0.9,
   emitDensity: 0.644,
   emitTemperature: 8.5,
 } as const;
@@ -142,7 +143,14 @@ export function fluidKernels(g: FluidGraph, tex: FluidTextures, physics: Vec3, r
   });
   const resetDye = kernel(render, (id, c) => {
     const p: T = uvwOf(id, render).sub(0.5).mul(world);
-    textureStore(tex.dyeA, c, translation ? vec4(exp(dot(p, p).div(-0.36)), 0, 0, 0) : vec4(0));
+    const u = uvwOf(id, render).x;
+    const forces = select(
+      u.lessThan(1 / 3),
+      vec4(...FORCES_DYE[0]),
+      select(u.lessThan(2 / 3), vec4(...FORCES_DYE[1]), vec4(...FORCES_DYE[2])),
+    );
+    const rest = g.scenario === 'forces' ? forces : vec4(0);
+    textureStore(tex.dyeA, c, translation ? vec4(exp(dot(p, p).div(-0.36)), 0, 0, 0) : rest);
   });
 
   // 1. Bake the collider (margin, normal by central differences at 0.1 m, surface velocity).
@@ -175,7 +183,7 @@ export function fluidKernels(g: FluidGraph, tex: FluidTextures, physics: Vec3, r
     );
     const normal = grad.div(length(grad).add(1e-6));
     textureStore(tex.sdf, c, vec4(normal, colliderSdf(p).mul(1 - FIRE.collisionMargin)));
-    textureStore(tex.sdfVelocity, c, vec4(0));
+    textureStore(tex.sdfVelocity, c, vec4(vec3(...g.colliderVelocity).add(cross(vec3(...g.colliderAngularVelocity), p.sub(centre))), 0));
   });
 
   // 2. Vorticity from velocity A.
@@ -213,7 +221,8 @@ export function fluidKernels(g: FluidGraph, tex: FluidTextures, physics: Vec3, r
       const ambient = curlAt(uvw.add(vec3(0, time.mul(0.15), time.mul(0.01)).div(f)))
         .mul(FIRE.turbulenceStrength)
         .mul(dye.x);
-      v.addAssign(thermal.add(ambient).mul(FIRE.turbulenceStrength).mul(0.1).mul(dt));
+      const combined = g.turbulenceCombination === 'seed' ? FIRE.turbulenceStrength : 1;
+      v.addAssign(thermal.add(ambient).mul(combined).mul(0.1).mul(dt));
       v.mulAssign(max(float(1).sub(dt.mul(FIRE.damping)), 0));
       const edge = min(min(uvw, vec3(1).sub(uvw)).x, min(min(uvw, vec3(1).sub(uvw)).y, min(uvw, vec3(1).sub(uvw)).z));
       v.mulAssign(smoothstep(0, 0.02, edge));
@@ -271,9 +280,13 @@ export function fluidKernels(g: FluidGraph, tex: FluidTextures, physics: Vec3, r
     const v: T = vel(tex.velocityB, c).sub(grad).toVar();
     const s: T = sdfAt(c);
     const surface: T = texture3DLoad(tex.sdfVelocity, c).xyz;
-    // Within the hard boundary width: remove any inward velocity relative to the surface.
+    // Within the hard boundary width, outside the solid: blend toward the surface velocity by
+    // proximity x friction, then remove any remaining inward velocity relative to the surface.
+    const near = s.w.greaterThanEqual(0).and(s.w.lessThan(FIRE.boundaryWidth));
+    const blend = float(1).sub(s.w.div(FIRE.boundaryWidth)).mul(FIRE.friction);
+    v.assign(select(near, v.add(surface.sub(v).mul(blend)), v));
     const inward = min(dot(v.sub(surface), s.xyz), 0);
-    v.subAssign(select(s.w.lessThan(FIRE.boundaryWidth), s.xyz.mul(inward), vec3(0)));
+    v.subAssign(select(near, s.xyz.mul(inward), vec3(0)));
     textureStore(tex.velocityA, c, select(s.w.lessThan(0), vec4(0), vec4(v, 0)));
   });
 
@@ -313,7 +326,8 @@ export function fluidKernels(g: FluidGraph, tex: FluidTextures, physics: Vec3, r
         const added = float((FIRE.emitDensity / 20) * g.emitMultiplier);
         const density = clamp(old.x.add(added), 0, 1);
         const fresh = clamp(added.div(max(density, 0.001)), 0, 1);
-        textureStore(dst, c, vec4(density, old.y.add(FIRE.emitTemperature * 0.05), old.z.mul(float(1).sub(fresh)), old.w));
+        const mass = old.w.add(added.mul(g.emitTintFactor));
+        textureStore(dst, c, vec4(density, old.y.add(FIRE.emitTemperature * 0.05), old.z.mul(float(1).sub(fresh)), mass));
       });
     })().compute(vertexCount, [64]);
 
