@@ -1,5 +1,7 @@
 import { lumaOf, maxAbsDifference, rowMeans, wrapSeam } from '../../server/image/bands.js';
+import { angleBetween, probeDirection, type Vec3 } from '../aurora-slab/derived.js';
 import { auroraPassMetrics, HORIZON_BAND_DEG } from '../aurora-slab/metrics.js';
+import type { DecodedTarget } from '../shared/decoded-target.js';
 import { type MetricInputs, type MetricSet, primaryFacts, primaryView, seedValues } from '../shared/metric-set.js';
 import { AURORA_PROBE_FACTS } from './facts.js';
 
@@ -8,6 +10,7 @@ export function auroraProbeMetrics(inputs: MetricInputs, out: MetricSet): void {
   const g = inputs.manifest.graph;
   if (g.kind !== 'aurora-probe') return;
   auroraPassMetrics(inputs, out);
+  sampleMetrics(inputs, out);
   const facts = primaryFacts(inputs);
   const probe = primaryView(inputs, 'probe');
   const later = primaryView(inputs, 'probe-later');
@@ -73,4 +76,90 @@ export function auroraProbeMetrics(inputs: MetricInputs, out: MetricSet): void {
   if (!near.length || !(aboveMax > 0))
     out.missing('aurora.probe-horizon-band-ratio', `no near-horizontal rows or no radiance above them (${src})`);
   else out.put('aurora.probe-horizon-band-ratio', Math.max(...near) / aboveMax, 'ratio', 'Measured', src);
+}
+
+const texel = (t: DecodedTarget, i: number, c: number) => t.data[i * t.channels + c]!;
+
+/**
+ * Each supersample's direction against the seed's mapping (its offset, elevation span 1.5407 rad),
+ * the probe against the average of its four samples, every sample's step count against the seed's
+ * 40, and the probe's brightness against more steps.
+ */
+function sampleMetrics(inputs: MetricInputs, out: MetricSet): void {
+  const g = inputs.manifest.graph;
+  if (g.kind !== 'aurora-probe') return;
+  const probe = primaryView(inputs, 'probe');
+  const span = seedValues(inputs, 'probe-elevation-span', 1);
+  const offsets = seedValues(inputs, 'probe-offsets', 8);
+  const steps = seedValues(inputs, 'probe-steps', 1);
+  const k = typeof offsets === 'string' ? 0 : offsets.length / 2;
+  const geometry = Array.from({ length: k }, (_, s) => primaryView(inputs, `sample-${s}-geometry`));
+  const radiance = Array.from({ length: k }, (_, s) => primaryView(inputs, `sample-${s}-radiance`));
+  const keys = ['aurora.probe-direction-error', 'aurora.probe-average-error', 'aurora.probe-sample-count-error'];
+  const why =
+    [span, offsets, steps].find((v) => typeof v === 'string') ??
+    (!probe || geometry.some((v) => !v) || radiance.some((v) => !v) ? 'probe sample readbacks missing' : undefined);
+  if (why || !probe || typeof span === 'string' || typeof offsets === 'string' || typeof steps === 'string') {
+    for (const key of keys) out.missing(key, String(why));
+  } else {
+    const { width: w, height: h } = probe;
+    let direction = 0;
+    let average = 0;
+    let count = 0;
+    let marched = 0;
+    for (let y = 0; y < h; y++)
+      for (let x = 0; x < w; x++) {
+        const i = y * w + x;
+        const mean = [0, 0, 0];
+        for (let s = 0; s < k; s++) {
+          const want = probeDirection(x, y, w, h, span[0]!, [offsets[2 * s]!, offsets[2 * s + 1]!]);
+          const got: Vec3 = [texel(geometry[s]!, i, 0), texel(geometry[s]!, i, 1), texel(geometry[s]!, i, 2)];
+          direction = Math.max(direction, angleBetween(got, want));
+          for (let c = 0; c < 3; c++) mean[c]! += texel(radiance[s]!, i, c) / k;
+          const n = texel(radiance[s]!, i, 3);
+          if (n > 0) {
+            marched++;
+            count = Math.max(count, Math.abs(n - steps[0]!));
+          }
+        }
+        for (let c = 0; c < 3; c++) average = Math.max(average, Math.abs(texel(probe, i, c) - mean[c]!) / Math.max(mean[c]!, 1e-3));
+      }
+    const how = `${w}x${h} probe, ${k} supersamples per texel (float32 readbacks of each sample alone), ${inputs.adapter}`;
+    out.put(
+      'aurora.probe-direction-error',
+      direction,
+      'rad',
+      'Measured',
+      `max angle between each sample's direction and the seed's (az = 2 pi u, el = max(v, 0) x ${span[0]} rad, offsets ${offsets.join(', ')} texels); ${how}`,
+    );
+    out.put(
+      'aurora.probe-average-error',
+      average,
+      'relative',
+      'Measured',
+      `max |probe - mean of its ${k} samples' radiance| / max(mean, 1e-3) per channel, the probe a half-float readback; ${how}`,
+    );
+    if (!marched) out.missing('aurora.probe-sample-count-error', 'no probe sample meets the slab');
+    else
+      out.put(
+        'aurora.probe-sample-count-error',
+        count,
+        'samples',
+        'Measured',
+        `max |ray samples taken - ${steps[0]}| over the ${marched} supersample rays that meet the slab; ${how}`,
+      );
+  }
+  if (!probe) return;
+  const refs = g.referenceSteps.map((n) => ({ n, t: primaryView(inputs, `probe-steps-${n}`) }));
+  if (!refs.length) return;
+  if (refs.some((r) => !r.t)) return out.missing('aurora.probe-step-mean-relative-change', 'probe step-count readbacks missing');
+  const meanOf = (t: DecodedTarget) => lumaOf(t).reduce((a, b) => a + b, 0) / (t.width * t.height);
+  const base = meanOf(probe);
+  out.put(
+    'aurora.probe-step-mean-relative-change',
+    Math.max(...refs.map((r) => Math.abs(base - meanOf(r.t!)) / Math.max(meanOf(r.t!), 1e-12))),
+    'relative change',
+    'Measured',
+    `max |mean L(probe, ${g.steps} steps) - mean L(probe, N steps)| / mean L(N) over N in {${refs.map((r) => r.n).join(', ')}}, half-float probe readbacks, ${inputs.adapter}`,
+  );
 }

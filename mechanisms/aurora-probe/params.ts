@@ -13,4 +13,6 @@ export const AuroraProbeGraph = z.strictObject({
   /** `texel` (the seed: texel + sampleIndex*3.7) or `frame-time`, the known mistake that makes the probe pulse. */
   probeJitter: z.enum(['texel', 'frame-time']).default('texel'),
   footprint: z.enum(['seed', 'widened']).default('seed'),
+  /** Step counts the probe is also rendered at, to compare its 40 steps with. */
+  referenceSteps: z.array(int(1, 1000)).max(2).default([]),
 });

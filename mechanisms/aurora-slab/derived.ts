@@ -86,3 +86,101 @@ export function probeDirection(x: number, y: number, width: number, height: numb
 export function elevationDeg(dir: Vec3): number {
   return (Math.asin(Math.max(-1, Math.min(1, dir[1] / Math.hypot(dir[0], dir[1], dir[2])))) * 180) / Math.PI;
 }
+
+/**
+ * The density diagnostic's world point for pixel (x, y) of a W x H view (the page's
+ * densityProbePoint): x spans the slab's X, y its Z, the height cycles through 8 levels of its depth.
+ */
+export function densityProbePoint(x: number, y: number, width: number, height: number, lower: Vec3, upper: Vec3): Vec3 {
+  const level = (((x + y) % 8) + 0.5) / 8;
+  return [
+    ((x + 0.5) / width) * (upper[0] - lower[0]) + lower[0],
+    level * (upper[1] - lower[1]) + lower[1],
+    ((y + 0.5) / height) * (upper[2] - lower[2]) + lower[2],
+  ];
+}
+
+/** The seed's warp constants, in the order a manifest states them (seedValues.curtain-warp). */
+export interface WarpConstants {
+  scale: number;
+  timeY: number;
+  zScale: number;
+  timeZ: number;
+  seed: number;
+  seedX: number;
+  seedZ: number;
+  heightX: number;
+  cosAmplitude: number;
+  cosFrequency: number;
+  noiseX: number;
+}
+
+/**
+ * q = scale * (p.x, timeY*tf, zScale*p.z + timeZ*tf); q.xz += seed*(seedX, seedZ);
+ * q.x += heightX*h + cosAmplitude*cos(cosFrequency*p.z) + noiseX*warpNoise, h = (p.y - floor)/depth.
+ */
+export function warpedCoordinate(p: Vec3, timeFlow: number, warpNoise: number, floor: number, depth: number, c: WarpConstants): Vec3 {
+  const h = (p[1] - floor) / depth;
+  return [
+    c.scale * p[0] + c.seed * c.seedX + c.heightX * h + c.cosAmplitude * Math.cos(c.cosFrequency * p[2]) + c.noiseX * warpNoise,
+    c.scale * c.timeY * timeFlow,
+    c.scale * (c.zScale * p[2] + c.timeZ * timeFlow) + c.seed * c.seedZ,
+  ];
+}
+
+/** base = sum w_i (1 - n_i) / sum w_i: each octave inverted before the weighted average. */
+export function octaveBase(octaves: readonly number[], weights: readonly number[]): number {
+  if (octaves.length !== weights.length || !octaves.length) throw new RangeError('one weight per octave');
+  const total = weights.reduce((a, b) => a + b, 0);
+  if (!(total > 0)) throw new RangeError('weights must sum to a positive value');
+  return octaves.reduce((s, n, i) => s + weights[i]! * (1 - n), 0) / total;
+}
+
+/** The seed's filament constants (seedValues.curtain-filament). */
+export interface FilamentConstants {
+  heightScale: number;
+  offset: number;
+  noiseY: number;
+  numerator: number;
+  power: number;
+  cosFrequency: number;
+}
+
+/**
+ * shape = (base, (p.y - floor)*heightScale + offset + noiseY*shapeNoise, base);
+ * envelope = (numerator / max(|shape|, 1e-7))^power; density = max(0, envelope*cos(cosFrequency*q.x)).
+ */
+export function filamentDensity(
+  base: number,
+  heightAboveFloor: number,
+  shapeNoise: number,
+  qx: number,
+  c: FilamentConstants,
+): { envelope: number; density: number } {
+  const sy = heightAboveFloor * c.heightScale + c.offset + c.noiseY * shapeNoise;
+  const envelope = (c.numerator / Math.max(Math.hypot(base, sy, base), 1e-7)) ** c.power;
+  return { envelope, density: Math.max(0, envelope * Math.cos(c.cosFrequency * qx)) };
+}
+
+/** Least-squares fit of rgb by a*c0 + b*c1; the residual's length over |rgb| and the coefficients. */
+export function twoColourFit(rgb: Vec3, c0: Vec3, c1: Vec3): { a: number; b: number; residual: number } {
+  const d = (u: Vec3, v: Vec3) => u[0] * v[0] + u[1] * v[1] + u[2] * v[2];
+  const g00 = d(c0, c0);
+  const g01 = d(c0, c1);
+  const g11 = d(c1, c1);
+  const det = g00 * g11 - g01 * g01;
+  if (!(Math.abs(det) > 1e-12)) throw new RangeError('the two colours are parallel');
+  const r0 = d(rgb, c0);
+  const r1 = d(rgb, c1);
+  const a = (r0 * g11 - r1 * g01) / det;
+  const b = (r1 * g00 - r0 * g01) / det;
+  const res: Vec3 = [rgb[0] - a * c0[0] - b * c1[0], rgb[1] - a * c0[1] - b * c1[1], rgb[2] - a * c0[2] - b * c1[2]];
+  const n = Math.hypot(...rgb);
+  return { a, b, residual: n > 0 ? Math.hypot(...res) / n : 0 };
+}
+
+/** Angle in radians between two directions. */
+export function angleBetween(a: Vec3, b: Vec3): number {
+  const c = (a[0] * b[0] + a[1] * b[1] + a[2] * b[2]) / (Math.hypot(...a) * Math.hypot(...b));
+  return Math.acos(Math.max(-1, Math.min(1, c)));
+}

@@ -5,6 +5,7 @@ import { BUILT_FACTS } from '../shared/facts.js';
 import { type MetricInputs, type MetricSet, primaryFacts, primaryView, seedValues } from '../shared/metric-set.js';
 import { is, pipelineViolations } from '../shared/pipeline-rules.js';
 import { elevationDeg, type RasterCamera, rasterRay, rayOrigin, slabInterval, type Vec3 } from './derived.js';
+import { marchDiagnosticMetrics } from './diagnostic-metrics.js';
 
 /** Rays below this elevation (degrees above the horizontal) form the near-horizontal band. */
 export const HORIZON_BAND_DEG = 8;
@@ -15,6 +16,7 @@ export function auroraSlabMetrics(inputs: MetricInputs, out: MetricSet): void {
   stepMetrics(inputs, out);
   geometryMetrics(inputs, out);
   auroraPassMetrics(inputs, out);
+  marchDiagnosticMetrics(inputs, out, slabGeometry(inputs));
 }
 
 /** The curtain's pass (screen or probe material): additive, depth test and depth write off, from the GPU pipeline it was drawn with. */
@@ -90,11 +92,13 @@ export function slabGeometry(
   const lower = seedValues(inputs, 'slab-lower', 3);
   const upper = seedValues(inputs, 'slab-upper', 3);
   const advance = seedValues(inputs, 'origin-advance', 1);
-  for (const v of [lower, upper, advance]) if (typeof v === 'string') return v;
+  const observer = seedValues(inputs, 'observer', 3);
+  for (const v of [lower, upper, advance, observer]) if (typeof v === 'string') return v;
   const basis = [0, 1, 2].map((r) => [0, 1, 2].map((c) => facts[`built.camera-basis-${r}${c}`]!));
   return {
     cam: { basis, fovRad: facts[BUILT_FACTS.cameraFovRad]! },
-    observer: [0, g.observerHeight, 0],
+    // The seed's anchor in x and z; its height is the graph's (the seed's 10 by default, moved by the inside-slab extreme).
+    observer: [(observer as number[])[0]!, g.observerHeight, (observer as number[])[2]!],
     advance: (advance as number[])[0]!,
     lower: lower as Vec3,
     upper: upper as Vec3,
@@ -130,7 +134,7 @@ function geometryMetrics(inputs: MetricInputs, out: MetricSet): void {
     hits,
     'pixels',
     'Derived',
-    `pixels whose ray (built camera basis and FOV, observer (0, ${g.observer[1]}, 0) advanced ${g.advance}) meets the seed's slab [${g.lower.join(', ')}]..[${g.upper.join(', ')}] with entry > 0 and entry < exit, slab-method intersection in float64`,
+    `pixels whose ray (built camera basis and FOV, observer (${g.observer.join(', ')}) advanced ${g.advance}) meets the seed's slab [${g.lower.join(', ')}]..[${g.upper.join(', ')}] with entry > 0 and entry < exit, slab-method intersection in float64`,
   );
   out.put(
     'aurora.hit-mask-mismatch-fraction',

@@ -13,6 +13,13 @@ export const AuroraGraph = z.strictObject({
   observerHeight: real(-100, 1000).default(10),
   /** `step-length` (the seed) or `unweighted`, the known mistake that drops stepLength from accumulation. */
   accumulation: z.enum(['step-length', 'unweighted']).default('step-length'),
-  /** `seed` 500 x 1000 footprint, or `widened` (x40), the known mistake that stuffs a horizon band. */
-  footprint: z.enum(['seed', 'widened']).default('seed'),
+  /**
+   * `seed` 500 x 1000 footprint; `widened` (x40), the known mistake that stuffs a horizon band; or
+   * `misoriented` (X and Z extents swapped), the known mistake that clips the main lobes.
+   */
+  footprint: z.enum(['seed', 'widened', 'misoriented']).default('seed'),
+  /** `quarter-step` (the seed) or `none`, the known mistake behind horizontal slice flicker. */
+  startJitter: z.enum(['quarter-step', 'none']).default('quarter-step'),
+  /** `raster` (the seed: the raster camera's FOV) or `fov-mismatch`, the known mistake whose material FOV disagrees (curtains vanish overhead). */
+  rayCamera: z.enum(['raster', 'fov-mismatch']).default('raster'),
 });

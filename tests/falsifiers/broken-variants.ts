@@ -126,6 +126,24 @@ export const BROKEN: BrokenVariant[] = [
     gates: ['hit-mask-matches-analytic-slab', 'no-horizon-band'],
   },
   {
+    mistake: 'aurora start jitter removed (horizontal slice flicker)',
+    workload: 'vfx/aurora-slab',
+    graph: { startJitter: 'none' },
+    gates: ['start-jitter-per-pixel', 'start-jitter-quarter-step'],
+  },
+  {
+    mistake: 'an aurora material FOV that disagrees with the raster camera (curtains vanish overhead)',
+    workload: 'vfx/aurora-slab',
+    graph: { rayCamera: 'fov-mismatch' },
+    gates: ['material-ray-is-raster-ray', 'hit-mask-matches-analytic-slab'],
+  },
+  {
+    mistake: 'an aurora footprint misoriented, X and Z extents swapped (main lobes clipped)',
+    workload: 'vfx/aurora-slab',
+    graph: { footprint: 'misoriented' },
+    gates: ['hit-mask-matches-analytic-slab'],
+  },
+  {
     mistake: 'probe jitter from the frame time',
     workload: 'vfx/aurora-probe',
     graph: { probeJitter: 'frame-time' },

@@ -1,9 +1,9 @@
 import { cos, Fn, float, floor, max, screenCoordinate, sin, uniform, vec2, vec3, vec4 } from 'three/tsl';
 import * as THREE from 'three/webgpu';
 import { boundsFacts } from '../../aurora-slab/page/build.js';
-import { AURORA, hash2, marchEmission, slabBounds } from '../../aurora-slab/page/field.js';
+import { AURORA, hash2, march, slabBounds } from '../../aurora-slab/page/field.js';
 import { recordingPipelinesOnFirstDraw, watchPipelines } from '../../shared/page/drawn-objects.js';
-import { describeTarget, hdrTarget } from '../../shared/page/targets.js';
+import { describeTarget, floatTarget, hdrTarget } from '../../shared/page/targets.js';
 import type { ArmBuilder, ReadbackView } from '../../shared/page/types.js';
 import { AURORA_PROBE_FACTS } from '../facts.js';
 
@@ -32,30 +32,49 @@ export const buildAuroraProbe: ArmBuilder<'aurora-probe'> = (renderer, arm) => {
   const observerHeight = uniform(graph.observerHeight);
   const size = uniform(new THREE.Vector2(width, height));
 
+  // Sample s of a texel: its direction and jitter, shared by the probe and its diagnostics.
+  const sampleOf = (texel: THREE.Node<'vec2'>, s: number) => {
+    const [ox, oy] = PROBE_OFFSETS[s]!;
+    const u = texel.x.add(0.5 + ox).div(size.x);
+    const v = float(1).sub(texel.y.add(0.5 + oy).div(size.y));
+    const azimuth = u.mul(2 * Math.PI);
+    const elevation = max(v, 0).mul(PROBE_ELEVATION_SPAN);
+    const dir = vec3(cos(elevation).mul(cos(azimuth)), sin(elevation), cos(elevation).mul(sin(azimuth)));
+    const key = texel.add(s * 3.7);
+    const jitter = hash2(graph.probeJitter === 'frame-time' ? key.add(vec2(frameTime.mul(13), frameTime.mul(27))) : key);
+    return { dir, jitter };
+  };
+  const marchOf = (sample: { dir: THREE.Node<'vec3'>; jitter: THREE.Node<'float'> }) =>
+    march(sample.dir, {
+      steps,
+      jitter: sample.jitter,
+      fieldTime,
+      intensity,
+      observerHeight,
+      footprint: graph.footprint,
+      accumulation: 'step-length',
+    });
   const probe = Fn(() => {
     const texel = floor(screenCoordinate.xy);
     const sum = vec3(0).toVar();
-    PROBE_OFFSETS.forEach(([ox, oy], s) => {
-      const u = texel.x.add(0.5 + ox).div(size.x);
-      const v = float(1).sub(texel.y.add(0.5 + oy).div(size.y));
-      const azimuth = u.mul(2 * Math.PI);
-      const elevation = max(v, 0).mul(PROBE_ELEVATION_SPAN);
-      const dir = vec3(cos(elevation).mul(cos(azimuth)), sin(elevation), cos(elevation).mul(sin(azimuth)));
-      const key = texel.add(s * 3.7);
-      const jitter = hash2(graph.probeJitter === 'frame-time' ? key.add(vec2(frameTime.mul(13), frameTime.mul(27))) : key);
-      sum.addAssign(
-        marchEmission(dir, {
-          steps,
-          jitter,
-          fieldTime,
-          intensity,
-          observerHeight,
-          footprint: graph.footprint,
-          accumulation: 'step-length',
-        }),
-      );
-    });
+    PROBE_OFFSETS.forEach((_, s) => sum.addAssign(marchOf(sampleOf(texel, s)).emission));
     return vec4(sum.div(PROBE_OFFSETS.length), 1);
+  });
+  // Diagnostic: sample s alone, its direction and jitter (mode 0) or its emission and step count (mode 1).
+  const sampleIndex = uniform(0, 'int');
+  const sampleMode = uniform(0, 'int');
+  const sampleView = Fn(() => {
+    const texel = floor(screenCoordinate.xy);
+    const picked = PROBE_OFFSETS.map((_, s) => {
+      const sample = sampleOf(texel, s);
+      const geometry: THREE.Node<'vec4'> = vec4(sample.dir, sample.jitter);
+      const m = marchOf(sample);
+      const radiance: THREE.Node<'vec4'> = vec4(m.emission, m.count);
+      return { geometry, radiance };
+    });
+    const pick = (k: 'geometry' | 'radiance') =>
+      picked.slice(1).reduce((acc, p, s) => sampleIndex.equal(s + 1).select(p[k], acc), picked[0]![k]);
+    return sampleMode.equal(0).select(pick('geometry'), pick('radiance'));
   });
 
   const material = new THREE.NodeMaterial();
@@ -66,13 +85,39 @@ export const buildAuroraProbe: ArmBuilder<'aurora-probe'> = (renderer, arm) => {
   material.transparent = true;
   material.blending = THREE.AdditiveBlending;
   const quad = new THREE.QuadMesh(material);
+  const sampleMaterial = new THREE.NodeMaterial();
+  sampleMaterial.fragmentNode = sampleView();
+  sampleMaterial.depthTest = false;
+  sampleMaterial.depthWrite = false;
+  const sampleQuad = new THREE.QuadMesh(sampleMaterial);
   const now = hdrTarget(width, height, 'aurora-probe');
   const later = hdrTarget(width, height, 'aurora-probe-later');
-  const drawAt = (target: THREE.RenderTarget, clock: number) => () => {
-    frameTime.value = clock;
-    renderer.setRenderTarget(target);
-    quad.render(renderer);
-  };
+  const drawAt =
+    (target: THREE.RenderTarget, clock: number, n = graph.steps) =>
+    () => {
+      frameTime.value = clock;
+      steps.value = n;
+      renderer.setRenderTarget(target);
+      quad.render(renderer);
+      steps.value = graph.steps;
+    };
+  const sampleViews: ReadbackView[] = PROBE_OFFSETS.flatMap((_, s) =>
+    (['geometry', 'radiance'] as const).map((kind, mode) => {
+      const target = floatTarget(width, height, `aurora-probe-sample-${s}-${kind}`);
+      const draw = () => {
+        frameTime.value = graph.timeSeconds;
+        sampleIndex.value = s;
+        sampleMode.value = mode;
+        renderer.setRenderTarget(target);
+        sampleQuad.render(renderer);
+      };
+      return { name: `sample-${s}-${kind}`, role: `diagnostic.probe-sample-${s}-${kind}`, target, texelType: 'float32' as const, draw };
+    }),
+  );
+  const stepViews: ReadbackView[] = graph.referenceSteps.map((n) => {
+    const target = hdrTarget(width, height, `aurora-probe-steps-${n}`);
+    return { name: `probe-steps-${n}`, role: `steps.${n}`, target, texelType: 'float16', draw: drawAt(target, graph.timeSeconds, n) };
+  });
   const pipelineState: Record<string, number> = {};
   const drawNow = recordingPipelinesOnFirstDraw(renderer, drawAt(now, graph.timeSeconds), 'drawn.aurora', pipelineState);
   const views: ReadbackView[] = [
@@ -84,6 +129,8 @@ export const buildAuroraProbe: ArmBuilder<'aurora-probe'> = (renderer, arm) => {
       texelType: 'float16',
       draw: drawAt(later, graph.timeSeconds + graph.laterSeconds),
     },
+    ...stepViews,
+    ...sampleViews,
   ];
   const { lower, upper } = slabBounds(graph.footprint);
   return {
@@ -93,7 +140,7 @@ export const buildAuroraProbe: ArmBuilder<'aurora-probe'> = (renderer, arm) => {
       {
         name: 'aurora-probe',
         kind: 'fullscreen',
-        attachments: [...describeTarget(now, () => ['output']), ...describeTarget(later, () => ['output'])],
+        attachments: views.flatMap((v) => describeTarget(v.target, () => ['output'])),
       },
     ],
     nodeCounts: () => ({}),
@@ -106,9 +153,9 @@ export const buildAuroraProbe: ArmBuilder<'aurora-probe'> = (renderer, arm) => {
       ...boundsFacts(lower, upper),
     }),
     dispose() {
-      now.dispose();
-      later.dispose();
+      for (const v of views) v.target.dispose();
       material.dispose();
+      sampleMaterial.dispose();
     },
   };
 };

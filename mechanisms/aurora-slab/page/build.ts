@@ -1,10 +1,15 @@
-import { Fn, normalize, screenCoordinate, tan, uniform, vec2, vec3, vec4 } from 'three/tsl';
+import { Fn, floor, normalize, screenCoordinate, tan, uniform, vec2, vec3, vec4 } from 'three/tsl';
 import * as THREE from 'three/webgpu';
 import { BUILT_FACTS } from '../../shared/facts.js';
 import { recordingPipelinesOnFirstDraw, watchPipelines } from '../../shared/page/drawn-objects.js';
-import { describeTarget, hdrTarget } from '../../shared/page/targets.js';
+import { describeTarget, floatTarget, hdrTarget } from '../../shared/page/targets.js';
 import type { ArmBuilder, ReadbackView } from '../../shared/page/types.js';
-import { AURORA, hash2, marchEmission, rayOrigin, slabBounds, slabInterval } from './field.js';
+import { AURORA, curtainTerms, densityProbePoint, hash2, type MarchOptions, march, rayOrigin, slabBounds, slabInterval } from './field.js';
+
+/** The diagnostic material's outputs, one per view. */
+const DIAGNOSTIC = { interval: 0, samples: 1, radiance: 2, ray: 3, densityQ: 4, densityTerms: 5, densityShape: 6 } as const;
+/** The later frame clock the jitter is read at again (one 60 Hz frame on). */
+const NEXT_FRAME_SECONDS = 1 / 60;
 
 /**
  * The perspective aurora material: the raster camera ray from drawing-buffer size, vertical FOV
@@ -19,7 +24,8 @@ export const buildAuroraSlab: ArmBuilder<'aurora-slab'> = (renderer, arm) => {
   const intensity = uniform(graph.intensity);
   const observerHeight = uniform(graph.observerHeight);
   const resolution = uniform(new THREE.Vector2(width, height));
-  const fov = uniform((graph.fovDeg * Math.PI) / 180);
+  // The known mistake gives the material a FOV the raster camera does not have.
+  const fov = uniform(((graph.rayCamera === 'fov-mismatch' ? 0.75 : 1) * graph.fovDeg * Math.PI) / 180);
   const camera = new THREE.PerspectiveCamera(graph.fovDeg, width / height, 0.1, 5000);
   camera.position.set(0, graph.observerHeight, 0);
   camera.rotation.set((graph.pitchDeg * Math.PI) / 180, 0, 0, 'YXZ');
@@ -34,18 +40,35 @@ export const buildAuroraSlab: ArmBuilder<'aurora-slab'> = (renderer, arm) => {
     return normalize(basis.mul(vec3(screen.x, screen.y, focal.negate())));
   };
 
-  const emission = Fn(() => {
-    const jitter = hash2(screenCoordinate.xy.add(vec2(time.mul(13), time.mul(27))));
-    const e = marchEmission(viewRay(), {
-      steps,
-      jitter,
-      fieldTime: time,
-      intensity,
-      observerHeight,
-      footprint: graph.footprint,
-      accumulation: graph.accumulation,
-    });
-    return vec4(e, 1);
+  const marchOptions = (): MarchOptions => ({
+    steps,
+    jitter: hash2(screenCoordinate.xy.add(vec2(time.mul(13), time.mul(27)))),
+    fieldTime: time,
+    intensity,
+    observerHeight,
+    footprint: graph.footprint,
+    accumulation: graph.accumulation,
+    startJitter: graph.startJitter,
+  });
+  const emission = Fn(() => vec4(march(viewRay(), marchOptions()).emission, 1));
+  // Diagnostics of the same march and field: interval, sample schedule, raw radiance, ray, and the
+  // density's terms at fixed world points (densityProbePoint), one output per view.
+  const diagnosticMode = uniform(0, 'int');
+  const diagnostic = Fn(() => {
+    const dir = viewRay();
+    const o = marchOptions();
+    const m = march(dir, o);
+    const c = curtainTerms(densityProbePoint(floor(screenCoordinate.xy), resolution), time.mul(AURORA.animationSpeed));
+    const outputs: THREE.Node<'vec4'>[] = [
+      vec4(m.entry, m.exit, m.stepLength, m.accepted),
+      vec4(m.first, m.last, o.jitter, m.count),
+      vec4(m.radiance, 1),
+      vec4(dir, 1),
+      vec4(c.q, c.warpNoise),
+      vec4(c.octaves[0], c.octaves[1], c.octaves[2], c.base),
+      vec4(c.shapeNoise, c.density, 0, 1),
+    ];
+    return outputs.slice(1).reduce((acc, v, i) => diagnosticMode.equal(i + 1).select(v, acc), outputs[0]!);
   });
   // Diagnostic: 1 where the ray's slab interval is accepted, 0 elsewhere (same ray, same box test).
   const hitMask = Fn(() => {
@@ -66,6 +89,7 @@ export const buildAuroraSlab: ArmBuilder<'aurora-slab'> = (renderer, arm) => {
   main.material.transparent = true;
   main.material.blending = THREE.AdditiveBlending;
   const mask = quadOf(hitMask());
+  const diagnosticQuad = quadOf(diagnostic());
   const hdr = hdrTarget(width, height, 'aurora-hdr');
   const maskTarget = hdrTarget(width, height, 'aurora-hit-mask');
   const drawAt = (target: THREE.RenderTarget, n: number) => () => {
@@ -84,10 +108,35 @@ export const buildAuroraSlab: ArmBuilder<'aurora-slab'> = (renderer, arm) => {
     renderer.setRenderTarget(maskTarget);
     mask.quad.render(renderer);
   };
+  const diagnosticView = (name: string, role: string, mode: number, clockOffset = 0): ReadbackView => {
+    const target = floatTarget(width, height, `aurora-${name}`);
+    const draw = () => {
+      steps.value = graph.steps;
+      diagnosticMode.value = mode;
+      time.value = graph.timeSeconds + clockOffset;
+      renderer.setRenderTarget(target);
+      diagnosticQuad.quad.render(renderer);
+      time.value = graph.timeSeconds;
+    };
+    return { name, role, target, texelType: 'float32', draw };
+  };
   const views: ReadbackView[] = [
     { name: 'hdr', role: 'final-hdr', target: hdr, texelType: 'float16', draw: drawFirst },
     ...stepViews,
     { name: 'hit-mask', role: 'diagnostic.finite-box-hit-mask', target: maskTarget, texelType: 'float16', draw: drawMask },
+    diagnosticView('ray-interval', 'diagnostic.ray-entry-exit-step-length', DIAGNOSTIC.interval),
+    diagnosticView('ray-samples', 'diagnostic.first-last-sample-jitter-count', DIAGNOSTIC.samples),
+    diagnosticView(
+      'ray-samples-next-frame',
+      'diagnostic.first-last-sample-jitter-count-next-frame',
+      DIAGNOSTIC.samples,
+      NEXT_FRAME_SECONDS,
+    ),
+    diagnosticView('radiance-raw', 'diagnostic.radiance-before-multiplier', DIAGNOSTIC.radiance),
+    diagnosticView('ray-direction', 'diagnostic.material-ray-direction', DIAGNOSTIC.ray),
+    diagnosticView('density-q', 'diagnostic.density-warped-coordinate', DIAGNOSTIC.densityQ),
+    diagnosticView('density-octaves', 'diagnostic.density-octaves-base', DIAGNOSTIC.densityTerms),
+    diagnosticView('density-raw', 'diagnostic.raw-density-before-colour', DIAGNOSTIC.densityShape),
   ];
 
   const { lower, upper } = slabBounds(graph.footprint);
@@ -97,11 +146,17 @@ export const buildAuroraSlab: ArmBuilder<'aurora-slab'> = (renderer, arm) => {
     passes: () => [
       { name: 'aurora-raymarch', kind: 'fullscreen', attachments: describeTarget(hdr, () => ['output']) },
       { name: 'aurora-hit-mask', kind: 'diagnostic', attachments: describeTarget(maskTarget, () => ['output']) },
+      {
+        name: 'aurora-diagnostics',
+        kind: 'diagnostic',
+        attachments: views.slice(2 + stepViews.length).flatMap((v) => describeTarget(v.target, () => ['output'])),
+      },
     ],
     nodeCounts: () => ({}),
     facts: Object.assign(pipelineState, {
       'built.aurora-steps': steps.value as number,
-      ...cameraFacts(basisMatrix, camera.position, fov.value as number),
+      ...cameraFacts(basisMatrix, camera.position, (camera.fov * Math.PI) / 180),
+      'built.aurora-next-frame-seconds': NEXT_FRAME_SECONDS,
       ...boundsFacts(lower, upper),
       'built.aurora-observer-y': observerHeight.value as number,
       'built.aurora-origin-advance': AURORA.originAdvance,
@@ -110,6 +165,7 @@ export const buildAuroraSlab: ArmBuilder<'aurora-slab'> = (renderer, arm) => {
       for (const v of views) v.target.dispose();
       main.material.dispose();
       mask.material.dispose();
+      diagnosticQuad.material.dispose();
     },
   };
 };

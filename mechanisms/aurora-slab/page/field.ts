@@ -33,9 +33,15 @@ export const WIDENED_SCALE = 40;
 
 export type Footprint = GraphOf<'aurora-slab'>['footprint'];
 export type Accumulation = GraphOf<'aurora-slab'>['accumulation'];
+export type StartJitter = GraphOf<'aurora-slab'>['startJitter'];
 
 /** The slab bounds a footprint choice builds (XZ widened for the mistake, height unchanged). */
 export function slabBounds(footprint: Footprint): { lower: [number, number, number]; upper: [number, number, number] } {
+  if (footprint === 'misoriented')
+    return {
+      lower: [AURORA.lower[2], AURORA.lower[1], AURORA.lower[0]],
+      upper: [AURORA.upper[2], AURORA.upper[1], AURORA.upper[0]],
+    };
   const k = footprint === 'widened' ? WIDENED_SCALE : 1;
   return {
     lower: [AURORA.lower[0] * k, AURORA.lower[1], AURORA.lower[2] * k],
@@ -45,6 +51,27 @@ export function slabBounds(footprint: Footprint): { lower: [number, number, numb
 
 const hash3 = (p: V3) => fract(sin(dot(p, vec3(127.1, 311.7, 74.7))).mul(43758.5453));
 const hash1 = (x: F) => fract(sin(x.mul(91.3458)).mul(47453.5453));
+/**
+ * The density diagnostic's world point for pixel (x, y) of a W x H view: x spans the slab's X,
+ * y its Z, and the height cycles through 8 levels of the slab's depth (derived.ts has the same map).
+ */
+export const densityProbePoint = (pixel: V2, size: V2): V3 => {
+  const level = pixel.x.add(pixel.y).mod(8).add(0.5).div(8);
+  return vec3(
+    pixel.x
+      .add(0.5)
+      .div(size.x)
+      .mul(AURORA.upper[0] - AURORA.lower[0])
+      .add(AURORA.lower[0]),
+    level.mul(AURORA.depth).add(AURORA.floor),
+    pixel.y
+      .add(0.5)
+      .div(size.y)
+      .mul(AURORA.upper[2] - AURORA.lower[2])
+      .add(AURORA.lower[2]),
+  );
+};
+
 export const hash2 = (p: V2) => fract(sin(dot(p, vec2(12.9898, 78.233))).mul(43758.5453));
 
 /** Trilinearly interpolated value noise. */
@@ -66,8 +93,22 @@ const lineNoise = Fn(([x]: [F]) => {
   return mix(hash1(i), hash1(i.add(1)), f.mul(f).mul(f.mul(-2).add(3)));
 });
 
-/** Warped curtain density at world point p (seed equations, exact constants). */
-const curtainDensity = Fn(([p, timeFlow]: [V3, F]) => {
+/** The curtain field's terms at one point, every intermediate the density is built from (diagnostics read them). */
+export interface CurtainTerms {
+  /** The warped coordinate q after every offset. */
+  q: V3;
+  /** lineNoise(0.1 * p.z + 2 * timeFlow), the q.x warp's noise. */
+  warpNoise: F;
+  /** valueNoise(q * f) for f = 1, 2, 4. */
+  octaves: [F, F, F];
+  base: F;
+  /** The two lineNoise terms of shape.y, summed. */
+  shapeNoise: F;
+  density: F;
+}
+
+/** Warped curtain density at world point p (seed equations, exact constants), with its terms. */
+export function curtainTerms(p: V3, timeFlow: F): CurtainTerms {
   const h = p.y.sub(AURORA.floor).div(AURORA.depth);
   const q = vec3(p.x, timeFlow.mul(2), p.z.mul(0.225).add(timeFlow.mul(0.5)))
     .mul(0.04)
@@ -75,21 +116,22 @@ const curtainDensity = Fn(([p, timeFlow]: [V3, F]) => {
   q.x.addAssign(AURORA.seed * 17.3);
   q.z.addAssign(AURORA.seed * 29.1);
   q.x.addAssign(h.mul(0.3).add(cos(p.z.mul(0.005)).mul(5.5)));
-  q.x.addAssign(lineNoise(p.z.mul(0.1).add(timeFlow.mul(2))).mul(0.02));
-  const base = valueNoise(q)
-    .oneMinus()
-    .mul(1)
-    .add(valueNoise(q.mul(2)).oneMinus().mul(0.5))
-    .add(valueNoise(q.mul(4)).oneMinus().mul(0.25))
-    .div(1.75);
+  const warpNoise = lineNoise(p.z.mul(0.1).add(timeFlow.mul(2)));
+  q.x.addAssign(warpNoise.mul(0.02));
+  const octaves: [F, F, F] = [valueNoise(q), valueNoise(q.mul(2)), valueNoise(q.mul(4))];
+  const base = octaves[0].oneMinus().mul(1).add(octaves[1].oneMinus().mul(0.5)).add(octaves[2].oneMinus().mul(0.25)).div(1.75);
   const shape = vec3(base, p.y.sub(AURORA.floor), base)
     .mul(vec3(1, 0.006, 1))
     .toVar();
   shape.y.addAssign(0.48);
+  const shapeNoise = lineNoise(timeFlow.add(q.z)).add(lineNoise(timeFlow.mul(-2).add(q.z)));
   shape.y.addAssign(lineNoise(timeFlow.add(q.z)).mul(0.015));
   shape.y.addAssign(lineNoise(timeFlow.mul(-2).add(q.z)).mul(0.015));
-  return max(0, pow(float(0.55).div(max(length(shape), 1e-7)), 12).mul(cos(q.x.mul(0.13))));
-});
+  const density = max(0, pow(float(0.55).div(max(length(shape), 1e-7)), 12).mul(cos(q.x.mul(0.13))));
+  return { q, warpNoise, octaves, base, shapeNoise, density };
+}
+
+const curtainDensity = Fn(([p, timeFlow]: [V3, F]) => curtainTerms(p, timeFlow).density);
 
 /** Ray origin: the observer anchor advanced along the ray (seed limit: parameterise both together). */
 export const rayOrigin = (observerHeight: F, dir: V3) =>
@@ -127,6 +169,24 @@ export interface MarchOptions {
   observerHeight: F;
   footprint: Footprint;
   accumulation: Accumulation;
+  /** `quarter-step` (the seed) or `none`, the known mistake that removes the start jitter. */
+  startJitter?: StartJitter;
+}
+
+/** One ray's march: the emission and every quantity of its schedule (the diagnostics read them). */
+export interface March {
+  emission: V3;
+  /** Accumulated radiance before the 0.05 * intensity multiplier. */
+  radiance: V3;
+  entry: F;
+  exit: F;
+  /** 1 when the slab interval is accepted. */
+  accepted: F;
+  stepLength: F;
+  /** Ray distance of the first and of the last sample taken, and how many were taken. */
+  first: F;
+  last: F;
+  count: F;
 }
 
 /**
@@ -134,21 +194,38 @@ export interface MarchOptions {
  * jittered by at most a quarter step, density * colour * stepLength summed without extinction,
  * times 0.05 * intensity. 'unweighted' is the known mistake that drops stepLength.
  */
-export function marchEmission(dir: V3, o: MarchOptions): V3 {
+export function march(dir: V3, o: MarchOptions): March {
   const origin = rayOrigin(o.observerHeight, dir);
   const interval = slabInterval(origin, dir, o.footprint);
   const sum = vec3(0).toVar();
+  const first = float(0).toVar();
+  const last = float(0).toVar();
+  const count = float(0).toVar();
+  const stepLength = interval.y.sub(interval.x).div(float(o.steps));
   If(interval.z.greaterThan(0.5), () => {
-    const stepLength = interval.y.sub(interval.x).div(float(o.steps));
-    const t = interval.x.add(stepLength.mul(o.jitter).mul(AURORA.jitterFraction)).toVar();
+    const advance = o.startJitter === 'none' ? float(0) : stepLength.mul(o.jitter).mul(AURORA.jitterFraction);
+    const t = interval.x.add(advance).toVar();
+    first.assign(t);
     const timeFlow = o.fieldTime.mul(AURORA.animationSpeed);
     const weight = o.accumulation === 'unweighted' ? float(1) : stepLength;
     Loop({ start: int(0), end: o.steps }, () => {
       const p = origin.add(dir.mul(t));
       const tint = mix(vec3(...AURORA.lowerColour), vec3(...AURORA.upperColour), p.y.sub(AURORA.floor).div(AURORA.depth).clamp(0, 1));
       sum.addAssign(tint.mul(curtainDensity(p, timeFlow)).mul(weight));
+      last.assign(t);
+      count.addAssign(1);
       t.addAssign(stepLength);
     });
   });
-  return sum.mul(o.intensity).mul(AURORA.radianceMultiplier);
+  return {
+    emission: sum.mul(o.intensity).mul(AURORA.radianceMultiplier),
+    radiance: sum,
+    entry: interval.x,
+    exit: interval.y,
+    accepted: interval.z,
+    stepLength,
+    first,
+    last,
+    count,
+  };
 }

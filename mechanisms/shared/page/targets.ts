@@ -10,6 +10,13 @@ export function hdrTarget(width: number, height: number, name: string): RenderTa
   return rt;
 }
 
+/** Diagnostic targets that hold distances and field terms at float32 precision. */
+export function floatTarget(width: number, height: number, name: string): RenderTarget {
+  const rt = new THREE.RenderTarget(width, height, { type: THREE.FloatType, depthBuffer: false });
+  rt.texture.name = name;
+  return rt;
+}
+
 const constantNames = new Map<number, string>();
 for (const [key, value] of Object.entries(THREE)) {
   if (typeof value === 'number' && (key.endsWith('Format') || key.endsWith('Type')) && !constantNames.has(value))
