@@ -6,30 +6,68 @@
  */
 import { mulberry32 } from '../../server/stats/statistics.js';
 
-/** Per-instance spawn state: start position, velocity, acceleration (m, m/s, m/s^2), spawn time and lifetime (s). */
+/**
+ * Per-instance state: the seed's spark attributes (startPosition, startVelocity, acceleration in
+ * m, m/s, m/s^2; spawnTimeSeconds) and the seed's debris material data (isOrange 0/1,
+ * removalTimeSeconds).
+ */
 export interface SparkAttributes {
-  start: [number, number, number];
-  velocity: [number, number, number];
+  startPosition: [number, number, number];
+  startVelocity: [number, number, number];
   acceleration: [number, number, number];
-  spawnTime: number;
-  lifetime: number;
+  spawnTimeSeconds: number;
+  isOrange: number;
+  removalTimeSeconds: number;
 }
 
-/** The audit view writes start x plus this, so it stays positive through a colour output clamped at 0. */
+/** The audit views write signed values plus this, so they stay positive through a colour output clamped at 0. */
 export const AUDIT_START_OFFSET = 8;
 
-/** Float components per entity in the attribute slices, in this order. */
-export const ATTRIBUTE_SLICES = { start: 3, velocity: 3, acceleration: 3, spawnTime: 1, lifetime: 1 } as const;
+/** Float components per entity in the attribute slices, in this order; the dense swap copies every one. */
+export const ATTRIBUTE_SLICES = {
+  startPosition: 3,
+  startVelocity: 3,
+  acceleration: 3,
+  spawnTimeSeconds: 1,
+  isOrange: 1,
+  removalTimeSeconds: 1,
+} as const;
+export type SliceName = keyof typeof ATTRIBUTE_SLICES;
 
-/** An entity's attributes from the pool seed alone, so any slot can be checked without replaying the RNG order. */
-export function sparkAttributes(random: () => number, spawnTime: number): SparkAttributes {
+/** The slices each kind of particle binds to its instanced mesh: sparks the seed's four, debris also its material data. */
+export const BOUND_SLICES: Record<'sparks' | 'debris', SliceName[]> = {
+  sparks: ['startPosition', 'startVelocity', 'acceleration', 'spawnTimeSeconds'],
+  debris: ['startPosition', 'startVelocity', 'acceleration', 'spawnTimeSeconds', 'isOrange', 'removalTimeSeconds'],
+};
+
+/** What the spawn draws from the graph: particle kind, spark lifetime, the X/Z spawn speed bound and debris lifetimes. */
+export interface SpawnParams {
+  particles: 'sparks' | 'debris';
+  lifetimeSeconds: number;
+  spawnSpeedXZ: number;
+  debrisLifetimeSeconds: readonly [number, number];
+}
+
+/**
+ * An entity's attributes from its own generator alone, so any slot can be checked without
+ * replaying the RNG order. Sparks: a fixed lifetime and the seed's random X/Z velocity in
+ * [-s, s] on top of an upward burst; debris: a random lifetime in the graph's range.
+ */
+export function sparkAttributes(random: () => number, spawnTime: number, p: SpawnParams): SparkAttributes {
   const r = () => random() * 2 - 1;
+  const startPosition: [number, number, number] = [r() * 0.1, 1.5 + r() * 0.05, r() * 0.1];
+  const startVelocity: [number, number, number] = [r() * p.spawnSpeedXZ, 4 + random() * 4, r() * p.spawnSpeedXZ];
+  const acceleration: [number, number, number] = [0, -1.5 - random() * 0.5, 0];
+  const [lo, hi] = p.debrisLifetimeSeconds;
+  const life = p.particles === 'debris' ? lo + random() * (hi - lo) : p.lifetimeSeconds;
+  const isOrange = random() < 0.5 ? 1 : 0;
   return {
-    start: [r() * 0.2, r() * 0.1, r() * 0.2],
-    velocity: [r() * 1.5, 1.5 + random() * 2.5, r() * 1.5],
-    acceleration: [0, -1.2 - random() * 0.6, 0],
-    spawnTime,
-    lifetime: 0.6 + random() * 1.4,
+    startPosition,
+    startVelocity,
+    acceleration,
+    spawnTimeSeconds: spawnTime,
+    isOrange,
+    removalTimeSeconds: spawnTime + life,
   };
 }
 
@@ -50,7 +88,7 @@ export class DensePool {
   readonly slotEntity: Int32Array;
   readonly entitySlot = new Map<number, number>();
   /** Attribute slices, one Float32Array per slice name, capacity * width long. */
-  readonly slices: { [K in keyof typeof ATTRIBUTE_SLICES]: Float32Array };
+  readonly slices: { [K in SliceName]: Float32Array };
 
   constructor(
     readonly capacity: number,
@@ -86,7 +124,7 @@ export class DensePool {
       if (slot === last) this.slotEntity[last] = -1;
       return;
     }
-    for (const [k, w] of Object.entries(ATTRIBUTE_SLICES) as [keyof typeof ATTRIBUTE_SLICES, number][])
+    for (const [k, w] of Object.entries(ATTRIBUTE_SLICES) as [SliceName, number][])
       this.slices[k].copyWithin(slot * w, last * w, last * w + w);
     const moved = this.slotEntity[last]!;
     this.slotEntity[slot] = moved;
@@ -95,22 +133,26 @@ export class DensePool {
   }
 
   private write(slot: number, a: SparkAttributes): void {
-    this.slices.start.set(a.start, slot * 3);
-    this.slices.velocity.set(a.velocity, slot * 3);
-    this.slices.acceleration.set(a.acceleration, slot * 3);
-    this.slices.spawnTime[slot] = a.spawnTime;
-    this.slices.lifetime[slot] = a.lifetime;
+    for (const [k, w] of Object.entries(ATTRIBUTE_SLICES) as [SliceName, number][]) {
+      const v = a[k];
+      if (typeof v === 'number') this.slices[k][slot * w] = v;
+      else this.slices[k].set(v, slot * w);
+    }
   }
 }
 
-export interface PoolSchedule {
+export interface PoolSchedule extends SpawnParams {
   bursts: number;
   burstSize: number;
   burstIntervalSeconds: number;
 }
 
+/** The time the final frame is drawn at: half an interval after the last burst. */
+export const finalTimeOf = (s: Pick<PoolSchedule, 'bursts' | 'burstIntervalSeconds'>) =>
+  (s.bursts - 1) * s.burstIntervalSeconds + s.burstIntervalSeconds / 2;
+
 /**
- * Bursts at t = b * interval; before each burst, every live entity whose lifetime has ended is
+ * Bursts at t = b * interval; before each burst, every live entity whose removal time has come is
  * removed (in entity order). `random(entity)` gives each entity its generator.
  */
 export function runSchedule(
@@ -130,8 +172,8 @@ export function runSchedule(
     }
     for (let i = 0; i < s.burstSize; i++) {
       const entity = next++;
-      const a = sparkAttributes(random(entity), t);
-      if (pool.spawn(entity, a)) ends.set(entity, t + a.lifetime);
+      const a = sparkAttributes(random(entity), t, s);
+      if (pool.spawn(entity, a)) ends.set(entity, a.removalTimeSeconds);
     }
     afterBurst(b);
   }

@@ -1,6 +1,7 @@
 import { lumaOf, maxAbsDifference } from '../../server/image/bands.js';
 import { type MetricInputs, type MetricSet, primaryFacts, primaryView } from '../shared/metric-set.js';
-import { AUDIT_START_OFFSET, DensePool, entityRandom, runSchedule } from './effect-pool.js';
+import { sparkContractMetrics } from './contract-metrics.js';
+import { AUDIT_START_OFFSET, DensePool, entityRandom, finalTimeOf, runSchedule } from './effect-pool.js';
 
 /** Metrics of the pooled sparks: capacity, allocation, the dense-swap audit, seeded reruns and the HDR hierarchy. */
 export function sparkPoolMetrics(inputs: MetricInputs, out: MetricSet): void {
@@ -62,8 +63,8 @@ export function sparkPoolMetrics(inputs: MetricInputs, out: MetricSet): void {
         const entity = expected.slotEntity[s]!;
         const ok =
           audit.data[o] === entity &&
-          Math.abs(audit.data[o + 1]! - expected.slices.spawnTime[s]!) <= 1e-6 &&
-          Math.abs(audit.data[o + 2]! - AUDIT_START_OFFSET - expected.slices.start[s * 3]!) <= 1e-5;
+          Math.abs(audit.data[o + 1]! - expected.slices.spawnTimeSeconds[s]!) <= 1e-6 &&
+          Math.abs(audit.data[o + 2]! - AUDIT_START_OFFSET - expected.slices.startPosition[s * 3]!) <= 1e-5;
         if (!ok) mismatches++;
       }
     }
@@ -82,6 +83,8 @@ export function sparkPoolMetrics(inputs: MetricInputs, out: MetricSet): void {
       `slots the instanced draw covered in the audit readback, ${inputs.adapter}`,
     );
   }
+
+  sparkContractMetrics(inputs, out, expected, finalTimeOf(g));
 
   const hdr = primaryView(inputs, 'hdr');
   const rerun = primaryView(inputs, 'hdr-rerun');

@@ -120,6 +120,12 @@ export const BROKEN: BrokenVariant[] = [
   },
   { mistake: 'Math.random seeding', workload: 'vfx/spark-pool', graph: { random: 'math-random' }, gates: ['seeded-rerun-identical'] },
   {
+    mistake: "other spark constants than the seed's (lifetime 1, decay 8, X/Z spawn speed 3, multiplier 60)",
+    workload: 'vfx/spark-pool-overflow',
+    graph: { lifetimeSeconds: 1, velocityDecay: 8, spawnSpeedXZ: 3, sparkMultiplier: 60 },
+    gates: ['trajectory-seed-formula', 'scale-seed-formula', 'hdr-colour-seed-ramp', 'spawn-velocity-within-2'],
+  },
+  {
     mistake: 'an aurora slab footprint widened x40',
     workload: 'vfx/aurora-slab',
     graph: { footprint: 'widened' },

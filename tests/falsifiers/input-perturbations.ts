@@ -173,6 +173,13 @@ const BUILT_FACTS: Record<string, (m: WorkloadManifest, g: GateSpec) => Built> =
   'pool.geometry-growth': (m) => ({ facts: poolFacts(m, { 'built.pool.geometries-after-last-burst': 2 }) }),
   'pool.texture-growth': (m) => ({ facts: poolFacts(m, { 'built.pool.textures-after-last-burst': 2 }) }),
   'pool.dropped': (m, g) => ({ facts: poolFacts(m, { 'built.pool.dropped': passesAt(g, 0) ? 7 : 0 }) }),
+  // The drawn mesh with the 1024-slot CI tier, and with spawnTimeSeconds bound as a vec2.
+  'pool.drawn-instance-slots': (m) => ({ facts: drawnPoolFacts(m, 1024, {}) }),
+  'pool.attribute-layout-mismatches': (m) => ({
+    facts: drawnPoolFacts(m, capacityOf(m), { 'drawn.pool.attribute.spawnTimeSeconds.item-size': 2 }),
+  }),
+  // A debris sphere of radius 0.5.
+  'pool.debris-radius': (m) => ({ facts: drawnPoolFacts(m, capacityOf(m), { 'drawn.pool.geometry-radius': 0.5 }) }),
   'ao.traa-live': () => ({ nodeCounts: {}, facts: { 'built.traa-resolved': 0 } }),
   'ao.temporal-rotation-without-traa': () => ({ nodeCounts: {}, facts: { 'built.gtao-temporal-filtering': 1 } }),
   'ao.traa-rebuilt-at-cut': () => ({
@@ -314,6 +321,32 @@ function poolFacts(m: WorkloadManifest, over: Record<string, number>): Record<st
     'built.pool.textures-after-last-burst': 1,
   };
   return { ...base, ...over };
+}
+/** The drawn pool mesh's facts with the seed's attribute layout at `slots` instances, then `over`. */
+function drawnPoolFacts(m: WorkloadManifest, slots: number, over: Record<string, number>): Record<string, number> {
+  const debris = m.graph.kind === 'spark-pool' && m.graph.particles === 'debris';
+  const layout: [string, number][] = [
+    ['startPosition', 3],
+    ['startVelocity', 3],
+    ['acceleration', 3],
+    ['spawnTimeSeconds', 1],
+    ...(debris
+      ? ([
+          ['isOrange', 1],
+          ['removalTimeSeconds', 1],
+        ] as [string, number][])
+      : []),
+  ];
+  const facts: Record<string, number> = {
+    'drawn.pool.instance-matrix-slots': slots,
+    'drawn.pool.instanced-attributes': layout.length,
+    'drawn.pool.geometry-radius': 0.45,
+  };
+  for (const [name, size] of layout) {
+    facts[`drawn.pool.attribute.${name}.item-size`] = size;
+    facts[`drawn.pool.attribute.${name}.slots`] = slots;
+  }
+  return { ...facts, ...over };
 }
 /** The seed's texture ledger as built, with one texture's bytes one texel short. */
 function fluidFacts(m: WorkloadManifest): Record<string, number> {

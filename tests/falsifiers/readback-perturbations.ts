@@ -5,6 +5,7 @@
  * broken graph (no second render) and still the gate's own measured input.
  */
 import { type DecodedTarget, decodeTarget } from '../../mechanisms/shared/decoded-target.js';
+import { AUDIT_START_OFFSET } from '../../mechanisms/spark-pool/effect-pool.js';
 import type { Measurement } from '../../server/measurement.js';
 
 type Op = (t: DecodedTarget, m: Measurement, primary: string) => Float32Array;
@@ -568,11 +569,67 @@ export const READBACK_PERTURBATIONS: ReadbackPerturbation[] = [
     op: columns(0.5, 0.75, 0.001),
   },
   {
+    workload: 'vfx/spark-pool',
+    view: '@.audit-state',
+    change: 'every spark 1 cm higher than the seed trajectory puts it',
+    gates: ['trajectory-seed-formula'],
+    op: add(0.01, [1]),
+  },
+  {
+    workload: 'vfx/spark-pool',
+    view: '@.audit-scale',
+    change: 'every spark scale x0.9',
+    gates: ['scale-seed-formula'],
+    op: scale(0.9, [0]),
+  },
+  {
+    workload: 'vfx/spark-pool',
+    view: '@.audit-material',
+    change: 'the spark colour x1.05',
+    gates: ['hdr-colour-seed-ramp'],
+    op: scale(1.05),
+  },
+  {
+    workload: 'vfx/spark-pool',
+    view: '@.audit-velocity',
+    change: 'X/Z start velocities x1.2 (a spawn range of [-2.4, 2.4])',
+    gates: ['spawn-velocity-within-2'],
+    op: map((v) => (v - AUDIT_START_OFFSET) * 1.2 + AUDIT_START_OFFSET, [0, 2]),
+  },
+  {
+    workload: 'vfx/spark-pool',
+    view: '@.audit-velocity',
+    change: 'X/Z start velocities x0.8 (a spawn range of [-1.6, 1.6])',
+    gates: ['spawn-velocity-spans-2'],
+    op: map((v) => (v - AUDIT_START_OFFSET) * 0.8 + AUDIT_START_OFFSET, [0, 2]),
+  },
+  {
+    workload: 'vfx/spark-pool',
+    view: '@.sprite-footprint',
+    change: 'the whole sprite quad covered (a square sprite, no circular mask)',
+    gates: ['sprite-radius-0-4'],
+    op: fill(1, [3]),
+  },
+  {
+    workload: 'vfx/spark-pool',
+    view: '@.hierarchy',
+    change: 'the spark column x1.01 (a multiplier of 80.8)',
+    gates: ['hdr-multipliers-80-30-10'],
+    op: columns(0, 0.25, 1.01),
+  },
+  {
     workload: 'vfx/spark-pool-overflow',
     view: '@.audit',
     change: 'every audited entity id off by one',
     gates: ['dense-swap-invariant'],
     op: add(1, [0]),
+  },
+  {
+    workload: 'vfx/spark-pool-overflow',
+    view: '@.audit-velocity',
+    change: 'X/Z start velocities x0.8 (a spawn range of [-1.6, 1.6])',
+    gates: ['spawn-velocity-spans-2'],
+    op: map((v) => (v - AUDIT_START_OFFSET) * 0.8 + AUDIT_START_OFFSET, [0, 2]),
   },
   {
     workload: 'vfx/spark-pool-overflow',
@@ -587,6 +644,34 @@ export const READBACK_PERTURBATIONS: ReadbackPerturbation[] = [
     change: 'every audited entity id off by one',
     gates: ['dense-swap-invariant'],
     op: add(1, [0]),
+  },
+  {
+    workload: 'vfx/debris-pool',
+    view: '@.audit-material',
+    change: 'isOrange raised by 1 on every slot',
+    gates: ['debris-material-data-per-instance'],
+    op: add(1, [0]),
+  },
+  {
+    workload: 'vfx/debris-pool',
+    view: '@.audit-material',
+    change: 'every removal time 1 s later (lifetimes 3 -> 5 s)',
+    gates: ['debris-material-data-per-instance', 'debris-lifetime-at-most-4'],
+    op: add(1, [1]),
+  },
+  {
+    workload: 'vfx/debris-pool',
+    view: '@.audit-material',
+    change: 'every removal time 1 s earlier (lifetimes 1 -> 3 s)',
+    gates: ['debris-lifetime-at-least-2'],
+    op: add(-1, [1]),
+  },
+  {
+    workload: 'vfx/debris-pool',
+    view: '@.audit-material',
+    change: 'every dissolve threshold 0.01 ahead of the used life fraction',
+    gates: ['dissolve-against-remaining-life'],
+    op: add(0.01, [2]),
   },
   {
     workload: 'vfx/debris-pool',

@@ -1,15 +1,22 @@
 import { describe, expect, it } from 'vitest';
 import { DensePool, entityRandom, runSchedule, sparkAttributes } from '../../mechanisms/spark-pool/effect-pool.js';
+import { sparkColourAt, sparkPositionAt, sparkScaleAt } from '../../mechanisms/spark-pool/spark-formulas.js';
 import { mulberry32 } from '../../server/stats/statistics.js';
 
-const attrs = (e: number) => sparkAttributes(entityRandom(7, e), e);
+const spawn = { particles: 'sparks', lifetimeSeconds: 1.3, spawnSpeedXZ: 2, debrisLifetimeSeconds: [2, 4] } as const;
+const attrs = (e: number) => sparkAttributes(entityRandom(7, e), e, spawn);
 
 /** Every live slot holds its own entity's attributes and the map points back at it. */
 function invariantBroken(p: DensePool): number {
   let bad = 0;
   for (let s = 0; s < p.count; s++) {
     const e = p.slotEntity[s]!;
-    if (p.entitySlot.get(e) !== s || p.slices.spawnTime[s] !== e || p.slices.start[s * 3] !== Math.fround(attrs(e).start[0])) bad++;
+    if (
+      p.entitySlot.get(e) !== s ||
+      p.slices.spawnTimeSeconds[s] !== e ||
+      p.slices.startPosition[s * 3] !== Math.fround(attrs(e).startPosition[0])
+    )
+      bad++;
   }
   return bad;
 }
@@ -53,7 +60,7 @@ describe('dense pool', () => {
     expect(() => p.remove(9)).toThrow(/not live/);
   });
   it('a schedule removes expired entities before each burst and replays identically', () => {
-    const s = { bursts: 10, burstSize: 20, burstIntervalSeconds: 0.5 };
+    const s = { bursts: 10, burstSize: 20, burstIntervalSeconds: 0.5, ...spawn };
     const run = () => runSchedule(s, new DensePool(64, 'dense'), (e) => entityRandom(3, e));
     const a = run();
     const b = run();
@@ -61,5 +68,27 @@ describe('dense pool', () => {
     expect(a.slotEntity).toEqual(b.slotEntity);
     expect(a.count).toBeLessThan(200);
     expect(a.maxOccupancy).toBeLessThanOrEqual(64);
+  });
+});
+
+describe('seed spark formulas', () => {
+  it('position: start + v0 (1 - e^(-k t)) / k * t + a t^2, by hand at t = 0.5, k = 16', () => {
+    const p = sparkPositionAt({ start: [1, 2, 3], velocity: [2, 0, -2], acceleration: [0, -2, 0], age: 0.5 }, 16);
+    const integrated = (1 - Math.exp(-8)) / 16;
+    expect(p[0]).toBeCloseTo(1 + 2 * integrated * 0.5, 12);
+    expect(p[1]).toBeCloseTo(2 - 2 * 0.25, 12);
+    expect(p[2]).toBeCloseTo(3 - 2 * integrated * 0.5, 12);
+    expect(sparkPositionAt({ start: [0, 0, 0], velocity: [1, 1, 1], acceleration: [1, 1, 1], age: 0 }, 16)).toEqual([0, 0, 0]);
+  });
+  it('scale falls linearly from 0.4 to 0 over 1.3 s and stays 0 after', () => {
+    expect(sparkScaleAt(0, 1.3, 0.4)).toBeCloseTo(0.4, 12);
+    expect(sparkScaleAt(0.65, 1.3, 0.4)).toBeCloseTo(0.2, 12);
+    expect(sparkScaleAt(1.3, 1.3, 0.4)).toBe(0);
+    expect(sparkScaleAt(2, 1.3, 0.4)).toBe(0);
+  });
+  it('colour goes from core * 80 to the end colour over normalized age, clamped', () => {
+    expect(sparkColourAt(0, 1.3, [1, 0.5, 0], 80, [0.3, 0, 0])).toEqual([80, 40, 0]);
+    expect(sparkColourAt(0.65, 1.3, [1, 0.5, 0], 80, [0.3, 0, 0])[0]).toBeCloseTo(40.15, 12);
+    expect(sparkColourAt(5, 1.3, [1, 0.5, 0], 80, [0.3, 0, 0])).toEqual([0.3, 0, 0]);
   });
 });

@@ -1,112 +1,148 @@
 import {
+  clamp,
   color,
   dot,
+  exp,
   float,
   fract,
   instancedBufferAttribute,
   instanceIndex,
+  length,
+  max,
   mix,
   positionGeometry,
   sin,
-  smoothstep,
   uniform,
+  uv,
   vec3,
   vec4,
 } from 'three/tsl';
 import * as THREE from 'three/webgpu';
+import { recordDraws } from '../../shared/page/drawn-objects.js';
 import { describeTarget, hdrTarget } from '../../shared/page/targets.js';
 import type { ArmBuilder, ArmOf, ReadbackView } from '../../shared/page/types.js';
-import { ATTRIBUTE_SLICES, AUDIT_START_OFFSET, DensePool, entityRandom, runSchedule } from '../effect-pool.js';
+import {
+  ATTRIBUTE_SLICES,
+  AUDIT_START_OFFSET,
+  BOUND_SLICES,
+  DensePool,
+  entityRandom,
+  finalTimeOf,
+  runSchedule,
+  type SliceName,
+} from '../effect-pool.js';
 
 type PoolGraph = ArmOf<'spark-pool'>['graph'];
 
 /** The audit target is this many slots wide; one pixel per slot. */
 const AUDIT_WIDTH = 128;
+/** The sprite footprint view: one sprite quad filling a square target of this many pixels. */
+const FOOTPRINT_SIZE = 64;
+
+/** The circular sprite: a fragment of the unit quad survives within `radius` of its centre (uv units). */
+const spriteMask = (radius: number) => length(uv().sub(0.5)).lessThanEqual(radius);
 
 /**
- * One preallocated InstancedMesh whose per-instance attributes are the pool's slices (start,
- * velocity, acceleration, spawn time, lifetime). Position is analytic in age (the seed's
- * start + v*t + a*t^2), so nothing is simulated on the CPU per frame and no burst allocates.
+ * The spark state of one instance as TSL nodes, shared by the drawn mesh and the audit views: age,
+ * the seed's trajectory (the integrated decayed velocity v0 (1 - e^(-k age)) / k multiplied by age
+ * again, plus a * age^2), the linear scale max((L - age) * s / L, 0) and the HDR colour from
+ * core * multiplier toward the end colour over normalized age.
+ */
+function sparkState(graph: PoolGraph, attrs: Record<SliceName, THREE.InstancedBufferAttribute>, time: THREE.Node<'float'>) {
+  const node = <T extends 'vec3' | 'float'>(k: SliceName) => instancedBufferAttribute(attrs[k]) as unknown as THREE.Node<T>;
+  const start = node<'vec3'>('startPosition');
+  const velocity = node<'vec3'>('startVelocity');
+  const acceleration = node<'vec3'>('acceleration');
+  const spawnTime = node<'float'>('spawnTimeSeconds');
+  const age = time.sub(spawnTime);
+  const k = float(graph.velocityDecay);
+  const decayed = velocity.mul(float(1).sub(exp(k.negate().mul(age)))).div(k);
+  const centre = start.add(decayed.mul(age)).add(acceleration.mul(age.mul(age)));
+  const life = float(graph.lifetimeSeconds);
+  const scale = max(life.sub(age).mul(graph.maxScale).div(life), 0);
+  const core = color(...graph.sparkCoreColour).mul(graph.sparkMultiplier);
+  const sparkColour = mix(core, color(...graph.sparkEndColour), clamp(age.div(life), 0, 1));
+  return { start, velocity, spawnTime, age, centre, scale, sparkColour };
+}
+
+/**
+ * One preallocated InstancedMesh whose per-instance attributes are the pool's slices. Position is
+ * analytic in age, so nothing is simulated on the CPU per frame and no burst allocates. Sparks are
+ * quads in the view plane (the camera looks down -z), debris spheres of the graph's radius.
  */
 function poolMesh(graph: PoolGraph, pool: DensePool) {
   const attrs = Object.fromEntries(
-    (Object.keys(ATTRIBUTE_SLICES) as (keyof typeof ATTRIBUTE_SLICES)[]).map((k) => [
-      k,
-      new THREE.InstancedBufferAttribute(pool.slices[k], ATTRIBUTE_SLICES[k]),
-    ]),
-  ) as Record<keyof typeof ATTRIBUTE_SLICES, THREE.InstancedBufferAttribute>;
+    (Object.keys(ATTRIBUTE_SLICES) as SliceName[]).map((k) => [k, new THREE.InstancedBufferAttribute(pool.slices[k], ATTRIBUTE_SLICES[k])]),
+  ) as Record<SliceName, THREE.InstancedBufferAttribute>;
   const time = uniform(0);
-  const start = instancedBufferAttribute(attrs.start) as unknown as THREE.Node<'vec3'>;
-  const velocity = instancedBufferAttribute(attrs.velocity) as unknown as THREE.Node<'vec3'>;
-  const acceleration = instancedBufferAttribute(attrs.acceleration) as unknown as THREE.Node<'vec3'>;
-  const spawnTime = instancedBufferAttribute(attrs.spawnTime) as unknown as THREE.Node<'float'>;
-  const lifetime = instancedBufferAttribute(attrs.lifetime) as unknown as THREE.Node<'float'>;
-  const age = time.sub(spawnTime);
-  const alive = age.greaterThanEqual(0).and(age.lessThan(lifetime));
-  const fade = float(1).sub(smoothstep(0, lifetime, age));
-
+  const st = sparkState(graph, attrs, time);
   const debris = graph.particles === 'debris';
+  const isOrange = instancedBufferAttribute(attrs.isOrange) as unknown as THREE.Node<'float'>;
+  const removal = instancedBufferAttribute(attrs.removalTimeSeconds) as unknown as THREE.Node<'float'>;
+  // Debris dissolve: the fraction of its own life a piece has used, against remaining lifetime.
+  const dissolveThreshold = st.age.div(removal.sub(st.spawnTime));
+
   const material = new THREE.MeshBasicNodeMaterial({ depthWrite: debris });
-  if (!debris) {
+  if (debris) {
+    const alive = st.age.greaterThanEqual(0).and(st.age.lessThan(removal.sub(st.spawnTime)));
+    // A dead piece collapses to its origin: no fragment, nothing reallocated.
+    material.positionNode = alive.select(positionGeometry.add(st.centre), vec3(0));
+    // Geometry-space noise: a fragment survives while its fixed noise value exceeds the life fraction.
+    const noise = fract(sin(dot(positionGeometry, vec3(12.9898, 78.233, 37.719))).mul(43758.5453));
+    material.maskNode = noise.greaterThanEqual(dissolveThreshold);
+    material.colorNode = vec4(mix(color(0.35, 0.3, 0.28), color(1, 0.45, 0.1), isOrange), 1);
+  } else {
     material.blending = THREE.AdditiveBlending;
     material.transparent = true;
+    material.positionNode = positionGeometry.mul(st.scale).add(st.centre);
+    material.maskNode = spriteMask(graph.spriteRadius);
+    material.colorNode = vec4(st.sparkColour, 1);
   }
-  // A dead instance collapses to its origin: no fragment, nothing reallocated.
-  material.positionNode = alive.select(
-    positionGeometry
-      .mul(debris ? 0.12 : 0.04)
-      .add(start)
-      .add(velocity.mul(age))
-      .add(acceleration.mul(age.mul(age))),
-    vec3(0),
-  );
-  if (debris) {
-    // Per-instance dissolve: a fragment survives while its fixed noise value exceeds the life fraction.
-    const noise = fract(sin(dot(positionGeometry, vec3(12.9898, 78.233, 37.719))).mul(43758.5453));
-    material.maskNode = noise.greaterThanEqual(age.div(lifetime));
-    material.colorNode = vec4(color(0.35, 0.3, 0.28), 1);
-  } else
-    material.colorNode = vec4(
-      mix(color(1, 0.35, 0.08), color(1, 0.9, 0.6), fade)
-        .mul(fade)
-        .mul(graph.sparkMultiplier),
-      1,
-    );
 
-  const geometry = new THREE.IcosahedronGeometry(1, 0);
+  const geometry = debris ? new THREE.IcosahedronGeometry(graph.debrisRadius, 1) : new THREE.PlaneGeometry(1, 1);
+  for (const k of BOUND_SLICES[graph.particles]) geometry.setAttribute(k, attrs[k]);
   const mesh = new THREE.InstancedMesh(geometry, material, graph.capacity);
   mesh.frustumCulled = false;
   mesh.count = pool.count;
 
-  // The audit: slot i draws one pixel at (i % W, i / W) holding its entity id and two of its attributes.
+  // The audits: slot i draws one pixel at (i % W, i / W), each view holding part of its state.
   const entityAttr = new THREE.InstancedBufferAttribute(new Float32Array(graph.capacity), 1);
-  // The y flip to top-origin rows reverses the winding: draw both sides.
-  const auditMaterial = new THREE.MeshBasicNodeMaterial({ side: THREE.DoubleSide });
   const rows = Math.ceil(graph.capacity / AUDIT_WIDTH);
   const slot = float(instanceIndex);
   const px = slot.mod(AUDIT_WIDTH).add(0.5).add(positionGeometry.x);
   const py = slot.div(AUDIT_WIDTH).floor().add(0.5).add(positionGeometry.y);
-  auditMaterial.vertexNode = vec4(px.div(AUDIT_WIDTH).mul(2).sub(1), float(1).sub(py.div(rows).mul(2)), 0, 1);
-  auditMaterial.colorNode = vec4(
-    instancedBufferAttribute(entityAttr) as unknown as THREE.Node<'float'>,
-    spawnTime,
-    start.x.add(AUDIT_START_OFFSET),
-    1,
-  );
   const auditGeometry = new THREE.PlaneGeometry(1, 1);
-  const audit = new THREE.InstancedMesh(auditGeometry, auditMaterial, graph.capacity);
-  audit.frustumCulled = false;
+  const offset = vec3(AUDIT_START_OFFSET);
+  const auditOf = (colour: THREE.Node<'vec4'>) => {
+    // The y flip to top-origin rows reverses the winding: draw both sides.
+    const m = new THREE.MeshBasicNodeMaterial({ side: THREE.DoubleSide });
+    m.vertexNode = vec4(px.div(AUDIT_WIDTH).mul(2).sub(1), float(1).sub(py.div(rows).mul(2)), 0, 1);
+    m.colorNode = colour;
+    const a = new THREE.InstancedMesh(auditGeometry, m, graph.capacity);
+    a.frustumCulled = false;
+    return a;
+  };
+  const audits = {
+    audit: auditOf(
+      vec4(instancedBufferAttribute(entityAttr) as unknown as THREE.Node<'float'>, st.spawnTime, st.start.x.add(AUDIT_START_OFFSET), 1),
+    ),
+    // Alpha is 1 on every drawn slot (three writes opaque alpha), so each audit holds three values.
+    'audit-state': auditOf(vec4(st.centre.add(offset), 1)),
+    'audit-scale': auditOf(vec4(st.scale, st.age, 0, 1)),
+    'audit-velocity': auditOf(vec4(st.velocity.add(offset), 1)),
+    'audit-material': debris ? auditOf(vec4(isOrange, removal, dissolveThreshold, 1)) : auditOf(vec4(st.sparkColour, 1)),
+  };
 
   const upload = () => {
     for (const a of Object.values(attrs)) a.needsUpdate = true;
     for (let i = 0; i < graph.capacity; i++) entityAttr.array[i] = pool.slotEntity[i]!;
     entityAttr.needsUpdate = true;
     mesh.count = pool.count;
-    audit.count = pool.count;
+    for (const a of Object.values(audits)) a.count = pool.count;
   };
   return {
     mesh,
-    audit,
+    audits,
     auditRows: rows,
     time,
     upload,
@@ -114,16 +150,35 @@ function poolMesh(graph: PoolGraph, pool: DensePool) {
       geometry.dispose();
       auditGeometry.dispose();
       material.dispose();
-      auditMaterial.dispose();
+      for (const a of Object.values(audits)) (a.material as THREE.Material).dispose();
     },
   };
+}
+
+/** The instanced attributes of the drawn pool mesh as the renderer's render object holds them. */
+function drawnPoolFacts(drawn: THREE.Object3D[], pool: THREE.InstancedMesh, facts: Record<string, number>): void {
+  const mesh = drawn.find((o) => o === pool) as THREE.InstancedMesh | undefined;
+  facts['drawn.pool.draws'] = drawn.filter((o) => o === pool).length;
+  if (!mesh) return;
+  facts['drawn.pool.instance-matrix-slots'] = mesh.instanceMatrix.count;
+  const position = mesh.geometry.attributes.position!;
+  let radius = 0;
+  for (let i = 0; i < position.count; i++) radius = Math.max(radius, Math.hypot(position.getX(i), position.getY(i), position.getZ(i)));
+  facts['drawn.pool.geometry-radius'] = radius;
+  const instanced = Object.entries(mesh.geometry.attributes).filter(([, a]) => a instanceof THREE.InstancedBufferAttribute);
+  facts['drawn.pool.instanced-attributes'] = instanced.length;
+  for (const [name, a] of instanced) {
+    facts[`drawn.pool.attribute.${name}.item-size`] = a.itemSize;
+    facts[`drawn.pool.attribute.${name}.slots`] = a.count;
+  }
 }
 
 /**
  * The seed's pooled sparks: bursts spawned into a fixed pool, expired entities removed by dense
  * swap, one instanced draw. Views: the final raw HDR frame (bloom off), the same frame from a
- * second pool built from scratch with the same seed, the per-slot audit, and the HDR hierarchy
- * strip (spark core, projectile, laser, ordinary lit surface).
+ * second pool built from scratch with the same seed, the per-slot audits (entity map; position and
+ * scale; start velocity; colour, or debris material data and dissolve threshold), one sprite's
+ * footprint, and the HDR hierarchy strip (spark core, projectile, laser, ordinary lit surface).
  */
 export const buildSparkPool: ArmBuilder<'spark-pool'> = (renderer, arm) => {
   const { graph, width, height } = arm;
@@ -131,7 +186,7 @@ export const buildSparkPool: ArmBuilder<'spark-pool'> = (renderer, arm) => {
   const camera = new THREE.PerspectiveCamera(50, width / height, 0.1, 50);
   camera.position.set(0, 1.5, 6);
   camera.lookAt(0, 1.5, 0);
-  const finalTime = (graph.bursts - 1) * graph.burstIntervalSeconds + graph.burstIntervalSeconds / 2;
+  const finalTime = finalTimeOf(graph);
   const facts: Record<string, number> = {};
 
   // Run the schedule on the live mesh, drawing a frame after every burst and watching the allocations.
@@ -177,15 +232,39 @@ export const buildSparkPool: ArmBuilder<'spark-pool'> = (renderer, arm) => {
   const live = build(true);
   const rerun = build(false);
   const hdr = hdrTarget(width, height, 'spark-hdr');
+  let recorded = false;
   const draw = () => {
-    renderer.setRenderTarget(hdr);
-    renderer.render(live.scene, camera);
+    const render = () => {
+      renderer.setRenderTarget(hdr);
+      renderer.render(live.scene, camera);
+    };
+    if (recorded) return render();
+    recorded = true;
+    drawnPoolFacts(
+      recordDraws(renderer, render).map((d) => d.object),
+      live.m.mesh,
+      facts,
+    );
   };
   const rerunTarget = hdrTarget(width, height, 'spark-hdr-rerun');
-  const auditTarget = new THREE.RenderTarget(AUDIT_WIDTH, live.m.auditRows, { type: THREE.FloatType, depthBuffer: false });
-  auditTarget.texture.name = 'spark-audit';
-  const auditScene = new THREE.Scene();
-  auditScene.add(live.m.audit);
+  const auditView = (name: keyof typeof live.m.audits, role: string): ReadbackView => {
+    const target = new THREE.RenderTarget(AUDIT_WIDTH, live.m.auditRows, { type: THREE.FloatType, depthBuffer: false });
+    target.texture.name = `spark-${name}`;
+    const scene = new THREE.Scene();
+    scene.add(live.m.audits[name]);
+    return {
+      name,
+      role,
+      target,
+      texelType: 'float32',
+      draw: () => {
+        renderer.setRenderTarget(target);
+        renderer.setClearColor(0x000000, 0);
+        renderer.render(scene, camera);
+      },
+    };
+  };
+  const footprint = spriteFootprint(graph);
   const hierarchy = hierarchyStrip(graph);
   const hierarchyTarget = hdrTarget(width, height, 'spark-hierarchy');
 
@@ -201,17 +280,29 @@ export const buildSparkPool: ArmBuilder<'spark-pool'> = (renderer, arm) => {
         renderer.render(rerun.scene, camera);
       },
     },
-    {
-      name: 'audit',
-      role: 'diagnostic.slot-entity-spawn-time-start-x',
-      target: auditTarget,
-      texelType: 'float32',
-      draw: () => {
-        renderer.setRenderTarget(auditTarget);
-        renderer.setClearColor(0x000000, 0);
-        renderer.render(auditScene, camera);
-      },
-    },
+    auditView('audit', 'diagnostic.slot-entity-spawn-time-start-x'),
+    auditView('audit-state', 'diagnostic.slot-position-plus-8'),
+    auditView('audit-scale', 'diagnostic.slot-scale-and-age'),
+    auditView('audit-velocity', 'diagnostic.slot-start-velocity-plus-8'),
+    auditView(
+      'audit-material',
+      graph.particles === 'debris' ? 'diagnostic.slot-is-orange-removal-time-dissolve-threshold' : 'diagnostic.slot-hdr-colour',
+    ),
+    ...(footprint
+      ? [
+          {
+            name: 'sprite-footprint',
+            role: 'diagnostic.one-sprite-quad-filling-the-view',
+            target: footprint.target,
+            texelType: 'float16' as const,
+            draw: () => {
+              renderer.setRenderTarget(footprint.target);
+              renderer.setClearColor(0x000000, 0);
+              renderer.render(footprint.scene, footprint.camera);
+            },
+          },
+        ]
+      : []),
     {
       name: 'hierarchy',
       role: 'diagnostic.hdr-hierarchy-bloom-off',
@@ -234,9 +325,30 @@ export const buildSparkPool: ArmBuilder<'spark-pool'> = (renderer, arm) => {
       live.m.dispose();
       rerun.m.dispose();
       hierarchy.dispose();
+      footprint?.dispose();
     },
   };
 };
+
+/** One spark sprite quad (the spark material's mask) exactly filling an orthographic view; none for debris. */
+function spriteFootprint(graph: PoolGraph) {
+  if (graph.particles === 'debris') return null;
+  const scene = new THREE.Scene();
+  const camera = new THREE.OrthographicCamera(-0.5, 0.5, 0.5, -0.5, 0.1, 10);
+  camera.position.z = 1;
+  const geometry = new THREE.PlaneGeometry(1, 1);
+  const material = new THREE.MeshBasicNodeMaterial();
+  material.maskNode = spriteMask(graph.spriteRadius);
+  material.colorNode = vec4(1);
+  scene.add(new THREE.Mesh(geometry, material));
+  const target = hdrTarget(FOOTPRINT_SIZE, FOOTPRINT_SIZE, 'spark-sprite-footprint');
+  return {
+    scene,
+    camera,
+    target,
+    dispose: () => [geometry, material].forEach((d) => d.dispose()),
+  };
+}
 
 /** Four columns left to right: spark core, projectile, laser (unlit HDR multipliers) and an ordinary lit surface. */
 function hierarchyStrip(graph: PoolGraph) {
