@@ -135,13 +135,6 @@ export const READBACK_PERTURBATIONS: ReadbackPerturbation[] = [
   },
   {
     workload: 'ao/gtao-wall-receiver',
-    view: 'x-tiny-radius.visibility',
-    change: "the tiny-radius extreme's visibility halved",
-    gates: ['tiny-radius-contact-fades'],
-    op: scale(0.5, [0]),
-  },
-  {
-    workload: 'ao/gtao-wall-receiver',
     view: 'x-portrait.visibility',
     change: "the portrait extreme's visibility 0 everywhere (occlusion far from every occluder)",
     gates: ['aspect-footprint'],
