@@ -60,6 +60,8 @@ export interface Measurement {
   plan: ArmPlan;
   build: PageBuildResult;
   groups: TimingGroup[];
+  /** The arms of the warm-up frames the page drew before the first sampled frame, in drawing order. */
+  warmup: { arms: string[] };
   samples: (PageSample & { round: number; group: number; position: number; block: number })[];
   /** Page calls of the sampling phase: each renders the rounds up to the next look as one block of frames. */
   blocks: { frames: number; wallMs: number; resolves: number }[];

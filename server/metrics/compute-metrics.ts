@@ -25,6 +25,7 @@ import type { Measurement, TimingAnalysis } from '../measurement.js';
 import { frameQuantileMetrics } from './frame-quantiles.js';
 import { genericMetrics } from './generic-metrics.js';
 import { pipelineMetrics } from './pipeline-metrics.js';
+import { samplingRecordMetrics } from './sampling-record.js';
 import { type SweepOutcome, sweepMetrics } from './sweep-metrics.js';
 import { timingMetrics } from './timing-metrics.js';
 
@@ -115,6 +116,7 @@ export function computeMetrics(m: Measurement, manifest: WorkloadManifest, timin
   }
   timingMetrics(timing, adapter, set);
   pipelineMetrics(m, set);
+  samplingRecordMetrics(m, adapter, set);
 
   const byName = new Map(targets.map((t) => [t.name, t]));
   const sweep = sweepMetrics(m, manifest, byName, set, adapter);

@@ -11,7 +11,7 @@ import { planArms } from './arm-plan.js';
 import { nextBlockRounds } from './block-plan.js';
 import type { PhaseClock } from './job-phases.js';
 import { loadReference, referenceKey, storeReference } from './reference-cache.js';
-import { framesPerArmPerRound, type LoopState, sampleUntilStopped, timingGroups } from './sampling-plan.js';
+import { framesPerArmPerRound, type LoopState, sampleUntilStopped, timingGroups, warmupOrder } from './sampling-plan.js';
 import type { ReadbackIngest, RenderSession } from './workload-runtime.js';
 
 export class MeasurementError extends Error {
@@ -122,13 +122,13 @@ export async function measure(
   const policy = resolveFramePolicy(manifest.framePolicy);
   const groups = timingGroups(plan, effectiveGates(manifest));
   const timed = plan.arms.filter((a) => a.timed).map((a) => a.name);
-  const warmupOrder = Array.from({ length: policy.warmupFrames * timed.length }, (_, i) => timed[i % timed.length]!);
+  const warmupArms = warmupOrder(policy.warmupFrames, timed);
   const warmup = await clock.time(
     'warm-up',
-    async () => (warmupOrder.length > 0 ? await renderFrames(session, warmupOrder, policy.frames) : null),
-    `${warmupOrder.length} frames`,
+    async () => (warmupArms.length > 0 ? await renderFrames(session, warmupArms, policy.frames) : null),
+    `${warmupArms.length} frames`,
   );
-  note('warm-up-done', `${warmupOrder.length} frames`);
+  note('warm-up-done', `${warmupArms.length} frames`);
 
   const blocks: Measurement['blocks'] = [];
   // The pace of a frame before any was sampled: the warm-up's; then the sampling wall per frame returned.
@@ -224,6 +224,7 @@ export async function measure(
       plan,
       build,
       groups,
+      warmup: { arms: warmup?.samples.map((f) => f.arm) ?? [] },
       samples,
       stop: { reason, seconds: samplingWallMs / 1000, policy, groups: groupStops },
       samplingWallMs,

@@ -73,6 +73,10 @@ export function lookFrames(
   return frames;
 }
 
+/** The warm-up frames drawn before sampling: `warmupFrames` of each timed arm, interleaved. */
+export const warmupOrder = (warmupFrames: number, timed: readonly string[]): string[] =>
+  Array.from({ length: warmupFrames * timed.length }, (_, i) => timed[i % timed.length]!);
+
 /** Frames each arm of a group gets per round: two for a pair, four for a single arm. */
 export const framesPerArmPerRound = (g: TimingGroup) => (g.baseline === null ? 4 : 2);
 

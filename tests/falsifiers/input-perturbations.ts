@@ -12,7 +12,7 @@ import { historyKeys } from '../../mechanisms/gtao/probe-views.js';
 import type { DecodedTarget } from '../../mechanisms/shared/decoded-target.js';
 import { MetricSet } from '../../mechanisms/shared/metric-set.js';
 import { primaryArmName } from '../../schemas/arm-plan.js';
-import { devicePixelSize, type GateSpec, type WorkloadManifest } from '../../schemas/manifest.js';
+import { devicePixelSize, type GateSpec, resolveFramePolicy, type WorkloadManifest } from '../../schemas/manifest.js';
 import type { PageArm } from '../../schemas/page-protocol.js';
 import { compareInterval } from '../../server/gates/evaluate-gates.js';
 import { scanValues } from '../../server/image/readback.js';
@@ -20,8 +20,11 @@ import type { Measurement, TimingAnalysis } from '../../server/measurement.js';
 import { mechanismOf, readbackMetrics } from '../../server/metrics/compute-metrics.js';
 import { frameQuantileMetrics } from '../../server/metrics/frame-quantiles.js';
 import { pipelineMetrics } from '../../server/metrics/pipeline-metrics.js';
+import { samplingRecordMetrics } from '../../server/metrics/sampling-record.js';
 import { sweepMetrics } from '../../server/metrics/sweep-metrics.js';
 import { timingMetrics } from '../../server/metrics/timing-metrics.js';
+import { planArms } from '../../server/run/arm-plan.js';
+import { lookFrames, timingGroups, warmupOrder } from '../../server/run/sampling-plan.js';
 
 export const INPUT_FALSIFIERS_TEST = 'tests/unit/input-falsifiers.test.ts';
 
@@ -142,6 +145,38 @@ const timingDelta: InputFalsifier = {
     } as unknown as TimingAnalysis;
     const out = new MetricSet();
     timingMetrics(timing, 'perturbed input', out);
+    return out;
+  },
+};
+
+/**
+ * The manifest's own plan sampled for four rounds, with its warm-up asked at 0 frames per arm
+ * (warm-up gate) or its pairs drawn AABB instead of ABBA/BAAB (matching gate).
+ */
+const unwarmedOrUnpaired: InputFalsifier = {
+  id: 'unwarmed-or-unpaired-sampling',
+  change: 'framePolicy warmupFrames 0 (no frame drawn before the first sampled one) or an unpaired AABB schedule',
+  applies: (g) => g.metric === 'sampling.warmup-frames-min' || g.metric === 'sampling.unmatched-rounds',
+  metrics(g, m) {
+    const plan = planArms(m);
+    const groups = timingGroups(plan, []);
+    const unwarmed = g.metric === 'sampling.warmup-frames-min';
+    const frames = lookFrames(
+      groups.map((gr, i) => ({ g: gr, i })),
+      m.seed,
+      0,
+      4,
+    );
+    const samples = frames.map((f) => {
+      const gr = groups[f.group]!;
+      const arm = unwarmed || gr.baseline === null ? f.arm : f.position < 2 ? gr.baseline : gr.candidate;
+      return { ...f, arm, gpuMs: 1, block: 0 };
+    });
+    const policy = resolveFramePolicy(m.framePolicy);
+    const timed = plan.arms.filter((a) => a.timed).map((a) => a.name);
+    const warmup = { arms: warmupOrder(unwarmed ? 0 : policy.warmupFrames, timed) };
+    const out = new MetricSet();
+    samplingRecordMetrics({ warmup, samples, groups } as unknown as Measurement, 'perturbed input', out);
     return out;
   },
 };
@@ -472,6 +507,7 @@ export const INPUT_FALSIFIERS: InputFalsifier[] = [
   unneededAttachment,
   timingDelta,
   frameQuantile,
+  unwarmedOrUnpaired,
   sweepError,
   builtFacts,
   probeSize,
