@@ -242,6 +242,7 @@ export const JobPhase = z.enum([
   'readback',
   'references',
   'extremes',
+  'device-loss',
   'metrics-and-gates',
   'bundle-build',
   'bundle-write',

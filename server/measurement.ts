@@ -1,5 +1,6 @@
 import type { ArmPlan } from '../schemas/arm-plan.js';
 import type { GateResult, JobPhase } from '../schemas/bundle-files.js';
+import type { DeviceLossRun } from '../schemas/device-loss.js';
 import type { EvidenceManifest } from '../schemas/evidence-manifest.js';
 import type { GateSpec, ResolvedFramePolicy } from '../schemas/manifest.js';
 import type { PageBuildResult, PageReadback, PageRendererInfo, PageSample } from '../schemas/page-protocol.js';
@@ -74,6 +75,8 @@ export interface Measurement {
   /** The sweep reference, rendered here or reused from the cache by content hash. */
   reference: { key: string; hit: boolean } | null;
   events: { at: string; event: string; detail: string }[];
+  /** The page's device-loss probe on the primary arm, run when a gate reads a `device-loss.` metric. */
+  deviceLoss?: DeviceLossRun;
 }
 
 export interface ArmSummary {

@@ -11,6 +11,7 @@ import type {
   PageRendererInfo,
 } from '../../schemas/page-protocol.js';
 import { buildArm } from './build-arm.js';
+import { deviceLossRebuild } from './device-loss.js';
 import { rendererInfo } from './renderer-info.js';
 import { type DrawnBlock, drawBlock, type FrameDraw, timedFrames } from './timing.js';
 
@@ -241,6 +242,7 @@ const harness = {
   readback,
   loadModule,
   loseDevice,
+  deviceLossRebuild,
   limitTimestampQueries,
   dispose,
   deviceLost: () => deviceLost,

@@ -22,6 +22,7 @@ import { primaryArmName } from '../../schemas/arm-plan.js';
 import type { WorkloadManifest } from '../../schemas/manifest.js';
 import { halfOverflowOf, nonFiniteOf, type ScanResult, scanValues } from '../image/readback.js';
 import type { Measurement, TimingAnalysis } from '../measurement.js';
+import { deviceLossMetrics } from './device-loss.js';
 import { frameQuantileMetrics } from './frame-quantiles.js';
 import { genericMetrics } from './generic-metrics.js';
 import { pipelineMetrics } from './pipeline-metrics.js';
@@ -117,6 +118,7 @@ export function computeMetrics(m: Measurement, manifest: WorkloadManifest, timin
   timingMetrics(timing, adapter, set);
   pipelineMetrics(m, set);
   samplingRecordMetrics(m, adapter, set);
+  deviceLossMetrics(m.deviceLoss, adapter, set);
 
   const byName = new Map(targets.map((t) => [t.name, t]));
   const sweep = sweepMetrics(m, manifest, byName, set, adapter);

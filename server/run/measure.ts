@@ -1,5 +1,6 @@
 import { z } from 'zod';
-import type { ArmPlan } from '../../schemas/arm-plan.js';
+import { type ArmPlan, primaryArmName } from '../../schemas/arm-plan.js';
+import { DeviceLossRun } from '../../schemas/device-loss.js';
 import { resolveFramePolicy, type WorkloadManifest } from '../../schemas/manifest.js';
 import { type FrameMode, PageBuildResult, PageFrameBlock, PageReadback, PageRendererInfo } from '../../schemas/page-protocol.js';
 import { PageCallError } from '../browser/page-session.js';
@@ -69,6 +70,17 @@ function framesAhead(session: RenderSession, mode: FrameMode): (arms: string[]) 
 function msOfRole(plan: ArmPlan, role: string, entries: { arm: string; ms: number }[]): number {
   const names = new Set(plan.arms.filter((a) => a.role === role).map((a) => a.name));
   return entries.filter((e) => names.has(e.arm)).reduce((s, e) => s + e.ms, 0);
+}
+
+/** Where a gate reads a `device-loss.` metric: the page loses a device under the primary arm and rebuilds it. */
+async function probeDeviceLoss(session: RenderSession, manifest: WorkloadManifest, plan: ArmPlan, clock: PhaseClock) {
+  if (!effectiveGates(manifest).some((g) => g.metric.startsWith('device-loss.'))) return null;
+  const primary = plan.arms.find((a) => a.name === primaryArmName(manifest)) ?? plan.arms[0]!;
+  return clock.time(
+    'device-loss',
+    () => session.call('deviceLossRebuild', [primary, true], DeviceLossRun),
+    (r) => `arm ${primary.name}: device destroyed, ${r.after.length} view(s) after the rebuild`,
+  );
 }
 
 /**
@@ -217,6 +229,8 @@ export async function measure(
         referenceMs,
         cached ? 'reference cache hit: loaded, not rendered' : 'reference rendered, read back and cached',
       );
+    const deviceLoss = await probeDeviceLoss(session, manifest, plan, clock);
+    if (deviceLoss) note('device-loss-probed', deviceLoss.afterError ?? `${deviceLoss.after.length} view(s) read back after the rebuild`);
     const extremes = plan.arms.filter((a) => a.role === 'extreme').length;
     if (extremes > 0) clock.add('extremes', extremesMs, `${extremes} extreme(s) built and read back`);
     return {
@@ -233,6 +247,7 @@ export async function measure(
       readbacks: [...readbacks, ...(cached ?? [])],
       reference: key ? { key, hit: cached !== null } : null,
       events,
+      ...(deviceLoss ? { deviceLoss } : {}),
     };
   } finally {
     ingest.close();

@@ -12,12 +12,14 @@ import { historyKeys } from '../../mechanisms/gtao/probe-views.js';
 import type { DecodedTarget } from '../../mechanisms/shared/decoded-target.js';
 import { MetricSet } from '../../mechanisms/shared/metric-set.js';
 import { primaryArmName } from '../../schemas/arm-plan.js';
+import type { DeviceLossRun, FrameExecutionRecord, ProbeReadback } from '../../schemas/device-loss.js';
 import { devicePixelSize, type GateSpec, resolveFramePolicy, type WorkloadManifest } from '../../schemas/manifest.js';
 import type { PageArm } from '../../schemas/page-protocol.js';
 import { compareInterval } from '../../server/gates/evaluate-gates.js';
 import { scanValues } from '../../server/image/readback.js';
 import type { Measurement, TimingAnalysis } from '../../server/measurement.js';
 import { mechanismOf, readbackMetrics } from '../../server/metrics/compute-metrics.js';
+import { deviceLossMetrics } from '../../server/metrics/device-loss.js';
 import { frameQuantileMetrics } from '../../server/metrics/frame-quantiles.js';
 import { pipelineMetrics } from '../../server/metrics/pipeline-metrics.js';
 import { samplingRecordMetrics } from '../../server/metrics/sampling-record.js';
@@ -177,6 +179,53 @@ const unwarmedOrUnpaired: InputFalsifier = {
     const warmup = { arms: warmupOrder(unwarmed ? 0 : policy.warmupFrames, timed) };
     const out = new MetricSet();
     samplingRecordMetrics({ warmup, samples, groups } as unknown as Measurement, 'perturbed input', out);
+    return out;
+  },
+};
+
+/** A 16 x 1 float32 view of 0.5 (one 256-byte row), with `change` applied to its first value. */
+const probeView = (generation: number, change = 0): ProbeReadback => {
+  const values = new Float32Array(64).fill(0.5);
+  values[0]! += change;
+  return {
+    view: 'hdr',
+    generation,
+    width: 16,
+    height: 1,
+    texelType: 'float32',
+    bytesPerRow: 256,
+    base64: Buffer.from(values.buffer).toString('base64'),
+  };
+};
+const lostRecord: FrameExecutionRecord = {
+  generation: 1,
+  overallStatus: 'device-lost',
+  targetStatusById: { hdr: 'device-lost' },
+  cancelledActions: ['readback:hdr'],
+  leaseDispositionById: { 'target:hdr': 'lost-generation' },
+  lostReason: 'destroyed',
+  lostMessage: '',
+};
+
+/**
+ * The device-loss probe as a page that does not record the loss (no record), does not rebuild
+ * (its second frame drawn on the dead renderer's generation), or rebuilds with a changed input.
+ */
+const deviceLossBroken: InputFalsifier = {
+  id: 'device-loss-unrecorded-or-not-rebuilt',
+  change:
+    'no FrameExecutionRecord written (record gate); the frame after the loss drawn by the lost generation (new-generation gate); the rebuilt frame one texel 0.01 off the frame before (match gate)',
+  applies: (g) => g.metric.startsWith('device-loss.'),
+  metrics(g) {
+    const before = [probeView(1)];
+    const run: DeviceLossRun =
+      g.metric === 'device-loss.record-mismatches'
+        ? { before, record: null, after: [probeView(2)], afterError: null }
+        : g.metric === 'device-loss.rebuilt-generation-views'
+          ? { before, record: lostRecord, after: [probeView(1)], afterError: null }
+          : { before, record: lostRecord, after: [probeView(2, 0.01)], afterError: null };
+    const out = new MetricSet();
+    deviceLossMetrics(run, 'perturbed input', out);
     return out;
   },
 };
@@ -508,6 +557,7 @@ export const INPUT_FALSIFIERS: InputFalsifier[] = [
   timingDelta,
   frameQuantile,
   unwarmedOrUnpaired,
+  deviceLossBroken,
   sweepError,
   builtFacts,
   probeSize,
