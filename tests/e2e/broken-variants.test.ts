@@ -1,9 +1,12 @@
 import { readFile } from 'node:fs/promises';
+import path from 'node:path';
 import { afterAll, beforeAll, describe, expect, it } from 'vitest';
 import { primaryArmName } from '../../schemas/arm-plan.js';
 import type { GateResult } from '../../schemas/bundle-files.js';
 import { WorkloadManifest } from '../../schemas/manifest.js';
+import { collectManifestFiles } from '../../server/cli/manifest-files.js';
 import { configFromEnv } from '../../server/config.js';
+import { effectiveGates } from '../../server/gates/effective-gates.js';
 import type { Measurement } from '../../server/measurement.js';
 import { RenderRuntime, runtimeOptionsFrom } from '../../server/run/render-runtime.js';
 import { evaluateMeasurement } from '../../server/run/run-workload.js';
@@ -15,8 +18,11 @@ import { measureOnWarmPage } from '../helpers/warm-measure.js';
  * Falsifiers that need Chromium, one shipped render per workload: every known mistake the seeds
  * name, built on purpose, must make the gates listed for it FAIL, and every readback perturbation
  * applied to the shipped run's own readbacks must make its gates FAIL; the same gates PASS on the
- * workload as shipped. No gate here reads a timing, so every render samples the fewest frames the
- * schema allows; only the extremes a listed gate reads are rendered.
+ * workload as shipped. Every shipped workload, listed here or not, is rendered as shipped (all its
+ * extremes and sweep arms) and every one of its gates is computed: none FAILs. No gate on this
+ * software adapter reads a timing (timing budgets are INSUFFICIENT_EVIDENCE here), so every render
+ * samples the fewest frames the schema allows; a broken variant renders only the extremes its
+ * gates read.
  */
 const FEWEST_FRAMES = { warmupFrames: 0, minSamples: 2, maxSamples: 4, maxSeconds: 5, targetRelativeHalfWidth: 0.5, confidence: 0.95 };
 
@@ -26,23 +32,20 @@ type Raw = Record<string, unknown> & {
   extremes?: { id: string }[];
 };
 
-/** The extremes listed gates read (`extreme-<id>-...` gates, `extremes.<id>.*` metrics) or perturbed views name (`x-<id>.<view>`). */
-function extremesRead(raw: Raw, gates: string[], views: string[]): Set<string> {
+/** The extremes listed gates read (`extreme-<id>-...` gates, `extremes.<id>.*` metrics). */
+function extremesRead(raw: Raw, gates: string[]): Set<string> {
   const ids = new Set<string>();
   for (const e of raw.extremes ?? []) {
     const metricOf = (id: string) => raw.gates.find((g) => g.id === id)?.metric ?? '';
-    if (
-      gates.some((id) => id.startsWith(`extreme-${e.id}-`) || metricOf(id).startsWith(`extremes.${e.id}.`)) ||
-      views.some((v) => v.startsWith(`x-${e.id}.`))
-    )
-      ids.add(e.id);
+    if (gates.some((id) => id.startsWith(`extreme-${e.id}-`) || metricOf(id).startsWith(`extremes.${e.id}.`))) ids.add(e.id);
   }
   return ids;
 }
 
-function manifestOf(raw: Raw, graph: Record<string, unknown>, gates: string[], views: string[] = []): WorkloadManifest {
+/** A broken variant: the graph changed, only the extremes its gates read, no sweep. */
+function manifestOf(raw: Raw, graph: Record<string, unknown>, gates: string[]): WorkloadManifest {
   const { extremes, sweep: _sweep, ...rest } = raw;
-  const read = extremesRead(raw, gates, views);
+  const read = extremesRead(raw, gates);
   const kept = (extremes ?? []).filter((e) => read.has(e.id));
   return WorkloadManifest.parse({
     ...rest,
@@ -52,7 +55,12 @@ function manifestOf(raw: Raw, graph: Record<string, unknown>, gates: string[], v
   });
 }
 
-const workloads = [...new Set([...BROKEN, ...READBACK_PERTURBATIONS].map((e) => e.workload))];
+/** The shipped workload as shipped: all its extremes and sweep arms, at the fewest frames. */
+const asShipped = (raw: Raw): WorkloadManifest => WorkloadManifest.parse({ ...raw, framePolicy: FEWEST_FRAMES });
+
+const shippedWorkloads = (await collectManifestFiles(['workloads'])).map((f) => path.relative('workloads', f).replace(/\.json$/, ''));
+/** Workloads with falsifiers first, in their tables' order, then every other shipped workload. */
+const workloads = [...new Set([...[...BROKEN, ...READBACK_PERTURBATIONS].map((e) => e.workload), ...shippedWorkloads])];
 
 describe('known mistakes and perturbed readbacks make their gates FAIL (real Chromium)', () => {
   let runtime: RenderRuntime;
@@ -81,17 +89,19 @@ describe('known mistakes and perturbed readbacks make their gates FAIL (real Chr
     let raw: Raw;
     let shipped: { manifest: WorkloadManifest; measurement: Measurement } | undefined;
 
-    it(`${workload} as shipped: ${listed.join(', ')} PASS`, async () => {
+    it(`${workload} as shipped: every gate computed, none FAIL${listed.length ? `; ${listed.join(', ')} PASS` : ''}`, async () => {
       raw = JSON.parse(await readFile(`workloads/${workload}.json`, 'utf8')) as Raw;
-      const manifest = manifestOf(
-        raw,
-        {},
-        listed,
-        perturbations.map((p) => p.view),
-      );
+      const manifest = asShipped(raw);
       const measurement = await render(manifest);
       shipped = { manifest, measurement };
-      expectVerdict(gatesOf(measurement, manifest), listed, 'PASS', 'as shipped');
+      const gates = gatesOf(measurement, manifest);
+      const expected = effectiveGates(manifest).map((g) => g.id);
+      expect([...gates.keys()].sort()).toEqual(expected.sort());
+      for (const g of gates.values()) {
+        expect(g.verdict, `${g.id} as shipped: ${g.reason}`).not.toBe('FAIL');
+        if (g.verdict === 'PASS') expect(g.value, g.id).not.toBeNull();
+      }
+      expectVerdict(gates, listed, 'PASS', 'as shipped');
     }, 180_000);
 
     for (const p of perturbations) {

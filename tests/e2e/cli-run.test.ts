@@ -10,21 +10,58 @@ import { type CliResult, runCli } from '../helpers/cli.js';
 const tmp = (name: string) => mkdtemp(path.join(os.tmpdir(), `re-${name}-`));
 const readJson = async (file: string) => JSON.parse(await readFile(file, 'utf8')) as Record<string, unknown>;
 
-describe('render-evidence run workloads (real Chromium, SwiftShader)', () => {
+/**
+ * A folder of shipped workloads, one per graph kind (the cheapest of each), and the workloads the
+ * seed checks below read: every mechanism's bundle goes through the CLI's run, reports and verify.
+ * Every shipped workload is rendered, its gates computed, by tests/e2e/broken-variants.test.ts.
+ */
+const FOLDER = [
+  'ao/gtao-wall-receiver',
+  'ao/gtao-budget-delta-ao',
+  'materials/gold-walnut-plate',
+  'materials/atlas-mip-gutters',
+  'materials/colour-management',
+  'materials/instanced-dissolve',
+  'materials/triplanar-ledger',
+  'materials/fresnel-furnace-probes',
+  'materials/coast-terrain',
+  'vfx/aurora-probe',
+  'vfx/aurora-steps-sweep',
+  'vfx/fluid-fire-edges',
+  'vfx/hologram',
+  'vfx/lens-flare-bloom',
+  'vfx/reentry-parallel-fall',
+  'vfx/debris-pool',
+];
+const kindOf = async (file: string) => ((await readJson(file)).graph as { kind: string }).kind;
+
+describe('render-evidence run <folder> (real Chromium, SwiftShader)', () => {
+  let folder: string;
   let out: string;
   let result: CliResult;
   let bundles: string[];
 
   beforeAll(async () => {
+    folder = path.join(await tmp('folder'), 'workloads');
+    for (const w of FOLDER) {
+      await mkdir(path.dirname(path.join(folder, w)), { recursive: true });
+      await cp(`workloads/${w}.json`, path.join(folder, `${w}.json`));
+    }
     out = await tmp('run');
-    result = await runCli(['run', 'workloads', '--out', out]);
+    result = await runCli(['run', folder, '--out', out]);
     bundles = (await readdir(out, { withFileTypes: true })).filter((d) => d.isDirectory()).map((d) => path.join(out, d.name));
   }, 900_000);
+
+  it('holds a workload of every graph kind the shipped workloads use', async () => {
+    const shipped = new Set(await Promise.all((await collectManifestFiles(['workloads'])).map(kindOf)));
+    const inFolder = new Set(await Promise.all(FOLDER.map((w) => kindOf(`workloads/${w}.json`))));
+    expect([...shipped].filter((k) => !inFolder.has(k))).toEqual([]);
+  });
 
   it('exits 0 with one bundle per workload, junit.xml and summary.md', async () => {
     expect(result.stderr).not.toMatch(/not measured/);
     expect(result.code).toBe(0);
-    const ids = await Promise.all((await collectManifestFiles(['workloads'])).map(async (f) => (await readJson(f)).id as string));
+    const ids = await Promise.all((await collectManifestFiles([folder])).map(async (f) => (await readJson(f)).id as string));
     expect(bundles.map((b) => path.basename(b).split('.')[0]).sort()).toEqual(ids.sort());
     const junit = await readFile(path.join(out, 'junit.xml'), 'utf8');
     let gates = 0;
