@@ -1,9 +1,18 @@
 import { readFile } from 'node:fs/promises';
 import { afterAll, beforeAll, describe, expect, it } from 'vitest';
 import { unlabelledNumbers, validateWithExportedSchema } from '../helpers/bundle-checks.js';
+import { cheapAurora } from '../helpers/cheap-workload.js';
 import { startService, type TestService, waitForJob } from '../helpers/service.js';
 
 const WORKLOADS = ['workloads/materials/gold-walnut-plate.json', 'workloads/ao/gtao-wall-receiver.json', 'workloads/vfx/aurora-slab.json'];
+/**
+ * A shipped workload as POSTed here: the extremes' renders are left out (the HTTP path writes the same
+ * bundle either way; the CLI test validates bundles with their extremes).
+ */
+const withoutExtremes = async (file: string) => {
+  const { extremes: _extremes, ...m } = JSON.parse(await readFile(file, 'utf8')) as Record<string, unknown>;
+  return JSON.stringify(m);
+};
 const post = (base: string, body: string, headers: Record<string, string> = {}) =>
   fetch(`${base}/v1/workloads`, { method: 'POST', body, headers: { 'content-type': 'application/json', ...headers } });
 
@@ -16,7 +25,7 @@ describe('HTTP service end to end (real Chromium)', () => {
 
   it('turns each workload POST into a job that completes with a validated bundle', async () => {
     for (const file of WORKLOADS) {
-      const res = await post(svc.base, await readFile(file, 'utf8'));
+      const res = await post(svc.base, await withoutExtremes(file));
       expect(res.status).toBe(202);
       const accepted = (await res.json()) as { jobId: string; location: string };
       expect(res.headers.get('location')).toBe(accepted.location);
@@ -87,7 +96,7 @@ describe('write routes with a configured token', () => {
   afterAll(async () => svc.close());
 
   it('refuses a write without the bearer token and keeps reads open', async () => {
-    const body = await readFile(WORKLOADS[2]!, 'utf8');
+    const body = JSON.stringify(cheapAurora());
     expect((await post(svc.base, body)).status).toBe(401);
     expect((await post(svc.base, body, { authorization: 'Bearer wrong' })).status).toBe(401);
     expect((await fetch(`${svc.base}/v1/bundles`)).status).toBe(200);
