@@ -1,4 +1,6 @@
+import path from 'node:path';
 import { defineConfig } from 'vitest/config';
+import { BaseSequencer, type TestSpecification } from 'vitest/node';
 
 /**
  * Browser test files that assert behaviour under a deadline of the service itself (leases of a few
@@ -7,6 +9,34 @@ import { defineConfig } from 'vitest/config';
  * run alone, after the others.
  */
 const ALONE = ['tests/e2e/load.test.ts', 'tests/e2e/durable-queue.test.ts', 'tests/e2e/scale-out.test.ts'];
+
+/**
+ * The longest browser files, longest first: started before the short ones, they do not leave one
+ * worker running a long file alone at the end (longest-processing-time-first scheduling). Without
+ * this a clean clone (no duration cache) orders files by size, which says nothing of their renders.
+ */
+const LONGEST_FIRST = [
+  'tests/e2e/broken-variants.test.ts',
+  'tests/e2e/crash-matrix.test.ts',
+  'tests/e2e/cli-run.test.ts',
+  'tests/e2e/accuracy.test.ts',
+  'tests/e2e/faults.test.ts',
+  'tests/e2e/service.test.ts',
+];
+
+class LongestFirst extends BaseSequencer {
+  override async sort(files: TestSpecification[]): Promise<TestSpecification[]> {
+    const rank = (f: TestSpecification) => {
+      const i = LONGEST_FIRST.indexOf(path.relative(process.cwd(), f.moduleId));
+      return i === -1 ? LONGEST_FIRST.length : i;
+    };
+    const sorted = await super.sort(files);
+    return sorted
+      .map((f, i) => ({ f, i }))
+      .sort((a, b) => a.f.project.config.sequence.groupOrder - b.f.project.config.sequence.groupOrder || rank(a.f) - rank(b.f) || a.i - b.i)
+      .map(({ f }) => f);
+  }
+}
 
 /**
  * Three groups, one after the other. Unit tests are pure and run in parallel. Browser tests (every
@@ -19,6 +49,7 @@ export default defineConfig({
   test: {
     testTimeout: 120_000,
     hookTimeout: 180_000,
+    sequence: { sequencer: LongestFirst },
     projects: [
       { extends: true, test: { name: 'unit', include: ['tests/unit/**/*.test.ts'], sequence: { groupOrder: 0 } } },
       {
