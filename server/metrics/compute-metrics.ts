@@ -8,6 +8,7 @@ import { materialAtlasMetrics } from '../../mechanisms/material-atlas/metrics.js
 import { materialColorMetrics } from '../../mechanisms/material-color/metrics.js';
 import { materialInstancesMetrics } from '../../mechanisms/material-instances/metrics.js';
 import { materialLedgerMetrics } from '../../mechanisms/material-ledger/metrics.js';
+import { materialPhysicsMetrics } from '../../mechanisms/material-physics/metrics.js';
 import { materialPlateMetrics } from '../../mechanisms/material-plate/metrics.js';
 import { materialProbeMetrics } from '../../mechanisms/material-probe/metrics.js';
 import { materialTerrainMetrics } from '../../mechanisms/material-terrain/metrics.js';
@@ -21,6 +22,7 @@ import { primaryArmName } from '../../schemas/arm-plan.js';
 import type { WorkloadManifest } from '../../schemas/manifest.js';
 import { halfOverflowOf, nonFiniteOf, type ScanResult, scanValues } from '../image/readback.js';
 import type { Measurement, TimingAnalysis } from '../measurement.js';
+import { frameQuantileMetrics } from './frame-quantiles.js';
 import { genericMetrics } from './generic-metrics.js';
 import { pipelineMetrics } from './pipeline-metrics.js';
 import { type SweepOutcome, sweepMetrics } from './sweep-metrics.js';
@@ -35,6 +37,7 @@ const MECHANISMS: { [K in MechanismKind]: MechanismMetrics } = {
   'material-instances': materialInstancesMetrics,
   'material-terrain': materialTerrainMetrics,
   'material-atlas': materialAtlasMetrics,
+  'material-physics': materialPhysicsMetrics,
   gtao: gtaoMetrics,
   'aurora-slab': auroraSlabMetrics,
   'aurora-probe': auroraProbeMetrics,
@@ -117,6 +120,8 @@ export function computeMetrics(m: Measurement, manifest: WorkloadManifest, timin
   const sweep = sweepMetrics(m, manifest, byName, set, adapter);
   const inputs = { manifest, build: m.build, targets: byName, adapter, primary: primaryArmName(manifest) };
   MECHANISMS[manifest.graph.kind](inputs, set);
-  genericMetrics({ ...inputs, scans, requested: [...manifest.gates, ...(manifest.configuration ?? [])].map((g) => g.metric) }, set);
+  const requested = [...manifest.gates, ...(manifest.configuration ?? [])].map((g) => g.metric);
+  frameQuantileMetrics(m, requested, adapter, set);
+  genericMetrics({ ...inputs, scans, requested }, set);
   return { set, targets, scans, sweep };
 }
