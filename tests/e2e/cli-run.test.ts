@@ -25,6 +25,7 @@ const FOLDER = [
   'materials/triplanar-ledger',
   'materials/fresnel-furnace-probes',
   'materials/coast-terrain',
+  'materials/physics-boundary',
   'vfx/aurora-probe',
   'vfx/aurora-steps-sweep',
   'vfx/fluid-fire-edges',
