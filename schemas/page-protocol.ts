@@ -104,8 +104,12 @@ export const PageReadback = z.strictObject({
   height: z.number().int().min(1),
   channels: z.number().int().min(1).max(4),
   texelType: TexelType,
+  /** Row length of the texels sent: tight (the page removes the GPU copy's 256-byte row alignment before it encodes). */
   bytesPerRow: z.number().int().min(1),
+  /** The tightly packed texels. */
   byteLength: z.number().int().min(1),
+  /** What was POSTed: the packed texels as byte planes with a row delta, deflated (zlib stream). */
+  storedByteLength: z.number().int().min(1),
   /** Page wall time of this view's draw and copy to a mapped buffer (its upload overlaps the next view). */
   ms: z.number().min(0),
 });

@@ -53,6 +53,8 @@ export interface GroupStop {
 
 export interface ReadbackBytes extends PageReadback {
   bytes: Uint8Array;
+  /** The bytes as the page encoded them for storage (absent for a reference loaded from the cache). */
+  stored?: Uint8Array;
 }
 
 export interface Measurement {

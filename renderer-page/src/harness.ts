@@ -1,6 +1,7 @@
 import * as THREE from 'three/webgpu';
 import { loadModule } from '../../mechanisms/module/page/build.js';
 import type { BuiltArm } from '../../mechanisms/shared/page/types.js';
+import { toPlanes } from '../../mechanisms/shared/readback-planes.js';
 import type { ArmPlan } from '../../schemas/arm-plan.js';
 import type {
   FrameMode,
@@ -170,10 +171,31 @@ async function framesAhead(order: string[], mode: FrameMode): Promise<PageFrameB
   return block;
 }
 
+/** Packed texels as the bundle stores them: byte planes with a row delta, deflated (the server's codec decodes them). */
+async function encoded(packed: Uint8Array, width: number, height: number, bytesPerTexel: number): Promise<Uint8Array<ArrayBuffer>> {
+  const planes = toPlanes(packed, width, height, bytesPerTexel);
+  const stream = new Blob([planes as Uint8Array<ArrayBuffer>]).stream().pipeThrough(new CompressionStream('deflate'));
+  return new Uint8Array(await new Response(stream).arrayBuffer());
+}
+
+/** Rows of `width` texels out of a GPU copy whose rows are `bytesPerRow` apart. */
+function unpadded(bytes: Uint8Array, width: number, height: number, bytesPerTexel: number, bytesPerRow: number): Uint8Array {
+  const rowBytes = width * bytesPerTexel;
+  if (bytesPerRow === rowBytes) return bytes.subarray(0, rowBytes * height);
+  const out = new Uint8Array(rowBytes * height);
+  for (let y = 0; y < height; y++) out.set(bytes.subarray(y * bytesPerRow, y * bytesPerRow + rowBytes), y * rowBytes);
+  return out;
+}
+
+/**
+ * Read back every view, encoded in the page as the bundle stores it: a render target's bytes cross
+ * to the driver compressed (a smooth float image to a fraction of its size), and the driver stores
+ * them as they come.
+ */
 async function readback(ingestUrl: string): Promise<PageReadback[]> {
   const r = active();
   const out: PageReadback[] = [];
-  // Each upload runs while the next view renders; all must have arrived before the call returns.
+  // Each encoding and upload runs while the next view renders; all must have arrived before the call returns.
   const uploads: Promise<void>[] = [];
   for (const arm of arms)
     for (const view of arm.built.views) {
@@ -183,21 +205,11 @@ async function readback(ingestUrl: string): Promise<PageReadback[]> {
       const pixels = (await r.readRenderTargetPixelsAsync(view.target, 0, 0, width, height)) as Uint8Array | Uint16Array | Float32Array;
       const bytes = new Uint8Array(pixels.buffer as ArrayBuffer, pixels.byteOffset, pixels.byteLength);
       const bytesPerTexel = pixels.BYTES_PER_ELEMENT * 4;
-      // three copies with rows padded to 256 bytes and returns the padded buffer; Node unpads.
-      const bytesPerRow = Math.ceil((width * bytesPerTexel) / 256) * 256;
+      // three copies with rows padded to 256 bytes and returns the padded buffer.
+      const packed = unpadded(bytes, width, height, bytesPerTexel, Math.ceil((width * bytesPerTexel) / 256) * 256);
       const key = `${arm.name}.${view.name}`;
       const slot = `r${out.length}`;
-      const upload = fetch(`${ingestUrl}/${slot}`, {
-        method: 'POST',
-        body: bytes,
-        headers: { 'content-type': 'application/octet-stream' },
-      }).then((response) => {
-        if (!response.ok) throw new Error(`readback upload of ${key} failed: ${response.status}`);
-      });
-      // Handled by Promise.all below; until then a failure must not count as an unhandled rejection.
-      upload.catch(() => undefined);
-      uploads.push(upload);
-      out.push({
+      const meta: PageReadback = {
         name: key,
         slot,
         arm: arm.name,
@@ -206,10 +218,25 @@ async function readback(ingestUrl: string): Promise<PageReadback[]> {
         height,
         channels: 4,
         texelType: view.texelType,
-        bytesPerRow,
-        byteLength: bytes.byteLength,
-        ms: performance.now() - started,
+        bytesPerRow: width * bytesPerTexel,
+        byteLength: packed.byteLength,
+        storedByteLength: 0,
+        ms: 0,
+      };
+      const upload = encoded(packed, width, height, bytesPerTexel).then(async (body) => {
+        meta.storedByteLength = body.byteLength;
+        const response = await fetch(`${ingestUrl}/${slot}`, {
+          method: 'POST',
+          body,
+          headers: { 'content-type': 'application/octet-stream' },
+        });
+        if (!response.ok) throw new Error(`readback upload of ${key} failed: ${response.status}`);
       });
+      // Handled by Promise.all below; until then a failure must not count as an unhandled rejection.
+      upload.catch(() => undefined);
+      uploads.push(upload);
+      meta.ms = performance.now() - started;
+      out.push(meta);
     }
   await Promise.all(uploads);
   return out;

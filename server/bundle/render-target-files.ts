@@ -29,15 +29,20 @@ export interface StoredReadback {
 }
 
 /**
- * Every readback unpadded and encoded, all at once on zlib's thread pool: a run starts this as
- * soon as it has the readbacks, so the encoding overlaps the metrics computed meanwhile.
+ * Every readback as stored: as the page encoded it, or (a cached reference) unpadded and encoded
+ * here, all at once on zlib's thread pool, started as soon as the run has the readbacks so the
+ * encoding overlaps the metrics computed meanwhile.
  */
 export function storeReadbacks(m: Measurement): Promise<StoredReadback[]> {
   return Promise.all(
     m.readbacks.map(async (r) => {
       const texel = r.channels * bytesPerChannel(r.texelType);
       const packed = unpadRows(r.bytes, r.width, r.height, texel, r.bytesPerRow);
-      return { packedByteLength: packed.byteLength, body: await encodeReadback(packed, r.width, r.height, texel) };
+      // The page encodes what it reads back; a reference loaded from the cache is encoded here.
+      const body = r.stored
+        ? Buffer.from(r.stored.buffer, r.stored.byteOffset, r.stored.byteLength)
+        : await encodeReadback(packed, r.width, r.height, texel);
+      return { packedByteLength: packed.byteLength, body };
     }),
   );
 }
@@ -94,7 +99,7 @@ export async function renderTargetFiles(
         r.width * texel,
         'bytes',
         'Derived',
-        `width * channels * bytes per channel; the GPU copy used ${r.bytesPerRow}-byte rows (256-byte aligned), removed before writing`,
+        'width * channels * bytes per channel: the page removes the 256-byte row alignment of the GPU copy before it encodes',
       ),
       byteLength: M(packedByteLength, 'bytes', src),
       readbackPath: raw,

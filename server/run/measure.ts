@@ -5,6 +5,8 @@ import { type FrameMode, PageBuildResult, PageFrameBlock, PageReadback, PageRend
 import { PageCallError } from '../browser/page-session.js';
 import { buildIdentity } from '../bundle/source-closure.js';
 import { effectiveGates } from '../gates/effective-gates.js';
+import { bytesPerChannel } from '../image/readback.js';
+import { decodeReadback } from '../image/readback-codec.js';
 import type { GroupStop, Measurement, StopReason, TimingGroup } from '../measurement.js';
 import { resolutionProblem } from './adapter-fit.js';
 import { planArms } from './arm-plan.js';
@@ -63,6 +65,15 @@ function framesAhead(session: RenderSession, mode: FrameMode): (arms: string[]) 
     if (!block) throw new PageCallError('page returned no block for the one in flight', 'protocol');
     return checkedBlock(block, asked);
   };
+}
+
+/** The packed texels of a readback the page encoded; null when its bytes do not decode to them. */
+function decodedReadback(stored: Uint8Array, m: PageReadback): Uint8Array | null {
+  try {
+    return decodeReadback(stored, m.width, m.height, m.channels * bytesPerChannel(m.texelType));
+  } catch {
+    return null;
+  }
 }
 
 /** Sum of `ms` over the entries whose arm has `role`. */
@@ -193,9 +204,11 @@ export async function measure(
     const readbackStarted = performance.now();
     const meta = await session.call('readback', [ingest.url], z.array(PageReadback));
     const readbacks = meta.map((m) => {
-      const bytes = ingest.take(m.slot);
-      if (!bytes || bytes.byteLength !== m.byteLength) throw new PageCallError(`readback ${m.name} did not arrive intact`, 'protocol');
-      return { ...m, bytes: new Uint8Array(bytes.buffer, bytes.byteOffset, bytes.byteLength) };
+      const stored = ingest.take(m.slot);
+      const bytes = stored?.byteLength === m.storedByteLength ? decodedReadback(stored, m) : null;
+      if (!stored || !bytes || bytes.byteLength !== m.byteLength)
+        throw new PageCallError(`readback ${m.name} did not arrive intact`, 'protocol');
+      return { ...m, bytes, stored: new Uint8Array(stored.buffer, stored.byteOffset, stored.byteLength) };
     });
     const readbackMs = performance.now() - readbackStarted;
     note('readback-done', `${readbacks.length} targets`);

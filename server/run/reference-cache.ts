@@ -58,7 +58,7 @@ export async function storeReference(key: string, readbacks: ReadbackBytes[]): P
   await mkdir(temp, { recursive: true });
   try {
     for (const r of readbacks) await writeFile(path.join(temp, `${r.slot}.bin`), r.bytes);
-    await writeFile(path.join(temp, 'readbacks.json'), JSON.stringify(readbacks.map(({ bytes: _bytes, ...m }) => m)));
+    await writeFile(path.join(temp, 'readbacks.json'), JSON.stringify(readbacks.map(({ bytes: _bytes, stored: _stored, ...m }) => m)));
     await rename(temp, dir);
   } catch {
     // Another run stored the same reference first: theirs is as good as ours.

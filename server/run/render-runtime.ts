@@ -65,21 +65,21 @@ export class RenderRuntime implements WorkloadRuntime {
   ): Promise<{ session: PageSession; warm: boolean; ahead: boolean }> {
     const w = this.warm;
     this.warm = undefined;
-    const spare = await this.takeSpare(driver);
     if (w && w.kind === kind && w.driver === driver && driver.connected && w.session.reusable) {
       w.session.clearRecords();
-      if (spare) this.spare = { session: Promise.resolve(spare), driver };
       return { session: w.session, warm: true, ahead: false };
     }
     await w?.session.close();
+    const spare = await this.takeSpare(driver);
     if (spare) return { session: spare, warm: false, ahead: true };
     return { session: await driver.openSession(harness), warm: false, ahead: false };
   }
 
   /**
    * Open the next job's page while this one builds its bundle: a job whose graph kind differs from
-   * the warm page's then starts on a page already loaded. One at most; it finishes loading before
-   * any job renders (page() waits for it), so it never loads during another job's sampling.
+   * the warm page's then starts on a page already loaded. One at most, kept until such a job comes;
+   * a job on the warm page does not wait for it (it loads within the bundle build and the next
+   * job's build, before that job samples, unless jobs come faster than a page loads).
    */
   pageWorkDone(driver: BrowserDriver, harness: HarnessServer): void {
     if (this.spare || driver !== this.driver || !driver.connected) return;

@@ -96,7 +96,9 @@ export function perturbReadback(m: Measurement, p: ReadbackPerturbation, primary
   const data = p.op(t, m, primary);
   const bytes = new Uint8Array(data.buffer.slice(0));
   const readbacks = [...m.readbacks];
-  readbacks[i] = { ...m.readbacks[i]!, texelType: 'float32', bytesPerRow: t.width * t.channels * 4, byteLength: bytes.byteLength, bytes };
+  // What the page encoded for storage was the unperturbed readback: the perturbed one has none.
+  const { stored: _stored, ...read } = m.readbacks[i]!;
+  readbacks[i] = { ...read, texelType: 'float32', bytesPerRow: t.width * t.channels * 4, byteLength: bytes.byteLength, bytes };
   return { ...m, readbacks };
 }
 
