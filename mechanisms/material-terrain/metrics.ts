@@ -5,6 +5,7 @@ import { waterColumnDepth } from '../shared/material-formulas.js';
 import type { MetricInputs, MetricSet } from '../shared/metric-set.js';
 import { MATERIAL_TERRAIN_FACTS } from './facts.js';
 import { GRASS_MOISTURE_RANGE, TERRAIN_IDENTITIES } from './identities.js';
+import { SURFACE_METRICS, terrainSurfaceMetrics } from './surface-metrics.js';
 
 /** Per channel: which channels to compare and the jump that counts as a boundary (Authored, below every adjacent identity contrast). */
 const CHANNELS: { view: string; channels: number[]; threshold: number; recall: boolean }[] = [
@@ -23,10 +24,18 @@ const RADIUS = 2;
  * difference of the field contract.
  */
 export function materialTerrainMetrics(inputs: MetricInputs, out: MetricSet): void {
-  const all = views(inputs, ['semantic-id', ...CHANNELS.map((c) => c.view), 'elevation', 'water-depth', 'emission']);
+  const all = views(inputs, [
+    'semantic-id',
+    ...CHANNELS.map((c) => c.view),
+    'elevation',
+    'water-depth',
+    'emission',
+    'weight-probe',
+    'caster-height',
+  ]);
   if (typeof all === 'string') {
     for (const c of CHANNELS) out.missing(`terrain.boundary-precision.${c.view}`, all);
-    for (const k of ['terrain.water-depth-max-error', ...BUNDLE_METRICS]) out.missing(k, all);
+    for (const k of ['terrain.water-depth-max-error', ...BUNDLE_METRICS, ...SURFACE_METRICS]) out.missing(k, all);
     return;
   }
   const byName = new Map((all as DecodedTarget[]).map((t) => [t.name.split('.').pop()!, t]));
@@ -59,6 +68,7 @@ export function materialTerrainMetrics(inputs: MetricInputs, out: MetricSet): vo
   }
 
   bundleMetrics(inputs, out, id, mask, byName);
+  terrainSurfaceMetrics(inputs, out, id, mask, byName);
 
   const w = fact(inputs, MATERIAL_TERRAIN_FACTS.waterRestElevationM);
   if (w === undefined) return out.missing('terrain.water-depth-max-error', 'the page did not report the water-rest elevation');
@@ -83,6 +93,7 @@ export function materialTerrainMetrics(inputs: MetricInputs, out: MetricSet): vo
 const BUNDLE_METRICS = [
   'terrain.bundle-colour-max-error',
   'terrain.bundle-roughness-max-error',
+  'terrain.bundle-metalness-max-error',
   'terrain.emission-max',
   'terrain.blend-alpha-max-error',
   'terrain.transition-off-segment-max',
@@ -135,8 +146,10 @@ function bundleMetrics(
   const inside = insideIdentity(id, covered, INSIDE_RADIUS);
   const colour = byName.get('colour')!;
   const rough = byName.get('roughness')!;
+  const probe = byName.get('weight-probe')!;
   let colourError = 0;
   let roughError = 0;
+  let metalError = 0;
   let pixels = 0;
   for (let i = 0; i < inside.length; i++) {
     if (!inside[i]) continue;
@@ -146,6 +159,7 @@ function bundleMetrics(
     const c = [0, 1, 2].map((j) => colour.data[i * colour.channels + j]!);
     colourError = Math.max(colourError, bundleColourError(c, b.colour, k === 0 ? GRASS_MOISTURE_RANGE : [1, 1]));
     roughError = Math.max(roughError, Math.abs(rough.data[i * rough.channels]! - b.roughness));
+    metalError = Math.max(metalError, Math.abs(probe.data[i * probe.channels + 2]! - b.metalness));
     pixels++;
   }
   const src = `over ${pixels} pixels at least ${INSIDE_RADIUS} px inside one semantic id, against the identity's Authored response bundle, ${inputs.adapter}`;
@@ -162,6 +176,13 @@ function bundleMetrics(
     'roughness',
     'Measured',
     `max |roughness readback - bundle roughness| ${src}`,
+  );
+  out.put(
+    'terrain.bundle-metalness-max-error',
+    pixels ? metalError : NaN,
+    'metalness',
+    'Measured',
+    `max |metalness property readback - bundle metalness endpoint| ${src}`,
   );
   blendMetrics(inputs, out, id, covered, colour, rough);
   const e = maskedMax(byName.get('emission')!, covered);

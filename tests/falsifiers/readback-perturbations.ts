@@ -472,6 +472,20 @@ export const READBACK_PERTURBATIONS: ReadbackPerturbation[] = [
     op: fill(0, [0]),
   },
   {
+    workload: 'materials/coast-terrain',
+    view: '@.normal',
+    change: 'a one-pixel checkerboard of +-0.3 on the normal channel',
+    gates: ['normal-boundaries-agree'],
+    op: checker(0.3),
+  },
+  {
+    workload: 'materials/coast-terrain',
+    view: '@.weight-probe',
+    change: 'metalness 0.5 everywhere (a fractional endpoint)',
+    gates: ['metalness-matches-identity-bundle'],
+    op: fill(0.5, [2]),
+  },
+  {
     workload: 'materials/physics-boundary',
     view: '@.wet',
     change: 'the wet-state render replaced by the full-state render',

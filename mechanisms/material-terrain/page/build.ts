@@ -3,13 +3,18 @@ import {
   float,
   fwidth,
   max,
+  metalness,
+  min,
+  mrt,
   mx_noise_float,
   normalize,
   normalView,
+  positionLocal,
   positionWorld,
   select,
   smoothstep,
   sqrt,
+  step as stepAt,
   transformNormalToView,
   vec2,
   vec3,
@@ -64,13 +69,20 @@ export const buildMaterialTerrain: ArmBuilder<'material-terrain'> = (renderer, a
   const moisture = mx_noise_float(metres.div(graph.extentMeters).mul(2).add(5)).mul(0.5).add(0.5);
   const coastDistance = above.div(max(slope, 1e-4));
 
-  // Identity weights: thresholds on the contract's fields, each filtered over its own footprint.
+  // Identity weights: thresholds on the contract's fields, each filtered over its own footprint
+  // (the known mistake `fixed`: over an authored width of 2 field units instead).
   const step = (field: N, edge: number | N) => {
-    const fw = fwidth(field);
+    const fw = graph.transitionFilter === 'fixed' ? float(2) : fwidth(field);
     const e0 = typeof edge === 'number' ? float(edge) : edge;
     return smoothstep(e0.sub(fw), e0.add(fw), field);
   };
   /** Identity weights (grass, cliff, dry, wet, submerged sand, reef) from a height above the water line. */
+  const x = metres.x;
+  const [exFrom, exTo] = graph.reefExclusionMeters ?? [0, -1];
+  const excluded: N =
+    graph.exclusionMask === 'filtered'
+      ? smoothstep(exFrom - 5, exFrom + 5, x).mul(smoothstep(exTo + 5, exTo - 5, x))
+      : stepAt(exFrom, x).mul(stepAt(x, exTo));
   const weightsFrom = (a: N) => {
     const submerged = step(a.negate(), 0);
     const land = submerged.oneMinus();
@@ -79,7 +91,9 @@ export const buildMaterialTerrain: ArmBuilder<'material-terrain'> = (renderer, a
     const dry = land.sub(wet).mul(step(a, graph.wetBandMeters + graph.beachBandMeters).oneMinus());
     const rest = land.sub(wet).sub(dry);
     const cliff = rest.mul(step(slope, graph.cliffSlope));
-    return [rest.sub(cliff), cliff, dry, wet, submerged.sub(reef), reef];
+    // The hard semantic exclusion, applied after the filtered weights: excluded reef becomes submerged sand.
+    const kept = reef.mul(excluded.oneMinus());
+    return [rest.sub(cliff), cliff, dry, wet, submerged.sub(kept), kept];
   };
   const weights = weightsFrom(above);
   const land = weights.slice(0, 4).reduce((a, b) => a.add(b));
@@ -129,10 +143,21 @@ export const buildMaterialTerrain: ArmBuilder<'material-terrain'> = (renderer, a
   }
   const worldNormal = normalize(vec3(dx.mul(normalStrength).negate(), dy.mul(normalStrength).negate(), 1));
 
+  // Vertex displacement by the same elevation field, metre-valued height through metersPerWorldUnit
+  // (the known mistake `world-units` skips it); the caster consumes the same local-space node.
+  const heightWorld = elevation(positionLocal.xy.mul(graph.metersPerWorldUnit));
+  const displaced = positionLocal.add(
+    vec3(0, 0, graph.displacementUnits === 'meters' ? heightWorld.div(graph.metersPerWorldUnit) : heightWorld),
+  );
   const material = new THREE.MeshStandardNodeMaterial();
+  material.positionNode = displaced;
+  material.castShadowPositionNode = graph.casterPosition === 'shared' ? displaced : positionLocal;
+  if (graph.receivedShadowPosition === 'local-displacement') material.receivedShadowPositionNode = displaced;
+  // A single-sided plate casts from its lit face (the default shadow side of a front face is its back).
+  material.shadowSide = THREE.DoubleSide;
   material.colorNode = colour;
   material.roughnessNode = roughness;
-  material.metalnessNode = float(0);
+  material.metalnessNode = sum((i) => float(bundle(i).metalness));
   material.normalNode = transformNormalToView(worldNormal);
   material.envNode = UNIFORM_RADIANCE.mul(0.5);
   if (graph.seabed === 'cyan-emission') {
@@ -140,7 +165,8 @@ export const buildMaterialTerrain: ArmBuilder<'material-terrain'> = (renderer, a
     material.emissiveNode = vec3(0, 0.35, 0.4).mul(weights[4]!);
   }
 
-  const plate = new THREE.Mesh(new THREE.PlaneGeometry(size, size), material);
+  const plate = new THREE.Mesh(new THREE.PlaneGeometry(size, size, graph.displacementSegments, graph.displacementSegments), material);
+  plate.castShadow = true;
   const scene = new THREE.Scene();
   scene.add(plate);
   scene.add(new THREE.DirectionalLight(0xffffff, 2).translateX(size * 0.3).translateZ(size));
@@ -148,6 +174,7 @@ export const buildMaterialTerrain: ArmBuilder<'material-terrain'> = (renderer, a
   camera.position.set(0, 0, size);
 
   const hdr = hdrTarget(width, height, 'terrain-hdr');
+  const caster = new THREE.MeshBasicNodeMaterial();
   const ch = (name: string, value: THREE.Node<'vec4'>) =>
     channelView(renderer, name, `channel.${name}`, scene, camera, value, width, height);
   const views: ReadbackView[] = [
@@ -165,9 +192,21 @@ export const buildMaterialTerrain: ArmBuilder<'material-terrain'> = (renderer, a
     ch('wetness', packed(wetness)),
     // The emissive property of the lit material as lighting used it (the slot, not the graph's intent).
     ch('emission', rgbView(emissive)),
-    ch('elevation', packed(e)),
+    // The field elevation and, beside it, the displaced surface's world height in metres.
+    ch('elevation', packed(e, positionWorld.z.mul(graph.metersPerWorldUnit))),
     ch('water-depth', packed(waterDepth)),
     ch('coast-distance', packed(coastDistance)),
+    // How far inside a transition (max over identities of min(w, 1 - w)), the reef weight, and the
+    // metalness property as lighting used it.
+    ch(
+      'weight-probe',
+      packed(
+        weights.map((wi) => min(wi, wi.oneMinus())).reduce((a, b) => max(a, b)),
+        weights[5]!,
+        metalness,
+      ),
+    ),
+    casterView(renderer, scene, camera, caster, packed(positionWorld.z.mul(graph.metersPerWorldUnit)), width, height),
   ];
 
   return {
@@ -178,13 +217,53 @@ export const buildMaterialTerrain: ArmBuilder<'material-terrain'> = (renderer, a
     facts: {
       [MATERIAL_TERRAIN_FACTS.fieldVersion]: graph.fieldVersion,
       [MATERIAL_TERRAIN_FACTS.waterRestElevationM]: graph.waterRestElevationMeters,
+      [MATERIAL_TERRAIN_FACTS.receivedShadowPositionSet]: material.receivedShadowPositionNode ? 1 : 0,
       'built.identity-count': TERRAIN_IDENTITIES.length,
       ...deviceLimitFacts(renderer),
     },
     dispose() {
       for (const v of views) v.target.dispose();
       material.dispose();
+      caster.dispose();
       plate.geometry.dispose();
     },
   };
 };
+
+/**
+ * The caster geometry as the renderer's shadow pass builds it: the scene drawn with a shadow-pass
+ * override material, for which r185 substitutes each material's castShadowPositionNode (else its
+ * positionNode), writing `value` (here the world height) through the MRT into `caster-height`.
+ */
+function casterView(
+  renderer: THREE.WebGPURenderer,
+  scene: THREE.Scene,
+  camera: THREE.Camera,
+  caster: THREE.MeshBasicNodeMaterial,
+  value: THREE.Node<'vec4'>,
+  width: number,
+  height: number,
+): ReadbackView {
+  const name = 'caster-height';
+  const target = hdrTarget(width, height, name);
+  (caster as unknown as { isShadowPassMaterial: boolean }).isShadowPassMaterial = true;
+  const outputs = mrt({ [name]: value });
+  return {
+    name,
+    role: `channel.${name}`,
+    target,
+    texelType: 'float16',
+    draw: () =>
+      drawCovered(renderer, target, () => {
+        const previous = renderer.getMRT();
+        scene.overrideMaterial = caster;
+        renderer.setMRT(outputs);
+        try {
+          renderer.render(scene, camera);
+        } finally {
+          renderer.setMRT(previous);
+          scene.overrideMaterial = null;
+        }
+      }),
+  };
+}

@@ -1,0 +1,123 @@
+import type { DecodedTarget } from '../shared/decoded-target.js';
+import { fact } from '../shared/material-common.js';
+import type { MetricInputs, MetricSet } from '../shared/metric-set.js';
+import { MATERIAL_TERRAIN_FACTS } from './facts.js';
+
+/** A pixel is inside a filtered transition when some weight lies within (0.02, 0.98): min(w, 1 - w) above 0.02 (half-float weights: 0 and 1 are exact). */
+const PARTIAL = 0.02;
+/** The projected footprint of a filtered step: smoothstep(edge - fwidth, edge + fwidth) spans at most sqrt(2) px each side; 2 px Chebyshev covers it. */
+const FOOTPRINT_PX = 2;
+
+export const SURFACE_METRICS = [
+  'terrain.partial-weights-beyond-footprint',
+  'terrain.excluded-reef-max-weight',
+  'terrain.caster-surface-height-max-diff',
+  'terrain.surface-height-max-error',
+  'terrain.received-shadow-position-set',
+];
+
+/** Whether a pixel within `r` (Chebyshev) of (x, y) holds another semantic id. */
+function nearIdChange(id: DecodedTarget, x: number, y: number, r: number): boolean {
+  const own = Math.round(id.data[(y * id.width + x) * id.channels]!);
+  for (let dy = -r; dy <= r; dy++)
+    for (let dx = -r; dx <= r; dx++) {
+      const [u, v] = [x + dx, y + dy];
+      if (u < 0 || v < 0 || u >= id.width || v >= id.height) continue;
+      if (Math.round(id.data[(v * id.width + u) * id.channels]!) !== own) return true;
+    }
+  return false;
+}
+
+/**
+ * The weights, exclusion and displacement of the terrain surface: partial identity weights only
+ * within one projected footprint of a semantic-id change (the transition width comes from the
+ * footprint), no reef weight inside the Authored hard exclusion, the caster geometry of the shadow
+ * pass at the visible displaced height, the displaced surface at the field's elevation in metres,
+ * and receivedShadowPositionNode left null on the built material.
+ */
+export function terrainSurfaceMetrics(
+  inputs: MetricInputs,
+  out: MetricSet,
+  id: DecodedTarget,
+  covered: Uint8Array,
+  byName: Map<string, DecodedTarget>,
+): void {
+  const g = inputs.manifest.graph;
+  if (g.kind !== 'material-terrain') return;
+  const probe = byName.get('weight-probe')!;
+  const { width, height } = id;
+  let partial = 0;
+  let beyond = 0;
+  let reefMax = 0;
+  let excludedPixels = 0;
+  const [from, to] = g.reefExclusionMeters ?? [0, -1];
+  for (let y = 0; y < height; y++)
+    for (let x = 0; x < width; x++) {
+      const i = y * width + x;
+      if (!covered[i]) continue;
+      if (probe.data[i * probe.channels]! > PARTIAL) {
+        partial++;
+        if (!nearIdChange(id, x, y, FOOTPRINT_PX)) beyond++;
+      }
+      // Pixel centre in metres from the plate centre along x (the top-down camera spans the plate).
+      const xm = ((x + 0.5) / width - 0.5) * g.extentMeters;
+      const half = g.extentMeters / width / 2;
+      if (xm - half >= from && xm + half <= to) {
+        reefMax = Math.max(reefMax, probe.data[i * probe.channels + 1]!);
+        excludedPixels++;
+      }
+    }
+  out.put(
+    'terrain.partial-weights-beyond-footprint',
+    partial ? beyond / partial : 0,
+    'fraction',
+    'Measured',
+    `fraction of ${partial} pixels with an identity weight in (${PARTIAL}, ${1 - PARTIAL}) that lie farther than ${FOOTPRINT_PX} px from a semantic-id change (${beyond}), weights read back from the lit material, ${inputs.adapter}`,
+  );
+  if (g.reefExclusionMeters === undefined || excludedPixels === 0)
+    out.missing('terrain.excluded-reef-max-weight', 'the manifest authors no reef exclusion covering a whole pixel');
+  else
+    out.put(
+      'terrain.excluded-reef-max-weight',
+      reefMax,
+      'weight',
+      'Measured',
+      `max reef weight read back over the ${excludedPixels} pixels wholly inside the Authored exclusion x in [${from}, ${to}] m, ${inputs.adapter}`,
+    );
+
+  const [caster, elevation] = [byName.get('caster-height')!, byName.get('elevation')!];
+  let casterDiff = 0;
+  let surfaceErr = 0;
+  let pixels = 0;
+  for (let i = 0; i < covered.length; i++) {
+    if (!covered[i]) continue;
+    const s = elevation.data[i * elevation.channels + 1]!;
+    casterDiff = Math.max(casterDiff, Math.abs(caster.data[i * caster.channels]! - s));
+    surfaceErr = Math.max(surfaceErr, Math.abs(s - elevation.data[i * elevation.channels]!));
+    pixels++;
+  }
+  out.put(
+    'terrain.caster-surface-height-max-diff',
+    casterDiff,
+    'm',
+    'Measured',
+    `max |caster height - visible surface height| over ${pixels} pixels: the caster drawn through r185's shadow-pass override (castShadowPositionNode, else positionNode), the surface through the lit material, world z x metersPerWorldUnit ${g.metersPerWorldUnit}, ${inputs.adapter}`,
+  );
+  out.put(
+    'terrain.surface-height-max-error',
+    surfaceErr,
+    'm',
+    'Measured',
+    `max |displaced surface height - field elevation| over ${pixels} pixels (world z x metersPerWorldUnit ${g.metersPerWorldUnit} against the per-fragment elevation in metres; ${g.displacementSegments} segments per side), ${inputs.adapter}`,
+  );
+  const set = fact(inputs, MATERIAL_TERRAIN_FACTS.receivedShadowPositionSet);
+  if (set === undefined) out.missing('terrain.received-shadow-position-set', 'the page did not report receivedShadowPositionNode');
+  else
+    out.put(
+      'terrain.received-shadow-position-set',
+      set,
+      'flag',
+      'Measured',
+      "1 when the built terrain material's receivedShadowPositionNode is not null",
+    );
+}
