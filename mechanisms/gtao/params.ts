@@ -28,9 +28,18 @@ export const GtaoGraph = z.strictObject({
    * `wall-receiver` (hemisphere + sun), the same geometry lit by `direct-only` light or by
    * `emissive-only` materials (AO must not change either), an `open-plane` with no occluder in
    * radius, `thin-silhouette` slats floating far in front of a wall/floor crease, and
-   * `transparent-receiver` (a transparent box beside the opaque one).
+   * `transparent-receiver` (a transparent box beside the opaque one), and `smooth-sphere`: a coarse
+   * (12 x 8 segment), smooth-shaded sphere on the floor beside the box, smooth normals over faceted depth.
    */
-  scene: z.enum(['wall-receiver', 'direct-only', 'emissive-only', 'open-plane', 'thin-silhouette', 'transparent-receiver']),
+  scene: z.enum([
+    'wall-receiver',
+    'direct-only',
+    'emissive-only',
+    'open-plane',
+    'thin-silhouette',
+    'transparent-receiver',
+    'smooth-sphere',
+  ]),
   samples: int(1, 64),
   resolutionScale: real(0.1, 1),
   radius: real(0.01, 10),
@@ -112,6 +121,12 @@ export const GtaoGraph = z.strictObject({
   aoSampling: z.enum(['screen-uv', 'mesh-uv']).default('screen-uv'),
   /** ... and denoise() embedded in builtinAOContext instead of materialised once with rtt(). */
   denoisePlacement: z.enum(['materialized', 'inline']).default('materialized'),
+  /**
+   * How the reduced-scale visibility reaches full resolution with `denoise`: the materialised
+   * depth+normal-aware `bilateral` reconstruction, or the mistake of taking the raw target's
+   * ordinary `texture-filtering` for one (the seed: that is not bilateral reconstruction).
+   */
+  upsampling: z.enum(['bilateral', 'texture-filtering']).default('bilateral'),
   /**
    * Physics scale: the scene is authored in metres and presented at sRender = 1 / metersPerWorldUnit
    * render units per metre (geometry, camera and clip planes scaled). `radius` and `thickness` are
