@@ -216,6 +216,12 @@ export const BROKEN: BrokenVariant[] = [
     gates: ['wgsl-matches-ledger', 'samples-within-authored-ceiling'],
   },
   {
+    mistake: 'triplanar spent on a body that has UVs, hiding seams with samples everywhere',
+    workload: 'materials/triplanar-ledger',
+    graph: { uvAttribute: 'kept' },
+    gates: ['triplanar-only-uv-less'],
+  },
+  {
     mistake: 'an output transform in the material and again in the pipeline',
     workload: 'materials/colour-management',
     graph: { outputTransform: 'material-and-pipeline' },
