@@ -37,6 +37,8 @@ export const MaterialTerrainGraph = z.strictObject({
   exclusionMask: z.enum(['hard', 'filtered']).default('hard'),
   /** Transitions filtered over the projected footprint (fwidth); `fixed` is the known mistake of an authored width in field units. */
   transitionFilter: z.enum(['footprint', 'fixed']).default('footprint'),
+  /** The normal from the gradient of the same elevation (`field`); `own-height` is the known mistake of a height field of its own. */
+  normalHeight: z.enum(['field', 'own-height']).default('field'),
   /** Plate segments per side: the vertex displacement samples the elevation field at these vertices. */
   displacementSegments: int(1, 512).default(64),
   /** Known mistake `world-units`: the displacement adds metres of height as world units, skipping metersPerWorldUnit. */

@@ -2,6 +2,7 @@ import type { DecodedTarget } from '../shared/decoded-target.js';
 import { fact } from '../shared/material-common.js';
 import type { MetricInputs, MetricSet } from '../shared/metric-set.js';
 import { MATERIAL_TERRAIN_FACTS } from './facts.js';
+import { TERRAIN_IDENTITIES } from './identities.js';
 
 /** A pixel is inside a filtered transition when some weight lies within (0.02, 0.98): min(w, 1 - w) above 0.02 (half-float weights: 0 and 1 are exact). */
 const PARTIAL = 0.02;
@@ -14,6 +15,7 @@ export const SURFACE_METRICS = [
   'terrain.caster-surface-height-max-diff',
   'terrain.surface-height-max-error',
   'terrain.received-shadow-position-set',
+  'terrain.normal-from-height-max-error',
 ];
 
 /** Whether a pixel within `r` (Chebyshev) of (x, y) holds another semantic id. */
@@ -110,6 +112,7 @@ export function terrainSurfaceMetrics(
     'Measured',
     `max |displaced surface height - field elevation| over ${pixels} pixels (world z x metersPerWorldUnit ${g.metersPerWorldUnit} against the per-fragment elevation in metres; ${g.displacementSegments} segments per side), ${inputs.adapter}`,
   );
+  normalFromHeight(inputs, out, id, byName.get('normal')!, elevation, g.extentMeters);
   const set = fact(inputs, MATERIAL_TERRAIN_FACTS.receivedShadowPositionSet);
   if (set === undefined) out.missing('terrain.received-shadow-position-set', 'the page did not report receivedShadowPositionNode');
   else
@@ -120,4 +123,48 @@ export function terrainSurfaceMetrics(
       'Measured',
       "1 when the built terrain material's receivedShadowPositionNode is not null",
     );
+}
+
+/** Pixels this far inside one semantic id have one identity normal strength over their central differences. */
+const NORMAL_INSIDE_PX = 3;
+
+/**
+ * The surface-gradient normal from the same height: inside each identity the normal read back
+ * (view space, which the top-down camera makes world space) against the Derived
+ * normalize(-k de/dx, -k de/dy, 1) of the elevation readback's central differences over two pixels,
+ * k the identity's normal strength. Readback rows run top-down, so world +y is one row up.
+ */
+function normalFromHeight(
+  inputs: MetricInputs,
+  out: MetricSet,
+  id: DecodedTarget,
+  normal: DecodedTarget,
+  elevation: DecodedTarget,
+  extentMeters: number,
+): void {
+  const { width, height } = id;
+  const r = NORMAL_INSIDE_PX;
+  const p = extentMeters / width;
+  const at = (t: DecodedTarget, x: number, y: number, c = 0) => t.data[(y * width + x) * t.channels + c]!;
+  let worst = 0;
+  let pixels = 0;
+  for (let y = r; y < height - r; y++)
+    for (let x = r; x < width - r; x++) {
+      if (nearIdChange(id, x, y, r)) continue;
+      const k = TERRAIN_IDENTITIES[Math.round(at(id, x, y))]?.normalStrength;
+      if (k === undefined) continue;
+      const ex = (at(elevation, x + 1, y) - at(elevation, x - 1, y)) / (2 * p);
+      const ey = (at(elevation, x, y - 1) - at(elevation, x, y + 1)) / (2 * p);
+      const len = Math.hypot(k * ex, k * ey, 1);
+      const derived = [(-k * ex) / len, (-k * ey) / len, 1 / len];
+      worst = Math.max(worst, ...derived.map((d, c) => Math.abs(at(normal, x, y, c) - d)));
+      pixels++;
+    }
+  out.put(
+    'terrain.normal-from-height-max-error',
+    pixels ? worst : NaN,
+    'normal component',
+    'Measured',
+    `max component |normal readback - normalize(-k grad e, 1)| with grad e from central differences of the elevation readback (${p} m pixels) and k the identity's Authored normal strength, over ${pixels} pixels at least ${r} px inside one semantic id, ${inputs.adapter}`,
+  );
 }

@@ -348,6 +348,12 @@ export const BROKEN: BrokenVariant[] = [
     gates: ['received-shadow-position-null'],
   },
   {
+    mistake: 'the normal differentiated from a height field of its own',
+    workload: 'materials/coast-terrain',
+    graph: { normalHeight: 'own-height' },
+    gates: ['normal-from-same-height'],
+  },
+  {
     mistake: 'physics properties inferred from the render material roughness',
     workload: 'materials/physics-boundary',
     graph: { physicsSource: 'pbr' },

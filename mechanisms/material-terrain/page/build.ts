@@ -141,7 +141,23 @@ export const buildMaterialTerrain: ArmBuilder<'material-terrain'> = (renderer, a
     wetness = step(local.sub(above), 0);
     waterDepth = max(above.add(local).negate(), 0);
   }
-  const worldNormal = normalize(vec3(dx.mul(normalStrength).negate(), dy.mul(normalStrength).negate(), 1));
+  // Surface-gradient normal of the same scalar height; the known mistake `own-height` adds a ridge
+  // field of its own (5 % of the relief over 20 m) to the height the normal differentiates.
+  let [nx, ny] = [dx, dy];
+  if (graph.normalHeight === 'own-height') {
+    const own = (q: V2) => mx_noise_float(q.div(20)).mul(H * 0.05);
+    nx = nx.add(
+      own(metres.add(vec2(delta, 0)))
+        .sub(own(metres.sub(vec2(delta, 0))))
+        .div(2 * delta),
+    );
+    ny = ny.add(
+      own(metres.add(vec2(0, delta)))
+        .sub(own(metres.sub(vec2(0, delta))))
+        .div(2 * delta),
+    );
+  }
+  const worldNormal = normalize(vec3(nx.mul(normalStrength).negate(), ny.mul(normalStrength).negate(), 1));
 
   // Vertex displacement by the same elevation field, metre-valued height through metersPerWorldUnit
   // (the known mistake `world-units` skips it); the caster consumes the same local-space node.
