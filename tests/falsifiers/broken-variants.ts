@@ -222,6 +222,12 @@ export const BROKEN: BrokenVariant[] = [
     gates: ['wgsl-matches-ledger', 'samples-within-authored-ceiling'],
   },
   {
+    mistake: 'triplanar spent on a body that has UVs, hiding seams with samples everywhere',
+    workload: 'materials/triplanar-ledger',
+    graph: { uvAttribute: 'kept' },
+    gates: ['triplanar-only-uv-less'],
+  },
+  {
     mistake: 'an output transform in the material and again in the pipeline',
     workload: 'materials/colour-management',
     graph: { outputTransform: 'material-and-pipeline' },
@@ -316,6 +322,42 @@ export const BROKEN: BrokenVariant[] = [
     workload: 'materials/coast-terrain',
     graph: { roughnessBlend: 'linear' },
     gates: ['transitions-blend-alpha'],
+  },
+  {
+    mistake: 'identity transitions filtered over an authored width instead of the projected footprint',
+    workload: 'materials/coast-terrain',
+    graph: { transitionFilter: 'fixed' },
+    gates: ['transitions-within-footprint'],
+  },
+  {
+    mistake: 'a hard semantic exclusion blended in with its own filter',
+    workload: 'materials/coast-terrain',
+    graph: { exclusionMask: 'filtered' },
+    gates: ['reef-exclusion-hard'],
+  },
+  {
+    mistake: 'the shadow caster left undisplaced while the visible surface is displaced',
+    workload: 'materials/coast-terrain',
+    graph: { casterPosition: 'undisplaced' },
+    gates: ['caster-follows-displacement'],
+  },
+  {
+    mistake: 'displacement height in world units, skipping metersPerWorldUnit',
+    workload: 'materials/coast-terrain',
+    graph: { displacementUnits: 'world-units' },
+    gates: ['displacement-in-meters'],
+  },
+  {
+    mistake: 'receivedShadowPositionNode fed the local-space displacement',
+    workload: 'materials/coast-terrain',
+    graph: { receivedShadowPosition: 'local-displacement' },
+    gates: ['received-shadow-position-null'],
+  },
+  {
+    mistake: 'the normal differentiated from a height field of its own',
+    workload: 'materials/coast-terrain',
+    graph: { normalHeight: 'own-height' },
+    gates: ['normal-from-same-height'],
   },
   {
     mistake: 'physics properties inferred from the render material roughness',
