@@ -91,6 +91,7 @@ export function materialLedgerMetrics(inputs: MetricInputs, out: MetricSet): voi
   materialAllowance(inputs, out);
   sampleCeilingMetric(inputs, out, counted);
   vertexStageStorage(inputs, out);
+  arrayLayoutMetrics(inputs, out);
   const live = fact(inputs, MATERIAL_LEDGER_FACTS.peakLiveBytes);
   if (live === undefined) out.missing('materials.memory.peak-live-bytes', 'the page did not report live bytes (no draw happened)');
   else
@@ -180,6 +181,42 @@ function vertexStageStorage(inputs: MetricInputs, out: MetricSet): void {
     'bindings',
     'Measured',
     `min(maxStorageBuffersInVertexStage ${bufferLimit} - ${buffers} var<storage> buffers, maxStorageTexturesInVertexStage ${textureLimit} - ${textures} storage textures) of the material's vertex WGSL, ${inputs.adapter}`,
+  );
+}
+
+/**
+ * The same material with its data and normal maps as layers of one array texture (the manifest's
+ * extreme of `textureLayout: array`) against the separate maps of the primary arm, both counted in
+ * their generated fragment WGSL: the material's own sampled-texture bindings saved, and the change
+ * in its sample operations (the seed: arrays/atlases reduce bindings, not sample operations).
+ */
+function arrayLayoutMetrics(inputs: MetricInputs, out: MetricSet): void {
+  const g = inputs.manifest.graph;
+  const extreme = inputs.manifest.extremes?.find((e) => e.params.textureLayout === 'array');
+  if (g.kind !== 'material-ledger' || g.textureLayout !== 'separate' || !extreme) return;
+  const keys = ['materials.array.bindings-saved', 'materials.array.sample-ops-change'];
+  const arrayed = inputs.build.arms.find((a) => a.name === `x-${extreme.id}`)?.facts ?? {};
+  const [ownBefore, ownAfter, opsBefore, opsAfter] = [
+    fact(inputs, 'built.wgsl.fragment-material-sampled-textures'),
+    arrayed['built.wgsl.fragment-material-sampled-textures'],
+    fact(inputs, 'built.wgsl.fragment-material-sample-ops'),
+    arrayed['built.wgsl.fragment-material-sample-ops'],
+  ];
+  if (ownBefore === undefined || ownAfter === undefined || opsBefore === undefined || opsAfter === undefined)
+    return keys.forEach((k) => out.missing(k, `the primary arm or x-${extreme.id} reported no fragment WGSL counts`));
+  out.put(
+    keys[0]!,
+    ownBefore - ownAfter,
+    'bindings',
+    'Measured',
+    `the material's own sampled-texture bindings in the fragment WGSL with separate maps (${ownBefore}) minus with the data and normal maps as array layers (${ownAfter}, arm x-${extreme.id}), ${inputs.adapter}`,
+  );
+  out.put(
+    keys[1]!,
+    opsAfter - opsBefore,
+    'sample operations',
+    'Measured',
+    `the material's own fragment sample operations with array layers (${opsAfter}, arm x-${extreme.id}) minus with separate maps (${opsBefore}), ${inputs.adapter}`,
   );
 }
 

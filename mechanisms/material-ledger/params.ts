@@ -14,6 +14,11 @@ export const MaterialLedgerGraph = z.strictObject({
    * one in the manifest; it has no portable acceptance status, so its gate speaks for this adapter only).
    */
   sampleCeiling: int(1, 256).optional(),
+  /**
+   * `array`: the data and normal maps (both NoColorSpace, same coordinates and filter) as two layers
+   * of one array texture; the sRGB colour map stays its own binding (an array has one colour space).
+   */
+  textureLayout: z.enum(['separate', 'array']).default('separate'),
   /** Known mistake `per-channel`: roughness samples its own unrelated texture instead of the shared data texture. */
   channelTextures: z.enum(['shared', 'per-channel']).default('shared'),
 });

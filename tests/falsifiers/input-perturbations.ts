@@ -247,6 +247,19 @@ const BUILT_FACTS: Record<string, (m: WorkloadManifest, g: GateSpec) => Built> =
   'materials.wgsl.samples-over-authored-ceiling': () => ({
     facts: { 'built.wgsl.fragment-material-sample-ops': 12, 'built.wgsl.fragment-sample-ops': 13 },
   }),
+  // An array layout that still binds both maps, and one that dropped a projection's sample of a layer.
+  'materials.array.bindings-saved': () => ({
+    facts: { 'built.wgsl.fragment-material-sampled-textures': 3, 'built.wgsl.fragment-material-sample-ops': 9 },
+    others: [
+      arm({ name: 'x-array', facts: { 'built.wgsl.fragment-material-sampled-textures': 3, 'built.wgsl.fragment-material-sample-ops': 9 } }),
+    ],
+  }),
+  'materials.array.sample-ops-change': () => ({
+    facts: { 'built.wgsl.fragment-material-sampled-textures': 3, 'built.wgsl.fragment-material-sample-ops': 9 },
+    others: [
+      arm({ name: 'x-array', facts: { 'built.wgsl.fragment-material-sampled-textures': 2, 'built.wgsl.fragment-material-sample-ops': 8 } }),
+    ],
+  }),
   // Five MiB live where the budget allows four.
   'materials.memory.peak-live-bytes': () => ({ facts: { 'built.memory.peak-live-bytes': 5 * 2 ** 20 } }),
   // A compatibility-mode device (no vertex-stage storage) and a vertex stage that reads one storage buffer.

@@ -1,4 +1,16 @@
-import { abs, float, normalize, normalLocal, positionLocal, pow, texture, transformNormalToView, triplanarTexture, vec3 } from 'three/tsl';
+import {
+  abs,
+  float,
+  int,
+  normalize,
+  normalLocal,
+  positionLocal,
+  pow,
+  texture,
+  transformNormalToView,
+  triplanarTexture,
+  vec3,
+} from 'three/tsl';
 import * as THREE from 'three/webgpu';
 import { UNIFORM_RADIANCE } from '../../material-plate/page/build.js';
 import {
@@ -16,6 +28,8 @@ import { materialSamples, wgslLedger } from '../../shared/wgsl-ledger.js';
 import { MATERIAL_LEDGER_FACTS } from '../facts.js';
 
 type V3 = THREE.Node<'vec3'>;
+/** A texture lookup at texture coordinates: one sample operation. */
+type Lookup = (uvNode: THREE.Node<'vec2'>) => THREE.Node<'vec4'>;
 interface NodeBuilderState {
   fragmentShader: string | null;
   vertexShader: string | null;
@@ -56,8 +70,16 @@ export const buildMaterialLedger: ArmBuilder<'material-ledger'> = (renderer, arm
   };
   const checker = (x: number, y: number) => (x + y) % 2;
   const colourMap = make(THREE.SRGBColorSpace, (x, y) => (checker(x, y) ? [200, 150, 110, 255] : [90, 70, 60, 255]));
-  const dataMap = make(THREE.NoColorSpace, (x, y) => [checker(x, y) ? 160 : 110, (x * 37 + y * 11) % 256, 0, 255]);
-  const normalMap = make(THREE.NoColorSpace, (x, y) => [128 + ((x % 3) - 1) * 20, 128 + ((y % 3) - 1) * 20, 255, 255]);
+  const dataTexel = (x: number, y: number) => [checker(x, y) ? 160 : 110, (x * 37 + y * 11) % 256, 0, 255];
+  const normalTexel = (x: number, y: number) => [128 + ((x % 3) - 1) * 20, 128 + ((y % 3) - 1) * 20, 255, 255];
+  // The data and normal maps as their own textures, or (layout `array`) as layers 0 and 1 of one array texture.
+  const layers = graph.textureLayout === 'array' ? layeredTexture([dataTexel, normalTexel], textures) : undefined;
+  const ownLookup =
+    (map: THREE.Texture): Lookup =>
+    (uvNode) =>
+      texture(map, uvNode);
+  const dataMap = layers ? layerLookup(layers, 0) : ownLookup(make(THREE.NoColorSpace, dataTexel));
+  const normalMap = layers ? layerLookup(layers, 1) : ownLookup(make(THREE.NoColorSpace, normalTexel));
   const unrelated = make(THREE.NoColorSpace, (x, y) => [(x * 53 + y * 29) % 256, 0, 0, 255]);
 
   // Object-space triplanar coordinates in texture periods, blend weights w_i = |n_i|^k / sum |n_j|^k from the object normal.
@@ -69,24 +91,24 @@ export const buildMaterialLedger: ArmBuilder<'material-ledger'> = (renderer, arm
   };
   const w = weightsOf(graph.sharpness);
   const planes = [p.yz, p.zx, p.xy];
-  const triplanarWith = (map: THREE.Texture, weights: THREE.Node<'vec3'>) => {
-    const s = planes.map((uvNode) => texture(map, uvNode));
+  const triplanarWith = (lookup: Lookup, weights: THREE.Node<'vec3'>) => {
+    const s = planes.map(lookup);
     return s[0]!.mul(weights.x).add(s[1]!.mul(weights.y)).add(s[2]!.mul(weights.z));
   };
-  const triplanar = (map: THREE.Texture) => triplanarWith(map, w);
+  const triplanar = (lookup: Lookup) => triplanarWith(lookup, w);
 
-  const colour = triplanar(colourMap).rgb;
+  const colour = triplanar(ownLookup(colourMap)).rgb;
   const data = triplanar(dataMap);
   const material = new THREE.MeshStandardNodeMaterial();
   material.colorNode = colour;
   // Known mistake `per-channel`: roughness from its own unrelated texture, outside the declared ledger.
-  material.roughnessNode = graph.channelTextures === 'shared' ? data.r : triplanar(unrelated).r;
+  material.roughnessNode = graph.channelTextures === 'shared' ? data.r : triplanar(ownLookup(unrelated)).r;
   material.metalnessNode = float(0);
   // The data texture's second channel is cavity occlusion: data drives two slots from one lookup.
   material.aoNode = data.g.mul(0.5).add(0.5);
   if (graph.normalTexture) {
     // Each projection's tangent-space offset swizzled onto its axes (whiteout-style), then to view space.
-    const offset = (map: THREE.Texture) => planes.map((uvNode) => texture(map, uvNode).xy.mul(2).sub(1));
+    const offset = (lookup: Lookup) => planes.map((uvNode) => lookup(uvNode).xy.mul(2).sub(1));
     const [ox, oy, oz] = offset(normalMap) as [THREE.Node<'vec2'>, THREE.Node<'vec2'>, THREE.Node<'vec2'>];
     const local = normalLocal
       .add(vec3(0, ox.x, ox.y).mul(w.x))
@@ -103,12 +125,8 @@ export const buildMaterialLedger: ArmBuilder<'material-ledger'> = (renderer, arm
   scene.add(body);
   scene.add(new THREE.DirectionalLight(0xffffff, 2).translateX(0.5).translateZ(1));
 
-  const materialTextures = new Set<THREE.Texture>([
-    colourMap,
-    dataMap,
-    ...(graph.normalTexture ? [normalMap] : []),
-    ...(graph.channelTextures === 'shared' ? [] : [unrelated]),
-  ]);
+  // Every texture made here but the unrelated one is the material's own (bound only where sampled).
+  const materialTextures = new Set<THREE.Texture>(textures.filter((t) => t !== unrelated || graph.channelTextures === 'per-channel'));
   const lookups = 2 + (graph.normalTexture ? 1 : 0);
   const facts: Record<string, number> = {
     [MATERIAL_LEDGER_FACTS.projectionCount]: planes.length,
@@ -165,7 +183,7 @@ export const buildMaterialLedger: ArmBuilder<'material-ledger'> = (renderer, arm
     ...[
       ch('triplanar-weights', 'channel.triplanar-weights', packed(w.x, w.y, w.z)),
       ch('normal-local', 'channel.normal-local', rgbView(normalLocal)),
-      ch('own-triplanar-k1', 'channel.own-triplanar-k1', rgbView(triplanarWith(colourMap, weightsOf(1)).rgb)),
+      ch('own-triplanar-k1', 'channel.own-triplanar-k1', rgbView(triplanarWith(ownLookup(colourMap), weightsOf(1)).rgb)),
       ch('r185-triplanar', 'reference.r185-triplanar-texture', rgbView(triplanarTexture(texture(colourMap), null, null, float(scale)).rgb)),
     ].map(tracked),
   ];
@@ -201,3 +219,26 @@ function vertexStageStorageLimits(renderer: THREE.WebGPURenderer): Record<string
   }
   return facts;
 }
+
+/** RGBA8 NoColorSpace layers of one 8 x 8 array texture, filtered and mipmapped like the separate maps. */
+function layeredTexture(texels: ((x: number, y: number) => number[])[], textures: THREE.Texture[]): THREE.DataArrayTexture {
+  const size = 8;
+  const bytes = new Uint8Array(size * size * 4 * texels.length);
+  texels.forEach((texel, layer) => {
+    for (let y = 0; y < size; y++) for (let x = 0; x < size; x++) bytes.set(texel(x, y), ((layer * size + y) * size + x) * 4);
+  });
+  const t = new THREE.DataArrayTexture(bytes, size, size, texels.length);
+  t.colorSpace = THREE.NoColorSpace;
+  t.wrapS = t.wrapT = THREE.RepeatWrapping;
+  t.magFilter = THREE.LinearFilter;
+  t.minFilter = THREE.LinearMipmapLinearFilter;
+  t.generateMipmaps = true;
+  t.needsUpdate = true;
+  textures.push(t);
+  return t;
+}
+
+const layerLookup =
+  (layers: THREE.DataArrayTexture, layer: number): Lookup =>
+  (uvNode) =>
+    texture(layers, uvNode).depth(int(layer));
