@@ -211,12 +211,39 @@ function arrayLayoutMetrics(inputs: MetricInputs, out: MetricSet): void {
     'Measured',
     `the material's own sampled-texture bindings in the fragment WGSL with separate maps (${ownBefore}) minus with the data and normal maps as array layers (${ownAfter}, arm x-${extreme.id}), ${inputs.adapter}`,
   );
+  arrayImageDifference(inputs, out, `x-${extreme.id}`);
   out.put(
     keys[1]!,
     opsAfter - opsBefore,
     'sample operations',
     'Measured',
     `the material's own fragment sample operations with array layers (${opsAfter}, arm x-${extreme.id}) minus with separate maps (${opsBefore}), ${inputs.adapter}`,
+  );
+}
+
+/**
+ * The lit image with array layers against the one with separate maps: packing lanes that agree in
+ * colour space, coordinates and filter changes nothing a pixel shows.
+ */
+function arrayImageDifference(inputs: MetricInputs, out: MetricSet, arm: string): void {
+  const key = 'materials.array.hdr-max-difference';
+  const separate = inputs.targets.get(`${inputs.primary}.hdr`);
+  const arrayed = inputs.targets.get(`${arm}.hdr`);
+  if (!separate || !arrayed || separate.width !== arrayed.width || separate.height !== arrayed.height)
+    return out.missing(key, `the hdr readbacks of ${inputs.primary} and ${arm} are missing or differ in size`);
+  const covered = interior(separate);
+  let max = 0;
+  for (let i = 0; i < covered.length; i++) {
+    if (!covered[i]) continue;
+    for (let c = 0; c < 3; c++)
+      max = Math.max(max, Math.abs(arrayed.data[i * arrayed.channels + c]! - separate.data[i * separate.channels + c]!));
+  }
+  out.put(
+    key,
+    max,
+    'linear radiance',
+    'Measured',
+    `max channel |hdr with array layers (${arm}) - hdr with separate maps| over the covered pixels, ${inputs.adapter}`,
   );
 }
 

@@ -19,6 +19,12 @@ export const MaterialLedgerGraph = z.strictObject({
    * of one array texture; the sRGB colour map stays its own binding (an array has one colour space).
    */
   textureLayout: z.enum(['separate', 'array']).default('separate'),
+  /**
+   * The lanes of the `array` layout: the data and normal maps (the seed: pack lanes only when colour
+   * space, coordinates and filter agree), or `with-colour`, the known mistake of packing the sRGB colour
+   * map into the same NoColorSpace array as a third layer.
+   */
+  arrayLanes: z.enum(['data-normal', 'with-colour']).default('data-normal'),
   /** Known mistake `per-channel`: roughness samples its own unrelated texture instead of the shared data texture. */
   channelTextures: z.enum(['shared', 'per-channel']).default('shared'),
 });

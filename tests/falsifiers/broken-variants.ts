@@ -180,6 +180,12 @@ export const BROKEN: BrokenVariant[] = [
     gates: ['wgsl-matches-ledger', 'samples-within-authored-ceiling'],
   },
   {
+    mistake: 'the sRGB colour map packed into the NoColorSpace array with the data and normal lanes',
+    workload: 'materials/triplanar-ledger',
+    graph: { arrayLanes: 'with-colour' },
+    gates: ['extreme-array-keeps-image'],
+  },
+  {
     mistake: 'an output transform in the material and again in the pipeline',
     workload: 'materials/colour-management',
     graph: { outputTransform: 'material-and-pipeline' },

@@ -69,11 +69,14 @@ export const buildMaterialLedger: ArmBuilder<'material-ledger'> = (renderer, arm
     return t;
   };
   const checker = (x: number, y: number) => (x + y) % 2;
-  const colourMap = make(THREE.SRGBColorSpace, (x, y) => (checker(x, y) ? [200, 150, 110, 255] : [90, 70, 60, 255]));
+  const colourTexel = (x: number, y: number) => (checker(x, y) ? [200, 150, 110, 255] : [90, 70, 60, 255]);
+  const colourMap = make(THREE.SRGBColorSpace, colourTexel);
   const dataTexel = (x: number, y: number) => [checker(x, y) ? 160 : 110, (x * 37 + y * 11) % 256, 0, 255];
   const normalTexel = (x: number, y: number) => [128 + ((x % 3) - 1) * 20, 128 + ((y % 3) - 1) * 20, 255, 255];
   // The data and normal maps as their own textures, or (layout `array`) as layers 0 and 1 of one array texture.
-  const layers = graph.textureLayout === 'array' ? layeredTexture([dataTexel, normalTexel], textures) : undefined;
+  const withColour = graph.arrayLanes === 'with-colour';
+  const layers =
+    graph.textureLayout === 'array' ? layeredTexture([dataTexel, normalTexel, ...(withColour ? [colourTexel] : [])], textures) : undefined;
   const ownLookup =
     (map: THREE.Texture): Lookup =>
     (uvNode) =>
@@ -97,7 +100,8 @@ export const buildMaterialLedger: ArmBuilder<'material-ledger'> = (renderer, arm
   };
   const triplanar = (lookup: Lookup) => triplanarWith(lookup, w);
 
-  const colour = triplanar(ownLookup(colourMap)).rgb;
+  // Known mistake `with-colour`: the sRGB colour map read from a NoColorSpace layer, so it is never decoded.
+  const colour = triplanar(layers && withColour ? layerLookup(layers, 2) : ownLookup(colourMap)).rgb;
   const data = triplanar(dataMap);
   const material = new THREE.MeshStandardNodeMaterial();
   material.colorNode = colour;
