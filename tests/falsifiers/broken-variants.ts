@@ -34,6 +34,12 @@ export const BROKEN: BrokenVariant[] = [
     gates: ['denoise-materialised-once'],
   },
   {
+    mistake: 'raw half-scale AO through texture filtering taken for the reconstruction',
+    workload: 'ao/gtao-tier-balanced',
+    graph: { upsampling: 'texture-filtering' },
+    gates: ['reconstruction-leaks-less-than-raw'],
+  },
+  {
     mistake: "AO 'off' by zero strength",
     workload: 'ao/gtao-ao-off',
     graph: { aoBypass: 'zero-strength' },
@@ -124,12 +130,42 @@ export const BROKEN: BrokenVariant[] = [
     graph: { velocityConversion: 'none' },
     gates: ['dye-moves-by-velocity'],
   },
+  {
+    mistake: 'the turbulence bands combined without the second strength 0.2',
+    workload: 'vfx/fluid-forces-reference',
+    graph: { turbulenceCombination: 'strength-once' },
+    gates: ['turbulence-matches-cpu'],
+  },
   { mistake: 'Math.random seeding', workload: 'vfx/spark-pool', graph: { random: 'math-random' }, gates: ['seeded-rerun-identical'] },
+  {
+    mistake: "other spark constants than the seed's (lifetime 1, decay 8, X/Z spawn speed 3, multiplier 60)",
+    workload: 'vfx/spark-pool-overflow',
+    graph: { lifetimeSeconds: 1, velocityDecay: 8, spawnSpeedXZ: 3, sparkMultiplier: 60 },
+    gates: ['trajectory-seed-formula', 'scale-seed-formula', 'hdr-colour-seed-ramp', 'spawn-velocity-within-2'],
+  },
   {
     mistake: 'an aurora slab footprint widened x40',
     workload: 'vfx/aurora-slab',
     graph: { footprint: 'widened' },
     gates: ['hit-mask-matches-analytic-slab', 'no-horizon-band'],
+  },
+  {
+    mistake: 'aurora start jitter removed (horizontal slice flicker)',
+    workload: 'vfx/aurora-slab',
+    graph: { startJitter: 'none' },
+    gates: ['start-jitter-per-pixel', 'start-jitter-quarter-step'],
+  },
+  {
+    mistake: 'an aurora material FOV that disagrees with the raster camera (curtains vanish overhead)',
+    workload: 'vfx/aurora-slab',
+    graph: { rayCamera: 'fov-mismatch' },
+    gates: ['material-ray-is-raster-ray', 'hit-mask-matches-analytic-slab'],
+  },
+  {
+    mistake: 'an aurora footprint misoriented, X and Z extents swapped (main lobes clipped)',
+    workload: 'vfx/aurora-slab',
+    graph: { footprint: 'misoriented' },
+    gates: ['hit-mask-matches-analytic-slab'],
   },
   {
     mistake: 'probe jitter from the frame time',
