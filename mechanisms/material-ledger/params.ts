@@ -25,6 +25,11 @@ export const MaterialLedgerGraph = z.strictObject({
    * map into the same NoColorSpace array as a third layer.
    */
   arrayLanes: z.enum(['data-normal', 'with-colour']).default('data-normal'),
+  /**
+   * `kept`: the known mistake of a body that has UVs (its seams the reason) textured triplanar anyway,
+   * spending three samples per lookup everywhere to hide them.
+   */
+  uvAttribute: z.enum(['removed', 'kept']).default('removed'),
   /** Known mistake `per-channel`: roughness samples its own unrelated texture instead of the shared data texture. */
   channelTextures: z.enum(['shared', 'per-channel']).default('shared'),
 });

@@ -216,6 +216,12 @@ export const BROKEN: BrokenVariant[] = [
     gates: ['wgsl-matches-ledger', 'samples-within-authored-ceiling'],
   },
   {
+    mistake: 'triplanar spending three samples per lookup everywhere on a body that has UVs, to hide their seams',
+    workload: 'materials/triplanar-ledger',
+    graph: { uvAttribute: 'kept' },
+    gates: ['triplanar-only-uv-less'],
+  },
+  {
     mistake: 'the sRGB colour map packed into the NoColorSpace array with the data and normal lanes',
     workload: 'materials/triplanar-ledger',
     graph: { arrayLanes: 'with-colour' },

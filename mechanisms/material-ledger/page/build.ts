@@ -123,7 +123,7 @@ export const buildMaterialLedger: ArmBuilder<'material-ledger'> = (renderer, arm
   material.envNode = UNIFORM_RADIANCE;
 
   const geometry = new THREE.IcosahedronGeometry(0.85, 6);
-  geometry.deleteAttribute('uv');
+  if (graph.uvAttribute === 'removed') geometry.deleteAttribute('uv');
   const body = new THREE.Mesh(geometry, material);
   const scene = new THREE.Scene();
   scene.add(body);
