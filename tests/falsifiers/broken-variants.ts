@@ -222,10 +222,16 @@ export const BROKEN: BrokenVariant[] = [
     gates: ['wgsl-matches-ledger', 'samples-within-authored-ceiling'],
   },
   {
-    mistake: 'triplanar spent on a body that has UVs, hiding seams with samples everywhere',
+    mistake: 'triplanar spending three samples per lookup everywhere on a body that has UVs, to hide their seams',
     workload: 'materials/triplanar-ledger',
     graph: { uvAttribute: 'kept' },
     gates: ['triplanar-only-uv-less'],
+  },
+  {
+    mistake: 'the sRGB colour map packed into the NoColorSpace array with the data and normal lanes',
+    workload: 'materials/triplanar-ledger',
+    graph: { arrayLanes: 'with-colour' },
+    gates: ['extreme-array-keeps-image'],
   },
   {
     mistake: 'an output transform in the material and again in the pipeline',
