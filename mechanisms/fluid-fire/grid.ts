@@ -62,6 +62,9 @@ export const FORCES_DYE = [
 /** Which third of FORCES_DYE a normalized x coordinate lies in. */
 export const forcesRegion = (u: number) => (u < 1 / 3 ? 0 : u < 2 / 3 ? 1 : 2);
 
+/** The emission probe grid: temperature 0-12 along x, density 0-1 along y, colour mass 0 in the lower rows and 0.2 in the upper. */
+export const EMISSION_PROBE = { width: 48, rows: 8, maxTemperature: 12, specialMass: 0.2 } as const;
+
 /** Workgroups per axis for 4x4x4 groups: ceil(n / 4). */
 export const workgroups = (dims: Vec3): Vec3 => dims.map((n) => Math.ceil(n / 4)) as Vec3;
 

@@ -11,6 +11,7 @@ import {
   type Vec3,
   voxelCentre,
 } from './grid.js';
+import { probeMetrics } from './probe-metrics.js';
 import { presetOf, relativeError, stepReferenceMetrics, unatlas, zeroAgeMetrics } from './reference-metrics.js';
 import { project } from './step-reference.js';
 
@@ -124,6 +125,7 @@ export function fluidFireMetrics(inputs: MetricInputs, out: MetricSet): void {
   dyeMetrics(inputs, out, render);
   stepReferenceMetrics(inputs, out);
   zeroAgeMetrics(inputs, out);
+  probeMetrics(inputs, out);
 }
 
 type Field = { data: Float32Array; channels: number } | null;

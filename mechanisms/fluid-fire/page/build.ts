@@ -4,7 +4,7 @@ import * as THREE from 'three/webgpu';
 import { describeTarget, hdrTarget, scenePass } from '../../shared/page/targets.js';
 import type { ArmBuilder, ReadbackView } from '../../shared/page/types.js';
 import { FLUID_FIRE_FACTS } from '../facts.js';
-import { atlasLayout, fluidTextures, gridDims, type Vec3 } from '../grid.js';
+import { atlasLayout, EMISSION_PROBE, fluidTextures, gridDims, type Vec3 } from '../grid.js';
 import { type FluidTextures, fluidKernels, storage3d, texture3DLoad } from './kernels.js';
 
 // biome-ignore lint/suspicious/noExplicitAny: TSL nodes change width through loads, swizzles and selects that @types/three cannot follow
@@ -15,6 +15,7 @@ const {
   If,
   Loop,
   clamp,
+  color,
   dot,
   exp,
   float,
@@ -93,6 +94,74 @@ function atlasView(
     },
   };
 }
+
+/** Interleaved-gradient noise at a pixel plus frameId * 0.118033988749895, fractional part: the seed's ray offset. */
+export const raymarchJitter = (pixel: T, frameId: T): T =>
+  fract(fract(float(52.9829189).mul(fract(pixel.x.mul(0.06711056).add(pixel.y.mul(0.00583715))))).add(frameId.mul(0.118033988749895)));
+
+/**
+ * The seed's emission per unit length from a dye sample: palette(T / 10) x (T^3 x 14.78 + 1) x
+ * density^1.5 x mix(1, exp(-2 density^1.5), smoothstep(0.2, 0, T)), replaced by its length times
+ * the special colour where colour mass exceeds 0.1. Hex colours are sRGB, converted to linear.
+ */
+export const fireEmission = (density: T, temperatureIn: T, mass: T): T => {
+  const crisp = max(density, 0).pow(1.5);
+  const temperature = max(temperatureIn, 0);
+  const radiance = temperature.pow(3).mul(14.78).add(1);
+  const absorption = mix(float(1), exp(crisp.mul(-2)), smoothstep(0.2, 0, temperature));
+  const tn = temperature.div(10);
+  const palette = mix(
+    mix(mix(vec3(0), color(0xff5900), smoothstep(0.01, 0.1, tn)), color(0xffff6c), smoothstep(0.3, 0.5, tn)),
+    color(0xffffff),
+    smoothstep(0.7, 0.8, tn),
+  );
+  const ordinary = palette.mul(radiance).mul(crisp).mul(absorption);
+  return select(mass.greaterThan(0.1), color(0x00ffff).mul(ordinary.length()), ordinary);
+};
+
+/** A float32 view of a fullscreen node over its own pixels. */
+function probeView(
+  renderer: THREE.WebGPURenderer,
+  name: string,
+  width: number,
+  height: number,
+  node: T,
+): ReadbackView & { dispose(): void } {
+  const target = new THREE.RenderTarget(width, height, { type: THREE.FloatType, depthBuffer: false });
+  target.texture.name = `fluid-${name}`;
+  const material = new THREE.NodeMaterial();
+  material.fragmentNode = node;
+  const quad = new THREE.QuadMesh(material);
+  return {
+    name,
+    role: `diagnostic.${name}`,
+    target,
+    texelType: 'float32',
+    draw: () => {
+      renderer.setRenderTarget(target);
+      quad.render(renderer);
+    },
+    dispose: () => {
+      target.dispose();
+      material.dispose();
+    },
+  };
+}
+
+/** fireEmission over the probe grid (pixel (i, j): T = 12 (i + 0.5) / 48, density (j mod 8 + 0.5) / 8, mass 0 or 0.2). */
+function emissionProbe(renderer: THREE.WebGPURenderer) {
+  const { width, rows, maxTemperature, specialMass } = EMISSION_PROBE;
+  const px: T = floor(screenCoordinate.x);
+  const py: T = floor(screenCoordinate.y);
+  const temperature = px.add(0.5).div(width).mul(maxTemperature);
+  const density = py.mod(rows).add(0.5).div(rows);
+  const mass = select(py.lessThan(rows), float(0), float(specialMass));
+  return probeView(renderer, 'emission-probe', width, rows * 2, vec4(fireEmission(density, temperature, mass), 1));
+}
+
+/** raymarchJitter at every pixel of a 32 x 32 view for frame ids 0, 1, 2 and 3 (RGBA). */
+const jitterProbe = (renderer: THREE.WebGPURenderer) =>
+  probeView(renderer, 'jitter-probe', 32, 32, vec4(...[0, 1, 2, 3].map((f) => raymarchJitter(screenCoordinate, float(f)))));
 
 function bloomView(
   renderer: THREE.WebGPURenderer,
@@ -203,22 +272,12 @@ export const buildFluidFire: ArmBuilder<'fluid-fire'> = (renderer, arm) => {
     const colour: T = vec3(0).toVar();
     If(far.greaterThan(near), () => {
       const stepLength = far.sub(near).div(graph.raymarchSteps);
-      // Interleaved-gradient-noise jitter (frame 0).
-      const jitter = fract(float(52.9829189).mul(fract(screenCoordinate.x.mul(0.06711056).add(screenCoordinate.y.mul(0.00583715)))));
+      // Every frame marches as frame 0, so the frames the harness samples are the same image.
+      const jitter = raymarchJitter(screenCoordinate, float(0));
       Loop(graph.raymarchSteps, ({ i }: { i: T }) => {
         const p = origin.add(dir.mul(near.add(float(i).add(jitter).mul(stepLength))));
         const dye: T = dyeNow.sample(p.div(vec3(...graph.worldSize)).add(0.5)).level(0);
-        const crisp = max(dye.x, 0).pow(1.5);
-        const temperature = max(dye.y, 0);
-        const radiance = temperature.pow(3).mul(14.78).add(1);
-        const absorption = mix(float(1), exp(crisp.mul(-2)), smoothstep(0.2, 0, temperature));
-        const tn = temperature.div(10);
-        const palette = mix(
-          mix(mix(vec3(0), vec3(1, 0.349, 0), smoothstep(0.01, 0.1, tn)), vec3(1, 1, 0.424), smoothstep(0.3, 0.5, tn)),
-          vec3(1),
-          smoothstep(0.7, 0.8, tn),
-        );
-        colour.addAssign(palette.mul(radiance).mul(crisp).mul(absorption).mul(stepLength));
+        colour.addAssign(fireEmission(dye.x, dye.y, dye.w).mul(stepLength));
       });
     });
     const under = texture(sceneTarget.texture, screenUV);
@@ -257,6 +316,7 @@ export const buildFluidFire: ArmBuilder<'fluid-fire'> = (renderer, arm) => {
   // With the bloom feature: the seed's half-resolution bloom (strength 0.01, radius 0.1, HDR threshold 13) over the raw volume.
   const bloomed = arm.features.includes('bloom') ? bloomView(renderer, hdr, size) : null;
 
+  const probes = [emissionProbe(renderer), jitterProbe(renderer)];
   const atlases = [
     atlasView(renderer, 'velocity-b', 'field.velocity-before-projection', tex.velocityB, physics),
     atlasView(renderer, 'velocity-a', 'field.velocity-after-projection', tex.velocityA, physics),
@@ -296,6 +356,7 @@ export const buildFluidFire: ArmBuilder<'fluid-fire'> = (renderer, arm) => {
       { name: 'hdr', role: 'final-hdr-no-bloom', target: hdr, texelType: 'float16', draw: () => undefined },
       ...(bloomed ? [bloomed] : []),
       ...emissions,
+      ...probes,
       ...atlases,
     ],
     passes: () => [
@@ -306,7 +367,7 @@ export const buildFluidFire: ArmBuilder<'fluid-fire'> = (renderer, arm) => {
     facts,
     dispose() {
       for (const t of Object.values(tex)) t.dispose();
-      for (const a of [...atlases, ...emissions, ...(bloomed ? [bloomed] : [])]) a.dispose();
+      for (const a of [...atlases, ...emissions, ...probes, ...(bloomed ? [bloomed] : [])]) a.dispose();
       hdr.dispose();
       sceneTarget.dispose();
       occluder.geometry.dispose();
