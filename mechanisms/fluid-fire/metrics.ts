@@ -11,6 +11,7 @@ import {
   type Vec3,
   voxelCentre,
 } from './grid.js';
+import { dispatchMetrics } from './dispatch-metrics.js';
 import { probeMetrics } from './probe-metrics.js';
 import { presetOf, relativeError, stepReferenceMetrics, unatlas, zeroAgeMetrics } from './reference-metrics.js';
 import { project } from './step-reference.js';
@@ -126,6 +127,7 @@ export function fluidFireMetrics(inputs: MetricInputs, out: MetricSet): void {
   stepReferenceMetrics(inputs, out);
   zeroAgeMetrics(inputs, out);
   probeMetrics(inputs, out);
+  dispatchMetrics(inputs, out);
 }
 
 type Field = { data: Float32Array; channels: number } | null;

@@ -221,6 +221,8 @@ const BUILT_FACTS: Record<string, (m: WorkloadManifest, g: GateSpec) => Built> =
   }),
   'ao.transparent-materials-outside-context': () => ({ facts: { 'built.transparent-materials': 0 } }),
   'fluid.texture-ledger-mismatches': (m) => ({ facts: fluidFacts(m) }),
+  // The curl precompute dispatched as the seed asks but with no bound on globalId in its WGSL.
+  'fluid.unguarded-kernels': (m) => ({ facts: unguardedCurlFacts(m) }),
   'materials.wgsl.derivatives-in-control-flow': () => ({
     facts: { 'built.wgsl.fragment-derivative-ops': 4, 'built.wgsl.fragment-derivatives-in-control-flow': 1 },
   }),
@@ -387,6 +389,17 @@ function drawnPoolFacts(m: WorkloadManifest, slots: number, over: Record<string,
   return { ...facts, ...over };
 }
 /** The seed's texture ledger as built, with one texture's bytes one texel short. */
+function unguardedCurlFacts(m: WorkloadManifest): Record<string, number> {
+  if (m.graph.kind !== 'fluid-fire') return {};
+  const facts: Record<string, number> = { 'built.fluid.dispatches': 1, 'built.fluid.dispatch.0.kernel': 0 };
+  for (const a of ['x', 'y', 'z']) {
+    facts[`built.fluid.dispatch.0.groups-${a}`] = Math.ceil(m.graph.curlSize / 4);
+    facts[`built.fluid.dispatch.0.workgroup-${a}`] = 4;
+    facts[`built.fluid.dispatch.0.guard-${a}`] = 0;
+  }
+  return facts;
+}
+
 function fluidFacts(m: WorkloadManifest): Record<string, number> {
   if (m.graph.kind !== 'fluid-fire') return {};
   const ledger = fluidTextures(

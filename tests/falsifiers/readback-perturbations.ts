@@ -946,6 +946,20 @@ export const READBACK_PERTURBATIONS: ReadbackPerturbation[] = [
     seedValue: { key: 'jitter', index: 1, value: 0.13422112 },
   },
   {
+    workload: 'vfx/fluid-fire',
+    view: '@.hdr',
+    change: 'an 8 x 4 x 4 workgroup where the seed says 4 x 4 x 4',
+    gates: ['workgroups-4x4x4', 'dispatch-ceil-n-over-4'],
+    seedValue: { key: 'workgroup', index: 0, value: 8 },
+  },
+  {
+    workload: 'vfx/fluid-fire',
+    view: '@.hdr',
+    change: "the order stated with dye advection (7) in the projection's place",
+    gates: ['nine-step-order'],
+    seedValue: { key: 'schedule', index: 4, value: 7 },
+  },
+  {
     workload: 'vfx/fluid-fire-ellipsoid',
     view: '@.sdf',
     change: 'no collision margin (0 where the seed says 0.034)',

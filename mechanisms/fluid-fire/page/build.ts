@@ -5,6 +5,7 @@ import { describeTarget, hdrTarget, scenePass } from '../../shared/page/targets.
 import type { ArmBuilder, ReadbackView } from '../../shared/page/types.js';
 import { FLUID_FIRE_FACTS } from '../facts.js';
 import { atlasLayout, EMISSION_PROBE, fluidTextures, gridDims, type Vec3 } from '../grid.js';
+import { computeWgsl, type Dispatch, guardBounds, recordDispatches, workgroupSize } from './dispatches.js';
 import { type FluidTextures, fluidKernels, storage3d, texture3DLoad } from './kernels.js';
 
 // biome-ignore lint/suspicious/noExplicitAny: TSL nodes change width through loads, swizzles and selects that @types/three cannot follow
@@ -219,7 +220,10 @@ export const buildFluidFire: ArmBuilder<'fluid-fire'> = (renderer, arm) => {
       parity ^= 1;
     }
   };
-  renderer.compute(k.curl);
+  // The first frame's dispatches (the reset and bake, then the first step) are read from the GPU
+  // encoder with each kernel's generated WGSL: workgroup size, workgroup counts, grid guard, order.
+  const curlDispatches = recordDispatches(renderer, () => renderer.compute(k.curl));
+  let firstFrame: Dispatch[] | null = null;
 
   // The raymarch and the dye views read whichever texture is dye A now.
   const dyeNow = texture3D(tex.dyeA);
@@ -292,7 +296,8 @@ export const buildFluidFire: ArmBuilder<'fluid-fire'> = (renderer, arm) => {
     rayQuad.render(renderer);
   };
   const draw = () => {
-    simulate();
+    if (firstFrame) simulate();
+    else firstFrame = recordDispatches(renderer, simulate);
     syncDye();
     renderer.setClearColor(0x000000, 0);
     renderer.setRenderTarget(sceneTarget);
@@ -349,9 +354,45 @@ export const buildFluidFire: ArmBuilder<'fluid-fire'> = (renderer, arm) => {
   };
   for (const t of Object.values(tex))
     facts[`built.fluid.texture.${t.name}.bytes`] = bytesPerTexel(t) * t.image.width * t.image.height * t.image.depth;
+  // Kernel codes: the seed's schedule step each compute entry performs (0: the curl precompute, 10: this page's reset).
+  const codes = new Map<unknown, number>([
+    [k.curl, 0],
+    [k.resetPhysics, 10],
+    [k.resetDye, 10],
+    [k.bake, 1],
+    [k.vorticity, 2],
+    [k.divergence, 4],
+    [k.jacobiAB, 5],
+    [k.jacobiBA, 5],
+    [k.project, 6],
+    ...k.dyeSteps.flatMap((d): [unknown, number][] => [
+      [d.velocity, 3],
+      [d.dye, 7],
+      [d.inject, 8],
+    ]),
+  ]);
+  /** The curl dispatch and the first frame's up to its second step: kernel code, counts, WGSL workgroup size and guard. */
+  const dispatchFacts = () => {
+    const all = [...curlDispatches, ...(firstFrame ?? [])];
+    const secondStep = all.findIndex((d, i) => codes.get(d.node) === 2 && all.slice(0, i).some((e) => codes.get(e.node) === 2));
+    const recorded = secondStep < 0 ? all : all.slice(0, secondStep);
+    facts['built.fluid.dispatches'] = recorded.length;
+    recorded.forEach((d, i) => {
+      const wgsl = computeWgsl(renderer, d.node);
+      const put = (what: string, v: readonly number[]) => v.forEach((x, a) => (facts[`built.fluid.dispatch.${i}.${what}-${'xyz'[a]}`] = x));
+      facts[`built.fluid.dispatch.${i}.kernel`] = codes.get(d.node) ?? -1;
+      put('groups', d.groups);
+      put('workgroup', workgroupSize(wgsl));
+      put('guard', guardBounds(wgsl));
+    });
+  };
 
   return {
-    draw,
+    draw: () => {
+      const first = !firstFrame;
+      draw();
+      if (first) dispatchFacts();
+    },
     views: [
       { name: 'hdr', role: 'final-hdr-no-bloom', target: hdr, texelType: 'float16', draw: () => undefined },
       ...(bloomed ? [bloomed] : []),
