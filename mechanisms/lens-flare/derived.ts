@@ -58,3 +58,105 @@ export const fieldCos = (sun: V3, forward: V3) => Math.min(1, Math.max(0, dot(su
 
 /** Pupil minor/major axis ratio: radialRadius / tangentRadius = max(fieldCos, 0.34). */
 export const pupilAxisRatio = (cosine: number) => Math.max(cosine, 0.34);
+
+const smoothstep = (a: number, b: number, x: number) => {
+  const t = Math.min(Math.max((x - a) / (b - a), 0), 1);
+  return t * t * (3 - 2 * t);
+};
+
+export { smoothstep };
+
+/** hot = smoothstep(low, high, L) * (clamp(L / scale, 0, cap) + offset) (seedValues.hot-response order). */
+export const hotOf = (L: number, [low, high, scale, cap, offset]: readonly number[]) =>
+  smoothstep(low!, high!, L) * (Math.min(Math.max(L / scale!, 0), cap!) + offset!);
+
+/** Distance of a UV point beyond the [0, 1] frame (0 inside). */
+export const beyondFrame = (uv: V2) => Math.max(-uv[0], uv[0] - 1, -uv[1], uv[1] - 1, 0);
+
+/** Aspect-correct sensor coordinates of a top-origin UV: ((u - 0.5) aspect, v - 0.5). */
+export const sensorOf = (uv: V2, aspect: number): V2 => [(uv[0] - 0.5) * aspect, uv[1] - 0.5];
+
+/** Source visibility: smoothstep(facingLow, facingHigh, cos) * clamp(1 - beyond / fade, 0, 1). */
+export const visibilityOf = (cosine: number, source: V2, facingLow: number, facingHigh: number, fade: number) =>
+  smoothstep(facingLow, facingHigh, cosine) * Math.min(Math.max(1 - beyondFrame(source) / fade, 0), 1);
+
+/** Elliptical distance in the radial/tangential basis of `axis`: 1 on the ellipse of those radii. */
+export function ellipseDistanceOf(d: V2, axis: V2, radialRadius: number, tangentRadius: number): number {
+  const radial = d[0] * axis[0] + d[1] * axis[1];
+  const tangent = -d[0] * axis[1] + d[1] * axis[0];
+  return Math.hypot(radial / radialRadius, tangent / tangentRadius);
+}
+
+/** One ray pair of the source star: its angle (degrees, both signs when `mirrored`) and Gaussian falloffs. */
+export interface StarPair {
+  angleDeg: number;
+  mirrored: boolean;
+  cross: number;
+  along: number;
+}
+
+/** Star response at sensor offset d: gain * sum over rays of exp(-cross across^2) exp(-along |along|). */
+export function starOf(d: V2, pairs: readonly StarPair[], gain: number): number {
+  let sum = 0;
+  for (const p of pairs)
+    for (const deg of p.mirrored ? [p.angleDeg, -p.angleDeg] : [p.angleDeg]) {
+      const a = (deg * Math.PI) / 180;
+      const along = d[0] * Math.cos(a) + d[1] * Math.sin(a);
+      const across = -d[0] * Math.sin(a) + d[1] * Math.cos(a);
+      sum += Math.exp(-p.cross * across * across) * Math.exp(-p.along * Math.abs(along));
+    }
+  return sum * gain;
+}
+
+/**
+ * detectHdrSun (filmic-lens-flare reference): the pixel of maximum luminance, then the
+ * luminance-weighted centroid of the pixels within max(minRadius px, floor(fraction * min(w, h)))
+ * of it whose luminance exceeds `threshold` of the maximum. Pixel centres on integers, row 0 at the top.
+ */
+export function detectHdrSun(
+  luma: ArrayLike<number>,
+  width: number,
+  height: number,
+  minRadius: number,
+  fraction: number,
+  threshold: number,
+): { x: number; y: number; radius: number; peak: number } | null {
+  if (luma.length !== width * height) throw new RangeError(`plane ${width}x${height} needs ${width * height} values, got ${luma.length}`);
+  let peak = -Infinity;
+  let at = -1;
+  for (let i = 0; i < luma.length; i++)
+    if (Number.isFinite(luma[i]!) && luma[i]! > peak) {
+      peak = luma[i]!;
+      at = i;
+    }
+  if (at < 0 || !(peak > 0)) return null;
+  const radius = Math.max(minRadius, Math.floor(fraction * Math.min(width, height)));
+  const cx = at % width;
+  const cy = Math.floor(at / width);
+  let w = 0;
+  let sx = 0;
+  let sy = 0;
+  for (let y = Math.max(0, cy - radius); y <= Math.min(height - 1, cy + radius); y++)
+    for (let x = Math.max(0, cx - radius); x <= Math.min(width - 1, cx + radius); x++) {
+      const l = luma[y * width + x]!;
+      if ((x - cx) ** 2 + (y - cy) ** 2 > radius * radius || !(l > threshold * peak)) continue;
+      w += l;
+      sx += l * x;
+      sy += l * y;
+    }
+  return { x: sx / w, y: sy / w, radius, peak };
+}
+
+/** Bilinear sample (clamp to edge) of channel c of a W x H plane at top-origin UV, as a texture unit filters it. */
+export function bilinear(data: ArrayLike<number>, width: number, height: number, channels: number, c: number, uv: V2): number {
+  const x = Math.min(Math.max(uv[0] * width - 0.5, 0), width - 1);
+  const y = Math.min(Math.max(uv[1] * height - 0.5, 0), height - 1);
+  const x0 = Math.floor(x);
+  const y0 = Math.floor(y);
+  const x1 = Math.min(x0 + 1, width - 1);
+  const y1 = Math.min(y0 + 1, height - 1);
+  const fx = x - x0;
+  const fy = y - y0;
+  const at = (px: number, py: number) => data[(py * width + px) * channels + c]!;
+  return (at(x0, y0) * (1 - fx) + at(x1, y0) * fx) * (1 - fy) + (at(x0, y1) * (1 - fx) + at(x1, y1) * fx) * fy;
+}

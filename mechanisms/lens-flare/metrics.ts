@@ -1,6 +1,5 @@
 import { lumaOf } from '../../server/image/bands.js';
 import { blobOf } from '../../server/image/centroid.js';
-import type { DecodedTarget } from '../shared/decoded-target.js';
 import { type MetricInputs, type MetricSet, primaryFacts, primaryView, seedValues } from '../shared/metric-set.js';
 import {
   boundSource,
@@ -14,6 +13,7 @@ import {
   type V2,
   type V3,
 } from './derived.js';
+import { elementMetrics } from './element-metrics.js';
 
 /** Only pixels above this fraction of a view's peak enter its centroid (the seed's sun-detector rule, 22%). */
 const CENTROID_THRESHOLD = 0.22;
@@ -72,6 +72,7 @@ export function lensFlareMetrics(inputs: MetricInputs, out: MetricSet): void {
     );
     ghostMetrics(inputs, out, o);
     shapeMetrics(inputs, out, o);
+    elementMetrics(inputs, out, o);
   }
   emitterMetrics(inputs, out);
   bloomMetrics(inputs, out);
@@ -221,7 +222,6 @@ function emitterMetrics(inputs: MetricInputs, out: MetricSet): void {
       `max of the highlight-extraction mask over the ${below} plate pixels with luminance < ${GATE_LOW} (sky, ground, snow), ${inputs.adapter}`,
     );
     hotCurveMetrics(inputs, out, l, m);
-    gradingMetrics(inputs, out, plate);
   }
   if (!behind) out.missing('flare.behind-camera-max-luma', 'flare-behind readback missing');
   else {
@@ -265,53 +265,6 @@ function hotCurveMetrics(inputs: MetricInputs, out: MetricSet, plateLuma: Float6
     'relative',
     'Measured',
     `max |hot mask - smoothstep(${low}, ${high}, L) (clamp(L / ${scale}, 0, ${cap}) + ${offset})| / max(1, hot) over every plate pixel (${ramp} inside the ramp, ${above} above it), L the Rec. 709 luminance of the raw plate readback, ${inputs.adapter}`,
-  );
-}
-
-/**
- * The plate grading before composition: channel gain * mix(luma(c), c, saturation), c = gain *
- * plate, against the graded-plate readback. Pixels whose 4 neighbours differ by more than 1% are
- * left out: there the seed's edge chromatic offset (0.00042 of the half-frame, a few hundredths of
- * a pixel) moves the sample measurably, and this check does not resolve it.
- */
-function gradingMetrics(inputs: MetricInputs, out: MetricSet, plate: DecodedTarget): void {
-  const graded = primaryView(inputs, 'graded-plate');
-  const c = seedValues(inputs, 'plate-grading', 6);
-  if (!graded) return out.missing('flare.plate-grading-error', 'graded-plate readback missing');
-  if (typeof c === 'string') return out.missing('flare.plate-grading-error', c);
-  const [, gain, saturation, ...channel] = c as number[];
-  const { width: w, height: h, channels: k, data } = plate;
-  const at = (x: number, y: number, ch: number) => data[(y * w + x) * k + ch]!;
-  let worst = 0;
-  let n = 0;
-  for (let y = 1; y < h - 1; y++) {
-    for (let x = 1; x < w - 1; x++) {
-      const rgb = [0, 1, 2].map((ch) => at(x, y, ch));
-      const smooth = [0, 1, 2].every((ch) =>
-        [
-          [1, 0],
-          [-1, 0],
-          [0, 1],
-          [0, -1],
-        ].every(([dx, dy]) => Math.abs(at(x + dx!, y + dy!, ch) - rgb[ch]!) <= 0.01 * Math.max(rgb[ch]!, 1e-3)),
-      );
-      if (!smooth) continue;
-      const scaled = rgb.map((v) => v * gain!);
-      const l = 0.2126 * scaled[0]! + 0.7152 * scaled[1]! + 0.0722 * scaled[2]!;
-      for (let ch = 0; ch < 3; ch++) {
-        const want = (l + (scaled[ch]! - l) * saturation!) * channel[ch]!;
-        worst = Math.max(worst, Math.abs(graded.data[(y * w + x) * graded.channels + ch]! - want) / Math.max(Math.abs(want), 1e-3));
-      }
-      n++;
-    }
-  }
-  if (!n) return out.missing('flare.plate-grading-error', 'no smooth plate pixel');
-  out.put(
-    'flare.plate-grading-error',
-    worst,
-    'relative',
-    'Measured',
-    `max relative |graded plate - (${channel.join(', ')}) * mix(luma(c), c, ${saturation}), c = ${gain} * plate| over ${n} smooth plate pixels (edge chromatic offset not resolved), ${inputs.adapter}`,
   );
 }
 

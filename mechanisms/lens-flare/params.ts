@@ -26,4 +26,8 @@ export const LensFlareGraph = z.strictObject({
   deformation: z.enum(['field-angle', 'screen-radius']).default('field-angle'),
   /** `facing-and-frame` (the seed) or `frame-only`, the known mistake without the 0.015-0.12 facing fade. */
   visibility: z.enum(['facing-and-frame', 'frame-only']).default('facing-and-frame'),
+  /** `finite` (the seed's 12 pupil centres) or `extended`, the known mistake that adds centres beyond the family (a sprite chain). */
+  ghostFamily: z.enum(['finite', 'extended']).default('finite'),
+  /** `per-ghost` (the seed: 0.00042 plate offset, dispersion per ghost) or `scene`, the known mistake of a global chromatic aberration. */
+  chromaticAberration: z.enum(['per-ghost', 'scene']).default('per-ghost'),
 });

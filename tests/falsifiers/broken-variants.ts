@@ -94,6 +94,24 @@ export const BROKEN: BrokenVariant[] = [
     gates: ['pupil-deformed-by-field-angle'],
   },
   {
+    mistake: 'extra ghost centres beyond the finite family (a sprite chain)',
+    workload: 'vfx/lens-flare',
+    graph: { ghostFamily: 'extended' },
+    gates: ['finite-ghost-family', 'ghost-centres-at-derived-positions'],
+  },
+  {
+    mistake: 'a scene-level chromatic aberration instead of per-ghost dispersion (global rainbow fringe)',
+    workload: 'vfx/lens-flare',
+    graph: { chromaticAberration: 'scene' },
+    gates: ['plate-grading', 'image-ghosts-seed'],
+  },
+  {
+    mistake: 'flare layers too dim to read without bloom (invisible until bloom is extreme)',
+    workload: 'vfx/lens-flare',
+    graph: { strength: 0.02 },
+    gates: ['flare-legible-without-bloom'],
+  },
+  {
     mistake: 'scanlines faded to zero',
     workload: 'vfx/hologram',
     graph: { scanlineFade: 'zero' },

@@ -616,6 +616,50 @@ export const READBACK_PERTURBATIONS: ReadbackPerturbation[] = [
     op: stretchX(2),
   },
   {
+    workload: 'vfx/lens-flare',
+    view: '@.shape-fov-a',
+    change: 'the pupil stretched x4/3 horizontally (distances in UV, not aspect-correct sensor units)',
+    gates: ['pupil-deformed-by-field-angle'],
+    op: stretchX(4 / 3),
+  },
+  {
+    workload: 'vfx/lens-flare',
+    view: '@.ghost-12',
+    change: "the first image ghost's red x1.1",
+    gates: ['image-ghosts-seed'],
+    op: scale(1.1, [0]),
+  },
+  { workload: 'vfx/lens-flare', view: '@.ghost-16', change: 'the spectral ring moved 1 px right', gates: ['ring-seed'], op: shift(1, 0) },
+  { workload: 'vfx/lens-flare', view: '@.ghost-17', change: 'the star moved 1 px right', gates: ['star-seed'], op: shift(1, 0) },
+  {
+    workload: 'vfx/lens-flare',
+    view: '@.source-off-frame',
+    change: 'the off-frame visibility x0.9',
+    gates: ['visibility-seed'],
+    op: scale(0.9, [3]),
+  },
+  { workload: 'vfx/lens-flare', view: '@.source-far', change: 'the far source u + 0.5', gates: ['source-bound-seed'], op: add(0.5, [0]) },
+  {
+    workload: 'vfx/lens-flare',
+    view: '@.field-basis',
+    change: 'the field cosine - 0.01',
+    gates: ['field-basis-seed'],
+    op: add(-0.01, [2]),
+  },
+  { workload: 'vfx/lens-flare', view: '@.mix-zero', change: 'the film output x1.01', gates: ['film-stage-seed'], op: scale(1.01) },
+  {
+    workload: 'vfx/lens-flare',
+    view: '@.flare-only',
+    change: 'the flare on black plus a copy of ghost 3 moved 6 px (an unlisted centre)',
+    gates: ['finite-ghost-family'],
+    op: (t, m, primary) => {
+      const ghost = decodeTarget(m.readbacks.find((r) => r.name === resolveView('@.ghost-03', primary))!);
+      const moved = shift(6, 0)(ghost, m, primary);
+      return t.data.map((v, i) => (i % t.channels < 3 ? v + moved[i]! : v));
+    },
+  },
+  { workload: 'vfx/lens-flare', view: '@.plate', change: 'the plate moved 2 px right', gates: ['detected-sun-at-source'], op: shift(2, 0) },
+  {
     workload: 'vfx/lens-flare-bloom',
     view: '@.hdr',
     change: "the final image replaced by the no-bloom baseline's",

@@ -28,6 +28,7 @@ import type { ArmBuilder, ReadbackView } from '../../shared/page/types.js';
 import { localizedBloom } from './bloom.js';
 import {
   beyondFrame,
+  EXTRA_BEADS,
   ellipseDistance,
   fieldSinOf,
   ghostCentre,
@@ -45,14 +46,19 @@ import {
 type V2 = THREE.Node<'vec2'>;
 type V3 = THREE.Node<'vec3'>;
 
-const MODE = { final: 0, flare: 1, hot: 2, field: 3, graded: 4 } as const;
-/** Isolate ids: pupils 0..11, image ghosts 12..15, spectral ring 16, star 17, veil 18; -1 = all. */
-const ID = {
-  image: PUPILS.length,
-  ring: PUPILS.length + IMAGE_GHOSTS.length,
-  star: PUPILS.length + IMAGE_GHOSTS.length + 1,
-  veil: PUPILS.length + IMAGE_GHOSTS.length + 2,
-} as const;
+const MODE = { final: 0, flare: 1, hot: 2, field: 3, graded: 4, source: 5 } as const;
+/** Isolate ids after n pupils (the seed's 12: pupils 0..11, image ghosts 12..15, spectral ring 16, star 17, veil 18); -1 = all. */
+const idsAfter = (n: number) => ({
+  image: n,
+  ring: n + IMAGE_GHOSTS.length,
+  star: n + IMAGE_GHOSTS.length + 1,
+  veil: n + IMAGE_GHOSTS.length + 2,
+});
+/** Source UVs (top-origin) of the diagnostic views that read visibility and the source bound: 0.18 UV beyond the frame, and far beyond [-2, 3]. */
+const OFF_FRAME_SOURCE = [1.18, 0.5] as const;
+const FAR_SOURCE = [4.5, -3.5] as const;
+/** The known global-chromatic-aberration mistake: the plate's edge offset this large, the ghosts' dispersion gone. */
+const SCENE_ABERRATION = 0.01;
 /** The pupil whose shape is compared across FOVs: warm 0 (t = 1.62), fully inside the frame here. */
 export const SHAPE_PUPIL = 3;
 
@@ -74,6 +80,19 @@ export const buildLensFlare: ArmBuilder<'lens-flare'> = (renderer, arm) => {
   const up = new THREE.Vector3().setFromMatrixColumn(camera.matrixWorld, 1);
   const forward = new THREE.Vector3().setFromMatrixColumn(camera.matrixWorld, 2).negate();
   const sunFront = fieldDirection(graph.fieldAngleDeg, graph.rollDeg, right, up, forward);
+  const pupilList = graph.ghostFamily === 'extended' ? [...PUPILS, ...EXTRA_BEADS] : PUPILS;
+  const ID = idsAfter(pupilList.length);
+  const sceneAberration = graph.chromaticAberration === 'scene';
+  const tanHalfOf = (fovDeg: number) => Math.tan((fovDeg * Math.PI) / 360);
+  // The direction whose projection is the given top-origin UV at the graph's FOV.
+  const sunAtUv = ([u, v]: readonly [number, number]) =>
+    forward
+      .clone()
+      .add(right.clone().multiplyScalar((2 * u - 1) * aspectValue * tanHalfOf(graph.fovDeg)))
+      .add(up.clone().multiplyScalar((1 - 2 * v) * tanHalfOf(graph.fovDeg)))
+      .normalize();
+  const sunOffFrame = sunAtUv(OFF_FRAME_SOURCE);
+  const sunFar = sunAtUv(FAR_SOURCE);
 
   const uAspect = uniform(aspectValue);
   const uTanHalf = uniform(1);
@@ -149,7 +168,7 @@ export const buildLensFlare: ArmBuilder<'lens-flare'> = (renderer, arm) => {
     const keep = (id: number) => uIsolate.equal(-1).or(uIsolate.equal(id)).select(float(1), float(0));
 
     let pupils: V3 = vec3(0);
-    PUPILS.forEach((pupil, i) => {
+    pupilList.forEach((pupil, i) => {
       const d = p.sub(sensor(ghostCentre(source, pupil.t), uAspect));
       let shape: THREE.Node<'float'> = float(0);
       for (const layer of pupil.layers) {
@@ -172,11 +191,8 @@ export const buildLensFlare: ArmBuilder<'lens-flare'> = (renderer, arm) => {
         const inside = beyondFrame(w).equal(0).select(float(1), float(0));
         return hot(luma(plateAt(w))).mul(inside);
       };
-      const rgb = vec3(
-        hotAt(g.k - g.dispersion).mul(g.weights[0]),
-        hotAt(g.k).mul(g.weights[1]),
-        hotAt(g.k + g.dispersion).mul(g.weights[2]),
-      );
+      const dispersion = sceneAberration ? 0 : g.dispersion;
+      const rgb = vec3(hotAt(g.k - dispersion).mul(g.weights[0]), hotAt(g.k).mul(g.weights[1]), hotAt(g.k + dispersion).mul(g.weights[2]));
       image = image.add(rgb.mul(keep(ID.image + j)));
     });
     image = image.mul(visibility).mul(uStrength);
@@ -202,20 +218,27 @@ export const buildLensFlare: ArmBuilder<'lens-flare'> = (renderer, arm) => {
     const flare = pupils.add(image).add(ring).add(starRgb).add(veil);
 
     const raw = plateAt(uv);
-    const graded = gradePlate(uv, plateAt);
+    const graded = gradePlate(uv, plateAt, sceneAberration ? SCENE_ABERRATION : 0.00042);
     const bloomed = localBloom ? texture(localBloom.target.texture, uv).rgb.mul(uBloom) : vec3(0);
     const final = film(graded.add(flare.mul(uMix)).add(bloomed), uv, p, uTime);
     const hotMask = vec3(hot(luma(raw)));
     // Diagnostic: radial field direction, field cosine and source visibility.
     const field = vec4(axis, fieldCos, visibility);
+    // Diagnostic: the bounded source UV, field sine and visibility.
+    const sourceView = vec4(source, fieldSin, visibility);
     return uMode
       .equal(MODE.field)
       .select(
         field,
-        vec4(
-          uMode.equal(MODE.flare).select(flare, uMode.equal(MODE.hot).select(hotMask, uMode.equal(MODE.graded).select(graded, final))),
-          1,
-        ),
+        uMode
+          .equal(MODE.source)
+          .select(
+            sourceView,
+            vec4(
+              uMode.equal(MODE.flare).select(flare, uMode.equal(MODE.hot).select(hotMask, uMode.equal(MODE.graded).select(graded, final))),
+              1,
+            ),
+          ),
       );
   });
   const compositeMaterial = quadMaterial(composite());
@@ -235,6 +258,7 @@ export const buildLensFlare: ArmBuilder<'lens-flare'> = (renderer, arm) => {
     sun?: THREE.Vector3;
     plateOnly?: boolean;
     bloom?: 'on' | 'off' | 'only';
+    effectMix?: number;
   };
   const view = (name: string, role: string, opts: ViewOpts): ReadbackView => {
     const target = opts.plateOnly ? plateTarget : opts.bloom === 'only' ? localBloom!.target : hdrTarget(width, height, `flare-${name}`);
@@ -250,7 +274,9 @@ export const buildLensFlare: ArmBuilder<'lens-flare'> = (renderer, arm) => {
         if (opts.bloom === 'only') return;
       }
       uBloom.value = opts.bloom === 'on' ? 1 : 0;
+      uMix.value = opts.effectMix ?? graph.effectMix;
       composeInto(target, opts.mode, opts.isolate ?? -1);
+      uMix.value = graph.effectMix;
     };
     return { name, role, target, texelType: 'float16', draw };
   };
@@ -272,6 +298,10 @@ export const buildLensFlare: ArmBuilder<'lens-flare'> = (renderer, arm) => {
         view('graded-plate', 'diagnostic.graded-plate-before-composition', { mode: MODE.graded }),
         view('flare-only', 'diagnostic.flare-on-black', { mode: MODE.flare }),
         view('field-basis', 'diagnostic.radial-direction-field-cosine-visibility', { mode: MODE.field }),
+        view('source', 'diagnostic.source-uv-field-sine-visibility', { mode: MODE.source }),
+        view('source-off-frame', 'diagnostic.source-uv-visibility-source-off-frame', { mode: MODE.source, sun: sunOffFrame }),
+        view('source-far', 'diagnostic.source-uv-visibility-source-far', { mode: MODE.source, sun: sunFar }),
+        view('mix-zero', 'diagnostic.final-output-effect-mix-zero', { mode: MODE.final, bloom: 'off', effectMix: 0 }),
         view('flare-behind', 'diagnostic.flare-on-black-source-behind-camera', { mode: MODE.flare, sun: sunFront.clone().negate() }),
         view('shape-fov-a', `diagnostic.pupil-${SHAPE_PUPIL}-at-fov-${graph.fovDeg}`, {
           mode: MODE.flare,
@@ -283,7 +313,7 @@ export const buildLensFlare: ArmBuilder<'lens-flare'> = (renderer, arm) => {
           isolate: SHAPE_PUPIL,
           fovDeg: graph.compareFovDeg,
         }),
-        ...Array.from({ length: ID.ring + 1 }, (_, i) =>
+        ...Array.from({ length: ID.veil + 1 }, (_, i) =>
           view(`ghost-${String(i).padStart(2, '0')}`, `diagnostic.ghost-element-${i}`, { mode: MODE.flare, isolate: i }),
         ),
       ];
@@ -296,9 +326,15 @@ export const buildLensFlare: ArmBuilder<'lens-flare'> = (renderer, arm) => {
     'built.sun-x': sunFront.x,
     'built.sun-y': sunFront.y,
     'built.sun-z': sunFront.z,
+    'built.sun-off-frame-x': sunOffFrame.x,
+    'built.sun-off-frame-y': sunOffFrame.y,
+    'built.sun-off-frame-z': sunOffFrame.z,
+    'built.sun-far-x': sunFar.x,
+    'built.sun-far-y': sunFar.y,
+    'built.sun-far-z': sunFar.z,
     'built.source-u': builtSource.u,
     'built.source-v': builtSource.v,
-    'built.pupil-centres': PUPILS.length,
+    'built.pupil-centres': pupilList.length,
     'built.shape-pupil': SHAPE_PUPIL,
   };
   [right, up, forward].forEach((v, c) =>
@@ -394,9 +430,9 @@ function panorama(u: THREE.Node<'float'>, vTop: THREE.Node<'float'>, sun: V3, su
   return withSnow.add(vec3(1, 0.95, 0.88).mul(disc.mul(sunLuminance))).add(vec3(1, 0.9, 0.75).mul(aureole));
 }
 
-/** Plate before composition: 0.00042 edge chromatic offset, gain 0.79, saturation 0.92, channel gain. */
-function gradePlate(uv: V2, plateAt: (uv: V2) => V3): V3 {
-  const shift = uv.sub(0.5).mul(0.00042 / 0.5);
+/** Plate before composition: the edge chromatic offset (the seed's 0.00042), gain 0.79, saturation 0.92, channel gain. */
+function gradePlate(uv: V2, plateAt: (uv: V2) => V3, edgeOffset: number): V3 {
+  const shift = uv.sub(0.5).mul(edgeOffset / 0.5);
   const c = vec3(plateAt(uv.add(shift)).r, plateAt(uv).g, plateAt(uv.sub(shift)).b).mul(0.79);
   return mix(vec3(luma(c)), c, 0.92).mul(vec3(1.07, 0.985, 0.9));
 }

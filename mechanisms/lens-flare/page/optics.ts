@@ -75,6 +75,15 @@ export const PUPILS: PupilFamily[] = [
   { family: 'haze', t: 2.18, layers: [{ kind: 'halo', radius: 0.13, weight: 1 }], colour: [0.78, 0.7, 0.6], gain: 0.006 },
 ];
 
+/** The known 'sprite chain' mistake: more bead centres strung past the terminal family. */
+export const EXTRA_BEADS: PupilFamily[] = [2.5, 2.7, 2.9, 3.1, 3.3, 3.5].map((t) => ({
+  family: 'micro',
+  t,
+  layers: [{ kind: 'disc', radius: 0.006, weight: 1 }],
+  colour: [0.92, 0.86, 0.8],
+  gain: 0.06,
+}));
+
 /** Four plate-derived RGB ghosts: radial warp scales, per-channel dispersion and RGB weights (exact). */
 export const IMAGE_GHOSTS = [
   { k: -1.05, dispersion: 0.01, weights: [0.09, 0.078, 0.082] },
