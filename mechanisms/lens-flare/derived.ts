@@ -4,6 +4,8 @@
  * pupil axis ratio it implies. UV is top-origin; pixel coordinates put pixel centres on integers.
  */
 
+import { smoothstep } from '../shared/material-formulas.js';
+
 export type V2 = [number, number];
 export type V3 = [number, number, number];
 
@@ -58,13 +60,6 @@ export const fieldCos = (sun: V3, forward: V3) => Math.min(1, Math.max(0, dot(su
 
 /** Pupil minor/major axis ratio: radialRadius / tangentRadius = max(fieldCos, 0.34). */
 export const pupilAxisRatio = (cosine: number) => Math.max(cosine, 0.34);
-
-const smoothstep = (a: number, b: number, x: number) => {
-  const t = Math.min(Math.max((x - a) / (b - a), 0), 1);
-  return t * t * (3 - 2 * t);
-};
-
-export { smoothstep };
 
 /** hot = smoothstep(low, high, L) * (clamp(L / scale, 0, cap) + offset) (seedValues.hot-response order). */
 export const hotOf = (L: number, [low, high, scale, cap, offset]: readonly number[]) =>

@@ -1,5 +1,6 @@
 import { lumaOf } from '../../server/image/bands.js';
 import type { DecodedTarget } from '../shared/decoded-target.js';
+import { smoothstep } from '../shared/material-formulas.js';
 import { type MetricInputs, type MetricSet, primaryFacts, primaryView, seedValues } from '../shared/metric-set.js';
 import {
   beyondFrame,
@@ -12,7 +13,6 @@ import {
   projectSource,
   type StarPair,
   sensorOf,
-  smoothstep,
   starOf,
   uvToPixel,
   type V2,

@@ -1,8 +1,32 @@
 import { describe, expect, it } from 'vitest';
-import { elevationDeg, probeDirection, slabInterval } from '../../mechanisms/aurora-slab/derived.js';
+import {
+  angleBetween,
+  densityProbePoint,
+  elevationDeg,
+  filamentDensity,
+  octaveBase,
+  probeDirection,
+  slabInterval,
+  twoColourFit,
+  warpedCoordinate,
+} from '../../mechanisms/aurora-slab/derived.js';
 import { tierViolations } from '../../mechanisms/gtao/tiers.js';
 import { handoverState, sharedSweepRange } from '../../mechanisms/hologram/derived.js';
-import { distanceToLine, fieldCos, ghostCentre, imageGhostT, projectSource, pupilAxisRatio } from '../../mechanisms/lens-flare/derived.js';
+import {
+  beyondFrame,
+  bilinear,
+  detectHdrSun,
+  distanceToLine,
+  ellipseDistanceOf,
+  fieldCos,
+  ghostCentre,
+  hotOf,
+  imageGhostT,
+  projectSource,
+  pupilAxisRatio,
+  starOf,
+  visibilityOf,
+} from '../../mechanisms/lens-flare/derived.js';
 import {
   band,
   ellipsoidSupport,
@@ -141,6 +165,55 @@ describe('lens-flare geometry', () => {
     expect(pupilAxisRatio(0.9)).toBe(0.9);
     expect(pupilAxisRatio(0.1)).toBe(0.34);
   });
+  it('hot response: 0 below 4, (L/14 + 0.18) above 18, capped at 4 + 0.18', () => {
+    const c = [4, 18, 14, 4, 0.18];
+    expect(hotOf(3.9, c)).toBe(0);
+    expect(hotOf(28, c)).toBeCloseTo(2.18, 12);
+    expect(hotOf(100, c)).toBeCloseTo(4.18, 12);
+    expect(hotOf(11, c)).toBeCloseTo(0.5 * (11 / 14 + 0.18), 12);
+  });
+  it('visibility: facing smoothstep times the linear off-frame fade', () => {
+    expect(beyondFrame([0.5, 0.5])).toBe(0);
+    expect(beyondFrame([1.18, 0.5])).toBeCloseTo(0.18, 12);
+    expect(visibilityOf(1, [1.18, 0.5], 0.015, 0.12, 0.36)).toBeCloseTo(0.5, 12);
+    expect(visibilityOf(0.0675, [0.5, 0.5], 0.015, 0.12, 0.36)).toBeCloseTo(0.5, 12);
+    expect(visibilityOf(1, [-0.5, 0.5], 0.015, 0.12, 0.36)).toBe(0);
+  });
+  it('elliptical distance in the radial/tangential basis', () => {
+    expect(ellipseDistanceOf([0.5, 0], [1, 0], 0.5, 1)).toBeCloseTo(1, 12);
+    expect(ellipseDistanceOf([0, 1], [1, 0], 0.5, 1)).toBeCloseTo(1, 12);
+    expect(ellipseDistanceOf([0, 0.5], [0, 1], 0.5, 1)).toBeCloseTo(1, 12);
+  });
+  it('star: one horizontal ray, gain applied, mirrored pairs counted twice', () => {
+    const h = [{ angleDeg: 0, mirrored: false, cross: 100, along: 2 }];
+    expect(starOf([0, 0], h, 0.34)).toBeCloseTo(0.34, 12);
+    expect(starOf([0.5, 0], h, 1)).toBeCloseTo(Math.exp(-1), 12);
+    expect(starOf([0, 0.1], h, 1)).toBeCloseTo(Math.exp(-1), 12);
+    expect(starOf([0, 0], [{ angleDeg: 20, mirrored: true, cross: 1, along: 1 }], 1)).toBeCloseTo(2, 12);
+  });
+  it('detectHdrSun: weighted centroid above 22% of the peak within max(5, floor(0.018 min)) px', () => {
+    const w = 20;
+    const l = new Float64Array(w * w);
+    l[5 * w + 5] = 10;
+    l[5 * w + 6] = 10;
+    l[5 * w + 7] = 2; // below 22% of 10: left out
+    l[15 * w + 15] = 9; // bright but beyond the radius
+    const s = detectHdrSun(l, w, w, 5, 0.018, 0.22)!;
+    expect(s.radius).toBe(5);
+    expect(s.x).toBeCloseTo(5.5, 12);
+    expect(s.y).toBeCloseTo(5, 12);
+    expect(detectHdrSun(new Float64Array(4), 2, 2, 5, 0.018, 0.22)).toBeNull();
+    expect(detectHdrSun(new Float64Array(1000 * 400), 1000, 400, 5, 0.018, 0.22)).toBeNull();
+    expect(() => detectHdrSun(l, 3, 3, 5, 0.018, 0.22)).toThrow(RangeError);
+  });
+  it('bilinear filtering at texel centres, between them and clamped to the edge', () => {
+    const data = [0, 10, 20, 30]; // 2 x 2, one channel
+    expect(bilinear(data, 2, 2, 1, 0, [0.25, 0.25])).toBe(0);
+    expect(bilinear(data, 2, 2, 1, 0, [0.5, 0.25])).toBeCloseTo(5, 12);
+    expect(bilinear(data, 2, 2, 1, 0, [0.5, 0.5])).toBeCloseTo(15, 12);
+    expect(bilinear(data, 2, 2, 1, 0, [0, 0])).toBe(0);
+    expect(bilinear(data, 2, 2, 1, 0, [1, 1])).toBe(30);
+  });
 });
 
 describe('aurora slab and probe geometry', () => {
@@ -157,6 +230,50 @@ describe('aurora slab and probe geometry', () => {
     const d = probeDirection(0, 15, 32, 16, Math.PI / 2, [-0.5, 0.5]);
     expect(elevationDeg(d)).toBeCloseTo(0, 9);
     expect(elevationDeg(probeDirection(0, 0, 32, 16, Math.PI / 2, [0, -0.5]))).toBeCloseTo(90, 9);
+  });
+  it('density diagnostic points span the slab, heights cycling through 8 levels', () => {
+    expect(densityProbePoint(0, 0, 100, 50, lower, upper)).toEqual([-247.5, 50 + 75 / 16, -490]);
+    expect(densityProbePoint(99, 49, 100, 50, lower, upper)[0]).toBeCloseTo(247.5, 12);
+    expect(densityProbePoint(3, 4, 100, 50, lower, upper)[1]).toBeCloseTo(50 + 75 * (7.5 / 8), 12);
+  });
+  it("the seed's warped coordinate, octave base and filament density", () => {
+    const c = {
+      scale: 0.04,
+      timeY: 2,
+      zScale: 0.225,
+      timeZ: 0.5,
+      seed: 19.6,
+      seedX: 17.3,
+      seedZ: 29.1,
+      heightX: 0.3,
+      cosAmplitude: 5.5,
+      cosFrequency: 0.005,
+      noiseX: 0.02,
+    };
+    const q = warpedCoordinate([100, 125, 0], 1, 0.5, 50, 75, c);
+    expect(q[0]).toBeCloseTo(4 + 19.6 * 17.3 + 0.3 + 5.5 + 0.01, 9);
+    expect(q[1]).toBeCloseTo(0.08, 12);
+    expect(q[2]).toBeCloseTo(0.02 + 19.6 * 29.1, 9);
+    expect(octaveBase([0, 0, 0], [1, 0.5, 0.25])).toBe(1);
+    expect(octaveBase([1, 0, 1], [1, 0.5, 0.25])).toBeCloseTo(0.5 / 1.75, 12);
+    expect(() => octaveBase([0], [1, 2])).toThrow(RangeError);
+    const f = { heightScale: 0.006, offset: 0.48, noiseY: 0.015, numerator: 0.55, power: 12, cosFrequency: 0.13 };
+    // base 0, at the floor, no noise: |shape| = 0.48, envelope (0.55 / 0.48)^12; cos(0) = 1.
+    const d = filamentDensity(0, 0, 0, 0, f);
+    expect(d.envelope).toBeCloseTo((0.55 / 0.48) ** 12, 9);
+    expect(d.density).toBeCloseTo(d.envelope, 9);
+    expect(filamentDensity(0, 0, 0, Math.PI / 0.13, f).density).toBe(0);
+  });
+  it('two-colour fit: exact on the plane, a residual and negative weights off it', () => {
+    const a: [number, number, number] = [0.35, 1, 0.01];
+    const b: [number, number, number] = [0, 0.67, 1];
+    const on = twoColourFit([0.7, 2.67, 1.02], a, b);
+    expect(on.a).toBeCloseTo(2, 9);
+    expect(on.b).toBeCloseTo(1, 9);
+    expect(on.residual).toBeCloseTo(0, 9);
+    expect(twoColourFit([1, 0, 0], a, b).residual).toBeGreaterThan(0.5);
+    expect(() => twoColourFit([1, 1, 1], a, a)).toThrow(RangeError);
+    expect(angleBetween([1, 0, 0], [0, 2, 0])).toBeCloseTo(Math.PI / 2, 12);
   });
 });
 
