@@ -6,6 +6,9 @@
 
 export type V3 = [number, number, number];
 
+/** The glitch audit writes world y and the offsets plus this, so they stay positive. */
+export const GLITCH_AUDIT_OFFSET = 8;
+
 export interface HandoverState {
   cycle: number;
   current: number;
@@ -23,6 +26,30 @@ export function handoverState(elapsed: number, count: number, cycleSpeed = 0.25,
   const cycle = Math.floor(elapsed * cycleSpeed);
   const current = cycle % count;
   return { cycle, current, next: (current + 1) % count, progress: Math.min((elapsed - cycle / cycleSpeed) / sweepSeconds, 1) };
+}
+
+/**
+ * The absolute times of the frames the page's driver draws before its views, ending at `elapsed`:
+ * three gaps are dropped frames, and the run crosses the handover before `elapsed` (one every 4 s).
+ */
+export const handoverSequenceTimes = (elapsed: number) =>
+  [-4.5, -4.4833, -4.4667, -3, -2.9833, -1.2, -0.3, -0.2833, 0].map((dt) => Math.max(0, elapsed + dt));
+
+/** smoothstep(e0, e1, (sin(gt) sin(k1 gt) + sin(k2 gt)) / 3) with c = [k1, k2, e0, e1]: the seed's glitch gate. */
+export function glitchGate(gt: number, c: number[]): number {
+  const x = (Math.sin(gt) * Math.sin(c[0]! * gt) + Math.sin(c[1]! * gt)) / 3;
+  const u = Math.min(Math.max((x - c[2]!) / (c[3]! - c[2]!), 0), 1);
+  return u * u * (3 - 2 * u);
+}
+
+/** three's Euler(x, y, 0) in 'XYZ' order as a row-major 3x3 rotation. */
+export function eulerXY(x: number, y: number): number[][] {
+  const [a, b, c, d] = [Math.cos(x), Math.sin(x), Math.cos(y), Math.sin(y)];
+  return [
+    [c, 0, d],
+    [b * d, a, -b * c],
+    [-a * d, b, a * c],
+  ];
 }
 
 /** minY = min(box.min.y) + positionY - margin, maxY = max(box.max.y) + positionY + margin over every shape. */

@@ -3,7 +3,15 @@ import type { DecodedTarget } from '../shared/decoded-target.js';
 import { BUILT_FACTS } from '../shared/facts.js';
 import { type MetricInputs, type MetricSet, primaryFacts, primaryView, seedValues } from '../shared/metric-set.js';
 import { is, pipelineViolations } from '../shared/pipeline-rules.js';
-import { ellipsoidFresnel, handoverState, perspectiveRay } from './derived.js';
+import {
+  ellipsoidFresnel,
+  eulerXY,
+  GLITCH_AUDIT_OFFSET,
+  glitchGate,
+  handoverSequenceTimes,
+  handoverState,
+  perspectiveRay,
+} from './derived.js';
 import { HOLOGRAM_FACTS } from './facts.js';
 
 const covered = (t: DecodedTarget) => Array.from({ length: t.width * t.height }, (_, i) => t.data[i * t.channels + 3]! > 0.5);
@@ -23,6 +31,167 @@ export function hologramMetrics(inputs: MetricInputs, out: MetricSet): void {
   incidenceMetrics(inputs, out);
   passMetrics(inputs, out, facts);
   alphaMetrics(inputs, out);
+  sequenceMetrics(inputs, out, facts, g.timeSeconds);
+  phaseMetrics(inputs, out, g.timeSeconds);
+  orderMetrics(inputs, out);
+  glitchMetrics(inputs, out, g.glitchAuditSeconds);
+}
+
+/**
+ * The band before the footprint keep against pow(fract((worldY - t * speed) * frequency), exponent)
+ * with the seed's constants, from the world height of the same fragments of the spinning shape.
+ * Pixels where the cycle sits within 1e-3 of a wrap (a 1-ulp step there jumps the band from 1 to
+ * 0) are left out; the keep does not matter, the band is read before it.
+ */
+function phaseMetrics(inputs: MetricInputs, out: MetricSet, t: number): void {
+  const key = 'hologram.scanline-phase-error';
+  const c = seedValues(inputs, 'scanline-band', 3);
+  const v = primaryView(inputs, 'spin-phase');
+  if (typeof c === 'string') return out.missing(key, c);
+  if (!v) return out.missing(key, 'spin-phase readback missing');
+  const [speed, frequency, exponent] = c as [number, number, number];
+  let err = 0;
+  let n = 0;
+  for (let i = 0; i < v.width * v.height; i++) {
+    const o = i * v.channels;
+    if (v.data[o + 3]! < 0.5) continue;
+    const cycle = (v.data[o]! - t * speed) * frequency;
+    const f = cycle - Math.floor(cycle);
+    if (f < 1e-3 || f > 1 - 1e-3) continue;
+    n++;
+    err = Math.max(err, Math.abs(v.data[o + 1]! - f ** exponent));
+  }
+  if (!n) return out.missing(key, 'the spinning shape covered no pixel');
+  out.put(
+    key,
+    err,
+    'scanline density',
+    'Measured',
+    `max |band before the keep - pow(fract((world y - ${t} * ${speed}) * ${frequency}), ${exponent})| (seedValues.scanline-band) over ${n} pixels of the spinning shape (rotated ${(t * 0.5).toFixed(3)} rad about x and y), world y read back from the same fragments in float32, ${inputs.adapter}`,
+  );
+}
+
+/**
+ * Both shells composed additively in one order and in the other: the largest difference relative
+ * to the larger of the two values (the half-float target rounds the first shell's sum before the
+ * second adds, so the orders may differ by that rounding only).
+ */
+function orderMetrics(inputs: MetricInputs, out: MetricSet): void {
+  const a = primaryView(inputs, 'order-a');
+  const b = primaryView(inputs, 'order-b');
+  if (!a || !b) return out.missing('hologram.order-difference', 'order-a or order-b readback missing');
+  let d = 0;
+  for (let i = 0; i < a.data.length; i++) {
+    const m = Math.max(Math.abs(a.data[i]!), Math.abs(b.data[i]!));
+    // Below the smallest normal half float a relative ulp means nothing.
+    if (m >= 2 ** -14) d = Math.max(d, Math.abs(a.data[i]! - b.data[i]!) / m);
+  }
+  const alone = [0, 1].map((k) => primaryView(inputs, `shape-${k}-alone`));
+  let overlap = 0;
+  if (alone[0] && alone[1])
+    for (let i = 0; i < a.width * a.height; i++) if (alone[0].data[i * 4 + 3]! > 0 && alone[1].data[i * 4 + 3]! > 0) overlap++;
+  out.put(
+    'hologram.order-difference',
+    d,
+    'relative',
+    'Measured',
+    `max |both shells additive in scene order - in reversed order| / the larger value, over every value (the shells overlap on ${overlap} pixels), ${inputs.adapter}`,
+  );
+}
+
+/** The per-vertex glitch audit against the seed's gate, with the share of vertices held at exactly zero. */
+function glitchMetrics(inputs: MetricInputs, out: MetricSet, t: number): void {
+  const keys = [
+    'hologram.glitch-gate-error',
+    'hologram.glitch-zero-fraction',
+    'hologram.glitch-displaced-fraction',
+    'hologram.glitch-offset-violations',
+  ];
+  const c = seedValues(inputs, 'glitch-gate', 4);
+  const v = primaryView(inputs, 'glitch-audit');
+  if (typeof c === 'string') return keys.forEach((k) => out.missing(k, c));
+  if (!v) return keys.forEach((k) => out.missing(k, 'glitch-audit readback missing'));
+  let err = 0;
+  let n = 0;
+  let zero = 0;
+  let bad = 0;
+  for (let i = 0; i < v.width * v.height; i++) {
+    const o = i * v.channels;
+    if (!(v.data[o]! > 0)) continue;
+    n++;
+    const [y, gate, dx, dz] = [
+      v.data[o]! - GLITCH_AUDIT_OFFSET,
+      v.data[o + 1]!,
+      v.data[o + 2]! - GLITCH_AUDIT_OFFSET,
+      v.data[o + 3]! - GLITCH_AUDIT_OFFSET,
+    ];
+    err = Math.max(err, Math.abs(gate - glitchGate(t - y, c)));
+    if (gate === 0) zero++;
+    // The one offset moves X and Z alike, by at most the gate (random in [0, 1)).
+    if (Math.abs(dx - dz) > 1e-5 || Math.abs(dx) > gate + 1e-5) bad++;
+  }
+  if (!n) return keys.forEach((k) => out.missing(k, 'the glitch audit drew no vertex'));
+  const src = `over the ${n} vertices of the spinning shape at t = ${t} s (per-vertex glitch audit, float32), ${inputs.adapter}`;
+  out.put(
+    keys[0]!,
+    err,
+    'gate',
+    'Measured',
+    `max |gate read back - smoothstep(${c[2]}, ${c[3]}, (sin(gt) sin(${c[0]} gt) + sin(${c[1]} gt)) / 3)|, gt = t - world y (seedValues.glitch-gate) ${src}`,
+  );
+  out.put(keys[1]!, zero / n, 'fraction', 'Measured', `share of vertices whose gate reads back exactly 0 ${src}`);
+  out.put(keys[2]!, 1 - zero / n, 'fraction', 'Measured', `share of vertices whose gate reads back above 0 (displaced) ${src}`);
+  out.put(keys[3]!, bad, 'vertices', 'Measured', `vertices whose X and Z offsets differ or exceed the gate ${src}`);
+}
+
+/**
+ * Over the handover frames the page's driver drew before its views (dropped frames included): what
+ * the renderer allocated between the first and the last, and each drawn shape's world rotation
+ * against the seed's spin at that frame's absolute time.
+ */
+function sequenceMetrics(inputs: MetricInputs, out: MetricSet, facts: Record<string, number>, elapsed: number): void {
+  const at = (edge: string, k: string) => facts[`drawn.hologram-sequence.${edge}.${k}`];
+  const count = facts[HOLOGRAM_FACTS.hologramShapes];
+  if (at('first', 'draws') === undefined || at('last', 'draws') === undefined || count === undefined) {
+    for (const k of ['hologram.handover-allocations', 'hologram.spin-error']) out.missing(k, 'the page drew no handover frame sequence');
+    return;
+  }
+  const grown = (k: string) => at('last', k)! - at('first', k)!;
+  const newMaterials = facts['drawn.hologram-sequence.new-materials'] ?? 0;
+  const newGeometries = facts['drawn.hologram-sequence.new-geometries'] ?? 0;
+  out.put(
+    'hologram.handover-allocations',
+    Math.abs(grown('geometries')) + Math.abs(grown('textures')) + newMaterials + newGeometries,
+    'objects',
+    'Measured',
+    `|renderer.info.memory geometries (${grown('geometries')}) and textures (${grown('textures')}) change| from the first to the last of ${facts['drawn.hologram-sequence.frames']} handover frames across a handover, plus materials (${newMaterials}) and geometries (${newGeometries}) of the last frame's render objects not drawn in the first, ${inputs.adapter}`,
+  );
+  const spin = seedValues(inputs, 'hologram-spin', 1);
+  if (typeof spin === 'string') return out.missing('hologram.spin-error', spin);
+  const times = handoverSequenceTimes(elapsed);
+  let err = 0;
+  let read = 0;
+  for (const [edge, t] of [
+    ['first', times[0]!],
+    ['last', times.at(-1)!],
+  ] as const) {
+    for (let i = 0; i < count; i++) {
+      if (at(edge, `shape-${i}.matrix-0`) === undefined) continue;
+      read++;
+      const angle = facts[`built.shape-${i}-spins`] ? spin[0]! * t : 0;
+      const r = eulerXY(angle, angle);
+      for (let row = 0; row < 3; row++)
+        for (let col = 0; col < 3; col++) err = Math.max(err, Math.abs(at(edge, `shape-${i}.matrix-${col * 4 + row}`)! - r[row]![col]!));
+    }
+  }
+  if (!read) return out.missing('hologram.spin-error', 'no drawn shape matrix was read');
+  out.put(
+    'hologram.spin-error',
+    err,
+    'matrix element',
+    'Measured',
+    `max |world rotation of each drawn shape - Euler(${spin[0]} t, ${spin[0]} t, 0) for the opted-in shapes, identity for the others| at the first and last frame of the handover sequence (t = ${times[0]} and ${times.at(-1)} s, their absolute times), ${read} drawn matrices read from the render objects`,
+  );
 }
 
 /**

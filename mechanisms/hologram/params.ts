@@ -16,6 +16,10 @@ export const HologramGraph = z.strictObject({
   rimScaleY: real(0.001, 10).default(0.6),
   rimScaleZ: real(0.001, 10).default(1),
   glitch: z.boolean().default(true),
+  /** The time the per-vertex glitch audit evaluates the glitch at: 19.8 s puts a displaced band across the unit shape. */
+  glitchAuditSeconds: real(0, 1e4).default(19.8),
+  /** `absolute`: each frame reads its own elapsed time (the seed); `accumulated`, the known mistake: one fixed step per drawn frame, desynchronised by dropped frames. */
+  cycleClock: z.enum(['absolute', 'accumulated']).default('absolute'),
   /** `band-mean` (the seed: 0.25 for pow(fract(x), 3)) or `zero`, the known mistake that dims with distance. */
   scanlineFade: z.enum(['band-mean', 'zero']).default('band-mean'),
   /** `shared` union range (the seed) or `per-shape`, the known mistake that makes the sweep line jump. */

@@ -101,6 +101,12 @@ export const BROKEN: BrokenVariant[] = [
   },
   { mistake: 'per-shape sweep ranges', workload: 'vfx/hologram', graph: { sweepRange: 'per-shape' }, gates: ['sweep-line-continuous'] },
   {
+    mistake: 'a cycle clock accumulated per drawn frame (dropped frames desynchronise shape order and sweep)',
+    workload: 'vfx/hologram',
+    graph: { cycleClock: 'accumulated' },
+    gates: ['sweep-at-seed-progress', 'spin-0-5-rad-per-s'],
+  },
+  {
     mistake: 'a dense swap that updates only mesh.count',
     workload: 'vfx/spark-pool',
     graph: { swap: 'count-only' },

@@ -271,6 +271,12 @@ const BUILT_FACTS: Record<string, (m: WorkloadManifest, g: GateSpec) => Built> =
       'drawn.hologram-shell.pass-0.draws-back-faces': 1,
     },
   }),
+  // A handover that created a material and a geometry between the first and the last frame.
+  'hologram.handover-allocations': () => ({
+    facts: { ...hologramSequenceFacts(), 'drawn.hologram-sequence.new-materials': 1, 'drawn.hologram-sequence.last.geometries': 3 },
+  }),
+  // The opted-in shape drawn unrotated at the last frame.
+  'hologram.spin-error': () => ({ facts: hologramSequenceFacts() }),
   // A curtain drawn with normal blending and a depth test.
   'aurora.pass-violations': () => ({
     facts: {
@@ -321,6 +327,24 @@ function poolFacts(m: WorkloadManifest, over: Record<string, number>): Record<st
     'built.pool.textures-after-last-burst': 1,
   };
   return { ...base, ...over };
+}
+/** A two-shape handover sequence as drawn: shape 0 opted in to spin, every drawn matrix the identity. */
+function hologramSequenceFacts(): Record<string, number> {
+  const facts: Record<string, number> = {
+    'built.hologram-shapes': 2,
+    'built.shape-0-spins': 1,
+    'built.shape-1-spins': 0,
+    'drawn.hologram-sequence.frames': 9,
+    'drawn.hologram-sequence.new-materials': 0,
+    'drawn.hologram-sequence.new-geometries': 0,
+  };
+  for (const edge of ['first', 'last']) {
+    Object.assign(facts, { [`drawn.hologram-sequence.${edge}.draws`]: 2, [`drawn.hologram-sequence.${edge}.geometries`]: 2 });
+    facts[`drawn.hologram-sequence.${edge}.textures`] = 0;
+    for (const shape of [0, 1])
+      for (let i = 0; i < 16; i++) facts[`drawn.hologram-sequence.${edge}.shape-${shape}.matrix-${i}`] = i % 5 === 0 ? 1 : 0;
+  }
+  return facts;
 }
 /** The drawn pool mesh's facts with the seed's attribute layout at `slots` instances, then `over`. */
 function drawnPoolFacts(m: WorkloadManifest, slots: number, over: Record<string, number>): Record<string, number> {

@@ -1,7 +1,7 @@
 import { describe, expect, it } from 'vitest';
 import { elevationDeg, probeDirection, slabInterval } from '../../mechanisms/aurora-slab/derived.js';
 import { tierViolations } from '../../mechanisms/gtao/tiers.js';
-import { handoverState, sharedSweepRange } from '../../mechanisms/hologram/derived.js';
+import { eulerXY, glitchGate, handoverSequenceTimes, handoverState, sharedSweepRange } from '../../mechanisms/hologram/derived.js';
 import { distanceToLine, fieldCos, ghostCentre, imageGhostT, projectSource, pupilAxisRatio } from '../../mechanisms/lens-flare/derived.js';
 import {
   band,
@@ -170,6 +170,25 @@ describe('hologram handover', () => {
     expect(handoverState(11, 3).progress).toBe(1);
     expect(() => handoverState(-1, 3)).toThrow(RangeError);
     expect(() => handoverState(1, 0)).toThrow(RangeError);
+  });
+  it('glitch gate: exactly 0 below the 0.5 edge, 1 at the seed sum 1, smoothstep between', () => {
+    const seed = [3.45, 8.76, 0.5, 1];
+    expect(glitchGate(0, seed)).toBe(0);
+    // gt = pi/2: (1 * sin(3.45 pi/2) + sin(8.76 pi/2)) / 3, by hand.
+    const x = (Math.sin((3.45 * Math.PI) / 2) + Math.sin((8.76 * Math.PI) / 2)) / 3;
+    const u = Math.min(Math.max((x - 0.5) / 0.5, 0), 1);
+    expect(glitchGate(Math.PI / 2, seed)).toBeCloseTo(u * u * (3 - 2 * u), 12);
+    expect(glitchGate(1, [0, 0, -1, 0])).toBeCloseTo(1, 12);
+  });
+  it("Euler(x, y, 0) in three's XYZ order; the handover frames end at the time and stay non-negative", () => {
+    eulerXY(0, 0).forEach((row, r) => row.forEach((v, c) => expect(v).toBeCloseTo(r === c ? 1 : 0, 15)));
+    const r = eulerXY(Math.PI / 2, 0);
+    expect(r[1]![2]).toBeCloseTo(-1, 12);
+    expect(r[2]![1]).toBeCloseTo(1, 12);
+    expect(eulerXY(0, Math.PI / 2)[0]![2]).toBeCloseTo(1, 12);
+    expect(handoverSequenceTimes(8.675).at(-1)).toBe(8.675);
+    expect(handoverSequenceTimes(8.675)[0]).toBeCloseTo(4.175, 12);
+    expect(Math.min(...handoverSequenceTimes(1))).toBe(0);
   });
   it('shares one sweep range over the union of the shapes', () => {
     expect(

@@ -1,11 +1,12 @@
-import { uniform } from 'three/tsl';
+import { float, instancedBufferAttribute, instanceIndex, positionGeometry, uniform, vec4 } from 'three/tsl';
 import * as THREE from 'three/webgpu';
 import { BUILT_FACTS } from '../../shared/facts.js';
-import { recordingPipelinesOnFirstDraw, watchPipelines } from '../../shared/page/drawn-objects.js';
+import { recordDraws, recordingPipelinesOnFirstDraw, watchPipelines } from '../../shared/page/drawn-objects.js';
 import { describeTarget, hdrTarget } from '../../shared/page/targets.js';
-import type { ArmBuilder, ReadbackView } from '../../shared/page/types.js';
+import type { ArmBuilder, ArmOf, ReadbackView } from '../../shared/page/types.js';
+import { GLITCH_AUDIT_OFFSET, type HandoverState, handoverSequenceTimes, handoverState } from '../derived.js';
 import { HOLOGRAM_FACTS } from '../facts.js';
-import { type HandoverUniforms, type ShellOptions, shellMaterial } from './material.js';
+import { glitched, type HandoverUniforms, type ShellOptions, shellMaterial } from './material.js';
 
 /** The seed's handover timing: 0.25 shapes/s, a 1.5 s linear sweep, 0.1 range margins, 0.5 rad/s spin. */
 export const HANDOVER = { cycleSpeed: 0.25, sweepSeconds: 1.5, margin: 0.1, spin: 0.5 } as const;
@@ -33,15 +34,6 @@ export const buildHologram: ArmBuilder<'hologram'> = (renderer, arm) => {
     progress: uniform(0),
   };
 
-  // Absolute-time cycle: index = floor(elapsed * speed) % count, progress = min((elapsed - start) / 1.5, 1).
-  const cycle = Math.floor(graph.timeSeconds * HANDOVER.cycleSpeed);
-  const current = cycle % SHAPES.length;
-  const next = (current + 1) % SHAPES.length;
-  const progress = Math.min((graph.timeSeconds - cycle / HANDOVER.cycleSpeed) / HANDOVER.sweepSeconds, 1);
-  u.current.value = current;
-  u.next.value = next;
-  u.progress.value = progress;
-
   const geometries = SHAPES.map((s) => new THREE.SphereGeometry(1, 64, 32).translate(0, s.lift, 0));
   for (const g of geometries) g.computeBoundingBox();
   const boxes = geometries.map((g) => g.boundingBox!);
@@ -60,6 +52,7 @@ export const buildHologram: ArmBuilder<'hologram'> = (renderer, arm) => {
     fresnelIncidence: graph.fresnelIncidence,
   };
   const materials: THREE.NodeMaterial[] = [];
+  const spinning: THREE.Mesh[] = [];
   const material = (o: ShellOptions) => {
     const m = shellMaterial(u, o);
     materials.push(m);
@@ -71,7 +64,8 @@ export const buildHologram: ArmBuilder<'hologram'> = (renderer, arm) => {
       material({ ...base, output: o.output, handover: o.gated ? { index: i, ...rangeUniforms[i]! } : null }),
     );
     mesh.position.y = SET_Y;
-    if (SHAPES[i]!.spins) mesh.rotation.set(graph.timeSeconds * HANDOVER.spin, graph.timeSeconds * HANDOVER.spin, 0);
+    mesh.name = `shape-${i}`;
+    if (SHAPES[i]!.spins) spinning.push(mesh);
     return mesh;
   };
   const sceneOf = (...meshes: THREE.Object3D[]) => {
@@ -80,8 +74,31 @@ export const buildHologram: ArmBuilder<'hologram'> = (renderer, arm) => {
     return s;
   };
   const handover = sceneOf(shapeMesh(0, { output: 'additive', gated: true }), shapeMesh(1, { output: 'additive', gated: true }));
+  const facts: Record<string, number> = {};
+
+  // The driver: every frame reads the cycle index, sweep progress and spin from one elapsed time.
+  const drive = (elapsed: number) => {
+    const s = handoverState(elapsed, SHAPES.length, HANDOVER.cycleSpeed, HANDOVER.sweepSeconds);
+    u.time.value = elapsed;
+    u.current.value = s.current;
+    u.next.value = s.next;
+    u.progress.value = s.progress;
+    for (const m of spinning) m.rotation.set(elapsed * HANDOVER.spin, elapsed * HANDOVER.spin, 0);
+    return s;
+  };
+  const { current, next, progress } = runSequence(renderer, graph, handover, drive, facts);
   const alone = SHAPES.map((_, i) => sceneOf(shapeMesh(i, { output: 'additive', gated: false })));
   const heights = [current, next].map((i) => sceneOf(shapeMesh(i, { output: 'height', gated: true })));
+  const spinPhase = sceneOf(shapeMesh(0, { output: 'phase', gated: false }));
+  const ordered = (reversed: number) =>
+    sceneOf(
+      ...SHAPES.map((_, i) => {
+        const m = shapeMesh(i, { output: 'additive', gated: false });
+        m.renderOrder = reversed ? SHAPES.length - i : i;
+        return m;
+      }),
+    );
+  drive(sequenceTimes(graph).at(-1)!);
 
   const camera = new THREE.PerspectiveCamera(FOV, aspect, 0.05, Math.max(100, graph.farDistance * 2, graph.cameraDistance * 2));
   // The eye sits at the live sweep line, whose plane then projects to one screen row: shapes that
@@ -126,10 +143,13 @@ export const buildHologram: ArmBuilder<'hologram'> = (renderer, arm) => {
   const rimFresnel = sceneOf(rimFresnelMesh);
   const rimHdr = sceneOf(rimOf('additive'));
 
-  const targets: THREE.RenderTarget[] = [];
-  const facts: Record<string, number> = {};
-  const view = (name: string, role: string, scene: THREE.Scene): ReadbackView => {
-    const target = hdrTarget(width, height, `hologram-${name}`);
+  const glitch = glitchAudit(renderer, graph, geometries[0]!, handover.children[0]!, camera);
+  const targets: THREE.RenderTarget[] = [glitch.view.target];
+  const view = (name: string, role: string, scene: THREE.Scene, float32 = false): ReadbackView => {
+    const target = float32
+      ? new THREE.RenderTarget(width, height, { type: THREE.FloatType })
+      : hdrTarget(width, height, `hologram-${name}`);
+    target.texture.name = `hologram-${name}`;
     targets.push(target);
     const render = () => {
       // Cleared to transparent black so alpha marks coverage; the renderer's clear state is restored.
@@ -142,7 +162,7 @@ export const buildHologram: ArmBuilder<'hologram'> = (renderer, arm) => {
     };
     // The shells' pass state as the GPU pipelines of the handover frame's render objects hold it.
     const draw = name === 'hdr' ? recordingPipelinesOnFirstDraw(renderer, render, 'drawn.hologram-shell', facts) : render;
-    return { name, role, target, texelType: 'float16', draw };
+    return { name, role, target, texelType: float32 ? 'float32' : 'float16', draw };
   };
   const views: ReadbackView[] = [
     view('hdr', 'final-hdr', handover),
@@ -156,6 +176,10 @@ export const buildHologram: ArmBuilder<'hologram'> = (renderer, arm) => {
     view('coarse-fresnel', 'diagnostic.fresnel-before-falloff-coarse-shell', sceneOf(coarseMesh)),
     view('rim-terms', 'diagnostic.density-fresnel-falloff-alpha-squashed-instance', sceneOf(rimOf('terms'))),
     view('near-terms', 'diagnostic.density-fresnel-falloff-alpha-near', nearTerms),
+    view('spin-phase', 'diagnostic.world-y-band-before-keep-keep-spinning-shape', spinPhase, true),
+    // Both shells without discards, overlapping, composed in one order and in the other.
+    ...[0, 1].map((k) => view(`order-${k ? 'b' : 'a'}`, `diagnostic.both-shells-additive-order-${k ? 'b' : 'a'}`, ordered(k))),
+    glitch.view,
   ];
 
   Object.assign(facts, {
@@ -172,6 +196,7 @@ export const buildHologram: ArmBuilder<'hologram'> = (renderer, arm) => {
     'built.camera-y': camera.position.y,
     'built.camera-z': camera.position.z,
   });
+  SHAPES.forEach((shape, i) => (facts[`built.shape-${i}-spins`] = shape.spins ? 1 : 0));
   perShape.forEach((r, i) => {
     facts[`built.shape-${i}-min-y`] = r.min;
     facts[`built.shape-${i}-max-y`] = r.max;
@@ -196,8 +221,112 @@ export const buildHologram: ArmBuilder<'hologram'> = (renderer, arm) => {
       for (const m of materials) m.dispose();
       for (const g of geometries) g.dispose();
       rimGeometry.dispose();
+      glitch.dispose();
       coarseGeometry.dispose();
       (farMesh.geometry as THREE.BufferGeometry).dispose();
     },
   };
 };
+
+/** `absolute` reads each frame's own time (the seed); `accumulated`, the known mistake, adds one 1/60 s step per drawn frame. */
+function sequenceTimes(graph: ArmOf<'hologram'>['graph']): number[] {
+  const times = handoverSequenceTimes(graph.timeSeconds);
+  return graph.cycleClock === 'accumulated' ? times.map((_, k) => times[0]! + k / 60) : times;
+}
+
+/**
+ * Run the handover frames into a 16 x 16 probe, reading the renderer's own objects at the first
+ * and the last frame: memory counts, the materials and geometries of the render objects drawn,
+ * and the world matrix of every drawn shape.
+ */
+function runSequence(
+  renderer: THREE.WebGPURenderer,
+  graph: ArmOf<'hologram'>['graph'],
+  scene: THREE.Scene,
+  drive: (elapsed: number) => HandoverState,
+  facts: Record<string, number>,
+): HandoverState {
+  const probe = hdrTarget(16, 16, 'hologram-sequence');
+  const camera = new THREE.PerspectiveCamera(FOV, 1, 0.05, 100);
+  camera.position.set(0, 0.3, 6);
+  camera.lookAt(0, 0.3, 0);
+  const times = sequenceTimes(graph);
+  const seen: { materials: Set<unknown>; geometries: Set<unknown> }[] = [];
+  let state = drive(times[0]!);
+  times.forEach((t, k) => {
+    state = drive(t);
+    const edge = k === 0 ? 'first' : k === times.length - 1 ? 'last' : null;
+    const render = () => {
+      renderer.setRenderTarget(probe);
+      renderer.render(scene, camera);
+    };
+    if (!edge) return render();
+    const drawn = recordDraws(renderer, render).map((d) => d.object as THREE.Mesh);
+    seen.push({ materials: new Set(drawn.map((o) => o.material)), geometries: new Set(drawn.map((o) => o.geometry)) });
+    const p = `drawn.hologram-sequence.${edge}`;
+    facts[`${p}.draws`] = drawn.length;
+    facts[`${p}.geometries`] = renderer.info.memory.geometries;
+    facts[`${p}.textures`] = renderer.info.memory.textures;
+    for (const o of drawn) o.matrixWorld.elements.forEach((v, i) => (facts[`${p}.${o.name}.matrix-${i}`] = v));
+  });
+  const [first, last] = seen as [(typeof seen)[0], (typeof seen)[0]];
+  facts['drawn.hologram-sequence.frames'] = times.length;
+  facts['drawn.hologram-sequence.new-materials'] = [...last.materials].filter((m) => !first.materials.has(m)).length;
+  facts['drawn.hologram-sequence.new-geometries'] = [...last.geometries].filter((g) => !first.geometries.has(g)).length;
+  probe.dispose();
+  return state;
+}
+
+/** Slots per row of the glitch audit: vertex i writes the pixel (i % W, i / W). */
+const GLITCH_AUDIT_WIDTH = 128;
+
+/**
+ * Per-vertex glitch displacement of a shape (the seed's diagnostic "glitch displacement magnitude
+ * per vertex"): each vertex of its geometry, placed by the shape's own world matrix, evaluates the
+ * shell's glitch at graph.glitchAuditSeconds and writes world y + 8, the gate, and the X and Z
+ * offsets + 8 into a float32 target. With the glitch off, gate and offsets are zero.
+ */
+function glitchAudit(
+  renderer: THREE.WebGPURenderer,
+  graph: ArmOf<'hologram'>['graph'],
+  geometry: THREE.BufferGeometry,
+  shape: THREE.Object3D,
+  camera: THREE.Camera,
+) {
+  const count = geometry.attributes.position!.count;
+  const rows = Math.ceil(count / GLITCH_AUDIT_WIDTH);
+  const position = new THREE.InstancedBufferAttribute(geometry.attributes.position!.array as Float32Array, 3);
+  const base = uniform(shape.matrixWorld).mul(vec4(instancedBufferAttribute(position) as unknown as THREE.Node<'vec3'>, 1)).xyz;
+  const g = glitched(base, uniform(graph.glitchAuditSeconds));
+  const [gate, dx, dz] = graph.glitch ? [g.gate, g.world.x.sub(base.x), g.world.z.sub(base.z)] : [float(0), float(0), float(0)];
+  const slot = float(instanceIndex);
+  const px = slot.mod(GLITCH_AUDIT_WIDTH).add(0.5).add(positionGeometry.x);
+  const py = slot.div(GLITCH_AUDIT_WIDTH).floor().add(0.5).add(positionGeometry.y);
+  const material = new THREE.NodeMaterial();
+  material.side = THREE.DoubleSide;
+  material.vertexNode = vec4(px.div(GLITCH_AUDIT_WIDTH).mul(2).sub(1), float(1).sub(py.div(rows).mul(2)), 0, 1);
+  material.fragmentNode = vec4(base.y.add(GLITCH_AUDIT_OFFSET), gate, dx.add(GLITCH_AUDIT_OFFSET), dz.add(GLITCH_AUDIT_OFFSET));
+  const quad = new THREE.PlaneGeometry(1, 1);
+  const mesh = new THREE.InstancedMesh(quad, material, count);
+  mesh.frustumCulled = false;
+  const scene = new THREE.Scene();
+  scene.add(mesh);
+  const target = new THREE.RenderTarget(GLITCH_AUDIT_WIDTH, rows, { type: THREE.FloatType, depthBuffer: false });
+  target.texture.name = 'hologram-glitch-audit';
+  const view: ReadbackView = {
+    name: 'glitch-audit',
+    role: 'diagnostic.per-vertex-world-y-plus-8-gate-offset-x-z-plus-8',
+    target,
+    texelType: 'float32',
+    draw: () => {
+      shape.updateMatrixWorld();
+      const colour = renderer.getClearColor(new THREE.Color());
+      const alpha = renderer.getClearAlpha();
+      renderer.setRenderTarget(target);
+      renderer.setClearColor(0x000000, 0);
+      renderer.render(scene, camera);
+      renderer.setClearColor(colour, alpha);
+    },
+  };
+  return { view, dispose: () => [quad, material].forEach((d) => d.dispose()) };
+}

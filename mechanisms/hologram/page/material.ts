@@ -48,7 +48,7 @@ export interface HandoverUniforms {
 
 export interface ShellOptions {
   /** What the fragment writes: the additive shell, or one diagnostic (opaque, coverage in alpha). */
-  output: 'additive' | 'density' | 'fresnel' | 'height' | 'terms';
+  output: 'additive' | 'density' | 'fresnel' | 'height' | 'terms' | 'phase';
   /** Index-gated participation with this shape index and sweep range, or none. */
   handover: { index: number; minY: F; maxY: F } | null;
   glitch: boolean;
@@ -58,6 +58,25 @@ export interface ShellOptions {
 }
 
 const random = (p: THREE.Node<'vec2'>) => fract(sin(dot(p, vec2(12.9898, 78.233))).mul(43758.5453));
+
+/**
+ * The gated glitch band at a world position: glitchTime = time - worldY, gate = smoothstep(0.5,
+ * 1, (sin(gt) sin(3.45 gt) + sin(8.76 gt)) / 3), and world XZ offset by (random(worldXZ + time) -
+ * 0.5) * gate * 2.
+ */
+export function glitched(worldBase: THREE.Node<'vec3'>, time: F) {
+  const gt = time.sub(worldBase.y);
+  const gate = smoothstep(
+    0.5,
+    1,
+    sin(gt)
+      .mul(sin(gt.mul(3.45)))
+      .add(sin(gt.mul(8.76)))
+      .div(3),
+  );
+  const offset = random(worldBase.xz.add(time)).sub(0.5).mul(gate).mul(2);
+  return { gate, world: vec3(worldBase.x.add(offset), worldBase.y, worldBase.z.add(offset)) };
+}
 
 export function shellMaterial(u: HandoverUniforms, o: ShellOptions): THREE.NodeMaterial {
   const m = new THREE.NodeMaterial();
@@ -70,20 +89,7 @@ export function shellMaterial(u: HandoverUniforms, o: ShellOptions): THREE.NodeM
 
   // Vertex: world position, then the gated glitch band offsets world XZ.
   const worldBase = modelWorldMatrix.mul(vec4(positionLocal, 1)).xyz;
-  let world = worldBase;
-  if (o.glitch) {
-    const gt = u.time.sub(worldBase.y);
-    const gate = smoothstep(
-      0.5,
-      1,
-      sin(gt)
-        .mul(sin(gt.mul(3.45)))
-        .add(sin(gt.mul(8.76)))
-        .div(3),
-    );
-    const offset = random(worldBase.xz.add(u.time)).sub(0.5).mul(gate).mul(2);
-    world = vec3(worldBase.x.add(offset), worldBase.y, worldBase.z.add(offset));
-  }
+  const world = o.glitch ? glitched(worldBase, u.time).world : worldBase;
   const view = cameraViewMatrix.mul(vec4(world, 1));
   m.vertexNode = cameraProjectionMatrix.mul(view);
   const vWorld = varying(world, 'v_holoWorld');
@@ -117,6 +123,8 @@ export function shellMaterial(u: HandoverUniforms, o: ShellOptions): THREE.NodeM
     const falloff = smoothstep(0.8, 0, fresnel);
     const alpha = density.mul(fresnel).add(fresnel.mul(1.25)).mul(falloff);
     if (o.output === 'density') return vec4(density, keep, 0, 1);
+    // The scanline phase's input and the band before the keep, for a float32 view.
+    if (o.output === 'phase') return vec4(y, band, keep, 1);
     if (o.output === 'fresnel') return vec4(fresnel, falloff, 0, 1);
     // Coverage is not in alpha here: the three terms and the alpha they make, on a covered pixel alpha > 0 or F = 0.
     if (o.output === 'terms') return vec4(density, fresnel, falloff, alpha);
