@@ -34,6 +34,12 @@ export const BROKEN: BrokenVariant[] = [
     gates: ['denoise-materialised-once'],
   },
   {
+    mistake: 'raw half-scale AO through texture filtering taken for the reconstruction',
+    workload: 'ao/gtao-tier-balanced',
+    graph: { upsampling: 'texture-filtering' },
+    gates: ['reconstruction-leaks-less-than-raw'],
+  },
+  {
     mistake: "AO 'off' by zero strength",
     workload: 'ao/gtao-ao-off',
     graph: { aoBypass: 'zero-strength' },
@@ -74,6 +80,12 @@ export const BROKEN: BrokenVariant[] = [
     workload: 'materials/atlas-mip-gutters',
     graph: { gutterTexels: 0 },
     gates: ['no-atlas-bleed'],
+  },
+  {
+    mistake: 'a static roughness / height map compressed to BC1 without per-channel error gates',
+    workload: 'materials/atlas-mip-gutters',
+    graph: { staticMapFormat: 'bc1-rgb' },
+    gates: ['static-roughness-max-error', 'static-roughness-rms-error', 'static-height-max-error', 'static-height-rms-error'],
   },
   {
     mistake: 'aurora accumulation without step length',
@@ -124,6 +136,12 @@ export const BROKEN: BrokenVariant[] = [
     graph: { velocityConversion: 'none' },
     gates: ['dye-moves-by-velocity'],
   },
+  {
+    mistake: 'the turbulence bands combined without the second strength 0.2',
+    workload: 'vfx/fluid-forces-reference',
+    graph: { turbulenceCombination: 'strength-once' },
+    gates: ['turbulence-matches-cpu'],
+  },
   { mistake: 'Math.random seeding', workload: 'vfx/spark-pool', graph: { random: 'math-random' }, gates: ['seeded-rerun-identical'] },
   {
     mistake: "other spark constants than the seed's (lifetime 1, decay 8, X/Z spawn speed 3, multiplier 60)",
@@ -136,6 +154,24 @@ export const BROKEN: BrokenVariant[] = [
     workload: 'vfx/aurora-slab',
     graph: { footprint: 'widened' },
     gates: ['hit-mask-matches-analytic-slab', 'no-horizon-band'],
+  },
+  {
+    mistake: 'aurora start jitter removed (horizontal slice flicker)',
+    workload: 'vfx/aurora-slab',
+    graph: { startJitter: 'none' },
+    gates: ['start-jitter-per-pixel', 'start-jitter-quarter-step'],
+  },
+  {
+    mistake: 'an aurora material FOV that disagrees with the raster camera (curtains vanish overhead)',
+    workload: 'vfx/aurora-slab',
+    graph: { rayCamera: 'fov-mismatch' },
+    gates: ['material-ray-is-raster-ray', 'hit-mask-matches-analytic-slab'],
+  },
+  {
+    mistake: 'an aurora footprint misoriented, X and Z extents swapped (main lobes clipped)',
+    workload: 'vfx/aurora-slab',
+    graph: { footprint: 'misoriented' },
+    gates: ['hit-mask-matches-analytic-slab'],
   },
   {
     mistake: 'probe jitter from the frame time',
@@ -183,7 +219,7 @@ export const BROKEN: BrokenVariant[] = [
     mistake: 'roughness from its own texture instead of the shared data texture',
     workload: 'materials/triplanar-ledger',
     graph: { channelTextures: 'per-channel' },
-    gates: ['wgsl-matches-ledger'],
+    gates: ['wgsl-matches-ledger', 'samples-within-authored-ceiling'],
   },
   {
     mistake: 'an output transform in the material and again in the pipeline',
@@ -280,6 +316,54 @@ export const BROKEN: BrokenVariant[] = [
     workload: 'materials/coast-terrain',
     graph: { roughnessBlend: 'linear' },
     gates: ['transitions-blend-alpha'],
+  },
+  {
+    mistake: 'physics properties inferred from the render material roughness',
+    workload: 'materials/physics-boundary',
+    graph: { physicsSource: 'pbr' },
+    gates: ['collider-record-is-registry-record', 'shader-state-keeps-contact'],
+  },
+  {
+    mistake: 'the PhysicsMaterialId read through the current render LOD',
+    workload: 'materials/physics-boundary',
+    graph: { physicsSource: 'render-lod' },
+    gates: ['quality-transition-keeps-physics'],
+  },
+  {
+    mistake: 'the PhysicsMaterialId derived from the MaterialResponseBundleId',
+    workload: 'materials/physics-boundary',
+    graph: { idDerivation: 'physics-from-response' },
+    gates: ['physics-id-bound-independently'],
+  },
+  {
+    mistake: 'the MaterialResponseBundleId derived from the PhysicsMaterialId',
+    workload: 'materials/physics-boundary',
+    graph: { idDerivation: 'response-from-physics' },
+    gates: ['response-id-bound-independently'],
+  },
+  {
+    mistake: 'plausible constants fabricated for omitted physics properties',
+    workload: 'materials/physics-boundary',
+    graph: { unsupportedProperties: 'fabricated' },
+    gates: ['collider-record-is-registry-record'],
+  },
+  {
+    mistake: 'colliders carrying bare coefficients without their record declarations',
+    workload: 'materials/physics-boundary',
+    graph: { recordForm: 'coefficients-only' },
+    gates: ['records-declare-model'],
+  },
+  {
+    mistake: 'pair lookup keyed in contact order',
+    workload: 'materials/physics-boundary',
+    graph: { pairKey: 'contact-order' },
+    gates: ['pair-lookup-order-free', 'one-admissible-pair-law'],
+  },
+  {
+    mistake: 'restitution and damping laws stacked for one pair',
+    workload: 'materials/physics-boundary',
+    graph: { pairLawSelection: 'restitution-plus-damping' },
+    gates: ['one-admissible-pair-law', 'dissipated-work-reported'],
   },
   {
     mistake: 'one emitter instead of the composed shell, core, haze and two lobes',
