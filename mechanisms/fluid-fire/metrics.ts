@@ -1,4 +1,5 @@
 import { type MetricInputs, type MetricSet, primaryFacts, primaryView } from '../shared/metric-set.js';
+import { dispatchMetrics } from './dispatch-metrics.js';
 import { FLUID_FIRE_FACTS } from './facts.js';
 import {
   boxSdf,
@@ -11,7 +12,6 @@ import {
   type Vec3,
   voxelCentre,
 } from './grid.js';
-import { dispatchMetrics } from './dispatch-metrics.js';
 import { probeMetrics } from './probe-metrics.js';
 import { presetOf, relativeError, stepReferenceMetrics, unatlas, zeroAgeMetrics } from './reference-metrics.js';
 import { project } from './step-reference.js';
