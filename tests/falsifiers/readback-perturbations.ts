@@ -116,7 +116,9 @@ export function perturbReadback(m: Measurement, p: ReadbackPerturbation, primary
   const data = p.op(t, m, primary);
   const bytes = new Uint8Array(data.buffer.slice(0));
   const readbacks = [...m.readbacks];
-  readbacks[i] = { ...m.readbacks[i]!, texelType: 'float32', bytesPerRow: t.width * t.channels * 4, byteLength: bytes.byteLength, bytes };
+  // What the page encoded for storage was the unperturbed readback: the perturbed one has none.
+  const { stored: _stored, ...read } = m.readbacks[i]!;
+  readbacks[i] = { ...read, texelType: 'float32', bytesPerRow: t.width * t.channels * 4, byteLength: bytes.byteLength, bytes };
   return { ...m, readbacks };
 }
 
@@ -492,6 +494,20 @@ export const READBACK_PERTURBATIONS: ReadbackPerturbation[] = [
     op: fill(0, [0]),
   },
   {
+    workload: 'materials/coast-terrain',
+    view: '@.normal',
+    change: 'a one-pixel checkerboard of +-0.3 on the normal channel',
+    gates: ['normal-boundaries-agree'],
+    op: checker(0.3),
+  },
+  {
+    workload: 'materials/coast-terrain',
+    view: '@.weight-probe',
+    change: 'metalness 0.5 everywhere (a fractional endpoint)',
+    gates: ['metalness-matches-identity-bundle'],
+    op: fill(0.5, [2]),
+  },
+  {
     workload: 'materials/physics-boundary',
     view: '@.wet',
     change: 'the wet-state render replaced by the full-state render',
@@ -643,6 +659,50 @@ export const READBACK_PERTURBATIONS: ReadbackPerturbation[] = [
     op: stretchX(2),
   },
   {
+    workload: 'vfx/lens-flare',
+    view: '@.shape-fov-a',
+    change: 'the pupil stretched x4/3 horizontally (distances in UV, not aspect-correct sensor units)',
+    gates: ['pupil-deformed-by-field-angle'],
+    op: stretchX(4 / 3),
+  },
+  {
+    workload: 'vfx/lens-flare',
+    view: '@.ghost-12',
+    change: "the first image ghost's red x1.1",
+    gates: ['image-ghosts-seed'],
+    op: scale(1.1, [0]),
+  },
+  { workload: 'vfx/lens-flare', view: '@.ghost-16', change: 'the spectral ring moved 1 px right', gates: ['ring-seed'], op: shift(1, 0) },
+  { workload: 'vfx/lens-flare', view: '@.ghost-17', change: 'the star moved 1 px right', gates: ['star-seed'], op: shift(1, 0) },
+  {
+    workload: 'vfx/lens-flare',
+    view: '@.source-off-frame',
+    change: 'the off-frame visibility x0.9',
+    gates: ['visibility-seed'],
+    op: scale(0.9, [3]),
+  },
+  { workload: 'vfx/lens-flare', view: '@.source-far', change: 'the far source u + 0.5', gates: ['source-bound-seed'], op: add(0.5, [0]) },
+  {
+    workload: 'vfx/lens-flare',
+    view: '@.field-basis',
+    change: 'the field cosine - 0.01',
+    gates: ['field-basis-seed'],
+    op: add(-0.01, [2]),
+  },
+  { workload: 'vfx/lens-flare', view: '@.mix-zero', change: 'the film output x1.01', gates: ['film-stage-seed'], op: scale(1.01) },
+  {
+    workload: 'vfx/lens-flare',
+    view: '@.flare-only',
+    change: 'the flare on black plus a copy of ghost 3 moved 6 px (an unlisted centre)',
+    gates: ['finite-ghost-family'],
+    op: (t, m, primary) => {
+      const ghost = decodeTarget(m.readbacks.find((r) => r.name === resolveView('@.ghost-03', primary))!);
+      const moved = shift(6, 0)(ghost, m, primary);
+      return t.data.map((v, i) => (i % t.channels < 3 ? v + moved[i]! : v));
+    },
+  },
+  { workload: 'vfx/lens-flare', view: '@.plate', change: 'the plate moved 2 px right', gates: ['detected-sun-at-source'], op: shift(2, 0) },
+  {
     workload: 'vfx/lens-flare-bloom',
     view: '@.hdr',
     change: "the final image replaced by the no-bloom baseline's",
@@ -671,6 +731,41 @@ export const READBACK_PERTURBATIONS: ReadbackPerturbation[] = [
     change: 'the near shell alpha halved (the rim gain term halved in dark bands)',
     gates: ['alpha-formula', 'rim-survives-dark-bands'],
     op: scale(0.5, [3]),
+  },
+  {
+    workload: 'vfx/hologram',
+    view: '@.spin-phase',
+    change: 'the world height of the spinning shape read 1 cm higher (a band phase off the world height by 0.2 periods)',
+    gates: ['scanline-phase-world-height'],
+    op: add(0.01, [0]),
+  },
+  {
+    workload: 'vfx/hologram',
+    view: '@.order-b',
+    change: 'the reversed-order composite halved (the second shell lost, as a depth-writing pass would)',
+    gates: ['additive-order-independent'],
+    op: scale(0.5),
+  },
+  {
+    workload: 'vfx/hologram',
+    view: '@.glitch-audit',
+    change: 'every vertex gate raised by 0.01 (no vertex held at exactly zero)',
+    gates: ['glitch-gate-formula', 'glitch-mostly-zero'],
+    op: add(0.01, [1]),
+  },
+  {
+    workload: 'vfx/hologram',
+    view: '@.glitch-audit',
+    change: 'every vertex gate 0 (the glitch disabled)',
+    gates: ['glitch-band-displaces'],
+    op: fill(0, [1]),
+  },
+  {
+    workload: 'vfx/hologram',
+    view: '@.glitch-audit',
+    change: 'the X offset moved by 0.5 (X and Z no longer offset alike, beyond the gate)',
+    gates: ['glitch-offset-xz-within-gate'],
+    op: add(0.5, [2]),
   },
   {
     workload: 'vfx/spark-pool',
@@ -867,6 +962,90 @@ export const READBACK_PERTURBATIONS: ReadbackPerturbation[] = [
     change: 'dye age 1 s everywhere (no repeated injection at the emitter)',
     gates: ['repeated-injection-zero-age'],
     op: fill(1, [2]),
+  },
+  {
+    workload: 'vfx/fluid-fire',
+    view: '@.emission-probe',
+    change: 'radiance multiplier 14 where the seed says 14.78',
+    gates: ['emission-matches-seed'],
+    seedValue: { key: 'radiance', index: 1, value: 14 },
+  },
+  {
+    workload: 'vfx/fluid-fire',
+    view: '@.emission-probe',
+    change: 'radiance temperature^2 where the seed says temperature^3',
+    gates: ['emission-matches-seed'],
+    seedValue: { key: 'radiance', index: 0, value: 2 },
+  },
+  {
+    workload: 'vfx/fluid-fire',
+    view: '@.emission-probe',
+    change: 'self-absorption exp(-crisp) where the seed says exp(-crisp * 2)',
+    gates: ['emission-matches-seed'],
+    seedValue: { key: 'radiance', index: 3, value: 1 },
+  },
+  {
+    workload: 'vfx/fluid-fire',
+    view: '@.emission-probe',
+    change: 'density^1 where the seed says crispDensity = density^1.5',
+    gates: ['emission-matches-seed'],
+    seedValue: { key: 'radiance', index: 5, value: 1 },
+  },
+  {
+    workload: 'vfx/fluid-fire',
+    view: '@.emission-probe',
+    change: 'temperature normalised by 8.5 where the seed says 10',
+    gates: ['emission-matches-seed'],
+    seedValue: { key: 'palette', index: 0, value: 8.5 },
+  },
+  {
+    workload: 'vfx/fluid-fire',
+    view: '@.emission-probe',
+    change: 'tier 1 #ff8000 where the seed says #ff5900',
+    gates: ['emission-matches-seed'],
+    seedValue: { key: 'palette', index: 1, value: 16744448 },
+  },
+  {
+    workload: 'vfx/fluid-fire',
+    view: '@.emission-probe',
+    change: 'tier 2 over 0.35 -> 0.50 where the seed says 0.30 -> 0.50',
+    gates: ['emission-matches-seed'],
+    seedValue: { key: 'palette', index: 5, value: 0.35 },
+  },
+  {
+    workload: 'vfx/fluid-fire',
+    view: '@.emission-probe',
+    change: 'special colour above mass 0.25 where the seed says 0.1',
+    gates: ['emission-matches-seed'],
+    seedValue: { key: 'palette', index: 11, value: 0.25 },
+  },
+  {
+    workload: 'vfx/fluid-fire',
+    view: '@.jitter-probe',
+    change: 'frameId * 0.618034 (the golden ratio conjugate) where the seed says 0.118033988749895',
+    gates: ['jitter-matches-seed'],
+    seedValue: { key: 'jitter', index: 3, value: 0.618034 },
+  },
+  {
+    workload: 'vfx/fluid-fire',
+    view: '@.jitter-probe',
+    change: 'IGN weight 0.0671 x 2 where the seed says 0.06711056',
+    gates: ['jitter-matches-seed'],
+    seedValue: { key: 'jitter', index: 1, value: 0.13422112 },
+  },
+  {
+    workload: 'vfx/fluid-fire',
+    view: '@.hdr',
+    change: 'an 8 x 4 x 4 workgroup where the seed says 4 x 4 x 4',
+    gates: ['workgroups-4x4x4', 'dispatch-ceil-n-over-4'],
+    seedValue: { key: 'workgroup', index: 0, value: 8 },
+  },
+  {
+    workload: 'vfx/fluid-fire',
+    view: '@.hdr',
+    change: "the order stated with dye advection (7) in the projection's place",
+    gates: ['nine-step-order'],
+    seedValue: { key: 'schedule', index: 4, value: 7 },
   },
   {
     workload: 'vfx/fluid-fire-ellipsoid',
