@@ -1,7 +1,7 @@
-import { decodeTarget } from '../../mechanisms/shared/decoded-target.js';
 import type { MetricSet } from '../../mechanisms/shared/metric-set.js';
 import type { DeviceLossRun, FrameExecutionRecord, ProbeReadback } from '../../schemas/device-loss.js';
 import type { TexelType } from '../../schemas/page-protocol.js';
+import { bytesPerChannel, toFloat32, unpadRows } from '../image/readback.js';
 
 /** One rounding step of a texel type at a value: float16 has 10 mantissa bits (IEEE 754-2008 binary16), subnormal step 2^-24. */
 export function quantum(type: TexelType, x: number): number {
@@ -12,26 +12,17 @@ export function quantum(type: TexelType, x: number): number {
   return 2 ** (Math.max(minExp, a > 0 ? Math.floor(Math.log2(a)) : minExp) - bits);
 }
 
+/** A probe view's texels as linear floats, rows unpadded. */
 const decoded = (r: ProbeReadback) =>
-  decodeTarget({
-    name: r.view,
-    slot: '',
-    arm: '',
-    role: '',
-    width: r.width,
-    height: r.height,
-    channels: 4,
-    texelType: r.texelType,
-    bytesPerRow: r.bytesPerRow,
-    byteLength: 0,
-    ms: 0,
-    bytes: new Uint8Array(Buffer.from(r.base64, 'base64')),
-  });
+  toFloat32(
+    unpadRows(new Uint8Array(Buffer.from(r.base64, 'base64')), r.width, r.height, 4 * bytesPerChannel(r.texelType), r.bytesPerRow),
+    r.texelType,
+  );
 
 /** Largest difference of two reads of one view, in rounding steps of its texel type at the earlier value (Infinity on a size change or a non-finite texel). */
 export function maxQuantumDifference(before: ProbeReadback, after: ProbeReadback): number {
   if (before.width !== after.width || before.height !== after.height || before.texelType !== after.texelType) return Infinity;
-  const [a, b] = [decoded(before).data, decoded(after).data];
+  const [a, b] = [decoded(before), decoded(after)];
   let worst = 0;
   for (let i = 0; i < a.length; i++) {
     const d = Math.abs(a[i]! - b[i]!) / quantum(before.texelType, a[i]!);
