@@ -69,8 +69,8 @@ export class RenderRuntime implements WorkloadRuntime {
       w.session.clearRecords();
       return { session: w.session, warm: true, ahead: false };
     }
-    await w?.session.close();
-    const spare = await this.takeSpare(driver);
+    // The last page closes while the spare finishes loading.
+    const [, spare] = await Promise.all([w?.session.close(), this.takeSpare(driver)]);
     if (spare) return { session: spare, warm: false, ahead: true };
     return { session: await driver.openSession(harness), warm: false, ahead: false };
   }
