@@ -52,7 +52,13 @@ export type FaultPlan = { action: 'lose-device' | 'hang-page'; times: number } |
 export const FAULT_AFTER_CALL = 'build';
 
 /** The crash points a page call's return passes. */
-const PAGE_CALL_POINTS: Record<string, CrashPoint> = { build: 'page-built', frames: 'sampling', readback: 'readback' };
+const PAGE_CALL_POINTS: Record<string, CrashPoint> = {
+  build: 'page-built',
+  frames: 'sampling',
+  // Sampling blocks drawn ahead: the first call has drawn the first block.
+  framesAhead: 'sampling',
+  readback: 'readback',
+};
 
 export function parseFaultPlan(text: string, source: string): FaultPlan {
   const [action, ...rest] = text.split(':');
