@@ -5,7 +5,7 @@ import { waterColumnDepth } from '../shared/material-formulas.js';
 import type { MetricInputs, MetricSet } from '../shared/metric-set.js';
 import { MATERIAL_TERRAIN_FACTS } from './facts.js';
 import { GRASS_MOISTURE_RANGE, TERRAIN_IDENTITIES } from './identities.js';
-import { SURFACE_METRICS, terrainSurfaceMetrics } from './surface-metrics.js';
+import { receivedShadowMetric, SURFACE_METRICS, terrainSurfaceMetrics } from './surface-metrics.js';
 
 /** Per channel: which channels to compare and the jump that counts as a boundary (Authored, below every adjacent identity contrast). */
 const CHANNELS: { view: string; channels: number[]; threshold: number; recall: boolean }[] = [
@@ -24,6 +24,7 @@ const RADIUS = 2;
  * difference of the field contract.
  */
 export function materialTerrainMetrics(inputs: MetricInputs, out: MetricSet): void {
+  receivedShadowMetric(inputs, out);
   const all = views(inputs, [
     'semantic-id',
     ...CHANNELS.map((c) => c.view),

@@ -33,18 +33,8 @@ export const MaterialTerrainGraph = z.strictObject({
   roughnessBlend: z.enum(['alpha', 'linear']).default('alpha'),
   /** Authored exclusion mask: no reef for plate x (metres from the centre) in [from, to]; held apart from the filtered weights. */
   reefExclusionMeters: z.tuple([real(-1e4, 1e4), real(-1e4, 1e4)]).optional(),
-  /** Known mistake `filtered`: the hard exclusion mask blended in with a filter of its own (10 m), so reef leaks into it. */
-  exclusionMask: z.enum(['hard', 'filtered']).default('hard'),
-  /** Transitions filtered over the projected footprint (fwidth); `fixed` is the known mistake of an authored width in field units. */
-  transitionFilter: z.enum(['footprint', 'fixed']).default('footprint'),
-  /** The normal from the gradient of the same elevation (`field`); `own-height` is the known mistake of a height field of its own. */
-  normalHeight: z.enum(['field', 'own-height']).default('field'),
   /** Plate segments per side: the vertex displacement samples the elevation field at these vertices. */
   displacementSegments: int(1, 512).default(64),
-  /** Known mistake `world-units`: the displacement adds metres of height as world units, skipping metersPerWorldUnit. */
-  displacementUnits: z.enum(['meters', 'world-units']).default('meters'),
   /** castShadowPositionNode is the visible displacement (`shared`); `undisplaced` is the known mistake of a flat caster. */
   casterPosition: z.enum(['shared', 'undisplaced']).default('shared'),
-  /** receivedShadowPositionNode stays null; `local-displacement` is the known mistake of feeding it the local-space displacement. */
-  receivedShadowPosition: z.enum(['null', 'local-displacement']).default('null'),
 });

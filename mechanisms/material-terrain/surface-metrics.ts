@@ -14,7 +14,6 @@ export const SURFACE_METRICS = [
   'terrain.excluded-reef-max-weight',
   'terrain.caster-surface-height-max-diff',
   'terrain.surface-height-max-error',
-  'terrain.received-shadow-position-set',
   'terrain.normal-from-height-max-error',
 ];
 
@@ -30,12 +29,25 @@ function nearIdChange(id: DecodedTarget, x: number, y: number, r: number): boole
   return false;
 }
 
+/** receivedShadowPositionNode of the built material, a fact needing no readback. */
+export function receivedShadowMetric(inputs: MetricInputs, out: MetricSet): void {
+  const set = fact(inputs, MATERIAL_TERRAIN_FACTS.receivedShadowPositionSet);
+  if (set === undefined) out.missing('terrain.received-shadow-position-set', 'the page did not report receivedShadowPositionNode');
+  else
+    out.put(
+      'terrain.received-shadow-position-set',
+      set,
+      'flag',
+      'Measured',
+      "1 when the built terrain material's receivedShadowPositionNode is not null",
+    );
+}
+
 /**
  * The weights, exclusion and displacement of the terrain surface: partial identity weights only
  * within one projected footprint of a semantic-id change (the transition width comes from the
  * footprint), no reef weight inside the Authored hard exclusion, the caster geometry of the shadow
- * pass at the visible displaced height, the displaced surface at the field's elevation in metres,
- * and receivedShadowPositionNode left null on the built material.
+ * pass at the visible displaced height and the displaced surface at the field's elevation in metres.
  */
 export function terrainSurfaceMetrics(
   inputs: MetricInputs,
@@ -113,16 +125,6 @@ export function terrainSurfaceMetrics(
     `max |displaced surface height - field elevation| over ${pixels} pixels (world z x metersPerWorldUnit ${g.metersPerWorldUnit} against the per-fragment elevation in metres; ${g.displacementSegments} segments per side), ${inputs.adapter}`,
   );
   normalFromHeight(inputs, out, id, byName.get('normal')!, elevation, g.extentMeters);
-  const set = fact(inputs, MATERIAL_TERRAIN_FACTS.receivedShadowPositionSet);
-  if (set === undefined) out.missing('terrain.received-shadow-position-set', 'the page did not report receivedShadowPositionNode');
-  else
-    out.put(
-      'terrain.received-shadow-position-set',
-      set,
-      'flag',
-      'Measured',
-      "1 when the built terrain material's receivedShadowPositionNode is not null",
-    );
 }
 
 /** Pixels this far inside one semantic id have one identity normal strength over their central differences. */

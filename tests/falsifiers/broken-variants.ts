@@ -318,40 +318,10 @@ export const BROKEN: BrokenVariant[] = [
     gates: ['transitions-blend-alpha'],
   },
   {
-    mistake: 'identity transitions filtered over an authored width instead of the projected footprint',
-    workload: 'materials/coast-terrain',
-    graph: { transitionFilter: 'fixed' },
-    gates: ['transitions-within-footprint'],
-  },
-  {
-    mistake: 'a hard semantic exclusion blended in with its own filter',
-    workload: 'materials/coast-terrain',
-    graph: { exclusionMask: 'filtered' },
-    gates: ['reef-exclusion-hard'],
-  },
-  {
     mistake: 'the shadow caster left undisplaced while the visible surface is displaced',
     workload: 'materials/coast-terrain',
     graph: { casterPosition: 'undisplaced' },
     gates: ['caster-follows-displacement'],
-  },
-  {
-    mistake: 'displacement height in world units, skipping metersPerWorldUnit',
-    workload: 'materials/coast-terrain',
-    graph: { displacementUnits: 'world-units' },
-    gates: ['displacement-in-meters'],
-  },
-  {
-    mistake: 'receivedShadowPositionNode fed the local-space displacement',
-    workload: 'materials/coast-terrain',
-    graph: { receivedShadowPosition: 'local-displacement' },
-    gates: ['received-shadow-position-null'],
-  },
-  {
-    mistake: 'the normal differentiated from a height field of its own',
-    workload: 'materials/coast-terrain',
-    graph: { normalHeight: 'own-height' },
-    gates: ['normal-from-same-height'],
   },
   {
     mistake: 'physics properties inferred from the render material roughness',

@@ -266,6 +266,7 @@ const BUILT_FACTS: Record<string, (m: WorkloadManifest, g: GateSpec) => Built> =
     },
   }),
   'materials.triplanar-geometry-has-uv': () => ({ facts: { 'built.geometry-has-uv': 1 } }),
+  'terrain.received-shadow-position-set': () => ({ facts: { 'built.received-shadow-position-set': 1 } }),
   'materials.instancing.pipelines': () => ({ facts: { 'built.caster-pipelines': 2 } }),
   'materials.instancing.draw-calls': () => ({ facts: { 'built.caster-draw-calls': 3 } }),
   // A full-size AO target where the built scale asks for half: four times the seed formula's bytes.

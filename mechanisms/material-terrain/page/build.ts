@@ -69,20 +69,16 @@ export const buildMaterialTerrain: ArmBuilder<'material-terrain'> = (renderer, a
   const moisture = mx_noise_float(metres.div(graph.extentMeters).mul(2).add(5)).mul(0.5).add(0.5);
   const coastDistance = above.div(max(slope, 1e-4));
 
-  // Identity weights: thresholds on the contract's fields, each filtered over its own footprint
-  // (the known mistake `fixed`: over an authored width of 2 field units instead).
+  // Identity weights: thresholds on the contract's fields, each filtered over its own footprint.
   const step = (field: N, edge: number | N) => {
-    const fw = graph.transitionFilter === 'fixed' ? float(2) : fwidth(field);
+    const fw = fwidth(field);
     const e0 = typeof edge === 'number' ? float(edge) : edge;
     return smoothstep(e0.sub(fw), e0.add(fw), field);
   };
   /** Identity weights (grass, cliff, dry, wet, submerged sand, reef) from a height above the water line. */
   const x = metres.x;
   const [exFrom, exTo] = graph.reefExclusionMeters ?? [0, -1];
-  const excluded: N =
-    graph.exclusionMask === 'filtered'
-      ? smoothstep(exFrom - 5, exFrom + 5, x).mul(smoothstep(exTo + 5, exTo - 5, x))
-      : stepAt(exFrom, x).mul(stepAt(x, exTo));
+  const excluded = stepAt(exFrom, x).mul(stepAt(x, exTo));
   const weightsFrom = (a: N) => {
     const submerged = step(a.negate(), 0);
     const land = submerged.oneMinus();
@@ -141,34 +137,15 @@ export const buildMaterialTerrain: ArmBuilder<'material-terrain'> = (renderer, a
     wetness = step(local.sub(above), 0);
     waterDepth = max(above.add(local).negate(), 0);
   }
-  // Surface-gradient normal of the same scalar height; the known mistake `own-height` adds a ridge
-  // field of its own (5 % of the relief over 20 m) to the height the normal differentiates.
-  let [nx, ny] = [dx, dy];
-  if (graph.normalHeight === 'own-height') {
-    const own = (q: V2) => mx_noise_float(q.div(20)).mul(H * 0.05);
-    nx = nx.add(
-      own(metres.add(vec2(delta, 0)))
-        .sub(own(metres.sub(vec2(delta, 0))))
-        .div(2 * delta),
-    );
-    ny = ny.add(
-      own(metres.add(vec2(0, delta)))
-        .sub(own(metres.sub(vec2(0, delta))))
-        .div(2 * delta),
-    );
-  }
-  const worldNormal = normalize(vec3(nx.mul(normalStrength).negate(), ny.mul(normalStrength).negate(), 1));
+  // Surface-gradient normal of the same scalar height.
+  const worldNormal = normalize(vec3(dx.mul(normalStrength).negate(), dy.mul(normalStrength).negate(), 1));
 
   // Vertex displacement by the same elevation field, metre-valued height through metersPerWorldUnit
-  // (the known mistake `world-units` skips it); the caster consumes the same local-space node.
-  const heightWorld = elevation(positionLocal.xy.mul(graph.metersPerWorldUnit));
-  const displaced = positionLocal.add(
-    vec3(0, 0, graph.displacementUnits === 'meters' ? heightWorld.div(graph.metersPerWorldUnit) : heightWorld),
-  );
+  // and the caster consumes the same local-space node.
+  const displaced = positionLocal.add(vec3(0, 0, elevation(positionLocal.xy.mul(graph.metersPerWorldUnit)).div(graph.metersPerWorldUnit)));
   const material = new THREE.MeshStandardNodeMaterial();
   material.positionNode = displaced;
   material.castShadowPositionNode = graph.casterPosition === 'shared' ? displaced : positionLocal;
-  if (graph.receivedShadowPosition === 'local-displacement') material.receivedShadowPositionNode = displaced;
   // A single-sided plate casts from its lit face (the default shadow side of a front face is its back).
   material.shadowSide = THREE.DoubleSide;
   material.colorNode = colour;
