@@ -1,4 +1,5 @@
 import { type MetricInputs, type MetricSet, primaryFacts, primaryView } from '../shared/metric-set.js';
+import { dispatchMetrics } from './dispatch-metrics.js';
 import { FLUID_FIRE_FACTS } from './facts.js';
 import {
   boxSdf,
@@ -11,8 +12,7 @@ import {
   type Vec3,
   voxelCentre,
 } from './grid.js';
-import { dispatchMetrics } from './dispatch-metrics.js';
-import { probeMetrics } from './probe-metrics.js';
+import { compositionMetrics, probeMetrics } from './probe-metrics.js';
 import { presetOf, relativeError, stepReferenceMetrics, unatlas, zeroAgeMetrics } from './reference-metrics.js';
 import { project } from './step-reference.js';
 
@@ -127,6 +127,7 @@ export function fluidFireMetrics(inputs: MetricInputs, out: MetricSet): void {
   stepReferenceMetrics(inputs, out);
   zeroAgeMetrics(inputs, out);
   probeMetrics(inputs, out);
+  compositionMetrics(inputs, out);
   dispatchMetrics(inputs, out);
 }
 

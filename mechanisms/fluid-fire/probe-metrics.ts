@@ -1,5 +1,5 @@
-import type { MetricInputs, MetricSet } from '../shared/metric-set.js';
-import { primaryView, seedValues } from '../shared/metric-set.js';
+import { devicePixelSize } from '../../schemas/manifest.js';
+import { type MetricInputs, type MetricSet, primaryFacts, primaryView, seedValues } from '../shared/metric-set.js';
 
 import { EMISSION_PROBE as PROBE } from './grid.js';
 
@@ -115,4 +115,47 @@ export function probeMetrics(inputs: MetricInputs, out: MetricSet): void {
       `max over ${probe.width} x ${probe.height} pixels and frame ids 0-3 of the wrap-around distance between the graph's ray offset and fract(IGN(pixel centre) + frameId x ${jitter[3]}) (float32), ${inputs.adapter}`,
     );
   }
+}
+
+/**
+ * The volume pass at the seed's resolution scale (the raw HDR readback's own size against the
+ * manifest's device pixels) and the bloom node's own strength, radius and threshold uniforms and
+ * bright-pass size (floor(output size x its resolution scale), as BloomNode sizes it) against the seed.
+ */
+export function compositionMetrics(inputs: MetricInputs, out: MetricSet): void {
+  const m = inputs.manifest;
+  if (m.graph.kind !== 'fluid-fire') return;
+  const scale = seedValues(inputs, 'volume-scale', 1);
+  const hdr = primaryView(inputs, 'hdr');
+  if (typeof scale === 'string') out.missing('fluid.volume-size-error', scale);
+  else if (!hdr) out.missing('fluid.volume-size-error', 'raw HDR readback missing');
+  else {
+    const { width, height } = devicePixelSize(m);
+    const expected = [Math.max(1, Math.round(width * scale[0]!)), Math.max(1, Math.round(height * scale[0]!))];
+    out.put(
+      'fluid.volume-size-error',
+      Math.max(Math.abs(hdr.width - expected[0]!), Math.abs(hdr.height - expected[1]!)),
+      'px',
+      'Measured',
+      `max axis difference between the volume pass's readback (${hdr.width} x ${hdr.height}) and ${width} x ${height} x ${scale[0]} (${expected.join(' x ')}), ${inputs.adapter}`,
+    );
+  }
+  if (!m.features.includes('bloom')) return;
+  const bloom = seedValues(inputs, 'bloom', 4);
+  const f = primaryFacts(inputs);
+  const built = ['strength', 'radius', 'threshold', 'bright-width', 'bright-height'].map((k) => f[`built.fluid.bloom.${k}`]);
+  if (typeof bloom === 'string') return out.missing('fluid.bloom-mismatches', bloom);
+  if (!hdr || built.some((b) => b === undefined))
+    return out.missing('fluid.bloom-mismatches', 'bloom node facts or the raw HDR readback missing');
+  const [resolution, strength, radius, threshold] = bloom as [number, number, number, number];
+  // The bloom runs in the output pipeline, so its resolution scale applies to the output size.
+  const { width, height } = devicePixelSize(m);
+  const expected = [strength, radius, threshold, Math.floor(width * resolution), Math.floor(height * resolution)];
+  out.put(
+    'fluid.bloom-mismatches',
+    expected.filter((e, i) => Math.abs(built[i]! - e) > 1e-6 * Math.abs(e)).length,
+    'parameters',
+    'Measured',
+    `of the BloomNode's strength, radius, threshold uniforms (${built.slice(0, 3).join(', ')}) and its bright target (${built[3]} x ${built[4]}) after drawing, those differing from ${strength}, ${radius}, ${threshold} and floor(${width} x ${height} x ${resolution}) of the output, ${inputs.adapter}`,
+  );
 }

@@ -164,10 +164,12 @@ function emissionProbe(renderer: THREE.WebGPURenderer) {
 const jitterProbe = (renderer: THREE.WebGPURenderer) =>
   probeView(renderer, 'jitter-probe', 32, 32, vec4(...[0, 1, 2, 3].map((f) => raymarchJitter(screenCoordinate, float(f)))));
 
+/** The bloom over the raw volume; after each draw, `facts` gets the BloomNode's own uniforms and its bright target's size. */
 function bloomView(
   renderer: THREE.WebGPURenderer,
   hdr: THREE.RenderTarget,
   size: readonly [number, number],
+  facts: Record<string, number>,
 ): ReadbackView & { dispose(): void } {
   const source = texture(hdr.texture);
   const glow = bloom(source, 0.01, 0.1, 13);
@@ -183,6 +185,12 @@ function bloomView(
     draw: () => {
       renderer.setRenderTarget(target);
       pipeline.render();
+      const bright = (glow as unknown as { _renderTargetBright: THREE.RenderTarget })._renderTargetBright;
+      facts['built.fluid.bloom.strength'] = glow.strength.value as number;
+      facts['built.fluid.bloom.radius'] = glow.radius.value as number;
+      facts['built.fluid.bloom.threshold'] = glow.threshold.value as number;
+      facts['built.fluid.bloom.bright-width'] = bright.width;
+      facts['built.fluid.bloom.bright-height'] = bright.height;
     },
     dispose: () => {
       pipeline.dispose();
@@ -319,7 +327,8 @@ export const buildFluidFire: ArmBuilder<'fluid-fire'> = (renderer, arm) => {
   const emissions = graph.occluder ? [emissionView('emission-occluded', 1), emissionView('emission-unoccluded', 0)] : [];
 
   // With the bloom feature: the seed's half-resolution bloom (strength 0.01, radius 0.1, HDR threshold 13) over the raw volume.
-  const bloomed = arm.features.includes('bloom') ? bloomView(renderer, hdr, size) : null;
+  const bloomFacts: Record<string, number> = {};
+  const bloomed = arm.features.includes('bloom') ? bloomView(renderer, hdr, size, bloomFacts) : null;
 
   const probes = [emissionProbe(renderer), jitterProbe(renderer)];
   const atlases = [
@@ -339,7 +348,8 @@ export const buildFluidFire: ArmBuilder<'fluid-fire'> = (renderer, arm) => {
     atlasView(renderer, 'dye', 'field.dye-density-temperature-age-mass', tex.dyeA, render),
   ];
   const bytesPerTexel = (t: THREE.Storage3DTexture) => (t.type === THREE.FloatType ? 4 : 2) * (t.format === THREE.RedFormat ? 1 : 4);
-  const facts: Record<string, number> = {
+  // One object: the bloom view writes its facts into it when it draws, after build returns it.
+  const facts: Record<string, number> = Object.assign(bloomFacts, {
     'built.fluid.physics-x': physics[0],
     'built.fluid.physics-y': physics[1],
     'built.fluid.physics-z': physics[2],
@@ -351,7 +361,7 @@ export const buildFluidFire: ArmBuilder<'fluid-fire'> = (renderer, arm) => {
     [FLUID_FIRE_FACTS.fluidTextures]: Object.keys(tex).length,
     'built.fluid.emitter-vertices': vertices.length / 3,
     'built.fluid.workgroup-size': 4,
-  };
+  });
   for (const t of Object.values(tex))
     facts[`built.fluid.texture.${t.name}.bytes`] = bytesPerTexel(t) * t.image.width * t.image.height * t.image.depth;
   // Kernel codes: the seed's schedule step each compute entry performs (0: the curl precompute, 10: this page's reset).
