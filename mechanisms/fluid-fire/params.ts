@@ -26,6 +26,8 @@ export const FluidFireGraph = z.strictObject({
   jacobiIterations: int(1, 400).default(4),
   /** `world-size` (velocity / worldSize into UVW, the seed) or the known mistake `none`. */
   velocityConversion: z.enum(['world-size', 'none']).default('world-size'),
+  /** `seed`: unnormalised central differences x 5.82; the mistake `divided` divides them by 2 x the offset. */
+  curlDifferences: z.enum(['seed', 'divided']).default('seed'),
   /** `seed`: the strength 0.2 on each band and again on their sum; the mistake `strength-once` drops the second. */
   turbulenceCombination: z.enum(['seed', 'strength-once']).default('seed'),
   translationVelocity: vec3Of(-20, 20).default([1, 0, 0.5]),

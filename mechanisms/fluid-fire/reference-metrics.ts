@@ -2,6 +2,7 @@ import { IcosahedronGeometry } from 'three';
 import { floatToHalf, halfToFloat } from '../../server/image/half-float.js';
 import type { DecodedTarget } from '../shared/decoded-target.js';
 import { type MetricInputs, type MetricSet, primaryView, seedValues } from '../shared/metric-set.js';
+import { curlField } from './curl-reference.js';
 import { atlasLayout, boxSdf, ellipsoidSdf, FORCES_DYE, forcesRegion, gridDims, type Vec3, voxelCentre } from './grid.js';
 import { type FirePreset, runSteps, type StepInputs } from './step-reference.js';
 
@@ -209,6 +210,7 @@ export function stepReferenceMetrics(inputs: MetricInputs, out: MetricSet): void
     emitterVertices: g.scenario === 'fire' ? emitterVertices(g.emitterRadius, g.emitterCenter) : new Float32Array(),
     tintFactor: g.emitTintFactor,
   };
+  curlMetrics(inputs, out, curl!);
   const reset = resetState(inputs, physics, render);
   const cpu = runSteps(s, reset.velocity, reset.dye, g.steps, g.startSeconds);
   // A forces reset is normalised within each third of its dye; other scenarios over the whole grid.
@@ -289,4 +291,23 @@ export function zeroAgeMetrics(inputs: MetricInputs, out: MetricSet): void {
   const src = `render voxels with density > ${decay[2]} (the seed's age-reset density) and age exactly 0 after ${g.steps} steps, against the ${injected.size} voxels the emitter's vertices inject into, ${inputs.adapter}`;
   out.put(keys[0]!, outside, 'voxels', 'Measured', `${src}: outside them`);
   out.put(keys[1]!, at, 'voxels', 'Measured', `${src}: among them`);
+}
+
+/** The read-back curl texture against the seed's curl of the graph's noise (seedValues.curl: frequency, offset x frequency, multiplier). */
+function curlMetrics(inputs: MetricInputs, out: MetricSet, curl: Float32Array): void {
+  const g = inputs.manifest.graph;
+  if (g.kind !== 'fluid-fire') return;
+  const seed = seedValues(inputs, 'curl', 3);
+  if (typeof seed === 'string') return out.missing('fluid.curl-error', seed);
+  const [frequency, offset, multiplier] = seed as [number, number, number];
+  const aspect = [g.worldSize[0] / g.worldSize[1], 1, g.worldSize[2] / g.worldSize[1]] as const;
+  // The offset is 0.1 / frequency in grid coordinates, so 0.1 in the noise's own coordinates.
+  const expected = curlField(g.curlSize, aspect, frequency, (offset / frequency) * frequency, multiplier);
+  out.put(
+    'fluid.curl-error',
+    relativeError(curl, expected, 4, [0, 1, 2]),
+    'relative',
+    'Measured',
+    `max |curl texture - CPU curl| / max |CPU curl| over the ${g.curlSize}^3 texture: central differences of MaterialX Perlin vector noise (the graph's noise, ported) at p = (id / ${g.curlSize}) x aspect x ${frequency}, offset ${offset} / ${frequency}, unnormalised, x ${multiplier}; ${inputs.adapter}`,
+  );
 }

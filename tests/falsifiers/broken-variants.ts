@@ -131,6 +131,12 @@ export const BROKEN: BrokenVariant[] = [
     gates: ['dye-moves-by-velocity'],
   },
   {
+    mistake: 'the curl divided by 2 * finiteDifferenceOffset',
+    workload: 'vfx/fluid-step-reference',
+    graph: { curlDifferences: 'divided' },
+    gates: ['curl-matches-formula'],
+  },
+  {
     mistake: 'the turbulence bands combined without the second strength 0.2',
     workload: 'vfx/fluid-forces-reference',
     graph: { turbulenceCombination: 'strength-once' },

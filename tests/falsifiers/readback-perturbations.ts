@@ -1186,6 +1186,20 @@ export const READBACK_PERTURBATIONS: ReadbackPerturbation[] = [
   },
   {
     workload: 'vfx/fluid-step-reference',
+    view: '@.curl-noise',
+    change: 'curl multiplier 6.81 (the frequency) where the seed says 5.82',
+    gates: ['curl-matches-formula'],
+    seedValue: { key: 'curl', index: 2, value: 6.81 },
+  },
+  {
+    workload: 'vfx/fluid-step-reference',
+    view: '@.curl-noise',
+    change: 'curl noise frequency 5.82 where the seed says 6.81',
+    gates: ['curl-matches-formula'],
+    seedValue: { key: 'curl', index: 0, value: 5.82 },
+  },
+  {
+    workload: 'vfx/fluid-step-reference',
     view: '@.vorticity',
     change: 'vorticity doubled',
     gates: ['vorticity-matches-cpu'],

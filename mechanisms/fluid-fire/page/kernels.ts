@@ -129,7 +129,9 @@ export function fluidKernels(g: FluidGraph, tex: FluidTextures, physics: Vec3, r
     const dx0 = n([e, 0, 0]).sub(n([-e, 0, 0]));
     const dy0 = n([0, e, 0]).sub(n([0, -e, 0]));
     const dz0 = n([0, 0, e]).sub(n([0, 0, -e]));
-    const v = vec3(dy0.z.sub(dz0.y), dz0.x.sub(dx0.z), dx0.y.sub(dy0.x)).mul(FIRE.curlMultiplier);
+    // The offset in grid units is e / frequency; the seed does not divide by twice it.
+    const scale = g.curlDifferences === 'seed' ? FIRE.curlMultiplier : FIRE.curlMultiplier / ((2 * e) / FIRE.turbulenceFrequency);
+    const v = vec3(dy0.z.sub(dz0.y), dz0.x.sub(dx0.z), dx0.y.sub(dy0.x)).mul(scale);
     textureStore(tex.curl, c, vec4(v, 0));
   });
 
