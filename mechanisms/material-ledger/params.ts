@@ -14,6 +14,22 @@ export const MaterialLedgerGraph = z.strictObject({
    * one in the manifest; it has no portable acceptance status, so its gate speaks for this adapter only).
    */
   sampleCeiling: int(1, 256).optional(),
+  /**
+   * `array`: the data and normal maps (both NoColorSpace, same coordinates and filter) as two layers
+   * of one array texture; the sRGB colour map stays its own binding (an array has one colour space).
+   */
+  textureLayout: z.enum(['separate', 'array']).default('separate'),
+  /**
+   * The lanes of the `array` layout: the data and normal maps (the seed: pack lanes only when colour
+   * space, coordinates and filter agree), or `with-colour`, the known mistake of packing the sRGB colour
+   * map into the same NoColorSpace array as a third layer.
+   */
+  arrayLanes: z.enum(['data-normal', 'with-colour']).default('data-normal'),
+  /**
+   * `kept`: the known mistake of a body that has UVs (its seams the reason) textured triplanar anyway,
+   * spending three samples per lookup everywhere to hide them.
+   */
+  uvAttribute: z.enum(['removed', 'kept']).default('removed'),
   /** Known mistake `per-channel`: roughness samples its own unrelated texture instead of the shared data texture. */
   channelTextures: z.enum(['shared', 'per-channel']).default('shared'),
 });

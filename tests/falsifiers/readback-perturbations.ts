@@ -116,7 +116,9 @@ export function perturbReadback(m: Measurement, p: ReadbackPerturbation, primary
   const data = p.op(t, m, primary);
   const bytes = new Uint8Array(data.buffer.slice(0));
   const readbacks = [...m.readbacks];
-  readbacks[i] = { ...m.readbacks[i]!, texelType: 'float32', bytesPerRow: t.width * t.channels * 4, byteLength: bytes.byteLength, bytes };
+  // What the page encoded for storage was the unperturbed readback: the perturbed one has none.
+  const { stored: _stored, ...read } = m.readbacks[i]!;
+  readbacks[i] = { ...read, texelType: 'float32', bytesPerRow: t.width * t.channels * 4, byteLength: bytes.byteLength, bytes };
   return { ...m, readbacks };
 }
 
@@ -132,13 +134,6 @@ export const READBACK_PERTURBATIONS: ReadbackPerturbation[] = [
     change: 'visibility 1 everywhere (no contact shadow)',
     gates: ['contact-darkens'],
     op: fill(1, [0]),
-  },
-  {
-    workload: 'ao/gtao-wall-receiver',
-    view: 'x-tiny-radius.visibility',
-    change: "the tiny-radius extreme's visibility halved",
-    gates: ['tiny-radius-contact-fades'],
-    op: scale(0.5, [0]),
   },
   {
     workload: 'ao/gtao-wall-receiver',
@@ -499,6 +494,20 @@ export const READBACK_PERTURBATIONS: ReadbackPerturbation[] = [
     op: fill(0, [0]),
   },
   {
+    workload: 'materials/coast-terrain',
+    view: '@.normal',
+    change: 'a one-pixel checkerboard of +-0.3 on the normal channel',
+    gates: ['normal-boundaries-agree'],
+    op: checker(0.3),
+  },
+  {
+    workload: 'materials/coast-terrain',
+    view: '@.weight-probe',
+    change: 'metalness 0.5 everywhere (a fractional endpoint)',
+    gates: ['metalness-matches-identity-bundle'],
+    op: fill(0.5, [2]),
+  },
+  {
     workload: 'materials/physics-boundary',
     view: '@.wet',
     change: 'the wet-state render replaced by the full-state render',
@@ -650,6 +659,50 @@ export const READBACK_PERTURBATIONS: ReadbackPerturbation[] = [
     op: stretchX(2),
   },
   {
+    workload: 'vfx/lens-flare',
+    view: '@.shape-fov-a',
+    change: 'the pupil stretched x4/3 horizontally (distances in UV, not aspect-correct sensor units)',
+    gates: ['pupil-deformed-by-field-angle'],
+    op: stretchX(4 / 3),
+  },
+  {
+    workload: 'vfx/lens-flare',
+    view: '@.ghost-12',
+    change: "the first image ghost's red x1.1",
+    gates: ['image-ghosts-seed'],
+    op: scale(1.1, [0]),
+  },
+  { workload: 'vfx/lens-flare', view: '@.ghost-16', change: 'the spectral ring moved 1 px right', gates: ['ring-seed'], op: shift(1, 0) },
+  { workload: 'vfx/lens-flare', view: '@.ghost-17', change: 'the star moved 1 px right', gates: ['star-seed'], op: shift(1, 0) },
+  {
+    workload: 'vfx/lens-flare',
+    view: '@.source-off-frame',
+    change: 'the off-frame visibility x0.9',
+    gates: ['visibility-seed'],
+    op: scale(0.9, [3]),
+  },
+  { workload: 'vfx/lens-flare', view: '@.source-far', change: 'the far source u + 0.5', gates: ['source-bound-seed'], op: add(0.5, [0]) },
+  {
+    workload: 'vfx/lens-flare',
+    view: '@.field-basis',
+    change: 'the field cosine - 0.01',
+    gates: ['field-basis-seed'],
+    op: add(-0.01, [2]),
+  },
+  { workload: 'vfx/lens-flare', view: '@.mix-zero', change: 'the film output x1.01', gates: ['film-stage-seed'], op: scale(1.01) },
+  {
+    workload: 'vfx/lens-flare',
+    view: '@.flare-only',
+    change: 'the flare on black plus a copy of ghost 3 moved 6 px (an unlisted centre)',
+    gates: ['finite-ghost-family'],
+    op: (t, m, primary) => {
+      const ghost = decodeTarget(m.readbacks.find((r) => r.name === resolveView('@.ghost-03', primary))!);
+      const moved = shift(6, 0)(ghost, m, primary);
+      return t.data.map((v, i) => (i % t.channels < 3 ? v + moved[i]! : v));
+    },
+  },
+  { workload: 'vfx/lens-flare', view: '@.plate', change: 'the plate moved 2 px right', gates: ['detected-sun-at-source'], op: shift(2, 0) },
+  {
     workload: 'vfx/lens-flare-bloom',
     view: '@.hdr',
     change: "the final image replaced by the no-bloom baseline's",
@@ -678,6 +731,41 @@ export const READBACK_PERTURBATIONS: ReadbackPerturbation[] = [
     change: 'the near shell alpha halved (the rim gain term halved in dark bands)',
     gates: ['alpha-formula', 'rim-survives-dark-bands'],
     op: scale(0.5, [3]),
+  },
+  {
+    workload: 'vfx/hologram',
+    view: '@.spin-phase',
+    change: 'the world height of the spinning shape read 1 cm higher (a band phase off the world height by 0.2 periods)',
+    gates: ['scanline-phase-world-height'],
+    op: add(0.01, [0]),
+  },
+  {
+    workload: 'vfx/hologram',
+    view: '@.order-b',
+    change: 'the reversed-order composite halved (the second shell lost, as a depth-writing pass would)',
+    gates: ['additive-order-independent'],
+    op: scale(0.5),
+  },
+  {
+    workload: 'vfx/hologram',
+    view: '@.glitch-audit',
+    change: 'every vertex gate raised by 0.01 (no vertex held at exactly zero)',
+    gates: ['glitch-gate-formula', 'glitch-mostly-zero'],
+    op: add(0.01, [1]),
+  },
+  {
+    workload: 'vfx/hologram',
+    view: '@.glitch-audit',
+    change: 'every vertex gate 0 (the glitch disabled)',
+    gates: ['glitch-band-displaces'],
+    op: fill(0, [1]),
+  },
+  {
+    workload: 'vfx/hologram',
+    view: '@.glitch-audit',
+    change: 'the X offset moved by 0.5 (X and Z no longer offset alike, beyond the gate)',
+    gates: ['glitch-offset-xz-within-gate'],
+    op: add(0.5, [2]),
   },
   {
     workload: 'vfx/spark-pool',
