@@ -89,6 +89,22 @@ export function elementMetrics(inputs: MetricInputs, out: MetricSet, o: BuiltVie
   gradingMetric(inputs, out);
 }
 
+/** The panorama texture's sampler as built: horizontal repeat, vertical clamp. */
+export function samplerMetric(inputs: MetricInputs, out: MetricSet): void {
+  const f = primaryFacts(inputs);
+  const s = f['built.panorama-wrap-s-repeat'];
+  const t = f['built.panorama-wrap-t-clamp'];
+  if (s === undefined || t === undefined)
+    return out.missing('flare.panorama-sampler-violations', 'the page did not report the panorama texture wrap modes');
+  out.put(
+    'flare.panorama-sampler-violations',
+    (s ? 0 : 1) + (t ? 0 : 1),
+    'violations',
+    'Measured',
+    `wrap modes of the equirect panorama texture the plate samples: horizontal ${s ? 'repeat' : 'not repeat'}, vertical ${t ? 'clamp to edge' : 'not clamp'}`,
+  );
+}
+
 interface Context {
   o: BuiltView;
   source: V2;

@@ -1,5 +1,6 @@
 import { lumaOf } from '../../server/image/bands.js';
 import { blobOf } from '../../server/image/centroid.js';
+import { smoothstep } from '../shared/material-formulas.js';
 import { type MetricInputs, type MetricSet, primaryFacts, primaryView, seedValues } from '../shared/metric-set.js';
 import {
   boundSource,
@@ -13,7 +14,7 @@ import {
   type V2,
   type V3,
 } from './derived.js';
-import { elementMetrics } from './element-metrics.js';
+import { elementMetrics, samplerMetric } from './element-metrics.js';
 
 /** Only pixels above this fraction of a view's peak enter its centroid (the seed's sun-detector rule, 22%). */
 const CENTROID_THRESHOLD = 0.22;
@@ -75,6 +76,7 @@ export function lensFlareMetrics(inputs: MetricInputs, out: MetricSet): void {
     elementMetrics(inputs, out, o);
   }
   emitterMetrics(inputs, out);
+  samplerMetric(inputs, out);
   bloomMetrics(inputs, out);
 }
 
@@ -268,10 +270,70 @@ function hotCurveMetrics(inputs: MetricInputs, out: MetricSet, plateLuma: Float6
   );
 }
 
+/** The three bloom nodes' parameters as the built BloomNodes and composite gains hold them, against the seed's. */
+function bloomParameterMetric(inputs: MetricInputs, out: MetricSet): void {
+  const seed = inputs.manifest.seedValues?.['bloom-nodes'] ? seedValues(inputs, 'bloom-nodes', 12) : null;
+  if (seed === null) return;
+  if (typeof seed === 'string') return out.missing('flare.bloom-parameter-error', seed);
+  const facts = primaryFacts(inputs);
+  let worst = 0;
+  const read: string[] = [];
+  for (const [n, name] of ['source', 'halo', 'flare'].entries())
+    for (const [p, param] of ['threshold', 'strength', 'radius', 'gain'].entries()) {
+      const v = facts[`built.bloom-${name}-${param}`];
+      if (v === undefined) return out.missing('flare.bloom-parameter-error', `the page did not report built.bloom-${name}-${param}`);
+      worst = Math.max(worst, Math.abs(v - seed[4 * n + p]!) / seed[4 * n + p]!);
+      read.push(`${name} ${param} ${v}`);
+    }
+  out.put(
+    'flare.bloom-parameter-error',
+    worst,
+    'relative',
+    'Measured',
+    `max |built - seed| / seed over the threshold, strength and radius uniforms of the three BloomNodes the bloom pipeline renders and their composite gain uniforms (${read.join(', ')}), against seedValues.bloom-nodes`,
+  );
+}
+
+/** The source and halo bloom seeds read back against the seed's gates, clamps and tint applied to the plate readback. */
+function bloomSeedMetric(inputs: MetricInputs, out: MetricSet): void {
+  const plate = primaryView(inputs, 'plate');
+  const source = primaryView(inputs, 'bloom-seed-source');
+  const halo = primaryView(inputs, 'bloom-seed-halo');
+  const c = seedValues(inputs, 'bloom-seeds', 9);
+  if (typeof c === 'string') return out.missing('flare.bloom-seed-error', c);
+  if (!plate || !source || !halo) return out.missing('flare.bloom-seed-error', 'plate or bloom-seed readbacks missing');
+  const [s0, s1, sMax, h0, h1, hMax, ...tint] = c;
+  // Sum |read back - prediction| / sum prediction per seed and channel (a relative L1, as for the flare elements).
+  const err = new Float64Array(6);
+  const sum = new Float64Array(6);
+  for (let i = 0; i < plate.width * plate.height; i++) {
+    const rgb = [0, 1, 2].map((ch) => plate.data[i * plate.channels + ch]!);
+    const l = 0.2126 * rgb[0]! + 0.7152 * rgb[1]! + 0.0722 * rgb[2]!;
+    for (let ch = 0; ch < 3; ch++) {
+      const wantS = Math.min(rgb[ch]! * smoothstep(s0!, s1!, l), sMax!);
+      const wantH = Math.min(rgb[ch]! * smoothstep(h0!, h1!, l), hMax!) * tint[ch]!;
+      err[ch]! += Math.abs(source.data[i * source.channels + ch]! - wantS);
+      sum[ch]! += wantS;
+      err[3 + ch]! += Math.abs(halo.data[i * halo.channels + ch]! - wantH);
+      sum[3 + ch]! += wantH;
+    }
+  }
+  const worst = Math.max(...Array.from(err, (e, k) => (sum[k]! > 0 ? e / sum[k]! : 0)));
+  out.put(
+    'flare.bloom-seed-error',
+    worst,
+    'relative',
+    'Measured',
+    `max over the two seeds and three channels of sum |seed read back - prediction| / sum prediction: source min(plate smoothstep(${s0}, ${s1}, L), ${sMax}), halo min(plate smoothstep(${h0}, ${h1}, L), ${hMax}) x (${tint.join(', ')}) (seedValues.bloom-seeds), L the Rec. 709 luminance of the plate readback, ${inputs.adapter}`,
+  );
+}
+
 /** With the `bloom` feature: bloom is a response to the HDR signals, not the effect's only shape. */
 function bloomMetrics(inputs: MetricInputs, out: MetricSet): void {
+  bloomParameterMetric(inputs, out);
   const arm = inputs.build.arms.find((a) => a.name === inputs.primary);
   if (!arm?.features.includes('bloom')) return;
+  bloomSeedMetric(inputs, out);
   const keys = ['flare.bloom-energy-fraction', 'flare.bloom-final-change'];
   const bloomed = primaryView(inputs, 'bloom');
   const flare = primaryView(inputs, 'flare-only');

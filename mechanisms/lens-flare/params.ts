@@ -30,4 +30,6 @@ export const LensFlareGraph = z.strictObject({
   ghostFamily: z.enum(['finite', 'extended']).default('finite'),
   /** `per-ghost` (the seed: 0.00042 plate offset, dispersion per ghost) or `scene`, the known mistake of a global chromatic aberration. */
   chromaticAberration: z.enum(['per-ghost', 'scene']).default('per-ghost'),
+  /** `inverted-once` (the seed: textureV = 1 - panoVTop for bottom-row-first EXR data) or `not-inverted`, the known mistake behind an upside-down panorama. */
+  panoramaRows: z.enum(['inverted-once', 'not-inverted']).default('inverted-once'),
 });

@@ -118,6 +118,12 @@ export const BROKEN: BrokenVariant[] = [
     gates: ['plate-grading', 'image-ghosts-seed'],
   },
   {
+    mistake: 'a bottom-row-first panorama sampled without the row inversion (panorama upside down)',
+    workload: 'vfx/lens-flare',
+    graph: { panoramaRows: 'not-inverted' },
+    gates: ['detected-sun-at-source'],
+  },
+  {
     mistake: 'flare layers too dim to read without bloom (invisible until bloom is extreme)',
     workload: 'vfx/lens-flare',
     graph: { strength: 0.02 },

@@ -294,6 +294,19 @@ const BUILT_FACTS: Record<string, (m: WorkloadManifest, g: GateSpec) => Built> =
   'graph.output-transforms': () => ({ facts: { 'built.output-transforms': 2 } }),
   'derived.gtao-default-resolution-scale': () => ({ facts: { 'built.gtao-default-resolution-scale': 0.5 } }),
   'wgsl.denoise-depth-reads-per-pixel': () => ({ facts: { 'built.wgsl.denoise-depth-reads': 34 } }),
+  // A panorama texture that clamps horizontally (a seam at the azimuth wrap).
+  'flare.panorama-sampler-violations': () => ({ facts: { 'built.panorama-wrap-s-repeat': 0, 'built.panorama-wrap-t-clamp': 1 } }),
+  // The source bloom built with threshold 0.7 where the seed says 0.62 (the other eleven parameters the seed's).
+  'flare.bloom-parameter-error': () => ({
+    facts: Object.fromEntries(
+      (['source', 'halo', 'flare'] as const).flatMap((name, n) =>
+        (['threshold', 'strength', 'radius', 'gain'] as const).map((param, p) => [
+          `built.bloom-${name}-${param}`,
+          n === 0 && p === 0 ? 0.7 : [0.62, 0.8, 0.0105, 0.92, 0.74, 0.96, 0.008, 1.3, 0.84, 0.9, 0.03, 0.56][4 * n + p]!,
+        ]),
+      ),
+    ),
+  }),
   // The core wake drawn with the identity basis: not the frame built from the fall direction.
   'reentry.wake-frame-error': () => ({
     facts: Object.fromEntries(new Array(16).fill(0).map((_, i) => [`drawn.core.matrix-${i}`, i % 5 === 0 ? 1 : 0])),

@@ -695,6 +695,13 @@ export const READBACK_PERTURBATIONS: ReadbackPerturbation[] = [
   { workload: 'vfx/lens-flare', view: '@.plate', change: 'the plate moved 2 px right', gates: ['detected-sun-at-source'], op: shift(2, 0) },
   {
     workload: 'vfx/lens-flare-bloom',
+    view: '@.bloom-seed-halo',
+    change: "the halo seed's green x1.1 (a tint of 0.33 instead of 0.30)",
+    gates: ['bloom-seeds-seed'],
+    op: scale(1.1, [1]),
+  },
+  {
+    workload: 'vfx/lens-flare-bloom',
     view: '@.hdr',
     change: "the final image replaced by the no-bloom baseline's",
     gates: ['bloom-responds-to-hdr'],

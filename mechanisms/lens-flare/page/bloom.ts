@@ -1,6 +1,6 @@
 import type BloomNode from 'three/addons/tsl/display/BloomNode.js';
 import { bloom } from 'three/addons/tsl/display/BloomNode.js';
-import { smoothstep, texture, vec3, vec4 } from 'three/tsl';
+import { smoothstep, texture, uniform, vec3, vec4 } from 'three/tsl';
 import * as THREE from 'three/webgpu';
 import { describeTarget, describeTexture, hdrTarget } from '../../shared/page/targets.js';
 import type { PassDescription } from '../../shared/page/types.js';
@@ -44,18 +44,30 @@ export function localizedBloom(
       .mul(vec3(1, 0.3, 0.055)),
     flare: texture(flare).rgb,
   };
-  const nodes = (Object.keys(LOCALIZED_BLOOMS) as (keyof typeof LOCALIZED_BLOOMS)[]).map((k) => {
+  const names = Object.keys(LOCALIZED_BLOOMS) as (keyof typeof LOCALIZED_BLOOMS)[];
+  const nodes = names.map((k) => {
     const c = LOCALIZED_BLOOMS[k];
     const node = bloom(vec4(seeds[k], 1), c.strength, c.radius, c.threshold);
     node.setResolutionScale(resolutionScale);
-    return { node, gain: c.gain };
+    return { name: k, node, gain: uniform(c.gain) };
   });
   const sum = nodes.map((n) => n.node.rgb.mul(n.gain)).reduce((a, b) => a.add(b));
+  // The parameters as the built nodes hold them: BloomNode's threshold, strength and radius uniforms, and each composite gain.
+  const facts: Record<string, number> = {};
+  for (const n of nodes) {
+    facts[`built.bloom-${n.name}-threshold`] = n.node.threshold.value as number;
+    facts[`built.bloom-${n.name}-strength`] = n.node.strength.value as number;
+    facts[`built.bloom-${n.name}-radius`] = n.node.radius.value as number;
+    facts[`built.bloom-${n.name}-gain`] = n.gain.value as number;
+  }
   const pipeline = new THREE.RenderPipeline(renderer, vec4(sum, 1));
   pipeline.outputColorTransform = false;
   const target = hdrTarget(width, height, 'flare-bloom');
   return {
     target,
+    /** The source and halo seeds as built (the flare seed is the flare signal itself). */
+    seeds: { source: vec4(seeds.source, 1), halo: vec4(seeds.halo, 1) },
+    facts,
     draw() {
       renderer.setRenderTarget(target);
       pipeline.render();

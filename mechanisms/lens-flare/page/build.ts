@@ -57,6 +57,8 @@ const idsAfter = (n: number) => ({
 /** Source UVs (top-origin) of the diagnostic views that read visibility and the source bound: 0.18 UV beyond the frame, and far beyond [-2, 3]. */
 const OFF_FRAME_SOURCE = [1.18, 0.5] as const;
 const FAR_SOURCE = [4.5, -3.5] as const;
+/** The equirect panorama texture, width x height: 1024 x 512 keeps the sun's 2-degree disc about 6 texels across. */
+const PANORAMA_SIZE = [1024, 512] as const;
 /** The known global-chromatic-aberration mistake: the plate's edge offset this large, the ghosts' dispersion gone. */
 const SCENE_ABERRATION = 0.01;
 /** The pupil whose shape is compared across FOVs: warm 0 (t = 1.62), fully inside the frame here. */
@@ -126,6 +128,17 @@ export const buildLensFlare: ArmBuilder<'lens-flare'> = (renderer, arm) => {
     uAxis.value.copy(lastAxis);
   };
 
+  // Pass 0: the procedural HDR panorama as a linear equirect texture whose row 0 is the bottom
+  // scanline, as a decoded EXR's is; horizontal sampling repeats, vertical sampling clamps.
+  const panoramaTarget = new THREE.RenderTarget(PANORAMA_SIZE[0], PANORAMA_SIZE[1], { type: THREE.HalfFloatType, depthBuffer: false });
+  panoramaTarget.texture.name = 'flare-panorama';
+  panoramaTarget.texture.wrapS = THREE.RepeatWrapping;
+  panoramaTarget.texture.wrapT = THREE.ClampToEdgeWrapping;
+  // The sky holds the graph's sun; views that move the source read only the compositor's terms, not the plate.
+  const panoramaMaterial = quadMaterial(Fn(() => vec4(panorama(screenUV.x, screenUV.y, uniform(sunFront.clone()), uSunLum), 1))());
+  const panoramaQuad = new THREE.QuadMesh(panoramaMaterial);
+  let panoramaDrawn = false;
+
   // Pass 1: the HDR plate through the panorama-ray reconstruction (top-origin screen UV).
   const plate = Fn(() => {
     const uv = screenUV;
@@ -135,10 +148,21 @@ export const buildLensFlare: ArmBuilder<'lens-flare'> = (renderer, arm) => {
     const latitude = asin(clamp(ray.y, -1, 1));
     const panoU = fract(longitude.div(2 * Math.PI).add(0.5));
     const panoVTop = float(0.5).sub(latitude.div(Math.PI));
-    return vec4(panorama(panoU, panoVTop, uSun, uSunLum), 1);
+    // The EXR row inversion, once, at sample time (the known mistake leaves it out: the panorama upside down).
+    const textureV = graph.panoramaRows === 'not-inverted' ? panoVTop : float(1).sub(panoVTop);
+    return vec4(texture(panoramaTarget.texture, vec2(panoU, textureV)).rgb, 1);
   });
   const plateMaterial = quadMaterial(plate());
   const plateQuad = new THREE.QuadMesh(plateMaterial);
+  const drawPlate = () => {
+    if (!panoramaDrawn) {
+      panoramaDrawn = true;
+      renderer.setRenderTarget(panoramaTarget);
+      panoramaQuad.render(renderer);
+    }
+    renderer.setRenderTarget(plateTarget);
+    plateQuad.render(renderer);
+  };
   const plateTarget = hdrTarget(width, height, 'flare-plate');
   const plateAt = (uv: V2) => texture(plateTarget.texture, uv).rgb;
 
@@ -243,6 +267,7 @@ export const buildLensFlare: ArmBuilder<'lens-flare'> = (renderer, arm) => {
   });
   const compositeMaterial = quadMaterial(composite());
   const compositeQuad = new THREE.QuadMesh(compositeMaterial);
+  const seedQuads = localBloom ? (['source', 'halo'] as const).map((k) => ({ k, material: quadMaterial(localBloom.seeds[k]) })) : [];
 
   const targets: THREE.RenderTarget[] = [plateTarget];
   const composeInto = (target: THREE.RenderTarget, mode: number, isolate: number) => {
@@ -265,8 +290,7 @@ export const buildLensFlare: ArmBuilder<'lens-flare'> = (renderer, arm) => {
     if (!opts.plateOnly && opts.bloom !== 'only') targets.push(target);
     const draw = () => {
       setView(opts.fovDeg ?? graph.fovDeg, opts.sun ?? sunFront);
-      renderer.setRenderTarget(plateTarget);
-      plateQuad.render(renderer);
+      drawPlate();
       if (opts.plateOnly) return;
       if (localBloom && (opts.bloom === 'on' || opts.bloom === 'only')) {
         composeInto(flareSignal, MODE.flare, -1);
@@ -281,6 +305,18 @@ export const buildLensFlare: ArmBuilder<'lens-flare'> = (renderer, arm) => {
     return { name, role, target, texelType: 'float16', draw };
   };
   const main = view('hdr', 'final-hdr', { mode: MODE.final, bloom: 'on' });
+  const seedViews: ReadbackView[] = seedQuads.map(({ k, material }) => {
+    const target = hdrTarget(width, height, `flare-bloom-seed-${k}`);
+    targets.push(target);
+    const quad = new THREE.QuadMesh(material);
+    const draw = () => {
+      setView(graph.fovDeg, sunFront);
+      drawPlate();
+      renderer.setRenderTarget(target);
+      quad.render(renderer);
+    };
+    return { name: `bloom-seed-${k}`, role: `diagnostic.${k}-bloom-seed`, target, texelType: 'float16', draw };
+  });
   // Sweep arms are compared on their final HDR view only; every other arm carries the diagnostics.
   const scoredOnly = ['variant', 'reference', 'sweep-baseline'].includes(arm.role);
   const views: ReadbackView[] = scoredOnly
@@ -291,6 +327,7 @@ export const buildLensFlare: ArmBuilder<'lens-flare'> = (renderer, arm) => {
           ? [
               view('no-bloom', 'diagnostic.non-bloom-baseline', { mode: MODE.final, bloom: 'off' }),
               view('bloom', 'diagnostic.bloom-contribution', { mode: MODE.final, bloom: 'only' }),
+              ...seedViews,
             ]
           : []),
         view('plate', 'diagnostic.hdr-plate-without-flare', { mode: MODE.final, plateOnly: true }),
@@ -336,6 +373,9 @@ export const buildLensFlare: ArmBuilder<'lens-flare'> = (renderer, arm) => {
     'built.source-v': builtSource.v,
     'built.pupil-centres': pupilList.length,
     'built.shape-pupil': SHAPE_PUPIL,
+    'built.panorama-wrap-s-repeat': panoramaTarget.texture.wrapS === THREE.RepeatWrapping ? 1 : 0,
+    'built.panorama-wrap-t-clamp': panoramaTarget.texture.wrapT === THREE.ClampToEdgeWrapping ? 1 : 0,
+    ...localBloom?.facts,
   };
   [right, up, forward].forEach((v, c) =>
     ['x', 'y', 'z'].forEach((a, r) => (facts[`built.camera-${['right', 'up', 'forward'][c]}-${a}`] = v.getComponent(r))),
@@ -345,6 +385,7 @@ export const buildLensFlare: ArmBuilder<'lens-flare'> = (renderer, arm) => {
     draw: main.draw,
     views,
     passes: () => [
+      { name: 'flare-panorama', kind: 'fullscreen', attachments: describeTarget(panoramaTarget, () => ['output']) },
       { name: 'flare-plate', kind: 'fullscreen', attachments: describeTarget(plateTarget, () => ['output']) },
       {
         name: 'flare-composite',
@@ -362,7 +403,10 @@ export const buildLensFlare: ArmBuilder<'lens-flare'> = (renderer, arm) => {
       flareSignal.dispose();
       localBloom?.dispose();
       plateMaterial.dispose();
+      panoramaMaterial.dispose();
+      panoramaTarget.dispose();
       compositeMaterial.dispose();
+      for (const q of seedQuads) q.material.dispose();
     },
   };
 };
@@ -409,9 +453,12 @@ export function projectSource(
 
 const clampRange = (x: number) => Math.min(3, Math.max(-2, x));
 
-/** The procedural HDR panorama at (panoU, top-origin panoV): sky, ground, a snow patch below the gate, the sun. */
-function panorama(u: THREE.Node<'float'>, vTop: THREE.Node<'float'>, sun: V3, sunLuminance: THREE.Node<'float'>): V3 {
-  const lat = float(0.5).sub(vTop).mul(Math.PI);
+/**
+ * The procedural HDR panorama at (panoU, textureV), textureV = 1 - top-origin panoV (row 0 the bottom
+ * scanline): sky, ground, a snow patch below the gate, the sun.
+ */
+function panorama(u: THREE.Node<'float'>, textureV: THREE.Node<'float'>, sun: V3, sunLuminance: THREE.Node<'float'>): V3 {
+  const lat = textureV.sub(0.5).mul(Math.PI);
   const lon = u.sub(0.5).mul(2 * Math.PI);
   const dir = vec3(sin(lon).mul(cos(lat)), sin(lat), cos(lon).mul(cos(lat)).negate());
   const sky = mix(vec3(1.55, 1.65, 1.85), vec3(0.3, 0.5, 0.95), smoothstep(0, 0.9, lat));
