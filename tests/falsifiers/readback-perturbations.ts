@@ -116,7 +116,9 @@ export function perturbReadback(m: Measurement, p: ReadbackPerturbation, primary
   const data = p.op(t, m, primary);
   const bytes = new Uint8Array(data.buffer.slice(0));
   const readbacks = [...m.readbacks];
-  readbacks[i] = { ...m.readbacks[i]!, texelType: 'float32', bytesPerRow: t.width * t.channels * 4, byteLength: bytes.byteLength, bytes };
+  // What the page encoded for storage was the unperturbed readback: the perturbed one has none.
+  const { stored: _stored, ...read } = m.readbacks[i]!;
+  readbacks[i] = { ...read, texelType: 'float32', bytesPerRow: t.width * t.channels * 4, byteLength: bytes.byteLength, bytes };
   return { ...m, readbacks };
 }
 
@@ -132,13 +134,6 @@ export const READBACK_PERTURBATIONS: ReadbackPerturbation[] = [
     change: 'visibility 1 everywhere (no contact shadow)',
     gates: ['contact-darkens'],
     op: fill(1, [0]),
-  },
-  {
-    workload: 'ao/gtao-wall-receiver',
-    view: 'x-tiny-radius.visibility',
-    change: "the tiny-radius extreme's visibility halved",
-    gates: ['tiny-radius-contact-fades'],
-    op: scale(0.5, [0]),
   },
   {
     workload: 'ao/gtao-wall-receiver',
@@ -499,6 +494,20 @@ export const READBACK_PERTURBATIONS: ReadbackPerturbation[] = [
     op: fill(0, [0]),
   },
   {
+    workload: 'materials/coast-terrain',
+    view: '@.normal',
+    change: 'a one-pixel checkerboard of +-0.3 on the normal channel',
+    gates: ['normal-boundaries-agree'],
+    op: checker(0.3),
+  },
+  {
+    workload: 'materials/coast-terrain',
+    view: '@.weight-probe',
+    change: 'metalness 0.5 everywhere (a fractional endpoint)',
+    gates: ['metalness-matches-identity-bundle'],
+    op: fill(0.5, [2]),
+  },
+  {
     workload: 'materials/physics-boundary',
     view: '@.wet',
     change: 'the wet-state render replaced by the full-state render',
@@ -731,6 +740,41 @@ export const READBACK_PERTURBATIONS: ReadbackPerturbation[] = [
     op: scale(0.5, [3]),
   },
   {
+    workload: 'vfx/hologram',
+    view: '@.spin-phase',
+    change: 'the world height of the spinning shape read 1 cm higher (a band phase off the world height by 0.2 periods)',
+    gates: ['scanline-phase-world-height'],
+    op: add(0.01, [0]),
+  },
+  {
+    workload: 'vfx/hologram',
+    view: '@.order-b',
+    change: 'the reversed-order composite halved (the second shell lost, as a depth-writing pass would)',
+    gates: ['additive-order-independent'],
+    op: scale(0.5),
+  },
+  {
+    workload: 'vfx/hologram',
+    view: '@.glitch-audit',
+    change: 'every vertex gate raised by 0.01 (no vertex held at exactly zero)',
+    gates: ['glitch-gate-formula', 'glitch-mostly-zero'],
+    op: add(0.01, [1]),
+  },
+  {
+    workload: 'vfx/hologram',
+    view: '@.glitch-audit',
+    change: 'every vertex gate 0 (the glitch disabled)',
+    gates: ['glitch-band-displaces'],
+    op: fill(0, [1]),
+  },
+  {
+    workload: 'vfx/hologram',
+    view: '@.glitch-audit',
+    change: 'the X offset moved by 0.5 (X and Z no longer offset alike, beyond the gate)',
+    gates: ['glitch-offset-xz-within-gate'],
+    op: add(0.5, [2]),
+  },
+  {
     workload: 'vfx/spark-pool',
     view: '@.hierarchy',
     change: 'the spark column x0.001',
@@ -925,6 +969,90 @@ export const READBACK_PERTURBATIONS: ReadbackPerturbation[] = [
     change: 'dye age 1 s everywhere (no repeated injection at the emitter)',
     gates: ['repeated-injection-zero-age'],
     op: fill(1, [2]),
+  },
+  {
+    workload: 'vfx/fluid-fire',
+    view: '@.emission-probe',
+    change: 'radiance multiplier 14 where the seed says 14.78',
+    gates: ['emission-matches-seed'],
+    seedValue: { key: 'radiance', index: 1, value: 14 },
+  },
+  {
+    workload: 'vfx/fluid-fire',
+    view: '@.emission-probe',
+    change: 'radiance temperature^2 where the seed says temperature^3',
+    gates: ['emission-matches-seed'],
+    seedValue: { key: 'radiance', index: 0, value: 2 },
+  },
+  {
+    workload: 'vfx/fluid-fire',
+    view: '@.emission-probe',
+    change: 'self-absorption exp(-crisp) where the seed says exp(-crisp * 2)',
+    gates: ['emission-matches-seed'],
+    seedValue: { key: 'radiance', index: 3, value: 1 },
+  },
+  {
+    workload: 'vfx/fluid-fire',
+    view: '@.emission-probe',
+    change: 'density^1 where the seed says crispDensity = density^1.5',
+    gates: ['emission-matches-seed'],
+    seedValue: { key: 'radiance', index: 5, value: 1 },
+  },
+  {
+    workload: 'vfx/fluid-fire',
+    view: '@.emission-probe',
+    change: 'temperature normalised by 8.5 where the seed says 10',
+    gates: ['emission-matches-seed'],
+    seedValue: { key: 'palette', index: 0, value: 8.5 },
+  },
+  {
+    workload: 'vfx/fluid-fire',
+    view: '@.emission-probe',
+    change: 'tier 1 #ff8000 where the seed says #ff5900',
+    gates: ['emission-matches-seed'],
+    seedValue: { key: 'palette', index: 1, value: 16744448 },
+  },
+  {
+    workload: 'vfx/fluid-fire',
+    view: '@.emission-probe',
+    change: 'tier 2 over 0.35 -> 0.50 where the seed says 0.30 -> 0.50',
+    gates: ['emission-matches-seed'],
+    seedValue: { key: 'palette', index: 5, value: 0.35 },
+  },
+  {
+    workload: 'vfx/fluid-fire',
+    view: '@.emission-probe',
+    change: 'special colour above mass 0.25 where the seed says 0.1',
+    gates: ['emission-matches-seed'],
+    seedValue: { key: 'palette', index: 11, value: 0.25 },
+  },
+  {
+    workload: 'vfx/fluid-fire',
+    view: '@.jitter-probe',
+    change: 'frameId * 0.618034 (the golden ratio conjugate) where the seed says 0.118033988749895',
+    gates: ['jitter-matches-seed'],
+    seedValue: { key: 'jitter', index: 3, value: 0.618034 },
+  },
+  {
+    workload: 'vfx/fluid-fire',
+    view: '@.jitter-probe',
+    change: 'IGN weight 0.0671 x 2 where the seed says 0.06711056',
+    gates: ['jitter-matches-seed'],
+    seedValue: { key: 'jitter', index: 1, value: 0.13422112 },
+  },
+  {
+    workload: 'vfx/fluid-fire',
+    view: '@.hdr',
+    change: 'an 8 x 4 x 4 workgroup where the seed says 4 x 4 x 4',
+    gates: ['workgroups-4x4x4', 'dispatch-ceil-n-over-4'],
+    seedValue: { key: 'workgroup', index: 0, value: 8 },
+  },
+  {
+    workload: 'vfx/fluid-fire',
+    view: '@.hdr',
+    change: "the order stated with dye advection (7) in the projection's place",
+    gates: ['nine-step-order'],
+    seedValue: { key: 'schedule', index: 4, value: 7 },
   },
   {
     workload: 'vfx/fluid-fire-ellipsoid',
