@@ -399,7 +399,19 @@ function bandMetrics(inputs: MetricInputs, out: MetricSet): void {
     const m = maskedMean(channelOf(t, 0), mask);
     const keep = maskedMean(channelOf(t, 1), mask);
     if (!n) out.missing(key, `the ${where} shell covered no pixel`);
-    else
+    else if (where === 'far') {
+      const d = channelOf(t, 0);
+      let ss = 0;
+      for (let i = 0; i < d.length; i++) if (mask[i]) ss += (d[i]! - m) ** 2;
+      out.put(
+        'hologram.far-band-std',
+        Math.sqrt(ss / n),
+        'density',
+        'Measured',
+        `standard deviation of the scanline density after the footprint keep over the ${n} pixels of the far shell (mean keep ${keep.toFixed(3)}): the moire an unfiltered band leaves, ${inputs.adapter}`,
+      );
+    }
+    if (n)
       out.put(
         key,
         m,

@@ -22,6 +22,8 @@ export const HologramGraph = z.strictObject({
   cycleClock: z.enum(['absolute', 'accumulated']).default('absolute'),
   /** `band-mean` (the seed: 0.25 for pow(fract(x), 3)) or `zero`, the known mistake that dims with distance. */
   scanlineFade: z.enum(['band-mean', 'zero']).default('band-mean'),
+  /** `footprint`: the band keep fades by periods per pixel (the seed); `none`, the known mistake: an unfiltered band that aliases as the shell recedes. */
+  scanlineFilter: z.enum(['footprint', 'none']).default('footprint'),
   /** `shared` union range (the seed) or `per-shape`, the known mistake that makes the sweep line jump. */
   sweepRange: z.enum(['shared', 'per-shape']).default('shared'),
   /** `inverse-transpose` normal matrix (the seed) or `model-basis`, the known mistake on squashed instances. */

@@ -67,7 +67,7 @@ function attributeLayout(inputs: MetricInputs, out: MetricSet, names: readonly s
 }
 
 function sparkStateMetrics(inputs: MetricInputs, out: MetricSet, expected: DensePool, slots: number[], t: number): void {
-  const keys = ['pool.trajectory-error', 'pool.scale-error', 'pool.colour-error'];
+  const keys = ['pool.trajectory-error', 'pool.scale-error', 'pool.colour-error', 'pool.age-error'];
   const contract = seedValues(inputs, 'spark-contract', 3);
   const colour = seedValues(inputs, 'spark-colour', 4);
   const state = primaryView(inputs, 'audit-state');
@@ -84,6 +84,7 @@ function sparkStateMetrics(inputs: MetricInputs, out: MetricSet, expected: Dense
   let dp = 0;
   let ds = 0;
   let dc = 0;
+  let da = 0;
   for (const s of slots) {
     const a = {
       start: [0, 1, 2].map((c) => expected.slices.startPosition[s * 3 + c]!),
@@ -95,6 +96,7 @@ function sparkStateMetrics(inputs: MetricInputs, out: MetricSet, expected: Dense
     const p = sparkPositionAt(a, decay);
     for (let c = 0; c < 3; c++) dp = Math.max(dp, Math.abs(state.data[o + c]! - AUDIT_START_OFFSET - p[c]!));
     ds = Math.max(ds, Math.abs(scale.data[s * scale.channels]! - sparkScaleAt(a.age, life, maxScale)));
+    da = Math.max(da, Math.abs(scale.data[s * scale.channels + 1]! - a.age));
     const rgb = sparkColourAt(a.age, life, colour.slice(0, 3), colour[3]!, end);
     for (let c = 0; c < 3; c++) dc = Math.max(dc, Math.abs(material.data[s * material.channels + c]! - rgb[c]!));
   }
@@ -113,6 +115,7 @@ function sparkStateMetrics(inputs: MetricInputs, out: MetricSet, expected: Dense
     'Measured',
     `max |scale read back - max((${life} - age) * ${maxScale} / ${life}, 0)| (seedValues.spark-contract) ${src}`,
   );
+  out.put(keys[3]!, da, 's', 'Measured', `max |age read back (the spark age view) - (t - spawnTimeSeconds)| ${src}`);
   out.put(
     keys[2]!,
     dc,

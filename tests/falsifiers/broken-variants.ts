@@ -113,6 +113,12 @@ export const BROKEN: BrokenVariant[] = [
   },
   { mistake: 'per-shape sweep ranges', workload: 'vfx/hologram', graph: { sweepRange: 'per-shape' }, gates: ['sweep-line-continuous'] },
   {
+    mistake: 'scanlines not filtered by footprint',
+    workload: 'vfx/hologram',
+    graph: { scanlineFilter: 'none' },
+    gates: ['far-band-no-moire'],
+  },
+  {
     mistake: 'a cycle clock accumulated per drawn frame (dropped frames desynchronise shape order and sweep)',
     workload: 'vfx/hologram',
     graph: { cycleClock: 'accumulated' },

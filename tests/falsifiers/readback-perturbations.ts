@@ -751,6 +751,13 @@ export const READBACK_PERTURBATIONS: ReadbackPerturbation[] = [
   },
   {
     workload: 'vfx/spark-pool',
+    view: '@.audit-scale',
+    change: 'every spark age read 0.01 s late',
+    gates: ['age-from-spawn-time'],
+    op: add(0.01, [1]),
+  },
+  {
+    workload: 'vfx/spark-pool',
     view: '@.audit-material',
     change: 'the spark colour x1.05',
     gates: ['hdr-colour-seed-ramp'],

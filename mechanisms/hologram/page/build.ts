@@ -48,6 +48,7 @@ export const buildHologram: ArmBuilder<'hologram'> = (renderer, arm) => {
   const base: Omit<ShellOptions, 'output' | 'handover'> = {
     glitch: graph.glitch,
     scanlineFade: graph.scanlineFade,
+    scanlineFilter: graph.scanlineFilter,
     rimNormal: graph.rimNormal,
     fresnelIncidence: graph.fresnelIncidence,
   };

@@ -53,6 +53,7 @@ export interface ShellOptions {
   handover: { index: number; minY: F; maxY: F } | null;
   glitch: boolean;
   scanlineFade: 'band-mean' | 'zero';
+  scanlineFilter: 'footprint' | 'none';
   rimNormal: 'inverse-transpose' | 'model-basis';
   fresnelIncidence: 'abs' | 'signed';
 }
@@ -113,7 +114,7 @@ export function shellMaterial(u: HandoverUniforms, o: ShellOptions): THREE.NodeM
     const cycle = y.sub(u.time.mul(SCAN.speed)).mul(SCAN.frequency);
     const band = pow(fract(cycle), 3);
     // Periods crossed per pixel; fade the keep out between two samples per period and one.
-    const keep = float(1).sub(smoothstep(SCAN.keep[0], SCAN.keep[1], fwidth(cycle)));
+    const keep = o.scanlineFilter === 'none' ? float(1) : float(1).sub(smoothstep(SCAN.keep[0], SCAN.keep[1], fwidth(cycle)));
     const density = mix(float(o.scanlineFade === 'zero' ? 0 : BAND_MEAN), band, keep);
     const v = normalize(vView.negate());
     // abs(): along a silhouette the interpolated normal faces away from the eye on some pixels;
