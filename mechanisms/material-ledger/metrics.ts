@@ -91,6 +91,7 @@ export function materialLedgerMetrics(inputs: MetricInputs, out: MetricSet): voi
   materialAllowance(inputs, out);
   sampleCeilingMetric(inputs, out, counted);
   vertexStageStorage(inputs, out);
+  arrayLayoutMetrics(inputs, out);
   const live = fact(inputs, MATERIAL_LEDGER_FACTS.peakLiveBytes);
   if (live === undefined) out.missing('materials.memory.peak-live-bytes', 'the page did not report live bytes (no draw happened)');
   else
@@ -180,6 +181,69 @@ function vertexStageStorage(inputs: MetricInputs, out: MetricSet): void {
     'bindings',
     'Measured',
     `min(maxStorageBuffersInVertexStage ${bufferLimit} - ${buffers} var<storage> buffers, maxStorageTexturesInVertexStage ${textureLimit} - ${textures} storage textures) of the material's vertex WGSL, ${inputs.adapter}`,
+  );
+}
+
+/**
+ * The same material with its data and normal maps as layers of one array texture (the manifest's
+ * extreme of `textureLayout: array`) against the separate maps of the primary arm, both counted in
+ * their generated fragment WGSL: the material's own sampled-texture bindings saved, and the change
+ * in its sample operations (the seed: arrays/atlases reduce bindings, not sample operations).
+ */
+function arrayLayoutMetrics(inputs: MetricInputs, out: MetricSet): void {
+  const g = inputs.manifest.graph;
+  const extreme = inputs.manifest.extremes?.find((e) => e.params.textureLayout === 'array');
+  if (g.kind !== 'material-ledger' || g.textureLayout !== 'separate' || !extreme) return;
+  const keys = ['materials.array.bindings-saved', 'materials.array.sample-ops-change'];
+  const arrayed = inputs.build.arms.find((a) => a.name === `x-${extreme.id}`)?.facts ?? {};
+  const [ownBefore, ownAfter, opsBefore, opsAfter] = [
+    fact(inputs, 'built.wgsl.fragment-material-sampled-textures'),
+    arrayed['built.wgsl.fragment-material-sampled-textures'],
+    fact(inputs, 'built.wgsl.fragment-material-sample-ops'),
+    arrayed['built.wgsl.fragment-material-sample-ops'],
+  ];
+  if (ownBefore === undefined || ownAfter === undefined || opsBefore === undefined || opsAfter === undefined)
+    return keys.forEach((k) => out.missing(k, `the primary arm or x-${extreme.id} reported no fragment WGSL counts`));
+  out.put(
+    keys[0]!,
+    ownBefore - ownAfter,
+    'bindings',
+    'Measured',
+    `the material's own sampled-texture bindings in the fragment WGSL with separate maps (${ownBefore}) minus with the data and normal maps as array layers (${ownAfter}, arm x-${extreme.id}), ${inputs.adapter}`,
+  );
+  arrayImageDifference(inputs, out, `x-${extreme.id}`);
+  out.put(
+    keys[1]!,
+    opsAfter - opsBefore,
+    'sample operations',
+    'Measured',
+    `the material's own fragment sample operations with array layers (${opsAfter}, arm x-${extreme.id}) minus with separate maps (${opsBefore}), ${inputs.adapter}`,
+  );
+}
+
+/**
+ * The lit image with array layers against the one with separate maps: packing lanes that agree in
+ * colour space, coordinates and filter changes nothing a pixel shows.
+ */
+function arrayImageDifference(inputs: MetricInputs, out: MetricSet, arm: string): void {
+  const key = 'materials.array.hdr-max-difference';
+  const separate = inputs.targets.get(`${inputs.primary}.hdr`);
+  const arrayed = inputs.targets.get(`${arm}.hdr`);
+  if (!separate || !arrayed || separate.width !== arrayed.width || separate.height !== arrayed.height)
+    return out.missing(key, `the hdr readbacks of ${inputs.primary} and ${arm} are missing or differ in size`);
+  const covered = interior(separate);
+  let max = 0;
+  for (let i = 0; i < covered.length; i++) {
+    if (!covered[i]) continue;
+    for (let c = 0; c < 3; c++)
+      max = Math.max(max, Math.abs(arrayed.data[i * arrayed.channels + c]! - separate.data[i * separate.channels + c]!));
+  }
+  out.put(
+    key,
+    max,
+    'linear radiance',
+    'Measured',
+    `max channel |hdr with array layers (${arm}) - hdr with separate maps| over the covered pixels, ${inputs.adapter}`,
   );
 }
 

@@ -40,6 +40,12 @@ export const BROKEN: BrokenVariant[] = [
     gates: ['reconstruction-leaks-less-than-raw'],
   },
   {
+    mistake: 'velocity from fixed-step endpoints instead of adjacent presented poses',
+    workload: 'ao/gtao-presented-velocity',
+    graph: { velocityPoses: 'step-endpoints' },
+    gates: ['velocity-from-presented-poses'],
+  },
+  {
     mistake: "AO 'off' by zero strength",
     workload: 'ao/gtao-ao-off',
     graph: { aoBypass: 'zero-strength' },
@@ -104,6 +110,24 @@ export const BROKEN: BrokenVariant[] = [
     workload: 'vfx/lens-flare',
     graph: { deformation: 'screen-radius' },
     gates: ['pupil-deformed-by-field-angle'],
+  },
+  {
+    mistake: 'extra ghost centres beyond the finite family (a sprite chain)',
+    workload: 'vfx/lens-flare',
+    graph: { ghostFamily: 'extended' },
+    gates: ['finite-ghost-family', 'ghost-centres-at-derived-positions'],
+  },
+  {
+    mistake: 'a scene-level chromatic aberration instead of per-ghost dispersion (global rainbow fringe)',
+    workload: 'vfx/lens-flare',
+    graph: { chromaticAberration: 'scene' },
+    gates: ['plate-grading', 'image-ghosts-seed'],
+  },
+  {
+    mistake: 'flare layers too dim to read without bloom (invisible until bloom is extreme)',
+    workload: 'vfx/lens-flare',
+    graph: { strength: 0.02 },
+    gates: ['flare-legible-without-bloom'],
   },
   {
     mistake: 'scanlines faded to zero',
@@ -228,6 +252,18 @@ export const BROKEN: BrokenVariant[] = [
     gates: ['wgsl-matches-ledger', 'samples-within-authored-ceiling'],
   },
   {
+    mistake: 'triplanar spending three samples per lookup everywhere on a body that has UVs, to hide their seams',
+    workload: 'materials/triplanar-ledger',
+    graph: { uvAttribute: 'kept' },
+    gates: ['triplanar-only-uv-less'],
+  },
+  {
+    mistake: 'the sRGB colour map packed into the NoColorSpace array with the data and normal lanes',
+    workload: 'materials/triplanar-ledger',
+    graph: { arrayLanes: 'with-colour' },
+    gates: ['extreme-array-keeps-image'],
+  },
+  {
     mistake: 'an output transform in the material and again in the pipeline',
     workload: 'materials/colour-management',
     graph: { outputTransform: 'material-and-pipeline' },
@@ -322,6 +358,42 @@ export const BROKEN: BrokenVariant[] = [
     workload: 'materials/coast-terrain',
     graph: { roughnessBlend: 'linear' },
     gates: ['transitions-blend-alpha'],
+  },
+  {
+    mistake: 'identity transitions filtered over an authored width instead of the projected footprint',
+    workload: 'materials/coast-terrain',
+    graph: { transitionFilter: 'fixed' },
+    gates: ['transitions-within-footprint'],
+  },
+  {
+    mistake: 'a hard semantic exclusion blended in with its own filter',
+    workload: 'materials/coast-terrain',
+    graph: { exclusionMask: 'filtered' },
+    gates: ['reef-exclusion-hard'],
+  },
+  {
+    mistake: 'the shadow caster left undisplaced while the visible surface is displaced',
+    workload: 'materials/coast-terrain',
+    graph: { casterPosition: 'undisplaced' },
+    gates: ['caster-follows-displacement'],
+  },
+  {
+    mistake: 'displacement height in world units, skipping metersPerWorldUnit',
+    workload: 'materials/coast-terrain',
+    graph: { displacementUnits: 'world-units' },
+    gates: ['displacement-in-meters'],
+  },
+  {
+    mistake: 'receivedShadowPositionNode fed the local-space displacement',
+    workload: 'materials/coast-terrain',
+    graph: { receivedShadowPosition: 'local-displacement' },
+    gates: ['received-shadow-position-null'],
+  },
+  {
+    mistake: 'the normal differentiated from a height field of its own',
+    workload: 'materials/coast-terrain',
+    graph: { normalHeight: 'own-height' },
+    gates: ['normal-from-same-height'],
   },
   {
     mistake: 'physics properties inferred from the render material roughness',
