@@ -32,6 +32,4 @@ export const MaterialLedgerGraph = z.strictObject({
   uvAttribute: z.enum(['removed', 'kept']).default('removed'),
   /** Known mistake `per-channel`: roughness samples its own unrelated texture instead of the shared data texture. */
   channelTextures: z.enum(['shared', 'per-channel']).default('shared'),
-  /** Known mistake `kept`: triplanar spent on a body that has UVs, paying three samples everywhere to hide seams. */
-  uvAttribute: z.enum(['removed', 'kept']).default('removed'),
 });
