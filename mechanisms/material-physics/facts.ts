@@ -2,6 +2,12 @@
 export const PHYSICS_STATES = ['full', 'wet', 'budgeted'] as const;
 export type PhysicsState = (typeof PHYSICS_STATES)[number];
 
+/**
+ * The physics properties a record may state; each one a record does not support is listed as omitted.
+ * Here, not beside the zod schemas, because the page reads it and the page bundle carries no zod.
+ */
+export const PHYSICS_PROPERTIES = ['density', 'staticFriction', 'dynamicFriction', 'restitution', 'normalDamping'] as const;
+
 export const PHYSICS_FACTS = {
   /** Index of the collider's PhysicsMaterialId in the manifest's registry, -1 when it names none. */
   colliderIndex: (s: PhysicsState, i: number) => `built.${s}.collider-${i}.physics-index`,

@@ -1,9 +1,8 @@
 import { coverage } from '../../server/image/material-measures.js';
 import { views } from '../shared/material-common.js';
 import { type MetricInputs, type MetricSet, primaryFacts } from '../shared/metric-set.js';
-import { PHYSICS_FACTS, type PhysicsState } from './facts.js';
+import { PHYSICS_FACTS, PHYSICS_PROPERTIES, type PhysicsState } from './facts.js';
 import { DECLARATION_FIELDS, pairRestitution } from './pair-law.js';
-import { PHYSICS_PROPERTIES } from './params.js';
 
 const KEYS = [
   'physics.collider-id-mismatches',

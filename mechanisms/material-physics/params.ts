@@ -1,9 +1,8 @@
 import { z } from 'zod';
 import { Slug } from '../../schemas/labelled.js';
 import { int, real, vec3Of } from '../../schemas/param-ranges.js';
+import { PHYSICS_PROPERTIES } from './facts.js';
 
-/** The physics properties a record may state; each one a record does not support is listed as omitted. */
-export const PHYSICS_PROPERTIES = ['density', 'staticFriction', 'dynamicFriction', 'restitution', 'normalDamping'] as const;
 export const PhysicsProperty = z.enum(PHYSICS_PROPERTIES);
 export type PhysicsProperty = z.infer<typeof PhysicsProperty>;
 

@@ -4,9 +4,9 @@ import { UNIFORM_RADIANCE } from '../../material-plate/page/build.js';
 import { deviceLimitFacts, plateCamera, sceneView } from '../../shared/page/material-views.js';
 import { scenePass } from '../../shared/page/targets.js';
 import type { ArmBuilder, ArmOf } from '../../shared/page/types.js';
-import { PHYSICS_FACTS, PHYSICS_STATES, type PhysicsState } from '../facts.js';
+import { PHYSICS_FACTS, PHYSICS_PROPERTIES, PHYSICS_STATES, type PhysicsState } from '../facts.js';
 import { type BoundRecord, declaredFields, pairRestitution, resolveImpact } from '../pair-law.js';
-import { PHYSICS_PROPERTIES, type PhysicsProperty } from '../params.js';
+import type { PhysicsProperty } from '../params.js';
 
 type Graph = ArmOf<'material-physics'>['graph'];
 
