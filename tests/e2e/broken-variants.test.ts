@@ -12,6 +12,7 @@ import { RenderRuntime, runtimeOptionsFrom } from '../../server/run/render-runti
 import { evaluateMeasurement } from '../../server/run/run-workload.js';
 import { BROKEN } from '../falsifiers/broken-variants.js';
 import { perturbReadback, perturbSeedValue, READBACK_PERTURBATIONS } from '../falsifiers/readback-perturbations.js';
+import { FEWEST_FRAMES } from '../helpers/cheap-workload.js';
 import { measureOnWarmPage } from '../helpers/warm-measure.js';
 
 /**
@@ -24,7 +25,6 @@ import { measureOnWarmPage } from '../helpers/warm-measure.js';
  * samples the fewest frames the schema allows; a broken variant renders only the extremes its
  * gates read.
  */
-const FEWEST_FRAMES = { warmupFrames: 0, minSamples: 2, maxSamples: 4, maxSeconds: 5, targetRelativeHalfWidth: 0.5, confidence: 0.95 };
 
 type Raw = Record<string, unknown> & {
   graph: Record<string, unknown>;

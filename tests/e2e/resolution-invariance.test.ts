@@ -4,6 +4,7 @@ import { WorkloadManifest } from '../../schemas/manifest.js';
 import { configFromEnv } from '../../server/config.js';
 import { RenderRuntime, runtimeOptionsFrom } from '../../server/run/render-runtime.js';
 import { evaluateMeasurement } from '../../server/run/run-workload.js';
+import { FEWEST_FRAMES } from '../helpers/cheap-workload.js';
 import { measureOnWarmPage } from '../helpers/warm-measure.js';
 
 /**
@@ -17,7 +18,6 @@ const SECOND: { workload: string; width: number; height: number }[] = [
   { workload: 'materials/fresnel-furnace-probes', width: 96, height: 64 }, // 1:1 -> 3:2
   { workload: 'vfx/aurora-slab', width: 96, height: 72 }, // 16:9 -> 4:3
 ];
-const FEWEST_FRAMES = { warmupFrames: 0, minSamples: 2, maxSamples: 4, maxSeconds: 5, targetRelativeHalfWidth: 0.5, confidence: 0.95 };
 
 describe('verdicts do not depend on the resolution (real Chromium)', () => {
   let runtime: RenderRuntime;

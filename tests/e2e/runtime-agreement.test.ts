@@ -15,14 +15,38 @@ import { type CliResult, runCli } from '../helpers/cli.js';
  * such a difference (~1e-7 relative) can move a value across one float16 rounding step and no
  * further. Tolerance: 1 float16 ulp per value. Adapter info, features and limits are reported
  * differently (Chromium masks the adapter's device and description), and timings are per run.
+ * Diagnostic views stored as float32 have no coarser rounding step to absorb that difference: a
+ * fused multiply-add or a reordered sum among a value's last operations moves it a few float32
+ * steps, so the allowance there is 4 float32 ulps (an allowance, not fitted: both runtimes agreed
+ * bit for bit on every float32 view when this was written).
  */
 const TOLERANCE_ULP = 1;
+const FLOAT32_TOLERANCE_ULP = 4;
 
 /** Distance in representable float16 steps between two bit patterns (sign-magnitude made monotonic). */
 function halfUlpDistance(a: number, b: number): number {
   const ordered = (h: number) => (h & 0x8000 ? -(h & 0x7fff) : h);
   return Math.abs(ordered(a) - ordered(b));
 }
+
+/** Distance in representable float32 steps between two bit patterns. */
+function floatUlpDistance(a: number, b: number): number {
+  const ordered = (f: number) => (f < 0 ? -(f & 0x7fffffff) : f);
+  return Math.abs(ordered(a) - ordered(b));
+}
+
+const STEP = {
+  float16: {
+    bytes: 2,
+    tolerance: TOLERANCE_ULP,
+    distance: (a: Buffer, b: Buffer, i: number) => halfUlpDistance(a.readUInt16LE(i), b.readUInt16LE(i)),
+  },
+  float32: {
+    bytes: 4,
+    tolerance: FLOAT32_TOLERANCE_ULP,
+    distance: (a: Buffer, b: Buffer, i: number) => floatUlpDistance(a.readInt32LE(i), b.readInt32LE(i)),
+  },
+};
 
 const readJson = async <T>(file: string) => JSON.parse(await readFile(file, 'utf8')) as T;
 
@@ -90,7 +114,7 @@ describe('chromium and dawn runtimes agree (SwiftShader)', () => {
     }
   });
 
-  it(`reads back the same render targets, every value within ${TOLERANCE_ULP} float16 ulp`, async () => {
+  it(`reads back the same render targets, every value within ${TOLERANCE_ULP} float16 or ${FLOAT32_TOLERANCE_ULP} float32 ulp`, async () => {
     expect([halfUlpDistance(0x3c00, 0x3c01), halfUlpDistance(0x0000, 0x8000), halfUlpDistance(0x0001, 0x8001)]).toEqual([1, 0, 2]);
     let values = 0;
     for (const [id, d] of dawn) {
@@ -100,14 +124,15 @@ describe('chromium and dawn runtimes agree (SwiftShader)', () => {
         id,
       ).toEqual(c.targets.map((t) => [t.name, t.texelType]));
       for (const t of d.targets) {
-        expect(t.texelType).toBe('float16');
         const a = Buffer.from(await readStoredReadback(d.dir, t));
         const b = Buffer.from(await readStoredReadback(c.dir, c.targets.find((x) => x.name === t.name)!));
         expect(a.byteLength, `${id} ${t.name}`).toBe(b.byteLength);
+        const step = STEP[t.texelType as keyof typeof STEP];
+        expect(step, `${id} ${t.name}: ${t.texelType}`).toBeDefined();
         let worst = 0;
-        for (let i = 0; i < a.byteLength; i += 2) worst = Math.max(worst, halfUlpDistance(a.readUInt16LE(i), b.readUInt16LE(i)));
-        expect(worst, `${id} ${t.name}`).toBeLessThanOrEqual(TOLERANCE_ULP);
-        values += a.byteLength / 2;
+        for (let i = 0; i < a.byteLength; i += step.bytes) worst = Math.max(worst, step.distance(a, b, i));
+        expect(worst, `${id} ${t.name}`).toBeLessThanOrEqual(step.tolerance);
+        values += a.byteLength / step.bytes;
       }
     }
     expect(values).toBeGreaterThan(0);

@@ -17,6 +17,19 @@ export function cheapAurora(framePolicy: Record<string, number> = {}): Record<st
 }
 
 /**
+ * The fewest frames the schema allows for a test whose gates read no timing, with one warm-up frame:
+ * the paired-trace gate (`ab-traces-warmed`) holds a sampled arm to be drawn once before it is timed.
+ */
+export const FEWEST_FRAMES = {
+  warmupFrames: 1,
+  minSamples: 2,
+  maxSamples: 4,
+  maxSeconds: 5,
+  targetRelativeHalfWidth: 0.5,
+  confidence: 0.95,
+};
+
+/**
  * A sampling phase of about two seconds whatever the harness's pace: more frames than two seconds
  * hold, stopped by the time cap. Time for a test to kill, cancel or stop mid-job.
  */
