@@ -41,9 +41,10 @@ module.exports = {
     {
       name: 'registry-holds-schemas-only',
       severity: 'error',
-      comment: "the registry and each kind's params.ts are schema code: they import only schemas/ and each other",
+      comment:
+        "the registry and each kind's params.ts are schema code: they import only schemas/, each other and the kinds' facts.ts (plain constants the zod-free page also reads)",
       from: { path: '^mechanisms/(registry|[^/]+/params)\\.ts$' },
-      to: { dependencyTypesNot: ['npm', 'core'], pathNot: '^(schemas/|mechanisms/[^/]+/params\\.ts$)' },
+      to: { dependencyTypesNot: ['npm', 'core'], pathNot: '^(schemas/|mechanisms/[^/]+/(params|facts)\\.ts$)' },
     },
     {
       name: 'measurement-is-a-leaf',
