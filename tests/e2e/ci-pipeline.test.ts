@@ -184,9 +184,9 @@ describe('a CI run: shell recipe, HTML report, results.json, upload, baseline (r
     });
     expect(r.code).toBe(1);
     const summary = await readFile(path.join(prOut, 'summary.md'), 'utf8');
-    expect(summary).toContain(
-      `## Regressed against the baseline\n\n- aurora-slab / mean-radiance-step-independent against \`${bundleId}\`: PASS in the baseline, FAIL now`,
-    );
+    // 8 steps instead of the seed's 75 regresses the step-independence gate and the seed's step schedule gates.
+    expect(summary).toContain('## Regressed against the baseline\n\n- aurora-slab / ');
+    expect(summary).toContain(`- aurora-slab / mean-radiance-step-independent against \`${bundleId}\`: PASS in the baseline, FAIL now`);
     expect(await readFile(stepSummary, 'utf8')).toContain(summary);
     expect(r.stdout).toMatch(/^::error file=[^,]*aurora-slab\.json,title=aurora-slab \/ mean-radiance-step-independent%3A FAIL::/m);
     expect(r.stdout).toMatch(
@@ -198,9 +198,11 @@ describe('a CI run: shell recipe, HTML report, results.json, upload, baseline (r
       /aurora-slab \/ mean-radiance-step-independent<\/strong> against <code>[^<]+<\/code>: PASS in the baseline, FAIL now/,
     );
     const results = RunResults.parse(await readJson(path.join(prOut, 'results.json')));
-    expect(results.workloads[0]).toMatchObject({
-      baseline: { status: 'compared', baselineBundleId: bundleId, regressions: [{ gate: 'mean-radiance-step-independent' }] },
-    });
-    expect(results.totals.regressions).toBe(1);
+    const baseline = results.workloads[0]!.baseline as { status: string; baselineBundleId: string; regressions: { gate: string }[] };
+    expect(baseline).toMatchObject({ status: 'compared', baselineBundleId: bundleId });
+    expect(baseline.regressions.map((g) => g.gate)).toEqual(
+      expect.arrayContaining(['mean-radiance-step-independent', 'seed-screen-step-count', 'uniform-step-length']),
+    );
+    expect(results.totals.regressions).toBe(baseline.regressions.length);
   });
 });
