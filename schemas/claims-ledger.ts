@@ -1,4 +1,5 @@
 import { z } from 'zod';
+import { Decision } from './decision.js';
 import { Slug } from './labelled.js';
 import { Skill } from './manifest.js';
 
@@ -55,6 +56,8 @@ export const GatedClaim = z.strictObject({
   refusals: z.array(Refusal).optional(),
   /** For a named mistake: the broken variant whose gate fails. */
   brokenVariant: BrokenVariant.optional(),
+  /** For a decision table: its rows, whose first admissible one a folder run computes. */
+  decision: Decision.optional(),
 });
 
 /** Gated, but decided only on a hardware adapter: each gate's workload declares `requires: { adapterClass: "hardware" }`. */
@@ -62,6 +65,7 @@ export const HardwareOnlyClaim = z.strictObject({
   ...common,
   status: z.literal('hardware-only'),
   gates: z.array(GateRef).min(1),
+  decision: Decision.optional(),
 });
 
 export const NotGatedClaim = z.strictObject({
@@ -72,8 +76,8 @@ export const NotGatedClaim = z.strictObject({
 
 export const Claim = z.discriminatedUnion('status', [GatedClaim, HardwareOnlyClaim, NotGatedClaim]).superRefine((c, ctx) => {
   if (c.status !== 'gated') return;
-  if (c.gates.length === 0 && !c.refusals?.length)
-    ctx.addIssue({ code: 'custom', path: ['gates'], message: 'a gated claim names at least one gate or refusal' });
+  if (c.gates.length === 0 && !c.refusals?.length && !c.decision)
+    ctx.addIssue({ code: 'custom', path: ['gates'], message: 'a gated claim names at least one gate, refusal or decision' });
   if (c.kind === 'named-mistake' && !c.brokenVariant)
     ctx.addIssue({ code: 'custom', path: ['brokenVariant'], message: 'a gated named mistake names the broken variant whose gate fails' });
 });
@@ -110,11 +114,20 @@ export function coverageCounts(ledger: ClaimsLedger): Record<ClaimStatus, number
   return { gated: n('gated'), 'hardware-only': n('hardware-only'), 'not-gated': n('not-gated'), total: ledger.claims.length };
 }
 
-/** Every gate a claim names, its broken variant's gate included. */
+/** Every gate a claim names, its broken variant's and its decision rows' gates included. */
 export function gatesOf(claim: Claim): GateRef[] {
   if (claim.status === 'not-gated') return [];
-  const own = claim.gates;
-  const broken =
-    claim.status === 'gated' && claim.brokenVariant ? [{ workload: claim.brokenVariant.workload, gate: claim.brokenVariant.gate }] : [];
-  return [...own, ...broken];
+  return [...claim.gates, ...brokenVariantGates(claim), ...decisionGates(claim)];
+}
+
+function brokenVariantGates(claim: Claim): GateRef[] {
+  return claim.status === 'gated' && claim.brokenVariant
+    ? [{ workload: claim.brokenVariant.workload, gate: claim.brokenVariant.gate }]
+    : [];
+}
+
+/** The gates a claim's decision rows read: acceptance and disqualifiers. */
+export function decisionGates(claim: Claim): GateRef[] {
+  if (claim.status === 'not-gated' || !claim.decision) return [];
+  return claim.decision.rows.flatMap((r) => [...r.gates, ...(r.disqualifiedBy ?? [])].map((gate) => ({ workload: r.workload, gate })));
 }

@@ -1,5 +1,6 @@
 import { z } from 'zod';
 import { GateResult } from './bundle-files.js';
+import { DecisionResult } from './decision.js';
 import { ClaimVerdicts } from './evidence-manifest.js';
 
 /** A gate of this run that regressed against the same gate of the baseline bundle. */
@@ -59,5 +60,7 @@ export const RunResults = z.strictObject({
     regressions: z.number().int().min(0),
   }),
   workloads: z.array(WorkloadResult),
+  /** Each decision table of the claims ledgers whose rows this run measured: the row chosen and every row's verdicts. */
+  decisions: z.array(DecisionResult),
 });
 export type RunResults = z.infer<typeof RunResults>;

@@ -1,6 +1,6 @@
 import { readdir, readFile } from 'node:fs/promises';
 import path from 'node:path';
-import { type Claim, ClaimsLedger, coverageCounts, gatesOf } from '../../schemas/claims-ledger.js';
+import { type Claim, ClaimsLedger, coverageCounts, decisionGates, gatesOf } from '../../schemas/claims-ledger.js';
 import { applyOverrides, type Skill, WorkloadManifest } from '../../schemas/manifest.js';
 import { PROJECT_ROOT } from '../config.js';
 import { effectiveGates } from '../gates/effective-gates.js';
@@ -40,6 +40,13 @@ export function ledgerProblems(
   const byId = new Map(workloads.map((w) => [w.id, w]));
   const answered = new Set<string>();
   for (const claim of ledger.claims) {
+    // A decision's rows run anywhere; only the claim's own gates say what needs hardware.
+    const own = new Set(claim.status === 'not-gated' ? [] : claim.gates.map((g) => `${g.workload}/${g.gate}`));
+    const rowGates = new Set(
+      decisionGates(claim)
+        .map((g) => `${g.workload}/${g.gate}`)
+        .filter((k) => !own.has(k)),
+    );
     for (const ref of gatesOf(claim)) {
       const w = byId.get(ref.workload);
       answered.add(`${ref.workload}/${ref.gate}`);
@@ -47,7 +54,7 @@ export function ledgerProblems(
       else if (w.skill !== ledger.skill) problems.push(`${claim.id}: workload ${ref.workload} belongs to ${w.skill}`);
       else if (!effectiveGates(w).some((g) => g.id === ref.gate))
         problems.push(`${claim.id}: workload ${ref.workload} has no gate ${ref.gate}`);
-      else if (claim.status === 'hardware-only' && w.requires?.adapterClass !== 'hardware')
+      else if (claim.status === 'hardware-only' && w.requires?.adapterClass !== 'hardware' && !rowGates.has(`${ref.workload}/${ref.gate}`))
         problems.push(`${claim.id}: hardware-only, but workload ${ref.workload} does not declare requires.adapterClass hardware`);
     }
     if (claim.status === 'gated' && claim.brokenVariant) {

@@ -1,6 +1,7 @@
 import path from 'node:path';
 import type { GateResult } from '../../schemas/bundle-files.js';
 import type { ClaimsLedger } from '../../schemas/claims-ledger.js';
+import type { DecisionResult } from '../../schemas/decision.js';
 import type { ClaimVerdicts } from '../../schemas/evidence-manifest.js';
 import type { BaselineComparison, RunResults } from '../../schemas/run-results.js';
 import { claimsAnsweredBy, coverageLine } from '../claims/claims-ledgers.js';
@@ -48,8 +49,8 @@ const md = (s: string) =>
     .replace(/\s*\n\s*/g, ' ')
     .replace(/\|/g, '\\|');
 
-/** One test case per workload x gate; a workload that could not be measured is one errored case. */
-export function junitXml(outcomes: WorkloadOutcome[], strict: boolean): string {
+/** One test case per workload x gate and per decision; a workload that could not be measured is one errored case. */
+export function junitXml(outcomes: WorkloadOutcome[], strict: boolean, decisions: DecisionResult[] = []): string {
   const suites = outcomes.map((o) => {
     if (o.kind === 'error') {
       return `  <testsuite name="${xml(o.workloadId)}" tests="1" failures="0" errors="1" skipped="0" time="${o.seconds.toFixed(3)}">\n    <testcase classname="${xml(o.workloadId)}" name="measure" time="${o.seconds.toFixed(3)}"><error message="${xml(o.reason)}"/></testcase>\n  </testsuite>`;
@@ -67,6 +68,22 @@ export function junitXml(outcomes: WorkloadOutcome[], strict: boolean): string {
     const skipped = strict ? 0 : o.gates.filter((g) => g.verdict === 'INSUFFICIENT_EVIDENCE').length;
     return `  <testsuite name="${xml(o.workloadId)}" tests="${o.gates.length}" failures="${failures}" errors="0" skipped="${skipped}" time="${o.seconds.toFixed(3)}">\n${cases.join('\n')}\n  </testsuite>`;
   });
+  if (decisions.length) {
+    const failing = (v: string) => v === 'FAIL' || (strict && v === 'INSUFFICIENT_EVIDENCE');
+    const cases = decisions.map((d) => {
+      const body = failing(d.verdict)
+        ? `<failure message="${xml(`${d.verdict}: ${d.reason}`)}"/>`
+        : d.verdict === 'INSUFFICIENT_EVIDENCE'
+          ? `<skipped message="${xml(`INSUFFICIENT_EVIDENCE: ${d.reason}`)}"/>`
+          : '';
+      return `    <testcase classname="decisions" name="${xml(`${d.skill}/${d.claim}`)}">${body}</testcase>`;
+    });
+    const failures = decisions.filter((d) => failing(d.verdict)).length;
+    const skipped = strict ? 0 : decisions.filter((d) => d.verdict === 'INSUFFICIENT_EVIDENCE').length;
+    suites.push(
+      `  <testsuite name="decisions" tests="${decisions.length}" failures="${failures}" errors="0" skipped="${skipped}" time="0">\n${cases.join('\n')}\n  </testsuite>`,
+    );
+  }
   return `<?xml version="1.0" encoding="UTF-8"?>\n<testsuites name="render-evidence">\n${suites.join('\n')}\n</testsuites>\n`;
 }
 
@@ -97,7 +114,28 @@ function claimsSection(outcomes: WorkloadOutcome[], ledgers: ClaimsLedger[]): st
   ];
 }
 
-export function summaryMarkdown(outcomes: WorkloadOutcome[], exitCode: number, ledgers: ClaimsLedger[] = []): string {
+/** Each computed decision: the row chosen (or why none), then every row's verdict as its evidence. */
+function decisionsSection(decisions: DecisionResult[]): string[] {
+  if (decisions.length === 0) return [];
+  return [
+    '',
+    '## Decisions',
+    '',
+    ...decisions.flatMap((d) => [
+      `- ${d.skill} / ${d.claim}: ${d.verdict}${d.selectedRow ? `, row ${d.selectedRow} selected` : ''}: ${md(d.reason)}`,
+      ...d.rows.map(
+        (r, i) => `  ${i + 1}. ${r.id} (${r.workload}${r.bundleId ? `, \`${r.bundleId}\`` : ''}): ${r.verdict}, ${md(r.reason)}`,
+      ),
+    ]),
+  ];
+}
+
+export function summaryMarkdown(
+  outcomes: WorkloadOutcome[],
+  exitCode: number,
+  ledgers: ClaimsLedger[] = [],
+  decisions: DecisionResult[] = [],
+): string {
   const lines = [
     '# render-evidence run',
     '',
@@ -130,6 +168,7 @@ export function summaryMarkdown(outcomes: WorkloadOutcome[], exitCode: number, l
   if (failed.length) lines.push('', '## Failed gates', '', ...failed);
   if (regressed.length) lines.push('', '## Regressed against the baseline', '', ...regressed);
   if (insufficient.length) lines.push('', '## Insufficient evidence (fails the job only with --strict)', '', ...insufficient);
+  lines.push(...decisionsSection(decisions));
   lines.push(...claimsSection(outcomes, ledgers));
   return `${lines.join('\n')}\n`;
 }
@@ -145,6 +184,7 @@ export function runResults(
     exitCode: 0 | 1 | 2 | 3;
     strict: boolean;
     baseline: string | undefined;
+    decisions?: DecisionResult[];
   },
 ): RunResults {
   const gates = outcomes.flatMap((o) => (o.kind === 'bundle' ? o.gates : []));
@@ -181,5 +221,6 @@ export function runResults(
           }
         : { status: 'not-measured', workloadId: o.workloadId, file: o.file, seconds: o.seconds, reason: o.reason },
     ),
+    decisions: run.decisions ?? [],
   };
 }

@@ -3,6 +3,7 @@ import path from 'node:path';
 import { loadLedgers } from '../claims/claims-ledgers.js';
 import { configFromEnv, type ServiceConfig } from '../config.js';
 import { baselineRegressions, gatePoint } from '../gates/baseline-regressions.js';
+import { runDecisions } from '../gates/decisions.js';
 import { wantsBaselineGoldens, withBaselineGoldens } from '../module/baseline-golden.js';
 import { packageVersion } from '../package-info.js';
 import { type BaselineSource, baselineBundle, baselineSource } from './baseline-source.js';
@@ -149,11 +150,16 @@ export async function runCommand(
   }
   const regressed = opts.baseline ? await compareWithBaseline(outcomes, baselineSource(opts.baseline, opts.config.token)) : false;
   const notMeasured = outcomes.some((o) => o.kind === 'error');
-  const gateFailed = outcomes.some(
-    (o) => o.kind === 'bundle' && o.gates.some((g) => g.verdict === 'FAIL' || (opts.strict && g.verdict === 'INSUFFICIENT_EVIDENCE')),
+  const ledgers = await loadLedgers();
+  const decisions = runDecisions(
+    ledgers,
+    outcomes.flatMap((o) => (o.kind === 'bundle' ? [{ workloadId: o.workloadId, bundleId: o.bundleId, gates: o.gates }] : [])),
   );
+  const fails = (v: string) => v === 'FAIL' || (opts.strict && v === 'INSUFFICIENT_EVIDENCE');
+  const gateFailed =
+    outcomes.some((o) => o.kind === 'bundle' && o.gates.some((g) => fails(g.verdict))) || decisions.some((d) => fails(d.verdict));
   const code = notMeasured ? EXIT.notDone : gateFailed ? EXIT.failed : regressed ? EXIT.regressed : EXIT.ok;
-  const summary = summaryMarkdown(outcomes, code, await loadLedgers());
+  const summary = summaryMarkdown(outcomes, code, ledgers, decisions);
   const results = runResults(outcomes, {
     outDir: opts.out,
     version: packageVersion(),
@@ -162,8 +168,9 @@ export async function runCommand(
     exitCode: code,
     strict: opts.strict,
     baseline: opts.baseline,
+    decisions,
   });
-  await writeFile(path.join(opts.out, 'junit.xml'), junitXml(outcomes, opts.strict));
+  await writeFile(path.join(opts.out, 'junit.xml'), junitXml(outcomes, opts.strict, decisions));
   await writeFile(path.join(opts.out, 'summary.md'), summary);
   await writeFile(path.join(opts.out, 'results.json'), `${JSON.stringify(results, null, 2)}\n`);
   if (opts.report) process.stderr.write(`report: ${await writeHtmlReport(opts.out, outcomes, code)}\n`);

@@ -121,7 +121,7 @@ describe('claims ledgers: the schema', () => {
     expect(r.success).toBe(false);
     expect(r.error!.issues.map((i) => [i.path.join('.'), i.message])).toEqual([
       ['claims.0.brokenVariant', 'a gated named mistake names the broken variant whose gate fails'],
-      ['claims.1.gates', 'a gated claim names at least one gate or refusal'],
+      ['claims.1.gates', 'a gated claim names at least one gate, refusal or decision'],
     ]);
   });
 
