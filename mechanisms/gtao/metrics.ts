@@ -3,6 +3,7 @@ import { gtaoAccuracyMetrics } from './gtao-accuracy.js';
 import { gtaoDerivedMetrics } from './gtao-derived.js';
 import { gtaoDisplayMetrics } from './gtao-display.js';
 import { gtaoDynamicContactMetrics } from './gtao-dynamic-contact.js';
+import { gtaoGroundTruthMetrics } from './gtao-ground-truth.js';
 import { gtaoMotionMetrics } from './gtao-motion.js';
 import { gtaoNormalSourceMetrics } from './gtao-normals.js';
 import { gtaoPhysicsMetrics } from './gtao-physics.js';
@@ -22,6 +23,7 @@ export function gtaoMetrics(inputs: MetricInputs, out: MetricSet): void {
   gtaoNormalSourceMetrics(inputs, out);
   gtaoTemporalMetrics(inputs, out);
   gtaoAccuracyMetrics(inputs, out);
+  gtaoGroundTruthMetrics(inputs, out);
   gtaoShaderMetrics(inputs, out);
   gtaoPhysicsMetrics(inputs, out);
   gtaoWorldScaleMetrics(inputs, out);

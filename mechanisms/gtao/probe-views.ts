@@ -55,8 +55,24 @@ export const AO_VIEW = {
  * The UI overlay of a display output: opaque rows of constant colour, `rows` of every `period`
  * device-pixel rows counted from the top, so the overlay crosses occluded and open pixels alike.
  */
-/** Wall-receiver scene constants (metres): the x of the box's right face (the `screen-edge` eye stands in its plane) and the z of the wall's front face. */
-export const AO_SCENE = { boxRightX: 0.9, wallFrontZ: -1 } as const;
+/** An axis-aligned box in metres: its centre and full size. */
+export interface SceneBox {
+  center: readonly [number, number, number];
+  size: readonly [number, number, number];
+}
+
+/**
+ * Wall-receiver scene constants (metres): the floor (y = 0), the wall and the box standing on it
+ * (the page builds them from these; the ground-truth visibility ray-casts the same boxes), the x
+ * of the box's right face (the `screen-edge` eye stands in its plane) and the z of the wall's front face.
+ */
+export const AO_SCENE = {
+  floorSize: 8,
+  wall: { center: [0, 1.5, -1.1], size: [8, 3, 0.2] } satisfies SceneBox,
+  box: { center: [0.4, 0.5, -0.5], size: [1, 1, 1] } satisfies SceneBox,
+  boxRightX: 0.9,
+  wallFrontZ: -1,
+} as const;
 
 export const AO_UI = { period: 8, rows: 2, color: [0.9, 0.2, 0.6] } as const;
 export const isUiRow = (y: number) => y % AO_UI.period < AO_UI.rows;

@@ -132,7 +132,7 @@ export const READBACK_PERTURBATIONS: ReadbackPerturbation[] = [
     workload: 'ao/gtao-wall-receiver',
     view: '@.visibility',
     change: 'visibility 1 everywhere (no contact shadow)',
-    gates: ['contact-darkens'],
+    gates: ['contact-darkens', 'ground-truth-visibility'],
     op: fill(1, [0]),
   },
   {

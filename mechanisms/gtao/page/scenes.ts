@@ -61,20 +61,20 @@ export function buildAoScene(graph: GtaoGraph, aspect: number): AoScene {
   } else {
     // The wall-receiver geometry every other variant shares: floor, wall, a box against the wall.
     const floor = add(
-      new THREE.Mesh(new THREE.PlaneGeometry(8, 8), emissiveOnly ? emissive(grey(), 0x606060) : grey()),
+      new THREE.Mesh(new THREE.PlaneGeometry(AO_SCENE.floorSize, AO_SCENE.floorSize), emissiveOnly ? emissive(grey(), 0x606060) : grey()),
       AO_REGION.receiver,
     );
     floor.rotation.x = -Math.PI / 2;
     const wall = add(
-      new THREE.Mesh(new THREE.BoxGeometry(8, 3, 0.2), emissiveOnly ? emissive(grey(), 0x505560) : grey()),
+      new THREE.Mesh(new THREE.BoxGeometry(...AO_SCENE.wall.size), emissiveOnly ? emissive(grey(), 0x505560) : grey()),
       AO_REGION.occluder,
     );
-    wall.position.set(0, 1.5, -1.1);
+    wall.position.set(...AO_SCENE.wall.center);
     const box = add(
-      new THREE.Mesh(new THREE.BoxGeometry(1, 1, 1), emissiveOnly ? emissive(orange(), 0xa05020) : orange()),
+      new THREE.Mesh(new THREE.BoxGeometry(...AO_SCENE.box.size), emissiveOnly ? emissive(orange(), 0xa05020) : orange()),
       AO_REGION.occluder,
     );
-    box.position.set(0.4, 0.5, -0.5);
+    box.position.set(...AO_SCENE.box.center);
     if (graph.scene === 'transparent-receiver') {
       // Opacity 1 so it looks opaque: only its material flag differs, and builtinAOContext skips it.
       const clear = new THREE.MeshStandardNodeMaterial({ color: 0x40a0c0, roughness: 0.7, transparent: true, opacity: 1 });
