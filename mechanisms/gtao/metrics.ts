@@ -1,5 +1,6 @@
 import type { MetricInputs, MetricSet } from '../shared/metric-set.js';
 import { gtaoAccuracyMetrics } from './gtao-accuracy.js';
+import { gtaoBilateralMetrics } from './gtao-bilateral.js';
 import { gtaoDerivedMetrics } from './gtao-derived.js';
 import { gtaoDisplayMetrics } from './gtao-display.js';
 import { gtaoDynamicContactMetrics } from './gtao-dynamic-contact.js';
@@ -20,6 +21,7 @@ export function gtaoMetrics(inputs: MetricInputs, out: MetricSet): void {
   gtaoDerivedMetrics(inputs, out);
   gtaoPlacementMetrics(inputs, out);
   gtaoReconstructionMetrics(inputs, out);
+  gtaoBilateralMetrics(inputs, out);
   gtaoNormalSourceMetrics(inputs, out);
   gtaoTemporalMetrics(inputs, out);
   gtaoAccuracyMetrics(inputs, out);

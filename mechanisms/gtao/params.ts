@@ -124,9 +124,13 @@ export const GtaoGraph = z.strictObject({
   /**
    * How the reduced-scale visibility reaches full resolution with `denoise`: the materialised
    * depth+normal-aware `bilateral` reconstruction, or the mistake of taking the raw target's
-   * ordinary `texture-filtering` for one (the seed: that is not bilateral reconstruction).
+   * ordinary `texture-filtering` for one (the seed: that is not bilateral reconstruction), or
+   * `depth-weighted`: the seed's bilateral upsampling formula over the four nearest reduced-scale
+   * texels, w = w_spatial * exp(-|z - z_c| / sigmaZ), materialised with rtt().
    */
-  upsampling: z.enum(['bilateral', 'texture-filtering']).default('bilateral'),
+  upsampling: z.enum(['bilateral', 'texture-filtering', 'depth-weighted']).default('bilateral'),
+  /** sigma_z of `depth-weighted` upsampling, in metres (converted to render units like radius). */
+  sigmaZ: real(1e-4, 100).default(0.1),
   /**
    * Physics scale: the scene is authored in metres and presented at sRender = 1 / metersPerWorldUnit
    * render units per metre (geometry, camera and clip planes scaled). `radius` and `thickness` are

@@ -32,6 +32,10 @@ export const AO_VIEW = {
   geometry: 'geometry',
   /** The final image with every mesh's uv attribute scrambled. */
   hdrScrambledUv: 'hdr-scrambled-uv',
+  /** With `depth-weighted` upsampling: GTAO's reduced-scale target texel for texel, float32. */
+  reducedVisibility: 'reduced-visibility',
+  /** With `depth-weighted` upsampling: each pixel's positive view distance from its depth texel, float32. */
+  viewDistance: 'view-distance',
   /** Visibility with the foreground slats hidden: the no-halo reference for the same view. */
   visibilityNoForeground: 'visibility-no-foreground',
   /** The raw GTAO target with the foreground slats hidden: the no-halo reference of `raw-visibility`. */

@@ -136,6 +136,13 @@ export const READBACK_PERTURBATIONS: ReadbackPerturbation[] = [
     op: fill(1, [0]),
   },
   {
+    workload: 'ao/gtao-bilateral-formula',
+    view: '@.visibility',
+    change: "visibility replaced by the half-scale target's ordinary texture filtering (no depth weight)",
+    gates: ['bilateral-weight-formula'],
+    op: copyFrom('@.raw-visibility', [0]),
+  },
+  {
     workload: 'ao/gtao-wall-receiver',
     view: 'x-portrait.visibility',
     change: "the portrait extreme's visibility 0 everywhere (occlusion far from every occluder)",

@@ -1,4 +1,4 @@
-import { vec3, vec4 } from 'three/tsl';
+import { floor, ivec2, screenCoordinate, vec3, vec4 } from 'three/tsl';
 import * as THREE from 'three/webgpu';
 import { describeTarget, hdrTarget, scenePass } from '../../shared/page/targets.js';
 import type { ArmBuilder, ArmOf, GraphOf, PassDescription } from '../../shared/page/types.js';
@@ -15,7 +15,8 @@ import { type AoScene, buildAoScene, scrambleUvs, setEdgeWindow } from './scenes
 import { countShaderReadsOnFirstDraw } from './shaders.js';
 import { buildGtaoTemporal } from './temporal.js';
 import { countTraversals } from './traversals.js';
-import { geometryView, imageView, nextFrame, type OwnedView, scalarView } from './views.js';
+import { viewDistanceAt } from './upsample.js';
+import { floatScalarView, geometryView, imageView, nextFrame, type OwnedView, scalarView } from './views.js';
 
 /** The seed's hard gate: stock r185 GTAONode has no reversed-depth branch. */
 export function refuseReversedDepth(renderer: THREE.WebGPURenderer): void {
@@ -134,6 +135,13 @@ export const buildGtao: ArmBuilder<'gtao'> = (renderer, arm) => {
     if (isProbeArm(arm)) {
       if (has('denoise'))
         views.push(scalarView(renderer, AO_VIEW.rawVisibility, 'ao-raw-visibility', c.rawScreenVisibility, width, height));
+      if (has('denoise') && graph.upsampling === 'depth-weighted') {
+        // GTAONode sizes its target round(scale * size) (GTAONode.setSize).
+        const [rw, rh] = [Math.round(graph.resolutionScale * width), Math.round(graph.resolutionScale * height)];
+        const texel = floor(screenCoordinate.xy);
+        views.push(floatScalarView(renderer, AO_VIEW.reducedVisibility, 'ao-reduced-visibility', c.aoTexture.load(ivec2(texel)).r, rw, rh));
+        views.push(floatScalarView(renderer, AO_VIEW.viewDistance, 'view-distance', viewDistanceAt(c.depth, camera, texel), width, height));
+      }
       views.push(
         imageView(renderer, AO_VIEW.hdrScrambledUv, 'final-hdr-scrambled-uv', pipeline, width, height, (d) => {
           const restore = scrambleUvs(s);

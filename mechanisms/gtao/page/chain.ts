@@ -5,6 +5,7 @@ import type * as THREE from 'three/webgpu';
 import { describeTarget, describeTexture } from '../../shared/page/targets.js';
 import type { GraphOf, PassDescription } from '../../shared/page/types.js';
 import { renderDistance } from './physics.js';
+import { depthWeightedUpsample } from './upsample.js';
 
 type GtaoGraph = GraphOf<'gtao'>;
 type PassNode = ReturnType<typeof pass>;
@@ -24,6 +25,9 @@ export interface AoChain {
   screenVisibility: Float;
   /** GTAO's target at each screen pixel, before reconstruction. */
   rawScreenVisibility: Float;
+  /** GTAO's target as a texture node (reduced scale) and the scene pass's depth. */
+  aoTexture: THREE.TextureNode;
+  depth: THREE.TextureNode;
   /** 1 = AO applied; the 'zero-strength' mistake sets 0 and keeps every pass. */
   strength: THREE.UniformNode<'float', number>;
   passes(): PassDescription[];
@@ -83,6 +87,10 @@ export function aoChain(scene: THREE.Scene, camera: THREE.Camera, graph: GtaoGra
     if (reconstruct) {
       rttNode = rtt(denoise(aoTexture, depth, normal, camera));
       rttNode.renderTarget!.texture.name = 'denoise';
+    } else if (opts.denoise && graph.upsampling === 'depth-weighted') {
+      const sigmaZ = renderDistance(graph, graph.sigmaZ);
+      rttNode = rtt(depthWeightedUpsample(aoTexture, depth, camera as THREE.PerspectiveCamera, sigmaZ));
+      rttNode.renderTarget!.texture.name = 'depth-weighted-upsample';
     }
     const texture = rttNode ?? aoTexture;
     screenRaw = texture.sample(screenUV).r;
@@ -115,6 +123,8 @@ export function aoChain(scene: THREE.Scene, camera: THREE.Camera, graph: GtaoGra
     materialVisibility: withStrength(materialRaw),
     screenVisibility: withStrength(screenRaw),
     rawScreenVisibility: aoTexture.sample(screenUV).r,
+    aoTexture,
+    depth,
     strength,
     passes,
     dispose() {

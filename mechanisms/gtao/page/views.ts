@@ -1,6 +1,6 @@
 import { vec3, vec4 } from 'three/tsl';
 import * as THREE from 'three/webgpu';
-import { hdrTarget } from '../../shared/page/targets.js';
+import { floatTarget, hdrTarget } from '../../shared/page/targets.js';
 import type { ReadbackView } from '../../shared/page/types.js';
 import { type AoScene, geometryMaterials } from './scenes.js';
 
@@ -38,6 +38,32 @@ export function scalarView(
     dispose() {
       pipeline.dispose();
       view.dispose();
+    },
+  };
+}
+
+/** A scalar node drawn texel for texel into a float32 target of its own size: a diagnostic readback at full precision. */
+export function floatScalarView(
+  renderer: THREE.WebGPURenderer,
+  name: string,
+  role: string,
+  node: THREE.Node<'float'>,
+  width: number,
+  height: number,
+): OwnedView {
+  const pipeline = new THREE.RenderPipeline(renderer);
+  pipeline.outputColorTransform = false;
+  pipeline.outputNode = vec4(vec3(node), 1);
+  const target = floatTarget(width, height, name);
+  return {
+    name,
+    role,
+    target,
+    texelType: 'float32',
+    draw: pipelineDraw(renderer, target, pipeline),
+    dispose() {
+      pipeline.dispose();
+      target.dispose();
     },
   };
 }
