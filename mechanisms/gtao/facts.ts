@@ -12,6 +12,8 @@ export const GTAO_FACTS = {
   traaHistoryNodeId: 'built.traa-history-node-id',
   traaNodesCreated: 'built.traa-nodes-created',
   traaResolved: 'built.traa-resolved',
+  traaResizeHistorySeeds: 'built.traa-resize.history-seeds',
+  traaSameSizeHistorySeeds: 'built.traa-same-size.history-seeds',
   transparentMaterials: 'built.transparent-materials',
   wgslDenoiseDepthReads: 'built.wgsl.denoise-depth-reads',
   wgslDenoiseFilteredSamples: 'built.wgsl.denoise-filtered-samples',

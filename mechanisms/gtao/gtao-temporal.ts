@@ -23,6 +23,22 @@ export function gtaoTemporalMetrics(inputs: MetricInputs, out: MetricSet): void 
     `${traaNodes} TRAANode in arm ${inputs.primary}'s output graph; its resolve target ${resolved ? 'was' : 'was not'} sized to the beauty pass after a drawn frame`,
   );
 
+  for (const [key, fact, when] of [
+    ['ao.traa-resize-history-seeds', GTAO_FACTS.traaResizeHistorySeeds, 'the first two frames at a half-size drawing buffer'],
+    ['ao.traa-same-size-history-seeds', GTAO_FACTS.traaSameSizeHistorySeeds, 'the last frame before it, at the arm size'],
+  ] as const) {
+    const seeds = facts[fact];
+    if (seeds === undefined) out.missing(key, `the page recorded no ${fact} (no TRAANode drew)`);
+    else
+      out.put(
+        key,
+        seeds,
+        'copies',
+        'Measured',
+        `copyTextureToTexture calls from the beauty pass's texture into the TRAANode's history texture during ${when}, counted on the renderer by the node that drew the history, arm ${inputs.primary}`,
+      );
+  }
+
   if (graph.cameraCut === 'none') return;
   for (const e of graph.historyEvents) historyEventMetrics(inputs, e, graph.cameraCut, out);
 }

@@ -42,6 +42,8 @@ export const AO_VIEW = {
   rawVisibilityNoForeground: 'raw-visibility-no-foreground',
   /** The first frame after a camera cut, and the same camera rendered with no history. */
   afterCut: 'hdr-after-cut',
+  /** With TRAA: the second frame drawn at a half-size drawing buffer by the TRAANode that drew the history. */
+  afterResize: 'hdr-after-resize',
   /** With a display output: the lit HDR frame before the output transform (the `hdr` view is then display-referred). */
   litHdr: 'lit-hdr',
   freshAtCut: 'hdr-fresh-at-cut',

@@ -288,6 +288,8 @@ const BUILT_FACTS: Record<string, (m: WorkloadManifest, g: GateSpec) => Built> =
   // A debris sphere of radius 0.5.
   'pool.debris-radius': (m) => ({ facts: drawnPoolFacts(m, capacityOf(m), { 'drawn.pool.geometry-radius': 0.5 }) }),
   'ao.traa-live': () => ({ nodeCounts: {}, facts: { 'built.traa-resolved': 0 } }),
+  'ao.traa-resize-history-seeds': () => ({ nodeCounts: {}, facts: { 'built.traa-resize.history-seeds': 0 } }),
+  'ao.traa-same-size-history-seeds': () => ({ nodeCounts: {}, facts: { 'built.traa-same-size.history-seeds': 1 } }),
   'ao.temporal-rotation-without-traa': () => ({ nodeCounts: {}, facts: { 'built.gtao-temporal-filtering': 1 } }),
   'ao.traa-rebuilt-at-cut': () => ({
     nodeCounts: { TRAANode: 1 },

@@ -86,6 +86,7 @@ export const buildGtaoTemporal: ArmBuilder<'gtao'> = (renderer, arm) => {
     );
     views.push(geometryView(renderer, s, width, height));
   }
+  if (traaNode) views.push(resizeProbe());
   let reference: THREE.RenderPipeline | null = null;
   let freshTraa: TRAANode | null = null;
   const events = withTraa && graph.cameraCut !== 'none' ? graph.historyEvents : [];
@@ -140,6 +141,46 @@ export const buildGtaoTemporal: ArmBuilder<'gtao'> = (renderer, arm) => {
         );
       }
     }
+  }
+
+  /**
+   * TRAANode's restart on resize, read from the renderer's own calls: how often one frame copies
+   * the beauty texture into the TRAANode's history (its restart seeds history from the current
+   * frame), for the last frame at the arm's size and the first two at a half-size drawing buffer
+   * (passes size themselves to it), all by the node that drew the history. Its readback is the
+   * second frame at the new size.
+   */
+  function resizeProbe(): OwnedView {
+    const seedsIn = (frame: () => void) => {
+      const history = (traaNode as unknown as { _historyRenderTarget: THREE.RenderTarget })._historyRenderTarget;
+      const copy = renderer.copyTextureToTexture.bind(renderer);
+      let seeds = 0;
+      renderer.copyTextureToTexture = (src, dst, ...rest) => {
+        if (src === litPass.renderTarget.texture && dst === history.texture) seeds++;
+        return copy(src, dst, ...rest);
+      };
+      try {
+        frame();
+      } finally {
+        renderer.copyTextureToTexture = copy;
+      }
+      return seeds;
+    };
+    const [hw, hh] = [Math.max(1, Math.floor(width / 2)), Math.max(1, Math.floor(height / 2))];
+    return imageView(renderer, AO_VIEW.afterResize, 'final-hdr-after-resize', pipeline, hw, hh, (d) => {
+      for (let i = 0; i < HISTORY_FRAMES - 1; i++) draw();
+      facts[GTAO_FACTS.traaSameSizeHistorySeeds] = seedsIn(draw);
+      renderer.setSize(hw, hh, false);
+      try {
+        // Two frames: TRAANode compares its history with the beauty target before the beauty pass resizes it, so it restarts on the second.
+        facts[GTAO_FACTS.traaResizeHistorySeeds] = seedsIn(() => {
+          d();
+          d();
+        });
+      } finally {
+        renderer.setSize(width, height, false);
+      }
+    });
   }
 
   const passes = (): PassDescription[] => {
