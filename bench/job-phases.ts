@@ -1,4 +1,5 @@
 import { readFile, stat } from 'node:fs/promises';
+import os from 'node:os';
 import path from 'node:path';
 import type { CaptureSessionDocument, JobPhase, PerformanceEnvelope } from '../schemas/bundle-files.js';
 import { WorkloadManifest } from '../schemas/manifest.js';
@@ -19,6 +20,12 @@ export async function bundleBytes(dir: string): Promise<number> {
   const listed = envelope.files.reduce((s, f) => s + ('byteLength' in f ? f.byteLength : 0), 0);
   return listed + (await stat(path.join(dir, 'evidence-manifest.json'))).size;
 }
+
+/**
+ * The 1-minute load average of this machine when a figure was taken: on a software adapter the
+ * "GPU" is CPU threads, so every figure here moves with what else runs on the cores.
+ */
+export const loadAverage = () => `load ${os.loadavg()[0]!.toFixed(1)} on ${os.cpus().length} cores`;
 
 export const phaseLine = (phases: { phase: string; ms: number }[]) =>
   phases.map((p) => `${p.phase} ${p.ms >= 1000 ? `${(p.ms / 1000).toFixed(1)} s` : `${p.ms.toFixed(0)} ms`}`).join(', ');

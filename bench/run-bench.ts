@@ -10,7 +10,17 @@ import { type Service, startService } from '../server/service.js';
 import { falsifiabilityListing, formatListing } from '../tests/falsifiers/listing.js';
 import { aaCalibration } from './aa-calibration.js';
 import { dashboardScale } from './dashboard-scale.js';
-import { benchJob, harnessLine, IN_PAGE, type JobFigures, loadManifest, phaseLine, phasesOf, sumPhases } from './job-phases.js';
+import {
+  benchJob,
+  harnessLine,
+  IN_PAGE,
+  type JobFigures,
+  loadAverage,
+  loadManifest,
+  phaseLine,
+  phasesOf,
+  sumPhases,
+} from './job-phases.js';
 import { measurementTrade } from './measurement-trade.js';
 import { soak } from './soak.js';
 import { workerThroughput } from './worker-throughput.js';
@@ -47,7 +57,7 @@ async function harnessEfficiency(out: string) {
       const blocks = await benchJob(runtime, manifest, out);
       const name = path.basename(f, '.json');
       console.log(`${name.padEnd(22)} per-frame ${harnessLine(perFrame)}`);
-      console.log(`${''.padEnd(22)} blocks    ${harnessLine(blocks)}`);
+      console.log(`${''.padEnd(22)} blocks    ${harnessLine(blocks)}  (${loadAverage()})`);
       console.log(`${''.padEnd(22)} phases (blocks run): ${phaseLine(blocks.phases)}; bundle ${(blocks.bytes / 1e6).toFixed(2)} MB`);
     }
   } finally {
@@ -71,7 +81,7 @@ async function peerSizedGtao(out: string) {
       if (!job) break;
       const sampling = job.perf.harness.wallMsSampling.value;
       console.log(
-        `${label.padEnd(10)} job wall ${(job.wallMs / 1000).toFixed(1)} s, timestamped sampling ${(sampling / 1000).toFixed(1)} s (job/sampling ${(job.wallMs / sampling).toFixed(2)}x), bundle ${(job.bytes / 1e6).toFixed(1)} MB`,
+        `${label.padEnd(10)} job wall ${(job.wallMs / 1000).toFixed(1)} s, timestamped sampling ${(sampling / 1000).toFixed(1)} s (job/sampling ${(job.wallMs / sampling).toFixed(2)}x), bundle ${(job.bytes / 1e6).toFixed(1)} MB (${loadAverage()})`,
       );
       console.log(`${''.padEnd(10)} phases: ${phaseLine(job.phases)}`);
       console.log(`${''.padEnd(10)} harness: ${harnessLine(job)}`);
@@ -110,7 +120,7 @@ async function postToBundle() {
       const phases = session ? phasesOf(session) : [];
       const outside = wallMs - sumPhases(phases, [...IN_PAGE, 'browser-launch']);
       console.log(
-        `${name.padEnd(22)} ${(wallMs / 1000).toFixed(2)} s (${job.state}), outside the page ${(outside / 1000).toFixed(2)} s: ${phaseLine(phases.filter((p) => !IN_PAGE.includes(p.phase)))}`,
+        `${name.padEnd(22)} ${(wallMs / 1000).toFixed(2)} s (${job.state}), outside the page ${(outside / 1000).toFixed(2)} s (${loadAverage()}): ${phaseLine(phases.filter((p) => !IN_PAGE.includes(p.phase)))}`,
       );
     }
   } finally {

@@ -26,6 +26,8 @@ interface LiveArm {
   name: string;
   width: number;
   height: number;
+  /** Drawn again after the build (warm-up and sampling): its views are redrawn before they are read. */
+  timed: boolean;
   built: BuiltArm;
 }
 let arms: LiveArm[] = [];
@@ -91,7 +93,7 @@ async function build(plan: ArmPlan): Promise<PageBuildResult> {
   r.setPixelRatio(1);
   arms = plan.arms.map((arm) => {
     r.setSize(arm.width, arm.height, false);
-    return { name: arm.name, width: arm.width, height: arm.height, built: buildArm(r, arm) };
+    return { name: arm.name, width: arm.width, height: arm.height, timed: arm.timed, built: buildArm(r, arm) };
   });
   const device = (r.backend as unknown as { device: GPUDevice }).device;
   const started = performance.now();
@@ -191,7 +193,10 @@ function unpadded(bytes: Uint8Array, width: number, height: number, bytesPerTexe
 /**
  * Read back every view, encoded in the page as the bundle stores it: a render target's bytes cross
  * to the driver compressed (a smooth float image to a fraction of its size), and the driver stores
- * them as they come.
+ * them as they come. A timed arm's views are redrawn first, so they show the graph after its
+ * sampled frames; an untimed arm (a reference, an extreme) was drawn only by the build, which drew
+ * each of its views into its own target, so those are read as drawn there rather than drawn again
+ * (at full size a view's draw is a whole frame of the graph).
  */
 async function readback(ingestUrl: string): Promise<PageReadback[]> {
   const r = active();
@@ -201,7 +206,7 @@ async function readback(ingestUrl: string): Promise<PageReadback[]> {
   for (const arm of arms)
     for (const view of arm.built.views) {
       const started = performance.now();
-      sized(r, arm, () => view.draw());
+      if (arm.timed) sized(r, arm, () => view.draw());
       const { width, height } = view.target;
       const pixels = (await r.readRenderTargetPixelsAsync(view.target, 0, 0, width, height)) as Uint8Array | Uint16Array | Float32Array;
       const bytes = new Uint8Array(pixels.buffer as ArrayBuffer, pixels.byteOffset, pixels.byteLength);
