@@ -1,7 +1,8 @@
 import { describe, expect, it } from 'vitest';
-import { nextBlockRounds } from '../../server/run/block-plan.js';
+import { MIN_BLOCK_MS, nextBlockRounds } from '../../server/run/block-plan.js';
 
-const base = { roundsDone: 0, minRounds: 4, maxRounds: 100, msPerRound: 10, secondsLeft: 60 };
+// A round as long as the shortest block: the floor is one round, and the look schedule decides.
+const base = { roundsDone: 0, minRounds: 4, maxRounds: 100, msPerRound: MIN_BLOCK_MS, secondsLeft: 60 };
 
 describe('rounds per sampling block (one block from look to look)', () => {
   it('first block reaches the minimum samples in one call', () => {
@@ -28,5 +29,17 @@ describe('rounds per sampling block (one block from look to look)', () => {
     expect(nextBlockRounds({ ...base, roundsDone: 40, msPerRound: 250, secondsLeft: 2 })).toBe(8);
     expect(nextBlockRounds({ ...base, roundsDone: 40, msPerRound: 250, secondsLeft: -1 })).toBe(1);
     expect(nextBlockRounds({ ...base, roundsDone: 40, msPerRound: 0, secondsLeft: 1 })).toBe(20);
+  });
+
+  it('draws no block shorter than MIN_BLOCK_MS at the pace so far, within the frame cap and the time left', () => {
+    const fast = { ...base, msPerRound: MIN_BLOCK_MS / 10 };
+    // The schedule asks for 4 rounds, then 2: each would end before a look's round trip.
+    expect(nextBlockRounds(fast)).toBe(10);
+    expect(nextBlockRounds({ ...fast, roundsDone: 4 })).toBe(10);
+    // Past the floor the schedule decides again: half of 40 rounds done.
+    expect(nextBlockRounds({ ...fast, roundsDone: 40 })).toBe(20);
+    expect(nextBlockRounds({ ...fast, roundsDone: 4, maxRounds: 7 })).toBe(3);
+    // 50 ms left at 10 ms a round: 5 rounds, below the floor.
+    expect(nextBlockRounds({ ...fast, roundsDone: 4, secondsLeft: 0.05 })).toBe(5);
   });
 });
