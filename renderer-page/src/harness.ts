@@ -102,7 +102,8 @@ async function build(plan: ArmPlan): Promise<PageBuildResult> {
     const armStarted = performance.now();
     sized(r, arm, () => {
       arm.built.draw();
-      for (const view of arm.built.views) view.draw();
+      // A view whose draw is the arm's own (its final image) was drawn just now: its target holds that frame.
+      for (const view of arm.built.views) if (view.draw !== arm.built.draw) view.draw();
     });
     await device.queue.onSubmittedWorkDone();
     compiled.push(performance.now() - armStarted);
