@@ -132,8 +132,15 @@ export const READBACK_PERTURBATIONS: ReadbackPerturbation[] = [
     workload: 'ao/gtao-wall-receiver',
     view: '@.visibility',
     change: 'visibility 1 everywhere (no contact shadow)',
-    gates: ['contact-darkens'],
+    gates: ['contact-darkens', 'ground-truth-visibility'],
     op: fill(1, [0]),
+  },
+  {
+    workload: 'ao/gtao-bilateral-formula',
+    view: '@.visibility',
+    change: "visibility replaced by the half-scale target's ordinary texture filtering (no depth weight)",
+    gates: ['bilateral-weight-formula'],
+    op: copyFrom('@.raw-visibility', [0]),
   },
   {
     workload: 'ao/gtao-wall-receiver',
