@@ -2,4 +2,6 @@
 export const MATERIAL_PLATE_FACTS = {
   wgslFragmentDerivativeOps: 'built.wgsl.fragment-derivative-ops',
   wgslFragmentDerivativesInControlFlow: 'built.wgsl.fragment-derivatives-in-control-flow',
+  /** Perlin noise call sites in the plate's fragment WGSL: noise-field evaluations per fragment. */
+  wgslFragmentNoiseCalls: 'built.wgsl.fragment-noise-calls',
 } as const;

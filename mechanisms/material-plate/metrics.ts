@@ -15,6 +15,7 @@ import {
 } from '../shared/material-formulas.js';
 import { type MetricInputs, type MetricSet, primaryFacts, primaryView } from '../shared/metric-set.js';
 import { MATERIAL_PLATE_FACTS } from './facts.js';
+import { boxVarianceAt, derivativeNormal, QUAD_DERIVATIVES, type QuadDerivative, quadDerivatives } from './normal-derivatives.js';
 
 /** The centre quarter of a target: away from plate edges, at normal incidence. */
 function centre(width: number, height: number) {
@@ -66,6 +67,9 @@ export function materialPlateMetrics(inputs: MetricInputs, out: MetricSet): void
   stylizeMetrics(inputs, out);
   metalnessMetrics(inputs, out);
   normalMetrics(inputs, out, 'normal', 'materials');
+  derivativeNormalMetrics(inputs, out);
+  boxVarianceMetrics(inputs, out);
+  heightEvaluationMetrics(inputs, out);
   specularAAMetrics(inputs, out);
   footprintAAMetrics(inputs, out);
   footprintNormalMetrics(inputs, out);
@@ -172,6 +176,105 @@ function metalnessMetrics(inputs: MetricInputs, out: MetricSet): void {
     'fraction of covered pixels',
     'Measured',
     `${src}, on a filtered identity boundary (3x3 range >= 0.25)`,
+  );
+}
+
+/** The structural noise field each identity reads (walnut and ebony share the grain), besides the height bands. */
+const STRUCTURAL_FIELD = { walnut: 'grain', ebony: 'grain', 'antique-gold': 'tarnish', lava: 'crack' } as const;
+
+/**
+ * One height evaluation per band (the seed's derivative normal): the Perlin call sites in the
+ * plate's fragment WGSL, less the structural fields its identities read, per detail band. A
+ * finite-difference normal evaluates each band three or five times.
+ */
+function heightEvaluationMetrics(inputs: MetricInputs, out: MetricSet): void {
+  const key = 'materials.wgsl.height-evaluations-per-band';
+  const g = inputs.manifest.graph;
+  if (g.kind !== 'material-plate') return;
+  const calls = primaryFacts(inputs)[MATERIAL_PLATE_FACTS.wgslFragmentNoiseCalls];
+  if (calls === undefined) return out.missing(key, `the page read no fragment WGSL for arm ${inputs.primary} (a post pipeline draws it)`);
+  const structural = new Set(g.identities.map((id) => STRUCTURAL_FIELD[id])).size;
+  out.put(
+    key,
+    (calls - structural) / g.detailBands,
+    'evaluations per band',
+    'Measured',
+    `(${calls} mx_perlin_noise_float call sites in the fragment WGSL three generated for arm ${inputs.primary} - ${structural} structural fields of ${g.identities.join(', ')}) / ${g.detailBands} detail bands`,
+  );
+}
+
+/** Pixel size of the plate camera's view in world units (an orthographic 2 x 2 view). */
+const PLATE_VIEW_WORLD = 2;
+
+/** The fit of a per-pixel check under each quad derivative (fine, coarse) and the one the adapter's derivatives match best. */
+function bestQuadFit(mask: Uint8Array, width: number, check: (i: number, x: number, y: number, mode: QuadDerivative) => number) {
+  const fits = QUAD_DERIVATIVES.map((mode) => {
+    let worst = Number.NEGATIVE_INFINITY;
+    let pixels = 0;
+    for (let i = 0; i < mask.length; i++) {
+      if (!mask[i]) continue;
+      worst = Math.max(worst, check(i, i % width, Math.floor(i / width), mode));
+      pixels++;
+    }
+    return { mode, worst, pixels };
+  });
+  const best = fits.reduce((a, b) => (b.worst < a.worst ? b : a));
+  const note = `${best.mode} 2x2-quad differences (the better fit: ${fits.map((f) => `${f.mode} ${f.worst.toPrecision(3)}`).join(', ')})`;
+  return { ...best, note };
+}
+
+/**
+ * The derivative normal against the seed's formula, per pixel of a plate at normal incidence: from
+ * the height readback's quad differences, the Derived n = normalize(n_g - d_x h t - d_y h b) the
+ * normal readback must hold (read with the quad derivative, fine or coarse, the adapter uses).
+ */
+function derivativeNormalMetrics(inputs: MetricInputs, out: MetricSet): void {
+  const key = 'materials.derivative-normal-max-error';
+  const g = inputs.manifest.graph;
+  if (g.kind !== 'material-plate') return;
+  const v = views(inputs, ['height', 'normal']);
+  if (typeof v === 'string') return out.missing(key, v);
+  if (g.viewAngleDeg !== 0)
+    return out.missing(key, 'the per-pixel derivative normal needs the plate at normal incidence (t, b on the screen axes)');
+  const [h, n] = v as [DecodedTarget, DecodedTarget];
+  const [px, py] = [PLATE_VIEW_WORLD / h.width, PLATE_VIEW_WORLD / h.height];
+  // Whole quads one pixel inside the plate's edge.
+  const fit = bestQuadFit(interior(h, 2), h.width, (i, x, y, mode) => {
+    const derived = derivativeNormal(...quadDerivatives(h, x, y, 0, mode), px, py);
+    return Math.max(...derived.map((d, c) => Math.abs(n.data[i * n.channels + c]! - d)));
+  });
+  out.put(
+    key,
+    fit.pixels ? fit.worst : NaN,
+    'normal component',
+    'Measured',
+    `max component |normal readback - Derived normalize(n_g - d_x h t - d_y h b)| with d h from the height readback, over ${fit.pixels} pixels of the plate at normal incidence (${px} x ${py} world units per pixel), ${fit.note}, ${inputs.adapter}`,
+  );
+}
+
+/**
+ * The box statistic against the seed's formula, per pixel: from the full-detail normal readback's
+ * quad differences, the Derived (|dNdx|^2 + |dNdy|^2) / 12 the box-statistic view must hold,
+ * beyond half-float rounding (read with the quad derivative the adapter uses).
+ */
+function boxVarianceMetrics(inputs: MetricInputs, out: MetricSet): void {
+  const key = 'materials.normal-box-variance-max-excess';
+  if (inputs.manifest.graph.kind !== 'material-plate') return;
+  const v = views(inputs, ['detail-normal', 'footprint']);
+  if (typeof v === 'string') return out.missing(key, v);
+  const [detail, fp] = v as [DecodedTarget, DecodedTarget];
+  let largest = 0;
+  const fit = bestQuadFit(interior(detail, 2), detail.width, (i, x, y, mode) => {
+    const box = boxVarianceAt(detail, x, y, mode);
+    largest = Math.max(largest, box.v);
+    return Math.abs(fp.data[i * fp.channels + 2]! - box.v) - box.bound;
+  });
+  out.put(
+    key,
+    fit.pixels ? fit.worst : NaN,
+    'vector variance',
+    'Measured',
+    `max of |box-statistic readback - Derived (|dNdx|^2 + |dNdy|^2) / 12| less its half-float rounding bound, dN from the full-detail normal readback (largest Derived ${largest.toPrecision(3)}), over ${fit.pixels} pixels, ${fit.note}, ${inputs.adapter}`,
   );
 }
 

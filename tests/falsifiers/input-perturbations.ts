@@ -313,6 +313,12 @@ const BUILT_FACTS: Record<string, (m: WorkloadManifest, g: GateSpec) => Built> =
   'materials.wgsl.derivative-ops': () => ({
     facts: { 'built.wgsl.fragment-derivative-ops': 0, 'built.wgsl.fragment-derivatives-in-control-flow': 0 },
   }),
+  // A forward-difference normal: each detail band's height evaluated three times, beside one call per structural field.
+  'materials.wgsl.height-evaluations-per-band': (m) => ({
+    facts: {
+      'built.wgsl.fragment-noise-calls': m.graph.kind === 'material-plate' ? m.graph.identities.length + 3 * m.graph.detailBands : 7,
+    },
+  }),
   'materials.hdr-attachments-not-half-float': () => ({
     passes: [scenePass([attachment('output', 'RGBAFormat', 'UnsignedByteType', 4, 4)])],
   }),

@@ -361,6 +361,27 @@ export const READBACK_PERTURBATIONS: ReadbackPerturbation[] = [
     op: scale(1.5),
   },
   {
+    workload: 'materials/gold-walnut-plate',
+    view: '@.height',
+    change: 'the height doubled (a normal from half the height it read, or a bump strength of its own)',
+    gates: ['derivative-normal-is-seed-formula'],
+    op: scale(2, [0]),
+  },
+  {
+    workload: 'materials/gold-walnut-plate',
+    view: '@.footprint',
+    change: 'the box statistic doubled (a uniform over the pixel taken with 1/6 for 1/12)',
+    gates: ['box-variance-is-seed-formula'],
+    op: scale(2, [2]),
+  },
+  {
+    workload: 'materials/footprint-aa-plate',
+    view: '@.detail-normal',
+    change: 'a one-pixel checkerboard of +-0.01 on the full-detail normal (differences the statistic did not see)',
+    gates: ['box-variance-is-seed-formula'],
+    op: checker(0.01),
+  },
+  {
     workload: 'materials/fresnel-furnace-probes',
     view: '@.f0-dielectric',
     change: 'the dielectric probe doubled',

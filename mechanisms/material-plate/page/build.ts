@@ -16,6 +16,7 @@ import { describeTarget, describeTexture, hdrTarget, scenePass } from '../../sha
 import type { ArmBuilder, PassDescription, ReadbackView } from '../../shared/page/types.js';
 import { derivativeSites } from '../../shared/wgsl-ledger.js';
 import { MATERIAL_PLATE_FACTS } from '../facts.js';
+import { noiseCallSites } from '../noise-sites.js';
 
 /**
  * A flat plate carrying one or two identities of the shared cause graph (walnut, antique gold,
@@ -61,6 +62,7 @@ export const buildMaterialPlate: ArmBuilder<'material-plate'> = (renderer, arm) 
             const d = derivativeSites(code);
             facts[MATERIAL_PLATE_FACTS.wgslFragmentDerivativeOps] = d.total;
             facts[MATERIAL_PLATE_FACTS.wgslFragmentDerivativesInControlFlow] = d.inControlFlow;
+            facts[MATERIAL_PLATE_FACTS.wgslFragmentNoiseCalls] = noiseCallSites(code);
           }
         }
       }
@@ -77,8 +79,17 @@ export const buildMaterialPlate: ArmBuilder<'material-plate'> = (renderer, arm) 
       ch('normal', 'channel.normal-view', rgbView(normalView)),
     );
     if (graph.stylize !== 'none') views.push(ch('colour', 'channel.base-colour', rgbView(slots.color)));
-    // R: cycles per pixel of the finest band (footprint), G: slope variance moved into roughness (normal variance).
-    views.push(ch('footprint', 'diagnostic.footprint-normal-variance', packed(slots.footprint, slots.transferredVariance)));
+    // R: cycles per pixel of the finest band (footprint), G: slope variance moved into roughness (normal variance),
+    // B: the box statistic of the full-detail normal.
+    views.push(
+      ch('footprint', 'diagnostic.footprint-normal-variance', packed(slots.footprint, slots.transferredVariance, slots.normalBoxVariance)),
+    );
+    if (arm.role !== 'extreme')
+      views.push(
+        // The one height (world units) the derivative normal is built from, and the full-detail normal the box statistic reads.
+        ch('height', 'diagnostic.derivative-normal-height', packed(slots.height)),
+        ch('detail-normal', 'diagnostic.full-detail-normal', rgbView(slots.detailNormal)),
+      );
     if (graph.identities.length === 1) {
       // Four footprint taps of the full-detail normal (x, y; z >= 0 follows) and the statistic of their mean, packed three per view.
       const [t0, t1, t2, t3] = slots.footprintNormals.taps as [

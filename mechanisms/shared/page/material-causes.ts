@@ -111,6 +111,12 @@ export interface PlateSlots {
   footprint: N;
   /** Four unit full-detail tangent normals over the pixel footprint and the statistic of their mean. */
   footprintNormals: { taps: V3[]; variance: N };
+  /** The one height (world units) the derivative normal is built from. */
+  height: N;
+  /** The unit full-detail tangent normal of every band, unfaded, at the pixel centre. */
+  detailNormal: V3;
+  /** The box statistic (|dNdx|^2 + |dNdy|^2) / 12 of the full-detail normal over one pixel. */
+  normalBoxVariance: N;
 }
 
 interface IdentityResponse {
@@ -236,7 +242,8 @@ export function plateSlots(graph: PlateGraph, heightScaleMeters: number): PlateS
   };
   const heightMeters = bands.reduce<N>((h, _band, j) => h.add(bandHeight(p, j)), float(0)).mul(heightWeight);
   const transferredVariance = removed.mul(heightWeight.mul(heightWeight)).mul(graph.aaCalibration).min(DETAIL_BANDS.maxTransferredVariance);
-  const normal = surfaceGradientNormal(heightMeters.div(graph.metersPerWorldUnit));
+  const height = heightMeters.div(graph.metersPerWorldUnit);
+  const normal = surfaceGradientNormal(height);
 
   let roughnessAfter: N;
   if (graph.specularAA === 'none') roughnessAfter = roughnessBefore;
@@ -246,11 +253,7 @@ export function plateSlots(graph: PlateGraph, heightScaleMeters: number): PlateS
       // Known mistake: the one-pixel box statistic (|dNdx|^2 + |dNdy|^2) / 12 of the two finest bands' full-detail normal
       // added on top of the band term, which already moved that unresolved energy into alpha. The normal comes from forward
       // differences of the unfaded bands in texture space (a derivative of the screen-derivative normal is constant per quad).
-      const nt = detailNormal(p, bands.map((_b, j) => j).slice(-2));
-      const box = dFdx(nt)
-        .dot(dFdx(nt))
-        .add(dFdy(nt).dot(dFdy(nt)))
-        .div(12);
+      const box = boxVariance(detailNormal(p, bands.map((_b, j) => j).slice(-2)));
       roughnessAfter = sqrt(alphaBase.add(transferredVariance).add(box)).min(1);
     }
     if (graph.specularAA === 'geometric-again') {
@@ -283,6 +286,9 @@ export function plateSlots(graph: PlateGraph, heightScaleMeters: number): PlateS
     [-0.25, 0.25],
     [0.25, 0.25],
   ].map(([ox, oy]) => detailNormal(p.add(dFdx(p).mul(ox!)).add(dFdy(p).mul(oy!)), all));
+  // The box statistic of the full-detail normal: a normal built from screen derivatives is constant per quad, its box 0.
+  const fullDetail = detailNormal(p, all);
+  const normalBoxVariance = boxVariance(fullDetail);
   const mean = taps.reduce<V3>((s, t) => s.add(t), vec3(0, 0, 0)).div(taps.length);
   // Known mistake `normalized-mean`: the mean normalized before the statistic, so its length (the variance) is lost.
   const m = graph.normalStatistic === 'normalized-mean' ? (normalize(mean) as unknown as V3) : mean;
@@ -301,5 +307,15 @@ export function plateSlots(graph: PlateGraph, heightScaleMeters: number): PlateS
     transferredVariance,
     footprint,
     footprintNormals,
+    height,
+    detailNormal: fullDetail,
+    normalBoxVariance,
   };
 }
+
+/** The seed's box estimate of a normal's variance over one pixel: (|dNdx|^2 + |dNdy|^2) / 12, a uniform over the pixel's span. */
+const boxVariance = (n: V3): N =>
+  dFdx(n)
+    .dot(dFdx(n))
+    .add(dFdy(n).dot(dFdy(n)))
+    .div(12);
