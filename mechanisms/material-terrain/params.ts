@@ -35,6 +35,12 @@ export const MaterialTerrainGraph = z.strictObject({
   reefExclusionMeters: z.tuple([real(-1e4, 1e4), real(-1e4, 1e4)]).optional(),
   /** Plate segments per side: the vertex displacement samples the elevation field at these vertices. */
   displacementSegments: int(1, 512).default(64),
+  /**
+   * The shading normal's gradient: the field's own (`field-gradient`, differentiated at a fixed 0.2 m per
+   * fragment), or the known mistake `displaced-geometry`: the gradient of the displaced vertices as
+   * rasterized (screen derivatives of the surface), its facets in place of the field's analytic slope.
+   */
+  normalSource: z.enum(['field-gradient', 'displaced-geometry']).default('field-gradient'),
   /** castShadowPositionNode is the visible displacement (`shared`); `undisplaced` is the known mistake of a flat caster. */
   casterPosition: z.enum(['shared', 'undisplaced']).default('shared'),
 });

@@ -372,6 +372,12 @@ export const BROKEN: BrokenVariant[] = [
     gates: ['transitions-blend-alpha'],
   },
   {
+    mistake: 'displaced terrain shaded from the slope of its rasterized vertices, not the field gradient',
+    workload: 'materials/coast-terrain',
+    graph: { normalSource: 'displaced-geometry' },
+    gates: ['normal-from-same-height'],
+  },
+  {
     mistake: 'the shadow caster left undisplaced while the visible surface is displaced',
     workload: 'materials/coast-terrain',
     graph: { casterPosition: 'undisplaced' },

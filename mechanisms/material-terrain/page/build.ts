@@ -1,4 +1,6 @@
 import {
+  dFdx,
+  dFdy,
   emissive,
   float,
   fwidth,
@@ -138,7 +140,13 @@ export const buildMaterialTerrain: ArmBuilder<'material-terrain'> = (renderer, a
     waterDepth = max(above.add(local).negate(), 0);
   }
   // Surface-gradient normal of the same scalar height.
-  const worldNormal = normalize(vec3(dx.mul(normalStrength).negate(), dy.mul(normalStrength).negate(), 1));
+  let [gx, gy] = [dx, dy];
+  if (graph.normalSource === 'displaced-geometry') {
+    // Known mistake: the slope of the rasterized displaced surface (screen y runs down, world y up).
+    const facet = dFdy(positionWorld).cross(dFdx(positionWorld));
+    [gx, gy] = [facet.x.div(facet.z).negate(), facet.y.div(facet.z).negate()];
+  }
+  const worldNormal = normalize(vec3(gx.mul(normalStrength).negate(), gy.mul(normalStrength).negate(), 1));
 
   // Vertex displacement by the same elevation field, metre-valued height through metersPerWorldUnit
   // and the caster consumes the same local-space node.
