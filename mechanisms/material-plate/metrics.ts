@@ -14,8 +14,8 @@ import {
   unitNormalFromXY,
 } from '../shared/material-formulas.js';
 import { type MetricInputs, type MetricSet, primaryFacts, primaryView } from '../shared/metric-set.js';
+import { bestQuadFit, boxVarianceAt, derivativeNormal, quadDerivatives } from '../shared/normal-derivatives.js';
 import { MATERIAL_PLATE_FACTS } from './facts.js';
-import { boxVarianceAt, derivativeNormal, QUAD_DERIVATIVES, type QuadDerivative, quadDerivatives } from './normal-derivatives.js';
 
 /** The centre quarter of a target: away from plate edges, at normal incidence. */
 function centre(width: number, height: number) {
@@ -205,23 +205,6 @@ function heightEvaluationMetrics(inputs: MetricInputs, out: MetricSet): void {
 
 /** Pixel size of the plate camera's view in world units (an orthographic 2 x 2 view). */
 const PLATE_VIEW_WORLD = 2;
-
-/** The fit of a per-pixel check under each quad derivative (fine, coarse) and the one the adapter's derivatives match best. */
-function bestQuadFit(mask: Uint8Array, width: number, check: (i: number, x: number, y: number, mode: QuadDerivative) => number) {
-  const fits = QUAD_DERIVATIVES.map((mode) => {
-    let worst = Number.NEGATIVE_INFINITY;
-    let pixels = 0;
-    for (let i = 0; i < mask.length; i++) {
-      if (!mask[i]) continue;
-      worst = Math.max(worst, check(i, i % width, Math.floor(i / width), mode));
-      pixels++;
-    }
-    return { mode, worst, pixels };
-  });
-  const best = fits.reduce((a, b) => (b.worst < a.worst ? b : a));
-  const note = `${best.mode} 2x2-quad differences (the better fit: ${fits.map((f) => `${f.mode} ${f.worst.toPrecision(3)}`).join(', ')})`;
-  return { ...best, note };
-}
 
 /**
  * The derivative normal against the seed's formula, per pixel of a plate at normal incidence: from

@@ -41,6 +41,8 @@ export const MaterialTerrainGraph = z.strictObject({
    * rasterized (screen derivatives of the surface), its facets in place of the field's analytic slope.
    */
   normalSource: z.enum(['field-gradient', 'displaced-geometry']).default('field-gradient'),
+  /** Cliff rock shades with the displaced geometry's facets (`facets`); `smoothed` is the known mistake of the field gradient smoothing them away. */
+  cliffNormals: z.enum(['facets', 'smoothed']).default('facets'),
   /** castShadowPositionNode is the visible displacement (`shared`); `undisplaced` is the known mistake of a flat caster. */
   casterPosition: z.enum(['shared', 'undisplaced']).default('shared'),
 });

@@ -1,6 +1,7 @@
 import type { DecodedTarget } from '../shared/decoded-target.js';
 import { fact } from '../shared/material-common.js';
 import type { MetricInputs, MetricSet } from '../shared/metric-set.js';
+import { facetOf, fitFacetPlane } from './facets.js';
 import { MATERIAL_TERRAIN_FACTS } from './facts.js';
 import { TERRAIN_IDENTITIES } from './identities.js';
 
@@ -15,6 +16,7 @@ export const SURFACE_METRICS = [
   'terrain.caster-surface-height-max-diff',
   'terrain.surface-height-max-error',
   'terrain.normal-from-height-max-error',
+  'terrain.cliff-facet-normal-max-excess',
 ];
 
 /** Whether a pixel within `r` (Chebyshev) of (x, y) holds another semantic id. */
@@ -125,10 +127,13 @@ export function terrainSurfaceMetrics(
     `max |displaced surface height - field elevation| over ${pixels} pixels (world z x metersPerWorldUnit ${g.metersPerWorldUnit} against the per-fragment elevation in metres; ${g.displacementSegments} segments per side), ${inputs.adapter}`,
   );
   normalFromHeight(inputs, out, id, byName.get('normal')!, elevation, g.extentMeters);
+  cliffFacets(inputs, out, id, byName.get('normal')!, elevation, g.extentMeters, g.displacementSegments);
 }
 
 /** Pixels this far inside one semantic id have one identity normal strength over their central differences. */
 const NORMAL_INSIDE_PX = 3;
+/** Semantic id of cliff rock, whose normal the geometry owns. */
+const CLIFF_ID = TERRAIN_IDENTITIES.findIndex((t) => t.id === 'cliff-rock');
 
 /**
  * The surface-gradient normal from the same height: inside each identity the normal read back
@@ -152,7 +157,7 @@ function normalFromHeight(
   let pixels = 0;
   for (let y = r; y < height - r; y++)
     for (let x = r; x < width - r; x++) {
-      if (nearIdChange(id, x, y, r)) continue;
+      if (nearIdChange(id, x, y, r) || Math.round(at(id, x, y)) === CLIFF_ID) continue;
       const k = TERRAIN_IDENTITIES[Math.round(at(id, x, y))]?.normalStrength;
       if (k === undefined) continue;
       const ex = (at(elevation, x + 1, y) - at(elevation, x - 1, y)) / (2 * p);
@@ -167,6 +172,75 @@ function normalFromHeight(
     pixels ? worst : NaN,
     'normal component',
     'Measured',
-    `max component |normal readback - normalize(-k grad e, 1)| with grad e from central differences of the elevation readback (${p} m pixels) and k the identity's Authored normal strength, over ${pixels} pixels at least ${r} px inside one semantic id, ${inputs.adapter}`,
+    `max component |normal readback - normalize(-k grad e, 1)| with grad e from central differences of the elevation readback (${p} m pixels) and k the identity's Authored normal strength, over ${pixels} pixels at least ${r} px inside one semantic id other than cliff rock, ${inputs.adapter}`,
+  );
+}
+
+/**
+ * Cliff facets survive the material normal: on every facet (triangle of the displaced plate) that
+ * lies one projected footprint (FOOTPRINT_PX, beyond any partial weight) inside cliff rock, the normal readback (view space = world space from the
+ * top-down camera) against the Derived facet normal normalize(-grad s, 1) of the least-squares
+ * plane through the facet's displaced surface-height readback, beyond what half-float rounding of
+ * those heights and of the normal (2^-12) can move it. Pixels on a facet diagonal are left out.
+ */
+function cliffFacets(
+  inputs: MetricInputs,
+  out: MetricSet,
+  id: DecodedTarget,
+  normal: DecodedTarget,
+  elevation: DecodedTarget,
+  extentMeters: number,
+  segments: number,
+): void {
+  const key = 'terrain.cliff-facet-normal-max-excess';
+  const { width, height } = id;
+  if (width !== height) return out.missing(key, `the facet grid needs a square view of the plate, got ${width}x${height}`);
+  const r = FOOTPRINT_PX;
+  const p = extentMeters / width;
+  const facets = new Map<string, { pixels: number[]; inside: boolean }>();
+  for (let y = 0; y < height; y++)
+    for (let x = 0; x < width; x++) {
+      const f = facetOf(x, y, width, segments);
+      if (f === null) continue;
+      const inside =
+        x >= r &&
+        y >= r &&
+        x < width - r &&
+        y < height - r &&
+        Math.round(id.data[(y * width + x) * id.channels]!) === CLIFF_ID &&
+        !nearIdChange(id, x, y, r);
+      const entry = facets.get(f) ?? { pixels: [], inside: true };
+      entry.pixels.push(y * width + x);
+      entry.inside &&= inside;
+      facets.set(f, entry);
+    }
+  let worst = Number.NEGATIVE_INFINITY;
+  let largest = 0;
+  let [count, pixels] = [0, 0];
+  for (const { pixels: members, inside } of facets.values()) {
+    if (!inside) continue;
+    // Metres from the plate centre, y up (rows run top-down).
+    const plane = fitFacetPlane(
+      members.map((i) => [((i % width) + 0.5) * p, -(Math.floor(i / width) + 0.5) * p, elevation.data[i * elevation.channels + 1]!]),
+    );
+    if (!plane) continue;
+    const [b, c] = plane.slope;
+    const len = Math.hypot(b, c, 1);
+    const derived = [-b / len, -c / len, 1 / len];
+    for (const i of members) {
+      const e = Math.max(...derived.map((d, ch) => Math.abs(normal.data[i * normal.channels + ch]! - d)));
+      largest = Math.max(largest, e);
+      worst = Math.max(worst, e - plane.bound - 2 ** -12);
+      pixels++;
+    }
+    count++;
+  }
+  if (!count) return out.missing(key, `no facet lies ${r} px inside cliff rock (semantic id ${CLIFF_ID})`);
+  out.put(
+    key,
+    worst,
+    'normal component',
+    'Measured',
+    `max over pixels of |normal readback - Derived facet normal normalize(-grad s, 1)| (largest ${largest.toPrecision(3)}) less its half-float rounding bound, grad s of the least-squares plane through each facet's displaced surface-height readback, ${count} facets (${pixels} pixels, ${segments} segments per side, ${p} m pixels) at least ${r} px inside cliff rock, ${inputs.adapter}`,
   );
 }

@@ -378,6 +378,12 @@ export const BROKEN: BrokenVariant[] = [
     gates: ['normal-from-same-height'],
   },
   {
+    mistake: 'cliff facets smoothed away by the material normal (the field gradient shades the cliff too)',
+    workload: 'materials/cliff-facets',
+    graph: { cliffNormals: 'smoothed' },
+    gates: ['cliff-facets-kept'],
+  },
+  {
     mistake: 'the shadow caster left undisplaced while the visible surface is displaced',
     workload: 'materials/coast-terrain',
     graph: { casterPosition: 'undisplaced' },

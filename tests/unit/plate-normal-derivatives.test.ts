@@ -1,7 +1,7 @@
 import { describe, expect, it } from 'vitest';
 import { noiseCallSites } from '../../mechanisms/material-plate/noise-sites.js';
-import { boxVarianceAt, derivativeNormal, quadDerivatives } from '../../mechanisms/material-plate/normal-derivatives.js';
 import type { DecodedTarget } from '../../mechanisms/shared/decoded-target.js';
+import { boxVarianceAt, derivativeNormal, quadDerivatives } from '../../mechanisms/shared/normal-derivatives.js';
 
 /** A 2x2 one-channel target (stored in channel 0 of RGBA) with the given values, row 0 on top. */
 const quad = (values: number[]): DecodedTarget => ({

@@ -7,6 +7,7 @@ import {
   max,
   metalness,
   min,
+  mix,
   mrt,
   mx_noise_float,
   normalize,
@@ -139,14 +140,16 @@ export const buildMaterialTerrain: ArmBuilder<'material-terrain'> = (renderer, a
     wetness = step(local.sub(above), 0);
     waterDepth = max(above.add(local).negate(), 0);
   }
+  // The rasterized displaced surface's own facet normal, turned to face up (the target's y direction sets its sign).
+  const facetCross = dFdy(positionWorld).cross(dFdx(positionWorld));
+  const facet = normalize(facetCross.mul(facetCross.z.sign()));
   // Surface-gradient normal of the same scalar height.
   let [gx, gy] = [dx, dy];
-  if (graph.normalSource === 'displaced-geometry') {
-    // Known mistake: the slope of the rasterized displaced surface (screen y runs down, world y up).
-    const facet = dFdy(positionWorld).cross(dFdx(positionWorld));
-    [gx, gy] = [facet.x.div(facet.z).negate(), facet.y.div(facet.z).negate()];
-  }
-  const worldNormal = normalize(vec3(gx.mul(normalStrength).negate(), gy.mul(normalStrength).negate(), 1));
+  // Known mistake: the slope of the rasterized displaced surface in place of the field's.
+  if (graph.normalSource === 'displaced-geometry') [gx, gy] = [facet.x.div(facet.z).negate(), facet.y.div(facet.z).negate()];
+  let worldNormal = normalize(vec3(gx.mul(normalStrength).negate(), gy.mul(normalStrength).negate(), 1));
+  // Terrain geometry owns the cliff's facets: on cliff rock the shading normal is the geometry's, not smoothed by the field.
+  if (graph.cliffNormals === 'facets') worldNormal = normalize(mix(worldNormal, facet, weights[1]!));
 
   // Vertex displacement by the same elevation field, metre-valued height through metersPerWorldUnit
   // and the caster consumes the same local-space node.

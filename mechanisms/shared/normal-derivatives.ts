@@ -1,5 +1,5 @@
-import type { DecodedTarget } from '../shared/decoded-target.js';
-import { halfSpacing } from '../shared/material-formulas.js';
+import type { DecodedTarget } from './decoded-target.js';
+import { halfSpacing } from './material-formulas.js';
 
 /**
  * WGSL's dpdx/dpdy are either fine or coarse, the implementation's choice: within each 2x2 quad,
@@ -8,6 +8,23 @@ import { halfSpacing } from '../shared/material-formulas.js';
  */
 export type QuadDerivative = 'fine' | 'coarse';
 export const QUAD_DERIVATIVES: readonly QuadDerivative[] = ['fine', 'coarse'];
+
+/** The fit of a per-pixel check under each quad derivative (fine, coarse) and the one the adapter's derivatives match best. */
+export function bestQuadFit(mask: Uint8Array, width: number, check: (i: number, x: number, y: number, mode: QuadDerivative) => number) {
+  const fits = QUAD_DERIVATIVES.map((mode) => {
+    let worst = Number.NEGATIVE_INFINITY;
+    let pixels = 0;
+    for (let i = 0; i < mask.length; i++) {
+      if (!mask[i]) continue;
+      worst = Math.max(worst, check(i, i % width, Math.floor(i / width), mode));
+      pixels++;
+    }
+    return { mode, worst, pixels };
+  });
+  const best = fits.reduce((a, b) => (b.worst < a.worst ? b : a));
+  const note = `${best.mode} 2x2-quad differences (the better fit: ${fits.map((f) => `${f.mode} ${f.worst.toPrecision(3)}`).join(', ')})`;
+  return { ...best, note };
+}
 
 /**
  * Screen derivatives (d/dx, d/dy) of channel `c` of a readback at (x, y), as the quad takes them.
