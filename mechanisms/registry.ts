@@ -12,6 +12,7 @@ import { MaterialLedgerGraph } from './material-ledger/params.js';
 import { MaterialPhysicsGraph } from './material-physics/params.js';
 import { MaterialPlateGraph } from './material-plate/params.js';
 import { MaterialProbeGraph } from './material-probe/params.js';
+import { MaterialSlotsGraph } from './material-slots/params.js';
 import { MaterialTerrainGraph } from './material-terrain/params.js';
 import { ModuleGraph } from './module/params.js';
 import { ReentryGraph } from './reentry/params.js';
@@ -33,6 +34,7 @@ export const MECHANISMS = [
   { graph: MaterialTerrainGraph, skill: 'threejs-procedural-materials' },
   { graph: MaterialAtlasGraph, skill: 'threejs-procedural-materials' },
   { graph: MaterialPhysicsGraph, skill: 'threejs-procedural-materials' },
+  { graph: MaterialSlotsGraph, skill: 'threejs-procedural-materials' },
   { graph: GtaoGraph, skill: 'threejs-ambient-contact-shading' },
   { graph: AuroraGraph, skill: 'threejs-procedural-vfx' },
   { graph: AuroraProbeGraph, skill: 'threejs-procedural-vfx' },

@@ -103,6 +103,8 @@ export function materialLedgerMetrics(inputs: MetricInputs, out: MetricSet): voi
       `three's renderer.info.memory.total (textures, attributes, uniform buffers) grown from before the arm was built to the most after any of its draws and views, ${inputs.adapter}`,
     );
   triplanarMetrics(inputs, out);
+  tapLedgerMetrics(inputs, out);
+  frameRecordMetrics(inputs, out);
 
   const uv = fact(inputs, MATERIAL_LEDGER_FACTS.geometryHasUv);
   if (uv === undefined) out.missing('materials.triplanar-geometry-has-uv', 'not reported');
@@ -286,5 +288,147 @@ function triplanarMetrics(inputs: MetricInputs, out: MetricSet): void {
     'linear colour',
     'Measured',
     `max channel |own triplanar colour at k = 1 - r185 triplanarTexture() colour| on the same texture, coordinates and scale, over ${pixels} covered pixels, ${inputs.adapter}`,
+  );
+}
+
+/** Hex tiling blends three lattice cells (Mikkelsen 2022): three filtered samples per lookup. */
+const HEX_CELLS = 3;
+
+/**
+ * The extremes that add taps to every lookup of the plain primary arm (`tiling: hex`, `anisoTaps`
+ * above 1): each one's fragment sample operations in its generated WGSL against the ledger Derived
+ * from the manifest (projections x lookups x taps, taps = anisoTaps x 3 when hex-tiled), and for
+ * manual anisotropic taps the close-inspection value they buy: the mean change of the lit image
+ * over the covered pixels, against the primary arm's hardware-filtered one.
+ */
+function tapLedgerMetrics(inputs: MetricInputs, out: MetricSet): void {
+  const g = inputs.manifest.graph;
+  if (g.kind !== 'material-ledger' || g.tiling !== 'plain' || g.anisoTaps !== 1) return;
+  for (const e of inputs.manifest.extremes ?? []) {
+    const tiling = e.params.tiling === 'hex' ? 'hex' : g.tiling;
+    const anisoTaps = typeof e.params.anisoTaps === 'number' ? e.params.anisoTaps : g.anisoTaps;
+    const mode = tiling === 'hex' ? 'hex' : anisoTaps > 1 ? 'aniso' : undefined;
+    if (mode === undefined) continue;
+    const arm = `x-${e.id}`;
+    const normal = typeof e.params.normalTexture === 'boolean' ? e.params.normalTexture : g.normalTexture;
+    const path = { projections: 3, lookups: 2 + (normal ? 1 : 0), taps: anisoTaps * (tiling === 'hex' ? HEX_CELLS : 1) };
+    const derived = materialSamples([path]);
+    const key = `materials.${mode}.sample-ledger-mismatch`;
+    out.put(
+      `derived.${mode}.material-texture-samples`,
+      derived,
+      'samples per fragment',
+      'Derived',
+      `seed S_material = projections x lookups x taps = ${path.projections} x ${path.lookups} x ${path.taps} (${anisoTaps} manual anisotropic tap(s)${tiling === 'hex' ? ` x ${HEX_CELLS} hex cells` : ''} per lookup), from the manifest's extreme ${e.id}`,
+    );
+    const counted = inputs.build.arms.find((a) => a.name === arm)?.facts['built.wgsl.fragment-material-sample-ops'];
+    const plain = fact(inputs, 'built.wgsl.fragment-material-sample-ops');
+    if (counted === undefined) out.missing(key, `arm ${arm} reported no fragment WGSL counts (no render happened)`);
+    else {
+      out.put(
+        key,
+        counted - derived,
+        'sample operations',
+        'Measured',
+        `the material's own fragment sample operations in the WGSL generated for arm ${arm} (${counted}) minus the Derived ledger ${derived}, ${inputs.adapter}`,
+      );
+      if (plain !== undefined)
+        out.put(
+          `materials.${mode}.sample-ops-added`,
+          counted - plain,
+          'sample operations',
+          'Measured',
+          `fragment sample operations of arm ${arm} (${counted}) minus the plain primary arm's (${plain}), both counted in their generated WGSL, ${inputs.adapter}`,
+        );
+    }
+    if (mode === 'aniso') closeInspection(inputs, out, arm);
+  }
+}
+
+/** Mean over covered pixels and channels of |hdr with manual taps - hdr of the primary arm|. */
+function closeInspection(inputs: MetricInputs, out: MetricSet, arm: string): void {
+  const key = 'materials.aniso.close-inspection-difference';
+  const plain = inputs.targets.get(`${inputs.primary}.hdr`);
+  const tapped = inputs.targets.get(`${arm}.hdr`);
+  if (!plain || !tapped || plain.width !== tapped.width || plain.height !== tapped.height)
+    return out.missing(key, `the hdr readbacks of ${inputs.primary} and ${arm} are missing or differ in size`);
+  const covered = interior(plain);
+  let sum = 0;
+  let n = 0;
+  for (let i = 0; i < covered.length; i++) {
+    if (!covered[i]) continue;
+    for (let c = 0; c < 3; c++) sum += Math.abs(tapped.data[i * tapped.channels + c]! - plain.data[i * plain.channels + c]!);
+    n += 3;
+  }
+  out.put(
+    key,
+    n ? sum / n : NaN,
+    'linear radiance',
+    'Measured',
+    `mean channel |hdr with manual anisotropic taps (${arm}) - hdr with the hardware trilinear sample| over ${n / 3} covered pixels, ${inputs.adapter}`,
+  );
+}
+
+/**
+ * The frame record's covered fragments and overdraw: covered pixels of the lit body's readback
+ * against the Derived disc area pi r^2 (W / 2)(H / 2) of the manifest's body radius under the plate
+ * camera's [-1, 1]^2 view, and fragments rasterized per covered pixel from the fragment-count view.
+ */
+function frameRecordMetrics(inputs: MetricInputs, out: MetricSet): void {
+  const g = inputs.manifest.graph;
+  if (g.kind !== 'material-ledger') return;
+  const keys = [
+    'materials.record.covered-fragments-relative-error',
+    'materials.record.overdraw',
+    'materials.record.max-fragments-per-pixel',
+  ];
+  const v = views(inputs, ['hdr', 'fragment-count']);
+  if (typeof v === 'string') return keys.forEach((k) => out.missing(k, v));
+  const [hdr, count] = v as DecodedTarget[];
+  const covered = interior(hdr!);
+  let pixels = 0;
+  let fragments = 0;
+  let most = 0;
+  for (let i = 0; i < covered.length; i++) {
+    const f = count!.data[i * count!.channels]!;
+    fragments += f;
+    most = Math.max(most, f);
+    pixels += covered[i]!;
+  }
+  const disc = Math.PI * g.bodyRadius ** 2 * (hdr!.width / 2) * (hdr!.height / 2);
+  out.put(
+    'materials.record.covered-fragments',
+    pixels,
+    'fragments',
+    'Measured',
+    `covered pixels of the lit body's hdr readback, ${inputs.adapter}`,
+  );
+  out.put(
+    'derived.covered-fragments',
+    disc,
+    'fragments',
+    'Derived',
+    `pi r^2 (W / 2)(H / 2): the body of the manifest's radius ${g.bodyRadius} seen by the plate camera's [-1, 1]^2 view at ${hdr!.width} x ${hdr!.height}`,
+  );
+  out.put(
+    keys[0]!,
+    Math.abs(pixels - disc) / disc,
+    'ratio',
+    'Measured',
+    `|covered fragments ${pixels} - Derived disc area ${disc.toFixed(1)}| / disc area, ${inputs.adapter}`,
+  );
+  out.put(
+    keys[1]!,
+    pixels ? fragments / pixels : NaN,
+    'fragments per pixel',
+    'Measured',
+    `fragments rasterized (the fragment-count view: the body's geometry with its material's culling, no depth test, +1 per fragment) per covered pixel, ${inputs.adapter}`,
+  );
+  out.put(
+    keys[2]!,
+    most,
+    'fragments',
+    'Measured',
+    `the most fragments rasterized on one pixel of the fragment-count view, ${inputs.adapter}`,
   );
 }

@@ -32,4 +32,17 @@ export const MaterialLedgerGraph = z.strictObject({
   uvAttribute: z.enum(['removed', 'kept']).default('removed'),
   /** Known mistake `per-channel`: roughness samples its own unrelated texture instead of the shared data texture. */
   channelTextures: z.enum(['shared', 'per-channel']).default('shared'),
+  /**
+   * `hex`: every lookup hex-tiled (Mikkelsen 2022, "Practical Real-Time Hex-Tiling", JCGT 11(2)):
+   * three filtered samples at randomly offset hexagon-cell coordinates blended by their barycentric
+   * weights, each sampled with the derivatives of the untiled coordinates.
+   */
+  tiling: z.enum(['plain', 'hex']).default('plain'),
+  /**
+   * Manual anisotropic taps per lookup: samples spread along the footprint's major axis, each with
+   * the minor axis's derivatives (1: the hardware trilinear sample alone).
+   */
+  anisoTaps: int(1, 16).default(1),
+  /** The body's radius in world units (the plate camera sees [-1, 1]^2): the Derived covered-fragment count reads it. */
+  bodyRadius: real(0.1, 0.95).default(0.85),
 });

@@ -12,6 +12,7 @@ import { buildMaterialLedger } from '../../mechanisms/material-ledger/page/build
 import { buildMaterialPhysics } from '../../mechanisms/material-physics/page/build.js';
 import { buildMaterialPlate } from '../../mechanisms/material-plate/page/build.js';
 import { buildMaterialProbe } from '../../mechanisms/material-probe/page/build.js';
+import { buildMaterialSlots } from '../../mechanisms/material-slots/page/build.js';
 import { buildMaterialTerrain } from '../../mechanisms/material-terrain/page/build.js';
 import { buildModule } from '../../mechanisms/module/page/build.js';
 import { buildReentry } from '../../mechanisms/reentry/page/build.js';
@@ -30,6 +31,7 @@ const BUILDERS: { [K in MechanismKind]: ArmBuilder<K> } = {
   'material-atlas': buildMaterialAtlas,
   'material-terrain': buildMaterialTerrain,
   'material-physics': buildMaterialPhysics,
+  'material-slots': buildMaterialSlots,
   gtao: buildGtao,
   'aurora-slab': buildAuroraSlab,
   'aurora-probe': buildAuroraProbe,

@@ -11,6 +11,7 @@ import { materialLedgerMetrics } from '../../mechanisms/material-ledger/metrics.
 import { materialPhysicsMetrics } from '../../mechanisms/material-physics/metrics.js';
 import { materialPlateMetrics } from '../../mechanisms/material-plate/metrics.js';
 import { materialProbeMetrics } from '../../mechanisms/material-probe/metrics.js';
+import { materialSlotsMetrics } from '../../mechanisms/material-slots/metrics.js';
 import { materialTerrainMetrics } from '../../mechanisms/material-terrain/metrics.js';
 import { moduleMetrics } from '../../mechanisms/module/metrics.js';
 import { reentryMetrics } from '../../mechanisms/reentry/metrics.js';
@@ -40,6 +41,7 @@ const MECHANISMS: { [K in MechanismKind]: MechanismMetrics } = {
   'material-terrain': materialTerrainMetrics,
   'material-atlas': materialAtlasMetrics,
   'material-physics': materialPhysicsMetrics,
+  'material-slots': materialSlotsMetrics,
   gtao: gtaoMetrics,
   'aurora-slab': auroraSlabMetrics,
   'aurora-probe': auroraProbeMetrics,

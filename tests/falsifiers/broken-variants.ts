@@ -258,6 +258,12 @@ export const BROKEN: BrokenVariant[] = [
     gates: ['water-depth-from-field', 'wetness-boundaries-agree'],
   },
   {
+    mistake: 'node slots set on a MeshStandardNodeMaterial, dropping the physical lobes',
+    workload: 'materials/node-slots-lighting',
+    graph: { slotMaterial: 'standard' },
+    gates: ['slots-keep-physical-lobes'],
+  },
+  {
     mistake: 'roughness from its own texture instead of the shared data texture',
     workload: 'materials/triplanar-ledger',
     graph: { channelTextures: 'per-channel' },

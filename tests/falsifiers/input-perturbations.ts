@@ -365,6 +365,15 @@ const BUILT_FACTS: Record<string, (m: WorkloadManifest, g: GateSpec) => Built> =
     },
   }),
   'materials.triplanar-geometry-has-uv': () => ({ facts: { 'built.geometry-has-uv': 1 } }),
+  // Hex tiling and manual taps that issue one sample per lookup where the Derived ledger counts 3 cells or 4 taps.
+  'materials.hex.sample-ledger-mismatch': (m) => ({
+    facts: { 'built.wgsl.fragment-material-sample-ops': 6 },
+    others: [tappedArm(m, 'hex', 6)],
+  }),
+  'materials.aniso.sample-ledger-mismatch': (m) => ({
+    facts: { 'built.wgsl.fragment-material-sample-ops': 6 },
+    others: [tappedArm(m, 'aniso', 6)],
+  }),
   'terrain.received-shadow-position-set': () => ({ facts: { 'built.received-shadow-position-set': 1 } }),
   'materials.instancing.pipelines': () => ({ facts: { 'built.caster-pipelines': 2 } }),
   'materials.instancing.draw-calls': () => ({ facts: { 'built.caster-draw-calls': 3 } }),
@@ -454,6 +463,12 @@ const BUILT_FACTS: Record<string, (m: WorkloadManifest, g: GateSpec) => Built> =
       }),
   ),
 };
+
+/** The arm of the manifest's extreme that hex-tiles (`hex`) or adds anisotropic taps (`aniso`), with its counted samples. */
+function tappedArm(m: WorkloadManifest, mode: 'hex' | 'aniso', sampleOps: number): PageArm {
+  const e = m.extremes?.find((x) => (mode === 'hex' ? x.params.tiling === 'hex' : Number(x.params.anisoTaps) > 1));
+  return arm({ name: `x-${e?.id ?? mode}`, facts: { 'built.wgsl.fragment-material-sample-ops': sampleOps } });
+}
 
 const attachment = (name: string, format: string, type: string, width: number, height: number) => ({
   name,

@@ -1,14 +1,23 @@
 import {
   abs,
+  dFdx,
+  dFdy,
+  dot,
   float,
+  floor,
+  fract,
   int,
   normalize,
   normalLocal,
   positionLocal,
   pow,
+  select,
+  sin,
+  step,
   texture,
   transformNormalToView,
   triplanarTexture,
+  vec2,
   vec3,
 } from 'three/tsl';
 import * as THREE from 'three/webgpu';
@@ -21,15 +30,19 @@ import {
   plateCamera,
   renderObjectOf,
   rgbView,
+  sceneView,
 } from '../../shared/page/material-views.js';
 import { hdrTarget, scenePass } from '../../shared/page/targets.js';
 import type { ArmBuilder, ReadbackView } from '../../shared/page/types.js';
 import { materialSamples, wgslLedger } from '../../shared/wgsl-ledger.js';
 import { MATERIAL_LEDGER_FACTS } from '../facts.js';
 
+type V2 = THREE.Node<'vec2'>;
 type V3 = THREE.Node<'vec3'>;
+/** Explicit derivatives of the coordinates (textureSampleGrad), else the implicit ones. */
+type Grad = [V2, V2];
 /** A texture lookup at texture coordinates: one sample operation. */
-type Lookup = (uvNode: THREE.Node<'vec2'>) => THREE.Node<'vec4'>;
+type Lookup = (uvNode: V2, grad?: Grad) => THREE.Node<'vec4'>;
 interface NodeBuilderState {
   fragmentShader: string | null;
   vertexShader: string | null;
@@ -79,10 +92,12 @@ export const buildMaterialLedger: ArmBuilder<'material-ledger'> = (renderer, arm
     graph.textureLayout === 'array' ? layeredTexture([dataTexel, normalTexel, ...(withColour ? [colourTexel] : [])], textures) : undefined;
   const ownLookup =
     (map: THREE.Texture): Lookup =>
-    (uvNode) =>
-      texture(map, uvNode);
-  const dataMap = layers ? layerLookup(layers, 0) : ownLookup(make(THREE.NoColorSpace, dataTexel));
-  const normalMap = layers ? layerLookup(layers, 1) : ownLookup(make(THREE.NoColorSpace, normalTexel));
+    (uvNode, grad) =>
+      withGrad(texture(map, uvNode), grad);
+  // Every material lookup through the graph's tiling and manual taps (the unrelated map of the known mistake too).
+  const tiled = (lookup: Lookup): Lookup => hexTiled(anisoTapped(lookup, graph.anisoTaps), graph.tiling);
+  const dataMap = tiled(layers ? layerLookup(layers, 0) : ownLookup(make(THREE.NoColorSpace, dataTexel)));
+  const normalMap = tiled(layers ? layerLookup(layers, 1) : ownLookup(make(THREE.NoColorSpace, normalTexel)));
   const unrelated = make(THREE.NoColorSpace, (x, y) => [(x * 53 + y * 29) % 256, 0, 0, 255]);
 
   // Object-space triplanar coordinates in texture periods, blend weights w_i = |n_i|^k / sum |n_j|^k from the object normal.
@@ -95,18 +110,18 @@ export const buildMaterialLedger: ArmBuilder<'material-ledger'> = (renderer, arm
   const w = weightsOf(graph.sharpness);
   const planes = [p.yz, p.zx, p.xy];
   const triplanarWith = (lookup: Lookup, weights: THREE.Node<'vec3'>) => {
-    const s = planes.map(lookup);
+    const s = planes.map((uvNode) => lookup(uvNode));
     return s[0]!.mul(weights.x).add(s[1]!.mul(weights.y)).add(s[2]!.mul(weights.z));
   };
   const triplanar = (lookup: Lookup) => triplanarWith(lookup, w);
 
   // Known mistake `with-colour`: the sRGB colour map read from a NoColorSpace layer, so it is never decoded.
-  const colour = triplanar(layers && withColour ? layerLookup(layers, 2) : ownLookup(colourMap)).rgb;
+  const colour = triplanar(tiled(layers && withColour ? layerLookup(layers, 2) : ownLookup(colourMap))).rgb;
   const data = triplanar(dataMap);
   const material = new THREE.MeshStandardNodeMaterial();
   material.colorNode = colour;
   // Known mistake `per-channel`: roughness from its own unrelated texture, outside the declared ledger.
-  material.roughnessNode = graph.channelTextures === 'shared' ? data.r : triplanar(ownLookup(unrelated)).r;
+  material.roughnessNode = graph.channelTextures === 'shared' ? data.r : triplanar(tiled(ownLookup(unrelated))).r;
   material.metalnessNode = float(0);
   // The data texture's second channel is cavity occlusion: data drives two slots from one lookup.
   material.aoNode = data.g.mul(0.5).add(0.5);
@@ -122,7 +137,7 @@ export const buildMaterialLedger: ArmBuilder<'material-ledger'> = (renderer, arm
   }
   material.envNode = UNIFORM_RADIANCE;
 
-  const geometry = new THREE.IcosahedronGeometry(0.85, 6);
+  const geometry = new THREE.IcosahedronGeometry(graph.bodyRadius, 6);
   if (graph.uvAttribute === 'removed') geometry.deleteAttribute('uv');
   const body = new THREE.Mesh(geometry, material);
   const scene = new THREE.Scene();
@@ -132,11 +147,12 @@ export const buildMaterialLedger: ArmBuilder<'material-ledger'> = (renderer, arm
   // Every texture made here but the unrelated one is the material's own (bound only where sampled).
   const materialTextures = new Set<THREE.Texture>(textures.filter((t) => t !== unrelated || graph.channelTextures === 'per-channel'));
   const lookups = 2 + (graph.normalTexture ? 1 : 0);
+  const taps = graph.anisoTaps * (graph.tiling === 'hex' ? HEX_CELLS : 1);
   const facts: Record<string, number> = {
     [MATERIAL_LEDGER_FACTS.projectionCount]: planes.length,
     [MATERIAL_LEDGER_FACTS.declaredTextureLookups]: lookups,
-    [MATERIAL_LEDGER_FACTS.manualTaps]: 1,
-    'built.declared-material-samples': materialSamples([{ projections: planes.length, lookups, taps: 1 }]),
+    [MATERIAL_LEDGER_FACTS.manualTaps]: taps,
+    'built.declared-material-samples': materialSamples([{ projections: planes.length, lookups, taps }]),
     [MATERIAL_LEDGER_FACTS.geometryHasUv]: geometry.hasAttribute('uv') ? 1 : 0,
     ...deviceLimitFacts(renderer),
     ...vertexStageStorageLimits(renderer),
@@ -189,6 +205,7 @@ export const buildMaterialLedger: ArmBuilder<'material-ledger'> = (renderer, arm
       ch('normal-local', 'channel.normal-local', rgbView(normalLocal)),
       ch('own-triplanar-k1', 'channel.own-triplanar-k1', rgbView(triplanarWith(ownLookup(colourMap), weightsOf(1)).rgb)),
       ch('r185-triplanar', 'reference.r185-triplanar-texture', rgbView(triplanarTexture(texture(colourMap), null, null, float(scale)).rgb)),
+      fragmentCountView(renderer, geometry, material.side, camera, width, height),
     ].map(tracked),
   ];
 
@@ -244,5 +261,80 @@ function layeredTexture(texels: ((x: number, y: number) => number[])[], textures
 
 const layerLookup =
   (layers: THREE.DataArrayTexture, layer: number): Lookup =>
-  (uvNode) =>
-    texture(layers, uvNode).depth(int(layer));
+  (uvNode, grad) =>
+    withGrad(texture(layers, uvNode).depth(int(layer)), grad);
+
+/** Explicit derivatives when given: offset or tapped coordinates keep the footprint of the untiled ones. */
+const withGrad = (sample: THREE.TextureNode, grad?: Grad): THREE.Node<'vec4'> => (grad ? sample.grad(grad[0], grad[1]) : sample);
+
+/** Hex tiling blends three cells: three filtered samples per lookup. */
+const HEX_CELLS = 3;
+
+/**
+ * Hex tiling (Mikkelsen 2022, JCGT 11(2), after Heitz and Neyret 2018): the coordinates on a
+ * triangle grid skewed from the hexagon lattice, the three lattice vertices around the fragment
+ * each a random offset of the texture, blended by the barycentric weights; every sample uses the
+ * derivatives of the untiled coordinates so the offsets add no mip discontinuity.
+ */
+function hexTiled(lookup: Lookup, tiling: 'plain' | 'hex'): Lookup {
+  if (tiling === 'plain') return lookup;
+  return (uvNode) => {
+    const grad: Grad = [dFdx(uvNode), dFdy(uvNode)];
+    const st = uvNode.mul(2 * Math.sqrt(3));
+    const skewed = vec2(st.x.sub(st.y.mul(0.57735027)), st.y.mul(1.15470054));
+    const base = floor(skewed);
+    const f = fract(skewed);
+    const z = float(1).sub(f.x).sub(f.y);
+    const s = step(float(0), z.negate());
+    const s2 = s.mul(2).sub(1);
+    const cells: [V2, THREE.Node<'float'>][] = [
+      [base.add(vec2(s, s)), z.negate().mul(s2)],
+      [base.add(vec2(s, s.oneMinus())), s.sub(f.y.mul(s2))],
+      [base.add(vec2(s.oneMinus(), s)), s.sub(f.x.mul(s2))],
+    ];
+    const offset = (v: V2) => fract(sin(vec2(dot(v, vec2(127.1, 311.7)), dot(v, vec2(269.5, 183.3)))).mul(43758.5453));
+    const [first, ...rest] = cells.map(([vertex, weight]) => lookup(uvNode.add(offset(vertex)), grad).mul(weight));
+    return rest.reduce((sum, v) => sum.add(v), first!);
+  };
+}
+
+/**
+ * Manual anisotropic filtering: `taps` samples spread evenly along the footprint's major axis (the
+ * longer of the coordinate derivatives), each filtered with the minor axis as both derivatives, so
+ * its mip level follows the short side of the footprint instead of the long one.
+ */
+function anisoTapped(lookup: Lookup, taps: number): Lookup {
+  if (taps === 1) return lookup;
+  return (uvNode, grad) => {
+    const [dx, dy] = grad ?? [dFdx(uvNode), dFdy(uvNode)];
+    const xMajor = dot(dx, dx).greaterThan(dot(dy, dy));
+    const major = select(xMajor, dx, dy);
+    const minor = select(xMajor, dy, dx);
+    const samples = Array.from({ length: taps }, (_, i) => lookup(uvNode.add(major.mul((i + 0.5) / taps - 0.5)), [minor, minor]));
+    return samples
+      .slice(1)
+      .reduce((sum, v) => sum.add(v), samples[0]!)
+      .div(taps);
+  };
+}
+
+/**
+ * Fragments rasterized per pixel: the body's geometry with the material's face culling, no depth
+ * test, each fragment adding 1 (additive blending into a cleared half-float target): the frame
+ * record's overdraw, exact as long as the count stays below 2048.
+ */
+function fragmentCountView(
+  renderer: THREE.WebGPURenderer,
+  geometry: THREE.BufferGeometry,
+  side: THREE.Side,
+  camera: THREE.Camera,
+  width: number,
+  height: number,
+): ReadbackView {
+  const counter = new THREE.MeshBasicNodeMaterial({ side, transparent: true, depthTest: false, depthWrite: false });
+  counter.blending = THREE.AdditiveBlending;
+  counter.colorNode = vec3(1, 1, 1);
+  const scene = new THREE.Scene();
+  scene.add(new THREE.Mesh(geometry, counter));
+  return sceneView(renderer, 'fragment-count', 'channel.fragment-count', scene, camera, width, height);
+}
