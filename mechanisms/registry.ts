@@ -8,6 +8,7 @@ import { LensFlareGraph } from './lens-flare/params.js';
 import { MaterialAtlasGraph } from './material-atlas/params.js';
 import { MaterialColorGraph } from './material-color/params.js';
 import { MaterialInstancesGraph } from './material-instances/params.js';
+import { MaterialLayersGraph } from './material-layers/params.js';
 import { MaterialLedgerGraph } from './material-ledger/params.js';
 import { MaterialPhysicsGraph } from './material-physics/params.js';
 import { MaterialPlateGraph } from './material-plate/params.js';
@@ -35,6 +36,7 @@ export const MECHANISMS = [
   { graph: MaterialAtlasGraph, skill: 'threejs-procedural-materials' },
   { graph: MaterialPhysicsGraph, skill: 'threejs-procedural-materials' },
   { graph: MaterialSlotsGraph, skill: 'threejs-procedural-materials' },
+  { graph: MaterialLayersGraph, skill: 'threejs-procedural-materials' },
   { graph: GtaoGraph, skill: 'threejs-ambient-contact-shading' },
   { graph: AuroraGraph, skill: 'threejs-procedural-vfx' },
   { graph: AuroraProbeGraph, skill: 'threejs-procedural-vfx' },

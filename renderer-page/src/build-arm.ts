@@ -8,6 +8,7 @@ import { buildLensFlare } from '../../mechanisms/lens-flare/page/build.js';
 import { buildMaterialAtlas } from '../../mechanisms/material-atlas/page/build.js';
 import { buildMaterialColor } from '../../mechanisms/material-color/page/build.js';
 import { buildMaterialInstances } from '../../mechanisms/material-instances/page/build.js';
+import { buildMaterialLayers } from '../../mechanisms/material-layers/page/build.js';
 import { buildMaterialLedger } from '../../mechanisms/material-ledger/page/build.js';
 import { buildMaterialPhysics } from '../../mechanisms/material-physics/page/build.js';
 import { buildMaterialPlate } from '../../mechanisms/material-plate/page/build.js';
@@ -32,6 +33,7 @@ const BUILDERS: { [K in MechanismKind]: ArmBuilder<K> } = {
   'material-terrain': buildMaterialTerrain,
   'material-physics': buildMaterialPhysics,
   'material-slots': buildMaterialSlots,
+  'material-layers': buildMaterialLayers,
   gtao: buildGtao,
   'aurora-slab': buildAuroraSlab,
   'aurora-probe': buildAuroraProbe,

@@ -7,6 +7,7 @@ import { lensFlareMetrics } from '../../mechanisms/lens-flare/metrics.js';
 import { materialAtlasMetrics } from '../../mechanisms/material-atlas/metrics.js';
 import { materialColorMetrics } from '../../mechanisms/material-color/metrics.js';
 import { materialInstancesMetrics } from '../../mechanisms/material-instances/metrics.js';
+import { materialLayersMetrics } from '../../mechanisms/material-layers/metrics.js';
 import { materialLedgerMetrics } from '../../mechanisms/material-ledger/metrics.js';
 import { materialPhysicsMetrics } from '../../mechanisms/material-physics/metrics.js';
 import { materialPlateMetrics } from '../../mechanisms/material-plate/metrics.js';
@@ -42,6 +43,7 @@ const MECHANISMS: { [K in MechanismKind]: MechanismMetrics } = {
   'material-atlas': materialAtlasMetrics,
   'material-physics': materialPhysicsMetrics,
   'material-slots': materialSlotsMetrics,
+  'material-layers': materialLayersMetrics,
   gtao: gtaoMetrics,
   'aurora-slab': auroraSlabMetrics,
   'aurora-probe': auroraProbeMetrics,

@@ -258,6 +258,12 @@ export const BROKEN: BrokenVariant[] = [
     gates: ['water-depth-from-field', 'wetness-boundaries-agree'],
   },
   {
+    mistake: 'tarnish and dirt as fractional metalness and blended colour instead of separate identities',
+    workload: 'materials/oxide-dirt-layers',
+    graph: { layering: 'fractional-metalness' },
+    gates: ['metalness-stays-identity', 'oxide-owns-its-bundle', 'dirt-owns-its-bundle'],
+  },
+  {
     mistake: 'node slots set on a MeshStandardNodeMaterial, dropping the physical lobes',
     workload: 'materials/node-slots-lighting',
     graph: { slotMaterial: 'standard' },

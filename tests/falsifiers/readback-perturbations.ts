@@ -424,6 +424,20 @@ export const READBACK_PERTURBATIONS: ReadbackPerturbation[] = [
     op: copyFrom('@.triplanar-weights'),
   },
   {
+    workload: 'materials/oxide-dirt-layers',
+    view: '@.base-colour',
+    change: 'the base colour the slots used raised by 0.01',
+    gates: ['substrate-owns-its-bundle', 'oxide-owns-its-bundle', 'dirt-owns-its-bundle'],
+    op: add(0.01),
+  },
+  {
+    workload: 'materials/oxide-dirt-layers',
+    view: '@.response',
+    change: 'the clearcoat raised by 0.01 (a coating outside its mask)',
+    gates: ['coating-own-mask'],
+    op: add(0.01, [2]),
+  },
+  {
     workload: 'materials/node-slots-lighting',
     view: '@.hdr',
     change: 'the node-slot render 1% brighter than the stock one',
