@@ -105,6 +105,7 @@ export function materialLedgerMetrics(inputs: MetricInputs, out: MetricSet): voi
   triplanarMetrics(inputs, out);
   tapLedgerMetrics(inputs, out);
   frameRecordMetrics(inputs, out);
+  postPassLedger(inputs, out);
 
   const uv = fact(inputs, MATERIAL_LEDGER_FACTS.geometryHasUv);
   if (uv === undefined) out.missing('materials.triplanar-geometry-has-uv', 'not reported');
@@ -430,5 +431,51 @@ function frameRecordMetrics(inputs: MetricInputs, out: MetricSet): void {
     'fragments',
     'Measured',
     `the most fragments rasterized on one pixel of the fragment-count view, ${inputs.adapter}`,
+  );
+}
+
+/** The grading post pass samples the scene colour and its curve, one tap each. */
+const POST_SAMPLES = 2;
+
+/**
+ * The grading post pass's own ledger, counted in its own pipeline's fragment WGSL: its sample
+ * operations against the Derived 2 and its sampled-texture bindings against the stage limit; and
+ * the post pass's textures found among the material pipeline's bindings (sibling ownership: a post
+ * pass spends from its own pipeline layout, never the material's).
+ */
+function postPassLedger(inputs: MetricInputs, out: MetricSet): void {
+  const g = inputs.manifest.graph;
+  if (g.kind !== 'material-ledger' || g.grading === 'none') return;
+  const inMaterial = fact(inputs, 'built.wgsl.fragment-post-textures');
+  const key = 'materials.post.textures-in-material-pipeline';
+  if (inMaterial === undefined) out.missing(key, 'the page did not count the material pipeline (no render happened)');
+  else
+    out.put(
+      key,
+      inMaterial,
+      'bindings',
+      'Measured',
+      `bindings of the grading pass's curve texture in the material pipeline's layout, read from its render object after a real render, ${inputs.adapter}`,
+    );
+  if (g.grading !== 'post-pass') return;
+  const keys = ['materials.post.sample-ledger-mismatch', 'materials.post.sampled-textures-headroom'];
+  const ops = fact(inputs, 'built.wgsl.post-sample-ops');
+  const bound = fact(inputs, 'built.wgsl.post-sampled-textures');
+  const limit = fact(inputs, BUILT_FACTS.limitMaxSampledTexturesPerShaderStage);
+  if (ops === undefined || bound === undefined || limit === undefined)
+    return keys.forEach((k) => out.missing(k, 'the page did not count the post pass WGSL or report the device limit'));
+  out.put(
+    keys[0]!,
+    ops - POST_SAMPLES,
+    'sample operations',
+    'Measured',
+    `the grading pass's sample operations on the scene colour and its curve in its own fragment WGSL (${ops}) minus the Derived ${POST_SAMPLES} (one tap each), ${inputs.adapter}`,
+  );
+  out.put(
+    keys[1]!,
+    limit - bound,
+    'bindings',
+    'Measured',
+    `device.limits maxSampledTexturesPerShaderStage ${limit} minus the ${bound} sampled textures of the grading pass's own fragment WGSL, ${inputs.adapter}`,
   );
 }

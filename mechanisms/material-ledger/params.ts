@@ -43,6 +43,12 @@ export const MaterialLedgerGraph = z.strictObject({
    * the minor axis's derivatives (1: the hardware trilinear sample alone).
    */
   anisoTaps: int(1, 16).default(1),
+  /**
+   * A grading step after the scene: `post-pass`, a sibling pass with its own pipeline (a full-view
+   * quad sampling the scene colour and a 16-texel grading curve); `in-material`, the known mistake
+   * of the curve sampled inside the material, spending from the material pipeline's limits.
+   */
+  grading: z.enum(['none', 'post-pass', 'in-material']).default('none'),
   /** The body's radius in world units (the plate camera sees [-1, 1]^2): the Derived covered-fragment count reads it. */
   bodyRadius: real(0.1, 0.95).default(0.85),
 });

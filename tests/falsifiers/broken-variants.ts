@@ -264,6 +264,12 @@ export const BROKEN: BrokenVariant[] = [
     gates: ['metalness-stays-identity', 'oxide-owns-its-bundle', 'dirt-owns-its-bundle'],
   },
   {
+    mistake: "the grading curve sampled inside the material instead of the post pass's own pipeline",
+    workload: 'materials/tiling-taps-ledger',
+    graph: { grading: 'in-material' },
+    gates: ['post-pass-outside-material-pipeline'],
+  },
+  {
     mistake: 'node slots set on a MeshStandardNodeMaterial, dropping the physical lobes',
     workload: 'materials/node-slots-lighting',
     graph: { slotMaterial: 'standard' },

@@ -370,6 +370,21 @@ const BUILT_FACTS: Record<string, (m: WorkloadManifest, g: GateSpec) => Built> =
     facts: { 'built.wgsl.fragment-material-sample-ops': 6 },
     others: [tappedArm(m, 'hex', 6)],
   }),
+  // The grading pass's own WGSL sampling its curve twice, and binding 17 textures on a 16-texture stage.
+  'materials.post.sample-ledger-mismatch': () => ({
+    facts: {
+      'built.wgsl.post-sample-ops': 3,
+      'built.wgsl.post-sampled-textures': 2,
+      'built.limit.max-sampled-textures-per-shader-stage': 16,
+    },
+  }),
+  'materials.post.sampled-textures-headroom': () => ({
+    facts: {
+      'built.wgsl.post-sample-ops': 2,
+      'built.wgsl.post-sampled-textures': 17,
+      'built.limit.max-sampled-textures-per-shader-stage': 16,
+    },
+  }),
   'materials.aniso.sample-ledger-mismatch': (m) => ({
     facts: { 'built.wgsl.fragment-material-sample-ops': 6 },
     others: [tappedArm(m, 'aniso', 6)],

@@ -7,6 +7,7 @@ import {
   floor,
   fract,
   int,
+  luminance,
   normalize,
   normalLocal,
   positionLocal,
@@ -17,6 +18,7 @@ import {
   texture,
   transformNormalToView,
   triplanarTexture,
+  uv,
   vec2,
   vec3,
 } from 'three/tsl';
@@ -116,7 +118,10 @@ export const buildMaterialLedger: ArmBuilder<'material-ledger'> = (renderer, arm
   const triplanar = (lookup: Lookup) => triplanarWith(lookup, w);
 
   // Known mistake `with-colour`: the sRGB colour map read from a NoColorSpace layer, so it is never decoded.
-  const colour = triplanar(tiled(layers && withColour ? layerLookup(layers, 2) : ownLookup(colourMap))).rgb;
+  const lit = triplanar(tiled(layers && withColour ? layerLookup(layers, 2) : ownLookup(colourMap))).rgb;
+  const curve = gradingCurve();
+  // Known mistake `in-material`: the grading curve sampled in the material's own pipeline.
+  const colour = graph.grading === 'in-material' ? graded(lit, curve) : lit;
   const data = triplanar(dataMap);
   const material = new THREE.MeshStandardNodeMaterial();
   material.colorNode = colour;
@@ -171,6 +176,7 @@ export const buildMaterialLedger: ArmBuilder<'material-ledger'> = (renderer, arm
           g.bindings.filter((b) => b.texture !== undefined && materialTextures.has(b.texture)).map((b) => b.name),
         ),
       );
+      facts['built.wgsl.fragment-post-textures'] = state.bindings.flatMap((g) => g.bindings).filter((b) => b.texture === curve).length;
       for (const [stage, code] of [
         ['fragment', state.fragmentShader],
         ['vertex', state.vertexShader],
@@ -200,6 +206,7 @@ export const buildMaterialLedger: ArmBuilder<'material-ledger'> = (renderer, arm
   });
   const views = [
     { name: 'hdr', role: 'final-hdr', target: hdr, texelType: 'float16' as const, draw },
+    ...(graph.grading === 'post-pass' ? [gradingPass(renderer, hdr, curve, draw, facts)] : []),
     ...[
       ch('triplanar-weights', 'channel.triplanar-weights', packed(w.x, w.y, w.z)),
       ch('normal-local', 'channel.normal-local', rgbView(normalLocal)),
@@ -220,6 +227,7 @@ export const buildMaterialLedger: ArmBuilder<'material-ledger'> = (renderer, arm
       material.dispose();
       geometry.dispose();
       for (const t of textures) t.dispose();
+      curve.dispose();
     },
   };
 };
@@ -337,4 +345,63 @@ function fragmentCountView(
   const scene = new THREE.Scene();
   scene.add(new THREE.Mesh(geometry, counter));
   return sceneView(renderer, 'fragment-count', 'channel.fragment-count', scene, camera, width, height);
+}
+
+/** A 16 x 1 NoColorSpace grading curve (a gentle S on luminance), linearly filtered, clamped. */
+function gradingCurve(): THREE.DataTexture {
+  const size = 16;
+  const bytes = new Uint8Array(size * 4);
+  for (let i = 0; i < size; i++) {
+    const x = i / (size - 1);
+    bytes.set([Math.round(255 * (0.6 + 0.8 * x * x * (3 - 2 * x)) * 0.5), 0, 0, 255], i * 4);
+  }
+  const t = new THREE.DataTexture(bytes, size, 1, THREE.RGBAFormat, THREE.UnsignedByteType);
+  t.colorSpace = THREE.NoColorSpace;
+  t.magFilter = t.minFilter = THREE.LinearFilter;
+  t.needsUpdate = true;
+  return t;
+}
+
+/** Colour scaled by the curve at its luminance: one sample of the curve. */
+const graded = (colour: V3, curve: THREE.Texture): V3 => colour.mul(texture(curve, vec2(luminance(colour), 0.5)).r.mul(2));
+
+/**
+ * The grading as a sibling post pass: a full-view quad whose own material samples the scene colour
+ * and the curve, rendered after the scene into its own target. After its first render the page
+ * counts the post pipeline's fragment WGSL: its sample operations on those two textures and its
+ * sampled-texture bindings, the post pass's own ledger.
+ */
+function gradingPass(
+  renderer: THREE.WebGPURenderer,
+  hdr: THREE.RenderTarget,
+  curve: THREE.Texture,
+  drawScene: () => void,
+  facts: Record<string, number>,
+): ReadbackView {
+  const post = new THREE.MeshBasicNodeMaterial();
+  post.colorNode = graded(texture(hdr.texture, uv()).rgb, curve);
+  const quad = new THREE.Mesh(new THREE.PlaneGeometry(2, 2), post);
+  const scene = new THREE.Scene();
+  scene.add(quad);
+  const camera = plateCamera();
+  const target = hdrTarget(hdr.width, hdr.height, 'ledger-graded');
+  return {
+    name: 'graded',
+    role: 'post.grading',
+    target,
+    texelType: 'float16',
+    draw: () => {
+      drawScene();
+      drawCovered(renderer, target, () => renderer.render(scene, camera));
+      if ('built.wgsl.post-sample-ops' in facts) return;
+      const state = renderObjectOf(renderer, scene, camera, target, quad).getNodeBuilderState() as unknown as NodeBuilderState;
+      const own = new Set(
+        state.bindings.flatMap((g) => g.bindings.filter((b) => b.texture === hdr.texture || b.texture === curve).map((b) => b.name)),
+      );
+      if (state.fragmentShader === null) return;
+      const l = wgslLedger(state.fragmentShader, own);
+      facts['built.wgsl.post-sample-ops'] = l.ownSampleOps;
+      facts['built.wgsl.post-sampled-textures'] = l.sampledTextures;
+    },
+  };
 }
