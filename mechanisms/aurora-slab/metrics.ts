@@ -4,6 +4,7 @@ import { luminances } from '../shared/decoded-target.js';
 import { BUILT_FACTS } from '../shared/facts.js';
 import { type MetricInputs, type MetricSet, primaryFacts, primaryView, seedValues } from '../shared/metric-set.js';
 import { is, pipelineViolations } from '../shared/pipeline-rules.js';
+import { compositionMetrics } from './composition-metrics.js';
 import { elevationDeg, type RasterCamera, rasterRay, rayOrigin, slabInterval, type Vec3 } from './derived.js';
 import { marchDiagnosticMetrics } from './diagnostic-metrics.js';
 
@@ -16,7 +17,9 @@ export function auroraSlabMetrics(inputs: MetricInputs, out: MetricSet): void {
   stepMetrics(inputs, out);
   geometryMetrics(inputs, out);
   auroraPassMetrics(inputs, out);
-  marchDiagnosticMetrics(inputs, out, slabGeometry(inputs));
+  const geometry = slabGeometry(inputs);
+  marchDiagnosticMetrics(inputs, out, geometry);
+  compositionMetrics(inputs, out, geometry);
 }
 
 /** The curtain's pass (screen or probe material): additive, depth test and depth write off, from the GPU pipeline it was drawn with. */

@@ -155,3 +155,26 @@ export function bilinear(data: ArrayLike<number>, width: number, height: number,
   const at = (px: number, py: number) => data[(py * width + px) * channels + c]!;
   return (at(x0, y0) * (1 - fx) + at(x1, y0) * fx) * (1 - fy) + (at(x0, y1) * (1 - fx) + at(x1, y1) * fx) * fy;
 }
+
+/** Stephen Hill's RRT + ODT fit of the ACES reference rendering transform, per channel. */
+const rrtAndOdtFit = (v: number) => (v * (v + 0.0245786) - 0.000090537) / (v * (0.983729 * v + 0.432951) + 0.238081);
+const ACES_INPUT: readonly V3[] = [
+  [0.59719, 0.35458, 0.04823],
+  [0.076, 0.90834, 0.01566],
+  [0.0284, 0.13383, 0.83777],
+];
+const ACES_OUTPUT: readonly V3[] = [
+  [1.60475, -0.53108, -0.07367],
+  [-0.10208, 1.10813, -0.00605],
+  [-0.00327, -0.07276, 1.07602],
+];
+
+/**
+ * ACES filmic tone mapping as three.js builds it (Hill's fit, ltc_blit.fs): c * exposure / 0.6,
+ * sRGB to the RRT_SAT space, the fit, back to sRGB, clamped to [0, 1]. Row-major matrices.
+ */
+export function acesFilmic(rgb: V3, exposure: number): V3 {
+  const c = rgb.map((v) => (v * exposure) / 0.6) as V3;
+  const fitted = ACES_INPUT.map((row) => rrtAndOdtFit(dot(row, c))) as V3;
+  return ACES_OUTPUT.map((row) => Math.min(1, Math.max(0, dot(row, fitted)))) as V3;
+}

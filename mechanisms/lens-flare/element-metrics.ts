@@ -3,6 +3,7 @@ import type { DecodedTarget } from '../shared/decoded-target.js';
 import { smoothstep } from '../shared/material-formulas.js';
 import { type MetricInputs, type MetricSet, primaryFacts, primaryView, seedValues } from '../shared/metric-set.js';
 import {
+  acesFilmic,
   beyondFrame,
   bilinear,
   boundSource,
@@ -434,5 +435,26 @@ function gradingMetric(inputs: MetricInputs, out: MetricSet): void {
     'relative',
     'Measured',
     `max relative |graded plate - (${channel.join(', ')}) * mix(luma(c), c, ${saturation}), c = ${gain} * (R, G, B of the plate at uv + s, uv, uv - s), s = (uv - 0.5) x ${offset} / 0.5| over every pixel, the plate readback filtered bilinearly, ${inputs.adapter}`,
+  );
+}
+
+/** The output transform on the final HDR readback: ACES filmic at the seed's exposure, every pixel and channel. */
+export function outputTransformMetric(inputs: MetricInputs, out: MetricSet): void {
+  const hdr = primaryView(inputs, 'hdr');
+  const display = primaryView(inputs, 'display');
+  const exposure = seedValues(inputs, 'output-transform', 1);
+  if (typeof exposure === 'string') return out.missing('flare.aces-output-error', exposure);
+  if (!hdr || !display) return out.missing('flare.aces-output-error', 'hdr or display readback missing');
+  let worst = 0;
+  for (let i = 0; i < hdr.width * hdr.height; i++) {
+    const want = acesFilmic(rgbAt(hdr, i), exposure[0]!);
+    for (let c = 0; c < 3; c++) worst = Math.max(worst, Math.abs(display.data[i * display.channels + c]! - want[c]!));
+  }
+  out.put(
+    'flare.aces-output-error',
+    worst,
+    'display value',
+    'Measured',
+    `max |display readback - ACES filmic(final HDR readback x ${exposure[0]} / 0.6)| per pixel and channel (Hill's RRT + ODT fit with its sRGB / RRT_SAT matrices, clamped to [0, 1]), ${inputs.adapter}`,
   );
 }

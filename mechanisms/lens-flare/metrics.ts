@@ -14,7 +14,7 @@ import {
   type V2,
   type V3,
 } from './derived.js';
-import { elementMetrics, samplerMetric } from './element-metrics.js';
+import { elementMetrics, outputTransformMetric, samplerMetric } from './element-metrics.js';
 
 /** Only pixels above this fraction of a view's peak enter its centroid (the seed's sun-detector rule, 22%). */
 const CENTROID_THRESHOLD = 0.22;
@@ -77,6 +77,7 @@ export function lensFlareMetrics(inputs: MetricInputs, out: MetricSet): void {
   }
   emitterMetrics(inputs, out);
   samplerMetric(inputs, out);
+  outputTransformMetric(inputs, out);
   bloomMetrics(inputs, out);
 }
 

@@ -2,6 +2,7 @@ import type { DecodedTarget } from '../../mechanisms/shared/decoded-target.js';
 import type { MetricInputs, MetricSet } from '../../mechanisms/shared/metric-set.js';
 import type { WorkloadManifest } from '../../schemas/manifest.js';
 import { normalPath } from '../../schemas/workload-files.js';
+import { lumaOf } from '../image/bands.js';
 import { boxDownsample } from '../image/downsample.js';
 import { rmse, ssim } from '../image/error-metrics.js';
 import { hdrFlip, ldrFlip } from '../image/flip.js';
@@ -9,6 +10,7 @@ import type { FloatImage } from '../image/image.js';
 import { decodePngLinear } from '../image/png-decode.js';
 import { halfOverflowOf, nonFiniteOf, type ScanResult } from '../image/readback.js';
 import { type ViewChannel, type ViewRegion, type ViewStatistic, viewStatistic } from '../image/view-statistics.js';
+import { bloomLegibility } from './bloom-legibility.js';
 
 /**
  * Metrics any graph can be gated on without mechanism code of its own, computed only for the keys
@@ -22,6 +24,8 @@ import { type ViewChannel, type ViewRegion, type ViewStatistic, viewStatistic } 
  * - `golden.<name>.<rmse|ssim|flip-ldr|flip-hdr>`: against the manifest's golden image `<name>`.
  * - `facts.<arm>.<key>`: a value the page read from the arm's built objects (a module's own facts,
  *   and the counts read from its generated WGSL: `wgsl.sample-ops`, `wgsl.derivative-ops`, ...).
+ * - `legibility.<arm>.<raw>.<bloomed>.<base>.<structure|peak-ratio>`: an effect without and with its
+ *   bloom against the view without the effect (bloom-legibility.ts).
  */
 
 export interface GenericInputs extends MetricInputs {
@@ -30,7 +34,7 @@ export interface GenericInputs extends MetricInputs {
   requested: string[];
 }
 
-const PREFIXES = ['view', 'compare', 'golden', 'facts'] as const;
+const PREFIXES = ['view', 'compare', 'golden', 'facts', 'legibility'] as const;
 const COMPARISONS = {
   rmse: { unit: 'linear RGB', describe: 'RMSE in linear light', of: (test: FloatImage, ref: FloatImage) => rmse(test, ref).value },
   ssim: {
@@ -146,6 +150,34 @@ function genericMetric(key: string, inputs: GenericInputs, out: MetricSet): stri
         'Measured',
         `${how.describe} of ${test.name} against ${ref.name}${scale}, ${inputs.adapter}`,
       );
+      return;
+    }
+    case 'legibility': {
+      const [arm, ...names] = rest;
+      const measure = names.pop();
+      if (names.length !== 3 || (measure !== 'structure' && measure !== 'peak-ratio'))
+        return `${key}: expected legibility.<arm>.<raw>.<bloomed>.<base>.<structure|peak-ratio>`;
+      const missing = names.find((n) => !view(arm!, n));
+      if (missing) return noView(arm!, missing);
+      const [raw, bloomed, base] = names.map((n) => view(arm!, n)!);
+      const l = bloomLegibility(lumaOf(raw!), lumaOf(bloomed!), lumaOf(base!), raw!.width);
+      const effect = `the effect read as log contrast ln(L / L(${base!.name})) per pixel`;
+      if (measure === 'structure')
+        out.put(
+          key,
+          l.structure,
+          'correlation',
+          'Measured',
+          `SSIM structure term (Wang et al. 2004) of ${raw!.name} against ${bloomed!.name} over 7 x 7 windows every 3 px, weighted by the bloomed window's variance; ${effect}, ${inputs.adapter}`,
+        );
+      else
+        out.put(
+          key,
+          l.peakRatio,
+          'ratio',
+          'Measured',
+          `peak log contrast of ${raw!.name} / peak log contrast of ${bloomed!.name}; ${effect}, ${inputs.adapter}`,
+        );
       return;
     }
     case 'golden': {

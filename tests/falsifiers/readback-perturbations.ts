@@ -89,6 +89,26 @@ const copyFrom =
     return t.data.map((v, i) => (channels.includes(i % t.channels) ? other.data[i]! : v));
   };
 
+/** The image plus a copy of it moved from its brightest pixel (a source) to ghostCentre(t) = mix(source, centre, t). */
+const copiedToGhostCentre =
+  (t: number): Op =>
+  (img, m, primary) => {
+    let peak = 0;
+    for (let i = 1; i < img.width * img.height; i++) if (img.data[i * img.channels]! > img.data[peak * img.channels]!) peak = i;
+    const [px, py] = [(peak % img.width) + 0.5, Math.floor(peak / img.width) + 0.5];
+    const moved = shift(Math.round(t * (img.width / 2 - px)), Math.round(t * (img.height / 2 - py)))(img, m, primary);
+    return img.data.map((v, i) => (i % img.channels < 3 ? v + moved[i]! : v));
+  };
+
+/** Each pixel scaled by f of the same pixel of another readback of the run (its RGBA). */
+const scaledBy =
+  (view: string, f: (other: number[]) => number): Op =>
+  (t, m, primary) => {
+    const other = decodeTarget(m.readbacks.find((r) => r.name === resolveView(view, primary))!);
+    const at = (p: number) => Array.from(other.data.subarray(p * other.channels, (p + 1) * other.channels));
+    return t.data.map((v, i) => (i % t.channels < 3 ? v * f(at(Math.floor(i / t.channels))) : v));
+  };
+
 /** `@.<view>` names a view of the primary arm (the comparison's candidate, else `main`). */
 export const resolveView = (view: string, primary: string): string => (view.startsWith('@.') ? `${primary}.${view.slice(2)}` : view);
 
@@ -655,6 +675,30 @@ export const READBACK_PERTURBATIONS: ReadbackPerturbation[] = [
     gates: ['probe-40-steps'],
     op: add(1, [3]),
   },
+  {
+    workload: 'vfx/aurora-slab',
+    view: '@.composite',
+    change: 'the scene behind the aurora attenuated by 3%',
+    gates: ['emission-separable-from-scene'],
+    op: scale(0.97),
+  },
+  {
+    workload: 'vfx/aurora-slab',
+    view: '@.unit-density-radiance',
+    change: 'a distance extinction exp(-entry / 2000) on each ray',
+    gates: ['no-extinction-no-elevation-gate'],
+    op: scaledBy('@.ray-interval', ([entry]) => Math.exp(-entry! / 2000)),
+  },
+  {
+    workload: 'vfx/aurora-slab',
+    view: '@.unit-density-radiance',
+    change: 'an elevation gate smoothstep(0, 0.3, ray y)',
+    gates: ['no-extinction-no-elevation-gate'],
+    op: scaledBy('@.ray-direction', ([, y]) => {
+      const k = Math.min(1, Math.max(0, y! / 0.3));
+      return k * k * (3 - 2 * k);
+    }),
+  },
   { workload: 'vfx/aurora-probe', view: '@.probe', change: 'the probe x1.2', gates: ['probe-steps-near-reference'], op: scale(1.2) },
   { workload: 'vfx/lens-flare', view: '@.plate', change: 'the HDR plate x0.1', gates: ['emitter-is-hdr'], op: scale(0.1) },
   {
@@ -704,6 +748,13 @@ export const READBACK_PERTURBATIONS: ReadbackPerturbation[] = [
   { workload: 'vfx/lens-flare', view: '@.ghost-17', change: 'the star moved 1 px right', gates: ['star-seed'], op: shift(1, 0) },
   {
     workload: 'vfx/lens-flare',
+    view: '@.ghost-17',
+    change: 'a second star at the centre of the warm pupil (t = 1.62)',
+    gates: ['star-seed'],
+    op: copiedToGhostCentre(1.62),
+  },
+  {
+    workload: 'vfx/lens-flare',
     view: '@.source-off-frame',
     change: 'the off-frame visibility x0.9',
     gates: ['visibility-seed'],
@@ -736,6 +787,20 @@ export const READBACK_PERTURBATIONS: ReadbackPerturbation[] = [
     change: "the halo seed's green x1.1 (a tint of 0.33 instead of 0.30)",
     gates: ['bloom-seeds-seed'],
     op: scale(1.1, [1]),
+  },
+  {
+    workload: 'vfx/lens-flare',
+    view: '@.display',
+    change: 'the display output kept, the seed exposure 1 instead of 0.92',
+    gates: ['aces-output-exposure-0-92'],
+    seedValue: { key: 'output-transform', index: 0, value: 1 },
+  },
+  {
+    workload: 'vfx/lens-flare-bloom',
+    view: '@.no-bloom',
+    change: 'the no-bloom baseline without the flare (the flare only appears with bloom)',
+    gates: ['bloom-not-only-shape', 'no-bloom-baseline-legible'],
+    op: copyFrom('@.mix-zero'),
   },
   {
     workload: 'vfx/lens-flare-bloom',

@@ -1,4 +1,4 @@
-import { Fn, floor, normalize, screenCoordinate, tan, uniform, vec2, vec3, vec4 } from 'three/tsl';
+import { Fn, floor, mix, normalize, screenCoordinate, tan, uniform, vec2, vec3, vec4 } from 'three/tsl';
 import * as THREE from 'three/webgpu';
 import { BUILT_FACTS } from '../../shared/facts.js';
 import { recordingPipelinesOnFirstDraw, watchPipelines } from '../../shared/page/drawn-objects.js';
@@ -7,7 +7,16 @@ import type { ArmBuilder, ReadbackView } from '../../shared/page/types.js';
 import { AURORA, curtainTerms, densityProbePoint, hash2, type MarchOptions, march, rayOrigin, slabBounds, slabInterval } from './field.js';
 
 /** The diagnostic material's outputs, one per view. */
-const DIAGNOSTIC = { interval: 0, samples: 1, radiance: 2, ray: 3, densityQ: 4, densityTerms: 5, densityShape: 6 } as const;
+const DIAGNOSTIC = {
+  interval: 0,
+  samples: 1,
+  radiance: 2,
+  ray: 3,
+  densityQ: 4,
+  densityTerms: 5,
+  densityShape: 6,
+  unitRadiance: 7,
+} as const;
 /** The later frame clock the jitter is read at again (one 60 Hz frame on). */
 const NEXT_FRAME_SECONDS = 1 / 60;
 
@@ -67,6 +76,7 @@ export const buildAuroraSlab: ArmBuilder<'aurora-slab'> = (renderer, arm) => {
       vec4(c.q, c.warpNoise),
       vec4(c.octaves[0], c.octaves[1], c.octaves[2], c.base),
       vec4(c.shapeNoise, c.density, 0, 1),
+      vec4(march(dir, { ...o, unitDensity: true }).radiance, 1),
     ];
     return outputs.slice(1).reduce((acc, v, i) => diagnosticMode.equal(i + 1).select(v, acc), outputs[0]!);
   });
@@ -89,6 +99,8 @@ export const buildAuroraSlab: ArmBuilder<'aurora-slab'> = (renderer, arm) => {
   main.material.transparent = true;
   main.material.blending = THREE.AdditiveBlending;
   const mask = quadOf(hitMask());
+  // The scene without the aurora: a non-black backdrop the emission is composited over.
+  const backdrop = quadOf(Fn(() => vec4(backdropColour(screenCoordinate.y.div(resolution.y)), 1))());
   const diagnosticQuad = quadOf(diagnostic());
   const hdr = hdrTarget(width, height, 'aurora-hdr');
   const maskTarget = hdrTarget(width, height, 'aurora-hit-mask');
@@ -104,6 +116,20 @@ export const buildAuroraSlab: ArmBuilder<'aurora-slab'> = (renderer, arm) => {
     const target = hdrTarget(width, height, `aurora-hdr-steps-${n}`);
     return { name: `hdr-steps-${n}`, role: `steps.${n}`, target, texelType: 'float16', draw: drawAt(target, n) };
   });
+  const backdropTarget = hdrTarget(width, height, 'aurora-backdrop');
+  const compositeTarget = hdrTarget(width, height, 'aurora-composite');
+  const drawBackdrop = (target: THREE.RenderTarget) => () => {
+    renderer.setRenderTarget(target);
+    backdrop.quad.render(renderer);
+  };
+  // The aurora's own pass added over the backdrop already in the target (no clear in between).
+  const drawComposite = () => {
+    drawBackdrop(compositeTarget)();
+    const autoClear = renderer.autoClear;
+    renderer.autoClear = false;
+    drawAt(compositeTarget, graph.steps)();
+    renderer.autoClear = autoClear;
+  };
   const drawMask = () => {
     renderer.setRenderTarget(maskTarget);
     mask.quad.render(renderer);
@@ -137,6 +163,15 @@ export const buildAuroraSlab: ArmBuilder<'aurora-slab'> = (renderer, arm) => {
     diagnosticView('density-q', 'diagnostic.density-warped-coordinate', DIAGNOSTIC.densityQ),
     diagnosticView('density-octaves', 'diagnostic.density-octaves-base', DIAGNOSTIC.densityTerms),
     diagnosticView('density-raw', 'diagnostic.raw-density-before-colour', DIAGNOSTIC.densityShape),
+    diagnosticView('unit-density-radiance', 'diagnostic.radiance-of-unit-density', DIAGNOSTIC.unitRadiance),
+    {
+      name: 'backdrop',
+      role: 'diagnostic.scene-with-aurora-disabled',
+      target: backdropTarget,
+      texelType: 'float16',
+      draw: drawBackdrop(backdropTarget),
+    },
+    { name: 'composite', role: 'diagnostic.aurora-over-scene', target: compositeTarget, texelType: 'float16', draw: drawComposite },
   ];
 
   const { lower, upper } = slabBounds(graph.footprint);
@@ -165,6 +200,7 @@ export const buildAuroraSlab: ArmBuilder<'aurora-slab'> = (renderer, arm) => {
       for (const v of views) v.target.dispose();
       main.material.dispose();
       mask.material.dispose();
+      backdrop.material.dispose();
       diagnosticQuad.material.dispose();
     },
   };
@@ -191,3 +227,6 @@ export function boundsFacts(lower: readonly number[], upper: readonly number[]):
   });
   return out;
 }
+
+/** A dusk sky by screen height (0 top, 1 bottom): bright enough that any attenuation of it shows. */
+const backdropColour = (v: THREE.Node<'float'>) => mix(vec3(0.08, 0.12, 0.3), vec3(0.9, 0.6, 0.4), v);

@@ -171,6 +171,8 @@ export interface MarchOptions {
   accumulation: Accumulation;
   /** `quarter-step` (the seed) or `none`, the known mistake that removes the start jitter. */
   startJitter?: StartJitter;
+  /** Diagnostic: density 1 throughout the slab, so the sum shows the accumulation's own weights (no extinction, no elevation gate). */
+  unitDensity?: boolean;
 }
 
 /** One ray's march: the emission and every quantity of its schedule (the diagnostics read them). */
@@ -211,7 +213,8 @@ export function march(dir: V3, o: MarchOptions): March {
     Loop({ start: int(0), end: o.steps }, () => {
       const p = origin.add(dir.mul(t));
       const tint = mix(vec3(...AURORA.lowerColour), vec3(...AURORA.upperColour), p.y.sub(AURORA.floor).div(AURORA.depth).clamp(0, 1));
-      sum.addAssign(tint.mul(curtainDensity(p, timeFlow)).mul(weight));
+      const density = o.unitDensity ? float(1) : curtainDensity(p, timeFlow);
+      sum.addAssign(tint.mul(density).mul(weight));
       last.assign(t);
       count.addAssign(1);
       t.addAssign(stepLength);

@@ -1,4 +1,5 @@
 import {
+  acesFilmicToneMapping,
   asin,
   atan,
   clamp,
@@ -46,7 +47,9 @@ import {
 type V2 = THREE.Node<'vec2'>;
 type V3 = THREE.Node<'vec3'>;
 
-const MODE = { final: 0, flare: 1, hot: 2, field: 3, graded: 4, source: 5 } as const;
+const MODE = { final: 0, flare: 1, hot: 2, field: 3, graded: 4, source: 5, display: 6 } as const;
+/** The output transform after the linear HDR graph (seed: ACES filmic tone mapping with exposure 0.92). */
+const OUTPUT_EXPOSURE = 0.92;
 /** Isolate ids after n pupils (the seed's 12: pupils 0..11, image ghosts 12..15, spectral ring 16, star 17, veil 18); -1 = all. */
 const idsAfter = (n: number) => ({
   image: n,
@@ -246,6 +249,8 @@ export const buildLensFlare: ArmBuilder<'lens-flare'> = (renderer, arm) => {
     const bloomed = localBloom ? texture(localBloom.target.texture, uv).rgb.mul(uBloom) : vec3(0);
     const final = film(graded.add(flare.mul(uMix)).add(bloomed), uv, p, uTime);
     const hotMask = vec3(hot(luma(raw)));
+    // three's typings leave the tone-mapping Fn's result untyped; it is the vec3 of its layout.
+    const display = acesFilmicToneMapping(final, float(OUTPUT_EXPOSURE)) as V3;
     // Diagnostic: radial field direction, field cosine and source visibility.
     const field = vec4(axis, fieldCos, visibility);
     // Diagnostic: the bounded source UV, field sine and visibility.
@@ -259,7 +264,14 @@ export const buildLensFlare: ArmBuilder<'lens-flare'> = (renderer, arm) => {
           .select(
             sourceView,
             vec4(
-              uMode.equal(MODE.flare).select(flare, uMode.equal(MODE.hot).select(hotMask, uMode.equal(MODE.graded).select(graded, final))),
+              uMode
+                .equal(MODE.flare)
+                .select(
+                  flare,
+                  uMode
+                    .equal(MODE.hot)
+                    .select(hotMask, uMode.equal(MODE.graded).select(graded, uMode.equal(MODE.display).select(display, final))),
+                ),
               1,
             ),
           ),
@@ -330,6 +342,7 @@ export const buildLensFlare: ArmBuilder<'lens-flare'> = (renderer, arm) => {
               ...seedViews,
             ]
           : []),
+        view('display', 'diagnostic.aces-filmic-output', { mode: MODE.display, bloom: 'on' }),
         view('plate', 'diagnostic.hdr-plate-without-flare', { mode: MODE.final, plateOnly: true }),
         view('hot-mask', 'diagnostic.highlight-extraction-mask', { mode: MODE.hot }),
         view('graded-plate', 'diagnostic.graded-plate-before-composition', { mode: MODE.graded }),
