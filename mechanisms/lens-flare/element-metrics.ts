@@ -382,21 +382,39 @@ function unlistedEnergyMetric(inputs: MetricInputs, out: MetricSet, o: BuiltView
   );
 }
 
-/** detectHdrSun on the raw plate readback against the source the built sun direction projects to (the plate's panorama ray). */
+/**
+ * detectHdrSun on the raw plate readback against the source the built sun direction projects to (the
+ * plate's panorama ray), and against the seed's initial source UV where the manifest states it: the
+ * workload's field direction is the one that projects there at the seed's initial FOV, so a camera
+ * of another FOV moves the detected sun off it.
+ */
 function sunDetectorMetric(inputs: MetricInputs, out: MetricSet, o: BuiltView): void {
   const plate = primaryView(inputs, 'plate');
   const d = seedValues(inputs, 'sun-detector', 3);
-  if (typeof d === 'string' || !plate)
-    return out.missing('flare.plate-sun-offset-px', typeof d === 'string' ? d : 'plate readback missing');
+  const keys = ['flare.plate-sun-offset-px', 'flare.initial-source-offset-px'];
+  if (typeof d === 'string' || !plate) return keys.forEach((k) => out.missing(k, typeof d === 'string' ? d : 'plate readback missing'));
   const found = detectHdrSun(lumaOf(plate), plate.width, plate.height, d[0]!, d[1]!, d[2]!);
-  if (!found) return out.missing('flare.plate-sun-offset-px', 'no positive luminance in the plate');
+  if (!found) return keys.forEach((k) => out.missing(k, 'no positive luminance in the plate'));
+  const detector = `detectHdrSun(plate): luminance-weighted centroid of pixels above ${d[2]} of the peak within max(${d[0]} px, floor(${d[1]} min(w, h))) = ${found.radius} px of it, at (${found.x.toFixed(3)}, ${found.y.toFixed(3)})`;
+  const initial = seedValues(inputs, 'initial-source-uv', 2);
+  if (typeof initial === 'string') out.missing(keys[1]!, initial);
+  else {
+    const at = uvToPixel([initial[0]!, initial[1]!], plate.width, plate.height);
+    out.put(
+      keys[1]!,
+      Math.hypot(found.x - at[0], found.y - at[1]),
+      'px',
+      'Measured',
+      `|${detector} - the seed's initial source UV (${initial.join(', ')}) top-origin at (${at.map((v) => v.toFixed(3)).join(', ')})|, ${plate.width}x${plate.height} plate, ${inputs.adapter}`,
+    );
+  }
   const want = uvToPixel(boundSource(projectSource(o.sun, o.right, o.up, o.forward, o.aspect, o.fov)), plate.width, plate.height);
   out.put(
     'flare.plate-sun-offset-px',
     Math.hypot(found.x - want[0], found.y - want[1]),
     'px',
     'Measured',
-    `|detectHdrSun(plate) - projected source|: luminance-weighted centroid of pixels above ${d[2]} of the peak within max(${d[0]} px, floor(${d[1]} min(w, h))) = ${found.radius} px of it, at (${found.x.toFixed(3)}, ${found.y.toFixed(3)}) against (${want.map((v) => v.toFixed(3)).join(', ')}); the plate is sampled through the panorama ray, ${inputs.adapter}`,
+    `|${detector} - projected source (${want.map((v) => v.toFixed(3)).join(', ')})|; the plate is sampled through the panorama ray, ${inputs.adapter}`,
   );
 }
 

@@ -796,6 +796,13 @@ export const READBACK_PERTURBATIONS: ReadbackPerturbation[] = [
     seedValue: { key: 'output-transform', index: 0, value: 1 },
   },
   {
+    workload: 'vfx/lens-flare-initial',
+    view: '@.plate',
+    change: 'the plate kept, the seed initial source u 0.795 instead of 0.785 (1.3 px)',
+    gates: ['initial-source-uv'],
+    seedValue: { key: 'initial-source-uv', index: 0, value: 0.795 },
+  },
+  {
     workload: 'vfx/lens-flare-bloom',
     view: '@.no-bloom',
     change: 'the no-bloom baseline without the flare (the flare only appears with bloom)',
