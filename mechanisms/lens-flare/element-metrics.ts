@@ -37,13 +37,17 @@ const rgbAt = (t: DecodedTarget, i: number): V3 => [t.data[i * t.channels]!, t.d
 const luma = (c: V3) => 0.2126 * c[0] + 0.7152 * c[1] + 0.0722 * c[2];
 const uvOf = (x: number, y: number, t: { width: number; height: number }): V2 => [(x + 0.5) / t.width, (y + 0.5) / t.height];
 
-/** Sum |measured - predicted| / sum predicted over one channel of a view (predicted per pixel). */
-function relativeL1(t: DecodedTarget, c: number, predict: (uv: V2) => number): number {
+/** Smallest normal half float: below it a float16 readback holds an absolute, not a relative, precision. */
+const HALF_MIN_NORMAL = 2 ** -14;
+
+/** Sum |measured - predicted| / sum predicted over one channel of a view (predicted per pixel), pixels predicted under `minimum` left out. */
+function relativeL1(t: DecodedTarget, c: number, predict: (uv: V2) => number, minimum = 0): number {
   let err = 0;
   let sum = 0;
   for (let y = 0; y < t.height; y++)
     for (let x = 0; x < t.width; x++) {
       const want = predict(uvOf(x, y, t));
+      if (Math.abs(want) < minimum) continue;
       err += Math.abs(t.data[(y * t.width + x) * t.channels + c]! - want);
       sum += Math.abs(want);
     }
@@ -73,14 +77,22 @@ export function elementMetrics(inputs: MetricInputs, out: MetricSet, o: BuiltVie
       out.missing(k, typeof hot === 'string' ? hot : (vis as string));
   } else {
     const [facingLow, facingHigh, fade, lo, hi] = vis as number[];
-    const raw = projectSource(o.sun, o.right, o.up, o.forward, o.aspect, o.fov);
-    const cosine = fieldCos(o.sun, o.forward);
-    const visibility = visibilityOf(cosine, raw, facingLow!, facingHigh!, fade!);
-    const source: V2 = [Math.min(hi!, Math.max(lo!, raw[0])), Math.min(hi!, Math.max(lo!, raw[1]))];
-    const energy = hotOf(g.sunLuminance, hot) * visibility * g.strength;
-    const ctx = { o, source, cosine, energy, visibility, hot };
+    const contextOf = (sun: V3): Context => {
+      const raw = projectSource(sun, o.right, o.up, o.forward, o.aspect, o.fov);
+      const cosine = fieldCos(sun, o.forward);
+      const visibility = visibilityOf(cosine, raw, facingLow!, facingHigh!, fade!);
+      const source: V2 = [Math.min(hi!, Math.max(lo!, raw[0])), Math.min(hi!, Math.max(lo!, raw[1]))];
+      const energy = hotOf(g.sunLuminance, hot) * visibility * g.strength;
+      return { o, source, cosine, energy, visibility, hot };
+    };
+    const ctx = contextOf(o.sun);
     imageGhostMetric(inputs, out, ctx);
-    ringMetric(inputs, out, ctx);
+    ringMetric(inputs, out, ctx, `ghost-${String(o.seedPupils + 4).padStart(2, '0')}`, 'flare.ring-error');
+    const f = primaryFacts(inputs);
+    const fadeSun = ['x', 'y', 'z'].map((a) => f[`built.sun-ring-fade-${a}`]);
+    if (fadeSun.some((v) => v === undefined)) out.missing('flare.ring-fade-error', 'the page did not report built.sun-ring-fade');
+    // Only the ring's tail reaches into the frame there, much of it below the half-float normal range.
+    else ringMetric(inputs, out, contextOf(fadeSun as V3), 'ring-off-frame', 'flare.ring-fade-error', HALF_MIN_NORMAL);
     starMetric(inputs, out, ctx);
     sourceMetrics(inputs, out, o, vis as number[]);
   }
@@ -151,14 +163,18 @@ function imageGhostMetric(inputs: MetricInputs, out: MetricSet, x: Context): voi
   );
 }
 
-/** The spectral ring: exp(-((e_c - 1) / width_c)^2) on the field-deformed ellipse of radius r_c about ghostCenter(t). */
-function ringMetric(inputs: MetricInputs, out: MetricSet, x: Context): void {
+/**
+ * The spectral ring: exp(-((e_c - 1) / width_c)^2) on the field-deformed ellipse of radius r_c about
+ * ghostCenter(t), faded by 1 - smoothstep(f0, f1, centre beyond the frame); read from one isolated
+ * ring view whose source the context describes.
+ */
+function ringMetric(inputs: MetricInputs, out: MetricSet, x: Context, name: string, key: string, minimum = 0): void {
   const r = seedValues(inputs, 'spectral-ring', 8);
   const t = seedValues(inputs, 'ring-t', 1);
   const gain = seedValues(inputs, 'authored-layer-gains', 2);
-  const view = primaryView(inputs, `ghost-${String(x.o.seedPupils + 4).padStart(2, '0')}`);
-  const why = [r, t, gain].find((v) => typeof v === 'string') ?? (view ? undefined : 'isolated ring readback missing');
-  if (why || !view) return out.missing('flare.ring-error', String(why));
+  const view = primaryView(inputs, name);
+  const why = [r, t, gain].find((v) => typeof v === 'string') ?? (view ? undefined : `isolated ring readback ${name} missing`);
+  if (why || !view) return out.missing(key, String(why));
   const [radius, spread, minBlue, w0, w1, w2, f0, f1] = r as number[];
   const fieldSin = Math.sqrt(Math.max(0, 1 - x.cosine * x.cosine));
   const s = fieldSin * spread!;
@@ -172,20 +188,29 @@ function ringMetric(inputs: MetricInputs, out: MetricSet, x: Context): void {
   const fadeK = 1 - smoothstep(f0!, f1!, beyondFrame(centreUv));
   const radialScale = Math.max(x.cosine, 0.34);
   let worst = 0;
+  const read: string[] = [];
   for (let c = 0; c < 3; c++) {
-    const e = relativeL1(view, c, (uv) => {
-      const p = sensorOf(uv, x.o.aspect);
-      const el = ellipseDistanceOf([p[0] - centre[0], p[1] - centre[1]], axis, radialScale * radii[c]!, radii[c]!);
-      return Math.exp(-(((el - 1) / widths[c]!) ** 2)) * fadeK * x.energy * (gain as number[])[1]!;
-    });
+    const e = relativeL1(
+      view,
+      c,
+      (uv) => {
+        const p = sensorOf(uv, x.o.aspect);
+        const el = ellipseDistanceOf([p[0] - centre[0], p[1] - centre[1]], axis, radialScale * radii[c]!, radii[c]!);
+        return Math.exp(-(((el - 1) / widths[c]!) ** 2)) * fadeK * x.energy * (gain as number[])[1]!;
+      },
+      minimum,
+    );
+    if (Number.isNaN(e)) continue;
     worst = Math.max(worst, e);
+    read.push('RGB'[c]!);
   }
+  if (!read.length) return out.missing(key, `no pixel of ${name} is predicted at or above ${minimum}`);
   out.put(
-    'flare.ring-error',
+    key,
     worst,
     'relative L1',
     'Measured',
-    `max over R, G, B of sum |isolated ring - prediction| / sum prediction; radii ${radii.map((v) => v.toFixed(5)).join(', ')} (0.056 +- fieldSin x ${spread}, blue at least ${minBlue}), widths ${widths.join(', ')}, fade ${f0}-${f1} UV beyond the frame (${fadeK.toFixed(3)} here), from seedValues; the ring gain ${(gain as number[])[1]} is the page's authored energy; ${inputs.adapter}`,
+    `max over ${read.join(', ')} of sum |isolated ring (${name}) - prediction| / sum prediction${minimum ? ` over pixels predicted at least ${minimum.toExponential(2)} (half-float normal range)` : ''}; source (${x.source.map((v) => v.toFixed(3)).join(', ')}), visibility ${x.visibility.toFixed(4)}, centre ${beyondFrame(centreUv).toFixed(4)} UV beyond the frame; radii ${radii.map((v) => v.toFixed(5)).join(', ')} (0.056 +- fieldSin x ${spread}, blue at least ${minBlue}), widths ${widths.join(', ')}, fade ${f0}-${f1} UV beyond the frame (${fadeK.toFixed(3)} here), from seedValues; the ring gain ${(gain as number[])[1]} is the page's authored energy; ${inputs.adapter}`,
   );
 }
 

@@ -790,6 +790,13 @@ export const READBACK_PERTURBATIONS: ReadbackPerturbation[] = [
   },
   {
     workload: 'vfx/lens-flare',
+    view: '@.ring-off-frame',
+    change: 'the ring kept, the seed fade starting at 0.05 UV instead of 0.02 (no fade 0.030 UV beyond the frame)',
+    gates: ['ring-off-frame-fade-seed'],
+    seedValue: { key: 'spectral-ring', index: 6, value: 0.05 },
+  },
+  {
+    workload: 'vfx/lens-flare',
     view: '@.display',
     change: 'the display output kept, the seed exposure 1 instead of 0.92',
     gates: ['aces-output-exposure-0-92'],

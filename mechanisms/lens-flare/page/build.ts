@@ -60,6 +60,11 @@ const idsAfter = (n: number) => ({
 /** Source UVs (top-origin) of the diagnostic views that read visibility and the source bound: 0.18 UV beyond the frame, and far beyond [-2, 3]. */
 const OFF_FRAME_SOURCE = [1.18, 0.5] as const;
 const FAR_SOURCE = [4.5, -3.5] as const;
+/**
+ * Source UV of the ring-fade view: 0.355 UV left of the frame, still visible (1 - 0.355 / 0.36), so the
+ * ring centre at t = 1.62 lies 0.030 UV beyond the right edge, inside the seed's 0.02-0.18 fade.
+ */
+const RING_FADE_SOURCE = [-0.355, 0.5] as const;
 /** The equirect panorama texture, width x height: 1024 x 512 keeps the sun's 2-degree disc about 6 texels across. */
 const PANORAMA_SIZE = [1024, 512] as const;
 /** The known global-chromatic-aberration mistake: the plate's edge offset this large, the ghosts' dispersion gone. */
@@ -98,6 +103,7 @@ export const buildLensFlare: ArmBuilder<'lens-flare'> = (renderer, arm) => {
       .normalize();
   const sunOffFrame = sunAtUv(OFF_FRAME_SOURCE);
   const sunFar = sunAtUv(FAR_SOURCE);
+  const sunRingFade = sunAtUv(RING_FADE_SOURCE);
 
   const uAspect = uniform(aspectValue);
   const uTanHalf = uniform(1);
@@ -351,6 +357,7 @@ export const buildLensFlare: ArmBuilder<'lens-flare'> = (renderer, arm) => {
         view('source', 'diagnostic.source-uv-field-sine-visibility', { mode: MODE.source }),
         view('source-off-frame', 'diagnostic.source-uv-visibility-source-off-frame', { mode: MODE.source, sun: sunOffFrame }),
         view('source-far', 'diagnostic.source-uv-visibility-source-far', { mode: MODE.source, sun: sunFar }),
+        view('ring-off-frame', 'diagnostic.spectral-ring-centre-beyond-frame', { mode: MODE.flare, isolate: ID.ring, sun: sunRingFade }),
         view('mix-zero', 'diagnostic.final-output-effect-mix-zero', { mode: MODE.final, bloom: 'off', effectMix: 0 }),
         view('flare-behind', 'diagnostic.flare-on-black-source-behind-camera', { mode: MODE.flare, sun: sunFront.clone().negate() }),
         view('shape-fov-a', `diagnostic.pupil-${SHAPE_PUPIL}-at-fov-${graph.fovDeg}`, {
@@ -382,6 +389,9 @@ export const buildLensFlare: ArmBuilder<'lens-flare'> = (renderer, arm) => {
     'built.sun-far-x': sunFar.x,
     'built.sun-far-y': sunFar.y,
     'built.sun-far-z': sunFar.z,
+    'built.sun-ring-fade-x': sunRingFade.x,
+    'built.sun-ring-fade-y': sunRingFade.y,
+    'built.sun-ring-fade-z': sunRingFade.z,
     'built.source-u': builtSource.u,
     'built.source-v': builtSource.v,
     'built.pupil-centres': pupilList.length,
