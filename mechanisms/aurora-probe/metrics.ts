@@ -11,6 +11,7 @@ export function auroraProbeMetrics(inputs: MetricInputs, out: MetricSet): void {
   if (g.kind !== 'aurora-probe') return;
   auroraPassMetrics(inputs, out);
   sampleMetrics(inputs, out);
+  screenMatchMetric(inputs, out);
   const facts = primaryFacts(inputs);
   const probe = primaryView(inputs, 'probe');
   const later = primaryView(inputs, 'probe-later');
@@ -161,5 +162,32 @@ function sampleMetrics(inputs: MetricInputs, out: MetricSet): void {
     'relative change',
     'Measured',
     `max |mean L(probe, ${g.steps} steps) - mean L(probe, N steps)| / mean L(N) over N in {${refs.map((r) => r.n).join(', ')}}, half-float probe readbacks, ${inputs.adapter}`,
+  );
+}
+
+/**
+ * The screen material's radiance along the matched probe sample's direction, with the same jitter,
+ * steps and field time, against the probe material's: both march the one emitting field, so they
+ * agree to float32 evaluation of two rays one rounding apart.
+ */
+function screenMatchMetric(inputs: MetricInputs, out: MetricSet): void {
+  const screen = primaryView(inputs, 'screen-match');
+  const probe = primaryView(inputs, 'sample-0-match');
+  const f = primaryFacts(inputs);
+  const [x, y] = [f['built.screen-match-texel-x'], f['built.screen-match-texel-y']];
+  if (!screen || !probe || x === undefined || y === undefined)
+    return out.missing('aurora.screen-probe-radiance-error', 'screen-match or sample-0-match readback, or the matched texel, missing');
+  const i = y * probe.width + x;
+  const a = [0, 1, 2, 3].map((c) => texel(screen, 0, c));
+  const b = [0, 1, 2, 3].map((c) => texel(probe, i, c));
+  if (!(b[3]! > 0))
+    return out.missing('aurora.screen-probe-radiance-error', `the probe sample at texel (${x}, ${y}) does not meet the slab`);
+  const error = Math.max(...[0, 1, 2].map((c) => Math.abs(a[c]! - b[c]!) / Math.max(Math.abs(b[c]!), 1e-6)), Math.abs(a[3]! - b[3]!));
+  out.put(
+    'aurora.screen-probe-radiance-error',
+    error,
+    'relative',
+    'Measured',
+    `max per channel |screen material - probe material| / max(|probe|, 1e-6), and |difference of their sample counts|: the screen's one-pixel ray (${a.map((v) => v.toPrecision(5)).join(', ')}) along texel (${x}, ${y})'s first probe sample (${b.map((v) => v.toPrecision(5)).join(', ')}; emission RGB, samples), same jitter key, steps and field time; float32 readbacks, ${inputs.adapter}`,
   );
 }

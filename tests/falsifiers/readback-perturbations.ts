@@ -700,6 +700,13 @@ export const READBACK_PERTURBATIONS: ReadbackPerturbation[] = [
     }),
   },
   { workload: 'vfx/aurora-probe', view: '@.probe', change: 'the probe x1.2', gates: ['probe-steps-near-reference'], op: scale(1.2) },
+  {
+    workload: 'vfx/aurora-probe',
+    view: '@.screen-match',
+    change: "the screen material's radiance x1.02 (a multiplier of 0.051 in one material)",
+    gates: ['screen-and-probe-same-radiance'],
+    op: scale(1.02),
+  },
   { workload: 'vfx/lens-flare', view: '@.plate', change: 'the HDR plate x0.1', gates: ['emitter-is-hdr'], op: scale(0.1) },
   {
     workload: 'vfx/lens-flare',

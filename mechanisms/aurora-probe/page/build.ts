@@ -1,6 +1,6 @@
 import { cos, Fn, float, floor, max, screenCoordinate, sin, uniform, vec2, vec3, vec4 } from 'three/tsl';
 import * as THREE from 'three/webgpu';
-import { boundsFacts } from '../../aurora-slab/page/build.js';
+import { boundsFacts, screenMarch } from '../../aurora-slab/page/build.js';
 import { AURORA, hash2, march, slabBounds } from '../../aurora-slab/page/field.js';
 import { recordingPipelinesOnFirstDraw, watchPipelines } from '../../shared/page/drawn-objects.js';
 import { describeTarget, floatTarget, hdrTarget } from '../../shared/page/targets.js';
@@ -15,6 +15,12 @@ export const PROBE_OFFSETS = [
   [0.25, 0.25],
 ] as const;
 export const PROBE_ELEVATION_SPAN = 1.5407;
+/**
+ * The probe texel whose first supersample the screen material reproduces exactly: its jitter key,
+ * texel + 0 x 3.7 = (7, 14), is the screen's at fragment (0.5, 0.5) and frame time 0.5 s,
+ * (0.5, 0.5) + 0.5 (13, 27); no other texel of the 32 x 16 probe has a frame time that matches.
+ */
+export const SCREEN_MATCH = { texel: [7, 14], seconds: 0.5 } as const;
 
 /**
  * The upper-hemisphere equirect radiance probe of the same emitting field: every texel averages
@@ -77,6 +83,33 @@ export const buildAuroraProbe: ArmBuilder<'aurora-probe'> = (renderer, arm) => {
     return sampleMode.equal(0).select(pick('geometry'), pick('radiance'));
   });
 
+  // The screen material with its one-pixel ray (fragment (0.5, 0.5), resolution 1 x 1: the camera's forward)
+  // along the matched texel's first sample, at the frame time that gives it the same jitter.
+  const matchDir = probeSampleDirection(SCREEN_MATCH.texel, 0, width, height);
+  const matchCamera = new THREE.PerspectiveCamera();
+  matchCamera.lookAt(new THREE.Vector3(...matchDir));
+  matchCamera.updateMatrixWorld();
+  const screen = screenMarch(
+    {
+      resolution: uniform(new THREE.Vector2(1, 1)),
+      fov: uniform(1),
+      basis: uniform(new THREE.Matrix3().setFromMatrix4(matchCamera.matrixWorld)),
+      steps,
+      time: uniform(SCREEN_MATCH.seconds),
+      intensity,
+      observerHeight,
+    },
+    { footprint: graph.footprint, accumulation: 'step-length', startJitter: 'quarter-step' },
+  );
+  const screenMaterial = new THREE.NodeMaterial();
+  screenMaterial.fragmentNode = Fn(() => {
+    const m = march(screen.viewRay(), screen.marchOptions());
+    return vec4(m.emission, m.count);
+  })();
+  screenMaterial.depthTest = false;
+  screenMaterial.depthWrite = false;
+  const screenQuad = new THREE.QuadMesh(screenMaterial);
+
   const material = new THREE.NodeMaterial();
   material.fragmentNode = probe();
   material.depthTest = false;
@@ -114,6 +147,35 @@ export const buildAuroraProbe: ArmBuilder<'aurora-probe'> = (renderer, arm) => {
       return { name: `sample-${s}-${kind}`, role: `diagnostic.probe-sample-${s}-${kind}`, target, texelType: 'float32' as const, draw };
     }),
   );
+  const screenTarget = floatTarget(width, height, 'aurora-probe-screen-match');
+  const matchTarget = floatTarget(width, height, 'aurora-probe-sample-0-match');
+  const matchViews: ReadbackView[] = [
+    {
+      name: 'screen-match',
+      role: 'diagnostic.screen-material-along-probe-sample',
+      target: screenTarget,
+      texelType: 'float32',
+      draw: () => {
+        renderer.setRenderTarget(screenTarget);
+        screenQuad.render(renderer);
+      },
+    },
+    {
+      name: 'sample-0-match',
+      role: 'diagnostic.probe-sample-0-radiance-at-screen-match-time',
+      target: matchTarget,
+      texelType: 'float32',
+      draw: () => {
+        fieldTime.value = SCREEN_MATCH.seconds;
+        frameTime.value = SCREEN_MATCH.seconds;
+        sampleIndex.value = 0;
+        sampleMode.value = 1;
+        renderer.setRenderTarget(matchTarget);
+        sampleQuad.render(renderer);
+        fieldTime.value = graph.timeSeconds;
+      },
+    },
+  ];
   const stepViews: ReadbackView[] = graph.referenceSteps.map((n) => {
     const target = hdrTarget(width, height, `aurora-probe-steps-${n}`);
     return { name: `probe-steps-${n}`, role: `steps.${n}`, target, texelType: 'float16', draw: drawAt(target, graph.timeSeconds, n) };
@@ -131,6 +193,7 @@ export const buildAuroraProbe: ArmBuilder<'aurora-probe'> = (renderer, arm) => {
     },
     ...stepViews,
     ...sampleViews,
+    ...matchViews,
   ];
   const { lower, upper } = slabBounds(graph.footprint);
   return {
@@ -150,12 +213,23 @@ export const buildAuroraProbe: ArmBuilder<'aurora-probe'> = (renderer, arm) => {
       [AURORA_PROBE_FACTS.probeElevationSpanRad]: PROBE_ELEVATION_SPAN,
       'built.aurora-observer-y': observerHeight.value as number,
       'built.aurora-origin-advance': AURORA.originAdvance,
+      'built.screen-match-texel-x': SCREEN_MATCH.texel[0],
+      'built.screen-match-texel-y': SCREEN_MATCH.texel[1],
       ...boundsFacts(lower, upper),
     }),
     dispose() {
       for (const v of views) v.target.dispose();
       material.dispose();
       sampleMaterial.dispose();
+      screenMaterial.dispose();
     },
   };
 };
+
+/** The direction of supersample s of texel (x, y), as the probe material computes it (float64 here). */
+function probeSampleDirection(texel: readonly number[], s: number, width: number, height: number): [number, number, number] {
+  const [ox, oy] = PROBE_OFFSETS[s]!;
+  const azimuth = ((texel[0]! + 0.5 + ox) / width) * 2 * Math.PI;
+  const elevation = Math.max(1 - (texel[1]! + 0.5 + oy) / height, 0) * PROBE_ELEVATION_SPAN;
+  return [Math.cos(elevation) * Math.cos(azimuth), Math.sin(elevation), Math.cos(elevation) * Math.sin(azimuth)];
+}

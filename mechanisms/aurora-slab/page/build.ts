@@ -3,7 +3,7 @@ import * as THREE from 'three/webgpu';
 import { BUILT_FACTS } from '../../shared/facts.js';
 import { recordingPipelinesOnFirstDraw, watchPipelines } from '../../shared/page/drawn-objects.js';
 import { describeTarget, floatTarget, hdrTarget } from '../../shared/page/targets.js';
-import type { ArmBuilder, ReadbackView } from '../../shared/page/types.js';
+import type { ArmBuilder, GraphOf, ReadbackView } from '../../shared/page/types.js';
 import { AURORA, curtainTerms, densityProbePoint, hash2, type MarchOptions, march, rayOrigin, slabBounds, slabInterval } from './field.js';
 
 /** The diagnostic material's outputs, one per view. */
@@ -19,6 +19,42 @@ const DIAGNOSTIC = {
 } as const;
 /** The later frame clock the jitter is read at again (one 60 Hz frame on). */
 const NEXT_FRAME_SECONDS = 1 / 60;
+
+/** The screen material's uniforms: drawing-buffer size, vertical FOV (rad), camera world basis, steps, the frame clock and the field's inputs. */
+export interface ScreenUniforms {
+  resolution: THREE.Node<'vec2'>;
+  fov: THREE.Node<'float'>;
+  basis: THREE.Node<'mat3'>;
+  steps: THREE.Node<'int'>;
+  time: THREE.Node<'float'>;
+  intensity: THREE.Node<'float'>;
+  observerHeight: THREE.Node<'float'>;
+}
+
+/**
+ * The screen material's ray and march: the raster camera ray (screen = fragCoord - resolution / 2,
+ * focal = resolution.y / 2 / tan(fov / 2), ray = normalize(basis (screen, -focal))) and one jitter per
+ * pixel and frame, hash2(fragCoord + (13, 27) time), the frame clock also the field's time.
+ */
+export function screenMarch(u: ScreenUniforms, graph: Pick<GraphOf<'aurora-slab'>, 'footprint' | 'accumulation' | 'startJitter'>) {
+  const viewRay = () => {
+    // WebGPU fragment y grows downward; the camera's y grows upward.
+    const screen = vec2(screenCoordinate.x.sub(u.resolution.x.mul(0.5)), u.resolution.y.mul(0.5).sub(screenCoordinate.y));
+    const focal = u.resolution.y.mul(0.5).div(tan(u.fov.mul(0.5)));
+    return normalize(u.basis.mul(vec3(screen.x, screen.y, focal.negate())));
+  };
+  const marchOptions = (): MarchOptions => ({
+    steps: u.steps,
+    jitter: hash2(screenCoordinate.xy.add(vec2(u.time.mul(13), u.time.mul(27)))),
+    fieldTime: u.time,
+    intensity: u.intensity,
+    observerHeight: u.observerHeight,
+    footprint: graph.footprint,
+    accumulation: graph.accumulation,
+    startJitter: graph.startJitter,
+  });
+  return { viewRay, marchOptions };
+}
 
 /**
  * The perspective aurora material: the raster camera ray from drawing-buffer size, vertical FOV
@@ -42,23 +78,7 @@ export const buildAuroraSlab: ArmBuilder<'aurora-slab'> = (renderer, arm) => {
   const basisMatrix = new THREE.Matrix3().setFromMatrix4(camera.matrixWorld);
   const basis = uniform(basisMatrix);
 
-  const viewRay = () => {
-    // WebGPU fragment y grows downward; the camera's y grows upward.
-    const screen = vec2(screenCoordinate.x.sub(resolution.x.mul(0.5)), resolution.y.mul(0.5).sub(screenCoordinate.y));
-    const focal = resolution.y.mul(0.5).div(tan(fov.mul(0.5)));
-    return normalize(basis.mul(vec3(screen.x, screen.y, focal.negate())));
-  };
-
-  const marchOptions = (): MarchOptions => ({
-    steps,
-    jitter: hash2(screenCoordinate.xy.add(vec2(time.mul(13), time.mul(27)))),
-    fieldTime: time,
-    intensity,
-    observerHeight,
-    footprint: graph.footprint,
-    accumulation: graph.accumulation,
-    startJitter: graph.startJitter,
-  });
+  const { viewRay, marchOptions } = screenMarch({ resolution, fov, basis, steps, time, intensity, observerHeight }, graph);
   const emission = Fn(() => vec4(march(viewRay(), marchOptions()).emission, 1));
   // Diagnostics of the same march and field: interval, sample schedule, raw radiance, ray, and the
   // density's terms at fixed world points (densityProbePoint), one output per view.
