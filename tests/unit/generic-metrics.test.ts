@@ -129,6 +129,30 @@ describe('generic metrics', () => {
     expect(set.metrics['facts.main.wgsl.derivative-ops']?.value).toBe(2);
   });
 
+  it('reads an effect without and with its bloom against the view without it, and names a malformed key', () => {
+    // Base 1; the effect adds 1 on the checker's white texels without bloom and 3 with: same structure, peaks ln 2 and ln 4.
+    const base = image(16, 16, () => [1, 1, 1, 1]);
+    const raw = image(16, 16, (x, y) =>
+      Array(3)
+        .fill(1 + ((x + y) % 2))
+        .concat(1),
+    );
+    const bloomed = image(16, 16, (x, y) =>
+      Array(3)
+        .fill(1 + 3 * ((x + y) % 2))
+        .concat(1),
+    );
+    const keys = [
+      'legibility.main.raw.bloomed.base.structure',
+      'legibility.main.raw.bloomed.base.peak-ratio',
+      'legibility.main.raw.bloomed.ssim',
+    ];
+    const set = compute(manifestWith(keys), [target('main', 'raw', raw), target('main', 'bloomed', bloomed), target('main', 'base', base)]);
+    expect(set.metrics[keys[0]!]?.value).toBeCloseTo(1, 9);
+    expect(set.metrics[keys[1]!]?.value).toBeCloseTo(Math.log(2) / Math.log(4), 6);
+    expect(set.unavailable.find((u) => u.metric === keys[2])?.reason).toMatch(/expected legibility\.<arm>\.<raw>\.<bloomed>\.<base>/);
+  });
+
   it('compares a view with another arm, box-filtering a reference rendered at an integer multiple', () => {
     // The 2x reference holds each checker texel as a 2x2 block, so its box filter is the view itself.
     const reference = image(
