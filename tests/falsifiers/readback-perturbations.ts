@@ -89,6 +89,39 @@ const copyFrom =
     return t.data.map((v, i) => (channels.includes(i % t.channels) ? other.data[i]! : v));
   };
 
+/**
+ * Each covered pixel (alpha > 0.5) i of a wake diagnostic view, whose channel 0 is the wake's t,
+ * takes channels 1 and 2 from `value(k, i, read)`, k the covered pixel of `from` whose t is
+ * nearest and `read` any readback of the run: the layer drawn with another layer's field along t.
+ */
+const alongNearestT =
+  (from: string, value: (k: number, i: number, read: (view: string) => Float32Array) => number[]): Op =>
+  (t, m, primary) => {
+    const cache = new Map<string, Float32Array>();
+    const read = (v: string) => {
+      if (!cache.has(v)) cache.set(v, decodeTarget(m.readbacks.find((r) => r.name === resolveView(v, primary))!).data);
+      return cache.get(v)!;
+    };
+    const src = read(from);
+    const n = t.width * t.height;
+    const keys = Array.from({ length: n }, (_, k) => k)
+      .filter((k) => src[k * 4 + 3]! > 0.5)
+      .sort((x, y) => src[x * 4]! - src[y * 4]!);
+    const out = t.data.slice();
+    for (let i = 0; i < n; i++) {
+      if (t.data[i * 4 + 3]! <= 0.5 || !keys.length) continue;
+      let lo = 0;
+      let hi = keys.length - 1;
+      while (lo < hi) {
+        const mid = (lo + hi) >> 1;
+        if (src[keys[mid]! * 4]! < t.data[i * 4]!) lo = mid + 1;
+        else hi = mid;
+      }
+      value(keys[lo]!, i, read).forEach((v, c) => (out[i * 4 + 1 + c] = v));
+    }
+    return out;
+  };
+
 /** `@.<view>` names a view of the primary arm (the comparison's candidate, else `main`). */
 export const resolveView = (view: string, primary: string): string => (view.startsWith('@.') ? `${primary}.${view.slice(2)}` : view);
 
@@ -1443,4 +1476,57 @@ export const READBACK_PERTURBATIONS: ReadbackPerturbation[] = [
   },
   { workload: 'vfx/reentry', view: '@.haze', change: 'the haze emission doubled', gates: ['haze-opacity-0-28'], op: scale(2) },
   { workload: 'vfx/reentry', view: '@.lobes', change: 'the lobe emission halved', gates: ['lobe-opacity-0-34'], op: scale(0.5) },
+  {
+    workload: 'vfx/reentry',
+    view: '@.shell-core',
+    change: 'the hot core lit by 0.01 everywhere, flow-facing or not',
+    gates: ['shell-terms-separate-masks'],
+    op: add(0.01),
+  },
+  {
+    workload: 'vfx/reentry',
+    view: '@.shell-shock',
+    change: 'the shock band lit by 0.01 everywhere, off the rim and filaments included',
+    gates: ['shell-terms-separate-masks'],
+    op: add(0.01),
+  },
+  {
+    workload: 'vfx/reentry',
+    view: '@.shell-envelope',
+    change: 'the envelope uniform over the shell, not concentrated around the silhouette',
+    gates: ['shell-terms-separate-masks'],
+    op: fill(0.1),
+  },
+  {
+    workload: 'vfx/reentry',
+    view: '@.haze-noise',
+    change: "the haze drawn with the core's noise field along the wake (its scale)",
+    gates: ['haze-core-noise-scales-differ'],
+    op: alongNearestT('@.core-noise', (k, _i, read) => [1, 2].map((c) => read('@.core-noise')[k * 4 + c]!)),
+  },
+  {
+    workload: 'vfx/reentry',
+    view: '@.haze-noise-later',
+    change: "the haze's noise advancing at the core's speed",
+    gates: ['haze-core-noise-speeds-differ'],
+    op: alongNearestT('@.core-noise', (k, i, read) =>
+      [1, 2].map((c) => read('@.haze-noise')[i * 4 + c]! + read('@.core-noise-later')[k * 4 + c]! - read('@.core-noise')[k * 4 + c]!),
+    ),
+  },
+  {
+    workload: 'vfx/reentry',
+    view: '@.core-noise',
+    change: "the core's fine band replaced by its coarse band",
+    gates: ['wake-fine-finer-than-coarse'],
+    op: map((_v, _c, p, t) => t.data[p * 4 + 1]!, [2]),
+  },
+  { workload: 'vfx/reentry', view: '@.core-fades', change: 'no tail fade', gates: ['wake-front-gate-and-tail-fade'], op: fill(1, [2]) },
+  { workload: 'vfx/reentry', view: '@.core-fades', change: 'no front gate', gates: ['wake-front-gate-and-tail-fade'], op: fill(1, [1]) },
+  {
+    workload: 'vfx/reentry',
+    view: '@.core-profile',
+    change: 'the profile term and Fresnel exchanged',
+    gates: ['wake-profile-and-fresnel'],
+    op: map((_v, c, p, t) => t.data[p * 4 + 3 - c]!, [1, 2]),
+  },
 ];

@@ -4,7 +4,7 @@ import { type DrawnObject, pipelineFacts, recordDraws, watchPipelines } from '..
 import { describeTarget } from '../../shared/page/targets.js';
 import type { ArmBuilder, ReadbackView } from '../../shared/page/types.js';
 import { sampledVertices, WAKE_LAYERS } from '../samples.js';
-import { depthMaterial, type ShellOutput, type ShellUniforms, shellMaterial, wakeMaterial } from './materials.js';
+import { depthMaterial, type ShellOutput, type ShellUniforms, shellMaterial, type WakeOutput, wakeMaterial } from './materials.js';
 import { type WakeShape, wakeGeometry } from './wake-geometry.js';
 
 /** The ship: an ellipsoid hull 1.5 long along x (radii 0.75, 0.16, 0.32), at the origin. */
@@ -18,12 +18,16 @@ const LOBE = { radial: 28, longitudinal: 14, profile: 0.5, trail: 0.88 } as cons
 const LOBE_SIDES = { 'lobe-left': { offset: -0.6, yaw: 0.22 }, 'lobe-right': { offset: 0.5, yaw: -0.14 } } as const;
 const FOV = 45;
 const NEARLY_PARALLEL = 1e-3;
+/** The wake noise views are drawn again this much later: their change over it is the noise's speed. */
+const NOISE_DT = 0.05;
 
 /**
  * Ship-conforming reentry plasma. The shell is the ship mesh cloned and scaled; the wake frame is
  * built at the hull's support point along the fall direction. Views: the composite, the same
  * without wakes, occluder and wake depth (depth-test-off validation), the shell's world position,
- * normal, masks and each colour term, and the haze and lobes with and without their opacity.
+ * normal, masks and each colour term, the haze and lobes with and without their opacity, and the
+ * core's and haze's longitudinal noise (now and NOISE_DT later), the core's front gate and tail fade,
+ * profile term and Fresnel, world position and normal.
  * Facts are read from what the renderer drew in the composite: its render objects' meshes and
  * the GPU pipeline descriptors they were drawn with.
  */
@@ -97,6 +101,7 @@ export const buildReentry: ArmBuilder<'reentry'> = (renderer, arm) => {
   };
 
   const time = uniform(g.timeSeconds);
+  const later = uniform(g.timeSeconds + NOISE_DT);
   const u: ShellUniforms = { fall: uniform(fall.clone()), time, externalFlow: uniform(g.externalFlow) };
   const materials: THREE.Material[] = [shipMaterial];
   const keep = <M extends THREE.Material>(m: M) => {
@@ -120,8 +125,14 @@ export const buildReentry: ArmBuilder<'reentry'> = (renderer, arm) => {
     'lobe-left': { opacity: g.lobeOpacity, speed: 1.3, scale: 1.6 },
     'lobe-right': { opacity: g.lobeOpacity, speed: 1.3, scale: 1.6 },
   };
-  const wake = (layer: (typeof WAKE_LAYERS)[number], output: 'additive' | 'unit' | 'depth') => {
-    const m = keep(output === 'depth' ? depthMaterial() : wakeMaterial(time, { output, pass: g.passState, ...wakeStyle[layer] }));
+  const wake = (layer: (typeof WAKE_LAYERS)[number], output: WakeOutput | 'depth' | 'geometry' | 'normal', clock = time) => {
+    const m = keep(
+      output === 'depth'
+        ? depthMaterial()
+        : output === 'geometry' || output === 'normal'
+          ? shellMaterial(u, { output, facingLow: g.facingLow, facingHigh: g.facingHigh, pass: g.passState })
+          : wakeMaterial(clock, { output, pass: g.passState, ...wakeStyle[layer] }),
+    );
     const mesh = new THREE.Mesh(geometries[layer], m);
     mesh.name = layer;
     mesh.matrixAutoUpdate = false;
@@ -155,8 +166,11 @@ export const buildReentry: ArmBuilder<'reentry'> = (renderer, arm) => {
   camera.lookAt(center);
   camera.updateMatrixWorld();
 
-  const targets: THREE.RenderTarget[] = [];
   const facts: Record<string, number> = {};
+  // The eye the views are drawn from: the shell's Fresnel terms are read against it.
+  (['x', 'y', 'z'] as const).forEach((a, c) => (facts[`drawn.camera.world-${a}`] = camera.matrixWorld.elements[12 + c]!));
+
+  const targets: THREE.RenderTarget[] = [];
   const view = (
     name: string,
     role: string,
@@ -201,6 +215,14 @@ export const buildReentry: ArmBuilder<'reentry'> = (renderer, arm) => {
     view('haze-unit', 'diagnostic.haze-emission-unit-opacity', sceneOf(wake('haze', 'unit'))),
     view('lobes', 'diagnostic.lobe-emission', sceneOf(wake('lobe-left', 'additive'), wake('lobe-right', 'additive'))),
     view('lobes-unit', 'diagnostic.lobe-emission-unit-opacity', sceneOf(wake('lobe-left', 'unit'), wake('lobe-right', 'unit'))),
+    ...(['core', 'haze'] as const).flatMap((l) => [
+      view(`${l}-noise`, `diagnostic.${l}-wake-t-coarse-fine-noise`, sceneOf(wake(l, 'noise')), 'float32'),
+      view(`${l}-noise-later`, `diagnostic.${l}-wake-t-coarse-fine-noise-${NOISE_DT}-s-later`, sceneOf(wake(l, 'noise', later)), 'float32'),
+    ]),
+    view('core-fades', 'diagnostic.core-wake-t-front-gate-tail-fade', sceneOf(wake('core', 'fades')), 'float32'),
+    view('core-profile', 'diagnostic.core-wake-t-profile-term-fresnel', sceneOf(wake('core', 'profile')), 'float32'),
+    view('core-geometry', 'diagnostic.core-wake-world-position', sceneOf(wake('core', 'geometry')), 'float32'),
+    view('core-normal', 'diagnostic.core-wake-world-normal', sceneOf(wake('core', 'normal')), 'float32'),
   ];
 
   return {

@@ -113,19 +113,22 @@ export function shellMaterial(
   return m;
 }
 
-export type WakeOutput = 'additive' | 'unit';
+export type WakeOutput = 'additive' | 'unit' | 'noise' | 'fades' | 'profile';
 
 /**
  * Wake shading: elliptical profile distance (how edge-on the tube is seen), a front gate, a tail
  * fade, coarse and fine longitudinal noise, Fresnel, and core / envelope / filament colours.
- * `unit` is the same shading without the layer's opacity.
+ * `unit` is the same shading without the layer's opacity; `noise` is (t, coarse, fine), `fades`
+ * (t, front gate, tail fade) and `profile` (t, profile term, Fresnel), opaque, for the diagnostics.
  */
 export function wakeMaterial(
   time: THREE.UniformNode<'float', number>,
   o: { output: WakeOutput; opacity: number; speed: number; scale: number; pass: 'seed' | 'default-material' },
 ): THREE.NodeMaterial {
   const m = new THREE.NodeMaterial();
-  applyPassState(m, o.pass, 'wake');
+  const diagnostic = o.output === 'noise' || o.output === 'fades' || o.output === 'profile';
+  if (diagnostic) m.side = THREE.DoubleSide;
+  else applyPassState(m, o.pass, 'wake');
   const opacity = uniform(o.output === 'unit' ? 1 : o.opacity);
   m.fragmentNode = Fn(() => {
     const t = uv().y;
@@ -134,9 +137,13 @@ export function wakeMaterial(
     const frontGate = smoothstep(0, 0.06, t);
     const tailFade = float(1).sub(smoothstep(0.45, 1, t));
     const coarse = band(t.mul(4 * o.scale).sub(time.mul(o.speed)));
-    const filament = pow(band(t.mul(13 * o.scale).sub(time.mul(o.speed * 1.7))), 3.1);
-    const noise = coarse.mul(0.62).add(filament.mul(0.38));
+    const fine = band(t.mul(13 * o.scale).sub(time.mul(o.speed * 1.7)));
+    if (o.output === 'noise') return vec4(t, coarse, fine, 1);
+    if (o.output === 'fades') return vec4(t, frontGate, tailFade, 1);
     const fresnel = pow(edgeOn, 2);
+    if (o.output === 'profile') return vec4(t, profile, fresnel, 1);
+    const filament = pow(fine, 3.1);
+    const noise = coarse.mul(0.62).add(filament.mul(0.38));
     const rgb = mix(colour(C.orange), colour(C.magenta), fresnel).mul(profile.add(0.25)).add(colour(C.cyan).mul(filament).mul(0.4));
     return vec4(rgb.mul(frontGate).mul(tailFade).mul(noise).mul(opacity).mul(1.5), 1);
   })();
