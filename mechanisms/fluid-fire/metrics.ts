@@ -14,6 +14,7 @@ import {
 } from './grid.js';
 import { compositionMetrics, probeMetrics } from './probe-metrics.js';
 import { presetOf, relativeError, stepReferenceMetrics, unatlas, zeroAgeMetrics } from './reference-metrics.js';
+import { reportMetrics } from './report-metrics.js';
 import { project } from './step-reference.js';
 
 /** The fluid contract: texture ledger, projection, stale pressure, solids, collider crossing, containment, advection. */
@@ -129,6 +130,7 @@ export function fluidFireMetrics(inputs: MetricInputs, out: MetricSet): void {
   probeMetrics(inputs, out);
   compositionMetrics(inputs, out);
   dispatchMetrics(inputs, out);
+  reportMetrics(inputs, out);
 }
 
 type Field = { data: Float32Array; channels: number } | null;

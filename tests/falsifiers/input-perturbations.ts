@@ -305,6 +305,15 @@ const BUILT_FACTS: Record<string, (m: WorkloadManifest, g: GateSpec) => Built> =
   }),
   'ao.transparent-materials-outside-context': () => ({ facts: { 'built.transparent-materials': 0 } }),
   'fluid.texture-ledger-mismatches': (m) => ({ facts: fluidFacts(m) }),
+  // The physics grid allocated one texel short on x; a 16-step raymarch loop; 3 Jacobi dispatches in the step.
+  'fluid.reported-grid-mismatches': (m) => ({ facts: fluidGridFacts(m) }),
+  'fluid.raymarch-steps': () => ({ facts: { 'built.fluid.raymarch-loops': 1, 'built.fluid.raymarch-loop-bound': 16 } }),
+  'fluid.pressure-iterations': () => ({
+    facts: Object.fromEntries([
+      ['built.fluid.dispatches', 7],
+      ...[1, 2, 3, 5, 5, 5, 6].map((k, i) => [`built.fluid.dispatch.${i}.kernel`, k]),
+    ]),
+  }),
   // The curl precompute dispatched as the seed asks but with no bound on globalId in its WGSL.
   'fluid.unguarded-kernels': (m) => ({ facts: unguardedCurlFacts(m) }),
   'materials.wgsl.derivatives-in-control-flow': () => ({
@@ -533,6 +542,18 @@ function unguardedCurlFacts(m: WorkloadManifest): Record<string, number> {
     facts[`built.fluid.dispatch.0.guard-${a}`] = 0;
   }
   return facts;
+}
+
+function fluidGridFacts(m: WorkloadManifest): Record<string, number> {
+  if (m.graph.kind !== 'fluid-fire') return {};
+  const physics = gridDims(m.graph.worldSize, m.graph.physicsVoxels);
+  const render = gridDims(m.graph.worldSize, m.graph.renderVoxels);
+  return Object.fromEntries(
+    [0, 1, 2].flatMap((a) => [
+      [`built.fluid.physics-${'xyz'[a]}`, physics[a]! - (a === 0 ? 1 : 0)],
+      [`built.fluid.render-${'xyz'[a]}`, render[a]!],
+    ]),
+  );
 }
 
 function fluidFacts(m: WorkloadManifest): Record<string, number> {

@@ -1,11 +1,12 @@
 import { bloom } from 'three/addons/tsl/display/BloomNode.js';
 import * as TSLTyped from 'three/tsl';
 import * as THREE from 'three/webgpu';
+import { renderObjectOf } from '../../shared/page/material-views.js';
 import { describeTarget, hdrTarget, scenePass } from '../../shared/page/targets.js';
 import type { ArmBuilder, ReadbackView } from '../../shared/page/types.js';
 import { FLUID_FIRE_FACTS } from '../facts.js';
 import { atlasLayout, EMISSION_PROBE, fluidTextures, gridDims, type Vec3 } from '../grid.js';
-import { computeWgsl, type Dispatch, guardBounds, recordDispatches, workgroupSize } from './dispatches.js';
+import { computeWgsl, constantLoopBounds, type Dispatch, guardBounds, recordDispatches, workgroupSize } from './dispatches.js';
 import { type FluidTextures, fluidKernels, storage3d, texture3DLoad } from './kernels.js';
 
 // biome-ignore lint/suspicious/noExplicitAny: TSL nodes change width through loads, swizzles and selects that @types/three cannot follow
@@ -311,6 +312,14 @@ export const buildFluidFire: ArmBuilder<'fluid-fire'> = (renderer, arm) => {
     renderer.setRenderTarget(sceneTarget);
     renderer.render(scene, camera);
     march(hdr, 1, 1);
+    if (!(FLUID_FIRE_FACTS.raymarchLoops in facts)) {
+      // The loops of the raymarch as three generated its fragment shader for this render.
+      const wgsl = renderObjectOf(renderer, rayQuad as unknown as THREE.Scene, rayQuad.camera, hdr, rayQuad).getNodeBuilderState()
+        .fragmentShader;
+      const bounds = constantLoopBounds(wgsl ?? '');
+      facts[FLUID_FIRE_FACTS.raymarchLoops] = bounds.length;
+      if (bounds.length) facts[FLUID_FIRE_FACTS.raymarchLoopBound] = bounds[0]!;
+    }
   };
   // Emission only (alpha = occluder coverage), with and without the depth test: what the occluder hides.
   const emissionView = (name: string, depth: number): ReadbackView & { dispose(): void } => {
@@ -350,18 +359,17 @@ export const buildFluidFire: ArmBuilder<'fluid-fire'> = (renderer, arm) => {
   const bytesPerTexel = (t: THREE.Storage3DTexture) => (t.type === THREE.FloatType ? 4 : 2) * (t.format === THREE.RedFormat ? 1 : 4);
   // One object: the bloom view writes its facts into it when it draws, after build returns it.
   const facts: Record<string, number> = Object.assign(bloomFacts, {
-    'built.fluid.physics-x': physics[0],
-    'built.fluid.physics-y': physics[1],
-    'built.fluid.physics-z': physics[2],
-    'built.fluid.render-x': render[0],
-    'built.fluid.render-y': render[1],
-    'built.fluid.render-z': render[2],
-    'built.fluid.jacobi-iterations': graph.jacobiIterations,
-    'built.fluid.steps': graph.steps,
     [FLUID_FIRE_FACTS.fluidTextures]: Object.keys(tex).length,
     'built.fluid.emitter-vertices': vertices.length / 3,
     'built.fluid.workgroup-size': 4,
   });
+  for (const [grid, t] of [
+    [FLUID_FIRE_FACTS.physicsGrid, tex.velocityA],
+    [FLUID_FIRE_FACTS.renderGrid, tex.dyeA],
+  ] as const) {
+    const { width: x, height: y, depth: z } = t.image as { width: number; height: number; depth: number };
+    [x, y, z].forEach((v, a) => (facts[`${grid}${'xyz'[a]}`] = v));
+  }
   for (const t of Object.values(tex))
     facts[`built.fluid.texture.${t.name}.bytes`] = bytesPerTexel(t) * t.image.width * t.image.height * t.image.depth;
   // Kernel codes: the seed's schedule step each compute entry performs (0: the curl precompute, 10: this page's reset).

@@ -63,3 +63,8 @@ export function guardBounds(wgsl: string): [number, number, number] {
   };
   return [bound('x'), bound('y'), bound('z')];
 }
+
+/** The bounds of the loops in `wgsl` that count a variable up from 0 to a constant (three's `Loop(n)`). */
+export function constantLoopBounds(wgsl: string): number[] {
+  return [...wgsl.matchAll(/for\s*\(\s*var\s+(\w+)\s*:\s*[iu]32\s*=\s*0[iu]?\s*;\s*\1\s*<\s*(\d+)[iu]?\s*;/g)].map((m) => Number(m[2]));
+}
