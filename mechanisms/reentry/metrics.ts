@@ -4,7 +4,7 @@ import { type MetricInputs, type MetricSet, primaryFacts, primaryView, seedValue
 import { is, type PipelineRule, pipelineViolations } from '../shared/pipeline-rules.js';
 import { ellipsoidSupport, facingMask, hierarchyViolations, normalize, shellNoise, type V3, wakeFrame, wakeVertex } from './derived.js';
 import { sampledVertices, WAKE_LAYERS, type WakeLayer } from './samples.js';
-import { shellTermMetrics, wakeTermMetrics } from './term-metrics.js';
+import { overdrawMetrics, shellTermMetrics, wakeTermMetrics } from './term-metrics.js';
 
 type Facts = Record<string, number>;
 const covered = (t: DecodedTarget, i: number) => t.data[i * t.channels + 3]! > 0.5;
@@ -26,6 +26,7 @@ export function reentryMetrics(inputs: MetricInputs, out: MetricSet): void {
   shellMetrics(inputs, out, fall, g.timeSeconds, g.externalFlow);
   shellTermMetrics(inputs, out, fall);
   wakeTermMetrics(inputs, out);
+  overdrawMetrics(inputs, out);
   opacityMetrics(inputs, out);
   occluderMetrics(inputs, out);
 }

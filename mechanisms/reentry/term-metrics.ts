@@ -219,3 +219,41 @@ function profileMetrics(inputs: MetricInputs, out: MetricSet): void {
     `over ${d.length} core wake pixels, profile distance sqrt(1 - (N . V)^2) from the wake's world normal and position readbacks and the drawn camera: correlation with the profile term ${r.profile.toFixed(3)}, with the Fresnel ${r.fresnel.toFixed(3)}${bad.length ? `: ${bad.join(', ')}` : ''}; ${inputs.adapter}`,
   );
 }
+
+/**
+ * Overdraw and depth-test modes (seed, Diagnostics; Reentry shell shading: the shell depth tests;
+ * Observed limits: the wake disables depth test): behind the opaque probe quad (B) of the overdraw
+ * view, the shell (R) must add no fragment and the wakes (G) must still add theirs wherever a wake
+ * covers (the wake depth view).
+ */
+export function overdrawMetrics(inputs: MetricInputs, out: MetricSet): void {
+  const key = 'reentry.depth-mode-violations';
+  const overdraw = primaryView(inputs, 'overdraw');
+  const wake = primaryView(inputs, 'wake-depth');
+  const shell = primaryView(inputs, 'shell-geometry');
+  if (!overdraw || !wake || !shell) return out.missing(key, 'overdraw, wake depth or shell readback missing');
+  const probed = (i: number) => overdraw.data[i * 4 + 2]! >= 0.5;
+  const n = overdraw.width * overdraw.height;
+  let wakes = 0;
+  let shells = 0;
+  let bad = { wake: 0, shell: 0 };
+  let most = { shell: 0, wakes: 0 };
+  for (let i = 0; i < n; i++) {
+    most = { shell: Math.max(most.shell, overdraw.data[i * 4]!), wakes: Math.max(most.wakes, overdraw.data[i * 4 + 1]!) };
+    if (!probed(i)) continue;
+    if (covered(wake, i)) {
+      wakes++;
+      if (overdraw.data[i * 4 + 1]! < 0.5) bad = { ...bad, wake: bad.wake + 1 };
+    }
+    if (covered(shell, i)) shells++;
+    if (overdraw.data[i * 4]! >= 0.5) bad = { ...bad, shell: bad.shell + 1 };
+  }
+  if (!wakes) return out.missing(key, 'no wake pixel lies behind the depth probe');
+  out.put(
+    key,
+    bad.wake + bad.shell,
+    'pixels',
+    'Measured',
+    `behind the overdraw view's opaque probe quad: ${bad.wake} of ${wakes} wake-covered pixels without a counted wake fragment (depth test on), ${bad.shell} pixels with a counted shell fragment (depth test off; ${shells} shell pixels lie behind it); at most ${most.wakes} wake and ${most.shell} shell fragments in a pixel of the view; ${inputs.adapter}`,
+  );
+}

@@ -453,7 +453,7 @@ export const BROKEN: BrokenVariant[] = [
     mistake: "three's default material state on the shell and wakes, and a 48-segment core",
     workload: 'vfx/reentry',
     graph: { passState: 'default-material', coreRadialSegments: 48 },
-    gates: ['shell-pass-state', 'wake-pass-state', 'wake-tessellation'],
+    gates: ['shell-pass-state', 'wake-pass-state', 'wake-tessellation', 'depth-modes-in-overdraw'],
   },
   {
     mistake: "page constants drifted from the seed's (shell scale, expansion, haze and lobe opacity, facing edge)",

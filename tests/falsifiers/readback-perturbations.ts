@@ -1529,4 +1529,11 @@ export const READBACK_PERTURBATIONS: ReadbackPerturbation[] = [
     gates: ['wake-profile-and-fresnel'],
     op: map((_v, c, p, t) => t.data[p * 4 + 3 - c]!, [1, 2]),
   },
+  {
+    workload: 'vfx/reentry',
+    view: '@.overdraw',
+    change: 'the shell counted behind the depth probe as well (as if drawn without depth test)',
+    gates: ['depth-modes-in-overdraw'],
+    op: map((v, _c, p, t) => (t.data[p * 4 + 2]! >= 0.5 ? 1 : v), [0]),
+  },
 ];

@@ -1,4 +1,4 @@
-import { uniform } from 'three/tsl';
+import { uniform, vec4 } from 'three/tsl';
 import * as THREE from 'three/webgpu';
 import { type DrawnObject, pipelineFacts, recordDraws, watchPipelines } from '../../shared/page/drawn-objects.js';
 import { describeTarget } from '../../shared/page/targets.js';
@@ -27,7 +27,9 @@ const NOISE_DT = 0.05;
  * without wakes, occluder and wake depth (depth-test-off validation), the shell's world position,
  * normal, masks and each colour term, the haze and lobes with and without their opacity, and the
  * core's and haze's longitudinal noise (now and NOISE_DT later), the core's front gate and tail fade,
- * profile term and Fresnel, world position and normal.
+ * profile term and Fresnel, world position and normal; the ship's depth and the composite's overdraw
+ * (fragments per pixel of the shell and of the wakes, each with its built depth state, behind the
+ * ship's depth and an opaque probe quad over the left half of the view).
  * Facts are read from what the renderer drew in the composite: its render objects' meshes and
  * the GPU pipeline descriptors they were drawn with.
  */
@@ -160,6 +162,29 @@ export const buildReentry: ArmBuilder<'reentry'> = (renderer, arm) => {
     return s;
   };
   const depth = keep(depthMaterial());
+  // Overdraw: each composite layer adds 1 per fragment (R shell, G wakes) with the depth state it was built with, over the ship's depth.
+  const counted = (mesh: THREE.Mesh, channel: 0 | 1) => {
+    const built = mesh.material as THREE.Material;
+    const m = keep(new THREE.NodeMaterial());
+    m.fragmentNode = vec4(channel === 0 ? 1 : 0, channel, 0, 1);
+    m.transparent = true;
+    m.blending = THREE.AdditiveBlending;
+    for (const k of ['depthTest', 'depthWrite', 'side', 'polygonOffset', 'polygonOffsetFactor', 'polygonOffsetUnits'] as const)
+      (m as unknown as Record<string, unknown>)[k] = built[k];
+    mesh.material = m;
+    return mesh;
+  };
+  const shipDepthOnly = keep(new THREE.MeshBasicNodeMaterial({ colorWrite: false }));
+  // A depth probe: an opaque quad just in front of the camera over the left half of the view, B = 1 where it covers.
+  const probeGeometry = new THREE.PlaneGeometry(0.25, 0.5);
+  const probeMaterial = keep(new THREE.NodeMaterial());
+  probeMaterial.fragmentNode = vec4(0, 0, 1, 1);
+  const depthProbe = () => {
+    const q = new THREE.Mesh(probeGeometry, probeMaterial);
+    q.position.copy(camera.position);
+    q.quaternion.copy(camera.quaternion);
+    return q.translateZ(-0.2).translateX(-0.125);
+  };
 
   const camera = new THREE.PerspectiveCamera(FOV, width / height, 0.05, 50);
   camera.position.copy(center).add(new THREE.Vector3(0, 0.9, 3.6));
@@ -205,6 +230,18 @@ export const buildReentry: ArmBuilder<'reentry'> = (renderer, arm) => {
     view('no-wake', 'diagnostic.composite-without-wakes', sceneOf(ship(), occluder(), ...(composed ? [shell('additive')] : []))),
     view('occluder-depth', 'diagnostic.unrelated-occluder-view-depth', sceneOf(occluder(depth)), 'float32'),
     view('wake-depth', 'diagnostic.wake-view-depth', sceneOf(...wakes('depth')), 'float32'),
+    view('ship-depth', 'diagnostic.ship-view-depth', sceneOf(new THREE.Mesh(shipGeometry, depth)), 'float32'),
+    view(
+      'overdraw',
+      'diagnostic.overdraw-fragments-shell-r-wakes-g-depth-probe-b',
+      sceneOf(
+        new THREE.Mesh(shipGeometry, shipDepthOnly),
+        depthProbe(),
+        ...(composed ? [counted(shell('additive'), 0)] : []),
+        ...wakes('additive').map((w) => counted(w, 1)),
+      ),
+      'float32',
+    ),
     view('shell-geometry', 'diagnostic.shell-world-position', sceneOf(shell('geometry')), 'float32'),
     view('shell-normal', 'diagnostic.shell-world-normal', sceneOf(shell('normal')), 'float32'),
     view('shell-masks', 'diagnostic.shell-facing-mask-coarse-fine-noise', sceneOf(shell('masks')), 'float32'),
@@ -236,7 +273,13 @@ export const buildReentry: ArmBuilder<'reentry'> = (renderer, arm) => {
     dispose() {
       for (const t of targets) t.dispose();
       for (const m of materials) m.dispose();
-      for (const geometry of [shipGeometry, occluderGeometry, ...Object.values(geometries), ...(shellGeometry ? [shellGeometry] : [])])
+      for (const geometry of [
+        shipGeometry,
+        occluderGeometry,
+        probeGeometry,
+        ...Object.values(geometries),
+        ...(shellGeometry ? [shellGeometry] : []),
+      ])
         geometry.dispose();
     },
   };
