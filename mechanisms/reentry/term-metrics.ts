@@ -1,7 +1,8 @@
+import { correlation } from '../../server/stats/statistics.js';
 import type { DecodedTarget } from '../shared/decoded-target.js';
 import { type MetricInputs, type MetricSet, primaryFacts, primaryView, seedValues } from '../shared/metric-set.js';
 import { facingMask, normalize, type V3 } from './derived.js';
-import { type Along, correlation, logSeparation, meanAbsChange, monotoneBreaks, variationRate } from './field-rates.js';
+import { type Along, logSeparation, meanAbsChange, monotoneBreaks, variationRate } from './field-rates.js';
 
 const covered = (t: DecodedTarget, i: number) => t.data[i * t.channels + 3]! > 0.5;
 const px = (t: DecodedTarget, i: number): V3 => [t.data[i * t.channels]!, t.data[i * t.channels + 1]!, t.data[i * t.channels + 2]!];

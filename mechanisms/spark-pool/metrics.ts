@@ -1,6 +1,7 @@
 import { lumaOf, maxAbsDifference } from '../../server/image/bands.js';
 import { type MetricInputs, type MetricSet, primaryFacts, primaryView } from '../shared/metric-set.js';
 import { sparkContractMetrics } from './contract-metrics.js';
+import { debrisShadingMetrics } from './debris-shading-metrics.js';
 import { AUDIT_START_OFFSET, DensePool, entityRandom, finalTimeOf, runSchedule } from './effect-pool.js';
 
 /** Metrics of the pooled sparks: capacity, allocation, the dense-swap audit, seeded reruns and the HDR hierarchy. */
@@ -85,6 +86,7 @@ export function sparkPoolMetrics(inputs: MetricInputs, out: MetricSet): void {
   }
 
   sparkContractMetrics(inputs, out, expected, finalTimeOf(g));
+  debrisShadingMetrics(inputs, out);
 
   const hdr = primaryView(inputs, 'hdr');
   const rerun = primaryView(inputs, 'hdr-rerun');

@@ -30,6 +30,8 @@ export const SparkPoolGraph = z.strictObject({
   /** Debris lifetime range in seconds (the seed: random 2 -> 4) and sphere radius (the seed: 0.45). */
   debrisLifetimeSeconds: z.tuple([real(0.05, 60), real(0.05, 60)]).default([2, 4]),
   debrisRadius: real(0.01, 5).default(0.45),
+  /** Debris shading (the seed: a Fresnel-shaped colour response, a directional fake-AO tint, environment term 0.05). */
+  debrisEnvironment: real(0, 1).default(0.05),
   projectileMultiplier: real(0, 1000).default(30),
   laserMultiplier: real(0, 1000).default(10),
 });

@@ -183,3 +183,20 @@ export function ratioBounds(x: { low: number; high: number }, y: { low: number; 
   if (!(y.low > 0) || !(y.high >= y.low) || !(x.high >= x.low)) return null;
   return { low: x.low / (x.low < 0 ? y.low : y.high), high: x.high / (x.high > 0 ? y.low : y.high) };
 }
+
+/** Pearson's correlation coefficient of paired samples; NaN when either has zero variance or there are fewer than two. */
+export function correlation(x: number[], y: number[]): number {
+  const n = x.length;
+  if (n < 2 || y.length !== n) return NaN;
+  const mx = x.reduce((s, v) => s + v, 0) / n;
+  const my = y.reduce((s, v) => s + v, 0) / n;
+  let sxy = 0;
+  let sxx = 0;
+  let syy = 0;
+  for (let i = 0; i < n; i++) {
+    sxy += (x[i]! - mx) * (y[i]! - my);
+    sxx += (x[i]! - mx) ** 2;
+    syy += (y[i]! - my) ** 2;
+  }
+  return sxx > 0 && syy > 0 ? sxy / Math.sqrt(sxx * syy) : NaN;
+}

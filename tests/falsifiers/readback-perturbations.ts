@@ -970,6 +970,27 @@ export const READBACK_PERTURBATIONS: ReadbackPerturbation[] = [
   },
   {
     workload: 'vfx/debris-pool',
+    view: '@.debris-environment',
+    change: 'an environment term of 0.06 where the seed says 0.05',
+    gates: ['debris-environment-0-05'],
+    seedValue: { key: 'debris-shading', index: 0, value: 0.06 },
+  },
+  {
+    workload: 'vfx/debris-pool',
+    view: '@.debris-fresnel',
+    change: 'a flat 0.1 in place of the Fresnel-shaped response',
+    gates: ['debris-shading-terms'],
+    op: fill(0.1),
+  },
+  {
+    workload: 'vfx/debris-pool',
+    view: '@.debris-ao',
+    change: 'no fake-AO tint (the AO term equal to the albedo)',
+    gates: ['debris-shading-terms'],
+    op: copyFrom('@.debris-albedo'),
+  },
+  {
+    workload: 'vfx/debris-pool',
     view: '@.hdr-rerun',
     change: 'the same-seed rerun brightened by 0.01',
     gates: ['seeded-rerun-identical'],

@@ -1,5 +1,6 @@
 import { describe, expect, it } from 'vitest';
-import { correlation, logSeparation, meanAbsChange, monotoneBreaks, variationRate } from '../../mechanisms/reentry/field-rates.js';
+import { logSeparation, meanAbsChange, monotoneBreaks, variationRate } from '../../mechanisms/reentry/field-rates.js';
+import { correlation } from '../../server/stats/statistics.js';
 
 const samples = (f: (t: number) => number, n = 1001) => {
   const t = Array.from({ length: n }, (_, i) => i / (n - 1));

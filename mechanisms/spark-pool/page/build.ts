@@ -1,4 +1,5 @@
 import {
+  abs,
   clamp,
   color,
   dot,
@@ -10,7 +11,14 @@ import {
   length,
   max,
   mix,
+  normalize,
+  normalView,
+  normalWorld,
   positionGeometry,
+  positionView,
+  positionWorld,
+  pow,
+  saturate,
   sin,
   uniform,
   uv,
@@ -66,6 +74,24 @@ function sparkState(graph: PoolGraph, attrs: Record<SliceName, THREE.InstancedBu
 }
 
 /**
+ * The debris material's terms (seed, Debris dissolve): the albedo (grey or orange by isOrange) under
+ * a directional fake-AO tint (a cool dark tint facing down, none facing up: this graph's values),
+ * a Fresnel-shaped colour response (1 - |N . V|)^3 in a warm rim colour (this graph's), and a low
+ * environment term, albedo * debrisEnvironment; the final colour is their sum.
+ */
+function debrisShading(graph: PoolGraph, isOrange: THREE.Node<'float'>) {
+  const albedo = mix(color(0.35, 0.3, 0.28), color(1, 0.45, 0.1), isOrange);
+  const up = saturate(normalize(normalWorld).y.mul(0.5).add(0.5));
+  const ao = albedo.mul(mix(color(0.35, 0.38, 0.5), color(1, 1, 1), up));
+  const facing = abs(dot(normalize(normalView), normalize(positionView.negate())));
+  const fresnel = color(1, 0.6, 0.3)
+    .mul(pow(float(1).sub(facing), 3))
+    .mul(0.6);
+  const environment = albedo.mul(graph.debrisEnvironment);
+  return { albedo, ao, fresnel, environment, final: ao.add(fresnel).add(environment) };
+}
+
+/**
  * One preallocated InstancedMesh whose per-instance attributes are the pool's slices. Position is
  * analytic in age, so nothing is simulated on the CPU per frame and no burst allocates. Sparks are
  * quads in the view plane (the camera looks down -z), debris spheres of the graph's radius.
@@ -83,15 +109,20 @@ function poolMesh(graph: PoolGraph, pool: DensePool) {
   const dissolveThreshold = st.age.div(removal.sub(st.spawnTime));
 
   const material = new THREE.MeshBasicNodeMaterial({ depthWrite: debris });
-  if (debris) {
+  const shading = debrisShading(graph, isOrange);
+  /** A debris piece's placement and dissolve, coloured `colour` (the drawn mesh and its term views share them). */
+  const debrisLook = (m: THREE.MeshBasicNodeMaterial, colour: THREE.Node<'vec3'>) => {
     const alive = st.age.greaterThanEqual(0).and(st.age.lessThan(removal.sub(st.spawnTime)));
     // A dead piece collapses to its origin: no fragment, nothing reallocated.
-    material.positionNode = alive.select(positionGeometry.add(st.centre), vec3(0));
+    m.positionNode = alive.select(positionGeometry.add(st.centre), vec3(0));
     // Geometry-space noise: a fragment survives while its fixed noise value exceeds the life fraction.
     const noise = fract(sin(dot(positionGeometry, vec3(12.9898, 78.233, 37.719))).mul(43758.5453));
-    material.maskNode = noise.greaterThanEqual(dissolveThreshold);
-    material.colorNode = vec4(mix(color(0.35, 0.3, 0.28), color(1, 0.45, 0.1), isOrange), 1);
-  } else {
+    m.maskNode = noise.greaterThanEqual(dissolveThreshold);
+    m.colorNode = vec4(colour, 1);
+    return m;
+  };
+  if (debris) debrisLook(material, shading.final);
+  else {
     material.blending = THREE.AdditiveBlending;
     material.transparent = true;
     material.positionNode = positionGeometry.mul(st.scale).add(st.centre);
@@ -104,6 +135,24 @@ function poolMesh(graph: PoolGraph, pool: DensePool) {
   const mesh = new THREE.InstancedMesh(geometry, material, graph.capacity);
   mesh.frustumCulled = false;
   mesh.count = pool.count;
+  // The debris material's terms, and the world normal and position they are read against, each its own mesh of the same pool.
+  const termColours = {
+    'debris-albedo': shading.albedo,
+    'debris-ao': shading.ao,
+    'debris-fresnel': shading.fresnel,
+    'debris-environment': shading.environment,
+    'debris-normal': normalize(normalWorld),
+    'debris-position': positionWorld,
+  };
+  const terms = Object.fromEntries(
+    debris
+      ? Object.entries(termColours).map(([name, colour]) => {
+          const t = new THREE.InstancedMesh(geometry, debrisLook(new THREE.MeshBasicNodeMaterial(), colour), graph.capacity);
+          t.frustumCulled = false;
+          return [name, t];
+        })
+      : [],
+  ) as Partial<Record<keyof typeof termColours, THREE.InstancedMesh>>;
 
   // The audits: slot i draws one pixel at (i % W, i / W), each view holding part of its state.
   const entityAttr = new THREE.InstancedBufferAttribute(new Float32Array(graph.capacity), 1);
@@ -138,11 +187,12 @@ function poolMesh(graph: PoolGraph, pool: DensePool) {
     for (let i = 0; i < graph.capacity; i++) entityAttr.array[i] = pool.slotEntity[i]!;
     entityAttr.needsUpdate = true;
     mesh.count = pool.count;
-    for (const a of Object.values(audits)) a.count = pool.count;
+    for (const a of [...Object.values(audits), ...Object.values(terms)]) a.count = pool.count;
   };
   return {
     mesh,
     audits,
+    terms,
     auditRows: rows,
     time,
     upload,
@@ -150,7 +200,7 @@ function poolMesh(graph: PoolGraph, pool: DensePool) {
       geometry.dispose();
       auditGeometry.dispose();
       material.dispose();
-      for (const a of Object.values(audits)) (a.material as THREE.Material).dispose();
+      for (const a of [...Object.values(audits), ...Object.values(terms)]) (a.material as THREE.Material).dispose();
     },
   };
 }
@@ -264,6 +314,25 @@ export const buildSparkPool: ArmBuilder<'spark-pool'> = (renderer, arm) => {
       },
     };
   };
+  const termView = ([name, mesh]: [string, THREE.InstancedMesh]): ReadbackView => {
+    const target = new THREE.RenderTarget(width, height, { type: THREE.FloatType, depthBuffer: true });
+    target.texture.name = `spark-${name}`;
+    const scene = new THREE.Scene();
+    scene.add(mesh);
+    return {
+      name,
+      role: `diagnostic.${name}`,
+      target,
+      texelType: 'float32',
+      draw: () => {
+        renderer.setRenderTarget(target);
+        renderer.setClearColor(0x000000, 0);
+        renderer.render(scene, camera);
+      },
+    };
+  };
+  // The eye the debris Fresnel term is read against.
+  (['x', 'y', 'z'] as const).forEach((a) => (facts[`drawn.camera.world-${a}`] = camera.position[a]));
   const footprint = spriteFootprint(graph);
   const hierarchy = hierarchyStrip(graph);
   const hierarchyTarget = hdrTarget(width, height, 'spark-hierarchy');
@@ -288,6 +357,7 @@ export const buildSparkPool: ArmBuilder<'spark-pool'> = (renderer, arm) => {
       'audit-material',
       graph.particles === 'debris' ? 'diagnostic.slot-is-orange-removal-time-dissolve-threshold' : 'diagnostic.slot-hdr-colour',
     ),
+    ...(Object.entries(live.m.terms) as [string, THREE.InstancedMesh][]).map(termView),
     ...(footprint
       ? [
           {
