@@ -147,6 +147,7 @@ export function wakeTermMetrics(inputs: MetricInputs, out: MetricSet): void {
   }
   fadeMetrics(inputs, out, views['core-fades']);
   profileMetrics(inputs, out);
+  colourMetrics(inputs, out);
 }
 
 /** The front gate rises along t and closes the front; the tail fade falls along t and closes the tail. */
@@ -256,5 +257,37 @@ export function overdrawMetrics(inputs: MetricInputs, out: MetricSet): void {
     'pixels',
     'Measured',
     `behind the overdraw view's opaque probe quad: ${bad.wake} of ${wakes} wake-covered pixels without a counted wake fragment (depth test on), ${bad.shell} pixels with a counted shell fragment (depth test off; ${shells} shell pixels lie behind it); at most ${most.wakes} wake and ${most.shell} shell fragments in a pixel of the view; ${inputs.adapter}`,
+  );
+}
+
+/**
+ * The wake's separate core, envelope and filament colours: each term's summed emission from its
+ * own view as an (r, g) chromaticity (r / (r + g + b), g / (r + g + b)); the smallest distance
+ * between two terms' chromaticities (0 when two terms are one colour).
+ */
+function colourMetrics(inputs: MetricInputs, out: MetricSet): void {
+  const key = 'reentry.wake-colour-separation';
+  const names = ['core-colour', 'envelope-colour', 'filament-colour'] as const;
+  const views = names.map((n) => primaryView(inputs, `core-${n}`));
+  if (views.some((v) => !v)) return out.missing(key, 'a core wake colour-term readback is missing');
+  const chroma = views.map((v) => {
+    const sum = [0, 0, 0];
+    for (let i = 0; i < v!.width * v!.height; i++) if (covered(v!, i)) for (let c = 0; c < 3; c++) sum[c] = sum[c]! + v!.data[i * 4 + c]!;
+    const total = sum[0]! + sum[1]! + sum[2]!;
+    return total > 0 ? [sum[0]! / total, sum[1]! / total] : [NaN, NaN];
+  });
+  const pairs = (
+    [
+      [0, 1],
+      [0, 2],
+      [1, 2],
+    ] as const
+  ).map(([a, b]) => Math.hypot(chroma[a]![0]! - chroma[b]![0]!, chroma[a]![1]! - chroma[b]![1]!));
+  out.put(
+    key,
+    Math.min(...pairs),
+    'chromaticity',
+    'Measured',
+    `smallest (r, g) chromaticity distance between the core wake's summed ${names.join(', ')} emissions, each from its own view (chromaticities ${chroma.map((c) => `(${c.map((x) => x.toFixed(3)).join(', ')})`).join(', ')}); ${inputs.adapter}`,
   );
 }

@@ -1552,6 +1552,13 @@ export const READBACK_PERTURBATIONS: ReadbackPerturbation[] = [
   },
   {
     workload: 'vfx/reentry',
+    view: '@.core-envelope-colour',
+    change: "the envelope drawn in the core's colour",
+    gates: ['wake-colours-separate'],
+    op: copyFrom('@.core-core-colour'),
+  },
+  {
+    workload: 'vfx/reentry',
     view: '@.overdraw',
     change: 'the shell counted behind the depth probe as well (as if drawn without depth test)',
     gates: ['depth-modes-in-overdraw'],

@@ -27,7 +27,7 @@ const NOISE_DT = 0.05;
  * without wakes, occluder and wake depth (depth-test-off validation), the shell's world position,
  * normal, masks and each colour term, the haze and lobes with and without their opacity, and the
  * core's and haze's longitudinal noise (now and NOISE_DT later), the core's front gate and tail fade,
- * profile term and Fresnel, world position and normal; the ship's depth and the composite's overdraw
+ * profile term, Fresnel and each colour term, world position and normal; the ship's depth and the composite's overdraw
  * (fragments per pixel of the shell and of the wakes, each with its built depth state, behind the
  * ship's depth and an opaque probe quad over the left half of the view).
  * Facts are read from what the renderer drew in the composite: its render objects' meshes and
@@ -258,6 +258,9 @@ export const buildReentry: ArmBuilder<'reentry'> = (renderer, arm) => {
     ]),
     view('core-fades', 'diagnostic.core-wake-t-front-gate-tail-fade', sceneOf(wake('core', 'fades')), 'float32'),
     view('core-profile', 'diagnostic.core-wake-t-profile-term-fresnel', sceneOf(wake('core', 'profile')), 'float32'),
+    ...(['core-colour', 'envelope-colour', 'filament-colour'] as const).map((c) =>
+      view(`core-${c}`, `diagnostic.core-wake-${c}-term`, sceneOf(wake('core', c)), 'float32'),
+    ),
     view('core-geometry', 'diagnostic.core-wake-world-position', sceneOf(wake('core', 'geometry')), 'float32'),
     view('core-normal', 'diagnostic.core-wake-world-normal', sceneOf(wake('core', 'normal')), 'float32'),
   ];

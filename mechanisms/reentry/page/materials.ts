@@ -113,22 +113,24 @@ export function shellMaterial(
   return m;
 }
 
-export type WakeOutput = 'additive' | 'unit' | 'noise' | 'fades' | 'profile';
+export type WakeOutput = 'additive' | 'unit' | 'noise' | 'fades' | 'profile' | WakeColour;
+/** The wake's separate colour terms, each alone (opaque) for the diagnostics. */
+export type WakeColour = 'core-colour' | 'envelope-colour' | 'filament-colour';
 
 /**
  * Wake shading: elliptical profile distance (how edge-on the tube is seen), a front gate, a tail
  * fade, coarse and fine longitudinal noise, Fresnel, and core / envelope / filament colours.
  * `unit` is the same shading without the layer's opacity; `noise` is (t, coarse, fine), `fades`
- * (t, front gate, tail fade) and `profile` (t, profile term, Fresnel), opaque, for the diagnostics.
+ * (t, front gate, tail fade), `profile` (t, profile term, Fresnel) and each colour term alone,
+ * opaque, for the diagnostics.
  */
 export function wakeMaterial(
   time: THREE.UniformNode<'float', number>,
   o: { output: WakeOutput; opacity: number; speed: number; scale: number; pass: 'seed' | 'default-material' },
 ): THREE.NodeMaterial {
   const m = new THREE.NodeMaterial();
-  const diagnostic = o.output === 'noise' || o.output === 'fades' || o.output === 'profile';
-  if (diagnostic) m.side = THREE.DoubleSide;
-  else applyPassState(m, o.pass, 'wake');
+  if (o.output === 'additive' || o.output === 'unit') applyPassState(m, o.pass, 'wake');
+  else m.side = THREE.DoubleSide;
   const opacity = uniform(o.output === 'unit' ? 1 : o.opacity);
   m.fragmentNode = Fn(() => {
     const t = uv().y;
@@ -144,7 +146,14 @@ export function wakeMaterial(
     if (o.output === 'profile') return vec4(t, profile, fresnel, 1);
     const filament = pow(fine, 3.1);
     const noise = coarse.mul(0.62).add(filament.mul(0.38));
-    const rgb = mix(colour(C.orange), colour(C.magenta), fresnel).mul(profile.add(0.25)).add(colour(C.cyan).mul(filament).mul(0.4));
+    // Core and envelope colours split by the Fresnel (together mix(orange, magenta, fresnel)), filaments in cyan.
+    const terms: Record<WakeColour, THREE.Node<'vec3'>> = {
+      'core-colour': colour(C.orange).mul(float(1).sub(fresnel)).mul(profile.add(0.25)),
+      'envelope-colour': colour(C.magenta).mul(fresnel).mul(profile.add(0.25)),
+      'filament-colour': colour(C.cyan).mul(filament).mul(0.4),
+    };
+    if (o.output !== 'additive' && o.output !== 'unit') return vec4(terms[o.output], 1);
+    const rgb = terms['core-colour'].add(terms['envelope-colour']).add(terms['filament-colour']);
     return vec4(rgb.mul(frontGate).mul(tailFade).mul(noise).mul(opacity).mul(1.5), 1);
   })();
   return m;
