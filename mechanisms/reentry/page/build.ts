@@ -1,10 +1,10 @@
-import { uniform } from 'three/tsl';
+import { uniform, vec4 } from 'three/tsl';
 import * as THREE from 'three/webgpu';
 import { type DrawnObject, pipelineFacts, recordDraws, watchPipelines } from '../../shared/page/drawn-objects.js';
 import { describeTarget } from '../../shared/page/targets.js';
 import type { ArmBuilder, ReadbackView } from '../../shared/page/types.js';
 import { sampledVertices, WAKE_LAYERS } from '../samples.js';
-import { depthMaterial, type ShellOutput, type ShellUniforms, shellMaterial, wakeMaterial } from './materials.js';
+import { depthMaterial, type ShellOutput, type ShellUniforms, shellMaterial, type WakeOutput, wakeMaterial } from './materials.js';
 import { type WakeShape, wakeGeometry } from './wake-geometry.js';
 
 /** The ship: an ellipsoid hull 1.5 long along x (radii 0.75, 0.16, 0.32), at the origin. */
@@ -18,12 +18,18 @@ const LOBE = { radial: 28, longitudinal: 14, profile: 0.5, trail: 0.88 } as cons
 const LOBE_SIDES = { 'lobe-left': { offset: -0.6, yaw: 0.22 }, 'lobe-right': { offset: 0.5, yaw: -0.14 } } as const;
 const FOV = 45;
 const NEARLY_PARALLEL = 1e-3;
+/** The wake noise views are drawn again this much later: their change over it is the noise's speed. */
+const NOISE_DT = 0.05;
 
 /**
  * Ship-conforming reentry plasma. The shell is the ship mesh cloned and scaled; the wake frame is
  * built at the hull's support point along the fall direction. Views: the composite, the same
  * without wakes, occluder and wake depth (depth-test-off validation), the shell's world position,
- * normal, masks and each colour term, and the haze and lobes with and without their opacity.
+ * normal, masks and each colour term, the haze and lobes with and without their opacity, and the
+ * core's and haze's longitudinal noise (now and NOISE_DT later), the core's front gate and tail fade,
+ * profile term, Fresnel and each colour term, world position and normal; the ship's depth and the composite's overdraw
+ * (fragments per pixel of the shell and of the wakes, each with its built depth state, behind the
+ * ship's depth and an opaque probe quad over the left half of the view).
  * Facts are read from what the renderer drew in the composite: its render objects' meshes and
  * the GPU pipeline descriptors they were drawn with.
  */
@@ -97,6 +103,7 @@ export const buildReentry: ArmBuilder<'reentry'> = (renderer, arm) => {
   };
 
   const time = uniform(g.timeSeconds);
+  const later = uniform(g.timeSeconds + NOISE_DT);
   const u: ShellUniforms = { fall: uniform(fall.clone()), time, externalFlow: uniform(g.externalFlow) };
   const materials: THREE.Material[] = [shipMaterial];
   const keep = <M extends THREE.Material>(m: M) => {
@@ -120,8 +127,14 @@ export const buildReentry: ArmBuilder<'reentry'> = (renderer, arm) => {
     'lobe-left': { opacity: g.lobeOpacity, speed: 1.3, scale: 1.6 },
     'lobe-right': { opacity: g.lobeOpacity, speed: 1.3, scale: 1.6 },
   };
-  const wake = (layer: (typeof WAKE_LAYERS)[number], output: 'additive' | 'unit' | 'depth') => {
-    const m = keep(output === 'depth' ? depthMaterial() : wakeMaterial(time, { output, pass: g.passState, ...wakeStyle[layer] }));
+  const wake = (layer: (typeof WAKE_LAYERS)[number], output: WakeOutput | 'depth' | 'geometry' | 'normal', clock = time) => {
+    const m = keep(
+      output === 'depth'
+        ? depthMaterial()
+        : output === 'geometry' || output === 'normal'
+          ? shellMaterial(u, { output, facingLow: g.facingLow, facingHigh: g.facingHigh, pass: g.passState })
+          : wakeMaterial(clock, { output, pass: g.passState, ...wakeStyle[layer] }),
+    );
     const mesh = new THREE.Mesh(geometries[layer], m);
     mesh.name = layer;
     mesh.matrixAutoUpdate = false;
@@ -149,14 +162,40 @@ export const buildReentry: ArmBuilder<'reentry'> = (renderer, arm) => {
     return s;
   };
   const depth = keep(depthMaterial());
+  // Overdraw: each composite layer adds 1 per fragment (R shell, G wakes) with the depth state it was built with, over the ship's depth.
+  const counted = (mesh: THREE.Mesh, channel: 0 | 1) => {
+    const built = mesh.material as THREE.Material;
+    const m = keep(new THREE.NodeMaterial());
+    m.fragmentNode = vec4(channel === 0 ? 1 : 0, channel, 0, 1);
+    m.transparent = true;
+    m.blending = THREE.AdditiveBlending;
+    for (const k of ['depthTest', 'depthWrite', 'side', 'polygonOffset', 'polygonOffsetFactor', 'polygonOffsetUnits'] as const)
+      (m as unknown as Record<string, unknown>)[k] = built[k];
+    mesh.material = m;
+    return mesh;
+  };
+  const shipDepthOnly = keep(new THREE.MeshBasicNodeMaterial({ colorWrite: false }));
+  // A depth probe: an opaque quad just in front of the camera over the left half of the view, B = 1 where it covers.
+  const probeGeometry = new THREE.PlaneGeometry(0.25, 0.5);
+  const probeMaterial = keep(new THREE.NodeMaterial());
+  probeMaterial.fragmentNode = vec4(0, 0, 1, 1);
+  const depthProbe = () => {
+    const q = new THREE.Mesh(probeGeometry, probeMaterial);
+    q.position.copy(camera.position);
+    q.quaternion.copy(camera.quaternion);
+    return q.translateZ(-0.2).translateX(-0.125);
+  };
 
   const camera = new THREE.PerspectiveCamera(FOV, width / height, 0.05, 50);
   camera.position.copy(center).add(new THREE.Vector3(0, 0.9, 3.6));
   camera.lookAt(center);
   camera.updateMatrixWorld();
 
-  const targets: THREE.RenderTarget[] = [];
   const facts: Record<string, number> = {};
+  // The eye the views are drawn from: the shell's Fresnel terms are read against it.
+  (['x', 'y', 'z'] as const).forEach((a, c) => (facts[`drawn.camera.world-${a}`] = camera.matrixWorld.elements[12 + c]!));
+
+  const targets: THREE.RenderTarget[] = [];
   const view = (
     name: string,
     role: string,
@@ -191,6 +230,18 @@ export const buildReentry: ArmBuilder<'reentry'> = (renderer, arm) => {
     view('no-wake', 'diagnostic.composite-without-wakes', sceneOf(ship(), occluder(), ...(composed ? [shell('additive')] : []))),
     view('occluder-depth', 'diagnostic.unrelated-occluder-view-depth', sceneOf(occluder(depth)), 'float32'),
     view('wake-depth', 'diagnostic.wake-view-depth', sceneOf(...wakes('depth')), 'float32'),
+    view('ship-depth', 'diagnostic.ship-view-depth', sceneOf(new THREE.Mesh(shipGeometry, depth)), 'float32'),
+    view(
+      'overdraw',
+      'diagnostic.overdraw-fragments-shell-r-wakes-g-depth-probe-b',
+      sceneOf(
+        new THREE.Mesh(shipGeometry, shipDepthOnly),
+        depthProbe(),
+        ...(composed ? [counted(shell('additive'), 0)] : []),
+        ...wakes('additive').map((w) => counted(w, 1)),
+      ),
+      'float32',
+    ),
     view('shell-geometry', 'diagnostic.shell-world-position', sceneOf(shell('geometry')), 'float32'),
     view('shell-normal', 'diagnostic.shell-world-normal', sceneOf(shell('normal')), 'float32'),
     view('shell-masks', 'diagnostic.shell-facing-mask-coarse-fine-noise', sceneOf(shell('masks')), 'float32'),
@@ -201,6 +252,17 @@ export const buildReentry: ArmBuilder<'reentry'> = (renderer, arm) => {
     view('haze-unit', 'diagnostic.haze-emission-unit-opacity', sceneOf(wake('haze', 'unit'))),
     view('lobes', 'diagnostic.lobe-emission', sceneOf(wake('lobe-left', 'additive'), wake('lobe-right', 'additive'))),
     view('lobes-unit', 'diagnostic.lobe-emission-unit-opacity', sceneOf(wake('lobe-left', 'unit'), wake('lobe-right', 'unit'))),
+    ...(['core', 'haze'] as const).flatMap((l) => [
+      view(`${l}-noise`, `diagnostic.${l}-wake-t-coarse-fine-noise`, sceneOf(wake(l, 'noise')), 'float32'),
+      view(`${l}-noise-later`, `diagnostic.${l}-wake-t-coarse-fine-noise-${NOISE_DT}-s-later`, sceneOf(wake(l, 'noise', later)), 'float32'),
+    ]),
+    view('core-fades', 'diagnostic.core-wake-t-front-gate-tail-fade', sceneOf(wake('core', 'fades')), 'float32'),
+    view('core-profile', 'diagnostic.core-wake-t-profile-term-fresnel', sceneOf(wake('core', 'profile')), 'float32'),
+    ...(['core-colour', 'envelope-colour', 'filament-colour'] as const).map((c) =>
+      view(`core-${c}`, `diagnostic.core-wake-${c}-term`, sceneOf(wake('core', c)), 'float32'),
+    ),
+    view('core-geometry', 'diagnostic.core-wake-world-position', sceneOf(wake('core', 'geometry')), 'float32'),
+    view('core-normal', 'diagnostic.core-wake-world-normal', sceneOf(wake('core', 'normal')), 'float32'),
   ];
 
   return {
@@ -214,7 +276,13 @@ export const buildReentry: ArmBuilder<'reentry'> = (renderer, arm) => {
     dispose() {
       for (const t of targets) t.dispose();
       for (const m of materials) m.dispose();
-      for (const geometry of [shipGeometry, occluderGeometry, ...Object.values(geometries), ...(shellGeometry ? [shellGeometry] : [])])
+      for (const geometry of [
+        shipGeometry,
+        occluderGeometry,
+        probeGeometry,
+        ...Object.values(geometries),
+        ...(shellGeometry ? [shellGeometry] : []),
+      ])
         geometry.dispose();
     },
   };
