@@ -59,8 +59,18 @@ function manifestOf(raw: Raw, graph: Record<string, unknown>, gates: string[]): 
 const asShipped = (raw: Raw): WorkloadManifest => WorkloadManifest.parse({ ...raw, framePolicy: FEWEST_FRAMES });
 
 const shippedWorkloads = (await collectManifestFiles(['workloads'])).map((f) => path.relative('workloads', f).replace(/\.json$/, ''));
-/** Workloads with falsifiers first, in their tables' order, then every other shipped workload. */
-const workloads = [...new Set([...[...BROKEN, ...READBACK_PERTURBATIONS].map((e) => e.workload), ...shippedWorkloads])];
+const kindOf = async (w: string) => (JSON.parse(await readFile(`workloads/${w}.json`, 'utf8')) as Raw).graph.kind as string;
+const kinds = new Map(await Promise.all(shippedWorkloads.map(async (w) => [w, await kindOf(w)] as const)));
+/**
+ * Workloads with falsifiers first, in their tables' order, then every other shipped workload, grouped
+ * by graph kind (stable): the runtime keeps one warm page, for the next render of the same kind.
+ */
+const listed = [...new Set([...[...BROKEN, ...READBACK_PERTURBATIONS].map((e) => e.workload), ...shippedWorkloads])];
+const kindOrder = [...new Set(listed.map((w) => kinds.get(w)))];
+const workloads = listed
+  .map((w, i) => ({ w, i }))
+  .sort((a, b) => kindOrder.indexOf(kinds.get(a.w)) - kindOrder.indexOf(kinds.get(b.w)) || a.i - b.i)
+  .map(({ w }) => w);
 
 describe('known mistakes and perturbed readbacks make their gates FAIL (real Chromium)', () => {
   let runtime: RenderRuntime;
