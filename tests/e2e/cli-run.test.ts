@@ -5,6 +5,7 @@ import path from 'node:path';
 import { beforeAll, describe, expect, it } from 'vitest';
 import { collectManifestFiles } from '../../server/cli/manifest-files.js';
 import { unlabelledNumbers, validateWithExportedSchema } from '../helpers/bundle-checks.js';
+import { FEWEST_FRAMES } from '../helpers/cheap-workload.js';
 import { type CliResult, runCli } from '../helpers/cli.js';
 
 const tmp = (name: string) => mkdtemp(path.join(os.tmpdir(), `re-${name}-`));
@@ -14,6 +15,10 @@ const readJson = async (file: string) => JSON.parse(await readFile(file, 'utf8')
  * A folder of shipped workloads, one per graph kind (the cheapest of each), and the workloads the
  * seed checks below read: every mechanism's bundle goes through the CLI's run, reports and verify.
  * Every shipped workload is rendered, its gates computed, by tests/e2e/broken-variants.test.ts.
+ * Copied at the fewest frames: no gate on this software adapter reads a timing (timing budgets are
+ * INSUFFICIENT_EVIDENCE here at any frame count), so a longer sampling phase would check nothing more;
+ * except in the workload whose measured timing the seed checks read (its paired delta needs the
+ * rounds its own frame policy samples to have a bounded confidence sequence).
  */
 const FOLDER = [
   'ao/gtao-wall-receiver',
@@ -34,6 +39,7 @@ const FOLDER = [
   'vfx/reentry-parallel-fall',
   'vfx/debris-pool',
 ];
+const TIMED = new Set(['ao/gtao-wall-receiver']);
 const kindOf = async (file: string) => ((await readJson(file)).graph as { kind: string }).kind;
 
 describe('render-evidence run <folder> (real Chromium, SwiftShader)', () => {
@@ -46,7 +52,8 @@ describe('render-evidence run <folder> (real Chromium, SwiftShader)', () => {
     folder = path.join(await tmp('folder'), 'workloads');
     for (const w of FOLDER) {
       await mkdir(path.dirname(path.join(folder, w)), { recursive: true });
-      await cp(`workloads/${w}.json`, path.join(folder, `${w}.json`));
+      const m = await readJson(`workloads/${w}.json`);
+      await writeFile(path.join(folder, `${w}.json`), JSON.stringify(TIMED.has(w) ? m : { ...m, framePolicy: FEWEST_FRAMES }));
     }
     out = await tmp('run');
     result = await runCli(['run', folder, '--out', out]);
@@ -155,7 +162,7 @@ describe('render-evidence run <folder> (real Chromium, SwiftShader)', () => {
 
   it('--strict turns insufficient evidence into a failing job (exit 1)', async () => {
     // A hardware-only timing budget: INSUFFICIENT_EVIDENCE on this software adapter, exit 0 in the run above.
-    const budget = 'workloads/ao/gtao-budget-delta-ao.json';
+    const budget = path.join(folder, 'ao/gtao-budget-delta-ao.json');
     const bundle = bundles.find((b) => path.basename(b).startsWith('gtao-budget-delta-ao.'))!;
     const gates = ((await readJson(path.join(bundle, 'gates.json'))) as { gates: { verdict: string }[] }).gates;
     expect(gates.some((g) => g.verdict === 'INSUFFICIENT_EVIDENCE')).toBe(true);
@@ -171,8 +178,9 @@ describe('render-evidence run exit codes', () => {
     const m = await readJson('workloads/ao/gtao-wall-receiver.json');
     const gates = m.gates as { id: string; threshold: { value: number } }[];
     gates.find((g) => g.id === 'taps-per-pixel')!.threshold.value = 35;
-    // The exit code needs one failing gate, not the extremes' renders.
+    // The exit code needs one failing gate, not the extremes' renders or a long sampling phase.
     delete m.extremes;
+    m.framePolicy = FEWEST_FRAMES;
     await writeFile(path.join(dir, 'wrong-taps.json'), JSON.stringify(m));
     const out = path.join(dir, 'out');
     const r = await runCli(['run', path.join(dir, 'wrong-taps.json'), '--out', out]);

@@ -1,17 +1,18 @@
 import { readFile } from 'node:fs/promises';
 import { afterAll, beforeAll, describe, expect, it } from 'vitest';
 import { unlabelledNumbers, validateWithExportedSchema } from '../helpers/bundle-checks.js';
-import { cheapAurora } from '../helpers/cheap-workload.js';
+import { cheapAurora, FEWEST_FRAMES } from '../helpers/cheap-workload.js';
 import { startService, type TestService, waitForJob } from '../helpers/service.js';
 
 const WORKLOADS = ['workloads/materials/gold-walnut-plate.json', 'workloads/ao/gtao-wall-receiver.json', 'workloads/vfx/aurora-slab.json'];
 /**
- * A shipped workload as POSTed here: the extremes' renders are left out (the HTTP path writes the same
- * bundle either way; the CLI test validates bundles with their extremes).
+ * A shipped workload as POSTed here: the extremes' renders are left out and it samples the fewest
+ * frames (the HTTP path writes the same bundle either way; the CLI test validates bundles with their
+ * extremes and a measured timing).
  */
 const withoutExtremes = async (file: string) => {
   const { extremes: _extremes, ...m } = JSON.parse(await readFile(file, 'utf8')) as Record<string, unknown>;
-  return JSON.stringify(m);
+  return JSON.stringify({ ...m, framePolicy: FEWEST_FRAMES });
 };
 const post = (base: string, body: string, headers: Record<string, string> = {}) =>
   fetch(`${base}/v1/workloads`, { method: 'POST', body, headers: { 'content-type': 'application/json', ...headers } });
