@@ -7,10 +7,12 @@ import { lensFlareMetrics } from '../../mechanisms/lens-flare/metrics.js';
 import { materialAtlasMetrics } from '../../mechanisms/material-atlas/metrics.js';
 import { materialColorMetrics } from '../../mechanisms/material-color/metrics.js';
 import { materialInstancesMetrics } from '../../mechanisms/material-instances/metrics.js';
+import { materialLayersMetrics } from '../../mechanisms/material-layers/metrics.js';
 import { materialLedgerMetrics } from '../../mechanisms/material-ledger/metrics.js';
 import { materialPhysicsMetrics } from '../../mechanisms/material-physics/metrics.js';
 import { materialPlateMetrics } from '../../mechanisms/material-plate/metrics.js';
 import { materialProbeMetrics } from '../../mechanisms/material-probe/metrics.js';
+import { materialSlotsMetrics } from '../../mechanisms/material-slots/metrics.js';
 import { materialTerrainMetrics } from '../../mechanisms/material-terrain/metrics.js';
 import { moduleMetrics } from '../../mechanisms/module/metrics.js';
 import { reentryMetrics } from '../../mechanisms/reentry/metrics.js';
@@ -40,6 +42,8 @@ const MECHANISMS: { [K in MechanismKind]: MechanismMetrics } = {
   'material-terrain': materialTerrainMetrics,
   'material-atlas': materialAtlasMetrics,
   'material-physics': materialPhysicsMetrics,
+  'material-slots': materialSlotsMetrics,
+  'material-layers': materialLayersMetrics,
   gtao: gtaoMetrics,
   'aurora-slab': auroraSlabMetrics,
   'aurora-probe': auroraProbeMetrics,
