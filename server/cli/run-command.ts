@@ -154,6 +154,7 @@ export async function runCommand(
   const decisions = runDecisions(
     ledgers,
     outcomes.flatMap((o) => (o.kind === 'bundle' ? [{ workloadId: o.workloadId, bundleId: o.bundleId, gates: o.gates }] : [])),
+    outcomes.map((o) => o.workloadId),
   );
   const fails = (v: string) => v === 'FAIL' || (opts.strict && v === 'INSUFFICIENT_EVIDENCE');
   const gateFailed =

@@ -77,13 +77,13 @@ export function decide(claim: string, skill: string, decision: Decision, evidenc
 }
 
 /**
- * Every decision the ledgers hold whose rows this run measured at least in part; a decision none
- * of whose workloads ran is not this run's to compute.
+ * Every decision the ledgers hold whose row workloads this run all set out to measure (`attempted`:
+ * measured or failed); a run of only some of them is not the decision's run.
  */
-export function runDecisions(ledgers: ClaimsLedger[], evidence: RowEvidence[]): DecisionResult[] {
+export function runDecisions(ledgers: ClaimsLedger[], evidence: RowEvidence[], attempted: string[]): DecisionResult[] {
   return ledgers.flatMap((ledger) =>
     ledger.claims.flatMap((c) =>
-      c.status !== 'not-gated' && c.decision && c.decision.rows.some((r) => evidence.some((e) => e.workloadId === r.workload))
+      c.status !== 'not-gated' && c.decision && c.decision.rows.every((r) => attempted.includes(r.workload))
         ? [decide(c.id, ledger.skill, c.decision, evidence)]
         : [],
     ),

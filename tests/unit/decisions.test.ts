@@ -98,9 +98,15 @@ describe('decisions: the first row whose gates pass', () => {
     expect(choose(lacking).verdict).toBe('INSUFFICIENT_EVIDENCE');
   });
 
-  it('a run computes only the decisions whose rows it measured', () => {
-    expect(runDecisions(ledgers, [run('aurora-slab', {})])).toEqual([]);
-    expect(runDecisions(ledgers, asShipped()).map((d) => d.claim)).toContain('decision-first-passing-row');
+  it('a run computes only the decisions whose row workloads it all set out to measure', () => {
+    const ids = (e: RowEvidence[]) => e.map((x) => x.workloadId);
+    expect(runDecisions(ledgers, [run('aurora-slab', {})], ['aurora-slab'])).toEqual([]);
+    const some = asShipped().slice(2);
+    expect(runDecisions(ledgers, some, ids(some))).toEqual([]);
+    expect(runDecisions(ledgers, asShipped(), ids(asShipped())).map((d) => d.claim)).toContain('decision-first-passing-row');
+    // A row workload that was run but not measured leaves the decision undecided, not skipped.
+    const [d] = runDecisions(ledgers, some, ids(asShipped()));
+    expect(d).toMatchObject({ verdict: 'INSUFFICIENT_EVIDENCE', selectedRow: null });
   });
 });
 
