@@ -1,12 +1,19 @@
 import { bloom } from 'three/addons/tsl/display/BloomNode.js';
 import * as TSLTyped from 'three/tsl';
 import * as THREE from 'three/webgpu';
-import { renderObjectOf } from '../../shared/page/material-views.js';
 import { describeTarget, hdrTarget, scenePass } from '../../shared/page/targets.js';
 import type { ArmBuilder, ReadbackView } from '../../shared/page/types.js';
 import { FLUID_FIRE_FACTS } from '../facts.js';
 import { atlasLayout, EMISSION_PROBE, fluidTextures, gridDims, type Vec3 } from '../grid.js';
-import { computeWgsl, constantLoopBounds, type Dispatch, guardBounds, recordDispatches, workgroupSize } from './dispatches.js';
+import {
+  computeWgsl,
+  constantLoopBounds,
+  type Dispatch,
+  fragmentWgslOfDraw,
+  guardBounds,
+  recordDispatches,
+  workgroupSize,
+} from './dispatches.js';
 import { type FluidTextures, fluidKernels, storage3d, texture3DLoad } from './kernels.js';
 
 // biome-ignore lint/suspicious/noExplicitAny: TSL nodes change width through loads, swizzles and selects that @types/three cannot follow
@@ -311,15 +318,11 @@ export const buildFluidFire: ArmBuilder<'fluid-fire'> = (renderer, arm) => {
     renderer.setClearColor(0x000000, 0);
     renderer.setRenderTarget(sceneTarget);
     renderer.render(scene, camera);
-    march(hdr, 1, 1);
-    if (!(FLUID_FIRE_FACTS.raymarchLoops in facts)) {
-      // The loops of the raymarch as three generated its fragment shader for this render.
-      const wgsl = renderObjectOf(renderer, rayQuad as unknown as THREE.Scene, rayQuad.camera, hdr, rayQuad).getNodeBuilderState()
-        .fragmentShader;
-      const bounds = constantLoopBounds(wgsl ?? '');
-      facts[FLUID_FIRE_FACTS.raymarchLoops] = bounds.length;
-      if (bounds.length) facts[FLUID_FIRE_FACTS.raymarchLoopBound] = bounds[0]!;
-    }
+    if (FLUID_FIRE_FACTS.raymarchLoops in facts) return march(hdr, 1, 1);
+    // The loops of the raymarch as three generated its fragment shader for the render object it drew.
+    const bounds = constantLoopBounds(fragmentWgslOfDraw(renderer, rayQuad, () => march(hdr, 1, 1)) ?? '');
+    facts[FLUID_FIRE_FACTS.raymarchLoops] = bounds.length;
+    if (bounds.length) facts[FLUID_FIRE_FACTS.raymarchLoopBound] = bounds[0]!;
   };
   // Emission only (alpha = occluder coverage), with and without the depth test: what the occluder hides.
   const emissionView = (name: string, depth: number): ReadbackView & { dispose(): void } => {

@@ -6,9 +6,35 @@ export interface Dispatch {
   groups: [number, number, number];
 }
 
+interface RenderObjectLike {
+  object: unknown;
+  getNodeBuilderState(): { fragmentShader: string | null };
+}
 interface Internals {
   backend: { compute(group: unknown, node: unknown, ...rest: unknown[]): void };
   _nodes: { getForCompute(node: unknown): { computeShader: string } };
+  _pipelines: { getForRender(renderObject: RenderObjectLike, ...rest: unknown[]): unknown };
+}
+
+/**
+ * Run `draw` and return the fragment WGSL of the render object three drew `object` with during it
+ * (null when it drew none): read from the render object the pipeline was requested for.
+ */
+export function fragmentWgslOfDraw(renderer: THREE.WebGPURenderer, object: unknown, draw: () => void): string | null {
+  const pipelines = (renderer as unknown as Internals)._pipelines;
+  const original = pipelines.getForRender;
+  let wgsl: string | null = null;
+  pipelines.getForRender = function (renderObject, ...rest) {
+    const pipeline = original.call(this, renderObject, ...rest);
+    if (renderObject.object === object) wgsl = renderObject.getNodeBuilderState().fragmentShader;
+    return pipeline;
+  };
+  try {
+    draw();
+  } finally {
+    pipelines.getForRender = original;
+  }
+  return wgsl;
 }
 
 /**
