@@ -8,10 +8,12 @@ import { LensFlareGraph } from './lens-flare/params.js';
 import { MaterialAtlasGraph } from './material-atlas/params.js';
 import { MaterialColorGraph } from './material-color/params.js';
 import { MaterialInstancesGraph } from './material-instances/params.js';
+import { MaterialLayersGraph } from './material-layers/params.js';
 import { MaterialLedgerGraph } from './material-ledger/params.js';
 import { MaterialPhysicsGraph } from './material-physics/params.js';
 import { MaterialPlateGraph } from './material-plate/params.js';
 import { MaterialProbeGraph } from './material-probe/params.js';
+import { MaterialSlotsGraph } from './material-slots/params.js';
 import { MaterialTerrainGraph } from './material-terrain/params.js';
 import { ModuleGraph } from './module/params.js';
 import { ReentryGraph } from './reentry/params.js';
@@ -33,6 +35,8 @@ export const MECHANISMS = [
   { graph: MaterialTerrainGraph, skill: 'threejs-procedural-materials' },
   { graph: MaterialAtlasGraph, skill: 'threejs-procedural-materials' },
   { graph: MaterialPhysicsGraph, skill: 'threejs-procedural-materials' },
+  { graph: MaterialSlotsGraph, skill: 'threejs-procedural-materials' },
+  { graph: MaterialLayersGraph, skill: 'threejs-procedural-materials' },
   { graph: GtaoGraph, skill: 'threejs-ambient-contact-shading' },
   { graph: AuroraGraph, skill: 'threejs-procedural-vfx' },
   { graph: AuroraProbeGraph, skill: 'threejs-procedural-vfx' },

@@ -1,8 +1,10 @@
 import type { MetricInputs, MetricSet } from '../shared/metric-set.js';
 import { gtaoAccuracyMetrics } from './gtao-accuracy.js';
+import { gtaoBilateralMetrics } from './gtao-bilateral.js';
 import { gtaoDerivedMetrics } from './gtao-derived.js';
 import { gtaoDisplayMetrics } from './gtao-display.js';
 import { gtaoDynamicContactMetrics } from './gtao-dynamic-contact.js';
+import { gtaoGroundTruthMetrics } from './gtao-ground-truth.js';
 import { gtaoMotionMetrics } from './gtao-motion.js';
 import { gtaoNormalSourceMetrics } from './gtao-normals.js';
 import { gtaoPhysicsMetrics } from './gtao-physics.js';
@@ -19,9 +21,11 @@ export function gtaoMetrics(inputs: MetricInputs, out: MetricSet): void {
   gtaoDerivedMetrics(inputs, out);
   gtaoPlacementMetrics(inputs, out);
   gtaoReconstructionMetrics(inputs, out);
+  gtaoBilateralMetrics(inputs, out);
   gtaoNormalSourceMetrics(inputs, out);
   gtaoTemporalMetrics(inputs, out);
   gtaoAccuracyMetrics(inputs, out);
+  gtaoGroundTruthMetrics(inputs, out);
   gtaoShaderMetrics(inputs, out);
   gtaoPhysicsMetrics(inputs, out);
   gtaoWorldScaleMetrics(inputs, out);

@@ -8,10 +8,12 @@ import { buildLensFlare } from '../../mechanisms/lens-flare/page/build.js';
 import { buildMaterialAtlas } from '../../mechanisms/material-atlas/page/build.js';
 import { buildMaterialColor } from '../../mechanisms/material-color/page/build.js';
 import { buildMaterialInstances } from '../../mechanisms/material-instances/page/build.js';
+import { buildMaterialLayers } from '../../mechanisms/material-layers/page/build.js';
 import { buildMaterialLedger } from '../../mechanisms/material-ledger/page/build.js';
 import { buildMaterialPhysics } from '../../mechanisms/material-physics/page/build.js';
 import { buildMaterialPlate } from '../../mechanisms/material-plate/page/build.js';
 import { buildMaterialProbe } from '../../mechanisms/material-probe/page/build.js';
+import { buildMaterialSlots } from '../../mechanisms/material-slots/page/build.js';
 import { buildMaterialTerrain } from '../../mechanisms/material-terrain/page/build.js';
 import { buildModule } from '../../mechanisms/module/page/build.js';
 import { buildReentry } from '../../mechanisms/reentry/page/build.js';
@@ -30,6 +32,8 @@ const BUILDERS: { [K in MechanismKind]: ArmBuilder<K> } = {
   'material-atlas': buildMaterialAtlas,
   'material-terrain': buildMaterialTerrain,
   'material-physics': buildMaterialPhysics,
+  'material-slots': buildMaterialSlots,
+  'material-layers': buildMaterialLayers,
   gtao: buildGtao,
   'aurora-slab': buildAuroraSlab,
   'aurora-probe': buildAuroraProbe,

@@ -89,6 +89,26 @@ const copyFrom =
     return t.data.map((v, i) => (channels.includes(i % t.channels) ? other.data[i]! : v));
   };
 
+/** The image plus a copy of it moved from its brightest pixel (a source) to ghostCentre(t) = mix(source, centre, t). */
+const copiedToGhostCentre =
+  (t: number): Op =>
+  (img, m, primary) => {
+    let peak = 0;
+    for (let i = 1; i < img.width * img.height; i++) if (img.data[i * img.channels]! > img.data[peak * img.channels]!) peak = i;
+    const [px, py] = [(peak % img.width) + 0.5, Math.floor(peak / img.width) + 0.5];
+    const moved = shift(Math.round(t * (img.width / 2 - px)), Math.round(t * (img.height / 2 - py)))(img, m, primary);
+    return img.data.map((v, i) => (i % img.channels < 3 ? v + moved[i]! : v));
+  };
+
+/** Each pixel scaled by f of the same pixel of another readback of the run (its RGBA). */
+const scaledBy =
+  (view: string, f: (other: number[]) => number): Op =>
+  (t, m, primary) => {
+    const other = decodeTarget(m.readbacks.find((r) => r.name === resolveView(view, primary))!);
+    const at = (p: number) => Array.from(other.data.subarray(p * other.channels, (p + 1) * other.channels));
+    return t.data.map((v, i) => (i % t.channels < 3 ? v * f(at(Math.floor(i / t.channels))) : v));
+  };
+
 /**
  * Each covered pixel (alpha > 0.5) i of a wake diagnostic view, whose channel 0 is the wake's t,
  * takes channels 1 and 2 from `value(k, i, read)`, k the covered pixel of `from` whose t is
@@ -165,8 +185,15 @@ export const READBACK_PERTURBATIONS: ReadbackPerturbation[] = [
     workload: 'ao/gtao-wall-receiver',
     view: '@.visibility',
     change: 'visibility 1 everywhere (no contact shadow)',
-    gates: ['contact-darkens'],
+    gates: ['contact-darkens', 'ground-truth-visibility'],
     op: fill(1, [0]),
+  },
+  {
+    workload: 'ao/gtao-bilateral-formula',
+    view: '@.visibility',
+    change: "visibility replaced by the half-scale target's ordinary texture filtering (no depth weight)",
+    gates: ['bilateral-weight-formula'],
+    op: copyFrom('@.raw-visibility', [0]),
   },
   {
     workload: 'ao/gtao-wall-receiver',
@@ -394,6 +421,27 @@ export const READBACK_PERTURBATIONS: ReadbackPerturbation[] = [
     op: scale(1.5),
   },
   {
+    workload: 'materials/gold-walnut-plate',
+    view: '@.height',
+    change: 'the height doubled (a normal from half the height it read, or a bump strength of its own)',
+    gates: ['derivative-normal-is-seed-formula'],
+    op: scale(2, [0]),
+  },
+  {
+    workload: 'materials/gold-walnut-plate',
+    view: '@.footprint',
+    change: 'the box statistic doubled (a uniform over the pixel taken with 1/6 for 1/12)',
+    gates: ['box-variance-is-seed-formula'],
+    op: scale(2, [2]),
+  },
+  {
+    workload: 'materials/footprint-aa-plate',
+    view: '@.detail-normal',
+    change: 'a one-pixel checkerboard of +-0.01 on the full-detail normal (differences the statistic did not see)',
+    gates: ['box-variance-is-seed-formula'],
+    op: checker(0.01),
+  },
+  {
     workload: 'materials/fresnel-furnace-probes',
     view: '@.f0-dielectric',
     change: 'the dielectric probe doubled',
@@ -455,6 +503,62 @@ export const READBACK_PERTURBATIONS: ReadbackPerturbation[] = [
     change: "the k = 1 projection replaced by the sharpened weights' readback",
     gates: ['triplanar-matches-r185-at-k1'],
     op: copyFrom('@.triplanar-weights'),
+  },
+  {
+    workload: 'materials/oxide-dirt-layers',
+    view: '@.base-colour',
+    change: 'the base colour the slots used raised by 0.01',
+    gates: ['substrate-owns-its-bundle', 'oxide-owns-its-bundle', 'dirt-owns-its-bundle'],
+    op: add(0.01),
+  },
+  {
+    workload: 'materials/oxide-dirt-layers',
+    view: '@.response',
+    change: 'the clearcoat raised by 0.01 (a coating outside its mask)',
+    gates: ['coating-own-mask'],
+    op: add(0.01, [2]),
+  },
+  {
+    workload: 'materials/node-slots-lighting',
+    view: '@.hdr',
+    change: 'the node-slot render 1% brighter than the stock one',
+    gates: ['slots-keep-lighting', 'slots-keep-shadow', 'slots-keep-physical-lobes'],
+    op: scale(1.01),
+  },
+  {
+    workload: 'materials/node-slots-lighting',
+    view: '@.hdr',
+    change: 'the node-slot render with the shadow lost (the stock render without it)',
+    gates: ['slots-keep-shadow'],
+    op: copyFrom('@.stock-unshadowed'),
+  },
+  {
+    workload: 'materials/node-slots-lighting',
+    view: '@.hdr',
+    change: 'the node-slot render with the physical lobes lost (the stock render without them)',
+    gates: ['slots-keep-physical-lobes'],
+    op: copyFrom('@.stock-no-lobes'),
+  },
+  {
+    workload: 'materials/tiling-taps-ledger',
+    view: 'x-aniso.hdr',
+    change: "the manual anisotropic taps' image replaced by the hardware trilinear one (taps that show nothing)",
+    gates: ['aniso-taps-show-close-inspection-value'],
+    op: copyFrom('@.hdr'),
+  },
+  {
+    workload: 'materials/tiling-taps-ledger',
+    view: '@.hdr',
+    change: 'the left quarter of the body uncovered (alpha 0)',
+    gates: ['covered-fragments-match-body'],
+    op: map((v, _c, p, t) => ((p % t.width) / t.width < 0.25 ? 0 : v), [3]),
+  },
+  {
+    workload: 'materials/tiling-taps-ledger',
+    view: '@.fragment-count',
+    change: 'every covered pixel rasterized twice (back faces drawn too)',
+    gates: ['overdraw-one-fragment-per-pixel', 'no-pixel-shaded-twice'],
+    op: scale(2, [0]),
   },
   {
     workload: 'materials/lava-ebony-emission',
@@ -688,7 +792,38 @@ export const READBACK_PERTURBATIONS: ReadbackPerturbation[] = [
     gates: ['probe-40-steps'],
     op: add(1, [3]),
   },
+  {
+    workload: 'vfx/aurora-slab',
+    view: '@.composite',
+    change: 'the scene behind the aurora attenuated by 3%',
+    gates: ['emission-separable-from-scene'],
+    op: scale(0.97),
+  },
+  {
+    workload: 'vfx/aurora-slab',
+    view: '@.unit-density-radiance',
+    change: 'a distance extinction exp(-entry / 2000) on each ray',
+    gates: ['no-extinction-no-elevation-gate'],
+    op: scaledBy('@.ray-interval', ([entry]) => Math.exp(-entry! / 2000)),
+  },
+  {
+    workload: 'vfx/aurora-slab',
+    view: '@.unit-density-radiance',
+    change: 'an elevation gate smoothstep(0, 0.3, ray y)',
+    gates: ['no-extinction-no-elevation-gate'],
+    op: scaledBy('@.ray-direction', ([, y]) => {
+      const k = Math.min(1, Math.max(0, y! / 0.3));
+      return k * k * (3 - 2 * k);
+    }),
+  },
   { workload: 'vfx/aurora-probe', view: '@.probe', change: 'the probe x1.2', gates: ['probe-steps-near-reference'], op: scale(1.2) },
+  {
+    workload: 'vfx/aurora-probe',
+    view: '@.screen-match',
+    change: "the screen material's radiance x1.02 (a multiplier of 0.051 in one material)",
+    gates: ['screen-and-probe-same-radiance'],
+    op: scale(1.02),
+  },
   { workload: 'vfx/lens-flare', view: '@.plate', change: 'the HDR plate x0.1', gates: ['emitter-is-hdr'], op: scale(0.1) },
   {
     workload: 'vfx/lens-flare',
@@ -737,6 +872,13 @@ export const READBACK_PERTURBATIONS: ReadbackPerturbation[] = [
   { workload: 'vfx/lens-flare', view: '@.ghost-17', change: 'the star moved 1 px right', gates: ['star-seed'], op: shift(1, 0) },
   {
     workload: 'vfx/lens-flare',
+    view: '@.ghost-17',
+    change: 'a second star at the centre of the warm pupil (t = 1.62)',
+    gates: ['star-seed'],
+    op: copiedToGhostCentre(1.62),
+  },
+  {
+    workload: 'vfx/lens-flare',
     view: '@.source-off-frame',
     change: 'the off-frame visibility x0.9',
     gates: ['visibility-seed'],
@@ -769,6 +911,34 @@ export const READBACK_PERTURBATIONS: ReadbackPerturbation[] = [
     change: "the halo seed's green x1.1 (a tint of 0.33 instead of 0.30)",
     gates: ['bloom-seeds-seed'],
     op: scale(1.1, [1]),
+  },
+  {
+    workload: 'vfx/lens-flare',
+    view: '@.ring-off-frame',
+    change: 'the ring kept, the seed fade starting at 0.05 UV instead of 0.02 (no fade 0.030 UV beyond the frame)',
+    gates: ['ring-off-frame-fade-seed'],
+    seedValue: { key: 'spectral-ring', index: 6, value: 0.05 },
+  },
+  {
+    workload: 'vfx/lens-flare',
+    view: '@.display',
+    change: 'the display output kept, the seed exposure 1 instead of 0.92',
+    gates: ['aces-output-exposure-0-92'],
+    seedValue: { key: 'output-transform', index: 0, value: 1 },
+  },
+  {
+    workload: 'vfx/lens-flare-initial',
+    view: '@.plate',
+    change: 'the plate kept, the seed initial source u 0.795 instead of 0.785 (1.3 px)',
+    gates: ['initial-source-uv'],
+    seedValue: { key: 'initial-source-uv', index: 0, value: 0.795 },
+  },
+  {
+    workload: 'vfx/lens-flare-bloom',
+    view: '@.no-bloom',
+    change: 'the no-bloom baseline without the flare (the flare only appears with bloom)',
+    gates: ['bloom-not-only-shape', 'no-bloom-baseline-legible'],
+    op: copyFrom('@.mix-zero'),
   },
   {
     workload: 'vfx/lens-flare-bloom',
