@@ -9,6 +9,7 @@ import { MaterialAtlasGraph } from './material-atlas/params.js';
 import { MaterialColorGraph } from './material-color/params.js';
 import { MaterialInstancesGraph } from './material-instances/params.js';
 import { MaterialLayersGraph } from './material-layers/params.js';
+import { MaterialLeasesGraph } from './material-leases/params.js';
 import { MaterialLedgerGraph } from './material-ledger/params.js';
 import { MaterialPhysicsGraph } from './material-physics/params.js';
 import { MaterialPlateGraph } from './material-plate/params.js';
@@ -37,6 +38,7 @@ export const MECHANISMS = [
   { graph: MaterialPhysicsGraph, skill: 'threejs-procedural-materials' },
   { graph: MaterialSlotsGraph, skill: 'threejs-procedural-materials' },
   { graph: MaterialLayersGraph, skill: 'threejs-procedural-materials' },
+  { graph: MaterialLeasesGraph, skill: 'threejs-procedural-materials' },
   { graph: GtaoGraph, skill: 'threejs-ambient-contact-shading' },
   { graph: AuroraGraph, skill: 'threejs-procedural-vfx' },
   { graph: AuroraProbeGraph, skill: 'threejs-procedural-vfx' },

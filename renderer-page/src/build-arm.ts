@@ -9,6 +9,7 @@ import { buildMaterialAtlas } from '../../mechanisms/material-atlas/page/build.j
 import { buildMaterialColor } from '../../mechanisms/material-color/page/build.js';
 import { buildMaterialInstances } from '../../mechanisms/material-instances/page/build.js';
 import { buildMaterialLayers } from '../../mechanisms/material-layers/page/build.js';
+import { buildMaterialLeases } from '../../mechanisms/material-leases/page/build.js';
 import { buildMaterialLedger } from '../../mechanisms/material-ledger/page/build.js';
 import { buildMaterialPhysics } from '../../mechanisms/material-physics/page/build.js';
 import { buildMaterialPlate } from '../../mechanisms/material-plate/page/build.js';
@@ -34,6 +35,7 @@ const BUILDERS: { [K in MechanismKind]: ArmBuilder<K> } = {
   'material-physics': buildMaterialPhysics,
   'material-slots': buildMaterialSlots,
   'material-layers': buildMaterialLayers,
+  'material-leases': buildMaterialLeases,
   gtao: buildGtao,
   'aurora-slab': buildAuroraSlab,
   'aurora-probe': buildAuroraProbe,

@@ -8,6 +8,7 @@ import { materialAtlasMetrics } from '../../mechanisms/material-atlas/metrics.js
 import { materialColorMetrics } from '../../mechanisms/material-color/metrics.js';
 import { materialInstancesMetrics } from '../../mechanisms/material-instances/metrics.js';
 import { materialLayersMetrics } from '../../mechanisms/material-layers/metrics.js';
+import { materialLeasesMetrics } from '../../mechanisms/material-leases/metrics.js';
 import { materialLedgerMetrics } from '../../mechanisms/material-ledger/metrics.js';
 import { materialPhysicsMetrics } from '../../mechanisms/material-physics/metrics.js';
 import { materialPlateMetrics } from '../../mechanisms/material-plate/metrics.js';
@@ -44,6 +45,7 @@ const MECHANISMS: { [K in MechanismKind]: MechanismMetrics } = {
   'material-physics': materialPhysicsMetrics,
   'material-slots': materialSlotsMetrics,
   'material-layers': materialLayersMetrics,
+  'material-leases': materialLeasesMetrics,
   gtao: gtaoMetrics,
   'aurora-slab': auroraSlabMetrics,
   'aurora-probe': auroraProbeMetrics,

@@ -258,6 +258,12 @@ export const BROKEN: BrokenVariant[] = [
     gates: ['water-depth-from-field', 'wetness-boundaries-agree'],
   },
   {
+    mistake: 'the next generation of a cause map rendered into the leased target in place',
+    workload: 'materials/leased-cause-map',
+    graph: { generations: 'in-place' },
+    gates: ['leased-map-unchanged', 'no-generation-into-leased-target'],
+  },
+  {
     mistake: 'tarnish and dirt as fractional metalness and blended colour instead of separate identities',
     workload: 'materials/oxide-dirt-layers',
     graph: { layering: 'fractional-metalness' },

@@ -370,6 +370,7 @@ const BUILT_FACTS: Record<string, (m: WorkloadManifest, g: GateSpec) => Built> =
     facts: { 'built.wgsl.fragment-material-sample-ops': 6 },
     others: [tappedArm(m, 'hex', 6)],
   }),
+  'leases.in-place-generations': () => ({ facts: { 'built.lease.next-generation-in-leased-target': 1 } }),
   // The grading pass's own WGSL sampling its curve twice, and binding 17 textures on a 16-texture stage.
   'materials.post.sample-ledger-mismatch': () => ({
     facts: {

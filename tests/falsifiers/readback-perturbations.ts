@@ -424,6 +424,20 @@ export const READBACK_PERTURBATIONS: ReadbackPerturbation[] = [
     op: copyFrom('@.triplanar-weights'),
   },
   {
+    workload: 'materials/leased-cause-map',
+    view: '@.hdr',
+    change: 'the leased map 0.01 above generation 0 (the producer wrote something else)',
+    gates: ['leased-map-is-generation-0', 'leased-map-unchanged'],
+    op: add(0.01),
+  },
+  {
+    workload: 'materials/leased-cause-map',
+    view: '@.next',
+    change: "the next generation's map 0.01 above generation 1",
+    gates: ['next-map-is-generation-1'],
+    op: add(0.01),
+  },
+  {
     workload: 'materials/oxide-dirt-layers',
     view: '@.base-colour',
     change: 'the base colour the slots used raised by 0.01',

@@ -1,5 +1,6 @@
 import { describe, expect, it } from 'vitest';
 import { materialLayersMetrics } from '../../mechanisms/material-layers/metrics.js';
+import { causeField } from '../../mechanisms/material-leases/field.js';
 import { materialLedgerMetrics } from '../../mechanisms/material-ledger/metrics.js';
 import { materialSlotsMetrics } from '../../mechanisms/material-slots/metrics.js';
 import type { DecodedTarget } from '../../mechanisms/shared/decoded-target.js';
@@ -142,5 +143,14 @@ describe('the frame record of the ledger body', () => {
     expect(out.metrics['materials.record.covered-fragments-relative-error']!.value).toBeCloseTo((4 - Math.PI) / Math.PI, 12);
     expect(out.metrics['materials.record.overdraw']!.value).toBe(5 / 4);
     expect(out.metrics['materials.record.max-fragments-per-pixel']!.value).toBe(2);
+  });
+});
+
+describe('the leased cause map', () => {
+  it('states the field f(u, g) = base + step g + amplitude sin(2 pi frequency u)', () => {
+    const p = { base: 0.2, step: 0.3, amplitude: 0.1, frequency: 2 };
+    expect(causeField(p, 0, 0)).toBe(0.2);
+    // sin(2 pi 2 / 8) = sin(pi / 2) = 1
+    expect(causeField(p, 1 / 8, 1)).toBeCloseTo(0.6, 12);
   });
 });
