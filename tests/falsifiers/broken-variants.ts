@@ -396,6 +396,18 @@ export const BROKEN: BrokenVariant[] = [
     gates: ['transitions-blend-alpha'],
   },
   {
+    mistake: 'displaced terrain shaded from the slope of its rasterized vertices, not the field gradient',
+    workload: 'materials/coast-terrain',
+    graph: { normalSource: 'displaced-geometry' },
+    gates: ['normal-from-same-height'],
+  },
+  {
+    mistake: 'cliff facets smoothed away by the material normal (the field gradient shades the cliff too)',
+    workload: 'materials/cliff-facets',
+    graph: { cliffNormals: 'smoothed' },
+    gates: ['cliff-facets-kept'],
+  },
+  {
     mistake: 'the shadow caster left undisplaced while the visible surface is displaced',
     workload: 'materials/coast-terrain',
     graph: { casterPosition: 'undisplaced' },
@@ -477,7 +489,7 @@ export const BROKEN: BrokenVariant[] = [
     mistake: "three's default material state on the shell and wakes, and a 48-segment core",
     workload: 'vfx/reentry',
     graph: { passState: 'default-material', coreRadialSegments: 48 },
-    gates: ['shell-pass-state', 'wake-pass-state', 'wake-tessellation'],
+    gates: ['shell-pass-state', 'wake-pass-state', 'wake-tessellation', 'depth-modes-in-overdraw'],
   },
   {
     mistake: "page constants drifted from the seed's (shell scale, expansion, haze and lobe opacity, facing edge)",

@@ -89,6 +89,59 @@ const copyFrom =
     return t.data.map((v, i) => (channels.includes(i % t.channels) ? other.data[i]! : v));
   };
 
+/** The image plus a copy of it moved from its brightest pixel (a source) to ghostCentre(t) = mix(source, centre, t). */
+const copiedToGhostCentre =
+  (t: number): Op =>
+  (img, m, primary) => {
+    let peak = 0;
+    for (let i = 1; i < img.width * img.height; i++) if (img.data[i * img.channels]! > img.data[peak * img.channels]!) peak = i;
+    const [px, py] = [(peak % img.width) + 0.5, Math.floor(peak / img.width) + 0.5];
+    const moved = shift(Math.round(t * (img.width / 2 - px)), Math.round(t * (img.height / 2 - py)))(img, m, primary);
+    return img.data.map((v, i) => (i % img.channels < 3 ? v + moved[i]! : v));
+  };
+
+/** Each pixel scaled by f of the same pixel of another readback of the run (its RGBA). */
+const scaledBy =
+  (view: string, f: (other: number[]) => number): Op =>
+  (t, m, primary) => {
+    const other = decodeTarget(m.readbacks.find((r) => r.name === resolveView(view, primary))!);
+    const at = (p: number) => Array.from(other.data.subarray(p * other.channels, (p + 1) * other.channels));
+    return t.data.map((v, i) => (i % t.channels < 3 ? v * f(at(Math.floor(i / t.channels))) : v));
+  };
+
+/**
+ * Each covered pixel (alpha > 0.5) i of a wake diagnostic view, whose channel 0 is the wake's t,
+ * takes channels 1 and 2 from `value(k, i, read)`, k the covered pixel of `from` whose t is
+ * nearest and `read` any readback of the run: the layer drawn with another layer's field along t.
+ */
+const alongNearestT =
+  (from: string, value: (k: number, i: number, read: (view: string) => Float32Array) => number[]): Op =>
+  (t, m, primary) => {
+    const cache = new Map<string, Float32Array>();
+    const read = (v: string) => {
+      if (!cache.has(v)) cache.set(v, decodeTarget(m.readbacks.find((r) => r.name === resolveView(v, primary))!).data);
+      return cache.get(v)!;
+    };
+    const src = read(from);
+    const n = t.width * t.height;
+    const keys = Array.from({ length: n }, (_, k) => k)
+      .filter((k) => src[k * 4 + 3]! > 0.5)
+      .sort((x, y) => src[x * 4]! - src[y * 4]!);
+    const out = t.data.slice();
+    for (let i = 0; i < n; i++) {
+      if (t.data[i * 4 + 3]! <= 0.5 || !keys.length) continue;
+      let lo = 0;
+      let hi = keys.length - 1;
+      while (lo < hi) {
+        const mid = (lo + hi) >> 1;
+        if (src[keys[mid]! * 4]! < t.data[i * 4]!) lo = mid + 1;
+        else hi = mid;
+      }
+      value(keys[lo]!, i, read).forEach((v, c) => (out[i * 4 + 1 + c] = v));
+    }
+    return out;
+  };
+
 /** `@.<view>` names a view of the primary arm (the comparison's candidate, else `main`). */
 export const resolveView = (view: string, primary: string): string => (view.startsWith('@.') ? `${primary}.${view.slice(2)}` : view);
 
@@ -132,8 +185,15 @@ export const READBACK_PERTURBATIONS: ReadbackPerturbation[] = [
     workload: 'ao/gtao-wall-receiver',
     view: '@.visibility',
     change: 'visibility 1 everywhere (no contact shadow)',
-    gates: ['contact-darkens'],
+    gates: ['contact-darkens', 'ground-truth-visibility'],
     op: fill(1, [0]),
+  },
+  {
+    workload: 'ao/gtao-bilateral-formula',
+    view: '@.visibility',
+    change: "visibility replaced by the half-scale target's ordinary texture filtering (no depth weight)",
+    gates: ['bilateral-weight-formula'],
+    op: copyFrom('@.raw-visibility', [0]),
   },
   {
     workload: 'ao/gtao-wall-receiver',
@@ -359,6 +419,27 @@ export const READBACK_PERTURBATIONS: ReadbackPerturbation[] = [
     change: 'normals scaled by 1.5',
     gates: ['normals-unit-mean', 'normals-unit-max'],
     op: scale(1.5),
+  },
+  {
+    workload: 'materials/gold-walnut-plate',
+    view: '@.height',
+    change: 'the height doubled (a normal from half the height it read, or a bump strength of its own)',
+    gates: ['derivative-normal-is-seed-formula'],
+    op: scale(2, [0]),
+  },
+  {
+    workload: 'materials/gold-walnut-plate',
+    view: '@.footprint',
+    change: 'the box statistic doubled (a uniform over the pixel taken with 1/6 for 1/12)',
+    gates: ['box-variance-is-seed-formula'],
+    op: scale(2, [2]),
+  },
+  {
+    workload: 'materials/footprint-aa-plate',
+    view: '@.detail-normal',
+    change: 'a one-pixel checkerboard of +-0.01 on the full-detail normal (differences the statistic did not see)',
+    gates: ['box-variance-is-seed-formula'],
+    op: checker(0.01),
   },
   {
     workload: 'materials/fresnel-furnace-probes',
@@ -725,7 +806,38 @@ export const READBACK_PERTURBATIONS: ReadbackPerturbation[] = [
     gates: ['probe-40-steps'],
     op: add(1, [3]),
   },
+  {
+    workload: 'vfx/aurora-slab',
+    view: '@.composite',
+    change: 'the scene behind the aurora attenuated by 3%',
+    gates: ['emission-separable-from-scene'],
+    op: scale(0.97),
+  },
+  {
+    workload: 'vfx/aurora-slab',
+    view: '@.unit-density-radiance',
+    change: 'a distance extinction exp(-entry / 2000) on each ray',
+    gates: ['no-extinction-no-elevation-gate'],
+    op: scaledBy('@.ray-interval', ([entry]) => Math.exp(-entry! / 2000)),
+  },
+  {
+    workload: 'vfx/aurora-slab',
+    view: '@.unit-density-radiance',
+    change: 'an elevation gate smoothstep(0, 0.3, ray y)',
+    gates: ['no-extinction-no-elevation-gate'],
+    op: scaledBy('@.ray-direction', ([, y]) => {
+      const k = Math.min(1, Math.max(0, y! / 0.3));
+      return k * k * (3 - 2 * k);
+    }),
+  },
   { workload: 'vfx/aurora-probe', view: '@.probe', change: 'the probe x1.2', gates: ['probe-steps-near-reference'], op: scale(1.2) },
+  {
+    workload: 'vfx/aurora-probe',
+    view: '@.screen-match',
+    change: "the screen material's radiance x1.02 (a multiplier of 0.051 in one material)",
+    gates: ['screen-and-probe-same-radiance'],
+    op: scale(1.02),
+  },
   { workload: 'vfx/lens-flare', view: '@.plate', change: 'the HDR plate x0.1', gates: ['emitter-is-hdr'], op: scale(0.1) },
   {
     workload: 'vfx/lens-flare',
@@ -774,6 +886,13 @@ export const READBACK_PERTURBATIONS: ReadbackPerturbation[] = [
   { workload: 'vfx/lens-flare', view: '@.ghost-17', change: 'the star moved 1 px right', gates: ['star-seed'], op: shift(1, 0) },
   {
     workload: 'vfx/lens-flare',
+    view: '@.ghost-17',
+    change: 'a second star at the centre of the warm pupil (t = 1.62)',
+    gates: ['star-seed'],
+    op: copiedToGhostCentre(1.62),
+  },
+  {
+    workload: 'vfx/lens-flare',
     view: '@.source-off-frame',
     change: 'the off-frame visibility x0.9',
     gates: ['visibility-seed'],
@@ -806,6 +925,34 @@ export const READBACK_PERTURBATIONS: ReadbackPerturbation[] = [
     change: "the halo seed's green x1.1 (a tint of 0.33 instead of 0.30)",
     gates: ['bloom-seeds-seed'],
     op: scale(1.1, [1]),
+  },
+  {
+    workload: 'vfx/lens-flare',
+    view: '@.ring-off-frame',
+    change: 'the ring kept, the seed fade starting at 0.05 UV instead of 0.02 (no fade 0.030 UV beyond the frame)',
+    gates: ['ring-off-frame-fade-seed'],
+    seedValue: { key: 'spectral-ring', index: 6, value: 0.05 },
+  },
+  {
+    workload: 'vfx/lens-flare',
+    view: '@.display',
+    change: 'the display output kept, the seed exposure 1 instead of 0.92',
+    gates: ['aces-output-exposure-0-92'],
+    seedValue: { key: 'output-transform', index: 0, value: 1 },
+  },
+  {
+    workload: 'vfx/lens-flare-initial',
+    view: '@.plate',
+    change: 'the plate kept, the seed initial source u 0.795 instead of 0.785 (1.3 px)',
+    gates: ['initial-source-uv'],
+    seedValue: { key: 'initial-source-uv', index: 0, value: 0.795 },
+  },
+  {
+    workload: 'vfx/lens-flare-bloom',
+    view: '@.no-bloom',
+    change: 'the no-bloom baseline without the flare (the flare only appears with bloom)',
+    gates: ['bloom-not-only-shape', 'no-bloom-baseline-legible'],
+    op: copyFrom('@.mix-zero'),
   },
   {
     workload: 'vfx/lens-flare-bloom',
@@ -1004,6 +1151,27 @@ export const READBACK_PERTURBATIONS: ReadbackPerturbation[] = [
     change: 'every dissolve threshold 0.01 ahead of the used life fraction',
     gates: ['dissolve-against-remaining-life'],
     op: add(0.01, [2]),
+  },
+  {
+    workload: 'vfx/debris-pool',
+    view: '@.debris-environment',
+    change: 'an environment term of 0.06 where the seed says 0.05',
+    gates: ['debris-environment-0-05'],
+    seedValue: { key: 'debris-shading', index: 0, value: 0.06 },
+  },
+  {
+    workload: 'vfx/debris-pool',
+    view: '@.debris-fresnel',
+    change: 'a flat 0.1 in place of the Fresnel-shaped response',
+    gates: ['debris-shading-terms'],
+    op: fill(0.1),
+  },
+  {
+    workload: 'vfx/debris-pool',
+    view: '@.debris-ao',
+    change: 'no fake-AO tint (the AO term equal to the albedo)',
+    gates: ['debris-shading-terms'],
+    op: copyFrom('@.debris-albedo'),
   },
   {
     workload: 'vfx/debris-pool',
@@ -1513,4 +1681,71 @@ export const READBACK_PERTURBATIONS: ReadbackPerturbation[] = [
   },
   { workload: 'vfx/reentry', view: '@.haze', change: 'the haze emission doubled', gates: ['haze-opacity-0-28'], op: scale(2) },
   { workload: 'vfx/reentry', view: '@.lobes', change: 'the lobe emission halved', gates: ['lobe-opacity-0-34'], op: scale(0.5) },
+  {
+    workload: 'vfx/reentry',
+    view: '@.shell-core',
+    change: 'the hot core lit by 0.01 everywhere, flow-facing or not',
+    gates: ['shell-terms-separate-masks'],
+    op: add(0.01),
+  },
+  {
+    workload: 'vfx/reentry',
+    view: '@.shell-shock',
+    change: 'the shock band lit by 0.01 everywhere, off the rim and filaments included',
+    gates: ['shell-terms-separate-masks'],
+    op: add(0.01),
+  },
+  {
+    workload: 'vfx/reentry',
+    view: '@.shell-envelope',
+    change: 'the envelope uniform over the shell, not concentrated around the silhouette',
+    gates: ['shell-terms-separate-masks'],
+    op: fill(0.1),
+  },
+  {
+    workload: 'vfx/reentry',
+    view: '@.haze-noise',
+    change: "the haze drawn with the core's noise field along the wake (its scale)",
+    gates: ['haze-core-noise-scales-differ'],
+    op: alongNearestT('@.core-noise', (k, _i, read) => [1, 2].map((c) => read('@.core-noise')[k * 4 + c]!)),
+  },
+  {
+    workload: 'vfx/reentry',
+    view: '@.haze-noise-later',
+    change: "the haze's noise advancing at the core's speed",
+    gates: ['haze-core-noise-speeds-differ'],
+    op: alongNearestT('@.core-noise', (k, i, read) =>
+      [1, 2].map((c) => read('@.haze-noise')[i * 4 + c]! + read('@.core-noise-later')[k * 4 + c]! - read('@.core-noise')[k * 4 + c]!),
+    ),
+  },
+  {
+    workload: 'vfx/reentry',
+    view: '@.core-noise',
+    change: "the core's fine band replaced by its coarse band",
+    gates: ['wake-fine-finer-than-coarse'],
+    op: map((_v, _c, p, t) => t.data[p * 4 + 1]!, [2]),
+  },
+  { workload: 'vfx/reentry', view: '@.core-fades', change: 'no tail fade', gates: ['wake-front-gate-and-tail-fade'], op: fill(1, [2]) },
+  { workload: 'vfx/reentry', view: '@.core-fades', change: 'no front gate', gates: ['wake-front-gate-and-tail-fade'], op: fill(1, [1]) },
+  {
+    workload: 'vfx/reentry',
+    view: '@.core-profile',
+    change: 'the profile term and Fresnel exchanged',
+    gates: ['wake-profile-and-fresnel'],
+    op: map((_v, c, p, t) => t.data[p * 4 + 3 - c]!, [1, 2]),
+  },
+  {
+    workload: 'vfx/reentry',
+    view: '@.core-envelope-colour',
+    change: "the envelope drawn in the core's colour",
+    gates: ['wake-colours-separate'],
+    op: copyFrom('@.core-core-colour'),
+  },
+  {
+    workload: 'vfx/reentry',
+    view: '@.overdraw',
+    change: 'the shell counted behind the depth probe as well (as if drawn without depth test)',
+    gates: ['depth-modes-in-overdraw'],
+    op: map((v, _c, p, t) => (t.data[p * 4 + 2]! >= 0.5 ? 1 : v), [0]),
+  },
 ];

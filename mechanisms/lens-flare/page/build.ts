@@ -1,4 +1,5 @@
 import {
+  acesFilmicToneMapping,
   asin,
   atan,
   clamp,
@@ -46,7 +47,9 @@ import {
 type V2 = THREE.Node<'vec2'>;
 type V3 = THREE.Node<'vec3'>;
 
-const MODE = { final: 0, flare: 1, hot: 2, field: 3, graded: 4, source: 5 } as const;
+const MODE = { final: 0, flare: 1, hot: 2, field: 3, graded: 4, source: 5, display: 6 } as const;
+/** The output transform after the linear HDR graph (seed: ACES filmic tone mapping with exposure 0.92). */
+const OUTPUT_EXPOSURE = 0.92;
 /** Isolate ids after n pupils (the seed's 12: pupils 0..11, image ghosts 12..15, spectral ring 16, star 17, veil 18); -1 = all. */
 const idsAfter = (n: number) => ({
   image: n,
@@ -57,6 +60,11 @@ const idsAfter = (n: number) => ({
 /** Source UVs (top-origin) of the diagnostic views that read visibility and the source bound: 0.18 UV beyond the frame, and far beyond [-2, 3]. */
 const OFF_FRAME_SOURCE = [1.18, 0.5] as const;
 const FAR_SOURCE = [4.5, -3.5] as const;
+/**
+ * Source UV of the ring-fade view: 0.355 UV left of the frame, still visible (1 - 0.355 / 0.36), so the
+ * ring centre at t = 1.62 lies 0.030 UV beyond the right edge, inside the seed's 0.02-0.18 fade.
+ */
+const RING_FADE_SOURCE = [-0.355, 0.5] as const;
 /** The equirect panorama texture, width x height: 1024 x 512 keeps the sun's 2-degree disc about 6 texels across. */
 const PANORAMA_SIZE = [1024, 512] as const;
 /** The known global-chromatic-aberration mistake: the plate's edge offset this large, the ghosts' dispersion gone. */
@@ -95,6 +103,7 @@ export const buildLensFlare: ArmBuilder<'lens-flare'> = (renderer, arm) => {
       .normalize();
   const sunOffFrame = sunAtUv(OFF_FRAME_SOURCE);
   const sunFar = sunAtUv(FAR_SOURCE);
+  const sunRingFade = sunAtUv(RING_FADE_SOURCE);
 
   const uAspect = uniform(aspectValue);
   const uTanHalf = uniform(1);
@@ -246,6 +255,8 @@ export const buildLensFlare: ArmBuilder<'lens-flare'> = (renderer, arm) => {
     const bloomed = localBloom ? texture(localBloom.target.texture, uv).rgb.mul(uBloom) : vec3(0);
     const final = film(graded.add(flare.mul(uMix)).add(bloomed), uv, p, uTime);
     const hotMask = vec3(hot(luma(raw)));
+    // three's typings leave the tone-mapping Fn's result untyped; it is the vec3 of its layout.
+    const display = acesFilmicToneMapping(final, float(OUTPUT_EXPOSURE)) as V3;
     // Diagnostic: radial field direction, field cosine and source visibility.
     const field = vec4(axis, fieldCos, visibility);
     // Diagnostic: the bounded source UV, field sine and visibility.
@@ -259,7 +270,14 @@ export const buildLensFlare: ArmBuilder<'lens-flare'> = (renderer, arm) => {
           .select(
             sourceView,
             vec4(
-              uMode.equal(MODE.flare).select(flare, uMode.equal(MODE.hot).select(hotMask, uMode.equal(MODE.graded).select(graded, final))),
+              uMode
+                .equal(MODE.flare)
+                .select(
+                  flare,
+                  uMode
+                    .equal(MODE.hot)
+                    .select(hotMask, uMode.equal(MODE.graded).select(graded, uMode.equal(MODE.display).select(display, final))),
+                ),
               1,
             ),
           ),
@@ -330,6 +348,7 @@ export const buildLensFlare: ArmBuilder<'lens-flare'> = (renderer, arm) => {
               ...seedViews,
             ]
           : []),
+        view('display', 'diagnostic.aces-filmic-output', { mode: MODE.display, bloom: 'on' }),
         view('plate', 'diagnostic.hdr-plate-without-flare', { mode: MODE.final, plateOnly: true }),
         view('hot-mask', 'diagnostic.highlight-extraction-mask', { mode: MODE.hot }),
         view('graded-plate', 'diagnostic.graded-plate-before-composition', { mode: MODE.graded }),
@@ -338,6 +357,7 @@ export const buildLensFlare: ArmBuilder<'lens-flare'> = (renderer, arm) => {
         view('source', 'diagnostic.source-uv-field-sine-visibility', { mode: MODE.source }),
         view('source-off-frame', 'diagnostic.source-uv-visibility-source-off-frame', { mode: MODE.source, sun: sunOffFrame }),
         view('source-far', 'diagnostic.source-uv-visibility-source-far', { mode: MODE.source, sun: sunFar }),
+        view('ring-off-frame', 'diagnostic.spectral-ring-centre-beyond-frame', { mode: MODE.flare, isolate: ID.ring, sun: sunRingFade }),
         view('mix-zero', 'diagnostic.final-output-effect-mix-zero', { mode: MODE.final, bloom: 'off', effectMix: 0 }),
         view('flare-behind', 'diagnostic.flare-on-black-source-behind-camera', { mode: MODE.flare, sun: sunFront.clone().negate() }),
         view('shape-fov-a', `diagnostic.pupil-${SHAPE_PUPIL}-at-fov-${graph.fovDeg}`, {
@@ -369,6 +389,9 @@ export const buildLensFlare: ArmBuilder<'lens-flare'> = (renderer, arm) => {
     'built.sun-far-x': sunFar.x,
     'built.sun-far-y': sunFar.y,
     'built.sun-far-z': sunFar.z,
+    'built.sun-ring-fade-x': sunRingFade.x,
+    'built.sun-ring-fade-y': sunRingFade.y,
+    'built.sun-ring-fade-z': sunRingFade.z,
     'built.source-u': builtSource.u,
     'built.source-v': builtSource.v,
     'built.pupil-centres': pupilList.length,
