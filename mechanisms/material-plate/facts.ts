@@ -5,3 +5,6 @@ export const MATERIAL_PLATE_FACTS = {
   /** Perlin noise call sites in the plate's fragment WGSL: noise-field evaluations per fragment. */
   wgslFragmentNoiseCalls: 'built.wgsl.fragment-noise-calls',
 } as const;
+
+/** Mip level the normal-mean texture's statistic is read at: each of its texels averages 4 x 4 level-0 texels. */
+export const NORMAL_MIP_LEVEL = 2;

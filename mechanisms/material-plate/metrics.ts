@@ -15,7 +15,7 @@ import {
 } from '../shared/material-formulas.js';
 import { type MetricInputs, type MetricSet, primaryFacts, primaryView } from '../shared/metric-set.js';
 import { bestQuadFit, boxVarianceAt, derivativeNormal, quadDerivatives } from '../shared/normal-derivatives.js';
-import { MATERIAL_PLATE_FACTS } from './facts.js';
+import { MATERIAL_PLATE_FACTS, NORMAL_MIP_LEVEL } from './facts.js';
 
 /** The centre quarter of a target: away from plate edges, at normal incidence. */
 function centre(width: number, height: number) {
@@ -69,6 +69,7 @@ export function materialPlateMetrics(inputs: MetricInputs, out: MetricSet): void
   normalMetrics(inputs, out, 'normal', 'materials');
   derivativeNormalMetrics(inputs, out);
   boxVarianceMetrics(inputs, out);
+  normalMipMetrics(inputs, out);
   heightEvaluationMetrics(inputs, out);
   specularAAMetrics(inputs, out);
   footprintAAMetrics(inputs, out);
@@ -258,6 +259,65 @@ function boxVarianceMetrics(inputs: MetricInputs, out: MetricSet): void {
     'vector variance',
     'Measured',
     `max of |box-statistic readback - Derived (|dNdx|^2 + |dNdy|^2) / 12| less its half-float rounding bound, dN from the full-detail normal readback (largest Derived ${largest.toPrecision(3)}), over ${fit.pixels} pixels, ${fit.note}, ${inputs.adapter}`,
+  );
+}
+
+const MIP_KEYS = ['materials.normal-mip-mean-max-error', 'materials.normal-mip-variance-max-error'];
+
+/**
+ * The normal-mean texture against the seed, per pixel: its level-NORMAL_MIP_LEVEL texel read back
+ * must be the unnormalized mean of the level-0 texels (the full-detail normal) read back under it,
+ * on blocks the plate covers wholly, (the mip chain stores the
+ * mean, its length intact), and the statistic read from it must be max(1 - dot(m, m), 0) of that m.
+ */
+function normalMipMetrics(inputs: MetricInputs, out: MetricSet): void {
+  const g = inputs.manifest.graph;
+  if (g.kind !== 'material-plate' || !g.normalMips) return;
+  const v = views(inputs, ['normal-mip-0', `normal-mip-${NORMAL_MIP_LEVEL}`, 'normal-mip-variance']);
+  if (typeof v === 'string') return MIP_KEYS.forEach((k) => out.missing(k, v));
+  const [base, coarse, stat] = v as [DecodedTarget, DecodedTarget, DecodedTarget];
+  const block = 2 ** NORMAL_MIP_LEVEL;
+  if (base.width % block || base.height % block)
+    return MIP_KEYS.forEach((k) => out.missing(k, `a ${base.width}x${base.height} texture has no exact ${block}x${block} mip blocks`));
+  const covered = interior(base);
+  let meanError = 0;
+  let varianceError = 0;
+  let largest = 0;
+  let blocks = 0;
+  for (let by = 0; by < base.height; by += block)
+    for (let bx = 0; bx < base.width; bx += block) {
+      let whole = true;
+      for (let y = by; y < by + block; y++) for (let x = bx; x < bx + block; x++) whole &&= covered[y * base.width + x] === 1;
+      if (!whole) continue;
+      const mean = [0, 0, 0];
+      for (let y = by; y < by + block; y++)
+        for (let x = bx; x < bx + block; x++)
+          for (let c = 0; c < 3; c++) mean[c]! += base.data[(y * base.width + x) * base.channels + c]! / block ** 2;
+      for (let y = by; y < by + block; y++)
+        for (let x = bx; x < bx + block; x++) {
+          const i = y * base.width + x;
+          const m = [0, 1, 2].map((c) => coarse.data[i * coarse.channels + c]!);
+          meanError = Math.max(meanError, ...m.map((mc, c) => Math.abs(mc - mean[c]!)));
+          const derived = meanNormalVariance([m as [number, number, number]]);
+          largest = Math.max(largest, derived);
+          varianceError = Math.max(varianceError, Math.abs(stat.data[i * stat.channels]! - derived));
+        }
+      blocks++;
+    }
+  const src = `${blocks} level-${NORMAL_MIP_LEVEL} texels of the normal-mean texture wholly on the plate (each over ${block}x${block} level-0 texels), ${inputs.adapter}`;
+  out.put(
+    MIP_KEYS[0]!,
+    blocks ? meanError : NaN,
+    'normal component',
+    'Measured',
+    `max component |level-${NORMAL_MIP_LEVEL} readback - Derived mean of the level-0 texels read back under it|, over ${src}`,
+  );
+  out.put(
+    MIP_KEYS[1]!,
+    blocks ? varianceError : NaN,
+    'vector variance',
+    'Measured',
+    `max |statistic readback - Derived max(1 - dot(m, m), 0)| with m the level-${NORMAL_MIP_LEVEL} readback (largest Derived ${largest.toPrecision(3)}), over ${src}`,
   );
 }
 

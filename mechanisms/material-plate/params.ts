@@ -22,6 +22,11 @@ export const MATERIAL_PLATE_OPTIONS = {
    * seed). `normalized-mean`: the known mistake of normalizing m first, discarding its length.
    */
   normalStatistic: z.enum(['mean-length', 'normalized-mean']).default('mean-length'),
+  /**
+   * Store the full-detail normal (unnormalized, xyz) in a half-float texture with a mip chain and read
+   * the seed's footprint statistic var = max(1 - dot(m, m), 0) from the mean m of a coarser level.
+   */
+  normalMips: z.boolean().default(false),
   /** Authored calibration from removed slope variance to GGX alpha (seed: no universal multiplier). */
   aaCalibration: real(0, 8).default(1),
   /** Metalness of exposed gold. 1 is the seed's endpoint; anything else (e.g. 0.78) is the known fractional-metalness mistake. */

@@ -81,6 +81,13 @@ const stretchX =
     }
     return out;
   };
+/** Every pixel's RGB scaled to unit length (zero vectors kept). */
+const normalizeRgb: Op = (t) =>
+  t.data.map((v, i) => {
+    const o = i - (i % t.channels);
+    const len = Math.hypot(t.data[o]!, t.data[o + 1]!, t.data[o + 2]!);
+    return i % t.channels < 3 && len > 0 ? v / len : v;
+  });
 /** The RGB of another readback of the same run (same size), alpha kept. */
 const copyFrom =
   (view: string, channels = [0, 1, 2]): Op =>
@@ -373,6 +380,13 @@ export const READBACK_PERTURBATIONS: ReadbackPerturbation[] = [
     change: 'the box statistic doubled (a uniform over the pixel taken with 1/6 for 1/12)',
     gates: ['box-variance-is-seed-formula'],
     op: scale(2, [2]),
+  },
+  {
+    workload: 'materials/footprint-aa-plate',
+    view: '@.normal-mip-2',
+    change: 'every level-2 texel of the normal-mean texture renormalized (the mip stores a unit normal, its length lost)',
+    gates: ['mip-stores-normal-mean', 'mip-variance-is-seed-formula'],
+    op: normalizeRgb,
   },
   {
     workload: 'materials/footprint-aa-plate',

@@ -17,6 +17,7 @@ import type { ArmBuilder, PassDescription, ReadbackView } from '../../shared/pag
 import { derivativeSites } from '../../shared/wgsl-ledger.js';
 import { MATERIAL_PLATE_FACTS } from '../facts.js';
 import { noiseCallSites } from '../noise-sites.js';
+import { normalMipViews } from './normal-mips.js';
 
 /**
  * A flat plate carrying one or two identities of the shared cause graph (walnut, antique gold,
@@ -84,12 +85,16 @@ export const buildMaterialPlate: ArmBuilder<'material-plate'> = (renderer, arm) 
     views.push(
       ch('footprint', 'diagnostic.footprint-normal-variance', packed(slots.footprint, slots.transferredVariance, slots.normalBoxVariance)),
     );
-    if (arm.role !== 'extreme')
-      views.push(
-        // The one height (world units) the derivative normal is built from, and the full-detail normal the box statistic reads.
-        ch('height', 'diagnostic.derivative-normal-height', packed(slots.height)),
-        ch('detail-normal', 'diagnostic.full-detail-normal', rgbView(slots.detailNormal)),
-      );
+    if (arm.role !== 'extreme') {
+      const detail = ch('detail-normal', 'diagnostic.full-detail-normal', rgbView(slots.detailNormal));
+      // The one height (world units) the derivative normal is built from, and the full-detail normal the box statistic reads.
+      views.push(ch('height', 'diagnostic.derivative-normal-height', packed(slots.height)), detail);
+      if (graph.normalMips) {
+        const mips = normalMipViews(renderer, detail, width, height);
+        views.push(...mips.views);
+        disposables.push(mips);
+      }
+    }
     if (graph.identities.length === 1) {
       // Four footprint taps of the full-detail normal (x, y; z >= 0 follows) and the statistic of their mean, packed three per view.
       const [t0, t1, t2, t3] = slots.footprintNormals.taps as [
