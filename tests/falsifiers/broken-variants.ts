@@ -258,6 +258,24 @@ export const BROKEN: BrokenVariant[] = [
     gates: ['water-depth-from-field', 'wetness-boundaries-agree'],
   },
   {
+    mistake: 'tarnish and dirt as fractional metalness and blended colour instead of separate identities',
+    workload: 'materials/oxide-dirt-layers',
+    graph: { layering: 'fractional-metalness' },
+    gates: ['metalness-stays-identity', 'oxide-owns-its-bundle', 'dirt-owns-its-bundle'],
+  },
+  {
+    mistake: "the grading curve sampled inside the material instead of the post pass's own pipeline",
+    workload: 'materials/tiling-taps-ledger',
+    graph: { grading: 'in-material' },
+    gates: ['post-pass-outside-material-pipeline'],
+  },
+  {
+    mistake: 'node slots set on a MeshStandardNodeMaterial, dropping the physical lobes',
+    workload: 'materials/node-slots-lighting',
+    graph: { slotMaterial: 'standard' },
+    gates: ['slots-keep-physical-lobes'],
+  },
+  {
     mistake: 'roughness from its own texture instead of the shared data texture',
     workload: 'materials/triplanar-ledger',
     graph: { channelTextures: 'per-channel' },
@@ -465,7 +483,7 @@ export const BROKEN: BrokenVariant[] = [
     mistake: "three's default material state on the shell and wakes, and a 48-segment core",
     workload: 'vfx/reentry',
     graph: { passState: 'default-material', coreRadialSegments: 48 },
-    gates: ['shell-pass-state', 'wake-pass-state', 'wake-tessellation'],
+    gates: ['shell-pass-state', 'wake-pass-state', 'wake-tessellation', 'depth-modes-in-overdraw'],
   },
   {
     mistake: "page constants drifted from the seed's (shell scale, expansion, haze and lobe opacity, facing edge)",

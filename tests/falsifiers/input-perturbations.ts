@@ -305,6 +305,15 @@ const BUILT_FACTS: Record<string, (m: WorkloadManifest, g: GateSpec) => Built> =
   }),
   'ao.transparent-materials-outside-context': () => ({ facts: { 'built.transparent-materials': 0 } }),
   'fluid.texture-ledger-mismatches': (m) => ({ facts: fluidFacts(m) }),
+  // The physics grid allocated one texel short on x; a 16-step raymarch loop; 3 Jacobi dispatches in the step.
+  'fluid.reported-grid-mismatches': (m) => ({ facts: fluidGridFacts(m) }),
+  'fluid.raymarch-steps': () => ({ facts: { 'built.fluid.raymarch-loops': 1, 'built.fluid.raymarch-loop-bound': 16 } }),
+  'fluid.pressure-iterations': () => ({
+    facts: Object.fromEntries([
+      ['built.fluid.dispatches', 7],
+      ...[1, 2, 3, 5, 5, 5, 6].map((k, i) => [`built.fluid.dispatch.${i}.kernel`, k]),
+    ]),
+  }),
   // The curl precompute dispatched as the seed asks but with no bound on globalId in its WGSL.
   'fluid.unguarded-kernels': (m) => ({ facts: unguardedCurlFacts(m) }),
   'materials.wgsl.derivatives-in-control-flow': () => ({
@@ -371,6 +380,30 @@ const BUILT_FACTS: Record<string, (m: WorkloadManifest, g: GateSpec) => Built> =
     },
   }),
   'materials.triplanar-geometry-has-uv': () => ({ facts: { 'built.geometry-has-uv': 1 } }),
+  // Hex tiling and manual taps that issue one sample per lookup where the Derived ledger counts 3 cells or 4 taps.
+  'materials.hex.sample-ledger-mismatch': (m) => ({
+    facts: { 'built.wgsl.fragment-material-sample-ops': 6 },
+    others: [tappedArm(m, 'hex', 6)],
+  }),
+  // The grading pass's own WGSL sampling its curve twice, and binding 17 textures on a 16-texture stage.
+  'materials.post.sample-ledger-mismatch': () => ({
+    facts: {
+      'built.wgsl.post-sample-ops': 3,
+      'built.wgsl.post-sampled-textures': 2,
+      'built.limit.max-sampled-textures-per-shader-stage': 16,
+    },
+  }),
+  'materials.post.sampled-textures-headroom': () => ({
+    facts: {
+      'built.wgsl.post-sample-ops': 2,
+      'built.wgsl.post-sampled-textures': 17,
+      'built.limit.max-sampled-textures-per-shader-stage': 16,
+    },
+  }),
+  'materials.aniso.sample-ledger-mismatch': (m) => ({
+    facts: { 'built.wgsl.fragment-material-sample-ops': 6 },
+    others: [tappedArm(m, 'aniso', 6)],
+  }),
   'terrain.received-shadow-position-set': () => ({ facts: { 'built.received-shadow-position-set': 1 } }),
   'materials.instancing.pipelines': () => ({ facts: { 'built.caster-pipelines': 2 } }),
   'materials.instancing.draw-calls': () => ({ facts: { 'built.caster-draw-calls': 3 } }),
@@ -461,6 +494,12 @@ const BUILT_FACTS: Record<string, (m: WorkloadManifest, g: GateSpec) => Built> =
   ),
 };
 
+/** The arm of the manifest's extreme that hex-tiles (`hex`) or adds anisotropic taps (`aniso`), with its counted samples. */
+function tappedArm(m: WorkloadManifest, mode: 'hex' | 'aniso', sampleOps: number): PageArm {
+  const e = m.extremes?.find((x) => (mode === 'hex' ? x.params.tiling === 'hex' : Number(x.params.anisoTaps) > 1));
+  return arm({ name: `x-${e?.id ?? mode}`, facts: { 'built.wgsl.fragment-material-sample-ops': sampleOps } });
+}
+
 const attachment = (name: string, format: string, type: string, width: number, height: number) => ({
   name,
   format,
@@ -539,6 +578,18 @@ function unguardedCurlFacts(m: WorkloadManifest): Record<string, number> {
     facts[`built.fluid.dispatch.0.guard-${a}`] = 0;
   }
   return facts;
+}
+
+function fluidGridFacts(m: WorkloadManifest): Record<string, number> {
+  if (m.graph.kind !== 'fluid-fire') return {};
+  const physics = gridDims(m.graph.worldSize, m.graph.physicsVoxels);
+  const render = gridDims(m.graph.worldSize, m.graph.renderVoxels);
+  return Object.fromEntries(
+    [0, 1, 2].flatMap((a) => [
+      [`built.fluid.physics-${'xyz'[a]}`, physics[a]! - (a === 0 ? 1 : 0)],
+      [`built.fluid.render-${'xyz'[a]}`, render[a]!],
+    ]),
+  );
 }
 
 function fluidFacts(m: WorkloadManifest): Record<string, number> {
