@@ -4,6 +4,12 @@ export const MATERIAL_PLATE_FACTS = {
   wgslFragmentDerivativesInControlFlow: 'built.wgsl.fragment-derivatives-in-control-flow',
   /** Perlin noise call sites in the plate's fragment WGSL: noise-field evaluations per fragment. */
   wgslFragmentNoiseCalls: 'built.wgsl.fragment-noise-calls',
+  /** The built BloomNode's own settings, read from its uniforms: what the glow reference recomputes with. */
+  bloomStrength: 'built.bloom.strength',
+  bloomRadius: 'built.bloom.radius',
+  bloomThreshold: 'built.bloom.threshold',
+  bloomSmoothWidth: 'built.bloom.smooth-width',
+  bloomResolutionScale: 'built.bloom.resolution-scale',
 } as const;
 
 /** Mip level the normal-mean texture's statistic is read at: each of its texels averages 4 x 4 level-0 texels. */

@@ -15,6 +15,7 @@ import {
 } from '../shared/material-formulas.js';
 import { type MetricInputs, type MetricSet, primaryFacts, primaryView } from '../shared/metric-set.js';
 import { bestQuadFit, boxVarianceAt, derivativeNormal, quadDerivatives } from '../shared/normal-derivatives.js';
+import { bloomMetrics } from './bloom-metrics.js';
 import { MATERIAL_PLATE_FACTS, NORMAL_MIP_LEVEL } from './facts.js';
 
 /** The centre quarter of a target: away from plate edges, at normal incidence. */
@@ -75,6 +76,7 @@ export function materialPlateMetrics(inputs: MetricInputs, out: MetricSet): void
   footprintAAMetrics(inputs, out);
   footprintNormalMetrics(inputs, out);
   emissionMetrics(inputs, out);
+  bloomMetrics(inputs, out);
   attachmentMetrics(inputs, out);
 }
 

@@ -387,7 +387,7 @@ export const BROKEN: BrokenVariant[] = [
     mistake: 'emission owning lighting and bloom through the colour slot',
     workload: 'materials/lava-ebony-emission',
     graph: { emissionSlot: 'colour' },
-    gates: ['emission-is-hdr'],
+    gates: ['emission-is-hdr', 'glow-not-in-base-colour'],
   },
   {
     mistake: 'identity roughness blended as scalars instead of alpha = roughness^2',

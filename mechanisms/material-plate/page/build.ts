@@ -50,6 +50,7 @@ export const buildMaterialPlate: ArmBuilder<'material-plate'> = (renderer, arm) 
     'built.identity-count': graph.identities.length,
     'built.detail-bands': graph.detailBands,
     ...deviceLimitFacts(renderer),
+    ...(pipeline ? pipeline.facts : {}),
   };
   const drawHdr = () =>
     drawCovered(renderer, hdr, () => {
@@ -79,7 +80,8 @@ export const buildMaterialPlate: ArmBuilder<'material-plate'> = (renderer, arm) 
       ch('slots', 'channel.metalness-roughness-before-after-aa', packed(metalness, slots.roughnessBefore, slots.roughnessAfter)),
       ch('normal', 'channel.normal-view', rgbView(normalView)),
     );
-    if (graph.stylize !== 'none') views.push(ch('colour', 'channel.base-colour', rgbView(slots.color)));
+    // Base colour: read by the palette gates, and with bloom to show the glow is not baked into it.
+    if (graph.stylize !== 'none' || pipeline) views.push(ch('colour', 'channel.base-colour', rgbView(slots.color)));
     // R: cycles per pixel of the finest band (footprint), G: slope variance moved into roughness (normal variance),
     // B: the box statistic of the full-detail normal.
     views.push(
@@ -111,6 +113,17 @@ export const buildMaterialPlate: ArmBuilder<'material-plate'> = (renderer, arm) 
     }
     if (slots.emissive && slots.moltenMask)
       views.push(ch('emission', 'channel.raw-emission', rgbView(emissive)), ch('molten-mask', 'mask.molten', packed(slots.moltenMask)));
+    if (pipeline) {
+      // The same scene without the pipeline: the HDR frame minus this is what the BloomNode added.
+      const unbloomed = hdrTarget(width, height, 'plate-unbloomed');
+      views.push({
+        name: 'unbloomed',
+        role: 'diagnostic.unbloomed-hdr',
+        target: unbloomed,
+        texelType: 'float16',
+        draw: () => drawCovered(renderer, unbloomed, () => renderer.render(scene, camera)),
+      });
+    }
 
     const control = aaControl(renderer, graph, width, height);
     views.push(...control.views);
@@ -208,7 +221,7 @@ function bloomPipeline(renderer: THREE.WebGPURenderer, scene: THREE.Scene, camer
   const scenePass = pass(scene, camera);
   if (emissiveMrt) scenePass.setMRT(mrt({ output, emissive }));
   const source = emissiveMrt ? scenePass.getTextureNode('emissive') : scenePass.getTextureNode('output');
-  const glow = bloom(source, 0.6, 0.2, 0);
+  const glow = bloom(source, 0.6, 0.2, 0) as ReturnType<typeof bloom> & { _resolutionScale: number };
   const pipeline = new THREE.RenderPipeline(renderer, scenePass.getTextureNode('output').add(glow));
   pipeline.outputColorTransform = false;
   const internals = glow as unknown as {
@@ -219,6 +232,13 @@ function bloomPipeline(renderer: THREE.WebGPURenderer, scene: THREE.Scene, camer
   return {
     pipeline,
     scenePass,
+    facts: {
+      [MATERIAL_PLATE_FACTS.bloomStrength]: glow.strength.value,
+      [MATERIAL_PLATE_FACTS.bloomRadius]: glow.radius.value,
+      [MATERIAL_PLATE_FACTS.bloomThreshold]: glow.threshold.value,
+      [MATERIAL_PLATE_FACTS.bloomSmoothWidth]: glow.smoothWidth.value,
+      [MATERIAL_PLATE_FACTS.bloomResolutionScale]: glow._resolutionScale,
+    },
     bloomTargets: () => [internals._renderTargetBright, ...internals._renderTargetsHorizontal, ...internals._renderTargetsVertical],
   };
 }
