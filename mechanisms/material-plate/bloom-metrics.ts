@@ -2,7 +2,7 @@ import type { DecodedTarget } from '../shared/decoded-target.js';
 import { interior, views } from '../shared/material-common.js';
 import { type MetricInputs, type MetricSet, primaryFacts } from '../shared/metric-set.js';
 import { type BloomSettings, bloomNodeReference, type Rgb } from './bloom-reference.js';
-import { MATERIAL_PLATE_FACTS } from './facts.js';
+import { BLOOM_JITTER_OFFSETS, MATERIAL_PLATE_FACTS } from './facts.js';
 
 const lum = (d: ArrayLike<number>, o: number) => 0.2126 * d[o]! + 0.7152 * d[o + 1]! + 0.0722 * d[o + 2]!;
 
@@ -19,6 +19,7 @@ function rgb(t: DecodedTarget): Rgb {
  */
 export function bloomMetrics(inputs: MetricInputs, out: MetricSet): void {
   if (!inputs.manifest.features.includes('bloom')) return;
+  jitterMetrics(inputs, out);
   const errorKey = 'materials.bloom-relative-error';
   const colourKey = 'materials.base-colour-max-channel';
   const v = views(inputs, ['hdr', 'unbloomed', 'emission', 'colour']);
@@ -73,4 +74,77 @@ export function bloomMetrics(inputs: MetricInputs, out: MetricSet): void {
     'Measured',
     `max RGB of the base-colour slot read back over ${pixels} covered pixels, ${inputs.adapter}`,
   );
+}
+
+/** Each pixel's luminance minus the mean of its 3 x 3 neighbourhood: the detail a highlight flickers in, not the smooth glow. */
+function detailLuminance(t: DecodedTarget): Float64Array {
+  const y = Float64Array.from({ length: t.width * t.height }, (_, i) => lum(t.data, i * t.channels));
+  const out = new Float64Array(y.length);
+  for (let py = 1; py < t.height - 1; py++)
+    for (let px = 1; px < t.width - 1; px++) {
+      let sum = 0;
+      for (let dy = -1; dy <= 1; dy++) for (let dx = -1; dx <= 1; dx++) sum += y[(py + dy) * t.width + px + dx]!;
+      out[py * t.width + px] = y[py * t.width + px]! - sum / 9;
+    }
+  return out;
+}
+
+/** Mean over `mask` of each pixel's detail-luminance variance across the frames (population variance). */
+function meanJitterVariance(frames: DecodedTarget[], mask: Uint8Array): { variance: number; pixels: number } {
+  const detail = frames.map(detailLuminance);
+  let sum = 0;
+  let pixels = 0;
+  for (let i = 0; i < mask.length; i++) {
+    if (!mask[i]) continue;
+    const y = detail.map((d) => d[i]!);
+    const mean = y.reduce((a, b) => a + b, 0) / y.length;
+    sum += y.reduce((a, b) => a + (b - mean) ** 2, 0) / y.length;
+    pixels++;
+  }
+  return { variance: pixels ? sum / pixels : NaN, pixels };
+}
+
+/**
+ * Highlight stability before and after post: each non-emissive pixel's luminance variance under the
+ * sub-pixel camera jitter, in the frame without the pipeline and in the HDR frame after it. A post
+ * pass that only adds glow leaves that variance (it adds its own); one that smooths the frame lowers it.
+ */
+function jitterMetrics(inputs: MetricInputs, out: MetricSet): void {
+  const key = 'materials.post-highlight-jitter-variance-ratio';
+  const names = (frame: string) => BLOOM_JITTER_OFFSETS.map((_, k) => `jitter-${frame}-${k}`);
+  const v = views(inputs, ['molten-mask', ...names('unbloomed'), ...names('hdr')]);
+  if (typeof v === 'string') return out.missing(key, v);
+  const [molten, ...frames] = v as [DecodedTarget, ...DecodedTarget[]];
+  const n = BLOOM_JITTER_OFFSETS.length;
+  const [pre, post] = [frames.slice(0, n), frames.slice(n)] as [DecodedTarget[], DecodedTarget[]];
+  // Two pixels off the border, where a half-pixel shift uncovers background; molten pixels carry the emission, not a highlight.
+  const covered = interior(pre[0]!, 2);
+  const { width, height } = molten;
+  const cool = (x: number, y: number) => molten.data[(y * width + x) * molten.channels]! < 1e-3;
+  // The whole 3 x 3 neighbourhood non-molten, so the detail is the surface's, not the emission's.
+  const mask = covered.map((c, i) => {
+    const [x, y] = [i % width, Math.floor(i / width)];
+    if (!c || x < 1 || y < 1 || x >= width - 1 || y >= height - 1) return 0;
+    for (let dy = -1; dy <= 1; dy++) for (let dx = -1; dx <= 1; dx++) if (!cool(x + dx, y + dy)) return 0;
+    return 1;
+  });
+  const before = meanJitterVariance(pre, mask);
+  const after = meanJitterVariance(post, mask);
+  const how = `mean over ${before.pixels} pixels with no molten pixel in their 3 x 3 neighbourhood of the variance of (luminance minus its 3 x 3 mean) across ${n} half-pixel camera offsets`;
+  out.put(
+    'materials.highlight-jitter-variance-before-post',
+    before.variance,
+    'radiance^2',
+    'Measured',
+    `${how}, frame without the pipeline, ${inputs.adapter}`,
+  );
+  out.put(
+    'materials.highlight-jitter-variance-after-post',
+    after.variance,
+    'radiance^2',
+    'Measured',
+    `${how}, HDR frame after the bloom pipeline, ${inputs.adapter}`,
+  );
+  if (!(before.variance > 0)) return out.missing(key, `no jitter variance before post (${before.variance}) to compare with`);
+  out.put(key, after.variance / before.variance, 'ratio', 'Measured', `(after post) / (before post) of the ${how}, ${inputs.adapter}`);
 }

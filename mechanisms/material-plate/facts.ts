@@ -14,3 +14,11 @@ export const MATERIAL_PLATE_FACTS = {
 
 /** Mip level the normal-mean texture's statistic is read at: each of its texels averages 4 x 4 level-0 texels. */
 export const NORMAL_MIP_LEVEL = 2;
+
+/** Sub-pixel camera offsets (pixels) the bloom arm renders its frame at, before and after post: a 2 x 2 grid of half-pixel steps. */
+export const BLOOM_JITTER_OFFSETS: readonly (readonly [number, number])[] = [
+  [0, 0],
+  [0.5, 0],
+  [0, 0.5],
+  [0.5, 0.5],
+];

@@ -97,6 +97,13 @@ const copyFrom =
   };
 
 /** The image plus a copy of it moved from its brightest pixel (a source) to ghostCentre(t) = mix(source, centre, t). */
+/** The per-texel mean of the named views: what a post pass accumulating them (a temporal filter, say) shows. */
+const meanOf =
+  (names: string[]): Op =>
+  (t, m, primary) => {
+    const frames = names.map((n) => decodeTarget(m.readbacks.find((r) => r.name === resolveView(n, primary))!));
+    return t.data.map((_, i) => frames.reduce((a, f) => a + f.data[i]!, 0) / frames.length);
+  };
 const copiedToGhostCentre =
   (t: number): Op =>
   (img, m, primary) => {
@@ -643,6 +650,13 @@ export const READBACK_PERTURBATIONS: ReadbackPerturbation[] = [
     change: 'one HDR unit of glow baked into the base colour',
     gates: ['glow-not-in-base-colour'],
     op: add(1),
+  },
+  {
+    workload: 'materials/lava-ebony-emission',
+    view: '@.jitter-hdr-0',
+    change: 'the first jittered frame after post replaced by the mean of all four: a post pass smoothing the highlights over the jitter',
+    gates: ['highlights-not-hidden-by-post'],
+    op: meanOf(['@.jitter-hdr-0', '@.jitter-hdr-1', '@.jitter-hdr-2', '@.jitter-hdr-3']),
   },
   {
     workload: 'materials/stylized-palette-plate',

@@ -15,7 +15,7 @@ import {
 import { describeTarget, describeTexture, hdrTarget, scenePass } from '../../shared/page/targets.js';
 import type { ArmBuilder, PassDescription, ReadbackView } from '../../shared/page/types.js';
 import { derivativeSites } from '../../shared/wgsl-ledger.js';
-import { MATERIAL_PLATE_FACTS } from '../facts.js';
+import { BLOOM_JITTER_OFFSETS, MATERIAL_PLATE_FACTS } from '../facts.js';
 import { noiseCallSites } from '../noise-sites.js';
 import { normalMipViews } from './normal-mips.js';
 
@@ -122,6 +122,22 @@ export const buildMaterialPlate: ArmBuilder<'material-plate'> = (renderer, arm) 
         target: unbloomed,
         texelType: 'float16',
         draw: () => drawCovered(renderer, unbloomed, () => renderer.render(scene, camera)),
+      });
+      // Both frames again under sub-pixel camera jitter: the highlights' variance before and after post.
+      const frames = { hdr: () => pipeline.pipeline.render(), unbloomed: () => renderer.render(scene, camera) };
+      BLOOM_JITTER_OFFSETS.forEach(([dx, dy], k) => {
+        for (const [frame, render] of Object.entries(frames)) {
+          const target = hdrTarget(width, height, `plate-jitter-${frame}-${k}`);
+          const draw = () => {
+            camera.setViewOffset(width, height, dx, dy, width, height);
+            try {
+              drawCovered(renderer, target, render);
+            } finally {
+              camera.clearViewOffset();
+            }
+          };
+          views.push({ name: `jitter-${frame}-${k}`, role: `diagnostic.jitter-${frame}`, target, texelType: 'float16', draw });
+        }
       });
     }
 
