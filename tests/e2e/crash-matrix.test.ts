@@ -15,7 +15,9 @@ import { type ApiProcess, spawnApi, spawnWorker, type WorkerProcess } from '../h
  * nothing was lost or half-written. One API process lives through all the worker points; each
  * worker point costs one worker process (it dies on its first job), and the restarted processes
  * recover what the dead ones left. The API tier dies at each submit point (the client retries
- * with its Idempotency-Key) and, on Redis, at each index point.
+ * with its Idempotency-Key) and, on Redis, at each index point. The two backends are separate
+ * deployments (own data folders, own queue prefix) and run concurrently: most of a matrix is waiting
+ * for processes to start, die and for leases to expire.
  */
 const WORKER_POINTS: CrashPoint[] = ['claimed', 'page-built', 'sampling', 'readback', 'bundle-temp', 'bundle-renamed', 'committed'];
 const LEASE_MS = 2000;
@@ -81,7 +83,7 @@ const backends: [string, Backend][] = [
   ],
 ];
 
-describe.each(backends)('crash matrix on the %s queue (real processes, SIGKILL at each point)', (_name, backend) => {
+describe.concurrent.each(backends)('crash matrix on the %s queue (real processes, SIGKILL at each point)', (_name, backend) => {
   it('ends every accepted job exactly once with one verified bundle, no orphan or temporary folder, the index matching the folder', async () => {
     const { env: deployment, bundlesDir } = await backend.env();
     const env = {
@@ -142,5 +144,5 @@ describe.each(backends)('crash matrix on the %s queue (real processes, SIGKILL a
     } finally {
       await Promise.all(processes.map((p) => p.stop()));
     }
-  }, 300_000);
+  }, 480_000);
 });
