@@ -31,6 +31,8 @@ const FOLDER = [
   'materials/fresnel-furnace-probes',
   'materials/coast-terrain',
   'materials/physics-boundary',
+  'materials/node-slots-lighting',
+  'materials/oxide-dirt-layers',
   'vfx/aurora-probe',
   'vfx/aurora-steps-sweep',
   'vfx/fluid-fire-edges',
