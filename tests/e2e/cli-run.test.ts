@@ -33,6 +33,7 @@ const FOLDER = [
   'materials/physics-boundary',
   'materials/node-slots-lighting',
   'materials/oxide-dirt-layers',
+  'materials/leased-cause-map',
   'vfx/aurora-probe',
   'vfx/aurora-steps-sweep',
   'vfx/fluid-fire-edges',
