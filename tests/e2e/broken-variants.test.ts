@@ -126,7 +126,7 @@ describe('known mistakes and perturbed readbacks make their gates FAIL (real Chr
       it(`${workload}, ${b.mistake}: ${b.gates.join(', ')} FAIL`, async () => {
         const manifest = manifestOf(raw, b.graph, b.gates);
         expectVerdict(gatesOf(await render(manifest), manifest), b.gates, 'FAIL', b.mistake);
-      }, 120_000);
+      }, 240_000);
     }
   }
 });

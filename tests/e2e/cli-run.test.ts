@@ -76,7 +76,8 @@ describe('render-evidence run <folder> (real Chromium, SwiftShader)', () => {
     const junit = await readFile(path.join(out, 'junit.xml'), 'utf8');
     let gates = 0;
     for (const b of bundles) gates += ((await readJson(path.join(b, 'gates.json'))) as { gates: unknown[] }).gates.length;
-    expect(junit.match(/<testcase /g)).toHaveLength(gates);
+    // One test case per gate of each bundle; the cross-workload decisions are test cases of their own.
+    expect(junit.match(/<testcase classname="(?!decisions")/g)).toHaveLength(gates);
     const summary = await readFile(path.join(out, 'summary.md'), 'utf8');
     expect(summary).toContain('Insufficient evidence');
     expect(summary).toContain('delta-ao-budget');
