@@ -81,6 +81,13 @@ const stretchX =
     }
     return out;
   };
+/** Every pixel's RGB scaled to unit length (zero vectors kept). */
+const normalizeRgb: Op = (t) =>
+  t.data.map((v, i) => {
+    const o = i - (i % t.channels);
+    const len = Math.hypot(t.data[o]!, t.data[o + 1]!, t.data[o + 2]!);
+    return i % t.channels < 3 && len > 0 ? v / len : v;
+  });
 /** The RGB of another readback of the same run (same size), alpha kept. */
 const copyFrom =
   (view: string, channels = [0, 1, 2]): Op =>
@@ -436,6 +443,13 @@ export const READBACK_PERTURBATIONS: ReadbackPerturbation[] = [
   },
   {
     workload: 'materials/footprint-aa-plate',
+    view: '@.normal-mip-2',
+    change: 'every level-2 texel of the normal-mean texture renormalized (the mip stores a unit normal, its length lost)',
+    gates: ['mip-stores-normal-mean', 'mip-variance-is-seed-formula'],
+    op: normalizeRgb,
+  },
+  {
+    workload: 'materials/footprint-aa-plate',
     view: '@.detail-normal',
     change: 'a one-pixel checkerboard of +-0.01 on the full-detail normal (differences the statistic did not see)',
     gates: ['box-variance-is-seed-formula'],
@@ -503,6 +517,20 @@ export const READBACK_PERTURBATIONS: ReadbackPerturbation[] = [
     change: "the k = 1 projection replaced by the sharpened weights' readback",
     gates: ['triplanar-matches-r185-at-k1'],
     op: copyFrom('@.triplanar-weights'),
+  },
+  {
+    workload: 'materials/leased-cause-map',
+    view: '@.hdr',
+    change: 'the leased map 0.01 above generation 0 (the producer wrote something else)',
+    gates: ['leased-map-is-generation-0', 'leased-map-unchanged'],
+    op: add(0.01),
+  },
+  {
+    workload: 'materials/leased-cause-map',
+    view: '@.next',
+    change: "the next generation's map 0.01 above generation 1",
+    gates: ['next-map-is-generation-1'],
+    op: add(0.01),
   },
   {
     workload: 'materials/oxide-dirt-layers',
