@@ -503,7 +503,10 @@ class BullLease implements JobLease {
     try {
       await this.bull.moveToCompleted(bundle, this.token, false);
     } catch {
-      return false;
+      // A commit whose reply was lost (the connection dropped and the resent command was refused) has
+      // still run: the job's own state says whether this bundle is the one it completed with.
+      const status = await this.owner.job(this.bull.id!).catch(() => undefined);
+      if (status?.state !== 'succeeded' || status.bundleId !== bundle.id) return false;
     }
     await this.redis.hdel(this.key('pending'), bundle.id);
     return true;
