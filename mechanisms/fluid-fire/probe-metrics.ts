@@ -1,5 +1,6 @@
 import { devicePixelSize } from '../../schemas/manifest.js';
 import { type MetricInputs, type MetricSet, primaryFacts, primaryView, seedValues } from '../shared/metric-set.js';
+import { smoothstep } from '../shared/shader-math.js';
 
 import { EMISSION_PROBE as PROBE } from './grid.js';
 
@@ -9,10 +10,6 @@ export function hexToLinear(hex: number): [number, number, number] {
   return c.map((v) => (v < 0.04045 ? v * 0.0773993808 : (v * 0.9478672986 + 0.0521327014) ** 2.4)) as [number, number, number];
 }
 
-const smoothstep = (e0: number, e1: number, x: number) => {
-  const t = Math.min(Math.max((x - e0) / (e1 - e0), 0), 1);
-  return t * t * (3 - 2 * t);
-};
 const mix3 = (a: number[], b: number[], t: number) => a.map((v, i) => v + (b[i]! - v) * t);
 
 /**

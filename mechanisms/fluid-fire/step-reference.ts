@@ -8,6 +8,7 @@
  * the GPU and gated on their own), so every other constant comes from the preset given here.
  */
 import { floatToHalf, halfToFloat } from '../../server/image/half-float.js';
+import { smoothstep } from '../shared/shader-math.js';
 import { divergenceField, jacobiStep, OFFSETS, type Vec3 } from './grid.js';
 
 /** The seed's preset constants a step uses (the caller reads them from the manifest's seedValues). */
@@ -80,10 +81,6 @@ export function sampleLinear(f: Field4, uvw: Vec3): [number, number, number, num
   return out;
 }
 
-const smoothstep = (e0: number, e1: number, x: number) => {
-  const t = Math.min(Math.max((x - e0) / (e1 - e0), 0), 1);
-  return t * t * (3 - 2 * t);
-};
 const cross = (a: number[], b: number[]) => [a[1]! * b[2]! - a[2]! * b[1]!, a[2]! * b[0]! - a[0]! * b[2]!, a[0]! * b[1]! - a[1]! * b[0]!];
 const len = (a: number[]) => Math.hypot(a[0]!, a[1]!, a[2]!);
 

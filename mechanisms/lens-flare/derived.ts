@@ -4,7 +4,7 @@
  * pupil axis ratio it implies. UV is top-origin; pixel coordinates put pixel centres on integers.
  */
 
-import { smoothstep } from '../shared/material-formulas.js';
+import { smoothstep } from '../shared/shader-math.js';
 
 export type V2 = [number, number];
 export type V3 = [number, number, number];

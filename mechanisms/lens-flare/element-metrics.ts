@@ -1,7 +1,7 @@
 import { lumaOf } from '../../server/image/bands.js';
 import type { DecodedTarget } from '../shared/decoded-target.js';
-import { smoothstep } from '../shared/material-formulas.js';
 import { type MetricInputs, type MetricSet, primaryFacts, primaryView, seedValues } from '../shared/metric-set.js';
+import { smoothstep } from '../shared/shader-math.js';
 import {
   acesFilmic,
   beyondFrame,

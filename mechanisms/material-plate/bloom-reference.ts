@@ -7,6 +7,8 @@
  * at the frame's size. Every texture read is a bilinear, clamp-to-edge sample at the pass's uv, as the
  * GPU does; only the half-float storage of the intermediate targets is left out.
  */
+
+import { smoothstep } from '../shared/shader-math.js';
 export interface BloomSettings {
   strength: number;
   radius: number;
@@ -81,11 +83,6 @@ function blur(input: Rgb, width: number, height: number, kernelRadius: number, d
     }
   });
 }
-
-const smoothstep = (e0: number, e1: number, x: number) => {
-  const t = Math.min(Math.max((x - e0) / (e1 - e0), 0), 1);
-  return t * t * (3 - 2 * t);
-};
 
 /** The BloomNode's output for `input`, at the input's size. */
 export function bloomNodeReference(input: Rgb, s: BloomSettings): Rgb {

@@ -3,6 +3,8 @@
  * evaluated from the seed's numbers the manifest states, never from the page's constants.
  */
 
+import { smoothstep } from '../shared/shader-math.js';
+
 export type V3 = [number, number, number];
 
 const dot = (a: V3, b: V3) => a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
@@ -14,12 +16,6 @@ export const normalize = (a: V3): V3 => {
   return [a[0] / l, a[1] / l, a[2] / l];
 };
 const cross = (a: V3, b: V3): V3 => [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]];
-
-/** GLSL smoothstep: Hermite 3t^2 - 2t^3 of the clamped ramp. */
-export function smoothstep(e0: number, e1: number, x: number): number {
-  const t = Math.min(Math.max((x - e0) / (e1 - e0), 0), 1);
-  return t * t * (3 - 2 * t);
-}
 
 /** The mechanism's band in [0, 1] (two incommensurate sines); the seed fixes its frequencies and mix, not its shape. */
 export const band = (u: number) => 0.5 + 0.25 * Math.sin(2 * Math.PI * u) + 0.25 * Math.sin(2 * Math.PI * 1.618 * u + 1.3);

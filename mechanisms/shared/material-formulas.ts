@@ -4,6 +4,8 @@
  * sample (WebGPU's render-target byte cost and alignment), water-column depth, half-float spacing.
  */
 
+import { smoothstep } from './shader-math.js';
+
 /** Schlick: F(cos) = F0 + (F90 - F0) (1 - cos)^5. */
 export function schlick(f0: number, cosTheta: number, f90 = 1): number {
   if (!(cosTheta >= 0 && cosTheta <= 1)) throw new RangeError(`cos(theta) must lie in [0, 1], got ${cosTheta}`);
@@ -90,12 +92,6 @@ export const DETAIL_BANDS = { baseFrequency: 2, fadeStart: 0.25, fadeEnd: 0.5, m
 
 /** Height-band weight of each identity's microstructure (Authored response bundles). */
 export const IDENTITY_HEIGHT_WEIGHT = { walnut: 1, ebony: 0.4, 'antique-gold': 0.6, lava: 1.5 } as const;
-
-/** Hermite smoothstep, as WGSL's smoothstep(e0, e1, x). */
-export function smoothstep(e0: number, e1: number, x: number): number {
-  const t = Math.min(1, Math.max(0, (x - e0) / (e1 - e0)));
-  return t * t * (3 - 2 * t);
-}
 
 /** Weight of a band whose projected footprint is `cyclesPerPixel`: 1 well below Nyquist, 0 at it. */
 export function bandFadeWeight(cyclesPerPixel: number): number {

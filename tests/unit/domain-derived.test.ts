@@ -34,7 +34,6 @@ import {
   hierarchyViolations,
   normalize,
   shellNoise,
-  smoothstep,
   tessellatedSupportShortfall,
   wakeFrame,
   wakeVertex,
@@ -48,6 +47,7 @@ import {
   transformCount,
   waterColumnDepth,
 } from '../../mechanisms/shared/material-formulas.js';
+import { smoothstep } from '../../mechanisms/shared/shader-math.js';
 import { derivativeSites, materialSamples, wgslLedger } from '../../mechanisms/shared/wgsl-ledger.js';
 
 describe('material formulas', () => {
