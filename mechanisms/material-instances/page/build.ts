@@ -1,7 +1,7 @@
 import { bool, color, float, instancedBufferAttribute, mx_noise_float, positionGeometry, uniform, vec4 } from 'three/tsl';
 import * as THREE from 'three/webgpu';
 import { UNIFORM_RADIANCE } from '../../material-plate/page/build.js';
-import { deviceLimitFacts, drawCovered, renderObjectOf } from '../../shared/page/material-views.js';
+import { deviceLimitFacts, drawCovered, drawWithShadows, renderObjectOf } from '../../shared/page/material-views.js';
 import { hdrTarget, scenePass } from '../../shared/page/targets.js';
 import type { ArmBuilder, ReadbackView } from '../../shared/page/types.js';
 import { MATERIAL_INSTANCES_FACTS } from '../facts.js';
@@ -107,18 +107,6 @@ export const buildMaterialInstances: ArmBuilder<'material-instances'> = (rendere
   const receiverCamera = camera([0]);
   const hdrCamera = camera([0, 1]);
 
-  const withShadows = (draw: () => void) => {
-    const { enabled, type } = renderer.shadowMap;
-    renderer.shadowMap.enabled = true;
-    renderer.shadowMap.type = THREE.BasicShadowMap;
-    try {
-      draw();
-    } finally {
-      renderer.shadowMap.enabled = enabled;
-      renderer.shadowMap.type = type;
-    }
-  };
-
   const facts: Record<string, number> = {
     [MATERIAL_INSTANCES_FACTS.instances]: n,
     [MATERIAL_INSTANCES_FACTS.casterObjects]: casters.length,
@@ -137,7 +125,7 @@ export const buildMaterialInstances: ArmBuilder<'material-instances'> = (rendere
       role: 'final-hdr',
       target: hdr,
       texelType: 'float16',
-      draw: () => withShadows(() => drawCovered(renderer, hdr, () => renderer.render(scene, hdrCamera))),
+      draw: () => drawWithShadows(renderer, () => drawCovered(renderer, hdr, () => renderer.render(scene, hdrCamera))),
     },
     {
       name: 'visible-mask',
@@ -145,7 +133,7 @@ export const buildMaterialInstances: ArmBuilder<'material-instances'> = (rendere
       target: visible,
       texelType: 'float16',
       draw: () =>
-        withShadows(() =>
+        drawWithShadows(renderer, () =>
           drawCovered(renderer, visible, () => {
             const before = renderer.info.render.drawCalls;
             renderer.render(scene, maskCamera);
@@ -162,7 +150,7 @@ export const buildMaterialInstances: ArmBuilder<'material-instances'> = (rendere
       role: 'mask.shadow',
       target: shadowMask,
       texelType: 'float16',
-      draw: () => withShadows(() => drawCovered(renderer, shadowMask, () => renderer.render(scene, receiverCamera))),
+      draw: () => drawWithShadows(renderer, () => drawCovered(renderer, shadowMask, () => renderer.render(scene, receiverCamera))),
     },
   ];
 

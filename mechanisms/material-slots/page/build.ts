@@ -1,6 +1,6 @@
 import { color, float, vec3 } from 'three/tsl';
 import * as THREE from 'three/webgpu';
-import { drawCovered, plateCamera } from '../../shared/page/material-views.js';
+import { drawCovered, drawWithShadows, plateCamera } from '../../shared/page/material-views.js';
 import { hdrTarget, scenePass } from '../../shared/page/targets.js';
 import type { ArmBuilder, ReadbackView } from '../../shared/page/types.js';
 
@@ -83,17 +83,6 @@ export const buildMaterialSlots: ArmBuilder<'material-slots'> = (renderer, arm) 
     return scene;
   };
 
-  const withShadows = (draw: () => void) => {
-    const { enabled, type } = renderer.shadowMap;
-    renderer.shadowMap.enabled = true;
-    renderer.shadowMap.type = THREE.BasicShadowMap;
-    try {
-      draw();
-    } finally {
-      renderer.shadowMap.enabled = enabled;
-      renderer.shadowMap.type = type;
-    }
-  };
   const view = (name: string, role: string, v: Variant): ReadbackView => {
     const scene = sceneOf(v);
     const target = own(hdrTarget(width, height, `slots-${name}`));
@@ -102,7 +91,7 @@ export const buildMaterialSlots: ArmBuilder<'material-slots'> = (renderer, arm) 
       role,
       target,
       texelType: 'float16',
-      draw: () => withShadows(() => drawCovered(renderer, target, () => renderer.render(scene, camera))),
+      draw: () => drawWithShadows(renderer, () => drawCovered(renderer, target, () => renderer.render(scene, camera))),
     };
   };
   const views = [

@@ -19,6 +19,19 @@ export function drawCovered(renderer: THREE.WebGPURenderer, target: THREE.Render
   }
 }
 
+/** Draw with basic shadow maps on (receivers shaded by their casters); the renderer's shadow state is restored. */
+export function drawWithShadows(renderer: THREE.WebGPURenderer, draw: () => void): void {
+  const { enabled, type } = renderer.shadowMap;
+  renderer.shadowMap.enabled = true;
+  renderer.shadowMap.type = THREE.BasicShadowMap;
+  try {
+    draw();
+  } finally {
+    renderer.shadowMap.enabled = enabled;
+    renderer.shadowMap.type = type;
+  }
+}
+
 /** A view drawn by rendering `scene` with `camera` into its own half-float target, background alpha 0. */
 export function sceneView(
   renderer: THREE.WebGPURenderer,
