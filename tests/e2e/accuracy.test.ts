@@ -5,6 +5,7 @@ import puppeteer from 'puppeteer-core';
 import { afterAll, beforeAll, describe, expect, it } from 'vitest';
 import { chromiumFlags } from '../../server/browser/chromium-flags.js';
 import { configFromEnv } from '../../server/config.js';
+import { FEWEST_FRAMES } from '../helpers/cheap-workload.js';
 import { runCli } from '../helpers/cli.js';
 import { startService, type TestService, waitForJob } from '../helpers/service.js';
 
@@ -90,8 +91,18 @@ describe('speed against accuracy: a GTAO sweep (real Chromium)', () => {
   });
 
   it('reuses the cached reference on the next run of the same inputs', async () => {
-    const out = await tmp('sweep-again');
-    const r = await runCli(['run', 'workloads/ao/gtao-sweep.json', '--out', out], { RENDER_EVIDENCE_REFERENCE_CACHE: cache });
+    // The reference's key is its own arm (graph, features, seed, size, sources, adapter): the variants
+    // and the frame policy are not in it, so one variant at the fewest frames reruns the same reference.
+    // The one kept is the 32-sample full-resolution tier its error gate reads (v12 of the full grid).
+    const m = await readJson<{ sweep: { parameters: Record<string, number[]> }; gates: { metric: string }[] }>(
+      'workloads/ao/gtao-sweep.json',
+    );
+    m.sweep.parameters = { samples: [32], resolutionScale: [1] };
+    for (const g of m.gates) g.metric = g.metric.replace(/^sweep\.v12\./, 'sweep.v01.');
+    const dir = await tmp('sweep-again');
+    await writeFile(path.join(dir, 'gtao-sweep.json'), JSON.stringify({ ...m, framePolicy: FEWEST_FRAMES }));
+    const out = path.join(dir, 'out');
+    const r = await runCli(['run', path.join(dir, 'gtao-sweep.json'), '--out', out], { RENDER_EVIDENCE_REFERENCE_CACHE: cache });
     expect(r.code).toBe(0);
     const again = await readJson<Sweep>(path.join(await onlyBundle(out), 'sweep-results.json'));
     const first = (await (await fetch(`${svc.base}/v1/bundles/${bundleId}/files/sweep-results.json`)).json()) as Sweep;
@@ -103,9 +114,13 @@ describe('speed against accuracy: a GTAO sweep (real Chromium)', () => {
 describe('model only what a scene requires', () => {
   it("catches AO switched 'off' by zero strength: passes kept, attachments unneeded, AO node still in the graph", async () => {
     const dir = await tmp('zero-strength');
-    const m = await readJson<{ graph: Record<string, unknown>; extremes?: unknown }>('workloads/ao/gtao-wall-receiver.json');
+    const m = await readJson<{ graph: Record<string, unknown>; extremes?: unknown; framePolicy?: unknown }>(
+      'workloads/ao/gtao-wall-receiver.json',
+    );
     m.graph.aoBypass = 'zero-strength';
+    // Both gates read the built graph, not a timing or an extreme.
     delete m.extremes;
+    m.framePolicy = FEWEST_FRAMES;
     await writeFile(path.join(dir, 'zero-strength.json'), JSON.stringify(m));
     const out = path.join(dir, 'out');
     const r = await runCli(['run', path.join(dir, 'zero-strength.json'), '--out', out]);

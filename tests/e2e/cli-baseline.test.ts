@@ -2,15 +2,25 @@ import { mkdtemp, readFile, writeFile } from 'node:fs/promises';
 import os from 'node:os';
 import path from 'node:path';
 import { afterAll, beforeAll, describe, expect, it } from 'vitest';
+import { FEWEST_FRAMES } from '../helpers/cheap-workload.js';
 import { runCli } from '../helpers/cli.js';
 import { startService, type TestService, waitForJob } from '../helpers/service.js';
 
 const WORKLOAD = 'workloads/materials/fresnel-furnace-probes.json';
 const tmp = (name: string) => mkdtemp(path.join(os.tmpdir(), `re-${name}-`));
 
-/** The shipped probe workload, or its known mistake (Fresnel multiplied into colorNode) under the same id. */
+/**
+ * The shipped probe workload, or its known mistake (Fresnel multiplied into colorNode) under the same
+ * id. Every run here (the server's baseline too) takes the same copy: without the extremes' renders
+ * and at the fewest frames, as no gate of it reads a timing and the gate the mistake regresses reads
+ * the main arm's readback, so each run compares the same gates.
+ */
 async function manifestFile(broken: boolean): Promise<string> {
-  const m = JSON.parse(await readFile(WORKLOAD, 'utf8')) as { graph: Record<string, unknown> };
+  const { extremes: _extremes, ...m } = JSON.parse(await readFile(WORKLOAD, 'utf8')) as {
+    graph: Record<string, unknown>;
+    extremes?: unknown;
+  };
+  Object.assign(m, { framePolicy: FEWEST_FRAMES });
   if (broken) m.graph.colorFresnel = 'multiplied';
   const file = path.join(await tmp('manifest'), 'fresnel-furnace-probes.json');
   await writeFile(file, JSON.stringify(m));
@@ -26,7 +36,7 @@ describe('render-evidence run --baseline (real Chromium)', () => {
     svc = await startService();
     const res = await fetch(`${svc.base}/v1/workloads`, {
       method: 'POST',
-      body: await readFile(WORKLOAD, 'utf8'),
+      body: await readFile(await manifestFile(false), 'utf8'),
       headers: { 'content-type': 'application/json' },
     });
     const job = await waitForJob(svc.base, ((await res.json()) as { location: string }).location);

@@ -18,7 +18,8 @@ const readJson = async (file: string) => JSON.parse(await readFile(file, 'utf8')
  * Copied at the fewest frames: no gate on this software adapter reads a timing (timing budgets are
  * INSUFFICIENT_EVIDENCE here at any frame count), so a longer sampling phase would check nothing more;
  * except in the workload whose measured timing the seed checks read (its paired delta needs the
- * rounds its own frame policy samples to have a bounded confidence sequence).
+ * rounds its own frame policy samples to have a bounded confidence sequence). Copied lighter where
+ * the CLI path gains nothing from the full workload (TRIMMED).
  */
 const FOLDER = [
   'ao/gtao-wall-receiver',
@@ -38,11 +39,24 @@ const FOLDER = [
   'vfx/aurora-steps-sweep',
   'vfx/fluid-fire-edges',
   'vfx/hologram',
-  'vfx/lens-flare-bloom',
+  'vfx/lens-flare-initial',
   'vfx/reentry-parallel-fall',
   'vfx/debris-pool',
 ];
 const TIMED = new Set(['ao/gtao-wall-receiver']);
+type Manifest = Record<string, unknown> & { gates: { metric: string }[]; sweep?: { parameters: Record<string, unknown[]> } };
+const TRIMMED: Record<string, (m: Manifest) => Manifest> = {
+  // Eleven extreme renders of a material: the extremes' path through run, reports and verify is
+  // gtao-wall-receiver's ten, and the F0 seed check reads the main arm's readback.
+  'materials/gold-walnut-plate': ({ extremes: _extremes, ...m }) => m as Manifest,
+  // Still a sweep with its reference and the 75-step variant its error gate reads (v03 of the
+  // shipped grid, v02 of this one); the 40- and 150-step variants are two more arms of the same path.
+  'vfx/aurora-steps-sweep': (m) => ({
+    ...m,
+    sweep: { ...m.sweep!, parameters: { steps: [20, 75] } },
+    gates: m.gates.map((g) => ({ ...g, metric: g.metric.replace(/^sweep\.v03\./, 'sweep.v02.') })),
+  }),
+};
 const kindOf = async (file: string) => ((await readJson(file)).graph as { kind: string }).kind;
 
 describe('render-evidence run <folder> (real Chromium, SwiftShader)', () => {
@@ -55,7 +69,7 @@ describe('render-evidence run <folder> (real Chromium, SwiftShader)', () => {
     folder = path.join(await tmp('folder'), 'workloads');
     for (const w of FOLDER) {
       await mkdir(path.dirname(path.join(folder, w)), { recursive: true });
-      const m = await readJson(`workloads/${w}.json`);
+      const m = (TRIMMED[w] ?? ((x: Manifest) => x))((await readJson(`workloads/${w}.json`)) as Manifest);
       await writeFile(path.join(folder, `${w}.json`), JSON.stringify(TIMED.has(w) ? m : { ...m, framePolicy: FEWEST_FRAMES }));
     }
     out = await tmp('run');

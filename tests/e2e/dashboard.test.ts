@@ -6,7 +6,7 @@ import * as tar from 'tar';
 import { afterAll, beforeAll, describe, expect, it } from 'vitest';
 import { chromiumFlags } from '../../server/browser/chromium-flags.js';
 import { configFromEnv } from '../../server/config.js';
-import { cheapAurora, postJson } from '../helpers/cheap-workload.js';
+import { cheapAurora, FEWEST_FRAMES, postJson } from '../helpers/cheap-workload.js';
 import { startService, type TestService, waitForJob } from '../helpers/service.js';
 
 const ARTIFACTS = path.resolve('test-artifacts');
@@ -32,12 +32,12 @@ describe('dashboard in real headless Chromium', () => {
     await mkdir(ARTIFACTS, { recursive: true });
     svc = await startService();
     await run(await readFile('workloads/ao/gtao-wall-receiver.json', 'utf8'));
-    // A materials row for the skill filter; its extremes' renders are read by no page here.
+    // A materials row for the skill filter; its extremes' renders and a long sampling phase are read by no page here.
     const { extremes: _extremes, ...plate } = JSON.parse(await readFile('workloads/materials/gold-walnut-plate.json', 'utf8')) as Record<
       string,
       unknown
     >;
-    await run(plate);
+    await run({ ...plate, framePolicy: FEWEST_FRAMES });
     auroraRuns = [await run(cheapAurora()), await run(cheapAurora())];
     browser = await puppeteer.launch({
       executablePath: configFromEnv().chromePath,

@@ -39,6 +39,7 @@ export async function waitForJob(
   for (;;) {
     const job = (await (await fetch(`${base}${location}`, { headers })).json()) as Record<string, unknown>;
     if (FINISHED.has(job.state as string) || Date.now() > deadline) return job;
-    await new Promise((r) => setTimeout(r, 200));
+    // A status read is one SQLite or Redis lookup: polling often costs nothing and ends the wait sooner.
+    await new Promise((r) => setTimeout(r, 50));
   }
 }
