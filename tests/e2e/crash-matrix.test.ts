@@ -4,7 +4,7 @@ import os from 'node:os';
 import path from 'node:path';
 import { afterAll, beforeAll, describe, expect, it } from 'vitest';
 import type { CrashPoint } from '../../server/fault-injection.js';
-import { cheapAurora, postJson } from '../helpers/cheap-workload.js';
+import { cheapAuroraJob, postJson } from '../helpers/cheap-workload.js';
 import { expectConsistent } from '../helpers/consistency.js';
 import { type RedisServer, startRedis } from '../helpers/redis-server.js';
 import { type ApiProcess, spawnApi, spawnWorker, type WorkerProcess } from '../helpers/worker-process.js';
@@ -115,7 +115,7 @@ describe.concurrent.each(backends)('crash matrix on the %s queue (real processes
       await startApi();
 
       // Submit: the API dies before its 202 (and on Redis, between its two writes); the client retries with its key.
-      const body = { ...cheapAurora(), seed: 7 };
+      const body = { ...cheapAuroraJob(), seed: 7 };
       const key = `crash-matrix-${randomUUID()}`;
       for (const point of backend.submitPoints) {
         await expect(postJson(base, body, { 'idempotency-key': key })).rejects.toThrow();
@@ -130,7 +130,7 @@ describe.concurrent.each(backends)('crash matrix on the %s queue (real processes
       for (const [i, point] of WORKER_POINTS.entries()) {
         const worker = spawnWorker({ ...env, ...fault(point) });
         processes.push(worker);
-        const res = await postJson(base, { ...cheapAurora(), seed: 100 + i });
+        const res = await postJson(base, { ...cheapAuroraJob(), seed: 100 + i });
         expect(res.status).toBe(202);
         accepted.push(((await res.json()) as { jobId: string }).jobId);
         await expectKilledAt(worker, point);

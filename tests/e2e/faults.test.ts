@@ -1,7 +1,7 @@
 import { existsSync } from 'node:fs';
 import { readdir } from 'node:fs/promises';
 import { afterAll, beforeAll, describe, expect, it } from 'vitest';
-import { cheapAurora, LONG_SAMPLING, postJson } from '../helpers/cheap-workload.js';
+import { cheapAuroraJob, LONG_SAMPLING, postJson } from '../helpers/cheap-workload.js';
 import { startService, type TestService, waitForJob } from '../helpers/service.js';
 
 const submit = async (svc: TestService, body: unknown) => {
@@ -38,7 +38,7 @@ describe('Chromium killed in the middle of a job (real Chromium, SIGKILL by pid)
   afterAll(async () => svc.close());
 
   it('relaunches the browser and retries the job, which completes; the service keeps serving', async () => {
-    const { jobId, location } = await submit(svc, cheapAurora(LONG_SAMPLING));
+    const { jobId, location } = await submit(svc, cheapAuroraJob(LONG_SAMPLING));
     await whenSampling(svc, jobId, 1);
     const killed = killBrowser(svc);
     expect((await fetch(`${svc.base}/healthz`)).status).toBe(200);
@@ -52,7 +52,7 @@ describe('Chromium killed in the middle of a job (real Chromium, SIGKILL by pid)
   }, 120_000);
 
   it('fails the job with the reason when the browser dies again on its retry, and the next job runs', async () => {
-    const { jobId, location } = await submit(svc, cheapAurora(LONG_SAMPLING));
+    const { jobId, location } = await submit(svc, cheapAuroraJob(LONG_SAMPLING));
     await whenSampling(svc, jobId, 1);
     killBrowser(svc);
     await whenSampling(svc, jobId, 2);
@@ -61,7 +61,7 @@ describe('Chromium killed in the middle of a job (real Chromium, SIGKILL by pid)
     expect(job).toMatchObject({ state: 'failed', attempts: 2, errorKind: 'browser-gone', bundleId: null });
     expect(job.error).toMatch(/^browser-gone on attempt 2 of 2: browser gone during page call/);
     expect(await leftovers(svc)).toEqual([]);
-    const next = await waitForJob(svc.base, (await submit(svc, cheapAurora())).location);
+    const next = await waitForJob(svc.base, (await submit(svc, cheapAuroraJob())).location);
     expect(next.state, String(next.error)).toBe('succeeded');
   }, 120_000);
 });
@@ -74,11 +74,11 @@ describe('WebGPU device lost during a job (test hook: harness.loseDevice() after
   afterAll(async () => svc.close());
 
   it('records the loss in the failed job, recreates the browser, and runs the next job', async () => {
-    const lost = await waitForJob(svc.base, (await submit(svc, cheapAurora())).location);
+    const lost = await waitForJob(svc.base, (await submit(svc, cheapAuroraJob())).location);
     expect(lost).toMatchObject({ state: 'failed', errorKind: 'device-lost', attempts: 1, bundleId: null });
     expect(lost.error).toMatch(/device lost/i);
     expect(svc.runtime.launches).toBe(1);
-    const next = await waitForJob(svc.base, (await submit(svc, cheapAurora())).location);
+    const next = await waitForJob(svc.base, (await submit(svc, cheapAuroraJob())).location);
     expect(next.state, String(next.error)).toBe('succeeded');
     expect(svc.runtime.launches).toBe(2);
   }, 120_000);
@@ -92,10 +92,10 @@ describe('a page that never returns (test hook: endless loop on the page after b
   afterAll(async () => svc.close());
 
   it('hits the page-call timeout, kills the page, fails the job with "timeout", and runs the next job', async () => {
-    const hung = await waitForJob(svc.base, (await submit(svc, cheapAurora())).location);
+    const hung = await waitForJob(svc.base, (await submit(svc, cheapAuroraJob())).location);
     expect(hung).toMatchObject({ state: 'failed', errorKind: 'timeout', bundleId: null });
     expect(hung.error).toMatch(/^timeout: page call \w+ exceeded 6000 ms/);
-    const next = await waitForJob(svc.base, (await submit(svc, cheapAurora())).location);
+    const next = await waitForJob(svc.base, (await submit(svc, cheapAuroraJob())).location);
     expect(next.state, String(next.error)).toBe('succeeded');
     expect(svc.runtime.launches).toBe(2);
   }, 120_000);
@@ -111,7 +111,7 @@ describe('browser lifecycle', () => {
   it('recycles Chromium every N jobs and removes each profile folder it launched with', async () => {
     const profiles = new Set<string>();
     for (let i = 0; i < 3; i++) {
-      const job = await waitForJob(svc.base, (await submit(svc, cheapAurora())).location);
+      const job = await waitForJob(svc.base, (await submit(svc, cheapAuroraJob())).location);
       expect(job.state, String(job.error)).toBe('succeeded');
       profiles.add(svc.runtime.browserProcess()!.profileDir);
     }

@@ -17,6 +17,16 @@ export function cheapAurora(framePolicy: Record<string, number> = {}): Record<st
 }
 
 /**
+ * The cheap aurora without its five extreme renders, for tests of a job's life (processes killed,
+ * leases lapsing, queues and stores failing) that read what became of a job, never its extremes:
+ * each job, and each retry of one, renders one arm instead of six.
+ */
+export function cheapAuroraJob(framePolicy: Record<string, number> = {}): Record<string, unknown> {
+  const { extremes: _extremes, ...m } = cheapAurora(framePolicy);
+  return m;
+}
+
+/**
  * The fewest frames the schema allows for a test whose gates read no timing, with one warm-up frame:
  * the paired-trace gate (`ab-traces-warmed`) holds a sampled arm to be drawn once before it is timed.
  */
