@@ -1,4 +1,4 @@
-import { bytesPerChannel, toFloat32, unpadRows } from '../../server/image/readback.js';
+import { bytesPerChannel, type ScanResult, scanTexels, toFloat32, unpadRows } from '../../server/image/readback.js';
 import type { ReadbackBytes } from '../../server/measurement.js';
 
 /** A readback as linear floats, tightly packed, row 0 at the top. */
@@ -12,8 +12,17 @@ export interface DecodedTarget {
   data: Float32Array;
 }
 
+/** A readback's texel bytes with its rows tight (no copy when they already are). */
+const texelsOf = (r: ReadbackBytes): Uint8Array =>
+  unpadRows(r.bytes, r.width, r.height, r.channels * bytesPerChannel(r.texelType), r.bytesPerRow);
+
+/**
+ * The readback as floats, decoded when `data` is first read: a run holds dozens of full-size
+ * targets, and those only scanned for health (extremes) are never materialised as floats.
+ */
 export function decodeTarget(r: ReadbackBytes): DecodedTarget {
-  const packed = unpadRows(r.bytes, r.width, r.height, r.channels * bytesPerChannel(r.texelType), r.bytesPerRow);
+  const packed = texelsOf(r);
+  let data: Float32Array | undefined;
   return {
     name: r.name,
     role: r.role,
@@ -21,9 +30,15 @@ export function decodeTarget(r: ReadbackBytes): DecodedTarget {
     width: r.width,
     height: r.height,
     channels: r.channels,
-    data: toFloat32(packed, r.texelType),
+    get data() {
+      data ??= toFloat32(packed, r.texelType);
+      return data;
+    },
   };
 }
+
+/** The readback's non-finite, overflow and per-channel statistics, read from its bytes. */
+export const scanReadback = (r: ReadbackBytes): ScanResult => scanTexels(texelsOf(r), r.texelType, r.channels);
 
 /** Rec. 709 luminance of every pixel whose RGB is finite. */
 export function luminances(t: DecodedTarget): number[] {

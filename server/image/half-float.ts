@@ -18,17 +18,32 @@ export function halfToFloat(h: number): number {
 
 // Readbacks hold millions of halves: a 64 Ki-entry table, built on first use, beats per-texel arithmetic.
 let table: Float32Array | undefined;
-
-/** Decode little-endian binary16 values; the byte length must be even. */
-export function decodeHalfArray(bytes: Uint8Array): Float32Array {
-  if (bytes.length % 2 !== 0) throw new RangeError(`half-float data needs an even byte length, got ${bytes.length}`);
+const halfTable = (): Float32Array => {
   if (!table) {
     table = new Float32Array(0x10000);
     for (let h = 0; h < 0x10000; h++) table[h] = halfToFloat(h);
   }
-  const out = new Float32Array(bytes.length / 2);
-  for (let i = 0; i < out.length; i++) {
-    out[i] = table[(bytes[2 * i] as number) | ((bytes[2 * i + 1] as number) << 8)] as number;
+  return table;
+};
+
+/** Whether this host stores a Uint16Array little-endian, as the readback bytes are. */
+const LITTLE_ENDIAN = new Uint8Array(new Uint16Array([1]).buffer)[0] === 1;
+
+/**
+ * Decode little-endian binary16 values; the byte length must be even. `into` (at least as long as
+ * the halves) receives them instead of a new array, for callers that decode in chunks.
+ */
+export function decodeHalfArray(bytes: Uint8Array, into?: Float32Array): Float32Array {
+  if (bytes.length % 2 !== 0) throw new RangeError(`half-float data needs an even byte length, got ${bytes.length}`);
+  const t = halfTable();
+  const n = bytes.length / 2;
+  const out = into ? into.subarray(0, n) : new Float32Array(n);
+  if (LITTLE_ENDIAN && bytes.byteOffset % 2 === 0) {
+    // One 16-bit load per half instead of two byte loads and a shift.
+    const halves = new Uint16Array(bytes.buffer, bytes.byteOffset, n);
+    for (let i = 0; i < n; i++) out[i] = t[halves[i] as number] as number;
+  } else {
+    for (let i = 0; i < n; i++) out[i] = t[(bytes[2 * i] as number) | ((bytes[2 * i + 1] as number) << 8)] as number;
   }
   return out;
 }

@@ -80,50 +80,115 @@ export const nonFiniteOf = (s: ScanResult): number => s.nan + s.posInf + s.negIn
 /** Inf in a half-float target is an overflow (|x| > 65504) or a true Inf: both gate at zero. */
 export const halfOverflowOf = (s: ScanResult): number => s.posInf + s.negInf + s.halfOverflow;
 
-/** Count non-finite, half-overflowing and out-of-range values, and per-channel min/max/mean of finite ones. */
-export function scanValues(values: Float32Array, channels: number, opts: { type: TexelType; range?: [number, number] }): ScanResult {
-  assertPositiveInteger('channels', channels);
-  if (values.length % channels !== 0) {
-    throw new RangeError(`${values.length} values do not divide into ${channels} channels`);
+/**
+ * Per-channel statistics gathered over one or more runs of interleaved values: a readback can be
+ * scanned chunk by chunk as it is decoded, each chunk still in cache for its channels' passes.
+ */
+class ScanAccumulator {
+  private readonly min: Float64Array;
+  private readonly max: Float64Array;
+  private readonly sum: Float64Array;
+  private readonly count: Float64Array;
+  private values = 0;
+  private nan = 0;
+  private posInf = 0;
+  private negInf = 0;
+  private halfOverflow = 0;
+  private outOfRange = 0;
+
+  constructor(
+    private readonly channels: number,
+    private readonly low: number,
+    private readonly high: number,
+    private readonly halfLimit: number,
+  ) {
+    this.min = new Float64Array(channels).fill(Infinity);
+    this.max = new Float64Array(channels).fill(-Infinity);
+    this.sum = new Float64Array(channels);
+    this.count = new Float64Array(channels);
   }
+
+  /** Whole texels (a multiple of `channels` values): one strided pass per channel, counters in locals. */
+  add(values: Float32Array): void {
+    const { channels, low, high, halfLimit } = this;
+    for (let c = 0; c < channels; c++) {
+      let min = this.min[c] as number;
+      let max = this.max[c] as number;
+      let sum = 0;
+      let count = 0;
+      for (let i = c; i < values.length; i += channels) {
+        const v = values[i] as number;
+        // Only NaN and ±Inf give a non-zero (NaN) difference.
+        if (v - v !== 0) {
+          if (v === Infinity) this.posInf++;
+          else if (v === -Infinity) this.negInf++;
+          else this.nan++;
+          continue;
+        }
+        if (v > halfLimit || v < -halfLimit) this.halfOverflow++;
+        if (v < low || v > high) this.outOfRange++;
+        if (v < min) min = v;
+        if (v > max) max = v;
+        sum += v;
+        count++;
+      }
+      this.min[c] = min;
+      this.max[c] = max;
+      this.sum[c] = (this.sum[c] as number) + sum;
+      this.count[c] = (this.count[c] as number) + count;
+    }
+    this.values += values.length;
+  }
+
+  result(): ScanResult {
+    const perChannel = Array.from(this.count, (n, c) =>
+      n === 0 ? { min: NaN, max: NaN, mean: NaN } : { min: this.min[c]!, max: this.max[c]!, mean: this.sum[c]! / n },
+    );
+    const { nan, posInf, negInf, halfOverflow, outOfRange } = this;
+    return { pixels: this.values / this.channels, nan, posInf, negInf, halfOverflow, outOfRange, perChannel };
+  }
+}
+
+type ScanOptions = { type: TexelType; range?: [number, number] };
+
+/** Texels scanned per chunk: at most 64 KiB of floats, so each channel's pass finds the chunk in cache. */
+const SCAN_CHUNK_TEXELS = 4096;
+
+function accumulatorFor(channels: number, opts: ScanOptions): ScanAccumulator {
+  assertPositiveInteger('channels', channels);
   const range = opts.range;
   if (range && !(range[0] <= range[1])) throw new RangeError(`invalid range [${range[0]}, ${range[1]}]`);
   // A float16 readback cannot hold finite values above HALF_MAX (they already became Inf, which is
   // indistinguishable from a genuine Inf), so the check only means something for float32 data.
-  const checkHalf = opts.type === 'float32';
-  let nan = 0;
-  let posInf = 0;
-  let negInf = 0;
-  let halfOverflow = 0;
-  let outOfRange = 0;
-  const perChannel: ChannelStats[] = [];
   const [low, high] = range ?? [-Infinity, Infinity];
-  const halfLimit = checkHalf ? HALF_MAX : Infinity;
-  // One strided pass per channel with plain locals: readbacks hold millions of values.
-  for (let c = 0; c < channels; c++) {
-    let min = Infinity;
-    let max = -Infinity;
-    let sum = 0;
-    let count = 0;
-    for (let i = c; i < values.length; i += channels) {
-      const v = values[i] as number;
-      // Only NaN and ±Inf give a non-zero (NaN) difference.
-      if (v - v !== 0) {
-        if (v === Infinity) posInf++;
-        else if (v === -Infinity) negInf++;
-        else nan++;
-        continue;
-      }
-      if (v > halfLimit || v < -halfLimit) halfOverflow++;
-      if (v < low || v > high) outOfRange++;
-      min = Math.min(min, v);
-      max = Math.max(max, v);
-      sum += v;
-      count++;
-    }
-    perChannel.push(count === 0 ? { min: NaN, max: NaN, mean: NaN } : { min, max, mean: sum / count });
+  return new ScanAccumulator(channels, low, high, opts.type === 'float32' ? HALF_MAX : Infinity);
+}
+
+/** Count non-finite, half-overflowing and out-of-range values, and per-channel min/max/mean of finite ones. */
+export function scanValues(values: Float32Array, channels: number, opts: ScanOptions): ScanResult {
+  if (values.length % channels !== 0) {
+    throw new RangeError(`${values.length} values do not divide into ${channels} channels`);
   }
-  return { pixels: values.length / channels, nan, posInf, negInf, halfOverflow, outOfRange, perChannel };
+  const scan = accumulatorFor(channels, opts);
+  const step = SCAN_CHUNK_TEXELS * channels;
+  for (let at = 0; at < values.length; at += step) scan.add(values.subarray(at, at + step));
+  return scan.result();
+}
+
+/**
+ * `scanValues` of tightly packed texel bytes, the same result as scanning `toFloat32(bytes)`.
+ * float16 data is decoded a chunk at a time into one scratch array, so a target no metric reads
+ * as floats is scanned without materialising its floats.
+ */
+export function scanTexels(bytes: Uint8Array, type: TexelType, channels: number, range?: [number, number]): ScanResult {
+  if (type !== 'float16') return scanValues(toFloat32(bytes, type), channels, { type, ...(range ? { range } : {}) });
+  const texelBytes = 2 * channels;
+  if (bytes.length % texelBytes !== 0) throw new RangeError(`${bytes.length} bytes do not divide into ${channels}-channel half texels`);
+  const scan = accumulatorFor(channels, { type, ...(range ? { range } : {}) });
+  const scratch = new Float32Array(SCAN_CHUNK_TEXELS * channels);
+  const step = SCAN_CHUNK_TEXELS * texelBytes;
+  for (let at = 0; at < bytes.length; at += step) scan.add(decodeHalfArray(bytes.subarray(at, Math.min(bytes.length, at + step)), scratch));
+  return scan.result();
 }
 
 /**

@@ -18,12 +18,12 @@ import { materialTerrainMetrics } from '../../mechanisms/material-terrain/metric
 import { moduleMetrics } from '../../mechanisms/module/metrics.js';
 import { reentryMetrics } from '../../mechanisms/reentry/metrics.js';
 import type { MechanismKind } from '../../mechanisms/registry.js';
-import { type DecodedTarget, decodeTarget } from '../../mechanisms/shared/decoded-target.js';
+import { type DecodedTarget, decodeTarget, scanReadback } from '../../mechanisms/shared/decoded-target.js';
 import { type MechanismMetrics, MetricSet } from '../../mechanisms/shared/metric-set.js';
 import { sparkPoolMetrics } from '../../mechanisms/spark-pool/metrics.js';
 import { primaryArmName } from '../../schemas/arm-plan.js';
 import type { WorkloadManifest } from '../../schemas/manifest.js';
-import { halfOverflowOf, nonFiniteOf, type ScanResult, scanValues } from '../image/readback.js';
+import { halfOverflowOf, nonFiniteOf, type ScanResult } from '../image/readback.js';
 import type { Measurement, TimingAnalysis } from '../measurement.js';
 import { deviceLossMetrics } from './device-loss.js';
 import { frameQuantileMetrics } from './frame-quantiles.js';
@@ -102,7 +102,7 @@ export function readbackMetrics(
 export function computeMetrics(m: Measurement, manifest: WorkloadManifest, timing: TimingAnalysis, adapter: string): ComputedMetrics {
   const set = new MetricSet();
   const targets = m.readbacks.map(decodeTarget);
-  const scans = new Map(targets.map((t, i) => [t.name, scanValues(t.data, t.channels, { type: m.readbacks[i]!.texelType })]));
+  const scans = new Map(m.readbacks.map((r) => [r.name, scanReadback(r)]));
   const roleOf = new Map(m.plan.arms.map((a) => [a.name, a]));
 
   readbackMetrics(

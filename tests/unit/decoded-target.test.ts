@@ -1,5 +1,6 @@
 import { describe, expect, it } from 'vitest';
-import { type DecodedTarget, unpackChannel } from '../../mechanisms/shared/decoded-target.js';
+import { type DecodedTarget, decodeTarget, scanReadback, unpackChannel } from '../../mechanisms/shared/decoded-target.js';
+import type { ReadbackBytes } from '../../server/measurement.js';
 
 const packed: DecodedTarget = {
   name: 'slots',
@@ -21,5 +22,29 @@ describe('unpackChannel', () => {
     const rgb: DecodedTarget = { ...packed, channels: 3, data: Float32Array.from([1, 2, 3, 4, 5, 6]) };
     expect(Array.from(unpackChannel(rgb, 2, 'b').data)).toEqual([3, 0, 0, 1, 6, 0, 0, 1]);
     expect(() => unpackChannel(packed, 4, 'x')).toThrow(RangeError);
+  });
+});
+
+describe('decodeTarget', () => {
+  // Two half texels in rows padded to 16 bytes: (1, -2, Inf, 0.5) and (NaN, 0, 0, 1).
+  const halves = [0x3c00, 0xc000, 0x7c00, 0x3800, 0x7e00, 0, 0, 0x3c00];
+  const bytes = new Uint8Array(32);
+  halves.forEach((h, i) => {
+    const at = (i >> 2) * 16 + (i & 3) * 2;
+    bytes[at] = h & 0xff;
+    bytes[at + 1] = h >>> 8;
+  });
+  const readback = { name: 'a.v', role: 'r', arm: 'a', width: 1, height: 2, channels: 4, texelType: 'float16', bytesPerRow: 16, bytes } as ReadbackBytes;
+
+  it('decodes the rows tight, once, on the first read of its floats', () => {
+    const t = decodeTarget(readback);
+    expect(Array.from(t.data)).toEqual([1, -2, Infinity, 0.5, NaN, 0, 0, 1]);
+    expect(t.data).toBe(t.data);
+  });
+
+  it('scans the same texels from the bytes', () => {
+    const s = scanReadback(readback);
+    expect(s).toMatchObject({ pixels: 2, nan: 1, posInf: 1, negInf: 0 });
+    expect(s.perChannel.map((c) => c.mean)).toEqual([1, -1, 0, 0.75]);
   });
 });

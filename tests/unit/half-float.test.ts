@@ -133,6 +133,14 @@ describe('decodeHalfArray', () => {
     expect(bad).toEqual([]);
   });
 
+  it('writes into a given array, at an aligned or odd offset alike', () => {
+    const buf = new Uint8Array([0xaa, 0x00, 0x3c, 0x00, 0xc0, 0x55]);
+    const into = new Float32Array(4).fill(7);
+    expect(Array.from(decodeHalfArray(buf.subarray(1, 5), into))).toEqual([1, -2]);
+    expect(Array.from(into)).toEqual([1, -2, 7, 7]);
+    expect(Array.from(decodeHalfArray(buf.subarray(0, 4), into))).toEqual([Math.fround(halfToFloat(0xaa)), 0.0000035762786865234375]);
+  });
+
   it('rejects odd byte lengths', () => {
     expect(() => decodeHalfArray(new Uint8Array(3))).toThrow(RangeError);
     expect(decodeHalfArray(new Uint8Array(0))).toHaveLength(0);

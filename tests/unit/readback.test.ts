@@ -1,6 +1,7 @@
 import fc from 'fast-check';
 import { describe, expect, it } from 'vitest';
-import { bytesPerChannel, regionMean, scanValues, toFloat32, unpadRows } from '../../server/image/readback.js';
+import { floatToHalf } from '../../server/image/half-float.js';
+import { bytesPerChannel, regionMean, scanTexels, scanValues, toFloat32, unpadRows } from '../../server/image/readback.js';
 
 /** Lay tight rows out bytesPerRow apart, as a GPU copy would; the padding is filled with `fill`. */
 function padRows(
@@ -130,6 +131,51 @@ describe('scanValues', () => {
   it('rejects a length that does not divide into channels and an inverted range', () => {
     expect(() => scanValues(new Float32Array(5), 2, { type: 'uint8' })).toThrow(RangeError);
     expect(() => scanValues(new Float32Array(4), 2, { type: 'uint8', range: [1, 0] })).toThrow(RangeError);
+  });
+});
+
+describe('scanTexels', () => {
+  /** `texels` 3-channel half texels whose values run through specials and both signs. */
+  function halfTexels(texels: number, offset = 0): Uint8Array {
+    const specials = [NaN, Infinity, -Infinity, 65504, -0, 2 ** -24];
+    const buf = new Uint8Array(offset + texels * 6);
+    const bytes = buf.subarray(offset);
+    for (let i = 0; i < texels * 3; i++) {
+      const h = floatToHalf(i % 997 === 0 ? specials[(i / 997) % specials.length]! : Math.sin(i) * 100);
+      bytes[2 * i] = h & 0xff;
+      bytes[2 * i + 1] = h >>> 8;
+    }
+    return bytes;
+  }
+
+  it('gives what scanValues gives on the decoded floats, across chunk boundaries', () => {
+    // 10,000 texels: two full chunks of 4096 and a partial one.
+    const bytes = halfTexels(10_000);
+    const expected = scanValues(toFloat32(bytes, 'float16'), 3, { type: 'float16' });
+    expect(expected.nan + expected.posInf + expected.negInf).toBeGreaterThan(0);
+    expect(scanTexels(bytes, 'float16', 3)).toEqual(expected);
+    expect(scanTexels(bytes, 'float16', 3, [-50, 50])).toEqual(scanValues(toFloat32(bytes, 'float16'), 3, { type: 'float16', range: [-50, 50] }));
+  });
+
+  it('reads halves at an odd byte offset', () => {
+    const bytes = halfTexels(100, 1);
+    expect(bytes.byteOffset).toBe(1);
+    expect(scanTexels(bytes, 'float16', 3)).toEqual(scanValues(toFloat32(bytes, 'float16'), 3, { type: 'float16' }));
+  });
+
+  it('scans float32 and uint8 texels as their floats', () => {
+    const f32 = new Uint8Array(new Float32Array([1, NaN, 70000, -2]).buffer);
+    expect(scanTexels(f32, 'float32', 2)).toEqual(scanValues(new Float32Array([1, NaN, 70000, -2]), 2, { type: 'float32' }));
+    expect(scanTexels(new Uint8Array([0, 255]), 'uint8', 1).perChannel[0]).toEqual({ min: 0, max: 1, mean: 0.5 });
+  });
+
+  it('rejects bytes that are not whole texels', () => {
+    expect(() => scanTexels(new Uint8Array(5), 'float16', 1)).toThrow(RangeError);
+    expect(() => scanTexels(new Uint8Array(4), 'float16', 3)).toThrow(RangeError);
+  });
+
+  it('scans no texels as zero pixels with NaN statistics', () => {
+    expect(scanTexels(new Uint8Array(0), 'float16', 2)).toMatchObject({ pixels: 0, nan: 0, perChannel: [{ min: NaN }, { min: NaN }] });
   });
 });
 
