@@ -1,4 +1,4 @@
-import type { EvaluateFunc, Page } from 'puppeteer-core';
+import type { CDPSession, EvaluateFunc, Page } from 'puppeteer-core';
 import type { z } from 'zod';
 import type { FaultInjector } from '../fault-injection.js';
 
@@ -70,6 +70,10 @@ export class PageSession {
   /** Refuse and record every request off our origin; collect the page's errors. */
   private async guard(): Promise<void> {
     await this.page.setRequestInterception(true);
+    // Readbacks are POSTed to our origin, megabytes each: without a limit Chromium copies every body
+    // into the request events on the driver's own DevTools session, and puppeteer decodes it there.
+    // Interception needs the URL only; the limit must be set on that session, not a new one.
+    await (this.page as unknown as { _client(): CDPSession })._client().send('Network.enable', { maxPostDataSize: 1 });
     this.page.on('request', (req) => {
       const url = req.url();
       if (url.startsWith(`${this.origin}/`)) void req.continue();
