@@ -1,4 +1,5 @@
 import { and, channelPlane, count, erode, type Mask, maskWhere, not, type Plane, regionMask } from '../../server/image/ao-measures.js';
+import type { DecodedTarget } from '../shared/decoded-target.js';
 import type { MetricInputs } from '../shared/metric-set.js';
 import { AO_REGION, AO_VIEW } from './probe-views.js';
 
@@ -14,12 +15,23 @@ export interface AoProbes {
   surface: Mask;
 }
 
+/** Probes already split out of a visibility readback: several metric families read the same arm's. */
+const split = new WeakMap<DecodedTarget, { geo: DecodedTarget; probes: AoProbes }>();
+
 /** The probes of one arm, or the name of the readback that is missing. */
 export function probesOf(inputs: MetricInputs, arm: string): AoProbes | string {
   const vis = inputs.targets.get(`${arm}.${AO_VIEW.visibility}`);
   const geo = inputs.targets.get(`${arm}.${AO_VIEW.geometry}`);
   if (!vis) return `${arm}.${AO_VIEW.visibility}`;
   if (!geo) return `${arm}.${AO_VIEW.geometry}`;
+  const done = split.get(vis);
+  if (done?.geo === geo && done.probes.arm === arm) return done.probes;
+  const probes = splitProbes(arm, vis, geo);
+  split.set(vis, { geo, probes });
+  return probes;
+}
+
+function splitProbes(arm: string, vis: DecodedTarget, geo: DecodedTarget): AoProbes {
   const region = channelPlane(geo, 0);
   return {
     arm,

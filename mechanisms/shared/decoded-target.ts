@@ -22,7 +22,6 @@ const texelsOf = (r: ReadbackBytes): Uint8Array =>
  */
 export function decodeTarget(r: ReadbackBytes): DecodedTarget {
   const packed = texelsOf(r);
-  let data: Float32Array | undefined;
   return {
     name: r.name,
     role: r.role,
@@ -30,8 +29,10 @@ export function decodeTarget(r: ReadbackBytes): DecodedTarget {
     width: r.width,
     height: r.height,
     channels: r.channels,
-    get data() {
-      data ??= toFloat32(packed, r.texelType);
+    // Replaced by a plain property on first read: metrics index `data` in per-pixel loops.
+    get data(): Float32Array {
+      const data = toFloat32(packed, r.texelType);
+      Object.defineProperty(this, 'data', { value: data, enumerable: true });
       return data;
     },
   };
