@@ -94,10 +94,17 @@ async function probeDeviceLoss(session: RenderSession, manifest: WorkloadManifes
   );
 }
 
+export interface MeasureOptions {
+  /** Fixed rounds per page call instead of blocks sized by the look schedule (the bench's per-frame method). */
+  roundsPerCall?: number | undefined;
+  /** Called once sampling is over: nothing timed runs on this browser after it. */
+  onSampled?: () => void;
+}
+
 /**
  * Drive one page through init, build, warm-up, auto-sampling and readback. Each look of the
  * stopping rule is one page call rendering the block of rounds up to it (block-plan.ts sizes them;
- * `roundsPerCall` fixes them instead, for the bench's one-round-per-call comparison). The reference
+ * `roundsPerCall` fixes them instead). The reference
  * and the extremes are built and read back with the other arms; their share of those calls is timed
  * as phases of their own (the page reports each arm's compile and each view's readback).
  */
@@ -107,8 +114,9 @@ export async function measure(
   manifest: WorkloadManifest,
   progress: Progress,
   clock: PhaseClock,
-  roundsPerCall?: number,
+  options: MeasureOptions = {},
 ): Promise<Measurement> {
+  const { roundsPerCall } = options;
   const events: Measurement['events'] = [];
   const note = (event: string, detail = '') => events.push({ at: new Date().toISOString(), event, detail });
   const info = await clock.time('renderer-init', () => session.call('init', [], PageRendererInfo));
@@ -207,6 +215,7 @@ export async function measure(
     samplingWallMs,
     `${samples.length} frames in ${blocks.length} block(s), ${policy.frames}${ahead ? ', each drawn while the last was looked at' : ''}`,
   );
+  options.onSampled?.();
   const reason = overallReason(groupStops);
   note('sampling-stopped', `${reason}: ${groups.map((g, i) => `${g.metric} ${groupStops[i]!.reason}`).join(', ')}`);
 

@@ -32,7 +32,7 @@ export class RenderRuntime implements WorkloadRuntime {
   private jobsOnDriver = 0;
   /** The last job's page, kept for the next job of the same graph kind on the same browser. */
   private warm: { session: PageSession; kind: string; driver: BrowserDriver } | undefined;
-  /** A fresh page opened while the last job built its bundle, for a next job the warm page does not fit. */
+  /** A fresh page opened once the last job had sampled, for a next job the warm page does not fit. */
   private spare: { session: Promise<PageSession | null>; driver: BrowserDriver } | undefined;
   private readonly faults: FaultInjector | undefined;
   launches = 0;
@@ -76,12 +76,13 @@ export class RenderRuntime implements WorkloadRuntime {
   }
 
   /**
-   * Open the next job's page while this one builds its bundle: a job whose graph kind differs from
-   * the warm page's then starts on a page already loaded. One at most, kept until such a job comes;
-   * a job on the warm page does not wait for it (it loads within the bundle build and the next
-   * job's build, before that job samples, unless jobs come faster than a page loads).
+   * Open the next job's page while this one reads back, computes its metrics and builds its bundle:
+   * a job whose graph kind differs from the warm page's then starts on a page already loaded. One at
+   * most, kept until such a job comes; a job on the warm page does not wait for it (it loads within
+   * this job's untimed phases and the next job's build, before that job samples, unless jobs come
+   * faster than a page loads).
    */
-  pageWorkDone(driver: BrowserDriver, harness: HarnessServer): void {
+  timedWorkDone(driver: BrowserDriver, harness: HarnessServer): void {
     if (this.spare || driver !== this.driver || !driver.connected) return;
     this.spare = { session: driver.openSession(harness).catch(() => null), driver };
   }

@@ -70,7 +70,7 @@ export async function runWorkload(
     warm
       ? `warm page of the last ${manifest.graph.kind} job reused`
       : ahead
-        ? 'harness page opened while the last job built its bundle'
+        ? 'harness page opened once the last job had sampled'
         : 'harness page opened and ready',
   );
   let succeeded = false;
@@ -86,11 +86,15 @@ export async function runWorkload(
         () => loadModule(manifest, harness, session),
         (m) => `${m.bundle.closure.length} source file(s) bundled and imported by the page`,
       );
-    const measurement = await measure(session, harness, manifest, progress, clock, control.roundsPerCall).catch((err: unknown) => {
+    // The next job's page loads from the end of sampling: readback, extremes, metrics and the bundle
+    // build are untimed, so a page loading beside them changes no measured frame.
+    const measurement = await measure(session, harness, manifest, progress, clock, {
+      roundsPerCall: control.roundsPerCall,
+      onSampled: () => runtime.timedWorkDone?.(driver, harness),
+    }).catch((err: unknown) => {
       throw module ? module.explain(err, session.blockedRequests) : err;
     });
     module?.checkConfined(session.blockedRequests);
-    runtime.pageWorkDone?.(driver, harness);
     progress(0.9, 'evaluating gates');
     // Encoded on zlib's threads while the metrics are computed here; awaited by the bundle build.
     const storedReadbacks = storeReadbacks(measurement);

@@ -31,8 +31,8 @@ export interface WorkloadRuntime {
   acquire(): Promise<{ harness: ReadbackIngest; driver: RuntimeDriver }>;
   /** A page for a job of graph `kind`: `warm` when one kept from an earlier job of that kind is reused, `ahead` when one was opened ahead of the job. */
   page(driver: RuntimeDriver, harness: ReadbackIngest, kind: string): Promise<{ session: RenderSession; warm: boolean; ahead?: boolean }>;
-  /** The job is done with its page (its bundle is built next): a runtime may open the next job's page now. */
-  pageWorkDone?(driver: RuntimeDriver, harness: ReadbackIngest): void;
+  /** The job has sampled its last timed frame (what follows is untimed): a runtime may open the next job's page now. */
+  timedWorkDone?(driver: RuntimeDriver, harness: ReadbackIngest): void;
   /** After a job: the runtime may keep a page that served a successful job warm, else it is closed. */
   release(session: RenderSession, kind: string, driver: RuntimeDriver, succeeded: boolean): Promise<void>;
   restartBrowser(): Promise<void>;
