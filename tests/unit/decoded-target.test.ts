@@ -34,7 +34,17 @@ describe('decodeTarget', () => {
     bytes[at] = h & 0xff;
     bytes[at + 1] = h >>> 8;
   });
-  const readback = { name: 'a.v', role: 'r', arm: 'a', width: 1, height: 2, channels: 4, texelType: 'float16', bytesPerRow: 16, bytes } as ReadbackBytes;
+  const readback = {
+    name: 'a.v',
+    role: 'r',
+    arm: 'a',
+    width: 1,
+    height: 2,
+    channels: 4,
+    texelType: 'float16',
+    bytesPerRow: 16,
+    bytes,
+  } as ReadbackBytes;
 
   it('decodes the rows tight, once, on the first read of its floats', () => {
     const t = decodeTarget(readback);

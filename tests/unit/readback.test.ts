@@ -154,7 +154,9 @@ describe('scanTexels', () => {
     const expected = scanValues(toFloat32(bytes, 'float16'), 3, { type: 'float16' });
     expect(expected.nan + expected.posInf + expected.negInf).toBeGreaterThan(0);
     expect(scanTexels(bytes, 'float16', 3)).toEqual(expected);
-    expect(scanTexels(bytes, 'float16', 3, [-50, 50])).toEqual(scanValues(toFloat32(bytes, 'float16'), 3, { type: 'float16', range: [-50, 50] }));
+    expect(scanTexels(bytes, 'float16', 3, [-50, 50])).toEqual(
+      scanValues(toFloat32(bytes, 'float16'), 3, { type: 'float16', range: [-50, 50] }),
+    );
   });
 
   it('reads halves at an odd byte offset', () => {
