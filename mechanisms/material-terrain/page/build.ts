@@ -1,9 +1,12 @@
 import {
+  array,
   dFdx,
   dFdy,
   emissive,
+  Fn,
   float,
   fwidth,
+  Loop,
   max,
   metalness,
   min,
@@ -21,10 +24,11 @@ import {
   transformNormalToView,
   vec2,
   vec3,
+  vec4,
 } from 'three/tsl';
 import * as THREE from 'three/webgpu';
 import { UNIFORM_RADIANCE } from '../../material-plate/page/build.js';
-import { rgb } from '../../shared/page/material-causes.js';
+import { assignComponent, rgb } from '../../shared/page/material-causes.js';
 import { channelView, deviceLimitFacts, drawCovered, packed, rgbView } from '../../shared/page/material-views.js';
 import { hdrTarget, scenePass } from '../../shared/page/targets.js';
 import type { ArmBuilder, ReadbackView } from '../../shared/page/types.js';
@@ -58,13 +62,17 @@ export const buildMaterialTerrain: ArmBuilder<'material-terrain'> = (renderer, a
       .add(graph.waterRestElevationMeters);
   };
   const e = elevation(metres);
+  // Central differences of the elevation: one noise call in a loop over the four samples, not four inlined (SwiftShader's
+  // compile time grows faster than the shader); every channel view's pipeline carries them.
   const delta = graph.extentMeters * 1e-3;
-  const dx = elevation(metres.add(vec2(delta, 0)))
-    .sub(elevation(metres.sub(vec2(delta, 0))))
-    .div(2 * delta);
-  const dy = elevation(metres.add(vec2(0, delta)))
-    .sub(elevation(metres.sub(vec2(0, delta))))
-    .div(2 * delta);
+  const offsets = array([vec2(delta, 0), vec2(-delta, 0), vec2(0, delta), vec2(0, -delta)]);
+  const gradient = Fn(() => {
+    const centre = metres.toVar();
+    const samples = vec4(0, 0, 0, 0).toVar();
+    Loop(4, ({ i }) => assignComponent(samples, i, elevation(centre.add(offsets.element(i)))));
+    return vec2(samples.x.sub(samples.y).div(2 * delta), samples.z.sub(samples.w).div(2 * delta));
+  })() as unknown as V2;
+  const [dx, dy] = [gradient.x, gradient.y];
   const slope = sqrt(dx.mul(dx).add(dy.mul(dy)));
   const w = float(graph.waterRestElevationMeters);
   const above = e.sub(w);

@@ -1,11 +1,14 @@
 import {
   abs,
+  array,
   dFdx,
   dFdy,
   exp,
+  Fn,
   float,
   floor,
   fwidth,
+  Loop,
   max,
   mix,
   mx_noise_float,
@@ -59,6 +62,11 @@ export const BUNDLES = {
 } as const;
 
 export const rgb = (c: readonly number[]): V3 => vec3(c[0]!, c[1]!, c[2]!);
+
+/** `vector[i] = value` for a vector variable and a loop counter (three's ArrayElementNode, untyped on vectors). */
+export const assignComponent = (vector: THREE.Node, i: THREE.Node<'int'>, value: N): void => {
+  (vector as unknown as { element(i: THREE.Node<'int'>): { assign(value: N): void } }).element(i).assign(value);
+};
 
 /** Fade a band to its mean as its footprint nears Nyquist (DETAIL_BANDS), unless band-limiting is off. */
 const bandWeight = (cyclesPerPixel: N, enabled: boolean): N =>
@@ -221,24 +229,46 @@ export function plateSlots(graph: PlateGraph, heightScaleMeters: number): PlateS
   let removed: N = float(0);
   const bands = detailBands(graph.detailBands, heightScaleMeters, graph.textureScaleMeters);
   const weights = bands.map((band) => bandWeight(cyclesPerPixel(band.cyclesPerPeriod, band.cyclesPerPeriod), limit));
-  /** Band j's height in metres at texture coordinates q (periods), times its fade weight unless `faded` is false. */
-  const bandHeight = (q: THREE.Node<'vec2'>, j: number, faded = true): N =>
-    mx_noise_float(q.mul(bands[j]!.cyclesPerPeriod).add(11.3 * j))
-      .mul(faded ? weights[j]! : 1)
+  /** Band j's phase offset in texture periods, so the bands' noise is not aligned. */
+  const bandPhase = (j: number) => 11.3 * j;
+  /** Band j's height in metres at texture coordinates q (periods), times its fade weight. */
+  const bandHeight = (q: THREE.Node<'vec2'>, j: number): N =>
+    mx_noise_float(q.mul(bands[j]!.cyclesPerPeriod).add(bandPhase(j)))
+      .mul(weights[j]!)
       .mul(bands[j]!.amplitudeMeters);
   bands.forEach((band, j) => {
     // Seed, random-phase sinusoid: v_j = (2 pi A_j f_j)^2 / 2 * (1 - w_j^2), f_j in cycles per metre.
     const slope = 2 * Math.PI * band.amplitudeMeters * band.cyclesPerMeter;
     removed = removed.add(float((slope * slope) / 2).mul(float(1).sub(weights[j]!.mul(weights[j]!))));
   });
-  /** The unit tangent normal of the unfaded bands `js` at q, from forward differences in texture space (one height per tap). */
+  /**
+   * The unit tangent normal of the unfaded bands `js` at q, from forward differences in texture space (one height per tap).
+   * One noise call in a loop over the three heights and the bands, not one inlined per height and band: SwiftShader's compile
+   * time grows faster than the shader. q (and any screen derivative in it) is evaluated before the loops, in uniform control flow.
+   */
   const detailNormal = (q: THREE.Node<'vec2'>, js: number[]): V3 => {
     const d = 1e-3;
-    const h = (at: THREE.Node<'vec2'>) => js.reduce<N>((sum, j) => sum.add(bandHeight(at, j, false)), float(0));
-    const h0 = h(q);
+    const steps = array([vec2(0, 0), vec2(d, 0), vec2(0, d)]);
+    const cycles = array(js.map((j) => float(bands[j]!.cyclesPerPeriod)));
+    const phases = array(js.map((j) => float(bandPhase(j))));
+    const amplitudes = array(js.map((j) => float(bands[j]!.amplitudeMeters)));
     const toSlope = heightWeight.mul(-1 / (d * graph.textureScaleMeters));
-    const slope = (step: THREE.Node<'vec2'>) => h(q.add(step)).sub(h0).mul(toSlope);
-    return normalize(vec3(slope(vec2(d, 0)), slope(vec2(0, d)), 1)) as unknown as V3;
+    return Fn(() => {
+      const centre = q.toVar();
+      const slopeScale = toSlope.toVar();
+      const heights = vec3(0, 0, 0).toVar();
+      Loop(3, ({ i: k }) => {
+        // A variable before the band loop, whose own counter shadows k inside it.
+        const at = centre.add(steps.element(k)).toVar();
+        const sum = float(0).toVar();
+        Loop(js.length, ({ i: j }) => {
+          sum.addAssign(mx_noise_float(at.mul(cycles.element(j)).add(phases.element(j))).mul(amplitudes.element(j)));
+        });
+        assignComponent(heights, k, sum);
+      });
+      const slope = (h: N) => h.sub(heights.x).mul(slopeScale);
+      return normalize(vec3(slope(heights.y), slope(heights.z), 1));
+    })() as unknown as V3;
   };
   const heightMeters = bands.reduce<N>((h, _band, j) => h.add(bandHeight(p, j)), float(0)).mul(heightWeight);
   const transferredVariance = removed.mul(heightWeight.mul(heightWeight)).mul(graph.aaCalibration).min(DETAIL_BANDS.maxTransferredVariance);
