@@ -16,7 +16,16 @@ import { countShaderReadsOnFirstDraw } from './shaders.js';
 import { buildGtaoTemporal } from './temporal.js';
 import { countTraversals } from './traversals.js';
 import { viewDistanceAt } from './upsample.js';
-import { floatScalarView, geometryView, imageView, nextFrame, type OwnedView, scalarView } from './views.js';
+import {
+  armFrame,
+  floatScalarView,
+  geometryView,
+  imageView,
+  type OwnedView,
+  sameFrameScalarView,
+  sameFrameView,
+  scalarView,
+} from './views.js';
 
 /** The seed's hard gate: stock r185 GTAONode has no reversed-depth branch. */
 export function refuseReversedDepth(renderer: THREE.WebGPURenderer): void {
@@ -92,12 +101,8 @@ export const buildGtao: ArmBuilder<'gtao'> = (renderer, arm) => {
     [GTAO_FACTS.transparentMaterials]: s.meshes.filter((m) => (m.mesh.material as THREE.Material).transparent).length,
     'built.camera-aspect': camera.aspect,
   };
-  const frame = () => {
-    nextFrame(renderer);
-    renderer.setRenderTarget(target);
-    pipeline.render();
-  };
-  const draw = countTraversals(s.meshes[0]!.mesh, countShaderReadsOnFirstDraw(renderer, frame, facts), facts);
+  const own = armFrame(renderer, target, pipeline);
+  const draw = countTraversals(s.meshes[0]!.mesh, countShaderReadsOnFirstDraw(renderer, own.draw, facts), facts);
 
   if (state === 'toggled' && chain) {
     draw();
@@ -118,30 +123,28 @@ export const buildGtao: ArmBuilder<'gtao'> = (renderer, arm) => {
     const hdrPipeline = new THREE.RenderPipeline(renderer);
     hdrPipeline.outputColorTransform = false;
     hdrPipeline.outputNode = lit.outputNode;
-    const v = imageView(renderer, AO_VIEW.litHdr, 'lit-hdr', hdrPipeline, width, height, (d) => d());
-    views.push({
-      ...v,
-      dispose: () => {
-        v.dispose();
-        hdrPipeline.dispose();
-      },
-    });
+    views.push(sameFrameView(renderer, own, AO_VIEW.litHdr, 'lit-hdr', hdrPipeline, hdrTarget(width, height, AO_VIEW.litHdr), 'float16'));
   }
+  // Views of the arm's own frame come first, each read right after the arm's draw (sameFrameDraw).
   if (chain) {
     const c = chain;
-    views.push(scalarView(renderer, AO_VIEW.visibility, 'ao-visibility', c.screenVisibility, width, height));
-    // Sweep variants and the reference are scored on their visibility and final image only.
-    if (arm.role !== 'variant' && arm.role !== 'reference') views.push(geometryView(renderer, s, width, height));
-    if (isProbeArm(arm)) {
-      if (has('denoise'))
-        views.push(scalarView(renderer, AO_VIEW.rawVisibility, 'ao-raw-visibility', c.rawScreenVisibility, width, height));
-      if (has('denoise') && graph.upsampling === 'depth-weighted') {
+    views.push(sameFrameScalarView(renderer, own, AO_VIEW.visibility, 'ao-visibility', c.screenVisibility, width, height));
+    if (isProbeArm(arm) && has('denoise')) {
+      views.push(sameFrameScalarView(renderer, own, AO_VIEW.rawVisibility, 'ao-raw-visibility', c.rawScreenVisibility, width, height));
+      if (graph.upsampling === 'depth-weighted') {
         // GTAONode sizes its target round(scale * size) (GTAONode.setSize).
         const [rw, rh] = [Math.round(graph.resolutionScale * width), Math.round(graph.resolutionScale * height)];
         const texel = floor(screenCoordinate.xy);
-        views.push(floatScalarView(renderer, AO_VIEW.reducedVisibility, 'ao-reduced-visibility', c.aoTexture.load(ivec2(texel)).r, rw, rh));
-        views.push(floatScalarView(renderer, AO_VIEW.viewDistance, 'view-distance', viewDistanceAt(c.depth, camera, texel), width, height));
+        const reduced = c.aoTexture.load(ivec2(texel)).r;
+        views.push(floatScalarView(renderer, own, AO_VIEW.reducedVisibility, 'ao-reduced-visibility', reduced, rw, rh));
+        views.push(
+          floatScalarView(renderer, own, AO_VIEW.viewDistance, 'view-distance', viewDistanceAt(c.depth, camera, texel), width, height),
+        );
       }
+    }
+    // Sweep variants and the reference are scored on their visibility and final image only.
+    if (arm.role !== 'variant' && arm.role !== 'reference') views.push(geometryView(renderer, s, width, height));
+    if (isProbeArm(arm)) {
       views.push(
         imageView(renderer, AO_VIEW.hdrScrambledUv, 'final-hdr-scrambled-uv', pipeline, width, height, (d) => {
           const restore = scrambleUvs(s);

@@ -23,7 +23,7 @@ import { countNodes } from './chain.js';
 import { presentScene, renderDistance } from './physics.js';
 import { buildAoScene } from './scenes.js';
 import { countTraversals } from './traversals.js';
-import { geometryView, type OwnedView, pipelineDraw, scalarView } from './views.js';
+import { armFrame, geometryView, type OwnedView, sameFrameScalarView } from './views.js';
 
 type Vec3 = THREE.Node<'vec3'>;
 
@@ -96,9 +96,13 @@ export const buildDeferredAo: ArmBuilder<'gtao'> = (renderer, arm) => {
 
   const target = hdrTarget(width, height, `hdr-${arm.name}`);
   const facts: Record<string, number> = {};
-  const draw = countTraversals(s.meshes[0]!.mesh, pipelineDraw(renderer, target, pipeline), facts);
-  const views: OwnedView[] = [geometryView(renderer, s, width, height)];
-  if (aoNode) views.push(scalarView(renderer, AO_VIEW.visibility, 'ao-visibility', visibility, width, height));
+  const own = armFrame(renderer, target, pipeline);
+  const draw = countTraversals(s.meshes[0]!.mesh, own.draw, facts);
+  // The visibility of the arm's own frame is read right after its draw (sameFrameDraw), before the geometry view's frame.
+  const views: OwnedView[] = aoNode
+    ? [sameFrameScalarView(renderer, own, AO_VIEW.visibility, 'ao-visibility', visibility, width, height)]
+    : [];
+  views.push(geometryView(renderer, s, width, height));
   const passes = (): PassDescription[] => {
     const out: PassDescription[] = [
       { name: 'gbuffer', kind: 'scene', attachments: describeTarget(gbuffer.renderTarget, () => ['output']) },

@@ -6,19 +6,72 @@ import { type AoScene, geometryMaterials } from './scenes.js';
 
 export type OwnedView = ReadbackView & { dispose(): void };
 
+interface NodeFrame {
+  frameId: number;
+  update(): void;
+}
+const nodeFrameOf = (renderer: THREE.WebGPURenderer) => (renderer as unknown as { _nodes: { nodeFrame: NodeFrame } })._nodes.nodeFrame;
+
 /**
  * Start a new node frame. three runs FRAME-type nodes (PassNode, GTAONode, DenoiseNode, TRAANode)
  * once per animation-loop tick, so two draws in one task would reuse the first one's passes: a
  * timed frame, or a probe that changes the scene and redraws, must advance the frame itself.
  */
 export function nextFrame(renderer: THREE.WebGPURenderer): void {
-  (renderer as unknown as { _nodes: { nodeFrame: { update(): void } } })._nodes.nodeFrame.update();
+  nodeFrameOf(renderer).update();
+}
+
+/** An arm's own draw, which knows whether the node frame is still the one it drew last. */
+export interface ArmFrame {
+  draw(): void;
+  /** True while no other draw has started a frame since: the arm's FRAME passes hold what that draw computed. */
+  current(): boolean;
+}
+
+/** One frame of `pipeline` into `target`, as a new node frame: the arm's own draw. */
+export function armFrame(renderer: THREE.WebGPURenderer, target: THREE.RenderTarget, pipeline: THREE.RenderPipeline): ArmFrame {
+  const frame = pipelineDraw(renderer, target, pipeline);
+  let drawnIn = Number.NaN;
+  return {
+    draw() {
+      frame();
+      drawnIn = nodeFrameOf(renderer).frameId;
+    },
+    current: () => nodeFrameOf(renderer).frameId === drawnIn,
+  };
+}
+
+/**
+ * `pipeline` into `target` in the arm's frame: drawn right after the arm's draw, its FRAME passes
+ * (prepass, GTAO, lit pass) are not run again but read as that draw left them, so the view shows
+ * exactly the frame it is read beside for the cost of its own fullscreen pass. Drawn at any other
+ * time it starts a frame of its own and computes every pass.
+ */
+export function sameFrameDraw(
+  renderer: THREE.WebGPURenderer,
+  arm: ArmFrame,
+  target: THREE.RenderTarget,
+  pipeline: THREE.RenderPipeline,
+): () => void {
+  return () => {
+    if (!arm.current()) nextFrame(renderer);
+    renderer.setRenderTarget(target);
+    pipeline.render();
+  };
+}
+
+/** A fullscreen pipeline writing `node` to every channel but alpha, untransformed. */
+function scalarPipeline(renderer: THREE.WebGPURenderer, node: THREE.Node<'float'>): THREE.RenderPipeline {
+  const pipeline = new THREE.RenderPipeline(renderer);
+  pipeline.outputColorTransform = false;
+  pipeline.outputNode = vec4(vec3(node), 1);
+  return pipeline;
 }
 
 /**
  * A scalar node copied into a float16 target by a fullscreen pass: the AO visibility becomes a
  * readback without leaving its R8 home. The pass samples the same nodes the materials do, so
- * drawing it re-runs the AO chain for the current frame.
+ * drawing it re-runs the AO chain in a frame of its own, with `around` changing the scene for it.
  */
 export function scalarView(
   renderer: THREE.WebGPURenderer,
@@ -27,11 +80,9 @@ export function scalarView(
   node: THREE.Node<'float'>,
   width: number,
   height: number,
-  around: (draw: () => void) => void = (d) => d(),
+  around: (draw: () => void) => void,
 ): OwnedView {
-  const pipeline = new THREE.RenderPipeline(renderer);
-  pipeline.outputColorTransform = false;
-  pipeline.outputNode = vec4(vec3(node), 1);
+  const pipeline = scalarPipeline(renderer, node);
   const view = imageView(renderer, name, role, pipeline, width, height, around);
   return {
     ...view,
@@ -42,25 +93,48 @@ export function scalarView(
   };
 }
 
-/** A scalar node drawn texel for texel into a float32 target of its own size: a diagnostic readback at full precision. */
-export function floatScalarView(
+/** A scalar node of the arm's frame copied into a float16 target (see sameFrameDraw). */
+export function sameFrameScalarView(
   renderer: THREE.WebGPURenderer,
+  arm: ArmFrame,
   name: string,
   role: string,
   node: THREE.Node<'float'>,
   width: number,
   height: number,
 ): OwnedView {
-  const pipeline = new THREE.RenderPipeline(renderer);
-  pipeline.outputColorTransform = false;
-  pipeline.outputNode = vec4(vec3(node), 1);
-  const target = floatTarget(width, height, name);
+  return sameFrameView(renderer, arm, name, role, scalarPipeline(renderer, node), hdrTarget(width, height, name), 'float16');
+}
+
+/** A scalar node of the arm's frame drawn texel for texel into a float32 target of its own size: a diagnostic readback at full precision. */
+export function floatScalarView(
+  renderer: THREE.WebGPURenderer,
+  arm: ArmFrame,
+  name: string,
+  role: string,
+  node: THREE.Node<'float'>,
+  width: number,
+  height: number,
+): OwnedView {
+  return sameFrameView(renderer, arm, name, role, scalarPipeline(renderer, node), floatTarget(width, height, name), 'float32');
+}
+
+/** `pipeline`'s image of the arm's frame in `target`; the view owns both. */
+export function sameFrameView(
+  renderer: THREE.WebGPURenderer,
+  arm: ArmFrame,
+  name: string,
+  role: string,
+  pipeline: THREE.RenderPipeline,
+  target: THREE.RenderTarget,
+  texelType: 'float16' | 'float32',
+): OwnedView {
   return {
     name,
     role,
     target,
-    texelType: 'float32',
-    draw: pipelineDraw(renderer, target, pipeline),
+    texelType,
+    draw: sameFrameDraw(renderer, arm, target, pipeline),
     dispose() {
       pipeline.dispose();
       target.dispose();
