@@ -48,6 +48,18 @@ function sized(r: THREE.WebGPURenderer, arm: LiveArm, draw: () => void): void {
 }
 
 /**
+ * The arm's frame and then each of its views, in one task: three's animation loop starts a new node
+ * frame between tasks, and a view of the arm's own frame drawn in the same one reads the passes the
+ * arm's draw just ran instead of drawing them again. The final image's view is the arm's draw itself.
+ */
+function drawWithViews(r: THREE.WebGPURenderer, arm: LiveArm): void {
+  sized(r, arm, () => {
+    arm.built.draw();
+    for (const view of arm.built.views) if (view.draw !== arm.built.draw) view.draw();
+  });
+}
+
+/**
  * What the renderer is created with. The service always takes the defaults; the hard-gate tests ask
  * for the WebGL backend or a reversed depth buffer to show that both are refused.
  */
@@ -100,11 +112,7 @@ async function build(plan: ArmPlan): Promise<PageBuildResult> {
   const compiled: number[] = [];
   for (const arm of arms) {
     const armStarted = performance.now();
-    sized(r, arm, () => {
-      arm.built.draw();
-      // A view whose draw is the arm's own (its final image) was drawn just now: its target holds that frame.
-      for (const view of arm.built.views) if (view.draw !== arm.built.draw) view.draw();
-    });
+    drawWithViews(r, arm);
     await device.queue.onSubmittedWorkDone();
     compiled.push(performance.now() - armStarted);
   }
@@ -194,20 +202,22 @@ function unpadded(bytes: Uint8Array, width: number, height: number, bytesPerTexe
 /**
  * Read back every view, encoded in the page as the bundle stores it: a render target's bytes cross
  * to the driver compressed (a smooth float image to a fraction of its size), and the driver stores
- * them as they come. A timed arm's views are redrawn first, so they show the graph after its
- * sampled frames; an untimed arm (a reference, an extreme) was drawn only by the build, which drew
- * each of its views into its own target, so those are read as drawn there rather than drawn again
- * (at full size a view's draw is a whole frame of the graph).
+ * them as they come. A timed arm and its views are redrawn first, in one task (drawWithViews), so
+ * they show the graph after its sampled frames; an untimed arm (a reference, an extreme) was drawn
+ * only by the build, which drew each of its views into its own target, so those are read as drawn
+ * there rather than drawn again (at full size a view's draw is a whole frame of the graph).
  */
 async function readback(ingestUrl: string): Promise<PageReadback[]> {
   const r = active();
   const out: PageReadback[] = [];
   // Each encoding and upload runs while the next view renders; all must have arrived before the call returns.
   const uploads: Promise<void>[] = [];
-  for (const arm of arms)
-    for (const view of arm.built.views) {
-      const started = performance.now();
-      if (arm.timed) sized(r, arm, () => view.draw());
+  for (const arm of arms) {
+    const armStarted = performance.now();
+    if (arm.timed) drawWithViews(r, arm);
+    for (const [i, view] of arm.built.views.entries()) {
+      // The arm's redraw is counted in its first view's time.
+      const started = i === 0 ? armStarted : performance.now();
       const { width, height } = view.target;
       const pixels = (await r.readRenderTargetPixelsAsync(view.target, 0, 0, width, height)) as Uint8Array | Uint16Array | Float32Array;
       const bytes = new Uint8Array(pixels.buffer as ArrayBuffer, pixels.byteOffset, pixels.byteLength);
@@ -245,6 +255,7 @@ async function readback(ingestUrl: string): Promise<PageReadback[]> {
       meta.ms = performance.now() - started;
       out.push(meta);
     }
+  }
   await Promise.all(uploads);
   return out;
 }

@@ -21,7 +21,11 @@ export function nextFrame(renderer: THREE.WebGPURenderer): void {
   nodeFrameOf(renderer).update();
 }
 
-/** An arm's own draw, which knows whether the node frame is still the one it drew last. */
+/**
+ * An arm's own draw, which knows whether the node frame is still the one it drew last. three's
+ * animation loop also starts a frame on every animation tick, so a view shares the arm's frame
+ * only when drawn in the same task as the arm's draw.
+ */
 export interface ArmFrame {
   draw(): void;
   /** True while no other draw has started a frame since: the arm's FRAME passes hold what that draw computed. */
