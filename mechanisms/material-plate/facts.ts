@@ -2,8 +2,10 @@
 export const MATERIAL_PLATE_FACTS = {
   wgslFragmentDerivativeOps: 'built.wgsl.fragment-derivative-ops',
   wgslFragmentDerivativesInControlFlow: 'built.wgsl.fragment-derivatives-in-control-flow',
-  /** Perlin noise call sites in the plate's fragment WGSL: noise-field evaluations per fragment. */
+  /** Perlin noise evaluations per fragment of the plate's fragment WGSL: call sites times their constant loops and calls. */
   wgslFragmentNoiseCalls: 'built.wgsl.fragment-noise-calls',
+  /** Of those, the call sites under a loop whose trip count the WGSL text does not fix: the count above is then not trusted. */
+  wgslFragmentNoiseCallsUnbounded: 'built.wgsl.fragment-noise-calls-unbounded',
   /** The built BloomNode's own settings, read from its uniforms: what the glow reference recomputes with. */
   bloomStrength: 'built.bloom.strength',
   bloomRadius: 'built.bloom.radius',

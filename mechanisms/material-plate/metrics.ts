@@ -186,23 +186,33 @@ function metalnessMetrics(inputs: MetricInputs, out: MetricSet): void {
 const STRUCTURAL_FIELD = { walnut: 'grain', ebony: 'grain', 'antique-gold': 'tarnish', lava: 'crack' } as const;
 
 /**
- * One height evaluation per band (the seed's derivative normal): the Perlin call sites in the
- * plate's fragment WGSL, less the structural fields its identities read, per detail band. A
- * finite-difference normal evaluates each band three or five times.
+ * One height evaluation per band (the seed's derivative normal): the Perlin evaluations per
+ * fragment of the plate's fragment WGSL (call sites times their constant loops and calls), less
+ * the structural fields its identities read, per detail band. A finite-difference normal
+ * evaluates each band three or five times; a count through a loop the WGSL does not bound is refused.
  */
 function heightEvaluationMetrics(inputs: MetricInputs, out: MetricSet): void {
   const key = 'materials.wgsl.height-evaluations-per-band';
   const g = inputs.manifest.graph;
   if (g.kind !== 'material-plate') return;
-  const calls = primaryFacts(inputs)[MATERIAL_PLATE_FACTS.wgslFragmentNoiseCalls];
+  const facts = primaryFacts(inputs);
+  const calls = facts[MATERIAL_PLATE_FACTS.wgslFragmentNoiseCalls];
   if (calls === undefined) return out.missing(key, `the page read no fragment WGSL for arm ${inputs.primary} (a post pipeline draws it)`);
+  const unbounded = facts[MATERIAL_PLATE_FACTS.wgslFragmentNoiseCallsUnbounded];
+  if (unbounded === undefined)
+    return out.missing(key, `the page did not say whether arm ${inputs.primary}'s noise calls sit in bounded loops`);
+  if (unbounded > 0)
+    return out.missing(
+      key,
+      `${unbounded} mx_perlin_noise_float call sites of arm ${inputs.primary} sit in a loop whose trip count the fragment WGSL does not fix: evaluations per fragment unknown`,
+    );
   const structural = new Set(g.identities.map((id) => STRUCTURAL_FIELD[id])).size;
   out.put(
     key,
     (calls - structural) / g.detailBands,
     'evaluations per band',
     'Measured',
-    `(${calls} mx_perlin_noise_float call sites in the fragment WGSL three generated for arm ${inputs.primary} - ${structural} structural fields of ${g.identities.join(', ')}) / ${g.detailBands} detail bands`,
+    `(${calls} mx_perlin_noise_float evaluations per fragment, call sites times their constant loops and calls, in the fragment WGSL three generated for arm ${inputs.primary} - ${structural} structural fields of ${g.identities.join(', ')}) / ${g.detailBands} detail bands`,
   );
 }
 

@@ -1,30 +1,48 @@
 /**
- * Texture reads one invocation of a generated WGSL stage executes, read from its text: each
- * textureSample* / textureLoad call site counts once, times the trip count of every enclosing
- * `for` loop whose bounds are integer literals (TSL's Loop with constant start and end). Branches
- * are counted as taken (an upper bound); a loop with a non-literal bound is counted once and
- * reported, so the caller can refuse a count it cannot trust. Pure, so tests check it by hand.
+ * Executions per invocation of a generated WGSL stage, read from its text: each call site of a
+ * pattern counts once, times the trip count of every enclosing `for` loop whose bounds are
+ * integer literals (TSL's Loop with constant start and end), times the executions of the module
+ * `fn` it sits in, walked through the call graph from the stage's entry point (`@fragment`,
+ * `@vertex`, `@compute`; where the text has none, every `fn` nothing calls). WGSL forbids
+ * recursion, so the walk ends. Branches are counted as taken (an upper bound); a loop with a
+ * non-literal bound is counted once and reported, so the caller can refuse a count it cannot
+ * trust. Pure, so tests check it by hand.
  */
 
-export interface TextureRead {
+export interface Executed {
+  /** Product of the trip counts of its enclosing constant loops, through the calls that reach it. */
+  executions: number;
+  /** Enclosing loops, on the deepest call path from the entry point, whose trip count the text does not fix. */
+  unboundedLoops: number;
+}
+
+export interface ExecutedSite extends Executed {
+  match: RegExpMatchArray;
+}
+
+export interface TextureRead extends Executed {
   op: 'sample' | 'load';
   /** The texture binding read (the call's first argument). */
   binding: string;
   /** Its declared WGSL type, e.g. `texture_depth_2d` (empty when not declared at module scope). */
   type: string;
-  /** Product of the trip counts of its enclosing constant loops. */
-  executions: number;
-  /** Enclosing loops whose trip count the text does not fix. */
-  unboundedLoops: number;
 }
 
-const strip = (code: string) => code.replace(/\/\*[\s\S]*?\*\//g, ' ').replace(/\/\/[^\n]*/g, ' ');
+// One pass, so whichever comment opens first wins (a `/*` inside a line comment opens nothing).
+const strip = (code: string) => code.replace(/\/\*[\s\S]*?\*\/|\/\/[^\n]*/g, ' ');
 
 const READ = /\b(textureSample(?:Level|Bias|Grad|Compare|CompareLevel|BaseClampToEdge)?|textureLoad)\s*\(\s*([A-Za-z_]\w*)/g;
 const BINDING = /\bvar\s+([A-Za-z_]\w*)\s*:\s*(texture_[a-z0-9_]+(?:<[^>]*>)?)/g;
 // for ( var i : i32 = 0; i < 16; i ++ ) {   (also <=, u32, and non-literal bounds)
 const FOR = /\bfor\s*\(\s*var\s+(\w+)\s*(?::\s*\w+)?\s*=\s*([^;]+);\s*\1\s*(<=?)\s*([^;]+);[^)]*\)\s*\{/g;
 const LITERAL = /^(\d+)[iu]?$/;
+// @fragment fn main( ... ) -> ... {   (attributes between the stage and `fn` allowed)
+const FN = /(@(?:fragment|vertex|compute)\b[^;{}]*?)?\bfn\s+([A-Za-z_]\w*)\s*\(/g;
+
+interface Span {
+  open: number;
+  close: number;
+}
 
 /** Index of the `}` closing the `{` at `open`. */
 function closingBrace(text: string, open: number): number {
@@ -36,40 +54,103 @@ function closingBrace(text: string, open: number): number {
   throw new Error(`unbalanced braces in WGSL from offset ${open}`);
 }
 
-export function textureReads(code: string): TextureRead[] {
-  const text = strip(code);
-  const types = new Map([...text.matchAll(BINDING)].map((m) => [m[1]!, m[2]!]));
-  const loops = [...text.matchAll(FOR)].map((m) => {
+function constantLoops(text: string): (Span & { trips: number | null })[] {
+  const literal = (s: string) =>
+    s
+      .trim()
+      .replace(/^\w+\(\s*(.*?)\s*\)$/, '$1')
+      .match(LITERAL);
+  return [...text.matchAll(FOR)].map((m) => {
     const open = (m.index ?? 0) + m[0].length - 1;
-    const start = m[2]!
-      .trim()
-      .replace(/^\w+\(\s*(.*?)\s*\)$/, '$1')
-      .match(LITERAL);
-    const end = m[4]!
-      .trim()
-      .replace(/^\w+\(\s*(.*?)\s*\)$/, '$1')
-      .match(LITERAL);
+    const start = literal(m[2]!);
+    const end = literal(m[4]!);
     const trips = start && end ? Math.max(0, Number(end[1]) - Number(start[1]) + (m[3] === '<=' ? 1 : 0)) : null;
     return { open, close: closingBrace(text, open), trips };
   });
-  return [...text.matchAll(READ)].map((m) => {
-    const at = m.index ?? 0;
-    const around = loops.filter((l) => at > l.open && at < l.close);
-    return {
-      op: m[1] === 'textureLoad' ? 'load' : 'sample',
-      binding: m[2]!,
-      type: types.get(m[2]!) ?? '',
-      executions: around.reduce((n, l) => n * (l.trips ?? 1), 1),
-      unboundedLoops: around.filter((l) => l.trips === null).length,
-    };
+}
+
+function moduleFunctions(text: string): (Span & { name: string; entry: boolean })[] {
+  return [...text.matchAll(FN)].map((m) => {
+    const open = text.indexOf('{', (m.index ?? 0) + m[0].length);
+    if (open < 0) throw new Error(`fn ${m[2]} has no body in WGSL`);
+    return { name: m[2]!, entry: m[1] !== undefined, open, close: closingBrace(text, open) };
   });
 }
 
-/** Sum of executions over the reads that match, and how many of them sit in an unbounded loop. */
-export function executedReads(
-  reads: TextureRead[],
-  match: (r: TextureRead) => boolean,
+const isDefinition = (text: string, at: number) => /\bfn\s+$/.test(text.slice(Math.max(0, at - 16), at));
+
+/** Executions of each match of `pattern` (a global RegExp) that is not a `fn` definition. */
+export function executedSites(code: string, pattern: RegExp): ExecutedSite[] {
+  const text = strip(code);
+  const loops = constantLoops(text);
+  const fns = moduleFunctions(text);
+  const within = (at: number) => {
+    const around = loops.filter((l) => at > l.open && at < l.close);
+    return { trips: around.reduce((n, l) => n * (l.trips ?? 1), 1), unbounded: around.filter((l) => l.trips === null).length };
+  };
+  const fnAt = (at: number) => fns.find((f) => at > f.open && at < f.close);
+  const calls = new Map(
+    fns.map((f) => [
+      f.name,
+      [...text.matchAll(new RegExp(`\\b${f.name}\\s*\\(`, 'g'))]
+        .map((m) => m.index ?? 0)
+        .filter((at) => !isDefinition(text, at))
+        .map((at) => ({ at, caller: fnAt(at) })),
+    ]),
+  );
+  const hasEntry = fns.some((f) => f.entry);
+  const memo = new Map<string, Executed>();
+  const visiting = new Set<string>();
+  const ofFn = (name: string): Executed => {
+    const known = memo.get(name);
+    if (known) return known;
+    if (visiting.has(name)) throw new Error(`fn ${name} calls itself in WGSL (recursion is not WGSL)`);
+    visiting.add(name);
+    const f = fns.find((g) => g.name === name)!;
+    const sites = calls.get(name) ?? [];
+    const root = hasEntry ? f.entry : sites.every((c) => c.caller === undefined);
+    const r = sites.reduce(
+      (acc, c) => {
+        const here = within(c.at);
+        const by = c.caller ? ofFn(c.caller.name) : { executions: 1, unboundedLoops: 0 };
+        return {
+          executions: acc.executions + here.trips * by.executions,
+          unboundedLoops: by.executions > 0 ? Math.max(acc.unboundedLoops, here.unbounded + by.unboundedLoops) : acc.unboundedLoops,
+        };
+      },
+      { executions: root ? 1 : 0, unboundedLoops: 0 },
+    );
+    visiting.delete(name);
+    memo.set(name, r);
+    return r;
+  };
+  return [...text.matchAll(pattern)]
+    .filter((m) => !isDefinition(text, m.index ?? 0))
+    .map((match) => {
+      const at = match.index ?? 0;
+      const here = within(at);
+      const f = fnAt(at);
+      const by = f ? ofFn(f.name) : { executions: 1, unboundedLoops: 0 };
+      return { match, executions: here.trips * by.executions, unboundedLoops: by.executions > 0 ? here.unbounded + by.unboundedLoops : 0 };
+    });
+}
+
+export function textureReads(code: string): TextureRead[] {
+  const types = new Map([...strip(code).matchAll(BINDING)].map((m) => [m[1]!, m[2]!]));
+  return executedSites(code, READ).map(({ match: m, executions, unboundedLoops }) => ({
+    op: m[1] === 'textureLoad' ? 'load' : 'sample',
+    binding: m[2]!,
+    type: types.get(m[2]!) ?? '',
+    executions,
+    unboundedLoops,
+  }));
+}
+
+/** Sum of executions over the sites that match, and how many of them sit in an unbounded loop. */
+export function executedTotal<T extends Executed>(
+  sites: T[],
+  match: (s: T) => boolean = () => true,
 ): { executions: number; sites: number; unbounded: number } {
-  const m = reads.filter(match);
-  return { executions: m.reduce((n, r) => n + r.executions, 0), sites: m.length, unbounded: m.filter((r) => r.unboundedLoops > 0).length };
+  const m = sites.filter(match);
+  return { executions: m.reduce((n, s) => n + s.executions, 0), sites: m.length, unbounded: m.filter((s) => s.unboundedLoops > 0).length };
 }

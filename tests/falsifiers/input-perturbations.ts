@@ -328,6 +328,7 @@ const BUILT_FACTS: Record<string, (m: WorkloadManifest, g: GateSpec) => Built> =
   'materials.wgsl.height-evaluations-per-band': (m) => ({
     facts: {
       'built.wgsl.fragment-noise-calls': m.graph.kind === 'material-plate' ? m.graph.identities.length + 3 * m.graph.detailBands : 7,
+      'built.wgsl.fragment-noise-calls-unbounded': 0,
     },
   }),
   'materials.hdr-attachments-not-half-float': () => ({

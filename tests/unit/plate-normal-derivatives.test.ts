@@ -1,5 +1,5 @@
 import { describe, expect, it } from 'vitest';
-import { noiseCallSites } from '../../mechanisms/material-plate/noise-sites.js';
+import { noiseEvaluations } from '../../mechanisms/material-plate/noise-sites.js';
 import type { DecodedTarget } from '../../mechanisms/shared/decoded-target.js';
 import { boxVarianceAt, derivativeNormal, quadDerivatives } from '../../mechanisms/shared/normal-derivatives.js';
 
@@ -55,12 +55,47 @@ describe('boxVarianceAt', () => {
   });
 });
 
-describe('noiseCallSites', () => {
-  it('counts calls, not the function definitions or comments', () => {
-    const wgsl = `fn mx_perlin_noise_float_0( p : vec2<f32> ) -> f32 { return 0.0; }
+describe('noiseEvaluations: Perlin evaluations per fragment', () => {
+  const DEFS = `fn mx_perlin_noise_float_0( p : vec2<f32> ) -> f32 { return 0.0; }
 fn mx_perlin_noise_float_1( p : vec3<f32> ) -> f32 { return 0.0; }
-// mx_perlin_noise_float_0( a )
-fn main() { let a = mx_perlin_noise_float_0( uv ); let b = mx_perlin_noise_float_1(vec3<f32>( uv, 1.0 )) + mx_perlin_noise_float_0(uv * 2.0); }`;
-    expect(noiseCallSites(wgsl)).toBe(3);
+`;
+  const frag = (body: string, helpers = '') => `${DEFS}${helpers}
+@fragment
+fn main( @location( 0 ) uv : vec2<f32> ) -> @location( 0 ) vec4<f32> {
+  var h = 0.0;
+  ${body}
+  return vec4<f32>( h );
+}`;
+
+  it('counts calls, not the function definitions or comments', () => {
+    const wgsl = `${DEFS}// mx_perlin_noise_float_0( a ) /* for ( var i : i32 = 0; i < 8; i ++ ) {
+fn main() { let a = mx_perlin_noise_float_0( uv ); let b = mx_perlin_noise_float_1(vec3<f32>( uv, 1.0 )) + mx_perlin_noise_float_0(uv * 2.0); }
+/* for ( var i : i32 = 0; i < 8; i ++ ) { mx_perlin_noise_float_0( uv ); */`;
+    expect(noiseEvaluations(wgsl)).toEqual({ evaluations: 3, unboundedSites: 0 });
+  });
+
+  it('a call in a 4-trip loop is 4 evaluations; nested 3 x 4 loops are 12', () => {
+    expect(noiseEvaluations(frag('for ( var i : i32 = 0; i < 4; i ++ ) { h += mx_perlin_noise_float_0( uv ); }')).evaluations).toBe(4);
+    const nested =
+      'for ( var i : i32 = i32( 0 ); i < i32( 3 ); i ++ ) { for ( var j : u32 = 0u; j < 4u; j ++ ) { h += mx_perlin_noise_float_1( vec3<f32>( uv, 0.0 ) ); } }';
+    expect(noiseEvaluations(frag(nested)).evaluations).toBe(12);
+  });
+
+  it('through the call graph: a fn with one call, called twice from a 2-trip loop, is 4; an uncalled fn is none', () => {
+    const helpers = `fn height( p : vec2<f32> ) -> f32 { return mx_perlin_noise_float_0( p ); }
+fn unused( p : vec2<f32> ) -> f32 { return mx_perlin_noise_float_0( p ); }
+`;
+    const body = 'for ( var i : i32 = 0; i < 2; i ++ ) { h += height( uv ) + height( uv * 2.0 ); }';
+    expect(noiseEvaluations(frag(body, helpers))).toEqual({ evaluations: 4, unboundedSites: 0 });
+  });
+
+  it('a loop with a non-literal bound is reported, directly or through a call', () => {
+    expect(noiseEvaluations(frag('for ( var i : i32 = 0; i < bands; i ++ ) { h += mx_perlin_noise_float_0( uv ); }'))).toEqual({
+      evaluations: 1,
+      unboundedSites: 1,
+    });
+    const helpers = 'fn height( p : vec2<f32> ) -> f32 { return mx_perlin_noise_float_0( p ); }\n';
+    const body = 'h += mx_perlin_noise_float_0( uv ); for ( var i : i32 = 0; i < bands; i ++ ) { h += height( uv ); }';
+    expect(noiseEvaluations(frag(body, helpers))).toEqual({ evaluations: 2, unboundedSites: 1 });
   });
 });

@@ -1,5 +1,5 @@
 import { describe, expect, it } from 'vitest';
-import { executedReads, textureReads } from '../../mechanisms/shared/wgsl-executed.js';
+import { executedTotal, textureReads } from '../../mechanisms/shared/wgsl-executed.js';
 
 const WGSL = `
 @binding( 0 ) @group( 1 ) var depthTex : texture_depth_2d;
@@ -32,12 +32,24 @@ describe('textureReads: executed texture reads of a WGSL stage', () => {
   });
 
   it('sums by binding: centre plus 16 taps; a loop with a non-literal bound is reported, not trusted', () => {
-    expect(executedReads(reads, (r) => r.binding === 'aoTex')).toEqual({ executions: 17, sites: 2, unbounded: 0 });
-    expect(executedReads(reads, (r) => r.type === 'texture_depth_2d')).toEqual({ executions: 50, sites: 4, unbounded: 1 });
+    expect(executedTotal(reads, (r) => r.binding === 'aoTex')).toEqual({ executions: 17, sites: 2, unbounded: 0 });
+    expect(executedTotal(reads, (r) => r.type === 'texture_depth_2d')).toEqual({ executions: 50, sites: 4, unbounded: 1 });
   });
 
   it('no reads in a stage without textures; unbalanced braces are an error', () => {
     expect(textureReads('fn main() { return; }')).toEqual([]);
     expect(() => textureReads('fn main() { for ( var i : i32 = 0; i < 4; i ++ ) { textureLoad( t, 0 );')).toThrow(/unbalanced/);
+  });
+
+  it('reads in a module fn count once per execution of its calls from the entry point', () => {
+    const wgsl = `fn tap( uv : vec2<f32> ) -> vec4<f32> { return textureSample( aoTex, aoTex_sampler, uv ); }
+fn never( uv : vec2<f32> ) -> vec4<f32> { return textureSample( aoTex, aoTex_sampler, uv ); }
+@fragment
+fn main( @location( 0 ) uv : vec2<f32> ) -> @location( 0 ) vec4<f32> {
+  var a = tap( uv );
+  for ( var i : i32 = 0; i < 8; i ++ ) { a += tap( uv ); }
+  return a;
+}`;
+    expect(textureReads(wgsl).map((r) => r.executions)).toEqual([9, 0]);
   });
 });

@@ -1,5 +1,5 @@
 import type * as THREE from 'three/webgpu';
-import { executedReads, textureReads } from '../../shared/wgsl-executed.js';
+import { executedTotal, textureReads } from '../../shared/wgsl-executed.js';
 import { GTAO_FACTS } from '../facts.js';
 
 interface Stage {
@@ -36,12 +36,12 @@ export function countShaderReadsOnFirstDraw(renderer: THREE.WebGPURenderer, draw
     }
     const depth = (r: { type: string }) => r.type === 'texture_depth_2d';
     const gtao = stages.get('GTAO');
-    if (gtao !== undefined) facts[GTAO_FACTS.wgslGtaoDepthReadSites] = executedReads(textureReads(gtao), depth).sites;
+    if (gtao !== undefined) facts[GTAO_FACTS.wgslGtaoDepthReadSites] = executedTotal(textureReads(gtao), depth).sites;
     const rtt = stages.get('RTT');
     if (rtt !== undefined) {
       const reads = textureReads(rtt);
-      const d = executedReads(reads, depth);
-      const filtered = executedReads(reads, (r) => r.op === 'sample');
+      const d = executedTotal(reads, depth);
+      const filtered = executedTotal(reads, (r) => r.op === 'sample');
       if (d.unbounded === 0) facts[GTAO_FACTS.wgslDenoiseDepthReads] = d.executions;
       if (filtered.unbounded === 0) facts[GTAO_FACTS.wgslDenoiseFilteredSamples] = filtered.executions;
     }

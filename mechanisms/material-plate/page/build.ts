@@ -16,7 +16,7 @@ import { describeTarget, describeTexture, hdrTarget, scenePass } from '../../sha
 import type { ArmBuilder, PassDescription, ReadbackView } from '../../shared/page/types.js';
 import { derivativeSites } from '../../shared/wgsl-ledger.js';
 import { BLOOM_JITTER_OFFSETS, MATERIAL_PLATE_FACTS } from '../facts.js';
-import { noiseCallSites } from '../noise-sites.js';
+import { noiseEvaluations } from '../noise-sites.js';
 import { normalMipViews } from './normal-mips.js';
 
 /**
@@ -64,7 +64,9 @@ export const buildMaterialPlate: ArmBuilder<'material-plate'> = (renderer, arm) 
             const d = derivativeSites(code);
             facts[MATERIAL_PLATE_FACTS.wgslFragmentDerivativeOps] = d.total;
             facts[MATERIAL_PLATE_FACTS.wgslFragmentDerivativesInControlFlow] = d.inControlFlow;
-            facts[MATERIAL_PLATE_FACTS.wgslFragmentNoiseCalls] = noiseCallSites(code);
+            const noise = noiseEvaluations(code);
+            facts[MATERIAL_PLATE_FACTS.wgslFragmentNoiseCalls] = noise.evaluations;
+            facts[MATERIAL_PLATE_FACTS.wgslFragmentNoiseCallsUnbounded] = noise.unboundedSites;
           }
         }
       }
