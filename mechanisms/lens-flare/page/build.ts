@@ -319,6 +319,12 @@ export const buildLensFlare: ArmBuilder<'lens-flare'> = (renderer, arm) => {
       uMix.value = opts.effectMix ?? graph.effectMix;
       composeInto(target, opts.mode, opts.isolate ?? -1);
       uMix.value = graph.effectMix;
+      // The plate target is shared: a view at another FOV leaves the arm's own plate there again for
+      // the plate view, which an arm read back without redrawing (an extreme) reads as last drawn.
+      if (opts.fovDeg !== undefined && opts.fovDeg !== graph.fovDeg) {
+        setView(graph.fovDeg, sunFront);
+        drawPlate();
+      }
     };
     return { name, role, target, texelType: 'float16', draw };
   };
@@ -337,6 +343,11 @@ export const buildLensFlare: ArmBuilder<'lens-flare'> = (renderer, arm) => {
   });
   // Sweep arms are compared on their final HDR view only; every other arm carries the diagnostics.
   const scoredOnly = ['variant', 'reference', 'sweep-baseline'].includes(arm.role);
+  // An extreme's gates count non-finite and over-range values only. Every flare term is non-negative
+  // and an isolated element keeps the others as term x 0 (NaN or Inf stays NaN), so each view isolating
+  // one element at the arm's own source and FOV holds a non-finite or over-range value only where
+  // flare-only does: those views are the ghost and FOV-A shape views, read on the primary arm alone.
+  const isolatesAtOwnSource = arm.role !== 'extreme';
   const views: ReadbackView[] = scoredOnly
     ? [main]
     : [
@@ -360,19 +371,25 @@ export const buildLensFlare: ArmBuilder<'lens-flare'> = (renderer, arm) => {
         view('ring-off-frame', 'diagnostic.spectral-ring-centre-beyond-frame', { mode: MODE.flare, isolate: ID.ring, sun: sunRingFade }),
         view('mix-zero', 'diagnostic.final-output-effect-mix-zero', { mode: MODE.final, bloom: 'off', effectMix: 0 }),
         view('flare-behind', 'diagnostic.flare-on-black-source-behind-camera', { mode: MODE.flare, sun: sunFront.clone().negate() }),
-        view('shape-fov-a', `diagnostic.pupil-${SHAPE_PUPIL}-at-fov-${graph.fovDeg}`, {
-          mode: MODE.flare,
-          isolate: SHAPE_PUPIL,
-          fovDeg: graph.fovDeg,
-        }),
+        ...(isolatesAtOwnSource
+          ? [
+              view('shape-fov-a', `diagnostic.pupil-${SHAPE_PUPIL}-at-fov-${graph.fovDeg}`, {
+                mode: MODE.flare,
+                isolate: SHAPE_PUPIL,
+                fovDeg: graph.fovDeg,
+              }),
+            ]
+          : []),
         view('shape-fov-b', `diagnostic.pupil-${SHAPE_PUPIL}-at-fov-${graph.compareFovDeg}`, {
           mode: MODE.flare,
           isolate: SHAPE_PUPIL,
           fovDeg: graph.compareFovDeg,
         }),
-        ...Array.from({ length: ID.veil + 1 }, (_, i) =>
-          view(`ghost-${String(i).padStart(2, '0')}`, `diagnostic.ghost-element-${i}`, { mode: MODE.flare, isolate: i }),
-        ),
+        ...(isolatesAtOwnSource
+          ? Array.from({ length: ID.veil + 1 }, (_, i) =>
+              view(`ghost-${String(i).padStart(2, '0')}`, `diagnostic.ghost-element-${i}`, { mode: MODE.flare, isolate: i }),
+            )
+          : []),
       ];
   setView(graph.fovDeg, sunFront);
   const builtSource = { u: uSource.value.x, v: uSource.value.y };
