@@ -80,26 +80,32 @@ export const buildAuroraSlab: ArmBuilder<'aurora-slab'> = (renderer, arm) => {
 
   const { viewRay, marchOptions } = screenMarch({ resolution, fov, basis, steps, time, intensity, observerHeight }, graph);
   const emission = Fn(() => vec4(march(viewRay(), marchOptions()).emission, 1));
-  // Diagnostics of the same march and field: interval, sample schedule, raw radiance, ray, and the
-  // density's terms at fixed world points (densityProbePoint), one output per view.
+  // Diagnostics of the same march and field, one output per view, chosen by a uniform. The outputs
+  // are split by what they evaluate (the march, the density's terms at fixed world points
+  // (densityProbePoint), the unit-density march) so a view's draw runs only the pass it reads.
   const diagnosticMode = uniform(0, 'int');
-  const diagnostic = Fn(() => {
+  const byMode = (first: number, outputs: THREE.Node<'vec4'>[]) =>
+    outputs.slice(1).reduce((acc, v, i) => diagnosticMode.equal(first + i + 1).select(v, acc), outputs[0]!);
+  const marchDiagnostic = Fn(() => {
     const dir = viewRay();
     const o = marchOptions();
     const m = march(dir, o);
-    const c = curtainTerms(densityProbePoint(floor(screenCoordinate.xy), resolution), time.mul(AURORA.animationSpeed));
-    const outputs: THREE.Node<'vec4'>[] = [
+    return byMode(DIAGNOSTIC.interval, [
       vec4(m.entry, m.exit, m.stepLength, m.accepted),
       vec4(m.first, m.last, o.jitter, m.count),
       vec4(m.radiance, 1),
       vec4(dir, 1),
+    ]);
+  });
+  const fieldDiagnostic = Fn(() => {
+    const c = curtainTerms(densityProbePoint(floor(screenCoordinate.xy), resolution), time.mul(AURORA.animationSpeed));
+    return byMode(DIAGNOSTIC.densityQ, [
       vec4(c.q, c.warpNoise),
       vec4(c.octaves[0], c.octaves[1], c.octaves[2], c.base),
       vec4(c.shapeNoise, c.density, 0, 1),
-      vec4(march(dir, { ...o, unitDensity: true }).radiance, 1),
-    ];
-    return outputs.slice(1).reduce((acc, v, i) => diagnosticMode.equal(i + 1).select(v, acc), outputs[0]!);
+    ]);
   });
+  const unitDensityDiagnostic = Fn(() => vec4(march(viewRay(), { ...marchOptions(), unitDensity: true }).radiance, 1));
   // Diagnostic: 1 where the ray's slab interval is accepted, 0 elsewhere (same ray, same box test).
   const hitMask = Fn(() => {
     const dir = viewRay();
@@ -121,7 +127,8 @@ export const buildAuroraSlab: ArmBuilder<'aurora-slab'> = (renderer, arm) => {
   const mask = quadOf(hitMask());
   // The scene without the aurora: a non-black backdrop the emission is composited over.
   const backdrop = quadOf(Fn(() => vec4(backdropColour(screenCoordinate.y.div(resolution.y)), 1))());
-  const diagnosticQuad = quadOf(diagnostic());
+  const diagnosticQuads = [quadOf(marchDiagnostic()), quadOf(fieldDiagnostic()), quadOf(unitDensityDiagnostic())];
+  const diagnosticQuadOf = (mode: number) => diagnosticQuads[mode < DIAGNOSTIC.densityQ ? 0 : mode < DIAGNOSTIC.unitRadiance ? 1 : 2]!;
   const hdr = hdrTarget(width, height, 'aurora-hdr');
   const maskTarget = hdrTarget(width, height, 'aurora-hit-mask');
   const drawAt = (target: THREE.RenderTarget, n: number) => () => {
@@ -161,7 +168,7 @@ export const buildAuroraSlab: ArmBuilder<'aurora-slab'> = (renderer, arm) => {
       diagnosticMode.value = mode;
       time.value = graph.timeSeconds + clockOffset;
       renderer.setRenderTarget(target);
-      diagnosticQuad.quad.render(renderer);
+      diagnosticQuadOf(mode).quad.render(renderer);
       time.value = graph.timeSeconds;
     };
     return { name, role, target, texelType: 'float32', draw };
@@ -221,7 +228,7 @@ export const buildAuroraSlab: ArmBuilder<'aurora-slab'> = (renderer, arm) => {
       main.material.dispose();
       mask.material.dispose();
       backdrop.material.dispose();
-      diagnosticQuad.material.dispose();
+      for (const d of diagnosticQuads) d.material.dispose();
     },
   };
 };
