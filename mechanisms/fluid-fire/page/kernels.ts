@@ -10,6 +10,7 @@ type T = any;
 const {
   Fn,
   If,
+  Loop,
   abs,
   clamp,
   cross,
@@ -125,10 +126,22 @@ export function fluidKernels(g: FluidGraph, tex: FluidTextures, physics: Vec3, r
       .mul(vec3(g.worldSize[0] / g.worldSize[1], 1, g.worldSize[2] / g.worldSize[1]))
       .mul(FIRE.turbulenceFrequency);
     const e = 0.1;
-    const n = (o: [number, number, number]): T => mx_noise_vec3(p.add(vec3(...o)));
-    const dx0 = n([e, 0, 0]).sub(n([-e, 0, 0]));
-    const dy0 = n([0, e, 0]).sub(n([0, -e, 0]));
-    const dz0 = n([0, 0, e]).sub(n([0, 0, -e]));
+    // The six noise lookups n(p + e a) - n(p - e a), a per axis, in one loop body: SwiftShader inlines
+    // every function call, so six written-out lookups compile six copies of the noise. The offsets and
+    // signs are exact (+-0.1 or 0, times +-1), so each difference is the same float as written out.
+    const dx0: T = vec3(0).toVar();
+    const dy0: T = vec3(0).toVar();
+    const dz0: T = vec3(0).toVar();
+    Loop(6, ({ i }: { i: T }) => {
+      const sign: T = select(i.mod(2).equal(0), float(1), float(-1));
+      const onX: T = i.lessThan(2);
+      const onZ: T = i.greaterThanEqual(4);
+      const offset: T = vec3(select(onX, e, 0), select(onX.or(onZ), 0, e), select(onZ, e, 0)).mul(sign);
+      const n: T = mx_noise_vec3(p.add(offset)).mul(sign);
+      If(onX, () => dx0.addAssign(n))
+        .ElseIf(onZ, () => dz0.addAssign(n))
+        .Else(() => dy0.addAssign(n));
+    });
     // The offset in grid units is e / frequency; the seed does not divide by twice it.
     const scale = g.curlDifferences === 'seed' ? FIRE.curlMultiplier : FIRE.curlMultiplier / ((2 * e) / FIRE.turbulenceFrequency);
     const v = vec3(dy0.z.sub(dz0.y), dz0.x.sub(dx0.z), dx0.y.sub(dy0.x)).mul(scale);
