@@ -16,16 +16,7 @@ import { countShaderReadsOnFirstDraw } from './shaders.js';
 import { buildGtaoTemporal } from './temporal.js';
 import { countTraversals } from './traversals.js';
 import { viewDistanceAt } from './upsample.js';
-import {
-  armFrame,
-  floatScalarView,
-  geometryView,
-  imageView,
-  type OwnedView,
-  sameFrameScalarView,
-  sameFrameView,
-  scalarView,
-} from './views.js';
+import { armFrame, geometryView, imageView, type OwnedView, sameFrameScalarView, sameFrameView, scalarView } from './views.js';
 
 /** The seed's hard gate: stock r185 GTAONode has no reversed-depth branch. */
 export function refuseReversedDepth(renderer: THREE.WebGPURenderer): void {
@@ -136,9 +127,18 @@ export const buildGtao: ArmBuilder<'gtao'> = (renderer, arm) => {
         const [rw, rh] = [Math.round(graph.resolutionScale * width), Math.round(graph.resolutionScale * height)];
         const texel = floor(screenCoordinate.xy);
         const reduced = c.aoTexture.load(ivec2(texel)).r;
-        views.push(floatScalarView(renderer, own, AO_VIEW.reducedVisibility, 'ao-reduced-visibility', reduced, rw, rh));
+        views.push(sameFrameScalarView(renderer, own, AO_VIEW.reducedVisibility, 'ao-reduced-visibility', reduced, rw, rh, 'float32'));
         views.push(
-          floatScalarView(renderer, own, AO_VIEW.viewDistance, 'view-distance', viewDistanceAt(c.depth, camera, texel), width, height),
+          sameFrameScalarView(
+            renderer,
+            own,
+            AO_VIEW.viewDistance,
+            'view-distance',
+            viewDistanceAt(c.depth, camera, texel),
+            width,
+            height,
+            'float32',
+          ),
         );
       }
     }

@@ -97,7 +97,10 @@ export function scalarView(
   };
 }
 
-/** A scalar node of the arm's frame copied into a float16 target (see sameFrameDraw). */
+/**
+ * A scalar node of the arm's frame (see sameFrameDraw) copied into a target of its own: float16 for
+ * what the AO chain stores in 8 bits, float32 for a diagnostic readback at full precision.
+ */
 export function sameFrameScalarView(
   renderer: THREE.WebGPURenderer,
   arm: ArmFrame,
@@ -106,21 +109,10 @@ export function sameFrameScalarView(
   node: THREE.Node<'float'>,
   width: number,
   height: number,
+  texelType: 'float16' | 'float32' = 'float16',
 ): OwnedView {
-  return sameFrameView(renderer, arm, name, role, scalarPipeline(renderer, node), hdrTarget(width, height, name), 'float16');
-}
-
-/** A scalar node of the arm's frame drawn texel for texel into a float32 target of its own size: a diagnostic readback at full precision. */
-export function floatScalarView(
-  renderer: THREE.WebGPURenderer,
-  arm: ArmFrame,
-  name: string,
-  role: string,
-  node: THREE.Node<'float'>,
-  width: number,
-  height: number,
-): OwnedView {
-  return sameFrameView(renderer, arm, name, role, scalarPipeline(renderer, node), floatTarget(width, height, name), 'float32');
+  const target = texelType === 'float16' ? hdrTarget(width, height, name) : floatTarget(width, height, name);
+  return sameFrameView(renderer, arm, name, role, scalarPipeline(renderer, node), target, texelType);
 }
 
 /** `pipeline`'s image of the arm's frame in `target`; the view owns both. */
