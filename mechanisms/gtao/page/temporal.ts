@@ -2,6 +2,7 @@ import type TRAANode from 'three/addons/tsl/display/TRAANode.js';
 import { traa } from 'three/addons/tsl/display/TRAANode.js';
 import { builtinAOContext, mrt, output, pass, velocity } from 'three/tsl';
 import * as THREE from 'three/webgpu';
+import { nextFrame, nodeFrameOf } from '../../shared/page/node-frame.js';
 import { describeTarget, hdrTarget, scenePass } from '../../shared/page/targets.js';
 import type { ArmBuilder, PassDescription } from '../../shared/page/types.js';
 import { GTAO_FACTS } from '../facts.js';
@@ -10,7 +11,7 @@ import { aoChain, countNodes, pixelWorldSize } from './chain.js';
 import { applyHistoryEvent } from './history.js';
 import { presentScene } from './physics.js';
 import { buildAoScene } from './scenes.js';
-import { geometryView, imageView, nextFrame, type OwnedView, scalarView } from './views.js';
+import { geometryView, imageView, type OwnedView, scalarView } from './views.js';
 
 /** Frames of history accumulated at the first pose before the cut. */
 const HISTORY_FRAMES = 4;
@@ -68,7 +69,7 @@ export const buildGtaoTemporal: ArmBuilder<'gtao'> = (renderer, arm) => {
     pipeline.outputNode = traaNode;
     pipeline.needsUpdate = true;
   };
-  const frameId = () => (renderer as unknown as { _nodes: { nodeFrame: { frameId: number } } })._nodes.nodeFrame.frameId;
+  const frameId = () => nodeFrameOf(renderer).frameId;
   /** GTAO rotates its pattern with frameId % 6: the phase the `visibility` view was drawn at. */
   let visibilityPhase = 0;
   const ROTATIONS = 6;

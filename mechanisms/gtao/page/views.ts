@@ -1,25 +1,11 @@
 import { vec3, vec4 } from 'three/tsl';
 import * as THREE from 'three/webgpu';
+import { nextFrame, nodeFrameOf } from '../../shared/page/node-frame.js';
 import { floatTarget, hdrTarget } from '../../shared/page/targets.js';
 import type { ReadbackView } from '../../shared/page/types.js';
 import { type AoScene, geometryMaterials } from './scenes.js';
 
 export type OwnedView = ReadbackView & { dispose(): void };
-
-interface NodeFrame {
-  frameId: number;
-  update(): void;
-}
-const nodeFrameOf = (renderer: THREE.WebGPURenderer) => (renderer as unknown as { _nodes: { nodeFrame: NodeFrame } })._nodes.nodeFrame;
-
-/**
- * Start a new node frame. three runs FRAME-type nodes (PassNode, GTAONode, DenoiseNode, TRAANode)
- * once per animation-loop tick, so two draws in one task would reuse the first one's passes: a
- * timed frame, or a probe that changes the scene and redraws, must advance the frame itself.
- */
-export function nextFrame(renderer: THREE.WebGPURenderer): void {
-  nodeFrameOf(renderer).update();
-}
 
 /**
  * An arm's own draw, which knows whether the node frame is still the one it drew last. three's
@@ -130,6 +116,7 @@ export function sameFrameView(
     role,
     target,
     texelType,
+    sameFrame: true,
     draw: sameFrameDraw(renderer, arm, target, pipeline),
     dispose() {
       pipeline.dispose();

@@ -16,6 +16,11 @@ export interface ReadbackView {
   target: RenderTarget;
   texelType: TexelType;
   draw(): void;
+  /**
+   * Drawn right after its arm's draw, it reads that draw's frame (its passes as the draw left them):
+   * the harness starts no node frame before it. Every other view is drawn as a frame of its own.
+   */
+  sameFrame?: boolean;
 }
 
 /** One planned arm as built: the passes its features need and nothing else. */
