@@ -1,5 +1,5 @@
 import { promisify } from 'node:util';
-import { deflate, inflate, inflateSync } from 'node:zlib';
+import { deflate, inflateSync } from 'node:zlib';
 import { fromPlanes, toPlanes } from '../../mechanisms/shared/readback-planes.js';
 import { ReadbackEncoding } from '../../schemas/bundle-files.js';
 
@@ -15,7 +15,6 @@ export const READBACK_ENCODING = ReadbackEncoding.value;
 const DEFLATE_LEVEL = 6;
 
 const deflateAsync = promisify(deflate);
-const inflateAsync = promisify(inflate);
 
 /** Encoded off the event loop: the deflate runs on libuv's thread pool, so several readbacks (and the caller's own work) proceed at once. */
 export async function encodeReadback(packed: Uint8Array, width: number, height: number, bytesPerTexel: number): Promise<Buffer> {
@@ -24,9 +23,4 @@ export async function encodeReadback(packed: Uint8Array, width: number, height: 
 
 export function decodeReadback(stored: Uint8Array, width: number, height: number, bytesPerTexel: number): Uint8Array {
   return fromPlanes(inflateSync(stored), width, height, bytesPerTexel);
-}
-
-/** `decodeReadback` with the inflate on libuv's thread pool: a run's readbacks decode side by side. */
-export async function decodeReadbackAsync(stored: Uint8Array, width: number, height: number, bytesPerTexel: number): Promise<Uint8Array> {
-  return fromPlanes(await inflateAsync(stored), width, height, bytesPerTexel);
 }

@@ -7,7 +7,7 @@ import { PageCallError } from '../browser/page-session.js';
 import { buildIdentity } from '../bundle/source-closure.js';
 import { effectiveGates } from '../gates/effective-gates.js';
 import { bytesPerChannel } from '../image/readback.js';
-import { decodeReadbackAsync } from '../image/readback-codec.js';
+import { decodeReadback } from '../image/readback-codec.js';
 import type { GroupStop, Measurement, StopReason, TimingGroup } from '../measurement.js';
 import { resolutionProblem } from './adapter-fit.js';
 import { planArms } from './arm-plan.js';
@@ -69,9 +69,9 @@ function framesAhead(session: RenderSession, mode: FrameMode): (arms: string[]) 
 }
 
 /** The packed texels of a readback the page encoded; null when its bytes do not decode to them. */
-async function decodedReadback(stored: Uint8Array, m: PageReadback): Promise<Uint8Array | null> {
+function decodedReadback(stored: Uint8Array, m: PageReadback): Uint8Array | null {
   try {
-    return await decodeReadbackAsync(stored, m.width, m.height, m.channels * bytesPerChannel(m.texelType));
+    return decodeReadback(stored, m.width, m.height, m.channels * bytesPerChannel(m.texelType));
   } catch {
     return null;
   }
@@ -224,15 +224,13 @@ export async function measure(
   try {
     const readbackStarted = performance.now();
     const meta = await session.call('readback', [ingest.url], z.array(PageReadback));
-    const readbacks = await Promise.all(
-      meta.map(async (m) => {
-        const stored = ingest.take(m.slot);
-        const bytes = stored?.byteLength === m.storedByteLength ? await decodedReadback(stored, m) : null;
-        if (!stored || !bytes || bytes.byteLength !== m.byteLength)
-          throw new PageCallError(`readback ${m.name} did not arrive intact`, 'protocol');
-        return { ...m, bytes, stored: new Uint8Array(stored.buffer, stored.byteOffset, stored.byteLength) };
-      }),
-    );
+    const readbacks = meta.map((m) => {
+      const stored = ingest.take(m.slot);
+      const bytes = stored?.byteLength === m.storedByteLength ? decodedReadback(stored, m) : null;
+      if (!stored || !bytes || bytes.byteLength !== m.byteLength)
+        throw new PageCallError(`readback ${m.name} did not arrive intact`, 'protocol');
+      return { ...m, bytes, stored: new Uint8Array(stored.buffer, stored.byteOffset, stored.byteLength) };
+    });
     const readbackMs = performance.now() - readbackStarted;
     note('readback-done', `${readbacks.length} targets`);
     const ofRole = (role: string) => msOfRole(plan, role, meta);
