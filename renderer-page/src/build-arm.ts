@@ -19,6 +19,7 @@ import { buildMaterialTerrain } from '../../mechanisms/material-terrain/page/bui
 import { buildModule } from '../../mechanisms/module/page/build.js';
 import { buildReentry } from '../../mechanisms/reentry/page/build.js';
 import type { MechanismKind } from '../../mechanisms/registry.js';
+import { ownFrame } from '../../mechanisms/shared/page/node-frame.js';
 import type { ArmBuilder, BuiltArm } from '../../mechanisms/shared/page/types.js';
 import { buildSparkPool } from '../../mechanisms/spark-pool/page/build.js';
 import type { PlannedArm } from '../../schemas/arm-plan.js';
@@ -47,7 +48,18 @@ const BUILDERS: { [K in MechanismKind]: ArmBuilder<K> } = {
   module: buildModule,
 };
 
-/** The arm's graph kind picks its mechanism's builder. */
+/**
+ * The arm's graph kind picks its mechanism's builder. Every draw of the built arm is a node frame of
+ * its own (ownFrame), wherever it is drawn: timed frames in a block, views in one task. The final
+ * image's view stays the arm's draw, and a same-frame view still reads the frame of the arm's draw
+ * just before it.
+ */
 export function buildArm(renderer: WebGPURenderer, arm: PlannedArm): BuiltArm {
-  return (BUILDERS[arm.graph.kind] as ArmBuilder<MechanismKind>)(renderer, arm as Parameters<ArmBuilder<MechanismKind>>[1]);
+  const built = (BUILDERS[arm.graph.kind] as ArmBuilder<MechanismKind>)(renderer, arm as Parameters<ArmBuilder<MechanismKind>>[1]);
+  const draw = ownFrame(renderer, built.draw);
+  built.views = built.views.map((v) =>
+    v.draw === built.draw ? { ...v, draw } : v.sameFrame ? v : { ...v, draw: ownFrame(renderer, v.draw) },
+  );
+  built.draw = draw;
+  return built;
 }

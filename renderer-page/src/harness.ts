@@ -1,6 +1,5 @@
 import * as THREE from 'three/webgpu';
 import { loadModule } from '../../mechanisms/module/page/build.js';
-import { ownFrame } from '../../mechanisms/shared/page/node-frame.js';
 import type { BuiltArm } from '../../mechanisms/shared/page/types.js';
 import { toPlanes } from '../../mechanisms/shared/readback-planes.js';
 import type { ArmPlan } from '../../schemas/arm-plan.js';
@@ -49,21 +48,9 @@ function sized(r: THREE.WebGPURenderer, arm: LiveArm, draw: () => void): void {
 }
 
 /**
- * The built arm with every draw a node frame of its own (ownFrame), wherever it is drawn: timed
- * frames in a block, views in one task. The final image's view stays the arm's draw, and a
- * same-frame view still reads the frame of the arm's draw just before it.
- */
-function framed(r: THREE.WebGPURenderer, built: BuiltArm): BuiltArm {
-  const draw = ownFrame(r, built.draw);
-  built.views = built.views.map((v) => (v.draw === built.draw ? { ...v, draw } : v.sameFrame ? v : { ...v, draw: ownFrame(r, v.draw) }));
-  built.draw = draw;
-  return built;
-}
-
-/**
  * The arm's frame and then each of its views, in one task: a same-frame view reads the passes the
  * arm's draw just ran instead of drawing them again (three's animation loop would start a new node
- * frame between tasks); every other view is a frame of its own (framed). The final image's view is
+ * frame between tasks); every other view is a frame of its own (buildArm). The final image's view is
  * the arm's draw itself.
  */
 function drawWithViews(r: THREE.WebGPURenderer, arm: LiveArm): void {
@@ -119,7 +106,7 @@ async function build(plan: ArmPlan): Promise<PageBuildResult> {
   r.setPixelRatio(1);
   arms = plan.arms.map((arm) => {
     r.setSize(arm.width, arm.height, false);
-    return { name: arm.name, width: arm.width, height: arm.height, timed: arm.timed, built: framed(r, buildArm(r, arm)) };
+    return { name: arm.name, width: arm.width, height: arm.height, timed: arm.timed, built: buildArm(r, arm) };
   });
   const device = (r.backend as unknown as { device: GPUDevice }).device;
   const started = performance.now();
