@@ -100,6 +100,13 @@ export function executedSites(code: string, pattern: RegExp): ExecutedSite[] {
   );
   const hasEntry = fns.some((f) => f.entry);
   const memo = new Map<string, Executed>();
+  /** A position's executions: its enclosing loops times the executions of the fn it sits in (its loops count only if that fn runs). */
+  const executedAt = (at: number): Executed => {
+    const here = within(at);
+    const f = fnAt(at);
+    const by = f ? ofFn(f.name) : { executions: 1, unboundedLoops: 0 };
+    return { executions: here.trips * by.executions, unboundedLoops: by.executions > 0 ? here.unbounded + by.unboundedLoops : 0 };
+  };
   const visiting = new Set<string>();
   const ofFn = (name: string): Executed => {
     const known = memo.get(name);
@@ -111,12 +118,8 @@ export function executedSites(code: string, pattern: RegExp): ExecutedSite[] {
     const root = hasEntry ? f.entry : sites.every((c) => c.caller === undefined);
     const r = sites.reduce(
       (acc, c) => {
-        const here = within(c.at);
-        const by = c.caller ? ofFn(c.caller.name) : { executions: 1, unboundedLoops: 0 };
-        return {
-          executions: acc.executions + here.trips * by.executions,
-          unboundedLoops: by.executions > 0 ? Math.max(acc.unboundedLoops, here.unbounded + by.unboundedLoops) : acc.unboundedLoops,
-        };
+        const e = executedAt(c.at);
+        return { executions: acc.executions + e.executions, unboundedLoops: Math.max(acc.unboundedLoops, e.unboundedLoops) };
       },
       { executions: root ? 1 : 0, unboundedLoops: 0 },
     );
@@ -126,13 +129,7 @@ export function executedSites(code: string, pattern: RegExp): ExecutedSite[] {
   };
   return [...text.matchAll(pattern)]
     .filter((m) => !isDefinition(text, m.index ?? 0))
-    .map((match) => {
-      const at = match.index ?? 0;
-      const here = within(at);
-      const f = fnAt(at);
-      const by = f ? ofFn(f.name) : { executions: 1, unboundedLoops: 0 };
-      return { match, executions: here.trips * by.executions, unboundedLoops: by.executions > 0 ? here.unbounded + by.unboundedLoops : 0 };
-    });
+    .map((match) => ({ match, ...executedAt(match.index ?? 0) }));
 }
 
 export function textureReads(code: string): TextureRead[] {

@@ -181,10 +181,11 @@ export function scanValues(values: Float32Array, channels: number, opts: ScanOpt
  * as floats is scanned without materialising its floats.
  */
 export function scanTexels(bytes: Uint8Array, type: TexelType, channels: number, range?: [number, number]): ScanResult {
-  if (type !== 'float16') return scanValues(toFloat32(bytes, type), channels, { type, ...(range ? { range } : {}) });
+  const opts: ScanOptions = { type, ...(range ? { range } : {}) };
+  if (type !== 'float16') return scanValues(toFloat32(bytes, type), channels, opts);
   const texelBytes = 2 * channels;
   if (bytes.length % texelBytes !== 0) throw new RangeError(`${bytes.length} bytes do not divide into ${channels}-channel half texels`);
-  const scan = accumulatorFor(channels, { type, ...(range ? { range } : {}) });
+  const scan = accumulatorFor(channels, opts);
   const scratch = new Float32Array(SCAN_CHUNK_TEXELS * channels);
   const step = SCAN_CHUNK_TEXELS * texelBytes;
   for (let at = 0; at < bytes.length; at += step) scan.add(decodeHalfArray(bytes.subarray(at, Math.min(bytes.length, at + step)), scratch));

@@ -104,9 +104,9 @@ export interface MeasureOptions {
 /**
  * Drive one page through init, build, warm-up, auto-sampling and readback. Each look of the
  * stopping rule is one page call rendering the block of rounds up to it (block-plan.ts sizes them;
- * `roundsPerCall` fixes them instead). The reference
- * and the extremes are built and read back with the other arms; their share of those calls is timed
- * as phases of their own (the page reports each arm's compile and each view's readback).
+ * `roundsPerCall` fixes them instead). The reference and the extremes are built and read back with
+ * the other arms; their share of those calls is timed as phases of their own (the page reports each
+ * arm's compile and each view's readback).
  */
 export async function measure(
   session: RenderSession,
