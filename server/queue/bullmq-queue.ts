@@ -192,8 +192,15 @@ export class BullmqQueue implements JobQueue {
     return this.available('reading a job', async () => {
       const cancelled = await this.redis.hget(this.key('cancelled'), id);
       if (cancelled) return JSON.parse(cancelled) as JobStatus;
-      const job = await this.bullJob(id);
-      return job && statusOf(job, await job.getState());
+      const meta = await this.meta(id);
+      if (!meta) return undefined;
+      const queue = this.queue(meta.lane);
+      // The state before the job's data: moveToCompleted writes the return value and the state in one
+      // script, so a job read as completed is then read with its bundle. Read the other way round, a
+      // job completing between the two reads showed as succeeded with no bundle.
+      const state = await queue.getJobState(id);
+      const job = (await queue.getJob(id)) as BullJob | undefined;
+      return job && statusOf(job, state);
     });
   }
 
