@@ -1,6 +1,6 @@
 import { readdir, readFile } from 'node:fs/promises';
 import path from 'node:path';
-import { type Claim, ClaimsLedger, coverageCounts, decisionGates, gatesOf } from '../../schemas/claims-ledger.js';
+import { type BrokenVariant, type Claim, ClaimsLedger, coverageCounts, decisionGates, gatesOf } from '../../schemas/claims-ledger.js';
 import { applyOverrides, type Skill, WorkloadManifest } from '../../schemas/manifest.js';
 import { PROJECT_ROOT } from '../config.js';
 import { effectiveGates } from '../gates/effective-gates.js';
@@ -21,6 +21,12 @@ export async function loadLedgers(dir: string = CLAIMS_DIR): Promise<ClaimsLedge
     out.push(r.data);
   }
   return out;
+}
+
+/** A ledger's broken variant of a shipped workload: its graph overrides applied, its features (when it names them) instead of the workload's. */
+export function brokenVariantOf(w: WorkloadManifest, b: BrokenVariant): unknown {
+  const { graph, features } = applyOverrides(w.graph, b.features ? [] : w.features, b.graph);
+  return { ...w, graph, features: b.features ?? features };
 }
 
 /**
@@ -61,8 +67,7 @@ export function ledgerProblems(
       const b = claim.brokenVariant;
       const w = byId.get(b.workload);
       if (w) {
-        const { graph, features } = applyOverrides(w.graph, b.features ? [] : w.features, b.graph);
-        const parsed = WorkloadManifest.safeParse({ ...w, graph, features: b.features ?? features });
+        const parsed = WorkloadManifest.safeParse(brokenVariantOf(w, b));
         if (!parsed.success)
           problems.push(
             `${claim.id}: broken variant of ${b.workload} is no valid manifest: ${parsed.error.issues.map((i) => `${i.path.join('.')}: ${i.message}`).join('; ')}`,

@@ -3,7 +3,9 @@ import path from 'node:path';
 import { afterAll, beforeAll, describe, expect, it } from 'vitest';
 import { primaryArmName } from '../../schemas/arm-plan.js';
 import type { GateResult } from '../../schemas/bundle-files.js';
+import type { ClaimsLedger } from '../../schemas/claims-ledger.js';
 import { WorkloadManifest } from '../../schemas/manifest.js';
+import { brokenVariantOf, loadLedgers } from '../../server/claims/claims-ledgers.js';
 import { collectManifestFiles } from '../../server/cli/manifest-files.js';
 import { configFromEnv } from '../../server/config.js';
 import { effectiveGates } from '../../server/gates/effective-gates.js';
@@ -17,7 +19,8 @@ import { measureOnWarmPage } from '../helpers/warm-measure.js';
 
 /**
  * Falsifiers that need Chromium, one shipped render per workload: every known mistake the seeds
- * name, built on purpose, must make the gates listed for it FAIL, and every readback perturbation
+ * name (tests/falsifiers/broken-variants.ts, and every broken variant a claims ledger names, one
+ * render per distinct change), built on purpose, must make the gates listed for it FAIL, and every readback perturbation
  * applied to the shipped run's own readbacks must make its gates FAIL; the same gates PASS on the
  * workload as shipped. Every shipped workload, listed here or not, is rendered as shipped (all its
  * extremes and sweep arms) and every one of its gates is computed: none FAILs. No gate on this
@@ -28,6 +31,7 @@ import { measureOnWarmPage } from '../helpers/warm-measure.js';
 
 type Raw = Record<string, unknown> & {
   graph: Record<string, unknown>;
+  features?: unknown;
   gates: { id: string; metric: string }[];
   extremes?: { id: string }[];
 };
@@ -42,14 +46,24 @@ function extremesRead(raw: Raw, gates: string[]): Set<string> {
   return ids;
 }
 
-/** A broken variant: the graph changed, only the extremes its gates read, no sweep. */
-function manifestOf(raw: Raw, graph: Record<string, unknown>, gates: string[]): WorkloadManifest {
+/** A known mistake built into a shipped workload: its graph (and features) changed, and the gates it must make FAIL. */
+interface Variant {
+  mistake: string;
+  workload: string;
+  gates: string[];
+  change: (raw: Raw) => Pick<Raw, 'graph' | 'features'>;
+  /** Every extreme the workload declares, not only those its gates name (a ledger's gate may read a metric an extreme feeds). */
+  allExtremes?: boolean;
+}
+
+/** A broken variant: the graph changed, only the extremes it needs, no sweep. */
+function manifestOf(raw: Raw, v: Variant): WorkloadManifest {
   const { extremes, sweep: _sweep, ...rest } = raw;
-  const read = extremesRead(raw, gates);
-  const kept = (extremes ?? []).filter((e) => read.has(e.id));
+  const read = extremesRead(raw, v.gates);
+  const kept = (extremes ?? []).filter((e) => v.allExtremes || read.has(e.id));
   return WorkloadManifest.parse({
     ...rest,
-    graph: { ...raw.graph, ...graph },
+    ...v.change(raw),
     framePolicy: FEWEST_FRAMES,
     ...(kept.length ? { extremes: kept } : {}),
   });
@@ -59,13 +73,47 @@ function manifestOf(raw: Raw, graph: Record<string, unknown>, gates: string[]): 
 const asShipped = (raw: Raw): WorkloadManifest => WorkloadManifest.parse({ ...raw, framePolicy: FEWEST_FRAMES });
 
 const shippedWorkloads = (await collectManifestFiles(['workloads'])).map((f) => path.relative('workloads', f).replace(/\.json$/, ''));
-const kindOf = async (w: string) => (JSON.parse(await readFile(`workloads/${w}.json`, 'utf8')) as Raw).graph.kind as string;
-const kinds = new Map(await Promise.all(shippedWorkloads.map(async (w) => [w, await kindOf(w)] as const)));
+const raws = new Map(
+  await Promise.all(shippedWorkloads.map(async (w) => [w, JSON.parse(await readFile(`workloads/${w}.json`, 'utf8')) as Raw] as const)),
+);
+const kinds = new Map([...raws].map(([w, raw]) => [w, raw.graph.kind as string]));
+const pathOfId = new Map([...raws].map(([w, raw]) => [raw.id as string, w]));
+
+/**
+ * The table's mistakes, then each ledger's broken variants it does not already build: one variant
+ * per distinct change of a workload, failing every gate the table and the ledgers name for it.
+ */
+function allVariants(ledgers: ClaimsLedger[]): Variant[] {
+  const table: Variant[] = BROKEN.map((b) => ({ ...b, change: (raw) => ({ graph: { ...raw.graph, ...b.graph } }) }));
+  const fromLedgers: Variant[] = ledgers.flatMap((l) =>
+    l.claims.flatMap((c) => {
+      if (c.status !== 'gated' || !c.brokenVariant) return [];
+      const b = c.brokenVariant;
+      const change = (raw: Raw) => {
+        const { graph, features } = brokenVariantOf(WorkloadManifest.parse(raw), b) as Pick<Raw, 'graph' | 'features'>;
+        return { graph, features };
+      };
+      return [{ mistake: `claim ${c.id}`, workload: pathOfId.get(b.workload)!, gates: [b.gate], change, allExtremes: true }];
+    }),
+  );
+  const byChange = new Map<string, Variant>();
+  for (const v of [...table, ...fromLedgers]) {
+    const raw = raws.get(v.workload)!;
+    const { graph, features } = WorkloadManifest.parse({ ...raw, ...v.change(raw) });
+    const key = `${v.workload} ${JSON.stringify(graph)} ${JSON.stringify(features)}`;
+    const same = byChange.get(key);
+    if (same) same.gates = [...new Set([...same.gates, ...v.gates])];
+    else byChange.set(key, { ...v, gates: [...v.gates] });
+  }
+  return [...byChange.values()];
+}
+const VARIANTS = allVariants(await loadLedgers());
+
 /**
  * Workloads with falsifiers first, in their tables' order, then every other shipped workload, grouped
  * by graph kind (stable): the runtime keeps one warm page, for the next render of the same kind.
  */
-const listed = [...new Set([...[...BROKEN, ...READBACK_PERTURBATIONS].map((e) => e.workload), ...shippedWorkloads])];
+const listed = [...new Set([...[...VARIANTS, ...READBACK_PERTURBATIONS].map((e) => e.workload), ...shippedWorkloads])];
 const kindOrder = [...new Set(listed.map((w) => kinds.get(w)))];
 const workloads = listed
   .map((w, i) => ({ w, i }))
@@ -93,14 +141,13 @@ describe('known mistakes and perturbed readbacks make their gates FAIL (real Chr
   });
 
   for (const workload of workloads) {
-    const variants = BROKEN.filter((b) => b.workload === workload);
+    const variants = VARIANTS.filter((b) => b.workload === workload);
     const perturbations = READBACK_PERTURBATIONS.filter((p) => p.workload === workload);
     const listed = [...new Set([...variants, ...perturbations].flatMap((e) => e.gates))];
-    let raw: Raw;
+    const raw = raws.get(workload)!;
     let shipped: { manifest: WorkloadManifest; measurement: Measurement } | undefined;
 
     it(`${workload} as shipped: every gate computed, none FAIL${listed.length ? `; ${listed.join(', ')} PASS` : ''}`, async () => {
-      raw = JSON.parse(await readFile(`workloads/${workload}.json`, 'utf8')) as Raw;
       const manifest = asShipped(raw);
       const measurement = await render(manifest);
       shipped = { manifest, measurement };
@@ -124,7 +171,7 @@ describe('known mistakes and perturbed readbacks make their gates FAIL (real Chr
 
     for (const b of variants) {
       it(`${workload}, ${b.mistake}: ${b.gates.join(', ')} FAIL`, async () => {
-        const manifest = manifestOf(raw, b.graph, b.gates);
+        const manifest = manifestOf(raw, b);
         expectVerdict(gatesOf(await render(manifest), manifest), b.gates, 'FAIL', b.mistake);
       }, 240_000);
     }
