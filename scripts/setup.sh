@@ -25,7 +25,9 @@ fi
 
 if [ ! -d node_modules ] || [ package-lock.json -nt node_modules/.package-lock.json ]; then
   # better-sqlite3 compiles from source when its prebuilt binary cannot be fetched: SQLite and the
-  # binding are two compile units, so node-gyp's make runs them on all cores (JOBS=max).
-  JOBS=max npm ci --no-audit --no-fund
+  # binding are two compile units, so node-gyp's make runs them on all cores (JOBS=max). At -O1
+  # (appended after gyp's -O3, so it wins) SQLite's amalgamation compiles in half the time (61 s
+  # to 31 s on 2 cores); the store runs a handful of indexed queries per job, far from its speed.
+  JOBS=max CFLAGS="${CFLAGS:-} -O1" CXXFLAGS="${CXXFLAGS:-} -O1" npm ci --no-audit --no-fund
 fi
 npm run build --silent
