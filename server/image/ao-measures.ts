@@ -34,28 +34,32 @@ function assertSameSize(a: { width: number; height: number }, b: { width: number
 export function channelPlane(img: Interleaved, channel: number): Plane {
   if (!Number.isInteger(channel) || channel < 0 || channel >= img.channels)
     throw new RangeError(`channel ${channel} outside 0..${img.channels - 1}`);
+  // Locals, not property reads per pixel: a full-size view has a million pixels per plane.
+  const { data, channels } = img;
   const n = img.width * img.height;
   const values = new Float32Array(n);
-  for (let i = 0; i < n; i++) values[i] = img.data[i * img.channels + channel]!;
+  for (let i = 0, o = channel; i < n; i++, o += channels) values[i] = data[o]!;
   return { width: img.width, height: img.height, values };
 }
 
 /** Rec. 709 luminance of an RGB(A) image. */
 export function luminancePlane(img: Interleaved): Plane {
   if (img.channels < 3) throw new RangeError(`luminance needs 3 or more channels, got ${img.channels}`);
+  const { data, channels } = img;
   const n = img.width * img.height;
   const values = new Float32Array(n);
-  for (let i = 0; i < n; i++) {
-    const o = i * img.channels;
-    values[i] = 0.2126 * img.data[o]! + 0.7152 * img.data[o + 1]! + 0.0722 * img.data[o + 2]!;
-  }
+  for (let i = 0, o = 0; i < n; i++, o += channels) values[i] = 0.2126 * data[o]! + 0.7152 * data[o + 1]! + 0.0722 * data[o + 2]!;
   return { width: img.width, height: img.height, values };
 }
 
 /** Pixels whose value satisfies the predicate (non-finite values never do). */
 export function maskWhere(p: Plane, test: (v: number, i: number) => boolean): Mask {
-  const bits = new Uint8Array(p.values.length);
-  p.values.forEach((v, i) => (bits[i] = Number.isFinite(v) && test(v, i) ? 1 : 0));
+  const { values } = p;
+  const bits = new Uint8Array(values.length);
+  for (let i = 0; i < values.length; i++) {
+    const v = values[i]!;
+    if (Number.isFinite(v) && test(v, i)) bits[i] = 1;
+  }
   return { width: p.width, height: p.height, bits };
 }
 
@@ -66,16 +70,23 @@ export function regionMask(codes: Plane, region: number): Mask {
 
 export function and(a: Mask, b: Mask): Mask {
   assertSameSize(a, b, 'mask and');
-  return { width: a.width, height: a.height, bits: a.bits.map((x, i) => x & b.bits[i]!) };
+  const [x, y] = [a.bits, b.bits];
+  const bits = new Uint8Array(x.length);
+  for (let i = 0; i < x.length; i++) bits[i] = x[i]! & y[i]!;
+  return { width: a.width, height: a.height, bits };
 }
 
 export function not(a: Mask): Mask {
-  return { width: a.width, height: a.height, bits: a.bits.map((x) => 1 - x) };
+  const x = a.bits;
+  const bits = new Uint8Array(x.length);
+  for (let i = 0; i < x.length; i++) bits[i] = 1 - x[i]!;
+  return { width: a.width, height: a.height, bits };
 }
 
 export function count(m: Mask): number {
+  const { bits } = m;
   let n = 0;
-  for (const b of m.bits) n += b;
+  for (let i = 0; i < bits.length; i++) n += bits[i]!;
   return n;
 }
 
@@ -106,13 +117,16 @@ export function maskedStats(p: Plane, m: Mask): MaskedStats {
   let sum = 0;
   let min = Infinity;
   let max = -Infinity;
-  p.values.forEach((v, i) => {
-    if (m.bits[i] !== 1 || !Number.isFinite(v)) return;
+  const { values } = p;
+  const { bits } = m;
+  for (let i = 0; i < values.length; i++) {
+    const v = values[i]!;
+    if (bits[i] !== 1 || !Number.isFinite(v)) continue;
     n++;
     sum += v;
-    min = Math.min(min, v);
-    max = Math.max(max, v);
-  });
+    if (v < min) min = v;
+    if (v > max) max = v;
+  }
   return n === 0 ? { n, mean: NaN, min: NaN, max: NaN } : { n, mean: sum / n, min, max };
 }
 

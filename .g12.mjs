@@ -1,0 +1,23 @@
+import { readFile } from 'node:fs/promises';
+import { WorkloadManifest } from './dist/schemas/manifest.js';
+import { configFromEnv } from './dist/server/config.js';
+import { RenderRuntime, runtimeOptionsFrom } from './dist/server/run/render-runtime.js';
+import { PhaseClock } from './dist/server/run/job-phases.js';
+import { measure } from './dist/server/run/measure.js';
+import { evaluateMeasurement } from './dist/server/run/run-workload.js';
+const FEW = { warmupFrames: 1, minSamples: 2, maxSamples: 4, maxSeconds: 5, targetRelativeHalfWidth: 0.5, confidence: 0.95 };
+const rt = new RenderRuntime(runtimeOptionsFrom(configFromEnv()));
+const raw = JSON.parse(await readFile('/tmp/gtao1200.json', 'utf8'));
+const m = WorkloadManifest.parse({ ...raw, framePolicy: FEW });
+const { harness, driver } = await rt.acquire();
+const { session } = await rt.page(driver, harness, m.graph.kind);
+const clock = new PhaseClock();
+const meas = await measure(session, harness, m, () => {}, clock);
+console.log(clock.entries.map((e) => `${e.phase}=${e.ms.toFixed(0)}`).join(' '));
+for (const a of meas.build.arms) console.log('build', a.name, a.compileMs?.toFixed(0));
+const byArm = {};
+for (const r of meas.readbacks) { byArm[r.arm] ??= []; byArm[r.arm].push(`${r.name}:${(r.ms ?? 0).toFixed(0)}:${r.width}x${r.height}x${r.channels}${r.texelType}`); }
+for (const [a, l] of Object.entries(byArm)) console.log('rb', a, l.join(' '));
+const t = performance.now(); evaluateMeasurement(meas, m); console.log('evaluate', (performance.now() - t).toFixed(0));
+await rt.release(session, m.graph.kind, driver, true);
+await rt.close();
