@@ -19,6 +19,11 @@ export const PlannedArm = z.strictObject({
   seed: z.number().int().min(0).max(0xffffffff),
   /** Timed arms are sampled; the others render once for their readbacks. */
   timed: z.boolean(),
+  /**
+   * Views this arm does not draw or read back: `arm` draws them texel for texel (its mechanism
+   * says so for the same scene, camera, size and features), and metrics read that arm's.
+   */
+  viewsFrom: z.strictObject({ arm: z.string(), views: z.array(z.string()).min(1) }).optional(),
 });
 export type PlannedArm = z.infer<typeof PlannedArm>;
 

@@ -31,17 +31,28 @@ export function probesOf(inputs: MetricInputs, arm: string): AoProbes | string {
   return probes;
 }
 
-function splitProbes(arm: string, vis: DecodedTarget, geo: DecodedTarget): AoProbes {
+type GeometryPlanes = Omit<AoProbes, 'arm' | 'visibility'>;
+
+/** A geometry view's planes: arms that share the view (an extreme reads its primary's) share them. */
+const geometrySplit = new WeakMap<DecodedTarget, GeometryPlanes>();
+
+function geometryPlanes(geo: DecodedTarget): GeometryPlanes {
+  const done = geometrySplit.get(geo);
+  if (done) return done;
   const region = channelPlane(geo, 0);
-  return {
-    arm,
-    visibility: channelPlane(vis, 0),
+  const planes = {
     region,
     distance: channelPlane(geo, 1),
     worldX: channelPlane(geo, 2),
     worldZ: channelPlane(geo, 3),
     surface: not(regionMask(region, AO_REGION.sky)),
   };
+  geometrySplit.set(geo, planes);
+  return planes;
+}
+
+function splitProbes(arm: string, vis: DecodedTarget, geo: DecodedTarget): AoProbes {
+  return { arm, visibility: channelPlane(vis, 0), ...geometryPlanes(geo) };
 }
 
 /** Receiver pixels in a distance band from the nearest occluder, eroded so region edges stay out. */

@@ -1,3 +1,4 @@
+import { decodeHalfChannel } from '../../server/image/half-float.js';
 import { bytesPerChannel, type ScanResult, scanTexels, toFloat32, unpadRows } from '../../server/image/readback.js';
 import type { ReadbackBytes } from '../../server/measurement.js';
 
@@ -10,6 +11,8 @@ export interface DecodedTarget {
   height: number;
   channels: number;
   data: Float32Array;
+  /** One channel, one value per pixel: read from the texels without decoding the others (absent: take it from `data`). */
+  channel?(c: number): Float32Array;
 }
 
 /** A readback's texel bytes with its rows tight (no copy when they already are). */
@@ -34,6 +37,16 @@ export function decodeTarget(r: ReadbackBytes): DecodedTarget {
       const data = toFloat32(packed, r.texelType);
       Object.defineProperty(this, 'data', { value: data, enumerable: true });
       return data;
+    },
+    // Probe views are read a channel at a time: a half target's channel is decoded alone, unless its floats already are.
+    channel(c: number): Float32Array {
+      if (c < 0 || c >= r.channels || !Number.isInteger(c)) throw new RangeError(`${r.name} has no channel ${c}`);
+      const decoded = Object.getOwnPropertyDescriptor(this, 'data')?.value as Float32Array | undefined;
+      if (r.texelType === 'float16' && !decoded) return decodeHalfChannel(packed, r.channels, c);
+      const data = decoded ?? this.data;
+      const out = new Float32Array(r.width * r.height);
+      for (let i = 0, o = c; i < out.length; i++, o += r.channels) out[i] = data[o]!;
+      return out;
     },
   };
 }
@@ -60,5 +73,5 @@ export function unpackChannel(t: DecodedTarget, channel: number, name: string): 
     data[i * 4] = t.data[i * t.channels + channel]!;
     data[i * 4 + 3] = t.channels === 4 ? t.data[i * 4 + 3]! : 1;
   }
-  return { ...t, name, channels: 4, data };
+  return { name, role: t.role, arm: t.arm, width: t.width, height: t.height, channels: 4, data };
 }

@@ -57,9 +57,11 @@ const BUILDERS: { [K in MechanismKind]: ArmBuilder<K> } = {
 export function buildArm(renderer: WebGPURenderer, arm: PlannedArm): BuiltArm {
   const built = (BUILDERS[arm.graph.kind] as ArmBuilder<MechanismKind>)(renderer, arm as Parameters<ArmBuilder<MechanismKind>>[1]);
   const draw = ownFrame(renderer, built.draw);
-  built.views = built.views.map((v) =>
-    v.draw === built.draw ? { ...v, draw } : v.sameFrame ? v : { ...v, draw: ownFrame(renderer, v.draw) },
-  );
+  // Views the plan takes from another arm are neither drawn nor read back (the builder still disposes them).
+  const elsewhere = new Set(arm.viewsFrom?.views ?? []);
+  built.views = built.views
+    .filter((v) => !elsewhere.has(v.name))
+    .map((v) => (v.draw === built.draw ? { ...v, draw } : v.sameFrame ? v : { ...v, draw: ownFrame(renderer, v.draw) }));
   built.draw = draw;
   return built;
 }

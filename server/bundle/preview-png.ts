@@ -1,5 +1,7 @@
 import sharp from 'sharp';
-import type { DecodedTarget } from '../../mechanisms/shared/decoded-target.js';
+import { halfBits, halfToFloat } from '../image/half-float.js';
+import { bytesPerChannel, toFloat32, unpadRows } from '../image/readback.js';
+import type { ReadbackBytes } from '../measurement.js';
 
 /** sRGB OETF of a linear value in [0, 1] (IEC 61966-2-1). */
 export function linearToSrgb(x: number): number {
@@ -41,28 +43,55 @@ export function codeOf(v: number): number {
 
 export const PREVIEW_METHOD = 'clamp linear RGB to [0, 1], sRGB OETF, 8-bit; non-finite pixels drawn magenta';
 
-/** An 8-bit sRGB preview of a linear readback; the linear data stays in the readback file. */
-export async function previewPng(t: DecodedTarget): Promise<Buffer> {
-  const rgb = Buffer.alloc(t.width * t.height * 3);
-  const { data, channels } = t;
-  // A one- or two-channel target shows its first channel as grey, as a missing channel repeats it.
-  const g = channels > 1 ? 1 : 0;
-  const b = channels > 2 ? 2 : 0;
-  for (let i = 0, o = 0; i < rgb.length; i += 3, o += channels) {
-    const r = data[o]!;
-    const gv = data[o + g]!;
-    const bv = data[o + b]!;
-    if (Number.isFinite(r) && Number.isFinite(gv) && Number.isFinite(bv)) {
-      rgb[i] = codeOf(r);
-      rgb[i + 1] = codeOf(gv);
-      rgb[i + 2] = codeOf(bv);
-    } else {
-      rgb[i] = 255;
-      rgb[i + 1] = 0;
-      rgb[i + 2] = 255;
+/** Preview code of a pixel that is not finite in some channel. */
+const NOT_FINITE = 256;
+
+/**
+ * The preview code of every binary16 pattern (NOT_FINITE for ±Inf and NaN), built on first use: a
+ * half readback's preview is three table reads per pixel, with no float decode of its texels.
+ */
+let halfCodes: Uint16Array | undefined;
+function halfCodeTable(): Uint16Array {
+  if (!halfCodes) {
+    halfCodes = new Uint16Array(0x10000);
+    for (let h = 0; h < 0x10000; h++) {
+      const v = halfToFloat(h);
+      halfCodes[h] = Number.isFinite(v) ? codeOf(v) : NOT_FINITE;
     }
   }
-  return sharp(rgb, { raw: { width: t.width, height: t.height, channels: 3 } })
-    .png({ compressionLevel: 9 })
+  return halfCodes;
+}
+
+/** Pixels as 8-bit sRGB triples; a one- or two-channel target shows its first channel as grey, as a missing channel repeats it. */
+function rgbOf(r: ReadbackBytes): Buffer {
+  const { width, height, channels } = r;
+  const texels = unpadRows(r.bytes, width, height, channels * bytesPerChannel(r.texelType), r.bytesPerRow);
+  const rgb = Buffer.alloc(width * height * 3);
+  const g = channels > 1 ? 1 : 0;
+  const b = channels > 2 ? 2 : 0;
+  const put = (i: number, cr: number, cg: number, cb: number) => {
+    const finite = cr !== NOT_FINITE && cg !== NOT_FINITE && cb !== NOT_FINITE;
+    rgb[i] = finite ? cr : 255;
+    rgb[i + 1] = finite ? cg : 0;
+    rgb[i + 2] = finite ? cb : 255;
+  };
+  if (r.texelType === 'float16') {
+    const codes = halfCodeTable();
+    const halves = halfBits(texels);
+    for (let i = 0, o = 0; i < rgb.length; i += 3, o += channels)
+      put(i, codes[halves[o]!]!, codes[halves[o + g]!]!, codes[halves[o + b]!]!);
+  } else {
+    const data = toFloat32(texels, r.texelType);
+    const code = (v: number) => (Number.isFinite(v) ? codeOf(v) : NOT_FINITE);
+    for (let i = 0, o = 0; i < rgb.length; i += 3, o += channels) put(i, code(data[o]!), code(data[o + g]!), code(data[o + b]!));
+  }
+  return rgb;
+}
+
+/** An 8-bit sRGB preview of a linear readback; the linear data stays in the readback file. */
+export async function previewPng(r: ReadbackBytes): Promise<Buffer> {
+  // zlib's default level: level 9 spent half again as long for files about 1% smaller.
+  return sharp(rgbOf(r), { raw: { width: r.width, height: r.height, channels: 3 } })
+    .png({ compressionLevel: 6 })
     .toBuffer();
 }

@@ -58,7 +58,7 @@ export async function renderTargetFiles(
   const images: ImageEntry[] = [];
   const records: RenderTargetRecord[] = [];
   // Previews are encoded by sharp on its own threads: all of them at once.
-  const previews = m.readbacks.map((r, i) => (hasPreview(r.role) ? previewPng(computed.targets[i]!) : null));
+  const previews = m.readbacks.map((r) => (hasPreview(r.role) ? previewPng(r) : null));
   for (const [i, r] of m.readbacks.entries()) {
     const t = computed.targets[i]!;
     const scan = computed.scans.get(t.name)!;

@@ -24,6 +24,8 @@ interface Interleaved {
   height: number;
   channels: number;
   data: Float32Array;
+  /** One channel read from the source without `data` (a decoded readback offers it). */
+  channel?(c: number): Float32Array;
 }
 
 function assertSameSize(a: { width: number; height: number }, b: { width: number; height: number }, what: string): void {
@@ -34,6 +36,7 @@ function assertSameSize(a: { width: number; height: number }, b: { width: number
 export function channelPlane(img: Interleaved, channel: number): Plane {
   if (!Number.isInteger(channel) || channel < 0 || channel >= img.channels)
     throw new RangeError(`channel ${channel} outside 0..${img.channels - 1}`);
+  if (img.channel) return { width: img.width, height: img.height, values: img.channel(channel) };
   // Locals, not property reads per pixel: a full-size view has a million pixels per plane.
   const { data, channels } = img;
   const n = img.width * img.height;

@@ -29,22 +29,35 @@ const halfTable = (): Float32Array => {
 /** Whether this host stores a Uint16Array little-endian, as the readback bytes are. */
 const LITTLE_ENDIAN = new Uint8Array(new Uint16Array([1]).buffer)[0] === 1;
 
+/** The binary16 bit patterns of little-endian bytes: a view where the host allows one, else a copy. */
+export function halfBits(bytes: Uint8Array): Uint16Array {
+  if (bytes.length % 2 !== 0) throw new RangeError(`half-float data needs an even byte length, got ${bytes.length}`);
+  const n = bytes.length / 2;
+  if (LITTLE_ENDIAN && bytes.byteOffset % 2 === 0) return new Uint16Array(bytes.buffer, bytes.byteOffset, n);
+  const out = new Uint16Array(n);
+  for (let i = 0; i < n; i++) out[i] = (bytes[2 * i] as number) | ((bytes[2 * i + 1] as number) << 8);
+  return out;
+}
+
 /**
  * Decode little-endian binary16 values; the byte length must be even. `into` (at least as long as
  * the halves) receives them instead of a new array, for callers that decode in chunks.
  */
 export function decodeHalfArray(bytes: Uint8Array, into?: Float32Array): Float32Array {
-  if (bytes.length % 2 !== 0) throw new RangeError(`half-float data needs an even byte length, got ${bytes.length}`);
   const t = halfTable();
-  const n = bytes.length / 2;
-  const out = into ? into.subarray(0, n) : new Float32Array(n);
-  if (LITTLE_ENDIAN && bytes.byteOffset % 2 === 0) {
-    // One 16-bit load per half instead of two byte loads and a shift.
-    const halves = new Uint16Array(bytes.buffer, bytes.byteOffset, n);
-    for (let i = 0; i < n; i++) out[i] = t[halves[i] as number] as number;
-  } else {
-    for (let i = 0; i < n; i++) out[i] = t[(bytes[2 * i] as number) | ((bytes[2 * i + 1] as number) << 8)] as number;
-  }
+  const halves = halfBits(bytes);
+  const out = into ? into.subarray(0, halves.length) : new Float32Array(halves.length);
+  for (let i = 0; i < halves.length; i++) out[i] = t[halves[i] as number] as number;
+  return out;
+}
+
+/** Channel `c` of interleaved little-endian binary16 texels of `channels` channels, one value per texel. */
+export function decodeHalfChannel(bytes: Uint8Array, channels: number, c: number): Float32Array {
+  const t = halfTable();
+  const halves = halfBits(bytes);
+  if (halves.length % channels !== 0) throw new RangeError(`${halves.length} halves do not divide into ${channels} channels`);
+  const out = new Float32Array(halves.length / channels);
+  for (let i = 0, o = c; i < out.length; i++, o += channels) out[i] = t[halves[o] as number] as number;
   return out;
 }
 

@@ -127,6 +127,13 @@ export function computeMetrics(m: Measurement, manifest: WorkloadManifest, timin
   deviceLossMetrics(m.deviceLoss, adapter, set);
 
   const byName = new Map(targets.map((t) => [t.name, t]));
+  // A view an arm takes from another (its plan's viewsFrom) reads as that arm's readback under its own name.
+  for (const a of m.plan.arms) {
+    for (const view of a.viewsFrom?.views ?? []) {
+      const drawn = byName.get(`${a.viewsFrom!.arm}.${view}`);
+      if (drawn) byName.set(`${a.name}.${view}`, drawn);
+    }
+  }
   const sweep = sweepMetrics(m, manifest, byName, set, adapter);
   const inputs = { manifest, build: m.build, targets: byName, adapter, primary: primaryArmName(manifest) };
   MECHANISMS[manifest.graph.kind](inputs, set);

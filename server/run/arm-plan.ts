@@ -1,4 +1,6 @@
-import { type ArmPlan, type PlannedArm, type TimingPair, variantName } from '../../schemas/arm-plan.js';
+import { gtaoViewsSharedWith } from '../../mechanisms/gtao/shared-views.js';
+import type { MechanismKind } from '../../mechanisms/registry.js';
+import { type ArmPlan, type PlannedArm, primaryArmName, type TimingPair, variantName } from '../../schemas/arm-plan.js';
 import { type Arm, applyOverrides, devicePixelSize, Graph, sweepGrid, type WorkloadManifest } from '../../schemas/manifest.js';
 
 /** The manifest graph with an arm's own parameter overrides. */
@@ -64,10 +66,32 @@ export function planArms(m: WorkloadManifest): ArmPlan {
     );
   }
 
+  const primary = arms.find((a) => a.name === primaryArmName(m));
   for (const e of m.extremes ?? []) {
     const x = applyOverrides(m.graph, m.features, e.params);
     const size = e.resolution === 'transpose' ? { width: height, height: width } : (e.resolution ?? { width, height });
-    arms.push(arm(`x-${e.id}`, 'extreme', x.features, Graph.parse(x.graph), false, size.width, size.height));
+    const extreme = arm(`x-${e.id}`, 'extreme', x.features, Graph.parse(x.graph), false, size.width, size.height);
+    const views = primary ? viewsSharedWith(extreme, primary) : [];
+    arms.push(views.length > 0 ? { ...extreme, viewsFrom: { arm: primary!.name, views } } : extreme);
   }
   return { arms, pairs, single };
 }
+
+type GraphOfKind<K extends MechanismKind> = Extract<Graph, { kind: K }>;
+
+/**
+ * Views a mechanism knows another arm draws texel for texel (same scene, camera and size): an
+ * extreme takes them from the primary arm instead of drawing and reading them back again.
+ */
+const SHARED_VIEWS: { [K in MechanismKind]?: (graph: GraphOfKind<K>, other: GraphOfKind<K>) => string[] } = {
+  gtao: gtaoViewsSharedWith,
+};
+
+/** The views `arm` would draw as `other` already does, by its mechanism's rule: same size and features, a graph of the same kind. */
+function viewsSharedWith(arm: PlannedArm, other: PlannedArm): string[] {
+  const rule = SHARED_VIEWS[arm.graph.kind] as ((a: Graph, b: Graph) => string[]) | undefined;
+  const same = arm.width === other.width && arm.height === other.height && sameFeatures(arm.features, other.features);
+  return rule && same && other.graph.kind === arm.graph.kind ? rule(arm.graph, other.graph) : [];
+}
+
+const sameFeatures = (a: readonly string[], b: readonly string[]) => a.length === b.length && a.every((f) => b.includes(f));

@@ -52,6 +52,16 @@ describe('decodeTarget', () => {
     expect(t.data).toBe(t.data);
   });
 
+  it('reads one channel from the half texels before the floats are decoded, and from the floats after', () => {
+    const t = decodeTarget(readback);
+    expect(Array.from(t.channel!(1))).toEqual([-2, 0]);
+    expect(Object.getOwnPropertyDescriptor(t, 'data')?.get).toBeDefined();
+    expect(Array.from(t.channel!(2))).toEqual([Infinity, 0]);
+    void t.data;
+    expect(Array.from(t.channel!(0))).toEqual([1, NaN]);
+    expect(() => t.channel!(4)).toThrow(RangeError);
+  });
+
   it('scans the same texels from the bytes', () => {
     const s = scanReadback(readback);
     expect(s).toMatchObject({ pixels: 2, nan: 1, posInf: 1, negInf: 0 });

@@ -1,6 +1,6 @@
 import fc from 'fast-check';
 import { describe, expect, it } from 'vitest';
-import { decodeHalfArray, floatToHalf, HALF_MAX, halfToFloat } from '../../server/image/half-float.js';
+import { decodeHalfArray, decodeHalfChannel, floatToHalf, HALF_MAX, halfToFloat } from '../../server/image/half-float.js';
 
 const isNaNPattern = (h: number) => (h & 0x7c00) === 0x7c00 && (h & 0x3ff) !== 0;
 
@@ -144,5 +144,15 @@ describe('decodeHalfArray', () => {
   it('rejects odd byte lengths', () => {
     expect(() => decodeHalfArray(new Uint8Array(3))).toThrow(RangeError);
     expect(decodeHalfArray(new Uint8Array(0))).toHaveLength(0);
+  });
+});
+
+describe('decodeHalfChannel', () => {
+  it('decodes one channel of interleaved halves, one value per texel', () => {
+    // Texels (1, -2) and (0.5, Inf), little-endian.
+    const bytes = new Uint8Array([0x00, 0x3c, 0x00, 0xc0, 0x00, 0x38, 0x00, 0x7c]);
+    expect(Array.from(decodeHalfChannel(bytes, 2, 0))).toEqual([1, 0.5]);
+    expect(Array.from(decodeHalfChannel(bytes, 2, 1))).toEqual([-2, Infinity]);
+    expect(() => decodeHalfChannel(bytes.subarray(0, 6), 2, 0)).toThrow(RangeError);
   });
 });
