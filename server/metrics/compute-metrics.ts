@@ -24,7 +24,7 @@ import { sparkPoolMetrics } from '../../mechanisms/spark-pool/metrics.js';
 import { primaryArmName } from '../../schemas/arm-plan.js';
 import type { WorkloadManifest } from '../../schemas/manifest.js';
 import { halfOverflowOf, nonFiniteOf, type ScanResult } from '../image/readback.js';
-import type { Measurement, TimingAnalysis } from '../measurement.js';
+import type { Measurement, ReadbackBytes, TimingAnalysis } from '../measurement.js';
 import { deviceLossMetrics } from './device-loss.js';
 import { frameQuantileMetrics } from './frame-quantiles.js';
 import { genericMetrics } from './generic-metrics.js';
@@ -98,11 +98,27 @@ export function readbackMetrics(
   );
 }
 
+// A readback is never changed once measured: evaluating a measurement again (a gate re-run on a
+// stored run, a falsifier that replaces one readback) decodes and scans only readbacks it has not seen.
+const decoded = new WeakMap<ReadbackBytes, DecodedTarget>();
+const scanned = new WeakMap<ReadbackBytes, ScanResult>();
+const once =
+  <T>(memo: WeakMap<ReadbackBytes, T>, make: (r: ReadbackBytes) => T) =>
+  (r: ReadbackBytes): T => {
+    const known = memo.get(r);
+    if (known) return known;
+    const made = make(r);
+    memo.set(r, made);
+    return made;
+  };
+const decodedOnce = once(decoded, decodeTarget);
+const scannedOnce = once(scanned, scanReadback);
+
 /** Every metric a run can gate on: readback health, timing, graph structure, then the mechanism's own. */
 export function computeMetrics(m: Measurement, manifest: WorkloadManifest, timing: TimingAnalysis, adapter: string): ComputedMetrics {
   const set = new MetricSet();
-  const targets = m.readbacks.map(decodeTarget);
-  const scans = new Map(m.readbacks.map((r) => [r.name, scanReadback(r)]));
+  const targets = m.readbacks.map(decodedOnce);
+  const scans = new Map(m.readbacks.map((r) => [r.name, scannedOnce(r)]));
   const roleOf = new Map(m.plan.arms.map((a) => [a.name, a]));
 
   readbackMetrics(
