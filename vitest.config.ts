@@ -39,7 +39,7 @@ class LongestFirst extends BaseSequencer {
 }
 
 /**
- * Three groups, one after the other. Unit tests are pure and run in parallel. Browser tests (every
+ * Three groups, one after the other. Unit tests are pure and run in parallel, sharing their modules. Browser tests (every
  * other file under tests/e2e) each start their own Chromium, service or CLI process on free ports
  * and temporary folders, so two files run at once: on two cores one file's Chromium renders while
  * the other's Node side builds, checks or waits. No test asserts a duration, so sharing the cores
@@ -51,7 +51,8 @@ export default defineConfig({
     hookTimeout: 180_000,
     sequence: { sequencer: LongestFirst },
     projects: [
-      { extends: true, test: { name: 'unit', include: ['tests/unit/**/*.test.ts'], sequence: { groupOrder: 0 } } },
+      // Unit tests are pure (no module state, no mocks): one module graph per worker, not per file (27 s to 10 s here).
+      { extends: true, test: { name: 'unit', include: ['tests/unit/**/*.test.ts'], isolate: false, sequence: { groupOrder: 0 } } },
       {
         extends: true,
         test: { name: 'browser', include: ['tests/e2e/**/*.test.ts'], exclude: ALONE, maxWorkers: 2, sequence: { groupOrder: 1 } },
