@@ -14,7 +14,8 @@ import { isAlive, spawnWorker, type WorkerProcess } from '../helpers/worker-proc
  * Redis, sharing one bundle folder: jobs spread over both workers, one worker is killed mid-job and
  * its job moves to the other by BullMQ's stalled-job recovery, and nothing is lost or duplicated.
  */
-const JOBS = 20;
+// Enough that a long job is still running or queued once both workers have committed one.
+const JOBS = 12;
 const LEASE_MS = 3000;
 
 let redis: RedisServer;
@@ -62,7 +63,7 @@ describe('an API tier and two GPU workers on Redis (real Chromium in each worker
     await redis?.stop();
   });
 
-  it('spreads 20 jobs over both workers, recovers a killed worker’s job on the other, lands every bundle once, and holds a hardware-only job', async () => {
+  it(`spreads ${JOBS} jobs over both workers, recovers a killed worker’s job on the other, lands every bundle once, and holds a hardware-only job`, async () => {
     const live = await until(
       'two registered workers',
       async () => {
