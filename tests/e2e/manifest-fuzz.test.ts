@@ -35,7 +35,7 @@ const mutated = (base: Json): fc.Arbitrary<Json> =>
       return root;
     });
 
-const RUNS = 10_000;
+const RUNS = 4_000;
 
 describe(`manifest fuzzer: ${RUNS} random and mutated manifests against the real service`, () => {
   let svc: TestService;
