@@ -15,8 +15,33 @@ export interface AoProbes {
   surface: Mask;
 }
 
-/** Probes already split out of a visibility readback: several metric families read the same arm's. */
-const split = new WeakMap<DecodedTarget, { geo: DecodedTarget; probes: AoProbes }>();
+type GeometryPlanes = Omit<AoProbes, 'arm' | 'visibility'>;
+
+/**
+ * Planes already split out of a readback: several metric families read the same arm's, and an
+ * extreme that takes its primary's geometry view (viewsFrom) reads the primary's planes.
+ */
+const visibilitySplit = new WeakMap<DecodedTarget, Plane>();
+const geometrySplit = new WeakMap<DecodedTarget, GeometryPlanes>();
+
+function splitOnce<T>(memo: WeakMap<DecodedTarget, T>, t: DecodedTarget, split: (t: DecodedTarget) => T): T {
+  const done = memo.get(t);
+  if (done) return done;
+  const made = split(t);
+  memo.set(t, made);
+  return made;
+}
+
+function geometryPlanes(geo: DecodedTarget): GeometryPlanes {
+  const region = channelPlane(geo, 0);
+  return {
+    region,
+    distance: channelPlane(geo, 1),
+    worldX: channelPlane(geo, 2),
+    worldZ: channelPlane(geo, 3),
+    surface: not(regionMask(region, AO_REGION.sky)),
+  };
+}
 
 /** The probes of one arm, or the name of the readback that is missing. */
 export function probesOf(inputs: MetricInputs, arm: string): AoProbes | string {
@@ -24,35 +49,11 @@ export function probesOf(inputs: MetricInputs, arm: string): AoProbes | string {
   const geo = inputs.targets.get(`${arm}.${AO_VIEW.geometry}`);
   if (!vis) return `${arm}.${AO_VIEW.visibility}`;
   if (!geo) return `${arm}.${AO_VIEW.geometry}`;
-  const done = split.get(vis);
-  if (done?.geo === geo && done.probes.arm === arm) return done.probes;
-  const probes = splitProbes(arm, vis, geo);
-  split.set(vis, { geo, probes });
-  return probes;
-}
-
-type GeometryPlanes = Omit<AoProbes, 'arm' | 'visibility'>;
-
-/** A geometry view's planes: arms that share the view (an extreme reads its primary's) share them. */
-const geometrySplit = new WeakMap<DecodedTarget, GeometryPlanes>();
-
-function geometryPlanes(geo: DecodedTarget): GeometryPlanes {
-  const done = geometrySplit.get(geo);
-  if (done) return done;
-  const region = channelPlane(geo, 0);
-  const planes = {
-    region,
-    distance: channelPlane(geo, 1),
-    worldX: channelPlane(geo, 2),
-    worldZ: channelPlane(geo, 3),
-    surface: not(regionMask(region, AO_REGION.sky)),
+  return {
+    arm,
+    visibility: splitOnce(visibilitySplit, vis, (t) => channelPlane(t, 0)),
+    ...splitOnce(geometrySplit, geo, geometryPlanes),
   };
-  geometrySplit.set(geo, planes);
-  return planes;
-}
-
-function splitProbes(arm: string, vis: DecodedTarget, geo: DecodedTarget): AoProbes {
-  return { arm, visibility: channelPlane(vis, 0), ...geometryPlanes(geo) };
 }
 
 /** Receiver pixels in a distance band from the nearest occluder, eroded so region edges stay out. */

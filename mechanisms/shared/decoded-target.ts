@@ -1,3 +1,4 @@
+import { interleavedChannel } from '../../server/image/ao-measures.js';
 import { decodeHalfChannel } from '../../server/image/half-float.js';
 import { bytesPerChannel, type ScanResult, scanTexels, toFloat32, unpadRows } from '../../server/image/readback.js';
 import type { ReadbackBytes } from '../../server/measurement.js';
@@ -43,10 +44,7 @@ export function decodeTarget(r: ReadbackBytes): DecodedTarget {
       if (c < 0 || c >= r.channels || !Number.isInteger(c)) throw new RangeError(`${r.name} has no channel ${c}`);
       const decoded = Object.getOwnPropertyDescriptor(this, 'data')?.value as Float32Array | undefined;
       if (r.texelType === 'float16' && !decoded) return decodeHalfChannel(packed, r.channels, c);
-      const data = decoded ?? this.data;
-      const out = new Float32Array(r.width * r.height);
-      for (let i = 0, o = c; i < out.length; i++, o += r.channels) out[i] = data[o]!;
-      return out;
+      return interleavedChannel(decoded ?? this.data, r.channels, c);
     },
   };
 }

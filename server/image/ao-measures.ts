@@ -36,13 +36,15 @@ function assertSameSize(a: { width: number; height: number }, b: { width: number
 export function channelPlane(img: Interleaved, channel: number): Plane {
   if (!Number.isInteger(channel) || channel < 0 || channel >= img.channels)
     throw new RangeError(`channel ${channel} outside 0..${img.channels - 1}`);
-  if (img.channel) return { width: img.width, height: img.height, values: img.channel(channel) };
-  // Locals, not property reads per pixel: a full-size view has a million pixels per plane.
-  const { data, channels } = img;
-  const n = img.width * img.height;
-  const values = new Float32Array(n);
-  for (let i = 0, o = channel; i < n; i++, o += channels) values[i] = data[o]!;
+  const values = img.channel ? img.channel(channel) : interleavedChannel(img.data, img.channels, channel);
   return { width: img.width, height: img.height, values };
+}
+
+/** One channel of interleaved values, one value per texel. */
+export function interleavedChannel(data: Float32Array, channels: number, channel: number): Float32Array {
+  const values = new Float32Array(data.length / channels);
+  for (let i = 0, o = channel; i < values.length; i++, o += channels) values[i] = data[o]!;
+  return values;
 }
 
 /** Rec. 709 luminance of an RGB(A) image. */
