@@ -24,10 +24,18 @@ if [ ${#missing[@]} -gt 0 ]; then
 fi
 
 if [ ! -d node_modules ] || [ package-lock.json -nt node_modules/.package-lock.json ]; then
-  # better-sqlite3 compiles from source when its prebuilt binary cannot be fetched: SQLite and the
-  # binding are two compile units, so node-gyp's make runs them on all cores (JOBS=max). At -O1
-  # (appended after gyp's -O3, so it wins) SQLite's amalgamation compiles in half the time (61 s
-  # to 31 s on 2 cores); the store runs a handful of indexed queries per job, far from its speed.
-  JOBS=max CFLAGS="${CFLAGS:-} -O1" CXXFLAGS="${CXXFLAGS:-} -O1" npm ci --no-audit --no-fund
+  npm ci --ignore-scripts --no-audit --no-fund
+  # The packages' install scripts, run as npm ci would have: the build needs esbuild's; better-sqlite3
+  # compiles from source when its prebuilt binary cannot be fetched, so it builds beside the
+  # TypeScript build (its SQLite amalgamation is one compile unit, one core for half a minute).
+  # SQLite and the binding are two units: node-gyp's make runs them on all cores (JOBS=max). At -O1
+  # (appended after gyp's -O3, so it wins) the amalgamation compiles in half the time (61 s to 31 s
+  # on 2 cores); the store runs a handful of indexed queries per job, far from its speed.
+  npm rebuild esbuild msgpackr-extract webgpu --no-audit --no-fund
+  JOBS=max CFLAGS="${CFLAGS:-} -O1" CXXFLAGS="${CXXFLAGS:-} -O1" npm rebuild better-sqlite3 --no-audit --no-fund &
+  native=$!
+  npm run build --silent
+  wait "$native"
+else
+  npm run build --silent
 fi
-npm run build --silent

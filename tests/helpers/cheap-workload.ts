@@ -27,13 +27,14 @@ export function cheapAuroraJob(framePolicy: Record<string, number> = {}): Record
 }
 
 /**
- * The fewest frames the schema allows for a test whose gates read no timing, with one warm-up frame:
- * the paired-trace gate (`ab-traces-warmed`) holds a sampled arm to be drawn once before it is timed.
+ * The fewest frames the schema allows for a test whose gates read no timing (two samples per sampled
+ * arm, the stopping rule's minimum), with one warm-up frame: the paired-trace gate (`ab-traces-warmed`)
+ * holds a sampled arm to be drawn once before it is timed.
  */
 export const FEWEST_FRAMES = {
   warmupFrames: 1,
   minSamples: 2,
-  maxSamples: 4,
+  maxSamples: 2,
   maxSeconds: 5,
   targetRelativeHalfWidth: 0.5,
   confidence: 0.95,
