@@ -3,9 +3,9 @@ import { parseArgs } from 'node:util';
 import type { CalibrationReport } from '../../schemas/calibration.js';
 import { resolveFramePolicy, type WorkloadManifest } from '../../schemas/manifest.js';
 import { configFromEnv } from '../config.js';
-import { runCalibration } from '../run/calibration.js';
 import { calibrationBundleId, calibrationReport, writeCalibration } from '../run/calibration-bundle.js';
 import { RenderRuntime, runtimeOptionsFrom } from '../run/render-runtime.js';
+import { runCalibration } from '../run/run-calibration.js';
 import { loadManifest } from './manifest-files.js';
 
 export const CALIBRATE_USAGE = 'render-evidence calibrate [<manifest>] [--runs N] [--out ./calibration] [--hardware-gpu]';

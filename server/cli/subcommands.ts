@@ -1,4 +1,3 @@
-import { calibrateCommand } from './calibrate-command.js';
 import { runSubcommand } from './run-command.js';
 import { serveSubcommand, workerSubcommand } from './serve-command.js';
 import { defineSubcommand, type Subcommand } from './subcommand.js';
@@ -16,7 +15,8 @@ const calibrateSubcommand = defineSubcommand({
     out: { type: 'string', value: '<dir>', description: 'where the calibration folder is written (default ./calibration)' },
     'hardware-gpu': { type: 'boolean', description: 'use the real GPU adapter instead of SwiftShader' },
   },
-  run: ({ args }) => calibrateCommand(args),
+  // The run stack (Chromium driver, mechanisms, bundle writer) is loaded by the command that renders, not by the tool's table.
+  run: async ({ args }) => (await import('./calibrate-command.js')).calibrateCommand(args),
 });
 
 /** Every subcommand of the tool, in the order help lists them: a new one is one entry here. */

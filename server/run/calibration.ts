@@ -1,15 +1,12 @@
 import { readFile } from 'node:fs/promises';
 import path from 'node:path';
-import type { AdapterClass, PerformanceEnvelope } from '../../schemas/bundle-files.js';
+import type { PerformanceEnvelope } from '../../schemas/bundle-files.js';
 import { type ResolvedFramePolicy, WorkloadManifest } from '../../schemas/manifest.js';
 import { readBundleFile } from '../bundle/bundle-file.js';
 import { sha256 } from '../bundle/digest.js';
 import type { StopReason, TimingGroup } from '../measurement.js';
 import { clopperPearson } from '../stats/confidence-sequence.js';
 import { median } from '../stats/statistics.js';
-import type { Progress } from './measure.js';
-import type { RenderRuntime } from './render-runtime.js';
-import { runWorkload } from './run-workload.js';
 import { groupValues, type TimedSample } from './sampling-plan.js';
 import { groupMde } from './timing-analysis.js';
 
@@ -99,27 +96,6 @@ export async function readAaRun(dir: string): Promise<AaRun> {
     positionEffectMs: [0, 1, 2, 3].map((p) => stat.positionEffect.find((e) => e.position.value === p)?.ms.value),
     framePolicy: perf.framePolicy,
   };
-}
-
-/** Run the A/A manifest `runs` times on one runtime (one browser, one adapter), each a bundle under outDir. */
-export async function runCalibration(
-  runtime: RenderRuntime,
-  manifest: WorkloadManifest,
-  runs: number,
-  outDir: string,
-  progress: (run: number, message: string) => void = () => undefined,
-): Promise<{ runs: AaRun[]; adapter: string; adapterClass: AdapterClass }> {
-  const out: AaRun[] = [];
-  let adapter = '';
-  let adapterClass: AdapterClass = 'unknown';
-  for (let i = 0; i < runs; i++) {
-    const onProgress: Progress = (f, message) => progress(i, `${Math.round(f * 100)}% ${message}`);
-    const result = await runWorkload(runtime, aaManifest(manifest, i), outDir, onProgress);
-    adapter = result.adapter;
-    adapterClass = result.envelope.captureSessions[0]?.adapterClass ?? 'unknown';
-    out.push(await readAaRun(result.dir));
-  }
-  return { runs: out, adapter, adapterClass };
 }
 
 /** Frame counts the MDE table covers: doubling from the minimum to four times the cap, the cap itself included. */
