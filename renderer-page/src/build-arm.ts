@@ -20,6 +20,7 @@ import { buildModule } from '../../mechanisms/module/page/build.js';
 import { buildReentry } from '../../mechanisms/reentry/page/build.js';
 import type { MechanismKind } from '../../mechanisms/registry.js';
 import { ownFrame } from '../../mechanisms/shared/page/node-frame.js';
+import { wrapDraws } from '../../mechanisms/shared/page/shared-draws.js';
 import type { ArmBuilder, BuiltArm } from '../../mechanisms/shared/page/types.js';
 import { buildSparkPool } from '../../mechanisms/spark-pool/page/build.js';
 import type { PlannedArm } from '../../schemas/arm-plan.js';
@@ -59,9 +60,11 @@ export function buildArm(renderer: WebGPURenderer, arm: PlannedArm): BuiltArm {
   const draw = ownFrame(renderer, built.draw);
   // Views the plan takes from another arm are neither drawn nor read back (the builder still disposes them).
   const elsewhere = new Set(arm.viewsFrom?.views ?? []);
-  built.views = built.views
-    .filter((v) => !elsewhere.has(v.name))
-    .map((v) => (v.draw === built.draw ? { ...v, draw } : v.sameFrame ? v : { ...v, draw: ownFrame(renderer, v.draw) }));
+  built.views = wrapDraws(
+    built.views.filter((v) => !elsewhere.has(v.name)),
+    (d) => (d === built.draw ? draw : ownFrame(renderer, d)),
+    (v) => v.sameFrame === true,
+  );
   built.draw = draw;
   return built;
 }

@@ -53,7 +53,10 @@ async function drawAndRead(r: THREE.WebGPURenderer, arm: PlannedArm, generation:
   for (const view of built.views) {
     view.draw();
     const { width, height } = view.target;
-    const pixels = (await r.readRenderTargetPixelsAsync(view.target, 0, 0, width, height)) as Uint8Array | Uint16Array | Float32Array;
+    const pixels = (await r.readRenderTargetPixelsAsync(view.target, 0, 0, width, height, view.attachment ?? 0)) as
+      | Uint8Array
+      | Uint16Array
+      | Float32Array;
     const bytes = new Uint8Array(pixels.buffer as ArrayBuffer, pixels.byteOffset, pixels.byteLength);
     const bytesPerRow = Math.ceil((width * pixels.BYTES_PER_ELEMENT * 4) / 256) * 256;
     out.push({ view: view.name, generation, width, height, texelType: view.texelType, bytesPerRow, base64: base64(bytes) });

@@ -55,8 +55,13 @@ function sized(r: THREE.WebGPURenderer, arm: LiveArm, draw: () => void): void {
  */
 function drawWithViews(r: THREE.WebGPURenderer, arm: LiveArm): void {
   sized(r, arm, () => {
+    const drawn = new Set([arm.built.draw]);
     arm.built.draw();
-    for (const view of arm.built.views) if (view.draw !== arm.built.draw) view.draw();
+    for (const view of arm.built.views) {
+      if (drawn.has(view.draw)) continue;
+      drawn.add(view.draw);
+      view.draw();
+    }
   });
 }
 
@@ -220,7 +225,10 @@ async function readback(ingestUrl: string): Promise<PageReadback[]> {
       // The arm's redraw is counted in its first view's time.
       const started = i === 0 ? armStarted : performance.now();
       const { width, height } = view.target;
-      const pixels = (await r.readRenderTargetPixelsAsync(view.target, 0, 0, width, height)) as Uint8Array | Uint16Array | Float32Array;
+      const pixels = (await r.readRenderTargetPixelsAsync(view.target, 0, 0, width, height, view.attachment ?? 0)) as
+        | Uint8Array
+        | Uint16Array
+        | Float32Array;
       const bytes = new Uint8Array(pixels.buffer as ArrayBuffer, pixels.byteOffset, pixels.byteLength);
       const bytesPerTexel = pixels.BYTES_PER_ELEMENT * 4;
       // three copies with rows padded to 256 bytes and returns the padded buffer.

@@ -1,7 +1,7 @@
 import { dFdx, dFdy, floor, fract, texture, uv, vec2 } from 'three/tsl';
 import * as THREE from 'three/webgpu';
 import { UNIFORM_RADIANCE } from '../../material-plate/page/build.js';
-import { channelView, deviceLimitFacts, drawCovered, plateCamera, rgbView } from '../../shared/page/material-views.js';
+import { channelViews, deviceLimitFacts, drawCovered, plateCamera, rgbView } from '../../shared/page/material-views.js';
 import { hdrTarget, scenePass } from '../../shared/page/targets.js';
 import type { ArmBuilder } from '../../shared/page/types.js';
 import { MATERIAL_ATLAS_FACTS } from '../facts.js';
@@ -67,7 +67,14 @@ export const buildMaterialAtlas: ArmBuilder<'material-atlas'> = (renderer, arm) 
   const draw = () => drawCovered(renderer, hdr, () => renderer.render(scene, camera));
   const views = [
     { name: 'hdr', role: 'final-hdr', target: hdr, texelType: 'float16' as const, draw },
-    channelView(renderer, 'atlas-sample', 'channel.atlas-sample', scene, camera, rgbView(sampled), width, height),
+    ...channelViews(
+      renderer,
+      scene,
+      camera,
+      [{ name: 'atlas-sample', role: 'channel.atlas-sample', value: rgbView(sampled) }],
+      width,
+      height,
+    ),
   ];
   const staticMap =
     graph.staticMapFormat === 'none'

@@ -1,6 +1,6 @@
 import { float, texture, uv } from 'three/tsl';
 import * as THREE from 'three/webgpu';
-import { channelView, packed } from '../../shared/page/material-views.js';
+import { channelViews, packed } from '../../shared/page/material-views.js';
 import type { ReadbackView } from '../../shared/page/types.js';
 import type { StaticMapFormat } from '../block-compression.js';
 import { encodeStaticMap } from '../block-compression.js';
@@ -45,12 +45,12 @@ export function staticMapViews(
     t.flipY = false;
     t.needsUpdate = true;
   }
-  const view = (name: string, t: THREE.Texture) => {
+  const channel = (name: string, t: THREE.Texture) => {
     const s = texture(t, uv()).level(float(0));
-    return channelView(renderer, name, `channel.${name}`, scene, camera, packed(s.r, s.g), width, height);
+    return { name, role: `channel.${name}`, value: packed(s.r, s.g) };
   };
   return {
-    views: [view('static-source', source), view('static-decoded', compressed)],
+    views: channelViews(renderer, scene, camera, [channel('static-source', source), channel('static-decoded', compressed)], width, height),
     facts: {
       'built.static-map.texels': n,
       'built.static-map.bytes': encoded.byteLength,

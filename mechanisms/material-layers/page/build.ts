@@ -1,7 +1,7 @@
 import { clearcoat, float, metalness, mix, positionLocal, roughness, sin, step, vec3 } from 'three/tsl';
 import * as THREE from 'three/webgpu';
 import { UNIFORM_RADIANCE } from '../../material-plate/page/build.js';
-import { channelView, drawCovered, packed, plateCamera, rgbView } from '../../shared/page/material-views.js';
+import { channelViews, drawCovered, packed, plateCamera, rgbView } from '../../shared/page/material-views.js';
 import { hdrTarget, scenePass } from '../../shared/page/targets.js';
 import type { ArmBuilder, ReadbackView } from '../../shared/page/types.js';
 import { COATING_BELOW_X, DIRT_BELOW_Y, OXIDE } from '../masks.js';
@@ -42,13 +42,20 @@ export const buildMaterialLayers: ArmBuilder<'material-layers'> = (renderer, arm
 
   const hdr = hdrTarget(width, height, 'layers-hdr');
   const draw = () => drawCovered(renderer, hdr, () => renderer.render(scene, camera));
-  const ch = (name: string, role: string, value: THREE.Node<'vec4'>) =>
-    channelView(renderer, name, role, scene, camera, value, width, height);
   const views: ReadbackView[] = [
     { name: 'hdr', role: 'final-hdr', target: hdr, texelType: 'float16', draw },
-    ch('response', 'channel.metalness-roughness-clearcoat', packed(metalness, roughness, clearcoat)),
-    ch('base-colour', 'channel.base-colour', rgbView(material.colorNode as THREE.Node<'vec3'>)),
-    ch('masks', 'channel.oxide-dirt-coating-masks', packed(oxide, dirt, coating)),
+    ...channelViews(
+      renderer,
+      scene,
+      camera,
+      [
+        { name: 'response', role: 'channel.metalness-roughness-clearcoat', value: packed(metalness, roughness, clearcoat) },
+        { name: 'base-colour', role: 'channel.base-colour', value: rgbView(material.colorNode as THREE.Node<'vec3'>) },
+        { name: 'masks', role: 'channel.oxide-dirt-coating-masks', value: packed(oxide, dirt, coating) },
+      ],
+      width,
+      height,
+    ),
   ];
   return {
     draw,

@@ -25,7 +25,7 @@ import {
 import * as THREE from 'three/webgpu';
 import { UNIFORM_RADIANCE } from '../../material-plate/page/build.js';
 import {
-  channelView,
+  channelViews,
   deviceLimitFacts,
   drawCovered,
   packed,
@@ -34,6 +34,7 @@ import {
   rgbView,
   sceneView,
 } from '../../shared/page/material-views.js';
+import { wrapDraws } from '../../shared/page/shared-draws.js';
 import { hdrTarget, scenePass } from '../../shared/page/targets.js';
 import type { ArmBuilder, ReadbackView } from '../../shared/page/types.js';
 import { materialSamples, wgslLedger } from '../../shared/wgsl-ledger.js';
@@ -195,25 +196,31 @@ export const buildMaterialLedger: ArmBuilder<'material-ledger'> = (renderer, arm
 
   // Channel views of the lit body: its blend weights, its object normal, and its colour projection at k = 1 next to
   // r185's triplanarTexture() (3 samples, weights |n| / sum |n|) on the same texture, coordinates and scale.
-  const ch = (name: string, role: string, value: THREE.Node<'vec4'>) =>
-    channelView(renderer, name, role, scene, camera, value, width, height);
-  const tracked = (v: ReadbackView): ReadbackView => ({
-    ...v,
-    draw: () => {
-      v.draw();
-      trackLiveBytes();
-    },
-  });
+  const channels = channelViews(
+    renderer,
+    scene,
+    camera,
+    [
+      { name: 'triplanar-weights', role: 'channel.triplanar-weights', value: packed(w.x, w.y, w.z) },
+      { name: 'normal-local', role: 'channel.normal-local', value: rgbView(normalLocal) },
+      { name: 'own-triplanar-k1', role: 'channel.own-triplanar-k1', value: rgbView(triplanarWith(ownLookup(colourMap), weightsOf(1)).rgb) },
+      {
+        name: 'r185-triplanar',
+        role: 'reference.r185-triplanar-texture',
+        value: rgbView(triplanarTexture(texture(colourMap), null, null, float(scale)).rgb),
+      },
+    ],
+    width,
+    height,
+  );
+  const tracked = (d: () => void) => () => {
+    d();
+    trackLiveBytes();
+  };
   const views = [
     { name: 'hdr', role: 'final-hdr', target: hdr, texelType: 'float16' as const, draw },
     ...(graph.grading === 'post-pass' ? [gradingPass(renderer, hdr, curve, draw, facts)] : []),
-    ...[
-      ch('triplanar-weights', 'channel.triplanar-weights', packed(w.x, w.y, w.z)),
-      ch('normal-local', 'channel.normal-local', rgbView(normalLocal)),
-      ch('own-triplanar-k1', 'channel.own-triplanar-k1', rgbView(triplanarWith(ownLookup(colourMap), weightsOf(1)).rgb)),
-      ch('r185-triplanar', 'reference.r185-triplanar-texture', rgbView(triplanarTexture(texture(colourMap), null, null, float(scale)).rgb)),
-      fragmentCountView(renderer, geometry, material.side, camera, width, height),
-    ].map(tracked),
+    ...wrapDraws([...channels, fragmentCountView(renderer, geometry, material.side, camera, width, height)], tracked),
   ];
 
   return {

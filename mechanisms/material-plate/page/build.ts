@@ -4,7 +4,8 @@ import * as THREE from 'three/webgpu';
 import { BUILT_FACTS } from '../../shared/facts.js';
 import { type PlateGraph, plateSlots } from '../../shared/page/material-causes.js';
 import {
-  channelView,
+  type ChannelSpec,
+  channelViews,
   deviceLimitFacts,
   drawCovered,
   packed,
@@ -75,30 +76,21 @@ export const buildMaterialPlate: ArmBuilder<'material-plate'> = (renderer, arm) 
   const disposables: { dispose(): void }[] = [material, plate.geometry];
   // Sweep arms are compared on their HDR view only; every other arm carries the diagnostic views.
   if (!['variant', 'reference', 'sweep-baseline'].includes(arm.role)) {
-    const ch = (name: string, role: string, value: THREE.Node<'vec4'>) =>
-      channelView(renderer, name, role, scene, camera, value, width, height);
-    views.push(
+    const ch = (name: string, role: string, value: THREE.Node<'vec4'>): ChannelSpec => ({ name, role, value });
+    const channels: ChannelSpec[] = [
       // R metalness, G roughness before AA, B roughness after AA: the slots lighting used.
       ch('slots', 'channel.metalness-roughness-before-after-aa', packed(metalness, slots.roughnessBefore, slots.roughnessAfter)),
       ch('normal', 'channel.normal-view', rgbView(normalView)),
-    );
+    ];
     // Base colour: read by the palette gates, and with bloom to show the glow is not baked into it.
-    if (graph.stylize !== 'none' || pipeline) views.push(ch('colour', 'channel.base-colour', rgbView(slots.color)));
+    if (graph.stylize !== 'none' || pipeline) channels.push(ch('colour', 'channel.base-colour', rgbView(slots.color)));
     // R: cycles per pixel of the finest band (footprint), G: slope variance moved into roughness (normal variance),
     // B: the box statistic of the full-detail normal.
-    views.push(
+    channels.push(
       ch('footprint', 'diagnostic.footprint-normal-variance', packed(slots.footprint, slots.transferredVariance, slots.normalBoxVariance)),
     );
-    if (arm.role !== 'extreme') {
-      const detail = ch('detail-normal', 'diagnostic.full-detail-normal', rgbView(slots.detailNormal));
-      // The one height (world units) the derivative normal is built from, and the full-detail normal the box statistic reads.
-      views.push(ch('height', 'diagnostic.derivative-normal-height', packed(slots.height)), detail);
-      if (graph.normalMips) {
-        const mips = normalMipViews(renderer, detail, width, height);
-        views.push(...mips.views);
-        disposables.push(mips);
-      }
-    }
+    // The one height (world units) the derivative normal is built from.
+    if (arm.role !== 'extreme') channels.push(ch('height', 'diagnostic.derivative-normal-height', packed(slots.height)));
     if (graph.identities.length === 1) {
       // Four footprint taps of the full-detail normal (x, y; z >= 0 follows) and the statistic of their mean, packed three per view.
       const [t0, t1, t2, t3] = slots.footprintNormals.taps as [
@@ -107,14 +99,32 @@ export const buildMaterialPlate: ArmBuilder<'material-plate'> = (renderer, arm) 
         THREE.Node<'vec3'>,
         THREE.Node<'vec3'>,
       ];
-      views.push(
+      channels.push(
         ch('footprint-normals-a', 'diagnostic.footprint-normal-taps', packed(t0.x, t0.y, t1.x)),
         ch('footprint-normals-b', 'diagnostic.footprint-normal-taps', packed(t1.y, t2.x, t2.y)),
         ch('footprint-normal-variance', 'diagnostic.footprint-normal-statistic', packed(t3.x, t3.y, slots.footprintNormals.variance)),
       );
     }
     if (slots.emissive && slots.moltenMask)
-      views.push(ch('emission', 'channel.raw-emission', rgbView(emissive)), ch('molten-mask', 'mask.molten', packed(slots.moltenMask)));
+      channels.push(ch('emission', 'channel.raw-emission', rgbView(emissive)), ch('molten-mask', 'mask.molten', packed(slots.moltenMask)));
+    views.push(...channelViews(renderer, scene, camera, channels, width, height));
+    if (arm.role !== 'extreme') {
+      // The full-detail normal the box statistic reads, in a target of its own: the normal-mip views read its mip chain.
+      const [detail] = channelViews(
+        renderer,
+        scene,
+        camera,
+        [ch('detail-normal', 'diagnostic.full-detail-normal', rgbView(slots.detailNormal))],
+        width,
+        height,
+      );
+      views.push(detail!);
+      if (graph.normalMips) {
+        const mips = normalMipViews(renderer, detail!, width, height);
+        views.push(...mips.views);
+        disposables.push(mips);
+      }
+    }
     if (pipeline) {
       // The same scene without the pipeline: the HDR frame minus this is what the BloomNode added.
       const unbloomed = hdrTarget(width, height, 'plate-unbloomed');
@@ -213,18 +223,14 @@ function aaControl(renderer: THREE.WebGPURenderer, graph: PlateGraph, width: num
   scene.add(sphere);
   const camera = plateCamera();
   // R roughness before AA, G after.
-  const views = [
-    channelView(
-      renderer,
-      'aa-control',
-      'control.roughness-before-after-aa',
-      scene,
-      camera,
-      packed(slots.roughnessBefore, slots.roughnessAfter),
-      width,
-      height,
-    ),
-  ];
+  const views = channelViews(
+    renderer,
+    scene,
+    camera,
+    [{ name: 'aa-control', role: 'control.roughness-before-after-aa', value: packed(slots.roughnessBefore, slots.roughnessAfter) }],
+    width,
+    height,
+  );
   return {
     views,
     dispose() {

@@ -1,6 +1,6 @@
 import { float, max, texture, uv } from 'three/tsl';
 import * as THREE from 'three/webgpu';
-import { channelView, packed, plateCamera, rgbView } from '../../shared/page/material-views.js';
+import { channelViews, packed, plateCamera, rgbView } from '../../shared/page/material-views.js';
 import type { ReadbackView } from '../../shared/page/types.js';
 import { NORMAL_MIP_LEVEL } from '../facts.js';
 
@@ -22,23 +22,26 @@ export function normalMipViews(renderer: THREE.WebGPURenderer, store: ReadbackVi
   const camera = plateCamera();
   const level = (l: number) => texture(t, uv()).level(float(l));
   const m = level(NORMAL_MIP_LEVEL).xyz;
-  const view = (name: string, role: string, value: THREE.Node<'vec4'>): ReadbackView => {
-    const v = channelView(renderer, name, role, read, camera, value, width, height);
-    return {
-      ...v,
-      draw: () => {
-        store.draw();
-        v.draw();
-      },
-    };
+  const channels = channelViews(
+    renderer,
+    read,
+    camera,
+    [
+      // Level 0 with its coverage (alpha 0 where the plate left the texel empty), read through the same quad as level 2.
+      { name: 'normal-mip-0', role: 'diagnostic.normal-mean-mip-0', value: level(0) },
+      { name: `normal-mip-${NORMAL_MIP_LEVEL}`, role: `diagnostic.normal-mean-mip-${NORMAL_MIP_LEVEL}`, value: rgbView(m) },
+      { name: 'normal-mip-variance', role: 'diagnostic.normal-mean-mip-variance', value: packed(max(float(1).sub(m.dot(m)), 0)) },
+    ],
+    width,
+    height,
+  );
+  // The store is drawn first, so its mips hold this frame's normal.
+  const draw = () => {
+    store.draw();
+    channels[0]!.draw();
   };
   return {
-    views: [
-      // Level 0 with its coverage (alpha 0 where the plate left the texel empty), read through the same quad as level 2.
-      view('normal-mip-0', 'diagnostic.normal-mean-mip-0', level(0)),
-      view(`normal-mip-${NORMAL_MIP_LEVEL}`, `diagnostic.normal-mean-mip-${NORMAL_MIP_LEVEL}`, rgbView(m)),
-      view('normal-mip-variance', 'diagnostic.normal-mean-mip-variance', packed(max(float(1).sub(m.dot(m)), 0))),
-    ],
+    views: channels.map((v): ReadbackView => ({ ...v, draw })),
     dispose() {
       quad.dispose();
       reader.dispose();

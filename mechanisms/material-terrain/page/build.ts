@@ -29,7 +29,7 @@ import {
 import * as THREE from 'three/webgpu';
 import { UNIFORM_RADIANCE } from '../../material-plate/page/build.js';
 import { assignComponent, rgb } from '../../shared/page/material-causes.js';
-import { channelView, deviceLimitFacts, drawCovered, packed, rgbView } from '../../shared/page/material-views.js';
+import { type ChannelSpec, channelViews, deviceLimitFacts, drawCovered, packed, rgbView } from '../../shared/page/material-views.js';
 import { hdrTarget, scenePass } from '../../shared/page/targets.js';
 import type { ArmBuilder, ReadbackView } from '../../shared/page/types.js';
 import { MATERIAL_TERRAIN_FACTS } from '../facts.js';
@@ -187,8 +187,7 @@ export const buildMaterialTerrain: ArmBuilder<'material-terrain'> = (renderer, a
 
   const hdr = hdrTarget(width, height, 'terrain-hdr');
   const caster = new THREE.MeshBasicNodeMaterial();
-  const ch = (name: string, value: THREE.Node<'vec4'>) =>
-    channelView(renderer, name, `channel.${name}`, scene, camera, value, width, height);
+  const ch = (name: string, value: THREE.Node<'vec4'>): ChannelSpec => ({ name, role: `channel.${name}`, value });
   const views: ReadbackView[] = [
     {
       name: 'hdr',
@@ -197,26 +196,35 @@ export const buildMaterialTerrain: ArmBuilder<'material-terrain'> = (renderer, a
       texelType: 'float16',
       draw: () => drawCovered(renderer, hdr, () => renderer.render(scene, camera)),
     },
-    ch('semantic-id', packed(semanticId)),
-    ch('colour', rgbView(colour as unknown as THREE.Node<'vec3'>)),
-    ch('roughness', packed(roughness)),
-    ch('normal', rgbView(normalView)),
-    ch('wetness', packed(wetness)),
-    // The emissive property of the lit material as lighting used it (the slot, not the graph's intent).
-    ch('emission', rgbView(emissive)),
-    // The field elevation and, beside it, the displaced surface's world height in metres.
-    ch('elevation', packed(e, positionWorld.z.mul(graph.metersPerWorldUnit))),
-    ch('water-depth', packed(waterDepth)),
-    ch('coast-distance', packed(coastDistance)),
-    // How far inside a transition (max over identities of min(w, 1 - w)), the reef weight, and the
-    // metalness property as lighting used it.
-    ch(
-      'weight-probe',
-      packed(
-        weights.map((wi) => min(wi, wi.oneMinus())).reduce((a, b) => max(a, b)),
-        weights[5]!,
-        metalness,
-      ),
+    ...channelViews(
+      renderer,
+      scene,
+      camera,
+      [
+        ch('semantic-id', packed(semanticId)),
+        ch('colour', rgbView(colour as unknown as THREE.Node<'vec3'>)),
+        ch('roughness', packed(roughness)),
+        ch('normal', rgbView(normalView)),
+        ch('wetness', packed(wetness)),
+        // The emissive property of the lit material as lighting used it (the slot, not the graph's intent).
+        ch('emission', rgbView(emissive)),
+        // The field elevation and, beside it, the displaced surface's world height in metres.
+        ch('elevation', packed(e, positionWorld.z.mul(graph.metersPerWorldUnit))),
+        ch('water-depth', packed(waterDepth)),
+        ch('coast-distance', packed(coastDistance)),
+        // How far inside a transition (max over identities of min(w, 1 - w)), the reef weight, and the
+        // metalness property as lighting used it.
+        ch(
+          'weight-probe',
+          packed(
+            weights.map((wi) => min(wi, wi.oneMinus())).reduce((a, b) => max(a, b)),
+            weights[5]!,
+            metalness,
+          ),
+        ),
+      ],
+      width,
+      height,
     ),
     casterView(renderer, scene, camera, caster, packed(positionWorld.z.mul(graph.metersPerWorldUnit)), width, height),
   ];

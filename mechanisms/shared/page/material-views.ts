@@ -46,40 +46,70 @@ export function sceneView(
   return { name, role, target, texelType: 'float16', draw: () => drawCovered(renderer, target, () => renderer.render(scene, camera)) };
 }
 
+/** One channel of the lit material to read back: `value` is evaluated inside that material's fragment. */
+export interface ChannelSpec {
+  name: string;
+  role: string;
+  value: THREE.Node<'vec4'>;
+}
+
 /**
- * A channel view of the lit material itself: the same scene, material and slots, with the
- * renderer's MRT writing `value` (evaluated inside that material's fragment) into a one-texture
- * target whose texture carries the MRT key as its name. Pack up to three scalars per view with
- * `packed()`; alpha stays 1 so it marks covered pixels.
+ * WebGPU's default limit of colour attachment bytes per sample (32) over the 8 bytes of an
+ * rgba16float texel: the most channel views one render can write.
  */
-export function channelView(
+const CHANNELS_PER_RENDER = 4;
+
+/** A full-frame quad whose fragment the MRT of a channel group overrides (every output zero). */
+const ZERO_QUAD = new THREE.QuadMesh(new THREE.MeshBasicNodeMaterial());
+
+/**
+ * Channel views of the lit material itself: the same scene, material and slots, with the renderer's
+ * MRT writing each spec's `value` into the texture of a half-float target that carries the spec's
+ * name as the MRT key. Specs are drawn four to a render, so a group is one fragment program of the
+ * material (its shared graph evaluated once) instead of one per view; each view reads its own
+ * attachment. Pack up to three scalars per view with `packed()`; alpha stays 1 so it marks covered pixels.
+ */
+export function channelViews(
   renderer: THREE.WebGPURenderer,
-  name: string,
-  role: string,
   scene: THREE.Scene,
   camera: THREE.Camera,
-  value: THREE.Node<'vec4'>,
+  specs: readonly ChannelSpec[],
   width: number,
   height: number,
-): ReadbackView {
-  const target = hdrTarget(width, height, name);
-  const outputs = mrt({ [name]: value });
-  return {
-    name,
-    role,
-    target,
-    texelType: 'float16',
-    draw: () =>
+): ReadbackView[] {
+  const views: ReadbackView[] = [];
+  for (let first = 0; first < specs.length; first += CHANNELS_PER_RENDER) {
+    const group = specs.slice(first, first + CHANNELS_PER_RENDER);
+    const target = new THREE.RenderTarget(width, height, { type: THREE.HalfFloatType, depthBuffer: true, count: group.length });
+    group.forEach((spec, i) => {
+      target.textures[i]!.name = spec.name;
+    });
+    const outputs = mrt(Object.fromEntries(group.map((spec) => [spec.name, spec.value])));
+    const zeros = mrt(Object.fromEntries(group.map((spec) => [spec.name, vec4(0)])));
+    // One draw writes every attachment: the views of a group share it, and the harness draws it once.
+    const draw = () =>
       drawCovered(renderer, target, () => {
         const previous = renderer.getMRT();
-        renderer.setMRT(outputs);
+        const autoClear = renderer.autoClear;
         try {
+          // three clears the attachments after the first to opaque black: a quad writing zero to all of
+          // them first leaves alpha 0 on every pixel the material does not cover, in every view.
+          renderer.setMRT(zeros);
+          ZERO_QUAD.render(renderer);
+          renderer.autoClear = false;
+          renderer.clearDepth();
+          renderer.setMRT(outputs);
           renderer.render(scene, camera);
         } finally {
+          renderer.autoClear = autoClear;
           renderer.setMRT(previous);
         }
-      }),
-  };
+      });
+    group.forEach((spec, attachment) => {
+      views.push({ name: spec.name, role: spec.role, target, attachment, texelType: 'float16', draw });
+    });
+  }
+  return views;
 }
 
 type F = THREE.Node<'float'>;

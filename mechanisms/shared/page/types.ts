@@ -14,7 +14,10 @@ export interface ReadbackView {
   name: string;
   role: string;
   target: RenderTarget;
+  /** Which of the target's textures holds the view (a target of several, drawn at once by MRT); the first when unset. */
+  attachment?: number;
   texelType: TexelType;
+  /** Views of one target share their draw: the harness calls each draw once per redraw of the arm's views. */
   draw(): void;
   /**
    * Drawn right after its arm's draw, it reads that draw's frame (its passes as the draw left them):
