@@ -43,7 +43,9 @@ class LongestFirst extends BaseSequencer {
  * other file under tests/e2e) each start their own Chromium, service or CLI process on free ports
  * and temporary folders, so two files run at once: on two cores one file's Chromium renders while
  * the other's Node side builds, checks or waits. No test asserts a duration, so sharing the cores
- * slows a bundle's timings without changing what a test checks. Then the ALONE files, one at a time.
+ * slows a bundle's timings without changing what a test checks. Each starts and closes what it uses,
+ * so the files of a worker share its modules (isolate: false): imported once per worker, not per file
+ * (31 s to 9 s of import over the group). Then the ALONE files, one at a time.
  */
 export default defineConfig({
   test: {
@@ -55,7 +57,7 @@ export default defineConfig({
       { extends: true, test: { name: 'unit', include: ['tests/unit/**/*.test.ts'], isolate: false, sequence: { groupOrder: 0 } } },
       {
         extends: true,
-        test: { name: 'browser', include: ['tests/e2e/**/*.test.ts'], exclude: ALONE, maxWorkers: 2, sequence: { groupOrder: 1 } },
+        test: { name: 'browser', include: ['tests/e2e/**/*.test.ts'], exclude: ALONE, maxWorkers: 2, isolate: false, sequence: { groupOrder: 1 } },
       },
       { extends: true, test: { name: 'browser-alone', include: ALONE, maxWorkers: 1, sequence: { groupOrder: 2 } } },
     ],
