@@ -26,8 +26,17 @@ import { measureOnWarmPage } from '../helpers/warm-measure.js';
  * extremes and sweep arms) and every one of its gates is computed: none FAILs. No gate on this
  * software adapter reads a timing (timing budgets are INSUFFICIENT_EVIDENCE here), so every render
  * samples the fewest frames the schema allows; a broken variant renders only the extremes its
- * gates read.
+ * gates read. A claim means the same at any resolution: the workloads of SECOND_RESOLUTION, extremes
+ * included, rendered again at a resolution of another aspect give the verdicts of their shipped render
+ * on every gate that is not a timing.
  */
+
+/** A GTAO, a material and a VFX workload at a second resolution of another aspect; small, to keep it cheap. */
+const SECOND_RESOLUTION: Record<string, { width: number; height: number }> = {
+  'ao/gtao-wall-receiver': { width: 144, height: 96 }, // 4:3 -> 3:2; its portrait extreme follows (96x144)
+  'materials/fresnel-furnace-probes': { width: 96, height: 64 }, // 1:1 -> 3:2
+  'vfx/aurora-slab': { width: 96, height: 72 }, // 16:9 -> 4:3
+};
 
 type Raw = Record<string, unknown> & {
   graph: Record<string, unknown>;
@@ -145,13 +154,13 @@ describe('known mistakes and perturbed readbacks make their gates FAIL (real Chr
     const perturbations = READBACK_PERTURBATIONS.filter((p) => p.workload === workload);
     const listed = [...new Set([...variants, ...perturbations].flatMap((e) => e.gates))];
     const raw = raws.get(workload)!;
-    let shipped: { manifest: WorkloadManifest; measurement: Measurement } | undefined;
+    let shipped: { manifest: WorkloadManifest; measurement: Measurement; gates: Map<string, GateResult> } | undefined;
 
     it(`${workload} as shipped: every gate computed, none FAIL${listed.length ? `; ${listed.join(', ')} PASS` : ''}`, async () => {
       const manifest = asShipped(raw);
       const measurement = await render(manifest);
-      shipped = { manifest, measurement };
       const gates = gatesOf(measurement, manifest);
+      shipped = { manifest, measurement, gates };
       const expected = effectiveGates(manifest).map((g) => g.id);
       expect([...gates.keys()].sort()).toEqual(expected.sort());
       for (const g of gates.values()) {
@@ -160,6 +169,23 @@ describe('known mistakes and perturbed readbacks make their gates FAIL (real Chr
       }
       expectVerdict(gates, listed, 'PASS', 'as shipped');
     }, 180_000);
+
+    const second = SECOND_RESOLUTION[workload];
+    if (second) {
+      it(`${workload} at ${second.width}x${second.height}: the verdicts of its shipped render on every gate not a timing`, async () => {
+        expect(shipped, 'the shipped run of this workload').toBeDefined();
+        const manifest = WorkloadManifest.parse({
+          ...raw,
+          resolution: { ...(raw.resolution as object), ...second },
+          framePolicy: FEWEST_FRAMES,
+        });
+        const verdicts = (gates: Map<string, GateResult>) =>
+          Object.fromEntries([...gates.values()].filter((g) => !g.metric.startsWith('timing.')).map((g) => [g.id, g.verdict]));
+        const own = verdicts(shipped!.gates);
+        expect(Object.keys(own).length).toBeGreaterThan(0);
+        expect(verdicts(gatesOf(await render(manifest), manifest))).toEqual(own);
+      }, 240_000);
+    }
 
     for (const p of perturbations) {
       it(`${workload}, readback ${p.view} (${p.change}): ${p.gates.join(', ')} FAIL`, () => {
