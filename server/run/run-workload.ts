@@ -26,6 +26,8 @@ export interface RunControl {
   producer?: { workerId: string; host: string; lane: string };
   /** Rounds per page call instead of one block per look of the stopping rule (the bench compares both). */
   roundsPerCall?: number;
+  /** Called with the measurement once it is taken, before its bundle is built (the falsifier tests perturb its readbacks). */
+  onMeasured?: (measurement: Measurement) => void;
 }
 
 /** Metrics, gates and configuration checks from one measurement: what a bundle's verdicts rest on. */
@@ -95,6 +97,7 @@ export async function runWorkload(
       throw module ? module.explain(err, session.blockedRequests) : err;
     });
     module?.checkConfined(session.blockedRequests);
+    control.onMeasured?.(measurement);
     progress(0.9, 'evaluating gates');
     // Encoded on zlib's threads while the metrics are computed here; awaited by the bundle build.
     const storedReadbacks = storeReadbacks(measurement);

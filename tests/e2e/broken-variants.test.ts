@@ -1,19 +1,23 @@
-import { readFile } from 'node:fs/promises';
+import { mkdtemp, readFile } from 'node:fs/promises';
+import os from 'node:os';
 import path from 'node:path';
 import { afterAll, beforeAll, describe, expect, it } from 'vitest';
 import { primaryArmName } from '../../schemas/arm-plan.js';
 import type { GateResult } from '../../schemas/bundle-files.js';
 import type { ClaimsLedger } from '../../schemas/claims-ledger.js';
+import type { EvidenceManifest } from '../../schemas/evidence-manifest.js';
 import { WorkloadManifest } from '../../schemas/manifest.js';
+import { verifyBundle } from '../../server/bundle/verify-bundle.js';
 import { brokenVariantOf, loadLedgers } from '../../server/claims/claims-ledgers.js';
 import { collectManifestFiles } from '../../server/cli/manifest-files.js';
 import { configFromEnv } from '../../server/config.js';
 import { effectiveGates } from '../../server/gates/effective-gates.js';
 import type { Measurement } from '../../server/measurement.js';
 import { RenderRuntime, runtimeOptionsFrom } from '../../server/run/render-runtime.js';
-import { evaluateMeasurement } from '../../server/run/run-workload.js';
+import { evaluateMeasurement, runWorkload } from '../../server/run/run-workload.js';
 import { BROKEN } from '../falsifiers/broken-variants.js';
 import { perturbReadback, perturbSeedValue, READBACK_PERTURBATIONS } from '../falsifiers/readback-perturbations.js';
+import { unlabelledNumbers, validateWithExportedSchema } from '../helpers/bundle-checks.js';
 import { FEWEST_FRAMES } from '../helpers/cheap-workload.js';
 import { measureOnWarmPage } from '../helpers/warm-measure.js';
 
@@ -28,7 +32,9 @@ import { measureOnWarmPage } from '../helpers/warm-measure.js';
  * samples the fewest frames the schema allows; a broken variant renders only the extremes its
  * gates read. A claim means the same at any resolution: the workloads of SECOND_RESOLUTION, extremes
  * included, rendered again at a resolution of another aspect give the verdicts of their shipped render
- * on every gate that is not a timing.
+ * on every gate that is not a timing. The first workload of each graph kind runs as a job does
+ * (runWorkload): every mechanism's bundle is written, verified, valid against the exported JSON
+ * Schema, and labels every number.
  */
 
 /** A GTAO, a material and a VFX workload at a second resolution of another aspect; small, to keep it cheap. */
@@ -129,8 +135,28 @@ const workloads = listed
   .sort((a, b) => kindOrder.indexOf(kinds.get(a.w)) - kindOrder.indexOf(kinds.get(b.w)) || a.i - b.i)
   .map(({ w }) => w);
 
+/** The first workload of each graph kind in that order: its shipped render is a job that writes a bundle. */
+const bundled = new Set(kindOrder.map((k) => workloads.find((w) => kinds.get(w) === k)!));
+
+const readJson = async <T>(file: string) => JSON.parse(await readFile(file, 'utf8')) as T;
+
+/** A job's bundle as a CI keeps it: verified, valid against the exported JSON Schema, every number labelled, no performance PASS here. */
+async function expectSoundBundle(dir: string): Promise<void> {
+  expect((await verifyBundle(dir)).problems, dir).toEqual([]);
+  const envelope = await readJson<EvidenceManifest>(path.join(dir, 'evidence-manifest.json'));
+  expect(await validateWithExportedSchema(envelope), dir).toEqual([]);
+  const normative = envelope.files.filter(
+    (f) => f.status === 'captured' && ['normative-json', 'capture-session-document', 'capture-session-write-ledger'].includes(f.kind),
+  );
+  expect(normative.length, dir).toBeGreaterThanOrEqual(10);
+  for (const f of normative) expect(unlabelledNumbers(await readJson(path.join(dir, f.path))), `${dir}/${f.path}`).toEqual([]);
+  expect(envelope.captureSessions[0]!.adapterClass).toBe('software');
+  expect(envelope.claimVerdicts.performanceCompliance).not.toBe('PASS');
+}
+
 describe('known mistakes and perturbed readbacks make their gates FAIL (real Chromium)', () => {
   let runtime: RenderRuntime;
+  let bundlesDir: string;
   const render = (m: WorkloadManifest) => measureOnWarmPage(runtime, m);
   const gatesOf = (m: Measurement, manifest: WorkloadManifest) =>
     new Map<string, GateResult>(evaluateMeasurement(m, manifest).gates.map((g) => [g.id, g]));
@@ -142,9 +168,17 @@ describe('known mistakes and perturbed readbacks make their gates FAIL (real Chr
     }
   };
 
-  beforeAll(() => {
+  beforeAll(async () => {
     runtime = new RenderRuntime(runtimeOptionsFrom(configFromEnv()));
+    bundlesDir = await mkdtemp(path.join(os.tmpdir(), 're-shipped-bundles-'));
   });
+  /** The shipped render as a job: the measurement (for the perturbations) and the gates of the bundle it wrote. */
+  const runAsJob = async (manifest: WorkloadManifest) => {
+    let measurement: Measurement | undefined;
+    const run = await runWorkload(runtime, manifest, bundlesDir, undefined, { onMeasured: (m) => (measurement = m) });
+    await expectSoundBundle(run.dir);
+    return { measurement: measurement!, gates: new Map(run.gates.map((g) => [g.id, g])) };
+  };
   afterAll(async () => {
     await runtime?.close();
   });
@@ -156,10 +190,12 @@ describe('known mistakes and perturbed readbacks make their gates FAIL (real Chr
     const raw = raws.get(workload)!;
     let shipped: { manifest: WorkloadManifest; measurement: Measurement; gates: Map<string, GateResult> } | undefined;
 
-    it(`${workload} as shipped: every gate computed, none FAIL${listed.length ? `; ${listed.join(', ')} PASS` : ''}`, async () => {
+    const job = bundled.has(workload);
+    it(`${workload} as shipped: every gate computed, none FAIL${listed.length ? `; ${listed.join(', ')} PASS` : ''}${job ? '; its bundle sound' : ''}`, async () => {
       const manifest = asShipped(raw);
-      const measurement = await render(manifest);
-      const gates = gatesOf(measurement, manifest);
+      const { measurement, gates } = job
+        ? await runAsJob(manifest)
+        : await render(manifest).then((m) => ({ measurement: m, gates: gatesOf(m, manifest) }));
       shipped = { manifest, measurement, gates };
       const expected = effectiveGates(manifest).map((g) => g.id);
       expect([...gates.keys()].sort()).toEqual(expected.sort());

@@ -12,37 +12,18 @@ const tmp = (name: string) => mkdtemp(path.join(os.tmpdir(), `re-${name}-`));
 const readJson = async (file: string) => JSON.parse(await readFile(file, 'utf8')) as Record<string, unknown>;
 
 /**
- * A folder of shipped workloads, one per graph kind (the cheapest of each), and the workloads the
- * seed checks below read: every mechanism's bundle goes through the CLI's run, reports and verify.
- * Every shipped workload is rendered, its gates computed, by tests/e2e/broken-variants.test.ts.
+ * A folder of shipped workloads through the CLI's run, reports and verify: the GTAO workload and
+ * budget whose seed checks and decision rows the tests below read, a material, and a VFX sweep with
+ * its reference. Every graph kind's bundle is written, verified and checked against the exported
+ * JSON Schema by tests/e2e/broken-variants.test.ts, which runs the first workload of each kind as a
+ * job (the runWorkload the CLI runs), and every shipped workload is rendered there with its gates.
  * Copied at the fewest frames: no gate on this software adapter reads a timing (timing budgets are
  * INSUFFICIENT_EVIDENCE here at any frame count), so a longer sampling phase would check nothing more;
  * except in the workload whose measured timing the seed checks read (its paired delta needs the
  * rounds its own frame policy samples to have a bounded confidence sequence). Copied lighter where
  * the CLI path gains nothing from the full workload (TRIMMED).
  */
-const FOLDER = [
-  'ao/gtao-wall-receiver',
-  'ao/gtao-budget-delta-ao',
-  'materials/gold-walnut-plate',
-  'materials/atlas-mip-gutters',
-  'materials/colour-management',
-  'materials/instanced-dissolve',
-  'materials/triplanar-ledger',
-  'materials/fresnel-furnace-probes',
-  'materials/coast-terrain',
-  'materials/physics-boundary',
-  'materials/node-slots-lighting',
-  'materials/oxide-dirt-layers',
-  'materials/leased-cause-map',
-  'vfx/aurora-probe',
-  'vfx/aurora-steps-sweep',
-  'vfx/fluid-fire-edges',
-  'vfx/hologram',
-  'vfx/lens-flare-initial',
-  'vfx/reentry-parallel-fall',
-  'vfx/debris-pool',
-];
+const FOLDER = ['ao/gtao-wall-receiver', 'ao/gtao-budget-delta-ao', 'materials/gold-walnut-plate', 'vfx/aurora-steps-sweep'];
 const TIMED = new Set(['ao/gtao-wall-receiver']);
 type Manifest = Record<string, unknown> & { gates: { metric: string }[]; sweep?: { parameters: Record<string, unknown[]> } };
 const TRIMMED: Record<string, (m: Manifest) => Manifest> = {
@@ -57,7 +38,6 @@ const TRIMMED: Record<string, (m: Manifest) => Manifest> = {
     gates: m.gates.map((g) => ({ ...g, metric: g.metric.replace(/^sweep\.v03\./, 'sweep.v02.') })),
   }),
 };
-const kindOf = async (file: string) => ((await readJson(file)).graph as { kind: string }).kind;
 
 describe('render-evidence run <folder> (real Chromium, SwiftShader)', () => {
   let folder: string;
@@ -76,12 +56,6 @@ describe('render-evidence run <folder> (real Chromium, SwiftShader)', () => {
     result = await runCli(['run', folder, '--out', out]);
     bundles = (await readdir(out, { withFileTypes: true })).filter((d) => d.isDirectory()).map((d) => path.join(out, d.name));
   }, 900_000);
-
-  it('holds a workload of every graph kind the shipped workloads use', async () => {
-    const shipped = new Set(await Promise.all((await collectManifestFiles(['workloads'])).map(kindOf)));
-    const inFolder = new Set(await Promise.all(FOLDER.map((w) => kindOf(`workloads/${w}.json`))));
-    expect([...shipped].filter((k) => !inFolder.has(k))).toEqual([]);
-  });
 
   it('exits 0 with one bundle per workload, junit.xml and summary.md', async () => {
     expect(result.stderr).not.toMatch(/not measured/);
