@@ -111,30 +111,6 @@ describe('speed against accuracy: a GTAO sweep (real Chromium)', () => {
   }, 180_000);
 });
 
-describe('model only what a scene requires', () => {
-  it("catches AO switched 'off' by zero strength: passes kept, attachments unneeded, AO node still in the graph", async () => {
-    const dir = await tmp('zero-strength');
-    const m = await readJson<{ graph: Record<string, unknown>; extremes?: unknown; framePolicy?: unknown }>(
-      'workloads/ao/gtao-wall-receiver.json',
-    );
-    m.graph.aoBypass = 'zero-strength';
-    // Both gates read the built graph, not a timing or an extreme.
-    delete m.extremes;
-    m.framePolicy = FEWEST_FRAMES;
-    await writeFile(path.join(dir, 'zero-strength.json'), JSON.stringify(m));
-    const out = path.join(dir, 'out');
-    const r = await runCli(['run', path.join(dir, 'zero-strength.json'), '--out', out]);
-    expect(r.code).toBe(1);
-    const gates = await readJson<{ gates: { id: string; verdict: string; value: { value: number } | null }[] }>(
-      path.join(await onlyBundle(out), 'gates.json'),
-    );
-    const byId = new Map(gates.gates.map((g) => [g.id, g]));
-    expect(byId.get('no-unneeded-attachments')).toMatchObject({ verdict: 'FAIL' });
-    expect(byId.get('no-unneeded-attachments')!.value!.value).toBeGreaterThan(0);
-    expect(byId.get('ao-off-graph-has-no-ao-node')).toMatchObject({ verdict: 'FAIL' });
-  }, 120_000);
-});
-
 describe('extremes and frame-policy presets', () => {
   it('gates every declared extreme at zero NaN/Inf and overflow, and reports the preset it sampled with', async () => {
     const dir = await tmp('extremes');

@@ -46,10 +46,10 @@ export const BROKEN: BrokenVariant[] = [
     gates: ['velocity-from-presented-poses'],
   },
   {
-    mistake: "AO 'off' by zero strength",
+    mistake: "AO 'off' by zero strength (passes kept, attachments unneeded, AO node still in the graph)",
     workload: 'ao/gtao-ao-off',
     graph: { aoBypass: 'zero-strength' },
-    gates: ['no-unneeded-attachments'],
+    gates: ['no-unneeded-attachments', 'ao-off-graph-has-no-ao-node'],
   },
   {
     mistake: 'fractional metalness 0.78 for gold',
