@@ -1,5 +1,6 @@
 import { and, channelPlane, count, erode, type Mask, maskWhere, not, type Plane, regionMask } from '../../server/image/ao-measures.js';
 import type { DecodedTarget } from '../shared/decoded-target.js';
+import { memoized } from '../shared/memo.js';
 import type { MetricInputs } from '../shared/metric-set.js';
 import { AO_REGION, AO_VIEW } from './probe-views.js';
 
@@ -17,21 +18,6 @@ export interface AoProbes {
 
 type GeometryPlanes = Omit<AoProbes, 'arm' | 'visibility'>;
 
-/**
- * Planes already split out of a readback: several metric families read the same arm's, and an
- * extreme that takes its primary's geometry view (viewsFrom) reads the primary's planes.
- */
-const visibilitySplit = new WeakMap<DecodedTarget, Plane>();
-const geometrySplit = new WeakMap<DecodedTarget, GeometryPlanes>();
-
-function splitOnce<T>(memo: WeakMap<DecodedTarget, T>, t: DecodedTarget, split: (t: DecodedTarget) => T): T {
-  const done = memo.get(t);
-  if (done) return done;
-  const made = split(t);
-  memo.set(t, made);
-  return made;
-}
-
 function geometryPlanes(geo: DecodedTarget): GeometryPlanes {
   const region = channelPlane(geo, 0);
   return {
@@ -43,17 +29,20 @@ function geometryPlanes(geo: DecodedTarget): GeometryPlanes {
   };
 }
 
+/**
+ * Planes split out of a readback once: several metric families read the same arm's, and an extreme
+ * that takes its primary's geometry view (viewsFrom) reads the primary's planes.
+ */
+const visibilityPlane = memoized((vis: DecodedTarget) => channelPlane(vis, 0));
+const geometryPlanesOnce = memoized(geometryPlanes);
+
 /** The probes of one arm, or the name of the readback that is missing. */
 export function probesOf(inputs: MetricInputs, arm: string): AoProbes | string {
   const vis = inputs.targets.get(`${arm}.${AO_VIEW.visibility}`);
   const geo = inputs.targets.get(`${arm}.${AO_VIEW.geometry}`);
   if (!vis) return `${arm}.${AO_VIEW.visibility}`;
   if (!geo) return `${arm}.${AO_VIEW.geometry}`;
-  return {
-    arm,
-    visibility: splitOnce(visibilitySplit, vis, (t) => channelPlane(t, 0)),
-    ...splitOnce(geometrySplit, geo, geometryPlanes),
-  };
+  return { arm, visibility: visibilityPlane(vis), ...geometryPlanesOnce(geo) };
 }
 
 /** Receiver pixels in a distance band from the nearest occluder, eroded so region edges stay out. */

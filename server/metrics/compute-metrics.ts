@@ -19,12 +19,13 @@ import { moduleMetrics } from '../../mechanisms/module/metrics.js';
 import { reentryMetrics } from '../../mechanisms/reentry/metrics.js';
 import type { MechanismKind } from '../../mechanisms/registry.js';
 import { type DecodedTarget, decodeTarget, scanReadback } from '../../mechanisms/shared/decoded-target.js';
+import { memoized } from '../../mechanisms/shared/memo.js';
 import { type MechanismMetrics, MetricSet } from '../../mechanisms/shared/metric-set.js';
 import { sparkPoolMetrics } from '../../mechanisms/spark-pool/metrics.js';
 import { primaryArmName } from '../../schemas/arm-plan.js';
 import type { WorkloadManifest } from '../../schemas/manifest.js';
 import { halfOverflowOf, nonFiniteOf, type ScanResult } from '../image/readback.js';
-import type { Measurement, ReadbackBytes, TimingAnalysis } from '../measurement.js';
+import type { Measurement, TimingAnalysis } from '../measurement.js';
 import { deviceLossMetrics } from './device-loss.js';
 import { frameQuantileMetrics } from './frame-quantiles.js';
 import { genericMetrics } from './generic-metrics.js';
@@ -100,19 +101,8 @@ export function readbackMetrics(
 
 // A readback is never changed once measured: evaluating a measurement again (a gate re-run on a
 // stored run, a falsifier that replaces one readback) decodes and scans only readbacks it has not seen.
-const decoded = new WeakMap<ReadbackBytes, DecodedTarget>();
-const scanned = new WeakMap<ReadbackBytes, ScanResult>();
-const once =
-  <T>(memo: WeakMap<ReadbackBytes, T>, make: (r: ReadbackBytes) => T) =>
-  (r: ReadbackBytes): T => {
-    const known = memo.get(r);
-    if (known) return known;
-    const made = make(r);
-    memo.set(r, made);
-    return made;
-  };
-const decodedOnce = once(decoded, decodeTarget);
-const scannedOnce = once(scanned, scanReadback);
+const decodedOnce = memoized(decodeTarget);
+const scannedOnce = memoized(scanReadback);
 
 /** Every metric a run can gate on: readback health, timing, graph structure, then the mechanism's own. */
 export function computeMetrics(m: Measurement, manifest: WorkloadManifest, timing: TimingAnalysis, adapter: string): ComputedMetrics {

@@ -1,3 +1,4 @@
+import { memoized } from '../memo.js';
 import type { ReadbackView } from './types.js';
 
 /**
@@ -10,14 +11,6 @@ export function wrapDraws(
   wrap: (draw: () => void) => () => void,
   keep: (view: ReadbackView) => boolean = () => false,
 ): ReadbackView[] {
-  const wrapped = new Map<() => void, () => void>();
-  return views.map((v) => {
-    if (keep(v)) return v;
-    let draw = wrapped.get(v.draw);
-    if (!draw) {
-      draw = wrap(v.draw);
-      wrapped.set(v.draw, draw);
-    }
-    return { ...v, draw };
-  });
+  const wrapped = memoized(wrap);
+  return views.map((v) => (keep(v) ? v : { ...v, draw: wrapped(v.draw) }));
 }
