@@ -2,6 +2,7 @@ import * as THREE from 'three/webgpu';
 import type { PlannedArm } from '../../schemas/arm-plan.js';
 import type { DeviceLossRun, FrameExecutionRecord, ProbeReadback } from '../../schemas/device-loss.js';
 import { buildArm } from './build-arm.js';
+import { viewPixels } from './view-pixels.js';
 
 /**
  * Device loss inside a page run, on a renderer of its own (the job's renderer is left alone):
@@ -53,10 +54,7 @@ async function drawAndRead(r: THREE.WebGPURenderer, arm: PlannedArm, generation:
   for (const view of built.views) {
     view.draw();
     const { width, height } = view.target;
-    const pixels = (await r.readRenderTargetPixelsAsync(view.target, 0, 0, width, height, view.attachment ?? 0)) as
-      | Uint8Array
-      | Uint16Array
-      | Float32Array;
+    const pixels = await viewPixels(r, view);
     const bytes = new Uint8Array(pixels.buffer as ArrayBuffer, pixels.byteOffset, pixels.byteLength);
     const bytesPerRow = Math.ceil((width * pixels.BYTES_PER_ELEMENT * 4) / 256) * 256;
     out.push({ view: view.name, generation, width, height, texelType: view.texelType, bytesPerRow, base64: base64(bytes) });

@@ -15,6 +15,7 @@ import { buildArm } from './build-arm.js';
 import { deviceLossRebuild } from './device-loss.js';
 import { rendererInfo } from './renderer-info.js';
 import { type DrawnBlock, drawBlock, type FrameDraw, timedFrames } from './timing.js';
+import { viewPixels } from './view-pixels.js';
 
 /**
  * The page side of the driver protocol. Node calls these one at a time; each returns plain JSON
@@ -225,10 +226,7 @@ async function readback(ingestUrl: string): Promise<PageReadback[]> {
       // The arm's redraw is counted in its first view's time.
       const started = i === 0 ? armStarted : performance.now();
       const { width, height } = view.target;
-      const pixels = (await r.readRenderTargetPixelsAsync(view.target, 0, 0, width, height, view.attachment ?? 0)) as
-        | Uint8Array
-        | Uint16Array
-        | Float32Array;
+      const pixels = await viewPixels(r, view);
       const bytes = new Uint8Array(pixels.buffer as ArrayBuffer, pixels.byteOffset, pixels.byteLength);
       const bytesPerTexel = pixels.BYTES_PER_ELEMENT * 4;
       // three copies with rows padded to 256 bytes and returns the padded buffer.
