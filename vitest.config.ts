@@ -18,10 +18,10 @@ const ALONE = ['tests/e2e/load.test.ts', 'tests/e2e/durable-queue.test.ts', 'tes
 const LONGEST_FIRST = [
   'tests/e2e/broken-variants.test.ts',
   'tests/e2e/crash-matrix.test.ts',
-  'tests/e2e/cli-run.test.ts',
-  'tests/e2e/accuracy.test.ts',
   'tests/e2e/faults.test.ts',
-  'tests/e2e/service.test.ts',
+  'tests/e2e/accuracy.test.ts',
+  'tests/e2e/cli-run.test.ts',
+  'tests/e2e/gpu-kit.test.ts',
 ];
 
 class LongestFirst extends BaseSequencer {
