@@ -1,7 +1,7 @@
 import { afterEach, describe, expect, it } from 'vitest';
 import type { ServiceConfig } from '../../server/config.js';
 import { BODY_LIMIT_BYTES } from '../../server/http/app.js';
-import { cheapAurora, postJson } from '../helpers/cheap-workload.js';
+import { cheapAuroraJob, postJson } from '../helpers/cheap-workload.js';
 import { startService, type TestService } from '../helpers/service.js';
 
 /** These services never render: API tiers without a worker, so accepted jobs stay queued. */
@@ -18,7 +18,7 @@ afterEach(async () => {
 describe('limits of the HTTP API', () => {
   it('refuses a body over the limit with 413 and queues nothing', async () => {
     const svc = await apiOnly();
-    const res = await postJson(svc.base, { ...cheapAurora(), title: 'x'.repeat(BODY_LIMIT_BYTES) });
+    const res = await postJson(svc.base, { ...cheapAuroraJob(), title: 'x'.repeat(BODY_LIMIT_BYTES) });
     expect(res.status).toBe(413);
     expect(((await res.json()) as { error: string }).error).toMatch(/too large/i);
     expect(svc.store.jobs.recent()).toEqual([]);
@@ -27,33 +27,33 @@ describe('limits of the HTTP API', () => {
   it('answers 429 with Retry-After once the queue holds its cap, and still replays a known key', async () => {
     const svc = await apiOnly({ queueCap: 2 });
     const key = { 'idempotency-key': 'first' };
-    expect((await postJson(svc.base, cheapAurora(), key)).status).toBe(202);
-    expect((await postJson(svc.base, cheapAurora())).status).toBe(202);
-    const full = await postJson(svc.base, cheapAurora());
+    expect((await postJson(svc.base, cheapAuroraJob(), key)).status).toBe(202);
+    expect((await postJson(svc.base, cheapAuroraJob())).status).toBe(202);
+    const full = await postJson(svc.base, cheapAuroraJob());
     expect(full.status).toBe(429);
     expect(Number(full.headers.get('retry-after'))).toBeGreaterThanOrEqual(1);
     expect(((await full.json()) as { error: string }).error).toBe('queue is full: 2 jobs queued or running (cap 2); retry after 10 s');
-    expect((await postJson(svc.base, cheapAurora(), key)).status).toBe(202);
+    expect((await postJson(svc.base, cheapAuroraJob(), key)).status).toBe(202);
     expect(svc.store.jobs.recent()).toHaveLength(2);
   });
 
   it('returns the same job for the same Idempotency-Key and body, and 422 for the same key with another body', async () => {
     const svc = await apiOnly();
     const headers = { 'idempotency-key': 'abc-123' };
-    const first = await postJson(svc.base, cheapAurora(), headers);
+    const first = await postJson(svc.base, cheapAuroraJob(), headers);
     // Same manifest, keys in another order: the same body.
-    const reordered = Object.fromEntries(Object.entries(cheapAurora()).reverse());
+    const reordered = Object.fromEntries(Object.entries(cheapAuroraJob()).reverse());
     const again = await postJson(svc.base, reordered, headers);
     expect([first.status, again.status]).toEqual([202, 202]);
     const [a, b] = [(await first.json()) as { jobId: string }, (await again.json()) as { jobId: string }];
     expect(b.jobId).toBe(a.jobId);
     expect(again.headers.get('idempotent-replayed')).toBe('true');
-    const other = await postJson(svc.base, { ...cheapAurora(), seed: 7 }, headers);
+    const other = await postJson(svc.base, { ...cheapAuroraJob(), seed: 7 }, headers);
     expect(other.status).toBe(422);
     const reply = (await other.json()) as { error: string; issues: { path: string }[] };
     expect(reply.error).toMatch(/Idempotency-Key "abc-123" was already used for job .* with a different body/);
     expect(reply.issues[0]!.path).toBe('idempotency-key');
-    const bad = await postJson(svc.base, cheapAurora(), { 'idempotency-key': 'has space' });
+    const bad = await postJson(svc.base, cheapAuroraJob(), { 'idempotency-key': 'has space' });
     expect(bad.status).toBe(400);
     expect(((await bad.json()) as { issues: { path: string }[] }).issues[0]!.path).toBe('idempotency-key');
     expect(svc.store.jobs.recent()).toHaveLength(1);
@@ -86,13 +86,13 @@ describe('limits of the HTTP API', () => {
       },
       60_000,
     );
-    const res = await postJson(svc.base, { ...cheapAurora(), resolution: { width: 128, height: 32, dpr: 1 } });
+    const res = await postJson(svc.base, { ...cheapAuroraJob(), resolution: { width: 128, height: 32, dpr: 1 } });
     expect(res.status).toBe(400);
     expect(await res.json()).toEqual({
       error: "invalid body: resolution: resolution 128x32 exceeds this adapter's maxTextureDimension2D 64",
       issues: [{ path: 'resolution', message: "resolution 128x32 exceeds this adapter's maxTextureDimension2D 64" }],
     });
-    expect((await postJson(svc.base, cheapAurora())).status).toBe(202);
+    expect((await postJson(svc.base, cheapAuroraJob())).status).toBe(202);
   });
 
   it('answers 503 with Retry-After under memory pressure', async () => {

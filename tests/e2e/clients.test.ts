@@ -1,7 +1,7 @@
 import http from 'node:http';
 import net from 'node:net';
 import { afterAll, beforeAll, describe, expect, it } from 'vitest';
-import { cheapAurora, postJson } from '../helpers/cheap-workload.js';
+import { cheapAuroraJob, postJson } from '../helpers/cheap-workload.js';
 import { startService, type TestService } from '../helpers/service.js';
 
 /**
@@ -63,7 +63,7 @@ describe('clients that hold the API', () => {
     expect(streams.every((s) => s.res.statusCode === 200)).toBe(true);
     const ids: string[] = [];
     for (let i = 0; i < JOBS; i++) {
-      const res = await postJson(svc.base, { ...cheapAurora(), seed: i });
+      const res = await postJson(svc.base, { ...cheapAuroraJob(), seed: i });
       expect(res.status).toBe(202);
       ids.push(((await res.json()) as { jobId: string }).jobId);
       if (i % 10 === 0) expect((await fetch(`${svc.base}/healthz`)).status).toBe(200);
@@ -93,7 +93,7 @@ describe('clients that hold the API', () => {
       'POST /v1/workloads HTTP/1.1\r\nHost: localhost\r\nContent-Type: application/json\r\nContent-Length: 100000\r\n\r\n{"id":',
     );
     const headers = neverFinish(svc.base, 'GET /healthz HTTP/1.1\r\nHost: localhost\r\nX-Slow: ');
-    expect((await postJson(svc.base, cheapAurora())).status).toBe(202);
+    expect((await postJson(svc.base, cheapAuroraJob())).status).toBe(202);
     const [bodyAnswer, headersAnswer] = await Promise.all([body, headers]);
     expect(bodyAnswer).toMatch(/^HTTP\/1\.1 408 /);
     expect(headersAnswer).toMatch(/^HTTP\/1\.1 408 /);

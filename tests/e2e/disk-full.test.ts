@@ -3,7 +3,7 @@ import { mkdtemp, readdir, rm, statfs, writeFile } from 'node:fs/promises';
 import os from 'node:os';
 import path from 'node:path';
 import { afterAll, beforeAll, describe, expect, it } from 'vitest';
-import { cheapAurora, postJson } from '../helpers/cheap-workload.js';
+import { cheapAuroraJob, postJson } from '../helpers/cheap-workload.js';
 import { expectConsistent } from '../helpers/consistency.js';
 import { startService, type TestService, waitForJob } from '../helpers/service.js';
 
@@ -38,7 +38,7 @@ afterAll(async () => {
 });
 
 const submit = async (seed: number) => {
-  const res = await postJson(svc.base, { ...cheapAurora(), seed });
+  const res = await postJson(svc.base, { ...cheapAuroraJob(), seed });
   expect(res.status).toBe(202);
   return (await res.json()) as { jobId: string; location: string };
 };

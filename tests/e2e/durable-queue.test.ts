@@ -7,10 +7,10 @@ import path from 'node:path';
 import { describe, expect, it } from 'vitest';
 import { WorkloadManifest } from '../../schemas/manifest.js';
 import { Store } from '../../server/store/store.js';
-import { cheapAurora, LONG_SAMPLING, postJson } from '../helpers/cheap-workload.js';
+import { cheapAuroraJob, LONG_SAMPLING, postJson } from '../helpers/cheap-workload.js';
 import { startService, type TestService, waitForJob } from '../helpers/service.js';
 
-const manifest = (framePolicy: Record<string, number> = {}) => WorkloadManifest.parse(cheapAurora(framePolicy));
+const manifest = (framePolicy: Record<string, number> = {}) => WorkloadManifest.parse(cheapAuroraJob(framePolicy));
 
 /** Every job finished exactly once: one succeeded job per id, one indexed bundle and one folder per job, no temp folders. */
 async function expectEachEndedOnce(svc: TestService, ids: string[]) {
@@ -77,7 +77,7 @@ describe('restarting the service with queued and running jobs (real Chromium)', 
     const first = await startService();
     const ids: string[] = [];
     for (const policy of [LONG_SAMPLING, {}, {}]) {
-      const res = await postJson(first.base, cheapAurora(policy));
+      const res = await postJson(first.base, cheapAuroraJob(policy));
       ids.push(((await res.json()) as { jobId: string }).jobId);
     }
     await whenRunning(first, ids[0]!);
@@ -106,7 +106,7 @@ describe('leases between two services on one data folder', () => {
     const watcher = await startService({ dataDir: worker.dataDir, leaseMs, worker: false });
     try {
       // Sampling outlasts several leases here.
-      const { jobId } = (await (await postJson(worker.base, cheapAurora(LONG_SAMPLING))).json()) as { jobId: string };
+      const { jobId } = (await (await postJson(worker.base, cheapAuroraJob(LONG_SAMPLING))).json()) as { jobId: string };
       await whenRunning(worker, jobId);
       await new Promise((r) => setTimeout(r, 4 * leaseMs));
       expect(watcher.store.jobs.job(jobId)).toMatchObject({ state: 'running', attempts: 1 });
@@ -148,7 +148,7 @@ describe('render-evidence serve on SIGTERM', () => {
       });
       child.on('close', () => reject(new Error(`serve exited early: ${log}`)));
     });
-    const { jobId } = (await (await postJson(base, cheapAurora(LONG_SAMPLING))).json()) as { jobId: string };
+    const { jobId } = (await (await postJson(base, cheapAuroraJob(LONG_SAMPLING))).json()) as { jobId: string };
     let profile: string | undefined;
     for (let i = 0; i < 300 && !profile; i++) {
       const job = (await (await fetch(`${base}/v1/jobs/${jobId}`)).json()) as { message: string | null };
@@ -171,15 +171,18 @@ describe('cancelling jobs', () => {
   it('cancels a queued job (it never runs) and a running one (page closed, no bundle), and the next job runs', async () => {
     const svc = await startService();
     try {
-      const running = (await (await postJson(svc.base, cheapAurora(LONG_SAMPLING))).json()) as { jobId: string; location: string };
-      const queued = (await (await postJson(svc.base, cheapAurora())).json()) as { jobId: string; location: string };
+      const running = (await (await postJson(svc.base, cheapAuroraJob(LONG_SAMPLING))).json()) as { jobId: string; location: string };
+      const queued = (await (await postJson(svc.base, cheapAuroraJob())).json()) as { jobId: string; location: string };
       await whenRunning(svc, running.jobId);
       for (const { jobId } of [queued, running]) {
         const res = await fetch(`${svc.base}/v1/jobs/${jobId}`, { method: 'DELETE' });
         expect(res.status).toBe(200);
         expect(await res.json()).toMatchObject({ id: jobId, state: 'cancelled', errorKind: 'cancelled' });
       }
-      const next = await waitForJob(svc.base, ((await (await postJson(svc.base, cheapAurora())).json()) as { location: string }).location);
+      const next = await waitForJob(
+        svc.base,
+        ((await (await postJson(svc.base, cheapAuroraJob())).json()) as { location: string }).location,
+      );
       expect(next.state, String(next.error)).toBe('succeeded');
       for (const { jobId } of [queued, running]) expect(svc.store.jobs.job(jobId)).toMatchObject({ state: 'cancelled', bundleId: null });
       expect(svc.store.jobs.job(queued.jobId)!.attempts).toBe(0);

@@ -1,6 +1,6 @@
 import { readdir } from 'node:fs/promises';
 import { afterAll, beforeAll, describe, expect, it } from 'vitest';
-import { cheapAurora, postJson } from '../helpers/cheap-workload.js';
+import { cheapAuroraJob, postJson } from '../helpers/cheap-workload.js';
 import { startService, type TestService, waitForJob } from '../helpers/service.js';
 
 const POSTS = 200;
@@ -16,7 +16,7 @@ describe(`${POSTS} concurrent POSTs on 127.0.0.1 (queue cap ${QUEUE_CAP}, real C
   afterAll(async () => svc.close());
 
   it('answers each 202 or 429 (never 5xx), completes every accepted job once, and duplicates nothing', async () => {
-    const body = JSON.stringify(cheapAurora());
+    const body = JSON.stringify(cheapAuroraJob());
     const answers = await Promise.all(
       Array.from({ length: POSTS }, async (_, i) => {
         const res = await postJson(svc.base, body, { 'idempotency-key': keyOf(i) });

@@ -1,6 +1,6 @@
 import fc from 'fast-check';
 import { afterAll, beforeAll, describe, expect, it } from 'vitest';
-import { cheapAurora, postJson } from '../helpers/cheap-workload.js';
+import { cheapAuroraJob, postJson } from '../helpers/cheap-workload.js';
 import { startService, type TestService } from '../helpers/service.js';
 
 type Json = unknown;
@@ -46,7 +46,7 @@ describe(`manifest fuzzer: ${RUNS} random and mutated manifests against the real
   afterAll(async () => svc.close());
 
   it('never answers 5xx: a 202, or a 4xx whose issues each name a field path', async () => {
-    const valid = cheapAurora();
+    const valid = cheapAuroraJob();
     const statuses = new Map<number, number>();
     await fc.assert(
       fc.asyncProperty(

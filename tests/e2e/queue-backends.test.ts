@@ -10,7 +10,7 @@ import { BullmqQueue } from '../../server/queue/bullmq-queue.js';
 import type { JobLease, JobQueue, QueueOptions } from '../../server/queue/job-queue.js';
 import { SqliteQueue } from '../../server/queue/sqlite-queue.js';
 import { Store } from '../../server/store/store.js';
-import { cheapAurora } from '../helpers/cheap-workload.js';
+import { cheapAuroraJob } from '../helpers/cheap-workload.js';
 import { type RedisServer, startRedis } from '../helpers/redis-server.js';
 import { startService } from '../helpers/service.js';
 
@@ -23,7 +23,7 @@ const SOFTWARE = [`adapter-${'b'.repeat(64)}`, 'class-software', 'any'];
 const HARDWARE = [`adapter-${'c'.repeat(64)}`, 'class-hardware', 'any'];
 const OPTIONS: QueueOptions = { queueCap: 5, maxAttempts: 2, leaseMs: 600, retryBackoffMs: 400 };
 const log = pino({ level: 'silent' });
-const manifest = (over: Record<string, unknown> = {}) => WorkloadManifest.parse({ ...cheapAurora(), ...over });
+const manifest = (over: Record<string, unknown> = {}) => WorkloadManifest.parse({ ...cheapAuroraJob(), ...over });
 const summary = (jobId: string): BundleSummary => ({
   id: `b-${jobId}`,
   workloadId: 'aurora-slab',
@@ -300,7 +300,7 @@ describe('an API tier whose Redis goes away', () => {
         (
           await fetch(`${api.base}/v1/workloads`, {
             method: 'POST',
-            body: JSON.stringify(cheapAurora()),
+            body: JSON.stringify(cheapAuroraJob()),
             headers: { 'content-type': 'application/json' },
           })
         ).status,
@@ -308,7 +308,7 @@ describe('an API tier whose Redis goes away', () => {
       await own.stop();
       const res = await fetch(`${api.base}/v1/workloads`, {
         method: 'POST',
-        body: JSON.stringify(cheapAurora()),
+        body: JSON.stringify(cheapAuroraJob()),
         headers: { 'content-type': 'application/json' },
       });
       expect(res.status).toBe(503);

@@ -4,7 +4,7 @@ import os from 'node:os';
 import path from 'node:path';
 import { afterAll, beforeAll, describe, expect, it } from 'vitest';
 import type { JobStatus } from '../../schemas/api.js';
-import { cheapAurora, LONG_SAMPLING, postJson } from '../helpers/cheap-workload.js';
+import { cheapAuroraJob, LONG_SAMPLING, postJson } from '../helpers/cheap-workload.js';
 import { expectConsistent } from '../helpers/consistency.js';
 import { type RedisServer, startRedis } from '../helpers/redis-server.js';
 import { startService, type TestService } from '../helpers/service.js';
@@ -69,9 +69,9 @@ describe('Redis killed mid-run and unreachable for a while (real redis-server, r
       expect(res.status).toBe(202);
       accepted.push(((await res.json()) as { jobId: string }).jobId);
     };
-    await submit({ ...cheapAurora(), seed: 1 });
-    await submit({ ...cheapAurora(LONG_SAMPLING), seed: 2 });
-    await submit({ ...cheapAurora(), seed: 3 });
+    await submit({ ...cheapAuroraJob(), seed: 1 });
+    await submit({ ...cheapAuroraJob(LONG_SAMPLING), seed: 2 });
+    await submit({ ...cheapAuroraJob(), seed: 3 });
     const [first, long] = accepted as [string, string];
     const done = await until('the first job to succeed', async () => {
       const j = await get<JobStatus>(`/v1/jobs/${first}`);
@@ -82,7 +82,7 @@ describe('Redis killed mid-run and unreachable for a while (real redis-server, r
     await until('the long job to sample', async () => (await get<JobStatus>(`/v1/jobs/${long}`)).message?.startsWith('sampling'));
 
     await redis.kill();
-    const refused = await postJson(api.base, { ...cheapAurora(), seed: 4 });
+    const refused = await postJson(api.base, { ...cheapAuroraJob(), seed: 4 });
     expect(refused.status).toBe(503);
     expect(Number(refused.headers.get('retry-after'))).toBeGreaterThan(0);
     const read = await fetch(`${api.base}/v1/jobs/${first}`);
@@ -101,7 +101,7 @@ describe('Redis killed mid-run and unreachable for a while (real redis-server, r
     });
     expect(again).toMatchObject({ state: 'succeeded', bundleId: done.bundleId });
     for (const id of accepted) expect((await fetch(`${api.base}/v1/jobs/${id}`)).status).toBe(200);
-    await submit({ ...cheapAurora(), seed: 5 });
+    await submit({ ...cheapAuroraJob(), seed: 5 });
     await expectConsistent(api.base, shared, accepted, 120_000);
     // Resumed on its own: the worker process was never restarted.
     expect(worker.child.exitCode).toBeNull();

@@ -2,7 +2,7 @@ import { readFile, rm, symlink, writeFile } from 'node:fs/promises';
 import { createServer, type Server } from 'node:http';
 import path from 'node:path';
 import { afterAll, beforeAll, describe, expect, it } from 'vitest';
-import { cheapAurora, postJson } from '../helpers/cheap-workload.js';
+import { cheapAuroraJob, postJson } from '../helpers/cheap-workload.js';
 import { runCli } from '../helpers/cli.js';
 import { startService, type TestService, waitForJob } from '../helpers/service.js';
 
@@ -32,7 +32,7 @@ describe('security of the service, its files and its browser (real Chromium)', (
     svc = await startService({ token: 'write-secret', readToken: 'read-secret' });
     // A title with a URL in it: string fields are data, never fetched.
     for (const title of [`aurora, see ${trap.origin}/title.png`, 'aurora']) {
-      const res = await postJson(svc.base, { ...cheapAurora(), title }, WRITE);
+      const res = await postJson(svc.base, { ...cheapAuroraJob(), title }, WRITE);
       const job = await waitForJob(svc.base, ((await res.json()) as { location: string }).location, 120_000, READ);
       expect(job.state, String(job.error)).toBe('succeeded');
       bundleIds.push(job.bundleId as string);
@@ -46,7 +46,7 @@ describe('security of the service, its files and its browser (real Chromium)', (
   const get = (p: string, headers: Record<string, string> = READ) => fetch(`${svc.base}${p}`, { headers });
 
   it('refuses writes without the write token, and reads without a token once a read token is configured', async () => {
-    const body = cheapAurora();
+    const body = cheapAuroraJob();
     expect((await postJson(svc.base, body)).status).toBe(401);
     expect((await postJson(svc.base, body, READ)).status).toBe(401);
     expect((await postJson(svc.base, body, { authorization: 'Bearer wrong' })).status).toBe(401);
@@ -67,8 +67,8 @@ describe('security of the service, its files and its browser (real Chromium)', (
 
   it('refuses a manifest carrying a URL-bearing asset reference, at any level, as an unknown key', async () => {
     const cases: [Record<string, unknown>, string][] = [
-      [{ ...cheapAurora(), asset: 'https://x' }, '(root)'],
-      [{ ...cheapAurora(), graph: { ...(cheapAurora().graph as object), texture: 'https://x/t.png' } }, 'graph'],
+      [{ ...cheapAuroraJob(), asset: 'https://x' }, '(root)'],
+      [{ ...cheapAuroraJob(), graph: { ...(cheapAuroraJob().graph as object), texture: 'https://x/t.png' } }, 'graph'],
     ];
     for (const [body, field] of cases) {
       const res = await postJson(svc.base, body, WRITE);
