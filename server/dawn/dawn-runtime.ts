@@ -80,8 +80,8 @@ export class DawnRuntime implements WorkloadRuntime, RuntimeDriver {
   /** No long-lived process: each page is its own, started by page() and ended with its job. */
   readonly launches = 0;
 
-  async page(driver: RuntimeDriver, ingest: IpcIngest): Promise<{ session: RenderSession; warm: boolean }> {
-    return { session: await driver.openSession(ingest), warm: false };
+  async page(driver: RuntimeDriver, ingest: IpcIngest): Promise<{ session: RenderSession; opened: string }> {
+    return { session: await driver.openSession(ingest), opened: 'a dawn.node page process started for this job' };
   }
 
   async release(session: RenderSession): Promise<void> {

@@ -32,8 +32,11 @@ export class RenderRuntime implements WorkloadRuntime {
   private jobsOnDriver = 0;
   /** The last job's page, kept for the next job of the same graph kind on the same browser. */
   private warm: { session: PageSession; kind: string; driver: BrowserDriver } | undefined;
-  /** A fresh page opened once the last job had sampled, for a next job the warm page does not fit. */
-  private spare: { session: Promise<PageSession | null>; driver: BrowserDriver } | undefined;
+  /**
+   * A loaded page for a next job the warm page does not fit: opened once the last job had sampled, or
+   * the page a worker's adapter probe asked. `origin` says which, for the job's page-load phase.
+   */
+  private spare: { session: Promise<PageSession | null>; driver: BrowserDriver; origin: string } | undefined;
   private readonly faults: FaultInjector | undefined;
   launches = 0;
 
@@ -58,21 +61,18 @@ export class RenderRuntime implements WorkloadRuntime {
    * same kind and left it usable (its renderer, and the pipelines the new graph shares with the
    * last one, are reused), else the page opened ahead, else a fresh page.
    */
-  async page(
-    driver: BrowserDriver,
-    harness: HarnessServer,
-    kind: string,
-  ): Promise<{ session: PageSession; warm: boolean; ahead: boolean }> {
+  async page(driver: BrowserDriver, harness: HarnessServer, kind: string): Promise<{ session: PageSession; opened: string }> {
     const w = this.warm;
     this.warm = undefined;
     if (w && w.kind === kind && w.driver === driver && driver.connected && w.session.reusable) {
       w.session.clearRecords();
-      return { session: w.session, warm: true, ahead: false };
+      return { session: w.session, opened: `warm page of the last ${kind} job reused` };
     }
     // The last page closes while the spare finishes loading.
+    const origin = this.spare?.origin;
     const [, spare] = await Promise.all([w?.session.close(), this.takeSpare(driver)]);
-    if (spare) return { session: spare, warm: false, ahead: true };
-    return { session: await driver.openSession(harness), warm: false, ahead: false };
+    if (spare) return { session: spare, opened: origin! };
+    return { session: await driver.openSession(harness), opened: 'harness page opened and ready' };
   }
 
   /**
@@ -84,7 +84,21 @@ export class RenderRuntime implements WorkloadRuntime {
    */
   timedWorkDone(driver: BrowserDriver, harness: HarnessServer): void {
     if (this.spare || driver !== this.driver || !driver.connected) return;
-    this.spare = { session: driver.openSession(harness).catch(() => null), driver };
+    this.spare = {
+      session: driver.openSession(harness).catch(() => null),
+      driver,
+      origin: 'harness page opened once the last job had sampled',
+    };
+  }
+
+  /**
+   * Keep a page something else loaded (a worker's adapter probe) as the spare for the next job, which
+   * then starts on a loaded page; closed if a spare is already kept or the page is of another browser.
+   */
+  async keepAsSpare(session: PageSession, driver: BrowserDriver): Promise<void> {
+    if (this.spare || driver !== this.driver || !driver.connected || !session.reusable) return session.close();
+    session.clearRecords();
+    this.spare = { session: Promise.resolve(session), driver, origin: "the worker's adapter-probe page" };
   }
 
   /** The spare page once it has loaded, if it is usable on `driver` (closed otherwise). */

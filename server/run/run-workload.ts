@@ -65,16 +65,8 @@ export async function runWorkload(
     launched ? `${driver.version} launched` : `${driver.version}, already running`,
   );
   const pageStarted = performance.now();
-  const { session, warm, ahead } = await runtime.page(driver, harness, manifest.graph.kind);
-  clock.add(
-    'page-load',
-    performance.now() - pageStarted,
-    warm
-      ? `warm page of the last ${manifest.graph.kind} job reused`
-      : ahead
-        ? 'harness page opened once the last job had sampled'
-        : 'harness page opened and ready',
-  );
+  const { session, opened } = await runtime.page(driver, harness, manifest.graph.kind);
+  clock.add('page-load', performance.now() - pageStarted, opened);
   let succeeded = false;
   let module: LoadedModule | null = null;
   const kill = () => void session.kill(cancelled());

@@ -29,8 +29,8 @@ export interface WorkloadRuntime {
   /** Browsers (or other long-lived renderer processes) started so far: a job that raised it paid the launch. */
   readonly launches: number;
   acquire(): Promise<{ harness: ReadbackIngest; driver: RuntimeDriver }>;
-  /** A page for a job of graph `kind`: `warm` when one kept from an earlier job of that kind is reused, `ahead` when one was opened ahead of the job. */
-  page(driver: RuntimeDriver, harness: ReadbackIngest, kind: string): Promise<{ session: RenderSession; warm: boolean; ahead?: boolean }>;
+  /** A page for a job of graph `kind`, and how it was opened (a warm page of an earlier job of that kind, one opened ahead, a fresh one). */
+  page(driver: RuntimeDriver, harness: ReadbackIngest, kind: string): Promise<{ session: RenderSession; opened: string }>;
   /** The job has sampled its last timed frame (what follows is untimed): a runtime may open the next job's page now. */
   timedWorkDone?(driver: RuntimeDriver, harness: ReadbackIngest): void;
   /** After a job: the runtime may keep a page that served a successful job warm, else it is closed. */

@@ -60,20 +60,26 @@ function storageFailureOf(err: unknown): JobFailure | undefined {
   return { kind: 'no-space', reason: `${what}: ${(err as Error).message}` };
 }
 
-/** Ask this worker's browser what adapter it renders on: the capabilities jobs are routed by. */
+/**
+ * Ask this worker's browser what adapter it renders on: the capabilities jobs are routed by. The
+ * page it asked stays open for the worker's first job.
+ */
 export async function probeCapabilities(runtime: RenderRuntime): Promise<WorkerCapabilities> {
   const { harness, driver } = await runtime.acquire('probe');
   const session = await driver.openSession(harness);
+  let info: PageRendererInfo;
   try {
-    const info = await session.call('init', [], PageRendererInfo);
-    return {
-      adapterClass: classifyAdapter(info),
-      adapterIdentity: digestOf(adapterIdentityDocument(info)),
-      adapter: adapterLabel(info),
-      browser: driver.version,
-      maxTextureDimension2D: info.limits.maxTextureDimension2D ?? 8192,
-    };
-  } finally {
+    info = await session.call('init', [], PageRendererInfo);
+  } catch (err) {
     await session.close();
+    throw err;
   }
+  await runtime.keepAsSpare(session, driver);
+  return {
+    adapterClass: classifyAdapter(info),
+    adapterIdentity: digestOf(adapterIdentityDocument(info)),
+    adapter: adapterLabel(info),
+    browser: driver.version,
+    maxTextureDimension2D: info.limits.maxTextureDimension2D ?? 8192,
+  };
 }

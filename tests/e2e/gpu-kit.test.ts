@@ -5,7 +5,7 @@ import path from 'node:path';
 import { beforeAll, describe, expect, it } from 'vitest';
 import { CaptureSessionDocument, RendererInfo } from '../../schemas/bundle-files.js';
 import { validateWithExportedSchema } from '../helpers/bundle-checks.js';
-import { cheapAurora } from '../helpers/cheap-workload.js';
+import { cheapAuroraJob } from '../helpers/cheap-workload.js';
 import { runCli } from '../helpers/cli.js';
 
 /**
@@ -73,7 +73,7 @@ describe('the hardware-evidence kit, run with nothing but its own files (dawn.no
     });
     bin = await bareToolPath(path.join(tmp, 'bin'));
     const manifest = path.join(tmp, 'aurora-slab.json');
-    await writeFile(manifest, JSON.stringify(cheapAurora()));
+    await writeFile(manifest, JSON.stringify(cheapAuroraJob()));
     const out = path.join(tmp, 'out');
     launcher = spawnSync('/bin/bash', ['scripts/gpu-evidence.sh', manifest], {
       env: { PATH: bin, HOME: tmp, OUT: out, GPU_KIT: kit, VK_ICD_FILENAMES: SWIFTSHADER_ICD },

@@ -25,6 +25,7 @@ describe('HTTP service end to end (real Chromium)', () => {
   afterAll(async () => svc.close());
 
   it('turns each workload POST into a job that completes with a validated bundle', async () => {
+    const pageLoads: string[] = [];
     for (const file of WORKLOADS) {
       const res = await post(svc.base, await withoutExtremes(file));
       expect(res.status).toBe(202);
@@ -41,9 +42,19 @@ describe('HTTP service end to end (real Chromium)', () => {
       expect(await validateWithExportedSchema(envelope)).toEqual([]);
       const gates = await (await fetch(`${svc.base}/v1/bundles/${job.bundleId as string}/files/gates.json`)).json();
       expect(unlabelledNumbers(gates)).toEqual([]);
+      const session = (await (await fetch(`${svc.base}/v1/bundles/${job.bundleId as string}/files/capture-session.json`)).json()) as {
+        phases: { phase: string; detail: string }[];
+      };
+      pageLoads.push(session.phases.find((p) => p.phase === 'page-load')!.detail);
     }
     const list = (await (await fetch(`${svc.base}/v1/bundles`)).json()) as unknown[];
     expect(list).toHaveLength(3);
+    // The worker's first job runs on the page its adapter probe loaded; each later one (another graph kind) on a page opened ahead.
+    expect(pageLoads).toEqual([
+      "the worker's adapter-probe page",
+      'harness page opened once the last job had sampled',
+      'harness page opened once the last job had sampled',
+    ]);
   }, 240_000);
 
   it('answers a broken manifest with 400 naming the field and the rule, and queues nothing', async () => {
