@@ -24,6 +24,12 @@ export const PlannedArm = z.strictObject({
    * says so for the same scene, camera, size and features), and metrics read that arm's.
    */
   viewsFrom: z.strictObject({ arm: z.string(), views: z.array(z.string()).min(1) }).optional(),
+  /**
+   * The only views this arm draws and reads back, of those it builds (its final image when it builds
+   * none of them): a sweep's arms are compared on the sweep's error view alone, unless a metric names
+   * the arm's views. Absent: every view.
+   */
+  readViews: z.array(z.string()).min(1).optional(),
 });
 export type PlannedArm = z.infer<typeof PlannedArm>;
 

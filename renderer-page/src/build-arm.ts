@@ -58,10 +58,13 @@ const BUILDERS: { [K in MechanismKind]: ArmBuilder<K> } = {
 export function buildArm(renderer: WebGPURenderer, arm: PlannedArm): BuiltArm {
   const built = (BUILDERS[arm.graph.kind] as ArmBuilder<MechanismKind>)(renderer, arm as Parameters<ArmBuilder<MechanismKind>>[1]);
   const draw = ownFrame(renderer, built.draw);
-  // Views the plan takes from another arm are neither drawn nor read back (the builder still disposes them).
+  // Views the plan takes from another arm, or does not read, are neither drawn nor read back (the builder still disposes them).
   const elsewhere = new Set(arm.viewsFrom?.views ?? []);
+  const read = built.views.filter((v) => !elsewhere.has(v.name) && (arm.readViews?.includes(v.name) ?? true));
+  // An arm that builds none of the views its plan reads (a sweep's baseline of other features) reads its final image.
+  const kept = read.length > 0 || !arm.readViews ? read : built.views.filter((v) => v.draw === built.draw);
   built.views = wrapDraws(
-    built.views.filter((v) => !elsewhere.has(v.name)),
+    kept,
     (d) => (d === built.draw ? draw : ownFrame(renderer, d)),
     (v) => v.sameFrame === true,
   );

@@ -60,6 +60,25 @@ export function isGenericMetric(key: string): boolean {
   return (PREFIXES as readonly string[]).includes(key.split('.')[0]!);
 }
 
+/**
+ * The arms whose views the manifest's generic metrics read by name (`view.<arm>`, `compare.<arm>`
+ * and its reference arm, `legibility.<arm>`, a golden image's arm): the run reads back every view
+ * of these arms, whatever their role.
+ */
+export function armsReadByName(manifest: WorkloadManifest): Set<string> {
+  const arms = new Set<string>();
+  for (const { metric } of [...manifest.gates, ...(manifest.configuration ?? [])]) {
+    const [prefix, arm, , reference] = metric.split('.');
+    if (prefix === 'view' || prefix === 'legibility') arms.add(arm!);
+    if (prefix === 'compare') arms.add(arm!).add(reference!);
+    if (prefix === 'golden') {
+      const golden = manifest.goldens?.[arm!];
+      if (golden) arms.add(golden.arm);
+    }
+  }
+  return arms;
+}
+
 export function genericMetrics(inputs: GenericInputs, out: MetricSet): void {
   for (const key of new Set(inputs.requested.filter(isGenericMetric))) {
     try {

@@ -2,6 +2,7 @@ import { gtaoViewsSharedWith } from '../../mechanisms/gtao/shared-views.js';
 import type { MechanismKind } from '../../mechanisms/registry.js';
 import { type ArmPlan, type PlannedArm, primaryArmName, type TimingPair, variantName } from '../../schemas/arm-plan.js';
 import { type Arm, applyOverrides, devicePixelSize, Graph, sweepGrid, type WorkloadManifest } from '../../schemas/manifest.js';
+import { armsReadByName } from '../metrics/generic-metrics.js';
 
 /** The manifest graph with an arm's own parameter overrides. */
 const armGraph = (graph: Graph, a: Arm): Graph => (a.params ? Graph.parse(applyOverrides(graph, a.features, a.params).graph) : graph);
@@ -9,7 +10,8 @@ const armGraph = (graph: Graph, a: Arm): Graph => (a.params ? Graph.parse(applyO
 /**
  * Plan every arm a manifest needs. Timed arms: the comparison pair (or the single main arm) and,
  * for a sweep, its shared baseline plus each variant. Untimed arms: the sweep's supersampled
- * reference and each declared extreme, rendered once for their readbacks.
+ * reference and each declared extreme, rendered once for their readbacks. A sweep's arms read back
+ * only the view its error compares.
  */
 export function planArms(m: WorkloadManifest): ArmPlan {
   const { width, height } = devicePixelSize(m);
@@ -45,23 +47,29 @@ export function planArms(m: WorkloadManifest): ArmPlan {
 
   if (m.sweep) {
     const s = m.sweep;
+    // A sweep's arms are read on its error view alone (a baseline of other features may not build it:
+    // then its final image); an arm a metric names keeps every view.
+    const named = armsReadByName(m);
+    const scored = (a: PlannedArm): PlannedArm => (named.has(a.name) ? a : { ...a, readViews: [s.error.view] });
     const baseline = `sweep-${s.baseline.name}`;
-    arms.push(arm(baseline, 'sweep-baseline', s.baseline.features, armGraph(m.graph, s.baseline), true));
+    arms.push(scored(arm(baseline, 'sweep-baseline', s.baseline.features, armGraph(m.graph, s.baseline), true)));
     sweepGrid(s.parameters).forEach((combo, i) => {
       const v = applyOverrides(m.graph, s.features, combo);
-      arms.push(arm(variantName(i), 'variant', v.features, Graph.parse(v.graph), true));
+      arms.push(scored(arm(variantName(i), 'variant', v.features, Graph.parse(v.graph), true)));
       pairs.push({ metric: `sweep.${variantName(i)}`, baseline, candidate: variantName(i) });
     });
     const r = applyOverrides(m.graph, s.features, s.reference.params);
     arms.push(
-      arm(
-        'reference',
-        'reference',
-        r.features,
-        Graph.parse(r.graph),
-        false,
-        width * s.reference.supersample,
-        height * s.reference.supersample,
+      scored(
+        arm(
+          'reference',
+          'reference',
+          r.features,
+          Graph.parse(r.graph),
+          false,
+          width * s.reference.supersample,
+          height * s.reference.supersample,
+        ),
       ),
     );
   }

@@ -17,7 +17,7 @@ export function referenceCacheDir(): string {
 
 /**
  * A reference is identified by everything that determines its pixels: the arm's graph, features
- * and size, the renderer sources, and the adapter that rendered it.
+ * and size, the views it reads back, the renderer sources, and the adapter that rendered it.
  */
 export function referenceKey(arm: PlannedArm, info: PageRendererInfo, sourceClosureHash: string): string {
   return digestOf({
@@ -26,6 +26,8 @@ export function referenceKey(arm: PlannedArm, info: PageRendererInfo, sourceClos
     seed: arm.seed,
     width: arm.width,
     height: arm.height,
+    // The views it reads back: a reference cached with fewer views does not serve a run that reads more.
+    views: arm.readViews ?? 'all',
     sourceClosureHash,
     adapter: info.adapter,
     three: info.threeRevision,

@@ -1,5 +1,6 @@
 import { floor, ivec2, screenCoordinate, vec3, vec4 } from 'three/tsl';
 import * as THREE from 'three/webgpu';
+import { reads } from '../../shared/page/read-views.js';
 import { describeTarget, hdrTarget, scenePass } from '../../shared/page/targets.js';
 import type { ArmBuilder, ArmOf, GraphOf, PassDescription } from '../../shared/page/types.js';
 import { GTAO_FACTS } from '../facts.js';
@@ -142,8 +143,7 @@ export const buildGtao: ArmBuilder<'gtao'> = (renderer, arm) => {
         );
       }
     }
-    // Sweep variants and the reference are scored on their visibility and final image only.
-    if (arm.role !== 'variant' && arm.role !== 'reference') views.push(geometryView(renderer, s, width, height));
+    if (reads(arm, AO_VIEW.geometry)) views.push(geometryView(renderer, s, width, height));
     if (isProbeArm(arm)) {
       views.push(
         imageView(renderer, AO_VIEW.hdrScrambledUv, 'final-hdr-scrambled-uv', pipeline, width, height, (d) => {

@@ -24,6 +24,7 @@ import {
 } from 'three/tsl';
 import * as THREE from 'three/webgpu';
 import { BUILT_FACTS } from '../../shared/facts.js';
+import { readsBeyond } from '../../shared/page/read-views.js';
 import { describeTarget, hdrTarget } from '../../shared/page/targets.js';
 import type { ArmBuilder, ReadbackView } from '../../shared/page/types.js';
 import { localizedBloom } from './bloom.js';
@@ -341,8 +342,8 @@ export const buildLensFlare: ArmBuilder<'lens-flare'> = (renderer, arm) => {
     };
     return { name: `bloom-seed-${k}`, role: `diagnostic.${k}-bloom-seed`, target, texelType: 'float16', draw };
   });
-  // Sweep arms are compared on their final HDR view only; every other arm carries the diagnostics.
-  const scoredOnly = ['variant', 'reference', 'sweep-baseline'].includes(arm.role);
+  // A sweep's arms are read on their final HDR view only (the plan's readViews): no diagnostics to build.
+  const scoredOnly = !readsBeyond(arm, main.name);
   // An extreme's gates count non-finite and over-range values only. Every flare term is non-negative
   // and an isolated element keeps the others as term x 0 (NaN or Inf stays NaN), so each view isolating
   // one element at the arm's own source and FOV holds a non-finite or over-range value only where

@@ -13,6 +13,7 @@ import {
   renderObjectOf,
   rgbView,
 } from '../../shared/page/material-views.js';
+import { readsBeyond } from '../../shared/page/read-views.js';
 import { describeTarget, describeTexture, hdrTarget, scenePass } from '../../shared/page/targets.js';
 import type { ArmBuilder, PassDescription, ReadbackView } from '../../shared/page/types.js';
 import { derivativeSites } from '../../shared/wgsl-ledger.js';
@@ -74,8 +75,8 @@ export const buildMaterialPlate: ArmBuilder<'material-plate'> = (renderer, arm) 
     });
   const views: ReadbackView[] = [{ name: 'hdr', role: 'final-hdr', target: hdr, texelType: 'float16', draw: drawHdr }];
   const disposables: { dispose(): void }[] = [material, plate.geometry];
-  // Sweep arms are compared on their HDR view only; every other arm carries the diagnostic views.
-  if (!['variant', 'reference', 'sweep-baseline'].includes(arm.role)) {
+  // A sweep's arms are read on their HDR view only (the plan's readViews): no diagnostic views to build.
+  if (readsBeyond(arm, 'hdr')) {
     const ch = (name: string, role: string, value: THREE.Node<'vec4'>): ChannelSpec => ({ name, role, value });
     const channels: ChannelSpec[] = [
       // R metalness, G roughness before AA, B roughness after AA: the slots lighting used.
