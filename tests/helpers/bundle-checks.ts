@@ -1,17 +1,22 @@
 import { readFile } from 'node:fs/promises';
 import path from 'node:path';
-import { Ajv2020 } from 'ajv/dist/2020.js';
+import { Ajv2020, type ValidateFunction } from 'ajv/dist/2020.js';
 import addFormatsModule from 'ajv-formats';
 
 const addFormats = addFormatsModule as unknown as (ajv: Ajv2020) => void;
 
-/** A validator for one JSON Schema file exported from zod at build time (schemas/json/). */
+/** A validator for one JSON Schema file exported from zod at build time (schemas/json/), compiled on its first use. */
 export function jsonSchemaValidator(file: string): (value: unknown) => Promise<string[]> {
-  return async (value) => {
+  let compiled: Promise<ValidateFunction> | undefined;
+  const compile = async () => {
     const schema = JSON.parse(await readFile(path.resolve('schemas/json', file), 'utf8')) as Record<string, unknown>;
     const ajv = new Ajv2020({ strict: false, allErrors: true });
     addFormats(ajv);
-    const validate = ajv.compile(schema);
+    return ajv.compile(schema);
+  };
+  return async (value) => {
+    compiled ??= compile();
+    const validate = await compiled;
     return validate(value) ? [] : (validate.errors ?? []).map((e) => `${e.instancePath} ${e.message ?? ''}`);
   };
 }
