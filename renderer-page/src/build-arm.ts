@@ -20,6 +20,7 @@ import { buildModule } from '../../mechanisms/module/page/build.js';
 import { buildReentry } from '../../mechanisms/reentry/page/build.js';
 import type { MechanismKind } from '../../mechanisms/registry.js';
 import { ownFrame } from '../../mechanisms/shared/page/node-frame.js';
+import { reads } from '../../mechanisms/shared/page/read-views.js';
 import { wrapDraws } from '../../mechanisms/shared/page/shared-draws.js';
 import type { ArmBuilder, BuiltArm } from '../../mechanisms/shared/page/types.js';
 import { buildSparkPool } from '../../mechanisms/spark-pool/page/build.js';
@@ -60,7 +61,7 @@ export function buildArm(renderer: WebGPURenderer, arm: PlannedArm): BuiltArm {
   const draw = ownFrame(renderer, built.draw);
   // Views the plan takes from another arm, or does not read, are neither drawn nor read back (the builder still disposes them).
   const elsewhere = new Set(arm.viewsFrom?.views ?? []);
-  const read = built.views.filter((v) => !elsewhere.has(v.name) && (arm.readViews?.includes(v.name) ?? true));
+  const read = built.views.filter((v) => !elsewhere.has(v.name) && reads(arm, v.name));
   // An arm that builds none of the views its plan reads (a sweep's baseline of other features) reads its final image.
   const kept = read.length > 0 || !arm.readViews ? read : built.views.filter((v) => v.draw === built.draw);
   built.views = wrapDraws(
