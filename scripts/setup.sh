@@ -25,18 +25,8 @@ fi
 
 if [ ! -d node_modules ] || [ package-lock.json -nt node_modules/.package-lock.json ]; then
   npm ci --ignore-scripts --no-audit --no-fund
-  # The packages' install scripts, run as npm ci would have: the build needs esbuild's; better-sqlite3
-  # compiles from source when its prebuilt binary cannot be fetched, so it builds beside the
-  # TypeScript build (its SQLite amalgamation is one compile unit, one core for most of it).
-  # SQLite and the binding are two units: node-gyp's make runs them on all cores (JOBS=max).
-  # Unoptimised (-O0, appended after gyp's -O3, so it wins) they build beside the TypeScript build on
-  # 2 cores in 29 s, against 41 s at -O1 (the amalgamation alone: 61 s at gyp's -O3). The store runs
-  # a handful of indexed queries per job, far from SQLite's speed; the container image keeps -O3.
+  # The install scripts the build and the tests need, run as npm ci would have. The store's SQLite
+  # (libsql) is a prebuilt binary from the registry: nothing compiles here.
   npm rebuild esbuild msgpackr-extract webgpu --no-audit --no-fund
-  JOBS=max CFLAGS="${CFLAGS:-} -O0" CXXFLAGS="${CXXFLAGS:-} -O0" npm rebuild better-sqlite3 --no-audit --no-fund &
-  native=$!
-  npm run build --silent
-  wait "$native"
-else
-  npm run build --silent
 fi
+npm run build --silent

@@ -1,5 +1,5 @@
 import path from 'node:path';
-import type Database from 'better-sqlite3';
+import type Database from 'libsql';
 import type { BundleSummary } from '../../schemas/api.js';
 
 /** The bundle index: one row per committed bundle (what lists, trends and the dashboard read), and where the bundle folders lie. */

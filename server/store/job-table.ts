@@ -1,4 +1,4 @@
-import type Database from 'better-sqlite3';
+import type Database from 'libsql';
 import type { BundleSummary, JobState, JobStatus, WorkerInfo } from '../../schemas/api.js';
 import type { BundleIndex } from './bundle-index.js';
 

@@ -1,4 +1,4 @@
-import type Database from 'better-sqlite3';
+import type Database from 'libsql';
 
 /**
  * Tables of the embedded store. A running job holds a lease (owner + expiry) renewed by its worker's

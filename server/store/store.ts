@@ -1,6 +1,6 @@
 import { mkdirSync } from 'node:fs';
 import path from 'node:path';
-import Database from 'better-sqlite3';
+import Database from 'libsql';
 import { BundleIndex } from './bundle-index.js';
 import { JobTable } from './job-table.js';
 import { migrate } from './schema.js';

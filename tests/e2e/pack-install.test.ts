@@ -43,7 +43,7 @@ describe('the packed tarball installs into an empty folder and runs a workload t
     app = path.join(dir, 'app');
     await exec('mkdir', [app]);
     await writeFile(path.join(app, 'package.json'), JSON.stringify({ name: 'app', private: true, type: 'module' }));
-    // From the npm cache where it can; --ignore-scripts skips compiling better-sqlite3, which only the service loads.
+    // From the npm cache where it can; no dependency the CLI loads needs its install script (the store's SQLite is prebuilt).
     install = await inApp(app, 'npm', [
       'install',
       '--prefer-offline',

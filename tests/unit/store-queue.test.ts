@@ -1,7 +1,7 @@
 import { mkdtempSync } from 'node:fs';
 import os from 'node:os';
 import path from 'node:path';
-import Database from 'better-sqlite3';
+import Database from 'libsql';
 import { afterEach, describe, expect, it } from 'vitest';
 import type { BundleSummary } from '../../schemas/api.js';
 import { Store } from '../../server/store/store.js';
@@ -12,7 +12,7 @@ const fresh = (dir = mkdtempSync(path.join(os.tmpdir(), 're-store-'))) => {
   opened.push(s);
   return s;
 };
-// Closing twice is harmless in better-sqlite3; some tests close early to reopen the folder.
+// Closing twice is harmless; some tests close early to reopen the folder.
 afterEach(() => {
   for (const s of opened.splice(0)) s.close();
 });
