@@ -142,9 +142,18 @@ describe('an API tier and two GPU workers on Redis (real Chromium in each worker
     expect(held).toMatchObject({ state: 'queued', attempts: 0, lane: 'class-hardware' });
     expect(held.message).toMatch(/^waiting for a worker with adapterClass hardware: none of the \d live worker\(s\) qualifies/);
 
-    const metrics = await (await fetch(`${api.base}/metrics`)).text();
+    // The finished counter follows the queue's change events, which reach the API tier after a job's
+    // state can be read: it counts every job once its last event has arrived.
+    const succeeded = new RegExp(`render_evidence_jobs_finished_total\\{state="succeeded"\\} ${JOBS}\\b`);
+    const metrics = await until(
+      'the finished counter to count every job',
+      async () => {
+        const text = await (await fetch(`${api.base}/metrics`)).text();
+        return succeeded.test(text) && text;
+      },
+      10_000,
+    );
     expect(metrics).toMatch(/render_evidence_queue_jobs\{state="queued"\} 1\b/);
-    expect(metrics).toMatch(new RegExp(`render_evidence_jobs_finished_total\\{state="succeeded"\\} ${JOBS}\\b`));
 
     // The dashboard lists the surviving worker and its adapter.
     const overview = await (await fetch(`${api.base}/`)).text();
