@@ -71,6 +71,16 @@ interface Variant {
   allExtremes?: boolean;
 }
 
+/**
+ * The fewest frames, and a warm-up frame only for a workload with a gate on the warm-up
+ * (`sampling.warmup-frames-min`, e.g. ab-traces-warmed): no other gate reads a timing here, and the
+ * build's first draw has already compiled every arm.
+ */
+function fewestFrames(raw: Raw) {
+  const warmed = effectiveGates(WorkloadManifest.parse(raw)).some((g) => g.metric === 'sampling.warmup-frames-min');
+  return { ...FEWEST_FRAMES, warmupFrames: warmed ? FEWEST_FRAMES.warmupFrames : 0 };
+}
+
 /** A broken variant: the graph changed, only the extremes it needs, no sweep. */
 function manifestOf(raw: Raw, v: Variant): WorkloadManifest {
   const { extremes, sweep: _sweep, ...rest } = raw;
@@ -79,13 +89,13 @@ function manifestOf(raw: Raw, v: Variant): WorkloadManifest {
   return WorkloadManifest.parse({
     ...rest,
     ...v.change(raw),
-    framePolicy: FEWEST_FRAMES,
+    framePolicy: fewestFrames(raw),
     ...(kept.length ? { extremes: kept } : {}),
   });
 }
 
 /** The shipped workload as shipped: all its extremes and sweep arms, at the fewest frames. */
-const asShipped = (raw: Raw): WorkloadManifest => WorkloadManifest.parse({ ...raw, framePolicy: FEWEST_FRAMES });
+const asShipped = (raw: Raw): WorkloadManifest => WorkloadManifest.parse({ ...raw, framePolicy: fewestFrames(raw) });
 
 const shippedWorkloads = (await collectManifestFiles(['workloads'])).map((f) => path.relative('workloads', f).replace(/\.json$/, ''));
 const raws = new Map(
@@ -213,7 +223,7 @@ describe('known mistakes and perturbed readbacks make their gates FAIL (real Chr
         const manifest = WorkloadManifest.parse({
           ...raw,
           resolution: { ...(raw.resolution as object), ...second },
-          framePolicy: FEWEST_FRAMES,
+          framePolicy: fewestFrames(raw),
         });
         const verdicts = (gates: Map<string, GateResult>) =>
           Object.fromEntries([...gates.values()].filter((g) => !g.metric.startsWith('timing.')).map((g) => [g.id, g.verdict]));
