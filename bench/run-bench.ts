@@ -46,14 +46,14 @@ async function benchService(over: Partial<typeof config> = {}): Promise<{ servic
 async function harnessEfficiency(out: string) {
   console.log('\n## Harness efficiency (GPU timestamp time / sampling wall) and overhead ((sampling wall - GPU time) / frames)');
   console.log(
-    'per-frame method: one round per page call, each frame on a drained queue; blocks: one call per look of the stopping rule, frames pipelined',
+    'per-frame method: a page call per four frames (one round of a pair, two of a single arm), each frame on a drained queue; blocks: one call per look of the stopping rule, frames pipelined',
   );
   const runtime = new RenderRuntime(driverOptions);
   try {
     for (const f of WORKLOADS) {
       const manifest = await loadManifest(f);
       const isolated = await loadManifest(f, { framePolicy: { ...manifest.framePolicy, frames: 'isolated' } });
-      const perFrame = await benchJob(runtime, isolated, out, { roundsPerCall: 1 });
+      const perFrame = await benchJob(runtime, isolated, out, { framesPerCall: 4 });
       const blocks = await benchJob(runtime, manifest, out);
       const name = path.basename(f, '.json');
       console.log(`${name.padEnd(22)} per-frame ${harnessLine(perFrame)}`);

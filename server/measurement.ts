@@ -31,7 +31,7 @@ export interface Threshold {
 
 /**
  * A timing group is what one statistic is driven to precision for: a paired comparison
- * (candidate - baseline, counterbalanced ABBA/BAAB rounds) or one arm on its own (four frames a round).
+ * (candidate - baseline, counterbalanced ABBA/BAAB rounds) or one arm on its own (two frames a round).
  */
 export interface TimingGroup {
   metric: string;

@@ -160,7 +160,7 @@ export function frameTrace(
   const src = `GPU timestamp queries, ${adapter}`;
   return {
     ...header,
-    roundOrder: `pairs: ABBA or BAAB per round, a fair coin from mixSeed(manifest seed ${manifest.seed}, group, round) (server/run/sampling-plan.ts roundOrder); single arms: four frames`,
+    roundOrder: `pairs: ABBA or BAAB per round, a fair coin from mixSeed(manifest seed ${manifest.seed}, group, round) (server/run/sampling-plan.ts roundOrder); single arms: two frames`,
     samples: m.samples.map((s, i) => ({
       index: num(i, 'index', 'Measured', 'sampling order'),
       round: num(s.round, 'index', 'Measured', 'sampling round'),

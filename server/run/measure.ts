@@ -14,7 +14,14 @@ import { planArms } from './arm-plan.js';
 import { nextBlockRounds } from './block-plan.js';
 import type { PhaseClock } from './job-phases.js';
 import { loadReference, referenceKey, storeReference } from './reference-cache.js';
-import { framesPerArmPerRound, type LoopState, sampleUntilStopped, timingGroups, warmupOrder } from './sampling-plan.js';
+import {
+  FRAMES_PER_ARM_PER_ROUND,
+  framesPerRound,
+  type LoopState,
+  sampleUntilStopped,
+  timingGroups,
+  warmupOrder,
+} from './sampling-plan.js';
 import type { ReadbackIngest, RenderSession } from './workload-runtime.js';
 
 export class MeasurementError extends Error {
@@ -95,8 +102,8 @@ async function probeDeviceLoss(session: RenderSession, manifest: WorkloadManifes
 }
 
 export interface MeasureOptions {
-  /** Fixed rounds per page call instead of blocks sized by the look schedule (the bench's per-frame method). */
-  roundsPerCall?: number | undefined;
+  /** About this many frames per page call, in whole rounds, instead of blocks sized by the look schedule (the bench's per-frame method). */
+  framesPerCall?: number | undefined;
   /** Called once sampling is over: nothing timed runs on this browser after it. */
   onSampled?: () => void;
 }
@@ -104,7 +111,7 @@ export interface MeasureOptions {
 /**
  * Drive one page through init, build, warm-up, auto-sampling and readback. Each look of the
  * stopping rule is one page call rendering the block of rounds up to it (block-plan.ts sizes them;
- * `roundsPerCall` fixes them instead). The reference and the extremes are built and read back with
+ * `framesPerCall` fixes them instead). The reference and the extremes are built and read back with
  * the other arms; their share of those calls is timed as phases of their own (the page reports each
  * arm's compile and each view's readback).
  */
@@ -116,7 +123,7 @@ export async function measure(
   clock: PhaseClock,
   options: MeasureOptions = {},
 ): Promise<Measurement> {
-  const { roundsPerCall } = options;
+  const { framesPerCall } = options;
   const events: Measurement['events'] = [];
   const note = (event: string, detail = '') => events.push({ at: new Date().toISOString(), event, detail });
   const info = await clock.time('renderer-init', () => session.call('init', [], PageRendererInfo));
@@ -168,19 +175,21 @@ export async function measure(
   let samplingCalls = 0;
   const started = performance.now();
   const elapsedSeconds = () => (performance.now() - started) / 1000;
-  // A fixed number of rounds per call (the bench's per-frame method) waits for each call's frames;
+  // A fixed number of frames per call (the bench's per-frame method) waits for each call's frames;
   // blocks sized by the look schedule are rendered one ahead.
-  const ahead = roundsPerCall === undefined;
-  const blockRounds = (state: LoopState, active: readonly TimingGroup[]) =>
-    roundsPerCall ??
-    nextBlockRounds({
+  const ahead = framesPerCall === undefined;
+  const blockRounds = (state: LoopState, active: readonly TimingGroup[]) => {
+    const framesOfRound = active.reduce((n, g) => n + framesPerRound(g), 0);
+    if (framesPerCall !== undefined) return Math.max(1, Math.round(framesPerCall / framesOfRound));
+    return nextBlockRounds({
       roundsDone: state.roundsDone,
-      minRounds: Math.max(...active.map((g) => Math.ceil(policy.minSamples / framesPerArmPerRound(g)))),
-      maxRounds: Math.max(...active.map((g) => Math.ceil(policy.maxSamples / framesPerArmPerRound(g)))),
-      msPerRound: msPerFrame * active.length * 4,
+      minRounds: Math.ceil(policy.minSamples / FRAMES_PER_ARM_PER_ROUND),
+      maxRounds: Math.ceil(policy.maxSamples / FRAMES_PER_ARM_PER_ROUND),
+      msPerRound: msPerFrame * framesOfRound,
       // The block in flight takes its share of the time left first.
       secondsLeft: policy.maxSeconds - elapsedSeconds() - (state.framesInFlight * msPerFrame) / 1000,
     });
+  };
   const next = ahead ? framesAhead(session, policy.frames) : (arms: string[]) => renderFrames(session, arms, policy.frames);
   const { samples, stops: groupStops } = await sampleUntilStopped({
     groups,

@@ -24,8 +24,8 @@ export interface RunControl {
   beforeWrite?: (bundleId: string) => void | Promise<void>;
   /** Who is measuring: recorded in the bundle. The CLI leaves it out. */
   producer?: { workerId: string; host: string; lane: string };
-  /** Rounds per page call instead of one block per look of the stopping rule (the bench compares both). */
-  roundsPerCall?: number;
+  /** About this many frames per page call instead of one block per look of the stopping rule (the bench compares both). */
+  framesPerCall?: number;
   /** Called with the measurement once it is taken, before its bundle is built (the falsifier tests perturb its readbacks). */
   onMeasured?: (measurement: Measurement) => void;
 }
@@ -83,7 +83,7 @@ export async function runWorkload(
     // The next job's page loads from the end of sampling: readback, extremes, metrics and the bundle
     // build are untimed, so a page loading beside them changes no measured frame.
     const measurement = await measure(session, harness, manifest, progress, clock, {
-      roundsPerCall: control.roundsPerCall,
+      framesPerCall: control.framesPerCall,
       onSampled: () => runtime.timedWorkDone?.(driver, harness),
     }).catch((err: unknown) => {
       throw module ? module.explain(err, session.blockedRequests) : err;

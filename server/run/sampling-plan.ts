@@ -9,7 +9,7 @@ export interface TimedSample {
   arm: string;
   group: number;
   round: number;
-  /** Place of the frame in its round (0-3): the position effect is measured against it. */
+  /** Place of the frame in its round (0-3 in a pair's, 0-1 in a single arm's): the position effect is measured against it. */
   position: number;
   gpuMs: number | null;
 }
@@ -42,10 +42,11 @@ export function timingGroups(
  * order cancels linear drift within the round, and drawing it (rather than always ABBA) stops a
  * slow first frame from always landing on the same arm, so the round deltas of identical arms are
  * symmetric about 0 and independent across rounds. The draw depends only on (seed, group, round),
- * so it is the same whether a look covers one round or a block of many. A single arm runs four frames.
+ * so it is the same whether a look covers one round or a block of many. A single arm runs two frames:
+ * its frames are its units, and a longer round would only draw past a small frame cap.
  */
 export function roundOrder(g: TimingGroup, seed: number, group: number, round: number): string[] {
-  if (g.baseline === null) return [g.candidate, g.candidate, g.candidate, g.candidate];
+  if (g.baseline === null) return [g.candidate, g.candidate];
   return seededCoin(seed, group, round)
     ? [g.baseline, g.candidate, g.candidate, g.baseline]
     : [g.candidate, g.baseline, g.baseline, g.candidate];
@@ -77,12 +78,15 @@ export function lookFrames(
 export const warmupOrder = (warmupFrames: number, timed: readonly string[]): string[] =>
   Array.from({ length: warmupFrames * timed.length }, (_, i) => timed[i % timed.length]!);
 
-/** Frames each arm of a group gets per round: two for a pair, four for a single arm. */
-export const framesPerArmPerRound = (g: TimingGroup) => (g.baseline === null ? 4 : 2);
+/** Frames each arm of a group gets per round, a pair's or a single arm's. */
+export const FRAMES_PER_ARM_PER_ROUND = 2;
+
+/** Frames of one round of a group: four for a pair, two for a single arm. */
+export const framesPerRound = (g: TimingGroup) => (g.baseline === null ? 1 : 2) * FRAMES_PER_ARM_PER_ROUND;
 
 /** The most units a group can collect under the frame cap: one delta per round of a pair, one per frame of a single arm. */
 export const horizonUnits = (g: TimingGroup, policy: ResolvedFramePolicy) =>
-  g.baseline === null ? policy.maxSamples : Math.ceil(policy.maxSamples / framesPerArmPerRound(g));
+  g.baseline === null ? policy.maxSamples : Math.ceil(policy.maxSamples / FRAMES_PER_ARM_PER_ROUND);
 
 const byRound = (samples: readonly TimedSample[], group: number) => {
   const rounds = new Map<number, TimedSample[]>();
@@ -143,9 +147,10 @@ export function groupValues(samples: readonly TimedSample[], group: number, g: T
  */
 export function positionEffect(samples: readonly TimedSample[], group: number, g: TimingGroup): number[] {
   const half = g.baseline === null ? 0 : median(roundDeltas(samples, group, g)) / 2;
-  const excess: number[][] = [[], [], [], []];
+  const places = framesPerRound(g);
+  const excess: number[][] = Array.from({ length: places }, () => []);
   for (const round of byRound(samples, group).values()) {
-    if (round.length !== 4 || round.some((s) => s.gpuMs === null)) continue;
+    if (round.length !== places || round.some((s) => s.gpuMs === null)) continue;
     const adjusted = round.map((s) => ({
       position: s.position,
       ms: (s.gpuMs as number) + (g.baseline === null ? 0 : s.arm === g.candidate ? -half : half),
@@ -241,7 +246,7 @@ export async function sampleUntilStopped<F extends { gpuMs: number | null }>(inp
   for (let round = 0; ; ) {
     const open = groups
       .map((g, i) => ({ g, i }))
-      .filter(({ g, i }) => reasons[i] === undefined && plannedRounds[i]! * framesPerArmPerRound(g) < policy.maxSamples);
+      .filter(({ i }) => reasons[i] === undefined && plannedRounds[i]! * FRAMES_PER_ARM_PER_ROUND < policy.maxSamples);
     let next: Submitted | null = null;
     if (open.length > 0) {
       const state: LoopState = { roundsDone: round, framesInFlight: inFlight?.frames.length ?? 0 };
@@ -273,7 +278,7 @@ export async function sampleUntilStopped<F extends { gpuMs: number | null }>(inp
       const g = groups[i]!;
       const d = decideStop({
         values: groupValues(samples, i, g),
-        framesPerArm: lookedRounds[i]! * framesPerArmPerRound(g),
+        framesPerArm: lookedRounds[i]! * FRAMES_PER_ARM_PER_ROUND,
         elapsedSeconds,
         policy,
         horizon: horizonUnits(g, policy),
@@ -288,7 +293,7 @@ export async function sampleUntilStopped<F extends { gpuMs: number | null }>(inp
     const values = groupValues(samples, i, g);
     return {
       reason: reasons[i]!,
-      framesPerArm: lookedRounds[i]! * framesPerArmPerRound(g),
+      framesPerArm: lookedRounds[i]! * FRAMES_PER_ARM_PER_ROUND,
       ci: sequenceInterval(values, policy, horizon),
       horizon,
     };

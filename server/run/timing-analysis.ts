@@ -2,7 +2,7 @@ import type { ResolvedFramePolicy, WorkloadManifest } from '../../schemas/manife
 import { type ArmSummary, type DeltaShare, MDE_POWER, type Measurement, type TimingAnalysis, type TimingGroup } from '../measurement.js';
 import { medianConfidenceSequence, minimumDetectableEffect } from '../stats/confidence-sequence.js';
 import { coefficientOfVariation, mean, quantile, ratioBounds, relativeHalfWidth } from '../stats/statistics.js';
-import { armTimes, framesPerArmPerRound, groupValues, positionEffect, type TimedSample } from './sampling-plan.js';
+import { armTimes, FRAMES_PER_ARM_PER_ROUND, groupValues, horizonUnits, positionEffect, type TimedSample } from './sampling-plan.js';
 
 /** Frame times of one arm: descriptive statistics and the median's confidence sequence. */
 export function armSummary(times: readonly number[], policy: ResolvedFramePolicy): ArmSummary {
@@ -24,8 +24,8 @@ export function armSummary(times: readonly number[], policy: ResolvedFramePolicy
  * cap (and so whose sequence) is that count.
  */
 export function groupMde(units: readonly number[], g: TimingGroup, framesPerArm: number, policy: ResolvedFramePolicy): number {
-  const n = g.baseline === null ? framesPerArm : Math.floor(framesPerArm / framesPerArmPerRound(g));
-  const horizon = Math.max(n, g.baseline === null ? policy.maxSamples : Math.ceil(policy.maxSamples / framesPerArmPerRound(g)));
+  const n = g.baseline === null ? framesPerArm : Math.floor(framesPerArm / FRAMES_PER_ARM_PER_ROUND);
+  const horizon = Math.max(n, horizonUnits(g, policy));
   return minimumDetectableEffect(units, n, { confidence: policy.confidence, horizon, power: MDE_POWER });
 }
 

@@ -4,7 +4,8 @@ import type { TimingGroup } from '../../server/measurement.js';
 import {
   armTimes,
   decideStop,
-  framesPerArmPerRound,
+  FRAMES_PER_ARM_PER_ROUND,
+  framesPerRound,
   groupValues,
   horizonUnits,
   lookFrames,
@@ -19,11 +20,11 @@ const pair: TimingGroup = { metric: 'delta', baseline: 'base', candidate: 'cand'
 const solo: TimingGroup = { metric: 'solo.p50', baseline: null, candidate: 'solo', thresholds: [] };
 
 describe('roundOrder and lookFrames', () => {
-  it('runs ABBA or BAAB per round for a pair and four frames of a single arm', () => {
+  it('runs ABBA or BAAB per round for a pair and two frames of a single arm', () => {
     const g = { ...pair, baseline: 'no-ao', candidate: 'ao' };
     const orders = new Set(Array.from({ length: 64 }, (_, r) => roundOrder(g, 20250, 0, r).join(',')));
     expect(orders).toEqual(new Set(['no-ao,ao,ao,no-ao', 'ao,no-ao,no-ao,ao']));
-    expect(roundOrder(solo, 1, 0, 0)).toEqual(['solo', 'solo', 'solo', 'solo']);
+    expect(roundOrder(solo, 1, 0, 0)).toEqual(['solo', 'solo']);
   });
 
   it('counterbalances: each arm opens about half the rounds, and the order depends only on (seed, group, round)', () => {
@@ -43,7 +44,7 @@ describe('roundOrder and lookFrames', () => {
     ];
     const oneByOne = Array.from({ length: 6 }, (_, r) => lookFrames(groups, 3, r, 1)).flat();
     expect(lookFrames(groups, 3, 0, 6)).toEqual(oneByOne);
-    expect(oneByOne).toHaveLength(6 * 8);
+    expect(oneByOne).toHaveLength(6 * (4 + 2));
     expect(oneByOne.slice(0, 4).map((f) => [f.group, f.round, f.position])).toEqual([
       [0, 0, 0],
       [0, 0, 1],
@@ -52,7 +53,7 @@ describe('roundOrder and lookFrames', () => {
     ]);
   });
 
-  it('counts frames per arm per round and the horizon in units', () => {
+  it('counts frames per round and the horizon in units', () => {
     const policy: ResolvedFramePolicy = {
       mode: 'explicit',
       frames: 'pipelined',
@@ -63,7 +64,8 @@ describe('roundOrder and lookFrames', () => {
       targetRelativeHalfWidth: 0.05,
       confidence: 0.95,
     };
-    expect([framesPerArmPerRound(pair), framesPerArmPerRound(solo)]).toEqual([2, 4]);
+    expect(FRAMES_PER_ARM_PER_ROUND).toBe(2);
+    expect([framesPerRound(pair), framesPerRound(solo)]).toEqual([4, 2]);
     expect([horizonUnits(pair, policy), horizonUnits(solo, policy)]).toEqual([41, 81]);
   });
 });
@@ -132,6 +134,17 @@ describe('positionEffect', () => {
     expect(effect[0]).toBeCloseTo(0.8, 12);
     for (const e of effect.slice(1)) expect(e).toBeCloseTo(0, 12);
     expect(positionEffect([], 0, pair).every(Number.isNaN)).toBe(true);
+  });
+
+  it("measures a single arm's two places against its round's median", () => {
+    // the first frame of each round 0.8 ms slower: median of [10.8, 10] is 10.4, so +0.4 then -0.4
+    const samples = [0, 1, 2].flatMap((r) =>
+      [10.8, 10].map((gpuMs, position): TimedSample => ({ arm: 'solo', group: 0, round: r, position, gpuMs })),
+    );
+    const effect = positionEffect(samples, 0, solo);
+    expect(effect).toHaveLength(2);
+    expect(effect[0]).toBeCloseTo(0.4, 12);
+    expect(effect[1]).toBeCloseTo(-0.4, 12);
   });
 });
 
@@ -310,7 +323,7 @@ describe('sampleUntilStopped with blocks rendered ahead', () => {
     expect(ahead.stops.map((s) => s.reason)).toEqual(now.stops.map((s) => s.reason));
     expect(now.stops.map((s) => s.reason)).toEqual(['precision-reached', 'frame-cap']);
     // solo stopped at a look while its next round was already drawn: it keeps that round.
-    expect(ahead.stops[0]!.framesPerArm).toBe(now.stops[0]!.framesPerArm + 4);
+    expect(ahead.stops[0]!.framesPerArm).toBe(now.stops[0]!.framesPerArm + FRAMES_PER_ARM_PER_ROUND);
     expect(ahead.samples.filter((s) => s.arm === 'solo')).toHaveLength(ahead.stops[0]!.framesPerArm);
     expect(ahead.stops[0]!.ci!.n).toBe(ahead.stops[0]!.framesPerArm);
     // The pair ends exactly at its cap, in both modes.
