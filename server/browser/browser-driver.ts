@@ -1,12 +1,11 @@
 import { constants } from 'node:fs';
-import { access, mkdtemp, rm } from 'node:fs/promises';
-import os from 'node:os';
-import path from 'node:path';
+import { access } from 'node:fs/promises';
 import puppeteer, { type Browser } from 'puppeteer-core';
 import type { FaultInjector } from '../fault-injection.js';
 import type { HarnessServer } from '../harness/harness-server.js';
 import { chromiumFlags, needsNoSandbox } from './chromium-flags.js';
 import { PageCallError, PageSession } from './page-session.js';
+import { createProfile, removeOrphanProfiles, removeProfile } from './profile-folders.js';
 
 export { type BlockedRequest, PageCallError, PageSession } from './page-session.js';
 
@@ -16,6 +15,9 @@ export interface DriverOptions {
   extraFlags: string[];
   pageCallTimeoutMs: number;
 }
+
+/** The profile folders of killed launchers are removed once per process, before its first launch. */
+let orphansRemoved: Promise<string[]> | undefined;
 
 /** How long Chromium gets to exit on close before it is killed. */
 const BROWSER_CLOSE_MS = 5_000;
@@ -44,7 +46,9 @@ export class BrowserDriver {
       );
     });
     const flags = chromiumFlags({ hardwareGpu: options.hardwareGpu, extra: options.extraFlags });
-    const profileDir = await mkdtemp(path.join(os.tmpdir(), 're-chromium-profile-'));
+    orphansRemoved ??= removeOrphanProfiles().catch(() => []);
+    await orphansRemoved;
+    const profileDir = await createProfile();
     try {
       const browser = await puppeteer.launch({
         executablePath: options.chromePath,
@@ -116,9 +120,4 @@ function endProcessGroup(leader: number): void {
     // ESRCH: the whole group has already exited.
     if ((err as NodeJS.ErrnoException).code !== 'ESRCH') throw err;
   }
-}
-
-/** Child processes may still be writing into the profile for a moment after the browser exits. */
-function removeProfile(dir: string): Promise<void> {
-  return rm(dir, { recursive: true, force: true, maxRetries: 10, retryDelay: 100 });
 }

@@ -1,4 +1,4 @@
-import { spawn } from 'node:child_process';
+import { spawn, spawnSync } from 'node:child_process';
 import { randomUUID } from 'node:crypto';
 import { existsSync } from 'node:fs';
 import { mkdir, mkdtemp, readdir, readFile } from 'node:fs/promises';
@@ -130,9 +130,21 @@ async function chromiumProfiles(): Promise<Map<number, string>> {
   return found;
 }
 
+/** The profile folder a launcher leaves when it is SIGKILLed after creating it (no close, no cleanup). */
+function profileOfKilledLauncher(): string {
+  const script = `import('./dist/server/browser/profile-folders.js').then((m) => m.createProfile()).then((dir) => {
+    process.stdout.write(dir, () => process.kill(process.pid, 'SIGKILL'));
+  });`;
+  const run = spawnSync(process.execPath, ['-e', script], { encoding: 'utf8' });
+  expect(run.signal).toBe('SIGKILL');
+  return run.stdout;
+}
+
 describe('render-evidence serve on SIGTERM', () => {
-  it('requeues the running job after the grace period, exits 0, closes Chromium and removes its profile', async () => {
+  it("requeues the running job after the grace period, exits 0, closes Chromium and removes its profile, and a killed launcher's", async () => {
     const dataDir = await mkdtemp(path.join(os.tmpdir(), 're-serve-'));
+    const orphan = profileOfKilledLauncher();
+    expect(existsSync(orphan)).toBe(true);
     const before = new Set((await chromiumProfiles()).values());
     const child = spawn(process.execPath, [path.resolve('bin/render-evidence.js'), 'serve', '--port', '0', '--data', dataDir], {
       env: { ...process.env, RENDER_EVIDENCE_SHUTDOWN_GRACE_MS: '0' },
@@ -161,6 +173,8 @@ describe('render-evidence serve on SIGTERM', () => {
     expect(log).toMatch(/"why":"shutdown"/);
     expect([...(await chromiumProfiles()).values()]).not.toContain(profile);
     expect(existsSync(profile!)).toBe(false);
+    // Its first launch removed the folder the killed launcher could not.
+    expect(existsSync(orphan)).toBe(false);
     const store = new Store(dataDir);
     expect(store.jobs.job(jobId)).toMatchObject({ state: 'queued', attempts: 0, message: expect.stringMatching(/service stopped/) });
     store.close();

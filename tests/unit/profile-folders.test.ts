@@ -1,0 +1,50 @@
+import { spawnSync } from 'node:child_process';
+import { existsSync, mkdirSync, mkdtempSync, readFileSync, writeFileSync } from 'node:fs';
+import os from 'node:os';
+import path from 'node:path';
+import { describe, expect, it } from 'vitest';
+import { createProfile, removeOrphanProfiles } from '../../server/browser/profile-folders.js';
+
+/** A pid no process has any more: a child that has exited and been reaped. */
+const exitedPid = () => spawnSync(process.execPath, ['-e', '']).pid;
+
+/** A profile folder under `root` as another launcher left it. */
+function leftProfile(root: string, name: string, owner?: unknown): string {
+  const dir = path.join(root, `re-chromium-profile-${name}`);
+  mkdirSync(path.join(dir, 'Default'), { recursive: true });
+  if (owner !== undefined) writeFileSync(path.join(dir, 'render-evidence-owner.json'), JSON.stringify(owner));
+  return dir;
+}
+
+describe('Chromium profile folders', () => {
+  it('names this process as the owner of a profile it creates', async () => {
+    const root = mkdtempSync(path.join(os.tmpdir(), 're-profiles-'));
+    const dir = await createProfile(root);
+    expect(path.basename(dir)).toMatch(/^re-chromium-profile-/);
+    expect(JSON.parse(readFileSync(path.join(dir, 'render-evidence-owner.json'), 'utf8'))).toEqual({
+      pid: process.pid,
+      host: os.hostname(),
+    });
+  });
+
+  it('removes only the profiles whose launcher on this host has exited', async () => {
+    const root = mkdtempSync(path.join(os.tmpdir(), 're-profiles-'));
+    const host = os.hostname();
+    const dead = leftProfile(root, 'dead', { pid: exitedPid(), host });
+    const live = await createProfile(root);
+    const elsewhere = leftProfile(root, 'elsewhere', { pid: exitedPid(), host: `${host}-other` });
+    const creating = leftProfile(root, 'creating');
+    const garbled = leftProfile(root, 'garbled', { pid: 'x', host });
+    const unrelated = path.join(root, 're-data-dead');
+    mkdirSync(unrelated);
+    writeFileSync(path.join(unrelated, 'render-evidence-owner.json'), JSON.stringify({ pid: exitedPid(), host }));
+
+    expect(await removeOrphanProfiles(root)).toEqual([dead]);
+    expect([dead, live, elsewhere, creating, garbled, unrelated].map(existsSync)).toEqual([false, true, true, true, true, true]);
+    expect(await removeOrphanProfiles(root)).toEqual([]);
+  });
+
+  it('finds nothing under a folder that does not exist', async () => {
+    expect(await removeOrphanProfiles(path.join(os.tmpdir(), 're-profiles-none', 'missing'))).toEqual([]);
+  });
+});
