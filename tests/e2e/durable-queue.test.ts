@@ -100,15 +100,18 @@ describe('restarting the service with queued and running jobs (real Chromium)', 
 
 describe('leases between two services on one data folder', () => {
   it("keeps a live worker's job: its heartbeat renews the lease while the other service's sweeper runs", async () => {
-    const leaseMs = 300;
+    // The heartbeat renews every leaseMs/3, so the job survives event-loop stalls of up to 2/3 of a
+    // lease (1 s): a loaded 2-core machine stalls a 300 ms lease's worker past its 200 ms margin.
+    const leaseMs = 1500;
     const worker = await startService({ leaseMs });
     // The second service sweeps for expired leases every leaseMs/2 but runs nothing itself.
     const watcher = await startService({ dataDir: worker.dataDir, leaseMs, worker: false });
     try {
-      // Sampling outlasts several leases here.
-      const { jobId } = (await (await postJson(worker.base, cheapAuroraJob(LONG_SAMPLING))).json()) as { jobId: string };
+      // Sampling (6 s) outlasts the wait below: two leases, so the first lease expired and was renewed.
+      const sampling = { ...LONG_SAMPLING, maxSeconds: 6 };
+      const { jobId } = (await (await postJson(worker.base, cheapAuroraJob(sampling))).json()) as { jobId: string };
       await whenRunning(worker, jobId);
-      await new Promise((r) => setTimeout(r, 4 * leaseMs));
+      await new Promise((r) => setTimeout(r, 2 * leaseMs));
       expect(watcher.store.jobs.job(jobId)).toMatchObject({ state: 'running', attempts: 1 });
       const job = await waitForJob(worker.base, `/v1/jobs/${jobId}`);
       expect(job, String(job.error)).toMatchObject({ state: 'succeeded', attempts: 1 });
