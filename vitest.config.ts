@@ -48,6 +48,7 @@ class LongestFirst extends BaseSequencer {
  */
 export default defineConfig({
   test: {
+    globalSetup: ['tests/temp-root.ts'],
     testTimeout: 120_000,
     hookTimeout: 180_000,
     sequence: { sequencer: LongestFirst },
