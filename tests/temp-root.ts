@@ -8,8 +8,12 @@ import path from 'node:path';
  * every process a test starts read, and the run removes it at the end. Without it each run left
  * about 110 folders and 300 MB in the machine's temp dir.
  */
-export default function setup(): () => void {
+export default function setup(): (() => void) | undefined {
+  // Every project runs the global setup again: the first one's folder serves them all. Nesting them
+  // would also lengthen the path past what Chromium's singleton socket allows (108 bytes), and it would not start.
+  if (process.env.RENDER_EVIDENCE_TEST_TMPDIR) return undefined;
   const root = mkdtempSync(path.join(os.tmpdir(), 're-tests-'));
+  process.env.RENDER_EVIDENCE_TEST_TMPDIR = root;
   process.env.TMPDIR = root;
   return () => rmSync(root, { recursive: true, force: true });
 }

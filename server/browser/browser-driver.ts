@@ -5,7 +5,7 @@ import type { FaultInjector } from '../fault-injection.js';
 import type { HarnessServer } from '../harness/harness-server.js';
 import { chromiumFlags, needsNoSandbox } from './chromium-flags.js';
 import { PageCallError, PageSession } from './page-session.js';
-import { createProfile, removeOrphanProfiles, removeProfile } from './profile-folders.js';
+import { createProfile, removeOrphanProfiles, removeProfile, tempDirProblem } from './profile-folders.js';
 
 export { type BlockedRequest, PageCallError, PageSession } from './page-session.js';
 
@@ -45,6 +45,8 @@ export class BrowserDriver {
         'browser-gone',
       );
     });
+    const tempDir = tempDirProblem();
+    if (tempDir) throw new PageCallError(`Chromium cannot start: ${tempDir}`, 'browser-gone');
     const flags = chromiumFlags({ hardwareGpu: options.hardwareGpu, extra: options.extraFlags });
     orphansRemoved ??= removeOrphanProfiles().catch(() => []);
     await orphansRemoved;

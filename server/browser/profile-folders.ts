@@ -15,6 +15,20 @@ interface Owner {
   host: string;
 }
 
+/**
+ * Chromium makes its singleton socket at `<temp dir>/.org.chromium.Chromium.XXXXXX/SingletonSocket`,
+ * and a Unix socket path holds at most 108 bytes (sun_path): under a longer temp dir Chromium exits as
+ * it starts, and puppeteer reports only "Target closed". Here 62 bytes started and 63 did not.
+ */
+export const MAX_TEMP_DIR_BYTES = 108 - '/.org.chromium.Chromium.XXXXXX/SingletonSocket'.length;
+
+/** Why Chromium cannot start under the temp dir `dir`, or undefined when it can. */
+export function tempDirProblem(dir = os.tmpdir()): string | undefined {
+  const bytes = Buffer.byteLength(dir);
+  if (bytes <= MAX_TEMP_DIR_BYTES) return undefined;
+  return `the temp dir ${dir} is ${bytes} bytes long and Chromium's singleton socket under it allows at most ${MAX_TEMP_DIR_BYTES}: set TMPDIR to a shorter folder`;
+}
+
 /** A fresh profile folder under `root`, marked with this process as its owner. */
 export async function createProfile(root = os.tmpdir()): Promise<string> {
   const dir = await mkdtemp(path.join(root, PREFIX));

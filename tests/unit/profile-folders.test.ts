@@ -3,7 +3,7 @@ import { existsSync, mkdirSync, mkdtempSync, readFileSync, writeFileSync } from 
 import os from 'node:os';
 import path from 'node:path';
 import { describe, expect, it } from 'vitest';
-import { createProfile, removeOrphanProfiles } from '../../server/browser/profile-folders.js';
+import { createProfile, MAX_TEMP_DIR_BYTES, removeOrphanProfiles, tempDirProblem } from '../../server/browser/profile-folders.js';
 
 /** A pid no process has any more: a child that has exited and been reaped. */
 const exitedPid = () => spawnSync(process.execPath, ['-e', '']).pid;
@@ -46,5 +46,15 @@ describe('Chromium profile folders', () => {
 
   it('finds nothing under a folder that does not exist', async () => {
     expect(await removeOrphanProfiles(path.join(os.tmpdir(), 're-profiles-none', 'missing'))).toEqual([]);
+  });
+
+  it("refuses a temp dir too long for Chromium's singleton socket, naming TMPDIR and the limit", () => {
+    expect(MAX_TEMP_DIR_BYTES).toBe(62);
+    const at = (bytes: number) => `/${'x'.repeat(bytes - 1)}`;
+    expect(tempDirProblem('/tmp')).toBeUndefined();
+    expect(tempDirProblem(at(62))).toBeUndefined();
+    expect(tempDirProblem(at(63))).toMatch(/63 bytes long .* at most 62: set TMPDIR/);
+    // Bytes, not characters: 31 two-byte characters are 62 bytes plus the slash.
+    expect(tempDirProblem(`/${'é'.repeat(31)}`)).toMatch(/63 bytes/);
   });
 });
