@@ -188,12 +188,16 @@ describe.each(backends)('the %s queue backend', (_name, backend) => {
 
   it('keeps a job whose worker renews its lease', async () => {
     const place = await backend.place();
-    const q = backend.open(place);
+    // Renewed every third of a lease, the job survives a stall of this process of up to 2/3 of one
+    // (1 s here: a synchronous SQLite commit waits on fsync, which a loaded machine can stretch).
+    const leaseMs = 1500;
+    const q = backend.open(place, { ...OPTIONS, leaseMs });
     await q.start();
     const { job } = (await q.submit(manifest())) as { job: { id: string } };
     const lease = (await q.claim('w1', SOFTWARE))!;
+    // Six renewals: two leases, so the first one's expiry has passed.
     for (let i = 0; i < 6; i++) {
-      await sleep(OPTIONS.leaseMs / 3);
+      await sleep(leaseMs / 3);
       expect(await lease.renew()).toBe(true);
     }
     expect((await q.job(job.id))?.state).toBe('running');
