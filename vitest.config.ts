@@ -4,8 +4,8 @@ import { BaseSequencer, type TestSpecification } from 'vitest/node';
 
 /**
  * Browser test files that assert behaviour under a deadline of the service itself (a 1.5 s lease
- * renewed by a heartbeat, a 1 s event-loop-delay limit under 200 concurrent POSTs): a second browser test on the same two cores can starve them into a false failure, so they
- * run alone, after the others.
+ * renewed by a heartbeat, a 1 s event-loop-delay limit under 200 concurrent POSTs): a second browser
+ * test on the same two cores can starve them into a false failure, so they run alone, after the others.
  */
 const ALONE = ['tests/e2e/load.test.ts', 'tests/e2e/durable-queue.test.ts', 'tests/e2e/scale-out.test.ts'];
 

@@ -9,8 +9,8 @@ import path from 'node:path';
  * about 110 folders and 300 MB in the machine's temp dir.
  */
 export default function setup(): (() => void) | undefined {
-  // Every project runs the global setup again: the first one's folder serves them all. Nesting them
-  // would also lengthen the path past what Chromium's singleton socket allows (108 bytes), and it would not start.
+  // Every project runs the global setup again: the first one's folder serves them all. Nested, their
+  // path outgrew what Chromium's singleton socket allows (MAX_TEMP_DIR_BYTES) and no browser started.
   if (process.env.RENDER_EVIDENCE_TEST_TMPDIR) return undefined;
   const root = mkdtempSync(path.join(os.tmpdir(), 're-tests-'));
   process.env.RENDER_EVIDENCE_TEST_TMPDIR = root;
