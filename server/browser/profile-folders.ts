@@ -1,4 +1,4 @@
-import { mkdtemp, readdir, readFile, rm, writeFile } from 'node:fs/promises';
+import { mkdir, mkdtemp, readdir, readFile, rm, writeFile } from 'node:fs/promises';
 import os from 'node:os';
 import path from 'node:path';
 
@@ -29,11 +29,20 @@ export function tempDirProblem(dir = os.tmpdir()): string | undefined {
   return `the temp dir ${dir} is ${bytes} bytes long and Chromium's singleton socket under it allows at most ${MAX_TEMP_DIR_BYTES}: set TMPDIR to a shorter folder`;
 }
 
+/**
+ * The profile's Chromium preferences: network prediction off. With it on, a navigation the page
+ * starts opens TCP connections to its target before request interception aborts the request (two
+ * to a loopback server here, none with it off): a page could probe hosts and ports it may not reach.
+ */
+const PREFERENCES = { net: { network_prediction_options: 2 } };
+
 /** A fresh profile folder under `root`, marked with this process as its owner. */
 export async function createProfile(root = os.tmpdir()): Promise<string> {
   const dir = await mkdtemp(path.join(root, PREFIX));
   const owner: Owner = { pid: process.pid, host: os.hostname() };
   await writeFile(path.join(dir, OWNER_FILE), JSON.stringify(owner));
+  await mkdir(path.join(dir, 'Default'));
+  await writeFile(path.join(dir, 'Default', 'Preferences'), JSON.stringify(PREFERENCES));
   return dir;
 }
 

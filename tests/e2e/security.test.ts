@@ -9,17 +9,19 @@ import { startService, type TestService, waitForJob } from '../helpers/service.j
 const WRITE = { authorization: 'Bearer write-secret' };
 const READ = { authorization: 'Bearer read-secret' };
 
-/** A server on another loopback port: a different origin, so the page must never reach it. Counts what arrives. */
-async function startTrap(): Promise<{ origin: string; hits: string[]; close(): Promise<void> }> {
+/** A server on another loopback port: a different origin, so the page must never reach it. Counts what arrives, connections too. */
+async function startTrap(): Promise<{ origin: string; hits: string[]; connections(): number; close(): Promise<void> }> {
   const hits: string[] = [];
+  let connections = 0;
   const server: Server = createServer((req, res) => {
     hits.push(req.url ?? '');
     res.end('trap');
   });
+  server.on('connection', () => connections++);
   await new Promise<void>((resolve) => server.listen(0, '127.0.0.1', resolve));
   const address = server.address();
   const origin = `http://127.0.0.1:${typeof address === 'object' && address ? address.port : 0}`;
-  return { origin, hits, close: () => new Promise((resolve) => server.close(() => resolve())) };
+  return { origin, hits, connections: () => connections, close: () => new Promise((resolve) => server.close(() => resolve())) };
 }
 
 describe('security of the service, its files and its browser (real Chromium)', () => {
@@ -129,6 +131,8 @@ describe('security of the service, its files and its browser (real Chromium)', (
       await nav.close();
     }
     expect(trap.hits).toEqual([]);
+    // Not even a TCP connection: network prediction would preconnect to the navigation's target.
+    expect(trap.connections()).toBe(0);
   });
 
   it('refuses traversal in the file route, plain or encoded, and files symlinked out of the bundle', async () => {
