@@ -17,7 +17,7 @@ function leftProfile(root: string, name: string, owner?: unknown): string {
 }
 
 describe('Chromium profile folders', () => {
-  it('names this process as the owner of a profile it creates', async () => {
+  it('names this process as the owner of a profile it creates, with network prediction off', async () => {
     const root = mkdtempSync(path.join(os.tmpdir(), 're-profiles-'));
     const dir = await createProfile(root);
     expect(path.basename(dir)).toMatch(/^re-chromium-profile-/);
@@ -25,6 +25,8 @@ describe('Chromium profile folders', () => {
       pid: process.pid,
       host: os.hostname(),
     });
+    // Network prediction off: no preconnect to a navigation's target (tests/e2e/security.test.ts).
+    expect(JSON.parse(readFileSync(path.join(dir, 'Default', 'Preferences'), 'utf8'))).toEqual({ net: { network_prediction_options: 2 } });
   });
 
   it('removes only the profiles whose launcher on this host has exited', async () => {
