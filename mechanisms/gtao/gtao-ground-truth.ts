@@ -1,6 +1,6 @@
-import { and, erode, maskWhere, regionMask } from '../../server/image/ao-measures.js';
+import { and, maskInRange } from '../../server/image/ao-measures.js';
 import type { MetricInputs, MetricSet } from '../shared/metric-set.js';
-import { probesOf } from './gtao-probes.js';
+import { probesOf, regionPixels } from './gtao-probes.js';
 import { cosineDirections, floorVisibility, presentedBox } from './hemisphere-visibility.js';
 import { AO_REGION, AO_SCENE, AO_VIEW } from './probe-views.js';
 
@@ -30,19 +30,16 @@ export function gtaoGroundTruthMetrics(inputs: MetricInputs, out: MetricSet): vo
   const s = 1 / graph.metersPerWorldUnit;
   const radius = graph.radius * s;
   const boxes = [presentedBox(AO_SCENE.wall, s), presentedBox(AO_SCENE.box, s)];
-  const band = and(
-    erode(regionMask(p.region, AO_REGION.receiver), 1),
-    maskWhere(p.distance, (d) => d <= radius),
-  );
+  const band = and(regionPixels(p, AO_REGION.receiver, 1), maskInRange(p.distance, -Infinity, radius));
   const inBand = [...band.bits.keys()].filter((i) => band.bits[i] === 1);
   const stride = Math.max(1, Math.ceil(inBand.length / MAX_POINTS));
   const points = inBand.filter((_, k) => k % stride === 0);
   if (points.length === 0) return refuse('no floor pixel lies within the AO radius of an occluder');
-  const directions = cosineDirections(GRID);
+  const inverseDirections = cosineDirections(GRID).map((v) => 1 / v);
   let abs = 0;
   let signed = 0;
   for (const i of points) {
-    const reference = floorVisibility([p.worldX.values[i]!, 0, p.worldZ.values[i]!], boxes, radius, directions);
+    const reference = floorVisibility([p.worldX.values[i]!, 0, p.worldZ.values[i]!], boxes, radius, inverseDirections);
     const e = p.visibility.values[i]! - reference;
     abs += Math.abs(e);
     signed += e;

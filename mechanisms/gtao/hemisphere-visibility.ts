@@ -13,21 +13,49 @@ export function presentedBox(b: SceneBox, k: number): Aabb {
   return { min: [lo(0), lo(1), lo(2)], max: [hi(0), hi(1), hi(2)] };
 }
 
-/** Does the ray o + t d hit the box for some 0 < t <= tMax? (Kay-Kajiya slab test.) */
+/**
+ * Kay-Kajiya slab test of the ray t * d (t in (0, tMax]) against the box whose corners, relative to
+ * the ray's origin, are `rel[at..at+2]` and `rel[at+3..at+5]`; the direction comes as its
+ * componentwise inverse, so a caller casting many rays divides once per direction.
+ */
+function slabsHit(rel: Float64Array, at: number, ix: number, iy: number, iz: number, tMax: number): boolean {
+  const range = { near: 0, far: tMax };
+  return (
+    narrow(range, rel[at]! * ix, rel[at + 3]! * ix) &&
+    narrow(range, rel[at + 1]! * iy, rel[at + 4]! * iy) &&
+    narrow(range, rel[at + 2]! * iz, rel[at + 5]! * iz)
+  );
+}
+
+/**
+ * Narrow [near, far] to one axis's slab between t0 and t1 (either order); false once it is empty.
+ * NaN (a zero direction component on a slab face) keeps the interval unchanged.
+ */
+function narrow(range: { near: number; far: number }, t0: number, t1: number): boolean {
+  // biome-ignore lint/complexity/useMathMinMax: NaN must pass through as the bound it replaces
+  const lo = t0 > t1 ? t1 : t0;
+  // biome-ignore lint/complexity/useMathMinMax: as above
+  const hi = t0 > t1 ? t0 : t1;
+  if (lo > range.near) range.near = lo;
+  if (hi < range.far) range.far = hi;
+  return range.near <= range.far;
+}
+
+/** The boxes' corners relative to `o`, six numbers per box (min then max). */
+function relativeCorners(o: readonly number[], boxes: Aabb[]): Float64Array {
+  const rel = new Float64Array(boxes.length * 6);
+  boxes.forEach((b, j) => {
+    for (let a = 0; a < 3; a++) {
+      rel[6 * j + a] = b.min[a]! - o[a]!;
+      rel[6 * j + 3 + a] = b.max[a]! - o[a]!;
+    }
+  });
+  return rel;
+}
+
+/** Does the ray o + t d hit the box for some 0 < t <= tMax? */
 export function rayHitsBox(o: readonly number[], d: readonly number[], box: Aabb, tMax: number): boolean {
-  let near = 0;
-  let far = tMax;
-  for (let a = 0; a < 3; a++) {
-    const inv = 1 / d[a]!;
-    let t0 = (box.min[a]! - o[a]!) * inv;
-    let t1 = (box.max[a]! - o[a]!) * inv;
-    if (t0 > t1) [t0, t1] = [t1, t0];
-    // NaN (a zero direction component on a slab face) keeps the interval unchanged.
-    if (t0 > near) near = t0;
-    if (t1 < far) far = t1;
-    if (near > far) return false;
-  }
-  return true;
+  return slabsHit(relativeCorners(o, [box]), 0, 1 / d[0]!, 1 / d[1]!, 1 / d[2]!, tMax);
 }
 
 /**
@@ -53,17 +81,26 @@ export function cosineDirections(n: number): Float64Array {
 /**
  * The seed's ground-truth ambient visibility A(p) = (1/pi) * integral over the hemisphere of
  * V(p, w) (n . w) dw at a point of the floor (normal +y), V = 0 where a ray meets a box within
- * `radius` (the AO radius bounds what counts as an occluder, as GTAO's horizon search does).
+ * `radius` (the AO radius bounds what counts as an occluder, as GTAO's horizon search does), over
+ * directions given as their componentwise inverses (`cosineDirections(n).map((v) => 1 / v)`).
  */
-export function floorVisibility(p: readonly [number, number, number], boxes: Aabb[], radius: number, directions: Float64Array): number {
+export function floorVisibility(
+  p: readonly [number, number, number],
+  boxes: Aabb[],
+  radius: number,
+  inverseDirections: Float64Array,
+): number {
+  const rel = relativeCorners(p, boxes);
+  const inv = inverseDirections;
+  const n = inv.length / 3;
   let open = 0;
-  const n = directions.length / 3;
-  const d = [0, 0, 0];
   for (let k = 0; k < n; k++) {
-    d[0] = directions[3 * k]!;
-    d[1] = directions[3 * k + 1]!;
-    d[2] = directions[3 * k + 2]!;
-    if (!boxes.some((b) => rayHitsBox(p, d, b, radius))) open++;
+    const ix = inv[3 * k]!;
+    const iy = inv[3 * k + 1]!;
+    const iz = inv[3 * k + 2]!;
+    let hit = false;
+    for (let at = 0; at < rel.length && !hit; at += 6) hit = slabsHit(rel, at, ix, iy, iz, radius);
+    if (!hit) open++;
   }
   return open / n;
 }

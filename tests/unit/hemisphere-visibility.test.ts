@@ -8,6 +8,7 @@ const occludedByWall = (c: number) => (Math.acos(c) - c * Math.sqrt(1 - c * c)) 
 
 describe('hemisphere visibility (cosine-weighted, stratified)', () => {
   const dirs = cosineDirections(64);
+  const inverse = dirs.map((v) => 1 / v);
 
   it('the directions are unit vectors above the floor, their mean cosine 2/3 as a cosine-weighted hemisphere has', () => {
     let cos = 0;
@@ -21,19 +22,19 @@ describe('hemisphere visibility (cosine-weighted, stratified)', () => {
   });
 
   it('an open floor sees the whole hemisphere: A = 1', () => {
-    expect(floorVisibility([0, 0, 0], [], 10, dirs)).toBe(1);
+    expect(floorVisibility([0, 0, 0], [], 10, inverse)).toBe(1);
   });
 
   it('an unbounded wall hides exactly half the cosine-weighted hemisphere', () => {
-    expect(floorVisibility([0, 0, 0], [wallAt(0.3)], 1e6, dirs)).toBe(0.5);
+    expect(floorVisibility([0, 0, 0], [wallAt(0.3)], 1e6, inverse)).toBe(0.5);
   });
 
   it.each([0.1, 0.5, 0.9])('a wall at d = %s R: A = 1 - (acos c - c sqrt(1 - c^2)) / pi with c = d / R', (c) => {
-    expect(Math.abs(floorVisibility([0, 0, 0], [wallAt(c)], 1, dirs) - (1 - occludedByWall(c)))).toBeLessThan(0.01);
+    expect(Math.abs(floorVisibility([0, 0, 0], [wallAt(c)], 1, inverse) - (1 - occludedByWall(c)))).toBeLessThan(0.01);
   });
 
   it('a wall beyond the radius does not occlude', () => {
-    expect(floorVisibility([0, 0, 0], [wallAt(1.01)], 1, dirs)).toBe(1);
+    expect(floorVisibility([0, 0, 0], [wallAt(1.01)], 1, inverse)).toBe(1);
   });
 
   it('the slab test: hit within tMax, missed beyond it, behind the origin, or beside the box', () => {
