@@ -1,6 +1,6 @@
-import { channelPlane, erode, localVariance, regionMask } from '../../server/image/ao-measures.js';
+import { channelPlane, localVariance } from '../../server/image/ao-measures.js';
 import type { MetricInputs, MetricSet } from '../shared/metric-set.js';
-import { probesOf } from './gtao-probes.js';
+import { probesOf, regionPixels } from './gtao-probes.js';
 import { AO_REGION, AO_VIEW } from './probe-views.js';
 
 /** Window radius of the high-frequency variance: a 5x5 window spans a facet of the coarse sphere. */
@@ -16,7 +16,7 @@ export function gtaoNormalSourceMetrics(inputs: MetricInputs, out: MetricSet): v
   if (!baseline) return;
   const p = probesOf(inputs, inputs.primary);
   if (typeof p === 'string') return;
-  const curved = erode(regionMask(p.region, AO_REGION.curved), 1);
+  const curved = regionPixels(p, AO_REGION.curved, 1);
   const own = localVariance(p.visibility, curved, VARIANCE_RADIUS);
   if (own.pixels === 0) return;
   const key = 'ao.curved-variance-ratio';

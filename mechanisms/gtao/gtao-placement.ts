@@ -1,17 +1,16 @@
 import {
   and,
   count,
-  erode,
   luminancePlane,
   type Mask,
   maskedStats,
+  maskInRange,
   maskWhere,
   occlusionFootprint,
-  regionMask,
   relativeChange,
 } from '../../server/image/ao-measures.js';
 import type { MetricInputs, MetricSet } from '../shared/metric-set.js';
-import { type AoProbes, describeMask, probesOf, receiverBand } from './gtao-probes.js';
+import { type AoProbes, describeMask, probesOf, receiverBand, regionPixels } from './gtao-probes.js';
 import { AO_REGION, AO_VIEW } from './probe-views.js';
 
 /** Occluded: where the visibility the materials receive is below this, AO has something to change. */
@@ -39,7 +38,7 @@ export function gtaoPlacementMetrics(inputs: MetricInputs, out: MetricSet): void
   const src = (what: string) => `${what}, arm ${inputs.primary}, ${inputs.adapter}`;
 
   // Sky: GTAO discards depth >= 1 and its target is cleared to 1. Eroded so filtered edges stay out.
-  const sky = erode(regionMask(p.region, AO_REGION.sky), 2);
+  const sky = regionPixels(p, AO_REGION.sky, 2);
   const skyStats = maskedStats(p.visibility, sky);
   if (skyStats.n === 0) out.missing('ao.sky-visibility-min', 'no sky pixel two pixels away from geometry');
   else
@@ -131,8 +130,8 @@ function placementChange(inputs: MetricInputs, p: AoProbes, out: MetricSet): voi
     ),
   );
   measure('ao.placement-relative-change', opaque, 'opaque occluded');
-  if (count(regionMask(p.region, AO_REGION.transparent)) > 0)
-    measure('ao.transparent-relative-change', and(occluded, regionMask(p.region, AO_REGION.transparent)), 'transparent-material occluded');
+  if (count(regionPixels(p, AO_REGION.transparent)) > 0)
+    measure('ao.transparent-relative-change', and(occluded, regionPixels(p, AO_REGION.transparent)), 'transparent-material occluded');
 }
 
 /** The final image with every mesh's uvs scrambled against the same frame with authored uvs. */
@@ -180,14 +179,7 @@ function aspectFootprint(inputs: MetricInputs, p: AoProbes, out: MetricSet): voi
     out.missing(key, 'the landscape and portrait views share no receiver window near an occluder');
     return;
   }
-  const inWindow = (x: AoProbes) =>
-    and(
-      band(x),
-      and(
-        maskWhere(x.worldX, (v) => v >= x0 && v <= x1),
-        maskWhere(x.worldZ, (v) => v >= z0 && v <= z1),
-      ),
-    );
+  const inWindow = (x: AoProbes) => and(band(x), and(maskInRange(x.worldX, x0, x1), maskInRange(x.worldZ, z0, z1)));
   const fa = occlusionFootprint(p.visibility, p.distance, inWindow(p), FOOTPRINT_WITHIN);
   const fb = occlusionFootprint(q.visibility, q.distance, inWindow(q), FOOTPRINT_WITHIN);
   if (!(fa.footprint > 0) || !Number.isFinite(fb.footprint)) {

@@ -1,4 +1,4 @@
-import { and, channelPlane, count, erode, type Mask, maskWhere, not, type Plane, regionMask } from '../../server/image/ao-measures.js';
+import { and, channelPlane, count, erode, type Mask, maskInRange, not, type Plane, regionMask } from '../../server/image/ao-measures.js';
 import type { DecodedTarget } from '../shared/decoded-target.js';
 import { memoized } from '../shared/memo.js';
 import type { MetricInputs } from '../shared/metric-set.js';
@@ -25,7 +25,7 @@ function geometryPlanes(geo: DecodedTarget): GeometryPlanes {
     distance: channelPlane(geo, 1),
     worldX: channelPlane(geo, 2),
     worldZ: channelPlane(geo, 3),
-    surface: not(regionMask(region, AO_REGION.sky)),
+    surface: not(regionPixels({ region }, AO_REGION.sky)),
   };
 }
 
@@ -45,13 +45,24 @@ export function probesOf(inputs: MetricInputs, arm: string): AoProbes | string {
   return { arm, visibility: visibilityPlane(vis), ...geometryPlanesOnce(geo) };
 }
 
+/** A region's masks by region code and erosion radius, per region plane: most metric families ask for the same few. */
+const regionMasks = memoized((_region: Plane) => new Map<string, Mask>());
+
+/** The pixels of one region code, eroded by `erodePx` so its edges stay out; shared, so never written to. */
+export function regionPixels(p: Pick<AoProbes, 'region'>, region: number, erodePx = 0): Mask {
+  const known = regionMasks(p.region);
+  const key = `${region} ${erodePx}`;
+  let m = known.get(key);
+  if (!m) {
+    m = erodePx === 0 ? regionMask(p.region, region) : erode(regionPixels(p, region), erodePx);
+    known.set(key, m);
+  }
+  return m;
+}
+
 /** Receiver pixels in a distance band from the nearest occluder, eroded so region edges stay out. */
 export function receiverBand(p: AoProbes, minDistance: number, maxDistance: number, erodePx = 1): Mask {
-  const receivers = erode(regionMask(p.region, AO_REGION.receiver), erodePx);
-  return and(
-    receivers,
-    maskWhere(p.distance, (d) => d >= minDistance && d <= maxDistance),
-  );
+  return and(regionPixels(p, AO_REGION.receiver, erodePx), maskInRange(p.distance, minDistance, maxDistance));
 }
 
 export const describeMask = (m: Mask, what: string) => `${count(m)} ${what} pixels`;

@@ -1,6 +1,6 @@
-import { and, channelPlane, count, dilate, localVariance, meanAbsDifference, not, regionMask } from '../../server/image/ao-measures.js';
+import { and, channelPlane, count, dilate, localVariance, meanAbsDifference, not } from '../../server/image/ao-measures.js';
 import type { MetricInputs, MetricSet } from '../shared/metric-set.js';
-import { probesOf } from './gtao-probes.js';
+import { probesOf, regionPixels } from './gtao-probes.js';
 import { AO_REGION, AO_VIEW } from './probe-views.js';
 
 /** Window radius of the high-frequency variance (a 5x5 window spans GTAO's half-resolution grain). */
@@ -21,7 +21,7 @@ export function gtaoReconstructionMetrics(inputs: MetricInputs, out: MetricSet):
   if (!raw) out.missing('ao.denoise-variance-ratio', `readback ${arm}.${AO_VIEW.rawVisibility} missing: arm ${arm} has no reconstruction`);
   else {
     // Per surface kind so the windows never straddle a depth or normal edge.
-    const surfaces = [AO_REGION.receiver, AO_REGION.occluder].map((r) => regionMask(p.region, r));
+    const surfaces = [AO_REGION.receiver, AO_REGION.occluder].map((r) => regionPixels(p, r));
     const rawPlane = channelPlane(raw, 0);
     const pooled = (plane: typeof rawPlane) => {
       let total = 0;
@@ -63,7 +63,7 @@ export function gtaoReconstructionMetrics(inputs: MetricInputs, out: MetricSet):
     else out.missing('ao.denoise-variance-ratio', 'the raw visibility has no high-frequency variance to reduce');
   }
 
-  const fg = regionMask(p.region, AO_REGION.foreground);
+  const fg = regionPixels(p, AO_REGION.foreground);
   if (count(fg) === 0) return;
   const noFg = inputs.targets.get(`${arm}.${AO_VIEW.visibilityNoForeground}`);
   if (!noFg) {

@@ -68,9 +68,23 @@ export function maskWhere(p: Plane, test: (v: number, i: number) => boolean): Ma
   return { width: p.width, height: p.height, bits };
 }
 
-/** Pixels of a region code (a float channel holding small integers). */
+/** Pixels of a region code (a float channel holding small integers). A loop of its own: metrics ask for full-size masks often. */
 export function regionMask(codes: Plane, region: number): Mask {
-  return maskWhere(codes, (v) => Math.round(v) === region);
+  const { values } = codes;
+  const bits = new Uint8Array(values.length);
+  for (let i = 0; i < values.length; i++) if (Math.round(values[i]!) === region) bits[i] = 1;
+  return { width: codes.width, height: codes.height, bits };
+}
+
+/** Pixels whose value lies in [low, high]: `maskWhere` with the test inlined (non-finite values never do; `high` may be Infinity). */
+export function maskInRange(p: Plane, low: number, high: number): Mask {
+  const { values } = p;
+  const bits = new Uint8Array(values.length);
+  for (let i = 0; i < values.length; i++) {
+    const v = values[i]!;
+    if (v >= low && v <= high && Number.isFinite(v)) bits[i] = 1;
+  }
+  return { width: p.width, height: p.height, bits };
 }
 
 export function and(a: Mask, b: Mask): Mask {

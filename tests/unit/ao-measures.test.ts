@@ -1,5 +1,15 @@
 import { describe, expect, it } from 'vitest';
-import { and, channelPlane, count, luminancePlane, maskedStats, maskWhere, not } from '../../server/image/ao-measures.js';
+import {
+  and,
+  channelPlane,
+  count,
+  luminancePlane,
+  maskedStats,
+  maskInRange,
+  maskWhere,
+  not,
+  regionMask,
+} from '../../server/image/ao-measures.js';
 
 const img = { width: 2, height: 2, channels: 4, data: new Float32Array([1, 2, 3, 4, 5, 6, 7, 8, NaN, 0, 0, 1, -1, 1, 0, 1]) };
 const plane = (values: number[]) => ({ width: 2, height: 2, values: new Float32Array(values) });
@@ -26,6 +36,9 @@ describe('AO image measures', () => {
     expect([...and(mask([1, 1, 0, 1]), mask([1, 0, 0, 1])).bits]).toEqual([1, 0, 0, 1]);
     expect([...not(mask([1, 0, 0, 1])).bits]).toEqual([0, 1, 1, 0]);
     expect(count(mask([1, 0, 1, 1]))).toBe(3);
+    expect([...maskInRange(plane([0.25, 0.5, 0.75, NaN]), 0.5, 0.75).bits]).toEqual([0, 1, 1, 0]);
+    expect([...maskInRange(plane([-Infinity, 1, Infinity, 5]), -Infinity, Infinity).bits]).toEqual([0, 1, 0, 1]);
+    expect([...regionMask(plane([2.0001, 1.9, NaN, 3]), 2).bits]).toEqual([1, 1, 0, 0]);
     expect(() => and(mask([1, 1, 1, 1]), { width: 4, height: 1, bits: new Uint8Array(4) })).toThrow(RangeError);
   });
 
