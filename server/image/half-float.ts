@@ -18,7 +18,7 @@ export function halfToFloat(h: number): number {
 
 // Readbacks hold millions of halves: a 64 Ki-entry table, built on first use, beats per-texel arithmetic.
 let table: Float32Array | undefined;
-const halfTable = (): Float32Array => {
+export const halfTable = (): Float32Array => {
   if (!table) {
     table = new Float32Array(0x10000);
     for (let h = 0; h < 0x10000; h++) table[h] = halfToFloat(h);

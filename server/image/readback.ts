@@ -1,7 +1,7 @@
 /**
  * Helpers for WebGPU texture readbacks: strip row padding, convert texels to floats, and scan them.
  */
-import { decodeHalfArray, HALF_MAX } from './half-float.js';
+import { decodeHalfArray, HALF_MAX, halfBits, halfTable } from './half-float.js';
 
 export type TexelType = 'float16' | 'float32' | 'uint8';
 
@@ -132,12 +132,47 @@ class ScanAccumulator {
         sum += v;
         count++;
       }
-      this.min[c] = min;
-      this.max[c] = max;
-      this.sum[c] = (this.sum[c] as number) + sum;
-      this.count[c] = (this.count[c] as number) + count;
+      this.commit(c, min, max, sum, count);
     }
     this.values += values.length;
+  }
+
+  /**
+   * `add` of binary16 values, each read through the decoding table where it is used rather than
+   * decoded into an array first; NaN and Inf are told by their bits. The same sums in the same order.
+   */
+  addHalves(halves: Uint16Array, table: Float32Array): void {
+    const { channels, low, high } = this;
+    for (let c = 0; c < channels; c++) {
+      let min = this.min[c] as number;
+      let max = this.max[c] as number;
+      let sum = 0;
+      let count = 0;
+      for (let i = c; i < halves.length; i += channels) {
+        const h = halves[i] as number;
+        if ((h & 0x7c00) === 0x7c00) {
+          if (h & 0x3ff) this.nan++;
+          else if (h & 0x8000) this.negInf++;
+          else this.posInf++;
+          continue;
+        }
+        const v = table[h] as number;
+        if (v < low || v > high) this.outOfRange++;
+        if (v < min) min = v;
+        if (v > max) max = v;
+        sum += v;
+        count++;
+      }
+      this.commit(c, min, max, sum, count);
+    }
+    this.values += halves.length;
+  }
+
+  private commit(c: number, min: number, max: number, sum: number, count: number): void {
+    this.min[c] = min;
+    this.max[c] = max;
+    this.sum[c] = (this.sum[c] as number) + sum;
+    this.count[c] = (this.count[c] as number) + count;
   }
 
   result(): ScanResult {
@@ -177,8 +212,8 @@ export function scanValues(values: Float32Array, channels: number, opts: ScanOpt
 
 /**
  * `scanValues` of tightly packed texel bytes, the same result as scanning `toFloat32(bytes)`.
- * float16 data is decoded a chunk at a time into one scratch array, so a target no metric reads
- * as floats is scanned without materialising its floats.
+ * float16 data is scanned from its bit patterns, each value decoded by table where it is tested,
+ * so a target no metric reads as floats is scanned without materialising its floats.
  */
 export function scanTexels(bytes: Uint8Array, type: TexelType, channels: number, range?: [number, number]): ScanResult {
   const opts: ScanOptions = { type, ...(range ? { range } : {}) };
@@ -186,9 +221,10 @@ export function scanTexels(bytes: Uint8Array, type: TexelType, channels: number,
   const texelBytes = 2 * channels;
   if (bytes.length % texelBytes !== 0) throw new RangeError(`${bytes.length} bytes do not divide into ${channels}-channel half texels`);
   const scan = accumulatorFor(channels, opts);
-  const scratch = new Float32Array(SCAN_CHUNK_TEXELS * channels);
-  const step = SCAN_CHUNK_TEXELS * texelBytes;
-  for (let at = 0; at < bytes.length; at += step) scan.add(decodeHalfArray(bytes.subarray(at, Math.min(bytes.length, at + step)), scratch));
+  const halves = halfBits(bytes);
+  const table = halfTable();
+  const step = SCAN_CHUNK_TEXELS * channels;
+  for (let at = 0; at < halves.length; at += step) scan.addHalves(halves.subarray(at, at + step), table);
   return scan.result();
 }
 
