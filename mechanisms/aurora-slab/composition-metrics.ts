@@ -74,13 +74,17 @@ function unitDensityMetric(inputs: MetricInputs, out: MetricSet, g: Geometry | s
       hits++;
       const step = (s.exit - s.entry) / n;
       longest = Math.max(longest, s.exit - s.entry);
-      const want = [0, 0, 0];
+      // sum_i (low + (high - low) h_i) L/N = L/N (N low + (high - low) sum_i h_i): one sum of heights per pixel.
+      const jitter = texel(samples, i, 2) * k;
+      let heights = 0;
       for (let j = 0; j < n; j++) {
-        const t = s.entry + step * (texel(samples, i, 2) * k + j);
-        const h = Math.min(1, Math.max(0, (origin[1] + dir[1] * t - floor) / depth));
-        for (let c = 0; c < 3; c++) want[c]! += (low[c]! + (high[c]! - low[c]!) * h) * step;
+        const t = s.entry + step * (jitter + j);
+        heights += Math.min(1, Math.max(0, (origin[1] + dir[1] * t - floor) / depth));
       }
-      for (let c = 0; c < 3; c++) worst = Math.max(worst, Math.abs(texel(unit, i, c) - want[c]!) / Math.max(want[c]!, 1e-3));
+      for (let c = 0; c < 3; c++) {
+        const want = step * (n * low[c]! + (high[c]! - low[c]!) * heights);
+        worst = Math.max(worst, Math.abs(texel(unit, i, c) - want) / Math.max(want, 1e-3));
+      }
     }
   if (!hits) return out.missing('aurora.unit-density-radiance-error', 'no pixel meets the slab');
   out.put(
