@@ -22,6 +22,7 @@ import {
   pow,
   smoothstep,
   sqrt,
+  uniform,
   uv,
   vec2,
   vec3,
@@ -138,8 +139,9 @@ interface IdentityResponse {
 
 export function plateSlots(graph: PlateGraph, heightScaleMeters: number): PlateSlots {
   const coordinates = { uv: uv().mul(2), object: positionLocal.xy, world: positionWorld.xy }[graph.projection];
-  // Stable coordinates in texture periods: world units -> metres -> periods.
-  const p = coordinates.mul(graph.metersPerWorldUnit / graph.textureScaleMeters);
+  // Stable coordinates in texture periods: world units -> metres -> periods. Scales an extreme changes
+  // are uniforms, not literals: arms that differ only in them share their shaders and pipelines.
+  const p = coordinates.mul(uniform(graph.metersPerWorldUnit / graph.textureScaleMeters));
   const fw = fwidth(p);
   const cyclesPerPixel = (fx: number, fy: number): N => max(fw.x.mul(fx), fw.y.mul(fy));
   const limit = graph.bandLimit;
@@ -156,7 +158,7 @@ export function plateSlots(graph: PlateGraph, heightScaleMeters: number): PlateS
     const w = fwidth(field);
     return smoothstep(float(edge).sub(w), float(edge).add(w), field);
   };
-  const roughnessOf = (r: N) => (graph.roughnessOverride === undefined ? r : float(graph.roughnessOverride));
+  const roughnessOf = (r: N) => (graph.roughnessOverride === undefined ? r : uniform(graph.roughnessOverride));
 
   const response = (id: Identity): IdentityResponse => {
     switch (id) {
@@ -239,7 +241,7 @@ export function plateSlots(graph: PlateGraph, heightScaleMeters: number): PlateS
   bands.forEach((band, j) => {
     // Seed, random-phase sinusoid: v_j = (2 pi A_j f_j)^2 / 2 * (1 - w_j^2), f_j in cycles per metre.
     const slope = 2 * Math.PI * band.amplitudeMeters * band.cyclesPerMeter;
-    removed = removed.add(float((slope * slope) / 2).mul(float(1).sub(weights[j]!.mul(weights[j]!))));
+    removed = removed.add(uniform((slope * slope) / 2).mul(float(1).sub(weights[j]!.mul(weights[j]!))));
   });
   /**
    * The unit tangent normal of the unfaded bands `js` at q, from forward differences in texture space (one height per tap).
@@ -252,7 +254,7 @@ export function plateSlots(graph: PlateGraph, heightScaleMeters: number): PlateS
     const cycles = array(js.map((j) => float(bands[j]!.cyclesPerPeriod)));
     const phases = array(js.map((j) => float(bandPhase(j))));
     const amplitudes = array(js.map((j) => float(bands[j]!.amplitudeMeters)));
-    const toSlope = heightWeight.mul(-1 / (d * graph.textureScaleMeters));
+    const toSlope = heightWeight.mul(uniform(-1 / (d * graph.textureScaleMeters)));
     return Fn(() => {
       const centre = q.toVar();
       const slopeScale = toSlope.toVar();
@@ -272,7 +274,7 @@ export function plateSlots(graph: PlateGraph, heightScaleMeters: number): PlateS
   };
   const heightMeters = bands.reduce<N>((h, _band, j) => h.add(bandHeight(p, j)), float(0)).mul(heightWeight);
   const transferredVariance = removed.mul(heightWeight.mul(heightWeight)).mul(graph.aaCalibration).min(DETAIL_BANDS.maxTransferredVariance);
-  const height = heightMeters.div(graph.metersPerWorldUnit);
+  const height = heightMeters.div(uniform(graph.metersPerWorldUnit));
   const normal = surfaceGradientNormal(height);
 
   let roughnessAfter: N;
