@@ -104,7 +104,7 @@ export interface FluidTextures {
  */
 export function fluidKernels(g: FluidGraph, tex: FluidTextures, physics: Vec3, render: Vec3, emitterVertices: Float32Array) {
   const world = vec3(...g.worldSize);
-  const dt = float(g.stepSeconds);
+  const dt = uniform(g.stepSeconds);
   const time = uniform(0);
   const toUvw = (v: T): T => (g.velocityConversion === 'world-size' ? v.div(world) : v);
   const sdfAt = (c: T): T => texture3DLoad(tex.sdf, clampCoord(c, physics));
