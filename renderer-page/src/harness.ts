@@ -14,6 +14,7 @@ import type {
 import { buildArm } from './build-arm.js';
 import { deviceLossRebuild } from './device-loss.js';
 import { rendererInfo } from './renderer-info.js';
+import { stableBufferNames } from './stable-buffer-names.js';
 import { type DrawnBlock, drawBlock, type FrameDraw, timedFrames } from './timing.js';
 import { viewPixels } from './view-pixels.js';
 
@@ -79,6 +80,7 @@ interface InitOptions {
 async function init(options: InitOptions = {}): Promise<PageRendererInfo> {
   const defaults = options.backend === undefined && options.reversedDepth === undefined;
   if (renderer && deviceLost === null && defaults && rendererHasDefaults) return rendererInfo(renderer);
+  stableBufferNames();
   if (!navigator.gpu) throw new Error('no WebGPU: navigator.gpu is missing (secure context and --enable-unsafe-webgpu needed)');
   // Ask for the adapter ourselves: three would otherwise fall back to WebGL without a word.
   const adapter = await navigator.gpu.requestAdapter();
