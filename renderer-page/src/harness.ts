@@ -14,6 +14,7 @@ import type {
 import { buildArm } from './build-arm.js';
 import { deviceLossRebuild } from './device-loss.js';
 import { rendererInfo } from './renderer-info.js';
+import { retainReleasedPipelines } from './retained-pipelines.js';
 import { stableBufferNames } from './stable-buffer-names.js';
 import { type DrawnBlock, drawBlock, type FrameDraw, timedFrames } from './timing.js';
 import { viewPixels } from './view-pixels.js';
@@ -95,6 +96,7 @@ async function init(options: InitOptions = {}): Promise<PageRendererInfo> {
     deviceLost = `${info.reason ?? 'unknown'}: ${info.message ?? ''}`;
   };
   await r.init();
+  retainReleasedPipelines(r);
   const info = rendererInfo(r);
   // The seed skills have one production path: refuse anything but the WebGPU backend.
   if (!info.isWebGPUBackend) throw new Error('WebGPU backend required: renderer fell back to another backend');
