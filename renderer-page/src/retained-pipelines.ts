@@ -1,6 +1,6 @@
 import type { WebGPURenderer } from 'three/webgpu';
 
-/** Released programs and pipelines a renderer keeps for a later job: SwiftShader compiles one in 0.1-1 s, it costs kilobytes. */
+/** Released programs and pipelines a renderer keeps for a later job (SwiftShader compiles one in 0.1-1 s); bounded, so a page that builds many graphs does not grow without end. */
 export const RETAINED_PER_RENDERER = 512;
 
 interface Program {
@@ -15,13 +15,11 @@ interface Pipeline {
 interface Pipelines {
   programs: Record<string, Map<string, Program>>;
   caches: Map<string, Pipeline>;
-  info: { destroyProgram(p: Program): void };
   _releasePipeline(p: Pipeline): void;
   _releaseProgram(p: Program): void;
 }
 
-/** What a renderer released and still holds, oldest first (a Map keeps insertion order). */
-const retired = new WeakMap<Pipelines, Map<Program | Pipeline, () => void>>();
+const patched = new WeakSet<Pipelines>();
 
 /**
  * three forgets a program or pipeline once no render object uses it, so a page kept warm recompiled
@@ -32,9 +30,10 @@ const retired = new WeakMap<Pipelines, Map<Program | Pipeline, () => void>>();
  */
 export function retainReleasedPipelines(renderer: WebGPURenderer): void {
   const pipelines = (renderer as unknown as { _pipelines: Pipelines | null })._pipelines;
-  if (!pipelines || retired.has(pipelines)) return;
+  if (!pipelines || patched.has(pipelines)) return;
+  patched.add(pipelines);
+  // What the renderer released and still holds, oldest first (a Map keeps insertion order).
   const held = new Map<Program | Pipeline, () => void>();
-  retired.set(pipelines, held);
   const retire = (entry: Program | Pipeline, drop: () => void) => {
     held.delete(entry);
     held.set(entry, drop);

@@ -6,7 +6,6 @@ function fakeRenderer() {
   const pipelines = {
     programs: { vertex: new Map<string, { code: string; stage: string; usedTimes: number }>() },
     caches: new Map<string, { cacheKey: string; usedTimes: number }>(),
-    info: { destroyProgram: () => undefined },
     _releasePipeline(p: { cacheKey: string }) {
       this.caches.delete(p.cacheKey);
     },
