@@ -130,8 +130,8 @@ function placementChange(inputs: MetricInputs, p: AoProbes, out: MetricSet): voi
     ),
   );
   measure('ao.placement-relative-change', opaque, 'opaque occluded');
-  if (count(regionPixels(p, AO_REGION.transparent)) > 0)
-    measure('ao.transparent-relative-change', and(occluded, regionPixels(p, AO_REGION.transparent)), 'transparent-material occluded');
+  const transparent = regionPixels(p, AO_REGION.transparent);
+  if (count(transparent) > 0) measure('ao.transparent-relative-change', and(occluded, transparent), 'transparent-material occluded');
 }
 
 /** The final image with every mesh's uvs scrambled against the same frame with authored uvs. */

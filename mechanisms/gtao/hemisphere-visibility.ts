@@ -91,13 +91,12 @@ export function floorVisibility(
   inverseDirections: Float64Array,
 ): number {
   const rel = relativeCorners(p, boxes);
-  const inv = inverseDirections;
-  const n = inv.length / 3;
+  const n = inverseDirections.length / 3;
   let open = 0;
   for (let k = 0; k < n; k++) {
-    const ix = inv[3 * k]!;
-    const iy = inv[3 * k + 1]!;
-    const iz = inv[3 * k + 2]!;
+    const ix = inverseDirections[3 * k]!;
+    const iy = inverseDirections[3 * k + 1]!;
+    const iz = inverseDirections[3 * k + 2]!;
     let hit = false;
     for (let at = 0; at < rel.length && !hit; at += 6) hit = slabsHit(rel, at, ix, iy, iz, radius);
     if (!hit) open++;
