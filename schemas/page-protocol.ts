@@ -96,7 +96,7 @@ export type PageFrameBlock = z.infer<typeof PageFrameBlock>;
 export const PageReadback = z.strictObject({
   /** `<arm>.<view>` */
   name: z.string(),
-  /** The ingest slot the bytes were POSTed to. */
+  /** This readback's id within the job (the reference cache names its file by it). */
   slot: z.string().regex(/^r\d+$/),
   arm: z.string(),
   role: z.string(),
@@ -108,9 +108,9 @@ export const PageReadback = z.strictObject({
   bytesPerRow: z.number().int().min(1),
   /** The tightly packed texels. */
   byteLength: z.number().int().min(1),
-  /** What was POSTed: the packed texels as byte planes with a row delta, deflated (zlib stream). */
+  /** Its share of the call's upload (READBACK_UPLOAD): the packed texels as byte planes with a row delta, deflated (zlib stream). */
   storedByteLength: z.number().int().min(1),
-  /** Page wall time of this view's draw and copy to a mapped buffer (its upload overlaps the next view). */
+  /** Page wall time of this view's draw and copy to a mapped buffer (its encoding overlaps the next view). */
   ms: z.number().min(0),
 });
 export type PageReadback = z.infer<typeof PageReadback>;

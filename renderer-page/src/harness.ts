@@ -11,6 +11,7 @@ import type {
   PageReadback,
   PageRendererInfo,
 } from '../../schemas/page-protocol.js';
+import { READBACK_UPLOAD } from '../../schemas/readback-upload.js';
 import { buildArm } from './build-arm.js';
 import { deviceLossRebuild } from './device-loss.js';
 import { rendererInfo } from './renderer-info.js';
@@ -201,6 +202,17 @@ async function encoded(packed: Uint8Array, width: number, height: number, bytesP
   return new Uint8Array(await new Response(stream).arrayBuffer());
 }
 
+/** The parts back to back, as one body: a Uint8Array, which both runtimes' fetch accept. */
+function concatenated(parts: Uint8Array[]): Uint8Array<ArrayBuffer> {
+  const out = new Uint8Array(parts.reduce((n, p) => n + p.byteLength, 0));
+  let offset = 0;
+  for (const p of parts) {
+    out.set(p, offset);
+    offset += p.byteLength;
+  }
+  return out;
+}
+
 /** Rows of `width` texels out of a GPU copy whose rows are `bytesPerRow` apart. */
 function unpadded(bytes: Uint8Array, width: number, height: number, bytesPerTexel: number, bytesPerRow: number): Uint8Array {
   const rowBytes = width * bytesPerTexel;
@@ -212,8 +224,8 @@ function unpadded(bytes: Uint8Array, width: number, height: number, bytesPerTexe
 
 /**
  * Read back every view, encoded in the page as the bundle stores it: a render target's bytes cross
- * to the driver compressed (a smooth float image to a fraction of its size), and the driver stores
- * them as they come. A timed arm and its views are redrawn first, in one task (drawWithViews), so
+ * to the driver compressed (a smooth float image to a fraction of its size), all of them in one
+ * upload (READBACK_UPLOAD). A timed arm and its views are redrawn first, in one task (drawWithViews), so
  * they show the graph after its sampled frames; an untimed arm (a reference, an extreme) was drawn
  * only by the build, which drew each of its views into its own target, so those are read as drawn
  * there rather than drawn again (at full size a view's draw is a whole frame of the graph).
@@ -221,8 +233,8 @@ function unpadded(bytes: Uint8Array, width: number, height: number, bytesPerTexe
 async function readback(ingestUrl: string): Promise<PageReadback[]> {
   const r = active();
   const out: PageReadback[] = [];
-  // Each encoding and upload runs while the next view renders; all must have arrived before the call returns.
-  const uploads: Promise<void>[] = [];
+  // Each view is encoded while the next one renders; the upload waits for all of them.
+  const bodies: Promise<Uint8Array<ArrayBuffer>>[] = [];
   for (const arm of arms) {
     const armStarted = performance.now();
     if (arm.timed) drawWithViews(r, arm);
@@ -235,11 +247,9 @@ async function readback(ingestUrl: string): Promise<PageReadback[]> {
       const bytesPerTexel = pixels.BYTES_PER_ELEMENT * 4;
       // three copies with rows padded to 256 bytes and returns the padded buffer.
       const packed = unpadded(bytes, width, height, bytesPerTexel, Math.ceil((width * bytesPerTexel) / 256) * 256);
-      const key = `${arm.name}.${view.name}`;
-      const slot = `r${out.length}`;
       const meta: PageReadback = {
-        name: key,
-        slot,
+        name: `${arm.name}.${view.name}`,
+        slot: `r${out.length}`,
         arm: arm.name,
         role: view.role,
         width,
@@ -251,23 +261,23 @@ async function readback(ingestUrl: string): Promise<PageReadback[]> {
         storedByteLength: 0,
         ms: 0,
       };
-      const upload = encoded(packed, width, height, bytesPerTexel).then(async (body) => {
-        meta.storedByteLength = body.byteLength;
-        const response = await fetch(`${ingestUrl}/${slot}`, {
-          method: 'POST',
-          body,
-          headers: { 'content-type': 'application/octet-stream' },
-        });
-        if (!response.ok) throw new Error(`readback upload of ${key} failed: ${response.status}`);
+      const body = encoded(packed, width, height, bytesPerTexel).then((b) => {
+        meta.storedByteLength = b.byteLength;
+        return b;
       });
       // Handled by Promise.all below; until then a failure must not count as an unhandled rejection.
-      upload.catch(() => undefined);
-      uploads.push(upload);
+      body.catch(() => undefined);
+      bodies.push(body);
       meta.ms = performance.now() - started;
       out.push(meta);
     }
   }
-  await Promise.all(uploads);
+  const response = await fetch(`${ingestUrl}/${READBACK_UPLOAD}`, {
+    method: 'POST',
+    body: concatenated(await Promise.all(bodies)),
+    headers: { 'content-type': 'application/octet-stream' },
+  });
+  if (!response.ok) throw new Error(`readback upload of ${out.length} views failed: ${response.status}`);
   return out;
 }
 

@@ -3,6 +3,7 @@ import { type ArmPlan, primaryArmName } from '../../schemas/arm-plan.js';
 import { DeviceLossRun } from '../../schemas/device-loss.js';
 import { resolveFramePolicy, type WorkloadManifest } from '../../schemas/manifest.js';
 import { type FrameMode, PageBuildResult, PageFrameBlock, PageReadback, PageRendererInfo } from '../../schemas/page-protocol.js';
+import { READBACK_UPLOAD } from '../../schemas/readback-upload.js';
 import { PageCallError } from '../browser/page-session.js';
 import { buildIdentity } from '../bundle/source-closure.js';
 import { effectiveGates } from '../gates/effective-gates.js';
@@ -22,6 +23,7 @@ import {
   timingGroups,
   warmupOrder,
 } from './sampling-plan.js';
+import { uploadedReadbacks } from './uploaded-readbacks.js';
 import type { ReadbackIngest, RenderSession } from './workload-runtime.js';
 
 export class MeasurementError extends Error {
@@ -233,9 +235,10 @@ export async function measure(
   try {
     const readbackStarted = performance.now();
     const meta = await session.call('readback', [ingest.url], z.array(PageReadback));
-    const readbacks = meta.map((m) => {
-      const stored = ingest.take(m.slot);
-      const bytes = stored?.byteLength === m.storedByteLength ? decodedReadback(stored, m) : null;
+    const upload = uploadedReadbacks(ingest.take(READBACK_UPLOAD), meta);
+    const readbacks = meta.map((m, i) => {
+      const stored = upload?.[i];
+      const bytes = stored ? decodedReadback(stored, m) : null;
       if (!stored || !bytes || bytes.byteLength !== m.byteLength)
         throw new PageCallError(`readback ${m.name} did not arrive intact`, 'protocol');
       return { ...m, bytes, stored: new Uint8Array(stored.buffer, stored.byteOffset, stored.byteLength) };
