@@ -11,7 +11,7 @@ import { RENDERER_PAGE_DIR, THREE_DIR } from '../config.js';
  */
 export interface HarnessServer {
   origin: string;
-  /** A fresh ingest slot; the page POSTs `<url>/<name>` for each readback. */
+  /** A fresh ingest slot; the page POSTs a readback call's views to `<url>/<READBACK_UPLOAD>`. */
   openIngest(): { url: string; take(name: string): Buffer | undefined; close(): void };
   /** Serve a bundled module at a URL of its own on this origin until closed (a user's graph, imported by the page). */
   serveModule(code: string): { url: string; close(): void };

@@ -7,7 +7,7 @@ import path from 'node:path';
 import { describe, expect, it } from 'vitest';
 import { WorkloadManifest } from '../../schemas/manifest.js';
 import { Store } from '../../server/store/store.js';
-import { cheapAuroraJob, LONG_SAMPLING, postJson } from '../helpers/cheap-workload.js';
+import { cheapAuroraJob, longSamplingJob, postJson } from '../helpers/cheap-workload.js';
 import { startService, type TestService, waitForJob } from '../helpers/service.js';
 
 const manifest = (framePolicy: Record<string, number> = {}) => WorkloadManifest.parse(cheapAuroraJob(framePolicy));
@@ -76,8 +76,8 @@ describe('restarting the service with queued and running jobs (real Chromium)', 
   it('requeues the running job on shutdown and a second service on the same data folder finishes all of them', async () => {
     const first = await startService();
     const ids: string[] = [];
-    for (const policy of [LONG_SAMPLING, {}, {}]) {
-      const res = await postJson(first.base, cheapAuroraJob(policy));
+    for (const body of [longSamplingJob(), cheapAuroraJob(), cheapAuroraJob()]) {
+      const res = await postJson(first.base, body);
       ids.push(((await res.json()) as { jobId: string }).jobId);
     }
     await whenRunning(first, ids[0]!);
@@ -108,8 +108,7 @@ describe('leases between two services on one data folder', () => {
     const watcher = await startService({ dataDir: worker.dataDir, leaseMs, worker: false });
     try {
       // Sampling (6 s) outlasts the wait below: two leases, so the first lease expired and was renewed.
-      const sampling = { ...LONG_SAMPLING, maxSeconds: 6 };
-      const { jobId } = (await (await postJson(worker.base, cheapAuroraJob(sampling))).json()) as { jobId: string };
+      const { jobId } = (await (await postJson(worker.base, longSamplingJob(6))).json()) as { jobId: string };
       await whenRunning(worker, jobId);
       await new Promise((r) => setTimeout(r, 2 * leaseMs));
       expect(watcher.store.jobs.job(jobId)).toMatchObject({ state: 'running', attempts: 1 });
@@ -163,7 +162,7 @@ describe('render-evidence serve on SIGTERM', () => {
       });
       child.on('close', () => reject(new Error(`serve exited early: ${log}`)));
     });
-    const { jobId } = (await (await postJson(base, cheapAuroraJob(LONG_SAMPLING))).json()) as { jobId: string };
+    const { jobId } = (await (await postJson(base, longSamplingJob())).json()) as { jobId: string };
     let profile: string | undefined;
     for (let i = 0; i < 300 && !profile; i++) {
       const job = (await (await fetch(`${base}/v1/jobs/${jobId}`)).json()) as { message: string | null };
@@ -188,7 +187,7 @@ describe('cancelling jobs', () => {
   it('cancels a queued job (it never runs) and a running one (page closed, no bundle), and the next job runs', async () => {
     const svc = await startService();
     try {
-      const running = (await (await postJson(svc.base, cheapAuroraJob(LONG_SAMPLING))).json()) as { jobId: string; location: string };
+      const running = (await (await postJson(svc.base, longSamplingJob())).json()) as { jobId: string; location: string };
       const queued = (await (await postJson(svc.base, cheapAuroraJob())).json()) as { jobId: string; location: string };
       await whenRunning(svc, running.jobId);
       for (const { jobId } of [queued, running]) {

@@ -1,7 +1,7 @@
 import { existsSync } from 'node:fs';
 import { readdir } from 'node:fs/promises';
 import { afterAll, beforeAll, describe, expect, it } from 'vitest';
-import { cheapAuroraJob, LONG_SAMPLING, postJson } from '../helpers/cheap-workload.js';
+import { cheapAuroraJob, longSamplingJob, postJson } from '../helpers/cheap-workload.js';
 import { startService, type TestService, waitForJob } from '../helpers/service.js';
 
 const submit = async (svc: TestService, body: unknown) => {
@@ -38,7 +38,7 @@ describe('Chromium killed in the middle of a job (real Chromium, SIGKILL by pid)
   afterAll(async () => svc.close());
 
   it('relaunches the browser and retries the job, which completes; the service keeps serving', async () => {
-    const { jobId, location } = await submit(svc, cheapAuroraJob(LONG_SAMPLING));
+    const { jobId, location } = await submit(svc, longSamplingJob());
     await whenSampling(svc, jobId, 1);
     const killed = killBrowser(svc);
     expect((await fetch(`${svc.base}/healthz`)).status).toBe(200);
@@ -52,7 +52,7 @@ describe('Chromium killed in the middle of a job (real Chromium, SIGKILL by pid)
   }, 120_000);
 
   it('fails the job with the reason when the browser dies again on its retry, and the next job runs', async () => {
-    const { jobId, location } = await submit(svc, cheapAuroraJob(LONG_SAMPLING));
+    const { jobId, location } = await submit(svc, longSamplingJob());
     await whenSampling(svc, jobId, 1);
     killBrowser(svc);
     await whenSampling(svc, jobId, 2);

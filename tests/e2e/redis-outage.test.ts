@@ -4,7 +4,7 @@ import os from 'node:os';
 import path from 'node:path';
 import { afterAll, beforeAll, describe, expect, it } from 'vitest';
 import type { JobStatus } from '../../schemas/api.js';
-import { cheapAuroraJob, LONG_SAMPLING, postJson } from '../helpers/cheap-workload.js';
+import { cheapAuroraJob, longSamplingJob, postJson } from '../helpers/cheap-workload.js';
 import { expectConsistent } from '../helpers/consistency.js';
 import { type RedisServer, startRedis } from '../helpers/redis-server.js';
 import { startService, type TestService } from '../helpers/service.js';
@@ -70,7 +70,7 @@ describe('Redis killed mid-run and unreachable for a while (real redis-server, r
       accepted.push(((await res.json()) as { jobId: string }).jobId);
     };
     await submit({ ...cheapAuroraJob(), seed: 1 });
-    await submit({ ...cheapAuroraJob(LONG_SAMPLING), seed: 2 });
+    await submit({ ...longSamplingJob(), seed: 2 });
     await submit({ ...cheapAuroraJob(), seed: 3 });
     const [first, long] = accepted as [string, string];
     const done = await until('the first job to succeed', async () => {

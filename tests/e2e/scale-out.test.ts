@@ -4,7 +4,7 @@ import os from 'node:os';
 import path from 'node:path';
 import { afterAll, beforeAll, describe, expect, it } from 'vitest';
 import type { JobStatus, WorkerInfo } from '../../schemas/api.js';
-import { cheapAuroraJob, LONG_SAMPLING, postJson } from '../helpers/cheap-workload.js';
+import { cheapAuroraJob, longSamplingJob, postJson } from '../helpers/cheap-workload.js';
 import { type RedisServer, startRedis } from '../helpers/redis-server.js';
 import { startService, type TestService } from '../helpers/service.js';
 import { isAlive, spawnWorker, type WorkerProcess } from '../helpers/worker-process.js';
@@ -80,7 +80,7 @@ describe('an API tier and two GPU workers on Redis (real Chromium in each worker
     // Every third job samples for about two seconds: there is always a long job to kill a worker in.
     const ids: string[] = [];
     for (let i = 0; i < JOBS; i++) {
-      const res = await postJson(api.base, { ...cheapAuroraJob(i % 3 === 2 ? LONG_SAMPLING : {}), seed: 1000 + i });
+      const res = await postJson(api.base, { ...(i % 3 === 2 ? longSamplingJob() : cheapAuroraJob()), seed: 1000 + i });
       expect(res.status).toBe(202);
       ids.push(((await res.json()) as { jobId: string }).jobId);
     }
@@ -210,7 +210,7 @@ describe('an API tier and a worker process on one data folder (the embedded SQLi
       ).toEqual(ids.map((id) => [id, info!.id]).sort());
       expect(heard.some((j) => ids.includes(j.id) && j.state === 'running' && j.workerId === info!.id)).toBe(true);
 
-      const long = ((await (await postJson(svc.base, cheapAuroraJob(LONG_SAMPLING))).json()) as { jobId: string }).jobId;
+      const long = ((await (await postJson(svc.base, longSamplingJob())).json()) as { jobId: string }).jobId;
       await waitFor(
         'the long job to sample',
         async () => svc.store.jobs.job(long)?.message?.startsWith('sampling'),

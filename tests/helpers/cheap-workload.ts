@@ -41,10 +41,17 @@ export const FEWEST_FRAMES = {
 };
 
 /**
- * A sampling phase of about two seconds whatever the harness's pace: more frames than two seconds
- * hold, stopped by the time cap. Time for a test to kill, cancel or stop mid-job.
+ * The cheap aurora job with a sampling phase of `maxSeconds` whatever the host's pace: time for a
+ * test to kill, cancel or stop mid-job, or to outlast a lease. At 128x72 its frames took 4.3 ms on
+ * this 2-core machine (1370-1406 in 6 s), so the 5000-frame cap would take 20 s: the time cap ends the
+ * phase. At 32x18, 5000 frames took 2.5 s in a fast hour, and a 6 s phase ended early.
  */
-export const LONG_SAMPLING = { minSamples: 5000, maxSamples: 5000, maxSeconds: 2 };
+export function longSamplingJob(maxSeconds = 2): Record<string, unknown> {
+  return {
+    ...cheapAuroraJob({ minSamples: 5000, maxSamples: 5000, maxSeconds }),
+    resolution: { width: 128, height: 72, dpr: 1 },
+  };
+}
 
 export const postJson = (base: string, body: unknown, headers: Record<string, string> = {}) =>
   fetch(`${base}/v1/workloads`, {
