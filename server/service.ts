@@ -31,7 +31,7 @@ function renderWorker(queue: JobQueue, runtime: RenderRuntime, bundlesDir: strin
 export async function startService(config: ServiceConfig, logger: Logger): Promise<Service> {
   const store = new Store(config.dataDir, config.bundlesDir);
   const runtime = new RenderRuntime(runtimeOptionsFrom(config));
-  const queue = openQueue(config, logger, store);
+  const queue = await openQueue(config, logger, store);
   const worker = config.worker ? renderWorker(queue, runtime, store.index.bundlesDir, logger) : undefined;
   const app = await buildApp({ index: store.index, queue, runtime, worker, logger, http: config });
   const url = await app.listen({ host: config.host, port: config.port });
@@ -63,7 +63,7 @@ export async function startWorker(
   // On SQLite the queue lives in the data folder, shared with the service on this host.
   const store = config.queueUrl ? undefined : new Store(config.dataDir, config.bundlesDir);
   const runtime = new RenderRuntime(runtimeOptionsFrom(config));
-  const queue = openQueue(config, logger, store);
+  const queue = await openQueue(config, logger, store);
   const worker = renderWorker(queue, runtime, config.bundlesDir, logger);
   await queue.start();
   worker.start();
