@@ -8,7 +8,7 @@ import { SqliteQueue } from './sqlite-queue.js';
  * The queue the configuration names: BullMQ when RENDER_EVIDENCE_QUEUE is a Redis URL, else the
  * embedded SQLite queue. `store` is the data folder's: on Redis the API tier indexes bundles into it
  * (a worker-only process has none), while the SQLite queue is its job table. BullMQ and ioredis are
- * imported only for a Redis queue: they are 0.45 CPU-s of every process start otherwise.
+ * imported only for a Redis queue: otherwise they added 0.14-0.18 CPU-s to every process start.
  */
 export async function openQueue(config: ServiceConfig, log: Logger, store: Store | undefined): Promise<JobQueue> {
   const options = queueOptionsFrom(config);
