@@ -45,5 +45,8 @@ export function primaryArmName(m: WorkloadManifest): string {
   return m.comparison ? m.comparison.candidate.name : 'main';
 }
 
+/** The arm that renders a declared extreme. */
+export const extremeArmName = (id: string) => `x-${id}`;
+
 /** A stable, readable id for a sweep variant: v01, v02, ... in grid order. */
 export const variantName = (i: number) => `v${String(i + 1).padStart(2, '0')}`;

@@ -1,6 +1,6 @@
 import { gtaoViewsSharedWith } from '../../mechanisms/gtao/shared-views.js';
 import type { MechanismKind } from '../../mechanisms/registry.js';
-import { type ArmPlan, type PlannedArm, primaryArmName, type TimingPair, variantName } from '../../schemas/arm-plan.js';
+import { type ArmPlan, extremeArmName, type PlannedArm, primaryArmName, type TimingPair, variantName } from '../../schemas/arm-plan.js';
 import { type Arm, applyOverrides, devicePixelSize, Graph, sweepGrid, type WorkloadManifest } from '../../schemas/manifest.js';
 import { armsReadByName } from '../metrics/generic-metrics.js';
 
@@ -78,7 +78,7 @@ export function planArms(m: WorkloadManifest): ArmPlan {
   for (const e of m.extremes ?? []) {
     const x = applyOverrides(m.graph, m.features, e.params);
     const size = e.resolution === 'transpose' ? { width: height, height: width } : (e.resolution ?? { width, height });
-    const extreme = arm(`x-${e.id}`, 'extreme', x.features, Graph.parse(x.graph), false, size.width, size.height);
+    const extreme = arm(extremeArmName(e.id), 'extreme', x.features, Graph.parse(x.graph), false, size.width, size.height);
     const views = primary ? viewsSharedWith(extreme, primary) : [];
     arms.push(views.length > 0 ? { ...extreme, viewsFrom: { arm: primary!.name, views } } : extreme);
   }

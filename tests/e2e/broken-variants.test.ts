@@ -2,7 +2,7 @@ import { mkdtemp, readFile } from 'node:fs/promises';
 import os from 'node:os';
 import path from 'node:path';
 import { afterAll, beforeAll, describe, expect, it } from 'vitest';
-import { primaryArmName } from '../../schemas/arm-plan.js';
+import { extremeArmName, primaryArmName } from '../../schemas/arm-plan.js';
 import type { GateResult } from '../../schemas/bundle-files.js';
 import type { ClaimsLedger } from '../../schemas/claims-ledger.js';
 import type { EvidenceManifest } from '../../schemas/evidence-manifest.js';
@@ -30,7 +30,7 @@ import { measureOnWarmPage } from '../helpers/warm-measure.js';
  * extremes and sweep arms) and every one of its gates is computed: none FAILs. No gate on this
  * software adapter reads a timing (timing budgets are INSUFFICIENT_EVIDENCE here), so every render
  * samples the fewest frames the schema allows; a broken variant renders only the extremes its
- * gates read. A claim means the same at any resolution: the workloads of SECOND_RESOLUTION, extremes
+ * gates read in the shipped run. A claim means the same at any resolution: the workloads of SECOND_RESOLUTION, extremes
  * included, rendered again at a resolution of another aspect give the verdicts of their shipped render
  * on every gate that is not a timing. The first workload of each graph kind runs as a job does
  * (runWorkload): every mechanism's bundle is written, verified, valid against the exported JSON
@@ -51,15 +51,35 @@ type Raw = Record<string, unknown> & {
   extremes?: { id: string }[];
 };
 
-/** The extremes listed gates read (`extreme-<id>-...` gates, `extremes.<id>.*` metrics). */
-function extremesRead(raw: Raw, gates: string[]): Set<string> {
-  const ids = new Set<string>();
-  for (const e of raw.extremes ?? []) {
-    const metricOf = (id: string) => raw.gates.find((g) => g.id === id)?.metric ?? '';
-    if (gates.some((id) => id.startsWith(`extreme-${e.id}-`) || metricOf(id).startsWith(`extremes.${e.id}.`))) ids.add(e.id);
+/**
+ * The extremes each gate of a shipped run reads: an extreme taken out of the run (its arm as planned
+ * and as built, its readbacks, its declaration) changes the verdict or value of a gate that reads
+ * it, or removes the gate (`extreme-<id>-...`). Derived from what the gates compute, not from their
+ * names: a gate may read a metric an extreme feeds (a WGSL count against the reconstructed-normals arm).
+ */
+function extremesReadByGate(m: Measurement, manifest: WorkloadManifest): Map<string, Set<string>> {
+  const outcome = (g: GateResult) => `${g.verdict} ${g.value}`;
+  const shipped = gatesOf(m, manifest);
+  const read = new Map([...shipped.keys()].map((id) => [id, new Set<string>()]));
+  for (const e of manifest.extremes ?? []) {
+    const arm = extremeArmName(e.id);
+    const kept = (a: { name: string }) => a.name !== arm;
+    const without = gatesOf(
+      {
+        ...m,
+        plan: { ...m.plan, arms: m.plan.arms.filter(kept) },
+        build: { ...m.build, arms: m.build.arms.filter(kept) },
+        readbacks: m.readbacks.filter((r) => r.arm !== arm),
+      },
+      { ...manifest, extremes: manifest.extremes!.filter((x) => x !== e) },
+    );
+    for (const [id, g] of shipped) if (without.get(id) === undefined || outcome(without.get(id)!) !== outcome(g)) read.get(id)!.add(e.id);
   }
-  return ids;
+  return read;
 }
+
+const gatesOf = (m: Measurement, manifest: WorkloadManifest) =>
+  new Map<string, GateResult>(evaluateMeasurement(m, manifest).gates.map((g) => [g.id, g]));
 
 /** A known mistake built into a shipped workload: its graph (and features) changed, and the gates it must make FAIL. */
 interface Variant {
@@ -67,8 +87,6 @@ interface Variant {
   workload: string;
   gates: string[];
   change: (raw: Raw) => Pick<Raw, 'graph' | 'features'>;
-  /** Every extreme the workload declares, not only those its gates name (a ledger's gate may read a metric an extreme feeds). */
-  allExtremes?: boolean;
 }
 
 /**
@@ -81,11 +99,10 @@ function fewestFrames(raw: Raw) {
   return { ...FEWEST_FRAMES, warmupFrames: warmed ? FEWEST_FRAMES.warmupFrames : 0 };
 }
 
-/** A broken variant: the graph changed, only the extremes it needs, no sweep. */
-function manifestOf(raw: Raw, v: Variant): WorkloadManifest {
+/** A broken variant: the graph changed, only the extremes its gates read (`read`), no sweep. */
+function manifestOf(raw: Raw, v: Variant, read: Set<string>): WorkloadManifest {
   const { extremes, sweep: _sweep, ...rest } = raw;
-  const read = extremesRead(raw, v.gates);
-  const kept = (extremes ?? []).filter((e) => v.allExtremes || read.has(e.id));
+  const kept = (extremes ?? []).filter((e) => read.has(e.id));
   return WorkloadManifest.parse({
     ...rest,
     ...v.change(raw),
@@ -118,7 +135,7 @@ function allVariants(ledgers: ClaimsLedger[]): Variant[] {
         const { graph, features } = brokenVariantOf(WorkloadManifest.parse(raw), b) as Pick<Raw, 'graph' | 'features'>;
         return { graph, features };
       };
-      return [{ mistake: `claim ${c.id}`, workload: pathOfId.get(b.workload)!, gates: [b.gate], change, allExtremes: true }];
+      return [{ mistake: `claim ${c.id}`, workload: pathOfId.get(b.workload)!, gates: [b.gate], change }];
     }),
   );
   const byChange = new Map<string, Variant>();
@@ -168,8 +185,6 @@ describe('known mistakes and perturbed readbacks make their gates FAIL (real Chr
   let runtime: RenderRuntime;
   let bundlesDir: string;
   const render = (m: WorkloadManifest) => measureOnWarmPage(runtime, m);
-  const gatesOf = (m: Measurement, manifest: WorkloadManifest) =>
-    new Map<string, GateResult>(evaluateMeasurement(m, manifest).gates.map((g) => [g.id, g]));
   const expectVerdict = (gates: Map<string, GateResult>, ids: string[], verdict: 'PASS' | 'FAIL', what: string) => {
     for (const id of ids) {
       const g = gates.get(id);
@@ -198,7 +213,9 @@ describe('known mistakes and perturbed readbacks make their gates FAIL (real Chr
     const perturbations = READBACK_PERTURBATIONS.filter((p) => p.workload === workload);
     const listed = [...new Set([...variants, ...perturbations].flatMap((e) => e.gates))];
     const raw = raws.get(workload)!;
-    let shipped: { manifest: WorkloadManifest; measurement: Measurement; gates: Map<string, GateResult> } | undefined;
+    let shipped:
+      | { manifest: WorkloadManifest; measurement: Measurement; gates: Map<string, GateResult>; extremesRead: Map<string, Set<string>> }
+      | undefined;
 
     const job = bundled.has(workload);
     it(`${workload} as shipped: every gate computed, none FAIL${listed.length ? `; ${listed.join(', ')} PASS` : ''}${job ? '; its bundle sound' : ''}`, async () => {
@@ -206,7 +223,7 @@ describe('known mistakes and perturbed readbacks make their gates FAIL (real Chr
       const { measurement, gates } = job
         ? await runAsJob(manifest)
         : await render(manifest).then((m) => ({ measurement: m, gates: gatesOf(m, manifest) }));
-      shipped = { manifest, measurement, gates };
+      shipped = { manifest, measurement, gates, extremesRead: variants.length ? extremesReadByGate(measurement, manifest) : new Map() };
       const expected = effectiveGates(manifest).map((g) => g.id);
       expect([...gates.keys()].sort()).toEqual(expected.sort());
       for (const g of gates.values()) {
@@ -243,7 +260,9 @@ describe('known mistakes and perturbed readbacks make their gates FAIL (real Chr
 
     for (const b of variants) {
       it(`${workload}, ${b.mistake}: ${b.gates.join(', ')} FAIL`, async () => {
-        const manifest = manifestOf(raw, b);
+        expect(shipped, 'the shipped run of this workload').toBeDefined();
+        const read = new Set(b.gates.flatMap((id) => [...(shipped!.extremesRead.get(id) ?? [])]));
+        const manifest = manifestOf(raw, b, read);
         expectVerdict(gatesOf(await render(manifest), manifest), b.gates, 'FAIL', b.mistake);
       }, 240_000);
     }
