@@ -113,9 +113,15 @@ export async function runCommand(
           opts.baseline && wantsBaselineGoldens(manifest)
             ? await withBaselineGoldens(manifest, await baselineBundle(opts.baseline, opts.config.token)(manifest.id))
             : manifest;
-        const run = await runWorkload(runtime, measured, opts.out, (fraction, message) => {
-          if (tty) process.stderr.write(`\r\x1b[2K${label} ${Math.round(fraction * 100)}% ${message}`);
-        });
+        const run = await runWorkload(
+          runtime,
+          measured,
+          opts.out,
+          (fraction, message) => {
+            if (tty) process.stderr.write(`\r\x1b[2K${label} ${Math.round(fraction * 100)}% ${message}`);
+          },
+          { jobMayFollow: () => i < files.length - 1 },
+        );
         outcomes.push({
           kind: 'bundle',
           file,
