@@ -115,6 +115,8 @@ describe('extremes and frame-policy presets', () => {
   it('gates every declared extreme at zero NaN/Inf and overflow, and reports the preset it sampled with', async () => {
     const dir = await tmp('extremes');
     const m = await readJson<Record<string, unknown>>('workloads/vfx/aurora-slab.json');
+    // At 32x18 every gate still passes (exit 0); the preset and the extremes' gates need no larger render.
+    m.resolution = { width: 32, height: 18, dpr: 1 };
     m.framePolicy = { mode: 'quick' };
     await writeFile(path.join(dir, 'aurora-quick.json'), JSON.stringify(m));
     const out = path.join(dir, 'out');
