@@ -11,6 +11,10 @@ const COMMON = [
   '--disable-sync',
   '--no-first-run',
   '--no-default-browser-check',
+  // Headless Chromium still preloads the omnibox popups' WebUI pages and keeps a spare renderer for
+  // the next navigation: three renderer processes no job uses. Without them a launch and one page
+  // cost 2.6 instead of 3.8 CPU-seconds on a 2-core software-adapter machine.
+  '--disable-features=WebUIOmniboxPopup,WebUIOmniboxAimPopup,SpareRendererForSitePerProcess',
 ];
 
 /** SwiftShader's Vulkan; we render into render targets only, so no swap chain is needed. */
