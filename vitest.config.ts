@@ -1,3 +1,4 @@
+import os from 'node:os';
 import path from 'node:path';
 import { defineConfig } from 'vitest/config';
 import { BaseSequencer, type TestSpecification } from 'vitest/node';
@@ -54,7 +55,17 @@ export default defineConfig({
     sequence: { sequencer: LongestFirst },
     projects: [
       // Unit tests are pure (no module state, no mocks): one module graph per worker, not per file (27 s to 10 s here).
-      { extends: true, test: { name: 'unit', include: ['tests/unit/**/*.test.ts'], isolate: false, sequence: { groupOrder: 0 } } },
+      // A worker per core, not vitest's one fewer: the main process only reports meanwhile (2 cores: 20 s to 13 s).
+      {
+        extends: true,
+        test: {
+          name: 'unit',
+          include: ['tests/unit/**/*.test.ts'],
+          isolate: false,
+          maxWorkers: os.availableParallelism(),
+          sequence: { groupOrder: 0 },
+        },
+      },
       {
         extends: true,
         test: {
