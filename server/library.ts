@@ -27,7 +27,7 @@ export async function runManifest(manifest: unknown, outDir: string, config: Par
   const parsed = WorkloadManifest.parse(manifest);
   const runtime = new RenderRuntime(runtimeOptionsFrom(configFromEnv(config)));
   try {
-    return await runWorkload(runtime, parsed, outDir, undefined, { jobMayFollow: () => false });
+    return await runWorkload(runtime, parsed, outDir, undefined, { jobMayFollow: false });
   } finally {
     await runtime.close();
   }

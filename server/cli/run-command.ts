@@ -120,7 +120,7 @@ export async function runCommand(
           (fraction, message) => {
             if (tty) process.stderr.write(`\r\x1b[2K${label} ${Math.round(fraction * 100)}% ${message}`);
           },
-          { jobMayFollow: () => i < files.length - 1 },
+          { jobMayFollow: i < files.length - 1 },
         );
         outcomes.push({
           kind: 'bundle',

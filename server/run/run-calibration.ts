@@ -20,7 +20,7 @@ export async function runCalibration(
   for (let i = 0; i < runs; i++) {
     const onProgress: Progress = (f, message) => progress(i, `${Math.round(f * 100)}% ${message}`);
     // Every run draws the same graph kind: the next one reuses this page, so none is opened ahead.
-    const result = await runWorkload(runtime, aaManifest(manifest, i), outDir, onProgress, { jobMayFollow: () => false });
+    const result = await runWorkload(runtime, aaManifest(manifest, i), outDir, onProgress, { jobMayFollow: false });
     adapter = result.adapter;
     adapterClass = result.envelope.captureSessions[0]?.adapterClass ?? 'unknown';
     out.push(await readAaRun(result.dir));

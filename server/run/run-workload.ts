@@ -15,7 +15,7 @@ import { PhaseClock } from './job-phases.js';
 import { measure, type Progress } from './measure.js';
 import { type LoadedModule, loadModule } from './module-run.js';
 import { analyseTiming } from './timing-analysis.js';
-import type { ReadbackIngest, RuntimeDriver, WorkloadRuntime } from './workload-runtime.js';
+import type { WorkloadRuntime } from './workload-runtime.js';
 
 export interface RunControl {
   /** Aborting closes the page: pending page calls fail with kind 'cancelled' and nothing is written. */
@@ -29,11 +29,11 @@ export interface RunControl {
   /** Called with the measurement once it is taken, before its bundle is built (the falsifier tests perturb its readbacks). */
   onMeasured?: (measurement: Measurement) => void;
   /**
-   * Asked once this job has sampled: whether another job may follow on this runtime, for which a
-   * page is then opened while this one reads back (absent: one may). A page opened for no job costs
-   * a renderer process and three's modules (about a CPU-second on a software adapter) for nothing.
+   * Whether another job may follow on this runtime (absent: one may): its page is then opened while
+   * this one reads back. false where none follows, since a page opened for no job costs a renderer
+   * process and three's modules (about a CPU-second on a software adapter) for nothing.
    */
-  jobMayFollow?: () => boolean | Promise<boolean>;
+  jobMayFollow?: boolean;
 }
 
 /** Metrics, gates and configuration checks from one measurement: what a bundle's verdicts rest on. */
@@ -46,17 +46,6 @@ export function evaluateMeasurement(measurement: Measurement, manifest: Workload
   const gates = effectiveGates(manifest).map((g) => evaluateGate(g, computed.set.metrics[g.metric], ctx));
   const configuration = (manifest.configuration ?? []).map((c) => evaluateConfiguration(c, computed.set.metrics[c.metric], ctx));
   return { adapterClass, adapter, timing, computed, gates, configuration };
-}
-
-/** Open the next job's page ahead when one may follow; a failed look (a queue out of reach) opens none. */
-export async function pageForNextJob(
-  runtime: WorkloadRuntime,
-  driver: RuntimeDriver,
-  harness: ReadbackIngest,
-  jobMayFollow: RunControl['jobMayFollow'],
-): Promise<void> {
-  const follows = await (async () => jobMayFollow?.() ?? true)().catch(() => false);
-  if (follows) runtime.timedWorkDone?.(driver, harness);
 }
 
 /** The one path from a validated manifest to a written, verified bundle (CLI and service alike). */
@@ -101,7 +90,9 @@ export async function runWorkload(
     // build are untimed, so a page loading beside them changes no measured frame.
     const measurement = await measure(session, harness, manifest, progress, clock, {
       framesPerCall: control.framesPerCall,
-      onSampled: () => void pageForNextJob(runtime, driver, harness, control.jobMayFollow),
+      onSampled: () => {
+        if (control.jobMayFollow !== false) runtime.timedWorkDone?.(driver, harness);
+      },
     }).catch((err: unknown) => {
       throw module ? module.explain(err, session.blockedRequests) : err;
     });

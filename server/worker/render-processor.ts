@@ -16,7 +16,7 @@ import { JobNotOurs, type JobProcessor } from './worker-loop.js';
 /** Renders a job's manifest in this worker's Chromium and writes the bundle into `bundlesDir` (local or shared). */
 export function renderProcessor(runtime: RenderRuntime, bundlesDir: string): JobProcessor {
   return {
-    async process(lease, { signal, workerId, jobWaiting }) {
+    async process(lease, { signal, workerId }) {
       const manifest = WorkloadManifest.parse(lease.manifest);
       const run = await runWorkload(
         runtime,
@@ -26,8 +26,6 @@ export function renderProcessor(runtime: RenderRuntime, bundlesDir: string): Job
         {
           signal,
           producer: { workerId, host: os.hostname(), lane: lease.job.lane },
-          // A page is opened ahead only for a job already waiting: an idle worker loads none it may never use.
-          jobMayFollow: jobWaiting,
           beforeWrite: async (bundleId) => {
             if (!(await lease.markWriting(bundleId)))
               throw new JobNotOurs('the job was cancelled or taken over while its bundle was built');

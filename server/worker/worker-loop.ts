@@ -20,8 +20,7 @@ export interface ProcessedJob {
 
 /** Does one job's work; throws on failure. `classify` tells the loop whether another start may help. */
 export interface JobProcessor {
-  /** `jobWaiting`: whether the queue holds a job no worker has claimed yet. */
-  process(lease: JobLease, control: { signal: AbortSignal; workerId: string; jobWaiting: () => Promise<boolean> }): Promise<ProcessedJob>;
+  process(lease: JobLease, control: { signal: AbortSignal; workerId: string }): Promise<ProcessedJob>;
   classify(err: unknown): Promise<{ failure: JobFailure; retryable: boolean }>;
   /** Remove what a job wrote when its commit was refused. */
   discard(dir: string): Promise<void>;
@@ -188,11 +187,7 @@ export class WorkerLoop {
       );
     }, this.heartbeatMs);
     try {
-      const done = await this.processor.process(lease, {
-        signal: abort.signal,
-        workerId: this.id,
-        jobWaiting: () => this.queue.counts().then((c) => c.queued > 0),
-      });
+      const done = await this.processor.process(lease, { signal: abort.signal, workerId: this.id });
       if (await lease.succeed(done.summary)) {
         crashPoint('committed');
         this.jobsDone++;

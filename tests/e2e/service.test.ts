@@ -26,16 +26,12 @@ describe('HTTP service end to end (real Chromium)', () => {
 
   it('turns each workload POST into a job that completes with a validated bundle', async () => {
     const pageLoads: string[] = [];
-    // All three wait in the queue at once: each job but the last has one waiting behind it.
-    const accepted: { jobId: string; location: string }[] = [];
     for (const file of WORKLOADS) {
       const res = await post(svc.base, await withoutExtremes(file));
       expect(res.status).toBe(202);
-      accepted.push((await res.json()) as { jobId: string; location: string });
-      expect(res.headers.get('location')).toBe(accepted.at(-1)!.location);
-    }
-    for (const { location } of accepted) {
-      const job = await waitForJob(svc.base, location);
+      const accepted = (await res.json()) as { jobId: string; location: string };
+      expect(res.headers.get('location')).toBe(accepted.location);
+      const job = await waitForJob(svc.base, accepted.location);
       expect(job.state, String(job.error)).toBe('succeeded');
       const detail = (await (await fetch(`${svc.base}/v1/bundles/${job.bundleId as string}`)).json()) as {
         integrity: { ok: boolean };
@@ -53,7 +49,7 @@ describe('HTTP service end to end (real Chromium)', () => {
     }
     const list = (await (await fetch(`${svc.base}/v1/bundles`)).json()) as unknown[];
     expect(list).toHaveLength(3);
-    // The worker's first job runs on the page its adapter probe loaded; each later one (another graph kind, waiting) on a page opened ahead.
+    // The worker's first job runs on the page its adapter probe loaded; each later one (another graph kind) on a page opened ahead.
     expect(pageLoads).toEqual([
       "the worker's adapter-probe page",
       'harness page opened once the last job had sampled',
