@@ -47,7 +47,6 @@ const SECOND_RESOLUTION: Record<string, { width: number; height: number }> = {
 type Raw = Record<string, unknown> & {
   graph: Record<string, unknown>;
   features?: unknown;
-  gates: { id: string; metric: string }[];
   extremes?: { id: string }[];
 };
 
