@@ -45,8 +45,11 @@ export function primaryArmName(m: WorkloadManifest): string {
   return m.comparison ? m.comparison.candidate.name : 'main';
 }
 
-/** The arm that renders a declared extreme. */
-export const extremeArmName = (id: string) => `x-${id}`;
+const EXTREME_ARM = 'x-';
+
+/** The arm that renders a declared extreme, and back from that arm's name to the extreme's id. */
+export const extremeArmName = (id: string) => `${EXTREME_ARM}${id}`;
+export const extremeIdOf = (armName: string) => armName.slice(EXTREME_ARM.length);
 
 /** A stable, readable id for a sweep variant: v01, v02, ... in grid order. */
 export const variantName = (i: number) => `v${String(i + 1).padStart(2, '0')}`;

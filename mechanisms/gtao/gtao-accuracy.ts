@@ -1,4 +1,4 @@
-import { variantName } from '../../schemas/arm-plan.js';
+import { extremeArmName, variantName } from '../../schemas/arm-plan.js';
 import { sweepGrid } from '../../schemas/manifest.js';
 import { maskedStats } from '../../server/image/ao-measures.js';
 import { boxDownsample } from '../../server/image/downsample.js';
@@ -40,7 +40,7 @@ export function gtaoAccuracyMetrics(inputs: MetricInputs, out: MetricSet): void 
 
   // Extremes: stated behaviour, beside the automatic NaN/overflow gates.
   for (const e of manifest.extremes ?? []) {
-    const p = probesOf(inputs, `x-${e.id}`);
+    const p = probesOf(inputs, extremeArmName(e.id));
     if (typeof p === 'string') continue;
     const s = maskedStats(p.visibility, p.surface);
     if (s.n === 0) continue;

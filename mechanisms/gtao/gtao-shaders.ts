@@ -1,8 +1,9 @@
+import { extremeArmName } from '../../schemas/arm-plan.js';
 import type { MetricInputs, MetricSet } from '../shared/metric-set.js';
 import { GTAO_FACTS } from './facts.js';
 
 /** The extreme whose normals come from depth: the same graph with the normal attachment toggled off. */
-const RECONSTRUCTED = 'x-reconstructed-normals';
+const RECONSTRUCTED = extremeArmName('reconstructed-normals');
 
 /**
  * Texture reads counted in the generated WGSL of the GTAO and reconstruction (rtt(denoise)) fragment

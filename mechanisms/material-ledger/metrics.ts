@@ -1,3 +1,4 @@
+import { extremeArmName } from '../../schemas/arm-plan.js';
 import type { DecodedTarget } from '../shared/decoded-target.js';
 import { BUILT_FACTS } from '../shared/facts.js';
 import { fact, interior, views } from '../shared/material-common.js';
@@ -198,7 +199,8 @@ function arrayLayoutMetrics(inputs: MetricInputs, out: MetricSet): void {
   const extreme = inputs.manifest.extremes?.find((e) => e.params.textureLayout === 'array');
   if (g.kind !== 'material-ledger' || g.textureLayout !== 'separate' || !extreme) return;
   const keys = ['materials.array.bindings-saved', 'materials.array.sample-ops-change'];
-  const arrayed = inputs.build.arms.find((a) => a.name === `x-${extreme.id}`)?.facts ?? {};
+  const arm = extremeArmName(extreme.id);
+  const arrayed = inputs.build.arms.find((a) => a.name === arm)?.facts ?? {};
   const [ownBefore, ownAfter, opsBefore, opsAfter] = [
     fact(inputs, 'built.wgsl.fragment-material-sampled-textures'),
     arrayed['built.wgsl.fragment-material-sampled-textures'],
@@ -206,15 +208,15 @@ function arrayLayoutMetrics(inputs: MetricInputs, out: MetricSet): void {
     arrayed['built.wgsl.fragment-material-sample-ops'],
   ];
   if (ownBefore === undefined || ownAfter === undefined || opsBefore === undefined || opsAfter === undefined)
-    return keys.forEach((k) => out.missing(k, `the primary arm or x-${extreme.id} reported no fragment WGSL counts`));
+    return keys.forEach((k) => out.missing(k, `the primary arm or ${arm} reported no fragment WGSL counts`));
   out.put(
     keys[0]!,
     ownBefore - ownAfter,
     'bindings',
     'Measured',
-    `the material's own sampled-texture bindings in the fragment WGSL with separate maps (${ownBefore}) minus with the data and normal maps as array layers (${ownAfter}, arm x-${extreme.id}), ${inputs.adapter}`,
+    `the material's own sampled-texture bindings in the fragment WGSL with separate maps (${ownBefore}) minus with the data and normal maps as array layers (${ownAfter}, arm ${arm}), ${inputs.adapter}`,
   );
-  arrayImageDifference(inputs, out, `x-${extreme.id}`);
+  arrayImageDifference(inputs, out, arm);
   out.put(
     keys[1]!,
     opsAfter - opsBefore,
@@ -310,7 +312,7 @@ function tapLedgerMetrics(inputs: MetricInputs, out: MetricSet): void {
     const anisoTaps = typeof e.params.anisoTaps === 'number' ? e.params.anisoTaps : g.anisoTaps;
     const mode = tiling === 'hex' ? 'hex' : anisoTaps > 1 ? 'aniso' : undefined;
     if (mode === undefined) continue;
-    const arm = `x-${e.id}`;
+    const arm = extremeArmName(e.id);
     const normal = typeof e.params.normalTexture === 'boolean' ? e.params.normalTexture : g.normalTexture;
     const path = { projections: 3, lookups: 2 + (normal ? 1 : 0), taps: anisoTaps * (tiling === 'hex' ? HEX_CELLS : 1) };
     const derived = materialSamples([path]);

@@ -22,7 +22,7 @@ import { type DecodedTarget, decodeTarget, scanReadback } from '../../mechanisms
 import { memoized } from '../../mechanisms/shared/memo.js';
 import { type MechanismMetrics, MetricSet } from '../../mechanisms/shared/metric-set.js';
 import { sparkPoolMetrics } from '../../mechanisms/spark-pool/metrics.js';
-import { primaryArmName } from '../../schemas/arm-plan.js';
+import { extremeIdOf, primaryArmName } from '../../schemas/arm-plan.js';
 import type { WorkloadManifest } from '../../schemas/manifest.js';
 import { halfOverflowOf, nonFiniteOf, type ScanResult } from '../image/readback.js';
 import type { Measurement, TimingAnalysis } from '../measurement.js';
@@ -120,7 +120,7 @@ export function computeMetrics(m: Measurement, manifest: WorkloadManifest, timin
   );
   for (const arm of m.plan.arms.filter((a) => a.role === 'extreme')) {
     readbackMetrics(
-      `extremes.${arm.name.slice(2)}`,
+      `extremes.${extremeIdOf(arm.name)}`,
       targets.filter((t) => t.arm === arm.name),
       scans,
       adapter,

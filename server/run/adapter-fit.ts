@@ -1,3 +1,4 @@
+import { extremeArmName } from '../../schemas/arm-plan.js';
 import type { WorkloadManifest } from '../../schemas/manifest.js';
 import { planArms } from './arm-plan.js';
 
@@ -19,7 +20,7 @@ export function resolutionProblem(manifest: WorkloadManifest, maxTextureDimensio
   if (arm.role === 'reference')
     return { path: ['sweep', 'reference', 'supersample'], message: `the supersampled sweep reference at ${beyond}` };
   if (arm.role === 'extreme') {
-    const i = (manifest.extremes ?? []).findIndex((e) => `x-${e.id}` === arm.name);
+    const i = (manifest.extremes ?? []).findIndex((e) => extremeArmName(e.id) === arm.name);
     return { path: ['extremes', i, 'resolution'], message: `extreme ${manifest.extremes![i]!.id} at ${beyond}` };
   }
   return { path: ['resolution'], message: `resolution ${beyond}` };
