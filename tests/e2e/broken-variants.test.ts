@@ -56,9 +56,8 @@ type Raw = Record<string, unknown> & {
  * it, or removes the gate (`extreme-<id>-...`). Derived from what the gates compute, not from their
  * names: a gate may read a metric an extreme feeds (a WGSL count against the reconstructed-normals arm).
  */
-function extremesReadByGate(m: Measurement, manifest: WorkloadManifest): Map<string, Set<string>> {
+function extremesReadByGate(m: Measurement, manifest: WorkloadManifest, shipped: Map<string, GateResult>): Map<string, Set<string>> {
   const outcome = (g: GateResult) => `${g.verdict} ${g.value}`;
-  const shipped = gatesOf(m, manifest);
   const read = new Map([...shipped.keys()].map((id) => [id, new Set<string>()]));
   for (const e of manifest.extremes ?? []) {
     const arm = extremeArmName(e.id);
@@ -222,7 +221,12 @@ describe('known mistakes and perturbed readbacks make their gates FAIL (real Chr
       const { measurement, gates } = job
         ? await runAsJob(manifest)
         : await render(manifest).then((m) => ({ measurement: m, gates: gatesOf(m, manifest) }));
-      shipped = { manifest, measurement, gates, extremesRead: variants.length ? extremesReadByGate(measurement, manifest) : new Map() };
+      shipped = {
+        manifest,
+        measurement,
+        gates,
+        extremesRead: variants.length ? extremesReadByGate(measurement, manifest, gates) : new Map(),
+      };
       const expected = effectiveGates(manifest).map((g) => g.id);
       expect([...gates.keys()].sort()).toEqual(expected.sort());
       for (const g of gates.values()) {
