@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
-# Builds dist/ (the server, type-checked) and the page bundles. The two TypeScript projects share
-# nothing to build, so they are checked side by side (a clean build: 29 s one after the other, 21 s
-# together on two cores).
+# Builds dist/ (the server, type-checked with the tests) and the page bundles (the page, type-checked
+# with the unit tests of its modules, tests/unit/page). The two TypeScript projects share
+# nothing to build, so they are checked side by side.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bin=node_modules/.bin

@@ -19,7 +19,11 @@ export function referenceCacheDir(): string {
  * A reference is identified by everything that determines its pixels: the arm's graph, features
  * and size, the views it reads back, the renderer sources, and the adapter that rendered it.
  */
-export function referenceKey(arm: PlannedArm, info: PageRendererInfo, sourceClosureHash: string): string {
+export function referenceKey(
+  arm: PlannedArm,
+  info: Pick<PageRendererInfo, 'adapter' | 'threeRevision'>,
+  sourceClosureHash: string,
+): string {
   return digestOf({
     graph: arm.graph,
     features: arm.features,

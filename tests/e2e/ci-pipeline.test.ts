@@ -198,8 +198,11 @@ describe('a CI run: shell recipe, HTML report, results.json, upload, baseline (r
       /aurora-slab \/ mean-radiance-step-independent<\/strong> against <code>[^<]+<\/code>: PASS in the baseline, FAIL now/,
     );
     const results = RunResults.parse(await readJson(path.join(prOut, 'results.json')));
-    const baseline = results.workloads[0]!.baseline as { status: string; baselineBundleId: string; regressions: { gate: string }[] };
-    expect(baseline).toMatchObject({ status: 'compared', baselineBundleId: bundleId });
+    const workload = results.workloads[0];
+    if (workload?.status !== 'measured') throw new Error(`the workload was not measured: ${JSON.stringify(workload)}`);
+    const { baseline } = workload;
+    if (baseline.status !== 'compared') throw new Error(`no baseline comparison: ${baseline.status}`);
+    expect(baseline.baselineBundleId).toBe(bundleId);
     expect(baseline.regressions.map((g) => g.gate)).toEqual(
       expect.arrayContaining(['mean-radiance-step-independent', 'seed-screen-step-count', 'uniform-step-length']),
     );

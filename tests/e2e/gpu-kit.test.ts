@@ -1,4 +1,4 @@
-import { execFileSync, spawnSync } from 'node:child_process';
+import { execFileSync, type SpawnSyncReturns, spawnSync } from 'node:child_process';
 import { mkdir, mkdtemp, readdir, readFile, stat, symlink, writeFile } from 'node:fs/promises';
 import os from 'node:os';
 import path from 'node:path';
@@ -60,7 +60,7 @@ describe('the hardware-evidence kit, run with nothing but its own files (dawn.no
   let tmp: string;
   let kit: string;
   let bin: string;
-  let launcher: ReturnType<typeof spawnSync>;
+  let launcher: SpawnSyncReturns<string>;
   let bundles: string[];
 
   beforeAll(async () => {

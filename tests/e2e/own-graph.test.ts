@@ -11,20 +11,20 @@ import { startService, type TestService, waitForJob } from '../helpers/service.j
 const EXAMPLE = 'examples/own-graph';
 
 /** A copy of the example project, changed by `edit`, as the .tar.gz a user's CI uploads. */
-async function exampleArchive(edit: (dir: string) => Promise<void> = async () => undefined): Promise<Buffer> {
+async function exampleArchive(edit: (dir: string) => Promise<void> = async () => undefined): Promise<Uint8Array<ArrayBuffer>> {
   const dir = await mkdtemp(path.join(os.tmpdir(), 're-own-graph-'));
   await cp(EXAMPLE, dir, { recursive: true });
   await edit(dir);
   return archiveOf(dir, ['.']);
 }
 
-async function archiveOf(cwd: string, entries: string[], opts: { preservePaths?: boolean } = {}): Promise<Buffer> {
+async function archiveOf(cwd: string, entries: string[], opts: { preservePaths?: boolean } = {}): Promise<Uint8Array<ArrayBuffer>> {
   const chunks: Buffer[] = [];
   for await (const c of tar.create({ gzip: true, cwd, portable: true, ...opts }, entries)) chunks.push(c as Buffer);
-  return Buffer.concat(chunks);
+  return new Uint8Array(Buffer.concat(chunks));
 }
 
-const postArchive = (base: string, body: Buffer) =>
+const postArchive = (base: string, body: Uint8Array<ArrayBuffer>) =>
   fetch(`${base}/v1/workloads`, { method: 'POST', body, headers: { 'content-type': 'application/gzip' } });
 
 async function editText(file: string, from: string, to: string): Promise<void> {
@@ -50,7 +50,7 @@ describe("a user's own graph: a module uploaded as an archive (real Chromium)", 
     ).then(() =>
       editText(path.join(dir, 'manifest.json'), '"goldens": {', '"goldens": { "approved": { "view": "color", "baseline": true },'),
     );
-  const run = async (archive: Buffer) => {
+  const run = async (archive: Uint8Array<ArrayBuffer>) => {
     const res = await postArchive(svc.base, archive);
     expect(res.status, await res.clone().text()).toBe(202);
     return waitForJob(svc.base, ((await res.json()) as { location: string }).location);

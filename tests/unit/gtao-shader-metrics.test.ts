@@ -16,6 +16,7 @@ const arm = (name: string, facts: Record<string, number>): PageBuildResult['arms
   nodeCounts: {},
   facts,
   views: [],
+  compileMs: 0,
 });
 
 /** The shipped gates of gtao-shader-taps over the metrics computed from these WGSL read counts. */

@@ -21,7 +21,7 @@ function evaluate(facts: Record<string, number>) {
   materialPlateMetrics(
     {
       manifest,
-      build: { arms: [{ name: primary, features: [], passes: [], nodeCounts: {}, facts, views: [] }], compileMs: 0 },
+      build: { arms: [{ name: primary, features: [], passes: [], nodeCounts: {}, facts, views: [], compileMs: 0 }], compileMs: 0 },
       targets: new Map(),
       adapter: 'test',
       primary,

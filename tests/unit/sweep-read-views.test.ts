@@ -44,7 +44,10 @@ describe('views a sweep reads back', () => {
 
   it('keys a cached reference by the views it read back', () => {
     const reference = planArms(WorkloadManifest.parse(raw('vfx/aurora-steps-sweep'))).arms.find((a) => a.name === 'reference')!;
-    const info = { adapter: 'google swiftshader', threeRevision: '185' } as Parameters<typeof referenceKey>[1];
+    const info = {
+      adapter: { vendor: 'google', architecture: 'swiftshader', device: '', description: '', isFallbackAdapter: false },
+      threeRevision: '185',
+    };
     const { readViews: _read, ...every } = reference;
     expect(referenceKey(reference, info, 'sha256:src')).toBe(referenceKey({ ...reference }, info, 'sha256:src'));
     expect(referenceKey(reference, info, 'sha256:src')).not.toBe(referenceKey(every, info, 'sha256:src'));

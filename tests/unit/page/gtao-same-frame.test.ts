@@ -1,13 +1,14 @@
 import type * as THREE from 'three/webgpu';
 import { describe, expect, it } from 'vitest';
-import { armFrame, sameFrameDraw } from '../../mechanisms/gtao/page/views.js';
+import { armFrame, sameFrameDraw } from '../../../mechanisms/gtao/page/views.js';
 
 /** three's node frame as the views see it: the frame id FRAME nodes are run once in, and what each render drew in. */
 function fakeRenderer() {
   const nodeFrame = { frameId: 0, update: () => void nodeFrame.frameId++ };
   const renderer = { _nodes: { nodeFrame }, setRenderTarget: () => undefined } as unknown as THREE.WebGPURenderer;
-  const drawnIn: Record<string, number[]> = { arm: [], view: [] };
-  const pipeline = (name: string) => ({ render: () => drawnIn[name]!.push(nodeFrame.frameId) }) as unknown as THREE.RenderPipeline;
+  const drawnIn: Record<'arm' | 'view', number[]> = { arm: [], view: [] };
+  const pipeline = (name: keyof typeof drawnIn) =>
+    ({ render: () => drawnIn[name].push(nodeFrame.frameId) }) as unknown as THREE.RenderPipeline;
   const target = {} as THREE.RenderTarget;
   const arm = armFrame(renderer, target, pipeline('arm'));
   const view = sameFrameDraw(renderer, arm, target, pipeline('view'));

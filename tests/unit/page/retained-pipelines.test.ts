@@ -1,5 +1,5 @@
 import { describe, expect, it } from 'vitest';
-import { RETAINED_PER_RENDERER, retainReleasedPipelines } from '../../renderer-page/src/retained-pipelines.js';
+import { RETAINED_PER_RENDERER, retainReleasedPipelines } from '../../../renderer-page/src/retained-pipelines.js';
 
 /** three's Pipelines as far as releasing goes: release drops the cache entry, as r185 does. */
 function fakeRenderer() {

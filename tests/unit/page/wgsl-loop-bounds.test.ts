@@ -1,5 +1,5 @@
 import { describe, expect, it } from 'vitest';
-import { constantLoopBounds } from '../../mechanisms/fluid-fire/page/dispatches.js';
+import { constantLoopBounds } from '../../../mechanisms/fluid-fire/page/dispatches.js';
 
 describe('constantLoopBounds', () => {
   it("reads the bound of each loop counting from 0 to a constant, as three's Loop(n) emits it", () => {

@@ -1,5 +1,5 @@
 import { describe, expect, it } from 'vitest';
-import { renumberBuffers } from '../../renderer-page/src/stable-buffer-names.js';
+import { renumberBuffers } from '../../../renderer-page/src/stable-buffer-names.js';
 
 const stage = (ids: number[]) =>
   ids

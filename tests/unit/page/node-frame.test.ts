@@ -1,6 +1,6 @@
 import type * as THREE from 'three/webgpu';
 import { describe, expect, it } from 'vitest';
-import { nextFrame, nodeFrameOf, ownFrame } from '../../mechanisms/shared/page/node-frame.js';
+import { nextFrame, nodeFrameOf, ownFrame } from '../../../mechanisms/shared/page/node-frame.js';
 
 /** A renderer with only three's node frame: update() advances the frame id. */
 function fakeRenderer(): THREE.WebGPURenderer {
