@@ -47,7 +47,8 @@ export class BrowserDriver {
     });
     const tempDir = tempDirProblem();
     if (tempDir) throw new PageCallError(`Chromium cannot start: ${tempDir}`, 'browser-gone');
-    const flags = chromiumFlags({ hardwareGpu: options.hardwareGpu, extra: options.extraFlags });
+    // A driver opens every page it uses itself: the startup tab would hold a renderer process no job uses.
+    const flags = [...chromiumFlags({ hardwareGpu: options.hardwareGpu, extra: options.extraFlags }), '--no-startup-window'];
     orphansRemoved ??= removeOrphanProfiles().catch(() => []);
     await orphansRemoved;
     const profileDir = await createProfile();
@@ -58,6 +59,7 @@ export class BrowserDriver {
         // puppeteer edits the array it is given (it merges --enable-features): hand it a copy.
         args: [...flags],
         userDataDir: profileDir,
+        waitForInitialPage: false,
         // DevTools over a pipe: Chromium exits when this process dies (a killed worker leaves no browser behind).
         pipe: true,
         protocolTimeout: options.pageCallTimeoutMs + 30_000,
