@@ -34,9 +34,9 @@ export class RenderRuntime implements WorkloadRuntime {
   private warm: { session: PageSession; kind: string; driver: BrowserDriver } | undefined;
   /**
    * A loaded page for a next job the warm page does not fit: opened once the last job had sampled, or
-   * the page a worker's adapter probe asked. `origin` says which, for the job's page-load phase.
+   * the page a worker's adapter probe asked. `opened` says which, for the job's page-load phase.
    */
-  private spare: { session: Promise<PageSession | null>; driver: BrowserDriver; origin: string } | undefined;
+  private spare: { session: Promise<PageSession | null>; driver: BrowserDriver; opened: string } | undefined;
   private readonly faults: FaultInjector | undefined;
   launches = 0;
 
@@ -69,9 +69,8 @@ export class RenderRuntime implements WorkloadRuntime {
       return { session: w.session, opened: `warm page of the last ${kind} job reused` };
     }
     // The last page closes while the spare finishes loading.
-    const origin = this.spare?.origin;
     const [, spare] = await Promise.all([w?.session.close(), this.takeSpare(driver)]);
-    if (spare) return { session: spare, opened: origin! };
+    if (spare) return spare;
     return { session: await driver.openSession(harness), opened: 'harness page opened and ready' };
   }
 
@@ -87,7 +86,7 @@ export class RenderRuntime implements WorkloadRuntime {
     this.spare = {
       session: driver.openSession(harness).catch(() => null),
       driver,
-      origin: 'harness page opened once the last job had sampled',
+      opened: 'harness page opened once the last job had sampled',
     };
   }
 
@@ -98,16 +97,16 @@ export class RenderRuntime implements WorkloadRuntime {
   async keepAsSpare(session: PageSession, driver: BrowserDriver): Promise<void> {
     if (this.spare || driver !== this.driver || !driver.connected || !session.reusable) return session.close();
     session.clearRecords();
-    this.spare = { session: Promise.resolve(session), driver, origin: "the worker's adapter-probe page" };
+    this.spare = { session: Promise.resolve(session), driver, opened: "the worker's adapter-probe page" };
   }
 
-  /** The spare page once it has loaded, if it is usable on `driver` (closed otherwise). */
-  private async takeSpare(driver: BrowserDriver | undefined): Promise<PageSession | null> {
+  /** The spare page once it has loaded and how it was opened, if it is usable on `driver` (closed otherwise). */
+  private async takeSpare(driver: BrowserDriver | undefined): Promise<{ session: PageSession; opened: string } | null> {
     const spare = this.spare;
     this.spare = undefined;
     const session = await spare?.session;
     if (!session) return null;
-    if (driver && spare!.driver === driver && driver.connected && session.reusable) return session;
+    if (driver && spare!.driver === driver && driver.connected && session.reusable) return { session, opened: spare!.opened };
     await session.close();
     return null;
   }
@@ -144,7 +143,8 @@ export class RenderRuntime implements WorkloadRuntime {
   async restartBrowser(): Promise<void> {
     await this.warm?.session.close();
     this.warm = undefined;
-    await (await this.takeSpare(undefined))?.close();
+    // Fits no driver: closed.
+    await this.takeSpare(undefined);
     const old = this.driver;
     this.driver = undefined;
     this.jobsOnDriver = 0;
