@@ -52,7 +52,7 @@ export function removeProfile(dir: string): Promise<void> {
 }
 
 /** Whether a process with this pid runs on this host (EPERM: it does, as another user). */
-function isRunning(pid: number): boolean {
+export function isRunning(pid: number): boolean {
   try {
     process.kill(pid, 0);
     return true;

@@ -4,10 +4,11 @@ import os from 'node:os';
 import path from 'node:path';
 import { afterAll, beforeAll, describe, expect, it } from 'vitest';
 import type { JobStatus, WorkerInfo } from '../../schemas/api.js';
+import { isRunning } from '../../server/browser/profile-folders.js';
 import { cheapAuroraJob, longSamplingJob, postJson } from '../helpers/cheap-workload.js';
 import { type RedisServer, startRedis } from '../helpers/redis-server.js';
 import { startService, type TestService } from '../helpers/service.js';
-import { isAlive, spawnWorker, type WorkerProcess } from '../helpers/worker-process.js';
+import { spawnWorker, type WorkerProcess } from '../helpers/worker-process.js';
 
 /**
  * The API tier (no worker) and two `render-evidence worker` processes on one machine against a real
@@ -103,7 +104,7 @@ describe('an API tier and two GPU workers on Redis (real Chromium in each worker
     expect(victimBrowser.length).toBeGreaterThan(0);
     victimProcess.kill();
     // Its Chromium exits with it (DevTools over a pipe): a dead worker leaves no browser running.
-    await until('the killed worker’s Chromium to exit', async () => victimBrowser.every((pid) => !isAlive(pid)), 15_000);
+    await until('the killed worker’s Chromium to exit', async () => victimBrowser.every((pid) => !isRunning(pid)), 15_000);
 
     const finished = await until(
       'every job finished',

@@ -34,15 +34,6 @@ export async function childrenOf(pid: number): Promise<number[]> {
   return found;
 }
 
-export const isAlive = (pid: number) => {
-  try {
-    process.kill(pid, 0);
-    return true;
-  } catch {
-    return false;
-  }
-};
-
 /** A `render-evidence <args>` process configured by environment; its stdout goes to `onStdout`. */
 function spawnCli(args: string[], env: Record<string, string>, onStdout?: (text: string) => void): WorkerProcess {
   const child = spawn(process.execPath, [path.resolve('bin/render-evidence.js'), ...args], {
