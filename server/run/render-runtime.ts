@@ -143,7 +143,7 @@ export class RenderRuntime implements WorkloadRuntime {
   async restartBrowser(): Promise<void> {
     await this.warm?.session.close();
     this.warm = undefined;
-    // Fits no driver: closed.
+    // Taken for no driver, the spare is closed.
     await this.takeSpare(undefined);
     const old = this.driver;
     this.driver = undefined;
