@@ -24,7 +24,9 @@ if [ ${#missing[@]} -gt 0 ]; then
 fi
 
 if [ ! -d node_modules ] || [ package-lock.json -nt node_modules/.package-lock.json ]; then
-  npm ci --ignore-scripts --no-audit --no-fund
+  # Cached packages are used as they are (the lock file's integrity hashes still check them); only
+  # what the cache lacks is fetched. Revalidating every one cost 2-5 s more.
+  npm ci --ignore-scripts --no-audit --no-fund --prefer-offline
   # The install scripts the build and the tests need, run as npm ci would have. The store's SQLite
   # (libsql) is a prebuilt binary from the registry: nothing compiles here.
   npm rebuild esbuild msgpackr-extract webgpu --no-audit --no-fund
