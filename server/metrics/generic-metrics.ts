@@ -60,6 +60,46 @@ export function isGenericMetric(key: string): boolean {
   return (PREFIXES as readonly string[]).includes(key.split('.')[0]!);
 }
 
+/** A generic metric key split into what it reads, or why it is not one this module computes. */
+type GenericKey =
+  | { prefix: 'facts'; arm: string; fact: string }
+  | { prefix: 'view'; arm: string; view: string; what: string[] }
+  | { prefix: 'compare'; arm: string; view: string; referenceArm: string; metric: Comparison }
+  | { prefix: 'legibility'; arm: string; views: [string, string, string]; measure: 'structure' | 'peak-ratio' }
+  | { prefix: 'golden'; name: string; metric: Comparison };
+
+function parseGenericKey(key: string): GenericKey | string {
+  const [prefix, ...rest] = key.split('.');
+  switch (prefix) {
+    case 'facts': {
+      const [arm, ...fact] = rest;
+      return { prefix, arm: arm ?? '', fact: fact.join('.') };
+    }
+    case 'view': {
+      const [arm, view, ...what] = rest;
+      return { prefix, arm: arm ?? '', view: view ?? '', what };
+    }
+    case 'compare': {
+      const [arm, view, referenceArm, metric] = rest;
+      if (rest.length !== 4 || !isComparison(metric))
+        return `${key}: expected compare.<arm>.<view>.<reference-arm>.<${Object.keys(COMPARISONS).join('|')}>`;
+      return { prefix, arm: arm!, view: view!, referenceArm: referenceArm!, metric };
+    }
+    case 'legibility': {
+      const [arm, raw, bloomed, base, measure] = rest;
+      if (rest.length !== 5 || (measure !== 'structure' && measure !== 'peak-ratio'))
+        return `${key}: expected legibility.<arm>.<raw>.<bloomed>.<base>.<structure|peak-ratio>`;
+      return { prefix, arm: arm!, views: [raw!, bloomed!, base!], measure };
+    }
+    case 'golden': {
+      const [name, metric] = rest;
+      if (rest.length !== 2 || !isComparison(metric)) return `${key}: expected golden.<name>.<${Object.keys(COMPARISONS).join('|')}>`;
+      return { prefix, name: name!, metric };
+    }
+  }
+  return `unknown metric ${key}`;
+}
+
 /**
  * The arms whose views the manifest's generic metrics read by name (`view.<arm>`, `compare.<arm>`
  * and its reference arm, `legibility.<arm>`, a golden image's arm): the run reads back every view
@@ -68,11 +108,12 @@ export function isGenericMetric(key: string): boolean {
 export function armsReadByName(manifest: WorkloadManifest): Set<string> {
   const arms = new Set<string>();
   for (const { metric } of [...manifest.gates, ...(manifest.configuration ?? [])]) {
-    const [prefix, arm, , reference] = metric.split('.');
-    if (prefix === 'view' || prefix === 'legibility') arms.add(arm!);
-    if (prefix === 'compare') arms.add(arm!).add(reference!);
-    if (prefix === 'golden') {
-      const golden = manifest.goldens?.[arm!];
+    const k = isGenericMetric(metric) ? parseGenericKey(metric) : undefined;
+    if (k === undefined || typeof k === 'string') continue;
+    if (k.prefix === 'view' || k.prefix === 'legibility') arms.add(k.arm);
+    if (k.prefix === 'compare') arms.add(k.arm).add(k.referenceArm);
+    if (k.prefix === 'golden') {
+      const golden = manifest.goldens?.[k.name];
       if (golden) arms.add(golden.arm);
     }
   }
@@ -92,7 +133,8 @@ export function genericMetrics(inputs: GenericInputs, out: MetricSet): void {
 
 /** Put the metric, or return why it cannot be computed. */
 function genericMetric(key: string, inputs: GenericInputs, out: MetricSet): string | undefined {
-  const [prefix, ...rest] = key.split('.');
+  const k = parseGenericKey(key);
+  if (typeof k === 'string') return k;
   const view = (arm: string, name: string) => inputs.targets.get(`${arm}.${name}`);
   const noView = (arm: string, name: string) =>
     `no readback ${arm}.${name}: the arm's views are ${
@@ -101,20 +143,20 @@ function genericMetric(key: string, inputs: GenericInputs, out: MetricSet): stri
         .map((t) => t.name)
         .join(', ') || 'none'
     }`;
-  switch (prefix) {
+  switch (k.prefix) {
     case 'facts': {
-      const [arm, ...fact] = rest;
+      const { arm, fact } = k;
       const facts = inputs.build.arms.find((a) => a.name === arm)?.facts;
       if (!facts) return `no arm ${arm} was built`;
-      const value = facts[fact.join('.')];
-      if (value === undefined) return `arm ${arm} reported no fact ${fact.join('.')}`;
-      out.put(key, value, 'value', 'Measured', `fact ${fact.join('.')} the page read from arm ${arm}'s built objects, ${inputs.adapter}`);
+      const value = facts[fact];
+      if (value === undefined) return `arm ${arm} reported no fact ${fact}`;
+      out.put(key, value, 'value', 'Measured', `fact ${fact} the page read from arm ${arm}'s built objects, ${inputs.adapter}`);
       return;
     }
     case 'view': {
-      const [arm, name, ...what] = rest;
-      const t = arm && name ? view(arm, name) : undefined;
-      if (!t) return noView(arm ?? '', name ?? '');
+      const { arm, what } = k;
+      const t = arm && k.view ? view(arm, k.view) : undefined;
+      if (!t) return noView(arm, k.view);
       if (what.length === 1 && (what[0] === 'non-finite' || what[0] === 'half-overflow')) {
         const s = inputs.scans.get(t.name)!;
         const value = what[0] === 'non-finite' ? nonFiniteOf(s) : halfOverflowOf(s);
@@ -128,7 +170,7 @@ function genericMetric(key: string, inputs: GenericInputs, out: MetricSet): stri
         return;
       }
       if (what.length !== 2 && what.length !== 3) return `${key}: expected view.<arm>.<view>[.<region>].<channel>.<stat>`;
-      const region = what.length === 3 ? regionOf(what[0]!, (mask) => view(arm!, mask)) : ({ kind: 'image' } as const);
+      const region = what.length === 3 ? regionOf(what[0]!, (mask) => view(arm, mask)) : ({ kind: 'image' } as const);
       if (typeof region === 'string') return region;
       const channel = what.at(-2) as ViewChannel;
       if (!['r', 'g', 'b', 'a', 'luminance'].includes(channel)) return `unknown channel ${channel} (r, g, b, a or luminance)`;
@@ -151,13 +193,11 @@ function genericMetric(key: string, inputs: GenericInputs, out: MetricSet): stri
       return;
     }
     case 'compare': {
-      const [arm, name, refArm, metric] = rest;
-      if (rest.length !== 4 || !isComparison(metric))
-        return `${key}: expected compare.<arm>.<view>.<reference-arm>.<${Object.keys(COMPARISONS).join('|')}>`;
-      const test = view(arm!, name!);
-      const ref = view(refArm!, name!);
-      if (!test) return noView(arm!, name!);
-      if (!ref) return noView(refArm!, name!);
+      const { arm, referenceArm, metric } = k;
+      const test = view(arm, k.view);
+      const ref = view(referenceArm, k.view);
+      if (!test) return noView(arm, k.view);
+      if (!ref) return noView(referenceArm, k.view);
       const reference = toSizeOf(ref, test);
       if (typeof reference === 'string') return reference;
       const how = COMPARISONS[metric];
@@ -172,13 +212,10 @@ function genericMetric(key: string, inputs: GenericInputs, out: MetricSet): stri
       return;
     }
     case 'legibility': {
-      const [arm, ...names] = rest;
-      const measure = names.pop();
-      if (names.length !== 3 || (measure !== 'structure' && measure !== 'peak-ratio'))
-        return `${key}: expected legibility.<arm>.<raw>.<bloomed>.<base>.<structure|peak-ratio>`;
-      const missing = names.find((n) => !view(arm!, n));
-      if (missing) return noView(arm!, missing);
-      const [raw, bloomed, base] = names.map((n) => view(arm!, n)!);
+      const { arm, views, measure } = k;
+      const missing = views.find((n) => !view(arm, n));
+      if (missing) return noView(arm, missing);
+      const [raw, bloomed, base] = views.map((n) => view(arm, n)!);
       const l = bloomLegibility(lumaOf(raw!), lumaOf(bloomed!), lumaOf(base!), raw!.width);
       const effect = `the effect read as log contrast ln(L / L(${base!.name})) per pixel`;
       if (measure === 'structure')
@@ -200,9 +237,8 @@ function genericMetric(key: string, inputs: GenericInputs, out: MetricSet): stri
       return;
     }
     case 'golden': {
-      const [name, metric] = rest;
-      if (rest.length !== 2 || !isComparison(metric)) return `${key}: expected golden.<name>.<${Object.keys(COMPARISONS).join('|')}>`;
-      const golden = inputs.manifest.goldens?.[name!];
+      const { name, metric } = k;
+      const golden = inputs.manifest.goldens?.[name];
       if (!golden) return `the manifest declares no golden image ${name}`;
       if (!('file' in golden))
         return `no baseline image of ${inputs.manifest.id} was taken: the server had no approved baseline when the job was submitted, or run had no --baseline`;
@@ -221,7 +257,6 @@ function genericMetric(key: string, inputs: GenericInputs, out: MetricSet): stri
       return;
     }
   }
-  return `unknown metric ${key}`;
 }
 
 function statisticOf(s: string): ViewStatistic | undefined {
