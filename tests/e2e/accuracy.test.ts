@@ -1,13 +1,11 @@
 import { mkdir, mkdtemp, readdir, readFile, writeFile } from 'node:fs/promises';
 import os from 'node:os';
 import path from 'node:path';
-import puppeteer from 'puppeteer-core';
 import { afterAll, beforeAll, describe, expect, it } from 'vitest';
-import { chromiumFlags } from '../../server/browser/chromium-flags.js';
-import { configFromEnv } from '../../server/config.js';
 import { FEWEST_FRAMES } from '../helpers/cheap-workload.js';
 import { runCli } from '../helpers/cli.js';
 import { startService, type TestService, waitForJob } from '../helpers/service.js';
+import { launchViewer } from '../helpers/viewer.js';
 
 const tmp = (name: string) => mkdtemp(path.join(os.tmpdir(), `re-${name}-`));
 const readJson = async <T = Record<string, unknown>>(file: string) => JSON.parse(await readFile(file, 'utf8')) as T;
@@ -64,11 +62,7 @@ describe('speed against accuracy: a GTAO sweep (real Chromium)', () => {
   });
 
   it('shows the Pareto plot, the CIs and the recommendation on the dashboard', async () => {
-    const browser = await puppeteer.launch({
-      executablePath: configFromEnv().chromePath,
-      headless: true,
-      args: chromiumFlags({ hardwareGpu: false, extra: [] }),
-    });
+    const browser = await launchViewer();
     try {
       const page = await browser.newPage();
       await page.setViewport({ width: 1100, height: 900 });

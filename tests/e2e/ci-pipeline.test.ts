@@ -1,16 +1,14 @@
 import { cp, mkdir, mkdtemp, readdir, readFile, symlink, writeFile } from 'node:fs/promises';
 import os from 'node:os';
 import path from 'node:path';
-import puppeteer from 'puppeteer-core';
 import * as tar from 'tar';
 import { afterAll, beforeAll, describe, expect, it } from 'vitest';
 import { RunResults } from '../../schemas/run-results.js';
-import { chromiumFlags } from '../../server/browser/chromium-flags.js';
-import { configFromEnv } from '../../server/config.js';
 import { jsonSchemaValidator } from '../helpers/bundle-checks.js';
 import { cheapAurora } from '../helpers/cheap-workload.js';
 import { type CliResult, runCli, runProgram } from '../helpers/cli.js';
 import { startService, type TestService } from '../helpers/service.js';
+import { launchViewer } from '../helpers/viewer.js';
 
 const ARTIFACTS = path.resolve('test-artifacts');
 const TOKEN = 'ci-write-token';
@@ -95,11 +93,7 @@ describe('a CI run: shell recipe, HTML report, results.json, upload, baseline (r
 
   it('the HTML report opens in headless Chromium from disk, with verdicts and inlined images and no request beyond its files', async () => {
     await mkdir(ARTIFACTS, { recursive: true });
-    const browser = await puppeteer.launch({
-      executablePath: configFromEnv().chromePath,
-      headless: true,
-      args: chromiumFlags({ hardwareGpu: false, extra: [] }),
-    });
+    const browser = await launchViewer();
     try {
       const page = await browser.newPage();
       const requested: string[] = [];

@@ -1,13 +1,12 @@
 import { mkdir, mkdtemp, readFile, writeFile } from 'node:fs/promises';
 import os from 'node:os';
 import path from 'node:path';
-import puppeteer, { type Browser, type Page } from 'puppeteer-core';
+import type { Browser, Page } from 'puppeteer-core';
 import * as tar from 'tar';
 import { afterAll, beforeAll, describe, expect, it } from 'vitest';
-import { chromiumFlags } from '../../server/browser/chromium-flags.js';
-import { configFromEnv } from '../../server/config.js';
 import { cheapAurora, FEWEST_FRAMES, postJson } from '../helpers/cheap-workload.js';
 import { startService, type TestService, waitForJob } from '../helpers/service.js';
+import { launchViewer } from '../helpers/viewer.js';
 
 const ARTIFACTS = path.resolve('test-artifacts');
 
@@ -39,11 +38,7 @@ describe('dashboard in real headless Chromium', () => {
     >;
     await run({ ...plate, framePolicy: FEWEST_FRAMES });
     auroraRuns = [await run(cheapAurora()), await run(cheapAurora())];
-    browser = await puppeteer.launch({
-      executablePath: configFromEnv().chromePath,
-      headless: true,
-      args: chromiumFlags({ hardwareGpu: false, extra: [] }),
-    });
+    browser = await launchViewer();
   }, 300_000);
   afterAll(async () => {
     await browser?.close();
