@@ -70,12 +70,9 @@ function atlasView(
   dims: Vec3,
 ): ReadbackView & { node: T; dispose(): void } {
   const { tilesX, tilesY } = atlasLayout(dims);
-  const target = new THREE.RenderTarget(dims[0] * tilesX, dims[1] * tilesY, { type: THREE.FloatType, depthBuffer: false });
-  target.texture.name = `fluid-${name}`;
   const coord: T = ivec3(0).toVar();
   const node: T = texture3DLoad(texture, coord);
-  const material = new THREE.NodeMaterial();
-  material.fragmentNode = Fn(() => {
+  const tiles = Fn(() => {
     const px: T = int(floor(screenCoordinate.x));
     const py: T = int(floor(screenCoordinate.y));
     const z = py.div(dims[1]).mul(tilesX).add(px.div(dims[0]));
@@ -86,22 +83,7 @@ function atlasView(
     });
     return out;
   })();
-  const quad = new THREE.QuadMesh(material);
-  return {
-    name,
-    role,
-    node,
-    target,
-    texelType: 'float32',
-    draw: () => {
-      renderer.setRenderTarget(target);
-      quad.render(renderer);
-    },
-    dispose: () => {
-      target.dispose();
-      material.dispose();
-    },
-  };
+  return { ...nodeView(renderer, name, role, dims[0] * tilesX, dims[1] * tilesY, tiles), node };
 }
 
 /** Interleaved-gradient noise at a pixel plus frameId * 0.118033988749895, fractional part: the seed's ray offset. */
@@ -129,9 +111,10 @@ export const fireEmission = (density: T, temperatureIn: T, mass: T): T => {
 };
 
 /** A float32 view of a fullscreen node over its own pixels. */
-function probeView(
+function nodeView(
   renderer: THREE.WebGPURenderer,
   name: string,
+  role: string,
   width: number,
   height: number,
   node: T,
@@ -143,7 +126,7 @@ function probeView(
   const quad = new THREE.QuadMesh(material);
   return {
     name,
-    role: `diagnostic.${name}`,
+    role,
     target,
     texelType: 'float32',
     draw: () => {
@@ -165,12 +148,26 @@ function emissionProbe(renderer: THREE.WebGPURenderer) {
   const temperature = px.add(0.5).div(width).mul(maxTemperature);
   const density = py.mod(rows).add(0.5).div(rows);
   const mass = select(py.lessThan(rows), float(0), float(specialMass));
-  return probeView(renderer, 'emission-probe', width, rows * 2, vec4(fireEmission(density, temperature, mass), 1));
+  return nodeView(
+    renderer,
+    'emission-probe',
+    'diagnostic.emission-probe',
+    width,
+    rows * 2,
+    vec4(fireEmission(density, temperature, mass), 1),
+  );
 }
 
 /** raymarchJitter at every pixel of a 32 x 32 view for frame ids 0, 1, 2 and 3 (RGBA). */
 const jitterProbe = (renderer: THREE.WebGPURenderer) =>
-  probeView(renderer, 'jitter-probe', 32, 32, vec4(...[0, 1, 2, 3].map((f) => raymarchJitter(screenCoordinate, float(f)))));
+  nodeView(
+    renderer,
+    'jitter-probe',
+    'diagnostic.jitter-probe',
+    32,
+    32,
+    vec4(...[0, 1, 2, 3].map((f) => raymarchJitter(screenCoordinate, float(f)))),
+  );
 
 /** The bloom over the raw volume; after each draw, `facts` gets the BloomNode's own uniforms and its bright target's size. */
 function bloomView(
