@@ -108,8 +108,8 @@ function parseGenericKey(key: string): GenericKey | string {
 export function armsReadByName(manifest: WorkloadManifest): Set<string> {
   const arms = new Set<string>();
   for (const { metric } of [...manifest.gates, ...(manifest.configuration ?? [])]) {
-    const k = isGenericMetric(metric) ? parseGenericKey(metric) : undefined;
-    if (k === undefined || typeof k === 'string') continue;
+    const k = parseGenericKey(metric);
+    if (typeof k === 'string') continue;
     if (k.prefix === 'view' || k.prefix === 'legibility') arms.add(k.arm);
     if (k.prefix === 'compare') arms.add(k.arm).add(k.referenceArm);
     if (k.prefix === 'golden') {
